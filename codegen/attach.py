@@ -1,0 +1,81 @@
+"""Velocity-transformation blocks of one parent -> child attachment (MODEL.md §2, §4).
+
+The child's frame origin and joint angle are a function of the parent's
+coordinates z_p = (a, [psi], delta, eps, [l]) and of the child's joint
+coordinates (d_x, d_y, alpha):
+
+    D_c   = D_p + g,   g = T(psi_p) [x_a + u_p(x_a), v_p(x_a) + d_y]
+    theta = psi_p + v_p'(x_a) + alpha          (eta_c, or psi_c for a rigid joint)
+
+with x_a = l_p + d_x on a unit (the paper's l_{i-1} + d_i) and x_a = d_x = s on
+the platform (the mobile base).  The blocks are
+
+    B     = d(g, theta)/d(d_x, d_y, alpha)      (the child's R_i, 3x3 part)
+    RC    = d(g, theta)/d q~_p                  (the paper's R^C_{i-1}, 3 x n_p)
+    gamma = sum_ab d^2(g, theta)/dy_a dy_b y'_a y'_b     ((R^V' q')_c = gamma + RC (R^V' q')_p)
+
+On units the offset d is always specified to zero, so after differentiation
+the shape functions are evaluated at the tip x_a = l_p (constants).
+"""
+import sympy as sp
+
+from bodies import Derivation, F
+from integrals import Basis
+
+
+def _mode_function(mode, order, xi_expr, modes):
+    b = Basis('tmp', sp.Symbol('xi_tmp'), modes)
+    expr = b.mode_value(mode, order)
+    expr = expr.subs({sym: d for sym, d in b.used.items()})
+    return expr.subs(sp.Symbol('xi_tmp'), xi_expr)
+
+
+class AttachDerivation:
+    def __init__(self, parent_type):
+        self.pt = parent_type
+        self.d = Derivation(parent_type)
+
+    def derive(self):
+        d, pt = self.d, self.pt
+        dx, dy, alpha = sp.symbols('dx dy alpha', real=True)
+        dxt, dyt, alphat = sp.symbols('dx_t dy_t alpha_t', real=True)
+        L = d.length
+        if pt.kind == 'platform':
+            xa = dx
+            xi_a = dx / L + sp.Rational(1, 2)
+        else:
+            xa = L + dx
+            xi_a = (L + dx) / L
+        u = sum((_mode_function(m, 0, xi_a, d.modes) * e for m, e in zip(d.lmodes, d.eps)), sp.Integer(0))
+        v = sum((_mode_function(m, 0, xi_a, d.modes) * q for m, q in zip(d.tmodes, d.delta)), sp.Integer(0))
+        slope = sum((_mode_function(m, 1, xi_a, d.modes) * q for m, q in zip(d.tmodes, d.delta)), sp.Integer(0)) / L
+        ploc = [xa + u, v + dy]
+        c, s = sp.cos(d.psi), sp.sin(d.psi)
+        g = [c * ploc[0] - s * ploc[1], s * ploc[0] + c * ploc[1]]
+        theta_rel = slope + alpha           # theta - psi_p (kept relative: psi_p may be large)
+        f = [g[0], g[1], d.psi + theta_rel]
+
+        joint = [dx, dy, alpha]
+        joint_t = [dxt, dyt, alphat]
+        y = [q for q in d.z] + joint
+        yt = [d.vel[q] for q in d.z] + joint_t
+        B = [[sp.diff(fi, qj) for qj in joint] for fi in f]
+        RC = [[sp.diff(fi, qj) for qj in d.q] for fi in f]
+        first = [sum((sp.diff(fi, ya) * ta for ya, ta in zip(y, yt)), sp.Integer(0)) for fi in f]
+        gamma = [sum((sp.diff(fo, ya) * ta for ya, ta in zip(y, yt)), sp.Integer(0)) for fo in first]
+
+        def fix(e):
+            if pt.kind == 'unit':
+                e = e.subs(dx, 0)
+            return e
+
+        self.out = {
+            'g': [fix(e) for e in g],
+            'ploc': [fix(e) for e in ploc],
+            'theta_rel': fix(theta_rel),
+            'B': [[fix(e) for e in row] for row in B],
+            'RC': [[fix(e) for e in row] for row in RC],
+            'gamma': [sp.expand(fix(e)) for e in gamma],
+            'joint': joint, 'joint_t': joint_t,
+        }
+        return self.out

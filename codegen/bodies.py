@@ -1,0 +1,407 @@
+"""Symbolic derivation of the per-body blocks of MODEL.md §1-3.
+
+A body's decoupled coordinates are  q~ = (D_x, D_y, a, [psi], delta_1..s, eps_1..r, [l])
+where the third entry `a` is the rotor angle eta for a unit with a flexible joint
+and the body's inertial angle psi otherwise (rigid joint, platform).
+
+A material point at xi in [0, 1] of a segment sits at  R = D + T(psi) rho,
+rho = [x + u, v] in the body frame (x = l xi for units, L (xi - 1/2) for the
+platform).  Its velocity in the body frame is  T^T D' + v_rel,
+
+    v_rel = psi' P rho + [chi l' + u_t, v_t],
+    v_t = sum phi_j delta_j' + (l'/l)(chi - xi) sum phi_j' delta_j      (u_t alike)
+
+with chi = 1 for deployable material (it slides with l') and 0 otherwise.  Then
+
+    T = 1/2 m |D'|^2 + D' . T(psi) P_b + T_int,
+    P_b = int v_rel dm  (body-frame momentum relative to F_i),
+    T_int = 1/2 int |v_rel|^2 dm + rotor + payload rotation.
+
+Integrals over a segment are sums of  coef(q~, q~') * int xi^p f_1 f_2 dxi, each of
+which is a number (constant limits) or a length-dependent shape integral J_k(l)
+(integrals.py), whose l-derivative is the integrand at the moving limit.
+
+Velocity terms h = d/dt(dT/dq~') - dT/dq~ at zero accelerations are derived
+from T_int by the Lagrange operator; the cross term D'.T P_b contributes only
+to the D rows (the time derivative of T(psi) P_b), because P_b is exactly the
+rate of the first mass moment, so D' cancels from every other row.  This keeps
+h free of the orbital velocity (7.7 km/s) and of its round-off.
+"""
+from dataclasses import dataclass, field
+
+import mpmath as mp
+import sympy as sp
+
+from integrals import Basis, Integrand, antiderivative, evaluate
+from shapes import ZERO, chop, longitudinal_mode, transverse_mode
+
+F = sp.Float
+
+
+def _number(x):
+    """A high-precision constant as a SymPy number: exact 0 and 1 stay exact."""
+    x = chop(x)
+    if x == 0:
+        return sp.Integer(0)
+    if abs(x - 1) < ZERO:
+        return sp.Integer(1)
+    return sp.Float(x, 30)
+
+
+@dataclass(frozen=True)
+class UnitType:
+    s: int             # transverse modes
+    r: int             # longitudinal modes
+    telescopic: bool   # deployable segment and a length coordinate
+    flex_joint: bool   # rotor angle eta and joint deflection beta = psi - eta
+    payload: bool      # tip point mass (and inertia)
+
+    @property
+    def name(self):
+        return (f"unit_s{self.s}_r{self.r}_{'tele' if self.telescopic else 'fixed'}_"
+                f"{'flex' if self.flex_joint else 'rigid'}{'_payload' if self.payload else ''}")
+
+    kind = 'unit'
+
+
+@dataclass(frozen=True)
+class PlatformType:
+    s: int
+    r: int
+
+    @property
+    def name(self):
+        return f"platform_s{self.s}_r{self.r}"
+
+    kind = 'platform'
+    telescopic = False
+    flex_joint = False
+    payload = False
+
+
+@dataclass
+class Segment:
+    name: str
+    rho: object        # mass per length
+    EI: object
+    EA: object
+    chi: int           # 1 if the material slides with l'
+    lo: object         # lower xi limit: number or sympy expression of l
+    hi: object
+    lo_basis: object = None   # Basis when the lower limit depends on l
+    hi_basis: object = None
+    dlim_dl: object = 0       # d(moving limit)/dl
+
+
+class ShapeIntegrals:
+    """Registry of the length-dependent integrals J_k(l) of one body."""
+
+    def __init__(self, l_symbol):
+        self.l = l_symbol
+        self.items = []           # (name, closed form, derivative) in order of creation
+        self._index = {}
+        self._dsym = {}
+
+    def get(self, seg, integrand, modes):
+        key = (seg.name, integrand.power, tuple((m.key, o) for m, o in integrand.factors))
+        if key in self._index:
+            return self._index[key]
+        anti = antiderivative(integrand, modes)
+        deriv = 0
+        if seg.hi_basis is not None:
+            upper = seg.hi_basis.realize(anti)
+            lower = _number(evaluate(anti, modes, seg.lo))
+            deriv = self._integrand_at(integrand, seg.hi_basis) * seg.dlim_dl
+        else:
+            upper = _number(evaluate(anti, modes, seg.hi))
+            lower = seg.lo_basis.realize(anti)
+            deriv = -self._integrand_at(integrand, seg.lo_basis) * seg.dlim_dl
+        k = len(self.items)
+        sym = sp.Symbol(f"J{k}", real=True)
+        self.items.append((sym, upper - lower, deriv, sp.Symbol(f"dJ{k}", real=True)))
+        self._index[key] = sym
+        self._dsym[sym] = self.items[-1][3]
+        return sym
+
+    @staticmethod
+    def _integrand_at(integrand, basis):
+        val = basis.xi ** integrand.power
+        for mode, order in integrand.factors:
+            val *= basis.mode_value(mode, order)
+        return val
+
+    def diff(self, expr, var):
+        """Total derivative: J_k depend on l, with dJ_k/dl = dJ_k."""
+        out = sp.diff(expr, var)
+        if var == self.l:
+            for sym in expr.free_symbols & self._dsym.keys():
+                out += sp.diff(expr, sym) * self._dsym[sym]
+        return out
+
+
+@dataclass
+class BodyModel:
+    """Symbols and derived expressions of one body type."""
+    btype: object
+    q: list = field(default_factory=list)       # q~ symbols
+    qd: list = field(default_factory=list)      # q~' symbols
+    params: dict = field(default_factory=dict)  # C++ name -> symbol
+
+
+def _sym(name):
+    return sp.Symbol(name, real=True)
+
+
+class Derivation:
+    def __init__(self, btype):
+        self.bt = btype
+        is_unit = btype.kind == 'unit'
+        bc = 'cf' if is_unit else 'ff'
+        self.tmodes = [transverse_mode(bc, j) for j in range(1, btype.s + 1)]
+        self.lmodes = [longitudinal_mode(bc, j) for j in range(1, btype.r + 1)]
+        self.modes = {m.key: m for m in self.tmodes + self.lmodes}
+
+        # coordinates
+        self.Dx, self.Dy = _sym('Dx'), _sym('Dy')
+        self.psi = _sym('psi')
+        self.eta = _sym('eta') if btype.flex_joint else None
+        self.delta = [_sym(f'd{j}') for j in range(1, btype.s + 1)]
+        self.eps = [_sym(f'e{j}') for j in range(1, btype.r + 1)]
+        self.l_var = _sym('l') if btype.telescopic else None
+        q = [self.Dx, self.Dy] + ([self.eta] if self.eta is not None else []) + [self.psi] + self.delta + self.eps
+        if self.l_var is not None:
+            q.append(self.l_var)
+        self.q = q
+        self.qd = [_sym(s.name + '_t') for s in q]
+        self.vel = dict(zip(q, self.qd))
+        self.z = q[2:]      # kernel input: everything but D
+
+        # parameters (C++ names)
+        self.p = {}
+        for name in ['m_s', 'L_s', 'EI_s', 'EA_s']:
+            self.p[name] = _sym(name)
+        if btype.telescopic:
+            for name in ['m_d', 'L_d', 'EI_d', 'EA_d']:
+                self.p[name] = _sym(name)
+        if is_unit:
+            for name in ['m_J', 'J_R'] + (['K'] if btype.flex_joint else []):
+                self.p[name] = _sym(name)
+        if btype.payload:
+            for name in ['m_tip', 'J_tip']:
+                self.p[name] = _sym(name)
+
+        P = self.p
+        self.length = self.l_var if btype.telescopic else P['L_s']   # l (units) or L_p
+        self.J = ShapeIntegrals(self.l_var if self.l_var is not None else _sym('l_unused'))
+
+        # segments
+        if btype.kind == 'platform':
+            self.segments = [Segment('p', P['m_s'] / P['L_s'], P['EI_s'], P['EA_s'], 0, 0, 1)]
+        elif not btype.telescopic:
+            self.segments = [Segment('s', P['m_s'] / P['L_s'], P['EI_s'], P['EA_s'], 0, 0, 1)]
+        else:
+            l = self.l_var
+            xs, xd = _sym('xs'), _sym('xd')
+            self.limit_defs = {xs: P['L_s'] / l, xd: 1 - P['L_d'] / l}
+            s_seg = Segment('s', P['m_s'] / P['L_s'], P['EI_s'], P['EA_s'], 0, 0, xs,
+                            hi_basis=Basis('bs', xs, self.modes), dlim_dl=-P['L_s'] / l ** 2)
+            d_seg = Segment('d', P['m_d'] / P['L_d'], P['EI_d'], P['EA_d'], 1, xd, 1,
+                            lo_basis=Basis('bd', xd, self.modes), dlim_dl=P['L_d'] / l ** 2)
+            self.segments = [s_seg, d_seg]
+
+        # spatial placeholder symbols
+        self.X = sp.Symbol('X')
+        self.Fs = {(m.key, o): sp.Symbol(f"F{o}_{m.family}{m.index}")
+                   for m in self.tmodes + self.lmodes for o in range(3)}
+        self.spatial = [self.X] + list(self.Fs.values())
+        self._spatial_lookup = {v: k for k, v in self.Fs.items()}
+
+    # ----- spatial description of a material point -------------------------------------------
+    def f(self, mode, order=0):
+        return self.Fs[(mode.key, order)]
+
+    def axial(self):
+        if self.bt.kind == 'platform':
+            return self.length * (self.X - sp.Rational(1, 2))
+        return self.length * self.X
+
+    def rho_local(self):
+        x = self.axial() + sum((self.f(m) * e for m, e in zip(self.lmodes, self.eps)), sp.Integer(0))
+        v = sum((self.f(m) * d for m, d in zip(self.tmodes, self.delta)), sp.Integer(0))
+        return x, v
+
+    def v_rel(self, chi):
+        """Body-frame velocity of a material point relative to the moving frame origin."""
+        rx, ry = self.rho_local()
+        psit = self.vel[self.psi]
+        ux = sum((self.f(m) * self.vel[e] for m, e in zip(self.lmodes, self.eps)), sp.Integer(0))
+        vy = sum((self.f(m) * self.vel[d] for m, d in zip(self.tmodes, self.delta)), sp.Integer(0))
+        if self.l_var is not None:
+            lt = self.vel[self.l_var]
+            fac = lt / self.l_var * (chi - self.X)
+            ux += chi * lt + fac * sum((self.f(m, 1) * e for m, e in zip(self.lmodes, self.eps)), sp.Integer(0))
+            vy += fac * sum((self.f(m, 1) * d for m, d in zip(self.tmodes, self.delta)), sp.Integer(0))
+        return (-psit * ry + ux, psit * rx + vy)
+
+    # ----- integration over a body -----------------------------------------------------------
+    def integrate(self, expr, seg):
+        """int_seg expr dxi as an expression of coordinates, parameters and J_k(l)."""
+        expr = sp.expand(expr)
+        if expr == 0:
+            return sp.Integer(0)
+        poly = sp.Poly(expr, *self.spatial)
+        total = sp.Integer(0)
+        for exps, coeff in poly.terms():
+            power = exps[0]
+            factors = []
+            for sym, e in zip(self.spatial[1:], exps[1:]):
+                key = self._spatial_lookup[sym]
+                factors += [(self.modes[key[0]], key[1])] * e
+            total += coeff * self._integral(seg, power, factors)
+        return total
+
+    def _integral(self, seg, power, factors):
+        if seg.lo_basis is None and seg.hi_basis is None:
+            if not factors:
+                return (sp.Integer(seg.hi) ** (power + 1) - sp.Integer(seg.lo) ** (power + 1)) / (power + 1)
+            integ = Integrand(power, factors)
+            anti = antiderivative(integ, self.modes)
+            return _number(evaluate(anti, self.modes, seg.hi) - evaluate(anti, self.modes, seg.lo))
+        if not factors:
+            lo = seg.lo if seg.lo_basis is None else self.limit_defs[seg.lo]
+            hi = seg.hi if seg.hi_basis is None else self.limit_defs[seg.hi]
+            return (hi ** (power + 1) - lo ** (power + 1)) / (power + 1)
+        return self.J.get(seg, Integrand(power, factors), self.modes)
+
+    def over_body(self, density_expr_fn):
+        """Sum over segments of  rho * length * int f(seg) dxi."""
+        total = sp.Integer(0)
+        for seg in self.segments:
+            total += seg.rho * self.length * self.integrate(density_expr_fn(seg), seg)
+        return total
+
+    def at_tip(self, expr):
+        """Evaluate a spatial expression at the tip xi = 1 (payload)."""
+        subs = {self.X: 1}
+        for (key, order), sym in self.Fs.items():
+            subs[sym] = _number(self.modes[key].value(1, order))
+        return expr.subs(subs)
+
+    def stiffness_expr(self, seg):
+        """int over the segment of EI v_xx^2 + EA u_x^2, per unit density normalisation."""
+        L = self.length
+        vxx = sum((self.f(m, 2) * d for m, d in zip(self.tmodes, self.delta)), sp.Integer(0))
+        ux = sum((self.f(m, 1) * e for m, e in zip(self.lmodes, self.eps)), sp.Integer(0))
+        return seg.EI / L ** 3 * self.integrate(vxx ** 2, seg) + seg.EA / L * self.integrate(ux ** 2, seg)
+
+    # ----- the blocks ---------------------------------------------------------------------------
+    def derive(self):
+        bt, P = self.bt, self.p
+        psi, psit = self.psi, self.vel[self.psi]
+        c, s = sp.cos(psi), sp.sin(psi)
+
+        # mass, relative momentum (body frame) and internal kinetic energy
+        m = sum((seg.rho * self.length * (self.integrate(sp.Integer(1), seg)) for seg in self.segments), sp.Integer(0))
+        m = sp.simplify(m)
+        Pb = [self.over_body(lambda seg, i=i: self.v_rel(seg.chi)[i]) for i in range(2)]
+        Tint = sp.Rational(1, 2) * self.over_body(lambda seg: self.v_rel(seg.chi)[0] ** 2 + self.v_rel(seg.chi)[1] ** 2)
+        Sb = [self.over_body(lambda seg, i=i: self.rho_local()[i]) for i in range(2)]
+        Jb = [[self.over_body(lambda seg, i=i, j=j: self.rho_local()[i] * self.rho_local()[j]) for j in range(2)]
+              for i in range(2)]
+        if bt.kind == 'unit':
+            m += P['m_J']
+            a = self.eta if bt.flex_joint else psi
+            Tint += sp.Rational(1, 2) * P['J_R'] * self.vel[a] ** 2
+        if bt.payload:
+            chi = 1 if bt.telescopic else 0
+            vt = [self.at_tip(e) for e in self.v_rel(chi)]
+            rt = [self.at_tip(e) for e in self.rho_local()]
+            m += P['m_tip']
+            Pb = [Pb[i] + P['m_tip'] * vt[i] for i in range(2)]
+            Tint += sp.Rational(1, 2) * P['m_tip'] * (vt[0] ** 2 + vt[1] ** 2)
+            Sb = [Sb[i] + P['m_tip'] * rt[i] for i in range(2)]
+            Jb = [[Jb[i][j] + P['m_tip'] * rt[i] * rt[j] for j in range(2)] for i in range(2)]
+            # tip tangent angle psi + v'(l): its rate psi' + d/dt (sum phi_j'(1) delta_j / l)
+            slope = sum((_number(mo.value(1, 1)) * d for mo, d in zip(self.tmodes, self.delta)), sp.Integer(0)) / self.length
+            slope_t = sum((sp.diff(slope, qq) * self.vel[qq] for qq in self.z), sp.Integer(0))
+            Tint += sp.Rational(1, 2) * P['J_tip'] * (psit + slope_t) ** 2
+
+        Dt = [self.vel[self.Dx], self.vel[self.Dy]]
+        # p_rel = T(psi) P_b in the inertial frame
+        prel = [c * Pb[0] - s * Pb[1], s * Pb[0] + c * Pb[1]]
+        T = sp.Rational(1, 2) * m * (Dt[0] ** 2 + Dt[1] ** 2) + Dt[0] * prel[0] + Dt[1] * prel[1] + Tint
+
+        n = len(self.q)
+        qd = self.qd
+        D = self.J.diff
+        # mass block: Hessian of T in the velocities (T is quadratic in them)
+        M = [[None] * n for _ in range(n)]
+        dT = [sp.diff(T, v) for v in qd]
+        for i in range(n):
+            for j in range(i, n):
+                M[i][j] = sp.expand(sp.diff(dT[i], qd[j]))
+        # velocity terms
+        dTint = [sp.diff(Tint, v) for v in qd]
+        h = []
+        for i in range(n):
+            expr = -D(Tint, self.q[i])
+            for qq in self.z:
+                expr += D(dTint[i], qq) * self.vel[qq]
+            h.append(expr)
+        for i in range(2):
+            h[i] += sum((D(prel[i], qq) * self.vel[qq] for qq in self.z), sp.Integer(0))
+
+        # elastic energy
+        Ve = sum((self.stiffness_expr(seg) for seg in self.segments), sp.Integer(0)) / 2
+        if bt.flex_joint:
+            Ve += P['K'] * (psi - self.eta) ** 2 / 2
+        dVe = [D(Ve, qq) for qq in self.q]
+
+        # gravity gradient (MODEL.md §3): expansion of -mu/|D + T rho| to second order about D
+        mu = _sym('mu')
+        r2 = self.Dx ** 2 + self.Dy ** 2
+        rr = sp.sqrt(r2)
+        Dbx, Dby = c * self.Dx + s * self.Dy, -s * self.Dx + c * self.Dy
+        dip = Dbx * Sb[0] + Dby * Sb[1]
+        quad = 3 * (Dbx * (Jb[0][0] * Dbx + Jb[0][1] * Dby) + Dby * (Jb[1][0] * Dbx + Jb[1][1] * Dby)) \
+            - r2 * (Jb[0][0] + Jb[1][1])
+        Vtidal = -mu * (-dip / rr ** 3 + quad / (2 * rr ** 5))
+        Vg = -mu * m / rr + Vtidal
+        dVg = [D(Vg, qq) for qq in self.q]
+        # uniform field g along -y (ground scenes)
+        g = _sym('g')
+        Vu = g * (m * self.Dy + s * Sb[0] + c * Sb[1])
+        dVu = [D(Vu, qq) for qq in self.q]
+
+        def fin(e):
+            return e
+        self.out = {
+            'm': sp.simplify(m),
+            'M': [[fin(M[i][j]) if j >= i else None for j in range(n)] for i in range(n)],
+            'h': [sp.expand(fin(e)) for e in h],
+            'prel': [fin(e) for e in prel],
+            'Tint': fin(Tint),
+            'Ve': fin(Ve), 'dVe': [fin(e) for e in dVe],
+            'Vtidal': fin(Vtidal), 'dVg': [fin(e) for e in dVg],
+            'Vu': fin(Vu), 'dVu': [fin(e) for e in dVu],
+            'mu': mu, 'g': g,
+        }
+        for e in self.out['h']:
+            if e.has(*Dt):
+                raise AssertionError(f"{bt.name}: velocity terms depend on D'")
+        return self.out
+
+    def integral_definitions(self):
+        """Ordered list of (J symbol, value expr, dJ symbol, derivative expr) in l and the bases."""
+        defs = []
+        for sym, value, deriv, dsym in self.J.items:
+            defs.append((sym, value, dsym, deriv))
+        return defs
+
+    def basis_definitions(self):
+        out = []
+        for seg in self.segments:
+            for basis in (seg.lo_basis, seg.hi_basis):
+                if basis is not None:
+                    out.extend(sorted(basis.used.items(), key=lambda kv: kv[0].name))
+        return out

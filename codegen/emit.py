@@ -1,0 +1,119 @@
+"""Kernel descriptions -> C++ text: common-subexpression elimination and printing.
+
+A kernel is described as plain data (KernelSpec: name, C++ signature, input
+bindings, outputs); rendering into files is a separate step done by the Jinja2
+templates (generate.py).
+"""
+import re
+from dataclasses import dataclass, field
+
+import sympy as sp
+from sympy.printing.c import C99CodePrinter
+
+
+class KernelPrinter(C99CodePrinter):
+    """C99 printer with std:: math, exact double literals and cheap integer powers."""
+
+    def _print_Float(self, expr):
+        text = repr(float(expr))
+        if 'e' not in text and '.' not in text and 'inf' not in text and 'nan' not in text:
+            text += '.0'
+        return text
+
+    def _print_Pow(self, expr):
+        base, e = expr.base, expr.exp
+        b = self.parenthesize(base, 100)
+        if e.is_Integer:
+            n = int(e)
+            if 1 < n <= 4:
+                return '(' + '*'.join([b] * n) + ')'
+            if -4 <= n < 0:
+                return '(1.0/(' + '*'.join([b] * (-n)) + '))' if n < -1 else f'(1.0/{b})'
+        if e == sp.Rational(1, 2):
+            return f'std::sqrt({self._print(base)})'
+        if e == -sp.Rational(1, 2):
+            return f'(1.0/std::sqrt({self._print(base)}))'
+        return f'std::pow({self._print(base)}, {self._print(e)})'
+
+    def _print_Rational(self, expr):
+        return f'({expr.p}.0/{expr.q}.0)'
+
+    def _print_exp(self, expr):
+        return f'std::exp({self._print(expr.args[0])})'
+
+    def _print_cos(self, expr):
+        return f'std::cos({self._print(expr.args[0])})'
+
+    def _print_sin(self, expr):
+        return f'std::sin({self._print(expr.args[0])})'
+
+
+_PRINTER = KernelPrinter()
+
+
+def cxx(expr):
+    return _PRINTER.doprint(expr)
+
+
+@dataclass
+class KernelSpec:
+    """One generated C++ function.
+
+    params:   [(C++ type, name)] of the function;
+    bindings: [(sympy symbol, C++ expression)] inputs the expressions may use
+              (a parameter is named in the signature only if a used binding reads it);
+    outputs:  [(C++ lvalue, sympy expression)].
+    """
+    name: str
+    params: list
+    comment: str
+    bindings: list
+    outputs: list
+    epilogue: list = field(default_factory=list)   # extra C++ lines after the outputs
+    # filled by render():
+    signature: str = ''
+    body: list = field(default_factory=list)
+    ops: int = 0
+
+
+def render(spec: KernelSpec):
+    """Common-subexpression elimination and printing of one kernel."""
+    exprs = [sp.sympify(e) for _, e in spec.outputs]
+    reps, reduced = sp.cse(exprs, symbols=sp.numbered_symbols('t'), order='canonical')
+    temps = {s for s, _ in reps}
+    used = set()
+    for e in [e for _, e in reps] + list(reduced):
+        used |= e.free_symbols
+    bound = {s for s, _ in spec.bindings}
+    missing = used - bound - temps
+    if missing:
+        raise ValueError(f"{spec.name}: unbound symbols {sorted(map(str, missing))}")
+    lines = []
+    text_used = []
+    for sym, code in spec.bindings:
+        if sym in used:
+            if code != sym.name:
+                lines.append(f"const double {sym.name} = {code};")
+            text_used.append(code)
+    ops = 0
+    for sym, e in reps:
+        ops += sp.count_ops(e)
+        lines.append(f"const double {sym.name} = {cxx(e)};")
+    for (lhs, _), e in zip(spec.outputs, reduced):
+        ops += sp.count_ops(e)
+        lines.append(f"{lhs} = {cxx(e)};")
+        text_used.append(lhs)
+    lines.extend(spec.epilogue)
+    text_used.extend(spec.epilogue)
+    params = []
+    for ctype, name in spec.params:
+        reads = any(_reads(code, name) for code in text_used)
+        params.append(f"{ctype} {name}" if reads else f"{ctype} /*{name}*/")
+    spec.signature = ', '.join(params)
+    spec.body = lines
+    spec.ops = int(ops)
+    return spec
+
+
+def _reads(code, name):
+    return re.search(r'(?<![A-Za-z0-9_.])' + re.escape(name) + r'(?![A-Za-z0-9_])', code) is not None
