@@ -1,0 +1,29 @@
+// The dense reference path, O(n^3): the same equations as forward_dynamics.hpp, assembled and
+// solved with full matrices, for tests and as the benchmark's baseline.
+//
+//   R^V = (I - R^C)^{-1} R,   M = R^V^T M~ R^V,   F = R^V^T w~
+//   [ M      -P^c ] [q''   ]   [Q - F ]
+//   [ P^c^T   0   ] [Lambda] = [q''_s ]      solved by a Cholesky factor of the
+//                                            equilibrated M and the Schur complement.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "flexsim/model.hpp"
+#include "flexsim/workspace.hpp"
+
+namespace flexsim {
+
+struct DenseSystem {
+  Eigen::MatrixXd R, RC, RV, Mt, M;   ///< R, R^C, R^V, M~ (block diagonal), M
+  Eigen::VectorXd w, F;               ///< w~ and F = R^V^T w~
+};
+
+/// Assembles the dense matrices at (q, q'); runs kinematics() and body_terms().
+void dense_system(const Model& m, Workspace& ws, const double* q, const double* qd, DenseSystem& out);
+
+/// Same contract as forward_dynamics().
+void dense_forward_dynamics(const Model& m, Workspace& ws, const double* q, const double* qd, const double* Q,
+                            const double* qdd_spec, double* qdd, double* lambda);
+
+}  // namespace flexsim

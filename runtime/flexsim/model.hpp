@@ -1,0 +1,94 @@
+// The solver's view of a system: bodies bound to generated kernels, and the coupled
+// coordinates q with their modes (free, specified, actuated).  A Model is built once from a
+// SystemDesc and is const afterwards; all per-evaluation buffers live in a Workspace.
+//
+// Coordinates (the paper's coupled set q, MODEL.md §4), body by body:
+//   platform:  (r, theta, psi_1, delta_1..s, eps_1..r)      orbit scenes; r, theta always free
+//   unit k:    (d_x, d_y, alpha_k, [psi_k], delta, eps, [l_k])
+// d = (d_x, d_y) is the offset of the unit's root from its attachment point: specified to 0,
+// except d_x of unit 1 on a platform, which is the mobile base position s.  psi_k is present
+// for a flexible joint only (beta_k = psi_k - eta_k); l_k for a telescopic unit only.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "flexsim/kernels.hpp"
+#include "flexsim/system.hpp"
+
+namespace flexsim {
+
+/// A system that cannot be built; the message starts with the scene key it concerns.
+class ModelError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// The profile of a specified coordinate: q(t) = q0 + v0 t + sum of sine ramps (Eq. 38).
+struct Profile {
+  double q0 = 0, v0 = 0;
+  std::vector<Ramp> ramps;
+  void eval(double t, double* q, double* qd, double* qdd) const;
+};
+
+enum class CoordKind { R, Theta, PlatformPsi, Delta, Eps, Dx, Dy, Alpha, UnitPsi, Length };
+
+struct Coordinate {
+  std::string name;   ///< r, theta, pitch, platform_delta_1, s, d_x_2, alpha_1, psi_1, delta_1_1, length_1, ...
+  CoordKind kind;
+  int body = 0;       ///< body index
+  int local = 0;      ///< index within the body's block of q
+  int unit = -1;      ///< unit number (0-based) for unit coordinates
+  int mode_index = -1;
+  CoordMode mode = CoordMode::Free;
+  Profile profile;    ///< specified coordinates
+  double initial = 0, rate = 0;   ///< q(0) and q'(0)
+  double force = 0;   ///< Actuated: constant generalized force
+  bool specified() const { return mode == CoordMode::Locked || mode == CoordMode::Ramps; }
+};
+
+/// Largest number of specified coordinates of one body (d_x, d_y, alpha, l).
+inline constexpr int kMaxSpecPerBody = 4;
+
+struct Body {
+  const generated::BodyKernel* kernel = nullptr;
+  const generated::AttachKernel* attach = nullptr;   ///< blocks of the next body's attachment
+  generated::BodyParams params;
+  int offset = 0;        ///< first index in q (and q~)
+  int n = 0;             ///< block size
+  int psi_local = 2;     ///< index of psi within q~ (3 with a flexible joint)
+  int unit = -1;         ///< unit number, -1 for the platform
+  bool platform = false;
+  double joint_damping = 0;
+  std::vector<double> modal_damping;   ///< per transverse mode
+  int n_spec = 0;
+  int spec[kMaxSpecPerBody] = {0, 0, 0, 0};   ///< local indices of specified coordinates
+};
+
+class Model {
+ public:
+  /// Checks the description and binds it to the generated kernels; throws ModelError.
+  static Model build(const SystemDesc& desc);
+
+  SystemDesc desc;
+  EnvType env = EnvType::Orbit;
+  GravityModel gravity = GravityModel::Gradient;
+  double mu = 0, g = 0;
+  double r0 = 0, n0 = 0;   ///< reference circular orbit: radius and mean motion (orbit scenes)
+  std::vector<Body> bodies;
+  std::vector<Coordinate> coords;   ///< q in order, size n
+  std::vector<int> specified;       ///< indices of specified coordinates (the paper's q_s)
+  std::vector<int> integrated;      ///< free and actuated coordinates, the integrator's state
+  int n = 0;
+
+  int n_units() const { return static_cast<int>(desc.units.size()); }
+  /// Body index of unit k (0-based).
+  int unit_body(int k) const { return k + (env == EnvType::Orbit ? 1 : 0); }
+  /// Index in q of a body's local coordinate.
+  int index(int body, int local) const { return bodies[body].offset + local; }
+  /// Index in q of a coordinate by name, or -1.
+  int find(const std::string& name) const;
+};
+
+}  // namespace flexsim

@@ -1,0 +1,95 @@
+// Plain description of a flexsim system (MODEL.md §1, §4, §9): what a scene file says, in SI
+// units and radians.  Model::build() checks it and turns it into the solver's data.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "flexsim/kernels.hpp"
+
+namespace flexsim {
+
+using generated::Segment;
+
+/// How a coordinate moves (MODEL.md §4).  Locked and Ramps are *specified* coordinates: they
+/// follow their profile exactly and are enforced by Lagrange multipliers; Free and Actuated
+/// are integrated, Actuated with a generalized force.
+enum class CoordMode { Free, Locked, Ramps, Actuated };
+
+/// One sine-ramp phase (Eq. 38): q rises by `delta` over [t0, t0 + duration].
+struct Ramp {
+  double t0 = 0, duration = 0, delta = 0;
+};
+
+struct CoordSpec {
+  CoordMode mode = CoordMode::Locked;
+  double initial = 0;          ///< initial value (for the platform: pitch, psi_1 - theta)
+  double rate = 0;             ///< initial rate (relative rates for alpha, l, s; pitch rate)
+  std::vector<Ramp> ramps;     ///< Ramps only
+  double force = 0;            ///< Actuated without a controller: constant generalized force
+};
+
+struct JointDesc {
+  double mass = 0;             ///< joint point mass m_J
+  double rotor_inertia = 0;    ///< J_R
+  bool rigid = true;           ///< K = infinity: beta == 0, no rotor angle
+  double stiffness = 0;        ///< K (flexible joints)
+  double damping = 0;          ///< viscous joint damper c (flexible joints)
+};
+
+struct Payload {
+  double mass = 0, inertia = 0;
+};
+
+struct UnitDesc {
+  JointDesc joint;
+  Segment slewing;
+  std::optional<Segment> deployable;   ///< absent: fixed length l = L_s
+  int modes = 0;                       ///< transverse modes s
+  int longitudinal_modes = 0;          ///< r
+  std::optional<Payload> payload;
+  CoordSpec alpha;                     ///< ground scenes: unit 1's alpha is inertial
+  CoordSpec length;                    ///< telescopic units only
+  std::vector<double> deflection, deflection_rate;        ///< modal delta(0), delta'(0)
+  std::vector<double> longitudinal, longitudinal_rate;    ///< eps(0), eps'(0)
+  double beta0 = 0, beta_rate0 = 0;    ///< flexible joints: initial deflection (MODEL.md §9: 0)
+  std::vector<double> modal_damping;   ///< viscous coefficient per transverse mode (N s/m)
+};
+
+struct PlatformDesc {
+  Segment beam;
+  int modes = 0, longitudinal_modes = 0;
+  CoordSpec pitch;                     ///< Locked: psi_1 = psi_1(0) + theta'(0) t
+  std::vector<double> deflection, deflection_rate;
+  std::vector<double> longitudinal, longitudinal_rate;
+  std::vector<double> modal_damping;
+};
+
+enum class EnvType { Orbit, Ground };
+enum class GravityModel { Gradient, Exact, None, Uniform };
+
+struct Environment {
+  EnvType type = EnvType::Orbit;
+  double altitude = 400e3;
+  GravityModel gravity = GravityModel::Gradient;
+  double g = 9.81;                     ///< uniform field (ground scenes), along -y
+  double mu = 3.986004418e14;          ///< m^3/s^2
+  double earth_radius = 6378.137e3;    ///< m
+  double theta0 = 0;                   ///< initial true anomaly
+};
+
+struct BaseDesc {
+  CoordSpec s;                         ///< position of the unit-1 root on the platform axis
+  double mass = 0;                     ///< base point mass, added to joint 1
+};
+
+struct SystemDesc {
+  std::string name;
+  Environment env;
+  std::optional<PlatformDesc> platform;   ///< orbit scenes only
+  BaseDesc base;
+  std::vector<UnitDesc> units;
+};
+
+}  // namespace flexsim

@@ -1,0 +1,58 @@
+// Preallocated buffers of one model evaluation.  Nothing is allocated after construction:
+// every block is an Eigen matrix with a fixed maximum size (kMaxBodyDofs).
+#pragma once
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <vector>
+
+#include "flexsim/kernels.hpp"
+#include "flexsim/model.hpp"
+
+namespace flexsim {
+
+inline constexpr int kMaxN = generated::kMaxBodyDofs;
+inline constexpr int kMaxS = kMaxSpecPerBody;
+
+using BodyVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxN, 1>;
+using BodyMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxN, kMaxN>;
+using RCMat = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxN>;
+using SpecRows = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxS, kMaxN>;   // k x n
+using SpecCols = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxN, kMaxS>;   // n x k
+using SpecMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxS, kMaxS>;    // k x k
+using SpecVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxS, 1>;
+
+/// Per-body buffers.  Notation of the paper: q~_i decoupled coordinates, R_i (here B, its only
+/// non-identity 3x3 part), R^C_{i-1} (RC: d(D_i, angle_i)/d q~_{i-1}), M~_i.
+struct BodyWork {
+  // outward pass (kinematics.cpp)
+  BodyVec qt, qtd;              ///< q~_i (D absolute) and q~'_i
+  Eigen::Vector2d D_rel;        ///< D_i - D_root: small, free of the orbit radius
+  Eigen::Vector2d Dd_rel;       ///< D'_i - D'_root
+  Eigen::Matrix3d B, Binv;      ///< R_i restricted to (q_i[0:3] -> q~_i[0:3]), and its inverse
+  RCMat RC;                     ///< R^C_{i-1}: 3 x n_{i-1} (zero-width for the root)
+  BodyVec c;                    ///< (R^V' q')_i: velocity-product part of q~''_i
+  generated::Attachment att;    ///< raw attachment blocks (for outputs)
+  std::vector<double> J, dJ;    ///< length-dependent shape integrals
+  // per-body terms (body_terms.cpp)
+  BodyMat M;                    ///< M~_i
+  Eigen::LLT<BodyMat> llt;      ///< its Cholesky factor
+  BodyVec w;                    ///< w~_i = M~_i c_i + h_i + dV_i/dq~_i - Q~_nc,i (dampers)
+  BodyVec h, dVe, dVg;          ///< the pieces of w~ (kept for tests and diagnostics)
+  // O(N) solve (forward_dynamics.cpp)
+  BodyVec f, x;
+  SpecRows G;                   ///< rows of A = R^{-1}(I - R^C) of this body's specified coordinates, block i
+  SpecRows H;                   ///< the same rows, block i-1
+  SpecCols Y, Z;                ///< M~_i^{-1} G_i^T and M~_{i-1}^{-1} H_i^T
+  SpecMat S, S_low;             ///< diagonal block (later its Schur complement) and block (i, i-1)
+  Eigen::LLT<SpecMat> S_llt;
+  SpecVec b, lambda;
+};
+
+struct Workspace {
+  explicit Workspace(const Model& m);
+  std::vector<BodyWork> bodies;
+  Eigen::VectorXd Q;             ///< scratch: applied generalized forces
+};
+
+}  // namespace flexsim

@@ -1,0 +1,360 @@
+#include "flexsim/model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace flexsim {
+namespace gen = generated;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+[[noreturn]] void fail(const std::string& key, const std::string& why) { throw ModelError(key + ": " + why); }
+
+void require_positive(double v, const std::string& key) {
+  if (!std::isfinite(v)) fail(key, "must be a finite number");
+  if (!(v > 0)) fail(key, "must be > 0");
+}
+
+void require_nonnegative(double v, const std::string& key) {
+  if (!std::isfinite(v)) fail(key, "must be a finite number");
+  if (v < 0) fail(key, "must be >= 0");
+}
+
+void require_finite(double v, const std::string& key) {
+  if (!std::isfinite(v)) fail(key, "must be a finite number");
+}
+
+void check_segment(const Segment& s, const std::string& key, bool need_ea) {
+  require_positive(s.m, key + ".mass");
+  require_positive(s.L, key + ".length");
+  require_positive(s.EI, key + ".EI");
+  if (need_ea) require_positive(s.EA, key + ".EA");
+}
+
+void check_modes(int s, int r, const std::string& key) {
+  if (s < 0 || s > gen::kMaxModes) {
+    fail(key + ".modes", "must be in 0.." + std::to_string(gen::kMaxModes) +
+                             " (the generated catalogue; `make generate MODES=0-N` adds more)");
+  }
+  if (r < 0 || r > gen::kMaxLongitudinalModes) {
+    fail(key + ".longitudinal_modes", "must be in 0.." + std::to_string(gen::kMaxLongitudinalModes) +
+                                          " (the generated catalogue; `make generate LONG=0-N` adds more)");
+  }
+}
+
+void check_vector(const std::vector<double>& v, int size, const std::string& key) {
+  if (!v.empty() && static_cast<int>(v.size()) != size) {
+    fail(key, "has " + std::to_string(v.size()) + " entries, expected " + std::to_string(size));
+  }
+  for (double x : v) require_finite(x, key);
+}
+
+/// Checks a coordinate's specification and makes its profile; `lo`/`hi` bound its values.
+void check_coord(const CoordSpec& c, const std::string& key, double lo, double hi) {
+  require_finite(c.initial, key + ".initial");
+  require_finite(c.rate, key + ".rate");
+  require_finite(c.force, key + ".force");
+  if (c.mode == CoordMode::Locked || c.mode == CoordMode::Ramps) {
+    if (c.rate != 0) fail(key + ".rate", "a locked or ramped coordinate starts at rest");
+  }
+  if (c.mode != CoordMode::Ramps && !c.ramps.empty()) fail(key + ".ramps", "ramps need mode: ramps");
+  if (c.initial < lo - 1e-12 || c.initial > hi + 1e-12) {
+    std::ostringstream os;
+    os << "initial value " << c.initial << " outside [" << lo << ", " << hi << "]";
+    fail(key + ".initial", os.str());
+  }
+  double value = c.initial, t_prev = -INFINITY;
+  for (std::size_t i = 0; i < c.ramps.size(); ++i) {
+    const Ramp& r = c.ramps[i];
+    const std::string rk = key + ".ramps[" + std::to_string(i) + "]";
+    require_finite(r.t0, rk);
+    require_finite(r.delta, rk);
+    require_positive(r.duration, rk + " duration");
+    if (r.t0 < 0) fail(rk, "starts before t = 0");
+    if (r.t0 < t_prev - 1e-12) fail(rk, "overlaps the previous ramp of this coordinate");
+    t_prev = r.t0 + r.duration;
+    value += r.delta;   // a sine ramp is monotonic: its extremes are its end points
+    if (value < lo - 1e-12 || value > hi + 1e-12) {
+      std::ostringstream os;
+      os << "reaches " << value << ", outside [" << lo << ", " << hi << "]";
+      fail(rk, os.str());
+    }
+  }
+}
+
+Coordinate coord(std::string name, CoordKind kind) {
+  Coordinate c;
+  c.name = std::move(name);
+  c.kind = kind;
+  return c;
+}
+
+Profile make_profile(const CoordSpec& c, double q0, double v0) {
+  Profile p;
+  p.q0 = q0;
+  p.v0 = v0;
+  p.ramps = c.ramps;
+  return p;
+}
+
+}  // namespace
+
+void Profile::eval(double t, double* q, double* qd, double* qdd) const {
+  double v = q0 + v0 * t, r = v0, a = 0;
+  for (const Ramp& ramp : ramps) {
+    const double tau = t - ramp.t0;
+    if (tau <= 0) continue;
+    if (tau >= ramp.duration) {
+      v += ramp.delta;
+      continue;
+    }
+    // Eq. (38): q = (dq/dT)(tau - (dT/2pi) sin(2 pi tau/dT))
+    const double w = 2 * kPi / ramp.duration, k = ramp.delta / ramp.duration;
+    v += k * (tau - std::sin(w * tau) / w);
+    r += k * (1 - std::cos(w * tau));
+    a += k * w * std::sin(w * tau);
+  }
+  if (q) *q = v;
+  if (qd) *qd = r;
+  if (qdd) *qdd = a;
+}
+
+int Model::find(const std::string& name) const {
+  for (std::size_t i = 0; i < coords.size(); ++i) {
+    if (coords[i].name == name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+Model Model::build(const SystemDesc& desc) {
+  Model m;
+  m.desc = desc;
+  const Environment& env = desc.env;
+  m.env = env.type;
+  m.gravity = env.gravity;
+  require_positive(env.mu, "environment.mu");
+  m.mu = env.mu;
+  m.g = env.g;
+  if (env.type == EnvType::Orbit) {
+    require_positive(env.earth_radius, "environment.earth_radius");
+    require_finite(env.altitude, "environment.altitude");
+    if (env.altitude <= -env.earth_radius) fail("environment.altitude", "puts the orbit inside the Earth's centre");
+    require_finite(env.theta0, "environment.theta0");
+    if (env.gravity == GravityModel::Uniform) fail("environment.gravity", "uniform gravity needs type: ground");
+    if (!desc.platform) fail("platform", "an orbit scene needs a platform");
+    m.r0 = env.earth_radius + env.altitude;
+    m.n0 = std::sqrt(env.mu / (m.r0 * m.r0 * m.r0));
+  } else {
+    if (desc.platform) fail("platform", "a ground scene has no platform (its first joint is fixed at the origin)");
+    if (desc.units.empty()) fail("units", "a ground scene needs at least one unit");
+    if (env.gravity == GravityModel::Gradient || env.gravity == GravityModel::Exact) {
+      fail("environment.gravity", "a ground scene takes gravity: none or uniform");
+    }
+    if (env.gravity == GravityModel::Uniform) require_finite(env.g, "environment.g");
+  }
+  if (env.gravity == GravityModel::Exact) {
+    fail("environment.gravity", "exact (quadrature) gravity is not available yet; use gradient");
+  }
+
+  auto add = [&m](Coordinate c) {
+    c.body = static_cast<int>(m.bodies.size()) - 1;
+    c.local = static_cast<int>(m.coords.size()) - m.bodies.back().offset;
+    m.coords.push_back(std::move(c));
+  };
+
+  // ---- platform -------------------------------------------------------------------------
+  if (env.type == EnvType::Orbit) {
+    const PlatformDesc& p = *desc.platform;
+    check_segment(p.beam, "platform", p.longitudinal_modes > 0);
+    check_modes(p.modes, p.longitudinal_modes, "platform");
+    check_vector(p.deflection, p.modes, "platform.deflection.initial");
+    check_vector(p.deflection_rate, p.modes, "platform.deflection.rate");
+    check_vector(p.longitudinal, p.longitudinal_modes, "platform.longitudinal.initial");
+    check_vector(p.longitudinal_rate, p.longitudinal_modes, "platform.longitudinal.rate");
+    check_vector(p.modal_damping, p.modes, "platform.modal_damping");
+    check_coord(p.pitch, "platform.pitch", -INFINITY, INFINITY);
+    Body b;
+    b.kernel = gen::find_body_kernel(gen::BodyKind::Platform, p.modes, p.longitudinal_modes, false, false, false);
+    b.platform = true;
+    b.params.slewing = p.beam;
+    b.offset = 0;
+    b.n = b.kernel->n;
+    b.psi_local = 2;
+    b.modal_damping = p.modal_damping;
+    b.modal_damping.resize(p.modes, 0.0);
+    m.bodies.push_back(b);
+    Coordinate r = coord("r", CoordKind::R);
+    r.initial = m.r0;
+    add(r);
+    Coordinate th = coord("theta", CoordKind::Theta);
+    th.initial = env.theta0;
+    th.rate = m.n0;
+    add(th);
+    Coordinate psi = coord("pitch", CoordKind::PlatformPsi);
+    psi.mode = p.pitch.mode;
+    psi.initial = env.theta0 + p.pitch.initial;
+    psi.rate = m.n0 + p.pitch.rate;
+    psi.force = p.pitch.force;
+    psi.profile = make_profile(p.pitch, psi.initial, m.n0);
+    add(psi);
+    for (int j = 0; j < p.modes; ++j) {
+      Coordinate c = coord("platform_delta_" + std::to_string(j + 1), CoordKind::Delta);
+      c.mode_index = j;
+      c.initial = p.deflection.empty() ? 0 : p.deflection[j];
+      c.rate = p.deflection_rate.empty() ? 0 : p.deflection_rate[j];
+      add(c);
+    }
+    for (int j = 0; j < p.longitudinal_modes; ++j) {
+      Coordinate c = coord("platform_eps_" + std::to_string(j + 1), CoordKind::Eps);
+      c.mode_index = j;
+      c.initial = p.longitudinal.empty() ? 0 : p.longitudinal[j];
+      c.rate = p.longitudinal_rate.empty() ? 0 : p.longitudinal_rate[j];
+      add(c);
+    }
+  }
+
+  // ---- units ----------------------------------------------------------------------------
+  require_nonnegative(desc.base.mass, "base.mass");
+  for (std::size_t k = 0; k < desc.units.size(); ++k) {
+    const UnitDesc& u = desc.units[k];
+    const std::string key = "units[" + std::to_string(k) + "]";
+    const std::string num = std::to_string(k + 1);
+    const bool tele = u.deployable.has_value();
+    check_segment(u.slewing, key + ".slewing", u.longitudinal_modes > 0);
+    if (tele) check_segment(*u.deployable, key + ".deployable", u.longitudinal_modes > 0);
+    check_modes(u.modes, u.longitudinal_modes, key);
+    require_nonnegative(u.joint.mass, key + ".joint.mass");
+    require_nonnegative(u.joint.rotor_inertia, key + ".joint.rotor_inertia");
+    if (!u.joint.rigid) {
+      require_positive(u.joint.stiffness, key + ".joint.stiffness");
+      require_nonnegative(u.joint.damping, key + ".joint.damping");
+      require_finite(u.beta0, key + ".beta.initial");
+      require_finite(u.beta_rate0, key + ".beta.rate");
+    } else if (u.joint.damping != 0) {
+      fail(key + ".joint.damping", "a rigid joint has no damper");
+    }
+    if (u.payload) {
+      require_nonnegative(u.payload->mass, key + ".payload.mass");
+      require_nonnegative(u.payload->inertia, key + ".payload.inertia");
+    }
+    check_vector(u.deflection, u.modes, key + ".deflection.initial");
+    check_vector(u.deflection_rate, u.modes, key + ".deflection.rate");
+    check_vector(u.longitudinal, u.longitudinal_modes, key + ".longitudinal.initial");
+    check_vector(u.longitudinal_rate, u.longitudinal_modes, key + ".longitudinal.rate");
+    check_vector(u.modal_damping, u.modes, key + ".modal_damping");
+    for (double c : u.modal_damping) require_nonnegative(c, key + ".modal_damping");
+    check_coord(u.alpha, key + ".alpha", -INFINITY, INFINITY);
+    if (tele) {
+      const double lo = std::max(u.slewing.L, u.deployable->L), hi = u.slewing.L + u.deployable->L;
+      check_coord(u.length, key + ".length", lo, hi);
+    }
+
+    Body b;
+    b.kernel = gen::find_body_kernel(gen::BodyKind::Unit, u.modes, u.longitudinal_modes, tele, !u.joint.rigid,
+                                     u.payload.has_value());
+    if (!b.kernel) fail(key, "no generated kernel for this unit type");
+    b.unit = static_cast<int>(k);
+    b.params.slewing = u.slewing;
+    if (tele) b.params.deployable = *u.deployable;
+    b.params.m_J = u.joint.mass + (k == 0 && env.type == EnvType::Orbit ? desc.base.mass : 0.0);
+    b.params.J_R = u.joint.rotor_inertia;
+    b.params.K = u.joint.rigid ? 0 : u.joint.stiffness;
+    if (u.payload) {
+      b.params.m_tip = u.payload->mass;
+      b.params.J_tip = u.payload->inertia;
+    }
+    b.offset = static_cast<int>(m.coords.size());
+    b.n = b.kernel->n;
+    b.psi_local = u.joint.rigid ? 2 : 3;
+    b.joint_damping = u.joint.rigid ? 0 : u.joint.damping;
+    b.modal_damping = u.modal_damping;
+    b.modal_damping.resize(u.modes, 0.0);
+    m.bodies.push_back(b);
+
+    const bool on_platform = (k == 0 && env.type == EnvType::Orbit);
+    Coordinate dx = coord(on_platform ? "s" : "d_x_" + num, CoordKind::Dx);
+    dx.unit = static_cast<int>(k);
+    if (on_platform) {
+      const PlatformDesc& p = *desc.platform;
+      check_coord(desc.base.s, "base.s", -p.beam.L / 2, p.beam.L / 2);
+      dx.mode = desc.base.s.mode;
+      dx.initial = desc.base.s.initial;
+      dx.rate = desc.base.s.rate;
+      dx.force = desc.base.s.force;
+      dx.profile = make_profile(desc.base.s, dx.initial, 0);
+    } else {
+      dx.mode = CoordMode::Locked;
+    }
+    add(dx);
+    Coordinate dy = coord("d_y_" + num, CoordKind::Dy);
+    dy.unit = static_cast<int>(k);
+    dy.mode = CoordMode::Locked;
+    add(dy);
+    Coordinate al = coord("alpha_" + num, CoordKind::Alpha);
+    al.unit = static_cast<int>(k);
+    al.mode = u.alpha.mode;
+    al.initial = u.alpha.initial;
+    al.rate = u.alpha.rate;
+    al.force = u.alpha.force;
+    al.profile = make_profile(u.alpha, al.initial, 0);
+    add(al);
+    if (!u.joint.rigid) {
+      Coordinate ps = coord("psi_" + num, CoordKind::UnitPsi);   // set from beta(0) by initial_state()
+      ps.unit = static_cast<int>(k);
+      add(ps);
+    }
+    for (int j = 0; j < u.modes; ++j) {
+      Coordinate c = coord("delta_" + num + "_" + std::to_string(j + 1), CoordKind::Delta);
+      c.unit = static_cast<int>(k);
+      c.mode_index = j;
+      c.initial = u.deflection.empty() ? 0 : u.deflection[j];
+      c.rate = u.deflection_rate.empty() ? 0 : u.deflection_rate[j];
+      add(c);
+    }
+    for (int j = 0; j < u.longitudinal_modes; ++j) {
+      Coordinate c = coord("eps_" + num + "_" + std::to_string(j + 1), CoordKind::Eps);
+      c.unit = static_cast<int>(k);
+      c.mode_index = j;
+      c.initial = u.longitudinal.empty() ? 0 : u.longitudinal[j];
+      c.rate = u.longitudinal_rate.empty() ? 0 : u.longitudinal_rate[j];
+      add(c);
+    }
+    if (tele) {
+      Coordinate c = coord("length_" + num, CoordKind::Length);
+      c.unit = static_cast<int>(k);
+      c.mode = u.length.mode;
+      c.initial = u.length.initial;
+      c.rate = u.length.rate;
+      c.force = u.length.force;
+      c.profile = make_profile(u.length, c.initial, 0);
+      add(c);
+    }
+  }
+  if (m.bodies.empty()) fail("units", "the system has no bodies");
+
+  // attachment kernels: body i is the parent of body i + 1
+  for (std::size_t i = 0; i + 1 < m.bodies.size(); ++i) {
+    Body& b = m.bodies[i];
+    const gen::BodyKernel& k = *b.kernel;
+    b.attach = gen::find_attach_kernel(k.kind, k.s, k.r, k.telescopic, k.flex_joint);
+    if (!b.attach) fail("units", std::string("no attachment kernel for ") + k.name);
+  }
+
+  m.n = static_cast<int>(m.coords.size());
+  for (int i = 0; i < m.n; ++i) {
+    Coordinate& c = m.coords[i];
+    if (c.specified()) {
+      Body& b = m.bodies[c.body];
+      b.spec[b.n_spec++] = c.local;
+      m.specified.push_back(i);
+    } else {
+      m.integrated.push_back(i);
+    }
+  }
+  return m;
+}
+
+}  // namespace flexsim
