@@ -1,0 +1,420 @@
+// Generated kernels against the independent reference (tests/reference_model.hpp): Gauss
+// quadrature of the integrals of MODEL.md and exact Taylor-jet derivatives, for every body and
+// attachment kernel of the catalogue at random properties and states; and every generated force
+// against a finite-difference derivative of the generated energy.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "flexsim/kernels.hpp"
+#include "reference_model.hpp"
+
+namespace gen = flexsim::generated;
+namespace ref = flexsim::reference;
+using ref::Jet;
+using ref::Real;
+
+namespace {
+
+constexpr double kTol = 1e-12;   // generated vs quadrature, relative
+
+struct Case {
+  gen::BodyParams p;
+  ref::RefBody b;
+  std::vector<double> q, qd;   // q~ and q~' (q~[0:2] = D)
+};
+
+double uniform(std::mt19937& rng, double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); }
+
+Case random_case(const gen::BodyKernel& k, std::mt19937& rng, bool orbit_D, double Dd_scale = 3.0) {
+  Case c;
+  ref::RefBody& b = c.b;
+  b.platform = k.kind == gen::BodyKind::Platform;
+  b.telescopic = k.telescopic;
+  b.flex = k.flex_joint;
+  b.payload = k.payload;
+  b.s = k.s;
+  b.r = k.r;
+  auto seg = [&](gen::Segment& s, ref::Seg& rs, double Llo, double Lhi) {
+    s.m = uniform(rng, 50, 500);
+    s.L = uniform(rng, Llo, Lhi);
+    s.EI = uniform(rng, 1e4, 1e7);
+    s.EA = uniform(rng, 1e6, 1e9);
+    rs = {s.m, s.L, s.EI, s.EA};
+  };
+  if (b.platform) {
+    seg(c.p.slewing, b.sl, 20, 150);
+    c.p.slewing.m *= 100;
+    b.sl.m = c.p.slewing.m;
+  } else {
+    seg(c.p.slewing, b.sl, 3, 12);
+    if (b.telescopic) seg(c.p.deployable, b.dp, 3, 12);
+    c.p.m_J = uniform(rng, 0, 50);
+    c.p.J_R = uniform(rng, 0, 20);
+    c.p.K = b.flex ? uniform(rng, 1e2, 1e6) : 0;
+    c.p.m_tip = b.payload ? uniform(rng, 1, 500) : 0;
+    c.p.J_tip = b.payload ? uniform(rng, 0, 50) : 0;
+    b.m_J = c.p.m_J;
+    b.J_R = c.p.J_R;
+    b.K = c.p.K;
+    b.m_tip = c.p.m_tip;
+    b.J_tip = c.p.J_tip;
+  }
+  const int n = k.n;
+  c.q.assign(n, 0);
+  c.qd.assign(n, 0);
+  if (orbit_D) {
+    const double ang = uniform(rng, -3.1, 3.1), rad = uniform(rng, 6.7e6, 7.2e6);
+    c.q[0] = rad * std::cos(ang);
+    c.q[1] = rad * std::sin(ang);
+  } else {
+    c.q[0] = uniform(rng, -20, 20);
+    c.q[1] = uniform(rng, -20, 20);
+  }
+  c.qd[0] = uniform(rng, -Dd_scale, Dd_scale);
+  c.qd[1] = uniform(rng, -Dd_scale, Dd_scale);
+  c.q[2] = uniform(rng, -3.1, 3.1);
+  c.qd[2] = uniform(rng, -1, 1);
+  if (b.flex) {
+    c.q[3] = c.q[2] + uniform(rng, -0.3, 0.3);
+    c.qd[3] = uniform(rng, -1, 1);
+  }
+  for (int j = 0; j < b.s; ++j) {
+    c.q[b.delta(j)] = uniform(rng, -0.5, 0.5);
+    c.qd[b.delta(j)] = uniform(rng, -1, 1);
+  }
+  for (int j = 0; j < b.r; ++j) {
+    c.q[b.eps(j)] = uniform(rng, -0.05, 0.05);
+    c.qd[b.eps(j)] = uniform(rng, -0.1, 0.1);
+  }
+  if (b.telescopic) {
+    const double lo = std::max(b.sl.L, b.dp.L), hi = b.sl.L + b.dp.L;
+    c.q[b.lidx()] = uniform(rng, lo, hi);
+    c.qd[b.lidx()] = uniform(rng, -1, 1);
+  }
+  return c;
+}
+
+std::vector<Real> to_real(const std::vector<double>& v) { return std::vector<Real>(v.begin(), v.end()); }
+
+struct Eval {
+  std::vector<double> J, dJ, M, h, dVe;
+  explicit Eval(const gen::BodyKernel& k, const Case& c)
+      : J(std::max(k.n_integrals, 1)), dJ(std::max(k.n_integrals, 1)), M(k.n * k.n), h(k.n), dVe(k.n) {
+    if (k.integrals) k.integrals(c.p, c.q[k.n - 1], J.data(), dJ.data());
+    k.dynamics(c.p, J.data(), dJ.data(), c.q.data() + 2, c.qd.data() + 2, M.data(), h.data(), dVe.data());
+  }
+};
+
+// max |a - b| over the components, each scaled by 1/sqrt(M_aa): mass-normalised coordinates make
+// forces, torques and modal forces comparable.  Relative to the largest scaled reference
+// component, or to `floor` where that is larger (a vector that is zero by symmetry must still
+// agree to round-off of its natural size).
+double scaled_error(const std::vector<double>& a, const std::vector<Real>& b, const std::vector<double>& M, int n,
+                    double* ref_norm = nullptr, double floor = 0) {
+  double err = 0, norm = 0;
+  for (int i = 0; i < n; ++i) {
+    const double s = 1 / std::sqrt(M[i + n * i]);
+    err = std::max(err, static_cast<double>(std::fabs(a[i] - b[i])) * s);
+    norm = std::max(norm, static_cast<double>(std::fabs(b[i])) * s);
+  }
+  if (ref_norm) *ref_norm = norm;
+  const double scale = std::max(norm, floor);
+  return scale > 0 ? err / scale : err;
+}
+
+// Natural size of a mass-normalised velocity term: sqrt(m) v^2 / length, v^2 = 2 T / m.
+double h_floor(const ref::Kinetic& kin, const Case& c) {
+  const double len = c.b.platform ? c.p.slewing.L : c.p.slewing.L + c.p.deployable.L;
+  return 2 * static_cast<double>(kin.T_int) / (std::sqrt(static_cast<double>(kin.m)) * len);
+}
+
+class BodyKernelTest : public ::testing::TestWithParam<int> {
+ protected:
+  const gen::BodyKernel& kernel() const { return gen::body_kernels().data[GetParam()]; }
+  ref::Gauss gauss_{48};
+};
+
+TEST_P(BodyKernelTest, MassBlockAndVelocityTermsMatchQuadrature) {
+  const gen::BodyKernel& k = kernel();
+  std::mt19937 rng(1000 + GetParam());
+  for (int trial = 0; trial < 3; ++trial) {
+    const Case c = random_case(k, rng, false);
+    const Eval e(k, c);
+    const ref::Kinetic kin = ref::kinetic(c.b, to_real(c.q), to_real(c.qd), gauss_);
+    const int n = k.n;
+    for (int a = 0; a < n; ++a) {
+      for (int b = 0; b < n; ++b) {
+        const double scale = std::sqrt(static_cast<double>(kin.M[a][a] * kin.M[b][b]));
+        EXPECT_NEAR(e.M[a + n * b], static_cast<double>(kin.M[a][b]), kTol * scale)
+            << k.name << " M(" << a << "," << b << ")";
+      }
+    }
+    EXPECT_LT(scaled_error(e.h, kin.h, e.M, n, nullptr, h_floor(kin, c)), kTol) << k.name << " velocity terms";
+  }
+}
+
+TEST_P(BodyKernelTest, VelocityTermsDoNotDependOnTheFrameVelocity) {
+  // The reference's h is computed with an orbital frame velocity (7.7 km/s); the kernel never
+  // sees D': they must still agree.
+  const gen::BodyKernel& k = kernel();
+  std::mt19937 rng(2000 + GetParam());
+  const Case c = random_case(k, rng, false, 7700.0);
+  const Eval e(k, c);
+  const ref::Kinetic kin = ref::kinetic(c.b, to_real(c.q), to_real(c.qd), gauss_);
+  EXPECT_LT(scaled_error(e.h, kin.h, e.M, k.n, nullptr, h_floor(kin, c)), kTol) << k.name;
+}
+
+TEST_P(BodyKernelTest, EnergyPiecesMatchQuadrature) {
+  const gen::BodyKernel& k = kernel();
+  std::mt19937 rng(3000 + GetParam());
+  for (int trial = 0; trial < 3; ++trial) {
+    const Case c = random_case(k, rng, false);
+    const Eval e(k, c);
+    gen::BodyEnergy en{};
+    k.energy(c.p, e.J.data(), c.q.data() + 2, c.qd.data() + 2, &en);
+    const ref::Kinetic kin = ref::kinetic(c.b, to_real(c.q), to_real(c.qd), gauss_);
+    EXPECT_NEAR(en.m, static_cast<double>(kin.m), kTol * static_cast<double>(kin.m)) << k.name;
+    const double pscale = std::sqrt(2 * static_cast<double>(kin.m * kin.T_int));   // momentum scale
+    EXPECT_NEAR(en.p_rel[0], static_cast<double>(kin.p_rel[0]), kTol * pscale) << k.name;
+    EXPECT_NEAR(en.p_rel[1], static_cast<double>(kin.p_rel[1]), kTol * pscale) << k.name;
+    EXPECT_NEAR(en.T_int, static_cast<double>(kin.T_int), kTol * static_cast<double>(kin.T)) << k.name;
+    const Jet Ve = ref::elastic(c.b, ref::line(to_real(c.q), std::vector<Real>(k.n, 0)), gauss_);
+    EXPECT_NEAR(en.V_e, static_cast<double>(Ve.v), kTol * static_cast<double>(Ve.v) + 1e-300) << k.name;
+  }
+}
+
+TEST_P(BodyKernelTest, ElasticForcesMatchQuadrature) {
+  const gen::BodyKernel& k = kernel();
+  std::mt19937 rng(4000 + GetParam());
+  for (int trial = 0; trial < 3; ++trial) {
+    const Case c = random_case(k, rng, false);
+    const Eval e(k, c);
+    std::vector<Real> grad(k.n);
+    for (int a = 0; a < k.n; ++a) grad[a] = ref::elastic(c.b, ref::line(to_real(c.q), ref::unit(k.n, a)), gauss_).d1;
+    double norm = 0;
+    const double err = scaled_error(e.dVe, grad, e.M, k.n, &norm);
+    if (k.s == 0 && k.r == 0 && !k.flex_joint) {
+      EXPECT_EQ(norm, 0.0) << k.name << ": a rigid body stores no elastic energy";
+    } else {
+      EXPECT_LT(err, kTol) << k.name;
+    }
+  }
+}
+
+TEST_P(BodyKernelTest, GravityGradientMatchesQuadrature) {
+  const gen::BodyKernel& k = kernel();
+  std::mt19937 rng(5000 + GetParam());
+  const double mu = 3.986004418e14;
+  for (int trial = 0; trial < 3; ++trial) {
+    const Case c = random_case(k, rng, true);
+    const Eval e(k, c);
+    double V = 0;
+    std::vector<double> dV(k.n);
+    k.gravity_gradient(c.p, mu, e.J.data(), e.dJ.data(), c.q.data(), c.q.data() + 2, &V, dV.data());
+    const auto q0 = ref::line(to_real(c.q), std::vector<Real>(k.n, 0));
+    const Jet Vt = ref::gravity_gradient(c.b, q0, gauss_, mu, true);
+    EXPECT_NEAR(V, static_cast<double>(Vt.v), kTol * std::fabs(static_cast<double>(Vt.v))) << k.name << " tidal";
+    // The tidal gradient along psi, delta, eps, l (the monopole acts on D only; on D the tidal
+    // part is 1e-11 of it, below the round-off of the total, which is checked next).
+    std::vector<double> tidal = dV;
+    tidal[0] = tidal[1] = 0;
+    std::vector<Real> g_t(k.n), g_all(k.n);
+    for (int a = 0; a < k.n; ++a) {
+      const auto qa = ref::line(to_real(c.q), ref::unit(k.n, a));
+      g_t[a] = a < 2 ? 0 : ref::gravity_gradient(c.b, qa, gauss_, mu, true).d1;
+      g_all[a] = ref::gravity_gradient(c.b, qa, gauss_, mu, false).d1;
+    }
+    EXPECT_LT(scaled_error(tidal, g_t, e.M, k.n), kTol) << k.name << " tidal gradient";
+    EXPECT_LT(scaled_error(dV, g_all, e.M, k.n), kTol) << k.name << " gradient";
+  }
+}
+
+TEST_P(BodyKernelTest, UniformGravityMatchesQuadrature) {
+  const gen::BodyKernel& k = kernel();
+  std::mt19937 rng(6000 + GetParam());
+  const Case c = random_case(k, rng, false);
+  const Eval e(k, c);
+  double V = 0;
+  std::vector<double> dV(k.n);
+  k.gravity_uniform(c.p, 9.81, e.J.data(), e.dJ.data(), c.q.data(), c.q.data() + 2, &V, dV.data());
+  const Jet Vr = ref::gravity_uniform(c.b, ref::line(to_real(c.q), std::vector<Real>(k.n, 0)), gauss_, 9.81);
+  EXPECT_NEAR(V, static_cast<double>(Vr.v), kTol * std::fabs(static_cast<double>(Vr.v))) << k.name;
+  std::vector<Real> g(k.n);
+  for (int a = 0; a < k.n; ++a) g[a] = ref::gravity_uniform(c.b, ref::line(to_real(c.q), ref::unit(k.n, a)), gauss_, 9.81).d1;
+  EXPECT_LT(scaled_error(dV, g, e.M, k.n), kTol) << k.name;
+}
+
+// ---- generated forces against finite differences of the generated energies ------------------
+
+struct Energies {
+  const gen::BodyKernel& k;
+  gen::BodyParams p;
+  double T(std::vector<double> q, const std::vector<double>& qd) const {
+    std::vector<double> J(std::max(k.n_integrals, 1)), dJ(J.size());
+    if (k.integrals) k.integrals(p, q[k.n - 1], J.data(), dJ.data());
+    gen::BodyEnergy e{};
+    k.energy(p, J.data(), q.data() + 2, qd.data() + 2, &e);
+    return 0.5 * e.m * (qd[0] * qd[0] + qd[1] * qd[1]) + qd[0] * e.p_rel[0] + qd[1] * e.p_rel[1] + e.T_int;
+  }
+  double Ve(const std::vector<double>& q) const {
+    std::vector<double> J(std::max(k.n_integrals, 1)), dJ(J.size());
+    if (k.integrals) k.integrals(p, q[k.n - 1], J.data(), dJ.data());
+    gen::BodyEnergy e{};
+    std::vector<double> zero(k.n, 0.0);
+    k.energy(p, J.data(), q.data() + 2, zero.data() + 2, &e);
+    return e.V_e;
+  }
+  double Vg(const std::vector<double>& q, double mu, bool with_monopole) const {
+    std::vector<double> J(std::max(k.n_integrals, 1)), dJ(J.size()), dV(k.n);
+    if (k.integrals) k.integrals(p, q[k.n - 1], J.data(), dJ.data());
+    double V = 0;
+    k.gravity_gradient(p, mu, J.data(), dJ.data(), q.data(), q.data() + 2, &V, dV.data());
+    if (with_monopole) {
+      gen::BodyEnergy e{};
+      std::vector<double> zero(k.n, 0.0);
+      k.energy(p, J.data(), q.data() + 2, zero.data() + 2, &e);
+      V -= mu * e.m / std::hypot(q[0], q[1]);
+    }
+    return V;
+  }
+};
+
+template <class F>
+double central(F&& f, std::vector<double> x, int a, double h) {
+  x[a] += h;
+  const double fp = f(x);
+  x[a] -= 2 * h;
+  const double fm = f(x);
+  return (fp - fm) / (2 * h);
+}
+
+double step_for(const Case& c, int a) { return 1e-5 * std::max(1.0, std::fabs(c.q[a])); }
+
+TEST_P(BodyKernelTest, ForcesAreDerivativesOfTheGeneratedEnergies) {
+  const gen::BodyKernel& k = kernel();
+  std::mt19937 rng(7000 + GetParam());
+  const Case c = random_case(k, rng, false);
+  const Eval e(k, c);
+  const Energies en{k, c.p};
+  const int n = k.n;
+  const double tol = 1e-6;
+  // M~ = d2T/dq'2 by polarisation (exact: T is quadratic in q')
+  std::vector<double> zero(n, 0.0);
+  for (int a = 0; a < n; ++a) {
+    for (int b = 0; b < n; ++b) {
+      std::vector<double> va(zero), vb(zero), vab(zero);
+      va[a] = 1;
+      vb[b] = 1;
+      vab[a] += 1;
+      vab[b] += 1;
+      const double Mab = en.T(c.q, vab) - en.T(c.q, va) - en.T(c.q, vb);
+      const double scale = std::sqrt(e.M[a + n * a] * e.M[b + n * b]);
+      EXPECT_NEAR(e.M[a + n * b], a == b ? en.T(c.q, va) * 2 : Mab, 1e-11 * scale) << k.name;
+    }
+  }
+  // h_a = sum_c d/dq_c (dT/dq'_a) q'_c - dT/dq_a, by central differences
+  std::vector<Real> h_fd(n), dVe_fd(n);
+  auto p_a = [&](int a, const std::vector<double>& q) {   // dT/dq'_a, exact by polarisation
+    std::vector<double> vp = c.qd, vm = c.qd;
+    vp[a] += 1;
+    vm[a] -= 1;
+    return 0.5 * (en.T(q, vp) - en.T(q, vm));
+  };
+  for (int a = 0; a < n; ++a) {
+    double dp = 0;
+    const double hstep = 1e-6;
+    std::vector<double> qp = c.q, qm = c.q;
+    for (int j = 0; j < n; ++j) {
+      qp[j] += hstep * c.qd[j];
+      qm[j] -= hstep * c.qd[j];
+    }
+    dp = (p_a(a, qp) - p_a(a, qm)) / (2 * hstep);
+    const double dTdq = central([&](const std::vector<double>& q) { return en.T(q, c.qd); }, c.q, a, step_for(c, a));
+    h_fd[a] = dp - dTdq;
+    dVe_fd[a] = central([&](const std::vector<double>& q) { return en.Ve(q); }, c.q, a, step_for(c, a));
+  }
+  EXPECT_LT(scaled_error(e.h, h_fd, e.M, n), tol) << k.name << " velocity terms";
+  double norm = 0;
+  const double err = scaled_error(e.dVe, dVe_fd, e.M, n, &norm);
+  if (norm > 0) EXPECT_LT(err, tol) << k.name << " elastic forces";
+  // gravity: monopole included for D, tidal part for the rest
+  const double mu = 3.986004418e14;
+  std::mt19937 rng2(7500 + GetParam());
+  const Case co = random_case(k, rng2, true);
+  const Eval eo(k, co);
+  std::vector<double> dV(n);
+  double V = 0;
+  k.gravity_gradient(co.p, mu, eo.J.data(), eo.dJ.data(), co.q.data(), co.q.data() + 2, &V, dV.data());
+  const Energies eno{k, co.p};
+  std::vector<Real> g_fd(n);
+  for (int a = 0; a < n; ++a) {
+    const bool D = a < 2;
+    g_fd[a] = central([&](const std::vector<double>& q) { return eno.Vg(q, mu, D); }, co.q, a, D ? 1.0 : step_for(co, a));
+  }
+  EXPECT_LT(scaled_error(dV, g_fd, eo.M, n), tol) << k.name << " gravity forces";
+}
+
+std::string body_name(const ::testing::TestParamInfo<int>& info) { return gen::body_kernels().data[info.param].name; }
+
+INSTANTIATE_TEST_SUITE_P(Catalogue, BodyKernelTest,
+                         ::testing::Range(0, static_cast<int>(gen::body_kernels().size)), body_name);
+
+// ---- attachment blocks -----------------------------------------------------------------------
+
+class AttachKernelTest : public ::testing::TestWithParam<int> {};
+
+TEST_P(AttachKernelTest, BlocksMatchJetDerivativesOfTheKinematics) {
+  const gen::AttachKernel& a = gen::attach_kernels().data[GetParam()];
+  const gen::BodyKernel* bk =
+      gen::find_body_kernel(a.parent_kind, a.s, a.r, a.telescopic, a.flex_joint, false);
+  ASSERT_NE(bk, nullptr);
+  std::mt19937 rng(8000 + GetParam());
+  for (int trial = 0; trial < 4; ++trial) {
+    const Case c = random_case(*bk, rng, false);
+    const int n = bk->n;
+    std::vector<double> jq(3), jqd(3);
+    // on a unit the offset d is specified to zero; on the platform d_x is the base position s
+    jq[0] = c.b.platform ? uniform(rng, -0.5, 0.5) * c.p.slewing.L : 0.0;
+    jq[1] = 0;
+    jq[2] = uniform(rng, -2, 2);
+    jqd = {uniform(rng, -1, 1), uniform(rng, -1, 1), uniform(rng, -1, 1)};
+    gen::Attachment out{};
+    a.attach(c.p, c.q.data() + 2, c.qd.data() + 2, jq.data(), jqd.data(), &out);
+    const auto qr = to_real(c.q), jr = to_real(jq);
+    std::vector<Real> zq(n, 0), zj(3, 0);
+    const auto f0 = ref::attachment(c.b, ref::line(qr, zq), ref::line(jr, zj));
+    EXPECT_NEAR(out.g[0], static_cast<double>(f0[0].v), kTol * 20);
+    EXPECT_NEAR(out.g[1], static_cast<double>(f0[1].v), kTol * 20);
+    EXPECT_NEAR(out.theta_rel, static_cast<double>(f0[2].v - qr[c.b.psi()]), kTol);
+    const double cth = std::cos(c.q[c.b.psi()]), sth = std::sin(c.q[c.b.psi()]);
+    EXPECT_NEAR(out.ploc[0], cth * out.g[0] + sth * out.g[1], 1e-12 * 20);
+    EXPECT_NEAR(out.ploc[1], -sth * out.g[0] + cth * out.g[1], 1e-12 * 20);
+    for (int j = 0; j < 3; ++j) {
+      const auto f = ref::attachment(c.b, ref::line(qr, zq), ref::line(jr, ref::unit(3, j)));
+      for (int i = 0; i < 3; ++i) EXPECT_NEAR(out.B[i + 3 * j], static_cast<double>(f[i].d1), kTol * 10) << a.name << " B";
+    }
+    for (int j = 0; j < n; ++j) {
+      const auto f = ref::attachment(c.b, ref::line(qr, ref::unit(n, j)), ref::line(jr, zj));
+      for (int i = 0; i < 3; ++i) {
+        EXPECT_NEAR(out.RC[i + 3 * j], static_cast<double>(f[i].d1), kTol * 20) << a.name << " RC(" << i << "," << j << ")";
+      }
+    }
+    const auto fv = ref::attachment(c.b, ref::line(qr, to_real(c.qd)), ref::line(jr, to_real(jqd)));
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_NEAR(out.gamma[i], static_cast<double>(fv[i].d2), kTol * 20 * (1 + std::fabs(static_cast<double>(fv[i].d2))))
+          << a.name << " gamma";
+    }
+  }
+}
+
+std::string attach_name(const ::testing::TestParamInfo<int>& info) { return gen::attach_kernels().data[info.param].name; }
+
+INSTANTIATE_TEST_SUITE_P(Catalogue, AttachKernelTest,
+                         ::testing::Range(0, static_cast<int>(gen::attach_kernels().size)), attach_name);
+
+}  // namespace
