@@ -35,6 +35,7 @@ add_library(flexsim_runtime STATIC
   runtime/dense_dynamics.cpp
   runtime/energy.cpp
   runtime/simulation.cpp
+  runtime/modes.cpp
 )
 target_include_directories(flexsim_runtime PUBLIC runtime)
 target_link_libraries(flexsim_runtime PUBLIC flexsim_generated Eigen3::Eigen SUNDIALS::cvode SUNDIALS::arkode

@@ -29,35 +29,55 @@ void dense_system(const Model& m, Workspace& ws, const double* q, const double* 
   out.F = out.RV.transpose() * out.w;
 }
 
-void dense_forward_dynamics(const Model& m, Workspace& ws, const double* q, const double* qd, const double* Q,
-                            const double* qdd_spec, double* qdd, double* lambda) {
-  DenseSystem sys;
-  dense_system(m, ws, q, qd, sys);
+namespace {
+
+// The KKT solve in the given scalar type (double for the benchmark baseline; long double for
+// the tests' reference, where the 20-unit chains reach condition numbers of 1e8).
+template <class Scalar>
+void solve_kkt(const Model& m, const DenseSystem& sys, const double* Q, const double* qdd_spec, double* qdd,
+               double* lambda) {
+  using Mat = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
+  using Vec = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
   const int n = m.n, ns = static_cast<int>(m.specified.size());
-  Eigen::VectorXd rhs = -sys.F;
-  if (Q) rhs += Eigen::Map<const Eigen::VectorXd>(Q, n);
+  const Mat M = sys.M.cast<Scalar>();
+  Vec rhs = -sys.F.cast<Scalar>();
+  if (Q) rhs += Eigen::Map<const Eigen::VectorXd>(Q, n).cast<Scalar>();
   // equilibrate: M_s = E M E with E = diag(M_ii^{-1/2}) (the orbit makes M_theta,theta ~ m r^2)
-  const Eigen::VectorXd e = sys.M.diagonal().cwiseSqrt().cwiseInverse();
-  const Eigen::MatrixXd Ms = e.asDiagonal() * sys.M * e.asDiagonal();
-  Eigen::LLT<Eigen::MatrixXd> llt(Ms);
+  const Vec e = M.diagonal().cwiseSqrt().cwiseInverse();
+  const Mat Ms = e.asDiagonal() * M * e.asDiagonal();
+  Eigen::LLT<Mat> llt(Ms);
   if (llt.info() != Eigen::Success) throw std::runtime_error("dense mass matrix is not positive definite");
-  auto Minv = [&](const Eigen::MatrixXd& v) -> Eigen::MatrixXd {
-    return e.asDiagonal() * llt.solve(e.asDiagonal() * v);
-  };
-  Eigen::MatrixXd P = Eigen::MatrixXd::Zero(n, ns);
+  auto Minv = [&](const Mat& v) -> Mat { return e.asDiagonal() * llt.solve(e.asDiagonal() * v); };
+  Mat P = Mat::Zero(n, ns);
   for (int r = 0; r < ns; ++r) P(m.specified[r], r) = 1;
-  const Eigen::MatrixXd MinvP = Minv(P);
-  const Eigen::VectorXd a0 = Minv(rhs);
-  Eigen::VectorXd lam = Eigen::VectorXd::Zero(ns);
+  const Mat MinvP = Minv(P);
+  const Vec a0 = Minv(rhs);
+  Vec lam = Vec::Zero(ns);
   if (ns > 0) {
-    const Eigen::MatrixXd S = P.transpose() * MinvP;
-    Eigen::VectorXd b = -P.transpose() * a0;
+    const Mat S = P.transpose() * MinvP;
+    Vec b = -P.transpose() * a0;
     for (int r = 0; r < ns; ++r) b[r] += qdd_spec[r];
     lam = S.ldlt().solve(b);
   }
-  Eigen::Map<Eigen::VectorXd>(qdd, n) = a0 + MinvP * lam;
+  const Vec a = a0 + MinvP * lam;
+  for (int i = 0; i < n; ++i) qdd[i] = static_cast<double>(a[i]);
   for (int r = 0; r < ns; ++r) qdd[m.specified[r]] = qdd_spec[r];
-  if (lambda) Eigen::Map<Eigen::VectorXd>(lambda, ns) = lam;
+  if (lambda) {
+    for (int r = 0; r < ns; ++r) lambda[r] = static_cast<double>(lam[r]);
+  }
+}
+
+}  // namespace
+
+void dense_forward_dynamics(const Model& m, Workspace& ws, const double* q, const double* qd, const double* Q,
+                            const double* qdd_spec, double* qdd, double* lambda, DensePrecision precision) {
+  DenseSystem sys;
+  dense_system(m, ws, q, qd, sys);
+  if (precision == DensePrecision::Extended) {
+    solve_kkt<long double>(m, sys, Q, qdd_spec, qdd, lambda);
+  } else {
+    solve_kkt<double>(m, sys, Q, qdd_spec, qdd, lambda);
+  }
 }
 
 }  // namespace flexsim

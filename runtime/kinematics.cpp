@@ -79,10 +79,14 @@ void kinematics(const Model& m, Workspace& ws, const double* q, const double* qd
       w.qt[2] = pw.qt[pb.psi_local] + a.theta_rel;
       w.B = Eigen::Map<const Eigen::Matrix3d>(a.B);
       w.RC = Eigen::Map<const RCMat>(a.RC, 3, pb.n);
+      // velocity relative to the parent's frame origin first: D'_i - D'_{i-1} stays free of the
+      // 7.7 km/s orbital velocity and of its round-off (it enters the energy at that velocity)
+      const Eigen::Vector3d inc = w.B * Eigen::Map<const Eigen::Vector3d>(qdi) + w.RC * pw.qtd;
       w.RC(0, 0) += 1;   // dD_i/dD_{i-1} = I (g does not depend on D_{i-1})
       w.RC(1, 1) += 1;
-      w.qtd.head<3>() = w.B * Eigen::Map<const Eigen::Vector3d>(qdi) + w.RC * pw.qtd;
-      w.Dd_rel = w.qtd.head<2>() - ws.bodies[0].qtd.head<2>();
+      w.qtd.head<3>() = inc;
+      w.qtd.head<2>() += pw.qtd.head<2>();
+      w.Dd_rel = pw.Dd_rel + inc.head<2>();
       w.c.head<3>() = Eigen::Map<const Eigen::Vector3d>(a.gamma) + w.RC * pw.c;
     }
     for (int j = 3; j < b.n; ++j) {

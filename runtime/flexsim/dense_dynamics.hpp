@@ -22,8 +22,12 @@ struct DenseSystem {
 /// Assembles the dense matrices at (q, q'); runs kinematics() and body_terms().
 void dense_system(const Model& m, Workspace& ws, const double* q, const double* qd, DenseSystem& out);
 
-/// Same contract as forward_dynamics().
+enum class DensePrecision { Double, Extended };
+
+/// Same contract as forward_dynamics().  Extended solves the assembled system in long double
+/// (the tests' reference); Double is the O(n^3) baseline of the benchmark.
 void dense_forward_dynamics(const Model& m, Workspace& ws, const double* q, const double* qd, const double* Q,
-                            const double* qdd_spec, double* qdd, double* lambda);
+                            const double* qdd_spec, double* qdd, double* lambda,
+                            DensePrecision precision = DensePrecision::Double);
 
 }  // namespace flexsim

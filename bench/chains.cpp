@@ -1,0 +1,32 @@
+#include "chains.hpp"
+
+namespace flexsim::bench {
+
+SystemDesc paper_chain(int n_units, int modes) {
+  SystemDesc d;
+  d.env.type = EnvType::Orbit;
+  PlatformDesc p;
+  p.beam = {120000, 120, 5.5e8, 0};
+  p.modes = modes;
+  p.pitch.mode = CoordMode::Free;
+  p.deflection.assign(modes, 0.0);
+  if (modes > 0) p.deflection[0] = 1.0;
+  d.platform = p;
+  d.base.s.mode = CoordMode::Locked;
+  d.base.s.initial = 60;
+  for (int k = 0; k < n_units; ++k) {
+    UnitDesc u;
+    u.joint = {20, 10, false, 1e4, 0};
+    u.slewing = {200, 7.5, 5.5e5, 0};
+    u.deployable = Segment{200, 7.5, 5.5e5, 0};
+    u.modes = modes;
+    u.alpha.mode = CoordMode::Actuated;
+    u.alpha.initial = k == 0 ? 1.0 : 0.05;
+    u.length.mode = CoordMode::Locked;
+    u.length.initial = 10;
+    d.units.push_back(u);
+  }
+  return d;
+}
+
+}  // namespace flexsim::bench

@@ -1,0 +1,118 @@
+// Cost of one forward-dynamics evaluation (state -> accelerations): the O(N) algorithm against
+// the dense O(n^3) solve, orbit + platform + n units with 1 mode each, n = 1 ... 1000.
+//
+//   build/flexsim_bench_rhs [--dense_max=300] [benchmark flags]
+//
+// Prints Google Benchmark's table, then per n: ns per call, ns per body, and dense/O(N).
+#include <benchmark/benchmark.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "chains.hpp"
+#include "flexsim/dense_dynamics.hpp"
+#include "flexsim/forward_dynamics.hpp"
+#include "flexsim/simulation.hpp"
+
+namespace {
+
+using namespace flexsim;
+
+const std::vector<int> kSizes = {1, 2, 5, 10, 20, 50, 100, 200, 500, 1000};
+int g_dense_max = 300;
+
+struct Setup {
+  Model model;
+  Plant plant;
+  std::vector<double> y, ydot, q, qd, Q, qdd, qdd_spec, lambda;
+  explicit Setup(int n)
+      : model(Model::build(bench::paper_chain(n))), plant(model), y(plant.initial_state()), ydot(y.size()),
+        q(model.n), qd(model.n), Q(model.n, 0.0), qdd(model.n), qdd_spec(model.specified.size(), 0.0),
+        lambda(model.specified.size()) {
+    plant.full_state(0, y.data(), q.data(), qd.data());
+    for (int c : model.integrated) {
+      if (model.coords[c].mode == CoordMode::Actuated) Q[c] = 10;
+    }
+  }
+};
+
+void BM_OrderN(benchmark::State& state) {
+  Setup s(static_cast<int>(state.range(0)));
+  Workspace ws(s.model);
+  for (auto _ : state) {
+    forward_dynamics(s.model, ws, s.q.data(), s.qd.data(), s.Q.data(), s.qdd_spec.data(), s.qdd.data(),
+                     s.lambda.data());
+    benchmark::DoNotOptimize(s.qdd.data());
+  }
+  state.counters["bodies"] = static_cast<double>(s.model.bodies.size());
+  state.counters["dofs"] = s.model.n;
+}
+
+void BM_Dense(benchmark::State& state) {
+  Setup s(static_cast<int>(state.range(0)));
+  Workspace ws(s.model);
+  for (auto _ : state) {
+    dense_forward_dynamics(s.model, ws, s.q.data(), s.qd.data(), s.Q.data(), s.qdd_spec.data(), s.qdd.data(),
+                           s.lambda.data());
+    benchmark::DoNotOptimize(s.qdd.data());
+  }
+  state.counters["bodies"] = static_cast<double>(s.model.bodies.size());
+  state.counters["dofs"] = s.model.n;
+}
+
+class Collector : public benchmark::ConsoleReporter {
+ public:
+  std::map<std::string, std::map<int, double>> ns;   // family -> n -> ns per call
+  void ReportRuns(const std::vector<Run>& runs) override {
+    for (const Run& r : runs) {
+      if (r.run_type != Run::RT_Iteration || r.error_occurred) continue;
+      const std::string name = r.benchmark_name();
+      const auto slash = name.find('/');
+      const int n = std::atoi(name.c_str() + slash + 1);
+      ns[name.substr(0, slash)][n] = r.GetAdjustedRealTime();   // time unit set to ns
+    }
+    ConsoleReporter::ReportRuns(runs);
+  }
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<char*> args;
+  for (int i = 0; i < argc; ++i) {
+    if (std::strncmp(argv[i], "--dense_max=", 12) == 0) {
+      g_dense_max = std::atoi(argv[i] + 12);
+    } else {
+      args.push_back(argv[i]);
+    }
+  }
+  for (int n : kSizes) {
+    benchmark::RegisterBenchmark("OrderN", BM_OrderN)->Arg(n)->Unit(benchmark::kNanosecond);
+    if (n <= g_dense_max) {
+      benchmark::RegisterBenchmark("Dense", BM_Dense)->Arg(n)->Unit(benchmark::kNanosecond)->MinTime(n >= 200 ? 0.01 : 0.2);
+    }
+  }
+  int nargs = static_cast<int>(args.size());
+  benchmark::Initialize(&nargs, args.data());
+  Collector rep;
+  benchmark::RunSpecifiedBenchmarks(&rep);
+  std::printf("\n%6s %14s %12s %14s %12s\n", "units", "O(N) ns/call", "ns/body", "dense ns/call", "dense/O(N)");
+  for (int n : kSizes) {
+    const auto& on = rep.ns["OrderN"];
+    if (!on.count(n)) continue;
+    const double bodies = n + 1;
+    std::printf("%6d %14.0f %12.1f", n, on.at(n), on.at(n) / bodies);
+    const auto& de = rep.ns["Dense"];
+    if (de.count(n)) {
+      std::printf(" %14.0f %12.1f\n", de.at(n), de.at(n) / on.at(n));
+    } else {
+      std::printf(" %14s %12s\n", "-", "-");
+    }
+  }
+  benchmark::Shutdown();
+  return 0;
+}

@@ -1,0 +1,190 @@
+// The O(N) forward dynamics against the dense O(n^3) solve of the same equations, the velocity
+// transformation against finite differences of the kinematics, and the power balance
+// dE/dt = Q.q' + Lambda.q'_s - dissipation against finite differences of the energy.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <random>
+
+#include "flexsim/dense_dynamics.hpp"
+#include "flexsim/energy.hpp"
+#include "flexsim/forward_dynamics.hpp"
+#include "flexsim/kinematics.hpp"
+#include "random_systems.hpp"
+
+namespace flexsim {
+namespace {
+
+using testing::random_state;
+using testing::random_system;
+
+// max_j |a_j - b_j| w_j / max_j |b_j| w_j: relative, in mass-normalised units (w = sqrt(M_jj)).
+double weighted_error(const Eigen::VectorXd& a, const Eigen::VectorXd& b, const Eigen::VectorXd& w) {
+  const double norm = (b.cwiseAbs().cwiseProduct(w)).maxCoeff();
+  return ((a - b).cwiseAbs().cwiseProduct(w)).maxCoeff() / (norm > 0 ? norm : 1);
+}
+
+struct Solved {
+  Eigen::VectorXd qdd, lambda;
+};
+
+Solved solve(const Model& m, Workspace& ws, const testing::RandomState& s, bool dense) {
+  Solved out{Eigen::VectorXd(m.n), Eigen::VectorXd(m.specified.size())};
+  if (dense) {
+    // the assembled system solved in long double: 20-unit random chains reach condition 1e8
+    dense_forward_dynamics(m, ws, s.q.data(), s.qd.data(), s.Q.data(), s.qdd_spec.data(), out.qdd.data(),
+                           out.lambda.data(), DensePrecision::Extended);
+  } else {
+    forward_dynamics(m, ws, s.q.data(), s.qd.data(), s.Q.data(), s.qdd_spec.data(), out.qdd.data(),
+                     out.lambda.data());
+  }
+  return out;
+}
+
+class ChainTest : public ::testing::TestWithParam<int> {};
+
+TEST_P(ChainTest, OrderNMatchesDenseSolve) {
+  const int n_units = GetParam();
+  for (int orbit = 0; orbit < 2; ++orbit) {
+    for (int trial = 0; trial < 4; ++trial) {
+      std::mt19937 rng(100 * n_units + 10 * orbit + trial);
+      const Model m = Model::build(random_system(rng, n_units, orbit));
+      Workspace ws(m);
+      const auto s = random_state(m, rng);
+      const Solved on = solve(m, ws, s, false);
+      const Solved dn = solve(m, ws, s, true);
+      DenseSystem sys;
+      dense_system(m, ws, s.q.data(), s.qd.data(), sys);
+      const Eigen::VectorXd w = sys.M.diagonal().cwiseSqrt();
+      EXPECT_LT(weighted_error(on.qdd, dn.qdd, w), 1e-10) << n_units << " units, orbit " << orbit << " trial " << trial;
+      if (!m.specified.empty()) {
+        Eigen::VectorXd wl(m.specified.size());
+        for (std::size_t r = 0; r < m.specified.size(); ++r) wl[r] = 1 / w[m.specified[r]];
+        EXPECT_LT(weighted_error(on.lambda, dn.lambda, wl), 1e-10) << n_units << " units, orbit " << orbit;
+      }
+      // the dense equations themselves: M q'' + F = Q + P Lambda, and the profiles are met
+      Eigen::VectorXd res = sys.M * on.qdd + sys.F - Eigen::Map<const Eigen::VectorXd>(s.Q.data(), m.n);
+      for (std::size_t r = 0; r < m.specified.size(); ++r) {
+        res[m.specified[r]] -= on.lambda[r];
+        EXPECT_EQ(on.qdd[m.specified[r]], s.qdd_spec[r]);
+      }
+      const double scale = (sys.M * on.qdd).cwiseAbs().cwiseQuotient(w).maxCoeff() + sys.F.cwiseAbs().cwiseQuotient(w).maxCoeff();
+      EXPECT_LT(res.cwiseQuotient(w).cwiseAbs().maxCoeff() / scale, 1e-10);
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Units, ChainTest, ::testing::Values(1, 2, 3, 5, 8, 13, 20));
+
+// q~(q) of every body, stacked, with the frame origins of the units relative to the root's
+// (D itself is ~7e6 m in orbit: its finite differences would keep 3 digits).
+Eigen::VectorXd decoupled(const Model& m, Workspace& ws, const std::vector<double>& q, const std::vector<double>& qd) {
+  kinematics(m, ws, q.data(), qd.data());
+  Eigen::VectorXd out(m.n);
+  for (std::size_t i = 0; i < m.bodies.size(); ++i) {
+    out.segment(m.bodies[i].offset, m.bodies[i].n) = ws.bodies[i].qt;
+    if (i > 0) out.segment<2>(m.bodies[i].offset) = ws.bodies[i].D_rel;
+  }
+  return out;
+}
+
+// R^V with the units' D rows taken relative to the root's, like decoupled().
+Eigen::MatrixXd relative_rows(const Model& m, Eigen::MatrixXd RV) {
+  for (std::size_t i = 1; i < m.bodies.size(); ++i) RV.middleRows<2>(m.bodies[i].offset) -= RV.topRows<2>();
+  return RV;
+}
+
+TEST(VelocityTransformation, MatchesFiniteDifferencesOfTheKinematics) {
+  for (int trial = 0; trial < 6; ++trial) {
+    std::mt19937 rng(900 + trial);
+    const Model m = Model::build(random_system(rng, 1 + trial, trial % 2 == 0));
+    Workspace ws(m);
+    const auto s = random_state(m, rng);
+    DenseSystem sys;
+    dense_system(m, ws, s.q.data(), s.qd.data(), sys);
+    const Eigen::MatrixXd RV = relative_rows(m, sys.RV);
+    // R^V columns: dq~/dq_j (the offsets d_j are specified at 0, but the derivative is general)
+    for (int j = 0; j < m.n; ++j) {
+      const Coordinate& c = m.coords[j];
+      const bool unit_offset = (c.kind == CoordKind::Dx && c.name != "s");
+      if (unit_offset) continue;   // the unit kernels evaluate shapes at d_x = 0 (d_x is always 0)
+      const double h = 1e-6 * std::max(1.0, std::fabs(s.q[j]));
+      auto qp = s.q, qm = s.q;
+      qp[j] += h;
+      qm[j] -= h;
+      const Eigen::VectorXd col = (decoupled(m, ws, qp, s.qd) - decoupled(m, ws, qm, s.qd)) / (2 * h);
+      const double scale = std::max(1.0, col.cwiseAbs().maxCoeff());
+      EXPECT_LT((col - RV.col(j)).cwiseAbs().maxCoeff() / scale, 1e-6) << "column " << c.name;
+    }
+    // c = R^V' q' by central differences of R^V along q'
+    const double h = 1e-6;
+    auto qp = s.q, qm = s.q;
+    for (int j = 0; j < m.n; ++j) {
+      qp[j] += h * s.qd[j];
+      qm[j] -= h * s.qd[j];
+    }
+    DenseSystem sp, sm;
+    dense_system(m, ws, qp.data(), s.qd.data(), sp);
+    dense_system(m, ws, qm.data(), s.qd.data(), sm);
+    const Eigen::VectorXd qdv = Eigen::Map<const Eigen::VectorXd>(s.qd.data(), m.n);
+    const Eigen::VectorXd c_fd = (sp.RV - sm.RV) / (2 * h) * qdv;
+    kinematics(m, ws, s.q.data(), s.qd.data());
+    Eigen::VectorXd c(m.n);
+    for (std::size_t i = 0; i < m.bodies.size(); ++i) c.segment(m.bodies[i].offset, m.bodies[i].n) = ws.bodies[i].c;
+    const double scale = std::max(1e-3, c.cwiseAbs().maxCoeff());
+    EXPECT_LT((c - c_fd).cwiseAbs().maxCoeff() / scale, 1e-6) << "trial " << trial;
+  }
+}
+
+TEST(PowerBalance, EnergyRateEqualsPowerOfForces) {
+  // dE/dt along (q', q'') from the O(N) solution equals Q.q' + Lambda.q'_s - dissipation:
+  // this ties the dynamics (M~, h, forces, R^V, multipliers) to the generated energies.
+  for (int trial = 0; trial < 12; ++trial) {
+    std::mt19937 rng(5000 + trial);
+    const bool orbit = trial % 3 != 0;
+    const Model m = Model::build(random_system(rng, 1 + trial % 6, orbit));
+    Workspace ws(m);
+    const auto s = random_state(m, rng);
+    const Solved on = solve(m, ws, s, false);
+    double power = 0;
+    for (int i = 0; i < m.n; ++i) power += s.Q[i] * s.qd[i];
+    for (std::size_t r = 0; r < m.specified.size(); ++r) power += on.lambda[r] * s.qd[m.specified[r]];
+    kinematics(m, ws, s.q.data(), s.qd.data());
+    for (std::size_t i = 0; i < m.bodies.size(); ++i) {
+      const Body& b = m.bodies[i];
+      const BodyWork& w = ws.bodies[i];
+      if (b.joint_damping != 0) power -= b.joint_damping * std::pow(w.qtd[3] - w.qtd[2], 2);
+      for (std::size_t j = 0; j < b.modal_damping.size(); ++j) {
+        power -= b.modal_damping[j] * std::pow(w.qtd[b.psi_local + 1 + j], 2);
+      }
+    }
+    auto E_at = [&](double h) {
+      std::vector<double> q(m.n), qd(m.n);
+      for (int i = 0; i < m.n; ++i) {
+        q[i] = s.q[i] + h * s.qd[i] + 0.5 * h * h * on.qdd[i];
+        qd[i] = s.qd[i] + h * on.qdd[i];
+      }
+      if (!orbit) return energy(m, ws, q.data(), qd.data()).E_rel;
+      OrbitDeviation dev;   // r - r0 without the round-off of r itself
+      dev.dr = (s.q[0] - m.r0) + h * s.qd[0] + 0.5 * h * h * on.qdd[0];
+      dev.dr_t = qd[0];
+      dev.dtheta_t = (s.qd[1] - m.n0) + h * on.qdd[1];
+      return energy(m, ws, q.data(), qd.data(), &dev).E_rel;
+    };
+    const double h = 1e-6;   // random stiff modes reach 3000 rad/s: (omega h)^4 ~ 1e-10
+    const double dEdt = (8 * (E_at(h) - E_at(-h)) - (E_at(2 * h) - E_at(-2 * h))) / (12 * h);
+    // natural scale: the largest power exchanged, |q'_j| |M q'' + F|_j
+    DenseSystem sys;
+    dense_system(m, ws, s.q.data(), s.qd.data(), sys);
+    const Eigen::VectorXd qdv = Eigen::Map<const Eigen::VectorXd>(s.qd.data(), m.n);
+    const double scale = (qdv.cwiseAbs().cwiseProduct((sys.M * on.qdd).cwiseAbs() + sys.F.cwiseAbs())).sum();
+    // plus the round-off of the energy differences (E_rel ~ 1e8 J in orbit)
+    const double noise = 1e-14 * std::fabs(E_at(0)) / h;
+    EXPECT_LT(std::fabs(dEdt - power), 1e-7 * scale + noise)
+        << "trial " << trial << " dE/dt " << dEdt << " power " << power << " scale " << scale;
+  }
+}
+
+}  // namespace
+}  // namespace flexsim

@@ -1,0 +1,199 @@
+// Physical invariants over time and closed-form frequencies (MODEL.md §7, §8).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "flexsim/modes.hpp"
+#include "flexsim/simulation.hpp"
+
+namespace flexsim {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDeg = kPi / 180;
+
+// The paper's data (Section IV): platform, joint, links.
+Segment paper_link() { return {200, 7.5, 5.5e5, 0}; }
+
+SystemDesc case1(CoordMode length_mode) {
+  SystemDesc d;
+  d.env.type = EnvType::Orbit;
+  PlatformDesc p;
+  p.beam = {120000, 120, 5.5e8, 0};
+  p.modes = 1;
+  p.pitch.mode = CoordMode::Free;
+  p.pitch.initial = 30 * kDeg;
+  p.deflection = {1.0};
+  d.platform = p;
+  d.base.s.mode = CoordMode::Locked;
+  d.base.s.initial = 60;
+  UnitDesc u;
+  u.joint = {20, 10, false, 1e4, 0};
+  u.slewing = paper_link();
+  u.deployable = paper_link();
+  u.modes = 1;
+  u.payload = Payload{400, 0};
+  u.alpha.mode = CoordMode::Locked;
+  u.alpha.initial = 50 * kDeg;
+  u.length.mode = length_mode;
+  u.length.initial = 10;
+  d.units.push_back(u);
+  return d;
+}
+
+struct EnergyRun {
+  double max_rel = 0;       // max |E - E0| / |E0|
+  double max_residual = 0;  // max |E - E0 - W| (J)
+  IntegratorStats stats;
+};
+
+EnergyRun run_energy(const SystemDesc& d, double t_end, double rtol) {
+  const Model m = Model::build(d);
+  Plant plant(m);
+  IntegratorOptions opt;
+  opt.rtol = rtol;
+  EnergyRun out;
+  double E0_rel = 0, E0 = 0;
+  bool first = true;
+  out.stats = integrate(plant, t_end, 1.0, opt, [&](double t, const double* y) {
+    const EnergyTerms e = plant.energy(t, y);
+    if (first) {
+      E0_rel = e.E_rel;
+      E0 = e.E();
+      first = false;
+    }
+    const double W = y[plant.size() - 1];
+    out.max_rel = std::max(out.max_rel, std::fabs(e.E_rel - E0_rel) / std::fabs(E0));
+    out.max_residual = std::max(out.max_residual, std::fabs(e.E_rel - E0_rel - W));
+  });
+  return out;
+}
+
+TEST(EnergyConservation, Case1JointsLocked) {
+  const EnergyRun r = run_energy(case1(CoordMode::Locked), 200, 1e-12);
+  EXPECT_LE(r.max_rel, 1e-12) << "|dE/E0| = " << r.max_rel * 100 << " %";   // 1e-10 %
+  std::printf("case 1, 200 s, rtol 1e-12: max |dE/E0| = %.3g %%, max |E - E0 - W| = %.3g J, %ld steps\n",
+              r.max_rel * 100, r.max_residual, r.stats.steps);
+}
+
+TEST(EnergyConservation, Case1WithFreeLength) {
+  // The deployable segment slides freely: no mass is created or lost.  With the full 1 m
+  // platform deflection it is thrown to its end stop (15 m) within 25 s, where the run
+  // stops with a diagnostic (0.1 m: at 181 s); 0.01 m keeps it inside its range for 200 s.
+  SystemDesc d = case1(CoordMode::Free);
+  d.platform->deflection = {0.01};
+  const EnergyRun r = run_energy(d, 200, 1e-12);
+  EXPECT_LE(r.max_rel, 1e-12) << "|dE/E0| = " << r.max_rel * 100 << " %";
+  std::printf("case 1 with a free length: max |dE/E0| = %.3g %%, max |E - E0 - W| = %.3g J\n", r.max_rel * 100,
+              r.max_residual);
+}
+
+TEST(EnergyBalance, RampedSlewAndDeploymentBalancesTheConstraintWork) {
+  SystemDesc d = case1(CoordMode::Ramps);
+  d.units[0].alpha.mode = CoordMode::Ramps;
+  d.units[0].alpha.ramps = {{10, 40, 30 * kDeg}};
+  d.units[0].length.ramps = {{20, 30, 4.0}};
+  const EnergyRun r = run_energy(d, 100, 1e-12);
+  EXPECT_LE(r.max_residual, 0.05) << "|E - E0 - W| = " << r.max_residual << " J";
+  std::printf("ramped slew and deployment: max |E - E0 - W| = %.3g J\n", r.max_residual);
+}
+
+TEST(Profiles, SpecifiedCoordinatesFollowTheirProfilesExactly) {
+  SystemDesc d = case1(CoordMode::Ramps);
+  d.units[0].length.ramps = {{5, 10, 3.0}};
+  const Model m = Model::build(d);
+  Plant plant(m);
+  IntegratorOptions opt;
+  opt.rtol = 1e-8;
+  const int il = m.find("length_1");
+  ASSERT_GE(il, 0);
+  std::vector<double> q(m.n), qd(m.n);
+  integrate(plant, 20, 0.5, opt, [&](double t, const double* y) {
+    plant.full_state(t, y, q.data(), qd.data());
+    double expect = 10;
+    const double tau = t - 5;
+    if (tau >= 10) {
+      expect = 13;
+    } else if (tau > 0) {
+      expect = 10 + 0.3 * (tau - 10 / (2 * kPi) * std::sin(2 * kPi * tau / 10));
+    }
+    EXPECT_NEAR(q[il], expect, 1e-12) << "t = " << t;
+  });
+}
+
+// ---- closed-form frequencies (MODEL.md §8) ----------------------------------------------------
+
+TEST(Frequencies, CantileverFirstMode) {
+  SystemDesc d;
+  d.env.type = EnvType::Ground;
+  d.env.gravity = GravityModel::None;
+  UnitDesc u;
+  u.slewing = paper_link();
+  u.modes = 1;
+  u.alpha.mode = CoordMode::Locked;
+  d.units.push_back(u);
+  const Model m = Model::build(d);
+  Plant plant(m);
+  const std::vector<double> f = natural_frequencies(plant);
+  ASSERT_EQ(f.size(), 1u);
+  const double lam = 1.87510406871196116645;
+  const double exact = lam * lam * std::sqrt(5.5e5 / (200 / 7.5 * std::pow(7.5, 4)));
+  EXPECT_NEAR(f[0], exact, 1e-8 * exact);
+  EXPECT_NEAR(f[0], 8.977, 8.977e-4);   // MODEL.md §8, within 0.01 %
+}
+
+TEST(Frequencies, PlatformFirstFreeFreeModeAndLibration) {
+  SystemDesc d;
+  d.env.type = EnvType::Orbit;
+  PlatformDesc p;
+  p.beam = {120000, 120, 5.5e8, 0};
+  p.modes = 1;
+  p.pitch.mode = CoordMode::Free;
+  d.platform = p;
+  const Model m = Model::build(d);
+  Plant plant(m);
+  const std::vector<double> f = natural_frequencies(plant);
+  ASSERT_EQ(f.size(), 2u);
+  EXPECT_NEAR(f[1], 1.1523, 1e-4);   // lambda_1^2 sqrt(EI / (rho L^4)); gravity gradient adds ~1e-6
+  EXPECT_NEAR(f[0], std::sqrt(3.0) * m.n0, 1e-3 * std::sqrt(3.0) * m.n0);
+}
+
+TEST(Frequencies, RigidPlatformLibrationPeriodIsOrbitOverRootThree) {
+  SystemDesc d;
+  d.env.type = EnvType::Orbit;
+  PlatformDesc p;
+  p.beam = {120000, 120, 5.5e8, 0};
+  p.pitch.mode = CoordMode::Free;
+  p.pitch.initial = 0.5 * kDeg;
+  d.platform = p;
+  const Model m = Model::build(d);
+  Plant plant(m);
+  const std::vector<double> f = natural_frequencies(plant);
+  ASSERT_EQ(f.size(), 1u);
+  const double T_orbit = 2 * kPi / m.n0, T_lib = 2 * kPi / f[0];
+  EXPECT_NEAR(T_lib, T_orbit / std::sqrt(3.0), 1e-3 * T_orbit / std::sqrt(3.0));
+  EXPECT_NEAR(T_lib / 60, 53.4, 0.1);   // MODEL.md §8: 53.4 min
+  // and in the time domain: a half period of the small-amplitude libration by zero crossings
+  IntegratorOptions opt;
+  opt.rtol = 1e-10;
+  const int ip = m.find("pitch");
+  std::vector<double> q(m.n), qd(m.n);
+  double prev_t = 0, prev_pitch = 0, first_crossing = -1, second_crossing = -1;
+  integrate(plant, 0.8 * T_lib, 10.0, opt, [&](double t, const double* y) {
+    plant.full_state(t, y, q.data(), qd.data());
+    const double pitch = q[ip] - q[1];
+    if (t > 0 && prev_pitch > 0 && pitch <= 0 && first_crossing < 0) {
+      first_crossing = prev_t + (t - prev_t) * prev_pitch / (prev_pitch - pitch);
+    } else if (t > 0 && prev_pitch < 0 && pitch >= 0 && second_crossing < 0) {
+      second_crossing = prev_t + (t - prev_t) * prev_pitch / (prev_pitch - pitch);
+    }
+    prev_t = t;
+    prev_pitch = pitch;
+  });
+  ASSERT_GT(second_crossing, 0);
+  EXPECT_NEAR(2 * (second_crossing - first_crossing), T_orbit / std::sqrt(3.0), 1e-3 * T_orbit / std::sqrt(3.0));
+}
+
+}  // namespace
+}  // namespace flexsim
