@@ -4,12 +4,76 @@
 #include <string>
 
 #include "flexsim/kinematics.hpp"
+#include "flexsim/small.hpp"
 
 namespace flexsim {
-void forward_dynamics(const Model& m, Workspace& ws, const double* q, const double* qd, const double* Q,
-                      const double* qdd_spec, double* qdd, double* lambda) {
-  kinematics(m, ws, q, qd);
-  body_terms(m, ws);
+
+void factor_constraints(const Model& m, Workspace& ws) {
+  // Row of A for specified coordinate j of body i:
+  //   j < 3:  G = e_j^T B_i^{-1} (on q~_i[0:3]),  H = -e_j^T B_i^{-1} RC_i (on q~_{i-1});
+  //   j >= 3: G = e_j^T, H = 0.
+  // Y = M~_i^{-1} G_i^T, Z = M~_{i-1}^{-1} H_i^T,
+  // S_ii = G_i Y + H_i Z,  S_{i,i-1} = H_i Y_{i-1},
+  // then the forward elimination of the block Thomas sweep: S'_ii = S_ii - S_{i,i-1} T_i,
+  // T_i = S'_{i-1}^{-1} S_{i,i-1}^T.
+  const int N = static_cast<int>(m.bodies.size());
+  for (int i = 0; i < N; ++i) {
+    const Body& b = m.bodies[i];
+    BodyWork& w = ws.bodies[i];
+    const int k = b.n_spec, n = b.n;
+    if (k == 0) continue;
+    const int np = i > 0 ? m.bodies[i - 1].n : 0, kp = i > 0 ? m.bodies[i - 1].n_spec : 0;
+    w.G.setZero(k, n);
+    w.H.setZero(k, np);
+    for (int r = 0; r < k; ++r) {
+      const int j = b.spec[r];
+      if (j < 3) {
+        w.G.row(r).head<3>() = w.Binv.row(j);
+        for (int c = 0; c < np; ++c) {
+          w.H(r, c) = -(w.Binv(j, 0) * w.RC(0, c) + w.Binv(j, 1) * w.RC(1, c) + w.Binv(j, 2) * w.RC(2, c));
+        }
+      } else {
+        w.G(r, j) = 1;
+      }
+    }
+    w.Y.resize(n, k);
+    w.S.setZero(k, k);
+    for (int r = 0; r < k; ++r) {
+      double* y = w.Y.data() + n * r;
+      for (int c = 0; c < n; ++c) y[c] = w.G(r, c);
+      small::cholesky_solve(w.L.data(), w.L_inv_diag.data(), n, y);
+    }
+    small::gemm(k, n, k, 1.0, w.G.data(), w.Y.data(), w.S.data());
+    if (i > 0) {
+      const BodyWork& pw = ws.bodies[i - 1];
+      w.Z.resize(np, k);
+      for (int r = 0; r < k; ++r) {
+        double* z = w.Z.data() + np * r;
+        for (int c = 0; c < np; ++c) z[c] = w.H(r, c);
+        small::cholesky_solve(pw.L.data(), pw.L_inv_diag.data(), np, z);
+      }
+      small::gemm(k, np, k, 1.0, w.H.data(), w.Z.data(), w.S.data());
+      if (kp > 0) {
+        w.S_low.setZero(k, kp);
+        small::gemm(k, np, kp, 1.0, w.H.data(), pw.Y.data(), w.S_low.data());
+        w.T.resize(kp, k);
+        for (int r = 0; r < k; ++r) {
+          double* t = w.T.data() + kp * r;
+          for (int c = 0; c < kp; ++c) t[c] = w.S_low(r, c);
+          small::cholesky_solve(pw.S.data(), pw.S_inv_diag.data(), kp, t);
+        }
+        small::gemm(k, kp, k, -1.0, w.S_low.data(), w.T.data(), w.S.data());
+      }
+    }
+    if (!small::cholesky(w.S.data(), k, w.S_inv_diag.data())) {
+      throw std::runtime_error("constraint matrix P^T M^-1 P is singular at body " + std::to_string(i) +
+                               ": the specified coordinates are not independent");
+    }
+  }
+}
+
+void solve_accelerations(const Model& m, Workspace& ws, const double* Q, bool with_bias, const double* qdd_spec,
+                         double* qdd, double* lambda) {
   const int N = static_cast<int>(m.bodies.size());
 
   // Pass 1 (inward): f = A^T Q - w~ with (A^T z)_i = R_i^{-T} z_i - RC_{i+1}^T (R_{i+1}^{-T} z_{i+1})[0:3];
@@ -18,79 +82,62 @@ void forward_dynamics(const Model& m, Workspace& ws, const double* q, const doub
   for (int i = N - 1; i >= 0; --i) {
     const Body& b = m.bodies[i];
     BodyWork& w = ws.bodies[i];
+    const int n = b.n;
+    double* x = w.x.data();
     if (Q) {
-      w.f = Eigen::Map<const BodyVec>(Q + b.offset, b.n);
-      const Eigen::Vector3d zt = w.Binv.transpose() * w.f.head<3>();
-      w.f.head<3>() = zt;
-      if (i + 1 < N) w.f.noalias() -= ws.bodies[i + 1].RC.transpose() * zt_next;
+      for (int j = 0; j < n; ++j) x[j] = Q[b.offset + j];
+      const Eigen::Vector3d zt = w.Binv.transpose() * Eigen::Map<const Eigen::Vector3d>(Q + b.offset);
+      x[0] = zt[0];
+      x[1] = zt[1];
+      x[2] = zt[2];
+      if (i + 1 < N) small::gemv_t(3, n, -1.0, ws.bodies[i + 1].RC.data(), zt_next.data(), x);
       zt_next = zt;
     } else {
-      w.f.setZero(b.n);
+      for (int j = 0; j < n; ++j) x[j] = 0;
     }
-    w.f -= w.w;
-    w.x = w.llt.solve(w.f);
+    if (with_bias) {
+      for (int j = 0; j < n; ++j) x[j] -= w.w[j];
+    }
+    small::cholesky_solve(w.L.data(), w.L_inv_diag.data(), n, x);
   }
 
-  // Pass 2: constraint blocks.  Row of A for specified coordinate j of body i:
-  //   j < 3:  G = e_j^T B_i^{-1} (on q~_i[0:3]),  H = -e_j^T B_i^{-1} RC_i (on q~_{i-1});
-  //   j >= 3: G = e_j^T, H = 0.
-  // S_ii = G_i M~_i^{-1} G_i^T + H_i M~_{i-1}^{-1} H_i^T,  S_{i,i-1} = H_i M~_{i-1}^{-1} G_{i-1}^T.
-  // Right-hand side b_i = q''_s,i - (A x0)_spec,i.  Forward elimination of the block Thomas sweep.
+  // Pass 2 (outward): b_i = q''_s,i - (A x0)_spec,i = q''_s,i - G x0_i - H x0_{i-1},
+  // eliminated: b'_i = b_i - T_i^T b'_{i-1}.
   int s_index = 0;
   for (int i = 0; i < N; ++i) {
-    const Body& b = m.bodies[i];
     BodyWork& w = ws.bodies[i];
-    const int k = b.n_spec;
+    const int k = m.bodies[i].n_spec, n = m.bodies[i].n;
     if (k == 0) continue;
-    w.G.setZero(k, b.n);
-    if (i > 0) w.H.setZero(k, m.bodies[i - 1].n);
-    for (int r = 0; r < k; ++r) {
-      const int j = b.spec[r];
-      if (j < 3) {
-        w.G.row(r).head<3>() = w.Binv.row(j);
-        if (i > 0) w.H.row(r).noalias() = -w.Binv.row(j) * w.RC;
-      } else {
-        w.G(r, j) = 1;
-      }
-    }
-    w.Y = w.llt.solve(w.G.transpose());
-    w.S.noalias() = w.G * w.Y;
-    // (A x0) at the specified coordinates
-    for (int r = 0; r < k; ++r) w.b[r] = qdd_spec[s_index + r] - w.G.row(r).dot(w.x);
+    for (int r = 0; r < k; ++r) w.b[r] = qdd_spec ? qdd_spec[s_index + r] : 0.0;
+    small::gemv(k, n, -1.0, w.G.data(), w.x.data(), w.b.data());
     if (i > 0) {
-      BodyWork& pw = ws.bodies[i - 1];
-      w.Z = pw.llt.solve(w.H.transpose());
-      w.S.noalias() += w.H * w.Z;
-      for (int r = 0; r < k; ++r) w.b[r] -= w.H.row(r).dot(pw.x);
+      const BodyWork& pw = ws.bodies[i - 1];
+      small::gemv(k, m.bodies[i - 1].n, -1.0, w.H.data(), pw.x.data(), w.b.data());
       const int kp = m.bodies[i - 1].n_spec;
-      if (kp > 0) {
-        w.S_low.noalias() = w.H * pw.Y;    // S_{i,i-1}
-        // Schur complement: S_ii -= S_{i,i-1} S'_{i-1}^{-1} S_{i-1,i},  b_i -= S_{i,i-1} S'^{-1} b'_{i-1}
-        const SpecMat T = pw.S_llt.solve(w.S_low.transpose());
-        w.S.noalias() -= w.S_low * T;
-        w.b.noalias() -= T.transpose() * pw.b;
-      }
-    }
-    w.S_llt.compute(w.S);
-    if (w.S_llt.info() != Eigen::Success) {
-      throw std::runtime_error("constraint matrix P^T M^-1 P is singular at body " + std::to_string(i) +
-                               ": the specified coordinates are not independent");
+      if (kp > 0) small::gemv_t(kp, k, -1.0, w.T.data(), pw.b.data(), w.b.data());
     }
     s_index += k;
   }
 
-  // Pass 3 (backward substitution): Lambda_i = S'_i^{-1} (b'_i - S_{i+1,i}^T Lambda_{i+1}),
+  // Pass 3 (inward, back substitution): Lambda_i = S'_i^{-1} b'_i - T_{i+1} Lambda_{i+1},
   // then x += M~^{-1} A^T P^c Lambda = Y_i Lambda_i + Z_{i+1} Lambda_{i+1}.
   for (int i = N - 1; i >= 0; --i) {
     BodyWork& w = ws.bodies[i];
-    const int k = m.bodies[i].n_spec;
+    const int k = m.bodies[i].n_spec, n = m.bodies[i].n;
+    const bool next = i + 1 < N && m.bodies[i + 1].n_spec > 0;
     if (k > 0) {
-      SpecVec rhs = w.b;
-      if (i + 1 < N && m.bodies[i + 1].n_spec > 0) rhs.noalias() -= ws.bodies[i + 1].S_low.transpose() * ws.bodies[i + 1].lambda;
-      w.lambda = w.S_llt.solve(rhs);
-      w.x.noalias() += w.Y * w.lambda;
+      for (int r = 0; r < k; ++r) w.lambda[r] = w.b[r];
+      small::cholesky_solve(w.S.data(), w.S_inv_diag.data(), k, w.lambda.data());
+      if (next) {
+        const BodyWork& nw = ws.bodies[i + 1];
+        small::gemv(k, m.bodies[i + 1].n_spec, -1.0, nw.T.data(), nw.lambda.data(), w.lambda.data());
+      }
+      small::gemv(n, k, 1.0, w.Y.data(), w.lambda.data(), w.x.data());
     }
-    if (i + 1 < N && m.bodies[i + 1].n_spec > 0) w.x.noalias() += ws.bodies[i + 1].Z * ws.bodies[i + 1].lambda;
+    if (next) {
+      const BodyWork& nw = ws.bodies[i + 1];
+      small::gemv(n, m.bodies[i + 1].n_spec, 1.0, nw.Z.data(), nw.lambda.data(), w.x.data());
+    }
   }
 
   // Pass 4 (outward): q'' = A x, i.e. u_i = x_i - [RC_i x_{i-1}; 0], q''_i = R_i^{-1} u_i
@@ -98,18 +145,26 @@ void forward_dynamics(const Model& m, Workspace& ws, const double* q, const doub
     const Body& b = m.bodies[i];
     const BodyWork& w = ws.bodies[i];
     Eigen::Vector3d u = w.x.head<3>();
-    if (i > 0) u.noalias() -= w.RC * ws.bodies[i - 1].x;
+    if (i > 0) small::gemv(3, m.bodies[i - 1].n, -1.0, w.RC.data(), ws.bodies[i - 1].x.data(), u.data());
     Eigen::Map<Eigen::Vector3d>(qdd + b.offset) = w.Binv * u;
     for (int j = 3; j < b.n; ++j) qdd[b.offset + j] = w.x[j];
   }
   // specified coordinates follow their profiles exactly
-  for (std::size_t r = 0; r < m.specified.size(); ++r) qdd[m.specified[r]] = qdd_spec[r];
+  for (std::size_t r = 0; r < m.specified.size(); ++r) qdd[m.specified[r]] = qdd_spec ? qdd_spec[r] : 0.0;
   if (lambda) {
     int idx = 0;
     for (int i = 0; i < N; ++i) {
       for (int r = 0; r < m.bodies[i].n_spec; ++r) lambda[idx++] = ws.bodies[i].lambda[r];
     }
   }
+}
+
+void forward_dynamics(const Model& m, Workspace& ws, const double* q, const double* qd, const double* Q,
+                      const double* qdd_spec, double* qdd, double* lambda) {
+  kinematics(m, ws, q, qd);
+  body_terms(m, ws);
+  factor_constraints(m, ws);
+  solve_accelerations(m, ws, Q, true, qdd_spec, qdd, lambda);
 }
 
 }  // namespace flexsim

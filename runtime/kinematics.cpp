@@ -1,5 +1,7 @@
 #include "flexsim/kinematics.hpp"
 
+#include "flexsim/small.hpp"
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -19,6 +21,9 @@ Workspace::Workspace(const Model& m) : Q(Eigen::VectorXd::Zero(m.n)) {
     w.J.assign(b.kernel->n_integrals, 0.0);
     w.dJ.assign(b.kernel->n_integrals, 0.0);
     w.M.setZero(n, n);
+    w.L.setZero(n, n);
+    w.L_inv_diag.setZero(n);
+    w.S_inv_diag.setZero(k);
     w.w.setZero(n);
     w.h.setZero(n);
     w.dVe.setZero(n);
@@ -81,13 +86,15 @@ void kinematics(const Model& m, Workspace& ws, const double* q, const double* qd
       w.RC = Eigen::Map<const RCMat>(a.RC, 3, pb.n);
       // velocity relative to the parent's frame origin first: D'_i - D'_{i-1} stays free of the
       // 7.7 km/s orbital velocity and of its round-off (it enters the energy at that velocity)
-      const Eigen::Vector3d inc = w.B * Eigen::Map<const Eigen::Vector3d>(qdi) + w.RC * pw.qtd;
+      Eigen::Vector3d inc = w.B * Eigen::Map<const Eigen::Vector3d>(qdi);
+      small::gemv(3, pb.n, 1.0, w.RC.data(), pw.qtd.data(), inc.data());
       w.RC(0, 0) += 1;   // dD_i/dD_{i-1} = I (g does not depend on D_{i-1})
       w.RC(1, 1) += 1;
       w.qtd.head<3>() = inc;
       w.qtd.head<2>() += pw.qtd.head<2>();
       w.Dd_rel = pw.Dd_rel + inc.head<2>();
-      w.c.head<3>() = Eigen::Map<const Eigen::Vector3d>(a.gamma) + w.RC * pw.c;
+      w.c.head<3>() = Eigen::Map<const Eigen::Vector3d>(a.gamma);
+      small::gemv(3, pb.n, 1.0, w.RC.data(), pw.c.data(), w.c.data());
     }
     for (int j = 3; j < b.n; ++j) {
       w.qt[j] = qi[j];
@@ -119,8 +126,9 @@ void body_terms(const Model& m, Workspace& ws) {
       default:
         w.dVg.setZero();
     }
-    w.w.noalias() = w.M * w.c;
-    w.w += w.h + w.dVe + w.dVg;
+    const int n = b.n;
+    for (int j = 0; j < n; ++j) w.w[j] = w.h[j] + w.dVe[j] + w.dVg[j];
+    small::gemv(n, n, 1.0, w.M.data(), w.c.data(), w.w.data());   // w~ = M~ c + h + dV
     // dampers: joint (on beta = psi - eta) and modal
     if (b.joint_damping != 0) {
       const double f = b.joint_damping * (w.qtd[3] - w.qtd[2]);
@@ -129,8 +137,8 @@ void body_terms(const Model& m, Workspace& ws) {
     }
     const int d0 = b.psi_local + 1;
     for (std::size_t j = 0; j < b.modal_damping.size(); ++j) w.w[d0 + j] += b.modal_damping[j] * w.qtd[d0 + j];
-    w.llt.compute(w.M);
-    if (w.llt.info() != Eigen::Success) {
+    w.L = w.M;
+    if (!small::cholesky(w.L.data(), n, w.L_inv_diag.data())) {
       throw std::runtime_error("mass block of body " + std::to_string(i) + " (" + k.name +
                                ") is not positive definite");
     }

@@ -19,12 +19,23 @@
 
 namespace flexsim {
 
+/// The parts that depend on the configuration only: the constraint rows and the block Thomas
+/// factorization of P^c^T M^{-1} P^c.  After kinematics() and body_terms().
+void factor_constraints(const Model& m, Workspace& ws);
+
+/// With the factors in the workspace: q'' and Lambda for forces Q (nullptr: none) and specified
+/// accelerations qdd_spec (nullptr: zero); with_bias = false leaves out w~ (velocity, gravity,
+/// elastic and damping terms), which gives the response to Q alone: column j of M^{-1}-with-
+/// constraints for Q = e_j, at O(N) per column (the controller's Q-bar').
+void solve_accelerations(const Model& m, Workspace& ws, const double* Q, bool with_bias, const double* qdd_spec,
+                         double* qdd, double* lambda);
+
 /// Accelerations of all coordinates and the multipliers of the specified ones.
 ///   q, qd      all n coordinates and rates (specified ones at their profile values)
 ///   Q          applied generalized forces (size n; nullptr for none)
 ///   qdd_spec   accelerations of the specified coordinates, in Model::specified order
 ///   qdd        out: n accelerations; lambda: out, Model::specified order (may be nullptr)
-/// Calls kinematics() and body_terms(); the workspace keeps their results.
+/// kinematics(), body_terms(), factor_constraints(), then solve_accelerations().
 void forward_dynamics(const Model& m, Workspace& ws, const double* q, const double* qd, const double* Q,
                       const double* qdd_spec, double* qdd, double* lambda);
 

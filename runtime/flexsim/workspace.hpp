@@ -2,7 +2,6 @@
 // every block is an Eigen matrix with a fixed maximum size (kMaxBodyDofs).
 #pragma once
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <Eigen/LU>
 #include <vector>
@@ -37,7 +36,8 @@ struct BodyWork {
   std::vector<double> J, dJ;    ///< length-dependent shape integrals
   // per-body terms (body_terms.cpp)
   BodyMat M;                    ///< M~_i
-  Eigen::LLT<BodyMat> llt;      ///< its Cholesky factor
+  BodyMat L;                    ///< its lower Cholesky factor
+  BodyVec L_inv_diag;           ///< reciprocals of L's diagonal
   BodyVec w;                    ///< w~_i = M~_i c_i + h_i + dV_i/dq~_i - Q~_nc,i (dampers)
   BodyVec h, dVe, dVg;          ///< the pieces of w~ (kept for tests and diagnostics)
   // O(N) solve (forward_dynamics.cpp)
@@ -45,8 +45,10 @@ struct BodyWork {
   SpecRows G;                   ///< rows of A = R^{-1}(I - R^C) of this body's specified coordinates, block i
   SpecRows H;                   ///< the same rows, block i-1
   SpecCols Y, Z;                ///< M~_i^{-1} G_i^T and M~_{i-1}^{-1} H_i^T
-  SpecMat S, S_low;             ///< diagonal block (later its Schur complement) and block (i, i-1)
-  Eigen::LLT<SpecMat> S_llt;
+  SpecMat S;                    ///< diagonal block, then the Cholesky factor of its Schur complement S'
+  SpecVec S_inv_diag;
+  SpecMat S_low;                ///< block (i, i-1)
+  SpecMat T;                    ///< S'_{i-1}^{-1} S_{i,i-1}^T: the elimination factor of block i
   SpecVec b, lambda;
 };
 
