@@ -1,0 +1,48 @@
+// Scene files (YAML): a system, its maneuver and the simulation settings.  The format is
+// documented in docs/scenes.md.  Every error names the file, the key path (units[0].slewing.mass),
+// the line where the YAML parser gives one, and the reason.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+#include <optional>
+
+#include "flexsim/control.hpp"
+#include "flexsim/system.hpp"
+
+namespace flexsim {
+
+struct SimulationSettings {
+  double t_end = 100;              ///< s
+  double output_dt = 1;            ///< s between CSV rows
+  std::string integrator = "bdf";  ///< bdf | bdf-spgmr | adams | dopri5 | rk8
+  double rtol = 1e-8;
+  double atol_factor = 1;          ///< atol_i = rtol * atol_factor * nominal size of component i
+  double max_step = 0;             ///< s; 0: none
+};
+
+/// A scene the parser refused.  what() is "FILE:LINE: KEY: REASON" (":LINE" when known).
+class SceneError : public std::runtime_error {
+ public:
+  SceneError(std::string file, std::string key, int line, std::string reason);
+  std::string file, key, reason;
+  int line;   ///< 1-based, 0 when unknown
+};
+
+struct Scene {
+  std::string path;                ///< the file it came from ("<string>" for parse_scene)
+  std::string text;                ///< the YAML text itself (echoed into run.json)
+  SystemDesc system;
+  SimulationSettings simulation;
+  std::optional<ControlDesc> control;   ///< the `control:` section (feedback linearization)
+};
+
+/// Reads and validates a scene file; throws SceneError.  A scene that loads is one that
+/// Model::build() accepts (the model's own checks are reported with the scene's key paths).
+Scene load_scene(const std::string& path);
+
+/// The same from text (`name` stands for the file in messages).
+Scene parse_scene(const std::string& text, const std::string& name = "<string>");
+
+}  // namespace flexsim

@@ -1,0 +1,735 @@
+// Scene files (docs/scenes.md): YAML text -> SystemDesc, ControlDesc, SimulationSettings.
+//
+// The parser checks what only the file can tell: YAML syntax, unknown and duplicate keys, the
+// type of every value, required keys and keys allowed only with others (torque only with mode
+// actuated, beta only on a flexible joint, ...), finite numbers, and the units (degrees in the
+// file, radians in SystemDesc).  The physical ranges (masses > 0, l within [max(L_s, L_d),
+// L_s + L_d], |s| <= L_p/2, ramps in time order, ...) are Model::build()'s checks; its
+// ModelError (and the controller's ControlError) is reported here with the scene's key and line.
+#include "flexsim/scene.hpp"
+
+#include <yaml-cpp/anchor.h>
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <optional>
+#include <sstream>
+#include <utility>
+#include <vector>
+
+#include "flexsim/control.hpp"
+#include "flexsim/model.hpp"
+
+namespace flexsim {
+
+namespace {
+
+namespace gen = generated;
+
+constexpr double kDegree = 3.14159265358979323846 / 180;
+
+/// "FILE:LINE: KEY: REASON", without ":LINE" when the line is unknown and "KEY: " when the
+/// error is about the whole file.
+std::string error_text(const std::string& file, const std::string& key, int line, const std::string& reason) {
+  std::string s = file;
+  if (line > 0) s += ":" + std::to_string(line);
+  s += ": ";
+  if (!key.empty()) s += key + ": ";
+  return s + reason;
+}
+
+/// Keys that belong to another level, each with what to write instead.
+using Hints = std::vector<std::pair<std::string, std::string>>;
+const Hints kAngleHints = {{"initial", "an angle takes `initial_deg` (degrees)"},
+                           {"rate", "an angle takes `rate_deg` (degrees/s)"}};
+const Hints kLengthHints = {{"initial_deg", "a length takes `initial` (m)"},
+                            {"rate_deg", "a length takes `rate` (m/s)"}};
+
+/// Optimal string alignment distance: an insertion, a deletion, a substitution or a swap of two
+/// neighbouring letters each count 1 (`masss` and `intial_deg` are 1 from the right key).
+int edit_distance(const std::string& a, const std::string& b) {
+  const std::size_t n = a.size(), m = b.size();
+  std::vector<std::vector<int>> d(n + 1, std::vector<int>(m + 1));
+  for (std::size_t i = 0; i <= n; ++i) d[i][0] = static_cast<int>(i);
+  for (std::size_t j = 0; j <= m; ++j) d[0][j] = static_cast<int>(j);
+  for (std::size_t i = 1; i <= n; ++i) {
+    for (std::size_t j = 1; j <= m; ++j) {
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] != b[j - 1] ? 1 : 0)});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) {
+        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+      }
+    }
+  }
+  return d[n][m];
+}
+
+/// The first of `words` closest to `word`, if one is within distance 2; "" otherwise.
+std::string closest(const std::string& word, const std::vector<std::string>& words) {
+  std::string best;
+  int best_distance = 3;
+  for (const std::string& w : words) {
+    if (std::abs(static_cast<long>(w.size()) - static_cast<long>(word.size())) >= best_distance) continue;
+    const int d = edit_distance(word, w);
+    if (d < best_distance) {
+      best = w;
+      best_distance = d;
+    }
+  }
+  return best;
+}
+
+std::string join(const std::vector<std::string>& words, const std::string& separator) {
+  std::string s;
+  for (const std::string& w : words) s += (s.empty() ? "" : separator) + w;
+  return s;
+}
+
+std::string format_number(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+/// A scalar written as a string: quoted ("5", '5') or tagged !!str.
+bool is_string(const YAML::Node& n) { return n.Tag() == "!" || n.Tag() == "tag:yaml.org,2002:str"; }
+
+/// How a value reads in a message: "a map", "a list", "nothing", "`abc`", "the string \"5\"".
+std::string describe(const YAML::Node& n) {
+  switch (n.Type()) {
+    case YAML::NodeType::Map:
+      return "a map";
+    case YAML::NodeType::Sequence:
+      return "a list";
+    case YAML::NodeType::Scalar: {
+      std::string s = n.Scalar();
+      if (s.size() > 40) s = s.substr(0, 40) + "...";
+      return is_string(n) ? "the string \"" + s + "\"" : "`" + s + "`";
+    }
+    default:
+      return "nothing";
+  }
+}
+
+/// 1-based line of a node, 0 when yaml-cpp does not know it.
+int line_of(const YAML::Node& n) {
+  const YAML::Mark m = n.Mark();
+  return m.line >= 0 ? m.line + 1 : 0;
+}
+
+/// YAML's special floats (.inf, -.inf, .nan and their capitalised spellings).
+std::optional<double> yaml_special_float(const std::string& s) {
+  const bool sign = !s.empty() && (s[0] == '+' || s[0] == '-');
+  const std::string t = sign ? s.substr(1) : s;
+  if (t == ".inf" || t == ".Inf" || t == ".INF") {
+    return s[0] == '-' ? -std::numeric_limits<double>::infinity() : std::numeric_limits<double>::infinity();
+  }
+  if (s == ".nan" || s == ".NaN" || s == ".NAN") return std::numeric_limits<double>::quiet_NaN();
+  return std::nullopt;
+}
+
+/// Reads values and reports errors in scene terms: it remembers the line of every key path it
+/// has seen, and an error about a key that is not in the file takes the line of the closest
+/// enclosing key that is (units[0].slewing for a missing units[0].slewing.EA).
+class Parser {
+ public:
+  explicit Parser(std::string file) : file_(std::move(file)) {}
+
+  const std::string& file() const { return file_; }
+
+  void record(const std::string& key, const YAML::Node& n) { lines_.emplace(key, line_of(n)); }
+
+  /// The line of `key`, or of its longest recorded prefix; 0 when none is recorded.
+  int line(std::string key) const {
+    while (!key.empty()) {
+      const auto it = lines_.find(key);
+      if (it != lines_.end()) return it->second;
+      const std::size_t cut = key.find_last_of(".[");
+      key.resize(cut == std::string::npos ? 0 : cut);
+    }
+    return 0;
+  }
+
+  [[noreturn]] void fail(const std::string& key, const std::string& reason) const {
+    throw SceneError(file_, key, line(key), reason);
+  }
+  [[noreturn]] void fail_at(const std::string& key, int line, const std::string& reason) const {
+    throw SceneError(file_, key, line, reason);
+  }
+
+  /// A finite number, written as a YAML scalar that is not a string.
+  double number(const YAML::Node& n, const std::string& key, const std::string& expected = "a number") const {
+    if (!n.IsScalar() || is_string(n)) fail(key, "expected " + expected + ", found " + describe(n));
+    const std::string& s = n.Scalar();
+    double v = 0;
+    if (const std::optional<double> special = yaml_special_float(s)) {
+      v = *special;
+    } else {
+      // std::from_chars takes no leading '+' (YAML does) and ignores the locale
+      const bool plus = !s.empty() && s[0] == '+';
+      const char* begin = s.data() + (plus ? 1 : 0);
+      const char* end = s.data() + s.size();
+      const auto [stop, error] = std::from_chars(begin, end, v);
+      if (error == std::errc::result_out_of_range) fail(key, "`" + s + "` is out of the range of a double");
+      if (error != std::errc() || stop != end || (plus && begin != end && *begin == '-')) {
+        fail(key, "expected " + expected + ", found " + describe(n));
+      }
+    }
+    if (!std::isfinite(v)) fail(key, "must be a finite number");
+    return v;
+  }
+
+  /// A number of modes: an integer in 0..hi (the modes the generated kernels cover).
+  int count(const YAML::Node& n, const std::string& key, int hi) const {
+    const double v = number(n, key, "an integer");
+    if (v != std::floor(v) || v < 0 || v > hi) {
+      fail(key, "must be an integer in 0.." + std::to_string(hi) + " (the generated kernel catalogue)");
+    }
+    return static_cast<int>(v);
+  }
+
+  /// One of a fixed set of words.
+  template <class T>
+  T choice(const YAML::Node& n, const std::string& key, const std::vector<std::pair<std::string, T>>& options) const {
+    if (!n.IsScalar()) fail(key, "expected a word, found " + describe(n));
+    std::vector<std::string> words;
+    for (const auto& [word, value] : options) {
+      if (word == n.Scalar()) return value;
+      words.push_back(word);
+    }
+    std::string reason = "must be one of " + join(words, " | ") + ", found " + describe(n);
+    const std::string near = closest(n.Scalar(), words);
+    if (!near.empty()) reason += " (did you mean `" + near + "`?)";
+    fail(key, reason);
+  }
+
+  /// A list of finite numbers (its length is the model's check: one per mode).
+  std::vector<double> numbers(const YAML::Node& n, const std::string& key) {
+    if (!n.IsSequence()) fail(key, "expected a list of numbers, found " + describe(n));
+    std::vector<double> v;
+    for (const YAML::Node& x : n) {
+      const std::string k = key + "[" + std::to_string(v.size()) + "]";
+      record(k, x);
+      v.push_back(number(x, k));
+    }
+    return v;
+  }
+
+ private:
+  std::string file_;
+  std::map<std::string, int> lines_;   ///< key path -> 1-based line
+};
+
+/// A YAML map at a key path, its keys checked: each one known at this level and given once.
+class Map {
+ public:
+  /// `hints` are keys that belong elsewhere, with what to write instead (`initial` on an angle).
+  Map(Parser& p, const YAML::Node& node, std::string path, const std::vector<std::string>& known,
+      const Hints& hints = {})
+      : p_(p), path_(std::move(path)) {
+    if (!node.IsMap()) p.fail(path_, "expected a map of keys, found " + describe(node));
+    for (const auto& entry : node) {
+      const YAML::Node& k = entry.first;
+      if (!k.IsScalar()) p.fail_at(path_, line_of(k), "a key must be a plain word, found " + describe(k));
+      const std::string name = k.Scalar(), full = key(name);
+      // yaml-cpp keeps both entries of a repeated key and would let the first one win quietly
+      if (entries_.count(name)) {
+        p.fail_at(full, line_of(k), "duplicate key (first given on line " + std::to_string(p.line(full)) + ")");
+      }
+      p.record(full, k);
+      if (std::find(known.begin(), known.end(), name) == known.end()) {
+        for (const auto& [wrong, instead] : hints) {
+          if (wrong == name) p.fail(full, "unknown key: " + instead);
+        }
+        const std::string near = closest(name, known);
+        p.fail(full, near.empty() ? "unknown key (this level takes " + join(known, ", ") + ")"
+                                  : "unknown key (did you mean `" + near + "`?)");
+      }
+      entries_.emplace(name, entry.second);
+    }
+  }
+
+  Parser& parser() const { return p_; }
+  std::string key(const std::string& k) const { return path_.empty() ? k : path_ + "." + k; }
+
+  const YAML::Node* find(const std::string& k) const {
+    const auto it = entries_.find(k);
+    return it == entries_.end() ? nullptr : &it->second;
+  }
+  bool has(const std::string& k) const { return find(k) != nullptr; }
+
+  const YAML::Node& require(const std::string& k, const std::string& reason = "is required") const {
+    if (const YAML::Node* n = find(k)) return *n;
+    p_.fail(key(k), reason);
+  }
+
+  /// Refuses key `k` where it does not apply.
+  void only_if(bool applies, const std::string& k, const std::string& reason) const {
+    if (!applies && has(k)) p_.fail(key(k), reason);
+  }
+
+  double number(const std::string& k, double fallback) const {
+    const YAML::Node* n = find(k);
+    return n ? p_.number(*n, key(k)) : fallback;
+  }
+  double required_number(const std::string& k) const { return p_.number(require(k), key(k)); }
+
+  int count(const std::string& k, int hi) const {
+    const YAML::Node* n = find(k);
+    return n ? p_.count(*n, key(k), hi) : 0;
+  }
+
+  template <class T>
+  T choice(const std::string& k, T fallback, const std::vector<std::pair<std::string, T>>& options) const {
+    const YAML::Node* n = find(k);
+    return n ? p_.choice(*n, key(k), options) : fallback;
+  }
+
+ private:
+  Parser& p_;
+  std::string path_;
+  std::map<std::string, YAML::Node> entries_;
+};
+
+const std::vector<std::string> kSegmentKeys = {"mass", "length", "EI", "EA"};
+
+/// A beam segment: mass (kg), length (m), EI (N m^2) required; EA (N) required when the body
+/// has longitudinal modes.  Their signs are the model's check.
+Segment read_segment(const Map& m, bool need_ea) {
+  Segment s;
+  s.m = m.required_number("mass");
+  s.L = m.required_number("length");
+  s.EI = m.required_number("EI");
+  if (need_ea) m.require("EA", "is required when longitudinal_modes > 0");
+  s.EA = m.number("EA", 0);
+  return s;
+}
+
+/// Sine ramps [[t0, duration, delta], ...]; `unit` converts delta (degrees to radians).
+std::vector<Ramp> read_ramps(Parser& p, const YAML::Node& n, const std::string& key, double unit,
+                             const std::string& delta) {
+  const std::string form = "[t0, duration, " + delta + "]";
+  if (!n.IsSequence()) p.fail(key, "expected a list of ramps " + form + ", found " + describe(n));
+  std::vector<Ramp> ramps;
+  for (const YAML::Node& r : n) {
+    const std::string k = key + "[" + std::to_string(ramps.size()) + "]";
+    p.record(k, r);
+    if (!r.IsSequence() || r.size() != 3) {
+      p.fail(k, "a ramp is " + form + ", three numbers; found " +
+                    (r.IsSequence() ? std::to_string(r.size()) + " entries" : describe(r)));
+    }
+    ramps.push_back(Ramp{p.number(r[0], k), p.number(r[1], k), unit * p.number(r[2], k)});
+  }
+  return ramps;
+}
+
+enum class Quantity { Angle, Length };
+
+/// A coordinate: mode, initial value and rate, the force or torque of an actuated one, and the
+/// sine ramps of a ramped one.  Angles are in degrees in the file, radians in CoordSpec.
+/// Rate 0 for locked and ramped coordinates, the order of the ramps and the range of the
+/// values are the model's checks.
+CoordSpec read_coordinate(const Map& parent, const std::string& name, Quantity quantity, CoordMode fallback,
+                          bool initial_required = false) {
+  CoordSpec c;
+  c.mode = fallback;
+  const YAML::Node* node = parent.find(name);
+  if (!node) return c;
+  Parser& p = parent.parser();
+  const bool angle = quantity == Quantity::Angle;
+  const std::string initial = angle ? "initial_deg" : "initial", rate = angle ? "rate_deg" : "rate";
+  const std::string force = angle ? "torque" : "force";
+  Hints hints = angle ? kAngleHints : kLengthHints;
+  hints.emplace_back(angle ? "force" : "torque",
+                     angle ? "an angle coordinate takes a `torque` (N m)" : "a length coordinate takes a `force` (N)");
+  const Map m(p, *node, parent.key(name), {"mode", initial, rate, force, "ramps"}, hints);
+  c.mode = m.choice<CoordMode>("mode", fallback,
+                               {{"free", CoordMode::Free},
+                                {"locked", CoordMode::Locked},
+                                {"ramps", CoordMode::Ramps},
+                                {"actuated", CoordMode::Actuated}});
+  const double unit = angle ? kDegree : 1.0;
+  if (initial_required) m.require(initial);
+  c.initial = unit * m.number(initial, 0);
+  c.rate = unit * m.number(rate, 0);
+  m.only_if(c.mode == CoordMode::Actuated, force, "only with mode: actuated");
+  c.force = m.number(force, 0);
+  if (const YAML::Node* r = m.find("ramps")) {
+    c.ramps = read_ramps(p, *r, m.key("ramps"), unit, angle ? "delta_deg" : "delta_m");
+  }
+  if (c.mode == CoordMode::Ramps && c.ramps.empty()) {
+    p.fail(m.key("ramps"), "mode: ramps needs at least one ramp [t0, duration, delta]");
+  }
+  return c;
+}
+
+/// Modal initial conditions {initial: [...], rate: [...]}, one number per mode.
+void read_modal(const Map& parent, const std::string& name, std::vector<double>& initial,
+                std::vector<double>& rate) {
+  const YAML::Node* node = parent.find(name);
+  if (!node) return;
+  Parser& p = parent.parser();
+  const Map m(p, *node, parent.key(name), {"initial", "rate"});
+  if (const YAML::Node* n = m.find("initial")) initial = p.numbers(*n, m.key("initial"));
+  if (const YAML::Node* n = m.find("rate")) rate = p.numbers(*n, m.key("rate"));
+}
+
+/// Viscous modal damping, one coefficient >= 0 (N s/m) per transverse mode.
+std::vector<double> read_modal_damping(const Map& parent) {
+  const YAML::Node* node = parent.find("modal_damping");
+  if (!node) return {};
+  std::vector<double> c = parent.parser().numbers(*node, parent.key("modal_damping"));
+  for (double x : c) {
+    if (x < 0) parent.parser().fail(parent.key("modal_damping"), "must be >= 0");
+  }
+  return c;
+}
+
+Environment read_environment(Parser& p, const YAML::Node* node) {
+  Environment env;
+  if (!node) return env;
+  const Map m(p, *node, "environment", {"type", "altitude", "gravity", "g", "true_anomaly_deg", "mu", "earth_radius"});
+  env.type = m.choice<EnvType>("type", EnvType::Orbit, {{"orbit", EnvType::Orbit}, {"ground", EnvType::Ground}});
+  const bool orbit = env.type == EnvType::Orbit;
+  for (const char* k : {"altitude", "true_anomaly_deg", "mu", "earth_radius"}) {
+    m.only_if(orbit, k, "only in orbit scenes (type: orbit)");
+  }
+  // which gravity goes with which environment is the model's check
+  env.gravity = m.choice<GravityModel>("gravity", orbit ? GravityModel::Gradient : GravityModel::None,
+                                       {{"gradient", GravityModel::Gradient},
+                                        {"exact", GravityModel::Exact},
+                                        {"none", GravityModel::None},
+                                        {"uniform", GravityModel::Uniform}});
+  m.only_if(env.gravity == GravityModel::Uniform, "g", "only with gravity: uniform");
+  env.altitude = m.number("altitude", env.altitude);
+  env.g = m.number("g", env.g);
+  env.mu = m.number("mu", env.mu);
+  env.earth_radius = m.number("earth_radius", env.earth_radius);
+  env.theta0 = kDegree * m.number("true_anomaly_deg", 0);
+  return env;
+}
+
+PlatformDesc read_platform(Parser& p, const YAML::Node& node) {
+  const Map m(p, node, "platform",
+              {"mass", "length", "EI", "EA", "modes", "longitudinal_modes", "pitch", "deflection", "longitudinal",
+               "modal_damping"});
+  PlatformDesc d;
+  m.require("modes");
+  d.modes = m.count("modes", gen::kMaxModes);
+  d.longitudinal_modes = m.count("longitudinal_modes", gen::kMaxLongitudinalModes);
+  d.beam = read_segment(m, d.longitudinal_modes > 0);
+  d.pitch = read_coordinate(m, "pitch", Quantity::Angle, CoordMode::Free);
+  read_modal(m, "deflection", d.deflection, d.deflection_rate);
+  read_modal(m, "longitudinal", d.longitudinal, d.longitudinal_rate);
+  d.modal_damping = read_modal_damping(m);
+  return d;
+}
+
+BaseDesc read_base(Parser& p, const YAML::Node& node) {
+  const Map m(p, node, "base", {"s", "mass"});
+  BaseDesc b;
+  b.s = read_coordinate(m, "s", Quantity::Length, CoordMode::Locked);
+  b.mass = m.number("mass", 0);
+  return b;
+}
+
+/// stiffness: a number (a flexible joint) or `rigid` (the default); damping only when flexible.
+JointDesc read_joint(Parser& p, const YAML::Node& node, const std::string& key) {
+  const Map m(p, node, key, {"mass", "rotor_inertia", "stiffness", "damping"});
+  JointDesc j;
+  j.mass = m.number("mass", 0);
+  j.rotor_inertia = m.number("rotor_inertia", 0);
+  const YAML::Node* k = m.find("stiffness");
+  if (k && !(k->IsScalar() && k->Scalar() == "rigid")) {
+    j.rigid = false;
+    j.stiffness = p.number(*k, m.key("stiffness"), "a number or `rigid`");
+  }
+  m.only_if(!j.rigid, "damping", "only with a finite stiffness (a rigid joint has no damper)");
+  j.damping = m.number("damping", 0);
+  return j;
+}
+
+UnitDesc read_unit(Parser& p, const YAML::Node& node, const std::string& key) {
+  const Map m(p, node, key,
+              {"joint", "slewing", "deployable", "modes", "longitudinal_modes", "payload", "alpha", "length",
+               "deflection", "longitudinal", "beta", "modal_damping"});
+  UnitDesc u;
+  u.modes = m.count("modes", gen::kMaxModes);
+  u.longitudinal_modes = m.count("longitudinal_modes", gen::kMaxLongitudinalModes);
+  const bool need_ea = u.longitudinal_modes > 0;
+  u.slewing = read_segment(Map(p, m.require("slewing"), m.key("slewing"), kSegmentKeys), need_ea);
+  if (const YAML::Node* n = m.find("deployable")) {
+    u.deployable = read_segment(Map(p, *n, m.key("deployable"), kSegmentKeys), need_ea);
+  }
+  if (const YAML::Node* n = m.find("joint")) u.joint = read_joint(p, *n, m.key("joint"));
+  if (const YAML::Node* n = m.find("payload")) {
+    const Map pm(p, *n, m.key("payload"), {"mass", "inertia"});
+    u.payload = Payload{pm.required_number("mass"), pm.number("inertia", 0)};
+  }
+  u.alpha = read_coordinate(m, "alpha", Quantity::Angle, CoordMode::Locked);
+  // l: a coordinate of telescopic units only, which must say where it starts
+  if (u.deployable) {
+    m.require("length", "is required for a unit with a deployable segment (at least its `initial`)");
+    u.length = read_coordinate(m, "length", Quantity::Length, CoordMode::Locked, true);
+  }
+  m.only_if(u.deployable.has_value(), "length",
+            "only for a unit with a deployable segment (without one the unit's length is L_s)");
+  read_modal(m, "deflection", u.deflection, u.deflection_rate);
+  read_modal(m, "longitudinal", u.longitudinal, u.longitudinal_rate);
+  if (const YAML::Node* n = m.find("beta")) {
+    if (u.joint.rigid) p.fail(m.key("beta"), "only for a flexible joint (joint.stiffness a number)");
+    const Map b(p, *n, m.key("beta"), {"initial_deg", "rate_deg"}, kAngleHints);
+    u.beta0 = kDegree * b.number("initial_deg", 0);
+    u.beta_rate0 = kDegree * b.number("rate_deg", 0);
+  }
+  u.modal_damping = read_modal_damping(m);
+  return u;
+}
+
+std::vector<UnitDesc> read_units(Parser& p, const YAML::Node& node) {
+  if (!node.IsSequence()) p.fail("units", "expected a list of units, found " + describe(node));
+  std::vector<UnitDesc> units;
+  for (const YAML::Node& n : node) {
+    const std::string key = "units[" + std::to_string(units.size()) + "]";
+    p.record(key, n);
+    units.push_back(read_unit(p, n, key));
+  }
+  return units;
+}
+
+SimulationSettings read_simulation(Parser& p, const YAML::Node* node) {
+  SimulationSettings s;
+  if (!node) return s;
+  const Map m(p, *node, "simulation", {"t_end", "output_dt", "integrator", "rtol", "atol_factor", "max_step"});
+  auto check = [&](bool ok, const char* k, const std::string& reason) {
+    if (!ok) p.fail(m.key(k), reason);
+  };
+  s.t_end = m.number("t_end", s.t_end);
+  check(s.t_end > 0, "t_end", "must be > 0");
+  s.output_dt = m.number("output_dt", s.output_dt);
+  check(s.output_dt > 0, "output_dt", "must be > 0");
+  check(s.output_dt <= s.t_end, "output_dt", "must be <= t_end (" + format_number(s.t_end) + " s)");
+  s.integrator = m.choice<std::string>(
+      "integrator", s.integrator,
+      {{"bdf", "bdf"}, {"bdf-spgmr", "bdf-spgmr"}, {"adams", "adams"}, {"dopri5", "dopri5"}, {"rk8", "rk8"}});
+  s.rtol = m.number("rtol", s.rtol);
+  check(s.rtol > 0 && s.rtol <= 0.1, "rtol", "must be in (0, 0.1]");
+  s.atol_factor = m.number("atol_factor", s.atol_factor);
+  check(s.atol_factor > 0, "atol_factor", "must be > 0");
+  s.max_step = m.number("max_step", s.max_step);
+  check(s.max_step >= 0, "max_step", "must be >= 0 (0: no limit)");
+  return s;
+}
+
+/// Ramps of a desired profile: t0 >= 0, duration > 0, in time order and not overlapping (the
+/// same rules as a coordinate's ramps, which Model::build checks; the controller does not).
+void check_ramp_times(const Parser& p, const std::string& key, const std::vector<Ramp>& ramps) {
+  double previous_end = 0;
+  for (std::size_t i = 0; i < ramps.size(); ++i) {
+    const std::string k = key + "[" + std::to_string(i) + "]";
+    if (ramps[i].t0 < 0) p.fail(k, "starts before t = 0");
+    if (!(ramps[i].duration > 0)) p.fail(k, "duration must be > 0");
+    if (ramps[i].t0 < previous_end) p.fail(k, "overlaps the previous ramp of this coordinate");
+    previous_end = ramps[i].t0 + ramps[i].duration;
+  }
+}
+
+/// One controlled coordinate: its desired value (degrees for pitch and alpha_k, metres for s
+/// and length_k) with optional sine ramps, and its gains: a settling time, or kp and kv.
+ControlTarget read_target(Parser& p, const YAML::Node& node, const std::string& key, const std::string& name) {
+  const bool angle = name == "pitch" || name.rfind("alpha_", 0) == 0;
+  const std::string desired = angle ? "desired_deg" : "desired";
+  const Map m(p, node, key, {desired, "ramps", "settling_time", "kp", "kv", "u_max"},
+              angle ? Hints{{"desired", "an angle takes `desired_deg` (degrees)"}}
+                    : Hints{{"desired_deg", "a length takes `desired` (m)"}});
+  ControlTarget t;
+  t.coordinate = name;
+  const double unit = angle ? kDegree : 1.0;
+  t.desired.initial = unit * m.required_number(desired);
+  if (const YAML::Node* r = m.find("ramps")) {
+    t.desired.ramps = read_ramps(p, *r, m.key("ramps"), unit, angle ? "delta_deg" : "delta_m");
+    check_ramp_times(p, m.key("ramps"), t.desired.ramps);
+  }
+  // a gain of 0 means "not given" to the controller, so a given one must be > 0
+  for (const char* k : {"settling_time", "kp", "kv"}) {
+    if (m.has(k) && !(m.number(k, 0) > 0)) p.fail(m.key(k), "must be > 0");
+  }
+  t.settling_time = m.number("settling_time", 0);
+  t.kp = m.number("kp", 0);
+  t.kv = m.number("kv", 0);
+  t.u_max = m.number("u_max", t.u_max);   // > 0: the controller's check
+  return t;
+}
+
+/// control: feedback linearization (MODEL.md §5) of actuated coordinates, named as the model
+/// names them: pitch and s (orbit scenes), alpha_k, and length_k of telescopic units.
+ControlDesc read_control(Parser& p, const YAML::Node& node, const SystemDesc& d) {
+  const Map m(p, node, "control", {"settling_time", "coordinates"});
+  ControlDesc c;
+  c.settling_time = m.number("settling_time", 0);
+  if (m.has("settling_time") && !(c.settling_time > 0)) p.fail(m.key("settling_time"), "must be > 0");
+  std::vector<std::string> names;
+  if (d.env.type == EnvType::Orbit) names = {"pitch", "s"};
+  for (std::size_t k = 0; k < d.units.size(); ++k) {
+    names.push_back("alpha_" + std::to_string(k + 1));
+    if (d.units[k].deployable) names.push_back("length_" + std::to_string(k + 1));
+  }
+  const YAML::Node& coordinates = m.require("coordinates");
+  const Map targets(p, coordinates, m.key("coordinates"), names);
+  for (const auto& entry : coordinates) {
+    const std::string name = entry.first.Scalar();
+    c.targets.push_back(read_target(p, entry.second, targets.key(name), name));
+  }
+  return c;
+}
+
+/// The scene's name names its output folder: a plain file name.
+std::string read_name(Parser& p, const Map& top) {
+  const YAML::Node* n = top.find("name");
+  if (!n) return std::filesystem::path(p.file()).stem().string();
+  if (!n->IsScalar()) p.fail("name", "expected a word, found " + describe(*n));
+  const std::string& name = n->Scalar();
+  const bool plain = !name.empty() && name[0] != '.' && std::all_of(name.begin(), name.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-' ||
+           c == '.';
+  });
+  if (!plain) p.fail("name", "must be a plain file name: letters, digits, `_`, `-`, `.`, not starting with `.`");
+  return name;
+}
+
+/// Where each document of a YAML stream starts; builds nothing.
+class DocumentStarts : public YAML::EventHandler {
+ public:
+  std::vector<YAML::Mark> marks;
+  void OnDocumentStart(const YAML::Mark& mark) override { marks.push_back(mark); }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
+/// The one YAML document of the text; syntax errors carry yaml-cpp's line.
+YAML::Node load_document(const Parser& p, const std::string& text) {
+  try {
+    // Not YAML::LoadAll: yaml-cpp 0.7 loops for ever on a `,` outside any flow collection
+    // (yaml-cpp issue #1040: its parser reports an empty document there without consuming the
+    // token), and YAML::Load stops quietly at such a `,`.  So a parser of events counts the
+    // documents first, asking for two at most.
+    std::istringstream in(text);
+    YAML::Parser events(in);
+    DocumentStarts starts;
+    if (!events.HandleNextDocument(starts)) p.fail("", "the scene is empty");
+    if (events.HandleNextDocument(starts)) {
+      const YAML::Mark at = starts.marks.back();
+      const bool inside = at.pos >= 0 && static_cast<std::size_t>(at.pos) < text.size();
+      const std::string reason = inside && text.compare(at.pos, 3, "---") == 0
+                                     ? "a scene is one YAML document, found a second one"
+                                     : "YAML syntax error: unexpected `" + (inside ? text.substr(at.pos, 1) : "") + "`";
+      p.fail_at("", at.line >= 0 ? at.line + 1 : 0, reason);
+    }
+    const YAML::Node root = YAML::Load(text);
+    if (root.IsNull()) p.fail("", "the scene is empty");
+    return root;
+  } catch (const YAML::Exception& e) {
+    p.fail_at("", e.mark.line >= 0 ? e.mark.line + 1 : 0, "YAML syntax error: " + e.msg);
+  }
+}
+
+/// A ModelError as a SceneError.  The model names the keys as SystemDesc holds them: angles
+/// without the `_deg` of the file and `force` for a torque; a ramp's key may be followed by a
+/// word ("units[0].alpha.ramps[1] duration: must be > 0").
+[[noreturn]] void report(const Parser& p, const ModelError& e) {
+  const std::string message = e.what();
+  const std::size_t colon = message.find(": ");
+  if (colon == std::string::npos) p.fail("", message);
+  std::string key = message.substr(0, colon), reason = message.substr(colon + 2);
+  const std::size_t space = key.find(' ');
+  if (space != std::string::npos) {
+    reason = key.substr(space + 1) + " " + reason;
+    key.resize(space);
+  }
+  const std::size_t dot = key.rfind('.');
+  if (dot != std::string::npos) {
+    const std::string parent = key.substr(0, dot), leaf = key.substr(dot + 1);
+    const std::size_t parent_dot = parent.rfind('.');
+    const std::string coordinate = parent.substr(parent_dot == std::string::npos ? 0 : parent_dot + 1);
+    if (coordinate == "pitch" || coordinate == "alpha" || coordinate == "beta") {
+      if (leaf == "initial") key = parent + ".initial_deg";
+      if (leaf == "rate") key = parent + ".rate_deg";
+      if (leaf == "force") key = parent + ".torque";
+    }
+  }
+  p.fail(key, reason);
+}
+
+/// Model::build's checks (masses > 0, ranges of l and s, ramps in order, ...) and the
+/// controller's (controlled coordinates actuated, gains, u_max), with the scene's keys and lines.
+void check_builds(const Parser& p, const Scene& scene) {
+  try {
+    const Model m = Model::build(scene.system);
+    if (scene.control) {
+      try {
+        const Controller controller(m, *scene.control);
+      } catch (const ControlError& e) {
+        p.fail(e.key, e.what());
+      }
+    }
+  } catch (const ModelError& e) {
+    report(p, e);
+  }
+}
+
+}  // namespace
+
+SceneError::SceneError(std::string f, std::string k, int l, std::string r)
+    : std::runtime_error(error_text(f, k, l, r)), file(std::move(f)), key(std::move(k)), reason(std::move(r)),
+      line(l) {}
+
+Scene parse_scene(const std::string& text, const std::string& name) {
+  Parser p(name);
+  const YAML::Node root = load_document(p, text);
+  const Map top(p, root, "", {"name", "environment", "platform", "base", "units", "control", "simulation"});
+  Scene scene;
+  scene.path = name;
+  scene.text = text;
+  SystemDesc& d = scene.system;
+  d.name = read_name(p, top);
+  d.env = read_environment(p, top.find("environment"));
+  if (const YAML::Node* n = top.find("platform")) d.platform = read_platform(p, *n);
+  if (const YAML::Node* n = top.find("base")) {
+    if (d.env.type != EnvType::Orbit) {
+      p.fail("base", "only in orbit scenes (a ground scene's first joint is fixed at the origin)");
+    }
+    d.base = read_base(p, *n);
+  }
+  if (const YAML::Node* n = top.find("units")) d.units = read_units(p, *n);
+  // the base carries unit 1; Model::build ignores a base without units
+  if (top.has("base") && d.units.empty()) p.fail("base", "needs a unit to carry (units is empty)");
+  scene.simulation = read_simulation(p, top.find("simulation"));
+  if (const YAML::Node* n = top.find("control")) scene.control = read_control(p, *n, d);
+  check_builds(p, scene);
+  return scene;
+}
+
+Scene load_scene(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw SceneError(path, "", 0, "is a directory, not a scene file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw SceneError(path, "", 0, "cannot open the file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_scene(text.str(), path);
+}
+
+}  // namespace flexsim

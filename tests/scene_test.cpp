@@ -1,0 +1,462 @@
+// Scene files (runtime/scene.cpp, docs/scenes.md): the values a good scene gives, the error of
+// every scene of the malformed corpus tests/scenes/bad/, and robustness on damaged text.
+#include "flexsim/scene.hpp"
+
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "flexsim/control.hpp"
+#include "flexsim/model.hpp"
+
+namespace fs = std::filesystem;
+using namespace flexsim;
+
+namespace {
+
+const fs::path kScenes = fs::path(FLEXSIM_SOURCE_DIR) / "tests" / "scenes";
+constexpr double kDeg = 3.14159265358979323846 / 180;
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::vector<fs::path> yaml_files(const fs::path& dir) {
+  std::vector<fs::path> files;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    if (entry.path().extension() == ".yaml") files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+/// The SceneError of parsing `text`; fails the test when it parses.
+SceneError error_of(const std::string& text, const std::string& name = "test.yaml") {
+  try {
+    parse_scene(text, name);
+  } catch (const SceneError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "parsed:\n" << text;
+  return SceneError(name, "", 0, "(parsed)");
+}
+
+/// The 1-based lines where a key path (units[0].alpha.ramps[1]) occurs in YAML text, read
+/// independently of the parser; empty when the text is not YAML or the path is not in it.
+/// A key given twice yields both lines.
+std::vector<int> key_lines(const std::string& text, const std::string& path) {
+  std::vector<YAML::Node> docs;
+  try {
+    docs = YAML::LoadAll(text);
+  } catch (const YAML::Exception&) {
+    return {};
+  }
+  if (docs.empty()) return {};
+  YAML::Node node = docs[0];
+  std::vector<int> lines;
+  std::stringstream parts(path);
+  std::string part;
+  while (std::getline(parts, part, '.')) {
+    const std::string name = part.substr(0, part.find('['));
+    if (!name.empty()) {
+      if (!node.IsMap()) return {};
+      lines.clear();
+      YAML::Node next;
+      for (const auto& kv : node) {
+        if (kv.first.IsScalar() && kv.first.Scalar() == name) {
+          if (lines.empty()) next = kv.second;
+          lines.push_back(kv.first.Mark().line + 1);
+        }
+      }
+      if (lines.empty()) return {};
+      node = next;
+    }
+    for (std::size_t open = part.find('['); open != std::string::npos; open = part.find('[', open + 1)) {
+      const std::size_t index = std::stoul(part.substr(open + 1));
+      if (!node.IsSequence() || index >= node.size()) return {};
+      node = node[index];
+      lines = {node.Mark().line + 1};
+    }
+  }
+  return lines;
+}
+
+const char* kSmallScene =
+    "platform: {mass: 1000, length: 10, EI: 1e6, modes: 0}\n"
+    "units:\n"
+    "  - slewing: {mass: 20, length: 2, EI: 1e4}\n";
+
+}  // namespace
+
+// ---- good scenes ------------------------------------------------------------------------------
+
+TEST(SceneGood, Case1GivesTheSystemInSIUnitsAndRadians) {
+  const Scene s = load_scene((kScenes / "good" / "case1.yaml").string());
+  const SystemDesc& d = s.system;
+  EXPECT_EQ(d.name, "case1");
+  EXPECT_EQ(d.env.type, EnvType::Orbit);
+  EXPECT_EQ(d.env.gravity, GravityModel::Gradient);
+  EXPECT_DOUBLE_EQ(d.env.altitude, 400e3);
+  EXPECT_DOUBLE_EQ(d.env.theta0, 0);
+  ASSERT_TRUE(d.platform.has_value());
+  const PlatformDesc& p = *d.platform;
+  EXPECT_DOUBLE_EQ(p.beam.m, 120000);
+  EXPECT_DOUBLE_EQ(p.beam.L, 120);
+  EXPECT_DOUBLE_EQ(p.beam.EI, 5.5e8);
+  EXPECT_DOUBLE_EQ(p.beam.EA, 0);
+  EXPECT_EQ(p.modes, 1);
+  EXPECT_EQ(p.longitudinal_modes, 0);
+  EXPECT_EQ(p.pitch.mode, CoordMode::Free);
+  EXPECT_NEAR(p.pitch.initial, 0.5235987756, 1e-10);
+  EXPECT_EQ(p.deflection, std::vector<double>{1.0});
+  EXPECT_EQ(p.deflection_rate, std::vector<double>{0.0});
+  EXPECT_EQ(d.base.s.mode, CoordMode::Locked);
+  EXPECT_DOUBLE_EQ(d.base.s.initial, 60);
+  EXPECT_DOUBLE_EQ(d.base.mass, 0);
+  ASSERT_EQ(d.units.size(), 1u);
+  const UnitDesc& u = d.units[0];
+  EXPECT_FALSE(u.joint.rigid);
+  EXPECT_DOUBLE_EQ(u.joint.mass, 20);
+  EXPECT_DOUBLE_EQ(u.joint.rotor_inertia, 10);
+  EXPECT_DOUBLE_EQ(u.joint.stiffness, 1e4);
+  EXPECT_DOUBLE_EQ(u.slewing.m, 200);
+  EXPECT_DOUBLE_EQ(u.slewing.L, 7.5);
+  EXPECT_DOUBLE_EQ(u.slewing.EI, 5.5e5);
+  ASSERT_TRUE(u.deployable.has_value());
+  EXPECT_DOUBLE_EQ(u.deployable->L, 7.5);
+  ASSERT_TRUE(u.payload.has_value());
+  EXPECT_DOUBLE_EQ(u.payload->mass, 400);
+  EXPECT_DOUBLE_EQ(u.payload->inertia, 0);
+  EXPECT_EQ(u.alpha.mode, CoordMode::Locked);
+  EXPECT_NEAR(u.alpha.initial, 50 * kDeg, 1e-15);
+  EXPECT_EQ(u.length.mode, CoordMode::Locked);
+  EXPECT_DOUBLE_EQ(u.length.initial, 10);
+  EXPECT_DOUBLE_EQ(u.beta0, 0);
+  EXPECT_DOUBLE_EQ(s.simulation.t_end, 600);
+  EXPECT_DOUBLE_EQ(s.simulation.output_dt, 0.5);
+  EXPECT_EQ(s.simulation.integrator, "bdf");
+  EXPECT_DOUBLE_EQ(s.simulation.rtol, 1e-10);
+  EXPECT_DOUBLE_EQ(s.simulation.atol_factor, 1);
+  EXPECT_DOUBLE_EQ(s.simulation.max_step, 0);
+  EXPECT_EQ(s.text, read_text(kScenes / "good" / "case1.yaml"));
+  EXPECT_EQ(s.path, (kScenes / "good" / "case1.yaml").string());
+}
+
+TEST(SceneGood, GroundSceneTakesTheDefaults) {
+  const Scene s = load_scene((kScenes / "good" / "ground_two_units.yaml").string());
+  const SystemDesc& d = s.system;
+  EXPECT_EQ(d.name, "ground_two_units");   // the file's stem
+  EXPECT_EQ(d.env.type, EnvType::Ground);
+  EXPECT_EQ(d.env.gravity, GravityModel::Uniform);
+  EXPECT_DOUBLE_EQ(d.env.g, 9.81);
+  EXPECT_FALSE(d.platform.has_value());
+  ASSERT_EQ(d.units.size(), 2u);
+  const UnitDesc& a = d.units[0];
+  EXPECT_TRUE(a.joint.rigid);
+  EXPECT_DOUBLE_EQ(a.joint.mass, 0);
+  EXPECT_DOUBLE_EQ(a.joint.rotor_inertia, 0);
+  EXPECT_EQ(a.modes, 0);
+  EXPECT_FALSE(a.deployable.has_value());
+  EXPECT_FALSE(a.payload.has_value());
+  EXPECT_EQ(a.alpha.mode, CoordMode::Ramps);
+  EXPECT_NEAR(a.alpha.initial, -90 * kDeg, 1e-15);
+  ASSERT_EQ(a.alpha.ramps.size(), 2u);
+  EXPECT_DOUBLE_EQ(a.alpha.ramps[1].t0, 6);
+  EXPECT_DOUBLE_EQ(a.alpha.ramps[1].duration, 4);
+  EXPECT_NEAR(a.alpha.ramps[1].delta, -45 * kDeg, 1e-15);
+  const UnitDesc& b = d.units[1];
+  EXPECT_TRUE(b.joint.rigid);
+  EXPECT_DOUBLE_EQ(b.joint.mass, 2);
+  EXPECT_EQ(b.modes, 2);
+  EXPECT_EQ(b.deflection, (std::vector<double>{0.01, 0.0}));
+  EXPECT_TRUE(b.deflection_rate.empty());
+  EXPECT_EQ(b.modal_damping, (std::vector<double>{0.5, 0.5}));
+  EXPECT_EQ(b.alpha.mode, CoordMode::Locked);
+  EXPECT_DOUBLE_EQ(b.alpha.initial, 0);
+  EXPECT_DOUBLE_EQ(s.simulation.t_end, 12);
+  EXPECT_DOUBLE_EQ(s.simulation.output_dt, 1);
+  EXPECT_EQ(s.simulation.integrator, "dopri5");
+  EXPECT_DOUBLE_EQ(s.simulation.rtol, 1e-8);
+}
+
+TEST(SceneGood, EveryKindOfCoordinate) {
+  const Scene s = load_scene((kScenes / "good" / "maneuver.yaml").string());
+  const SystemDesc& d = s.system;
+  EXPECT_EQ(d.name, "maneuver-1");
+  EXPECT_DOUBLE_EQ(d.env.altitude, 500e3);
+  EXPECT_NEAR(d.env.theta0, 10 * kDeg, 1e-15);
+  const PlatformDesc& p = *d.platform;
+  EXPECT_DOUBLE_EQ(p.beam.EA, 1e10);
+  EXPECT_EQ(p.longitudinal_modes, 1);
+  EXPECT_EQ(p.pitch.mode, CoordMode::Actuated);
+  EXPECT_NEAR(p.pitch.initial, -90 * kDeg, 1e-15);
+  EXPECT_NEAR(p.pitch.rate, 0.01 * kDeg, 1e-18);
+  EXPECT_DOUBLE_EQ(p.pitch.force, 5);
+  EXPECT_EQ(p.longitudinal, std::vector<double>{0.001});
+  EXPECT_EQ(p.modal_damping, (std::vector<double>{0.0, 0.1}));
+  EXPECT_DOUBLE_EQ(d.base.mass, 50);
+  EXPECT_EQ(d.base.s.mode, CoordMode::Ramps);
+  ASSERT_EQ(d.base.s.ramps.size(), 2u);
+  EXPECT_DOUBLE_EQ(d.base.s.ramps[1].delta, -5.5);   // metres: no conversion
+  const UnitDesc& u = d.units[0];
+  EXPECT_DOUBLE_EQ(u.joint.damping, 2);
+  EXPECT_DOUBLE_EQ(u.slewing.EA, 1e8);
+  EXPECT_EQ(u.alpha.mode, CoordMode::Free);
+  EXPECT_NEAR(u.alpha.rate, kDeg, 1e-15);
+  EXPECT_EQ(u.length.mode, CoordMode::Ramps);
+  EXPECT_DOUBLE_EQ(u.length.ramps[0].delta, 7.5);
+  EXPECT_NEAR(u.beta0, kDeg, 1e-15);
+  EXPECT_DOUBLE_EQ(u.payload->inertia, 3);
+  EXPECT_EQ(s.simulation.integrator, "rk8");
+  EXPECT_DOUBLE_EQ(s.simulation.atol_factor, 10);
+  EXPECT_DOUBLE_EQ(s.simulation.max_step, 0.5);
+}
+
+TEST(SceneGood, ControlSection) {
+  const Scene s = load_scene((kScenes / "good" / "controlled.yaml").string());
+  ASSERT_TRUE(s.control.has_value());
+  const ControlDesc& c = *s.control;
+  EXPECT_DOUBLE_EQ(c.settling_time, 22.22);
+  ASSERT_EQ(c.targets.size(), 3u);
+  EXPECT_EQ(c.targets[0].coordinate, "pitch");
+  EXPECT_NEAR(c.targets[0].desired.initial, -90 * kDeg, 1e-15);
+  EXPECT_DOUBLE_EQ(c.targets[0].settling_time, 0);   // the section's
+  EXPECT_TRUE(std::isinf(c.targets[0].u_max));
+  EXPECT_EQ(c.targets[1].coordinate, "alpha_1");
+  ASSERT_EQ(c.targets[1].desired.ramps.size(), 1u);
+  EXPECT_NEAR(c.targets[1].desired.ramps[0].delta, 10 * kDeg, 1e-15);
+  EXPECT_DOUBLE_EQ(c.targets[1].kp, 0.5);
+  EXPECT_DOUBLE_EQ(c.targets[1].kv, 1.4);
+  EXPECT_EQ(c.targets[2].coordinate, "length_1");
+  EXPECT_DOUBLE_EQ(c.targets[2].desired.initial, 12);
+  EXPECT_DOUBLE_EQ(c.targets[2].settling_time, 30);
+  EXPECT_DOUBLE_EQ(c.targets[2].u_max, 500);
+  EXPECT_FALSE(load_scene((kScenes / "good" / "case1.yaml").string()).control.has_value());
+}
+
+TEST(SceneGood, EveryGoodSceneBuilds) {
+  const std::vector<fs::path> files = yaml_files(kScenes / "good");
+  ASSERT_GE(files.size(), 4u);
+  for (const fs::path& f : files) {
+    SCOPED_TRACE(f.string());
+    try {
+      const Scene s = load_scene(f.string());
+      EXPECT_NO_THROW(Model::build(s.system));
+    } catch (const SceneError& e) {
+      ADD_FAILURE() << e.what();
+    }
+  }
+}
+
+TEST(SceneGood, NameDefaultsToTheFileStem) {
+  EXPECT_EQ(parse_scene(kSmallScene, "some/dir/arm-3.yaml").system.name, "arm-3");
+  EXPECT_EQ(parse_scene(kSmallScene).path, "<string>");
+}
+
+// ---- messages ---------------------------------------------------------------------------------
+
+TEST(SceneErrors, MessageIsFileLineKeyReason) {
+  const SceneError e = error_of(std::string(kSmallScene) + "simulation: {rtol: 2}\n", "x.yaml");
+  EXPECT_STREQ(e.what(), "x.yaml:4: simulation.rtol: must be in (0, 0.1]");
+  EXPECT_EQ(e.file, "x.yaml");
+  EXPECT_EQ(e.key, "simulation.rtol");
+  EXPECT_EQ(e.line, 4);
+  EXPECT_EQ(e.reason, "must be in (0, 0.1]");
+}
+
+TEST(SceneErrors, LineIsOmittedWhenUnknown) {
+  const SceneError e = error_of("units: []\n", "x.yaml");   // orbit scene without a platform
+  EXPECT_STREQ(e.what(), "x.yaml: platform: an orbit scene needs a platform");
+  EXPECT_EQ(e.line, 0);
+}
+
+TEST(SceneErrors, UnknownKeySuggestsTheClosestOne) {
+  const SceneError e = error_of(
+      "platform: {mass: 1000, length: 10, EI: 1e6, modes: 0}\n"
+      "units:\n"
+      "  - slewing: {mass: 20, lenght: 2, EI: 1e4}\n");
+  EXPECT_EQ(e.key, "units[0].slewing.lenght");
+  EXPECT_EQ(e.line, 3);
+  EXPECT_NE(e.reason.find("did you mean `length`?"), std::string::npos) << e.reason;
+  const SceneError far = error_of(std::string(kSmallScene) + "simulation: {speed: 2}\n");
+  EXPECT_NE(far.reason.find("t_end, output_dt, integrator"), std::string::npos) << far.reason;
+}
+
+TEST(SceneErrors, AnglesAndLengthsNameTheKeyTheyExpect) {
+  const SceneError e = error_of(std::string(kSmallScene) + "    alpha: {initial: 1}\n");
+  EXPECT_EQ(e.key, "units[0].alpha.initial");
+  EXPECT_NE(e.reason.find("initial_deg"), std::string::npos) << e.reason;
+  const SceneError f = error_of(std::string(kSmallScene) + "base: {s: {initial_deg: 1}}\n");
+  EXPECT_EQ(f.key, "base.s.initial_deg");
+  EXPECT_NE(f.reason.find("`initial` (m)"), std::string::npos) << f.reason;
+}
+
+TEST(SceneErrors, DuplicateKeyPointsAtTheSecondOne) {
+  const SceneError e = error_of(std::string(kSmallScene) + "simulation:\n  t_end: 5\n  t_end: 6\n");
+  EXPECT_EQ(e.key, "simulation.t_end");
+  EXPECT_EQ(e.line, 6);
+  EXPECT_NE(e.reason.find("line 5"), std::string::npos) << e.reason;
+}
+
+TEST(SceneErrors, ModelChecksCarryTheSceneKeyAndLine) {
+  // Model::build says units[0].alpha.rate; the file says rate_deg
+  const SceneError e = error_of(std::string(kSmallScene) + "    alpha:\n      rate_deg: 3\n");
+  EXPECT_EQ(e.key, "units[0].alpha.rate_deg");
+  EXPECT_EQ(e.line, 5);
+  // a key that is not in the file takes the line of its closest enclosing key
+  const SceneError f = error_of(
+      "platform: {mass: 1000, length: 10, EI: 1e6, modes: 0}\n"
+      "units:\n"
+      "  - slewing: {mass: 20, length: 2, EI: 1e4}\n"
+      "    deployable: {mass: 20, length: 2, EI: 1e4}\n"
+      "    length:\n"
+      "      initial: 3\n"
+      "      mode: ramps\n"
+      "      ramps:\n"
+      "        - [0, 1, 0.5]\n"
+      "        - [2, 0, 0.5]\n");
+  EXPECT_EQ(f.key, "units[0].length.ramps[1]");
+  EXPECT_EQ(f.line, 10);
+  EXPECT_EQ(f.reason, "duration must be > 0");
+}
+
+TEST(SceneErrors, SyntaxErrorsCarryYamlCppsLine) {
+  const SceneError e = error_of("platform: {mass: 1000\nunits: []\n");
+  EXPECT_TRUE(e.key.empty());
+  EXPECT_GT(e.line, 0);
+  EXPECT_EQ(e.reason.rfind("YAML syntax error: ", 0), 0u) << e.reason;
+}
+
+TEST(SceneErrors, StrayCommaIsASyntaxError) {
+  // yaml-cpp 0.7's LoadAll loops for ever on these, and Load reads the first as empty
+  for (const char* text : {",\n", ",\nplatform: {mass: 1}\n", "[1],\n", "units: []\n---\n,\n"}) {
+    SCOPED_TRACE(text);
+    const SceneError e = error_of(text);
+    EXPECT_TRUE(e.key.empty());
+    EXPECT_GT(e.line, 0);
+  }
+  EXPECT_EQ(error_of(",\n").reason, "YAML syntax error: unexpected `,`");
+}
+
+TEST(SceneErrors, EmptyTextAndMissingFile) {
+  EXPECT_EQ(error_of("").reason, "the scene is empty");
+  EXPECT_EQ(error_of("~\n").reason, "the scene is empty");
+  try {
+    load_scene("/nonexistent/scene.yaml");
+    ADD_FAILURE() << "loaded";
+  } catch (const SceneError& e) {
+    EXPECT_STREQ(e.what(), "/nonexistent/scene.yaml: cannot open the file");
+  }
+  try {
+    load_scene(kScenes.string());
+    ADD_FAILURE() << "loaded";
+  } catch (const SceneError& e) {
+    EXPECT_EQ(e.file, kScenes.string());
+  }
+}
+
+// ---- the malformed corpus ---------------------------------------------------------------------
+
+// Every file of tests/scenes/bad/ opens with `# expect-key: KEY` (`(none)` for errors about
+// the whole file) and `# why: SENTENCE`.  It must be refused with a message that starts with
+// its path and names KEY, at the line of KEY when KEY is in the file.
+TEST(SceneCorpus, EveryBadSceneIsRefusedAtItsKey) {
+  const std::vector<fs::path> files = yaml_files(kScenes / "bad");
+  EXPECT_GE(files.size(), 35u);
+  for (const fs::path& f : files) {
+    SCOPED_TRACE(f.filename().string());
+    const std::string text = read_text(f);
+    std::istringstream lines(text);
+    std::string first, second;
+    std::getline(lines, first);
+    std::getline(lines, second);
+    const std::string tag = "# expect-key: ";
+    ASSERT_EQ(first.rfind(tag, 0), 0u) << "first line: " << first;
+    ASSERT_EQ(second.rfind("# why: ", 0), 0u) << "second line: " << second;
+    ASSERT_GT(second.size(), std::string("# why: ").size() + 10);
+    const std::string expected = first.substr(tag.size());
+    try {
+      load_scene(f.string());
+      ADD_FAILURE() << "loaded";
+    } catch (const SceneError& e) {
+      const std::string what = e.what();
+      EXPECT_EQ(what.rfind(f.string(), 0), 0u) << what;
+      if (expected == "(none)") {
+        EXPECT_TRUE(e.key.empty()) << what;
+        continue;
+      }
+      EXPECT_EQ(e.key, expected) << what;
+      EXPECT_NE(what.find(": " + expected + ": "), std::string::npos) << what;
+      const std::vector<int> at = key_lines(text, expected);
+      if (!at.empty()) {
+        EXPECT_NE(std::find(at.begin(), at.end(), e.line), at.end()) << what << " (key on line " << at[0] << ")";
+        EXPECT_NE(what.find(":" + std::to_string(e.line) + ": "), std::string::npos) << what;
+      }
+    }
+  }
+}
+
+// ---- robustness -------------------------------------------------------------------------------
+
+namespace {
+
+/// Parses text that may be anything: it either loads or throws SceneError naming the file.
+void parse_anything(const std::string& text) {
+  try {
+    parse_scene(text, "damaged.yaml");
+  } catch (const SceneError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("damaged.yaml", 0), 0u) << e.what();
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "not a SceneError: " << e.what() << "\n--- text ---\n" << text;
+  }
+}
+
+}  // namespace
+
+TEST(SceneRobustness, TruncationsOfGoodScenes) {
+  for (const fs::path& f : yaml_files(kScenes / "good")) {
+    const std::string text = read_text(f);
+    for (std::size_t n = 0; n <= text.size(); ++n) parse_anything(text.substr(0, n));
+  }
+}
+
+TEST(SceneRobustness, MutationsAndGarbage) {
+  std::mt19937 rng(20240601);
+  const std::string alphabet = "{}[]:,-#&*!|>'\"%@`?~. \n\t0123456789eE+-.abcdefghijklmnopqrstuvwxyz_";
+  const std::string base = read_text(kScenes / "good" / "maneuver.yaml");
+  auto pick = [&](std::size_t n) { return std::uniform_int_distribution<std::size_t>(0, n - 1)(rng); };
+  for (int trial = 0; trial < 3000; ++trial) {
+    std::string text = base;
+    const int edits = 1 + static_cast<int>(pick(8));
+    for (int k = 0; k < edits; ++k) {
+      const std::size_t at = pick(text.size() + 1);
+      switch (pick(3)) {
+        case 0:
+          text.insert(at, 1, alphabet[pick(alphabet.size())]);
+          break;
+        case 1:
+          if (at < text.size()) text.erase(at, 1 + pick(4));
+          break;
+        default:
+          if (at < text.size()) text[at] = static_cast<char>(pick(256));
+      }
+    }
+    parse_anything(text);
+  }
+  for (int trial = 0; trial < 1000; ++trial) {
+    std::string text(pick(200), ' ');
+    for (char& c : text) c = trial % 2 ? static_cast<char>(pick(256)) : alphabet[pick(alphabet.size())];
+    parse_anything(text);
+  }
+}

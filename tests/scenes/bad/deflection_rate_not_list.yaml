@@ -1,0 +1,7 @@
+# expect-key: units[0].deflection.rate
+# why: modal rates are a list, even for one mode.
+platform: {mass: 120000, length: 120, EI: 5.5e8, modes: 1}
+units:
+  - slewing: {mass: 200, length: 7.5, EI: 5.5e5}
+    modes: 1
+    deflection: {rate: 0.1}

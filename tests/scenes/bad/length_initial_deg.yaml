@@ -1,0 +1,7 @@
+# expect-key: units[0].length.initial_deg
+# why: a length coordinate takes `initial` in metres, not initial_deg.
+platform: {mass: 120000, length: 120, EI: 5.5e8, modes: 1}
+units:
+  - slewing: {mass: 200, length: 7.5, EI: 5.5e5}
+    deployable: {mass: 200, length: 7.5, EI: 5.5e5}
+    length: {initial_deg: 10}

@@ -1,0 +1,9 @@
+# expect-key: units[0].alpha.ramps[0]
+# why: every entry of a ramp is a finite number.
+platform: {mass: 120000, length: 120, EI: 5.5e8, modes: 1}
+units:
+  - slewing: {mass: 200, length: 7.5, EI: 5.5e5}
+    alpha:
+      mode: ramps
+      ramps:
+        - [0, .inf, 30]

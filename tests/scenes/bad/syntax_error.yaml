@@ -1,0 +1,5 @@
+# expect-key: (none)
+# why: an unclosed flow list is a YAML syntax error, reported at yaml-cpp's line.
+platform: {mass: 120000, length: 120, EI: 5.5e8, modes: 1}
+units:
+  - slewing: {mass: 200, length: 7.5, EI: [5.5e5}

@@ -1,0 +1,6 @@
+# expect-key: units[0].payload.mass
+# why: a word where a number is expected.
+platform: {mass: 120000, length: 120, EI: 5.5e8, modes: 1}
+units:
+  - slewing: {mass: 200, length: 7.5, EI: 5.5e5}
+    payload: {mass: heavy}
