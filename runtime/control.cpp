@@ -1,0 +1,195 @@
+#include "flexsim/control.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+#include <cmath>
+#include <sstream>
+
+#include "flexsim/forward_dynamics.hpp"
+
+namespace flexsim {
+
+namespace {
+
+constexpr double kRad2Deg = 180 / 3.14159265358979323846;
+
+/// The rigid model of a scene: every modal coordinate left out, every joint rigid.
+SystemDesc rigid_system(SystemDesc d) {
+  if (d.platform) {
+    PlatformDesc& p = *d.platform;
+    p.modes = p.longitudinal_modes = 0;
+    p.deflection.clear();
+    p.deflection_rate.clear();
+    p.longitudinal.clear();
+    p.longitudinal_rate.clear();
+    p.modal_damping.clear();
+  }
+  for (UnitDesc& u : d.units) {
+    u.modes = u.longitudinal_modes = 0;
+    u.joint.rigid = true;
+    u.joint.stiffness = u.joint.damping = 0;
+    u.beta0 = u.beta_rate0 = 0;
+    u.deflection.clear();
+    u.deflection_rate.clear();
+    u.longitudinal.clear();
+    u.longitudinal_rate.clear();
+    u.modal_damping.clear();
+  }
+  return d;
+}
+
+std::string column_of(const std::string& coordinate, bool error) {
+  if (!error) return "u_" + coordinate;
+  if (coordinate == "pitch") return "err_pitch_deg";
+  if (coordinate.rfind("alpha_", 0) == 0) return "err_alpha_deg_" + coordinate.substr(6);
+  return "err_" + coordinate;
+}
+
+bool is_angle(const std::string& coordinate) { return coordinate == "pitch" || coordinate.rfind("alpha_", 0) == 0; }
+
+}  // namespace
+
+void critically_damped_gains(double settling_time, double* kp, double* kv) {
+  // e(t) = e0 (1 + omega t) exp(-omega t) falls to 2 % at omega t = 5.8335
+  const double omega = 5.8335 / settling_time;
+  *kp = omega * omega;
+  *kv = 2 * omega;
+}
+
+Controller::Controller(const Model& plant, const ControlDesc& desc)
+    : plant_(plant), rigid_(Model::build(rigid_system(plant.desc))), ws_(rigid_) {
+  for (const Coordinate& c : rigid_.coords) {
+    const int i = plant.find(c.name);
+    if (i < 0) throw ControlError("control", "rigid coordinate " + c.name + " has no counterpart in the plant");
+    to_plant_.push_back(i);
+  }
+  for (std::size_t j = 0; j < desc.targets.size(); ++j) {
+    const ControlTarget& t = desc.targets[j];
+    const std::string key = "control.coordinates." + t.coordinate;
+    const int ip = plant.find(t.coordinate), ir = rigid_.find(t.coordinate);
+    const bool controllable = t.coordinate == "pitch" || t.coordinate == "s" || t.coordinate.rfind("alpha_", 0) == 0 ||
+                              t.coordinate.rfind("length_", 0) == 0;
+    if (ip < 0 || ir < 0 || !controllable) {
+      throw ControlError(key, "not a controllable coordinate of this scene (pitch, s, alpha_k or length_k)");
+    }
+    if (plant.coords[ip].mode != CoordMode::Actuated) {
+      throw ControlError(key, "a controlled coordinate must have mode: actuated");
+    }
+    for (std::size_t i = 0; i < j; ++i) {
+      if (desc.targets[i].coordinate == t.coordinate) throw ControlError(key, "controlled twice");
+    }
+    double kp = t.kp, kv = t.kv;
+    if (kp > 0 || kv > 0) {
+      if (!(kp > 0 && kv > 0)) throw ControlError(key, "give both kp and kv (> 0), or a settling time");
+    } else {
+      const double ts = t.settling_time > 0 ? t.settling_time : desc.settling_time;
+      if (!(ts > 0)) throw ControlError(key, "needs a settling_time (> 0) or kp and kv");
+      critically_damped_gains(ts, &kp, &kv);
+    }
+    if (!(t.u_max > 0)) throw ControlError(key + ".u_max", "must be > 0");
+    // the desired pitch rides the reference orbit: psi_d = theta(0) + pitch_d + n0 t (+ ramps)
+    Profile p;
+    const bool pitch = t.coordinate == "pitch";
+    p.q0 = t.desired.initial + (pitch ? plant.desc.env.theta0 : 0.0);
+    p.v0 = pitch ? plant.n0 : 0.0;
+    p.ramps = t.desired.ramps;
+    desired_.push_back(p);
+    plant_idx_.push_back(ip);
+    rigid_idx_.push_back(ir);
+    kp_.push_back(kp);
+    kv_.push_back(kv);
+    omega_.push_back(kv / 2);
+    umax_.push_back(t.u_max);
+    names_.push_back(t.coordinate);
+  }
+  if (desc.targets.empty()) throw ControlError("control.coordinates", "no controlled coordinates");
+  u_.assign(desc.targets.size(), 0.0);
+  sat_count_.assign(desc.targets.size(), 0);
+  sat_first_.assign(desc.targets.size(), NAN);
+  qr_.resize(rigid_.n);
+  qdr_.resize(rigid_.n);
+  Qr_.resize(rigid_.n);
+  spec_.resize(rigid_.specified.size());
+  qdd0_.resize(rigid_.n);
+  col_.resize(rigid_.n);
+}
+
+void Controller::desired(int j, double t, double* q, double* qd, double* qdd) const { desired_[j].eval(t, q, qd, qdd); }
+
+void Controller::apply(double t, const double* q, const double* qd, double* Q) {
+  const int nc = n_targets();
+  // the rigid model at the plant's measured rigid coordinates
+  for (int i = 0; i < rigid_.n; ++i) {
+    qr_[i] = q[to_plant_[i]];
+    qdr_[i] = qd[to_plant_[i]];
+    Qr_[i] = rigid_.coords[i].mode == CoordMode::Actuated ? rigid_.coords[i].force : 0.0;
+  }
+  for (int j = 0; j < nc; ++j) Qr_[rigid_idx_[j]] = 0;
+  for (std::size_t r = 0; r < rigid_.specified.size(); ++r) {
+    rigid_.coords[rigid_.specified[r]].profile.eval(t, nullptr, nullptr, &spec_[r]);
+  }
+  // F'_rc = -q''_c(u = 0);  Q'_dr,c column j = q''_c for a unit input on target j alone
+  forward_dynamics(rigid_, ws_, qr_.data(), qdr_.data(), Qr_.data(), spec_.data(), qdd0_.data(), nullptr);
+  Eigen::MatrixXd Qbar(nc, nc);
+  Eigen::VectorXd rhs(nc);
+  std::fill(Qr_.begin(), Qr_.end(), 0.0);
+  for (int j = 0; j < nc; ++j) {
+    Qr_[rigid_idx_[j]] = 1;
+    solve_accelerations(rigid_, ws_, Qr_.data(), false, nullptr, col_.data(), nullptr);
+    Qr_[rigid_idx_[j]] = 0;
+    for (int i = 0; i < nc; ++i) Qbar(i, j) = col_[rigid_idx_[i]];
+  }
+  for (int j = 0; j < nc; ++j) {
+    double qd_d, qdd_d, q_d;
+    desired_[j].eval(t, &q_d, &qd_d, &qdd_d);
+    const int ip = plant_idx_[j];
+    // Eq. (44): the designed accelerations, less the rigid model's own (F'_rc = -q''_c(0))
+    rhs[j] = qdd_d + kv_[j] * (qd_d - qd[ip]) + kp_[j] * (q_d - q[ip]) - qdd0_[rigid_idx_[j]];
+  }
+  // Q'_dr,c is the controlled block of the constrained inverse mass matrix: symmetric positive
+  // definite unless the actuators cannot move their coordinates independently.
+  Eigen::VectorXd e = Qbar.diagonal().cwiseAbs().cwiseSqrt().cwiseInverse();
+  const Eigen::MatrixXd Qs = e.asDiagonal() * Qbar * e.asDiagonal();
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (Qs + Qs.transpose()));
+  const double lmin = es.eigenvalues().minCoeff(), lmax = es.eigenvalues().maxCoeff();
+  if (!std::isfinite(lmin) || !(lmin > 1e-10 * lmax)) {
+    std::ostringstream os;
+    os << "control: Q'_dr,c is singular or ill-conditioned at t = " << t << " s (eigenvalue ratio " << lmin / lmax
+       << ") for the coordinates";
+    const Eigen::VectorXd v = es.eigenvectors().col(0);
+    for (int j = 0; j < nc; ++j) {
+      if (std::fabs(v[j]) > 0.1) os << " " << names_[j];
+    }
+    throw ControlError("control", os.str());
+  }
+  const Eigen::VectorXd u = Qbar.partialPivLu().solve(rhs);
+  for (int j = 0; j < nc; ++j) {
+    u_[j] = std::max(-umax_[j], std::min(umax_[j], u[j]));
+    Q[plant_idx_[j]] += u_[j];
+  }
+}
+
+std::vector<std::string> Controller::column_names() const {
+  std::vector<std::string> out;
+  for (const std::string& n : names_) out.push_back(column_of(n, false));
+  for (const std::string& n : names_) out.push_back(column_of(n, true));
+  return out;
+}
+
+std::vector<double> Controller::column_values(double t, const double* q, const double* qd) {
+  std::vector<double> scratch(plant_.n, 0.0);
+  apply(t, q, qd, scratch.data());   // u at this output state
+  std::vector<double> out(u_.begin(), u_.end());
+  for (int j = 0; j < n_targets(); ++j) {
+    if (std::fabs(u_[j]) >= umax_[j]) {
+      if (sat_count_[j]++ == 0) sat_first_[j] = t;
+    }
+    double q_d;
+    desired_[j].eval(t, &q_d, nullptr, nullptr);
+    const double err = q_d - q[plant_idx_[j]];
+    out.push_back(is_angle(names_[j]) ? err * kRad2Deg : err);
+  }
+  return out;
+}
+
+}  // namespace flexsim

@@ -1,0 +1,91 @@
+// Feedback-linearization control of the rigid degrees of freedom (the paper's Section V,
+// Eqs. 39-47; MODEL.md §5).
+//
+// The controller is designed on the rigid model — the same scene with every modal coordinate
+// left out and every joint rigid, built from the generated rigid kernels — and applied to the
+// full flexible plant.  On the rigid model, with the specified coordinates' multipliers
+// eliminated (Eq. 40), the controlled accelerations are affine in the inputs u (Eq. 43):
+//
+//   q''_c = -F'_rc + Q'_dr,c u,
+//   F'_rc    = -q''_c at u = 0                     (one O(N) forward dynamics)
+//   Q'_dr,c  = d q''_c / d u                       (one O(N) solve per controlled coordinate,
+//                                                   reusing that evaluation's factors)
+//
+// and u = Q'_dr,c^{-1} { F'_rc + q''_d + K_v (q'_d - q'_c) + K_p (q_d - q_c) }  (Eq. 47), from
+// the plant's measured rigid coordinates (state feedback).  Critically damped gains for a 2 %
+// settling time t_s: omega = 5.8335 / t_s, K_p = omega^2, K_v = 2 omega.
+#pragma once
+
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "flexsim/model.hpp"
+#include "flexsim/workspace.hpp"
+
+namespace flexsim {
+
+struct ControlTarget {
+  std::string coordinate;        ///< pitch | s | alpha_k | length_k (the plant's coordinate names)
+  CoordSpec desired;             ///< q_d(t): initial value and sine ramps (radians; pitch: the desired pitch)
+  double settling_time = 0;      ///< 2 % settling time (s); 0: use the scene's
+  double kp = 0, kv = 0;         ///< explicit gains (both > 0), overriding the settling time
+  double u_max = std::numeric_limits<double>::infinity();   ///< actuator limit |u| <= u_max
+};
+
+struct ControlDesc {
+  double settling_time = 0;      ///< 2 % settling time of every target without its own
+  std::vector<ControlTarget> targets;
+};
+
+/// A controller that cannot be built or evaluated (singular Q'_dr,c: what() names the time
+/// and the coordinates).  key is the scene key for build errors.
+class ControlError : public std::runtime_error {
+ public:
+  ControlError(std::string key, const std::string& why) : std::runtime_error(why), key(std::move(key)) {}
+  std::string key;
+};
+
+/// Critically damped gains for a 2 % settling time: (K_p, K_v) = (omega^2, 2 omega), omega = 5.8335/t_s.
+void critically_damped_gains(double settling_time, double* kp, double* kv);
+
+class Controller {
+ public:
+  /// The plant's controlled coordinates must be actuated; throws ControlError otherwise.
+  Controller(const Model& plant, const ControlDesc& desc);
+
+  /// Adds the inputs u of the controlled coordinates to Q (size plant.n) at (t, q, q').
+  void apply(double t, const double* q, const double* qd, double* Q);
+
+  /// CSV columns: u_<name> for every target, then err_<name> = q_d - q_c (err_pitch_deg and
+  /// err_alpha_deg_k in degrees), and their values at an output state (which also counts the
+  /// saturated outputs).
+  std::vector<std::string> column_names() const;
+  std::vector<double> column_values(double t, const double* q, const double* qd);
+
+  const Model& rigid_model() const { return rigid_; }
+  /// Desired value, rate and acceleration of target j at t.
+  void desired(int j, double t, double* q, double* qd, double* qdd) const;
+  int n_targets() const { return static_cast<int>(names_.size()); }
+  double omega(int j) const { return omega_[j]; }
+  /// Number of output rows at which target j was saturated, and the first such time.
+  long saturated_count(int j) const { return sat_count_[j]; }
+  double first_saturation(int j) const { return sat_first_[j]; }
+  int plant_index(int j) const { return plant_idx_[j]; }
+
+ private:
+  const Model& plant_;
+  Model rigid_;
+  Workspace ws_;
+  std::vector<int> to_plant_;                 // rigid coordinate i -> plant coordinate index
+  std::vector<int> plant_idx_, rigid_idx_;    // controlled coordinates
+  std::vector<Profile> desired_;
+  std::vector<double> kp_, kv_, omega_, umax_, u_;
+  std::vector<long> sat_count_;
+  std::vector<double> sat_first_;
+  std::vector<std::string> names_;
+  std::vector<double> qr_, qdr_, Qr_, spec_, qdd0_, col_;
+};
+
+}  // namespace flexsim
