@@ -14,6 +14,7 @@ endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(SUNDIALS REQUIRED)
+find_package(yaml-cpp REQUIRED)
 
 if(FLEXSIM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
@@ -36,23 +37,36 @@ add_library(flexsim_runtime STATIC
   runtime/energy.cpp
   runtime/simulation.cpp
   runtime/modes.cpp
+  runtime/scene.cpp
+  runtime/output.cpp
+  runtime/control.cpp
+  runtime/work_precision.cpp
 )
 target_include_directories(flexsim_runtime PUBLIC runtime)
 target_link_libraries(flexsim_runtime PUBLIC flexsim_generated Eigen3::Eigen SUNDIALS::cvode SUNDIALS::arkode
-                      SUNDIALS::nvecserial SUNDIALS::sunlinsoldense SUNDIALS::sunlinsolspgmr SUNDIALS::sunmatrixdense)
+                      SUNDIALS::nvecserial SUNDIALS::sunlinsoldense SUNDIALS::sunlinsolspgmr SUNDIALS::sunmatrixdense
+                      yaml-cpp)
 target_compile_options(flexsim_runtime PRIVATE -Wall -Wextra)
+
+add_executable(flexsim runtime/main.cpp)
+target_link_libraries(flexsim PRIVATE flexsim_runtime)
+target_compile_options(flexsim PRIVATE -Wall -Wextra)
 
 # ---- tests ------------------------------------------------------------------------------------
 if(FLEXSIM_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   include(GoogleTest)
-  foreach(name kernels forward_dynamics physics)
+  foreach(name kernels forward_dynamics physics scene cli control)
     add_executable(${name}_test tests/${name}_test.cpp)
     target_link_libraries(${name}_test PRIVATE flexsim_runtime GTest::gtest GTest::gtest_main)
     target_include_directories(${name}_test PRIVATE tests)
     gtest_discover_tests(${name}_test DISCOVERY_TIMEOUT 120)
   endforeach()
+  target_compile_definitions(scene_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  target_compile_definitions(cli_test PRIVATE FLEXSIM_BINARY="$<TARGET_FILE:flexsim>"
+                                             FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  add_dependencies(cli_test flexsim)
   find_program(FLEXSIM_PYTHON /usr/bin/python3)
   add_test(NAME codegen_fresh
            COMMAND ${FLEXSIM_PYTHON} ${CMAKE_SOURCE_DIR}/tests/codegen_fresh.py ${CMAKE_SOURCE_DIR})
@@ -63,4 +77,45 @@ if(FLEXSIM_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_executable(flexsim_bench_rhs bench/rhs_bench.cpp bench/chains.cpp)
   target_link_libraries(flexsim_bench_rhs PRIVATE flexsim_runtime benchmark::benchmark)
+endif()
+
+# ---- peers: flexsim against MuJoCo 2.2 and Simbody 3.7 (bench/peers_bench.cpp) ----------------
+option(FLEXSIM_BUILD_PEERS "MuJoCo/Simbody comparison benchmark" OFF)
+if(FLEXSIM_BUILD_PEERS)
+  find_package(mujoco REQUIRED)
+  find_package(Simbody REQUIRED)
+  # Debian's libmujoco-dev 2.2.2 exports /usr/include/libqhull_r/ without depending on
+  # libqhull-dev; MuJoCo's public headers do not need it, so drop include paths that do not exist.
+  get_target_property(_flexsim_mj_inc mujoco::mujoco INTERFACE_INCLUDE_DIRECTORIES)
+  set(_flexsim_mj_inc_ok)
+  foreach(_dir IN LISTS _flexsim_mj_inc)
+    if(EXISTS "${_dir}")
+      list(APPEND _flexsim_mj_inc_ok "${_dir}")
+    endif()
+  endforeach()
+  set_target_properties(mujoco::mujoco PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_flexsim_mj_inc_ok}")
+  add_executable(flexsim_bench_peers bench/peers_bench.cpp)
+  target_link_libraries(flexsim_bench_peers PRIVATE flexsim_runtime mujoco::mujoco ${Simbody_LIBRARIES})
+  # Debian builds Simbody without NDEBUG, and the layout of SimTK::CacheEntryInfo (inline in
+  # StateImpl.h) depends on it: a client compiled with -DNDEBUG corrupts the State.  So this
+  # file is compiled with NDEBUG undefined (flexsim's own code is in flexsim_runtime, unaffected).
+  target_compile_options(flexsim_bench_peers PRIVATE -UNDEBUG -Wall -Wextra)
+endif()
+
+# ---- fuzzing: libFuzzer on the scene parser (make fuzz) ---------------------------------------
+option(FLEXSIM_BUILD_FUZZ "Build the libFuzzer target of the scene parser (needs clang)" OFF)
+if(FLEXSIM_BUILD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "FLEXSIM_BUILD_FUZZ needs clang: configure with CXX=clang++")
+  endif()
+  # Coverage feedback and sanitizers in the runtime (the parser and Model::build), and their
+  # runtime libraries in whatever links it; the generated kernels stay uninstrumented.
+  target_compile_options(flexsim_runtime PRIVATE -fsanitize=fuzzer-no-link,address,undefined
+                         -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  target_link_options(flexsim_runtime INTERFACE -fsanitize=address,undefined)
+  add_executable(scene_fuzz fuzz/scene_fuzz.cpp)
+  target_link_libraries(scene_fuzz PRIVATE flexsim_runtime)
+  target_compile_options(scene_fuzz PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
+                         -fno-omit-frame-pointer -Wall -Wextra)
+  target_link_options(scene_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
 endif()

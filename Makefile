@@ -3,6 +3,7 @@
 # `make test`).
 #
 #   make demo       build and run the paper's case 1, write out/case1/ and its plots
+#   make cases      all the paper's cases (1-4, Fig. 8) and their plots into out/
 #   make test       build and run every test (unit, physics, generated-code freshness)
 #   make sanitize   the test suite under AddressSanitizer + UndefinedBehaviorSanitizer
 #   make bench      the benchmarks (bench/)
@@ -19,7 +20,7 @@ DEBS := build-essential cmake libeigen3-dev libsundials-dev libyaml-cpp-dev libg
         python3 python3-sympy python3-jinja2 python3-numpy python3-matplotlib python3-mpmath python3-pytest \
         clang libclang-rt-14-dev
 
-.PHONY: all deps build test sanitize bench generate demo fuzz clean
+.PHONY: all deps build test sanitize bench generate demo cases fuzz clean
 
 all: build
 
@@ -50,5 +51,47 @@ bench: build
 generate: deps
 	PYTHONHASHSEED=0 $(PYTHON) codegen/generate.py --out generated --modes $(MODES) --long $(LONG) --jobs $(JOBS)
 
+demo: build
+	$(BUILD)/flexsim run scenes/case1.yaml --out out/case1
+	$(PYTHON) tools/plot.py out/case1
+
+# the paper's cases 1-4 and Fig. 8, with their figures, into out/
+cases: build
+	for s in case1 case2 case2_rigid case3 case4 fig8; do $(BUILD)/flexsim run scenes/$$s.yaml --out out/$$s || exit 1; done
+	$(PYTHON) tools/plot.py out/case1
+	$(PYTHON) tools/plot.py out/case2 --compare out/case2_rigid
+	for s in case3 case4 fig8; do $(PYTHON) tools/plot.py out/$$s || exit 1; done
+
 clean:
 	rm -rf $(BUILD) build-asan
+
+# flexsim against MuJoCo 2.2 and Simbody 3.7 on the same rigid chain (bench/peers_bench.cpp), in
+# its own build folder.  Installs the two engines' Debian packages if they are missing.
+PEER_DEBS := libmujoco-dev libsimbody-dev
+PEERS_BUILD ?= build-peers
+
+.PHONY: bench-peers
+bench-peers: deps
+	@missing=""; for p in $(PEER_DEBS); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
+	if [ -n "$$missing" ]; then \
+	  echo "installing:$$missing"; \
+	  $(SUDO) apt-get update -qq && DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq $$missing; \
+	fi
+	cmake -S . -B $(PEERS_BUILD) -DCMAKE_BUILD_TYPE=Release -DFLEXSIM_BUILD_PEERS=ON -DFLEXSIM_BUILD_TESTS=OFF
+	cmake --build $(PEERS_BUILD) -j $(JOBS) --target flexsim_bench_peers
+	$(PEERS_BUILD)/flexsim_bench_peers
+
+# make fuzz: libFuzzer (clang, ASan + UBSan) on the scene parser for FUZZ_SECONDS, starting from
+# the test scenes; the corpus it grows and any crash file stay in build-fuzz/, not in the tree.
+FUZZ_SECONDS ?= 60
+FUZZ_BUILD := build-fuzz
+
+fuzz: deps
+	CC=clang CXX=clang++ cmake -S . -B $(FUZZ_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFLEXSIM_BUILD_FUZZ=ON \
+	  -DFLEXSIM_BUILD_TESTS=OFF -DFLEXSIM_BUILD_BENCH=OFF
+	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target scene_fuzz
+	rm -rf $(FUZZ_BUILD)/corpus && mkdir -p $(FUZZ_BUILD)/corpus $(FUZZ_BUILD)/crashes
+	cp tests/scenes/good/*.yaml tests/scenes/bad/*.yaml $(FUZZ_BUILD)/corpus/
+	if ls scenes/*.yaml >/dev/null 2>&1; then cp scenes/*.yaml $(FUZZ_BUILD)/corpus/; fi
+	$(FUZZ_BUILD)/scene_fuzz -max_total_time=$(FUZZ_SECONDS) -timeout=10 -rss_limit_mb=2048 \
+	  -dict=fuzz/scene.dict -artifact_prefix=$(FUZZ_BUILD)/crashes/ $(FUZZ_BUILD)/corpus

@@ -335,8 +335,8 @@ Model Model::build(const SystemDesc& desc) {
   }
   if (m.bodies.empty()) fail("units", "the system has no bodies");
 
-  // attachment kernels: body i is the parent of body i + 1
-  for (std::size_t i = 0; i + 1 < m.bodies.size(); ++i) {
+  // attachment kernels: body i is the parent of body i + 1 (the last one's gives its tip, for outputs)
+  for (std::size_t i = 0; i < m.bodies.size(); ++i) {
     Body& b = m.bodies[i];
     const gen::BodyKernel& k = *b.kernel;
     b.attach = gen::find_attach_kernel(k.kind, k.s, k.r, k.telescopic, k.flex_joint);

@@ -19,13 +19,15 @@ namespace flexsim {
 
 // ---- Plant ------------------------------------------------------------------------------------
 
-Plant::Plant(const Model& m)
-    : m_(m), ws_(m), q_(m.n), qd_(m.n), qdd_(m.n), Q_(m.n), qdd_spec_(m.specified.size()),
+Plant::Plant(const Model& m, StateForm form)
+    : m_(m), form_(form), ws_(m), q_(m.n), qd_(m.n), qdd_(m.n), Q_(m.n), qdd_spec_(m.specified.size()),
       lambda_(m.specified.size()) {
   for (int c : m.integrated) {
     const Coordinate& co = m.coords[c];
     double r0 = 0, rate = 0;
-    if (co.kind == CoordKind::R) {
+    if (form == StateForm::Absolute) {
+      // no reference: the state holds r ~ 6.8e6 m itself
+    } else if (co.kind == CoordKind::R) {
       r0 = m.r0;
     } else if (co.kind == CoordKind::Theta || co.kind == CoordKind::PlatformPsi) {
       r0 = co.initial;   // theta(0) and psi_1(0): the reference turns at the mean motion
@@ -130,11 +132,13 @@ EnergyTerms Plant::energy(double t, const double* y) {
   const int ni = n_integrated();
   for (int k = 0; k < ni; ++k) {
     const CoordKind kind = m_.coords[m_.integrated[k]].kind;
+    // y holds the deviations themselves (Encke), or r and theta' (absolute form)
+    const bool encke = form_ == StateForm::Encke;
     if (kind == CoordKind::R) {
-      dev.dr = y[k];
+      dev.dr = encke ? y[k] : y[k] - m_.r0;
       dev.dr_t = y[ni + k];
     } else if (kind == CoordKind::Theta) {
-      dev.dtheta_t = y[ni + k];
+      dev.dtheta_t = encke ? y[ni + k] : y[ni + k] - m_.n0;
     }
   }
   return flexsim::energy(m_, ws_, q_.data(), qd_.data(), m_.env == EnvType::Orbit ? &dev : nullptr);
@@ -168,6 +172,33 @@ std::string Plant::state_name(int i) const {
 }
 
 // ---- integrators ------------------------------------------------------------------------------
+
+namespace {
+const std::pair<const char*, Method> kMethods[] = {{"bdf", Method::BdfDense},
+                                                   {"bdf-spgmr", Method::BdfSpgmr},
+                                                   {"adams", Method::Adams},
+                                                   {"dopri5", Method::DormandPrince},
+                                                   {"rk8", Method::Fehlberg8},
+                                                   {"verner6", Method::Verner6},
+                                                   {"cashkarp5", Method::CashKarp5}};
+}  // namespace
+
+bool method_from_name(const std::string& name, Method* out) {
+  for (const auto& [n, m] : kMethods) {
+    if (name == n) {
+      *out = m;
+      return true;
+    }
+  }
+  return false;
+}
+
+const char* method_name(Method m) {
+  for (const auto& [n, mm] : kMethods) {
+    if (mm == m) return n;
+  }
+  return "?";
+}
 
 namespace {
 
@@ -215,16 +246,19 @@ class Sundials {
       NV_Ith_S(y_, i) = y0[i];
       NV_Ith_S(atol_, i) = opt.rtol * opt.atol_factor * scale[i];
     }
-    erk_ = opt.method == Method::DormandPrince || opt.method == Method::Verner8;
+    erk_ = opt.method == Method::DormandPrince || opt.method == Method::Fehlberg8 || opt.method == Method::Verner6 ||
+           opt.method == Method::CashKarp5;
     if (erk_) {
       mem_ = ERKStepCreate(rhs_cb, 0.0, y_, ctx_);
       check(mem_ != nullptr, "ERKStepCreate");
       check(ERKStepSetUserData(mem_, &cb_) == 0, "ERKStepSetUserData");
       ERKStepSetErrHandlerFn(mem_, err_cb, &cb_);
       check(ERKStepSVtolerances(mem_, opt.rtol, atol_) == 0, "ERKStepSVtolerances");
-      check(ERKStepSetTableNum(mem_, opt.method == Method::DormandPrince ? ARKODE_DORMAND_PRINCE_7_4_5
-                                                                         : ARKODE_FEHLBERG_13_7_8) == 0,
-            "ERKStepSetTableNum");
+      ARKODE_ERKTableID table = ARKODE_DORMAND_PRINCE_7_4_5;
+      if (opt.method == Method::Fehlberg8) table = ARKODE_FEHLBERG_13_7_8;
+      if (opt.method == Method::Verner6) table = ARKODE_VERNER_8_5_6;
+      if (opt.method == Method::CashKarp5) table = ARKODE_CASH_KARP_6_4_5;
+      check(ERKStepSetTableNum(mem_, table) == 0, "ERKStepSetTableNum");
       ERKStepSetMaxNumSteps(mem_, opt.max_steps);
       if (opt.max_step > 0) ERKStepSetMaxStep(mem_, opt.max_step);
     } else {
@@ -357,7 +391,7 @@ IntegratorStats integrate(Plant& plant, double t_end, double output_dt, const In
   double t = 0;
   for (long k = 1; t < t_end; ++k) {
     const double tout = std::min(t_end, k * output_dt);
-    if (!s.advance(tout, &t)) throw IntegratorError(s.diagnose(t), t);
+    if (!s.advance(tout, &t)) throw IntegratorError(s.diagnose(t), t, s.stats());
     output(t, s.y());
   }
   return s.stats();

@@ -53,7 +53,7 @@ inline constexpr int kMaxSpecPerBody = 4;
 
 struct Body {
   const generated::BodyKernel* kernel = nullptr;
-  const generated::AttachKernel* attach = nullptr;   ///< blocks of the next body's attachment
+  const generated::AttachKernel* attach = nullptr;   ///< blocks of the next body's attachment (or of the tip)
   generated::BodyParams params;
   int offset = 0;        ///< first index in q (and q~)
   int n = 0;             ///< block size

@@ -19,9 +19,13 @@
 
 namespace flexsim {
 
+/// How the integrator carries the orbit: as deviations from the reference circular orbit
+/// (Encke's method, the default) or as the absolute r, theta, psi_1 (to measure the difference).
+enum class StateForm { Encke, Absolute };
+
 class Plant {
  public:
-  explicit Plant(const Model& m);
+  explicit Plant(const Model& m, StateForm form = StateForm::Encke);
 
   const Model& model() const { return m_; }
   int size() const { return 2 * static_cast<int>(m_.integrated.size()) + 1; }
@@ -52,6 +56,7 @@ class Plant {
 
  private:
   const Model& m_;
+  StateForm form_;
   Workspace ws_;
   std::vector<double> ref0_, ref_rate_;   // per integrated coordinate
   std::vector<double> q_, qd_, qdd_, Q_, qdd_spec_, lambda_;
@@ -60,8 +65,16 @@ class Plant {
   double power() const;
 };
 
-/// Integrator choice (SUNDIALS).
-enum class Method { BdfDense, BdfSpgmr, Adams, DormandPrince, Verner8 };
+/// Integrator choice (SUNDIALS): CVODE BDF (the paper's Gear method) with a dense direct or a
+/// matrix-free SPGMR linear solver, CVODE Adams, ARKODE explicit Dormand-Prince 5(4) and
+/// Fehlberg 8(7).  Scene and command-line names: bdf, bdf-spgmr, adams, dopri5, rk8.
+/// Two more explicit ARKODE tables serve as references for the work-precision study:
+/// Verner 6(5) (verner6) and Cash-Karp 5(4) (cashkarp5).
+enum class Method { BdfDense, BdfSpgmr, Adams, DormandPrince, Fehlberg8, Verner6, CashKarp5 };
+
+/// The method of a scene/command-line name; false if unknown.
+bool method_from_name(const std::string& name, Method* out);
+const char* method_name(Method m);
 
 struct IntegratorOptions {
   Method method = Method::BdfDense;
@@ -80,8 +93,10 @@ struct IntegratorStats {
 /// that dominated the local error.
 class IntegratorError : public std::runtime_error {
  public:
-  IntegratorError(const std::string& what, double t) : std::runtime_error(what), t(t) {}
+  IntegratorError(const std::string& what, double t, IntegratorStats stats)
+      : std::runtime_error(what), t(t), stats(stats) {}
   double t;
+  IntegratorStats stats;   ///< up to the failure
 };
 
 /// Integrates from t = 0 to t_end; `output(t, y)` is called at t = 0, every output_dt and at t_end.

@@ -1,0 +1,172 @@
+#include "flexsim/output.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+
+#include "flexsim/kinematics.hpp"
+
+namespace flexsim {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kRad2Deg = 180 / kPi;
+}  // namespace
+
+Observer::Observer(const Model& m) : m_(m) {
+  const bool orbit = m.env == EnvType::Orbit;
+  const bool units = m.n_units() > 0;
+  names_ = {"t"};
+  if (orbit) {
+    for (const char* c : {"orbits", "r", "theta", "pitch_deg", "platform_defl_plus", "platform_defl_minus"}) {
+      names_.push_back(c);
+    }
+    if (units) names_.push_back("platform_defl_base");
+  }
+  for (int k = 0; k < m.n_units(); ++k) {
+    const std::string num = std::to_string(k + 1);
+    names_.push_back("alpha_deg_" + num);
+    if (!m.desc.units[k].joint.rigid) names_.push_back("beta_deg_" + num);
+    names_.push_back("length_" + num);
+    names_.push_back("tip_defl_" + num);
+  }
+  if (units) {
+    names_.push_back("x_e");
+    names_.push_back("y_e");
+  }
+  names_.push_back("energy");
+  names_.push_back("energy_var_pct");
+  names_.push_back("energy_residual");
+  if (orbit && units) names_.push_back("s");
+}
+
+void Observer::add_columns(const std::vector<std::string>& names) {
+  names_.insert(names_.end(), names.begin(), names.end());
+  n_extra_ += static_cast<int>(names.size());
+}
+
+std::vector<double> Observer::row(Plant& plant, double t, const double* y, const std::vector<double>& extra) {
+  const Model& m = m_;
+  const EnergyTerms e = plant.energy(t, y);   // runs the kinematics into the plant's workspace
+  Workspace& ws = plant.workspace();
+  const std::vector<double>& q = plant.q();
+  const double W = y[plant.size() - 1];
+  if (!have_E0_) {
+    E0_ = e.E();
+    E0_rel_ = e.E_rel;
+    have_E0_ = true;
+  }
+  const bool orbit = m.env == EnvType::Orbit;
+  const bool units = m.n_units() > 0;
+  std::vector<double> v;
+  v.reserve(names_.size());
+  v.push_back(t);
+  if (orbit) {
+    const Body& p = m.bodies[0];
+    const BodyWork& pw = ws.bodies[0];
+    v.push_back(t * m.n0 / (2 * kPi));
+    v.push_back(q[0]);
+    v.push_back(q[1]);
+    v.push_back((q[2] - q[1]) * kRad2Deg);
+    // platform deflection at +L/2 and -L/2: the platform's attachment blocks evaluated there
+    generated::Attachment a{};
+    const double zero3[3] = {0, 0, 0};
+    for (double x : {0.5, -0.5}) {
+      const double jq[3] = {x * p.params.slewing.L, 0, 0};
+      p.attach->attach(p.params, pw.qt.data() + 2, pw.qtd.data() + 2, jq, zero3, &a);
+      v.push_back(a.ploc[1]);
+    }
+    if (units) v.push_back(ws.bodies[1].att.ploc[1]);   // at the base, x = s
+  }
+  for (int k = 0; k < m.n_units(); ++k) {
+    const int i = m.unit_body(k);
+    const Body& b = m.bodies[i];
+    const BodyWork& w = ws.bodies[i];
+    v.push_back(q[b.offset + 2] * kRad2Deg);
+    if (b.psi_local == 3) v.push_back((w.qt[3] - w.qt[2]) * kRad2Deg);
+    v.push_back(b.kernel->telescopic ? w.qt[b.n - 1] : b.params.slewing.L);
+    double tip = 0;
+    for (int j = 0; j < b.kernel->s; ++j) tip += w.qt[b.psi_local + 1 + j];   // phi_j(1) = 1
+    v.push_back(tip);
+  }
+  if (units) {
+    // end effector: the last unit's tip, relative to D_1 and in the platform frame F_1
+    const Body& b = m.bodies.back();
+    const BodyWork& w = ws.bodies.back();
+    generated::Attachment a{};
+    const double zero3[3] = {0, 0, 0};
+    b.attach->attach(b.params, w.qt.data() + 2, w.qtd.data() + 2, zero3, zero3, &a);
+    const double dx = w.D_rel[0] + a.g[0], dy = w.D_rel[1] + a.g[1];
+    const double psi = orbit ? ws.bodies[0].qt[2] : 0.0;
+    const double c = std::cos(psi), s = std::sin(psi);
+    v.push_back(c * dx + s * dy);
+    v.push_back(-s * dx + c * dy);
+  }
+  const double var = (e.E_rel - E0_rel_) / std::fabs(E0_) * 100, res = e.E_rel - E0_rel_ - W;
+  max_var_ = std::max(max_var_, std::fabs(var));
+  max_res_ = std::max(max_res_, std::fabs(res));
+  v.push_back(e.E());
+  v.push_back(var);
+  v.push_back(res);
+  if (orbit && units) v.push_back(q[m.bodies[1].offset]);
+  for (int i = 0; i < n_extra_; ++i) v.push_back(i < static_cast<int>(extra.size()) ? extra[i] : NAN);
+  return v;
+}
+
+// ---- files ------------------------------------------------------------------------------------
+
+AtomicFile::AtomicFile(std::string path) : path_(std::move(path)), tmp_(path_ + ".partial") {
+  f_ = std::fopen(tmp_.c_str(), "w");
+  if (!f_) throw std::runtime_error("cannot write " + tmp_ + ": " + std::strerror(errno));
+}
+
+AtomicFile::~AtomicFile() {
+  if (f_) std::fclose(f_);   // not committed: the .partial file stays, and says so by its name
+}
+
+void AtomicFile::commit() {
+  const bool ok = std::fflush(f_) == 0 && !std::ferror(f_);
+  std::fclose(f_);
+  f_ = nullptr;
+  if (!ok || std::rename(tmp_.c_str(), path_.c_str()) != 0) {
+    throw std::runtime_error("cannot write " + path_ + ": " + std::strerror(errno));
+  }
+}
+
+void write_file_atomic(const std::string& path, const std::string& text) {
+  AtomicFile f(path);
+  std::fputs(text.c_str(), f.get());
+  f.commit();
+}
+
+std::string json_string(const std::string& s) {
+  std::string out = "\"";
+  for (const char ch : s) {
+    switch (ch) {
+      case '"': out += "\\\""; break;
+      case '\\': out += "\\\\"; break;
+      case '\n': out += "\\n"; break;
+      case '\t': out += "\\t"; break;
+      case '\r': out += "\\r"; break;
+      default:
+        if (static_cast<unsigned char>(ch) < 0x20) {
+          char buf[8];
+          std::snprintf(buf, sizeof buf, "\\u%04x", ch);
+          out += buf;
+        } else {
+          out += ch;
+        }
+    }
+  }
+  return out + "\"";
+}
+
+std::string json_number(double v) {
+  if (!std::isfinite(v)) return "null";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+}  // namespace flexsim

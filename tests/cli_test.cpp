@@ -1,0 +1,214 @@
+// End-to-end: the flexsim command line on scene files, checking the physics in its outputs.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+constexpr double kPi = 3.14159265358979323846;
+
+const std::string kBin = FLEXSIM_BINARY;
+const std::string kSrc = FLEXSIM_SOURCE_DIR;
+
+struct Result {
+  int code;
+  std::string out, err;
+};
+
+Result run(const std::string& args) {
+  const fs::path err_file = fs::temp_directory_path() / ("flexsim_cli_err_" + std::to_string(::getpid()));
+  const std::string cmd = kBin + " " + args + " 2>" + err_file.string();
+  Result r{};
+  FILE* p = popen(cmd.c_str(), "r");
+  std::array<char, 4096> buf{};
+  while (fgets(buf.data(), buf.size(), p)) r.out += buf.data();
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream ef(err_file);
+  std::stringstream ss;
+  ss << ef.rdbuf();
+  r.err = ss.str();
+  fs::remove(err_file);
+  return r;
+}
+
+std::string scene(const std::string& name) { return kSrc + "/scenes/" + name; }
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("flexsim_cli_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  return d;
+}
+
+std::map<std::string, std::vector<double>> read_csv(const fs::path& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> names;
+  std::stringstream hs(line);
+  for (std::string s; std::getline(hs, s, ',');) names.push_back(s);
+  std::map<std::string, std::vector<double>> cols;
+  while (std::getline(in, line)) {
+    std::stringstream ls(line);
+    std::string v;
+    for (std::size_t i = 0; std::getline(ls, v, ','); ++i) cols[names.at(i)].push_back(std::stod(v));
+  }
+  return cols;
+}
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+double max_abs(const std::vector<double>& v) {
+  double m = 0;
+  for (double x : v) m = std::max(m, std::fabs(x));
+  return m;
+}
+
+// Eq. (38), one phase
+double ramp(double t, double q0, double t0, double dur, double delta) {
+  const double tau = t - t0;
+  if (tau <= 0) return q0;
+  if (tau >= dur) return q0 + delta;
+  return q0 + delta / dur * (tau - dur / (2 * kPi) * std::sin(2 * kPi * tau / dur));
+}
+
+TEST(Cli, Case1ConservesEnergyToThePapersFigure) {
+  const fs::path out = fresh_dir("case1");
+  const Result r = run("run " + scene("case1.yaml") + " --out " + out.string() + " --t-end 200 --rtol 1e-10");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto c = read_csv(out / "timeseries.csv");
+  ASSERT_GE(c.at("t").size(), 100u);
+  EXPECT_DOUBLE_EQ(c.at("t").back(), 200);
+  EXPECT_LE(max_abs(c.at("energy_var_pct")), 1e-12);   // the paper: "of the order of 1e-12 %"
+  EXPECT_LE(max_abs(c.at("energy_residual")), 0.02);    // J
+  std::printf("case 1, 200 s: max |energy_var_pct| = %.3g %%, max |energy_residual| = %.3g J\n",
+              max_abs(c.at("energy_var_pct")), max_abs(c.at("energy_residual")));
+  // the locked coordinates sit exactly at their values; the pitch starts at 30 deg
+  for (double a : c.at("alpha_deg_1")) EXPECT_NEAR(a, 50, 1e-12);
+  for (double l : c.at("length_1")) EXPECT_EQ(l, 10);
+  EXPECT_NEAR(c.at("pitch_deg").front(), 30, 1e-12);
+  EXPECT_NEAR(c.at("platform_defl_base").front(), 1.0, 1e-12);
+  // the joint oscillates: the paper's "slew oscillation approaching 20 deg" builds up over the orbit
+  EXPECT_GT(max_abs(c.at("beta_deg_1")), 1.0);
+  const std::string json = read_text(out / "run.json");
+  EXPECT_NE(json.find("\"status\": \"completed\""), std::string::npos);
+  EXPECT_NE(json.find("\"scene_name\": \"case1\""), std::string::npos);
+  EXPECT_FALSE(fs::exists(out / "timeseries.csv.partial"));
+}
+
+TEST(Cli, RampedManeuverBalancesEnergyAndFollowsItsProfiles) {
+  const fs::path out = fresh_dir("case3");
+  const Result r = run("run " + scene("case3.yaml") + " --out " + out.string() + " --t-end 300 --rtol 1e-10");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto c = read_csv(out / "timeseries.csv");
+  EXPECT_LE(max_abs(c.at("energy_residual")), 0.02);
+  std::printf("case 3 (slew, deployment, base translation), 300 s: max |energy_residual| = %.3g J\n",
+              max_abs(c.at("energy_residual")));
+  const auto& t = c.at("t");
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    EXPECT_NEAR(c.at("alpha_deg_1")[i], ramp(t[i], 0, 0, 100, 90), 1e-12 * 90) << t[i];
+    EXPECT_NEAR(c.at("length_1")[i], ramp(t[i], 7.5, 0, 100, 7.5), 1e-12 * 15) << t[i];
+    EXPECT_NEAR(c.at("s")[i], ramp(t[i], 0, 150, 100, 40), 1e-12 * 40) << t[i];
+  }
+}
+
+TEST(Cli, ModesOfTheCantilever) {
+  const Result r = run("modes " + scene("cantilever.yaml"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const double w = std::stod(r.out);
+  EXPECT_NEAR(w, 8.977, 8.977e-4);   // +-0.01 %
+}
+
+TEST(Cli, AccelOfTheCantileverIsMinusOmegaSquaredDelta) {
+  const Result r = run("accel " + scene("cantilever.yaml") + " --repeat 1000");
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::stringstream ss(r.out);
+  std::string name;
+  double v = 0, ns = -1, dd = 0;
+  while (ss >> name >> v) {
+    if (name == "delta_1_1") dd = v;
+    if (name == "ns_per_evaluation") ns = v;
+  }
+  const double lam = 1.87510406871196116645, w = lam * lam * std::sqrt(5.5e5 / (200 / 7.5 * std::pow(7.5, 4)));
+  EXPECT_NEAR(dd, -w * w * 0.05, 1e-9 * w * w);
+  EXPECT_GT(ns, 0);
+}
+
+TEST(Cli, CheckAcceptsThePapersScenes) {
+  for (const char* s : {"case1.yaml", "case2.yaml", "case2_rigid.yaml", "case3.yaml", "case4.yaml", "cantilever.yaml"}) {
+    const Result r = run("check " + scene(s));
+    EXPECT_EQ(r.code, 0) << s << ": " << r.err;
+  }
+}
+
+TEST(Cli, MalformedScenesAreRefusedWithTheirKeyAndNothingIsWritten) {
+  const fs::path bad = fs::path(kSrc) / "tests" / "scenes" / "bad";
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(bad)) {
+    if (e.path().extension() != ".yaml") continue;
+    std::ifstream in(e.path());
+    std::string first;
+    std::getline(in, first);
+    const std::string tag = "# expect-key: ";
+    ASSERT_EQ(first.rfind(tag, 0), 0u) << e.path();
+    const std::string key = first.substr(tag.size());
+    const fs::path out = fresh_dir("bad");
+    const Result r = run("run " + e.path().string() + " --out " + out.string());
+    EXPECT_EQ(r.code, 2) << e.path();
+    if (key != "(none)") {   // syntax errors and empty files have no key, only a line
+      EXPECT_NE(r.err.find(key), std::string::npos) << e.path() << " should name " << key << ": " << r.err;
+    }
+    EXPECT_NE(r.err.find(e.path().string()), std::string::npos) << e.path() << ": " << r.err;
+    EXPECT_FALSE(fs::exists(out)) << e.path() << ": output written for a refused scene";
+    ++n;
+  }
+  EXPECT_GE(n, 30);
+}
+
+TEST(Cli, SolverFailureEndsWithADiagnosticAndAFailedRun) {
+  // case 1 with a free length: the deployable segment is thrown to its end stop within 25 s
+  std::string text = read_text(scene("case1.yaml"));
+  const std::string locked = "length: {initial: 10, mode: locked}";
+  ASSERT_NE(text.find(locked), std::string::npos);
+  text.replace(text.find(locked), locked.size(), "length: {initial: 10, mode: free}");
+  const fs::path dir = fresh_dir("fail");
+  fs::create_directories(dir);
+  const fs::path sc = dir / "case1_free.yaml";
+  std::ofstream(sc) << text;
+  const fs::path out = dir / "out";
+  const Result r = run("run " + sc.string() + " --out " + out.string() + " --t-end 100");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("failed at t = "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("length_1"), std::string::npos) << r.err;
+  const auto c = read_csv(out / "timeseries.csv");
+  ASSERT_GT(c.at("t").size(), 5u);
+  EXPECT_LT(c.at("t").back(), 100);
+  const std::string json = read_text(out / "run.json");
+  EXPECT_NE(json.find("\"status\": \"failed\""), std::string::npos);
+}
+
+TEST(Cli, UsageErrorsExitWithTwo) {
+  EXPECT_EQ(run("").code, 2);
+  EXPECT_EQ(run("frobnicate " + scene("case1.yaml")).code, 2);
+  EXPECT_EQ(run("run " + scene("case1.yaml")).code, 2);   // no --out
+  EXPECT_EQ(run("run " + scene("case1.yaml") + " --out /tmp/x --rtol -1").code, 2);
+  EXPECT_EQ(run("check /nonexistent/scene.yaml").code, 2);
+}
+
+}  // namespace
