@@ -67,6 +67,8 @@ if(FLEXSIM_BUILD_TESTS)
   target_compile_definitions(cli_test PRIVATE FLEXSIM_BINARY="$<TARGET_FILE:flexsim>"
                                              FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   add_dependencies(cli_test flexsim)
+  add_test(NAME plot_pytest COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider tests/test_plot.py
+           WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   find_program(FLEXSIM_PYTHON /usr/bin/python3)
   add_test(NAME codegen_fresh
            COMMAND ${FLEXSIM_PYTHON} ${CMAKE_SOURCE_DIR}/tests/codegen_fresh.py ${CMAKE_SOURCE_DIR})

@@ -103,7 +103,9 @@ std::vector<double> Observer::row(Plant& plant, double t, const double* y, const
     v.push_back(c * dx + s * dy);
     v.push_back(-s * dx + c * dy);
   }
-  const double var = (e.E_rel - E0_rel_) / std::fabs(E0_) * 100, res = e.E_rel - E0_rel_ - W;
+  // (E - E0)/|E0|; a system that starts at rest in no field has E0 = 0: then relative to |E|
+  const double scale = std::max(std::fabs(E0_), std::fabs(e.E()));
+  const double var = scale > 0 ? (e.E_rel - E0_rel_) / scale * 100 : 0.0, res = e.E_rel - E0_rel_ - W;
   max_var_ = std::max(max_var_, std::fabs(var));
   max_res_ = std::max(max_res_, std::fabs(res));
   v.push_back(e.E());

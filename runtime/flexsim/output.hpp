@@ -14,8 +14,9 @@ namespace flexsim {
 ///   t, orbits, r, theta, pitch_deg, platform_defl_plus, platform_defl_minus, platform_defl_base,
 ///   alpha_deg_k, beta_deg_k, length_k, tip_defl_k (k = 1..units), x_e, y_e,
 ///   energy, energy_var_pct, energy_residual, then s (base position) and any extra columns.
-/// energy_var_pct = (E - E0)/|E0| * 100 and energy_residual = E - E0 - W (W: work of actuators,
-/// constraint forces and dampers), both from the energy relative to the reference orbit.
+/// energy_var_pct = (E - E0)/|E0| * 100 (with max(|E0|, |E|) for a system that starts with
+/// E0 = 0) and energy_residual = E - E0 - W (W: work of actuators, constraint forces and
+/// dampers), both from the energy relative to the reference orbit.
 class Observer {
  public:
   explicit Observer(const Model& m);
