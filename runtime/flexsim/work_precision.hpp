@@ -1,0 +1,52 @@
+// Work-precision study: error of the physical outputs against CPU time for every integrator and
+// a sweep of tolerances, against a reference solution.
+//
+// Monitored outputs: pitch_deg, every beta_deg_k and every tip_defl_k that the scene has (on
+// ground, alpha_deg_k of free units instead of the pitch).  Error of one run, per component c,
+// relative to that component's amplitude over the reference run, at the output times t_j:
+//   e_c(t_j) = |y_c(t_j) - y_ref,c(t_j)| / max_j |y_ref,c(t_j)|;
+// trajectory error = max over c and j; end error = max over c at t_end.
+// The reference is ARKODE Verner 6(5) at rtol 1e-13; ARKODE Cash-Karp 5(4) at the same tolerance
+// is run too, and the study reports how far the two references are apart (it must be well below
+// every error it reports).
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "flexsim/scene.hpp"
+#include "flexsim/simulation.hpp"
+
+namespace flexsim {
+
+struct WorkPrecisionOptions {
+  std::vector<Method> methods = {Method::BdfDense, Method::BdfSpgmr, Method::Adams, Method::DormandPrince,
+                                 Method::Fehlberg8};
+  std::vector<double> rtols = {1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12};
+  double t_end = 0;        ///< 0: the scene's
+  double output_dt = 0;    ///< 0: the scene's
+  double ref_rtol = 1e-13;
+};
+
+struct WorkPrecisionPoint {
+  std::string method;
+  double rtol = 0;
+  std::string status;      ///< completed | failed
+  double cpu_s = 0;
+  IntegratorStats stats;
+  double err_traj = 0, err_end = 0, energy_residual = 0;
+};
+
+struct WorkPrecisionResult {
+  std::vector<std::string> monitored;
+  double reference_gap_traj = 0, reference_gap_end = 0;   ///< Verner 6 against Cash-Karp 5
+  double reference_cpu_s = 0;
+  std::vector<WorkPrecisionPoint> points;
+};
+
+/// Runs the study; `progress` (may be empty) is told each finished point.
+WorkPrecisionResult work_precision(const Scene& scene, const WorkPrecisionOptions& opt,
+                                   const std::function<void(const WorkPrecisionPoint&)>& progress);
+
+}  // namespace flexsim
