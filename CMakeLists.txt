@@ -25,7 +25,6 @@ endif()
 include(generated/sources.cmake)
 add_library(flexsim_generated STATIC ${FLEXSIM_GENERATED_SOURCES})
 target_include_directories(flexsim_generated PUBLIC generated/include)
-# Straight-line arithmetic: -O1 keeps the build short at no measurable cost in these kernels.
 target_compile_options(flexsim_generated PRIVATE -O2 -Wall -Wno-unused-variable)
 
 # ---- runtime ----------------------------------------------------------------------------------
@@ -46,7 +45,9 @@ target_include_directories(flexsim_runtime PUBLIC runtime)
 target_link_libraries(flexsim_runtime PUBLIC flexsim_generated Eigen3::Eigen SUNDIALS::cvode SUNDIALS::arkode
                       SUNDIALS::nvecserial SUNDIALS::sunlinsoldense SUNDIALS::sunlinsolspgmr SUNDIALS::sunmatrixdense
                       yaml-cpp)
-target_compile_options(flexsim_runtime PRIVATE -Wall -Wextra)
+# -O2, not Release's -O3: -O3 vectorizes the tiny runtime-sized loops of the O(N) passes and
+# makes them 30 % slower (measured on the rigid chain of bench/peers_bench.cpp).
+target_compile_options(flexsim_runtime PRIVATE -Wall -Wextra $<$<CONFIG:Release>:-O2>)
 
 add_executable(flexsim runtime/main.cpp)
 target_link_libraries(flexsim PRIVATE flexsim_runtime)

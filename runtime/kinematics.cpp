@@ -87,14 +87,17 @@ void kinematics(const Model& m, Workspace& ws, const double* q, const double* qd
       // velocity relative to the parent's frame origin first: D'_i - D'_{i-1} stays free of the
       // 7.7 km/s orbital velocity and of its round-off (it enters the energy at that velocity)
       Eigen::Vector3d inc = w.B * Eigen::Map<const Eigen::Vector3d>(qdi);
-      small::gemv(3, pb.n, 1.0, w.RC.data(), pw.qtd.data(), inc.data());
-      w.RC(0, 0) += 1;   // dD_i/dD_{i-1} = I (g does not depend on D_{i-1})
-      w.RC(1, 1) += 1;
+      w.c.head<3>() = Eigen::Map<const Eigen::Vector3d>(a.gamma);
+      small::with_size(pb.n, [&](auto NP) {
+        constexpr int S = decltype(NP)::value;
+        small::gemv<3, S>(3, pb.n, 1.0, w.RC.data(), pw.qtd.data(), inc.data());
+        w.RC(0, 0) += 1;   // dD_i/dD_{i-1} = I (g does not depend on D_{i-1})
+        w.RC(1, 1) += 1;
+        small::gemv<3, S>(3, pb.n, 1.0, w.RC.data(), pw.c.data(), w.c.data());   // c_i = gamma_i + RC c_{i-1}
+      });
       w.qtd.head<3>() = inc;
       w.qtd.head<2>() += pw.qtd.head<2>();
       w.Dd_rel = pw.Dd_rel + inc.head<2>();
-      w.c.head<3>() = Eigen::Map<const Eigen::Vector3d>(a.gamma);
-      small::gemv(3, pb.n, 1.0, w.RC.data(), pw.c.data(), w.c.data());
     }
     for (int j = 3; j < b.n; ++j) {
       w.qt[j] = qi[j];
@@ -127,8 +130,14 @@ void body_terms(const Model& m, Workspace& ws) {
         w.dVg.setZero();
     }
     const int n = b.n;
-    for (int j = 0; j < n; ++j) w.w[j] = w.h[j] + w.dVe[j] + w.dVg[j];
-    small::gemv(n, n, 1.0, w.M.data(), w.c.data(), w.w.data());   // w~ = M~ c + h + dV
+    bool pd = true;
+    small::with_size(n, [&](auto N) {
+      constexpr int S = decltype(N)::value;
+      for (int j = 0; j < small::size<S>(n); ++j) w.w[j] = w.h[j] + w.dVe[j] + w.dVg[j];
+      small::gemv<S, S>(n, n, 1.0, w.M.data(), w.c.data(), w.w.data());   // w~ = M~ c + h + dV
+      w.L = w.M;
+      pd = small::cholesky<S>(w.L.data(), n, w.L_inv_diag.data());
+    });
     // dampers: joint (on beta = psi - eta) and modal
     if (b.joint_damping != 0) {
       const double f = b.joint_damping * (w.qtd[3] - w.qtd[2]);
@@ -137,8 +146,7 @@ void body_terms(const Model& m, Workspace& ws) {
     }
     const int d0 = b.psi_local + 1;
     for (std::size_t j = 0; j < b.modal_damping.size(); ++j) w.w[d0 + j] += b.modal_damping[j] * w.qtd[d0 + j];
-    w.L = w.M;
-    if (!small::cholesky(w.L.data(), n, w.L_inv_diag.data())) {
+    if (!pd) {
       throw std::runtime_error("mass block of body " + std::to_string(i) + " (" + k.name +
                                ") is not positive definite");
     }

@@ -1,26 +1,41 @@
 // Dense kernels for the tiny blocks of the O(N) passes (n <= kMaxBodyDofs, k <= 4), written as
 // plain loops over column-major storage: Eigen's general paths (blocking, packing, dispatch on
-// runtime sizes) cost more than the arithmetic at these sizes.
+// runtime sizes) cost more than the arithmetic at these sizes.  A template size N > 0 fixes the
+// size at compile time, so that the loops unroll; N = 0 takes the runtime size n.
 #pragma once
 
 #include <cmath>
+#include <type_traits>
+
+#define FLEXSIM_UNROLL _Pragma("GCC unroll 10")
 
 namespace flexsim::small {
+
+template <int N>
+constexpr int size(int n) {
+  return N > 0 ? N : n;
+}
 
 /// In place: the lower Cholesky factor L of the symmetric positive definite n x n matrix A
 /// (column-major, leading dimension n), with the reciprocals of its diagonal in inv_diag.
 /// Returns false if A is not positive definite.
-inline bool cholesky(double* A, int n, double* inv_diag) {
+template <int N = 0>
+inline bool cholesky(double* A, int n_, double* inv_diag) {
+  const int n = size<N>(n_);
+  FLEXSIM_UNROLL
   for (int j = 0; j < n; ++j) {
     double d = A[j + n * j];
+    FLEXSIM_UNROLL
     for (int k = 0; k < j; ++k) d -= A[j + n * k] * A[j + n * k];
     if (!(d > 0)) return false;
     d = std::sqrt(d);
     A[j + n * j] = d;
     const double inv = 1 / d;
     inv_diag[j] = inv;
+    FLEXSIM_UNROLL
     for (int i = j + 1; i < n; ++i) {
       double s = A[i + n * j];
+      FLEXSIM_UNROLL
       for (int k = 0; k < j; ++k) s -= A[i + n * k] * A[j + n * k];
       A[i + n * j] = s * inv;
     }
@@ -29,39 +44,72 @@ inline bool cholesky(double* A, int n, double* inv_diag) {
 }
 
 /// x <- (L L^T)^{-1} x.
-inline void cholesky_solve(const double* L, const double* inv_diag, int n, double* x) {
+template <int N = 0>
+inline void cholesky_solve(const double* L, const double* inv_diag, int n_, double* x) {
+  const int n = size<N>(n_);
+  FLEXSIM_UNROLL
   for (int i = 0; i < n; ++i) {
     double s = x[i];
+    FLEXSIM_UNROLL
     for (int k = 0; k < i; ++k) s -= L[i + n * k] * x[k];
     x[i] = s * inv_diag[i];
   }
+  FLEXSIM_UNROLL
   for (int i = n - 1; i >= 0; --i) {
     double s = x[i];
+    FLEXSIM_UNROLL
     for (int k = i + 1; k < n; ++k) s -= L[k + n * i] * x[k];
     x[i] = s * inv_diag[i];
   }
 }
 
 /// y <- y + alpha A x for an m x n column-major A.
-inline void gemv(int m, int n, double alpha, const double* A, const double* x, double* y) {
+template <int M = 0, int N = 0>
+inline void gemv(int m_, int n_, double alpha, const double* A, const double* x, double* y) {
+  const int m = size<M>(m_), n = size<N>(n_);
+  FLEXSIM_UNROLL
   for (int j = 0; j < n; ++j) {
     const double xj = alpha * x[j];
+    FLEXSIM_UNROLL
     for (int i = 0; i < m; ++i) y[i] += A[i + m * j] * xj;
   }
 }
 
 /// y <- y + alpha A^T x for an m x n column-major A.
-inline void gemv_t(int m, int n, double alpha, const double* A, const double* x, double* y) {
+template <int M = 0, int N = 0>
+inline void gemv_t(int m_, int n_, double alpha, const double* A, const double* x, double* y) {
+  const int m = size<M>(m_), n = size<N>(n_);
+  FLEXSIM_UNROLL
   for (int j = 0; j < n; ++j) {
     double s = 0;
+    FLEXSIM_UNROLL
     for (int i = 0; i < m; ++i) s += A[i + m * j] * x[i];
     y[j] += alpha * s;
   }
 }
 
 /// C (m x p) <- C + alpha A B for A (m x n), B (n x p), all column-major.
-inline void gemm(int m, int n, int p, double alpha, const double* A, const double* B, double* C) {
-  for (int c = 0; c < p; ++c) gemv(m, n, alpha, A, B + n * c, C + m * c);
+template <int M = 0, int N = 0>
+inline void gemm(int m_, int n_, int p, double alpha, const double* A, const double* B, double* C) {
+  const int m = size<M>(m_), n = size<N>(n_);
+  for (int c = 0; c < p; ++c) gemv<M, N>(m, n, alpha, A, B + n * c, C + m * c);
+}
+
+/// Calls f(std::integral_constant<int, n>) for the block sizes that occur (3 ... 10), or with 0
+/// (runtime size) for any other.
+template <class F>
+inline void with_size(int n, F&& f) {
+  switch (n) {
+    case 3: f(std::integral_constant<int, 3>{}); break;
+    case 4: f(std::integral_constant<int, 4>{}); break;
+    case 5: f(std::integral_constant<int, 5>{}); break;
+    case 6: f(std::integral_constant<int, 6>{}); break;
+    case 7: f(std::integral_constant<int, 7>{}); break;
+    case 8: f(std::integral_constant<int, 8>{}); break;
+    case 9: f(std::integral_constant<int, 9>{}); break;
+    case 10: f(std::integral_constant<int, 10>{}); break;
+    default: f(std::integral_constant<int, 0>{}); break;
+  }
 }
 
 }  // namespace flexsim::small
