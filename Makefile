@@ -20,7 +20,7 @@ DEBS := build-essential cmake libeigen3-dev libsundials-dev libyaml-cpp-dev libg
         python3 python3-sympy python3-jinja2 python3-numpy python3-matplotlib python3-mpmath python3-pytest \
         clang libclang-rt-14-dev
 
-.PHONY: all deps build test sanitize bench generate demo cases fuzz clean
+.PHONY: all deps build test sanitize bench generate demo cases stress wp fuzz clean
 
 all: build
 
@@ -61,6 +61,16 @@ cases: build
 	$(PYTHON) tools/plot.py out/case1
 	$(PYTHON) tools/plot.py out/case2 --compare out/case2_rigid
 	for s in case3 case4 fig8; do $(PYTHON) tools/plot.py out/$$s || exit 1; done
+
+# stiff and extreme cases under every integrator (docs/stress.md); QUICK=1 shortens the long ones
+stress: build
+	$(PYTHON) tools/stress.py --build $(BUILD) --out out/stress --timeout 300 $(if $(QUICK),--quick)
+
+# work-precision studies of the paper's cases (docs/accuracy.md), about 20 minutes
+wp: build
+	for spec in "case1 100" "case2 30" "case3 200" "case4 200" "fig8 60"; do set -- $$spec; \
+	  $(BUILD)/flexsim wp scenes/$$1.yaml --out out/wp/$$1 --t-end $$2 || exit 1; \
+	  $(PYTHON) tools/plot_wp.py out/wp/$$1 || exit 1; done
 
 clean:
 	rm -rf $(BUILD) build-asan

@@ -274,7 +274,7 @@ int cmd_wp(const Args& a) {
   std::ostringstream j;
   j << "{\n  \"scene_name\": " << json_string(scene.system.name) << ",\n";
   j << "  \"t_end\": " << json_number(opt.t_end > 0 ? opt.t_end : scene.simulation.t_end) << ",\n";
-  j << "  \"reference\": \"verner6 at rtol 1e-13\",\n  \"second_reference\": \"cashkarp5 at rtol 1e-13\",\n";
+  j << "  \"reference\": \"cashkarp5 at rtol 1e-13\",\n  \"second_reference\": \"ark548 at rtol 1e-13\",\n";
   j << "  \"reference_gap_traj\": " << json_number(r.reference_gap_traj) << ",\n";
   j << "  \"reference_gap_end\": " << json_number(r.reference_gap_end) << ",\n";
   j << "  \"reference_cpu_s\": " << json_number(r.reference_cpu_s) << ",\n";
@@ -282,7 +282,7 @@ int cmd_wp(const Args& a) {
   for (std::size_t i = 0; i < r.monitored.size(); ++i) j << (i ? ", " : "") << json_string(r.monitored[i]);
   j << "],\n  \"error_norm\": \"max over monitored outputs c and output times t of |y_c - y_ref,c| / max_t |y_ref,c|\"\n}\n";
   write_file_atomic((std::filesystem::path(a.out) / "wp.json").string(), j.str());
-  std::fprintf(stderr, "references verner6 / cashkarp5 differ by %.3g (trajectory), %.3g (end) -> %s\n",
+  std::fprintf(stderr, "references cashkarp5 / ark548 differ by %.3g (trajectory), %.3g (end) -> %s\n",
                r.reference_gap_traj, r.reference_gap_end, a.out.c_str());
   return 0;
 }

@@ -179,7 +179,7 @@ const std::pair<const char*, Method> kMethods[] = {{"bdf", Method::BdfDense},
                                                    {"adams", Method::Adams},
                                                    {"dopri5", Method::DormandPrince},
                                                    {"rk8", Method::Fehlberg8},
-                                                   {"verner6", Method::Verner6},
+                                                   {"ark548", Method::Ark548},
                                                    {"cashkarp5", Method::CashKarp5}};
 }  // namespace
 
@@ -246,7 +246,7 @@ class Sundials {
       NV_Ith_S(y_, i) = y0[i];
       NV_Ith_S(atol_, i) = opt.rtol * opt.atol_factor * scale[i];
     }
-    erk_ = opt.method == Method::DormandPrince || opt.method == Method::Fehlberg8 || opt.method == Method::Verner6 ||
+    erk_ = opt.method == Method::DormandPrince || opt.method == Method::Fehlberg8 || opt.method == Method::Ark548 ||
            opt.method == Method::CashKarp5;
     if (erk_) {
       mem_ = ERKStepCreate(rhs_cb, 0.0, y_, ctx_);
@@ -256,7 +256,7 @@ class Sundials {
       check(ERKStepSVtolerances(mem_, opt.rtol, atol_) == 0, "ERKStepSVtolerances");
       ARKODE_ERKTableID table = ARKODE_DORMAND_PRINCE_7_4_5;
       if (opt.method == Method::Fehlberg8) table = ARKODE_FEHLBERG_13_7_8;
-      if (opt.method == Method::Verner6) table = ARKODE_VERNER_8_5_6;
+      if (opt.method == Method::Ark548) table = ARKODE_ARK548L2SAb_ERK_8_4_5;
       if (opt.method == Method::CashKarp5) table = ARKODE_CASH_KARP_6_4_5;
       check(ERKStepSetTableNum(mem_, table) == 0, "ERKStepSetTableNum");
       ERKStepSetMaxNumSteps(mem_, opt.max_steps);
@@ -298,10 +298,19 @@ class Sundials {
 
   const double* y() const { return N_VGetArrayPointer(y_); }
 
-  /// Advances to tout; returns false on failure.
+  /// Advances to tout; returns false on failure.  The explicit methods step exactly onto
+  /// tout: ARKODE's Hermite interpolant is of lower order than Fehlberg 8, and at
+  /// tight tolerances its error (~1e-8 here) would hide theirs.  CVODE interpolates with its
+  /// own order.
   bool advance(double tout, double* t) {
     cb_.error.clear();
-    const int flag = erk_ ? ERKStepEvolve(mem_, tout, y_, t, ARK_NORMAL) : CVode(mem_, tout, y_, t, CV_NORMAL);
+    int flag;
+    if (erk_) {
+      ERKStepSetStopTime(mem_, tout);
+      flag = ERKStepEvolve(mem_, tout, y_, t, ARK_NORMAL);
+    } else {
+      flag = CVode(mem_, tout, y_, t, CV_NORMAL);
+    }
     return flag >= 0;
   }
 

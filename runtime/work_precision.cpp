@@ -91,8 +91,8 @@ WorkPrecisionResult work_precision(const Scene& scene, const WorkPrecisionOption
   const double t_end = opt.t_end > 0 ? opt.t_end : scene.simulation.t_end;
   const double dt = opt.output_dt > 0 ? opt.output_dt : scene.simulation.output_dt;
   WorkPrecisionResult out;
-  const Trajectory ref = solve(scene, Method::Verner6, opt.ref_rtol, t_end, dt, &out.monitored);
-  const Trajectory ref2 = solve(scene, Method::CashKarp5, opt.ref_rtol, t_end, dt, nullptr);
+  const Trajectory ref = solve(scene, Method::CashKarp5, opt.ref_rtol, t_end, dt, &out.monitored);
+  const Trajectory ref2 = solve(scene, Method::Ark548, opt.ref_rtol, t_end, dt, nullptr);
   if (!ref.ok || !ref2.ok) throw std::runtime_error("work-precision: a reference solution failed");
   out.reference_cpu_s = ref.cpu_s;
   compare(ref2, ref, &out.reference_gap_traj, &out.reference_gap_end);

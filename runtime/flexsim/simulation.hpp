@@ -69,8 +69,8 @@ class Plant {
 /// matrix-free SPGMR linear solver, CVODE Adams, ARKODE explicit Dormand-Prince 5(4) and
 /// Fehlberg 8(7).  Scene and command-line names: bdf, bdf-spgmr, adams, dopri5, rk8.
 /// Two more explicit ARKODE tables serve as references for the work-precision study:
-/// Verner 6(5) (verner6) and Cash-Karp 5(4) (cashkarp5).
-enum class Method { BdfDense, BdfSpgmr, Adams, DormandPrince, Fehlberg8, Verner6, CashKarp5 };
+/// Kennedy-Carpenter ARK5(4)8L[2]SAb (ark548) and Cash-Karp 5(4) (cashkarp5).
+enum class Method { BdfDense, BdfSpgmr, Adams, DormandPrince, Fehlberg8, Ark548, CashKarp5 };
 
 /// The method of a scene/command-line name; false if unknown.
 bool method_from_name(const std::string& name, Method* out);

@@ -6,7 +6,7 @@
 // relative to that component's amplitude over the reference run, at the output times t_j:
 //   e_c(t_j) = |y_c(t_j) - y_ref,c(t_j)| / max_j |y_ref,c(t_j)|;
 // trajectory error = max over c and j; end error = max over c at t_end.
-// The reference is ARKODE Verner 6(5) at rtol 1e-13; ARKODE Cash-Karp 5(4) at the same tolerance
+// The reference is ARKODE Cash-Karp 5(4) at rtol 1e-13; ARKODE ARK5(4)8L[2]SAb (explicit part) at the same tolerance
 // is run too, and the study reports how far the two references are apart (it must be well below
 // every error it reports).
 #pragma once
@@ -40,7 +40,7 @@ struct WorkPrecisionPoint {
 
 struct WorkPrecisionResult {
   std::vector<std::string> monitored;
-  double reference_gap_traj = 0, reference_gap_end = 0;   ///< Verner 6 against Cash-Karp 5
+  double reference_gap_traj = 0, reference_gap_end = 0;   ///< the two references apart
   double reference_cpu_s = 0;
   std::vector<WorkPrecisionPoint> points;
 };
