@@ -92,12 +92,20 @@ Coordinate coord(std::string name, CoordKind kind) {
   return c;
 }
 
-Profile make_profile(const CoordSpec& c, double q0, double v0) {
-  Profile p;
-  p.q0 = q0;
-  p.v0 = v0;
-  p.ramps = c.ramps;
-  return p;
+/// A coordinate that follows a scene CoordSpec: its mode, initial value q0 and rate, force, and
+/// (when specified) the profile q0 + v0 t + ramps.
+Coordinate from_spec(std::string name, CoordKind kind, int unit, const CoordSpec& spec, double q0, double rate,
+                     double v0) {
+  Coordinate c = coord(std::move(name), kind);
+  c.unit = unit;
+  c.mode = spec.mode;
+  c.initial = q0;
+  c.rate = rate;
+  c.force = spec.force;
+  c.profile.q0 = q0;
+  c.profile.v0 = v0;
+  c.profile.ramps = spec.ramps;
+  return c;
 }
 
 }  // namespace
@@ -164,6 +172,18 @@ Model Model::build(const SystemDesc& desc) {
     c.local = static_cast<int>(m.coords.size()) - m.bodies.back().offset;
     m.coords.push_back(std::move(c));
   };
+  // modal coordinates prefix_1 ... prefix_count with their initial values and rates
+  auto add_modal = [&add](const std::string& prefix, CoordKind kind, int count, int unit,
+                          const std::vector<double>& initial, const std::vector<double>& rate) {
+    for (int j = 0; j < count; ++j) {
+      Coordinate c = coord(prefix + std::to_string(j + 1), kind);
+      c.unit = unit;
+      c.mode_index = j;
+      c.initial = initial.empty() ? 0 : initial[j];
+      c.rate = rate.empty() ? 0 : rate[j];
+      add(c);
+    }
+  };
 
   // ---- platform -------------------------------------------------------------------------
   if (env.type == EnvType::Orbit) {
@@ -193,27 +213,10 @@ Model Model::build(const SystemDesc& desc) {
     th.initial = env.theta0;
     th.rate = m.n0;
     add(th);
-    Coordinate psi = coord("pitch", CoordKind::PlatformPsi);
-    psi.mode = p.pitch.mode;
-    psi.initial = env.theta0 + p.pitch.initial;
-    psi.rate = m.n0 + p.pitch.rate;
-    psi.force = p.pitch.force;
-    psi.profile = make_profile(p.pitch, psi.initial, m.n0);
-    add(psi);
-    for (int j = 0; j < p.modes; ++j) {
-      Coordinate c = coord("platform_delta_" + std::to_string(j + 1), CoordKind::Delta);
-      c.mode_index = j;
-      c.initial = p.deflection.empty() ? 0 : p.deflection[j];
-      c.rate = p.deflection_rate.empty() ? 0 : p.deflection_rate[j];
-      add(c);
-    }
-    for (int j = 0; j < p.longitudinal_modes; ++j) {
-      Coordinate c = coord("platform_eps_" + std::to_string(j + 1), CoordKind::Eps);
-      c.mode_index = j;
-      c.initial = p.longitudinal.empty() ? 0 : p.longitudinal[j];
-      c.rate = p.longitudinal_rate.empty() ? 0 : p.longitudinal_rate[j];
-      add(c);
-    }
+    // psi_1 = theta + pitch; a specified pitch rides the initial circular orbit (MODEL.md §9)
+    add(from_spec("pitch", CoordKind::PlatformPsi, -1, p.pitch, env.theta0 + p.pitch.initial, m.n0 + p.pitch.rate, m.n0));
+    add_modal("platform_delta_", CoordKind::Delta, p.modes, -1, p.deflection, p.deflection_rate);
+    add_modal("platform_eps_", CoordKind::Eps, p.longitudinal_modes, -1, p.longitudinal, p.longitudinal_rate);
   }
 
   // ---- units ----------------------------------------------------------------------------
@@ -274,64 +277,26 @@ Model Model::build(const SystemDesc& desc) {
     b.modal_damping.resize(u.modes, 0.0);
     m.bodies.push_back(b);
 
+    // the root offset d: on the platform d_x is the base position s; elsewhere d is locked at 0
     const bool on_platform = (k == 0 && env.type == EnvType::Orbit);
-    Coordinate dx = coord(on_platform ? "s" : "d_x_" + num, CoordKind::Dx);
-    dx.unit = static_cast<int>(k);
+    const int unit = static_cast<int>(k);
+    CoordSpec offset;   // locked at 0
     if (on_platform) {
       const PlatformDesc& p = *desc.platform;
       check_coord(desc.base.s, "base.s", -p.beam.L / 2, p.beam.L / 2);
-      dx.mode = desc.base.s.mode;
-      dx.initial = desc.base.s.initial;
-      dx.rate = desc.base.s.rate;
-      dx.force = desc.base.s.force;
-      dx.profile = make_profile(desc.base.s, dx.initial, 0);
-    } else {
-      dx.mode = CoordMode::Locked;
+      offset = desc.base.s;
     }
-    add(dx);
-    Coordinate dy = coord("d_y_" + num, CoordKind::Dy);
-    dy.unit = static_cast<int>(k);
-    dy.mode = CoordMode::Locked;
-    add(dy);
-    Coordinate al = coord("alpha_" + num, CoordKind::Alpha);
-    al.unit = static_cast<int>(k);
-    al.mode = u.alpha.mode;
-    al.initial = u.alpha.initial;
-    al.rate = u.alpha.rate;
-    al.force = u.alpha.force;
-    al.profile = make_profile(u.alpha, al.initial, 0);
-    add(al);
+    add(from_spec(on_platform ? "s" : "d_x_" + num, CoordKind::Dx, unit, offset, offset.initial, offset.rate, 0));
+    add(from_spec("d_y_" + num, CoordKind::Dy, unit, CoordSpec{}, 0, 0, 0));
+    add(from_spec("alpha_" + num, CoordKind::Alpha, unit, u.alpha, u.alpha.initial, u.alpha.rate, 0));
     if (!u.joint.rigid) {
       Coordinate ps = coord("psi_" + num, CoordKind::UnitPsi);   // set from beta(0) by initial_state()
-      ps.unit = static_cast<int>(k);
+      ps.unit = unit;
       add(ps);
     }
-    for (int j = 0; j < u.modes; ++j) {
-      Coordinate c = coord("delta_" + num + "_" + std::to_string(j + 1), CoordKind::Delta);
-      c.unit = static_cast<int>(k);
-      c.mode_index = j;
-      c.initial = u.deflection.empty() ? 0 : u.deflection[j];
-      c.rate = u.deflection_rate.empty() ? 0 : u.deflection_rate[j];
-      add(c);
-    }
-    for (int j = 0; j < u.longitudinal_modes; ++j) {
-      Coordinate c = coord("eps_" + num + "_" + std::to_string(j + 1), CoordKind::Eps);
-      c.unit = static_cast<int>(k);
-      c.mode_index = j;
-      c.initial = u.longitudinal.empty() ? 0 : u.longitudinal[j];
-      c.rate = u.longitudinal_rate.empty() ? 0 : u.longitudinal_rate[j];
-      add(c);
-    }
-    if (tele) {
-      Coordinate c = coord("length_" + num, CoordKind::Length);
-      c.unit = static_cast<int>(k);
-      c.mode = u.length.mode;
-      c.initial = u.length.initial;
-      c.rate = u.length.rate;
-      c.force = u.length.force;
-      c.profile = make_profile(u.length, c.initial, 0);
-      add(c);
-    }
+    add_modal("delta_" + num + "_", CoordKind::Delta, u.modes, unit, u.deflection, u.deflection_rate);
+    add_modal("eps_" + num + "_", CoordKind::Eps, u.longitudinal_modes, unit, u.longitudinal, u.longitudinal_rate);
+    if (tele) add(from_spec("length_" + num, CoordKind::Length, unit, u.length, u.length.initial, u.length.rate, 0));
   }
   if (m.bodies.empty()) fail("units", "the system has no bodies");
 
