@@ -19,7 +19,7 @@ the shape functions are evaluated at the tip x_a = l_p (constants).
 """
 import sympy as sp
 
-from bodies import Derivation, F
+from bodies import Derivation
 from integrals import Basis
 
 

@@ -27,16 +27,13 @@ to the D rows (the time derivative of T(psi) P_b), because P_b is exactly the
 rate of the first mass moment, so D' cancels from every other row.  This keeps
 h free of the orbital velocity (7.7 km/s) and of its round-off.
 """
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import mpmath as mp
 import sympy as sp
 
 from integrals import Basis, Integrand, antiderivative, evaluate
 from shapes import ZERO, chop, longitudinal_mode, transverse_mode
-
-F = sp.Float
-
 
 def _number(x):
     """A high-precision constant as a SymPy number: exact 0 and 1 stay exact."""
@@ -137,15 +134,6 @@ class ShapeIntegrals:
             for sym in expr.free_symbols & self._dsym.keys():
                 out += sp.diff(expr, sym) * self._dsym[sym]
         return out
-
-
-@dataclass
-class BodyModel:
-    """Symbols and derived expressions of one body type."""
-    btype: object
-    q: list = field(default_factory=list)       # q~ symbols
-    qd: list = field(default_factory=list)      # q~' symbols
-    params: dict = field(default_factory=dict)  # C++ name -> symbol
 
 
 def _sym(name):

@@ -100,7 +100,6 @@ double Plant::power() const {
 }
 
 void Plant::rhs(double t, const double* y, double* ydot) {
-  ++n_rhs_;
   full_state(t, y, q_.data(), qd_.data());
   for (std::size_t r = 0; r < m_.specified.size(); ++r) {
     m_.coords[m_.specified[r]].profile.eval(t, nullptr, nullptr, &qdd_spec_[r]);

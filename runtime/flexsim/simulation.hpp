@@ -45,7 +45,6 @@ class Plant {
   const std::vector<double>& qdd() const { return qdd_; }
   const std::vector<double>& lambda() const { return lambda_; }
   Workspace& workspace() { return ws_; }
-  long rhs_evaluations() const { return n_rhs_; }
   /// Nominal magnitude of each state component, for absolute tolerances (atol = rtol * scale).
   std::vector<double> state_scale() const;
   /// Name of state component i, for diagnostics ("y_q:alpha_1", "y_v:delta_1_1", "W").
@@ -60,7 +59,6 @@ class Plant {
   Workspace ws_;
   std::vector<double> ref0_, ref_rate_;   // per integrated coordinate
   std::vector<double> q_, qd_, qdd_, Q_, qdd_spec_, lambda_;
-  long n_rhs_ = 0;
   void generalized_forces(double t);
   double power() const;
 };
