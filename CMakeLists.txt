@@ -70,6 +70,12 @@ if(FLEXSIM_BUILD_TESTS)
   add_dependencies(cli_test flexsim)
   add_test(NAME plot_pytest COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider tests/test_plot.py
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  # the short stress scenes under an implicit and an explicit method (make stress runs them all)
+  add_test(NAME stress_quick
+           COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/stress.py --build ${CMAKE_BINARY_DIR}
+                   --out ${CMAKE_BINARY_DIR}/stress_quick --quick --methods bdf,dopri5 --timeout 120
+                   --only joint_1e8,four_modes,length_min,length_max,heavy_payload,folded_arm,slew_30s,fast_slew_3s)
+  set_tests_properties(stress_quick PROPERTIES DEPENDS cli_test)
   find_program(FLEXSIM_PYTHON /usr/bin/python3)
   add_test(NAME codegen_fresh
            COMMAND ${FLEXSIM_PYTHON} ${CMAKE_SOURCE_DIR}/tests/codegen_fresh.py ${CMAKE_SOURCE_DIR})

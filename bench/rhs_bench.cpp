@@ -1,5 +1,5 @@
 // Cost of one forward-dynamics evaluation (state -> accelerations): the O(N) algorithm against
-// the dense O(n^3) solve, orbit + platform + n units with 1 mode each, n = 1 ... 1000.
+// the dense O(n^3) solve, orbit + platform + n units with 1 and with 3 modes, n = 1 ... 1000.
 //
 //   build/flexsim_bench_rhs [--dense_max=300] [benchmark flags]
 //
@@ -29,8 +29,8 @@ struct Setup {
   Model model;
   Plant plant;
   std::vector<double> y, ydot, q, qd, Q, qdd, qdd_spec, lambda;
-  explicit Setup(int n)
-      : model(Model::build(bench::paper_chain(n))), plant(model), y(plant.initial_state()), ydot(y.size()),
+  Setup(int n, int modes)
+      : model(Model::build(bench::paper_chain(n, modes))), plant(model), y(plant.initial_state()), ydot(y.size()),
         q(model.n), qd(model.n), Q(model.n, 0.0), qdd(model.n), qdd_spec(model.specified.size(), 0.0),
         lambda(model.specified.size()) {
     plant.full_state(0, y.data(), q.data(), qd.data());
@@ -41,7 +41,7 @@ struct Setup {
 };
 
 void BM_OrderN(benchmark::State& state) {
-  Setup s(static_cast<int>(state.range(0)));
+  Setup s(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
   Workspace ws(s.model);
   for (auto _ : state) {
     forward_dynamics(s.model, ws, s.q.data(), s.qd.data(), s.Q.data(), s.qdd_spec.data(), s.qdd.data(),
@@ -53,7 +53,7 @@ void BM_OrderN(benchmark::State& state) {
 }
 
 void BM_Dense(benchmark::State& state) {
-  Setup s(static_cast<int>(state.range(0)));
+  Setup s(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
   Workspace ws(s.model);
   for (auto _ : state) {
     dense_forward_dynamics(s.model, ws, s.q.data(), s.qd.data(), s.Q.data(), s.qdd_spec.data(), s.qdd.data(),
@@ -66,14 +66,14 @@ void BM_Dense(benchmark::State& state) {
 
 class Collector : public benchmark::ConsoleReporter {
  public:
-  std::map<std::string, std::map<int, double>> ns;   // family -> n -> ns per call
+  std::map<std::string, std::map<int, double>> ns;   // "family/modes" -> n -> ns per call
   void ReportRuns(const std::vector<Run>& runs) override {
     for (const Run& r : runs) {
       if (r.run_type != Run::RT_Iteration || r.error_occurred) continue;
-      const std::string name = r.benchmark_name();
-      const auto slash = name.find('/');
-      const int n = std::atoi(name.c_str() + slash + 1);
-      ns[name.substr(0, slash)][n] = r.GetAdjustedRealTime();   // time unit set to ns
+      const std::string name = r.benchmark_name();   // family/n/modes[/min_time...]
+      const auto s1 = name.find('/'), s2 = name.find('/', s1 + 1);
+      const int n = std::atoi(name.c_str() + s1 + 1), modes = std::atoi(name.c_str() + s2 + 1);
+      ns[name.substr(0, s1) + "/" + std::to_string(modes)][n] = r.GetAdjustedRealTime();   // ns
     }
     ConsoleReporter::ReportRuns(runs);
   }
@@ -90,27 +90,35 @@ int main(int argc, char** argv) {
       args.push_back(argv[i]);
     }
   }
-  for (int n : kSizes) {
-    benchmark::RegisterBenchmark("OrderN", BM_OrderN)->Arg(n)->Unit(benchmark::kNanosecond);
-    if (n <= g_dense_max) {
-      benchmark::RegisterBenchmark("Dense", BM_Dense)->Arg(n)->Unit(benchmark::kNanosecond)->MinTime(n >= 200 ? 0.01 : 0.2);
+  for (int modes : {1, 3}) {
+    for (int n : kSizes) {
+      benchmark::RegisterBenchmark("OrderN", BM_OrderN)->Args({n, modes})->Unit(benchmark::kNanosecond);
+      if (n <= g_dense_max) {
+        benchmark::RegisterBenchmark("Dense", BM_Dense)
+            ->Args({n, modes})
+            ->Unit(benchmark::kNanosecond)
+            ->MinTime(n >= 200 ? 0.01 : 0.2);
+      }
     }
   }
   int nargs = static_cast<int>(args.size());
   benchmark::Initialize(&nargs, args.data());
   Collector rep;
   benchmark::RunSpecifiedBenchmarks(&rep);
-  std::printf("\n%6s %14s %12s %14s %12s\n", "units", "O(N) ns/call", "ns/body", "dense ns/call", "dense/O(N)");
-  for (int n : kSizes) {
-    const auto& on = rep.ns["OrderN"];
-    if (!on.count(n)) continue;
-    const double bodies = n + 1;
-    std::printf("%6d %14.0f %12.1f", n, on.at(n), on.at(n) / bodies);
-    const auto& de = rep.ns["Dense"];
-    if (de.count(n)) {
-      std::printf(" %14.0f %12.1f\n", de.at(n), de.at(n) / on.at(n));
-    } else {
-      std::printf(" %14s %12s\n", "-", "-");
+  for (int modes : {1, 3}) {
+    std::printf("\n%d mode%s per body\n%6s %14s %12s %14s %12s\n", modes, modes > 1 ? "s" : "", "units", "O(N) ns/call",
+                "ns/body", "dense ns/call", "dense/O(N)");
+    const auto& on = rep.ns["OrderN/" + std::to_string(modes)];
+    const auto& de = rep.ns["Dense/" + std::to_string(modes)];
+    for (int n : kSizes) {
+      if (!on.count(n)) continue;
+      const double bodies = n + 1;
+      std::printf("%6d %14.0f %12.1f", n, on.at(n), on.at(n) / bodies);
+      if (de.count(n)) {
+        std::printf(" %14.0f %12.1f\n", de.at(n), de.at(n) / on.at(n));
+      } else {
+        std::printf(" %14s %12s\n", "-", "-");
+      }
     }
   }
   benchmark::Shutdown();

@@ -145,6 +145,27 @@ TEST(Control, WithoutControlThePitchAtTheLocalHorizontalDiverges) {
   std::printf("uncontrolled: pitch departs %.1f deg from -90 within half an orbit\n", max_dev);
 }
 
+TEST(Control, SaturatedActuatorsAreLimitedAndCounted) {
+  const Model m = Model::build(fig8(true));
+  ControlDesc desc = fig8_control(0.004 * 2 * kPi / m.n0);
+  desc.targets[0].u_max = 1e4;   // the pitch needs 1.7e5 N m at first
+  Controller ctl(m, desc);
+  Plant plant(m);
+  plant.extra_forces = [&ctl](double t, const double* q, const double* qd, double* Q) { ctl.apply(t, q, qd, Q); };
+  IntegratorOptions opt;
+  opt.rtol = 1e-9;
+  std::vector<double> q(m.n), qd(m.n);
+  double max_u = 0;
+  integrate(plant, 30, 0.5, opt, [&](double t, const double* y) {
+    plant.full_state(t, y, q.data(), qd.data());
+    max_u = std::max(max_u, std::fabs(ctl.column_values(t, q.data(), qd.data())[0]));
+  });
+  EXPECT_LE(max_u, 1e4);
+  EXPECT_GT(ctl.saturated_count(0), 0);
+  EXPECT_EQ(ctl.first_saturation(0), 0.0);
+  EXPECT_EQ(ctl.saturated_count(1), 0);
+}
+
 TEST(Control, GainsFromSettlingTime) {
   double kp, kv;
   critically_damped_gains(22.2, &kp, &kv);

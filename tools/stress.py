@@ -88,6 +88,7 @@ def main():
     ap.add_argument('--timeout', type=float, default=120)
     ap.add_argument('--quick', action='store_true')
     ap.add_argument('--only', default='', help='comma-separated scene names')
+    ap.add_argument('--methods', default='', help='comma-separated integrators (default: each scene\'s list)')
     args = ap.parse_args()
     os.makedirs(args.out, exist_ok=True)
     results, problems = [], []
@@ -96,7 +97,10 @@ def main():
         if only and name not in only:
             continue
         scene = os.path.join(ROOT, 'scenes', 'stress', name + '.yaml')
-        for method in spec.get('methods', METHODS):
+        methods = spec.get('methods', METHODS)
+        if args.methods:
+            methods = [m for m in methods if m in args.methods.split(',')]
+        for method in methods:
             out_dir = os.path.join(args.out, f'{name}_{method}')
             t_end = spec.get('quick') if args.quick else None
             r = run_one(args.build, scene, method, out_dir, args.timeout, t_end)
