@@ -8,7 +8,7 @@
 
 namespace flexsim {
 
-Workspace::Workspace(const Model& m) : Q(Eigen::VectorXd::Zero(m.n)) {
+Workspace::Workspace(const Model& m) {
   bodies.resize(m.bodies.size());
   for (std::size_t i = 0; i < m.bodies.size(); ++i) {
     const Body& b = m.bodies[i];
@@ -28,7 +28,6 @@ Workspace::Workspace(const Model& m) : Q(Eigen::VectorXd::Zero(m.n)) {
     w.h.setZero(n);
     w.dVe.setZero(n);
     w.dVg.setZero(n);
-    w.f.setZero(n);
     w.x.setZero(n);
     w.G.setZero(k, n);
     w.H.setZero(k, np);

@@ -41,7 +41,7 @@ struct BodyWork {
   BodyVec w;                    ///< w~_i = M~_i c_i + h_i + dV_i/dq~_i - Q~_nc,i (dampers)
   BodyVec h, dVe, dVg;          ///< the pieces of w~ (kept for tests and diagnostics)
   // O(N) solve (forward_dynamics.cpp)
-  BodyVec f, x;
+  BodyVec x;                    ///< M~^{-1} (A^T (Q + P^c Lambda) - w~) = q~'' - c
   SpecRows G;                   ///< rows of A = R^{-1}(I - R^C) of this body's specified coordinates, block i
   SpecRows H;                   ///< the same rows, block i-1
   SpecCols Y, Z;                ///< M~_i^{-1} G_i^T and M~_{i-1}^{-1} H_i^T
@@ -55,7 +55,6 @@ struct BodyWork {
 struct Workspace {
   explicit Workspace(const Model& m);
   std::vector<BodyWork> bodies;
-  Eigen::VectorXd Q;             ///< scratch: applied generalized forces
 };
 
 }  // namespace flexsim
