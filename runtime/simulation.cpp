@@ -65,13 +65,20 @@ std::vector<double> Plant::initial_state() const {
 }
 
 void Plant::full_state(double t, const double* y, double* q, double* qd) const {
+  full_state(t, y, q, qd, nullptr);
+}
+
+void Plant::full_state(double t, const double* y, double* q, double* qd, double* qdd_spec) const {
   const int ni = n_integrated();
   for (int k = 0; k < ni; ++k) {
     const int c = m_.integrated[k];
     q[c] = ref0_[k] + ref_rate_[k] * t + y[k];
     qd[c] = ref_rate_[k] + y[ni + k];
   }
-  for (int c : m_.specified) m_.coords[c].profile.eval(t, &q[c], &qd[c], nullptr);
+  for (std::size_t r = 0; r < m_.specified.size(); ++r) {
+    const int c = m_.specified[r];
+    m_.coords[c].profile.eval(t, &q[c], &qd[c], qdd_spec ? &qdd_spec[r] : nullptr);
+  }
 }
 
 void Plant::generalized_forces(double t) {
@@ -100,10 +107,7 @@ double Plant::power() const {
 }
 
 void Plant::rhs(double t, const double* y, double* ydot) {
-  full_state(t, y, q_.data(), qd_.data());
-  for (std::size_t r = 0; r < m_.specified.size(); ++r) {
-    m_.coords[m_.specified[r]].profile.eval(t, nullptr, nullptr, &qdd_spec_[r]);
-  }
+  full_state(t, y, q_.data(), qd_.data(), qdd_spec_.data());
   for (const Body& b : m_.bodies) {
     if (!b.kernel->telescopic) continue;
     const double l = q_[b.offset + b.n - 1];

@@ -35,6 +35,8 @@ class Plant {
   std::vector<double> initial_state() const;
   /// All coordinates and rates at (t, y): integrated ones from y, specified ones from profiles.
   void full_state(double t, const double* y, double* q, double* qd) const;
+  /// The same, with the specified coordinates' accelerations (Model::specified order).
+  void full_state(double t, const double* y, double* q, double* qd, double* qdd_spec) const;
   /// y' = f(t, y).  Also leaves q'' and the multipliers in qdd() and lambda().
   void rhs(double t, const double* y, double* ydot);
   /// Energy at (t, y), with the orbit deviations taken from y.
