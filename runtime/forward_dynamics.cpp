@@ -10,94 +10,99 @@ namespace flexsim {
 
 namespace {
 
-// The per-body steps take the body's block size N and its parent's NP as template arguments
-// (0: known at run time only), so that their small loops unroll; for_body_sizes() picks the
-// instantiation for body i.
+// The per-body steps take the body's block size N, its number of specified coordinates K and
+// its parent's NP, KP as template arguments (0: known at run time only), so that their small
+// loops unroll.  for_body_sizes() picks the instantiation for body i: every size fixed when the
+// body is like its parent (a chain of identical units, where the time goes), the block sizes
+// only otherwise.
 template <class F>
 void for_body_sizes(const Model& m, int i, F&& f) {
-  const int np = i > 0 ? m.bodies[i - 1].n : 0;
-  small::with_size(m.bodies[i].n, [&](auto n) { small::with_size(np, [&](auto p) { f(n, p); }); });
+  const Body& b = m.bodies[i];
+  const int np = i > 0 ? m.bodies[i - 1].n : 0, kp = i > 0 ? m.bodies[i - 1].n_spec : 0;
+  using Runtime = std::integral_constant<int, 0>;
+  if (i > 0 && b.n == np && b.n_spec == kp && b.n_spec > 0) {
+    small::with_size(b.n, [&](auto n) { small::with_count(b.n_spec, [&](auto k) { f(n, n, k, k); }); });
+  } else {
+    small::with_size(b.n, [&](auto n) { small::with_size(np, [&](auto p) { f(n, p, Runtime{}, Runtime{}); }); });
+  }
 }
 
-// Row of A for specified coordinate j of body i:
+#define FLEXSIM_SIZES(n, p, k, kp) decltype(n)::value, decltype(p)::value, decltype(k)::value, decltype(kp)::value
+
+// Row of A for specified coordinate j of body i, stored as columns g, h of G^T, H^T:
 //   j < 3:  G = e_j^T B_i^{-1} (on q~_i[0:3]),  H = -e_j^T B_i^{-1} RC_i (on q~_{i-1});
 //   j >= 3: G = e_j^T, H = 0.
 // Y = M~_i^{-1} G_i^T, Z = M~_{i-1}^{-1} H_i^T,  S_ii = G_i Y + H_i Z,  S_{i,i-1} = H_i Y_{i-1},
 // then the forward elimination of the block Thomas sweep: S'_ii = S_ii - S_{i,i-1} T_i with
 // T_i = S'_{i-1}^{-1} S_{i,i-1}^T, and the Cholesky factor of S'_ii.
-template <int N, int NP>
+template <int N, int NP, int K, int KP>
 void factor_body(const Model& m, Workspace& ws, int i) {
   const Body& b = m.bodies[i];
   BodyWork& w = ws.bodies[i];
-  const int k = b.n_spec, n = small::size<N>(b.n);
-  const int np = i > 0 ? small::size<NP>(m.bodies[i - 1].n) : 0, kp = i > 0 ? m.bodies[i - 1].n_spec : 0;
-  w.G.setZero(k, n);
-  w.H.setZero(k, np);
+  const int k = small::size<K>(b.n_spec), n = small::size<N>(b.n);
+  const int np = i > 0 ? small::size<NP>(m.bodies[i - 1].n) : 0;
+  if (k > kMaxS) __builtin_unreachable();   // the unrolled runtime-size loops stay in bounds
+  FLEXSIM_UNROLL
   for (int r = 0; r < k; ++r) {
     const int j = b.spec[r];
+    double* g = w.Gt + n * r;
+    double* h = w.Ht + np * r;
+    FLEXSIM_UNROLL
+    for (int c = 0; c < n; ++c) g[c] = 0;
     if (j < 3) {
-      w.G.row(r).template head<3>() = w.Binv.row(j);
+      g[0] = w.Binv(j, 0);
+      g[1] = w.Binv(j, 1);
+      g[2] = w.Binv(j, 2);
       FLEXSIM_UNROLL
-      for (int c = 0; c < np; ++c) {
-        w.H(r, c) = -(w.Binv(j, 0) * w.RC(0, c) + w.Binv(j, 1) * w.RC(1, c) + w.Binv(j, 2) * w.RC(2, c));
-      }
+      for (int c = 0; c < np; ++c) h[c] = -(g[0] * w.RC(0, c) + g[1] * w.RC(1, c) + g[2] * w.RC(2, c));
     } else {
-      w.G(r, j) = 1;
+      g[j] = 1;
+      FLEXSIM_UNROLL
+      for (int c = 0; c < np; ++c) h[c] = 0;
     }
   }
-  w.Y.resize(n, k);
-  w.S.resize(k, k);
+  // Y = M~_i^{-1} G^T and S = G Y (symmetric: the lower triangle is used)
+  FLEXSIM_UNROLL
   for (int r = 0; r < k; ++r) {
-    double* y = w.Y.data() + n * r;
+    double* y = w.Y + n * r;
     FLEXSIM_UNROLL
-    for (int c = 0; c < n; ++c) y[c] = w.G(r, c);
+    for (int c = 0; c < n; ++c) y[c] = w.Gt[n * r + c];
     small::cholesky_solve<N>(w.L.data(), w.L_inv_diag.data(), n, y);
-    // column r of S = G Y
-    for (int s = 0; s < k; ++s) {
-      double acc = 0;
-      FLEXSIM_UNROLL
-      for (int c = 0; c < n; ++c) acc += w.G(s, c) * y[c];
-      w.S(s, r) = acc;
-    }
+    FLEXSIM_UNROLL
+    for (int s = 0; s < k; ++s) w.S[s + k * r] = small::dot<N>(n, w.Gt + n * s, y);
   }
   if (i > 0) {
     const BodyWork& pw = ws.bodies[i - 1];
-    w.Z.resize(np, k);
+    const int kp = small::size<KP>(m.bodies[i - 1].n_spec);
+    if (kp > kMaxS) __builtin_unreachable();
+    // Z = M~_{i-1}^{-1} H^T and S += H Z
+    FLEXSIM_UNROLL
     for (int r = 0; r < k; ++r) {
-      double* z = w.Z.data() + np * r;
+      double* z = w.Z + np * r;
       FLEXSIM_UNROLL
-      for (int c = 0; c < np; ++c) z[c] = w.H(r, c);
+      for (int c = 0; c < np; ++c) z[c] = w.Ht[np * r + c];
       small::cholesky_solve<NP>(pw.L.data(), pw.L_inv_diag.data(), np, z);
-      // S += H Z, column r
-      for (int s = 0; s < k; ++s) {
-        double acc = 0;
-        FLEXSIM_UNROLL
-        for (int c = 0; c < np; ++c) acc += w.H(s, c) * z[c];
-        w.S(s, r) += acc;
-      }
+      FLEXSIM_UNROLL
+      for (int s = 0; s < k; ++s) w.S[s + k * r] += small::dot<NP>(np, w.Ht + np * s, z);
     }
     if (kp > 0) {
-      // S_{i,i-1} = H Y_{i-1}
-      w.S_low.resize(k, kp);
+      // S_{i,i-1} = H Y_{i-1};  T = S'_{i-1}^{-1} S_{i,i-1}^T;  S -= S_{i,i-1} T
+      FLEXSIM_UNROLL
       for (int c = 0; c < kp; ++c) {
-        const double* y = pw.Y.data() + np * c;
-        for (int r = 0; r < k; ++r) {
-          double acc = 0;
-          FLEXSIM_UNROLL
-          for (int j = 0; j < np; ++j) acc += w.H(r, j) * y[j];
-          w.S_low(r, c) = acc;
-        }
+        FLEXSIM_UNROLL
+        for (int r = 0; r < k; ++r) w.S_low[r + k * c] = small::dot<NP>(np, w.Ht + np * r, pw.Y + np * c);
       }
-      w.T.resize(kp, k);
+      FLEXSIM_UNROLL
       for (int r = 0; r < k; ++r) {
-        double* t = w.T.data() + kp * r;
-        for (int c = 0; c < kp; ++c) t[c] = w.S_low(r, c);
-        small::cholesky_solve(pw.S.data(), pw.S_inv_diag.data(), kp, t);
+        double* t = w.T + kp * r;
+        FLEXSIM_UNROLL
+        for (int c = 0; c < kp; ++c) t[c] = w.S_low[r + k * c];
+        small::cholesky_solve<KP>(pw.S, pw.S_inv_diag, kp, t);
       }
-      small::gemm(k, kp, k, -1.0, w.S_low.data(), w.T.data(), w.S.data());
+      small::gemm<K, KP>(k, kp, k, -1.0, w.S_low, w.T, w.S);
     }
   }
-  if (!small::cholesky(w.S.data(), k, w.S_inv_diag.data())) {
+  if (!small::cholesky<K>(w.S, k, w.S_inv_diag)) {
     throw std::runtime_error("constraint matrix P^T M^-1 P is singular at body " + std::to_string(i) +
                              ": the specified coordinates are not independent");
   }
@@ -135,39 +140,40 @@ void pass1_body(const Model& m, Workspace& ws, int i, const double* Q, bool with
 
 // Pass 2 (outward): b_i = q''_s,i - (A x0)_spec,i = q''_s,i - G x0_i - H x0_{i-1},
 // eliminated: b'_i = b_i - T_i^T b'_{i-1}.
-template <int N, int NP>
+template <int N, int NP, int K, int KP>
 void pass2_body(const Model& m, Workspace& ws, int i, const double* qdd_spec) {
   BodyWork& w = ws.bodies[i];
-  const int k = m.bodies[i].n_spec, n = small::size<N>(m.bodies[i].n);
-  for (int r = 0; r < k; ++r) w.b[r] = qdd_spec ? qdd_spec[r] : 0.0;
-  small::gemv<0, N>(k, n, -1.0, w.G.data(), w.x.data(), w.b.data());
+  const int k = small::size<K>(m.bodies[i].n_spec), n = small::size<N>(m.bodies[i].n);
+  FLEXSIM_UNROLL
+  for (int r = 0; r < k; ++r) w.b[r] = (qdd_spec ? qdd_spec[r] : 0.0) - small::dot<N>(n, w.Gt + n * r, w.x.data());
   if (i > 0) {
     const BodyWork& pw = ws.bodies[i - 1];
-    small::gemv<0, NP>(k, small::size<NP>(m.bodies[i - 1].n), -1.0, w.H.data(), pw.x.data(), w.b.data());
-    const int kp = m.bodies[i - 1].n_spec;
-    if (kp > 0) small::gemv_t(kp, k, -1.0, w.T.data(), pw.b.data(), w.b.data());
+    const int np = small::size<NP>(m.bodies[i - 1].n), kp = small::size<KP>(m.bodies[i - 1].n_spec);
+    small::gemv_t<NP, K>(np, k, -1.0, w.Ht, pw.x.data(), w.b);
+    if (kp > 0) small::gemv_t<KP, K>(kp, k, -1.0, w.T, pw.b, w.b);
   }
 }
 
 // Pass 3 (inward, back substitution): Lambda_i = S'_i^{-1} b'_i - T_{i+1} Lambda_{i+1},
 // then x += M~^{-1} A^T P^c Lambda = Y_i Lambda_i + Z_{i+1} Lambda_{i+1}.
-template <int N>
+template <int N, int NP, int K, int KP>
 void pass3_body(const Model& m, Workspace& ws, int i) {
   BodyWork& w = ws.bodies[i];
-  const int k = m.bodies[i].n_spec, n = small::size<N>(m.bodies[i].n);
+  const int k = small::size<K>(m.bodies[i].n_spec), n = small::size<N>(m.bodies[i].n);
   const bool next = i + 1 < static_cast<int>(m.bodies.size()) && m.bodies[i + 1].n_spec > 0;
   if (k > 0) {
+    FLEXSIM_UNROLL
     for (int r = 0; r < k; ++r) w.lambda[r] = w.b[r];
-    small::cholesky_solve(w.S.data(), w.S_inv_diag.data(), k, w.lambda.data());
+    small::cholesky_solve<K>(w.S, w.S_inv_diag, k, w.lambda);
     if (next) {
       const BodyWork& nw = ws.bodies[i + 1];
-      small::gemv(k, m.bodies[i + 1].n_spec, -1.0, nw.T.data(), nw.lambda.data(), w.lambda.data());
+      small::gemv(k, m.bodies[i + 1].n_spec, -1.0, nw.T, nw.lambda, w.lambda);
     }
-    small::gemv<N>(n, k, 1.0, w.Y.data(), w.lambda.data(), w.x.data());
+    small::gemv<N, K>(n, k, 1.0, w.Y, w.lambda, w.x.data());
   }
   if (next) {
     const BodyWork& nw = ws.bodies[i + 1];
-    small::gemv<N>(n, m.bodies[i + 1].n_spec, 1.0, nw.Z.data(), nw.lambda.data(), w.x.data());
+    small::gemv<N>(n, m.bodies[i + 1].n_spec, 1.0, nw.Z, nw.lambda, w.x.data());
   }
 }
 
@@ -192,7 +198,7 @@ void factor_constraints(const Model& m, Workspace& ws) {
   const int N = static_cast<int>(m.bodies.size());
   for (int i = 0; i < N; ++i) {
     if (m.bodies[i].n_spec == 0) continue;
-    for_body_sizes(m, i, [&](auto n, auto p) { factor_body<decltype(n)::value, decltype(p)::value>(m, ws, i); });
+    for_body_sizes(m, i, [&](auto n, auto p, auto k, auto kp) { factor_body<FLEXSIM_SIZES(n, p, k, kp)>(m, ws, i); });
   }
 }
 
@@ -208,14 +214,16 @@ void solve_accelerations(const Model& m, Workspace& ws, const double* Q, bool wi
   for (int i = 0; i < N; ++i) {
     if (m.bodies[i].n_spec == 0) continue;
     const double* spec = qdd_spec ? qdd_spec + s_index : nullptr;
-    for_body_sizes(m, i, [&](auto n, auto p) { pass2_body<decltype(n)::value, decltype(p)::value>(m, ws, i, spec); });
+    for_body_sizes(m, i, [&](auto n, auto p, auto k, auto kp) { pass2_body<FLEXSIM_SIZES(n, p, k, kp)>(m, ws, i, spec); });
     s_index += m.bodies[i].n_spec;
   }
   for (int i = N - 1; i >= 0; --i) {
-    small::with_size(m.bodies[i].n, [&](auto n) { pass3_body<decltype(n)::value>(m, ws, i); });
+    for_body_sizes(m, i, [&](auto n, auto p, auto k, auto kp) { pass3_body<FLEXSIM_SIZES(n, p, k, kp)>(m, ws, i); });
   }
   for (int i = 0; i < N; ++i) {
-    for_body_sizes(m, i, [&](auto n, auto p) { pass4_body<decltype(n)::value, decltype(p)::value>(m, ws, i, qdd); });
+    small::with_size(m.bodies[i].n, [&](auto n) {
+      small::with_size(i > 0 ? m.bodies[i - 1].n : 0, [&](auto p) { pass4_body<decltype(n)::value, decltype(p)::value>(m, ws, i, qdd); });
+    });
   }
   // specified coordinates follow their profiles exactly
   for (std::size_t r = 0; r < m.specified.size(); ++r) qdd[m.specified[r]] = qdd_spec ? qdd_spec[r] : 0.0;

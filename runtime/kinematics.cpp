@@ -13,7 +13,7 @@ Workspace::Workspace(const Model& m) {
   for (std::size_t i = 0; i < m.bodies.size(); ++i) {
     const Body& b = m.bodies[i];
     BodyWork& w = bodies[i];
-    const int n = b.n, np = i > 0 ? m.bodies[i - 1].n : 0, k = b.n_spec;
+    const int n = b.n, np = i > 0 ? m.bodies[i - 1].n : 0;
     w.qt.setZero(n);
     w.qtd.setZero(n);
     w.c.setZero(n);
@@ -23,20 +23,11 @@ Workspace::Workspace(const Model& m) {
     w.M.setZero(n, n);
     w.L.setZero(n, n);
     w.L_inv_diag.setZero(n);
-    w.S_inv_diag.setZero(k);
     w.w.setZero(n);
     w.h.setZero(n);
     w.dVe.setZero(n);
     w.dVg.setZero(n);
     w.x.setZero(n);
-    w.G.setZero(k, n);
-    w.H.setZero(k, np);
-    w.Y.setZero(n, k);
-    w.Z.setZero(np, k);
-    w.S.setZero(k, k);
-    w.S_low.setZero(k, i > 0 ? m.bodies[i - 1].n_spec : 0);
-    w.b.setZero(k);
-    w.lambda.setZero(k);
   }
 }
 

@@ -77,6 +77,53 @@ TEST_P(ChainTest, OrderNMatchesDenseSolve) {
 
 INSTANTIATE_TEST_SUITE_P(Units, ChainTest, ::testing::Values(1, 2, 3, 5, 8, 13, 20));
 
+// Chains of like units (same block size and specified set as the parent): the O(N) passes take
+// every block size at compile time there, the path of long homogeneous chains.  Parameters
+// still differ from unit to unit.
+TEST(LikeUnitsChain, OrderNMatchesDenseSolve) {
+  for (int trial = 0; trial < 12; ++trial) {
+    std::mt19937 rng(4000 + trial);
+    const bool orbit = trial % 2 == 1;
+    SystemDesc d = random_system(rng, 1, orbit);
+    const UnitDesc first = d.units[0];
+    for (int k = 1; k < 9; ++k) {
+      UnitDesc u = random_system(rng, 1, false).units[0];
+      // the structure of the first unit, this unit's masses, lengths and stiffnesses
+      if (!first.deployable) {
+        u.deployable.reset();
+      } else if (!u.deployable) {
+        u.deployable = first.deployable;
+      }
+      u.modes = first.modes;
+      u.longitudinal_modes = first.longitudinal_modes;
+      if (first.joint.rigid != u.joint.rigid) u.joint = first.joint;
+      u.payload = first.payload;
+      u.alpha = first.alpha;
+      u.length = first.length;
+      if (u.deployable) u.length.initial = 0.5 * (std::max(u.slewing.L, u.deployable->L) + u.slewing.L + u.deployable->L);
+      u.modal_damping.assign(u.modes, 0.0);
+      d.units.push_back(u);
+    }
+    const Model m = Model::build(d);
+    int like = 0;
+    for (std::size_t i = 2; i < m.bodies.size(); ++i) {
+      like += m.bodies[i].n == m.bodies[i - 1].n && m.bodies[i].n_spec == m.bodies[i - 1].n_spec;
+    }
+    ASSERT_GE(like, 7) << "trial " << trial;
+    Workspace ws(m);
+    const auto s = random_state(m, rng);
+    const Solved on = solve(m, ws, s, false);
+    const Solved dn = solve(m, ws, s, true);
+    DenseSystem sys;
+    dense_system(m, ws, s.q.data(), s.qd.data(), sys);
+    const Eigen::VectorXd w = sys.M.diagonal().cwiseSqrt();
+    EXPECT_LT(weighted_error(on.qdd, dn.qdd, w), 1e-10) << "trial " << trial;
+    Eigen::VectorXd wl(m.specified.size());
+    for (std::size_t r = 0; r < m.specified.size(); ++r) wl[r] = 1 / w[m.specified[r]];
+    EXPECT_LT(weighted_error(on.lambda, dn.lambda, wl), 1e-10) << "trial " << trial;
+  }
+}
+
 // q~(q) of every body, stacked, with the frame origins of the units relative to the root's
 // (D itself is ~7e6 m in orbit: its finite differences would keep 3 digits).
 Eigen::VectorXd decoupled(const Model& m, Workspace& ws, const std::vector<double>& q, const std::vector<double>& qd) {

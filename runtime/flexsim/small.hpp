@@ -63,6 +63,16 @@ inline void cholesky_solve(const double* L, const double* inv_diag, int n_, doub
   }
 }
 
+/// x^T y for vectors of length n.
+template <int N = 0>
+inline double dot(int n_, const double* x, const double* y) {
+  const int n = size<N>(n_);
+  double s = 0;
+  FLEXSIM_UNROLL
+  for (int i = 0; i < n; ++i) s += x[i] * y[i];
+  return s;
+}
+
 /// y <- y + alpha A x for an m x n column-major A.
 template <int M = 0, int N = 0>
 inline void gemv(int m_, int n_, double alpha, const double* A, const double* x, double* y) {
@@ -108,6 +118,19 @@ inline void with_size(int n, F&& f) {
     case 8: f(std::integral_constant<int, 8>{}); break;
     case 9: f(std::integral_constant<int, 9>{}); break;
     case 10: f(std::integral_constant<int, 10>{}); break;
+    default: f(std::integral_constant<int, 0>{}); break;
+  }
+}
+
+/// Calls f(std::integral_constant<int, k>) for a count k = 1 ... 4 (the specified coordinates of
+/// one body), or with 0 (runtime size) for any other.
+template <class F>
+inline void with_count(int k, F&& f) {
+  switch (k) {
+    case 1: f(std::integral_constant<int, 1>{}); break;
+    case 2: f(std::integral_constant<int, 2>{}); break;
+    case 3: f(std::integral_constant<int, 3>{}); break;
+    case 4: f(std::integral_constant<int, 4>{}); break;
     default: f(std::integral_constant<int, 0>{}); break;
   }
 }

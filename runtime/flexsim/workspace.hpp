@@ -17,10 +17,6 @@ inline constexpr int kMaxS = kMaxSpecPerBody;
 using BodyVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxN, 1>;
 using BodyMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxN, kMaxN>;
 using RCMat = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxN>;
-using SpecRows = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxS, kMaxN>;   // k x n
-using SpecCols = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxN, kMaxS>;   // n x k
-using SpecMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxS, kMaxS>;    // k x k
-using SpecVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxS, 1>;
 
 /// Per-body buffers.  Notation of the paper: q~_i decoupled coordinates, R_i (here B, its only
 /// non-identity 3x3 part), R^C_{i-1} (RC: d(D_i, angle_i)/d q~_{i-1}), M~_i.
@@ -40,16 +36,18 @@ struct BodyWork {
   BodyVec L_inv_diag;           ///< reciprocals of L's diagonal
   BodyVec w;                    ///< w~_i = M~_i c_i + h_i + dV_i/dq~_i - Q~_nc,i (dampers)
   BodyVec h, dVe, dVg;          ///< the pieces of w~ (kept for tests and diagnostics)
-  // O(N) solve (forward_dynamics.cpp)
+  // O(N) solve (forward_dynamics.cpp).  The constraint blocks are plain column-major arrays
+  // with the actual sizes as leading dimensions (k = n_spec, n, and the parent's kp, np).
   BodyVec x;                    ///< M~^{-1} (A^T (Q + P^c Lambda) - w~) = q~'' - c
-  SpecRows G;                   ///< rows of A = R^{-1}(I - R^C) of this body's specified coordinates, block i
-  SpecRows H;                   ///< the same rows, block i-1
-  SpecCols Y, Z;                ///< M~_i^{-1} G_i^T and M~_{i-1}^{-1} H_i^T
-  SpecMat S;                    ///< diagonal block, then the Cholesky factor of its Schur complement S'
-  SpecVec S_inv_diag;
-  SpecMat S_low;                ///< block (i, i-1)
-  SpecMat T;                    ///< S'_{i-1}^{-1} S_{i,i-1}^T: the elimination factor of block i
-  SpecVec b, lambda;
+  double Gt[kMaxN * kMaxS] = {};  ///< n x k: rows of A = R^{-1}(I - R^C) of the specified coordinates, block i, transposed
+  double Ht[kMaxN * kMaxS] = {};  ///< np x k: the same rows, block i-1, transposed
+  double Y[kMaxN * kMaxS] = {};   ///< n x k: M~_i^{-1} G_i^T
+  double Z[kMaxN * kMaxS] = {};   ///< np x k: M~_{i-1}^{-1} H_i^T
+  double S[kMaxS * kMaxS] = {};   ///< k x k: diagonal block, then the Cholesky factor of its Schur complement S'
+  double S_inv_diag[kMaxS] = {};
+  double S_low[kMaxS * kMaxS] = {};  ///< k x kp: block (i, i-1)
+  double T[kMaxS * kMaxS] = {};   ///< kp x k: S'_{i-1}^{-1} S_{i,i-1}^T, the elimination factor of block i
+  double b[kMaxS] = {}, lambda[kMaxS] = {};
 };
 
 struct Workspace {
