@@ -60,6 +60,8 @@ class AttachDerivation:
         y = [q for q in d.z] + joint
         yt = [d.vel[q] for q in d.z] + joint_t
         B = [[sp.diff(fi, qj) for qj in joint] for fi in f]
+        # B = [P 0; b 0 1]: the runtime inverts it blockwise (kinematics.cpp)
+        assert B[0][2] == 0 and B[1][2] == 0 and B[2][1] == 0 and B[2][2] == 1, B
         RC = [[sp.diff(fi, qj) for qj in d.q] for fi in f]
         first = [sum((sp.diff(fi, ya) * ta for ya, ta in zip(y, yt)), sp.Integer(0)) for fi in f]
         gamma = [sum((sp.diff(fo, ya) * ta for ya, ta in zip(y, yt)), sp.Integer(0)) for fo in first]

@@ -34,7 +34,7 @@ void for_body_sizes(const Model& m, int i, F&& f) {
 //   j >= 3: G = e_j^T, H = 0.
 // Y = M~_i^{-1} G_i^T, Z = M~_{i-1}^{-1} H_i^T,  S_ii = G_i Y + H_i Z,  S_{i,i-1} = H_i Y_{i-1},
 // then the forward elimination of the block Thomas sweep: S'_ii = S_ii - S_{i,i-1} T_i with
-// T_i = S'_{i-1}^{-1} S_{i,i-1}^T, and the Cholesky factor of S'_ii.
+// T_i = S'_{i-1}^{-1} S_{i,i-1}^T, and the LDL^T factors of S'_ii.
 template <int N, int NP, int K, int KP>
 void factor_body(const Model& m, Workspace& ws, int i) {
   const Body& b = m.bodies[i];
@@ -67,7 +67,7 @@ void factor_body(const Model& m, Workspace& ws, int i) {
     double* y = w.Y + n * r;
     FLEXSIM_UNROLL
     for (int c = 0; c < n; ++c) y[c] = w.Gt[n * r + c];
-    small::cholesky_solve<N>(w.L.data(), w.L_inv_diag.data(), n, y);
+    small::ldlt_solve<N>(w.L.data(), w.L_inv_diag.data(), n, y);
     FLEXSIM_UNROLL
     for (int s = 0; s < k; ++s) w.S[s + k * r] = small::dot<N>(n, w.Gt + n * s, y);
   }
@@ -81,7 +81,7 @@ void factor_body(const Model& m, Workspace& ws, int i) {
       double* z = w.Z + np * r;
       FLEXSIM_UNROLL
       for (int c = 0; c < np; ++c) z[c] = w.Ht[np * r + c];
-      small::cholesky_solve<NP>(pw.L.data(), pw.L_inv_diag.data(), np, z);
+      small::ldlt_solve<NP>(pw.L.data(), pw.L_inv_diag.data(), np, z);
       FLEXSIM_UNROLL
       for (int s = 0; s < k; ++s) w.S[s + k * r] += small::dot<NP>(np, w.Ht + np * s, z);
     }
@@ -97,12 +97,12 @@ void factor_body(const Model& m, Workspace& ws, int i) {
         double* t = w.T + kp * r;
         FLEXSIM_UNROLL
         for (int c = 0; c < kp; ++c) t[c] = w.S_low[r + k * c];
-        small::cholesky_solve<KP>(pw.S, pw.S_inv_diag, kp, t);
+        small::ldlt_solve<KP>(pw.S, pw.S_inv_diag, kp, t);
       }
       small::gemm<K, KP>(k, kp, k, -1.0, w.S_low, w.T, w.S);
     }
   }
-  if (!small::cholesky<K>(w.S, k, w.S_inv_diag)) {
+  if (!small::ldlt<K>(w.S, k, w.S_inv_diag)) {
     throw std::runtime_error("constraint matrix P^T M^-1 P is singular at body " + std::to_string(i) +
                              ": the specified coordinates are not independent");
   }
@@ -135,7 +135,7 @@ void pass1_body(const Model& m, Workspace& ws, int i, const double* Q, bool with
     FLEXSIM_UNROLL
     for (int j = 0; j < n; ++j) x[j] -= w.w[j];
   }
-  small::cholesky_solve<N>(w.L.data(), w.L_inv_diag.data(), n, x);
+  small::ldlt_solve<N>(w.L.data(), w.L_inv_diag.data(), n, x);
 }
 
 // Pass 2 (outward): b_i = q''_s,i - (A x0)_spec,i = q''_s,i - G x0_i - H x0_{i-1},
@@ -164,7 +164,7 @@ void pass3_body(const Model& m, Workspace& ws, int i) {
   if (k > 0) {
     FLEXSIM_UNROLL
     for (int r = 0; r < k; ++r) w.lambda[r] = w.b[r];
-    small::cholesky_solve<K>(w.S, w.S_inv_diag, k, w.lambda);
+    small::ldlt_solve<K>(w.S, w.S_inv_diag, k, w.lambda);
     if (next) {
       const BodyWork& nw = ws.bodies[i + 1];
       small::gemv(k, m.bodies[i + 1].n_spec, -1.0, nw.T, nw.lambda, w.lambda);

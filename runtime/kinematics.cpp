@@ -31,6 +31,27 @@ Workspace::Workspace(const Model& m) {
   }
 }
 
+namespace {
+
+// B = d(D, angle)/d(d_x, d_y, alpha) = [P 0; b 0 1]: alpha turns the body about its root and
+// d_y does not change the joint angle (asserted by codegen/attach.py), so
+// B^{-1} = [P^{-1} 0; -b e_1^T P^{-1} 1] with the 2 x 2 inverse of P.
+Eigen::Matrix3d joint_block_inverse(const Eigen::Matrix3d& B) {
+  const double inv_det = 1 / (B(0, 0) * B(1, 1) - B(0, 1) * B(1, 0));
+  Eigen::Matrix3d Bi;
+  Bi(0, 0) = B(1, 1) * inv_det;
+  Bi(0, 1) = -B(0, 1) * inv_det;
+  Bi(1, 0) = -B(1, 0) * inv_det;
+  Bi(1, 1) = B(0, 0) * inv_det;
+  Bi(2, 0) = -B(2, 0) * Bi(0, 0);
+  Bi(2, 1) = -B(2, 0) * Bi(0, 1);
+  Bi(0, 2) = Bi(1, 2) = 0;
+  Bi(2, 2) = 1;
+  return Bi;
+}
+
+}  // namespace
+
 void kinematics(const Model& m, Workspace& ws, const double* q, const double* qd) {
   const int N = static_cast<int>(m.bodies.size());
   for (int i = 0; i < N; ++i) {
@@ -94,7 +115,7 @@ void kinematics(const Model& m, Workspace& ws, const double* q, const double* qd
       w.qtd[j] = qdi[j];
       w.c[j] = 0;
     }
-    w.Binv = w.B.inverse();
+    w.Binv = joint_block_inverse(w.B);
   }
 }
 
@@ -126,7 +147,7 @@ void body_terms(const Model& m, Workspace& ws) {
       for (int j = 0; j < small::size<S>(n); ++j) w.w[j] = w.h[j] + w.dVe[j] + w.dVg[j];
       small::gemv<S, S>(n, n, 1.0, w.M.data(), w.c.data(), w.w.data());   // w~ = M~ c + h + dV
       w.L = w.M;
-      pd = small::cholesky<S>(w.L.data(), n, w.L_inv_diag.data());
+      pd = small::ldlt<S>(w.L.data(), n, w.L_inv_diag.data());
     });
     // dampers: joint (on beta = psi - eta) and modal
     if (b.joint_damping != 0) {

@@ -17,7 +17,7 @@ namespace flexsim {
 /// Fills qt, qtd, D_rel, B, Binv, RC, c, att of every body.
 void kinematics(const Model& m, Workspace& ws, const double* q, const double* qd);
 
-/// After kinematics(): M~_i (and its Cholesky factor), h_i, dV_i and w~_i of every body.
+/// After kinematics(): M~_i (and its LDL^T factors), h_i, dV_i and w~_i of every body.
 /// Throws std::runtime_error if some M~_i is not positive definite.
 void body_terms(const Model& m, Workspace& ws);
 

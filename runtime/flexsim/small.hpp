@@ -16,19 +16,19 @@ constexpr int size(int n) {
   return N > 0 ? N : n;
 }
 
-/// In place: the lower Cholesky factor L of the symmetric positive definite n x n matrix A
-/// (column-major, leading dimension n), with the reciprocals of its diagonal in inv_diag.
-/// Returns false if A is not positive definite.
+/// In place: A = L D L^T for a symmetric positive definite n x n matrix A (column-major, leading
+/// dimension n).  The strictly lower triangle of A becomes that of the unit lower triangular L,
+/// inv_diag the reciprocals of D.  No square roots: with the divisions they are the longest
+/// latencies of these tiny factorizations.  Returns false unless A is positive definite.
 template <int N = 0>
-inline bool cholesky(double* A, int n_, double* inv_diag) {
+inline bool ldlt(double* A, int n_, double* inv_diag) {
   const int n = size<N>(n_);
   FLEXSIM_UNROLL
   for (int j = 0; j < n; ++j) {
     double d = A[j + n * j];
     FLEXSIM_UNROLL
-    for (int k = 0; k < j; ++k) d -= A[j + n * k] * A[j + n * k];
+    for (int k = 0; k < j; ++k) d -= A[j + n * k] * A[j + n * k] * A[k + n * k];   // D_k on the diagonal
     if (!(d > 0)) return false;
-    d = std::sqrt(d);
     A[j + n * j] = d;
     const double inv = 1 / d;
     inv_diag[j] = inv;
@@ -36,30 +36,30 @@ inline bool cholesky(double* A, int n_, double* inv_diag) {
     for (int i = j + 1; i < n; ++i) {
       double s = A[i + n * j];
       FLEXSIM_UNROLL
-      for (int k = 0; k < j; ++k) s -= A[i + n * k] * A[j + n * k];
+      for (int k = 0; k < j; ++k) s -= A[i + n * k] * A[j + n * k] * A[k + n * k];
       A[i + n * j] = s * inv;
     }
   }
   return true;
 }
 
-/// x <- (L L^T)^{-1} x.
+/// x <- (L D L^T)^{-1} x with the factors of ldlt().
 template <int N = 0>
-inline void cholesky_solve(const double* L, const double* inv_diag, int n_, double* x) {
+inline void ldlt_solve(const double* L, const double* inv_diag, int n_, double* x) {
   const int n = size<N>(n_);
   FLEXSIM_UNROLL
   for (int i = 0; i < n; ++i) {
     double s = x[i];
     FLEXSIM_UNROLL
     for (int k = 0; k < i; ++k) s -= L[i + n * k] * x[k];
-    x[i] = s * inv_diag[i];
+    x[i] = s;
   }
   FLEXSIM_UNROLL
   for (int i = n - 1; i >= 0; --i) {
-    double s = x[i];
+    double s = x[i] * inv_diag[i];
     FLEXSIM_UNROLL
     for (int k = i + 1; k < n; ++k) s -= L[k + n * i] * x[k];
-    x[i] = s * inv_diag[i];
+    x[i] = s;
   }
 }
 

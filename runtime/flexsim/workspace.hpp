@@ -1,5 +1,5 @@
 // Preallocated buffers of one model evaluation.  Nothing is allocated after construction:
-// every block is an Eigen matrix with a fixed maximum size (kMaxBodyDofs).
+// every block has a fixed maximum size (kMaxBodyDofs, kMaxSpecPerBody).
 #pragma once
 
 #include <Eigen/Core>
@@ -32,8 +32,8 @@ struct BodyWork {
   std::vector<double> J, dJ;    ///< length-dependent shape integrals
   // per-body terms (body_terms.cpp)
   BodyMat M;                    ///< M~_i
-  BodyMat L;                    ///< its lower Cholesky factor
-  BodyVec L_inv_diag;           ///< reciprocals of L's diagonal
+  BodyMat L;                    ///< its LDL^T factors: L below the diagonal, D on it
+  BodyVec L_inv_diag;           ///< reciprocals of D
   BodyVec w;                    ///< w~_i = M~_i c_i + h_i + dV_i/dq~_i - Q~_nc,i (dampers)
   BodyVec h, dVe, dVg;          ///< the pieces of w~ (kept for tests and diagnostics)
   // O(N) solve (forward_dynamics.cpp).  The constraint blocks are plain column-major arrays
@@ -43,7 +43,7 @@ struct BodyWork {
   double Ht[kMaxN * kMaxS] = {};  ///< np x k: the same rows, block i-1, transposed
   double Y[kMaxN * kMaxS] = {};   ///< n x k: M~_i^{-1} G_i^T
   double Z[kMaxN * kMaxS] = {};   ///< np x k: M~_{i-1}^{-1} H_i^T
-  double S[kMaxS * kMaxS] = {};   ///< k x k: diagonal block, then the Cholesky factor of its Schur complement S'
+  double S[kMaxS * kMaxS] = {};   ///< k x k: diagonal block, then the LDL^T factors of its Schur complement S'
   double S_inv_diag[kMaxS] = {};
   double S_low[kMaxS * kMaxS] = {};  ///< k x kp: block (i, i-1)
   double T[kMaxS * kMaxS] = {};   ///< kp x k: S'_{i-1}^{-1} S_{i,i-1}^T, the elimination factor of block i
