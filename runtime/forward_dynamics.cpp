@@ -108,11 +108,10 @@ void factor_body(const Model& m, Workspace& ws, int i) {
   }
 }
 
-// Pass 1 (inward): f = A^T Q - w~ with (A^T z)_i = R_i^{-T} z_i - RC_{i+1}^T (R_{i+1}^{-T} z_{i+1})[0:3];
-// x0 = M~^{-1} f.  zt is (R_i^{-T} Q_i)[0:3] on return; zt_next that of body i + 1.
+// Step 1: f = A^T Q - w~ with (A^T z)_i = R_i^{-T} z_i - RC_{i+1}^T (R_{i+1}^{-T} z_{i+1})[0:3];
+// x0 = M~^{-1} f.  It needs body i + 1's B^{-1} and RC only, so it runs in the outward sweep.
 template <int N>
-void pass1_body(const Model& m, Workspace& ws, int i, const double* Q, bool with_bias, const Eigen::Vector3d& zt_next,
-                Eigen::Vector3d* zt) {
+void step1_body(const Model& m, Workspace& ws, int i, const double* Q, bool with_bias) {
   const Body& b = m.bodies[i];
   BodyWork& w = ws.bodies[i];
   const int n = small::size<N>(b.n);
@@ -120,12 +119,12 @@ void pass1_body(const Model& m, Workspace& ws, int i, const double* Q, bool with
   if (Q) {
     FLEXSIM_UNROLL
     for (int j = 0; j < n; ++j) x[j] = Q[b.offset + j];
-    *zt = w.Binv.transpose() * Eigen::Map<const Eigen::Vector3d>(Q + b.offset);
-    x[0] = (*zt)[0];
-    x[1] = (*zt)[1];
-    x[2] = (*zt)[2];
+    Eigen::Map<Eigen::Vector3d> x3(x);
+    x3 = w.Binv.transpose() * Eigen::Map<const Eigen::Vector3d>(Q + b.offset);
     if (i + 1 < static_cast<int>(m.bodies.size())) {
-      small::gemv_t<3, N>(3, n, -1.0, ws.bodies[i + 1].RC.data(), zt_next.data(), x);
+      const BodyWork& nw = ws.bodies[i + 1];
+      const Eigen::Vector3d zt_next = nw.Binv.transpose() * Eigen::Map<const Eigen::Vector3d>(Q + m.bodies[i + 1].offset);
+      small::gemv_t<3, N>(3, n, -1.0, nw.RC.data(), zt_next.data(), x);
     }
   } else {
     FLEXSIM_UNROLL
@@ -138,10 +137,10 @@ void pass1_body(const Model& m, Workspace& ws, int i, const double* Q, bool with
   small::ldlt_solve<N>(w.L.data(), w.L_inv_diag.data(), n, x);
 }
 
-// Pass 2 (outward): b_i = q''_s,i - (A x0)_spec,i = q''_s,i - G x0_i - H x0_{i-1},
+// Step 2 (outward, after step 1 of bodies i - 1 and i): b_i = q''_s,i - (A x0)_spec,i = q''_s,i - G x0_i - H x0_{i-1},
 // eliminated: b'_i = b_i - T_i^T b'_{i-1}.
 template <int N, int NP, int K, int KP>
-void pass2_body(const Model& m, Workspace& ws, int i, const double* qdd_spec) {
+void step2_body(const Model& m, Workspace& ws, int i, const double* qdd_spec) {
   BodyWork& w = ws.bodies[i];
   const int k = small::size<K>(m.bodies[i].n_spec), n = small::size<N>(m.bodies[i].n);
   FLEXSIM_UNROLL
@@ -154,10 +153,10 @@ void pass2_body(const Model& m, Workspace& ws, int i, const double* qdd_spec) {
   }
 }
 
-// Pass 3 (inward, back substitution): Lambda_i = S'_i^{-1} b'_i - T_{i+1} Lambda_{i+1},
+// Step 3 (inward, back substitution): Lambda_i = S'_i^{-1} b'_i - T_{i+1} Lambda_{i+1},
 // then x += M~^{-1} A^T P^c Lambda = Y_i Lambda_i + Z_{i+1} Lambda_{i+1}.
 template <int N, int NP, int K, int KP>
-void pass3_body(const Model& m, Workspace& ws, int i) {
+void step3_body(const Model& m, Workspace& ws, int i) {
   BodyWork& w = ws.bodies[i];
   const int k = small::size<K>(m.bodies[i].n_spec), n = small::size<N>(m.bodies[i].n);
   const bool next = i + 1 < static_cast<int>(m.bodies.size()) && m.bodies[i + 1].n_spec > 0;
@@ -177,9 +176,9 @@ void pass3_body(const Model& m, Workspace& ws, int i) {
   }
 }
 
-// Pass 4 (outward): q'' = A x, i.e. u_i = x_i - [RC_i x_{i-1}; 0], q''_i = R_i^{-1} u_i.
+// Step 4 (inward, after step 3 of bodies i and i - 1): q'' = A x, i.e. u_i = x_i - [RC_i x_{i-1}; 0], q''_i = R_i^{-1} u_i.
 template <int N, int NP>
-void pass4_body(const Model& m, Workspace& ws, int i, double* qdd) {
+void step4_body(const Model& m, Workspace& ws, int i, double* qdd) {
   const Body& b = m.bodies[i];
   const BodyWork& w = ws.bodies[i];
   const int n = small::size<N>(b.n);
@@ -205,26 +204,27 @@ void factor_constraints(const Model& m, Workspace& ws) {
 void solve_accelerations(const Model& m, Workspace& ws, const double* Q, bool with_bias, const double* qdd_spec,
                          double* qdd, double* lambda) {
   const int N = static_cast<int>(m.bodies.size());
-  Eigen::Vector3d zt_next = Eigen::Vector3d::Zero(), zt;
-  for (int i = N - 1; i >= 0; --i) {
-    small::with_size(m.bodies[i].n, [&](auto n) { pass1_body<decltype(n)::value>(m, ws, i, Q, with_bias, zt_next, &zt); });
-    zt_next = zt;
-  }
+  // outward: steps 1 and 2 (forward elimination of the multipliers' right-hand side)
   int s_index = 0;
   for (int i = 0; i < N; ++i) {
-    if (m.bodies[i].n_spec == 0) continue;
     const double* spec = qdd_spec ? qdd_spec + s_index : nullptr;
-    for_body_sizes(m, i, [&](auto n, auto p, auto k, auto kp) { pass2_body<FLEXSIM_SIZES(n, p, k, kp)>(m, ws, i, spec); });
+    for_body_sizes(m, i, [&](auto n, auto p, auto k, auto kp) {
+      step1_body<decltype(n)::value>(m, ws, i, Q, with_bias);
+      if (m.bodies[i].n_spec > 0) step2_body<FLEXSIM_SIZES(n, p, k, kp)>(m, ws, i, spec);
+    });
     s_index += m.bodies[i].n_spec;
   }
-  for (int i = N - 1; i >= 0; --i) {
-    for_body_sizes(m, i, [&](auto n, auto p, auto k, auto kp) { pass3_body<FLEXSIM_SIZES(n, p, k, kp)>(m, ws, i); });
-  }
-  for (int i = 0; i < N; ++i) {
+  // inward: step 3 (the multipliers and x), step 4 one body behind (q'')
+  auto step4 = [&](int i) {
     small::with_size(m.bodies[i].n, [&](auto n) {
-      small::with_size(i > 0 ? m.bodies[i - 1].n : 0, [&](auto p) { pass4_body<decltype(n)::value, decltype(p)::value>(m, ws, i, qdd); });
+      small::with_size(i > 0 ? m.bodies[i - 1].n : 0, [&](auto p) { step4_body<decltype(n)::value, decltype(p)::value>(m, ws, i, qdd); });
     });
+  };
+  for (int i = N - 1; i >= 0; --i) {
+    for_body_sizes(m, i, [&](auto n, auto p, auto k, auto kp) { step3_body<FLEXSIM_SIZES(n, p, k, kp)>(m, ws, i); });
+    if (i + 1 < N) step4(i + 1);
   }
+  step4(0);
   // specified coordinates follow their profiles exactly
   for (std::size_t r = 0; r < m.specified.size(); ++r) qdd[m.specified[r]] = qdd_spec ? qdd_spec[r] : 0.0;
   if (lambda) {
