@@ -62,7 +62,9 @@ class KernelSpec:
     params:   [(C++ type, name)] of the function;
     bindings: [(sympy symbol, C++ expression)] inputs the expressions may use
               (a parameter is named in the signature only if a used binding reads it);
-    outputs:  [(C++ lvalue, sympy expression)].
+    outputs:  [(C++ lvalue, sympy expression)];
+    substitutions: {subexpression: symbol} replaced before elimination (e.g. cos(psi) by an
+              input that the caller computes once for several kernels).
     """
     name: str
     params: list
@@ -70,6 +72,7 @@ class KernelSpec:
     bindings: list
     outputs: list
     epilogue: list = field(default_factory=list)   # extra C++ lines after the outputs
+    substitutions: dict = field(default_factory=dict)
     # filled by render():
     signature: str = ''
     body: list = field(default_factory=list)
@@ -78,7 +81,7 @@ class KernelSpec:
 
 def render(spec: KernelSpec):
     """Common-subexpression elimination and printing of one kernel."""
-    exprs = [sp.sympify(e) for _, e in spec.outputs]
+    exprs = [sp.sympify(e).xreplace(spec.substitutions) for _, e in spec.outputs]
     reps, reduced = sp.cse(exprs, symbols=sp.numbered_symbols('t'), order='canonical')
     temps = {s for s, _ in reps}
     used = set()

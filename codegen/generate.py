@@ -52,6 +52,14 @@ def _z_bindings(d, zname='z', zdname='zd'):
     return out
 
 
+def _trig(d):
+    """cos psi and sin psi of the body's angle as inputs cs = (cos psi, sin psi): the runtime
+    computes them once per body for its dynamics, gravity and energy kernels and for its
+    child's attachment."""
+    c, s = sp.symbols('cos_psi sin_psi', real=True)
+    return {sp.cos(d.psi): c, sp.sin(d.psi): s}, [(c, 'cs[0]'), (s, 'cs[1]')]
+
+
 def _j_bindings(d):
     out = []
     for k, (sym, _, dsym, _) in enumerate(d.integral_definitions()):
@@ -76,7 +84,8 @@ def body_kernels(bt):
     d = Derivation(bt)
     out = d.derive()
     n = len(d.q)
-    base = _param_bindings(d) + _z_bindings(d) + _j_bindings(d)
+    trig, trig_bindings = _trig(d)
+    base = _param_bindings(d) + _z_bindings(d) + trig_bindings + _j_bindings(d)
     coords = ', '.join(_coord_names(d))
     desc = _describe(bt)
     specs = []
@@ -92,32 +101,32 @@ def body_kernels(bt):
     specs.append(KernelSpec(
         f'{bt.name}_dynamics',
         [('const BodyParams&', 'p'), ('const double*', 'J'), ('const double*', 'dJ'), ('const double*', 'z'),
-         ('const double*', 'zd'), ('double*', 'M'), ('double*', 'h'), ('double*', 'dVe')],
+         ('const double*', 'cs'), ('const double*', 'zd'), ('double*', 'M'), ('double*', 'h'), ('double*', 'dVe')],
         f"{desc}.\n// q~ = ({coords}); z = q~[2:].  Mass block M~ (column-major {n}x{n}), "
         "velocity terms h = d/dt(dT/dq~') - dT/dq~ at zero accelerations, elastic gradient dVe/dq~.",
-        base, outputs, epilogue))
+        base, outputs, epilogue, substitutions=trig))
     grav = base + [(d.Dx, 'D[0]'), (d.Dy, 'D[1]'), (out['mu'], 'mu')]
     specs.append(KernelSpec(
         f'{bt.name}_gravity_gradient',
         [('const BodyParams&', 'p'), ('double', 'mu'), ('const double*', 'J'), ('const double*', 'dJ'),
-         ('const double*', 'D'), ('const double*', 'z'), ('double*', 'V'), ('double*', 'dV')],
+         ('const double*', 'D'), ('const double*', 'z'), ('const double*', 'cs'), ('double*', 'V'), ('double*', 'dV')],
         f"{desc}.\n// Gravity-gradient potential about D (second order in the body's extent): "
         "V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).",
-        grav, [('V[0]', out['Vtidal'])] + [(f'dV[{i}]', e) for i, e in enumerate(out['dVg'])]))
+        grav, [('V[0]', out['Vtidal'])] + [(f'dV[{i}]', e) for i, e in enumerate(out['dVg'])], substitutions=trig))
     unif = base + [(d.Dx, 'D[0]'), (d.Dy, 'D[1]'), (out['g'], 'g')]
     specs.append(KernelSpec(
         f'{bt.name}_gravity_uniform',
         [('const BodyParams&', 'p'), ('double', 'g'), ('const double*', 'J'), ('const double*', 'dJ'),
-         ('const double*', 'D'), ('const double*', 'z'), ('double*', 'V'), ('double*', 'dV')],
+         ('const double*', 'D'), ('const double*', 'z'), ('const double*', 'cs'), ('double*', 'V'), ('double*', 'dV')],
         f"{desc}.\n// Uniform field g along -y: V = g (m D_y + S_y), dV = dV/dq~.",
-        unif, [('V[0]', out['Vu'])] + [(f'dV[{i}]', e) for i, e in enumerate(out['dVu'])]))
+        unif, [('V[0]', out['Vu'])] + [(f'dV[{i}]', e) for i, e in enumerate(out['dVu'])], substitutions=trig))
     specs.append(KernelSpec(
         f'{bt.name}_energy',
-        [('const BodyParams&', 'p'), ('const double*', 'J'), ('const double*', 'z'), ('const double*', 'zd'),
-         ('BodyEnergy*', 'e')],
+        [('const BodyParams&', 'p'), ('const double*', 'J'), ('const double*', 'z'), ('const double*', 'cs'),
+         ('const double*', 'zd'), ('BodyEnergy*', 'e')],
         f"{desc}.\n// T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy.",
         base, [('e->m', out['m']), ('e->p_rel[0]', out['prel'][0]), ('e->p_rel[1]', out['prel'][1]),
-               ('e->T_int', out['Tint']), ('e->V_e', out['Ve'])]))
+               ('e->T_int', out['Tint']), ('e->V_e', out['Ve'])], substitutions=trig))
     meta = dict(name=bt.name, kind='Unit' if bt.kind == 'unit' else 'Platform', s=bt.s, r=bt.r,
                 telescopic=bt.telescopic, flex_joint=bt.flex_joint, payload=bt.payload, n=n,
                 n_integrals=len(d.integral_definitions()), coords=_coord_names(d))
@@ -152,7 +161,8 @@ def attach_kernel(set_name, parent_type):
     out = ad.derive()
     d = ad.d
     n = len(d.q)
-    bindings = _param_bindings(d) + _z_bindings(d)
+    trig, trig_bindings = _trig(d)
+    bindings = _param_bindings(d) + _z_bindings(d) + trig_bindings
     for k, (q, qt) in enumerate(zip(out['joint'], out['joint_t'])):
         bindings += [(q, f'jq[{k}]'), (qt, f'jqd[{k}]')]
     outputs = [('a->g[0]', out['g'][0]), ('a->g[1]', out['g'][1]),
@@ -168,12 +178,12 @@ def attach_kernel(set_name, parent_type):
     where = 'at s = d_x on the platform axis' if parent_type.kind == 'platform' else 'at the tip (d = 0)'
     return KernelSpec(
         f'{set_name}_attach',
-        [('const BodyParams&', 'p'), ('const double*', 'z'), ('const double*', 'zd'), ('const double*', 'jq'),
-         ('const double*', 'jqd'), ('Attachment*', 'a')],
+        [('const BodyParams&', 'p'), ('const double*', 'z'), ('const double*', 'cs'), ('const double*', 'zd'),
+         ('const double*', 'jq'), ('const double*', 'jqd'), ('Attachment*', 'a')],
         f"Attachment of a child {where} of this body; jq = (d_x, d_y, alpha).\n"
         f"// g = D_child - D_parent, theta_rel = theta - psi_parent, B = d(g, theta)/d(jq), RC = d(g, theta)/dq~_parent "
         f"(column-major 3x{n}),\n// gamma = second-order velocity terms of (g, theta).",
-        bindings, outputs), n
+        bindings, outputs, substitutions=trig), n
 
 
 def build_group(job):

@@ -87,7 +87,7 @@ void kinematics(const Model& m, Workspace& ws, const double* q, const double* qd
       const Body& pb = m.bodies[i - 1];
       const BodyWork& pw = ws.bodies[i - 1];
       generated::Attachment& a = w.att;
-      pb.attach->attach(pb.params, pw.qt.data() + 2, pw.qtd.data() + 2, qi, qdi, &a);
+      pb.attach->attach(pb.params, pw.qt.data() + 2, pw.cs, pw.qtd.data() + 2, qi, qdi, &a);
       // D_i = D_{i-1} + g;  angle_i = psi_{i-1} + xi_i + alpha_i
       w.qt[0] = pw.qt[0] + a.g[0];
       w.qt[1] = pw.qt[1] + a.g[1];
@@ -115,6 +115,8 @@ void kinematics(const Model& m, Workspace& ws, const double* q, const double* qd
       w.qtd[j] = qdi[j];
       w.c[j] = 0;
     }
+    w.cs[0] = std::cos(w.qt[b.psi_local]);
+    w.cs[1] = std::sin(w.qt[b.psi_local]);
     w.Binv = joint_block_inverse(w.B);
   }
 }
@@ -128,14 +130,14 @@ void body_terms(const Model& m, Workspace& ws) {
     const double* z = w.qt.data() + 2;
     const double* zd = w.qtd.data() + 2;
     if (k.integrals) k.integrals(b.params, w.qt[b.n - 1], w.J.data(), w.dJ.data());
-    k.dynamics(b.params, w.J.data(), w.dJ.data(), z, zd, w.M.data(), w.h.data(), w.dVe.data());
+    k.dynamics(b.params, w.J.data(), w.dJ.data(), z, w.cs, zd, w.M.data(), w.h.data(), w.dVe.data());
     double V = 0;
     switch (m.gravity) {
       case GravityModel::Gradient:
-        k.gravity_gradient(b.params, m.mu, w.J.data(), w.dJ.data(), w.qt.data(), z, &V, w.dVg.data());
+        k.gravity_gradient(b.params, m.mu, w.J.data(), w.dJ.data(), w.qt.data(), z, w.cs, &V, w.dVg.data());
         break;
       case GravityModel::Uniform:
-        k.gravity_uniform(b.params, m.g, w.J.data(), w.dJ.data(), w.qt.data(), z, &V, w.dVg.data());
+        k.gravity_uniform(b.params, m.g, w.J.data(), w.dJ.data(), w.qt.data(), z, w.cs, &V, w.dVg.data());
         break;
       default:
         w.dVg.setZero();

@@ -74,7 +74,7 @@ std::vector<double> Observer::row(Plant& plant, double t, const double* y, const
     const double zero3[3] = {0, 0, 0};
     for (double x : {0.5, -0.5}) {
       const double jq[3] = {x * p.params.slewing.L, 0, 0};
-      p.attach->attach(p.params, pw.qt.data() + 2, pw.qtd.data() + 2, jq, zero3, &a);
+      p.attach->attach(p.params, pw.qt.data() + 2, pw.cs, pw.qtd.data() + 2, jq, zero3, &a);
       v.push_back(a.ploc[1]);
     }
     if (units) v.push_back(ws.bodies[1].att.ploc[1]);   // at the base, x = s
@@ -96,7 +96,7 @@ std::vector<double> Observer::row(Plant& plant, double t, const double* y, const
     const BodyWork& w = ws.bodies.back();
     generated::Attachment a{};
     const double zero3[3] = {0, 0, 0};
-    b.attach->attach(b.params, w.qt.data() + 2, w.qtd.data() + 2, zero3, zero3, &a);
+    b.attach->attach(b.params, w.qt.data() + 2, w.cs, w.qtd.data() + 2, zero3, zero3, &a);
     const double dx = w.D_rel[0] + a.g[0], dy = w.D_rel[1] + a.g[1];
     const double psi = orbit ? ws.bodies[0].qt[2] : 0.0;
     const double c = std::cos(psi), s = std::sin(psi);

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <random>
 #include <string>
@@ -99,6 +100,13 @@ Case random_case(const gen::BodyKernel& k, std::mt19937& rng, bool orbit_D, doub
   return c;
 }
 
+// cs = (cos psi, sin psi), the kernels' input for the body's angle: psi = q~[2], or q~[3] after
+// eta with a flexible joint.
+std::array<double, 2> trig(bool flex_joint, const std::vector<double>& q) {
+  const double psi = q[flex_joint ? 3 : 2];
+  return {std::cos(psi), std::sin(psi)};
+}
+
 std::vector<Real> to_real(const std::vector<double>& v) { return std::vector<Real>(v.begin(), v.end()); }
 
 struct Eval {
@@ -106,7 +114,7 @@ struct Eval {
   explicit Eval(const gen::BodyKernel& k, const Case& c)
       : J(std::max(k.n_integrals, 1)), dJ(std::max(k.n_integrals, 1)), M(k.n * k.n), h(k.n), dVe(k.n) {
     if (k.integrals) k.integrals(c.p, c.q[k.n - 1], J.data(), dJ.data());
-    k.dynamics(c.p, J.data(), dJ.data(), c.q.data() + 2, c.qd.data() + 2, M.data(), h.data(), dVe.data());
+    k.dynamics(c.p, J.data(), dJ.data(), c.q.data() + 2, trig(k.flex_joint, c.q).data(), c.qd.data() + 2, M.data(), h.data(), dVe.data());
   }
 };
 
@@ -176,7 +184,7 @@ TEST_P(BodyKernelTest, EnergyPiecesMatchQuadrature) {
     const Case c = random_case(k, rng, false);
     const Eval e(k, c);
     gen::BodyEnergy en{};
-    k.energy(c.p, e.J.data(), c.q.data() + 2, c.qd.data() + 2, &en);
+    k.energy(c.p, e.J.data(), c.q.data() + 2, trig(k.flex_joint, c.q).data(), c.qd.data() + 2, &en);
     const ref::Kinetic kin = ref::kinetic(c.b, to_real(c.q), to_real(c.qd), gauss_);
     EXPECT_NEAR(en.m, static_cast<double>(kin.m), kTol * static_cast<double>(kin.m)) << k.name;
     const double pscale = std::sqrt(2 * static_cast<double>(kin.m * kin.T_int));   // momentum scale
@@ -215,7 +223,7 @@ TEST_P(BodyKernelTest, GravityGradientMatchesQuadrature) {
     const Eval e(k, c);
     double V = 0;
     std::vector<double> dV(k.n);
-    k.gravity_gradient(c.p, mu, e.J.data(), e.dJ.data(), c.q.data(), c.q.data() + 2, &V, dV.data());
+    k.gravity_gradient(c.p, mu, e.J.data(), e.dJ.data(), c.q.data(), c.q.data() + 2, trig(k.flex_joint, c.q).data(), &V, dV.data());
     const auto q0 = ref::line(to_real(c.q), std::vector<Real>(k.n, 0));
     const Jet Vt = ref::gravity_gradient(c.b, q0, gauss_, mu, true);
     EXPECT_NEAR(V, static_cast<double>(Vt.v), kTol * std::fabs(static_cast<double>(Vt.v))) << k.name << " tidal";
@@ -241,7 +249,7 @@ TEST_P(BodyKernelTest, UniformGravityMatchesQuadrature) {
   const Eval e(k, c);
   double V = 0;
   std::vector<double> dV(k.n);
-  k.gravity_uniform(c.p, 9.81, e.J.data(), e.dJ.data(), c.q.data(), c.q.data() + 2, &V, dV.data());
+  k.gravity_uniform(c.p, 9.81, e.J.data(), e.dJ.data(), c.q.data(), c.q.data() + 2, trig(k.flex_joint, c.q).data(), &V, dV.data());
   const Jet Vr = ref::gravity_uniform(c.b, ref::line(to_real(c.q), std::vector<Real>(k.n, 0)), gauss_, 9.81);
   EXPECT_NEAR(V, static_cast<double>(Vr.v), kTol * std::fabs(static_cast<double>(Vr.v))) << k.name;
   std::vector<Real> g(k.n);
@@ -258,7 +266,7 @@ struct Energies {
     std::vector<double> J(std::max(k.n_integrals, 1)), dJ(J.size());
     if (k.integrals) k.integrals(p, q[k.n - 1], J.data(), dJ.data());
     gen::BodyEnergy e{};
-    k.energy(p, J.data(), q.data() + 2, qd.data() + 2, &e);
+    k.energy(p, J.data(), q.data() + 2, trig(k.flex_joint, q).data(), qd.data() + 2, &e);
     return 0.5 * e.m * (qd[0] * qd[0] + qd[1] * qd[1]) + qd[0] * e.p_rel[0] + qd[1] * e.p_rel[1] + e.T_int;
   }
   double Ve(const std::vector<double>& q) const {
@@ -266,18 +274,18 @@ struct Energies {
     if (k.integrals) k.integrals(p, q[k.n - 1], J.data(), dJ.data());
     gen::BodyEnergy e{};
     std::vector<double> zero(k.n, 0.0);
-    k.energy(p, J.data(), q.data() + 2, zero.data() + 2, &e);
+    k.energy(p, J.data(), q.data() + 2, trig(k.flex_joint, q).data(), zero.data() + 2, &e);
     return e.V_e;
   }
   double Vg(const std::vector<double>& q, double mu, bool with_monopole) const {
     std::vector<double> J(std::max(k.n_integrals, 1)), dJ(J.size()), dV(k.n);
     if (k.integrals) k.integrals(p, q[k.n - 1], J.data(), dJ.data());
     double V = 0;
-    k.gravity_gradient(p, mu, J.data(), dJ.data(), q.data(), q.data() + 2, &V, dV.data());
+    k.gravity_gradient(p, mu, J.data(), dJ.data(), q.data(), q.data() + 2, trig(k.flex_joint, q).data(), &V, dV.data());
     if (with_monopole) {
       gen::BodyEnergy e{};
       std::vector<double> zero(k.n, 0.0);
-      k.energy(p, J.data(), q.data() + 2, zero.data() + 2, &e);
+      k.energy(p, J.data(), q.data() + 2, trig(k.flex_joint, q).data(), zero.data() + 2, &e);
       V -= mu * e.m / std::hypot(q[0], q[1]);
     }
     return V;
@@ -349,7 +357,7 @@ TEST_P(BodyKernelTest, ForcesAreDerivativesOfTheGeneratedEnergies) {
   const Eval eo(k, co);
   std::vector<double> dV(n);
   double V = 0;
-  k.gravity_gradient(co.p, mu, eo.J.data(), eo.dJ.data(), co.q.data(), co.q.data() + 2, &V, dV.data());
+  k.gravity_gradient(co.p, mu, eo.J.data(), eo.dJ.data(), co.q.data(), co.q.data() + 2, trig(k.flex_joint, co.q).data(), &V, dV.data());
   const Energies eno{k, co.p};
   std::vector<Real> g_fd(n);
   for (int a = 0; a < n; ++a) {
@@ -384,7 +392,7 @@ TEST_P(AttachKernelTest, BlocksMatchJetDerivativesOfTheKinematics) {
     jq[2] = uniform(rng, -2, 2);
     jqd = {uniform(rng, -1, 1), uniform(rng, -1, 1), uniform(rng, -1, 1)};
     gen::Attachment out{};
-    a.attach(c.p, c.q.data() + 2, c.qd.data() + 2, jq.data(), jqd.data(), &out);
+    a.attach(c.p, c.q.data() + 2, trig(a.flex_joint, c.q).data(), c.qd.data() + 2, jq.data(), jqd.data(), &out);
     const auto qr = to_real(c.q), jr = to_real(jq);
     std::vector<Real> zq(n, 0), zj(3, 0);
     const auto f0 = ref::attachment(c.b, ref::line(qr, zq), ref::line(jr, zj));

@@ -11,7 +11,7 @@ namespace flexsim::generated {
 // free-free platform, 0 transverse and 0 longitudinal modes.
 // q~ = (Dx, Dy, psi); z = q~[2:].  Mass block M~ (column-major 3x3), velocity terms h = d/dt(dT/dq~') - dT/dq~ at zero accelerations, elastic gradient dVe/dq~.
 // 3 operations after common-subexpression elimination.
-void platform_s0_r0_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* /*z*/, const double* /*zd*/, double* M, double* h, double* dVe) {
+void platform_s0_r0_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* /*z*/, const double* /*cs*/, const double* /*zd*/, double* M, double* h, double* dVe) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   M[0] = m_s;
@@ -33,36 +33,35 @@ void platform_s0_r0_dynamics(const BodyParams& p, const double* /*J*/, const dou
 
 // free-free platform, 0 transverse and 0 longitudinal modes.
 // Gravity-gradient potential about D (second order in the body's extent): V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).
-// 68 operations after common-subexpression elimination.
-void platform_s0_r0_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, double* V, double* dV) {
+// 66 operations after common-subexpression elimination.
+void platform_s0_r0_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* /*z*/, const double* cs, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
-  const double psi = z[0];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double Dx = D[0];
   const double Dy = D[1];
   const double t0 = (Dx*Dx) + (Dy*Dy);
   const double t1 = (L_s*L_s);
   const double t2 = m_s*t1;
-  const double t3 = std::cos(psi);
-  const double t4 = std::sin(psi);
-  const double t5 = Dx*t3 + Dy*t4;
-  const double t6 = mu*(((1.0/4.0))*m_s*t1*(t5*t5) - (1.0/12.0)*t0*t2);
-  const double t7 = std::pow(t0, (-5.0/2.0));
-  const double t8 = ((1.0/2.0))*t7;
-  const double t9 = m_s*mu/std::pow(t0, (3.0/2.0));
-  const double t10 = ((1.0/6.0))*t2;
-  const double t11 = mu*t8;
-  const double t12 = ((5.0/2.0))*t6/std::pow(t0, (7.0/2.0));
-  V[0] = -t6*t8;
-  dV[0] = Dx*t12 + Dx*t9 - t11*(-Dx*t10 + ((1.0/2.0))*m_s*t1*t3*t5);
-  dV[1] = Dy*t12 + Dy*t9 - t11*(-Dy*t10 + ((1.0/2.0))*m_s*t1*t4*t5);
-  dV[2] = -(1.0/8.0)*mu*t2*t5*t7*(-2*Dx*t4 + 2*Dy*t3);
+  const double t3 = Dx*cos_psi + Dy*sin_psi;
+  const double t4 = mu*(((1.0/4.0))*m_s*t1*(t3*t3) - (1.0/12.0)*t0*t2);
+  const double t5 = std::pow(t0, (-5.0/2.0));
+  const double t6 = ((1.0/2.0))*t5;
+  const double t7 = m_s*mu/std::pow(t0, (3.0/2.0));
+  const double t8 = ((1.0/6.0))*t2;
+  const double t9 = mu*t6;
+  const double t10 = ((5.0/2.0))*t4/std::pow(t0, (7.0/2.0));
+  V[0] = -t4*t6;
+  dV[0] = Dx*t10 + Dx*t7 - t9*(-Dx*t8 + ((1.0/2.0))*cos_psi*m_s*t1*t3);
+  dV[1] = Dy*t10 + Dy*t7 - t9*(-Dy*t8 + ((1.0/2.0))*m_s*sin_psi*t1*t3);
+  dV[2] = -(1.0/8.0)*mu*t2*t3*t5*(-2*Dx*sin_psi + 2*Dy*cos_psi);
 }
 
 // free-free platform, 0 transverse and 0 longitudinal modes.
 // Uniform field g along -y: V = g (m D_y + S_y), dV = dV/dq~.
 // 2 operations after common-subexpression elimination.
-void platform_s0_r0_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* /*z*/, double* V, double* dV) {
+void platform_s0_r0_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* /*z*/, const double* /*cs*/, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double Dy = D[1];
   const double t0 = g*m_s;
@@ -75,7 +74,7 @@ void platform_s0_r0_gravity_uniform(const BodyParams& p, double g, const double*
 // free-free platform, 0 transverse and 0 longitudinal modes.
 // T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy.
 // 5 operations after common-subexpression elimination.
-void platform_s0_r0_energy(const BodyParams& p, const double* /*J*/, const double* /*z*/, const double* zd, BodyEnergy* e) {
+void platform_s0_r0_energy(const BodyParams& p, const double* /*J*/, const double* /*z*/, const double* /*cs*/, const double* zd, BodyEnergy* e) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double psi_t = zd[0];
@@ -89,50 +88,49 @@ void platform_s0_r0_energy(const BodyParams& p, const double* /*J*/, const doubl
 // Attachment of a child at s = d_x on the platform axis of this body; jq = (d_x, d_y, alpha).
 // g = D_child - D_parent, theta_rel = theta - psi_parent, B = d(g, theta)/d(jq), RC = d(g, theta)/dq~_parent (column-major 3x3),
 // gamma = second-order velocity terms of (g, theta).
-// 31 operations after common-subexpression elimination.
-void platform_s0_r0_attach(const BodyParams& /*p*/, const double* z, const double* zd, const double* jq, const double* jqd, Attachment* a) {
-  const double psi = z[0];
+// 29 operations after common-subexpression elimination.
+void platform_s0_r0_attach(const BodyParams& /*p*/, const double* /*z*/, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) {
   const double psi_t = zd[0];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double dx = jq[0];
   const double dx_t = jqd[0];
   const double dy = jq[1];
   const double dy_t = jqd[1];
   const double alpha = jq[2];
-  const double t0 = std::cos(psi);
-  const double t1 = dx*t0;
-  const double t2 = std::sin(psi);
-  const double t3 = -dy*t2 + t1;
-  const double t4 = dx*t2;
-  const double t5 = dy*t0;
-  const double t6 = t4 + t5;
-  const double t7 = 2*psi_t;
-  const double t8 = t2*t7;
-  const double t9 = (psi_t*psi_t);
-  a->g[0] = t3;
-  a->g[1] = t6;
+  const double t0 = cos_psi*dx;
+  const double t1 = -dy*sin_psi + t0;
+  const double t2 = cos_psi*dy;
+  const double t3 = dx*sin_psi;
+  const double t4 = t2 + t3;
+  const double t5 = 2*psi_t;
+  const double t6 = dy_t*t5;
+  const double t7 = (psi_t*psi_t);
+  a->g[0] = t1;
+  a->g[1] = t4;
   a->ploc[0] = dx;
   a->ploc[1] = dy;
   a->theta_rel = alpha;
-  a->B[0] = t0;
-  a->B[3] = -t2;
+  a->B[0] = cos_psi;
+  a->B[3] = -sin_psi;
   a->B[6] = 0;
-  a->B[1] = t2;
-  a->B[4] = t0;
+  a->B[1] = sin_psi;
+  a->B[4] = cos_psi;
   a->B[7] = 0;
   a->B[2] = 0;
   a->B[5] = 0;
   a->B[8] = 1;
   a->RC[0] = 0;
   a->RC[3] = 0;
-  a->RC[6] = -t6;
+  a->RC[6] = -t4;
   a->RC[1] = 0;
   a->RC[4] = 0;
-  a->RC[7] = t3;
+  a->RC[7] = t1;
   a->RC[2] = 0;
   a->RC[5] = 0;
   a->RC[8] = 1;
-  a->gamma[0] = -dx_t*t8 + dy*t2*t9 - dy_t*t0*t7 - t1*t9;
-  a->gamma[1] = 2*dx_t*psi_t*t0 - dy_t*t8 - t4*t9 - t5*t9;
+  a->gamma[0] = -cos_psi*t6 - dx_t*sin_psi*t5 + dy*sin_psi*t7 - t0*t7;
+  a->gamma[1] = 2*cos_psi*dx_t*psi_t - sin_psi*t6 - t2*t7 - t3*t7;
   a->gamma[2] = 0;
 }
 

@@ -11,7 +11,7 @@ namespace flexsim::generated {
 // free-free platform, 0 transverse and 1 longitudinal modes.
 // q~ = (Dx, Dy, psi, e1); z = q~[2:].  Mass block M~ (column-major 4x4), velocity terms h = d/dt(dT/dq~') - dT/dq~ at zero accelerations, elastic gradient dVe/dq~.
 // 27 operations after common-subexpression elimination.
-void platform_s0_r1_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* z, const double* zd, double* M, double* h, double* dVe) {
+void platform_s0_r1_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* z, const double* /*cs*/, const double* zd, double* M, double* h, double* dVe) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double EA_s = p.slewing.EA;
@@ -51,42 +51,41 @@ void platform_s0_r1_dynamics(const BodyParams& p, const double* /*J*/, const dou
 
 // free-free platform, 0 transverse and 1 longitudinal modes.
 // Gravity-gradient potential about D (second order in the body's extent): V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).
-// 85 operations after common-subexpression elimination.
-void platform_s0_r1_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, double* V, double* dV) {
+// 83 operations after common-subexpression elimination.
+void platform_s0_r1_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
-  const double psi = z[0];
   const double e1 = z[1];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double Dx = D[0];
   const double Dy = D[1];
   const double t0 = 0.4052847345693511*L_s;
   const double t1 = ((1.0/12.0))*(L_s*L_s) + 0.5*(e1*e1) + e1*t0;
   const double t2 = (Dx*Dx) + (Dy*Dy);
   const double t3 = m_s*t2;
-  const double t4 = std::cos(psi);
-  const double t5 = std::sin(psi);
-  const double t6 = Dx*t4 + Dy*t5;
-  const double t7 = (t6*t6);
-  const double t8 = mu*(3*m_s*t1*t7 - t1*t3);
-  const double t9 = std::pow(t2, (-5.0/2.0));
-  const double t10 = ((1.0/2.0))*t9;
-  const double t11 = m_s*mu/std::pow(t2, (3.0/2.0));
-  const double t12 = 2*Dx;
-  const double t13 = m_s*t1;
-  const double t14 = mu*t10;
-  const double t15 = ((5.0/2.0))*t8/std::pow(t2, (7.0/2.0));
-  const double t16 = 1.0*e1 + t0;
-  V[0] = -t10*t8;
-  dV[0] = Dx*t11 + Dx*t15 - t14*(6*m_s*t1*t4*t6 - t12*t13);
-  dV[1] = Dy*t11 + Dy*t15 - t14*(-2*Dy*t13 + 6*m_s*t1*t5*t6);
-  dV[2] = -(3.0/2.0)*mu*t13*t6*t9*(2*Dy*t4 - t12*t5);
-  dV[3] = -t14*(3*m_s*t16*t7 - t16*t3);
+  const double t4 = Dx*cos_psi + Dy*sin_psi;
+  const double t5 = (t4*t4);
+  const double t6 = mu*(3*m_s*t1*t5 - t1*t3);
+  const double t7 = std::pow(t2, (-5.0/2.0));
+  const double t8 = ((1.0/2.0))*t7;
+  const double t9 = m_s*mu/std::pow(t2, (3.0/2.0));
+  const double t10 = 2*Dx;
+  const double t11 = m_s*t1;
+  const double t12 = mu*t8;
+  const double t13 = ((5.0/2.0))*t6/std::pow(t2, (7.0/2.0));
+  const double t14 = 1.0*e1 + t0;
+  V[0] = -t6*t8;
+  dV[0] = Dx*t13 + Dx*t9 - t12*(6*cos_psi*m_s*t1*t4 - t10*t11);
+  dV[1] = Dy*t13 + Dy*t9 - t12*(-2*Dy*t11 + 6*m_s*sin_psi*t1*t4);
+  dV[2] = -(3.0/2.0)*mu*t11*t4*t7*(2*Dy*cos_psi - sin_psi*t10);
+  dV[3] = -t12*(3*m_s*t14*t5 - t14*t3);
 }
 
 // free-free platform, 0 transverse and 1 longitudinal modes.
 // Uniform field g along -y: V = g (m D_y + S_y), dV = dV/dq~.
 // 2 operations after common-subexpression elimination.
-void platform_s0_r1_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* /*z*/, double* V, double* dV) {
+void platform_s0_r1_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* /*z*/, const double* /*cs*/, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double Dy = D[1];
   const double t0 = g*m_s;
@@ -100,7 +99,7 @@ void platform_s0_r1_gravity_uniform(const BodyParams& p, double g, const double*
 // free-free platform, 0 transverse and 1 longitudinal modes.
 // T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy.
 // 20 operations after common-subexpression elimination.
-void platform_s0_r1_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* zd, BodyEnergy* e) {
+void platform_s0_r1_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* /*cs*/, const double* zd, BodyEnergy* e) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double EA_s = p.slewing.EA;
@@ -119,78 +118,76 @@ void platform_s0_r1_energy(const BodyParams& p, const double* /*J*/, const doubl
 // Attachment of a child at s = d_x on the platform axis of this body; jq = (d_x, d_y, alpha).
 // g = D_child - D_parent, theta_rel = theta - psi_parent, B = d(g, theta)/d(jq), RC = d(g, theta)/dq~_parent (column-major 3x4),
 // gamma = second-order velocity terms of (g, theta).
-// 83 operations after common-subexpression elimination.
-void platform_s0_r1_attach(const BodyParams& p, const double* z, const double* zd, const double* jq, const double* jqd, Attachment* a) {
+// 81 operations after common-subexpression elimination.
+void platform_s0_r1_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) {
   const double L_s = p.slewing.L;
-  const double psi = z[0];
   const double psi_t = zd[0];
   const double e1 = z[1];
   const double e1_t = zd[1];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double dx = jq[0];
   const double dx_t = jqd[0];
   const double dy = jq[1];
   const double dy_t = jqd[1];
   const double alpha = jq[2];
-  const double t0 = std::sin(psi);
-  const double t1 = dy*t0;
-  const double t2 = std::cos(psi);
-  const double t3 = (1.0/L_s);
-  const double t4 = 3.141592653589793*t3;
-  const double t5 = dx*t4 + 1.5707963267948966;
-  const double t6 = std::cos(t5);
-  const double t7 = 1.0*t6;
-  const double t8 = e1*t7;
-  const double t9 = dx - t8;
-  const double t10 = -t1 + t2*t9;
-  const double t11 = dy*t2;
-  const double t12 = t0*t9 + t11;
-  const double t13 = std::sin(t5);
-  const double t14 = e1*t13;
-  const double t15 = t14*t4 + 1;
-  const double t16 = 2*psi_t;
-  const double t17 = dx_t*t0;
-  const double t18 = dy_t*t16;
-  const double t19 = (psi_t*psi_t);
-  const double t20 = dx*t19;
-  const double t21 = t0*t6;
-  const double t22 = 2.0*e1_t*psi_t;
-  const double t23 = t19*t8;
-  const double t24 = dx_t*t2;
-  const double t25 = 6.283185307179586*t3;
-  const double t26 = t24*t25;
-  const double t27 = e1_t*t13;
-  const double t28 = t17*t25;
-  const double t29 = psi_t*t14;
-  const double t30 = t2*t6;
-  const double t31 = 9.869604401089358*(dx_t*dx_t)*e1/(L_s*L_s);
-  a->g[0] = t10;
-  a->g[1] = t12;
-  a->ploc[0] = t9;
+  const double t0 = dy*sin_psi;
+  const double t1 = (1.0/L_s);
+  const double t2 = 3.141592653589793*t1;
+  const double t3 = dx*t2 + 1.5707963267948966;
+  const double t4 = std::cos(t3);
+  const double t5 = 1.0*t4;
+  const double t6 = e1*t5;
+  const double t7 = dx - t6;
+  const double t8 = cos_psi*t7 - t0;
+  const double t9 = cos_psi*dy;
+  const double t10 = sin_psi*t7 + t9;
+  const double t11 = std::sin(t3);
+  const double t12 = e1*t11;
+  const double t13 = t12*t2 + 1;
+  const double t14 = 2*psi_t;
+  const double t15 = dy_t*t14;
+  const double t16 = dx_t*t14;
+  const double t17 = (psi_t*psi_t);
+  const double t18 = dx*t17;
+  const double t19 = sin_psi*t4;
+  const double t20 = 2.0*e1_t*psi_t;
+  const double t21 = t17*t6;
+  const double t22 = 6.283185307179586*dx_t*t1;
+  const double t23 = cos_psi*t22;
+  const double t24 = e1_t*t11;
+  const double t25 = sin_psi*t22;
+  const double t26 = psi_t*t12;
+  const double t27 = cos_psi*t4;
+  const double t28 = 9.869604401089358*(dx_t*dx_t)*e1/(L_s*L_s);
+  a->g[0] = t8;
+  a->g[1] = t10;
+  a->ploc[0] = t7;
   a->ploc[1] = dy;
   a->theta_rel = alpha;
-  a->B[0] = t15*t2;
-  a->B[3] = -t0;
+  a->B[0] = cos_psi*t13;
+  a->B[3] = -sin_psi;
   a->B[6] = 0;
-  a->B[1] = t0*t15;
-  a->B[4] = t2;
+  a->B[1] = sin_psi*t13;
+  a->B[4] = cos_psi;
   a->B[7] = 0;
   a->B[2] = 0;
   a->B[5] = 0;
   a->B[8] = 1;
   a->RC[0] = 0;
   a->RC[3] = 0;
-  a->RC[6] = -t12;
-  a->RC[9] = -t2*t7;
+  a->RC[6] = -t10;
+  a->RC[9] = -cos_psi*t5;
   a->RC[1] = 0;
   a->RC[4] = 0;
-  a->RC[7] = t10;
-  a->RC[10] = -t0*t7;
+  a->RC[7] = t8;
+  a->RC[10] = -sin_psi*t5;
   a->RC[2] = 0;
   a->RC[5] = 0;
   a->RC[8] = 1;
   a->RC[11] = 0;
-  a->gamma[0] = t1*t19 - t16*t17 - t18*t2 - t2*t20 + t2*t23 + t21*t22 + t26*t27 - t28*t29 + t30*t31;
-  a->gamma[1] = -t0*t18 - t0*t20 + t0*t23 - t11*t19 + t16*t24 + t21*t31 - t22*t30 + t26*t29 + t27*t28;
+  a->gamma[0] = -cos_psi*t15 - cos_psi*t18 + cos_psi*t21 - sin_psi*t16 + t0*t17 + t19*t20 + t23*t24 - t25*t26 + t27*t28;
+  a->gamma[1] = cos_psi*t16 - sin_psi*t15 - sin_psi*t18 + sin_psi*t21 - t17*t9 + t19*t28 - t20*t27 + t23*t26 + t24*t25;
   a->gamma[2] = 0;
 }
 

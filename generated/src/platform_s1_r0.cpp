@@ -11,7 +11,7 @@ namespace flexsim::generated {
 // free-free platform, 1 transverse and 0 longitudinal modes.
 // q~ = (Dx, Dy, psi, d1); z = q~[2:].  Mass block M~ (column-major 4x4), velocity terms h = d/dt(dT/dq~') - dT/dq~ at zero accelerations, elastic gradient dVe/dq~.
 // 19 operations after common-subexpression elimination.
-void platform_s1_r0_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* z, const double* zd, double* M, double* h, double* dVe) {
+void platform_s1_r0_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* z, const double* /*cs*/, const double* zd, double* M, double* h, double* dVe) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double EI_s = p.slewing.EI;
@@ -47,47 +47,46 @@ void platform_s1_r0_dynamics(const BodyParams& p, const double* /*J*/, const dou
 
 // free-free platform, 1 transverse and 0 longitudinal modes.
 // Gravity-gradient potential about D (second order in the body's extent): V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).
-// 96 operations after common-subexpression elimination.
-void platform_s1_r0_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, double* V, double* dV) {
+// 94 operations after common-subexpression elimination.
+void platform_s1_r0_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
-  const double psi = z[0];
   const double d1 = z[1];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double Dx = D[0];
   const double Dy = D[1];
-  const double t0 = std::cos(psi);
-  const double t1 = Dx*t0;
-  const double t2 = std::sin(psi);
-  const double t3 = Dy*t2;
-  const double t4 = t1 + t3;
-  const double t5 = (L_s*L_s);
-  const double t6 = m_s*t5;
-  const double t7 = ((1.0/4.0))*t6;
-  const double t8 = Dx*t2;
-  const double t9 = Dy*t0 - t8;
-  const double t10 = (t9*t9);
-  const double t11 = (d1*d1)*m_s;
-  const double t12 = 0.75*t11;
-  const double t13 = (Dx*Dx) + (Dy*Dy);
-  const double t14 = 0.25*t11 + ((1.0/12.0))*t6;
-  const double t15 = mu*(t10*t12 - t13*t14 + (t4*t4)*t7);
-  const double t16 = ((1.0/2.0))/std::pow(t13, (5.0/2.0));
-  const double t17 = m_s*mu/std::pow(t13, (3.0/2.0));
-  const double t18 = 2*t14;
-  const double t19 = 1.5*t11*t9;
-  const double t20 = mu*t16;
-  const double t21 = ((5.0/2.0))*t15/std::pow(t13, (7.0/2.0));
-  V[0] = -t15*t16;
-  dV[0] = Dx*t17 + Dx*t21 - t20*(-Dx*t18 + ((1.0/2.0))*m_s*t0*t4*t5 - t19*t2);
-  dV[1] = Dy*t17 + Dy*t21 - t20*(-Dy*t18 + t0*t19 + ((1.0/2.0))*t2*t4*t6);
-  dV[2] = -t20*(t12*t9*(-2*t1 - 2*t3) + t4*t7*(2*Dy*t0 - 2*t8));
-  dV[3] = -t20*(1.5*d1*m_s*t10 - 0.5*d1*m_s*t13);
+  const double t0 = Dx*cos_psi;
+  const double t1 = Dy*sin_psi;
+  const double t2 = t0 + t1;
+  const double t3 = (L_s*L_s);
+  const double t4 = m_s*t3;
+  const double t5 = ((1.0/4.0))*t4;
+  const double t6 = Dx*sin_psi;
+  const double t7 = Dy*cos_psi - t6;
+  const double t8 = (t7*t7);
+  const double t9 = (d1*d1)*m_s;
+  const double t10 = 0.75*t9;
+  const double t11 = (Dx*Dx) + (Dy*Dy);
+  const double t12 = ((1.0/12.0))*t4 + 0.25*t9;
+  const double t13 = mu*(t10*t8 - t11*t12 + (t2*t2)*t5);
+  const double t14 = ((1.0/2.0))/std::pow(t11, (5.0/2.0));
+  const double t15 = m_s*mu/std::pow(t11, (3.0/2.0));
+  const double t16 = 1.5*t7*t9;
+  const double t17 = 2*t12;
+  const double t18 = mu*t14;
+  const double t19 = ((5.0/2.0))*t13/std::pow(t11, (7.0/2.0));
+  V[0] = -t13*t14;
+  dV[0] = Dx*t15 + Dx*t19 - t18*(-Dx*t17 + ((1.0/2.0))*cos_psi*m_s*t2*t3 - sin_psi*t16);
+  dV[1] = Dy*t15 + Dy*t19 - t18*(-Dy*t17 + cos_psi*t16 + ((1.0/2.0))*sin_psi*t2*t4);
+  dV[2] = -t18*(t10*t7*(-2*t0 - 2*t1) + t2*t5*(2*Dy*cos_psi - 2*t6));
+  dV[3] = -t18*(-0.5*d1*m_s*t11 + 1.5*d1*m_s*t8);
 }
 
 // free-free platform, 1 transverse and 0 longitudinal modes.
 // Uniform field g along -y: V = g (m D_y + S_y), dV = dV/dq~.
 // 2 operations after common-subexpression elimination.
-void platform_s1_r0_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* /*z*/, double* V, double* dV) {
+void platform_s1_r0_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* /*z*/, const double* /*cs*/, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double Dy = D[1];
   const double t0 = g*m_s;
@@ -101,7 +100,7 @@ void platform_s1_r0_gravity_uniform(const BodyParams& p, double g, const double*
 // free-free platform, 1 transverse and 0 longitudinal modes.
 // T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy.
 // 17 operations after common-subexpression elimination.
-void platform_s1_r0_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* zd, BodyEnergy* e) {
+void platform_s1_r0_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* /*cs*/, const double* zd, BodyEnergy* e) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double EI_s = p.slewing.EI;
@@ -120,109 +119,97 @@ void platform_s1_r0_energy(const BodyParams& p, const double* /*J*/, const doubl
 // Attachment of a child at s = d_x on the platform axis of this body; jq = (d_x, d_y, alpha).
 // g = D_child - D_parent, theta_rel = theta - psi_parent, B = d(g, theta)/d(jq), RC = d(g, theta)/dq~_parent (column-major 3x4),
 // gamma = second-order velocity terms of (g, theta).
-// 266 operations after common-subexpression elimination.
-void platform_s1_r0_attach(const BodyParams& p, const double* z, const double* zd, const double* jq, const double* jqd, Attachment* a) {
+// 306 operations after common-subexpression elimination.
+void platform_s1_r0_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) {
   const double L_s = p.slewing.L;
-  const double psi = z[0];
   const double psi_t = zd[0];
   const double d1 = z[1];
   const double d1_t = zd[1];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double dx = jq[0];
   const double dx_t = jqd[0];
   const double dy = jq[1];
   const double dy_t = jqd[1];
   const double alpha = jq[2];
-  const double t0 = std::cos(psi);
-  const double t1 = dx*t0;
-  const double t2 = std::sin(psi);
-  const double t3 = (1.0/L_s);
-  const double t4 = 4.730040744862704*t3;
-  const double t5 = dx*t4;
-  const double t6 = std::exp(-t5);
+  const double t0 = cos_psi*dx;
+  const double t1 = (1.0/L_s);
+  const double t2 = 4.730040744862704*t1;
+  const double t3 = dx*t2;
+  const double t4 = std::exp(-t3);
+  const double t5 = 0.046562725404010026*t4;
+  const double t6 = std::exp(t3);
   const double t7 = 0.046562725404010026*t6;
-  const double t8 = std::exp(t5);
-  const double t9 = 0.046562725404010026*t8;
-  const double t10 = t5 + 2.365020372431352;
-  const double t11 = std::sin(t10);
-  const double t12 = 0.49125110728811905*t11;
-  const double t13 = std::cos(t10);
-  const double t14 = 0.5*t13;
-  const double t15 = -t12 + t14 + t7 + t9;
-  const double t16 = d1*t15 + dy;
-  const double t17 = t1 - t16*t2;
-  const double t18 = dx*t2;
-  const double t19 = t0*t16 + t18;
-  const double t20 = 2.365020372431352*t11;
-  const double t21 = 2.3236377534317225*t13;
-  const double t22 = t3*(-t20 - t21 - 0.22024358835282112*t6 + 0.22024358835282112*t8);
-  const double t23 = t3*t6;
-  const double t24 = d1*(-t20*t3 - t21*t3 - 0.22024358835282112*t23 + 0.22024358835282112*t3*t8);
-  const double t25 = t3*t8;
-  const double t26 = 10.990901250033286*t11;
-  const double t27 = 11.186642724030662*t13;
-  const double t28 = d1*t3;
-  const double t29 = 2*psi_t;
-  const double t30 = dx_t*t2;
-  const double t31 = dy_t*t29;
-  const double t32 = (psi_t*psi_t);
-  const double t33 = dy*t32;
-  const double t34 = d1_t*psi_t;
-  const double t35 = t0*t34;
-  const double t36 = 0.09312545080802005*t6;
-  const double t37 = 0.09312545080802005*t8;
-  const double t38 = 1.0*t13;
-  const double t39 = d1*t32;
-  const double t40 = t2*t39;
-  const double t41 = d1_t*t30;
-  const double t42 = 0.44048717670564225*t23;
-  const double t43 = 0.44048717670564225*t25;
-  const double t44 = dx_t*t0;
-  const double t45 = psi_t*t44;
-  const double t46 = d1*t45;
-  const double t47 = t11*t4;
-  const double t48 = 4.647275506863445*t13;
-  const double t49 = t3*t48;
-  const double t50 = (1.0/(L_s*L_s));
-  const double t51 = (dx_t*dx_t);
-  const double t52 = d1*t51;
-  const double t53 = t2*t52;
-  const double t54 = t50*t53;
-  const double t55 = t50*t8;
-  const double t56 = t2*t34;
-  const double t57 = t0*t39;
-  const double t58 = d1_t*t44;
-  const double t59 = d1_t*dx_t;
-  const double t60 = t50*t59;
-  const double t61 = t52/(L_s*L_s*L_s);
-  a->g[0] = t17;
-  a->g[1] = t19;
+  const double t8 = t3 + 2.365020372431352;
+  const double t9 = std::sin(t8);
+  const double t10 = 0.49125110728811905*t9;
+  const double t11 = std::cos(t8);
+  const double t12 = 0.5*t11;
+  const double t13 = -t10 + t12 + t5 + t7;
+  const double t14 = d1*t13 + dy;
+  const double t15 = -sin_psi*t14 + t0;
+  const double t16 = dx*sin_psi;
+  const double t17 = cos_psi*t14 + t16;
+  const double t18 = 2.365020372431352*t9;
+  const double t19 = 2.3236377534317225*t11;
+  const double t20 = t1*(-t18 - t19 - 0.22024358835282112*t4 + 0.22024358835282112*t6);
+  const double t21 = t1*t4;
+  const double t22 = d1*(-t1*t18 - t1*t19 + 0.22024358835282112*t1*t6 - 0.22024358835282112*t21);
+  const double t23 = t1*t6;
+  const double t24 = 10.990901250033286*t9;
+  const double t25 = 11.186642724030662*t11;
+  const double t26 = 2*psi_t;
+  const double t27 = dy_t*t26;
+  const double t28 = (psi_t*psi_t);
+  const double t29 = d1_t*psi_t;
+  const double t30 = cos_psi*t29;
+  const double t31 = 0.09312545080802005*t4;
+  const double t32 = 0.09312545080802005*t6;
+  const double t33 = 1.0*t11;
+  const double t34 = d1_t*dx_t;
+  const double t35 = 0.44048717670564225*t23;
+  const double t36 = d1*t28;
+  const double t37 = dx_t*psi_t;
+  const double t38 = (1.0/(L_s*L_s));
+  const double t39 = (dx_t*dx_t);
+  const double t40 = d1*t39;
+  const double t41 = sin_psi*t40;
+  const double t42 = t38*t41;
+  const double t43 = t38*t6;
+  const double t44 = sin_psi*t29;
+  const double t45 = cos_psi*t36;
+  const double t46 = cos_psi*t34;
+  const double t47 = t34*t38;
+  const double t48 = t40/(L_s*L_s*L_s);
+  a->g[0] = t15;
+  a->g[1] = t17;
   a->ploc[0] = dx;
-  a->ploc[1] = t16;
-  a->theta_rel = alpha + d1*t22;
-  a->B[0] = t0 - t2*t24;
-  a->B[3] = -t2;
+  a->ploc[1] = t14;
+  a->theta_rel = alpha + d1*t20;
+  a->B[0] = cos_psi - sin_psi*t22;
+  a->B[3] = -sin_psi;
   a->B[6] = 0;
-  a->B[1] = t0*t24 + t2;
-  a->B[4] = t0;
+  a->B[1] = cos_psi*t22 + sin_psi;
+  a->B[4] = cos_psi;
   a->B[7] = 0;
-  a->B[2] = t28*(1.0417611467036128*t23 + 1.0417611467036128*t25 + t26*t3 - t27*t3);
+  a->B[2] = d1*t1*(t1*t24 - t1*t25 + 1.0417611467036128*t21 + 1.0417611467036128*t23);
   a->B[5] = 0;
   a->B[8] = 1;
   a->RC[0] = 0;
   a->RC[3] = 0;
-  a->RC[6] = -t19;
-  a->RC[9] = -t15*t2;
+  a->RC[6] = -t17;
+  a->RC[9] = -sin_psi*t13;
   a->RC[1] = 0;
   a->RC[4] = 0;
-  a->RC[7] = t17;
-  a->RC[10] = t0*t15;
+  a->RC[7] = t15;
+  a->RC[10] = cos_psi*t13;
   a->RC[2] = 0;
   a->RC[5] = 0;
   a->RC[8] = 1;
-  a->RC[11] = t22;
-  a->gamma[0] = -t0*t31 - t1*t32 + 0.9825022145762381*t11*t35 - t12*t40 + t14*t40 + t2*t33 - t26*t54 + t27*t54 + t28*t45*t48 - t29*t30 - t35*t36 - t35*t37 - t35*t38 + t40*t7 + t40*t9 + t41*t42 - t41*t43 + t41*t47 + t41*t49 + t42*t46 - t43*t46 + t46*t47 - 1.0417611467036128*t53*t55 - 1.0417611467036128*t54*t6;
-  a->gamma[1] = 4.730040744862704*d1*dx_t*psi_t*t11*t2*t3 + 4.647275506863445*d1*dx_t*psi_t*t13*t2*t3 + 0.44048717670564225*d1*dx_t*psi_t*t2*t3*t6 - d1*psi_t*t30*t43 + 0.49125110728811905*d1*t0*t11*t32 + 10.990901250033286*d1*t0*t11*t50*t51 + 1.0417611467036128*d1*t0*t50*t51*t6 + 1.0417611467036128*d1*t0*t50*t51*t8 + 0.44048717670564225*d1_t*dx_t*t0*t3*t8 + 0.9825022145762381*d1_t*psi_t*t11*t2 + 2*dx_t*psi_t*t0 - t0*t27*t50*t52 - t0*t33 - t14*t57 - t18*t32 - t2*t31 - t36*t56 - t37*t56 - t38*t56 - t42*t58 - t47*t58 - t49*t58 - t57*t7 - t57*t9;
-  a->gamma[2] = 21.98180250006657*t11*t60 + 52.91327588288694*t11*t61 - 22.373285448061324*t13*t60 + 51.98741073541987*t13*t61 + 2.0835222934072255*t55*t59 + 2.0835222934072255*t6*t60 - 4.927572670322982*t6*t61 + 4.927572670322982*t61*t8;
+  a->RC[11] = t20;
+  a->gamma[0] = 4.647275506863445*cos_psi*d1*dx_t*psi_t*t1*t11 + 0.44048717670564225*cos_psi*d1*dx_t*psi_t*t1*t4 + 4.730040744862704*cos_psi*d1*dx_t*psi_t*t1*t9 - cos_psi*d1*t35*t37 + 0.9825022145762381*cos_psi*d1_t*psi_t*t9 - cos_psi*t27 + 0.5*d1*sin_psi*t11*t28 + 11.186642724030662*d1*sin_psi*t11*t38*t39 + 0.046562725404010026*d1*sin_psi*t28*t4 + 0.046562725404010026*d1*sin_psi*t28*t6 + 4.647275506863445*d1_t*dx_t*sin_psi*t1*t11 + 0.44048717670564225*d1_t*dx_t*sin_psi*t1*t4 + 4.730040744862704*d1_t*dx_t*sin_psi*t1*t9 - dx_t*sin_psi*t26 + dy*sin_psi*t28 - sin_psi*t10*t36 - sin_psi*t34*t35 - t0*t28 - t24*t42 - t30*t31 - t30*t32 - t30*t33 - 1.0417611467036128*t4*t42 - 1.0417611467036128*t41*t43;
+  a->gamma[1] = 0.49125110728811905*cos_psi*d1*t28*t9 + 1.0417611467036128*cos_psi*d1*t38*t39*t4 + 1.0417611467036128*cos_psi*d1*t38*t39*t6 + 10.990901250033286*cos_psi*d1*t38*t39*t9 + 0.44048717670564225*cos_psi*d1_t*dx_t*t1*t6 + 2*cos_psi*dx_t*psi_t - cos_psi*dy*t28 - cos_psi*t25*t38*t40 + 4.647275506863445*d1*dx_t*psi_t*sin_psi*t1*t11 + 0.44048717670564225*d1*dx_t*psi_t*sin_psi*t1*t4 + 4.730040744862704*d1*dx_t*psi_t*sin_psi*t1*t9 - d1*sin_psi*t35*t37 + 0.9825022145762381*d1_t*psi_t*sin_psi*t9 - sin_psi*t27 - 4.647275506863445*t1*t11*t46 - t12*t45 - t16*t28 - t2*t46*t9 - 0.44048717670564225*t21*t46 - t31*t44 - t32*t44 - t33*t44 - t45*t5 - t45*t7;
+  a->gamma[2] = -22.373285448061324*t11*t47 + 51.98741073541987*t11*t48 + 2.0835222934072255*t34*t43 + 2.0835222934072255*t4*t47 - 4.927572670322982*t4*t48 + 21.98180250006657*t47*t9 + 4.927572670322982*t48*t6 + 52.91327588288694*t48*t9;
 }
 
 }  // namespace flexsim::generated

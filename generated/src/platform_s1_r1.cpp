@@ -11,7 +11,7 @@ namespace flexsim::generated {
 // free-free platform, 1 transverse and 1 longitudinal modes.
 // q~ = (Dx, Dy, psi, d1, e1); z = q~[2:].  Mass block M~ (column-major 5x5), velocity terms h = d/dt(dT/dq~') - dT/dq~ at zero accelerations, elastic gradient dVe/dq~.
 // 42 operations after common-subexpression elimination.
-void platform_s1_r1_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* z, const double* zd, double* M, double* h, double* dVe) {
+void platform_s1_r1_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* z, const double* /*cs*/, const double* zd, double* M, double* h, double* dVe) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double EI_s = p.slewing.EI;
@@ -66,53 +66,52 @@ void platform_s1_r1_dynamics(const BodyParams& p, const double* /*J*/, const dou
 
 // free-free platform, 1 transverse and 1 longitudinal modes.
 // Gravity-gradient potential about D (second order in the body's extent): V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).
-// 111 operations after common-subexpression elimination.
-void platform_s1_r1_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, double* V, double* dV) {
+// 109 operations after common-subexpression elimination.
+void platform_s1_r1_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
-  const double psi = z[0];
   const double d1 = z[1];
   const double e1 = z[2];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double Dx = D[0];
   const double Dy = D[1];
-  const double t0 = std::sin(psi);
-  const double t1 = Dx*t0;
-  const double t2 = std::cos(psi);
-  const double t3 = Dy*t2 - t1;
-  const double t4 = (t3*t3);
-  const double t5 = (d1*d1)*m_s;
-  const double t6 = 0.75*t5;
-  const double t7 = 0.4052847345693511*L_s;
-  const double t8 = ((1.0/12.0))*(L_s*L_s) + 0.5*(e1*e1) + e1*t7;
-  const double t9 = m_s*t8;
-  const double t10 = Dx*t2;
-  const double t11 = Dy*t0;
-  const double t12 = t10 + t11;
-  const double t13 = (t12*t12);
-  const double t14 = (Dx*Dx) + (Dy*Dy);
-  const double t15 = 0.25*t5 + t9;
-  const double t16 = mu*(3*t13*t9 - t14*t15 + t4*t6);
-  const double t17 = ((1.0/2.0))/std::pow(t14, (5.0/2.0));
-  const double t18 = m_s*mu/std::pow(t14, (3.0/2.0));
-  const double t19 = 1.5*t3*t5;
-  const double t20 = 2*t15;
-  const double t21 = mu*t17;
-  const double t22 = ((5.0/2.0))*t16/std::pow(t14, (7.0/2.0));
-  const double t23 = t12*t9;
-  const double t24 = m_s*t14;
-  const double t25 = 1.0*e1 + t7;
-  V[0] = -t16*t17;
-  dV[0] = Dx*t18 + Dx*t22 - t21*(-Dx*t20 + 6*m_s*t12*t2*t8 - t0*t19);
-  dV[1] = Dy*t18 + Dy*t22 - t21*(-Dy*t20 + 6*t0*t23 + t19*t2);
-  dV[2] = -t21*(3*t23*(2*Dy*t2 - 2*t1) + t3*t6*(-2*t10 - 2*t11));
-  dV[3] = -t21*(1.5*d1*m_s*t4 - 0.5*d1*t24);
-  dV[4] = -t21*(3*m_s*t13*t25 - t24*t25);
+  const double t0 = Dx*sin_psi;
+  const double t1 = Dy*cos_psi - t0;
+  const double t2 = (t1*t1);
+  const double t3 = (d1*d1)*m_s;
+  const double t4 = 0.75*t3;
+  const double t5 = 0.4052847345693511*L_s;
+  const double t6 = ((1.0/12.0))*(L_s*L_s) + 0.5*(e1*e1) + e1*t5;
+  const double t7 = m_s*t6;
+  const double t8 = Dx*cos_psi;
+  const double t9 = Dy*sin_psi;
+  const double t10 = t8 + t9;
+  const double t11 = (t10*t10);
+  const double t12 = (Dx*Dx) + (Dy*Dy);
+  const double t13 = 0.25*t3 + t7;
+  const double t14 = mu*(3*t11*t7 - t12*t13 + t2*t4);
+  const double t15 = ((1.0/2.0))/std::pow(t12, (5.0/2.0));
+  const double t16 = m_s*mu/std::pow(t12, (3.0/2.0));
+  const double t17 = 1.5*t1*t3;
+  const double t18 = 2*t13;
+  const double t19 = mu*t15;
+  const double t20 = ((5.0/2.0))*t14/std::pow(t12, (7.0/2.0));
+  const double t21 = t10*t7;
+  const double t22 = m_s*t12;
+  const double t23 = 1.0*e1 + t5;
+  V[0] = -t14*t15;
+  dV[0] = Dx*t16 + Dx*t20 - t19*(-Dx*t18 + 6*cos_psi*m_s*t10*t6 - sin_psi*t17);
+  dV[1] = Dy*t16 + Dy*t20 - t19*(-Dy*t18 + cos_psi*t17 + 6*sin_psi*t21);
+  dV[2] = -t19*(t1*t4*(-2*t8 - 2*t9) + 3*t21*(2*Dy*cos_psi - 2*t0));
+  dV[3] = -t19*(1.5*d1*m_s*t2 - 0.5*d1*t22);
+  dV[4] = -t19*(3*m_s*t11*t23 - t22*t23);
 }
 
 // free-free platform, 1 transverse and 1 longitudinal modes.
 // Uniform field g along -y: V = g (m D_y + S_y), dV = dV/dq~.
 // 2 operations after common-subexpression elimination.
-void platform_s1_r1_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* /*z*/, double* V, double* dV) {
+void platform_s1_r1_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* /*z*/, const double* /*cs*/, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double Dy = D[1];
   const double t0 = g*m_s;
@@ -127,7 +126,7 @@ void platform_s1_r1_gravity_uniform(const BodyParams& p, double g, const double*
 // free-free platform, 1 transverse and 1 longitudinal modes.
 // T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy.
 // 32 operations after common-subexpression elimination.
-void platform_s1_r1_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* zd, BodyEnergy* e) {
+void platform_s1_r1_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* /*cs*/, const double* zd, BodyEnergy* e) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double EI_s = p.slewing.EI;
@@ -151,124 +150,124 @@ void platform_s1_r1_energy(const BodyParams& p, const double* /*J*/, const doubl
 // g = D_child - D_parent, theta_rel = theta - psi_parent, B = d(g, theta)/d(jq), RC = d(g, theta)/dq~_parent (column-major 3x5),
 // gamma = second-order velocity terms of (g, theta).
 // 330 operations after common-subexpression elimination.
-void platform_s1_r1_attach(const BodyParams& p, const double* z, const double* zd, const double* jq, const double* jqd, Attachment* a) {
+void platform_s1_r1_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) {
   const double L_s = p.slewing.L;
-  const double psi = z[0];
   const double psi_t = zd[0];
   const double d1 = z[1];
   const double d1_t = zd[1];
   const double e1 = z[2];
   const double e1_t = zd[2];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double dx = jq[0];
   const double dx_t = jqd[0];
   const double dy = jq[1];
   const double dy_t = jqd[1];
   const double alpha = jq[2];
-  const double t0 = std::cos(psi);
-  const double t1 = (1.0/L_s);
-  const double t2 = dx*t1;
-  const double t3 = 3.141592653589793*t2 + 1.5707963267948966;
-  const double t4 = std::cos(t3);
-  const double t5 = 1.0*t4;
-  const double t6 = e1*t5;
-  const double t7 = dx - t6;
-  const double t8 = std::sin(psi);
-  const double t9 = 4.730040744862704*t2;
-  const double t10 = std::exp(-t9);
+  const double t0 = (1.0/L_s);
+  const double t1 = dx*t0;
+  const double t2 = 3.141592653589793*t1 + 1.5707963267948966;
+  const double t3 = std::cos(t2);
+  const double t4 = 1.0*t3;
+  const double t5 = e1*t4;
+  const double t6 = dx - t5;
+  const double t7 = 4.730040744862704*t1;
+  const double t8 = std::exp(-t7);
+  const double t9 = 0.046562725404010026*t8;
+  const double t10 = std::exp(t7);
   const double t11 = 0.046562725404010026*t10;
-  const double t12 = std::exp(t9);
-  const double t13 = 0.046562725404010026*t12;
-  const double t14 = t9 + 2.365020372431352;
-  const double t15 = std::sin(t14);
-  const double t16 = 0.49125110728811905*t15;
-  const double t17 = std::cos(t14);
-  const double t18 = 0.5*t17;
-  const double t19 = t11 + t13 - t16 + t18;
-  const double t20 = d1*t19 + dy;
-  const double t21 = t0*t7 - t20*t8;
-  const double t22 = t0*t20 + t7*t8;
-  const double t23 = 2.365020372431352*t15;
-  const double t24 = 2.3236377534317225*t17;
-  const double t25 = t1*(-0.22024358835282112*t10 + 0.22024358835282112*t12 - t23 - t24);
-  const double t26 = std::sin(t3);
-  const double t27 = t1*t26;
-  const double t28 = e1*t27;
-  const double t29 = 3.141592653589793*t28 + 1;
-  const double t30 = t1*t10;
-  const double t31 = d1*(0.22024358835282112*t1*t12 - t1*t23 - t1*t24 - 0.22024358835282112*t30);
-  const double t32 = t1*t12;
-  const double t33 = t1*t15;
-  const double t34 = 11.186642724030662*t17;
-  const double t35 = d1*t1;
-  const double t36 = 2*psi_t;
-  const double t37 = dx_t*t8;
-  const double t38 = dy_t*t36;
-  const double t39 = (psi_t*psi_t);
-  const double t40 = t39*t8;
-  const double t41 = t0*t39;
-  const double t42 = psi_t*t0;
-  const double t43 = d1_t*t42;
-  const double t44 = 0.09312545080802005*t10;
-  const double t45 = 0.09312545080802005*t12;
-  const double t46 = d1_t*t15;
-  const double t47 = 1.0*t17;
-  const double t48 = psi_t*t8;
-  const double t49 = 2.0*e1_t*t4;
-  const double t50 = d1*t40;
-  const double t51 = d1_t*t37;
-  const double t52 = 0.44048717670564225*t30;
-  const double t53 = 0.44048717670564225*t32;
-  const double t54 = dx_t*t0;
-  const double t55 = psi_t*t54;
-  const double t56 = d1*t55;
-  const double t57 = 4.730040744862704*t33;
-  const double t58 = 4.647275506863445*t17;
-  const double t59 = t1*t58;
-  const double t60 = (dx_t*dx_t);
-  const double t61 = d1*t60;
-  const double t62 = (1.0/(L_s*L_s));
-  const double t63 = t62*t8;
-  const double t64 = t61*t63;
-  const double t65 = t34*t61;
-  const double t66 = t0*t62;
-  const double t67 = d1_t*t48;
-  const double t68 = d1*t41;
-  const double t69 = d1_t*t54;
-  const double t70 = dx_t*t62;
-  const double t71 = d1_t*t70;
-  const double t72 = t61/(L_s*L_s*L_s);
-  a->g[0] = t21;
-  a->g[1] = t22;
-  a->ploc[0] = t7;
-  a->ploc[1] = t20;
-  a->theta_rel = alpha + d1*t25;
-  a->B[0] = t0*t29 - t31*t8;
-  a->B[3] = -t8;
+  const double t12 = t7 + 2.365020372431352;
+  const double t13 = std::sin(t12);
+  const double t14 = 0.49125110728811905*t13;
+  const double t15 = std::cos(t12);
+  const double t16 = 0.5*t15;
+  const double t17 = t11 - t14 + t16 + t9;
+  const double t18 = d1*t17 + dy;
+  const double t19 = cos_psi*t6 - sin_psi*t18;
+  const double t20 = cos_psi*t18 + sin_psi*t6;
+  const double t21 = 2.365020372431352*t13;
+  const double t22 = 2.3236377534317225*t15;
+  const double t23 = t0*(0.22024358835282112*t10 - t21 - t22 - 0.22024358835282112*t8);
+  const double t24 = std::sin(t2);
+  const double t25 = t0*t24;
+  const double t26 = e1*t25;
+  const double t27 = 3.141592653589793*t26 + 1;
+  const double t28 = t0*t8;
+  const double t29 = d1*(0.22024358835282112*t0*t10 - t0*t21 - t0*t22 - 0.22024358835282112*t28);
+  const double t30 = t0*t10;
+  const double t31 = t0*t13;
+  const double t32 = 11.186642724030662*t15;
+  const double t33 = d1*t0;
+  const double t34 = 2*psi_t;
+  const double t35 = dy_t*t34;
+  const double t36 = (psi_t*psi_t);
+  const double t37 = dy*t36;
+  const double t38 = dx*t36;
+  const double t39 = cos_psi*psi_t;
+  const double t40 = d1_t*t39;
+  const double t41 = 0.09312545080802005*t8;
+  const double t42 = 0.09312545080802005*t10;
+  const double t43 = d1_t*t13;
+  const double t44 = 1.0*t15;
+  const double t45 = psi_t*sin_psi;
+  const double t46 = 2.0*e1_t*t3;
+  const double t47 = d1*sin_psi*t36;
+  const double t48 = d1_t*dx_t*sin_psi;
+  const double t49 = 0.44048717670564225*t28;
+  const double t50 = 0.44048717670564225*t30;
+  const double t51 = cos_psi*t36;
+  const double t52 = dx_t*t39;
+  const double t53 = d1*t52;
+  const double t54 = cos_psi*dx_t;
+  const double t55 = 4.730040744862704*t31;
+  const double t56 = 4.647275506863445*t15;
+  const double t57 = t0*t56;
+  const double t58 = (dx_t*dx_t);
+  const double t59 = d1*t58;
+  const double t60 = (1.0/(L_s*L_s));
+  const double t61 = sin_psi*t60;
+  const double t62 = t59*t61;
+  const double t63 = dx_t*t45;
+  const double t64 = cos_psi*t60;
+  const double t65 = t32*t59;
+  const double t66 = d1_t*t45;
+  const double t67 = d1*t51;
+  const double t68 = d1_t*t54;
+  const double t69 = dx_t*t60;
+  const double t70 = d1_t*t69;
+  const double t71 = t59/(L_s*L_s*L_s);
+  a->g[0] = t19;
+  a->g[1] = t20;
+  a->ploc[0] = t6;
+  a->ploc[1] = t18;
+  a->theta_rel = alpha + d1*t23;
+  a->B[0] = cos_psi*t27 - sin_psi*t29;
+  a->B[3] = -sin_psi;
   a->B[6] = 0;
-  a->B[1] = t0*t31 + t29*t8;
-  a->B[4] = t0;
+  a->B[1] = cos_psi*t29 + sin_psi*t27;
+  a->B[4] = cos_psi;
   a->B[7] = 0;
-  a->B[2] = t35*(-t1*t34 + 1.0417611467036128*t30 + 1.0417611467036128*t32 + 10.990901250033286*t33);
+  a->B[2] = t33*(-t0*t32 + 1.0417611467036128*t28 + 1.0417611467036128*t30 + 10.990901250033286*t31);
   a->B[5] = 0;
   a->B[8] = 1;
   a->RC[0] = 0;
   a->RC[3] = 0;
-  a->RC[6] = -t22;
-  a->RC[9] = -t19*t8;
-  a->RC[12] = -t0*t5;
+  a->RC[6] = -t20;
+  a->RC[9] = -sin_psi*t17;
+  a->RC[12] = -cos_psi*t4;
   a->RC[1] = 0;
   a->RC[4] = 0;
-  a->RC[7] = t21;
-  a->RC[10] = t0*t19;
-  a->RC[13] = -t5*t8;
+  a->RC[7] = t19;
+  a->RC[10] = cos_psi*t17;
+  a->RC[13] = -sin_psi*t4;
   a->RC[2] = 0;
   a->RC[5] = 0;
   a->RC[8] = 1;
-  a->RC[11] = t25;
+  a->RC[11] = t23;
   a->RC[14] = 0;
-  a->gamma[0] = -dx*t41 + dy*t40 + 9.869604401089358*e1*t4*t60*t66 + 6.283185307179586*e1_t*t27*t54 - 6.283185307179586*psi_t*t28*t37 - t0*t38 - 1.0417611467036128*t10*t64 + t11*t50 - 1.0417611467036128*t12*t64 + t13*t50 - 10.990901250033286*t15*t64 - t16*t50 + t18*t50 + t35*t55*t58 - t36*t37 + t41*t6 + 0.9825022145762381*t42*t46 - t43*t44 - t43*t45 - t43*t47 + t48*t49 + t51*t52 - t51*t53 + t51*t57 + t51*t59 + t52*t56 - t53*t56 + t56*t57 + t63*t65;
-  a->gamma[1] = 0.44048717670564225*d1*dx_t*psi_t*t1*t10*t8 + 4.730040744862704*d1*dx_t*psi_t*t1*t15*t8 + 4.647275506863445*d1*dx_t*psi_t*t1*t17*t8 - d1*psi_t*t37*t53 + 1.0417611467036128*d1*t0*t10*t60*t62 + 1.0417611467036128*d1*t0*t12*t60*t62 + 0.49125110728811905*d1*t0*t15*t39 + 10.990901250033286*d1*t0*t15*t60*t62 + 0.44048717670564225*d1_t*dx_t*t0*t1*t12 + 0.9825022145762381*d1_t*psi_t*t15*t8 - dx*t40 + 6.283185307179586*dx_t*e1*psi_t*t0*t1*t26 + 6.283185307179586*dx_t*e1_t*t1*t26*t8 + 2*dx_t*psi_t*t0 - dy*t41 + 1.0*e1*t39*t4*t8 + 9.869604401089358*e1*t4*t60*t62*t8 - t11*t68 - t13*t68 - t18*t68 - t38*t8 - t42*t49 - t44*t67 - t45*t67 - t47*t67 - t52*t69 - t57*t69 - t59*t69 - t65*t66;
-  a->gamma[2] = 2.0835222934072255*t10*t71 - 4.927572670322982*t10*t72 + 2.0835222934072255*t12*t71 + 4.927572670322982*t12*t72 + 52.91327588288694*t15*t72 - 22.373285448061324*t17*t71 + 51.98741073541987*t17*t72 + 21.98180250006657*t46*t70;
+  a->gamma[0] = -cos_psi*t35 - cos_psi*t38 - dx_t*sin_psi*t34 + 9.869604401089358*e1*t3*t58*t64 + 6.283185307179586*e1_t*t25*t54 + sin_psi*t37 - 1.0417611467036128*t10*t62 + t11*t47 - 10.990901250033286*t13*t62 - t14*t47 + t16*t47 - 6.283185307179586*t26*t63 + t33*t52*t56 + 0.9825022145762381*t39*t43 - t40*t41 - t40*t42 - t40*t44 + t45*t46 + t47*t9 + t48*t49 - t48*t50 + t48*t55 + t48*t57 + t49*t53 + t5*t51 - t50*t53 + t53*t55 + t61*t65 - 1.0417611467036128*t62*t8;
+  a->gamma[1] = 1.0417611467036128*cos_psi*d1*t10*t58*t60 + 0.49125110728811905*cos_psi*d1*t13*t36 + 10.990901250033286*cos_psi*d1*t13*t58*t60 + 1.0417611467036128*cos_psi*d1*t58*t60*t8 + 0.44048717670564225*cos_psi*d1_t*dx_t*t0*t10 + 6.283185307179586*cos_psi*dx_t*e1*psi_t*t0*t24 + 2*cos_psi*dx_t*psi_t - cos_psi*t37 + 4.730040744862704*d1*dx_t*psi_t*sin_psi*t0*t13 + 4.647275506863445*d1*dx_t*psi_t*sin_psi*t0*t15 + 0.44048717670564225*d1*dx_t*psi_t*sin_psi*t0*t8 - d1*t50*t63 + 0.9825022145762381*d1_t*psi_t*sin_psi*t13 + 6.283185307179586*dx_t*e1_t*sin_psi*t0*t24 + 1.0*e1*sin_psi*t3*t36 + 9.869604401089358*e1*sin_psi*t3*t58*t60 - sin_psi*t35 - sin_psi*t38 - t11*t67 - t16*t67 - t39*t46 - t41*t66 - t42*t66 - t44*t66 - t49*t68 - t55*t68 - t57*t68 - t64*t65 - t67*t9;
+  a->gamma[2] = 2.0835222934072255*t10*t70 + 4.927572670322982*t10*t71 + 52.91327588288694*t13*t71 - 22.373285448061324*t15*t70 + 51.98741073541987*t15*t71 + 21.98180250006657*t43*t69 + 2.0835222934072255*t70*t8 - 4.927572670322982*t71*t8;
 }
 
 }  // namespace flexsim::generated

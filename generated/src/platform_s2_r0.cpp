@@ -11,7 +11,7 @@ namespace flexsim::generated {
 // free-free platform, 2 transverse and 0 longitudinal modes.
 // q~ = (Dx, Dy, psi, d1, d2); z = q~[2:].  Mass block M~ (column-major 5x5), velocity terms h = d/dt(dT/dq~') - dT/dq~ at zero accelerations, elastic gradient dVe/dq~.
 // 29 operations after common-subexpression elimination.
-void platform_s2_r0_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* z, const double* zd, double* M, double* h, double* dVe) {
+void platform_s2_r0_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* z, const double* /*cs*/, const double* zd, double* M, double* h, double* dVe) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double EI_s = p.slewing.EI;
@@ -63,50 +63,49 @@ void platform_s2_r0_dynamics(const BodyParams& p, const double* /*J*/, const dou
 
 // free-free platform, 2 transverse and 0 longitudinal modes.
 // Gravity-gradient potential about D (second order in the body's extent): V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).
-// 107 operations after common-subexpression elimination.
-void platform_s2_r0_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, double* V, double* dV) {
+// 105 operations after common-subexpression elimination.
+void platform_s2_r0_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
-  const double psi = z[0];
   const double d1 = z[1];
   const double d2 = z[2];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double Dx = D[0];
   const double Dy = D[1];
-  const double t0 = std::cos(psi);
-  const double t1 = Dx*t0;
-  const double t2 = std::sin(psi);
-  const double t3 = Dy*t2;
-  const double t4 = t1 + t3;
-  const double t5 = (L_s*L_s);
-  const double t6 = m_s*t5;
-  const double t7 = ((1.0/4.0))*t6;
-  const double t8 = Dx*t2;
-  const double t9 = Dy*t0 - t8;
-  const double t10 = (t9*t9);
-  const double t11 = m_s*(0.25*(d1*d1) + 0.25*(d2*d2));
-  const double t12 = 3*t11;
-  const double t13 = (Dx*Dx) + (Dy*Dy);
-  const double t14 = t11 + ((1.0/12.0))*t6;
-  const double t15 = mu*(t10*t12 - t13*t14 + (t4*t4)*t7);
-  const double t16 = ((1.0/2.0))/std::pow(t13, (5.0/2.0));
-  const double t17 = m_s*mu/std::pow(t13, (3.0/2.0));
-  const double t18 = 2*t14;
-  const double t19 = 6*t11*t9;
-  const double t20 = mu*t16;
-  const double t21 = ((5.0/2.0))*t15/std::pow(t13, (7.0/2.0));
-  const double t22 = 0.5*t13;
-  V[0] = -t15*t16;
-  dV[0] = Dx*t17 + Dx*t21 - t20*(-Dx*t18 + ((1.0/2.0))*m_s*t0*t4*t5 - t19*t2);
-  dV[1] = Dy*t17 + Dy*t21 - t20*(-Dy*t18 + t0*t19 + ((1.0/2.0))*t2*t4*t6);
-  dV[2] = -t20*(t12*t9*(-2*t1 - 2*t3) + t4*t7*(2*Dy*t0 - 2*t8));
-  dV[3] = -t20*(1.5*d1*m_s*t10 - d1*m_s*t22);
-  dV[4] = -t20*(1.5*d2*m_s*t10 - d2*m_s*t22);
+  const double t0 = Dx*cos_psi;
+  const double t1 = Dy*sin_psi;
+  const double t2 = t0 + t1;
+  const double t3 = (L_s*L_s);
+  const double t4 = m_s*t3;
+  const double t5 = ((1.0/4.0))*t4;
+  const double t6 = Dx*sin_psi;
+  const double t7 = Dy*cos_psi - t6;
+  const double t8 = (t7*t7);
+  const double t9 = m_s*(0.25*(d1*d1) + 0.25*(d2*d2));
+  const double t10 = 3*t9;
+  const double t11 = (Dx*Dx) + (Dy*Dy);
+  const double t12 = ((1.0/12.0))*t4 + t9;
+  const double t13 = mu*(t10*t8 - t11*t12 + (t2*t2)*t5);
+  const double t14 = ((1.0/2.0))/std::pow(t11, (5.0/2.0));
+  const double t15 = m_s*mu/std::pow(t11, (3.0/2.0));
+  const double t16 = 2*t12;
+  const double t17 = 6*t7*t9;
+  const double t18 = mu*t14;
+  const double t19 = ((5.0/2.0))*t13/std::pow(t11, (7.0/2.0));
+  const double t20 = 0.5*t11;
+  V[0] = -t13*t14;
+  dV[0] = Dx*t15 + Dx*t19 - t18*(-Dx*t16 + ((1.0/2.0))*cos_psi*m_s*t2*t3 - sin_psi*t17);
+  dV[1] = Dy*t15 + Dy*t19 - t18*(-Dy*t16 + cos_psi*t17 + ((1.0/2.0))*sin_psi*t2*t4);
+  dV[2] = -t18*(t10*t7*(-2*t0 - 2*t1) + t2*t5*(2*Dy*cos_psi - 2*t6));
+  dV[3] = -t18*(-d1*m_s*t20 + 1.5*d1*m_s*t8);
+  dV[4] = -t18*(-d2*m_s*t20 + 1.5*d2*m_s*t8);
 }
 
 // free-free platform, 2 transverse and 0 longitudinal modes.
 // Uniform field g along -y: V = g (m D_y + S_y), dV = dV/dq~.
 // 2 operations after common-subexpression elimination.
-void platform_s2_r0_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* /*z*/, double* V, double* dV) {
+void platform_s2_r0_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* /*z*/, const double* /*cs*/, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double Dy = D[1];
   const double t0 = g*m_s;
@@ -121,7 +120,7 @@ void platform_s2_r0_gravity_uniform(const BodyParams& p, double g, const double*
 // free-free platform, 2 transverse and 0 longitudinal modes.
 // T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy.
 // 26 operations after common-subexpression elimination.
-void platform_s2_r0_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* zd, BodyEnergy* e) {
+void platform_s2_r0_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* /*cs*/, const double* zd, BodyEnergy* e) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double EI_s = p.slewing.EI;
@@ -144,149 +143,146 @@ void platform_s2_r0_energy(const BodyParams& p, const double* /*J*/, const doubl
 // Attachment of a child at s = d_x on the platform axis of this body; jq = (d_x, d_y, alpha).
 // g = D_child - D_parent, theta_rel = theta - psi_parent, B = d(g, theta)/d(jq), RC = d(g, theta)/dq~_parent (column-major 3x5),
 // gamma = second-order velocity terms of (g, theta).
-// 551 operations after common-subexpression elimination.
-void platform_s2_r0_attach(const BodyParams& p, const double* z, const double* zd, const double* jq, const double* jqd, Attachment* a) {
+// 550 operations after common-subexpression elimination.
+void platform_s2_r0_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) {
   const double L_s = p.slewing.L;
-  const double psi = z[0];
   const double psi_t = zd[0];
   const double d1 = z[1];
   const double d1_t = zd[1];
   const double d2 = z[2];
   const double d2_t = zd[2];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double dx = jq[0];
   const double dx_t = jqd[0];
   const double dy = jq[1];
   const double dy_t = jqd[1];
   const double alpha = jq[2];
-  const double t0 = std::cos(psi);
-  const double t1 = dx*t0;
-  const double t2 = std::sin(psi);
-  const double t3 = (1.0/L_s);
-  const double t4 = dx*t3;
-  const double t5 = 4.730040744862704*t4;
-  const double t6 = std::exp(-t5);
+  const double t0 = cos_psi*dx;
+  const double t1 = (1.0/L_s);
+  const double t2 = dx*t1;
+  const double t3 = 4.730040744862704*t2;
+  const double t4 = std::exp(-t3);
+  const double t5 = 0.046562725404010026*t4;
+  const double t6 = std::exp(t3);
   const double t7 = 0.046562725404010026*t6;
-  const double t8 = std::exp(t5);
-  const double t9 = 0.046562725404010026*t8;
-  const double t10 = t5 + 2.365020372431352;
-  const double t11 = std::sin(t10);
-  const double t12 = 0.49125110728811905*t11;
-  const double t13 = std::cos(t10);
-  const double t14 = 0.5*t13;
-  const double t15 = -t12 + t14 + t7 + t9;
-  const double t16 = 7.853204624095838*t4;
-  const double t17 = std::exp(-t16);
+  const double t8 = t3 + 2.365020372431352;
+  const double t9 = std::sin(t8);
+  const double t10 = 0.49125110728811905*t9;
+  const double t11 = std::cos(t8);
+  const double t12 = 0.5*t11;
+  const double t13 = -t10 + t12 + t5 + t7;
+  const double t14 = 7.853204624095838*t2;
+  const double t15 = std::exp(-t14);
+  const double t16 = 0.009859094875859797*t15;
+  const double t17 = std::exp(t14);
   const double t18 = 0.009859094875859797*t17;
-  const double t19 = std::exp(t16);
-  const double t20 = 0.009859094875859797*t19;
-  const double t21 = t16 + 3.926602312047919;
-  const double t22 = std::sin(t21);
-  const double t23 = 0.5003886559536346*t22;
-  const double t24 = std::cos(t21);
-  const double t25 = 0.5*t24;
-  const double t26 = -t18 + t20 + t23 - t25;
-  const double t27 = d1*t15 + d2*t26 + dy;
-  const double t28 = t1 - t2*t27;
-  const double t29 = dx*t2;
-  const double t30 = t0*t27 + t29;
-  const double t31 = 2.365020372431352*t11;
-  const double t32 = 2.3236377534317225*t13;
-  const double t33 = -t31 - t32 - 0.22024358835282112*t6 + 0.22024358835282112*t8;
-  const double t34 = 0.07742548946850172*t17;
-  const double t35 = 0.07742548946850172*t19;
-  const double t36 = 3.926602312047919*t22;
-  const double t37 = 3.929654506780184*t24 + t34 + t35 + t36;
-  const double t38 = t3*t6;
-  const double t39 = t24*t3;
-  const double t40 = d1*(-t3*t31 - t3*t32 + 0.22024358835282112*t3*t8 - 0.22024358835282112*t38) + d2*(t3*t34 + t3*t35 + t3*t36 + 3.929654506780184*t39);
-  const double t41 = t3*t8;
-  const double t42 = t11*t3;
-  const double t43 = 11.186642724030662*t13;
-  const double t44 = 0.6080382119169213*t3;
-  const double t45 = t22*t3;
-  const double t46 = 2*psi_t;
-  const double t47 = dx_t*t2;
-  const double t48 = dy_t*t46;
-  const double t49 = (psi_t*psi_t);
-  const double t50 = psi_t*t0;
-  const double t51 = d1_t*t50;
-  const double t52 = 0.09312545080802005*t6;
-  const double t53 = 0.09312545080802005*t8;
-  const double t54 = d2_t*t50;
-  const double t55 = d1_t*t13;
-  const double t56 = 1.0007773119072692*t22;
-  const double t57 = t2*t49;
-  const double t58 = d2*t57;
-  const double t59 = 0.44048717670564225*t41;
-  const double t60 = t3*t47;
-  const double t61 = 0.15485097893700345*d2_t*t60;
-  const double t62 = dx_t*t0;
-  const double t63 = d1*psi_t;
-  const double t64 = d2*t17;
-  const double t65 = t3*t62;
-  const double t66 = 0.15485097893700345*psi_t;
-  const double t67 = t65*t66;
-  const double t68 = d2*t19;
-  const double t69 = d2_t*t47;
-  const double t70 = 7.853204624095838*t45;
-  const double t71 = 7.859309013560368*t39;
-  const double t72 = (dx_t*dx_t);
-  const double t73 = (1.0/(L_s*L_s));
-  const double t74 = t72*t73;
-  const double t75 = t2*t74;
-  const double t76 = d1*t75;
-  const double t77 = d2*psi_t;
-  const double t78 = t62*t77;
-  const double t79 = psi_t*t2;
+  const double t19 = t14 + 3.926602312047919;
+  const double t20 = std::sin(t19);
+  const double t21 = 0.5003886559536346*t20;
+  const double t22 = std::cos(t19);
+  const double t23 = 0.5*t22;
+  const double t24 = -t16 + t18 + t21 - t23;
+  const double t25 = d1*t13 + d2*t24 + dy;
+  const double t26 = -sin_psi*t25 + t0;
+  const double t27 = dx*sin_psi;
+  const double t28 = cos_psi*t25 + t27;
+  const double t29 = 2.365020372431352*t9;
+  const double t30 = 2.3236377534317225*t11;
+  const double t31 = -t29 - t30 - 0.22024358835282112*t4 + 0.22024358835282112*t6;
+  const double t32 = 0.07742548946850172*t15;
+  const double t33 = 0.07742548946850172*t17;
+  const double t34 = 3.926602312047919*t20;
+  const double t35 = 3.929654506780184*t22 + t32 + t33 + t34;
+  const double t36 = t1*t4;
+  const double t37 = t1*t22;
+  const double t38 = d1*(-t1*t29 - t1*t30 + 0.22024358835282112*t1*t6 - 0.22024358835282112*t36) + d2*(t1*t32 + t1*t33 + t1*t34 + 3.929654506780184*t37);
+  const double t39 = t1*t6;
+  const double t40 = t1*t9;
+  const double t41 = 11.186642724030662*t11;
+  const double t42 = 0.6080382119169213*t1;
+  const double t43 = t1*t20;
+  const double t44 = 2*psi_t;
+  const double t45 = dy_t*t44;
+  const double t46 = (psi_t*psi_t);
+  const double t47 = cos_psi*psi_t;
+  const double t48 = d1_t*t47;
+  const double t49 = 0.09312545080802005*t4;
+  const double t50 = 0.09312545080802005*t6;
+  const double t51 = d2_t*t47;
+  const double t52 = d1_t*t11;
+  const double t53 = 1.0007773119072692*t20;
+  const double t54 = sin_psi*t46;
+  const double t55 = d2*t54;
+  const double t56 = dx_t*sin_psi;
+  const double t57 = 0.44048717670564225*t39;
+  const double t58 = 0.15485097893700345*d2_t*t1*t56;
+  const double t59 = dx_t*t47;
+  const double t60 = d2*t15;
+  const double t61 = 0.15485097893700345*t1;
+  const double t62 = t59*t61;
+  const double t63 = d2*t17;
+  const double t64 = d2_t*t56;
+  const double t65 = 7.853204624095838*t43;
+  const double t66 = 7.859309013560368*t37;
+  const double t67 = (dx_t*dx_t);
+  const double t68 = (1.0/(L_s*L_s));
+  const double t69 = t67*t68;
+  const double t70 = sin_psi*t69;
+  const double t71 = d1*t70;
+  const double t72 = d2*t59;
+  const double t73 = psi_t*sin_psi;
+  const double t74 = d1_t*t73;
+  const double t75 = d2_t*t73;
+  const double t76 = cos_psi*t46;
+  const double t77 = d1*t76;
+  const double t78 = d2*t76;
+  const double t79 = cos_psi*dx_t;
   const double t80 = d1_t*t79;
-  const double t81 = d2_t*t79;
-  const double t82 = t0*t49;
-  const double t83 = d1*t82;
-  const double t84 = d2*t82;
-  const double t85 = d1_t*t62;
-  const double t86 = t60*t66;
-  const double t87 = t0*t74;
-  const double t88 = t47*t77;
-  const double t89 = dx_t*t73;
-  const double t90 = d1_t*t89;
-  const double t91 = d2_t*t89;
-  const double t92 = 1.2160764238338426*t91;
-  const double t93 = t72/(L_s*L_s*L_s);
-  const double t94 = d1*t93;
-  const double t95 = 4.775048497452931*t93;
-  const double t96 = d2*t93;
-  a->g[0] = t28;
-  a->g[1] = t30;
+  const double t81 = dx_t*t73;
+  const double t82 = t61*t81;
+  const double t83 = cos_psi*t69;
+  const double t84 = d2*t81;
+  const double t85 = dx_t*t68;
+  const double t86 = d1_t*t85;
+  const double t87 = d2_t*t85;
+  const double t88 = 1.2160764238338426*t87;
+  const double t89 = t67/(L_s*L_s*L_s);
+  const double t90 = d1*t89;
+  const double t91 = 4.775048497452931*t89;
+  const double t92 = d2*t89;
+  a->g[0] = t26;
+  a->g[1] = t28;
   a->ploc[0] = dx;
-  a->ploc[1] = t27;
-  a->theta_rel = alpha + t3*(d1*t33 + d2*t37);
-  a->B[0] = t0 - t2*t40;
-  a->B[3] = -t2;
+  a->ploc[1] = t25;
+  a->theta_rel = alpha + t1*(d1*t31 + d2*t35);
+  a->B[0] = cos_psi - sin_psi*t38;
+  a->B[3] = -sin_psi;
   a->B[6] = 0;
-  a->B[1] = t0*t40 + t2;
-  a->B[4] = t0;
+  a->B[1] = cos_psi*t38 + sin_psi;
+  a->B[4] = cos_psi;
   a->B[7] = 0;
-  a->B[2] = t3*(d1*(-t3*t43 + 1.0417611467036128*t38 + 1.0417611467036128*t41 + 10.990901250033286*t42) + d2*(-t17*t44 + t19*t44 + 30.836411433960123*t39 - 30.860380943745188*t45));
+  a->B[2] = t1*(d1*(-t1*t41 + 1.0417611467036128*t36 + 1.0417611467036128*t39 + 10.990901250033286*t40) + d2*(-t15*t42 + t17*t42 + 30.836411433960123*t37 - 30.860380943745188*t43));
   a->B[5] = 0;
   a->B[8] = 1;
   a->RC[0] = 0;
   a->RC[3] = 0;
-  a->RC[6] = -t30;
-  a->RC[9] = -t15*t2;
-  a->RC[12] = -t2*t26;
+  a->RC[6] = -t28;
+  a->RC[9] = -sin_psi*t13;
+  a->RC[12] = -sin_psi*t24;
   a->RC[1] = 0;
   a->RC[4] = 0;
-  a->RC[7] = t28;
-  a->RC[10] = t0*t15;
-  a->RC[13] = t0*t26;
+  a->RC[7] = t26;
+  a->RC[10] = cos_psi*t13;
+  a->RC[13] = cos_psi*t24;
   a->RC[2] = 0;
   a->RC[5] = 0;
   a->RC[8] = 1;
-  a->RC[11] = t3*t33;
-  a->RC[14] = t3*t37;
-  a->gamma[0] = 4.730040744862704*d1*dx_t*psi_t*t0*t11*t3 + 4.647275506863445*d1*dx_t*psi_t*t0*t13*t3 + 0.44048717670564225*d1*dx_t*psi_t*t0*t3*t6 - d1*t12*t57 + 0.5*d1*t13*t2*t49 + 11.186642724030662*d1*t13*t2*t72*t73 + 0.046562725404010026*d1*t2*t49*t6 + 0.046562725404010026*d1*t2*t49*t8 + 4.730040744862704*d1_t*dx_t*t11*t2*t3 + 4.647275506863445*d1_t*dx_t*t13*t2*t3 + 0.44048717670564225*d1_t*dx_t*t2*t3*t6 + 0.9825022145762381*d1_t*psi_t*t0*t11 - d1_t*t47*t59 + 0.6080382119169213*d2*t17*t2*t72*t73 + 0.009859094875859797*d2*t19*t2*t49 + 0.5003886559536346*d2*t2*t22*t49 + 30.860380943745188*d2*t2*t22*t72*t73 - 30.836411433960123*d2*t24*t75 + 0.019718189751719593*d2_t*psi_t*t0*t17 + 1.0*d2_t*psi_t*t0*t24 + dy*t2*t49 - t0*t48 - t1*t49 - 10.990901250033286*t11*t76 - t17*t61 - t18*t58 - 0.019718189751719593*t19*t54 - t19*t61 - t25*t58 - t46*t47 - 1.0*t50*t55 - t51*t52 - t51*t53 - t54*t56 - t59*t62*t63 - 1.0417611467036128*t6*t76 - t64*t67 - t67*t68 - 0.6080382119169213*t68*t75 - t69*t70 - t69*t71 - t70*t78 - t71*t78 - 1.0417611467036128*t76*t8;
-  a->gamma[1] = 4.730040744862704*d1*dx_t*psi_t*t11*t2*t3 + 4.647275506863445*d1*dx_t*psi_t*t13*t2*t3 + 0.44048717670564225*d1*dx_t*psi_t*t2*t3*t6 + 0.49125110728811905*d1*t0*t11*t49 + 10.990901250033286*d1*t0*t11*t72*t73 + 1.0417611467036128*d1*t0*t6*t72*t73 + 1.0417611467036128*d1*t0*t72*t73*t8 - d1*t43*t87 + 0.44048717670564225*d1_t*dx_t*t0*t3*t8 + 0.9825022145762381*d1_t*psi_t*t11*t2 + 0.009859094875859797*d2*t0*t17*t49 + 0.6080382119169213*d2*t0*t19*t72*t73 + 0.5*d2*t0*t24*t49 + 30.836411433960123*d2*t0*t24*t72*t73 - 30.860380943745188*d2*t22*t87 + 0.15485097893700345*d2_t*dx_t*t0*t17*t3 + 0.15485097893700345*d2_t*dx_t*t0*t19*t3 + 7.853204624095838*d2_t*dx_t*t0*t22*t3 + 7.859309013560368*d2_t*dx_t*t0*t24*t3 + 0.019718189751719593*d2_t*psi_t*t17*t2 + 1.0*d2_t*psi_t*t2*t24 + 2*dx_t*psi_t*t0 - dy*t0*t49 - t14*t83 - 0.019718189751719593*t19*t81 - t2*t48 - t20*t84 - t23*t84 - t29*t49 - 0.44048717670564225*t38*t85 - 4.730040744862704*t42*t85 - t47*t59*t63 - t52*t80 - t53*t80 - 4.647275506863445*t55*t65 - 1.0*t55*t79 - t56*t81 - t64*t86 - 0.6080382119169213*t64*t87 - t68*t86 - t7*t83 - t70*t88 - t71*t88 - t83*t9;
-  a->gamma[2] = 61.672822867920246*d2_t*t24*t89 + 21.98180250006657*t11*t90 + 52.91327588288694*t11*t94 + 51.98741073541987*t13*t94 - t17*t92 + t19*t92 - 61.720761887490376*t22*t91 - 242.16464886369738*t22*t96 - 242.35288632877877*t24*t96 - 22.373285448061324*t55*t89 + 2.0835222934072255*t6*t90 - 4.927572670322982*t6*t94 + t64*t95 + t68*t95 + 2.0835222934072255*t8*t90 + 4.927572670322982*t8*t94;
+  a->RC[11] = t1*t31;
+  a->RC[14] = t1*t35;
+  a->gamma[0] = 4.647275506863445*cos_psi*d1*dx_t*psi_t*t1*t11 + 0.44048717670564225*cos_psi*d1*dx_t*psi_t*t1*t4 + 4.730040744862704*cos_psi*d1*dx_t*psi_t*t1*t9 + 0.9825022145762381*cos_psi*d1_t*psi_t*t9 + 0.019718189751719593*cos_psi*d2_t*psi_t*t15 + 1.0*cos_psi*d2_t*psi_t*t22 - cos_psi*t45 + 0.5*d1*sin_psi*t11*t46 + 11.186642724030662*d1*sin_psi*t11*t67*t68 + 0.046562725404010026*d1*sin_psi*t4*t46 + 0.046562725404010026*d1*sin_psi*t46*t6 - d1*t10*t54 - d1*t57*t59 + 4.647275506863445*d1_t*dx_t*sin_psi*t1*t11 + 0.44048717670564225*d1_t*dx_t*sin_psi*t1*t4 + 4.730040744862704*d1_t*dx_t*sin_psi*t1*t9 - d1_t*t56*t57 + 0.6080382119169213*d2*sin_psi*t15*t67*t68 + 0.009859094875859797*d2*sin_psi*t17*t46 + 0.5003886559536346*d2*sin_psi*t20*t46 + 30.860380943745188*d2*sin_psi*t20*t67*t68 - 30.836411433960123*d2*t22*t70 - dx_t*sin_psi*t44 + dy*sin_psi*t46 - t0*t46 - t15*t58 - t16*t55 - 0.019718189751719593*t17*t51 - t17*t58 - t23*t55 - 1.0417611467036128*t4*t71 - 1.0*t47*t52 - t48*t49 - t48*t50 - t51*t53 - 1.0417611467036128*t6*t71 - t60*t62 - t62*t63 - 0.6080382119169213*t63*t70 - t64*t65 - t64*t66 - t65*t72 - t66*t72 - 10.990901250033286*t71*t9;
+  a->gamma[1] = 1.0417611467036128*cos_psi*d1*t4*t67*t68 + 0.49125110728811905*cos_psi*d1*t46*t9 + 1.0417611467036128*cos_psi*d1*t6*t67*t68 + 10.990901250033286*cos_psi*d1*t67*t68*t9 + 0.44048717670564225*cos_psi*d1_t*dx_t*t1*t6 + 0.009859094875859797*cos_psi*d2*t15*t46 + 0.6080382119169213*cos_psi*d2*t17*t67*t68 + 0.5*cos_psi*d2*t22*t46 + 30.836411433960123*cos_psi*d2*t22*t67*t68 + 0.15485097893700345*cos_psi*d2_t*dx_t*t1*t15 + 0.15485097893700345*cos_psi*d2_t*dx_t*t1*t17 + 7.853204624095838*cos_psi*d2_t*dx_t*t1*t20 + 7.859309013560368*cos_psi*d2_t*dx_t*t1*t22 + 2*cos_psi*dx_t*psi_t - cos_psi*dy*t46 + 4.647275506863445*d1*dx_t*psi_t*sin_psi*t1*t11 + 0.44048717670564225*d1*dx_t*psi_t*sin_psi*t1*t4 + 4.730040744862704*d1*dx_t*psi_t*sin_psi*t1*t9 - d1*t41*t83 - d1*t57*t81 + 0.9825022145762381*d1_t*psi_t*sin_psi*t9 - 30.860380943745188*d2*t20*t83 + 0.019718189751719593*d2_t*psi_t*sin_psi*t15 + 1.0*d2_t*psi_t*sin_psi*t22 - sin_psi*t45 - 4.647275506863445*t1*t52*t79 - t12*t77 - 0.019718189751719593*t17*t75 - t18*t78 - t21*t78 - t27*t46 - 0.44048717670564225*t36*t80 - 4.730040744862704*t40*t80 - t49*t74 - t5*t77 - t50*t74 - 1.0*t52*t73 - t53*t75 - t60*t82 - 0.6080382119169213*t60*t83 - t63*t82 - t65*t84 - t66*t84 - t7*t77;
+  a->gamma[2] = 61.672822867920246*d2_t*t22*t85 + 51.98741073541987*t11*t90 - t15*t88 + t17*t88 - 61.720761887490376*t20*t87 - 242.16464886369738*t20*t92 - 242.35288632877877*t22*t92 + 2.0835222934072255*t4*t86 - 4.927572670322982*t4*t90 - 22.373285448061324*t52*t85 + 2.0835222934072255*t6*t86 + 4.927572670322982*t6*t90 + t60*t91 + t63*t91 + 21.98180250006657*t86*t9 + 52.91327588288694*t9*t90;
 }
 
 }  // namespace flexsim::generated

@@ -10,18 +10,19 @@ namespace flexsim::generated {
 
 // fixed-length unit, 0 transverse and 0 longitudinal modes, rigid joint.
 // q~ = (Dx, Dy, psi); z = q~[2:].  Mass block M~ (column-major 3x3), velocity terms h = d/dt(dT/dq~') - dT/dq~ at zero accelerations, elastic gradient dVe/dq~.
-// 17 operations after common-subexpression elimination.
-void unit_s0_r0_fixed_rigid_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* z, const double* zd, double* M, double* h, double* dVe) {
+// 15 operations after common-subexpression elimination.
+void unit_s0_r0_fixed_rigid_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* /*z*/, const double* cs, const double* zd, double* M, double* h, double* dVe) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_J = p.m_J;
   const double J_R = p.J_R;
-  const double psi = z[0];
   const double psi_t = zd[0];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double t0 = m_J + m_s;
   const double t1 = ((1.0/2.0))*L_s*m_s;
-  const double t2 = t1*std::sin(psi);
-  const double t3 = t1*std::cos(psi);
+  const double t2 = sin_psi*t1;
+  const double t3 = cos_psi*t1;
   const double t4 = (psi_t*psi_t);
   M[0] = t0;
   M[3] = 0;
@@ -42,105 +43,105 @@ void unit_s0_r0_fixed_rigid_dynamics(const BodyParams& p, const double* /*J*/, c
 
 // fixed-length unit, 0 transverse and 0 longitudinal modes, rigid joint.
 // Gravity-gradient potential about D (second order in the body's extent): V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).
-// 93 operations after common-subexpression elimination.
-void unit_s0_r0_fixed_rigid_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, double* V, double* dV) {
+// 91 operations after common-subexpression elimination.
+void unit_s0_r0_fixed_rigid_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* /*z*/, const double* cs, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_J = p.m_J;
-  const double psi = z[0];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double Dx = D[0];
   const double Dy = D[1];
-  const double t0 = std::cos(psi);
-  const double t1 = std::sin(psi);
-  const double t2 = Dx*t0 + Dy*t1;
-  const double t3 = L_s*m_s*t2;
-  const double t4 = (Dx*Dx) + (Dy*Dy);
-  const double t5 = std::pow(t4, (-3.0/2.0));
-  const double t6 = ((1.0/2.0))*t5;
-  const double t7 = std::pow(t4, (-5.0/2.0));
-  const double t8 = (L_s*L_s);
-  const double t9 = m_s*t8;
-  const double t10 = m_s*(t2*t2)*t8 - (1.0/3.0)*t4*t9;
-  const double t11 = mu*t5*(m_J + m_s);
-  const double t12 = L_s*m_s*t6;
-  const double t13 = ((3.0/2.0))*t3*t7;
-  const double t14 = ((2.0/3.0))*t9;
-  const double t15 = ((1.0/2.0))*t7;
-  const double t16 = ((5.0/2.0))*t10/std::pow(t4, (7.0/2.0));
-  const double t17 = Dx*t1;
-  V[0] = -mu*(((1.0/2.0))*t10*t7 - t3*t6);
-  dV[0] = Dx*t11 - mu*(Dx*t13 - Dx*t16 - t0*t12 + t15*(-Dx*t14 + 2*m_s*t0*t2*t8));
-  dV[1] = Dy*t11 - mu*(Dy*t13 - Dy*t16 - t1*t12 + t15*(-Dy*t14 + 2*m_s*t1*t2*t8));
-  dV[2] = -mu*(-t12*(Dy*t0 - t17) + t15*t2*t9*(2*Dy*t0 - 2*t17));
+  const double t0 = Dx*cos_psi + Dy*sin_psi;
+  const double t1 = L_s*m_s*t0;
+  const double t2 = (Dx*Dx) + (Dy*Dy);
+  const double t3 = std::pow(t2, (-3.0/2.0));
+  const double t4 = ((1.0/2.0))*t3;
+  const double t5 = std::pow(t2, (-5.0/2.0));
+  const double t6 = (L_s*L_s);
+  const double t7 = m_s*t6;
+  const double t8 = m_s*(t0*t0)*t6 - (1.0/3.0)*t2*t7;
+  const double t9 = mu*t3*(m_J + m_s);
+  const double t10 = L_s*m_s*t4;
+  const double t11 = ((3.0/2.0))*t1*t5;
+  const double t12 = ((2.0/3.0))*t7;
+  const double t13 = ((1.0/2.0))*t5;
+  const double t14 = ((5.0/2.0))*t8/std::pow(t2, (7.0/2.0));
+  const double t15 = Dx*sin_psi;
+  V[0] = -mu*(-t1*t4 + ((1.0/2.0))*t5*t8);
+  dV[0] = Dx*t9 - mu*(Dx*t11 - Dx*t14 - cos_psi*t10 + t13*(-Dx*t12 + 2*cos_psi*m_s*t0*t6));
+  dV[1] = Dy*t9 - mu*(Dy*t11 - Dy*t14 - sin_psi*t10 + t13*(-Dy*t12 + 2*m_s*sin_psi*t0*t6));
+  dV[2] = -mu*(t0*t13*t7*(2*Dy*cos_psi - 2*t15) - t10*(Dy*cos_psi - t15));
 }
 
 // fixed-length unit, 0 transverse and 0 longitudinal modes, rigid joint.
 // Uniform field g along -y: V = g (m D_y + S_y), dV = dV/dq~.
-// 12 operations after common-subexpression elimination.
-void unit_s0_r0_fixed_rigid_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, double* V, double* dV) {
+// 10 operations after common-subexpression elimination.
+void unit_s0_r0_fixed_rigid_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* /*z*/, const double* cs, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_J = p.m_J;
-  const double psi = z[0];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double Dy = D[1];
   const double t0 = m_J + m_s;
   const double t1 = ((1.0/2.0))*L_s*m_s;
-  V[0] = g*(Dy*t0 + t1*std::sin(psi));
+  V[0] = g*(Dy*t0 + sin_psi*t1);
   dV[0] = 0;
   dV[1] = g*t0;
-  dV[2] = g*t1*std::cos(psi);
+  dV[2] = cos_psi*g*t1;
 }
 
 // fixed-length unit, 0 transverse and 0 longitudinal modes, rigid joint.
 // T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy.
-// 17 operations after common-subexpression elimination.
-void unit_s0_r0_fixed_rigid_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* zd, BodyEnergy* e) {
+// 15 operations after common-subexpression elimination.
+void unit_s0_r0_fixed_rigid_energy(const BodyParams& p, const double* /*J*/, const double* /*z*/, const double* cs, const double* zd, BodyEnergy* e) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_J = p.m_J;
   const double J_R = p.J_R;
-  const double psi = z[0];
   const double psi_t = zd[0];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double t0 = ((1.0/2.0))*L_s*m_s*psi_t;
   const double t1 = (psi_t*psi_t);
   e->m = m_J + m_s;
-  e->p_rel[0] = -t0*std::sin(psi);
-  e->p_rel[1] = t0*std::cos(psi);
+  e->p_rel[0] = -sin_psi*t0;
+  e->p_rel[1] = cos_psi*t0;
   e->T_int = ((1.0/2.0))*J_R*t1 + ((1.0/6.0))*(L_s*L_s)*m_s*t1;
   e->V_e = 0;
 }
 
 // fixed-length unit, 0 transverse and 0 longitudinal modes, rigid joint, payload.
 // q~ = (Dx, Dy, psi); z = q~[2:].  Mass block M~ (column-major 3x3), velocity terms h = d/dt(dT/dq~') - dT/dq~ at zero accelerations, elastic gradient dVe/dq~.
-// 30 operations after common-subexpression elimination.
-void unit_s0_r0_fixed_rigid_payload_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* z, const double* zd, double* M, double* h, double* dVe) {
+// 28 operations after common-subexpression elimination.
+void unit_s0_r0_fixed_rigid_payload_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* /*z*/, const double* cs, const double* zd, double* M, double* h, double* dVe) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_J = p.m_J;
   const double J_R = p.J_R;
   const double m_tip = p.m_tip;
   const double J_tip = p.J_tip;
-  const double psi = z[0];
   const double psi_t = zd[0];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double t0 = m_J + m_s + m_tip;
-  const double t1 = std::sin(psi);
-  const double t2 = L_s*m_tip;
-  const double t3 = t1*t2;
-  const double t4 = ((1.0/2.0))*L_s*m_s;
-  const double t5 = t1*t4;
-  const double t6 = std::cos(psi);
-  const double t7 = t2*t6;
-  const double t8 = t4*t6;
-  const double t9 = (L_s*L_s);
-  const double t10 = (psi_t*psi_t);
+  const double t1 = L_s*m_tip;
+  const double t2 = sin_psi*t1;
+  const double t3 = ((1.0/2.0))*L_s*m_s;
+  const double t4 = sin_psi*t3;
+  const double t5 = cos_psi*t1;
+  const double t6 = cos_psi*t3;
+  const double t7 = (L_s*L_s);
+  const double t8 = (psi_t*psi_t);
   M[0] = t0;
   M[3] = 0;
-  M[6] = -t3 - t5;
+  M[6] = -t2 - t4;
   M[4] = t0;
-  M[7] = t7 + t8;
-  M[8] = J_R + J_tip + ((1.0/3.0))*m_s*t9 + m_tip*t9;
-  h[0] = -t10*t7 - t10*t8;
-  h[1] = -t10*t3 - t10*t5;
+  M[7] = t5 + t6;
+  M[8] = J_R + J_tip + ((1.0/3.0))*m_s*t7 + m_tip*t7;
+  h[0] = -t5*t8 - t6*t8;
+  h[1] = -t2*t8 - t4*t8;
   h[2] = 0;
   dVe[0] = 0;
   dVe[1] = 0;
@@ -152,84 +153,85 @@ void unit_s0_r0_fixed_rigid_payload_dynamics(const BodyParams& p, const double* 
 
 // fixed-length unit, 0 transverse and 0 longitudinal modes, rigid joint, payload.
 // Gravity-gradient potential about D (second order in the body's extent): V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).
-// 95 operations after common-subexpression elimination.
-void unit_s0_r0_fixed_rigid_payload_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, double* V, double* dV) {
+// 93 operations after common-subexpression elimination.
+void unit_s0_r0_fixed_rigid_payload_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* /*z*/, const double* cs, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_J = p.m_J;
   const double m_tip = p.m_tip;
-  const double psi = z[0];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double Dx = D[0];
   const double Dy = D[1];
-  const double t0 = std::cos(psi);
-  const double t1 = std::sin(psi);
-  const double t2 = Dx*t0 + Dy*t1;
-  const double t3 = (Dx*Dx) + (Dy*Dy);
-  const double t4 = std::pow(t3, (-3.0/2.0));
-  const double t5 = ((1.0/2.0))*L_s*m_s + L_s*m_tip;
-  const double t6 = t4*t5;
-  const double t7 = std::pow(t3, (-5.0/2.0));
-  const double t8 = (L_s*L_s);
-  const double t9 = ((1.0/3.0))*m_s*t8 + m_tip*t8;
-  const double t10 = 3*(t2*t2)*t9 - t3*t9;
-  const double t11 = mu*t4*(m_J + m_s + m_tip);
-  const double t12 = 3*t2*t5*t7;
-  const double t13 = 2*t9;
-  const double t14 = ((1.0/2.0))*t7;
-  const double t15 = ((5.0/2.0))*t10/std::pow(t3, (7.0/2.0));
-  const double t16 = Dx*t1;
-  V[0] = -mu*(((1.0/2.0))*t10*t7 - t2*t6);
-  dV[0] = Dx*t11 - mu*(Dx*t12 - Dx*t15 - t0*t6 + t14*(-Dx*t13 + 6*t0*t2*t9));
-  dV[1] = Dy*t11 - mu*(Dy*t12 - Dy*t15 - t1*t6 + t14*(-Dy*t13 + 6*t1*t2*t9));
-  dV[2] = -mu*(((3.0/2.0))*t2*t7*t9*(2*Dy*t0 - 2*t16) - t6*(Dy*t0 - t16));
+  const double t0 = Dx*cos_psi + Dy*sin_psi;
+  const double t1 = (Dx*Dx) + (Dy*Dy);
+  const double t2 = std::pow(t1, (-3.0/2.0));
+  const double t3 = ((1.0/2.0))*L_s*m_s + L_s*m_tip;
+  const double t4 = t2*t3;
+  const double t5 = std::pow(t1, (-5.0/2.0));
+  const double t6 = (L_s*L_s);
+  const double t7 = ((1.0/3.0))*m_s*t6 + m_tip*t6;
+  const double t8 = 3*(t0*t0)*t7 - t1*t7;
+  const double t9 = mu*t2*(m_J + m_s + m_tip);
+  const double t10 = 3*t0*t3*t5;
+  const double t11 = 2*t7;
+  const double t12 = ((1.0/2.0))*t5;
+  const double t13 = ((5.0/2.0))*t8/std::pow(t1, (7.0/2.0));
+  const double t14 = Dx*sin_psi;
+  V[0] = -mu*(-t0*t4 + ((1.0/2.0))*t5*t8);
+  dV[0] = Dx*t9 - mu*(Dx*t10 - Dx*t13 - cos_psi*t4 + t12*(-Dx*t11 + 6*cos_psi*t0*t7));
+  dV[1] = Dy*t9 - mu*(Dy*t10 - Dy*t13 - sin_psi*t4 + t12*(-Dy*t11 + 6*sin_psi*t0*t7));
+  dV[2] = -mu*(((3.0/2.0))*t0*t5*t7*(2*Dy*cos_psi - 2*t14) - t4*(Dy*cos_psi - t14));
 }
 
 // fixed-length unit, 0 transverse and 0 longitudinal modes, rigid joint, payload.
 // Uniform field g along -y: V = g (m D_y + S_y), dV = dV/dq~.
-// 15 operations after common-subexpression elimination.
-void unit_s0_r0_fixed_rigid_payload_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, double* V, double* dV) {
+// 13 operations after common-subexpression elimination.
+void unit_s0_r0_fixed_rigid_payload_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* /*z*/, const double* cs, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_J = p.m_J;
   const double m_tip = p.m_tip;
-  const double psi = z[0];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double Dy = D[1];
   const double t0 = m_J + m_s + m_tip;
   const double t1 = ((1.0/2.0))*L_s*m_s + L_s*m_tip;
-  V[0] = g*(Dy*t0 + t1*std::sin(psi));
+  V[0] = g*(Dy*t0 + sin_psi*t1);
   dV[0] = 0;
   dV[1] = g*t0;
-  dV[2] = g*t1*std::cos(psi);
+  dV[2] = cos_psi*g*t1;
 }
 
 // fixed-length unit, 0 transverse and 0 longitudinal modes, rigid joint, payload.
 // T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy.
-// 25 operations after common-subexpression elimination.
-void unit_s0_r0_fixed_rigid_payload_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* zd, BodyEnergy* e) {
+// 23 operations after common-subexpression elimination.
+void unit_s0_r0_fixed_rigid_payload_energy(const BodyParams& p, const double* /*J*/, const double* /*z*/, const double* cs, const double* zd, BodyEnergy* e) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_J = p.m_J;
   const double J_R = p.J_R;
   const double m_tip = p.m_tip;
   const double J_tip = p.J_tip;
-  const double psi = z[0];
   const double psi_t = zd[0];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double t0 = L_s*psi_t;
   const double t1 = ((1.0/2.0))*m_s*t0 + m_tip*t0;
   const double t2 = (psi_t*psi_t);
   const double t3 = ((1.0/2.0))*t2;
   const double t4 = (L_s*L_s);
   e->m = m_J + m_s + m_tip;
-  e->p_rel[0] = -t1*std::sin(psi);
-  e->p_rel[1] = t1*std::cos(psi);
+  e->p_rel[0] = -sin_psi*t1;
+  e->p_rel[1] = cos_psi*t1;
   e->T_int = J_R*t3 + J_tip*t3 + ((1.0/6.0))*m_s*t2*t4 + m_tip*t3*t4;
   e->V_e = 0;
 }
 
 // fixed-length unit, 0 transverse and 0 longitudinal modes, flexible joint.
 // q~ = (Dx, Dy, eta, psi); z = q~[2:].  Mass block M~ (column-major 4x4), velocity terms h = d/dt(dT/dq~') - dT/dq~ at zero accelerations, elastic gradient dVe/dq~.
-// 23 operations after common-subexpression elimination.
-void unit_s0_r0_fixed_flex_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* z, const double* zd, double* M, double* h, double* dVe) {
+// 21 operations after common-subexpression elimination.
+void unit_s0_r0_fixed_flex_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_J = p.m_J;
@@ -238,10 +240,12 @@ void unit_s0_r0_fixed_flex_dynamics(const BodyParams& p, const double* /*J*/, co
   const double eta = z[0];
   const double psi = z[1];
   const double psi_t = zd[1];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double t0 = m_J + m_s;
   const double t1 = ((1.0/2.0))*L_s*m_s;
-  const double t2 = t1*std::sin(psi);
-  const double t3 = t1*std::cos(psi);
+  const double t2 = sin_psi*t1;
+  const double t3 = cos_psi*t1;
   const double t4 = (psi_t*psi_t);
   const double t5 = 2*eta - 2*psi;
   const double t6 = ((1.0/2.0))*K;
@@ -273,61 +277,61 @@ void unit_s0_r0_fixed_flex_dynamics(const BodyParams& p, const double* /*J*/, co
 
 // fixed-length unit, 0 transverse and 0 longitudinal modes, flexible joint.
 // Gravity-gradient potential about D (second order in the body's extent): V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).
-// 93 operations after common-subexpression elimination.
-void unit_s0_r0_fixed_flex_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, double* V, double* dV) {
+// 91 operations after common-subexpression elimination.
+void unit_s0_r0_fixed_flex_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* /*z*/, const double* cs, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_J = p.m_J;
-  const double psi = z[1];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double Dx = D[0];
   const double Dy = D[1];
-  const double t0 = std::cos(psi);
-  const double t1 = std::sin(psi);
-  const double t2 = Dx*t0 + Dy*t1;
-  const double t3 = L_s*m_s*t2;
-  const double t4 = (Dx*Dx) + (Dy*Dy);
-  const double t5 = std::pow(t4, (-3.0/2.0));
-  const double t6 = ((1.0/2.0))*t5;
-  const double t7 = std::pow(t4, (-5.0/2.0));
-  const double t8 = (L_s*L_s);
-  const double t9 = m_s*t8;
-  const double t10 = m_s*(t2*t2)*t8 - (1.0/3.0)*t4*t9;
-  const double t11 = mu*t5*(m_J + m_s);
-  const double t12 = L_s*m_s*t6;
-  const double t13 = ((3.0/2.0))*t3*t7;
-  const double t14 = ((2.0/3.0))*t9;
-  const double t15 = ((1.0/2.0))*t7;
-  const double t16 = ((5.0/2.0))*t10/std::pow(t4, (7.0/2.0));
-  const double t17 = Dx*t1;
-  V[0] = -mu*(((1.0/2.0))*t10*t7 - t3*t6);
-  dV[0] = Dx*t11 - mu*(Dx*t13 - Dx*t16 - t0*t12 + t15*(-Dx*t14 + 2*m_s*t0*t2*t8));
-  dV[1] = Dy*t11 - mu*(Dy*t13 - Dy*t16 - t1*t12 + t15*(-Dy*t14 + 2*m_s*t1*t2*t8));
+  const double t0 = Dx*cos_psi + Dy*sin_psi;
+  const double t1 = L_s*m_s*t0;
+  const double t2 = (Dx*Dx) + (Dy*Dy);
+  const double t3 = std::pow(t2, (-3.0/2.0));
+  const double t4 = ((1.0/2.0))*t3;
+  const double t5 = std::pow(t2, (-5.0/2.0));
+  const double t6 = (L_s*L_s);
+  const double t7 = m_s*t6;
+  const double t8 = m_s*(t0*t0)*t6 - (1.0/3.0)*t2*t7;
+  const double t9 = mu*t3*(m_J + m_s);
+  const double t10 = L_s*m_s*t4;
+  const double t11 = ((3.0/2.0))*t1*t5;
+  const double t12 = ((2.0/3.0))*t7;
+  const double t13 = ((1.0/2.0))*t5;
+  const double t14 = ((5.0/2.0))*t8/std::pow(t2, (7.0/2.0));
+  const double t15 = Dx*sin_psi;
+  V[0] = -mu*(-t1*t4 + ((1.0/2.0))*t5*t8);
+  dV[0] = Dx*t9 - mu*(Dx*t11 - Dx*t14 - cos_psi*t10 + t13*(-Dx*t12 + 2*cos_psi*m_s*t0*t6));
+  dV[1] = Dy*t9 - mu*(Dy*t11 - Dy*t14 - sin_psi*t10 + t13*(-Dy*t12 + 2*m_s*sin_psi*t0*t6));
   dV[2] = 0;
-  dV[3] = -mu*(-t12*(Dy*t0 - t17) + t15*t2*t9*(2*Dy*t0 - 2*t17));
+  dV[3] = -mu*(t0*t13*t7*(2*Dy*cos_psi - 2*t15) - t10*(Dy*cos_psi - t15));
 }
 
 // fixed-length unit, 0 transverse and 0 longitudinal modes, flexible joint.
 // Uniform field g along -y: V = g (m D_y + S_y), dV = dV/dq~.
-// 12 operations after common-subexpression elimination.
-void unit_s0_r0_fixed_flex_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, double* V, double* dV) {
+// 10 operations after common-subexpression elimination.
+void unit_s0_r0_fixed_flex_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* /*z*/, const double* cs, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_J = p.m_J;
-  const double psi = z[1];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double Dy = D[1];
   const double t0 = m_J + m_s;
   const double t1 = ((1.0/2.0))*L_s*m_s;
-  V[0] = g*(Dy*t0 + t1*std::sin(psi));
+  V[0] = g*(Dy*t0 + sin_psi*t1);
   dV[0] = 0;
   dV[1] = g*t0;
   dV[2] = 0;
-  dV[3] = g*t1*std::cos(psi);
+  dV[3] = cos_psi*g*t1;
 }
 
 // fixed-length unit, 0 transverse and 0 longitudinal modes, flexible joint.
 // T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy.
-// 22 operations after common-subexpression elimination.
-void unit_s0_r0_fixed_flex_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* zd, BodyEnergy* e) {
+// 20 operations after common-subexpression elimination.
+void unit_s0_r0_fixed_flex_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* cs, const double* zd, BodyEnergy* e) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_J = p.m_J;
@@ -337,18 +341,20 @@ void unit_s0_r0_fixed_flex_energy(const BodyParams& p, const double* /*J*/, cons
   const double eta_t = zd[0];
   const double psi = z[1];
   const double psi_t = zd[1];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double t0 = ((1.0/2.0))*L_s*m_s*psi_t;
   e->m = m_J + m_s;
-  e->p_rel[0] = -t0*std::sin(psi);
-  e->p_rel[1] = t0*std::cos(psi);
+  e->p_rel[0] = -sin_psi*t0;
+  e->p_rel[1] = cos_psi*t0;
   e->T_int = ((1.0/2.0))*J_R*(eta_t*eta_t) + ((1.0/6.0))*(L_s*L_s)*m_s*(psi_t*psi_t);
   e->V_e = ((1.0/2.0))*K*((-eta + psi)*(-eta + psi));
 }
 
 // fixed-length unit, 0 transverse and 0 longitudinal modes, flexible joint, payload.
 // q~ = (Dx, Dy, eta, psi); z = q~[2:].  Mass block M~ (column-major 4x4), velocity terms h = d/dt(dT/dq~') - dT/dq~ at zero accelerations, elastic gradient dVe/dq~.
-// 36 operations after common-subexpression elimination.
-void unit_s0_r0_fixed_flex_payload_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* z, const double* zd, double* M, double* h, double* dVe) {
+// 34 operations after common-subexpression elimination.
+void unit_s0_r0_fixed_flex_payload_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_J = p.m_J;
@@ -359,37 +365,37 @@ void unit_s0_r0_fixed_flex_payload_dynamics(const BodyParams& p, const double* /
   const double eta = z[0];
   const double psi = z[1];
   const double psi_t = zd[1];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double t0 = m_J + m_s + m_tip;
-  const double t1 = std::sin(psi);
-  const double t2 = L_s*m_tip;
-  const double t3 = t1*t2;
-  const double t4 = ((1.0/2.0))*L_s*m_s;
-  const double t5 = t1*t4;
-  const double t6 = std::cos(psi);
-  const double t7 = t2*t6;
-  const double t8 = t4*t6;
-  const double t9 = (L_s*L_s);
-  const double t10 = (psi_t*psi_t);
-  const double t11 = 2*eta - 2*psi;
-  const double t12 = ((1.0/2.0))*K;
+  const double t1 = L_s*m_tip;
+  const double t2 = sin_psi*t1;
+  const double t3 = ((1.0/2.0))*L_s*m_s;
+  const double t4 = sin_psi*t3;
+  const double t5 = cos_psi*t1;
+  const double t6 = cos_psi*t3;
+  const double t7 = (L_s*L_s);
+  const double t8 = (psi_t*psi_t);
+  const double t9 = 2*eta - 2*psi;
+  const double t10 = ((1.0/2.0))*K;
   M[0] = t0;
   M[4] = 0;
   M[8] = 0;
-  M[12] = -t3 - t5;
+  M[12] = -t2 - t4;
   M[5] = t0;
   M[9] = 0;
-  M[13] = t7 + t8;
+  M[13] = t5 + t6;
   M[10] = J_R;
   M[14] = 0;
-  M[15] = J_tip + ((1.0/3.0))*m_s*t9 + m_tip*t9;
-  h[0] = -t10*t7 - t10*t8;
-  h[1] = -t10*t3 - t10*t5;
+  M[15] = J_tip + ((1.0/3.0))*m_s*t7 + m_tip*t7;
+  h[0] = -t5*t8 - t6*t8;
+  h[1] = -t2*t8 - t4*t8;
   h[2] = 0;
   h[3] = 0;
   dVe[0] = 0;
   dVe[1] = 0;
-  dVe[2] = t11*t12;
-  dVe[3] = -t11*t12;
+  dVe[2] = t10*t9;
+  dVe[3] = -t10*t9;
   M[1] = M[4];
   M[2] = M[8];
   M[3] = M[12];
@@ -400,62 +406,62 @@ void unit_s0_r0_fixed_flex_payload_dynamics(const BodyParams& p, const double* /
 
 // fixed-length unit, 0 transverse and 0 longitudinal modes, flexible joint, payload.
 // Gravity-gradient potential about D (second order in the body's extent): V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).
-// 95 operations after common-subexpression elimination.
-void unit_s0_r0_fixed_flex_payload_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, double* V, double* dV) {
+// 93 operations after common-subexpression elimination.
+void unit_s0_r0_fixed_flex_payload_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* /*z*/, const double* cs, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_J = p.m_J;
   const double m_tip = p.m_tip;
-  const double psi = z[1];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double Dx = D[0];
   const double Dy = D[1];
-  const double t0 = std::cos(psi);
-  const double t1 = std::sin(psi);
-  const double t2 = Dx*t0 + Dy*t1;
-  const double t3 = (Dx*Dx) + (Dy*Dy);
-  const double t4 = std::pow(t3, (-3.0/2.0));
-  const double t5 = ((1.0/2.0))*L_s*m_s + L_s*m_tip;
-  const double t6 = t4*t5;
-  const double t7 = std::pow(t3, (-5.0/2.0));
-  const double t8 = (L_s*L_s);
-  const double t9 = ((1.0/3.0))*m_s*t8 + m_tip*t8;
-  const double t10 = 3*(t2*t2)*t9 - t3*t9;
-  const double t11 = mu*t4*(m_J + m_s + m_tip);
-  const double t12 = 3*t2*t5*t7;
-  const double t13 = 2*t9;
-  const double t14 = ((1.0/2.0))*t7;
-  const double t15 = ((5.0/2.0))*t10/std::pow(t3, (7.0/2.0));
-  const double t16 = Dx*t1;
-  V[0] = -mu*(((1.0/2.0))*t10*t7 - t2*t6);
-  dV[0] = Dx*t11 - mu*(Dx*t12 - Dx*t15 - t0*t6 + t14*(-Dx*t13 + 6*t0*t2*t9));
-  dV[1] = Dy*t11 - mu*(Dy*t12 - Dy*t15 - t1*t6 + t14*(-Dy*t13 + 6*t1*t2*t9));
+  const double t0 = Dx*cos_psi + Dy*sin_psi;
+  const double t1 = (Dx*Dx) + (Dy*Dy);
+  const double t2 = std::pow(t1, (-3.0/2.0));
+  const double t3 = ((1.0/2.0))*L_s*m_s + L_s*m_tip;
+  const double t4 = t2*t3;
+  const double t5 = std::pow(t1, (-5.0/2.0));
+  const double t6 = (L_s*L_s);
+  const double t7 = ((1.0/3.0))*m_s*t6 + m_tip*t6;
+  const double t8 = 3*(t0*t0)*t7 - t1*t7;
+  const double t9 = mu*t2*(m_J + m_s + m_tip);
+  const double t10 = 3*t0*t3*t5;
+  const double t11 = 2*t7;
+  const double t12 = ((1.0/2.0))*t5;
+  const double t13 = ((5.0/2.0))*t8/std::pow(t1, (7.0/2.0));
+  const double t14 = Dx*sin_psi;
+  V[0] = -mu*(-t0*t4 + ((1.0/2.0))*t5*t8);
+  dV[0] = Dx*t9 - mu*(Dx*t10 - Dx*t13 - cos_psi*t4 + t12*(-Dx*t11 + 6*cos_psi*t0*t7));
+  dV[1] = Dy*t9 - mu*(Dy*t10 - Dy*t13 - sin_psi*t4 + t12*(-Dy*t11 + 6*sin_psi*t0*t7));
   dV[2] = 0;
-  dV[3] = -mu*(((3.0/2.0))*t2*t7*t9*(2*Dy*t0 - 2*t16) - t6*(Dy*t0 - t16));
+  dV[3] = -mu*(((3.0/2.0))*t0*t5*t7*(2*Dy*cos_psi - 2*t14) - t4*(Dy*cos_psi - t14));
 }
 
 // fixed-length unit, 0 transverse and 0 longitudinal modes, flexible joint, payload.
 // Uniform field g along -y: V = g (m D_y + S_y), dV = dV/dq~.
-// 15 operations after common-subexpression elimination.
-void unit_s0_r0_fixed_flex_payload_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, double* V, double* dV) {
+// 13 operations after common-subexpression elimination.
+void unit_s0_r0_fixed_flex_payload_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* /*z*/, const double* cs, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_J = p.m_J;
   const double m_tip = p.m_tip;
-  const double psi = z[1];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double Dy = D[1];
   const double t0 = m_J + m_s + m_tip;
   const double t1 = ((1.0/2.0))*L_s*m_s + L_s*m_tip;
-  V[0] = g*(Dy*t0 + t1*std::sin(psi));
+  V[0] = g*(Dy*t0 + sin_psi*t1);
   dV[0] = 0;
   dV[1] = g*t0;
   dV[2] = 0;
-  dV[3] = g*t1*std::cos(psi);
+  dV[3] = cos_psi*g*t1;
 }
 
 // fixed-length unit, 0 transverse and 0 longitudinal modes, flexible joint, payload.
 // T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy.
-// 31 operations after common-subexpression elimination.
-void unit_s0_r0_fixed_flex_payload_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* zd, BodyEnergy* e) {
+// 29 operations after common-subexpression elimination.
+void unit_s0_r0_fixed_flex_payload_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* cs, const double* zd, BodyEnergy* e) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_J = p.m_J;
@@ -467,14 +473,16 @@ void unit_s0_r0_fixed_flex_payload_energy(const BodyParams& p, const double* /*J
   const double eta_t = zd[0];
   const double psi = z[1];
   const double psi_t = zd[1];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double t0 = L_s*psi_t;
   const double t1 = ((1.0/2.0))*m_s*t0 + m_tip*t0;
   const double t2 = (psi_t*psi_t);
   const double t3 = ((1.0/2.0))*t2;
   const double t4 = (L_s*L_s);
   e->m = m_J + m_s + m_tip;
-  e->p_rel[0] = -t1*std::sin(psi);
-  e->p_rel[1] = t1*std::cos(psi);
+  e->p_rel[0] = -sin_psi*t1;
+  e->p_rel[1] = cos_psi*t1;
   e->T_int = ((1.0/2.0))*J_R*(eta_t*eta_t) + J_tip*t3 + ((1.0/6.0))*m_s*t2*t4 + m_tip*t3*t4;
   e->V_e = ((1.0/2.0))*K*((-eta + psi)*(-eta + psi));
 }
@@ -482,85 +490,83 @@ void unit_s0_r0_fixed_flex_payload_energy(const BodyParams& p, const double* /*J
 // Attachment of a child at the tip (d = 0) of this body; jq = (d_x, d_y, alpha).
 // g = D_child - D_parent, theta_rel = theta - psi_parent, B = d(g, theta)/d(jq), RC = d(g, theta)/dq~_parent (column-major 3x3),
 // gamma = second-order velocity terms of (g, theta).
-// 31 operations after common-subexpression elimination.
-void unit_s0_r0_fixed_rigid_attach(const BodyParams& p, const double* z, const double* zd, const double* jq, const double* jqd, Attachment* a) {
+// 29 operations after common-subexpression elimination.
+void unit_s0_r0_fixed_rigid_attach(const BodyParams& p, const double* /*z*/, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) {
   const double L_s = p.slewing.L;
-  const double psi = z[0];
   const double psi_t = zd[0];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double dx_t = jqd[0];
   const double dy = jq[1];
   const double dy_t = jqd[1];
   const double alpha = jq[2];
-  const double t0 = std::cos(psi);
-  const double t1 = L_s*t0;
-  const double t2 = std::sin(psi);
-  const double t3 = -dy*t2 + t1;
-  const double t4 = L_s*t2;
-  const double t5 = dy*t0;
-  const double t6 = t4 + t5;
-  const double t7 = 2*psi_t;
-  const double t8 = t2*t7;
-  const double t9 = (psi_t*psi_t);
-  a->g[0] = t3;
-  a->g[1] = t6;
+  const double t0 = L_s*cos_psi;
+  const double t1 = -dy*sin_psi + t0;
+  const double t2 = L_s*sin_psi;
+  const double t3 = cos_psi*dy;
+  const double t4 = t2 + t3;
+  const double t5 = 2*psi_t;
+  const double t6 = dy_t*t5;
+  const double t7 = (psi_t*psi_t);
+  a->g[0] = t1;
+  a->g[1] = t4;
   a->ploc[0] = L_s;
   a->ploc[1] = dy;
   a->theta_rel = alpha;
-  a->B[0] = t0;
-  a->B[3] = -t2;
+  a->B[0] = cos_psi;
+  a->B[3] = -sin_psi;
   a->B[6] = 0;
-  a->B[1] = t2;
-  a->B[4] = t0;
+  a->B[1] = sin_psi;
+  a->B[4] = cos_psi;
   a->B[7] = 0;
   a->B[2] = 0;
   a->B[5] = 0;
   a->B[8] = 1;
   a->RC[0] = 0;
   a->RC[3] = 0;
-  a->RC[6] = -t6;
+  a->RC[6] = -t4;
   a->RC[1] = 0;
   a->RC[4] = 0;
-  a->RC[7] = t3;
+  a->RC[7] = t1;
   a->RC[2] = 0;
   a->RC[5] = 0;
   a->RC[8] = 1;
-  a->gamma[0] = -dx_t*t8 + dy*t2*t9 - dy_t*t0*t7 - t1*t9;
-  a->gamma[1] = 2*dx_t*psi_t*t0 - dy_t*t8 - t4*t9 - t5*t9;
+  a->gamma[0] = -cos_psi*t6 - dx_t*sin_psi*t5 + dy*sin_psi*t7 - t0*t7;
+  a->gamma[1] = 2*cos_psi*dx_t*psi_t - sin_psi*t6 - t2*t7 - t3*t7;
   a->gamma[2] = 0;
 }
 
 // Attachment of a child at the tip (d = 0) of this body; jq = (d_x, d_y, alpha).
 // g = D_child - D_parent, theta_rel = theta - psi_parent, B = d(g, theta)/d(jq), RC = d(g, theta)/dq~_parent (column-major 3x4),
 // gamma = second-order velocity terms of (g, theta).
-// 31 operations after common-subexpression elimination.
-void unit_s0_r0_fixed_flex_attach(const BodyParams& p, const double* z, const double* zd, const double* jq, const double* jqd, Attachment* a) {
+// 29 operations after common-subexpression elimination.
+void unit_s0_r0_fixed_flex_attach(const BodyParams& p, const double* /*z*/, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) {
   const double L_s = p.slewing.L;
-  const double psi = z[1];
   const double psi_t = zd[1];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double dx_t = jqd[0];
   const double dy = jq[1];
   const double dy_t = jqd[1];
   const double alpha = jq[2];
-  const double t0 = std::cos(psi);
-  const double t1 = L_s*t0;
-  const double t2 = std::sin(psi);
-  const double t3 = -dy*t2 + t1;
-  const double t4 = L_s*t2;
-  const double t5 = dy*t0;
-  const double t6 = t4 + t5;
-  const double t7 = 2*psi_t;
-  const double t8 = t2*t7;
-  const double t9 = (psi_t*psi_t);
-  a->g[0] = t3;
-  a->g[1] = t6;
+  const double t0 = L_s*cos_psi;
+  const double t1 = -dy*sin_psi + t0;
+  const double t2 = L_s*sin_psi;
+  const double t3 = cos_psi*dy;
+  const double t4 = t2 + t3;
+  const double t5 = 2*psi_t;
+  const double t6 = dy_t*t5;
+  const double t7 = (psi_t*psi_t);
+  a->g[0] = t1;
+  a->g[1] = t4;
   a->ploc[0] = L_s;
   a->ploc[1] = dy;
   a->theta_rel = alpha;
-  a->B[0] = t0;
-  a->B[3] = -t2;
+  a->B[0] = cos_psi;
+  a->B[3] = -sin_psi;
   a->B[6] = 0;
-  a->B[1] = t2;
-  a->B[4] = t0;
+  a->B[1] = sin_psi;
+  a->B[4] = cos_psi;
   a->B[7] = 0;
   a->B[2] = 0;
   a->B[5] = 0;
@@ -568,17 +574,17 @@ void unit_s0_r0_fixed_flex_attach(const BodyParams& p, const double* z, const do
   a->RC[0] = 0;
   a->RC[3] = 0;
   a->RC[6] = 0;
-  a->RC[9] = -t6;
+  a->RC[9] = -t4;
   a->RC[1] = 0;
   a->RC[4] = 0;
   a->RC[7] = 0;
-  a->RC[10] = t3;
+  a->RC[10] = t1;
   a->RC[2] = 0;
   a->RC[5] = 0;
   a->RC[8] = 0;
   a->RC[11] = 1;
-  a->gamma[0] = -dx_t*t8 + dy*t2*t9 - dy_t*t0*t7 - t1*t9;
-  a->gamma[1] = 2*dx_t*psi_t*t0 - dy_t*t8 - t4*t9 - t5*t9;
+  a->gamma[0] = -cos_psi*t6 - dx_t*sin_psi*t5 + dy*sin_psi*t7 - t0*t7;
+  a->gamma[1] = 2*cos_psi*dx_t*psi_t - sin_psi*t6 - t2*t7 - t3*t7;
   a->gamma[2] = 0;
 }
 

@@ -10,47 +10,46 @@ namespace flexsim::generated {
 
 // telescopic unit, 0 transverse and 0 longitudinal modes, rigid joint.
 // q~ = (Dx, Dy, psi, l); z = q~[2:].  Mass block M~ (column-major 4x4), velocity terms h = d/dt(dT/dq~') - dT/dq~ at zero accelerations, elastic gradient dVe/dq~.
-// 67 operations after common-subexpression elimination.
-void unit_s0_r0_tele_rigid_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* z, const double* zd, double* M, double* h, double* dVe) {
+// 65 operations after common-subexpression elimination.
+void unit_s0_r0_tele_rigid_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_d = p.deployable.m;
   const double L_d = p.deployable.L;
   const double m_J = p.m_J;
   const double J_R = p.J_R;
-  const double psi = z[0];
   const double psi_t = zd[0];
   const double l = z[1];
   const double l_t = zd[1];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double t0 = m_J + m_d + m_s;
-  const double t1 = std::sin(psi);
-  const double t2 = m_d*t1;
-  const double t3 = l*t2;
-  const double t4 = ((1.0/2.0))*L_s*m_s;
-  const double t5 = t1*t4;
-  const double t6 = std::cos(psi);
-  const double t7 = m_d*t6;
-  const double t8 = l*t7;
-  const double t9 = ((1.0/2.0))*L_d;
-  const double t10 = t4*t6;
-  const double t11 = l*m_d;
-  const double t12 = l_t*psi_t;
-  const double t13 = 2*t12;
-  const double t14 = (psi_t*psi_t);
+  const double t1 = m_d*sin_psi;
+  const double t2 = l*t1;
+  const double t3 = ((1.0/2.0))*L_s*m_s;
+  const double t4 = sin_psi*t3;
+  const double t5 = cos_psi*m_d;
+  const double t6 = l*t5;
+  const double t7 = ((1.0/2.0))*L_d;
+  const double t8 = cos_psi*t3;
+  const double t9 = l*m_d;
+  const double t10 = l_t*psi_t;
+  const double t11 = 2*t10;
+  const double t12 = (psi_t*psi_t);
   M[0] = t0;
   M[4] = 0;
-  M[8] = ((1.0/2.0))*L_d*m_d*t1 - t3 - t5;
-  M[12] = t7;
+  M[8] = ((1.0/2.0))*L_d*m_d*sin_psi - t2 - t4;
+  M[12] = t5;
   M[5] = t0;
-  M[9] = t10 - t7*t9 + t8;
-  M[13] = t2;
-  M[10] = J_R + ((1.0/3.0))*(L_d*L_d)*m_d - L_d*t11 + ((1.0/3.0))*(L_s*L_s)*m_s + (l*l)*m_d;
+  M[9] = -t5*t7 + t6 + t8;
+  M[13] = t1;
+  M[10] = J_R + ((1.0/3.0))*(L_d*L_d)*m_d - L_d*t9 + ((1.0/3.0))*(L_s*L_s)*m_s + (l*l)*m_d;
   M[14] = 0;
   M[15] = m_d;
-  h[0] = ((1.0/2.0))*L_d*m_d*t14*t6 - t10*t14 - t13*t2 - t14*t8;
-  h[1] = t13*t7 + t14*t2*t9 - t14*t3 - t14*t5;
-  h[2] = -L_d*m_d*t12 + 2*l*l_t*m_d*psi_t;
-  h[3] = m_d*t14*t9 - t11*t14;
+  h[0] = ((1.0/2.0))*L_d*cos_psi*m_d*t12 - t1*t11 - t12*t6 - t12*t8;
+  h[1] = t1*t12*t7 + t11*t5 - t12*t2 - t12*t4;
+  h[2] = -L_d*m_d*t10 + 2*l*l_t*m_d*psi_t;
+  h[3] = m_d*t12*t7 - t12*t9;
   dVe[0] = 0;
   dVe[1] = 0;
   dVe[2] = 0;
@@ -65,108 +64,106 @@ void unit_s0_r0_tele_rigid_dynamics(const BodyParams& p, const double* /*J*/, co
 
 // telescopic unit, 0 transverse and 0 longitudinal modes, rigid joint.
 // Gravity-gradient potential about D (second order in the body's extent): V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).
-// 135 operations after common-subexpression elimination.
-void unit_s0_r0_tele_rigid_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, double* V, double* dV) {
+// 133 operations after common-subexpression elimination.
+void unit_s0_r0_tele_rigid_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_d = p.deployable.m;
   const double L_d = p.deployable.L;
   const double m_J = p.m_J;
-  const double psi = z[0];
   const double l = z[1];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double Dx = D[0];
   const double Dy = D[1];
-  const double t0 = std::cos(psi);
-  const double t1 = std::sin(psi);
-  const double t2 = Dx*t0 + Dy*t1;
-  const double t3 = (Dx*Dx) + (Dy*Dy);
-  const double t4 = std::pow(t3, (-3.0/2.0));
-  const double t5 = (l*l);
-  const double t6 = -L_d/l + 1;
-  const double t7 = (t6*t6);
-  const double t8 = (1.0/2.0) - (1.0/2.0)*t7;
-  const double t9 = (1.0/L_d);
-  const double t10 = m_d*t9;
-  const double t11 = ((1.0/2.0))*L_s*m_s + t10*t5*t8;
-  const double t12 = t11*t4;
-  const double t13 = std::pow(t3, (-5.0/2.0));
-  const double t14 = (1.0/3.0) - (1.0/3.0)*(t6*t6*t6);
-  const double t15 = ((1.0/3.0))*(L_s*L_s)*m_s + (l*l*l)*t10*t14;
-  const double t16 = (t2*t2);
-  const double t17 = 3*t15*t16 - t15*t3;
-  const double t18 = mu*t4*(m_J + m_d + m_s);
-  const double t19 = 3*t11*t13*t2;
-  const double t20 = 2*t15;
-  const double t21 = ((1.0/2.0))*t13;
-  const double t22 = ((5.0/2.0))*t17/std::pow(t3, (7.0/2.0));
-  const double t23 = Dx*t1;
-  const double t24 = -l*m_d*t7 + 3*m_d*t14*t5*t9;
-  V[0] = -mu*(-t12*t2 + ((1.0/2.0))*t13*t17);
-  dV[0] = Dx*t18 - mu*(Dx*t19 - Dx*t22 - t0*t12 + t21*(-Dx*t20 + 6*t0*t15*t2));
-  dV[1] = Dy*t18 - mu*(Dy*t19 - Dy*t22 - t1*t12 + t21*(-Dy*t20 + 6*t1*t15*t2));
-  dV[2] = -mu*(-t12*(Dy*t0 - t23) + ((3.0/2.0))*t13*t15*t2*(2*Dy*t0 - 2*t23));
-  dV[3] = -mu*(((1.0/2.0))*t13*(3*t16*t24 - t24*t3) - t2*t4*(2*l*m_d*t8*t9 - m_d*t6));
+  const double t0 = Dx*cos_psi + Dy*sin_psi;
+  const double t1 = (Dx*Dx) + (Dy*Dy);
+  const double t2 = std::pow(t1, (-3.0/2.0));
+  const double t3 = (l*l);
+  const double t4 = -L_d/l + 1;
+  const double t5 = (t4*t4);
+  const double t6 = (1.0/2.0) - (1.0/2.0)*t5;
+  const double t7 = (1.0/L_d);
+  const double t8 = m_d*t7;
+  const double t9 = ((1.0/2.0))*L_s*m_s + t3*t6*t8;
+  const double t10 = t2*t9;
+  const double t11 = std::pow(t1, (-5.0/2.0));
+  const double t12 = (1.0/3.0) - (1.0/3.0)*(t4*t4*t4);
+  const double t13 = ((1.0/3.0))*(L_s*L_s)*m_s + (l*l*l)*t12*t8;
+  const double t14 = (t0*t0);
+  const double t15 = -t1*t13 + 3*t13*t14;
+  const double t16 = mu*t2*(m_J + m_d + m_s);
+  const double t17 = 3*t0*t11*t9;
+  const double t18 = 2*t13;
+  const double t19 = ((1.0/2.0))*t11;
+  const double t20 = ((5.0/2.0))*t15/std::pow(t1, (7.0/2.0));
+  const double t21 = Dx*sin_psi;
+  const double t22 = -l*m_d*t5 + 3*m_d*t12*t3*t7;
+  V[0] = -mu*(-t0*t10 + ((1.0/2.0))*t11*t15);
+  dV[0] = Dx*t16 - mu*(Dx*t17 - Dx*t20 - cos_psi*t10 + t19*(-Dx*t18 + 6*cos_psi*t0*t13));
+  dV[1] = Dy*t16 - mu*(Dy*t17 - Dy*t20 - sin_psi*t10 + t19*(-Dy*t18 + 6*sin_psi*t0*t13));
+  dV[2] = -mu*(((3.0/2.0))*t0*t11*t13*(2*Dy*cos_psi - 2*t21) - t10*(Dy*cos_psi - t21));
+  dV[3] = -mu*(-t0*t2*(2*l*m_d*t6*t7 - m_d*t4) + ((1.0/2.0))*t11*(-t1*t22 + 3*t14*t22));
 }
 
 // telescopic unit, 0 transverse and 0 longitudinal modes, rigid joint.
 // Uniform field g along -y: V = g (m D_y + S_y), dV = dV/dq~.
-// 33 operations after common-subexpression elimination.
-void unit_s0_r0_tele_rigid_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, double* V, double* dV) {
+// 31 operations after common-subexpression elimination.
+void unit_s0_r0_tele_rigid_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_d = p.deployable.m;
   const double L_d = p.deployable.L;
   const double m_J = p.m_J;
-  const double psi = z[0];
   const double l = z[1];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double Dy = D[1];
   const double t0 = m_J + m_d + m_s;
-  const double t1 = std::sin(psi);
-  const double t2 = (1.0/L_d);
-  const double t3 = -L_d/l + 1;
-  const double t4 = (1.0/2.0) - (1.0/2.0)*(t3*t3);
-  const double t5 = ((1.0/2.0))*L_s*m_s + (l*l)*m_d*t2*t4;
-  V[0] = g*(Dy*t0 + t1*t5);
+  const double t1 = (1.0/L_d);
+  const double t2 = -L_d/l + 1;
+  const double t3 = (1.0/2.0) - (1.0/2.0)*(t2*t2);
+  const double t4 = ((1.0/2.0))*L_s*m_s + (l*l)*m_d*t1*t3;
+  V[0] = g*(Dy*t0 + sin_psi*t4);
   dV[0] = 0;
   dV[1] = g*t0;
-  dV[2] = g*t5*std::cos(psi);
-  dV[3] = g*t1*(2*l*m_d*t2*t4 - m_d*t3);
+  dV[2] = cos_psi*g*t4;
+  dV[3] = g*sin_psi*(2*l*m_d*t1*t3 - m_d*t2);
 }
 
 // telescopic unit, 0 transverse and 0 longitudinal modes, rigid joint.
 // T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy.
-// 47 operations after common-subexpression elimination.
-void unit_s0_r0_tele_rigid_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* zd, BodyEnergy* e) {
+// 45 operations after common-subexpression elimination.
+void unit_s0_r0_tele_rigid_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* cs, const double* zd, BodyEnergy* e) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_d = p.deployable.m;
   const double L_d = p.deployable.L;
   const double m_J = p.m_J;
   const double J_R = p.J_R;
-  const double psi = z[0];
   const double psi_t = zd[0];
   const double l = z[1];
   const double l_t = zd[1];
-  const double t0 = std::cos(psi);
-  const double t1 = l_t*m_d;
-  const double t2 = std::sin(psi);
-  const double t3 = (l*l);
-  const double t4 = L_d/l;
-  const double t5 = 1 - t4;
-  const double t6 = m_d/L_d;
-  const double t7 = ((1.0/2.0))*L_s*m_s*psi_t + psi_t*t3*t6*((1.0/2.0) - (1.0/2.0)*(t5*t5));
-  const double t8 = (psi_t*psi_t);
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double t0 = l_t*m_d;
+  const double t1 = (l*l);
+  const double t2 = L_d/l;
+  const double t3 = 1 - t2;
+  const double t4 = m_d/L_d;
+  const double t5 = ((1.0/2.0))*L_s*m_s*psi_t + psi_t*t1*t4*((1.0/2.0) - (1.0/2.0)*(t3*t3));
+  const double t6 = (psi_t*psi_t);
   e->m = m_J + m_d + m_s;
-  e->p_rel[0] = t0*t1 - t2*t7;
-  e->p_rel[1] = t0*t7 + t1*t2;
-  e->T_int = ((1.0/2.0))*J_R*t8 + ((1.0/6.0))*(L_s*L_s)*m_s*t8 + ((1.0/2.0))*l*t6*((l_t*l_t)*t4 + t3*t8*((1.0/3.0) - (1.0/3.0)*(t5*t5*t5)));
+  e->p_rel[0] = cos_psi*t0 - sin_psi*t5;
+  e->p_rel[1] = cos_psi*t5 + sin_psi*t0;
+  e->T_int = ((1.0/2.0))*J_R*t6 + ((1.0/6.0))*(L_s*L_s)*m_s*t6 + ((1.0/2.0))*l*t4*((l_t*l_t)*t2 + t1*t6*((1.0/3.0) - (1.0/3.0)*(t3*t3*t3)));
   e->V_e = 0;
 }
 
 // telescopic unit, 0 transverse and 0 longitudinal modes, rigid joint, payload.
 // q~ = (Dx, Dy, psi, l); z = q~[2:].  Mass block M~ (column-major 4x4), velocity terms h = d/dt(dT/dq~') - dT/dq~ at zero accelerations, elastic gradient dVe/dq~.
-// 90 operations after common-subexpression elimination.
-void unit_s0_r0_tele_rigid_payload_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* z, const double* zd, double* M, double* h, double* dVe) {
+// 88 operations after common-subexpression elimination.
+void unit_s0_r0_tele_rigid_payload_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_d = p.deployable.m;
@@ -175,46 +172,45 @@ void unit_s0_r0_tele_rigid_payload_dynamics(const BodyParams& p, const double* /
   const double J_R = p.J_R;
   const double m_tip = p.m_tip;
   const double J_tip = p.J_tip;
-  const double psi = z[0];
   const double psi_t = zd[0];
   const double l = z[1];
   const double l_t = zd[1];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double t0 = m_d + m_tip;
   const double t1 = m_J + m_s + t0;
-  const double t2 = std::sin(psi);
-  const double t3 = m_d*t2;
-  const double t4 = l*t3;
-  const double t5 = m_tip*t2;
-  const double t6 = l*t5;
-  const double t7 = ((1.0/2.0))*L_s*m_s;
-  const double t8 = t2*t7;
-  const double t9 = std::cos(psi);
-  const double t10 = m_d*t9;
-  const double t11 = m_tip*t9;
-  const double t12 = l*t10;
-  const double t13 = l*t11;
-  const double t14 = ((1.0/2.0))*L_d;
-  const double t15 = t7*t9;
-  const double t16 = (l*l);
-  const double t17 = l*m_d;
-  const double t18 = l_t*psi_t;
-  const double t19 = 2*t18;
-  const double t20 = (psi_t*psi_t);
-  const double t21 = l*m_tip;
+  const double t2 = m_d*sin_psi;
+  const double t3 = l*t2;
+  const double t4 = m_tip*sin_psi;
+  const double t5 = l*t4;
+  const double t6 = ((1.0/2.0))*L_s*m_s;
+  const double t7 = sin_psi*t6;
+  const double t8 = cos_psi*m_d;
+  const double t9 = cos_psi*m_tip;
+  const double t10 = l*t8;
+  const double t11 = l*t9;
+  const double t12 = ((1.0/2.0))*L_d;
+  const double t13 = cos_psi*t6;
+  const double t14 = (l*l);
+  const double t15 = l*m_d;
+  const double t16 = l_t*psi_t;
+  const double t17 = 2*t16;
+  const double t18 = (psi_t*psi_t);
+  const double t19 = l*m_tip;
   M[0] = t1;
   M[4] = 0;
-  M[8] = ((1.0/2.0))*L_d*m_d*t2 - t4 - t6 - t8;
-  M[12] = t10 + t11;
+  M[8] = ((1.0/2.0))*L_d*m_d*sin_psi - t3 - t5 - t7;
+  M[12] = t8 + t9;
   M[5] = t1;
-  M[9] = -t10*t14 + t12 + t13 + t15;
-  M[13] = t3 + t5;
-  M[10] = J_R + J_tip + ((1.0/3.0))*(L_d*L_d)*m_d - L_d*t17 + ((1.0/3.0))*(L_s*L_s)*m_s + m_d*t16 + m_tip*t16;
+  M[9] = t10 + t11 - t12*t8 + t13;
+  M[13] = t2 + t4;
+  M[10] = J_R + J_tip + ((1.0/3.0))*(L_d*L_d)*m_d - L_d*t15 + ((1.0/3.0))*(L_s*L_s)*m_s + m_d*t14 + m_tip*t14;
   M[14] = 0;
   M[15] = t0;
-  h[0] = ((1.0/2.0))*L_d*m_d*t20*t9 - t12*t20 - t13*t20 - t15*t20 - t19*t3 - t19*t5;
-  h[1] = t10*t19 + t11*t19 + t14*t20*t3 - t20*t4 - t20*t6 - t20*t8;
-  h[2] = -L_d*m_d*t18 + t17*t19 + t19*t21;
-  h[3] = ((1.0/2.0))*L_d*m_d*t20 - t17*t20 - t20*t21;
+  h[0] = ((1.0/2.0))*L_d*cos_psi*m_d*t18 - t10*t18 - t11*t18 - t13*t18 - t17*t2 - t17*t4;
+  h[1] = t12*t18*t2 + t17*t8 + t17*t9 - t18*t3 - t18*t5 - t18*t7;
+  h[2] = -L_d*m_d*t16 + t15*t17 + t17*t19;
+  h[3] = ((1.0/2.0))*L_d*m_d*t18 - t15*t18 - t18*t19;
   dVe[0] = 0;
   dVe[1] = 0;
   dVe[2] = 0;
@@ -229,81 +225,80 @@ void unit_s0_r0_tele_rigid_payload_dynamics(const BodyParams& p, const double* /
 
 // telescopic unit, 0 transverse and 0 longitudinal modes, rigid joint, payload.
 // Gravity-gradient potential about D (second order in the body's extent): V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).
-// 140 operations after common-subexpression elimination.
-void unit_s0_r0_tele_rigid_payload_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, double* V, double* dV) {
+// 138 operations after common-subexpression elimination.
+void unit_s0_r0_tele_rigid_payload_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_d = p.deployable.m;
   const double L_d = p.deployable.L;
   const double m_J = p.m_J;
   const double m_tip = p.m_tip;
-  const double psi = z[0];
   const double l = z[1];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double Dx = D[0];
   const double Dy = D[1];
-  const double t0 = std::cos(psi);
-  const double t1 = std::sin(psi);
-  const double t2 = Dx*t0 + Dy*t1;
-  const double t3 = (Dx*Dx) + (Dy*Dy);
-  const double t4 = std::pow(t3, (-3.0/2.0));
-  const double t5 = l*m_tip;
-  const double t6 = (l*l);
-  const double t7 = -L_d/l + 1;
-  const double t8 = (t7*t7);
-  const double t9 = (1.0/2.0) - (1.0/2.0)*t8;
-  const double t10 = (1.0/L_d);
-  const double t11 = m_d*t10;
-  const double t12 = ((1.0/2.0))*L_s*m_s + t11*t6*t9 + t5;
-  const double t13 = t12*t4;
-  const double t14 = std::pow(t3, (-5.0/2.0));
-  const double t15 = t11*((1.0/3.0) - (1.0/3.0)*(t7*t7*t7));
-  const double t16 = ((1.0/3.0))*(L_s*L_s)*m_s + (l*l*l)*t15 + m_tip*t6;
-  const double t17 = (t2*t2);
-  const double t18 = 3*t16*t17 - t16*t3;
-  const double t19 = mu*t4*(m_J + m_d + m_s + m_tip);
-  const double t20 = 3*t12*t14*t2;
-  const double t21 = 2*t16;
-  const double t22 = ((1.0/2.0))*t14;
-  const double t23 = ((5.0/2.0))*t18/std::pow(t3, (7.0/2.0));
-  const double t24 = Dx*t1;
-  const double t25 = l*m_d;
-  const double t26 = 3*t15*t6 - t25*t8 + 2*t5;
-  V[0] = -mu*(-t13*t2 + ((1.0/2.0))*t14*t18);
-  dV[0] = Dx*t19 - mu*(Dx*t20 - Dx*t23 - t0*t13 + t22*(-Dx*t21 + 6*t0*t16*t2));
-  dV[1] = Dy*t19 - mu*(Dy*t20 - Dy*t23 - t1*t13 + t22*(-Dy*t21 + 6*t1*t16*t2));
-  dV[2] = -mu*(-t13*(Dy*t0 - t24) + ((3.0/2.0))*t14*t16*t2*(2*Dy*t0 - 2*t24));
-  dV[3] = -mu*(((1.0/2.0))*t14*(3*t17*t26 - t26*t3) - t2*t4*(-m_d*t7 + m_tip + 2*t10*t25*t9));
+  const double t0 = Dx*cos_psi + Dy*sin_psi;
+  const double t1 = (Dx*Dx) + (Dy*Dy);
+  const double t2 = std::pow(t1, (-3.0/2.0));
+  const double t3 = l*m_tip;
+  const double t4 = (l*l);
+  const double t5 = -L_d/l + 1;
+  const double t6 = (t5*t5);
+  const double t7 = (1.0/2.0) - (1.0/2.0)*t6;
+  const double t8 = (1.0/L_d);
+  const double t9 = m_d*t8;
+  const double t10 = ((1.0/2.0))*L_s*m_s + t3 + t4*t7*t9;
+  const double t11 = t10*t2;
+  const double t12 = std::pow(t1, (-5.0/2.0));
+  const double t13 = t9*((1.0/3.0) - (1.0/3.0)*(t5*t5*t5));
+  const double t14 = ((1.0/3.0))*(L_s*L_s)*m_s + (l*l*l)*t13 + m_tip*t4;
+  const double t15 = (t0*t0);
+  const double t16 = -t1*t14 + 3*t14*t15;
+  const double t17 = mu*t2*(m_J + m_d + m_s + m_tip);
+  const double t18 = 3*t0*t10*t12;
+  const double t19 = 2*t14;
+  const double t20 = ((1.0/2.0))*t12;
+  const double t21 = ((5.0/2.0))*t16/std::pow(t1, (7.0/2.0));
+  const double t22 = Dx*sin_psi;
+  const double t23 = l*m_d;
+  const double t24 = 3*t13*t4 - t23*t6 + 2*t3;
+  V[0] = -mu*(-t0*t11 + ((1.0/2.0))*t12*t16);
+  dV[0] = Dx*t17 - mu*(Dx*t18 - Dx*t21 - cos_psi*t11 + t20*(-Dx*t19 + 6*cos_psi*t0*t14));
+  dV[1] = Dy*t17 - mu*(Dy*t18 - Dy*t21 - sin_psi*t11 + t20*(-Dy*t19 + 6*sin_psi*t0*t14));
+  dV[2] = -mu*(((3.0/2.0))*t0*t12*t14*(2*Dy*cos_psi - 2*t22) - t11*(Dy*cos_psi - t22));
+  dV[3] = -mu*(-t0*t2*(-m_d*t5 + m_tip + 2*t23*t7*t8) + ((1.0/2.0))*t12*(-t1*t24 + 3*t15*t24));
 }
 
 // telescopic unit, 0 transverse and 0 longitudinal modes, rigid joint, payload.
 // Uniform field g along -y: V = g (m D_y + S_y), dV = dV/dq~.
-// 34 operations after common-subexpression elimination.
-void unit_s0_r0_tele_rigid_payload_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, double* V, double* dV) {
+// 32 operations after common-subexpression elimination.
+void unit_s0_r0_tele_rigid_payload_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_d = p.deployable.m;
   const double L_d = p.deployable.L;
   const double m_J = p.m_J;
   const double m_tip = p.m_tip;
-  const double psi = z[0];
   const double l = z[1];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double Dy = D[1];
   const double t0 = m_J + m_d + m_s + m_tip;
-  const double t1 = std::sin(psi);
-  const double t2 = -L_d/l + 1;
-  const double t3 = m_d*((1.0/2.0) - (1.0/2.0)*(t2*t2))/L_d;
-  const double t4 = ((1.0/2.0))*L_s*m_s + (l*l)*t3 + l*m_tip;
-  V[0] = g*(Dy*t0 + t1*t4);
+  const double t1 = -L_d/l + 1;
+  const double t2 = m_d*((1.0/2.0) - (1.0/2.0)*(t1*t1))/L_d;
+  const double t3 = ((1.0/2.0))*L_s*m_s + (l*l)*t2 + l*m_tip;
+  V[0] = g*(Dy*t0 + sin_psi*t3);
   dV[0] = 0;
   dV[1] = g*t0;
-  dV[2] = g*t4*std::cos(psi);
-  dV[3] = g*t1*(2*l*t3 - m_d*t2 + m_tip);
+  dV[2] = cos_psi*g*t3;
+  dV[3] = g*sin_psi*(2*l*t2 - m_d*t1 + m_tip);
 }
 
 // telescopic unit, 0 transverse and 0 longitudinal modes, rigid joint, payload.
 // T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy.
-// 59 operations after common-subexpression elimination.
-void unit_s0_r0_tele_rigid_payload_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* zd, BodyEnergy* e) {
+// 57 operations after common-subexpression elimination.
+void unit_s0_r0_tele_rigid_payload_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* cs, const double* zd, BodyEnergy* e) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_d = p.deployable.m;
@@ -312,33 +307,32 @@ void unit_s0_r0_tele_rigid_payload_energy(const BodyParams& p, const double* /*J
   const double J_R = p.J_R;
   const double m_tip = p.m_tip;
   const double J_tip = p.J_tip;
-  const double psi = z[0];
   const double psi_t = zd[0];
   const double l = z[1];
   const double l_t = zd[1];
-  const double t0 = std::cos(psi);
-  const double t1 = l_t*m_d + l_t*m_tip;
-  const double t2 = std::sin(psi);
-  const double t3 = (l*l);
-  const double t4 = L_d/l;
-  const double t5 = 1 - t4;
-  const double t6 = m_d/L_d;
-  const double t7 = ((1.0/2.0))*L_s*m_s*psi_t + l*m_tip*psi_t + psi_t*t3*t6*((1.0/2.0) - (1.0/2.0)*(t5*t5));
-  const double t8 = (psi_t*psi_t);
-  const double t9 = ((1.0/2.0))*t8;
-  const double t10 = (l_t*l_t);
-  const double t11 = t3*t8;
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double t0 = l_t*m_d + l_t*m_tip;
+  const double t1 = (l*l);
+  const double t2 = L_d/l;
+  const double t3 = 1 - t2;
+  const double t4 = m_d/L_d;
+  const double t5 = ((1.0/2.0))*L_s*m_s*psi_t + l*m_tip*psi_t + psi_t*t1*t4*((1.0/2.0) - (1.0/2.0)*(t3*t3));
+  const double t6 = (psi_t*psi_t);
+  const double t7 = ((1.0/2.0))*t6;
+  const double t8 = (l_t*l_t);
+  const double t9 = t1*t6;
   e->m = m_J + m_d + m_s + m_tip;
-  e->p_rel[0] = t0*t1 - t2*t7;
-  e->p_rel[1] = t0*t7 + t1*t2;
-  e->T_int = J_R*t9 + J_tip*t9 + ((1.0/6.0))*(L_s*L_s)*m_s*t8 + ((1.0/2.0))*l*t6*(t10*t4 + t11*((1.0/3.0) - (1.0/3.0)*(t5*t5*t5))) + ((1.0/2.0))*m_tip*(t10 + t11);
+  e->p_rel[0] = cos_psi*t0 - sin_psi*t5;
+  e->p_rel[1] = cos_psi*t5 + sin_psi*t0;
+  e->T_int = J_R*t7 + J_tip*t7 + ((1.0/6.0))*(L_s*L_s)*m_s*t6 + ((1.0/2.0))*l*t4*(t2*t8 + t9*((1.0/3.0) - (1.0/3.0)*(t3*t3*t3))) + ((1.0/2.0))*m_tip*(t8 + t9);
   e->V_e = 0;
 }
 
 // telescopic unit, 0 transverse and 0 longitudinal modes, flexible joint.
 // q~ = (Dx, Dy, eta, psi, l); z = q~[2:].  Mass block M~ (column-major 5x5), velocity terms h = d/dt(dT/dq~') - dT/dq~ at zero accelerations, elastic gradient dVe/dq~.
-// 73 operations after common-subexpression elimination.
-void unit_s0_r0_tele_flex_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* z, const double* zd, double* M, double* h, double* dVe) {
+// 71 operations after common-subexpression elimination.
+void unit_s0_r0_tele_flex_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_d = p.deployable.m;
@@ -351,47 +345,47 @@ void unit_s0_r0_tele_flex_dynamics(const BodyParams& p, const double* /*J*/, con
   const double psi_t = zd[1];
   const double l = z[2];
   const double l_t = zd[2];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double t0 = m_J + m_d + m_s;
-  const double t1 = std::sin(psi);
-  const double t2 = m_d*t1;
-  const double t3 = l*t2;
-  const double t4 = ((1.0/2.0))*L_s*m_s;
-  const double t5 = t1*t4;
-  const double t6 = std::cos(psi);
-  const double t7 = m_d*t6;
-  const double t8 = l*t7;
-  const double t9 = ((1.0/2.0))*L_d;
-  const double t10 = t4*t6;
-  const double t11 = l*m_d;
-  const double t12 = l_t*psi_t;
-  const double t13 = 2*t12;
-  const double t14 = (psi_t*psi_t);
-  const double t15 = 2*eta - 2*psi;
-  const double t16 = ((1.0/2.0))*K;
+  const double t1 = m_d*sin_psi;
+  const double t2 = l*t1;
+  const double t3 = ((1.0/2.0))*L_s*m_s;
+  const double t4 = sin_psi*t3;
+  const double t5 = cos_psi*m_d;
+  const double t6 = l*t5;
+  const double t7 = ((1.0/2.0))*L_d;
+  const double t8 = cos_psi*t3;
+  const double t9 = l*m_d;
+  const double t10 = l_t*psi_t;
+  const double t11 = 2*t10;
+  const double t12 = (psi_t*psi_t);
+  const double t13 = 2*eta - 2*psi;
+  const double t14 = ((1.0/2.0))*K;
   M[0] = t0;
   M[5] = 0;
   M[10] = 0;
-  M[15] = ((1.0/2.0))*L_d*m_d*t1 - t3 - t5;
-  M[20] = t7;
+  M[15] = ((1.0/2.0))*L_d*m_d*sin_psi - t2 - t4;
+  M[20] = t5;
   M[6] = t0;
   M[11] = 0;
-  M[16] = t10 - t7*t9 + t8;
-  M[21] = t2;
+  M[16] = -t5*t7 + t6 + t8;
+  M[21] = t1;
   M[12] = J_R;
   M[17] = 0;
   M[22] = 0;
-  M[18] = ((1.0/3.0))*(L_d*L_d)*m_d - L_d*t11 + ((1.0/3.0))*(L_s*L_s)*m_s + (l*l)*m_d;
+  M[18] = ((1.0/3.0))*(L_d*L_d)*m_d - L_d*t9 + ((1.0/3.0))*(L_s*L_s)*m_s + (l*l)*m_d;
   M[23] = 0;
   M[24] = m_d;
-  h[0] = ((1.0/2.0))*L_d*m_d*t14*t6 - t10*t14 - t13*t2 - t14*t8;
-  h[1] = t13*t7 + t14*t2*t9 - t14*t3 - t14*t5;
+  h[0] = ((1.0/2.0))*L_d*cos_psi*m_d*t12 - t1*t11 - t12*t6 - t12*t8;
+  h[1] = t1*t12*t7 + t11*t5 - t12*t2 - t12*t4;
   h[2] = 0;
-  h[3] = -L_d*m_d*t12 + 2*l*l_t*m_d*psi_t;
-  h[4] = m_d*t14*t9 - t11*t14;
+  h[3] = -L_d*m_d*t10 + 2*l*l_t*m_d*psi_t;
+  h[4] = m_d*t12*t7 - t12*t9;
   dVe[0] = 0;
   dVe[1] = 0;
-  dVe[2] = t15*t16;
-  dVe[3] = -t15*t16;
+  dVe[2] = t13*t14;
+  dVe[3] = -t13*t14;
   dVe[4] = 0;
   M[1] = M[5];
   M[2] = M[10];
@@ -407,80 +401,79 @@ void unit_s0_r0_tele_flex_dynamics(const BodyParams& p, const double* /*J*/, con
 
 // telescopic unit, 0 transverse and 0 longitudinal modes, flexible joint.
 // Gravity-gradient potential about D (second order in the body's extent): V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).
-// 135 operations after common-subexpression elimination.
-void unit_s0_r0_tele_flex_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, double* V, double* dV) {
+// 133 operations after common-subexpression elimination.
+void unit_s0_r0_tele_flex_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_d = p.deployable.m;
   const double L_d = p.deployable.L;
   const double m_J = p.m_J;
-  const double psi = z[1];
   const double l = z[2];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double Dx = D[0];
   const double Dy = D[1];
-  const double t0 = std::cos(psi);
-  const double t1 = std::sin(psi);
-  const double t2 = Dx*t0 + Dy*t1;
-  const double t3 = (Dx*Dx) + (Dy*Dy);
-  const double t4 = std::pow(t3, (-3.0/2.0));
-  const double t5 = (l*l);
-  const double t6 = -L_d/l + 1;
-  const double t7 = (t6*t6);
-  const double t8 = (1.0/2.0) - (1.0/2.0)*t7;
-  const double t9 = (1.0/L_d);
-  const double t10 = m_d*t9;
-  const double t11 = ((1.0/2.0))*L_s*m_s + t10*t5*t8;
-  const double t12 = t11*t4;
-  const double t13 = std::pow(t3, (-5.0/2.0));
-  const double t14 = (1.0/3.0) - (1.0/3.0)*(t6*t6*t6);
-  const double t15 = ((1.0/3.0))*(L_s*L_s)*m_s + (l*l*l)*t10*t14;
-  const double t16 = (t2*t2);
-  const double t17 = 3*t15*t16 - t15*t3;
-  const double t18 = mu*t4*(m_J + m_d + m_s);
-  const double t19 = 3*t11*t13*t2;
-  const double t20 = 2*t15;
-  const double t21 = ((1.0/2.0))*t13;
-  const double t22 = ((5.0/2.0))*t17/std::pow(t3, (7.0/2.0));
-  const double t23 = Dx*t1;
-  const double t24 = -l*m_d*t7 + 3*m_d*t14*t5*t9;
-  V[0] = -mu*(-t12*t2 + ((1.0/2.0))*t13*t17);
-  dV[0] = Dx*t18 - mu*(Dx*t19 - Dx*t22 - t0*t12 + t21*(-Dx*t20 + 6*t0*t15*t2));
-  dV[1] = Dy*t18 - mu*(Dy*t19 - Dy*t22 - t1*t12 + t21*(-Dy*t20 + 6*t1*t15*t2));
+  const double t0 = Dx*cos_psi + Dy*sin_psi;
+  const double t1 = (Dx*Dx) + (Dy*Dy);
+  const double t2 = std::pow(t1, (-3.0/2.0));
+  const double t3 = (l*l);
+  const double t4 = -L_d/l + 1;
+  const double t5 = (t4*t4);
+  const double t6 = (1.0/2.0) - (1.0/2.0)*t5;
+  const double t7 = (1.0/L_d);
+  const double t8 = m_d*t7;
+  const double t9 = ((1.0/2.0))*L_s*m_s + t3*t6*t8;
+  const double t10 = t2*t9;
+  const double t11 = std::pow(t1, (-5.0/2.0));
+  const double t12 = (1.0/3.0) - (1.0/3.0)*(t4*t4*t4);
+  const double t13 = ((1.0/3.0))*(L_s*L_s)*m_s + (l*l*l)*t12*t8;
+  const double t14 = (t0*t0);
+  const double t15 = -t1*t13 + 3*t13*t14;
+  const double t16 = mu*t2*(m_J + m_d + m_s);
+  const double t17 = 3*t0*t11*t9;
+  const double t18 = 2*t13;
+  const double t19 = ((1.0/2.0))*t11;
+  const double t20 = ((5.0/2.0))*t15/std::pow(t1, (7.0/2.0));
+  const double t21 = Dx*sin_psi;
+  const double t22 = -l*m_d*t5 + 3*m_d*t12*t3*t7;
+  V[0] = -mu*(-t0*t10 + ((1.0/2.0))*t11*t15);
+  dV[0] = Dx*t16 - mu*(Dx*t17 - Dx*t20 - cos_psi*t10 + t19*(-Dx*t18 + 6*cos_psi*t0*t13));
+  dV[1] = Dy*t16 - mu*(Dy*t17 - Dy*t20 - sin_psi*t10 + t19*(-Dy*t18 + 6*sin_psi*t0*t13));
   dV[2] = 0;
-  dV[3] = -mu*(-t12*(Dy*t0 - t23) + ((3.0/2.0))*t13*t15*t2*(2*Dy*t0 - 2*t23));
-  dV[4] = -mu*(((1.0/2.0))*t13*(3*t16*t24 - t24*t3) - t2*t4*(2*l*m_d*t8*t9 - m_d*t6));
+  dV[3] = -mu*(((3.0/2.0))*t0*t11*t13*(2*Dy*cos_psi - 2*t21) - t10*(Dy*cos_psi - t21));
+  dV[4] = -mu*(-t0*t2*(2*l*m_d*t6*t7 - m_d*t4) + ((1.0/2.0))*t11*(-t1*t22 + 3*t14*t22));
 }
 
 // telescopic unit, 0 transverse and 0 longitudinal modes, flexible joint.
 // Uniform field g along -y: V = g (m D_y + S_y), dV = dV/dq~.
-// 33 operations after common-subexpression elimination.
-void unit_s0_r0_tele_flex_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, double* V, double* dV) {
+// 31 operations after common-subexpression elimination.
+void unit_s0_r0_tele_flex_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_d = p.deployable.m;
   const double L_d = p.deployable.L;
   const double m_J = p.m_J;
-  const double psi = z[1];
   const double l = z[2];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double Dy = D[1];
   const double t0 = m_J + m_d + m_s;
-  const double t1 = std::sin(psi);
-  const double t2 = (1.0/L_d);
-  const double t3 = -L_d/l + 1;
-  const double t4 = (1.0/2.0) - (1.0/2.0)*(t3*t3);
-  const double t5 = ((1.0/2.0))*L_s*m_s + (l*l)*m_d*t2*t4;
-  V[0] = g*(Dy*t0 + t1*t5);
+  const double t1 = (1.0/L_d);
+  const double t2 = -L_d/l + 1;
+  const double t3 = (1.0/2.0) - (1.0/2.0)*(t2*t2);
+  const double t4 = ((1.0/2.0))*L_s*m_s + (l*l)*m_d*t1*t3;
+  V[0] = g*(Dy*t0 + sin_psi*t4);
   dV[0] = 0;
   dV[1] = g*t0;
   dV[2] = 0;
-  dV[3] = g*t5*std::cos(psi);
-  dV[4] = g*t1*(2*l*m_d*t2*t4 - m_d*t3);
+  dV[3] = cos_psi*g*t4;
+  dV[4] = g*sin_psi*(2*l*m_d*t1*t3 - m_d*t2);
 }
 
 // telescopic unit, 0 transverse and 0 longitudinal modes, flexible joint.
 // T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy.
-// 52 operations after common-subexpression elimination.
-void unit_s0_r0_tele_flex_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* zd, BodyEnergy* e) {
+// 50 operations after common-subexpression elimination.
+void unit_s0_r0_tele_flex_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* cs, const double* zd, BodyEnergy* e) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_d = p.deployable.m;
@@ -494,26 +487,26 @@ void unit_s0_r0_tele_flex_energy(const BodyParams& p, const double* /*J*/, const
   const double psi_t = zd[1];
   const double l = z[2];
   const double l_t = zd[2];
-  const double t0 = std::cos(psi);
-  const double t1 = l_t*m_d;
-  const double t2 = std::sin(psi);
-  const double t3 = (l*l);
-  const double t4 = L_d/l;
-  const double t5 = 1 - t4;
-  const double t6 = m_d/L_d;
-  const double t7 = ((1.0/2.0))*L_s*m_s*psi_t + psi_t*t3*t6*((1.0/2.0) - (1.0/2.0)*(t5*t5));
-  const double t8 = (psi_t*psi_t);
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double t0 = l_t*m_d;
+  const double t1 = (l*l);
+  const double t2 = L_d/l;
+  const double t3 = 1 - t2;
+  const double t4 = m_d/L_d;
+  const double t5 = ((1.0/2.0))*L_s*m_s*psi_t + psi_t*t1*t4*((1.0/2.0) - (1.0/2.0)*(t3*t3));
+  const double t6 = (psi_t*psi_t);
   e->m = m_J + m_d + m_s;
-  e->p_rel[0] = t0*t1 - t2*t7;
-  e->p_rel[1] = t0*t7 + t1*t2;
-  e->T_int = ((1.0/2.0))*J_R*(eta_t*eta_t) + ((1.0/6.0))*(L_s*L_s)*m_s*t8 + ((1.0/2.0))*l*t6*((l_t*l_t)*t4 + t3*t8*((1.0/3.0) - (1.0/3.0)*(t5*t5*t5)));
+  e->p_rel[0] = cos_psi*t0 - sin_psi*t5;
+  e->p_rel[1] = cos_psi*t5 + sin_psi*t0;
+  e->T_int = ((1.0/2.0))*J_R*(eta_t*eta_t) + ((1.0/6.0))*(L_s*L_s)*m_s*t6 + ((1.0/2.0))*l*t4*((l_t*l_t)*t2 + t1*t6*((1.0/3.0) - (1.0/3.0)*(t3*t3*t3)));
   e->V_e = ((1.0/2.0))*K*((-eta + psi)*(-eta + psi));
 }
 
 // telescopic unit, 0 transverse and 0 longitudinal modes, flexible joint, payload.
 // q~ = (Dx, Dy, eta, psi, l); z = q~[2:].  Mass block M~ (column-major 5x5), velocity terms h = d/dt(dT/dq~') - dT/dq~ at zero accelerations, elastic gradient dVe/dq~.
-// 96 operations after common-subexpression elimination.
-void unit_s0_r0_tele_flex_payload_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* z, const double* zd, double* M, double* h, double* dVe) {
+// 94 operations after common-subexpression elimination.
+void unit_s0_r0_tele_flex_payload_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_d = p.deployable.m;
@@ -528,54 +521,54 @@ void unit_s0_r0_tele_flex_payload_dynamics(const BodyParams& p, const double* /*
   const double psi_t = zd[1];
   const double l = z[2];
   const double l_t = zd[2];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double t0 = m_d + m_tip;
   const double t1 = m_J + m_s + t0;
-  const double t2 = std::sin(psi);
-  const double t3 = m_d*t2;
-  const double t4 = l*t3;
-  const double t5 = m_tip*t2;
-  const double t6 = l*t5;
-  const double t7 = ((1.0/2.0))*L_s*m_s;
-  const double t8 = t2*t7;
-  const double t9 = std::cos(psi);
-  const double t10 = m_d*t9;
-  const double t11 = m_tip*t9;
-  const double t12 = l*t10;
-  const double t13 = l*t11;
-  const double t14 = ((1.0/2.0))*L_d;
-  const double t15 = t7*t9;
-  const double t16 = (l*l);
-  const double t17 = l*m_d;
-  const double t18 = l_t*psi_t;
-  const double t19 = 2*t18;
-  const double t20 = (psi_t*psi_t);
-  const double t21 = l*m_tip;
-  const double t22 = 2*eta - 2*psi;
-  const double t23 = ((1.0/2.0))*K;
+  const double t2 = m_d*sin_psi;
+  const double t3 = l*t2;
+  const double t4 = m_tip*sin_psi;
+  const double t5 = l*t4;
+  const double t6 = ((1.0/2.0))*L_s*m_s;
+  const double t7 = sin_psi*t6;
+  const double t8 = cos_psi*m_d;
+  const double t9 = cos_psi*m_tip;
+  const double t10 = l*t8;
+  const double t11 = l*t9;
+  const double t12 = ((1.0/2.0))*L_d;
+  const double t13 = cos_psi*t6;
+  const double t14 = (l*l);
+  const double t15 = l*m_d;
+  const double t16 = l_t*psi_t;
+  const double t17 = 2*t16;
+  const double t18 = (psi_t*psi_t);
+  const double t19 = l*m_tip;
+  const double t20 = 2*eta - 2*psi;
+  const double t21 = ((1.0/2.0))*K;
   M[0] = t1;
   M[5] = 0;
   M[10] = 0;
-  M[15] = ((1.0/2.0))*L_d*m_d*t2 - t4 - t6 - t8;
-  M[20] = t10 + t11;
+  M[15] = ((1.0/2.0))*L_d*m_d*sin_psi - t3 - t5 - t7;
+  M[20] = t8 + t9;
   M[6] = t1;
   M[11] = 0;
-  M[16] = -t10*t14 + t12 + t13 + t15;
-  M[21] = t3 + t5;
+  M[16] = t10 + t11 - t12*t8 + t13;
+  M[21] = t2 + t4;
   M[12] = J_R;
   M[17] = 0;
   M[22] = 0;
-  M[18] = J_tip + ((1.0/3.0))*(L_d*L_d)*m_d - L_d*t17 + ((1.0/3.0))*(L_s*L_s)*m_s + m_d*t16 + m_tip*t16;
+  M[18] = J_tip + ((1.0/3.0))*(L_d*L_d)*m_d - L_d*t15 + ((1.0/3.0))*(L_s*L_s)*m_s + m_d*t14 + m_tip*t14;
   M[23] = 0;
   M[24] = t0;
-  h[0] = ((1.0/2.0))*L_d*m_d*t20*t9 - t12*t20 - t13*t20 - t15*t20 - t19*t3 - t19*t5;
-  h[1] = t10*t19 + t11*t19 + t14*t20*t3 - t20*t4 - t20*t6 - t20*t8;
+  h[0] = ((1.0/2.0))*L_d*cos_psi*m_d*t18 - t10*t18 - t11*t18 - t13*t18 - t17*t2 - t17*t4;
+  h[1] = t12*t18*t2 + t17*t8 + t17*t9 - t18*t3 - t18*t5 - t18*t7;
   h[2] = 0;
-  h[3] = -L_d*m_d*t18 + t17*t19 + t19*t21;
-  h[4] = ((1.0/2.0))*L_d*m_d*t20 - t17*t20 - t20*t21;
+  h[3] = -L_d*m_d*t16 + t15*t17 + t17*t19;
+  h[4] = ((1.0/2.0))*L_d*m_d*t18 - t15*t18 - t18*t19;
   dVe[0] = 0;
   dVe[1] = 0;
-  dVe[2] = t22*t23;
-  dVe[3] = -t22*t23;
+  dVe[2] = t20*t21;
+  dVe[3] = -t20*t21;
   dVe[4] = 0;
   M[1] = M[5];
   M[2] = M[10];
@@ -591,83 +584,82 @@ void unit_s0_r0_tele_flex_payload_dynamics(const BodyParams& p, const double* /*
 
 // telescopic unit, 0 transverse and 0 longitudinal modes, flexible joint, payload.
 // Gravity-gradient potential about D (second order in the body's extent): V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).
-// 140 operations after common-subexpression elimination.
-void unit_s0_r0_tele_flex_payload_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, double* V, double* dV) {
+// 138 operations after common-subexpression elimination.
+void unit_s0_r0_tele_flex_payload_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_d = p.deployable.m;
   const double L_d = p.deployable.L;
   const double m_J = p.m_J;
   const double m_tip = p.m_tip;
-  const double psi = z[1];
   const double l = z[2];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double Dx = D[0];
   const double Dy = D[1];
-  const double t0 = std::cos(psi);
-  const double t1 = std::sin(psi);
-  const double t2 = Dx*t0 + Dy*t1;
-  const double t3 = (Dx*Dx) + (Dy*Dy);
-  const double t4 = std::pow(t3, (-3.0/2.0));
-  const double t5 = l*m_tip;
-  const double t6 = (l*l);
-  const double t7 = -L_d/l + 1;
-  const double t8 = (t7*t7);
-  const double t9 = (1.0/2.0) - (1.0/2.0)*t8;
-  const double t10 = (1.0/L_d);
-  const double t11 = m_d*t10;
-  const double t12 = ((1.0/2.0))*L_s*m_s + t11*t6*t9 + t5;
-  const double t13 = t12*t4;
-  const double t14 = std::pow(t3, (-5.0/2.0));
-  const double t15 = t11*((1.0/3.0) - (1.0/3.0)*(t7*t7*t7));
-  const double t16 = ((1.0/3.0))*(L_s*L_s)*m_s + (l*l*l)*t15 + m_tip*t6;
-  const double t17 = (t2*t2);
-  const double t18 = 3*t16*t17 - t16*t3;
-  const double t19 = mu*t4*(m_J + m_d + m_s + m_tip);
-  const double t20 = 3*t12*t14*t2;
-  const double t21 = 2*t16;
-  const double t22 = ((1.0/2.0))*t14;
-  const double t23 = ((5.0/2.0))*t18/std::pow(t3, (7.0/2.0));
-  const double t24 = Dx*t1;
-  const double t25 = l*m_d;
-  const double t26 = 3*t15*t6 - t25*t8 + 2*t5;
-  V[0] = -mu*(-t13*t2 + ((1.0/2.0))*t14*t18);
-  dV[0] = Dx*t19 - mu*(Dx*t20 - Dx*t23 - t0*t13 + t22*(-Dx*t21 + 6*t0*t16*t2));
-  dV[1] = Dy*t19 - mu*(Dy*t20 - Dy*t23 - t1*t13 + t22*(-Dy*t21 + 6*t1*t16*t2));
+  const double t0 = Dx*cos_psi + Dy*sin_psi;
+  const double t1 = (Dx*Dx) + (Dy*Dy);
+  const double t2 = std::pow(t1, (-3.0/2.0));
+  const double t3 = l*m_tip;
+  const double t4 = (l*l);
+  const double t5 = -L_d/l + 1;
+  const double t6 = (t5*t5);
+  const double t7 = (1.0/2.0) - (1.0/2.0)*t6;
+  const double t8 = (1.0/L_d);
+  const double t9 = m_d*t8;
+  const double t10 = ((1.0/2.0))*L_s*m_s + t3 + t4*t7*t9;
+  const double t11 = t10*t2;
+  const double t12 = std::pow(t1, (-5.0/2.0));
+  const double t13 = t9*((1.0/3.0) - (1.0/3.0)*(t5*t5*t5));
+  const double t14 = ((1.0/3.0))*(L_s*L_s)*m_s + (l*l*l)*t13 + m_tip*t4;
+  const double t15 = (t0*t0);
+  const double t16 = -t1*t14 + 3*t14*t15;
+  const double t17 = mu*t2*(m_J + m_d + m_s + m_tip);
+  const double t18 = 3*t0*t10*t12;
+  const double t19 = 2*t14;
+  const double t20 = ((1.0/2.0))*t12;
+  const double t21 = ((5.0/2.0))*t16/std::pow(t1, (7.0/2.0));
+  const double t22 = Dx*sin_psi;
+  const double t23 = l*m_d;
+  const double t24 = 3*t13*t4 - t23*t6 + 2*t3;
+  V[0] = -mu*(-t0*t11 + ((1.0/2.0))*t12*t16);
+  dV[0] = Dx*t17 - mu*(Dx*t18 - Dx*t21 - cos_psi*t11 + t20*(-Dx*t19 + 6*cos_psi*t0*t14));
+  dV[1] = Dy*t17 - mu*(Dy*t18 - Dy*t21 - sin_psi*t11 + t20*(-Dy*t19 + 6*sin_psi*t0*t14));
   dV[2] = 0;
-  dV[3] = -mu*(-t13*(Dy*t0 - t24) + ((3.0/2.0))*t14*t16*t2*(2*Dy*t0 - 2*t24));
-  dV[4] = -mu*(((1.0/2.0))*t14*(3*t17*t26 - t26*t3) - t2*t4*(-m_d*t7 + m_tip + 2*t10*t25*t9));
+  dV[3] = -mu*(((3.0/2.0))*t0*t12*t14*(2*Dy*cos_psi - 2*t22) - t11*(Dy*cos_psi - t22));
+  dV[4] = -mu*(-t0*t2*(-m_d*t5 + m_tip + 2*t23*t7*t8) + ((1.0/2.0))*t12*(-t1*t24 + 3*t15*t24));
 }
 
 // telescopic unit, 0 transverse and 0 longitudinal modes, flexible joint, payload.
 // Uniform field g along -y: V = g (m D_y + S_y), dV = dV/dq~.
-// 34 operations after common-subexpression elimination.
-void unit_s0_r0_tele_flex_payload_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, double* V, double* dV) {
+// 32 operations after common-subexpression elimination.
+void unit_s0_r0_tele_flex_payload_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_d = p.deployable.m;
   const double L_d = p.deployable.L;
   const double m_J = p.m_J;
   const double m_tip = p.m_tip;
-  const double psi = z[1];
   const double l = z[2];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double Dy = D[1];
   const double t0 = m_J + m_d + m_s + m_tip;
-  const double t1 = std::sin(psi);
-  const double t2 = -L_d/l + 1;
-  const double t3 = m_d*((1.0/2.0) - (1.0/2.0)*(t2*t2))/L_d;
-  const double t4 = ((1.0/2.0))*L_s*m_s + (l*l)*t3 + l*m_tip;
-  V[0] = g*(Dy*t0 + t1*t4);
+  const double t1 = -L_d/l + 1;
+  const double t2 = m_d*((1.0/2.0) - (1.0/2.0)*(t1*t1))/L_d;
+  const double t3 = ((1.0/2.0))*L_s*m_s + (l*l)*t2 + l*m_tip;
+  V[0] = g*(Dy*t0 + sin_psi*t3);
   dV[0] = 0;
   dV[1] = g*t0;
   dV[2] = 0;
-  dV[3] = g*t4*std::cos(psi);
-  dV[4] = g*t1*(2*l*t3 - m_d*t2 + m_tip);
+  dV[3] = cos_psi*g*t3;
+  dV[4] = g*sin_psi*(2*l*t2 - m_d*t1 + m_tip);
 }
 
 // telescopic unit, 0 transverse and 0 longitudinal modes, flexible joint, payload.
 // T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy.
-// 65 operations after common-subexpression elimination.
-void unit_s0_r0_tele_flex_payload_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* zd, BodyEnergy* e) {
+// 63 operations after common-subexpression elimination.
+void unit_s0_r0_tele_flex_payload_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* cs, const double* zd, BodyEnergy* e) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_d = p.deployable.m;
@@ -683,109 +675,111 @@ void unit_s0_r0_tele_flex_payload_energy(const BodyParams& p, const double* /*J*
   const double psi_t = zd[1];
   const double l = z[2];
   const double l_t = zd[2];
-  const double t0 = std::cos(psi);
-  const double t1 = l_t*m_d + l_t*m_tip;
-  const double t2 = std::sin(psi);
-  const double t3 = (l*l);
-  const double t4 = L_d/l;
-  const double t5 = 1 - t4;
-  const double t6 = m_d/L_d;
-  const double t7 = ((1.0/2.0))*L_s*m_s*psi_t + l*m_tip*psi_t + psi_t*t3*t6*((1.0/2.0) - (1.0/2.0)*(t5*t5));
-  const double t8 = (psi_t*psi_t);
-  const double t9 = (l_t*l_t);
-  const double t10 = t3*t8;
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double t0 = l_t*m_d + l_t*m_tip;
+  const double t1 = (l*l);
+  const double t2 = L_d/l;
+  const double t3 = 1 - t2;
+  const double t4 = m_d/L_d;
+  const double t5 = ((1.0/2.0))*L_s*m_s*psi_t + l*m_tip*psi_t + psi_t*t1*t4*((1.0/2.0) - (1.0/2.0)*(t3*t3));
+  const double t6 = (psi_t*psi_t);
+  const double t7 = (l_t*l_t);
+  const double t8 = t1*t6;
   e->m = m_J + m_d + m_s + m_tip;
-  e->p_rel[0] = t0*t1 - t2*t7;
-  e->p_rel[1] = t0*t7 + t1*t2;
-  e->T_int = ((1.0/2.0))*J_R*(eta_t*eta_t) + ((1.0/2.0))*J_tip*t8 + ((1.0/6.0))*(L_s*L_s)*m_s*t8 + ((1.0/2.0))*l*t6*(t10*((1.0/3.0) - (1.0/3.0)*(t5*t5*t5)) + t4*t9) + ((1.0/2.0))*m_tip*(t10 + t9);
+  e->p_rel[0] = cos_psi*t0 - sin_psi*t5;
+  e->p_rel[1] = cos_psi*t5 + sin_psi*t0;
+  e->T_int = ((1.0/2.0))*J_R*(eta_t*eta_t) + ((1.0/2.0))*J_tip*t6 + ((1.0/6.0))*(L_s*L_s)*m_s*t6 + ((1.0/2.0))*l*t4*(t2*t7 + t8*((1.0/3.0) - (1.0/3.0)*(t3*t3*t3))) + ((1.0/2.0))*m_tip*(t7 + t8);
   e->V_e = ((1.0/2.0))*K*((-eta + psi)*(-eta + psi));
 }
 
 // Attachment of a child at the tip (d = 0) of this body; jq = (d_x, d_y, alpha).
 // g = D_child - D_parent, theta_rel = theta - psi_parent, B = d(g, theta)/d(jq), RC = d(g, theta)/dq~_parent (column-major 3x4),
 // gamma = second-order velocity terms of (g, theta).
-// 38 operations after common-subexpression elimination.
-void unit_s0_r0_tele_rigid_attach(const BodyParams& /*p*/, const double* z, const double* zd, const double* jq, const double* jqd, Attachment* a) {
-  const double psi = z[0];
+// 35 operations after common-subexpression elimination.
+void unit_s0_r0_tele_rigid_attach(const BodyParams& /*p*/, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) {
   const double psi_t = zd[0];
   const double l = z[1];
   const double l_t = zd[1];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double dx_t = jqd[0];
   const double dy = jq[1];
   const double dy_t = jqd[1];
   const double alpha = jq[2];
-  const double t0 = std::sin(psi);
-  const double t1 = std::cos(psi);
-  const double t2 = -dy*t0 + l*t1;
-  const double t3 = dy*t1;
-  const double t4 = l*t0;
-  const double t5 = t3 + t4;
-  const double t6 = 2*psi_t;
-  const double t7 = t0*t6;
+  const double t0 = cos_psi*l;
+  const double t1 = -dy*sin_psi + t0;
+  const double t2 = cos_psi*dy;
+  const double t3 = l*sin_psi;
+  const double t4 = t2 + t3;
+  const double t5 = 2*psi_t;
+  const double t6 = dy_t*t5;
+  const double t7 = sin_psi*t5;
   const double t8 = (psi_t*psi_t);
-  a->g[0] = t2;
-  a->g[1] = t5;
+  a->g[0] = t1;
+  a->g[1] = t4;
   a->ploc[0] = l;
   a->ploc[1] = dy;
   a->theta_rel = alpha;
-  a->B[0] = t1;
-  a->B[3] = -t0;
+  a->B[0] = cos_psi;
+  a->B[3] = -sin_psi;
   a->B[6] = 0;
-  a->B[1] = t0;
-  a->B[4] = t1;
+  a->B[1] = sin_psi;
+  a->B[4] = cos_psi;
   a->B[7] = 0;
   a->B[2] = 0;
   a->B[5] = 0;
   a->B[8] = 1;
   a->RC[0] = 0;
   a->RC[3] = 0;
-  a->RC[6] = -t5;
-  a->RC[9] = t1;
+  a->RC[6] = -t4;
+  a->RC[9] = cos_psi;
   a->RC[1] = 0;
   a->RC[4] = 0;
-  a->RC[7] = t2;
-  a->RC[10] = t0;
+  a->RC[7] = t1;
+  a->RC[10] = sin_psi;
   a->RC[2] = 0;
   a->RC[5] = 0;
   a->RC[8] = 1;
   a->RC[11] = 0;
-  a->gamma[0] = -dx_t*t7 + dy*t0*t8 - dy_t*t1*t6 - l*t1*t8 - l_t*t7;
-  a->gamma[1] = 2*dx_t*psi_t*t1 - dy_t*t7 + 2*l_t*psi_t*t1 - t3*t8 - t4*t8;
+  a->gamma[0] = -cos_psi*t6 - dx_t*t7 + dy*sin_psi*t8 - l_t*t7 - t0*t8;
+  a->gamma[1] = 2*cos_psi*dx_t*psi_t + 2*cos_psi*l_t*psi_t - sin_psi*t6 - t2*t8 - t3*t8;
   a->gamma[2] = 0;
 }
 
 // Attachment of a child at the tip (d = 0) of this body; jq = (d_x, d_y, alpha).
 // g = D_child - D_parent, theta_rel = theta - psi_parent, B = d(g, theta)/d(jq), RC = d(g, theta)/dq~_parent (column-major 3x5),
 // gamma = second-order velocity terms of (g, theta).
-// 38 operations after common-subexpression elimination.
-void unit_s0_r0_tele_flex_attach(const BodyParams& /*p*/, const double* z, const double* zd, const double* jq, const double* jqd, Attachment* a) {
-  const double psi = z[1];
+// 35 operations after common-subexpression elimination.
+void unit_s0_r0_tele_flex_attach(const BodyParams& /*p*/, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) {
   const double psi_t = zd[1];
   const double l = z[2];
   const double l_t = zd[2];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double dx_t = jqd[0];
   const double dy = jq[1];
   const double dy_t = jqd[1];
   const double alpha = jq[2];
-  const double t0 = std::sin(psi);
-  const double t1 = std::cos(psi);
-  const double t2 = -dy*t0 + l*t1;
-  const double t3 = dy*t1;
-  const double t4 = l*t0;
-  const double t5 = t3 + t4;
-  const double t6 = 2*psi_t;
-  const double t7 = t0*t6;
+  const double t0 = cos_psi*l;
+  const double t1 = -dy*sin_psi + t0;
+  const double t2 = cos_psi*dy;
+  const double t3 = l*sin_psi;
+  const double t4 = t2 + t3;
+  const double t5 = 2*psi_t;
+  const double t6 = dy_t*t5;
+  const double t7 = sin_psi*t5;
   const double t8 = (psi_t*psi_t);
-  a->g[0] = t2;
-  a->g[1] = t5;
+  a->g[0] = t1;
+  a->g[1] = t4;
   a->ploc[0] = l;
   a->ploc[1] = dy;
   a->theta_rel = alpha;
-  a->B[0] = t1;
-  a->B[3] = -t0;
+  a->B[0] = cos_psi;
+  a->B[3] = -sin_psi;
   a->B[6] = 0;
-  a->B[1] = t0;
-  a->B[4] = t1;
+  a->B[1] = sin_psi;
+  a->B[4] = cos_psi;
   a->B[7] = 0;
   a->B[2] = 0;
   a->B[5] = 0;
@@ -793,20 +787,20 @@ void unit_s0_r0_tele_flex_attach(const BodyParams& /*p*/, const double* z, const
   a->RC[0] = 0;
   a->RC[3] = 0;
   a->RC[6] = 0;
-  a->RC[9] = -t5;
-  a->RC[12] = t1;
+  a->RC[9] = -t4;
+  a->RC[12] = cos_psi;
   a->RC[1] = 0;
   a->RC[4] = 0;
   a->RC[7] = 0;
-  a->RC[10] = t2;
-  a->RC[13] = t0;
+  a->RC[10] = t1;
+  a->RC[13] = sin_psi;
   a->RC[2] = 0;
   a->RC[5] = 0;
   a->RC[8] = 0;
   a->RC[11] = 1;
   a->RC[14] = 0;
-  a->gamma[0] = -dx_t*t7 + dy*t0*t8 - dy_t*t1*t6 - l*t1*t8 - l_t*t7;
-  a->gamma[1] = 2*dx_t*psi_t*t1 - dy_t*t7 + 2*l_t*psi_t*t1 - t3*t8 - t4*t8;
+  a->gamma[0] = -cos_psi*t6 - dx_t*t7 + dy*sin_psi*t8 - l_t*t7 - t0*t8;
+  a->gamma[1] = 2*cos_psi*dx_t*psi_t + 2*cos_psi*l_t*psi_t - sin_psi*t6 - t2*t8 - t3*t8;
   a->gamma[2] = 0;
 }
 

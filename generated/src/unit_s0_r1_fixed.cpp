@@ -10,48 +10,47 @@ namespace flexsim::generated {
 
 // fixed-length unit, 0 transverse and 1 longitudinal modes, rigid joint.
 // q~ = (Dx, Dy, psi, e1); z = q~[2:].  Mass block M~ (column-major 4x4), velocity terms h = d/dt(dT/dq~') - dT/dq~ at zero accelerations, elastic gradient dVe/dq~.
-// 57 operations after common-subexpression elimination.
-void unit_s0_r1_fixed_rigid_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* z, const double* zd, double* M, double* h, double* dVe) {
+// 55 operations after common-subexpression elimination.
+void unit_s0_r1_fixed_rigid_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double EA_s = p.slewing.EA;
   const double m_J = p.m_J;
   const double J_R = p.J_R;
-  const double psi = z[0];
   const double psi_t = zd[0];
   const double e1 = z[1];
   const double e1_t = zd[1];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double t0 = m_J + m_s;
-  const double t1 = std::sin(psi);
-  const double t2 = 0.6366197723675814*m_s;
-  const double t3 = t1*t2;
-  const double t4 = e1*t3;
-  const double t5 = L_s*m_s;
-  const double t6 = ((1.0/2.0))*t5;
-  const double t7 = t1*t6;
-  const double t8 = std::cos(psi);
-  const double t9 = t2*t8;
-  const double t10 = e1*t9;
-  const double t11 = t6*t8;
-  const double t12 = 0.8105694691387022*t5;
-  const double t13 = 0.5*m_s;
-  const double t14 = e1_t*psi_t;
-  const double t15 = m_s*t14;
-  const double t16 = (psi_t*psi_t);
+  const double t1 = 0.6366197723675814*m_s;
+  const double t2 = sin_psi*t1;
+  const double t3 = e1*t2;
+  const double t4 = L_s*m_s;
+  const double t5 = ((1.0/2.0))*t4;
+  const double t6 = sin_psi*t5;
+  const double t7 = cos_psi*t1;
+  const double t8 = e1*t7;
+  const double t9 = cos_psi*t5;
+  const double t10 = 0.8105694691387022*t4;
+  const double t11 = 0.5*m_s;
+  const double t12 = e1_t*psi_t;
+  const double t13 = m_s*t12;
+  const double t14 = (psi_t*psi_t);
   M[0] = t0;
   M[4] = 0;
-  M[8] = -t4 - t7;
-  M[12] = t9;
+  M[8] = -t3 - t6;
+  M[12] = t7;
   M[5] = t0;
-  M[9] = t10 + t11;
-  M[13] = t3;
-  M[10] = J_R + ((1.0/3.0))*(L_s*L_s)*m_s + (e1*e1)*t13 + e1*t12;
+  M[9] = t8 + t9;
+  M[13] = t2;
+  M[10] = J_R + ((1.0/3.0))*(L_s*L_s)*m_s + (e1*e1)*t11 + e1*t10;
   M[14] = 0;
-  M[15] = t13;
-  h[0] = -1.2732395447351628*t1*t15 - t10*t16 - t11*t16;
-  h[1] = 1.2732395447351628*e1_t*m_s*psi_t*t8 - t16*t4 - t16*t7;
-  h[2] = 1.0*e1*t15 + t12*t14;
-  h[3] = -e1*t13*t16 - 0.4052847345693511*t16*t5;
+  M[15] = t11;
+  h[0] = -1.2732395447351628*sin_psi*t13 - t14*t8 - t14*t9;
+  h[1] = 1.2732395447351628*cos_psi*e1_t*m_s*psi_t - t14*t3 - t14*t6;
+  h[2] = 1.0*e1*t13 + t10*t12;
+  h[3] = -e1*t11*t14 - 0.4052847345693511*t14*t4;
   dVe[0] = 0;
   dVe[1] = 0;
   dVe[2] = 0;
@@ -66,93 +65,91 @@ void unit_s0_r1_fixed_rigid_dynamics(const BodyParams& p, const double* /*J*/, c
 
 // fixed-length unit, 0 transverse and 1 longitudinal modes, rigid joint.
 // Gravity-gradient potential about D (second order in the body's extent): V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).
-// 118 operations after common-subexpression elimination.
-void unit_s0_r1_fixed_rigid_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, double* V, double* dV) {
+// 116 operations after common-subexpression elimination.
+void unit_s0_r1_fixed_rigid_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_J = p.m_J;
-  const double psi = z[0];
   const double e1 = z[1];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double Dx = D[0];
   const double Dy = D[1];
-  const double t0 = std::cos(psi);
-  const double t1 = std::sin(psi);
-  const double t2 = Dx*t0 + Dy*t1;
-  const double t3 = (Dx*Dx) + (Dy*Dy);
-  const double t4 = std::pow(t3, (-3.0/2.0));
-  const double t5 = ((1.0/2.0))*L_s + 0.6366197723675814*e1;
-  const double t6 = m_s*t4*t5;
-  const double t7 = std::pow(t3, (-5.0/2.0));
-  const double t8 = 0.8105694691387022*L_s;
-  const double t9 = ((1.0/3.0))*(L_s*L_s) + 0.5*(e1*e1) + e1*t8;
-  const double t10 = m_s*t3;
-  const double t11 = (t2*t2);
-  const double t12 = 3*m_s*t11*t9 - t10*t9;
-  const double t13 = mu*t4*(m_J + m_s);
-  const double t14 = m_s*t2;
-  const double t15 = 3*t14*t5*t7;
-  const double t16 = 2*m_s*t9;
-  const double t17 = ((1.0/2.0))*t7;
-  const double t18 = ((5.0/2.0))*t12/std::pow(t3, (7.0/2.0));
-  const double t19 = Dx*t1;
-  const double t20 = 1.0*e1 + t8;
-  V[0] = -mu*(((1.0/2.0))*t12*t7 - t2*t6);
-  dV[0] = Dx*t13 - mu*(Dx*t15 - Dx*t18 - t0*t6 + t17*(-Dx*t16 + 6*m_s*t0*t2*t9));
-  dV[1] = Dy*t13 - mu*(Dy*t15 - Dy*t18 - t1*t6 + t17*(-Dy*t16 + 6*m_s*t1*t2*t9));
-  dV[2] = -mu*(((3.0/2.0))*m_s*t2*t7*t9*(2*Dy*t0 - 2*t19) - t6*(Dy*t0 - t19));
-  dV[3] = -mu*(-0.6366197723675814*t14*t4 + ((1.0/2.0))*t7*(3*m_s*t11*t20 - t10*t20));
+  const double t0 = Dx*cos_psi + Dy*sin_psi;
+  const double t1 = (Dx*Dx) + (Dy*Dy);
+  const double t2 = std::pow(t1, (-3.0/2.0));
+  const double t3 = ((1.0/2.0))*L_s + 0.6366197723675814*e1;
+  const double t4 = m_s*t2*t3;
+  const double t5 = std::pow(t1, (-5.0/2.0));
+  const double t6 = 0.8105694691387022*L_s;
+  const double t7 = ((1.0/3.0))*(L_s*L_s) + 0.5*(e1*e1) + e1*t6;
+  const double t8 = m_s*t1;
+  const double t9 = (t0*t0);
+  const double t10 = 3*m_s*t7*t9 - t7*t8;
+  const double t11 = mu*t2*(m_J + m_s);
+  const double t12 = m_s*t0;
+  const double t13 = 3*t12*t3*t5;
+  const double t14 = 2*m_s*t7;
+  const double t15 = ((1.0/2.0))*t5;
+  const double t16 = ((5.0/2.0))*t10/std::pow(t1, (7.0/2.0));
+  const double t17 = Dx*sin_psi;
+  const double t18 = 1.0*e1 + t6;
+  V[0] = -mu*(-t0*t4 + ((1.0/2.0))*t10*t5);
+  dV[0] = Dx*t11 - mu*(Dx*t13 - Dx*t16 - cos_psi*t4 + t15*(-Dx*t14 + 6*cos_psi*m_s*t0*t7));
+  dV[1] = Dy*t11 - mu*(Dy*t13 - Dy*t16 - sin_psi*t4 + t15*(-Dy*t14 + 6*m_s*sin_psi*t0*t7));
+  dV[2] = -mu*(((3.0/2.0))*m_s*t0*t5*t7*(2*Dy*cos_psi - 2*t17) - t4*(Dy*cos_psi - t17));
+  dV[3] = -mu*(-0.6366197723675814*t12*t2 + ((1.0/2.0))*t5*(3*m_s*t18*t9 - t18*t8));
 }
 
 // fixed-length unit, 0 transverse and 1 longitudinal modes, rigid joint.
 // Uniform field g along -y: V = g (m D_y + S_y), dV = dV/dq~.
-// 17 operations after common-subexpression elimination.
-void unit_s0_r1_fixed_rigid_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, double* V, double* dV) {
+// 15 operations after common-subexpression elimination.
+void unit_s0_r1_fixed_rigid_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_J = p.m_J;
-  const double psi = z[0];
   const double e1 = z[1];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double Dy = D[1];
   const double t0 = m_J + m_s;
-  const double t1 = std::sin(psi);
-  const double t2 = m_s*(((1.0/2.0))*L_s + 0.6366197723675814*e1);
-  V[0] = g*(Dy*t0 + t1*t2);
+  const double t1 = m_s*(((1.0/2.0))*L_s + 0.6366197723675814*e1);
+  V[0] = g*(Dy*t0 + sin_psi*t1);
   dV[0] = 0;
   dV[1] = g*t0;
-  dV[2] = g*t2*std::cos(psi);
-  dV[3] = 0.6366197723675814*g*m_s*t1;
+  dV[2] = cos_psi*g*t1;
+  dV[3] = 0.6366197723675814*g*m_s*sin_psi;
 }
 
 // fixed-length unit, 0 transverse and 1 longitudinal modes, rigid joint.
 // T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy.
-// 40 operations after common-subexpression elimination.
-void unit_s0_r1_fixed_rigid_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* zd, BodyEnergy* e) {
+// 38 operations after common-subexpression elimination.
+void unit_s0_r1_fixed_rigid_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* cs, const double* zd, BodyEnergy* e) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double EA_s = p.slewing.EA;
   const double m_J = p.m_J;
   const double J_R = p.J_R;
-  const double psi = z[0];
   const double psi_t = zd[0];
   const double e1 = z[1];
   const double e1_t = zd[1];
-  const double t0 = std::cos(psi);
-  const double t1 = 0.6366197723675814*e1_t*m_s;
-  const double t2 = std::sin(psi);
-  const double t3 = m_s*(((1.0/2.0))*L_s*psi_t + 0.6366197723675814*e1*psi_t);
-  const double t4 = (psi_t*psi_t);
-  const double t5 = (e1*e1);
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double t0 = 0.6366197723675814*e1_t*m_s;
+  const double t1 = m_s*(((1.0/2.0))*L_s*psi_t + 0.6366197723675814*e1*psi_t);
+  const double t2 = (psi_t*psi_t);
+  const double t3 = (e1*e1);
   e->m = m_J + m_s;
-  e->p_rel[0] = t0*t1 - t2*t3;
-  e->p_rel[1] = t0*t3 + t1*t2;
-  e->T_int = ((1.0/2.0))*J_R*t4 + ((1.0/2.0))*m_s*(((1.0/3.0))*(L_s*L_s)*t4 + 0.8105694691387022*L_s*e1*t4 + 0.5*(e1_t*e1_t) + 0.5*t4*t5);
-  e->V_e = 0.6168502750680849*EA_s*t5/L_s;
+  e->p_rel[0] = cos_psi*t0 - sin_psi*t1;
+  e->p_rel[1] = cos_psi*t1 + sin_psi*t0;
+  e->T_int = ((1.0/2.0))*J_R*t2 + ((1.0/2.0))*m_s*(((1.0/3.0))*(L_s*L_s)*t2 + 0.8105694691387022*L_s*e1*t2 + 0.5*(e1_t*e1_t) + 0.5*t2*t3);
+  e->V_e = 0.6168502750680849*EA_s*t3/L_s;
 }
 
 // fixed-length unit, 0 transverse and 1 longitudinal modes, rigid joint, payload.
 // q~ = (Dx, Dy, psi, e1); z = q~[2:].  Mass block M~ (column-major 4x4), velocity terms h = d/dt(dT/dq~') - dT/dq~ at zero accelerations, elastic gradient dVe/dq~.
-// 106 operations after common-subexpression elimination.
-void unit_s0_r1_fixed_rigid_payload_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* z, const double* zd, double* M, double* h, double* dVe) {
+// 104 operations after common-subexpression elimination.
+void unit_s0_r1_fixed_rigid_payload_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double EA_s = p.slewing.EA;
@@ -160,52 +157,51 @@ void unit_s0_r1_fixed_rigid_payload_dynamics(const BodyParams& p, const double* 
   const double J_R = p.J_R;
   const double m_tip = p.m_tip;
   const double J_tip = p.J_tip;
-  const double psi = z[0];
   const double psi_t = zd[0];
   const double e1 = z[1];
   const double e1_t = zd[1];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double t0 = m_J + m_s + m_tip;
-  const double t1 = std::sin(psi);
-  const double t2 = m_tip*t1;
-  const double t3 = L_s*t2;
-  const double t4 = e1*t2;
-  const double t5 = 0.6366197723675814*m_s;
-  const double t6 = t1*t5;
-  const double t7 = e1*t6;
-  const double t8 = L_s*m_s;
-  const double t9 = ((1.0/2.0))*t8;
-  const double t10 = t1*t9;
-  const double t11 = std::cos(psi);
-  const double t12 = m_tip*t11;
-  const double t13 = t11*t5;
-  const double t14 = L_s*t12;
-  const double t15 = e1*t12;
-  const double t16 = e1*t13;
-  const double t17 = t11*t9;
-  const double t18 = 0.8105694691387022*t8;
-  const double t19 = (L_s*L_s);
-  const double t20 = (e1*e1);
-  const double t21 = 2*L_s*m_tip;
-  const double t22 = 0.5*m_s;
-  const double t23 = e1_t*psi_t;
-  const double t24 = m_s*t23;
-  const double t25 = 2*t23;
-  const double t26 = (psi_t*psi_t);
-  const double t27 = m_tip*t26;
+  const double t1 = m_tip*sin_psi;
+  const double t2 = L_s*t1;
+  const double t3 = e1*t1;
+  const double t4 = 0.6366197723675814*m_s;
+  const double t5 = sin_psi*t4;
+  const double t6 = e1*t5;
+  const double t7 = L_s*m_s;
+  const double t8 = ((1.0/2.0))*t7;
+  const double t9 = sin_psi*t8;
+  const double t10 = cos_psi*m_tip;
+  const double t11 = cos_psi*t4;
+  const double t12 = L_s*t10;
+  const double t13 = e1*t10;
+  const double t14 = e1*t11;
+  const double t15 = cos_psi*t8;
+  const double t16 = 0.8105694691387022*t7;
+  const double t17 = (L_s*L_s);
+  const double t18 = (e1*e1);
+  const double t19 = 2*L_s*m_tip;
+  const double t20 = 0.5*m_s;
+  const double t21 = e1_t*psi_t;
+  const double t22 = m_s*t21;
+  const double t23 = 2*t21;
+  const double t24 = (psi_t*psi_t);
+  const double t25 = m_tip*t24;
   M[0] = t0;
   M[4] = 0;
-  M[8] = -t10 - t3 - t4 - t7;
-  M[12] = t12 + t13;
+  M[8] = -t2 - t3 - t6 - t9;
+  M[12] = t10 + t11;
   M[5] = t0;
-  M[9] = t14 + t15 + t16 + t17;
-  M[13] = t2 + t6;
-  M[10] = J_R + J_tip + e1*t18 + e1*t21 + ((1.0/3.0))*m_s*t19 + m_tip*t19 + m_tip*t20 + t20*t22;
+  M[9] = t12 + t13 + t14 + t15;
+  M[13] = t1 + t5;
+  M[10] = J_R + J_tip + e1*t16 + e1*t19 + ((1.0/3.0))*m_s*t17 + m_tip*t17 + m_tip*t18 + t18*t20;
   M[14] = 0;
-  M[15] = m_tip + t22;
-  h[0] = -1.2732395447351628*t1*t24 - t14*t26 - t15*t26 - t16*t26 - t17*t26 - t2*t25;
-  h[1] = 1.2732395447351628*e1_t*m_s*psi_t*t11 + 2*e1_t*m_tip*psi_t*t11 - t10*t26 - t26*t3 - t26*t4 - t26*t7;
-  h[2] = e1*m_tip*t25 + 1.0*e1*t24 + t18*t23 + t21*t23;
-  h[3] = -L_s*t27 - e1*t22*t26 - e1*t27 - 0.4052847345693511*t26*t8;
+  M[15] = m_tip + t20;
+  h[0] = -1.2732395447351628*sin_psi*t22 - t1*t23 - t12*t24 - t13*t24 - t14*t24 - t15*t24;
+  h[1] = 1.2732395447351628*cos_psi*e1_t*m_s*psi_t + 2*cos_psi*e1_t*m_tip*psi_t - t2*t24 - t24*t3 - t24*t6 - t24*t9;
+  h[2] = e1*m_tip*t23 + 1.0*e1*t22 + t16*t21 + t19*t21;
+  h[3] = -L_s*t25 - e1*t20*t24 - e1*t25 - 0.4052847345693511*t24*t7;
   dVe[0] = 0;
   dVe[1] = 0;
   dVe[2] = 0;
@@ -220,68 +216,67 @@ void unit_s0_r1_fixed_rigid_payload_dynamics(const BodyParams& p, const double* 
 
 // fixed-length unit, 0 transverse and 1 longitudinal modes, rigid joint, payload.
 // Gravity-gradient potential about D (second order in the body's extent): V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).
-// 126 operations after common-subexpression elimination.
-void unit_s0_r1_fixed_rigid_payload_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, double* V, double* dV) {
+// 124 operations after common-subexpression elimination.
+void unit_s0_r1_fixed_rigid_payload_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_J = p.m_J;
   const double m_tip = p.m_tip;
-  const double psi = z[0];
   const double e1 = z[1];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double Dx = D[0];
   const double Dy = D[1];
-  const double t0 = std::cos(psi);
-  const double t1 = std::sin(psi);
-  const double t2 = Dx*t0 + Dy*t1;
-  const double t3 = (Dx*Dx) + (Dy*Dy);
-  const double t4 = std::pow(t3, (-3.0/2.0));
-  const double t5 = L_s + e1;
-  const double t6 = m_s*(((1.0/2.0))*L_s + 0.6366197723675814*e1) + m_tip*t5;
-  const double t7 = t4*t6;
-  const double t8 = std::pow(t3, (-5.0/2.0));
-  const double t9 = 0.8105694691387022*L_s;
-  const double t10 = m_s*(((1.0/3.0))*(L_s*L_s) + 0.5*(e1*e1) + e1*t9) + m_tip*(t5*t5);
-  const double t11 = (t2*t2);
-  const double t12 = 3*t10*t11 - t10*t3;
-  const double t13 = mu*t4*(m_J + m_s + m_tip);
-  const double t14 = 3*t2*t6*t8;
-  const double t15 = 2*t10;
-  const double t16 = ((1.0/2.0))*t8;
-  const double t17 = ((5.0/2.0))*t12/std::pow(t3, (7.0/2.0));
-  const double t18 = Dx*t1;
-  const double t19 = m_s*(1.0*e1 + t9) + m_tip*(2*L_s + 2*e1);
-  V[0] = -mu*(((1.0/2.0))*t12*t8 - t2*t7);
-  dV[0] = Dx*t13 - mu*(Dx*t14 - Dx*t17 - t0*t7 + t16*(-Dx*t15 + 6*t0*t10*t2));
-  dV[1] = Dy*t13 - mu*(Dy*t14 - Dy*t17 - t1*t7 + t16*(-Dy*t15 + 6*t1*t10*t2));
-  dV[2] = -mu*(((3.0/2.0))*t10*t2*t8*(2*Dy*t0 - 2*t18) - t7*(Dy*t0 - t18));
-  dV[3] = -mu*(-t2*t4*(0.6366197723675814*m_s + m_tip) + ((1.0/2.0))*t8*(3*t11*t19 - t19*t3));
+  const double t0 = Dx*cos_psi + Dy*sin_psi;
+  const double t1 = (Dx*Dx) + (Dy*Dy);
+  const double t2 = std::pow(t1, (-3.0/2.0));
+  const double t3 = L_s + e1;
+  const double t4 = m_s*(((1.0/2.0))*L_s + 0.6366197723675814*e1) + m_tip*t3;
+  const double t5 = t2*t4;
+  const double t6 = std::pow(t1, (-5.0/2.0));
+  const double t7 = 0.8105694691387022*L_s;
+  const double t8 = m_s*(((1.0/3.0))*(L_s*L_s) + 0.5*(e1*e1) + e1*t7) + m_tip*(t3*t3);
+  const double t9 = (t0*t0);
+  const double t10 = -t1*t8 + 3*t8*t9;
+  const double t11 = mu*t2*(m_J + m_s + m_tip);
+  const double t12 = 3*t0*t4*t6;
+  const double t13 = 2*t8;
+  const double t14 = ((1.0/2.0))*t6;
+  const double t15 = ((5.0/2.0))*t10/std::pow(t1, (7.0/2.0));
+  const double t16 = Dx*sin_psi;
+  const double t17 = m_s*(1.0*e1 + t7) + m_tip*(2*L_s + 2*e1);
+  V[0] = -mu*(-t0*t5 + ((1.0/2.0))*t10*t6);
+  dV[0] = Dx*t11 - mu*(Dx*t12 - Dx*t15 - cos_psi*t5 + t14*(-Dx*t13 + 6*cos_psi*t0*t8));
+  dV[1] = Dy*t11 - mu*(Dy*t12 - Dy*t15 - sin_psi*t5 + t14*(-Dy*t13 + 6*sin_psi*t0*t8));
+  dV[2] = -mu*(((3.0/2.0))*t0*t6*t8*(2*Dy*cos_psi - 2*t16) - t5*(Dy*cos_psi - t16));
+  dV[3] = -mu*(-t0*t2*(0.6366197723675814*m_s + m_tip) + ((1.0/2.0))*t6*(-t1*t17 + 3*t17*t9));
 }
 
 // fixed-length unit, 0 transverse and 1 longitudinal modes, rigid joint, payload.
 // Uniform field g along -y: V = g (m D_y + S_y), dV = dV/dq~.
-// 22 operations after common-subexpression elimination.
-void unit_s0_r1_fixed_rigid_payload_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, double* V, double* dV) {
+// 20 operations after common-subexpression elimination.
+void unit_s0_r1_fixed_rigid_payload_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_J = p.m_J;
   const double m_tip = p.m_tip;
-  const double psi = z[0];
   const double e1 = z[1];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double Dy = D[1];
   const double t0 = m_J + m_s + m_tip;
-  const double t1 = std::sin(psi);
-  const double t2 = m_s*(((1.0/2.0))*L_s + 0.6366197723675814*e1) + m_tip*(L_s + e1);
-  V[0] = g*(Dy*t0 + t1*t2);
+  const double t1 = m_s*(((1.0/2.0))*L_s + 0.6366197723675814*e1) + m_tip*(L_s + e1);
+  V[0] = g*(Dy*t0 + sin_psi*t1);
   dV[0] = 0;
   dV[1] = g*t0;
-  dV[2] = g*t2*std::cos(psi);
-  dV[3] = g*t1*(0.6366197723675814*m_s + m_tip);
+  dV[2] = cos_psi*g*t1;
+  dV[3] = g*sin_psi*(0.6366197723675814*m_s + m_tip);
 }
 
 // fixed-length unit, 0 transverse and 1 longitudinal modes, rigid joint, payload.
 // T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy.
-// 55 operations after common-subexpression elimination.
-void unit_s0_r1_fixed_rigid_payload_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* zd, BodyEnergy* e) {
+// 53 operations after common-subexpression elimination.
+void unit_s0_r1_fixed_rigid_payload_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* cs, const double* zd, BodyEnergy* e) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double EA_s = p.slewing.EA;
@@ -289,30 +284,29 @@ void unit_s0_r1_fixed_rigid_payload_energy(const BodyParams& p, const double* /*
   const double J_R = p.J_R;
   const double m_tip = p.m_tip;
   const double J_tip = p.J_tip;
-  const double psi = z[0];
   const double psi_t = zd[0];
   const double e1 = z[1];
   const double e1_t = zd[1];
-  const double t0 = std::cos(psi);
-  const double t1 = 0.6366197723675814*e1_t*m_s + e1_t*m_tip;
-  const double t2 = std::sin(psi);
-  const double t3 = L_s + e1;
-  const double t4 = m_s*(((1.0/2.0))*L_s*psi_t + 0.6366197723675814*e1*psi_t) + m_tip*psi_t*t3;
-  const double t5 = (psi_t*psi_t);
-  const double t6 = ((1.0/2.0))*t5;
-  const double t7 = (e1_t*e1_t);
-  const double t8 = (e1*e1);
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double t0 = 0.6366197723675814*e1_t*m_s + e1_t*m_tip;
+  const double t1 = L_s + e1;
+  const double t2 = m_s*(((1.0/2.0))*L_s*psi_t + 0.6366197723675814*e1*psi_t) + m_tip*psi_t*t1;
+  const double t3 = (psi_t*psi_t);
+  const double t4 = ((1.0/2.0))*t3;
+  const double t5 = (e1_t*e1_t);
+  const double t6 = (e1*e1);
   e->m = m_J + m_s + m_tip;
-  e->p_rel[0] = t0*t1 - t2*t4;
-  e->p_rel[1] = t0*t4 + t1*t2;
-  e->T_int = J_R*t6 + J_tip*t6 + ((1.0/2.0))*m_s*(((1.0/3.0))*(L_s*L_s)*t5 + 0.8105694691387022*L_s*e1*t5 + 0.5*t5*t8 + 0.5*t7) + ((1.0/2.0))*m_tip*((t3*t3)*t5 + t7);
-  e->V_e = 0.6168502750680849*EA_s*t8/L_s;
+  e->p_rel[0] = cos_psi*t0 - sin_psi*t2;
+  e->p_rel[1] = cos_psi*t2 + sin_psi*t0;
+  e->T_int = J_R*t4 + J_tip*t4 + ((1.0/2.0))*m_s*(((1.0/3.0))*(L_s*L_s)*t3 + 0.8105694691387022*L_s*e1*t3 + 0.5*t3*t6 + 0.5*t5) + ((1.0/2.0))*m_tip*((t1*t1)*t3 + t5);
+  e->V_e = 0.6168502750680849*EA_s*t6/L_s;
 }
 
 // fixed-length unit, 0 transverse and 1 longitudinal modes, flexible joint.
 // q~ = (Dx, Dy, eta, psi, e1); z = q~[2:].  Mass block M~ (column-major 5x5), velocity terms h = d/dt(dT/dq~') - dT/dq~ at zero accelerations, elastic gradient dVe/dq~.
-// 63 operations after common-subexpression elimination.
-void unit_s0_r1_fixed_flex_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* z, const double* zd, double* M, double* h, double* dVe) {
+// 61 operations after common-subexpression elimination.
+void unit_s0_r1_fixed_flex_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double EA_s = p.slewing.EA;
@@ -324,49 +318,49 @@ void unit_s0_r1_fixed_flex_dynamics(const BodyParams& p, const double* /*J*/, co
   const double psi_t = zd[1];
   const double e1 = z[2];
   const double e1_t = zd[2];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double t0 = m_J + m_s;
-  const double t1 = std::sin(psi);
-  const double t2 = 0.6366197723675814*m_s;
-  const double t3 = t1*t2;
-  const double t4 = e1*t3;
-  const double t5 = L_s*m_s;
-  const double t6 = ((1.0/2.0))*t5;
-  const double t7 = t1*t6;
-  const double t8 = std::cos(psi);
-  const double t9 = t2*t8;
-  const double t10 = e1*t9;
-  const double t11 = t6*t8;
-  const double t12 = 0.8105694691387022*t5;
-  const double t13 = 0.5*m_s;
-  const double t14 = e1_t*psi_t;
-  const double t15 = m_s*t14;
-  const double t16 = (psi_t*psi_t);
-  const double t17 = 2*eta - 2*psi;
-  const double t18 = ((1.0/2.0))*K;
+  const double t1 = 0.6366197723675814*m_s;
+  const double t2 = sin_psi*t1;
+  const double t3 = e1*t2;
+  const double t4 = L_s*m_s;
+  const double t5 = ((1.0/2.0))*t4;
+  const double t6 = sin_psi*t5;
+  const double t7 = cos_psi*t1;
+  const double t8 = e1*t7;
+  const double t9 = cos_psi*t5;
+  const double t10 = 0.8105694691387022*t4;
+  const double t11 = 0.5*m_s;
+  const double t12 = e1_t*psi_t;
+  const double t13 = m_s*t12;
+  const double t14 = (psi_t*psi_t);
+  const double t15 = 2*eta - 2*psi;
+  const double t16 = ((1.0/2.0))*K;
   M[0] = t0;
   M[5] = 0;
   M[10] = 0;
-  M[15] = -t4 - t7;
-  M[20] = t9;
+  M[15] = -t3 - t6;
+  M[20] = t7;
   M[6] = t0;
   M[11] = 0;
-  M[16] = t10 + t11;
-  M[21] = t3;
+  M[16] = t8 + t9;
+  M[21] = t2;
   M[12] = J_R;
   M[17] = 0;
   M[22] = 0;
-  M[18] = ((1.0/3.0))*(L_s*L_s)*m_s + (e1*e1)*t13 + e1*t12;
+  M[18] = ((1.0/3.0))*(L_s*L_s)*m_s + (e1*e1)*t11 + e1*t10;
   M[23] = 0;
-  M[24] = t13;
-  h[0] = -1.2732395447351628*t1*t15 - t10*t16 - t11*t16;
-  h[1] = 1.2732395447351628*e1_t*m_s*psi_t*t8 - t16*t4 - t16*t7;
+  M[24] = t11;
+  h[0] = -1.2732395447351628*sin_psi*t13 - t14*t8 - t14*t9;
+  h[1] = 1.2732395447351628*cos_psi*e1_t*m_s*psi_t - t14*t3 - t14*t6;
   h[2] = 0;
-  h[3] = 1.0*e1*t15 + t12*t14;
-  h[4] = -e1*t13*t16 - 0.4052847345693511*t16*t5;
+  h[3] = 1.0*e1*t13 + t10*t12;
+  h[4] = -e1*t11*t14 - 0.4052847345693511*t14*t4;
   dVe[0] = 0;
   dVe[1] = 0;
-  dVe[2] = t17*t18;
-  dVe[3] = -t17*t18;
+  dVe[2] = t15*t16;
+  dVe[3] = -t15*t16;
   dVe[4] = 1.2337005501361697*EA_s*e1/L_s;
   M[1] = M[5];
   M[2] = M[10];
@@ -382,69 +376,68 @@ void unit_s0_r1_fixed_flex_dynamics(const BodyParams& p, const double* /*J*/, co
 
 // fixed-length unit, 0 transverse and 1 longitudinal modes, flexible joint.
 // Gravity-gradient potential about D (second order in the body's extent): V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).
-// 118 operations after common-subexpression elimination.
-void unit_s0_r1_fixed_flex_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, double* V, double* dV) {
+// 116 operations after common-subexpression elimination.
+void unit_s0_r1_fixed_flex_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_J = p.m_J;
-  const double psi = z[1];
   const double e1 = z[2];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double Dx = D[0];
   const double Dy = D[1];
-  const double t0 = std::cos(psi);
-  const double t1 = std::sin(psi);
-  const double t2 = Dx*t0 + Dy*t1;
-  const double t3 = (Dx*Dx) + (Dy*Dy);
-  const double t4 = std::pow(t3, (-3.0/2.0));
-  const double t5 = ((1.0/2.0))*L_s + 0.6366197723675814*e1;
-  const double t6 = m_s*t4*t5;
-  const double t7 = std::pow(t3, (-5.0/2.0));
-  const double t8 = 0.8105694691387022*L_s;
-  const double t9 = ((1.0/3.0))*(L_s*L_s) + 0.5*(e1*e1) + e1*t8;
-  const double t10 = m_s*t3;
-  const double t11 = (t2*t2);
-  const double t12 = 3*m_s*t11*t9 - t10*t9;
-  const double t13 = mu*t4*(m_J + m_s);
-  const double t14 = m_s*t2;
-  const double t15 = 3*t14*t5*t7;
-  const double t16 = 2*m_s*t9;
-  const double t17 = ((1.0/2.0))*t7;
-  const double t18 = ((5.0/2.0))*t12/std::pow(t3, (7.0/2.0));
-  const double t19 = Dx*t1;
-  const double t20 = 1.0*e1 + t8;
-  V[0] = -mu*(((1.0/2.0))*t12*t7 - t2*t6);
-  dV[0] = Dx*t13 - mu*(Dx*t15 - Dx*t18 - t0*t6 + t17*(-Dx*t16 + 6*m_s*t0*t2*t9));
-  dV[1] = Dy*t13 - mu*(Dy*t15 - Dy*t18 - t1*t6 + t17*(-Dy*t16 + 6*m_s*t1*t2*t9));
+  const double t0 = Dx*cos_psi + Dy*sin_psi;
+  const double t1 = (Dx*Dx) + (Dy*Dy);
+  const double t2 = std::pow(t1, (-3.0/2.0));
+  const double t3 = ((1.0/2.0))*L_s + 0.6366197723675814*e1;
+  const double t4 = m_s*t2*t3;
+  const double t5 = std::pow(t1, (-5.0/2.0));
+  const double t6 = 0.8105694691387022*L_s;
+  const double t7 = ((1.0/3.0))*(L_s*L_s) + 0.5*(e1*e1) + e1*t6;
+  const double t8 = m_s*t1;
+  const double t9 = (t0*t0);
+  const double t10 = 3*m_s*t7*t9 - t7*t8;
+  const double t11 = mu*t2*(m_J + m_s);
+  const double t12 = m_s*t0;
+  const double t13 = 3*t12*t3*t5;
+  const double t14 = 2*m_s*t7;
+  const double t15 = ((1.0/2.0))*t5;
+  const double t16 = ((5.0/2.0))*t10/std::pow(t1, (7.0/2.0));
+  const double t17 = Dx*sin_psi;
+  const double t18 = 1.0*e1 + t6;
+  V[0] = -mu*(-t0*t4 + ((1.0/2.0))*t10*t5);
+  dV[0] = Dx*t11 - mu*(Dx*t13 - Dx*t16 - cos_psi*t4 + t15*(-Dx*t14 + 6*cos_psi*m_s*t0*t7));
+  dV[1] = Dy*t11 - mu*(Dy*t13 - Dy*t16 - sin_psi*t4 + t15*(-Dy*t14 + 6*m_s*sin_psi*t0*t7));
   dV[2] = 0;
-  dV[3] = -mu*(((3.0/2.0))*m_s*t2*t7*t9*(2*Dy*t0 - 2*t19) - t6*(Dy*t0 - t19));
-  dV[4] = -mu*(-0.6366197723675814*t14*t4 + ((1.0/2.0))*t7*(3*m_s*t11*t20 - t10*t20));
+  dV[3] = -mu*(((3.0/2.0))*m_s*t0*t5*t7*(2*Dy*cos_psi - 2*t17) - t4*(Dy*cos_psi - t17));
+  dV[4] = -mu*(-0.6366197723675814*t12*t2 + ((1.0/2.0))*t5*(3*m_s*t18*t9 - t18*t8));
 }
 
 // fixed-length unit, 0 transverse and 1 longitudinal modes, flexible joint.
 // Uniform field g along -y: V = g (m D_y + S_y), dV = dV/dq~.
-// 17 operations after common-subexpression elimination.
-void unit_s0_r1_fixed_flex_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, double* V, double* dV) {
+// 15 operations after common-subexpression elimination.
+void unit_s0_r1_fixed_flex_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_J = p.m_J;
-  const double psi = z[1];
   const double e1 = z[2];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double Dy = D[1];
   const double t0 = m_J + m_s;
-  const double t1 = std::sin(psi);
-  const double t2 = m_s*(((1.0/2.0))*L_s + 0.6366197723675814*e1);
-  V[0] = g*(Dy*t0 + t1*t2);
+  const double t1 = m_s*(((1.0/2.0))*L_s + 0.6366197723675814*e1);
+  V[0] = g*(Dy*t0 + sin_psi*t1);
   dV[0] = 0;
   dV[1] = g*t0;
   dV[2] = 0;
-  dV[3] = g*t2*std::cos(psi);
-  dV[4] = 0.6366197723675814*g*m_s*t1;
+  dV[3] = cos_psi*g*t1;
+  dV[4] = 0.6366197723675814*g*m_s*sin_psi;
 }
 
 // fixed-length unit, 0 transverse and 1 longitudinal modes, flexible joint.
 // T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy.
-// 46 operations after common-subexpression elimination.
-void unit_s0_r1_fixed_flex_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* zd, BodyEnergy* e) {
+// 44 operations after common-subexpression elimination.
+void unit_s0_r1_fixed_flex_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* cs, const double* zd, BodyEnergy* e) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double EA_s = p.slewing.EA;
@@ -457,23 +450,23 @@ void unit_s0_r1_fixed_flex_energy(const BodyParams& p, const double* /*J*/, cons
   const double psi_t = zd[1];
   const double e1 = z[2];
   const double e1_t = zd[2];
-  const double t0 = std::cos(psi);
-  const double t1 = 0.6366197723675814*e1_t*m_s;
-  const double t2 = std::sin(psi);
-  const double t3 = m_s*(((1.0/2.0))*L_s*psi_t + 0.6366197723675814*e1*psi_t);
-  const double t4 = (psi_t*psi_t);
-  const double t5 = (e1*e1);
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double t0 = 0.6366197723675814*e1_t*m_s;
+  const double t1 = m_s*(((1.0/2.0))*L_s*psi_t + 0.6366197723675814*e1*psi_t);
+  const double t2 = (psi_t*psi_t);
+  const double t3 = (e1*e1);
   e->m = m_J + m_s;
-  e->p_rel[0] = t0*t1 - t2*t3;
-  e->p_rel[1] = t0*t3 + t1*t2;
-  e->T_int = ((1.0/2.0))*J_R*(eta_t*eta_t) + ((1.0/2.0))*m_s*(((1.0/3.0))*(L_s*L_s)*t4 + 0.8105694691387022*L_s*e1*t4 + 0.5*(e1_t*e1_t) + 0.5*t4*t5);
-  e->V_e = 0.6168502750680849*EA_s*t5/L_s + ((1.0/2.0))*K*((-eta + psi)*(-eta + psi));
+  e->p_rel[0] = cos_psi*t0 - sin_psi*t1;
+  e->p_rel[1] = cos_psi*t1 + sin_psi*t0;
+  e->T_int = ((1.0/2.0))*J_R*(eta_t*eta_t) + ((1.0/2.0))*m_s*(((1.0/3.0))*(L_s*L_s)*t2 + 0.8105694691387022*L_s*e1*t2 + 0.5*(e1_t*e1_t) + 0.5*t2*t3);
+  e->V_e = 0.6168502750680849*EA_s*t3/L_s + ((1.0/2.0))*K*((-eta + psi)*(-eta + psi));
 }
 
 // fixed-length unit, 0 transverse and 1 longitudinal modes, flexible joint, payload.
 // q~ = (Dx, Dy, eta, psi, e1); z = q~[2:].  Mass block M~ (column-major 5x5), velocity terms h = d/dt(dT/dq~') - dT/dq~ at zero accelerations, elastic gradient dVe/dq~.
-// 112 operations after common-subexpression elimination.
-void unit_s0_r1_fixed_flex_payload_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* z, const double* zd, double* M, double* h, double* dVe) {
+// 110 operations after common-subexpression elimination.
+void unit_s0_r1_fixed_flex_payload_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double EA_s = p.slewing.EA;
@@ -487,60 +480,60 @@ void unit_s0_r1_fixed_flex_payload_dynamics(const BodyParams& p, const double* /
   const double psi_t = zd[1];
   const double e1 = z[2];
   const double e1_t = zd[2];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double t0 = m_J + m_s + m_tip;
-  const double t1 = std::sin(psi);
-  const double t2 = m_tip*t1;
-  const double t3 = L_s*t2;
-  const double t4 = e1*t2;
-  const double t5 = 0.6366197723675814*m_s;
-  const double t6 = t1*t5;
-  const double t7 = e1*t6;
-  const double t8 = L_s*m_s;
-  const double t9 = ((1.0/2.0))*t8;
-  const double t10 = t1*t9;
-  const double t11 = std::cos(psi);
-  const double t12 = m_tip*t11;
-  const double t13 = t11*t5;
-  const double t14 = L_s*t12;
-  const double t15 = e1*t12;
-  const double t16 = e1*t13;
-  const double t17 = t11*t9;
-  const double t18 = 0.8105694691387022*t8;
-  const double t19 = (L_s*L_s);
-  const double t20 = (e1*e1);
-  const double t21 = 2*L_s*m_tip;
-  const double t22 = 0.5*m_s;
-  const double t23 = e1_t*psi_t;
-  const double t24 = m_s*t23;
-  const double t25 = 2*t23;
-  const double t26 = (psi_t*psi_t);
-  const double t27 = m_tip*t26;
-  const double t28 = 2*eta - 2*psi;
-  const double t29 = ((1.0/2.0))*K;
+  const double t1 = m_tip*sin_psi;
+  const double t2 = L_s*t1;
+  const double t3 = e1*t1;
+  const double t4 = 0.6366197723675814*m_s;
+  const double t5 = sin_psi*t4;
+  const double t6 = e1*t5;
+  const double t7 = L_s*m_s;
+  const double t8 = ((1.0/2.0))*t7;
+  const double t9 = sin_psi*t8;
+  const double t10 = cos_psi*m_tip;
+  const double t11 = cos_psi*t4;
+  const double t12 = L_s*t10;
+  const double t13 = e1*t10;
+  const double t14 = e1*t11;
+  const double t15 = cos_psi*t8;
+  const double t16 = 0.8105694691387022*t7;
+  const double t17 = (L_s*L_s);
+  const double t18 = (e1*e1);
+  const double t19 = 2*L_s*m_tip;
+  const double t20 = 0.5*m_s;
+  const double t21 = e1_t*psi_t;
+  const double t22 = m_s*t21;
+  const double t23 = 2*t21;
+  const double t24 = (psi_t*psi_t);
+  const double t25 = m_tip*t24;
+  const double t26 = 2*eta - 2*psi;
+  const double t27 = ((1.0/2.0))*K;
   M[0] = t0;
   M[5] = 0;
   M[10] = 0;
-  M[15] = -t10 - t3 - t4 - t7;
-  M[20] = t12 + t13;
+  M[15] = -t2 - t3 - t6 - t9;
+  M[20] = t10 + t11;
   M[6] = t0;
   M[11] = 0;
-  M[16] = t14 + t15 + t16 + t17;
-  M[21] = t2 + t6;
+  M[16] = t12 + t13 + t14 + t15;
+  M[21] = t1 + t5;
   M[12] = J_R;
   M[17] = 0;
   M[22] = 0;
-  M[18] = J_tip + e1*t18 + e1*t21 + ((1.0/3.0))*m_s*t19 + m_tip*t19 + m_tip*t20 + t20*t22;
+  M[18] = J_tip + e1*t16 + e1*t19 + ((1.0/3.0))*m_s*t17 + m_tip*t17 + m_tip*t18 + t18*t20;
   M[23] = 0;
-  M[24] = m_tip + t22;
-  h[0] = -1.2732395447351628*t1*t24 - t14*t26 - t15*t26 - t16*t26 - t17*t26 - t2*t25;
-  h[1] = 1.2732395447351628*e1_t*m_s*psi_t*t11 + 2*e1_t*m_tip*psi_t*t11 - t10*t26 - t26*t3 - t26*t4 - t26*t7;
+  M[24] = m_tip + t20;
+  h[0] = -1.2732395447351628*sin_psi*t22 - t1*t23 - t12*t24 - t13*t24 - t14*t24 - t15*t24;
+  h[1] = 1.2732395447351628*cos_psi*e1_t*m_s*psi_t + 2*cos_psi*e1_t*m_tip*psi_t - t2*t24 - t24*t3 - t24*t6 - t24*t9;
   h[2] = 0;
-  h[3] = e1*m_tip*t25 + 1.0*e1*t24 + t18*t23 + t21*t23;
-  h[4] = -L_s*t27 - e1*t22*t26 - e1*t27 - 0.4052847345693511*t26*t8;
+  h[3] = e1*m_tip*t23 + 1.0*e1*t22 + t16*t21 + t19*t21;
+  h[4] = -L_s*t25 - e1*t20*t24 - e1*t25 - 0.4052847345693511*t24*t7;
   dVe[0] = 0;
   dVe[1] = 0;
-  dVe[2] = t28*t29;
-  dVe[3] = -t28*t29;
+  dVe[2] = t26*t27;
+  dVe[3] = -t26*t27;
   dVe[4] = 1.2337005501361697*EA_s*e1/L_s;
   M[1] = M[5];
   M[2] = M[10];
@@ -556,70 +549,69 @@ void unit_s0_r1_fixed_flex_payload_dynamics(const BodyParams& p, const double* /
 
 // fixed-length unit, 0 transverse and 1 longitudinal modes, flexible joint, payload.
 // Gravity-gradient potential about D (second order in the body's extent): V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).
-// 126 operations after common-subexpression elimination.
-void unit_s0_r1_fixed_flex_payload_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, double* V, double* dV) {
+// 124 operations after common-subexpression elimination.
+void unit_s0_r1_fixed_flex_payload_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_J = p.m_J;
   const double m_tip = p.m_tip;
-  const double psi = z[1];
   const double e1 = z[2];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double Dx = D[0];
   const double Dy = D[1];
-  const double t0 = std::cos(psi);
-  const double t1 = std::sin(psi);
-  const double t2 = Dx*t0 + Dy*t1;
-  const double t3 = (Dx*Dx) + (Dy*Dy);
-  const double t4 = std::pow(t3, (-3.0/2.0));
-  const double t5 = L_s + e1;
-  const double t6 = m_s*(((1.0/2.0))*L_s + 0.6366197723675814*e1) + m_tip*t5;
-  const double t7 = t4*t6;
-  const double t8 = std::pow(t3, (-5.0/2.0));
-  const double t9 = 0.8105694691387022*L_s;
-  const double t10 = m_s*(((1.0/3.0))*(L_s*L_s) + 0.5*(e1*e1) + e1*t9) + m_tip*(t5*t5);
-  const double t11 = (t2*t2);
-  const double t12 = 3*t10*t11 - t10*t3;
-  const double t13 = mu*t4*(m_J + m_s + m_tip);
-  const double t14 = 3*t2*t6*t8;
-  const double t15 = 2*t10;
-  const double t16 = ((1.0/2.0))*t8;
-  const double t17 = ((5.0/2.0))*t12/std::pow(t3, (7.0/2.0));
-  const double t18 = Dx*t1;
-  const double t19 = m_s*(1.0*e1 + t9) + m_tip*(2*L_s + 2*e1);
-  V[0] = -mu*(((1.0/2.0))*t12*t8 - t2*t7);
-  dV[0] = Dx*t13 - mu*(Dx*t14 - Dx*t17 - t0*t7 + t16*(-Dx*t15 + 6*t0*t10*t2));
-  dV[1] = Dy*t13 - mu*(Dy*t14 - Dy*t17 - t1*t7 + t16*(-Dy*t15 + 6*t1*t10*t2));
+  const double t0 = Dx*cos_psi + Dy*sin_psi;
+  const double t1 = (Dx*Dx) + (Dy*Dy);
+  const double t2 = std::pow(t1, (-3.0/2.0));
+  const double t3 = L_s + e1;
+  const double t4 = m_s*(((1.0/2.0))*L_s + 0.6366197723675814*e1) + m_tip*t3;
+  const double t5 = t2*t4;
+  const double t6 = std::pow(t1, (-5.0/2.0));
+  const double t7 = 0.8105694691387022*L_s;
+  const double t8 = m_s*(((1.0/3.0))*(L_s*L_s) + 0.5*(e1*e1) + e1*t7) + m_tip*(t3*t3);
+  const double t9 = (t0*t0);
+  const double t10 = -t1*t8 + 3*t8*t9;
+  const double t11 = mu*t2*(m_J + m_s + m_tip);
+  const double t12 = 3*t0*t4*t6;
+  const double t13 = 2*t8;
+  const double t14 = ((1.0/2.0))*t6;
+  const double t15 = ((5.0/2.0))*t10/std::pow(t1, (7.0/2.0));
+  const double t16 = Dx*sin_psi;
+  const double t17 = m_s*(1.0*e1 + t7) + m_tip*(2*L_s + 2*e1);
+  V[0] = -mu*(-t0*t5 + ((1.0/2.0))*t10*t6);
+  dV[0] = Dx*t11 - mu*(Dx*t12 - Dx*t15 - cos_psi*t5 + t14*(-Dx*t13 + 6*cos_psi*t0*t8));
+  dV[1] = Dy*t11 - mu*(Dy*t12 - Dy*t15 - sin_psi*t5 + t14*(-Dy*t13 + 6*sin_psi*t0*t8));
   dV[2] = 0;
-  dV[3] = -mu*(((3.0/2.0))*t10*t2*t8*(2*Dy*t0 - 2*t18) - t7*(Dy*t0 - t18));
-  dV[4] = -mu*(-t2*t4*(0.6366197723675814*m_s + m_tip) + ((1.0/2.0))*t8*(3*t11*t19 - t19*t3));
+  dV[3] = -mu*(((3.0/2.0))*t0*t6*t8*(2*Dy*cos_psi - 2*t16) - t5*(Dy*cos_psi - t16));
+  dV[4] = -mu*(-t0*t2*(0.6366197723675814*m_s + m_tip) + ((1.0/2.0))*t6*(-t1*t17 + 3*t17*t9));
 }
 
 // fixed-length unit, 0 transverse and 1 longitudinal modes, flexible joint, payload.
 // Uniform field g along -y: V = g (m D_y + S_y), dV = dV/dq~.
-// 22 operations after common-subexpression elimination.
-void unit_s0_r1_fixed_flex_payload_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, double* V, double* dV) {
+// 20 operations after common-subexpression elimination.
+void unit_s0_r1_fixed_flex_payload_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_J = p.m_J;
   const double m_tip = p.m_tip;
-  const double psi = z[1];
   const double e1 = z[2];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double Dy = D[1];
   const double t0 = m_J + m_s + m_tip;
-  const double t1 = std::sin(psi);
-  const double t2 = m_s*(((1.0/2.0))*L_s + 0.6366197723675814*e1) + m_tip*(L_s + e1);
-  V[0] = g*(Dy*t0 + t1*t2);
+  const double t1 = m_s*(((1.0/2.0))*L_s + 0.6366197723675814*e1) + m_tip*(L_s + e1);
+  V[0] = g*(Dy*t0 + sin_psi*t1);
   dV[0] = 0;
   dV[1] = g*t0;
   dV[2] = 0;
-  dV[3] = g*t2*std::cos(psi);
-  dV[4] = g*t1*(0.6366197723675814*m_s + m_tip);
+  dV[3] = cos_psi*g*t1;
+  dV[4] = g*sin_psi*(0.6366197723675814*m_s + m_tip);
 }
 
 // fixed-length unit, 0 transverse and 1 longitudinal modes, flexible joint, payload.
 // T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy.
-// 62 operations after common-subexpression elimination.
-void unit_s0_r1_fixed_flex_payload_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* zd, BodyEnergy* e) {
+// 60 operations after common-subexpression elimination.
+void unit_s0_r1_fixed_flex_payload_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* cs, const double* zd, BodyEnergy* e) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double EA_s = p.slewing.EA;
@@ -634,124 +626,120 @@ void unit_s0_r1_fixed_flex_payload_energy(const BodyParams& p, const double* /*J
   const double psi_t = zd[1];
   const double e1 = z[2];
   const double e1_t = zd[2];
-  const double t0 = std::cos(psi);
-  const double t1 = 0.6366197723675814*e1_t*m_s + e1_t*m_tip;
-  const double t2 = std::sin(psi);
-  const double t3 = L_s + e1;
-  const double t4 = m_s*(((1.0/2.0))*L_s*psi_t + 0.6366197723675814*e1*psi_t) + m_tip*psi_t*t3;
-  const double t5 = (psi_t*psi_t);
-  const double t6 = (e1_t*e1_t);
-  const double t7 = (e1*e1);
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double t0 = 0.6366197723675814*e1_t*m_s + e1_t*m_tip;
+  const double t1 = L_s + e1;
+  const double t2 = m_s*(((1.0/2.0))*L_s*psi_t + 0.6366197723675814*e1*psi_t) + m_tip*psi_t*t1;
+  const double t3 = (psi_t*psi_t);
+  const double t4 = (e1_t*e1_t);
+  const double t5 = (e1*e1);
   e->m = m_J + m_s + m_tip;
-  e->p_rel[0] = t0*t1 - t2*t4;
-  e->p_rel[1] = t0*t4 + t1*t2;
-  e->T_int = ((1.0/2.0))*J_R*(eta_t*eta_t) + ((1.0/2.0))*J_tip*t5 + ((1.0/2.0))*m_s*(((1.0/3.0))*(L_s*L_s)*t5 + 0.8105694691387022*L_s*e1*t5 + 0.5*t5*t7 + 0.5*t6) + ((1.0/2.0))*m_tip*((t3*t3)*t5 + t6);
-  e->V_e = 0.6168502750680849*EA_s*t7/L_s + ((1.0/2.0))*K*((-eta + psi)*(-eta + psi));
+  e->p_rel[0] = cos_psi*t0 - sin_psi*t2;
+  e->p_rel[1] = cos_psi*t2 + sin_psi*t0;
+  e->T_int = ((1.0/2.0))*J_R*(eta_t*eta_t) + ((1.0/2.0))*J_tip*t3 + ((1.0/2.0))*m_s*(((1.0/3.0))*(L_s*L_s)*t3 + 0.8105694691387022*L_s*e1*t3 + 0.5*t3*t5 + 0.5*t4) + ((1.0/2.0))*m_tip*((t1*t1)*t3 + t4);
+  e->V_e = 0.6168502750680849*EA_s*t5/L_s + ((1.0/2.0))*K*((-eta + psi)*(-eta + psi));
 }
 
 // Attachment of a child at the tip (d = 0) of this body; jq = (d_x, d_y, alpha).
 // g = D_child - D_parent, theta_rel = theta - psi_parent, B = d(g, theta)/d(jq), RC = d(g, theta)/dq~_parent (column-major 3x4),
 // gamma = second-order velocity terms of (g, theta).
-// 84 operations after common-subexpression elimination.
-void unit_s0_r1_fixed_rigid_attach(const BodyParams& p, const double* z, const double* zd, const double* jq, const double* jqd, Attachment* a) {
+// 83 operations after common-subexpression elimination.
+void unit_s0_r1_fixed_rigid_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) {
   const double L_s = p.slewing.L;
-  const double psi = z[0];
   const double psi_t = zd[0];
   const double e1 = z[1];
   const double e1_t = zd[1];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double dx_t = jqd[0];
   const double dy = jq[1];
   const double dy_t = jqd[1];
   const double alpha = jq[2];
-  const double t0 = std::sin(psi);
-  const double t1 = std::cos(psi);
-  const double t2 = 1.0*e1;
-  const double t3 = L_s + t2;
-  const double t4 = -dy*t0 + t1*t3;
-  const double t5 = dy*t1;
-  const double t6 = t0*t3 + t5;
-  const double t7 = (1.0/L_s);
-  const double t8 = e1*t7;
-  const double t9 = 1.3317883025903717e-31*t8 + 1;
-  const double t10 = 2*psi_t;
-  const double t11 = dx_t*t0;
-  const double t12 = dy_t*t10;
-  const double t13 = (psi_t*psi_t);
-  const double t14 = L_s*t13;
-  const double t15 = t13*t2;
-  const double t16 = 2.4674011002723395*(dx_t*dx_t)*e1/(L_s*L_s);
-  a->g[0] = t4;
-  a->g[1] = t6;
-  a->ploc[0] = t3;
+  const double t0 = 1.0*e1;
+  const double t1 = L_s + t0;
+  const double t2 = cos_psi*t1 - dy*sin_psi;
+  const double t3 = cos_psi*dy;
+  const double t4 = sin_psi*t1 + t3;
+  const double t5 = (1.0/L_s);
+  const double t6 = e1*t5;
+  const double t7 = 1.3317883025903717e-31*t6 + 1;
+  const double t8 = 2*psi_t;
+  const double t9 = dy_t*t8;
+  const double t10 = (psi_t*psi_t);
+  const double t11 = L_s*t10;
+  const double t12 = t0*t10;
+  const double t13 = 2.4674011002723395*(dx_t*dx_t)*e1/(L_s*L_s);
+  a->g[0] = t2;
+  a->g[1] = t4;
+  a->ploc[0] = t1;
   a->ploc[1] = dy;
   a->theta_rel = alpha;
-  a->B[0] = t1*t9;
-  a->B[3] = -t0;
+  a->B[0] = cos_psi*t7;
+  a->B[3] = -sin_psi;
   a->B[6] = 0;
-  a->B[1] = t0*t9;
-  a->B[4] = t1;
+  a->B[1] = sin_psi*t7;
+  a->B[4] = cos_psi;
   a->B[7] = 0;
   a->B[2] = 0;
   a->B[5] = 0;
   a->B[8] = 1;
   a->RC[0] = 0;
   a->RC[3] = 0;
-  a->RC[6] = -t6;
-  a->RC[9] = 1.0*t1;
+  a->RC[6] = -t4;
+  a->RC[9] = 1.0*cos_psi;
   a->RC[1] = 0;
   a->RC[4] = 0;
-  a->RC[7] = t4;
-  a->RC[10] = 1.0*t0;
+  a->RC[7] = t2;
+  a->RC[10] = 1.0*sin_psi;
   a->RC[2] = 0;
   a->RC[5] = 0;
   a->RC[8] = 1;
   a->RC[11] = 0;
-  a->gamma[0] = 2.6635766051807433e-31*dx_t*e1_t*t1*t7 + dy*t0*t13 - 2.0*e1_t*psi_t*t0 - 2.6635766051807433e-31*psi_t*t11*t8 - t1*t12 - t1*t14 - t1*t15 - t1*t16 - t10*t11;
-  a->gamma[1] = 2.6635766051807433e-31*dx_t*e1*psi_t*t1*t7 + 2.6635766051807433e-31*dx_t*e1_t*t0*t7 + 2*dx_t*psi_t*t1 + 2.0*e1_t*psi_t*t1 - t0*t12 - t0*t14 - t0*t15 - t0*t16 - t13*t5;
+  a->gamma[0] = 2.6635766051807433e-31*cos_psi*dx_t*e1_t*t5 - cos_psi*t11 - cos_psi*t12 - cos_psi*t13 - cos_psi*t9 - 2.6635766051807433e-31*dx_t*psi_t*sin_psi*t6 - dx_t*sin_psi*t8 + dy*sin_psi*t10 - 2.0*e1_t*psi_t*sin_psi;
+  a->gamma[1] = 2.6635766051807433e-31*cos_psi*dx_t*e1*psi_t*t5 + 2*cos_psi*dx_t*psi_t + 2.0*cos_psi*e1_t*psi_t + 2.6635766051807433e-31*dx_t*e1_t*sin_psi*t5 - sin_psi*t11 - sin_psi*t12 - sin_psi*t13 - sin_psi*t9 - t10*t3;
   a->gamma[2] = 0;
 }
 
 // Attachment of a child at the tip (d = 0) of this body; jq = (d_x, d_y, alpha).
 // g = D_child - D_parent, theta_rel = theta - psi_parent, B = d(g, theta)/d(jq), RC = d(g, theta)/dq~_parent (column-major 3x5),
 // gamma = second-order velocity terms of (g, theta).
-// 84 operations after common-subexpression elimination.
-void unit_s0_r1_fixed_flex_attach(const BodyParams& p, const double* z, const double* zd, const double* jq, const double* jqd, Attachment* a) {
+// 83 operations after common-subexpression elimination.
+void unit_s0_r1_fixed_flex_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) {
   const double L_s = p.slewing.L;
-  const double psi = z[1];
   const double psi_t = zd[1];
   const double e1 = z[2];
   const double e1_t = zd[2];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double dx_t = jqd[0];
   const double dy = jq[1];
   const double dy_t = jqd[1];
   const double alpha = jq[2];
-  const double t0 = std::sin(psi);
-  const double t1 = std::cos(psi);
-  const double t2 = 1.0*e1;
-  const double t3 = L_s + t2;
-  const double t4 = -dy*t0 + t1*t3;
-  const double t5 = dy*t1;
-  const double t6 = t0*t3 + t5;
-  const double t7 = (1.0/L_s);
-  const double t8 = e1*t7;
-  const double t9 = 1.3317883025903717e-31*t8 + 1;
-  const double t10 = 2*psi_t;
-  const double t11 = dx_t*t0;
-  const double t12 = dy_t*t10;
-  const double t13 = (psi_t*psi_t);
-  const double t14 = L_s*t13;
-  const double t15 = t13*t2;
-  const double t16 = 2.4674011002723395*(dx_t*dx_t)*e1/(L_s*L_s);
-  a->g[0] = t4;
-  a->g[1] = t6;
-  a->ploc[0] = t3;
+  const double t0 = 1.0*e1;
+  const double t1 = L_s + t0;
+  const double t2 = cos_psi*t1 - dy*sin_psi;
+  const double t3 = cos_psi*dy;
+  const double t4 = sin_psi*t1 + t3;
+  const double t5 = (1.0/L_s);
+  const double t6 = e1*t5;
+  const double t7 = 1.3317883025903717e-31*t6 + 1;
+  const double t8 = 2*psi_t;
+  const double t9 = dy_t*t8;
+  const double t10 = (psi_t*psi_t);
+  const double t11 = L_s*t10;
+  const double t12 = t0*t10;
+  const double t13 = 2.4674011002723395*(dx_t*dx_t)*e1/(L_s*L_s);
+  a->g[0] = t2;
+  a->g[1] = t4;
+  a->ploc[0] = t1;
   a->ploc[1] = dy;
   a->theta_rel = alpha;
-  a->B[0] = t1*t9;
-  a->B[3] = -t0;
+  a->B[0] = cos_psi*t7;
+  a->B[3] = -sin_psi;
   a->B[6] = 0;
-  a->B[1] = t0*t9;
-  a->B[4] = t1;
+  a->B[1] = sin_psi*t7;
+  a->B[4] = cos_psi;
   a->B[7] = 0;
   a->B[2] = 0;
   a->B[5] = 0;
@@ -759,20 +747,20 @@ void unit_s0_r1_fixed_flex_attach(const BodyParams& p, const double* z, const do
   a->RC[0] = 0;
   a->RC[3] = 0;
   a->RC[6] = 0;
-  a->RC[9] = -t6;
-  a->RC[12] = 1.0*t1;
+  a->RC[9] = -t4;
+  a->RC[12] = 1.0*cos_psi;
   a->RC[1] = 0;
   a->RC[4] = 0;
   a->RC[7] = 0;
-  a->RC[10] = t4;
-  a->RC[13] = 1.0*t0;
+  a->RC[10] = t2;
+  a->RC[13] = 1.0*sin_psi;
   a->RC[2] = 0;
   a->RC[5] = 0;
   a->RC[8] = 0;
   a->RC[11] = 1;
   a->RC[14] = 0;
-  a->gamma[0] = 2.6635766051807433e-31*dx_t*e1_t*t1*t7 + dy*t0*t13 - 2.0*e1_t*psi_t*t0 - 2.6635766051807433e-31*psi_t*t11*t8 - t1*t12 - t1*t14 - t1*t15 - t1*t16 - t10*t11;
-  a->gamma[1] = 2.6635766051807433e-31*dx_t*e1*psi_t*t1*t7 + 2.6635766051807433e-31*dx_t*e1_t*t0*t7 + 2*dx_t*psi_t*t1 + 2.0*e1_t*psi_t*t1 - t0*t12 - t0*t14 - t0*t15 - t0*t16 - t13*t5;
+  a->gamma[0] = 2.6635766051807433e-31*cos_psi*dx_t*e1_t*t5 - cos_psi*t11 - cos_psi*t12 - cos_psi*t13 - cos_psi*t9 - 2.6635766051807433e-31*dx_t*psi_t*sin_psi*t6 - dx_t*sin_psi*t8 + dy*sin_psi*t10 - 2.0*e1_t*psi_t*sin_psi;
+  a->gamma[1] = 2.6635766051807433e-31*cos_psi*dx_t*e1*psi_t*t5 + 2*cos_psi*dx_t*psi_t + 2.0*cos_psi*e1_t*psi_t + 2.6635766051807433e-31*dx_t*e1_t*sin_psi*t5 - sin_psi*t11 - sin_psi*t12 - sin_psi*t13 - sin_psi*t9 - t10*t3;
   a->gamma[2] = 0;
 }
 

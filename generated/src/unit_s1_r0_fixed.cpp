@@ -10,46 +10,45 @@ namespace flexsim::generated {
 
 // fixed-length unit, 1 transverse and 0 longitudinal modes, rigid joint.
 // q~ = (Dx, Dy, psi, d1); z = q~[2:].  Mass block M~ (column-major 4x4), velocity terms h = d/dt(dT/dq~') - dT/dq~ at zero accelerations, elastic gradient dVe/dq~.
-// 52 operations after common-subexpression elimination.
-void unit_s1_r0_fixed_rigid_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* z, const double* zd, double* M, double* h, double* dVe) {
+// 50 operations after common-subexpression elimination.
+void unit_s1_r0_fixed_rigid_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double EI_s = p.slewing.EI;
   const double m_J = p.m_J;
   const double J_R = p.J_R;
-  const double psi = z[0];
   const double psi_t = zd[0];
   const double d1 = z[1];
   const double d1_t = zd[1];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double t0 = m_J + m_s;
-  const double t1 = std::cos(psi);
-  const double t2 = 0.3914958780198129*m_s;
-  const double t3 = t1*t2;
-  const double t4 = d1*t3;
-  const double t5 = std::sin(psi);
-  const double t6 = L_s*m_s;
-  const double t7 = ((1.0/2.0))*t6;
-  const double t8 = t5*t7;
-  const double t9 = t2*t5;
-  const double t10 = t1*t7;
-  const double t11 = 0.25*m_s;
-  const double t12 = d1_t*m_s*psi_t;
-  const double t13 = 0.7829917560396258*t12;
-  const double t14 = (psi_t*psi_t);
+  const double t1 = 0.3914958780198129*m_s;
+  const double t2 = cos_psi*t1;
+  const double t3 = d1*t2;
+  const double t4 = L_s*m_s;
+  const double t5 = ((1.0/2.0))*t4;
+  const double t6 = sin_psi*t5;
+  const double t7 = sin_psi*t1;
+  const double t8 = cos_psi*t5;
+  const double t9 = 0.25*m_s;
+  const double t10 = d1_t*m_s*psi_t;
+  const double t11 = 0.7829917560396258*t10;
+  const double t12 = (psi_t*psi_t);
   M[0] = t0;
   M[4] = 0;
-  M[8] = -t4 - t8;
-  M[12] = -t9;
+  M[8] = -t3 - t6;
+  M[12] = -t7;
   M[5] = t0;
-  M[9] = -d1*t9 + t10;
-  M[13] = t3;
-  M[10] = J_R + ((1.0/3.0))*(L_s*L_s)*m_s + (d1*d1)*t11;
-  M[14] = 0.2844128718549554*t6;
-  M[15] = t11;
-  h[0] = 0.3914958780198129*d1*m_s*t14*t5 - t1*t13 - t10*t14;
-  h[1] = -t13*t5 - t14*t4 - t14*t8;
-  h[2] = 0.5*d1*t12;
-  h[3] = -d1*t11*t14;
+  M[9] = -d1*t7 + t8;
+  M[13] = t2;
+  M[10] = J_R + ((1.0/3.0))*(L_s*L_s)*m_s + (d1*d1)*t9;
+  M[14] = 0.2844128718549554*t4;
+  M[15] = t9;
+  h[0] = -cos_psi*t11 + 0.3914958780198129*d1*m_s*sin_psi*t12 - t12*t8;
+  h[1] = -sin_psi*t11 - t12*t3 - t12*t6;
+  h[2] = 0.5*d1*t10;
+  h[3] = -d1*t12*t9;
   dVe[0] = 0;
   dVe[1] = 0;
   dVe[2] = 0;
@@ -64,109 +63,107 @@ void unit_s1_r0_fixed_rigid_dynamics(const BodyParams& p, const double* /*J*/, c
 
 // fixed-length unit, 1 transverse and 0 longitudinal modes, rigid joint.
 // Gravity-gradient potential about D (second order in the body's extent): V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).
-// 167 operations after common-subexpression elimination.
-void unit_s1_r0_fixed_rigid_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, double* V, double* dV) {
+// 166 operations after common-subexpression elimination.
+void unit_s1_r0_fixed_rigid_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_J = p.m_J;
-  const double psi = z[0];
   const double d1 = z[1];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double Dx = D[0];
   const double Dy = D[1];
   const double t0 = (Dx*Dx) + (Dy*Dy);
   const double t1 = std::pow(t0, (-3.0/2.0));
-  const double t2 = std::cos(psi);
-  const double t3 = std::sin(psi);
-  const double t4 = Dx*t2 + Dy*t3;
-  const double t5 = L_s*m_s;
-  const double t6 = ((1.0/2.0))*t5;
-  const double t7 = -Dx*t3 + Dy*t2;
-  const double t8 = d1*m_s;
-  const double t9 = 0.3914958780198129*t8;
-  const double t10 = -t4*t6 - t7*t9;
-  const double t11 = 0.25*(d1*d1)*m_s;
-  const double t12 = ((1.0/3.0))*(L_s*L_s)*m_s;
-  const double t13 = t11 + t12;
-  const double t14 = 0.2844128718549554*t5;
-  const double t15 = d1*t14;
-  const double t16 = t15*t7;
-  const double t17 = t12*t4 + t16;
-  const double t18 = 3*t4;
-  const double t19 = t14*t4;
-  const double t20 = 3*d1*t19 + 3*t11*t7;
-  const double t21 = -t0*t13 + t17*t18 + t20*t7;
-  const double t22 = std::pow(t0, (-5.0/2.0));
-  const double t23 = ((1.0/2.0))*t22;
-  const double t24 = mu*t1*(m_J + m_s);
-  const double t25 = 3*t10*t22;
-  const double t26 = ((5.0/2.0))*t21/std::pow(t0, (7.0/2.0));
-  const double t27 = 2*t13;
-  const double t28 = t15*t3;
-  const double t29 = t15*t2;
-  const double t30 = 3*t7;
-  const double t31 = 3*t17;
-  const double t32 = -t4;
-  const double t33 = 0.5*t8;
-  V[0] = -mu*(t1*t10 + t21*t23);
-  dV[0] = Dx*t24 - mu*(-Dx*t25 - Dx*t26 + t1*(0.3914958780198129*d1*m_s*t3 - t2*t6) + ((1.0/2.0))*t22*(-Dx*t27 + t18*(t12*t2 - t28) + t2*t31 - t20*t3 + t30*(-t11*t3 + t29)));
-  dV[1] = Dy*t24 - mu*(-Dy*t25 - Dy*t26 + t1*(-t2*t9 - t3*t6) + ((1.0/2.0))*t22*(-Dy*t27 + t18*(t12*t3 + t29) + t2*t20 + t3*t31 + t30*(t11*t2 + t28)));
-  dV[2] = -mu*(t1*(-t32*t9 - t6*t7) + t23*(t17*t30 + t18*(t12*t7 + t15*t32) + t20*t32 + t30*(t11*t32 + t16)));
-  dV[3] = -mu*(-0.3914958780198129*m_s*t1*t7 + ((1.0/2.0))*t22*(-t0*t33 + t30*(t19 + t33*t7) + 0.8532386155648661*t4*t5*t7));
+  const double t2 = Dx*cos_psi + Dy*sin_psi;
+  const double t3 = L_s*m_s;
+  const double t4 = ((1.0/2.0))*t3;
+  const double t5 = -Dx*sin_psi + Dy*cos_psi;
+  const double t6 = d1*m_s;
+  const double t7 = 0.3914958780198129*t6;
+  const double t8 = -t2*t4 - t5*t7;
+  const double t9 = 0.25*(d1*d1)*m_s;
+  const double t10 = ((1.0/3.0))*(L_s*L_s)*m_s;
+  const double t11 = t10 + t9;
+  const double t12 = 0.2844128718549554*t3;
+  const double t13 = d1*t12;
+  const double t14 = t13*t5;
+  const double t15 = 3*t10*t2 + 3*t14;
+  const double t16 = t12*t2;
+  const double t17 = 3*d1*t16 + 3*t5*t9;
+  const double t18 = -t0*t11 + t15*t2 + t17*t5;
+  const double t19 = std::pow(t0, (-5.0/2.0));
+  const double t20 = ((1.0/2.0))*t19;
+  const double t21 = mu*t1*(m_J + m_s);
+  const double t22 = 3*t19*t8;
+  const double t23 = ((5.0/2.0))*t18/std::pow(t0, (7.0/2.0));
+  const double t24 = 2*t11;
+  const double t25 = sin_psi*t13;
+  const double t26 = 3*t2;
+  const double t27 = cos_psi*t13;
+  const double t28 = 3*t5;
+  const double t29 = -t2;
+  const double t30 = 0.5*t6;
+  V[0] = -mu*(t1*t8 + t18*t20);
+  dV[0] = Dx*t21 - mu*(-Dx*t22 - Dx*t23 + t1*(-cos_psi*t4 + 0.3914958780198129*d1*m_s*sin_psi) + ((1.0/2.0))*t19*(-Dx*t24 + cos_psi*t15 - sin_psi*t17 + t26*(cos_psi*t10 - t25) + t28*(-sin_psi*t9 + t27)));
+  dV[1] = Dy*t21 - mu*(-Dy*t22 - Dy*t23 + t1*(-cos_psi*t7 - sin_psi*t4) + ((1.0/2.0))*t19*(-Dy*t24 + cos_psi*t17 + sin_psi*t15 + t26*(sin_psi*t10 + t27) + t28*(cos_psi*t9 + t25)));
+  dV[2] = -mu*(t1*(-t29*t7 - t4*t5) + t20*(t15*t5 + t17*t29 + t26*(t10*t5 + t13*t29) + t28*(t14 + t29*t9)));
+  dV[3] = -mu*(-0.3914958780198129*m_s*t1*t5 + ((1.0/2.0))*t19*(-t0*t30 + 0.8532386155648661*t2*t3*t5 + t28*(t16 + t30*t5)));
 }
 
 // fixed-length unit, 1 transverse and 0 longitudinal modes, rigid joint.
 // Uniform field g along -y: V = g (m D_y + S_y), dV = dV/dq~.
-// 20 operations after common-subexpression elimination.
-void unit_s1_r0_fixed_rigid_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, double* V, double* dV) {
+// 18 operations after common-subexpression elimination.
+void unit_s1_r0_fixed_rigid_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_J = p.m_J;
-  const double psi = z[0];
   const double d1 = z[1];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double Dy = D[1];
-  const double t0 = m_J + m_s;
-  const double t1 = m_s*std::cos(psi);
-  const double t2 = 0.3914958780198129*d1;
-  const double t3 = m_s*std::sin(psi);
+  const double t0 = cos_psi*m_s;
+  const double t1 = 0.3914958780198129*d1;
+  const double t2 = m_J + m_s;
+  const double t3 = m_s*sin_psi;
   const double t4 = ((1.0/2.0))*L_s;
-  V[0] = g*(Dy*t0 + t1*t2 + t3*t4);
+  V[0] = g*(Dy*t2 + t0*t1 + t3*t4);
   dV[0] = 0;
-  dV[1] = g*t0;
-  dV[2] = g*(t1*t4 - t2*t3);
-  dV[3] = 0.3914958780198129*g*t1;
+  dV[1] = g*t2;
+  dV[2] = g*(t0*t4 - t1*t3);
+  dV[3] = 0.3914958780198129*g*t0;
 }
 
 // fixed-length unit, 1 transverse and 0 longitudinal modes, rigid joint.
 // T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy.
-// 42 operations after common-subexpression elimination.
-void unit_s1_r0_fixed_rigid_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* zd, BodyEnergy* e) {
+// 39 operations after common-subexpression elimination.
+void unit_s1_r0_fixed_rigid_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* cs, const double* zd, BodyEnergy* e) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double EI_s = p.slewing.EI;
   const double m_J = p.m_J;
   const double J_R = p.J_R;
-  const double psi = z[0];
   const double psi_t = zd[0];
   const double d1 = z[1];
   const double d1_t = zd[1];
-  const double t0 = std::cos(psi);
-  const double t1 = 0.3914958780198129*d1*m_s*psi_t;
-  const double t2 = std::sin(psi);
-  const double t3 = L_s*psi_t;
-  const double t4 = 0.3914958780198129*d1_t + ((1.0/2.0))*t3;
-  const double t5 = (psi_t*psi_t);
-  const double t6 = (d1*d1);
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double t0 = 0.3914958780198129*d1*m_s*psi_t;
+  const double t1 = L_s*psi_t;
+  const double t2 = m_s*(0.3914958780198129*d1_t + ((1.0/2.0))*t1);
+  const double t3 = (psi_t*psi_t);
+  const double t4 = (d1*d1);
   e->m = m_J + m_s;
-  e->p_rel[0] = -m_s*t2*t4 - t0*t1;
-  e->p_rel[1] = m_s*t0*t4 - t1*t2;
-  e->T_int = ((1.0/2.0))*J_R*t5 + ((1.0/2.0))*m_s*(((1.0/3.0))*(L_s*L_s)*t5 + 0.25*(d1_t*d1_t) + 0.5688257437099108*d1_t*t3 + 0.25*t5*t6);
-  e->V_e = 1.5452954210407739*EI_s*t6/(L_s*L_s*L_s);
+  e->p_rel[0] = -cos_psi*t0 - sin_psi*t2;
+  e->p_rel[1] = cos_psi*t2 - sin_psi*t0;
+  e->T_int = ((1.0/2.0))*J_R*t3 + ((1.0/2.0))*m_s*(((1.0/3.0))*(L_s*L_s)*t3 + 0.25*(d1_t*d1_t) + 0.5688257437099108*d1_t*t1 + 0.25*t3*t4);
+  e->V_e = 1.5452954210407739*EI_s*t4/(L_s*L_s*L_s);
 }
 
 // fixed-length unit, 1 transverse and 0 longitudinal modes, rigid joint, payload.
 // q~ = (Dx, Dy, psi, d1); z = q~[2:].  Mass block M~ (column-major 4x4), velocity terms h = d/dt(dT/dq~') - dT/dq~ at zero accelerations, elastic gradient dVe/dq~.
-// 100 operations after common-subexpression elimination.
-void unit_s1_r0_fixed_rigid_payload_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* z, const double* zd, double* M, double* h, double* dVe) {
+// 98 operations after common-subexpression elimination.
+void unit_s1_r0_fixed_rigid_payload_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double EI_s = p.slewing.EI;
@@ -174,48 +171,47 @@ void unit_s1_r0_fixed_rigid_payload_dynamics(const BodyParams& p, const double* 
   const double J_R = p.J_R;
   const double m_tip = p.m_tip;
   const double J_tip = p.J_tip;
-  const double psi = z[0];
   const double psi_t = zd[0];
   const double d1 = z[1];
   const double d1_t = zd[1];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double t0 = m_J + m_s + m_tip;
-  const double t1 = std::sin(psi);
-  const double t2 = m_tip*t1;
-  const double t3 = L_s*t2;
-  const double t4 = std::cos(psi);
-  const double t5 = m_tip*t4;
-  const double t6 = d1*t5;
-  const double t7 = 0.3914958780198129*m_s;
-  const double t8 = t4*t7;
-  const double t9 = L_s*m_s;
-  const double t10 = ((1.0/2.0))*t9;
-  const double t11 = t1*t10;
-  const double t12 = t1*t7;
-  const double t13 = L_s*t5;
-  const double t14 = t10*t4;
-  const double t15 = (L_s*L_s);
-  const double t16 = (d1*d1);
-  const double t17 = 0.25*m_s;
-  const double t18 = d1_t*psi_t;
-  const double t19 = m_s*t18;
-  const double t20 = 0.7829917560396258*t19;
-  const double t21 = 2*t18;
-  const double t22 = (psi_t*psi_t);
-  const double t23 = d1*t22;
+  const double t1 = m_tip*sin_psi;
+  const double t2 = L_s*t1;
+  const double t3 = cos_psi*m_tip;
+  const double t4 = d1*t3;
+  const double t5 = 0.3914958780198129*m_s;
+  const double t6 = cos_psi*t5;
+  const double t7 = L_s*m_s;
+  const double t8 = ((1.0/2.0))*t7;
+  const double t9 = sin_psi*t8;
+  const double t10 = sin_psi*t5;
+  const double t11 = L_s*t3;
+  const double t12 = cos_psi*t8;
+  const double t13 = (L_s*L_s);
+  const double t14 = (d1*d1);
+  const double t15 = 0.25*m_s;
+  const double t16 = d1_t*psi_t;
+  const double t17 = m_s*t16;
+  const double t18 = 0.7829917560396258*t17;
+  const double t19 = 2*t16;
+  const double t20 = (psi_t*psi_t);
+  const double t21 = d1*t20;
   M[0] = t0;
   M[4] = 0;
-  M[8] = -d1*t8 - t11 - t3 - t6;
-  M[12] = -t12 - t2;
+  M[8] = -d1*t6 - t2 - t4 - t9;
+  M[12] = -t1 - t10;
   M[5] = t0;
-  M[9] = -d1*t12 - d1*t2 + t13 + t14;
-  M[13] = t5 + t8;
-  M[10] = J_R + 1.0*J_tip + ((1.0/3.0))*m_s*t15 + m_tip*t15 + m_tip*t16 + t16*t17;
-  M[14] = 1.3765054846725349*J_tip/L_s + L_s*m_tip + 0.2844128718549554*t9;
-  M[15] = 1.89476734933357*J_tip/t15 + m_tip + t17;
-  h[0] = 0.3914958780198129*d1*m_s*t1*t22 + d1*m_tip*t1*t22 - t13*t22 - t14*t22 - t20*t4 - t21*t5;
-  h[1] = -t1*t20 - t11*t22 - t2*t21 - t22*t3 - t22*t6 - t23*t8;
-  h[2] = d1*m_tip*t21 + 0.5*d1*t19;
-  h[3] = -m_tip*t23 - t17*t23;
+  M[9] = -d1*t1 - d1*t10 + t11 + t12;
+  M[13] = t3 + t6;
+  M[10] = J_R + 1.0*J_tip + ((1.0/3.0))*m_s*t13 + m_tip*t13 + m_tip*t14 + t14*t15;
+  M[14] = 1.3765054846725349*J_tip/L_s + L_s*m_tip + 0.2844128718549554*t7;
+  M[15] = 1.89476734933357*J_tip/t13 + m_tip + t15;
+  h[0] = -cos_psi*t18 + 0.3914958780198129*d1*m_s*sin_psi*t20 + d1*m_tip*sin_psi*t20 - t11*t20 - t12*t20 - t19*t3;
+  h[1] = -sin_psi*t18 - t1*t19 - t2*t20 - t20*t4 - t20*t9 - t21*t6;
+  h[2] = d1*m_tip*t19 + 0.5*d1*t17;
+  h[3] = -m_tip*t21 - t15*t21;
   dVe[0] = 0;
   dVe[1] = 0;
   dVe[2] = 0;
@@ -230,88 +226,86 @@ void unit_s1_r0_fixed_rigid_payload_dynamics(const BodyParams& p, const double* 
 
 // fixed-length unit, 1 transverse and 0 longitudinal modes, rigid joint, payload.
 // Gravity-gradient potential about D (second order in the body's extent): V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).
-// 179 operations after common-subexpression elimination.
-void unit_s1_r0_fixed_rigid_payload_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, double* V, double* dV) {
+// 177 operations after common-subexpression elimination.
+void unit_s1_r0_fixed_rigid_payload_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_J = p.m_J;
   const double m_tip = p.m_tip;
-  const double psi = z[0];
   const double d1 = z[1];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double Dx = D[0];
   const double Dy = D[1];
   const double t0 = (Dx*Dx) + (Dy*Dy);
   const double t1 = std::pow(t0, (-3.0/2.0));
-  const double t2 = L_s*m_tip;
-  const double t3 = L_s*m_s;
-  const double t4 = t2 + ((1.0/2.0))*t3;
-  const double t5 = std::cos(psi);
-  const double t6 = std::sin(psi);
-  const double t7 = Dx*t5 + Dy*t6;
-  const double t8 = d1*m_tip;
-  const double t9 = 0.3914958780198129*m_s;
-  const double t10 = d1*t9 + t8;
-  const double t11 = -Dx*t6 + Dy*t5;
-  const double t12 = -t10*t11 - t4*t7;
-  const double t13 = (L_s*L_s);
-  const double t14 = ((1.0/3.0))*m_s*t13 + m_tip*t13;
-  const double t15 = (d1*d1);
-  const double t16 = 0.25*m_s*t15 + m_tip*t15;
-  const double t17 = t14 + t16;
-  const double t18 = 0.2844128718549554*t3;
-  const double t19 = d1*t18 + d1*t2;
-  const double t20 = t11*t19;
-  const double t21 = t14*t7 + t20;
-  const double t22 = 3*t7;
-  const double t23 = 3*t11*t16 + 3*t19*t7;
-  const double t24 = -t0*t17 + t11*t23 + t21*t22;
-  const double t25 = std::pow(t0, (-5.0/2.0));
-  const double t26 = ((1.0/2.0))*t25;
-  const double t27 = mu*t1*(m_J + m_s + m_tip);
-  const double t28 = 3*t12*t25;
-  const double t29 = ((5.0/2.0))*t24/std::pow(t0, (7.0/2.0));
-  const double t30 = 2*t17;
-  const double t31 = t19*t6;
-  const double t32 = 3*t11;
-  const double t33 = 3*t21;
-  const double t34 = -t7;
-  const double t35 = 0.5*d1*m_s + 2*t8;
-  const double t36 = t7*(t18 + t2);
-  V[0] = -mu*(t1*t12 + t24*t26);
-  dV[0] = Dx*t27 - mu*(-Dx*t28 - Dx*t29 + t1*(t10*t6 - t4*t5) + ((1.0/2.0))*t25*(-Dx*t30 + t22*(t14*t5 - t31) - t23*t6 + t32*(-t16*t6 + t19*t5) + t33*t5));
-  dV[1] = Dy*t27 - mu*(-Dy*t28 - Dy*t29 + t1*(-t10*t5 - t4*t6) + ((1.0/2.0))*t25*(-Dy*t30 + t22*(t14*t6 + t19*t5) + t23*t5 + t32*(t16*t5 + t31) + t33*t6));
-  dV[2] = -mu*(t1*(-t10*t34 - t11*t4) + t26*(t21*t32 + t22*(t11*t14 + t19*t34) + t23*t34 + t32*(t16*t34 + t20)));
-  dV[3] = -mu*(-t1*t11*(m_tip + t9) + ((1.0/2.0))*t25*(-t0*t35 + t32*t36 + t32*(t11*t35 + t36)));
+  const double t2 = Dx*cos_psi + Dy*sin_psi;
+  const double t3 = L_s*m_tip;
+  const double t4 = L_s*m_s;
+  const double t5 = t3 + ((1.0/2.0))*t4;
+  const double t6 = d1*m_tip;
+  const double t7 = 0.3914958780198129*m_s;
+  const double t8 = d1*t7 + t6;
+  const double t9 = -Dx*sin_psi + Dy*cos_psi;
+  const double t10 = -t2*t5 - t8*t9;
+  const double t11 = (L_s*L_s);
+  const double t12 = ((1.0/3.0))*m_s*t11 + m_tip*t11;
+  const double t13 = (d1*d1);
+  const double t14 = 0.25*m_s*t13 + m_tip*t13;
+  const double t15 = t12 + t14;
+  const double t16 = 0.2844128718549554*t4;
+  const double t17 = d1*t16 + d1*t3;
+  const double t18 = t17*t9;
+  const double t19 = 3*t12*t2 + 3*t18;
+  const double t20 = 3*t14*t9 + 3*t17*t2;
+  const double t21 = -t0*t15 + t19*t2 + t20*t9;
+  const double t22 = std::pow(t0, (-5.0/2.0));
+  const double t23 = ((1.0/2.0))*t22;
+  const double t24 = mu*t1*(m_J + m_s + m_tip);
+  const double t25 = 3*t10*t22;
+  const double t26 = ((5.0/2.0))*t21/std::pow(t0, (7.0/2.0));
+  const double t27 = 2*t15;
+  const double t28 = sin_psi*t17;
+  const double t29 = 3*t2;
+  const double t30 = cos_psi*t17;
+  const double t31 = 3*t9;
+  const double t32 = -t2;
+  const double t33 = 0.5*d1*m_s + 2*t6;
+  const double t34 = t2*(t16 + t3);
+  V[0] = -mu*(t1*t10 + t21*t23);
+  dV[0] = Dx*t24 - mu*(-Dx*t25 - Dx*t26 + t1*(-cos_psi*t5 + sin_psi*t8) + ((1.0/2.0))*t22*(-Dx*t27 + cos_psi*t19 - sin_psi*t20 + t29*(cos_psi*t12 - t28) + t31*(-sin_psi*t14 + t30)));
+  dV[1] = Dy*t24 - mu*(-Dy*t25 - Dy*t26 + t1*(-cos_psi*t8 - sin_psi*t5) + ((1.0/2.0))*t22*(-Dy*t27 + cos_psi*t20 + sin_psi*t19 + t29*(sin_psi*t12 + t30) + t31*(cos_psi*t14 + t28)));
+  dV[2] = -mu*(t1*(-t32*t8 - t5*t9) + t23*(t19*t9 + t20*t32 + t29*(t12*t9 + t17*t32) + t31*(t14*t32 + t18)));
+  dV[3] = -mu*(-t1*t9*(m_tip + t7) + ((1.0/2.0))*t22*(-t0*t33 + t31*t34 + t31*(t33*t9 + t34)));
 }
 
 // fixed-length unit, 1 transverse and 0 longitudinal modes, rigid joint, payload.
 // Uniform field g along -y: V = g (m D_y + S_y), dV = dV/dq~.
-// 26 operations after common-subexpression elimination.
-void unit_s1_r0_fixed_rigid_payload_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, double* V, double* dV) {
+// 24 operations after common-subexpression elimination.
+void unit_s1_r0_fixed_rigid_payload_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_J = p.m_J;
   const double m_tip = p.m_tip;
-  const double psi = z[0];
   const double d1 = z[1];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double Dy = D[1];
   const double t0 = m_J + m_s + m_tip;
-  const double t1 = std::cos(psi);
-  const double t2 = 0.3914958780198129*m_s;
-  const double t3 = d1*m_tip + d1*t2;
-  const double t4 = std::sin(psi);
-  const double t5 = ((1.0/2.0))*L_s*m_s + L_s*m_tip;
-  V[0] = g*(Dy*t0 + t1*t3 + t4*t5);
+  const double t1 = 0.3914958780198129*m_s;
+  const double t2 = d1*m_tip + d1*t1;
+  const double t3 = ((1.0/2.0))*L_s*m_s + L_s*m_tip;
+  V[0] = g*(Dy*t0 + cos_psi*t2 + sin_psi*t3);
   dV[0] = 0;
   dV[1] = g*t0;
-  dV[2] = g*(t1*t5 - t3*t4);
-  dV[3] = g*t1*(m_tip + t2);
+  dV[2] = g*(cos_psi*t3 - sin_psi*t2);
+  dV[3] = cos_psi*g*(m_tip + t1);
 }
 
 // fixed-length unit, 1 transverse and 0 longitudinal modes, rigid joint, payload.
 // T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy.
-// 59 operations after common-subexpression elimination.
-void unit_s1_r0_fixed_rigid_payload_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* zd, BodyEnergy* e) {
+// 57 operations after common-subexpression elimination.
+void unit_s1_r0_fixed_rigid_payload_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* cs, const double* zd, BodyEnergy* e) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double EI_s = p.slewing.EI;
@@ -319,31 +313,30 @@ void unit_s1_r0_fixed_rigid_payload_energy(const BodyParams& p, const double* /*
   const double J_R = p.J_R;
   const double m_tip = p.m_tip;
   const double J_tip = p.J_tip;
-  const double psi = z[0];
   const double psi_t = zd[0];
   const double d1 = z[1];
   const double d1_t = zd[1];
-  const double t0 = std::cos(psi);
-  const double t1 = d1*psi_t;
-  const double t2 = -0.3914958780198129*m_s*t1 - m_tip*t1;
-  const double t3 = std::sin(psi);
-  const double t4 = L_s*psi_t;
-  const double t5 = d1_t + t4;
-  const double t6 = m_s*(0.3914958780198129*d1_t + ((1.0/2.0))*t4) + m_tip*t5;
-  const double t7 = (psi_t*psi_t);
-  const double t8 = (d1*d1);
-  const double t9 = t7*t8;
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double t0 = d1*psi_t;
+  const double t1 = -0.3914958780198129*m_s*t0 - m_tip*t0;
+  const double t2 = L_s*psi_t;
+  const double t3 = d1_t + t2;
+  const double t4 = m_s*(0.3914958780198129*d1_t + ((1.0/2.0))*t2) + m_tip*t3;
+  const double t5 = (psi_t*psi_t);
+  const double t6 = (d1*d1);
+  const double t7 = t5*t6;
   e->m = m_J + m_s + m_tip;
-  e->p_rel[0] = t0*t2 - t3*t6;
-  e->p_rel[1] = t0*t6 + t2*t3;
-  e->T_int = ((1.0/2.0))*J_R*t7 + 0.947383674666785*J_tip*((0.7264773087612477*psi_t + d1_t/L_s)*(0.7264773087612477*psi_t + d1_t/L_s)) + ((1.0/2.0))*m_s*(((1.0/3.0))*(L_s*L_s)*t7 + 0.25*(d1_t*d1_t) + 0.5688257437099108*d1_t*t4 + 0.25*t9) + ((1.0/2.0))*m_tip*((t5*t5) + t9);
-  e->V_e = 1.5452954210407739*EI_s*t8/(L_s*L_s*L_s);
+  e->p_rel[0] = cos_psi*t1 - sin_psi*t4;
+  e->p_rel[1] = cos_psi*t4 + sin_psi*t1;
+  e->T_int = ((1.0/2.0))*J_R*t5 + 0.947383674666785*J_tip*((0.7264773087612477*psi_t + d1_t/L_s)*(0.7264773087612477*psi_t + d1_t/L_s)) + ((1.0/2.0))*m_s*(((1.0/3.0))*(L_s*L_s)*t5 + 0.25*(d1_t*d1_t) + 0.5688257437099108*d1_t*t2 + 0.25*t7) + ((1.0/2.0))*m_tip*((t3*t3) + t7);
+  e->V_e = 1.5452954210407739*EI_s*t6/(L_s*L_s*L_s);
 }
 
 // fixed-length unit, 1 transverse and 0 longitudinal modes, flexible joint.
 // q~ = (Dx, Dy, eta, psi, d1); z = q~[2:].  Mass block M~ (column-major 5x5), velocity terms h = d/dt(dT/dq~') - dT/dq~ at zero accelerations, elastic gradient dVe/dq~.
-// 58 operations after common-subexpression elimination.
-void unit_s1_r0_fixed_flex_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* z, const double* zd, double* M, double* h, double* dVe) {
+// 56 operations after common-subexpression elimination.
+void unit_s1_r0_fixed_flex_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double EI_s = p.slewing.EI;
@@ -355,47 +348,47 @@ void unit_s1_r0_fixed_flex_dynamics(const BodyParams& p, const double* /*J*/, co
   const double psi_t = zd[1];
   const double d1 = z[2];
   const double d1_t = zd[2];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double t0 = m_J + m_s;
-  const double t1 = std::cos(psi);
-  const double t2 = 0.3914958780198129*m_s;
-  const double t3 = t1*t2;
-  const double t4 = d1*t3;
-  const double t5 = std::sin(psi);
-  const double t6 = L_s*m_s;
-  const double t7 = ((1.0/2.0))*t6;
-  const double t8 = t5*t7;
-  const double t9 = t2*t5;
-  const double t10 = t1*t7;
-  const double t11 = 0.25*m_s;
-  const double t12 = d1_t*m_s*psi_t;
-  const double t13 = 0.7829917560396258*t12;
-  const double t14 = (psi_t*psi_t);
-  const double t15 = 2*eta - 2*psi;
-  const double t16 = ((1.0/2.0))*K;
+  const double t1 = 0.3914958780198129*m_s;
+  const double t2 = cos_psi*t1;
+  const double t3 = d1*t2;
+  const double t4 = L_s*m_s;
+  const double t5 = ((1.0/2.0))*t4;
+  const double t6 = sin_psi*t5;
+  const double t7 = sin_psi*t1;
+  const double t8 = cos_psi*t5;
+  const double t9 = 0.25*m_s;
+  const double t10 = d1_t*m_s*psi_t;
+  const double t11 = 0.7829917560396258*t10;
+  const double t12 = (psi_t*psi_t);
+  const double t13 = 2*eta - 2*psi;
+  const double t14 = ((1.0/2.0))*K;
   M[0] = t0;
   M[5] = 0;
   M[10] = 0;
-  M[15] = -t4 - t8;
-  M[20] = -t9;
+  M[15] = -t3 - t6;
+  M[20] = -t7;
   M[6] = t0;
   M[11] = 0;
-  M[16] = -d1*t9 + t10;
-  M[21] = t3;
+  M[16] = -d1*t7 + t8;
+  M[21] = t2;
   M[12] = J_R;
   M[17] = 0;
   M[22] = 0;
-  M[18] = ((1.0/3.0))*(L_s*L_s)*m_s + (d1*d1)*t11;
-  M[23] = 0.2844128718549554*t6;
-  M[24] = t11;
-  h[0] = 0.3914958780198129*d1*m_s*t14*t5 - t1*t13 - t10*t14;
-  h[1] = -t13*t5 - t14*t4 - t14*t8;
+  M[18] = ((1.0/3.0))*(L_s*L_s)*m_s + (d1*d1)*t9;
+  M[23] = 0.2844128718549554*t4;
+  M[24] = t9;
+  h[0] = -cos_psi*t11 + 0.3914958780198129*d1*m_s*sin_psi*t12 - t12*t8;
+  h[1] = -sin_psi*t11 - t12*t3 - t12*t6;
   h[2] = 0;
-  h[3] = 0.5*d1*t12;
-  h[4] = -d1*t11*t14;
+  h[3] = 0.5*d1*t10;
+  h[4] = -d1*t12*t9;
   dVe[0] = 0;
   dVe[1] = 0;
-  dVe[2] = t15*t16;
-  dVe[3] = -t15*t16;
+  dVe[2] = t13*t14;
+  dVe[3] = -t13*t14;
   dVe[4] = 3.0905908420815478*EI_s*d1/(L_s*L_s*L_s);
   M[1] = M[5];
   M[2] = M[10];
@@ -411,442 +404,435 @@ void unit_s1_r0_fixed_flex_dynamics(const BodyParams& p, const double* /*J*/, co
 
 // fixed-length unit, 1 transverse and 0 longitudinal modes, flexible joint.
 // Gravity-gradient potential about D (second order in the body's extent): V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).
-// 167 operations after common-subexpression elimination.
-void unit_s1_r0_fixed_flex_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, double* V, double* dV) {
+// 166 operations after common-subexpression elimination.
+void unit_s1_r0_fixed_flex_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_J = p.m_J;
-  const double psi = z[1];
   const double d1 = z[2];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double Dx = D[0];
   const double Dy = D[1];
   const double t0 = (Dx*Dx) + (Dy*Dy);
   const double t1 = std::pow(t0, (-3.0/2.0));
-  const double t2 = std::cos(psi);
-  const double t3 = std::sin(psi);
-  const double t4 = Dx*t2 + Dy*t3;
-  const double t5 = L_s*m_s;
-  const double t6 = ((1.0/2.0))*t5;
-  const double t7 = -Dx*t3 + Dy*t2;
-  const double t8 = d1*m_s;
-  const double t9 = 0.3914958780198129*t8;
-  const double t10 = -t4*t6 - t7*t9;
-  const double t11 = 0.25*(d1*d1)*m_s;
-  const double t12 = ((1.0/3.0))*(L_s*L_s)*m_s;
-  const double t13 = t11 + t12;
-  const double t14 = 0.2844128718549554*t5;
-  const double t15 = d1*t14;
-  const double t16 = t15*t7;
-  const double t17 = t12*t4 + t16;
-  const double t18 = 3*t4;
-  const double t19 = t14*t4;
-  const double t20 = 3*d1*t19 + 3*t11*t7;
-  const double t21 = -t0*t13 + t17*t18 + t20*t7;
+  const double t2 = Dx*cos_psi + Dy*sin_psi;
+  const double t3 = L_s*m_s;
+  const double t4 = ((1.0/2.0))*t3;
+  const double t5 = -Dx*sin_psi + Dy*cos_psi;
+  const double t6 = d1*m_s;
+  const double t7 = 0.3914958780198129*t6;
+  const double t8 = -t2*t4 - t5*t7;
+  const double t9 = 0.25*(d1*d1)*m_s;
+  const double t10 = ((1.0/3.0))*(L_s*L_s)*m_s;
+  const double t11 = t10 + t9;
+  const double t12 = 0.2844128718549554*t3;
+  const double t13 = d1*t12;
+  const double t14 = t13*t5;
+  const double t15 = 3*t10*t2 + 3*t14;
+  const double t16 = t12*t2;
+  const double t17 = 3*d1*t16 + 3*t5*t9;
+  const double t18 = -t0*t11 + t15*t2 + t17*t5;
+  const double t19 = std::pow(t0, (-5.0/2.0));
+  const double t20 = ((1.0/2.0))*t19;
+  const double t21 = mu*t1*(m_J + m_s);
+  const double t22 = 3*t19*t8;
+  const double t23 = ((5.0/2.0))*t18/std::pow(t0, (7.0/2.0));
+  const double t24 = 2*t11;
+  const double t25 = sin_psi*t13;
+  const double t26 = 3*t2;
+  const double t27 = cos_psi*t13;
+  const double t28 = 3*t5;
+  const double t29 = -t2;
+  const double t30 = 0.5*t6;
+  V[0] = -mu*(t1*t8 + t18*t20);
+  dV[0] = Dx*t21 - mu*(-Dx*t22 - Dx*t23 + t1*(-cos_psi*t4 + 0.3914958780198129*d1*m_s*sin_psi) + ((1.0/2.0))*t19*(-Dx*t24 + cos_psi*t15 - sin_psi*t17 + t26*(cos_psi*t10 - t25) + t28*(-sin_psi*t9 + t27)));
+  dV[1] = Dy*t21 - mu*(-Dy*t22 - Dy*t23 + t1*(-cos_psi*t7 - sin_psi*t4) + ((1.0/2.0))*t19*(-Dy*t24 + cos_psi*t17 + sin_psi*t15 + t26*(sin_psi*t10 + t27) + t28*(cos_psi*t9 + t25)));
+  dV[2] = 0;
+  dV[3] = -mu*(t1*(-t29*t7 - t4*t5) + t20*(t15*t5 + t17*t29 + t26*(t10*t5 + t13*t29) + t28*(t14 + t29*t9)));
+  dV[4] = -mu*(-0.3914958780198129*m_s*t1*t5 + ((1.0/2.0))*t19*(-t0*t30 + 0.8532386155648661*t2*t3*t5 + t28*(t16 + t30*t5)));
+}
+
+// fixed-length unit, 1 transverse and 0 longitudinal modes, flexible joint.
+// Uniform field g along -y: V = g (m D_y + S_y), dV = dV/dq~.
+// 18 operations after common-subexpression elimination.
+void unit_s1_r0_fixed_flex_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, double* V, double* dV) {
+  const double m_s = p.slewing.m;
+  const double L_s = p.slewing.L;
+  const double m_J = p.m_J;
+  const double d1 = z[2];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double Dy = D[1];
+  const double t0 = cos_psi*m_s;
+  const double t1 = 0.3914958780198129*d1;
+  const double t2 = m_J + m_s;
+  const double t3 = m_s*sin_psi;
+  const double t4 = ((1.0/2.0))*L_s;
+  V[0] = g*(Dy*t2 + t0*t1 + t3*t4);
+  dV[0] = 0;
+  dV[1] = g*t2;
+  dV[2] = 0;
+  dV[3] = g*(t0*t4 - t1*t3);
+  dV[4] = 0.3914958780198129*g*t0;
+}
+
+// fixed-length unit, 1 transverse and 0 longitudinal modes, flexible joint.
+// T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy.
+// 45 operations after common-subexpression elimination.
+void unit_s1_r0_fixed_flex_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* cs, const double* zd, BodyEnergy* e) {
+  const double m_s = p.slewing.m;
+  const double L_s = p.slewing.L;
+  const double EI_s = p.slewing.EI;
+  const double m_J = p.m_J;
+  const double J_R = p.J_R;
+  const double K = p.K;
+  const double eta = z[0];
+  const double eta_t = zd[0];
+  const double psi = z[1];
+  const double psi_t = zd[1];
+  const double d1 = z[2];
+  const double d1_t = zd[2];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double t0 = 0.3914958780198129*d1*m_s*psi_t;
+  const double t1 = L_s*psi_t;
+  const double t2 = m_s*(0.3914958780198129*d1_t + ((1.0/2.0))*t1);
+  const double t3 = (d1*d1);
+  const double t4 = (psi_t*psi_t);
+  e->m = m_J + m_s;
+  e->p_rel[0] = -cos_psi*t0 - sin_psi*t2;
+  e->p_rel[1] = cos_psi*t2 - sin_psi*t0;
+  e->T_int = ((1.0/2.0))*J_R*(eta_t*eta_t) + ((1.0/2.0))*m_s*(((1.0/3.0))*(L_s*L_s)*t4 + 0.25*(d1_t*d1_t) + 0.5688257437099108*d1_t*t1 + 0.25*t3*t4);
+  e->V_e = 1.5452954210407739*EI_s*t3/(L_s*L_s*L_s) + ((1.0/2.0))*K*((-eta + psi)*(-eta + psi));
+}
+
+// fixed-length unit, 1 transverse and 0 longitudinal modes, flexible joint, payload.
+// q~ = (Dx, Dy, eta, psi, d1); z = q~[2:].  Mass block M~ (column-major 5x5), velocity terms h = d/dt(dT/dq~') - dT/dq~ at zero accelerations, elastic gradient dVe/dq~.
+// 104 operations after common-subexpression elimination.
+void unit_s1_r0_fixed_flex_payload_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe) {
+  const double m_s = p.slewing.m;
+  const double L_s = p.slewing.L;
+  const double EI_s = p.slewing.EI;
+  const double m_J = p.m_J;
+  const double J_R = p.J_R;
+  const double K = p.K;
+  const double m_tip = p.m_tip;
+  const double J_tip = p.J_tip;
+  const double eta = z[0];
+  const double psi = z[1];
+  const double psi_t = zd[1];
+  const double d1 = z[2];
+  const double d1_t = zd[2];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double t0 = m_J + m_s + m_tip;
+  const double t1 = m_tip*sin_psi;
+  const double t2 = L_s*t1;
+  const double t3 = cos_psi*m_tip;
+  const double t4 = d1*t3;
+  const double t5 = 0.3914958780198129*m_s;
+  const double t6 = cos_psi*t5;
+  const double t7 = L_s*m_s;
+  const double t8 = ((1.0/2.0))*t7;
+  const double t9 = sin_psi*t8;
+  const double t10 = sin_psi*t5;
+  const double t11 = L_s*t3;
+  const double t12 = cos_psi*t8;
+  const double t13 = (L_s*L_s);
+  const double t14 = (d1*d1);
+  const double t15 = 0.25*m_s;
+  const double t16 = d1_t*psi_t;
+  const double t17 = m_s*t16;
+  const double t18 = 0.7829917560396258*t17;
+  const double t19 = 2*t16;
+  const double t20 = (psi_t*psi_t);
+  const double t21 = d1*t20;
+  const double t22 = 2*eta - 2*psi;
+  const double t23 = ((1.0/2.0))*K;
+  M[0] = t0;
+  M[5] = 0;
+  M[10] = 0;
+  M[15] = -d1*t6 - t2 - t4 - t9;
+  M[20] = -t1 - t10;
+  M[6] = t0;
+  M[11] = 0;
+  M[16] = -d1*t1 - d1*t10 + t11 + t12;
+  M[21] = t3 + t6;
+  M[12] = J_R;
+  M[17] = 0;
+  M[22] = 0;
+  M[18] = 1.0*J_tip + ((1.0/3.0))*m_s*t13 + m_tip*t13 + m_tip*t14 + t14*t15;
+  M[23] = 1.3765054846725349*J_tip/L_s + L_s*m_tip + 0.2844128718549554*t7;
+  M[24] = 1.89476734933357*J_tip/t13 + m_tip + t15;
+  h[0] = -cos_psi*t18 + 0.3914958780198129*d1*m_s*sin_psi*t20 + d1*m_tip*sin_psi*t20 - t11*t20 - t12*t20 - t19*t3;
+  h[1] = -sin_psi*t18 - t1*t19 - t2*t20 - t20*t4 - t20*t9 - t21*t6;
+  h[2] = 0;
+  h[3] = d1*m_tip*t19 + 0.5*d1*t17;
+  h[4] = -m_tip*t21 - t15*t21;
+  dVe[0] = 0;
+  dVe[1] = 0;
+  dVe[2] = t22*t23;
+  dVe[3] = -t22*t23;
+  dVe[4] = 3.0905908420815478*EI_s*d1/(L_s*L_s*L_s);
+  M[1] = M[5];
+  M[2] = M[10];
+  M[3] = M[15];
+  M[4] = M[20];
+  M[7] = M[11];
+  M[8] = M[16];
+  M[9] = M[21];
+  M[13] = M[17];
+  M[14] = M[22];
+  M[19] = M[23];
+}
+
+// fixed-length unit, 1 transverse and 0 longitudinal modes, flexible joint, payload.
+// Gravity-gradient potential about D (second order in the body's extent): V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).
+// 177 operations after common-subexpression elimination.
+void unit_s1_r0_fixed_flex_payload_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, double* V, double* dV) {
+  const double m_s = p.slewing.m;
+  const double L_s = p.slewing.L;
+  const double m_J = p.m_J;
+  const double m_tip = p.m_tip;
+  const double d1 = z[2];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double Dx = D[0];
+  const double Dy = D[1];
+  const double t0 = (Dx*Dx) + (Dy*Dy);
+  const double t1 = std::pow(t0, (-3.0/2.0));
+  const double t2 = Dx*cos_psi + Dy*sin_psi;
+  const double t3 = L_s*m_tip;
+  const double t4 = L_s*m_s;
+  const double t5 = t3 + ((1.0/2.0))*t4;
+  const double t6 = d1*m_tip;
+  const double t7 = 0.3914958780198129*m_s;
+  const double t8 = d1*t7 + t6;
+  const double t9 = -Dx*sin_psi + Dy*cos_psi;
+  const double t10 = -t2*t5 - t8*t9;
+  const double t11 = (L_s*L_s);
+  const double t12 = ((1.0/3.0))*m_s*t11 + m_tip*t11;
+  const double t13 = (d1*d1);
+  const double t14 = 0.25*m_s*t13 + m_tip*t13;
+  const double t15 = t12 + t14;
+  const double t16 = 0.2844128718549554*t4;
+  const double t17 = d1*t16 + d1*t3;
+  const double t18 = t17*t9;
+  const double t19 = 3*t12*t2 + 3*t18;
+  const double t20 = 3*t14*t9 + 3*t17*t2;
+  const double t21 = -t0*t15 + t19*t2 + t20*t9;
   const double t22 = std::pow(t0, (-5.0/2.0));
   const double t23 = ((1.0/2.0))*t22;
-  const double t24 = mu*t1*(m_J + m_s);
+  const double t24 = mu*t1*(m_J + m_s + m_tip);
   const double t25 = 3*t10*t22;
   const double t26 = ((5.0/2.0))*t21/std::pow(t0, (7.0/2.0));
-  const double t27 = 2*t13;
-  const double t28 = t15*t3;
-  const double t29 = t15*t2;
-  const double t30 = 3*t7;
-  const double t31 = 3*t17;
-  const double t32 = -t4;
-  const double t33 = 0.5*t8;
+  const double t27 = 2*t15;
+  const double t28 = sin_psi*t17;
+  const double t29 = 3*t2;
+  const double t30 = cos_psi*t17;
+  const double t31 = 3*t9;
+  const double t32 = -t2;
+  const double t33 = 0.5*d1*m_s + 2*t6;
+  const double t34 = t2*(t16 + t3);
   V[0] = -mu*(t1*t10 + t21*t23);
-  dV[0] = Dx*t24 - mu*(-Dx*t25 - Dx*t26 + t1*(0.3914958780198129*d1*m_s*t3 - t2*t6) + ((1.0/2.0))*t22*(-Dx*t27 + t18*(t12*t2 - t28) + t2*t31 - t20*t3 + t30*(-t11*t3 + t29)));
-  dV[1] = Dy*t24 - mu*(-Dy*t25 - Dy*t26 + t1*(-t2*t9 - t3*t6) + ((1.0/2.0))*t22*(-Dy*t27 + t18*(t12*t3 + t29) + t2*t20 + t3*t31 + t30*(t11*t2 + t28)));
+  dV[0] = Dx*t24 - mu*(-Dx*t25 - Dx*t26 + t1*(-cos_psi*t5 + sin_psi*t8) + ((1.0/2.0))*t22*(-Dx*t27 + cos_psi*t19 - sin_psi*t20 + t29*(cos_psi*t12 - t28) + t31*(-sin_psi*t14 + t30)));
+  dV[1] = Dy*t24 - mu*(-Dy*t25 - Dy*t26 + t1*(-cos_psi*t8 - sin_psi*t5) + ((1.0/2.0))*t22*(-Dy*t27 + cos_psi*t20 + sin_psi*t19 + t29*(sin_psi*t12 + t30) + t31*(cos_psi*t14 + t28)));
   dV[2] = 0;
-  dV[3] = -mu*(t1*(-t32*t9 - t6*t7) + t23*(t17*t30 + t18*(t12*t7 + t15*t32) + t20*t32 + t30*(t11*t32 + t16)));
-  dV[4] = -mu*(-0.3914958780198129*m_s*t1*t7 + ((1.0/2.0))*t22*(-t0*t33 + t30*(t19 + t33*t7) + 0.8532386155648661*t4*t5*t7));
+  dV[3] = -mu*(t1*(-t32*t8 - t5*t9) + t23*(t19*t9 + t20*t32 + t29*(t12*t9 + t17*t32) + t31*(t14*t32 + t18)));
+  dV[4] = -mu*(-t1*t9*(m_tip + t7) + ((1.0/2.0))*t22*(-t0*t33 + t31*t34 + t31*(t33*t9 + t34)));
 }
 
-// fixed-length unit, 1 transverse and 0 longitudinal modes, flexible joint.
+// fixed-length unit, 1 transverse and 0 longitudinal modes, flexible joint, payload.
 // Uniform field g along -y: V = g (m D_y + S_y), dV = dV/dq~.
-// 20 operations after common-subexpression elimination.
-void unit_s1_r0_fixed_flex_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, double* V, double* dV) {
+// 24 operations after common-subexpression elimination.
+void unit_s1_r0_fixed_flex_payload_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_J = p.m_J;
-  const double psi = z[1];
+  const double m_tip = p.m_tip;
   const double d1 = z[2];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double Dy = D[1];
-  const double t0 = m_J + m_s;
-  const double t1 = m_s*std::cos(psi);
-  const double t2 = 0.3914958780198129*d1;
-  const double t3 = m_s*std::sin(psi);
-  const double t4 = ((1.0/2.0))*L_s;
-  V[0] = g*(Dy*t0 + t1*t2 + t3*t4);
+  const double t0 = m_J + m_s + m_tip;
+  const double t1 = 0.3914958780198129*m_s;
+  const double t2 = d1*m_tip + d1*t1;
+  const double t3 = ((1.0/2.0))*L_s*m_s + L_s*m_tip;
+  V[0] = g*(Dy*t0 + cos_psi*t2 + sin_psi*t3);
   dV[0] = 0;
   dV[1] = g*t0;
   dV[2] = 0;
-  dV[3] = g*(t1*t4 - t2*t3);
-  dV[4] = 0.3914958780198129*g*t1;
+  dV[3] = g*(cos_psi*t3 - sin_psi*t2);
+  dV[4] = cos_psi*g*(m_tip + t1);
 }
 
-// fixed-length unit, 1 transverse and 0 longitudinal modes, flexible joint.
+// fixed-length unit, 1 transverse and 0 longitudinal modes, flexible joint, payload.
 // T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy.
-// 48 operations after common-subexpression elimination.
-void unit_s1_r0_fixed_flex_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* zd, BodyEnergy* e) {
+// 63 operations after common-subexpression elimination.
+void unit_s1_r0_fixed_flex_payload_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* cs, const double* zd, BodyEnergy* e) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double EI_s = p.slewing.EI;
   const double m_J = p.m_J;
   const double J_R = p.J_R;
   const double K = p.K;
+  const double m_tip = p.m_tip;
+  const double J_tip = p.J_tip;
   const double eta = z[0];
   const double eta_t = zd[0];
   const double psi = z[1];
   const double psi_t = zd[1];
   const double d1 = z[2];
   const double d1_t = zd[2];
-  const double t0 = std::cos(psi);
-  const double t1 = 0.3914958780198129*d1*m_s*psi_t;
-  const double t2 = std::sin(psi);
-  const double t3 = L_s*psi_t;
-  const double t4 = 0.3914958780198129*d1_t + ((1.0/2.0))*t3;
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double t0 = d1*psi_t;
+  const double t1 = -0.3914958780198129*m_s*t0 - m_tip*t0;
+  const double t2 = L_s*psi_t;
+  const double t3 = d1_t + t2;
+  const double t4 = m_s*(0.3914958780198129*d1_t + ((1.0/2.0))*t2) + m_tip*t3;
   const double t5 = (d1*d1);
   const double t6 = (psi_t*psi_t);
-  e->m = m_J + m_s;
-  e->p_rel[0] = -m_s*t2*t4 - t0*t1;
-  e->p_rel[1] = m_s*t0*t4 - t1*t2;
-  e->T_int = ((1.0/2.0))*J_R*(eta_t*eta_t) + ((1.0/2.0))*m_s*(((1.0/3.0))*(L_s*L_s)*t6 + 0.25*(d1_t*d1_t) + 0.5688257437099108*d1_t*t3 + 0.25*t5*t6);
-  e->V_e = 1.5452954210407739*EI_s*t5/(L_s*L_s*L_s) + ((1.0/2.0))*K*((-eta + psi)*(-eta + psi));
-}
-
-// fixed-length unit, 1 transverse and 0 longitudinal modes, flexible joint, payload.
-// q~ = (Dx, Dy, eta, psi, d1); z = q~[2:].  Mass block M~ (column-major 5x5), velocity terms h = d/dt(dT/dq~') - dT/dq~ at zero accelerations, elastic gradient dVe/dq~.
-// 106 operations after common-subexpression elimination.
-void unit_s1_r0_fixed_flex_payload_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* z, const double* zd, double* M, double* h, double* dVe) {
-  const double m_s = p.slewing.m;
-  const double L_s = p.slewing.L;
-  const double EI_s = p.slewing.EI;
-  const double m_J = p.m_J;
-  const double J_R = p.J_R;
-  const double K = p.K;
-  const double m_tip = p.m_tip;
-  const double J_tip = p.J_tip;
-  const double eta = z[0];
-  const double psi = z[1];
-  const double psi_t = zd[1];
-  const double d1 = z[2];
-  const double d1_t = zd[2];
-  const double t0 = m_J + m_s + m_tip;
-  const double t1 = std::sin(psi);
-  const double t2 = m_tip*t1;
-  const double t3 = L_s*t2;
-  const double t4 = std::cos(psi);
-  const double t5 = m_tip*t4;
-  const double t6 = d1*t5;
-  const double t7 = 0.3914958780198129*m_s;
-  const double t8 = t4*t7;
-  const double t9 = L_s*m_s;
-  const double t10 = ((1.0/2.0))*t9;
-  const double t11 = t1*t10;
-  const double t12 = t1*t7;
-  const double t13 = L_s*t5;
-  const double t14 = t10*t4;
-  const double t15 = (L_s*L_s);
-  const double t16 = (d1*d1);
-  const double t17 = 0.25*m_s;
-  const double t18 = d1_t*psi_t;
-  const double t19 = m_s*t18;
-  const double t20 = 0.7829917560396258*t19;
-  const double t21 = 2*t18;
-  const double t22 = (psi_t*psi_t);
-  const double t23 = d1*t22;
-  const double t24 = 2*eta - 2*psi;
-  const double t25 = ((1.0/2.0))*K;
-  M[0] = t0;
-  M[5] = 0;
-  M[10] = 0;
-  M[15] = -d1*t8 - t11 - t3 - t6;
-  M[20] = -t12 - t2;
-  M[6] = t0;
-  M[11] = 0;
-  M[16] = -d1*t12 - d1*t2 + t13 + t14;
-  M[21] = t5 + t8;
-  M[12] = J_R;
-  M[17] = 0;
-  M[22] = 0;
-  M[18] = 1.0*J_tip + ((1.0/3.0))*m_s*t15 + m_tip*t15 + m_tip*t16 + t16*t17;
-  M[23] = 1.3765054846725349*J_tip/L_s + L_s*m_tip + 0.2844128718549554*t9;
-  M[24] = 1.89476734933357*J_tip/t15 + m_tip + t17;
-  h[0] = 0.3914958780198129*d1*m_s*t1*t22 + d1*m_tip*t1*t22 - t13*t22 - t14*t22 - t20*t4 - t21*t5;
-  h[1] = -t1*t20 - t11*t22 - t2*t21 - t22*t3 - t22*t6 - t23*t8;
-  h[2] = 0;
-  h[3] = d1*m_tip*t21 + 0.5*d1*t19;
-  h[4] = -m_tip*t23 - t17*t23;
-  dVe[0] = 0;
-  dVe[1] = 0;
-  dVe[2] = t24*t25;
-  dVe[3] = -t24*t25;
-  dVe[4] = 3.0905908420815478*EI_s*d1/(L_s*L_s*L_s);
-  M[1] = M[5];
-  M[2] = M[10];
-  M[3] = M[15];
-  M[4] = M[20];
-  M[7] = M[11];
-  M[8] = M[16];
-  M[9] = M[21];
-  M[13] = M[17];
-  M[14] = M[22];
-  M[19] = M[23];
-}
-
-// fixed-length unit, 1 transverse and 0 longitudinal modes, flexible joint, payload.
-// Gravity-gradient potential about D (second order in the body's extent): V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).
-// 179 operations after common-subexpression elimination.
-void unit_s1_r0_fixed_flex_payload_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, double* V, double* dV) {
-  const double m_s = p.slewing.m;
-  const double L_s = p.slewing.L;
-  const double m_J = p.m_J;
-  const double m_tip = p.m_tip;
-  const double psi = z[1];
-  const double d1 = z[2];
-  const double Dx = D[0];
-  const double Dy = D[1];
-  const double t0 = (Dx*Dx) + (Dy*Dy);
-  const double t1 = std::pow(t0, (-3.0/2.0));
-  const double t2 = L_s*m_tip;
-  const double t3 = L_s*m_s;
-  const double t4 = t2 + ((1.0/2.0))*t3;
-  const double t5 = std::cos(psi);
-  const double t6 = std::sin(psi);
-  const double t7 = Dx*t5 + Dy*t6;
-  const double t8 = d1*m_tip;
-  const double t9 = 0.3914958780198129*m_s;
-  const double t10 = d1*t9 + t8;
-  const double t11 = -Dx*t6 + Dy*t5;
-  const double t12 = -t10*t11 - t4*t7;
-  const double t13 = (L_s*L_s);
-  const double t14 = ((1.0/3.0))*m_s*t13 + m_tip*t13;
-  const double t15 = (d1*d1);
-  const double t16 = 0.25*m_s*t15 + m_tip*t15;
-  const double t17 = t14 + t16;
-  const double t18 = 0.2844128718549554*t3;
-  const double t19 = d1*t18 + d1*t2;
-  const double t20 = t11*t19;
-  const double t21 = t14*t7 + t20;
-  const double t22 = 3*t7;
-  const double t23 = 3*t11*t16 + 3*t19*t7;
-  const double t24 = -t0*t17 + t11*t23 + t21*t22;
-  const double t25 = std::pow(t0, (-5.0/2.0));
-  const double t26 = ((1.0/2.0))*t25;
-  const double t27 = mu*t1*(m_J + m_s + m_tip);
-  const double t28 = 3*t12*t25;
-  const double t29 = ((5.0/2.0))*t24/std::pow(t0, (7.0/2.0));
-  const double t30 = 2*t17;
-  const double t31 = t19*t6;
-  const double t32 = 3*t11;
-  const double t33 = 3*t21;
-  const double t34 = -t7;
-  const double t35 = 0.5*d1*m_s + 2*t8;
-  const double t36 = t7*(t18 + t2);
-  V[0] = -mu*(t1*t12 + t24*t26);
-  dV[0] = Dx*t27 - mu*(-Dx*t28 - Dx*t29 + t1*(t10*t6 - t4*t5) + ((1.0/2.0))*t25*(-Dx*t30 + t22*(t14*t5 - t31) - t23*t6 + t32*(-t16*t6 + t19*t5) + t33*t5));
-  dV[1] = Dy*t27 - mu*(-Dy*t28 - Dy*t29 + t1*(-t10*t5 - t4*t6) + ((1.0/2.0))*t25*(-Dy*t30 + t22*(t14*t6 + t19*t5) + t23*t5 + t32*(t16*t5 + t31) + t33*t6));
-  dV[2] = 0;
-  dV[3] = -mu*(t1*(-t10*t34 - t11*t4) + t26*(t21*t32 + t22*(t11*t14 + t19*t34) + t23*t34 + t32*(t16*t34 + t20)));
-  dV[4] = -mu*(-t1*t11*(m_tip + t9) + ((1.0/2.0))*t25*(-t0*t35 + t32*t36 + t32*(t11*t35 + t36)));
-}
-
-// fixed-length unit, 1 transverse and 0 longitudinal modes, flexible joint, payload.
-// Uniform field g along -y: V = g (m D_y + S_y), dV = dV/dq~.
-// 26 operations after common-subexpression elimination.
-void unit_s1_r0_fixed_flex_payload_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, double* V, double* dV) {
-  const double m_s = p.slewing.m;
-  const double L_s = p.slewing.L;
-  const double m_J = p.m_J;
-  const double m_tip = p.m_tip;
-  const double psi = z[1];
-  const double d1 = z[2];
-  const double Dy = D[1];
-  const double t0 = m_J + m_s + m_tip;
-  const double t1 = std::cos(psi);
-  const double t2 = 0.3914958780198129*m_s;
-  const double t3 = d1*m_tip + d1*t2;
-  const double t4 = std::sin(psi);
-  const double t5 = ((1.0/2.0))*L_s*m_s + L_s*m_tip;
-  V[0] = g*(Dy*t0 + t1*t3 + t4*t5);
-  dV[0] = 0;
-  dV[1] = g*t0;
-  dV[2] = 0;
-  dV[3] = g*(t1*t5 - t3*t4);
-  dV[4] = g*t1*(m_tip + t2);
-}
-
-// fixed-length unit, 1 transverse and 0 longitudinal modes, flexible joint, payload.
-// T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy.
-// 65 operations after common-subexpression elimination.
-void unit_s1_r0_fixed_flex_payload_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* zd, BodyEnergy* e) {
-  const double m_s = p.slewing.m;
-  const double L_s = p.slewing.L;
-  const double EI_s = p.slewing.EI;
-  const double m_J = p.m_J;
-  const double J_R = p.J_R;
-  const double K = p.K;
-  const double m_tip = p.m_tip;
-  const double J_tip = p.J_tip;
-  const double eta = z[0];
-  const double eta_t = zd[0];
-  const double psi = z[1];
-  const double psi_t = zd[1];
-  const double d1 = z[2];
-  const double d1_t = zd[2];
-  const double t0 = std::cos(psi);
-  const double t1 = d1*psi_t;
-  const double t2 = -0.3914958780198129*m_s*t1 - m_tip*t1;
-  const double t3 = std::sin(psi);
-  const double t4 = L_s*psi_t;
-  const double t5 = d1_t + t4;
-  const double t6 = m_s*(0.3914958780198129*d1_t + ((1.0/2.0))*t4) + m_tip*t5;
-  const double t7 = (d1*d1);
-  const double t8 = (psi_t*psi_t);
-  const double t9 = t7*t8;
+  const double t7 = t5*t6;
   e->m = m_J + m_s + m_tip;
-  e->p_rel[0] = t0*t2 - t3*t6;
-  e->p_rel[1] = t0*t6 + t2*t3;
-  e->T_int = ((1.0/2.0))*J_R*(eta_t*eta_t) + 0.947383674666785*J_tip*((0.7264773087612477*psi_t + d1_t/L_s)*(0.7264773087612477*psi_t + d1_t/L_s)) + ((1.0/2.0))*m_s*(((1.0/3.0))*(L_s*L_s)*t8 + 0.25*(d1_t*d1_t) + 0.5688257437099108*d1_t*t4 + 0.25*t9) + ((1.0/2.0))*m_tip*((t5*t5) + t9);
-  e->V_e = 1.5452954210407739*EI_s*t7/(L_s*L_s*L_s) + ((1.0/2.0))*K*((-eta + psi)*(-eta + psi));
+  e->p_rel[0] = cos_psi*t1 - sin_psi*t4;
+  e->p_rel[1] = cos_psi*t4 + sin_psi*t1;
+  e->T_int = ((1.0/2.0))*J_R*(eta_t*eta_t) + 0.947383674666785*J_tip*((0.7264773087612477*psi_t + d1_t/L_s)*(0.7264773087612477*psi_t + d1_t/L_s)) + ((1.0/2.0))*m_s*(((1.0/3.0))*(L_s*L_s)*t6 + 0.25*(d1_t*d1_t) + 0.5688257437099108*d1_t*t2 + 0.25*t7) + ((1.0/2.0))*m_tip*((t3*t3) + t7);
+  e->V_e = 1.5452954210407739*EI_s*t5/(L_s*L_s*L_s) + ((1.0/2.0))*K*((-eta + psi)*(-eta + psi));
 }
 
 // Attachment of a child at the tip (d = 0) of this body; jq = (d_x, d_y, alpha).
 // g = D_child - D_parent, theta_rel = theta - psi_parent, B = d(g, theta)/d(jq), RC = d(g, theta)/dq~_parent (column-major 3x4),
 // gamma = second-order velocity terms of (g, theta).
-// 98 operations after common-subexpression elimination.
-void unit_s1_r0_fixed_rigid_attach(const BodyParams& p, const double* z, const double* zd, const double* jq, const double* jqd, Attachment* a) {
+// 95 operations after common-subexpression elimination.
+void unit_s1_r0_fixed_rigid_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) {
   const double L_s = p.slewing.L;
-  const double psi = z[0];
   const double psi_t = zd[0];
   const double d1 = z[1];
   const double d1_t = zd[1];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double dx_t = jqd[0];
   const double dy = jq[1];
   const double dy_t = jqd[1];
   const double alpha = jq[2];
-  const double t0 = std::cos(psi);
-  const double t1 = L_s*t0;
-  const double t2 = std::sin(psi);
-  const double t3 = 1.0*d1;
-  const double t4 = dy + t3;
-  const double t5 = t1 - t2*t4;
-  const double t6 = L_s*t2;
-  const double t7 = t0*t4 + t6;
-  const double t8 = (1.0/L_s);
-  const double t9 = 1.3765054846725349*t8;
+  const double t0 = L_s*cos_psi;
+  const double t1 = 1.0*d1;
+  const double t2 = dy + t1;
+  const double t3 = -sin_psi*t2 + t0;
+  const double t4 = L_s*sin_psi;
+  const double t5 = cos_psi*t2 + t4;
+  const double t6 = (1.0/L_s);
+  const double t7 = 1.3765054846725349*t6;
+  const double t8 = d1*t7;
+  const double t9 = (1.0/(L_s*L_s));
   const double t10 = d1*t9;
-  const double t11 = (1.0/(L_s*L_s));
-  const double t12 = d1*t11;
-  const double t13 = 2.0*psi_t;
-  const double t14 = 2*psi_t;
-  const double t15 = dx_t*t2;
-  const double t16 = dy_t*t14;
-  const double t17 = (psi_t*psi_t);
-  const double t18 = 2.7530109693450697*t8;
-  const double t19 = t15*t18;
-  const double t20 = d1*psi_t;
-  const double t21 = (dx_t*dx_t);
-  a->g[0] = t5;
-  a->g[1] = t7;
+  const double t11 = 2.0*psi_t;
+  const double t12 = 2*psi_t;
+  const double t13 = dy_t*t12;
+  const double t14 = (psi_t*psi_t);
+  const double t15 = d1_t*sin_psi;
+  const double t16 = 2.7530109693450697*dx_t*t6;
+  const double t17 = d1*psi_t*t16;
+  const double t18 = (dx_t*dx_t);
+  a->g[0] = t3;
+  a->g[1] = t5;
   a->ploc[0] = L_s;
-  a->ploc[1] = t4;
-  a->theta_rel = alpha + t10;
-  a->B[0] = t0 - t10*t2;
-  a->B[3] = -t2;
+  a->ploc[1] = t2;
+  a->theta_rel = alpha + t8;
+  a->B[0] = cos_psi - sin_psi*t8;
+  a->B[3] = -sin_psi;
   a->B[6] = 0;
-  a->B[1] = t0*t10 + t2;
-  a->B[4] = t0;
+  a->B[1] = cos_psi*t8 + sin_psi;
+  a->B[4] = cos_psi;
   a->B[7] = 0;
-  a->B[2] = -5.9164567891575885e-31*t12;
+  a->B[2] = -5.9164567891575885e-31*t10;
   a->B[5] = 0;
   a->B[8] = 1;
   a->RC[0] = 0;
   a->RC[3] = 0;
-  a->RC[6] = -t7;
-  a->RC[9] = -1.0*t2;
+  a->RC[6] = -t5;
+  a->RC[9] = -1.0*sin_psi;
   a->RC[1] = 0;
   a->RC[4] = 0;
-  a->RC[7] = t5;
-  a->RC[10] = 1.0*t0;
+  a->RC[7] = t3;
+  a->RC[10] = 1.0*cos_psi;
   a->RC[2] = 0;
   a->RC[5] = 0;
   a->RC[8] = 1;
-  a->RC[11] = t9;
-  a->gamma[0] = 3.944304526105059e-31*d1*t11*t2*t21 + 1.0*d1*t17*t2 - d1_t*t0*t13 - d1_t*t19 - dx_t*t0*t18*t20 + dy*t17*t2 - t0*t16 - t1*t17 - t14*t15;
-  a->gamma[1] = 2.7530109693450697*d1_t*dx_t*t0*t8 - d1_t*t13*t2 + 2*dx_t*psi_t*t0 - dy*t0*t17 - 3.944304526105059e-31*t0*t12*t21 - t0*t17*t3 - t16*t2 - t17*t6 - t19*t20;
-  a->gamma[2] = -1.1832913578315177e-30*d1_t*dx_t*t11 + 3.944304526105059e-31*d1*t21/(L_s*L_s*L_s);
+  a->RC[11] = t7;
+  a->gamma[0] = -cos_psi*d1_t*t11 - cos_psi*t13 - cos_psi*t17 + 1.0*d1*sin_psi*t14 + 3.944304526105059e-31*d1*sin_psi*t18*t9 - dx_t*sin_psi*t12 + dy*sin_psi*t14 - t0*t14 - t15*t16;
+  a->gamma[1] = 2.7530109693450697*cos_psi*d1_t*dx_t*t6 + 2*cos_psi*dx_t*psi_t - cos_psi*dy*t14 - cos_psi*t1*t14 - 3.944304526105059e-31*cos_psi*t10*t18 - sin_psi*t13 - sin_psi*t17 - t11*t15 - t14*t4;
+  a->gamma[2] = -1.1832913578315177e-30*d1_t*dx_t*t9 + 3.944304526105059e-31*d1*t18/(L_s*L_s*L_s);
 }
 
 // Attachment of a child at the tip (d = 0) of this body; jq = (d_x, d_y, alpha).
 // g = D_child - D_parent, theta_rel = theta - psi_parent, B = d(g, theta)/d(jq), RC = d(g, theta)/dq~_parent (column-major 3x5),
 // gamma = second-order velocity terms of (g, theta).
-// 98 operations after common-subexpression elimination.
-void unit_s1_r0_fixed_flex_attach(const BodyParams& p, const double* z, const double* zd, const double* jq, const double* jqd, Attachment* a) {
+// 95 operations after common-subexpression elimination.
+void unit_s1_r0_fixed_flex_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) {
   const double L_s = p.slewing.L;
-  const double psi = z[1];
   const double psi_t = zd[1];
   const double d1 = z[2];
   const double d1_t = zd[2];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
   const double dx_t = jqd[0];
   const double dy = jq[1];
   const double dy_t = jqd[1];
   const double alpha = jq[2];
-  const double t0 = std::cos(psi);
-  const double t1 = L_s*t0;
-  const double t2 = std::sin(psi);
-  const double t3 = 1.0*d1;
-  const double t4 = dy + t3;
-  const double t5 = t1 - t2*t4;
-  const double t6 = L_s*t2;
-  const double t7 = t0*t4 + t6;
-  const double t8 = (1.0/L_s);
-  const double t9 = 1.3765054846725349*t8;
+  const double t0 = L_s*cos_psi;
+  const double t1 = 1.0*d1;
+  const double t2 = dy + t1;
+  const double t3 = -sin_psi*t2 + t0;
+  const double t4 = L_s*sin_psi;
+  const double t5 = cos_psi*t2 + t4;
+  const double t6 = (1.0/L_s);
+  const double t7 = 1.3765054846725349*t6;
+  const double t8 = d1*t7;
+  const double t9 = (1.0/(L_s*L_s));
   const double t10 = d1*t9;
-  const double t11 = (1.0/(L_s*L_s));
-  const double t12 = d1*t11;
-  const double t13 = 2.0*psi_t;
-  const double t14 = 2*psi_t;
-  const double t15 = dx_t*t2;
-  const double t16 = dy_t*t14;
-  const double t17 = (psi_t*psi_t);
-  const double t18 = 2.7530109693450697*t8;
-  const double t19 = t15*t18;
-  const double t20 = d1*psi_t;
-  const double t21 = (dx_t*dx_t);
-  a->g[0] = t5;
-  a->g[1] = t7;
+  const double t11 = 2.0*psi_t;
+  const double t12 = 2*psi_t;
+  const double t13 = dy_t*t12;
+  const double t14 = (psi_t*psi_t);
+  const double t15 = d1_t*sin_psi;
+  const double t16 = 2.7530109693450697*dx_t*t6;
+  const double t17 = d1*psi_t*t16;
+  const double t18 = (dx_t*dx_t);
+  a->g[0] = t3;
+  a->g[1] = t5;
   a->ploc[0] = L_s;
-  a->ploc[1] = t4;
-  a->theta_rel = alpha + t10;
-  a->B[0] = t0 - t10*t2;
-  a->B[3] = -t2;
+  a->ploc[1] = t2;
+  a->theta_rel = alpha + t8;
+  a->B[0] = cos_psi - sin_psi*t8;
+  a->B[3] = -sin_psi;
   a->B[6] = 0;
-  a->B[1] = t0*t10 + t2;
-  a->B[4] = t0;
+  a->B[1] = cos_psi*t8 + sin_psi;
+  a->B[4] = cos_psi;
   a->B[7] = 0;
-  a->B[2] = -5.9164567891575885e-31*t12;
+  a->B[2] = -5.9164567891575885e-31*t10;
   a->B[5] = 0;
   a->B[8] = 1;
   a->RC[0] = 0;
   a->RC[3] = 0;
   a->RC[6] = 0;
-  a->RC[9] = -t7;
-  a->RC[12] = -1.0*t2;
+  a->RC[9] = -t5;
+  a->RC[12] = -1.0*sin_psi;
   a->RC[1] = 0;
   a->RC[4] = 0;
   a->RC[7] = 0;
-  a->RC[10] = t5;
-  a->RC[13] = 1.0*t0;
+  a->RC[10] = t3;
+  a->RC[13] = 1.0*cos_psi;
   a->RC[2] = 0;
   a->RC[5] = 0;
   a->RC[8] = 0;
   a->RC[11] = 1;
-  a->RC[14] = t9;
-  a->gamma[0] = 3.944304526105059e-31*d1*t11*t2*t21 + 1.0*d1*t17*t2 - d1_t*t0*t13 - d1_t*t19 - dx_t*t0*t18*t20 + dy*t17*t2 - t0*t16 - t1*t17 - t14*t15;
-  a->gamma[1] = 2.7530109693450697*d1_t*dx_t*t0*t8 - d1_t*t13*t2 + 2*dx_t*psi_t*t0 - dy*t0*t17 - 3.944304526105059e-31*t0*t12*t21 - t0*t17*t3 - t16*t2 - t17*t6 - t19*t20;
-  a->gamma[2] = -1.1832913578315177e-30*d1_t*dx_t*t11 + 3.944304526105059e-31*d1*t21/(L_s*L_s*L_s);
+  a->RC[14] = t7;
+  a->gamma[0] = -cos_psi*d1_t*t11 - cos_psi*t13 - cos_psi*t17 + 1.0*d1*sin_psi*t14 + 3.944304526105059e-31*d1*sin_psi*t18*t9 - dx_t*sin_psi*t12 + dy*sin_psi*t14 - t0*t14 - t15*t16;
+  a->gamma[1] = 2.7530109693450697*cos_psi*d1_t*dx_t*t6 + 2*cos_psi*dx_t*psi_t - cos_psi*dy*t14 - cos_psi*t1*t14 - 3.944304526105059e-31*cos_psi*t10*t18 - sin_psi*t13 - sin_psi*t17 - t11*t15 - t14*t4;
+  a->gamma[2] = -1.1832913578315177e-30*d1_t*dx_t*t9 + 3.944304526105059e-31*d1*t18/(L_s*L_s*L_s);
 }
 
 }  // namespace flexsim::generated

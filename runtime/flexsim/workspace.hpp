@@ -25,6 +25,7 @@ struct BodyWork {
   BodyVec qt, qtd;              ///< q~_i (D absolute) and q~'_i
   Eigen::Vector2d D_rel;        ///< D_i - D_root: small, free of the orbit radius
   Eigen::Vector2d Dd_rel;       ///< D'_i - D'_root
+  double cs[2] = {1, 0};        ///< cos and sin of the body's angle psi_i (the kernels' cs)
   Eigen::Matrix3d B, Binv;      ///< R_i restricted to (q_i[0:3] -> q~_i[0:3]), and its inverse
   RCMat RC;                     ///< R^C_{i-1}: 3 x n_{i-1} (zero-width for the root)
   BodyVec c;                    ///< (R^V' q')_i: velocity-product part of q~''_i

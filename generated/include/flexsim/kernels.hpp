@@ -48,20 +48,22 @@ struct Attachment {
   double g[2];                 ///< D_child - D_parent (inertial frame)
   double ploc[2];              ///< the same in the parent frame
   double theta_rel;            ///< child's joint angle (eta or psi) minus psi_parent
-  double B[9];                 ///< d(g, theta)/d(d_x, d_y, alpha), column-major 3x3
+  double B[9];                 ///< d(g, theta)/d(d_x, d_y, alpha), column-major 3x3 = [P 0; b 0 1]
   double RC[3 * kMaxBodyDofs]; ///< d(g, theta)/d q~_parent, column-major 3 x n_parent
   double gamma[3];             ///< second-order velocity terms of (g, theta)
 };
 
+// z = q~[2:] of the body (its coordinates after D), zd their rates, cs = (cos psi, sin psi) of
+// its angle psi, one of z: the caller computes them once for all the kernels of a body.
 using IntegralsFn = void (*)(const BodyParams& p, double l, double* J, double* dJ);
 using DynamicsFn = void (*)(const BodyParams& p, const double* J, const double* dJ, const double* z,
-                            const double* zd, double* M, double* h, double* dVe);
+                            const double* cs, const double* zd, double* M, double* h, double* dVe);
 using GravityFn = void (*)(const BodyParams& p, double field, const double* J, const double* dJ,
-                           const double* D, const double* z, double* V, double* dV);
-using EnergyFn = void (*)(const BodyParams& p, const double* J, const double* z, const double* zd,
-                          BodyEnergy* e);
-using AttachFn = void (*)(const BodyParams& p, const double* z, const double* zd, const double* jq,
-                          const double* jqd, Attachment* a);
+                           const double* D, const double* z, const double* cs, double* V, double* dV);
+using EnergyFn = void (*)(const BodyParams& p, const double* J, const double* z, const double* cs,
+                          const double* zd, BodyEnergy* e);
+using AttachFn = void (*)(const BodyParams& p, const double* z, const double* cs, const double* zd,
+                          const double* jq, const double* jqd, Attachment* a);
 
 struct BodyKernel {
   const char* name;
