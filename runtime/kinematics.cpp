@@ -115,8 +115,9 @@ void kinematics(const Model& m, Workspace& ws, const double* q, const double* qd
       w.qtd[j] = qdi[j];
       w.c[j] = 0;
     }
-    w.cs[0] = std::cos(w.qt[b.psi_local]);
-    w.cs[1] = std::sin(w.qt[b.psi_local]);
+    const double psi = w.qt[b.psi_local];   // one argument, so that sin and cos fuse into sincos
+    w.cs[0] = std::cos(psi);
+    w.cs[1] = std::sin(psi);
     w.Binv = joint_block_inverse(w.B);
   }
 }

@@ -1,7 +1,8 @@
 // Dense kernels for the tiny blocks of the O(N) passes (n <= kMaxBodyDofs, k <= 4), written as
 // plain loops over column-major storage: Eigen's general paths (blocking, packing, dispatch on
 // runtime sizes) cost more than the arithmetic at these sizes.  A template size N > 0 fixes the
-// size at compile time, so that the loops unroll; N = 0 takes the runtime size n.
+// size at compile time, so that the loops unroll; N = 0 takes the runtime size n.  The arrays
+// of one call never overlap (__restrict), which lets the compiler keep them in registers.
 #pragma once
 
 #include <cmath>
@@ -21,7 +22,7 @@ constexpr int size(int n) {
 /// inv_diag the reciprocals of D.  No square roots: with the divisions they are the longest
 /// latencies of these tiny factorizations.  Returns false unless A is positive definite.
 template <int N = 0>
-inline bool ldlt(double* A, int n_, double* inv_diag) {
+inline bool ldlt(double* __restrict A, int n_, double* __restrict inv_diag) {
   const int n = size<N>(n_);
   FLEXSIM_UNROLL
   for (int j = 0; j < n; ++j) {
@@ -45,7 +46,7 @@ inline bool ldlt(double* A, int n_, double* inv_diag) {
 
 /// x <- (L D L^T)^{-1} x with the factors of ldlt().
 template <int N = 0>
-inline void ldlt_solve(const double* L, const double* inv_diag, int n_, double* x) {
+inline void ldlt_solve(const double* __restrict L, const double* __restrict inv_diag, int n_, double* __restrict x) {
   const int n = size<N>(n_);
   FLEXSIM_UNROLL
   for (int i = 0; i < n; ++i) {
@@ -65,7 +66,7 @@ inline void ldlt_solve(const double* L, const double* inv_diag, int n_, double* 
 
 /// x^T y for vectors of length n.
 template <int N = 0>
-inline double dot(int n_, const double* x, const double* y) {
+inline double dot(int n_, const double* __restrict x, const double* __restrict y) {
   const int n = size<N>(n_);
   double s = 0;
   FLEXSIM_UNROLL
@@ -75,7 +76,8 @@ inline double dot(int n_, const double* x, const double* y) {
 
 /// y <- y + alpha A x for an m x n column-major A.
 template <int M = 0, int N = 0>
-inline void gemv(int m_, int n_, double alpha, const double* A, const double* x, double* y) {
+inline void gemv(int m_, int n_, double alpha, const double* __restrict A, const double* __restrict x,
+                 double* __restrict y) {
   const int m = size<M>(m_), n = size<N>(n_);
   FLEXSIM_UNROLL
   for (int j = 0; j < n; ++j) {
@@ -87,7 +89,8 @@ inline void gemv(int m_, int n_, double alpha, const double* A, const double* x,
 
 /// y <- y + alpha A^T x for an m x n column-major A.
 template <int M = 0, int N = 0>
-inline void gemv_t(int m_, int n_, double alpha, const double* A, const double* x, double* y) {
+inline void gemv_t(int m_, int n_, double alpha, const double* __restrict A, const double* __restrict x,
+                   double* __restrict y) {
   const int m = size<M>(m_), n = size<N>(n_);
   FLEXSIM_UNROLL
   for (int j = 0; j < n; ++j) {
@@ -100,7 +103,8 @@ inline void gemv_t(int m_, int n_, double alpha, const double* A, const double* 
 
 /// C (m x p) <- C + alpha A B for A (m x n), B (n x p), all column-major.
 template <int M = 0, int N = 0>
-inline void gemm(int m_, int n_, int p, double alpha, const double* A, const double* B, double* C) {
+inline void gemm(int m_, int n_, int p, double alpha, const double* __restrict A, const double* __restrict B,
+                 double* __restrict C) {
   const int m = size<M>(m_), n = size<N>(n_);
   for (int c = 0; c < p; ++c) gemv<M, N>(m, n, alpha, A, B + n * c, C + m * c);
 }
