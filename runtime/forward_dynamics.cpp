@@ -118,13 +118,13 @@ void step1_body(const Model& m, Workspace& ws, int i, const double* Q, bool with
   double* x = w.x.data();
   if (Q) {
     FLEXSIM_UNROLL
-    for (int j = 0; j < n; ++j) x[j] = Q[b.offset + j];
-    Eigen::Map<Eigen::Vector3d> x3(x);
-    x3 = w.Binv.transpose() * Eigen::Map<const Eigen::Vector3d>(Q + b.offset);
+    for (int j = 0; j < n; ++j) x[j] = j < 3 ? 0.0 : Q[b.offset + j];
+    small::gemv_t<3, 3>(3, 3, 1.0, w.Binv.data(), Q + b.offset, x);
     if (i + 1 < static_cast<int>(m.bodies.size())) {
       const BodyWork& nw = ws.bodies[i + 1];
-      const Eigen::Vector3d zt_next = nw.Binv.transpose() * Eigen::Map<const Eigen::Vector3d>(Q + m.bodies[i + 1].offset);
-      small::gemv_t<3, N>(3, n, -1.0, nw.RC.data(), zt_next.data(), x);
+      double zt_next[3] = {0, 0, 0};
+      small::gemv_t<3, 3>(3, 3, 1.0, nw.Binv.data(), Q + m.bodies[i + 1].offset, zt_next);
+      small::gemv_t<3, N>(3, n, -1.0, nw.RC.data(), zt_next, x);
     }
   } else {
     FLEXSIM_UNROLL
@@ -182,11 +182,13 @@ void step4_body(const Model& m, Workspace& ws, int i, double* qdd) {
   const Body& b = m.bodies[i];
   const BodyWork& w = ws.bodies[i];
   const int n = small::size<N>(b.n);
-  Eigen::Vector3d u = w.x.template head<3>();
+  double u[3] = {w.x[0], w.x[1], w.x[2]};
   if (i > 0) {
-    small::gemv<3, NP>(3, small::size<NP>(m.bodies[i - 1].n), -1.0, w.RC.data(), ws.bodies[i - 1].x.data(), u.data());
+    small::gemv<3, NP>(3, small::size<NP>(m.bodies[i - 1].n), -1.0, w.RC.data(), ws.bodies[i - 1].x.data(), u);
   }
-  Eigen::Map<Eigen::Vector3d>(qdd + b.offset) = w.Binv * u;
+  double* qdd_i = qdd + b.offset;
+  qdd_i[0] = qdd_i[1] = qdd_i[2] = 0;
+  small::gemv<3, 3>(3, 3, 1.0, w.Binv.data(), u, qdd_i);
   FLEXSIM_UNROLL
   for (int j = 3; j < n; ++j) qdd[b.offset + j] = w.x[j];
 }

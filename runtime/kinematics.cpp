@@ -97,7 +97,8 @@ void kinematics(const Model& m, Workspace& ws, const double* q, const double* qd
       w.RC = Eigen::Map<const RCMat>(a.RC, 3, pb.n);
       // velocity relative to the parent's frame origin first: D'_i - D'_{i-1} stays free of the
       // 7.7 km/s orbital velocity and of its round-off (it enters the energy at that velocity)
-      Eigen::Vector3d inc = w.B * Eigen::Map<const Eigen::Vector3d>(qdi);
+      Eigen::Vector3d inc = Eigen::Vector3d::Zero();
+      small::gemv<3, 3>(3, 3, 1.0, w.B.data(), qdi, inc.data());
       w.c.head<3>() = Eigen::Map<const Eigen::Vector3d>(a.gamma);
       small::with_size(pb.n, [&](auto NP) {
         constexpr int S = decltype(NP)::value;
