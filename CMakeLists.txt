@@ -25,7 +25,8 @@ endif()
 include(generated/sources.cmake)
 add_library(flexsim_generated STATIC ${FLEXSIM_GENERATED_SOURCES})
 target_include_directories(flexsim_generated PUBLIC generated/include)
-target_compile_options(flexsim_generated PRIVATE -O2 -Wall -Wno-unused-variable)
+# -fno-tree-vectorize: see the runtime below (the 3-mode paper chain: 3150 -> 2400 ns per unit)
+target_compile_options(flexsim_generated PRIVATE -O2 -fno-tree-vectorize -Wall -Wno-unused-variable)
 
 # ---- runtime ----------------------------------------------------------------------------------
 add_library(flexsim_runtime STATIC
@@ -45,9 +46,11 @@ target_include_directories(flexsim_runtime PUBLIC runtime)
 target_link_libraries(flexsim_runtime PUBLIC flexsim_generated Eigen3::Eigen SUNDIALS::cvode SUNDIALS::arkode
                       SUNDIALS::nvecserial SUNDIALS::sunlinsoldense SUNDIALS::sunlinsolspgmr SUNDIALS::sunmatrixdense
                       yaml-cpp)
-# -O2, not Release's -O3: -O3 vectorizes the tiny runtime-sized loops of the O(N) passes and
-# makes them 30 % slower (measured on the rigid chain of bench/peers_bench.cpp).
-target_compile_options(flexsim_runtime PRIVATE -Wall -Wextra $<$<CONFIG:Release>:-O2>)
+# -O2 -fno-tree-vectorize, not Release's -O3: GCC's auto-vectorizer turns the loops over the
+# 3 x 3 and 2 x 2 blocks of the O(N) passes into shuffles and peeled remainders.  On the rigid
+# chain of bench/peers_bench.cpp, per body: -O3 -30 % slower than -O2, and -O2 15-20 % slower
+# than -O2 -fno-tree-vectorize.  Eigen's own SIMD (explicit intrinsics) is not affected.
+target_compile_options(flexsim_runtime PRIVATE -Wall -Wextra "$<$<CONFIG:Release>:-O2;-fno-tree-vectorize>")
 
 add_executable(flexsim runtime/main.cpp)
 target_link_libraries(flexsim PRIVATE flexsim_runtime)
