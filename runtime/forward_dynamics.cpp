@@ -12,18 +12,52 @@ namespace {
 
 // The per-body steps take the body's block size N, its number of specified coordinates K and
 // its parent's NP, KP as template arguments (0: known at run time only), so that their small
-// loops unroll.  for_body_sizes() picks the instantiation for body i: every size fixed when the
-// body is like its parent (a chain of identical units, where the time goes), the block sizes
-// only otherwise.
+// loops unroll.  sweep() calls f(i, N, NP, K, KP) for every body, outward or inward, with the
+// sizes as std::integral_constant.  A body like its parent (same block size and number of
+// specified coordinates: a chain of identical units, where the time goes) continues its
+// parent's run, and a whole run goes through one instantiation with every size fixed, without a
+// dispatch per body; the first body of a run takes the block sizes only.
+inline bool like_parent(const Model& m, int i) {
+  return i > 0 && m.bodies[i].n == m.bodies[i - 1].n && m.bodies[i].n_spec == m.bodies[i - 1].n_spec;
+}
+
 template <class F>
-void for_body_sizes(const Model& m, int i, F&& f) {
-  const Body& b = m.bodies[i];
-  const int np = i > 0 ? m.bodies[i - 1].n : 0, kp = i > 0 ? m.bodies[i - 1].n_spec : 0;
+void sweep(const Model& m, bool outward, F&& f) {
   using Runtime = std::integral_constant<int, 0>;
-  if (i > 0 && b.n == np && b.n_spec == kp && b.n_spec > 0) {
-    small::with_size(b.n, [&](auto n) { small::with_count(b.n_spec, [&](auto k) { f(n, n, k, k); }); });
+  const int N = static_cast<int>(m.bodies.size());
+  auto first = [&](int i) {
+    small::with_size(m.bodies[i].n, [&](auto n) {
+      small::with_size(i > 0 ? m.bodies[i - 1].n : 0, [&](auto p) { f(i, n, p, Runtime{}, Runtime{}); });
+    });
+  };
+  auto rest = [&](int b, int e) {   // bodies b + 1 ... e - 1, all like body b
+    if (e - b < 2) return;
+    small::with_size(m.bodies[b].n, [&](auto n) {
+      small::with_count(m.bodies[b].n_spec, [&](auto k) {
+        if (outward) {
+          for (int i = b + 1; i < e; ++i) f(i, n, n, k, k);
+        } else {
+          for (int i = e - 1; i > b; --i) f(i, n, n, k, k);
+        }
+      });
+    });
+  };
+  if (outward) {
+    for (int b = 0; b < N;) {
+      int e = b + 1;
+      while (e < N && like_parent(m, e)) ++e;
+      first(b);
+      rest(b, e);
+      b = e;
+    }
   } else {
-    small::with_size(b.n, [&](auto n) { small::with_size(np, [&](auto p) { f(n, p, Runtime{}, Runtime{}); }); });
+    for (int e = N; e > 0;) {
+      int b = e - 1;
+      while (b > 0 && like_parent(m, b)) --b;
+      rest(b, e);
+      first(b);
+      e = b;
+    }
   }
 }
 
@@ -196,11 +230,9 @@ void step4_body(const Model& m, Workspace& ws, int i, double* qdd) {
 }  // namespace
 
 void factor_constraints(const Model& m, Workspace& ws) {
-  const int N = static_cast<int>(m.bodies.size());
-  for (int i = 0; i < N; ++i) {
-    if (m.bodies[i].n_spec == 0) continue;
-    for_body_sizes(m, i, [&](auto n, auto p, auto k, auto kp) { factor_body<FLEXSIM_SIZES(n, p, k, kp)>(m, ws, i); });
-  }
+  sweep(m, true, [&](int i, auto n, auto p, auto k, auto kp) {
+    if (m.bodies[i].n_spec > 0) factor_body<FLEXSIM_SIZES(n, p, k, kp)>(m, ws, i);
+  });
 }
 
 void solve_accelerations(const Model& m, Workspace& ws, const double* Q, bool with_bias, const double* qdd_spec,
@@ -208,24 +240,29 @@ void solve_accelerations(const Model& m, Workspace& ws, const double* Q, bool wi
   const int N = static_cast<int>(m.bodies.size());
   // outward: steps 1 and 2 (forward elimination of the multipliers' right-hand side)
   int s_index = 0;
-  for (int i = 0; i < N; ++i) {
-    const double* spec = qdd_spec ? qdd_spec + s_index : nullptr;
-    for_body_sizes(m, i, [&](auto n, auto p, auto k, auto kp) {
-      step1_body<decltype(n)::value>(m, ws, i, Q, with_bias);
-      if (m.bodies[i].n_spec > 0) step2_body<FLEXSIM_SIZES(n, p, k, kp)>(m, ws, i, spec);
-    });
-    s_index += m.bodies[i].n_spec;
-  }
+  sweep(m, true, [&](int i, auto n, auto p, auto k, auto kp) {
+    step1_body<decltype(n)::value>(m, ws, i, Q, with_bias);
+    if (m.bodies[i].n_spec > 0) {
+      step2_body<FLEXSIM_SIZES(n, p, k, kp)>(m, ws, i, qdd_spec ? qdd_spec + s_index : nullptr);
+      s_index += m.bodies[i].n_spec;
+    }
+  });
   // inward: step 3 (the multipliers and x), step 4 one body behind (q'')
   auto step4 = [&](int i) {
     small::with_size(m.bodies[i].n, [&](auto n) {
       small::with_size(i > 0 ? m.bodies[i - 1].n : 0, [&](auto p) { step4_body<decltype(n)::value, decltype(p)::value>(m, ws, i, qdd); });
     });
   };
-  for (int i = N - 1; i >= 0; --i) {
-    for_body_sizes(m, i, [&](auto n, auto p, auto k, auto kp) { step3_body<FLEXSIM_SIZES(n, p, k, kp)>(m, ws, i); });
-    if (i + 1 < N) step4(i + 1);
-  }
+  sweep(m, false, [&](int i, auto n, auto p, auto k, auto kp) {
+    step3_body<FLEXSIM_SIZES(n, p, k, kp)>(m, ws, i);
+    if (i + 1 < N) {
+      if (m.bodies[i + 1].n == m.bodies[i].n) {
+        step4_body<decltype(n)::value, decltype(n)::value>(m, ws, i + 1, qdd);
+      } else {
+        step4(i + 1);
+      }
+    }
+  });
   step4(0);
   // specified coordinates follow their profiles exactly
   for (std::size_t r = 0; r < m.specified.size(); ++r) qdd[m.specified[r]] = qdd_spec ? qdd_spec[r] : 0.0;
