@@ -95,7 +95,7 @@ void factor_body(const Model& m, Workspace& ws, int i) {
       for (int c = 0; c < np; ++c) h[c] = 0;
     }
   }
-  // Y = M~_i^{-1} G^T and S = G Y (symmetric: the lower triangle is used)
+  // Y = M~_i^{-1} G^T and S = G Y (symmetric: only its lower triangle is formed and factored)
   FLEXSIM_UNROLL
   for (int r = 0; r < k; ++r) {
     double* y = w.Y + n * r;
@@ -103,7 +103,7 @@ void factor_body(const Model& m, Workspace& ws, int i) {
     for (int c = 0; c < n; ++c) y[c] = w.Gt[n * r + c];
     small::ldlt_solve<N>(w.L.data(), w.L_inv_diag.data(), n, y);
     FLEXSIM_UNROLL
-    for (int s = 0; s < k; ++s) w.S[s + k * r] = small::dot<N>(n, w.Gt + n * s, y);
+    for (int s = r; s < k; ++s) w.S[s + k * r] = small::dot<N>(n, w.Gt + n * s, y);
   }
   if (i > 0) {
     const BodyWork& pw = ws.bodies[i - 1];
@@ -117,7 +117,7 @@ void factor_body(const Model& m, Workspace& ws, int i) {
       for (int c = 0; c < np; ++c) z[c] = w.Ht[np * r + c];
       small::ldlt_solve<NP>(pw.L.data(), pw.L_inv_diag.data(), np, z);
       FLEXSIM_UNROLL
-      for (int s = 0; s < k; ++s) w.S[s + k * r] += small::dot<NP>(np, w.Ht + np * s, z);
+      for (int s = r; s < k; ++s) w.S[s + k * r] += small::dot<NP>(np, w.Ht + np * s, z);
     }
     if (kp > 0) {
       // S_{i,i-1} = H Y_{i-1};  T = S'_{i-1}^{-1} S_{i,i-1}^T;  S -= S_{i,i-1} T
@@ -133,7 +133,16 @@ void factor_body(const Model& m, Workspace& ws, int i) {
         for (int c = 0; c < kp; ++c) t[c] = w.S_low[r + k * c];
         small::ldlt_solve<KP>(pw.S, pw.S_inv_diag, kp, t);
       }
-      small::gemm<K, KP>(k, kp, k, -1.0, w.S_low, w.T, w.S);
+      FLEXSIM_UNROLL
+      for (int r = 0; r < k; ++r) {
+        FLEXSIM_UNROLL
+        for (int s = r; s < k; ++s) {
+          double acc = 0;
+          FLEXSIM_UNROLL
+          for (int c = 0; c < kp; ++c) acc += w.S_low[s + k * c] * w.T[c + kp * r];
+          w.S[s + k * r] -= acc;
+        }
+      }
     }
   }
   if (!small::ldlt<K>(w.S, k, w.S_inv_diag)) {

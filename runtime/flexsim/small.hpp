@@ -101,14 +101,6 @@ inline void gemv_t(int m_, int n_, double alpha, const double* __restrict A, con
   }
 }
 
-/// C (m x p) <- C + alpha A B for A (m x n), B (n x p), all column-major.
-template <int M = 0, int N = 0>
-inline void gemm(int m_, int n_, int p, double alpha, const double* __restrict A, const double* __restrict B,
-                 double* __restrict C) {
-  const int m = size<M>(m_), n = size<N>(n_);
-  for (int c = 0; c < p; ++c) gemv<M, N>(m, n, alpha, A, B + n * c, C + m * c);
-}
-
 /// Calls f(std::integral_constant<int, n>) for the block sizes that occur (3 ... 10), or with 0
 /// (runtime size) for any other.
 template <class F>
