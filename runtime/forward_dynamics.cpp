@@ -152,7 +152,8 @@ void factor_body(const Model& m, Workspace& ws, int i) {
 }
 
 // Step 1: f = A^T Q - w~ with (A^T z)_i = R_i^{-T} z_i - RC_{i+1}^T (R_{i+1}^{-T} z_{i+1})[0:3];
-// x0 = M~^{-1} f.  It needs body i + 1's B^{-1} and RC only, so it runs in the outward sweep.
+// x0 = M~^{-1} f.  It needs body i + 1's B^{-1} and RC only, so it runs in the outward sweep;
+// zt_{i+1} = (R_{i+1}^{-T} Q_{i+1})[0:3], formed here, is kept for body i + 1's own step.
 template <int N>
 void step1_body(const Model& m, Workspace& ws, int i, const double* Q, bool with_bias) {
   const Body& b = m.bodies[i];
@@ -160,14 +161,17 @@ void step1_body(const Model& m, Workspace& ws, int i, const double* Q, bool with
   const int n = small::size<N>(b.n);
   double* x = w.x.data();
   if (Q) {
+    if (i == 0) {
+      w.zt[0] = w.zt[1] = w.zt[2] = 0;
+      small::gemv_t<3, 3>(3, 3, 1.0, w.Binv.data(), Q + b.offset, w.zt);
+    }
     FLEXSIM_UNROLL
-    for (int j = 0; j < n; ++j) x[j] = j < 3 ? 0.0 : Q[b.offset + j];
-    small::gemv_t<3, 3>(3, 3, 1.0, w.Binv.data(), Q + b.offset, x);
+    for (int j = 0; j < n; ++j) x[j] = j < 3 ? w.zt[j] : Q[b.offset + j];
     if (i + 1 < static_cast<int>(m.bodies.size())) {
-      const BodyWork& nw = ws.bodies[i + 1];
-      double zt_next[3] = {0, 0, 0};
-      small::gemv_t<3, 3>(3, 3, 1.0, nw.Binv.data(), Q + m.bodies[i + 1].offset, zt_next);
-      small::gemv_t<3, N>(3, n, -1.0, nw.RC.data(), zt_next, x);
+      BodyWork& nw = ws.bodies[i + 1];
+      nw.zt[0] = nw.zt[1] = nw.zt[2] = 0;
+      small::gemv_t<3, 3>(3, 3, 1.0, nw.Binv.data(), Q + m.bodies[i + 1].offset, nw.zt);
+      small::gemv_t<3, N>(3, n, -1.0, nw.RC.data(), nw.zt, x);
     }
   } else {
     FLEXSIM_UNROLL

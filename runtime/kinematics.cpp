@@ -150,7 +150,7 @@ void body_terms(const Model& m, Workspace& ws) {
       constexpr int S = decltype(N)::value;
       for (int j = 0; j < small::size<S>(n); ++j) w.w[j] = w.h[j] + w.dVe[j] + w.dVg[j];
       small::gemv<S, S>(n, n, 1.0, w.M.data(), w.c.data(), w.w.data());   // w~ = M~ c + h + dV
-      w.L = w.M;
+      for (int j = 0; j < small::size<S>(n) * small::size<S>(n); ++j) w.L.data()[j] = w.M.data()[j];
       pd = small::ldlt<S>(w.L.data(), n, w.L_inv_diag.data());
     });
     // dampers: joint (on beta = psi - eta) and modal

@@ -39,6 +39,7 @@ struct BodyWork {
   BodyVec h, dVe, dVg;          ///< the pieces of w~ (kept for tests and diagnostics)
   // O(N) solve (forward_dynamics.cpp).  The constraint blocks are plain column-major arrays
   // with the actual sizes as leading dimensions (k = n_spec, n, and the parent's kp, np).
+  double zt[3] = {0, 0, 0};     ///< (R_i^{-T} Q_i)[0:3]
   BodyVec x;                    ///< M~^{-1} (A^T (Q + P^c Lambda) - w~) = q~'' - c
   double Gt[kMaxN * kMaxS] = {};  ///< n x k: rows of A = R^{-1}(I - R^C) of the specified coordinates, block i, transposed
   double Ht[kMaxN * kMaxS] = {};  ///< np x k: the same rows, block i-1, transposed
