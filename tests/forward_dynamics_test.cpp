@@ -6,6 +6,7 @@
 #include <Eigen/Dense>
 #include <cmath>
 #include <random>
+#include <string>
 
 #include "flexsim/dense_dynamics.hpp"
 #include "flexsim/energy.hpp"
@@ -42,6 +43,31 @@ Solved solve(const Model& m, Workspace& ws, const testing::RandomState& s, bool 
   return out;
 }
 
+// The O(N) solve against the dense one (accelerations and multipliers, in mass-normalised
+// units), and the O(N) result in the dense equations themselves: M q'' + F = Q + P Lambda, with
+// the profiles met exactly.
+void expect_matches_dense(const Model& m, const testing::RandomState& s) {
+  Workspace ws(m);
+  const Solved on = solve(m, ws, s, false);
+  const Solved dn = solve(m, ws, s, true);
+  DenseSystem sys;
+  dense_system(m, ws, s.q.data(), s.qd.data(), sys);
+  const Eigen::VectorXd w = sys.M.diagonal().cwiseSqrt();
+  EXPECT_LT(weighted_error(on.qdd, dn.qdd, w), 1e-10);
+  if (!m.specified.empty()) {
+    Eigen::VectorXd wl(m.specified.size());
+    for (std::size_t r = 0; r < m.specified.size(); ++r) wl[r] = 1 / w[m.specified[r]];
+    EXPECT_LT(weighted_error(on.lambda, dn.lambda, wl), 1e-10);
+  }
+  Eigen::VectorXd res = sys.M * on.qdd + sys.F - Eigen::Map<const Eigen::VectorXd>(s.Q.data(), m.n);
+  for (std::size_t r = 0; r < m.specified.size(); ++r) {
+    res[m.specified[r]] -= on.lambda[r];
+    EXPECT_EQ(on.qdd[m.specified[r]], s.qdd_spec[r]);
+  }
+  const double scale = (sys.M * on.qdd).cwiseAbs().cwiseQuotient(w).maxCoeff() + sys.F.cwiseAbs().cwiseQuotient(w).maxCoeff();
+  EXPECT_LT(res.cwiseQuotient(w).cwiseAbs().maxCoeff() / scale, 1e-10);
+}
+
 class ChainTest : public ::testing::TestWithParam<int> {};
 
 TEST_P(ChainTest, OrderNMatchesDenseSolve) {
@@ -50,27 +76,8 @@ TEST_P(ChainTest, OrderNMatchesDenseSolve) {
     for (int trial = 0; trial < 4; ++trial) {
       std::mt19937 rng(100 * n_units + 10 * orbit + trial);
       const Model m = Model::build(random_system(rng, n_units, orbit));
-      Workspace ws(m);
-      const auto s = random_state(m, rng);
-      const Solved on = solve(m, ws, s, false);
-      const Solved dn = solve(m, ws, s, true);
-      DenseSystem sys;
-      dense_system(m, ws, s.q.data(), s.qd.data(), sys);
-      const Eigen::VectorXd w = sys.M.diagonal().cwiseSqrt();
-      EXPECT_LT(weighted_error(on.qdd, dn.qdd, w), 1e-10) << n_units << " units, orbit " << orbit << " trial " << trial;
-      if (!m.specified.empty()) {
-        Eigen::VectorXd wl(m.specified.size());
-        for (std::size_t r = 0; r < m.specified.size(); ++r) wl[r] = 1 / w[m.specified[r]];
-        EXPECT_LT(weighted_error(on.lambda, dn.lambda, wl), 1e-10) << n_units << " units, orbit " << orbit;
-      }
-      // the dense equations themselves: M q'' + F = Q + P Lambda, and the profiles are met
-      Eigen::VectorXd res = sys.M * on.qdd + sys.F - Eigen::Map<const Eigen::VectorXd>(s.Q.data(), m.n);
-      for (std::size_t r = 0; r < m.specified.size(); ++r) {
-        res[m.specified[r]] -= on.lambda[r];
-        EXPECT_EQ(on.qdd[m.specified[r]], s.qdd_spec[r]);
-      }
-      const double scale = (sys.M * on.qdd).cwiseAbs().cwiseQuotient(w).maxCoeff() + sys.F.cwiseAbs().cwiseQuotient(w).maxCoeff();
-      EXPECT_LT(res.cwiseQuotient(w).cwiseAbs().maxCoeff() / scale, 1e-10);
+      SCOPED_TRACE(std::to_string(n_units) + " units, orbit " + std::to_string(orbit) + " trial " + std::to_string(trial));
+      expect_matches_dense(m, random_state(m, rng));
     }
   }
 }
@@ -110,17 +117,8 @@ TEST(LikeUnitsChain, OrderNMatchesDenseSolve) {
       like += m.bodies[i].n == m.bodies[i - 1].n && m.bodies[i].n_spec == m.bodies[i - 1].n_spec;
     }
     ASSERT_GE(like, 7) << "trial " << trial;
-    Workspace ws(m);
-    const auto s = random_state(m, rng);
-    const Solved on = solve(m, ws, s, false);
-    const Solved dn = solve(m, ws, s, true);
-    DenseSystem sys;
-    dense_system(m, ws, s.q.data(), s.qd.data(), sys);
-    const Eigen::VectorXd w = sys.M.diagonal().cwiseSqrt();
-    EXPECT_LT(weighted_error(on.qdd, dn.qdd, w), 1e-10) << "trial " << trial;
-    Eigen::VectorXd wl(m.specified.size());
-    for (std::size_t r = 0; r < m.specified.size(); ++r) wl[r] = 1 / w[m.specified[r]];
-    EXPECT_LT(weighted_error(on.lambda, dn.lambda, wl), 1e-10) << "trial " << trial;
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    expect_matches_dense(m, random_state(m, rng));
   }
 }
 
