@@ -89,6 +89,9 @@ if(FLEXSIM_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_executable(flexsim_bench_rhs bench/rhs_bench.cpp bench/chains.cpp)
   target_link_libraries(flexsim_bench_rhs PRIVATE flexsim_runtime benchmark::benchmark)
+  add_executable(flexsim_bench_phases bench/phases.cpp)
+  target_link_libraries(flexsim_bench_phases PRIVATE flexsim_runtime)
+  target_compile_options(flexsim_bench_phases PRIVATE -Wall -Wextra)
 endif()
 
 # ---- peers: flexsim against MuJoCo 2.2 and Simbody 3.7 (bench/peers_bench.cpp) ----------------

@@ -47,6 +47,7 @@ sanitize: deps
 
 bench: build
 	$(BUILD)/flexsim_bench_rhs --benchmark_counters_tabular=true
+	$(BUILD)/flexsim_bench_phases
 
 generate: deps
 	PYTHONHASHSEED=0 $(PYTHON) codegen/generate.py --out generated --modes $(MODES) --long $(LONG) --jobs $(JOBS)
