@@ -16,8 +16,12 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(SUNDIALS REQUIRED)
 find_package(yaml-cpp REQUIRED)
 
+# The instrumented builds (sanitizers, fuzzing) check memory and undefined behaviour, not speed:
+# they leave out the unroll pragmas of the small kernels (FLEXSIM_UNROLL, small.hpp), whose
+# unrolled variants made the instrumented forward_dynamics.cpp take 4 minutes to compile.
 if(FLEXSIM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_compile_definitions(FLEXSIM_UNROLL=)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -127,6 +131,7 @@ if(FLEXSIM_BUILD_FUZZ)
   # runtime libraries in whatever links it; the generated kernels stay uninstrumented.
   target_compile_options(flexsim_runtime PRIVATE -fsanitize=fuzzer-no-link,address,undefined
                          -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  target_compile_definitions(flexsim_runtime PRIVATE FLEXSIM_UNROLL=)
   target_link_options(flexsim_runtime INTERFACE -fsanitize=address,undefined)
   add_executable(scene_fuzz fuzz/scene_fuzz.cpp)
   target_link_libraries(scene_fuzz PRIVATE flexsim_runtime)

@@ -16,30 +16,39 @@ namespace {
 // sizes as std::integral_constant.  A body like its parent (same block size and number of
 // specified coordinates: a chain of identical units, where the time goes) continues its
 // parent's run, and a whole run goes through one instantiation with every size fixed, without a
-// dispatch per body; the first body of a run takes the block sizes only.
+// dispatch per body; the first body of a run takes its own block size only.
 inline bool like_parent(const Model& m, int i) {
   return i > 0 && m.bodies[i].n == m.bodies[i - 1].n && m.bodies[i].n_spec == m.bodies[i - 1].n_spec;
 }
 
+using Runtime = std::integral_constant<int, 0>;
+
+// One instantiation per size combination, each its own function (noinline): inlined into one
+// dispatch, the 126 unrolled variants made a single function that took GCC minutes to compile.
+template <class F, class NC, class PC>
+[[gnu::noinline]] void sweep_first(F& f, int i, NC n, PC p) {
+  f(i, n, p, Runtime{}, Runtime{});
+}
+
+template <class F, class NC, class KC>
+[[gnu::noinline]] void sweep_run(F& f, int b, int e, bool outward, NC n, KC k) {   // b + 1 ... e - 1
+  if (outward) {
+    for (int i = b + 1; i < e; ++i) f(i, n, n, k, k);
+  } else {
+    for (int i = e - 1; i > b; --i) f(i, n, n, k, k);
+  }
+}
+
 template <class F>
 void sweep(const Model& m, bool outward, F&& f) {
-  using Runtime = std::integral_constant<int, 0>;
   const int N = static_cast<int>(m.bodies.size());
-  auto first = [&](int i) {
-    small::with_size(m.bodies[i].n, [&](auto n) {
-      small::with_size(i > 0 ? m.bodies[i - 1].n : 0, [&](auto p) { f(i, n, p, Runtime{}, Runtime{}); });
-    });
+  auto first = [&](int i) {   // the parent's sizes at run time: few bodies start a run
+    small::with_size(m.bodies[i].n, [&](auto n) { sweep_first(f, i, n, Runtime{}); });
   };
   auto rest = [&](int b, int e) {   // bodies b + 1 ... e - 1, all like body b
     if (e - b < 2) return;
     small::with_size(m.bodies[b].n, [&](auto n) {
-      small::with_count(m.bodies[b].n_spec, [&](auto k) {
-        if (outward) {
-          for (int i = b + 1; i < e; ++i) f(i, n, n, k, k);
-        } else {
-          for (int i = e - 1; i > b; --i) f(i, n, n, k, k);
-        }
-      });
+      small::with_count(m.bodies[b].n_spec, [&](auto k) { sweep_run(f, b, e, outward, n, k); });
     });
   };
   if (outward) {
@@ -262,9 +271,7 @@ void solve_accelerations(const Model& m, Workspace& ws, const double* Q, bool wi
   });
   // inward: step 3 (the multipliers and x), step 4 one body behind (q'')
   auto step4 = [&](int i) {
-    small::with_size(m.bodies[i].n, [&](auto n) {
-      small::with_size(i > 0 ? m.bodies[i - 1].n : 0, [&](auto p) { step4_body<decltype(n)::value, decltype(p)::value>(m, ws, i, qdd); });
-    });
+    small::with_size(m.bodies[i].n, [&](auto n) { step4_body<decltype(n)::value, 0>(m, ws, i, qdd); });
   };
   sweep(m, false, [&](int i, auto n, auto p, auto k, auto kp) {
     step3_body<FLEXSIM_SIZES(n, p, k, kp)>(m, ws, i);

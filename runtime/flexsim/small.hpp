@@ -8,7 +8,10 @@
 #include <cmath>
 #include <type_traits>
 
+// Instrumented builds define FLEXSIM_UNROLL empty (CMakeLists.txt).
+#ifndef FLEXSIM_UNROLL
 #define FLEXSIM_UNROLL _Pragma("GCC unroll 10")
+#endif
 
 namespace flexsim::small {
 
