@@ -29,4 +29,22 @@ SystemDesc paper_chain(int n_units, int modes) {
   return d;
 }
 
+SystemDesc rigid_chain(int n, double m, double L) {
+  SystemDesc d;
+  d.name = "rigid_chain";
+  d.env.type = EnvType::Ground;
+  d.env.gravity = GravityModel::None;
+  for (int k = 0; k < n; ++k) {
+    UnitDesc u;
+    u.slewing = {m, L, 5.5e5, 0};   // EI plays no part in a rigid unit
+    u.modes = 0;
+    u.joint.rigid = true;
+    u.joint.mass = 0;
+    u.joint.rotor_inertia = 0;
+    u.alpha.mode = CoordMode::Actuated;
+    d.units.push_back(u);
+  }
+  return d;
+}
+
 }  // namespace flexsim::bench

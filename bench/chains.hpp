@@ -1,4 +1,5 @@
-// Systems for the benchmarks: the paper's platform carrying a chain of n identical units.
+// Systems for the benchmarks: the paper's platform carrying a chain of n identical units, and
+// the rigid chain of the comparison with MuJoCo and Simbody.
 #pragma once
 
 #include "flexsim/system.hpp"
@@ -8,5 +9,9 @@ namespace flexsim::bench {
 /// Orbit, flexible platform (1 mode) and n telescopic units with 1 mode and a flexible joint:
 /// alpha actuated, length locked (the paper's data, MODEL.md §7).
 SystemDesc paper_chain(int n_units, int modes = 1);
+
+/// The rigid chain of the peer comparison: ground, no gravity, n uniform rods of mass m and
+/// length L on rigid revolute joints without joint mass or rotor, alpha actuated.
+SystemDesc rigid_chain(int n, double m = 200, double L = 7.5);
 
 }  // namespace flexsim::bench

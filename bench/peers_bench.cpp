@@ -38,13 +38,13 @@
 #include "flexsim/forward_dynamics.hpp"
 #include "flexsim/model.hpp"
 #include "flexsim/workspace.hpp"
+#include "chains.hpp"
 
 namespace {
 
 // ---- the chain's data --------------------------------------------------------------------------
 constexpr double kMass = 200.0;                          // kg
 constexpr double kLength = 7.5;                          // m
-constexpr double kEI = 5.5e5;                            // N m^2, irrelevant for a rigid unit
 constexpr double kIcm = kMass * kLength * kLength / 12;  // 937.5 kg m^2 about the centre, about z
 constexpr double kIaxial = 1e-9;                         // out-of-plane filler where > 0 is required
 const std::vector<int> kSizes = {1, 2, 5, 10, 20, 50, 100, 200, 500, 1000};
@@ -84,21 +84,8 @@ struct FlexsimChain {
   std::vector<double> q, qd, Q, qdd_spec, qdd, lambda, out;
 
   static flexsim::SystemDesc desc(int n) {
-    using namespace flexsim;
-    SystemDesc d;
+    flexsim::SystemDesc d = flexsim::bench::rigid_chain(n, kMass, kLength);
     d.name = "peers_chain";
-    d.env.type = EnvType::Ground;
-    d.env.gravity = GravityModel::None;
-    for (int k = 0; k < n; ++k) {
-      UnitDesc u;
-      u.slewing = {kMass, kLength, kEI, 0};
-      u.modes = 0;
-      u.joint.rigid = true;
-      u.joint.mass = 0;
-      u.joint.rotor_inertia = 0;
-      u.alpha.mode = CoordMode::Actuated;
-      d.units.push_back(u);
-    }
     return d;
   }
 

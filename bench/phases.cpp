@@ -13,27 +13,13 @@
 
 #include "flexsim/forward_dynamics.hpp"
 #include "flexsim/kinematics.hpp"
+#include "chains.hpp"
 
 namespace {
 
 using Clock = std::chrono::steady_clock;
 
 double ns(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::nano>(b - a).count(); }
-
-flexsim::SystemDesc rigid_chain(int n) {
-  using namespace flexsim;
-  SystemDesc d;
-  d.name = "rigid_chain";
-  d.env.type = EnvType::Ground;
-  d.env.gravity = GravityModel::None;
-  for (int k = 0; k < n; ++k) {
-    UnitDesc u;
-    u.slewing = {200, 7.5, 5.5e5, 0};
-    u.alpha.mode = CoordMode::Actuated;
-    d.units.push_back(u);
-  }
-  return d;
-}
 
 }  // namespace
 
@@ -50,7 +36,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "flexsim_bench_phases: N must be a positive integer\n");
       return 2;
     }
-    const Model m = Model::build(rigid_chain(N));
+    const Model m = Model::build(bench::rigid_chain(N));
     Workspace ws(m);
     std::vector<double> q(m.n, 0.1), qd(m.n, 0.2), Q(m.n, 1.0), qdd(m.n);
     std::vector<double> spec(m.specified.size(), 0.0), lambda(m.specified.size());
