@@ -302,4 +302,6 @@ void forward_dynamics(const Model& m, Workspace& ws, const double* q, const doub
   solve_accelerations(m, ws, Q, true, qdd_spec, qdd, lambda);
 }
 
+#undef FLEXSIM_SIZES
+
 }  // namespace flexsim

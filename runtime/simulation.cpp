@@ -64,10 +64,6 @@ std::vector<double> Plant::initial_state() const {
   return y;
 }
 
-void Plant::full_state(double t, const double* y, double* q, double* qd) const {
-  full_state(t, y, q, qd, nullptr);
-}
-
 void Plant::full_state(double t, const double* y, double* q, double* qd, double* qdd_spec) const {
   const int ni = n_integrated();
   for (int k = 0; k < ni; ++k) {

@@ -33,10 +33,9 @@ class Plant {
 
   /// The initial state of MODEL.md §9 (beta(0) from the scene, W = 0).
   std::vector<double> initial_state() const;
-  /// All coordinates and rates at (t, y): integrated ones from y, specified ones from profiles.
-  void full_state(double t, const double* y, double* q, double* qd) const;
-  /// The same, with the specified coordinates' accelerations (Model::specified order).
-  void full_state(double t, const double* y, double* q, double* qd, double* qdd_spec) const;
+  /// All coordinates and rates at (t, y): integrated ones from y, specified ones from profiles;
+  /// and the specified coordinates' accelerations (Model::specified order) unless qdd_spec is null.
+  void full_state(double t, const double* y, double* q, double* qd, double* qdd_spec = nullptr) const;
   /// y' = f(t, y).  Also leaves q'' and the multipliers in qdd() and lambda().
   void rhs(double t, const double* y, double* ydot);
   /// Energy at (t, y), with the orbit deviations taken from y.
