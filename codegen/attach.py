@@ -63,6 +63,9 @@ class AttachDerivation:
         # B = [P 0; b 0 1]: the runtime inverts it blockwise (kinematics.cpp)
         assert B[0][2] == 0 and B[1][2] == 0 and B[2][1] == 0 and B[2][2] == 1, B
         RC = [[sp.diff(fi, qj) for qj in d.q] for fi in f]
+        # g and theta do not depend on D_p = q~_p[0:2]: the O(N) passes take RC[:, 0:2] + [I; 0]
+        # (dD_c/dD_p, d theta/dD_p) as known and multiply by the other columns only
+        assert all(row[0] == 0 and row[1] == 0 for row in RC), RC
         first = [sum((sp.diff(fi, ya) * ta for ya, ta in zip(y, yt)), sp.Integer(0)) for fi in f]
         gamma = [sum((sp.diff(fo, ya) * ta for ya, ta in zip(y, yt)), sp.Integer(0)) for fo in first]
 

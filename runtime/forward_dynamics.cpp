@@ -97,7 +97,8 @@ void factor_body(const Model& m, Workspace& ws, int i) {
       g[1] = w.Binv(j, 1);
       g[2] = w.Binv(j, 2);
       FLEXSIM_UNROLL
-      for (int c = 0; c < np; ++c) h[c] = -(g[0] * w.RC(0, c) + g[1] * w.RC(1, c) + g[2] * w.RC(2, c));
+      for (int c = 0; c < np; ++c) h[c] = 0;
+      if (i > 0) rc_gemv_t<NP>(np, -1.0, w.RC.data(), g, h);
     } else {
       g[j] = 1;
       FLEXSIM_UNROLL
@@ -180,7 +181,7 @@ void step1_body(const Model& m, Workspace& ws, int i, const double* Q, bool with
       BodyWork& nw = ws.bodies[i + 1];
       nw.zt[0] = nw.zt[1] = nw.zt[2] = 0;
       small::gemv_t<3, 3>(3, 3, 1.0, nw.Binv.data(), Q + m.bodies[i + 1].offset, nw.zt);
-      small::gemv_t<3, N>(3, n, -1.0, nw.RC.data(), nw.zt, x);
+      rc_gemv_t<N>(n, -1.0, nw.RC.data(), nw.zt, x);
     }
   } else {
     FLEXSIM_UNROLL
@@ -209,26 +210,33 @@ void step2_body(const Model& m, Workspace& ws, int i, const double* qdd_spec) {
   }
 }
 
+// Step 3 of body i with nw the next body and kn its number of specified coordinates (0: none).
+template <int N, int K, int KN>
+void step3_solve(BodyWork& w, const BodyWork& nw, int n_, int k_, int kn_) {
+  const int k = small::size<K>(k_), n = small::size<N>(n_), kn = small::size<KN>(kn_);
+  if (k > 0) {
+    FLEXSIM_UNROLL
+    for (int r = 0; r < k; ++r) w.lambda[r] = w.b[r];
+    small::ldlt_solve<K>(w.S, w.S_inv_diag, k, w.lambda);
+    if (kn > 0) small::gemv<K, KN>(k, kn, -1.0, nw.T, nw.lambda, w.lambda);
+    small::gemv<N, K>(n, k, 1.0, w.Y, w.lambda, w.x.data());
+  }
+  if (kn > 0) small::gemv<N, KN>(n, kn, 1.0, nw.Z, nw.lambda, w.x.data());
+}
+
 // Step 3 (inward, back substitution): Lambda_i = S'_i^{-1} b'_i - T_{i+1} Lambda_{i+1},
 // then x += M~^{-1} A^T P^c Lambda = Y_i Lambda_i + Z_{i+1} Lambda_{i+1}.
 template <int N, int NP, int K, int KP>
 void step3_body(const Model& m, Workspace& ws, int i) {
   BodyWork& w = ws.bodies[i];
   const int k = small::size<K>(m.bodies[i].n_spec), n = small::size<N>(m.bodies[i].n);
-  const bool next = i + 1 < static_cast<int>(m.bodies.size()) && m.bodies[i + 1].n_spec > 0;
-  if (k > 0) {
-    FLEXSIM_UNROLL
-    for (int r = 0; r < k; ++r) w.lambda[r] = w.b[r];
-    small::ldlt_solve<K>(w.S, w.S_inv_diag, k, w.lambda);
-    if (next) {
-      const BodyWork& nw = ws.bodies[i + 1];
-      small::gemv(k, m.bodies[i + 1].n_spec, -1.0, nw.T, nw.lambda, w.lambda);
-    }
-    small::gemv<N, K>(n, k, 1.0, w.Y, w.lambda, w.x.data());
-  }
-  if (next) {
-    const BodyWork& nw = ws.bodies[i + 1];
-    small::gemv<N>(n, m.bodies[i + 1].n_spec, 1.0, nw.Z, nw.lambda, w.x.data());
+  const bool last = i + 1 == static_cast<int>(m.bodies.size());
+  const int kn = last ? 0 : m.bodies[i + 1].n_spec;
+  const BodyWork& nw = ws.bodies[last ? i : i + 1];   // not read when kn = 0
+  if (kn == k) {   // the next body is like this one: its size is fixed too
+    step3_solve<N, K, K>(w, nw, n, k, kn);
+  } else {
+    step3_solve<N, K, 0>(w, nw, n, k, kn);
   }
 }
 
@@ -240,7 +248,7 @@ void step4_body(const Model& m, Workspace& ws, int i, double* qdd) {
   const int n = small::size<N>(b.n);
   double u[3] = {w.x[0], w.x[1], w.x[2]};
   if (i > 0) {
-    small::gemv<3, NP>(3, small::size<NP>(m.bodies[i - 1].n), -1.0, w.RC.data(), ws.bodies[i - 1].x.data(), u);
+    rc_gemv<NP>(small::size<NP>(m.bodies[i - 1].n), -1.0, w.RC.data(), ws.bodies[i - 1].x.data(), u);
   }
   double* qdd_i = qdd + b.offset;
   qdd_i[0] = qdd_i[1] = qdd_i[2] = 0;

@@ -93,18 +93,18 @@ void child_kinematics(const Body& pb, const BodyWork& pw, BodyWork& w, const dou
   double* __restrict B = w.B.data();
   double* __restrict RC = w.RC.data();
   for (int j = 0; j < 9; ++j) B[j] = a.B[j];
+  RC[0] = RC[4] = 1;   // dD_i/dD_{i-1} = I: g and the angle do not depend on D_{i-1}
+  RC[1] = RC[2] = RC[3] = RC[5] = 0;
   FLEXSIM_UNROLL
-  for (int j = 0; j < 3 * np; ++j) RC[j] = a.RC[j];
+  for (int j = 6; j < 3 * np; ++j) RC[j] = a.RC[j];
   // velocity relative to the parent's frame origin first: D'_i - D'_{i-1} stays free of the
   // 7.7 km/s orbital velocity and of its round-off (it enters the energy at that velocity)
   double inc[3] = {0, 0, 0};
   small::gemv<3, 3>(3, 3, 1.0, B, qdi, inc);
-  small::gemv<3, NP>(3, np, 1.0, RC, pw.qtd.data(), inc);
-  RC[0] += 1;   // dD_i/dD_{i-1} = I (g does not depend on D_{i-1})
-  RC[4] += 1;
+  small::gemv<3, (NP > 0 ? NP - 2 : 0)>(3, np - 2, 1.0, RC + 6, pw.qtd.data() + 2, inc);
   double* __restrict c = w.c.data();
   for (int j = 0; j < 3; ++j) c[j] = a.gamma[j];
-  small::gemv<3, NP>(3, np, 1.0, RC, pw.c.data(), c);   // c_i = gamma_i + RC c_{i-1}
+  rc_gemv<NP>(np, 1.0, RC, pw.c.data(), c);   // c_i = gamma_i + RC c_{i-1}
   w.qtd[0] = inc[0] + pw.qtd[0];
   w.qtd[1] = inc[1] + pw.qtd[1];
   w.qtd[2] = inc[2];
