@@ -34,7 +34,7 @@ EnergyTerms energy(const Model& m, Workspace& ws, const double* q, const double*
     const generated::BodyKernel& k = *b.kernel;
     BodyWork& w = ws.bodies[i];
     const double* z = w.qt.data() + 2;
-    if (k.integrals) k.integrals(b.params, w.qt[b.n - 1], w.J.data(), w.dJ.data());
+    w.shape_integrals(b);
     generated::BodyEnergy e{};
     k.energy(b.params, w.J.data(), z, w.cs, w.qtd.data() + 2, &e);
     const Eigen::Vector2d D = w.qt.head<2>(), Dd = w.qtd.head<2>();

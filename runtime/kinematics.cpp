@@ -150,7 +150,7 @@ void body_terms_body(const Model& m, const Body& b, BodyWork& w, int i) {
   const double* z = w.qt.data() + 2;
   const double* zd = w.qtd.data() + 2;
   double* __restrict dVg = w.dVg.data();
-  if (k.integrals) k.integrals(b.params, w.qt[n - 1], w.J.data(), w.dJ.data());
+  w.shape_integrals(b);
   k.dynamics(b.params, w.J.data(), w.dJ.data(), z, w.cs, zd, w.M.data(), w.h.data(), w.dVe.data());
   double V = 0;
   switch (m.gravity) {

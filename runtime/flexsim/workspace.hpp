@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/LU>
+#include <limits>
 #include <vector>
 
 #include "flexsim/kernels.hpp"
@@ -30,7 +31,8 @@ struct BodyWork {
   RCMat RC;                     ///< R^C_{i-1}: 3 x n_{i-1} (zero-width for the root)
   BodyVec c;                    ///< (R^V' q')_i: velocity-product part of q~''_i
   generated::Attachment att;    ///< raw attachment blocks (for outputs)
-  std::vector<double> J, dJ;    ///< length-dependent shape integrals
+  std::vector<double> J, dJ;    ///< length-dependent shape integrals, of the length J_l
+  double J_l = std::numeric_limits<double>::quiet_NaN();
   // per-body terms (body_terms.cpp)
   BodyMat M;                    ///< M~_i
   BodyMat L;                    ///< its LDL^T factors: L below the diagonal, D on it
@@ -50,6 +52,16 @@ struct BodyWork {
   double S_low[kMaxS * kMaxS] = {};  ///< k x kp: block (i, i-1)
   double T[kMaxS * kMaxS] = {};   ///< kp x k: S'_{i-1}^{-1} S_{i,i-1}^T, the elimination factor of block i
   double b[kMaxS] = {}, lambda[kMaxS] = {};
+
+  /// J and dJ of a telescopic body at its length l = q~_i[n - 1]: the kernel runs only when l
+  /// has changed since the last call, so a locked length computes them once.
+  void shape_integrals(const Body& body) {
+    const double l = qt[body.n - 1];
+    if (body.kernel->integrals && !(l == J_l)) {
+      body.kernel->integrals(body.params, l, J.data(), dJ.data());
+      J_l = l;
+    }
+  }
 };
 
 struct Workspace {
