@@ -122,6 +122,26 @@ TEST(LikeUnitsChain, OrderNMatchesDenseSolve) {
   }
 }
 
+// A workspace keeps state between evaluations (the shape integrals of the last length): one
+// reused across different states gives bit for bit what a fresh one gives.
+TEST(ReusedWorkspace, SameResultAsAFreshOne) {
+  int telescopic = 0;
+  for (int trial = 0; trial < 8; ++trial) {
+    std::mt19937 rng(5000 + trial);
+    const Model m = Model::build(random_system(rng, 4, trial % 2 == 1));
+    for (const Body& b : m.bodies) telescopic += b.kernel->integrals != nullptr;
+    Workspace reused(m);
+    for (int step = 0; step < 3; ++step) {
+      const testing::RandomState s = random_state(m, rng);
+      Workspace fresh(m);
+      const Solved a = solve(m, reused, s, false);
+      const Solved b = solve(m, fresh, s, false);
+      for (int j = 0; j < m.n; ++j) ASSERT_EQ(a.qdd[j], b.qdd[j]) << "trial " << trial << " step " << step << " q''_" << j;
+    }
+  }
+  EXPECT_GT(telescopic, 4);   // the chains have length-dependent integrals to keep
+}
+
 // q~(q) of every body, stacked, with the frame origins of the units relative to the root's
 // (D itself is ~7e6 m in orbit: its finite differences would keep 3 digits).
 Eigen::VectorXd decoupled(const Model& m, Workspace& ws, const std::vector<double>& q, const std::vector<double>& qd) {
