@@ -21,18 +21,20 @@ class KernelPrinter(C99CodePrinter):
         return text
 
     def _print_Pow(self, expr):
+        # small integer and half-integer powers as products (with one square root): std::pow
+        # costs some hundred instructions, and the gravity kernels take |D|^(-3/2), ^(-5/2),
+        # ^(-7/2) of every body
         base, e = expr.base, expr.exp
         b = self.parenthesize(base, 100)
-        if e.is_Integer:
-            n = int(e)
-            if 1 < n <= 4:
-                return '(' + '*'.join([b] * n) + ')'
-            if -4 <= n < 0:
-                return '(1.0/(' + '*'.join([b] * (-n)) + '))' if n < -1 else f'(1.0/{b})'
-        if e == sp.Rational(1, 2):
-            return f'std::sqrt({self._print(base)})'
-        if e == -sp.Rational(1, 2):
-            return f'(1.0/std::sqrt({self._print(base)}))'
+        if e.is_Integer and 1 < abs(int(e)) <= 6 or e.is_Rational and e.q == 2 and abs(e.p) <= 9:
+            whole = abs(int(e.p)) // int(e.q)
+            factors = [b] * whole + ([f'std::sqrt({self._print(base)})'] if e.q == 2 else [])
+            prod = '*'.join(factors)
+            if len(factors) > 1:
+                prod = '(' + prod + ')'
+            return prod if e > 0 else f'(1.0/{prod})'
+        if e == -1:
+            return f'(1.0/{b})'
         return f'std::pow({self._print(base)}, {self._print(e)})'
 
     def _print_Rational(self, expr):

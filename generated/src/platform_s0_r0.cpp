@@ -46,12 +46,12 @@ void platform_s0_r0_gravity_gradient(const BodyParams& p, double mu, const doubl
   const double t2 = m_s*t1;
   const double t3 = Dx*cos_psi + Dy*sin_psi;
   const double t4 = mu*(((1.0/4.0))*m_s*t1*(t3*t3) - (1.0/12.0)*t0*t2);
-  const double t5 = std::pow(t0, (-5.0/2.0));
+  const double t5 = (1.0/(t0*t0*std::sqrt(t0)));
   const double t6 = ((1.0/2.0))*t5;
-  const double t7 = m_s*mu/std::pow(t0, (3.0/2.0));
+  const double t7 = m_s*mu/(t0*std::sqrt(t0));
   const double t8 = ((1.0/6.0))*t2;
   const double t9 = mu*t6;
-  const double t10 = ((5.0/2.0))*t4/std::pow(t0, (7.0/2.0));
+  const double t10 = ((5.0/2.0))*t4/(t0*t0*t0*std::sqrt(t0));
   V[0] = -t4*t6;
   dV[0] = Dx*t10 + Dx*t7 - t9*(-Dx*t8 + ((1.0/2.0))*cos_psi*m_s*t1*t3);
   dV[1] = Dy*t10 + Dy*t7 - t9*(-Dy*t8 + ((1.0/2.0))*m_s*sin_psi*t1*t3);

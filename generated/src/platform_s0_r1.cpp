@@ -67,13 +67,13 @@ void platform_s0_r1_gravity_gradient(const BodyParams& p, double mu, const doubl
   const double t4 = Dx*cos_psi + Dy*sin_psi;
   const double t5 = (t4*t4);
   const double t6 = mu*(3*m_s*t1*t5 - t1*t3);
-  const double t7 = std::pow(t2, (-5.0/2.0));
+  const double t7 = (1.0/(t2*t2*std::sqrt(t2)));
   const double t8 = ((1.0/2.0))*t7;
-  const double t9 = m_s*mu/std::pow(t2, (3.0/2.0));
+  const double t9 = m_s*mu/(t2*std::sqrt(t2));
   const double t10 = 2*Dx;
   const double t11 = m_s*t1;
   const double t12 = mu*t8;
-  const double t13 = ((5.0/2.0))*t6/std::pow(t2, (7.0/2.0));
+  const double t13 = ((5.0/2.0))*t6/(t2*t2*t2*std::sqrt(t2));
   const double t14 = 1.0*e1 + t0;
   V[0] = -t6*t8;
   dV[0] = Dx*t13 + Dx*t9 - t12*(6*cos_psi*m_s*t1*t4 - t10*t11);

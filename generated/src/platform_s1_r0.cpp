@@ -70,12 +70,12 @@ void platform_s1_r0_gravity_gradient(const BodyParams& p, double mu, const doubl
   const double t11 = (Dx*Dx) + (Dy*Dy);
   const double t12 = ((1.0/12.0))*t4 + 0.25*t9;
   const double t13 = mu*(t10*t8 - t11*t12 + (t2*t2)*t5);
-  const double t14 = ((1.0/2.0))/std::pow(t11, (5.0/2.0));
-  const double t15 = m_s*mu/std::pow(t11, (3.0/2.0));
+  const double t14 = ((1.0/2.0))/(t11*t11*std::sqrt(t11));
+  const double t15 = m_s*mu/(t11*std::sqrt(t11));
   const double t16 = 1.5*t7*t9;
   const double t17 = 2*t12;
   const double t18 = mu*t14;
-  const double t19 = ((5.0/2.0))*t13/std::pow(t11, (7.0/2.0));
+  const double t19 = ((5.0/2.0))*t13/(t11*t11*t11*std::sqrt(t11));
   V[0] = -t13*t14;
   dV[0] = Dx*t15 + Dx*t19 - t18*(-Dx*t17 + ((1.0/2.0))*cos_psi*m_s*t2*t3 - sin_psi*t16);
   dV[1] = Dy*t15 + Dy*t19 - t18*(-Dy*t17 + cos_psi*t16 + ((1.0/2.0))*sin_psi*t2*t4);

@@ -91,12 +91,12 @@ void platform_s1_r1_gravity_gradient(const BodyParams& p, double mu, const doubl
   const double t12 = (Dx*Dx) + (Dy*Dy);
   const double t13 = 0.25*t3 + t7;
   const double t14 = mu*(3*t11*t7 - t12*t13 + t2*t4);
-  const double t15 = ((1.0/2.0))/std::pow(t12, (5.0/2.0));
-  const double t16 = m_s*mu/std::pow(t12, (3.0/2.0));
+  const double t15 = ((1.0/2.0))/(t12*t12*std::sqrt(t12));
+  const double t16 = m_s*mu/(t12*std::sqrt(t12));
   const double t17 = 1.5*t1*t3;
   const double t18 = 2*t13;
   const double t19 = mu*t15;
-  const double t20 = ((5.0/2.0))*t14/std::pow(t12, (7.0/2.0));
+  const double t20 = ((5.0/2.0))*t14/(t12*t12*t12*std::sqrt(t12));
   const double t21 = t10*t7;
   const double t22 = m_s*t12;
   const double t23 = 1.0*e1 + t5;

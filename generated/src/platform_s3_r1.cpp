@@ -131,9 +131,9 @@ void platform_s3_r1_gravity_gradient(const BodyParams& p, double mu, const doubl
   const double t14 = t11*t7;
   const double t15 = 3*m_s*t4*t8 - 3*t14*t9;
   const double t16 = mu*(-t0*t6 + t13*t7 + t15*t8);
-  const double t17 = ((1.0/2.0))/std::pow(t0, (5.0/2.0));
-  const double t18 = m_s*mu/std::pow(t0, (3.0/2.0));
-  const double t19 = ((5.0/2.0))*t16/std::pow(t0, (7.0/2.0));
+  const double t17 = ((1.0/2.0))/(t0*t0*std::sqrt(t0));
+  const double t18 = m_s*mu/(t0*std::sqrt(t0));
+  const double t19 = ((5.0/2.0))*t16/(t0*t0*t0*std::sqrt(t0));
   const double t20 = t11*t9;
   const double t21 = sin_psi*t20;
   const double t22 = 3*t7;

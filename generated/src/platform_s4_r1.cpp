@@ -147,9 +147,9 @@ void platform_s4_r1_gravity_gradient(const BodyParams& p, double mu, const doubl
   const double t11 = 3*t10 + 3*t2*t5;
   const double t12 = 3*t3*t6 + 3*t5*t9;
   const double t13 = mu*(-t0*t4 + t11*t5 + t12*t6);
-  const double t14 = ((1.0/2.0))/std::pow(t0, (5.0/2.0));
-  const double t15 = m_s*mu/std::pow(t0, (3.0/2.0));
-  const double t16 = ((5.0/2.0))*t13/std::pow(t0, (7.0/2.0));
+  const double t14 = ((1.0/2.0))/(t0*t0*std::sqrt(t0));
+  const double t15 = m_s*mu/(t0*std::sqrt(t0));
+  const double t16 = ((5.0/2.0))*t13/(t0*t0*t0*std::sqrt(t0));
   const double t17 = sin_psi*t9;
   const double t18 = 3*t5;
   const double t19 = 2*t4;

@@ -55,9 +55,9 @@ void unit_s0_r0_fixed_rigid_gravity_gradient(const BodyParams& p, double mu, con
   const double t0 = Dx*cos_psi + Dy*sin_psi;
   const double t1 = L_s*m_s*t0;
   const double t2 = (Dx*Dx) + (Dy*Dy);
-  const double t3 = std::pow(t2, (-3.0/2.0));
+  const double t3 = (1.0/(t2*std::sqrt(t2)));
   const double t4 = ((1.0/2.0))*t3;
-  const double t5 = std::pow(t2, (-5.0/2.0));
+  const double t5 = (1.0/(t2*t2*std::sqrt(t2)));
   const double t6 = (L_s*L_s);
   const double t7 = m_s*t6;
   const double t8 = m_s*(t0*t0)*t6 - (1.0/3.0)*t2*t7;
@@ -66,7 +66,7 @@ void unit_s0_r0_fixed_rigid_gravity_gradient(const BodyParams& p, double mu, con
   const double t11 = ((3.0/2.0))*t1*t5;
   const double t12 = ((2.0/3.0))*t7;
   const double t13 = ((1.0/2.0))*t5;
-  const double t14 = ((5.0/2.0))*t8/std::pow(t2, (7.0/2.0));
+  const double t14 = ((5.0/2.0))*t8/(t2*t2*t2*std::sqrt(t2));
   const double t15 = Dx*sin_psi;
   V[0] = -mu*(-t1*t4 + ((1.0/2.0))*t5*t8);
   dV[0] = Dx*t9 - mu*(Dx*t11 - Dx*t14 - cos_psi*t10 + t13*(-Dx*t12 + 2*cos_psi*m_s*t0*t6));
@@ -165,10 +165,10 @@ void unit_s0_r0_fixed_rigid_payload_gravity_gradient(const BodyParams& p, double
   const double Dy = D[1];
   const double t0 = Dx*cos_psi + Dy*sin_psi;
   const double t1 = (Dx*Dx) + (Dy*Dy);
-  const double t2 = std::pow(t1, (-3.0/2.0));
+  const double t2 = (1.0/(t1*std::sqrt(t1)));
   const double t3 = ((1.0/2.0))*L_s*m_s + L_s*m_tip;
   const double t4 = t2*t3;
-  const double t5 = std::pow(t1, (-5.0/2.0));
+  const double t5 = (1.0/(t1*t1*std::sqrt(t1)));
   const double t6 = (L_s*L_s);
   const double t7 = ((1.0/3.0))*m_s*t6 + m_tip*t6;
   const double t8 = 3*(t0*t0)*t7 - t1*t7;
@@ -176,7 +176,7 @@ void unit_s0_r0_fixed_rigid_payload_gravity_gradient(const BodyParams& p, double
   const double t10 = 3*t0*t3*t5;
   const double t11 = 2*t7;
   const double t12 = ((1.0/2.0))*t5;
-  const double t13 = ((5.0/2.0))*t8/std::pow(t1, (7.0/2.0));
+  const double t13 = ((5.0/2.0))*t8/(t1*t1*t1*std::sqrt(t1));
   const double t14 = Dx*sin_psi;
   V[0] = -mu*(-t0*t4 + ((1.0/2.0))*t5*t8);
   dV[0] = Dx*t9 - mu*(Dx*t10 - Dx*t13 - cos_psi*t4 + t12*(-Dx*t11 + 6*cos_psi*t0*t7));
@@ -289,9 +289,9 @@ void unit_s0_r0_fixed_flex_gravity_gradient(const BodyParams& p, double mu, cons
   const double t0 = Dx*cos_psi + Dy*sin_psi;
   const double t1 = L_s*m_s*t0;
   const double t2 = (Dx*Dx) + (Dy*Dy);
-  const double t3 = std::pow(t2, (-3.0/2.0));
+  const double t3 = (1.0/(t2*std::sqrt(t2)));
   const double t4 = ((1.0/2.0))*t3;
-  const double t5 = std::pow(t2, (-5.0/2.0));
+  const double t5 = (1.0/(t2*t2*std::sqrt(t2)));
   const double t6 = (L_s*L_s);
   const double t7 = m_s*t6;
   const double t8 = m_s*(t0*t0)*t6 - (1.0/3.0)*t2*t7;
@@ -300,7 +300,7 @@ void unit_s0_r0_fixed_flex_gravity_gradient(const BodyParams& p, double mu, cons
   const double t11 = ((3.0/2.0))*t1*t5;
   const double t12 = ((2.0/3.0))*t7;
   const double t13 = ((1.0/2.0))*t5;
-  const double t14 = ((5.0/2.0))*t8/std::pow(t2, (7.0/2.0));
+  const double t14 = ((5.0/2.0))*t8/(t2*t2*t2*std::sqrt(t2));
   const double t15 = Dx*sin_psi;
   V[0] = -mu*(-t1*t4 + ((1.0/2.0))*t5*t8);
   dV[0] = Dx*t9 - mu*(Dx*t11 - Dx*t14 - cos_psi*t10 + t13*(-Dx*t12 + 2*cos_psi*m_s*t0*t6));
@@ -418,10 +418,10 @@ void unit_s0_r0_fixed_flex_payload_gravity_gradient(const BodyParams& p, double 
   const double Dy = D[1];
   const double t0 = Dx*cos_psi + Dy*sin_psi;
   const double t1 = (Dx*Dx) + (Dy*Dy);
-  const double t2 = std::pow(t1, (-3.0/2.0));
+  const double t2 = (1.0/(t1*std::sqrt(t1)));
   const double t3 = ((1.0/2.0))*L_s*m_s + L_s*m_tip;
   const double t4 = t2*t3;
-  const double t5 = std::pow(t1, (-5.0/2.0));
+  const double t5 = (1.0/(t1*t1*std::sqrt(t1)));
   const double t6 = (L_s*L_s);
   const double t7 = ((1.0/3.0))*m_s*t6 + m_tip*t6;
   const double t8 = 3*(t0*t0)*t7 - t1*t7;
@@ -429,7 +429,7 @@ void unit_s0_r0_fixed_flex_payload_gravity_gradient(const BodyParams& p, double 
   const double t10 = 3*t0*t3*t5;
   const double t11 = 2*t7;
   const double t12 = ((1.0/2.0))*t5;
-  const double t13 = ((5.0/2.0))*t8/std::pow(t1, (7.0/2.0));
+  const double t13 = ((5.0/2.0))*t8/(t1*t1*t1*std::sqrt(t1));
   const double t14 = Dx*sin_psi;
   V[0] = -mu*(-t0*t4 + ((1.0/2.0))*t5*t8);
   dV[0] = Dx*t9 - mu*(Dx*t10 - Dx*t13 - cos_psi*t4 + t12*(-Dx*t11 + 6*cos_psi*t0*t7));

@@ -78,7 +78,7 @@ void unit_s0_r0_tele_rigid_gravity_gradient(const BodyParams& p, double mu, cons
   const double Dy = D[1];
   const double t0 = Dx*cos_psi + Dy*sin_psi;
   const double t1 = (Dx*Dx) + (Dy*Dy);
-  const double t2 = std::pow(t1, (-3.0/2.0));
+  const double t2 = (1.0/(t1*std::sqrt(t1)));
   const double t3 = (l*l);
   const double t4 = -L_d/l + 1;
   const double t5 = (t4*t4);
@@ -87,7 +87,7 @@ void unit_s0_r0_tele_rigid_gravity_gradient(const BodyParams& p, double mu, cons
   const double t8 = m_d*t7;
   const double t9 = ((1.0/2.0))*L_s*m_s + t3*t6*t8;
   const double t10 = t2*t9;
-  const double t11 = std::pow(t1, (-5.0/2.0));
+  const double t11 = (1.0/(t1*t1*std::sqrt(t1)));
   const double t12 = (1.0/3.0) - (1.0/3.0)*(t4*t4*t4);
   const double t13 = ((1.0/3.0))*(L_s*L_s)*m_s + (l*l*l)*t12*t8;
   const double t14 = (t0*t0);
@@ -96,7 +96,7 @@ void unit_s0_r0_tele_rigid_gravity_gradient(const BodyParams& p, double mu, cons
   const double t17 = 3*t0*t11*t9;
   const double t18 = 2*t13;
   const double t19 = ((1.0/2.0))*t11;
-  const double t20 = ((5.0/2.0))*t15/std::pow(t1, (7.0/2.0));
+  const double t20 = ((5.0/2.0))*t15/(t1*t1*t1*std::sqrt(t1));
   const double t21 = Dx*sin_psi;
   const double t22 = -l*m_d*t5 + 3*m_d*t12*t3*t7;
   V[0] = -mu*(-t0*t10 + ((1.0/2.0))*t11*t15);
@@ -240,7 +240,7 @@ void unit_s0_r0_tele_rigid_payload_gravity_gradient(const BodyParams& p, double 
   const double Dy = D[1];
   const double t0 = Dx*cos_psi + Dy*sin_psi;
   const double t1 = (Dx*Dx) + (Dy*Dy);
-  const double t2 = std::pow(t1, (-3.0/2.0));
+  const double t2 = (1.0/(t1*std::sqrt(t1)));
   const double t3 = l*m_tip;
   const double t4 = (l*l);
   const double t5 = -L_d/l + 1;
@@ -250,7 +250,7 @@ void unit_s0_r0_tele_rigid_payload_gravity_gradient(const BodyParams& p, double 
   const double t9 = m_d*t8;
   const double t10 = ((1.0/2.0))*L_s*m_s + t3 + t4*t7*t9;
   const double t11 = t10*t2;
-  const double t12 = std::pow(t1, (-5.0/2.0));
+  const double t12 = (1.0/(t1*t1*std::sqrt(t1)));
   const double t13 = t9*((1.0/3.0) - (1.0/3.0)*(t5*t5*t5));
   const double t14 = ((1.0/3.0))*(L_s*L_s)*m_s + (l*l*l)*t13 + m_tip*t4;
   const double t15 = (t0*t0);
@@ -259,7 +259,7 @@ void unit_s0_r0_tele_rigid_payload_gravity_gradient(const BodyParams& p, double 
   const double t18 = 3*t0*t10*t12;
   const double t19 = 2*t14;
   const double t20 = ((1.0/2.0))*t12;
-  const double t21 = ((5.0/2.0))*t16/std::pow(t1, (7.0/2.0));
+  const double t21 = ((5.0/2.0))*t16/(t1*t1*t1*std::sqrt(t1));
   const double t22 = Dx*sin_psi;
   const double t23 = l*m_d;
   const double t24 = 3*t13*t4 - t23*t6 + 2*t3;
@@ -415,7 +415,7 @@ void unit_s0_r0_tele_flex_gravity_gradient(const BodyParams& p, double mu, const
   const double Dy = D[1];
   const double t0 = Dx*cos_psi + Dy*sin_psi;
   const double t1 = (Dx*Dx) + (Dy*Dy);
-  const double t2 = std::pow(t1, (-3.0/2.0));
+  const double t2 = (1.0/(t1*std::sqrt(t1)));
   const double t3 = (l*l);
   const double t4 = -L_d/l + 1;
   const double t5 = (t4*t4);
@@ -424,7 +424,7 @@ void unit_s0_r0_tele_flex_gravity_gradient(const BodyParams& p, double mu, const
   const double t8 = m_d*t7;
   const double t9 = ((1.0/2.0))*L_s*m_s + t3*t6*t8;
   const double t10 = t2*t9;
-  const double t11 = std::pow(t1, (-5.0/2.0));
+  const double t11 = (1.0/(t1*t1*std::sqrt(t1)));
   const double t12 = (1.0/3.0) - (1.0/3.0)*(t4*t4*t4);
   const double t13 = ((1.0/3.0))*(L_s*L_s)*m_s + (l*l*l)*t12*t8;
   const double t14 = (t0*t0);
@@ -433,7 +433,7 @@ void unit_s0_r0_tele_flex_gravity_gradient(const BodyParams& p, double mu, const
   const double t17 = 3*t0*t11*t9;
   const double t18 = 2*t13;
   const double t19 = ((1.0/2.0))*t11;
-  const double t20 = ((5.0/2.0))*t15/std::pow(t1, (7.0/2.0));
+  const double t20 = ((5.0/2.0))*t15/(t1*t1*t1*std::sqrt(t1));
   const double t21 = Dx*sin_psi;
   const double t22 = -l*m_d*t5 + 3*m_d*t12*t3*t7;
   V[0] = -mu*(-t0*t10 + ((1.0/2.0))*t11*t15);
@@ -599,7 +599,7 @@ void unit_s0_r0_tele_flex_payload_gravity_gradient(const BodyParams& p, double m
   const double Dy = D[1];
   const double t0 = Dx*cos_psi + Dy*sin_psi;
   const double t1 = (Dx*Dx) + (Dy*Dy);
-  const double t2 = std::pow(t1, (-3.0/2.0));
+  const double t2 = (1.0/(t1*std::sqrt(t1)));
   const double t3 = l*m_tip;
   const double t4 = (l*l);
   const double t5 = -L_d/l + 1;
@@ -609,7 +609,7 @@ void unit_s0_r0_tele_flex_payload_gravity_gradient(const BodyParams& p, double m
   const double t9 = m_d*t8;
   const double t10 = ((1.0/2.0))*L_s*m_s + t3 + t4*t7*t9;
   const double t11 = t10*t2;
-  const double t12 = std::pow(t1, (-5.0/2.0));
+  const double t12 = (1.0/(t1*t1*std::sqrt(t1)));
   const double t13 = t9*((1.0/3.0) - (1.0/3.0)*(t5*t5*t5));
   const double t14 = ((1.0/3.0))*(L_s*L_s)*m_s + (l*l*l)*t13 + m_tip*t4;
   const double t15 = (t0*t0);
@@ -618,7 +618,7 @@ void unit_s0_r0_tele_flex_payload_gravity_gradient(const BodyParams& p, double m
   const double t18 = 3*t0*t10*t12;
   const double t19 = 2*t14;
   const double t20 = ((1.0/2.0))*t12;
-  const double t21 = ((5.0/2.0))*t16/std::pow(t1, (7.0/2.0));
+  const double t21 = ((5.0/2.0))*t16/(t1*t1*t1*std::sqrt(t1));
   const double t22 = Dx*sin_psi;
   const double t23 = l*m_d;
   const double t24 = 3*t13*t4 - t23*t6 + 2*t3;

@@ -317,7 +317,7 @@ void unit_s0_r1_tele_rigid_gravity_gradient(const BodyParams& p, double mu, cons
   const double Dy = D[1];
   const double t0 = Dx*cos_psi + Dy*sin_psi;
   const double t1 = (Dx*Dx) + (Dy*Dy);
-  const double t2 = std::pow(t1, (-3.0/2.0));
+  const double t2 = (1.0/(t1*std::sqrt(t1)));
   const double t3 = (1.0/l);
   const double t4 = ((1.0/2.0))*t3;
   const double t5 = (1.0/L_s);
@@ -332,7 +332,7 @@ void unit_s0_r1_tele_rigid_gravity_gradient(const BodyParams& p, double mu, cons
   const double t14 = t13*(J3*e1 - l*t11);
   const double t15 = l*t14 + l*t7;
   const double t16 = t15*t2;
-  const double t17 = std::pow(t1, (-5.0/2.0));
+  const double t17 = (1.0/(t1*t1*std::sqrt(t1)));
   const double t18 = (e1*e1);
   const double t19 = 2*l;
   const double t20 = J7*t19;
@@ -349,7 +349,7 @@ void unit_s0_r1_tele_rigid_gravity_gradient(const BodyParams& p, double mu, cons
   const double t31 = 3*t0*t15*t17;
   const double t32 = 2*t27;
   const double t33 = ((1.0/2.0))*t17;
-  const double t34 = ((5.0/2.0))*t29/std::pow(t1, (7.0/2.0));
+  const double t34 = ((5.0/2.0))*t29/(t1*t1*t1*std::sqrt(t1));
   const double t35 = Dx*sin_psi;
   const double t36 = l*t6;
   const double t37 = l*t13;
@@ -713,7 +713,7 @@ void unit_s0_r1_tele_rigid_payload_gravity_gradient(const BodyParams& p, double 
   const double Dy = D[1];
   const double t0 = Dx*cos_psi + Dy*sin_psi;
   const double t1 = (Dx*Dx) + (Dy*Dy);
-  const double t2 = std::pow(t1, (-3.0/2.0));
+  const double t2 = (1.0/(t1*std::sqrt(t1)));
   const double t3 = e1 + l;
   const double t4 = (1.0/l);
   const double t5 = ((1.0/2.0))*t4;
@@ -729,7 +729,7 @@ void unit_s0_r1_tele_rigid_payload_gravity_gradient(const BodyParams& p, double 
   const double t15 = t14*(J3*e1 - l*t12);
   const double t16 = l*t15 + l*t8 + m_tip*t3;
   const double t17 = t16*t2;
-  const double t18 = std::pow(t1, (-5.0/2.0));
+  const double t18 = (1.0/(t1*t1*std::sqrt(t1)));
   const double t19 = (e1*e1);
   const double t20 = 2*e1;
   const double t21 = J7*t20;
@@ -746,7 +746,7 @@ void unit_s0_r1_tele_rigid_payload_gravity_gradient(const BodyParams& p, double 
   const double t32 = 3*t0*t16*t18;
   const double t33 = 2*t28;
   const double t34 = ((1.0/2.0))*t18;
-  const double t35 = ((5.0/2.0))*t30/std::pow(t1, (7.0/2.0));
+  const double t35 = ((5.0/2.0))*t30/(t1*t1*t1*std::sqrt(t1));
   const double t36 = Dx*sin_psi;
   const double t37 = l*t7;
   const double t38 = l*t14;
@@ -1119,7 +1119,7 @@ void unit_s0_r1_tele_flex_gravity_gradient(const BodyParams& p, double mu, const
   const double Dy = D[1];
   const double t0 = Dx*cos_psi + Dy*sin_psi;
   const double t1 = (Dx*Dx) + (Dy*Dy);
-  const double t2 = std::pow(t1, (-3.0/2.0));
+  const double t2 = (1.0/(t1*std::sqrt(t1)));
   const double t3 = (1.0/l);
   const double t4 = ((1.0/2.0))*t3;
   const double t5 = (1.0/L_s);
@@ -1134,7 +1134,7 @@ void unit_s0_r1_tele_flex_gravity_gradient(const BodyParams& p, double mu, const
   const double t14 = t13*(J3*e1 - l*t11);
   const double t15 = l*t14 + l*t7;
   const double t16 = t15*t2;
-  const double t17 = std::pow(t1, (-5.0/2.0));
+  const double t17 = (1.0/(t1*t1*std::sqrt(t1)));
   const double t18 = (e1*e1);
   const double t19 = 2*l;
   const double t20 = J7*t19;
@@ -1151,7 +1151,7 @@ void unit_s0_r1_tele_flex_gravity_gradient(const BodyParams& p, double mu, const
   const double t31 = 3*t0*t15*t17;
   const double t32 = 2*t27;
   const double t33 = ((1.0/2.0))*t17;
-  const double t34 = ((5.0/2.0))*t29/std::pow(t1, (7.0/2.0));
+  const double t34 = ((5.0/2.0))*t29/(t1*t1*t1*std::sqrt(t1));
   const double t35 = Dx*sin_psi;
   const double t36 = l*t6;
   const double t37 = l*t13;
@@ -1539,7 +1539,7 @@ void unit_s0_r1_tele_flex_payload_gravity_gradient(const BodyParams& p, double m
   const double Dy = D[1];
   const double t0 = Dx*cos_psi + Dy*sin_psi;
   const double t1 = (Dx*Dx) + (Dy*Dy);
-  const double t2 = std::pow(t1, (-3.0/2.0));
+  const double t2 = (1.0/(t1*std::sqrt(t1)));
   const double t3 = e1 + l;
   const double t4 = (1.0/l);
   const double t5 = ((1.0/2.0))*t4;
@@ -1555,7 +1555,7 @@ void unit_s0_r1_tele_flex_payload_gravity_gradient(const BodyParams& p, double m
   const double t15 = t14*(J3*e1 - l*t12);
   const double t16 = l*t15 + l*t8 + m_tip*t3;
   const double t17 = t16*t2;
-  const double t18 = std::pow(t1, (-5.0/2.0));
+  const double t18 = (1.0/(t1*t1*std::sqrt(t1)));
   const double t19 = (e1*e1);
   const double t20 = 2*e1;
   const double t21 = J7*t20;
@@ -1572,7 +1572,7 @@ void unit_s0_r1_tele_flex_payload_gravity_gradient(const BodyParams& p, double m
   const double t32 = 3*t0*t16*t18;
   const double t33 = 2*t28;
   const double t34 = ((1.0/2.0))*t18;
-  const double t35 = ((5.0/2.0))*t30/std::pow(t1, (7.0/2.0));
+  const double t35 = ((5.0/2.0))*t30/(t1*t1*t1*std::sqrt(t1));
   const double t36 = Dx*sin_psi;
   const double t37 = l*t7;
   const double t38 = l*t14;
