@@ -112,6 +112,14 @@ Controller::Controller(const Model& plant, const ControlDesc& desc)
   spec_.resize(rigid_.specified.size());
   qdd0_.resize(rigid_.n);
   col_.resize(rigid_.n);
+  const int nc = n_targets();
+  Qbar_.resize(nc, nc);
+  Qs_.resize(nc, nc);
+  rhs_.resize(nc);
+  scale_.resize(nc);
+  u_lin_.resize(nc);
+  eig_ = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(nc);
+  lu_ = Eigen::PartialPivLU<Eigen::MatrixXd>(nc);
 }
 
 void Controller::desired(int j, double t, double* q, double* qd, double* qdd) const { desired_[j].eval(t, q, qd, qdd); }
@@ -130,41 +138,43 @@ void Controller::apply(double t, const double* q, const double* qd, double* Q) {
   }
   // F'_rc = -q''_c(u = 0);  Q'_dr,c column j = q''_c for a unit input on target j alone
   forward_dynamics(rigid_, ws_, qr_.data(), qdr_.data(), Qr_.data(), spec_.data(), qdd0_.data(), nullptr);
-  Eigen::MatrixXd Qbar(nc, nc);
-  Eigen::VectorXd rhs(nc);
   std::fill(Qr_.begin(), Qr_.end(), 0.0);
   for (int j = 0; j < nc; ++j) {
     Qr_[rigid_idx_[j]] = 1;
     solve_accelerations(rigid_, ws_, Qr_.data(), false, nullptr, col_.data(), nullptr);
     Qr_[rigid_idx_[j]] = 0;
-    for (int i = 0; i < nc; ++i) Qbar(i, j) = col_[rigid_idx_[i]];
+    for (int i = 0; i < nc; ++i) Qbar_(i, j) = col_[rigid_idx_[i]];
   }
   for (int j = 0; j < nc; ++j) {
     double qd_d, qdd_d, q_d;
     desired_[j].eval(t, &q_d, &qd_d, &qdd_d);
     const int ip = plant_idx_[j];
     // Eq. (44): the designed accelerations, less the rigid model's own (F'_rc = -q''_c(0))
-    rhs[j] = qdd_d + kv_[j] * (qd_d - qd[ip]) + kp_[j] * (q_d - q[ip]) - qdd0_[rigid_idx_[j]];
+    rhs_[j] = qdd_d + kv_[j] * (qd_d - qd[ip]) + kp_[j] * (q_d - q[ip]) - qdd0_[rigid_idx_[j]];
   }
   // Q'_dr,c is the controlled block of the constrained inverse mass matrix: symmetric positive
   // definite unless the actuators cannot move their coordinates independently.
-  Eigen::VectorXd e = Qbar.diagonal().cwiseAbs().cwiseSqrt().cwiseInverse();
-  const Eigen::MatrixXd Qs = e.asDiagonal() * Qbar * e.asDiagonal();
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (Qs + Qs.transpose()));
-  const double lmin = es.eigenvalues().minCoeff(), lmax = es.eigenvalues().maxCoeff();
+  scale_ = Qbar_.diagonal().cwiseAbs().cwiseSqrt().cwiseInverse();
+  Qs_.noalias() = scale_.asDiagonal() * Qbar_ * scale_.asDiagonal();
+  for (int j = 0; j < nc; ++j) {   // symmetric up to round-off: the solver reads the lower triangle
+    for (int i = j + 1; i < nc; ++i) Qs_(i, j) = 0.5 * (Qs_(i, j) + Qs_(j, i));
+  }
+  // eigenvalues only (the eigenvectors' accumulation allocates); the diagnostic recomputes
+  const double lmin = eig_.compute(Qs_, Eigen::EigenvaluesOnly).eigenvalues().minCoeff();
+  const double lmax = eig_.eigenvalues().maxCoeff();
   if (!std::isfinite(lmin) || !(lmin > 1e-10 * lmax)) {
     std::ostringstream os;
     os << "control: Q'_dr,c is singular or ill-conditioned at t = " << t << " s (eigenvalue ratio " << lmin / lmax
        << ") for the coordinates";
-    const Eigen::VectorXd v = es.eigenvectors().col(0);
+    const Eigen::VectorXd v = eig_.compute(Qs_).eigenvectors().col(0);
     for (int j = 0; j < nc; ++j) {
       if (std::fabs(v[j]) > 0.1) os << " " << names_[j];
     }
     throw ControlError("control", os.str());
   }
-  const Eigen::VectorXd u = Qbar.partialPivLu().solve(rhs);
+  u_lin_ = lu_.compute(Qbar_).solve(rhs_);
   for (int j = 0; j < nc; ++j) {
-    u_[j] = std::max(-umax_[j], std::min(umax_[j], u[j]));
+    u_[j] = std::max(-umax_[j], std::min(umax_[j], u_lin_[j]));
     Q[plant_idx_[j]] += u_[j];
   }
 }

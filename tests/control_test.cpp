@@ -4,9 +4,38 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <vector>
 
 #include "flexsim/control.hpp"
 #include "flexsim/simulation.hpp"
+
+// Counting the heap allocations of a call: malloc interposed in this test program, forwarding
+// to glibc's (Eigen allocates through malloc, not operator new).  Not under AddressSanitizer,
+// which interposes malloc itself.
+#if defined(__SANITIZE_ADDRESS__)
+#define FLEXSIM_COUNT_MALLOC 0
+#else
+#define FLEXSIM_COUNT_MALLOC 1
+extern "C" void* __libc_malloc(std::size_t n);
+extern "C" void* __libc_calloc(std::size_t n, std::size_t size);
+extern "C" void* __libc_realloc(void* p, std::size_t n);
+namespace {
+thread_local long g_mallocs = -1;   // counting when >= 0
+}
+extern "C" void* malloc(std::size_t n) {
+  if (g_mallocs >= 0) ++g_mallocs;
+  return __libc_malloc(n);
+}
+extern "C" void* calloc(std::size_t n, std::size_t size) {
+  if (g_mallocs >= 0) ++g_mallocs;
+  return __libc_calloc(n, size);
+}
+extern "C" void* realloc(void* p, std::size_t n) {
+  if (g_mallocs >= 0) ++g_mallocs;
+  return __libc_realloc(p, n);
+}
+#endif
 
 namespace flexsim {
 namespace {
@@ -105,6 +134,31 @@ TEST(Control, OnTheRigidPlantTheErrorsAreExactlyCriticallyDamped) {
     EXPECT_LT(worst, 1e-6) << "target " << j;
     std::printf("rigid plant, target %d: max |e - e0 (1 + wt) exp(-wt)| / |e0| = %.2g\n", j, worst);
   }
+}
+
+// apply() runs in every evaluation of the right-hand side: it must not allocate.
+TEST(Control, ApplyAllocatesNothing) {
+#if FLEXSIM_COUNT_MALLOC
+  const Model m = Model::build(fig8(true));
+  Controller ctl(m, fig8_control(100));
+  Plant plant(m);
+  const std::vector<double> y = plant.initial_state();
+  std::vector<double> q(m.n), qd(m.n), Q(m.n, 0.0);
+  plant.full_state(0, y.data(), q.data(), qd.data());
+  ctl.apply(0, q.data(), qd.data(), Q.data());   // warm
+  g_mallocs = 0;
+  void* volatile probe = std::malloc(8);   // the counter itself works (volatile: not elided)
+  std::free(probe);
+  const long probe_count = g_mallocs;
+  g_mallocs = 0;
+  for (int k = 0; k < 3; ++k) ctl.apply(0.1 * k, q.data(), qd.data(), Q.data());
+  const long n = g_mallocs;
+  g_mallocs = -1;
+  EXPECT_EQ(probe_count, 1);
+  EXPECT_EQ(n, 0) << "heap allocations in three calls of Controller::apply";
+#else
+  GTEST_SKIP() << "malloc is AddressSanitizer's in this build";
+#endif
 }
 
 TEST(Control, OnTheFlexiblePlantTheErrorsSettleWithinAHundredthOfAnOrbit) {

@@ -21,6 +21,8 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Dense>
+
 #include "flexsim/model.hpp"
 #include "flexsim/workspace.hpp"
 
@@ -86,6 +88,11 @@ class Controller {
   std::vector<double> sat_first_;
   std::vector<std::string> names_;
   std::vector<double> qr_, qdr_, Qr_, spec_, qdd0_, col_;
+  // apply()'s matrices, sized once: an evaluation of the right-hand side allocates nothing
+  Eigen::MatrixXd Qbar_, Qs_;
+  Eigen::VectorXd rhs_, scale_, u_lin_;
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig_;
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
 };
 
 }  // namespace flexsim
