@@ -118,8 +118,10 @@ Controller::Controller(const Model& plant, const ControlDesc& desc)
   rhs_.resize(nc);
   scale_.resize(nc);
   u_lin_.resize(nc);
-  eig_ = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(nc);
-  lu_ = Eigen::PartialPivLU<Eigen::MatrixXd>(nc);
+  // size the solvers' storage (by a first use: assigning a solver copies its unset status)
+  const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(nc, nc);
+  eig_.compute(I, Eigen::EigenvaluesOnly);
+  lu_.compute(I);
 }
 
 void Controller::desired(int j, double t, double* q, double* qd, double* qdd) const { desired_[j].eval(t, q, qd, qdd); }
