@@ -70,11 +70,24 @@ void sweep(const Model& m, bool outward, F&& f) {
   }
 }
 
+// f(KH, kh) for kh coupled rows (n_spec_joint), KH = K at compile time when they are all K
+// rows of a run's bodies (revolute joints with only their offsets specified), else 0.
+template <int K, class F>
+inline void with_rows(int kh, F&& f) {
+  if (K > 0 && kh == K) {
+    f(std::integral_constant<int, K>{}, kh);
+  } else {
+    f(Runtime{}, kh);
+  }
+}
+
 #define FLEXSIM_SIZES(n, p, k, kp) decltype(n)::value, decltype(p)::value, decltype(k)::value, decltype(kp)::value
 
 // Row of A for specified coordinate j of body i, stored as columns g, h of G^T, H^T:
 //   j < 3:  G = e_j^T B_i^{-1} (on q~_i[0:3]),  H = -e_j^T B_i^{-1} RC_i (on q~_{i-1});
 //   j >= 3: G = e_j^T, H = 0.
+// The rows with j < 3 come first (kh = n_spec_joint of them): only they couple body i to body
+// i - 1, so Z, S_{i,i-1}, T and every product with them stop at row kh.
 // Y = M~_i^{-1} G_i^T, Z = M~_{i-1}^{-1} H_i^T,  S_ii = G_i Y + H_i Z,  S_{i,i-1} = H_i Y_{i-1},
 // then the forward elimination of the block Thomas sweep: S'_ii = S_ii - S_{i,i-1} T_i with
 // T_i = S'_{i-1}^{-1} S_{i,i-1}^T, and the LDL^T factors of S'_ii.
@@ -84,7 +97,8 @@ void factor_body(const Model& m, Workspace& ws, int i) {
   BodyWork& w = ws.bodies[i];
   const int k = small::size<K>(b.n_spec), n = small::size<N>(b.n);
   const int np = i > 0 ? small::size<NP>(m.bodies[i - 1].n) : 0;
-  if (k > kMaxS) __builtin_unreachable();   // the unrolled runtime-size loops stay in bounds
+  const int kh = b.n_spec_joint;
+  if (k > kMaxS || kh > k) __builtin_unreachable();   // the unrolled runtime-size loops stay in bounds
   FLEXSIM_UNROLL
   for (int r = 0; r < k; ++r) {
     const int j = b.spec[r];
@@ -121,32 +135,32 @@ void factor_body(const Model& m, Workspace& ws, int i) {
     if (kp > kMaxS) __builtin_unreachable();
     // Z = M~_{i-1}^{-1} H^T and S += H Z
     FLEXSIM_UNROLL
-    for (int r = 0; r < k; ++r) {
+    for (int r = 0; r < kh; ++r) {
       double* z = w.Z + np * r;
       FLEXSIM_UNROLL
       for (int c = 0; c < np; ++c) z[c] = w.Ht[np * r + c];
       small::ldlt_solve<NP>(pw.L.data(), pw.L_inv_diag.data(), np, z);
       FLEXSIM_UNROLL
-      for (int s = r; s < k; ++s) w.S[s + k * r] += small::dot<NP>(np, w.Ht + np * s, z);
+      for (int s = r; s < kh; ++s) w.S[s + k * r] += small::dot<NP>(np, w.Ht + np * s, z);
     }
     if (kp > 0) {
       // S_{i,i-1} = H Y_{i-1};  T = S'_{i-1}^{-1} S_{i,i-1}^T;  S -= S_{i,i-1} T
       FLEXSIM_UNROLL
       for (int c = 0; c < kp; ++c) {
         FLEXSIM_UNROLL
-        for (int r = 0; r < k; ++r) w.S_low[r + k * c] = small::dot<NP>(np, w.Ht + np * r, pw.Y + np * c);
+        for (int r = 0; r < kh; ++r) w.S_low[r + k * c] = small::dot<NP>(np, w.Ht + np * r, pw.Y + np * c);
       }
       FLEXSIM_UNROLL
-      for (int r = 0; r < k; ++r) {
+      for (int r = 0; r < kh; ++r) {
         double* t = w.T + kp * r;
         FLEXSIM_UNROLL
         for (int c = 0; c < kp; ++c) t[c] = w.S_low[r + k * c];
         small::ldlt_solve<KP>(pw.S, pw.S_inv_diag, kp, t);
       }
       FLEXSIM_UNROLL
-      for (int r = 0; r < k; ++r) {
+      for (int r = 0; r < kh; ++r) {
         FLEXSIM_UNROLL
-        for (int s = r; s < k; ++s) {
+        for (int s = r; s < kh; ++s) {
           double acc = 0;
           FLEXSIM_UNROLL
           for (int c = 0; c < kp; ++c) acc += w.S_low[s + k * c] * w.T[c + kp * r];
@@ -205,39 +219,33 @@ void step2_body(const Model& m, Workspace& ws, int i, const double* qdd_spec) {
   if (i > 0) {
     const BodyWork& pw = ws.bodies[i - 1];
     const int np = small::size<NP>(m.bodies[i - 1].n), kp = small::size<KP>(m.bodies[i - 1].n_spec);
-    small::gemv_t<NP, K>(np, k, -1.0, w.Ht, pw.x.data(), w.b);
-    if (kp > 0) small::gemv_t<KP, K>(kp, k, -1.0, w.T, pw.b, w.b);
+    with_rows<K>(m.bodies[i].n_spec_joint, [&](auto KH, int kh) {   // the rows coupled to body i - 1
+      small::gemv_t<NP, KH()>(np, kh, -1.0, w.Ht, pw.x.data(), w.b);
+      if (kp > 0) small::gemv_t<KP, KH()>(kp, kh, -1.0, w.T, pw.b, w.b);
+    });
   }
-}
-
-// Step 3 of body i with nw the next body and kn its number of specified coordinates (0: none).
-template <int N, int K, int KN>
-void step3_solve(BodyWork& w, const BodyWork& nw, int n_, int k_, int kn_) {
-  const int k = small::size<K>(k_), n = small::size<N>(n_), kn = small::size<KN>(kn_);
-  if (k > 0) {
-    FLEXSIM_UNROLL
-    for (int r = 0; r < k; ++r) w.lambda[r] = w.b[r];
-    small::ldlt_solve<K>(w.S, w.S_inv_diag, k, w.lambda);
-    if (kn > 0) small::gemv<K, KN>(k, kn, -1.0, nw.T, nw.lambda, w.lambda);
-    small::gemv<N, K>(n, k, 1.0, w.Y, w.lambda, w.x.data());
-  }
-  if (kn > 0) small::gemv<N, KN>(n, kn, 1.0, nw.Z, nw.lambda, w.x.data());
 }
 
 // Step 3 (inward, back substitution): Lambda_i = S'_i^{-1} b'_i - T_{i+1} Lambda_{i+1},
-// then x += M~^{-1} A^T P^c Lambda = Y_i Lambda_i + Z_{i+1} Lambda_{i+1}.
+// then x += M~^{-1} A^T P^c Lambda = Y_i Lambda_i + Z_{i+1} Lambda_{i+1}; T_{i+1} and Z_{i+1}
+// have the next body's kh columns.
 template <int N, int NP, int K, int KP>
 void step3_body(const Model& m, Workspace& ws, int i) {
   BodyWork& w = ws.bodies[i];
   const int k = small::size<K>(m.bodies[i].n_spec), n = small::size<N>(m.bodies[i].n);
   const bool last = i + 1 == static_cast<int>(m.bodies.size());
-  const int kn = last ? 0 : m.bodies[i + 1].n_spec;
-  const BodyWork& nw = ws.bodies[last ? i : i + 1];   // not read when kn = 0
-  if (kn == k) {   // the next body is like this one: its size is fixed too
-    step3_solve<N, K, K>(w, nw, n, k, kn);
-  } else {
-    step3_solve<N, K, 0>(w, nw, n, k, kn);
-  }
+  const int khn = last ? 0 : m.bodies[i + 1].n_spec_joint;
+  const BodyWork& nw = ws.bodies[last ? i : i + 1];   // not read when khn = 0
+  with_rows<K>(khn, [&](auto KHN, int kh) {
+    if (k > 0) {
+      FLEXSIM_UNROLL
+      for (int r = 0; r < k; ++r) w.lambda[r] = w.b[r];
+      small::ldlt_solve<K>(w.S, w.S_inv_diag, k, w.lambda);
+      small::gemv<K, KHN()>(k, kh, -1.0, nw.T, nw.lambda, w.lambda);
+      small::gemv<N, K>(n, k, 1.0, w.Y, w.lambda, w.x.data());
+    }
+    small::gemv<N, KHN()>(n, kh, 1.0, nw.Z, nw.lambda, w.x.data());
+  });
 }
 
 // Step 4 (inward, after step 3 of bodies i and i - 1): q'' = A x, i.e. u_i = x_i - [RC_i x_{i-1}; 0], q''_i = R_i^{-1} u_i.

@@ -314,6 +314,7 @@ Model Model::build(const SystemDesc& desc) {
     if (c.specified()) {
       Body& b = m.bodies[c.body];
       b.spec[b.n_spec++] = c.local;
+      if (c.local < 3) ++b.n_spec_joint;
       m.specified.push_back(i);
     } else {
       m.integrated.push_back(i);

@@ -63,7 +63,8 @@ struct Body {
   double joint_damping = 0;
   std::vector<double> modal_damping;   ///< per transverse mode
   int n_spec = 0;
-  int spec[kMaxSpecPerBody] = {0, 0, 0, 0};   ///< local indices of specified coordinates
+  int spec[kMaxSpecPerBody] = {0, 0, 0, 0};   ///< local indices of specified coordinates, ascending
+  int n_spec_joint = 0;  ///< how many of them are joint coordinates (local index < 3: d_x, d_y, alpha)
 };
 
 class Model {
