@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <string>
 #include <vector>
 
 #include "flexsim/control.hpp"
@@ -228,6 +229,42 @@ TEST(Control, GainsFromSettlingTime) {
   EXPECT_DOUBLE_EQ(kv, 2 * w);
   // (1 + x) exp(-x) = 0.02 at x = 5.8335: the 2 % settling time
   EXPECT_NEAR((1 + 5.8335) * std::exp(-5.8335), 0.02, 1e-5);
+}
+
+// A platform of negligible inertia under a heavy arm: the attitude torque and the joint motor
+// torque both turn the platform and hardly anything else, so Q'_dr,c for (pitch, alpha_1) is
+// nearly singular (eigenvalue ratio about J_platform / J_arm).  apply() must refuse with the
+// time and both coordinates rather than return huge inputs; a well-proportioned platform passes.
+TEST(Control, NearlySingularQbarIsRefusedWithTimeAndCoordinates) {
+  for (double platform_mass : {1e-3, 120000.0}) {
+    SystemDesc d = fig8(false);
+    d.platform->beam.m = platform_mass;
+    d.platform->beam.L = platform_mass < 1 ? 0.01 : 120;
+    d.units[0].joint.rotor_inertia = 0;
+    d.units[0].length.mode = CoordMode::Locked;
+    const Model m = Model::build(d);
+    ControlDesc c = fig8_control(100);
+    c.targets.pop_back();   // pitch and alpha_1
+    Controller ctl(m, c);
+    Plant plant(m);
+    const std::vector<double> y = plant.initial_state();
+    std::vector<double> q(m.n), qd(m.n), Q(m.n, 0.0);
+    plant.full_state(0, y.data(), q.data(), qd.data());
+    if (platform_mass > 1) {
+      EXPECT_NO_THROW(ctl.apply(12.5, q.data(), qd.data(), Q.data()));
+      continue;
+    }
+    try {
+      ctl.apply(12.5, q.data(), qd.data(), Q.data());
+      ADD_FAILURE() << "no error for a nearly singular Q'_dr,c";
+    } catch (const ControlError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("ill-conditioned at t = 12.5 s"), std::string::npos) << what;
+      EXPECT_NE(what.find("pitch"), std::string::npos) << what;
+      EXPECT_NE(what.find("alpha_1"), std::string::npos) << what;
+      std::printf("%s\n", what.c_str());
+    }
+  }
 }
 
 TEST(Control, ControlledCoordinatesMustBeActuated) {
