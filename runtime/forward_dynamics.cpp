@@ -220,8 +220,8 @@ void step2_body(const Model& m, Workspace& ws, int i, const double* qdd_spec) {
     const BodyWork& pw = ws.bodies[i - 1];
     const int np = small::size<NP>(m.bodies[i - 1].n), kp = small::size<KP>(m.bodies[i - 1].n_spec);
     with_rows<K>(m.bodies[i].n_spec_joint, [&](auto KH, int kh) {   // the rows coupled to body i - 1
-      small::gemv_t<NP, KH()>(np, kh, -1.0, w.Ht, pw.x.data(), w.b);
-      if (kp > 0) small::gemv_t<KP, KH()>(kp, kh, -1.0, w.T, pw.b, w.b);
+      small::gemv_t<NP, decltype(KH)::value>(np, kh, -1.0, w.Ht, pw.x.data(), w.b);
+      if (kp > 0) small::gemv_t<KP, decltype(KH)::value>(kp, kh, -1.0, w.T, pw.b, w.b);
     });
   }
 }
@@ -241,10 +241,10 @@ void step3_body(const Model& m, Workspace& ws, int i) {
       FLEXSIM_UNROLL
       for (int r = 0; r < k; ++r) w.lambda[r] = w.b[r];
       small::ldlt_solve<K>(w.S, w.S_inv_diag, k, w.lambda);
-      small::gemv<K, KHN()>(k, kh, -1.0, nw.T, nw.lambda, w.lambda);
+      small::gemv<K, decltype(KHN)::value>(k, kh, -1.0, nw.T, nw.lambda, w.lambda);
       small::gemv<N, K>(n, k, 1.0, w.Y, w.lambda, w.x.data());
     }
-    small::gemv<N, KHN()>(n, kh, 1.0, nw.Z, nw.lambda, w.x.data());
+    small::gemv<N, decltype(KHN)::value>(n, kh, 1.0, nw.Z, nw.lambda, w.x.data());
   });
 }
 
