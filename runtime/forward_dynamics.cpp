@@ -87,7 +87,8 @@ inline void with_rows(int kh, F&& f) {
 //   j < 3:  G = e_j^T B_i^{-1} (on q~_i[0:3]),  H = -e_j^T B_i^{-1} RC_i (on q~_{i-1});
 //   j >= 3: G = e_j^T, H = 0.
 // The rows with j < 3 come first (kh = n_spec_joint of them): only they couple body i to body
-// i - 1, so Z, S_{i,i-1}, T and every product with them stop at row kh.
+// i - 1, so H, Z, S_{i,i-1}, T and every product with them stop at row kh (the zero rows of H
+// are not stored).
 // Y = M~_i^{-1} G_i^T, Z = M~_{i-1}^{-1} H_i^T,  S_ii = G_i Y + H_i Z,  S_{i,i-1} = H_i Y_{i-1},
 // then the forward elimination of the block Thomas sweep: S'_ii = S_ii - S_{i,i-1} T_i with
 // T_i = S'_{i-1}^{-1} S_{i,i-1}^T, and the LDL^T factors of S'_ii.
@@ -115,8 +116,6 @@ void factor_body(const Model& m, Workspace& ws, int i) {
       if (i > 0) rc_gemv_t<NP>(np, -1.0, w.RC.data(), g, h);
     } else {
       g[j] = 1;
-      FLEXSIM_UNROLL
-      for (int c = 0; c < np; ++c) h[c] = 0;
     }
   }
   // Y = M~_i^{-1} G^T and S = G Y (symmetric: only its lower triangle is formed and factored)

@@ -44,7 +44,7 @@ struct BodyWork {
   double zt[3] = {0, 0, 0};     ///< (R_i^{-T} Q_i)[0:3]
   BodyVec x;                    ///< M~^{-1} (A^T (Q + P^c Lambda) - w~) = q~'' - c
   double Gt[kMaxN * kMaxS] = {};  ///< n x k: rows of A = R^{-1}(I - R^C) of the specified coordinates, block i, transposed
-  double Ht[kMaxN * kMaxS] = {};  ///< np x k: the same rows, block i-1, transposed
+  double Ht[kMaxN * kMaxS] = {};  ///< np x kh: the same rows, block i-1, transposed (the other k - kh are zero)
   double Y[kMaxN * kMaxS] = {};   ///< n x k: M~_i^{-1} G_i^T
   double Z[kMaxN * kMaxS] = {};   ///< np x k: M~_{i-1}^{-1} H_i^T
   double S[kMaxS * kMaxS] = {};   ///< k x k: diagonal block, then the LDL^T factors of its Schur complement S'
