@@ -101,6 +101,7 @@ void child_kinematics(const Body& pb, const BodyWork& pw, BodyWork& w, const dou
   // 7.7 km/s orbital velocity and of its round-off (it enters the energy at that velocity)
   double inc[3] = {0, 0, 0};
   small::gemv<3, 3>(3, 3, 1.0, B, qdi, inc);
+  // RC's columns 2.. only: its [I; 0] part, the parent's own D', is added after the increment
   small::gemv<3, (NP > 0 ? NP - 2 : 0)>(3, np - 2, 1.0, RC + 6, pw.qtd.data() + 2, inc);
   double* __restrict c = w.c.data();
   for (int j = 0; j < 3; ++j) c[j] = a.gamma[j];
