@@ -32,32 +32,56 @@ target_include_directories(flexsim_generated PUBLIC generated/include)
 # -fno-tree-vectorize: see the runtime below (the 3-mode paper chain: 3150 -> 2400 ns per unit)
 target_compile_options(flexsim_generated PRIVATE -O2 -fno-tree-vectorize -Wall -Wno-unused-variable)
 
-# ---- runtime ----------------------------------------------------------------------------------
-add_library(flexsim_runtime STATIC
-  runtime/model.cpp
-  runtime/kinematics.cpp
-  runtime/forward_dynamics.cpp
-  runtime/dense_dynamics.cpp
-  runtime/energy.cpp
-  runtime/simulation.cpp
-  runtime/modes.cpp
-  runtime/scene.cpp
-  runtime/output.cpp
-  runtime/control.cpp
-  runtime/work_precision.cpp
-)
-target_include_directories(flexsim_runtime PUBLIC runtime)
-target_link_libraries(flexsim_runtime PUBLIC flexsim_generated Eigen3::Eigen SUNDIALS::cvode SUNDIALS::arkode
-                      SUNDIALS::nvecserial SUNDIALS::sunlinsoldense SUNDIALS::sunlinsolspgmr SUNDIALS::sunmatrixdense
-                      yaml-cpp)
+# ---- runtime: four libraries, one direction of dependency ----------------------------------
+# dynamics (Eigen, the generated kernels) <- simulation (SUNDIALS) <- scene (yaml-cpp) <- cli.
+# Each library's folder holds its own flexsim/ headers and only it and its dependants see them,
+# so an include against the direction (a dynamics file including a simulation or scene header,
+# the simulation including scene.hpp or yaml-cpp) does not compile.
+#
 # -O2 -fno-tree-vectorize, not Release's -O3: GCC's auto-vectorizer turns the loops over the
 # 3 x 3 and 2 x 2 blocks of the O(N) passes into shuffles and peeled remainders.  On the rigid
 # chain of bench/peers_bench.cpp, per body: -O3 -30 % slower than -O2, and -O2 15-20 % slower
 # than -O2 -fno-tree-vectorize.  Eigen's own SIMD (explicit intrinsics) is not affected.
-target_compile_options(flexsim_runtime PRIVATE -Wall -Wextra "$<$<CONFIG:Release>:-O2;-fno-tree-vectorize>")
+function(flexsim_runtime_options target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra "$<$<CONFIG:Release>:-O2;-fno-tree-vectorize>")
+endfunction()
 
-add_executable(flexsim runtime/main.cpp)
-target_link_libraries(flexsim PRIVATE flexsim_runtime)
+add_library(flexsim_dynamics STATIC
+  runtime/dynamics/model.cpp
+  runtime/dynamics/kinematics.cpp
+  runtime/dynamics/body_terms.cpp
+  runtime/dynamics/workspace.cpp
+  runtime/dynamics/forward_dynamics.cpp
+  runtime/dynamics/dense_dynamics.cpp
+  runtime/dynamics/energy.cpp
+)
+target_include_directories(flexsim_dynamics PUBLIC runtime/dynamics)
+target_link_libraries(flexsim_dynamics PUBLIC flexsim_generated Eigen3::Eigen)
+flexsim_runtime_options(flexsim_dynamics)
+
+add_library(flexsim_simulation STATIC
+  runtime/simulation/plant.cpp
+  runtime/simulation/integrator.cpp
+  runtime/simulation/control.cpp
+  runtime/simulation/output_rows.cpp
+  runtime/simulation/files.cpp
+  runtime/simulation/run.cpp
+  runtime/simulation/modes.cpp
+  runtime/simulation/work_precision.cpp
+)
+target_include_directories(flexsim_simulation PUBLIC runtime/simulation)
+target_link_libraries(flexsim_simulation PUBLIC flexsim_dynamics)
+target_link_libraries(flexsim_simulation PRIVATE SUNDIALS::cvode SUNDIALS::arkode SUNDIALS::nvecserial
+                      SUNDIALS::sunlinsoldense SUNDIALS::sunlinsolspgmr SUNDIALS::sunmatrixdense)
+flexsim_runtime_options(flexsim_simulation)
+
+add_library(flexsim_scene STATIC runtime/scene/scene.cpp)
+target_include_directories(flexsim_scene PUBLIC runtime/scene)
+target_link_libraries(flexsim_scene PUBLIC flexsim_simulation PRIVATE yaml-cpp)
+flexsim_runtime_options(flexsim_scene)
+
+add_executable(flexsim runtime/cli/main.cpp)
+target_link_libraries(flexsim PRIVATE flexsim_scene)
 target_compile_options(flexsim PRIVATE -Wall -Wextra)
 
 # ---- tests ------------------------------------------------------------------------------------
@@ -65,13 +89,21 @@ if(FLEXSIM_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   include(GoogleTest)
-  foreach(name kernels forward_dynamics physics scene cli control)
+  # each test links the lowest library it tests
+  foreach(name_lib kernels:flexsim_dynamics forward_dynamics:flexsim_dynamics physics:flexsim_simulation
+                   control:flexsim_simulation run:flexsim_scene scene:flexsim_scene cli:flexsim_scene)
+    string(REPLACE ":" ";" name_lib ${name_lib})
+    list(GET name_lib 0 name)
+    list(GET name_lib 1 lib)
     add_executable(${name}_test tests/${name}_test.cpp)
-    target_link_libraries(${name}_test PRIVATE flexsim_runtime GTest::gtest GTest::gtest_main)
+    target_link_libraries(${name}_test PRIVATE ${lib} GTest::gtest GTest::gtest_main)
     target_include_directories(${name}_test PRIVATE tests)
     gtest_discover_tests(${name}_test DISCOVERY_TIMEOUT 120)
   endforeach()
+  # scene_test reads yaml-cpp itself (damaged-text robustness)
+  target_link_libraries(scene_test PRIVATE yaml-cpp)
   target_compile_definitions(scene_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  target_compile_definitions(run_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_compile_definitions(cli_test PRIVATE FLEXSIM_BINARY="$<TARGET_FILE:flexsim>"
                                              FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   add_dependencies(cli_test flexsim)
@@ -92,10 +124,13 @@ endif()
 if(FLEXSIM_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_executable(flexsim_bench_rhs bench/rhs_bench.cpp bench/chains.cpp)
-  target_link_libraries(flexsim_bench_rhs PRIVATE flexsim_runtime benchmark::benchmark)
+  target_link_libraries(flexsim_bench_rhs PRIVATE flexsim_simulation benchmark::benchmark)
   add_executable(flexsim_bench_phases bench/phases.cpp bench/chains.cpp)
-  target_link_libraries(flexsim_bench_phases PRIVATE flexsim_runtime)
+  target_link_libraries(flexsim_bench_phases PRIVATE flexsim_dynamics)
   target_compile_options(flexsim_bench_phases PRIVATE -Wall -Wextra)
+  add_executable(flexsim_bench_accel bench/accel_bench.cpp)
+  target_link_libraries(flexsim_bench_accel PRIVATE flexsim_scene)
+  target_compile_options(flexsim_bench_accel PRIVATE -Wall -Wextra)
 endif()
 
 # ---- peers: flexsim against MuJoCo 2.2 and Simbody 3.7 (bench/peers_bench.cpp) ----------------
@@ -114,10 +149,10 @@ if(FLEXSIM_BUILD_PEERS)
   endforeach()
   set_target_properties(mujoco::mujoco PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_flexsim_mj_inc_ok}")
   add_executable(flexsim_bench_peers bench/peers_bench.cpp bench/chains.cpp)
-  target_link_libraries(flexsim_bench_peers PRIVATE flexsim_runtime mujoco::mujoco ${Simbody_LIBRARIES})
+  target_link_libraries(flexsim_bench_peers PRIVATE flexsim_dynamics mujoco::mujoco ${Simbody_LIBRARIES})
   # Debian builds Simbody without NDEBUG, and the layout of SimTK::CacheEntryInfo (inline in
   # StateImpl.h) depends on it: a client compiled with -DNDEBUG corrupts the State.  So this
-  # file is compiled with NDEBUG undefined (flexsim's own code is in flexsim_runtime, unaffected).
+  # file is compiled with NDEBUG undefined (flexsim's own code is in flexsim_dynamics, unaffected).
   target_compile_options(flexsim_bench_peers PRIVATE -UNDEBUG -Wall -Wextra)
 endif()
 
@@ -127,14 +162,16 @@ if(FLEXSIM_BUILD_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "FLEXSIM_BUILD_FUZZ needs clang: configure with CXX=clang++")
   endif()
-  # Coverage feedback and sanitizers in the runtime (the parser and Model::build), and their
+  # Coverage feedback and sanitizers in the runtime libraries (the parser and Model::build), and their
   # runtime libraries in whatever links it; the generated kernels stay uninstrumented.
-  target_compile_options(flexsim_runtime PRIVATE -fsanitize=fuzzer-no-link,address,undefined
-                         -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
-  target_compile_definitions(flexsim_runtime PRIVATE FLEXSIM_UNROLL=)
-  target_link_options(flexsim_runtime INTERFACE -fsanitize=address,undefined)
+  foreach(lib flexsim_dynamics flexsim_simulation flexsim_scene)
+    target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link,address,undefined
+                           -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+    target_compile_definitions(${lib} PRIVATE FLEXSIM_UNROLL=)
+    target_link_options(${lib} INTERFACE -fsanitize=address,undefined)
+  endforeach()
   add_executable(scene_fuzz fuzz/scene_fuzz.cpp)
-  target_link_libraries(scene_fuzz PRIVATE flexsim_runtime)
+  target_link_libraries(scene_fuzz PRIVATE flexsim_scene)
   target_compile_options(scene_fuzz PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
                          -fno-omit-frame-pointer -Wall -Wextra)
   target_link_options(scene_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)

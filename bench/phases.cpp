@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <vector>
 
+#include "flexsim/body_terms.hpp"
 #include "flexsim/forward_dynamics.hpp"
 #include "flexsim/kinematics.hpp"
 #include "chains.hpp"

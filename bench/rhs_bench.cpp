@@ -16,7 +16,7 @@
 #include "chains.hpp"
 #include "flexsim/dense_dynamics.hpp"
 #include "flexsim/forward_dynamics.hpp"
-#include "flexsim/simulation.hpp"
+#include "flexsim/integrator.hpp"
 
 namespace {
 

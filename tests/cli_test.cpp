@@ -136,18 +136,16 @@ TEST(Cli, ModesOfTheCantilever) {
 }
 
 TEST(Cli, AccelOfTheCantileverIsMinusOmegaSquaredDelta) {
-  const Result r = run("accel " + scene("cantilever.yaml") + " --repeat 1000");
+  const Result r = run("accel " + scene("cantilever.yaml"));
   ASSERT_EQ(r.code, 0) << r.err;
   std::stringstream ss(r.out);
   std::string name;
-  double v = 0, ns = -1, dd = 0;
+  double v = 0, dd = 0;
   while (ss >> name >> v) {
     if (name == "delta_1_1") dd = v;
-    if (name == "ns_per_evaluation") ns = v;
   }
   const double lam = 1.87510406871196116645, w = lam * lam * std::sqrt(5.5e5 / (200 / 7.5 * std::pow(7.5, 4)));
   EXPECT_NEAR(dd, -w * w * 0.05, 1e-9 * w * w);
-  EXPECT_GT(ns, 0);
 }
 
 TEST(Cli, CheckAcceptsThePapersScenes) {

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "flexsim/control.hpp"
-#include "flexsim/simulation.hpp"
+#include "flexsim/integrator.hpp"
 
 // Counting the heap allocations of a call: malloc interposed in this test program, forwarding
 // to glibc's (Eigen allocates through malloc, not operator new).  Not under AddressSanitizer,

@@ -5,7 +5,7 @@
 #include <cstdio>
 
 #include "flexsim/modes.hpp"
-#include "flexsim/simulation.hpp"
+#include "flexsim/integrator.hpp"
 
 namespace flexsim {
 namespace {

@@ -1,12 +1,11 @@
-// The physical outputs of MODEL.md §6, independent of the coordinates chosen, one CSV row per
-// output time; and files that are written atomically (temp file + rename).
+// The physical outputs of MODEL.md §6, independent of the coordinates chosen: one row of
+// timeseries.csv per output time.
 #pragma once
 
-#include <cstdio>
 #include <string>
 #include <vector>
 
-#include "flexsim/simulation.hpp"
+#include "flexsim/plant.hpp"
 
 namespace flexsim {
 
@@ -17,9 +16,9 @@ namespace flexsim {
 /// energy_var_pct = (E - E0)/|E0| * 100 (with max(|E0|, |E|) for a system that starts with
 /// E0 = 0) and energy_residual = E - E0 - W (W: work of actuators, constraint forces and
 /// dampers), both from the energy relative to the reference orbit.
-class Observer {
+class OutputRows {
  public:
-  explicit Observer(const Model& m);
+  explicit OutputRows(const Model& m);
   const std::vector<std::string>& columns() const { return names_; }
   /// Appends extra columns (e.g. a controller's inputs), filled by `extra` at every row.
   void add_columns(const std::vector<std::string>& names);
@@ -36,28 +35,5 @@ class Observer {
   bool have_E0_ = false;
   double E0_ = 0, E0_rel_ = 0, max_var_ = 0, max_res_ = 0;
 };
-
-/// A file that appears under its name only once complete: written to NAME.partial, renamed by
-/// commit().  A killed run leaves only the .partial file.
-class AtomicFile {
- public:
-  explicit AtomicFile(std::string path);
-  ~AtomicFile();
-  AtomicFile(const AtomicFile&) = delete;
-  AtomicFile& operator=(const AtomicFile&) = delete;
-  std::FILE* get() { return f_; }
-  void commit();   ///< flush, close, rename; throws std::runtime_error on an I/O error
-
- private:
-  std::string path_, tmp_;
-  std::FILE* f_ = nullptr;
-};
-
-/// Writes `text` to `path` atomically.
-void write_file_atomic(const std::string& path, const std::string& text);
-
-/// Minimal JSON text building for run.json.
-std::string json_string(const std::string& s);
-std::string json_number(double v);
 
 }  // namespace flexsim

@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <stdexcept>
 
+#include "flexsim/body_terms.hpp"
 #include "flexsim/kinematics.hpp"
 
 namespace flexsim {

@@ -516,11 +516,13 @@ SimulationSettings read_simulation(Parser& p, const YAML::Node* node) {
   s.output_dt = m.number("output_dt", s.output_dt);
   check(s.output_dt > 0, "output_dt", "must be > 0");
   check(s.output_dt <= s.t_end, "output_dt", "must be <= t_end (" + format_number(s.t_end) + " s)");
-  s.integrator = m.choice<std::string>(
-      "integrator", s.integrator,
-      {{"bdf", "bdf"}, {"bdf-spgmr", "bdf-spgmr"}, {"adams", "adams"}, {"dopri5", "dopri5"}, {"rk8", "rk8"}});
+  std::vector<std::pair<std::string, std::string>> methods;   // the user-facing ones of the one table
+  for (const MethodName& mn : kMethodNames) {
+    if (mn.user_facing) methods.emplace_back(mn.name, mn.name);
+  }
+  s.integrator = m.choice<std::string>("integrator", s.integrator, methods);
   s.rtol = m.number("rtol", s.rtol);
-  check(s.rtol > 0 && s.rtol <= 0.1, "rtol", "must be in (0, 0.1]");
+  check(valid_rtol(s.rtol), "rtol", std::string("must be in ") + kRtolRange);
   s.atol_factor = m.number("atol_factor", s.atol_factor);
   check(s.atol_factor > 0, "atol_factor", "must be > 0");
   s.max_step = m.number("max_step", s.max_step);

@@ -9,18 +9,10 @@
 #include <optional>
 
 #include "flexsim/control.hpp"
+#include "flexsim/integrator.hpp"
 #include "flexsim/system.hpp"
 
 namespace flexsim {
-
-struct SimulationSettings {
-  double t_end = 100;              ///< s
-  double output_dt = 1;            ///< s between CSV rows
-  std::string integrator = "bdf";  ///< bdf | bdf-spgmr | adams | dopri5 | rk8
-  double rtol = 1e-8;
-  double atol_factor = 1;          ///< atol_i = rtol * atol_factor * nominal size of component i
-  double max_step = 0;             ///< s; 0: none
-};
 
 /// A scene the parser refused.  what() is "FILE:LINE: KEY: REASON" (":LINE" when known).
 class SceneError : public std::runtime_error {

@@ -3,9 +3,15 @@
 //   flexsim run SCENE --out DIR [--integrator NAME] [--rtol X] [--t-end T] [--state encke|absolute]
 //   flexsim modes SCENE         natural frequencies (rad/s) of the linearized free coordinates
 //   flexsim check SCENE         validate only
-//   flexsim accel SCENE [--repeat N]
+//   flexsim accel SCENE         accelerations of the integrated coordinates at t = 0
+//   flexsim wp SCENE --out DIR  work-precision study
 //
-// Exit status: 0 success, 2 bad scene or usage (nothing written), 1 the simulation failed.
+// The run itself is the simulation library's (flexsim/run.hpp); this file parses arguments and
+// prints.  SIGINT or SIGTERM stops a run at a step boundary: its files are written, status "stopped".
+//
+// Exit status: 0 success, 2 bad scene or usage (nothing written), 1 the simulation failed,
+// 130 stopped by a signal.
+#include <signal.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -19,26 +25,25 @@
 #include <vector>
 
 #include "flexsim/control.hpp"
-#include "flexsim/forward_dynamics.hpp"
 #include "flexsim/modes.hpp"
-#include "flexsim/output.hpp"
+#include "flexsim/run.hpp"
 #include "flexsim/scene.hpp"
-#include "flexsim/scene_run.hpp"
-#include "flexsim/simulation.hpp"
 #include "flexsim/work_precision.hpp"
 
 namespace {
 
 using namespace flexsim;
 
-constexpr const char* kUsage =
-    "usage:\n"
-    "  flexsim run SCENE --out DIR [--integrator bdf|bdf-spgmr|adams|dopri5|rk8] [--rtol X] [--t-end T]\n"
-    "                              [--state encke|absolute]\n"
-    "  flexsim modes SCENE\n"
-    "  flexsim check SCENE\n"
-    "  flexsim accel SCENE [--repeat N]\n"
-    "  flexsim wp SCENE --out DIR [--t-end T] [--methods bdf,adams,...] [--rtols 1e-3,1e-6,...]\n";
+std::string usage() {
+  const std::string methods = user_facing_method_names("|");
+  return "usage:\n"
+         "  flexsim run SCENE --out DIR [--integrator " + methods + "] [--rtol X] [--t-end T]\n"
+         "                              [--state encke|absolute]\n"
+         "  flexsim modes SCENE\n"
+         "  flexsim check SCENE\n"
+         "  flexsim accel SCENE\n"
+         "  flexsim wp SCENE --out DIR [--t-end T] [--methods " + user_facing_method_names(",") + "] [--rtols 1e-3,1e-6,...]\n";
+}
 
 struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -54,7 +59,6 @@ double parse_number(const std::string& opt, const char* text) {
 struct Args {
   std::string command, scene, out, integrator, state = "encke", methods, rtols;
   double rtol = 0, t_end = 0;
-  long repeat = 0;
 };
 
 std::vector<std::string> split(const std::string& s) {
@@ -78,9 +82,13 @@ Args parse_args(int argc, char** argv) {
       a.out = value();
     } else if (s == "--integrator") {
       a.integrator = value();
+      Method m;
+      if (!method_from_name(a.integrator, &m)) {
+        throw UsageError("unknown integrator " + a.integrator + " (" + user_facing_method_names() + ")");
+      }
     } else if (s == "--rtol") {
       a.rtol = parse_number(s, value());
-      if (!(a.rtol > 0 && a.rtol <= 0.1)) throw UsageError("--rtol must be in (0, 0.1]");
+      if (!valid_rtol(a.rtol)) throw UsageError(std::string("--rtol must be in ") + kRtolRange);
     } else if (s == "--t-end") {
       a.t_end = parse_number(s, value());
       if (!(a.t_end > 0)) throw UsageError("--t-end must be > 0");
@@ -91,9 +99,6 @@ Args parse_args(int argc, char** argv) {
       a.methods = value();
     } else if (s == "--rtols") {
       a.rtols = value();
-    } else if (s == "--repeat") {
-      a.repeat = static_cast<long>(parse_number(s, value()));
-      if (a.repeat < 1) throw UsageError("--repeat must be >= 1");
     } else if (!s.empty() && s[0] == '-') {
       throw UsageError("unknown option " + s);
     } else if (a.scene.empty()) {
@@ -182,61 +187,7 @@ int cmd_accel(const Args& a) {
     }
     std::printf("%s %.12g\n", name.c_str(), v);
   }
-  if (a.repeat > 0) {
-    const std::vector<double>& q = plant.q();
-    const std::vector<double>& qd = plant.qd();
-    std::vector<double> Q(m.n, 0.0), spec(m.specified.size(), 0.0), out(m.n), lam(m.specified.size());
-    for (int c : m.integrated) {
-      if (m.coords[c].mode == CoordMode::Actuated) Q[c] = m.coords[c].force;
-    }
-    const auto t0 = std::chrono::steady_clock::now();
-    for (long i = 0; i < a.repeat; ++i) {
-      forward_dynamics(m, ws, q.data(), qd.data(), Q.data(), spec.data(), out.data(), lam.data());
-    }
-    const double ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count();
-    std::printf("ns_per_evaluation %.1f\n", ns / a.repeat);
-  }
   return 0;
-}
-
-std::string run_json(const Scene& scene, const Model& m, const IntegratorOptions& opt, const SimulationSettings& sim,
-                     const Args& a, const Observer& obs, const IntegratorStats& st, const std::string& status,
-                     const std::string& failure, double t_reached, double wall, const std::string& control_json) {
-  std::ostringstream j;
-  j << "{\n";
-  j << "  \"scene_name\": " << json_string(scene.system.name) << ",\n";
-  j << "  \"scene_path\": " << json_string(scene.path) << ",\n";
-  j << "  \"status\": " << json_string(status) << ",\n";
-  j << "  \"failure\": " << (failure.empty() ? "null" : json_string(failure)) << ",\n";
-  j << "  \"t_end\": " << json_number(sim.t_end) << ",\n";
-  j << "  \"t_reached\": " << json_number(t_reached) << ",\n";
-  j << "  \"output_dt\": " << json_number(sim.output_dt) << ",\n";
-  j << "  \"integrator\": " << json_string(method_name(opt.method)) << ",\n";
-  j << "  \"rtol\": " << json_number(opt.rtol) << ",\n";
-  j << "  \"atol_factor\": " << json_number(opt.atol_factor) << ",\n";
-  j << "  \"max_step\": " << json_number(opt.max_step) << ",\n";
-  j << "  \"state\": " << json_string(a.state) << ",\n";
-  j << "  \"steps\": " << st.steps << ",\n";
-  j << "  \"rhs_evaluations\": " << st.rhs_evals << ",\n";
-  j << "  \"jacobian_evaluations\": " << st.jac_evals << ",\n";
-  j << "  \"linear_iterations\": " << st.lin_iters << ",\n";
-  j << "  \"error_test_failures\": " << st.err_test_fails << ",\n";
-  j << "  \"last_step\": " << json_number(st.last_step) << ",\n";
-  j << "  \"wall_time_s\": " << json_number(wall) << ",\n";
-  j << "  \"real_time_factor\": " << json_number(wall > 0 ? t_reached / wall : 0) << ",\n";
-  j << "  \"max_abs_energy_var_pct\": " << json_number(obs.max_abs_energy_var_pct()) << ",\n";
-  j << "  \"max_abs_energy_residual_J\": " << json_number(obs.max_abs_energy_residual()) << ",\n";
-  j << "  \"bodies\": " << m.bodies.size() << ",\n";
-  j << "  \"coordinates\": " << m.n << ",\n";
-  j << "  \"integrated_coordinates\": " << m.integrated.size() << ",\n";
-  j << "  \"specified_coordinates\": " << m.specified.size() << ",\n";
-  j << "  \"columns\": [";
-  for (std::size_t i = 0; i < obs.columns().size(); ++i) j << (i ? ", " : "") << json_string(obs.columns()[i]);
-  j << "],\n";
-  j << "  \"control\": " << control_json << ",\n";
-  j << "  \"scene_yaml\": " << json_string(scene.text) << "\n";
-  j << "}\n";
-  return j.str();
 }
 
 int cmd_wp(const Args& a) {
@@ -248,7 +199,9 @@ int cmd_wp(const Args& a) {
     opt.methods.clear();
     for (const std::string& s : split(a.methods)) {
       Method mth;
-      if (!method_from_name(s, &mth)) throw UsageError("unknown integrator " + s);
+      if (!method_from_name(s, &mth)) {
+        throw UsageError("unknown integrator " + s + " (" + user_facing_method_names() + ")");
+      }
       opt.methods.push_back(mth);
     }
   }
@@ -257,7 +210,7 @@ int cmd_wp(const Args& a) {
     for (const std::string& s : split(a.rtols)) opt.rtols.push_back(parse_number("--rtols", s.c_str()));
   }
   std::filesystem::create_directories(a.out);
-  const WorkPrecisionResult r = work_precision(scene, opt, [](const WorkPrecisionPoint& p) {
+  const WorkPrecisionResult r = work_precision({scene.system, scene.control, scene.simulation}, opt, [](const WorkPrecisionPoint& p) {
     std::fprintf(stderr, "%-10s rtol %-8.0e %-9s cpu %8.3f s  steps %8ld  error %.3g (end %.3g)  residual %.3g J\n",
                  p.method.c_str(), p.rtol, p.status.c_str(), p.cpu_s, p.stats.steps, p.err_traj, p.err_end,
                  p.energy_residual);
@@ -287,6 +240,10 @@ int cmd_wp(const Args& a) {
   return 0;
 }
 
+volatile sig_atomic_t g_stop_signal = 0;
+
+extern "C" void on_stop_signal(int sig) { g_stop_signal = sig; }
+
 int cmd_run(const Args& a) {
   if (a.out.empty()) throw UsageError("run needs --out DIR");
   Scene scene = load_scene(a.scene);   // every check before anything is written
@@ -294,72 +251,49 @@ int cmd_run(const Args& a) {
   if (!a.integrator.empty()) sim.integrator = a.integrator;
   if (a.rtol > 0) sim.rtol = a.rtol;
   if (a.t_end > 0) sim.t_end = a.t_end;
-  IntegratorOptions opt;
-  if (!method_from_name(sim.integrator, &opt.method)) throw UsageError("unknown integrator " + sim.integrator);
-  opt.rtol = sim.rtol;
-  opt.atol_factor = sim.atol_factor;
-  opt.max_step = sim.max_step;
-  SceneRun run(scene, a.state == "absolute" ? StateForm::Absolute : StateForm::Encke);
-  const Model& m = run.model;
-  Plant& plant = run.plant;
-  const Observer& obs = run.observer;
-  std::optional<Controller>& ctl = run.controller;
+  Simulation run(scene.system, scene.control, sim, a.state == "absolute" ? StateForm::Absolute : StateForm::Encke);
 
-  std::filesystem::create_directories(a.out);
-  const std::string csv_path = (std::filesystem::path(a.out) / "timeseries.csv").string();
-  const std::string json_path = (std::filesystem::path(a.out) / "run.json").string();
-  std::filesystem::remove(json_path);   // a stale run.json must not describe this run
-  AtomicFile csv(csv_path);
-  for (std::size_t i = 0; i < obs.columns().size(); ++i) std::fprintf(csv.get(), "%s%s", i ? "," : "", obs.columns()[i].c_str());
-  std::fputc('\n', csv.get());
-
+  RunFolder folder(a.out, run.columns());
   Progress progress(sim.t_end);
-  double t_reached = 0;
-  const auto start = std::chrono::steady_clock::now();
-  IntegratorStats st;
-  std::string status = "completed", failure;
+  run.keep_rows(false);
+  run.on_row([&](const std::vector<double>& row) {
+    folder.write_row(row);
+    progress.update(row[0]);
+  });
+  g_stop_signal = 0;
+  signal(SIGINT, on_stop_signal);
+  signal(SIGTERM, on_stop_signal);
+  run.set_stop_check([] { return g_stop_signal != 0; });
+  const RunStatus status = run.run_to_end();
+  signal(SIGINT, SIG_DFL);
+  signal(SIGTERM, SIG_DFL);
   int code = 0;
-  try {
-    st = integrate(plant, sim.t_end, sim.output_dt, opt, [&](double t, const double* y) {
-      const std::vector<double> row = run.row(t, y);
-      for (std::size_t i = 0; i < row.size(); ++i) std::fprintf(csv.get(), "%s%.15g", i ? "," : "", row[i]);
-      std::fputc('\n', csv.get());
-      t_reached = t;
-      progress.update(t);
-    });
-  } catch (const IntegratorError& e) {
+  if (status == RunStatus::Failed) {
     progress.end();
-    st = e.stats;
-    status = "failed";
-    failure = e.what();
-    std::fprintf(stderr, "flexsim: %s: %s\n", a.scene.c_str(), e.what());
+    std::fprintf(stderr, "flexsim: %s: %s\n", a.scene.c_str(), run.failure().c_str());
     code = 1;
+  } else if (status == RunStatus::Stopped) {
+    progress.end();
+    std::fprintf(stderr, "flexsim: %s: stopped by signal %d at t = %.6g s\n", a.scene.c_str(),
+                 static_cast<int>(g_stop_signal), run.t());
+    code = 130;
   }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::string control_json = "null";
-  if (ctl) {
-    std::ostringstream cj;
-    cj << "{\"targets\": [";
+  if (const Controller* ctl = run.controller()) {
     for (int j = 0; j < ctl->n_targets(); ++j) {
-      const std::string name = m.coords[ctl->plant_index(j)].name;
-      cj << (j ? ", " : "") << "{\"coordinate\": " << json_string(name) << ", \"omega\": " << json_number(ctl->omega(j))
-         << ", \"saturated_rows\": " << ctl->saturated_count(j)
-         << ", \"first_saturation_t\": " << json_number(ctl->first_saturation(j)) << "}";
       if (ctl->saturated_count(j) > 0) {
         std::fprintf(stderr, "flexsim: actuator of %s saturated at %ld output rows (first at t = %.6g s)\n",
-                     name.c_str(), ctl->saturated_count(j), ctl->first_saturation(j));
+                     run.model().coords[ctl->plant_index(j)].name.c_str(), ctl->saturated_count(j),
+                     ctl->first_saturation(j));
       }
     }
-    cj << "]}";
-    control_json = cj.str();
   }
-  csv.commit();
-  write_file_atomic(json_path,
-                    run_json(scene, m, opt, sim, a, obs, st, status, failure, t_reached, wall, control_json));
+  folder.finish(run.run_json({scene.path, scene.text}));
   if (code == 0) {
+    const IntegratorStats st = run.stats();
     std::fprintf(stderr, "%s: %ld steps, %ld right-hand sides, %.3g s wall; max |energy_var_pct| %.3g, "
-                 "max |energy_residual| %.3g J -> %s\n", scene.system.name.c_str(), st.steps, st.rhs_evals, wall,
-                 obs.max_abs_energy_var_pct(), obs.max_abs_energy_residual(), a.out.c_str());
+                 "max |energy_residual| %.3g J -> %s\n", scene.system.name.c_str(), st.steps, st.rhs_evals,
+                 run.wall_time_s(), run.output_rows().max_abs_energy_var_pct(),
+                 run.output_rows().max_abs_energy_residual(), a.out.c_str());
   }
   return code;
 }
@@ -369,7 +303,7 @@ int cmd_run(const Args& a) {
 int main(int argc, char** argv) {
   try {
     if (argc >= 2 && (std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "help") == 0)) {
-      std::fputs(kUsage, stdout);
+      std::fputs(usage().c_str(), stdout);
       return 0;
     }
     const Args a = parse_args(argc, argv);
@@ -380,7 +314,7 @@ int main(int argc, char** argv) {
     if (a.command == "wp") return cmd_wp(a);
     throw UsageError("unknown command " + a.command);
   } catch (const UsageError& e) {
-    std::fprintf(stderr, "flexsim: %s\n%s", e.what(), kUsage);
+    std::fprintf(stderr, "flexsim: %s\n%s", e.what(), usage().c_str());
     return 2;
   } catch (const SceneError& e) {
     std::fprintf(stderr, "flexsim: %s\n", e.what());

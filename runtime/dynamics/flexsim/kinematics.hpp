@@ -5,8 +5,7 @@
 //   c_i   = gamma_i  + R^C_{i-1} c_{i-1},   c = R^V' q'     (q~'' = R^V q'' + c)
 //
 // R_i is the identity except its 3x3 joint block B_i; gamma_i holds the second-order velocity
-// terms of the attachment map.  Then the per-body terms M~_i, w~_i from the generated kernels.
-// Both passes cost O(N).
+// terms of the attachment map.  The pass costs O(N); the per-body terms follow (body_terms.hpp).
 #pragma once
 
 #include "flexsim/model.hpp"
@@ -38,9 +37,5 @@ inline void rc_gemv_t(int np, double alpha, const double* __restrict RC, const d
 
 /// Fills qt, qtd, D_rel, B, Binv, RC, c, att of every body.
 void kinematics(const Model& m, Workspace& ws, const double* q, const double* qd);
-
-/// After kinematics(): M~_i (and its LDL^T factors), h_i, dV_i and w~_i of every body.
-/// Throws std::runtime_error if some M~_i is not positive definite.
-void body_terms(const Model& m, Workspace& ws);
 
 }  // namespace flexsim

@@ -1,9 +1,7 @@
-#include "flexsim/output.hpp"
+#include "flexsim/output_rows.hpp"
 
-#include <cerrno>
+#include <algorithm>
 #include <cmath>
-#include <cstring>
-#include <stdexcept>
 
 #include "flexsim/kinematics.hpp"
 
@@ -14,7 +12,7 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kRad2Deg = 180 / kPi;
 }  // namespace
 
-Observer::Observer(const Model& m) : m_(m) {
+OutputRows::OutputRows(const Model& m) : m_(m) {
   const bool orbit = m.env == EnvType::Orbit;
   const bool units = m.n_units() > 0;
   names_ = {"t"};
@@ -41,12 +39,12 @@ Observer::Observer(const Model& m) : m_(m) {
   if (orbit && units) names_.push_back("s");
 }
 
-void Observer::add_columns(const std::vector<std::string>& names) {
+void OutputRows::add_columns(const std::vector<std::string>& names) {
   names_.insert(names_.end(), names.begin(), names.end());
   n_extra_ += static_cast<int>(names.size());
 }
 
-std::vector<double> Observer::row(Plant& plant, double t, const double* y, const std::vector<double>& extra) {
+std::vector<double> OutputRows::row(Plant& plant, double t, const double* y, const std::vector<double>& extra) {
   const Model& m = m_;
   const EnergyTerms e = plant.energy(t, y);   // runs the kinematics into the plant's workspace
   Workspace& ws = plant.workspace();
@@ -114,61 +112,6 @@ std::vector<double> Observer::row(Plant& plant, double t, const double* y, const
   if (orbit && units) v.push_back(q[m.bodies[1].offset]);
   for (int i = 0; i < n_extra_; ++i) v.push_back(i < static_cast<int>(extra.size()) ? extra[i] : NAN);
   return v;
-}
-
-// ---- files ------------------------------------------------------------------------------------
-
-AtomicFile::AtomicFile(std::string path) : path_(std::move(path)), tmp_(path_ + ".partial") {
-  f_ = std::fopen(tmp_.c_str(), "w");
-  if (!f_) throw std::runtime_error("cannot write " + tmp_ + ": " + std::strerror(errno));
-}
-
-AtomicFile::~AtomicFile() {
-  if (f_) std::fclose(f_);   // not committed: the .partial file stays, and says so by its name
-}
-
-void AtomicFile::commit() {
-  const bool ok = std::fflush(f_) == 0 && !std::ferror(f_);
-  std::fclose(f_);
-  f_ = nullptr;
-  if (!ok || std::rename(tmp_.c_str(), path_.c_str()) != 0) {
-    throw std::runtime_error("cannot write " + path_ + ": " + std::strerror(errno));
-  }
-}
-
-void write_file_atomic(const std::string& path, const std::string& text) {
-  AtomicFile f(path);
-  std::fputs(text.c_str(), f.get());
-  f.commit();
-}
-
-std::string json_string(const std::string& s) {
-  std::string out = "\"";
-  for (const char ch : s) {
-    switch (ch) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
-      case '\r': out += "\\r"; break;
-      default:
-        if (static_cast<unsigned char>(ch) < 0x20) {
-          char buf[8];
-          std::snprintf(buf, sizeof buf, "\\u%04x", ch);
-          out += buf;
-        } else {
-          out += ch;
-        }
-    }
-  }
-  return out + "\"";
-}
-
-std::string json_number(double v) {
-  if (!std::isfinite(v)) return "null";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
 }
 
 }  // namespace flexsim

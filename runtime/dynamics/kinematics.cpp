@@ -3,33 +3,8 @@
 #include "flexsim/small.hpp"
 
 #include <cmath>
-#include <stdexcept>
-#include <string>
 
 namespace flexsim {
-
-Workspace::Workspace(const Model& m) {
-  bodies.resize(m.bodies.size());
-  for (std::size_t i = 0; i < m.bodies.size(); ++i) {
-    const Body& b = m.bodies[i];
-    BodyWork& w = bodies[i];
-    const int n = b.n, np = i > 0 ? m.bodies[i - 1].n : 0;
-    w.qt.setZero(n);
-    w.qtd.setZero(n);
-    w.c.setZero(n);
-    w.RC.setZero(3, np);
-    w.J.assign(b.kernel->n_integrals, 0.0);
-    w.dJ.assign(b.kernel->n_integrals, 0.0);
-    w.M.setZero(n, n);
-    w.L.setZero(n, n);
-    w.L_inv_diag.setZero(n);
-    w.w.setZero(n);
-    w.h.setZero(n);
-    w.dVe.setZero(n);
-    w.dVg.setZero(n);
-    w.x.setZero(n);
-  }
-}
 
 namespace {
 
@@ -140,64 +115,6 @@ void kinematics_body(const Model& m, Workspace& ws, const double* q, const doubl
 
 void kinematics(const Model& m, Workspace& ws, const double* q, const double* qd) {
   for (int i = 0; i < static_cast<int>(m.bodies.size()); ++i) kinematics_body(m, ws, q, qd, i);
-}
-
-namespace {
-
-template <int N>
-void body_terms_body(const Model& m, const Body& b, BodyWork& w, int i) {
-  const generated::BodyKernel& k = *b.kernel;
-  const int n = small::size<N>(b.n);
-  const double* z = w.qt.data() + 2;
-  const double* zd = w.qtd.data() + 2;
-  double* __restrict dVg = w.dVg.data();
-  w.shape_integrals(b);
-  k.dynamics(b.params, w.J.data(), w.dJ.data(), z, w.cs, zd, w.M.data(), w.h.data(), w.dVe.data());
-  double V = 0;
-  switch (m.gravity) {
-    case GravityModel::Gradient:
-      k.gravity_gradient(b.params, m.mu, w.J.data(), w.dJ.data(), w.qt.data(), z, w.cs, &V, dVg);
-      break;
-    case GravityModel::Uniform:
-      k.gravity_uniform(b.params, m.g, w.J.data(), w.dJ.data(), w.qt.data(), z, w.cs, &V, dVg);
-      break;
-    default:
-      FLEXSIM_UNROLL
-      for (int j = 0; j < n; ++j) dVg[j] = 0;
-  }
-  const double* __restrict M = w.M.data();
-  const double* __restrict h = w.h.data();
-  const double* __restrict dVe = w.dVe.data();
-  const double* __restrict qtd = w.qtd.data();
-  double* __restrict wt = w.w.data();
-  double* __restrict L = w.L.data();
-  FLEXSIM_UNROLL
-  for (int j = 0; j < n; ++j) wt[j] = h[j] + dVe[j] + dVg[j];
-  small::gemv<N, N>(n, n, 1.0, M, w.c.data(), wt);   // w~ = M~ c + h + dV
-  FLEXSIM_UNROLL
-  for (int j = 0; j < n * n; ++j) L[j] = M[j];
-  const bool pd = small::ldlt<N>(L, n, w.L_inv_diag.data());
-  // dampers: joint (on beta = psi - eta) and modal
-  if (b.joint_damping != 0) {
-    const double f = b.joint_damping * (qtd[3] - qtd[2]);
-    wt[3] += f;
-    wt[2] -= f;
-  }
-  const int d0 = b.psi_local + 1;
-  for (std::size_t j = 0; j < b.modal_damping.size(); ++j) wt[d0 + j] += b.modal_damping[j] * qtd[d0 + j];
-  if (!pd) {
-    throw std::runtime_error("mass block of body " + std::to_string(i) + " (" + k.name +
-                             ") is not positive definite");
-  }
-}
-
-}  // namespace
-
-void body_terms(const Model& m, Workspace& ws) {
-  for (int i = 0; i < static_cast<int>(m.bodies.size()); ++i) {
-    const Body& b = m.bodies[i];
-    small::with_size(b.n, [&](auto N) { body_terms_body<decltype(N)::value>(m, b, ws.bodies[i], i); });
-  }
 }
 
 }  // namespace flexsim

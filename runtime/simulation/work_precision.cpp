@@ -4,7 +4,7 @@
 #include <cmath>
 #include <ctime>
 
-#include "flexsim/scene_run.hpp"
+#include "flexsim/run.hpp"
 
 namespace flexsim {
 
@@ -35,30 +35,31 @@ std::vector<int> monitored_columns(const std::vector<std::string>& cols, const M
   return idx;
 }
 
-Trajectory solve(const Scene& scene, Method method, double rtol, double t_end, double dt, std::vector<std::string>* names) {
-  SceneRun run(scene);
-  std::vector<std::string> local;
-  const std::vector<int> idx = monitored_columns(run.observer.columns(), run.model, names ? names : &local);
+Trajectory solve(const WorkPrecisionCase& w, Method method, double rtol, double t_end, double dt,
+                 std::vector<std::string>* names) {
+  SimulationSettings settings = w.settings;
+  settings.t_end = t_end;
+  settings.output_dt = dt;
   IntegratorOptions opt;
   opt.method = method;
   opt.rtol = rtol;
-  opt.atol_factor = scene.simulation.atol_factor;
+  opt.atol_factor = w.settings.atol_factor;
   opt.max_steps = 100000000;
+  Simulation run(w.system, w.control, settings, StateForm::Encke, opt);
+  std::vector<std::string> local;
+  const std::vector<int> idx = monitored_columns(run.columns(), run.model(), names ? names : &local);
   Trajectory tr;
+  run.keep_rows(false);
+  run.on_row([&](const std::vector<double>& row) {
+    std::vector<double> v;
+    for (int i : idx) v.push_back(row[i]);
+    tr.y.push_back(v);
+  });
   const std::clock_t c0 = std::clock();
-  try {
-    tr.stats = integrate(run.plant, t_end, dt, opt, [&](double t, const double* y) {
-      const std::vector<double> row = run.row(t, y);
-      std::vector<double> v;
-      for (int i : idx) v.push_back(row[i]);
-      tr.y.push_back(v);
-    });
-  } catch (const IntegratorError& e) {
-    tr.ok = false;
-    tr.stats = e.stats;
-  }
+  tr.ok = run.run_to_end() == RunStatus::Completed;
+  tr.stats = run.stats();
   tr.cpu_s = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
-  tr.energy_residual = run.observer.max_abs_energy_residual();
+  tr.energy_residual = run.output_rows().max_abs_energy_residual();
   return tr;
 }
 
@@ -86,10 +87,10 @@ void compare(const Trajectory& a, const Trajectory& r, double* traj, double* end
 
 }  // namespace
 
-WorkPrecisionResult work_precision(const Scene& scene, const WorkPrecisionOptions& opt,
+WorkPrecisionResult work_precision(const WorkPrecisionCase& scene, const WorkPrecisionOptions& opt,
                                    const std::function<void(const WorkPrecisionPoint&)>& progress) {
-  const double t_end = opt.t_end > 0 ? opt.t_end : scene.simulation.t_end;
-  const double dt = opt.output_dt > 0 ? opt.output_dt : scene.simulation.output_dt;
+  const double t_end = opt.t_end > 0 ? opt.t_end : scene.settings.t_end;
+  const double dt = opt.output_dt > 0 ? opt.output_dt : scene.settings.output_dt;
   WorkPrecisionResult out;
   const Trajectory ref = solve(scene, Method::CashKarp5, opt.ref_rtol, t_end, dt, &out.monitored);
   const Trajectory ref2 = solve(scene, Method::Ark548, opt.ref_rtol, t_end, dt, nullptr);

@@ -3,6 +3,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "flexsim/body_terms.hpp"
 #include "flexsim/kinematics.hpp"
 #include "flexsim/small.hpp"
 

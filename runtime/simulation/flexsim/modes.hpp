@@ -5,7 +5,7 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "flexsim/simulation.hpp"
+#include "flexsim/plant.hpp"
 
 namespace flexsim {
 

@@ -33,7 +33,7 @@ struct BodyWork {
   generated::Attachment att;    ///< raw attachment blocks (for outputs)
   std::vector<double> J, dJ;    ///< length-dependent shape integrals, of the length J_l
   double J_l = std::numeric_limits<double>::quiet_NaN();
-  // per-body terms (body_terms() in kinematics.cpp)
+  // per-body terms (body_terms.cpp)
   BodyMat M;                    ///< M~_i
   BodyMat L;                    ///< its LDL^T factors: L below the diagonal, D on it
   BodyVec L_inv_diag;           ///< reciprocals of D

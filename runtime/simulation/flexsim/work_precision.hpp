@@ -12,11 +12,12 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
-#include "flexsim/scene.hpp"
-#include "flexsim/simulation.hpp"
+#include "flexsim/control.hpp"
+#include "flexsim/integrator.hpp"
 
 namespace flexsim {
 
@@ -45,8 +46,15 @@ struct WorkPrecisionResult {
   std::vector<WorkPrecisionPoint> points;
 };
 
+/// What is studied: a scene's descriptions (its settings give t_end, output_dt, atol_factor).
+struct WorkPrecisionCase {
+  SystemDesc system;
+  std::optional<ControlDesc> control;
+  SimulationSettings settings;
+};
+
 /// Runs the study; `progress` (may be empty) is told each finished point.
-WorkPrecisionResult work_precision(const Scene& scene, const WorkPrecisionOptions& opt,
+WorkPrecisionResult work_precision(const WorkPrecisionCase& scene, const WorkPrecisionOptions& opt,
                                    const std::function<void(const WorkPrecisionPoint&)>& progress);
 
 }  // namespace flexsim

@@ -1,0 +1,65 @@
+#include "flexsim/body_terms.hpp"
+
+#include <stdexcept>
+#include <string>
+
+#include "flexsim/small.hpp"
+
+namespace flexsim {
+
+namespace {
+
+template <int N>
+void body_terms_body(const Model& m, const Body& b, BodyWork& w, int i) {
+  const generated::BodyKernel& k = *b.kernel;
+  const int n = small::size<N>(b.n);
+  const double* z = w.qt.data() + 2;
+  const double* zd = w.qtd.data() + 2;
+  double* __restrict dVg = w.dVg.data();
+  w.shape_integrals(b);
+  k.dynamics(b.params, w.J.data(), w.dJ.data(), z, w.cs, zd, w.M.data(), w.h.data(), w.dVe.data());
+  double V = 0;
+  switch (m.gravity) {
+    case GravityModel::Gradient:
+      k.gravity_gradient(b.params, m.mu, w.J.data(), w.dJ.data(), w.qt.data(), z, w.cs, &V, dVg);
+      break;
+    case GravityModel::Uniform:
+      k.gravity_uniform(b.params, m.g, w.J.data(), w.dJ.data(), w.qt.data(), z, w.cs, &V, dVg);
+      break;
+    default:
+      FLEXSIM_UNROLL
+      for (int j = 0; j < n; ++j) dVg[j] = 0;
+  }
+  const double* __restrict M = w.M.data();
+  const double* __restrict h = w.h.data();
+  const double* __restrict dVe = w.dVe.data();
+  const double* __restrict qtd = w.qtd.data();
+  double* __restrict wt = w.w.data();
+  double* __restrict L = w.L.data();
+  FLEXSIM_UNROLL
+  for (int j = 0; j < n; ++j) wt[j] = h[j] + dVe[j] + dVg[j];
+  small::gemv<N, N>(n, n, 1.0, M, w.c.data(), wt);   // w~ = M~ c + h + dV
+  FLEXSIM_UNROLL
+  for (int j = 0; j < n * n; ++j) L[j] = M[j];
+  const bool pd = small::ldlt<N>(L, n, w.L_inv_diag.data());
+  for_each_damper(b, qtd, [wt](const Damper& d) {   // w~ -= Q~_nc
+    const double f = d.force();
+    wt[d.on] += f;
+    if (d.against >= 0) wt[d.against] -= f;
+  });
+  if (!pd) {
+    throw std::runtime_error("mass block of body " + std::to_string(i) + " (" + k.name +
+                             ") is not positive definite");
+  }
+}
+
+}  // namespace
+
+void body_terms(const Model& m, Workspace& ws) {
+  for (int i = 0; i < static_cast<int>(m.bodies.size()); ++i) {
+    const Body& b = m.bodies[i];
+    small::with_size(b.n, [&](auto N) { body_terms_body<decltype(N)::value>(m, b, ws.bodies[i], i); });
+  }
+}
+
+}  // namespace flexsim

@@ -1,0 +1,40 @@
+// The per-body terms of the equations of motion (MODEL.md §3), after kinematics(): from the
+// generated kernels, the mass block M~_i (and its LDL^T factors), the velocity terms h_i, the
+// elastic and gravity gradients dV_i, and
+//
+//   w~_i = M~_i c_i + h_i + dV_i/dq~_i - Q~_nc,i,   Q~_nc,i = -(damper forces).
+//
+// The damper law is written here once: a viscous damper of coefficient c on a rate v exerts
+// the force -c v and takes the power -c v^2 (Plant::power() sums the latter).
+#pragma once
+
+#include "flexsim/model.hpp"
+#include "flexsim/workspace.hpp"
+
+namespace flexsim {
+
+/// One viscous damper of a body: coefficient c (>= 0) on the rate v of q~[on] - q~[against]
+/// (against = -1: of q~[on] alone).  It adds c v to w~[on] and -c v to w~[against].
+struct Damper {
+  double c, v;
+  int on, against;
+  double force() const { return c * v; }            ///< c v, the term of w~[on] (= -Q~_nc[on])
+  double power() const { return -(c * v * v); }     ///< -c v^2 <= 0
+};
+
+/// Calls damper(Damper) for the body's joint damper (on beta' = psi' - eta', a flexible joint)
+/// and its modal dampers (on the transverse modal rates delta'_j), at the rates qtd = q~'_i.
+template <class F>
+inline void for_each_damper(const Body& b, const double* qtd, F&& damper) {
+  if (b.joint_damping != 0) damper(Damper{b.joint_damping, qtd[3] - qtd[2], 3, 2});
+  const int d0 = b.psi_local + 1;
+  for (std::size_t j = 0; j < b.modal_damping.size(); ++j) {
+    damper(Damper{b.modal_damping[j], qtd[d0 + j], d0 + static_cast<int>(j), -1});
+  }
+}
+
+/// M~_i (and its LDL^T factors), h_i, dV_i and w~_i of every body.
+/// Throws std::runtime_error if some M~_i is not positive definite.
+void body_terms(const Model& m, Workspace& ws);
+
+}  // namespace flexsim

@@ -1,0 +1,28 @@
+#include "flexsim/workspace.hpp"
+
+namespace flexsim {
+
+Workspace::Workspace(const Model& m) {
+  bodies.resize(m.bodies.size());
+  for (std::size_t i = 0; i < m.bodies.size(); ++i) {
+    const Body& b = m.bodies[i];
+    BodyWork& w = bodies[i];
+    const int n = b.n, np = i > 0 ? m.bodies[i - 1].n : 0;
+    w.qt.setZero(n);
+    w.qtd.setZero(n);
+    w.c.setZero(n);
+    w.RC.setZero(3, np);
+    w.J.assign(b.kernel->n_integrals, 0.0);
+    w.dJ.assign(b.kernel->n_integrals, 0.0);
+    w.M.setZero(n, n);
+    w.L.setZero(n, n);
+    w.L_inv_diag.setZero(n);
+    w.w.setZero(n);
+    w.h.setZero(n);
+    w.dVe.setZero(n);
+    w.dVg.setZero(n);
+    w.x.setZero(n);
+  }
+}
+
+}  // namespace flexsim

@@ -1,0 +1,115 @@
+// The SUNDIALS driver: integrates a Plant's first-order system y' = f(t, y) (plant.hpp).
+//
+// Methods: CVODE BDF (the paper's Gear method) with a dense direct or a matrix-free SPGMR
+// linear solver, CVODE Adams, ARKODE explicit Dormand-Prince 5(4) and Fehlberg 8(7); and two
+// more explicit ARKODE tables, reference-only (the work-precision study's references):
+// Kennedy-Carpenter ARK5(4)8L[2]SAb (ark548) and Cash-Karp 5(4) (cashkarp5).
+//
+// Output times t_k = min(t_end, k output_dt), k = 0, 1, ...  The integrator takes its steps
+// one at a time towards the next output time: CVODE steps past it and interpolates there with
+// its own order; the explicit methods step exactly onto it (ARKODE's Hermite interpolant is of
+// lower order than Fehlberg 8, and at tight tolerances its error, ~1e-8 here, would hide
+// theirs).  So the steps, hence the output, do not depend on where a caller pauses.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "flexsim/plant.hpp"
+
+namespace flexsim {
+
+enum class Method { BdfDense, BdfSpgmr, Adams, DormandPrince, Fehlberg8, Ark548, CashKarp5 };
+
+/// The one table of integrator names: name, method, and whether scenes and the command line
+/// may choose it (the reference-only methods are run by the work-precision study itself).
+struct MethodName {
+  const char* name;
+  Method method;
+  bool user_facing;
+};
+extern const MethodName kMethodNames[7];
+
+/// The method of a name; false if unknown, or reference-only and `user_facing_only`.
+bool method_from_name(const std::string& name, Method* out, bool user_facing_only = true);
+const char* method_name(Method m);
+/// "bdf | bdf-spgmr | adams | dopri5 | rk8": the user-facing names, for messages and usage text.
+std::string user_facing_method_names(const char* separator = " | ");
+
+/// What a run integrates and how, as a scene's `simulation:` section gives it.
+struct SimulationSettings {
+  double t_end = 100;              ///< s
+  double output_dt = 1;            ///< s between output rows
+  std::string integrator = "bdf";  ///< a user-facing name of kMethodNames
+  double rtol = 1e-8;
+  double atol_factor = 1;          ///< atol_i = rtol * atol_factor * nominal size of component i
+  double max_step = 0;             ///< s; 0: none
+};
+
+/// The rules of SimulationSettings' values, one place for the scene parser and the command line.
+bool valid_rtol(double rtol);                ///< rtol in (0, 0.1]
+inline constexpr const char* kRtolRange = "(0, 0.1]";
+
+struct IntegratorOptions {
+  Method method = Method::BdfDense;
+  double rtol = 1e-8;
+  double atol_factor = 1.0;   ///< atol_i = rtol * atol_factor * scale_i
+  double max_step = 0;        ///< 0: no limit
+  long max_steps = 1000000;   ///< per output interval
+};
+
+/// The options of a settings' integrator, rtol, atol_factor and max_step; throws
+/// std::invalid_argument for an integrator name that is not user-facing.
+IntegratorOptions integrator_options(const SimulationSettings& s);
+
+struct IntegratorStats {
+  long steps = 0, rhs_evals = 0, jac_evals = 0, lin_iters = 0, err_test_fails = 0, nonlin_fails = 0;
+  double last_step = 0;
+};
+
+/// A failure of the integrator, with the time, the last step size and the state component
+/// that dominated the local error.
+class IntegratorError : public std::runtime_error {
+ public:
+  IntegratorError(const std::string& what, double t, IntegratorStats stats)
+      : std::runtime_error(what), t(t), stats(stats) {}
+  double t;
+  IntegratorStats stats;   ///< up to the failure
+};
+
+/// One SUNDIALS integrator on a plant, from t = 0 and the plant's initial state.
+class Integrator {
+ public:
+  Integrator(Plant& plant, const IntegratorOptions& opt);
+  ~Integrator();
+  Integrator(const Integrator&) = delete;
+  Integrator& operator=(const Integrator&) = delete;
+
+  /// Takes steps towards the output time tout until the solution reaches t (t() < t <= tout),
+  /// then leaves y(t) in y() and returns true; or returns false at the first step boundary
+  /// at which `stop` (may be empty) says true, with t() and y() that step's.  The steps
+  /// depend on tout, not on t.  Throws IntegratorError on failure, or after
+  /// IntegratorOptions::max_steps steps in one call.
+  bool advance_to(double t, double tout, const std::function<bool()>& stop = {});
+  /// The time and state of the last advance_to().
+  double t() const { return t_; }
+  const double* y() const;
+  /// Restarts the integrator at (t, y): after a change of the plant's inputs.
+  void reinit(double t, const double* y);
+  IntegratorStats stats() const;
+
+ private:
+  struct Sundials;
+  std::unique_ptr<Sundials> s_;
+  double t_ = 0;
+};
+
+/// Integrates from t = 0 to t_end; `output(t, y)` is called at every output time.
+/// Throws IntegratorError on failure (after output() has seen every output time up to it).
+IntegratorStats integrate(Plant& plant, double t_end, double output_dt, const IntegratorOptions& opt,
+                          const std::function<void(double, const double*)>& output);
+
+}  // namespace flexsim

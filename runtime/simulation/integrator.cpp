@@ -1,0 +1,338 @@
+#include "flexsim/integrator.hpp"
+
+#include <arkode/arkode_erkstep.h>
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunlinsol/sunlinsol_spgmr.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace flexsim {
+
+// ---- names and settings -----------------------------------------------------------------------
+
+const MethodName kMethodNames[7] = {{"bdf", Method::BdfDense, true},
+                                    {"bdf-spgmr", Method::BdfSpgmr, true},
+                                    {"adams", Method::Adams, true},
+                                    {"dopri5", Method::DormandPrince, true},
+                                    {"rk8", Method::Fehlberg8, true},
+                                    {"ark548", Method::Ark548, false},
+                                    {"cashkarp5", Method::CashKarp5, false}};
+
+bool method_from_name(const std::string& name, Method* out, bool user_facing_only) {
+  for (const MethodName& m : kMethodNames) {
+    if (name == m.name && (m.user_facing || !user_facing_only)) {
+      *out = m.method;
+      return true;
+    }
+  }
+  return false;
+}
+
+const char* method_name(Method m) {
+  for (const MethodName& mn : kMethodNames) {
+    if (mn.method == m) return mn.name;
+  }
+  return "?";
+}
+
+std::string user_facing_method_names(const char* separator) {
+  std::string s;
+  for (const MethodName& m : kMethodNames) {
+    if (m.user_facing) s += (s.empty() ? "" : separator) + std::string(m.name);
+  }
+  return s;
+}
+
+bool valid_rtol(double rtol) { return rtol > 0 && rtol <= 0.1; }
+
+IntegratorOptions integrator_options(const SimulationSettings& s) {
+  IntegratorOptions opt;
+  if (!method_from_name(s.integrator, &opt.method)) {
+    throw std::invalid_argument("unknown integrator " + s.integrator + " (" + user_facing_method_names() + ")");
+  }
+  opt.rtol = s.rtol;
+  opt.atol_factor = s.atol_factor;
+  opt.max_step = s.max_step;
+  return opt;
+}
+
+// ---- the SUNDIALS driver ----------------------------------------------------------------------
+
+namespace {
+struct Callback {
+  Plant* plant;
+  std::string error;
+};
+
+int rhs_cb(realtype t, N_Vector y, N_Vector ydot, void* data) {
+  auto* cb = static_cast<Callback*>(data);
+  try {
+    cb->plant->rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+    for (sunindextype i = 0; i < N_VGetLength(ydot); ++i) {
+      if (!std::isfinite(NV_Ith_S(ydot, i))) {
+        cb->error = "right-hand side is not finite in " + cb->plant->state_name(static_cast<int>(i)) +
+                    " at t = " + std::to_string(t);
+        return 1;
+      }
+    }
+    return 0;
+  } catch (const RecoverableRhsError& e) {
+    cb->error = e.what();
+    return 1;   // recoverable: the integrator retries with a smaller step
+  } catch (const std::exception& e) {
+    cb->error = e.what();
+    return -1;
+  }
+}
+
+void err_cb(int, const char* module, const char* function, char* msg, void* data) {
+  auto* cb = static_cast<Callback*>(data);
+  if (!cb->error.empty()) cb->error += "; ";
+  cb->error += std::string(module) + "/" + function + ": " + msg;
+}
+
+}  // namespace
+
+struct Integrator::Sundials {
+  Sundials(Plant& plant, const IntegratorOptions& opt) : plant_(plant), opt_(opt), cb_{&plant, {}} {
+    if (SUNContext_Create(nullptr, &ctx_) != 0) throw std::runtime_error("SUNContext_Create failed");
+    const int n = plant.size();
+    y_ = N_VNew_Serial(n, ctx_);
+    yout_ = N_VNew_Serial(n, ctx_);
+    atol_ = N_VNew_Serial(n, ctx_);
+    const std::vector<double> y0 = plant.initial_state(), scale = plant.state_scale();
+    for (int i = 0; i < n; ++i) {
+      NV_Ith_S(y_, i) = y0[i];
+      NV_Ith_S(atol_, i) = opt.rtol * opt.atol_factor * scale[i];
+    }
+    erk_ = opt.method == Method::DormandPrince || opt.method == Method::Fehlberg8 || opt.method == Method::Ark548 ||
+           opt.method == Method::CashKarp5;
+    if (erk_) {
+      mem_ = ERKStepCreate(rhs_cb, 0.0, y_, ctx_);
+      check(mem_ != nullptr, "ERKStepCreate");
+      check(ERKStepSetUserData(mem_, &cb_) == 0, "ERKStepSetUserData");
+      ERKStepSetErrHandlerFn(mem_, err_cb, &cb_);
+      check(ERKStepSVtolerances(mem_, opt.rtol, atol_) == 0, "ERKStepSVtolerances");
+      ARKODE_ERKTableID table = ARKODE_DORMAND_PRINCE_7_4_5;
+      if (opt.method == Method::Fehlberg8) table = ARKODE_FEHLBERG_13_7_8;
+      if (opt.method == Method::Ark548) table = ARKODE_ARK548L2SAb_ERK_8_4_5;
+      if (opt.method == Method::CashKarp5) table = ARKODE_CASH_KARP_6_4_5;
+      check(ERKStepSetTableNum(mem_, table) == 0, "ERKStepSetTableNum");
+      ERKStepSetMaxNumSteps(mem_, opt.max_steps);
+      if (opt.max_step > 0) ERKStepSetMaxStep(mem_, opt.max_step);
+    } else {
+      mem_ = CVodeCreate(opt.method == Method::Adams ? CV_ADAMS : CV_BDF, ctx_);
+      check(mem_ != nullptr, "CVodeCreate");
+      check(CVodeInit(mem_, rhs_cb, 0.0, y_) == 0, "CVodeInit");
+      check(CVodeSetUserData(mem_, &cb_) == 0, "CVodeSetUserData");
+      CVodeSetErrHandlerFn(mem_, err_cb, &cb_);
+      check(CVodeSVtolerances(mem_, opt.rtol, atol_) == 0, "CVodeSVtolerances");
+      CVodeSetMaxNumSteps(mem_, opt.max_steps);
+      if (opt.max_step > 0) CVodeSetMaxStep(mem_, opt.max_step);
+      if (opt.method == Method::BdfSpgmr) {
+        ls_ = SUNLinSol_SPGMR(y_, SUN_PREC_NONE, 0, ctx_);
+        check(CVodeSetLinearSolver(mem_, ls_, nullptr) == 0, "CVodeSetLinearSolver");
+      } else if (opt.method == Method::BdfDense || opt.method == Method::Adams) {
+        // Adams with Newton iteration and a dense difference-quotient Jacobian as well
+        A_ = SUNDenseMatrix(n, n, ctx_);
+        ls_ = SUNLinSol_Dense(y_, A_, ctx_);
+        check(CVodeSetLinearSolver(mem_, ls_, A_) == 0, "CVodeSetLinearSolver");
+      }
+    }
+  }
+  ~Sundials() {
+    if (erk_) {
+      ERKStepFree(&mem_);
+    } else {
+      CVodeFree(&mem_);
+    }
+    if (ls_) SUNLinSolFree(ls_);
+    if (A_) SUNMatDestroy(A_);
+    N_VDestroy(atol_);
+    N_VDestroy(yout_);
+    N_VDestroy(y_);
+    SUNContext_Free(&ctx_);
+  }
+  Sundials(const Sundials&) = delete;
+  Sundials& operator=(const Sundials&) = delete;
+
+  /// One step towards tout (the explicit methods: never past it); false on failure.
+  bool step(double tout) {
+    int flag;
+    if (erk_) {
+      ERKStepSetStopTime(mem_, tout);
+      flag = ERKStepEvolve(mem_, tout, y_, &tn_, ARK_ONE_STEP);
+    } else {
+      flag = CVode(mem_, tout, y_, &tn_, CV_ONE_STEP);
+    }
+    return flag >= 0;
+  }
+
+  /// y(t) for t <= tn into yout (the explicit methods: exactly y_ when t is the step's end).
+  void interpolate(double t) {
+    if (t == tn_) {
+      N_VScale(1.0, y_, yout_);
+      return;
+    }
+    const int flag = erk_ ? ERKStepGetDky(mem_, t, 0, yout_) : CVodeGetDky(mem_, t, 0, yout_);
+    if (flag != 0) throw std::runtime_error("SUNDIALS interpolation failed at t = " + std::to_string(t));
+  }
+
+  void reinit(double t, const double* y) {
+    const IntegratorStats s = stats();
+    base_.steps += s.steps;
+    base_.rhs_evals += s.rhs_evals;
+    base_.jac_evals += s.jac_evals;
+    base_.lin_iters += s.lin_iters;
+    base_.err_test_fails += s.err_test_fails;
+    base_.nonlin_fails += s.nonlin_fails;
+    for (int i = 0; i < plant_.size(); ++i) NV_Ith_S(y_, i) = y[i];
+    tn_ = t;
+    const int flag = erk_ ? ERKStepReInit(mem_, rhs_cb, t, y_) : CVodeReInit(mem_, t, y_);
+    check(flag == 0, "ReInit");
+  }
+
+  /// Statistics since the last reinit().
+
+  IntegratorStats stats() const {
+    IntegratorStats s;
+    long v = 0;
+    if (erk_) {
+      long nfe = 0;
+      ERKStepGetNumSteps(mem_, &v);
+      s.steps = v;
+      ERKStepGetNumRhsEvals(mem_, &nfe);
+      s.rhs_evals = nfe;
+      ERKStepGetNumErrTestFails(mem_, &v);
+      s.err_test_fails = v;
+      ERKStepGetLastStep(mem_, &s.last_step);
+    } else {
+      CVodeGetNumSteps(mem_, &v);
+      s.steps = v;
+      CVodeGetNumRhsEvals(mem_, &v);
+      s.rhs_evals = v;
+      CVodeGetNumErrTestFails(mem_, &v);
+      s.err_test_fails = v;
+      CVodeGetNumNonlinSolvConvFails(mem_, &v);
+      s.nonlin_fails = v;
+      if (ls_) {
+        CVodeGetNumJacEvals(mem_, &v);
+        s.jac_evals = v;
+        CVodeGetNumLinIters(mem_, &v);
+        s.lin_iters = v;
+        long nfels = 0;
+        CVodeGetNumLinRhsEvals(mem_, &nfels);
+        s.rhs_evals += nfels;   // difference-quotient Jacobian and Jacobian-vector products
+      }
+      CVodeGetLastStep(mem_, &s.last_step);
+    }
+    return s;
+  }
+
+  /// The failure diagnostic: time, last step, the component with the largest weighted error.
+  std::string diagnose(double t, const IntegratorStats& s) const {
+    std::ostringstream os;
+    os << "integrator failed at t = " << t << " s (last step " << s.last_step << " s";
+    N_Vector ele = N_VClone(y_), ewt = N_VClone(y_);
+    const int a = erk_ ? ERKStepGetEstLocalErrors(mem_, ele) : CVodeGetEstLocalErrors(mem_, ele);
+    const int b = erk_ ? ERKStepGetErrWeights(mem_, ewt) : CVodeGetErrWeights(mem_, ewt);
+    if (a == 0 && b == 0) {
+      int worst = 0;
+      double wmax = -1;
+      for (sunindextype i = 0; i < N_VGetLength(ele); ++i) {
+        const double e = std::fabs(NV_Ith_S(ele, i) * NV_Ith_S(ewt, i));
+        if (e > wmax) {
+          wmax = e;
+          worst = static_cast<int>(i);
+        }
+      }
+      os << ", largest weighted local error in " << plant_.state_name(worst);
+    }
+    N_VDestroy(ele);
+    N_VDestroy(ewt);
+    os << ")";
+    if (!cb_.error.empty()) os << ": " << cb_.error;
+    return os.str();
+  }
+
+  static void check(bool ok, const char* what) {
+    if (!ok) throw std::runtime_error(std::string("SUNDIALS setup failed: ") + what);
+  }
+  Plant& plant_;
+  IntegratorOptions opt_;
+  Callback cb_;
+  SUNContext ctx_ = nullptr;
+  N_Vector y_ = nullptr, yout_ = nullptr, atol_ = nullptr;   // state at tn; at the last output
+  double tn_ = 0;      // time of the last step
+  IntegratorStats base_;   // counts before the last reinit()
+  SUNMatrix A_ = nullptr;
+  SUNLinearSolver ls_ = nullptr;
+  void* mem_ = nullptr;
+  bool erk_ = false;
+};
+
+Integrator::Integrator(Plant& plant, const IntegratorOptions& opt) : s_(std::make_unique<Sundials>(plant, opt)) {
+  N_VScale(1.0, s_->y_, s_->yout_);
+}
+
+Integrator::~Integrator() = default;
+
+const double* Integrator::y() const { return N_VGetArrayPointer(s_->yout_); }
+
+IntegratorStats Integrator::stats() const {
+  IntegratorStats s = s_->stats();
+  const IntegratorStats& b = s_->base_;
+  s.steps += b.steps;
+  s.rhs_evals += b.rhs_evals;
+  s.jac_evals += b.jac_evals;
+  s.lin_iters += b.lin_iters;
+  s.err_test_fails += b.err_test_fails;
+  s.nonlin_fails += b.nonlin_fails;
+  return s;
+}
+
+bool Integrator::advance_to(double t, double tout, const std::function<bool()>& stop) {
+  Sundials& s = *s_;
+  s.cb_.error.clear();
+  for (long n = 0; s.tn_ < t; ++n) {
+    if (stop && stop()) {
+      t_ = s.tn_;
+      N_VScale(1.0, s.y_, s.yout_);
+      return false;
+    }
+    if (n >= s.opt_.max_steps) {
+      s.cb_.error = std::to_string(s.opt_.max_steps) + " steps taken before reaching t = " + std::to_string(tout);
+      throw IntegratorError(s.diagnose(s.tn_, stats()), s.tn_, stats());
+    }
+    if (!s.step(tout)) throw IntegratorError(s.diagnose(s.tn_, stats()), s.tn_, stats());
+  }
+  s.interpolate(t);
+  t_ = t;
+  return true;
+}
+
+void Integrator::reinit(double t, const double* y) {
+  s_->reinit(t, y);
+  t_ = t;
+  N_VScale(1.0, s_->y_, s_->yout_);
+}
+
+IntegratorStats integrate(Plant& plant, double t_end, double output_dt, const IntegratorOptions& opt,
+                          const std::function<void(double, const double*)>& output) {
+  Integrator integ(plant, opt);
+  output(0.0, integ.y());
+  for (long k = 1; integ.t() < t_end; ++k) {
+    const double tout = std::min(t_end, k * output_dt);
+    integ.advance_to(tout, tout);
+    output(integ.t(), integ.y());
+  }
+  return integ.stats();
+}
+
+}  // namespace flexsim
