@@ -138,4 +138,23 @@ TEST(RunSession, FolderHoldsTheRowsAndRunJson) {
   fs::remove_all(dir);
 }
 
+// The rules of a description hold whoever fills it (the Python module fills SystemDesc and
+// ControlDesc itself): here after a scene file has been read.
+TEST(RunSession, DescriptionsAreCheckedWithoutTheSceneParser) {
+  Scene s = scene("fig8.yaml", 1, "bdf");
+  SystemDesc sys = s.system;
+  sys.platform->modal_damping = {-50};
+  EXPECT_THROW(Simulation(sys, s.control, s.simulation), ModelError);
+  ControlDesc ctl = *s.control;
+  for (ControlTarget& t : ctl.targets) {
+    if (t.coordinate == "length_1") t.desired.initial = 40;   // the unit's range is [7.5, 15] m
+  }
+  try {
+    Simulation sim(s.system, ctl, s.simulation);
+    ADD_FAILURE() << "built";
+  } catch (const ModelError& e) {
+    EXPECT_EQ(std::string(e.what()), "control.coordinates.length_1.desired: initial value 40 outside [7.5, 15]");
+  }
+}
+
 }  // namespace

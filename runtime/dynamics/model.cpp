@@ -52,7 +52,7 @@ void check_vector(const std::vector<double>& v, int size, const std::string& key
   for (double x : v) require_finite(x, key);
 }
 
-/// Checks a coordinate's specification and makes its profile; `lo`/`hi` bound its values.
+/// Checks a coordinate's specification; `lo`/`hi` bound its values (check_profile).
 void check_coord(const CoordSpec& c, const std::string& key, double lo, double hi) {
   require_finite(c.initial, key + ".initial");
   require_finite(c.rate, key + ".rate");
@@ -61,28 +61,7 @@ void check_coord(const CoordSpec& c, const std::string& key, double lo, double h
     if (c.rate != 0) fail(key + ".rate", "a locked or ramped coordinate starts at rest");
   }
   if (c.mode != CoordMode::Ramps && !c.ramps.empty()) fail(key + ".ramps", "ramps need mode: ramps");
-  if (c.initial < lo - 1e-12 || c.initial > hi + 1e-12) {
-    std::ostringstream os;
-    os << "initial value " << c.initial << " outside [" << lo << ", " << hi << "]";
-    fail(key + ".initial", os.str());
-  }
-  double value = c.initial, t_prev = -INFINITY;
-  for (std::size_t i = 0; i < c.ramps.size(); ++i) {
-    const Ramp& r = c.ramps[i];
-    const std::string rk = key + ".ramps[" + std::to_string(i) + "]";
-    require_finite(r.t0, rk);
-    require_finite(r.delta, rk);
-    require_positive(r.duration, rk + " duration");
-    if (r.t0 < 0) fail(rk, "starts before t = 0");
-    if (r.t0 < t_prev - 1e-12) fail(rk, "overlaps the previous ramp of this coordinate");
-    t_prev = r.t0 + r.duration;
-    value += r.delta;   // a sine ramp is monotonic: its extremes are its end points
-    if (value < lo - 1e-12 || value > hi + 1e-12) {
-      std::ostringstream os;
-      os << "reaches " << value << ", outside [" << lo << ", " << hi << "]";
-      fail(rk, os.str());
-    }
-  }
+  check_profile(c.initial, c.ramps, key + ".initial", key + ".ramps", lo, hi);
 }
 
 Coordinate coord(std::string name, CoordKind kind) {
@@ -109,6 +88,45 @@ Coordinate from_spec(std::string name, CoordKind kind, int unit, const CoordSpec
 }
 
 }  // namespace
+
+void check_profile(double initial, const std::vector<Ramp>& ramps, const std::string& initial_key,
+                   const std::string& ramps_key, double lo, double hi) {
+  require_finite(initial, initial_key);
+  if (initial < lo - 1e-12 || initial > hi + 1e-12) {
+    std::ostringstream os;
+    os << "initial value " << initial << " outside [" << lo << ", " << hi << "]";
+    fail(initial_key, os.str());
+  }
+  double value = initial, t_prev = -INFINITY;
+  for (std::size_t i = 0; i < ramps.size(); ++i) {
+    const Ramp& r = ramps[i];
+    const std::string rk = ramps_key + "[" + std::to_string(i) + "]";
+    require_finite(r.t0, rk);
+    require_finite(r.delta, rk);
+    require_positive(r.duration, rk + " duration");
+    if (r.t0 < 0) fail(rk, "starts before t = 0");
+    if (r.t0 < t_prev - 1e-12) fail(rk, "overlaps the previous ramp of this coordinate");
+    t_prev = r.t0 + r.duration;
+    value += r.delta;   // a sine ramp is monotonic: its extremes are its end points
+    if (value < lo - 1e-12 || value > hi + 1e-12) {
+      std::ostringstream os;
+      os << "reaches " << value << ", outside [" << lo << ", " << hi << "]";
+      fail(rk, os.str());
+    }
+  }
+}
+
+std::vector<std::string> controllable_coordinates(const SystemDesc& d) {
+  std::vector<std::string> names;
+  if (d.env.type == EnvType::Orbit) names = {"pitch", "s"};
+  for (std::size_t k = 0; k < d.units.size(); ++k) {
+    names.push_back("alpha_" + std::to_string(k + 1));
+    if (d.units[k].deployable) names.push_back("length_" + std::to_string(k + 1));
+  }
+  return names;
+}
+
+bool is_angle_coordinate(const std::string& name) { return name == "pitch" || name.rfind("alpha_", 0) == 0; }
 
 void Profile::eval(double t, double* q, double* qd, double* qdd) const {
   double v = q0 + v0 * t, r = v0, a = 0;
@@ -137,9 +155,10 @@ int Model::find(const std::string& name) const {
   return -1;
 }
 
-Model Model::build(const SystemDesc& desc) {
-  Model m;
-  m.desc = desc;
+namespace {
+
+/// The environment's checks, and the reference circular orbit (r0, n0).
+void set_environment(Model& m, const SystemDesc& desc) {
   const Environment& env = desc.env;
   m.env = env.type;
   m.gravity = env.gravity;
@@ -166,148 +185,170 @@ Model Model::build(const SystemDesc& desc) {
   if (env.gravity == GravityModel::Exact) {
     fail("environment.gravity", "exact (quadrature) gravity is not available yet; use gradient");
   }
+}
 
-  auto add = [&m](Coordinate c) {
-    c.body = static_cast<int>(m.bodies.size()) - 1;
-    c.local = static_cast<int>(m.coords.size()) - m.bodies.back().offset;
-    m.coords.push_back(std::move(c));
-  };
-  // modal coordinates prefix_1 ... prefix_count with their initial values and rates
-  auto add_modal = [&add](const std::string& prefix, CoordKind kind, int count, int unit,
-                          const std::vector<double>& initial, const std::vector<double>& rate) {
-    for (int j = 0; j < count; ++j) {
-      Coordinate c = coord(prefix + std::to_string(j + 1), kind);
-      c.unit = unit;
-      c.mode_index = j;
-      c.initial = initial.empty() ? 0 : initial[j];
-      c.rate = rate.empty() ? 0 : rate[j];
-      add(c);
-    }
-  };
+/// Appends a body's coordinates to the model's q, after the body itself.
+void add_coordinate(Model& m, Coordinate c) {
+  c.body = static_cast<int>(m.bodies.size()) - 1;
+  c.local = static_cast<int>(m.coords.size()) - m.bodies.back().offset;
+  m.coords.push_back(std::move(c));
+}
 
-  // ---- platform -------------------------------------------------------------------------
-  if (env.type == EnvType::Orbit) {
-    const PlatformDesc& p = *desc.platform;
-    check_segment(p.beam, "platform", p.longitudinal_modes > 0);
-    check_modes(p.modes, p.longitudinal_modes, "platform");
-    check_vector(p.deflection, p.modes, "platform.deflection.initial");
-    check_vector(p.deflection_rate, p.modes, "platform.deflection.rate");
-    check_vector(p.longitudinal, p.longitudinal_modes, "platform.longitudinal.initial");
-    check_vector(p.longitudinal_rate, p.longitudinal_modes, "platform.longitudinal.rate");
-    check_vector(p.modal_damping, p.modes, "platform.modal_damping");
-    check_coord(p.pitch, "platform.pitch", -INFINITY, INFINITY);
-    Body b;
-    b.kernel = gen::find_body_kernel(gen::BodyKind::Platform, p.modes, p.longitudinal_modes, false, false, false);
-    b.platform = true;
-    b.params.slewing = p.beam;
-    b.offset = 0;
-    b.n = b.kernel->n;
-    b.psi_local = 2;
-    b.modal_damping = p.modal_damping;
-    b.modal_damping.resize(p.modes, 0.0);
-    m.bodies.push_back(b);
-    Coordinate r = coord("r", CoordKind::R);
-    r.initial = m.r0;
-    add(r);
-    Coordinate th = coord("theta", CoordKind::Theta);
-    th.initial = env.theta0;
-    th.rate = m.n0;
-    add(th);
-    // psi_1 = theta + pitch; a specified pitch rides the initial circular orbit (MODEL.md §9)
-    add(from_spec("pitch", CoordKind::PlatformPsi, -1, p.pitch, env.theta0 + p.pitch.initial, m.n0 + p.pitch.rate, m.n0));
-    add_modal("platform_delta_", CoordKind::Delta, p.modes, -1, p.deflection, p.deflection_rate);
-    add_modal("platform_eps_", CoordKind::Eps, p.longitudinal_modes, -1, p.longitudinal, p.longitudinal_rate);
+/// Modal coordinates prefix_1 ... prefix_count with their initial values and rates.
+void add_modal_coordinates(Model& m, const std::string& prefix, CoordKind kind, int count, int unit,
+                           const std::vector<double>& initial, const std::vector<double>& rate) {
+  for (int j = 0; j < count; ++j) {
+    Coordinate c = coord(prefix + std::to_string(j + 1), kind);
+    c.unit = unit;
+    c.initial = initial.empty() ? 0 : initial[j];
+    c.rate = rate.empty() ? 0 : rate[j];
+    add_coordinate(m, c);
   }
+}
 
-  // ---- units ----------------------------------------------------------------------------
-  require_nonnegative(desc.base.mass, "base.mass");
-  for (std::size_t k = 0; k < desc.units.size(); ++k) {
-    const UnitDesc& u = desc.units[k];
-    const std::string key = "units[" + std::to_string(k) + "]";
-    const std::string num = std::to_string(k + 1);
-    const bool tele = u.deployable.has_value();
-    check_segment(u.slewing, key + ".slewing", u.longitudinal_modes > 0);
-    if (tele) check_segment(*u.deployable, key + ".deployable", u.longitudinal_modes > 0);
-    check_modes(u.modes, u.longitudinal_modes, key);
-    require_nonnegative(u.joint.mass, key + ".joint.mass");
-    require_nonnegative(u.joint.rotor_inertia, key + ".joint.rotor_inertia");
-    if (!u.joint.rigid) {
-      require_positive(u.joint.stiffness, key + ".joint.stiffness");
-      require_nonnegative(u.joint.damping, key + ".joint.damping");
-      require_finite(u.beta0, key + ".beta.initial");
-      require_finite(u.beta_rate0, key + ".beta.rate");
-    } else if (u.joint.damping != 0) {
-      fail(key + ".joint.damping", "a rigid joint has no damper");
-    }
-    if (u.payload) {
-      require_nonnegative(u.payload->mass, key + ".payload.mass");
-      require_nonnegative(u.payload->inertia, key + ".payload.inertia");
-    }
-    check_vector(u.deflection, u.modes, key + ".deflection.initial");
-    check_vector(u.deflection_rate, u.modes, key + ".deflection.rate");
-    check_vector(u.longitudinal, u.longitudinal_modes, key + ".longitudinal.initial");
-    check_vector(u.longitudinal_rate, u.longitudinal_modes, key + ".longitudinal.rate");
-    check_vector(u.modal_damping, u.modes, key + ".modal_damping");
-    for (double c : u.modal_damping) require_nonnegative(c, key + ".modal_damping");
-    check_coord(u.alpha, key + ".alpha", -INFINITY, INFINITY);
-    if (tele) {
-      const double lo = std::max(u.slewing.L, u.deployable->L), hi = u.slewing.L + u.deployable->L;
-      check_coord(u.length, key + ".length", lo, hi);
-    }
+void check_damping(const std::vector<double>& c, int modes, const std::string& key) {
+  check_vector(c, modes, key);
+  for (double x : c) require_nonnegative(x, key);
+}
 
-    Body b;
-    b.kernel = gen::find_body_kernel(gen::BodyKind::Unit, u.modes, u.longitudinal_modes, tele, !u.joint.rigid,
-                                     u.payload.has_value());
-    if (!b.kernel) fail(key, "no generated kernel for this unit type");
-    b.unit = static_cast<int>(k);
-    b.params.slewing = u.slewing;
-    if (tele) b.params.deployable = *u.deployable;
-    b.params.m_J = u.joint.mass + (k == 0 && env.type == EnvType::Orbit ? desc.base.mass : 0.0);
-    b.params.J_R = u.joint.rotor_inertia;
-    b.params.K = u.joint.rigid ? 0 : u.joint.stiffness;
-    if (u.payload) {
-      b.params.m_tip = u.payload->mass;
-      b.params.J_tip = u.payload->inertia;
-    }
-    b.offset = static_cast<int>(m.coords.size());
-    b.n = b.kernel->n;
-    b.psi_local = u.joint.rigid ? 2 : 3;
-    b.joint_damping = u.joint.rigid ? 0 : u.joint.damping;
-    b.modal_damping = u.modal_damping;
-    b.modal_damping.resize(u.modes, 0.0);
-    m.bodies.push_back(b);
+/// The platform body (r, theta, psi_1, delta, eps), orbit scenes.
+void add_platform(Model& m, const SystemDesc& desc) {
+  const Environment& env = desc.env;
+  const PlatformDesc& p = *desc.platform;
+  check_segment(p.beam, "platform", p.longitudinal_modes > 0);
+  check_modes(p.modes, p.longitudinal_modes, "platform");
+  check_vector(p.deflection, p.modes, "platform.deflection.initial");
+  check_vector(p.deflection_rate, p.modes, "platform.deflection.rate");
+  check_vector(p.longitudinal, p.longitudinal_modes, "platform.longitudinal.initial");
+  check_vector(p.longitudinal_rate, p.longitudinal_modes, "platform.longitudinal.rate");
+  check_damping(p.modal_damping, p.modes, "platform.modal_damping");
+  check_coord(p.pitch, "platform.pitch", -INFINITY, INFINITY);
+  Body b;
+  b.kernel = gen::find_body_kernel(gen::BodyKind::Platform, p.modes, p.longitudinal_modes, false, false, false);
+  b.platform = true;
+  b.params.slewing = p.beam;
+  b.offset = 0;
+  b.n = b.kernel->n;
+  b.psi_local = 2;
+  b.modal_damping = p.modal_damping;
+  b.modal_damping.resize(p.modes, 0.0);
+  m.bodies.push_back(b);
+  Coordinate r = coord("r", CoordKind::R);
+  r.initial = m.r0;
+  add_coordinate(m, r);
+  Coordinate th = coord("theta", CoordKind::Theta);
+  th.initial = env.theta0;
+  th.rate = m.n0;
+  add_coordinate(m, th);
+  // psi_1 = theta + pitch; a specified pitch rides the initial circular orbit (MODEL.md §9)
+  add_coordinate(m, from_spec("pitch", CoordKind::PlatformPsi, -1, p.pitch, env.theta0 + p.pitch.initial,
+                              m.n0 + p.pitch.rate, m.n0));
+  add_modal_coordinates(m, "platform_delta_", CoordKind::Delta, p.modes, -1, p.deflection, p.deflection_rate);
+  add_modal_coordinates(m, "platform_eps_", CoordKind::Eps, p.longitudinal_modes, -1, p.longitudinal,
+                        p.longitudinal_rate);
+}
 
-    // the root offset d: on the platform d_x is the base position s; elsewhere d is locked at 0
-    const bool on_platform = (k == 0 && env.type == EnvType::Orbit);
-    const int unit = static_cast<int>(k);
-    CoordSpec offset;   // locked at 0
-    if (on_platform) {
-      const PlatformDesc& p = *desc.platform;
-      check_coord(desc.base.s, "base.s", -p.beam.L / 2, p.beam.L / 2);
-      offset = desc.base.s;
-    }
-    add(from_spec(on_platform ? "s" : "d_x_" + num, CoordKind::Dx, unit, offset, offset.initial, offset.rate, 0));
-    add(from_spec("d_y_" + num, CoordKind::Dy, unit, CoordSpec{}, 0, 0, 0));
-    add(from_spec("alpha_" + num, CoordKind::Alpha, unit, u.alpha, u.alpha.initial, u.alpha.rate, 0));
-    if (!u.joint.rigid) {
-      Coordinate ps = coord("psi_" + num, CoordKind::UnitPsi);   // set from beta(0) by initial_state()
-      ps.unit = unit;
-      add(ps);
-    }
-    add_modal("delta_" + num + "_", CoordKind::Delta, u.modes, unit, u.deflection, u.deflection_rate);
-    add_modal("eps_" + num + "_", CoordKind::Eps, u.longitudinal_modes, unit, u.longitudinal, u.longitudinal_rate);
-    if (tele) add(from_spec("length_" + num, CoordKind::Length, unit, u.length, u.length.initial, u.length.rate, 0));
+void check_unit(const UnitDesc& u, const std::string& key) {
+  const bool tele = u.deployable.has_value();
+  check_segment(u.slewing, key + ".slewing", u.longitudinal_modes > 0);
+  if (tele) check_segment(*u.deployable, key + ".deployable", u.longitudinal_modes > 0);
+  check_modes(u.modes, u.longitudinal_modes, key);
+  require_nonnegative(u.joint.mass, key + ".joint.mass");
+  require_nonnegative(u.joint.rotor_inertia, key + ".joint.rotor_inertia");
+  if (!u.joint.rigid) {
+    require_positive(u.joint.stiffness, key + ".joint.stiffness");
+    require_nonnegative(u.joint.damping, key + ".joint.damping");
+    require_finite(u.beta0, key + ".beta.initial");
+    require_finite(u.beta_rate0, key + ".beta.rate");
+  } else if (u.joint.damping != 0) {
+    fail(key + ".joint.damping", "a rigid joint has no damper");
   }
-  if (m.bodies.empty()) fail("units", "the system has no bodies");
+  if (u.payload) {
+    require_nonnegative(u.payload->mass, key + ".payload.mass");
+    require_nonnegative(u.payload->inertia, key + ".payload.inertia");
+  }
+  check_vector(u.deflection, u.modes, key + ".deflection.initial");
+  check_vector(u.deflection_rate, u.modes, key + ".deflection.rate");
+  check_vector(u.longitudinal, u.longitudinal_modes, key + ".longitudinal.initial");
+  check_vector(u.longitudinal_rate, u.longitudinal_modes, key + ".longitudinal.rate");
+  check_damping(u.modal_damping, u.modes, key + ".modal_damping");
+  check_coord(u.alpha, key + ".alpha", -INFINITY, INFINITY);
+  if (tele) check_coord(u.length, key + ".length", length_range(u).lo, length_range(u).hi);
+}
 
-  // attachment kernels: body i is the parent of body i + 1 (the last one's gives its tip, for outputs)
-  for (std::size_t i = 0; i < m.bodies.size(); ++i) {
-    Body& b = m.bodies[i];
+/// Unit k's body, bound to its generated kernel, and its coordinates (d_x, d_y, alpha, [psi],
+/// delta, eps, [l]).
+void add_unit(Model& m, const SystemDesc& desc, std::size_t k) {
+  const UnitDesc& u = desc.units[k];
+  const std::string key = "units[" + std::to_string(k) + "]";
+  const std::string num = std::to_string(k + 1);
+  const bool tele = u.deployable.has_value();
+  const bool on_platform = (k == 0 && desc.env.type == EnvType::Orbit);
+  check_unit(u, key);
+  Body b;
+  b.kernel = gen::find_body_kernel(gen::BodyKind::Unit, u.modes, u.longitudinal_modes, tele, !u.joint.rigid,
+                                   u.payload.has_value());
+  if (!b.kernel) fail(key, "no generated kernel for this unit type");
+  b.unit = static_cast<int>(k);
+  b.params.slewing = u.slewing;
+  if (tele) b.params.deployable = *u.deployable;
+  b.params.m_J = u.joint.mass + (on_platform ? desc.base.mass : 0.0);
+  b.params.J_R = u.joint.rotor_inertia;
+  b.params.K = u.joint.rigid ? 0 : u.joint.stiffness;
+  if (u.payload) {
+    b.params.m_tip = u.payload->mass;
+    b.params.J_tip = u.payload->inertia;
+  }
+  b.offset = static_cast<int>(m.coords.size());
+  b.n = b.kernel->n;
+  b.psi_local = u.joint.rigid ? 2 : 3;
+  b.joint_damping = u.joint.rigid ? 0 : u.joint.damping;
+  b.modal_damping = u.modal_damping;
+  b.modal_damping.resize(u.modes, 0.0);
+  m.bodies.push_back(b);
+
+  // the root offset d: on the platform d_x is the base position s; elsewhere d is locked at 0
+  const int unit = static_cast<int>(k);
+  CoordSpec offset;   // locked at 0
+  Range offset_range{0, 0};
+  if (on_platform) {
+    offset_range = base_range(*desc.platform);
+    check_coord(desc.base.s, "base.s", offset_range.lo, offset_range.hi);
+    offset = desc.base.s;
+  }
+  Coordinate dx = from_spec(on_platform ? "s" : "d_x_" + num, CoordKind::Dx, unit, offset, offset.initial, offset.rate, 0);
+  dx.range = offset_range;
+  add_coordinate(m, dx);
+  Coordinate dy = from_spec("d_y_" + num, CoordKind::Dy, unit, CoordSpec{}, 0, 0, 0);
+  dy.range = {0, 0};
+  add_coordinate(m, dy);
+  add_coordinate(m, from_spec("alpha_" + num, CoordKind::Alpha, unit, u.alpha, u.alpha.initial, u.alpha.rate, 0));
+  if (!u.joint.rigid) {
+    Coordinate ps = coord("psi_" + num, CoordKind::UnitPsi);   // set from beta(0) by initial_state()
+    ps.unit = unit;
+    add_coordinate(m, ps);
+  }
+  add_modal_coordinates(m, "delta_" + num + "_", CoordKind::Delta, u.modes, unit, u.deflection, u.deflection_rate);
+  add_modal_coordinates(m, "eps_" + num + "_", CoordKind::Eps, u.longitudinal_modes, unit, u.longitudinal,
+                        u.longitudinal_rate);
+  if (tele) {
+    Coordinate l = from_spec("length_" + num, CoordKind::Length, unit, u.length, u.length.initial, u.length.rate, 0);
+    l.range = length_range(u);
+    add_coordinate(m, l);
+  }
+}
+
+/// Attachment kernels: body i is the parent of body i + 1 (the last one's gives its tip, for outputs).
+void bind_attachments(Model& m) {
+  for (Body& b : m.bodies) {
     const gen::BodyKernel& k = *b.kernel;
     b.attach = gen::find_attach_kernel(k.kind, k.s, k.r, k.telescopic, k.flex_joint);
     if (!b.attach) fail("units", std::string("no attachment kernel for ") + k.name);
   }
+}
 
+/// The specified coordinates q_s (per body and in the model) and the integrated ones.
+void sort_coordinates(Model& m) {
   m.n = static_cast<int>(m.coords.size());
   for (int i = 0; i < m.n; ++i) {
     Coordinate& c = m.coords[i];
@@ -320,6 +361,27 @@ Model Model::build(const SystemDesc& desc) {
       m.integrated.push_back(i);
     }
   }
+}
+
+}  // namespace
+
+Range length_range(const UnitDesc& u) {
+  if (!u.deployable) return {u.slewing.L, u.slewing.L};
+  return {std::max(u.slewing.L, u.deployable->L), u.slewing.L + u.deployable->L};
+}
+
+Range base_range(const PlatformDesc& p) { return {-p.beam.L / 2, p.beam.L / 2}; }
+
+Model Model::build(const SystemDesc& desc) {
+  Model m;
+  m.desc = desc;
+  set_environment(m, desc);
+  if (desc.env.type == EnvType::Orbit) add_platform(m, desc);
+  require_nonnegative(desc.base.mass, "base.mass");
+  for (std::size_t k = 0; k < desc.units.size(); ++k) add_unit(m, desc, k);
+  if (m.bodies.empty()) fail("units", "the system has no bodies");
+  bind_attachments(m);
+  sort_coordinates(m);
   return m;
 }
 

@@ -381,15 +381,11 @@ void read_modal(const Map& parent, const std::string& name, std::vector<double>&
   if (const YAML::Node* n = m.find("rate")) rate = p.numbers(*n, m.key("rate"));
 }
 
-/// Viscous modal damping, one coefficient >= 0 (N s/m) per transverse mode.
+/// Viscous modal damping, one coefficient (N s/m, >= 0) per transverse mode.
 std::vector<double> read_modal_damping(const Map& parent) {
   const YAML::Node* node = parent.find("modal_damping");
   if (!node) return {};
-  std::vector<double> c = parent.parser().numbers(*node, parent.key("modal_damping"));
-  for (double x : c) {
-    if (x < 0) parent.parser().fail(parent.key("modal_damping"), "must be >= 0");
-  }
-  return c;
+  return parent.parser().numbers(*node, parent.key("modal_damping"));   // signs: Model::build's check
 }
 
 Environment read_environment(Parser& p, const YAML::Node* node) {
@@ -530,23 +526,10 @@ SimulationSettings read_simulation(Parser& p, const YAML::Node* node) {
   return s;
 }
 
-/// Ramps of a desired profile: t0 >= 0, duration > 0, in time order and not overlapping (the
-/// same rules as a coordinate's ramps, which Model::build checks; the controller does not).
-void check_ramp_times(const Parser& p, const std::string& key, const std::vector<Ramp>& ramps) {
-  double previous_end = 0;
-  for (std::size_t i = 0; i < ramps.size(); ++i) {
-    const std::string k = key + "[" + std::to_string(i) + "]";
-    if (ramps[i].t0 < 0) p.fail(k, "starts before t = 0");
-    if (!(ramps[i].duration > 0)) p.fail(k, "duration must be > 0");
-    if (ramps[i].t0 < previous_end) p.fail(k, "overlaps the previous ramp of this coordinate");
-    previous_end = ramps[i].t0 + ramps[i].duration;
-  }
-}
-
 /// One controlled coordinate: its desired value (degrees for pitch and alpha_k, metres for s
 /// and length_k) with optional sine ramps, and its gains: a settling time, or kp and kv.
 ControlTarget read_target(Parser& p, const YAML::Node& node, const std::string& key, const std::string& name) {
-  const bool angle = name == "pitch" || name.rfind("alpha_", 0) == 0;
+  const bool angle = is_angle_coordinate(name);
   const std::string desired = angle ? "desired_deg" : "desired";
   const Map m(p, node, key, {desired, "ramps", "settling_time", "kp", "kv", "u_max"},
               angle ? Hints{{"desired", "an angle takes `desired_deg` (degrees)"}}
@@ -557,8 +540,7 @@ ControlTarget read_target(Parser& p, const YAML::Node& node, const std::string& 
   t.desired.initial = unit * m.required_number(desired);
   if (const YAML::Node* r = m.find("ramps")) {
     t.desired.ramps = read_ramps(p, *r, m.key("ramps"), unit, angle ? "delta_deg" : "delta_m");
-    check_ramp_times(p, m.key("ramps"), t.desired.ramps);
-  }
+  }   // their times and values: the controller's check_profile(), as a coordinate's
   // a gain of 0 means "not given" to the controller, so a given one must be > 0
   for (const char* k : {"settling_time", "kp", "kv"}) {
     if (m.has(k) && !(m.number(k, 0) > 0)) p.fail(m.key(k), "must be > 0");
@@ -577,12 +559,7 @@ ControlDesc read_control(Parser& p, const YAML::Node& node, const SystemDesc& d)
   ControlDesc c;
   c.settling_time = m.number("settling_time", 0);
   if (m.has("settling_time") && !(c.settling_time > 0)) p.fail(m.key("settling_time"), "must be > 0");
-  std::vector<std::string> names;
-  if (d.env.type == EnvType::Orbit) names = {"pitch", "s"};
-  for (std::size_t k = 0; k < d.units.size(); ++k) {
-    names.push_back("alpha_" + std::to_string(k + 1));
-    if (d.units[k].deployable) names.push_back("length_" + std::to_string(k + 1));
-  }
+  const std::vector<std::string> names = controllable_coordinates(d);
   const YAML::Node& coordinates = m.require("coordinates");
   const Map targets(p, coordinates, m.key("coordinates"), names);
   for (const auto& entry : coordinates) {

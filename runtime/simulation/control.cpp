@@ -2,6 +2,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -45,8 +46,6 @@ std::string column_of(const std::string& coordinate, bool error) {
   return "err_" + coordinate;
 }
 
-bool is_angle(const std::string& coordinate) { return coordinate == "pitch" || coordinate.rfind("alpha_", 0) == 0; }
-
 }  // namespace
 
 void critically_damped_gains(double settling_time, double* kp, double* kv) {
@@ -67,9 +66,8 @@ Controller::Controller(const Model& plant, const ControlDesc& desc)
     const ControlTarget& t = desc.targets[j];
     const std::string key = "control.coordinates." + t.coordinate;
     const int ip = plant.find(t.coordinate), ir = rigid_.find(t.coordinate);
-    const bool controllable = t.coordinate == "pitch" || t.coordinate == "s" || t.coordinate.rfind("alpha_", 0) == 0 ||
-                              t.coordinate.rfind("length_", 0) == 0;
-    if (ip < 0 || ir < 0 || !controllable) {
+    const std::vector<std::string> controllable = controllable_coordinates(plant.desc);
+    if (ip < 0 || ir < 0 || std::find(controllable.begin(), controllable.end(), t.coordinate) == controllable.end()) {
       throw ControlError(key, "not a controllable coordinate of this scene (pitch, s, alpha_k or length_k)");
     }
     if (plant.coords[ip].mode != CoordMode::Actuated) {
@@ -87,6 +85,10 @@ Controller::Controller(const Model& plant, const ControlDesc& desc)
       critically_damped_gains(ts, &kp, &kv);
     }
     if (!(t.u_max > 0)) throw ControlError(key + ".u_max", "must be > 0");
+    // the rule of a specified coordinate's profile, in the coordinate's range
+    const Range range = plant.coords[ip].range;
+    check_profile(t.desired.initial, t.desired.ramps, key + (is_angle_coordinate(t.coordinate) ? ".desired_deg" : ".desired"),
+                  key + ".ramps", range.lo, range.hi);
     // the desired pitch rides the reference orbit: psi_d = theta(0) + pitch_d + n0 t (+ ramps)
     Profile p;
     const bool pitch = t.coordinate == "pitch";
@@ -199,7 +201,7 @@ std::vector<double> Controller::column_values(double t, const double* q, const d
     double q_d;
     desired_[j].eval(t, &q_d, nullptr, nullptr);
     const double err = q_d - q[plant_idx_[j]];
-    out.push_back(is_angle(names_[j]) ? err * kRad2Deg : err);
+    out.push_back(is_angle_coordinate(names_[j]) ? err * kRad2Deg : err);
   }
   return out;
 }

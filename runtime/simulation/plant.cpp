@@ -93,8 +93,7 @@ void Plant::rhs(double t, const double* y, double* ydot) {
   for (const Body& b : m_.bodies) {
     if (!b.kernel->telescopic) continue;
     const double l = q_[b.offset + b.n - 1];
-    const double lo = std::max(b.params.slewing.L, b.params.deployable.L);
-    const double hi = b.params.slewing.L + b.params.deployable.L;
+    const double lo = m_.coords[b.offset + b.n - 1].range.lo, hi = m_.coords[b.offset + b.n - 1].range.hi;
     if (!(l >= lo - 1e-9 && l <= hi + 1e-9)) {
       std::ostringstream os;
       os << "length_" << b.unit + 1 << " = " << l << " m left its range [" << lo << ", " << hi << "]";

@@ -10,6 +10,7 @@
 // for a flexible joint only (beta_k = psi_k - eta_k); l_k for a telescopic unit only.
 #pragma once
 
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -32,6 +33,32 @@ struct Profile {
   void eval(double t, double* q, double* qd, double* qdd) const;
 };
 
+/// A closed interval of coordinate values.
+struct Range {
+  double lo = -std::numeric_limits<double>::infinity(), hi = std::numeric_limits<double>::infinity();
+};
+
+/// The range of a unit's length l: [max(L_s, L_d), L_s + L_d] (the deployable link stays inside
+/// the slewing one and overlaps it); L_s for a unit of fixed length.
+Range length_range(const UnitDesc& u);
+/// The range of the base position s on the platform: [-L_p/2, L_p/2].
+Range base_range(const PlatformDesc& p);
+
+/// The one check of a coordinate's values over time, for the specified coordinates
+/// (Model::build) and the controller's desired profiles: a finite initial value in [lo, hi],
+/// sine ramps with t0 >= 0, duration > 0, in time order and not overlapping, and every value
+/// reached in [lo, hi] (a sine ramp is monotonic: its end points are its extremes).  Throws
+/// ModelError naming `initial_key` or `ramps_key`[i].
+void check_profile(double initial, const std::vector<Ramp>& ramps, const std::string& initial_key,
+                   const std::string& ramps_key, double lo, double hi);
+
+/// The coordinates a controller may drive, by the model's names: pitch and s (orbit scenes),
+/// alpha_k, and length_k of telescopic units.
+std::vector<std::string> controllable_coordinates(const SystemDesc& d);
+/// Whether a controllable coordinate is an angle (pitch, alpha_k): degrees in scene files and
+/// in the error columns.
+bool is_angle_coordinate(const std::string& name);
+
 enum class CoordKind { R, Theta, PlatformPsi, Delta, Eps, Dx, Dy, Alpha, UnitPsi, Length };
 
 struct Coordinate {
@@ -40,11 +67,11 @@ struct Coordinate {
   int body = 0;       ///< body index
   int local = 0;      ///< index within the body's block of q
   int unit = -1;      ///< unit number (0-based) for unit coordinates
-  int mode_index = -1;
   CoordMode mode = CoordMode::Free;
   Profile profile;    ///< specified coordinates
   double initial = 0, rate = 0;   ///< q(0) and q'(0)
   double force = 0;   ///< Actuated: constant generalized force
+  Range range;        ///< the values it may take: l and s bounded, d_x and d_y 0 off the platform
   bool specified() const { return mode == CoordMode::Locked || mode == CoordMode::Ramps; }
 };
 
