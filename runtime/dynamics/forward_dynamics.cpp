@@ -88,11 +88,12 @@ inline void with_rows(int kh, F&& f) {
 //   j < 3:  G = e_j^T B_i^{-1} (on q~_i[0:3]),  H = -e_j^T B_i^{-1} RC_i (on q~_{i-1});
 //   j >= 3: G = e_j^T, H = 0.
 // The rows with j < 3 come first (kh = n_spec_joint of them): only they couple body i to body
-// i - 1, so H, Z, S_{i,i-1}, T and every product with them stop at row kh (the zero rows of H
+// i - 1, so H, Z, S_{i,i-1}, E and every product with them stop at row kh (the zero rows of H
 // are not stored).
 // Y = M~_i^{-1} G_i^T, Z = M~_{i-1}^{-1} H_i^T,  S_ii = G_i Y + H_i Z,  S_{i,i-1} = H_i Y_{i-1},
-// then the forward elimination of the block Thomas sweep: S'_ii = S_ii - S_{i,i-1} T_i with
-// T_i = S'_{i-1}^{-1} S_{i,i-1}^T, and the LDL^T factors of S'_ii.
+// then the forward elimination of the block Thomas sweep: S'_ii = S_ii - S_{i,i-1} E_i with
+// E_i = S'_{i-1}^{-1} S_{i,i-1}^T (the elimination factor; E, not the paper's T, which is the
+// kinetic energy), and the LDL^T factors of S'_ii.
 template <int N, int NP, int K, int KP>
 void factor_body(const Model& m, Workspace& ws, int i) {
   const Body& b = m.bodies[i];
@@ -152,7 +153,7 @@ void factor_body(const Model& m, Workspace& ws, int i) {
       }
       FLEXSIM_UNROLL
       for (int r = 0; r < kh; ++r) {
-        double* t = w.T + kp * r;
+        double* t = w.E + kp * r;
         FLEXSIM_UNROLL
         for (int c = 0; c < kp; ++c) t[c] = w.S_low[r + k * c];
         small::ldlt_solve<KP>(pw.S, pw.S_inv_diag, kp, t);
@@ -163,7 +164,7 @@ void factor_body(const Model& m, Workspace& ws, int i) {
         for (int s = r; s < kh; ++s) {
           double acc = 0;
           FLEXSIM_UNROLL
-          for (int c = 0; c < kp; ++c) acc += w.S_low[s + k * c] * w.T[c + kp * r];
+          for (int c = 0; c < kp; ++c) acc += w.S_low[s + k * c] * w.E[c + kp * r];
           w.S[s + k * r] -= acc;
         }
       }
@@ -209,7 +210,7 @@ void step1_body(const Model& m, Workspace& ws, int i, const double* Q, bool with
 }
 
 // Step 2 (outward, after step 1 of bodies i - 1 and i): b_i = q''_s,i - (A x0)_spec,i = q''_s,i - G x0_i - H x0_{i-1},
-// eliminated: b'_i = b_i - T_i^T b'_{i-1}.
+// eliminated: b'_i = b_i - E_i^T b'_{i-1}.
 template <int N, int NP, int K, int KP>
 void step2_body(const Model& m, Workspace& ws, int i, const double* qdd_spec) {
   BodyWork& w = ws.bodies[i];
@@ -221,13 +222,13 @@ void step2_body(const Model& m, Workspace& ws, int i, const double* qdd_spec) {
     const int np = small::size<NP>(m.bodies[i - 1].n), kp = small::size<KP>(m.bodies[i - 1].n_spec);
     with_rows<K>(m.bodies[i].n_spec_joint, [&](auto KH, int kh) {   // the rows coupled to body i - 1
       small::gemv_t<NP, decltype(KH)::value>(np, kh, -1.0, w.Ht, pw.x.data(), w.b);
-      if (kp > 0) small::gemv_t<KP, decltype(KH)::value>(kp, kh, -1.0, w.T, pw.b, w.b);
+      if (kp > 0) small::gemv_t<KP, decltype(KH)::value>(kp, kh, -1.0, w.E, pw.b, w.b);
     });
   }
 }
 
 // Step 3 (inward, back substitution): Lambda_i = S'_i^{-1} b'_i - T_{i+1} Lambda_{i+1},
-// then x += M~^{-1} A^T P^c Lambda = Y_i Lambda_i + Z_{i+1} Lambda_{i+1}; T_{i+1} and Z_{i+1}
+// then x += M~^{-1} A^T P^c Lambda = Y_i Lambda_i + Z_{i+1} Lambda_{i+1}; E_{i+1} and Z_{i+1}
 // have the next body's kh columns.
 template <int N, int NP, int K, int KP>
 void step3_body(const Model& m, Workspace& ws, int i) {
@@ -241,7 +242,7 @@ void step3_body(const Model& m, Workspace& ws, int i) {
       FLEXSIM_UNROLL
       for (int r = 0; r < k; ++r) w.lambda[r] = w.b[r];
       small::ldlt_solve<K>(w.S, w.S_inv_diag, k, w.lambda);
-      small::gemv<K, decltype(KHN)::value>(k, kh, -1.0, nw.T, nw.lambda, w.lambda);
+      small::gemv<K, decltype(KHN)::value>(k, kh, -1.0, nw.E, nw.lambda, w.lambda);
       small::gemv<N, K>(n, k, 1.0, w.Y, w.lambda, w.x.data());
     }
     small::gemv<N, decltype(KHN)::value>(n, kh, 1.0, nw.Z, nw.lambda, w.x.data());

@@ -50,7 +50,7 @@ struct BodyWork {
   double S[kMaxS * kMaxS] = {};   ///< k x k: diagonal block, then the LDL^T factors of its Schur complement S'
   double S_inv_diag[kMaxS] = {};
   double S_low[kMaxS * kMaxS] = {};  ///< k x kp: block (i, i-1)
-  double T[kMaxS * kMaxS] = {};   ///< kp x k: S'_{i-1}^{-1} S_{i,i-1}^T, the elimination factor of block i
+  double E[kMaxS * kMaxS] = {};   ///< kp x k: S'_{i-1}^{-1} S_{i,i-1}^T, the elimination factor of block i
   double b[kMaxS] = {}, lambda[kMaxS] = {};
 
   /// J and dJ of a telescopic body at its length l = q~_i[n - 1]: the kernel runs only when l
