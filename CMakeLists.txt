@@ -107,6 +107,7 @@ if(FLEXSIM_BUILD_TESTS)
   target_compile_definitions(cli_test PRIVATE FLEXSIM_BINARY="$<TARGET_FILE:flexsim>"
                                              FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   add_dependencies(cli_test flexsim)
+  add_test(NAME layers COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/layers.py ${CMAKE_SOURCE_DIR})
   add_test(NAME plot_pytest COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider tests/test_plot.py
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   # the short stress scenes under an implicit and an explicit method (make stress runs them all)

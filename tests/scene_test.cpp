@@ -1,4 +1,4 @@
-// Scene files (runtime/scene.cpp, docs/scenes.md): the values a good scene gives, the error of
+// Scene files (runtime/scene/scene.cpp, docs/scenes.md): the values a good scene gives, the error of
 // every scene of the malformed corpus tests/scenes/bad/, and robustness on damaged text.
 #include "flexsim/scene.hpp"
 
