@@ -48,6 +48,7 @@ sanitize: deps
 bench: build
 	$(BUILD)/flexsim_bench_rhs --benchmark_counters_tabular=true
 	$(BUILD)/flexsim_bench_phases
+	$(BUILD)/flexsim_bench_accel scenes/case1.yaml 100000
 
 generate: deps
 	PYTHONHASHSEED=0 $(PYTHON) codegen/generate.py --out generated --modes $(MODES) --long $(LONG) --jobs $(JOBS)
