@@ -42,7 +42,8 @@ std::string usage() {
          "  flexsim modes SCENE\n"
          "  flexsim check SCENE\n"
          "  flexsim accel SCENE\n"
-         "  flexsim wp SCENE --out DIR [--t-end T] [--methods " + user_facing_method_names(",") + "] [--rtols 1e-3,1e-6,...]\n";
+         "  flexsim wp SCENE --out DIR [--t-end T] [--methods " + user_facing_method_names(",") +
+         "] [--rtols 1e-3,1e-6,...]\n";
 }
 
 struct UsageError : std::runtime_error {

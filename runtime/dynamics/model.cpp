@@ -316,7 +316,8 @@ void add_unit(Model& m, const SystemDesc& desc, std::size_t k) {
     check_coord(desc.base.s, "base.s", offset_range.lo, offset_range.hi);
     offset = desc.base.s;
   }
-  Coordinate dx = from_spec(on_platform ? "s" : "d_x_" + num, CoordKind::Dx, unit, offset, offset.initial, offset.rate, 0);
+  Coordinate dx =
+      from_spec(on_platform ? "s" : "d_x_" + num, CoordKind::Dx, unit, offset, offset.initial, offset.rate, 0);
   dx.range = offset_range;
   add_coordinate(m, dx);
   Coordinate dy = from_spec("d_y_" + num, CoordKind::Dy, unit, CoordSpec{}, 0, 0, 0);

@@ -87,8 +87,8 @@ Controller::Controller(const Model& plant, const ControlDesc& desc)
     if (!(t.u_max > 0)) throw ControlError(key + ".u_max", "must be > 0");
     // the rule of a specified coordinate's profile, in the coordinate's range
     const Range range = plant.coords[ip].range;
-    check_profile(t.desired.initial, t.desired.ramps, key + (is_angle_coordinate(t.coordinate) ? ".desired_deg" : ".desired"),
-                  key + ".ramps", range.lo, range.hi);
+    const std::string desired_key = key + (is_angle_coordinate(t.coordinate) ? ".desired_deg" : ".desired");
+    check_profile(t.desired.initial, t.desired.ramps, desired_key, key + ".ramps", range.lo, range.hi);
     // the desired pitch rides the reference orbit: psi_d = theta(0) + pitch_d + n0 t (+ ramps)
     Profile p;
     const bool pitch = t.coordinate == "pitch";

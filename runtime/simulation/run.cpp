@@ -17,12 +17,12 @@ const char* status_name(RunStatus s) {
   return "?";
 }
 
-Simulation::Simulation(const SystemDesc& system, const std::optional<ControlDesc>& control, const SimulationSettings& settings,
-         StateForm form)
+Simulation::Simulation(const SystemDesc& system, const std::optional<ControlDesc>& control,
+                       const SimulationSettings& settings, StateForm form)
     : Simulation(system, control, settings, form, flexsim::integrator_options(settings)) {}
 
-Simulation::Simulation(const SystemDesc& system, const std::optional<ControlDesc>& control, const SimulationSettings& settings,
-         StateForm form, const IntegratorOptions& options)
+Simulation::Simulation(const SystemDesc& system, const std::optional<ControlDesc>& control,
+                       const SimulationSettings& settings, StateForm form, const IntegratorOptions& options)
     : settings_(settings),
       options_(options),
       form_(form),

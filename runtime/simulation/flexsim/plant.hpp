@@ -44,7 +44,8 @@ class Plant {
   /// All coordinates and rates at (t, y): integrated ones from y, specified ones from profiles;
   /// and the specified coordinates' accelerations (Model::specified order) unless qdd_spec is null.
   void full_state(double t, const double* y, double* q, double* qd, double* qdd_spec = nullptr) const;
-  /// y' = f(t, y).  Throws RecoverableRhsError at a length outside its range.  Also leaves q'' and the multipliers in qdd() and lambda().
+  /// y' = f(t, y).  Also leaves q'' and the multipliers in qdd() and lambda().  Throws
+  /// RecoverableRhsError at a length outside its range.
   void rhs(double t, const double* y, double* ydot);
   /// Energy at (t, y), with the orbit deviations taken from y.
   EnergyTerms energy(double t, const double* y);

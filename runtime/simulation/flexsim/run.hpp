@@ -51,11 +51,11 @@ struct RunSource {
 class Simulation {
  public:
   Simulation(const SystemDesc& system, const std::optional<ControlDesc>& control, const SimulationSettings& settings,
-      StateForm form = StateForm::Encke);
+             StateForm form = StateForm::Encke);
   /// The same with explicit integrator options instead of the settings' (the work-precision
   /// study); settings give t_end and output_dt.
   Simulation(const SystemDesc& system, const std::optional<ControlDesc>& control, const SimulationSettings& settings,
-      StateForm form, const IntegratorOptions& options);
+             StateForm form, const IntegratorOptions& options);
   ~Simulation();
   Simulation(const Simulation&) = delete;
   Simulation& operator=(const Simulation&) = delete;
