@@ -5,6 +5,8 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <cstdio>
+#include <limits>
 #include <random>
 #include <string>
 
@@ -45,27 +47,60 @@ Solved solve(const Model& m, Workspace& ws, const testing::RandomState& s, bool 
 
 // The O(N) solve against the dense one (accelerations and multipliers, in mass-normalised
 // units), and the O(N) result in the dense equations themselves: M q'' + F = Q + P Lambda, with
-// the profiles met exactly.
+// the profiles met by the solve.
+//
+// Where the differences come from (docs/accuracy.md, "O(N) against the dense solve"):
+//  - the reference solves M, assembled in long double from the same blocks R, R^C, M~, w~, in
+//    long double: its error is at most kappa eps_ld, kappa = cond(E M E) of the equilibrated
+//    mass matrix (E = diag(M_jj^-1/2); 20-unit random chains reach kappa = 8e7);
+//  - the O(N) passes never form M: they apply the factors of M^-1 = A M~^-1 A^T, whose
+//    condition is sqrt(kappa), and their error is a few sqrt(kappa) eps: at most 4.5 sqrt(kappa)
+//    eps in q'' and 4.3 in Lambda over the 68 chains below, 0.01-0.3 on the 20-unit ones.
+// Bound: 30 sqrt(kappa) eps + kappa eps_ld, a 6.5x margin over the worst chain (the old
+// reference, M rounded to double, was 0.05 kappa eps away: 9.7e-11 at kappa = 7.6e7, above
+// this bound's 6.6e-11).  The residual is the componentwise backward error, which a stable
+// solve keeps at a small multiple of n eps whatever kappa (at most 0.19 n eps): bound 10 n eps.
 void expect_matches_dense(const Model& m, const testing::RandomState& s) {
   Workspace ws(m);
   const Solved on = solve(m, ws, s, false);
+  // the solve's own q'' (the specified ones are overwritten by their profiles at the end):
+  // x = R^V q'' with x the workspace's q~'' - R^V' q'
+  Eigen::VectorXd x(m.n);
+  for (std::size_t i = 0; i < m.bodies.size(); ++i) x.segment(m.bodies[i].offset, m.bodies[i].n) = ws.bodies[i].x;
   const Solved dn = solve(m, ws, s, true);
   DenseSystem sys;
   dense_system(m, ws, s.q.data(), s.qd.data(), sys);
   const Eigen::VectorXd w = sys.M.diagonal().cwiseSqrt();
-  EXPECT_LT(weighted_error(on.qdd, dn.qdd, w), 1e-10);
+  const Eigen::MatrixXd Ms = w.cwiseInverse().asDiagonal() * sys.M * w.cwiseInverse().asDiagonal();
+  const Eigen::VectorXd ev = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Ms, Eigen::EigenvaluesOnly).eigenvalues();
+  const double kappa = ev.maxCoeff() / ev.minCoeff();
+  const double eps = std::numeric_limits<double>::epsilon(), eps_ld = std::numeric_limits<long double>::epsilon();
+  const double tol = 30 * std::sqrt(kappa) * eps + kappa * eps_ld;
+  const double e_qdd = weighted_error(on.qdd, dn.qdd, w);
+  EXPECT_LT(e_qdd, tol) << "cond " << kappa;
+  double e_lam = 0;
   if (!m.specified.empty()) {
     Eigen::VectorXd wl(m.specified.size());
     for (std::size_t r = 0; r < m.specified.size(); ++r) wl[r] = 1 / w[m.specified[r]];
-    EXPECT_LT(weighted_error(on.lambda, dn.lambda, wl), 1e-10);
+    e_lam = weighted_error(on.lambda, dn.lambda, wl);
+    EXPECT_LT(e_lam, tol) << "cond " << kappa;
   }
-  Eigen::VectorXd res = sys.M * on.qdd + sys.F - Eigen::Map<const Eigen::VectorXd>(s.Q.data(), m.n);
+  // the specified rows of A x = (R^V)^-1 x, the accelerations the solve itself produced
+  const Eigen::VectorXd qdd_solved = sys.RV.lu().solve(x);
+  double e_spec = 0;
   for (std::size_t r = 0; r < m.specified.size(); ++r) {
-    res[m.specified[r]] -= on.lambda[r];
-    EXPECT_EQ(on.qdd[m.specified[r]], s.qdd_spec[r]);
+    const int j = m.specified[r];
+    e_spec = std::max(e_spec, std::fabs(qdd_solved[j] - s.qdd_spec[r]) * w[j] / (on.qdd.cwiseAbs().cwiseProduct(w)).maxCoeff());
   }
-  const double scale = (sys.M * on.qdd).cwiseAbs().cwiseQuotient(w).maxCoeff() + sys.F.cwiseAbs().cwiseQuotient(w).maxCoeff();
-  EXPECT_LT(res.cwiseQuotient(w).cwiseAbs().maxCoeff() / scale, 1e-10);
+  EXPECT_LT(e_spec, tol) << "the multipliers do not meet the profiles' accelerations";
+  Eigen::VectorXd res = sys.M * on.qdd + sys.F - Eigen::Map<const Eigen::VectorXd>(s.Q.data(), m.n);
+  for (std::size_t r = 0; r < m.specified.size(); ++r) res[m.specified[r]] -= on.lambda[r];
+  // componentwise backward error: |res_j| / (|M| |q''| + |F| + |Q| + |P Lambda|)_j
+  Eigen::VectorXd scale = sys.M.cwiseAbs() * on.qdd.cwiseAbs() + sys.F.cwiseAbs() +
+                          Eigen::Map<const Eigen::VectorXd>(s.Q.data(), m.n).cwiseAbs();
+  for (std::size_t r = 0; r < m.specified.size(); ++r) scale[m.specified[r]] += std::fabs(on.lambda[r]);
+  const double e_res = res.cwiseAbs().cwiseQuotient(scale).maxCoeff();
+  EXPECT_LT(e_res, 10 * m.n * eps);
 }
 
 class ChainTest : public ::testing::TestWithParam<int> {};

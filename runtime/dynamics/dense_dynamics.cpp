@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <stdexcept>
+#include <type_traits>
 
 #include "flexsim/body_terms.hpp"
 #include "flexsim/kinematics.hpp"
@@ -33,15 +34,27 @@ void dense_system(const Model& m, Workspace& ws, const double* q, const double* 
 namespace {
 
 // The KKT solve in the given scalar type (double for the benchmark baseline; long double for
-// the tests' reference, where the 20-unit chains reach condition numbers of 1e8).
+// the tests' reference, where the 20-unit chains reach condition numbers of 1e8).  In long
+// double, M and F are assembled again from the blocks R, R^C, M~, w~: M rounded to double
+// would perturb the reference by cond(M) eps_double (1e-10 at cond 1e8), more than the O(N)
+// solve's own error (docs/accuracy.md).
 template <class Scalar>
 void solve_kkt(const Model& m, const DenseSystem& sys, const double* Q, const double* qdd_spec, double* qdd,
                double* lambda) {
   using Mat = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
   using Vec = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
   const int n = m.n, ns = static_cast<int>(m.specified.size());
-  const Mat M = sys.M.cast<Scalar>();
-  Vec rhs = -sys.F.cast<Scalar>();
+  Mat M;
+  Vec rhs;
+  if constexpr (std::is_same_v<Scalar, double>) {
+    M = sys.M;
+    rhs = -sys.F;
+  } else {
+    const Mat I_RC = Mat::Identity(n, n) - sys.RC.cast<Scalar>();
+    const Mat RV = I_RC.template triangularView<Eigen::UnitLower>().solve(sys.R.cast<Scalar>());
+    M = RV.transpose() * sys.Mt.cast<Scalar>() * RV;
+    rhs = -RV.transpose() * sys.w.cast<Scalar>();
+  }
   if (Q) rhs += Eigen::Map<const Eigen::VectorXd>(Q, n).cast<Scalar>();
   // equilibrate: M_s = E M E with E = diag(M_ii^{-1/2}) (the orbit makes M_theta,theta ~ m r^2)
   const Vec e = M.diagonal().cwiseSqrt().cwiseInverse();
