@@ -207,7 +207,9 @@ TEST_P(BodyKernelTest, ElasticForcesMatchQuadrature) {
     double norm = 0;
     const double err = scaled_error(e.dVe, grad, e.M, k.n, &norm);
     if (k.s == 0 && k.r == 0 && !k.flex_joint) {
+      // the reference's and the kernel's own elastic force: both exactly zero
       EXPECT_EQ(norm, 0.0) << k.name << ": a rigid body stores no elastic energy";
+      EXPECT_EQ(err, 0.0) << k.name << ": the kernel gives a rigid body an elastic force";
     } else {
       EXPECT_LT(err, kTol) << k.name;
     }
@@ -349,7 +351,11 @@ TEST_P(BodyKernelTest, ForcesAreDerivativesOfTheGeneratedEnergies) {
   EXPECT_LT(scaled_error(e.h, h_fd, e.M, n), tol) << k.name << " velocity terms";
   double norm = 0;
   const double err = scaled_error(e.dVe, dVe_fd, e.M, n, &norm);
-  if (norm > 0) EXPECT_LT(err, tol) << k.name << " elastic forces";
+  if (norm > 0) {
+    EXPECT_LT(err, tol) << k.name << " elastic forces";
+  } else {   // no elastic energy (a rigid body): err is the kernel's own force, which must be 0
+    EXPECT_EQ(err, 0.0) << k.name << " elastic forces of a body without elastic energy";
+  }
   // gravity: monopole included for D, tidal part for the rest
   const double mu = 3.986004418e14;
   std::mt19937 rng2(7500 + GetParam());
