@@ -70,11 +70,22 @@ EnergyRun run_energy(const SystemDesc& d, double t_end, double rtol) {
   return out;
 }
 
+// E - E0 - W of case 1 is the integrators' global error: it falls in proportion to rtol, at
+// 0.8-1.1e8 J x rtol from rtol 1e-8 to 1e-12 with the joints locked and 2-6e7 J x rtol in the
+// ramped maneuver below (E_rel ~ 7.7e5 J, V_e up to 2e4 J; the round-off of E_rel is 1e-10 J).
+// Bound: 1e9 J x rtol, 10x over the worst.  A wrong energy or power term leaves a floor that
+// does not fall with rtol.
+constexpr double kResidualPerRtol = 1e9;   // J
+
 TEST(EnergyConservation, Case1JointsLocked) {
   const EnergyRun r = run_energy(case1(CoordMode::Locked), 200, 1e-12);
-  EXPECT_LE(r.max_rel, 1e-12) << "|dE/E0| = " << r.max_rel * 100 << " %";   // 1e-10 %
-  std::printf("case 1, 200 s, rtol 1e-12: max |dE/E0| = %.3g %%, max |E - E0 - W| = %.3g J, %ld steps\n",
-              r.max_rel * 100, r.max_residual, r.stats.steps);
+  EXPECT_LE(r.max_residual, kResidualPerRtol * 1e-12) << "|E - E0 - W| = " << r.max_residual << " J";
+  EXPECT_LE(r.max_rel, 1e-14) << "|dE/E0| = " << r.max_rel * 100 << " %";   // the paper's 1e-12 %
+  // integration error: 100 times the tolerance, about 100 times the residual (measured 72)
+  const EnergyRun coarse = run_energy(case1(CoordMode::Locked), 200, 1e-10);
+  EXPECT_GE(coarse.max_residual, 20 * r.max_residual) << "the residual does not fall with rtol";
+  std::printf("case 1, 200 s, rtol 1e-12: max |dE/E0| = %.3g %%, max |E - E0 - W| = %.3g J (%.3g J at rtol 1e-10), %ld steps\n",
+              r.max_rel * 100, r.max_residual, coarse.max_residual, r.stats.steps);
 }
 
 TEST(EnergyConservation, Case1WithFreeLength) {
@@ -95,7 +106,7 @@ TEST(EnergyBalance, RampedSlewAndDeploymentBalancesTheConstraintWork) {
   d.units[0].alpha.ramps = {{10, 40, 30 * kDeg}};
   d.units[0].length.ramps = {{20, 30, 4.0}};
   const EnergyRun r = run_energy(d, 100, 1e-12);
-  EXPECT_LE(r.max_residual, 0.05) << "|E - E0 - W| = " << r.max_residual << " J";
+  EXPECT_LE(r.max_residual, kResidualPerRtol * 1e-12) << "|E - E0 - W| = " << r.max_residual << " J";
   std::printf("ramped slew and deployment: max |E - E0 - W| = %.3g J\n", r.max_residual);
 }
 
@@ -155,8 +166,18 @@ TEST(Frequencies, PlatformFirstFreeFreeModeAndLibration) {
   Plant plant(m);
   const std::vector<double> f = natural_frequencies(plant);
   ASSERT_EQ(f.size(), 2u);
-  EXPECT_NEAR(f[1], 1.1523, 1e-4);   // lambda_1^2 sqrt(EI / (rho L^4)); gravity gradient adds ~1e-6
-  EXPECT_NEAR(f[0], std::sqrt(3.0) * m.n0, 1e-3 * std::sqrt(3.0) * m.n0);
+  // At pitch 0 the platform lies along the local vertical and bends along-track, where the
+  // gravity gradient and the orbit's rotation together add no stiffness (Hill's equations) and
+  // the Coriolis force is axial (an inextensible beam): the closed forms hold exactly for this
+  // model, and what is left is the difference-quotient Jacobian of natural_frequencies().  On
+  // the linear modal dynamics it is exact up to round-off (bound 1e-14, 50 eps; measured 2e-16);
+  // on the tidal torque ~ sin 2 psi its central difference, step h = 1e-5 x 1e-2 rad, is short
+  // by (2h)^2 / 6 in omega^2, i.e. 3.3e-15 in omega (measured 3.1e-15): bound 10x that.
+  const double lam = 4.73004074486270402602, exact = lam * lam * std::sqrt(5.5e8 / (1000 * std::pow(120.0, 4)));
+  EXPECT_NEAR(f[1], exact, 1e-14 * exact);
+  EXPECT_NEAR(f[1], 1.1523, 1e-4);   // MODEL.md §8
+  const double h = 1e-7, libration = std::sqrt(3.0) * m.n0;
+  EXPECT_NEAR(f[0], libration, 10 * (2 * h) * (2 * h) / 12 * libration);
 }
 
 TEST(Frequencies, RigidPlatformLibrationPeriodIsOrbitOverRootThree) {
