@@ -119,11 +119,13 @@ Trace run(const Model& m, Controller* ctl, double t_end, double dt, double rtol)
   return tr;
 }
 
+// On the rigid plant the control law is exact: what is left of e - e0 (1 + wt) exp(-wt) is the
+// integrator's global error, 1-4 rtol (1e-8 at rtol 1e-8 ... 3.7e-12 at 1e-12).  Bound 30 rtol.
 TEST(Control, OnTheRigidPlantTheErrorsAreExactlyCriticallyDamped) {
   const Model m = Model::build(fig8(false));
-  const double ts = 0.004 * 2 * kPi / m.n0;
+  const double ts = 0.004 * 2 * kPi / m.n0, rtol = 1e-12;
   Controller ctl(m, fig8_control(ts));
-  const Trace tr = run(m, &ctl, 3 * ts, ts / 50, 1e-12);
+  const Trace tr = run(m, &ctl, 3 * ts, ts / 50, rtol);
   for (int j = 0; j < ctl.n_targets(); ++j) {
     const double w = ctl.omega(j), e0 = tr.err[j].front();
     ASSERT_NE(e0, 0.0);
@@ -132,7 +134,7 @@ TEST(Control, OnTheRigidPlantTheErrorsAreExactlyCriticallyDamped) {
       const double expect = e0 * (1 + w * tr.t[k]) * std::exp(-w * tr.t[k]);
       worst = std::max(worst, std::fabs(tr.err[j][k] - expect) / std::fabs(e0));
     }
-    EXPECT_LT(worst, 1e-6) << "target " << j;
+    EXPECT_LT(worst, 30 * rtol) << "target " << j;
     std::printf("rigid plant, target %d: max |e - e0 (1 + wt) exp(-wt)| / |e0| = %.2g\n", j, worst);
   }
 }
@@ -162,21 +164,30 @@ TEST(Control, ApplyAllocatesNothing) {
 #endif
 }
 
+// On the flexible plant, at 0.01 orbit = 2.5 t_s the rigid design's error has fallen to
+// (1 + x) exp(-x) = 7.2e-6 of e0 (x = 2.5 x 5.8335).  The pitch, turned by the platform's own
+// torque, follows it (6.5e-6 measured at the first output after 0.01 orbit): bound 2x the
+// rigid decay.  The arm's joint and bending flexibility, which the rigid design does not see,
+// leaves alpha_1 and length_1 at 3.6e-5 and 1.1e-4 of e0: bound 1e-3 (9x over the worst; the
+// paper's 2 % settling would allow 2e-2).  The energy residual is integration error, in
+// proportion to rtol (5.1e-5, 5.0e-6, 6.5e-7 J at rtol 1e-8, 1e-9, 1e-10): bound 1e5 J x rtol.
 TEST(Control, OnTheFlexiblePlantTheErrorsSettleWithinAHundredthOfAnOrbit) {
   const Model m = Model::build(fig8(true));
-  const double T_orbit = 2 * kPi / m.n0, ts = 0.004 * T_orbit;
+  const double T_orbit = 2 * kPi / m.n0, ts = 0.004 * T_orbit, rtol = 1e-10;
   Controller ctl(m, fig8_control(ts));
-  const Trace tr = run(m, &ctl, 0.03 * T_orbit, 0.5, 1e-10);
+  const Trace tr = run(m, &ctl, 0.03 * T_orbit, 0.5, rtol);
+  const double x = 5.8335 * 0.01 * T_orbit / ts, rigid_decay = (1 + x) * std::exp(-x);
   for (int j = 0; j < ctl.n_targets(); ++j) {
     const double e0 = std::fabs(tr.err[j].front());
     double worst_after = 0;
     for (std::size_t k = 0; k < tr.t.size(); ++k) {
       if (tr.t[k] >= 0.01 * T_orbit) worst_after = std::max(worst_after, std::fabs(tr.err[j][k]));
     }
-    EXPECT_LT(worst_after, 0.02 * e0) << "target " << j;
-    std::printf("flexible plant, target %d: max |e| after 0.01 orbit = %.3g of |e0|\n", j, worst_after / e0);
+    EXPECT_LT(worst_after, (j == 0 ? 2 * rigid_decay : 1e-3) * e0) << "target " << j;
+    std::printf("flexible plant, target %d: max |e| after 0.01 orbit = %.3g of |e0| (rigid design: %.3g)\n", j,
+                worst_after / e0, rigid_decay);
   }
-  EXPECT_LE(tr.max_residual, 0.02) << "energy residual with the controller on";
+  EXPECT_LE(tr.max_residual, 1e5 * rtol) << "energy residual with the controller on";
   std::printf("flexible plant with control: max |E - E0 - W| = %.3g J\n", tr.max_residual);
 }
 
@@ -216,19 +227,37 @@ TEST(Control, SaturatedActuatorsAreLimitedAndCounted) {
     max_u = std::max(max_u, std::fabs(ctl.column_values(t, q.data(), qd.data())[0]));
   });
   EXPECT_LE(max_u, 1e4);
+  // the force that reaches the plant, against the same controller without a limit at t = 0:
+  // the pitch torque clamped to the limit with its sign, the other inputs unchanged
+  Controller free_ctl(m, fig8_control(0.004 * 2 * kPi / m.n0));
+  const std::vector<double> y0 = plant.initial_state();
+  plant.full_state(0, y0.data(), q.data(), qd.data());
+  std::vector<double> Q_sat(m.n, 0.0), Q_free(m.n, 0.0);
+  ctl.apply(0, q.data(), qd.data(), Q_sat.data());
+  free_ctl.apply(0, q.data(), qd.data(), Q_free.data());
+  const int ip = ctl.plant_index(0);
+  ASSERT_GT(std::fabs(Q_free[ip]), 1e4);
+  EXPECT_EQ(Q_sat[ip], std::copysign(1e4, Q_free[ip]));
+  for (int j = 1; j < ctl.n_targets(); ++j) EXPECT_EQ(Q_sat[ctl.plant_index(j)], Q_free[ctl.plant_index(j)]);
   EXPECT_GT(ctl.saturated_count(0), 0);
   EXPECT_EQ(ctl.first_saturation(0), 0.0);
   EXPECT_EQ(ctl.saturated_count(1), 0);
 }
 
+// The gains' defining properties: e'' + kv e' + kp e = 0 has a double root (kv^2 = 4 kp), so
+// e = e0 (1 + w t) exp(-w t) with w = sqrt(kp), and that falls to 2 % at t = t_s.  The root of
+// (1 + x) exp(-x) = 0.02 is x* = 5.833922 (bisection below); MODEL.md's 5.8335 is 7.2e-5 below
+// it (2.0007 % at t_s): bound 1e-4 on w t_s / x* - 1.
 TEST(Control, GainsFromSettlingTime) {
-  double kp, kv;
-  critically_damped_gains(22.2, &kp, &kv);
-  const double w = 5.8335 / 22.2;
-  EXPECT_DOUBLE_EQ(kp, w * w);
-  EXPECT_DOUBLE_EQ(kv, 2 * w);
-  // (1 + x) exp(-x) = 0.02 at x = 5.8335: the 2 % settling time
-  EXPECT_NEAR((1 + 5.8335) * std::exp(-5.8335), 0.02, 1e-5);
+  double lo = 1, hi = 20;   // (1 + x) exp(-x) decreases for x > 0
+  for (int it = 0; it < 200; ++it) ((1 + 0.5 * (lo + hi)) * std::exp(-0.5 * (lo + hi)) > 0.02 ? lo : hi) = 0.5 * (lo + hi);
+  const double x_star = 0.5 * (lo + hi);
+  for (double ts : {0.5, 22.2, 5000.0}) {
+    double kp, kv;
+    critically_damped_gains(ts, &kp, &kv);
+    EXPECT_NEAR(kv * kv, 4 * kp, 1e-14 * 4 * kp) << "not critically damped at t_s = " << ts;
+    EXPECT_NEAR(std::sqrt(kp) * ts / x_star, 1, 1e-4) << "not 2 % at t_s = " << ts;
+  }
 }
 
 // A platform of negligible inertia under a heavy arm: the attitude torque and the joint motor
@@ -265,6 +294,21 @@ TEST(Control, NearlySingularQbarIsRefusedWithTimeAndCoordinates) {
       std::printf("%s\n", what.c_str());
     }
   }
+}
+
+TEST(Control, ExplicitGainsComeInPairs) {
+  const Model m = Model::build(fig8(true));
+  ControlDesc c = fig8_control(20);
+  c.targets[1].kp = 4;   // kv left at 0: the settling time must not fill it in
+  try {
+    Controller ctl(m, c);
+    ADD_FAILURE() << "kp without kv accepted";
+  } catch (const ControlError& e) {
+    EXPECT_EQ(e.key, "control.coordinates.alpha_1");
+    EXPECT_NE(std::string(e.what()).find("both kp and kv"), std::string::npos) << e.what();
+  }
+  c.targets[1].kv = 4;   // both: accepted
+  EXPECT_NO_THROW(Controller(m, c));
 }
 
 TEST(Control, ControlledCoordinatesMustBeActuated) {
