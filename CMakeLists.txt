@@ -110,6 +110,7 @@ if(FLEXSIM_BUILD_TESTS)
   add_test(NAME layers COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/layers.py ${CMAKE_SOURCE_DIR})
   add_test(NAME plot_pytest COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider tests/test_plot.py
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(plot_pytest PROPERTIES ENVIRONMENT FLEXSIM_BINARY=$<TARGET_FILE:flexsim>)   # real runs
   # the short stress scenes under an implicit and an explicit method (make stress runs them all)
   add_test(NAME stress_quick
            COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/stress.py --build ${CMAKE_BINARY_DIR}

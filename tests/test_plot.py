@@ -1,4 +1,4 @@
-"""Tests of tools/plot.py on synthetic run folders.
+"""Tests of tools/plot.py on synthetic run folders and on short real runs of the paper's scenes.
 
 Run with: /usr/bin/python3 -m pytest tests/test_plot.py
 """
@@ -241,11 +241,14 @@ def test_ground_generic_and_missing_columns(tmp_path):
     assert res.returncode == 0, res.stderr
     assert [os.path.basename(p) for p in printed_paths(res)] == ["generic.png"]
     assert_png(printed_paths(res)[0])
-    # Orbit-only panels on a ground run are skipped with a note, not a crash.
-    for kind in ("case1", "maneuver", "fig8", "case2"):
+    # Orbit-only panels on a ground run are skipped with a note, not a crash; case 2 needs only
+    # x_e, y_e (present) and notes the missing --compare run.
+    missing = {"case1": "column 'pitch_deg' not in", "maneuver": "column 'pitch_deg' not in",
+               "fig8": "column 'u_pitch' not in", "case2": "without --compare"}
+    for kind, why in missing.items():
         res = run_plot(d, "--kind", kind, "--out", tmp_path / kind)
         assert res.returncode == 0, (kind, res.stderr)
-        assert "pitch_deg" in res.stderr or "u_" in res.stderr or kind == "case2"
+        assert why in res.stderr, (kind, res.stderr)
         for p in printed_paths(res):
             assert_png(p, min_bytes=8000)
 
@@ -332,6 +335,56 @@ def test_missing_run_json_is_not_fatal(tmp_path):
     assert res.returncode == 0, res.stderr
     assert "run.json" in res.stderr
     assert [os.path.basename(p) for p in printed_paths(res)] == ["generic.png"]
+
+
+# --------------------------------------------------------------------------- real runs
+# Short runs of the real binary on the paper's scenes: the figures must find every column they
+# draw under the names the simulator writes (the synthetic runs above copy those names by hand).
+
+FLEXSIM = os.environ.get("FLEXSIM_BINARY", os.path.join(ROOT, "build", "flexsim"))
+REAL_RUNS = {  # name: (scene file, t_end in s)
+    "case1": ("case1.yaml", 20), "case2": ("case2.yaml", 10), "case2_rigid": ("case2_rigid.yaml", 10),
+    "case3": ("case3.yaml", 20), "case4": ("case4.yaml", 20), "fig8": ("fig8.yaml", 5),
+}
+
+
+@pytest.fixture(scope="module")
+def real_runs(tmp_path_factory):
+    assert os.access(FLEXSIM, os.X_OK), f"{FLEXSIM}: build flexsim first (or set FLEXSIM_BINARY)"
+    base = tmp_path_factory.mktemp("real")
+    out = {}
+    for name, (scene, t_end) in REAL_RUNS.items():
+        d = str(base / name)
+        res = subprocess.run([FLEXSIM, "run", os.path.join(ROOT, "scenes", scene), "--out", d,
+                              "--t-end", str(t_end)], capture_output=True, text=True, timeout=300)
+        assert res.returncode == 0, (scene, res.stderr)
+        out[name] = d
+    return out
+
+
+@pytest.mark.parametrize("name, compare, expect", [
+    ("case1", None, ["case1.png"]),
+    ("case2", "case2_rigid", ["case2.png"]),
+    ("case3", None, ["maneuver_motion.png", "maneuver_response.png"]),
+    ("case4", None, ["maneuver_motion.png", "maneuver_response.png"]),
+    ("fig8", None, ["fig8_control.png", "fig8_response.png"]),
+])
+def test_real_outputs(real_runs, tmp_path, name, compare, expect):
+    d = real_runs[name]
+    with open(os.path.join(d, "timeseries.csv")) as f:
+        header = f.readline().strip().split(",")
+    with open(os.path.join(d, "run.json")) as f:
+        assert json.load(f)["columns"] == header
+    args = [d] + (["--compare", real_runs[compare]] if compare else []) + ["--out", tmp_path]
+    res = run_plot(*args)  # the kind from the real scene name
+    assert res.returncode == 0, res.stderr
+    assert [os.path.basename(p) for p in printed_paths(res)] == expect, res.stderr
+    assert "skipped" not in res.stderr, res.stderr  # every column drawn is in the real CSV
+    for p in printed_paths(res):
+        assert_png(p)
+    mod = load_module()
+    run = mod.Run(d)
+    assert run.names == header and not run.failed
 
 
 if __name__ == "__main__":  # write the synthetic runs and their figures for inspection
