@@ -3,6 +3,7 @@
 # from a first unit normal to the platform; platform deflection 1 m.  604 coordinates.
 # Expected: completes with a bounded residual; bdf-spgmr (a dense Jacobian of this size would
 # cost 600 right-hand sides per Jacobian).
+# expect: completed
 name: arm_100
 environment: {type: orbit, altitude: 400e3, gravity: gradient}
 platform:

@@ -5,6 +5,7 @@
 # Expected: the run completes with finite outputs, but the tip deflection grows far beyond the
 # small-deflection range (to kilometres) while the spin rate exceeds the bending frequency: the
 # model, not the integrator, stops being valid there (docs/stress.md).
+# expect: completed
 name: fast_slew_3s
 environment: {type: ground, gravity: none}
 units:

@@ -2,6 +2,7 @@
 # the first, its tip back near the base), free joints, a platform deflection of 1 m.
 # Expected: completes with a bounded residual: in relative coordinates the forward dynamics has
 # no kinematic singularity (the mass matrix stays positive definite).
+# expect: completed
 name: folded_arm
 environment: {type: orbit, altitude: 400e3, gravity: gradient}
 platform:

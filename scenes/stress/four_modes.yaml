@@ -1,6 +1,7 @@
 # Stress: case 1 with 4 transverse modes on the platform and on the unit (highest unit mode
 # ~ 300 rad/s with the payload, platform 14.1 rad/s... up to ~25 rad/s).  Expected: completes with
 # a bounded residual under every integrator.
+# expect: completed
 name: four_modes
 environment: {type: orbit, altitude: 400e3, gravity: gradient}
 platform:

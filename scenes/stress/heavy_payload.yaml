@@ -1,5 +1,6 @@
 # Stress: a payload 1000 times the arm's mass (4e5 kg on a 400 kg unit; 3.3 times the platform).
 # Expected: completes with a bounded residual (M~ stays positive definite; the arm's modes drop).
+# expect: completed
 name: heavy_payload
 environment: {type: orbit, altitude: 400e3, gravity: gradient}
 platform:

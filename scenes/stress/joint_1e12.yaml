@@ -1,6 +1,9 @@
 # Stress: case 1 with a joint stiffness of 1e12 N m/rad (rotor mode at 3.2e5 rad/s).
 # Expected: BDF completes with a bounded energy residual; explicit methods need ~1e6 steps per
 # second of simulated time and either complete slowly or stop with "too much work".
+# expect: completed
+# expect bdf-spgmr: failed (unpreconditioned Krylov: too many steps, near t = 1.1 s)
+# expect rk8: failed (error test failing at the stability limit, between 1 and 3 s)
 name: joint_1e12
 environment: {type: orbit, altitude: 400e3, gravity: gradient}
 platform:

@@ -1,6 +1,7 @@
 # Stress: case 1 with a joint stiffness of 1e8 N m/rad (rotor mode at sqrt(K/J_R) = 3.2e3 rad/s).
 # Expected: BDF completes with a bounded energy residual; explicit methods need ~1e4 steps per
 # second of simulated time and either complete slowly or stop with "too much work".
+# expect: completed
 name: joint_1e8
 environment: {type: orbit, altitude: 400e3, gravity: gradient}
 platform:

@@ -1,5 +1,6 @@
 # Stress: a telescopic unit held at the max end of its range, l = 15 m (fully deployed: the segments only touch at x = 7.5 m).
 # Expected: completes with a bounded residual (the shape integrals are continuous at both ends).
+# expect: completed
 name: length_max
 environment: {type: orbit, altitude: 400e3, gravity: gradient}
 platform:

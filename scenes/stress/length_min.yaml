@@ -1,5 +1,6 @@
 # Stress: a telescopic unit held at the min end of its range, l = 7.5 m (fully retracted: the deployable segment overlaps the whole slewing one).
 # Expected: completes with a bounded residual (the shape integrals are continuous at both ends).
+# expect: completed
 name: length_min
 environment: {type: orbit, altitude: 400e3, gravity: gradient}
 platform:

@@ -5,6 +5,7 @@
 # Expected: below the bending frequency the model holds: the run completes with small tip
 # deflections (compare fast_slew_3s.yaml, which spins at twice the bending frequency);
 # the 10 s slew (peak 1.3 rad/s) already bends the tip 2.3 m, 15 % of the length.
+# expect: completed
 name: slew_30s
 environment: {type: ground, gravity: none}
 units:

@@ -1,5 +1,6 @@
 # Stress: case 1 for ten orbits (15.4 h).  Expected: completes; the energy variation stays of
 # the order of the paper's 1e-12 % times the number of orbits (integration error accumulates).
+# expect: completed
 name: ten_orbits
 environment: {type: orbit, altitude: 400e3, gravity: gradient}
 platform:

@@ -1,6 +1,7 @@
 # Stress: the platform at the local horizontal (pitch -90 deg) without control, disturbed by
 # 1 deg: an unstable equilibrium (growth rate sqrt(3) n0).  Expected: completes; the pitch leaves
 # -90 deg and tumbles through the local vertical within the orbit while the energy is conserved.
+# expect: completed
 name: unstable_attitude
 environment: {type: orbit, altitude: 400e3, gravity: gradient}
 platform:
