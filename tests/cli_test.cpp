@@ -201,6 +201,111 @@ TEST(Cli, SolverFailureEndsWithADiagnosticAndAFailedRun) {
   EXPECT_NE(json.find("\"status\": \"failed\""), std::string::npos);
 }
 
+// Largest |a_c - b_c| / max |b_c| over the monitored outputs (docs/accuracy.md's norm), rows in step.
+double monitored_gap(const std::map<std::string, std::vector<double>>& a, const std::map<std::string, std::vector<double>>& b) {
+  double gap = 0;
+  for (const char* c : {"pitch_deg", "beta_deg_1", "tip_defl_1"}) {
+    const std::vector<double>&x = a.at(c), &y = b.at(c);
+    EXPECT_EQ(x.size(), y.size()) << c;
+    for (std::size_t i = 0; i < std::min(x.size(), y.size()); ++i) gap = std::max(gap, std::fabs(x[i] - y[i]) / max_abs(y));
+  }
+  return gap;
+}
+
+// Every integrator through the command line, against Cash-Karp 5(4) at the same rtol 1e-10 on
+// 10 s of case 1.  The gaps are the methods' global errors: 1.1e-7 for both BDF variants, 3e-9
+// for Adams, 1-7e-9 for the explicit ones (docs/accuracy.md: BDF is the least accurate at a
+// given rtol).  Bound 1e-6, 9x over BDF.  Energy residual: case 1's 1e9 J x rtol
+// (tests/physics_test.cpp), 0.1 J; the largest is 2.1e-3 J (bdf-spgmr).
+TEST(Cli, EveryIntegratorRunsCase1AndAgreesWithTheReference) {
+  const auto run_with = [](const std::string& method) {
+    const fs::path out = fresh_dir("method_" + method);
+    const Result r = run("run " + scene("case1.yaml") + " --out " + out.string() + " --t-end 10 --integrator " + method);
+    EXPECT_EQ(r.code, 0) << method << ": " << r.err;
+    EXPECT_NE(read_text(out / "run.json").find("\"integrator\": \"" + method + "\""), std::string::npos) << method;
+    return read_csv(out / "timeseries.csv");
+  };
+  const auto ref = run_with("cashkarp5");
+  ASSERT_GE(ref.at("t").size(), 5u);
+  EXPECT_DOUBLE_EQ(ref.at("t").back(), 10);
+  for (const char* method : {"bdf", "bdf-spgmr", "adams", "dopri5", "rk8", "ark548"}) {
+    const auto c = run_with(method);
+    const double gap = monitored_gap(c, ref);
+    EXPECT_LT(gap, 1e-6) << method;
+    EXPECT_LE(max_abs(c.at("energy_residual")), 0.1) << method;
+    std::printf("%-9s against cashkarp5: %.2g, max |energy_residual| %.2g J\n", method, gap, max_abs(c.at("energy_residual")));
+  }
+}
+
+// The absolute state (r, theta, ... integrated directly) and Encke's deviations from the
+// reference orbit integrate the same equations: on 20 s of case 1 they differ by 1.1e-8 (tip
+// deflection), within BDF's global error at rtol 1e-10 (1e-7, above): bound 1e-6.  The
+// absolute form keeps r ~ 7e6 m to its ulp, 9e-10 m, i.e. m g ulp(r) = 1e-3 J of energy per
+// step, a random walk of about 0.1 J over the 14000 steps: residual 0.086 J measured (Encke
+// 8.5e-4 J), bound 1 J.
+TEST(Cli, AbsoluteStateAgreesWithEncke) {
+  const fs::path enc = fresh_dir("encke"), abs = fresh_dir("absolute");
+  ASSERT_EQ(run("run " + scene("case1.yaml") + " --out " + enc.string() + " --t-end 20").code, 0);
+  const Result r = run("run " + scene("case1.yaml") + " --out " + abs.string() + " --t-end 20 --state absolute");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(read_text(abs / "run.json").find("\"state\": \"absolute\""), std::string::npos);
+  const auto a = read_csv(abs / "timeseries.csv"), e = read_csv(enc / "timeseries.csv");
+  EXPECT_LT(monitored_gap(a, e), 1e-6);
+  EXPECT_LE(max_abs(a.at("energy_residual")), 1.0);
+  std::printf("absolute against Encke, 20 s: %.2g; residual %.2g J (Encke %.2g J)\n", monitored_gap(a, e),
+              max_abs(a.at("energy_residual")), max_abs(e.at("energy_residual")));
+}
+
+// wp on 5 s of case 1: one row per method and tolerance, errors that fall with the tolerance
+// (measured 750x and 1270x from rtol 1e-5 to 1e-8: at least 30x required) and two references
+// that agree (2e-12 measured; both 5th-order at rtol 1e-13: bound 1e-10).
+TEST(Cli, WorkPrecisionOnAShortRun) {
+  const fs::path out = fresh_dir("wp");
+  const Result r = run("wp " + scene("case1.yaml") + " --out " + out.string() + " --t-end 5 --methods adams,dopri5 --rtols 1e-5,1e-8");
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream in(out / "wp.csv");
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line.rfind("method,rtol,status,", 0), 0u) << line;
+  std::map<std::string, std::vector<double>> err;   // method -> err_traj in rtol order
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream ls(line);
+    for (std::string v; std::getline(ls, v, ',');) f.push_back(v);
+    ASSERT_EQ(f.size(), 11u) << line;
+    EXPECT_EQ(f[2], "completed") << line;
+    err[f[0]].push_back(std::stod(f[8]));
+  }
+  ASSERT_EQ(err.size(), 2u);
+  for (const auto& [method, e] : err) {
+    ASSERT_EQ(e.size(), 2u) << method;
+    EXPECT_GT(e[0], 0) << method;
+    EXPECT_LT(e[1], e[0] / 30) << method << ": the error does not fall with the tolerance";
+  }
+  const std::string json = read_text(out / "wp.json");
+  const std::string key = "\"reference_gap_traj\": ";
+  ASSERT_NE(json.find(key), std::string::npos) << json;
+  EXPECT_LT(std::stod(json.substr(json.find(key) + key.size())), 1e-10);
+}
+
+// I/O failures of the atomic writer: an output folder that cannot be made, and a full disk
+// (timeseries.csv.partial a link to /dev/full): an error naming the file, a non-zero exit and
+// no timeseries.csv or run.json under its final name.
+TEST(Cli, OutputErrorsAreReportedAndLeaveNoFinishedFiles) {
+  Result r = run("run " + scene("case1.yaml") + " --out /dev/null/out --t-end 1");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("/dev/null/out"), std::string::npos) << r.err;
+  const fs::path out = fresh_dir("full");
+  fs::create_directories(out);
+  fs::create_symlink("/dev/full", out / "timeseries.csv.partial");
+  r = run("run " + scene("case1.yaml") + " --out " + out.string() + " --t-end 20");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("cannot write " + (out / "timeseries.csv").string()), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("No space left on device"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out / "timeseries.csv"));
+  EXPECT_FALSE(fs::exists(out / "run.json"));
+}
+
 TEST(Cli, UsageErrorsExitWithTwo) {
   EXPECT_EQ(run("").code, 2);
   EXPECT_EQ(run("frobnicate " + scene("case1.yaml")).code, 2);
