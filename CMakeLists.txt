@@ -91,7 +91,8 @@ if(FLEXSIM_BUILD_TESTS)
   include(GoogleTest)
   # each test links the lowest library it tests
   foreach(name_lib kernels:flexsim_dynamics forward_dynamics:flexsim_dynamics physics:flexsim_simulation
-                   control:flexsim_simulation run:flexsim_scene scene:flexsim_scene cli:flexsim_scene)
+                   control:flexsim_simulation integrator:flexsim_simulation run:flexsim_scene scene:flexsim_scene
+                   cli:flexsim_scene)
     string(REPLACE ":" ";" name_lib ${name_lib})
     list(GET name_lib 0 name)
     list(GET name_lib 1 lib)

@@ -286,5 +286,50 @@ TEST(PowerBalance, EnergyRateEqualsPowerOfForces) {
   }
 }
 
+// A body whose mass block is not positive definite (negative segment masses, which
+// Model::build refuses, forced into the built model's parameters): the forward dynamics must
+// refuse with the body, not return accelerations.
+TEST(ErrorPaths, MassBlockNotPositiveDefiniteIsRefused) {
+  std::mt19937 rng(77);
+  Model m = Model::build(random_system(rng, 2, false));
+  generated::BodyParams& p = m.bodies[1].params;
+  p.slewing.m = -p.slewing.m;
+  p.deployable.m = -p.deployable.m;
+  p.m_J = p.m_tip = 0;
+  Workspace ws(m);
+  const auto s = random_state(m, rng);
+  std::vector<double> qdd(m.n), lambda(m.specified.size());
+  try {
+    forward_dynamics(m, ws, s.q.data(), s.qd.data(), s.Q.data(), s.qdd_spec.data(), qdd.data(), lambda.data());
+    ADD_FAILURE() << "no error for a negative mass";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("mass block of body 1"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("not positive definite"), std::string::npos) << e.what();
+  }
+}
+
+// P^T M^-1 P singular: the specified rows of body 1 emptied (its B^-1 zeroed after the body
+// terms, the state a degenerate joint frame would leave): factor_constraints() must refuse with
+// the body rather than divide by a zero pivot.
+TEST(ErrorPaths, SingularConstraintMatrixIsRefused) {
+  std::mt19937 rng(78);
+  SystemDesc d = random_system(rng, 2, false);
+  d.units[0].alpha.mode = CoordMode::Ramps;   // a specified joint angle: a row of A through B^-1
+  const Model m = Model::build(d);
+  ASSERT_GT(m.bodies[0].n_spec_joint, 0);
+  Workspace ws(m);
+  const auto s = random_state(m, rng);
+  kinematics(m, ws, s.q.data(), s.qd.data());
+  body_terms(m, ws);
+  factor_constraints(m, ws);   // regular: no error
+  ws.bodies[0].Binv.setZero();
+  try {
+    factor_constraints(m, ws);
+    ADD_FAILURE() << "no error for a singular P^T M^-1 P";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("singular at body 0"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace flexsim

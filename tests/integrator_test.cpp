@@ -1,0 +1,101 @@
+// The integrator driver (runtime/simulation/integrator.cpp): a right-hand side that is not finite is a
+// recoverable failure (the step is retried smaller), and one that stays non-finite ends the run
+// with a diagnostic naming the state component and the time, under CVODE and ARKODE alike.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "flexsim/integrator.hpp"
+#include "flexsim/plant.hpp"
+
+namespace flexsim {
+namespace {
+
+// A ground cantilever, released from a 5 cm tip deflection (the paper's link, 8.98 rad/s).
+Model cantilever() {
+  SystemDesc d;
+  d.env.type = EnvType::Ground;
+  d.env.gravity = GravityModel::None;
+  UnitDesc u;
+  u.slewing = {200, 7.5, 5.5e5, 0};
+  u.modes = 1;
+  u.deflection = {0.05};
+  u.alpha.mode = CoordMode::Locked;
+  d.units.push_back(u);
+  return Model::build(d);
+}
+
+struct Outcome {
+  std::vector<double> y_end;
+  IntegratorStats stats;
+};
+
+// nan_from: every evaluation at t >= nan_from is NaN; nan_once: only the first one
+Outcome run(const Model& m, Method method, double nan_from, bool nan_once, long max_steps = 1000000) {
+  Plant plant(m);
+  bool spent = false;
+  plant.extra_forces = [&](double t, const double*, const double*, double* Q) {
+    if (t >= nan_from && !(nan_once && spent)) {
+      Q[m.integrated[0]] = NAN;
+      spent = true;
+    }
+  };
+  IntegratorOptions opt;
+  opt.method = method;
+  opt.rtol = 1e-10;
+  opt.max_steps = max_steps;
+  Outcome out;
+  out.stats = integrate(plant, 2.0, 0.5, opt, [&](double, const double* y) { out.y_end.assign(y, y + plant.size()); });
+  return out;
+}
+
+class NonFiniteRhs : public ::testing::TestWithParam<Method> {};
+
+// One NaN evaluation in mid-run.  CVODE retries the step smaller and ends where a clean run
+// ends, within the two runs' integration errors (rtol 1e-10 on a 0.05 m deflection: bound
+// 1e-8 m, 1e-7 m/s).  ARKODE's ERKStep (SUNDIALS 6.4.1) does not retry a recoverable failure
+// ("no recovery is possible"): the run stops there with the diagnostic, never with NaN outputs.
+TEST_P(NonFiniteRhs, OneNaNEvaluationIsRetriedByCvode) {
+  const Model m = cantilever();
+  const Outcome clean = run(m, GetParam(), 1e9, false);
+  if (GetParam() == Method::DormandPrince) {
+    try {
+      run(m, GetParam(), 1.1, true);
+      ADD_FAILURE() << "ERKStep recovered: this test's note (and docs/numerics.md) are out of date";
+    } catch (const IntegratorError& e) {
+      EXPECT_NE(std::string(e.what()).find("right-hand side is not finite in"), std::string::npos) << e.what();
+    }
+    return;
+  }
+  const Outcome hit = run(m, GetParam(), 1.1, true);
+  ASSERT_EQ(hit.y_end.size(), clean.y_end.size());
+  EXPECT_NEAR(hit.y_end[0], clean.y_end[0], 1e-8);   // delta_1
+  EXPECT_NEAR(hit.y_end[1], clean.y_end[1], 1e-7);   // its rate
+  EXPECT_NE(hit.stats.rhs_evals, clean.stats.rhs_evals);   // the retry happened
+}
+
+// A NaN that stays: the run ends with the component and the time.  CVODE shrinks its step
+// towards t = 1.1 without end (a million steps, 5 s, with the default max_steps), so the
+// step limit is lowered here.
+TEST_P(NonFiniteRhs, PersistentNaNEndsTheRunWithTheComponentAndTime) {
+  const Model m = cantilever();
+  try {
+    run(m, GetParam(), 1.1, false, 5000);   // CVODE creeps up to t = 1.1 in ever smaller steps
+    ADD_FAILURE() << "no error for a NaN right-hand side";
+  } catch (const IntegratorError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("right-hand side is not finite in"), std::string::npos) << what;
+    EXPECT_GE(e.t, 1.0);   // the last output reached
+    EXPECT_LE(e.t, 1.11);
+    std::printf("%s: stopped at t = %.6g after %ld right-hand sides, %ld steps\n", method_name(GetParam()), e.t, e.stats.rhs_evals, e.stats.steps);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Methods, NonFiniteRhs, ::testing::Values(Method::BdfDense, Method::DormandPrince),
+                         [](const ::testing::TestParamInfo<Method>& i) { return std::string(method_name(i.param)); });
+
+}  // namespace
+}  // namespace flexsim
