@@ -307,7 +307,9 @@ bool Integrator::advance_to(double t, double tout, const std::function<bool()>& 
       return false;
     }
     if (n >= s.opt_.max_steps) {
-      s.cb_.error = std::to_string(s.opt_.max_steps) + " steps taken before reaching t = " + std::to_string(tout);
+      // keep what made the steps shrink (a right-hand side that kept failing, say)
+      const std::string why = s.cb_.error.empty() ? "" : " (after: " + s.cb_.error + ")";
+      s.cb_.error = std::to_string(s.opt_.max_steps) + " steps taken before reaching t = " + std::to_string(tout) + why;
       throw IntegratorError(s.diagnose(s.tn_, stats()), s.tn_, stats());
     }
     if (!s.step(tout)) throw IntegratorError(s.diagnose(s.tn_, stats()), s.tn_, stats());
