@@ -250,7 +250,10 @@ TEST(Control, SaturatedActuatorsAreLimitedAndCounted) {
 // it (2.0007 % at t_s): bound 1e-4 on w t_s / x* - 1.
 TEST(Control, GainsFromSettlingTime) {
   double lo = 1, hi = 20;   // (1 + x) exp(-x) decreases for x > 0
-  for (int it = 0; it < 200; ++it) ((1 + 0.5 * (lo + hi)) * std::exp(-0.5 * (lo + hi)) > 0.02 ? lo : hi) = 0.5 * (lo + hi);
+  for (int it = 0; it < 200; ++it) {
+    const double x = 0.5 * (lo + hi);
+    ((1 + x) * std::exp(-x) > 0.02 ? lo : hi) = x;
+  }
   const double x_star = 0.5 * (lo + hi);
   for (double ts : {0.5, 22.2, 5000.0}) {
     double kp, kv;

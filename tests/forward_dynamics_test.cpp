@@ -10,6 +10,7 @@
 #include <random>
 #include <string>
 
+#include "flexsim/body_terms.hpp"
 #include "flexsim/dense_dynamics.hpp"
 #include "flexsim/energy.hpp"
 #include "flexsim/forward_dynamics.hpp"
@@ -87,10 +88,11 @@ void expect_matches_dense(const Model& m, const testing::RandomState& s) {
   }
   // the specified rows of A x = (R^V)^-1 x, the accelerations the solve itself produced
   const Eigen::VectorXd qdd_solved = sys.RV.lu().solve(x);
+  const double qdd_norm = on.qdd.cwiseAbs().cwiseProduct(w).maxCoeff();
   double e_spec = 0;
   for (std::size_t r = 0; r < m.specified.size(); ++r) {
     const int j = m.specified[r];
-    e_spec = std::max(e_spec, std::fabs(qdd_solved[j] - s.qdd_spec[r]) * w[j] / (on.qdd.cwiseAbs().cwiseProduct(w)).maxCoeff());
+    e_spec = std::max(e_spec, std::fabs(qdd_solved[j] - s.qdd_spec[r]) * w[j] / qdd_norm);
   }
   EXPECT_LT(e_spec, tol) << "the multipliers do not meet the profiles' accelerations";
   Eigen::VectorXd res = sys.M * on.qdd + sys.F - Eigen::Map<const Eigen::VectorXd>(s.Q.data(), m.n);

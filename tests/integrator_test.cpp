@@ -90,7 +90,8 @@ TEST_P(NonFiniteRhs, PersistentNaNEndsTheRunWithTheComponentAndTime) {
     EXPECT_NE(what.find("right-hand side is not finite in"), std::string::npos) << what;
     EXPECT_GE(e.t, 1.0);   // the last output reached
     EXPECT_LE(e.t, 1.11);
-    std::printf("%s: stopped at t = %.6g after %ld right-hand sides, %ld steps\n", method_name(GetParam()), e.t, e.stats.rhs_evals, e.stats.steps);
+    std::printf("%s: stopped at t = %.6g after %ld right-hand sides, %ld steps\n", method_name(GetParam()), e.t,
+                e.stats.rhs_evals, e.stats.steps);
   }
 }
 
