@@ -9,7 +9,8 @@ wall time, steps, right-hand sides, the largest |energy_residual| and |energy_va
 whether any output is NaN.  Each run's verdict must be the one its scene file states
 ('# expect: completed', '# expect METHOD: failed'); a timeout is never expected.  A completed
 run must have finite outputs and a residual below the scene's bound; a failed run must have
-left a diagnostic naming the time.  Exit status 1 if any expectation fails.  (`make stress` runs it; `--quick` shortens the long scenes.)
+left a diagnostic naming the time.  Exit status 1 if any expectation fails.  (`make stress`
+runs it; `--quick` shortens the long scenes.)
 """
 import argparse
 import csv
@@ -174,8 +175,8 @@ def main():
             print(f"{name:18s} {first['method']:10s} residual {a:.3g} J at rtol {first.get('rtol')}, "
                   f"{b:.3g} J at {spec['falls_with_rtol']}", flush=True)
             if fine['status'] != 'completed' or not b <= a / 10:
-                problems.append(f"{name}/{first['method']}: residual does not fall with rtol ({a:.3g} J, then {b:.3g} J "
-                                f"at rtol {spec['falls_with_rtol']}; {fine['status']})")
+                problems.append(f"{name}/{first['method']}: residual does not fall with rtol "
+                                f"({a:.3g} J, then {b:.3g} J at rtol {spec['falls_with_rtol']}; {fine['status']})")
     with open(os.path.join(args.out, 'summary.csv'), 'w', newline='', encoding='utf-8') as fh:
         keys = ['scene', 'method', 'status', 'wall_s', 'steps', 'rhs', 't_reached', 't_end', 'max_energy_residual',
                 'max_energy_var_pct', 'max_pitch_deg', 'max_tip', 'message']
