@@ -67,6 +67,7 @@ add_library(flexsim_simulation STATIC
   runtime/simulation/files.cpp
   runtime/simulation/run.cpp
   runtime/simulation/modes.cpp
+  runtime/simulation/linearize.cpp
   runtime/simulation/work_precision.cpp
 )
 target_include_directories(flexsim_simulation PUBLIC runtime/simulation)

@@ -1,7 +1,9 @@
 // flexsim command line.
 //
 //   flexsim run SCENE --out DIR [--integrator NAME] [--rtol X] [--t-end T] [--state encke|absolute]
-//   flexsim modes SCENE         natural frequencies (rad/s) of the linearized free coordinates
+//   flexsim modes SCENE         natural frequencies (rad/s) of the linearized free coordinates,
+//                               each with the coordinates that dominate its eigenvector
+//   flexsim linearize SCENE --out DIR   A, B, C, D about the initial state (linearize.hpp)
 //   flexsim check SCENE         validate only
 //   flexsim accel SCENE         accelerations of the integrated coordinates at t = 0
 //   flexsim wp SCENE --out DIR  work-precision study
@@ -25,6 +27,7 @@
 #include <vector>
 
 #include "flexsim/control.hpp"
+#include "flexsim/linearize.hpp"
 #include "flexsim/modes.hpp"
 #include "flexsim/run.hpp"
 #include "flexsim/scene.hpp"
@@ -40,6 +43,7 @@ std::string usage() {
          "  flexsim run SCENE --out DIR [--integrator " + methods + "] [--rtol X] [--t-end T]\n"
          "                              [--state encke|absolute]\n"
          "  flexsim modes SCENE\n"
+         "  flexsim linearize SCENE --out DIR\n"
          "  flexsim check SCENE\n"
          "  flexsim accel SCENE\n"
          "  flexsim wp SCENE --out DIR [--t-end T] [--methods " + user_facing_method_names(",") +
@@ -162,7 +166,25 @@ int cmd_modes(const Args& a) {
   const Scene scene = load_scene(a.scene);
   const Model m = Model::build(scene.system);
   Plant plant(m);
-  for (double w : natural_frequencies(plant)) std::printf("%.10g\n", w);
+  for (const NaturalMode& mode : natural_modes(plant)) {
+    std::printf("%.10g ", mode.omega);
+    for (std::size_t i = 0; i < mode.dominant.size(); ++i) {
+      std::printf("%s %s (%.2f)", i ? "," : "", mode.dominant[i].first.c_str(), mode.dominant[i].second);
+    }
+    std::printf("\n");
+  }
+  return 0;
+}
+
+int cmd_linearize(const Args& a) {
+  if (a.out.empty()) throw UsageError("linearize needs --out DIR");
+  const Scene scene = load_scene(a.scene);
+  const Model m = Model::build(scene.system);
+  Plant plant(m);   // the open-loop plant: a scene's controller is left out
+  const LinearModel lm = linearize(plant, 0.0, plant.initial_state());
+  write_linear_model(lm, a.out);
+  std::fprintf(stderr, "%s: %zu states, %zu inputs, %zu outputs -> %s\n", scene.system.name.c_str(),
+               lm.states.size(), lm.inputs.size(), lm.outputs.size(), a.out.c_str());
   return 0;
 }
 
@@ -311,6 +333,7 @@ int main(int argc, char** argv) {
     if (a.command == "run") return cmd_run(a);
     if (a.command == "check") return cmd_check(a);
     if (a.command == "modes") return cmd_modes(a);
+    if (a.command == "linearize") return cmd_linearize(a);
     if (a.command == "accel") return cmd_accel(a);
     if (a.command == "wp") return cmd_wp(a);
     throw UsageError("unknown command " + a.command);

@@ -14,7 +14,10 @@ namespace flexsim {
 
 Plant::Plant(const Model& m, StateForm form)
     : m_(m), form_(form), ws_(m), q_(m.n), qd_(m.n), qdd_(m.n), Q_(m.n), qdd_spec_(m.specified.size()),
-      lambda_(m.specified.size()) {
+      lambda_(m.specified.size()), force_(m.n, 0.0) {
+  for (int c : m.integrated) {
+    if (m.coords[c].mode == CoordMode::Actuated) force_[c] = m.coords[c].force;
+  }
   for (int c : m.integrated) {
     const Coordinate& co = m.coords[c];
     double r0 = 0, rate = 0;
@@ -47,11 +50,15 @@ std::vector<double> Plant::initial_state() const {
     q[b.offset + 3] = w.qt[2] + u.beta0;
     qd[b.offset + 3] = w.qtd[2] + u.beta_rate0;
   }
+  return state_of(0.0, q.data(), qd.data());
+}
+
+std::vector<double> Plant::state_of(double t, const double* q, const double* qd) const {
   const int ni = n_integrated();
   std::vector<double> y(size(), 0.0);
   for (int k = 0; k < ni; ++k) {
     const int c = m_.integrated[k];
-    y[k] = q[c] - ref0_[k];
+    y[k] = q[c] - ref0_[k] - ref_rate_[k] * t;
     y[ni + k] = qd[c] - ref_rate_[k];
   }
   return y;
@@ -73,7 +80,7 @@ void Plant::full_state(double t, const double* y, double* q, double* qd, double*
 void Plant::generalized_forces(double t) {
   std::fill(Q_.begin(), Q_.end(), 0.0);
   for (int c : m_.integrated) {
-    if (m_.coords[c].mode == CoordMode::Actuated) Q_[c] = m_.coords[c].force;
+    if (m_.coords[c].mode == CoordMode::Actuated) Q_[c] = force_[c];
   }
   if (extra_forces) extra_forces(t, q_.data(), qd_.data(), Q_.data());
 }
@@ -108,6 +115,15 @@ void Plant::rhs(double t, const double* y, double* ydot) {
     ydot[ni + k] = qdd_[m_.integrated[k]];
   }
   ydot[2 * ni] = power();
+}
+
+void Plant::accelerations(double t, const double* q, const double* qd, double* qdd, double* lambda) {
+  std::copy(q, q + m_.n, q_.begin());
+  std::copy(qd, qd + m_.n, qd_.begin());
+  double qs, qds;
+  for (std::size_t r = 0; r < m_.specified.size(); ++r) m_.coords[m_.specified[r]].profile.eval(t, &qs, &qds, &qdd_spec_[r]);
+  generalized_forces(t);
+  forward_dynamics(m_, ws_, q_.data(), qd_.data(), Q_.data(), qdd_spec_.data(), qdd, lambda);
 }
 
 EnergyTerms Plant::energy(double t, const double* y) {

@@ -1,21 +1,27 @@
-// Linearization about the initial state: the Jacobian of the first-order system y' = f(t, y) by
-// central differences, and the natural frequencies from its eigenvalues.
+// Natural modes about the initial state: the eigenvalues of the linear model's A (linearize.hpp,
+// orbit held), and for each frequency the coordinates that dominate its eigenvector.
 #pragma once
 
-#include <Eigen/Core>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "flexsim/plant.hpp"
 
 namespace flexsim {
 
-/// Jacobian df/dy at (t, y) of the coordinate part of the state (the work W is left out).
-/// In orbit, `hold_orbit` also leaves out r and theta: the orbit stays the reference circle.
-Eigen::MatrixXd state_jacobian(Plant& plant, double t, const std::vector<double>& y, bool hold_orbit,
-                               std::vector<int>* kept = nullptr);
+struct NaturalMode {
+  double omega = 0;   ///< rad/s
+  /// Coordinates whose share of the eigenvector is >= 0.1 of the largest, largest first.  A
+  /// share is |v_i| / (nominal size of coordinate i, Plant::state_scale), normalized to 1.
+  std::vector<std::pair<std::string, double>> dominant;
+};
 
-/// Natural frequencies (rad/s, ascending) of the linearized system about the initial state:
-/// the positive imaginary parts of the eigenvalues of state_jacobian(), orbit held.
+/// The modes of the linearized system about the initial state, by ascending frequency: one per
+/// conjugate pair of eigenvalues of A (real eigenvalues, drift or divergence, have none).
+std::vector<NaturalMode> natural_modes(Plant& plant);
+
+/// Their frequencies (rad/s, ascending).
 std::vector<double> natural_frequencies(Plant& plant);
 
 }  // namespace flexsim

@@ -41,12 +41,21 @@ class Plant {
 
   /// The initial state of MODEL.md §9 (beta(0) from the scene, W = 0).
   std::vector<double> initial_state() const;
+  /// The state y of all coordinates and rates at t (the inverse of full_state; W = 0).
+  std::vector<double> state_of(double t, const double* q, const double* qd) const;
   /// All coordinates and rates at (t, y): integrated ones from y, specified ones from profiles;
   /// and the specified coordinates' accelerations (Model::specified order) unless qdd_spec is null.
   void full_state(double t, const double* y, double* q, double* qd, double* qdd_spec = nullptr) const;
   /// y' = f(t, y).  Also leaves q'' and the multipliers in qdd() and lambda().  Throws
   /// RecoverableRhsError at a length outside its range.
   void rhs(double t, const double* y, double* ydot);
+  /// q'' (all n coordinates) and the multipliers (Model::specified order) at (t, q, q') of all
+  /// coordinates, with the plant's forces; the specified accelerations come from the profiles.
+  void accelerations(double t, const double* q, const double* qd, double* qdd, double* lambda);
+  /// The constant generalized force on actuated coordinate c (index in q): the scene's torque
+  /// or force until set_input() changes it.  A controller's inputs add to it.
+  double input(int c) const { return force_[c]; }
+  void set_input(int c, double value) { force_[c] = value; }
   /// Energy at (t, y), with the orbit deviations taken from y.
   EnergyTerms energy(double t, const double* y);
 
@@ -68,7 +77,7 @@ class Plant {
   StateForm form_;
   Workspace ws_;
   std::vector<double> ref0_, ref_rate_;   // per integrated coordinate
-  std::vector<double> q_, qd_, qdd_, Q_, qdd_spec_, lambda_;
+  std::vector<double> q_, qd_, qdd_, Q_, qdd_spec_, lambda_, force_;
   void generalized_forces(double t);
   double power() const;
 };

@@ -1,0 +1,166 @@
+#include "flexsim/linearize.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <set>
+
+#include "flexsim/forward_dynamics.hpp"
+#include "flexsim/files.hpp"
+#include "flexsim/output_rows.hpp"
+
+namespace flexsim {
+
+namespace {
+
+/// d g / d y_j at y by central differences at h and h/2 and one Richardson step:
+/// (4 D(h/2) - D(h)) / 3, whose truncation error is O(h^4).
+template <class G>
+Eigen::VectorXd derivative(G&& g, std::vector<double>& y, int j, double h) {
+  auto central = [&](double hh) {
+    const double yj = y[j];
+    y[j] = yj + hh;
+    const Eigen::VectorXd gp = g(y);
+    y[j] = yj - hh;
+    const Eigen::VectorXd gm = g(y);
+    y[j] = yj;
+    return Eigen::VectorXd((gp - gm) / (2 * hh));
+  };
+  const Eigen::VectorXd d1 = central(h), d2 = central(h / 2);
+  return (4 * d2 - d1) / 3;
+}
+
+}  // namespace
+
+LinearModel linearize(Plant& plant, double t, const std::vector<double>& y, bool hold_orbit) {
+  const Model& m = plant.model();
+  const int ni = plant.n_integrated();
+  LinearModel lm;
+  lm.t = t;
+  std::vector<int> kept;
+  for (int k = 0; k < ni; ++k) {
+    const CoordKind kind = m.coords[m.integrated[k]].kind;
+    if (hold_orbit && (kind == CoordKind::R || kind == CoordKind::Theta)) continue;
+    kept.push_back(k);
+  }
+  for (int k : kept) lm.state_index.push_back(k);
+  for (int k : kept) lm.state_index.push_back(ni + k);
+  const int nx = static_cast<int>(lm.state_index.size());
+  for (int i : lm.state_index) lm.states.push_back(plant.state_name(i));
+
+  // outputs: the physical CSV columns (a fresh OutputRows: its energy reference is not used)
+  OutputRows obs(m);
+  const std::set<std::string> left_out = {"t", "orbits", "r", "theta", "energy", "energy_var_pct", "energy_residual"};
+  std::vector<int> out_cols;
+  for (std::size_t c = 0; c < obs.columns().size(); ++c) {
+    if (!left_out.count(obs.columns()[c])) {
+      out_cols.push_back(static_cast<int>(c));
+      lm.outputs.push_back(obs.columns()[c]);
+    }
+  }
+  const int nz = static_cast<int>(out_cols.size());
+  std::vector<double> ydot(plant.size());
+  auto f = [&](const std::vector<double>& yy) {
+    plant.rhs(t, yy.data(), ydot.data());
+    Eigen::VectorXd v(nx);
+    for (int r = 0; r < nx; ++r) v[r] = ydot[lm.state_index[r]];
+    return v;
+  };
+  auto z = [&](const std::vector<double>& yy) {
+    const std::vector<double> row = obs.row(plant, t, yy.data());
+    Eigen::VectorXd v(nz);
+    for (int r = 0; r < nz; ++r) v[r] = row[out_cols[r]];
+    return v;
+  };
+
+  std::vector<double> yy(y);
+  const std::vector<double> scale = plant.state_scale();
+  lm.A.resize(nx, nx);
+  lm.C.resize(nz, nx);
+  lm.x0.resize(nx);
+  for (int c = 0; c < nx; ++c) {
+    const int j = lm.state_index[c];
+    lm.x0[c] = y[j];
+    // h: 1e-4 of the component's nominal size (or of its value): truncation O(h^4) and
+    // rounding O(eps / h) both stay near 1e-12 relative
+    const double h = 1e-4 * std::max(scale[j], std::fabs(y[j]));
+    lm.A.col(c) = derivative(f, yy, j, h);
+    lm.C.col(c) = derivative(z, yy, j, h);
+  }
+  lm.f0 = f(yy);
+
+  // B: column j is d q''/d Q_j of the actuated coordinate j, from the factors of the evaluation
+  // at (t*, y*) that f(yy) has just left in the workspace (before z, whose
+  // energy evaluation reruns the kinematics)
+  std::vector<int> act;
+  for (int c : m.integrated) {
+    if (m.coords[c].mode == CoordMode::Actuated) {
+      act.push_back(c);
+      lm.inputs.push_back(m.coords[c].name);
+    }
+  }
+  lm.B = Eigen::MatrixXd::Zero(nx, static_cast<int>(act.size()));
+  std::vector<double> Q(m.n, 0.0), qdd(m.n), lambda(m.specified.size());
+  for (std::size_t j = 0; j < act.size(); ++j) {
+    Q[act[j]] = 1;
+    solve_accelerations(m, plant.workspace(), Q.data(), false, nullptr, qdd.data(), lambda.data());
+    Q[act[j]] = 0;
+    for (int r = 0; r < nx; ++r) {
+      const int i = lm.state_index[r];
+      if (i >= ni) lm.B(r, j) = qdd[m.integrated[i - ni]];   // rate rows; position rows are 0
+    }
+  }
+  lm.z0 = z(yy);
+  lm.D = Eigen::MatrixXd::Zero(nz, static_cast<int>(act.size()));
+  return lm;
+}
+
+}  // namespace flexsim
+
+namespace flexsim {
+
+namespace {
+
+std::string matrix_csv(const Eigen::MatrixXd& M) {
+  std::string s;
+  if (M.cols() == 0) return s;
+  for (int r = 0; r < M.rows(); ++r) {
+    for (int c = 0; c < M.cols(); ++c) s += (c ? "," : "") + json_number(M(r, c));
+    s += "\n";
+  }
+  return s;
+}
+
+std::string json_list(const std::vector<std::string>& v) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + json_string(v[i]);
+  return s + "]";
+}
+
+std::string json_list(const Eigen::VectorXd& v) {
+  std::string s = "[";
+  for (int i = 0; i < v.size(); ++i) s += (i ? ", " : "") + json_number(v[i]);
+  return s + "]";
+}
+
+}  // namespace
+
+void write_linear_model(const LinearModel& lm, const std::string& dir) {
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path d(dir);
+  write_file_atomic((d / "A.csv").string(), matrix_csv(lm.A));
+  write_file_atomic((d / "B.csv").string(), matrix_csv(lm.B));
+  write_file_atomic((d / "C.csv").string(), matrix_csv(lm.C));
+  write_file_atomic((d / "D.csv").string(), matrix_csv(lm.D));
+  std::string j = "{\n";
+  j += "  \"t\": " + json_number(lm.t) + ",\n";
+  j += "  \"states\": " + json_list(lm.states) + ",\n";
+  j += "  \"inputs\": " + json_list(lm.inputs) + ",\n";
+  j += "  \"outputs\": " + json_list(lm.outputs) + ",\n";
+  j += "  \"x0\": " + json_list(lm.x0) + ",\n";
+  j += "  \"f0\": " + json_list(lm.f0) + ",\n";
+  j += "  \"z0\": " + json_list(lm.z0) + "\n}\n";
+  write_file_atomic((d / "names.json").string(), j);
+}
+
+}  // namespace flexsim
