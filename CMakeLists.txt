@@ -4,6 +4,7 @@ project(flexsim VERSION 0.1 LANGUAGES CXX)
 option(FLEXSIM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(FLEXSIM_BUILD_BENCH "Build the Google Benchmark drivers" ON)
 option(FLEXSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(FLEXSIM_BUILD_PYTHON "Build the Python module (python/, pybind11)" ON)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -23,6 +24,14 @@ if(FLEXSIM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_compile_definitions(FLEXSIM_UNROLL=)
   add_link_options(-fsanitize=address,undefined)
+endif()
+
+# The Python module is a shared object that links the static libraries: their code is compiled
+# position independent (the executables are PIE anyway on Debian), without semantic
+# interposition, which would keep GCC from inlining the libraries' exported functions.
+if(FLEXSIM_BUILD_PYTHON)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  add_compile_options(-fno-semantic-interposition)
 endif()
 
 # ---- generated kernels: their own library, never edited by hand ----------------------------
@@ -84,6 +93,11 @@ flexsim_runtime_options(flexsim_scene)
 add_executable(flexsim runtime/cli/main.cpp)
 target_link_libraries(flexsim PRIVATE flexsim_scene)
 target_compile_options(flexsim PRIVATE -Wall -Wextra)
+
+# ---- Python module ----------------------------------------------------------------------------
+if(FLEXSIM_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 # ---- tests ------------------------------------------------------------------------------------
 if(FLEXSIM_BUILD_TESTS)

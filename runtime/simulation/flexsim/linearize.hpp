@@ -7,8 +7,9 @@
 // A = df/dy and C = dz/dy by central differences with one Richardson step (error O(h^4)),
 // B = d q''/du exactly: the response of the forward dynamics to a unit force (no bias terms),
 // one O(N) solve per input; D = 0, since no CSV output depends on the forces.  The specified
-// coordinates stay on their profiles at t*; a controller in the plant stays in the loop
-// (A is then the closed loop, u adds to its inputs).  f0 = f(t*, y*) is zero at an equilibrium.
+// coordinates stay on their profiles at t*.  The model is the given plant's: `flexsim linearize`
+// and the Python module give it the open-loop plant (a scene's controller left out, what one
+// designs a controller on).  f0 = f(t*, y*) is zero at an equilibrium.
 #pragma once
 
 #include <Eigen/Core>

@@ -1,0 +1,402 @@
+// flexsim._core: the C++ side of the Python module.  Scenes (the C++ parser, the one place of
+// validation), the simulation session, forward dynamics and the linear model.  The pure-Python
+// package (python/flexsim/) wraps these in the documented API (docs/python.md).
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+#include <yaml-cpp/yaml.h>
+
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "flexsim/linearize.hpp"
+#include "flexsim/modes.hpp"
+#include "flexsim/scene.hpp"
+#include "flexsim/run.hpp"
+
+namespace py = pybind11;
+using namespace flexsim;
+
+namespace {
+
+using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+Array to_array(const double* v, std::size_t n) {
+  Array a(static_cast<py::ssize_t>(n));
+  std::copy(v, v + n, a.mutable_data());
+  return a;
+}
+Array to_array(const std::vector<double>& v) { return to_array(v.data(), v.size()); }
+Array to_array(const Eigen::VectorXd& v) { return to_array(v.data(), static_cast<std::size_t>(v.size())); }
+Array to_array(const Eigen::MatrixXd& M) {
+  Array a({static_cast<py::ssize_t>(M.rows()), static_cast<py::ssize_t>(M.cols())});
+  for (int r = 0; r < M.rows(); ++r) {
+    for (int c = 0; c < M.cols(); ++c) a.mutable_at(r, c) = M(r, c);
+  }
+  return a;
+}
+
+/// A numpy vector of length n, or a ValueError naming `what`.
+std::vector<double> vector_of(const Array& a, std::size_t n, const char* what) {
+  if (a.ndim() != 1 || static_cast<std::size_t>(a.shape(0)) != n) {
+    throw py::value_error(std::string(what) + " must be a vector of length " + std::to_string(n));
+  }
+  return std::vector<double>(a.data(), a.data() + n);
+}
+
+// ---- scenes as Python data -------------------------------------------------------------------
+
+/// A plain YAML scalar as the YAML 1.2 core schema reads it: null, bool, int, float, else str.
+/// Quoted scalars stay strings.
+py::object scalar(const YAML::Node& n) {
+  const std::string& s = n.Scalar();
+  if (n.Tag() != "?") return py::str(s);
+  if (s.empty() || s == "~" || s == "null" || s == "Null" || s == "NULL") return py::none();
+  if (s == "true" || s == "True" || s == "TRUE") return py::bool_(true);
+  if (s == "false" || s == "False" || s == "FALSE") return py::bool_(false);
+  long long i = 0;
+  const char* end = s.data() + s.size();
+  const char* b = s.data() + (s[0] == '+' ? 1 : 0);
+  auto [pi, ei] = std::from_chars(b, end, i);
+  if (ei == std::errc() && pi == end) return py::int_(i);
+  char* stop = nullptr;
+  const double d = std::strtod(s.c_str(), &stop);
+  if (stop == s.c_str() + s.size() && (std::isfinite(d) || s.find_first_of("nN") == std::string::npos)) {
+    return py::float_(d);
+  }
+  if (s == ".inf" || s == ".Inf" || s == "+.inf") return py::float_(INFINITY);
+  if (s == "-.inf" || s == "-.Inf") return py::float_(-INFINITY);
+  if (s == ".nan" || s == ".NaN") return py::float_(NAN);
+  return py::str(s);
+}
+
+py::object to_python(const YAML::Node& n) {
+  switch (n.Type()) {
+    case YAML::NodeType::Scalar:
+      return scalar(n);
+    case YAML::NodeType::Sequence: {
+      py::list l;
+      for (const YAML::Node& e : n) l.append(to_python(e));
+      return std::move(l);
+    }
+    case YAML::NodeType::Map: {
+      py::dict d;
+      for (const auto& kv : n) d[py::str(kv.first.Scalar())] = to_python(kv.second);
+      return std::move(d);
+    }
+    default:
+      return py::none();
+  }
+}
+
+/// Block style for mappings, flow style for sequences of scalars ([1.0, 0.5]), as the scenes
+/// of scenes/ are written.
+void restyle(YAML::Node n) {
+  if (n.IsMap()) {
+    n.SetStyle(YAML::EmitterStyle::Block);
+    for (auto kv : n) restyle(kv.second);
+  } else if (n.IsSequence()) {
+    bool scalars = true;
+    for (auto e : n) scalars = scalars && e.IsScalar();
+    n.SetStyle(scalars ? YAML::EmitterStyle::Flow : YAML::EmitterStyle::Block);
+    for (auto e : n) restyle(e);
+  }
+}
+
+std::string block_yaml(const std::string& text) {
+  YAML::Node root = YAML::Load(text);
+  restyle(root);
+  YAML::Emitter out;
+  out << root;
+  return std::string(out.c_str()) + "\n";
+}
+
+// ---- the simulation -------------------------------------------------------------------------
+
+struct Settings {
+  std::string integrator;   // "" keeps the scene's
+  double rtol = 0;          // 0 keeps the scene's
+  double t_end = 0;         // 0 keeps the scene's
+  double output_dt = 0;     // 0 keeps the scene's
+  std::string state = "encke";
+};
+
+/// A run session (flexsim/run.hpp: the command line's run loop) with the caller's inputs, and
+/// the open-loop plant for accel() and linearize().
+class PySimulation {
+ public:
+  PySimulation(const Scene& scene, const Settings& s) : scene_(scene), state_(s.state) {
+    SimulationSettings& sim = scene_.simulation;
+    if (!s.integrator.empty()) sim.integrator = s.integrator;
+    if (s.rtol != 0) {
+      if (!valid_rtol(s.rtol)) throw py::value_error(std::string("rtol must be in ") + kRtolRange);
+      sim.rtol = s.rtol;
+    }
+    if (s.t_end != 0) {
+      if (!(s.t_end > 0) || !std::isfinite(s.t_end)) throw py::value_error("t_end must be > 0");
+      sim.t_end = s.t_end;
+    }
+    if (s.output_dt != 0) {
+      if (!(s.output_dt > 0) || !std::isfinite(s.output_dt)) throw py::value_error("output_dt must be > 0");
+      sim.output_dt = s.output_dt;
+    }
+    Method m;
+    if (!method_from_name(sim.integrator, &m)) {
+      throw py::value_error("unknown integrator " + sim.integrator + " (" + user_facing_method_names() + ")");
+    }
+    if (state_ != "encke" && state_ != "absolute") throw py::value_error("state is 'encke' or 'absolute'");
+    reset();
+  }
+
+  const Model& model() const { return run_->model(); }
+  Plant& plant() { return run_->plant(); }
+
+  /// A new run from t = 0, with the scene's inputs.
+  void reset() {
+    run_.reset();
+    open_loop_.reset();
+    const StateForm form = state_ == "absolute" ? StateForm::Absolute : StateForm::Encke;
+    run_ = std::make_unique<Simulation>(scene_.system, scene_.control, scene_.simulation, form);
+    open_loop_ = std::make_unique<Plant>(run_->model(), form);
+    inputs_changed_ = false;
+  }
+
+  /// The plant without the scene's controller, with the run's inputs: accel() and linearize()
+  /// are the forward dynamics and the linear model of the plant itself, like `flexsim accel`
+  /// and `flexsim linearize`.
+  Plant& open_loop() {
+    for (int c : actuated()) open_loop_->set_input(c, plant().input(c));
+    return *open_loop_;
+  }
+
+  double t() const { return run_->t(); }
+  double t_end() const { return run_->t_end(); }
+  double output_dt() const { return run_->settings().output_dt; }
+  std::string status() const { return status_name(run_->status()); }
+  std::vector<std::string> columns() const { return run_->columns(); }
+
+  py::list coordinates() const {
+    static const char* kModes[] = {"free", "locked", "ramps", "actuated"};
+    py::list l;
+    for (const Coordinate& c : model().coords) l.append(py::make_tuple(c.name, kModes[static_cast<int>(c.mode)]));
+    return l;
+  }
+
+  std::vector<std::string> inputs() const {
+    std::vector<std::string> v;
+    for (int c : actuated()) v.push_back(model().coords[c].name);
+    return v;
+  }
+
+  py::tuple state() const { return py::make_tuple(to_array(run_->q()), to_array(run_->qd())); }
+
+  double input(const std::string& name) const { return run_->plant().input(actuated_index(name)); }
+
+  /// The force holds from t() on; the integrator restarts at the next advance (see advance()).
+  void set_input(const std::string& name, double value) {
+    if (!std::isfinite(value)) throw py::value_error("input " + name + " must be finite");
+    const int c = actuated_index(name);
+    if (plant().input(c) != value) inputs_changed_ = true;
+    plant().set_input(c, value);
+  }
+
+  /// Integrates to t (clipped to t_end) with the GIL released.  After an input change the
+  /// integrator restarts at (t(), y) first (Simulation::reinit: its history, built on the old
+  /// force, would be wrong across the jump).  Every 50 ms the stop check takes the GIL and runs
+  /// Python's signal handlers: Ctrl-C stops the run at a step boundary and raises
+  /// KeyboardInterrupt here, leaving a session that can advance again.
+  std::string advance(double t_target) {
+    if (std::isnan(t_target)) throw py::value_error("t must be a number");
+    if (inputs_changed_ && run_->status() != RunStatus::Completed && run_->status() != RunStatus::Failed) {
+      run_->reinit();
+      inputs_changed_ = false;
+    }
+    bool interrupted = false;
+    auto last = std::chrono::steady_clock::now();
+    run_->set_stop_check([&interrupted, &last] {
+      const auto now = std::chrono::steady_clock::now();
+      if (now - last < std::chrono::milliseconds(50)) return false;
+      last = now;
+      py::gil_scoped_acquire gil;
+      if (PyErr_CheckSignals() != 0) interrupted = true;   // the handler's exception stays set
+      return interrupted;
+    });
+    RunStatus st;
+    {
+      py::gil_scoped_release nogil;
+      st = run_->advance(t_target);
+    }
+    run_->set_stop_check({});
+    if (interrupted) throw py::error_already_set();
+    return status_name(st);
+  }
+
+  std::string failure() const { return run_->failure(); }
+  double last_step() const { return run_->stats().last_step; }
+
+  /// The rows so far as a (rows, columns) array.
+  Array rows() const {
+    const auto& rows = run_->rows();
+    const std::size_t nc = run_->columns().size();
+    Array a({static_cast<py::ssize_t>(rows.size()), static_cast<py::ssize_t>(nc)});
+    double* out = a.mutable_data();
+    for (const std::vector<double>& r : rows) out = std::copy(r.begin(), r.end(), out);
+    return a;
+  }
+
+  std::string run_json() const { return run_->run_json(RunSource{scene_.path, scene_.text}); }
+
+  py::tuple accel(double t, const Array& q_in, const Array& qd_in, const py::object& u) {
+    const std::size_t n = static_cast<std::size_t>(model().n);
+    const std::vector<double> q = vector_of(q_in, n, "q"), qd = vector_of(qd_in, n, "qd");
+    Plant& p = open_loop();
+    if (!u.is_none()) {
+      const std::vector<int> act = actuated();
+      const std::vector<double> uu = vector_of(u.cast<Array>(), act.size(), "u");
+      for (std::size_t j = 0; j < act.size(); ++j) p.set_input(act[j], uu[j]);
+    }
+    Array qdd(static_cast<py::ssize_t>(n)), lambda(static_cast<py::ssize_t>(model().specified.size()));
+    p.accelerations(t, q.data(), qd.data(), qdd.mutable_data(), lambda.mutable_data());
+    return py::make_tuple(qdd, lambda);
+  }
+
+  py::dict linearize(const py::object& t_in, const py::object& q_in, const py::object& qd_in, bool hold_orbit) {
+    Plant& p = open_loop();
+    double t = 0;
+    std::vector<double> y = p.initial_state();
+    if (!t_in.is_none()) t = t_in.cast<double>();
+    if (!q_in.is_none() || !qd_in.is_none()) {
+      if (q_in.is_none() || qd_in.is_none()) throw py::value_error("give both q and qd, or neither");
+      const std::size_t n = static_cast<std::size_t>(model().n);
+      const std::vector<double> q = vector_of(q_in.cast<Array>(), n, "q"), qd = vector_of(qd_in.cast<Array>(), n, "qd");
+      y = p.state_of(t, q.data(), qd.data());
+    }
+    const LinearModel lm = flexsim::linearize(p, t, y, hold_orbit);
+    py::dict d;
+    d["t"] = lm.t;
+    d["A"] = to_array(lm.A);
+    d["B"] = to_array(lm.B);
+    d["C"] = to_array(lm.C);
+    d["D"] = to_array(lm.D);
+    d["x0"] = to_array(lm.x0);
+    d["f0"] = to_array(lm.f0);
+    d["z0"] = to_array(lm.z0);
+    d["states"] = lm.states;
+    d["inputs"] = lm.inputs;
+    d["outputs"] = lm.outputs;
+    return d;
+  }
+
+  py::list modes() {
+    py::list l;
+    for (const NaturalMode& m : natural_modes(open_loop())) l.append(py::make_tuple(m.omega, m.dominant));
+    return l;
+  }
+
+ private:
+  std::vector<int> actuated() const {
+    std::vector<int> v;
+    for (int c : model().integrated) {
+      if (model().coords[c].mode == CoordMode::Actuated) v.push_back(c);
+    }
+    return v;
+  }
+  int actuated_index(const std::string& name) const {
+    const int c = model().find(name);
+    if (c < 0 || model().coords[c].mode != CoordMode::Actuated) {
+      std::string known;
+      for (const std::string& s : inputs()) known += (known.empty() ? "" : ", ") + s;
+      throw py::key_error("no actuated coordinate " + name + " (inputs: " + (known.empty() ? "none" : known) + ")");
+    }
+    return c;
+  }
+
+  Scene scene_;
+  std::string state_;
+  std::unique_ptr<Simulation> run_;
+  std::unique_ptr<Plant> open_loop_;
+  bool inputs_changed_ = false;
+};
+
+/// Writes DIR/timeseries.csv and DIR/run.json from a result's rows, as `flexsim run` does
+/// (RunFolder: the same format, each file appearing only when complete).
+void write_run(const std::string& dir, const std::vector<std::string>& columns, const Array& rows,
+               const std::string& run_json) {
+  if (rows.ndim() != 2 || static_cast<std::size_t>(rows.shape(1)) != columns.size()) {
+    throw py::value_error("rows must be a (rows, columns) array");
+  }
+  RunFolder folder(dir, columns);
+  std::vector<double> row(columns.size());
+  for (py::ssize_t r = 0; r < rows.shape(0); ++r) {
+    std::copy(rows.data(r, 0), rows.data(r, 0) + columns.size(), row.begin());
+    folder.write_row(row);
+  }
+  folder.finish(run_json);
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_core, m) {
+  m.doc() = "flexsim's C++ core (use the flexsim package, not this module)";
+  m.attr("__version__") = FLEXSIM_VERSION;
+
+  // a handle kept for the life of the process (no destructor running after the interpreter ends)
+  static const py::handle scene_error = 
+      py::object(py::module_::import("flexsim.errors").attr("SceneError")).release();
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const SceneError& e) {
+      py::object err = scene_error(e.what(), e.file, e.key, e.line, e.reason);
+      PyErr_SetObject(scene_error.ptr(), err.ptr());
+    }
+  });
+
+  py::class_<Scene>(m, "Scene")
+      .def_static("load", &load_scene, py::arg("path"))
+      .def_static("parse", &parse_scene, py::arg("text"), py::arg("name") = "<string>")
+      .def_readonly("path", &Scene::path)
+      .def_readonly("text", &Scene::text)
+      .def_property_readonly("name", [](const Scene& s) { return s.system.name; })
+      .def_property_readonly("t_end", [](const Scene& s) { return s.simulation.t_end; })
+      .def_property_readonly("output_dt", [](const Scene& s) { return s.simulation.output_dt; })
+      .def("tree", [](const Scene& s) { return to_python(YAML::Load(s.text)); })
+      .def("yaml", [](const Scene& s) { return block_yaml(s.text); });
+
+  py::class_<Settings>(m, "Settings")
+      .def(py::init<>())
+      .def_readwrite("integrator", &Settings::integrator)
+      .def_readwrite("rtol", &Settings::rtol)
+      .def_readwrite("t_end", &Settings::t_end)
+      .def_readwrite("output_dt", &Settings::output_dt)
+      .def_readwrite("state", &Settings::state);
+
+  py::class_<PySimulation>(m, "Simulation")
+      .def(py::init<const Scene&, const Settings&>())
+      .def("reset", &PySimulation::reset)
+      .def_property_readonly("t", &PySimulation::t)
+      .def_property_readonly("t_end", &PySimulation::t_end)
+      .def_property_readonly("output_dt", &PySimulation::output_dt)
+      .def_property_readonly("status", &PySimulation::status)
+      .def_property_readonly("failure", &PySimulation::failure)
+      .def_property_readonly("last_step", &PySimulation::last_step)
+      .def("columns", &PySimulation::columns)
+      .def("coordinates", &PySimulation::coordinates)
+      .def("inputs", &PySimulation::inputs)
+      .def("state", &PySimulation::state)
+      .def("input", &PySimulation::input)
+      .def("set_input", &PySimulation::set_input)
+      .def("advance", &PySimulation::advance)
+      .def("rows", &PySimulation::rows)
+      .def("run_json", &PySimulation::run_json)
+      .def("accel", &PySimulation::accel)
+      .def("linearize", &PySimulation::linearize)
+      .def("modes", &PySimulation::modes);
+
+  m.def("write_run", &write_run);
+}

@@ -1,0 +1,27 @@
+"""flexsim: planar dynamics of orbiting flexible space manipulators, from Python.
+
+The C++ core does the work; this package is its Python face (docs/python.md)::
+
+    import flexsim
+    scene = flexsim.Scene.load("scenes/case1.yaml")
+    sim = flexsim.Simulation(scene)
+    res = sim.run(t_end=200)
+    res.t, res["tip_defl_1"]
+"""
+
+from .errors import FlexsimError, SceneError, SolverError  # noqa: F401  (first: _core uses them)
+from . import _core
+from .scene import Scene  # noqa: F401
+from .simulation import Result, Simulation  # noqa: F401
+from .linear import LinearModel, linearize  # noqa: F401
+
+__version__ = _core.__version__
+__all__ = ["Scene", "Simulation", "Result", "LinearModel", "linearize", "modes", "SceneError", "SolverError",
+           "FlexsimError", "__version__"]
+
+
+def modes(scene):
+    """Natural modes about the scene's initial state, as ``flexsim modes`` prints them: a list of
+    ``(omega_rad_s, [(coordinate, share), ...])``, ascending in omega."""
+    sim = scene if isinstance(scene, Simulation) else Simulation(scene)
+    return sim._core.modes()

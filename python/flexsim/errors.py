@@ -1,0 +1,28 @@
+"""flexsim's exceptions."""
+
+
+class FlexsimError(Exception):
+    """Base of flexsim's own errors."""
+
+
+class SceneError(FlexsimError, ValueError):
+    """A scene that the parser refused: the same checks, and the same message, as the command line.
+
+    Attributes: ``file`` (the file, ``<string>`` or ``<dict>``), ``key`` (the key path, e.g.
+    ``units[0].joint.stiffness``; empty for the whole file), ``line`` (1-based, 0 when unknown)
+    and ``reason``.
+    """
+
+    def __init__(self, message, file="", key="", line=0, reason=""):
+        super().__init__(message)
+        self.file, self.key, self.line, self.reason = file, key, line, reason
+
+
+class SolverError(FlexsimError, RuntimeError):
+    """The integrator failed.  Attributes: ``t`` (time reached), ``last_step`` (s), ``component``
+    (the state component that dominated the local error, when known) and ``result`` (a
+    :class:`flexsim.Result` with the rows computed up to the failure)."""
+
+    def __init__(self, message, t=0.0, last_step=0.0, component="", result=None):
+        super().__init__(message)
+        self.t, self.last_step, self.component, self.result = t, last_step, component, result

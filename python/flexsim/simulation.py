@@ -1,0 +1,166 @@
+"""Simulations: runs, stepping with the caller's inputs, forward dynamics.
+
+The run loop, the output rows and run.json are the C++ simulation library's (flexsim/run.hpp),
+the same code as ``flexsim run``; this file only shapes them for Python.
+"""
+
+import json
+import os
+import re
+
+import numpy as np
+
+from . import _core
+from .errors import SolverError
+
+
+class Result:
+    """The output rows of a run: ``res.t``, ``res["tip_defl_1"]`` (float64 arrays), ``res.columns``,
+    ``res.meta`` (what run.json holds), ``res.to_pandas()``, ``res.save(dir)``."""
+
+    def __init__(self, columns, rows, run_json):
+        self.columns = list(columns)
+        self.rows = rows                 # (rows, columns) float64
+        self._run_json = run_json
+        self.meta = json.loads(run_json)
+        self._index = {c: i for i, c in enumerate(self.columns)}
+
+    def __getitem__(self, column):
+        try:
+            return self.rows[:, self._index[column]]
+        except KeyError:
+            raise KeyError(f"no column {column!r} (columns: {', '.join(self.columns)})") from None
+
+    def __contains__(self, column):
+        return column in self._index
+
+    def __len__(self):
+        return self.rows.shape[0]
+
+    @property
+    def t(self):
+        return self["t"]
+
+    def to_pandas(self):
+        """A pandas DataFrame, one column per output column."""
+        import pandas as pd
+
+        return pd.DataFrame(self.rows.copy(), columns=self.columns)
+
+    def save(self, directory):
+        """Writes DIR/timeseries.csv and DIR/run.json, the files ``flexsim run`` writes (the same
+        C++ writer), each appearing only when complete."""
+        _core.write_run(os.fspath(directory), self.columns, self.rows, self._run_json)
+
+    def __repr__(self):
+        return f"<flexsim.Result {self.meta['scene_name']!r}: {len(self)} rows, status {self.meta['status']}>"
+
+
+class Simulation:
+    """A scene made ready to integrate: the C++ run session of ``flexsim run``.
+
+    ``integrator`` (bdf | bdf-spgmr | adams | dopri5 | rk8), ``rtol``, ``t_end`` and ``output_dt``
+    override the scene's; ``state`` is ``"encke"`` (default) or ``"absolute"``, as
+    ``flexsim run --state``.
+    """
+
+    def __init__(self, scene, integrator=None, rtol=None, state="encke", t_end=None, output_dt=None):
+        self.scene = scene
+        self._settings = dict(integrator=integrator, rtol=rtol, state=state, t_end=t_end, output_dt=output_dt)
+        self._core = _core.Simulation(scene._core, self._make_settings(**self._settings))
+        coords = self._core.coordinates()
+        self.coordinates = [name for name, _ in coords]   #: names of q, in order
+        self.coordinate_modes = dict(coords)              #: name -> free | locked | ramps | actuated
+        self.inputs = self._core.inputs()                 #: the actuated coordinates, set_input's names
+
+    @staticmethod
+    def _make_settings(integrator=None, rtol=None, state="encke", t_end=None, output_dt=None):
+        s = _core.Settings()
+        s.integrator = integrator or ""
+        s.rtol = 0.0 if rtol is None else float(rtol)
+        s.t_end = 0.0 if t_end is None else float(t_end)
+        s.output_dt = 0.0 if output_dt is None else float(output_dt)
+        s.state = state
+        return s
+
+    # ---- whole runs ---------------------------------------------------------------------------
+
+    def run(self, t_end=None, output_dt=None):
+        """A whole run from t = 0 (this simulation restarts, with the scene's inputs) to t_end;
+        returns its Result.  t_end and output_dt default to the simulation's."""
+        if t_end is not None or output_dt is not None:
+            s = dict(self._settings)
+            if t_end is not None:
+                s["t_end"] = t_end
+            if output_dt is not None:
+                s["output_dt"] = output_dt
+            self._core = _core.Simulation(self.scene._core, self._make_settings(**s))
+        else:
+            self._core.reset()
+        self.advance(self._core.t_end)
+        return self.result()
+
+    # ---- stepping -----------------------------------------------------------------------------
+
+    def reset(self):
+        """Back to t = 0 and the initial state, the scene's inputs, no rows."""
+        self._core.reset()
+
+    @property
+    def t(self):
+        return self._core.t
+
+    @property
+    def t_end(self):
+        return self._core.t_end
+
+    @property
+    def status(self):
+        """running | completed | failed | stopped"""
+        return self._core.status
+
+    @property
+    def q(self):
+        """All coordinates at t (a new array), in the order of ``coordinates``."""
+        return self._core.state()[0]
+
+    @property
+    def qd(self):
+        """All rates at t (a new array)."""
+        return self._core.state()[1]
+
+    def input(self, name):
+        return self._core.input(name)
+
+    def set_input(self, name, value):
+        """Sets the generalized force (N m or N) on actuated coordinate ``name``, held from t on
+        until changed; a scene's controller adds its own inputs to it."""
+        self._core.set_input(name, float(value))
+
+    def advance(self, t):
+        """Integrates to t (clipped to t_end), recording the output rows at the output times on
+        the way.  After set_input changed a force the integrator restarts at the current state
+        (its history belongs to the old force).  Raises SolverError if the integrator fails."""
+        status = self._core.advance(float(t))
+        if status == "failed":
+            msg = self._core.failure
+            m = re.search(r"largest weighted local error in (\S+?)\)?[:,)]", msg + ")")
+            raise SolverError(msg, t=self._core.t, last_step=self._core.last_step,
+                              component=m.group(1) if m else "", result=self.result())
+        return status
+
+    def result(self):
+        """The rows so far (since the last reset or run) as a Result."""
+        return Result(self._core.columns(), self._core.rows(), self._core.run_json())
+
+    # ---- forward dynamics -----------------------------------------------------------------------
+
+    def accel(self, t, q, qd, u=None):
+        """(q'', Lambda) at (t, q, qd): the accelerations of every coordinate and the multipliers
+        of the specified ones (Model order), for the plant's forces: u (one per input, N m or N)
+        or, when None, the current inputs.  The specified coordinates' accelerations come from
+        their profiles at t.  The scene's controller is not applied (as ``flexsim accel``)."""
+        return self._core.accel(float(t), q, qd, None if u is None else np.asarray(u, dtype=float))
+
+    def __repr__(self):
+        return f"<flexsim.Simulation {self.scene.name!r} at t={self.t} ({self.status})>"

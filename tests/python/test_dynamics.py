@@ -1,0 +1,60 @@
+"""Forward dynamics from Python (Simulation.accel) against `flexsim accel` and the linear model's B."""
+
+import numpy as np
+import pytest
+
+import flexsim
+from conftest import SOURCE, cli, scene_path
+
+SCENES = [scene_path("case1.yaml"), scene_path("fig8.yaml"), scene_path("cantilever.yaml"),
+          SOURCE / "tests" / "scenes" / "good" / "ground_two_units.yaml"]
+
+
+def cli_accel(path):
+    out = {}
+    for line in cli("accel", path).stdout.splitlines():
+        name, value = line.split()
+        out[name] = float(value)
+    return out
+
+
+@pytest.mark.parametrize("path", SCENES, ids=lambda p: p.stem)
+def test_accel_equals_the_command_line(path):
+    sim = flexsim.Simulation(flexsim.Scene.load(path))
+    qdd, lam = sim.accel(0.0, sim.q, sim.qd)
+    assert qdd.shape == (len(sim.coordinates),) and qdd.dtype == np.float64
+    assert lam.shape == (sum(m in ("locked", "ramps") for m in sim.coordinate_modes.values()),)
+    ref = cli_accel(path)
+    index = {c: i for i, c in enumerate(sim.coordinates)}
+    checked = 0
+    for name, value in ref.items():
+        if name.startswith("beta_"):
+            continue   # the joint deflection's acceleration (psi'' - eta''): not a coordinate
+        mine = qdd[index[name]] - (qdd[index["theta"]] if name == "pitch" else 0.0)   # pitch'' = psi_1'' - theta''
+        # the command line prints 12 significant digits
+        assert mine == pytest.approx(value, rel=1e-11, abs=1e-300), name
+        checked += 1
+    assert checked >= 1
+
+
+def test_accel_state_and_inputs():
+    sim = flexsim.Simulation(flexsim.Scene.load(scene_path("fig8.yaml")))
+    assert sim.inputs == ["pitch", "alpha_1", "length_1"]
+    q, qd = sim.q, sim.qd
+    a0, l0 = sim.accel(0.0, q, qd, u=np.zeros(3))
+    lm = flexsim.linearize(sim)
+    rate_row = {name[:-5]: i for i, name in enumerate(lm.states) if name.endswith("_rate")}
+    for j, name in enumerate(sim.inputs):
+        u = np.zeros(3)
+        u[j] = 1.0
+        a1, _ = sim.accel(0.0, q, qd, u=u)
+        col = np.array([a1[sim.coordinates.index(c)] - a0[sim.coordinates.index(c)] for c in rate_row])
+        B = np.array([lm.B[i, j] for i in rate_row.values()])
+        # q'' is affine in u: the difference is B's column up to rounding of a0 (|a0| ~ 1e2 here)
+        assert np.allclose(col, B, rtol=1e-9, atol=1e-12 * np.abs(a0).max()), name
+    # accel does not change the simulation's own inputs
+    assert [sim.input(n) for n in sim.inputs] == [0.0, 0.0, 0.0]
+    with pytest.raises(ValueError):
+        sim.accel(0.0, q[:-1], qd)
+    with pytest.raises(KeyError):
+        sim.set_input("theta", 1.0)

@@ -1,0 +1,117 @@
+"""The linear model: eigenvalues against `flexsim modes` and MODEL.md §8's closed forms, derivatives
+against finite differences of the forward dynamics, the files of `flexsim linearize`."""
+
+import json
+
+import numpy as np
+import pytest
+
+import flexsim
+from conftest import cli, scene_path
+
+LAMBDA_1 = 1.87510406871196116645   # first root of cos x cosh x = -1 (clamped-free)
+LAMBDA_FF = 4.73004074486270402602  # first root of cos x cosh x = 1 (free-free)
+
+
+@pytest.mark.parametrize("name", ["case1.yaml", "case2.yaml", "fig8.yaml", "cantilever.yaml"])
+def test_eigenvalues_equal_flexsim_modes(name):
+    lines = cli("modes", scene_path(name)).stdout.splitlines()
+    cli_w = np.array([float(line.split()[0]) for line in lines])
+    lm = flexsim.linearize(flexsim.Scene.load(scene_path(name)))
+    # the same matrix, eigenvalues by numpy instead of Eigen; the CLI prints 10 digits
+    assert np.allclose(lm.frequencies(), cli_w, rtol=1e-9)
+    labels = [line.split(None, 1)[1] for line in lines]
+    py_modes = flexsim.modes(flexsim.Scene.load(scene_path(name)))
+    assert [", ".join(f"{c} ({s:.2f})" for c, s in m[1]) for m in py_modes] == labels
+
+
+def test_closed_forms():
+    cant = flexsim.linearize(flexsim.Scene.load(scene_path("cantilever.yaml")))
+    exact = LAMBDA_1**2 * np.sqrt(5.5e5 / (200 / 7.5 * 7.5**4))
+    assert cant.frequencies() == pytest.approx([exact], rel=1e-9)
+    assert cant.states == ["delta_1_1", "delta_1_1_rate"]
+    # the free-free platform in orbit: lambda^2 sqrt(EI/(rho L^4)) (gravity gradient adds ~1e-6)
+    # and the pitch libration at sqrt(3) n0
+    plat = flexsim.Scene.from_dict({"name": "plat", "environment": {"type": "orbit", "altitude": 400e3},
+                                    "platform": {"mass": 120000, "length": 120, "EI": 5.5e8, "modes": 1,
+                                                 "pitch": {"initial_deg": 0, "mode": "free"}}})
+    w = flexsim.linearize(plat).frequencies()
+    n0 = np.sqrt(3.986004418e14 / (6378.137e3 + 400e3) ** 3)
+    assert w[0] == pytest.approx(np.sqrt(3) * n0, rel=1e-6)
+    assert w[1] == pytest.approx(LAMBDA_FF**2 * np.sqrt(5.5e8 / (1000 * 120**4)), rel=1e-5)
+
+
+def rate_rows_by_differences(sim, lm, h):
+    """A's rate rows by central differences of sim.accel in each state component (step h)."""
+    q0, qd0 = sim.q, sim.qd
+    cols = []
+    for name in lm.states:
+        rate = name.endswith("_rate")
+        c = sim.coordinates.index(name[:-5] if rate else name)
+        ap, am = [], []
+        for sign, out in ((1, ap), (-1, am)):
+            q, qd = q0.copy(), qd0.copy()
+            (qd if rate else q)[c] += sign * h
+            out.append(sim.accel(lm.t, q, qd)[0])
+        cols.append((ap[0] - am[0]) / (2 * h))
+    rows = [sim.coordinates.index(n[:-5]) for n in lm.states if n.endswith("_rate")]
+    return np.array(cols).T[rows]
+
+
+@pytest.mark.parametrize("name", ["case1.yaml", "fig8.yaml"])
+def test_derivatives_against_finite_differences(name):
+    sim = flexsim.Simulation(flexsim.Scene.load(scene_path(name)))
+    lm = flexsim.linearize(sim)
+    n = len(lm.states) // 2
+    assert np.allclose(lm.A[:n], np.hstack([np.zeros((n, n)), np.eye(n)]), atol=1e-11)
+    A = lm.A[n:]
+    scale = np.abs(A).max()
+    e1 = np.abs(rate_rows_by_differences(sim, lm, 2e-3) - A).max()
+    e2 = np.abs(rate_rows_by_differences(sim, lm, 1e-3) - A).max()
+    # central differences converge to A as h^2: halving h divides the error by ~4 (3 leaves room
+    # for the next order); the error at 1e-3 is small against A's entries
+    assert e2 < e1 / 3, (e1, e2)
+    assert e2 < 1e-5 * scale, (e2, scale)
+    # B against differences in u (q'' is affine in u: exact to rounding)
+    for j, u_name in enumerate(lm.inputs):
+        u = np.zeros(len(lm.inputs))
+        u[j] = 1.0
+        ap = sim.accel(lm.t, sim.q, sim.qd, u=u)[0]
+        am = sim.accel(lm.t, sim.q, sim.qd, u=-u)[0]
+        rows = [sim.coordinates.index(s[:-5]) for s in lm.states[n:]]
+        assert np.allclose((ap - am)[rows] / 2, lm.B[n:, j], rtol=1e-8, atol=1e-12), u_name
+    assert not lm.B[:n].any()
+
+
+def test_output_matrix_by_hand():
+    lm = flexsim.linearize(flexsim.Scene.load(scene_path("case1.yaml")))
+    z, x = lm.outputs.index, lm.states.index
+    # tip_defl_1 = sum of the unit's modal amplitudes (phi_j(1) = 1), pitch_deg = pitch in degrees
+    assert lm.C[z("tip_defl_1"), x("delta_1_1")] == pytest.approx(1.0, rel=1e-10)
+    assert lm.C[z("pitch_deg"), x("pitch")] == pytest.approx(180 / np.pi, rel=1e-10)
+    assert lm.C[z("length_1")] == pytest.approx(np.zeros(len(lm.states)), abs=1e-12)   # locked
+    assert not lm.D.any() and lm.D.shape == (len(lm.outputs), 0)
+    assert lm.z0[z("alpha_deg_1")] == pytest.approx(50.0, rel=1e-12)
+
+
+def test_command_line_files_equal_python(tmp_path):
+    path = scene_path("fig8.yaml")
+    cli("linearize", path, "--out", tmp_path)
+    lm = flexsim.linearize(flexsim.Scene.load(path))
+    for m in "ABCD":
+        got = np.loadtxt(tmp_path / f"{m}.csv", delimiter=",", ndmin=2)
+        assert np.array_equal(got, getattr(lm, m)), m   # %.17g: exact
+    names = json.loads((tmp_path / "names.json").read_text())
+    assert names["states"] == lm.states and names["inputs"] == lm.inputs and names["outputs"] == lm.outputs
+    lm.save(tmp_path / "lin.npz")
+    z = np.load(tmp_path / "lin.npz")
+    assert np.array_equal(z["A"], lm.A) and list(z["states"]) == lm.states
+
+
+def test_about_a_given_state():
+    sim = flexsim.Simulation(flexsim.Scene.load(scene_path("cantilever.yaml")))
+    q, qd = sim.q, sim.qd
+    q[sim.coordinates.index("delta_1_1")] = 0.0
+    lm = flexsim.linearize(sim, t=0.0, q=q, qd=qd)
+    assert np.abs(lm.f0).max() < 1e-12   # the undeflected cantilever is an equilibrium
+    assert lm.x0[0] == 0.0
