@@ -66,7 +66,10 @@ RunStatus Simulation::advance(double t_target) {
     }
     while (integ_.t() < until) {
       const double tout = std::min(t_end, next_output_ * settings_.output_dt);
-      const double t = std::min(until, tout);
+      // A target within rounding of the output time is that output time: a caller's sums
+      // t + h (0.25 + 0.05) land an ulp beside k output_dt, and after an input change the
+      // integrator could not restart there (CVODE: tout too close to t0).
+      const double t = tout - until <= 1e-9 * settings_.output_dt ? tout : std::min(until, tout);
       if (!integ_.advance_to(t, tout, stop)) {
         status_ = RunStatus::Stopped;
         break;

@@ -5,6 +5,7 @@ import json
 
 import numpy as np
 import pytest
+import scipy.signal
 
 import flexsim
 from conftest import cli, scene_path
@@ -115,3 +116,37 @@ def test_about_a_given_state():
     lm = flexsim.linearize(sim, t=0.0, q=q, qd=qd)
     assert np.abs(lm.f0).max() < 1e-12   # the undeflected cantilever is an equilibrium
     assert lm.x0[0] == 0.0
+
+
+def test_small_amplitude_run_follows_the_linear_model():
+    """Case 1's system aligned (pitch 0, alpha 0: an equilibrium of the flexible parts), its platform
+    deflected by 1 mm and its unit by 0.1 mm: the nonlinear run minus the undisturbed run against
+    the linear model's free response (scipy.signal.lsim) over 100 s, about 300 periods of the
+    19.8 rad/s unit mode and 7 of the 0.43 rad/s coupled mode."""
+    base = flexsim.Scene.load(scene_path("case1.yaml")).replace({
+        "platform.pitch.initial_deg": 0, "units[0].alpha.initial_deg": 0, "platform.deflection.initial": [0.0],
+        "simulation.t_end": 100, "simulation.output_dt": 0.05})
+    eq = flexsim.Simulation(base)
+    lm = flexsim.linearize(eq)
+    pert = flexsim.Simulation(base.replace({"platform.deflection.initial": [1e-3],
+                                            "units[0].deflection.initial": [1e-4]}))
+    dx = []
+    for s in lm.states:
+        rate = s.endswith("_rate")
+        c = eq.coordinates.index(s[:-5] if rate else s)
+        dx.append((pert.qd - eq.qd)[c] if rate else (pert.q - eq.q)[c])
+    # (the undisturbed run carries what does not depend on the disturbance: the orbit, held in
+    # the linear model, drifts by mm because the system's centre of mass is off the reference)
+    ref, res = eq.run(), pert.run()
+    n = len(lm.states)
+    system = scipy.signal.StateSpace(lm.A, np.zeros((n, 1)), lm.C, np.zeros((len(lm.outputs), 1)))
+    _, z, _ = scipy.signal.lsim(system, np.zeros(len(res.t)), res.t, X0=np.array(dx))
+    print()
+    for out in ["tip_defl_1", "platform_defl_plus", "pitch_deg", "beta_deg_1", "y_e"]:
+        d = res[out] - ref[out]
+        err = np.abs(d - z[:, lm.outputs.index(out)]).max() / np.abs(d).max()
+        print(f"linear vs nonlinear, {out}: amplitude {np.abs(d).max():.3g}, relative error {err:.2g}")
+        # observed 1e-7 .. 2e-5, the bound is the issue's 1e-4.  pitch_deg's 1.9e-5 is the
+        # nonlinearity (2.4e-6 at a tenth of the amplitude); tip_defl_1's 8.7e-6 partly the
+        # integration error (4.9e-6 at rtol 1e-12).  A wrong entry of A or C shows as O(1).
+        assert err < 1e-4, out

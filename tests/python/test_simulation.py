@@ -1,0 +1,173 @@
+"""Runs and stepping from Python: the command line's numbers bit for bit, advance/set_input with a
+user's controller against the closed form, reset, results, solver failures, Ctrl-C."""
+
+import json
+import select
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+
+import flexsim
+from conftest import SOURCE, cli, scene_path
+
+RIGID_ARM = {   # one rigid unit on the ground, no gravity: alpha'' = u / I
+    "name": "rigid_arm",
+    "environment": {"type": "ground", "gravity": "none"},
+    "units": [{"slewing": {"mass": 20, "length": 2, "EI": 1e4}, "modes": 0,
+               "payload": {"mass": 5, "inertia": 0.5},
+               "alpha": {"initial_deg": 0, "mode": "actuated"}}],
+    "simulation": {"t_end": 6, "output_dt": 0.01, "rtol": 1e-12},
+}
+I_ARM = 20 * 2**2 / 3 + 5 * 2**2 + 0.5   # m L^2/3 + m_p L^2 + J_p (kg m^2)
+
+
+@pytest.mark.parametrize("name,t_end", [("case1.yaml", 20), ("fig8.yaml", 10), ("case3.yaml", 30)])
+def test_run_equals_the_command_line(tmp_path, name, t_end):
+    path = scene_path(name)
+    cli("run", path, "--out", tmp_path / "cli", "--t-end", t_end)
+    res = flexsim.Simulation(flexsim.Scene.load(str(path))).run(t_end=t_end)
+    res.save(tmp_path / "py")
+    assert (tmp_path / "py" / "timeseries.csv").read_bytes() == (tmp_path / "cli" / "timeseries.csv").read_bytes()
+    a = json.loads((tmp_path / "py" / "run.json").read_text())
+    b = json.loads((tmp_path / "cli" / "run.json").read_text())
+    for k in ("wall_time_s", "real_time_factor"):
+        a.pop(k), b.pop(k)
+    assert a == b and res.meta["status"] == "completed" and res.meta["t_reached"] == t_end
+    assert res.columns == b["columns"] and res.t.dtype == np.float64 and res.t[-1] == t_end
+    df = res.to_pandas()
+    assert list(df.columns) == res.columns and np.array_equal(df["tip_defl_1"].to_numpy(), res["tip_defl_1"])
+
+
+def test_advance_in_pieces_gives_the_same_rows_as_run():
+    scene = flexsim.Scene.load(scene_path("case1.yaml"))
+    whole = flexsim.Simulation(scene, t_end=10).run()
+    sim = flexsim.Simulation(scene, t_end=10)
+    for t in (0.3, 1.7, 1.7, 4.0, 9.99, 50):   # 50 is clipped to t_end
+        sim.advance(t)
+        assert sim.t == min(t, 10)
+    assert sim.status == "completed"
+    assert np.array_equal(sim.result().rows, whole.rows)   # bit for bit
+
+
+def test_state_coordinates_and_reset():
+    sim = flexsim.Simulation(flexsim.Scene.load(scene_path("case1.yaml")), t_end=5)
+    assert sim.coordinates[:3] == ["r", "theta", "pitch"]
+    assert sim.coordinate_modes["alpha_1"] == "locked" and sim.coordinate_modes["pitch"] == "free"
+    q0, qd0 = sim.q, sim.qd
+    assert q0[sim.coordinates.index("alpha_1")] == pytest.approx(np.radians(50), rel=1e-15)
+    sim.advance(2.0)
+    assert sim.t == 2.0 and len(sim.result()) == 2 / 2 + 1   # output_dt 2: rows at 0 and 2
+    assert not np.array_equal(sim.q, q0)
+    sim.reset()
+    assert sim.t == 0 and len(sim.result()) == 0
+    assert np.array_equal(sim.q, q0) and np.array_equal(sim.qd, qd0)
+
+
+def test_user_pd_controller_against_the_closed_form():
+    """u = -Kp (alpha - alpha_d) - Kv alpha', computed in Python and held over each step h
+    (set_input, advance).  The rigid arm is a double integrator alpha'' = u / I, so the sampled
+    closed loop is exactly x_{k+1} = Phi x_k + Gamma u_k, Phi = [[1, h], [0, 1]],
+    Gamma = [h^2/2, h] / I."""
+    sim = flexsim.Simulation(flexsim.Scene.from_dict(RIGID_ARM))
+    assert sim.inputs == ["alpha_1"]
+    ia = sim.coordinates.index("alpha_1")
+    qdd, _ = sim.accel(0.0, sim.q, sim.qd, u=[1.0])
+    assert qdd[ia] == pytest.approx(1 / I_ARM, rel=1e-12)   # the model's inertia is the closed form's
+    h, w, alpha_d = 0.01, 2.0, 0.5
+    kp, kv = I_ARM * w**2, 2 * I_ARM * w
+    x = np.zeros(2)
+    phi = np.array([[1, h], [0, 1]])
+    gamma = np.array([h * h / 2, h]) / I_ARM
+    worst = 0.0
+    for k in range(1, 501):
+        u = -kp * (sim.q[ia] - alpha_d) - kv * sim.qd[ia]
+        u_exact = -kp * (x[0] - alpha_d) - kv * x[1]
+        sim.set_input("alpha_1", u)
+        assert sim.input("alpha_1") == u
+        sim.advance(k * h)
+        x = phi @ x + gamma * u_exact
+        worst = max(worst, abs(sim.q[ia] - x[0]), abs(sim.qd[ia] - x[1]) / w)
+    print("PD: worst deviation from the sampled closed form", worst)
+    # the integration error over 500 restarts: 1.3e-8 at rtol 1e-10, 1.5e-10 at rtol 1e-12 (this
+    # scene); the bound leaves a factor 6.  A wrong inertia, a lost input or a force applied a step
+    # late would be off by 1e-3 or more.
+    assert worst < 1e-9, worst
+    assert abs(x[0] - alpha_d) < 1e-3   # it did settle (critically damped, 5 s = 10 / omega)
+    res = sim.result()
+    assert len(res) == 501 and res["alpha_deg_1"][-1] == pytest.approx(np.degrees(sim.q[ia]), rel=1e-12)
+
+
+def test_solver_failure_raises_solver_error():
+    # an actuated deployment pushed with 1e6 N leaves the length range [7.5, 15] m within a second
+    d = json.loads(json.dumps(RIGID_ARM))
+    d["units"][0] = {"slewing": {"mass": 200, "length": 7.5, "EI": 5.5e5},
+                     "deployable": {"mass": 200, "length": 7.5, "EI": 5.5e5}, "modes": 0,
+                     "alpha": {"initial_deg": 0, "mode": "locked"},
+                     "length": {"initial": 10, "mode": "actuated", "force": 1e6}}
+    d["simulation"]["t_end"] = 10
+    sim = flexsim.Simulation(flexsim.Scene.from_dict(d))
+    with pytest.raises(flexsim.SolverError) as e:
+        sim.run()
+    err = e.value
+    assert 0 < err.t < 1 and err.last_step > 0
+    assert "left its range" in str(err) and "integrator failed at t =" in str(err)
+    assert err.result.meta["status"] == "failed" and len(err.result) >= 1
+    assert err.result.t[-1] <= err.t
+    if "largest weighted local error in" in str(err):
+        assert err.component and err.component in str(err)
+
+
+CHILD = r"""
+import sys, time, flexsim
+sim = flexsim.Simulation(flexsim.Scene.load(sys.argv[1]), t_end=1e5)
+print("start", flush=True)
+try:
+    sim.advance(1e5)
+    print("not interrupted", flush=True)
+except KeyboardInterrupt:
+    print("interrupted", time.monotonic(), sim.t, flush=True)
+t = sim.t
+sim.advance(t + 1.0)   # still usable
+print("advanced", sim.t - t, sim.status, flush=True)
+"""
+
+
+def readline(p, timeout=10.0):
+    """A line of the child's output, or an AssertionError after `timeout` s (a child that does not
+    react would otherwise integrate for minutes)."""
+    ready, _, _ = select.select([p.stdout], [], [], timeout)
+    if not ready:
+        p.kill()
+        raise AssertionError(f"no output from the child within {timeout} s")
+    return p.stdout.readline()
+
+
+def test_ctrl_c_interrupts_within_half_a_second():
+    p = subprocess.Popen([sys.executable, "-c", CHILD, str(scene_path("case1.yaml"))], stdout=subprocess.PIPE,
+                         text=True, bufsize=1)
+    assert readline(p).strip() == "start"
+    time.sleep(1.0)   # inside advance(), GIL released
+    sent = time.monotonic()
+    p.send_signal(signal.SIGINT)
+    line = readline(p).split()
+    assert line[0] == "interrupted", line
+    print("Ctrl-C: KeyboardInterrupt %.3f s after SIGINT" % (float(line[1]) - sent))
+    assert float(line[1]) - sent < 0.5, float(line[1]) - sent
+    assert 0 < float(line[2]) < 1e5
+    adv = readline(p).split()
+    assert adv[0] == "advanced" and float(adv[1]) == pytest.approx(1.0) and adv[2] == "running", adv
+    assert p.wait(timeout=30) == 0
+
+
+def test_bad_arguments():
+    scene = flexsim.Scene.load(scene_path("case1.yaml"))
+    with pytest.raises(ValueError, match="unknown integrator"):
+        flexsim.Simulation(scene, integrator="euler")
+    with pytest.raises(ValueError, match="rtol"):
+        flexsim.Simulation(scene, rtol=1.0)
+    with pytest.raises(KeyError, match="inputs: none"):
+        flexsim.Simulation(scene).set_input("alpha_1", 1.0)
