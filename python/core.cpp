@@ -41,12 +41,12 @@ Array to_array(const Eigen::MatrixXd& M) {
   return a;
 }
 
-/// A numpy vector of length n, or a ValueError naming `what`.
-std::vector<double> vector_of(const Array& a, std::size_t n, const char* what) {
+/// The data of a numpy vector of length n (no copy), or a ValueError naming `what`.
+const double* data_of(const Array& a, std::size_t n, const char* what) {
   if (a.ndim() != 1 || static_cast<std::size_t>(a.shape(0)) != n) {
     throw py::value_error(std::string(what) + " must be a vector of length " + std::to_string(n));
   }
-  return std::vector<double>(a.data(), a.data() + n);
+  return a.data();
 }
 
 // ---- scenes as Python data -------------------------------------------------------------------
@@ -164,13 +164,17 @@ class PySimulation {
     run_ = std::make_unique<Simulation>(scene_.system, scene_.control, scene_.simulation, form);
     open_loop_ = std::make_unique<Plant>(run_->model(), form);
     inputs_changed_ = false;
+    actuated_.clear();
+    for (int c : model().integrated) {
+      if (model().coords[c].mode == CoordMode::Actuated) actuated_.push_back(c);
+    }
   }
 
   /// The plant without the scene's controller, with the run's inputs: accel() and linearize()
   /// are the forward dynamics and the linear model of the plant itself, like `flexsim accel`
   /// and `flexsim linearize`.
   Plant& open_loop() {
-    for (int c : actuated()) open_loop_->set_input(c, plant().input(c));
+    for (int c : actuated_) open_loop_->set_input(c, plant().input(c));
     return *open_loop_;
   }
 
@@ -253,15 +257,16 @@ class PySimulation {
 
   py::tuple accel(double t, const Array& q_in, const Array& qd_in, const py::object& u) {
     const std::size_t n = static_cast<std::size_t>(model().n);
-    const std::vector<double> q = vector_of(q_in, n, "q"), qd = vector_of(qd_in, n, "qd");
+    const double* q = data_of(q_in, n, "q");
+    const double* qd = data_of(qd_in, n, "qd");
     Plant& p = open_loop();
     if (!u.is_none()) {
-      const std::vector<int> act = actuated();
-      const std::vector<double> uu = vector_of(u.cast<Array>(), act.size(), "u");
-      for (std::size_t j = 0; j < act.size(); ++j) p.set_input(act[j], uu[j]);
+      const Array ua = u.cast<Array>();
+      const double* uu = data_of(ua, actuated_.size(), "u");
+      for (std::size_t j = 0; j < actuated_.size(); ++j) p.set_input(actuated_[j], uu[j]);
     }
     Array qdd(static_cast<py::ssize_t>(n)), lambda(static_cast<py::ssize_t>(model().specified.size()));
-    p.accelerations(t, q.data(), qd.data(), qdd.mutable_data(), lambda.mutable_data());
+    p.accelerations(t, q, qd, qdd.mutable_data(), lambda.mutable_data());
     return py::make_tuple(qdd, lambda);
   }
 
@@ -273,8 +278,8 @@ class PySimulation {
     if (!q_in.is_none() || !qd_in.is_none()) {
       if (q_in.is_none() || qd_in.is_none()) throw py::value_error("give both q and qd, or neither");
       const std::size_t n = static_cast<std::size_t>(model().n);
-      const std::vector<double> q = vector_of(q_in.cast<Array>(), n, "q"), qd = vector_of(qd_in.cast<Array>(), n, "qd");
-      y = p.state_of(t, q.data(), qd.data());
+      const Array qa = q_in.cast<Array>(), qda = qd_in.cast<Array>();
+      y = p.state_of(t, data_of(qa, n, "q"), data_of(qda, n, "qd"));
     }
     const LinearModel lm = flexsim::linearize(p, t, y, hold_orbit);
     py::dict d;
@@ -299,13 +304,7 @@ class PySimulation {
   }
 
  private:
-  std::vector<int> actuated() const {
-    std::vector<int> v;
-    for (int c : model().integrated) {
-      if (model().coords[c].mode == CoordMode::Actuated) v.push_back(c);
-    }
-    return v;
-  }
+  const std::vector<int>& actuated() const { return actuated_; }
   int actuated_index(const std::string& name) const {
     const int c = model().find(name);
     if (c < 0 || model().coords[c].mode != CoordMode::Actuated) {
@@ -321,6 +320,7 @@ class PySimulation {
   std::unique_ptr<Simulation> run_;
   std::unique_ptr<Plant> open_loop_;
   bool inputs_changed_ = false;
+  std::vector<int> actuated_;   // indices in q of the actuated coordinates (the inputs)
 };
 
 /// Writes DIR/timeseries.csv and DIR/run.json from a result's rows, as `flexsim run` does
