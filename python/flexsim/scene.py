@@ -30,7 +30,7 @@ class Scene:
     def from_dict(cls, d, name="<dict>"):
         # JSON text is YAML: the same parser, the same checks.  One key a line, so that
         # SceneError.line points at the key in this text (Scene.text).
-        return cls(_core.Scene.parse(json.dumps(d, indent=1), name))
+        return cls(_core.Scene.parse(json.dumps(d, indent=1, default=_plain), name))
 
     @property
     def name(self):
@@ -62,8 +62,23 @@ class Scene:
             _set(d, path, value, self.path)
         return Scene.from_dict(d, name=self.path if self.path.startswith("<") else self.path + " (replaced)")
 
+    def __reduce__(self):
+        # pickled as its text (for multiprocessing and Dask studies), parsed again on loading
+        return (_core_scene, (self.text, self.path))
+
     def __repr__(self):
         return f"<flexsim.Scene {self.name!r} from {self.path}>"
+
+
+def _core_scene(text, name):
+    return Scene(_core.Scene.parse(text, name))
+
+
+def _plain(v):
+    """numpy scalars and arrays as the plain numbers and lists JSON takes."""
+    if hasattr(v, "tolist"):
+        return v.tolist()
+    raise TypeError(f"{type(v).__name__} is not a scene value (numbers, strings, lists, dicts)")
 
 
 def _set(d, path, value, file):

@@ -83,3 +83,18 @@ def test_replace_changes_values_and_validates():
     with pytest.raises(flexsim.SceneError) as e:
         s.replace({"units[0].payload.mass": -1})
     assert e.value.key == "units[0].payload.mass" and e.value.reason == "must be >= 0"
+
+
+def test_numpy_values_and_pickling():
+    import pickle
+
+    import numpy as np
+
+    s = flexsim.Scene.load(scene_path("case1.yaml"))
+    r = s.replace({"units[0].payload.mass": np.int64(800), "platform.deflection.initial": np.array([0.5])})
+    assert r.to_dict()["units"][0]["payload"]["mass"] == 800
+    assert r.to_dict()["platform"]["deflection"]["initial"] == [0.5]
+    back = pickle.loads(pickle.dumps(r))
+    assert back.to_dict() == r.to_dict() and back.path == r.path and back.text == r.text
+    with pytest.raises(TypeError):
+        s.replace({"units[0].payload.mass": object()})
