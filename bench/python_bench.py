@@ -86,7 +86,8 @@ def main():
         if h is None:
             base = min(best)
         else:
-            print(f"      difference per call: {(min(best) - base) / calls * 1e6:.1f} us (within the noise of 1 s runs)")
+            diff = (min(best) - base) / calls * 1e6
+            print(f"      difference per call: {diff:.1f} us (within the noise of 1 s runs)")
     sim = flexsim.Simulation(scene, t_end=200)
     sim.advance(1.0)
     t = sim.t

@@ -2,10 +2,11 @@
 
     PYTHONPATH=build/python /usr/bin/python3 examples/pd_controller.py [--out DIR]
 
-Case 1 with a rigid joint, alpha_1 actuated and the platform undeflected at t = 0: every h = 0.01 s the script reads the joint angle and rate
-(sim.q, sim.qd), computes tau = Kp (alpha_d - alpha) - Kv alpha', holds it (sim.set_input) and
-integrates on (sim.advance).  The gains are critically damped for the arm's inertia about the
-joint in the rigid model (from sim.accel: 1 / (d alpha''/d tau)).  Writes DIR/pd_controller.png.
+Case 1 with a rigid joint, alpha_1 actuated and the platform undeflected at t = 0: every
+h = 0.01 s the script reads the joint angle and rate (sim.q, sim.qd), computes
+tau = Kp (alpha_d - alpha) - Kv alpha', holds it (sim.set_input) and integrates on
+(sim.advance).  The gains are critically damped for the arm's inertia about the joint in the
+rigid model (from sim.accel: 1 / (d alpha''/d tau)).  Writes DIR/pd_controller.png.
 """
 
 import argparse
@@ -58,7 +59,8 @@ def main():
     res = sim.result()
     err = np.degrees(alpha_d) - res["alpha_deg_1"][-1]
     print(f"inertia about the joint {inertia:.1f} kg m^2, Kp {kp:.1f} N m/rad, Kv {kv:.1f} N m s/rad")
-    print(f"alpha error after {a.t_end:g} s: {err:.2e} deg; peak |tip_defl_1| {np.abs(res['tip_defl_1']).max() * 1e3:.3f} mm")
+    peak = np.abs(res["tip_defl_1"]).max()
+    print(f"alpha error after {a.t_end:g} s: {err:.2e} deg; peak |tip_defl_1| {peak * 1e3:.3f} mm")
 
     fig, axs = plt.subplots(3, 1, figsize=(7, 7), sharex=True)
     axs[0].plot(res.t, res["alpha_deg_1"])

@@ -121,7 +121,9 @@ void Plant::accelerations(double t, const double* q, const double* qd, double* q
   std::copy(q, q + m_.n, q_.begin());
   std::copy(qd, qd + m_.n, qd_.begin());
   double qs, qds;
-  for (std::size_t r = 0; r < m_.specified.size(); ++r) m_.coords[m_.specified[r]].profile.eval(t, &qs, &qds, &qdd_spec_[r]);
+  for (std::size_t r = 0; r < m_.specified.size(); ++r) {
+    m_.coords[m_.specified[r]].profile.eval(t, &qs, &qds, &qdd_spec_[r]);   // q''_s from the profiles
+  }
   generalized_forces(t);
   forward_dynamics(m_, ws_, q_.data(), qd_.data(), Q_.data(), qdd_spec_.data(), qdd, lambda);
 }
