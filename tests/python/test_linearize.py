@@ -22,6 +22,9 @@ def test_eigenvalues_equal_flexsim_modes(name):
     # the same matrix, eigenvalues by numpy instead of Eigen; the CLI prints 10 digits
     assert np.allclose(lm.frequencies(), cli_w, rtol=1e-9)
     labels = [line.split(None, 1)[1] for line in lines]
+    if name == "case1.yaml":   # the unit's bending, the platform's bending, the libration
+        assert labels[3] == "delta_1_1 (1.00)" and labels[2] == "platform_delta_1 (1.00)"
+        assert labels[0].startswith("psi_1 (1.00), pitch")
     py_modes = flexsim.modes(flexsim.Scene.load(scene_path(name)))
     assert [", ".join(f"{c} ({s:.2f})" for c, s in m[1]) for m in py_modes] == labels
 

@@ -25,11 +25,14 @@ RIGID_ARM = {   # one rigid unit on the ground, no gravity: alpha'' = u / I
 I_ARM = 20 * 2**2 / 3 + 5 * 2**2 + 0.5   # m L^2/3 + m_p L^2 + J_p (kg m^2)
 
 
-@pytest.mark.parametrize("name,t_end", [("case1.yaml", 20), ("fig8.yaml", 10), ("case3.yaml", 30)])
-def test_run_equals_the_command_line(tmp_path, name, t_end):
+@pytest.mark.parametrize("name,t_end,options", [
+    ("case1.yaml", 20, {}), ("fig8.yaml", 10, {}), ("case3.yaml", 30, {}),
+    ("case1.yaml", 10, {"integrator": "dopri5", "rtol": 1e-8, "state": "absolute"})])
+def test_run_equals_the_command_line(tmp_path, name, t_end, options):
     path = scene_path(name)
-    cli("run", path, "--out", tmp_path / "cli", "--t-end", t_end)
-    res = flexsim.Simulation(flexsim.Scene.load(str(path))).run(t_end=t_end)
+    flags = [x for k, v in options.items() for x in ("--" + k, v)]
+    cli("run", path, "--out", tmp_path / "cli", "--t-end", t_end, *flags)
+    res = flexsim.Simulation(flexsim.Scene.load(str(path)), **options).run(t_end=t_end)
     res.save(tmp_path / "py")
     assert (tmp_path / "py" / "timeseries.csv").read_bytes() == (tmp_path / "cli" / "timeseries.csv").read_bytes()
     a = json.loads((tmp_path / "py" / "run.json").read_text())
