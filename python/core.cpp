@@ -16,8 +16,8 @@
 
 #include "flexsim/linearize.hpp"
 #include "flexsim/modes.hpp"
-#include "flexsim/scene.hpp"
 #include "flexsim/run.hpp"
+#include "flexsim/scene.hpp"
 
 namespace py = pybind11;
 using namespace flexsim;

@@ -75,6 +75,10 @@ class Simulation:
 
     @staticmethod
     def _make_settings(integrator=None, rtol=None, state="encke", t_end=None, output_dt=None):
+        # 0 and "" mean "the scene's" to _core: a caller's 0 is refused here, not taken for that
+        for name, v in (("rtol", rtol), ("t_end", t_end), ("output_dt", output_dt)):
+            if v is not None and not float(v) > 0:
+                raise ValueError(f"{name} must be > 0")
         s = _core.Settings()
         s.integrator = integrator or ""
         s.rtol = 0.0 if rtol is None else float(rtol)

@@ -172,5 +172,9 @@ def test_bad_arguments():
         flexsim.Simulation(scene, integrator="euler")
     with pytest.raises(ValueError, match="rtol"):
         flexsim.Simulation(scene, rtol=1.0)
+    with pytest.raises(ValueError, match="rtol"):
+        flexsim.Simulation(scene, rtol=0)
+    with pytest.raises(ValueError, match="t_end"):
+        flexsim.Simulation(scene).run(t_end=-1)
     with pytest.raises(KeyError, match="inputs: none"):
         flexsim.Simulation(scene).set_input("alpha_1", 1.0)
