@@ -178,3 +178,22 @@ def test_bad_arguments():
         flexsim.Simulation(scene).run(t_end=-1)
     with pytest.raises(KeyError, match="inputs: none"):
         flexsim.Simulation(scene).set_input("alpha_1", 1.0)
+
+
+def test_simulations_in_threads_give_the_sequential_numbers():
+    import threading
+
+    scene = flexsim.Scene.load(scene_path("case1.yaml"))
+    masses = (400, 800, 1600)
+    ref = [flexsim.Simulation(scene.replace({"units[0].payload.mass": m})).run(t_end=20).rows for m in masses]
+    out = [None] * len(masses)
+
+    def work(i, m):
+        out[i] = flexsim.Simulation(scene.replace({"units[0].payload.mass": m})).run(t_end=20).rows
+
+    threads = [threading.Thread(target=work, args=(i, m)) for i, m in enumerate(masses)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert all(np.array_equal(a, b) for a, b in zip(ref, out))
