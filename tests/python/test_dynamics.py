@@ -23,7 +23,8 @@ def test_accel_equals_the_command_line(path):
     sim = flexsim.Simulation(flexsim.Scene.load(path))
     qdd, lam = sim.accel(0.0, sim.q, sim.qd)
     assert qdd.shape == (len(sim.coordinates),) and qdd.dtype == np.float64
-    assert lam.shape == (sum(m in ("locked", "ramps") for m in sim.coordinate_modes.values()),)
+    assert lam.shape == (len(sim.specified),)
+    assert sim.specified == [c for c in sim.coordinates if sim.coordinate_modes[c] in ("locked", "ramps")]
     ref = cli_accel(path)
     index = {c: i for i, c in enumerate(sim.coordinates)}
     checked = 0
