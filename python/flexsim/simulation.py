@@ -8,8 +8,6 @@ import json
 import os
 import re
 
-import numpy as np
-
 from . import _core
 from .errors import SolverError
 
@@ -166,7 +164,7 @@ class Simulation:
         of the specified ones (Model order), for the plant's forces: u (one per input, N m or N)
         or, when None, the current inputs.  The specified coordinates' accelerations come from
         their profiles at t.  The scene's controller is not applied (as ``flexsim accel``)."""
-        return self._core.accel(float(t), q, qd, None if u is None else np.asarray(u, dtype=float))
+        return self._core.accel(t, q, qd, u)   # the conversions are _core's: no Python work per call
 
     def __repr__(self):
         return f"<flexsim.Simulation {self.scene.name!r} at t={self.t} ({self.status})>"
