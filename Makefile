@@ -40,8 +40,11 @@ build: deps $(BUILD)/Makefile
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
+# The Python module is left out: a shared object built with ASan loads into /usr/bin/python3 only
+# with the ASan runtime preloaded, and its C++ core is the same libraries the C++ suites check here.
 sanitize: deps
-	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFLEXSIM_SANITIZE=ON -DFLEXSIM_BUILD_BENCH=OFF
+	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFLEXSIM_SANITIZE=ON -DFLEXSIM_BUILD_BENCH=OFF \
+	  -DFLEXSIM_BUILD_PYTHON=OFF
 	cmake --build build-asan -j $(JOBS)
 	cd build-asan && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --output-on-failure -j $(JOBS) -E codegen_fresh
 
