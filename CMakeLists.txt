@@ -75,6 +75,7 @@ add_library(flexsim_simulation STATIC
   runtime/simulation/output_rows.cpp
   runtime/simulation/files.cpp
   runtime/simulation/run.cpp
+  runtime/simulation/run_folder.cpp
   runtime/simulation/modes.cpp
   runtime/simulation/linearize.cpp
   runtime/simulation/work_precision.cpp

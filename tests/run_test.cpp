@@ -70,7 +70,7 @@ TEST_P(RunChunks, StopAtAStepBoundaryAndResume) {
   long polls = 0;
   run.set_stop_check([&] { return ++polls % 40 == 0; });   // every 40th step boundary
   int stops = 0;
-  while (run.advance(run.t_end()) == RunStatus::Stopped) {
+  while (run.advance(run.t_end()) == RunStatus::Interrupted) {
     ++stops;
     EXPECT_GT(run.t(), 0);
     EXPECT_LT(run.t(), run.t_end());
@@ -90,10 +90,10 @@ TEST(RunSession, RequestStopFromTheRowCallback) {
   run.on_row([&](const std::vector<double>& row) {
     if (row[0] == 0.5) run.request_stop();
   });
-  EXPECT_EQ(run.advance(1), RunStatus::Stopped);
+  EXPECT_EQ(run.advance(1), RunStatus::Interrupted);
   EXPECT_EQ(run.t_reached(), 0.5);
   EXPECT_EQ(run.rows().size(), 51u);
-  EXPECT_NE(run.run_json({"p", "y"}).find("\"status\": \"stopped\""), std::string::npos);
+  EXPECT_NE(run.run_json({"p", "y"}).find("\"status\": \"interrupted\""), std::string::npos);
   EXPECT_EQ(run.advance(1), RunStatus::Completed);   // the flag cleared when advance() returned
   EXPECT_EQ(run.rows().size(), 101u);
 }

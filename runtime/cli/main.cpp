@@ -1,18 +1,17 @@
-// flexsim command line.
+// flexsim command line: one function a command, and one table (kCommands) of the commands,
+// their options and their help text, from which `flexsim --help`, `flexsim COMMAND --help`
+// and the option parser are made.
 //
-//   flexsim run SCENE --out DIR [--integrator NAME] [--rtol X] [--t-end T] [--state encke|absolute]
-//   flexsim modes SCENE         natural frequencies (rad/s) of the linearized free coordinates,
-//                               each with the coordinates that dominate its eigenvector
-//   flexsim linearize SCENE --out DIR   A, B, C, D about the initial state (linearize.hpp)
-//   flexsim check SCENE         validate only
-//   flexsim accel SCENE         accelerations of the integrated coordinates at t = 0
-//   flexsim wp SCENE --out DIR  work-precision study
+// The run and its lifecycle (how a run ends, the folder rule, checkpoints, restarts) are the
+// simulation library's (flexsim/run.hpp); this file parses arguments, catches SIGINT and
+// SIGTERM (the run then stops at a step boundary, status "interrupted") and prints.
 //
-// The run itself is the simulation library's (flexsim/run.hpp); this file parses arguments and
-// prints.  SIGINT or SIGTERM stops a run at a step boundary: its files are written, status "stopped".
-//
-// Exit status: 0 success, 2 bad scene or usage (nothing written), 1 the simulation failed,
-// 130 stopped by a signal.
+// Exit status (kExitCodes, also in the help and the README):
+//   0 the run completed (other commands: success)
+//   1 the integrator failed, or a file could not be written during the run
+//   2 refused before running: usage, scene, output folder, or state to continue (nothing written)
+//   3 the controller refused a state during the run
+//   130, 143 interrupted by SIGINT, SIGTERM (128 + the signal's number)
 #include <signal.h>
 #include <unistd.h>
 
@@ -21,6 +20,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -37,33 +37,115 @@ namespace {
 
 using namespace flexsim;
 
-std::string usage() {
-  const std::string methods = user_facing_method_names("|");
-  return "usage:\n"
-         "  flexsim run SCENE --out DIR [--integrator " + methods + "] [--rtol X] [--t-end T]\n"
-         "                              [--state encke|absolute]\n"
-         "  flexsim modes SCENE\n"
-         "  flexsim linearize SCENE --out DIR\n"
-         "  flexsim check SCENE\n"
-         "  flexsim accel SCENE\n"
-         "  flexsim wp SCENE --out DIR [--t-end T] [--methods " + user_facing_method_names(",") +
-         "] [--rtols 1e-3,1e-6,...]\n";
-}
-
 struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-double parse_number(const std::string& opt, const char* text) {
+// ---- the commands and their options: one table --------------------------------------------
+
+struct OptionSpec {
+  const char* flag;
+  const char* value;   ///< nullptr: a switch
+  std::string help;
+};
+
+struct Args;
+struct CommandSpec {
+  const char* name;
+  const char* synopsis;
+  const char* summary;
+  std::vector<OptionSpec> options;
+  int (*run)(const Args&);
+};
+
+int cmd_run(const Args& a);
+int cmd_check(const Args& a);
+int cmd_modes(const Args& a);
+int cmd_linearize(const Args& a);
+int cmd_accel(const Args& a);
+int cmd_wp(const Args& a);
+
+const std::vector<CommandSpec>& commands() {
+  static const std::string methods = user_facing_method_names("|"), methods_csv = user_facing_method_names(",");
+  static const std::string integrator_help = "integrator (" + methods + "; default: the scene's)";
+  static const std::vector<CommandSpec> table = {
+      {"run", "SCENE --out DIR | --from DIR", "integrate a scene into DIR: timeseries.csv, run.json, state.txt",
+       {{"--out", "DIR", "output folder; refused if it holds another run (see --force); default with --from: that folder"},
+        {"--force", nullptr, "replace the run in --out: delete its run.json, timeseries.csv, state.txt and *.png"},
+        {"--from", "DIR", "continue the run in DIR from its state.txt (its integrator and tolerances unless given)"},
+        {"--t-end", "T", "end time in s (default: the scene's); with --from, beyond the state's time"},
+        {"--checkpoint-every", "T", "write state.txt and run.json every T s of simulated time (default: at the end)"},
+        {"--integrator", "NAME", integrator_help},
+        {"--rtol", "X", "relative tolerance in (0, 0.1] (default: the scene's)"},
+        {"--state", "encke|absolute", "orbit as deviations from the reference orbit (default) or absolute"}},
+       cmd_run},
+      {"check", "SCENE", "validate a scene (and its controller at t = 0) without running it", {}, cmd_check},
+      {"modes", "SCENE", "natural frequencies of the linearized free coordinates about the initial state", {},
+       cmd_modes},
+      {"linearize", "SCENE --out DIR", "A, B, C, D of the open-loop plant about the initial state (linearize.hpp)",
+       {{"--out", "DIR", "output folder"}},
+       cmd_linearize},
+      {"accel", "SCENE", "accelerations of the integrated coordinates at t = 0", {}, cmd_accel},
+      {"wp", "SCENE --out DIR", "work-precision study: wp.csv, wp.json in DIR (docs/accuracy.md)",
+       {{"--out", "DIR", "output folder"},
+        {"--t-end", "T", "end time in s (default: the scene's)"},
+        {"--methods", "LIST", "integrators, comma-separated (default: " + methods_csv + ")"},
+        {"--rtols", "LIST", "relative tolerances, comma-separated (default: 1e-3,...,1e-10)"}},
+       cmd_wp},
+  };
+  return table;
+}
+
+struct ExitCode {
+  int code;
+  const char* meaning;
+};
+const ExitCode kExitCodes[] = {
+    {0, "success (run: completed)"},
+    {1, "the integrator failed, or a file could not be written (run.json: failed)"},
+    {2, "refused before running: usage, scene, output folder or state to continue; nothing written"},
+    {3, "the controller refused a state during the run (run.json: refused)"},
+    {130, "interrupted by SIGINT (Ctrl-C); 143: by SIGTERM (run.json: interrupted)"},
+};
+
+std::string command_help(const CommandSpec& c) {
+  std::string s = "  flexsim " + std::string(c.name) + " " + c.synopsis + "\n      " + c.summary + "\n";
+  for (const OptionSpec& o : c.options) {
+    std::string left = std::string(o.flag) + (o.value ? std::string(" ") + o.value : "");
+    if (left.size() < 26) left.resize(26, ' ');
+    s += "      " + left + " " + o.help + "\n";
+  }
+  return s;
+}
+
+std::string usage() {
+  std::string s = "usage: flexsim COMMAND SCENE [options]   (flexsim COMMAND --help: that command only)\n";
+  for (const CommandSpec& c : commands()) s += command_help(c);
+  s += "exit status:\n";
+  for (const ExitCode& e : kExitCodes) s += "  " + std::to_string(e.code) + "  " + e.meaning + "\n";
+  return s;
+}
+
+double parse_number(const std::string& opt, const std::string& text) {
   char* end = nullptr;
-  const double v = std::strtod(text, &end);
-  if (end == text || *end != '\0' || !std::isfinite(v)) throw UsageError(opt + ": not a number: " + text);
+  const double v = std::strtod(text.c_str(), &end);
+  if (end == text.c_str() || *end != '\0' || !std::isfinite(v)) throw UsageError(opt + ": not a number: " + text);
   return v;
 }
 
+/// A command's arguments: the scene and the options given (flag -> value, "" for a switch).
 struct Args {
-  std::string command, scene, out, integrator, state = "encke", methods, rtols;
-  double rtol = 0, t_end = 0;
+  const CommandSpec* command = nullptr;
+  std::string scene;
+  std::map<std::string, std::string> opts;
+  bool help = false;
+
+  bool has(const std::string& flag) const { return opts.count(flag) > 0; }
+  std::string get(const std::string& flag, const std::string& fallback = "") const {
+    const auto it = opts.find(flag);
+    return it == opts.end() ? fallback : it->second;
+  }
+  double number(const std::string& flag) const { return parse_number(flag, get(flag)); }
 };
 
 std::vector<std::string> split(const std::string& s) {
@@ -76,36 +158,25 @@ std::vector<std::string> split(const std::string& s) {
 Args parse_args(int argc, char** argv) {
   if (argc < 2) throw UsageError("no command");
   Args a;
-  a.command = argv[1];
+  for (const CommandSpec& c : commands()) {
+    if (argv[1] == std::string(c.name)) a.command = &c;
+  }
+  if (!a.command) throw UsageError("unknown command " + std::string(argv[1]));
   for (int i = 2; i < argc; ++i) {
     const std::string s = argv[i];
-    auto value = [&]() -> const char* {
-      if (i + 1 >= argc) throw UsageError(s + " needs a value");
-      return argv[++i];
-    };
-    if (s == "--out") {
-      a.out = value();
-    } else if (s == "--integrator") {
-      a.integrator = value();
-      Method m;
-      if (!method_from_name(a.integrator, &m)) {
-        throw UsageError("unknown integrator " + a.integrator + " (" + user_facing_method_names() + ")");
-      }
-    } else if (s == "--rtol") {
-      a.rtol = parse_number(s, value());
-      if (!valid_rtol(a.rtol)) throw UsageError(std::string("--rtol must be in ") + kRtolRange);
-    } else if (s == "--t-end") {
-      a.t_end = parse_number(s, value());
-      if (!(a.t_end > 0)) throw UsageError("--t-end must be > 0");
-    } else if (s == "--state") {
-      a.state = value();
-      if (a.state != "encke" && a.state != "absolute") throw UsageError("--state is encke or absolute");
-    } else if (s == "--methods") {
-      a.methods = value();
-    } else if (s == "--rtols") {
-      a.rtols = value();
+    if (s == "--help" || s == "-h") {
+      a.help = true;
+      return a;
+    }
+    const OptionSpec* spec = nullptr;
+    for (const OptionSpec& o : a.command->options) {
+      if (s == o.flag) spec = &o;
+    }
+    if (spec) {
+      if (spec->value && i + 1 >= argc) throw UsageError(s + " needs a value (" + spec->value + ")");
+      a.opts[s] = spec->value ? argv[++i] : "";
     } else if (!s.empty() && s[0] == '-') {
-      throw UsageError("unknown option " + s);
+      throw UsageError("unknown option " + s + " for " + a.command->name);
     } else if (a.scene.empty()) {
       a.scene = s;
     } else {
@@ -114,6 +185,25 @@ Args parse_args(int argc, char** argv) {
   }
   if (a.scene.empty()) throw UsageError("no scene file");
   return a;
+}
+
+/// The run options that change a scene's settings, checked before anything is written.
+void apply_run_options(const Args& a, SimulationSettings* sim) {
+  if (a.has("--integrator")) {
+    Method m;
+    sim->integrator = a.get("--integrator");
+    if (!method_from_name(sim->integrator, &m)) {
+      throw UsageError("unknown integrator " + sim->integrator + " (" + user_facing_method_names() + ")");
+    }
+  }
+  if (a.has("--rtol")) {
+    sim->rtol = a.number("--rtol");
+    if (!valid_rtol(sim->rtol)) throw UsageError(std::string("--rtol must be in ") + kRtolRange);
+  }
+  if (a.has("--t-end")) {
+    sim->t_end = a.number("--t-end");
+    if (!(sim->t_end > 0)) throw UsageError("--t-end must be > 0");
+  }
 }
 
 // ---- progress bar (on a terminal only) -------------------------------------------------------
@@ -156,7 +246,8 @@ class Progress {
 
 int cmd_check(const Args& a) {
   const Scene scene = load_scene(a.scene);
-  const Model m = Model::build(scene.system);
+  const Simulation run(scene.system, scene.control, scene.simulation);   // builds and tries the controller
+  const Model& m = run.model();
   std::printf("%s: ok (%zu bodies, %d coordinates: %zu integrated, %zu specified)\n", a.scene.c_str(),
               m.bodies.size(), m.n, m.integrated.size(), m.specified.size());
   return 0;
@@ -177,14 +268,15 @@ int cmd_modes(const Args& a) {
 }
 
 int cmd_linearize(const Args& a) {
-  if (a.out.empty()) throw UsageError("linearize needs --out DIR");
+  const std::string out = a.get("--out");
+  if (out.empty()) throw UsageError("linearize needs --out DIR");
   const Scene scene = load_scene(a.scene);
   const Model m = Model::build(scene.system);
   Plant plant(m);   // the open-loop plant: a scene's controller is left out
   const LinearModel lm = linearize(plant, 0.0, plant.initial_state());
-  write_linear_model(lm, a.out);
+  write_linear_model(lm, out);
   std::fprintf(stderr, "%s: %zu states, %zu inputs, %zu outputs -> %s\n", scene.system.name.c_str(),
-               lm.states.size(), lm.inputs.size(), lm.outputs.size(), a.out.c_str());
+               lm.states.size(), lm.inputs.size(), lm.outputs.size(), out.c_str());
   return 0;
 }
 
@@ -214,13 +306,14 @@ int cmd_accel(const Args& a) {
 }
 
 int cmd_wp(const Args& a) {
-  if (a.out.empty()) throw UsageError("wp needs --out DIR");
+  const std::string out = a.get("--out");
+  if (out.empty()) throw UsageError("wp needs --out DIR");
   const Scene scene = load_scene(a.scene);
   WorkPrecisionOptions opt;
-  if (a.t_end > 0) opt.t_end = a.t_end;
-  if (!a.methods.empty()) {
+  if (a.has("--t-end")) opt.t_end = a.number("--t-end");
+  if (a.has("--methods")) {
     opt.methods.clear();
-    for (const std::string& s : split(a.methods)) {
+    for (const std::string& s : split(a.get("--methods"))) {
       Method mth;
       if (!method_from_name(s, &mth)) {
         throw UsageError("unknown integrator " + s + " (" + user_facing_method_names() + ")");
@@ -228,11 +321,11 @@ int cmd_wp(const Args& a) {
       opt.methods.push_back(mth);
     }
   }
-  if (!a.rtols.empty()) {
+  if (a.has("--rtols")) {
     opt.rtols.clear();
-    for (const std::string& s : split(a.rtols)) opt.rtols.push_back(parse_number("--rtols", s.c_str()));
+    for (const std::string& s : split(a.get("--rtols"))) opt.rtols.push_back(parse_number("--rtols", s));
   }
-  std::filesystem::create_directories(a.out);
+  std::filesystem::create_directories(out);
   const WorkPrecisionResult r = work_precision({scene.system, scene.control, scene.simulation}, opt, [](const WorkPrecisionPoint& p) {
     std::fprintf(stderr, "%-10s rtol %-8.0e %-9s cpu %8.3f s  steps %8ld  error %.3g (end %.3g)  residual %.3g J\n",
                  p.method.c_str(), p.rtol, p.status.c_str(), p.cpu_s, p.stats.steps, p.err_traj, p.err_end,
@@ -246,7 +339,7 @@ int cmd_wp(const Args& a) {
         << p.stats.steps << "," << p.stats.rhs_evals << "," << p.stats.jac_evals << "," << p.stats.lin_iters << ","
         << json_number(p.err_traj) << "," << json_number(p.err_end) << "," << json_number(p.energy_residual) << "\n";
   }
-  write_file_atomic((std::filesystem::path(a.out) / "wp.csv").string(), csv.str());
+  write_file_atomic((std::filesystem::path(out) / "wp.csv").string(), csv.str());
   std::ostringstream j;
   j << "{\n  \"scene_name\": " << json_string(scene.system.name) << ",\n";
   j << "  \"t_end\": " << json_number(opt.t_end > 0 ? opt.t_end : scene.simulation.t_end) << ",\n";
@@ -257,50 +350,86 @@ int cmd_wp(const Args& a) {
   j << "  \"monitored\": [";
   for (std::size_t i = 0; i < r.monitored.size(); ++i) j << (i ? ", " : "") << json_string(r.monitored[i]);
   j << "],\n  \"error_norm\": \"max over monitored outputs c and output times t of |y_c - y_ref,c| / max_t |y_ref,c|\"\n}\n";
-  write_file_atomic((std::filesystem::path(a.out) / "wp.json").string(), j.str());
+  write_file_atomic((std::filesystem::path(out) / "wp.json").string(), j.str());
   std::fprintf(stderr, "references cashkarp5 / ark548 differ by %.3g (trajectory), %.3g (end) -> %s\n",
-               r.reference_gap_traj, r.reference_gap_end, a.out.c_str());
+               r.reference_gap_traj, r.reference_gap_end, out.c_str());
   return 0;
 }
 
-volatile sig_atomic_t g_stop_signal = 0;
+// ---- run --------------------------------------------------------------------------------------
 
-extern "C" void on_stop_signal(int sig) { g_stop_signal = sig; }
+Simulation* g_run = nullptr;   // the run SIGINT and SIGTERM stop (request_stop() is async-signal-safe)
+
+extern "C" void on_stop_signal(int sig) {
+  if (g_run) g_run->request_stop(sig);
+}
+
+void catch_stop_signals(bool on) {
+  struct sigaction sa {};
+  sa.sa_handler = on ? on_stop_signal : SIG_DFL;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+/// The summary of a completed run, every figure labelled with what it is and its unit.
+void print_summary(const Simulation& run, const std::string& out) {
+  const IntegratorStats st = run.stats();
+  const IntegratorOptions& o = run.integrator_options();
+  const OutputRows::EnergyRecord& e = run.output_rows().energy_record();
+  std::fprintf(stderr, "%s: completed to t = %.6g s (a row every %g s) in %.3g s wall\n",
+               run.model().desc.name.c_str(), run.t(), run.settings().output_dt, run.wall_time_s());
+  std::fprintf(stderr, "  integrator %s, rtol %.3g: %ld steps, %ld right-hand sides, %ld Jacobians\n",
+               method_name(o.method), o.rtol, st.steps, st.rhs_evals, st.jac_evals);
+  const double ref = e.reference();
+  std::fprintf(stderr, "  energy: max |E - E0 - W| = %.3g J (%.3g %% of E_ref); max |E - E0| = %.3g %% of E_ref; "
+               "E_ref = %s = %.6g J\n", e.max_abs_residual, ref > 0 ? 100 * e.max_abs_residual / ref : 0.0,
+               e.max_abs_var_pct, e.reference_name(), ref);
+  std::fprintf(stderr, "  -> %s (timeseries.csv, run.json, state.txt)\n", out.c_str());
+}
 
 int cmd_run(const Args& a) {
-  if (a.out.empty()) throw UsageError("run needs --out DIR");
-  Scene scene = load_scene(a.scene);   // every check before anything is written
-  SimulationSettings& sim = scene.simulation;
-  if (!a.integrator.empty()) sim.integrator = a.integrator;
-  if (a.rtol > 0) sim.rtol = a.rtol;
-  if (a.t_end > 0) sim.t_end = a.t_end;
-  Simulation run(scene.system, scene.control, sim, a.state == "absolute" ? StateForm::Absolute : StateForm::Encke);
+  // every check before anything is written: scene, options, the state to continue, the folder
+  Scene scene = load_scene(a.scene);
+  const std::string from = a.get("--from");
+  const std::string out = a.get("--out", from);
+  if (out.empty()) throw UsageError("run needs --out DIR (or --from DIR)");
+  std::optional<PreviousRun> previous;
+  SimulationSettings sim = scene.simulation;
+  StateForm form = StateForm::Encke;
+  if (!from.empty()) {
+    previous = read_previous_run(from);
+    sim = continued_settings(sim, previous->state);
+    form = previous->state.state_form == "absolute" ? StateForm::Absolute : StateForm::Encke;
+  }
+  apply_run_options(a, &sim);
+  if (a.has("--state")) {
+    const std::string f = a.get("--state");
+    if (f != "encke" && f != "absolute") throw UsageError("--state is encke or absolute");
+    form = f == "absolute" ? StateForm::Absolute : StateForm::Encke;
+  }
+  const double every = a.has("--checkpoint-every") ? a.number("--checkpoint-every") : 0;
+  if (every < 0 || (a.has("--checkpoint-every") && !(every > 0))) throw UsageError("--checkpoint-every must be > 0");
+  Simulation run(scene.system, scene.control, sim, form);
+  if (previous) {
+    try {
+      run.resume(previous->state);
+    } catch (const std::invalid_argument& e) {
+      throw FolderError("--from " + from + ": " + e.what());
+    }
+  }
+  RunFolder folder(out, run.columns(), a.has("--force"), previous ? &*previous : nullptr);
 
-  RunFolder folder(a.out, run.columns());
+  const RunSource source{scene.path, scene.text, from};
   Progress progress(sim.t_end);
-  run.keep_rows(false);
-  run.on_row([&](const std::vector<double>& row) {
-    folder.write_row(row);
+  g_run = &run;
+  catch_stop_signals(true);
+  const RunStatus status = run_in_folder(run, folder, source, every, [&](const std::vector<double>& row) {
     progress.update(row[0]);
   });
-  g_stop_signal = 0;
-  signal(SIGINT, on_stop_signal);
-  signal(SIGTERM, on_stop_signal);
-  run.set_stop_check([] { return g_stop_signal != 0; });
-  const RunStatus status = run.run_to_end();
-  signal(SIGINT, SIG_DFL);
-  signal(SIGTERM, SIG_DFL);
-  int code = 0;
-  if (status == RunStatus::Failed) {
-    progress.end();
-    std::fprintf(stderr, "flexsim: %s: %s\n", a.scene.c_str(), run.failure().c_str());
-    code = 1;
-  } else if (status == RunStatus::Stopped) {
-    progress.end();
-    std::fprintf(stderr, "flexsim: %s: stopped by signal %d at t = %.6g s\n", a.scene.c_str(),
-                 static_cast<int>(g_stop_signal), run.t());
-    code = 130;
-  }
+  catch_stop_signals(false);
+  g_run = nullptr;
+  if (status != RunStatus::Completed) progress.end();
   if (const Controller* ctl = run.controller()) {
     for (int j = 0; j < ctl->n_targets(); ++j) {
       if (ctl->saturated_count(j) > 0) {
@@ -310,33 +439,50 @@ int cmd_run(const Args& a) {
       }
     }
   }
-  folder.finish(run.run_json({scene.path, scene.text}));
-  if (code == 0) {
-    const IntegratorStats st = run.stats();
-    std::fprintf(stderr, "%s: %ld steps, %ld right-hand sides, %.3g s wall; max |energy_var_pct| %.3g, "
-                 "max |energy_residual| %.3g J -> %s\n", scene.system.name.c_str(), st.steps, st.rhs_evals,
-                 run.wall_time_s(), run.output_rows().max_abs_energy_var_pct(),
-                 run.output_rows().max_abs_energy_residual(), a.out.c_str());
+  const std::string kept = "rows to t = " + json_number(run.t_reached()) + " s, the state at t = " +
+                           json_number(run.t()) + " s and run.json (status " + status_name(status) + ") in " + out;
+  switch (status) {
+    case RunStatus::Completed:
+      print_summary(run, out);
+      return 0;
+    case RunStatus::Interrupted: {
+      std::fprintf(stderr, "flexsim: %s: interrupted by %s at t = %.6g s; %s; continue with: flexsim run %s --from %s\n",
+                   a.scene.c_str(), run.interrupted_by().c_str(), run.t(), kept.c_str(), a.scene.c_str(),
+                   out.c_str());
+      const std::string& by = run.interrupted_by();
+      return by == "SIGTERM" ? 128 + SIGTERM : 128 + SIGINT;
+    }
+    case RunStatus::Refused:
+      std::fprintf(stderr, "flexsim: %s: %s; %s\n", a.scene.c_str(), run.failure().c_str(), kept.c_str());
+      return 3;
+    default:
+      std::fprintf(stderr, "flexsim: %s: %s; %s\n", a.scene.c_str(), run.failure().c_str(), kept.c_str());
+      return 1;
   }
-  return code;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  std::string scene;
   try {
-    if (argc >= 2 && (std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "help") == 0)) {
+    if (argc >= 2 && (std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0 ||
+                      std::strcmp(argv[1], "help") == 0)) {
+      if (argc >= 3) {
+        for (const CommandSpec& c : commands()) {
+          if (argv[2] == std::string(c.name)) return std::fputs(("usage:\n" + command_help(c)).c_str(), stdout), 0;
+        }
+      }
       std::fputs(usage().c_str(), stdout);
       return 0;
     }
     const Args a = parse_args(argc, argv);
-    if (a.command == "run") return cmd_run(a);
-    if (a.command == "check") return cmd_check(a);
-    if (a.command == "modes") return cmd_modes(a);
-    if (a.command == "linearize") return cmd_linearize(a);
-    if (a.command == "accel") return cmd_accel(a);
-    if (a.command == "wp") return cmd_wp(a);
-    throw UsageError("unknown command " + a.command);
+    if (a.help) {
+      std::fputs(("usage:\n" + command_help(*a.command)).c_str(), stdout);
+      return 0;
+    }
+    scene = a.scene;
+    return a.command->run(a);
   } catch (const UsageError& e) {
     std::fprintf(stderr, "flexsim: %s\n%s", e.what(), usage().c_str());
     return 2;
@@ -347,8 +493,14 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "flexsim: %s\n", e.what());
     return 2;
   } catch (const ControlError& e) {
-    std::fprintf(stderr, "flexsim: %s: %s\n", e.key.c_str(), e.what());
+    std::fprintf(stderr, "flexsim: %s: %s: %s\n", scene.c_str(), e.key.c_str(), e.what());
     return 2;
+  } catch (const FolderError& e) {   // before the run: nothing written; during it: an I/O failure
+    std::fprintf(stderr, "flexsim: %s\n", e.what());
+    return g_run ? 1 : 2;
+  } catch (const std::filesystem::filesystem_error& e) {
+    std::fprintf(stderr, "flexsim: %s: %s\n", e.path1().string().c_str(), e.code().message().c_str());
+    return 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "flexsim: error: %s\n", e.what());
     return 1;

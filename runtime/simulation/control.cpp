@@ -168,7 +168,7 @@ void Controller::apply(double t, const double* q, const double* qd, double* Q) {
   const double lmax = eig_.eigenvalues().maxCoeff();
   if (!std::isfinite(lmin) || !(lmin > 1e-10 * lmax)) {
     std::ostringstream os;
-    os << "control: Q'_dr,c is singular or ill-conditioned at t = " << t << " s (eigenvalue ratio " << lmin / lmax
+    os << "Q'_dr,c is singular or ill-conditioned at t = " << t << " s (eigenvalue ratio " << lmin / lmax
        << ") for the coordinates";
     const Eigen::VectorXd v = eig_.compute(Qs_).eigenvectors().col(0);
     for (int j = 0; j < nc; ++j) {

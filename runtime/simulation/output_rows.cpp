@@ -50,10 +50,11 @@ std::vector<double> OutputRows::row(Plant& plant, double t, const double* y, con
   Workspace& ws = plant.workspace();
   const std::vector<double>& q = plant.q();
   const double W = y[plant.size() - 1];
-  if (!have_E0_) {
-    E0_ = e.E();
-    E0_rel_ = e.E_rel;
-    have_E0_ = true;
+  EnergyRecord& r = rec_;
+  if (!r.have_E0) {
+    r.E0 = e.E();
+    r.E0_rel = e.E_rel;
+    r.have_E0 = true;
   }
   const bool orbit = m.env == EnvType::Orbit;
   const bool units = m.n_units() > 0;
@@ -101,11 +102,12 @@ std::vector<double> OutputRows::row(Plant& plant, double t, const double* y, con
     v.push_back(c * dx + s * dy);
     v.push_back(-s * dx + c * dy);
   }
-  // (E - E0)/|E0|; a system that starts at rest in no field has E0 = 0: then relative to |E|
-  const double scale = std::max(std::fabs(E0_), std::fabs(e.E()));
-  const double var = scale > 0 ? (e.E_rel - E0_rel_) / scale * 100 : 0.0, res = e.E_rel - E0_rel_ - W;
-  max_var_ = std::max(max_var_, std::fabs(var));
-  max_res_ = std::max(max_res_, std::fabs(res));
+  // (E - E0)/E_ref, E_ref = max(|E0|, max |W| so far): a system at rest in no field has E0 = 0
+  r.max_abs_W = std::max(r.max_abs_W, std::fabs(W));
+  const double scale = r.reference();
+  const double var = scale > 0 ? (e.E_rel - r.E0_rel) / scale * 100 : 0.0, res = e.E_rel - r.E0_rel - W;
+  r.max_abs_var_pct = std::max(r.max_abs_var_pct, std::fabs(var));
+  r.max_abs_residual = std::max(r.max_abs_residual, std::fabs(res));
   v.push_back(e.E());
   v.push_back(var);
   v.push_back(res);

@@ -2,7 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
-#include <filesystem>
+#include <cmath>
+#include <csignal>
 #include <sstream>
 
 namespace flexsim {
@@ -12,9 +13,20 @@ const char* status_name(RunStatus s) {
     case RunStatus::Running: return "running";
     case RunStatus::Completed: return "completed";
     case RunStatus::Failed: return "failed";
-    case RunStatus::Stopped: return "stopped";
+    case RunStatus::Refused: return "refused";
+    case RunStatus::Interrupted: return "interrupted";
   }
   return "?";
+}
+
+std::string signal_name(int sig) {
+  switch (sig) {
+    case SIGINT: return "SIGINT";
+    case SIGTERM: return "SIGTERM";
+    case SIGHUP: return "SIGHUP";
+    case SIGQUIT: return "SIGQUIT";
+  }
+  return "signal " + std::to_string(sig);
 }
 
 Simulation::Simulation(const SystemDesc& system, const std::optional<ControlDesc>& control,
@@ -29,12 +41,25 @@ Simulation::Simulation(const SystemDesc& system, const std::optional<ControlDesc
       model_(Model::build(system)),
       plant_(model_, form),
       rows_(model_),
-      integ_(plant_, options) {
+      integ_(plant_, options),
+      resumed_at_(NAN) {
   if (control) {
     controller_.emplace(model_, *control);
     Controller* c = &*controller_;
-    plant_.extra_forces = [c](double t, const double* q, const double* qd, double* Q) { c->apply(t, q, qd, Q); };
+    // a refusal inside the right-hand side reaches advance() as an integrator failure: keep its reason
+    plant_.extra_forces = [c, this](double t, const double* q, const double* qd, double* Q) {
+      try {
+        c->apply(t, q, qd, Q);
+      } catch (const ControlError& e) {
+        refusal_ = e.what();
+        throw;
+      }
+    };
     rows_.add_columns(controller_->column_names());
+    // the controller must act at the initial state, or the scene is refused before any output
+    std::vector<double> q, qd, Q(model_.n, 0.0);
+    full_state(&q, &qd);
+    c->apply(0.0, q.data(), qd.data(), Q.data());
   }
 }
 
@@ -53,9 +78,15 @@ void Simulation::emit_row(double t, const double* y) {
   if (on_row_) on_row_(row);
 }
 
+void Simulation::end(RunStatus status, const std::string& why) {
+  status_ = status;
+  failure_ = why;
+}
+
 RunStatus Simulation::advance(double t_target) {
-  if (status_ == RunStatus::Completed || status_ == RunStatus::Failed) return status_;
+  if (status_ != RunStatus::Running && status_ != RunStatus::Interrupted) return status_;
   status_ = RunStatus::Running;
+  interrupted_by_.clear();
   const auto start = std::chrono::steady_clock::now();
   const auto stop = [this] { return stop_requested_.load() || (stop_check_ && stop_check_()); };
   const double t_end = settings_.t_end, until = std::min(t_target, t_end);
@@ -71,7 +102,9 @@ RunStatus Simulation::advance(double t_target) {
       // integrator could not restart there (CVODE: tout too close to t0).
       const double t = tout - until <= 1e-9 * settings_.output_dt ? tout : std::min(until, tout);
       if (!integ_.advance_to(t, tout, stop)) {
-        status_ = RunStatus::Stopped;
+        status_ = RunStatus::Interrupted;
+        const int sig = stop_signal_.load();
+        interrupted_by_ = sig ? signal_name(sig) : stop_requested_ ? "request" : "stop check";
         break;
       }
       if (t == tout) {
@@ -81,12 +114,29 @@ RunStatus Simulation::advance(double t_target) {
     }
     if (status_ == RunStatus::Running && integ_.t() >= t_end) status_ = RunStatus::Completed;
   } catch (const IntegratorError& e) {
-    status_ = RunStatus::Failed;
-    failure_ = e.what();
+    if (refusal_.empty()) {
+      end(RunStatus::Failed, e.what());
+    } else {
+      end(RunStatus::Refused, "the controller refused at t = " + json_number(e.t) + " s: " + refusal_);
+    }
+  } catch (const ControlError& e) {   // at an output row
+    end(RunStatus::Refused, std::string("the controller refused: ") + e.what());
   }
   stop_requested_ = false;
+  stop_signal_ = 0;
   wall_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return status_;
+}
+
+IntegratorStats Simulation::stats() const {
+  IntegratorStats s = integ_.stats();
+  s.steps += prior_.steps;
+  s.rhs_evals += prior_.rhs_evals;
+  s.jac_evals += prior_.jac_evals;
+  s.lin_iters += prior_.lin_iters;
+  s.err_test_fails += prior_.err_test_fails;
+  s.nonlin_fails += prior_.nonlin_fails;
+  return s;
 }
 
 std::vector<double> Simulation::y() const {
@@ -122,6 +172,69 @@ void Simulation::reinit(const std::vector<double>& y) {
   integ_.reinit(t(), y.data());
 }
 
+namespace {
+const char* form_name(StateForm f) { return f == StateForm::Absolute ? "absolute" : "encke"; }
+}  // namespace
+
+RunState Simulation::run_state() const {
+  RunState s;
+  s.scene_name = model_.desc.name;
+  s.state_form = form_name(form_);
+  s.integrator = method_name(options_.method);
+  s.rtol = options_.rtol;
+  s.atol_factor = options_.atol_factor;
+  s.max_step = options_.max_step;
+  s.output_dt = settings_.output_dt;
+  s.t = t();
+  s.rows = next_output_;
+  s.t_reached = t_reached_;
+  s.y = y();
+  for (int i = 0; i < plant_.size(); ++i) s.names.push_back(plant_.state_name(i));
+  s.energy = rows_.energy_record();
+  if (controller_) {
+    for (int j = 0; j < controller_->n_targets(); ++j) {
+      s.saturated_rows.push_back(controller_->saturated_count(j));
+      s.first_saturation_t.push_back(controller_->first_saturation(j));
+    }
+  }
+  s.stats = stats();
+  s.wall_time_s = wall_s_;
+  return s;
+}
+
+void Simulation::resume(const RunState& s) {
+  const auto refuse = [](const std::string& why) { throw std::invalid_argument(why); };
+  if (next_output_ != 0) refuse("resume: the run has already advanced");
+  if (s.state_form != form_name(form_)) {
+    refuse("the state is in the " + s.state_form + " form, this run's in the " + form_name(form_) + " form (--state)");
+  }
+  std::vector<std::string> names;
+  for (int i = 0; i < plant_.size(); ++i) names.push_back(plant_.state_name(i));
+  if (s.names != names || s.y.size() != names.size()) {
+    refuse("the state's components do not match this scene's (" + std::to_string(s.names.size()) + " against " +
+           std::to_string(names.size()) + "): is it a state of another scene?");
+  }
+  if (s.output_dt != settings_.output_dt) {
+    refuse("the state's output_dt is " + json_number(s.output_dt) + " s, this run's " +
+           json_number(settings_.output_dt) + " s: the output times would not continue");
+  }
+  const int n_targets = controller_ ? controller_->n_targets() : 0;
+  if (static_cast<int>(s.saturated_rows.size()) != n_targets) refuse("the state's control targets do not match");
+  if (!(s.t < settings_.t_end)) {
+    refuse("the state is at t = " + json_number(s.t) + " s, not before t_end = " + json_number(settings_.t_end) +
+           " s (--t-end)");
+  }
+  if (s.rows < 1) refuse("the state has no output row");
+  integ_.reinit(s.t, s.y.data());
+  next_output_ = s.rows;
+  t_reached_ = s.t_reached;
+  rows_.restore(s.energy);
+  for (int j = 0; j < n_targets; ++j) controller_->restore_saturation(j, s.saturated_rows[j], s.first_saturation_t[j]);
+  prior_ = s.stats;   // the integrator has taken no step yet
+  wall_s_ = s.wall_time_s;
+  resumed_at_ = s.t;
+}
+
 std::string Simulation::control_json() const {
   if (!controller_) return "null";
   const Controller& ctl = *controller_;
@@ -147,6 +260,13 @@ std::string Simulation::run_json(const RunSource& source) const {
   j << "  \"scene_path\": " << json_string(source.scene_path) << ",\n";
   j << "  \"status\": " << json_string(status_name(status_)) << ",\n";
   j << "  \"failure\": " << (failure_.empty() ? "null" : json_string(failure_)) << ",\n";
+  j << "  \"interrupted_by\": " << (interrupted_by_.empty() ? "null" : json_string(interrupted_by_)) << ",\n";
+  j << "  \"resumed_from\": ";
+  if (std::isnan(resumed_at_)) {
+    j << "null,\n";
+  } else {
+    j << "{\"folder\": " << json_string(source.resumed_from) << ", \"t\": " << json_number(resumed_at_) << "},\n";
+  }
   j << "  \"t_end\": " << json_number(settings_.t_end) << ",\n";
   j << "  \"t_reached\": " << json_number(t_reached_) << ",\n";
   j << "  \"output_dt\": " << json_number(settings_.output_dt) << ",\n";
@@ -154,7 +274,7 @@ std::string Simulation::run_json(const RunSource& source) const {
   j << "  \"rtol\": " << json_number(options_.rtol) << ",\n";
   j << "  \"atol_factor\": " << json_number(options_.atol_factor) << ",\n";
   j << "  \"max_step\": " << json_number(options_.max_step) << ",\n";
-  j << "  \"state\": " << json_string(form_ == StateForm::Absolute ? "absolute" : "encke") << ",\n";
+  j << "  \"state\": " << json_string(form_name(form_)) << ",\n";
   j << "  \"steps\": " << st.steps << ",\n";
   j << "  \"rhs_evaluations\": " << st.rhs_evals << ",\n";
   j << "  \"jacobian_evaluations\": " << st.jac_evals << ",\n";
@@ -163,8 +283,13 @@ std::string Simulation::run_json(const RunSource& source) const {
   j << "  \"last_step\": " << json_number(st.last_step) << ",\n";
   j << "  \"wall_time_s\": " << json_number(wall) << ",\n";
   j << "  \"real_time_factor\": " << json_number(wall > 0 ? t_reached_ / wall : 0) << ",\n";
+  const OutputRows::EnergyRecord& er = obs.energy_record();
+  j << "  \"energy_reference\": " << json_string(er.reference_name()) << ",\n";
+  j << "  \"energy_reference_J\": " << json_number(er.reference()) << ",\n";
   j << "  \"max_abs_energy_var_pct\": " << json_number(obs.max_abs_energy_var_pct()) << ",\n";
   j << "  \"max_abs_energy_residual_J\": " << json_number(obs.max_abs_energy_residual()) << ",\n";
+  j << "  \"max_abs_energy_residual_pct\": "
+    << json_number(er.reference() > 0 ? 100 * obs.max_abs_energy_residual() / er.reference() : 0) << ",\n";
   j << "  \"bodies\": " << model_.bodies.size() << ",\n";
   j << "  \"coordinates\": " << model_.n << ",\n";
   j << "  \"integrated_coordinates\": " << model_.integrated.size() << ",\n";
@@ -173,41 +298,18 @@ std::string Simulation::run_json(const RunSource& source) const {
   for (std::size_t i = 0; i < obs.columns().size(); ++i) j << (i ? ", " : "") << json_string(obs.columns()[i]);
   j << "],\n";
   j << "  \"control\": " << control_json() << ",\n";
+  // the state at t(): all coordinates and rates (state.txt holds the integrated state itself)
+  std::vector<double> q, qd;
+  full_state(&q, &qd);
+  j << "  \"final_state\": {\"t\": " << json_number(t()) << ", \"state_file\": \"state.txt\", \"W\": "
+    << json_number(integ_.y()[plant_.size() - 1]) << ",\n    \"q\": {";
+  for (int i = 0; i < model_.n; ++i) j << (i ? ", " : "") << json_string(model_.coords[i].name) << ": " << json_number(q[i]);
+  j << "},\n    \"qd\": {";
+  for (int i = 0; i < model_.n; ++i) j << (i ? ", " : "") << json_string(model_.coords[i].name) << ": " << json_number(qd[i]);
+  j << "}},\n";
   j << "  \"scene_yaml\": " << json_string(source.scene_yaml) << "\n";
   j << "}\n";
   return j.str();
-}
-
-// ---- the run folder ---------------------------------------------------------------------------
-
-namespace {
-std::string in_dir(const std::string& dir, const char* name) {
-  std::filesystem::create_directories(dir);
-  return (std::filesystem::path(dir) / name).string();
-}
-}  // namespace
-
-RunFolder::RunFolder(const std::string& dir, const std::vector<std::string>& columns)
-    : json_path_(in_dir(dir, "run.json")), csv_(in_dir(dir, "timeseries.csv")) {
-  std::filesystem::remove(json_path_);
-  for (std::size_t i = 0; i < columns.size(); ++i) std::fprintf(csv_.get(), "%s%s", i ? "," : "", columns[i].c_str());
-  std::fputc('\n', csv_.get());
-}
-
-void RunFolder::write_row(const std::vector<double>& row) {
-  for (std::size_t i = 0; i < row.size(); ++i) std::fprintf(csv_.get(), "%s%.15g", i ? "," : "", row[i]);
-  std::fputc('\n', csv_.get());
-}
-
-void RunFolder::finish(const std::string& run_json) {
-  csv_.commit();
-  write_file_atomic(json_path_, run_json);
-}
-
-void write_run_folder(const std::string& dir, const Simulation& run, const RunSource& source) {
-  RunFolder folder(dir, run.columns());
-  for (const std::vector<double>& row : run.rows()) folder.write_row(row);
-  folder.finish(run.run_json(source));
 }
 
 }  // namespace flexsim

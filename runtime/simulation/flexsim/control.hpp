@@ -74,6 +74,11 @@ class Controller {
   /// Number of output rows at which target j was saturated, and the first such time.
   long saturated_count(int j) const { return sat_count_[j]; }
   double first_saturation(int j) const { return sat_first_[j]; }
+  /// Sets those counters (a restarted run continues them); the controller holds no other state.
+  void restore_saturation(int j, long count, double first) {
+    sat_count_[j] = count;
+    sat_first_[j] = first;
+  }
   int plant_index(int j) const { return plant_idx_[j]; }
 
  private:

@@ -2,6 +2,8 @@
 // timeseries.csv per output time.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -13,9 +15,11 @@ namespace flexsim {
 ///   t, orbits, r, theta, pitch_deg, platform_defl_plus, platform_defl_minus, platform_defl_base,
 ///   alpha_deg_k, beta_deg_k, length_k, tip_defl_k (k = 1..units), x_e, y_e,
 ///   energy, energy_var_pct, energy_residual, then s (base position) and any extra columns.
-/// energy_var_pct = (E - E0)/|E0| * 100 (with max(|E0|, |E|) for a system that starts with
-/// E0 = 0) and energy_residual = E - E0 - W (W: work of actuators, constraint forces and
-/// dampers), both from the energy relative to the reference orbit.
+/// energy_residual = E - E0 - W (J; W: work of actuators, constraint forces and dampers) and
+/// energy_var_pct = (E - E0) / E_ref * 100, both from the energy relative to the reference orbit.
+/// E_ref, the run's energy scale, is the larger of |E0| and the largest |W| so far: |E0| (the
+/// paper's measure) for the orbiting scenes, the energy put in or taken out for a system that
+/// starts at rest (E0 = 0), which would otherwise read a constant 100 %.
 class OutputRows {
  public:
   explicit OutputRows(const Model& m);
@@ -25,15 +29,27 @@ class OutputRows {
   /// The row at (t, y); the first call fixes E0.  `extra` holds the extra columns' values.
   std::vector<double> row(Plant& plant, double t, const double* y, const std::vector<double>& extra = {});
 
-  double max_abs_energy_var_pct() const { return max_var_; }
-  double max_abs_energy_residual() const { return max_res_; }
+  /// What the energy figures have seen so far; a restart restores it (run.hpp).
+  struct EnergyRecord {
+    bool have_E0 = false;
+    double E0 = 0, E0_rel = 0;   ///< E at t = 0 (J), and relative to the reference orbit
+    double max_abs_W = 0;        ///< the largest |W| so far (J)
+    double max_abs_var_pct = 0, max_abs_residual = 0;
+    /// E_ref = max(|E0|, max |W|) (J), and which of the two it is: "|E0|" or "max |W|".
+    double reference() const { return std::max(std::fabs(E0), max_abs_W); }
+    const char* reference_name() const { return std::fabs(E0) >= max_abs_W ? "|E0|" : "max |W|"; }
+  };
+  const EnergyRecord& energy_record() const { return rec_; }
+  void restore(const EnergyRecord& r) { rec_ = r; }
+
+  double max_abs_energy_var_pct() const { return rec_.max_abs_var_pct; }
+  double max_abs_energy_residual() const { return rec_.max_abs_residual; }
 
  private:
   const Model& m_;
   std::vector<std::string> names_;
   int n_extra_ = 0;
-  bool have_E0_ = false;
-  double E0_ = 0, E0_rel_ = 0, max_var_ = 0, max_res_ = 0;
+  EnergyRecord rec_;
 };
 
 }  // namespace flexsim

@@ -5,6 +5,8 @@
 // other caller may fill them itself): the system, an optional controller, the simulation
 // settings and the state form.  It owns the model, the plant (with the controller's inputs
 // added to its generalized forces), the output rows and one integrator (integrator.hpp).
+// A controller that cannot act at the initial state (singular Q'_dr,c) refuses the scene: the
+// constructor throws its ControlError, before anything is integrated or written.
 //
 //   advance(t_target)   integrates from t() on until the solution reaches t_target (clipped
 //                       to t_end), producing every output row at the output times
@@ -14,12 +16,22 @@
 //                       advance() calls.  Between any two steps it polls the stop request
 //                       (request_stop(), async-signal-safe, and the stop check): a stopped
 //                       run ends at that step boundary and can be advanced again.
+//   how a run ends      status(): Completed (t_end reached), Failed (the integrator gave up),
+//                       Refused (the controller could not act at a later state), Interrupted
+//                       (stopped on request; interrupted_by() says by what).  Every output row
+//                       before the end is out, and nothing after it.
 //   rows                each output row goes to the row callback, if set, and is kept in
 //                       rows() unless keep_rows(false).
+//   run_state()         everything needed to continue: the integrated state at t() (bit for bit),
+//                       the output count, the energy record (E0, W is in the state), the
+//                       controller's counters and the integrator's settings and counts;
+//                       resume(state) continues a new Simulation of the same scene from it.
+//                       state_text() / parse_state() are its file, state.txt (docs/outputs.md).
 //   run_json()          the run.json text of `flexsim run` (docs/outputs.md), with the scene's
 //                       path and YAML text, which the run does not know, passed in.
-//   RunFolder           writes DIR/timeseries.csv (as rows come) and DIR/run.json, each
-//                       appearing only when complete.
+//   RunFolder           a run's folder, by the folder rule: writes DIR/timeseries.csv (whole
+//                       rows), DIR/state.txt and DIR/run.json; run_in_folder() runs a
+//                       Simulation into one with optional periodic checkpoints.
 // Not movable: the plant and the controller refer to the model.
 #pragma once
 
@@ -38,15 +50,45 @@
 
 namespace flexsim {
 
-enum class RunStatus { Running, Completed, Failed, Stopped };
-/// "running", "completed", "failed", "stopped" (run.json's status).
+enum class RunStatus { Running, Completed, Failed, Refused, Interrupted };
+/// "running", "completed", "failed", "refused", "interrupted" (run.json's status).
 const char* status_name(RunStatus s);
+/// "SIGINT", "SIGTERM", ... ("signal N" for others).
+std::string signal_name(int sig);
 
 /// What run.json echoes of the scene file.
 struct RunSource {
   std::string scene_path;   ///< the file ("<string>" for a scene given as text)
   std::string scene_yaml;   ///< its text
+  std::string resumed_from; ///< the folder whose state the run continued, if any
 };
+
+/// Where a run is, to continue it (Simulation::run_state(), resume(); the file state.txt).
+struct RunState {
+  std::string scene_name;
+  std::string state_form;             ///< "encke" | "absolute": the form of y
+  std::string integrator;             ///< the run's method, tolerances and output interval
+  double rtol = 0, atol_factor = 0, max_step = 0, output_dt = 0;
+  double t = 0;                       ///< time of y: a step boundary or an output time
+  long rows = 0;                      ///< output rows produced: t_0 .. t_{rows-1}
+  double t_reached = 0;               ///< the last row's time
+  std::vector<std::string> names;     ///< Plant::state_name of each component of y
+  std::vector<double> y;              ///< [y_q, y_v, W] at t
+  OutputRows::EnergyRecord energy;
+  std::vector<long> saturated_rows;   ///< per control target
+  std::vector<double> first_saturation_t;
+  IntegratorStats stats;              ///< counts so far
+  double wall_time_s = 0;
+};
+
+/// The settings of a run that continues `state`: the scene's, with the state's integrator,
+/// tolerances and maximum step (a restart continues the same run).
+SimulationSettings continued_settings(const SimulationSettings& scene, const RunState& state);
+
+/// state.txt: one "key value" a line, doubles as %.17g (they read back bit for bit).
+std::string state_text(const RunState& s);
+/// Reads state_text(); throws std::invalid_argument "PATH:LINE: reason".
+RunState parse_state(const std::string& text, const std::string& path);
 
 class Simulation {
  public:
@@ -75,12 +117,16 @@ class Simulation {
   const std::vector<std::vector<double>>& rows() const { return kept_; }
 
   /// See the header comment.  Returns status(): Running (t_target < t_end reached),
-  /// Completed (t_end reached), Stopped or Failed (failure() says why; the rows up to the
-  /// failure are out).  A Completed or Failed run does not advance any more.
+  /// Completed (t_end reached), Interrupted, Failed or Refused (failure() says why; the rows
+  /// up to the failure are out).  A Completed, Failed or Refused run does not advance any more.
   RunStatus advance(double t_target);
   RunStatus run_to_end() { return advance(settings_.t_end); }
-  /// Stops the current or next advance() at a step boundary; the flag clears when advance() returns.
-  void request_stop() { stop_requested_ = true; }
+  /// Stops the current or next advance() at a step boundary; the flag clears when advance()
+  /// returns.  Async-signal-safe; `sig`, if given, is the signal that asked (interrupted_by()).
+  void request_stop(int sig = 0) {
+    stop_signal_ = sig;
+    stop_requested_ = true;
+  }
   /// Polled between steps with request_stop()'s flag (e.g. Python's signal check); may be empty.
   void set_stop_check(std::function<bool()> check) { stop_check_ = std::move(check); }
 
@@ -98,9 +144,19 @@ class Simulation {
 
   RunStatus status() const { return status_; }
   const std::string& failure() const { return failure_; }
-  IntegratorStats stats() const { return integ_.stats(); }
+  /// What interrupted the run: "SIGINT", "SIGTERM", "request" (request_stop()), "stop check".
+  const std::string& interrupted_by() const { return interrupted_by_; }
+  IntegratorStats stats() const;
   double t_reached() const { return t_reached_; }   ///< time of the last output row
   double wall_time_s() const { return wall_s_; }    ///< spent in advance()
+
+  RunState run_state() const;
+  /// Continues from `state` (of a run of the same scene): the integrator restarts at state.t
+  /// from state.y, the rows at output time state.rows.  Before any advance() only; throws
+  /// std::invalid_argument when the state does not fit (other coordinates, state form or
+  /// output interval, or t_end not beyond state.t).
+  void resume(const RunState& state);
+  double resumed_at() const { return resumed_at_; }   ///< NaN unless resumed
 
   /// run.json's "control" value ("null" without a controller).
   std::string control_json() const;
@@ -109,6 +165,7 @@ class Simulation {
  private:
   void emit_row(double t, const double* y);
   void full_state(std::vector<double>* q, std::vector<double>* qd) const;
+  void end(RunStatus status, const std::string& why);
 
   SimulationSettings settings_;
   IntegratorOptions options_;
@@ -122,28 +179,67 @@ class Simulation {
   bool keep_rows_ = true;
   std::vector<std::vector<double>> kept_;
   std::atomic<bool> stop_requested_{false};
+  std::atomic<int> stop_signal_{0};
   std::function<bool()> stop_check_;
   RunStatus status_ = RunStatus::Running;
-  std::string failure_;
+  std::string failure_, interrupted_by_, refusal_;
   long next_output_ = 0;   // k of the next output time t_k
-  double t_reached_ = 0, wall_s_ = 0;
+  double t_reached_ = 0, wall_s_ = 0, resumed_at_;
+  IntegratorStats prior_;  // counts of the runs this one continues
 };
 
-/// A run's folder: DIR/timeseries.csv, written row by row to timeseries.csv.partial and
-/// renamed by finish(), then DIR/run.json.  The constructor creates DIR and removes a stale
-/// run.json (it must not describe this run).  Nothing is renamed if finish() is not called.
+/// The output folder refuses or cannot be written; what() names the folder and the reason.
+class FolderError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// The rows and state of a run folder, to continue it: DIR/state.txt and the first state.rows
+/// data lines of DIR/timeseries.csv (or its .partial).  Throws FolderError naming the file.
+struct PreviousRun {
+  std::string dir;
+  RunState state;
+  std::string header;              ///< the CSV's first line
+  std::vector<std::string> rows;   ///< its data lines t_0 .. t_{rows-1}
+};
+PreviousRun read_previous_run(const std::string& dir);
+
+/// A run's folder.  The folder rule: DIR is created if need be; a DIR that holds another run's
+/// files (run.json, timeseries.csv, state.txt, or their .partial) is refused unless `force`,
+/// which deletes them and the PNG figures beside them (tools/plot.py's, made from that run).
+/// Continuing a run (`previous`: its rows come first) into its own folder needs no force.
+///   timeseries.csv   written to timeseries.csv.partial in whole rows (a row buffer flushed
+///                    with one write), renamed by finish(); a killed run leaves whole rows.
+///   state.txt        the state at the last checkpoint or at the end (state_text()).
+///   run.json         written at the start and at every checkpoint with status "running",
+///                    and by finish() with the final status.
+/// Every file is replaced atomically (temp file + rename).
 class RunFolder {
  public:
-  RunFolder(const std::string& dir, const std::vector<std::string>& columns);
+  /// Throws FolderError (the folder rule, a folder that cannot be made or written, or a
+  /// previous run with other columns).
+  RunFolder(const std::string& dir, const std::vector<std::string>& columns, bool force = false,
+            const PreviousRun* previous = nullptr);
   void write_row(const std::vector<double>& row);   ///< "%.15g", comma-separated
-  void finish(const std::string& run_json);
+  /// Flushes the rows, then writes state.txt and run.json (both describing the same time).
+  void checkpoint(const std::string& state, const std::string& run_json);
+  void finish(const std::string& state, const std::string& run_json);
+  const std::string& dir() const { return dir_; }
 
  private:
-  std::string json_path_;
-  AtomicFile csv_;
+  void flush_rows();
+  std::string dir_, json_path_, state_path_;
+  std::unique_ptr<AtomicFile> csv_;
+  std::string buffer_;
 };
 
-/// Writes a run's kept rows and run.json into DIR (RunFolder).
-void write_run_folder(const std::string& dir, const Simulation& run, const RunSource& source);
+/// Writes a run's kept rows, state and run.json into DIR (RunFolder).
+void write_run_folder(const std::string& dir, const Simulation& run, const RunSource& source, bool force = false);
+
+/// Runs `run` to its end into `folder`: rows as they come (and to `on_row`, if set), a
+/// checkpoint (state.txt and a "running" run.json) at the first output row at or after every
+/// multiple of `checkpoint_every` s (0: none) and at the start, then finish().  Returns the status.
+RunStatus run_in_folder(Simulation& run, RunFolder& folder, const RunSource& source, double checkpoint_every = 0,
+                        const Simulation::RowCallback& on_row = {});
 
 }  // namespace flexsim

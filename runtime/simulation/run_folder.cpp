@@ -1,0 +1,303 @@
+// A run's folder (the folder rule, whole CSV rows, checkpoints) and the state file state.txt:
+// the lifecycle of run.hpp on disk.
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include "flexsim/run.hpp"
+
+namespace flexsim {
+
+namespace fs = std::filesystem;
+
+// ---- state.txt --------------------------------------------------------------------------------
+
+namespace {
+constexpr const char* kStateMagic = "flexsim-state 1";
+
+std::string num(double v) {   // %.17g reads back bit for bit; nan and inf as strtod reads them
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+}  // namespace
+
+SimulationSettings continued_settings(const SimulationSettings& scene, const RunState& state) {
+  SimulationSettings s = scene;
+  s.integrator = state.integrator;
+  s.rtol = state.rtol;
+  s.atol_factor = state.atol_factor;
+  s.max_step = state.max_step;
+  return s;
+}
+
+std::string state_text(const RunState& s) {
+  std::ostringstream o;
+  o << kStateMagic << "\n";
+  o << "# the state of a flexsim run, to continue it: flexsim run SCENE --from DIR (docs/outputs.md)\n";
+  o << "scene_name " << s.scene_name << "\n";
+  o << "state_form " << s.state_form << "\n";
+  o << "integrator " << s.integrator << "\n";
+  o << "rtol " << num(s.rtol) << "\natol_factor " << num(s.atol_factor) << "\nmax_step " << num(s.max_step) << "\n";
+  o << "output_dt " << num(s.output_dt) << "\n";
+  o << "t " << num(s.t) << "\nrows " << s.rows << "\nt_reached " << num(s.t_reached) << "\n";
+  const OutputRows::EnergyRecord& e = s.energy;
+  o << "E0 " << num(e.E0) << "\nE0_rel " << num(e.E0_rel) << "\nmax_abs_W " << num(e.max_abs_W) << "\n";
+  o << "max_abs_energy_var_pct " << num(e.max_abs_var_pct) << "\nmax_abs_energy_residual " << num(e.max_abs_residual)
+    << "\n";
+  const IntegratorStats& st = s.stats;
+  o << "steps " << st.steps << "\nrhs_evaluations " << st.rhs_evals << "\njacobian_evaluations " << st.jac_evals
+    << "\nlinear_iterations " << st.lin_iters << "\nerror_test_failures " << st.err_test_fails
+    << "\nnonlinear_failures " << st.nonlin_fails << "\nwall_time_s " << num(s.wall_time_s) << "\n";
+  for (std::size_t j = 0; j < s.saturated_rows.size(); ++j) {
+    o << "saturation " << s.saturated_rows[j] << " " << num(s.first_saturation_t[j]) << "\n";
+  }
+  for (std::size_t i = 0; i < s.y.size(); ++i) o << "y " << s.names[i] << " " << num(s.y[i]) << "\n";
+  return o.str();
+}
+
+RunState parse_state(const std::string& text, const std::string& path) {
+  RunState s;
+  std::istringstream in(text);
+  std::string line;
+  int n = 0;
+  const auto fail = [&](const std::string& why) {
+    throw std::invalid_argument(path + ":" + std::to_string(n) + ": " + why);
+  };
+  const auto to_double = [&](const std::string& v) {
+    char* end = nullptr;
+    const double x = std::strtod(v.c_str(), &end);
+    if (v.empty() || *end != '\0') fail("not a number: '" + v + "'");
+    return x;
+  };
+  const auto to_long = [&](const std::string& v) {
+    char* end = nullptr;
+    const long x = std::strtol(v.c_str(), &end, 10);
+    if (v.empty() || *end != '\0') fail("not an integer: '" + v + "'");
+    return x;
+  };
+  bool magic = false, have_t = false;
+  while (std::getline(in, line)) {
+    ++n;
+    if (n == 1) {
+      if (line != kStateMagic) fail("not a flexsim state file (first line '" + std::string(kStateMagic) + "')");
+      magic = true;
+      continue;
+    }
+    if (line.empty() || line[0] == '#') continue;
+    const std::size_t sp = line.find(' ');
+    const std::string key = line.substr(0, sp), value = sp == std::string::npos ? "" : line.substr(sp + 1);
+    OutputRows::EnergyRecord& e = s.energy;
+    IntegratorStats& st = s.stats;
+    if (key == "scene_name") s.scene_name = value;
+    else if (key == "state_form") s.state_form = value;
+    else if (key == "integrator") s.integrator = value;
+    else if (key == "rtol") s.rtol = to_double(value);
+    else if (key == "atol_factor") s.atol_factor = to_double(value);
+    else if (key == "max_step") s.max_step = to_double(value);
+    else if (key == "output_dt") s.output_dt = to_double(value);
+    else if (key == "t") s.t = to_double(value), have_t = true;
+    else if (key == "rows") s.rows = to_long(value);
+    else if (key == "t_reached") s.t_reached = to_double(value);
+    else if (key == "E0") e.E0 = to_double(value), e.have_E0 = true;
+    else if (key == "E0_rel") e.E0_rel = to_double(value);
+    else if (key == "max_abs_W") e.max_abs_W = to_double(value);
+    else if (key == "max_abs_energy_var_pct") e.max_abs_var_pct = to_double(value);
+    else if (key == "max_abs_energy_residual") e.max_abs_residual = to_double(value);
+    else if (key == "steps") st.steps = to_long(value);
+    else if (key == "rhs_evaluations") st.rhs_evals = to_long(value);
+    else if (key == "jacobian_evaluations") st.jac_evals = to_long(value);
+    else if (key == "linear_iterations") st.lin_iters = to_long(value);
+    else if (key == "error_test_failures") st.err_test_fails = to_long(value);
+    else if (key == "nonlinear_failures") st.nonlin_fails = to_long(value);
+    else if (key == "wall_time_s") s.wall_time_s = to_double(value);
+    else if (key == "saturation" || key == "y") {
+      const std::size_t sp2 = value.rfind(' ');
+      if (sp2 == std::string::npos) fail(key + " needs two values");
+      const std::string a = value.substr(0, sp2);
+      const double b = to_double(value.substr(sp2 + 1));
+      if (key == "y") {
+        s.names.push_back(a);
+        s.y.push_back(b);
+      } else {
+        s.saturated_rows.push_back(to_long(a));
+        s.first_saturation_t.push_back(b);
+      }
+    } else {
+      fail("unknown key '" + key + "'");
+    }
+  }
+  if (!magic) fail("empty: not a flexsim state file");
+  if (!have_t || s.y.empty() || s.state_form.empty()) fail("incomplete: no t, state_form or y");
+  return s;
+}
+
+// ---- the run folder ---------------------------------------------------------------------------
+
+namespace {
+const char* const kRunFiles[] = {"run.json", "timeseries.csv", "state.txt"};
+
+std::string path_in(const std::string& dir, const std::string& name) { return (fs::path(dir) / name).string(); }
+
+/// The folder rule (run.hpp): DIR made if need be; another run's files refused, or deleted by force.
+void prepare_folder(const std::string& dir, bool force, bool continuing_here) {
+  std::error_code ec;
+  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) {
+    throw FolderError("output folder " + dir + ": exists and is not a folder");
+  }
+  fs::create_directories(dir, ec);
+  if (ec) throw FolderError("output folder " + dir + ": cannot be made: " + ec.message());
+  if (continuing_here) return;
+  std::vector<fs::path> found;
+  for (const char* name : kRunFiles) {
+    for (const std::string& f : {std::string(name), std::string(name) + ".partial"}) {
+      if (fs::exists(fs::path(dir) / f, ec)) found.push_back(fs::path(dir) / f);
+    }
+  }
+  if (found.empty()) return;
+  if (!force) {
+    throw FolderError("output folder " + dir + " holds another run (" + found.front().filename().string() +
+                      "): give --force to replace it, another folder, or --from " + dir + " to continue it");
+  }
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    if (e.path().extension() == ".png") found.push_back(e.path());   // figures of the old run
+  }
+  for (const fs::path& p : found) {
+    if (!fs::remove(p, ec) && ec) throw FolderError("output folder " + dir + ": cannot delete " + p.string() + ": " + ec.message());
+  }
+}
+
+bool same_folder(const std::string& a, const std::string& b) {
+  std::error_code ec;
+  return fs::exists(a, ec) && fs::exists(b, ec) && fs::equivalent(a, b, ec);
+}
+}  // namespace
+
+RunFolder::RunFolder(const std::string& dir, const std::vector<std::string>& columns, bool force,
+                     const PreviousRun* previous)
+    : dir_(dir), json_path_(path_in(dir, "run.json")), state_path_(path_in(dir, "state.txt")) {
+  std::string header;
+  for (std::size_t i = 0; i < columns.size(); ++i) header += (i ? "," : "") + columns[i];
+  if (previous && previous->header != header) {
+    throw FolderError(path_in(previous->dir, "timeseries.csv") + ": its columns are not this run's: another scene?");
+  }
+  prepare_folder(dir, force, previous && same_folder(previous->dir, dir));
+  try {
+    csv_ = std::make_unique<AtomicFile>(path_in(dir, "timeseries.csv"));
+  } catch (const std::runtime_error& e) {
+    throw FolderError("output folder " + dir + ": " + e.what());
+  }
+  std::setvbuf(csv_->get(), nullptr, _IONBF, 0);   // flush_rows() writes whole rows with one write()
+  buffer_ = header + "\n";
+  if (previous) {
+    for (const std::string& r : previous->rows) buffer_ += r + "\n";
+  }
+  flush_rows();
+}
+
+void RunFolder::write_row(const std::vector<double>& row) {
+  char buf[32];
+  for (std::size_t i = 0; i < row.size(); ++i) {
+    std::snprintf(buf, sizeof buf, "%s%.15g", i ? "," : "", row[i]);
+    buffer_ += buf;
+  }
+  buffer_ += '\n';
+  if (buffer_.size() >= (1 << 16)) flush_rows();
+}
+
+void RunFolder::flush_rows() {
+  if (buffer_.empty()) return;
+  if (std::fwrite(buffer_.data(), 1, buffer_.size(), csv_->get()) != buffer_.size()) {
+    throw FolderError("cannot write " + path_in(dir_, "timeseries.csv.partial") + ": " + std::strerror(errno));
+  }
+  buffer_.clear();
+}
+
+void RunFolder::checkpoint(const std::string& state, const std::string& run_json) {
+  flush_rows();
+  try {
+    write_file_atomic(state_path_, state);
+    write_file_atomic(json_path_, run_json);
+  } catch (const std::runtime_error& e) {
+    throw FolderError(e.what());
+  }
+}
+
+void RunFolder::finish(const std::string& state, const std::string& run_json) {
+  flush_rows();
+  try {
+    csv_->commit();
+  } catch (const std::runtime_error& e) {
+    throw FolderError(e.what());
+  }
+  checkpoint(state, run_json);
+}
+
+void write_run_folder(const std::string& dir, const Simulation& run, const RunSource& source, bool force) {
+  RunFolder folder(dir, run.columns(), force);
+  for (const std::vector<double>& row : run.rows()) folder.write_row(row);
+  folder.finish(state_text(run.run_state()), run.run_json(source));
+}
+
+RunStatus run_in_folder(Simulation& run, RunFolder& folder, const RunSource& source, double checkpoint_every,
+                        const Simulation::RowCallback& on_row) {
+  run.keep_rows(false);
+  run.on_row([&](const std::vector<double>& row) {
+    folder.write_row(row);
+    if (on_row) on_row(row);
+  });
+  const auto checkpoint = [&] { folder.checkpoint(state_text(run.run_state()), run.run_json(source)); };
+  run.advance(run.t());   // the first row (none for a resumed run), then a "running" run.json and state
+  checkpoint();
+  const double every = checkpoint_every > 0 ? checkpoint_every : std::numeric_limits<double>::infinity();
+  double next = (std::floor(run.t() / every) + 1) * every;
+  while (run.advance(std::min(next, run.t_end())) == RunStatus::Running) {
+    checkpoint();
+    while (next <= run.t()) next += every;
+  }
+  folder.finish(state_text(run.run_state()), run.run_json(source));
+  return run.status();
+}
+
+PreviousRun read_previous_run(const std::string& dir) {
+  PreviousRun p;
+  p.dir = dir;
+  const std::string state_path = path_in(dir, "state.txt");
+  std::ifstream sf(state_path);
+  if (!sf) throw FolderError(state_path + ": cannot read (" + std::strerror(errno) + "): not a folder of a run to continue");
+  std::stringstream ss;
+  ss << sf.rdbuf();
+  try {
+    p.state = parse_state(ss.str(), state_path);
+  } catch (const std::invalid_argument& e) {
+    throw FolderError(e.what());
+  }
+  // an unfinished run (killed) leaves its newer rows in the .partial file
+  std::string csv = path_in(dir, "timeseries.csv.partial");
+  if (!fs::exists(csv)) csv = path_in(dir, "timeseries.csv");
+  std::ifstream in(csv);
+  if (!in) throw FolderError(csv + ": cannot read (" + std::strerror(errno) + ")");
+  std::getline(in, p.header);
+  for (std::string line; static_cast<long>(p.rows.size()) < p.state.rows && std::getline(in, line);) {
+    p.rows.push_back(line);
+  }
+  if (static_cast<long>(p.rows.size()) < p.state.rows) {
+    throw FolderError(csv + ": " + std::to_string(p.rows.size()) + " rows, the state " + state_path + " follows " +
+                      std::to_string(p.state.rows));
+  }
+  if (!p.rows.empty()) {   // the last row kept is the state's last output time (rows are "%.15g")
+    const double t = std::strtod(p.rows.back().c_str(), nullptr);
+    if (!(std::fabs(t - p.state.t_reached) <= 1e-12 * std::max(1.0, std::fabs(t)))) {
+      throw FolderError(csv + ": row " + std::to_string(p.rows.size()) + " is at t = " + num(t) + " s, the state's at " +
+                        num(p.state.t_reached) + " s: the files are of different runs");
+    }
+  }
+  return p;
+}
+
+}  // namespace flexsim
