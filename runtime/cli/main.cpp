@@ -382,9 +382,13 @@ void print_summary(const Simulation& run, const std::string& out) {
   std::fprintf(stderr, "  integrator %s, rtol %.3g: %ld steps, %ld right-hand sides, %ld Jacobians\n",
                method_name(o.method), o.rtol, st.steps, st.rhs_evals, st.jac_evals);
   const double ref = e.reference();
-  std::fprintf(stderr, "  energy: max |E - E0 - W| = %.3g J (%.3g %% of E_ref); max |E - E0| = %.3g %% of E_ref; "
-               "E_ref = %s = %.6g J\n", e.max_abs_residual, ref > 0 ? 100 * e.max_abs_residual / ref : 0.0,
-               e.max_abs_var_pct, e.reference_name(), ref);
+  std::fprintf(stderr, "  energy: E_ref = %s = %.6g J; max |E - E0 - W| = %.3g J = %.3g %% of E_ref", e.reference_name(),
+               ref, e.max_abs_residual, ref > 0 ? 100 * e.max_abs_residual / ref : 0.0);
+  // (E - E0)/E_ref is the paper's measure when E_ref is |E0|; otherwise it is the energy put in
+  if (std::string(e.reference_name()) == "|E0|") {
+    std::fprintf(stderr, "; max |E - E0| / |E0| = %.3g %%", e.max_abs_var_pct);
+  }
+  std::fputc('\n', stderr);
   std::fprintf(stderr, "  -> %s (timeseries.csv, run.json, state.txt)\n", out.c_str());
 }
 

@@ -47,7 +47,8 @@ std::string state_text(const RunState& s) {
   o << "output_dt " << num(s.output_dt) << "\n";
   o << "t " << num(s.t) << "\nrows " << s.rows << "\nt_reached " << num(s.t_reached) << "\n";
   const OutputRows::EnergyRecord& e = s.energy;
-  o << "E0 " << num(e.E0) << "\nE0_rel " << num(e.E0_rel) << "\nmax_abs_W " << num(e.max_abs_W) << "\n";
+  o << "E0 " << num(e.E0) << "\nE0_rel " << num(e.E0_rel) << "\nmax_abs_W " << num(e.max_abs_W) << "\nmax_abs_dE "
+    << num(e.max_abs_dE) << "\n";
   o << "max_abs_energy_var_pct " << num(e.max_abs_var_pct) << "\nmax_abs_energy_residual " << num(e.max_abs_residual)
     << "\n";
   const IntegratorStats& st = s.stats;
@@ -107,6 +108,7 @@ RunState parse_state(const std::string& text, const std::string& path) {
     else if (key == "E0") e.E0 = to_double(value), e.have_E0 = true;
     else if (key == "E0_rel") e.E0_rel = to_double(value);
     else if (key == "max_abs_W") e.max_abs_W = to_double(value);
+    else if (key == "max_abs_dE") e.max_abs_dE = to_double(value);
     else if (key == "max_abs_energy_var_pct") e.max_abs_var_pct = to_double(value);
     else if (key == "max_abs_energy_residual") e.max_abs_residual = to_double(value);
     else if (key == "steps") st.steps = to_long(value);

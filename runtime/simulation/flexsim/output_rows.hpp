@@ -17,9 +17,10 @@ namespace flexsim {
 ///   energy, energy_var_pct, energy_residual, then s (base position) and any extra columns.
 /// energy_residual = E - E0 - W (J; W: work of actuators, constraint forces and dampers) and
 /// energy_var_pct = (E - E0) / E_ref * 100, both from the energy relative to the reference orbit.
-/// E_ref, the run's energy scale, is the larger of |E0| and the largest |W| so far: |E0| (the
-/// paper's measure) for the orbiting scenes, the energy put in or taken out for a system that
-/// starts at rest (E0 = 0), which would otherwise read a constant 100 %.
+/// E_ref, the run's energy scale so far, is the largest of |E0|, |W| and |E - E0| up to the row:
+/// |E0| (the paper's measure) for the orbiting scenes; for a system that starts at rest (E0 = 0),
+/// where (E - E0)/|E0| does not exist, the energy that has flowed in or out (|E - E0| <= E_ref:
+/// the column stays within +-100 %).
 class OutputRows {
  public:
   explicit OutputRows(const Model& m);
@@ -33,11 +34,14 @@ class OutputRows {
   struct EnergyRecord {
     bool have_E0 = false;
     double E0 = 0, E0_rel = 0;   ///< E at t = 0 (J), and relative to the reference orbit
-    double max_abs_W = 0;        ///< the largest |W| so far (J)
+    double max_abs_W = 0, max_abs_dE = 0;   ///< the largest |W| and |E - E0| so far (J)
     double max_abs_var_pct = 0, max_abs_residual = 0;
-    /// E_ref = max(|E0|, max |W|) (J), and which of the two it is: "|E0|" or "max |W|".
-    double reference() const { return std::max(std::fabs(E0), max_abs_W); }
-    const char* reference_name() const { return std::fabs(E0) >= max_abs_W ? "|E0|" : "max |W|"; }
+    /// E_ref = max(|E0|, max |W|, max |E - E0|) (J), and which it is: "|E0|", "max |W|", "max |E - E0|".
+    double reference() const { return std::max({std::fabs(E0), max_abs_W, max_abs_dE}); }
+    const char* reference_name() const {
+      return std::fabs(E0) >= std::max(max_abs_W, max_abs_dE) ? "|E0|" : max_abs_W >= max_abs_dE ? "max |W|"
+                                                                                                   : "max |E - E0|";
+    }
   };
   const EnergyRecord& energy_record() const { return rec_; }
   void restore(const EnergyRecord& r) { rec_ = r; }
