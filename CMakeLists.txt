@@ -108,7 +108,7 @@ if(FLEXSIM_BUILD_TESTS)
   # each test links the lowest library it tests
   foreach(name_lib kernels:flexsim_dynamics forward_dynamics:flexsim_dynamics physics:flexsim_simulation
                    control:flexsim_simulation integrator:flexsim_simulation run:flexsim_scene scene:flexsim_scene
-                   cli:flexsim_scene)
+                   cli:flexsim_scene lifecycle:flexsim_scene)
     string(REPLACE ":" ";" name_lib ${name_lib})
     list(GET name_lib 0 name)
     list(GET name_lib 1 lib)
@@ -124,6 +124,9 @@ if(FLEXSIM_BUILD_TESTS)
   target_compile_definitions(cli_test PRIVATE FLEXSIM_BINARY="$<TARGET_FILE:flexsim>"
                                              FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   add_dependencies(cli_test flexsim)
+  target_compile_definitions(lifecycle_test PRIVATE FLEXSIM_BINARY="$<TARGET_FILE:flexsim>"
+                                                   FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  add_dependencies(lifecycle_test flexsim)
   add_test(NAME layers COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/layers.py ${CMAKE_SOURCE_DIR})
   if(FLEXSIM_BUILD_PYTHON)
     # the Python module's suite (tests/python) and the example scripts (examples/), against the

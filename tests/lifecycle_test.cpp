@@ -1,0 +1,468 @@
+// How a run ends, continues and explains itself (run.hpp's lifecycle, issue 13): the state
+// file reads back bit for bit, a run split in two gives one run's rows, and the real
+// `flexsim run` process, sent real signals, leaves whole rows, run.json and its state.
+#include <gtest/gtest.h>
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "flexsim/run.hpp"
+#include "flexsim/scene.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace flexsim;
+using Rows = std::vector<std::vector<double>>;
+
+const std::string kBin = FLEXSIM_BINARY;
+const std::string kSrc = FLEXSIM_SOURCE_DIR;
+
+std::string scene_path(const std::string& name) { return kSrc + "/scenes/" + name; }
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("flexsim_lifecycle_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  return d;
+}
+
+// ---- the library: state file and restarts ----------------------------------------------------
+
+Scene scene(const char* file, double t_end, const char* integrator) {
+  Scene s = load_scene(scene_path(file));
+  s.simulation.t_end = t_end;
+  s.simulation.integrator = integrator;
+  return s;
+}
+
+TEST(RunState, StateFileReadsBackBitForBit) {
+  const Scene s = scene("fig8.yaml", 2, "bdf");
+  Simulation run(s.system, s.control, s.simulation);
+  run.advance(1.234);   // between output times
+  const RunState a = run.run_state();
+  const RunState b = parse_state(state_text(a), "state.txt");
+  ASSERT_EQ(a.y.size(), b.y.size());
+  for (std::size_t i = 0; i < a.y.size(); ++i) EXPECT_EQ(a.y[i], b.y[i]) << a.names[i];
+  EXPECT_EQ(a.names, b.names);
+  EXPECT_EQ(a.t, b.t);
+  EXPECT_EQ(a.rows, b.rows);
+  EXPECT_EQ(a.energy.E0, b.energy.E0);
+  EXPECT_EQ(a.energy.E0_rel, b.energy.E0_rel);
+  EXPECT_EQ(a.energy.max_abs_W, b.energy.max_abs_W);
+  EXPECT_EQ(a.saturated_rows, b.saturated_rows);
+  EXPECT_EQ(a.stats.steps, b.stats.steps);
+  EXPECT_EQ(state_text(b), state_text(a));
+  EXPECT_THROW(parse_state("not a state\n", "x"), std::invalid_argument);
+  EXPECT_THROW(parse_state(state_text(a) + "bogus 1\n", "x"), std::invalid_argument);
+}
+
+// fig8: a controller (its columns, counters and work W run on), an implicit (CVODE,
+// interpolating) and an explicit (ARKODE) method.
+class SplitRun : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(SplitRun, TwoHalvesGiveTheRowsOfOneRun) {
+  const double t_split = 3, t_end = 6;
+  const Scene s = scene("fig8.yaml", t_end, GetParam());
+  Simulation whole(s.system, s.control, s.simulation);
+  ASSERT_EQ(whole.advance(t_split), RunStatus::Running);
+  const std::vector<double> y_split = whole.y();
+  ASSERT_EQ(whole.run_to_end(), RunStatus::Completed);
+
+  // the first half as a run of its own, to t_end = t_split
+  Scene first = s;
+  first.simulation.t_end = t_split;
+  Simulation a(first.system, first.control, first.simulation);
+  ASSERT_EQ(a.run_to_end(), RunStatus::Completed);
+  const RunState state = parse_state(state_text(a.run_state()), "state.txt");
+  // exactly the single run's state at the split: the steps depend on the output times only
+  ASSERT_EQ(state.y.size(), y_split.size());
+  for (std::size_t i = 0; i < y_split.size(); ++i) EXPECT_EQ(state.y[i], y_split[i]) << state.names[i];
+
+  Simulation b(s.system, s.control, continued_settings(s.simulation, state));
+  b.resume(state);
+  EXPECT_EQ(b.y(), state.y);
+  ASSERT_EQ(b.run_to_end(), RunStatus::Completed);
+  Rows rows = a.rows();
+  rows.insert(rows.end(), b.rows().begin(), b.rows().end());
+  const Rows& ref = whole.rows();
+  ASSERT_EQ(rows.size(), ref.size());
+  // The restart re-initializes the integrator (order 1, a new step sequence): each run is
+  // within its global error of the exact solution, the local tolerance rtol |y| + atol summed
+  // over the steps.  Measured: bdf 90 rtol, dopri5 0.2 rtol of the column's scale; the bound
+  // 1e3 rtol leaves a margin of ten over bdf.
+  const double rtol = s.simulation.rtol, bound = 1e3 * rtol;
+  // energy_residual is itself an error (round-off and truncation, ~1e-9 of E): checked below
+  // as a whole, not against its own scale.
+  double worst = 0;
+  for (std::size_t c = 0; c < ref[0].size(); ++c) {
+    if (whole.columns()[c] == "energy_residual") continue;
+    double scale = 0;
+    for (const auto& r : ref) scale = std::max(scale, std::fabs(r[c]));
+    for (std::size_t i = 0; i < ref.size(); ++i) {
+      const double d = std::fabs(rows[i][c] - ref[i][c]) / std::max(scale, 1e-300);
+      if (i < a.rows().size()) ASSERT_EQ(rows[i][c], ref[i][c]);   // the first half: the same steps
+      EXPECT_LE(d, bound) << whole.columns()[c] << " at t = " << ref[i][0];
+      worst = std::max(worst, d);
+    }
+  }
+  std::printf("%s, split at %g s: largest difference %.3g of the column's scale (rtol %.0e)\n", GetParam(), t_split,
+              worst, rtol);
+  EXPECT_GT(worst, 0);   // the restart does change the steps
+  // the energy balance continues across the split (E0 and W carried over): the residual of the
+  // split run stays that of one run (measured: 2.2 times it for bdf, whose restart takes
+  // ~100 more steps; bound 5), where a lost E0 or W would add
+  // E(t_split) - E0 or W(t_split) (~1e3 J here)
+  double res_split = 0, res_whole = 0;
+  const int cres = static_cast<int>(std::find(whole.columns().begin(), whole.columns().end(), "energy_residual") -
+                                    whole.columns().begin());
+  for (std::size_t i = 0; i < ref.size(); ++i) {
+    res_split = std::max(res_split, std::fabs(rows[i][cres]));
+    res_whole = std::max(res_whole, std::fabs(ref[i][cres]));
+  }
+  std::printf("  max |E - E0 - W|: %.3g J split, %.3g J in one run; W(t_split) = %.3g J\n", res_split, res_whole,
+              state.y.back());
+  EXPECT_LE(res_split, 5 * res_whole);
+  EXPECT_GT(b.stats().steps, a.stats().steps);   // the counts continue
+}
+
+INSTANTIATE_TEST_SUITE_P(Methods, SplitRun, ::testing::Values("bdf", "dopri5"));
+
+TEST(RunState, ResumeRefusesAStateThatDoesNotFit) {
+  const Scene s = scene("fig8.yaml", 2, "bdf");
+  Simulation a(s.system, s.control, s.simulation);
+  a.advance(1);
+  const RunState st = a.run_state();
+  {
+    Simulation b(s.system, s.control, s.simulation, StateForm::Absolute);
+    EXPECT_THROW(b.resume(st), std::invalid_argument);   // the state form
+  }
+  {
+    const Scene c = scene("cantilever.yaml", 2, "bdf");
+    Simulation b(c.system, c.control, c.simulation);
+    EXPECT_THROW(b.resume(st), std::invalid_argument);   // another scene
+  }
+  {
+    Scene c = s;
+    c.simulation.t_end = 0.5;
+    Simulation b(c.system, c.control, c.simulation);
+    EXPECT_THROW(b.resume(st), std::invalid_argument);   // nothing left to run
+  }
+}
+
+// ---- the command line, as a real process ----------------------------------------------------
+
+struct Proc {
+  pid_t pid;
+  fs::path err;
+};
+
+Proc spawn(const std::vector<std::string>& args, const fs::path& err) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const int fd = open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(fd, 2);
+    const int nul = open("/dev/null", O_WRONLY);
+    dup2(nul, 1);
+    std::vector<char*> argv{const_cast<char*>(kBin.c_str())};
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(kBin.c_str(), argv.data());
+    _exit(127);
+  }
+  return {pid, err};
+}
+
+/// Exit status, or 1000 + the signal that killed it.
+int wait_for(const Proc& p) {
+  int status = 0;
+  waitpid(p.pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 1000 + WTERMSIG(status);
+}
+
+struct Result {
+  int code;
+  std::string err;
+};
+
+Result run_cli(const std::vector<std::string>& args) {
+  const fs::path err = fs::temp_directory_path() / ("flexsim_lifecycle_err_" + std::to_string(::getpid()));
+  const int code = wait_for(spawn(args, err));
+  Result r{code, read_text(err)};
+  fs::remove(err);
+  return r;
+}
+
+/// The time of state.txt in DIR (-1 while there is none).
+double state_time(const fs::path& dir) {
+  std::ifstream in(dir / "state.txt");
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("t ", 0) == 0) return std::stod(line.substr(2));
+  }
+  return -1;
+}
+
+void wait_until_state(const fs::path& dir, double t) {
+  const auto start = std::chrono::steady_clock::now();
+  while (state_time(dir) < t && std::chrono::steady_clock::now() - start < std::chrono::seconds(20)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+}
+
+/// Every line of a CSV has the header's number of fields; returns the data rows.
+std::vector<std::string> whole_rows(const fs::path& csv) {
+  std::ifstream in(csv);
+  std::string header;
+  std::getline(in, header);
+  const auto fields = [](const std::string& l) { return std::count(l.begin(), l.end(), ',') + 1; };
+  std::vector<std::string> rows;
+  for (std::string line; std::getline(in, line);) {
+    EXPECT_EQ(fields(line), fields(header)) << csv << " row " << rows.size() << ": " << line;
+    rows.push_back(line);
+  }
+  EXPECT_FALSE(header.empty()) << csv;
+  return rows;
+}
+
+std::string json_value(const std::string& json, const std::string& key) {
+  const std::string k = "\"" + key + "\": ";
+  const std::size_t i = json.find(k);
+  if (i == std::string::npos) return "<none>";
+  const std::size_t j = json.find_first_of(",\n", i + k.size());
+  return json.substr(i + k.size(), j - i - k.size());
+}
+
+class Interrupt : public ::testing::TestWithParam<int> {};
+
+TEST_P(Interrupt, SignalStopsAtAStepBoundaryWithWholeRowsRunJsonAndState) {
+  const int sig = GetParam();
+  const fs::path out = fresh_dir("sig" + std::to_string(sig));
+  const fs::path err = out.string() + ".err";
+  const Proc p = spawn({"run", scene_path("case1.yaml"), "--out", out.string(), "--t-end", "5000"}, err);
+  wait_until_state(out, 0);   // the run has started (its first state is written)
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  kill(p.pid, sig);
+  EXPECT_EQ(wait_for(p), sig == SIGINT ? 130 : 143);
+  const std::string msg = read_text(err);
+  EXPECT_NE(msg.find(sig == SIGINT ? "interrupted by SIGINT" : "interrupted by SIGTERM"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("--from " + out.string()), std::string::npos) << msg;
+  EXPECT_EQ(std::count(msg.begin(), msg.end(), '\n'), 1) << msg;   // one line
+  const std::string json = read_text(out / "run.json");
+  EXPECT_EQ(json_value(json, "status"), "\"interrupted\"");
+  EXPECT_EQ(json_value(json, "interrupted_by"), sig == SIGINT ? "\"SIGINT\"" : "\"SIGTERM\"");
+  EXPECT_FALSE(fs::exists(out / "timeseries.csv.partial"));
+  const std::vector<std::string> rows = whole_rows(out / "timeseries.csv");
+  ASSERT_GT(rows.size(), 2u);
+  const double t_last = std::stod(rows.back()), t_state = state_time(out);
+  EXPECT_EQ(std::stod(json_value(json, "t_reached")), t_last);
+  EXPECT_GE(t_state, t_last);   // the step boundary it stopped at, past the last output time
+  EXPECT_LT(t_state, t_last + 2 + 1e-9);   // before the next one (output_dt 2 s)
+  EXPECT_LT(t_last, 5000);
+  fs::remove_all(out);
+  fs::remove(err);
+}
+
+INSTANTIATE_TEST_SUITE_P(Signals, Interrupt, ::testing::Values(SIGINT, SIGTERM));
+
+// SIGKILL cannot be caught: what is left is timeseries.csv.partial in whole rows, and run.json
+// ("running") and state.txt of the last checkpoint, from which --from continues the run.
+TEST(Lifecycle, KilledRunResumesFromItsLastCheckpoint) {
+  const fs::path out = fresh_dir("kill"), ref = fresh_dir("kill_ref");
+  const std::string t_end = "400";
+  const Proc p = spawn({"run", scene_path("case1.yaml"), "--out", out.string(), "--t-end", t_end,
+                        "--checkpoint-every", "20"},
+                       out.string() + ".err");
+  wait_until_state(out, 100);
+  kill(p.pid, SIGKILL);
+  EXPECT_EQ(wait_for(p), 1000 + SIGKILL);
+  const double t_cp = state_time(out);
+  ASSERT_GE(t_cp, 100);
+  EXPECT_EQ(std::fmod(t_cp, 20), 0);   // a checkpoint at a multiple of 20 s
+  EXPECT_EQ(json_value(read_text(out / "run.json"), "status"), "\"running\"");
+  ASSERT_TRUE(fs::exists(out / "timeseries.csv.partial"));
+  EXPECT_GE(std::stod(whole_rows(out / "timeseries.csv.partial").back()), t_cp);
+
+  const Result r = run_cli({"run", scene_path("case1.yaml"), "--from", out.string(), "--t-end", t_end});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string json = read_text(out / "run.json");
+  EXPECT_EQ(json_value(json, "status"), "\"completed\"");
+  EXPECT_NE(json.find("\"resumed_from\": {\"folder\": \"" + out.string() + "\", \"t\": "), std::string::npos);
+  const std::vector<std::string> rows = whole_rows(out / "timeseries.csv");
+  ASSERT_EQ(run_cli({"run", scene_path("case1.yaml"), "--out", ref.string(), "--t-end", t_end}).code, 0);
+  const std::vector<std::string> ref_rows = whole_rows(ref / "timeseries.csv");
+  ASSERT_EQ(rows.size(), ref_rows.size());
+  for (std::size_t i = 0; i < rows.size(); ++i) {   // rows up to the checkpoint: the text of one run
+    if (std::stod(ref_rows[i]) <= t_cp) EXPECT_EQ(rows[i], ref_rows[i]) << i;
+  }
+  EXPECT_EQ(rows.back().substr(0, 4), "400,");
+  fs::remove_all(out);
+  fs::remove_all(ref);
+  fs::remove(out.string() + ".err");
+}
+
+TEST(Lifecycle, AFolderHoldingAnotherRunIsRefusedUnlessForce) {
+  const fs::path out = fresh_dir("folder");
+  const std::vector<std::string> run = {"run", scene_path("cantilever.yaml"), "--out", out.string(), "--t-end", "0.2"};
+  ASSERT_EQ(run_cli(run).code, 0);
+  const std::string before = read_text(out / "run.json");
+  std::ofstream(out / "tip.png") << "an old figure";
+  std::ofstream(out / "notes.txt") << "the user's";
+  const Result r = run_cli(run);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("output folder " + out.string() + " holds another run"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--force"), std::string::npos) << r.err;
+  EXPECT_EQ(read_text(out / "run.json"), before);   // untouched
+  std::vector<std::string> forced = run;
+  forced.push_back("--force");
+  EXPECT_EQ(run_cli(forced).code, 0);
+  EXPECT_FALSE(fs::exists(out / "tip.png"));    // the old run's figures go
+  EXPECT_TRUE(fs::exists(out / "notes.txt"));   // other files stay
+  fs::remove_all(out);
+}
+
+TEST(Lifecycle, FoldersThatCannotBeMadeAreNamedWithTheReason) {
+  const fs::path dir = fresh_dir("nofolder");
+  fs::create_directories(dir);
+  std::ofstream(dir / "file") << "x";
+  for (const fs::path& out : {dir / "file", dir / "file" / "sub"}) {
+    const Result r = run_cli({"run", scene_path("cantilever.yaml"), "--out", out.string(), "--t-end", "0.1"});
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find("output folder " + out.string()), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find("filesystem error"), std::string::npos) << r.err;
+    EXPECT_TRUE(r.err.find("not a folder") != std::string::npos || r.err.find("Not a directory") != std::string::npos)
+        << r.err;
+  }
+  fs::remove_all(dir);
+}
+
+TEST(Lifecycle, ASplitRunOnTheCommandLineContinuesTheFirstHalfsRows) {
+  const fs::path a = fresh_dir("half_a"), b = fresh_dir("half_b");
+  ASSERT_EQ(run_cli({"run", scene_path("fig8.yaml"), "--out", a.string(), "--t-end", "3"}).code, 0);
+  const Result r = run_cli({"run", scene_path("fig8.yaml"), "--from", a.string(), "--out", b.string(), "--t-end", "6"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::vector<std::string> ra = whole_rows(a / "timeseries.csv"), rb = whole_rows(b / "timeseries.csv");
+  ASSERT_GT(rb.size(), ra.size());
+  for (std::size_t i = 0; i < ra.size(); ++i) EXPECT_EQ(rb[i], ra[i]);
+  EXPECT_EQ(std::stod(rb.back()), 6);
+  // a state that is at its end cannot continue
+  const Result again = run_cli({"run", scene_path("fig8.yaml"), "--from", b.string(), "--t-end", "6"});
+  EXPECT_EQ(again.code, 2);
+  EXPECT_NE(again.err.find("not before t_end"), std::string::npos) << again.err;
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
+
+// A platform of negligible inertia under a heavy arm: the controller cannot act at t = 0
+// (control_test.cpp).  check and run refuse the scene alike, before anything is written.
+TEST(Lifecycle, AControllerThatCannotActAtTheStartRefusesTheScene) {
+  const fs::path dir = fresh_dir("refuse");
+  fs::create_directories(dir);
+  std::string text = read_text(scene_path("fig8.yaml"));
+  ASSERT_NE(text.find("name: fig8"), std::string::npos);
+  // fig8's platform (mass 120000, length 120) made negligible
+  for (const auto& [from, to] : {std::pair<std::string, std::string>{"  mass: 120000\n", "  mass: 0.001\n"},
+                                 {"  length: 120\n", "  length: 0.01\n"}}) {
+    ASSERT_NE(text.find(from), std::string::npos) << from;
+    text.replace(text.find(from), from.size(), to);
+  }
+  const fs::path sc = dir / "light_platform.yaml", out = dir / "out";
+  std::ofstream(sc) << text;
+  const Result c = run_cli({"check", sc.string()});
+  EXPECT_EQ(c.code, 2) << c.err;
+  const Result r = run_cli({"run", sc.string(), "--out", out.string()});
+  EXPECT_EQ(r.code, 2) << r.err;
+  for (const Result& x : {c, r}) {
+    EXPECT_NE(x.err.find(sc.string() + ": control: Q'_dr,c is singular or ill-conditioned at t = 0 s"),
+              std::string::npos) << x.err;
+    EXPECT_EQ(x.err.find("control: control:"), std::string::npos) << x.err;
+  }
+  EXPECT_FALSE(fs::exists(out)) << "output written for a refused scene";
+  fs::remove_all(dir);
+}
+
+// A ground scene that starts at rest (E0 = 0): no constant 100 %, the residual against the
+// energy that flowed through the run, and run.json says which scale.
+TEST(Lifecycle, EnergyFiguresOfASceneStartingAtRest) {
+  const fs::path out = fresh_dir("rest");
+  const Result r = run_cli({"run", scene_path("stress/fast_slew_3s.yaml"), "--out", out.string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string json = read_text(out / "run.json");
+  EXPECT_EQ(json_value(json, "energy_reference"), "\"max |E - E0|\"");
+  const double ref = std::stod(json_value(json, "energy_reference_J"));
+  const double res = std::stod(json_value(json, "max_abs_energy_residual_J"));
+  EXPECT_GT(ref, 1e6);   // the slew puts in 5e8 J (0 at rest)
+  EXPECT_NEAR(std::stod(json_value(json, "max_abs_energy_residual_pct")), 100 * res / ref, 1e-12 * 100 * res / ref);
+  EXPECT_NE(r.err.find("E_ref = max |E - E0|"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("/ |E0|"), std::string::npos) << r.err;   // no (E - E0)/|E0| without E0
+  // the column: within +-100 %, not constant
+  std::ifstream in(out / "timeseries.csv");
+  std::string header, line;
+  std::getline(in, header);
+  int col = 0;
+  {
+    std::stringstream hs(header);
+    std::string h;
+    for (int i = 0; std::getline(hs, h, ','); ++i) {
+      if (h == "energy_var_pct") col = i;
+    }
+  }
+  ASSERT_GT(col, 0);
+  double lo = 1e300, hi = -1e300;
+  while (std::getline(in, line)) {
+    std::stringstream ls(line);
+    std::string v;
+    for (int i = 0; i <= col; ++i) std::getline(ls, v, ',');
+    lo = std::min(lo, std::stod(v));
+    hi = std::max(hi, std::stod(v));
+  }
+  EXPECT_GE(lo, -100 - 1e-9);
+  EXPECT_LE(hi, 100 + 1e-9);
+  EXPECT_GT(hi - lo, 1);
+  fs::remove_all(out);
+}
+
+TEST(Lifecycle, EveryCommandHasHelpAndEveryOptionIsInTheReadme) {
+  const std::string readme = read_text(kSrc + "/README.md");
+  for (const std::string cmd : {"run", "check", "modes", "accel", "wp"}) {
+    const Result r = run_cli({cmd, "--help"});
+    EXPECT_EQ(r.code, 0) << cmd << ": " << r.err;
+  }
+  // the options of `flexsim --help` (stdout): every "--x" must be in the README too
+  const fs::path outp = fs::temp_directory_path() / ("flexsim_lifecycle_help_" + std::to_string(::getpid()));
+  const std::string cmd = kBin + " --help >" + outp.string();
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  const std::string help = read_text(outp);
+  fs::remove(outp);
+  int n = 0;
+  for (std::size_t i = help.find("--"); i != std::string::npos; i = help.find("--", i + 2)) {
+    const std::size_t j = help.find_first_of(" )\n,", i);
+    const std::string opt = help.substr(i, j - i);
+    if (opt == "--help") continue;
+    EXPECT_NE(readme.find(opt), std::string::npos) << opt << " is not in README.md";
+    ++n;
+  }
+  EXPECT_GE(n, 12);
+  for (const char* code : {"130", "143", "| 3 "}) EXPECT_NE(readme.find(code), std::string::npos) << code;
+}
+
+}  // namespace
