@@ -455,7 +455,7 @@ TEST(Lifecycle, EveryCommandHasHelpAndEveryOptionIsInTheReadme) {
   fs::remove(outp);
   int n = 0;
   for (std::size_t i = help.find("--"); i != std::string::npos; i = help.find("--", i + 2)) {
-    const std::size_t j = help.find_first_of(" )\n,", i);
+    const std::size_t j = help.find_first_not_of("abcdefghijklmnopqrstuvwxyz-", i + 2);
     const std::string opt = help.substr(i, j - i);
     if (opt == "--help") continue;
     EXPECT_NE(readme.find(opt), std::string::npos) << opt << " is not in README.md";
