@@ -289,6 +289,22 @@ def test_failed_run(tmp_path):
     assert f"FAILED at t = {t_last:.6g} s" in mod.run_title([run], "x")
 
 
+def test_killed_and_interrupted_runs(tmp_path):
+    """A killed run leaves timeseries.csv.partial and a "running" run.json (docs/outputs.md);
+    an interrupted one says so: both are read and labelled, not taken for completed runs."""
+    cols = {k: v[:900] for k, v in case1_cols(n=3000).items()}
+    mod = load_module()
+    d = write_run(tmp_path / "killed", "case1_one_unit", cols, status="running")
+    os.rename(os.path.join(d, "timeseries.csv"), os.path.join(d, "timeseries.csv.partial"))
+    run = mod.Run(d)
+    assert run.failed and "UNFINISHED" in mod.run_title([run], "x")
+    assert len(run.data["t"]) == 900
+    d = write_run(tmp_path / "int", "case1_one_unit", cols, status="interrupted",
+                  meta_extra={"interrupted_by": "SIGINT"})
+    title = mod.run_title([mod.Run(d)], "x")
+    assert "INTERRUPTED at t" in title and "SIGINT" in title
+
+
 def test_failed_run_other_kinds(tmp_path):
     cols = {k: v[:700] for k, v in maneuver2_cols().items()}
     d = write_run(tmp_path / "bad", "case4_two_units", cols, status="failed")

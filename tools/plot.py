@@ -111,11 +111,17 @@ def read_meta(run_dir):
 class Run:
     def __init__(self, run_dir, label=None):
         self.dir = run_dir
-        self.names, self.data = read_csv(os.path.join(run_dir, "timeseries.csv"))
+        csv = os.path.join(run_dir, "timeseries.csv")
+        if not os.path.exists(csv) and os.path.exists(csv + ".partial"):
+            note(f"{csv}: not found; a killed run's whole rows are in {csv}.partial (read instead)")
+            csv += ".partial"
+        self.names, self.data = read_csv(csv)
         self.meta = read_meta(run_dir)
         self.scene = str(self.meta.get("scene_name") or os.path.basename(os.path.abspath(run_dir)))
         self.label = label or self.scene
-        self.failed = str(self.meta.get("status", "")).lower() == "failed"
+        # every status but completed ends the run early (docs/outputs.md): say so on the figure
+        self.status = str(self.meta.get("status", "")).lower()
+        self.failed = self.status in ("failed", "refused", "interrupted", "running")
         self.x = self.data["t"]
 
     def has(self, col):
@@ -129,10 +135,12 @@ class Run:
     def failure_text(self):
         if not self.failed:
             return ""
-        s = f"FAILED at t = {self.t_end():.6g} s"
+        kind = {"refused": "REFUSED BY THE CONTROLLER", "interrupted": "INTERRUPTED",
+                "running": "UNFINISHED (killed?)"}.get(self.status, "FAILED")
+        s = f"{kind} at t = {self.t_end():.6g} s"
         if self.has("orbits") and np.isfinite(self.data["orbits"]).any():
             s += f" ({self.data['orbits'][np.isfinite(self.data['orbits'])][-1]:.4g} orbit)"
-        why = next((self.meta[k] for k in ("message", "error", "reason")
+        why = next((self.meta[k] for k in ("failure", "interrupted_by", "message", "error", "reason")
                     if isinstance(self.meta.get(k), str) and self.meta[k].strip()), "")
         if why:
             why = " ".join(why.split())
