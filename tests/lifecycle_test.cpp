@@ -320,6 +320,28 @@ TEST(Lifecycle, KilledRunResumesFromItsLastCheckpoint) {
   fs::remove(out.string() + ".err");
 }
 
+// case 1 with a free length: the deployable segment is thrown to its end stop within 25 s and
+// the integrator gives up (cli_test.cpp checks the diagnostic)
+TEST(Lifecycle, AFailedRunLeavesWholeRowsItsStateAndRunJson) {
+  std::string text = read_text(scene_path("case1.yaml"));
+  const std::string locked = "length: {initial: 10, mode: locked}";
+  ASSERT_NE(text.find(locked), std::string::npos);
+  text.replace(text.find(locked), locked.size(), "length: {initial: 10, mode: free}");
+  const fs::path dir = fresh_dir("failed"), out = dir / "out";
+  fs::create_directories(dir);
+  std::ofstream(dir / "free.yaml") << text;
+  const Result r = run_cli({"run", (dir / "free.yaml").string(), "--out", out.string(), "--t-end", "100"});
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("(status failed) in " + out.string()), std::string::npos) << r.err;
+  const std::string json = read_text(out / "run.json");
+  EXPECT_EQ(json_value(json, "status"), "\"failed\"");
+  const std::vector<std::string> rows = whole_rows(out / "timeseries.csv");
+  ASSERT_GT(rows.size(), 2u);
+  EXPECT_GE(state_time(out), std::stod(rows.back()));
+  EXPECT_LT(std::stod(rows.back()), 100);
+  fs::remove_all(dir);
+}
+
 TEST(Lifecycle, AFolderHoldingAnotherRunIsRefusedUnlessForce) {
   const fs::path out = fresh_dir("folder");
   const std::vector<std::string> run = {"run", scene_path("cantilever.yaml"), "--out", out.string(), "--t-end", "0.2"};

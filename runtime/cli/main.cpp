@@ -413,7 +413,7 @@ int cmd_run(const Args& a) {
     form = f == "absolute" ? StateForm::Absolute : StateForm::Encke;
   }
   const double every = a.has("--checkpoint-every") ? a.number("--checkpoint-every") : 0;
-  if (every < 0 || (a.has("--checkpoint-every") && !(every > 0))) throw UsageError("--checkpoint-every must be > 0");
+  if (a.has("--checkpoint-every") && !(every > 0)) throw UsageError("--checkpoint-every must be > 0");
   Simulation run(scene.system, scene.control, sim, form);
   if (previous) {
     try {
@@ -502,9 +502,9 @@ int main(int argc, char** argv) {
   } catch (const FolderError& e) {   // before the run: nothing written; during it: an I/O failure
     std::fprintf(stderr, "flexsim: %s\n", e.what());
     return g_run ? 1 : 2;
-  } catch (const std::filesystem::filesystem_error& e) {
-    std::fprintf(stderr, "flexsim: %s: %s\n", e.path1().string().c_str(), e.code().message().c_str());
-    return 1;
+  } catch (const std::filesystem::filesystem_error& e) {   // wp's folder, before anything is written
+    std::fprintf(stderr, "flexsim: output folder %s: %s\n", e.path1().string().c_str(), e.code().message().c_str());
+    return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "flexsim: error: %s\n", e.what());
     return 1;
