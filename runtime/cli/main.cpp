@@ -487,8 +487,12 @@ int main(int argc, char** argv) {
     }
     scene = a.scene;
     return a.command->run(a);
-  } catch (const UsageError& e) {
-    std::fprintf(stderr, "flexsim: %s\n%s", e.what(), usage().c_str());
+  } catch (const UsageError& e) {   // that command's usage, or the whole help without a command
+    std::string help = usage();
+    for (const CommandSpec& c : commands()) {
+      if (argc >= 2 && argv[1] == std::string(c.name)) help = "usage:\n" + command_help(c);
+    }
+    std::fprintf(stderr, "flexsim: %s\n%s", e.what(), help.c_str());
     return 2;
   } catch (const SceneError& e) {
     std::fprintf(stderr, "flexsim: %s\n", e.what());
