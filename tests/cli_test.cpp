@@ -300,14 +300,15 @@ TEST(Cli, WorkPrecisionOnAShortRun) {
 // (timeseries.csv.partial a link to /dev/full): an error naming the file, a non-zero exit and
 // no timeseries.csv or run.json under its final name.
 TEST(Cli, OutputErrorsAreReportedAndLeaveNoFinishedFiles) {
+  // a folder that cannot be made or written is refused before the run: exit 2 (docs/outputs.md)
   Result r = run("run " + scene("case1.yaml") + " --out /dev/null/out --t-end 1");
-  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("/dev/null/out"), std::string::npos) << r.err;
   const fs::path out = fresh_dir("full");
   fs::create_directories(out);
   fs::create_symlink("/dev/full", out / "timeseries.csv.partial");
   r = run("run " + scene("case1.yaml") + " --out " + out.string() + " --t-end 20");
-  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(r.code, 2);   // the header's write fails: before the run
   EXPECT_NE(r.err.find("cannot write " + (out / "timeseries.csv").string()), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("No space left on device"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out / "timeseries.csv"));

@@ -155,10 +155,13 @@ void prepare_folder(const std::string& dir, bool force, bool continuing_here) {
   fs::create_directories(dir, ec);
   if (ec) throw FolderError("output folder " + dir + ": cannot be made: " + ec.message());
   if (continuing_here) return;
-  std::vector<fs::path> found;
+  // a run leaves run.json from its start on (a killed one: "running"); a .partial file alone
+  // is an unfinished write that recorded nothing, and is overwritten
+  std::vector<fs::path> found, partial;
   for (const char* name : kRunFiles) {
-    for (const std::string& f : {std::string(name), std::string(name) + ".partial"}) {
-      if (fs::exists(fs::path(dir) / f, ec)) found.push_back(fs::path(dir) / f);
+    if (fs::exists(fs::path(dir) / name, ec)) found.push_back(fs::path(dir) / name);
+    if (fs::exists(fs::symlink_status(fs::path(dir) / (std::string(name) + ".partial"), ec))) {
+      partial.push_back(fs::path(dir) / (std::string(name) + ".partial"));
     }
   }
   if (found.empty()) return;
@@ -166,6 +169,7 @@ void prepare_folder(const std::string& dir, bool force, bool continuing_here) {
     throw FolderError("output folder " + dir + " holds another run (" + found.front().filename().string() +
                       "): give --force to replace it, another folder, or --from " + dir + " to continue it");
   }
+  found.insert(found.end(), partial.begin(), partial.end());
   for (const auto& e : fs::directory_iterator(dir, ec)) {
     if (e.path().extension() == ".png") found.push_back(e.path());   // figures of the old run
   }

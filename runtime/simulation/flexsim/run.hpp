@@ -204,9 +204,9 @@ struct PreviousRun {
 };
 PreviousRun read_previous_run(const std::string& dir);
 
-/// A run's folder.  The folder rule: DIR is created if need be; a DIR that holds another run's
-/// files (run.json, timeseries.csv, state.txt, or their .partial) is refused unless `force`,
-/// which deletes them and the PNG figures beside them (tools/plot.py's, made from that run).
+/// A run's folder.  The folder rule: DIR is created if need be; a DIR that holds another run
+/// (run.json, timeseries.csv or state.txt) is refused unless `force`, which deletes them, their
+/// .partial files and the PNG figures beside them (tools/plot.py's, made from that run).
 /// Continuing a run (`previous`: its rows come first) into its own folder needs no force.
 ///   timeseries.csv   written to timeseries.csv.partial in whole rows (a row buffer flushed
 ///                    with one write), renamed by finish(); a killed run leaves whole rows.
