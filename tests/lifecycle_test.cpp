@@ -148,6 +148,20 @@ TEST_P(SplitRun, TwoHalvesGiveTheRowsOfOneRun) {
 
 INSTANTIATE_TEST_SUITE_P(Methods, SplitRun, ::testing::Values("bdf", "dopri5"));
 
+// A signal that arrives between two advance() calls (flexsim run writing a checkpoint) stops
+// the next one at its first step boundary.
+TEST(RunSession, AStopRequestedBetweenAdvanceCallsIsNotLost) {
+  const Scene s = scene("cantilever.yaml", 1, "bdf");
+  Simulation run(s.system, s.control, s.simulation);
+  ASSERT_EQ(run.advance(0.5), RunStatus::Running);
+  run.request_stop(SIGTERM);
+  const long steps = run.stats().steps;
+  EXPECT_EQ(run.advance(1), RunStatus::Interrupted);
+  EXPECT_EQ(run.interrupted_by(), "SIGTERM");
+  EXPECT_EQ(run.stats().steps, steps);   // at the first step boundary: no step taken
+  EXPECT_EQ(run.advance(1), RunStatus::Completed);   // the stop consumed the request
+}
+
 TEST(RunState, ResumeRefusesAStateThatDoesNotFit) {
   const Scene s = scene("fig8.yaml", 2, "bdf");
   Simulation a(s.system, s.control, s.simulation);

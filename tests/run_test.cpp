@@ -94,7 +94,7 @@ TEST(RunSession, RequestStopFromTheRowCallback) {
   EXPECT_EQ(run.t_reached(), 0.5);
   EXPECT_EQ(run.rows().size(), 51u);
   EXPECT_NE(run.run_json({"p", "y"}).find("\"status\": \"interrupted\""), std::string::npos);
-  EXPECT_EQ(run.advance(1), RunStatus::Completed);   // the flag cleared when advance() returned
+  EXPECT_EQ(run.advance(1), RunStatus::Completed);   // the stop consumed the request
   EXPECT_EQ(run.rows().size(), 101u);
 }
 

@@ -105,6 +105,8 @@ RunStatus Simulation::advance(double t_target) {
         status_ = RunStatus::Interrupted;
         const int sig = stop_signal_.load();
         interrupted_by_ = sig ? signal_name(sig) : stop_requested_ ? "request" : "stop check";
+        stop_requested_ = false;   // consumed by this stop; a request between advance() calls waits for the next
+        stop_signal_ = 0;
         break;
       }
       if (t == tout) {
@@ -122,8 +124,6 @@ RunStatus Simulation::advance(double t_target) {
   } catch (const ControlError& e) {   // at an output row
     end(RunStatus::Refused, std::string("the controller refused: ") + e.what());
   }
-  stop_requested_ = false;
-  stop_signal_ = 0;
   wall_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return status_;
 }

@@ -121,8 +121,9 @@ class Simulation {
   /// up to the failure are out).  A Completed, Failed or Refused run does not advance any more.
   RunStatus advance(double t_target);
   RunStatus run_to_end() { return advance(settings_.t_end); }
-  /// Stops the current or next advance() at a step boundary; the flag clears when advance()
-  /// returns.  Async-signal-safe; `sig`, if given, is the signal that asked (interrupted_by()).
+  /// Stops the current or next advance() at its next step boundary; the stop clears the request
+  /// (one made between advance() calls, e.g. while a caller writes a checkpoint, is not lost).
+  /// Async-signal-safe; `sig`, if given, is the signal that asked (interrupted_by()).
   void request_stop(int sig = 0) {
     stop_signal_ = sig;
     stop_requested_ = true;
