@@ -227,7 +227,7 @@ void RunFolder::flush_rows() {
 void RunFolder::checkpoint(const std::string& state, const std::string& run_json) {
   flush_rows();
   try {
-    write_file_atomic(state_path_, state);
+    if (!state.empty()) write_file_atomic(state_path_, state);
     write_file_atomic(json_path_, run_json);
   } catch (const std::runtime_error& e) {
     throw FolderError(e.what());

@@ -222,9 +222,12 @@ class RunFolder {
   RunFolder(const std::string& dir, const std::vector<std::string>& columns, bool force = false,
             const PreviousRun* previous = nullptr);
   void write_row(const std::vector<double>& row);   ///< "%.15g", comma-separated
-  /// Flushes the rows, then writes state.txt and run.json (both describing the same time).
+  /// Flushes the rows, then writes state.txt (unless `state` is empty) and run.json (both
+  /// describing the same time).
   void checkpoint(const std::string& state, const std::string& run_json);
   void finish(const std::string& state, const std::string& run_json);
+  /// Without a state (rows saved from elsewhere, e.g. a Python result): no state.txt.
+  void finish(const std::string& run_json) { finish("", run_json); }
   const std::string& dir() const { return dir_; }
 
  private:
