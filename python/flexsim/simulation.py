@@ -120,7 +120,7 @@ class Simulation:
 
     @property
     def status(self):
-        """running | completed | failed | stopped"""
+        """running | completed | failed | refused | interrupted (docs/outputs.md)"""
         return self._core.status
 
     @property
@@ -146,7 +146,7 @@ class Simulation:
         the way.  After set_input changed a force the integrator restarts at the current state
         (its history belongs to the old force).  Raises SolverError if the integrator fails."""
         status = self._core.advance(float(t))
-        if status == "failed":
+        if status in ("failed", "refused"):   # the integrator or the controller gave up
             msg = self._core.failure
             m = re.search(r"largest weighted local error in (\S+?)\)?[:,)]", msg + ")")
             raise SolverError(msg, t=self._core.t, last_step=self._core.last_step,

@@ -60,7 +60,7 @@ std::string signal_name(int sig);
 struct RunSource {
   std::string scene_path;   ///< the file ("<string>" for a scene given as text)
   std::string scene_yaml;   ///< its text
-  std::string resumed_from; ///< the folder whose state the run continued, if any
+  std::string resumed_from = {};   ///< the folder whose state the run continued, if any
 };
 
 /// Where a run is, to continue it (Simulation::run_state(), resume(); the file state.txt).
