@@ -131,8 +131,20 @@ TEST(Cli, RampedManeuverBalancesEnergyAndFollowsItsProfiles) {
 TEST(Cli, ModesOfTheCantilever) {
   const Result r = run("modes " + scene("cantilever.yaml"));
   ASSERT_EQ(r.code, 0) << r.err;
-  const double w = std::stod(r.out);
+  std::stringstream ss(r.out);
+  std::string header, role;
+  std::getline(ss, header);
+  EXPECT_NE(header.find("omega (rad/s)"), std::string::npos) << r.out;
+  int k = 0;
+  double w = 0, f = 0, period = 0;
+  std::string name;
+  ss >> k >> w >> f >> period >> name;
+  EXPECT_EQ(k, 1);
   EXPECT_NEAR(w, 8.977, 8.977e-4);   // +-0.01 %
+  EXPECT_NEAR(f, w / (2 * kPi), 5e-6 * f);   // printed to 6 significant digits: 5e-6 relative at most
+  EXPECT_NEAR(period, 2 * kPi / w, 5e-6 * period);
+  EXPECT_EQ(name, "delta_1_1");
+  EXPECT_NE(r.out.find("delta_1_1 link bending (1.00)"), std::string::npos) << r.out;
 }
 
 TEST(Cli, AccelOfTheCantileverIsMinusOmegaSquaredDelta) {

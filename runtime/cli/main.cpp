@@ -80,7 +80,8 @@ const std::vector<CommandSpec>& commands() {
         {"--state", "encke|absolute", "orbit as deviations from the reference orbit (default) or absolute"}},
        cmd_run},
       {"check", "SCENE", "validate a scene (and its controller at t = 0) without running it", {}, cmd_check},
-      {"modes", "SCENE", "natural frequencies of the linearized free coordinates about the initial state", {},
+      {"modes", "SCENE", "natural modes about the initial state: rad/s, Hz, period, the coordinates that dominate",
+       {{"--json", nullptr, "print the modes as JSON instead of a table"}},
        cmd_modes},
       {"linearize", "SCENE --out DIR", "A, B, C, D of the open-loop plant about the initial state (linearize.hpp)",
        {{"--out", "DIR", "output folder"}},
@@ -253,14 +254,39 @@ int cmd_check(const Args& a) {
   return 0;
 }
 
+/// The natural modes, with omega in rad/s, f = omega / 2 pi in Hz and the period 1/f in s, and
+/// each mode's dominant coordinates with what they are (coordinate_role) and their share.
 int cmd_modes(const Args& a) {
   const Scene scene = load_scene(a.scene);
   const Model m = Model::build(scene.system);
   Plant plant(m);
-  for (const NaturalMode& mode : natural_modes(plant)) {
-    std::printf("%.10g ", mode.omega);
+  const std::vector<NaturalMode> modes = natural_modes(plant);
+  constexpr double kTwoPi = 6.283185307179586477;
+  if (a.has("--json")) {
+    std::printf("{\"scene_name\": %s, \"modes\": [", json_string(m.desc.name).c_str());
+    for (std::size_t k = 0; k < modes.size(); ++k) {
+      const NaturalMode& mode = modes[k];
+      std::printf("%s\n  {\"omega_rad_s\": %s, \"frequency_hz\": %s, \"period_s\": %s, \"dominant\": [", k ? "," : "",
+                  json_number(mode.omega).c_str(), json_number(mode.omega / kTwoPi).c_str(),
+                  json_number(kTwoPi / mode.omega).c_str());
+      for (std::size_t i = 0; i < mode.dominant.size(); ++i) {
+        const auto& [name, share] = mode.dominant[i];
+        std::printf("%s{\"coordinate\": %s, \"role\": %s, \"share\": %s}", i ? ", " : "", json_string(name).c_str(),
+                    json_string(coordinate_role(m, name)).c_str(), json_number(share).c_str());
+      }
+      std::printf("]}");
+    }
+    std::printf("\n]}\n");
+    return 0;
+  }
+  std::printf("%4s  %15s  %13s  %12s  %s\n", "mode", "omega (rad/s)", "f (Hz)", "period (s)",
+              "dominant coordinates (share of the eigenvector, largest = 1)");
+  for (std::size_t k = 0; k < modes.size(); ++k) {
+    const NaturalMode& mode = modes[k];
+    std::printf("%4zu  %15.10g  %13.6g  %12.6g  ", k + 1, mode.omega, mode.omega / kTwoPi, kTwoPi / mode.omega);
     for (std::size_t i = 0; i < mode.dominant.size(); ++i) {
-      std::printf("%s %s (%.2f)", i ? "," : "", mode.dominant[i].first.c_str(), mode.dominant[i].second);
+      const auto& [name, share] = mode.dominant[i];
+      std::printf("%s%s %s (%.2f)", i ? ", " : "", name.c_str(), coordinate_role(m, name), share);
     }
     std::printf("\n");
   }

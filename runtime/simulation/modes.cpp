@@ -41,4 +41,23 @@ std::vector<double> natural_frequencies(Plant& plant) {
   return w;
 }
 
+const char* coordinate_role(const Model& m, const std::string& name) {
+  const int i = m.find(name);
+  if (i < 0) return "";
+  const Coordinate& c = m.coords[i];
+  switch (c.kind) {
+    case CoordKind::R: return "orbit radius";
+    case CoordKind::Theta: return "orbit angle";
+    case CoordKind::PlatformPsi: return "libration";
+    case CoordKind::Delta: return c.unit < 0 ? "platform bending" : "link bending";
+    case CoordKind::Eps: return "base position";
+    case CoordKind::Dx:
+    case CoordKind::Dy: return "joint offset";
+    case CoordKind::Alpha: return "slew angle";
+    case CoordKind::UnitPsi: return "joint";
+    case CoordKind::Length: return "deployment";
+  }
+  return "";
+}
+
 }  // namespace flexsim

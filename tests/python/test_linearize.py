@@ -16,17 +16,22 @@ LAMBDA_FF = 4.73004074486270402602  # first root of cos x cosh x = 1 (free-free)
 
 @pytest.mark.parametrize("name", ["case1.yaml", "case2.yaml", "fig8.yaml", "cantilever.yaml"])
 def test_eigenvalues_equal_flexsim_modes(name):
-    lines = cli("modes", scene_path(name)).stdout.splitlines()
-    cli_w = np.array([float(line.split()[0]) for line in lines])
+    modes = json.loads(cli("modes", scene_path(name), "--json").stdout)["modes"]
+    cli_w = np.array([m["omega_rad_s"] for m in modes])
     lm = flexsim.linearize(flexsim.Scene.load(scene_path(name)))
-    # the same matrix, eigenvalues by numpy instead of Eigen; the CLI prints 10 digits
+    # the same matrix, eigenvalues by numpy instead of Eigen
     assert np.allclose(lm.frequencies(), cli_w, rtol=1e-9)
-    labels = [line.split(None, 1)[1] for line in lines]
+    for m in modes:   # Hz and period from the same omega
+        assert m["frequency_hz"] == pytest.approx(m["omega_rad_s"] / (2 * np.pi), rel=1e-15)
+        assert m["period_s"] == pytest.approx(2 * np.pi / m["omega_rad_s"], rel=1e-15)
+    labels = [[(d["coordinate"], d["role"]) for d in m["dominant"]] for m in modes]
     if name == "case1.yaml":   # the unit's bending, the platform's bending, the libration
-        assert labels[3] == "delta_1_1 (1.00)" and labels[2] == "platform_delta_1 (1.00)"
-        assert labels[0].startswith("psi_1 (1.00), pitch")
+        assert labels[3][0] == ("delta_1_1", "link bending")
+        assert labels[2][0] == ("platform_delta_1", "platform bending")
+        assert ("pitch", "libration") in labels[0] and ("psi_1", "joint") in labels[0]
     py_modes = flexsim.modes(flexsim.Scene.load(scene_path(name)))
-    assert [", ".join(f"{c} ({s:.2f})" for c, s in m[1]) for m in py_modes] == labels
+    assert [[(c, round(s, 12)) for c, s in m[1]] for m in py_modes] == \
+        [[(d["coordinate"], round(d["share"], 12)) for d in m["dominant"]] for m in modes]
 
 
 def test_closed_forms():

@@ -24,4 +24,10 @@ std::vector<NaturalMode> natural_modes(Plant& plant);
 /// Their frequencies (rad/s, ascending).
 std::vector<double> natural_frequencies(Plant& plant);
 
+/// What a coordinate is, to read a mode by: "orbit radius", "orbit angle", "libration" (pitch),
+/// "platform bending", "base position", "joint offset", "slew angle", "joint" (a unit's
+/// absolute angle psi_k, whose difference to the slew angle is the joint's deflection),
+/// "link bending", "deployment"; "" for a name that is not a coordinate of m.
+const char* coordinate_role(const Model& m, const std::string& name);
+
 }  // namespace flexsim
