@@ -57,12 +57,12 @@ generate: deps
 	PYTHONHASHSEED=0 $(PYTHON) codegen/generate.py --out generated --modes $(MODES) --long $(LONG) --jobs $(JOBS)
 
 demo: build
-	$(BUILD)/flexsim run scenes/case1.yaml --out out/case1
+	$(BUILD)/flexsim run scenes/case1.yaml --out out/case1 --force
 	$(PYTHON) tools/plot.py out/case1
 
 # the paper's cases 1-4 and Fig. 8, with their figures, into out/
 cases: build
-	for s in case1 case2 case2_rigid case3 case4 fig8; do $(BUILD)/flexsim run scenes/$$s.yaml --out out/$$s || exit 1; done
+	for s in case1 case2 case2_rigid case3 case4 fig8; do $(BUILD)/flexsim run scenes/$$s.yaml --out out/$$s --force || exit 1; done
 	$(PYTHON) tools/plot.py out/case1
 	$(PYTHON) tools/plot.py out/case2 --compare out/case2_rigid
 	for s in case3 case4 fig8; do $(PYTHON) tools/plot.py out/$$s || exit 1; done

@@ -41,7 +41,7 @@ def main():
         for _ in range(a.repeat):
             c0 = resource.getrusage(resource.RUSAGE_CHILDREN)
             t0 = time.perf_counter()
-            subprocess.run([str(exe), "run", str(case1), "--t-end", "200", "--out", tmp], check=True,
+            subprocess.run([str(exe), "run", str(case1), "--t-end", "200", "--out", tmp, "--force"], check=True,
                            capture_output=True)
             cli_proc.append(time.perf_counter() - t0)
             c1 = resource.getrusage(resource.RUSAGE_CHILDREN)

@@ -113,7 +113,8 @@ def column_stats(path):
 
 
 def run_one(build, scene, method, out_dir, timeout, t_end, rtol=None):
-    cmd = [os.path.join(build, 'flexsim'), 'run', scene, '--out', out_dir, '--integrator', method]
+    # --force: the study owns its folders, a new study replaces the last one's runs
+    cmd = [os.path.join(build, 'flexsim'), 'run', scene, '--out', out_dir, '--force', '--integrator', method]
     if t_end:
         cmd += ['--t-end', str(t_end)]
     if rtol:
