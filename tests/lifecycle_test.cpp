@@ -436,6 +436,28 @@ TEST(Lifecycle, AControllerThatCannotActAtTheStartRefusesTheScene) {
   fs::remove_all(dir);
 }
 
+// A controller that can act at t = 0 and not later (the scene file says why): the run ends with
+// status refused, exit 3, whole rows before the refusal, its reason and a state to look at.
+TEST(Lifecycle, AControllerThatRefusesDuringTheRunEndsItWithStatusRefused) {
+  const fs::path out = fresh_dir("refused_mid_run");
+  const std::string sc = kSrc + "/tests/scenes/lifecycle/refused_mid_run.yaml";
+  ASSERT_EQ(run_cli({"check", sc}).code, 0);   // fine at t = 0
+  const Result r = run_cli({"run", sc, "--out", out.string()});
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_NE(r.err.find("(status refused) in " + out.string()), std::string::npos) << r.err;
+  const std::string json = read_text(out / "run.json");
+  EXPECT_EQ(json_value(json, "status"), "\"refused\"");
+  EXPECT_NE(json.find("\"failure\": \"the controller refused at t = "), std::string::npos) << json;
+  EXPECT_NE(json.find("ill-conditioned"), std::string::npos) << json;
+  const std::vector<std::string> rows = whole_rows(out / "timeseries.csv");
+  ASSERT_GT(rows.size(), 2u);
+  const double t_last = std::stod(rows.back());
+  EXPECT_GT(t_last, 0);    // it ran ...
+  EXPECT_LT(t_last, 25);   // ... and ended before t_end
+  EXPECT_GE(state_time(out), t_last);
+  fs::remove_all(out);
+}
+
 // A ground scene that starts at rest (E0 = 0): no constant 100 %, the residual against the
 // energy that flowed through the run, and run.json says which scale.
 TEST(Lifecycle, EnergyFiguresOfASceneStartingAtRest) {
