@@ -147,8 +147,13 @@ if(FLEXSIM_BUILD_TESTS)
                    --only joint_1e8,four_modes,length_min,length_max,heavy_payload,folded_arm,slew_30s,fast_slew_3s)
   set_tests_properties(stress_quick PROPERTIES DEPENDS cli_test)
   find_program(FLEXSIM_PYTHON /usr/bin/python3)
+  # freshness of generated/: the hashes of catalogue.json in seconds; the full regeneration
+  # (minutes, label `full`: `ctest -L full`, CI) is left out of `make test`
   add_test(NAME codegen_fresh
            COMMAND ${FLEXSIM_PYTHON} ${CMAKE_SOURCE_DIR}/tests/codegen_fresh.py ${CMAKE_SOURCE_DIR})
+  add_test(NAME codegen_full
+           COMMAND ${FLEXSIM_PYTHON} ${CMAKE_SOURCE_DIR}/tests/codegen_fresh.py ${CMAKE_SOURCE_DIR} --full)
+  set_tests_properties(codegen_full PROPERTIES LABELS full)
 endif()
 
 # ---- benchmarks -------------------------------------------------------------------------------

@@ -37,8 +37,9 @@ $(BUILD)/Makefile: CMakeLists.txt generated/sources.cmake
 build: deps $(BUILD)/Makefile
 	cmake --build $(BUILD) -j $(JOBS)
 
+# every test but the full regeneration of generated/ (label `full`: `cd build && ctest -L full`)
 test: build
-	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) -LE full
 
 # The Python module is left out: a shared object built with ASan loads into /usr/bin/python3 only
 # with the ASan runtime preloaded, and its C++ core is the same libraries the C++ suites check here.
@@ -46,7 +47,7 @@ sanitize: deps
 	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFLEXSIM_SANITIZE=ON -DFLEXSIM_BUILD_BENCH=OFF \
 	  -DFLEXSIM_BUILD_PYTHON=OFF
 	cmake --build build-asan -j $(JOBS)
-	cd build-asan && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --output-on-failure -j $(JOBS) -E codegen_fresh
+	cd build-asan && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --output-on-failure -j $(JOBS) -E codegen
 
 bench: build
 	$(BUILD)/flexsim_bench_rhs --benchmark_counters_tabular=true

@@ -1,8 +1,11 @@
 """Symbolic derivation of the per-body blocks of MODEL.md §1-3.
 
-A body's decoupled coordinates are  q~ = (D_x, D_y, a, [psi], delta_1..s, eps_1..r, [l])
-where the third entry `a` is the rotor angle eta for a unit with a flexible joint
-and the body's inertial angle psi otherwise (rigid joint, platform).
+A shape set's coordinates are  q~ = (D_x, D_y, psi, delta_1..s, eps_1..r, [l]),
+psi the body's inertial angle.  A unit's joint is not part of its shape set: the
+rotor (J_R) and, for a flexible joint, the rotor angle eta with the spring K are
+added by the joint wrappers of kernels_internal.hpp.jinja, so one derivation
+serves the rigid and the flexible joint.  A unit's payload (m_tip, J_tip at the
+tip) is always present: a unit without payload has m_tip = J_tip = 0.
 
 A material point at xi in [0, 1] of a segment sits at  R = D + T(psi) rho,
 rho = [x + u, v] in the body frame (x = l xi for units, L (xi - 1/2) for the
@@ -15,7 +18,7 @@ with chi = 1 for deployable material (it slides with l') and 0 otherwise.  Then
 
     T = 1/2 m |D'|^2 + D' . T(psi) P_b + T_int,
     P_b = int v_rel dm  (body-frame momentum relative to F_i),
-    T_int = 1/2 int |v_rel|^2 dm + rotor + payload rotation.
+    T_int = 1/2 int |v_rel|^2 dm + payload (translation and rotation).
 
 Integrals over a segment are sums of  coef(q~, q~') * int xi^p f_1 f_2 dxi, each of
 which is a number (constant limits) or a length-dependent shape integral J_k(l)
@@ -50,13 +53,10 @@ class UnitType:
     s: int             # transverse modes
     r: int             # longitudinal modes
     telescopic: bool   # deployable segment and a length coordinate
-    flex_joint: bool   # rotor angle eta and joint deflection beta = psi - eta
-    payload: bool      # tip point mass (and inertia)
 
     @property
     def name(self):
-        return (f"unit_s{self.s}_r{self.r}_{'tele' if self.telescopic else 'fixed'}_"
-                f"{'flex' if self.flex_joint else 'rigid'}{'_payload' if self.payload else ''}")
+        return f"unit_s{self.s}_r{self.r}_{'tele' if self.telescopic else 'fixed'}"
 
     kind = 'unit'
 
@@ -72,8 +72,6 @@ class PlatformType:
 
     kind = 'platform'
     telescopic = False
-    flex_joint = False
-    payload = False
 
 
 @dataclass
@@ -152,11 +150,10 @@ class Derivation:
         # coordinates
         self.Dx, self.Dy = _sym('Dx'), _sym('Dy')
         self.psi = _sym('psi')
-        self.eta = _sym('eta') if btype.flex_joint else None
         self.delta = [_sym(f'd{j}') for j in range(1, btype.s + 1)]
         self.eps = [_sym(f'e{j}') for j in range(1, btype.r + 1)]
         self.l_var = _sym('l') if btype.telescopic else None
-        q = [self.Dx, self.Dy] + ([self.eta] if self.eta is not None else []) + [self.psi] + self.delta + self.eps
+        q = [self.Dx, self.Dy, self.psi] + self.delta + self.eps
         if self.l_var is not None:
             q.append(self.l_var)
         self.q = q
@@ -172,10 +169,7 @@ class Derivation:
             for name in ['m_d', 'L_d', 'EI_d', 'EA_d']:
                 self.p[name] = _sym(name)
         if is_unit:
-            for name in ['m_J', 'J_R'] + (['K'] if btype.flex_joint else []):
-                self.p[name] = _sym(name)
-        if btype.payload:
-            for name in ['m_tip', 'J_tip']:
+            for name in ['m_J', 'm_tip', 'J_tip']:
                 self.p[name] = _sym(name)
 
         P = self.p
@@ -298,9 +292,7 @@ class Derivation:
               for i in range(2)]
         if bt.kind == 'unit':
             m += P['m_J']
-            a = self.eta if bt.flex_joint else psi
-            Tint += sp.Rational(1, 2) * P['J_R'] * self.vel[a] ** 2
-        if bt.payload:
+            # the payload at the tip, always present (m_tip = J_tip = 0 without one)
             chi = 1 if bt.telescopic else 0
             vt = [self.at_tip(e) for e in self.v_rel(chi)]
             rt = [self.at_tip(e) for e in self.rho_local()]
@@ -341,8 +333,6 @@ class Derivation:
 
         # elastic energy
         Ve = sum((self.stiffness_expr(seg) for seg in self.segments), sp.Integer(0)) / 2
-        if bt.flex_joint:
-            Ve += P['K'] * (psi - self.eta) ** 2 / 2
         dVe = [D(Ve, qq) for qq in self.q]
 
         # gravity gradient (MODEL.md §3): expansion of -mu/|D + T rho| to second order about D

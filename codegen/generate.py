@@ -5,17 +5,26 @@
 
 For every transverse mode count s in --modes and longitudinal count r in --long it
 emits one C++ file per shape set (platform; fixed-length unit; telescopic unit),
-holding the length-dependent shape integrals, the body blocks of every variant
-(rigid or flexible joint, with or without payload) and the attachment blocks of
-that body as a parent, plus a registry that the runtime looks kernels up in.
-Output is deterministic: same inputs, same bytes.
+holding the length-dependent shape integrals, the body kernels and the attachment
+blocks of that body as a parent, plus a registry that the runtime looks kernels
+up in.  Each shape set is derived once: a unit's payload is always in its kernel
+(m_tip = J_tip = 0 without one), and its joint (rigid, or flexible with the rotor
+angle eta ahead of psi) is added by the wrappers of kernels_internal.hpp, which
+call the shape set's kernel with the coordinates after the joint shifted by
+f = 0 or 1.  Output is deterministic: same inputs, same bytes; generated/catalogue.json
+records hashes of the inputs (codegen/, arguments) and of every output
+(tests/codegen_fresh.py checks them).
 """
 import argparse
+import hashlib
+import json
 import multiprocessing
 import os
 import sys
+import time
 
 import jinja2
+import mpmath
 import sympy as sp
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -72,54 +81,65 @@ def _describe(bt):
     if bt.kind == 'platform':
         return f"free-free platform, {bt.s} transverse and {bt.r} longitudinal modes"
     return (f"{'telescopic' if bt.telescopic else 'fixed-length'} unit, {bt.s} transverse and {bt.r} "
-            f"longitudinal modes, {'flexible' if bt.flex_joint else 'rigid'} joint"
-            f"{', payload' if bt.payload else ''}")
+            "longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring")
 
 
 def _coord_names(d):
     return [str(q) for q in d.q]
 
 
+def _index(d):
+    """C++ index in the caller's q~ of this shape set's coordinate k: a unit's kernels take f = 1
+    when a flexible joint puts the rotor angle eta at q~[2], ahead of psi."""
+    unit = d.bt.kind == 'unit'
+    return lambda k: f'{k} + f' if unit and k >= 2 else f'{k}'
+
+
 def body_kernels(bt):
     d = Derivation(bt)
     out = d.derive()
     n = len(d.q)
+    unit = bt.kind == 'unit'
+    ix = _index(d)
+    ld = f'({n} + f)' if unit else f'{n}'
+    fparam = [('int', 'f')] if unit else []
     trig, trig_bindings = _trig(d)
     base = _param_bindings(d) + _z_bindings(d) + trig_bindings + _j_bindings(d)
     coords = ', '.join(_coord_names(d))
     desc = _describe(bt)
+    shift = ("; f = 1 puts q~[2:] one place further on in M, h, dVe (ahead of it the joint wrapper's eta)"
+             if unit else "")
     specs = []
     outputs = []
     epilogue = []
     for i in range(n):
         for j in range(i, n):
-            outputs.append((f'M[{i + n * j}]', out['M'][i][j]))
+            outputs.append((f'M[{ix(i)} + {ld} * ({ix(j)})]', out['M'][i][j]))
             if j > i:
-                epilogue.append(f'M[{j + n * i}] = M[{i + n * j}];')
-    outputs += [(f'h[{i}]', e) for i, e in enumerate(out['h'])]
-    outputs += [(f'dVe[{i}]', e) for i, e in enumerate(out['dVe'])]
+                epilogue.append(f'M[{ix(j)} + {ld} * ({ix(i)})] = M[{ix(i)} + {ld} * ({ix(j)})];')
+    outputs += [(f'h[{ix(i)}]', e) for i, e in enumerate(out['h'])]
+    outputs += [(f'dVe[{ix(i)}]', e) for i, e in enumerate(out['dVe'])]
     specs.append(KernelSpec(
         f'{bt.name}_dynamics',
         [('const BodyParams&', 'p'), ('const double*', 'J'), ('const double*', 'dJ'), ('const double*', 'z'),
-         ('const double*', 'cs'), ('const double*', 'zd'), ('double*', 'M'), ('double*', 'h'), ('double*', 'dVe')],
+         ('const double*', 'cs'), ('const double*', 'zd')] + fparam + [('double*', 'M'), ('double*', 'h'), ('double*', 'dVe')],
         f"{desc}.\n// q~ = ({coords}); z = q~[2:].  Mass block M~ (column-major {n}x{n}), "
-        "velocity terms h = d/dt(dT/dq~') - dT/dq~ at zero accelerations, elastic gradient dVe/dq~.",
+        f"velocity terms h = d/dt(dT/dq~') - dT/dq~ at zero accelerations, elastic gradient dVe/dq~{shift}.",
         base, outputs, epilogue, substitutions=trig))
     grav = base + [(d.Dx, 'D[0]'), (d.Dy, 'D[1]'), (out['mu'], 'mu')]
+    gsig = [('const BodyParams&', 'p'), ('double', 'mu'), ('const double*', 'J'), ('const double*', 'dJ'),
+            ('const double*', 'D'), ('const double*', 'z'), ('const double*', 'cs')] + fparam + \
+        [('double*', 'V'), ('double*', 'dV')]
     specs.append(KernelSpec(
-        f'{bt.name}_gravity_gradient',
-        [('const BodyParams&', 'p'), ('double', 'mu'), ('const double*', 'J'), ('const double*', 'dJ'),
-         ('const double*', 'D'), ('const double*', 'z'), ('const double*', 'cs'), ('double*', 'V'), ('double*', 'dV')],
+        f'{bt.name}_gravity_gradient', gsig,
         f"{desc}.\n// Gravity-gradient potential about D (second order in the body's extent): "
         "V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).",
-        grav, [('V[0]', out['Vtidal'])] + [(f'dV[{i}]', e) for i, e in enumerate(out['dVg'])], substitutions=trig))
+        grav, [('V[0]', out['Vtidal'])] + [(f'dV[{ix(i)}]', e) for i, e in enumerate(out['dVg'])], substitutions=trig))
     unif = base + [(d.Dx, 'D[0]'), (d.Dy, 'D[1]'), (out['g'], 'g')]
     specs.append(KernelSpec(
-        f'{bt.name}_gravity_uniform',
-        [('const BodyParams&', 'p'), ('double', 'g'), ('const double*', 'J'), ('const double*', 'dJ'),
-         ('const double*', 'D'), ('const double*', 'z'), ('const double*', 'cs'), ('double*', 'V'), ('double*', 'dV')],
+        f'{bt.name}_gravity_uniform', [(t, 'g' if v == 'mu' else v) for t, v in gsig],
         f"{desc}.\n// Uniform field g along -y: V = g (m D_y + S_y), dV = dV/dq~.",
-        unif, [('V[0]', out['Vu'])] + [(f'dV[{i}]', e) for i, e in enumerate(out['dVu'])], substitutions=trig))
+        unif, [('V[0]', out['Vu'])] + [(f'dV[{ix(i)}]', e) for i, e in enumerate(out['dVu'])], substitutions=trig))
     specs.append(KernelSpec(
         f'{bt.name}_energy',
         [('const BodyParams&', 'p'), ('const double*', 'J'), ('const double*', 'z'), ('const double*', 'cs'),
@@ -127,11 +147,9 @@ def body_kernels(bt):
         f"{desc}.\n// T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy.",
         base, [('e->m', out['m']), ('e->p_rel[0]', out['prel'][0]), ('e->p_rel[1]', out['prel'][1]),
                ('e->T_int', out['Tint']), ('e->V_e', out['Ve'])], substitutions=trig))
-    meta = dict(name=bt.name, kind='Unit' if bt.kind == 'unit' else 'Platform', s=bt.s, r=bt.r,
-                telescopic=bt.telescopic, flex_joint=bt.flex_joint, payload=bt.payload, n=n,
-                n_integrals=len(d.integral_definitions()), coords=_coord_names(d))
-    keys = [k for k in d.J._index]
-    return specs, meta, keys, d
+    meta = dict(name=bt.name, kind='Unit' if unit else 'Platform', s=bt.s, r=bt.r,
+                telescopic=bt.telescopic, n=n, n_integrals=len(d.integral_definitions()), coords=_coord_names(d))
+    return specs, meta, d
 
 
 def integrals_kernel(set_name, d):
@@ -161,6 +179,8 @@ def attach_kernel(set_name, parent_type):
     out = ad.derive()
     d = ad.d
     n = len(d.q)
+    unit = parent_type.kind == 'unit'
+    ix = _index(d)
     trig, trig_bindings = _trig(d)
     bindings = _param_bindings(d) + _z_bindings(d) + trig_bindings
     for k, (q, qt) in enumerate(zip(out['joint'], out['joint_t'])):
@@ -173,53 +193,62 @@ def attach_kernel(set_name, parent_type):
             outputs.append((f'a->B[{i + 3 * j}]', out['B'][i][j]))
     for i in range(3):
         for j in range(n):
-            outputs.append((f'a->RC[{i + 3 * j}]', out['RC'][i][j]))
+            outputs.append((f'a->RC[{i} + 3 * ({ix(j)})]', out['RC'][i][j]))
     outputs += [(f'a->gamma[{i}]', e) for i, e in enumerate(out['gamma'])]
     where = 'at s = d_x on the platform axis' if parent_type.kind == 'platform' else 'at the tip (d = 0)'
     return KernelSpec(
         f'{set_name}_attach',
         [('const BodyParams&', 'p'), ('const double*', 'z'), ('const double*', 'cs'), ('const double*', 'zd'),
-         ('const double*', 'jq'), ('const double*', 'jqd'), ('Attachment*', 'a')],
+         ('const double*', 'jq'), ('const double*', 'jqd')] + ([('int', 'f')] if unit else []) + [('Attachment*', 'a')],
         f"Attachment of a child {where} of this body; jq = (d_x, d_y, alpha).\n"
         f"// g = D_child - D_parent, theta_rel = theta - psi_parent, B = d(g, theta)/d(jq), RC = d(g, theta)/dq~_parent "
-        f"(column-major 3x{n}),\n// gamma = second-order velocity terms of (g, theta).",
+        f"(column-major 3x{n}{', columns 2.. shifted by f' if unit else ''}),\n"
+        "// gamma = second-order velocity terms of (g, theta).",
         bindings, outputs, substitutions=trig), n
 
 
 def build_group(job):
     kind, s, r, tele = job
-    if kind == 'platform':
-        set_name = f'platform_s{s}_r{r}'
-        types = [PlatformType(s, r)]
-    else:
-        set_name = f"unit_s{s}_r{r}_{'tele' if tele else 'fixed'}"
-        types = [UnitType(s, r, tele, flex, payload) for flex in (False, True) for payload in (False, True)]
-    specs, metas = [], []
-    keys0, d0 = None, None
-    for bt in types:
-        ks, meta, keys, d = body_kernels(bt)
-        if keys0 is None:
-            keys0, d0 = keys, d
-        elif keys != keys0:
-            raise AssertionError(f"{bt.name}: shape integrals differ from its shape set")
-        meta['integrals'] = f'{set_name}_integrals' if meta['n_integrals'] else None
-        meta['set'] = set_name
-        specs.extend(ks)
-        metas.append(meta)
-    if d0.integral_definitions():
-        specs.insert(0, integrals_kernel(set_name, d0))
-    attach_metas = []
-    for bt in types:
-        if bt.payload:
-            continue      # a payload adds no coordinates: same attachment as without
-        aname = set_name if kind == 'platform' else f"{set_name}_{'flex' if bt.flex_joint else 'rigid'}"
-        aspec, n_parent = attach_kernel(aname, bt)
-        specs.append(aspec)
-        attach_metas.append(dict(name=f'{aname}_attach', kind='Unit' if kind == 'unit' else 'Platform', s=s, r=r,
-                                 telescopic=tele, flex_joint=bt.flex_joint, n_parent=n_parent))
+    start = time.time()
+    bt = PlatformType(s, r) if kind == 'platform' else UnitType(s, r, tele)
+    set_name = bt.name
+    specs, meta, d = body_kernels(bt)
+    meta['integrals'] = f'{set_name}_integrals' if meta['n_integrals'] else None
+    if d.integral_definitions():
+        specs.insert(0, integrals_kernel(set_name, d))
+    aspec, n_parent = attach_kernel(set_name, bt)
+    specs.append(aspec)
     for spec in specs:
         render(spec)
-    return dict(file=f'{set_name}.cpp', set=set_name, specs=specs, bodies=metas, attach=attach_metas)
+    # the catalogue's entries: the platform as it is, a unit with each joint (f = 0 rigid, 1 flexible)
+    if kind == 'platform':
+        entries = [dict(meta, name=set_name, flex_joint=False, f=0)]
+    else:
+        entries = [dict(meta, name=f"{set_name}_{'flex' if f else 'rigid'}", flex_joint=bool(f), f=f, n=meta['n'] + f)
+                   for f in (0, 1)]
+    return dict(file=f'{set_name}.cpp', set=set_name, kind=meta['kind'], n_core=meta['n'], specs=specs,
+                entries=entries, seconds=time.time() - start)
+
+
+def _hash_text(text):
+    return hashlib.sha256(text.encode('utf-8')).hexdigest()
+
+
+def fingerprint(command):
+    """What the output depends on besides the command: the tools' versions, and a hash of both
+    and of codegen/ (every .py and template)."""
+    tools = f"sympy {sp.__version__}, mpmath {mpmath.__version__}, jinja2 {jinja2.__version__}"
+    h = hashlib.sha256((command + '\n' + tools + '\n').encode('utf-8'))
+    for root, dirs, files in os.walk(HERE):
+        dirs[:] = sorted(x for x in dirs if x != '__pycache__')
+        for name in sorted(files):
+            if name.endswith(('.py', '.jinja')):
+                path = os.path.join(root, name)
+                h.update(os.path.relpath(path, HERE).encode('utf-8') + b'\0')
+                with open(path, 'rb') as fh:
+                    h.update(fh.read())
+                h.update(b'\0')
+    return dict(command=command, tools=tools, inputs=h.hexdigest())
 
 
 def main(argv=None):
@@ -236,32 +265,39 @@ def main(argv=None):
             jobs.append(('platform', s, r, False))
             jobs.append(('unit', s, r, False))
             jobs.append(('unit', s, r, True))
+    # the largest shape sets first, so that the pool's workers finish together
+    jobs.sort(key=lambda j: (-j[1], -j[2], -j[3]))
+    start = time.time()
     if args.jobs > 1:
         with multiprocessing.Pool(args.jobs) as pool:
             groups = pool.map(build_group, jobs, chunksize=1)
     else:
         groups = [build_group(j) for j in jobs]
+    groups.sort(key=lambda g: g['set'])
 
     command = (f"/usr/bin/python3 codegen/generate.py --out generated --modes {args.modes} --long {args.long}")
     env = jinja2.Environment(loader=jinja2.FileSystemLoader(os.path.join(HERE, 'templates')),
                              undefined=jinja2.StrictUndefined, trim_blocks=True, lstrip_blocks=True,
                              keep_trailing_newline=True)
-    max_n = max(m['n'] for g in groups for m in g['bodies'])
-    max_j = max([m['n_integrals'] for g in groups for m in g['bodies']] + [1])
-    ctx = dict(command=command, groups=groups, max_n=max_n, max_j=max_j, modes=modes, longs=longs)
+    entries = [e for g in groups for e in g['entries']]
+    ctx = dict(command=command, groups=groups, modes=modes, longs=longs,
+               make_command=f"make generate MODES={min(modes)}-{max(modes)} LONG={min(longs)}-{max(longs)}",
+               min_n=min(e['n'] for e in entries), max_n=max(e['n'] for e in entries),
+               max_j=max([e['n_integrals'] for e in entries] + [1]))
 
     files = {}
     for g in groups:
         files[os.path.join('src', g['file'])] = env.get_template('kernels.cpp.jinja').render(
             template='kernels.cpp.jinja', group=g, **ctx)
-    files[os.path.join('src', 'kernels_internal.hpp')] = env.get_template('kernels_internal.hpp.jinja').render(
-        template='kernels_internal.hpp.jinja', **ctx)
-    files[os.path.join('src', 'registry.cpp')] = env.get_template('registry.cpp.jinja').render(
-        template='registry.cpp.jinja', **ctx)
-    files[os.path.join('include', 'flexsim', 'kernels.hpp')] = env.get_template('kernels.hpp.jinja').render(
-        template='kernels.hpp.jinja', **ctx)
-    files['sources.cmake'] = env.get_template('sources.cmake.jinja').render(template='sources.cmake.jinja', **ctx)
-    files['README.md'] = env.get_template('README.md.jinja').render(template='README.md.jinja', **ctx)
+    for rel, name in ((os.path.join('src', 'kernels_internal.hpp'), 'kernels_internal.hpp.jinja'),
+                      (os.path.join('src', 'registry.cpp'), 'registry.cpp.jinja'),
+                      (os.path.join('include', 'flexsim', 'kernels.hpp'), 'kernels.hpp.jinja'),
+                      ('sources.cmake', 'sources.cmake.jinja'), ('README.md', 'README.md.jinja')):
+        files[rel] = env.get_template(name).render(template=name, **ctx)
+    # what codegen_fresh checks in seconds: the inputs' hash and every output's
+    record = dict(fingerprint(command),
+                  outputs={rel.replace(os.sep, '/'): _hash_text(text) for rel, text in sorted(files.items())})
+    files['catalogue.json'] = json.dumps(record, indent=1, sort_keys=True) + '\n'
 
     out = os.path.abspath(args.out)
     for sub in ('src', os.path.join('include', 'flexsim')):
@@ -275,8 +311,11 @@ def main(argv=None):
         with open(path, 'w', encoding='utf-8') as fh:
             fh.write(text)
     total_ops = sum(s.ops for g in groups for s in g['specs'])
-    print(f"flexsim codegen: {len(files)} files, {sum(len(g['bodies']) for g in groups)} body kernels, "
-          f"{sum(len(g['attach']) for g in groups)} attachment kernels, {total_ops} operations -> {out}")
+    lines = sum(text.count('\n') for rel, text in files.items() if rel.startswith('src'))
+    slowest = max(groups, key=lambda g: g['seconds'])
+    print(f"flexsim codegen: {len(files)} files ({lines} lines of C++ in src/), {len(groups)} shape sets, "
+          f"{len(entries)} body kernels, {total_ops} operations -> {out} in {time.time() - start:.0f} s "
+          f"(slowest shape set {slowest['set']}: {slowest['seconds']:.0f} s)")
 
 
 if __name__ == '__main__':

@@ -2,33 +2,33 @@
 # Regenerate with `make generate` (/usr/bin/python3 codegen/generate.py --out generated --modes 0-4 --long 0-1).
 set(FLEXSIM_GENERATED_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/src/platform_s0_r0.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/platform_s0_r1.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/platform_s1_r0.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/platform_s1_r1.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/platform_s2_r0.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/platform_s2_r1.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/platform_s3_r0.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/platform_s3_r1.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/platform_s4_r0.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/platform_s4_r1.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/unit_s0_r0_fixed.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/unit_s0_r0_tele.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/src/platform_s0_r1.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/unit_s0_r1_fixed.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/unit_s0_r1_tele.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/src/platform_s1_r0.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/unit_s1_r0_fixed.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/unit_s1_r0_tele.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/src/platform_s1_r1.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/unit_s1_r1_fixed.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/unit_s1_r1_tele.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/src/platform_s2_r0.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/unit_s2_r0_fixed.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/unit_s2_r0_tele.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/src/platform_s2_r1.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/unit_s2_r1_fixed.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/unit_s2_r1_tele.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/src/platform_s3_r0.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/unit_s3_r0_fixed.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/unit_s3_r0_tele.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/src/platform_s3_r1.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/unit_s3_r1_fixed.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/unit_s3_r1_tele.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/src/platform_s4_r0.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/unit_s4_r0_fixed.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/unit_s4_r0_tele.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/src/platform_s4_r1.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/unit_s4_r1_fixed.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/unit_s4_r1_tele.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/registry.cpp

@@ -1,7 +1,10 @@
 // Generated kernels against the independent reference (tests/reference_model.hpp): Gauss
 // quadrature of the integrals of MODEL.md and exact Taylor-jet derivatives, for every body and
 // attachment kernel of the catalogue at random properties and states; and every generated force
-// against a finite-difference derivative of the generated energy.
+// against a finite-difference derivative of the generated energy.  A catalogue entry's kernels hold
+// the payload as parameters: every unit entry is tested without (m_tip = J_tip = 0) and with one;
+// the rigid- and flexible-joint entries of a shape set are its one derivation under the two
+// joint wrappers of generated/src/kernels_internal.hpp.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -31,13 +34,13 @@ struct Case {
 
 double uniform(std::mt19937& rng, double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); }
 
-Case random_case(const gen::BodyKernel& k, std::mt19937& rng, bool orbit_D, double Dd_scale = 3.0) {
+Case random_case(const gen::BodyKernel& k, bool payload, std::mt19937& rng, bool orbit_D, double Dd_scale = 3.0) {
   Case c;
   ref::RefBody& b = c.b;
   b.platform = k.kind == gen::BodyKind::Platform;
   b.telescopic = k.telescopic;
   b.flex = k.flex_joint;
-  b.payload = k.payload;
+  b.payload = payload;
   b.s = k.s;
   b.r = k.r;
   auto seg = [&](gen::Segment& s, ref::Seg& rs, double Llo, double Lhi) {
@@ -141,17 +144,35 @@ double h_floor(const ref::Kinetic& kin, const Case& c) {
   return 2 * static_cast<double>(kin.T_int) / (std::sqrt(static_cast<double>(kin.m)) * len);
 }
 
-class BodyKernelTest : public ::testing::TestWithParam<int> {
+/// A catalogue entry, with or without a payload.
+struct BodyCase {
+  int index;
+  bool payload;
+};
+
+std::vector<BodyCase> body_cases() {
+  std::vector<BodyCase> out;
+  for (int i = 0; i < static_cast<int>(gen::body_kernels().size); ++i) {
+    out.push_back({i, false});
+    if (gen::body_kernels().data[i].kind == gen::BodyKind::Unit) out.push_back({i, true});
+  }
+  return out;
+}
+
+class BodyKernelTest : public ::testing::TestWithParam<BodyCase> {
  protected:
-  const gen::BodyKernel& kernel() const { return gen::body_kernels().data[GetParam()]; }
+  const gen::BodyKernel& kernel() const { return gen::body_kernels().data[GetParam().index]; }
+  bool payload() const { return GetParam().payload; }
+  /// A random stream of its own for each test and case.
+  std::mt19937 stream(int test) const { return std::mt19937(test + 2 * GetParam().index + (payload() ? 1 : 0)); }
   ref::Gauss gauss_{48};
 };
 
 TEST_P(BodyKernelTest, MassBlockAndVelocityTermsMatchQuadrature) {
   const gen::BodyKernel& k = kernel();
-  std::mt19937 rng(1000 + GetParam());
+  std::mt19937 rng = stream(1000);
   for (int trial = 0; trial < 3; ++trial) {
-    const Case c = random_case(k, rng, false);
+    const Case c = random_case(k, payload(), rng, false);
     const Eval e(k, c);
     const ref::Kinetic kin = ref::kinetic(c.b, to_real(c.q), to_real(c.qd), gauss_);
     const int n = k.n;
@@ -170,8 +191,8 @@ TEST_P(BodyKernelTest, VelocityTermsDoNotDependOnTheFrameVelocity) {
   // The reference's h is computed with an orbital frame velocity (7.7 km/s); the kernel never
   // sees D': they must still agree.
   const gen::BodyKernel& k = kernel();
-  std::mt19937 rng(2000 + GetParam());
-  const Case c = random_case(k, rng, false, 7700.0);
+  std::mt19937 rng = stream(2000);
+  const Case c = random_case(k, payload(), rng, false, 7700.0);
   const Eval e(k, c);
   const ref::Kinetic kin = ref::kinetic(c.b, to_real(c.q), to_real(c.qd), gauss_);
   EXPECT_LT(scaled_error(e.h, kin.h, e.M, k.n, nullptr, h_floor(kin, c)), kTol) << k.name;
@@ -179,9 +200,9 @@ TEST_P(BodyKernelTest, VelocityTermsDoNotDependOnTheFrameVelocity) {
 
 TEST_P(BodyKernelTest, EnergyPiecesMatchQuadrature) {
   const gen::BodyKernel& k = kernel();
-  std::mt19937 rng(3000 + GetParam());
+  std::mt19937 rng = stream(3000);
   for (int trial = 0; trial < 3; ++trial) {
-    const Case c = random_case(k, rng, false);
+    const Case c = random_case(k, payload(), rng, false);
     const Eval e(k, c);
     gen::BodyEnergy en{};
     k.energy(c.p, e.J.data(), c.q.data() + 2, trig(k.flex_joint, c.q).data(), c.qd.data() + 2, &en);
@@ -198,9 +219,9 @@ TEST_P(BodyKernelTest, EnergyPiecesMatchQuadrature) {
 
 TEST_P(BodyKernelTest, ElasticForcesMatchQuadrature) {
   const gen::BodyKernel& k = kernel();
-  std::mt19937 rng(4000 + GetParam());
+  std::mt19937 rng = stream(4000);
   for (int trial = 0; trial < 3; ++trial) {
-    const Case c = random_case(k, rng, false);
+    const Case c = random_case(k, payload(), rng, false);
     const Eval e(k, c);
     std::vector<Real> grad(k.n);
     for (int a = 0; a < k.n; ++a) grad[a] = ref::elastic(c.b, ref::line(to_real(c.q), ref::unit(k.n, a)), gauss_).d1;
@@ -218,10 +239,10 @@ TEST_P(BodyKernelTest, ElasticForcesMatchQuadrature) {
 
 TEST_P(BodyKernelTest, GravityGradientMatchesQuadrature) {
   const gen::BodyKernel& k = kernel();
-  std::mt19937 rng(5000 + GetParam());
+  std::mt19937 rng = stream(5000);
   const double mu = 3.986004418e14;
   for (int trial = 0; trial < 3; ++trial) {
-    const Case c = random_case(k, rng, true);
+    const Case c = random_case(k, payload(), rng, true);
     const Eval e(k, c);
     double V = 0;
     std::vector<double> dV(k.n);
@@ -246,8 +267,8 @@ TEST_P(BodyKernelTest, GravityGradientMatchesQuadrature) {
 
 TEST_P(BodyKernelTest, UniformGravityMatchesQuadrature) {
   const gen::BodyKernel& k = kernel();
-  std::mt19937 rng(6000 + GetParam());
-  const Case c = random_case(k, rng, false);
+  std::mt19937 rng = stream(6000);
+  const Case c = random_case(k, payload(), rng, false);
   const Eval e(k, c);
   double V = 0;
   std::vector<double> dV(k.n);
@@ -307,8 +328,8 @@ double step_for(const Case& c, int a) { return 1e-5 * std::max(1.0, std::fabs(c.
 
 TEST_P(BodyKernelTest, ForcesAreDerivativesOfTheGeneratedEnergies) {
   const gen::BodyKernel& k = kernel();
-  std::mt19937 rng(7000 + GetParam());
-  const Case c = random_case(k, rng, false);
+  std::mt19937 rng = stream(7000);
+  const Case c = random_case(k, payload(), rng, false);
   const Eval e(k, c);
   const Energies en{k, c.p};
   const int n = k.n;
@@ -358,8 +379,8 @@ TEST_P(BodyKernelTest, ForcesAreDerivativesOfTheGeneratedEnergies) {
   }
   // gravity: monopole included for D, tidal part for the rest
   const double mu = 3.986004418e14;
-  std::mt19937 rng2(7500 + GetParam());
-  const Case co = random_case(k, rng2, true);
+  std::mt19937 rng2 = stream(7500);
+  const Case co = random_case(k, payload(), rng2, true);
   const Eval eo(k, co);
   std::vector<double> dV(n);
   double V = 0;
@@ -373,10 +394,11 @@ TEST_P(BodyKernelTest, ForcesAreDerivativesOfTheGeneratedEnergies) {
   EXPECT_LT(scaled_error(dV, g_fd, eo.M, n), tol) << k.name << " gravity forces";
 }
 
-std::string body_name(const ::testing::TestParamInfo<int>& info) { return gen::body_kernels().data[info.param].name; }
+std::string body_name(const ::testing::TestParamInfo<BodyCase>& info) {
+  return std::string(gen::body_kernels().data[info.param.index].name) + (info.param.payload ? "_payload" : "");
+}
 
-INSTANTIATE_TEST_SUITE_P(Catalogue, BodyKernelTest,
-                         ::testing::Range(0, static_cast<int>(gen::body_kernels().size)), body_name);
+INSTANTIATE_TEST_SUITE_P(Catalogue, BodyKernelTest, ::testing::ValuesIn(body_cases()), body_name);
 
 // ---- attachment blocks -----------------------------------------------------------------------
 
@@ -385,11 +407,12 @@ class AttachKernelTest : public ::testing::TestWithParam<int> {};
 TEST_P(AttachKernelTest, BlocksMatchJetDerivativesOfTheKinematics) {
   const gen::AttachKernel& a = gen::attach_kernels().data[GetParam()];
   const gen::BodyKernel* bk =
-      gen::find_body_kernel(a.parent_kind, a.s, a.r, a.telescopic, a.flex_joint, false);
+      gen::find_body_kernel(a.parent_kind, a.s, a.r, a.telescopic, a.flex_joint);
   ASSERT_NE(bk, nullptr);
   std::mt19937 rng(8000 + GetParam());
   for (int trial = 0; trial < 4; ++trial) {
-    const Case c = random_case(*bk, rng, false);
+    // the payload (m_tip, J_tip) does not enter the attachment: with one on every other shape set
+    const Case c = random_case(*bk, a.s % 2 == 1, rng, false);
     const int n = bk->n;
     std::vector<double> jq(3), jqd(3);
     // on a unit the offset d is specified to zero; on the platform d_x is the base position s

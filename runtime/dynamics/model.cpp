@@ -224,7 +224,7 @@ void add_platform(Model& m, const SystemDesc& desc) {
   check_damping(p.modal_damping, p.modes, "platform.modal_damping");
   check_coord(p.pitch, "platform.pitch", -INFINITY, INFINITY);
   Body b;
-  b.kernel = gen::find_body_kernel(gen::BodyKind::Platform, p.modes, p.longitudinal_modes, false, false, false);
+  b.kernel = gen::find_body_kernel(gen::BodyKind::Platform, p.modes, p.longitudinal_modes, false, false);
   b.platform = true;
   b.params.slewing = p.beam;
   b.offset = 0;
@@ -286,8 +286,7 @@ void add_unit(Model& m, const SystemDesc& desc, std::size_t k) {
   const bool on_platform = (k == 0 && desc.env.type == EnvType::Orbit);
   check_unit(u, key);
   Body b;
-  b.kernel = gen::find_body_kernel(gen::BodyKind::Unit, u.modes, u.longitudinal_modes, tele, !u.joint.rigid,
-                                   u.payload.has_value());
+  b.kernel = gen::find_body_kernel(gen::BodyKind::Unit, u.modes, u.longitudinal_modes, tele, !u.joint.rigid);
   if (!b.kernel) fail(key, "no generated kernel for this unit type");
   b.unit = static_cast<int>(k);
   b.params.slewing = u.slewing;

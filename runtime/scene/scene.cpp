@@ -187,11 +187,11 @@ class Parser {
   }
 
   /// A number of modes: an integer in 0..hi (the modes the generated kernels cover).
-  int count(const YAML::Node& n, const std::string& key, int hi) const {
+  /// A mode count.  Whether the generated catalogue holds it is Model::build's check, which names
+  /// the command that builds more; here only a bound that keeps the value an int.
+  int count(const YAML::Node& n, const std::string& key) const {
     const double v = number(n, key, "an integer");
-    if (v != std::floor(v) || v < 0 || v > hi) {
-      fail(key, "must be an integer in 0.." + std::to_string(hi) + " (the generated kernel catalogue)");
-    }
+    if (v != std::floor(v) || v < 0 || v > 1000) fail(key, "must be an integer in 0..1000");
     return static_cast<int>(v);
   }
 
@@ -281,9 +281,9 @@ class Map {
   }
   double required_number(const std::string& k) const { return p_.number(require(k), key(k)); }
 
-  int count(const std::string& k, int hi) const {
+  int count(const std::string& k) const {
     const YAML::Node* n = find(k);
-    return n ? p_.count(*n, key(k), hi) : 0;
+    return n ? p_.count(*n, key(k)) : 0;
   }
 
   template <class T>
@@ -418,8 +418,8 @@ PlatformDesc read_platform(Parser& p, const YAML::Node& node) {
                "modal_damping"});
   PlatformDesc d;
   m.require("modes");
-  d.modes = m.count("modes", gen::kMaxModes);
-  d.longitudinal_modes = m.count("longitudinal_modes", gen::kMaxLongitudinalModes);
+  d.modes = m.count("modes");
+  d.longitudinal_modes = m.count("longitudinal_modes");
   d.beam = read_segment(m, d.longitudinal_modes > 0);
   d.pitch = read_coordinate(m, "pitch", Quantity::Angle, CoordMode::Free);
   read_modal(m, "deflection", d.deflection, d.deflection_rate);
@@ -457,8 +457,8 @@ UnitDesc read_unit(Parser& p, const YAML::Node& node, const std::string& key) {
               {"joint", "slewing", "deployable", "modes", "longitudinal_modes", "payload", "alpha", "length",
                "deflection", "longitudinal", "beta", "modal_damping"});
   UnitDesc u;
-  u.modes = m.count("modes", gen::kMaxModes);
-  u.longitudinal_modes = m.count("longitudinal_modes", gen::kMaxLongitudinalModes);
+  u.modes = m.count("modes");
+  u.longitudinal_modes = m.count("longitudinal_modes");
   const bool need_ea = u.longitudinal_modes > 0;
   u.slewing = read_segment(Map(p, m.require("slewing"), m.key("slewing"), kSegmentKeys), need_ea);
   if (const YAML::Node* n = m.find("deployable")) {

@@ -5,7 +5,8 @@
 //
 // A body's decoupled coordinates are q~ = (D_x, D_y, a, [psi], delta_1..s, eps_1..r, [l]): a is the
 // rotor angle eta of a unit with a flexible joint, otherwise the body's inertial angle psi; l is
-// present on telescopic units only.  Kernels take z = q~[2:] (everything but the frame origin D,
+// present on telescopic units only.  A unit's kernels always hold its payload: m_tip = J_tip = 0
+// is a unit without one.  Kernels take z = q~[2:] (everything but the frame origin D,
 // on which only gravity depends) and z' = dz/dt.  Physical parameters are runtime inputs.
 #pragma once
 
@@ -13,12 +14,16 @@
 
 namespace flexsim::generated {
 
-/// Largest q~ of any body in this catalogue, and most shape integrals of one body.
+/// Smallest and largest q~ of the bodies in this catalogue (every size between occurs), and most
+/// shape integrals of one body.
+inline constexpr int kMinBodyDofs = 3;
 inline constexpr int kMaxBodyDofs = 10;
 inline constexpr int kMaxIntegrals = 213;
-/// Transverse and longitudinal mode counts in this catalogue.
+/// Transverse and longitudinal mode counts in this catalogue: 0..kMaxModes and 0..kMaxLongitudinalModes.
 inline constexpr int kMaxModes = 4;
 inline constexpr int kMaxLongitudinalModes = 1;
+/// The command that generated this catalogue (`make generate ...`, then `make`).
+inline constexpr const char* kCatalogueCommand = "make generate MODES=0-4 LONG=0-1";
 
 /// A uniform Euler-Bernoulli segment: mass, length, flexural and axial rigidity.
 struct Segment {
@@ -69,7 +74,7 @@ struct BodyKernel {
   const char* name;
   BodyKind kind;
   int s, r;
-  bool telescopic, flex_joint, payload;
+  bool telescopic, flex_joint;
   int n;                       ///< size of q~
   int n_integrals;             ///< length-dependent shape integrals (0 unless telescopic)
   IntegralsFn integrals;       ///< nullptr when n_integrals == 0
@@ -97,7 +102,7 @@ struct Span {
 };
 
 /// The kernel of a body type, or nullptr if the catalogue lacks it (regenerate with more modes).
-const BodyKernel* find_body_kernel(BodyKind kind, int s, int r, bool telescopic, bool flex_joint, bool payload);
+const BodyKernel* find_body_kernel(BodyKind kind, int s, int r, bool telescopic, bool flex_joint);
 /// The attachment blocks of a parent body type, or nullptr.
 const AttachKernel* find_attach_kernel(BodyKind kind, int s, int r, bool telescopic, bool flex_joint);
 Span<BodyKernel> body_kernels();

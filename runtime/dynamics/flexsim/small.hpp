@@ -8,6 +8,8 @@
 #include <cmath>
 #include <type_traits>
 
+#include "flexsim/kernels.hpp"
+
 // Instrumented builds define FLEXSIM_UNROLL empty (CMakeLists.txt).
 #ifndef FLEXSIM_UNROLL
 #define FLEXSIM_UNROLL _Pragma("GCC unroll 10")
@@ -104,20 +106,17 @@ inline void gemv_t(int m_, int n_, double alpha, const double* __restrict A, con
   }
 }
 
-/// Calls f(std::integral_constant<int, n>) for the block sizes that occur (3 ... 10), or with 0
-/// (runtime size) for any other.
-template <class F>
+/// Calls f(std::integral_constant<int, n>) for the block sizes of the generated catalogue
+/// (generated::kMinBodyDofs ... kMaxBodyDofs, every one of which occurs), or with 0 (runtime size)
+/// for any other.  The chain of comparisons compiles to a jump table like a switch.
+template <int Lo = generated::kMinBodyDofs, int Hi = generated::kMaxBodyDofs, class F>
 inline void with_size(int n, F&& f) {
-  switch (n) {
-    case 3: f(std::integral_constant<int, 3>{}); break;
-    case 4: f(std::integral_constant<int, 4>{}); break;
-    case 5: f(std::integral_constant<int, 5>{}); break;
-    case 6: f(std::integral_constant<int, 6>{}); break;
-    case 7: f(std::integral_constant<int, 7>{}); break;
-    case 8: f(std::integral_constant<int, 8>{}); break;
-    case 9: f(std::integral_constant<int, 9>{}); break;
-    case 10: f(std::integral_constant<int, 10>{}); break;
-    default: f(std::integral_constant<int, 0>{}); break;
+  if constexpr (Lo > Hi) {
+    f(std::integral_constant<int, 0>{});
+  } else if (n == Lo) {
+    f(std::integral_constant<int, Lo>{});
+  } else {
+    with_size<Lo + 1, Hi>(n, f);
   }
 }
 
