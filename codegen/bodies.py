@@ -34,6 +34,8 @@ from dataclasses import dataclass
 
 import mpmath as mp
 import sympy as sp
+from sympy.polys.domains import RealField
+from sympy.polys.rings import ring
 
 from integrals import Basis, Integrand, antiderivative, evaluate
 from shapes import ZERO, chop, longitudinal_mode, transverse_mode
@@ -306,67 +308,79 @@ class Derivation:
             slope_t = sum((sp.diff(slope, qq) * self.vel[qq] for qq in self.z), sp.Integer(0))
             Tint += sp.Rational(1, 2) * P['J_tip'] * (psit + slope_t) ** 2
 
-        Dt = [self.vel[self.Dx], self.vel[self.Dy]]
+        # The blocks are derivatives of these energies.  SymPy's general expressions make that slow
+        # (most of the generation time of the larger shape sets), so they are taken in a ring of
+        # sparse polynomials (_Algebra below), exact in their structure, at 110-bit coefficients.
+        Ve = sum((self.stiffness_expr(seg) for seg in self.segments), sp.Integer(0)) / 2
+        A = _Algebra(self, [m, Tint, Ve] + Pb + Sb + [Jb[0][0], Jb[0][1], Jb[1][1]])
+        m_, Tint_, Ve_ = A.to(m), A.to(Tint), A.to(Ve)
+        Pb_, Sb_ = [A.to(e) for e in Pb], [A.to(e) for e in Sb]
+        Jb_ = [[A.to(Jb[0][0]), A.to(Jb[0][1])], [A.to(Jb[0][1]), A.to(Jb[1][1])]]
+        c_, s_ = A.cos, A.sin
+        Dt = [A.var(self.vel[self.Dx]), A.var(self.vel[self.Dy])]
         # p_rel = T(psi) P_b in the inertial frame
-        prel = [c * Pb[0] - s * Pb[1], s * Pb[0] + c * Pb[1]]
-        T = sp.Rational(1, 2) * m * (Dt[0] ** 2 + Dt[1] ** 2) + Dt[0] * prel[0] + Dt[1] * prel[1] + Tint
+        prel = [c_ * Pb_[0] - s_ * Pb_[1], s_ * Pb_[0] + c_ * Pb_[1]]
+        T = m_ * (Dt[0] ** 2 + Dt[1] ** 2) / 2 + Dt[0] * prel[0] + Dt[1] * prel[1] + Tint_
 
         n = len(self.q)
-        qd = self.qd
-        D = self.J.diff
+        qd = [A.var(v) for v in self.qd]
+        vel = [A.var(self.vel[qq]) for qq in self.z]
+        D = A.diff
         # mass block: Hessian of T in the velocities (T is quadratic in them)
-        M = [[None] * n for _ in range(n)]
-        dT = [sp.diff(T, v) for v in qd]
-        for i in range(n):
-            for j in range(i, n):
-                M[i][j] = sp.expand(sp.diff(dT[i], qd[j]))
+        dT = [A.pdiff(T, v) for v in qd]
+        M = [[A.pdiff(dT[i], qd[j]) if j >= i else None for j in range(n)] for i in range(n)]
         # velocity terms
-        dTint = [sp.diff(Tint, v) for v in qd]
+        dTint = [A.pdiff(Tint_, v) for v in qd]
         h = []
         for i in range(n):
-            expr = -D(Tint, self.q[i])
-            for qq in self.z:
-                expr += D(dTint[i], qq) * self.vel[qq]
+            expr = -D(Tint_, self.q[i])
+            for qq, v in zip(self.z, vel):
+                expr += D(dTint[i], qq) * v
             h.append(expr)
         for i in range(2):
-            h[i] += sum((D(prel[i], qq) * self.vel[qq] for qq in self.z), sp.Integer(0))
+            for qq, v in zip(self.z, vel):
+                h[i] += D(prel[i], qq) * v
+        for e in h:
+            if A.depends(e, [self.vel[self.Dx], self.vel[self.Dy]]):
+                raise AssertionError(f"{bt.name}: velocity terms depend on D'")
 
         # elastic energy
-        Ve = sum((self.stiffness_expr(seg) for seg in self.segments), sp.Integer(0)) / 2
-        dVe = [D(Ve, qq) for qq in self.q]
+        dVe = [D(Ve_, qq) for qq in self.q]
 
-        # gravity gradient (MODEL.md §3): expansion of -mu/|D + T rho| to second order about D
-        mu = _sym('mu')
-        r2 = self.Dx ** 2 + self.Dy ** 2
-        rr = sp.sqrt(r2)
-        Dbx, Dby = c * self.Dx + s * self.Dy, -s * self.Dx + c * self.Dy
-        dip = Dbx * Sb[0] + Dby * Sb[1]
-        quad = 3 * (Dbx * (Jb[0][0] * Dbx + Jb[0][1] * Dby) + Dby * (Jb[1][0] * Dbx + Jb[1][1] * Dby)) \
-            - r2 * (Jb[0][0] + Jb[1][1])
-        Vtidal = -mu * (-dip / rr ** 3 + quad / (2 * rr ** 5))
-        Vg = -mu * m / rr + Vtidal
-        dVg = [D(Vg, qq) for qq in self.q]
+        # gravity gradient (MODEL.md §3): expansion of -mu/|D + T rho| to second order about D.  The
+        # potential depends on the body's shape through m, S_b and J_b only: it is written in
+        # placeholders for them, and its gradient by the chain rule through them, which keeps
+        # the kernel in the size of those few moments instead of their expanded products.
+        mu, g = _sym('mu'), _sym('g')
+        mom = A.moments
+        mu_ = A.var(mu)
+        Dx, Dy, ir = A.var(self.Dx), A.var(self.Dy), A.inv_r    # ir = 1/|D|
+        r2 = Dx ** 2 + Dy ** 2
+        Dbx, Dby = c_ * Dx + s_ * Dy, -s_ * Dx + c_ * Dy
+        dip = Dbx * mom['Sx'] + Dby * mom['Sy']
+        quad = 3 * (Dbx * (mom['Jxx'] * Dbx + mom['Jxy'] * Dby) + Dby * (mom['Jxy'] * Dbx + mom['Jyy'] * Dby)) \
+            - r2 * (mom['Jxx'] + mom['Jyy'])
+        Vtidal = -mu_ * (-dip * ir ** 3 + quad * ir ** 5 / 2)
+        Vg = -mu_ * mom['m'] * ir + Vtidal
         # uniform field g along -y (ground scenes)
-        g = _sym('g')
-        Vu = g * (m * self.Dy + s * Sb[0] + c * Sb[1])
-        dVu = [D(Vu, qq) for qq in self.q]
+        Vu = A.var(g) * (mom['m'] * Dy + s_ * mom['Sx'] + c_ * mom['Sy'])
+        values = dict(m=m_, Sx=Sb_[0], Sy=Sb_[1], Jxx=Jb_[0][0], Jxy=Jb_[0][1], Jyy=Jb_[1][1])
+        dVg = [A.chain(Vg, values, qq) for qq in self.q]
+        dVu = [A.chain(Vu, values, qq) for qq in self.q]
 
-        def fin(e):
-            return e
+        x = A.expr
         self.out = {
             'm': sp.simplify(m),
-            'M': [[fin(M[i][j]) if j >= i else None for j in range(n)] for i in range(n)],
-            'h': [sp.expand(fin(e)) for e in h],
-            'prel': [fin(e) for e in prel],
-            'Tint': fin(Tint),
-            'Ve': fin(Ve), 'dVe': [fin(e) for e in dVe],
-            'Vtidal': fin(Vtidal), 'dVg': [fin(e) for e in dVg],
-            'Vu': fin(Vu), 'dVu': [fin(e) for e in dVu],
+            'M': [[x(M[i][j]) if j >= i else None for j in range(n)] for i in range(n)],
+            'h': [x(e) for e in h],
+            # the energy pieces as derived (their factored form is the shorter kernel)
+            'prel': [c * Pb[0] - s * Pb[1], s * Pb[0] + c * Pb[1]],
+            'Tint': Tint,
+            'Ve': Ve, 'dVe': [x(e) for e in dVe],
+            'Vtidal': A.expr(Vtidal, values), 'dVg': dVg,
+            'Vu': A.expr(Vu, values), 'dVu': dVu,
             'mu': mu, 'g': g,
         }
-        for e in self.out['h']:
-            if e.has(*Dt):
-                raise AssertionError(f"{bt.name}: velocity terms depend on D'")
         return self.out
 
     def integral_definitions(self):
@@ -383,3 +397,105 @@ class Derivation:
                 if basis is not None:
                     out.extend(sorted(basis.used.items(), key=lambda kv: kv[0].name))
         return out
+
+
+class _Algebra:
+    """The energies of one body as sparse polynomials (sympy.polys.rings) and their derivatives.
+
+    Generators: every symbol of the energies, the rates of all coordinates, mu and g, and in place
+    of the non-polynomial parts cos psi, sin psi, 1/|D| and the inverses 1/x of the symbols that
+    occur in denominators (lengths, l).  diff() is the total derivative along a coordinate: the
+    chain rule through those (d cos psi/dpsi = -sin psi, d(1/l)/dl = -1/l^2, d|D|^-1/dD_x =
+    -D_x |D|^-3) and through the shape integrals J_k(l) (dJ_k/dl = dJ_k).  Coefficients whose
+    size is below 1e-28 of the polynomial's largest are dropped: round-off of an exact zero at
+    110 bits, 1e-12 below a double's resolution.
+    """
+
+    def __init__(self, d, exprs):
+        self.d = d
+        self.cos_sym, self.sin_sym = sp.symbols('cos_psi sin_psi', real=True)
+        self.trig = {sp.cos(d.psi): self.cos_sym, sp.sin(d.psi): self.sin_sym}
+        self.inverse = {}            # base symbol -> its inverse's symbol
+        self.inv_r_sym = _sym('inv_r')
+        self.prepared = {}
+        gens = set().union(*(self._prepare(e).free_symbols for e in exprs))
+        gens |= set(d.q) | set(d.qd) | {_sym('mu'), _sym('g'), self.cos_sym, self.sin_sym, self.inv_r_sym}
+        gens |= set(d.J._dsym.values()) | set(d.J._dsym.keys())
+        gens |= set(self.inverse.values())
+        moment_syms = {k: _sym('moment_' + k) for k in ('m', 'Sx', 'Sy', 'Jxx', 'Jxy', 'Jyy')}
+        gens |= set(moment_syms.values())
+        self.gens = sorted(gens, key=lambda g: g.name)
+        self.R, *G = ring(self.gens, RealField(prec=110))
+        self.G = dict(zip(self.gens, G))
+        self.cos, self.sin, self.inv_r = G[self.gens.index(self.cos_sym)], G[self.gens.index(self.sin_sym)], \
+            G[self.gens.index(self.inv_r_sym)]
+        self.moments = {k: self.G[v] for k, v in moment_syms.items()}
+        self.moment_syms = moment_syms
+        self.back = {v: 1 / k for k, v in self.inverse.items()}
+        self.back[self.inv_r_sym] = 1 / sp.sqrt(d.Dx ** 2 + d.Dy ** 2)
+
+    def _prepare(self, e):
+        e = sp.sympify(e)
+        if e not in self.prepared:
+            self.prepared[e] = self._expand(e)
+        return self.prepared[e]
+
+    def _expand(self, e):
+        e = sp.expand(e.xreplace(self.trig))
+
+        def inv(x):
+            if x.base not in self.inverse:
+                self.inverse[x.base] = _sym('inv_' + x.base.name)
+            return self.inverse[x.base] ** (-x.exp)
+        return e.replace(lambda x: x.is_Pow and x.exp.is_Integer and x.exp < 0 and x.base.is_Symbol, inv)
+
+    def to(self, e):
+        return self._chop(self.R.from_expr(self._prepare(e)))
+
+    def var(self, sym):
+        return self.G[sym]
+
+    @staticmethod
+    def pdiff(p, gen):
+        return p.diff(gen)
+
+    def diff(self, p, q):
+        G, d = self.G, self.d
+        out = p.diff(G[q])
+        if q in self.inverse:
+            iq = G[self.inverse[q]]
+            out -= iq ** 2 * p.diff(iq)
+        if q == d.psi:
+            out += -self.sin * p.diff(self.cos) + self.cos * p.diff(self.sin)
+        if q in (d.Dx, d.Dy):
+            out -= G[q] * self.inv_r ** 3 * p.diff(self.inv_r)
+        if q == d.l_var:
+            for sym, dsym in d.J._dsym.items():
+                out += G[dsym] * p.diff(G[sym])
+        return self._chop(out)
+
+    def depends(self, p, syms):
+        idx = [self.gens.index(s) for s in syms]
+        return any(any(mon[i] for i in idx) for mon in p.keys())
+
+    def _chop(self, p):
+        if not p:
+            return p
+        big = max(abs(c) for c in p.values())
+        return self.R({mon: c for mon, c in p.items() if abs(c) > big * 1e-28})
+
+    def chain(self, V, values, q):
+        """dV/dq of a V written in the moment placeholders, whose values are `values`: the
+        direct part plus sum_k dV/dmoment_k dmoment_k/dq, as a SymPy expression."""
+        out = self.expr(self.diff(V, q), values)
+        for k, value in values.items():
+            dv = self.diff(value, q)
+            if dv:
+                out += self.expr(V.diff(self.moments[k]), values) * self.expr(dv)
+        return out
+
+    def expr(self, p, values=None):
+        e = p.as_expr().xreplace(self.back)
+        if values:
+            e = e.xreplace({self.moment_syms[k]: self.expr(v) for k, v in values.items()})
+        return e

@@ -11,16 +11,17 @@ namespace flexsim::generated {
 
 // free-free platform, 0 transverse and 0 longitudinal modes.
 // q~ = (Dx, Dy, psi); z = q~[2:].  Mass block M~ (column-major 3x3), velocity terms h = d/dt(dT/dq~') - dT/dq~ at zero accelerations, elastic gradient dVe/dq~.
-// 3 operations after common-subexpression elimination.
+// 4 operations after common-subexpression elimination.
 void platform_s0_r0_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* /*z*/, const double* /*cs*/, const double* /*zd*/, double* M, double* h, double* dVe) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
-  M[0 + 3 * (0)] = m_s;
+  const double t0 = 1.0*m_s;
+  M[0 + 3 * (0)] = t0;
   M[0 + 3 * (1)] = 0;
   M[0 + 3 * (2)] = 0;
-  M[1 + 3 * (1)] = m_s;
+  M[1 + 3 * (1)] = t0;
   M[1 + 3 * (2)] = 0;
-  M[2 + 3 * (2)] = ((1.0/12.0))*(L_s*L_s)*m_s;
+  M[2 + 3 * (2)] = 0.08333333333333333*(L_s*L_s)*m_s;
   h[0] = 0;
   h[1] = 0;
   h[2] = 0;
@@ -34,7 +35,7 @@ void platform_s0_r0_dynamics(const BodyParams& p, const double* /*J*/, const dou
 
 // free-free platform, 0 transverse and 0 longitudinal modes.
 // Gravity-gradient potential about D (second order in the body's extent): V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).
-// 66 operations after common-subexpression elimination.
+// 103 operations after common-subexpression elimination.
 void platform_s0_r0_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* /*z*/, const double* cs, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
@@ -42,30 +43,53 @@ void platform_s0_r0_gravity_gradient(const BodyParams& p, double mu, const doubl
   const double sin_psi = cs[1];
   const double Dx = D[0];
   const double Dy = D[1];
-  const double t0 = (Dx*Dx) + (Dy*Dy);
+  const double t0 = (Dx*Dx);
   const double t1 = (L_s*L_s);
-  const double t2 = m_s*t1;
-  const double t3 = Dx*cos_psi + Dy*sin_psi;
-  const double t4 = mu*(((1.0/4.0))*m_s*t1*(t3*t3) - (1.0/12.0)*t0*t2);
-  const double t5 = (1.0/(t0*t0*std::sqrt(t0)));
-  const double t6 = ((1.0/2.0))*t5;
-  const double t7 = m_s*mu/(t0*std::sqrt(t0));
-  const double t8 = ((1.0/6.0))*t2;
-  const double t9 = mu*t6;
-  const double t10 = ((5.0/2.0))*t4/(t0*t0*t0*std::sqrt(t0));
-  V[0] = -t4*t6;
-  dV[0] = Dx*t10 + Dx*t7 - t9*(-Dx*t8 + ((1.0/2.0))*cos_psi*m_s*t1*t3);
-  dV[1] = Dy*t10 + Dy*t7 - t9*(-Dy*t8 + ((1.0/2.0))*m_s*sin_psi*t1*t3);
-  dV[2] = -(1.0/8.0)*mu*t2*t3*t5*(-2*Dx*sin_psi + 2*Dy*cos_psi);
+  const double t2 = (Dy*Dy);
+  const double t3 = t0 + t2;
+  const double t4 = (1.0/(t3*t3*std::sqrt(t3)));
+  const double t5 = m_s*mu;
+  const double t6 = Dx*t5;
+  const double t7 = t1*t4;
+  const double t8 = 0.25*t7;
+  const double t9 = t6*t8;
+  const double t10 = cos_psi*sin_psi;
+  const double t11 = t10*t9;
+  const double t12 = t5*t7;
+  const double t13 = 0.125*t12;
+  const double t14 = (cos_psi*cos_psi);
+  const double t15 = t0*t14;
+  const double t16 = (sin_psi*sin_psi);
+  const double t17 = t16*t2;
+  const double t18 = 1.0/(t3*std::sqrt(t3));
+  const double t19 = 0.08333333333333333*t7;
+  const double t20 = (Dx*Dx*Dx);
+  const double t21 = t1/(t3*t3*t3*std::sqrt(t3));
+  const double t22 = 0.20833333333333334*t21;
+  const double t23 = t22*t5;
+  const double t24 = Dy*t5;
+  const double t25 = t24*t8;
+  const double t26 = t2*t6;
+  const double t27 = t14*t9;
+  const double t28 = 0.625*t21;
+  const double t29 = t28*t5;
+  const double t30 = t0*t24;
+  const double t31 = 1.25*t10*t21;
+  const double t32 = (Dy*Dy*Dy);
+  const double t33 = 0.25*t10*t12;
+  V[0] = -Dy*t11 + 0.041666666666666664*m_s*mu*t0*t1*t4 + 0.041666666666666664*m_s*mu*t1*t2*t4 - t13*t15 - t13*t17;
+  dV[0] = -t10*t25 + t14*t20*t29 + t17*t28*t6 + t18*t6 + t19*t6 - t20*t23 - t22*t26 - t27 + t30*t31;
+  dV[1] = -t11 + t15*t24*t28 - t16*t25 + t16*t29*t32 + t18*t24 + t19*t24 - t22*t30 - t23*t32 + t26*t31;
+  dV[2] = Dy*t16*t9 - Dy*t27 + t0*t33 - t2*t33;
 }
 
 // free-free platform, 0 transverse and 0 longitudinal modes.
 // Uniform field g along -y: V = g (m D_y + S_y), dV = dV/dq~.
-// 2 operations after common-subexpression elimination.
+// 3 operations after common-subexpression elimination.
 void platform_s0_r0_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* /*z*/, const double* /*cs*/, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double Dy = D[1];
-  const double t0 = g*m_s;
+  const double t0 = 1.0*g*m_s;
   V[0] = Dy*t0;
   dV[0] = 0;
   dV[1] = t0;

@@ -11,7 +11,7 @@ namespace flexsim::generated {
 
 // free-free platform, 1 transverse and 0 longitudinal modes.
 // q~ = (Dx, Dy, psi, d1); z = q~[2:].  Mass block M~ (column-major 4x4), velocity terms h = d/dt(dT/dq~') - dT/dq~ at zero accelerations, elastic gradient dVe/dq~.
-// 19 operations after common-subexpression elimination.
+// 20 operations after common-subexpression elimination.
 void platform_s1_r0_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* z, const double* /*cs*/, const double* zd, double* M, double* h, double* dVe) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
@@ -19,21 +19,22 @@ void platform_s1_r0_dynamics(const BodyParams& p, const double* /*J*/, const dou
   const double psi_t = zd[0];
   const double d1 = z[1];
   const double d1_t = zd[1];
-  const double t0 = 0.25*m_s;
-  M[0 + 4 * (0)] = m_s;
+  const double t0 = 1.0*m_s;
+  const double t1 = 0.25*m_s;
+  M[0 + 4 * (0)] = t0;
   M[0 + 4 * (1)] = 0;
   M[0 + 4 * (2)] = 0;
   M[0 + 4 * (3)] = 0;
-  M[1 + 4 * (1)] = m_s;
+  M[1 + 4 * (1)] = t0;
   M[1 + 4 * (2)] = 0;
   M[1 + 4 * (3)] = 0;
-  M[2 + 4 * (2)] = ((1.0/12.0))*(L_s*L_s)*m_s + (d1*d1)*t0;
+  M[2 + 4 * (2)] = 0.08333333333333333*(L_s*L_s)*m_s + (d1*d1)*t1;
   M[2 + 4 * (3)] = 0;
-  M[3 + 4 * (3)] = t0;
+  M[3 + 4 * (3)] = t1;
   h[0] = 0;
   h[1] = 0;
   h[2] = 0.5*d1*d1_t*m_s*psi_t;
-  h[3] = -d1*(psi_t*psi_t)*t0;
+  h[3] = -d1*(psi_t*psi_t)*t1;
   dVe[0] = 0;
   dVe[1] = 0;
   dVe[2] = 0;
@@ -48,7 +49,7 @@ void platform_s1_r0_dynamics(const BodyParams& p, const double* /*J*/, const dou
 
 // free-free platform, 1 transverse and 0 longitudinal modes.
 // Gravity-gradient potential about D (second order in the body's extent): V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).
-// 94 operations after common-subexpression elimination.
+// 216 operations after common-subexpression elimination.
 void platform_s1_r0_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
@@ -57,40 +58,80 @@ void platform_s1_r0_gravity_gradient(const BodyParams& p, double mu, const doubl
   const double sin_psi = cs[1];
   const double Dx = D[0];
   const double Dy = D[1];
-  const double t0 = Dx*cos_psi;
-  const double t1 = Dy*sin_psi;
-  const double t2 = t0 + t1;
-  const double t3 = (L_s*L_s);
-  const double t4 = m_s*t3;
-  const double t5 = ((1.0/4.0))*t4;
-  const double t6 = Dx*sin_psi;
-  const double t7 = Dy*cos_psi - t6;
-  const double t8 = (t7*t7);
-  const double t9 = (d1*d1)*m_s;
-  const double t10 = 0.75*t9;
-  const double t11 = (Dx*Dx) + (Dy*Dy);
-  const double t12 = ((1.0/12.0))*t4 + 0.25*t9;
-  const double t13 = mu*(t10*t8 - t11*t12 + (t2*t2)*t5);
-  const double t14 = ((1.0/2.0))/(t11*t11*std::sqrt(t11));
-  const double t15 = m_s*mu/(t11*std::sqrt(t11));
-  const double t16 = 1.5*t7*t9;
-  const double t17 = 2*t12;
-  const double t18 = mu*t14;
-  const double t19 = ((5.0/2.0))*t13/(t11*t11*t11*std::sqrt(t11));
-  V[0] = -t13*t14;
-  dV[0] = Dx*t15 + Dx*t19 - t18*(-Dx*t17 + ((1.0/2.0))*cos_psi*m_s*t2*t3 - sin_psi*t16);
-  dV[1] = Dy*t15 + Dy*t19 - t18*(-Dy*t17 + cos_psi*t16 + ((1.0/2.0))*sin_psi*t2*t4);
-  dV[2] = -t18*(t10*t7*(-2*t0 - 2*t1) + t2*t5*(2*Dy*cos_psi - 2*t6));
-  dV[3] = -t18*(-0.5*d1*m_s*t11 + 1.5*d1*m_s*t8);
+  const double t0 = (Dx*Dx);
+  const double t1 = (L_s*L_s);
+  const double t2 = (Dy*Dy);
+  const double t3 = t0 + t2;
+  const double t4 = (1.0/(t3*t3*std::sqrt(t3)));
+  const double t5 = (d1*d1);
+  const double t6 = mu*t4;
+  const double t7 = Dx*m_s;
+  const double t8 = t6*t7;
+  const double t9 = t1*t8;
+  const double t10 = 0.25*t9;
+  const double t11 = cos_psi*sin_psi;
+  const double t12 = Dy*t11;
+  const double t13 = m_s*t6;
+  const double t14 = 0.125*t13;
+  const double t15 = (cos_psi*cos_psi);
+  const double t16 = t1*t15;
+  const double t17 = t0*t16;
+  const double t18 = (sin_psi*sin_psi);
+  const double t19 = t0*t18;
+  const double t20 = t19*t5;
+  const double t21 = 0.375*t13;
+  const double t22 = t1*t18;
+  const double t23 = t15*t2;
+  const double t24 = t23*t5;
+  const double t25 = mu*t7;
+  const double t26 = 1.0/(t3*std::sqrt(t3));
+  const double t27 = 0.25*t5;
+  const double t28 = (1.0/(t3*t3*t3*std::sqrt(t3)));
+  const double t29 = m_s*mu;
+  const double t30 = t28*t29;
+  const double t31 = (Dx*Dx*Dx)*t30;
+  const double t32 = 0.20833333333333334*t1;
+  const double t33 = 0.625*t5;
+  const double t34 = t1*t13;
+  const double t35 = Dy*t34;
+  const double t36 = 0.25*t35;
+  const double t37 = Dy*t13;
+  const double t38 = 0.75*t37;
+  const double t39 = t11*t5;
+  const double t40 = t25*t28;
+  const double t41 = t2*t40;
+  const double t42 = t10*t15;
+  const double t43 = t18*t5;
+  const double t44 = 0.75*t8;
+  const double t45 = t43*t44;
+  const double t46 = Dy*t29;
+  const double t47 = t28*t46;
+  const double t48 = t0*t47;
+  const double t49 = 1.25*t1*t11;
+  const double t50 = t0*t5;
+  const double t51 = t11*t50;
+  const double t52 = 0.625*t22;
+  const double t53 = (Dy*Dy*Dy)*t30;
+  const double t54 = 0.625*t47;
+  const double t55 = t15*t5;
+  const double t56 = 0.25*t11*t34;
+  const double t57 = 0.75*t13;
+  const double t58 = 0.5*t6;
+  const double t59 = 1.5*t6;
+  V[0] = 0.75*Dx*Dy*cos_psi*m_s*mu*sin_psi*t4*t5 + 0.041666666666666664*m_s*mu*t0*t1*t4 + 0.125*m_s*mu*t0*t4*t5 + 0.041666666666666664*m_s*mu*t1*t2*t4 + 0.125*m_s*mu*t2*t4*t5 - t10*t12 - t14*t17 - t14*t2*t22 - t20*t21 - t21*t24;
+  dV[0] = -t11*t36 + 0.625*t16*t31 + 1.875*t24*t40 + t25*t26 + t27*t8 - t31*t32 - t31*t33 + 1.875*t31*t43 - t32*t41 - t33*t41 + t38*t39 + t41*t52 - t42 - t45 - 3.75*t47*t51 + t48*t49 + 0.08333333333333333*t9;
+  dV[1] = -t10*t11 + t17*t54 - t18*t36 + 1.875*t20*t47 + t26*t46 + t27*t37 - t32*t48 - t32*t53 - t33*t53 + 0.08333333333333333*t35 - t38*t55 - 3.75*t39*t41 + t39*t44 + t41*t49 - t50*t54 + t52*t53 + 1.875*t53*t55;
+  dV[2] = Dy*t10*t18 - Dy*t42 + Dy*t44*t55 - Dy*t45 + t0*t56 + t2*t39*t57 - t2*t56 - t51*t57;
+  dV[3] = 0.5*d1*m_s*(3.0*Dx*t12*t6 + t0*t58 - t19*t59 + t2*t58 - t23*t59);
 }
 
 // free-free platform, 1 transverse and 0 longitudinal modes.
 // Uniform field g along -y: V = g (m D_y + S_y), dV = dV/dq~.
-// 2 operations after common-subexpression elimination.
+// 3 operations after common-subexpression elimination.
 void platform_s1_r0_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* /*z*/, const double* /*cs*/, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double Dy = D[1];
-  const double t0 = g*m_s;
+  const double t0 = 1.0*g*m_s;
   V[0] = Dy*t0;
   dV[0] = 0;
   dV[1] = t0;

@@ -11,7 +11,7 @@ namespace flexsim::generated {
 
 // fixed-length unit, 0 transverse and 0 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.
 // q~ = (Dx, Dy, psi); z = q~[2:].  Mass block M~ (column-major 3x3), velocity terms h = d/dt(dT/dq~') - dT/dq~ at zero accelerations, elastic gradient dVe/dq~; f = 1 puts q~[2:] one place further on in M, h, dVe (ahead of it the joint wrapper's eta).
-// 27 operations after common-subexpression elimination.
+// 31 operations after common-subexpression elimination.
 void unit_s0_r0_fixed_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* /*z*/, const double* cs, const double* zd, int f, double* M, double* h, double* dVe) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
@@ -21,23 +21,25 @@ void unit_s0_r0_fixed_dynamics(const BodyParams& p, const double* /*J*/, const d
   const double psi_t = zd[0];
   const double cos_psi = cs[0];
   const double sin_psi = cs[1];
-  const double t0 = m_J + m_s + m_tip;
-  const double t1 = L_s*m_tip;
-  const double t2 = sin_psi*t1;
-  const double t3 = ((1.0/2.0))*L_s*m_s;
-  const double t4 = sin_psi*t3;
-  const double t5 = cos_psi*t1;
-  const double t6 = cos_psi*t3;
-  const double t7 = (L_s*L_s);
-  const double t8 = (psi_t*psi_t);
-  M[0 + (3 + f) * (0)] = t0;
+  const double t0 = 1.0*m_tip;
+  const double t1 = 1.0*m_J + 1.0*m_s + t0;
+  const double t2 = L_s*sin_psi;
+  const double t3 = 0.5*m_s;
+  const double t4 = t2*t3;
+  const double t5 = t0*t2;
+  const double t6 = L_s*cos_psi;
+  const double t7 = t3*t6;
+  const double t8 = t0*t6;
+  const double t9 = (L_s*L_s);
+  const double t10 = (psi_t*psi_t);
+  M[0 + (3 + f) * (0)] = t1;
   M[0 + (3 + f) * (1)] = 0;
-  M[0 + (3 + f) * (2 + f)] = -t2 - t4;
-  M[1 + (3 + f) * (1)] = t0;
-  M[1 + (3 + f) * (2 + f)] = t5 + t6;
-  M[2 + f + (3 + f) * (2 + f)] = J_tip + ((1.0/3.0))*m_s*t7 + m_tip*t7;
-  h[0] = -t5*t8 - t6*t8;
-  h[1] = -t2*t8 - t4*t8;
+  M[0 + (3 + f) * (2 + f)] = -t4 - t5;
+  M[1 + (3 + f) * (1)] = t1;
+  M[1 + (3 + f) * (2 + f)] = t7 + t8;
+  M[2 + f + (3 + f) * (2 + f)] = 1.0*J_tip + 0.3333333333333333*m_s*t9 + t0*t9;
+  h[0] = -t10*t7 - t10*t8;
+  h[1] = -t10*t4 - t10*t5;
   h[2 + f] = 0;
   dVe[0] = 0;
   dVe[1] = 0;
@@ -49,7 +51,7 @@ void unit_s0_r0_fixed_dynamics(const BodyParams& p, const double* /*J*/, const d
 
 // fixed-length unit, 0 transverse and 0 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.
 // Gravity-gradient potential about D (second order in the body's extent): V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).
-// 93 operations after common-subexpression elimination.
+// 134 operations after common-subexpression elimination.
 void unit_s0_r0_fixed_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* /*z*/, const double* cs, int f, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
@@ -59,30 +61,59 @@ void unit_s0_r0_fixed_gravity_gradient(const BodyParams& p, double mu, const dou
   const double sin_psi = cs[1];
   const double Dx = D[0];
   const double Dy = D[1];
-  const double t0 = Dx*cos_psi + Dy*sin_psi;
-  const double t1 = (Dx*Dx) + (Dy*Dy);
-  const double t2 = (1.0/(t1*std::sqrt(t1)));
-  const double t3 = ((1.0/2.0))*L_s*m_s + L_s*m_tip;
-  const double t4 = t2*t3;
-  const double t5 = (1.0/(t1*t1*std::sqrt(t1)));
-  const double t6 = (L_s*L_s);
-  const double t7 = ((1.0/3.0))*m_s*t6 + m_tip*t6;
-  const double t8 = 3*(t0*t0)*t7 - t1*t7;
-  const double t9 = mu*t2*(m_J + m_s + m_tip);
-  const double t10 = 3*t0*t3*t5;
-  const double t11 = 2*t7;
-  const double t12 = ((1.0/2.0))*t5;
-  const double t13 = ((5.0/2.0))*t8/(t1*t1*t1*std::sqrt(t1));
-  const double t14 = Dx*sin_psi;
-  V[0] = -mu*(-t0*t4 + ((1.0/2.0))*t5*t8);
-  dV[0] = Dx*t9 - mu*(Dx*t10 - Dx*t13 - cos_psi*t4 + t12*(-Dx*t11 + 6*cos_psi*t0*t7));
-  dV[1] = Dy*t9 - mu*(Dy*t10 - Dy*t13 - sin_psi*t4 + t12*(-Dy*t11 + 6*sin_psi*t0*t7));
-  dV[2 + f] = -mu*(((3.0/2.0))*t0*t5*t7*(2*Dy*cos_psi - 2*t14) - t4*(Dy*cos_psi - t14));
+  const double t0 = 1.0*m_tip;
+  const double t1 = 0.5*L_s*m_s + L_s*t0;
+  const double t2 = cos_psi*t1;
+  const double t3 = 1.0*Dx;
+  const double t4 = (Dx*Dx);
+  const double t5 = (Dy*Dy);
+  const double t6 = t4 + t5;
+  const double t7 = mu/(t6*std::sqrt(t6));
+  const double t8 = t3*t7;
+  const double t9 = 1.0*t7;
+  const double t10 = sin_psi*t1;
+  const double t11 = t10*t9;
+  const double t12 = (1.0/(t6*t6*std::sqrt(t6)));
+  const double t13 = (L_s*L_s);
+  const double t14 = mu*(0.3333333333333333*m_s*t13 + t0*t13);
+  const double t15 = t12*t14;
+  const double t16 = 0.5*t15;
+  const double t17 = 3.0*t15;
+  const double t18 = Dx*t17;
+  const double t19 = cos_psi*sin_psi;
+  const double t20 = t18*t19;
+  const double t21 = 1.5*t15;
+  const double t22 = (cos_psi*cos_psi);
+  const double t23 = t22*t4;
+  const double t24 = (sin_psi*sin_psi);
+  const double t25 = t24*t5;
+  const double t26 = t2*t9;
+  const double t27 = t7*(1.0*m_J + 1.0*m_s + t0);
+  const double t28 = 3.0*mu*t12;
+  const double t29 = t10*t28;
+  const double t30 = Dx*Dy;
+  const double t31 = t2*t28;
+  const double t32 = (Dx*Dx*Dx);
+  const double t33 = t14/(t6*t6*t6*std::sqrt(t6));
+  const double t34 = 2.5*t33;
+  const double t35 = Dy*t17;
+  const double t36 = Dx*t5;
+  const double t37 = t18*t22;
+  const double t38 = 7.5*t33;
+  const double t39 = Dy*t4;
+  const double t40 = 15.0*t19*t33;
+  const double t41 = 1.0*Dy;
+  const double t42 = (Dy*Dy*Dy);
+  const double t43 = t17*t19;
+  V[0] = Dy*t11 - Dy*t20 + t16*t4 + t16*t5 + t2*t8 - t21*t23 - t21*t25;
+  dV[0] = Dx*t25*t38 + t15*t3 - t19*t35 + t22*t32*t38 + t26 + t27*t3 - t29*t30 - t31*t4 - t32*t34 - t34*t36 - t37 + t39*t40;
+  dV[1] = Dy*t23*t38 + t11 + t15*t41 - t20 - t24*t35 + t24*t38*t42 + t27*t41 - t29*t5 - t30*t31 - t34*t39 - t34*t42 + t36*t40;
+  dV[2 + f] = Dy*t18*t24 + Dy*t26 - Dy*t37 - t10*t8 + t4*t43 - t43*t5;
 }
 
 // fixed-length unit, 0 transverse and 0 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.
 // Uniform field g along -y: V = g (m D_y + S_y), dV = dV/dq~.
-// 13 operations after common-subexpression elimination.
+// 16 operations after common-subexpression elimination.
 void unit_s0_r0_fixed_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* /*z*/, const double* cs, int f, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
@@ -91,12 +122,14 @@ void unit_s0_r0_fixed_gravity_uniform(const BodyParams& p, double g, const doubl
   const double cos_psi = cs[0];
   const double sin_psi = cs[1];
   const double Dy = D[1];
-  const double t0 = m_J + m_s + m_tip;
-  const double t1 = ((1.0/2.0))*L_s*m_s + L_s*m_tip;
-  V[0] = g*(Dy*t0 + sin_psi*t1);
+  const double t0 = 1.0*m_tip;
+  const double t1 = 1.0*g;
+  const double t2 = t1*(0.5*L_s*m_s + L_s*t0);
+  const double t3 = t1*(1.0*m_J + 1.0*m_s + t0);
+  V[0] = Dy*t3 + sin_psi*t2;
   dV[0] = 0;
-  dV[1] = g*t0;
-  dV[2 + f] = cos_psi*g*t1;
+  dV[1] = t3;
+  dV[2 + f] = cos_psi*t2;
 }
 
 // fixed-length unit, 0 transverse and 0 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.

@@ -11,7 +11,7 @@ namespace flexsim::generated {
 
 // telescopic unit, 0 transverse and 0 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.
 // q~ = (Dx, Dy, psi, l); z = q~[2:].  Mass block M~ (column-major 4x4), velocity terms h = d/dt(dT/dq~') - dT/dq~ at zero accelerations, elastic gradient dVe/dq~; f = 1 puts q~[2:] one place further on in M, h, dVe (ahead of it the joint wrapper's eta).
-// 87 operations after common-subexpression elimination.
+// 96 operations after common-subexpression elimination.
 void unit_s0_r0_tele_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* z, const double* cs, const double* zd, int f, double* M, double* h, double* dVe) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
@@ -25,40 +25,46 @@ void unit_s0_r0_tele_dynamics(const BodyParams& p, const double* /*J*/, const do
   const double l_t = zd[1];
   const double cos_psi = cs[0];
   const double sin_psi = cs[1];
-  const double t0 = m_d + m_tip;
-  const double t1 = m_J + m_s + t0;
-  const double t2 = m_d*sin_psi;
-  const double t3 = l*t2;
-  const double t4 = m_tip*sin_psi;
-  const double t5 = l*t4;
-  const double t6 = ((1.0/2.0))*L_s*m_s;
-  const double t7 = sin_psi*t6;
-  const double t8 = cos_psi*m_d;
-  const double t9 = cos_psi*m_tip;
-  const double t10 = l*t8;
-  const double t11 = l*t9;
-  const double t12 = ((1.0/2.0))*L_d;
-  const double t13 = cos_psi*t6;
-  const double t14 = (l*l);
-  const double t15 = l*m_d;
-  const double t16 = l_t*psi_t;
-  const double t17 = 2*t16;
-  const double t18 = (psi_t*psi_t);
-  const double t19 = l*m_tip;
-  M[0 + (4 + f) * (0)] = t1;
+  const double t0 = 1.0*m_d;
+  const double t1 = 1.0*m_tip;
+  const double t2 = t0 + t1;
+  const double t3 = 1.0*m_J + 1.0*m_s + t2;
+  const double t4 = 0.5*sin_psi;
+  const double t5 = L_s*m_s;
+  const double t6 = t4*t5;
+  const double t7 = sin_psi*t0;
+  const double t8 = l*t7;
+  const double t9 = sin_psi*t1;
+  const double t10 = l*t9;
+  const double t11 = cos_psi*t0;
+  const double t12 = cos_psi*t1;
+  const double t13 = L_d*m_d;
+  const double t14 = 0.5*cos_psi;
+  const double t15 = t14*t5;
+  const double t16 = l*t11;
+  const double t17 = l*t12;
+  const double t18 = l*t0;
+  const double t19 = (l*l);
+  const double t20 = l_t*psi_t;
+  const double t21 = 2.0*t20;
+  const double t22 = sin_psi*t21;
+  const double t23 = (psi_t*psi_t);
+  const double t24 = cos_psi*t21;
+  const double t25 = l*t21;
+  M[0 + (4 + f) * (0)] = t3;
   M[0 + (4 + f) * (1)] = 0;
-  M[0 + (4 + f) * (2 + f)] = ((1.0/2.0))*L_d*m_d*sin_psi - t3 - t5 - t7;
-  M[0 + (4 + f) * (3 + f)] = t8 + t9;
-  M[1 + (4 + f) * (1)] = t1;
-  M[1 + (4 + f) * (2 + f)] = t10 + t11 - t12*t8 + t13;
-  M[1 + (4 + f) * (3 + f)] = t2 + t4;
-  M[2 + f + (4 + f) * (2 + f)] = J_tip + ((1.0/3.0))*(L_d*L_d)*m_d - L_d*t15 + ((1.0/3.0))*(L_s*L_s)*m_s + m_d*t14 + m_tip*t14;
+  M[0 + (4 + f) * (2 + f)] = 0.5*L_d*m_d*sin_psi - t10 - t6 - t8;
+  M[0 + (4 + f) * (3 + f)] = t11 + t12;
+  M[1 + (4 + f) * (1)] = t3;
+  M[1 + (4 + f) * (2 + f)] = -t13*t14 + t15 + t16 + t17;
+  M[1 + (4 + f) * (3 + f)] = t7 + t9;
+  M[2 + f + (4 + f) * (2 + f)] = 1.0*J_tip + 0.3333333333333333*(L_d*L_d)*m_d - L_d*t18 + 0.3333333333333333*(L_s*L_s)*m_s + t0*t19 + t1*t19;
   M[2 + f + (4 + f) * (3 + f)] = 0;
-  M[3 + f + (4 + f) * (3 + f)] = t0;
-  h[0] = ((1.0/2.0))*L_d*cos_psi*m_d*t18 - t10*t18 - t11*t18 - t13*t18 - t17*t2 - t17*t4;
-  h[1] = t12*t18*t2 + t17*t8 + t17*t9 - t18*t3 - t18*t5 - t18*t7;
-  h[2 + f] = -L_d*m_d*t16 + t15*t17 + t17*t19;
-  h[3 + f] = ((1.0/2.0))*L_d*m_d*t18 - t15*t18 - t18*t19;
+  M[3 + f + (4 + f) * (3 + f)] = t2;
+  h[0] = 0.5*L_d*cos_psi*m_d*t23 - m_d*t22 - m_tip*t22 - t15*t23 - t16*t23 - t17*t23;
+  h[1] = m_d*t24 + m_tip*t24 - t10*t23 + t13*t23*t4 - t23*t6 - t23*t8;
+  h[2 + f] = -L_d*t0*t20 + m_d*t25 + m_tip*t25;
+  h[3 + f] = 0.5*L_d*m_d*t23 - l*t1*t23 - t18*t23;
   dVe[0] = 0;
   dVe[1] = 0;
   dVe[2 + f] = 0;
@@ -73,7 +79,7 @@ void unit_s0_r0_tele_dynamics(const BodyParams& p, const double* /*J*/, const do
 
 // telescopic unit, 0 transverse and 0 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.
 // Gravity-gradient potential about D (second order in the body's extent): V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).
-// 138 operations after common-subexpression elimination.
+// 184 operations after common-subexpression elimination.
 void unit_s0_r0_tele_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
@@ -86,41 +92,65 @@ void unit_s0_r0_tele_gravity_gradient(const BodyParams& p, double mu, const doub
   const double sin_psi = cs[1];
   const double Dx = D[0];
   const double Dy = D[1];
-  const double t0 = Dx*cos_psi + Dy*sin_psi;
-  const double t1 = (Dx*Dx) + (Dy*Dy);
-  const double t2 = (1.0/(t1*std::sqrt(t1)));
-  const double t3 = l*m_tip;
-  const double t4 = (l*l);
-  const double t5 = -L_d/l + 1;
-  const double t6 = (t5*t5);
-  const double t7 = (1.0/2.0) - (1.0/2.0)*t6;
-  const double t8 = (1.0/L_d);
-  const double t9 = m_d*t8;
-  const double t10 = ((1.0/2.0))*L_s*m_s + t3 + t4*t7*t9;
-  const double t11 = t10*t2;
-  const double t12 = (1.0/(t1*t1*std::sqrt(t1)));
-  const double t13 = t9*((1.0/3.0) - (1.0/3.0)*(t5*t5*t5));
-  const double t14 = ((1.0/3.0))*(L_s*L_s)*m_s + (l*l*l)*t13 + m_tip*t4;
-  const double t15 = (t0*t0);
-  const double t16 = -t1*t14 + 3*t14*t15;
-  const double t17 = mu*t2*(m_J + m_d + m_s + m_tip);
-  const double t18 = 3*t0*t10*t12;
-  const double t19 = 2*t14;
-  const double t20 = ((1.0/2.0))*t12;
-  const double t21 = ((5.0/2.0))*t16/(t1*t1*t1*std::sqrt(t1));
-  const double t22 = Dx*sin_psi;
-  const double t23 = l*m_d;
-  const double t24 = 3*t13*t4 - t23*t6 + 2*t3;
-  V[0] = -mu*(-t0*t11 + ((1.0/2.0))*t12*t16);
-  dV[0] = Dx*t17 - mu*(Dx*t18 - Dx*t21 - cos_psi*t11 + t20*(-Dx*t19 + 6*cos_psi*t0*t14));
-  dV[1] = Dy*t17 - mu*(Dy*t18 - Dy*t21 - sin_psi*t11 + t20*(-Dy*t19 + 6*sin_psi*t0*t14));
-  dV[2 + f] = -mu*(((3.0/2.0))*t0*t12*t14*(2*Dy*cos_psi - 2*t22) - t11*(Dy*cos_psi - t22));
-  dV[3 + f] = -mu*(-t0*t2*(-m_d*t5 + m_tip + 2*t23*t7*t8) + ((1.0/2.0))*t12*(-t1*t24 + 3*t15*t24));
+  const double t0 = 1.0*m_d;
+  const double t1 = l*t0;
+  const double t2 = 1.0*m_tip;
+  const double t3 = -0.5*L_d*m_d + 0.5*L_s*m_s + l*t2 + t1;
+  const double t4 = 1.0*Dx;
+  const double t5 = (Dx*Dx);
+  const double t6 = (Dy*Dy);
+  const double t7 = t5 + t6;
+  const double t8 = mu/(t7*std::sqrt(t7));
+  const double t9 = cos_psi*t8;
+  const double t10 = t4*t9;
+  const double t11 = 1.0*t3;
+  const double t12 = sin_psi*t8;
+  const double t13 = t11*t12;
+  const double t14 = (l*l);
+  const double t15 = 0.3333333333333333*(L_d*L_d)*m_d - L_d*t1 + 0.3333333333333333*(L_s*L_s)*m_s + t0*t14 + t14*t2;
+  const double t16 = (1.0/(t7*t7*std::sqrt(t7)));
+  const double t17 = mu*t16;
+  const double t18 = 0.5*t17;
+  const double t19 = t15*t17;
+  const double t20 = 3.0*t19;
+  const double t21 = Dx*t20;
+  const double t22 = cos_psi*sin_psi;
+  const double t23 = t21*t22;
+  const double t24 = (cos_psi*cos_psi);
+  const double t25 = t24*t5;
+  const double t26 = 1.5*t19;
+  const double t27 = (sin_psi*sin_psi);
+  const double t28 = t27*t6;
+  const double t29 = t0 + t2;
+  const double t30 = t8*(1.0*m_J + 1.0*m_s + t29);
+  const double t31 = t11*t9;
+  const double t32 = 3.0*t17*t3;
+  const double t33 = sin_psi*t32;
+  const double t34 = Dx*Dy;
+  const double t35 = cos_psi*t5;
+  const double t36 = (Dx*Dx*Dx);
+  const double t37 = mu*t15/(t7*t7*t7*std::sqrt(t7));
+  const double t38 = 2.5*t37;
+  const double t39 = Dy*t20;
+  const double t40 = Dx*t6;
+  const double t41 = t21*t24;
+  const double t42 = 7.5*t37;
+  const double t43 = sin_psi*t35;
+  const double t44 = 15.0*t37;
+  const double t45 = 1.0*Dy;
+  const double t46 = (Dy*Dy*Dy);
+  const double t47 = 2.0*l;
+  const double t48 = 1.5*t17;
+  V[0] = Dy*t13 - Dy*t23 + t10*t3 + t15*t18*t5 + t15*t18*t6 - t25*t26 - t26*t28;
+  dV[0] = Dx*t28*t42 + Dy*t43*t44 + t19*t4 - t22*t39 + t24*t36*t42 + t30*t4 + t31 - t32*t35 - t33*t34 - t36*t38 - t38*t40 - t41;
+  dV[1] = Dy*t25*t42 - Dy*t38*t5 - cos_psi*t32*t34 + t13 + t19*t45 + t22*t40*t44 - t23 - t27*t39 + t27*t42*t46 + t30*t45 - t33*t6 - t38*t46;
+  dV[2 + f] = Dy*t21*t27 + Dy*t31 - Dy*t41 - t12*t3*t4 - t20*t22*t6 + t20*t43;
+  dV[3 + f] = t29*(t10 + t12*t45) + (-L_d*t0 + m_d*t47 + m_tip*t47)*(0.5*mu*t16*t5 + 0.5*mu*t16*t6 - 3.0*t17*t22*t34 - t25*t48 - t28*t48);
 }
 
 // telescopic unit, 0 transverse and 0 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.
 // Uniform field g along -y: V = g (m D_y + S_y), dV = dV/dq~.
-// 32 operations after common-subexpression elimination.
+// 25 operations after common-subexpression elimination.
 void unit_s0_r0_tele_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
@@ -132,15 +162,17 @@ void unit_s0_r0_tele_gravity_uniform(const BodyParams& p, double g, const double
   const double cos_psi = cs[0];
   const double sin_psi = cs[1];
   const double Dy = D[1];
-  const double t0 = m_J + m_d + m_s + m_tip;
-  const double t1 = -L_d/l + 1;
-  const double t2 = m_d*((1.0/2.0) - (1.0/2.0)*(t1*t1))/L_d;
-  const double t3 = ((1.0/2.0))*L_s*m_s + (l*l)*t2 + l*m_tip;
-  V[0] = g*(Dy*t0 + sin_psi*t3);
+  const double t0 = 1.0*m_d;
+  const double t1 = 1.0*m_tip;
+  const double t2 = t0 + t1;
+  const double t3 = 1.0*g;
+  const double t4 = t3*(1.0*m_J + 1.0*m_s + t2);
+  const double t5 = t3*(-0.5*L_d*m_d + 0.5*L_s*m_s + l*t0 + l*t1);
+  V[0] = Dy*t4 + sin_psi*t5;
   dV[0] = 0;
-  dV[1] = g*t0;
-  dV[2 + f] = cos_psi*g*t3;
-  dV[3 + f] = g*sin_psi*(2*l*t2 - m_d*t1 + m_tip);
+  dV[1] = t4;
+  dV[2 + f] = cos_psi*t5;
+  dV[3 + f] = sin_psi*t2*t3;
 }
 
 // telescopic unit, 0 transverse and 0 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.

@@ -11,7 +11,7 @@ namespace flexsim::generated {
 
 // fixed-length unit, 0 transverse and 1 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.
 // q~ = (Dx, Dy, psi, e1); z = q~[2:].  Mass block M~ (column-major 4x4), velocity terms h = d/dt(dT/dq~') - dT/dq~ at zero accelerations, elastic gradient dVe/dq~; f = 1 puts q~[2:] one place further on in M, h, dVe (ahead of it the joint wrapper's eta).
-// 103 operations after common-subexpression elimination.
+// 105 operations after common-subexpression elimination.
 void unit_s0_r1_fixed_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* z, const double* cs, const double* zd, int f, double* M, double* h, double* dVe) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
@@ -24,46 +24,50 @@ void unit_s0_r1_fixed_dynamics(const BodyParams& p, const double* /*J*/, const d
   const double e1_t = zd[1];
   const double cos_psi = cs[0];
   const double sin_psi = cs[1];
-  const double t0 = m_J + m_s + m_tip;
-  const double t1 = m_tip*sin_psi;
-  const double t2 = L_s*t1;
-  const double t3 = e1*t1;
-  const double t4 = 0.6366197723675814*m_s;
+  const double t0 = 1.0*m_s;
+  const double t1 = 1.0*m_tip;
+  const double t2 = 1.0*m_J + t0 + t1;
+  const double t3 = 0.5*m_s;
+  const double t4 = L_s*t3;
   const double t5 = sin_psi*t4;
-  const double t6 = e1*t5;
-  const double t7 = L_s*m_s;
-  const double t8 = ((1.0/2.0))*t7;
+  const double t6 = sin_psi*t1;
+  const double t7 = L_s*t6;
+  const double t8 = 0.6366197723675814*m_s;
   const double t9 = sin_psi*t8;
-  const double t10 = cos_psi*m_tip;
-  const double t11 = cos_psi*t4;
-  const double t12 = L_s*t10;
-  const double t13 = e1*t10;
-  const double t14 = e1*t11;
-  const double t15 = cos_psi*t8;
-  const double t16 = 0.8105694691387022*t7;
-  const double t17 = (L_s*L_s);
-  const double t18 = (e1*e1);
-  const double t19 = 2*L_s*m_tip;
-  const double t20 = 0.5*m_s;
-  const double t21 = e1_t*psi_t;
-  const double t22 = m_s*t21;
-  const double t23 = 2*t21;
-  const double t24 = (psi_t*psi_t);
-  const double t25 = m_tip*t24;
-  M[0 + (4 + f) * (0)] = t0;
+  const double t10 = e1*t9;
+  const double t11 = e1*t6;
+  const double t12 = cos_psi*t8;
+  const double t13 = cos_psi*t1;
+  const double t14 = cos_psi*t4;
+  const double t15 = L_s*t13;
+  const double t16 = e1*t12;
+  const double t17 = e1*t13;
+  const double t18 = L_s*e1;
+  const double t19 = 0.8105694691387022*m_s;
+  const double t20 = 2.0*m_tip;
+  const double t21 = (L_s*L_s);
+  const double t22 = (e1*e1);
+  const double t23 = e1_t*psi_t;
+  const double t24 = sin_psi*t23;
+  const double t25 = (psi_t*psi_t);
+  const double t26 = L_s*t23;
+  const double t27 = e1*t23;
+  const double t28 = L_s*t25;
+  const double t29 = e1*t25;
+  M[0 + (4 + f) * (0)] = t2;
   M[0 + (4 + f) * (1)] = 0;
-  M[0 + (4 + f) * (2 + f)] = -t2 - t3 - t6 - t9;
-  M[0 + (4 + f) * (3 + f)] = t10 + t11;
-  M[1 + (4 + f) * (1)] = t0;
-  M[1 + (4 + f) * (2 + f)] = t12 + t13 + t14 + t15;
-  M[1 + (4 + f) * (3 + f)] = t1 + t5;
-  M[2 + f + (4 + f) * (2 + f)] = J_tip + e1*t16 + e1*t19 + ((1.0/3.0))*m_s*t17 + m_tip*t17 + m_tip*t18 + t18*t20;
+  M[0 + (4 + f) * (2 + f)] = -t10 - t11 - t5 - t7;
+  M[0 + (4 + f) * (3 + f)] = t12 + t13;
+  M[1 + (4 + f) * (1)] = t2;
+  M[1 + (4 + f) * (2 + f)] = t14 + t15 + t16 + t17;
+  M[1 + (4 + f) * (3 + f)] = t6 + t9;
+  M[2 + f + (4 + f) * (2 + f)] = 1.0*J_tip + 0.3333333333333333*m_s*t21 + t1*t21 + t1*t22 + t18*t19 + t18*t20 + t22*t3;
   M[2 + f + (4 + f) * (3 + f)] = 0;
-  M[3 + f + (4 + f) * (3 + f)] = m_tip + t20;
-  h[0] = -1.2732395447351628*sin_psi*t22 - t1*t23 - t12*t24 - t13*t24 - t14*t24 - t15*t24;
-  h[1] = 1.2732395447351628*cos_psi*e1_t*m_s*psi_t + 2*cos_psi*e1_t*m_tip*psi_t - t2*t24 - t24*t3 - t24*t6 - t24*t9;
-  h[2 + f] = e1*m_tip*t23 + 1.0*e1*t22 + t16*t21 + t19*t21;
-  h[3 + f] = -L_s*t25 - e1*t20*t24 - e1*t25 - 0.4052847345693511*t24*t7;
+  M[3 + f + (4 + f) * (3 + f)] = t1 + t3;
+  h[0] = -1.2732395447351628*m_s*t24 - t14*t25 - t15*t25 - t16*t25 - t17*t25 - t20*t24;
+  h[1] = 1.2732395447351628*cos_psi*e1_t*m_s*psi_t + 2.0*cos_psi*e1_t*m_tip*psi_t - t10*t25 - t11*t25 - t25*t5 - t25*t7;
+  h[2 + f] = t0*t27 + t19*t26 + t20*t26 + t20*t27;
+  h[3 + f] = -0.4052847345693511*m_s*t28 - t1*t28 - t1*t29 - t29*t3;
   dVe[0] = 0;
   dVe[1] = 0;
   dVe[2 + f] = 0;
@@ -78,7 +82,7 @@ void unit_s0_r1_fixed_dynamics(const BodyParams& p, const double* /*J*/, const d
 
 // fixed-length unit, 0 transverse and 1 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.
 // Gravity-gradient potential about D (second order in the body's extent): V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).
-// 124 operations after common-subexpression elimination.
+// 186 operations after common-subexpression elimination.
 void unit_s0_r1_fixed_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
@@ -89,34 +93,68 @@ void unit_s0_r1_fixed_gravity_gradient(const BodyParams& p, double mu, const dou
   const double sin_psi = cs[1];
   const double Dx = D[0];
   const double Dy = D[1];
-  const double t0 = Dx*cos_psi + Dy*sin_psi;
-  const double t1 = (Dx*Dx) + (Dy*Dy);
-  const double t2 = (1.0/(t1*std::sqrt(t1)));
-  const double t3 = L_s + e1;
-  const double t4 = m_s*(((1.0/2.0))*L_s + 0.6366197723675814*e1) + m_tip*t3;
-  const double t5 = t2*t4;
-  const double t6 = (1.0/(t1*t1*std::sqrt(t1)));
-  const double t7 = 0.8105694691387022*L_s;
-  const double t8 = m_s*(((1.0/3.0))*(L_s*L_s) + 0.5*(e1*e1) + e1*t7) + m_tip*(t3*t3);
-  const double t9 = (t0*t0);
-  const double t10 = -t1*t8 + 3*t8*t9;
-  const double t11 = mu*t2*(m_J + m_s + m_tip);
-  const double t12 = 3*t0*t4*t6;
-  const double t13 = 2*t8;
-  const double t14 = ((1.0/2.0))*t6;
-  const double t15 = ((5.0/2.0))*t10/(t1*t1*t1*std::sqrt(t1));
-  const double t16 = Dx*sin_psi;
-  const double t17 = m_s*(1.0*e1 + t7) + m_tip*(2*L_s + 2*e1);
-  V[0] = -mu*(-t0*t5 + ((1.0/2.0))*t10*t6);
-  dV[0] = Dx*t11 - mu*(Dx*t12 - Dx*t15 - cos_psi*t5 + t14*(-Dx*t13 + 6*cos_psi*t0*t8));
-  dV[1] = Dy*t11 - mu*(Dy*t12 - Dy*t15 - sin_psi*t5 + t14*(-Dy*t13 + 6*sin_psi*t0*t8));
-  dV[2 + f] = -mu*(((3.0/2.0))*t0*t6*t8*(2*Dy*cos_psi - 2*t16) - t5*(Dy*cos_psi - t16));
-  dV[3 + f] = -mu*(-t0*t2*(0.6366197723675814*m_s + m_tip) + ((1.0/2.0))*t6*(-t1*t17 + 3*t17*t9));
+  const double t0 = 0.5*m_s;
+  const double t1 = 1.0*m_tip;
+  const double t2 = 0.6366197723675814*m_s;
+  const double t3 = L_s*t0 + L_s*t1 + e1*t1 + e1*t2;
+  const double t4 = 1.0*Dx;
+  const double t5 = (Dx*Dx);
+  const double t6 = (Dy*Dy);
+  const double t7 = t5 + t6;
+  const double t8 = mu/(t7*std::sqrt(t7));
+  const double t9 = cos_psi*t8;
+  const double t10 = t4*t9;
+  const double t11 = 1.0*t3;
+  const double t12 = sin_psi*t8;
+  const double t13 = t11*t12;
+  const double t14 = 0.8105694691387022*L_s*m_s;
+  const double t15 = 2.0*m_tip;
+  const double t16 = L_s*t15;
+  const double t17 = (L_s*L_s);
+  const double t18 = (e1*e1);
+  const double t19 = e1*t14 + e1*t16 + 0.3333333333333333*m_s*t17 + t0*t18 + t1*t17 + t1*t18;
+  const double t20 = (1.0/(t7*t7*std::sqrt(t7)));
+  const double t21 = mu*t20;
+  const double t22 = 0.5*t21;
+  const double t23 = t19*t21;
+  const double t24 = 3.0*t23;
+  const double t25 = Dx*t24;
+  const double t26 = cos_psi*sin_psi;
+  const double t27 = t25*t26;
+  const double t28 = (cos_psi*cos_psi);
+  const double t29 = t28*t5;
+  const double t30 = 1.5*t23;
+  const double t31 = (sin_psi*sin_psi);
+  const double t32 = t31*t6;
+  const double t33 = 1.0*m_s;
+  const double t34 = t8*(1.0*m_J + t1 + t33);
+  const double t35 = t11*t9;
+  const double t36 = 3.0*t21*t3;
+  const double t37 = sin_psi*t36;
+  const double t38 = Dx*Dy;
+  const double t39 = cos_psi*t5;
+  const double t40 = (Dx*Dx*Dx);
+  const double t41 = mu*t19/(t7*t7*t7*std::sqrt(t7));
+  const double t42 = 2.5*t41;
+  const double t43 = Dy*t24;
+  const double t44 = Dx*t6;
+  const double t45 = t25*t28;
+  const double t46 = 7.5*t41;
+  const double t47 = sin_psi*t39;
+  const double t48 = 15.0*t41;
+  const double t49 = 1.0*Dy;
+  const double t50 = (Dy*Dy*Dy);
+  const double t51 = 1.5*t21;
+  V[0] = Dy*t13 - Dy*t27 + t10*t3 + t19*t22*t5 + t19*t22*t6 - t29*t30 - t30*t32;
+  dV[0] = Dx*t32*t46 + Dy*t47*t48 + t23*t4 - t26*t43 + t28*t40*t46 + t34*t4 + t35 - t36*t39 - t37*t38 - t40*t42 - t42*t44 - t45;
+  dV[1] = Dy*t29*t46 - Dy*t42*t5 - cos_psi*t36*t38 + t13 + t23*t49 + t26*t44*t48 - t27 - t31*t43 + t31*t46*t50 + t34*t49 - t37*t6 - t42*t50;
+  dV[2 + f] = Dy*t25*t31 + Dy*t35 - Dy*t45 - t12*t3*t4 - t24*t26*t6 + t24*t47;
+  dV[3 + f] = (t1 + t2)*(t10 + t12*t49) + (e1*t15 + e1*t33 + t14 + t16)*(0.5*mu*t20*t5 + 0.5*mu*t20*t6 - 3.0*t21*t26*t38 - t29*t51 - t32*t51);
 }
 
 // fixed-length unit, 0 transverse and 1 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.
 // Uniform field g along -y: V = g (m D_y + S_y), dV = dV/dq~.
-// 20 operations after common-subexpression elimination.
+// 24 operations after common-subexpression elimination.
 void unit_s0_r1_fixed_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
@@ -126,13 +164,16 @@ void unit_s0_r1_fixed_gravity_uniform(const BodyParams& p, double g, const doubl
   const double cos_psi = cs[0];
   const double sin_psi = cs[1];
   const double Dy = D[1];
-  const double t0 = m_J + m_s + m_tip;
-  const double t1 = m_s*(((1.0/2.0))*L_s + 0.6366197723675814*e1) + m_tip*(L_s + e1);
-  V[0] = g*(Dy*t0 + sin_psi*t1);
+  const double t0 = 1.0*m_tip;
+  const double t1 = 1.0*g;
+  const double t2 = t1*(1.0*m_J + 1.0*m_s + t0);
+  const double t3 = 0.6366197723675814*m_s;
+  const double t4 = t1*(0.5*L_s*m_s + L_s*t0 + e1*t0 + e1*t3);
+  V[0] = Dy*t2 + sin_psi*t4;
   dV[0] = 0;
-  dV[1] = g*t0;
-  dV[2 + f] = cos_psi*g*t1;
-  dV[3 + f] = g*sin_psi*(0.6366197723675814*m_s + m_tip);
+  dV[1] = t2;
+  dV[2 + f] = cos_psi*t4;
+  dV[3 + f] = sin_psi*t1*(t0 + t3);
 }
 
 // fixed-length unit, 0 transverse and 1 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.
