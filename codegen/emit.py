@@ -66,7 +66,9 @@ class KernelSpec:
               (a parameter is named in the signature only if a used binding reads it);
     outputs:  [(C++ lvalue, sympy expression)];
     substitutions: {subexpression: symbol} replaced before elimination (e.g. cos(psi) by an
-              input that the caller computes once for several kernels).
+              input that the caller computes once for several kernels);
+    locals:   [(symbol, expression)] named values the outputs use, each computed once ahead of
+              them in this order (e.g. the basis values exp, cos, sin of the shape integrals).
     """
     name: str
     params: list
@@ -75,6 +77,7 @@ class KernelSpec:
     outputs: list
     epilogue: list = field(default_factory=list)   # extra C++ lines after the outputs
     substitutions: dict = field(default_factory=dict)
+    locals: list = field(default_factory=list)
     # filled by render():
     signature: str = ''
     body: list = field(default_factory=list)
@@ -87,10 +90,10 @@ def render(spec: KernelSpec):
     reps, reduced = sp.cse(exprs, symbols=sp.numbered_symbols('t'), order='canonical')
     temps = {s for s, _ in reps}
     used = set()
-    for e in [e for _, e in reps] + list(reduced):
+    for e in [e for _, e in reps] + list(reduced) + [e for _, e in spec.locals]:
         used |= e.free_symbols
     bound = {s for s, _ in spec.bindings}
-    missing = used - bound - temps
+    missing = used - bound - temps - {s for s, _ in spec.locals}
     if missing:
         raise ValueError(f"{spec.name}: unbound symbols {sorted(map(str, missing))}")
     lines = []
@@ -101,6 +104,9 @@ def render(spec: KernelSpec):
                 lines.append(f"const double {sym.name} = {code};")
             text_used.append(code)
     ops = 0
+    for sym, e in spec.locals:
+        ops += sp.count_ops(e)
+        lines.append(f"const double {sym.name} = {cxx(e)};")
     for sym, e in reps:
         ops += sp.count_ops(e)
         lines.append(f"const double {sym.name} = {cxx(e)};")

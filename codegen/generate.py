@@ -154,16 +154,16 @@ def body_kernels(bt):
 
 def integrals_kernel(set_name, d):
     defs = d.integral_definitions()
-    sub = {}
+    # the moving limits xs, xd, then the basis values at them, each computed once
+    local_defs = sorted(d.limit_defs.items(), key=lambda kv: kv[0].name)
     for seg in d.segments:
         for basis in (seg.lo_basis, seg.hi_basis):
             if basis is not None:
-                sub.update(basis.used)
-    lim = dict(d.limit_defs)
+                local_defs += sorted(basis.used.items(), key=lambda kv: kv[0].name)
     outputs = []
     for k, (sym, value, dsym, deriv) in enumerate(defs):
-        outputs.append((f'J[{k}]', value.xreplace(sub).xreplace(lim)))
-        outputs.append((f'dJ[{k}]', deriv.xreplace(sub).xreplace(lim)))
+        outputs.append((f'J[{k}]', value))
+        outputs.append((f'dJ[{k}]', deriv))
     bindings = _param_bindings(d) + [(d.l_var, 'l')]
     return KernelSpec(
         f'{set_name}_integrals',
@@ -171,7 +171,7 @@ def integrals_kernel(set_name, d):
         f"Length-dependent shape integrals J_k(l) = int xi^p f f' dxi over the slewing [0, L_s/l] and "
         f"deployable [1 - L_d/l, 1] segments,\n// closed form in bounded exponentials; dJ_k = dJ_k/dl "
         f"(integrand at the moving limit). {len(defs)} integrals.",
-        bindings, outputs)
+        bindings, outputs, locals=local_defs)
 
 
 def attach_kernel(set_name, parent_type):
@@ -209,7 +209,7 @@ def attach_kernel(set_name, parent_type):
 
 def build_group(job):
     kind, s, r, tele = job
-    start = time.time()
+    start = time.process_time()   # CPU seconds: the machine may be shared
     bt = PlatformType(s, r) if kind == 'platform' else UnitType(s, r, tele)
     set_name = bt.name
     specs, meta, d = body_kernels(bt)
@@ -227,7 +227,7 @@ def build_group(job):
         entries = [dict(meta, name=f"{set_name}_{'flex' if f else 'rigid'}", flex_joint=bool(f), f=f, n=meta['n'] + f)
                    for f in (0, 1)]
     return dict(file=f'{set_name}.cpp', set=set_name, kind=meta['kind'], n_core=meta['n'], specs=specs,
-                entries=entries, seconds=time.time() - start)
+                entries=entries, seconds=time.process_time() - start)
 
 
 def _hash_text(text):
@@ -313,9 +313,10 @@ def main(argv=None):
     total_ops = sum(s.ops for g in groups for s in g['specs'])
     lines = sum(text.count('\n') for rel, text in files.items() if rel.startswith('src'))
     slowest = max(groups, key=lambda g: g['seconds'])
+    cpu = sum(g['seconds'] for g in groups)
     print(f"flexsim codegen: {len(files)} files ({lines} lines of C++ in src/), {len(groups)} shape sets, "
-          f"{len(entries)} body kernels, {total_ops} operations -> {out} in {time.time() - start:.0f} s "
-          f"(slowest shape set {slowest['set']}: {slowest['seconds']:.0f} s)")
+          f"{len(entries)} body kernels, {total_ops} operations -> {out} in {time.time() - start:.0f} s, "
+          f"{cpu:.0f} CPU s in the shape sets (slowest {slowest['set']}: {slowest['seconds']:.0f} CPU s)")
 
 
 if __name__ == '__main__':

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "flexsim/control.hpp"
+#include "flexsim/kernels.hpp"
 #include "flexsim/model.hpp"
 
 namespace fs = std::filesystem;
@@ -329,6 +330,18 @@ TEST(SceneErrors, ModelChecksCarryTheSceneKeyAndLine) {
   EXPECT_EQ(f.key, "units[0].length.ramps[1]");
   EXPECT_EQ(f.line, 10);
   EXPECT_EQ(f.reason, "duration must be > 0");
+}
+
+TEST(SceneErrors, MoreModesThanTheCatalogueNamesTheCommandThatBuildsThem) {
+  namespace gen = flexsim::generated;
+  const std::string modes = std::to_string(gen::kMaxModes + 2);
+  const SceneError e = error_of(std::string(kSmallScene) + "    modes: " + modes + "\n");
+  EXPECT_EQ(e.key, "units[0].modes");
+  EXPECT_EQ(e.line, 4);
+  const std::string command = "`make generate MODES=0-" + modes + " LONG=0-" +
+                              std::to_string(gen::kMaxLongitudinalModes) + "` then `make`";
+  EXPECT_NE(e.reason.find(command), std::string::npos) << e.reason;
+  EXPECT_NE(e.reason.find("holds 0-" + std::to_string(gen::kMaxModes) + " transverse"), std::string::npos) << e.reason;
 }
 
 TEST(SceneErrors, SyntaxErrorsCarryYamlCppsLine) {

@@ -35,13 +35,16 @@ void check_segment(const Segment& s, const std::string& key, bool need_ea) {
 }
 
 void check_modes(int s, int r, const std::string& key) {
-  if (s < 0 || s > gen::kMaxModes) {
-    fail(key + ".modes", "must be in 0.." + std::to_string(gen::kMaxModes) +
-                             " (the generated catalogue; `make generate MODES=0-N` adds more)");
-  }
-  if (r < 0 || r > gen::kMaxLongitudinalModes) {
-    fail(key + ".longitudinal_modes", "must be in 0.." + std::to_string(gen::kMaxLongitudinalModes) +
-                                          " (the generated catalogue; `make generate LONG=0-N` adds more)");
+  const std::string build = " (the generated catalogue holds 0-" + std::to_string(gen::kMaxModes) +
+                            " transverse and 0-" + std::to_string(gen::kMaxLongitudinalModes) +
+                            " longitudinal modes; build more with `make generate MODES=0-" +
+                            std::to_string(std::max(s, gen::kMaxModes)) + " LONG=0-" +
+                            std::to_string(std::max(r, gen::kMaxLongitudinalModes)) + "` then `make`)";
+  if (s < 0) fail(key + ".modes", "must be >= 0");
+  if (r < 0) fail(key + ".longitudinal_modes", "must be >= 0");
+  if (s > gen::kMaxModes) fail(key + ".modes", "must be in 0.." + std::to_string(gen::kMaxModes) + build);
+  if (r > gen::kMaxLongitudinalModes) {
+    fail(key + ".longitudinal_modes", "must be in 0.." + std::to_string(gen::kMaxLongitudinalModes) + build);
   }
 }
 

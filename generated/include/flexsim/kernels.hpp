@@ -22,8 +22,6 @@ inline constexpr int kMaxIntegrals = 213;
 /// Transverse and longitudinal mode counts in this catalogue: 0..kMaxModes and 0..kMaxLongitudinalModes.
 inline constexpr int kMaxModes = 4;
 inline constexpr int kMaxLongitudinalModes = 1;
-/// The command that generated this catalogue (`make generate ...`, then `make`).
-inline constexpr const char* kCatalogueCommand = "make generate MODES=0-4 LONG=0-1";
 
 /// A uniform Euler-Bernoulli segment: mass, length, flexural and axial rigidity.
 struct Segment {
