@@ -349,21 +349,22 @@ class Derivation:
 
         # gravity gradient (MODEL.md §3): expansion of -mu/|D + T rho| to second order about D.  The
         # potential depends on the body's shape through m, S_b and J_b only: it is written in
-        # placeholders for them, and its gradient by the chain rule through them, which keeps
-        # the kernel in the size of those few moments instead of their expanded products.
+        # placeholders for them (a short SymPy expression, differentiated as such along D and
+        # psi) and its gradient along the shape coordinates by the chain rule through them (their
+        # derivatives from the ring): the kernel keeps the size of those few moments and the
+        # factored rotation D_b = T(psi)^T D.
         mu, g = _sym('mu'), _sym('g')
-        mom = A.moments
-        mu_ = A.var(mu)
-        Dx, Dy, ir = A.var(self.Dx), A.var(self.Dy), A.inv_r    # ir = 1/|D|
-        r2 = Dx ** 2 + Dy ** 2
-        Dbx, Dby = c_ * Dx + s_ * Dy, -s_ * Dx + c_ * Dy
+        mom = A.moment_syms
+        r2 = self.Dx ** 2 + self.Dy ** 2
+        rr = sp.sqrt(r2)
+        Dbx, Dby = c * self.Dx + s * self.Dy, -s * self.Dx + c * self.Dy
         dip = Dbx * mom['Sx'] + Dby * mom['Sy']
         quad = 3 * (Dbx * (mom['Jxx'] * Dbx + mom['Jxy'] * Dby) + Dby * (mom['Jxy'] * Dbx + mom['Jyy'] * Dby)) \
             - r2 * (mom['Jxx'] + mom['Jyy'])
-        Vtidal = -mu_ * (-dip * ir ** 3 + quad * ir ** 5 / 2)
-        Vg = -mu_ * mom['m'] * ir + Vtidal
+        Vtidal = -mu * (-dip / rr ** 3 + quad / (2 * rr ** 5))
+        Vg = -mu * mom['m'] / rr + Vtidal
         # uniform field g along -y (ground scenes)
-        Vu = A.var(g) * (mom['m'] * Dy + s_ * mom['Sx'] + c_ * mom['Sy'])
+        Vu = g * (mom['m'] * self.Dy + s * mom['Sx'] + c * mom['Sy'])
         values = dict(m=m_, Sx=Sb_[0], Sy=Sb_[1], Jxx=Jb_[0][0], Jxy=Jb_[0][1], Jyy=Jb_[1][1])
         dVg = [A.chain(Vg, values, qq) for qq in self.q]
         dVu = [A.chain(Vu, values, qq) for qq in self.q]
@@ -377,8 +378,8 @@ class Derivation:
             'prel': [c * Pb[0] - s * Pb[1], s * Pb[0] + c * Pb[1]],
             'Tint': Tint,
             'Ve': Ve, 'dVe': [x(e) for e in dVe],
-            'Vtidal': A.expr(Vtidal, values), 'dVg': dVg,
-            'Vu': A.expr(Vu, values), 'dVu': dVu,
+            'Vtidal': A.fill(Vtidal, values), 'dVg': dVg,
+            'Vu': A.fill(Vu, values), 'dVu': dVu,
             'mu': mu, 'g': g,
         }
         return self.out
@@ -485,17 +486,18 @@ class _Algebra:
         return self.R({mon: c for mon, c in p.items() if abs(c) > big * 1e-28})
 
     def chain(self, V, values, q):
-        """dV/dq of a V written in the moment placeholders, whose values are `values`: the
-        direct part plus sum_k dV/dmoment_k dmoment_k/dq, as a SymPy expression."""
-        out = self.expr(self.diff(V, q), values)
+        """dV/dq of a SymPy V written in the moment placeholders, whose values (ring elements)
+        are `values`: V's own derivative plus sum_k dV/dmoment_k dmoment_k/dq."""
+        out = sp.diff(V, q)
         for k, value in values.items():
             dv = self.diff(value, q)
             if dv:
-                out += self.expr(V.diff(self.moments[k]), values) * self.expr(dv)
-        return out
+                out += sp.diff(V, self.moment_syms[k]) * self.expr(dv)
+        return self.fill(out, values)
 
-    def expr(self, p, values=None):
-        e = p.as_expr().xreplace(self.back)
-        if values:
-            e = e.xreplace({self.moment_syms[k]: self.expr(v) for k, v in values.items()})
-        return e
+    def fill(self, e, values):
+        """The placeholders of e replaced by their values."""
+        return e.xreplace({self.moment_syms[k]: self.expr(v) for k, v in values.items()})
+
+    def expr(self, p):
+        return p.as_expr().xreplace(self.back)

@@ -35,7 +35,7 @@ void platform_s0_r0_dynamics(const BodyParams& p, const double* /*J*/, const dou
 
 // free-free platform, 0 transverse and 0 longitudinal modes.
 // Gravity-gradient potential about D (second order in the body's extent): V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).
-// 103 operations after common-subexpression elimination.
+// 68 operations after common-subexpression elimination.
 void platform_s0_r0_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* /*z*/, const double* cs, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
@@ -43,44 +43,19 @@ void platform_s0_r0_gravity_gradient(const BodyParams& p, double mu, const doubl
   const double sin_psi = cs[1];
   const double Dx = D[0];
   const double Dy = D[1];
-  const double t0 = (Dx*Dx);
+  const double t0 = (Dx*Dx) + (Dy*Dy);
   const double t1 = (L_s*L_s);
-  const double t2 = (Dy*Dy);
-  const double t3 = t0 + t2;
-  const double t4 = (1.0/(t3*t3*std::sqrt(t3)));
-  const double t5 = m_s*mu;
-  const double t6 = Dx*t5;
-  const double t7 = t1*t4;
-  const double t8 = 0.25*t7;
-  const double t9 = t6*t8;
-  const double t10 = cos_psi*sin_psi;
-  const double t11 = t10*t9;
-  const double t12 = t5*t7;
-  const double t13 = 0.125*t12;
-  const double t14 = (cos_psi*cos_psi);
-  const double t15 = t0*t14;
-  const double t16 = (sin_psi*sin_psi);
-  const double t17 = t16*t2;
-  const double t18 = 1.0/(t3*std::sqrt(t3));
-  const double t19 = 0.08333333333333333*t7;
-  const double t20 = (Dx*Dx*Dx);
-  const double t21 = t1/(t3*t3*t3*std::sqrt(t3));
-  const double t22 = 0.20833333333333334*t21;
-  const double t23 = t22*t5;
-  const double t24 = Dy*t5;
-  const double t25 = t24*t8;
-  const double t26 = t2*t6;
-  const double t27 = t14*t9;
-  const double t28 = 0.625*t21;
-  const double t29 = t28*t5;
-  const double t30 = t0*t24;
-  const double t31 = 1.25*t10*t21;
-  const double t32 = (Dy*Dy*Dy);
-  const double t33 = 0.25*t10*t12;
-  V[0] = -Dy*t11 + 0.041666666666666664*m_s*mu*t0*t1*t4 + 0.041666666666666664*m_s*mu*t1*t2*t4 - t13*t15 - t13*t17;
-  dV[0] = -t10*t25 + t14*t20*t29 + t17*t28*t6 + t18*t6 + t19*t6 - t20*t23 - t22*t26 - t27 + t30*t31;
-  dV[1] = -t11 + t15*t24*t28 - t16*t25 + t16*t29*t32 + t18*t24 + t19*t24 - t22*t30 - t23*t32 + t26*t31;
-  dV[2] = Dy*t16*t9 - Dy*t27 + t0*t33 - t2*t33;
+  const double t2 = m_s*t1;
+  const double t3 = Dx*cos_psi + Dy*sin_psi;
+  const double t4 = 0.25*m_s*t1*(t3*t3) - 0.08333333333333333*t0*t2;
+  const double t5 = (1.0/(t0*t0*std::sqrt(t0)));
+  const double t6 = 1.0*m_s*mu/(t0*std::sqrt(t0));
+  const double t7 = 0.16666666666666666*t2;
+  const double t8 = ((5.0/2.0))*t4/(t0*t0*t0*std::sqrt(t0));
+  V[0] = -(1.0/2.0)*mu*t4*t5;
+  dV[0] = Dx*t6 - mu*(-Dx*t8 + ((1.0/2.0))*t5*(-Dx*t7 + 0.5*cos_psi*m_s*t1*t3));
+  dV[1] = Dy*t6 - mu*(-Dy*t8 + ((1.0/2.0))*t5*(-Dy*t7 + 0.5*m_s*sin_psi*t1*t3));
+  dV[2] = -0.25*mu*t2*t3*t5*(-Dx*sin_psi + Dy*cos_psi);
 }
 
 // free-free platform, 0 transverse and 0 longitudinal modes.

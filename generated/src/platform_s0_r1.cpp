@@ -53,7 +53,7 @@ void platform_s0_r1_dynamics(const BodyParams& p, const double* /*J*/, const dou
 
 // free-free platform, 0 transverse and 1 longitudinal modes.
 // Gravity-gradient potential about D (second order in the body's extent): V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).
-// 129 operations after common-subexpression elimination.
+// 81 operations after common-subexpression elimination.
 void platform_s0_r1_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
@@ -62,44 +62,23 @@ void platform_s0_r1_gravity_gradient(const BodyParams& p, double mu, const doubl
   const double sin_psi = cs[1];
   const double Dx = D[0];
   const double Dy = D[1];
-  const double t0 = (Dx*Dx);
-  const double t1 = (Dy*Dy);
-  const double t2 = t0 + t1;
-  const double t3 = (1.0/(t2*t2*std::sqrt(t2)));
-  const double t4 = e1*m_s;
-  const double t5 = 0.4052847345693511*L_s;
-  const double t6 = 0.08333333333333333*(L_s*L_s)*m_s + 0.5*(e1*e1)*m_s + t4*t5;
-  const double t7 = mu*t3;
-  const double t8 = t6*t7;
-  const double t9 = 3.0*t8;
-  const double t10 = Dx*t9;
-  const double t11 = cos_psi*sin_psi;
-  const double t12 = t10*t11;
-  const double t13 = (cos_psi*cos_psi);
-  const double t14 = t0*t13;
-  const double t15 = 1.5*t8;
-  const double t16 = (sin_psi*sin_psi);
-  const double t17 = t1*t16;
-  const double t18 = 1.0*Dx;
-  const double t19 = m_s*mu/(t2*std::sqrt(t2));
-  const double t20 = (Dx*Dx*Dx);
-  const double t21 = mu*t6/(t2*t2*t2*std::sqrt(t2));
-  const double t22 = 2.5*t21;
-  const double t23 = Dy*t9;
-  const double t24 = Dx*t1;
-  const double t25 = t10*t13;
-  const double t26 = 7.5*t21;
-  const double t27 = Dy*t0;
-  const double t28 = 15.0*t11*t21;
-  const double t29 = 1.0*Dy;
-  const double t30 = (Dy*Dy*Dy);
-  const double t31 = t11*t9;
-  const double t32 = 1.5*t7;
-  V[0] = -Dy*t12 + 0.5*mu*t0*t3*t6 + 0.5*mu*t1*t3*t6 - t14*t15 - t15*t17;
-  dV[0] = Dx*t17*t26 - t11*t23 + t13*t20*t26 + t18*t19 + t18*t8 - t20*t22 - t22*t24 - t25 + t27*t28;
-  dV[1] = Dy*t14*t26 - t12 - t16*t23 + t16*t26*t30 + t19*t29 - t22*t27 - t22*t30 + t24*t28 + t29*t8;
-  dV[2] = Dy*t10*t16 - Dy*t25 + t0*t31 - t1*t31;
-  dV[3] = (m_s*t5 + 1.0*t4)*(-3.0*Dx*Dy*t11*t7 + 0.5*mu*t0*t3 + 0.5*mu*t1*t3 - t14*t32 - t17*t32);
+  const double t0 = (Dx*Dx) + (Dy*Dy);
+  const double t1 = e1*m_s;
+  const double t2 = 0.4052847345693511*L_s;
+  const double t3 = 0.08333333333333333*(L_s*L_s)*m_s + 0.5*(e1*e1)*m_s + t1*t2;
+  const double t4 = Dx*cos_psi + Dy*sin_psi;
+  const double t5 = (t4*t4);
+  const double t6 = -t0*t3 + 3*t3*t5;
+  const double t7 = (1.0/(t0*t0*std::sqrt(t0)));
+  const double t8 = ((1.0/2.0))*mu*t7;
+  const double t9 = 1.0*m_s*mu/(t0*std::sqrt(t0));
+  const double t10 = 2*t3;
+  const double t11 = ((5.0/2.0))*t6/(t0*t0*t0*std::sqrt(t0));
+  V[0] = -t6*t8;
+  dV[0] = Dx*t9 - mu*(-Dx*t11 + ((1.0/2.0))*t7*(-Dx*t10 + 6*cos_psi*t3*t4));
+  dV[1] = Dy*t9 - mu*(-Dy*t11 + ((1.0/2.0))*t7*(-Dy*t10 + 6*sin_psi*t3*t4));
+  dV[2] = -3*mu*t3*t4*t7*(-Dx*sin_psi + Dy*cos_psi);
+  dV[3] = -t8*(-t0 + 3*t5)*(m_s*t2 + 1.0*t1);
 }
 
 // free-free platform, 0 transverse and 1 longitudinal modes.

@@ -49,7 +49,7 @@ void platform_s1_r0_dynamics(const BodyParams& p, const double* /*J*/, const dou
 
 // free-free platform, 1 transverse and 0 longitudinal modes.
 // Gravity-gradient potential about D (second order in the body's extent): V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).
-// 216 operations after common-subexpression elimination.
+// 87 operations after common-subexpression elimination.
 void platform_s1_r0_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
@@ -58,71 +58,29 @@ void platform_s1_r0_gravity_gradient(const BodyParams& p, double mu, const doubl
   const double sin_psi = cs[1];
   const double Dx = D[0];
   const double Dy = D[1];
-  const double t0 = (Dx*Dx);
-  const double t1 = (L_s*L_s);
-  const double t2 = (Dy*Dy);
-  const double t3 = t0 + t2;
-  const double t4 = (1.0/(t3*t3*std::sqrt(t3)));
+  const double t0 = (L_s*L_s);
+  const double t1 = Dx*cos_psi + Dy*sin_psi;
+  const double t2 = 0.25*m_s;
+  const double t3 = -Dx*sin_psi + Dy*cos_psi;
+  const double t4 = (t3*t3);
   const double t5 = (d1*d1);
-  const double t6 = mu*t4;
-  const double t7 = Dx*m_s;
-  const double t8 = t6*t7;
-  const double t9 = t1*t8;
-  const double t10 = 0.25*t9;
-  const double t11 = cos_psi*sin_psi;
-  const double t12 = Dy*t11;
-  const double t13 = m_s*t6;
-  const double t14 = 0.125*t13;
-  const double t15 = (cos_psi*cos_psi);
-  const double t16 = t1*t15;
-  const double t17 = t0*t16;
-  const double t18 = (sin_psi*sin_psi);
-  const double t19 = t0*t18;
-  const double t20 = t19*t5;
-  const double t21 = 0.375*t13;
-  const double t22 = t1*t18;
-  const double t23 = t15*t2;
-  const double t24 = t23*t5;
-  const double t25 = mu*t7;
-  const double t26 = 1.0/(t3*std::sqrt(t3));
-  const double t27 = 0.25*t5;
-  const double t28 = (1.0/(t3*t3*t3*std::sqrt(t3)));
-  const double t29 = m_s*mu;
-  const double t30 = t28*t29;
-  const double t31 = (Dx*Dx*Dx)*t30;
-  const double t32 = 0.20833333333333334*t1;
-  const double t33 = 0.625*t5;
-  const double t34 = t1*t13;
-  const double t35 = Dy*t34;
-  const double t36 = 0.25*t35;
-  const double t37 = Dy*t13;
-  const double t38 = 0.75*t37;
-  const double t39 = t11*t5;
-  const double t40 = t25*t28;
-  const double t41 = t2*t40;
-  const double t42 = t10*t15;
-  const double t43 = t18*t5;
-  const double t44 = 0.75*t8;
-  const double t45 = t43*t44;
-  const double t46 = Dy*t29;
-  const double t47 = t28*t46;
-  const double t48 = t0*t47;
-  const double t49 = 1.25*t1*t11;
-  const double t50 = t0*t5;
-  const double t51 = t11*t50;
-  const double t52 = 0.625*t22;
-  const double t53 = (Dy*Dy*Dy)*t30;
-  const double t54 = 0.625*t47;
-  const double t55 = t15*t5;
-  const double t56 = 0.25*t11*t34;
-  const double t57 = 0.75*t13;
-  const double t58 = 0.5*t6;
-  const double t59 = 1.5*t6;
-  V[0] = 0.75*Dx*Dy*cos_psi*m_s*mu*sin_psi*t4*t5 + 0.041666666666666664*m_s*mu*t0*t1*t4 + 0.125*m_s*mu*t0*t4*t5 + 0.041666666666666664*m_s*mu*t1*t2*t4 + 0.125*m_s*mu*t2*t4*t5 - t10*t12 - t14*t17 - t14*t2*t22 - t20*t21 - t21*t24;
-  dV[0] = -t11*t36 + 0.625*t16*t31 + 1.875*t24*t40 + t25*t26 + t27*t8 - t31*t32 - t31*t33 + 1.875*t31*t43 - t32*t41 - t33*t41 + t38*t39 + t41*t52 - t42 - t45 - 3.75*t47*t51 + t48*t49 + 0.08333333333333333*t9;
-  dV[1] = -t10*t11 + t17*t54 - t18*t36 + 1.875*t20*t47 + t26*t46 + t27*t37 - t32*t48 - t32*t53 - t33*t53 + 0.08333333333333333*t35 - t38*t55 - 3.75*t39*t41 + t39*t44 + t41*t49 - t50*t54 + t52*t53 + 1.875*t53*t55;
-  dV[2] = Dy*t10*t18 - Dy*t42 + Dy*t44*t55 - Dy*t45 + t0*t56 + t2*t39*t57 - t2*t56 - t51*t57;
-  dV[3] = 0.5*d1*m_s*(3.0*Dx*t12*t6 + t0*t58 - t19*t59 + t2*t58 - t23*t59);
+  const double t6 = m_s*t5;
+  const double t7 = (Dx*Dx) + (Dy*Dy);
+  const double t8 = m_s*t0;
+  const double t9 = t2*t5 + 0.08333333333333333*t8;
+  const double t10 = t0*(t1*t1)*t2 + 0.75*t4*t6 - t7*t9;
+  const double t11 = (1.0/(t7*t7*std::sqrt(t7)));
+  const double t12 = ((1.0/2.0))*mu*t11;
+  const double t13 = 1.0*m_s*mu/(t7*std::sqrt(t7));
+  const double t14 = 1.5*t3*t6;
+  const double t15 = 2*t9;
+  const double t16 = ((5.0/2.0))*t10/(t7*t7*t7*std::sqrt(t7));
+  const double t17 = 0.5*t1*t8;
+  V[0] = -t10*t12;
+  dV[0] = Dx*t13 - mu*(-Dx*t16 + ((1.0/2.0))*t11*(-Dx*t15 + 0.5*cos_psi*m_s*t0*t1 - sin_psi*t14));
+  dV[1] = Dy*t13 - mu*(-Dy*t16 + ((1.0/2.0))*t11*(-Dy*t15 + cos_psi*t14 + sin_psi*t17));
+  dV[2] = -t12*(-t1*t14 + t17*t3);
+  dV[3] = -d1*mu*t11*t2*(3*t4 - t7);
 }
 
 // free-free platform, 1 transverse and 0 longitudinal modes.

@@ -68,7 +68,7 @@ void platform_s1_r1_dynamics(const BodyParams& p, const double* /*J*/, const dou
 
 // free-free platform, 1 transverse and 1 longitudinal modes.
 // Gravity-gradient potential about D (second order in the body's extent): V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).
-// 261 operations after common-subexpression elimination.
+// 101 operations after common-subexpression elimination.
 void platform_s1_r1_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
@@ -78,73 +78,31 @@ void platform_s1_r1_gravity_gradient(const BodyParams& p, double mu, const doubl
   const double sin_psi = cs[1];
   const double Dx = D[0];
   const double Dy = D[1];
-  const double t0 = (Dx*Dx);
-  const double t1 = (d1*d1);
-  const double t2 = (Dy*Dy);
-  const double t3 = t0 + t2;
-  const double t4 = (1.0/(t3*t3*std::sqrt(t3)));
-  const double t5 = (sin_psi*sin_psi);
-  const double t6 = t0*t5;
-  const double t7 = mu*t4;
-  const double t8 = m_s*t7;
-  const double t9 = t1*t8;
-  const double t10 = (cos_psi*cos_psi);
-  const double t11 = t1*t2;
-  const double t12 = e1*m_s;
-  const double t13 = 0.4052847345693511*L_s;
-  const double t14 = 0.5*m_s;
-  const double t15 = 0.08333333333333333*(L_s*L_s)*m_s + (e1*e1)*t14 + t12*t13;
-  const double t16 = t15*t7;
-  const double t17 = 3.0*t16;
-  const double t18 = Dy*t17;
-  const double t19 = cos_psi*sin_psi;
-  const double t20 = t18*t19;
-  const double t21 = 1.5*t16;
-  const double t22 = t0*t10;
-  const double t23 = t2*t5;
-  const double t24 = 1.0*Dx;
-  const double t25 = m_s*mu;
-  const double t26 = t25/(t3*std::sqrt(t3));
-  const double t27 = 0.25*t9;
-  const double t28 = (1.0/(t3*t3*t3*std::sqrt(t3)));
-  const double t29 = (Dx*Dx*Dx)*t28;
-  const double t30 = 0.625*t25;
-  const double t31 = t1*t30;
-  const double t32 = 0.75*t9;
-  const double t33 = Dy*t32;
-  const double t34 = Dx*t28;
-  const double t35 = t11*t34;
-  const double t36 = Dx*t32;
-  const double t37 = t36*t5;
-  const double t38 = 1.875*t25;
-  const double t39 = t1*t38;
-  const double t40 = t0*t1;
-  const double t41 = Dy*t28;
-  const double t42 = t40*t41;
-  const double t43 = 3.75*t19*t25;
-  const double t44 = Dx*t10;
-  const double t45 = mu*t15;
-  const double t46 = 2.5*t45;
-  const double t47 = t28*t46;
-  const double t48 = Dx*t2;
-  const double t49 = t17*t44;
-  const double t50 = 7.5*t45;
-  const double t51 = Dy*t0;
-  const double t52 = 15.0*t19*t28*t45;
-  const double t53 = 1.0*Dy;
-  const double t54 = (Dy*Dy*Dy);
-  const double t55 = t28*t54;
-  const double t56 = t17*t19;
-  const double t57 = 0.5*t7;
-  const double t58 = 3.0*Dx*Dy*t19*t7;
-  const double t59 = 1.5*t7;
-  const double t60 = t10*t59;
-  V[0] = 0.75*Dx*Dy*cos_psi*m_s*mu*sin_psi*t1*t4 - Dx*t20 + 0.125*m_s*mu*t0*t1*t4 + 0.125*m_s*mu*t1*t2*t4 + 0.5*mu*t0*t15*t4 + 0.5*mu*t15*t2*t4 - 0.375*t10*t11*t8 - t21*t22 - t21*t23 - 0.375*t6*t9;
-  dV[0] = Dx*t27 + t10*t29*t50 + t11*t28*t38*t44 + t16*t24 + t19*t33 - t20 + t23*t34*t50 + t24*t26 - t29*t31 + t29*t39*t5 - t29*t46 - t30*t35 - t37 - t42*t43 - t47*t48 - t49 + t51*t52;
-  dV[1] = -Dx*t56 + Dy*t27 - t10*t33 + t10*t39*t55 + t16*t53 - t18*t5 + t19*t36 + t22*t41*t50 + t26*t53 - t30*t42 - t31*t55 - t35*t43 + t39*t41*t6 - t47*t51 - t47*t54 + t48*t52 + t5*t50*t55;
-  dV[2] = 0.75*Dx*Dy*m_s*mu*t1*t10*t4 + 3.0*Dx*Dy*mu*t15*t4*t5 - Dy*t37 - Dy*t49 + 0.75*cos_psi*m_s*mu*sin_psi*t1*t2*t4 + 3.0*cos_psi*mu*sin_psi*t0*t15*t4 - 0.75*t19*t40*t8 - t2*t56;
-  dV[3] = d1*t14*(t0*t57 + t2*t57 - t2*t60 + t58 - t59*t6);
-  dV[4] = (m_s*t13 + 1.0*t12)*(0.5*mu*t0*t4 + 0.5*mu*t2*t4 - t0*t60 - t23*t59 - t58);
+  const double t0 = -Dx*sin_psi + Dy*cos_psi;
+  const double t1 = (t0*t0);
+  const double t2 = (d1*d1)*m_s;
+  const double t3 = e1*m_s;
+  const double t4 = 0.4052847345693511*L_s;
+  const double t5 = 0.08333333333333333*(L_s*L_s)*m_s + 0.5*(e1*e1)*m_s + t3*t4;
+  const double t6 = Dx*cos_psi + Dy*sin_psi;
+  const double t7 = (t6*t6);
+  const double t8 = (Dx*Dx) + (Dy*Dy);
+  const double t9 = 0.25*t2 + t5;
+  const double t10 = 0.75*t1*t2 + 3*t5*t7 - t8*t9;
+  const double t11 = (1.0/(t8*t8*std::sqrt(t8)));
+  const double t12 = ((1.0/2.0))*mu*t11;
+  const double t13 = m_s*mu;
+  const double t14 = 1.0*t13/(t8*std::sqrt(t8));
+  const double t15 = 1.5*t0*t2;
+  const double t16 = 2*t9;
+  const double t17 = ((5.0/2.0))*t10/(t8*t8*t8*std::sqrt(t8));
+  const double t18 = 6*t5*t6;
+  V[0] = -t10*t12;
+  dV[0] = Dx*t14 - mu*(-Dx*t17 + ((1.0/2.0))*t11*(-Dx*t16 + 6*cos_psi*t5*t6 - sin_psi*t15));
+  dV[1] = Dy*t14 - mu*(-Dy*t17 + ((1.0/2.0))*t11*(-Dy*t16 + cos_psi*t15 + sin_psi*t18));
+  dV[2] = -t12*(t0*t18 - t15*t6);
+  dV[3] = -0.25*d1*t11*t13*(3*t1 - t8);
+  dV[4] = -t12*(3*t7 - t8)*(m_s*t4 + 1.0*t3);
 }
 
 // free-free platform, 1 transverse and 1 longitudinal modes.

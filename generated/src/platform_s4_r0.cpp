@@ -97,7 +97,7 @@ void platform_s4_r0_dynamics(const BodyParams& p, const double* /*J*/, const dou
 
 // free-free platform, 4 transverse and 0 longitudinal modes.
 // Gravity-gradient potential about D (second order in the body's extent): V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).
-// 219 operations after common-subexpression elimination.
+// 101 operations after common-subexpression elimination.
 void platform_s4_r0_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
@@ -109,73 +109,32 @@ void platform_s4_r0_gravity_gradient(const BodyParams& p, double mu, const doubl
   const double sin_psi = cs[1];
   const double Dx = D[0];
   const double Dy = D[1];
-  const double t0 = (Dx*Dx);
-  const double t1 = (L_s*L_s);
-  const double t2 = (Dy*Dy);
-  const double t3 = t0 + t2;
-  const double t4 = (1.0/(t3*t3*std::sqrt(t3)));
-  const double t5 = 0.25*m_s;
-  const double t6 = mu*t4;
-  const double t7 = t1*t6;
-  const double t8 = t5*t7;
-  const double t9 = Dx*t8;
-  const double t10 = cos_psi*sin_psi;
-  const double t11 = Dy*t10;
-  const double t12 = (cos_psi*cos_psi);
-  const double t13 = m_s*t7;
-  const double t14 = 0.125*t13;
-  const double t15 = (sin_psi*sin_psi);
-  const double t16 = (d1*d1)*t5 + (d2*d2)*t5 + (d3*d3)*t5 + (d4*d4)*t5;
-  const double t17 = t0*t15;
-  const double t18 = t16*t6;
-  const double t19 = 1.5*t18;
-  const double t20 = t12*t2;
-  const double t21 = 1.0*Dx;
-  const double t22 = m_s*mu;
-  const double t23 = t22/(t3*std::sqrt(t3));
-  const double t24 = 0.08333333333333333*t13;
-  const double t25 = (1.0/(t3*t3*t3*std::sqrt(t3)));
-  const double t26 = (Dx*Dx*Dx)*t25;
-  const double t27 = t1*t22;
-  const double t28 = 0.20833333333333334*t27;
-  const double t29 = Dy*t8;
-  const double t30 = Dx*t2;
-  const double t31 = t25*t28;
-  const double t32 = t12*t9;
-  const double t33 = 0.625*t27;
-  const double t34 = t12*t33;
-  const double t35 = Dy*t0;
-  const double t36 = t25*t35;
-  const double t37 = t10*t36;
-  const double t38 = 1.25*t27;
-  const double t39 = Dx*t15;
-  const double t40 = mu*t16;
-  const double t41 = 2.5*t40;
-  const double t42 = 3.0*t18;
-  const double t43 = Dy*t42;
-  const double t44 = t25*t41;
-  const double t45 = t39*t42;
-  const double t46 = 7.5*t40;
-  const double t47 = 15.0*t40;
-  const double t48 = t25*t46;
-  const double t49 = 1.0*Dy;
-  const double t50 = (Dy*Dy*Dy);
-  const double t51 = t25*t50;
-  const double t52 = t10*t25*t30;
-  const double t53 = t10*t42;
-  const double t54 = t12*t43;
-  const double t55 = t10*t8;
-  const double t56 = 0.5*t6;
-  const double t57 = 1.5*t6;
-  const double t58 = 0.5*m_s*(3.0*Dx*t11*t6 + t0*t56 - t17*t57 + t2*t56 - t20*t57);
-  V[0] = 3.0*Dx*Dy*cos_psi*mu*sin_psi*t16*t4 + 0.041666666666666664*m_s*mu*t0*t1*t4 + 0.041666666666666664*m_s*mu*t1*t2*t4 + 0.5*mu*t0*t16*t4 + 0.5*mu*t16*t2*t4 - t0*t12*t14 - t11*t9 - t14*t15*t2 - t17*t19 - t19*t20;
-  dV[0] = Dx*t20*t48 + Dx*t24 - t10*t29 + t10*t43 + t15*t26*t46 + t18*t21 + t2*t25*t33*t39 + t21*t23 - t26*t28 + t26*t34 - t26*t41 - t30*t31 - t30*t44 - t32 + t37*t38 - t37*t47 - t45;
-  dV[1] = Dx*t53 + Dy*t17*t48 + Dy*t24 - t10*t9 + t12*t46*t51 - t15*t29 + t15*t33*t51 + t18*t49 + t23*t49 - t28*t51 - t31*t35 + t34*t36 - t35*t44 + t38*t52 - t44*t50 - t47*t52 - t54;
-  dV[2] = Dx*t54 - Dy*t32 - Dy*t45 - t0*t53 + t0*t55 + t2*t53 - t2*t55 + t29*t39;
-  dV[3] = d1*t58;
-  dV[4] = d2*t58;
-  dV[5] = d3*t58;
-  dV[6] = d4*t58;
+  const double t0 = (L_s*L_s);
+  const double t1 = Dx*cos_psi + Dy*sin_psi;
+  const double t2 = 0.25*m_s;
+  const double t3 = (d1*d1)*t2 + (d2*d2)*t2 + (d3*d3)*t2 + (d4*d4)*t2;
+  const double t4 = -Dx*sin_psi + Dy*cos_psi;
+  const double t5 = (t4*t4);
+  const double t6 = (Dx*Dx) + (Dy*Dy);
+  const double t7 = m_s*t0;
+  const double t8 = t3 + 0.08333333333333333*t7;
+  const double t9 = t0*(t1*t1)*t2 + 3*t3*t5 - t6*t8;
+  const double t10 = (1.0/(t6*t6*std::sqrt(t6)));
+  const double t11 = ((1.0/2.0))*mu*t10;
+  const double t12 = 1.0*m_s*mu/(t6*std::sqrt(t6));
+  const double t13 = 2*t8;
+  const double t14 = 6*t3*t4;
+  const double t15 = ((5.0/2.0))*t9/(t6*t6*t6*std::sqrt(t6));
+  const double t16 = 0.5*t1*t7;
+  const double t17 = mu*t10*t2*(3*t5 - t6);
+  V[0] = -t11*t9;
+  dV[0] = Dx*t12 - mu*(-Dx*t15 + ((1.0/2.0))*t10*(-Dx*t13 + 0.5*cos_psi*m_s*t0*t1 - sin_psi*t14));
+  dV[1] = Dy*t12 - mu*(-Dy*t15 + ((1.0/2.0))*t10*(-Dy*t13 + cos_psi*t14 + sin_psi*t16));
+  dV[2] = -t11*(-t1*t14 + t16*t4);
+  dV[3] = -d1*t17;
+  dV[4] = -d2*t17;
+  dV[5] = -d3*t17;
+  dV[6] = -d4*t17;
 }
 
 // free-free platform, 4 transverse and 0 longitudinal modes.

@@ -51,7 +51,7 @@ void unit_s0_r0_fixed_dynamics(const BodyParams& p, const double* /*J*/, const d
 
 // fixed-length unit, 0 transverse and 0 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.
 // Gravity-gradient potential about D (second order in the body's extent): V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).
-// 134 operations after common-subexpression elimination.
+// 91 operations after common-subexpression elimination.
 void unit_s0_r0_fixed_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* /*z*/, const double* cs, int f, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
@@ -61,54 +61,26 @@ void unit_s0_r0_fixed_gravity_gradient(const BodyParams& p, double mu, const dou
   const double sin_psi = cs[1];
   const double Dx = D[0];
   const double Dy = D[1];
-  const double t0 = 1.0*m_tip;
-  const double t1 = 0.5*L_s*m_s + L_s*t0;
-  const double t2 = cos_psi*t1;
-  const double t3 = 1.0*Dx;
-  const double t4 = (Dx*Dx);
-  const double t5 = (Dy*Dy);
-  const double t6 = t4 + t5;
-  const double t7 = mu/(t6*std::sqrt(t6));
-  const double t8 = t3*t7;
-  const double t9 = 1.0*t7;
-  const double t10 = sin_psi*t1;
-  const double t11 = t10*t9;
-  const double t12 = (1.0/(t6*t6*std::sqrt(t6)));
-  const double t13 = (L_s*L_s);
-  const double t14 = mu*(0.3333333333333333*m_s*t13 + t0*t13);
-  const double t15 = t12*t14;
-  const double t16 = 0.5*t15;
-  const double t17 = 3.0*t15;
-  const double t18 = Dx*t17;
-  const double t19 = cos_psi*sin_psi;
-  const double t20 = t18*t19;
-  const double t21 = 1.5*t15;
-  const double t22 = (cos_psi*cos_psi);
-  const double t23 = t22*t4;
-  const double t24 = (sin_psi*sin_psi);
-  const double t25 = t24*t5;
-  const double t26 = t2*t9;
-  const double t27 = t7*(1.0*m_J + 1.0*m_s + t0);
-  const double t28 = 3.0*mu*t12;
-  const double t29 = t10*t28;
-  const double t30 = Dx*Dy;
-  const double t31 = t2*t28;
-  const double t32 = (Dx*Dx*Dx);
-  const double t33 = t14/(t6*t6*t6*std::sqrt(t6));
-  const double t34 = 2.5*t33;
-  const double t35 = Dy*t17;
-  const double t36 = Dx*t5;
-  const double t37 = t18*t22;
-  const double t38 = 7.5*t33;
-  const double t39 = Dy*t4;
-  const double t40 = 15.0*t19*t33;
-  const double t41 = 1.0*Dy;
-  const double t42 = (Dy*Dy*Dy);
-  const double t43 = t17*t19;
-  V[0] = Dy*t11 - Dy*t20 + t16*t4 + t16*t5 + t2*t8 - t21*t23 - t21*t25;
-  dV[0] = Dx*t25*t38 + t15*t3 - t19*t35 + t22*t32*t38 + t26 + t27*t3 - t29*t30 - t31*t4 - t32*t34 - t34*t36 - t37 + t39*t40;
-  dV[1] = Dy*t23*t38 + t11 + t15*t41 - t20 - t24*t35 + t24*t38*t42 + t27*t41 - t29*t5 - t30*t31 - t34*t39 - t34*t42 + t36*t40;
-  dV[2 + f] = Dy*t18*t24 + Dy*t26 - Dy*t37 - t10*t8 + t4*t43 - t43*t5;
+  const double t0 = Dx*cos_psi + Dy*sin_psi;
+  const double t1 = (Dx*Dx) + (Dy*Dy);
+  const double t2 = (1.0/(t1*std::sqrt(t1)));
+  const double t3 = 1.0*m_tip;
+  const double t4 = 0.5*L_s*m_s + L_s*t3;
+  const double t5 = t2*t4;
+  const double t6 = (1.0/(t1*t1*std::sqrt(t1)));
+  const double t7 = (L_s*L_s);
+  const double t8 = 0.3333333333333333*m_s*t7 + t3*t7;
+  const double t9 = 3*(t0*t0)*t8 - t1*t8;
+  const double t10 = mu*t2*(1.0*m_J + 1.0*m_s + t3);
+  const double t11 = 3*t0*t4*t6;
+  const double t12 = 2*t8;
+  const double t13 = ((1.0/2.0))*t6;
+  const double t14 = ((5.0/2.0))*t9/(t1*t1*t1*std::sqrt(t1));
+  const double t15 = -Dx*sin_psi + Dy*cos_psi;
+  V[0] = -mu*(-t0*t5 + ((1.0/2.0))*t6*t9);
+  dV[0] = Dx*t10 - mu*(Dx*t11 - Dx*t14 - cos_psi*t5 + t13*(-Dx*t12 + 6*cos_psi*t0*t8));
+  dV[1] = Dy*t10 - mu*(Dy*t11 - Dy*t14 - sin_psi*t5 + t13*(-Dy*t12 + 6*sin_psi*t0*t8));
+  dV[2 + f] = -mu*(3*t0*t15*t6*t8 - t15*t5);
 }
 
 // fixed-length unit, 0 transverse and 0 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.
@@ -123,13 +95,12 @@ void unit_s0_r0_fixed_gravity_uniform(const BodyParams& p, double g, const doubl
   const double sin_psi = cs[1];
   const double Dy = D[1];
   const double t0 = 1.0*m_tip;
-  const double t1 = 1.0*g;
-  const double t2 = t1*(0.5*L_s*m_s + L_s*t0);
-  const double t3 = t1*(1.0*m_J + 1.0*m_s + t0);
-  V[0] = Dy*t3 + sin_psi*t2;
+  const double t1 = 0.5*L_s*m_s + L_s*t0;
+  const double t2 = 1.0*m_J + 1.0*m_s + t0;
+  V[0] = g*(Dy*t2 + sin_psi*t1);
   dV[0] = 0;
-  dV[1] = t3;
-  dV[2 + f] = cos_psi*t2;
+  dV[1] = g*t2;
+  dV[2 + f] = cos_psi*g*t1;
 }
 
 // fixed-length unit, 0 transverse and 0 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.

@@ -79,7 +79,7 @@ void unit_s0_r0_tele_dynamics(const BodyParams& p, const double* /*J*/, const do
 
 // telescopic unit, 0 transverse and 0 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.
 // Gravity-gradient potential about D (second order in the body's extent): V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).
-// 184 operations after common-subexpression elimination.
+// 121 operations after common-subexpression elimination.
 void unit_s0_r0_tele_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
@@ -92,60 +92,33 @@ void unit_s0_r0_tele_gravity_gradient(const BodyParams& p, double mu, const doub
   const double sin_psi = cs[1];
   const double Dx = D[0];
   const double Dy = D[1];
-  const double t0 = 1.0*m_d;
-  const double t1 = l*t0;
-  const double t2 = 1.0*m_tip;
-  const double t3 = -0.5*L_d*m_d + 0.5*L_s*m_s + l*t2 + t1;
-  const double t4 = 1.0*Dx;
-  const double t5 = (Dx*Dx);
-  const double t6 = (Dy*Dy);
-  const double t7 = t5 + t6;
-  const double t8 = mu/(t7*std::sqrt(t7));
-  const double t9 = cos_psi*t8;
-  const double t10 = t4*t9;
-  const double t11 = 1.0*t3;
-  const double t12 = sin_psi*t8;
-  const double t13 = t11*t12;
-  const double t14 = (l*l);
-  const double t15 = 0.3333333333333333*(L_d*L_d)*m_d - L_d*t1 + 0.3333333333333333*(L_s*L_s)*m_s + t0*t14 + t14*t2;
-  const double t16 = (1.0/(t7*t7*std::sqrt(t7)));
-  const double t17 = mu*t16;
-  const double t18 = 0.5*t17;
-  const double t19 = t15*t17;
-  const double t20 = 3.0*t19;
-  const double t21 = Dx*t20;
-  const double t22 = cos_psi*sin_psi;
-  const double t23 = t21*t22;
-  const double t24 = (cos_psi*cos_psi);
-  const double t25 = t24*t5;
-  const double t26 = 1.5*t19;
-  const double t27 = (sin_psi*sin_psi);
-  const double t28 = t27*t6;
-  const double t29 = t0 + t2;
-  const double t30 = t8*(1.0*m_J + 1.0*m_s + t29);
-  const double t31 = t11*t9;
-  const double t32 = 3.0*t17*t3;
-  const double t33 = sin_psi*t32;
-  const double t34 = Dx*Dy;
-  const double t35 = cos_psi*t5;
-  const double t36 = (Dx*Dx*Dx);
-  const double t37 = mu*t15/(t7*t7*t7*std::sqrt(t7));
-  const double t38 = 2.5*t37;
-  const double t39 = Dy*t20;
-  const double t40 = Dx*t6;
-  const double t41 = t21*t24;
-  const double t42 = 7.5*t37;
-  const double t43 = sin_psi*t35;
-  const double t44 = 15.0*t37;
-  const double t45 = 1.0*Dy;
-  const double t46 = (Dy*Dy*Dy);
-  const double t47 = 2.0*l;
-  const double t48 = 1.5*t17;
-  V[0] = Dy*t13 - Dy*t23 + t10*t3 + t15*t18*t5 + t15*t18*t6 - t25*t26 - t26*t28;
-  dV[0] = Dx*t28*t42 + Dy*t43*t44 + t19*t4 - t22*t39 + t24*t36*t42 + t30*t4 + t31 - t32*t35 - t33*t34 - t36*t38 - t38*t40 - t41;
-  dV[1] = Dy*t25*t42 - Dy*t38*t5 - cos_psi*t32*t34 + t13 + t19*t45 + t22*t40*t44 - t23 - t27*t39 + t27*t42*t46 + t30*t45 - t33*t6 - t38*t46;
-  dV[2 + f] = Dy*t21*t27 + Dy*t31 - Dy*t41 - t12*t3*t4 - t20*t22*t6 + t20*t43;
-  dV[3 + f] = t29*(t10 + t12*t45) + (-L_d*t0 + m_d*t47 + m_tip*t47)*(0.5*mu*t16*t5 + 0.5*mu*t16*t6 - 3.0*t17*t22*t34 - t25*t48 - t28*t48);
+  const double t0 = Dx*cos_psi + Dy*sin_psi;
+  const double t1 = (Dx*Dx) + (Dy*Dy);
+  const double t2 = (1.0/(t1*std::sqrt(t1)));
+  const double t3 = 1.0*m_d;
+  const double t4 = l*t3;
+  const double t5 = 1.0*m_tip;
+  const double t6 = -0.5*L_d*m_d + 0.5*L_s*m_s + l*t5 + t4;
+  const double t7 = t2*t6;
+  const double t8 = (1.0/(t1*t1*std::sqrt(t1)));
+  const double t9 = (l*l);
+  const double t10 = 0.3333333333333333*(L_d*L_d)*m_d - L_d*t4 + 0.3333333333333333*(L_s*L_s)*m_s + t3*t9 + t5*t9;
+  const double t11 = (t0*t0);
+  const double t12 = -t1*t10 + 3*t10*t11;
+  const double t13 = t3 + t5;
+  const double t14 = mu*t2;
+  const double t15 = t14*(1.0*m_J + 1.0*m_s + t13);
+  const double t16 = 3*t0*t6*t8;
+  const double t17 = 2*t10;
+  const double t18 = ((1.0/2.0))*t8;
+  const double t19 = ((5.0/2.0))*t12/(t1*t1*t1*std::sqrt(t1));
+  const double t20 = -Dx*sin_psi + Dy*cos_psi;
+  const double t21 = 2.0*l;
+  V[0] = -mu*(-t0*t7 + ((1.0/2.0))*t12*t8);
+  dV[0] = Dx*t15 - mu*(Dx*t16 - Dx*t19 - cos_psi*t7 + t18*(-Dx*t17 + 6*cos_psi*t0*t10));
+  dV[1] = Dy*t15 - mu*(Dy*t16 - Dy*t19 - sin_psi*t7 + t18*(-Dy*t17 + 6*sin_psi*t0*t10));
+  dV[2 + f] = -mu*(3*t0*t10*t20*t8 - t20*t7);
+  dV[3 + f] = -mu*t18*(-t1 + 3*t11)*(-L_d*t3 + m_d*t21 + m_tip*t21) + t0*t13*t14;
 }
 
 // telescopic unit, 0 transverse and 0 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.
@@ -165,14 +138,13 @@ void unit_s0_r0_tele_gravity_uniform(const BodyParams& p, double g, const double
   const double t0 = 1.0*m_d;
   const double t1 = 1.0*m_tip;
   const double t2 = t0 + t1;
-  const double t3 = 1.0*g;
-  const double t4 = t3*(1.0*m_J + 1.0*m_s + t2);
-  const double t5 = t3*(-0.5*L_d*m_d + 0.5*L_s*m_s + l*t0 + l*t1);
-  V[0] = Dy*t4 + sin_psi*t5;
+  const double t3 = 1.0*m_J + 1.0*m_s + t2;
+  const double t4 = -0.5*L_d*m_d + 0.5*L_s*m_s + l*t0 + l*t1;
+  V[0] = g*(Dy*t3 + sin_psi*t4);
   dV[0] = 0;
-  dV[1] = t4;
-  dV[2 + f] = cos_psi*t5;
-  dV[3 + f] = sin_psi*t2*t3;
+  dV[1] = g*t3;
+  dV[2 + f] = cos_psi*g*t4;
+  dV[3 + f] = g*sin_psi*t2;
 }
 
 // telescopic unit, 0 transverse and 0 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.

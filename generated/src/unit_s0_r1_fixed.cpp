@@ -82,7 +82,7 @@ void unit_s0_r1_fixed_dynamics(const BodyParams& p, const double* /*J*/, const d
 
 // fixed-length unit, 0 transverse and 1 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.
 // Gravity-gradient potential about D (second order in the body's extent): V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).
-// 186 operations after common-subexpression elimination.
+// 123 operations after common-subexpression elimination.
 void unit_s0_r1_fixed_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
@@ -93,63 +93,36 @@ void unit_s0_r1_fixed_gravity_gradient(const BodyParams& p, double mu, const dou
   const double sin_psi = cs[1];
   const double Dx = D[0];
   const double Dy = D[1];
-  const double t0 = 0.5*m_s;
-  const double t1 = 1.0*m_tip;
-  const double t2 = 0.6366197723675814*m_s;
-  const double t3 = L_s*t0 + L_s*t1 + e1*t1 + e1*t2;
-  const double t4 = 1.0*Dx;
-  const double t5 = (Dx*Dx);
-  const double t6 = (Dy*Dy);
-  const double t7 = t5 + t6;
-  const double t8 = mu/(t7*std::sqrt(t7));
-  const double t9 = cos_psi*t8;
-  const double t10 = t4*t9;
-  const double t11 = 1.0*t3;
-  const double t12 = sin_psi*t8;
-  const double t13 = t11*t12;
-  const double t14 = 0.8105694691387022*L_s*m_s;
-  const double t15 = 2.0*m_tip;
-  const double t16 = L_s*t15;
-  const double t17 = (L_s*L_s);
-  const double t18 = (e1*e1);
-  const double t19 = e1*t14 + e1*t16 + 0.3333333333333333*m_s*t17 + t0*t18 + t1*t17 + t1*t18;
-  const double t20 = (1.0/(t7*t7*std::sqrt(t7)));
-  const double t21 = mu*t20;
-  const double t22 = 0.5*t21;
-  const double t23 = t19*t21;
-  const double t24 = 3.0*t23;
-  const double t25 = Dx*t24;
-  const double t26 = cos_psi*sin_psi;
-  const double t27 = t25*t26;
-  const double t28 = (cos_psi*cos_psi);
-  const double t29 = t28*t5;
-  const double t30 = 1.5*t23;
-  const double t31 = (sin_psi*sin_psi);
-  const double t32 = t31*t6;
-  const double t33 = 1.0*m_s;
-  const double t34 = t8*(1.0*m_J + t1 + t33);
-  const double t35 = t11*t9;
-  const double t36 = 3.0*t21*t3;
-  const double t37 = sin_psi*t36;
-  const double t38 = Dx*Dy;
-  const double t39 = cos_psi*t5;
-  const double t40 = (Dx*Dx*Dx);
-  const double t41 = mu*t19/(t7*t7*t7*std::sqrt(t7));
-  const double t42 = 2.5*t41;
-  const double t43 = Dy*t24;
-  const double t44 = Dx*t6;
-  const double t45 = t25*t28;
-  const double t46 = 7.5*t41;
-  const double t47 = sin_psi*t39;
-  const double t48 = 15.0*t41;
-  const double t49 = 1.0*Dy;
-  const double t50 = (Dy*Dy*Dy);
-  const double t51 = 1.5*t21;
-  V[0] = Dy*t13 - Dy*t27 + t10*t3 + t19*t22*t5 + t19*t22*t6 - t29*t30 - t30*t32;
-  dV[0] = Dx*t32*t46 + Dy*t47*t48 + t23*t4 - t26*t43 + t28*t40*t46 + t34*t4 + t35 - t36*t39 - t37*t38 - t40*t42 - t42*t44 - t45;
-  dV[1] = Dy*t29*t46 - Dy*t42*t5 - cos_psi*t36*t38 + t13 + t23*t49 + t26*t44*t48 - t27 - t31*t43 + t31*t46*t50 + t34*t49 - t37*t6 - t42*t50;
-  dV[2 + f] = Dy*t25*t31 + Dy*t35 - Dy*t45 - t12*t3*t4 - t24*t26*t6 + t24*t47;
-  dV[3 + f] = (t1 + t2)*(t10 + t12*t49) + (e1*t15 + e1*t33 + t14 + t16)*(0.5*mu*t20*t5 + 0.5*mu*t20*t6 - 3.0*t21*t26*t38 - t29*t51 - t32*t51);
+  const double t0 = Dx*cos_psi + Dy*sin_psi;
+  const double t1 = (Dx*Dx) + (Dy*Dy);
+  const double t2 = (1.0/(t1*std::sqrt(t1)));
+  const double t3 = 0.5*m_s;
+  const double t4 = 1.0*m_tip;
+  const double t5 = 0.6366197723675814*m_s;
+  const double t6 = L_s*t3 + L_s*t4 + e1*t4 + e1*t5;
+  const double t7 = t2*t6;
+  const double t8 = (1.0/(t1*t1*std::sqrt(t1)));
+  const double t9 = 0.8105694691387022*L_s*m_s;
+  const double t10 = 2.0*m_tip;
+  const double t11 = L_s*t10;
+  const double t12 = (L_s*L_s);
+  const double t13 = (e1*e1);
+  const double t14 = e1*t11 + e1*t9 + 0.3333333333333333*m_s*t12 + t12*t4 + t13*t3 + t13*t4;
+  const double t15 = (t0*t0);
+  const double t16 = -t1*t14 + 3*t14*t15;
+  const double t17 = 1.0*m_s;
+  const double t18 = mu*t2;
+  const double t19 = t18*(1.0*m_J + t17 + t4);
+  const double t20 = 3*t0*t6*t8;
+  const double t21 = 2*t14;
+  const double t22 = ((1.0/2.0))*t8;
+  const double t23 = ((5.0/2.0))*t16/(t1*t1*t1*std::sqrt(t1));
+  const double t24 = -Dx*sin_psi + Dy*cos_psi;
+  V[0] = -mu*(-t0*t7 + ((1.0/2.0))*t16*t8);
+  dV[0] = Dx*t19 - mu*(Dx*t20 - Dx*t23 - cos_psi*t7 + t22*(-Dx*t21 + 6*cos_psi*t0*t14));
+  dV[1] = Dy*t19 - mu*(Dy*t20 - Dy*t23 - sin_psi*t7 + t22*(-Dy*t21 + 6*sin_psi*t0*t14));
+  dV[2 + f] = -mu*(3*t0*t14*t24*t8 - t24*t7);
+  dV[3 + f] = -mu*t22*(-t1 + 3*t15)*(e1*t10 + e1*t17 + t11 + t9) + t0*t18*(t4 + t5);
 }
 
 // fixed-length unit, 0 transverse and 1 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.
@@ -165,15 +138,14 @@ void unit_s0_r1_fixed_gravity_uniform(const BodyParams& p, double g, const doubl
   const double sin_psi = cs[1];
   const double Dy = D[1];
   const double t0 = 1.0*m_tip;
-  const double t1 = 1.0*g;
-  const double t2 = t1*(1.0*m_J + 1.0*m_s + t0);
-  const double t3 = 0.6366197723675814*m_s;
-  const double t4 = t1*(0.5*L_s*m_s + L_s*t0 + e1*t0 + e1*t3);
-  V[0] = Dy*t2 + sin_psi*t4;
+  const double t1 = 1.0*m_J + 1.0*m_s + t0;
+  const double t2 = 0.6366197723675814*m_s;
+  const double t3 = 0.5*L_s*m_s + L_s*t0 + e1*t0 + e1*t2;
+  V[0] = g*(Dy*t1 + sin_psi*t3);
   dV[0] = 0;
-  dV[1] = t2;
-  dV[2 + f] = cos_psi*t4;
-  dV[3 + f] = sin_psi*t1*(t0 + t3);
+  dV[1] = g*t1;
+  dV[2 + f] = cos_psi*g*t3;
+  dV[3 + f] = g*sin_psi*(t0 + t2);
 }
 
 // fixed-length unit, 0 transverse and 1 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.
