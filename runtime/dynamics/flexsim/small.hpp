@@ -108,7 +108,7 @@ inline void gemv_t(int m_, int n_, double alpha, const double* __restrict A, con
 
 /// Calls f(std::integral_constant<int, n>) for the block sizes of the generated catalogue
 /// (generated::kMinBodyDofs ... kMaxBodyDofs, every one of which occurs), or with 0 (runtime size)
-/// for any other.  The chain of comparisons compiles to a jump table like a switch.
+/// for any other (a chain of comparisons; whether GCC turns it into a jump table was not checked).
 template <int Lo = generated::kMinBodyDofs, int Hi = generated::kMaxBodyDofs, class F>
 inline void with_size(int n, F&& f) {
   if constexpr (Lo > Hi) {
