@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -182,6 +183,28 @@ TEST(RunState, ResumeRefusesAStateThatDoesNotFit) {
     Simulation b(c.system, c.control, c.simulation);
     EXPECT_THROW(b.resume(st), std::invalid_argument);   // nothing left to run
   }
+  // the same coordinates with another system or maneuver: each refused, naming the digest
+  const auto refused = [&](const char* what, const std::function<void(Scene&)>& change) {
+    Scene c = s;
+    change(c);
+    Simulation b(c.system, c.control, c.simulation);
+    try {
+      b.resume(st);
+      ADD_FAILURE() << what << ": resumed";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("another system or maneuver"), std::string::npos) << what << ": " << e.what();
+    }
+  };
+  refused("joint stiffness", [](Scene& c) { c.system.units[0].joint.stiffness *= 1.001; });
+  refused("platform mass", [](Scene& c) { c.system.platform->beam.m += 1; });
+  refused("initial pitch", [](Scene& c) { c.system.platform->pitch.initial += 1e-3; });
+  refused("desired length", [](Scene& c) { c.control->targets.back().desired.initial += 0.1; });
+  // while the simulation settings may change
+  Scene c = s;
+  c.simulation.t_end = 3;
+  c.simulation.rtol = 1e-6;
+  Simulation b(c.system, c.control, c.simulation);
+  EXPECT_NO_THROW(b.resume(st));
 }
 
 // ---- the command line, as a real process ----------------------------------------------------

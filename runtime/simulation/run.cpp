@@ -42,7 +42,8 @@ Simulation::Simulation(const SystemDesc& system, const std::optional<ControlDesc
       plant_(model_, form),
       rows_(model_),
       integ_(plant_, options),
-      resumed_at_(NAN) {
+      resumed_at_(NAN),
+      digest_(system_digest(model_, control)) {
   if (control) {
     controller_.emplace(model_, *control);
     Controller* c = &*controller_;
@@ -179,6 +180,7 @@ const char* form_name(StateForm f) { return f == StateForm::Absolute ? "absolute
 RunState Simulation::run_state() const {
   RunState s;
   s.scene_name = model_.desc.name;
+  s.system_digest = digest_;
   s.state_form = form_name(form_);
   s.integrator = method_name(options_.method);
   s.rtol = options_.rtol;
@@ -205,6 +207,10 @@ RunState Simulation::run_state() const {
 void Simulation::resume(const RunState& s) {
   const auto refuse = [](const std::string& why) { throw std::invalid_argument(why); };
   if (next_output_ != 0) refuse("resume: the run has already advanced");
+  if (s.system_digest != digest_) {
+    refuse("the state is of another system or maneuver (digest " + s.system_digest + ", this scene's " + digest_ +
+           "): only the simulation settings of a run may change when it continues");
+  }
   if (s.state_form != form_name(form_)) {
     refuse("the state is in the " + s.state_form + " form, this run's in the " + form_name(form_) + " form (--state)");
   }

@@ -3,6 +3,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -27,6 +28,57 @@ std::string num(double v) {   // %.17g reads back bit for bit; nan and inf as st
 }
 }  // namespace
 
+namespace {
+/// FNV-1a, 64 bits, over the bytes of the values fed to it.
+class Digest {
+ public:
+  void add(double v) { bytes(&v, sizeof v); }
+  void add(long v) { bytes(&v, sizeof v); }
+  void add(const std::string& v) { add(static_cast<long>(v.size())), bytes(v.data(), v.size()); }
+  void add(const Profile& p) {
+    add(p.q0), add(p.v0), add(static_cast<long>(p.ramps.size()));
+    for (const Ramp& r : p.ramps) add(r.t0), add(r.duration), add(r.delta);
+  }
+  void add(const Segment& g) { add(g.m), add(g.L), add(g.EI), add(g.EA); }
+  std::string hex() const {
+    char buf[17];
+    std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h_));
+    return buf;
+  }
+
+ private:
+  void bytes(const void* p, std::size_t n) {
+    for (std::size_t i = 0; i < n; ++i) h_ = (h_ ^ static_cast<const unsigned char*>(p)[i]) * 1099511628211ull;
+  }
+  std::uint64_t h_ = 14695981039346656037ull;
+};
+}  // namespace
+
+std::string system_digest(const Model& m, const std::optional<ControlDesc>& control) {
+  Digest d;
+  d.add(static_cast<long>(m.env)), d.add(static_cast<long>(m.gravity)), d.add(m.mu), d.add(m.g), d.add(m.r0);
+  for (const Body& b : m.bodies) {
+    d.add(b.kernel->name);
+    const generated::BodyParams& p = b.params;
+    d.add(p.slewing), d.add(p.deployable);
+    d.add(p.m_J), d.add(p.J_R), d.add(p.K), d.add(p.m_tip), d.add(p.J_tip), d.add(b.joint_damping);
+    for (double c : b.modal_damping) d.add(c);
+  }
+  for (const Coordinate& c : m.coords) {
+    d.add(c.name), d.add(static_cast<long>(c.mode)), d.add(c.initial), d.add(c.rate), d.add(c.force);
+    d.add(c.profile);
+  }
+  if (control) {
+    d.add(control->settling_time);
+    for (const ControlTarget& t : control->targets) {
+      d.add(t.coordinate), d.add(t.settling_time), d.add(t.kp), d.add(t.kv), d.add(t.u_max);
+      d.add(t.desired.initial), d.add(t.desired.rate);
+      for (const Ramp& r : t.desired.ramps) d.add(r.t0), d.add(r.duration), d.add(r.delta);
+    }
+  }
+  return d.hex();
+}
+
 SimulationSettings continued_settings(const SimulationSettings& scene, const RunState& state) {
   SimulationSettings s = scene;
   s.integrator = state.integrator;
@@ -41,6 +93,7 @@ std::string state_text(const RunState& s) {
   o << kStateMagic << "\n";
   o << "# the state of a flexsim run, to continue it: flexsim run SCENE --from DIR (docs/outputs.md)\n";
   o << "scene_name " << s.scene_name << "\n";
+  o << "system_digest " << s.system_digest << "\n";
   o << "state_form " << s.state_form << "\n";
   o << "integrator " << s.integrator << "\n";
   o << "rtol " << num(s.rtol) << "\natol_factor " << num(s.atol_factor) << "\nmax_step " << num(s.max_step) << "\n";
@@ -96,6 +149,7 @@ RunState parse_state(const std::string& text, const std::string& path) {
     OutputRows::EnergyRecord& e = s.energy;
     IntegratorStats& st = s.stats;
     if (key == "scene_name") s.scene_name = value;
+    else if (key == "system_digest") s.system_digest = value;
     else if (key == "state_form") s.state_form = value;
     else if (key == "integrator") s.integrator = value;
     else if (key == "rtol") s.rtol = to_double(value);

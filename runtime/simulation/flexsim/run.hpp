@@ -66,6 +66,7 @@ struct RunSource {
 /// Where a run is, to continue it (Simulation::run_state(), resume(); the file state.txt).
 struct RunState {
   std::string scene_name;
+  std::string system_digest;          ///< system_digest() of the run's system and controller
   std::string state_form;             ///< "encke" | "absolute": the form of y
   std::string integrator;             ///< the run's method, tolerances and output interval
   double rtol = 0, atol_factor = 0, max_step = 0, output_dt = 0;
@@ -80,6 +81,13 @@ struct RunState {
   IntegratorStats stats;              ///< counts so far
   double wall_time_s = 0;
 };
+
+/// What a state belongs to, as 16 hex digits (FNV-1a of the values): the system and its maneuver
+/// (the environment, every body's parameters and dampers, every coordinate's mode, initial value,
+/// rate, profile and force) and the controller's targets.  Not the simulation settings, which a
+/// continued run may change (t_end, the integrator).  A state is continued only by a run whose
+/// digest is the state's.
+std::string system_digest(const Model& model, const std::optional<ControlDesc>& control);
 
 /// The settings of a run that continues `state`: the scene's, with the state's integrator,
 /// tolerances and maximum step (a restart continues the same run).
@@ -186,6 +194,7 @@ class Simulation {
   std::string failure_, interrupted_by_, refusal_;
   long next_output_ = 0;   // k of the next output time t_k
   double t_reached_ = 0, wall_s_ = 0, resumed_at_;
+  std::string digest_;   // system_digest(model_, control)
   IntegratorStats prior_;  // counts of the runs this one continues
 };
 
