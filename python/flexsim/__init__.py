@@ -14,10 +14,11 @@ from . import _core
 from .scene import Scene  # noqa: F401
 from .simulation import Result, Simulation  # noqa: F401
 from .linear import LinearModel, linearize  # noqa: F401
+from .sweeps import SweepError, sweep  # noqa: F401
 
 __version__ = _core.__version__
 __all__ = ["Scene", "Simulation", "Result", "LinearModel", "linearize", "modes", "SceneError", "SolverError",
-           "FlexsimError", "__version__"]
+           "FlexsimError", "sweep", "SweepError", "__version__"]
 
 
 def modes(scene):

@@ -1,0 +1,98 @@
+"""A sweep's metrics: one number per run, from the run's output columns (docs/sweeps.md).
+
+A metric is written ``function(column[, number][, after: t0])``::
+
+    max_abs(tip_defl_1)              max |x|
+    final(pitch_deg)                 x at the last row
+    rms(beta_deg_1, after: 100)      sqrt(mean(x^2)) over the rows with t >= 100 (also after=100;
+                                     quote it in YAML: "rms(beta_deg_1, after: 100)")
+    settling_time(err_alpha_deg_1, 0.02)
+                                     the first output time from which on |x| stays within
+                                     0.02 max|x| (nan if the last row is outside the band)
+
+or, from Python, any callable ``f(result) -> float`` on a :class:`flexsim.Result`.  The same
+function computes a metric on a Dask worker and in a serial run, so the two agree bit for bit.
+"""
+
+import re
+
+import numpy as np
+
+_SPEC = re.compile(r"^\s*([A-Za-z_]\w*)\s*\(\s*([A-Za-z_]\w*)\s*((?:,[^,()]*)*)\)\s*$")
+
+
+def _max_abs(x, t):
+    return np.max(np.abs(x))
+
+
+def _final(x, t):
+    return x[-1]
+
+
+def _rms(x, t):
+    return np.sqrt(np.mean(x * x))
+
+
+def _settling_time(x, t, tol):
+    a = np.abs(x)
+    outside = np.nonzero(a > tol * np.max(a))[0]
+    if len(outside) == 0:
+        return t[0]
+    last = outside[-1]
+    return t[last + 1] if last + 1 < len(t) else np.nan
+
+
+# name -> (function, number of positional numbers after the column)
+FUNCTIONS = {
+    "max_abs": (_max_abs, 0),
+    "max": (lambda x, t: np.max(x), 0),
+    "min": (lambda x, t: np.min(x), 0),
+    "mean": (lambda x, t: np.mean(x), 0),
+    "final": (_final, 0),
+    "rms": (_rms, 0),
+    "settling_time": (_settling_time, 1),
+}
+
+
+class Metric:
+    """A parsed metric spec: ``Metric.parse("rms(beta_deg_1, after: 100)")``; ``m(result)``."""
+
+    def __init__(self, spec, function, column, args, after):
+        self.spec, self.function, self.column, self.args, self.after = spec, function, column, args, after
+
+    @classmethod
+    def parse(cls, spec):
+        """Raises ValueError with the reason for a spec that is not ``function(column, ...)``."""
+        m = _SPEC.match(spec)
+        if not m:
+            raise ValueError(f"`{spec}` is not function(column[, number][, after: t]); functions: "
+                             + ", ".join(FUNCTIONS))
+        name, column, rest = m.groups()
+        if name not in FUNCTIONS:
+            raise ValueError(f"unknown function `{name}` (known: {', '.join(FUNCTIONS)})")
+        args, after = [], None
+        for part in filter(None, (p.strip() for p in rest.split(","))):
+            key, _, value = part.replace("=", ":").rpartition(":")
+            try:
+                number = float(value)
+            except ValueError:
+                raise ValueError(f"`{part}` in `{spec}` is not a number") from None
+            if key.strip() == "after":
+                after = number
+            elif key:
+                raise ValueError(f"unknown option `{key.strip()}` in `{spec}` (known: after)")
+            else:
+                args.append(number)
+        if len(args) != FUNCTIONS[name][1]:
+            raise ValueError(f"`{name}` takes the column and {FUNCTIONS[name][1]} number(s), "
+                             f"`{spec}` gives {len(args)}")
+        return cls(spec, name, column, args, after)
+
+    def __call__(self, result):
+        x, t = result[self.column], result.t
+        if self.after is not None:
+            keep = t >= self.after
+            x, t = x[keep], t[keep]
+        if len(x) == 0:
+            return np.nan
+        return float(FUNCTIONS[self.function][0](x, t, *self.args))

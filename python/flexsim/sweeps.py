@@ -1,0 +1,540 @@
+"""Parameter sweeps and Monte Carlo studies on Dask distributed (docs/sweeps.md).
+
+A sweep file names a base scene, what varies (a grid and/or Monte Carlo samples) and the metrics
+to record per case.  Every case is built and validated before anything runs; each case travels
+to its worker as its scene text (one impure task a case) and comes back as plain data.  Rows go
+to DIR/sweep.csv as cases complete (the file is replaced atomically), and a rerun of the same
+sweep skips the cases already there, identified by a hash of their scene text, run settings and
+metrics::
+
+    df = flexsim.sweep("study.yaml", out="out/study", workers=2)
+
+    python3 -m flexsim sweep study.yaml --out out/study [--workers N] [--scheduler tcp://host:8786]
+"""
+
+import argparse
+import csv
+import hashlib
+import inspect
+import io
+import itertools
+import json
+import math
+import os
+import platform
+import sys
+import time
+
+import numpy as np
+
+from . import _core
+from .errors import FlexsimError, SceneError, SolverError
+from .scene import Scene
+from .simulation import Simulation
+from .sweep_metrics import Metric
+
+FINAL = ("ok", "failed")   # a rerun keeps these rows; timeout and error cases run again
+SECTIONS = ("scene", "overrides", "grid", "monte_carlo", "metrics", "settings")
+SETTINGS = ("state", "case_timeout", "save_runs")
+DISTRIBUTIONS = ("normal", "uniform", "lognormal")
+
+
+class SweepError(FlexsimError, ValueError):
+    """A sweep file that cannot be run: ``file``, ``key`` (e.g. ``monte_carlo.vary.platform.mass``)
+    and ``reason``; for invalid cases the message lists each with its parameters."""
+
+    def __init__(self, message, file="", key="", reason=""):
+        super().__init__(message)
+        self.file, self.key, self.reason = file, key, reason
+
+
+# ---- the sweep file -----------------------------------------------------------------------------
+
+class Spec:
+    """A parsed sweep file: base scene, overrides, grid, Monte Carlo, metrics and run settings."""
+
+    def __init__(self, source):
+        import yaml
+
+        if isinstance(source, dict):
+            self.file, self.text, d, base_dir = "<dict>", json.dumps(source, indent=1), source, os.getcwd()
+        else:
+            self.file = os.fspath(source)
+            try:
+                with open(self.file) as f:
+                    self.text = f.read()
+                d = yaml.safe_load(self.text)
+            except (OSError, yaml.YAMLError) as e:
+                raise SweepError(f"{self.file}: {e}", self.file, "", str(e)) from None
+            base_dir = os.path.dirname(os.path.abspath(self.file))
+        self.raw = d
+        if not isinstance(d, dict):
+            self._fail("", "a sweep file is a mapping (scene, grid, monte_carlo, metrics, ...)")
+        for key in d:
+            if key not in SECTIONS:
+                self._fail(key, f"unknown section (known: {', '.join(SECTIONS)})")
+        self.base = self._scene(d.get("scene"), base_dir)
+        self.overrides = self._mapping(d, "overrides")
+        self.grid = self._mapping(d, "grid")
+        for key, values in self.grid.items():
+            if not isinstance(values, list) or not values:
+                self._fail(f"grid.{key}", "a non-empty list of values")
+        self.samples, self.seed, self.vary = self._monte_carlo(d.get("monte_carlo"))
+        for key in self.vary:
+            if key in self.grid:
+                self._fail(f"monte_carlo.vary.{key}", "also in grid: a key varies one way")
+        self.metrics = self._metrics(self._mapping(d, "metrics"))
+        self.settings = self._mapping(d, "settings")
+        for key in self.settings:
+            if key not in SETTINGS:
+                self._fail(f"settings.{key}", f"unknown setting (known: {', '.join(SETTINGS)})")
+
+    @property
+    def keys(self):
+        """The varied key paths, grid first, in the file's order (sweep.csv's parameter columns)."""
+        return list(self.grid) + list(self.vary)
+
+    def _fail(self, key, reason):
+        raise SweepError(f"{self.file}: {key or '(top)'}: {reason}", self.file, key, reason)
+
+    def _mapping(self, d, key):
+        v = d.get(key) or {}
+        if not isinstance(v, dict):
+            self._fail(key, "a mapping")
+        return v
+
+    def _scene(self, v, base_dir):
+        try:
+            if isinstance(v, str):
+                return Scene.load(os.path.join(base_dir, v))
+            if isinstance(v, dict):
+                return Scene.from_dict(v, name=f"{self.file} (scene)")
+        except SceneError as e:
+            self._fail("scene", str(e))
+        self._fail("scene", "the base scene: a path (relative to the sweep file) or an inline mapping")
+
+    def _monte_carlo(self, mc):
+        if mc is None:
+            return 0, 0, {}
+        if not isinstance(mc, dict):
+            self._fail("monte_carlo", "a mapping (samples, seed, vary)")
+        for key in mc:
+            if key not in ("samples", "seed", "vary"):
+                self._fail(f"monte_carlo.{key}", "unknown key (known: samples, seed, vary)")
+        samples, seed = mc.get("samples"), mc.get("seed", 0)
+        if not isinstance(samples, int) or isinstance(samples, bool) or samples < 1:
+            self._fail("monte_carlo.samples", "the number of samples, an integer >= 1")
+        if not isinstance(seed, int) or isinstance(seed, bool) or seed < 0:
+            self._fail("monte_carlo.seed", "an integer >= 0")
+        vary = mc.get("vary")
+        if not isinstance(vary, dict) or not vary:
+            self._fail("monte_carlo.vary", "a mapping of key paths to distributions")
+        for key, dist in vary.items():
+            where = f"monte_carlo.vary.{key}"
+            if not isinstance(dist, dict) or len(dist) != 1 or next(iter(dist)) not in DISTRIBUTIONS:
+                self._fail(where, f"one distribution: {{normal: [mean, sd]}}, {{uniform: [a, b]}} or "
+                                  "{lognormal: [mu, sigma]} (of the logarithm)")
+            (name, p), = dist.items()
+            if (not isinstance(p, list) or len(p) != 2
+                    or not all(isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
+                               for x in p)):
+                self._fail(where, f"{name} takes two finite numbers")
+            if name in ("normal", "lognormal") and p[1] < 0:
+                self._fail(where, f"{name}: the standard deviation must be >= 0")
+            if name == "uniform" and p[1] < p[0]:
+                self._fail(where, "uniform: [a, b] with a <= b")
+        return samples, seed, vary
+
+    def _metrics(self, metrics):
+        if not metrics:
+            self._fail("metrics", "at least one metric, e.g. peak_tip: max_abs(tip_defl_1)")
+        parsed = {}
+        for name, spec in metrics.items():
+            if callable(spec):
+                parsed[name] = spec
+                continue
+            try:
+                parsed[name] = Metric.parse(str(spec))
+            except ValueError as e:
+                self._fail(f"metrics.{name}", str(e))
+        return parsed
+
+    def draws(self):
+        """The Monte Carlo samples: a list of {key: value}, one draw per key in the file's order
+        from numpy's default_rng(seed); [{}] without Monte Carlo."""
+        if not self.samples:
+            return [{}]
+        rng = np.random.default_rng(self.seed)
+        columns = {}
+        for key, dist in self.vary.items():
+            (name, (a, b)), = dist.items()
+            columns[key] = getattr(rng, name)(a, b, self.samples)
+        return [{k: float(v[i]) for k, v in columns.items()} for i in range(self.samples)]
+
+
+class Case:
+    """One run of a sweep: its index, varied values, full scene and id (``hash``)."""
+
+    def __init__(self, index, params, scene, settings, metric_ids):
+        self.index, self.params, self.scene = index, params, scene
+        key = json.dumps({"scene": scene.text, "settings": settings, "metrics": metric_ids}, sort_keys=True)
+        self.hash = hashlib.sha256(key.encode()).hexdigest()[:16]
+
+
+def _metric_id(m):
+    """What identifies a metric in the case hash: its spec, or a callable's source (its name if
+    the source is not available)."""
+    if isinstance(m, Metric):
+        return m.spec
+    try:
+        return inspect.getsource(m)
+    except (OSError, TypeError):
+        return getattr(m, "__qualname__", repr(m))
+
+
+def build_cases(spec):
+    """Every case of the sweep, each scene built and validated by the scene parser, and the run's
+    columns checked against the metrics.  Raises SweepError listing each invalid case with its
+    parameters and the scene's error (key path); nothing has run then."""
+    settings = {"state": spec.settings.get("state", "encke")}
+    metric_ids = {name: _metric_id(m) for name, m in spec.metrics.items()}
+    points = [dict(zip(spec.grid, values)) for values in itertools.product(*spec.grid.values())]
+    cases, errors = [], []
+    for index, (point, draw) in enumerate(itertools.product(points, spec.draws())):
+        params = {**point, **draw}
+        try:
+            scene = spec.base.replace({**spec.overrides, **params})
+            columns = Simulation(scene, state=settings["state"])._core.columns()
+            for name, m in spec.metrics.items():
+                if isinstance(m, Metric) and m.column not in columns:
+                    raise SceneError(f"metrics.{name}: no output column `{m.column}` "
+                                     f"(columns: {', '.join(columns)})", spec.file, f"metrics.{name}")
+        except (SceneError, ValueError) as e:
+            errors.append(f"case {index} {json.dumps(params)}: {e}")
+            continue
+        cases.append(Case(index, params, scene, settings, metric_ids))
+    if errors:
+        shown = errors[:20] + ([f"... and {len(errors) - 20} more"] if len(errors) > 20 else [])
+        raise SweepError(f"{spec.file}: {len(errors)} of {len(errors) + len(cases)} cases are not valid "
+                         "scenes (nothing was run):\n  " + "\n  ".join(shown), spec.file, "", "invalid cases")
+    return cases
+
+
+# ---- one case, on a worker ----------------------------------------------------------------------
+
+def run_case(scene_text, name, settings, metrics):
+    """Runs one case from its scene text and returns plain data: ``status`` (ok | failed |
+    timeout | error), ``message``, ``metrics`` ({name: float}), ``wall_s`` and ``worker``.
+
+    ``settings``: ``state``, ``case_timeout`` (s of wall time: polled between chunks of output
+    rows, so the worker is freed), ``save_dir`` (writes timeseries.csv and run.json there).
+    """
+    start = time.perf_counter()
+    out = {"status": "ok", "message": "", "metrics": {k: math.nan for k in metrics}, "worker": _worker()}
+    try:
+        sim = Simulation(Scene.from_yaml(scene_text, name), state=settings.get("state", "encke"))
+        timeout = settings.get("case_timeout")
+        deadline = start + timeout if timeout else math.inf
+        # chunks of whole output intervals, about 200 a run; any division of [0, t_end] into
+        # advance() calls gives the same rows bit for bit (docs/python.md)
+        dt = sim.result().meta["output_dt"]
+        chunk = dt * max(1, round(sim.t_end / 200 / dt))
+        k = 0
+        while sim.advance(min(sim.t_end, (k + 1) * chunk)) == "running":
+            k += 1
+            if time.perf_counter() > deadline:
+                out["status"] = "timeout"
+                out["message"] = (f"stopped at t = {sim.t:.6g} s of {sim.t_end:.6g} s: the case ran past "
+                                  f"case_timeout = {timeout:g} s")
+                break
+        res = sim.result()
+        if out["status"] == "ok":
+            out["metrics"] = {k: float(m(res)) for k, m in metrics.items()}
+    except SolverError as e:
+        out["status"], out["message"], res = "failed", str(e), e.result
+    except Exception as e:   # noqa: BLE001  a metric or a scene that fails: recorded, the sweep goes on
+        out["status"], out["message"], res = "error", f"{type(e).__name__}: {e}", None
+    if settings.get("save_dir") and res is not None:
+        res.save(settings["save_dir"])
+    out["wall_s"] = time.perf_counter() - start
+    return out
+
+
+def _worker():
+    try:
+        from distributed import get_worker
+        return get_worker().address
+    except (ImportError, ValueError):
+        return "local"
+
+
+# ---- outputs ------------------------------------------------------------------------------------
+
+def _write_atomic(path, text):
+    tmp = f"{path}.tmp{os.getpid()}"
+    with open(tmp, "w") as f:
+        f.write(text)
+        f.flush()
+        os.fsync(f.fileno())
+    os.replace(tmp, path)
+
+
+def _cell(v):
+    return repr(v) if isinstance(v, float) else str(v)
+
+
+class Table:
+    """sweep.csv: one row a case (by case index), rewritten atomically on every update."""
+
+    def __init__(self, path, spec, cases):
+        self.path = path
+        self.header = ["case", *spec.keys, *spec.metrics, "status", "wall_s", "worker", "message", "hash"]
+        self.rows = {}   # case index -> [cells]
+        self.kept = 0
+        by_hash = {c.hash: c for c in cases}
+        if os.path.exists(path):
+            with open(path, newline="") as f:
+                reader = csv.reader(f)
+                if next(reader, None) == self.header:
+                    for cells in reader:
+                        row = dict(zip(self.header, cells))
+                        c = by_hash.get(row.get("hash"))
+                        if c is not None and row["status"] in FINAL and len(cells) == len(self.header):
+                            self.rows[c.index] = [str(c.index), *cells[1:]]
+        self.kept = len(self.rows)
+
+    def add(self, case, result):
+        self.rows[case.index] = [str(case.index), *(_cell(case.params[k]) for k in self.header[1:1 + len(case.params)]),
+                                 *(_cell(result["metrics"][k]) for k in result["metrics"]),
+                                 result["status"], _cell(result["wall_s"]), result["worker"],
+                                 result["message"], case.hash]
+
+    def status(self, index):
+        return self.rows[index][self.header.index("status")] if index in self.rows else None
+
+    def write(self):
+        buf = io.StringIO()
+        w = csv.writer(buf, lineterminator="\n")
+        w.writerow(self.header)
+        for index in sorted(self.rows):
+            w.writerow(self.rows[index])
+        _write_atomic(self.path, buf.getvalue())
+
+
+def _versions():
+    import dask
+    import distributed
+    import pandas
+
+    return {"flexsim": _core.__version__, "python": platform.python_version(), "numpy": np.__version__,
+            "pandas": pandas.__version__, "dask": dask.__version__, "distributed": distributed.__version__}
+
+
+class Progress:
+    """The line `done / total, failures, ETA` on stderr, redrawn in place on a terminal."""
+
+    def __init__(self, total, kept, enabled):
+        self.total, self.kept, self.enabled = total, kept, enabled
+        self.start, self.done, self.failed = time.monotonic(), 0, 0
+
+    def update(self, status):
+        self.done += 1
+        self.failed += status != "ok"
+        if not self.enabled:
+            return
+        rate = self.done / max(time.monotonic() - self.start, 1e-9)
+        left = (self.total - self.kept - self.done) / rate
+        sys.stderr.write(f"\rflexsim sweep: {self.kept + self.done}/{self.total} done, {self.failed} failed, "
+                         f"ETA {int(left) // 60}m{int(left) % 60:02d}s ")
+        sys.stderr.flush()
+
+    def close(self):
+        if self.enabled:
+            sys.stderr.write("\n")
+
+
+# ---- the sweep ----------------------------------------------------------------------------------
+
+def sweep(source, out=None, workers=None, scheduler=None, client=None, case_timeout=None, save_runs=None,
+          progress=None, plots=True, connect_timeout=10):
+    """Runs a sweep file (a path or a dict as the YAML would give; metric values may be callables
+    ``f(result) -> float``) and returns its table as a pandas DataFrame (sweep.csv's columns).
+
+    The cases run on ``client`` (a distributed.Client), else on the Dask scheduler at
+    ``scheduler`` (``tcp://host:8786``), else on a LocalCluster of ``workers`` processes
+    (default: one per core) on 127.0.0.1; ``workers=0`` runs them here, one after the other.
+    With ``out`` the outputs go to that folder (sweep.csv, sweep.json, cases.jsonl, plots/,
+    runs/ with save_runs) and a rerun resumes: cases already there with status ok or failed are
+    not run again.  ``case_timeout`` and ``save_runs`` override the file's ``settings:``.
+    """
+    import pandas as pd
+
+    spec = source if isinstance(source, Spec) else Spec(source)
+    cases = build_cases(spec)
+    settings = {"state": spec.settings.get("state", "encke"),
+                "case_timeout": case_timeout if case_timeout is not None else spec.settings.get("case_timeout")}
+    save_runs = save_runs if save_runs is not None else bool(spec.settings.get("save_runs", False))
+    if settings["case_timeout"] is not None and not float(settings["case_timeout"]) > 0:
+        raise SweepError(f"{spec.file}: case_timeout must be > 0 s", spec.file, "settings.case_timeout")
+    if save_runs and out is None:
+        raise SweepError("save_runs needs an output folder (out)", spec.file, "settings.save_runs")
+
+    table = Table(os.path.join(out, "sweep.csv") if out is not None else os.devnull, spec, cases)
+    todo = [c for c in cases if table.status(c.index) not in FINAL]
+
+    # connect before writing anything: an unreachable scheduler leaves no output behind
+    own, cluster = client is None and workers != 0 and bool(todo), None
+    if own:
+        from distributed import Client, LocalCluster
+
+        if scheduler:
+            try:
+                client = Client(scheduler, timeout=connect_timeout)
+            except (OSError, TimeoutError) as e:
+                raise ConnectionError(f"cannot reach the Dask scheduler at {scheduler}: {e}") from None
+        else:
+            cluster = LocalCluster(n_workers=workers or os.cpu_count(), threads_per_worker=1, processes=True,
+                                   host="127.0.0.1", dashboard_address=None)
+            client = Client(cluster)
+    elif workers == 0 or not todo:
+        client = None
+    started = time.time()
+    try:
+        if out is not None:
+            os.makedirs(out, exist_ok=True)
+            _write_atomic(os.path.join(out, "cases.jsonl"), "".join(
+                json.dumps({"case": c.index, "hash": c.hash, "params": c.params, "scene": c.scene.text}) + "\n"
+                for c in cases))
+        bar = Progress(len(cases), len(cases) - len(todo),
+                       sys.stderr.isatty() if progress is None else progress)
+        summary = _summary(spec, cases, table, client, settings, started, "running")
+        if out is not None:
+            _write_atomic(os.path.join(out, "sweep.json"), json.dumps(summary, indent=1) + "\n")
+
+        def case_settings(c):
+            s = dict(settings)
+            if save_runs:
+                s["save_dir"] = os.path.join(os.path.abspath(out), "runs", f"{c.index:05d}_{c.hash}")
+            return s
+
+        state = "interrupted"
+        try:
+            if client is None:
+                for c in todo:
+                    r = run_case(c.scene.text, c.scene.path, case_settings(c), spec.metrics)
+                    table.add(c, r)
+                    _flush(table, out)
+                    bar.update(r["status"])
+            else:
+                _run_on(client, todo, case_settings, spec.metrics, table, out, bar)
+            state = "completed"
+        finally:
+            bar.close()
+            if out is not None:
+                table.write()
+                summary = _summary(spec, cases, table, client, settings, started, state)
+                _write_atomic(os.path.join(out, "sweep.json"), json.dumps(summary, indent=1) + "\n")
+    finally:
+        if own and client is not None:
+            client.close()
+        if cluster is not None:
+            cluster.close()
+
+    df = _frame(table, pd)
+    if out is not None and plots:
+        from .sweep_plots import plot_sweep
+
+        plot_sweep(df, spec, os.path.join(out, "plots"))
+    return df
+
+
+def _flush(table, out):
+    if out is not None:
+        table.write()
+
+
+def _run_on(client, todo, case_settings, metrics, table, out, bar):
+    """One impure task a case (its own key), submitted at once; rows are written as batches of
+    cases complete.  A case whose task failed (e.g. its workers were killed too often) is
+    recorded with status error."""
+    from distributed import as_completed
+
+    futures = {}
+    for c in todo:
+        f = client.submit(run_case, c.scene.text, c.scene.path, case_settings(c), metrics,
+                          key=f"flexsim-case-{c.index}-{c.hash}-{os.urandom(4).hex()}", pure=False)
+        futures[f.key] = (f, c)
+    try:
+        for batch in as_completed([f for f, _ in futures.values()]).batches():
+            for f in batch:
+                c = futures[f.key][1]
+                if f.status == "finished":
+                    r = f.result()
+                else:
+                    e = f.exception()
+                    r = {"status": "error", "message": f"{type(e).__name__}: {e}", "wall_s": math.nan,
+                         "worker": "", "metrics": {k: math.nan for k in metrics}}
+                table.add(c, r)
+                bar.update(r["status"])
+            _flush(table, out)
+    finally:
+        client.cancel([f for f, _ in futures.values()])
+
+
+def _summary(spec, cases, table, client, settings, started, state):
+    counts = {}
+    for c in cases:
+        s = table.status(c.index) or "pending"
+        counts[s] = counts.get(s, 0) + 1
+    return {"sweep_file": spec.file, "sweep": spec.text, "state": state, "versions": _versions(),
+            "scheduler": client.scheduler.address if client is not None else "serial",
+            "workers": len(client.scheduler_info()["workers"]) if client is not None else 0,
+            "settings": settings, "cases": len(cases), "kept_from_before": table.kept,
+            "totals": counts, "wall_s": time.time() - started}
+
+
+def _frame(table, pd):
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(table.header)
+    for index in sorted(table.rows):
+        w.writerow(table.rows[index])
+    buf.seek(0)
+    return pd.read_csv(buf, float_precision="round_trip", keep_default_na=False,
+                       na_values={c: ["nan"] for c in table.header if c not in ("message", "worker", "status")})
+
+
+# ---- command line -------------------------------------------------------------------------------
+
+def main(argv=None):
+    p = argparse.ArgumentParser(prog="flexsim sweep", description="Runs a sweep file's cases on Dask.")
+    p.add_argument("sweep_file")
+    p.add_argument("--out", required=True, help="output folder (sweep.csv, sweep.json, cases.jsonl, plots/)")
+    p.add_argument("--workers", type=int, default=None,
+                   help="worker processes of the local cluster (default: one per core; 0: serial, here)")
+    p.add_argument("--scheduler", default=None, help="address of a running Dask scheduler, tcp://host:8786")
+    p.add_argument("--case-timeout", type=float, default=None, help="wall seconds a case may run")
+    p.add_argument("--save-runs", action="store_true", help="also write each case's run folder (runs/)")
+    p.add_argument("--no-plots", action="store_true")
+    a = p.parse_args(argv)
+    try:
+        df = sweep(a.sweep_file, out=a.out, workers=a.workers, scheduler=a.scheduler,
+                   case_timeout=a.case_timeout, save_runs=a.save_runs or None, plots=not a.no_plots)
+    except (SweepError, SceneError) as e:
+        print(f"flexsim sweep: {e}", file=sys.stderr)
+        return 2
+    except ConnectionError as e:
+        print(f"flexsim sweep: {e}", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        print(f"flexsim sweep: interrupted; the finished cases are in {a.out}/sweep.csv, "
+              "the same command resumes", file=sys.stderr)
+        return 130
+    counts = df["status"].value_counts().to_dict()
+    print(f"flexsim sweep: {len(df)} cases, " + ", ".join(f"{n} {s}" for s, n in sorted(counts.items()))
+          + f"; {os.path.join(a.out, 'sweep.csv')}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
