@@ -5,6 +5,8 @@
 // The run and its lifecycle (how a run ends, the folder rule, checkpoints, restarts) are the
 // simulation library's (flexsim/run.hpp); this file parses arguments, catches SIGINT and
 // SIGTERM (the run then stops at a step boundary, status "interrupted") and prints.
+// `flexsim sweep ...` is not in the table: it runs `python3 -m flexsim sweep` (exec_python_sweep,
+// python/flexsim/sweeps.py, docs/sweeps.md).
 //
 // Exit status (kExitCodes, also in the help and the README):
 //   0 the run completed (other commands: success)
@@ -15,9 +17,11 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <map>
@@ -122,6 +126,9 @@ std::string command_help(const CommandSpec& c) {
 std::string usage() {
   std::string s = "usage: flexsim COMMAND SCENE [options]   (flexsim COMMAND --help: that command only)\n";
   for (const CommandSpec& c : commands()) s += command_help(c);
+  s += "  flexsim sweep SWEEP.yaml --out DIR [--workers N] [--scheduler ADDRESS] [--case-timeout S]\n"
+       "      parameter sweeps and Monte Carlo on Dask (python3 -m flexsim sweep: flexsim sweep --help,\n"
+       "      docs/sweeps.md)\n";
   s += "exit status:\n";
   for (const ExitCode& e : kExitCodes) s += "  " + std::to_string(e.code) + "  " + e.meaning + "\n";
   return s;
@@ -491,9 +498,27 @@ int cmd_run(const Args& a) {
   }
 }
 
+/// `flexsim sweep ...` is the Python module's (a study drives Dask): replaces this process by
+/// `/usr/bin/python3 -m flexsim sweep ...` with the package next to this executable
+/// (build/python) first on PYTHONPATH, so its exit status and signals are the sweep's own.
+int exec_python_sweep(int argc, char** argv) {
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  std::string path = (exe.parent_path() / "python").string();
+  if (const char* old = std::getenv("PYTHONPATH"); old != nullptr && *old != '\0') path += std::string(":") + old;
+  setenv("PYTHONPATH", path.c_str(), 1);
+  std::vector<char*> args = {const_cast<char*>("python3"), const_cast<char*>("-m"), const_cast<char*>("flexsim")};
+  for (int i = 1; i < argc; ++i) args.push_back(argv[i]);
+  args.push_back(nullptr);
+  execv("/usr/bin/python3", args.data());
+  std::fprintf(stderr, "flexsim sweep: cannot run /usr/bin/python3: %s\n", std::strerror(errno));
+  return 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc >= 2 && std::strcmp(argv[1], "sweep") == 0) return exec_python_sweep(argc, argv);
   std::string scene;
   try {
     if (argc >= 2 && (std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0 ||
