@@ -136,6 +136,12 @@ if(FLEXSIM_BUILD_TESTS)
              WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
     set_tests_properties(python_pytest PROPERTIES ENVIRONMENT
       "PYTHONPATH=${CMAKE_BINARY_DIR}/python;FLEXSIM_BINARY=$<TARGET_FILE:flexsim>;FLEXSIM_SOURCE_DIR=${CMAKE_SOURCE_DIR};MPLBACKEND=Agg")
+    # sweeps on real Dask processes (tests/sweep: LocalCluster, dask scheduler/worker on 127.0.0.1)
+    add_test(NAME sweep_pytest
+             COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_SOURCE_DIR}/tests/sweep
+             WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+    set_tests_properties(sweep_pytest PROPERTIES TIMEOUT 400 ENVIRONMENT
+      "PYTHONPATH=${CMAKE_BINARY_DIR}/python;FLEXSIM_BINARY=$<TARGET_FILE:flexsim>;FLEXSIM_SOURCE_DIR=${CMAKE_SOURCE_DIR};MPLBACKEND=Agg")
   endif()
   add_test(NAME plot_pytest COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider tests/test_plot.py
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})

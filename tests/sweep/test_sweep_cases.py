@@ -1,0 +1,141 @@
+"""Sweep files to cases, metrics, outputs and resume (serial runs, no Dask processes)."""
+
+import csv
+import json
+import subprocess
+
+import numpy as np
+import pytest
+
+import flexsim
+from flexsim.sweep_metrics import Metric
+from flexsim.sweeps import Spec, SweepError, build_cases
+
+from conftest import BINARY, SOURCE, write_sweep
+
+CANTILEVER = {"scene": str(SOURCE / "scenes" / "cantilever.yaml"), "overrides": {"simulation.t_end": 2},
+              "metrics": {"peak_tip": "max_abs(tip_defl_1)", "final_tip": "final(tip_defl_1)"}}
+
+
+def test_grid_times_monte_carlo_every_dispersion_in_the_case_scene():
+    spec = Spec({
+        **CANTILEVER,
+        "grid": {"units[0].slewing.EI": [4e5, 5.5e5], "units[0].deflection.initial": [[0.01], [0.02], [0.05]]},
+        "monte_carlo": {"samples": 4, "seed": 7, "vary": {
+            "units[0].slewing.mass": {"normal": [200, 10]},
+            "simulation.output_dt": {"uniform": [0.01, 0.02]},
+            "units[0].slewing.length": {"lognormal": [2.0, 0.1]}}}})
+    cases = build_cases(spec)
+    assert len(cases) == 2 * 3 * 4
+    # the draws: numpy's default_rng(seed), one array a key in the file's order (the documented rule)
+    rng = np.random.default_rng(7)
+    mass, dt, length = rng.normal(200, 10, 4), rng.uniform(0.01, 0.02, 4), rng.lognormal(2.0, 0.1, 4)
+    for n, c in enumerate(cases):
+        i, j, k = n // 12, (n // 4) % 3, n % 4
+        want = {"units[0].slewing.EI": [4e5, 5.5e5][i], "units[0].deflection.initial": [[0.01], [0.02], [0.05]][j],
+                "units[0].slewing.mass": mass[k], "simulation.output_dt": dt[k], "units[0].slewing.length": length[k]}
+        assert c.params == want
+        d = flexsim.Scene.from_yaml(c.scene.text).to_dict()   # what the worker gets, parsed again
+        u = d["units"][0]
+        assert (u["slewing"]["EI"], u["deflection"]["initial"], u["slewing"]["mass"], u["slewing"]["length"]) == \
+            (want["units[0].slewing.EI"], want["units[0].deflection.initial"], mass[k], length[k])
+        assert d["simulation"]["output_dt"] == dt[k] and d["simulation"]["t_end"] == 2   # override kept
+    assert len({c.hash for c in cases}) == len(cases)
+
+
+def test_an_invalid_case_is_reported_with_its_parameters_and_nothing_runs(tmp_path):
+    sweep = write_sweep(tmp_path, {**CANTILEVER, "grid": {"units[0].slewing.mass": [200, -5, 100]}})
+    r = subprocess.run([BINARY, "sweep", sweep, "--out", tmp_path / "out", "--workers", "0"],
+                       capture_output=True, text=True)
+    assert r.returncode == 2, r.stderr
+    assert 'case 1 {"units[0].slewing.mass": -5}' in r.stderr
+    assert "units[0].slewing.mass" in r.stderr.split("case 1", 1)[1]   # the scene error's key path
+    assert "case 0" not in r.stderr and "case 2" not in r.stderr
+    assert not (tmp_path / "out").exists()
+
+
+@pytest.mark.parametrize("metric, reason", [
+    ("max_abs(no_such_column)", "no output column `no_such_column`"),
+    ("peak(tip_defl_1)", "unknown function `peak`"),
+    ("settling_time(tip_defl_1)", "takes the column and 1 number"),
+    ("rms(tip_defl_1, before: 3)", "unknown option `before`"),
+    ("max_abs tip_defl_1", "is not function(column"),
+])
+def test_bad_metrics_are_refused_before_running(metric, reason):
+    with pytest.raises(SweepError) as e:
+        build_cases(Spec({**CANTILEVER, "metrics": {"m": metric}}))
+    assert reason in str(e.value) and "m" in str(e.value)
+
+
+@pytest.mark.parametrize("spec, key", [
+    ({"grid": {"units[0].slewing.mass": 200}}, "grid.units[0].slewing.mass"),
+    ({"monte_carlo": {"samples": 0, "vary": {"a": {"normal": [0, 1]}}}}, "monte_carlo.samples"),
+    ({"monte_carlo": {"samples": 3, "vary": {"units[0].slewing.mass": {"normal": [200, -1]}}}},
+     "monte_carlo.vary.units[0].slewing.mass"),
+    ({"monte_carlo": {"samples": 3, "vary": {"units[0].slewing.mass": {"gamma": [1, 2]}}}},
+     "monte_carlo.vary.units[0].slewing.mass"),
+    ({"gird": {}}, "gird"),
+    ({"scene": "no_such.yaml"}, "scene"),
+])
+def test_bad_sweep_files_name_the_key(spec, key):
+    with pytest.raises(SweepError) as e:
+        Spec({**CANTILEVER, **spec})
+    assert e.value.key == key
+
+
+def test_duplicate_cases_are_refused():
+    with pytest.raises(SweepError, match="the same scene as case 0"):
+        build_cases(Spec({**CANTILEVER, "grid": {"units[0].slewing.mass": [200, 200]}}))
+
+
+def test_metrics_on_known_rows():
+    t = np.arange(6.0)
+    x = np.array([10.0, 5.0, -0.3, 0.1, 0.15, 0.05])
+    res = flexsim.Result(["t", "x"], np.column_stack([t, x]), "{}")
+    assert Metric.parse("max_abs(x)")(res) == 10.0
+    assert Metric.parse("final(x)")(res) == 0.05
+    assert Metric.parse("min(x)")(res) == -0.3
+    assert Metric.parse("rms(x, after: 3)")(res) == np.sqrt((0.01 + 0.0225 + 0.0025) / 3)
+    assert Metric.parse("rms(x, after=3)")(res) == Metric.parse("rms(x, after: 3)")(res)
+    # band 0.02 * 10 = 0.2: the last row outside is t = 2 (|-0.3|), settled from t = 3 on
+    assert Metric.parse("settling_time(x, 0.02)")(res) == 3.0
+    assert Metric.parse("settling_time(x, 0.01)")(res) == 5.0    # band 0.1: 0.15 at t = 4 is outside
+    assert np.isnan(Metric.parse("settling_time(x, 0.001)")(res))  # the last row is outside: never
+    assert Metric.parse("settling_time(x, 0.04, after: 1)")(res) == 3.0   # band 0.2 of max 5 from t = 1
+
+
+def test_serial_sweep_equals_plain_runs_and_resumes(tmp_path):
+    sweep = {**CANTILEVER, "grid": {"units[0].slewing.EI": [3e5, 5.5e5, 8e5]},
+             "metrics": {**CANTILEVER["metrics"], "tip_rms": "rms(tip_defl_1, after: 1)",
+                         "peak_python": lambda res: float(np.max(res["tip_defl_1"]))}}
+    df = flexsim.sweep(sweep, out=tmp_path, workers=0)
+    assert list(df.columns) == ["case", "units[0].slewing.EI", "peak_tip", "final_tip", "tip_rms", "peak_python",
+                                "status", "wall_s", "worker", "message", "hash"]
+    base = flexsim.Scene.load(SOURCE / "scenes" / "cantilever.yaml")
+    for i, ei in enumerate([3e5, 5.5e5, 8e5]):
+        # the sweep's chunked advance gives the rows of one whole run bit for bit
+        res = flexsim.Simulation(base.replace({"units[0].slewing.EI": ei, "simulation.t_end": 2})).run()
+        x = res["tip_defl_1"]
+        assert df["peak_tip"][i] == np.max(np.abs(x)) and df["final_tip"][i] == x[-1]
+        assert df["tip_rms"][i] == np.sqrt(np.mean(x[res.t >= 1] ** 2)) and df["peak_python"][i] == np.max(x)
+        assert df["status"][i] == "ok" and df["worker"][i] == "local"
+    text = (tmp_path / "sweep.csv").read_text()
+    assert flexsim.sweep(sweep, out=tmp_path, workers=0).equals(df)   # nothing ran again:
+    assert (tmp_path / "sweep.csv").read_text() == text                # the same wall times
+    info = json.loads((tmp_path / "sweep.json").read_text())
+    assert info["kept_from_before"] == 3 and info["totals"] == {"ok": 3} and info["state"] == "completed"
+    # a lost row runs again, alone
+    lines = text.splitlines(keepends=True)
+    (tmp_path / "sweep.csv").write_text("".join(lines[:2] + lines[3:]))
+    flexsim.sweep(sweep, out=tmp_path, workers=0)
+    assert json.loads((tmp_path / "sweep.json").read_text())["kept_from_before"] == 2
+    rows = list(csv.reader((tmp_path / "sweep.csv").open()))
+    assert rows[1] == next(csv.reader([lines[1]])) and rows[3] == next(csv.reader([lines[3]]))
+    assert rows[2][:6] == next(csv.reader([lines[2]]))[:6]              # the same numbers again
+    # the full scene of every case, as it ran
+    cases = [json.loads(line) for line in (tmp_path / "cases.jsonl").read_text().splitlines()]
+    assert [c["hash"] for c in cases] == list(df["hash"])
+    assert flexsim.Scene.from_yaml(cases[2]["scene"]).to_dict()["units"][0]["slewing"]["EI"] == 8e5
+    # another metric is another case: everything runs again
+    flexsim.sweep({**sweep, "metrics": {"peak_tip": "max_abs(tip_defl_1)"}}, out=tmp_path, workers=0)
+    assert json.loads((tmp_path / "sweep.json").read_text())["kept_from_before"] == 0

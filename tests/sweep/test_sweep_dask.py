@@ -1,0 +1,194 @@
+"""Sweeps on real Dask processes: a LocalCluster, a killed worker, failures, timeouts, Ctrl-C,
+an unreachable scheduler, and a `dask scheduler` with two `dask worker` processes."""
+
+import csv
+import os
+import pathlib
+import signal
+import socket
+import subprocess
+import sys
+import threading
+import time
+
+import pytest
+
+import flexsim
+
+from conftest import BINARY, SOURCE, start, write_sweep
+
+CASE1 = str(SOURCE / "scenes" / "case1.yaml")
+METRICS = {"peak_tip": "max_abs(tip_defl_1)", "final_pitch": "final(pitch_deg)",
+           "beta_rms": "rms(beta_deg_1, after: 2)", "energy": "max_abs(energy_residual)"}
+NUMBERS = ["case", "hash", "status", "message"]   # with the parameters and metrics: what must agree
+
+
+def case1_sweep(t_end, masses):
+    return {"scene": CASE1, "overrides": {"simulation.t_end": t_end, "simulation.output_dt": 0.5},
+            "grid": {"units[0].payload.mass": masses}, "metrics": METRICS}
+
+
+def same_numbers(a, b):
+    cols = [c for c in a.columns if c not in ("wall_s", "worker")]
+    assert list(a.columns) == list(b.columns)
+    return a[cols].equals(b[cols])
+
+
+def rows(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def test_local_cluster_equals_serial_bit_for_bit(client):
+    spec = case1_sweep(5, [100, 250, 400, 800])
+    serial = flexsim.sweep(spec, workers=0)
+    df = flexsim.sweep(spec, client=client)
+    assert same_numbers(df, serial), (df, serial)
+    assert set(df["status"]) == {"ok"}
+    assert set(df["worker"]) <= set(client.scheduler_info()["workers"])   # ran on the cluster's workers
+
+
+def test_a_failing_case_is_recorded_and_the_others_go_on(client):
+    # an actuated deployment pushed with 1e6 N leaves the length range [7.5, 15] m within a second
+    arm = {"name": "arm", "environment": {"type": "ground", "gravity": "none"},
+           "units": [{"slewing": {"mass": 200, "length": 7.5, "EI": 5.5e5},
+                      "deployable": {"mass": 200, "length": 7.5, "EI": 5.5e5}, "modes": 0,
+                      "alpha": {"initial_deg": 0, "mode": "locked"},
+                      "length": {"initial": 10, "mode": "actuated", "force": 0}}],
+           "simulation": {"t_end": 3, "output_dt": 0.01, "integrator": "bdf", "rtol": 1e-10}}
+    df = flexsim.sweep({"scene": arm, "grid": {"units[0].length.force": [10, 1e6, 20]},
+                        "metrics": {"final_length": "final(length_1)"}}, client=client)
+    assert list(df["status"]) == ["ok", "failed", "ok"]
+    assert "left its range" in df["message"][1] and df["final_length"].isna()[1]
+    # F = m a on the rigid arm's 200 kg deployable link: l(3) = 10 + F t^2 / (2 m) to rtol 1e-6 (the
+    # run's rtol is 1e-10; the margin covers that the length's inertia is the link alone, MODEL.md §3)
+    for i, force in ((0, 10), (2, 20)):
+        assert df["final_length"][i] == pytest.approx(10 + force * 9 / 400, rel=1e-6)
+
+
+def test_a_case_past_case_timeout_is_stopped_and_frees_its_worker(client):
+    # case 1 over a whole orbit takes ~10 s of one core or more; the short cases run after it on
+    # the same two workers, so the long ones must have let their workers go
+    spec = {"scene": CASE1, "grid": {"simulation.t_end": [5554, 5553, 5, 6]}, "metrics": METRICS}
+    t0 = time.monotonic()
+    df = flexsim.sweep(spec, client=client, case_timeout=1.0)
+    wall = time.monotonic() - t0
+    assert list(df["status"]) == ["timeout", "timeout", "ok", "ok"], df
+    assert "case_timeout = 1 s" in df["message"][0] and df["peak_tip"].isna()[0]
+    # stopped at the first chunk boundary past 1 s: a chunk of case 1's orbit is 28 s of simulated
+    # time, well under 1 s of wall time (bound 3 s: the machine is shared)
+    assert (df["wall_s"][:2] < 3.0).all(), df["wall_s"]
+    assert wall < 8.0, wall
+
+
+def test_a_killed_worker_loses_no_case(tmp_path):
+    from distributed import Client, LocalCluster
+
+    spec = case1_sweep(40, [100, 150, 200, 300, 400, 600, 800, 1000])
+    serial = flexsim.sweep(spec, workers=0)
+    cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
+                           dashboard_address=None)
+    client = Client(cluster)
+    killed = {}
+
+    def kill_one_worker():   # once the first row is written, SIGKILL a worker process mid-sweep
+        csv_path = tmp_path / "sweep.csv"
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline:
+            if csv_path.exists() and len(csv_path.read_text().splitlines()) >= 2:
+                pids = client.run(os.getpid)
+                address, pid = sorted(pids.items())[0]
+                killed.update(address=address, pid=pid, rows=len(csv_path.read_text().splitlines()) - 1)
+                os.kill(pid, signal.SIGKILL)
+                return
+            time.sleep(0.02)
+
+    try:
+        killer = threading.Thread(target=kill_one_worker)
+        killer.start()
+        df = flexsim.sweep(spec, out=tmp_path, client=client, plots=False)
+        killer.join()
+    finally:
+        client.close()
+        cluster.close()
+    assert killed and killed["rows"] < len(serial), killed   # it died with cases left to run
+    with pytest.raises(ProcessLookupError):
+        os.kill(killed["pid"], 0)
+    assert same_numbers(df, serial), (df, serial)
+
+
+def test_ctrl_c_keeps_finished_rows_and_the_same_command_completes(tmp_path):
+    sweep = write_sweep(tmp_path, case1_sweep(60, [100, 150, 200, 250, 300, 400, 500, 600, 800, 1000]))
+    cmd = [BINARY, "sweep", sweep, "--out", tmp_path / "out", "--workers", "2", "--no-plots"]
+    p = start(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    csv_path = tmp_path / "out" / "sweep.csv"
+    try:
+        deadline = time.monotonic() + 90
+        while not (csv_path.exists() and len(rows(csv_path)) >= 2) and time.monotonic() < deadline:
+            time.sleep(0.05)
+        os.killpg(p.pid, signal.SIGINT)    # as a terminal's Ctrl-C: the whole process group
+        out, err = p.communicate(timeout=60)
+    finally:
+        if p.poll() is None:
+            os.killpg(p.pid, signal.SIGKILL)
+            p.wait()
+    assert p.returncode == 130, err
+    before = rows(csv_path)
+    assert 2 <= len(before) < 10 and {r["status"] for r in before} == {"ok"}, before
+    r = subprocess.run(cmd, capture_output=True, text=True, timeout=180)
+    assert r.returncode == 0, r.stderr
+    after = rows(csv_path)
+    assert len(after) == 10 and {r["status"] for r in after} == {"ok"}
+    kept = {r["case"]: r for r in after}
+    assert all(kept[r["case"]] == r for r in before)     # not run again: the same wall time, worker
+    serial = flexsim.sweep(str(sweep), workers=0)
+    import pandas as pd
+    df = pd.read_csv(csv_path, float_precision="round_trip", keep_default_na=False,
+                     na_values={c: ["nan"] for c in serial.columns if c not in ("message", "worker", "status")})
+    assert same_numbers(df, serial)
+
+
+def free_port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def test_an_unreachable_scheduler_is_a_clear_error_and_writes_nothing(tmp_path):
+    sweep = write_sweep(tmp_path, case1_sweep(5, [100, 200]))
+    address = f"tcp://127.0.0.1:{free_port()}"
+    r = subprocess.run([BINARY, "sweep", sweep, "--out", tmp_path / "out", "--scheduler", address,
+                        "--connect-timeout", "2"], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 1
+    assert f"cannot reach the Dask scheduler at {address}" in r.stderr
+    assert not (tmp_path / "out").exists()
+
+
+def test_dask_scheduler_and_two_dask_workers_give_the_serial_numbers(tmp_path, processes):
+    from distributed import Client
+
+    port = free_port()
+    address = f"tcp://127.0.0.1:{port}"
+    env = dict(os.environ, PYTHONPATH=os.environ.get("PYTHONPATH", str(SOURCE / "build" / "python")))
+    log = open(tmp_path / "dask.log", "w")
+    processes.append(start(["/usr/bin/dask", "scheduler", "--host", "127.0.0.1", "--port", port,
+                            "--no-dashboard"], env=env, stdout=log, stderr=log))
+    for i in range(2):
+        processes.append(start(["/usr/bin/dask", "worker", address, "--host", "127.0.0.1", "--nthreads", "1",
+                                "--nworkers", "1", "--no-dashboard", "--name", f"w{i}"], env=env, stdout=log,
+                               stderr=log))
+    with Client(address, timeout=30) as c:
+        c.wait_for_workers(2, timeout=60)
+        workers = set(c.scheduler_info()["workers"])
+    masses = [100 + 40 * i for i in range(20)]
+    sweep = write_sweep(tmp_path, case1_sweep(3, masses))
+    r = subprocess.run([BINARY, "sweep", sweep, "--out", tmp_path / "out", "--scheduler", address, "--no-plots"],
+                       capture_output=True, text=True, timeout=180)
+    assert r.returncode == 0, r.stderr
+    import pandas as pd
+    serial = flexsim.sweep(str(sweep), workers=0)
+    df = pd.read_csv(tmp_path / "out" / "sweep.csv", float_precision="round_trip", keep_default_na=False,
+                     na_values={c: ["nan"] for c in serial.columns if c not in ("message", "worker", "status")})
+    assert len(df) == 20 and set(df["status"]) == {"ok"}
+    assert set(df["worker"]) <= workers, (set(df["worker"]), workers)
+    assert same_numbers(df, serial)
