@@ -139,3 +139,12 @@ def test_serial_sweep_equals_plain_runs_and_resumes(tmp_path):
     # another metric is another case: everything runs again
     flexsim.sweep({**sweep, "metrics": {"peak_tip": "max_abs(tip_defl_1)"}}, out=tmp_path, workers=0)
     assert json.loads((tmp_path / "sweep.json").read_text())["kept_from_before"] == 0
+
+
+def test_progress_line(capsys):
+    spec = {**CANTILEVER, "grid": {"simulation.integrator": ["bdf", "dopri5"]},
+                 "overrides": {"simulation.t_end": 0.5}}
+    flexsim.sweep(spec, workers=0, progress=True)
+    err = capsys.readouterr().err
+    assert err.startswith("\rflexsim sweep: 1/2 done, 0 failed, ETA ")
+    assert "\rflexsim sweep: 2/2 done, 0 failed, ETA 0m00s" in err and err.endswith("\n")
