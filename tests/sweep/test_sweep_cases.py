@@ -148,3 +148,15 @@ def test_progress_line(capsys):
     err = capsys.readouterr().err
     assert err.startswith("\rflexsim sweep: 1/2 done, 0 failed, ETA ")
     assert "\rflexsim sweep: 2/2 done, 0 failed, ETA 0m00s" in err and err.endswith("\n")
+
+
+def test_a_timed_out_case_runs_again_on_resume(tmp_path):
+    # case 1 over 300 s takes a second or more; 0.2 s stops it (serially: the same task code)
+    spec = {"scene": str(SOURCE / "scenes" / "case1.yaml"), "grid": {"simulation.t_end": [300, 2]},
+            "metrics": {"peak_tip": "max_abs(tip_defl_1)"}}
+    df = flexsim.sweep(spec, out=tmp_path, workers=0, case_timeout=0.2, plots=False)
+    assert list(df["status"]) == ["timeout", "ok"] and df["wall_s"][0] < 1.0
+    df = flexsim.sweep(spec, out=tmp_path, workers=0, plots=False)   # no timeout now
+    assert list(df["status"]) == ["ok", "ok"]
+    info = json.loads((tmp_path / "sweep.json").read_text())
+    assert info["kept_from_before"] == 1 and info["totals"] == {"ok": 2}
