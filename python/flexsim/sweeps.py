@@ -57,7 +57,7 @@ class Spec:
         import yaml
 
         if isinstance(source, dict):
-            self.file, self.text, d, base_dir = "<dict>", json.dumps(source, indent=1), source, os.getcwd()
+            self.file, self.text, d, base_dir = "<dict>", json.dumps(source, indent=1, default=repr), source, os.getcwd()
         else:
             self.file = os.fspath(source)
             try:
@@ -213,10 +213,15 @@ def build_cases(spec):
             errors.append(f"case {index} {json.dumps(params)}: {e}")
             continue
         cases.append(Case(index, params, scene, settings, metric_ids))
+    seen = {}
+    for c in cases:   # a case is its hash (resume): two cases with one scene would be one
+        if c.hash in seen:
+            errors.append(f"case {c.index} {json.dumps(c.params)}: the same scene as case {seen[c.hash]}")
+        seen.setdefault(c.hash, c.index)
     if errors:
         shown = errors[:20] + ([f"... and {len(errors) - 20} more"] if len(errors) > 20 else [])
-        raise SweepError(f"{spec.file}: {len(errors)} of {len(errors) + len(cases)} cases are not valid "
-                         "scenes (nothing was run):\n  " + "\n  ".join(shown), spec.file, "", "invalid cases")
+        raise SweepError(f"{spec.file}: {len(errors)} invalid case(s), nothing was run:\n  "
+                         + "\n  ".join(shown), spec.file, "", "invalid cases")
     return cases
 
 
@@ -515,11 +520,13 @@ def main(argv=None):
     p.add_argument("--scheduler", default=None, help="address of a running Dask scheduler, tcp://host:8786")
     p.add_argument("--case-timeout", type=float, default=None, help="wall seconds a case may run")
     p.add_argument("--save-runs", action="store_true", help="also write each case's run folder (runs/)")
+    p.add_argument("--connect-timeout", type=float, default=10, help="seconds to reach --scheduler")
     p.add_argument("--no-plots", action="store_true")
     a = p.parse_args(argv)
     try:
         df = sweep(a.sweep_file, out=a.out, workers=a.workers, scheduler=a.scheduler,
-                   case_timeout=a.case_timeout, save_runs=a.save_runs or None, plots=not a.no_plots)
+                   case_timeout=a.case_timeout, save_runs=a.save_runs or None, plots=not a.no_plots,
+                   connect_timeout=a.connect_timeout)
     except (SweepError, SceneError) as e:
         print(f"flexsim sweep: {e}", file=sys.stderr)
         return 2
