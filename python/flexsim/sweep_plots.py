@@ -18,10 +18,10 @@ def plot_sweep(df, spec, directory):
     os.makedirs(directory, exist_ok=True)
     written = []
 
-    def save(fig, name):
+    def save(fig, name, dpi=110):
         path = os.path.join(directory, name)
         fig.tight_layout()
-        fig.savefig(path, dpi=110)
+        fig.savefig(path, dpi=dpi)
         plt.close(fig)
         written.append(path)
 
@@ -52,12 +52,13 @@ def plot_sweep(df, spec, directory):
             ax.set_title(f"{len(ok)} cases, mean {ok[m].mean():.4g}, sd {ok[m].std():.3g}", fontsize=9)
             save(fig, f"hist_{m}.png")
         cols = list(spec.vary) + metrics
-        axes = pd.plotting.scatter_matrix(ok[cols], figsize=(2.2 * len(cols), 2.2 * len(cols)), s=6,
+        size = min(2.0 * len(cols), 11.0)   # inches: 880 px at most
+        axes = pd.plotting.scatter_matrix(ok[cols], figsize=(size, size), s=4,
                                           alpha=0.5, diagonal="hist")
         for ax in axes.flatten():
             ax.xaxis.label.set_size(7)
             ax.yaxis.label.set_size(7)
-        save(axes[0, 0].get_figure(), "scatter_matrix.png")
+        save(axes[0, 0].get_figure(), "scatter_matrix.png", dpi=80)
     return written
 
 
