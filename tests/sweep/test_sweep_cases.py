@@ -160,3 +160,13 @@ def test_a_timed_out_case_runs_again_on_resume(tmp_path):
     assert list(df["status"]) == ["ok", "ok"]
     info = json.loads((tmp_path / "sweep.json").read_text())
     assert info["kept_from_before"] == 1 and info["totals"] == {"ok": 2}
+
+
+def test_a_misspelt_dispersion_is_refused_not_silently_dropped():
+    # Basilisk's #1164: dispersions silently not applied.  Here a key path the scene does not
+    # have is an unknown key of the scene parser, for every case, before anything runs.
+    spec = Spec({**CANTILEVER, "monte_carlo": {"samples": 3, "seed": 1,
+                                               "vary": {"units[0].slewing.mas": {"normal": [200, 5]}}}})
+    with pytest.raises(SweepError) as e:
+        build_cases(spec)
+    assert str(e.value).count("units[0].slewing.mas: unknown key (did you mean `mass`?)") == 3
