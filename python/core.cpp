@@ -213,8 +213,10 @@ class PySimulation {
   /// integrator restarts at (t(), y) first (Simulation::reinit: its history, built on the old
   /// force, would be wrong across the jump).  Every 50 ms the stop check takes the GIL and runs
   /// Python's signal handlers: Ctrl-C stops the run at a step boundary and raises
-  /// KeyboardInterrupt here, leaving a session that can advance again.
-  std::string advance(double t_target) {
+  /// KeyboardInterrupt here, leaving a session that can advance again.  With wall_limit > 0 (s)
+  /// the stop check also stops the run at the first step boundary past that much wall time:
+  /// status "interrupted", the session usable (a sweep's case_timeout).
+  std::string advance(double t_target, double wall_limit) {
     if (std::isnan(t_target)) throw py::value_error("t must be a number");
     if (inputs_changed_ && run_->status() != RunStatus::Completed && run_->status() != RunStatus::Failed) {
       run_->reinit();
@@ -222,8 +224,11 @@ class PySimulation {
     }
     bool interrupted = false;
     auto last = std::chrono::steady_clock::now();
-    run_->set_stop_check([&interrupted, &last] {
+    const auto deadline = last + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                     std::chrono::duration<double>(wall_limit > 0 ? wall_limit : 1e9));
+    run_->set_stop_check([&interrupted, &last, deadline] {
       const auto now = std::chrono::steady_clock::now();
+      if (now >= deadline) return true;
       if (now - last < std::chrono::milliseconds(50)) return false;
       last = now;
       py::gil_scoped_acquire gil;
@@ -391,7 +396,7 @@ PYBIND11_MODULE(_core, m) {
       .def("state", &PySimulation::state)
       .def("input", &PySimulation::input)
       .def("set_input", &PySimulation::set_input)
-      .def("advance", &PySimulation::advance)
+      .def("advance", &PySimulation::advance, py::arg("t"), py::arg("wall_limit") = 0.0)
       .def("rows", &PySimulation::rows)
       .def("run_json", &PySimulation::run_json)
       .def("accel", &PySimulation::accel)

@@ -141,11 +141,15 @@ class Simulation:
         until changed; a scene's controller adds its own inputs to it."""
         self._core.set_input(name, float(value))
 
-    def advance(self, t):
+    def advance(self, t, wall_limit=None):
         """Integrates to t (clipped to t_end), recording the output rows at the output times on
         the way.  After set_input changed a force the integrator restarts at the current state
-        (its history belongs to the old force).  Raises SolverError if the integrator fails."""
-        status = self._core.advance(float(t))
+        (its history belongs to the old force).  Raises SolverError if the integrator fails.
+        With ``wall_limit`` (s) it stops at the first step past that much wall time and returns
+        "interrupted" (advance continues from there)."""
+        if wall_limit is not None and not float(wall_limit) > 0:
+            raise ValueError("wall_limit must be > 0")
+        status = self._core.advance(float(t), float(wall_limit or 0.0))
         if status in ("failed", "refused"):   # the integrator or the controller gave up
             msg = self._core.failure
             m = re.search(r"largest weighted local error in (\S+?)\)?[:,)]", msg + ")")

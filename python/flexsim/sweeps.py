@@ -231,27 +231,21 @@ def run_case(scene_text, name, settings, metrics):
     """Runs one case from its scene text and returns plain data: ``status`` (ok | failed |
     timeout | error), ``message``, ``metrics`` ({name: float}), ``wall_s`` and ``worker``.
 
-    ``settings``: ``state``, ``case_timeout`` (s of wall time: polled between chunks of output
-    rows, so the worker is freed), ``save_dir`` (writes timeseries.csv and run.json there).
+    ``settings``: ``state``, ``case_timeout`` (s of wall time: the run stops at the first step
+    past it, so the worker is freed), ``save_dir`` (writes timeseries.csv and run.json there).
     """
     start = time.perf_counter()
     out = {"status": "ok", "message": "", "metrics": {k: math.nan for k in metrics}, "worker": _worker()}
     try:
         sim = Simulation(Scene.from_yaml(scene_text, name), state=settings.get("state", "encke"))
         timeout = settings.get("case_timeout")
-        deadline = start + timeout if timeout else math.inf
-        # chunks of whole output intervals, about 200 a run; any division of [0, t_end] into
-        # advance() calls gives the same rows bit for bit (docs/python.md)
-        dt = sim.result().meta["output_dt"]
-        chunk = dt * max(1, round(sim.t_end / 200 / dt))
-        k = 0
-        while sim.advance(min(sim.t_end, (k + 1) * chunk)) == "running":
-            k += 1
-            if time.perf_counter() > deadline:
-                out["status"] = "timeout"
-                out["message"] = (f"stopped at t = {sim.t:.6g} s of {sim.t_end:.6g} s: the case ran past "
-                                  f"case_timeout = {timeout:g} s")
-                break
+        # the run's stop check reads the clock at every step: past case_timeout the run stops at
+        # a step boundary and the worker is free (cancelling a Dask future would not stop it)
+        limit = max(start + timeout - time.perf_counter(), 1e-6) if timeout else None
+        if sim.advance(sim.t_end, wall_limit=limit) == "interrupted":
+            out["status"] = "timeout"
+            out["message"] = (f"stopped at t = {sim.t:.6g} s of {sim.t_end:.6g} s: the case ran past "
+                              f"case_timeout = {timeout:g} s")
         res = sim.result()
         if out["status"] == "ok":
             out["metrics"] = {k: float(m(res)) for k, m in metrics.items()}

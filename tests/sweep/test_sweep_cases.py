@@ -3,6 +3,7 @@
 import csv
 import json
 import subprocess
+import time
 
 import numpy as np
 import pytest
@@ -113,7 +114,7 @@ def test_serial_sweep_equals_plain_runs_and_resumes(tmp_path):
                                 "status", "wall_s", "worker", "message", "hash"]
     base = flexsim.Scene.load(SOURCE / "scenes" / "cantilever.yaml")
     for i, ei in enumerate([3e5, 5.5e5, 8e5]):
-        # the sweep's chunked advance gives the rows of one whole run bit for bit
+        # the sweep's task (a case from its scene text) gives a plain run's numbers bit for bit
         res = flexsim.Simulation(base.replace({"units[0].slewing.EI": ei, "simulation.t_end": 2})).run()
         x = res["tip_defl_1"]
         assert df["peak_tip"][i] == np.max(np.abs(x)) and df["final_tip"][i] == x[-1]
@@ -170,3 +171,17 @@ def test_a_misspelt_dispersion_is_refused_not_silently_dropped():
     with pytest.raises(SweepError) as e:
         build_cases(spec)
     assert str(e.value).count("units[0].slewing.mas: unknown key (did you mean `mass`?)") == 3
+
+
+def test_wall_limit_stops_at_a_step_and_the_run_continues_unchanged():
+    # case_timeout's mechanism: the run's stop check reads the clock at every integrator step
+    scene = flexsim.Scene.load(SOURCE / "scenes" / "case1.yaml")
+    sim = flexsim.Simulation(scene, t_end=300)    # about a second of one core, more when loaded
+    t0 = time.perf_counter()
+    assert sim.advance(300, wall_limit=0.05) == "interrupted"
+    # a step of case 1 is well under a millisecond; 0.5 s is the margin for a shared machine
+    assert time.perf_counter() - t0 < 0.5 and 0 < sim.t < 300
+    assert sim.advance(300) == "completed"
+    assert np.array_equal(sim.result().rows, flexsim.Simulation(scene, t_end=300).run().rows)
+    with pytest.raises(ValueError, match="wall_limit must be > 0"):
+        sim.advance(300, wall_limit=0)

@@ -75,9 +75,9 @@ def test_a_case_past_case_timeout_is_stopped_and_frees_its_worker(client):
     wall = time.monotonic() - t0
     assert list(df["status"]) == ["timeout", "timeout", "ok", "ok"], df
     assert "case_timeout = 1 s" in df["message"][0] and df["peak_tip"].isna()[0]
-    # stopped at the first chunk boundary past 1 s: a chunk of case 1's orbit is 28 s of simulated
-    # time, well under 1 s of wall time (bound 3 s: the machine is shared)
-    assert (df["wall_s"][:2] < 3.0).all(), df["wall_s"]
+    # stopped at the first integrator step past 1 s (a step is well under a millisecond); the
+    # bound's extra second is for a shared machine's scheduling
+    assert (df["wall_s"][:2] < 2.0).all(), df["wall_s"]
     assert wall < 8.0, wall
 
 
