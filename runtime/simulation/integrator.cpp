@@ -185,13 +185,7 @@ struct Integrator::Sundials {
   }
 
   void reinit(double t, const double* y) {
-    const IntegratorStats s = stats();
-    base_.steps += s.steps;
-    base_.rhs_evals += s.rhs_evals;
-    base_.jac_evals += s.jac_evals;
-    base_.lin_iters += s.lin_iters;
-    base_.err_test_fails += s.err_test_fails;
-    base_.nonlin_fails += s.nonlin_fails;
+    base_ += stats();
     for (int i = 0; i < plant_.size(); ++i) NV_Ith_S(y_, i) = y[i];
     tn_ = t;
     const int flag = erk_ ? ERKStepReInit(mem_, rhs_cb, t, y_) : CVodeReInit(mem_, t, y_);
@@ -287,13 +281,7 @@ const double* Integrator::y() const { return N_VGetArrayPointer(s_->yout_); }
 
 IntegratorStats Integrator::stats() const {
   IntegratorStats s = s_->stats();
-  const IntegratorStats& b = s_->base_;
-  s.steps += b.steps;
-  s.rhs_evals += b.rhs_evals;
-  s.jac_evals += b.jac_evals;
-  s.lin_iters += b.lin_iters;
-  s.err_test_fails += b.err_test_fails;
-  s.nonlin_fails += b.nonlin_fails;
+  s += s_->base_;
   return s;
 }
 

@@ -131,12 +131,7 @@ RunStatus Simulation::advance(double t_target) {
 
 IntegratorStats Simulation::stats() const {
   IntegratorStats s = integ_.stats();
-  s.steps += prior_.steps;
-  s.rhs_evals += prior_.rhs_evals;
-  s.jac_evals += prior_.jac_evals;
-  s.lin_iters += prior_.lin_iters;
-  s.err_test_fails += prior_.err_test_fails;
-  s.nonlin_fails += prior_.nonlin_fails;
+  s += prior_;
   return s;
 }
 

@@ -68,6 +68,12 @@ IntegratorOptions integrator_options(const SimulationSettings& s);
 struct IntegratorStats {
   long steps = 0, rhs_evals = 0, jac_evals = 0, lin_iters = 0, err_test_fails = 0, nonlin_fails = 0;
   double last_step = 0;
+  /// Adds another stretch's counts (a restarted integrator, a continued run); last_step stays.
+  IntegratorStats& operator+=(const IntegratorStats& o) {
+    steps += o.steps, rhs_evals += o.rhs_evals, jac_evals += o.jac_evals, lin_iters += o.lin_iters;
+    err_test_fails += o.err_test_fails, nonlin_fails += o.nonlin_fails;
+    return *this;
+  }
 };
 
 /// A failure of the integrator, with the time, the last step size and the state component
