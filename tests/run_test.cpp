@@ -15,6 +15,7 @@
 
 #include <unistd.h>
 
+#include "flexsim/modes.hpp"
 #include "flexsim/scene.hpp"
 
 namespace {
@@ -158,3 +159,23 @@ TEST(RunSession, DescriptionsAreCheckedWithoutTheSceneParser) {
 }
 
 }  // namespace
+
+// flexsim modes' labels (coordinate_role): every kind of coordinate named for what it is; the
+// axial modes eps are not the base position s, which is unit 1's d_x on a platform.
+TEST(Modes, EveryCoordinateIsLabelledByItsKind) {
+  Scene s = load_scene((fs::path(FLEXSIM_SOURCE_DIR) / "scenes" / "case1.yaml").string());
+  s.system.platform->longitudinal_modes = 1;
+  s.system.platform->beam.EA = 1e9;
+  s.system.units[0].longitudinal_modes = 1;
+  s.system.units[0].slewing.EA = s.system.units[0].deployable->EA = 1e8;
+  const Model m = Model::build(s.system);
+  const std::vector<std::pair<const char*, const char*>> expected = {
+      {"pitch", "libration"},           {"platform_delta_1", "platform bending"}, {"platform_eps_1", "platform axial"},
+      {"s", "base position"},           {"d_y_1", "joint offset"},                {"alpha_1", "slew angle"},
+      {"psi_1", "joint"},               {"delta_1_1", "link bending"},            {"eps_1_1", "link axial"},
+      {"length_1", "deployment"}};
+  for (const auto& [name, role] : expected) {
+    ASSERT_GE(m.find(name), 0) << name;
+    EXPECT_STREQ(coordinate_role(m, name), role) << name;
+  }
+}

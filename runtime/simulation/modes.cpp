@@ -50,8 +50,8 @@ const char* coordinate_role(const Model& m, const std::string& name) {
     case CoordKind::Theta: return "orbit angle";
     case CoordKind::PlatformPsi: return "libration";
     case CoordKind::Delta: return c.unit < 0 ? "platform bending" : "link bending";
-    case CoordKind::Eps: return "base position";
-    case CoordKind::Dx:
+    case CoordKind::Eps: return c.unit < 0 ? "platform axial" : "link axial";
+    case CoordKind::Dx: return c.name == "s" ? "base position" : "joint offset";   // d_x of unit 1 on a platform is s
     case CoordKind::Dy: return "joint offset";
     case CoordKind::Alpha: return "slew angle";
     case CoordKind::UnitPsi: return "joint";
