@@ -76,6 +76,8 @@ add_library(flexsim_simulation STATIC
   runtime/simulation/files.cpp
   runtime/simulation/run.cpp
   runtime/simulation/run_folder.cpp
+  runtime/simulation/validity.cpp
+  runtime/simulation/error_estimate.cpp
   runtime/simulation/modes.cpp
   runtime/simulation/linearize.cpp
   runtime/simulation/work_precision.cpp
@@ -108,7 +110,7 @@ if(FLEXSIM_BUILD_TESTS)
   # each test links the lowest library it tests
   foreach(name_lib kernels:flexsim_dynamics forward_dynamics:flexsim_dynamics physics:flexsim_simulation
                    control:flexsim_simulation integrator:flexsim_simulation run:flexsim_scene scene:flexsim_scene
-                   cli:flexsim_scene lifecycle:flexsim_scene)
+                   cli:flexsim_scene lifecycle:flexsim_scene validity:flexsim_scene)
     string(REPLACE ":" ";" name_lib ${name_lib})
     list(GET name_lib 0 name)
     list(GET name_lib 1 lib)
@@ -121,6 +123,7 @@ if(FLEXSIM_BUILD_TESTS)
   target_link_libraries(scene_test PRIVATE yaml-cpp)
   target_compile_definitions(scene_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_compile_definitions(run_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  target_compile_definitions(validity_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_compile_definitions(cli_test PRIVATE FLEXSIM_BINARY="$<TARGET_FILE:flexsim>"
                                              FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   add_dependencies(cli_test flexsim)

@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "flexsim/control.hpp"
+#include "flexsim/error_estimate.hpp"
 #include "flexsim/linearize.hpp"
 #include "flexsim/modes.hpp"
 #include "flexsim/run.hpp"
@@ -81,7 +82,8 @@ const std::vector<CommandSpec>& commands() {
         {"--checkpoint-every", "T", "write state.txt and run.json every T s of simulated time (default: at the end)"},
         {"--integrator", "NAME", integrator_help},
         {"--rtol", "X", "relative tolerance in (0, 0.1] (default: the scene's)"},
-        {"--state", "encke|absolute", "orbit as deviations from the reference orbit (default) or absolute"}},
+        {"--state", "encke|absolute", "orbit as deviations from the reference orbit (default) or absolute"},
+        {"--error-estimate", nullptr, "integrate a second time at rtol/100 in lockstep: the largest relative difference of the outputs"}},
        cmd_run},
       {"check", "SCENE", "validate a scene (and its controller at t = 0) without running it", {}, cmd_check},
       {"modes", "SCENE", "natural modes about the initial state: rad/s, Hz, period, the coordinates that dominate",
@@ -455,6 +457,7 @@ int cmd_run(const Args& a) {
       throw FolderError("--from " + from + ": " + e.what());
     }
   }
+  if (a.has("--error-estimate")) run.estimate_error();
   RunFolder folder(out, run.columns(), a.has("--force"), previous ? &*previous : nullptr);
 
   const RunSource source{scene.path, scene.text, from};
@@ -467,15 +470,9 @@ int cmd_run(const Args& a) {
   catch_stop_signals(false);
   g_run = nullptr;
   if (status != RunStatus::Completed) progress.end();
-  if (const Controller* ctl = run.controller()) {
-    for (int j = 0; j < ctl->n_targets(); ++j) {
-      if (ctl->saturated_count(j) > 0) {
-        std::fprintf(stderr, "flexsim: actuator of %s saturated at %ld output rows (first at t = %.6g s)\n",
-                     run.model().coords[ctl->plant_index(j)].name.c_str(), ctl->saturated_count(j),
-                     ctl->first_saturation(j));
-      }
-    }
-  }
+  // one line a triggered validity check (saturation among them) and the error estimate
+  for (const Warning& w : run.warnings()) std::fprintf(stderr, "flexsim: warning: %s\n", w.message(run.t_reached()).c_str());
+  if (const ErrorEstimator* e = run.error_estimator()) std::fprintf(stderr, "flexsim: %s\n", e->message().c_str());
   const std::string kept = "rows to t = " + json_number(run.t_reached()) + " s, the state at t = " +
                            json_number(run.t()) + " s and run.json (status " + status_name(status) + ") in " + out;
   switch (status) {

@@ -6,6 +6,8 @@
 #include <csignal>
 #include <sstream>
 
+#include "flexsim/error_estimate.hpp"
+
 namespace flexsim {
 
 const char* status_name(RunStatus s) {
@@ -42,6 +44,7 @@ Simulation::Simulation(const SystemDesc& system, const std::optional<ControlDesc
       plant_(model_, form),
       rows_(model_),
       integ_(plant_, options),
+      control_desc_(control),
       resumed_at_(NAN),
       digest_(system_digest(model_, control)) {
   if (control) {
@@ -62,6 +65,7 @@ Simulation::Simulation(const SystemDesc& system, const std::optional<ControlDesc
     full_state(&q, &qd);
     c->apply(0.0, q.data(), qd.data(), Q.data());
   }
+  guards_ = std::make_unique<ValidityGuards>(model_, controller(), settings_.t_end, settings_.output_dt);
 }
 
 Simulation::~Simulation() = default;
@@ -74,6 +78,8 @@ void Simulation::emit_row(double t, const double* y) {
     extra = controller_->column_values(t, q.data(), qd.data());
   }
   const std::vector<double> row = rows_.row(plant_, t, y, extra);
+  guards_->at_row(plant_, t, y, controller());   // on the kinematics the row has just run
+  if (estimator_) estimator_->at_row(row);
   t_reached_ = t;
   if (keep_rows_) kept_.push_back(row);
   if (on_row_) on_row_(row);
@@ -196,6 +202,7 @@ RunState Simulation::run_state() const {
   }
   s.stats = stats();
   s.wall_time_s = wall_s_;
+  s.validity = guards_->state_lines();
   return s;
 }
 
@@ -231,9 +238,24 @@ void Simulation::resume(const RunState& s) {
   t_reached_ = s.t_reached;
   rows_.restore(s.energy);
   for (int j = 0; j < n_targets; ++j) controller_->restore_saturation(j, s.saturated_rows[j], s.first_saturation_t[j]);
+  if (!s.validity.empty()) guards_->restore(s.validity, s.t_reached, s.rows);   // (none in older states)
   prior_ = s.stats;   // the integrator has taken no step yet
   wall_s_ = s.wall_time_s;
   resumed_at_ = s.t;
+}
+
+std::vector<Warning> Simulation::warnings() const {
+  std::vector<Warning> w = guards_->warnings();
+  if (estimator_) {
+    if (const std::optional<Warning> e = estimator_->warning()) w.push_back(*e);
+  }
+  return w;
+}
+
+void Simulation::estimate_error() {
+  if (next_output_ != 0 && std::isnan(resumed_at_)) throw std::logic_error("estimate_error: the run has already advanced");
+  estimator_ = std::make_unique<ErrorEstimator>(model_.desc, control_desc_, settings_, form_, options_);
+  if (!std::isnan(resumed_at_)) estimator_->resume(run_state());
 }
 
 std::string Simulation::control_json() const {
@@ -299,6 +321,12 @@ std::string Simulation::run_json(const RunSource& source) const {
   for (std::size_t i = 0; i < obs.columns().size(); ++i) j << (i ? ", " : "") << json_string(obs.columns()[i]);
   j << "],\n";
   j << "  \"control\": " << control_json() << ",\n";
+  const std::vector<Warning> warns = warnings();
+  j << "  \"warnings\": [";
+  for (std::size_t i = 0; i < warns.size(); ++i) j << (i ? ",\n    " : "\n    ") << warns[i].json(t_reached_);
+  j << (warns.empty() ? "],\n" : "\n  ],\n");
+  j << "  \"validity_checks\": " << guards_->checks_json(t_reached_) << ",\n";
+  j << "  \"error_estimate\": " << (estimator_ ? estimator_->json() : "null") << ",\n";
   // the state at t(): all coordinates and rates (state.txt holds the integrated state itself)
   std::vector<double> q, qd;
   full_state(&q, &qd);

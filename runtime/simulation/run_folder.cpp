@@ -111,6 +111,7 @@ std::string state_text(const RunState& s) {
   for (std::size_t j = 0; j < s.saturated_rows.size(); ++j) {
     o << "saturation " << s.saturated_rows[j] << " " << num(s.first_saturation_t[j]) << "\n";
   }
+  for (const std::string& v : s.validity) o << "validity " << v << "\n";
   for (std::size_t i = 0; i < s.y.size(); ++i) o << "y " << s.names[i] << " " << num(s.y[i]) << "\n";
   return o.str();
 }
@@ -172,6 +173,7 @@ RunState parse_state(const std::string& text, const std::string& path) {
     else if (key == "error_test_failures") st.err_test_fails = to_long(value);
     else if (key == "nonlinear_failures") st.nonlin_fails = to_long(value);
     else if (key == "wall_time_s") s.wall_time_s = to_double(value);
+    else if (key == "validity") s.validity.push_back(value);
     else if (key == "saturation" || key == "y") {
       const std::size_t sp2 = value.rfind(' ');
       if (sp2 == std::string::npos) fail(key + " needs two values");

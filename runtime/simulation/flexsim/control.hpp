@@ -71,6 +71,11 @@ class Controller {
   void desired(int j, double t, double* q, double* qd, double* qdd) const;
   int n_targets() const { return static_cast<int>(names_.size()); }
   double omega(int j) const { return omega_[j]; }
+  double kp(int j) const { return kp_[j]; }
+  double kv(int j) const { return kv_[j]; }
+  double u_max(int j) const { return umax_[j]; }
+  /// The input of target j that the last apply() asked for, before the limit u_max clipped it.
+  double demanded(int j) const { return u_lin_[j]; }
   /// Number of output rows at which target j was saturated, and the first such time.
   long saturated_count(int j) const { return sat_count_[j]; }
   double first_saturation(int j) const { return sat_first_[j]; }

@@ -47,8 +47,11 @@
 #include "flexsim/integrator.hpp"
 #include "flexsim/output_rows.hpp"
 #include "flexsim/plant.hpp"
+#include "flexsim/validity.hpp"
 
 namespace flexsim {
+
+class ErrorEstimator;
 
 enum class RunStatus { Running, Completed, Failed, Refused, Interrupted };
 /// "running", "completed", "failed", "refused", "interrupted" (run.json's status).
@@ -80,6 +83,7 @@ struct RunState {
   std::vector<double> first_saturation_t;
   IntegratorStats stats;              ///< counts so far
   double wall_time_s = 0;
+  std::vector<std::string> validity;  ///< the validity checks' records (ValidityGuards::state_lines)
 };
 
 /// What a state belongs to, as 16 hex digits (FNV-1a of the values): the system and its maneuver
@@ -167,6 +171,15 @@ class Simulation {
   void resume(const RunState& state);
   double resumed_at() const { return resumed_at_; }   ///< NaN unless resumed
 
+  /// The validity checks (validity.hpp) at every output row, and the warnings so far: theirs and
+  /// the error estimate's.
+  const ValidityGuards& validity() const { return *guards_; }
+  std::vector<Warning> warnings() const;
+  /// Integrates a second copy of the run in lockstep at a tighter tolerance (error_estimate.hpp):
+  /// run.json's "error_estimate".  Before any advance(), after resume() if the run continues one.
+  void estimate_error();
+  const ErrorEstimator* error_estimator() const { return estimator_.get(); }
+
   /// run.json's "control" value ("null" without a controller).
   std::string control_json() const;
   std::string run_json(const RunSource& source) const;
@@ -184,6 +197,9 @@ class Simulation {
   OutputRows rows_;
   std::optional<Controller> controller_;
   Integrator integ_;
+  std::optional<ControlDesc> control_desc_;
+  std::unique_ptr<ValidityGuards> guards_;
+  std::unique_ptr<ErrorEstimator> estimator_;
   RowCallback on_row_;
   bool keep_rows_ = true;
   std::vector<std::vector<double>> kept_;

@@ -1,0 +1,142 @@
+#include "flexsim/error_estimate.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "flexsim/files.hpp"
+#include "flexsim/run.hpp"
+
+namespace flexsim {
+
+namespace {
+
+bool compared_column(const std::string& c) {
+  for (const char* skip : {"t", "orbits", "r", "theta", "energy", "energy_var_pct", "energy_residual"}) {
+    if (c == skip) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+ErrorEstimator::ErrorEstimator(const SystemDesc& system, const std::optional<ControlDesc>& control,
+                               const SimulationSettings& settings, StateForm form, const IntegratorOptions& first)
+    : rtol_(std::max(first.rtol * kErrorEstimateRtolFactor, kErrorEstimateMinRtol)), method_(method_name(first.method)) {
+  IntegratorOptions o = first;
+  o.rtol = rtol_;
+  o.max_steps = std::max(o.max_steps, 100 * first.max_steps);   // a hundredfold tighter tolerance: more steps
+  second_ = std::make_unique<Simulation>(system, control, settings, form, o);
+  second_->keep_rows(false);
+  second_->on_row([this](const std::vector<double>& row) { last_ = row; });
+  const std::vector<std::string>& cols = second_->columns();
+  for (std::size_t i = 0; i < cols.size(); ++i) {
+    if (compared_column(cols[i])) {
+      cols_.push_back(static_cast<int>(i));
+      names_.push_back(cols[i]);
+    }
+  }
+  max_diff_.assign(cols_.size(), 0);
+  max_ref_.assign(cols_.size(), 0);
+  diff_t_.assign(cols_.size(), 0);
+}
+
+ErrorEstimator::~ErrorEstimator() = default;
+
+void ErrorEstimator::resume(const RunState& state) { second_->resume(state); }
+
+void ErrorEstimator::at_row(const std::vector<double>& row) {
+  if (status_ != "running") return;
+  const double t = row[0];
+  const RunStatus s = second_->advance(t);
+  if (s == RunStatus::Failed || s == RunStatus::Refused) {
+    status_ = "the second run " + std::string(status_name(s)) + ": " + second_->failure();
+    return;
+  }
+  if (last_.empty() || last_[0] != t) return;   // (an interrupted second run: compare at the next row)
+  for (std::size_t k = 0; k < cols_.size(); ++k) {
+    const double d = std::fabs(row[cols_[k]] - last_[cols_[k]]);
+    if (d > max_diff_[k] || std::isnan(d)) {
+      max_diff_[k] = d;
+      diff_t_[k] = t;
+    }
+    max_ref_[k] = std::max(max_ref_[k], std::fabs(last_[cols_[k]]));
+  }
+  ++compared_;
+  t_compared_ = t;
+  if (s == RunStatus::Completed) status_ = "completed";
+}
+
+namespace {
+double relative(double diff, double ref) { return ref > 0 ? diff / ref : diff > 0 ? INFINITY : 0.0; }
+}  // namespace
+
+double ErrorEstimator::largest() const {
+  double e = 0;
+  for (std::size_t k = 0; k < cols_.size(); ++k) e = std::max(e, relative(max_diff_[k], max_ref_[k]));
+  return e;
+}
+
+std::string ErrorEstimator::largest_column() const {
+  double e = -1;
+  std::string c;
+  for (std::size_t k = 0; k < cols_.size(); ++k) {
+    if (relative(max_diff_[k], max_ref_[k]) > e) e = relative(max_diff_[k], max_ref_[k]), c = names_[k];
+  }
+  return c;
+}
+
+double ErrorEstimator::largest_t() const {
+  const std::string c = largest_column();
+  for (std::size_t k = 0; k < cols_.size(); ++k) {
+    if (names_[k] == c) return diff_t_[k];
+  }
+  return 0;
+}
+
+std::optional<Warning> ErrorEstimator::warning() const {
+  if (!(largest() > kErrorEstimateWarning)) return std::nullopt;
+  Warning w;
+  w.kind = "error_estimate";
+  w.subject = largest_column();
+  w.subjects = {w.subject};
+  w.quantity = "max |y - y_second| / max |y_second|";
+  w.bound = kErrorEstimateWarning;
+  char r[32];
+  std::snprintf(r, sizeof r, "%.3g", rtol_);
+  w.why = std::string("the second integration at rtol ") + r + " differs by more than 1 % of the column's amplitude";
+  w.rows = compared_;
+  w.first_t = w.worst_t = largest_t();
+  w.worst = largest();
+  return w;
+}
+
+std::string ErrorEstimator::json() const {
+  std::ostringstream o;
+  o << "{\"method\": " << json_string(method_) << ", \"rtol\": " << json_number(rtol_)
+    << ", \"status\": " << json_string(status_) << ", \"rows_compared\": " << compared_
+    << ", \"t_compared\": " << json_number(t_compared_) << ", \"largest_relative_difference\": " << json_number(largest())
+    << ", \"column\": " << json_string(largest_column()) << ", \"t\": " << json_number(largest_t())
+    << ",\n    \"normalization\": \"per column: max over the rows of |y - y_second| / max over the rows of |y_second|\""
+    << ",\n    \"columns\": {";
+  bool first = true;
+  for (std::size_t k = 0; k < cols_.size(); ++k) {
+    if (max_ref_[k] == 0 && max_diff_[k] == 0) continue;
+    o << (first ? "" : ", ") << json_string(names_[k]) << ": " << json_number(relative(max_diff_[k], max_ref_[k]));
+    first = false;
+  }
+  o << "}}";
+  return o.str();
+}
+
+std::string ErrorEstimator::message() const {
+  char b[512];
+  std::snprintf(b, sizeof b,
+                "error estimate: the outputs differ from a second %s run at rtol %.3g by at most %.3g of a column's "
+                "amplitude (%s at t = %.6g s; %ld rows compared, second run %s)",
+                method_.c_str(), rtol_, largest(), largest_column().c_str(), largest_t(), compared_, status_.c_str());
+  return b;
+}
+
+}  // namespace flexsim

@@ -1,0 +1,70 @@
+// How far to trust a run: a second integration of the same run at a tighter tolerance, in
+// lockstep with it, and the largest relative difference of the physical outputs.
+//
+// The second run has the same method, state form, atol factor and maximum step, and rtol/100
+// (at least 1e-14).  For a method whose error follows its tolerance, the second run's own error is
+// about 1 % of the first's, so the difference is the first run's error to within a few per cent
+// (tests/error_estimate_test.cpp checks it against a Cash-Karp reference at rtol 1e-13).
+//
+// Compared columns: every CSV column but t, orbits, r, theta and the energy columns (the energy has
+// its own figure, E - E0 - W; r and theta would be measured against the orbit radius and the
+// anomaly's growth): pitch_deg, the platform deflections, alpha_deg_k, beta_deg_k, length_k,
+// tip_defl_k, x_e, y_e, s and the controller's u_ and err_ columns.  Normalization, per column c,
+// as in the work-precision study: d_c = max_t |y_c(t) - y_ref,c(t)| / max_t |y_ref,c(t)| over the
+// output rows (a column that is zero throughout in the second run is left out); the estimate is
+// max_c d_c, with its column and the time of that column's largest difference.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "flexsim/control.hpp"
+#include "flexsim/integrator.hpp"
+#include "flexsim/validity.hpp"
+
+namespace flexsim {
+
+class Simulation;
+struct RunState;
+
+inline constexpr double kErrorEstimateRtolFactor = 0.01;
+inline constexpr double kErrorEstimateMinRtol = 1e-14;
+inline constexpr double kErrorEstimateWarning = 0.01;   ///< a warning above 1 % (a figure's resolution)
+
+class ErrorEstimator {
+ public:
+  /// The second run of a run with these descriptions and the first run's integrator options.
+  ErrorEstimator(const SystemDesc& system, const std::optional<ControlDesc>& control,
+                 const SimulationSettings& settings, StateForm form, const IntegratorOptions& first);
+  ~ErrorEstimator();
+  /// Continues from the first run's state (a continued run compares the rows after it).
+  void resume(const RunState& state);
+  /// At a row of the first run (its columns): advances the second run to the row's time and
+  /// compares.  A second run that fails stops the comparison there (status()).
+  void at_row(const std::vector<double>& row);
+
+  double rtol() const { return rtol_; }
+  const std::string& status() const { return status_; }   ///< "running", "completed", or its failure
+  double largest() const;            ///< max_c d_c (0 before any row)
+  std::string largest_column() const;
+  double largest_t() const;
+  /// The warning when largest() > kErrorEstimateWarning.
+  std::optional<Warning> warning() const;
+  std::string json() const;          ///< run.json's "error_estimate"
+  std::string message() const;       ///< one line for stderr
+
+ private:
+  std::unique_ptr<Simulation> second_;
+  double rtol_;
+  std::string method_, status_ = "running";
+  std::vector<std::string> names_;
+  std::vector<int> cols_;
+  std::vector<double> max_diff_, max_ref_, diff_t_;
+  std::vector<double> last_;   // the second run's latest row
+  long compared_ = 0;
+  double t_compared_ = 0;
+};
+
+}  // namespace flexsim

@@ -1,0 +1,374 @@
+#include "flexsim/validity.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "flexsim/files.hpp"
+#include "flexsim/modes.hpp"
+
+namespace flexsim {
+
+namespace {
+
+constexpr double kSpinFraction = 0.3;      // |psi'| / omega_1 (validity.hpp: why)
+constexpr double kSlopeBound = 0.1;        // rad
+constexpr double kDeflectionBound = 0.1;   // of the length
+constexpr double kBandwidthFactor = 5;     // omega_f / omega_c
+constexpr int kControlChecks = 20;         // evaluations of the controlled configuration's modes over t_end
+
+std::string num(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3g", v);
+  return b;
+}
+
+/// The closed loop's fastest pole: |s| of s^2 + kv s + kp = 0.
+double loop_bandwidth(double kp, double kv) {
+  const double disc = kv * kv - 4 * kp;
+  return disc <= 0 ? std::sqrt(kp) : 0.5 * (kv + std::sqrt(disc));
+}
+
+bool flexible_role(const std::string& role) {
+  return role == "platform bending" || role == "link bending" || role == "joint" || role == "platform axial" ||
+         role == "link axial";
+}
+
+std::string member_name(const Model& m, int body) {
+  return m.bodies[body].platform ? "platform" : "unit_" + std::to_string(m.bodies[body].unit + 1);
+}
+
+}  // namespace
+
+double first_bending_frequency(const Model& m, Workspace& ws, int body) {
+  const Body& b = m.bodies[body];
+  const int s = b.kernel->s, n = b.n;
+  if (s == 0) return 0;
+  BodyWork& w = ws.bodies[body];
+  w.shape_integrals(b);
+  const int d0 = b.psi_local + 1;   // delta_1 in q~ (z = q~[2:])
+  std::vector<double> z(w.qt.data() + 2, w.qt.data() + n), zd(n - 2, 0.0), M(n * n), h(n), dVe(n);
+  for (int j = 0; j < s; ++j) z[d0 - 2 + j] = 0;
+  for (int j = 0; j < b.kernel->r; ++j) z[d0 - 2 + s + j] = 0;   // longitudinal modes
+  Eigen::MatrixXd K(s, s), Mdd(s, s);
+  b.kernel->dynamics(b.params, w.J.data(), w.dJ.data(), z.data(), w.cs, zd.data(), M.data(), h.data(), dVe.data());
+  std::vector<double> dVe0 = dVe;
+  for (int i = 0; i < s; ++i) {
+    for (int j = 0; j < s; ++j) Mdd(i, j) = M[(d0 + i) + n * (d0 + j)];
+  }
+  // V_e is quadratic in delta: the dV_e/d delta of delta = e_j is K's column j
+  for (int j = 0; j < s; ++j) {
+    z[d0 - 2 + j] = 1;
+    b.kernel->dynamics(b.params, w.J.data(), w.dJ.data(), z.data(), w.cs, zd.data(), M.data(), h.data(), dVe.data());
+    z[d0 - 2 + j] = 0;
+    for (int i = 0; i < s; ++i) K(i, j) = dVe[d0 + i] - dVe0[d0 + i];
+  }
+  K = 0.5 * (K + K.transpose());
+  const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(K, Mdd, Eigen::EigenvaluesOnly);
+  return std::sqrt(std::max(0.0, es.eigenvalues().minCoeff()));
+}
+
+bool member_stiffened(const Model& m, int body) {
+  (void)m;
+  (void)body;
+  return false;   // MODEL.md §2a's option, once the scene has it: the member's `stiffening` flag
+}
+
+std::string Warning::message(double t_span) const {
+  std::ostringstream o;
+  o << kind << ": " << quantity << (below ? " < " : " > ") << num(bound) << " from t = " << num(first_t)
+    << " s, worst " << num(worst) << " (" << subject << ") at t = " << num(worst_t) << " s";
+  if (kind != "error_estimate") {
+    o << ", for " << num(duration) << " s (" << num(t_span > 0 ? 100 * duration / t_span : 0) << " % of the run)";
+    if (subjects.size() > 1) {
+      o << "; at";
+      for (const std::string& s : subjects) o << " " << s;
+    }
+  }
+  o << ": " << why;
+  return o.str();
+}
+
+std::string Warning::json(double t_span) const {
+  std::ostringstream o;
+  o << "{\"kind\": " << json_string(kind) << ", \"quantity\": " << json_string(quantity)
+    << ", \"bound\": " << json_number(bound) << ", \"warns_when\": " << json_string(below ? "below" : "above");
+  if (rows > 0) {
+    o << ", \"subject\": " << json_string(subject) << ", \"subjects\": [";
+    for (std::size_t i = 0; i < subjects.size(); ++i) o << (i ? ", " : "") << json_string(subjects[i]);
+    o << "], \"first_t\": " << json_number(first_t) << ", \"worst\": " << json_number(worst)
+      << ", \"worst_t\": " << json_number(worst_t);
+    if (kind != "error_estimate") {
+      o << ", \"duration_s\": " << json_number(duration)
+        << ", \"share\": " << json_number(t_span > 0 ? duration / t_span : 0) << ", \"rows\": " << rows;
+    }
+  }
+  if (kind != "error_estimate") {
+    o << ", \"evaluations\": " << checked << ", \"extreme\": " << (checked ? json_number(extreme) : "null")
+      << ", \"extreme_subject\": " << json_string(extreme_subject)
+      << ", \"extreme_t\": " << (checked ? json_number(extreme_t) : "null");
+  }
+  o << ", \"why\": " << json_string(why) << "}";
+  return o.str();
+}
+
+ValidityGuards::ValidityGuards(const Model& m, const Controller* controller, double t_end, double output_dt)
+    : m_(m), freq_l_(m.bodies.size(), NAN), freq_(m.bodies.size(), 0) {
+  const auto add = [this](const char* kind, const std::string& quantity, double bound, bool below,
+                          const std::string& why) {
+    Warning w;
+    w.kind = kind;
+    w.quantity = quantity;
+    w.bound = bound;
+    w.below = below;
+    w.why = why;
+    checks_.push_back(w);
+    return static_cast<int>(checks_.size()) - 1;
+  };
+  for (int i = 0; i < static_cast<int>(m.bodies.size()); ++i) {
+    if (m.bodies[i].kernel->s == 0) continue;
+    flex_body_.push_back(i);
+    if (!member_stiffened(m, i)) spin_body_.push_back(i);
+  }
+  if (!spin_body_.empty()) {
+    spin_ = add("spin", "|psi'| / omega_1", kSpinFraction, false,
+                "a member spins near its first bending frequency without geometric stiffening: the centrifugal "
+                "stiffness the model leaves out, 1.19 psi'^2 on a cantilever's first mode, exceeds 11 % of omega_1^2");
+  }
+  if (!flex_body_.empty()) {
+    slope_ = add("slope", "|v'| (rad) at a unit's tip or the platform's ends", kSlopeBound, false,
+                 "beyond the small-slope range: the curvature is off by 1.5 % and the dropped foreshortening is 6 % of "
+                 "the deflection at 0.1 rad");
+    deflection_ = add("deflection", "|tip deflection| / length (platform: end deflection / half length)",
+                      kDeflectionBound, false, "beyond the small-deflection range of the linear kinematics");
+  }
+  if (controller) {
+    bandwidth_ = add("control_bandwidth", "omega_f / omega_c", kBandwidthFactor, true,
+                     "a flexible mode of the controlled configuration (omega_f) lies within a factor 5 of the "
+                     "bandwidth (omega_c) of the controller, which is designed on the rigid model");
+    for (int j = 0; j < controller->n_targets(); ++j) {
+      if (std::isfinite(controller->u_max(j))) saturation_target_.push_back(j);
+    }
+    if (!saturation_target_.empty()) {
+      saturation_ = add("saturation", "|u demanded| / u_max", 1, false,
+                        "the actuator limit clips the input: the errors do not follow the designed "
+                        "(1 + omega t) e^(-omega t)");
+    }
+    control_stride_ = std::max(1L, static_cast<long>(t_end / output_dt / kControlChecks));
+  }
+}
+
+void ValidityGuards::record(int check, double t, const std::vector<double>& value,
+                            const std::vector<std::string>& subject) {
+  Warning& w = checks_[check];
+  const auto holds = [&w](double v) { return w.below ? v < w.bound : w.kind == "saturation" ? v >= w.bound : v > w.bound; };
+  const auto worse = [&w](double a, double b) { return w.below ? a < b : a > b; };
+  std::size_t k = 0;   // the extreme value of this evaluation
+  for (std::size_t i = 1; i < value.size(); ++i) {
+    if (worse(value[i], value[k])) k = i;
+  }
+  for (std::size_t i = 0; i < value.size(); ++i) {
+    if (holds(value[i]) && std::find(w.subjects.begin(), w.subjects.end(), subject[i]) == w.subjects.end()) {
+      w.subjects.push_back(subject[i]);
+    }
+  }
+  const double v = value[k];
+  if (w.checked++ == 0 || worse(v, w.extreme)) {
+    w.extreme = v;
+    w.extreme_t = t;
+    w.extreme_subject = subject[k];
+  }
+  if (holds(v)) {
+    if (w.rows++ == 0 || worse(v, w.worst)) {
+      if (w.rows == 1) w.first_t = t;
+      w.worst = v;
+      w.worst_t = t;
+      w.subject = subject[k];
+    }
+    if (w.last_t >= 0) w.duration += t - w.last_t;
+  }
+  w.last_t = t;
+}
+
+void ValidityGuards::at_row(Plant& plant, double t, const double* y, const Controller* controller) {
+  (void)y;
+  Workspace& ws = plant.workspace();
+  std::vector<double> v, v2;
+  std::vector<std::string> who;
+  if (spin_ >= 0) {
+    for (int i : spin_body_) {
+      const Body& b = m_.bodies[i];
+      const BodyWork& w = ws.bodies[i];
+      const double l = b.kernel->telescopic ? w.qt[b.n - 1] : b.params.slewing.L;
+      if (!(l == freq_l_[i])) {   // omega_1 at the current length, once per length
+        freq_[i] = first_bending_frequency(m_, ws, i);
+        freq_l_[i] = l;
+      }
+      v.push_back(std::fabs(w.qtd[b.psi_local]) / freq_[i]);
+      who.push_back(member_name(m_, i));
+    }
+    record(spin_, t, v, who);
+  }
+  if (slope_ >= 0) {
+    v.clear();
+    who.clear();
+    for (int i : flex_body_) {
+      const Body& b = m_.bodies[i];
+      const BodyWork& w = ws.bodies[i];
+      double slope = 0, defl = 0;
+      generated::Attachment a{};
+      const double zero3[3] = {0, 0, 0};
+      if (b.platform) {   // the ends: the attachment blocks there (theta_rel = v'(x), ploc[1] = v(x))
+        const double L = b.params.slewing.L;
+        for (double x : {0.5 * L, -0.5 * L}) {
+          const double jq[3] = {x, 0, 0};
+          b.attach->attach(b.params, w.qt.data() + 2, w.cs, w.qtd.data() + 2, jq, zero3, &a);
+          slope = std::max(slope, std::fabs(a.theta_rel));
+          defl = std::max(defl, std::fabs(a.ploc[1]) / (0.5 * L));
+        }
+      } else {   // the tip: theta_rel = v'(l), and the delta_j sum to v(l)
+        b.attach->attach(b.params, w.qt.data() + 2, w.cs, w.qtd.data() + 2, zero3, zero3, &a);
+        const double l = b.kernel->telescopic ? w.qt[b.n - 1] : b.params.slewing.L;
+        double tip = 0;
+        for (int j = 0; j < b.kernel->s; ++j) tip += w.qt[b.psi_local + 1 + j];
+        slope = std::fabs(a.theta_rel);
+        defl = std::fabs(tip) / l;
+      }
+      v.push_back(slope);
+      v2.push_back(defl);
+      who.push_back(member_name(m_, i));
+    }
+    record(slope_, t, v, who);
+    record(deflection_, t, v2, who);
+  }
+  if (controller) {
+    if (rows_seen_ % control_stride_ == 0) control_check(plant, t, *controller);
+    if (saturation_ >= 0) {
+      v.clear();
+      who.clear();
+      for (int j : saturation_target_) {
+        v.push_back(std::fabs(controller->demanded(j)) / controller->u_max(j));
+        who.push_back(m_.coords[controller->plant_index(j)].name);
+      }
+      record(saturation_, t, v, who);
+    }
+  }
+  ++rows_seen_;
+}
+
+void ValidityGuards::control_check(Plant& plant, double t, const Controller& c) {
+  // the controlled configuration: every controlled and specified coordinate locked where it is now,
+  // the free ones there too, at rest and undeformed
+  SystemDesc d = m_.desc;
+  const std::vector<double>& q = plant.q();
+  const auto value = [&](const std::string& name) { return q[m_.find(name)]; };
+  std::vector<std::string> controlled;
+  for (int j = 0; j < c.n_targets(); ++j) controlled.push_back(m_.coords[c.plant_index(j)].name);
+  const auto place = [&](CoordSpec& spec, const std::string& name, double v) {
+    const bool lock = spec.mode == CoordMode::Ramps || spec.mode == CoordMode::Locked ||
+                      std::find(controlled.begin(), controlled.end(), name) != controlled.end();
+    if (lock) spec.mode = CoordMode::Locked;
+    spec.initial = v;
+    spec.rate = 0;
+    spec.ramps.clear();
+  };
+  if (d.platform) {
+    place(d.platform->pitch, "pitch", value("pitch") - q[1]);   // pitch = psi_1 - theta
+    d.platform->deflection.clear();
+    d.platform->deflection_rate.clear();
+    d.platform->longitudinal.clear();
+    d.platform->longitudinal_rate.clear();
+    if (m_.find("s") >= 0) place(d.base.s, "s", value("s"));
+  }
+  for (int k = 0; k < m_.n_units(); ++k) {
+    UnitDesc& u = d.units[k];
+    const std::string num = std::to_string(k + 1);
+    place(u.alpha, "alpha_" + num, value("alpha_" + num));
+    if (u.deployable) place(u.length, "length_" + num, value("length_" + num));
+    u.deflection.clear();
+    u.deflection_rate.clear();
+    u.longitudinal.clear();
+    u.longitudinal_rate.clear();
+    u.beta0 = u.beta_rate0 = 0;
+  }
+  const Model locked = Model::build(d);
+  Plant p(locked);
+  double omega_f = INFINITY;
+  for (const NaturalMode& mode : natural_modes(p)) {
+    if (!mode.dominant.empty() && flexible_role(coordinate_role(locked, mode.dominant[0].first))) {
+      omega_f = std::min(omega_f, mode.omega);
+    }
+  }
+  int fastest = 0;
+  for (int j = 1; j < c.n_targets(); ++j) {
+    if (loop_bandwidth(c.kp(j), c.kv(j)) > loop_bandwidth(c.kp(fastest), c.kv(fastest))) fastest = j;
+  }
+  record(bandwidth_, t, {omega_f / loop_bandwidth(c.kp(fastest), c.kv(fastest))},
+         {m_.coords[c.plant_index(fastest)].name});
+}
+
+std::vector<Warning> ValidityGuards::warnings() const {
+  std::vector<Warning> out;
+  for (const Warning& w : checks_) {
+    if (w.rows > 0) out.push_back(w);
+  }
+  std::stable_sort(out.begin(), out.end(), [](const Warning& a, const Warning& b) { return a.first_t < b.first_t; });
+  return out;
+}
+
+std::string ValidityGuards::checks_json(double t_span) const {
+  std::string s = "[";
+  for (std::size_t i = 0; i < checks_.size(); ++i) s += (i ? ",\n    " : "\n    ") + checks_[i].json(t_span);
+  return s + (checks_.empty() ? "]" : "\n  ]");
+}
+
+namespace {
+std::string join(const std::vector<std::string>& v) {
+  std::string s;
+  for (const std::string& x : v) s += (s.empty() ? "" : ",") + x;
+  return s.empty() ? "-" : s;
+}
+std::vector<std::string> split_list(const std::string& s) {
+  std::vector<std::string> out;
+  if (s == "-") return out;
+  std::stringstream ss(s);
+  for (std::string x; std::getline(ss, x, ',');) out.push_back(x);
+  return out;
+}
+std::string word(const std::string& s) { return s.empty() ? "-" : s; }
+std::string unword(const std::string& s) { return s == "-" ? "" : s; }
+}  // namespace
+
+std::vector<std::string> ValidityGuards::state_lines() const {
+  std::vector<std::string> out;
+  char b[256];
+  for (const Warning& w : checks_) {
+    std::snprintf(b, sizeof b, "%ld %.17g %.17g %.17g %.17g %ld %.17g %.17g %.17g ", w.rows, w.first_t, w.worst,
+                  w.worst_t, w.duration, w.checked, w.extreme, w.extreme_t, w.last_t);
+    out.push_back(w.kind + " " + b + word(w.subject) + " " + word(w.extreme_subject) + " " + join(w.subjects));
+  }
+  return out;
+}
+
+void ValidityGuards::restore(const std::vector<std::string>& lines, double t_reached, long rows) {
+  (void)t_reached;
+  if (lines.size() != checks_.size()) throw std::invalid_argument("the state's validity checks do not match this scene's");
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    Warning& w = checks_[i];
+    std::istringstream in(lines[i]);
+    std::string kind, subject, extreme_subject, subjects;
+    in >> kind >> w.rows >> w.first_t >> w.worst >> w.worst_t >> w.duration >> w.checked >> w.extreme >> w.extreme_t >>
+        w.last_t >> subject >> extreme_subject >> subjects;
+    if (!in || kind != w.kind) {
+      throw std::invalid_argument("the state's validity check " + std::to_string(i + 1) + " is not " + w.kind);
+    }
+    w.subject = unword(subject);
+    w.extreme_subject = unword(extreme_subject);
+    w.subjects = split_list(subjects);
+  }
+  rows_seen_ = rows;
+}
+
+}  // namespace flexsim

@@ -1,0 +1,320 @@
+// The validity guards (validity.hpp) and the error estimate (error_estimate.hpp): each check on a
+// scene that triggers it and on one that does not, its numbers against closed forms or an
+// independent computation, and the estimate against the true error of a run.
+#include "flexsim/validity.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "flexsim/error_estimate.hpp"
+#include "flexsim/modes.hpp"
+#include "flexsim/run.hpp"
+#include "flexsim/scene.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace flexsim;
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kLambda1 = 1.8751040687119611;   // cos λ cosh λ = -1
+
+Scene scene_file(const std::string& file) { return load_scene((fs::path(FLEXSIM_SOURCE_DIR) / "scenes" / file).string()); }
+
+/// A ground scene of one telescopic 200 + 200 kg, 7.5 + 7.5 m unit (EI 5.5e5), rigid joint, alpha
+/// locked or slewed by `alpha`, at length l, with `extra` appended to the unit's map.
+Scene ground_unit(double l, const std::string& alpha, const std::string& extra = "", double t_end = 1,
+                  double dt = 0.01, int modes = 1) {
+  const std::string text = "name: unit\nenvironment: {type: ground, gravity: none}\nunits:\n"
+                           "  - joint: {mass: 20, rotor_inertia: 10, stiffness: rigid}\n"
+                           "    slewing: {mass: 200, length: 7.5, EI: 5.5e5}\n"
+                           "    deployable: {mass: 200, length: 7.5, EI: 5.5e5}\n"
+                           "    modes: " + std::to_string(modes) + "\n    alpha: " + alpha +
+                           "\n    length: {initial: " + std::to_string(l) + ", mode: locked}\n" + extra +
+                           "simulation: {t_end: " + std::to_string(t_end) + ", output_dt: " + std::to_string(dt) +
+                           ", integrator: bdf, rtol: 1e-10}\n";
+  return parse_scene(text);
+}
+
+double first_frequency_at_start(const SystemDesc& d, int body) {
+  const Model m = Model::build(d);
+  Plant p(m);
+  const std::vector<double> y = p.initial_state();
+  p.energy(0, y.data());   // the kinematics into the workspace
+  return first_bending_frequency(m, p.workspace(), body);
+}
+
+/// The warning of a kind in ws (a list that outlives the pointer), or nullptr.
+const Warning* find(const std::vector<Warning>& ws, const std::string& kind) {
+  for (const Warning& w : ws) {
+    if (w.kind == kind) return &w;
+  }
+  return nullptr;
+}
+
+// ---- omega_1 ----------------------------------------------------------------------------------
+
+TEST(FirstBendingFrequency, ClosedFormsOfTheUniformCantileverAndTheFreeFreePlatform) {
+  // 15 m: the two segments end to end, a uniform cantilever: lambda_1^2 sqrt(EI / (rho l^4))
+  const double rho = 200 / 7.5, EI = 5.5e5;
+  const double w15 = kLambda1 * kLambda1 * std::sqrt(EI / (rho * std::pow(15.0, 4)));
+  EXPECT_NEAR(first_frequency_at_start(ground_unit(15, "{initial_deg: 0, mode: locked}").system, 0) / w15, 1, 1e-12);
+  EXPECT_NEAR(w15, 2.2443, 1e-4);   // docs/stress.md
+  // the 7.5 m fixed-length cantilever (MODEL.md §8: 8.977 rad/s)
+  EXPECT_NEAR(first_frequency_at_start(scene_file("cantilever.yaml").system, 0), 8.977, 5e-4);
+  // the platform's first free-free mode, lambda = 4.730040745 (MODEL.md §8: 1.1523 rad/s)
+  const double lp = 4.730040744862704;
+  const double wp = lp * lp * std::sqrt(5.5e8 / (120000.0 / 120 * std::pow(120.0, 4)));
+  EXPECT_NEAR(first_frequency_at_start(scene_file("case1.yaml").system, 0) / wp, 1, 1e-12);
+}
+
+// With overlapping segments, a payload (and its inertia) and several modes: the clamped unit's
+// lowest mode from the linearized dynamics of the whole run (natural_modes, finite differences of
+// the forward dynamics), a path that shares only the kernels with first_bending_frequency.
+TEST(FirstBendingFrequency, EqualsTheLowestModeOfTheLinearizedClampedUnit) {
+  for (int modes : {1, 3}) {
+    for (double l : {7.5, 10.0, 13.0}) {
+      const Scene s = ground_unit(l, "{initial_deg: 0, mode: locked}", "    payload: {mass: 400, inertia: 50}\n", 1,
+                                  0.01, modes);
+      const Model m = Model::build(s.system);
+      Plant p(m);
+      const double w = natural_frequencies(p).front();
+      // the linearization's differences are O(h^4) with one Richardson step: 1e-9 measured on the cantilever
+      EXPECT_NEAR(first_frequency_at_start(s.system, 0) / w, 1, 1e-8) << "modes " << modes << " l " << l;
+    }
+  }
+}
+
+// ---- spin -------------------------------------------------------------------------------------
+
+// A full slew in T s by one sine ramp peaks at the rate 2 (2 pi) / T at T/2 (an output time).
+double peak_ratio(double T) {
+  const double w15 = kLambda1 * kLambda1 * std::sqrt(5.5e5 / (200 / 7.5 * std::pow(15.0, 4)));
+  return 4 * kPi / T / w15;
+}
+
+std::vector<Warning> run_warnings(const Scene& s) {
+  Simulation run(s.system, s.control, s.simulation);
+  EXPECT_EQ(run.run_to_end(), RunStatus::Completed);
+  return run.warnings();
+}
+
+TEST(SpinCheck, WarnsAboveThreeTenthsOfTheBendingFrequencyAndNotBelow) {
+  // T = 17.5 s: peak 0.32 omega_1; T = 20 s: 0.28 omega_1
+  for (double T : {17.5, 20.0}) {
+    const std::string alpha = "{initial_deg: 0, mode: ramps, ramps: [[0, " + std::to_string(T) + ", 360]]}";
+    Scene s = ground_unit(15, alpha, "", T, 0.25);
+    Simulation run(s.system, s.control, s.simulation);
+    ASSERT_EQ(run.run_to_end(), RunStatus::Completed);
+    const std::vector<Warning> ws = run.warnings();
+    const Warning* w = find(ws, "spin");
+    if (peak_ratio(T) > 0.3) {
+      ASSERT_NE(w, nullptr) << "T = " << T;
+      EXPECT_NEAR(w->worst / peak_ratio(T), 1, 1e-12);
+      EXPECT_EQ(w->worst_t, T / 2);
+      EXPECT_EQ(w->subject, "unit_1");
+      // the rate (4 pi / T) sin^2 (pi t / T) exceeds 0.3 omega_1 on an interval about T/2
+      const double half = std::asin(std::sqrt(0.3 / peak_ratio(T))) * T / kPi;
+      EXPECT_NEAR(w->duration, T - 2 * half, 2 * 0.25);   // sampled at the 0.25 s rows
+    } else {
+      EXPECT_EQ(w, nullptr) << "T = " << T;
+    }
+  }
+}
+
+TEST(SpinCheck, TheStressScenes) {
+  // fast_slew_3s (tip at 1.3 km) warns of the spin, the slope and the deflection; slew_30s does not
+  const std::vector<Warning> fast = run_warnings(scene_file("stress/fast_slew_3s.yaml"));
+  for (const char* k : {"spin", "slope", "deflection"}) EXPECT_NE(find(fast, k), nullptr) << k;
+  EXPECT_NEAR(find(fast, "spin")->worst / peak_ratio(3), 1, 1e-12);
+  EXPECT_TRUE(run_warnings(scene_file("stress/slew_30s.yaml")).empty());
+}
+
+// ---- slope and deflection -----------------------------------------------------------------------
+
+// The first clamped-free mode at rest, deflected by delta at the tip of the 15 m unit: the slope at
+// the tip is delta phi'(1) / l (closed form), the deflection delta / l; free vibration keeps both at
+// or below their initial values.
+TEST(SlopeAndDeflectionChecks, TheirValuesAgainstTheClampedFreeModeAndTheirBounds) {
+  const double L = kLambda1, sg = (std::cosh(L) + std::cos(L)) / (std::sinh(L) + std::sin(L));
+  const double phi1 = std::cosh(L) - std::cos(L) - sg * (std::sinh(L) - std::sin(L));
+  const double dphi1 = L * (std::sinh(L) + std::sin(L) - sg * (std::cosh(L) - std::cos(L)));
+  for (double delta : {1.0, 1.4, 1.6}) {
+    const Scene s = ground_unit(15, "{initial_deg: 0, mode: locked}",
+                                "    deflection: {initial: [" + std::to_string(delta) + "]}\n", 1, 0.01);
+    Simulation run(s.system, s.control, s.simulation);
+    ASSERT_EQ(run.run_to_end(), RunStatus::Completed);
+    const std::vector<Warning> ws = run.warnings();
+    const double slope = delta * dphi1 / phi1 / 15, defl = delta / 15;
+    const Warning* ws_slope = find(ws, "slope");
+    const Warning* ws_defl = find(ws, "deflection");
+    EXPECT_EQ(ws_slope != nullptr, slope > 0.1) << delta;   // 0.092, 0.128, 0.147
+    EXPECT_EQ(ws_defl != nullptr, defl > 0.1) << delta;     // 0.067, 0.093, 0.107
+    if (ws_slope) {
+      EXPECT_EQ(ws_slope->first_t, 0);
+      EXPECT_NEAR(ws_slope->worst / slope, 1, 1e-9);
+    }
+    if (ws_defl) EXPECT_NEAR(ws_defl->worst / defl, 1, 1e-9);
+  }
+}
+
+// ---- control bandwidth and saturation ---------------------------------------------------------
+
+/// Fig. 8 with a given settling time and, optionally, a limit on length_1's force.
+Scene fig8(double settling_time, double t_end, const std::string& u_max = "") {
+  Scene s = scene_file("fig8.yaml");
+  s.control->settling_time = settling_time;
+  if (!u_max.empty()) {
+    for (ControlTarget& t : s.control->targets) {
+      if (t.coordinate == "length_1") t.u_max = std::stod(u_max);
+    }
+  }
+  s.simulation.t_end = t_end;
+  return s;
+}
+
+TEST(ControlBandwidthCheck, Fig8WarnsAndASlowerControllerDoesNot) {
+  // omega_f at t = 0: the lowest flexible mode of Fig. 8 with its three controlled coordinates
+  // locked where they start, from a scene file written for it (the map of the current state
+  // to a locked scene is the check's own; this is the scene parser's)
+  Scene locked = scene_file("fig8.yaml");
+  locked.system.platform->pitch.mode = CoordMode::Locked;
+  locked.system.units[0].alpha.mode = CoordMode::Locked;
+  locked.system.units[0].length.mode = CoordMode::Locked;
+  const Model m = Model::build(locked.system);
+  Plant p(m);
+  double omega_f = INFINITY;
+  for (const NaturalMode& mode : natural_modes(p)) {
+    const std::string role = coordinate_role(m, mode.dominant[0].first);
+    if (role != "orbit radius" && role != "orbit angle" && role != "libration") omega_f = std::min(omega_f, mode.omega);
+  }
+  const double omega_c = 5.8335 / 22.22;   // critically damped gains: the double pole at omega
+  Simulation run(fig8(22.22, 10).system, fig8(22.22, 10).control, fig8(22.22, 10).simulation);
+  ASSERT_EQ(run.run_to_end(), RunStatus::Completed);
+  const std::vector<Warning> ws = run.warnings();
+  const Warning* w = find(ws, "control_bandwidth");
+  ASSERT_NE(w, nullptr);
+  EXPECT_EQ(w->first_t, 0);
+  EXPECT_NEAR(omega_f / omega_c, 3.4, 0.2);   // the joint mode at about 0.9 rad/s
+  // the first evaluation is at t = 0; the deployment lowers omega_f afterwards
+  EXPECT_LE(w->worst, omega_f / omega_c * (1 + 1e-9));
+  // 100 s settling: omega_c = 0.058 rad/s, more than 5 below every flexible mode
+  const Scene slow = fig8(100, 10);
+  EXPECT_EQ(find(run_warnings(slow), "control_bandwidth"), nullptr);
+}
+
+TEST(SaturationCheck, DurationAndShareFromTheRowsOfTheClippedInput) {
+  const Scene s = fig8(22.22, 20, "20");   // the demand peaks at 27.5 N at t = 0
+  Simulation run(s.system, s.control, s.simulation);
+  ASSERT_EQ(run.run_to_end(), RunStatus::Completed);
+  const std::vector<Warning> ws = run.warnings();
+  const Warning* w = find(ws, "saturation");
+  ASSERT_NE(w, nullptr);
+  EXPECT_EQ(w->subject, "length_1");
+  // from the CSV column u_length_1: the output intervals ending at a row where |u| = u_max
+  const std::vector<std::string>& cols = run.columns();
+  const int iu = static_cast<int>(std::find(cols.begin(), cols.end(), "u_length_1") - cols.begin());
+  double duration = 0, first = -1;
+  long rows = 0;
+  for (std::size_t k = 0; k < run.rows().size(); ++k) {
+    if (std::fabs(run.rows()[k][iu]) == 20) {
+      if (first < 0) first = run.rows()[k][0];
+      if (k > 0) duration += run.rows()[k][0] - run.rows()[k - 1][0];
+      ++rows;
+    }
+  }
+  ASSERT_GT(rows, 1);
+  EXPECT_EQ(w->rows, rows);
+  EXPECT_EQ(w->first_t, first);
+  EXPECT_NEAR(w->duration, duration, 1e-9);
+  EXPECT_GT(w->worst, 1);
+  EXPECT_EQ(w->rows, run.controller()->saturated_count(2));
+  EXPECT_NE(run.run_json({"fig8", ""}).find("\"share\": " + json_number(duration / 20)), std::string::npos);
+  // a limit far above the demand: no warning
+  EXPECT_EQ(find(run_warnings(fig8(22.22, 20, "1e9")), "saturation"), nullptr);
+}
+
+// A run continued from its state keeps the records: the warnings of one run.
+TEST(ValidityRecords, ContinueAcrossAResume) {
+  const Scene s = fig8(22.22, 8, "20");
+  Simulation whole(s.system, s.control, s.simulation);
+  ASSERT_EQ(whole.run_to_end(), RunStatus::Completed);
+  Simulation first(s.system, s.control, s.simulation);
+  first.advance(3);
+  const RunState st = parse_state(state_text(first.run_state()), "state.txt");
+  Simulation second(s.system, s.control, s.simulation);
+  second.resume(st);
+  ASSERT_EQ(second.run_to_end(), RunStatus::Completed);
+  const std::vector<Warning> a = whole.warnings(), b = second.warnings();
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].kind, b[i].kind);
+    EXPECT_EQ(a[i].rows, b[i].rows);
+    EXPECT_EQ(a[i].first_t, b[i].first_t);
+    EXPECT_NEAR(a[i].duration, b[i].duration, 1e-12);
+    EXPECT_NEAR(a[i].worst, b[i].worst, 1e-6 * std::fabs(a[i].worst));   // rows after a restart: within the tolerance
+  }
+}
+
+// ---- the error estimate ---------------------------------------------------------------------------
+
+/// The compared columns of a run's rows: the largest relative difference against `ref` in the
+/// estimate's norm (error_estimate.hpp), written out here once more.
+double relative_difference(const Simulation& a, const Simulation& ref) {
+  const std::vector<std::string>& cols = a.columns();
+  double worst = 0;
+  for (std::size_t c = 0; c < cols.size(); ++c) {
+    if (cols[c] == "t" || cols[c] == "orbits" || cols[c] == "r" || cols[c] == "theta" || cols[c].rfind("energy", 0) == 0) {
+      continue;
+    }
+    double diff = 0, amp = 0;
+    for (std::size_t k = 0; k < ref.rows().size(); ++k) {
+      diff = std::max(diff, std::fabs(a.rows()[k][c] - ref.rows()[k][c]));
+      amp = std::max(amp, std::fabs(ref.rows()[k][c]));
+    }
+    if (amp > 0) worst = std::max(worst, diff / amp);
+  }
+  return worst;
+}
+
+// Case 1 over 20 s at rtol 1e-6: the estimate against the true error, measured against Cash-Karp
+// 5(4) at rtol 1e-13 (the work-precision study's reference).  The estimate differs from the true
+// error by the second run's own error; at a hundredth of the tolerance that is a few per cent, and
+// the bound allows a factor 2 either way (BDF's error does not follow the tolerance exactly).
+TEST(ErrorEstimate, IsWithinAFactorTwoOfTheTrueError) {
+  Scene s = scene_file("case1.yaml");
+  s.simulation.t_end = 20;
+  s.simulation.output_dt = 0.5;
+  IntegratorOptions tight;
+  tight.method = Method::CashKarp5;
+  tight.rtol = 1e-13;
+  tight.max_steps = 100000000;
+  Simulation ref(s.system, s.control, s.simulation, StateForm::Encke, tight);
+  ASSERT_EQ(ref.run_to_end(), RunStatus::Completed);
+  for (const char* method : {"bdf", "dopri5"}) {
+    s.simulation.integrator = method;
+    s.simulation.rtol = 1e-6;
+    Simulation run(s.system, s.control, s.simulation);
+    run.estimate_error();
+    ASSERT_EQ(run.run_to_end(), RunStatus::Completed);
+    const ErrorEstimator& e = *run.error_estimator();
+    EXPECT_EQ(e.status(), "completed");
+    EXPECT_EQ(e.rtol(), 1e-8);
+    const double truth = relative_difference(run, ref);
+    std::printf("%s rtol 1e-6: estimate %.4g, true error %.4g (ratio %.4f)\n", method, e.largest(), truth,
+                e.largest() / truth);
+    ASSERT_GT(truth, 1e-8) << method;   // an error well above the reference's own
+    EXPECT_GT(e.largest(), 0.5 * truth) << method;
+    EXPECT_LT(e.largest(), 2 * truth) << method;
+    EXPECT_NE(run.run_json({"case1", ""}).find("\"largest_relative_difference\": " + json_number(e.largest())),
+              std::string::npos);
+  }
+}
+
+}  // namespace
