@@ -186,7 +186,9 @@ void set_environment(Model& m, const SystemDesc& desc) {
     if (env.gravity == GravityModel::Uniform) require_finite(env.g, "environment.g");
   }
   if (env.gravity == GravityModel::Exact) {
-    fail("environment.gravity", "exact (quadrature) gravity is not available yet; use gradient");
+    fail("environment.gravity",
+         "exact (quadrature) gravity is not offered: the gradient expansion leaves out at most 2e-7 of the tidal "
+         "potential on the paper's scenes (docs/scenes.md); use gradient");
   }
 }
 
