@@ -318,3 +318,29 @@ TEST(ErrorEstimate, IsWithinAFactorTwoOfTheTrueError) {
 }
 
 }  // namespace
+
+namespace {
+
+// Above 1 % the estimate is also a warning: case 1 over 20 s at rtol 1e-3 (estimate 0.067 of the
+// tip deflection's amplitude) warns, at 1e-6 (3.4e-4) it does not.
+TEST(ErrorEstimate, AWarningAboveOnePerCent) {
+  Scene s = scene_file("case1.yaml");
+  s.simulation.t_end = 20;
+  for (double rtol : {1e-3, 1e-6}) {
+    s.simulation.rtol = rtol;
+    Simulation run(s.system, s.control, s.simulation);
+    run.estimate_error();
+    ASSERT_EQ(run.run_to_end(), RunStatus::Completed);
+    const std::vector<Warning> ws = run.warnings();
+    const Warning* w = find(ws, "error_estimate");
+    EXPECT_EQ(w != nullptr, run.error_estimator()->largest() > 0.01) << rtol;
+    EXPECT_EQ(w != nullptr, rtol == 1e-3);
+    if (w) {
+      EXPECT_EQ(w->subject, "tip_defl_1");
+      EXPECT_EQ(w->worst, run.error_estimator()->largest());
+      EXPECT_NE(run.run_json({"case1", ""}).find("\"kind\": \"error_estimate\""), std::string::npos);
+    }
+  }
+}
+
+}  // namespace
