@@ -91,6 +91,42 @@ TEST(FirstBendingFrequency, EqualsTheLowestModeOfTheLinearizedClampedUnit) {
   }
 }
 
+// The reasons validity.hpp gives for its bounds, by Gauss-Legendre quadrature over the uniform
+// cantilever's first mode phi (normalized to 1 at the tip, on [0, 1], rho = l = 1): the
+// Southwell coefficient kappa = int N phi'^2 / int phi^2 with the centrifugal tension
+// N = int_x^1 xi dxi = (1 - x^2)/2 (1.193), and the tip's foreshortening 1/2 int phi'^2 (0.58).
+TEST(ValidityBounds, TheStatedReasonsHold) {
+  const double L = kLambda1, sg = (std::cosh(L) + std::cos(L)) / (std::sinh(L) + std::sin(L));
+  const auto phi = [&](double x) { return std::cosh(L * x) - std::cos(L * x) - sg * (std::sinh(L * x) - std::sin(L * x)); };
+  const auto dphi = [&](double x) {
+    return L * (std::sinh(L * x) + std::sin(L * x) - sg * (std::cosh(L * x) - std::cos(L * x)));
+  };
+  // 10-point Gauss-Legendre on [0, 1], applied on 8 panels (the integrands are smooth: exact to 1e-15)
+  const double xg[5] = {0.1488743389816312, 0.4333953941292472, 0.6794095682990244, 0.8650633666889845,
+                        0.9739065285171717};
+  const double wg[5] = {0.2955242247147529, 0.2692667193099963, 0.2190863625159820, 0.1494513491505806,
+                        0.0666713443086881};
+  double m = 0, g = 0, c = 0;
+  const double n1 = phi(1);
+  for (int p = 0; p < 8; ++p) {
+    for (int i = 0; i < 5; ++i) {
+      for (double sgn : {-1.0, 1.0}) {
+        const double x = (p + 0.5 + 0.5 * sgn * xg[i]) / 8, w = wg[i] / 16;
+        m += w * std::pow(phi(x) / n1, 2);
+        g += w * 0.5 * (1 - x * x) * std::pow(dphi(x) / n1, 2);
+        c += w * 0.5 * std::pow(dphi(x) / n1, 2);
+      }
+    }
+  }
+  EXPECT_NEAR(m, 0.25, 1e-13);            // the modal mass of the tip-normalized mode: a check of the rule
+  EXPECT_NEAR(g / m, 1.1933, 1e-4);       // kappa: 0.3^2 kappa = 10.7 % of omega_1^2 at the spin bound
+  EXPECT_NEAR(c, 0.5810, 1e-4);           // c = 0.581 e^2 / l
+  const double slope_ratio = dphi(1) / n1;   // v'(l) = 1.3765 e / l
+  EXPECT_NEAR(c * 0.1 / slope_ratio, 0.042, 5e-4);   // at |v'| = 0.1: c / e = 4.2 %
+  EXPECT_NEAR(c * 0.1, 0.058, 5e-4);                  // at e = 0.1 l: 5.8 %
+  EXPECT_NEAR(std::pow(1 + 0.01, 1.5) - 1, 0.015, 1e-4);
+}
+
 // ---- spin -------------------------------------------------------------------------------------
 
 // A full slew in T s by one sine ramp peaks at the rate 2 (2 pi) / T at T/2 (an output time).

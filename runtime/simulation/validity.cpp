@@ -139,10 +139,11 @@ ValidityGuards::ValidityGuards(const Model& m, const Controller* controller, dou
   }
   if (!flex_body_.empty()) {
     slope_ = add("slope", "|v'| (rad) at a unit's tip or the platform's ends", kSlopeBound, false,
-                 "beyond the small-slope range: the curvature is off by 1.5 % and the dropped foreshortening is 6 % of "
-                 "the deflection at 0.1 rad");
+                 "beyond the small-slope range: at 0.1 rad the curvature is off by 1.5 % and the dropped "
+                 "foreshortening is 4 % of the tip deflection");
     deflection_ = add("deflection", "|tip deflection| / length (platform: end deflection / half length)",
-                      kDeflectionBound, false, "beyond the small-deflection range of the linear kinematics");
+                      kDeflectionBound, false, "beyond the small-deflection range of the linear kinematics: at 0.1 the dropped foreshortening is "
+                      "6 % of the tip deflection");
   }
   if (controller) {
     bandwidth_ = add("control_bandwidth", "omega_f / omega_c", kBandwidthFactor, true,

@@ -16,10 +16,11 @@
 //   slope              |v'| > 0.1 rad where a member's first mode is steepest (a unit's tip, the
 //                      platform's ends): the small-slope kinematics drop the foreshortening and
 //                      write sin v' as v'; at 0.1 rad the curvature is off by (1 + v'^2)^1.5 - 1
-//                      = 1.5 % and the dropped axial shortening of the tip, about 0.6 e^2 / l,
-//                      reaches 6 % of the tip deflection e.
+//                      = 1.5 % and the dropped axial shortening of the tip, 0.58 e^2 / l on the
+//                      first mode, is 4.2 % of the tip deflection e.
 //   deflection         |e| / l > 0.1: a unit's tip deflection against its length (the platform's
-//                      end deflection against its half length), the same bound read as a size.
+//                      end deflection against its half length): the dropped shortening is then
+//                      5.8 % of e.
 //   control_bandwidth  omega_f / omega_c < 5: omega_c the fastest controlled coordinate's closed-loop
 //                      pole, |s| of s^2 + K_v s + K_p = 0 (omega for critically damped
 //                      gains), omega_f the lowest flexible mode (dominated by bending, axial or
