@@ -231,14 +231,23 @@ TEST(ControlBandwidthCheck, Fig8WarnsAndASlowerControllerDoesNot) {
     if (role != "orbit radius" && role != "orbit angle" && role != "libration") omega_f = std::min(omega_f, mode.omega);
   }
   const double omega_c = 5.8335 / 22.22;   // critically damped gains: the double pole at omega
-  Simulation run(fig8(22.22, 10).system, fig8(22.22, 10).control, fig8(22.22, 10).simulation);
+  // the joint mode: sqrt(K / I) with the unit's inertia about its root at l = 10 m,
+  // I = 200 7.5^2 / 3 + (200 / 7.5)(10^3 - 2.5^3) / 3 = 12500 kg m^2: 0.894 rad/s (the platform's
+  // coupling moves it a little)
+  EXPECT_NEAR(omega_f, std::sqrt(1e4 / 12500.0), 0.03);
+  const Scene s = fig8(22.22, 10);
+  Simulation run(s.system, s.control, s.simulation);
+  run.advance(0);   // the first row: the check's first evaluation
+  for (const Warning& c : run.validity().checks()) {
+    if (c.kind == "control_bandwidth") EXPECT_NEAR(c.extreme / (omega_f / omega_c), 1, 1e-9);
+  }
   ASSERT_EQ(run.run_to_end(), RunStatus::Completed);
   const std::vector<Warning> ws = run.warnings();
   const Warning* w = find(ws, "control_bandwidth");
   ASSERT_NE(w, nullptr);
   EXPECT_EQ(w->first_t, 0);
-  EXPECT_NEAR(omega_f / omega_c, 3.4, 0.2);   // the joint mode at about 0.9 rad/s
-  // the first evaluation is at t = 0; the deployment lowers omega_f afterwards
+  EXPECT_NEAR(w->duration, 10, 1e-12);   // it holds at every evaluation, the first at t = 0
+  // the deployment to 12 m lowers omega_f afterwards
   EXPECT_LE(w->worst, omega_f / omega_c * (1 + 1e-9));
   // 100 s settling: omega_c = 0.058 rad/s, more than 5 below every flexible mode
   const Scene slow = fig8(100, 10);

@@ -115,7 +115,7 @@ std::string Warning::json(double t_span) const {
 }
 
 ValidityGuards::ValidityGuards(const Model& m, const Controller* controller, double t_end, double output_dt)
-    : m_(m), freq_l_(m.bodies.size(), NAN), freq_(m.bodies.size(), 0) {
+    : m_(m), freq_l_(m.bodies.size(), NAN), freq_(m.bodies.size(), 0), t_end_(t_end) {
   const auto add = [this](const char* kind, const std::string& quantity, double bound, bool below,
                           const std::string& why) {
     Warning w;
@@ -245,7 +245,7 @@ void ValidityGuards::at_row(Plant& plant, double t, const double* y, const Contr
     record(deflection_, t, v2, who);
   }
   if (controller) {
-    if (rows_seen_ % control_stride_ == 0) control_check(plant, t, *controller);
+    if (rows_seen_ % control_stride_ == 0 || t >= t_end_) control_check(plant, t, *controller);
     if (saturation_ >= 0) {
       v.clear();
       who.clear();

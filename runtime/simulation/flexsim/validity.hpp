@@ -30,7 +30,8 @@
 //                      a flexible mode within a factor 5 of its bandwidth is excited by its
 //                      inputs and fed back through its measurements (the rule of thumb of
 //                      flexible-structure control: bandwidth at least 5 below the first mode).
-//                      Evaluated at the first row and at about 20 rows evenly spread over t_end.
+//                      Evaluated at the first row, at about 20 rows evenly spread over t_end and at
+//                      t_end.
 //   saturation         |u demanded| / u_max >= 1 for a controlled coordinate with a limit.
 //   error_estimate     added by the error estimate (error_estimate.hpp) when the largest relative
 //                      difference exceeds 1 %.
@@ -87,6 +88,8 @@ class ValidityGuards {
   /// At an output row at (t, y), after OutputRows::row() has run the kinematics into the plant's
   /// workspace; `controller` has just evaluated its inputs there (Controller::column_values).
   void at_row(Plant& plant, double t, const double* y, const Controller* controller);
+  /// Every check of the scene, whether or not it held.
+  const std::vector<Warning>& checks() const { return checks_; }
   /// The checks that held at some row, in order of first time.
   std::vector<Warning> warnings() const;
   /// run.json's "validity_checks": every check, with its extreme value, as a JSON list.
@@ -108,6 +111,7 @@ class ValidityGuards {
   std::vector<int> spin_body_, flex_body_;   // the bodies the spin and the slope/deflection checks watch
   std::vector<int> saturation_target_;
   std::vector<double> freq_l_, freq_;   // per body: the length of the cached omega_1
+  double t_end_;
   long rows_seen_ = 0, control_stride_ = 1;
 };
 
