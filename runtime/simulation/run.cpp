@@ -78,7 +78,7 @@ void Simulation::emit_row(double t, const double* y) {
     extra = controller_->column_values(t, q.data(), qd.data());
   }
   const std::vector<double> row = rows_.row(plant_, t, y, extra);
-  guards_->at_row(plant_, t, y, controller());   // on the kinematics the row has just run
+  guards_->at_row(plant_, t, controller());   // on the kinematics the row has just run
   if (estimator_) estimator_->at_row(row);
   t_reached_ = t;
   if (keep_rows_) kept_.push_back(row);

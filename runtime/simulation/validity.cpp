@@ -193,8 +193,7 @@ void ValidityGuards::record(int check, double t, const std::vector<double>& valu
   w.last_t = t;
 }
 
-void ValidityGuards::at_row(Plant& plant, double t, const double* y, const Controller* controller) {
-  (void)y;
+void ValidityGuards::at_row(Plant& plant, double t, const Controller* controller) {
   Workspace& ws = plant.workspace();
   std::vector<double> v, v2;
   std::vector<std::string> who;

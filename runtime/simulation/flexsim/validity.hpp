@@ -85,9 +85,9 @@ class ValidityGuards {
   ValidityGuards(const ValidityGuards&) = delete;
   ValidityGuards& operator=(const ValidityGuards&) = delete;
 
-  /// At an output row at (t, y), after OutputRows::row() has run the kinematics into the plant's
+  /// At an output row at t, after OutputRows::row() has run the kinematics into the plant's
   /// workspace; `controller` has just evaluated its inputs there (Controller::column_values).
-  void at_row(Plant& plant, double t, const double* y, const Controller* controller);
+  void at_row(Plant& plant, double t, const Controller* controller);
   /// Every check of the scene, whether or not it held.
   const std::vector<Warning>& checks() const { return checks_; }
   /// The checks that held at some row, in order of first time.
