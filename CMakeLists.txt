@@ -63,6 +63,7 @@ add_library(flexsim_dynamics STATIC
   runtime/dynamics/forward_dynamics.cpp
   runtime/dynamics/dense_dynamics.cpp
   runtime/dynamics/energy.cpp
+  runtime/dynamics/geometry.cpp
 )
 target_include_directories(flexsim_dynamics PUBLIC runtime/dynamics)
 target_link_libraries(flexsim_dynamics PUBLIC flexsim_generated Eigen3::Eigen)
@@ -93,7 +94,13 @@ target_include_directories(flexsim_scene PUBLIC runtime/scene)
 target_link_libraries(flexsim_scene PUBLIC flexsim_simulation PRIVATE yaml-cpp)
 flexsim_runtime_options(flexsim_scene)
 
-add_executable(flexsim runtime/cli/main.cpp)
+# the viewer's page template (viewer/view.html), compiled into the executable: `flexsim view`
+# needs no file beside it
+add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/view_template.cpp
+                   COMMAND ${CMAKE_COMMAND} -DIN=${CMAKE_SOURCE_DIR}/viewer/view.html
+                           -DOUT=${CMAKE_BINARY_DIR}/view_template.cpp -P ${CMAKE_SOURCE_DIR}/viewer/embed.cmake
+                   DEPENDS ${CMAKE_SOURCE_DIR}/viewer/view.html ${CMAKE_SOURCE_DIR}/viewer/embed.cmake)
+add_executable(flexsim runtime/cli/main.cpp runtime/cli/view.cpp ${CMAKE_BINARY_DIR}/view_template.cpp)
 target_link_libraries(flexsim PRIVATE flexsim_scene)
 target_compile_options(flexsim PRIVATE -Wall -Wextra)
 
@@ -110,7 +117,7 @@ if(FLEXSIM_BUILD_TESTS)
   # each test links the lowest library it tests
   foreach(name_lib kernels:flexsim_dynamics forward_dynamics:flexsim_dynamics physics:flexsim_simulation
                    control:flexsim_simulation integrator:flexsim_simulation run:flexsim_scene scene:flexsim_scene
-                   cli:flexsim_scene lifecycle:flexsim_scene validity:flexsim_scene)
+                   cli:flexsim_scene lifecycle:flexsim_scene validity:flexsim_scene geometry:flexsim_scene)
     string(REPLACE ":" ";" name_lib ${name_lib})
     list(GET name_lib 0 name)
     list(GET name_lib 1 lib)
@@ -146,6 +153,10 @@ if(FLEXSIM_BUILD_TESTS)
     set_tests_properties(sweep_pytest PROPERTIES TIMEOUT 400 ENVIRONMENT
       "PYTHONPATH=${CMAKE_BINARY_DIR}/python;FLEXSIM_BINARY=$<TARGET_FILE:flexsim>;FLEXSIM_SOURCE_DIR=${CMAKE_SOURCE_DIR};MPLBACKEND=Agg")
   endif()
+  # flexsim view in a real browser: Debian's chromium, headless, over the DevTools protocol on a pipe
+  add_test(NAME viewer_browser
+           COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/viewer_test.py $<TARGET_FILE:flexsim> ${CMAKE_SOURCE_DIR})
+  set_tests_properties(viewer_browser PROPERTIES TIMEOUT 300)
   add_test(NAME plot_pytest COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider tests/test_plot.py
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(plot_pytest PROPERTIES ENVIRONMENT FLEXSIM_BINARY=$<TARGET_FILE:flexsim>)   # real runs

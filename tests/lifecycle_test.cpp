@@ -431,6 +431,74 @@ TEST(Lifecycle, ASplitRunOnTheCommandLineContinuesTheFirstHalfsRows) {
   fs::remove_all(b);
 }
 
+// Files of two runs never stand side by side (docs/outputs.md, the folder rule): a new run
+// deletes the earlier view.html, --force the earlier geometry, and flexsim view refuses a
+// geometry that is not of the run beside it.
+TEST(Lifecycle, AFolderNeverMixesTheFilesOfTwoRuns) {
+  const fs::path out = fresh_dir("mix"), other = fresh_dir("mix_other");
+  const std::vector<std::string> run = {"run", scene_path("cantilever.yaml"), "--out", out.string(), "--t-end", "0.4"};
+  ASSERT_EQ(run_cli(run).code, 0);
+  ASSERT_EQ(run_cli({"view", out.string()}).code, 0);
+  ASSERT_TRUE(fs::exists(out / "view.html"));
+  ASSERT_TRUE(fs::exists(out / "geometry.bin"));
+  // geometry.json alone marks a run: refused without --force
+  fs::remove(out / "run.json"), fs::remove(out / "timeseries.csv"), fs::remove(out / "state.txt");
+  Result r = run_cli(run);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("holds another run (geometry."), std::string::npos) << r.err;
+  // --force without geometry: the old geometry and page go with the old run
+  std::vector<std::string> forced = run;
+  forced.insert(forced.end(), {"--force", "--geometry-points", "0"});
+  ASSERT_EQ(run_cli(forced).code, 0);
+  for (const char* f : {"geometry.bin", "geometry.json", "view.html"}) EXPECT_FALSE(fs::exists(out / f)) << f;
+  r = run_cli({"view", out.string()});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("geometry.json: cannot read"), std::string::npos) << r.err;
+  // another run's geometry copied in: another system (digest), or another length (frames)
+  forced.resize(forced.size() - 2);
+  ASSERT_EQ(run_cli(forced).code, 0);
+  ASSERT_EQ(run_cli({"run", scene_path("cantilever.yaml"), "--out", other.string(), "--t-end", "0.2"}).code, 0);
+  const std::string own_json = read_text(out / "geometry.json"), own_bin = read_text(out / "geometry.bin");
+  fs::copy_file(other / "geometry.json", out / "geometry.json", fs::copy_options::overwrite_existing);
+  fs::copy_file(other / "geometry.bin", out / "geometry.bin", fs::copy_options::overwrite_existing);
+  r = run_cli({"view", out.string()});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("frames, " + (out / "timeseries.csv").string()), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("not of the run beside it"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out / "view.html"));
+  std::string edited = own_json;
+  const std::size_t at = edited.find("\"system_digest\": \"") + 18;
+  edited[at] = edited[at] == '0' ? '1' : '0';
+  std::ofstream(out / "geometry.json") << edited;
+  std::ofstream(out / "geometry.bin", std::ios::binary) << own_bin;
+  r = run_cli({"view", out.string()});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("system digest"), std::string::npos) << r.err;
+  std::ofstream(out / "geometry.json") << own_json;
+  ASSERT_EQ(run_cli({"view", out.string()}).code, 0);
+  // a run continued in its own folder: the page of the earlier rows goes, the frames continue
+  ASSERT_TRUE(fs::exists(out / "view.html"));
+  const std::size_t own_rows = whole_rows(out / "timeseries.csv").size();
+  r = run_cli({"run", scene_path("cantilever.yaml"), "--from", out.string(), "--t-end", "0.8"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_FALSE(fs::exists(out / "view.html"));
+  const std::string bin = read_text(out / "geometry.bin");
+  EXPECT_EQ(bin.substr(0, own_bin.size()), own_bin);   // the earlier frames, byte for byte
+  EXPECT_EQ(bin.size(), own_bin.size() / own_rows * whole_rows(out / "timeseries.csv").size());   // a frame a row
+  EXPECT_EQ(run_cli({"view", out.string()}).code, 0);   // frames and rows agree
+  // continuing with another geometry layout is refused before anything is written
+  const std::string csv_before = read_text(out / "timeseries.csv");
+  ASSERT_EQ(run_cli({"view", out.string()}).code, 0);
+  r = run_cli({"run", scene_path("cantilever.yaml"), "--from", out.string(), "--t-end", "1.2", "--geometry-points", "5"});
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("of another layout"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::exists(out / "view.html"));   // untouched
+  EXPECT_FALSE(fs::exists(out / "timeseries.csv.partial"));
+  EXPECT_EQ(read_text(out / "timeseries.csv"), csv_before);
+  fs::remove_all(out);
+  fs::remove_all(other);
+}
+
 // A platform of negligible inertia under a heavy arm: the controller cannot act at t = 0
 // (control_test.cpp).  check and run refuse the scene alike, before anything is written.
 TEST(Lifecycle, AControllerThatCannotActAtTheStartRefusesTheScene) {

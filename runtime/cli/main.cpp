@@ -37,6 +37,7 @@
 #include "flexsim/run.hpp"
 #include "flexsim/scene.hpp"
 #include "flexsim/work_precision.hpp"
+#include "view.hpp"
 
 namespace {
 
@@ -69,12 +70,13 @@ int cmd_modes(const Args& a);
 int cmd_linearize(const Args& a);
 int cmd_accel(const Args& a);
 int cmd_wp(const Args& a);
+int cmd_view(const Args& a);
 
 const std::vector<CommandSpec>& commands() {
   static const std::string methods = user_facing_method_names("|"), methods_csv = user_facing_method_names(",");
   static const std::string integrator_help = "integrator (" + methods + "; default: the scene's)";
   static const std::vector<CommandSpec> table = {
-      {"run", "SCENE --out DIR | --from DIR", "integrate a scene into DIR: timeseries.csv, run.json, state.txt",
+      {"run", "SCENE --out DIR | --from DIR", "integrate a scene into DIR: timeseries.csv, run.json, state.txt, geometry.bin, geometry.json",
        {{"--out", "DIR", "output folder; refused if it holds another run (see --force); default with --from: that folder"},
         {"--force", nullptr, "replace the run in --out: delete its run.json, timeseries.csv, state.txt and *.png"},
         {"--from", "DIR", "continue the run in DIR from its state.txt (its integrator and tolerances unless given)"},
@@ -83,7 +85,10 @@ const std::vector<CommandSpec>& commands() {
         {"--integrator", "NAME", integrator_help},
         {"--rtol", "X", "relative tolerance in (0, 0.1] (default: the scene's)"},
         {"--state", "encke|absolute", "orbit as deviations from the reference orbit (default) or absolute"},
-        {"--error-estimate", nullptr, "integrate a second time at rtol/100 in lockstep: the largest relative difference of the outputs"}},
+        {"--error-estimate", nullptr, "integrate a second time at rtol/100 in lockstep: the largest relative difference of the outputs"},
+        {"--geometry-points", "K", "points along each beam in geometry.bin, >= 2, or 0 for none (default: the scene's, 16)"},
+        {"--frame", "lvlh|inertial", "axes of geometry.bin: the orbiting local vertical (default) or inertial"},
+        {"--full", nullptr, "add every coordinate and rate to timeseries.csv (q_NAME, qd_NAME)"}},
        cmd_run},
       {"check", "SCENE", "validate a scene (and its controller at t = 0) without running it", {}, cmd_check},
       {"modes", "SCENE", "natural modes about the initial state: rad/s, Hz, period, the coordinates that dominate",
@@ -99,6 +104,9 @@ const std::vector<CommandSpec>& commands() {
         {"--methods", "LIST", "integrators, comma-separated (default: " + methods_csv + ")"},
         {"--rtols", "LIST", "relative tolerances, comma-separated (default: 1e-3,...,1e-10)"}},
        cmd_wp},
+      {"view", "DIR", "write DIR/view.html: the run's motion in a browser, one self-contained file (docs/outputs.md)",
+       {{"--every", "N", "embed every N-th frame and row only (default 1: all), for a smaller page"}},
+       cmd_view},
   };
   return table;
 }
@@ -193,7 +201,7 @@ Args parse_args(int argc, char** argv) {
       throw UsageError("unexpected argument " + s);
     }
   }
-  if (a.scene.empty()) throw UsageError("no scene file");
+  if (a.scene.empty()) throw UsageError(a.command->run == cmd_view ? "no run folder" : "no scene file");
   return a;
 }
 
@@ -391,6 +399,18 @@ int cmd_wp(const Args& a) {
   return 0;
 }
 
+int cmd_view(const Args& a) {
+  int every = 1;
+  if (a.has("--every")) {
+    const double n = a.number("--every");
+    if (!(n >= 1 && n == std::floor(n) && n <= 1e9)) throw UsageError("--every must be an integer >= 1");
+    every = static_cast<int>(n);
+  }
+  const std::string out = cli::write_view(a.scene, every);
+  std::fprintf(stderr, "%s\n", out.c_str());
+  return 0;
+}
+
 // ---- run --------------------------------------------------------------------------------------
 
 Simulation* g_run = nullptr;   // the run SIGINT and SIGTERM stop (request_stop() is async-signal-safe)
@@ -424,7 +444,8 @@ void print_summary(const Simulation& run, const std::string& out) {
     std::fprintf(stderr, "; max |E - E0| / |E0| = %.3g %%", e.max_abs_var_pct);
   }
   std::fputc('\n', stderr);
-  std::fprintf(stderr, "  -> %s (timeseries.csv, run.json, state.txt)\n", out.c_str());
+  std::fprintf(stderr, "  -> %s (timeseries.csv, run.json, state.txt%s)\n", out.c_str(),
+               run.output_rows().members().empty() ? "" : ", geometry.bin, geometry.json");
 }
 
 int cmd_run(const Args& a) {
@@ -447,9 +468,20 @@ int cmd_run(const Args& a) {
     if (f != "encke" && f != "absolute") throw UsageError("--state is encke or absolute");
     form = f == "absolute" ? StateForm::Absolute : StateForm::Encke;
   }
+  OutputSettings output = scene.output;
+  if (a.has("--geometry-points")) {
+    const double k = a.number("--geometry-points");
+    if (!(k == 0 || (k >= 2 && k <= 1000 && k == std::floor(k)))) {
+      throw UsageError("--geometry-points must be 0 (none) or an integer in 2..1000");
+    }
+    output.geometry_points = static_cast<int>(k);
+  }
+  if (a.has("--frame") && !frame_from_name(a.get("--frame"), &output.frame)) throw UsageError("--frame is lvlh or inertial");
+  if (a.has("--full")) output.full = true;
   const double every = a.has("--checkpoint-every") ? a.number("--checkpoint-every") : 0;
   if (a.has("--checkpoint-every") && !(every > 0)) throw UsageError("--checkpoint-every must be > 0");
   Simulation run(scene.system, scene.control, sim, form);
+  run.configure_outputs(output);
   if (previous) {
     try {
       run.resume(previous->state);
@@ -458,6 +490,7 @@ int cmd_run(const Args& a) {
     }
   }
   if (a.has("--error-estimate")) run.estimate_error();
+  if (previous) check_geometry_continues(run, *previous);   // before anything is written
   RunFolder folder(out, run.columns(), a.has("--force"), previous ? &*previous : nullptr);
 
   const RunSource source{scene.path, scene.text, from};
@@ -552,6 +585,9 @@ int main(int argc, char** argv) {
     return 2;
   } catch (const ControlError& e) {
     std::fprintf(stderr, "flexsim: %s: %s: %s\n", scene.c_str(), e.key.c_str(), e.what());
+    return 2;
+  } catch (const cli::ViewError& e) {
+    std::fprintf(stderr, "flexsim: %s\n", e.what());
     return 2;
   } catch (const FolderError& e) {   // before the run: nothing written; during it: an I/O failure
     std::fprintf(stderr, "flexsim: %s\n", e.what());

@@ -526,6 +526,20 @@ SimulationSettings read_simulation(Parser& p, const YAML::Node* node) {
   return s;
 }
 
+/// The `output:` section: what a run writes besides the physical columns (OutputSettings).
+OutputSettings read_output(Parser& p, const YAML::Node* node) {
+  OutputSettings o;
+  if (!node) return o;
+  const Map m(p, *node, "output", {"geometry_points", "frame", "full"});
+  if (m.has("geometry_points")) {
+    o.geometry_points = m.count("geometry_points");
+    if (o.geometry_points == 1) p.fail(m.key("geometry_points"), "must be 0 (no geometry) or >= 2 (points along each beam)");
+  }
+  o.frame = m.choice<GeometryFrame>("frame", o.frame, {{"lvlh", GeometryFrame::Lvlh}, {"inertial", GeometryFrame::Inertial}});
+  o.full = m.choice<bool>("full", o.full, {{"true", true}, {"false", false}});
+  return o;
+}
+
 /// One controlled coordinate: its desired value (degrees for pitch and alpha_k, metres for s
 /// and length_k) with optional sine ramps, and its gains: a settling time, or kp and kv.
 ControlTarget read_target(Parser& p, const YAML::Node& node, const std::string& key, const std::string& name) {
@@ -678,7 +692,7 @@ SceneError::SceneError(std::string f, std::string k, int l, std::string r)
 Scene parse_scene(const std::string& text, const std::string& name) {
   Parser p(name);
   const YAML::Node root = load_document(p, text);
-  const Map top(p, root, "", {"name", "environment", "platform", "base", "units", "control", "simulation"});
+  const Map top(p, root, "", {"name", "environment", "platform", "base", "units", "control", "simulation", "output"});
   Scene scene;
   scene.path = name;
   scene.text = text;
@@ -696,6 +710,7 @@ Scene parse_scene(const std::string& text, const std::string& name) {
   // the base carries unit 1; Model::build ignores a base without units
   if (top.has("base") && d.units.empty()) p.fail("base", "needs a unit to carry (units is empty)");
   scene.simulation = read_simulation(p, top.find("simulation"));
+  scene.output = read_output(p, top.find("output"));
   if (const YAML::Node* n = top.find("control")) scene.control = read_control(p, *n, d);
   check_builds(p, scene);
   return scene;

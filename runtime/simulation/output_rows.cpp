@@ -12,7 +12,16 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kRad2Deg = 180 / kPi;
 }  // namespace
 
-OutputRows::OutputRows(const Model& m) : m_(m) {
+const char* frame_name(GeometryFrame f) { return f == GeometryFrame::Inertial ? "inertial" : "lvlh"; }
+
+bool frame_from_name(const std::string& name, GeometryFrame* f) {
+  if (name == "lvlh") *f = GeometryFrame::Lvlh;
+  else if (name == "inertial") *f = GeometryFrame::Inertial;
+  else return false;
+  return true;
+}
+
+OutputRows::OutputRows(const Model& m) : m_(m), ws0_(m) {
   const bool orbit = m.env == EnvType::Orbit;
   const bool units = m.n_units() > 0;
   names_ = {"t"};
@@ -37,6 +46,56 @@ OutputRows::OutputRows(const Model& m) : m_(m) {
   names_.push_back("energy_var_pct");
   names_.push_back("energy_residual");
   if (orbit && units) names_.push_back("s");
+  for (int k = 0; k < m.n_units(); ++k) {
+    names_.push_back("joint_x_" + std::to_string(k + 1));
+    names_.push_back("joint_y_" + std::to_string(k + 1));
+  }
+}
+
+void OutputRows::configure(const OutputSettings& settings) {
+  if (settings.full && !settings_.full) {
+    std::vector<std::string> full;
+    for (const Coordinate& c : m_.coords) full.push_back("q_" + c.name);
+    for (const Coordinate& c : m_.coords) full.push_back("qd_" + c.name);
+    names_.insert(names_.end() - n_extra_, full.begin(), full.end());
+  } else if (!settings.full && settings_.full) {
+    names_.erase(names_.end() - n_extra_ - 2 * m_.n, names_.end() - n_extra_);
+  }
+  settings_ = settings;
+  if (m_.env != EnvType::Orbit) settings_.frame = GeometryFrame::Inertial;   // no local vertical
+  members_.clear();
+  geometry_.clear();
+  if (settings_.geometry_points > 0) {
+    members_ = geometry_members(m_, settings_.geometry_points);
+    const int n = geometry_points(members_);
+    xy_.assign(2 * n, 0.0);
+    xy0_.assign(2 * n, 0.0);
+    geometry_.assign(4 * n, 0.0f);
+  }
+}
+
+void OutputRows::sample(Plant& plant) {
+  // the workspace holds the kinematics of (t, y) (plant.energy); the rigid configuration is
+  // the same outward pass with the modal coordinates zeroed
+  Workspace& ws = plant.workspace();
+  sample_geometry(m_, ws, members_, xy_.data());
+  q0_ = plant.q();
+  for (const Coordinate& c : m_.coords) {
+    if (c.kind == CoordKind::Delta || c.kind == CoordKind::Eps) q0_[&c - m_.coords.data()] = 0;
+  }
+  kinematics(m_, ws0_, q0_.data(), plant.qd().data());
+  sample_geometry(m_, ws0_, members_, xy0_.data());
+  // local vertical frame: the inertial axes turned by -theta (x along D_1, y along the orbit)
+  double c = 1, s = 0;
+  if (settings_.frame == GeometryFrame::Lvlh) c = std::cos(plant.q()[1]), s = -std::sin(plant.q()[1]);
+  for (std::size_t p = 0; p < xy_.size() / 2; ++p) {
+    const double x0 = xy0_[2 * p], y0 = xy0_[2 * p + 1];
+    const double dx = xy_[2 * p] - x0, dy = xy_[2 * p + 1] - y0;
+    geometry_[4 * p] = static_cast<float>(c * x0 - s * y0);
+    geometry_[4 * p + 1] = static_cast<float>(s * x0 + c * y0);
+    geometry_[4 * p + 2] = static_cast<float>(c * dx - s * dy);
+    geometry_[4 * p + 3] = static_cast<float>(s * dx + c * dy);
+  }
 }
 
 void OutputRows::add_columns(const std::vector<std::string>& names) {
@@ -113,6 +172,25 @@ std::vector<double> OutputRows::row(Plant& plant, double t, const double* y, con
   v.push_back(var);
   v.push_back(res);
   if (orbit && units) v.push_back(q[m.bodies[1].offset]);
+  {
+    // each joint's position D_k - D_1 in F_1 (as x_e, y_e)
+    const double c = orbit ? ws.bodies[0].cs[0] : 1.0, s = orbit ? ws.bodies[0].cs[1] : 0.0;
+    for (int k = 0; k < m.n_units(); ++k) {
+      const BodyWork& w = ws.bodies[m.unit_body(k)];
+      if (orbit && k == 0) {   // on the platform: its attachment blocks give it in F_1 itself (no round-off of a turn)
+        v.push_back(w.att.ploc[0]);
+        v.push_back(w.att.ploc[1]);
+        continue;
+      }
+      v.push_back(c * w.D_rel[0] + s * w.D_rel[1]);
+      v.push_back(-s * w.D_rel[0] + c * w.D_rel[1]);
+    }
+  }
+  if (settings_.full) {
+    v.insert(v.end(), q.begin(), q.end());
+    v.insert(v.end(), plant.qd().begin(), plant.qd().end());
+  }
+  if (!members_.empty()) sample(plant);
   for (int i = 0; i < n_extra_; ++i) v.push_back(i < static_cast<int>(extra.size()) ? extra[i] : NAN);
   return v;
 }

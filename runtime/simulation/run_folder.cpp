@@ -198,7 +198,18 @@ RunState parse_state(const std::string& text, const std::string& path) {
 // ---- the run folder ---------------------------------------------------------------------------
 
 namespace {
-const char* const kRunFiles[] = {"run.json", "timeseries.csv", "state.txt"};
+const char* const kRunFiles[] = {"run.json", "timeseries.csv", "state.txt", "geometry.json", "geometry.bin"};
+
+/// Deletes DIR/NAME and DIR/NAME.partial if they are there.
+void remove_output(const std::string& dir, const std::string& name) {
+  std::error_code ec;
+  for (const std::string& n : {name, name + ".partial"}) {
+    const fs::path p = fs::path(dir) / n;
+    if (fs::exists(fs::symlink_status(p, ec)) && !fs::remove(p, ec) && ec) {
+      throw FolderError("output folder " + dir + ": cannot delete " + p.string() + ": " + ec.message());
+    }
+  }
+}
 
 std::string path_in(const std::string& dir, const std::string& name) { return (fs::path(dir) / name).string(); }
 
@@ -227,7 +238,8 @@ void prepare_folder(const std::string& dir, bool force, bool continuing_here) {
   }
   found.insert(found.end(), partial.begin(), partial.end());
   for (const auto& e : fs::directory_iterator(dir, ec)) {
-    if (e.path().extension() == ".png") found.push_back(e.path());   // figures of the old run
+    const fs::path ext = e.path().extension();   // figures and animations of the old run
+    if (ext == ".png" || ext == ".gif" || ext == ".mp4") found.push_back(e.path());
   }
   for (const fs::path& p : found) {
     if (!fs::remove(p, ec) && ec) throw FolderError("output folder " + dir + ": cannot delete " + p.string() + ": " + ec.message());
@@ -249,6 +261,8 @@ RunFolder::RunFolder(const std::string& dir, const std::vector<std::string>& col
     throw FolderError(path_in(previous->dir, "timeseries.csv") + ": its columns are not this run's: another scene?");
   }
   prepare_folder(dir, force, previous && same_folder(previous->dir, dir));
+  if (previous) previous_dir_ = previous->dir, previous_rows_ = previous->state.rows;
+  remove_output(dir, "view.html");   // a page of the folder's earlier rows (flexsim view DIR draws it again)
   try {
     csv_ = std::make_unique<AtomicFile>(path_in(dir, "timeseries.csv"));
   } catch (const std::runtime_error& e) {
@@ -273,6 +287,12 @@ void RunFolder::write_row(const std::vector<double>& row) {
 }
 
 void RunFolder::flush_rows() {
+  if (geo_ && !geo_buffer_.empty()) {   // whole frames, with one write
+    if (std::fwrite(geo_buffer_.data(), 1, geo_buffer_.size(), geo_->get()) != geo_buffer_.size()) {
+      throw FolderError("cannot write " + path_in(dir_, "geometry.bin.partial") + ": " + std::strerror(errno));
+    }
+    geo_buffer_.clear();
+  }
   if (buffer_.empty()) return;
   if (std::fwrite(buffer_.data(), 1, buffer_.size(), csv_->get()) != buffer_.size()) {
     throw FolderError("cannot write " + path_in(dir_, "timeseries.csv.partial") + ": " + std::strerror(errno));
@@ -280,8 +300,137 @@ void RunFolder::flush_rows() {
   buffer_.clear();
 }
 
+// ---- geometry.bin and geometry.json -------------------------------------------------------------
+
+namespace {
+/// geometry.json up to its frames and times: what two runs' geometries must share to continue one another
+std::string geometry_layout(const Simulation& run) {
+  const OutputRows& rows = run.output_rows();
+  const std::vector<Member>& members = rows.members();
+  const int points = geometry_points(members);
+  std::ostringstream h;
+  h << "{\n  \"format\": \"flexsim-geometry 1\",\n";
+  h << "  \"scene_name\": " << json_string(run.model().desc.name) << ",\n";
+  h << "  \"system_digest\": " << json_string(run.run_state().system_digest) << ",\n";
+  h << "  \"environment\": " << json_string(run.model().env == EnvType::Orbit ? "orbit" : "ground") << ",\n";
+  h << "  \"frame\": " << json_string(frame_name(rows.settings().frame)) << ",\n";
+  h << "  \"origin\": \"D_1, the platform's frame origin (the ground point on a ground scene)\",\n";
+  h << "  \"units\": \"m\",\n  \"dtype\": \"float32 little-endian\",\n";
+  h << "  \"values_per_point\": [\"x0\", \"y0\", \"dx\", \"dy\"],\n";
+  h << "  \"beam_points\": " << rows.settings().geometry_points << ",\n";
+  h << "  \"points\": " << points << ",\n  \"frame_bytes\": " << 16 * points << ",\n";
+  h << "  \"output_dt\": " << json_number(run.settings().output_dt) << ",\n";
+  h << "  \"members\": [";
+  int offset = 0;
+  for (std::size_t i = 0; i < members.size(); ++i) {
+    const Member& mb = members[i];
+    h << (i ? "," : "") << "\n    {\"name\": " << json_string(mb.name) << ", \"kind\": " << json_string(member_kind_name(mb.kind))
+      << ", \"unit\": " << (mb.unit + 1) << ", \"offset\": " << offset << ", \"points\": " << mb.points << "}";
+    offset += mb.points;
+  }
+  h << "\n  ],\n";
+  return h.str();
+}
+
+std::string previous_geometry_path(const std::string& dir) {
+  const std::string bin = path_in(dir, "geometry.bin.partial");
+  return fs::exists(bin) ? bin : path_in(dir, "geometry.bin");
+}
+}  // namespace
+
+void check_geometry_continues(const Simulation& run, const PreviousRun& previous) {
+  if (run.output_rows().members().empty()) return;
+  const std::string head_path = path_in(previous.dir, "geometry.json");
+  std::ifstream hj(head_path);
+  std::stringstream old;
+  old << hj.rdbuf();
+  const std::string layout = geometry_layout(run);
+  if (!hj || old.str().compare(0, layout.size(), layout) != 0) {
+    throw FolderError(head_path + ": missing or of another layout (members, frame, points): the earlier frames "
+                      "cannot be continued; continue with the run's --geometry-points and --frame, or 0 for none");
+  }
+  const std::string bin = previous_geometry_path(previous.dir);
+  std::error_code ec;
+  const auto size = fs::file_size(bin, ec);
+  const std::size_t need = static_cast<std::size_t>(previous.state.rows) * 16 * geometry_points(run.output_rows().members());
+  if (ec || size < need) {
+    throw FolderError(bin + ": fewer than the " + std::to_string(previous.state.rows) + " frames of the state");
+  }
+}
+
+void RunFolder::begin_geometry(const Simulation& run) {
+  const OutputRows& rows = run.output_rows();
+  const std::vector<Member>& members = rows.members();
+  const int points = geometry_points(members);
+  geo_head_ = geometry_layout(run);
+  geo_times_.clear();
+  if (!previous_dir_.empty()) {
+    // a continued run: the earlier frames first, from a geometry of the same layout
+    PreviousRun p;
+    p.dir = previous_dir_;
+    p.state.rows = previous_rows_;
+    check_geometry_continues(run, p);
+    const std::string head_path = path_in(previous_dir_, "geometry.json");
+    std::ifstream hj(head_path);
+    std::stringstream old;
+    old << hj.rdbuf();
+    const std::string bin = previous_geometry_path(previous_dir_);
+    std::ifstream in(bin, std::ios::binary);
+    std::vector<char> frames(static_cast<std::size_t>(previous_rows_) * 16 * points);
+    if (!in.read(frames.data(), static_cast<std::streamsize>(frames.size()))) {
+      throw FolderError(bin + ": fewer than the " + std::to_string(previous_rows_) + " frames of the state");
+    }
+    in.close();
+    geo_buffer_ = std::move(frames);
+    // the earlier frames' times are the earlier rows' (t_k = k output_dt up to the state)
+    const std::size_t at = old.str().find("\"times\": [");
+    if (at == std::string::npos) throw FolderError(head_path + ": no times");
+    std::istringstream ts(old.str().substr(at + 10));
+    for (long k = 0; k < previous_rows_; ++k) {
+      double t = 0;
+      char sep = 0;
+      if (!(ts >> t)) throw FolderError(head_path + ": fewer times than the state's rows");
+      geo_times_.push_back(t);
+      ts >> sep;
+    }
+  }
+  // opened after the earlier frames are read: a run continued in its own folder replaces its own .partial
+  try {
+    geo_ = std::make_unique<AtomicFile>(path_in(dir_, "geometry.bin"));
+  } catch (const std::runtime_error& e) {
+    throw FolderError("output folder " + dir_ + ": " + e.what());
+  }
+  std::setvbuf(geo_->get(), nullptr, _IONBF, 0);
+  write_geometry_header();
+}
+
+void RunFolder::write_geometry(const std::vector<float>& frame, double t) {
+  const char* p = reinterpret_cast<const char*>(frame.data());   // float32 little-endian on this machine
+  geo_buffer_.insert(geo_buffer_.end(), p, p + frame.size() * sizeof(float));
+  geo_times_.push_back(t);
+  if (geo_buffer_.size() >= (1 << 20)) flush_rows();
+}
+
+void RunFolder::write_geometry_header() {
+  std::string j = geo_head_ + "  \"frames\": " + std::to_string(geo_times_.size()) + ",\n  \"times\": [";
+  for (std::size_t k = 0; k < geo_times_.size(); ++k) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%s%.15g", k ? ", " : "", geo_times_[k]);
+    j += buf;
+  }
+  j += "]\n}\n";
+  write_file_atomic(path_in(dir_, "geometry.json"), j);
+}
+
 void RunFolder::checkpoint(const std::string& state, const std::string& run_json) {
   flush_rows();
+  if (geo_) {
+    try {
+      write_geometry_header();
+    } catch (const std::runtime_error& e) {
+      throw FolderError(e.what());
+    }
+  }
   try {
     if (!state.empty()) write_file_atomic(state_path_, state);
     write_file_atomic(json_path_, run_json);
@@ -294,6 +443,7 @@ void RunFolder::finish(const std::string& state, const std::string& run_json) {
   flush_rows();
   try {
     csv_->commit();
+    if (geo_) geo_->commit();
   } catch (const std::runtime_error& e) {
     throw FolderError(e.what());
   }
@@ -309,8 +459,16 @@ void write_run_folder(const std::string& dir, const Simulation& run, const RunSo
 RunStatus run_in_folder(Simulation& run, RunFolder& folder, const RunSource& source, double checkpoint_every,
                         const Simulation::RowCallback& on_row) {
   run.keep_rows(false);
+  const bool geometry = !run.output_rows().members().empty();
+  if (geometry) {
+    folder.begin_geometry(run);
+  } else {   // a run continued in its own folder without geometry: the earlier run's would be stale
+    remove_output(folder.dir(), "geometry.bin");
+    remove_output(folder.dir(), "geometry.json");
+  }
   run.on_row([&](const std::vector<double>& row) {
     folder.write_row(row);
+    if (geometry) folder.write_geometry(run.output_rows().geometry(), row[0]);
     if (on_row) on_row(row);
   });
   const auto checkpoint = [&] { folder.checkpoint(state_text(run.run_state()), run.run_json(source)); };

@@ -10,6 +10,7 @@
 
 #include "flexsim/control.hpp"
 #include "flexsim/integrator.hpp"
+#include "flexsim/output_rows.hpp"
 #include "flexsim/system.hpp"
 
 namespace flexsim {
@@ -27,6 +28,7 @@ struct Scene {
   std::string text;                ///< the YAML text itself (echoed into run.json)
   SystemDesc system;
   SimulationSettings simulation;
+  OutputSettings output;           ///< the `output:` section (geometry, full columns)
   std::optional<ControlDesc> control;   ///< the `control:` section (feedback linearization)
 };
 

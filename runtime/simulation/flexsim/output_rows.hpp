@@ -7,14 +7,33 @@
 #include <string>
 #include <vector>
 
+#include "flexsim/geometry.hpp"
 #include "flexsim/plant.hpp"
 
 namespace flexsim {
 
+/// The axes of the geometry: the orbiting local-vertical frame (x radially outward, the local
+/// vertical; y along the orbit's direction of motion) or inertial.  Both have their origin at
+/// D_1, the platform's frame origin (the ground point on a ground scene, where the frame is
+/// inertial: there is no local vertical).
+enum class GeometryFrame { Lvlh, Inertial };
+/// "lvlh", "inertial"; false for another name.
+const char* frame_name(GeometryFrame f);
+bool frame_from_name(const std::string& name, GeometryFrame* f);
+
+/// What a run writes besides the physical columns: a scene's `output:` section, or the command line.
+struct OutputSettings {
+  int geometry_points = 16;   ///< points of every beam in geometry.bin (>= 2), 0: no geometry
+  GeometryFrame frame = GeometryFrame::Lvlh;
+  bool full = false;          ///< add q_NAME and qd_NAME of every coordinate to the rows
+};
+
 /// Computes the rows of timeseries.csv.  Columns, in this order, those that exist in the scene:
 ///   t, orbits, r, theta, pitch_deg, platform_defl_plus, platform_defl_minus, platform_defl_base,
 ///   alpha_deg_k, beta_deg_k, length_k, tip_defl_k (k = 1..units), x_e, y_e,
-///   energy, energy_var_pct, energy_residual, then s (base position) and any extra columns.
+///   energy, energy_var_pct, energy_residual, then s (base position), joint_x_k, joint_y_k (each
+///   joint's position in F_1, as x_e, y_e), with OutputSettings::full q_NAME, qd_NAME of every
+///   coordinate (Model::coords), and any extra columns.
 /// energy_residual = E - E0 - W (J; W: work of actuators, constraint forces and dampers) and
 /// energy_var_pct = (E - E0) / E_ref * 100, both from the energy relative to the reference orbit.
 /// E_ref, the run's energy scale so far, is the largest of |E0|, |W| and |E - E0| up to the row:
@@ -25,6 +44,9 @@ class OutputRows {
  public:
   explicit OutputRows(const Model& m);
   const std::vector<std::string>& columns() const { return names_; }
+  /// The full columns and the geometry (OutputSettings); before the first row.
+  void configure(const OutputSettings& settings);
+  const OutputSettings& settings() const { return settings_; }
   /// Appends extra columns (e.g. a controller's inputs), filled by `extra` at every row.
   void add_columns(const std::vector<std::string>& names);
   /// The row at (t, y); the first call fixes E0.  `extra` holds the extra columns' values.
@@ -46,6 +68,13 @@ class OutputRows {
   const EnergyRecord& energy_record() const { return rec_; }
   void restore(const EnergyRecord& r) { rec_ = r; }
 
+  /// The geometry of the last row (empty without geometry): for every point of members(), in
+  /// the frame of settings(), (x0, y0, dx, dy) in m: x0, y0 the point with every modal
+  /// coordinate (delta, eps) set to zero and the rest as they are, dx, dy the elastic
+  /// displacement, so x0 + dx, y0 + dy is the point itself and x0 + M dx a drawing magnified M times.
+  const std::vector<float>& geometry() const { return geometry_; }
+  const std::vector<Member>& members() const { return members_; }
+
   double max_abs_energy_var_pct() const { return rec_.max_abs_var_pct; }
   double max_abs_energy_residual() const { return rec_.max_abs_residual; }
 
@@ -54,6 +83,12 @@ class OutputRows {
   std::vector<std::string> names_;
   int n_extra_ = 0;
   EnergyRecord rec_;
+  OutputSettings settings_{0, GeometryFrame::Lvlh, false};   // nothing until configure()
+  std::vector<Member> members_;
+  std::vector<float> geometry_;
+  Workspace ws0_;                            // the kinematics without the modal coordinates
+  std::vector<double> q0_, xy_, xy0_;
+  void sample(Plant& plant);
 };
 
 }  // namespace flexsim

@@ -118,6 +118,8 @@ class Simulation {
   Plant& plant() { return plant_; }
   const Controller* controller() const { return controller_ ? &*controller_ : nullptr; }
   const OutputRows& output_rows() const { return rows_; }
+  /// The full columns and the geometry of the rows (OutputRows::configure); before advance().
+  void configure_outputs(const OutputSettings& settings) { rows_.configure(settings); }
   const std::vector<std::string>& columns() const { return rows_.columns(); }
   const SimulationSettings& settings() const { return settings_; }
   const IntegratorOptions& integrator_options() const { return options_; }
@@ -231,14 +233,20 @@ struct PreviousRun {
 PreviousRun read_previous_run(const std::string& dir);
 
 /// A run's folder.  The folder rule: DIR is created if need be; a DIR that holds another run
-/// (run.json, timeseries.csv or state.txt) is refused unless `force`, which deletes them, their
-/// .partial files and the PNG figures beside them (tools/plot.py's, made from that run).
+/// (run.json, timeseries.csv, state.txt, geometry.json or geometry.bin) is refused unless
+/// `force`, which deletes them, their .partial files and the PNG figures beside them
+/// (tools/plot.py's, made from that run).  view.html, a page of the folder's earlier rows, is
+/// deleted whenever a run starts in DIR (continued or not).
 /// Continuing a run (`previous`: its rows come first) into its own folder needs no force.
 ///   timeseries.csv   written to timeseries.csv.partial in whole rows (a row buffer flushed
 ///                    with one write), renamed by finish(); a killed run leaves whole rows.
 ///   state.txt        the state at the last checkpoint or at the end (state_text()).
 ///   run.json         written at the start and at every checkpoint with status "running",
 ///                    and by finish() with the final status.
+///   geometry.bin     with begin_geometry(): one frame of float32 per row (OutputRows::geometry),
+///                    written and renamed like timeseries.csv; geometry.json, its header
+///                    (docs/outputs.md), at the start, at every checkpoint and by finish().
+/// A run without geometry continued in its own folder deletes the earlier run's.
 /// Every file is replaced atomically (temp file + rename).
 class RunFolder {
  public:
@@ -255,12 +263,29 @@ class RunFolder {
   void finish(const std::string& run_json) { finish("", run_json); }
   const std::string& dir() const { return dir_; }
 
+  /// Starts geometry.bin for the rows of `run` (which has geometry); a continued run's earlier
+  /// frames are copied from the previous folder's geometry.bin (or .partial), which must have
+  /// the same members and frame.  Throws FolderError.
+  void begin_geometry(const Simulation& run);
+  void write_geometry(const std::vector<float>& frame, double t);
+
  private:
   void flush_rows();
+  void write_geometry_header();
   std::string dir_, json_path_, state_path_;
   std::unique_ptr<AtomicFile> csv_;
   std::string buffer_;
+  std::string previous_dir_;
+  long previous_rows_ = 0;
+  std::unique_ptr<AtomicFile> geo_;
+  std::string geo_head_;           // geometry.json without its frames and times
+  std::vector<double> geo_times_;
+  std::vector<char> geo_buffer_;
 };
+
+/// Whether `run`'s geometry can continue the previous run's (the same members, frame and points,
+/// and its frames up to the state): nothing to check without geometry.  Throws FolderError.
+void check_geometry_continues(const Simulation& run, const PreviousRun& previous);
 
 /// Writes a run's kept rows, state and run.json into DIR (RunFolder).
 void write_run_folder(const std::string& dir, const Simulation& run, const RunSource& source, bool force = false);

@@ -1,0 +1,239 @@
+#!/usr/bin/python3
+"""`flexsim view` in a real browser: Debian's chromium, headless, driven over the DevTools
+protocol on a pipe (--remote-debugging-pipe: JSON messages ending in NUL on fds 3 and 4), with
+nothing but Python's standard library.
+
+    /usr/bin/python3 tests/viewer_test.py FLEXSIM_BINARY SOURCE_DIR [--keep DIR] [--screenshot PNG]
+
+On a short run of case 1 (600 s): the page loads without console errors or exceptions; at t = 0
+the drawn tip of the last unit is where the CSV's x_e, y_e put it (the pixel at the page's own
+transform of that point has the tip's colour, one 14 px away has not); scrubbing to the end
+changes the picture (and the tip is where the CSV's last row puts it); play advances time.  The
+frame rate while playing is printed as a benchmark figure (not asserted).  Chromium is started
+and stopped here: it is closed over the protocol, then killed by its pid if it lingers.
+"""
+import base64
+import csv
+import json
+import math
+import os
+import pathlib
+import shutil
+import struct
+import subprocess
+import sys
+import tempfile
+import time
+import zlib
+
+CHROMIUM = "/usr/bin/chromium"
+
+
+class Browser:
+    """Chromium over --remote-debugging-pipe: send() a command, wait for its result; events kept."""
+
+    def __init__(self, profile):
+        r_in, w_in = os.pipe()     # we write commands -> chromium reads fd 3
+        r_out, w_out = os.pipe()   # chromium writes fd 4 -> we read
+        self.proc = subprocess.Popen(
+            [CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--no-first-run", "--no-default-browser-check",
+             "--disable-extensions", "--disable-background-networking", "--disable-sync", "--mute-audio",
+             "--remote-debugging-pipe", f"--user-data-dir={profile}", "--window-size=1280,900", "about:blank"],
+            stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+            pass_fds=(3, 4), preexec_fn=lambda: (os.dup2(r_in, 3), os.dup2(w_out, 4)) and None)
+        os.close(r_in)
+        os.close(w_out)
+        self.w, self.r = w_in, r_out
+        self.buf = b""
+        self.next_id = 0
+        self.events = []
+
+    def _read_message(self, timeout):
+        end = time.time() + timeout
+        while b"\0" not in self.buf:
+            import select
+            left = end - time.time()
+            if left <= 0 or not select.select([self.r], [], [], left)[0]:
+                raise TimeoutError("no message from chromium")
+            chunk = os.read(self.r, 1 << 20)
+            if not chunk:
+                raise RuntimeError("chromium closed the pipe")
+            self.buf += chunk
+        msg, self.buf = self.buf.split(b"\0", 1)
+        return json.loads(msg)
+
+    def send(self, method, params=None, session=None, timeout=60):
+        self.next_id += 1
+        msg = {"id": self.next_id, "method": method, "params": params or {}}
+        if session:
+            msg["sessionId"] = session
+        os.write(self.w, json.dumps(msg).encode() + b"\0")
+        while True:
+            m = self._read_message(timeout)
+            if m.get("id") == self.next_id:
+                if "error" in m:
+                    raise RuntimeError(f"{method}: {m['error']}")
+                return m.get("result", {})
+            self.events.append(m)
+
+    def wait_event(self, method, timeout=60):
+        for i, e in enumerate(self.events):
+            if e.get("method") == method:
+                return self.events.pop(i)
+        while True:
+            m = self._read_message(timeout)
+            if m.get("method") == method:
+                return m
+            self.events.append(m)
+
+    def close(self):
+        try:
+            self.send("Browser.close", timeout=10)
+        except Exception:
+            pass
+        try:
+            self.proc.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            self.proc.kill()   # this test's own chromium, by its pid
+            self.proc.wait()
+        os.close(self.w)
+        os.close(self.r)
+
+
+def png_pixels(data):
+    """(width, height, rows of (r, g, b)) of an 8-bit RGB or RGBA, non-interlaced PNG."""
+    assert data[:8] == b"\x89PNG\r\n\x1a\n"
+    pos, idat, w = 8, b"", 0
+    while pos < len(data):
+        n, kind = struct.unpack(">I4s", data[pos:pos + 8])
+        body = data[pos + 8:pos + 8 + n]
+        if kind == b"IHDR":
+            w, h, depth, ctype, _, _, interlace = struct.unpack(">IIBBBBB", body)
+            assert depth == 8 and ctype in (2, 6) and interlace == 0, (depth, ctype, interlace)
+            bpp = 3 if ctype == 2 else 4
+        elif kind == b"IDAT":
+            idat += body
+        pos += 12 + n
+    raw, rows, prev = zlib.decompress(idat), [], bytearray(w * bpp)
+    stride = w * bpp
+    for y in range(h):
+        f, line = raw[y * (stride + 1)], bytearray(raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)])
+        for i in range(stride):
+            a = line[i - bpp] if i >= bpp else 0
+            b, c = prev[i], prev[i - bpp] if i >= bpp else 0
+            if f == 1: line[i] = (line[i] + a) & 255
+            elif f == 2: line[i] = (line[i] + b) & 255
+            elif f == 3: line[i] = (line[i] + (a + b) // 2) & 255
+            elif f == 4:
+                p = a + b - c
+                pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
+                line[i] = (line[i] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 255
+        rows.append([tuple(line[x * bpp:x * bpp + 3]) for x in range(w)])
+        prev = line
+    return w, h, rows
+
+
+def main():
+    exe, src = pathlib.Path(sys.argv[1]), pathlib.Path(sys.argv[2])
+    keep = sys.argv[sys.argv.index("--keep") + 1] if "--keep" in sys.argv else None
+    shot = sys.argv[sys.argv.index("--screenshot") + 1] if "--screenshot" in sys.argv else None
+    tmp = pathlib.Path(keep or tempfile.mkdtemp(prefix="flexsim_view_"))
+    failures = []
+
+    def check(ok, what):
+        print(("ok   " if ok else "FAIL ") + what)
+        if not ok:
+            failures.append(what)
+
+    run = tmp / "case1"
+    subprocess.run([str(exe), "run", str(src / "scenes/case1.yaml"), "--t-end", "600", "--out", str(run), "--force"],
+                   check=True, stderr=subprocess.DEVNULL)
+    subprocess.run([str(exe), "view", str(run)], check=True, stderr=subprocess.DEVNULL)
+    with open(run / "timeseries.csv") as f:
+        rows = list(csv.DictReader(f))
+    page = (run / "view.html").resolve()
+    print(f"view.html: {page.stat().st_size / 1e6:.2f} MB, {len(rows)} frames")
+
+    browser = Browser(tmp / "profile")
+    try:
+        target = browser.send("Target.createTarget", {"url": "about:blank"})["targetId"]
+        s = browser.send("Target.attachToTarget", {"targetId": target, "flatten": True})["sessionId"]
+        for domain in ("Runtime", "Log", "Page"):
+            browser.send(domain + ".enable", session=s)
+        browser.send("Emulation.setDeviceMetricsOverride",
+                     {"width": 1280, "height": 900, "deviceScaleFactor": 1, "mobile": False}, session=s)
+        browser.send("Page.navigate", {"url": page.as_uri()}, session=s)
+        browser.wait_event("Page.loadEventFired")
+
+        def js(expr):
+            r = browser.send("Runtime.evaluate", {"expression": expr, "returnByValue": True, "awaitPromise": True},
+                             session=s)
+            if "exceptionDetails" in r:
+                raise RuntimeError(f"{expr}: {r['exceptionDetails']}")
+            return r["result"].get("value")
+
+        def screenshot(x, y, w, h):
+            r = browser.send("Page.captureScreenshot", {"format": "png", "clip": {"x": x, "y": y, "width": w,
+                                                                                    "height": h, "scale": 1}}, session=s)
+            return base64.b64decode(r["data"])
+
+        def tip_in_lvlh(row):   # the CSV's x_e, y_e are in F_1: turned by the pitch into the local vertical frame
+            p = math.radians(float(row["pitch_deg"]))
+            xe, ye = float(row["x_e"]), float(row["y_e"])
+            return math.cos(p) * xe - math.sin(p) * ye, math.sin(p) * xe + math.cos(p) * ye
+
+        def tip_pixel_check(row, label):
+            x, y = tip_in_lvlh(row)
+            px, py = js(f"flexsimView.worldToPage({x}, {y})")
+            w, h, pix = png_pixels(screenshot(round(px) - 20, round(py) - 20, 41, 41))
+            color = tuple(int(js("flexsimView.tipColor")[i:i + 2], 16) for i in (1, 3, 5))
+            near = lambda c: max(abs(a - b) for a, b in zip(c, color)) <= 40
+            check(near(pix[20][20]), f"{label}: the pixel at the CSV's tip ({x:.3f}, {y:.3f}) m -> ({px:.1f}, {py:.1f}) "
+                                     f"px has the tip's colour: {pix[20][20]}")
+            check(not near(pix[20][34]) and not near(pix[6][20]), f"{label}: 14 px beside it has not: {pix[20][34]}, {pix[6][20]}")
+            drawn = js("flexsimView.tipWorld()")
+            check(math.hypot(drawn[0] - x, drawn[1] - y) < 1e-4,
+                  f"{label}: the drawn tip {drawn} is the CSV's within 1e-4 m (float32 geometry)")
+
+        check(js("flexsimView.frames") == len(rows), f"the page holds the run's {len(rows)} frames")
+        tip_pixel_check(rows[0], "t = 0")
+        rect = js("(() => { const r = document.getElementById('scene').getBoundingClientRect();"
+                  " return [r.left, r.top, r.width, r.height]; })()")
+        first = screenshot(*rect)
+        js("flexsimView.setFrame(flexsimView.frames - 1)")
+        check(js("flexsimView.time") == float(rows[-1]["t"]), "scrubbed to the last frame")
+        check(screenshot(*rect) != first, "scrubbing to the end changes the picture")
+        tip_pixel_check(rows[-1], "the end")
+        js("flexsimView.setFrame(0)")
+        js("flexsimView.setSpeed(10); flexsimView.play()")
+        time.sleep(0.5)
+        t1 = js("flexsimView.time")
+        check(js("flexsimView.playing") and t1 > 0, f"play advances time: t = {t1} s after 0.5 s at 10x")
+        # the frame rate while playing (a benchmark figure, not a timed test)
+        n0, w0 = js("flexsimView.drawn"), time.time()
+        time.sleep(2.0)
+        n1, w1 = js("flexsimView.drawn"), time.time()
+        js("flexsimView.pause()")
+        print(f"BENCHMARK viewer frame rate, case 1 ({js('flexsimView.points')} points a frame): "
+              f"{(n1 - n0) / (w1 - w0):.1f} frames/s headless")
+        if shot:
+            js("flexsimView.setFrame(Math.round(flexsimView.frames * 0.3)); flexsimView.setMagnification(20)")
+            r = browser.send("Page.captureScreenshot", {"format": "png"}, session=s)
+            pathlib.Path(shot).write_bytes(base64.b64decode(r["data"]))
+        errors = [e for e in browser.events
+                  if e.get("method") == "Runtime.exceptionThrown"
+                  or (e.get("method") == "Runtime.consoleAPICalled" and e["params"]["type"] in ("error", "assert"))
+                  or (e.get("method") == "Log.entryAdded" and e["params"]["entry"]["level"] == "error")]
+        check(not errors, f"no console errors or exceptions ({json.dumps(errors)[:500]})")
+    finally:
+        browser.close()
+        if not keep:
+            shutil.rmtree(tmp, ignore_errors=True)
+    check(browser.proc.poll() is not None, "chromium stopped")
+    if failures:
+        print(f"{len(failures)} check(s) failed")
+        sys.exit(1)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,15 @@
+# Embeds viewer/view.html into a C++ source (the flexsim executable writes it into view.html):
+#   cmake -DIN=viewer/view.html -DOUT=build/view_template.cpp -P viewer/embed.cmake
+# The text goes in as chunks of raw string literals (a compiler may limit one literal's length).
+file(READ "${IN}" text)
+string(LENGTH "${text}" n)
+set(body "")
+set(i 0)
+while(i LESS n)
+  string(SUBSTRING "${text}" ${i} 8000 chunk)
+  string(APPEND body "    R\"FLEXSIM_VIEW(${chunk})FLEXSIM_VIEW\"\n")
+  math(EXPR i "${i} + 8000")
+endwhile()
+file(WRITE "${OUT}" "// Generated from viewer/view.html by viewer/embed.cmake. Do not edit.\n"
+                    "namespace flexsim::cli {\nextern const char* const kViewTemplate;\n"
+                    "const char* const kViewTemplate =\n${body};\n}  // namespace flexsim::cli\n")
