@@ -22,7 +22,7 @@ DEBS := build-essential cmake libeigen3-dev libsundials-dev libyaml-cpp-dev libg
         python3-dask python3-distributed python3-yaml \
         chromium ffmpeg
 
-.PHONY: all deps build test sanitize bench generate demo cases stress wp fuzz clean
+.PHONY: all deps build test sanitize bench generate demo cases stress wp fuzz clean figures-motion
 
 all: build
 
@@ -69,6 +69,12 @@ cases: build
 	$(PYTHON) tools/plot.py out/case1
 	$(PYTHON) tools/plot.py out/case2 --compare out/case2_rigid
 	for s in case3 case4 fig8; do $(PYTHON) tools/plot.py out/$$s || exit 1; done
+
+# the README's animation of case 3 and the viewer's screenshot in docs/outputs.md
+figures-motion: build
+	$(BUILD)/flexsim run scenes/case3.yaml --out out/case3 --force
+	$(BUILD)/flexsim animate out/case3 --out docs/figures/case3.gif --magnify 20 --duration 12 --fps 12 --width 480
+	$(PYTHON) tests/viewer_test.py $(BUILD)/flexsim . --screenshot docs/figures/viewer.png
 
 # stiff and extreme cases under every integrator (docs/stress.md); QUICK=1 shortens the long ones
 stress: build

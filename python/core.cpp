@@ -404,4 +404,6 @@ PYBIND11_MODULE(_core, m) {
       .def("modes", &PySimulation::modes);
 
   m.def("write_run", &write_run);
+  // the one check that a folder's geometry is of the run beside it (run.hpp: read_run_files)
+  m.def("check_run_files", [](const std::string& dir) { read_run_files(dir); }, py::arg("dir"));
 }

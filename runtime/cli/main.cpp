@@ -5,8 +5,8 @@
 // The run and its lifecycle (how a run ends, the folder rule, checkpoints, restarts) are the
 // simulation library's (flexsim/run.hpp); this file parses arguments, catches SIGINT and
 // SIGTERM (the run then stops at a step boundary, status "interrupted") and prints.
-// `flexsim sweep ...` is not in the table: it runs `python3 -m flexsim sweep` (exec_python_sweep,
-// python/flexsim/sweeps.py, docs/sweeps.md).
+// `flexsim sweep ...` and `flexsim animate ...` are not in the table: they run `python3 -m flexsim
+// sweep|animate` (exec_python; python/flexsim/sweeps.py, animate.py; docs/sweeps.md, docs/outputs.md).
 //
 // Exit status (kExitCodes, also in the help and the README):
 //   0 the run completed (other commands: success)
@@ -139,6 +139,9 @@ std::string usage() {
   s += "  flexsim sweep SWEEP.yaml --out DIR [--workers N] [--scheduler ADDRESS] [--case-timeout S]\n"
        "      parameter sweeps and Monte Carlo on Dask (python3 -m flexsim sweep: flexsim sweep --help,\n"
        "      docs/sweeps.md)\n";
+  s += "  flexsim animate DIR --out FILE.gif|FILE.mp4 [--magnify M] [--duration S] [--fps N] [--width PX]\n"
+       "      an animation of a run folder's geometry for papers and slides (matplotlib, ffmpeg;\n"
+       "      python3 -m flexsim animate: flexsim animate --help, docs/outputs.md)\n";
   s += "exit status:\n";
   for (const ExitCode& e : kExitCodes) s += "  " + std::to_string(e.code) + "  " + e.meaning + "\n";
   return s;
@@ -528,12 +531,12 @@ int cmd_run(const Args& a) {
   }
 }
 
-/// `flexsim sweep ...` is the Python module's (a study drives Dask): replaces this process by
-/// `/usr/bin/python3 -m flexsim sweep ...` with the package next to this executable
+/// `flexsim sweep ...` is the Python module's (a study drives Dask), and so is `flexsim animate ...`
+/// (matplotlib): replaces this process by `/usr/bin/python3 -m flexsim sweep|animate ...` with the package next to this executable
 /// (build/python) first on PYTHONPATH, so its exit status and signals are the sweep's own.
 /// argv[0] is the full path: Python takes sys.executable from it, and Dask starts its worker
 /// processes with sys.executable.
-int exec_python_sweep(int argc, char** argv) {
+int exec_python(int argc, char** argv) {
   std::error_code ec;
   const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
   std::string path = (exe.parent_path() / "python").string();
@@ -543,14 +546,16 @@ int exec_python_sweep(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) args.push_back(argv[i]);
   args.push_back(nullptr);
   execv("/usr/bin/python3", args.data());
-  std::fprintf(stderr, "flexsim sweep: cannot run /usr/bin/python3: %s\n", std::strerror(errno));
+  std::fprintf(stderr, "flexsim %s: cannot run /usr/bin/python3: %s\n", argv[1], std::strerror(errno));
   return 1;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc >= 2 && std::strcmp(argv[1], "sweep") == 0) return exec_python_sweep(argc, argv);
+  if (argc >= 2 && (std::strcmp(argv[1], "sweep") == 0 || std::strcmp(argv[1], "animate") == 0)) {
+    return exec_python(argc, argv);
+  }
   std::string scene;
   try {
     if (argc >= 2 && (std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0 ||

@@ -520,4 +520,109 @@ PreviousRun read_previous_run(const std::string& dir) {
   return p;
 }
 
+
+// ---- a run folder read back (flexsim view, flexsim animate) ---------------------------------------
+
+namespace {
+std::string read_file(const fs::path& p, const std::string& remedy) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) throw FolderError(p.string() + ": cannot read (" + std::strerror(errno) + ")" + remedy);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// the value of "key": in a JSON text written by flexsim (a number or a string), or "" if absent
+std::string json_value(const std::string& text, const std::string& key) {
+  const std::string k = "\"" + key + "\": ";
+  const std::size_t at = text.find(k);
+  if (at == std::string::npos) return "";
+  std::size_t b = at + k.size();
+  if (text[b] == '"') return text.substr(b + 1, text.find('"', b + 1) - b - 1);
+  const std::size_t e = text.find_first_of(",\n}", b);
+  return text.substr(b, e - b);
+}
+
+}  // namespace
+
+RunFiles read_run_files(const std::string& dir) {
+  const fs::path d(dir);
+  const std::string no_geometry = ": the run wrote no geometry (run it again with --geometry-points K >= 2)";
+  const std::string head = read_file(d / "geometry.json", no_geometry);
+  const std::string bin = read_file(d / "geometry.bin", no_geometry);
+  const std::string csv_text = read_file(d / "timeseries.csv", "");
+  const std::string run = read_file(d / "run.json", "");
+  const long frames = std::atol(json_value(head, "frames").c_str());
+  const long frame_bytes = std::atol(json_value(head, "frame_bytes").c_str());
+  const std::string gpath = (d / "geometry.bin").string(), hpath = (d / "geometry.json").string();
+  if (json_value(head, "format") != "flexsim-geometry 1" || frame_bytes <= 0) {
+    throw FolderError(hpath + ": not a flexsim geometry header (format \"flexsim-geometry 1\")");
+  }
+  if (static_cast<long>(bin.size()) != frames * frame_bytes) {
+    throw FolderError(gpath + ": " + std::to_string(bin.size()) + " bytes, its header " + hpath + " says " +
+                    std::to_string(frames) + " frames of " + std::to_string(frame_bytes));
+  }
+  const std::string stale = ": the geometry is not of the run beside it (run it again, or with --force into a clean folder)";
+  // one run's files: the same scene, the same system (state.txt's digest), the CSV's rows at the geometry's times
+  if (json_value(head, "scene_name") != json_value(run, "scene_name")) {
+    throw FolderError(hpath + ": scene " + json_value(head, "scene_name") + ", run.json's " + json_value(run, "scene_name") + stale);
+  }
+  std::error_code ec;
+  if (fs::exists(d / "state.txt", ec)) {
+    const std::string state = read_file(d / "state.txt", "");
+    const std::size_t at = state.find("\nsystem_digest ");
+    const std::string digest = at == std::string::npos ? "" : state.substr(at + 15, 16);
+    if (digest != json_value(head, "system_digest")) {
+      throw FolderError(hpath + ": system digest " + json_value(head, "system_digest") + ", state.txt's " + digest + stale);
+    }
+  }
+  // the CSV, column-major float64
+  std::istringstream cs(csv_text);
+  std::string header, line;
+  std::getline(cs, header);
+  std::vector<std::string> columns;
+  {
+    std::stringstream hs(header);
+    for (std::string c; std::getline(hs, c, ',');) columns.push_back(c);
+  }
+  std::vector<std::vector<double>> rows;
+  while (std::getline(cs, line)) {
+    if (line.empty()) continue;
+    std::vector<double> r;
+    std::stringstream ls(line);
+    for (std::string v; std::getline(ls, v, ',');) {
+      char* end = nullptr;
+      r.push_back(std::strtod(v.c_str(), &end));
+      if (v.empty() || *end != '\0') throw FolderError((d / "timeseries.csv").string() + ": not a number: '" + v + "'");
+    }
+    if (r.size() != columns.size()) throw FolderError((d / "timeseries.csv").string() + ": a row of " + std::to_string(r.size()) + " values, " + std::to_string(columns.size()) + " columns");
+    rows.push_back(std::move(r));
+  }
+  const std::string cpath = (d / "timeseries.csv").string();
+  if (static_cast<long>(rows.size()) != frames) {
+    throw FolderError(hpath + ": " + std::to_string(frames) + " frames, " + cpath + " " + std::to_string(rows.size()) + " rows" + stale);
+  }
+  {
+    const std::size_t at = head.find("\"times\": [");
+    std::istringstream ts(at == std::string::npos ? "" : head.substr(at + 10));
+    for (long k = 0; k < frames; ++k) {
+      double t = NAN;
+      char sep = 0;
+      ts >> t >> sep;
+      if (!(std::fabs(t - rows[k][0]) <= 1e-9 * std::max(1.0, std::fabs(t)))) {
+        throw FolderError(hpath + ": frame " + std::to_string(k) + " at t = " + json_number(t) + " s, row " + std::to_string(k) + " of " + cpath + " at " + json_number(rows[k][0]) + " s" + stale);
+      }
+    }
+  }
+  RunFiles f;
+  f.geometry_json = head;
+  f.geometry_bin = bin;
+  f.run_json = run;
+  f.columns = std::move(columns);
+  f.rows = std::move(rows);
+  f.frames = frames;
+  f.frame_bytes = frame_bytes;
+  return f;
+}
+
 }  // namespace flexsim

@@ -287,6 +287,18 @@ class RunFolder {
 /// and its frames up to the state): nothing to check without geometry.  Throws FolderError.
 void check_geometry_continues(const Simulation& run, const PreviousRun& previous);
 
+/// A run folder read back for drawing: geometry.json and geometry.bin (texts), run.json, and the
+/// CSV's columns and rows.  The one check that the files are of one run: the geometry's scene is
+/// run.json's, its system digest state.txt's (if there), its size its header's, and its frames
+/// the CSV's rows at the same times.  Throws FolderError naming the file and the reason.
+struct RunFiles {
+  std::string geometry_json, geometry_bin, run_json;
+  std::vector<std::string> columns;
+  std::vector<std::vector<double>> rows;
+  long frames = 0, frame_bytes = 0;
+};
+RunFiles read_run_files(const std::string& dir);
+
 /// Writes a run's kept rows, state and run.json into DIR (RunFolder).
 void write_run_folder(const std::string& dir, const Simulation& run, const RunSource& source, bool force = false);
 
