@@ -265,6 +265,21 @@ TEST(SceneGood, NameDefaultsToTheFileStem) {
   EXPECT_EQ(parse_scene(kSmallScene).path, "<string>");
 }
 
+TEST(SceneGood, OutputSection) {
+  const Scene d = parse_scene(kSmallScene);
+  EXPECT_EQ(d.output.geometry_points, 16);
+  EXPECT_EQ(d.output.frame, GeometryFrame::Lvlh);
+  EXPECT_FALSE(d.output.full);
+  const Scene s = parse_scene(std::string(kSmallScene) + "output: {geometry_points: 0, frame: inertial, full: true}\n");
+  EXPECT_EQ(s.output.geometry_points, 0);
+  EXPECT_EQ(s.output.frame, GeometryFrame::Inertial);
+  EXPECT_TRUE(s.output.full);
+  EXPECT_EQ(error_of(std::string(kSmallScene) + "output: {geometry_points: 1}\n").key, "output.geometry_points");
+  EXPECT_EQ(error_of(std::string(kSmallScene) + "output: {geometry_points: 2.5}\n").key, "output.geometry_points");
+  EXPECT_EQ(error_of(std::string(kSmallScene) + "output: {frame: lvhl}\n").key, "output.frame");
+  EXPECT_EQ(error_of(std::string(kSmallScene) + "output: {points: 3}\n").key, "output.points");
+}
+
 // ---- messages ---------------------------------------------------------------------------------
 
 TEST(SceneErrors, MessageIsFileLineKeyReason) {

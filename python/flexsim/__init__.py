@@ -15,6 +15,7 @@ from .scene import Scene  # noqa: F401
 from .simulation import Result, Simulation  # noqa: F401
 from .linear import LinearModel, linearize  # noqa: F401
 from .sweeps import SweepError, sweep  # noqa: F401
+from . import animate  # noqa: F401  (flexsim.animate.animate: a run folder as a GIF or MP4)
 
 __version__ = _core.__version__
 __all__ = ["Scene", "Simulation", "Result", "LinearModel", "linearize", "modes", "SceneError", "SolverError",
