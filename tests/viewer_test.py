@@ -7,7 +7,7 @@ nothing but Python's standard library.
 
 On a short run of case 1 (600 s): the page loads without console errors or exceptions; at t = 0
 the drawn tip of the last unit is where the CSV's x_e, y_e put it (the pixel at the page's own
-transform of that point has the tip's colour, one 14 px away has not); scrubbing to the end
+transform of that point, zoomed to 40 px/m, has the tip's colour, one 14 px away has not); scrubbing to the end
 changes the picture (and the tip is where the CSV's last row puts it); play advances time.  The
 frame rate while playing is printed as a benchmark figure (not asserted).  Chromium is started
 and stopped here: it is closed over the protocol, then killed by its pid if it lingers.
@@ -183,7 +183,10 @@ def main():
             return math.cos(p) * xe - math.sin(p) * ye, math.sin(p) * xe + math.cos(p) * ye
 
         def tip_pixel_check(row, label):
+            # zoomed to 40 px/m about the CSV's tip: the tip's disc (5 px) then bounds the error at
+            # 0.12 m, the 14 px test at 0.35 m (a tip drawn without its 1 m deflection would be 40 px off)
             x, y = tip_in_lvlh(row)
+            js(f"flexsimView.setView({x}, {y}, 40)")
             px, py = js(f"flexsimView.worldToPage({x}, {y})")
             w, h, pix = png_pixels(screenshot(round(px) - 20, round(py) - 20, 41, 41))
             color = tuple(int(js("flexsimView.tipColor")[i:i + 2], 16) for i in (1, 3, 5))
@@ -194,6 +197,7 @@ def main():
             drawn = js("flexsimView.tipWorld()")
             check(math.hypot(drawn[0] - x, drawn[1] - y) < 1e-4,
                   f"{label}: the drawn tip {drawn} is the CSV's within 1e-4 m (float32 geometry)")
+            js("flexsimView.fit()")
 
         check(js("flexsimView.frames") == len(rows), f"the page holds the run's {len(rows)} frames")
         tip_pixel_check(rows[0], "t = 0")
