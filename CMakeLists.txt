@@ -130,6 +130,7 @@ if(FLEXSIM_BUILD_TESTS)
   target_link_libraries(scene_test PRIVATE yaml-cpp)
   target_compile_definitions(scene_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_compile_definitions(run_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  target_compile_definitions(geometry_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_compile_definitions(validity_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_compile_definitions(cli_test PRIVATE FLEXSIM_BINARY="$<TARGET_FILE:flexsim>"
                                              FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

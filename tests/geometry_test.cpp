@@ -346,4 +346,24 @@ TEST(Geometry, FullColumnsAreTheCoordinates) {
   EXPECT_TRUE(run.output_rows().geometry().empty());
 }
 
+TEST(Geometry, FullColumnsComeAfterEveryOtherColumn) {
+  // with a controller's columns: the columns of a run without --full keep their places (the error
+  // estimate's second run, which has no full columns, compares by index)
+  Scene sc = load_scene(std::string(FLEXSIM_SOURCE_DIR) + "/scenes/fig8.yaml");
+  sc.simulation.t_end = 0.2;
+  Simulation plain(sc.system, sc.control, sc.simulation), full(sc.system, sc.control, sc.simulation);
+  OutputSettings o;
+  o.full = true;
+  full.configure_outputs(o);
+  const std::vector<std::string>& a = plain.columns();
+  const std::vector<std::string>& b = full.columns();
+  ASSERT_EQ(b.size(), a.size() + 2 * full.model().n);
+  EXPECT_TRUE(std::equal(a.begin(), a.end(), b.begin()));
+  EXPECT_EQ(a.back(), "err_length_1");
+  full.estimate_error();
+  ASSERT_EQ(full.run_to_end(), RunStatus::Completed);
+  ASSERT_EQ(plain.run_to_end(), RunStatus::Completed);
+  for (std::size_t c = 0; c < a.size(); ++c) EXPECT_EQ(full.rows().back()[c], plain.rows().back()[c]) << a[c];
+}
+
 }  // namespace

@@ -53,13 +53,13 @@ OutputRows::OutputRows(const Model& m) : m_(m), ws0_(m) {
 }
 
 void OutputRows::configure(const OutputSettings& settings) {
+  // the full columns come last, after any extra ones: the columns before them are those of a run
+  // without them (the error estimate's second run compares by index)
   if (settings.full && !settings_.full) {
-    std::vector<std::string> full;
-    for (const Coordinate& c : m_.coords) full.push_back("q_" + c.name);
-    for (const Coordinate& c : m_.coords) full.push_back("qd_" + c.name);
-    names_.insert(names_.end() - n_extra_, full.begin(), full.end());
+    for (const Coordinate& c : m_.coords) names_.push_back("q_" + c.name);
+    for (const Coordinate& c : m_.coords) names_.push_back("qd_" + c.name);
   } else if (!settings.full && settings_.full) {
-    names_.erase(names_.end() - n_extra_ - 2 * m_.n, names_.end() - n_extra_);
+    names_.resize(names_.size() - 2 * m_.n);
   }
   settings_ = settings;
   if (m_.env != EnvType::Orbit) settings_.frame = GeometryFrame::Inertial;   // no local vertical
@@ -99,7 +99,7 @@ void OutputRows::sample(Plant& plant) {
 }
 
 void OutputRows::add_columns(const std::vector<std::string>& names) {
-  names_.insert(names_.end(), names.begin(), names.end());
+  names_.insert(names_.end() - (settings_.full ? 2 * m_.n : 0), names.begin(), names.end());
   n_extra_ += static_cast<int>(names.size());
 }
 
@@ -186,12 +186,12 @@ std::vector<double> OutputRows::row(Plant& plant, double t, const double* y, con
       v.push_back(-s * w.D_rel[0] + c * w.D_rel[1]);
     }
   }
+  for (int i = 0; i < n_extra_; ++i) v.push_back(i < static_cast<int>(extra.size()) ? extra[i] : NAN);
   if (settings_.full) {
     v.insert(v.end(), q.begin(), q.end());
     v.insert(v.end(), plant.qd().begin(), plant.qd().end());
   }
   if (!members_.empty()) sample(plant);
-  for (int i = 0; i < n_extra_; ++i) v.push_back(i < static_cast<int>(extra.size()) ? extra[i] : NAN);
   return v;
 }
 

@@ -32,8 +32,8 @@ struct OutputSettings {
 ///   t, orbits, r, theta, pitch_deg, platform_defl_plus, platform_defl_minus, platform_defl_base,
 ///   alpha_deg_k, beta_deg_k, length_k, tip_defl_k (k = 1..units), x_e, y_e,
 ///   energy, energy_var_pct, energy_residual, then s (base position), joint_x_k, joint_y_k (each
-///   joint's position in F_1, as x_e, y_e), with OutputSettings::full q_NAME, qd_NAME of every
-///   coordinate (Model::coords), and any extra columns.
+///   joint's position in F_1, as x_e, y_e), any extra columns, and last, with OutputSettings::full,
+///   q_NAME, qd_NAME of every coordinate (Model::coords).
 /// energy_residual = E - E0 - W (J; W: work of actuators, constraint forces and dampers) and
 /// energy_var_pct = (E - E0) / E_ref * 100, both from the energy relative to the reference orbit.
 /// E_ref, the run's energy scale so far, is the largest of |E0|, |W| and |E - E0| up to the row:
