@@ -2,10 +2,10 @@
 
 A sweep file names a base scene, what varies (a grid and/or Monte Carlo samples) and the metrics
 to record per case.  Every case is built and validated before anything runs; each case travels
-to its worker as its scene text (one impure task a case) and comes back as plain data.  Rows go
-to DIR/sweep.csv as cases complete (the file is replaced atomically), and a rerun of the same
-sweep skips the cases already there, identified by a hash of their scene text, run settings and
-metrics::
+to its worker as its scene text (one impure task a case) and comes back as plain data.  Rows are
+appended to DIR/sweep.csv as cases complete (whole rows, fsync'd), and a rerun of the same sweep
+skips the cases already there, identified by a hash of their scene text, run settings, metrics
+and the flexsim build::
 
     df = flexsim.sweep("study.yaml", out="out/study", workers=2)
 
@@ -14,6 +14,7 @@ metrics::
 
 import argparse
 import csv
+import functools
 import hashlib
 import inspect
 import io
@@ -172,12 +173,28 @@ class Spec:
         return [{k: float(v[i]) for k, v in columns.items()} for i in range(self.samples)]
 
 
+@functools.lru_cache(maxsize=None)
+def build_id():
+    """What computes a row's numbers: flexsim's version and a digest of the compiled core (the
+    whole solver, statically linked) and of the metrics' code, e.g. ``0.1+3f9c0a17b2e4``.  A
+    case's hash holds it, so a rerun with another build runs every case again."""
+    from . import sweep_metrics
+
+    h = hashlib.sha256()
+    for path in (_core.__file__, sweep_metrics.__file__):
+        with open(path, "rb") as f:
+            h.update(f.read())
+    return f"{_core.__version__}+{h.hexdigest()[:12]}"
+
+
 class Case:
-    """One run of a sweep: its index, varied values, full scene and id (``hash``)."""
+    """One run of a sweep: its index, varied values, full scene and id (``hash``: of the scene
+    text, the run settings, the metrics and the flexsim build)."""
 
     def __init__(self, index, params, scene, settings, metric_ids):
         self.index, self.params, self.scene = index, params, scene
-        key = json.dumps({"scene": scene.text, "settings": settings, "metrics": metric_ids}, sort_keys=True)
+        key = json.dumps({"scene": scene.text, "settings": settings, "metrics": metric_ids, "build": build_id()},
+                         sort_keys=True)
         self.hash = hashlib.sha256(key.encode()).hexdigest()[:16]
 
 
@@ -229,13 +246,16 @@ def build_cases(spec):
 
 def run_case(scene_text, name, settings, metrics):
     """Runs one case from its scene text and returns plain data: ``status`` (ok | failed |
-    timeout | error), ``message``, ``metrics`` ({name: float}), ``wall_s`` and ``worker``.
+    timeout | error), ``message``, ``metrics`` ({name: float}), ``wall_s``, ``worker`` and
+    ``build`` (build_id()).
 
     ``settings``: ``state``, ``case_timeout`` (s of wall time: the run stops at the first step
     past it, so the worker is freed), ``save_dir`` (writes timeseries.csv and run.json there).
     """
+    build = build_id()   # once a process
     start = time.perf_counter()
-    out = {"status": "ok", "message": "", "metrics": {k: math.nan for k in metrics}, "worker": _worker()}
+    out = {"status": "ok", "message": "", "metrics": {k: math.nan for k in metrics}, "worker": _worker(),
+           "build": build}
     try:
         sim = Simulation(Scene.from_yaml(scene_text, name), state=settings.get("state", "encke"))
         timeout = settings.get("case_timeout")
@@ -283,41 +303,75 @@ def _cell(v):
 
 
 class Table:
-    """sweep.csv: one row a case (by case index), rewritten atomically on every update."""
+    """sweep.csv: one row a case.  ``open()`` keeps the rows of an earlier run that are cases of
+    this sweep (by hash) with a final status and rewrites the file with them (atomically: a
+    temporary file, fsync, rename); rows of finished cases are then appended, a batch a write()
+    with fsync, so a finished case costs its own row and not a rewrite of the table; ``close()``
+    rewrites the file once more, in case order.  A row cut short by a kill is not taken for a
+    row: its cell count or its hash (the last cell) does not match, and the next open drops it.
+    ``path`` None: no file."""
 
     def __init__(self, path, spec, cases):
         self.path = path
         self.header = ["case", *spec.keys, *spec.metrics, "status", "wall_s", "worker", "message", "hash"]
         self.rows = {}   # case index -> [cells]
-        self.kept = 0
+        self.dropped = 0   # rows in the file that are not kept
+        self._file, self._pending = None, []
         by_hash = {c.hash: c for c in cases}
-        if os.path.exists(path):
+        if path is not None and os.path.exists(path):
             with open(path, newline="") as f:
                 reader = csv.reader(f)
-                if next(reader, None) == self.header:
-                    for cells in reader:
-                        row = dict(zip(self.header, cells))
-                        c = by_hash.get(row.get("hash"))
-                        if c is not None and row["status"] in FINAL and len(cells) == len(self.header):
-                            self.rows[c.index] = [str(c.index), *cells[1:]]
+                same_columns = next(reader, None) == self.header
+                for cells in reader:
+                    row = dict(zip(self.header, cells))
+                    c = by_hash.get(row.get("hash"))
+                    if (same_columns and c is not None and row["status"] in FINAL
+                            and len(cells) == len(self.header)):
+                        self.rows[c.index] = [str(c.index), *cells[1:]]
+                    else:
+                        self.dropped += 1
         self.kept = len(self.rows)
 
     def add(self, case, result):
-        self.rows[case.index] = [str(case.index), *(_cell(case.params[k]) for k in self.header[1:1 + len(case.params)]),
-                                 *(_cell(result["metrics"][k]) for k in result["metrics"]),
-                                 result["status"], _cell(result["wall_s"]), result["worker"],
-                                 result["message"], case.hash]
+        cells = [str(case.index), *(_cell(case.params[k]) for k in self.header[1:1 + len(case.params)]),
+                 *(_cell(result["metrics"][k]) for k in result["metrics"]),
+                 result["status"], _cell(result["wall_s"]), result["worker"], result["message"], case.hash]
+        self.rows[case.index] = cells
+        self._pending.append(cells)
 
     def status(self, index):
         return self.rows[index][self.header.index("status")] if index in self.rows else None
 
-    def write(self):
+    def text(self):
         buf = io.StringIO()
         w = csv.writer(buf, lineterminator="\n")
         w.writerow(self.header)
         for index in sorted(self.rows):
             w.writerow(self.rows[index])
-        _write_atomic(self.path, buf.getvalue())
+        return buf.getvalue()
+
+    def open(self):
+        self._pending = []
+        if self.path is not None:
+            _write_atomic(self.path, self.text())
+            self._file = open(self.path, "a", newline="")
+
+    def flush(self):
+        """Appends the rows added since the last flush (one write, then fsync)."""
+        if self._file is not None and self._pending:
+            buf = io.StringIO()
+            csv.writer(buf, lineterminator="\n").writerows(self._pending)
+            self._file.write(buf.getvalue())
+            self._file.flush()
+            os.fsync(self._file.fileno())
+        self._pending = []
+
+    def close(self):
+        if self._file is not None:
+            self.flush()
+            self._file.close()
+            self._file = None
+            _write_atomic(self.path, self.text())
 
 
 def _versions():
@@ -325,7 +379,7 @@ def _versions():
     import distributed
     import pandas
 
-    return {"flexsim": _core.__version__, "python": platform.python_version(), "numpy": np.__version__,
+    return {"flexsim": _core.__version__, "flexsim_build": build_id(), "python": platform.python_version(), "numpy": np.__version__,
             "pandas": pandas.__version__, "dask": dask.__version__, "distributed": distributed.__version__}
 
 
@@ -350,6 +404,39 @@ class Progress:
     def close(self):
         if self.enabled:
             sys.stderr.write("\n")
+
+
+# ---- the local cluster --------------------------------------------------------------------------
+
+# The Dask settings of the LocalCluster a sweep starts (docs/sweeps.md, "Measured").  With Dask's
+# defaults its servers' periodic work -- an event-loop health tick every 20 ms in each, the
+# worker's statistical profiler every 10 ms, the memory monitors every 100 ms, the system monitors
+# every 500 ms, work stealing every 100 ms -- cost 70-80 ms of CPU a second on an idle 2-worker
+# cluster, and about 100 ms per case of case 1 (0.52 s of CPU) on two workers: on a 2-core
+# machine that CPU is taken from the cases.  These settings cut it to about 15 ms a second.
+# Each worker holds only the case it runs (worker-saturation 1.0: the next case goes to the
+# first worker that is free), so no case waits behind another and nothing needs stealing.
+LOCAL_CLUSTER_CONFIG = {
+    "distributed.admin.tick.interval": "1s",                  # only a warning about a blocked loop
+    "distributed.worker.profile.enabled": False,              # the dashboard's profiles (no dashboard)
+    "distributed.worker.memory.monitor-interval": "1s",       # the memory limits, checked each second
+    "distributed.admin.system-monitor.interval": "5s",        # the dashboard's CPU/memory/network plots
+    "distributed.admin.system-monitor.disk": False,
+    "distributed.scheduler.work-stealing": False,
+    "distributed.scheduler.worker-saturation": 1.0,
+}
+
+
+def local_cluster(n_workers):
+    """The LocalCluster of a sweep: ``n_workers`` processes (each restarted by its nanny if it
+    dies) of one thread each on 127.0.0.1, no dashboard, the settings above.  Dask's nanny sets
+    OMP_NUM_THREADS, MKL_NUM_THREADS and OPENBLAS_NUM_THREADS to 1 in the worker processes."""
+    import dask
+    from distributed import LocalCluster
+
+    with dask.config.set(LOCAL_CLUSTER_CONFIG):   # read when the servers start, passed to the workers
+        return LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True, host="127.0.0.1",
+                            dashboard_address=None)
 
 
 # ---- the sweep ----------------------------------------------------------------------------------
@@ -378,13 +465,17 @@ def sweep(source, out=None, workers=None, scheduler=None, client=None, case_time
     if save_runs and out is None:
         raise SweepError("save_runs needs an output folder (out)", spec.file, "settings.save_runs")
 
-    table = Table(os.path.join(out, "sweep.csv") if out is not None else os.devnull, spec, cases)
+    table = Table(os.path.join(out, "sweep.csv") if out is not None else None, spec, cases)
     todo = [c for c in cases if table.status(c.index) not in FINAL]
+    if table.dropped:
+        print(f"flexsim sweep: {table.dropped} row(s) of {table.path} are not finished cases of this sweep as it "
+              f"is now (a timeout or error, or the scene, settings, metrics or flexsim build {build_id()} "
+              "differ): they run again", file=sys.stderr)
 
     # connect before writing anything: an unreachable scheduler leaves no output behind
     own, cluster = client is None and workers != 0 and bool(todo), None
     if own:
-        from distributed import Client, LocalCluster
+        from distributed import Client
 
         if scheduler:
             try:
@@ -392,8 +483,7 @@ def sweep(source, out=None, workers=None, scheduler=None, client=None, case_time
             except (OSError, TimeoutError) as e:
                 raise ConnectionError(f"cannot reach the Dask scheduler at {scheduler}: {e}") from None
         else:
-            cluster = LocalCluster(n_workers=workers or os.cpu_count(), threads_per_worker=1, processes=True,
-                                   host="127.0.0.1", dashboard_address=None)
+            cluster = local_cluster(workers or os.cpu_count())
             client = Client(cluster)
     elif workers == 0 or not todo:
         client = None
@@ -417,20 +507,21 @@ def sweep(source, out=None, workers=None, scheduler=None, client=None, case_time
             return s
 
         state = "interrupted"
+        table.open()
         try:
             if client is None:
                 for c in todo:
                     r = run_case(c.scene.text, c.scene.path, case_settings(c), spec.metrics)
                     table.add(c, r)
-                    _flush(table, out)
+                    table.flush()
                     bar.update(r["status"])
             else:
-                _run_on(client, todo, case_settings, spec.metrics, table, out, bar)
+                _run_on(client, todo, case_settings, spec.metrics, table, bar)
             state = "completed"
         finally:
             bar.close()
+            table.close()
             if out is not None:
-                table.write()
                 summary = _summary(spec, cases, table, client, settings, started, state)
                 _write_atomic(os.path.join(out, "sweep.json"), json.dumps(summary, indent=1) + "\n")
     finally:
@@ -447,35 +538,34 @@ def sweep(source, out=None, workers=None, scheduler=None, client=None, case_time
     return df
 
 
-def _flush(table, out):
-    if out is not None:
-        table.write()
-
-
-def _run_on(client, todo, case_settings, metrics, table, out, bar):
-    """One impure task a case (its own key), submitted at once; rows are written as batches of
-    cases complete.  A case whose task failed (e.g. its workers were killed too often) is
-    recorded with status error."""
+def _run_on(client, todo, case_settings, metrics, table, bar):
+    """One impure task a case (its own key), submitted at once; rows are appended as batches of
+    cases complete, a batch's results fetched in one gather.  A case whose task failed (e.g. its
+    workers were killed too often) is recorded with status error."""
     from distributed import as_completed
 
-    futures = {}
-    for c in todo:
-        f = client.submit(run_case, c.scene.text, c.scene.path, case_settings(c), metrics,
-                          key=f"flexsim-case-{c.index}-{c.hash}-{os.urandom(4).hex()}", pure=False)
-        futures[f.key] = (f, c)
+    # one map call, not a submit a case: Dask reads the caller's source for each call (7 ms)
+    submitted = client.map(run_case, [c.scene.text for c in todo], [c.scene.path for c in todo],
+                           [case_settings(c) for c in todo], metrics=metrics, pure=False,
+                           key=[f"flexsim-case-{c.index}-{c.hash}-{os.urandom(4).hex()}" for c in todo])
+    futures = {f.key: (f, c) for f, c in zip(submitted, todo)}
     try:
         for batch in as_completed([f for f, _ in futures.values()]).batches():
+            done = [f for f in batch if f.status == "finished"]
+            results = dict(zip((f.key for f in done), client.gather(done)))
             for f in batch:
                 c = futures[f.key][1]
-                if f.status == "finished":
-                    r = f.result()
-                else:
+                r = results.get(f.key)
+                if r is not None and r["build"] != build_id():   # a cluster's worker of another build
+                    r = {**r, "status": "error", "metrics": {k: math.nan for k in metrics},
+                         "message": f"the worker {r['worker']} runs flexsim {r['build']}, this sweep {build_id()}"}
+                if r is None:
                     e = f.exception()
                     r = {"status": "error", "message": f"{type(e).__name__}: {e}", "wall_s": math.nan,
                          "worker": "", "metrics": {k: math.nan for k in metrics}}
                 table.add(c, r)
                 bar.update(r["status"])
-            _flush(table, out)
+            table.flush()
     finally:
         client.cancel([f for f, _ in futures.values()])
 
@@ -493,13 +583,7 @@ def _summary(spec, cases, table, client, settings, started, state):
 
 
 def _frame(table, pd):
-    buf = io.StringIO()
-    w = csv.writer(buf, lineterminator="\n")
-    w.writerow(table.header)
-    for index in sorted(table.rows):
-        w.writerow(table.rows[index])
-    buf.seek(0)
-    return pd.read_csv(buf, float_precision="round_trip", keep_default_na=False,
+    return pd.read_csv(io.StringIO(table.text()), float_precision="round_trip", keep_default_na=False,
                        na_values={c: ["nan"] for c in table.header if c not in ("message", "worker", "status")})
 
 

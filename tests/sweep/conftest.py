@@ -52,11 +52,12 @@ def processes():
 
 @pytest.fixture(scope="module")
 def client():
-    """A LocalCluster of two worker processes on 127.0.0.1 (no dashboard), shared by a module."""
-    from distributed import Client, LocalCluster
+    """The sweep's own LocalCluster (flexsim.sweeps.local_cluster) of two worker processes,
+    shared by a module."""
+    from distributed import Client
+    from flexsim.sweeps import local_cluster
 
-    cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
-                           dashboard_address=None)
+    cluster = local_cluster(2)
     c = Client(cluster)
     yield c
     c.close()

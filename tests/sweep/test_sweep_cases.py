@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 import flexsim
+from flexsim import sweeps
 from flexsim.sweep_metrics import Metric
 from flexsim.sweeps import Spec, SweepError, build_cases
 
@@ -140,6 +141,57 @@ def test_serial_sweep_equals_plain_runs_and_resumes(tmp_path):
     # another metric is another case: everything runs again
     flexsim.sweep({**sweep, "metrics": {"peak_tip": "max_abs(tip_defl_1)"}}, out=tmp_path, workers=0)
     assert json.loads((tmp_path / "sweep.json").read_text())["kept_from_before"] == 0
+
+
+def test_rows_are_appended_as_cases_finish_and_a_cut_row_runs_again(tmp_path):
+    seen = []   # sweep.csv's data rows as each case computes its metric (serial: here, in order)
+
+    def rows_so_far(res):
+        seen.append(len((tmp_path / "sweep.csv").read_text().splitlines()) - 1)
+        return 0.0
+
+    sweep = {**CANTILEVER, "grid": {"units[0].slewing.EI": [3e5, 5.5e5, 8e5]},
+             "metrics": {"peak_tip": "max_abs(tip_defl_1)", "rows": rows_so_far}}
+    df = flexsim.sweep(sweep, out=tmp_path, workers=0, plots=False)
+    assert seen == [0, 1, 2]                 # each finished case's row is there before the next runs
+    text = (tmp_path / "sweep.csv").read_text()
+    # a kill in the middle of a row's write: the cut row is not a row, its case runs again
+    (tmp_path / "sweep.csv").write_text(text[:-30])
+    again = flexsim.sweep(sweep, out=tmp_path, workers=0, plots=False)
+    assert json.loads((tmp_path / "sweep.json").read_text())["kept_from_before"] == 2
+    assert again.drop(columns="wall_s").equals(df.drop(columns="wall_s"))
+    assert again["wall_s"][:2].equals(df["wall_s"][:2]) and again["wall_s"][2] != df["wall_s"][2]
+    assert (tmp_path / "sweep.csv").read_text().count("\n") == 4      # the header and 3 whole rows
+
+
+def test_another_flexsim_build_runs_every_case_again(tmp_path, monkeypatch, capsys):
+    # a folder's rows come from the build that computed them: another build (here: told so) must
+    # not reuse them silently
+    sweep = {**CANTILEVER, "grid": {"units[0].slewing.EI": [3e5, 8e5]}}
+    first = flexsim.sweep(sweep, out=tmp_path, workers=0, plots=False)
+    assert json.loads((tmp_path / "sweep.json").read_text())["versions"]["flexsim_build"] == sweeps.build_id()
+    capsys.readouterr()
+    monkeypatch.setattr(sweeps, "build_id", lambda: "0.1+000000000000")
+    again = flexsim.sweep(sweep, out=tmp_path, workers=0, plots=False)
+    assert json.loads((tmp_path / "sweep.json").read_text())["kept_from_before"] == 0
+    assert "2 row(s) of" in capsys.readouterr().err          # said, not silent
+    assert not set(again["hash"]) & set(first["hash"])
+    assert again.drop(columns=["hash", "wall_s"]).equals(first.drop(columns=["hash", "wall_s"]))
+    assert flexsim.sweep(sweep, out=tmp_path, workers=0, plots=False)["wall_s"].equals(again["wall_s"])  # kept
+
+
+def test_the_build_id_is_a_digest_of_the_compiled_core(tmp_path, monkeypatch):
+    # the same version with one byte of the solver changed is another build
+    real = sweeps.build_id.__wrapped__()
+    assert real == sweeps.build_id() and real.startswith(flexsim.__version__ + "+")
+    core = bytearray(open(sweeps._core.__file__, "rb").read())
+    core[len(core) // 2] ^= 1
+    (tmp_path / "core.so").write_bytes(bytes(core))
+
+    class Core:
+        __file__, __version__ = str(tmp_path / "core.so"), sweeps._core.__version__
+    monkeypatch.setattr(sweeps, "_core", Core)
+    assert sweeps.build_id.__wrapped__() != real
 
 
 def test_progress_line(capsys):

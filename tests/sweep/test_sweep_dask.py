@@ -48,6 +48,17 @@ def test_local_cluster_equals_serial_bit_for_bit(client):
     assert set(df["worker"]) <= set(client.scheduler_info()["workers"])   # ran on the cluster's workers
 
 
+def test_a_worker_of_another_build_gives_errors_not_rows(client, monkeypatch):
+    # the client believes it is another build than its workers (whose build_id is the real one)
+    from flexsim import sweeps
+
+    real = sweeps.build_id()
+    monkeypatch.setattr(sweeps, "build_id", lambda: "0.1+000000000000")
+    df = flexsim.sweep(case1_sweep(1, [100, 200]), client=client)
+    assert list(df["status"]) == ["error", "error"] and df["peak_tip"].isna().all()
+    assert f"runs flexsim {real}, this sweep 0.1+000000000000" in df["message"][0]
+
+
 def test_a_failing_case_is_recorded_and_the_others_go_on(client):
     # an actuated deployment pushed with 1e6 N leaves the length range [7.5, 15] m within a second
     arm = {"name": "arm", "environment": {"type": "ground", "gravity": "none"},
@@ -82,12 +93,12 @@ def test_a_case_past_case_timeout_is_stopped_and_frees_its_worker(client):
 
 
 def test_a_killed_worker_loses_no_case(tmp_path):
-    from distributed import Client, LocalCluster
+    from distributed import Client
+    from flexsim.sweeps import local_cluster
 
     spec = case1_sweep(40, [100, 150, 200, 300, 400, 600, 800, 1000])
     serial = flexsim.sweep(spec, workers=0)
-    cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
-                           dashboard_address=None)
+    cluster = local_cluster(2)
     client = Client(cluster)
     killed = {}
 
