@@ -18,6 +18,8 @@ import re
 
 import numpy as np
 
+from .simulation import column_unit
+
 _SPEC = re.compile(r"^\s*([A-Za-z_]\w*)\s*\(\s*([A-Za-z_]\w*)\s*((?:,[^,()]*)*)\)\s*$")
 
 
@@ -87,6 +89,11 @@ class Metric:
             raise ValueError(f"`{name}` takes the column and {FUNCTIONS[name][1]} number(s), "
                              f"`{spec}` gives {len(args)}")
         return cls(spec, name, column, args, after)
+
+    @property
+    def unit(self):
+        """The metric's unit: the column's (docs/outputs.md), seconds for a settling time."""
+        return "s" if self.function == "settling_time" else column_unit(self.column)
 
     def __call__(self, result):
         x, t = result[self.column], result.t

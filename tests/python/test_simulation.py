@@ -197,3 +197,24 @@ def test_simulations_in_threads_give_the_sequential_numbers():
     for t in threads:
         t.join()
     assert all(np.array_equal(a, b) for a, b in zip(ref, out))
+
+
+def test_every_output_column_has_the_unit_docs_outputs_md_gives():
+    # the table in docs/outputs.md, k = 1, 2, ... read as the unit numbers 1 to 5 (case 2 has 5)
+    import re
+
+    from flexsim.simulation import column_unit
+
+    text = (SOURCE / "docs" / "outputs.md").read_text().split("### Columns and units", 1)[1]
+    documented = {}
+    for cells in re.findall(r"^\| (.+) \| (.+) \|$", text.split("\n## ", 1)[0], re.M)[1:]:
+        for name in re.findall(r"`(\w+)`", cells[0]):
+            for k in "12345":
+                documented[name.replace("_k", "_" + k)] = cells[1]
+    assert len(documented) > 20 and documented["tip_defl_2"] == "m" and documented["u_pitch"] == "N m"
+    assert {c: column_unit(c) for c in documented} == documented
+    # every column the paper's scenes and the controlled Fig. 8 write is in the table
+    for name in ("case1", "case2", "case3", "case4", "fig8", "cantilever"):
+        columns = flexsim.Simulation(flexsim.Scene.load(scene_path(name + ".yaml")))._core.columns()
+        assert set(columns) <= set(documented), (name, set(columns) - set(documented))
+    assert column_unit("no_such_column") == ""

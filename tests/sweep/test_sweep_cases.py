@@ -237,3 +237,32 @@ def test_wall_limit_stops_at_a_step_and_the_run_continues_unchanged():
     assert np.array_equal(sim.result().rows, flexsim.Simulation(scene, t_end=300).run().rows)
     with pytest.raises(ValueError, match="wall_limit must be > 0"):
         sim.advance(300, wall_limit=0)
+
+
+def test_plots_carry_the_metrics_units_and_name_their_scale(tmp_path, monkeypatch):
+    import matplotlib.figure
+    import pandas as pd
+
+    from flexsim.sweep_plots import _scale
+
+    assert Metric.parse("max_abs(tip_defl_1)").unit == "m" and Metric.parse("final(pitch_deg)").unit == "deg"
+    assert Metric.parse("settling_time(err_alpha_deg_1, 0.02)").unit == "s"
+    assert _scale(pd.Series([-5.1e-11, 2e-12]), "deg") == (1e-11, " (1e-11 deg)")
+    assert _scale(pd.Series([3e4, 1e3]), "") == (1.0, "") and _scale(pd.Series([0.004, 0.01]), "m") == (1.0, " (m)")
+    labels = {}   # each saved figure's axis names and offset texts (what overlapped before)
+
+    def record(fig, path, **kw):
+        fig.canvas.draw()   # the offset texts are set when the ticks are drawn
+        labels[path.rsplit("/", 1)[1]] = [(a.get_xlabel(), a.get_ylabel(), a.xaxis.get_offset_text().get_text(),
+                                           a.yaxis.get_offset_text().get_text()) for a in fig.axes]
+    monkeypatch.setattr(matplotlib.figure.Figure, "savefig", record)
+    # EI within 0.5 of 5.5e5: without useOffset=False its axes would get an offset text
+    spec = {**CANTILEVER, "monte_carlo": {"samples": 6, "seed": 2,
+                                          "vary": {"units[0].slewing.EI": {"uniform": [550000, 550000.5]}}},
+            "metrics": {"peak_tip": "max_abs(tip_defl_1)", "energy_residual": "max_abs(energy_residual)"}}
+    flexsim.sweep(spec, out=tmp_path, workers=0)
+    assert labels["hist_peak_tip.png"][0][0] == "peak_tip = max_abs(tip_defl_1) (m)"
+    assert labels["hist_energy_residual.png"][0][0].startswith("energy_residual = max_abs(energy_residual) (1e-")
+    names = [n for axes in labels["scatter_matrix.png"] for n in axes[:2] if n]
+    assert "peak_tip (m)" in names and any(n.startswith("energy_residual\n(1e-") for n in names), names
+    assert all(not t for axes in labels.values() for a in axes for t in a[2:]), labels   # no offset texts
