@@ -379,7 +379,8 @@ def _versions():
     import distributed
     import pandas
 
-    return {"flexsim": _core.__version__, "flexsim_build": build_id(), "python": platform.python_version(), "numpy": np.__version__,
+    return {"flexsim": _core.__version__, "flexsim_build": build_id(), "python": platform.python_version(),
+            "numpy": np.__version__,
             "pandas": pandas.__version__, "dask": dask.__version__, "distributed": distributed.__version__}
 
 
@@ -411,9 +412,9 @@ class Progress:
 # The Dask settings of the LocalCluster a sweep starts (docs/sweeps.md, "Measured").  With Dask's
 # defaults its servers' periodic work -- an event-loop health tick every 20 ms in each, the
 # worker's statistical profiler every 10 ms, the memory monitors every 100 ms, the system monitors
-# every 500 ms, work stealing every 100 ms -- cost 70-80 ms of CPU a second on an idle 2-worker
-# cluster, and about 100 ms per case of case 1 (0.52 s of CPU) on two workers: on a 2-core
-# machine that CPU is taken from the cases.  These settings cut it to about 15 ms a second.
+# every 500 ms, work stealing every 100 ms -- cost 75-110 ms of CPU a second on an idle 2-worker
+# cluster (bench/sweep_bench.py), on a 2-core machine taken from the cases.  These settings cut
+# it to 14-17 ms a second.
 # Each worker holds only the case it runs (worker-saturation 1.0: the next case goes to the
 # first worker that is free), so no case waits behind another and nothing needs stealing.
 LOCAL_CLUSTER_CONFIG = {
@@ -468,9 +469,9 @@ def sweep(source, out=None, workers=None, scheduler=None, client=None, case_time
     table = Table(os.path.join(out, "sweep.csv") if out is not None else None, spec, cases)
     todo = [c for c in cases if table.status(c.index) not in FINAL]
     if table.dropped:
-        print(f"flexsim sweep: {table.dropped} row(s) of {table.path} are not finished cases of this sweep as it "
-              f"is now (a timeout or error, or the scene, settings, metrics or flexsim build {build_id()} "
-              "differ): they run again", file=sys.stderr)
+        print(f"flexsim sweep: {table.dropped} row(s) of {table.path} are not reused: not finished cases of this "
+              f"sweep as it is now (a timeout or an error, or another scene, settings, metrics or flexsim build "
+              f"than {build_id()})", file=sys.stderr)
 
     # connect before writing anything: an unreachable scheduler leaves no output behind
     own, cluster = client is None and workers != 0 and bool(todo), None
