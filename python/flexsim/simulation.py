@@ -16,7 +16,7 @@ from .errors import SolverError
 # that matches the whole name.
 UNITS = ((r"t", "s"), (r"orbits", "orbits"), (r"theta", "rad"), (r"(err_)?\w+_deg(_\d+)?", "deg"),
          (r"energy_var_pct", "%"), (r"energy|energy_residual", "J"),
-         (r"r|s|x_e|y_e|err_s|platform_defl_(plus|minus|base)|(err_)?length_\d+|tip_defl_\d+", "m"),
+         (r"r|s|x_e|y_e|err_s|platform_defl_(plus|minus|base)|(err_)?length_\d+|tip_defl_\d+|joint_[xy]_\d+", "m"),
          (r"u_(pitch|alpha_\d+)", "N m"), (r"u_(s|length_\d+)", "N"))
 
 
