@@ -80,13 +80,15 @@ add_library(flexsim_simulation STATIC
   runtime/simulation/validity.cpp
   runtime/simulation/error_estimate.cpp
   runtime/simulation/modes.cpp
+  runtime/simulation/stiffness.cpp
   runtime/simulation/linearize.cpp
   runtime/simulation/work_precision.cpp
 )
 target_include_directories(flexsim_simulation PUBLIC runtime/simulation)
 target_link_libraries(flexsim_simulation PUBLIC flexsim_dynamics)
 target_link_libraries(flexsim_simulation PRIVATE SUNDIALS::cvode SUNDIALS::arkode SUNDIALS::nvecserial
-                      SUNDIALS::sunlinsoldense SUNDIALS::sunlinsolspgmr SUNDIALS::sunmatrixdense)
+                      SUNDIALS::sunlinsoldense SUNDIALS::sunlinsolspgmr SUNDIALS::sunmatrixdense
+                      SUNDIALS::sunnonlinsolfixedpoint)
 flexsim_runtime_options(flexsim_simulation)
 
 add_library(flexsim_scene STATIC runtime/scene/scene.cpp)
@@ -117,7 +119,8 @@ if(FLEXSIM_BUILD_TESTS)
   # each test links the lowest library it tests
   foreach(name_lib kernels:flexsim_dynamics forward_dynamics:flexsim_dynamics physics:flexsim_simulation
                    control:flexsim_simulation integrator:flexsim_simulation run:flexsim_scene scene:flexsim_scene
-                   cli:flexsim_scene lifecycle:flexsim_scene validity:flexsim_scene geometry:flexsim_scene)
+                   cli:flexsim_scene lifecycle:flexsim_scene validity:flexsim_scene geometry:flexsim_scene
+                   stiffness:flexsim_scene)
     string(REPLACE ":" ";" name_lib ${name_lib})
     list(GET name_lib 0 name)
     list(GET name_lib 1 lib)
@@ -132,6 +135,7 @@ if(FLEXSIM_BUILD_TESTS)
   target_compile_definitions(run_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_compile_definitions(geometry_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_compile_definitions(validity_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  target_compile_definitions(stiffness_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_compile_definitions(cli_test PRIVATE FLEXSIM_BINARY="$<TARGET_FILE:flexsim>"
                                              FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   add_dependencies(cli_test flexsim)

@@ -246,7 +246,7 @@ TEST(Cli, EveryIntegratorRunsCase1AndAgreesWithTheReference) {
   const auto ref = run_with("rk8");
   ASSERT_GE(ref.at("t").size(), 5u);
   EXPECT_DOUBLE_EQ(ref.at("t").back(), 10);
-  for (const char* method : {"bdf", "bdf-spgmr", "adams", "dopri5"}) {
+  for (const char* method : {"bdf", "bdf-spgmr", "adams", "adams-fp", "dopri5"}) {
     const auto c = run_with(method);
     const double gap = monitored_gap(c, ref);
     EXPECT_LT(gap, 1e-6) << method;

@@ -3,6 +3,7 @@
 // with a diagnostic naming the state component and the time, under CVODE and ARKODE alike.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -95,8 +96,53 @@ TEST_P(NonFiniteRhs, PersistentNaNEndsTheRunWithTheComponentAndTime) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Methods, NonFiniteRhs, ::testing::Values(Method::BdfDense, Method::DormandPrince),
-                         [](const ::testing::TestParamInfo<Method>& i) { return std::string(method_name(i.param)); });
+INSTANTIATE_TEST_SUITE_P(Methods, NonFiniteRhs,
+                         ::testing::Values(Method::BdfDense, Method::AdamsFixedPoint, Method::DormandPrince),
+                         [](const ::testing::TestParamInfo<Method>& i) {
+                           std::string name = method_name(i.param);
+                           std::replace(name.begin(), name.end(), '-', '_');   // a test name allows no '-'
+                           return name;
+                         });
+
+// Every method a scene may name, on the cantilever released from 5 cm: a linear oscillator whose
+// exact motion is delta(t) = 0.05 cos(omega t), omega the clamped-free closed form (MODEL.md §8;
+// the one-mode shape is the exact mode, so the model's frequency is exact).  At rtol 1e-10 the
+// global errors after 2 s (three periods) are of the order 1e-10 m; bound 1e-8 m (0.05 m x 2e-7,
+// which a method of order 1 less would miss).  adams-fp takes no Jacobian and no linear step:
+// its corrector is the fixed-point iteration, nothing else.
+TEST(EveryMethod, FollowsTheCantileverClosedForm) {
+  const Model m = cantilever();
+  const double lam = 1.87510406871196116645;
+  const double omega = lam * lam * std::sqrt(5.5e5 / (200 / 7.5 * std::pow(7.5, 4)));
+  for (const MethodName& mn : kMethodNames) {
+    if (!mn.user_facing || mn.method == Method::Auto) continue;
+    Plant plant(m);
+    IntegratorOptions opt;
+    opt.method = mn.method;
+    opt.rtol = 1e-10;
+    double worst = 0;
+    const IntegratorStats st = integrate(plant, 2.0, 0.25, opt, [&](double t, const double* y) {
+      worst = std::max(worst, std::fabs(y[0] - 0.05 * std::cos(omega * t)));
+    });
+    EXPECT_LT(worst, 1e-8) << mn.name;
+    if (mn.method == Method::AdamsFixedPoint) {
+      EXPECT_EQ(st.jac_evals, 0) << mn.name;
+      EXPECT_EQ(st.lin_iters, 0) << mn.name;
+    }
+    if (mn.method == Method::Adams) EXPECT_GT(st.jac_evals, 0) << mn.name;
+    std::printf("%-9s max |delta - closed form| %.2g m, %ld steps, %ld right-hand sides, %ld Jacobians\n", mn.name,
+                worst, st.steps, st.rhs_evals, st.jac_evals);
+  }
+}
+
+// `auto` is a name, not a method: an integrator is never made with it.
+TEST(EveryMethod, AutoMustBeResolvedFirst) {
+  const Model m = cantilever();
+  Plant plant(m);
+  IntegratorOptions opt;
+  opt.method = Method::Auto;
+  EXPECT_THROW(Integrator(plant, opt), std::logic_error);
+}
 
 }  // namespace
 }  // namespace flexsim

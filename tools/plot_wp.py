@@ -19,7 +19,7 @@ import matplotlib
 matplotlib.use('Agg')
 import matplotlib.pyplot as plt  # noqa: E402
 
-COLORS = {'bdf': 'C0', 'bdf-spgmr': 'C1', 'adams': 'C2', 'dopri5': 'C3', 'rk8': 'C4'}
+COLORS = {'bdf': 'C0', 'bdf-spgmr': 'C1', 'adams': 'C2', 'dopri5': 'C3', 'rk8': 'C4', 'adams-fp': 'C5', 'auto': 'C6'}
 
 
 def main():

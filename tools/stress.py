@@ -26,6 +26,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 
 METHODS = ['bdf', 'bdf-spgmr', 'adams', 'dopri5', 'rk8']
+KNOWN_METHODS = METHODS + ['adams-fp']   # adams-fp (no Jacobian) only where it is listed: the long arms
 # Per scene: the integrators to try (default all), a shorter t_end for --quick, and the energy
 # residual allowed to a completed run.  The residual E - E0 - W is the integrators' global error
 # and falls with the tolerance (heavy_payload, bdf, 100 s: 2.7e3, 445, 66 J at rtol 1e-10, 1e-11,
@@ -40,8 +41,8 @@ SCENES = {
     # no --quick t_end: rk8's refusal (1.2-2.7 s seen) depends on the step sequence; it completes 2 s
     'joint_1e12': dict(residual_per_rtol=2e9),                     # (0.02, adams)
     'four_modes': dict(residual_per_rtol=3e8),                     # (0.0023, bdf-spgmr)
-    'arm_100': dict(methods=['bdf-spgmr', 'bdf', 'dopri5'], residual_per_rtol=9e7, quick=2),   # (0.083 at 1e-8)
-    'arm_1000': dict(methods=['bdf-spgmr', 'dopri5'], residual_per_rtol=4e9, quick=0.2),      # (3.7 at 1e-8)
+    'arm_100': dict(methods=['bdf-spgmr', 'bdf', 'dopri5', 'adams-fp'], residual_per_rtol=9e7, quick=2),   # (0.083 at 1e-8)
+    'arm_1000': dict(methods=['bdf-spgmr', 'dopri5', 'adams-fp'], residual_per_rtol=4e9, quick=0.2),      # (3.7 at 1e-8)
     'ten_orbits': dict(methods=['bdf'], residual_per_rtol=2e11, quick=2777),                  # (1.5)
     'length_min': dict(residual_per_rtol=3e9),                     # (0.026, bdf-spgmr)
     'length_max': dict(residual_per_rtol=6e9),                     # (0.06, bdf-spgmr)
@@ -67,7 +68,7 @@ def read_expectations(path):
             if not m:
                 continue
             method, verdict = m.group(1), m.group(2)
-            if verdict not in VERDICTS or (method and method not in METHODS):
+            if verdict not in VERDICTS or (method and method not in KNOWN_METHODS):
                 raise SystemExit(f'{path}: bad expectation line: {line.strip()}')
             if method:
                 per_method[method] = verdict

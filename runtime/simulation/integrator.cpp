@@ -7,6 +7,7 @@
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunlinsol/sunlinsol_spgmr.h>
 #include <sunmatrix/sunmatrix_dense.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 #include <algorithm>
 #include <cmath>
@@ -16,13 +17,15 @@ namespace flexsim {
 
 // ---- names and settings -----------------------------------------------------------------------
 
-const MethodName kMethodNames[7] = {{"bdf", Method::BdfDense, true},
+const MethodName kMethodNames[9] = {{"bdf", Method::BdfDense, true},
                                     {"bdf-spgmr", Method::BdfSpgmr, true},
                                     {"adams", Method::Adams, true},
+                                    {"adams-fp", Method::AdamsFixedPoint, true},
                                     {"dopri5", Method::DormandPrince, true},
                                     {"rk8", Method::Fehlberg8, true},
                                     {"ark548", Method::Ark548, false},
-                                    {"cashkarp5", Method::CashKarp5, false}};
+                                    {"cashkarp5", Method::CashKarp5, false},
+                                    {"auto", Method::Auto, true}};
 
 bool method_from_name(const std::string& name, Method* out, bool user_facing_only) {
   for (const MethodName& m : kMethodNames) {
@@ -101,6 +104,7 @@ void err_cb(int, const char* module, const char* function, char* msg, void* data
 
 struct Integrator::Sundials {
   Sundials(Plant& plant, const IntegratorOptions& opt) : plant_(plant), opt_(opt), cb_{&plant, {}} {
+    if (opt.method == Method::Auto) throw std::logic_error("integrator auto: resolve_method() first (stiffness.hpp)");
     if (SUNContext_Create(nullptr, &ctx_) != 0) throw std::runtime_error("SUNContext_Create failed");
     const int n = plant.size();
     y_ = N_VNew_Serial(n, ctx_);
@@ -127,7 +131,8 @@ struct Integrator::Sundials {
       ERKStepSetMaxNumSteps(mem_, opt.max_steps);
       if (opt.max_step > 0) ERKStepSetMaxStep(mem_, opt.max_step);
     } else {
-      mem_ = CVodeCreate(opt.method == Method::Adams ? CV_ADAMS : CV_BDF, ctx_);
+      const bool adams = opt.method == Method::Adams || opt.method == Method::AdamsFixedPoint;
+      mem_ = CVodeCreate(adams ? CV_ADAMS : CV_BDF, ctx_);
       check(mem_ != nullptr, "CVodeCreate");
       check(CVodeInit(mem_, rhs_cb, 0.0, y_) == 0, "CVodeInit");
       check(CVodeSetUserData(mem_, &cb_) == 0, "CVodeSetUserData");
@@ -143,6 +148,11 @@ struct Integrator::Sundials {
         A_ = SUNDenseMatrix(n, n, ctx_);
         ls_ = SUNLinSol_Dense(y_, A_, ctx_);
         check(CVodeSetLinearSolver(mem_, ls_, A_) == 0, "CVodeSetLinearSolver");
+      } else if (opt.method == Method::AdamsFixedPoint) {
+        // functional iteration of the corrector: no Jacobian, no linear solve
+        nls_ = SUNNonlinSol_FixedPoint(y_, 0, ctx_);   // no Anderson acceleration: it doubled the steps on Fig. 8
+        check(nls_ != nullptr, "SUNNonlinSol_FixedPoint");
+        check(CVodeSetNonlinearSolver(mem_, nls_) == 0, "CVodeSetNonlinearSolver");
       }
     }
   }
@@ -152,6 +162,7 @@ struct Integrator::Sundials {
     } else {
       CVodeFree(&mem_);
     }
+    if (nls_) SUNNonlinSolFree(nls_);
     if (ls_) SUNLinSolFree(ls_);
     if (A_) SUNMatDestroy(A_);
     N_VDestroy(atol_);
@@ -267,6 +278,7 @@ struct Integrator::Sundials {
   IntegratorStats base_;   // counts before the last reinit()
   SUNMatrix A_ = nullptr;
   SUNLinearSolver ls_ = nullptr;
+  SUNNonlinearSolver nls_ = nullptr;
   void* mem_ = nullptr;
   bool erk_ = false;
 };

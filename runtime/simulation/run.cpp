@@ -38,15 +38,26 @@ Simulation::Simulation(const SystemDesc& system, const std::optional<ControlDesc
 Simulation::Simulation(const SystemDesc& system, const std::optional<ControlDesc>& control,
                        const SimulationSettings& settings, StateForm form, const IntegratorOptions& options)
     : settings_(settings),
-      options_(options),
       form_(form),
       model_(Model::build(system)),
       plant_(model_, form),
       rows_(model_),
-      integ_(plant_, options),
+      options_(resolve_method(options, controlled_plant(control), settings.output_dt, &choice_)),
+      integ_(plant_, options_),
       control_desc_(control),
       resumed_at_(NAN),
       digest_(system_digest(model_, control)) {
+  if (controller_) {
+    rows_.add_columns(controller_->column_names());
+    // the controller must act at the initial state, or the scene is refused before any output
+    std::vector<double> q, qd, Q(model_.n, 0.0);
+    full_state(&q, &qd);
+    controller_->apply(0.0, q.data(), qd.data(), Q.data());
+  }
+  guards_ = std::make_unique<ValidityGuards>(model_, controller(), settings_.t_end, settings_.output_dt);
+}
+
+Plant& Simulation::controlled_plant(const std::optional<ControlDesc>& control) {
   if (control) {
     controller_.emplace(model_, *control);
     Controller* c = &*controller_;
@@ -59,13 +70,8 @@ Simulation::Simulation(const SystemDesc& system, const std::optional<ControlDesc
         throw;
       }
     };
-    rows_.add_columns(controller_->column_names());
-    // the controller must act at the initial state, or the scene is refused before any output
-    std::vector<double> q, qd, Q(model_.n, 0.0);
-    full_state(&q, &qd);
-    c->apply(0.0, q.data(), qd.data(), Q.data());
   }
-  guards_ = std::make_unique<ValidityGuards>(model_, controller(), settings_.t_end, settings_.output_dt);
+  return plant_;
 }
 
 Simulation::~Simulation() = default;
@@ -294,6 +300,7 @@ std::string Simulation::run_json(const RunSource& source) const {
   j << "  \"t_reached\": " << json_number(t_reached_) << ",\n";
   j << "  \"output_dt\": " << json_number(settings_.output_dt) << ",\n";
   j << "  \"integrator\": " << json_string(method_name(options_.method)) << ",\n";
+  j << "  \"integrator_auto\": " << (choice_.rho > 0 ? json_string(choice_.reason) : "null") << ",\n";
   j << "  \"rtol\": " << json_number(options_.rtol) << ",\n";
   j << "  \"atol_factor\": " << json_number(options_.atol_factor) << ",\n";
   j << "  \"max_step\": " << json_number(options_.max_step) << ",\n";

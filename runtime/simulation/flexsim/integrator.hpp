@@ -1,7 +1,8 @@
 // The SUNDIALS driver: integrates a Plant's first-order system y' = f(t, y) (plant.hpp).
 //
 // Methods: CVODE BDF (the paper's Gear method) with a dense direct or a matrix-free SPGMR
-// linear solver, CVODE Adams, ARKODE explicit Dormand-Prince 5(4) and Fehlberg 8(7); and two
+// linear solver, CVODE Adams with a Newton corrector on a dense difference-quotient Jacobian
+// (adams) or a fixed-point corrector, no Jacobian and no linear solve (adams-fp), ARKODE explicit Dormand-Prince 5(4) and Fehlberg 8(7); and two
 // more explicit ARKODE tables, reference-only (the work-precision study's references):
 // Kennedy-Carpenter ARK5(4)8L[2]SAb (ark548) and Cash-Karp 5(4) (cashkarp5).
 //
@@ -22,16 +23,18 @@
 
 namespace flexsim {
 
-enum class Method { BdfDense, BdfSpgmr, Adams, DormandPrince, Fehlberg8, Ark548, CashKarp5 };
+enum class Method { BdfDense, BdfSpgmr, Adams, AdamsFixedPoint, DormandPrince, Fehlberg8, Ark548, CashKarp5, Auto };
 
 /// The one table of integrator names: name, method, and whether scenes and the command line
 /// may choose it (the reference-only methods are run by the work-precision study itself).
+/// Method::Auto ("auto") is not a method: resolve_method() (stiffness.hpp) replaces it by one
+/// chosen from the scene's stiffness before an Integrator is made.
 struct MethodName {
   const char* name;
   Method method;
   bool user_facing;
 };
-extern const MethodName kMethodNames[7];
+extern const MethodName kMethodNames[9];
 
 /// The method of a name; false if unknown, or reference-only and `user_facing_only`.
 bool method_from_name(const std::string& name, Method* out, bool user_facing_only = true);
@@ -43,7 +46,7 @@ std::string user_facing_method_names(const char* separator = " | ");
 struct SimulationSettings {
   double t_end = 100;              ///< s
   double output_dt = 1;            ///< s between output rows
-  std::string integrator = "bdf";  ///< a user-facing name of kMethodNames
+  std::string integrator = "auto"; ///< a user-facing name of kMethodNames (auto: stiffness.hpp)
   double rtol = 1e-8;
   double atol_factor = 1;          ///< atol_i = rtol * atol_factor * nominal size of component i
   double max_step = 0;             ///< s; 0: none

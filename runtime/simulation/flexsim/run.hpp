@@ -47,6 +47,7 @@
 #include "flexsim/integrator.hpp"
 #include "flexsim/output_rows.hpp"
 #include "flexsim/plant.hpp"
+#include "flexsim/stiffness.hpp"
 #include "flexsim/validity.hpp"
 
 namespace flexsim {
@@ -122,7 +123,10 @@ class Simulation {
   void configure_outputs(const OutputSettings& settings) { rows_.configure(settings); }
   const std::vector<std::string>& columns() const { return rows_.columns(); }
   const SimulationSettings& settings() const { return settings_; }
+  /// The options the run integrates with: `auto` already replaced by the chosen method.
   const IntegratorOptions& integrator_options() const { return options_; }
+  /// What `auto` chose and why (rho = 0 when the settings named a method).
+  const MethodChoice& method_choice() const { return choice_; }
   StateForm state_form() const { return form_; }
 
   using RowCallback = std::function<void(const std::vector<double>& row)>;
@@ -191,13 +195,17 @@ class Simulation {
   void full_state(std::vector<double>* q, std::vector<double>* qd) const;
   void end(RunStatus status, const std::string& why);
 
+  Plant& controlled_plant(const std::optional<ControlDesc>& control);
+
   SimulationSettings settings_;
-  IntegratorOptions options_;
   StateForm form_;
   Model model_;
   Plant plant_;
   OutputRows rows_;
   std::optional<Controller> controller_;
+  std::string refusal_;        // before options_: the controller may refuse while auto measures rho
+  MethodChoice choice_;        // what `auto` stood for (choice_.rho = 0: a method was named)
+  IntegratorOptions options_;  // after controlled_plant(): auto sees the closed loop
   Integrator integ_;
   std::optional<ControlDesc> control_desc_;
   std::unique_ptr<ValidityGuards> guards_;
@@ -209,7 +217,7 @@ class Simulation {
   std::atomic<int> stop_signal_{0};
   std::function<bool()> stop_check_;
   RunStatus status_ = RunStatus::Running;
-  std::string failure_, interrupted_by_, refusal_;
+  std::string failure_, interrupted_by_;
   long next_output_ = 0;   // k of the next output time t_k
   double t_reached_ = 0, wall_s_ = 0, resumed_at_;
   std::string digest_;   // system_digest(model_, control)

@@ -22,8 +22,8 @@
 namespace flexsim {
 
 struct WorkPrecisionOptions {
-  std::vector<Method> methods = {Method::BdfDense, Method::BdfSpgmr, Method::Adams, Method::DormandPrince,
-                                 Method::Fehlberg8};
+  std::vector<Method> methods = {Method::BdfDense, Method::BdfSpgmr, Method::Adams, Method::AdamsFixedPoint,
+                                 Method::DormandPrince, Method::Fehlberg8};
   std::vector<double> rtols = {1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12};
   double t_end = 0;        ///< 0: the scene's
   double output_dt = 0;    ///< 0: the scene's
