@@ -72,6 +72,7 @@ flexsim_runtime_options(flexsim_dynamics)
 add_library(flexsim_simulation STATIC
   runtime/simulation/plant.cpp
   runtime/simulation/integrator.cpp
+  runtime/simulation/serial_ops.cpp
   runtime/simulation/control.cpp
   runtime/simulation/output_rows.cpp
   runtime/simulation/files.cpp
@@ -90,6 +91,9 @@ target_link_libraries(flexsim_simulation PRIVATE SUNDIALS::cvode SUNDIALS::arkod
                       SUNDIALS::sunlinsoldense SUNDIALS::sunlinsolspgmr SUNDIALS::sunmatrixdense
                       SUNDIALS::sunnonlinsolfixedpoint)
 flexsim_runtime_options(flexsim_simulation)
+# element-wise loops only (no reductions are reordered without -ffast-math): vectorizing them
+# leaves every result bit for bit (serial_ops.hpp)
+set_source_files_properties(runtime/simulation/serial_ops.cpp PROPERTIES COMPILE_OPTIONS "-ftree-vectorize")
 
 add_library(flexsim_scene STATIC runtime/scene/scene.cpp)
 target_include_directories(flexsim_scene PUBLIC runtime/scene)

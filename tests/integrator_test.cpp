@@ -135,6 +135,44 @@ TEST(EveryMethod, FollowsTheCantileverClosedForm) {
   }
 }
 
+// The compiled vector operations (serial_ops.hpp) against SUNDIALS' own, on every method: a
+// slewing cantilever (alpha free, two modes, released from 5 cm and 0.2 rad/s: seven states
+// that all move) over 2 s at rtol 1e-10 ends on the same state bit for bit, with the same
+// steps.  A planted bug (the weighted sum of squares summed from the last element) changes the
+// steps of bdf and the states of every method; one in the a = b case of the linear sum (a x + a y
+// for a (x + y)) goes unseen: no integrator here calls it.
+TEST(EveryMethod, CompiledVectorOperationsGiveTheLibrarysResultsBitForBit) {
+  SystemDesc d;
+  d.env.type = EnvType::Ground;
+  d.env.gravity = GravityModel::None;
+  UnitDesc u;
+  u.slewing = {200, 7.5, 5.5e5, 0};
+  u.modes = 2;
+  u.deflection = {0.05, 0.0};
+  u.alpha.mode = CoordMode::Free;
+  u.alpha.rate = 0.2;
+  d.units.push_back(u);
+  const Model m = Model::build(d);
+  for (const MethodName& mn : kMethodNames) {
+    if (mn.method == Method::Auto) continue;
+    std::vector<double> ends[2];
+    IntegratorStats stats[2];
+    for (int library = 0; library < 2; ++library) {
+      Plant plant(m);
+      IntegratorOptions opt;
+      opt.method = mn.method;
+      opt.rtol = 1e-10;
+      opt.library_vector_ops = library == 1;
+      stats[library] = integrate(plant, 2.0, 0.5, opt, [&](double, const double* y) {
+        ends[library].assign(y, y + plant.size());
+      });
+    }
+    EXPECT_EQ(stats[0].steps, stats[1].steps) << mn.name;
+    ASSERT_EQ(ends[0].size(), ends[1].size());
+    for (std::size_t i = 0; i < ends[0].size(); ++i) EXPECT_EQ(ends[0][i], ends[1][i]) << mn.name << " component " << i;
+  }
+}
+
 // `auto` is a name, not a method: an integrator is never made with it.
 TEST(EveryMethod, AutoMustBeResolvedFirst) {
   const Model m = cantilever();

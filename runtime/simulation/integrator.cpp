@@ -13,6 +13,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "serial_ops.hpp"
+
 namespace flexsim {
 
 // ---- names and settings -----------------------------------------------------------------------
@@ -110,6 +112,7 @@ struct Integrator::Sundials {
     y_ = N_VNew_Serial(n, ctx_);
     yout_ = N_VNew_Serial(n, ctx_);
     atol_ = N_VNew_Serial(n, ctx_);
+    if (!opt.library_vector_ops) use_compiled_serial_ops(y_);   // the integrators' own vectors are clones of y_
     const std::vector<double> y0 = plant.initial_state(), scale = plant.state_scale();
     for (int i = 0; i < n; ++i) {
       NV_Ith_S(y_, i) = y0[i];
