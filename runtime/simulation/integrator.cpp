@@ -150,6 +150,7 @@ struct Integrator::Sundials {
         // Adams with Newton iteration and a dense difference-quotient Jacobian as well
         A_ = SUNDenseMatrix(n, n, ctx_);
         ls_ = SUNLinSol_Dense(y_, A_, ctx_);
+        if (!opt.library_vector_ops) use_compiled_dense_ops(A_, ls_);
         check(CVodeSetLinearSolver(mem_, ls_, A_) == 0, "CVodeSetLinearSolver");
       } else if (opt.method == Method::AdamsFixedPoint) {
         // functional iteration of the corrector: no Jacobian, no linear solve

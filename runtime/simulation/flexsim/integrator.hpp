@@ -62,7 +62,8 @@ struct IntegratorOptions {
   double atol_factor = 1.0;   ///< atol_i = rtol * atol_factor * scale_i
   double max_step = 0;        ///< 0: no limit
   long max_steps = 1000000;   ///< per output interval
-  /// SUNDIALS' own serial vector operations instead of the compiled ones (serial_ops.hpp): the
+  /// SUNDIALS' own serial vector, dense matrix and LU operations instead of the compiled ones
+  /// (serial_ops.hpp): the
   /// same results bit for bit, slower; for the test that says so.
   bool library_vector_ops = false;
 };
