@@ -94,6 +94,12 @@ clean:
 PEER_DEBS := libmujoco-dev libsimbody-dev
 PEERS_BUILD ?= build-peers
 
+# whole runs (bench/whole_runs.py, docs/performance.md): the targets of issue 16 with the error
+# each reached, and every paper scene; BASELINE=OTHER/flexsim (main's build) for the CPU ratios
+.PHONY: bench-runs
+bench-runs: build
+	$(PYTHON) bench/whole_runs.py --build $(BUILD) $(if $(BASELINE),--baseline $(BASELINE)) $(if $(QUICK),--quick)
+
 .PHONY: bench-peers
 bench-peers: deps
 	@missing=""; for p in $(PEER_DEBS); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
