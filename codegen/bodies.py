@@ -99,8 +99,10 @@ class ShapeIntegrals:
         self._index = {}
         self._dsym = {}
 
-    def get(self, seg, integrand, modes):
-        key = (seg.name, integrand.power, tuple((m.key, o) for m, o in integrand.factors))
+    def get(self, seg, integrand, modes, weight):
+        """J_k = weight * int xi^p f f' dxi over the segment: the weight (the segment's density, EI or
+        EA, constant in l) is folded into the integral, which is computed once per length."""
+        key = (seg.name, str(weight), integrand.power, tuple((m.key, o) for m, o in integrand.factors))
         if key in self._index:
             return self._index[key]
         anti = antiderivative(integrand, modes)
@@ -115,7 +117,7 @@ class ShapeIntegrals:
             deriv = -self._integrand_at(integrand, seg.lo_basis) * seg.dlim_dl
         k = len(self.items)
         sym = sp.Symbol(f"J{k}", real=True)
-        self.items.append((sym, upper - lower, deriv, sp.Symbol(f"dJ{k}", real=True)))
+        self.items.append((sym, weight * (upper - lower), weight * deriv, sp.Symbol(f"dJ{k}", real=True)))
         self._index[key] = sym
         self._dsym[sym] = self.items[-1][3]
         return sym
@@ -228,8 +230,8 @@ class Derivation:
         return (-psit * ry + ux, psit * rx + vy)
 
     # ----- integration over a body -----------------------------------------------------------
-    def integrate(self, expr, seg):
-        """int_seg expr dxi as an expression of coordinates, parameters and J_k(l)."""
+    def integrate(self, expr, seg, weight=1):
+        """weight * int_seg expr dxi as an expression of coordinates, parameters and J_k(l)."""
         expr = sp.expand(expr)
         if expr == 0:
             return sp.Integer(0)
@@ -241,27 +243,27 @@ class Derivation:
             for sym, e in zip(self.spatial[1:], exps[1:]):
                 key = self._spatial_lookup[sym]
                 factors += [(self.modes[key[0]], key[1])] * e
-            total += coeff * self._integral(seg, power, factors)
+            total += coeff * self._integral(seg, power, factors, weight)
         return total
 
-    def _integral(self, seg, power, factors):
+    def _integral(self, seg, power, factors, weight=1):
         if seg.lo_basis is None and seg.hi_basis is None:
             if not factors:
-                return (sp.Integer(seg.hi) ** (power + 1) - sp.Integer(seg.lo) ** (power + 1)) / (power + 1)
+                return weight * (sp.Integer(seg.hi) ** (power + 1) - sp.Integer(seg.lo) ** (power + 1)) / (power + 1)
             integ = Integrand(power, factors)
             anti = antiderivative(integ, self.modes)
-            return _number(evaluate(anti, self.modes, seg.hi) - evaluate(anti, self.modes, seg.lo))
+            return weight * _number(evaluate(anti, self.modes, seg.hi) - evaluate(anti, self.modes, seg.lo))
         if not factors:
             lo = seg.lo if seg.lo_basis is None else self.limit_defs[seg.lo]
             hi = seg.hi if seg.hi_basis is None else self.limit_defs[seg.hi]
-            return (hi ** (power + 1) - lo ** (power + 1)) / (power + 1)
-        return self.J.get(seg, Integrand(power, factors), self.modes)
+            return weight * (hi ** (power + 1) - lo ** (power + 1)) / (power + 1)
+        return self.J.get(seg, Integrand(power, factors), self.modes, weight)
 
     def over_body(self, density_expr_fn):
         """Sum over segments of  rho * length * int f(seg) dxi."""
         total = sp.Integer(0)
         for seg in self.segments:
-            total += seg.rho * self.length * self.integrate(density_expr_fn(seg), seg)
+            total += self.length * self.integrate(density_expr_fn(seg), seg, seg.rho)
         return total
 
     def at_tip(self, expr):
@@ -276,46 +278,72 @@ class Derivation:
         L = self.length
         vxx = sum((self.f(m, 2) * d for m, d in zip(self.tmodes, self.delta)), sp.Integer(0))
         ux = sum((self.f(m, 1) * e for m, e in zip(self.lmodes, self.eps)), sp.Integer(0))
-        return seg.EI / L ** 3 * self.integrate(vxx ** 2, seg) + seg.EA / L * self.integrate(ux ** 2, seg)
+        return self.integrate(vxx ** 2, seg, seg.EI) / L ** 3 + self.integrate(ux ** 2, seg, seg.EA) / L
 
     # ----- the blocks ---------------------------------------------------------------------------
-    def derive(self):
+    def energies(self):
+        """The body's energies and moments, and apart from them its payload's (None on the
+        platform): each a dict of m, P_b (relative momentum, body frame), T_int, S_b, J_b (first and
+        second mass moments) and V_e.  Every block is linear in these, so the payload's blocks are
+        a separate kernel added to the body's, called only for a unit that carries one."""
         bt, P = self.bt, self.p
-        psi, psit = self.psi, self.vel[self.psi]
-        c, s = sp.cos(psi), sp.sin(psi)
-
-        # mass, relative momentum (body frame) and internal kinetic energy
+        psit = self.vel[self.psi]
         m = sum((seg.rho * self.length * (self.integrate(sp.Integer(1), seg)) for seg in self.segments), sp.Integer(0))
-        m = sp.simplify(m)
-        Pb = [self.over_body(lambda seg, i=i: self.v_rel(seg.chi)[i]) for i in range(2)]
-        Tint = sp.Rational(1, 2) * self.over_body(lambda seg: self.v_rel(seg.chi)[0] ** 2 + self.v_rel(seg.chi)[1] ** 2)
-        Sb = [self.over_body(lambda seg, i=i: self.rho_local()[i]) for i in range(2)]
-        Jb = [[self.over_body(lambda seg, i=i, j=j: self.rho_local()[i] * self.rho_local()[j]) for j in range(2)]
-              for i in range(2)]
         if bt.kind == 'unit':
             m += P['m_J']
-            # the payload at the tip, always present (m_tip = J_tip = 0 without one)
-            chi = 1 if bt.telescopic else 0
-            vt = [self.at_tip(e) for e in self.v_rel(chi)]
-            rt = [self.at_tip(e) for e in self.rho_local()]
-            m += P['m_tip']
-            Pb = [Pb[i] + P['m_tip'] * vt[i] for i in range(2)]
-            Tint += sp.Rational(1, 2) * P['m_tip'] * (vt[0] ** 2 + vt[1] ** 2)
-            Sb = [Sb[i] + P['m_tip'] * rt[i] for i in range(2)]
-            Jb = [[Jb[i][j] + P['m_tip'] * rt[i] * rt[j] for j in range(2)] for i in range(2)]
-            # tip tangent angle psi + v'(l): its rate psi' + d/dt (sum phi_j'(1) delta_j / l)
-            slope = sum((_number(mo.value(1, 1)) * d for mo, d in zip(self.tmodes, self.delta)), sp.Integer(0)) / self.length
-            slope_t = sum((sp.diff(slope, qq) * self.vel[qq] for qq in self.z), sp.Integer(0))
-            Tint += sp.Rational(1, 2) * P['J_tip'] * (psit + slope_t) ** 2
+        body = dict(
+            m=sp.simplify(m),
+            Pb=[self.over_body(lambda seg, i=i: self.v_rel(seg.chi)[i]) for i in range(2)],
+            Tint=sp.Rational(1, 2) * self.over_body(lambda seg: self.v_rel(seg.chi)[0] ** 2 + self.v_rel(seg.chi)[1] ** 2),
+            Sb=[self.over_body(lambda seg, i=i: self.rho_local()[i]) for i in range(2)],
+            Jb=[[self.over_body(lambda seg, i=i, j=j: self.rho_local()[i] * self.rho_local()[j]) for j in range(2)]
+                for i in range(2)],
+            Ve=sum((self.stiffness_expr(seg) for seg in self.segments), sp.Integer(0)) / 2)
+        if bt.kind != 'unit':
+            return body, None
+        # the payload: a point mass m_tip at the tip and an inertia J_tip turning with its tangent
+        chi = 1 if bt.telescopic else 0
+        vt = [self.at_tip(e) for e in self.v_rel(chi)]
+        rt = [self.at_tip(e) for e in self.rho_local()]
+        mt = P['m_tip']
+        # tip tangent angle psi + v'(l): its rate psi' + d/dt (sum phi_j'(1) delta_j / l)
+        slope = sum((_number(mo.value(1, 1)) * d for mo, d in zip(self.tmodes, self.delta)), sp.Integer(0)) / self.length
+        slope_t = sum((sp.diff(slope, qq) * self.vel[qq] for qq in self.z), sp.Integer(0))
+        payload = dict(
+            m=mt, Pb=[mt * vt[i] for i in range(2)],
+            Tint=sp.Rational(1, 2) * mt * (vt[0] ** 2 + vt[1] ** 2) + sp.Rational(1, 2) * P['J_tip'] * (psit + slope_t) ** 2,
+            Sb=[mt * rt[i] for i in range(2)], Jb=[[mt * rt[i] * rt[j] for j in range(2)] for i in range(2)],
+            Ve=sp.Integer(0))
+        return body, payload
+
+    def derive(self):
+        """The blocks of the body (self.out) and of its payload (self.payload_out, None on the platform).
+        The payload's mass block, velocity terms and energy pieces add to the body's; its gravity is
+        that of the unit with the payload, whose moments enter the expansion's few moments (the
+        potential is not linear in the kernel's cost: an additive payload term repeats the
+        expansion about D, some 150 operations, where the moments' sums cost 20)."""
+        body, payload = self.energies()
+        self.out = dict(self.blocks(body), **self.gravity(body))
+        self.payload_out = None
+        if payload is not None:
+            loaded = dict(m=body['m'] + payload['m'], Sb=[body['Sb'][i] + payload['Sb'][i] for i in range(2)],
+                          Jb=[[body['Jb'][i][j] + payload['Jb'][i][j] for j in range(2)] for i in range(2)])
+            self.payload_out = dict(self.blocks(payload), **self.gravity(loaded))
+        return self.out
+
+    def blocks(self, en):
+        """Mass block, velocity terms, elastic forces and energy pieces of the energies `en` (energies())."""
+        bt = self.bt
+        psi = self.psi
+        c, s = sp.cos(psi), sp.sin(psi)
+        m, Tint, Ve, Pb = en['m'], en['Tint'], en['Ve'], en['Pb']
 
         # The blocks are derivatives of these energies.  SymPy's general expressions make that slow
         # (most of the generation time of the larger shape sets), so they are taken in a ring of
         # sparse polynomials (_Algebra below), exact in their structure, at 110-bit coefficients.
-        Ve = sum((self.stiffness_expr(seg) for seg in self.segments), sp.Integer(0)) / 2
-        A = _Algebra(self, [m, Tint, Ve] + Pb + Sb + [Jb[0][0], Jb[0][1], Jb[1][1]])
+        A = _Algebra(self, [m, Tint, Ve] + Pb)
         m_, Tint_, Ve_ = A.to(m), A.to(Tint), A.to(Ve)
-        Pb_, Sb_ = [A.to(e) for e in Pb], [A.to(e) for e in Sb]
-        Jb_ = [[A.to(Jb[0][0]), A.to(Jb[0][1])], [A.to(Jb[0][1]), A.to(Jb[1][1])]]
+        Pb_ = [A.to(e) for e in Pb]
         c_, s_ = A.cos, A.sin
         Dt = [A.var(self.vel[self.Dx]), A.var(self.vel[self.Dy])]
         # p_rel = T(psi) P_b in the inertial frame
@@ -347,6 +375,25 @@ class Derivation:
         # elastic energy
         dVe = [D(Ve_, qq) for qq in self.q]
 
+        x = A.expr
+        return {
+            'm': sp.simplify(m),
+            'M': [[x(M[i][j]) if j >= i else None for j in range(n)] for i in range(n)],
+            'h': [x(e) for e in h],
+            # the energy pieces as derived (their factored form is the shorter kernel)
+            'prel': [c * Pb[0] - s * Pb[1], s * Pb[0] + c * Pb[1]],
+            'Tint': Tint,
+            'Ve': Ve, 'dVe': [x(e) for e in dVe],
+        }
+
+    def gravity(self, en):
+        """Gravity-gradient and uniform-field potentials and forces of the moments m, S_b, J_b of `en`."""
+        psi = self.psi
+        c, s = sp.cos(psi), sp.sin(psi)
+        m, Sb, Jb = en['m'], en['Sb'], en['Jb']
+        A = _Algebra(self, [m] + Sb + [Jb[0][0], Jb[0][1], Jb[1][1]])
+        m_, Sb_ = A.to(m), [A.to(e) for e in Sb]
+        Jb_ = [[A.to(Jb[0][0]), A.to(Jb[0][1])], [A.to(Jb[0][1]), A.to(Jb[1][1])]]
         # gravity gradient (MODEL.md §3): expansion of -mu/|D + T rho| to second order about D.  The
         # potential depends on the body's shape through m, S_b and J_b only: it is written in
         # placeholders for them (a short SymPy expression, differentiated as such along D and
@@ -369,20 +416,11 @@ class Derivation:
         dVg = [A.chain(Vg, values, qq) for qq in self.q]
         dVu = [A.chain(Vu, values, qq) for qq in self.q]
 
-        x = A.expr
-        self.out = {
-            'm': sp.simplify(m),
-            'M': [[x(M[i][j]) if j >= i else None for j in range(n)] for i in range(n)],
-            'h': [x(e) for e in h],
-            # the energy pieces as derived (their factored form is the shorter kernel)
-            'prel': [c * Pb[0] - s * Pb[1], s * Pb[0] + c * Pb[1]],
-            'Tint': Tint,
-            'Ve': Ve, 'dVe': [x(e) for e in dVe],
+        return {
             'Vtidal': A.fill(Vtidal, values), 'dVg': dVg,
             'Vu': A.fill(Vu, values), 'dVu': dVu,
             'mu': mu, 'g': g,
         }
-        return self.out
 
     def integral_definitions(self):
         """Ordered list of (J symbol, value expr, dJ symbol, derivative expr) in l and the bases."""

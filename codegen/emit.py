@@ -68,7 +68,9 @@ class KernelSpec:
     substitutions: {subexpression: symbol} replaced before elimination (e.g. cos(psi) by an
               input that the caller computes once for several kernels);
     locals:   [(symbol, expression)] named values the outputs use, each computed once ahead of
-              them in this order (e.g. the basis values exp, cos, sin of the shape integrals).
+              them in this order (e.g. the basis values exp, cos, sin of the shape integrals);
+    accumulate: the kernel adds its outputs to the caller's (a unit's payload, added to the
+              blocks of its shape set's kernels).
     """
     name: str
     params: list
@@ -78,6 +80,7 @@ class KernelSpec:
     epilogue: list = field(default_factory=list)   # extra C++ lines after the outputs
     substitutions: dict = field(default_factory=dict)
     locals: list = field(default_factory=list)
+    accumulate: bool = False   # outputs added to (lhs += e), zero ones left out: an additive kernel
     # filled by render():
     signature: str = ''
     body: list = field(default_factory=list)
@@ -86,6 +89,8 @@ class KernelSpec:
 
 def render(spec: KernelSpec):
     """Common-subexpression elimination and printing of one kernel."""
+    if spec.accumulate:
+        spec.outputs = [(lhs, e) for lhs, e in spec.outputs if sp.sympify(e) != 0]
     exprs = [sp.sympify(e).xreplace(spec.substitutions) for _, e in spec.outputs]
     reps, reduced = sp.cse(exprs, symbols=sp.numbered_symbols('t'), order='canonical')
     temps = {s for s, _ in reps}
@@ -112,7 +117,7 @@ def render(spec: KernelSpec):
         lines.append(f"const double {sym.name} = {cxx(e)};")
     for (lhs, _), e in zip(spec.outputs, reduced):
         ops += sp.count_ops(e)
-        lines.append(f"{lhs} = {cxx(e)};")
+        lines.append(f"{lhs} {'+=' if spec.accumulate else '='} {cxx(e)};")
         text_used.append(lhs)
     lines.extend(spec.epilogue)
     text_used.extend(spec.epilogue)

@@ -7,10 +7,12 @@ For every transverse mode count s in --modes and longitudinal count r in --long 
 emits one C++ file per shape set (platform; fixed-length unit; telescopic unit),
 holding the length-dependent shape integrals, the body kernels and the attachment
 blocks of that body as a parent, plus a registry that the runtime looks kernels
-up in.  Each shape set is derived once: a unit's payload is always in its kernel
-(m_tip = J_tip = 0 without one), and its joint (rigid, or flexible with the rotor
-angle eta ahead of psi) is added by the wrappers of kernels_internal.hpp, which
-call the shape set's kernel with the coordinates after the joint shifted by
+up in.  Each shape set is derived once: a unit without its payload, whose mass block,
+velocity terms and energy (m_tip, J_tip at the tip) are separate additive kernels, and
+its gravity a kernel of the unit with it, that the runtime calls only for a unit that
+carries one; its joint (rigid, or flexible with the rotor angle eta
+ahead of psi) is added by the wrappers of kernels_internal.hpp, which call the shape
+set's kernels with the coordinates after the joint shifted by
 f = 0 or 1.  Output is deterministic: same inputs, same bytes; generated/catalogue.json
 records hashes of the inputs (codegen/, arguments) and of every output
 (tests/codegen_fresh.py checks them).
@@ -40,6 +42,37 @@ PARAM_CODE = {
     'm_d': 'p.deployable.m', 'L_d': 'p.deployable.L', 'EI_d': 'p.deployable.EI', 'EA_d': 'p.deployable.EA',
     'm_J': 'p.m_J', 'J_R': 'p.J_R', 'K': 'p.K', 'm_tip': 'p.m_tip', 'J_tip': 'p.J_tip',
 }
+
+
+# A unit's catalogue entry (a joint, f = 0 rigid or 1 flexible) as functions over its shape set's
+# kernels: suffix, C++ parameters, the joint wrapper of kernels_internal.hpp it calls, its arguments.
+# Defined in the shape set's file, where the compiler may inline a small kernel into them (its
+# indices then constant in f).
+ENTRY_FUNCTIONS = [
+    ('dynamics', 'const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, '
+     'const double* zd, double* M, double* h, double* dVe', 'unit_dynamics<{set}_dynamics, {n}, {f}>',
+     'p, J, dJ, z, cs, zd, M, h, dVe'),
+    ('gravity_gradient', 'const BodyParams& p, double field, const double* J, const double* dJ, const double* D, '
+     'const double* z, const double* cs, double* V, double* dV', 'unit_gravity<{set}_gravity_gradient, {f}>',
+     'p, field, J, dJ, D, z, cs, V, dV'),
+    ('gravity_uniform', 'const BodyParams& p, double field, const double* J, const double* dJ, const double* D, '
+     'const double* z, const double* cs, double* V, double* dV', 'unit_gravity<{set}_gravity_uniform, {f}>',
+     'p, field, J, dJ, D, z, cs, V, dV'),
+    ('energy', 'const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, '
+     'BodyEnergy* e', 'unit_energy<{set}_energy, {f}>', 'p, J, z, cs, zd, e'),
+    ('attach', 'const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, '
+     'const double* jqd, Attachment* a', 'unit_attach<{set}_attach, {f}>', 'p, z, cs, zd, jq, jqd, a'),
+    ('payload_dynamics', 'const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, '
+     'double* h', 'payload_dynamics<{set}_payload_dynamics, {f}>', 'p, z, cs, zd, M, h'),
+    ('with_payload_gravity_gradient', 'const BodyParams& p, double field, const double* J, const double* dJ, '
+     'const double* D, const double* z, const double* cs, double* V, double* dV',
+     'unit_gravity<{set}_with_payload_gravity_gradient, {f}>', 'p, field, J, dJ, D, z, cs, V, dV'),
+    ('with_payload_gravity_uniform', 'const BodyParams& p, double field, const double* J, const double* dJ, '
+     'const double* D, const double* z, const double* cs, double* V, double* dV',
+     'unit_gravity<{set}_with_payload_gravity_uniform, {f}>', 'p, field, J, dJ, D, z, cs, V, dV'),
+    ('payload_energy', 'const BodyParams& p, const double* z, const double* cs, const double* zd, BodyEnergy* e',
+     'payload_energy<{set}_payload_energy, {f}>', 'p, z, cs, zd, e'),
+]
 
 
 def parse_range(text):
@@ -77,11 +110,11 @@ def _j_bindings(d):
     return out
 
 
-def _describe(bt):
+def _describe(bt, payload=False):
     if bt.kind == 'platform':
         return f"free-free platform, {bt.s} transverse and {bt.r} longitudinal modes"
     return (f"{'telescopic' if bt.telescopic else 'fixed-length'} unit, {bt.s} transverse and {bt.r} "
-            "longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring")
+            "longitudinal modes" + ("" if payload else ", without its payload and the joint's rotor and spring"))
 
 
 def _coord_names(d):
@@ -97,59 +130,87 @@ def _index(d):
 
 def body_kernels(bt):
     d = Derivation(bt)
-    out = d.derive()
+    d.derive()
+    n = len(d.q)
+    unit = bt.kind == 'unit'
+    trig, trig_bindings = _trig(d)
+    base = _param_bindings(d) + _z_bindings(d) + trig_bindings + _j_bindings(d)
+    desc = _describe(bt)
+    specs = _block_kernels(d, d.out, bt.name, desc, base, trig, payload=False)
+    if unit:
+        specs += _block_kernels(d, d.payload_out, f'{bt.name}_payload',
+                                f"payload (m_tip, J_tip at the tip) of the {_describe(bt, payload=True)}, added to the unit's blocks",
+                                base, trig, payload=True)
+    meta = dict(name=bt.name, kind='Unit' if unit else 'Platform', s=bt.s, r=bt.r,
+                telescopic=bt.telescopic, n=n, n_integrals=len(d.integral_definitions()), coords=_coord_names(d))
+    return specs, meta, d
+
+
+def _block_kernels(d, out, name, desc, base, trig, payload):
+    """The dynamics, gravity and energy kernels of the blocks `out` (Derivation.derive).  A payload's
+    (payload=True) dynamics and energy kernels add to the unit's and take neither the shape integrals
+    nor an elastic gradient, which do not depend on it; its gravity kernels are the unit's with the
+    payload, called in place of the unit's."""
+    bt = d.bt
     n = len(d.q)
     unit = bt.kind == 'unit'
     ix = _index(d)
     ld = f'({n} + f)' if unit else f'{n}'
     fparam = [('int', 'f')] if unit else []
-    trig, trig_bindings = _trig(d)
-    base = _param_bindings(d) + _z_bindings(d) + trig_bindings + _j_bindings(d)
     coords = ', '.join(_coord_names(d))
-    desc = _describe(bt)
     shift = ("; f = 1 puts q~[2:] one place further on in M, h, dVe (ahead of it the joint wrapper's eta)"
              if unit else "")
+    integrals = [] if payload else [('const double*', 'J'), ('const double*', 'dJ')]
     specs = []
     outputs = []
     epilogue = []
     for i in range(n):
         for j in range(i, n):
             outputs.append((f'M[{ix(i)} + {ld} * ({ix(j)})]', out['M'][i][j]))
-            if j > i:
+            if j > i and not (payload and out['M'][i][j] == 0):
                 epilogue.append(f'M[{ix(j)} + {ld} * ({ix(i)})] = M[{ix(i)} + {ld} * ({ix(j)})];')
     outputs += [(f'h[{ix(i)}]', e) for i, e in enumerate(out['h'])]
-    outputs += [(f'dVe[{ix(i)}]', e) for i, e in enumerate(out['dVe'])]
+    if payload:
+        what = (f"{desc}.\n// q~ = ({coords}); z = q~[2:].  M~ += the payload's mass block, h += its velocity "
+                f"terms (M~ column-major {n}x{n}{shift.replace(', dVe', '')}).")
+        dyn_out = [('double*', 'M'), ('double*', 'h')]
+    else:
+        outputs += [(f'dVe[{ix(i)}]', e) for i, e in enumerate(out['dVe'])]
+        what = (f"{desc}.\n// q~ = ({coords}); z = q~[2:].  Mass block M~ (column-major {n}x{n}), "
+                f"velocity terms h = d/dt(dT/dq~') - dT/dq~ at zero accelerations, elastic gradient dVe/dq~{shift}.")
+        dyn_out = [('double*', 'M'), ('double*', 'h'), ('double*', 'dVe')]
     specs.append(KernelSpec(
-        f'{bt.name}_dynamics',
-        [('const BodyParams&', 'p'), ('const double*', 'J'), ('const double*', 'dJ'), ('const double*', 'z'),
-         ('const double*', 'cs'), ('const double*', 'zd')] + fparam + [('double*', 'M'), ('double*', 'h'), ('double*', 'dVe')],
-        f"{desc}.\n// q~ = ({coords}); z = q~[2:].  Mass block M~ (column-major {n}x{n}), "
-        f"velocity terms h = d/dt(dT/dq~') - dT/dq~ at zero accelerations, elastic gradient dVe/dq~{shift}.",
-        base, outputs, epilogue, substitutions=trig))
+        f'{name}_dynamics',
+        [('const BodyParams&', 'p')] + integrals + [('const double*', 'z'), ('const double*', 'cs'),
+                                                    ('const double*', 'zd')] + fparam + dyn_out,
+        what, base, outputs, epilogue, substitutions=trig, accumulate=payload))
+    # gravity: a payload's is the unit's gravity with the payload (Derivation.derive), in place of the unit's
+    gname = f'{d.bt.name}_with_payload' if payload else name
+    gdesc = f"{_describe(bt, payload=True)}, with its payload (m_tip at the tip)" if payload else desc
     grav = base + [(d.Dx, 'D[0]'), (d.Dy, 'D[1]'), (out['mu'], 'mu')]
     gsig = [('const BodyParams&', 'p'), ('double', 'mu'), ('const double*', 'J'), ('const double*', 'dJ'),
             ('const double*', 'D'), ('const double*', 'z'), ('const double*', 'cs')] + fparam + \
         [('double*', 'V'), ('double*', 'dV')]
     specs.append(KernelSpec(
-        f'{bt.name}_gravity_gradient', gsig,
-        f"{desc}.\n// Gravity-gradient potential about D (second order in the body's extent): "
+        f'{gname}_gravity_gradient', gsig,
+        f"{gdesc}.\n// Gravity-gradient potential about D (second order in the body's extent): "
         "V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).",
         grav, [('V[0]', out['Vtidal'])] + [(f'dV[{ix(i)}]', e) for i, e in enumerate(out['dVg'])], substitutions=trig))
     unif = base + [(d.Dx, 'D[0]'), (d.Dy, 'D[1]'), (out['g'], 'g')]
     specs.append(KernelSpec(
-        f'{bt.name}_gravity_uniform', [(t, 'g' if v == 'mu' else v) for t, v in gsig],
-        f"{desc}.\n// Uniform field g along -y: V = g (m D_y + S_y), dV = dV/dq~.",
+        f'{gname}_gravity_uniform', [(t, 'g' if v == 'mu' else v) for t, v in gsig],
+        f"{gdesc}.\n// Uniform field g along -y: V = g (m D_y + S_y), dV = dV/dq~.",
         unif, [('V[0]', out['Vu'])] + [(f'dV[{ix(i)}]', e) for i, e in enumerate(out['dVu'])], substitutions=trig))
+    energy = [('e->m', out['m']), ('e->p_rel[0]', out['prel'][0]), ('e->p_rel[1]', out['prel'][1]),
+              ('e->T_int', out['Tint'])] + ([] if payload else [('e->V_e', out['Ve'])])
+    add = ' added' if payload else ''
     specs.append(KernelSpec(
-        f'{bt.name}_energy',
-        [('const BodyParams&', 'p'), ('const double*', 'J'), ('const double*', 'z'), ('const double*', 'cs'),
-         ('const double*', 'zd'), ('BodyEnergy*', 'e')],
-        f"{desc}.\n// T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy.",
-        base, [('e->m', out['m']), ('e->p_rel[0]', out['prel'][0]), ('e->p_rel[1]', out['prel'][1]),
-               ('e->T_int', out['Tint']), ('e->V_e', out['Ve'])], substitutions=trig))
-    meta = dict(name=bt.name, kind='Unit' if unit else 'Platform', s=bt.s, r=bt.r,
-                telescopic=bt.telescopic, n=n, n_integrals=len(d.integral_definitions()), coords=_coord_names(d))
-    return specs, meta, d
+        f'{name}_energy',
+        [('const BodyParams&', 'p')] + ([] if payload else [('const double*', 'J')]) +
+        [('const double*', 'z'), ('const double*', 'cs'), ('const double*', 'zd'), ('BodyEnergy*', 'e')],
+        f"{desc}.\n// T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy{add}.",
+        base, energy, substitutions=trig, accumulate=payload))
+    return specs
 
 
 def integrals_kernel(set_name, d):
@@ -226,8 +287,14 @@ def build_group(job):
     else:
         entries = [dict(meta, name=f"{set_name}_{'flex' if f else 'rigid'}", flex_joint=bool(f), f=f, n=meta['n'] + f)
                    for f in (0, 1)]
+        for e in entries:
+            e['functions'] = [dict(name=f"{e['name']}_{suffix}", params=params,
+                                   call=call.format(set=set_name, n=meta['n'], f=e['f']), args=args)
+                              for suffix, params, call, args in ENTRY_FUNCTIONS]
+    # a unit's shape-set kernels are local to its file, but for the integrals (the registry's)
+    local = set() if kind == 'platform' else {spec.name for spec in specs if spec.name != f'{set_name}_integrals'}
     return dict(file=f'{set_name}.cpp', set=set_name, kind=meta['kind'], n_core=meta['n'], specs=specs,
-                entries=entries, seconds=time.process_time() - start)
+                local=sorted(local), entries=entries, seconds=time.process_time() - start)
 
 
 def _hash_text(text):

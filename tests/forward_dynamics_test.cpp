@@ -159,6 +159,49 @@ TEST(LikeUnitsChain, OrderNMatchesDenseSolve) {
   }
 }
 
+// The payload's kernels against the kernels of another body: a point payload (J_tip = 0) at the
+// tip of unit k is the same point mass as unit k + 1's joint mass m_J, which sits at that tip (the
+// offset d is 0) and belongs to unit k + 1's own kernel.  The kinetic energies are the same on
+// d = d' = 0, so moving the mass there leaves q'' and the multipliers as they were, but for those
+// of the offsets d (specified at 0), which carry m_J in one chain and not in the other: up to the
+// round-off of the two O(N) solves, a few sqrt(kappa) eps each (ChainTest): measured at most
+// 2.3 sqrt(kappa) eps over these 8 chains, bound 10 sqrt(kappa) eps.  A runtime that
+// skips the payload's kernels of a unit that carries one, or a payload kernel that drops a term of
+// m_tip, fails here (the J_tip terms are checked against the reference in kernels_test).
+TEST(Payload, AtTheTipIsTheNextUnitsJointMass) {
+  for (int trial = 0; trial < 8; ++trial) {
+    std::mt19937 rng(6000 + trial);
+    SystemDesc a = random_system(rng, 3, trial % 2 == 1);
+    for (UnitDesc& u : a.units) u.payload.reset();
+    const int k = trial % 3 == 2 ? 1 : 0;
+    a.units[k].payload = Payload{testing::uni(rng, 20, 300), 0.0};
+    SystemDesc b = a;
+    b.units[k].payload.reset();
+    b.units[k + 1].joint.mass += a.units[k].payload->mass;
+    const Model ma = Model::build(a), mb = Model::build(b);
+    const testing::RandomState s = random_state(ma, rng);
+    Workspace wa(ma), wb(mb);
+    const Solved ra = solve(ma, wa, s, false), rb = solve(mb, wb, s, false);
+    DenseSystem sys;
+    dense_system(ma, wa, s.q.data(), s.qd.data(), sys);
+    const Eigen::VectorXd w = sys.M.diagonal().cwiseSqrt();
+    const Eigen::MatrixXd Ms = w.cwiseInverse().asDiagonal() * sys.M * w.cwiseInverse().asDiagonal();
+    const Eigen::VectorXd ev = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Ms, Eigen::EigenvaluesOnly).eigenvalues();
+    const double tol = 10 * std::sqrt(ev.maxCoeff() / ev.minCoeff()) * std::numeric_limits<double>::epsilon();
+    SCOPED_TRACE("trial " + std::to_string(trial) + ", payload on unit " + std::to_string(k + 1));
+    EXPECT_LT(weighted_error(ra.qdd, rb.qdd, w), tol);
+    if (!ma.specified.empty()) {
+      Eigen::VectorXd wl(ma.specified.size());
+      for (std::size_t r = 0; r < ma.specified.size(); ++r) {
+        const Coordinate& c = ma.coords[ma.specified[r]];
+        const bool offset = (c.kind == CoordKind::Dx && c.name != "s") || c.kind == CoordKind::Dy;
+        wl[r] = offset ? 0 : 1 / w[ma.specified[r]];
+      }
+      EXPECT_LT(weighted_error(ra.lambda, rb.lambda, wl), tol);
+    }
+  }
+}
+
 // A workspace keeps state between evaluations (the shape integrals of the last length): one
 // reused across different states gives bit for bit what a fresh one gives.
 TEST(ReusedWorkspace, SameResultAsAFreshOne) {

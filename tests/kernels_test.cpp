@@ -1,10 +1,13 @@
 // Generated kernels against the independent reference (tests/reference_model.hpp): Gauss
 // quadrature of the integrals of MODEL.md and exact Taylor-jet derivatives, for every body and
 // attachment kernel of the catalogue at random properties and states; and every generated force
-// against a finite-difference derivative of the generated energy.  A catalogue entry's kernels hold
-// the payload as parameters: every unit entry is tested without (m_tip = J_tip = 0) and with one;
-// the rigid- and flexible-joint entries of a shape set are its one derivation under the two
-// joint wrappers of generated/src/kernels_internal.hpp.
+// against a finite-difference derivative of the generated energy.  A unit's payload (m_tip, J_tip)
+// has kernels of its own, which the runtime adds to the unit's for a unit that carries one: every
+// unit entry is tested without a payload and with one (its kernels plus the payload's, as the
+// runtime sums them), the payload's kernels also alone (against the reference's difference with
+// and without the payload), and a unit's own kernels must not read m_tip, J_tip.  The rigid- and
+// flexible-joint entries of a shape set are its one derivation under the two joint wrappers of
+// generated/src/kernels_internal.hpp.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -112,14 +115,37 @@ std::array<double, 2> trig(bool flex_joint, const std::vector<double>& q) {
 
 std::vector<Real> to_real(const std::vector<double>& v) { return std::vector<Real>(v.begin(), v.end()); }
 
+// The blocks as the runtime sums them (body_terms.cpp, energy.cpp): a unit's kernels, then its
+// payload's if it carries one; the gravity of a unit with a payload is its payload kernel's.
 struct Eval {
   std::vector<double> J, dJ, M, h, dVe;
   explicit Eval(const gen::BodyKernel& k, const Case& c)
       : J(std::max(k.n_integrals, 1)), dJ(std::max(k.n_integrals, 1)), M(k.n * k.n), h(k.n), dVe(k.n) {
     if (k.integrals) k.integrals(c.p, c.q[k.n - 1], J.data(), dJ.data());
-    k.dynamics(c.p, J.data(), dJ.data(), c.q.data() + 2, trig(k.flex_joint, c.q).data(), c.qd.data() + 2, M.data(), h.data(), dVe.data());
+    const auto cs = trig(k.flex_joint, c.q);
+    k.dynamics(c.p, J.data(), dJ.data(), c.q.data() + 2, cs.data(), c.qd.data() + 2, M.data(), h.data(), dVe.data());
+    if (c.b.payload) k.payload->dynamics(c.p, c.q.data() + 2, cs.data(), c.qd.data() + 2, M.data(), h.data());
   }
 };
+
+void energy(const gen::BodyKernel& k, bool payload, const gen::BodyParams& p, const double* J, const std::vector<double>& q,
+            const std::vector<double>& qd, gen::BodyEnergy* e) {
+  const auto cs = trig(k.flex_joint, q);
+  k.energy(p, J, q.data() + 2, cs.data(), qd.data() + 2, e);
+  if (payload) k.payload->energy(p, q.data() + 2, cs.data(), qd.data() + 2, e);
+}
+
+void gravity_gradient(const gen::BodyKernel& k, bool payload, const gen::BodyParams& p, double mu, const double* J,
+                      const double* dJ, const std::vector<double>& q, double* V, double* dV) {
+  const auto cs = trig(k.flex_joint, q);
+  (payload ? k.payload->gravity_gradient : k.gravity_gradient)(p, mu, J, dJ, q.data(), q.data() + 2, cs.data(), V, dV);
+}
+
+void gravity_uniform(const gen::BodyKernel& k, bool payload, const gen::BodyParams& p, double g, const double* J,
+                     const double* dJ, const std::vector<double>& q, double* V, double* dV) {
+  const auto cs = trig(k.flex_joint, q);
+  (payload ? k.payload->gravity_uniform : k.gravity_uniform)(p, g, J, dJ, q.data(), q.data() + 2, cs.data(), V, dV);
+}
 
 // max |a - b| over the components, each scaled by 1/sqrt(M_aa): mass-normalised coordinates make
 // forces, torques and modal forces comparable.  Relative to the largest scaled reference
@@ -205,7 +231,7 @@ TEST_P(BodyKernelTest, EnergyPiecesMatchQuadrature) {
     const Case c = random_case(k, payload(), rng, false);
     const Eval e(k, c);
     gen::BodyEnergy en{};
-    k.energy(c.p, e.J.data(), c.q.data() + 2, trig(k.flex_joint, c.q).data(), c.qd.data() + 2, &en);
+    energy(k, payload(), c.p, e.J.data(), c.q, c.qd, &en);
     const ref::Kinetic kin = ref::kinetic(c.b, to_real(c.q), to_real(c.qd), gauss_);
     EXPECT_NEAR(en.m, static_cast<double>(kin.m), kTol * static_cast<double>(kin.m)) << k.name;
     const double pscale = std::sqrt(2 * static_cast<double>(kin.m * kin.T_int));   // momentum scale
@@ -246,7 +272,7 @@ TEST_P(BodyKernelTest, GravityGradientMatchesQuadrature) {
     const Eval e(k, c);
     double V = 0;
     std::vector<double> dV(k.n);
-    k.gravity_gradient(c.p, mu, e.J.data(), e.dJ.data(), c.q.data(), c.q.data() + 2, trig(k.flex_joint, c.q).data(), &V, dV.data());
+    gravity_gradient(k, payload(), c.p, mu, e.J.data(), e.dJ.data(), c.q, &V, dV.data());
     const auto q0 = ref::line(to_real(c.q), std::vector<Real>(k.n, 0));
     const Jet Vt = ref::gravity_gradient(c.b, q0, gauss_, mu, true);
     EXPECT_NEAR(V, static_cast<double>(Vt.v), kTol * std::fabs(static_cast<double>(Vt.v))) << k.name << " tidal";
@@ -272,7 +298,7 @@ TEST_P(BodyKernelTest, UniformGravityMatchesQuadrature) {
   const Eval e(k, c);
   double V = 0;
   std::vector<double> dV(k.n);
-  k.gravity_uniform(c.p, 9.81, e.J.data(), e.dJ.data(), c.q.data(), c.q.data() + 2, trig(k.flex_joint, c.q).data(), &V, dV.data());
+  gravity_uniform(k, payload(), c.p, 9.81, e.J.data(), e.dJ.data(), c.q, &V, dV.data());
   const Jet Vr = ref::gravity_uniform(c.b, ref::line(to_real(c.q), std::vector<Real>(k.n, 0)), gauss_, 9.81);
   EXPECT_NEAR(V, static_cast<double>(Vr.v), kTol * std::fabs(static_cast<double>(Vr.v))) << k.name;
   std::vector<Real> g(k.n);
@@ -280,16 +306,159 @@ TEST_P(BodyKernelTest, UniformGravityMatchesQuadrature) {
   EXPECT_LT(scaled_error(dV, g, e.M, k.n), kTol) << k.name;
 }
 
+// ---- the payload's kernels alone ---------------------------------------------------------------
+
+// max |a - b| / sqrt(W_aa) over the rows that the payload moves (W_aa > 0; the others, the rotor
+// angle eta of a flexible joint, the payload's kernels must leave at exactly 0), relative to the
+// largest |b| / sqrt(W_aa) or to `floor` where that is larger.
+double payload_error(const std::vector<double>& a, const std::vector<Real>& b, const std::vector<Real>& W, int n,
+                     double floor = 0) {
+  double err = 0, norm = 0;
+  for (int i = 0; i < n; ++i) {
+    if (W[i] == 0) {
+      EXPECT_EQ(a[i], 0.0) << "row " << i << ", which the payload does not move";
+      continue;
+    }
+    const double s = 1 / std::sqrt(static_cast<double>(W[i]));
+    err = std::max(err, static_cast<double>(std::fabs(a[i] - b[i])) * s);
+    norm = std::max(norm, static_cast<double>(std::fabs(b[i])) * s);
+  }
+  const double scale = std::max(norm, floor);
+  return scale > 0 ? err / scale : err;
+}
+
+// The payload's kernels, each from zero, against the reference's payload: its blocks with the
+// payload minus without, in long double (the cancellation is 1e-19 of the body's size: 1e-16 of
+// the lightest payload's, far below kTol).  Its gravity is the unit's with the payload, whose part
+// is that less the unit's kernel, in double: 1e-16 of the body's size, 1e-13 of the lightest
+// payload's.  And the unit's own kernels do not read m_tip, J_tip: the same outputs, bit for bit,
+// with them zeroed.  The sums are checked by the tests above.
+class PayloadKernelTest : public BodyKernelTest {};
+
+TEST_P(PayloadKernelTest, MatchTheReferencesPayload) {
+  const gen::BodyKernel& k = kernel();
+  ASSERT_TRUE(payload());
+  ASSERT_NE(k.payload, nullptr);
+  std::mt19937 rng = stream(9000);
+  const double mu = 3.986004418e14;
+  const int n = k.n;
+  for (int trial = 0; trial < 2; ++trial) {
+    for (const bool orbit : {false, true}) {
+      const Case c = random_case(k, true, rng, orbit);
+      ref::RefBody bare = c.b;
+      bare.payload = false;
+      const auto cs = trig(k.flex_joint, c.q);
+      const auto q0 = ref::line(to_real(c.q), std::vector<Real>(n, 0));
+      if (!orbit) {
+        const ref::Kinetic kp = ref::kinetic(c.b, to_real(c.q), to_real(c.qd), gauss_);
+        const ref::Kinetic k0 = ref::kinetic(bare, to_real(c.q), to_real(c.qd), gauss_);
+        std::vector<double> M(n * n, 0.0), h(n, 0.0);
+        k.payload->dynamics(c.p, c.q.data() + 2, cs.data(), c.qd.data() + 2, M.data(), h.data());
+        std::vector<Real> W(n), dh(n);
+        for (int a = 0; a < n; ++a) {
+          W[a] = kp.M[a][a] - k0.M[a][a];
+          dh[a] = kp.h[a] - k0.h[a];
+        }
+        for (int a = 0; a < n; ++a) {
+          for (int b = 0; b < n; ++b) {
+            const double dM = static_cast<double>(kp.M[a][b] - k0.M[a][b]);
+            EXPECT_NEAR(M[a + n * b], dM, kTol * std::sqrt(static_cast<double>(W[a] * W[b])))
+                << k.name << " payload M(" << a << "," << b << ")";
+          }
+        }
+        const double dT = static_cast<double>(kp.T_int - k0.T_int);
+        const double len = c.p.slewing.L + c.p.deployable.L;
+        EXPECT_LT(payload_error(h, dh, W, n, 2 * dT / (std::sqrt(c.p.m_tip) * len)), kTol) << k.name << " payload h";
+        gen::BodyEnergy e{};
+        k.payload->energy(c.p, c.q.data() + 2, cs.data(), c.qd.data() + 2, &e);
+        EXPECT_NEAR(e.m, c.p.m_tip, kTol * c.p.m_tip) << k.name;
+        const double pscale = std::sqrt(2 * c.p.m_tip * dT);
+        EXPECT_NEAR(e.p_rel[0], static_cast<double>(kp.p_rel[0] - k0.p_rel[0]), kTol * pscale) << k.name;
+        EXPECT_NEAR(e.p_rel[1], static_cast<double>(kp.p_rel[1] - k0.p_rel[1]), kTol * pscale) << k.name;
+        EXPECT_NEAR(e.T_int, dT, kTol * dT) << k.name;
+        EXPECT_EQ(e.V_e, 0.0) << k.name << ": the payload stores no elastic energy";
+        // the payload's part of the gravity: the unit's with it less the unit's
+        const Eval ej(k, c);
+        double V = 0, Vb = 0;
+        std::vector<double> dV(n, 0.0), dVb(n, 0.0);
+        gravity_uniform(k, true, c.p, 9.81, ej.J.data(), ej.dJ.data(), c.q, &V, dV.data());
+        gravity_uniform(k, false, c.p, 9.81, ej.J.data(), ej.dJ.data(), c.q, &Vb, dVb.data());
+        V -= Vb;
+        for (int a = 0; a < n; ++a) dV[a] -= dVb[a];
+        const Real Vu = ref::gravity_uniform(c.b, q0, gauss_, 9.81).v - ref::gravity_uniform(bare, q0, gauss_, 9.81).v;
+        EXPECT_NEAR(V, static_cast<double>(Vu), kTol * std::fabs(static_cast<double>(Vu))) << k.name << " payload V_g";
+        std::vector<Real> g(n);
+        for (int a = 0; a < n; ++a) {
+          const auto qa = ref::line(to_real(c.q), ref::unit(n, a));
+          g[a] = ref::gravity_uniform(c.b, qa, gauss_, 9.81).d1 - ref::gravity_uniform(bare, qa, gauss_, 9.81).d1;
+        }
+        EXPECT_LT(payload_error(dV, g, W, n), kTol) << k.name << " payload uniform gravity";
+        // the unit's kernels without the payload's parameters: bit for bit the same
+        gen::BodyParams p0 = c.p;
+        p0.m_tip = p0.J_tip = 0;
+        Case c0 = c;
+        c0.p = p0;
+        c0.b.payload = false;
+        Case c1 = c;
+        c1.b.payload = false;   // the unit's kernels only, with m_tip, J_tip set
+        const Eval e0(k, c0), e1(k, c1);
+        for (int a = 0; a < n * n; ++a) ASSERT_EQ(e1.M[a], e0.M[a]) << k.name << " reads the payload";
+        for (int a = 0; a < n; ++a) ASSERT_EQ(e1.h[a], e0.h[a]) << k.name << " reads the payload";
+        gen::BodyEnergy en0{}, en1{};
+        energy(k, false, p0, e0.J.data(), c.q, c.qd, &en0);
+        energy(k, false, c.p, e0.J.data(), c.q, c.qd, &en1);
+        ASSERT_EQ(en1.m, en0.m) << k.name << " reads the payload";
+        ASSERT_EQ(en1.T_int, en0.T_int) << k.name << " reads the payload";
+      } else {
+        const Eval ej(k, c);
+        double V = 0, Vb = 0;
+        std::vector<double> dV(n, 0.0), dVb(n, 0.0);
+        gravity_gradient(k, true, c.p, mu, ej.J.data(), ej.dJ.data(), c.q, &V, dV.data());
+        gravity_gradient(k, false, c.p, mu, ej.J.data(), ej.dJ.data(), c.q, &Vb, dVb.data());
+        V -= Vb;
+        for (int a = 0; a < n; ++a) dV[a] -= dVb[a];
+        const Real Vt = ref::gravity_gradient(c.b, q0, gauss_, mu, true).v - ref::gravity_gradient(bare, q0, gauss_, mu, true).v;
+        EXPECT_NEAR(V, static_cast<double>(Vt), kTol * std::fabs(static_cast<double>(Vt))) << k.name << " payload tidal";
+        const ref::Kinetic kp = ref::kinetic(c.b, to_real(c.q), to_real(c.qd), gauss_);
+        const ref::Kinetic k0 = ref::kinetic(bare, to_real(c.q), to_real(c.qd), gauss_);
+        std::vector<Real> W(n), g_t(n), g_all(n);
+        for (int a = 0; a < n; ++a) {
+          W[a] = kp.M[a][a] - k0.M[a][a];
+          const auto qa = ref::line(to_real(c.q), ref::unit(n, a));
+          g_t[a] = a < 2 ? 0 : ref::gravity_gradient(c.b, qa, gauss_, mu, true).d1 - ref::gravity_gradient(bare, qa, gauss_, mu, true).d1;
+          g_all[a] = ref::gravity_gradient(c.b, qa, gauss_, mu, false).d1 - ref::gravity_gradient(bare, qa, gauss_, mu, false).d1;
+        }
+        // the tidal part along psi, delta, eps, l on its own (on D the monopole is 1e11 times larger)
+        std::vector<double> tidal = dV;
+        tidal[0] = tidal[1] = 0;
+        EXPECT_LT(payload_error(tidal, g_t, W, n), kTol) << k.name << " payload tidal gradient";
+        EXPECT_LT(payload_error(dV, g_all, W, n), kTol) << k.name << " payload gravity gradient";
+        // the unit's own gravity without the payload's parameters: bit for bit the same
+        gen::BodyParams p0 = c.p;
+        p0.m_tip = p0.J_tip = 0;
+        const Eval e(k, c);
+        double V0 = 0, V1 = 0;
+        std::vector<double> dV0(n, 0.0), dV1(n, 0.0);
+        gravity_gradient(k, false, p0, mu, e.J.data(), e.dJ.data(), c.q, &V0, dV0.data());
+        gravity_gradient(k, false, c.p, mu, e.J.data(), e.dJ.data(), c.q, &V1, dV1.data());
+        ASSERT_EQ(V1, V0) << k.name << " reads the payload";
+        for (int a = 0; a < n; ++a) ASSERT_EQ(dV1[a], dV0[a]) << k.name << " reads the payload";
+      }
+    }
+  }
+}
+
 // ---- generated forces against finite differences of the generated energies ------------------
 
 struct Energies {
   const gen::BodyKernel& k;
   gen::BodyParams p;
+  bool payload;
   double T(std::vector<double> q, const std::vector<double>& qd) const {
     std::vector<double> J(std::max(k.n_integrals, 1)), dJ(J.size());
     if (k.integrals) k.integrals(p, q[k.n - 1], J.data(), dJ.data());
     gen::BodyEnergy e{};
-    k.energy(p, J.data(), q.data() + 2, trig(k.flex_joint, q).data(), qd.data() + 2, &e);
+    energy(k, payload, p, J.data(), q, qd, &e);
     return 0.5 * e.m * (qd[0] * qd[0] + qd[1] * qd[1]) + qd[0] * e.p_rel[0] + qd[1] * e.p_rel[1] + e.T_int;
   }
   double Ve(const std::vector<double>& q) const {
@@ -297,18 +466,18 @@ struct Energies {
     if (k.integrals) k.integrals(p, q[k.n - 1], J.data(), dJ.data());
     gen::BodyEnergy e{};
     std::vector<double> zero(k.n, 0.0);
-    k.energy(p, J.data(), q.data() + 2, trig(k.flex_joint, q).data(), zero.data() + 2, &e);
+    energy(k, payload, p, J.data(), q, zero, &e);
     return e.V_e;
   }
   double Vg(const std::vector<double>& q, double mu, bool with_monopole) const {
     std::vector<double> J(std::max(k.n_integrals, 1)), dJ(J.size()), dV(k.n);
     if (k.integrals) k.integrals(p, q[k.n - 1], J.data(), dJ.data());
     double V = 0;
-    k.gravity_gradient(p, mu, J.data(), dJ.data(), q.data(), q.data() + 2, trig(k.flex_joint, q).data(), &V, dV.data());
+    gravity_gradient(k, payload, p, mu, J.data(), dJ.data(), q, &V, dV.data());
     if (with_monopole) {
       gen::BodyEnergy e{};
       std::vector<double> zero(k.n, 0.0);
-      k.energy(p, J.data(), q.data() + 2, trig(k.flex_joint, q).data(), zero.data() + 2, &e);
+      energy(k, payload, p, J.data(), q, zero, &e);
       V -= mu * e.m / std::hypot(q[0], q[1]);
     }
     return V;
@@ -331,7 +500,7 @@ TEST_P(BodyKernelTest, ForcesAreDerivativesOfTheGeneratedEnergies) {
   std::mt19937 rng = stream(7000);
   const Case c = random_case(k, payload(), rng, false);
   const Eval e(k, c);
-  const Energies en{k, c.p};
+  const Energies en{k, c.p, payload()};
   const int n = k.n;
   const double tol = 1e-6;
   // M~ = d2T/dq'2 by polarisation (exact: T is quadratic in q')
@@ -384,8 +553,8 @@ TEST_P(BodyKernelTest, ForcesAreDerivativesOfTheGeneratedEnergies) {
   const Eval eo(k, co);
   std::vector<double> dV(n);
   double V = 0;
-  k.gravity_gradient(co.p, mu, eo.J.data(), eo.dJ.data(), co.q.data(), co.q.data() + 2, trig(k.flex_joint, co.q).data(), &V, dV.data());
-  const Energies eno{k, co.p};
+  gravity_gradient(k, payload(), co.p, mu, eo.J.data(), eo.dJ.data(), co.q, &V, dV.data());
+  const Energies eno{k, co.p, payload()};
   std::vector<Real> g_fd(n);
   for (int a = 0; a < n; ++a) {
     const bool D = a < 2;
@@ -399,6 +568,16 @@ std::string body_name(const ::testing::TestParamInfo<BodyCase>& info) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Catalogue, BodyKernelTest, ::testing::ValuesIn(body_cases()), body_name);
+
+std::vector<BodyCase> payload_cases() {
+  std::vector<BodyCase> out;
+  for (const BodyCase& c : body_cases()) {
+    if (c.payload) out.push_back(c);
+  }
+  return out;
+}
+
+INSTANTIATE_TEST_SUITE_P(Catalogue, PayloadKernelTest, ::testing::ValuesIn(payload_cases()), body_name);
 
 // ---- attachment blocks -----------------------------------------------------------------------
 

@@ -99,7 +99,7 @@ void platform_s1_r0_gravity_uniform(const BodyParams& p, double g, const double*
 
 // free-free platform, 1 transverse and 0 longitudinal modes.
 // T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy.
-// 17 operations after common-subexpression elimination.
+// 18 operations after common-subexpression elimination.
 void platform_s1_r0_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* /*cs*/, const double* zd, BodyEnergy* e) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
@@ -107,13 +107,13 @@ void platform_s1_r0_energy(const BodyParams& p, const double* /*J*/, const doubl
   const double psi_t = zd[0];
   const double d1 = z[1];
   const double d1_t = zd[1];
-  const double t0 = (d1*d1);
-  const double t1 = (psi_t*psi_t);
+  const double t0 = (psi_t*psi_t);
+  const double t1 = (d1*d1);
   e->m = m_s;
   e->p_rel[0] = 0;
   e->p_rel[1] = 0;
-  e->T_int = ((1.0/2.0))*m_s*(((1.0/12.0))*(L_s*L_s)*t1 + 0.25*(d1_t*d1_t) + 0.25*t0*t1);
-  e->V_e = 62.57048771755407*EI_s*t0/(L_s*L_s*L_s);
+  e->T_int = ((1.0/2.0))*L_s*(((1.0/12.0))*L_s*m_s*t0 + 0.25*m_s*((d1_t*d1_t) + t0*t1)/L_s);
+  e->V_e = 62.57048771755407*EI_s*t1/(L_s*L_s*L_s);
 }
 
 // Attachment of a child at s = d_x on the platform axis of this body; jq = (d_x, d_y, alpha).

@@ -122,7 +122,7 @@ void platform_s1_r1_gravity_uniform(const BodyParams& p, double g, const double*
 
 // free-free platform, 1 transverse and 1 longitudinal modes.
 // T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy.
-// 32 operations after common-subexpression elimination.
+// 33 operations after common-subexpression elimination.
 void platform_s1_r1_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* /*cs*/, const double* zd, BodyEnergy* e) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
@@ -134,13 +134,16 @@ void platform_s1_r1_energy(const BodyParams& p, const double* /*J*/, const doubl
   const double e1 = z[2];
   const double e1_t = zd[2];
   const double t0 = (psi_t*psi_t);
-  const double t1 = (d1*d1);
-  const double t2 = (e1*e1);
+  const double t1 = m_s*t0;
+  const double t2 = (d1*d1);
+  const double t3 = (1.0/L_s);
+  const double t4 = m_s*t3;
+  const double t5 = (e1*e1);
   e->m = m_s;
   e->p_rel[0] = 0;
   e->p_rel[1] = 0;
-  e->T_int = ((1.0/2.0))*m_s*(((1.0/12.0))*(L_s*L_s)*t0 + 0.4052847345693511*L_s*e1*t0 + 0.25*(d1_t*d1_t) + 0.5*(e1_t*e1_t) + 0.25*t0*t1 + 0.5*t0*t2);
-  e->V_e = 2.4674011002723395*EA_s*t2/L_s + 62.57048771755407*EI_s*t1/(L_s*L_s*L_s);
+  e->T_int = ((1.0/2.0))*L_s*(((1.0/12.0))*L_s*t1 + 0.4052847345693511*e1*t1 + 0.25*t4*((d1_t*d1_t) + t0*t2) + 0.5*t4*((e1_t*e1_t) + t0*t5));
+  e->V_e = 2.4674011002723395*EA_s*t3*t5 + 62.57048771755407*EI_s*t2/(L_s*L_s*L_s);
 }
 
 // Attachment of a child at s = d_x on the platform axis of this body; jq = (d_x, d_y, alpha).

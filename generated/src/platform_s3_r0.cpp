@@ -136,7 +136,7 @@ void platform_s3_r0_gravity_uniform(const BodyParams& p, double g, const double*
 
 // free-free platform, 3 transverse and 0 longitudinal modes.
 // T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy.
-// 34 operations after common-subexpression elimination.
+// 37 operations after common-subexpression elimination.
 void platform_s3_r0_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* /*cs*/, const double* zd, BodyEnergy* e) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
@@ -148,16 +148,16 @@ void platform_s3_r0_energy(const BodyParams& p, const double* /*J*/, const doubl
   const double d2_t = zd[2];
   const double d3 = z[3];
   const double d3_t = zd[3];
-  const double t0 = (d1*d1);
-  const double t1 = (psi_t*psi_t);
-  const double t2 = 0.25*t1;
+  const double t0 = (psi_t*psi_t);
+  const double t1 = (d1*d1);
+  const double t2 = 0.25*m_s/L_s;
   const double t3 = (d2*d2);
   const double t4 = (d3*d3);
   e->m = m_s;
   e->p_rel[0] = 0;
   e->p_rel[1] = 0;
-  e->T_int = ((1.0/2.0))*m_s*(((1.0/12.0))*(L_s*L_s)*t1 + 0.25*(d1_t*d1_t) + 0.25*(d2_t*d2_t) + 0.25*(d3_t*d3_t) + t0*t2 + t2*t3 + t2*t4);
-  e->V_e = ((1.0/2.0))*EI_s*(125.14097543510815*t0 + 950.8842701244666*t3 + 3654.407532780586*t4)/(L_s*L_s*L_s);
+  e->T_int = ((1.0/2.0))*L_s*(((1.0/12.0))*L_s*m_s*t0 + t2*((d1_t*d1_t) + t0*t1) + t2*((d2_t*d2_t) + t0*t3) + t2*((d3_t*d3_t) + t0*t4));
+  e->V_e = ((1.0/2.0))*(125.14097543510815*EI_s*t1 + 950.8842701244666*EI_s*t3 + 3654.407532780586*EI_s*t4)/(L_s*L_s*L_s);
 }
 
 // Attachment of a child at s = d_x on the platform axis of this body; jq = (d_x, d_y, alpha).

@@ -172,7 +172,7 @@ void platform_s3_r1_gravity_uniform(const BodyParams& p, double g, const double*
 
 // free-free platform, 3 transverse and 1 longitudinal modes.
 // T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy.
-// 56 operations after common-subexpression elimination.
+// 62 operations after common-subexpression elimination.
 void platform_s3_r1_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* /*cs*/, const double* zd, BodyEnergy* e) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
@@ -187,18 +187,20 @@ void platform_s3_r1_energy(const BodyParams& p, const double* /*J*/, const doubl
   const double d3_t = zd[3];
   const double e1 = z[4];
   const double e1_t = zd[4];
-  const double t0 = 0.08371893366907478*psi_t;
-  const double t1 = (psi_t*psi_t);
+  const double t0 = (psi_t*psi_t);
+  const double t1 = m_s*t0;
   const double t2 = (d1*d1);
-  const double t3 = 0.25*t1;
-  const double t4 = (d2*d2);
-  const double t5 = (d3*d3);
-  const double t6 = (e1*e1);
+  const double t3 = (1.0/L_s);
+  const double t4 = m_s*t3;
+  const double t5 = 0.25*t4;
+  const double t6 = (d2*d2);
+  const double t7 = (d3*d3);
+  const double t8 = (e1*e1);
   e->m = m_s;
   e->p_rel[0] = 0;
   e->p_rel[1] = 0;
-  e->T_int = ((1.0/2.0))*m_s*(((1.0/12.0))*(L_s*L_s)*t1 + 0.4052847345693511*L_s*e1*t1 + 0.25*(d1_t*d1_t) + d2*e1_t*t0 + 0.25*(d2_t*d2_t) - d2_t*e1*t0 + 0.25*(d3_t*d3_t) + 0.5*(e1_t*e1_t) + 0.5*t1*t6 + t2*t3 + t3*t4 + t3*t5);
-  e->V_e = 2.4674011002723395*EA_s*t6/L_s + ((1.0/2.0))*EI_s*(125.14097543510815*t2 + 950.8842701244666*t4 + 3654.407532780586*t5)/(L_s*L_s*L_s);
+  e->T_int = ((1.0/2.0))*L_s*(((1.0/12.0))*L_s*t1 + 0.4052847345693511*e1*t1 + 0.5*t4*((e1_t*e1_t) + t0*t8) - 0.04185946683453739*t4*(-2*d2*e1_t*psi_t + 2*d2_t*e1*psi_t) + t5*((d1_t*d1_t) + t0*t2) + t5*((d2_t*d2_t) + t0*t6) + t5*((d3_t*d3_t) + t0*t7));
+  e->V_e = 2.4674011002723395*EA_s*t3*t8 + ((1.0/2.0))*(125.14097543510815*EI_s*t2 + 950.8842701244666*EI_s*t6 + 3654.407532780586*EI_s*t7)/(L_s*L_s*L_s);
 }
 
 // Attachment of a child at s = d_x on the platform axis of this body; jq = (d_x, d_y, alpha).

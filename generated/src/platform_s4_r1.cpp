@@ -194,7 +194,7 @@ void platform_s4_r1_gravity_uniform(const BodyParams& p, double g, const double*
 
 // free-free platform, 4 transverse and 1 longitudinal modes.
 // T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy.
-// 71 operations after common-subexpression elimination.
+// 79 operations after common-subexpression elimination.
 void platform_s4_r1_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* /*cs*/, const double* zd, BodyEnergy* e) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
@@ -211,20 +211,22 @@ void platform_s4_r1_energy(const BodyParams& p, const double* /*J*/, const doubl
   const double d4_t = zd[4];
   const double e1 = z[5];
   const double e1_t = zd[5];
-  const double t0 = e1_t*psi_t;
-  const double t1 = e1*psi_t;
-  const double t2 = (psi_t*psi_t);
-  const double t3 = (d1*d1);
-  const double t4 = 0.25*t2;
-  const double t5 = (d2*d2);
-  const double t6 = (d3*d3);
-  const double t7 = (d4*d4);
-  const double t8 = (e1*e1);
+  const double t0 = (psi_t*psi_t);
+  const double t1 = m_s*t0;
+  const double t2 = (d1*d1);
+  const double t3 = (1.0/L_s);
+  const double t4 = m_s*t3;
+  const double t5 = 0.25*t4;
+  const double t6 = (d2*d2);
+  const double t7 = (d3*d3);
+  const double t8 = (d4*d4);
+  const double t9 = (e1*e1);
+  const double t10 = 2*e1_t*psi_t;
   e->m = m_s;
   e->p_rel[0] = 0;
   e->p_rel[1] = 0;
-  e->T_int = ((1.0/2.0))*m_s*(((1.0/12.0))*(L_s*L_s)*t2 + 0.4052847345693511*L_s*e1*t2 + 0.25*(d1_t*d1_t) + 0.08371893366907478*d2*t0 + 0.25*(d2_t*d2_t) - 0.08371893366907478*d2_t*t1 + 0.25*(d3_t*d3_t) + 0.014006632304896476*d4*t0 + 0.25*(d4_t*d4_t) - 0.014006632304896476*d4_t*t1 + 0.5*(e1_t*e1_t) + 0.5*t2*t8 + t3*t4 + t4*t5 + t4*t6 + t4*t7);
-  e->V_e = 2.4674011002723395*EA_s*t8/L_s + ((1.0/2.0))*EI_s*(125.14097543510815*t3 + 950.8842701244666*t5 + 3654.407532780586*t6 + 9985.949751427326*t7)/(L_s*L_s*L_s);
+  e->T_int = ((1.0/2.0))*L_s*(((1.0/12.0))*L_s*t1 + 0.4052847345693511*e1*t1 + 0.5*t4*((e1_t*e1_t) + t0*t9) - 0.04185946683453739*t4*(-d2*t10 + 2*d2_t*e1*psi_t) - 0.007003316152448238*t4*(-d4*t10 + 2*d4_t*e1*psi_t) + t5*((d1_t*d1_t) + t0*t2) + t5*((d2_t*d2_t) + t0*t6) + t5*((d3_t*d3_t) + t0*t7) + t5*((d4_t*d4_t) + t0*t8));
+  e->V_e = 2.4674011002723395*EA_s*t3*t9 + ((1.0/2.0))*(125.14097543510815*EI_s*t2 + 950.8842701244666*EI_s*t6 + 3654.407532780586*EI_s*t7 + 9985.949751427326*EI_s*t8)/(L_s*L_s*L_s);
 }
 
 // Attachment of a child at s = d_x on the platform axis of this body; jq = (d_x, d_y, alpha).

@@ -7,147 +7,227 @@
 namespace flexsim::generated {
 namespace {
 
+const PayloadKernel k_unit_s0_r0_fixed_rigid_payload = {unit_s0_r0_fixed_rigid_payload_dynamics, unit_s0_r0_fixed_rigid_with_payload_gravity_gradient,
+    unit_s0_r0_fixed_rigid_with_payload_gravity_uniform, unit_s0_r0_fixed_rigid_payload_energy};
+
+const PayloadKernel k_unit_s0_r0_fixed_flex_payload = {unit_s0_r0_fixed_flex_payload_dynamics, unit_s0_r0_fixed_flex_with_payload_gravity_gradient,
+    unit_s0_r0_fixed_flex_with_payload_gravity_uniform, unit_s0_r0_fixed_flex_payload_energy};
+
+const PayloadKernel k_unit_s0_r0_tele_rigid_payload = {unit_s0_r0_tele_rigid_payload_dynamics, unit_s0_r0_tele_rigid_with_payload_gravity_gradient,
+    unit_s0_r0_tele_rigid_with_payload_gravity_uniform, unit_s0_r0_tele_rigid_payload_energy};
+
+const PayloadKernel k_unit_s0_r0_tele_flex_payload = {unit_s0_r0_tele_flex_payload_dynamics, unit_s0_r0_tele_flex_with_payload_gravity_gradient,
+    unit_s0_r0_tele_flex_with_payload_gravity_uniform, unit_s0_r0_tele_flex_payload_energy};
+
+const PayloadKernel k_unit_s0_r1_fixed_rigid_payload = {unit_s0_r1_fixed_rigid_payload_dynamics, unit_s0_r1_fixed_rigid_with_payload_gravity_gradient,
+    unit_s0_r1_fixed_rigid_with_payload_gravity_uniform, unit_s0_r1_fixed_rigid_payload_energy};
+
+const PayloadKernel k_unit_s0_r1_fixed_flex_payload = {unit_s0_r1_fixed_flex_payload_dynamics, unit_s0_r1_fixed_flex_with_payload_gravity_gradient,
+    unit_s0_r1_fixed_flex_with_payload_gravity_uniform, unit_s0_r1_fixed_flex_payload_energy};
+
+const PayloadKernel k_unit_s0_r1_tele_rigid_payload = {unit_s0_r1_tele_rigid_payload_dynamics, unit_s0_r1_tele_rigid_with_payload_gravity_gradient,
+    unit_s0_r1_tele_rigid_with_payload_gravity_uniform, unit_s0_r1_tele_rigid_payload_energy};
+
+const PayloadKernel k_unit_s0_r1_tele_flex_payload = {unit_s0_r1_tele_flex_payload_dynamics, unit_s0_r1_tele_flex_with_payload_gravity_gradient,
+    unit_s0_r1_tele_flex_with_payload_gravity_uniform, unit_s0_r1_tele_flex_payload_energy};
+
+const PayloadKernel k_unit_s1_r0_fixed_rigid_payload = {unit_s1_r0_fixed_rigid_payload_dynamics, unit_s1_r0_fixed_rigid_with_payload_gravity_gradient,
+    unit_s1_r0_fixed_rigid_with_payload_gravity_uniform, unit_s1_r0_fixed_rigid_payload_energy};
+
+const PayloadKernel k_unit_s1_r0_fixed_flex_payload = {unit_s1_r0_fixed_flex_payload_dynamics, unit_s1_r0_fixed_flex_with_payload_gravity_gradient,
+    unit_s1_r0_fixed_flex_with_payload_gravity_uniform, unit_s1_r0_fixed_flex_payload_energy};
+
+const PayloadKernel k_unit_s1_r0_tele_rigid_payload = {unit_s1_r0_tele_rigid_payload_dynamics, unit_s1_r0_tele_rigid_with_payload_gravity_gradient,
+    unit_s1_r0_tele_rigid_with_payload_gravity_uniform, unit_s1_r0_tele_rigid_payload_energy};
+
+const PayloadKernel k_unit_s1_r0_tele_flex_payload = {unit_s1_r0_tele_flex_payload_dynamics, unit_s1_r0_tele_flex_with_payload_gravity_gradient,
+    unit_s1_r0_tele_flex_with_payload_gravity_uniform, unit_s1_r0_tele_flex_payload_energy};
+
+const PayloadKernel k_unit_s1_r1_fixed_rigid_payload = {unit_s1_r1_fixed_rigid_payload_dynamics, unit_s1_r1_fixed_rigid_with_payload_gravity_gradient,
+    unit_s1_r1_fixed_rigid_with_payload_gravity_uniform, unit_s1_r1_fixed_rigid_payload_energy};
+
+const PayloadKernel k_unit_s1_r1_fixed_flex_payload = {unit_s1_r1_fixed_flex_payload_dynamics, unit_s1_r1_fixed_flex_with_payload_gravity_gradient,
+    unit_s1_r1_fixed_flex_with_payload_gravity_uniform, unit_s1_r1_fixed_flex_payload_energy};
+
+const PayloadKernel k_unit_s1_r1_tele_rigid_payload = {unit_s1_r1_tele_rigid_payload_dynamics, unit_s1_r1_tele_rigid_with_payload_gravity_gradient,
+    unit_s1_r1_tele_rigid_with_payload_gravity_uniform, unit_s1_r1_tele_rigid_payload_energy};
+
+const PayloadKernel k_unit_s1_r1_tele_flex_payload = {unit_s1_r1_tele_flex_payload_dynamics, unit_s1_r1_tele_flex_with_payload_gravity_gradient,
+    unit_s1_r1_tele_flex_with_payload_gravity_uniform, unit_s1_r1_tele_flex_payload_energy};
+
+const PayloadKernel k_unit_s2_r0_fixed_rigid_payload = {unit_s2_r0_fixed_rigid_payload_dynamics, unit_s2_r0_fixed_rigid_with_payload_gravity_gradient,
+    unit_s2_r0_fixed_rigid_with_payload_gravity_uniform, unit_s2_r0_fixed_rigid_payload_energy};
+
+const PayloadKernel k_unit_s2_r0_fixed_flex_payload = {unit_s2_r0_fixed_flex_payload_dynamics, unit_s2_r0_fixed_flex_with_payload_gravity_gradient,
+    unit_s2_r0_fixed_flex_with_payload_gravity_uniform, unit_s2_r0_fixed_flex_payload_energy};
+
+const PayloadKernel k_unit_s2_r0_tele_rigid_payload = {unit_s2_r0_tele_rigid_payload_dynamics, unit_s2_r0_tele_rigid_with_payload_gravity_gradient,
+    unit_s2_r0_tele_rigid_with_payload_gravity_uniform, unit_s2_r0_tele_rigid_payload_energy};
+
+const PayloadKernel k_unit_s2_r0_tele_flex_payload = {unit_s2_r0_tele_flex_payload_dynamics, unit_s2_r0_tele_flex_with_payload_gravity_gradient,
+    unit_s2_r0_tele_flex_with_payload_gravity_uniform, unit_s2_r0_tele_flex_payload_energy};
+
+const PayloadKernel k_unit_s2_r1_fixed_rigid_payload = {unit_s2_r1_fixed_rigid_payload_dynamics, unit_s2_r1_fixed_rigid_with_payload_gravity_gradient,
+    unit_s2_r1_fixed_rigid_with_payload_gravity_uniform, unit_s2_r1_fixed_rigid_payload_energy};
+
+const PayloadKernel k_unit_s2_r1_fixed_flex_payload = {unit_s2_r1_fixed_flex_payload_dynamics, unit_s2_r1_fixed_flex_with_payload_gravity_gradient,
+    unit_s2_r1_fixed_flex_with_payload_gravity_uniform, unit_s2_r1_fixed_flex_payload_energy};
+
+const PayloadKernel k_unit_s2_r1_tele_rigid_payload = {unit_s2_r1_tele_rigid_payload_dynamics, unit_s2_r1_tele_rigid_with_payload_gravity_gradient,
+    unit_s2_r1_tele_rigid_with_payload_gravity_uniform, unit_s2_r1_tele_rigid_payload_energy};
+
+const PayloadKernel k_unit_s2_r1_tele_flex_payload = {unit_s2_r1_tele_flex_payload_dynamics, unit_s2_r1_tele_flex_with_payload_gravity_gradient,
+    unit_s2_r1_tele_flex_with_payload_gravity_uniform, unit_s2_r1_tele_flex_payload_energy};
+
+const PayloadKernel k_unit_s3_r0_fixed_rigid_payload = {unit_s3_r0_fixed_rigid_payload_dynamics, unit_s3_r0_fixed_rigid_with_payload_gravity_gradient,
+    unit_s3_r0_fixed_rigid_with_payload_gravity_uniform, unit_s3_r0_fixed_rigid_payload_energy};
+
+const PayloadKernel k_unit_s3_r0_fixed_flex_payload = {unit_s3_r0_fixed_flex_payload_dynamics, unit_s3_r0_fixed_flex_with_payload_gravity_gradient,
+    unit_s3_r0_fixed_flex_with_payload_gravity_uniform, unit_s3_r0_fixed_flex_payload_energy};
+
+const PayloadKernel k_unit_s3_r0_tele_rigid_payload = {unit_s3_r0_tele_rigid_payload_dynamics, unit_s3_r0_tele_rigid_with_payload_gravity_gradient,
+    unit_s3_r0_tele_rigid_with_payload_gravity_uniform, unit_s3_r0_tele_rigid_payload_energy};
+
+const PayloadKernel k_unit_s3_r0_tele_flex_payload = {unit_s3_r0_tele_flex_payload_dynamics, unit_s3_r0_tele_flex_with_payload_gravity_gradient,
+    unit_s3_r0_tele_flex_with_payload_gravity_uniform, unit_s3_r0_tele_flex_payload_energy};
+
+const PayloadKernel k_unit_s3_r1_fixed_rigid_payload = {unit_s3_r1_fixed_rigid_payload_dynamics, unit_s3_r1_fixed_rigid_with_payload_gravity_gradient,
+    unit_s3_r1_fixed_rigid_with_payload_gravity_uniform, unit_s3_r1_fixed_rigid_payload_energy};
+
+const PayloadKernel k_unit_s3_r1_fixed_flex_payload = {unit_s3_r1_fixed_flex_payload_dynamics, unit_s3_r1_fixed_flex_with_payload_gravity_gradient,
+    unit_s3_r1_fixed_flex_with_payload_gravity_uniform, unit_s3_r1_fixed_flex_payload_energy};
+
+const PayloadKernel k_unit_s3_r1_tele_rigid_payload = {unit_s3_r1_tele_rigid_payload_dynamics, unit_s3_r1_tele_rigid_with_payload_gravity_gradient,
+    unit_s3_r1_tele_rigid_with_payload_gravity_uniform, unit_s3_r1_tele_rigid_payload_energy};
+
+const PayloadKernel k_unit_s3_r1_tele_flex_payload = {unit_s3_r1_tele_flex_payload_dynamics, unit_s3_r1_tele_flex_with_payload_gravity_gradient,
+    unit_s3_r1_tele_flex_with_payload_gravity_uniform, unit_s3_r1_tele_flex_payload_energy};
+
+const PayloadKernel k_unit_s4_r0_fixed_rigid_payload = {unit_s4_r0_fixed_rigid_payload_dynamics, unit_s4_r0_fixed_rigid_with_payload_gravity_gradient,
+    unit_s4_r0_fixed_rigid_with_payload_gravity_uniform, unit_s4_r0_fixed_rigid_payload_energy};
+
+const PayloadKernel k_unit_s4_r0_fixed_flex_payload = {unit_s4_r0_fixed_flex_payload_dynamics, unit_s4_r0_fixed_flex_with_payload_gravity_gradient,
+    unit_s4_r0_fixed_flex_with_payload_gravity_uniform, unit_s4_r0_fixed_flex_payload_energy};
+
+const PayloadKernel k_unit_s4_r0_tele_rigid_payload = {unit_s4_r0_tele_rigid_payload_dynamics, unit_s4_r0_tele_rigid_with_payload_gravity_gradient,
+    unit_s4_r0_tele_rigid_with_payload_gravity_uniform, unit_s4_r0_tele_rigid_payload_energy};
+
+const PayloadKernel k_unit_s4_r0_tele_flex_payload = {unit_s4_r0_tele_flex_payload_dynamics, unit_s4_r0_tele_flex_with_payload_gravity_gradient,
+    unit_s4_r0_tele_flex_with_payload_gravity_uniform, unit_s4_r0_tele_flex_payload_energy};
+
+const PayloadKernel k_unit_s4_r1_fixed_rigid_payload = {unit_s4_r1_fixed_rigid_payload_dynamics, unit_s4_r1_fixed_rigid_with_payload_gravity_gradient,
+    unit_s4_r1_fixed_rigid_with_payload_gravity_uniform, unit_s4_r1_fixed_rigid_payload_energy};
+
+const PayloadKernel k_unit_s4_r1_fixed_flex_payload = {unit_s4_r1_fixed_flex_payload_dynamics, unit_s4_r1_fixed_flex_with_payload_gravity_gradient,
+    unit_s4_r1_fixed_flex_with_payload_gravity_uniform, unit_s4_r1_fixed_flex_payload_energy};
+
+const PayloadKernel k_unit_s4_r1_tele_rigid_payload = {unit_s4_r1_tele_rigid_payload_dynamics, unit_s4_r1_tele_rigid_with_payload_gravity_gradient,
+    unit_s4_r1_tele_rigid_with_payload_gravity_uniform, unit_s4_r1_tele_rigid_payload_energy};
+
+const PayloadKernel k_unit_s4_r1_tele_flex_payload = {unit_s4_r1_tele_flex_payload_dynamics, unit_s4_r1_tele_flex_with_payload_gravity_gradient,
+    unit_s4_r1_tele_flex_with_payload_gravity_uniform, unit_s4_r1_tele_flex_payload_energy};
+
 const BodyKernel kBodies[] = {
     {"platform_s0_r0", BodyKind::Platform, 0, 0, false, false, 3, 0, nullptr,
-     platform_s0_r0_dynamics, platform_s0_r0_gravity_gradient, platform_s0_r0_gravity_uniform, platform_s0_r0_energy},
+     platform_s0_r0_dynamics, platform_s0_r0_gravity_gradient, platform_s0_r0_gravity_uniform, platform_s0_r0_energy, nullptr},
     {"platform_s0_r1", BodyKind::Platform, 0, 1, false, false, 4, 0, nullptr,
-     platform_s0_r1_dynamics, platform_s0_r1_gravity_gradient, platform_s0_r1_gravity_uniform, platform_s0_r1_energy},
+     platform_s0_r1_dynamics, platform_s0_r1_gravity_gradient, platform_s0_r1_gravity_uniform, platform_s0_r1_energy, nullptr},
     {"platform_s1_r0", BodyKind::Platform, 1, 0, false, false, 4, 0, nullptr,
-     platform_s1_r0_dynamics, platform_s1_r0_gravity_gradient, platform_s1_r0_gravity_uniform, platform_s1_r0_energy},
+     platform_s1_r0_dynamics, platform_s1_r0_gravity_gradient, platform_s1_r0_gravity_uniform, platform_s1_r0_energy, nullptr},
     {"platform_s1_r1", BodyKind::Platform, 1, 1, false, false, 5, 0, nullptr,
-     platform_s1_r1_dynamics, platform_s1_r1_gravity_gradient, platform_s1_r1_gravity_uniform, platform_s1_r1_energy},
+     platform_s1_r1_dynamics, platform_s1_r1_gravity_gradient, platform_s1_r1_gravity_uniform, platform_s1_r1_energy, nullptr},
     {"platform_s2_r0", BodyKind::Platform, 2, 0, false, false, 5, 0, nullptr,
-     platform_s2_r0_dynamics, platform_s2_r0_gravity_gradient, platform_s2_r0_gravity_uniform, platform_s2_r0_energy},
+     platform_s2_r0_dynamics, platform_s2_r0_gravity_gradient, platform_s2_r0_gravity_uniform, platform_s2_r0_energy, nullptr},
     {"platform_s2_r1", BodyKind::Platform, 2, 1, false, false, 6, 0, nullptr,
-     platform_s2_r1_dynamics, platform_s2_r1_gravity_gradient, platform_s2_r1_gravity_uniform, platform_s2_r1_energy},
+     platform_s2_r1_dynamics, platform_s2_r1_gravity_gradient, platform_s2_r1_gravity_uniform, platform_s2_r1_energy, nullptr},
     {"platform_s3_r0", BodyKind::Platform, 3, 0, false, false, 6, 0, nullptr,
-     platform_s3_r0_dynamics, platform_s3_r0_gravity_gradient, platform_s3_r0_gravity_uniform, platform_s3_r0_energy},
+     platform_s3_r0_dynamics, platform_s3_r0_gravity_gradient, platform_s3_r0_gravity_uniform, platform_s3_r0_energy, nullptr},
     {"platform_s3_r1", BodyKind::Platform, 3, 1, false, false, 7, 0, nullptr,
-     platform_s3_r1_dynamics, platform_s3_r1_gravity_gradient, platform_s3_r1_gravity_uniform, platform_s3_r1_energy},
+     platform_s3_r1_dynamics, platform_s3_r1_gravity_gradient, platform_s3_r1_gravity_uniform, platform_s3_r1_energy, nullptr},
     {"platform_s4_r0", BodyKind::Platform, 4, 0, false, false, 7, 0, nullptr,
-     platform_s4_r0_dynamics, platform_s4_r0_gravity_gradient, platform_s4_r0_gravity_uniform, platform_s4_r0_energy},
+     platform_s4_r0_dynamics, platform_s4_r0_gravity_gradient, platform_s4_r0_gravity_uniform, platform_s4_r0_energy, nullptr},
     {"platform_s4_r1", BodyKind::Platform, 4, 1, false, false, 8, 0, nullptr,
-     platform_s4_r1_dynamics, platform_s4_r1_gravity_gradient, platform_s4_r1_gravity_uniform, platform_s4_r1_energy},
+     platform_s4_r1_dynamics, platform_s4_r1_gravity_gradient, platform_s4_r1_gravity_uniform, platform_s4_r1_energy, nullptr},
     {"unit_s0_r0_fixed_rigid", BodyKind::Unit, 0, 0, false, false, 3, 0, nullptr,
-     unit_dynamics<unit_s0_r0_fixed_dynamics, 3, 0>, unit_gravity<unit_s0_r0_fixed_gravity_gradient, 0>,
-     unit_gravity<unit_s0_r0_fixed_gravity_uniform, 0>, unit_energy<unit_s0_r0_fixed_energy, 0>},
+     unit_s0_r0_fixed_rigid_dynamics, unit_s0_r0_fixed_rigid_gravity_gradient, unit_s0_r0_fixed_rigid_gravity_uniform, unit_s0_r0_fixed_rigid_energy, &k_unit_s0_r0_fixed_rigid_payload},
     {"unit_s0_r0_fixed_flex", BodyKind::Unit, 0, 0, false, true, 4, 0, nullptr,
-     unit_dynamics<unit_s0_r0_fixed_dynamics, 3, 1>, unit_gravity<unit_s0_r0_fixed_gravity_gradient, 1>,
-     unit_gravity<unit_s0_r0_fixed_gravity_uniform, 1>, unit_energy<unit_s0_r0_fixed_energy, 1>},
+     unit_s0_r0_fixed_flex_dynamics, unit_s0_r0_fixed_flex_gravity_gradient, unit_s0_r0_fixed_flex_gravity_uniform, unit_s0_r0_fixed_flex_energy, &k_unit_s0_r0_fixed_flex_payload},
     {"unit_s0_r0_tele_rigid", BodyKind::Unit, 0, 0, true, false, 4, 0, nullptr,
-     unit_dynamics<unit_s0_r0_tele_dynamics, 4, 0>, unit_gravity<unit_s0_r0_tele_gravity_gradient, 0>,
-     unit_gravity<unit_s0_r0_tele_gravity_uniform, 0>, unit_energy<unit_s0_r0_tele_energy, 0>},
+     unit_s0_r0_tele_rigid_dynamics, unit_s0_r0_tele_rigid_gravity_gradient, unit_s0_r0_tele_rigid_gravity_uniform, unit_s0_r0_tele_rigid_energy, &k_unit_s0_r0_tele_rigid_payload},
     {"unit_s0_r0_tele_flex", BodyKind::Unit, 0, 0, true, true, 5, 0, nullptr,
-     unit_dynamics<unit_s0_r0_tele_dynamics, 4, 1>, unit_gravity<unit_s0_r0_tele_gravity_gradient, 1>,
-     unit_gravity<unit_s0_r0_tele_gravity_uniform, 1>, unit_energy<unit_s0_r0_tele_energy, 1>},
+     unit_s0_r0_tele_flex_dynamics, unit_s0_r0_tele_flex_gravity_gradient, unit_s0_r0_tele_flex_gravity_uniform, unit_s0_r0_tele_flex_energy, &k_unit_s0_r0_tele_flex_payload},
     {"unit_s0_r1_fixed_rigid", BodyKind::Unit, 0, 1, false, false, 4, 0, nullptr,
-     unit_dynamics<unit_s0_r1_fixed_dynamics, 4, 0>, unit_gravity<unit_s0_r1_fixed_gravity_gradient, 0>,
-     unit_gravity<unit_s0_r1_fixed_gravity_uniform, 0>, unit_energy<unit_s0_r1_fixed_energy, 0>},
+     unit_s0_r1_fixed_rigid_dynamics, unit_s0_r1_fixed_rigid_gravity_gradient, unit_s0_r1_fixed_rigid_gravity_uniform, unit_s0_r1_fixed_rigid_energy, &k_unit_s0_r1_fixed_rigid_payload},
     {"unit_s0_r1_fixed_flex", BodyKind::Unit, 0, 1, false, true, 5, 0, nullptr,
-     unit_dynamics<unit_s0_r1_fixed_dynamics, 4, 1>, unit_gravity<unit_s0_r1_fixed_gravity_gradient, 1>,
-     unit_gravity<unit_s0_r1_fixed_gravity_uniform, 1>, unit_energy<unit_s0_r1_fixed_energy, 1>},
-    {"unit_s0_r1_tele_rigid", BodyKind::Unit, 0, 1, true, false, 5, 17, unit_s0_r1_tele_integrals,
-     unit_dynamics<unit_s0_r1_tele_dynamics, 5, 0>, unit_gravity<unit_s0_r1_tele_gravity_gradient, 0>,
-     unit_gravity<unit_s0_r1_tele_gravity_uniform, 0>, unit_energy<unit_s0_r1_tele_energy, 0>},
-    {"unit_s0_r1_tele_flex", BodyKind::Unit, 0, 1, true, true, 6, 17, unit_s0_r1_tele_integrals,
-     unit_dynamics<unit_s0_r1_tele_dynamics, 5, 1>, unit_gravity<unit_s0_r1_tele_gravity_gradient, 1>,
-     unit_gravity<unit_s0_r1_tele_gravity_uniform, 1>, unit_energy<unit_s0_r1_tele_energy, 1>},
+     unit_s0_r1_fixed_flex_dynamics, unit_s0_r1_fixed_flex_gravity_gradient, unit_s0_r1_fixed_flex_gravity_uniform, unit_s0_r1_fixed_flex_energy, &k_unit_s0_r1_fixed_flex_payload},
+    {"unit_s0_r1_tele_rigid", BodyKind::Unit, 0, 1, true, false, 5, 18, unit_s0_r1_tele_integrals,
+     unit_s0_r1_tele_rigid_dynamics, unit_s0_r1_tele_rigid_gravity_gradient, unit_s0_r1_tele_rigid_gravity_uniform, unit_s0_r1_tele_rigid_energy, &k_unit_s0_r1_tele_rigid_payload},
+    {"unit_s0_r1_tele_flex", BodyKind::Unit, 0, 1, true, true, 6, 18, unit_s0_r1_tele_integrals,
+     unit_s0_r1_tele_flex_dynamics, unit_s0_r1_tele_flex_gravity_gradient, unit_s0_r1_tele_flex_gravity_uniform, unit_s0_r1_tele_flex_energy, &k_unit_s0_r1_tele_flex_payload},
     {"unit_s1_r0_fixed_rigid", BodyKind::Unit, 1, 0, false, false, 4, 0, nullptr,
-     unit_dynamics<unit_s1_r0_fixed_dynamics, 4, 0>, unit_gravity<unit_s1_r0_fixed_gravity_gradient, 0>,
-     unit_gravity<unit_s1_r0_fixed_gravity_uniform, 0>, unit_energy<unit_s1_r0_fixed_energy, 0>},
+     unit_s1_r0_fixed_rigid_dynamics, unit_s1_r0_fixed_rigid_gravity_gradient, unit_s1_r0_fixed_rigid_gravity_uniform, unit_s1_r0_fixed_rigid_energy, &k_unit_s1_r0_fixed_rigid_payload},
     {"unit_s1_r0_fixed_flex", BodyKind::Unit, 1, 0, false, true, 5, 0, nullptr,
-     unit_dynamics<unit_s1_r0_fixed_dynamics, 4, 1>, unit_gravity<unit_s1_r0_fixed_gravity_gradient, 1>,
-     unit_gravity<unit_s1_r0_fixed_gravity_uniform, 1>, unit_energy<unit_s1_r0_fixed_energy, 1>},
+     unit_s1_r0_fixed_flex_dynamics, unit_s1_r0_fixed_flex_gravity_gradient, unit_s1_r0_fixed_flex_gravity_uniform, unit_s1_r0_fixed_flex_energy, &k_unit_s1_r0_fixed_flex_payload},
     {"unit_s1_r0_tele_rigid", BodyKind::Unit, 1, 0, true, false, 5, 20, unit_s1_r0_tele_integrals,
-     unit_dynamics<unit_s1_r0_tele_dynamics, 5, 0>, unit_gravity<unit_s1_r0_tele_gravity_gradient, 0>,
-     unit_gravity<unit_s1_r0_tele_gravity_uniform, 0>, unit_energy<unit_s1_r0_tele_energy, 0>},
+     unit_s1_r0_tele_rigid_dynamics, unit_s1_r0_tele_rigid_gravity_gradient, unit_s1_r0_tele_rigid_gravity_uniform, unit_s1_r0_tele_rigid_energy, &k_unit_s1_r0_tele_rigid_payload},
     {"unit_s1_r0_tele_flex", BodyKind::Unit, 1, 0, true, true, 6, 20, unit_s1_r0_tele_integrals,
-     unit_dynamics<unit_s1_r0_tele_dynamics, 5, 1>, unit_gravity<unit_s1_r0_tele_gravity_gradient, 1>,
-     unit_gravity<unit_s1_r0_tele_gravity_uniform, 1>, unit_energy<unit_s1_r0_tele_energy, 1>},
+     unit_s1_r0_tele_flex_dynamics, unit_s1_r0_tele_flex_gravity_gradient, unit_s1_r0_tele_flex_gravity_uniform, unit_s1_r0_tele_flex_energy, &k_unit_s1_r0_tele_flex_payload},
     {"unit_s1_r1_fixed_rigid", BodyKind::Unit, 1, 1, false, false, 5, 0, nullptr,
-     unit_dynamics<unit_s1_r1_fixed_dynamics, 5, 0>, unit_gravity<unit_s1_r1_fixed_gravity_gradient, 0>,
-     unit_gravity<unit_s1_r1_fixed_gravity_uniform, 0>, unit_energy<unit_s1_r1_fixed_energy, 0>},
+     unit_s1_r1_fixed_rigid_dynamics, unit_s1_r1_fixed_rigid_gravity_gradient, unit_s1_r1_fixed_rigid_gravity_uniform, unit_s1_r1_fixed_rigid_energy, &k_unit_s1_r1_fixed_rigid_payload},
     {"unit_s1_r1_fixed_flex", BodyKind::Unit, 1, 1, false, true, 6, 0, nullptr,
-     unit_dynamics<unit_s1_r1_fixed_dynamics, 5, 1>, unit_gravity<unit_s1_r1_fixed_gravity_gradient, 1>,
-     unit_gravity<unit_s1_r1_fixed_gravity_uniform, 1>, unit_energy<unit_s1_r1_fixed_energy, 1>},
-    {"unit_s1_r1_tele_rigid", BodyKind::Unit, 1, 1, true, false, 6, 45, unit_s1_r1_tele_integrals,
-     unit_dynamics<unit_s1_r1_tele_dynamics, 6, 0>, unit_gravity<unit_s1_r1_tele_gravity_gradient, 0>,
-     unit_gravity<unit_s1_r1_tele_gravity_uniform, 0>, unit_energy<unit_s1_r1_tele_energy, 0>},
-    {"unit_s1_r1_tele_flex", BodyKind::Unit, 1, 1, true, true, 7, 45, unit_s1_r1_tele_integrals,
-     unit_dynamics<unit_s1_r1_tele_dynamics, 6, 1>, unit_gravity<unit_s1_r1_tele_gravity_gradient, 1>,
-     unit_gravity<unit_s1_r1_tele_gravity_uniform, 1>, unit_energy<unit_s1_r1_tele_energy, 1>},
+     unit_s1_r1_fixed_flex_dynamics, unit_s1_r1_fixed_flex_gravity_gradient, unit_s1_r1_fixed_flex_gravity_uniform, unit_s1_r1_fixed_flex_energy, &k_unit_s1_r1_fixed_flex_payload},
+    {"unit_s1_r1_tele_rigid", BodyKind::Unit, 1, 1, true, false, 6, 46, unit_s1_r1_tele_integrals,
+     unit_s1_r1_tele_rigid_dynamics, unit_s1_r1_tele_rigid_gravity_gradient, unit_s1_r1_tele_rigid_gravity_uniform, unit_s1_r1_tele_rigid_energy, &k_unit_s1_r1_tele_rigid_payload},
+    {"unit_s1_r1_tele_flex", BodyKind::Unit, 1, 1, true, true, 7, 46, unit_s1_r1_tele_integrals,
+     unit_s1_r1_tele_flex_dynamics, unit_s1_r1_tele_flex_gravity_gradient, unit_s1_r1_tele_flex_gravity_uniform, unit_s1_r1_tele_flex_energy, &k_unit_s1_r1_tele_flex_payload},
     {"unit_s2_r0_fixed_rigid", BodyKind::Unit, 2, 0, false, false, 5, 0, nullptr,
-     unit_dynamics<unit_s2_r0_fixed_dynamics, 5, 0>, unit_gravity<unit_s2_r0_fixed_gravity_gradient, 0>,
-     unit_gravity<unit_s2_r0_fixed_gravity_uniform, 0>, unit_energy<unit_s2_r0_fixed_energy, 0>},
+     unit_s2_r0_fixed_rigid_dynamics, unit_s2_r0_fixed_rigid_gravity_gradient, unit_s2_r0_fixed_rigid_gravity_uniform, unit_s2_r0_fixed_rigid_energy, &k_unit_s2_r0_fixed_rigid_payload},
     {"unit_s2_r0_fixed_flex", BodyKind::Unit, 2, 0, false, true, 6, 0, nullptr,
-     unit_dynamics<unit_s2_r0_fixed_dynamics, 5, 1>, unit_gravity<unit_s2_r0_fixed_gravity_gradient, 1>,
-     unit_gravity<unit_s2_r0_fixed_gravity_uniform, 1>, unit_energy<unit_s2_r0_fixed_energy, 1>},
+     unit_s2_r0_fixed_flex_dynamics, unit_s2_r0_fixed_flex_gravity_gradient, unit_s2_r0_fixed_flex_gravity_uniform, unit_s2_r0_fixed_flex_energy, &k_unit_s2_r0_fixed_flex_payload},
     {"unit_s2_r0_tele_rigid", BodyKind::Unit, 2, 0, true, false, 6, 54, unit_s2_r0_tele_integrals,
-     unit_dynamics<unit_s2_r0_tele_dynamics, 6, 0>, unit_gravity<unit_s2_r0_tele_gravity_gradient, 0>,
-     unit_gravity<unit_s2_r0_tele_gravity_uniform, 0>, unit_energy<unit_s2_r0_tele_energy, 0>},
+     unit_s2_r0_tele_rigid_dynamics, unit_s2_r0_tele_rigid_gravity_gradient, unit_s2_r0_tele_rigid_gravity_uniform, unit_s2_r0_tele_rigid_energy, &k_unit_s2_r0_tele_rigid_payload},
     {"unit_s2_r0_tele_flex", BodyKind::Unit, 2, 0, true, true, 7, 54, unit_s2_r0_tele_integrals,
-     unit_dynamics<unit_s2_r0_tele_dynamics, 6, 1>, unit_gravity<unit_s2_r0_tele_gravity_gradient, 1>,
-     unit_gravity<unit_s2_r0_tele_gravity_uniform, 1>, unit_energy<unit_s2_r0_tele_energy, 1>},
+     unit_s2_r0_tele_flex_dynamics, unit_s2_r0_tele_flex_gravity_gradient, unit_s2_r0_tele_flex_gravity_uniform, unit_s2_r0_tele_flex_energy, &k_unit_s2_r0_tele_flex_payload},
     {"unit_s2_r1_fixed_rigid", BodyKind::Unit, 2, 1, false, false, 6, 0, nullptr,
-     unit_dynamics<unit_s2_r1_fixed_dynamics, 6, 0>, unit_gravity<unit_s2_r1_fixed_gravity_gradient, 0>,
-     unit_gravity<unit_s2_r1_fixed_gravity_uniform, 0>, unit_energy<unit_s2_r1_fixed_energy, 0>},
+     unit_s2_r1_fixed_rigid_dynamics, unit_s2_r1_fixed_rigid_gravity_gradient, unit_s2_r1_fixed_rigid_gravity_uniform, unit_s2_r1_fixed_rigid_energy, &k_unit_s2_r1_fixed_rigid_payload},
     {"unit_s2_r1_fixed_flex", BodyKind::Unit, 2, 1, false, true, 7, 0, nullptr,
-     unit_dynamics<unit_s2_r1_fixed_dynamics, 6, 1>, unit_gravity<unit_s2_r1_fixed_gravity_gradient, 1>,
-     unit_gravity<unit_s2_r1_fixed_gravity_uniform, 1>, unit_energy<unit_s2_r1_fixed_energy, 1>},
-    {"unit_s2_r1_tele_rigid", BodyKind::Unit, 2, 1, true, false, 7, 87, unit_s2_r1_tele_integrals,
-     unit_dynamics<unit_s2_r1_tele_dynamics, 7, 0>, unit_gravity<unit_s2_r1_tele_gravity_gradient, 0>,
-     unit_gravity<unit_s2_r1_tele_gravity_uniform, 0>, unit_energy<unit_s2_r1_tele_energy, 0>},
-    {"unit_s2_r1_tele_flex", BodyKind::Unit, 2, 1, true, true, 8, 87, unit_s2_r1_tele_integrals,
-     unit_dynamics<unit_s2_r1_tele_dynamics, 7, 1>, unit_gravity<unit_s2_r1_tele_gravity_gradient, 1>,
-     unit_gravity<unit_s2_r1_tele_gravity_uniform, 1>, unit_energy<unit_s2_r1_tele_energy, 1>},
+     unit_s2_r1_fixed_flex_dynamics, unit_s2_r1_fixed_flex_gravity_gradient, unit_s2_r1_fixed_flex_gravity_uniform, unit_s2_r1_fixed_flex_energy, &k_unit_s2_r1_fixed_flex_payload},
+    {"unit_s2_r1_tele_rigid", BodyKind::Unit, 2, 1, true, false, 7, 88, unit_s2_r1_tele_integrals,
+     unit_s2_r1_tele_rigid_dynamics, unit_s2_r1_tele_rigid_gravity_gradient, unit_s2_r1_tele_rigid_gravity_uniform, unit_s2_r1_tele_rigid_energy, &k_unit_s2_r1_tele_rigid_payload},
+    {"unit_s2_r1_tele_flex", BodyKind::Unit, 2, 1, true, true, 8, 88, unit_s2_r1_tele_integrals,
+     unit_s2_r1_tele_flex_dynamics, unit_s2_r1_tele_flex_gravity_gradient, unit_s2_r1_tele_flex_gravity_uniform, unit_s2_r1_tele_flex_energy, &k_unit_s2_r1_tele_flex_payload},
     {"unit_s3_r0_fixed_rigid", BodyKind::Unit, 3, 0, false, false, 6, 0, nullptr,
-     unit_dynamics<unit_s3_r0_fixed_dynamics, 6, 0>, unit_gravity<unit_s3_r0_fixed_gravity_gradient, 0>,
-     unit_gravity<unit_s3_r0_fixed_gravity_uniform, 0>, unit_energy<unit_s3_r0_fixed_energy, 0>},
+     unit_s3_r0_fixed_rigid_dynamics, unit_s3_r0_fixed_rigid_gravity_gradient, unit_s3_r0_fixed_rigid_gravity_uniform, unit_s3_r0_fixed_rigid_energy, &k_unit_s3_r0_fixed_rigid_payload},
     {"unit_s3_r0_fixed_flex", BodyKind::Unit, 3, 0, false, true, 7, 0, nullptr,
-     unit_dynamics<unit_s3_r0_fixed_dynamics, 6, 1>, unit_gravity<unit_s3_r0_fixed_gravity_gradient, 1>,
-     unit_gravity<unit_s3_r0_fixed_gravity_uniform, 1>, unit_energy<unit_s3_r0_fixed_energy, 1>},
+     unit_s3_r0_fixed_flex_dynamics, unit_s3_r0_fixed_flex_gravity_gradient, unit_s3_r0_fixed_flex_gravity_uniform, unit_s3_r0_fixed_flex_energy, &k_unit_s3_r0_fixed_flex_payload},
     {"unit_s3_r0_tele_rigid", BodyKind::Unit, 3, 0, true, false, 7, 102, unit_s3_r0_tele_integrals,
-     unit_dynamics<unit_s3_r0_tele_dynamics, 7, 0>, unit_gravity<unit_s3_r0_tele_gravity_gradient, 0>,
-     unit_gravity<unit_s3_r0_tele_gravity_uniform, 0>, unit_energy<unit_s3_r0_tele_energy, 0>},
+     unit_s3_r0_tele_rigid_dynamics, unit_s3_r0_tele_rigid_gravity_gradient, unit_s3_r0_tele_rigid_gravity_uniform, unit_s3_r0_tele_rigid_energy, &k_unit_s3_r0_tele_rigid_payload},
     {"unit_s3_r0_tele_flex", BodyKind::Unit, 3, 0, true, true, 8, 102, unit_s3_r0_tele_integrals,
-     unit_dynamics<unit_s3_r0_tele_dynamics, 7, 1>, unit_gravity<unit_s3_r0_tele_gravity_gradient, 1>,
-     unit_gravity<unit_s3_r0_tele_gravity_uniform, 1>, unit_energy<unit_s3_r0_tele_energy, 1>},
+     unit_s3_r0_tele_flex_dynamics, unit_s3_r0_tele_flex_gravity_gradient, unit_s3_r0_tele_flex_gravity_uniform, unit_s3_r0_tele_flex_energy, &k_unit_s3_r0_tele_flex_payload},
     {"unit_s3_r1_fixed_rigid", BodyKind::Unit, 3, 1, false, false, 7, 0, nullptr,
-     unit_dynamics<unit_s3_r1_fixed_dynamics, 7, 0>, unit_gravity<unit_s3_r1_fixed_gravity_gradient, 0>,
-     unit_gravity<unit_s3_r1_fixed_gravity_uniform, 0>, unit_energy<unit_s3_r1_fixed_energy, 0>},
+     unit_s3_r1_fixed_rigid_dynamics, unit_s3_r1_fixed_rigid_gravity_gradient, unit_s3_r1_fixed_rigid_gravity_uniform, unit_s3_r1_fixed_rigid_energy, &k_unit_s3_r1_fixed_rigid_payload},
     {"unit_s3_r1_fixed_flex", BodyKind::Unit, 3, 1, false, true, 8, 0, nullptr,
-     unit_dynamics<unit_s3_r1_fixed_dynamics, 7, 1>, unit_gravity<unit_s3_r1_fixed_gravity_gradient, 1>,
-     unit_gravity<unit_s3_r1_fixed_gravity_uniform, 1>, unit_energy<unit_s3_r1_fixed_energy, 1>},
-    {"unit_s3_r1_tele_rigid", BodyKind::Unit, 3, 1, true, false, 8, 143, unit_s3_r1_tele_integrals,
-     unit_dynamics<unit_s3_r1_tele_dynamics, 8, 0>, unit_gravity<unit_s3_r1_tele_gravity_gradient, 0>,
-     unit_gravity<unit_s3_r1_tele_gravity_uniform, 0>, unit_energy<unit_s3_r1_tele_energy, 0>},
-    {"unit_s3_r1_tele_flex", BodyKind::Unit, 3, 1, true, true, 9, 143, unit_s3_r1_tele_integrals,
-     unit_dynamics<unit_s3_r1_tele_dynamics, 8, 1>, unit_gravity<unit_s3_r1_tele_gravity_gradient, 1>,
-     unit_gravity<unit_s3_r1_tele_gravity_uniform, 1>, unit_energy<unit_s3_r1_tele_energy, 1>},
+     unit_s3_r1_fixed_flex_dynamics, unit_s3_r1_fixed_flex_gravity_gradient, unit_s3_r1_fixed_flex_gravity_uniform, unit_s3_r1_fixed_flex_energy, &k_unit_s3_r1_fixed_flex_payload},
+    {"unit_s3_r1_tele_rigid", BodyKind::Unit, 3, 1, true, false, 8, 144, unit_s3_r1_tele_integrals,
+     unit_s3_r1_tele_rigid_dynamics, unit_s3_r1_tele_rigid_gravity_gradient, unit_s3_r1_tele_rigid_gravity_uniform, unit_s3_r1_tele_rigid_energy, &k_unit_s3_r1_tele_rigid_payload},
+    {"unit_s3_r1_tele_flex", BodyKind::Unit, 3, 1, true, true, 9, 144, unit_s3_r1_tele_integrals,
+     unit_s3_r1_tele_flex_dynamics, unit_s3_r1_tele_flex_gravity_gradient, unit_s3_r1_tele_flex_gravity_uniform, unit_s3_r1_tele_flex_energy, &k_unit_s3_r1_tele_flex_payload},
     {"unit_s4_r0_fixed_rigid", BodyKind::Unit, 4, 0, false, false, 7, 0, nullptr,
-     unit_dynamics<unit_s4_r0_fixed_dynamics, 7, 0>, unit_gravity<unit_s4_r0_fixed_gravity_gradient, 0>,
-     unit_gravity<unit_s4_r0_fixed_gravity_uniform, 0>, unit_energy<unit_s4_r0_fixed_energy, 0>},
+     unit_s4_r0_fixed_rigid_dynamics, unit_s4_r0_fixed_rigid_gravity_gradient, unit_s4_r0_fixed_rigid_gravity_uniform, unit_s4_r0_fixed_rigid_energy, &k_unit_s4_r0_fixed_rigid_payload},
     {"unit_s4_r0_fixed_flex", BodyKind::Unit, 4, 0, false, true, 8, 0, nullptr,
-     unit_dynamics<unit_s4_r0_fixed_dynamics, 7, 1>, unit_gravity<unit_s4_r0_fixed_gravity_gradient, 1>,
-     unit_gravity<unit_s4_r0_fixed_gravity_uniform, 1>, unit_energy<unit_s4_r0_fixed_energy, 1>},
+     unit_s4_r0_fixed_flex_dynamics, unit_s4_r0_fixed_flex_gravity_gradient, unit_s4_r0_fixed_flex_gravity_uniform, unit_s4_r0_fixed_flex_energy, &k_unit_s4_r0_fixed_flex_payload},
     {"unit_s4_r0_tele_rigid", BodyKind::Unit, 4, 0, true, false, 8, 164, unit_s4_r0_tele_integrals,
-     unit_dynamics<unit_s4_r0_tele_dynamics, 8, 0>, unit_gravity<unit_s4_r0_tele_gravity_gradient, 0>,
-     unit_gravity<unit_s4_r0_tele_gravity_uniform, 0>, unit_energy<unit_s4_r0_tele_energy, 0>},
+     unit_s4_r0_tele_rigid_dynamics, unit_s4_r0_tele_rigid_gravity_gradient, unit_s4_r0_tele_rigid_gravity_uniform, unit_s4_r0_tele_rigid_energy, &k_unit_s4_r0_tele_rigid_payload},
     {"unit_s4_r0_tele_flex", BodyKind::Unit, 4, 0, true, true, 9, 164, unit_s4_r0_tele_integrals,
-     unit_dynamics<unit_s4_r0_tele_dynamics, 8, 1>, unit_gravity<unit_s4_r0_tele_gravity_gradient, 1>,
-     unit_gravity<unit_s4_r0_tele_gravity_uniform, 1>, unit_energy<unit_s4_r0_tele_energy, 1>},
+     unit_s4_r0_tele_flex_dynamics, unit_s4_r0_tele_flex_gravity_gradient, unit_s4_r0_tele_flex_gravity_uniform, unit_s4_r0_tele_flex_energy, &k_unit_s4_r0_tele_flex_payload},
     {"unit_s4_r1_fixed_rigid", BodyKind::Unit, 4, 1, false, false, 8, 0, nullptr,
-     unit_dynamics<unit_s4_r1_fixed_dynamics, 8, 0>, unit_gravity<unit_s4_r1_fixed_gravity_gradient, 0>,
-     unit_gravity<unit_s4_r1_fixed_gravity_uniform, 0>, unit_energy<unit_s4_r1_fixed_energy, 0>},
+     unit_s4_r1_fixed_rigid_dynamics, unit_s4_r1_fixed_rigid_gravity_gradient, unit_s4_r1_fixed_rigid_gravity_uniform, unit_s4_r1_fixed_rigid_energy, &k_unit_s4_r1_fixed_rigid_payload},
     {"unit_s4_r1_fixed_flex", BodyKind::Unit, 4, 1, false, true, 9, 0, nullptr,
-     unit_dynamics<unit_s4_r1_fixed_dynamics, 8, 1>, unit_gravity<unit_s4_r1_fixed_gravity_gradient, 1>,
-     unit_gravity<unit_s4_r1_fixed_gravity_uniform, 1>, unit_energy<unit_s4_r1_fixed_energy, 1>},
-    {"unit_s4_r1_tele_rigid", BodyKind::Unit, 4, 1, true, false, 9, 213, unit_s4_r1_tele_integrals,
-     unit_dynamics<unit_s4_r1_tele_dynamics, 9, 0>, unit_gravity<unit_s4_r1_tele_gravity_gradient, 0>,
-     unit_gravity<unit_s4_r1_tele_gravity_uniform, 0>, unit_energy<unit_s4_r1_tele_energy, 0>},
-    {"unit_s4_r1_tele_flex", BodyKind::Unit, 4, 1, true, true, 10, 213, unit_s4_r1_tele_integrals,
-     unit_dynamics<unit_s4_r1_tele_dynamics, 9, 1>, unit_gravity<unit_s4_r1_tele_gravity_gradient, 1>,
-     unit_gravity<unit_s4_r1_tele_gravity_uniform, 1>, unit_energy<unit_s4_r1_tele_energy, 1>},
+     unit_s4_r1_fixed_flex_dynamics, unit_s4_r1_fixed_flex_gravity_gradient, unit_s4_r1_fixed_flex_gravity_uniform, unit_s4_r1_fixed_flex_energy, &k_unit_s4_r1_fixed_flex_payload},
+    {"unit_s4_r1_tele_rigid", BodyKind::Unit, 4, 1, true, false, 9, 214, unit_s4_r1_tele_integrals,
+     unit_s4_r1_tele_rigid_dynamics, unit_s4_r1_tele_rigid_gravity_gradient, unit_s4_r1_tele_rigid_gravity_uniform, unit_s4_r1_tele_rigid_energy, &k_unit_s4_r1_tele_rigid_payload},
+    {"unit_s4_r1_tele_flex", BodyKind::Unit, 4, 1, true, true, 10, 214, unit_s4_r1_tele_integrals,
+     unit_s4_r1_tele_flex_dynamics, unit_s4_r1_tele_flex_gravity_gradient, unit_s4_r1_tele_flex_gravity_uniform, unit_s4_r1_tele_flex_energy, &k_unit_s4_r1_tele_flex_payload},
 };
 
 const AttachKernel kAttachments[] = {
@@ -172,85 +252,85 @@ const AttachKernel kAttachments[] = {
     {"platform_s4_r1_attach", BodyKind::Platform, 4, 1, false, false, 8,
      platform_s4_r1_attach},
     {"unit_s0_r0_fixed_rigid_attach", BodyKind::Unit, 0, 0, false, false, 3,
-     unit_attach<unit_s0_r0_fixed_attach, 0>},
+     unit_s0_r0_fixed_rigid_attach},
     {"unit_s0_r0_fixed_flex_attach", BodyKind::Unit, 0, 0, false, true, 4,
-     unit_attach<unit_s0_r0_fixed_attach, 1>},
+     unit_s0_r0_fixed_flex_attach},
     {"unit_s0_r0_tele_rigid_attach", BodyKind::Unit, 0, 0, true, false, 4,
-     unit_attach<unit_s0_r0_tele_attach, 0>},
+     unit_s0_r0_tele_rigid_attach},
     {"unit_s0_r0_tele_flex_attach", BodyKind::Unit, 0, 0, true, true, 5,
-     unit_attach<unit_s0_r0_tele_attach, 1>},
+     unit_s0_r0_tele_flex_attach},
     {"unit_s0_r1_fixed_rigid_attach", BodyKind::Unit, 0, 1, false, false, 4,
-     unit_attach<unit_s0_r1_fixed_attach, 0>},
+     unit_s0_r1_fixed_rigid_attach},
     {"unit_s0_r1_fixed_flex_attach", BodyKind::Unit, 0, 1, false, true, 5,
-     unit_attach<unit_s0_r1_fixed_attach, 1>},
+     unit_s0_r1_fixed_flex_attach},
     {"unit_s0_r1_tele_rigid_attach", BodyKind::Unit, 0, 1, true, false, 5,
-     unit_attach<unit_s0_r1_tele_attach, 0>},
+     unit_s0_r1_tele_rigid_attach},
     {"unit_s0_r1_tele_flex_attach", BodyKind::Unit, 0, 1, true, true, 6,
-     unit_attach<unit_s0_r1_tele_attach, 1>},
+     unit_s0_r1_tele_flex_attach},
     {"unit_s1_r0_fixed_rigid_attach", BodyKind::Unit, 1, 0, false, false, 4,
-     unit_attach<unit_s1_r0_fixed_attach, 0>},
+     unit_s1_r0_fixed_rigid_attach},
     {"unit_s1_r0_fixed_flex_attach", BodyKind::Unit, 1, 0, false, true, 5,
-     unit_attach<unit_s1_r0_fixed_attach, 1>},
+     unit_s1_r0_fixed_flex_attach},
     {"unit_s1_r0_tele_rigid_attach", BodyKind::Unit, 1, 0, true, false, 5,
-     unit_attach<unit_s1_r0_tele_attach, 0>},
+     unit_s1_r0_tele_rigid_attach},
     {"unit_s1_r0_tele_flex_attach", BodyKind::Unit, 1, 0, true, true, 6,
-     unit_attach<unit_s1_r0_tele_attach, 1>},
+     unit_s1_r0_tele_flex_attach},
     {"unit_s1_r1_fixed_rigid_attach", BodyKind::Unit, 1, 1, false, false, 5,
-     unit_attach<unit_s1_r1_fixed_attach, 0>},
+     unit_s1_r1_fixed_rigid_attach},
     {"unit_s1_r1_fixed_flex_attach", BodyKind::Unit, 1, 1, false, true, 6,
-     unit_attach<unit_s1_r1_fixed_attach, 1>},
+     unit_s1_r1_fixed_flex_attach},
     {"unit_s1_r1_tele_rigid_attach", BodyKind::Unit, 1, 1, true, false, 6,
-     unit_attach<unit_s1_r1_tele_attach, 0>},
+     unit_s1_r1_tele_rigid_attach},
     {"unit_s1_r1_tele_flex_attach", BodyKind::Unit, 1, 1, true, true, 7,
-     unit_attach<unit_s1_r1_tele_attach, 1>},
+     unit_s1_r1_tele_flex_attach},
     {"unit_s2_r0_fixed_rigid_attach", BodyKind::Unit, 2, 0, false, false, 5,
-     unit_attach<unit_s2_r0_fixed_attach, 0>},
+     unit_s2_r0_fixed_rigid_attach},
     {"unit_s2_r0_fixed_flex_attach", BodyKind::Unit, 2, 0, false, true, 6,
-     unit_attach<unit_s2_r0_fixed_attach, 1>},
+     unit_s2_r0_fixed_flex_attach},
     {"unit_s2_r0_tele_rigid_attach", BodyKind::Unit, 2, 0, true, false, 6,
-     unit_attach<unit_s2_r0_tele_attach, 0>},
+     unit_s2_r0_tele_rigid_attach},
     {"unit_s2_r0_tele_flex_attach", BodyKind::Unit, 2, 0, true, true, 7,
-     unit_attach<unit_s2_r0_tele_attach, 1>},
+     unit_s2_r0_tele_flex_attach},
     {"unit_s2_r1_fixed_rigid_attach", BodyKind::Unit, 2, 1, false, false, 6,
-     unit_attach<unit_s2_r1_fixed_attach, 0>},
+     unit_s2_r1_fixed_rigid_attach},
     {"unit_s2_r1_fixed_flex_attach", BodyKind::Unit, 2, 1, false, true, 7,
-     unit_attach<unit_s2_r1_fixed_attach, 1>},
+     unit_s2_r1_fixed_flex_attach},
     {"unit_s2_r1_tele_rigid_attach", BodyKind::Unit, 2, 1, true, false, 7,
-     unit_attach<unit_s2_r1_tele_attach, 0>},
+     unit_s2_r1_tele_rigid_attach},
     {"unit_s2_r1_tele_flex_attach", BodyKind::Unit, 2, 1, true, true, 8,
-     unit_attach<unit_s2_r1_tele_attach, 1>},
+     unit_s2_r1_tele_flex_attach},
     {"unit_s3_r0_fixed_rigid_attach", BodyKind::Unit, 3, 0, false, false, 6,
-     unit_attach<unit_s3_r0_fixed_attach, 0>},
+     unit_s3_r0_fixed_rigid_attach},
     {"unit_s3_r0_fixed_flex_attach", BodyKind::Unit, 3, 0, false, true, 7,
-     unit_attach<unit_s3_r0_fixed_attach, 1>},
+     unit_s3_r0_fixed_flex_attach},
     {"unit_s3_r0_tele_rigid_attach", BodyKind::Unit, 3, 0, true, false, 7,
-     unit_attach<unit_s3_r0_tele_attach, 0>},
+     unit_s3_r0_tele_rigid_attach},
     {"unit_s3_r0_tele_flex_attach", BodyKind::Unit, 3, 0, true, true, 8,
-     unit_attach<unit_s3_r0_tele_attach, 1>},
+     unit_s3_r0_tele_flex_attach},
     {"unit_s3_r1_fixed_rigid_attach", BodyKind::Unit, 3, 1, false, false, 7,
-     unit_attach<unit_s3_r1_fixed_attach, 0>},
+     unit_s3_r1_fixed_rigid_attach},
     {"unit_s3_r1_fixed_flex_attach", BodyKind::Unit, 3, 1, false, true, 8,
-     unit_attach<unit_s3_r1_fixed_attach, 1>},
+     unit_s3_r1_fixed_flex_attach},
     {"unit_s3_r1_tele_rigid_attach", BodyKind::Unit, 3, 1, true, false, 8,
-     unit_attach<unit_s3_r1_tele_attach, 0>},
+     unit_s3_r1_tele_rigid_attach},
     {"unit_s3_r1_tele_flex_attach", BodyKind::Unit, 3, 1, true, true, 9,
-     unit_attach<unit_s3_r1_tele_attach, 1>},
+     unit_s3_r1_tele_flex_attach},
     {"unit_s4_r0_fixed_rigid_attach", BodyKind::Unit, 4, 0, false, false, 7,
-     unit_attach<unit_s4_r0_fixed_attach, 0>},
+     unit_s4_r0_fixed_rigid_attach},
     {"unit_s4_r0_fixed_flex_attach", BodyKind::Unit, 4, 0, false, true, 8,
-     unit_attach<unit_s4_r0_fixed_attach, 1>},
+     unit_s4_r0_fixed_flex_attach},
     {"unit_s4_r0_tele_rigid_attach", BodyKind::Unit, 4, 0, true, false, 8,
-     unit_attach<unit_s4_r0_tele_attach, 0>},
+     unit_s4_r0_tele_rigid_attach},
     {"unit_s4_r0_tele_flex_attach", BodyKind::Unit, 4, 0, true, true, 9,
-     unit_attach<unit_s4_r0_tele_attach, 1>},
+     unit_s4_r0_tele_flex_attach},
     {"unit_s4_r1_fixed_rigid_attach", BodyKind::Unit, 4, 1, false, false, 8,
-     unit_attach<unit_s4_r1_fixed_attach, 0>},
+     unit_s4_r1_fixed_rigid_attach},
     {"unit_s4_r1_fixed_flex_attach", BodyKind::Unit, 4, 1, false, true, 9,
-     unit_attach<unit_s4_r1_fixed_attach, 1>},
+     unit_s4_r1_fixed_flex_attach},
     {"unit_s4_r1_tele_rigid_attach", BodyKind::Unit, 4, 1, true, false, 9,
-     unit_attach<unit_s4_r1_tele_attach, 0>},
+     unit_s4_r1_tele_rigid_attach},
     {"unit_s4_r1_tele_flex_attach", BodyKind::Unit, 4, 1, true, true, 10,
-     unit_attach<unit_s4_r1_tele_attach, 1>},
+     unit_s4_r1_tele_flex_attach},
 };
 
 }  // namespace

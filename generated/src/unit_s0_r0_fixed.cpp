@@ -8,38 +8,31 @@
 #include "kernels_internal.hpp"
 
 namespace flexsim::generated {
+namespace {
 
-// fixed-length unit, 0 transverse and 0 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.
+// fixed-length unit, 0 transverse and 0 longitudinal modes, without its payload and the joint's rotor and spring.
 // q~ = (Dx, Dy, psi); z = q~[2:].  Mass block M~ (column-major 3x3), velocity terms h = d/dt(dT/dq~') - dT/dq~ at zero accelerations, elastic gradient dVe/dq~; f = 1 puts q~[2:] one place further on in M, h, dVe (ahead of it the joint wrapper's eta).
-// 31 operations after common-subexpression elimination.
-void unit_s0_r0_fixed_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* /*z*/, const double* cs, const double* zd, int f, double* M, double* h, double* dVe) {
+// 16 operations after common-subexpression elimination.
+inline void unit_s0_r0_fixed_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* /*z*/, const double* cs, const double* zd, int f, double* M, double* h, double* dVe) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_J = p.m_J;
-  const double m_tip = p.m_tip;
-  const double J_tip = p.J_tip;
   const double psi_t = zd[0];
   const double cos_psi = cs[0];
   const double sin_psi = cs[1];
-  const double t0 = 1.0*m_tip;
-  const double t1 = 1.0*m_J + 1.0*m_s + t0;
-  const double t2 = L_s*sin_psi;
-  const double t3 = 0.5*m_s;
-  const double t4 = t2*t3;
-  const double t5 = t0*t2;
-  const double t6 = L_s*cos_psi;
-  const double t7 = t3*t6;
-  const double t8 = t0*t6;
-  const double t9 = (L_s*L_s);
-  const double t10 = (psi_t*psi_t);
-  M[0 + (3 + f) * (0)] = t1;
+  const double t0 = 1.0*m_J + 1.0*m_s;
+  const double t1 = 0.5*L_s*m_s;
+  const double t2 = sin_psi*t1;
+  const double t3 = cos_psi*t1;
+  const double t4 = (psi_t*psi_t);
+  M[0 + (3 + f) * (0)] = t0;
   M[0 + (3 + f) * (1)] = 0;
-  M[0 + (3 + f) * (2 + f)] = -t4 - t5;
-  M[1 + (3 + f) * (1)] = t1;
-  M[1 + (3 + f) * (2 + f)] = t7 + t8;
-  M[2 + f + (3 + f) * (2 + f)] = 1.0*J_tip + 0.3333333333333333*m_s*t9 + t0*t9;
-  h[0] = -t10*t7 - t10*t8;
-  h[1] = -t10*t4 - t10*t5;
+  M[0 + (3 + f) * (2 + f)] = -t2;
+  M[1 + (3 + f) * (1)] = t0;
+  M[1 + (3 + f) * (2 + f)] = t3;
+  M[2 + f + (3 + f) * (2 + f)] = 0.3333333333333333*(L_s*L_s)*m_s;
+  h[0] = -t3*t4;
+  h[1] = -t2*t4;
   h[2 + f] = 0;
   dVe[0] = 0;
   dVe[1] = 0;
@@ -49,10 +42,106 @@ void unit_s0_r0_fixed_dynamics(const BodyParams& p, const double* /*J*/, const d
   M[2 + f + (3 + f) * (1)] = M[1 + (3 + f) * (2 + f)];
 }
 
-// fixed-length unit, 0 transverse and 0 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.
+// fixed-length unit, 0 transverse and 0 longitudinal modes, without its payload and the joint's rotor and spring.
+// Gravity-gradient potential about D (second order in the body's extent): V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).
+// 89 operations after common-subexpression elimination.
+inline void unit_s0_r0_fixed_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* /*z*/, const double* cs, int f, double* V, double* dV) {
+  const double m_s = p.slewing.m;
+  const double L_s = p.slewing.L;
+  const double m_J = p.m_J;
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double Dx = D[0];
+  const double Dy = D[1];
+  const double t0 = Dx*cos_psi + Dy*sin_psi;
+  const double t1 = L_s*m_s*t0;
+  const double t2 = (Dx*Dx) + (Dy*Dy);
+  const double t3 = (1.0/(t2*std::sqrt(t2)));
+  const double t4 = 0.5*t3;
+  const double t5 = (1.0/(t2*t2*std::sqrt(t2)));
+  const double t6 = (L_s*L_s);
+  const double t7 = m_s*t6;
+  const double t8 = 1.0*m_s*(t0*t0)*t6 - 0.3333333333333333*t2*t7;
+  const double t9 = 1.0*m_s;
+  const double t10 = mu*t3*(1.0*m_J + t9);
+  const double t11 = L_s*m_s*t4;
+  const double t12 = 1.5*t1*t5;
+  const double t13 = 0.6666666666666666*t7;
+  const double t14 = ((1.0/2.0))*t5;
+  const double t15 = ((5.0/2.0))*t8/(t2*t2*t2*std::sqrt(t2));
+  const double t16 = -Dx*sin_psi + Dy*cos_psi;
+  V[0] = -mu*(-t1*t4 + ((1.0/2.0))*t5*t8);
+  dV[0] = Dx*t10 - mu*(Dx*t12 - Dx*t15 - cos_psi*t11 + t14*(-Dx*t13 + 2.0*cos_psi*m_s*t0*t6));
+  dV[1] = Dy*t10 - mu*(Dy*t12 - Dy*t15 - sin_psi*t11 + t14*(-Dy*t13 + 2.0*m_s*sin_psi*t0*t6));
+  dV[2 + f] = -mu*(t0*t16*t5*t6*t9 - t11*t16);
+}
+
+// fixed-length unit, 0 transverse and 0 longitudinal modes, without its payload and the joint's rotor and spring.
+// Uniform field g along -y: V = g (m D_y + S_y), dV = dV/dq~.
+// 12 operations after common-subexpression elimination.
+inline void unit_s0_r0_fixed_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* /*z*/, const double* cs, int f, double* V, double* dV) {
+  const double m_s = p.slewing.m;
+  const double L_s = p.slewing.L;
+  const double m_J = p.m_J;
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double Dy = D[1];
+  const double t0 = 0.5*L_s*m_s;
+  const double t1 = 1.0*m_J + 1.0*m_s;
+  V[0] = g*(Dy*t1 + sin_psi*t0);
+  dV[0] = 0;
+  dV[1] = g*t1;
+  dV[2 + f] = cos_psi*g*t0;
+}
+
+// fixed-length unit, 0 transverse and 0 longitudinal modes, without its payload and the joint's rotor and spring.
+// T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy.
+// 12 operations after common-subexpression elimination.
+inline void unit_s0_r0_fixed_energy(const BodyParams& p, const double* /*J*/, const double* /*z*/, const double* cs, const double* zd, BodyEnergy* e) {
+  const double m_s = p.slewing.m;
+  const double L_s = p.slewing.L;
+  const double m_J = p.m_J;
+  const double psi_t = zd[0];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double t0 = ((1.0/2.0))*L_s*m_s*psi_t;
+  e->m = m_J + m_s;
+  e->p_rel[0] = -sin_psi*t0;
+  e->p_rel[1] = cos_psi*t0;
+  e->T_int = ((1.0/6.0))*(L_s*L_s)*m_s*(psi_t*psi_t);
+  e->V_e = 0;
+}
+
+// payload (m_tip, J_tip at the tip) of the fixed-length unit, 0 transverse and 0 longitudinal modes, added to the unit's blocks.
+// q~ = (Dx, Dy, psi); z = q~[2:].  M~ += the payload's mass block, h += its velocity terms (M~ column-major 3x3; f = 1 puts q~[2:] one place further on in M, h (ahead of it the joint wrapper's eta)).
+// 14 operations after common-subexpression elimination.
+inline void unit_s0_r0_fixed_payload_dynamics(const BodyParams& p, const double* /*z*/, const double* cs, const double* zd, int f, double* M, double* h) {
+  const double L_s = p.slewing.L;
+  const double m_tip = p.m_tip;
+  const double J_tip = p.J_tip;
+  const double psi_t = zd[0];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double t0 = 1.0*m_tip;
+  const double t1 = L_s*t0;
+  const double t2 = sin_psi*t1;
+  const double t3 = cos_psi*t1;
+  const double t4 = (psi_t*psi_t);
+  M[0 + (3 + f) * (0)] += t0;
+  M[0 + (3 + f) * (2 + f)] += -t2;
+  M[1 + (3 + f) * (1)] += t0;
+  M[1 + (3 + f) * (2 + f)] += t3;
+  M[2 + f + (3 + f) * (2 + f)] += 1.0*J_tip + (L_s*L_s)*t0;
+  h[0] += -t3*t4;
+  h[1] += -t2*t4;
+  M[2 + f + (3 + f) * (0)] = M[0 + (3 + f) * (2 + f)];
+  M[2 + f + (3 + f) * (1)] = M[1 + (3 + f) * (2 + f)];
+}
+
+// fixed-length unit, 0 transverse and 0 longitudinal modes, with its payload (m_tip at the tip).
 // Gravity-gradient potential about D (second order in the body's extent): V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).
 // 91 operations after common-subexpression elimination.
-void unit_s0_r0_fixed_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* /*z*/, const double* cs, int f, double* V, double* dV) {
+inline void unit_s0_r0_fixed_with_payload_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* /*z*/, const double* cs, int f, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_J = p.m_J;
@@ -83,10 +172,10 @@ void unit_s0_r0_fixed_gravity_gradient(const BodyParams& p, double mu, const dou
   dV[2 + f] = -mu*(3*t0*t15*t6*t8 - t15*t5);
 }
 
-// fixed-length unit, 0 transverse and 0 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.
+// fixed-length unit, 0 transverse and 0 longitudinal modes, with its payload (m_tip at the tip).
 // Uniform field g along -y: V = g (m D_y + S_y), dV = dV/dq~.
 // 16 operations after common-subexpression elimination.
-void unit_s0_r0_fixed_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* /*z*/, const double* cs, int f, double* V, double* dV) {
+inline void unit_s0_r0_fixed_with_payload_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* /*z*/, const double* cs, int f, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_J = p.m_J;
@@ -103,35 +192,29 @@ void unit_s0_r0_fixed_gravity_uniform(const BodyParams& p, double g, const doubl
   dV[2 + f] = cos_psi*g*t1;
 }
 
-// fixed-length unit, 0 transverse and 0 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.
-// T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy.
-// 21 operations after common-subexpression elimination.
-void unit_s0_r0_fixed_energy(const BodyParams& p, const double* /*J*/, const double* /*z*/, const double* cs, const double* zd, BodyEnergy* e) {
-  const double m_s = p.slewing.m;
+// payload (m_tip, J_tip at the tip) of the fixed-length unit, 0 transverse and 0 longitudinal modes, added to the unit's blocks.
+// T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy added.
+// 12 operations after common-subexpression elimination.
+inline void unit_s0_r0_fixed_payload_energy(const BodyParams& p, const double* /*z*/, const double* cs, const double* zd, BodyEnergy* e) {
   const double L_s = p.slewing.L;
-  const double m_J = p.m_J;
   const double m_tip = p.m_tip;
   const double J_tip = p.J_tip;
   const double psi_t = zd[0];
   const double cos_psi = cs[0];
   const double sin_psi = cs[1];
-  const double t0 = L_s*psi_t;
-  const double t1 = ((1.0/2.0))*m_s*t0 + m_tip*t0;
-  const double t2 = (psi_t*psi_t);
-  const double t3 = ((1.0/2.0))*t2;
-  const double t4 = (L_s*L_s);
-  e->m = m_J + m_s + m_tip;
-  e->p_rel[0] = -sin_psi*t1;
-  e->p_rel[1] = cos_psi*t1;
-  e->T_int = J_tip*t3 + ((1.0/6.0))*m_s*t2*t4 + m_tip*t3*t4;
-  e->V_e = 0;
+  const double t0 = L_s*m_tip*psi_t;
+  const double t1 = ((1.0/2.0))*(psi_t*psi_t);
+  e->m += m_tip;
+  e->p_rel[0] += -sin_psi*t0;
+  e->p_rel[1] += cos_psi*t0;
+  e->T_int += J_tip*t1 + (L_s*L_s)*m_tip*t1;
 }
 
 // Attachment of a child at the tip (d = 0) of this body; jq = (d_x, d_y, alpha).
 // g = D_child - D_parent, theta_rel = theta - psi_parent, B = d(g, theta)/d(jq), RC = d(g, theta)/dq~_parent (column-major 3x3, columns 2.. shifted by f),
 // gamma = second-order velocity terms of (g, theta).
 // 29 operations after common-subexpression elimination.
-void unit_s0_r0_fixed_attach(const BodyParams& p, const double* /*z*/, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a) {
+inline void unit_s0_r0_fixed_attach(const BodyParams& p, const double* /*z*/, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a) {
   const double L_s = p.slewing.L;
   const double psi_t = zd[0];
   const double cos_psi = cs[0];
@@ -175,5 +258,29 @@ void unit_s0_r0_fixed_attach(const BodyParams& p, const double* /*z*/, const dou
   a->gamma[1] = 2*cos_psi*dx_t*psi_t - sin_psi*t6 - t2*t7 - t3*t7;
   a->gamma[2] = 0;
 }
+
+}  // namespace
+
+// catalogue entry unit_s0_r0_fixed_rigid: the kernels above under the joint wrappers of kernels_internal.hpp
+void unit_s0_r0_fixed_rigid_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe) { unit_dynamics<unit_s0_r0_fixed_dynamics, 3, 0>(p, J, dJ, z, cs, zd, M, h, dVe); }
+void unit_s0_r0_fixed_rigid_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s0_r0_fixed_gravity_gradient, 0>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s0_r0_fixed_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s0_r0_fixed_gravity_uniform, 0>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s0_r0_fixed_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e) { unit_energy<unit_s0_r0_fixed_energy, 0>(p, J, z, cs, zd, e); }
+void unit_s0_r0_fixed_rigid_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s0_r0_fixed_attach, 0>(p, z, cs, zd, jq, jqd, a); }
+void unit_s0_r0_fixed_rigid_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h) { payload_dynamics<unit_s0_r0_fixed_payload_dynamics, 0>(p, z, cs, zd, M, h); }
+void unit_s0_r0_fixed_rigid_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s0_r0_fixed_with_payload_gravity_gradient, 0>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s0_r0_fixed_rigid_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s0_r0_fixed_with_payload_gravity_uniform, 0>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s0_r0_fixed_rigid_payload_energy(const BodyParams& p, const double* z, const double* cs, const double* zd, BodyEnergy* e) { payload_energy<unit_s0_r0_fixed_payload_energy, 0>(p, z, cs, zd, e); }
+
+// catalogue entry unit_s0_r0_fixed_flex: the kernels above under the joint wrappers of kernels_internal.hpp
+void unit_s0_r0_fixed_flex_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe) { unit_dynamics<unit_s0_r0_fixed_dynamics, 3, 1>(p, J, dJ, z, cs, zd, M, h, dVe); }
+void unit_s0_r0_fixed_flex_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s0_r0_fixed_gravity_gradient, 1>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s0_r0_fixed_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s0_r0_fixed_gravity_uniform, 1>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s0_r0_fixed_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e) { unit_energy<unit_s0_r0_fixed_energy, 1>(p, J, z, cs, zd, e); }
+void unit_s0_r0_fixed_flex_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s0_r0_fixed_attach, 1>(p, z, cs, zd, jq, jqd, a); }
+void unit_s0_r0_fixed_flex_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h) { payload_dynamics<unit_s0_r0_fixed_payload_dynamics, 1>(p, z, cs, zd, M, h); }
+void unit_s0_r0_fixed_flex_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s0_r0_fixed_with_payload_gravity_gradient, 1>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s0_r0_fixed_flex_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s0_r0_fixed_with_payload_gravity_uniform, 1>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s0_r0_fixed_flex_payload_energy(const BodyParams& p, const double* z, const double* cs, const double* zd, BodyEnergy* e) { payload_energy<unit_s0_r0_fixed_payload_energy, 1>(p, z, cs, zd, e); }
 
 }  // namespace flexsim::generated

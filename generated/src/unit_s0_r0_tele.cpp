@@ -8,63 +8,52 @@
 #include "kernels_internal.hpp"
 
 namespace flexsim::generated {
+namespace {
 
-// telescopic unit, 0 transverse and 0 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.
+// telescopic unit, 0 transverse and 0 longitudinal modes, without its payload and the joint's rotor and spring.
 // q~ = (Dx, Dy, psi, l); z = q~[2:].  Mass block M~ (column-major 4x4), velocity terms h = d/dt(dT/dq~') - dT/dq~ at zero accelerations, elastic gradient dVe/dq~; f = 1 puts q~[2:] one place further on in M, h, dVe (ahead of it the joint wrapper's eta).
-// 96 operations after common-subexpression elimination.
-void unit_s0_r0_tele_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* z, const double* cs, const double* zd, int f, double* M, double* h, double* dVe) {
+// 69 operations after common-subexpression elimination.
+inline void unit_s0_r0_tele_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* z, const double* cs, const double* zd, int f, double* M, double* h, double* dVe) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_d = p.deployable.m;
   const double L_d = p.deployable.L;
   const double m_J = p.m_J;
-  const double m_tip = p.m_tip;
-  const double J_tip = p.J_tip;
   const double psi_t = zd[0];
   const double l = z[1];
   const double l_t = zd[1];
   const double cos_psi = cs[0];
   const double sin_psi = cs[1];
   const double t0 = 1.0*m_d;
-  const double t1 = 1.0*m_tip;
-  const double t2 = t0 + t1;
-  const double t3 = 1.0*m_J + 1.0*m_s + t2;
-  const double t4 = 0.5*sin_psi;
-  const double t5 = L_s*m_s;
-  const double t6 = t4*t5;
-  const double t7 = sin_psi*t0;
-  const double t8 = l*t7;
-  const double t9 = sin_psi*t1;
-  const double t10 = l*t9;
-  const double t11 = cos_psi*t0;
-  const double t12 = cos_psi*t1;
-  const double t13 = L_d*m_d;
-  const double t14 = 0.5*cos_psi;
-  const double t15 = t14*t5;
-  const double t16 = l*t11;
-  const double t17 = l*t12;
-  const double t18 = l*t0;
-  const double t19 = (l*l);
-  const double t20 = l_t*psi_t;
-  const double t21 = 2.0*t20;
-  const double t22 = sin_psi*t21;
-  const double t23 = (psi_t*psi_t);
-  const double t24 = cos_psi*t21;
-  const double t25 = l*t21;
-  M[0 + (4 + f) * (0)] = t3;
+  const double t1 = 1.0*m_J + 1.0*m_s + t0;
+  const double t2 = 0.5*sin_psi;
+  const double t3 = L_s*m_s;
+  const double t4 = t2*t3;
+  const double t5 = sin_psi*t0;
+  const double t6 = l*t5;
+  const double t7 = cos_psi*t0;
+  const double t8 = L_d*m_d;
+  const double t9 = 0.5*cos_psi;
+  const double t10 = t3*t9;
+  const double t11 = l*t7;
+  const double t12 = l*t0;
+  const double t13 = l_t*psi_t;
+  const double t14 = 2.0*m_d*t13;
+  const double t15 = (psi_t*psi_t);
+  M[0 + (4 + f) * (0)] = t1;
   M[0 + (4 + f) * (1)] = 0;
-  M[0 + (4 + f) * (2 + f)] = 0.5*L_d*m_d*sin_psi - t10 - t6 - t8;
-  M[0 + (4 + f) * (3 + f)] = t11 + t12;
-  M[1 + (4 + f) * (1)] = t3;
-  M[1 + (4 + f) * (2 + f)] = -t13*t14 + t15 + t16 + t17;
-  M[1 + (4 + f) * (3 + f)] = t7 + t9;
-  M[2 + f + (4 + f) * (2 + f)] = 1.0*J_tip + 0.3333333333333333*(L_d*L_d)*m_d - L_d*t18 + 0.3333333333333333*(L_s*L_s)*m_s + t0*t19 + t1*t19;
+  M[0 + (4 + f) * (2 + f)] = 0.5*L_d*m_d*sin_psi - t4 - t6;
+  M[0 + (4 + f) * (3 + f)] = t7;
+  M[1 + (4 + f) * (1)] = t1;
+  M[1 + (4 + f) * (2 + f)] = t10 + t11 - t8*t9;
+  M[1 + (4 + f) * (3 + f)] = t5;
+  M[2 + f + (4 + f) * (2 + f)] = 0.3333333333333333*(L_d*L_d)*m_d - L_d*t12 + 0.3333333333333333*(L_s*L_s)*m_s + (l*l)*t0;
   M[2 + f + (4 + f) * (3 + f)] = 0;
-  M[3 + f + (4 + f) * (3 + f)] = t2;
-  h[0] = 0.5*L_d*cos_psi*m_d*t23 - m_d*t22 - m_tip*t22 - t15*t23 - t16*t23 - t17*t23;
-  h[1] = m_d*t24 + m_tip*t24 - t10*t23 + t13*t23*t4 - t23*t6 - t23*t8;
-  h[2 + f] = -L_d*t0*t20 + m_d*t25 + m_tip*t25;
-  h[3 + f] = 0.5*L_d*m_d*t23 - l*t1*t23 - t18*t23;
+  M[3 + f + (4 + f) * (3 + f)] = t0;
+  h[0] = 0.5*L_d*cos_psi*m_d*t15 - sin_psi*t14 - t10*t15 - t11*t15;
+  h[1] = cos_psi*t14 + t15*t2*t8 - t15*t4 - t15*t6;
+  h[2 + f] = -L_d*t0*t13 + 2.0*l*l_t*m_d*psi_t;
+  h[3 + f] = -t12*t15 + 0.5*t15*t8;
   dVe[0] = 0;
   dVe[1] = 0;
   dVe[2 + f] = 0;
@@ -77,10 +66,136 @@ void unit_s0_r0_tele_dynamics(const BodyParams& p, const double* /*J*/, const do
   M[3 + f + (4 + f) * (2 + f)] = M[2 + f + (4 + f) * (3 + f)];
 }
 
-// telescopic unit, 0 transverse and 0 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.
+// telescopic unit, 0 transverse and 0 longitudinal modes, without its payload and the joint's rotor and spring.
+// Gravity-gradient potential about D (second order in the body's extent): V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).
+// 113 operations after common-subexpression elimination.
+inline void unit_s0_r0_tele_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
+  const double m_s = p.slewing.m;
+  const double L_s = p.slewing.L;
+  const double m_d = p.deployable.m;
+  const double L_d = p.deployable.L;
+  const double m_J = p.m_J;
+  const double l = z[1];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double Dx = D[0];
+  const double Dy = D[1];
+  const double t0 = Dx*cos_psi + Dy*sin_psi;
+  const double t1 = (Dx*Dx) + (Dy*Dy);
+  const double t2 = (1.0/(t1*std::sqrt(t1)));
+  const double t3 = 1.0*m_d;
+  const double t4 = l*t3;
+  const double t5 = -0.5*L_d*m_d + 0.5*L_s*m_s + t4;
+  const double t6 = t2*t5;
+  const double t7 = (1.0/(t1*t1*std::sqrt(t1)));
+  const double t8 = 0.3333333333333333*(L_d*L_d)*m_d - L_d*t4 + 0.3333333333333333*(L_s*L_s)*m_s + (l*l)*t3;
+  const double t9 = (t0*t0);
+  const double t10 = -t1*t8 + 3*t8*t9;
+  const double t11 = mu*t2;
+  const double t12 = t11*(1.0*m_J + 1.0*m_s + t3);
+  const double t13 = 3*t0*t5*t7;
+  const double t14 = 2*t8;
+  const double t15 = ((1.0/2.0))*t7;
+  const double t16 = ((5.0/2.0))*t10/(t1*t1*t1*std::sqrt(t1));
+  const double t17 = -Dx*sin_psi + Dy*cos_psi;
+  V[0] = -mu*(-t0*t6 + ((1.0/2.0))*t10*t7);
+  dV[0] = Dx*t12 - mu*(Dx*t13 - Dx*t16 - cos_psi*t6 + t15*(-Dx*t14 + 6*cos_psi*t0*t8));
+  dV[1] = Dy*t12 - mu*(Dy*t13 - Dy*t16 - sin_psi*t6 + t15*(-Dy*t14 + 6*sin_psi*t0*t8));
+  dV[2 + f] = -mu*(3*t0*t17*t7*t8 - t17*t6);
+  dV[3 + f] = -mu*t15*(-t1 + 3*t9)*(-L_d*t3 + 2.0*l*m_d) + t0*t11*t3;
+}
+
+// telescopic unit, 0 transverse and 0 longitudinal modes, without its payload and the joint's rotor and spring.
+// Uniform field g along -y: V = g (m D_y + S_y), dV = dV/dq~.
+// 21 operations after common-subexpression elimination.
+inline void unit_s0_r0_tele_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
+  const double m_s = p.slewing.m;
+  const double L_s = p.slewing.L;
+  const double m_d = p.deployable.m;
+  const double L_d = p.deployable.L;
+  const double m_J = p.m_J;
+  const double l = z[1];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double Dy = D[1];
+  const double t0 = 1.0*m_d;
+  const double t1 = 1.0*m_J + 1.0*m_s + t0;
+  const double t2 = -0.5*L_d*m_d + 0.5*L_s*m_s + l*t0;
+  V[0] = g*(Dy*t1 + sin_psi*t2);
+  dV[0] = 0;
+  dV[1] = g*t1;
+  dV[2 + f] = cos_psi*g*t2;
+  dV[3 + f] = g*sin_psi*t0;
+}
+
+// telescopic unit, 0 transverse and 0 longitudinal modes, without its payload and the joint's rotor and spring.
+// T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy.
+// 40 operations after common-subexpression elimination.
+inline void unit_s0_r0_tele_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* cs, const double* zd, BodyEnergy* e) {
+  const double m_s = p.slewing.m;
+  const double L_s = p.slewing.L;
+  const double m_d = p.deployable.m;
+  const double L_d = p.deployable.L;
+  const double m_J = p.m_J;
+  const double psi_t = zd[0];
+  const double l = z[1];
+  const double l_t = zd[1];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double t0 = l_t*m_d;
+  const double t1 = ((1.0/2.0))*psi_t;
+  const double t2 = (1.0/l);
+  const double t3 = -L_d*t2 + 1;
+  const double t4 = (l*l)*m_d/L_d;
+  const double t5 = L_s*m_s*t1 + t1*t4*(1 - (t3*t3));
+  const double t6 = (psi_t*psi_t);
+  e->m = m_J + m_d + m_s;
+  e->p_rel[0] = cos_psi*t0 - sin_psi*t5;
+  e->p_rel[1] = cos_psi*t5 + sin_psi*t0;
+  e->T_int = ((1.0/6.0))*(L_s*L_s)*m_s*t6 + ((1.0/2.0))*l*((l_t*l_t)*m_d*t2 + ((1.0/3.0))*t4*t6*(1 - (t3*t3*t3)));
+  e->V_e = 0;
+}
+
+// payload (m_tip, J_tip at the tip) of the telescopic unit, 0 transverse and 0 longitudinal modes, added to the unit's blocks.
+// q~ = (Dx, Dy, psi, l); z = q~[2:].  M~ += the payload's mass block, h += its velocity terms (M~ column-major 4x4; f = 1 puts q~[2:] one place further on in M, h (ahead of it the joint wrapper's eta)).
+// 25 operations after common-subexpression elimination.
+inline void unit_s0_r0_tele_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, int f, double* M, double* h) {
+  const double m_tip = p.m_tip;
+  const double J_tip = p.J_tip;
+  const double psi_t = zd[0];
+  const double l = z[1];
+  const double l_t = zd[1];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double t0 = 1.0*m_tip;
+  const double t1 = sin_psi*t0;
+  const double t2 = l*t1;
+  const double t3 = cos_psi*t0;
+  const double t4 = l*t3;
+  const double t5 = 2.0*l_t*m_tip*psi_t;
+  const double t6 = (psi_t*psi_t);
+  M[0 + (4 + f) * (0)] += t0;
+  M[0 + (4 + f) * (2 + f)] += -t2;
+  M[0 + (4 + f) * (3 + f)] += t3;
+  M[1 + (4 + f) * (1)] += t0;
+  M[1 + (4 + f) * (2 + f)] += t4;
+  M[1 + (4 + f) * (3 + f)] += t1;
+  M[2 + f + (4 + f) * (2 + f)] += 1.0*J_tip + (l*l)*t0;
+  M[3 + f + (4 + f) * (3 + f)] += t0;
+  h[0] += -sin_psi*t5 - t4*t6;
+  h[1] += cos_psi*t5 - t2*t6;
+  h[2 + f] += l*t5;
+  h[3 + f] += -l*t0*t6;
+  M[2 + f + (4 + f) * (0)] = M[0 + (4 + f) * (2 + f)];
+  M[3 + f + (4 + f) * (0)] = M[0 + (4 + f) * (3 + f)];
+  M[2 + f + (4 + f) * (1)] = M[1 + (4 + f) * (2 + f)];
+  M[3 + f + (4 + f) * (1)] = M[1 + (4 + f) * (3 + f)];
+}
+
+// telescopic unit, 0 transverse and 0 longitudinal modes, with its payload (m_tip at the tip).
 // Gravity-gradient potential about D (second order in the body's extent): V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).
 // 121 operations after common-subexpression elimination.
-void unit_s0_r0_tele_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
+inline void unit_s0_r0_tele_with_payload_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_d = p.deployable.m;
@@ -121,10 +236,10 @@ void unit_s0_r0_tele_gravity_gradient(const BodyParams& p, double mu, const doub
   dV[3 + f] = -mu*t18*(-t1 + 3*t11)*(-L_d*t3 + m_d*t21 + m_tip*t21) + t0*t13*t14;
 }
 
-// telescopic unit, 0 transverse and 0 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.
+// telescopic unit, 0 transverse and 0 longitudinal modes, with its payload (m_tip at the tip).
 // Uniform field g along -y: V = g (m D_y + S_y), dV = dV/dq~.
 // 25 operations after common-subexpression elimination.
-void unit_s0_r0_tele_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
+inline void unit_s0_r0_tele_with_payload_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_d = p.deployable.m;
@@ -147,15 +262,10 @@ void unit_s0_r0_tele_gravity_uniform(const BodyParams& p, double g, const double
   dV[3 + f] = g*sin_psi*t2;
 }
 
-// telescopic unit, 0 transverse and 0 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.
-// T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy.
-// 55 operations after common-subexpression elimination.
-void unit_s0_r0_tele_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* cs, const double* zd, BodyEnergy* e) {
-  const double m_s = p.slewing.m;
-  const double L_s = p.slewing.L;
-  const double m_d = p.deployable.m;
-  const double L_d = p.deployable.L;
-  const double m_J = p.m_J;
+// payload (m_tip, J_tip at the tip) of the telescopic unit, 0 transverse and 0 longitudinal modes, added to the unit's blocks.
+// T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy added.
+// 19 operations after common-subexpression elimination.
+inline void unit_s0_r0_tele_payload_energy(const BodyParams& p, const double* z, const double* cs, const double* zd, BodyEnergy* e) {
   const double m_tip = p.m_tip;
   const double J_tip = p.J_tip;
   const double psi_t = zd[0];
@@ -163,27 +273,20 @@ void unit_s0_r0_tele_energy(const BodyParams& p, const double* /*J*/, const doub
   const double l_t = zd[1];
   const double cos_psi = cs[0];
   const double sin_psi = cs[1];
-  const double t0 = l_t*m_d + l_t*m_tip;
-  const double t1 = (l*l);
-  const double t2 = L_d/l;
-  const double t3 = 1 - t2;
-  const double t4 = m_d/L_d;
-  const double t5 = ((1.0/2.0))*L_s*m_s*psi_t + l*m_tip*psi_t + psi_t*t1*t4*((1.0/2.0) - (1.0/2.0)*(t3*t3));
-  const double t6 = (psi_t*psi_t);
-  const double t7 = (l_t*l_t);
-  const double t8 = t1*t6;
-  e->m = m_J + m_d + m_s + m_tip;
-  e->p_rel[0] = cos_psi*t0 - sin_psi*t5;
-  e->p_rel[1] = cos_psi*t5 + sin_psi*t0;
-  e->T_int = ((1.0/2.0))*J_tip*t6 + ((1.0/6.0))*(L_s*L_s)*m_s*t6 + ((1.0/2.0))*l*t4*(t2*t7 + t8*((1.0/3.0) - (1.0/3.0)*(t3*t3*t3))) + ((1.0/2.0))*m_tip*(t7 + t8);
-  e->V_e = 0;
+  const double t0 = l_t*m_tip;
+  const double t1 = l*m_tip*psi_t;
+  const double t2 = (psi_t*psi_t);
+  e->m += m_tip;
+  e->p_rel[0] += cos_psi*t0 - sin_psi*t1;
+  e->p_rel[1] += cos_psi*t1 + sin_psi*t0;
+  e->T_int += ((1.0/2.0))*J_tip*t2 + ((1.0/2.0))*m_tip*((l*l)*t2 + (l_t*l_t));
 }
 
 // Attachment of a child at the tip (d = 0) of this body; jq = (d_x, d_y, alpha).
 // g = D_child - D_parent, theta_rel = theta - psi_parent, B = d(g, theta)/d(jq), RC = d(g, theta)/dq~_parent (column-major 3x4, columns 2.. shifted by f),
 // gamma = second-order velocity terms of (g, theta).
 // 35 operations after common-subexpression elimination.
-void unit_s0_r0_tele_attach(const BodyParams& /*p*/, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a) {
+inline void unit_s0_r0_tele_attach(const BodyParams& /*p*/, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a) {
   const double psi_t = zd[0];
   const double l = z[1];
   const double l_t = zd[1];
@@ -232,5 +335,29 @@ void unit_s0_r0_tele_attach(const BodyParams& /*p*/, const double* z, const doub
   a->gamma[1] = 2*cos_psi*dx_t*psi_t + 2*cos_psi*l_t*psi_t - sin_psi*t6 - t2*t8 - t3*t8;
   a->gamma[2] = 0;
 }
+
+}  // namespace
+
+// catalogue entry unit_s0_r0_tele_rigid: the kernels above under the joint wrappers of kernels_internal.hpp
+void unit_s0_r0_tele_rigid_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe) { unit_dynamics<unit_s0_r0_tele_dynamics, 4, 0>(p, J, dJ, z, cs, zd, M, h, dVe); }
+void unit_s0_r0_tele_rigid_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s0_r0_tele_gravity_gradient, 0>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s0_r0_tele_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s0_r0_tele_gravity_uniform, 0>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s0_r0_tele_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e) { unit_energy<unit_s0_r0_tele_energy, 0>(p, J, z, cs, zd, e); }
+void unit_s0_r0_tele_rigid_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s0_r0_tele_attach, 0>(p, z, cs, zd, jq, jqd, a); }
+void unit_s0_r0_tele_rigid_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h) { payload_dynamics<unit_s0_r0_tele_payload_dynamics, 0>(p, z, cs, zd, M, h); }
+void unit_s0_r0_tele_rigid_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s0_r0_tele_with_payload_gravity_gradient, 0>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s0_r0_tele_rigid_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s0_r0_tele_with_payload_gravity_uniform, 0>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s0_r0_tele_rigid_payload_energy(const BodyParams& p, const double* z, const double* cs, const double* zd, BodyEnergy* e) { payload_energy<unit_s0_r0_tele_payload_energy, 0>(p, z, cs, zd, e); }
+
+// catalogue entry unit_s0_r0_tele_flex: the kernels above under the joint wrappers of kernels_internal.hpp
+void unit_s0_r0_tele_flex_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe) { unit_dynamics<unit_s0_r0_tele_dynamics, 4, 1>(p, J, dJ, z, cs, zd, M, h, dVe); }
+void unit_s0_r0_tele_flex_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s0_r0_tele_gravity_gradient, 1>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s0_r0_tele_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s0_r0_tele_gravity_uniform, 1>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s0_r0_tele_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e) { unit_energy<unit_s0_r0_tele_energy, 1>(p, J, z, cs, zd, e); }
+void unit_s0_r0_tele_flex_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s0_r0_tele_attach, 1>(p, z, cs, zd, jq, jqd, a); }
+void unit_s0_r0_tele_flex_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h) { payload_dynamics<unit_s0_r0_tele_payload_dynamics, 1>(p, z, cs, zd, M, h); }
+void unit_s0_r0_tele_flex_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s0_r0_tele_with_payload_gravity_gradient, 1>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s0_r0_tele_flex_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s0_r0_tele_with_payload_gravity_uniform, 1>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s0_r0_tele_flex_payload_energy(const BodyParams& p, const double* z, const double* cs, const double* zd, BodyEnergy* e) { payload_energy<unit_s0_r0_tele_payload_energy, 1>(p, z, cs, zd, e); }
 
 }  // namespace flexsim::generated

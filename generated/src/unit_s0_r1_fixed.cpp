@@ -8,66 +8,50 @@
 #include "kernels_internal.hpp"
 
 namespace flexsim::generated {
+namespace {
 
-// fixed-length unit, 0 transverse and 1 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.
+// fixed-length unit, 0 transverse and 1 longitudinal modes, without its payload and the joint's rotor and spring.
 // q~ = (Dx, Dy, psi, e1); z = q~[2:].  Mass block M~ (column-major 4x4), velocity terms h = d/dt(dT/dq~') - dT/dq~ at zero accelerations, elastic gradient dVe/dq~; f = 1 puts q~[2:] one place further on in M, h, dVe (ahead of it the joint wrapper's eta).
-// 105 operations after common-subexpression elimination.
-void unit_s0_r1_fixed_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* z, const double* cs, const double* zd, int f, double* M, double* h, double* dVe) {
+// 56 operations after common-subexpression elimination.
+inline void unit_s0_r1_fixed_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* z, const double* cs, const double* zd, int f, double* M, double* h, double* dVe) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double EA_s = p.slewing.EA;
   const double m_J = p.m_J;
-  const double m_tip = p.m_tip;
-  const double J_tip = p.J_tip;
   const double psi_t = zd[0];
   const double e1 = z[1];
   const double e1_t = zd[1];
   const double cos_psi = cs[0];
   const double sin_psi = cs[1];
   const double t0 = 1.0*m_s;
-  const double t1 = 1.0*m_tip;
-  const double t2 = 1.0*m_J + t0 + t1;
-  const double t3 = 0.5*m_s;
-  const double t4 = L_s*t3;
-  const double t5 = sin_psi*t4;
-  const double t6 = sin_psi*t1;
-  const double t7 = L_s*t6;
-  const double t8 = 0.6366197723675814*m_s;
-  const double t9 = sin_psi*t8;
-  const double t10 = e1*t9;
-  const double t11 = e1*t6;
-  const double t12 = cos_psi*t8;
-  const double t13 = cos_psi*t1;
-  const double t14 = cos_psi*t4;
-  const double t15 = L_s*t13;
-  const double t16 = e1*t12;
-  const double t17 = e1*t13;
-  const double t18 = L_s*e1;
-  const double t19 = 0.8105694691387022*m_s;
-  const double t20 = 2.0*m_tip;
-  const double t21 = (L_s*L_s);
-  const double t22 = (e1*e1);
-  const double t23 = e1_t*psi_t;
-  const double t24 = sin_psi*t23;
-  const double t25 = (psi_t*psi_t);
-  const double t26 = L_s*t23;
-  const double t27 = e1*t23;
-  const double t28 = L_s*t25;
-  const double t29 = e1*t25;
-  M[0 + (4 + f) * (0)] = t2;
+  const double t1 = 1.0*m_J + t0;
+  const double t2 = 0.5*m_s;
+  const double t3 = L_s*t2;
+  const double t4 = sin_psi*t3;
+  const double t5 = 0.6366197723675814*m_s;
+  const double t6 = sin_psi*t5;
+  const double t7 = e1*t6;
+  const double t8 = cos_psi*t5;
+  const double t9 = cos_psi*t3;
+  const double t10 = e1*t8;
+  const double t11 = L_s*m_s;
+  const double t12 = 0.8105694691387022*t11;
+  const double t13 = e1_t*psi_t;
+  const double t14 = (psi_t*psi_t);
+  M[0 + (4 + f) * (0)] = t1;
   M[0 + (4 + f) * (1)] = 0;
-  M[0 + (4 + f) * (2 + f)] = -t10 - t11 - t5 - t7;
-  M[0 + (4 + f) * (3 + f)] = t12 + t13;
-  M[1 + (4 + f) * (1)] = t2;
-  M[1 + (4 + f) * (2 + f)] = t14 + t15 + t16 + t17;
-  M[1 + (4 + f) * (3 + f)] = t6 + t9;
-  M[2 + f + (4 + f) * (2 + f)] = 1.0*J_tip + 0.3333333333333333*m_s*t21 + t1*t21 + t1*t22 + t18*t19 + t18*t20 + t22*t3;
+  M[0 + (4 + f) * (2 + f)] = -t4 - t7;
+  M[0 + (4 + f) * (3 + f)] = t8;
+  M[1 + (4 + f) * (1)] = t1;
+  M[1 + (4 + f) * (2 + f)] = t10 + t9;
+  M[1 + (4 + f) * (3 + f)] = t6;
+  M[2 + f + (4 + f) * (2 + f)] = 0.3333333333333333*(L_s*L_s)*m_s + (e1*e1)*t2 + e1*t12;
   M[2 + f + (4 + f) * (3 + f)] = 0;
-  M[3 + f + (4 + f) * (3 + f)] = t1 + t3;
-  h[0] = -1.2732395447351628*m_s*t24 - t14*t25 - t15*t25 - t16*t25 - t17*t25 - t20*t24;
-  h[1] = 1.2732395447351628*cos_psi*e1_t*m_s*psi_t + 2.0*cos_psi*e1_t*m_tip*psi_t - t10*t25 - t11*t25 - t25*t5 - t25*t7;
-  h[2 + f] = t0*t27 + t19*t26 + t20*t26 + t20*t27;
-  h[3 + f] = -0.4052847345693511*m_s*t28 - t1*t28 - t1*t29 - t29*t3;
+  M[3 + f + (4 + f) * (3 + f)] = t2;
+  h[0] = -1.2732395447351628*m_s*sin_psi*t13 - t10*t14 - t14*t9;
+  h[1] = 1.2732395447351628*cos_psi*e1_t*m_s*psi_t - t14*t4 - t14*t7;
+  h[2 + f] = e1*t0*t13 + t12*t13;
+  h[3 + f] = -e1*t14*t2 - 0.4052847345693511*t11*t14;
   dVe[0] = 0;
   dVe[1] = 0;
   dVe[2 + f] = 0;
@@ -80,10 +64,139 @@ void unit_s0_r1_fixed_dynamics(const BodyParams& p, const double* /*J*/, const d
   M[3 + f + (4 + f) * (2 + f)] = M[2 + f + (4 + f) * (3 + f)];
 }
 
-// fixed-length unit, 0 transverse and 1 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.
+// fixed-length unit, 0 transverse and 1 longitudinal modes, without its payload and the joint's rotor and spring.
+// Gravity-gradient potential about D (second order in the body's extent): V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).
+// 106 operations after common-subexpression elimination.
+inline void unit_s0_r1_fixed_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
+  const double m_s = p.slewing.m;
+  const double L_s = p.slewing.L;
+  const double m_J = p.m_J;
+  const double e1 = z[1];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double Dx = D[0];
+  const double Dy = D[1];
+  const double t0 = Dx*cos_psi + Dy*sin_psi;
+  const double t1 = (Dx*Dx) + (Dy*Dy);
+  const double t2 = (1.0/(t1*std::sqrt(t1)));
+  const double t3 = 0.5*m_s;
+  const double t4 = e1*m_s;
+  const double t5 = L_s*t3 + 0.6366197723675814*t4;
+  const double t6 = t2*t5;
+  const double t7 = (1.0/(t1*t1*std::sqrt(t1)));
+  const double t8 = 0.8105694691387022*L_s;
+  const double t9 = 0.3333333333333333*(L_s*L_s)*m_s + (e1*e1)*t3 + t4*t8;
+  const double t10 = (t0*t0);
+  const double t11 = -t1*t9 + 3*t10*t9;
+  const double t12 = 1.0*m_s;
+  const double t13 = mu*t2;
+  const double t14 = t13*(1.0*m_J + t12);
+  const double t15 = 3*t0*t5*t7;
+  const double t16 = 2*t9;
+  const double t17 = ((1.0/2.0))*t7;
+  const double t18 = ((5.0/2.0))*t11/(t1*t1*t1*std::sqrt(t1));
+  const double t19 = -Dx*sin_psi + Dy*cos_psi;
+  V[0] = -mu*(-t0*t6 + ((1.0/2.0))*t11*t7);
+  dV[0] = Dx*t14 - mu*(Dx*t15 - Dx*t18 - cos_psi*t6 + t17*(-Dx*t16 + 6*cos_psi*t0*t9));
+  dV[1] = Dy*t14 - mu*(Dy*t15 - Dy*t18 - sin_psi*t6 + t17*(-Dy*t16 + 6*sin_psi*t0*t9));
+  dV[2 + f] = -mu*(3*t0*t19*t7*t9 - t19*t6);
+  dV[3 + f] = 0.6366197723675814*m_s*t0*t13 - mu*t17*(-t1 + 3*t10)*(e1*t12 + m_s*t8);
+}
+
+// fixed-length unit, 0 transverse and 1 longitudinal modes, without its payload and the joint's rotor and spring.
+// Uniform field g along -y: V = g (m D_y + S_y), dV = dV/dq~.
+// 17 operations after common-subexpression elimination.
+inline void unit_s0_r1_fixed_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
+  const double m_s = p.slewing.m;
+  const double L_s = p.slewing.L;
+  const double m_J = p.m_J;
+  const double e1 = z[1];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double Dy = D[1];
+  const double t0 = 1.0*m_J + 1.0*m_s;
+  const double t1 = 0.6366197723675814*m_s;
+  const double t2 = 0.5*L_s*m_s + e1*t1;
+  V[0] = g*(Dy*t0 + sin_psi*t2);
+  dV[0] = 0;
+  dV[1] = g*t0;
+  dV[2 + f] = cos_psi*g*t2;
+  dV[3 + f] = g*sin_psi*t1;
+}
+
+// fixed-length unit, 0 transverse and 1 longitudinal modes, without its payload and the joint's rotor and spring.
+// T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy.
+// 39 operations after common-subexpression elimination.
+inline void unit_s0_r1_fixed_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* cs, const double* zd, BodyEnergy* e) {
+  const double m_s = p.slewing.m;
+  const double L_s = p.slewing.L;
+  const double EA_s = p.slewing.EA;
+  const double m_J = p.m_J;
+  const double psi_t = zd[0];
+  const double e1 = z[1];
+  const double e1_t = zd[1];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double t0 = m_s*psi_t;
+  const double t1 = (1.0/L_s);
+  const double t2 = L_s*(0.6366197723675814*e1*t0*t1 + ((1.0/2.0))*t0);
+  const double t3 = (psi_t*psi_t);
+  const double t4 = m_s*t3;
+  const double t5 = (e1*e1);
+  e->m = m_J + m_s;
+  e->p_rel[0] = 0.6366197723675814*cos_psi*e1_t*m_s - sin_psi*t2;
+  e->p_rel[1] = cos_psi*t2 + 0.6366197723675814*e1_t*m_s*sin_psi;
+  e->T_int = ((1.0/2.0))*L_s*(((1.0/3.0))*L_s*t4 + 0.8105694691387022*e1*t4 + 0.5*m_s*t1*((e1_t*e1_t) + t3*t5));
+  e->V_e = 0.6168502750680849*EA_s*t1*t5;
+}
+
+// payload (m_tip, J_tip at the tip) of the fixed-length unit, 0 transverse and 1 longitudinal modes, added to the unit's blocks.
+// q~ = (Dx, Dy, psi, e1); z = q~[2:].  M~ += the payload's mass block, h += its velocity terms (M~ column-major 4x4; f = 1 puts q~[2:] one place further on in M, h (ahead of it the joint wrapper's eta)).
+// 46 operations after common-subexpression elimination.
+inline void unit_s0_r1_fixed_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, int f, double* M, double* h) {
+  const double L_s = p.slewing.L;
+  const double m_tip = p.m_tip;
+  const double J_tip = p.J_tip;
+  const double psi_t = zd[0];
+  const double e1 = z[1];
+  const double e1_t = zd[1];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double t0 = 1.0*m_tip;
+  const double t1 = sin_psi*t0;
+  const double t2 = L_s*t1;
+  const double t3 = e1*t1;
+  const double t4 = cos_psi*t0;
+  const double t5 = L_s*t4;
+  const double t6 = e1*t4;
+  const double t7 = 2.0*m_tip;
+  const double t8 = L_s*t7;
+  const double t9 = e1_t*psi_t;
+  const double t10 = t7*t9;
+  const double t11 = (psi_t*psi_t);
+  const double t12 = t0*t11;
+  M[0 + (4 + f) * (0)] += t0;
+  M[0 + (4 + f) * (2 + f)] += -t2 - t3;
+  M[0 + (4 + f) * (3 + f)] += t4;
+  M[1 + (4 + f) * (1)] += t0;
+  M[1 + (4 + f) * (2 + f)] += t5 + t6;
+  M[1 + (4 + f) * (3 + f)] += t1;
+  M[2 + f + (4 + f) * (2 + f)] += 1.0*J_tip + (L_s*L_s)*t0 + (e1*e1)*t0 + e1*t8;
+  M[3 + f + (4 + f) * (3 + f)] += t0;
+  h[0] += -sin_psi*t10 - t11*t5 - t11*t6;
+  h[1] += 2.0*cos_psi*e1_t*m_tip*psi_t - t11*t2 - t11*t3;
+  h[2 + f] += e1*t10 + t8*t9;
+  h[3 + f] += -L_s*t12 - e1*t12;
+  M[2 + f + (4 + f) * (0)] = M[0 + (4 + f) * (2 + f)];
+  M[3 + f + (4 + f) * (0)] = M[0 + (4 + f) * (3 + f)];
+  M[2 + f + (4 + f) * (1)] = M[1 + (4 + f) * (2 + f)];
+  M[3 + f + (4 + f) * (1)] = M[1 + (4 + f) * (3 + f)];
+}
+
+// fixed-length unit, 0 transverse and 1 longitudinal modes, with its payload (m_tip at the tip).
 // Gravity-gradient potential about D (second order in the body's extent): V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).
 // 123 operations after common-subexpression elimination.
-void unit_s0_r1_fixed_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
+inline void unit_s0_r1_fixed_with_payload_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_J = p.m_J;
@@ -125,10 +238,10 @@ void unit_s0_r1_fixed_gravity_gradient(const BodyParams& p, double mu, const dou
   dV[3 + f] = -mu*t22*(-t1 + 3*t15)*(e1*t10 + e1*t17 + t11 + t9) + t0*t18*(t4 + t5);
 }
 
-// fixed-length unit, 0 transverse and 1 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.
+// fixed-length unit, 0 transverse and 1 longitudinal modes, with its payload (m_tip at the tip).
 // Uniform field g along -y: V = g (m D_y + S_y), dV = dV/dq~.
 // 24 operations after common-subexpression elimination.
-void unit_s0_r1_fixed_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
+inline void unit_s0_r1_fixed_with_payload_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_J = p.m_J;
@@ -148,14 +261,11 @@ void unit_s0_r1_fixed_gravity_uniform(const BodyParams& p, double g, const doubl
   dV[3 + f] = g*sin_psi*(t0 + t2);
 }
 
-// fixed-length unit, 0 transverse and 1 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.
-// T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy.
-// 51 operations after common-subexpression elimination.
-void unit_s0_r1_fixed_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* cs, const double* zd, BodyEnergy* e) {
-  const double m_s = p.slewing.m;
+// payload (m_tip, J_tip at the tip) of the fixed-length unit, 0 transverse and 1 longitudinal modes, added to the unit's blocks.
+// T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy added.
+// 20 operations after common-subexpression elimination.
+inline void unit_s0_r1_fixed_payload_energy(const BodyParams& p, const double* z, const double* cs, const double* zd, BodyEnergy* e) {
   const double L_s = p.slewing.L;
-  const double EA_s = p.slewing.EA;
-  const double m_J = p.m_J;
   const double m_tip = p.m_tip;
   const double J_tip = p.J_tip;
   const double psi_t = zd[0];
@@ -163,24 +273,21 @@ void unit_s0_r1_fixed_energy(const BodyParams& p, const double* /*J*/, const dou
   const double e1_t = zd[1];
   const double cos_psi = cs[0];
   const double sin_psi = cs[1];
-  const double t0 = 0.6366197723675814*e1_t*m_s + e1_t*m_tip;
+  const double t0 = e1_t*m_tip;
   const double t1 = L_s + e1;
-  const double t2 = m_s*(((1.0/2.0))*L_s*psi_t + 0.6366197723675814*e1*psi_t) + m_tip*psi_t*t1;
+  const double t2 = m_tip*psi_t*t1;
   const double t3 = (psi_t*psi_t);
-  const double t4 = (e1_t*e1_t);
-  const double t5 = (e1*e1);
-  e->m = m_J + m_s + m_tip;
-  e->p_rel[0] = cos_psi*t0 - sin_psi*t2;
-  e->p_rel[1] = cos_psi*t2 + sin_psi*t0;
-  e->T_int = ((1.0/2.0))*J_tip*t3 + ((1.0/2.0))*m_s*(((1.0/3.0))*(L_s*L_s)*t3 + 0.8105694691387022*L_s*e1*t3 + 0.5*t3*t5 + 0.5*t4) + ((1.0/2.0))*m_tip*((t1*t1)*t3 + t4);
-  e->V_e = 0.6168502750680849*EA_s*t5/L_s;
+  e->m += m_tip;
+  e->p_rel[0] += cos_psi*t0 - sin_psi*t2;
+  e->p_rel[1] += cos_psi*t2 + sin_psi*t0;
+  e->T_int += ((1.0/2.0))*J_tip*t3 + ((1.0/2.0))*m_tip*((e1_t*e1_t) + (t1*t1)*t3);
 }
 
 // Attachment of a child at the tip (d = 0) of this body; jq = (d_x, d_y, alpha).
 // g = D_child - D_parent, theta_rel = theta - psi_parent, B = d(g, theta)/d(jq), RC = d(g, theta)/dq~_parent (column-major 3x4, columns 2.. shifted by f),
 // gamma = second-order velocity terms of (g, theta).
 // 83 operations after common-subexpression elimination.
-void unit_s0_r1_fixed_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a) {
+inline void unit_s0_r1_fixed_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a) {
   const double L_s = p.slewing.L;
   const double psi_t = zd[0];
   const double e1 = z[1];
@@ -235,5 +342,29 @@ void unit_s0_r1_fixed_attach(const BodyParams& p, const double* z, const double*
   a->gamma[1] = 2.6635766051807433e-31*cos_psi*dx_t*e1*psi_t*t5 + 2*cos_psi*dx_t*psi_t + 2.0*cos_psi*e1_t*psi_t + 2.6635766051807433e-31*dx_t*e1_t*sin_psi*t5 - sin_psi*t11 - sin_psi*t12 - sin_psi*t13 - sin_psi*t9 - t10*t3;
   a->gamma[2] = 0;
 }
+
+}  // namespace
+
+// catalogue entry unit_s0_r1_fixed_rigid: the kernels above under the joint wrappers of kernels_internal.hpp
+void unit_s0_r1_fixed_rigid_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe) { unit_dynamics<unit_s0_r1_fixed_dynamics, 4, 0>(p, J, dJ, z, cs, zd, M, h, dVe); }
+void unit_s0_r1_fixed_rigid_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s0_r1_fixed_gravity_gradient, 0>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s0_r1_fixed_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s0_r1_fixed_gravity_uniform, 0>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s0_r1_fixed_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e) { unit_energy<unit_s0_r1_fixed_energy, 0>(p, J, z, cs, zd, e); }
+void unit_s0_r1_fixed_rigid_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s0_r1_fixed_attach, 0>(p, z, cs, zd, jq, jqd, a); }
+void unit_s0_r1_fixed_rigid_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h) { payload_dynamics<unit_s0_r1_fixed_payload_dynamics, 0>(p, z, cs, zd, M, h); }
+void unit_s0_r1_fixed_rigid_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s0_r1_fixed_with_payload_gravity_gradient, 0>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s0_r1_fixed_rigid_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s0_r1_fixed_with_payload_gravity_uniform, 0>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s0_r1_fixed_rigid_payload_energy(const BodyParams& p, const double* z, const double* cs, const double* zd, BodyEnergy* e) { payload_energy<unit_s0_r1_fixed_payload_energy, 0>(p, z, cs, zd, e); }
+
+// catalogue entry unit_s0_r1_fixed_flex: the kernels above under the joint wrappers of kernels_internal.hpp
+void unit_s0_r1_fixed_flex_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe) { unit_dynamics<unit_s0_r1_fixed_dynamics, 4, 1>(p, J, dJ, z, cs, zd, M, h, dVe); }
+void unit_s0_r1_fixed_flex_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s0_r1_fixed_gravity_gradient, 1>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s0_r1_fixed_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s0_r1_fixed_gravity_uniform, 1>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s0_r1_fixed_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e) { unit_energy<unit_s0_r1_fixed_energy, 1>(p, J, z, cs, zd, e); }
+void unit_s0_r1_fixed_flex_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s0_r1_fixed_attach, 1>(p, z, cs, zd, jq, jqd, a); }
+void unit_s0_r1_fixed_flex_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h) { payload_dynamics<unit_s0_r1_fixed_payload_dynamics, 1>(p, z, cs, zd, M, h); }
+void unit_s0_r1_fixed_flex_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s0_r1_fixed_with_payload_gravity_gradient, 1>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s0_r1_fixed_flex_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s0_r1_fixed_with_payload_gravity_uniform, 1>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s0_r1_fixed_flex_payload_energy(const BodyParams& p, const double* z, const double* cs, const double* zd, BodyEnergy* e) { payload_energy<unit_s0_r1_fixed_payload_energy, 1>(p, z, cs, zd, e); }
 
 }  // namespace flexsim::generated

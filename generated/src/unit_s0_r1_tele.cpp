@@ -8,101 +8,17 @@
 #include "kernels_internal.hpp"
 
 namespace flexsim::generated {
+namespace {
 
-// Length-dependent shape integrals J_k(l) = int xi^p f f' dxi over the slewing [0, L_s/l] and deployable [1 - L_d/l, 1] segments,
-// closed form in bounded exponentials; dJ_k = dJ_k/dl (integrand at the moving limit). 17 integrals.
-// 134 operations after common-subexpression elimination.
-void unit_s0_r1_tele_integrals(const BodyParams& p, double l, double* J, double* dJ) {
-  const double L_s = p.slewing.L;
-  const double L_d = p.deployable.L;
-  const double xd = -L_d/l + 1;
-  const double xs = L_s/l;
-  const double bs_c_u1 = std::cos(1.5707963267948966*xs);
-  const double bs_s_u1 = std::sin(1.5707963267948966*xs);
-  const double bd_c_u1 = std::cos(1.5707963267948966*xd);
-  const double bd_s_u1 = std::sin(1.5707963267948966*xd);
-  const double t0 = 1.0*bs_s_u1;
-  const double t1 = t0*xs;
-  const double t2 = 0.6366197723675814*bs_c_u1;
-  const double t3 = t2 - 0.6366197723675814;
-  const double t4 = (1.0/(l*l));
-  const double t5 = L_s*t4;
-  const double t6 = 1.5707963267948966*t5*xs;
-  const double t7 = 0.6366197723675814*bd_c_u1;
-  const double t8 = 1.0*bd_s_u1;
-  const double t9 = t8*xd;
-  const double t10 = L_d*t4;
-  const double t11 = 1.5707963267948966*t10;
-  const double t12 = bd_c_u1*t11;
-  const double t13 = bs_c_u1*bs_s_u1;
-  const double t14 = 0.15915494309189535*t13;
-  const double t15 = (bs_c_u1*bs_c_u1);
-  const double t16 = 0.25*xs;
-  const double t17 = t15*t16;
-  const double t18 = (bs_s_u1*bs_s_u1);
-  const double t19 = t16*t18;
-  const double t20 = (xs*xs);
-  const double t21 = 0.7853981633974483*t13;
-  const double t22 = 2.4674011002723395*t15*t5;
-  const double t23 = (xd*xd);
-  const double t24 = bd_c_u1*bd_s_u1;
-  const double t25 = 0.7853981633974483*t24;
-  const double t26 = (bd_c_u1*bd_c_u1);
-  const double t27 = 0.25*t26;
-  const double t28 = (bd_s_u1*bd_s_u1);
-  const double t29 = 0.25*t28;
-  const double t30 = -0.15915494309189535*t24 + t27*xd - t29*xd;
-  const double t31 = 2.4674011002723395*t10*t26;
-  const double t32 = t11*t24;
-  J[0] = t1 + t3;
-  dJ[0] = -bs_c_u1*t6;
-  J[1] = -t3;
-  dJ[1] = -t0*t5;
-  J[2] = -t7 - t9 + 1;
-  dJ[2] = -t12*xd;
-  J[3] = t7;
-  dJ[3] = -t10*t8;
-  J[4] = 1 - t8;
-  dJ[4] = -t12;
-  J[5] = -t14 + t17 - t19 + t20*t21 + 0.4112335167120566*(xs*xs*xs);
-  dJ[5] = -t20*t22;
-  J[6] = t14 - t17 + t19;
-  dJ[6] = -t13*t6;
-  J[7] = 0.4052847345693511*bs_s_u1 - t2*xs;
-  dJ[7] = -t1*t5;
-  J[8] = -0.3183098861837907*t13 + 0.5*xs;
-  dJ[8] = -1.0*t18*t5;
-  J[9] = -t23*t25 - t30 - 0.4112335167120566*(xd*xd*xd) + 0.1612335167120566;
-  dJ[9] = -t23*t31;
-  J[10] = t30 + 0.25;
-  dJ[10] = -t32*xd;
-  J[11] = -0.4052847345693511*bd_s_u1 + t7*xd + 0.4052847345693511;
-  dJ[11] = -t10*t9;
-  J[12] = -0.6168502750680849*t23 - t25*xd - 0.125*t26 + 0.125*t28 + 0.49185027506808493;
-  dJ[12] = -t31*xd;
-  J[13] = 0.3183098861837907*t24 - 0.5*xd + 0.5;
-  dJ[13] = -1.0*t10*t28;
-  J[14] = t27 - t29 + 0.25;
-  dJ[14] = -t32;
-  J[15] = -t25 - 1.2337005501361697*xd + 1.2337005501361697;
-  dJ[15] = -t31;
-  J[16] = t21 + 1.2337005501361697*xs;
-  dJ[16] = -t22;
-}
-
-// telescopic unit, 0 transverse and 1 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.
+// telescopic unit, 0 transverse and 1 longitudinal modes, without its payload and the joint's rotor and spring.
 // q~ = (Dx, Dy, psi, e1, l); z = q~[2:].  Mass block M~ (column-major 5x5), velocity terms h = d/dt(dT/dq~') - dT/dq~ at zero accelerations, elastic gradient dVe/dq~; f = 1 puts q~[2:] one place further on in M, h, dVe (ahead of it the joint wrapper's eta).
-// 671 operations after common-subexpression elimination.
-void unit_s0_r1_tele_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, int f, double* M, double* h, double* dVe) {
+// 504 operations after common-subexpression elimination.
+inline void unit_s0_r1_tele_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, int f, double* M, double* h, double* dVe) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
-  const double EA_s = p.slewing.EA;
   const double m_d = p.deployable.m;
   const double L_d = p.deployable.L;
-  const double EA_d = p.deployable.EA;
   const double m_J = p.m_J;
-  const double m_tip = p.m_tip;
-  const double J_tip = p.J_tip;
   const double psi_t = zd[0];
   const double e1 = z[1];
   const double e1_t = zd[1];
@@ -144,157 +60,121 @@ void unit_s0_r1_tele_dynamics(const BodyParams& p, const double* J, const double
   const double dJ15 = dJ[15];
   const double J16 = J[16];
   const double dJ16 = dJ[16];
-  const double t0 = 1.0*m_s;
-  const double t1 = 1.0*m_tip;
-  const double t2 = 1.0*m_d;
-  const double t3 = t1 + t2;
-  const double t4 = 1.0*m_J + t0 + t3;
-  const double t5 = 0.5*sin_psi;
-  const double t6 = L_s*m_s;
-  const double t7 = t5*t6;
-  const double t8 = sin_psi*t1;
+  const double J17 = J[17];
+  const double dJ17 = dJ[17];
+  const double t0 = 1.0*m_d;
+  const double t1 = 1.0*m_J + 1.0*m_s + t0;
+  const double t2 = 0.5*sin_psi;
+  const double t3 = L_s*m_s;
+  const double t4 = t2*t3;
+  const double t5 = l*sin_psi*t0;
+  const double t6 = 1.0*l;
+  const double t7 = J1*t6;
+  const double t8 = sin_psi*t7;
   const double t9 = e1*t8;
-  const double t10 = sin_psi*t2;
-  const double t11 = l*t10;
-  const double t12 = l*t8;
-  const double t13 = (1.0/L_s);
-  const double t14 = t0*t13;
-  const double t15 = l*t14;
-  const double t16 = J1*t15;
-  const double t17 = sin_psi*t16;
-  const double t18 = e1*t17;
-  const double t19 = (1.0/L_d);
-  const double t20 = J3*t19;
-  const double t21 = t11*t20;
-  const double t22 = cos_psi*t1;
-  const double t23 = cos_psi*t16;
-  const double t24 = cos_psi*t2;
-  const double t25 = l*t24;
-  const double t26 = t20*t25;
-  const double t27 = e1*t14;
-  const double t28 = J0*t27;
-  const double t29 = cos_psi*t28;
-  const double t30 = e1*t19;
-  const double t31 = t24*t30;
-  const double t32 = J2*t31;
-  const double t33 = J4*t31;
-  const double t34 = L_d*m_d;
-  const double t35 = 0.5*cos_psi;
-  const double t36 = t35*t6;
-  const double t37 = e1*t22;
-  const double t38 = l*t22;
-  const double t39 = e1*t23;
-  const double t40 = t10*t30;
-  const double t41 = J4*t40;
-  const double t42 = l*t2;
-  const double t43 = 2.0*e1;
-  const double t44 = m_tip*t43;
-  const double t45 = (e1*e1);
-  const double t46 = (l*l);
-  const double t47 = t2*t46;
-  const double t48 = m_d*t19;
-  const double t49 = t43*t48;
-  const double t50 = J11*t46;
-  const double t51 = t19*t42;
-  const double t52 = J13*t51;
-  const double t53 = J7*t46;
-  const double t54 = m_s*t13;
-  const double t55 = t43*t54;
-  const double t56 = J8*t15;
-  const double t57 = t19*t2;
-  const double t58 = e1*t57;
-  const double t59 = J6*t14;
-  const double t60 = (1.0/l);
-  const double t61 = t45*t60;
-  const double t62 = t57*t61;
-  const double t63 = 2.0*t48;
-  const double t64 = e1_t*sin_psi;
-  const double t65 = 2.0*psi_t;
-  const double t66 = m_tip*t65;
-  const double t67 = l_t*sin_psi;
-  const double t68 = m_d*t65;
-  const double t69 = (psi_t*psi_t);
-  const double t70 = t25*t69;
-  const double t71 = e1_t*l_t;
-  const double t72 = psi_t*t67;
-  const double t73 = J1*t27;
-  const double t74 = J1*t64;
-  const double t75 = l*t65;
-  const double t76 = l_t*psi_t;
-  const double t77 = e1*t20;
-  const double t78 = t76*t77;
-  const double t79 = (l_t*l_t);
-  const double t80 = t27*t79;
-  const double t81 = dJ0*t80;
-  const double t82 = dJ3*t11;
-  const double t83 = t30*t76;
-  const double t84 = dJ1*t15;
-  const double t85 = cos_psi*t66;
-  const double t86 = l_t*t68;
-  const double t87 = t11*t69;
-  const double t88 = l_t*t14;
-  const double t89 = t10*t71;
-  const double t90 = t19*t89;
-  const double t91 = e1_t*t65;
-  const double t92 = t54*t91;
-  const double t93 = cos_psi*l;
-  const double t94 = t48*t91;
-  const double t95 = t40*t79;
-  const double t96 = e1*t76;
-  const double t97 = psi_t*t44;
-  const double t98 = l*t66;
-  const double t99 = 4.0*t48;
-  const double t100 = l*t96;
-  const double t101 = e1_t*l*psi_t;
-  const double t102 = J8*t54;
-  const double t103 = t45*t76;
-  const double t104 = dJ7*t46;
-  const double t105 = t57*t79;
-  const double t106 = t47*t69;
-  const double t107 = t58*t79;
-  const double t108 = t42*t69;
-  const double t109 = t107*t60;
-  const double t110 = t1*t69;
-  const double t111 = e1*t110 + l*t110;
-  const double t112 = (e1_t*e1_t);
-  const double t113 = 0.5*t112;
-  const double t114 = J13*t48;
-  const double t115 = 0.5*t45*t69;
-  const double t116 = l*t113;
-  const double t117 = dJ13*t48;
-  const double t118 = dJ8*t54;
-  const double t119 = (1.0/t46);
-  const double t120 = 0.5*t119*t45;
-  const double t121 = J15*t120;
-  const double t122 = t48*t79;
-  const double t123 = l*t115;
-  const double t124 = l*t69;
-  const double t125 = 1.0*e1;
-  M[0 + (5 + f) * (0)] = t4;
+  const double t10 = J3*t6;
+  const double t11 = sin_psi*t10;
+  const double t12 = e1*t11;
+  const double t13 = cos_psi*t7;
+  const double t14 = cos_psi*t10;
+  const double t15 = 1.0*e1;
+  const double t16 = cos_psi*t15;
+  const double t17 = J0*t16;
+  const double t18 = J2*t16;
+  const double t19 = L_d*m_d;
+  const double t20 = 0.5*cos_psi;
+  const double t21 = t20*t3;
+  const double t22 = cos_psi*l*t0;
+  const double t23 = e1*t13;
+  const double t24 = e1*t14;
+  const double t25 = sin_psi*t15;
+  const double t26 = l*t0;
+  const double t27 = (l*l);
+  const double t28 = 2.0*e1;
+  const double t29 = t27*t28;
+  const double t30 = (e1*e1);
+  const double t31 = J13*t6;
+  const double t32 = J8*t6;
+  const double t33 = (1.0/l);
+  const double t34 = t30*t33;
+  const double t35 = 1.0*t34;
+  const double t36 = e1_t*l_t;
+  const double t37 = 1.0*t36;
+  const double t38 = cos_psi*t37;
+  const double t39 = 2.0*sin_psi;
+  const double t40 = l_t*psi_t;
+  const double t41 = m_d*t40;
+  const double t42 = t25*t40;
+  const double t43 = J1*l;
+  const double t44 = e1_t*psi_t;
+  const double t45 = t39*t44;
+  const double t46 = J3*l;
+  const double t47 = (psi_t*psi_t);
+  const double t48 = (l_t*l_t);
+  const double t49 = t16*t48;
+  const double t50 = e1*t40;
+  const double t51 = sin_psi*t50;
+  const double t52 = dJ1*t6;
+  const double t53 = dJ3*t6;
+  const double t54 = sin_psi*t37;
+  const double t55 = 2.0*t41;
+  const double t56 = t16*t40;
+  const double t57 = 2.0*t44;
+  const double t58 = cos_psi*t57;
+  const double t59 = t25*t48;
+  const double t60 = cos_psi*t50;
+  const double t61 = 4.0*e1;
+  const double t62 = l*t40*t61;
+  const double t63 = l*t28;
+  const double t64 = t44*t63;
+  const double t65 = J11*t27;
+  const double t66 = t30*t40;
+  const double t67 = 1.0*t66;
+  const double t68 = J7*t27;
+  const double t69 = t29*t40;
+  const double t70 = t6*t66;
+  const double t71 = 1.0*t48;
+  const double t72 = t15*t48;
+  const double t73 = e1*t47;
+  const double t74 = 1.0*t47;
+  const double t75 = t33*t72;
+  const double t76 = (e1_t*e1_t);
+  const double t77 = 1.0*t76;
+  const double t78 = 0.5*t76;
+  const double t79 = l*t78;
+  const double t80 = t47*t63;
+  const double t81 = 0.5*t30*t47;
+  const double t82 = t15*t27*t47;
+  const double t83 = l*t81;
+  const double t84 = (1.0/t27);
+  const double t85 = 0.5*t30*t84;
+  const double t86 = t48*t85;
+  const double t87 = t15*t33;
+  M[0 + (5 + f) * (0)] = t1;
   M[0 + (5 + f) * (1)] = 0;
-  M[0 + (5 + f) * (2 + f)] = 0.5*L_d*m_d*sin_psi - e1*t21 - t11 - t12 - t18 - t7 - t9;
-  M[0 + (5 + f) * (3 + f)] = t22 + t23 + t26;
-  M[0 + (5 + f) * (4 + f)] = t22 + t24 - t29 - t32 + t33;
-  M[1 + (5 + f) * (1)] = t4;
-  M[1 + (5 + f) * (2 + f)] = e1*t26 + t25 - t34*t35 + t36 + t37 + t38 + t39;
-  M[1 + (5 + f) * (3 + f)] = t17 + t21 + t8;
-  M[1 + (5 + f) * (4 + f)] = -J2*t40 - sin_psi*t28 + t10 + t41 + t8;
-  M[2 + f + (5 + f) * (2 + f)] = 1.0*J_tip + 0.3333333333333333*(L_d*L_d)*m_d - L_d*t42 + 0.3333333333333333*(L_s*L_s)*m_s + l*t44 + t1*t45 + t1*t46 + t45*t52 + t45*t56 + t47 + t49*t50 + t53*t55;
+  M[0 + (5 + f) * (2 + f)] = 0.5*L_d*m_d*sin_psi - t12 - t4 - t5 - t9;
+  M[0 + (5 + f) * (3 + f)] = t13 + t14;
+  M[0 + (5 + f) * (4 + f)] = 1.0*J4*cos_psi*e1 + 1.0*cos_psi*m_d - t17 - t18;
+  M[1 + (5 + f) * (1)] = t1;
+  M[1 + (5 + f) * (2 + f)] = -t19*t20 + t21 + t22 + t23 + t24;
+  M[1 + (5 + f) * (3 + f)] = t11 + t8;
+  M[1 + (5 + f) * (4 + f)] = -J0*t25 - J2*t25 + 1.0*J4*e1*sin_psi + 1.0*m_d*sin_psi;
+  M[2 + f + (5 + f) * (2 + f)] = J11*t29 + J7*t29 + 0.3333333333333333*(L_d*L_d)*m_d - L_d*t26 + 0.3333333333333333*(L_s*L_s)*m_s + t0*t27 + t30*t31 + t30*t32;
   M[2 + f + (5 + f) * (3 + f)] = 0;
   M[2 + f + (5 + f) * (4 + f)] = 0;
-  M[3 + f + (5 + f) * (3 + f)] = t1 + t52 + t56;
-  M[3 + f + (5 + f) * (4 + f)] = -J10*t58 + J14*t58 + J3*t51 - e1*t59 + t1;
-  M[4 + f + (5 + f) * (4 + f)] = -J12*t61*t63 + J15*t62 - J2*t49 + J4*t49 + J5*t14*t61 + J9*t62 + t3;
-  h[0] = -J0*cos_psi*t14*t71 + 1.0*J0*e1*l_t*m_s*psi_t*sin_psi*t13 + 1.0*J1*cos_psi*e1_t*l_t*m_s*t13 + 1.0*J2*e1*l_t*m_d*psi_t*sin_psi*t19 - J2*t19*t24*t71 + 1.0*J3*cos_psi*e1_t*l_t*m_d*t19 - J3*t48*t64*t75 + 1.0*J4*cos_psi*e1_t*l_t*m_d*t19 + 0.5*L_d*cos_psi*m_d*t69 + 1.0*cos_psi*dJ1*e1_t*l*l_t*m_s*t13 + 1.0*cos_psi*dJ3*e1_t*l*l_t*m_d*t19 + 1.0*cos_psi*dJ4*e1*m_d*t19*t79 - cos_psi*t81 - dJ2*t31*t79 - e1*t72*t84 - t10*t78 - t36*t69 - t37*t69 - t38*t69 - t39*t69 - t41*t76 - t54*t74*t75 - t64*t66 - t66*t67 - t67*t68 - t70*t77 - t70 - t72*t73 - t82*t83;
-  h[1] = -J0*t64*t88 + J1*t92*t93 - J2*t90 + J3*t93*t94 + J4*t90 + cos_psi*dJ1*t15*t96 + cos_psi*t73*t76 + cos_psi*t86 - dJ2*t95 + dJ3*t25*t83 + dJ4*t95 + e1_t*t85 + l_t*t64*t84 + l_t*t85 - sin_psi*t81 - t12*t69 - t18*t69 + t19*t71*t82 + t20*t89 + t24*t78 - t29*t76 - t32*t76 + t33*t76 + t34*t5*t69 - t69*t7 - t69*t9 + t74*t88 - t77*t87 - t87;
-  h[2 + f] = J11*t100*t99 + J13*t101*t49 + J13*t103*t57 + 4.0*J7*t100*t54 + J8*t103*t14 - L_d*t2*t76 + dJ11*t46*t49*t76 + dJ13*t103*t51 + dJ8*t103*t15 + e1_t*t97 + e1_t*t98 + l*t86 + l_t*t97 + l_t*t98 + t101*t102*t43 + t104*t55*t76 + t50*t94 + t53*t92;
-  h[3 + f] = -J11*t106*t19 + 2.0*J12*e1*m_d*t19*t60*t79 + 1.0*J13*e1_t*l_t*m_d*t19 - J13*t108*t30 - J15*t109 + 1.0*J2*m_d*t19*t79 + 1.0*J3*m_d*t19*t79 - J4*t105 - J5*t60*t80 + 1.0*J8*e1_t*l_t*m_s*t13 - J9*t109 - dJ10*t107 + 1.0*dJ13*e1_t*l*l_t*m_d*t19 + 1.0*dJ14*e1*m_d*t19*t79 + 1.0*dJ3*l*m_d*t19*t79 - dJ6*t80 + 1.0*dJ8*e1_t*l*l_t*m_s*t13 - e1*t56*t69 - t111 - t14*t53*t69;
-  h[4 + f] = -J10*t112*t57 - J11*t124*t49 - J12*e1*t60*t71*t99 + 1.0*J12*m_d*t119*t19*t45*t79 + 1.0*J14*m_d*t112*t19 + 2.0*J15*e1*e1_t*l_t*m_d*t19*t60 - J2*t63*t71 + 2.0*J4*e1_t*l_t*m_d*t19 + 2.0*J5*e1*e1_t*l_t*m_s*t13*t60 - J5*t120*t54*t79 - J7*t124*t55 + 2.0*J9*e1*e1_t*l_t*m_d*t19*t60 - J9*t120*t122 + 0.5*L_d*m_d*t69 - dJ11*t106*t30 - dJ12*t105*t61 + 0.5*dJ15*m_d*t19*t45*t60*t79 - dJ2*t107 + 1.0*dJ4*e1*m_d*t19*t79 + 0.5*dJ5*m_s*t13*t45*t60*t79 + 0.5*dJ9*m_d*t19*t45*t60*t79 - t102*t113 - t102*t115 - t104*t27*t69 - t108 - t111 - t112*t59 - t113*t114 - t114*t115 - t116*t117 - t116*t118 - t117*t123 - t118*t123 - t121*t122;
+  M[3 + f + (5 + f) * (3 + f)] = t31 + t32;
+  M[3 + f + (5 + f) * (4 + f)] = -J10*t15 + 1.0*J14*e1 + 1.0*J3*l - J6*t15;
+  M[4 + f + (5 + f) * (4 + f)] = -2.0*J12*t34 + J15*t35 - J2*t28 + J4*t28 + J5*t35 + J9*t35 + t0;
+  h[0] = 1.0*J0*e1*l_t*psi_t*sin_psi - J0*t38 + 1.0*J1*cos_psi*e1_t*l_t - J1*t42 + 1.0*J2*e1*l_t*psi_t*sin_psi - J2*t38 + 1.0*J3*cos_psi*e1_t*l_t - J3*t42 + 1.0*J4*cos_psi*e1_t*l_t - J4*t25*t40 + 0.5*L_d*cos_psi*m_d*t47 + 1.0*cos_psi*dJ1*e1_t*l*l_t + 1.0*cos_psi*dJ3*e1_t*l*l_t + 1.0*cos_psi*dJ4*e1*t48 - dJ0*t49 - dJ2*t49 - t21*t47 - t22*t47 - t23*t47 - t24*t47 - t39*t41 - t43*t45 - t45*t46 - t51*t52 - t51*t53;
+  h[1] = -J0*t54 + J1*t54 + J1*t56 - J2*t54 + J3*t54 + J3*t56 + J4*t16*t40 + J4*t54 + cos_psi*t55 - dJ0*t59 + dJ1*sin_psi*t36*t6 - dJ2*t59 + dJ4*t59 + sin_psi*t36*t53 - t12*t47 - t17*t40 - t18*t40 + t19*t2*t47 - t4*t47 + t43*t58 + t46*t58 - t47*t5 - t47*t9 + t52*t60 + t53*t60;
+  h[2 + f] = J11*t62 + J13*t64 + J13*t67 + J7*t62 + J8*t64 + J8*t67 - L_d*t0*t40 + dJ11*t69 + dJ13*t70 + dJ7*t69 + dJ8*t70 + l*t55 + t57*t65 + t57*t68;
+  h[3 + f] = 2.0*J12*e1*t33*t48 + 1.0*J13*e1_t*l_t - J15*t75 + 1.0*J2*t48 + 1.0*J3*t48 - J4*t71 - J5*t75 + 1.0*J8*e1_t*l_t - J9*t75 - dJ10*t72 + 1.0*dJ13*e1_t*l*l_t + 1.0*dJ14*e1*t48 + 1.0*dJ3*l*t48 - dJ6*t72 + 1.0*dJ8*e1_t*l*l_t - t31*t73 - t32*t73 - t65*t74 - t68*t74;
+  h[4 + f] = -J10*t77 - J11*t80 + 1.0*J12*t30*t48*t84 - J12*t33*t36*t61 - J13*t78 - J13*t81 + 1.0*J14*t76 + 2.0*J15*e1*e1_t*l_t*t33 - J15*t86 - 2.0*J2*t36 + 2.0*J4*e1_t*l_t + 2.0*J5*e1*e1_t*l_t*t33 - J5*t86 - J6*t77 - J7*t80 - J8*t78 - J8*t81 + 2.0*J9*e1*e1_t*l_t*t33 - J9*t86 + 0.5*L_d*m_d*t47 - dJ11*t82 - dJ12*t34*t71 - dJ13*t79 - dJ13*t83 + 0.5*dJ15*t30*t33*t48 - dJ2*t72 + 1.0*dJ4*e1*t48 + 0.5*dJ5*t30*t33*t48 - dJ7*t82 - dJ8*t79 - dJ8*t83 + 0.5*dJ9*t30*t33*t48 - t26*t47;
   dVe[0] = 0;
   dVe[1] = 0;
   dVe[2 + f] = 0;
-  dVe[3 + f] = EA_d*J15*t125*t60 + EA_s*J16*t125*t60;
-  dVe[4 + f] = 0.5*EA_d*dJ15*t45*t60 - EA_d*t121 - EA_s*J16*t120 + 0.5*EA_s*dJ16*t45*t60;
+  dVe[3 + f] = J16*t87 + J17*t87;
+  dVe[4 + f] = -J16*t85 - J17*t85 + 0.5*dJ16*t30*t33 + 0.5*dJ17*t30*t33;
   M[1 + (5 + f) * (0)] = M[0 + (5 + f) * (1)];
   M[2 + f + (5 + f) * (0)] = M[0 + (5 + f) * (2 + f)];
   M[3 + f + (5 + f) * (0)] = M[0 + (5 + f) * (3 + f)];
@@ -307,10 +187,236 @@ void unit_s0_r1_tele_dynamics(const BodyParams& p, const double* J, const double
   M[4 + f + (5 + f) * (3 + f)] = M[3 + f + (5 + f) * (4 + f)];
 }
 
-// telescopic unit, 0 transverse and 1 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.
+// telescopic unit, 0 transverse and 1 longitudinal modes, without its payload and the joint's rotor and spring.
 // Gravity-gradient potential about D (second order in the body's extent): V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).
-// 214 operations after common-subexpression elimination.
-void unit_s0_r1_tele_gravity_gradient(const BodyParams& p, double mu, const double* J, const double* dJ, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
+// 176 operations after common-subexpression elimination.
+inline void unit_s0_r1_tele_gravity_gradient(const BodyParams& p, double mu, const double* J, const double* dJ, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
+  const double m_s = p.slewing.m;
+  const double L_s = p.slewing.L;
+  const double m_d = p.deployable.m;
+  const double L_d = p.deployable.L;
+  const double m_J = p.m_J;
+  const double e1 = z[1];
+  const double l = z[2];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double J1 = J[1];
+  const double dJ1 = dJ[1];
+  const double J3 = J[3];
+  const double dJ3 = dJ[3];
+  const double J7 = J[7];
+  const double dJ7 = dJ[7];
+  const double J8 = J[8];
+  const double dJ8 = dJ[8];
+  const double J11 = J[11];
+  const double dJ11 = dJ[11];
+  const double J13 = J[13];
+  const double dJ13 = dJ[13];
+  const double Dx = D[0];
+  const double Dy = D[1];
+  const double t0 = Dx*cos_psi + Dy*sin_psi;
+  const double t1 = (Dx*Dx) + (Dy*Dy);
+  const double t2 = (1.0/(t1*std::sqrt(t1)));
+  const double t3 = 1.0*m_d;
+  const double t4 = l*t3;
+  const double t5 = 1.0*l;
+  const double t6 = J1*t5;
+  const double t7 = J3*t5;
+  const double t8 = -0.5*L_d*m_d + 0.5*L_s*m_s + e1*t6 + e1*t7 + t4;
+  const double t9 = t2*t8;
+  const double t10 = (1.0/(t1*t1*std::sqrt(t1)));
+  const double t11 = (l*l);
+  const double t12 = 2.0*t11;
+  const double t13 = J11*t12;
+  const double t14 = (e1*e1);
+  const double t15 = t14*t5;
+  const double t16 = J7*t12;
+  const double t17 = J13*t15 + J8*t15 + 0.3333333333333333*(L_d*L_d)*m_d - L_d*t4 + 0.3333333333333333*(L_s*L_s)*m_s + e1*t13 + e1*t16 + t11*t3;
+  const double t18 = (t0*t0);
+  const double t19 = -t1*t17 + 3*t17*t18;
+  const double t20 = mu*t2;
+  const double t21 = t20*(1.0*m_J + 1.0*m_s + t3);
+  const double t22 = 3*t0*t10*t8;
+  const double t23 = 2*t17;
+  const double t24 = ((1.0/2.0))*t10;
+  const double t25 = ((5.0/2.0))*t19/(t1*t1*t1*std::sqrt(t1));
+  const double t26 = -Dx*sin_psi + Dy*cos_psi;
+  const double t27 = -t0*t20;
+  const double t28 = 2.0*l;
+  const double t29 = e1*t28;
+  const double t30 = mu*t24*(-t1 + 3*t18);
+  const double t31 = 1.0*e1;
+  const double t32 = e1*t5;
+  const double t33 = 4.0*e1*l;
+  const double t34 = 1.0*t14;
+  const double t35 = e1*t12;
+  V[0] = -mu*(-t0*t9 + ((1.0/2.0))*t10*t19);
+  dV[0] = Dx*t21 - mu*(Dx*t22 - Dx*t25 - cos_psi*t9 + t24*(-Dx*t23 + 6*cos_psi*t0*t17));
+  dV[1] = Dy*t21 - mu*(Dy*t22 - Dy*t25 - sin_psi*t9 + t24*(-Dy*t23 + 6*sin_psi*t0*t17));
+  dV[2 + f] = -mu*(3*t0*t10*t17*t26 - t26*t9);
+  dV[3 + f] = -t27*(t6 + t7) - t30*(J13*t29 + J8*t29 + t13 + t16);
+  dV[4 + f] = -t27*(J1*t31 + J3*t31 + dJ1*t32 + dJ3*t32 + t3) - t30*(J11*t33 + J13*t34 + J7*t33 + J8*t34 - L_d*t3 + dJ11*t35 + dJ13*t15 + dJ7*t35 + dJ8*t15 + m_d*t28);
+}
+
+// telescopic unit, 0 transverse and 1 longitudinal modes, without its payload and the joint's rotor and spring.
+// Uniform field g along -y: V = g (m D_y + S_y), dV = dV/dq~.
+// 40 operations after common-subexpression elimination.
+inline void unit_s0_r1_tele_gravity_uniform(const BodyParams& p, double g, const double* J, const double* dJ, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
+  const double m_s = p.slewing.m;
+  const double L_s = p.slewing.L;
+  const double m_d = p.deployable.m;
+  const double L_d = p.deployable.L;
+  const double m_J = p.m_J;
+  const double e1 = z[1];
+  const double l = z[2];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double J1 = J[1];
+  const double dJ1 = dJ[1];
+  const double J3 = J[3];
+  const double dJ3 = dJ[3];
+  const double Dy = D[1];
+  const double t0 = 1.0*m_d;
+  const double t1 = 1.0*m_J + 1.0*m_s + t0;
+  const double t2 = 1.0*l;
+  const double t3 = J1*t2;
+  const double t4 = J3*t2;
+  const double t5 = -0.5*L_d*m_d + 0.5*L_s*m_s + e1*t3 + e1*t4 + l*t0;
+  const double t6 = g*sin_psi;
+  const double t7 = 1.0*e1;
+  const double t8 = e1*t2;
+  V[0] = g*(Dy*t1 + sin_psi*t5);
+  dV[0] = 0;
+  dV[1] = g*t1;
+  dV[2 + f] = cos_psi*g*t5;
+  dV[3 + f] = t6*(t3 + t4);
+  dV[4 + f] = t6*(J1*t7 + J3*t7 + dJ1*t8 + dJ3*t8 + t0);
+}
+
+// telescopic unit, 0 transverse and 1 longitudinal modes, without its payload and the joint's rotor and spring.
+// T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy.
+// 111 operations after common-subexpression elimination.
+inline void unit_s0_r1_tele_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e) {
+  const double m_s = p.slewing.m;
+  const double L_s = p.slewing.L;
+  const double m_d = p.deployable.m;
+  const double L_d = p.deployable.L;
+  const double m_J = p.m_J;
+  const double psi_t = zd[0];
+  const double e1 = z[1];
+  const double e1_t = zd[1];
+  const double l = z[2];
+  const double l_t = zd[2];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double J0 = J[0];
+  const double J1 = J[1];
+  const double J2 = J[2];
+  const double J3 = J[3];
+  const double J4 = J[4];
+  const double J5 = J[5];
+  const double J6 = J[6];
+  const double J7 = J[7];
+  const double J8 = J[8];
+  const double J9 = J[9];
+  const double J10 = J[10];
+  const double J11 = J[11];
+  const double J12 = J[12];
+  const double J13 = J[13];
+  const double J14 = J[14];
+  const double J15 = J[15];
+  const double J16 = J[16];
+  const double J17 = J[17];
+  const double t0 = (1.0/l);
+  const double t1 = e1*t0;
+  const double t2 = l_t*t1;
+  const double t3 = J3*e1_t;
+  const double t4 = m_d*t0;
+  const double t5 = l*(-J0*t2 + J1*e1_t) + l*(-J2*t2 + J4*t2 + l_t*t4 + t3);
+  const double t6 = e1*psi_t;
+  const double t7 = ((1.0/2.0))*t0;
+  const double t8 = -L_d*t0 + 1;
+  const double t9 = ((1.0/2.0))*l;
+  const double t10 = m_d/L_d;
+  const double t11 = l*(J1*t6 + L_s*m_s*psi_t*t7) + l*(J3*t6 + psi_t*t10*t9*(1 - (t8*t8)));
+  const double t12 = (psi_t*psi_t);
+  const double t13 = 2*e1*l*t12;
+  const double t14 = 2*e1_t*t2;
+  const double t15 = (e1*e1);
+  const double t16 = (l_t*l_t);
+  const double t17 = (l*l);
+  const double t18 = t15*t16/t17;
+  const double t19 = ((1.0/3.0))*t12;
+  const double t20 = (e1_t*e1_t) + t12*t15;
+  const double t21 = 2*t1*t16;
+  const double t22 = t15*t7;
+  e->m = m_J + m_d + m_s;
+  e->p_rel[0] = cos_psi*t5 - sin_psi*t11;
+  e->p_rel[1] = cos_psi*t11 + sin_psi*t5;
+  e->T_int = t9*(J5*t18 - J6*t14 + J7*t13 + J8*t20 + (L_s*L_s)*m_s*t0*t19) + t9*(-J10*t14 + J11*t13 - 2*J12*t18 + J13*t20 + J14*t14 + J15*t18 - J2*t21 + J4*t21 + J9*t18 + 2*l_t*t3 + t10*t17*t19*(1 - (t8*t8*t8)) + t16*t4);
+  e->V_e = J16*t22 + J17*t22;
+}
+
+// payload (m_tip, J_tip at the tip) of the telescopic unit, 0 transverse and 1 longitudinal modes, added to the unit's blocks.
+// q~ = (Dx, Dy, psi, e1, l); z = q~[2:].  M~ += the payload's mass block, h += its velocity terms (M~ column-major 5x5; f = 1 puts q~[2:] one place further on in M, h (ahead of it the joint wrapper's eta)).
+// 54 operations after common-subexpression elimination.
+inline void unit_s0_r1_tele_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, int f, double* M, double* h) {
+  const double m_tip = p.m_tip;
+  const double J_tip = p.J_tip;
+  const double psi_t = zd[0];
+  const double e1 = z[1];
+  const double e1_t = zd[1];
+  const double l = z[2];
+  const double l_t = zd[2];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double t0 = 1.0*m_tip;
+  const double t1 = sin_psi*t0;
+  const double t2 = e1*t1;
+  const double t3 = l*t1;
+  const double t4 = cos_psi*t0;
+  const double t5 = e1*t4;
+  const double t6 = l*t4;
+  const double t7 = 2.0*m_tip;
+  const double t8 = e1*t7;
+  const double t9 = psi_t*t7;
+  const double t10 = sin_psi*t9;
+  const double t11 = (psi_t*psi_t);
+  const double t12 = cos_psi*t9;
+  const double t13 = psi_t*t8;
+  const double t14 = l*t9;
+  const double t15 = t0*t11;
+  const double t16 = -e1*t15 - l*t15;
+  M[0 + (5 + f) * (0)] += t0;
+  M[0 + (5 + f) * (2 + f)] += -t2 - t3;
+  M[0 + (5 + f) * (3 + f)] += t4;
+  M[0 + (5 + f) * (4 + f)] += t4;
+  M[1 + (5 + f) * (1)] += t0;
+  M[1 + (5 + f) * (2 + f)] += t5 + t6;
+  M[1 + (5 + f) * (3 + f)] += t1;
+  M[1 + (5 + f) * (4 + f)] += t1;
+  M[2 + f + (5 + f) * (2 + f)] += 1.0*J_tip + (e1*e1)*t0 + (l*l)*t0 + l*t8;
+  M[3 + f + (5 + f) * (3 + f)] += t0;
+  M[3 + f + (5 + f) * (4 + f)] += t0;
+  M[4 + f + (5 + f) * (4 + f)] += t0;
+  h[0] += -e1_t*t10 - l_t*t10 - t11*t5 - t11*t6;
+  h[1] += e1_t*t12 + l_t*t12 - t11*t2 - t11*t3;
+  h[2 + f] += e1_t*t13 + e1_t*t14 + l_t*t13 + l_t*t14;
+  h[3 + f] += t16;
+  h[4 + f] += t16;
+  M[2 + f + (5 + f) * (0)] = M[0 + (5 + f) * (2 + f)];
+  M[3 + f + (5 + f) * (0)] = M[0 + (5 + f) * (3 + f)];
+  M[4 + f + (5 + f) * (0)] = M[0 + (5 + f) * (4 + f)];
+  M[2 + f + (5 + f) * (1)] = M[1 + (5 + f) * (2 + f)];
+  M[3 + f + (5 + f) * (1)] = M[1 + (5 + f) * (3 + f)];
+  M[4 + f + (5 + f) * (1)] = M[1 + (5 + f) * (4 + f)];
+  M[4 + f + (5 + f) * (3 + f)] = M[3 + f + (5 + f) * (4 + f)];
+}
+
+// telescopic unit, 0 transverse and 1 longitudinal modes, with its payload (m_tip at the tip).
+// Gravity-gradient potential about D (second order in the body's extent): V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).
+// 195 operations after common-subexpression elimination.
+inline void unit_s0_r1_tele_with_payload_gravity_gradient(const BodyParams& p, double mu, const double* J, const double* dJ, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_d = p.deployable.m;
@@ -341,62 +447,53 @@ void unit_s0_r1_tele_gravity_gradient(const BodyParams& p, double mu, const doub
   const double t3 = 1.0*m_tip;
   const double t4 = 1.0*m_d;
   const double t5 = l*t4;
-  const double t6 = (1.0/L_s);
-  const double t7 = 1.0*m_s;
-  const double t8 = t6*t7;
-  const double t9 = J1*t8;
-  const double t10 = l*t9;
-  const double t11 = (1.0/L_d);
-  const double t12 = J3*t11;
-  const double t13 = t12*t5;
-  const double t14 = -0.5*L_d*m_d + 0.5*L_s*m_s + e1*t10 + e1*t13 + e1*t3 + l*t3 + t5;
-  const double t15 = t14*t2;
-  const double t16 = (1.0/(t1*t1*std::sqrt(t1)));
-  const double t17 = 2.0*m_tip;
-  const double t18 = e1*t17;
-  const double t19 = (e1*e1);
-  const double t20 = (l*l);
-  const double t21 = J11*t11;
-  const double t22 = 2.0*m_d;
-  const double t23 = t20*t22;
-  const double t24 = t21*t23;
-  const double t25 = J13*t11;
-  const double t26 = t19*t25;
-  const double t27 = 2.0*m_s*t6;
-  const double t28 = t20*t27;
-  const double t29 = J7*t28;
-  const double t30 = t19*t8;
-  const double t31 = J8*t30;
-  const double t32 = 0.3333333333333333*(L_d*L_d)*m_d - L_d*t5 + 0.3333333333333333*(L_s*L_s)*m_s + e1*t24 + e1*t29 + l*t18 + l*t31 + t19*t3 + t20*t3 + t20*t4 + t26*t5;
-  const double t33 = (t0*t0);
-  const double t34 = -t1*t32 + 3*t32*t33;
-  const double t35 = t3 + t4;
-  const double t36 = mu*t2;
-  const double t37 = t36*(1.0*m_J + t35 + t7);
-  const double t38 = 3*t0*t14*t16;
-  const double t39 = 2*t32;
-  const double t40 = ((1.0/2.0))*t16;
-  const double t41 = ((5.0/2.0))*t34/(t1*t1*t1*std::sqrt(t1));
-  const double t42 = -Dx*sin_psi + Dy*cos_psi;
-  const double t43 = -t0*t36;
-  const double t44 = l*t22;
-  const double t45 = e1*l;
-  const double t46 = l*t17 + t18;
-  const double t47 = mu*t40*(-t1 + 3*t33);
-  const double t48 = t11*t5;
-  const double t49 = 4.0*t45;
-  V[0] = -mu*(-t0*t15 + ((1.0/2.0))*t16*t34);
-  dV[0] = Dx*t37 - mu*(Dx*t38 - Dx*t41 - cos_psi*t15 + t40*(-Dx*t39 + 6*cos_psi*t0*t32));
-  dV[1] = Dy*t37 - mu*(Dy*t38 - Dy*t41 - sin_psi*t15 + t40*(-Dy*t39 + 6*sin_psi*t0*t32));
-  dV[2 + f] = -mu*(3*t0*t16*t32*t42 - t15*t42);
-  dV[3 + f] = -t43*(t10 + t13 + t3) - t47*(J8*t27*t45 + e1*t25*t44 + t24 + t29 + t46);
-  dV[4 + f] = -t43*(dJ1*t45*t8 + dJ3*e1*t48 + e1*t12*t4 + e1*t9 + t35) - t47*(J7*m_s*t49*t6 - L_d*t4 + dJ11*e1*t11*t23 + dJ13*t19*t48 + dJ7*e1*t28 + dJ8*l*t30 + m_d*t21*t49 + t26*t4 + t31 + t44 + t46);
+  const double t6 = 1.0*l;
+  const double t7 = J1*t6;
+  const double t8 = J3*t6;
+  const double t9 = -0.5*L_d*m_d + 0.5*L_s*m_s + e1*t3 + e1*t7 + e1*t8 + l*t3 + t5;
+  const double t10 = t2*t9;
+  const double t11 = (1.0/(t1*t1*std::sqrt(t1)));
+  const double t12 = 2.0*m_tip;
+  const double t13 = e1*t12;
+  const double t14 = (e1*e1);
+  const double t15 = (l*l);
+  const double t16 = 2.0*t15;
+  const double t17 = J11*t16;
+  const double t18 = t14*t6;
+  const double t19 = J7*t16;
+  const double t20 = J13*t18 + J8*t18 + 0.3333333333333333*(L_d*L_d)*m_d - L_d*t5 + 0.3333333333333333*(L_s*L_s)*m_s + e1*t17 + e1*t19 + l*t13 + t14*t3 + t15*t3 + t15*t4;
+  const double t21 = (t0*t0);
+  const double t22 = -t1*t20 + 3*t20*t21;
+  const double t23 = t3 + t4;
+  const double t24 = mu*t2;
+  const double t25 = t24*(1.0*m_J + 1.0*m_s + t23);
+  const double t26 = 3*t0*t11*t9;
+  const double t27 = 2*t20;
+  const double t28 = ((1.0/2.0))*t11;
+  const double t29 = ((5.0/2.0))*t22/(t1*t1*t1*std::sqrt(t1));
+  const double t30 = -Dx*sin_psi + Dy*cos_psi;
+  const double t31 = -t0*t24;
+  const double t32 = 2.0*l;
+  const double t33 = e1*t32;
+  const double t34 = l*t12 + t13;
+  const double t35 = mu*t28*(-t1 + 3*t21);
+  const double t36 = 1.0*e1;
+  const double t37 = e1*t6;
+  const double t38 = 1.0*t14;
+  const double t39 = e1*t16;
+  const double t40 = 4.0*e1*l;
+  V[0] = -mu*(-t0*t10 + ((1.0/2.0))*t11*t22);
+  dV[0] = Dx*t25 - mu*(Dx*t26 - Dx*t29 - cos_psi*t10 + t28*(-Dx*t27 + 6*cos_psi*t0*t20));
+  dV[1] = Dy*t25 - mu*(Dy*t26 - Dy*t29 - sin_psi*t10 + t28*(-Dy*t27 + 6*sin_psi*t0*t20));
+  dV[2 + f] = -mu*(3*t0*t11*t20*t30 - t10*t30);
+  dV[3 + f] = -t31*(t3 + t7 + t8) - t35*(J13*t33 + J8*t33 + t17 + t19 + t34);
+  dV[4 + f] = -t31*(J1*t36 + J3*t36 + dJ1*t37 + dJ3*t37 + t23) - t35*(J11*t40 + J13*t38 + J7*t40 + J8*t38 - L_d*t4 + dJ11*t39 + dJ13*t18 + dJ7*t39 + dJ8*t18 + m_d*t32 + t34);
 }
 
-// telescopic unit, 0 transverse and 1 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.
+// telescopic unit, 0 transverse and 1 longitudinal modes, with its payload (m_tip at the tip).
 // Uniform field g along -y: V = g (m D_y + S_y), dV = dV/dq~.
-// 55 operations after common-subexpression elimination.
-void unit_s0_r1_tele_gravity_uniform(const BodyParams& p, double g, const double* J, const double* dJ, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
+// 47 operations after common-subexpression elimination.
+inline void unit_s0_r1_tele_with_payload_gravity_uniform(const BodyParams& p, double g, const double* J, const double* dJ, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_d = p.deployable.m;
@@ -412,39 +509,29 @@ void unit_s0_r1_tele_gravity_uniform(const BodyParams& p, double g, const double
   const double J3 = J[3];
   const double dJ3 = dJ[3];
   const double Dy = D[1];
-  const double t0 = 1.0*m_s;
-  const double t1 = 1.0*m_tip;
-  const double t2 = 1.0*m_d;
-  const double t3 = t1 + t2;
-  const double t4 = 1.0*m_J + t0 + t3;
-  const double t5 = l*t2;
-  const double t6 = (1.0/L_s);
-  const double t7 = J1*t0*t6;
-  const double t8 = l*t7;
-  const double t9 = (1.0/L_d);
-  const double t10 = J3*t9;
-  const double t11 = t10*t5;
-  const double t12 = -0.5*L_d*m_d + 0.5*L_s*m_s + e1*t1 + e1*t11 + e1*t8 + l*t1 + t5;
-  const double t13 = g*sin_psi;
-  V[0] = g*(Dy*t4 + sin_psi*t12);
+  const double t0 = 1.0*m_tip;
+  const double t1 = 1.0*m_d;
+  const double t2 = t0 + t1;
+  const double t3 = 1.0*m_J + 1.0*m_s + t2;
+  const double t4 = 1.0*l;
+  const double t5 = J1*t4;
+  const double t6 = J3*t4;
+  const double t7 = -0.5*L_d*m_d + 0.5*L_s*m_s + e1*t0 + e1*t5 + e1*t6 + l*t0 + l*t1;
+  const double t8 = g*sin_psi;
+  const double t9 = 1.0*e1;
+  const double t10 = e1*t4;
+  V[0] = g*(Dy*t3 + sin_psi*t7);
   dV[0] = 0;
-  dV[1] = g*t4;
-  dV[2 + f] = cos_psi*g*t12;
-  dV[3 + f] = t13*(t1 + t11 + t8);
-  dV[4 + f] = t13*(dJ1*e1*l*t0*t6 + dJ3*e1*t5*t9 + e1*t10*t2 + e1*t7 + t3);
+  dV[1] = g*t3;
+  dV[2 + f] = cos_psi*g*t7;
+  dV[3 + f] = t8*(t0 + t5 + t6);
+  dV[4 + f] = t8*(J1*t9 + J3*t9 + dJ1*t10 + dJ3*t10 + t2);
 }
 
-// telescopic unit, 0 transverse and 1 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.
-// T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy.
-// 136 operations after common-subexpression elimination.
-void unit_s0_r1_tele_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e) {
-  const double m_s = p.slewing.m;
-  const double L_s = p.slewing.L;
-  const double EA_s = p.slewing.EA;
-  const double m_d = p.deployable.m;
-  const double L_d = p.deployable.L;
-  const double EA_d = p.deployable.EA;
-  const double m_J = p.m_J;
+// payload (m_tip, J_tip at the tip) of the telescopic unit, 0 transverse and 1 longitudinal modes, added to the unit's blocks.
+// T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy added.
+// 21 operations after common-subexpression elimination.
+inline void unit_s0_r1_tele_payload_energy(const BodyParams& p, const double* z, const double* cs, const double* zd, BodyEnergy* e) {
   const double m_tip = p.m_tip;
   const double J_tip = p.J_tip;
   const double psi_t = zd[0];
@@ -454,60 +541,22 @@ void unit_s0_r1_tele_energy(const BodyParams& p, const double* J, const double* 
   const double l_t = zd[2];
   const double cos_psi = cs[0];
   const double sin_psi = cs[1];
-  const double J0 = J[0];
-  const double J1 = J[1];
-  const double J2 = J[2];
-  const double J3 = J[3];
-  const double J4 = J[4];
-  const double J5 = J[5];
-  const double J6 = J[6];
-  const double J7 = J[7];
-  const double J8 = J[8];
-  const double J9 = J[9];
-  const double J10 = J[10];
-  const double J11 = J[11];
-  const double J12 = J[12];
-  const double J13 = J[13];
-  const double J14 = J[14];
-  const double J15 = J[15];
-  const double J16 = J[16];
   const double t0 = e1_t + l_t;
-  const double t1 = (1.0/l);
-  const double t2 = e1*t1;
-  const double t3 = l_t*t2;
-  const double t4 = l*m_s/L_s;
-  const double t5 = J3*e1_t;
-  const double t6 = L_d*t1;
-  const double t7 = l*m_d/L_d;
-  const double t8 = m_tip*t0 + t4*(-J0*t3 + J1*e1_t) + t7*(-J2*t3 + J4*t3 + l_t*t6 + t5);
-  const double t9 = e1 + l;
-  const double t10 = e1*psi_t;
-  const double t11 = ((1.0/2.0))*t1;
-  const double t12 = 1 - t6;
-  const double t13 = m_tip*psi_t*t9 + t4*(J1*t10 + (L_s*L_s)*psi_t*t11) + t7*(J3*t10 + l*psi_t*((1.0/2.0) - (1.0/2.0)*(t12*t12)));
-  const double t14 = (psi_t*psi_t);
-  const double t15 = 2*e1*l*t14;
-  const double t16 = 2*e1_t*t3;
-  const double t17 = (e1*e1);
-  const double t18 = (l_t*l_t);
-  const double t19 = (l*l);
-  const double t20 = t18/t19;
-  const double t21 = t17*t20;
-  const double t22 = (e1_t*e1_t) + t14*t17;
-  const double t23 = 2*t18*t2;
-  const double t24 = J15*t17;
-  e->m = m_J + m_d + m_s + m_tip;
-  e->p_rel[0] = cos_psi*t8 - sin_psi*t13;
-  e->p_rel[1] = cos_psi*t13 + sin_psi*t8;
-  e->T_int = ((1.0/2.0))*J_tip*t14 + ((1.0/2.0))*m_tip*((t0*t0) + t14*(t9*t9)) + ((1.0/2.0))*t4*(J5*t21 - J6*t16 + J7*t15 + J8*t22 + ((1.0/3.0))*(L_s*L_s*L_s)*t1*t14) + ((1.0/2.0))*t7*(-J10*t16 + J11*t15 - 2*J12*t21 + J13*t22 + J14*t16 - J2*t23 + J4*t23 + J9*t21 + 2*l_t*t5 + t14*t19*((1.0/3.0) - (1.0/3.0)*(t12*t12*t12)) + t18*t6 + t20*t24);
-  e->V_e = EA_d*t11*t24 + EA_s*J16*t11*t17;
+  const double t1 = m_tip*t0;
+  const double t2 = e1 + l;
+  const double t3 = m_tip*psi_t*t2;
+  const double t4 = (psi_t*psi_t);
+  e->m += m_tip;
+  e->p_rel[0] += cos_psi*t1 - sin_psi*t3;
+  e->p_rel[1] += cos_psi*t3 + sin_psi*t1;
+  e->T_int += ((1.0/2.0))*J_tip*t4 + ((1.0/2.0))*m_tip*((t0*t0) + (t2*t2)*t4);
 }
 
 // Attachment of a child at the tip (d = 0) of this body; jq = (d_x, d_y, alpha).
 // g = D_child - D_parent, theta_rel = theta - psi_parent, B = d(g, theta)/d(jq), RC = d(g, theta)/dq~_parent (column-major 3x5, columns 2.. shifted by f),
 // gamma = second-order velocity terms of (g, theta).
 // 95 operations after common-subexpression elimination.
-void unit_s0_r1_tele_attach(const BodyParams& /*p*/, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a) {
+inline void unit_s0_r1_tele_attach(const BodyParams& /*p*/, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a) {
   const double psi_t = zd[0];
   const double e1 = z[1];
   const double e1_t = zd[1];
@@ -572,5 +621,120 @@ void unit_s0_r1_tele_attach(const BodyParams& /*p*/, const double* z, const doub
   a->gamma[1] = 2.6635766051807433e-31*cos_psi*dx_t*e1*psi_t*t5 + 2*cos_psi*dx_t*psi_t + 2.0*cos_psi*e1_t*psi_t + 2*cos_psi*l_t*psi_t + 2.6635766051807433e-31*dx_t*e1_t*sin_psi*t5 - sin_psi*t12 - sin_psi*t13 - sin_psi*t9 - t11*t3 - t17*t19 - t18*t19;
   a->gamma[2] = 0;
 }
+
+}  // namespace
+
+// Length-dependent shape integrals J_k(l) = int xi^p f f' dxi over the slewing [0, L_s/l] and deployable [1 - L_d/l, 1] segments,
+// closed form in bounded exponentials; dJ_k = dJ_k/dl (integrand at the moving limit). 18 integrals.
+// 161 operations after common-subexpression elimination.
+void unit_s0_r1_tele_integrals(const BodyParams& p, double l, double* J, double* dJ) {
+  const double m_s = p.slewing.m;
+  const double L_s = p.slewing.L;
+  const double EA_s = p.slewing.EA;
+  const double m_d = p.deployable.m;
+  const double L_d = p.deployable.L;
+  const double EA_d = p.deployable.EA;
+  const double xd = -L_d/l + 1;
+  const double xs = L_s/l;
+  const double bs_c_u1 = std::cos(1.5707963267948966*xs);
+  const double bs_s_u1 = std::sin(1.5707963267948966*xs);
+  const double bd_c_u1 = std::cos(1.5707963267948966*xd);
+  const double bd_s_u1 = std::sin(1.5707963267948966*xd);
+  const double t0 = 1.0*bs_s_u1;
+  const double t1 = t0*xs;
+  const double t2 = 0.6366197723675814*bs_c_u1;
+  const double t3 = t2 - 0.6366197723675814;
+  const double t4 = m_s/L_s;
+  const double t5 = (1.0/(l*l));
+  const double t6 = m_s*t5;
+  const double t7 = 1.5707963267948966*t6*xs;
+  const double t8 = 0.6366197723675814*bd_c_u1;
+  const double t9 = 1.0*bd_s_u1;
+  const double t10 = t9*xd;
+  const double t11 = m_d/L_d;
+  const double t12 = m_d*t5;
+  const double t13 = 1.5707963267948966*t12;
+  const double t14 = bd_c_u1*t13;
+  const double t15 = bs_c_u1*bs_s_u1;
+  const double t16 = 0.15915494309189535*t15;
+  const double t17 = (bs_c_u1*bs_c_u1);
+  const double t18 = 0.25*xs;
+  const double t19 = t17*t18;
+  const double t20 = (bs_s_u1*bs_s_u1);
+  const double t21 = t18*t20;
+  const double t22 = (xs*xs);
+  const double t23 = 0.7853981633974483*t15;
+  const double t24 = 2.4674011002723395*t17;
+  const double t25 = (xd*xd);
+  const double t26 = bd_c_u1*bd_s_u1;
+  const double t27 = 0.7853981633974483*t26;
+  const double t28 = (bd_c_u1*bd_c_u1);
+  const double t29 = 0.25*t28;
+  const double t30 = (bd_s_u1*bd_s_u1);
+  const double t31 = 0.25*t30;
+  const double t32 = -0.15915494309189535*t26 + t29*xd - t31*xd;
+  const double t33 = 2.4674011002723395*t28;
+  const double t34 = t12*t33;
+  const double t35 = t13*t26;
+  const double t36 = -t27 - 1.2337005501361697*xd + 1.2337005501361697;
+  J[0] = t4*(t1 + t3);
+  dJ[0] = -bs_c_u1*t7;
+  J[1] = -t3*t4;
+  dJ[1] = -t0*t6;
+  J[2] = t11*(-t10 - t8 + 1);
+  dJ[2] = -t14*xd;
+  J[3] = t11*t8;
+  dJ[3] = -t12*t9;
+  J[4] = t11*(1 - t9);
+  dJ[4] = -t14;
+  J[5] = t4*(-t16 + t19 - t21 + t22*t23 + 0.4112335167120566*(xs*xs*xs));
+  dJ[5] = -t22*t24*t6;
+  J[6] = t4*(t16 - t19 + t21);
+  dJ[6] = -t15*t7;
+  J[7] = t4*(0.4052847345693511*bs_s_u1 - t2*xs);
+  dJ[7] = -t1*t6;
+  J[8] = t4*(-0.3183098861837907*t15 + 0.5*xs);
+  dJ[8] = -1.0*t20*t6;
+  J[9] = t11*(-t25*t27 - t32 - 0.4112335167120566*(xd*xd*xd) + 0.1612335167120566);
+  dJ[9] = -t25*t34;
+  J[10] = t11*(t32 + 0.25);
+  dJ[10] = -t35*xd;
+  J[11] = t11*(-0.4052847345693511*bd_s_u1 + t8*xd + 0.4052847345693511);
+  dJ[11] = -t10*t12;
+  J[12] = t11*(-0.6168502750680849*t25 - t27*xd - 0.125*t28 + 0.125*t30 + 0.49185027506808493);
+  dJ[12] = -t34*xd;
+  J[13] = t11*(0.3183098861837907*t26 - 0.5*xd + 0.5);
+  dJ[13] = -1.0*t12*t30;
+  J[14] = t11*(t29 - t31 + 0.25);
+  dJ[14] = -t35;
+  J[15] = t11*t36;
+  dJ[15] = -t34;
+  J[16] = EA_s*(t23 + 1.2337005501361697*xs);
+  dJ[16] = -EA_s*L_s*t24*t5;
+  J[17] = EA_d*t36;
+  dJ[17] = -EA_d*L_d*t33*t5;
+}
+
+// catalogue entry unit_s0_r1_tele_rigid: the kernels above under the joint wrappers of kernels_internal.hpp
+void unit_s0_r1_tele_rigid_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe) { unit_dynamics<unit_s0_r1_tele_dynamics, 5, 0>(p, J, dJ, z, cs, zd, M, h, dVe); }
+void unit_s0_r1_tele_rigid_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s0_r1_tele_gravity_gradient, 0>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s0_r1_tele_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s0_r1_tele_gravity_uniform, 0>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s0_r1_tele_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e) { unit_energy<unit_s0_r1_tele_energy, 0>(p, J, z, cs, zd, e); }
+void unit_s0_r1_tele_rigid_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s0_r1_tele_attach, 0>(p, z, cs, zd, jq, jqd, a); }
+void unit_s0_r1_tele_rigid_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h) { payload_dynamics<unit_s0_r1_tele_payload_dynamics, 0>(p, z, cs, zd, M, h); }
+void unit_s0_r1_tele_rigid_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s0_r1_tele_with_payload_gravity_gradient, 0>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s0_r1_tele_rigid_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s0_r1_tele_with_payload_gravity_uniform, 0>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s0_r1_tele_rigid_payload_energy(const BodyParams& p, const double* z, const double* cs, const double* zd, BodyEnergy* e) { payload_energy<unit_s0_r1_tele_payload_energy, 0>(p, z, cs, zd, e); }
+
+// catalogue entry unit_s0_r1_tele_flex: the kernels above under the joint wrappers of kernels_internal.hpp
+void unit_s0_r1_tele_flex_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe) { unit_dynamics<unit_s0_r1_tele_dynamics, 5, 1>(p, J, dJ, z, cs, zd, M, h, dVe); }
+void unit_s0_r1_tele_flex_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s0_r1_tele_gravity_gradient, 1>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s0_r1_tele_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s0_r1_tele_gravity_uniform, 1>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s0_r1_tele_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e) { unit_energy<unit_s0_r1_tele_energy, 1>(p, J, z, cs, zd, e); }
+void unit_s0_r1_tele_flex_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s0_r1_tele_attach, 1>(p, z, cs, zd, jq, jqd, a); }
+void unit_s0_r1_tele_flex_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h) { payload_dynamics<unit_s0_r1_tele_payload_dynamics, 1>(p, z, cs, zd, M, h); }
+void unit_s0_r1_tele_flex_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s0_r1_tele_with_payload_gravity_gradient, 1>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s0_r1_tele_flex_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s0_r1_tele_with_payload_gravity_uniform, 1>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s0_r1_tele_flex_payload_energy(const BodyParams& p, const double* z, const double* cs, const double* zd, BodyEnergy* e) { payload_energy<unit_s0_r1_tele_payload_energy, 1>(p, z, cs, zd, e); }
 
 }  // namespace flexsim::generated

@@ -8,62 +8,48 @@
 #include "kernels_internal.hpp"
 
 namespace flexsim::generated {
+namespace {
 
-// fixed-length unit, 1 transverse and 0 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.
+// fixed-length unit, 1 transverse and 0 longitudinal modes, without its payload and the joint's rotor and spring.
 // q~ = (Dx, Dy, psi, d1); z = q~[2:].  Mass block M~ (column-major 4x4), velocity terms h = d/dt(dT/dq~') - dT/dq~ at zero accelerations, elastic gradient dVe/dq~; f = 1 puts q~[2:] one place further on in M, h, dVe (ahead of it the joint wrapper's eta).
-// 102 operations after common-subexpression elimination.
-void unit_s1_r0_fixed_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* z, const double* cs, const double* zd, int f, double* M, double* h, double* dVe) {
+// 51 operations after common-subexpression elimination.
+inline void unit_s1_r0_fixed_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* z, const double* cs, const double* zd, int f, double* M, double* h, double* dVe) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double EI_s = p.slewing.EI;
   const double m_J = p.m_J;
-  const double m_tip = p.m_tip;
-  const double J_tip = p.J_tip;
   const double psi_t = zd[0];
   const double d1 = z[1];
   const double d1_t = zd[1];
   const double cos_psi = cs[0];
   const double sin_psi = cs[1];
-  const double t0 = 1.0*m_tip;
-  const double t1 = 1.0*m_J + 1.0*m_s + t0;
-  const double t2 = L_s*m_s;
-  const double t3 = 0.5*t2;
-  const double t4 = sin_psi*t3;
-  const double t5 = sin_psi*t0;
-  const double t6 = L_s*t5;
-  const double t7 = 0.3914958780198129*m_s;
-  const double t8 = cos_psi*t7;
-  const double t9 = d1*t8;
-  const double t10 = cos_psi*t0;
-  const double t11 = d1*t10;
-  const double t12 = sin_psi*t7;
-  const double t13 = cos_psi*t3;
-  const double t14 = L_s*t10;
-  const double t15 = (L_s*L_s);
-  const double t16 = (d1*d1);
-  const double t17 = 0.25*m_s;
-  const double t18 = d1_t*psi_t;
-  const double t19 = cos_psi*t18;
-  const double t20 = 0.7829917560396258*m_s;
-  const double t21 = 2.0*m_tip;
-  const double t22 = (psi_t*psi_t);
-  const double t23 = sin_psi*t18;
-  const double t24 = d1*t18;
-  const double t25 = d1*t22;
-  M[0 + (4 + f) * (0)] = t1;
+  const double t0 = 1.0*m_J + 1.0*m_s;
+  const double t1 = L_s*m_s;
+  const double t2 = 0.5*t1;
+  const double t3 = sin_psi*t2;
+  const double t4 = 0.3914958780198129*m_s;
+  const double t5 = cos_psi*t4;
+  const double t6 = d1*t5;
+  const double t7 = sin_psi*t4;
+  const double t8 = cos_psi*t2;
+  const double t9 = 0.25*m_s;
+  const double t10 = d1_t*m_s*psi_t;
+  const double t11 = 0.7829917560396258*t10;
+  const double t12 = (psi_t*psi_t);
+  M[0 + (4 + f) * (0)] = t0;
   M[0 + (4 + f) * (1)] = 0;
-  M[0 + (4 + f) * (2 + f)] = -t11 - t4 - t6 - t9;
-  M[0 + (4 + f) * (3 + f)] = -t12 - t5;
-  M[1 + (4 + f) * (1)] = t1;
-  M[1 + (4 + f) * (2 + f)] = -d1*t12 - d1*t5 + t13 + t14;
-  M[1 + (4 + f) * (3 + f)] = t10 + t8;
-  M[2 + f + (4 + f) * (2 + f)] = 1.0*J_tip + 0.3333333333333333*m_s*t15 + t0*t15 + t0*t16 + t16*t17;
-  M[2 + f + (4 + f) * (3 + f)] = 1.3765054846725349*J_tip/L_s + L_s*t0 + 0.2844128718549554*t2;
-  M[3 + f + (4 + f) * (3 + f)] = 1.89476734933357*J_tip/t15 + t0 + t17;
-  h[0] = 0.3914958780198129*d1*m_s*sin_psi*t22 + 1.0*d1*m_tip*sin_psi*t22 - t13*t22 - t14*t22 - t19*t20 - t19*t21;
-  h[1] = -t11*t22 - t20*t23 - t21*t23 - t22*t4 - t22*t6 - t22*t9;
-  h[2 + f] = 0.5*m_s*t24 + t21*t24;
-  h[3 + f] = -t0*t25 - t17*t25;
+  M[0 + (4 + f) * (2 + f)] = -t3 - t6;
+  M[0 + (4 + f) * (3 + f)] = -t7;
+  M[1 + (4 + f) * (1)] = t0;
+  M[1 + (4 + f) * (2 + f)] = -d1*t7 + t8;
+  M[1 + (4 + f) * (3 + f)] = t5;
+  M[2 + f + (4 + f) * (2 + f)] = 0.3333333333333333*(L_s*L_s)*m_s + (d1*d1)*t9;
+  M[2 + f + (4 + f) * (3 + f)] = 0.2844128718549554*t1;
+  M[3 + f + (4 + f) * (3 + f)] = t9;
+  h[0] = -cos_psi*t11 + 0.3914958780198129*d1*m_s*sin_psi*t12 - t12*t8;
+  h[1] = -sin_psi*t11 - t12*t3 - t12*t6;
+  h[2 + f] = 0.5*d1*t10;
+  h[3 + f] = -d1*t12*t9;
   dVe[0] = 0;
   dVe[1] = 0;
   dVe[2 + f] = 0;
@@ -76,10 +62,153 @@ void unit_s1_r0_fixed_dynamics(const BodyParams& p, const double* /*J*/, const d
   M[3 + f + (4 + f) * (2 + f)] = M[2 + f + (4 + f) * (3 + f)];
 }
 
-// fixed-length unit, 1 transverse and 0 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.
+// fixed-length unit, 1 transverse and 0 longitudinal modes, without its payload and the joint's rotor and spring.
+// Gravity-gradient potential about D (second order in the body's extent): V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).
+// 167 operations after common-subexpression elimination.
+inline void unit_s1_r0_fixed_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
+  const double m_s = p.slewing.m;
+  const double L_s = p.slewing.L;
+  const double m_J = p.m_J;
+  const double d1 = z[1];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double Dx = D[0];
+  const double Dy = D[1];
+  const double t0 = (Dx*Dx) + (Dy*Dy);
+  const double t1 = (1.0/(t0*std::sqrt(t0)));
+  const double t2 = Dx*cos_psi + Dy*sin_psi;
+  const double t3 = L_s*m_s;
+  const double t4 = 0.5*t3;
+  const double t5 = Dx*sin_psi - Dy*cos_psi;
+  const double t6 = -t5;
+  const double t7 = d1*t6;
+  const double t8 = 0.3914958780198129*m_s;
+  const double t9 = -t2*t4 - t7*t8;
+  const double t10 = 0.3333333333333333*(L_s*L_s)*m_s;
+  const double t11 = 0.25*m_s;
+  const double t12 = (d1*d1)*t11;
+  const double t13 = t10 + t12;
+  const double t14 = 0.2844128718549554*t3;
+  const double t15 = t14*t7;
+  const double t16 = 3*t10*t2 + 3*t15;
+  const double t17 = d1*t14;
+  const double t18 = 3*t12*t6 + 3*t17*t2;
+  const double t19 = -t0*t13 + t16*t2 + t18*t6;
+  const double t20 = (1.0/(t0*t0*std::sqrt(t0)));
+  const double t21 = ((1.0/2.0))*t20;
+  const double t22 = mu*t1;
+  const double t23 = t22*(1.0*m_J + 1.0*m_s);
+  const double t24 = 3*t20*t9;
+  const double t25 = ((5.0/2.0))*t19/(t0*t0*t0*std::sqrt(t0));
+  const double t26 = 2*t13;
+  const double t27 = sin_psi*t17;
+  const double t28 = 3*t2;
+  const double t29 = cos_psi*t17;
+  const double t30 = 3*t6;
+  const double t31 = d1*t8;
+  const double t32 = -t2;
+  const double t33 = mu*t20;
+  V[0] = -mu*(t1*t9 + t19*t21);
+  dV[0] = Dx*t23 - mu*(-Dx*t24 - Dx*t25 + t1*(-cos_psi*t4 + 0.3914958780198129*d1*m_s*sin_psi) + ((1.0/2.0))*t20*(-Dx*t26 + cos_psi*t16 - sin_psi*t18 + t28*(cos_psi*t10 - t27) + t30*(-sin_psi*t12 + t29)));
+  dV[1] = Dy*t23 - mu*(-Dy*t24 - Dy*t25 + t1*(-cos_psi*t31 - sin_psi*t4) + ((1.0/2.0))*t20*(-Dy*t26 + cos_psi*t18 + sin_psi*t16 + t28*(sin_psi*t10 + t29) + t30*(cos_psi*t12 + t27)));
+  dV[2 + f] = -mu*(t1*(-t31*t32 - t4*t6) + t21*(t16*t6 + t18*t32 + t28*(t10*t6 + t17*t32) + t30*(t12*t32 + t15)));
+  dV[3 + f] = -d1*t11*t33*(-t0 + 3*(t6*t6)) - 0.8532386155648661*t2*t3*t33*t6 - t22*t5*t8;
+}
+
+// fixed-length unit, 1 transverse and 0 longitudinal modes, without its payload and the joint's rotor and spring.
+// Uniform field g along -y: V = g (m D_y + S_y), dV = dV/dq~.
+// 20 operations after common-subexpression elimination.
+inline void unit_s1_r0_fixed_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
+  const double m_s = p.slewing.m;
+  const double L_s = p.slewing.L;
+  const double m_J = p.m_J;
+  const double d1 = z[1];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double Dy = D[1];
+  const double t0 = m_s*sin_psi;
+  const double t1 = 0.5*L_s;
+  const double t2 = cos_psi*m_s;
+  const double t3 = 0.3914958780198129*d1;
+  const double t4 = 1.0*m_J + 1.0*m_s;
+  V[0] = g*(Dy*t4 + t0*t1 + t2*t3);
+  dV[0] = 0;
+  dV[1] = g*t4;
+  dV[2 + f] = g*(-t0*t3 + t1*t2);
+  dV[3 + f] = 0.3914958780198129*g*t2;
+}
+
+// fixed-length unit, 1 transverse and 0 longitudinal modes, without its payload and the joint's rotor and spring.
+// T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy.
+// 37 operations after common-subexpression elimination.
+inline void unit_s1_r0_fixed_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* cs, const double* zd, BodyEnergy* e) {
+  const double m_s = p.slewing.m;
+  const double L_s = p.slewing.L;
+  const double EI_s = p.slewing.EI;
+  const double m_J = p.m_J;
+  const double psi_t = zd[0];
+  const double d1 = z[1];
+  const double d1_t = zd[1];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double t0 = m_s*psi_t;
+  const double t1 = 0.3914958780198129*d1*t0;
+  const double t2 = m_s/L_s;
+  const double t3 = L_s*(0.3914958780198129*d1_t*t2 + ((1.0/2.0))*t0);
+  const double t4 = (psi_t*psi_t);
+  const double t5 = (d1*d1);
+  e->m = m_J + m_s;
+  e->p_rel[0] = -cos_psi*t1 - sin_psi*t3;
+  e->p_rel[1] = cos_psi*t3 - sin_psi*t1;
+  e->T_int = ((1.0/2.0))*L_s*(((1.0/3.0))*L_s*m_s*t4 + 0.5688257437099108*d1_t*t0 + 0.25*t2*((d1_t*d1_t) + t4*t5));
+  e->V_e = 1.5452954210407739*EI_s*t5/(L_s*L_s*L_s);
+}
+
+// payload (m_tip, J_tip at the tip) of the fixed-length unit, 1 transverse and 0 longitudinal modes, added to the unit's blocks.
+// q~ = (Dx, Dy, psi, d1); z = q~[2:].  M~ += the payload's mass block, h += its velocity terms (M~ column-major 4x4; f = 1 puts q~[2:] one place further on in M, h (ahead of it the joint wrapper's eta)).
+// 47 operations after common-subexpression elimination.
+inline void unit_s1_r0_fixed_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, int f, double* M, double* h) {
+  const double L_s = p.slewing.L;
+  const double m_tip = p.m_tip;
+  const double J_tip = p.J_tip;
+  const double psi_t = zd[0];
+  const double d1 = z[1];
+  const double d1_t = zd[1];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double t0 = 1.0*m_tip;
+  const double t1 = sin_psi*t0;
+  const double t2 = L_s*t1;
+  const double t3 = cos_psi*t0;
+  const double t4 = d1*t3;
+  const double t5 = L_s*t3;
+  const double t6 = (L_s*L_s);
+  const double t7 = 2.0*d1_t*m_tip*psi_t;
+  const double t8 = (psi_t*psi_t);
+  M[0 + (4 + f) * (0)] += t0;
+  M[0 + (4 + f) * (2 + f)] += -t2 - t4;
+  M[0 + (4 + f) * (3 + f)] += -t1;
+  M[1 + (4 + f) * (1)] += t0;
+  M[1 + (4 + f) * (2 + f)] += -d1*t1 + t5;
+  M[1 + (4 + f) * (3 + f)] += t3;
+  M[2 + f + (4 + f) * (2 + f)] += 1.0*J_tip + (d1*d1)*t0 + t0*t6;
+  M[2 + f + (4 + f) * (3 + f)] += 1.3765054846725349*J_tip/L_s + L_s*t0;
+  M[3 + f + (4 + f) * (3 + f)] += 1.89476734933357*J_tip/t6 + t0;
+  h[0] += -cos_psi*t7 + 1.0*d1*m_tip*sin_psi*t8 - t5*t8;
+  h[1] += -sin_psi*t7 - t2*t8 - t4*t8;
+  h[2 + f] += d1*t7;
+  h[3 + f] += -d1*t0*t8;
+  M[2 + f + (4 + f) * (0)] = M[0 + (4 + f) * (2 + f)];
+  M[3 + f + (4 + f) * (0)] = M[0 + (4 + f) * (3 + f)];
+  M[2 + f + (4 + f) * (1)] = M[1 + (4 + f) * (2 + f)];
+  M[3 + f + (4 + f) * (1)] = M[1 + (4 + f) * (3 + f)];
+  M[3 + f + (4 + f) * (2 + f)] = M[2 + f + (4 + f) * (3 + f)];
+}
+
+// fixed-length unit, 1 transverse and 0 longitudinal modes, with its payload (m_tip at the tip).
 // Gravity-gradient potential about D (second order in the body's extent): V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).
 // 182 operations after common-subexpression elimination.
-void unit_s1_r0_fixed_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
+inline void unit_s1_r0_fixed_with_payload_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_J = p.m_J;
@@ -131,10 +260,10 @@ void unit_s1_r0_fixed_gravity_gradient(const BodyParams& p, double mu, const dou
   dV[3 + f] = -mu*t23*t31*t8*(t17 + t5) - mu*t24*(-t0 + 3*(t8*t8))*(2.0*d1*m_tip + d1*t3) - t25*t7*(t4 + t9);
 }
 
-// fixed-length unit, 1 transverse and 0 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.
+// fixed-length unit, 1 transverse and 0 longitudinal modes, with its payload (m_tip at the tip).
 // Uniform field g along -y: V = g (m D_y + S_y), dV = dV/dq~.
 // 27 operations after common-subexpression elimination.
-void unit_s1_r0_fixed_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
+inline void unit_s1_r0_fixed_with_payload_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_J = p.m_J;
@@ -155,14 +284,11 @@ void unit_s1_r0_fixed_gravity_uniform(const BodyParams& p, double g, const doubl
   dV[3 + f] = cos_psi*g*(t0 + t1);
 }
 
-// fixed-length unit, 1 transverse and 0 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.
-// T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy.
-// 54 operations after common-subexpression elimination.
-void unit_s1_r0_fixed_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* cs, const double* zd, BodyEnergy* e) {
-  const double m_s = p.slewing.m;
+// payload (m_tip, J_tip at the tip) of the fixed-length unit, 1 transverse and 0 longitudinal modes, added to the unit's blocks.
+// T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy added.
+// 26 operations after common-subexpression elimination.
+inline void unit_s1_r0_fixed_payload_energy(const BodyParams& p, const double* z, const double* cs, const double* zd, BodyEnergy* e) {
   const double L_s = p.slewing.L;
-  const double EI_s = p.slewing.EI;
-  const double m_J = p.m_J;
   const double m_tip = p.m_tip;
   const double J_tip = p.J_tip;
   const double psi_t = zd[0];
@@ -170,26 +296,20 @@ void unit_s1_r0_fixed_energy(const BodyParams& p, const double* /*J*/, const dou
   const double d1_t = zd[1];
   const double cos_psi = cs[0];
   const double sin_psi = cs[1];
-  const double t0 = d1*psi_t;
-  const double t1 = -0.3914958780198129*m_s*t0 - m_tip*t0;
-  const double t2 = L_s*psi_t;
-  const double t3 = d1_t + t2;
-  const double t4 = m_s*(0.3914958780198129*d1_t + ((1.0/2.0))*t2) + m_tip*t3;
-  const double t5 = (d1*d1);
-  const double t6 = (psi_t*psi_t);
-  const double t7 = t5*t6;
-  e->m = m_J + m_s + m_tip;
-  e->p_rel[0] = cos_psi*t1 - sin_psi*t4;
-  e->p_rel[1] = cos_psi*t4 + sin_psi*t1;
-  e->T_int = 0.947383674666785*J_tip*((0.7264773087612477*psi_t + d1_t/L_s)*(0.7264773087612477*psi_t + d1_t/L_s)) + ((1.0/2.0))*m_s*(((1.0/3.0))*(L_s*L_s)*t6 + 0.25*(d1_t*d1_t) + 0.5688257437099108*d1_t*t2 + 0.25*t7) + ((1.0/2.0))*m_tip*((t3*t3) + t7);
-  e->V_e = 1.5452954210407739*EI_s*t5/(L_s*L_s*L_s);
+  const double t0 = d1*m_tip*psi_t;
+  const double t1 = L_s*psi_t + d1_t;
+  const double t2 = m_tip*t1;
+  e->m += m_tip;
+  e->p_rel[0] += -cos_psi*t0 - sin_psi*t2;
+  e->p_rel[1] += cos_psi*t2 - sin_psi*t0;
+  e->T_int += 0.947383674666785*J_tip*((0.7264773087612477*psi_t + d1_t/L_s)*(0.7264773087612477*psi_t + d1_t/L_s)) + ((1.0/2.0))*m_tip*((d1*d1)*(psi_t*psi_t) + (t1*t1));
 }
 
 // Attachment of a child at the tip (d = 0) of this body; jq = (d_x, d_y, alpha).
 // g = D_child - D_parent, theta_rel = theta - psi_parent, B = d(g, theta)/d(jq), RC = d(g, theta)/dq~_parent (column-major 3x4, columns 2.. shifted by f),
 // gamma = second-order velocity terms of (g, theta).
 // 95 operations after common-subexpression elimination.
-void unit_s1_r0_fixed_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a) {
+inline void unit_s1_r0_fixed_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a) {
   const double L_s = p.slewing.L;
   const double psi_t = zd[0];
   const double d1 = z[1];
@@ -249,5 +369,29 @@ void unit_s1_r0_fixed_attach(const BodyParams& p, const double* z, const double*
   a->gamma[1] = 2.7530109693450697*cos_psi*d1_t*dx_t*t6 + 2*cos_psi*dx_t*psi_t - cos_psi*dy*t14 - cos_psi*t1*t14 - 3.944304526105059e-31*cos_psi*t10*t18 - sin_psi*t13 - sin_psi*t17 - t11*t15 - t14*t4;
   a->gamma[2] = -1.1832913578315177e-30*d1_t*dx_t*t9 + 3.944304526105059e-31*d1*t18/(L_s*L_s*L_s);
 }
+
+}  // namespace
+
+// catalogue entry unit_s1_r0_fixed_rigid: the kernels above under the joint wrappers of kernels_internal.hpp
+void unit_s1_r0_fixed_rigid_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe) { unit_dynamics<unit_s1_r0_fixed_dynamics, 4, 0>(p, J, dJ, z, cs, zd, M, h, dVe); }
+void unit_s1_r0_fixed_rigid_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s1_r0_fixed_gravity_gradient, 0>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s1_r0_fixed_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s1_r0_fixed_gravity_uniform, 0>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s1_r0_fixed_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e) { unit_energy<unit_s1_r0_fixed_energy, 0>(p, J, z, cs, zd, e); }
+void unit_s1_r0_fixed_rigid_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s1_r0_fixed_attach, 0>(p, z, cs, zd, jq, jqd, a); }
+void unit_s1_r0_fixed_rigid_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h) { payload_dynamics<unit_s1_r0_fixed_payload_dynamics, 0>(p, z, cs, zd, M, h); }
+void unit_s1_r0_fixed_rigid_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s1_r0_fixed_with_payload_gravity_gradient, 0>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s1_r0_fixed_rigid_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s1_r0_fixed_with_payload_gravity_uniform, 0>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s1_r0_fixed_rigid_payload_energy(const BodyParams& p, const double* z, const double* cs, const double* zd, BodyEnergy* e) { payload_energy<unit_s1_r0_fixed_payload_energy, 0>(p, z, cs, zd, e); }
+
+// catalogue entry unit_s1_r0_fixed_flex: the kernels above under the joint wrappers of kernels_internal.hpp
+void unit_s1_r0_fixed_flex_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe) { unit_dynamics<unit_s1_r0_fixed_dynamics, 4, 1>(p, J, dJ, z, cs, zd, M, h, dVe); }
+void unit_s1_r0_fixed_flex_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s1_r0_fixed_gravity_gradient, 1>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s1_r0_fixed_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s1_r0_fixed_gravity_uniform, 1>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s1_r0_fixed_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e) { unit_energy<unit_s1_r0_fixed_energy, 1>(p, J, z, cs, zd, e); }
+void unit_s1_r0_fixed_flex_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s1_r0_fixed_attach, 1>(p, z, cs, zd, jq, jqd, a); }
+void unit_s1_r0_fixed_flex_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h) { payload_dynamics<unit_s1_r0_fixed_payload_dynamics, 1>(p, z, cs, zd, M, h); }
+void unit_s1_r0_fixed_flex_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s1_r0_fixed_with_payload_gravity_gradient, 1>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s1_r0_fixed_flex_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s1_r0_fixed_with_payload_gravity_uniform, 1>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s1_r0_fixed_flex_payload_energy(const BodyParams& p, const double* z, const double* cs, const double* zd, BodyEnergy* e) { payload_energy<unit_s1_r0_fixed_payload_energy, 1>(p, z, cs, zd, e); }
 
 }  // namespace flexsim::generated

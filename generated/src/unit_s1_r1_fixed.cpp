@@ -8,18 +8,17 @@
 #include "kernels_internal.hpp"
 
 namespace flexsim::generated {
+namespace {
 
-// fixed-length unit, 1 transverse and 1 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.
+// fixed-length unit, 1 transverse and 1 longitudinal modes, without its payload and the joint's rotor and spring.
 // q~ = (Dx, Dy, psi, d1, e1); z = q~[2:].  Mass block M~ (column-major 5x5), velocity terms h = d/dt(dT/dq~') - dT/dq~ at zero accelerations, elastic gradient dVe/dq~; f = 1 puts q~[2:] one place further on in M, h, dVe (ahead of it the joint wrapper's eta).
-// 195 operations after common-subexpression elimination.
-void unit_s1_r1_fixed_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* z, const double* cs, const double* zd, int f, double* M, double* h, double* dVe) {
+// 104 operations after common-subexpression elimination.
+inline void unit_s1_r1_fixed_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* z, const double* cs, const double* zd, int f, double* M, double* h, double* dVe) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double EI_s = p.slewing.EI;
   const double EA_s = p.slewing.EA;
   const double m_J = p.m_J;
-  const double m_tip = p.m_tip;
-  const double J_tip = p.J_tip;
   const double psi_t = zd[0];
   const double d1 = z[1];
   const double d1_t = zd[1];
@@ -28,73 +27,54 @@ void unit_s1_r1_fixed_dynamics(const BodyParams& p, const double* /*J*/, const d
   const double cos_psi = cs[0];
   const double sin_psi = cs[1];
   const double t0 = 1.0*m_s;
-  const double t1 = 1.0*m_tip;
-  const double t2 = 1.0*m_J + t0 + t1;
-  const double t3 = 0.5*m_s;
-  const double t4 = L_s*t3;
-  const double t5 = sin_psi*t4;
-  const double t6 = sin_psi*t1;
-  const double t7 = L_s*t6;
-  const double t8 = 0.3914958780198129*m_s;
-  const double t9 = cos_psi*t8;
-  const double t10 = d1*t9;
-  const double t11 = cos_psi*t1;
-  const double t12 = d1*t11;
-  const double t13 = 0.6366197723675814*m_s;
-  const double t14 = sin_psi*t13;
-  const double t15 = e1*t14;
-  const double t16 = e1*t6;
-  const double t17 = sin_psi*t8;
-  const double t18 = cos_psi*t13;
-  const double t19 = cos_psi*t4;
-  const double t20 = L_s*t11;
-  const double t21 = e1*t18;
-  const double t22 = e1*t11;
-  const double t23 = L_s*m_s;
-  const double t24 = 0.8105694691387022*t23;
-  const double t25 = 2.0*m_tip;
-  const double t26 = L_s*t25;
-  const double t27 = (L_s*L_s);
-  const double t28 = (d1*d1);
-  const double t29 = 0.25*m_s;
-  const double t30 = (e1*e1);
-  const double t31 = L_s*t1;
-  const double t32 = 0.3389309333934056*m_s;
-  const double t33 = e1*t1;
-  const double t34 = (1.0/L_s);
-  const double t35 = d1*t1;
-  const double t36 = d1_t*psi_t;
-  const double t37 = 0.7829917560396258*t36;
-  const double t38 = t25*t36;
-  const double t39 = e1_t*psi_t;
-  const double t40 = m_s*sin_psi;
-  const double t41 = t25*t39;
-  const double t42 = (psi_t*psi_t);
-  M[0 + (5 + f) * (0)] = t2;
+  const double t1 = 1.0*m_J + t0;
+  const double t2 = 0.5*m_s;
+  const double t3 = L_s*t2;
+  const double t4 = sin_psi*t3;
+  const double t5 = 0.3914958780198129*m_s;
+  const double t6 = cos_psi*t5;
+  const double t7 = d1*t6;
+  const double t8 = 0.6366197723675814*m_s;
+  const double t9 = sin_psi*t8;
+  const double t10 = e1*t9;
+  const double t11 = sin_psi*t5;
+  const double t12 = cos_psi*t8;
+  const double t13 = cos_psi*t3;
+  const double t14 = e1*t12;
+  const double t15 = L_s*m_s;
+  const double t16 = 0.8105694691387022*t15;
+  const double t17 = 0.25*m_s;
+  const double t18 = 0.3389309333934056*m_s;
+  const double t19 = m_s*psi_t;
+  const double t20 = 0.7829917560396258*d1_t;
+  const double t21 = sin_psi*t19;
+  const double t22 = (psi_t*psi_t);
+  const double t23 = e1_t*psi_t;
+  M[0 + (5 + f) * (0)] = t1;
   M[0 + (5 + f) * (1)] = 0;
-  M[0 + (5 + f) * (2 + f)] = -t10 - t12 - t15 - t16 - t5 - t7;
-  M[0 + (5 + f) * (3 + f)] = -t17 - t6;
-  M[0 + (5 + f) * (4 + f)] = t11 + t18;
-  M[1 + (5 + f) * (1)] = t2;
-  M[1 + (5 + f) * (2 + f)] = -d1*t17 - d1*t6 + t19 + t20 + t21 + t22;
-  M[1 + (5 + f) * (3 + f)] = t11 + t9;
-  M[1 + (5 + f) * (4 + f)] = t14 + t6;
-  M[2 + f + (5 + f) * (2 + f)] = 1.0*J_tip + e1*t24 + e1*t26 + 0.3333333333333333*m_s*t27 + t1*t27 + t1*t28 + t1*t30 + t28*t29 + t3*t30;
-  M[2 + f + (5 + f) * (3 + f)] = 1.3765054846725349*J_tip*t34 + e1*t32 + 0.2844128718549554*t23 + t31 + t33;
-  M[2 + f + (5 + f) * (4 + f)] = -d1*t32 - t35;
-  M[3 + f + (5 + f) * (3 + f)] = 1.89476734933357*J_tip/t27 + t1 + t29;
+  M[0 + (5 + f) * (2 + f)] = -t10 - t4 - t7;
+  M[0 + (5 + f) * (3 + f)] = -t11;
+  M[0 + (5 + f) * (4 + f)] = t12;
+  M[1 + (5 + f) * (1)] = t1;
+  M[1 + (5 + f) * (2 + f)] = -d1*t11 + t13 + t14;
+  M[1 + (5 + f) * (3 + f)] = t6;
+  M[1 + (5 + f) * (4 + f)] = t9;
+  M[2 + f + (5 + f) * (2 + f)] = 0.3333333333333333*(L_s*L_s)*m_s + (d1*d1)*t17 + (e1*e1)*t2 + e1*t16;
+  M[2 + f + (5 + f) * (3 + f)] = e1*t18 + 0.2844128718549554*t15;
+  M[2 + f + (5 + f) * (4 + f)] = -d1*t18;
+  M[3 + f + (5 + f) * (3 + f)] = t17;
   M[3 + f + (5 + f) * (4 + f)] = 0;
-  M[4 + f + (5 + f) * (4 + f)] = t1 + t3;
-  h[0] = -cos_psi*m_s*t37 - cos_psi*t38 + 0.3914958780198129*d1*m_s*sin_psi*t42 + 1.0*d1*m_tip*sin_psi*t42 - sin_psi*t41 - t19*t42 - t20*t42 - t21*t42 - t22*t42 - 1.2732395447351628*t39*t40;
-  h[1] = 1.2732395447351628*cos_psi*e1_t*m_s*psi_t + 2.0*cos_psi*e1_t*m_tip*psi_t - sin_psi*t38 - t10*t42 - t12*t42 - t15*t42 - t16*t42 - t37*t40 - t42*t5 - t42*t7;
-  h[2 + f] = d1*t3*t36 + d1*t38 + e1*t0*t39 + e1*t41 + t24*t39 + t26*t39;
-  h[3 + f] = -d1*t29*t42 + 0.6778618667868112*e1_t*m_s*psi_t + 2.0*e1_t*m_tip*psi_t - t35*t42;
-  h[4 + f] = -e1*t3*t42 - 0.6778618667868112*m_s*t36 - 0.4052847345693511*t23*t42 - t31*t42 - t33*t42 - t38;
+  M[4 + f + (5 + f) * (4 + f)] = t2;
+  h[0] = -cos_psi*t19*t20 + 0.3914958780198129*d1*m_s*sin_psi*t22 - 1.2732395447351628*e1_t*t21 - t13*t22 - t14*t22;
+  h[1] = 1.2732395447351628*cos_psi*e1_t*m_s*psi_t - t10*t22 - t20*t21 - t22*t4 - t22*t7;
+  h[2 + f] = d1*d1_t*psi_t*t2 + e1*t0*t23 + t16*t23;
+  h[3 + f] = -d1*t17*t22 + 0.6778618667868112*e1_t*m_s*psi_t;
+  h[4 + f] = -0.6778618667868112*d1_t*t19 - e1*t2*t22 - 0.4052847345693511*t15*t22;
   dVe[0] = 0;
   dVe[1] = 0;
   dVe[2 + f] = 0;
   dVe[3 + f] = 3.0905908420815478*EI_s*d1/(L_s*L_s*L_s);
-  dVe[4 + f] = 1.2337005501361697*EA_s*e1*t34;
+  dVe[4 + f] = 1.2337005501361697*EA_s*e1/L_s;
   M[1 + (5 + f) * (0)] = M[0 + (5 + f) * (1)];
   M[2 + f + (5 + f) * (0)] = M[0 + (5 + f) * (2 + f)];
   M[3 + f + (5 + f) * (0)] = M[0 + (5 + f) * (3 + f)];
@@ -107,10 +87,188 @@ void unit_s1_r1_fixed_dynamics(const BodyParams& p, const double* /*J*/, const d
   M[4 + f + (5 + f) * (3 + f)] = M[3 + f + (5 + f) * (4 + f)];
 }
 
-// fixed-length unit, 1 transverse and 1 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.
+// fixed-length unit, 1 transverse and 1 longitudinal modes, without its payload and the joint's rotor and spring.
+// Gravity-gradient potential about D (second order in the body's extent): V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).
+// 198 operations after common-subexpression elimination.
+inline void unit_s1_r1_fixed_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
+  const double m_s = p.slewing.m;
+  const double L_s = p.slewing.L;
+  const double m_J = p.m_J;
+  const double d1 = z[1];
+  const double e1 = z[2];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double Dx = D[0];
+  const double Dy = D[1];
+  const double t0 = (Dx*Dx) + (Dy*Dy);
+  const double t1 = (1.0/(t0*std::sqrt(t0)));
+  const double t2 = Dx*sin_psi - Dy*cos_psi;
+  const double t3 = -t2;
+  const double t4 = 0.3914958780198129*m_s;
+  const double t5 = d1*t4;
+  const double t6 = Dx*cos_psi + Dy*sin_psi;
+  const double t7 = 0.5*m_s;
+  const double t8 = e1*m_s;
+  const double t9 = L_s*t7 + 0.6366197723675814*t8;
+  const double t10 = -t3*t5 - t6*t9;
+  const double t11 = 0.25*m_s;
+  const double t12 = (d1*d1)*t11;
+  const double t13 = 0.3333333333333333*(L_s*L_s)*m_s + 0.8105694691387022*L_s*t8 + (e1*e1)*t7;
+  const double t14 = t12 + t13;
+  const double t15 = L_s*m_s;
+  const double t16 = 0.2844128718549554*t15;
+  const double t17 = 0.3389309333934056*t8;
+  const double t18 = d1*t16 + d1*t17;
+  const double t19 = 3*t12*t3 + 3*t18*t6;
+  const double t20 = t18*t3;
+  const double t21 = 3*t13*t6 + 3*t20;
+  const double t22 = -t0*t14 + t19*t3 + t21*t6;
+  const double t23 = (1.0/(t0*t0*std::sqrt(t0)));
+  const double t24 = ((1.0/2.0))*t23;
+  const double t25 = 1.0*m_s;
+  const double t26 = mu*t1;
+  const double t27 = t26*(1.0*m_J + t25);
+  const double t28 = 3*t10*t23;
+  const double t29 = ((5.0/2.0))*t22/(t0*t0*t0*std::sqrt(t0));
+  const double t30 = 2*t14;
+  const double t31 = cos_psi*t18;
+  const double t32 = 3*t3;
+  const double t33 = sin_psi*t18;
+  const double t34 = 3*t6;
+  const double t35 = -t6;
+  const double t36 = mu*t23;
+  const double t37 = t3*t36;
+  V[0] = -mu*(t1*t10 + t22*t24);
+  dV[0] = Dx*t27 - mu*(-Dx*t28 - Dx*t29 + t1*(-cos_psi*t9 + 0.3914958780198129*d1*m_s*sin_psi) + ((1.0/2.0))*t23*(-Dx*t30 + cos_psi*t21 - sin_psi*t19 + t32*(-sin_psi*t12 + t31) + t34*(cos_psi*t13 - t33)));
+  dV[1] = Dy*t27 - mu*(-Dy*t28 - Dy*t29 + t1*(-cos_psi*t5 - sin_psi*t9) + ((1.0/2.0))*t23*(-Dy*t30 + cos_psi*t19 + sin_psi*t21 + t32*(cos_psi*t12 + t33) + t34*(sin_psi*t13 + t31)));
+  dV[2 + f] = -mu*(t1*(-t3*t9 - t35*t5) + t24*(t19*t35 + t21*t3 + t32*(t12*t35 + t20) + t34*(t13*t3 + t18*t35)));
+  dV[3 + f] = -d1*t11*t36*(-t0 + 3*(t3*t3)) - t2*t26*t4 - t34*t37*(t16 + t17);
+  dV[4 + f] = -1.0167928001802167*d1*m_s*t37*t6 - 0.6366197723675814*m_s*t26*t35 - mu*t24*(-t0 + 3*(t6*t6))*(e1*t25 + 0.8105694691387022*t15);
+}
+
+// fixed-length unit, 1 transverse and 1 longitudinal modes, without its payload and the joint's rotor and spring.
+// Uniform field g along -y: V = g (m D_y + S_y), dV = dV/dq~.
+// 26 operations after common-subexpression elimination.
+inline void unit_s1_r1_fixed_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
+  const double m_s = p.slewing.m;
+  const double L_s = p.slewing.L;
+  const double m_J = p.m_J;
+  const double d1 = z[1];
+  const double e1 = z[2];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double Dy = D[1];
+  const double t0 = 0.3914958780198129*d1*m_s;
+  const double t1 = 1.0*m_J + 1.0*m_s;
+  const double t2 = 0.6366197723675814*m_s;
+  const double t3 = 0.5*L_s*m_s + e1*t2;
+  V[0] = g*(Dy*t1 + cos_psi*t0 + sin_psi*t3);
+  dV[0] = 0;
+  dV[1] = g*t1;
+  dV[2 + f] = g*(cos_psi*t3 - sin_psi*t0);
+  dV[3 + f] = 0.3914958780198129*cos_psi*g*m_s;
+  dV[4 + f] = g*sin_psi*t2;
+}
+
+// fixed-length unit, 1 transverse and 1 longitudinal modes, without its payload and the joint's rotor and spring.
+// T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy.
+// 70 operations after common-subexpression elimination.
+inline void unit_s1_r1_fixed_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* cs, const double* zd, BodyEnergy* e) {
+  const double m_s = p.slewing.m;
+  const double L_s = p.slewing.L;
+  const double EI_s = p.slewing.EI;
+  const double EA_s = p.slewing.EA;
+  const double m_J = p.m_J;
+  const double psi_t = zd[0];
+  const double d1 = z[1];
+  const double d1_t = zd[1];
+  const double e1 = z[2];
+  const double e1_t = zd[2];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double t0 = (1.0/L_s);
+  const double t1 = m_s*psi_t;
+  const double t2 = t0*t1;
+  const double t3 = -0.3914958780198129*d1*t2 + 0.6366197723675814*e1_t*m_s*t0;
+  const double t4 = L_s*cos_psi;
+  const double t5 = m_s*t0;
+  const double t6 = 0.3914958780198129*d1_t*t5 + 0.6366197723675814*e1*t2 + ((1.0/2.0))*t1;
+  const double t7 = L_s*sin_psi;
+  const double t8 = (psi_t*psi_t);
+  const double t9 = m_s*t8;
+  const double t10 = (d1*d1);
+  const double t11 = (e1*e1);
+  e->m = m_J + m_s;
+  e->p_rel[0] = t3*t4 - t6*t7;
+  e->p_rel[1] = t3*t7 + t4*t6;
+  e->T_int = ((1.0/2.0))*L_s*(((1.0/3.0))*L_s*t9 + 0.5688257437099108*d1_t*t1 + 0.8105694691387022*e1*t9 + 0.25*t5*((d1_t*d1_t) + t10*t8) + 0.5*t5*((e1_t*e1_t) + t11*t8) + 0.3389309333934056*t5*(-2*d1*e1_t*psi_t + 2*d1_t*e1*psi_t));
+  e->V_e = 0.6168502750680849*EA_s*t0*t11 + 1.5452954210407739*EI_s*t10/(L_s*L_s*L_s);
+}
+
+// payload (m_tip, J_tip at the tip) of the fixed-length unit, 1 transverse and 1 longitudinal modes, added to the unit's blocks.
+// q~ = (Dx, Dy, psi, d1, e1); z = q~[2:].  M~ += the payload's mass block, h += its velocity terms (M~ column-major 5x5; f = 1 puts q~[2:] one place further on in M, h (ahead of it the joint wrapper's eta)).
+// 84 operations after common-subexpression elimination.
+inline void unit_s1_r1_fixed_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, int f, double* M, double* h) {
+  const double L_s = p.slewing.L;
+  const double m_tip = p.m_tip;
+  const double J_tip = p.J_tip;
+  const double psi_t = zd[0];
+  const double d1 = z[1];
+  const double d1_t = zd[1];
+  const double e1 = z[2];
+  const double e1_t = zd[2];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double t0 = 1.0*m_tip;
+  const double t1 = sin_psi*t0;
+  const double t2 = L_s*t1;
+  const double t3 = cos_psi*t0;
+  const double t4 = d1*t3;
+  const double t5 = e1*t1;
+  const double t6 = L_s*t3;
+  const double t7 = e1*t3;
+  const double t8 = 2.0*m_tip;
+  const double t9 = L_s*t8;
+  const double t10 = (L_s*L_s);
+  const double t11 = L_s*t0;
+  const double t12 = e1*t0;
+  const double t13 = d1*t0;
+  const double t14 = psi_t*t8;
+  const double t15 = d1_t*t14;
+  const double t16 = e1_t*t14;
+  const double t17 = (psi_t*psi_t);
+  M[0 + (5 + f) * (0)] += t0;
+  M[0 + (5 + f) * (2 + f)] += -t2 - t4 - t5;
+  M[0 + (5 + f) * (3 + f)] += -t1;
+  M[0 + (5 + f) * (4 + f)] += t3;
+  M[1 + (5 + f) * (1)] += t0;
+  M[1 + (5 + f) * (2 + f)] += -d1*t1 + t6 + t7;
+  M[1 + (5 + f) * (3 + f)] += t3;
+  M[1 + (5 + f) * (4 + f)] += t1;
+  M[2 + f + (5 + f) * (2 + f)] += 1.0*J_tip + (d1*d1)*t0 + (e1*e1)*t0 + e1*t9 + t0*t10;
+  M[2 + f + (5 + f) * (3 + f)] += 1.3765054846725349*J_tip/L_s + t11 + t12;
+  M[2 + f + (5 + f) * (4 + f)] += -t13;
+  M[3 + f + (5 + f) * (3 + f)] += 1.89476734933357*J_tip/t10 + t0;
+  M[4 + f + (5 + f) * (4 + f)] += t0;
+  h[0] += -cos_psi*t15 + 1.0*d1*m_tip*sin_psi*t17 - sin_psi*t16 - t17*t6 - t17*t7;
+  h[1] += 2.0*cos_psi*e1_t*m_tip*psi_t - sin_psi*t15 - t17*t2 - t17*t4 - t17*t5;
+  h[2 + f] += d1*t15 + e1*t16 + e1_t*psi_t*t9;
+  h[3 + f] += 2.0*e1_t*m_tip*psi_t - t13*t17;
+  h[4 + f] += -t11*t17 - t12*t17 - t15;
+  M[2 + f + (5 + f) * (0)] = M[0 + (5 + f) * (2 + f)];
+  M[3 + f + (5 + f) * (0)] = M[0 + (5 + f) * (3 + f)];
+  M[4 + f + (5 + f) * (0)] = M[0 + (5 + f) * (4 + f)];
+  M[2 + f + (5 + f) * (1)] = M[1 + (5 + f) * (2 + f)];
+  M[3 + f + (5 + f) * (1)] = M[1 + (5 + f) * (3 + f)];
+  M[4 + f + (5 + f) * (1)] = M[1 + (5 + f) * (4 + f)];
+  M[3 + f + (5 + f) * (2 + f)] = M[2 + f + (5 + f) * (3 + f)];
+  M[4 + f + (5 + f) * (2 + f)] = M[2 + f + (5 + f) * (4 + f)];
+}
+
+// fixed-length unit, 1 transverse and 1 longitudinal modes, with its payload (m_tip at the tip).
 // Gravity-gradient potential about D (second order in the body's extent): V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).
 // 224 operations after common-subexpression elimination.
-void unit_s1_r1_fixed_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
+inline void unit_s1_r1_fixed_with_payload_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_J = p.m_J;
@@ -178,10 +336,10 @@ void unit_s1_r1_fixed_gravity_gradient(const BodyParams& p, double mu, const dou
   dV[4 + f] = -t37*t46*(t10 + t5) - t47*(d1*t27 + t6) - t48*(-t0 + 3*(t8*t8))*(e1*t20 + e1*t36 + t19 + t21);
 }
 
-// fixed-length unit, 1 transverse and 1 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.
+// fixed-length unit, 1 transverse and 1 longitudinal modes, with its payload (m_tip at the tip).
 // Uniform field g along -y: V = g (m D_y + S_y), dV = dV/dq~.
 // 35 operations after common-subexpression elimination.
-void unit_s1_r1_fixed_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
+inline void unit_s1_r1_fixed_with_payload_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_J = p.m_J;
@@ -205,15 +363,11 @@ void unit_s1_r1_fixed_gravity_uniform(const BodyParams& p, double g, const doubl
   dV[4 + f] = g*sin_psi*(t1 + t4);
 }
 
-// fixed-length unit, 1 transverse and 1 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.
-// T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy.
-// 84 operations after common-subexpression elimination.
-void unit_s1_r1_fixed_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* cs, const double* zd, BodyEnergy* e) {
-  const double m_s = p.slewing.m;
+// payload (m_tip, J_tip at the tip) of the fixed-length unit, 1 transverse and 1 longitudinal modes, added to the unit's blocks.
+// T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy added.
+// 25 operations after common-subexpression elimination.
+inline void unit_s1_r1_fixed_payload_energy(const BodyParams& p, const double* z, const double* cs, const double* zd, BodyEnergy* e) {
   const double L_s = p.slewing.L;
-  const double EI_s = p.slewing.EI;
-  const double EA_s = p.slewing.EA;
-  const double m_J = p.m_J;
   const double m_tip = p.m_tip;
   const double J_tip = p.J_tip;
   const double psi_t = zd[0];
@@ -223,29 +377,21 @@ void unit_s1_r1_fixed_energy(const BodyParams& p, const double* /*J*/, const dou
   const double e1_t = zd[2];
   const double cos_psi = cs[0];
   const double sin_psi = cs[1];
-  const double t0 = d1*psi_t;
-  const double t1 = e1_t - t0;
-  const double t2 = m_s*(0.6366197723675814*e1_t - 0.3914958780198129*t0) + m_tip*t1;
-  const double t3 = d1_t + psi_t*(L_s + e1);
-  const double t4 = e1*psi_t;
-  const double t5 = L_s*psi_t;
-  const double t6 = m_s*(0.3914958780198129*d1_t + 0.6366197723675814*t4 + ((1.0/2.0))*t5) + m_tip*t3;
-  const double t7 = (1.0/L_s);
-  const double t8 = (psi_t*psi_t);
-  const double t9 = (d1*d1);
-  const double t10 = (e1*e1);
-  e->m = m_J + m_s + m_tip;
-  e->p_rel[0] = cos_psi*t2 - sin_psi*t6;
-  e->p_rel[1] = cos_psi*t6 + sin_psi*t2;
-  e->T_int = 0.947383674666785*J_tip*((d1_t*t7 + 0.7264773087612477*psi_t)*(d1_t*t7 + 0.7264773087612477*psi_t)) + ((1.0/2.0))*m_s*(((1.0/3.0))*(L_s*L_s)*t8 + 0.8105694691387022*L_s*e1*t8 + 0.25*(d1_t*d1_t) + 0.6778618667868112*d1_t*t4 + 0.5688257437099108*d1_t*t5 + 0.5*(e1_t*e1_t) - 0.6778618667868112*e1_t*t0 + 0.5*t10*t8 + 0.25*t8*t9) + ((1.0/2.0))*m_tip*((t1*t1) + (t3*t3));
-  e->V_e = 0.6168502750680849*EA_s*t10*t7 + 1.5452954210407739*EI_s*t9/(L_s*L_s*L_s);
+  const double t0 = -d1*psi_t + e1_t;
+  const double t1 = cos_psi*m_tip;
+  const double t2 = d1_t + psi_t*(L_s + e1);
+  const double t3 = m_tip*sin_psi;
+  e->m += m_tip;
+  e->p_rel[0] += t0*t1 - t2*t3;
+  e->p_rel[1] += t0*t3 + t1*t2;
+  e->T_int += 0.947383674666785*J_tip*((0.7264773087612477*psi_t + d1_t/L_s)*(0.7264773087612477*psi_t + d1_t/L_s)) + ((1.0/2.0))*m_tip*((t0*t0) + (t2*t2));
 }
 
 // Attachment of a child at the tip (d = 0) of this body; jq = (d_x, d_y, alpha).
 // g = D_child - D_parent, theta_rel = theta - psi_parent, B = d(g, theta)/d(jq), RC = d(g, theta)/dq~_parent (column-major 3x5, columns 2.. shifted by f),
 // gamma = second-order velocity terms of (g, theta).
 // 143 operations after common-subexpression elimination.
-void unit_s1_r1_fixed_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a) {
+inline void unit_s1_r1_fixed_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a) {
   const double L_s = p.slewing.L;
   const double psi_t = zd[0];
   const double d1 = z[1];
@@ -318,5 +464,29 @@ void unit_s1_r1_fixed_attach(const BodyParams& p, const double* z, const double*
   a->gamma[1] = -L_s*t26 + 2.7530109693450697*cos_psi*d1_t*dx_t*t6 + 2.6635766051807433e-31*cos_psi*dx_t*e1*psi_t*t6 + 2*cos_psi*dx_t*psi_t + 2.0*cos_psi*e1_t*psi_t - 3.944304526105059e-31*cos_psi*t12*t24 - d1*t22*t23 + 2.6635766051807433e-31*dx_t*e1_t*sin_psi*t6 - dy*t19 - sin_psi*t17 - sin_psi*t25 - t0*t26 - t15*t20 - t19*t2;
   a->gamma[2] = -1.1832913578315177e-30*d1_t*dx_t*t11 + 3.944304526105059e-31*d1*t24/(L_s*L_s*L_s);
 }
+
+}  // namespace
+
+// catalogue entry unit_s1_r1_fixed_rigid: the kernels above under the joint wrappers of kernels_internal.hpp
+void unit_s1_r1_fixed_rigid_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe) { unit_dynamics<unit_s1_r1_fixed_dynamics, 5, 0>(p, J, dJ, z, cs, zd, M, h, dVe); }
+void unit_s1_r1_fixed_rigid_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s1_r1_fixed_gravity_gradient, 0>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s1_r1_fixed_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s1_r1_fixed_gravity_uniform, 0>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s1_r1_fixed_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e) { unit_energy<unit_s1_r1_fixed_energy, 0>(p, J, z, cs, zd, e); }
+void unit_s1_r1_fixed_rigid_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s1_r1_fixed_attach, 0>(p, z, cs, zd, jq, jqd, a); }
+void unit_s1_r1_fixed_rigid_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h) { payload_dynamics<unit_s1_r1_fixed_payload_dynamics, 0>(p, z, cs, zd, M, h); }
+void unit_s1_r1_fixed_rigid_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s1_r1_fixed_with_payload_gravity_gradient, 0>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s1_r1_fixed_rigid_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s1_r1_fixed_with_payload_gravity_uniform, 0>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s1_r1_fixed_rigid_payload_energy(const BodyParams& p, const double* z, const double* cs, const double* zd, BodyEnergy* e) { payload_energy<unit_s1_r1_fixed_payload_energy, 0>(p, z, cs, zd, e); }
+
+// catalogue entry unit_s1_r1_fixed_flex: the kernels above under the joint wrappers of kernels_internal.hpp
+void unit_s1_r1_fixed_flex_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe) { unit_dynamics<unit_s1_r1_fixed_dynamics, 5, 1>(p, J, dJ, z, cs, zd, M, h, dVe); }
+void unit_s1_r1_fixed_flex_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s1_r1_fixed_gravity_gradient, 1>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s1_r1_fixed_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s1_r1_fixed_gravity_uniform, 1>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s1_r1_fixed_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e) { unit_energy<unit_s1_r1_fixed_energy, 1>(p, J, z, cs, zd, e); }
+void unit_s1_r1_fixed_flex_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s1_r1_fixed_attach, 1>(p, z, cs, zd, jq, jqd, a); }
+void unit_s1_r1_fixed_flex_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h) { payload_dynamics<unit_s1_r1_fixed_payload_dynamics, 1>(p, z, cs, zd, M, h); }
+void unit_s1_r1_fixed_flex_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s1_r1_fixed_with_payload_gravity_gradient, 1>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s1_r1_fixed_flex_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s1_r1_fixed_with_payload_gravity_uniform, 1>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s1_r1_fixed_flex_payload_energy(const BodyParams& p, const double* z, const double* cs, const double* zd, BodyEnergy* e) { payload_energy<unit_s1_r1_fixed_payload_energy, 1>(p, z, cs, zd, e); }
 
 }  // namespace flexsim::generated

@@ -8,17 +8,16 @@
 #include "kernels_internal.hpp"
 
 namespace flexsim::generated {
+namespace {
 
-// fixed-length unit, 2 transverse and 0 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.
+// fixed-length unit, 2 transverse and 0 longitudinal modes, without its payload and the joint's rotor and spring.
 // q~ = (Dx, Dy, psi, d1, d2); z = q~[2:].  Mass block M~ (column-major 5x5), velocity terms h = d/dt(dT/dq~') - dT/dq~ at zero accelerations, elastic gradient dVe/dq~; f = 1 puts q~[2:] one place further on in M, h, dVe (ahead of it the joint wrapper's eta).
-// 180 operations after common-subexpression elimination.
-void unit_s2_r0_fixed_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* z, const double* cs, const double* zd, int f, double* M, double* h, double* dVe) {
+// 90 operations after common-subexpression elimination.
+inline void unit_s2_r0_fixed_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* z, const double* cs, const double* zd, int f, double* M, double* h, double* dVe) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double EI_s = p.slewing.EI;
   const double m_J = p.m_J;
-  const double m_tip = p.m_tip;
-  const double J_tip = p.J_tip;
   const double psi_t = zd[0];
   const double d1 = z[1];
   const double d1_t = zd[1];
@@ -26,72 +25,49 @@ void unit_s2_r0_fixed_dynamics(const BodyParams& p, const double* /*J*/, const d
   const double d2_t = zd[2];
   const double cos_psi = cs[0];
   const double sin_psi = cs[1];
-  const double t0 = 1.0*m_tip;
-  const double t1 = 1.0*m_J + 1.0*m_s + t0;
-  const double t2 = m_s*sin_psi;
-  const double t3 = 0.5*L_s;
-  const double t4 = t2*t3;
-  const double t5 = sin_psi*t0;
-  const double t6 = L_s*t5;
-  const double t7 = cos_psi*m_s;
-  const double t8 = 0.3914958780198129*t7;
-  const double t9 = d1*t8;
-  const double t10 = cos_psi*t0;
-  const double t11 = d1*t10;
-  const double t12 = d2*t10;
-  const double t13 = 0.3914958780198129*t2;
-  const double t14 = 0.21696794755535964*t2;
-  const double t15 = t3*t7;
-  const double t16 = L_s*t10;
-  const double t17 = d2*t14;
-  const double t18 = 2.0*m_tip;
-  const double t19 = d1*t18;
-  const double t20 = (L_s*L_s);
-  const double t21 = (d1*d1);
-  const double t22 = 0.25*m_s;
-  const double t23 = (d2*d2);
-  const double t24 = L_s*m_s;
-  const double t25 = L_s*t0;
-  const double t26 = J_tip/L_s;
-  const double t27 = J_tip/t20;
-  const double t28 = t0 + t22;
-  const double t29 = d1_t*psi_t;
-  const double t30 = 0.7829917560396258*t29;
-  const double t31 = cos_psi*t18;
-  const double t32 = d2_t*psi_t;
-  const double t33 = (psi_t*psi_t);
-  const double t34 = sin_psi*t18;
-  const double t35 = 0.5*m_s;
-  const double t36 = d2*t32;
-  const double t37 = d1*t33;
-  const double t38 = d2*t33;
-  const double t39 = t0*t37 + t0*t38;
-  const double t40 = EI_s/(L_s*L_s*L_s);
-  M[0 + (5 + f) * (0)] = t1;
+  const double t0 = 1.0*m_J + 1.0*m_s;
+  const double t1 = m_s*sin_psi;
+  const double t2 = 0.5*L_s;
+  const double t3 = t1*t2;
+  const double t4 = cos_psi*m_s;
+  const double t5 = 0.3914958780198129*t4;
+  const double t6 = d1*t5;
+  const double t7 = 0.3914958780198129*t1;
+  const double t8 = 0.21696794755535964*t1;
+  const double t9 = t2*t4;
+  const double t10 = d2*t8;
+  const double t11 = 0.25*m_s;
+  const double t12 = L_s*m_s;
+  const double t13 = 0.7829917560396258*d1_t;
+  const double t14 = (psi_t*psi_t);
+  const double t15 = 0.5*m_s*psi_t;
+  const double t16 = t11*t14;
+  const double t17 = EI_s/(L_s*L_s*L_s);
+  M[0 + (5 + f) * (0)] = t0;
   M[0 + (5 + f) * (1)] = 0;
-  M[0 + (5 + f) * (2 + f)] = 0.21696794755535964*cos_psi*d2*m_s - t11 - t12 - t4 - t6 - t9;
-  M[0 + (5 + f) * (3 + f)] = -t13 - t5;
-  M[0 + (5 + f) * (4 + f)] = t14 - t5;
-  M[1 + (5 + f) * (1)] = t1;
-  M[1 + (5 + f) * (2 + f)] = -d1*t13 - d1*t5 - d2*t5 + t15 + t16 + t17;
-  M[1 + (5 + f) * (3 + f)] = t10 + t8;
-  M[1 + (5 + f) * (4 + f)] = 1.0*cos_psi*m_tip - 0.21696794755535964*t7;
-  M[2 + f + (5 + f) * (2 + f)] = 1.0*J_tip + d2*t19 + 0.3333333333333333*m_s*t20 + t0*t20 + t0*t21 + t0*t23 + t21*t22 + t22*t23;
-  M[2 + f + (5 + f) * (3 + f)] = 0.2844128718549554*t24 + t25 + 1.3765054846725349*t26;
-  M[2 + f + (5 + f) * (4 + f)] = -0.04538339344319348*t24 + t25 + 4.780778410211634*t26;
-  M[3 + f + (5 + f) * (3 + f)] = 1.89476734933357*t27 + t28;
-  M[3 + f + (5 + f) * (4 + f)] = t0 + 6.5807677026603555*t27;
-  M[4 + f + (5 + f) * (4 + f)] = 22.855842207545678*t27 + t28;
-  h[0] = 0.4339358951107193*cos_psi*d2_t*m_s*psi_t + 0.3914958780198129*d1*m_s*sin_psi*t33 + 1.0*d1*m_tip*sin_psi*t33 + 1.0*d2*m_tip*sin_psi*t33 - t15*t33 - t16*t33 - t17*t33 - t29*t31 - t30*t7 - t31*t32;
-  h[1] = 0.21696794755535964*cos_psi*d2*m_s*t33 + 0.4339358951107193*d2_t*m_s*psi_t*sin_psi - t11*t33 - t12*t33 - t2*t30 - t29*t34 - t32*t34 - t33*t4 - t33*t6 - t33*t9;
-  h[2 + f] = d1*t29*t35 + d2*t18*t29 + t18*t36 + t19*t29 + t19*t32 + t35*t36;
-  h[3 + f] = -t22*t37 - t39;
-  h[4 + f] = -t22*t38 - t39;
+  M[0 + (5 + f) * (2 + f)] = 0.21696794755535964*cos_psi*d2*m_s - t3 - t6;
+  M[0 + (5 + f) * (3 + f)] = -t7;
+  M[0 + (5 + f) * (4 + f)] = t8;
+  M[1 + (5 + f) * (1)] = t0;
+  M[1 + (5 + f) * (2 + f)] = -d1*t7 + t10 + t9;
+  M[1 + (5 + f) * (3 + f)] = t5;
+  M[1 + (5 + f) * (4 + f)] = -0.21696794755535964*t4;
+  M[2 + f + (5 + f) * (2 + f)] = 0.3333333333333333*(L_s*L_s)*m_s + (d1*d1)*t11 + (d2*d2)*t11;
+  M[2 + f + (5 + f) * (3 + f)] = 0.2844128718549554*t12;
+  M[2 + f + (5 + f) * (4 + f)] = -0.04538339344319348*t12;
+  M[3 + f + (5 + f) * (3 + f)] = t11;
+  M[3 + f + (5 + f) * (4 + f)] = 0;
+  M[4 + f + (5 + f) * (4 + f)] = t11;
+  h[0] = 0.4339358951107193*cos_psi*d2_t*m_s*psi_t + 0.3914958780198129*d1*m_s*sin_psi*t14 - psi_t*t13*t4 - t10*t14 - t14*t9;
+  h[1] = 0.21696794755535964*cos_psi*d2*m_s*t14 + 0.4339358951107193*d2_t*m_s*psi_t*sin_psi - psi_t*t1*t13 - t14*t3 - t14*t6;
+  h[2 + f] = d1*d1_t*t15 + d2*d2_t*t15;
+  h[3 + f] = -d1*t16;
+  h[4 + f] = -d2*t16;
   dVe[0] = 0;
   dVe[1] = 0;
   dVe[2 + f] = 0;
-  dVe[3 + f] = 3.0905908420815478*d1*t40;
-  dVe[4 + f] = 121.37970462834276*d2*t40;
+  dVe[3 + f] = 3.0905908420815478*d1*t17;
+  dVe[4 + f] = 121.37970462834276*d2*t17;
   M[1 + (5 + f) * (0)] = M[0 + (5 + f) * (1)];
   M[2 + f + (5 + f) * (0)] = M[0 + (5 + f) * (2 + f)];
   M[3 + f + (5 + f) * (0)] = M[0 + (5 + f) * (3 + f)];
@@ -104,10 +80,190 @@ void unit_s2_r0_fixed_dynamics(const BodyParams& p, const double* /*J*/, const d
   M[4 + f + (5 + f) * (3 + f)] = M[3 + f + (5 + f) * (4 + f)];
 }
 
-// fixed-length unit, 2 transverse and 0 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.
+// fixed-length unit, 2 transverse and 0 longitudinal modes, without its payload and the joint's rotor and spring.
+// Gravity-gradient potential about D (second order in the body's extent): V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).
+// 180 operations after common-subexpression elimination.
+inline void unit_s2_r0_fixed_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
+  const double m_s = p.slewing.m;
+  const double L_s = p.slewing.L;
+  const double m_J = p.m_J;
+  const double d1 = z[1];
+  const double d2 = z[2];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double Dx = D[0];
+  const double Dy = D[1];
+  const double t0 = (Dx*Dx) + (Dy*Dy);
+  const double t1 = (1.0/(t0*std::sqrt(t0)));
+  const double t2 = Dx*cos_psi + Dy*sin_psi;
+  const double t3 = 0.5*L_s*m_s;
+  const double t4 = Dx*sin_psi - Dy*cos_psi;
+  const double t5 = -t4;
+  const double t6 = d1*m_s;
+  const double t7 = d2*m_s;
+  const double t8 = 0.3914958780198129*t6 - 0.21696794755535964*t7;
+  const double t9 = -t2*t3 - t5*t8;
+  const double t10 = 0.3333333333333333*(L_s*L_s)*m_s;
+  const double t11 = 0.25*m_s;
+  const double t12 = (d1*d1)*t11 + (d2*d2)*t11;
+  const double t13 = t10 + t12;
+  const double t14 = 0.2844128718549554*L_s*t6 - 0.04538339344319348*L_s*t7;
+  const double t15 = t14*t5;
+  const double t16 = 3*t10*t2 + 3*t15;
+  const double t17 = 3*t12*t5 + 3*t14*t2;
+  const double t18 = -t0*t13 + t16*t2 + t17*t5;
+  const double t19 = (1.0/(t0*t0*std::sqrt(t0)));
+  const double t20 = ((1.0/2.0))*t19;
+  const double t21 = mu*t1;
+  const double t22 = t21*(1.0*m_J + 1.0*m_s);
+  const double t23 = 3*t19*t9;
+  const double t24 = ((5.0/2.0))*t18/(t0*t0*t0*std::sqrt(t0));
+  const double t25 = 2*t13;
+  const double t26 = sin_psi*t14;
+  const double t27 = 3*t2;
+  const double t28 = cos_psi*t14;
+  const double t29 = 3*t5;
+  const double t30 = -t2;
+  const double t31 = m_s*t21*t4;
+  const double t32 = mu*t19;
+  const double t33 = L_s*m_s*t2*t32*t5;
+  const double t34 = 0.25*t32*(-t0 + 3*(t5*t5));
+  V[0] = -mu*(t1*t9 + t18*t20);
+  dV[0] = Dx*t22 - mu*(-Dx*t23 - Dx*t24 + t1*(-cos_psi*t3 + sin_psi*t8) + ((1.0/2.0))*t19*(-Dx*t25 + cos_psi*t16 - sin_psi*t17 + t27*(cos_psi*t10 - t26) + t29*(-sin_psi*t12 + t28)));
+  dV[1] = Dy*t22 - mu*(-Dy*t23 - Dy*t24 + t1*(-cos_psi*t8 - sin_psi*t3) + ((1.0/2.0))*t19*(-Dy*t25 + cos_psi*t17 + sin_psi*t16 + t27*(sin_psi*t10 + t28) + t29*(cos_psi*t12 + t26)));
+  dV[2 + f] = -mu*(t1*(-t3*t5 - t30*t8) + t20*(t16*t5 + t17*t30 + t27*(t10*t5 + t14*t30) + t29*(t12*t30 + t15)));
+  dV[3 + f] = -0.3914958780198129*t31 - 0.8532386155648661*t33 - t34*t6;
+  dV[4 + f] = 0.21696794755535964*t31 + 0.13615018032958046*t33 - t34*t7;
+}
+
+// fixed-length unit, 2 transverse and 0 longitudinal modes, without its payload and the joint's rotor and spring.
+// Uniform field g along -y: V = g (m D_y + S_y), dV = dV/dq~.
+// 25 operations after common-subexpression elimination.
+inline void unit_s2_r0_fixed_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
+  const double m_s = p.slewing.m;
+  const double L_s = p.slewing.L;
+  const double m_J = p.m_J;
+  const double d1 = z[1];
+  const double d2 = z[2];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double Dy = D[1];
+  const double t0 = 0.5*L_s*m_s;
+  const double t1 = 1.0*m_J + 1.0*m_s;
+  const double t2 = 0.3914958780198129*m_s;
+  const double t3 = 0.21696794755535964*m_s;
+  const double t4 = d1*t2 - d2*t3;
+  const double t5 = cos_psi*g;
+  V[0] = g*(Dy*t1 + cos_psi*t4 + sin_psi*t0);
+  dV[0] = 0;
+  dV[1] = g*t1;
+  dV[2 + f] = g*(cos_psi*t0 - sin_psi*t4);
+  dV[3 + f] = t2*t5;
+  dV[4 + f] = -t3*t5;
+}
+
+// fixed-length unit, 2 transverse and 0 longitudinal modes, without its payload and the joint's rotor and spring.
+// T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy.
+// 60 operations after common-subexpression elimination.
+inline void unit_s2_r0_fixed_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* cs, const double* zd, BodyEnergy* e) {
+  const double m_s = p.slewing.m;
+  const double L_s = p.slewing.L;
+  const double EI_s = p.slewing.EI;
+  const double m_J = p.m_J;
+  const double psi_t = zd[0];
+  const double d1 = z[1];
+  const double d1_t = zd[1];
+  const double d2 = z[2];
+  const double d2_t = zd[2];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double t0 = (1.0/L_s);
+  const double t1 = m_s*psi_t;
+  const double t2 = -0.3914958780198129*d1*t0*t1 + 0.21696794755535964*d2*m_s*psi_t*t0;
+  const double t3 = L_s*cos_psi;
+  const double t4 = m_s*t0;
+  const double t5 = 0.3914958780198129*d1_t*t4 - 0.21696794755535964*d2_t*t4 + ((1.0/2.0))*t1;
+  const double t6 = L_s*sin_psi;
+  const double t7 = (psi_t*psi_t);
+  const double t8 = (d1*d1);
+  const double t9 = 0.25*t4;
+  const double t10 = (d2*d2);
+  e->m = m_J + m_s;
+  e->p_rel[0] = t2*t3 - t5*t6;
+  e->p_rel[1] = t2*t6 + t3*t5;
+  e->T_int = ((1.0/2.0))*L_s*(((1.0/3.0))*L_s*m_s*t7 + 0.5688257437099108*d1_t*t1 - 0.09076678688638697*d2_t*t1 + t9*((d1_t*d1_t) + t7*t8) + t9*((d2_t*d2_t) + t10*t7));
+  e->V_e = ((1.0/2.0))*(121.37970462834276*EI_s*t10 + 3.0905908420815478*EI_s*t8)/(L_s*L_s*L_s);
+}
+
+// payload (m_tip, J_tip at the tip) of the fixed-length unit, 2 transverse and 0 longitudinal modes, added to the unit's blocks.
+// q~ = (Dx, Dy, psi, d1, d2); z = q~[2:].  M~ += the payload's mass block, h += its velocity terms (M~ column-major 5x5; f = 1 puts q~[2:] one place further on in M, h (ahead of it the joint wrapper's eta)).
+// 88 operations after common-subexpression elimination.
+inline void unit_s2_r0_fixed_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, int f, double* M, double* h) {
+  const double L_s = p.slewing.L;
+  const double m_tip = p.m_tip;
+  const double J_tip = p.J_tip;
+  const double psi_t = zd[0];
+  const double d1 = z[1];
+  const double d1_t = zd[1];
+  const double d2 = z[2];
+  const double d2_t = zd[2];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double t0 = 1.0*m_tip;
+  const double t1 = sin_psi*t0;
+  const double t2 = L_s*t1;
+  const double t3 = cos_psi*t0;
+  const double t4 = d1*t3;
+  const double t5 = d2*t3;
+  const double t6 = -t1;
+  const double t7 = 2.0*m_tip;
+  const double t8 = d1*t7;
+  const double t9 = (L_s*L_s);
+  const double t10 = L_s*t0;
+  const double t11 = J_tip/L_s;
+  const double t12 = J_tip/t9;
+  const double t13 = psi_t*t7;
+  const double t14 = cos_psi*t13;
+  const double t15 = (psi_t*psi_t);
+  const double t16 = sin_psi*t13;
+  const double t17 = psi_t*t8;
+  const double t18 = d2*t13;
+  const double t19 = t0*t15;
+  const double t20 = -d1*t19 - d2*t19;
+  M[0 + (5 + f) * (0)] += t0;
+  M[0 + (5 + f) * (2 + f)] += -t2 - t4 - t5;
+  M[0 + (5 + f) * (3 + f)] += t6;
+  M[0 + (5 + f) * (4 + f)] += t6;
+  M[1 + (5 + f) * (1)] += t0;
+  M[1 + (5 + f) * (2 + f)] += 1.0*L_s*cos_psi*m_tip - d1*t1 - d2*t1;
+  M[1 + (5 + f) * (3 + f)] += t3;
+  M[1 + (5 + f) * (4 + f)] += t3;
+  M[2 + f + (5 + f) * (2 + f)] += 1.0*J_tip + (d1*d1)*t0 + (d2*d2)*t0 + d2*t8 + t0*t9;
+  M[2 + f + (5 + f) * (3 + f)] += t10 + 1.3765054846725349*t11;
+  M[2 + f + (5 + f) * (4 + f)] += t10 + 4.780778410211634*t11;
+  M[3 + f + (5 + f) * (3 + f)] += t0 + 1.89476734933357*t12;
+  M[3 + f + (5 + f) * (4 + f)] += t0 + 6.5807677026603555*t12;
+  M[4 + f + (5 + f) * (4 + f)] += t0 + 22.855842207545678*t12;
+  h[0] += -L_s*t15*t3 + 1.0*d1*m_tip*sin_psi*t15 - d1_t*t14 + 1.0*d2*m_tip*sin_psi*t15 - d2_t*t14;
+  h[1] += -d1_t*t16 - d2_t*t16 - t15*t2 - t15*t4 - t15*t5;
+  h[2 + f] += d1_t*t17 + d1_t*t18 + d2_t*t17 + d2_t*t18;
+  h[3 + f] += t20;
+  h[4 + f] += t20;
+  M[2 + f + (5 + f) * (0)] = M[0 + (5 + f) * (2 + f)];
+  M[3 + f + (5 + f) * (0)] = M[0 + (5 + f) * (3 + f)];
+  M[4 + f + (5 + f) * (0)] = M[0 + (5 + f) * (4 + f)];
+  M[2 + f + (5 + f) * (1)] = M[1 + (5 + f) * (2 + f)];
+  M[3 + f + (5 + f) * (1)] = M[1 + (5 + f) * (3 + f)];
+  M[4 + f + (5 + f) * (1)] = M[1 + (5 + f) * (4 + f)];
+  M[3 + f + (5 + f) * (2 + f)] = M[2 + f + (5 + f) * (3 + f)];
+  M[4 + f + (5 + f) * (2 + f)] = M[2 + f + (5 + f) * (4 + f)];
+  M[4 + f + (5 + f) * (3 + f)] = M[3 + f + (5 + f) * (4 + f)];
+}
+
+// fixed-length unit, 2 transverse and 0 longitudinal modes, with its payload (m_tip at the tip).
 // Gravity-gradient potential about D (second order in the body's extent): V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).
 // 214 operations after common-subexpression elimination.
-void unit_s2_r0_fixed_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
+inline void unit_s2_r0_fixed_with_payload_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_J = p.m_J;
@@ -172,10 +328,10 @@ void unit_s2_r0_fixed_gravity_gradient(const BodyParams& p, double mu, const dou
   dV[4 + f] = -t42*(1.0*m_tip - t10) - t43*(1.0*L_s*m_tip - t24) - t45*(d2*t3 + t44);
 }
 
-// fixed-length unit, 2 transverse and 0 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.
+// fixed-length unit, 2 transverse and 0 longitudinal modes, with its payload (m_tip at the tip).
 // Uniform field g along -y: V = g (m D_y + S_y), dV = dV/dq~.
 // 35 operations after common-subexpression elimination.
-void unit_s2_r0_fixed_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
+inline void unit_s2_r0_fixed_with_payload_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_J = p.m_J;
@@ -200,14 +356,11 @@ void unit_s2_r0_fixed_gravity_uniform(const BodyParams& p, double g, const doubl
   dV[4 + f] = t6*(1.0*m_tip - t4);
 }
 
-// fixed-length unit, 2 transverse and 0 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.
-// T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy.
-// 79 operations after common-subexpression elimination.
-void unit_s2_r0_fixed_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* cs, const double* zd, BodyEnergy* e) {
-  const double m_s = p.slewing.m;
+// payload (m_tip, J_tip at the tip) of the fixed-length unit, 2 transverse and 0 longitudinal modes, added to the unit's blocks.
+// T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy added.
+// 32 operations after common-subexpression elimination.
+inline void unit_s2_r0_fixed_payload_energy(const BodyParams& p, const double* z, const double* cs, const double* zd, BodyEnergy* e) {
   const double L_s = p.slewing.L;
-  const double EI_s = p.slewing.EI;
-  const double m_J = p.m_J;
   const double m_tip = p.m_tip;
   const double J_tip = p.J_tip;
   const double psi_t = zd[0];
@@ -218,27 +371,21 @@ void unit_s2_r0_fixed_energy(const BodyParams& p, const double* /*J*/, const dou
   const double cos_psi = cs[0];
   const double sin_psi = cs[1];
   const double t0 = d1 + d2;
-  const double t1 = m_s*(-0.3914958780198129*d1*psi_t + 0.21696794755535964*d2*psi_t) - m_tip*psi_t*t0;
-  const double t2 = L_s*psi_t;
-  const double t3 = d1_t + d2_t + t2;
-  const double t4 = m_s*(0.3914958780198129*d1_t - 0.21696794755535964*d2_t + ((1.0/2.0))*t2) + m_tip*t3;
-  const double t5 = (1.0/L_s);
-  const double t6 = (psi_t*psi_t);
-  const double t7 = (d1*d1);
-  const double t8 = 0.25*t6;
-  const double t9 = (d2*d2);
-  e->m = m_J + m_s + m_tip;
-  e->p_rel[0] = cos_psi*t1 - sin_psi*t4;
-  e->p_rel[1] = cos_psi*t4 + sin_psi*t1;
-  e->T_int = 11.427921103772839*J_tip*((0.287924970906903*d1_t*t5 + d2_t*t5 + 0.20917095798960744*psi_t)*(0.287924970906903*d1_t*t5 + d2_t*t5 + 0.20917095798960744*psi_t)) + ((1.0/2.0))*m_s*(((1.0/3.0))*(L_s*L_s)*t6 + 0.25*(d1_t*d1_t) + 0.5688257437099108*d1_t*t2 + 0.25*(d2_t*d2_t) - 0.09076678688638697*d2_t*t2 + t7*t8 + t8*t9) + ((1.0/2.0))*m_tip*((t0*t0)*t6 + (t3*t3));
-  e->V_e = ((1.0/2.0))*EI_s*(3.0905908420815478*t7 + 121.37970462834276*t9)/(L_s*L_s*L_s);
+  const double t1 = m_tip*psi_t*t0;
+  const double t2 = L_s*psi_t + d1_t + d2_t;
+  const double t3 = m_tip*t2;
+  const double t4 = (1.0/L_s);
+  e->m += m_tip;
+  e->p_rel[0] += -cos_psi*t1 - sin_psi*t3;
+  e->p_rel[1] += cos_psi*t3 - sin_psi*t1;
+  e->T_int += 11.427921103772839*J_tip*((0.287924970906903*d1_t*t4 + d2_t*t4 + 0.20917095798960744*psi_t)*(0.287924970906903*d1_t*t4 + d2_t*t4 + 0.20917095798960744*psi_t)) + ((1.0/2.0))*m_tip*((psi_t*psi_t)*(t0*t0) + (t2*t2));
 }
 
 // Attachment of a child at the tip (d = 0) of this body; jq = (d_x, d_y, alpha).
 // g = D_child - D_parent, theta_rel = theta - psi_parent, B = d(g, theta)/d(jq), RC = d(g, theta)/dq~_parent (column-major 3x5, columns 2.. shifted by f),
 // gamma = second-order velocity terms of (g, theta).
 // 152 operations after common-subexpression elimination.
-void unit_s2_r0_fixed_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a) {
+inline void unit_s2_r0_fixed_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a) {
   const double L_s = p.slewing.L;
   const double psi_t = zd[0];
   const double d1 = z[1];
@@ -316,5 +463,29 @@ void unit_s2_r0_fixed_attach(const BodyParams& p, const double* z, const double*
   a->gamma[1] = 2.7530109693450697*cos_psi*d1_t*dx_t*t7 + 9.561556820423268*cos_psi*d2_t*dx_t*t7 + 2*cos_psi*dx_t*psi_t - cos_psi*dy*t19 - 3.944304526105059e-31*d1*t29 - 1.67632942359465e-30*d2*t29 - sin_psi*t16 - sin_psi*t18 - sin_psi*t24 - t1*t28 - t15*t20 - t19*t5 - t2*t28 - t22*t25;
   a->gamma[2] = 3.944304526105059e-31*d1*t27*t31 - 1.1832913578315177e-30*d1_t*t30 + 8.874685183736383e-30*d2*t27*t31 - 9.663546088957395e-30*d2_t*t30;
 }
+
+}  // namespace
+
+// catalogue entry unit_s2_r0_fixed_rigid: the kernels above under the joint wrappers of kernels_internal.hpp
+void unit_s2_r0_fixed_rigid_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe) { unit_dynamics<unit_s2_r0_fixed_dynamics, 5, 0>(p, J, dJ, z, cs, zd, M, h, dVe); }
+void unit_s2_r0_fixed_rigid_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s2_r0_fixed_gravity_gradient, 0>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s2_r0_fixed_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s2_r0_fixed_gravity_uniform, 0>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s2_r0_fixed_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e) { unit_energy<unit_s2_r0_fixed_energy, 0>(p, J, z, cs, zd, e); }
+void unit_s2_r0_fixed_rigid_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s2_r0_fixed_attach, 0>(p, z, cs, zd, jq, jqd, a); }
+void unit_s2_r0_fixed_rigid_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h) { payload_dynamics<unit_s2_r0_fixed_payload_dynamics, 0>(p, z, cs, zd, M, h); }
+void unit_s2_r0_fixed_rigid_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s2_r0_fixed_with_payload_gravity_gradient, 0>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s2_r0_fixed_rigid_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s2_r0_fixed_with_payload_gravity_uniform, 0>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s2_r0_fixed_rigid_payload_energy(const BodyParams& p, const double* z, const double* cs, const double* zd, BodyEnergy* e) { payload_energy<unit_s2_r0_fixed_payload_energy, 0>(p, z, cs, zd, e); }
+
+// catalogue entry unit_s2_r0_fixed_flex: the kernels above under the joint wrappers of kernels_internal.hpp
+void unit_s2_r0_fixed_flex_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe) { unit_dynamics<unit_s2_r0_fixed_dynamics, 5, 1>(p, J, dJ, z, cs, zd, M, h, dVe); }
+void unit_s2_r0_fixed_flex_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s2_r0_fixed_gravity_gradient, 1>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s2_r0_fixed_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s2_r0_fixed_gravity_uniform, 1>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s2_r0_fixed_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e) { unit_energy<unit_s2_r0_fixed_energy, 1>(p, J, z, cs, zd, e); }
+void unit_s2_r0_fixed_flex_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s2_r0_fixed_attach, 1>(p, z, cs, zd, jq, jqd, a); }
+void unit_s2_r0_fixed_flex_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h) { payload_dynamics<unit_s2_r0_fixed_payload_dynamics, 1>(p, z, cs, zd, M, h); }
+void unit_s2_r0_fixed_flex_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s2_r0_fixed_with_payload_gravity_gradient, 1>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s2_r0_fixed_flex_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s2_r0_fixed_with_payload_gravity_uniform, 1>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s2_r0_fixed_flex_payload_energy(const BodyParams& p, const double* z, const double* cs, const double* zd, BodyEnergy* e) { payload_energy<unit_s2_r0_fixed_payload_energy, 1>(p, z, cs, zd, e); }
 
 }  // namespace flexsim::generated

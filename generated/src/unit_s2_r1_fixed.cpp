@@ -8,18 +8,17 @@
 #include "kernels_internal.hpp"
 
 namespace flexsim::generated {
+namespace {
 
-// fixed-length unit, 2 transverse and 1 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.
+// fixed-length unit, 2 transverse and 1 longitudinal modes, without its payload and the joint's rotor and spring.
 // q~ = (Dx, Dy, psi, d1, d2, e1); z = q~[2:].  Mass block M~ (column-major 6x6), velocity terms h = d/dt(dT/dq~') - dT/dq~ at zero accelerations, elastic gradient dVe/dq~; f = 1 puts q~[2:] one place further on in M, h, dVe (ahead of it the joint wrapper's eta).
-// 285 operations after common-subexpression elimination.
-void unit_s2_r1_fixed_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* z, const double* cs, const double* zd, int f, double* M, double* h, double* dVe) {
+// 153 operations after common-subexpression elimination.
+inline void unit_s2_r1_fixed_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* z, const double* cs, const double* zd, int f, double* M, double* h, double* dVe) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double EI_s = p.slewing.EI;
   const double EA_s = p.slewing.EA;
   const double m_J = p.m_J;
-  const double m_tip = p.m_tip;
-  const double J_tip = p.J_tip;
   const double psi_t = zd[0];
   const double d1 = z[1];
   const double d1_t = zd[1];
@@ -30,94 +29,66 @@ void unit_s2_r1_fixed_dynamics(const BodyParams& p, const double* /*J*/, const d
   const double cos_psi = cs[0];
   const double sin_psi = cs[1];
   const double t0 = 1.0*m_s;
-  const double t1 = 1.0*m_tip;
-  const double t2 = 1.0*m_J + t0 + t1;
-  const double t3 = 0.5*m_s;
-  const double t4 = L_s*t3;
-  const double t5 = sin_psi*t4;
-  const double t6 = sin_psi*t1;
-  const double t7 = L_s*t6;
-  const double t8 = cos_psi*m_s;
-  const double t9 = 0.3914958780198129*t8;
-  const double t10 = d1*t9;
-  const double t11 = cos_psi*t1;
-  const double t12 = d1*t11;
-  const double t13 = d2*t11;
-  const double t14 = m_s*sin_psi;
-  const double t15 = 0.6366197723675814*t14;
-  const double t16 = e1*t15;
-  const double t17 = e1*t6;
-  const double t18 = 0.3914958780198129*t14;
-  const double t19 = 0.21696794755535964*t14;
-  const double t20 = 0.6366197723675814*t8;
-  const double t21 = cos_psi*t4;
-  const double t22 = L_s*t11;
-  const double t23 = e1*t20;
-  const double t24 = e1*t11;
-  const double t25 = d2*t19;
-  const double t26 = e1*m_s;
-  const double t27 = 2.0*m_tip;
-  const double t28 = L_s*t27;
-  const double t29 = d1*t27;
-  const double t30 = (L_s*L_s);
-  const double t31 = (d1*d1);
-  const double t32 = 0.25*m_s;
-  const double t33 = (d2*d2);
-  const double t34 = (e1*e1);
-  const double t35 = (1.0/L_s);
-  const double t36 = J_tip*t35;
-  const double t37 = L_s*m_s;
-  const double t38 = L_s*t1;
-  const double t39 = e1*t1;
-  const double t40 = t38 + t39;
-  const double t41 = d1*t1;
-  const double t42 = d2*t1;
-  const double t43 = J_tip/t30;
-  const double t44 = t1 + t32;
-  const double t45 = d1_t*psi_t;
-  const double t46 = 0.7829917560396258*t45;
-  const double t47 = t27*t45;
-  const double t48 = d2_t*psi_t;
-  const double t49 = t27*t48;
-  const double t50 = e1_t*psi_t;
-  const double t51 = t27*t50;
-  const double t52 = (psi_t*psi_t);
-  const double t53 = t32*t52;
-  const double t54 = -2.0*e1_t*m_tip*psi_t + t41*t52 + t42*t52;
-  const double t55 = EI_s/(L_s*L_s*L_s);
-  M[0 + (6 + f) * (0)] = t2;
+  const double t1 = 1.0*m_J + t0;
+  const double t2 = 0.5*m_s;
+  const double t3 = L_s*t2;
+  const double t4 = sin_psi*t3;
+  const double t5 = cos_psi*m_s;
+  const double t6 = 0.3914958780198129*t5;
+  const double t7 = d1*t6;
+  const double t8 = m_s*sin_psi;
+  const double t9 = 0.6366197723675814*t8;
+  const double t10 = e1*t9;
+  const double t11 = 0.3914958780198129*t8;
+  const double t12 = 0.21696794755535964*t8;
+  const double t13 = 0.6366197723675814*t5;
+  const double t14 = cos_psi*t3;
+  const double t15 = e1*t13;
+  const double t16 = d2*t12;
+  const double t17 = e1*m_s;
+  const double t18 = 0.25*m_s;
+  const double t19 = L_s*m_s;
+  const double t20 = 0.7829917560396258*d1_t;
+  const double t21 = psi_t*t8;
+  const double t22 = (psi_t*psi_t);
+  const double t23 = e1_t*psi_t;
+  const double t24 = psi_t*t2;
+  const double t25 = t18*t22;
+  const double t26 = m_s*psi_t;
+  const double t27 = EI_s/(L_s*L_s*L_s);
+  M[0 + (6 + f) * (0)] = t1;
   M[0 + (6 + f) * (1)] = 0;
-  M[0 + (6 + f) * (2 + f)] = 0.21696794755535964*cos_psi*d2*m_s - t10 - t12 - t13 - t16 - t17 - t5 - t7;
-  M[0 + (6 + f) * (3 + f)] = -t18 - t6;
-  M[0 + (6 + f) * (4 + f)] = t19 - t6;
-  M[0 + (6 + f) * (5 + f)] = t11 + t20;
-  M[1 + (6 + f) * (1)] = t2;
-  M[1 + (6 + f) * (2 + f)] = -d1*t18 - d1*t6 - d2*t6 + t21 + t22 + t23 + t24 + t25;
-  M[1 + (6 + f) * (3 + f)] = t11 + t9;
-  M[1 + (6 + f) * (4 + f)] = 1.0*cos_psi*m_tip - 0.21696794755535964*t8;
-  M[1 + (6 + f) * (5 + f)] = t15 + t6;
-  M[2 + f + (6 + f) * (2 + f)] = 1.0*J_tip + 0.8105694691387022*L_s*t26 + d2*t29 + e1*t28 + 0.3333333333333333*m_s*t30 + t1*t30 + t1*t31 + t1*t33 + t1*t34 + t3*t34 + t31*t32 + t32*t33;
-  M[2 + f + (6 + f) * (3 + f)] = 0.3389309333934056*t26 + 1.3765054846725349*t36 + 0.2844128718549554*t37 + t40;
-  M[2 + f + (6 + f) * (4 + f)] = -0.09679770496729355*t26 + 4.780778410211634*t36 - 0.04538339344319348*t37 + t40;
-  M[2 + f + (6 + f) * (5 + f)] = -0.3389309333934056*d1*m_s + 0.09679770496729355*d2*m_s - t41 - t42;
-  M[3 + f + (6 + f) * (3 + f)] = 1.89476734933357*t43 + t44;
-  M[3 + f + (6 + f) * (4 + f)] = t1 + 6.5807677026603555*t43;
+  M[0 + (6 + f) * (2 + f)] = 0.21696794755535964*cos_psi*d2*m_s - t10 - t4 - t7;
+  M[0 + (6 + f) * (3 + f)] = -t11;
+  M[0 + (6 + f) * (4 + f)] = t12;
+  M[0 + (6 + f) * (5 + f)] = t13;
+  M[1 + (6 + f) * (1)] = t1;
+  M[1 + (6 + f) * (2 + f)] = -d1*t11 + t14 + t15 + t16;
+  M[1 + (6 + f) * (3 + f)] = t6;
+  M[1 + (6 + f) * (4 + f)] = -0.21696794755535964*t5;
+  M[1 + (6 + f) * (5 + f)] = t9;
+  M[2 + f + (6 + f) * (2 + f)] = 0.3333333333333333*(L_s*L_s)*m_s + 0.8105694691387022*L_s*t17 + (d1*d1)*t18 + (d2*d2)*t18 + (e1*e1)*t2;
+  M[2 + f + (6 + f) * (3 + f)] = 0.3389309333934056*t17 + 0.2844128718549554*t19;
+  M[2 + f + (6 + f) * (4 + f)] = -0.09679770496729355*t17 - 0.04538339344319348*t19;
+  M[2 + f + (6 + f) * (5 + f)] = -0.3389309333934056*d1*m_s + 0.09679770496729355*d2*m_s;
+  M[3 + f + (6 + f) * (3 + f)] = t18;
+  M[3 + f + (6 + f) * (4 + f)] = 0;
   M[3 + f + (6 + f) * (5 + f)] = 0;
-  M[4 + f + (6 + f) * (4 + f)] = 22.855842207545678*t43 + t44;
+  M[4 + f + (6 + f) * (4 + f)] = t18;
   M[4 + f + (6 + f) * (5 + f)] = 0;
-  M[5 + f + (6 + f) * (5 + f)] = t1 + t3;
-  h[0] = 0.4339358951107193*cos_psi*d2_t*m_s*psi_t - cos_psi*t47 - cos_psi*t49 + 0.3914958780198129*d1*m_s*sin_psi*t52 + 1.0*d1*m_tip*sin_psi*t52 + 1.0*d2*m_tip*sin_psi*t52 - sin_psi*t51 - 1.2732395447351628*t14*t50 - t21*t52 - t22*t52 - t23*t52 - t24*t52 - t25*t52 - t46*t8;
-  h[1] = 0.21696794755535964*cos_psi*d2*m_s*t52 + 1.2732395447351628*cos_psi*e1_t*m_s*psi_t + 2.0*cos_psi*e1_t*m_tip*psi_t + 0.4339358951107193*d2_t*m_s*psi_t*sin_psi - sin_psi*t47 - sin_psi*t49 - t10*t52 - t12*t52 - t13*t52 - t14*t46 - t16*t52 - t17*t52 - t5*t52 - t52*t7;
-  h[2 + f] = d1*t3*t45 + d2*t3*t48 + d2*t47 + d2*t49 + e1*t0*t50 + e1*t51 + t28*t50 + t29*t45 + t29*t48 + 0.8105694691387022*t37*t50;
-  h[3 + f] = -d1*t53 + 0.6778618667868112*e1_t*m_s*psi_t - t54;
-  h[4 + f] = -d2*t53 - 0.1935954099345871*m_s*t50 - t54;
-  h[5 + f] = 0.1935954099345871*d2_t*m_s*psi_t - e1*t3*t52 - 0.6778618667868112*m_s*t45 - 0.4052847345693511*t37*t52 - t38*t52 - t39*t52 - t47 - t49;
+  M[5 + f + (6 + f) * (5 + f)] = t2;
+  h[0] = 0.4339358951107193*cos_psi*d2_t*m_s*psi_t + 0.3914958780198129*d1*m_s*sin_psi*t22 - 1.2732395447351628*e1_t*t21 - psi_t*t20*t5 - t14*t22 - t15*t22 - t16*t22;
+  h[1] = 0.21696794755535964*cos_psi*d2*m_s*t22 + 1.2732395447351628*cos_psi*e1_t*m_s*psi_t + 0.4339358951107193*d2_t*m_s*psi_t*sin_psi - t10*t22 - t20*t21 - t22*t4 - t22*t7;
+  h[2 + f] = d1*d1_t*t24 + d2*d2_t*t24 + e1*t0*t23 + 0.8105694691387022*t19*t23;
+  h[3 + f] = -d1*t25 + 0.6778618667868112*e1_t*m_s*psi_t;
+  h[4 + f] = -d2*t25 - 0.1935954099345871*e1_t*t26;
+  h[5 + f] = -0.6778618667868112*d1_t*t26 + 0.1935954099345871*d2_t*m_s*psi_t - e1*t2*t22 - 0.4052847345693511*t19*t22;
   dVe[0] = 0;
   dVe[1] = 0;
   dVe[2 + f] = 0;
-  dVe[3 + f] = 3.0905908420815478*d1*t55;
-  dVe[4 + f] = 121.37970462834276*d2*t55;
-  dVe[5 + f] = 1.2337005501361697*EA_s*e1*t35;
+  dVe[3 + f] = 3.0905908420815478*d1*t27;
+  dVe[4 + f] = 121.37970462834276*d2*t27;
+  dVe[5 + f] = 1.2337005501361697*EA_s*e1/L_s;
   M[1 + (6 + f) * (0)] = M[0 + (6 + f) * (1)];
   M[2 + f + (6 + f) * (0)] = M[0 + (6 + f) * (2 + f)];
   M[3 + f + (6 + f) * (0)] = M[0 + (6 + f) * (3 + f)];
@@ -135,10 +106,225 @@ void unit_s2_r1_fixed_dynamics(const BodyParams& p, const double* /*J*/, const d
   M[5 + f + (6 + f) * (4 + f)] = M[4 + f + (6 + f) * (5 + f)];
 }
 
-// fixed-length unit, 2 transverse and 1 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.
+// fixed-length unit, 2 transverse and 1 longitudinal modes, without its payload and the joint's rotor and spring.
+// Gravity-gradient potential about D (second order in the body's extent): V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).
+// 220 operations after common-subexpression elimination.
+inline void unit_s2_r1_fixed_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
+  const double m_s = p.slewing.m;
+  const double L_s = p.slewing.L;
+  const double m_J = p.m_J;
+  const double d1 = z[1];
+  const double d2 = z[2];
+  const double e1 = z[3];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double Dx = D[0];
+  const double Dy = D[1];
+  const double t0 = (Dx*Dx) + (Dy*Dy);
+  const double t1 = (1.0/(t0*std::sqrt(t0)));
+  const double t2 = Dx*cos_psi + Dy*sin_psi;
+  const double t3 = 0.5*m_s;
+  const double t4 = e1*m_s;
+  const double t5 = L_s*t3 + 0.6366197723675814*t4;
+  const double t6 = Dx*sin_psi - Dy*cos_psi;
+  const double t7 = -t6;
+  const double t8 = d1*m_s;
+  const double t9 = d2*m_s;
+  const double t10 = 0.3914958780198129*t8 - 0.21696794755535964*t9;
+  const double t11 = -t10*t7 - t2*t5;
+  const double t12 = 0.25*m_s;
+  const double t13 = (d1*d1)*t12 + (d2*d2)*t12;
+  const double t14 = 0.3333333333333333*(L_s*L_s)*m_s + 0.8105694691387022*L_s*t4 + (e1*e1)*t3;
+  const double t15 = t13 + t14;
+  const double t16 = 0.3389309333934056*t4;
+  const double t17 = 0.09679770496729355*t4;
+  const double t18 = 0.2844128718549554*L_s*t8 - 0.04538339344319348*L_s*t9 + d1*t16 - d2*t17;
+  const double t19 = 3*t13*t7 + 3*t18*t2;
+  const double t20 = t18*t7;
+  const double t21 = 3*t14*t2 + 3*t20;
+  const double t22 = -t0*t15 + t19*t7 + t2*t21;
+  const double t23 = (1.0/(t0*t0*std::sqrt(t0)));
+  const double t24 = ((1.0/2.0))*t23;
+  const double t25 = 1.0*m_s;
+  const double t26 = mu*t1;
+  const double t27 = t26*(1.0*m_J + t25);
+  const double t28 = 3*t11*t23;
+  const double t29 = ((5.0/2.0))*t22/(t0*t0*t0*std::sqrt(t0));
+  const double t30 = 2*t15;
+  const double t31 = cos_psi*t18;
+  const double t32 = 3*t7;
+  const double t33 = sin_psi*t18;
+  const double t34 = 3*t2;
+  const double t35 = -t2;
+  const double t36 = m_s*t26;
+  const double t37 = L_s*m_s;
+  const double t38 = mu*t23;
+  const double t39 = t34*t38*t7;
+  const double t40 = 0.25*t38*(-t0 + 3*(t7*t7));
+  V[0] = -mu*(t1*t11 + t22*t24);
+  dV[0] = Dx*t27 - mu*(-Dx*t28 - Dx*t29 + t1*(-cos_psi*t5 + sin_psi*t10) + ((1.0/2.0))*t23*(-Dx*t30 + cos_psi*t21 - sin_psi*t19 + t32*(-sin_psi*t13 + t31) + t34*(cos_psi*t14 - t33)));
+  dV[1] = Dy*t27 - mu*(-Dy*t28 - Dy*t29 + t1*(-cos_psi*t10 - sin_psi*t5) + ((1.0/2.0))*t23*(-Dy*t30 + cos_psi*t19 + sin_psi*t21 + t32*(cos_psi*t13 + t33) + t34*(sin_psi*t14 + t31)));
+  dV[2 + f] = -mu*(t1*(-t10*t35 - t5*t7) + t24*(t19*t35 + t21*t7 + t32*(t13*t35 + t20) + t34*(t14*t7 + t18*t35)));
+  dV[3 + f] = -0.3914958780198129*t36*t6 - t39*(t16 + 0.2844128718549554*t37) - t40*t8;
+  dV[4 + f] = 0.21696794755535964*m_s*mu*t1*t6 - t39*(-t17 - 0.04538339344319348*t37) - t40*t9;
+  dV[5 + f] = -mu*t24*(-t0 + 3*(t2*t2))*(e1*t25 + 0.8105694691387022*t37) - 0.6366197723675814*t35*t36 - t39*(0.3389309333934056*t8 - 0.09679770496729355*t9);
+}
+
+// fixed-length unit, 2 transverse and 1 longitudinal modes, without its payload and the joint's rotor and spring.
+// Uniform field g along -y: V = g (m D_y + S_y), dV = dV/dq~.
+// 30 operations after common-subexpression elimination.
+inline void unit_s2_r1_fixed_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
+  const double m_s = p.slewing.m;
+  const double L_s = p.slewing.L;
+  const double m_J = p.m_J;
+  const double d1 = z[1];
+  const double d2 = z[2];
+  const double e1 = z[3];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double Dy = D[1];
+  const double t0 = 1.0*m_J + 1.0*m_s;
+  const double t1 = 0.3914958780198129*m_s;
+  const double t2 = 0.21696794755535964*m_s;
+  const double t3 = d1*t1 - d2*t2;
+  const double t4 = 0.6366197723675814*m_s;
+  const double t5 = 0.5*L_s*m_s + e1*t4;
+  const double t6 = cos_psi*g;
+  V[0] = g*(Dy*t0 + cos_psi*t3 + sin_psi*t5);
+  dV[0] = 0;
+  dV[1] = g*t0;
+  dV[2 + f] = g*(cos_psi*t5 - sin_psi*t3);
+  dV[3 + f] = t1*t6;
+  dV[4 + f] = -t2*t6;
+  dV[5 + f] = g*sin_psi*t4;
+}
+
+// fixed-length unit, 2 transverse and 1 longitudinal modes, without its payload and the joint's rotor and spring.
+// T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy.
+// 96 operations after common-subexpression elimination.
+inline void unit_s2_r1_fixed_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* cs, const double* zd, BodyEnergy* e) {
+  const double m_s = p.slewing.m;
+  const double L_s = p.slewing.L;
+  const double EI_s = p.slewing.EI;
+  const double EA_s = p.slewing.EA;
+  const double m_J = p.m_J;
+  const double psi_t = zd[0];
+  const double d1 = z[1];
+  const double d1_t = zd[1];
+  const double d2 = z[2];
+  const double d2_t = zd[2];
+  const double e1 = z[3];
+  const double e1_t = zd[3];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double t0 = (1.0/L_s);
+  const double t1 = m_s*t0;
+  const double t2 = m_s*psi_t;
+  const double t3 = t0*t2;
+  const double t4 = -0.3914958780198129*d1*t3 + 0.21696794755535964*d2*t3 + 0.6366197723675814*e1_t*t1;
+  const double t5 = L_s*cos_psi;
+  const double t6 = 0.3914958780198129*d1_t*t1 - 0.21696794755535964*d2_t*t1 + 0.6366197723675814*e1*t3 + ((1.0/2.0))*t2;
+  const double t7 = L_s*sin_psi;
+  const double t8 = (psi_t*psi_t);
+  const double t9 = m_s*t8;
+  const double t10 = (d1*d1);
+  const double t11 = 0.25*t1;
+  const double t12 = (d2*d2);
+  const double t13 = (e1*e1);
+  const double t14 = 2*e1_t*psi_t;
+  e->m = m_J + m_s;
+  e->p_rel[0] = t4*t5 - t6*t7;
+  e->p_rel[1] = t4*t7 + t5*t6;
+  e->T_int = ((1.0/2.0))*L_s*(((1.0/3.0))*L_s*t9 + 0.5688257437099108*d1_t*t2 - 0.09076678688638697*d2_t*t2 + 0.8105694691387022*e1*t9 + 0.5*t1*((e1_t*e1_t) + t13*t8) + 0.3389309333934056*t1*(-d1*t14 + 2*d1_t*e1*psi_t) - 0.09679770496729355*t1*(-d2*t14 + 2*d2_t*e1*psi_t) + t11*((d1_t*d1_t) + t10*t8) + t11*((d2_t*d2_t) + t12*t8));
+  e->V_e = 0.6168502750680849*EA_s*t0*t13 + ((1.0/2.0))*(3.0905908420815478*EI_s*t10 + 121.37970462834276*EI_s*t12)/(L_s*L_s*L_s);
+}
+
+// payload (m_tip, J_tip at the tip) of the fixed-length unit, 2 transverse and 1 longitudinal modes, added to the unit's blocks.
+// q~ = (Dx, Dy, psi, d1, d2, e1); z = q~[2:].  M~ += the payload's mass block, h += its velocity terms (M~ column-major 6x6; f = 1 puts q~[2:] one place further on in M, h (ahead of it the joint wrapper's eta)).
+// 124 operations after common-subexpression elimination.
+inline void unit_s2_r1_fixed_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, int f, double* M, double* h) {
+  const double L_s = p.slewing.L;
+  const double m_tip = p.m_tip;
+  const double J_tip = p.J_tip;
+  const double psi_t = zd[0];
+  const double d1 = z[1];
+  const double d1_t = zd[1];
+  const double d2 = z[2];
+  const double d2_t = zd[2];
+  const double e1 = z[3];
+  const double e1_t = zd[3];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double t0 = 1.0*m_tip;
+  const double t1 = sin_psi*t0;
+  const double t2 = L_s*t1;
+  const double t3 = cos_psi*t0;
+  const double t4 = d1*t3;
+  const double t5 = d2*t3;
+  const double t6 = e1*t1;
+  const double t7 = -t1;
+  const double t8 = L_s*t3;
+  const double t9 = e1*t3;
+  const double t10 = 2.0*m_tip;
+  const double t11 = L_s*t10;
+  const double t12 = d1*t10;
+  const double t13 = (L_s*L_s);
+  const double t14 = J_tip/L_s;
+  const double t15 = L_s*t0;
+  const double t16 = e1*t0;
+  const double t17 = t15 + t16;
+  const double t18 = d1*t0;
+  const double t19 = d2*t0;
+  const double t20 = J_tip/t13;
+  const double t21 = psi_t*t10;
+  const double t22 = d1_t*t21;
+  const double t23 = d2_t*t21;
+  const double t24 = e1_t*t21;
+  const double t25 = (psi_t*psi_t);
+  const double t26 = psi_t*t12;
+  const double t27 = 2.0*e1_t*m_tip*psi_t - t18*t25 - t19*t25;
+  M[0 + (6 + f) * (0)] += t0;
+  M[0 + (6 + f) * (2 + f)] += -t2 - t4 - t5 - t6;
+  M[0 + (6 + f) * (3 + f)] += t7;
+  M[0 + (6 + f) * (4 + f)] += t7;
+  M[0 + (6 + f) * (5 + f)] += t3;
+  M[1 + (6 + f) * (1)] += t0;
+  M[1 + (6 + f) * (2 + f)] += -d1*t1 - d2*t1 + t8 + t9;
+  M[1 + (6 + f) * (3 + f)] += t3;
+  M[1 + (6 + f) * (4 + f)] += t3;
+  M[1 + (6 + f) * (5 + f)] += t1;
+  M[2 + f + (6 + f) * (2 + f)] += 1.0*J_tip + (d1*d1)*t0 + (d2*d2)*t0 + d2*t12 + (e1*e1)*t0 + e1*t11 + t0*t13;
+  M[2 + f + (6 + f) * (3 + f)] += 1.3765054846725349*t14 + t17;
+  M[2 + f + (6 + f) * (4 + f)] += 4.780778410211634*t14 + t17;
+  M[2 + f + (6 + f) * (5 + f)] += -t18 - t19;
+  M[3 + f + (6 + f) * (3 + f)] += t0 + 1.89476734933357*t20;
+  M[3 + f + (6 + f) * (4 + f)] += t0 + 6.5807677026603555*t20;
+  M[4 + f + (6 + f) * (4 + f)] += t0 + 22.855842207545678*t20;
+  M[5 + f + (6 + f) * (5 + f)] += t0;
+  h[0] += -cos_psi*t22 - cos_psi*t23 + 1.0*d1*m_tip*sin_psi*t25 + 1.0*d2*m_tip*sin_psi*t25 - sin_psi*t24 - t25*t8 - t25*t9;
+  h[1] += 2.0*cos_psi*e1_t*m_tip*psi_t - sin_psi*t22 - sin_psi*t23 - t2*t25 - t25*t4 - t25*t5 - t25*t6;
+  h[2 + f] += d1_t*t26 + d2*t22 + d2*t23 + d2_t*t26 + e1*t24 + e1_t*psi_t*t11;
+  h[3 + f] += t27;
+  h[4 + f] += t27;
+  h[5 + f] += -t15*t25 - t16*t25 - t22 - t23;
+  M[2 + f + (6 + f) * (0)] = M[0 + (6 + f) * (2 + f)];
+  M[3 + f + (6 + f) * (0)] = M[0 + (6 + f) * (3 + f)];
+  M[4 + f + (6 + f) * (0)] = M[0 + (6 + f) * (4 + f)];
+  M[5 + f + (6 + f) * (0)] = M[0 + (6 + f) * (5 + f)];
+  M[2 + f + (6 + f) * (1)] = M[1 + (6 + f) * (2 + f)];
+  M[3 + f + (6 + f) * (1)] = M[1 + (6 + f) * (3 + f)];
+  M[4 + f + (6 + f) * (1)] = M[1 + (6 + f) * (4 + f)];
+  M[5 + f + (6 + f) * (1)] = M[1 + (6 + f) * (5 + f)];
+  M[3 + f + (6 + f) * (2 + f)] = M[2 + f + (6 + f) * (3 + f)];
+  M[4 + f + (6 + f) * (2 + f)] = M[2 + f + (6 + f) * (4 + f)];
+  M[5 + f + (6 + f) * (2 + f)] = M[2 + f + (6 + f) * (5 + f)];
+  M[4 + f + (6 + f) * (3 + f)] = M[3 + f + (6 + f) * (4 + f)];
+}
+
+// fixed-length unit, 2 transverse and 1 longitudinal modes, with its payload (m_tip at the tip).
 // Gravity-gradient potential about D (second order in the body's extent): V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).
 // 270 operations after common-subexpression elimination.
-void unit_s2_r1_fixed_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
+inline void unit_s2_r1_fixed_with_payload_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_J = p.m_J;
@@ -216,10 +402,10 @@ void unit_s2_r1_fixed_gravity_gradient(const BodyParams& p, double mu, const dou
   dV[5 + f] = -t42*t51*(t4 + t5) - t53*(0.3389309333934056*d1*m_s - 0.09679770496729355*d2*m_s + t14) - t55*(-t0 + 3*(t2*t2))*(e1*t17 + e1*t41 + t24 + 0.8105694691387022*t29);
 }
 
-// fixed-length unit, 2 transverse and 1 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.
+// fixed-length unit, 2 transverse and 1 longitudinal modes, with its payload (m_tip at the tip).
 // Uniform field g along -y: V = g (m D_y + S_y), dV = dV/dq~.
 // 43 operations after common-subexpression elimination.
-void unit_s2_r1_fixed_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
+inline void unit_s2_r1_fixed_with_payload_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_J = p.m_J;
@@ -247,15 +433,11 @@ void unit_s2_r1_fixed_gravity_uniform(const BodyParams& p, double g, const doubl
   dV[5 + f] = g*sin_psi*(t0 + t5);
 }
 
-// fixed-length unit, 2 transverse and 1 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.
-// T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy.
-// 113 operations after common-subexpression elimination.
-void unit_s2_r1_fixed_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* cs, const double* zd, BodyEnergy* e) {
-  const double m_s = p.slewing.m;
+// payload (m_tip, J_tip at the tip) of the fixed-length unit, 2 transverse and 1 longitudinal modes, added to the unit's blocks.
+// T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy added.
+// 31 operations after common-subexpression elimination.
+inline void unit_s2_r1_fixed_payload_energy(const BodyParams& p, const double* z, const double* cs, const double* zd, BodyEnergy* e) {
   const double L_s = p.slewing.L;
-  const double EI_s = p.slewing.EI;
-  const double EA_s = p.slewing.EA;
-  const double m_J = p.m_J;
   const double m_tip = p.m_tip;
   const double J_tip = p.J_tip;
   const double psi_t = zd[0];
@@ -268,31 +450,21 @@ void unit_s2_r1_fixed_energy(const BodyParams& p, const double* /*J*/, const dou
   const double cos_psi = cs[0];
   const double sin_psi = cs[1];
   const double t0 = e1_t - psi_t*(d1 + d2);
-  const double t1 = d1*psi_t;
-  const double t2 = d2*psi_t;
-  const double t3 = m_s*(0.6366197723675814*e1_t - 0.3914958780198129*t1 + 0.21696794755535964*t2) + m_tip*t0;
-  const double t4 = d1_t + d2_t + psi_t*(L_s + e1);
-  const double t5 = e1*psi_t;
-  const double t6 = L_s*psi_t;
-  const double t7 = m_s*(0.3914958780198129*d1_t - 0.21696794755535964*d2_t + 0.6366197723675814*t5 + ((1.0/2.0))*t6) + m_tip*t4;
-  const double t8 = (1.0/L_s);
-  const double t9 = (psi_t*psi_t);
-  const double t10 = (d1*d1);
-  const double t11 = 0.25*t9;
-  const double t12 = (d2*d2);
-  const double t13 = (e1*e1);
-  e->m = m_J + m_s + m_tip;
-  e->p_rel[0] = cos_psi*t3 - sin_psi*t7;
-  e->p_rel[1] = cos_psi*t7 + sin_psi*t3;
-  e->T_int = 11.427921103772839*J_tip*((0.287924970906903*d1_t*t8 + d2_t*t8 + 0.20917095798960744*psi_t)*(0.287924970906903*d1_t*t8 + d2_t*t8 + 0.20917095798960744*psi_t)) + ((1.0/2.0))*m_s*(((1.0/3.0))*(L_s*L_s)*t9 + 0.8105694691387022*L_s*e1*t9 + 0.25*(d1_t*d1_t) + 0.6778618667868112*d1_t*t5 + 0.5688257437099108*d1_t*t6 + 0.25*(d2_t*d2_t) - 0.1935954099345871*d2_t*t5 - 0.09076678688638697*d2_t*t6 + 0.5*(e1_t*e1_t) - 0.6778618667868112*e1_t*t1 + 0.1935954099345871*e1_t*t2 + t10*t11 + t11*t12 + 0.5*t13*t9) + ((1.0/2.0))*m_tip*((t0*t0) + (t4*t4));
-  e->V_e = 0.6168502750680849*EA_s*t13*t8 + ((1.0/2.0))*EI_s*(3.0905908420815478*t10 + 121.37970462834276*t12)/(L_s*L_s*L_s);
+  const double t1 = cos_psi*m_tip;
+  const double t2 = d1_t + d2_t + psi_t*(L_s + e1);
+  const double t3 = m_tip*sin_psi;
+  const double t4 = (1.0/L_s);
+  e->m += m_tip;
+  e->p_rel[0] += t0*t1 - t2*t3;
+  e->p_rel[1] += t0*t3 + t1*t2;
+  e->T_int += 11.427921103772839*J_tip*((0.287924970906903*d1_t*t4 + d2_t*t4 + 0.20917095798960744*psi_t)*(0.287924970906903*d1_t*t4 + d2_t*t4 + 0.20917095798960744*psi_t)) + ((1.0/2.0))*m_tip*((t0*t0) + (t2*t2));
 }
 
 // Attachment of a child at the tip (d = 0) of this body; jq = (d_x, d_y, alpha).
 // g = D_child - D_parent, theta_rel = theta - psi_parent, B = d(g, theta)/d(jq), RC = d(g, theta)/dq~_parent (column-major 3x6, columns 2.. shifted by f),
 // gamma = second-order velocity terms of (g, theta).
 // 194 operations after common-subexpression elimination.
-void unit_s2_r1_fixed_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a) {
+inline void unit_s2_r1_fixed_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a) {
   const double L_s = p.slewing.L;
   const double psi_t = zd[0];
   const double d1 = z[1];
@@ -381,5 +553,29 @@ void unit_s2_r1_fixed_attach(const BodyParams& p, const double* z, const double*
   a->gamma[1] = -L_s*t35 + 2.7530109693450697*cos_psi*d1_t*dx_t*t7 + 9.561556820423268*cos_psi*d2_t*dx_t*t7 + 2.6635766051807433e-31*cos_psi*dx_t*e1*psi_t*t7 + 2*cos_psi*dx_t*psi_t + 2.0*cos_psi*e1_t*psi_t - 3.944304526105059e-31*d1*t33 - d1_t*t19 - 1.67632942359465e-30*d2*t33 - d2_t*t19 + 2.6635766051807433e-31*dx_t*e1_t*sin_psi*t7 - dy*t23 - sin_psi*t21 - sin_psi*t32*t34 - t0*t35 - t2*t23 - t23*t3 - t27*t29 - t28*t29;
   a->gamma[2] = 3.944304526105059e-31*d1*t30*t37 - 1.1832913578315177e-30*d1_t*t36 + 8.874685183736383e-30*d2*t30*t37 - 9.663546088957395e-30*d2_t*t36;
 }
+
+}  // namespace
+
+// catalogue entry unit_s2_r1_fixed_rigid: the kernels above under the joint wrappers of kernels_internal.hpp
+void unit_s2_r1_fixed_rigid_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe) { unit_dynamics<unit_s2_r1_fixed_dynamics, 6, 0>(p, J, dJ, z, cs, zd, M, h, dVe); }
+void unit_s2_r1_fixed_rigid_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s2_r1_fixed_gravity_gradient, 0>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s2_r1_fixed_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s2_r1_fixed_gravity_uniform, 0>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s2_r1_fixed_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e) { unit_energy<unit_s2_r1_fixed_energy, 0>(p, J, z, cs, zd, e); }
+void unit_s2_r1_fixed_rigid_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s2_r1_fixed_attach, 0>(p, z, cs, zd, jq, jqd, a); }
+void unit_s2_r1_fixed_rigid_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h) { payload_dynamics<unit_s2_r1_fixed_payload_dynamics, 0>(p, z, cs, zd, M, h); }
+void unit_s2_r1_fixed_rigid_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s2_r1_fixed_with_payload_gravity_gradient, 0>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s2_r1_fixed_rigid_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s2_r1_fixed_with_payload_gravity_uniform, 0>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s2_r1_fixed_rigid_payload_energy(const BodyParams& p, const double* z, const double* cs, const double* zd, BodyEnergy* e) { payload_energy<unit_s2_r1_fixed_payload_energy, 0>(p, z, cs, zd, e); }
+
+// catalogue entry unit_s2_r1_fixed_flex: the kernels above under the joint wrappers of kernels_internal.hpp
+void unit_s2_r1_fixed_flex_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe) { unit_dynamics<unit_s2_r1_fixed_dynamics, 6, 1>(p, J, dJ, z, cs, zd, M, h, dVe); }
+void unit_s2_r1_fixed_flex_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s2_r1_fixed_gravity_gradient, 1>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s2_r1_fixed_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s2_r1_fixed_gravity_uniform, 1>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s2_r1_fixed_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e) { unit_energy<unit_s2_r1_fixed_energy, 1>(p, J, z, cs, zd, e); }
+void unit_s2_r1_fixed_flex_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s2_r1_fixed_attach, 1>(p, z, cs, zd, jq, jqd, a); }
+void unit_s2_r1_fixed_flex_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h) { payload_dynamics<unit_s2_r1_fixed_payload_dynamics, 1>(p, z, cs, zd, M, h); }
+void unit_s2_r1_fixed_flex_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s2_r1_fixed_with_payload_gravity_gradient, 1>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s2_r1_fixed_flex_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s2_r1_fixed_with_payload_gravity_uniform, 1>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s2_r1_fixed_flex_payload_energy(const BodyParams& p, const double* z, const double* cs, const double* zd, BodyEnergy* e) { payload_energy<unit_s2_r1_fixed_payload_energy, 1>(p, z, cs, zd, e); }
 
 }  // namespace flexsim::generated

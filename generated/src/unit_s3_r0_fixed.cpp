@@ -8,17 +8,16 @@
 #include "kernels_internal.hpp"
 
 namespace flexsim::generated {
+namespace {
 
-// fixed-length unit, 3 transverse and 0 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.
+// fixed-length unit, 3 transverse and 0 longitudinal modes, without its payload and the joint's rotor and spring.
 // q~ = (Dx, Dy, psi, d1, d2, d3); z = q~[2:].  Mass block M~ (column-major 6x6), velocity terms h = d/dt(dT/dq~') - dT/dq~ at zero accelerations, elastic gradient dVe/dq~; f = 1 puts q~[2:] one place further on in M, h, dVe (ahead of it the joint wrapper's eta).
-// 267 operations after common-subexpression elimination.
-void unit_s3_r0_fixed_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* z, const double* cs, const double* zd, int f, double* M, double* h, double* dVe) {
+// 120 operations after common-subexpression elimination.
+inline void unit_s3_r0_fixed_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* z, const double* cs, const double* zd, int f, double* M, double* h, double* dVe) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double EI_s = p.slewing.EI;
   const double m_J = p.m_J;
-  const double m_tip = p.m_tip;
-  const double J_tip = p.J_tip;
   const double psi_t = zd[0];
   const double d1 = z[1];
   const double d1_t = zd[1];
@@ -28,87 +27,63 @@ void unit_s3_r0_fixed_dynamics(const BodyParams& p, const double* /*J*/, const d
   const double d3_t = zd[3];
   const double cos_psi = cs[0];
   const double sin_psi = cs[1];
-  const double t0 = 1.0*m_tip;
-  const double t1 = 1.0*m_J + 1.0*m_s + t0;
-  const double t2 = m_s*sin_psi;
-  const double t3 = 0.5*L_s;
-  const double t4 = t2*t3;
-  const double t5 = sin_psi*t0;
-  const double t6 = L_s*t5;
-  const double t7 = cos_psi*m_s;
-  const double t8 = 0.3914958780198129*t7;
-  const double t9 = d1*t8;
-  const double t10 = cos_psi*t0;
-  const double t11 = d1*t10;
-  const double t12 = d2*t10;
-  const double t13 = 0.12721264843305286*t7;
-  const double t14 = d3*t13;
-  const double t15 = d3*t10;
-  const double t16 = 0.3914958780198129*t2;
-  const double t17 = 0.21696794755535964*t2;
-  const double t18 = 0.12721264843305286*t2;
-  const double t19 = 2.0*m_tip;
-  const double t20 = d1*t19;
-  const double t21 = d2*t19;
-  const double t22 = (L_s*L_s);
-  const double t23 = (d1*d1);
-  const double t24 = 0.25*m_s;
-  const double t25 = (d2*d2);
-  const double t26 = (d3*d3);
-  const double t27 = L_s*m_s;
-  const double t28 = L_s*t0;
-  const double t29 = J_tip/L_s;
-  const double t30 = J_tip/t22;
-  const double t31 = t0 + t24;
-  const double t32 = d1_t*psi_t;
-  const double t33 = 0.7829917560396258*t32;
-  const double t34 = cos_psi*t19;
-  const double t35 = d2_t*psi_t;
-  const double t36 = d3_t*psi_t;
-  const double t37 = 0.2544252968661057*t36;
-  const double t38 = (psi_t*psi_t);
-  const double t39 = sin_psi*t19;
-  const double t40 = 0.5*m_s;
-  const double t41 = d3*t19;
-  const double t42 = d3*t36;
-  const double t43 = d1*t38;
-  const double t44 = t0*t38;
-  const double t45 = d2*t44 + d3*t44 + t0*t43;
-  const double t46 = t24*t38;
-  const double t47 = EI_s/(L_s*L_s*L_s);
-  M[0 + (6 + f) * (0)] = t1;
+  const double t0 = 1.0*m_J + 1.0*m_s;
+  const double t1 = m_s*sin_psi;
+  const double t2 = 0.5*L_s;
+  const double t3 = t1*t2;
+  const double t4 = cos_psi*m_s;
+  const double t5 = 0.3914958780198129*t4;
+  const double t6 = d1*t5;
+  const double t7 = 0.12721264843305286*t4;
+  const double t8 = d3*t7;
+  const double t9 = 0.3914958780198129*t1;
+  const double t10 = 0.21696794755535964*t1;
+  const double t11 = 0.12721264843305286*t1;
+  const double t12 = t2*t4;
+  const double t13 = d2*t10;
+  const double t14 = 0.25*m_s;
+  const double t15 = L_s*m_s;
+  const double t16 = psi_t*t4;
+  const double t17 = 0.7829917560396258*d1_t;
+  const double t18 = 0.2544252968661057*d3_t;
+  const double t19 = (psi_t*psi_t);
+  const double t20 = psi_t*t1;
+  const double t21 = 0.5*m_s*psi_t;
+  const double t22 = t14*t19;
+  const double t23 = EI_s/(L_s*L_s*L_s);
+  M[0 + (6 + f) * (0)] = t0;
   M[0 + (6 + f) * (1)] = 0;
-  M[0 + (6 + f) * (2 + f)] = 0.21696794755535964*cos_psi*d2*m_s - t11 - t12 - t14 - t15 - t4 - t6 - t9;
-  M[0 + (6 + f) * (3 + f)] = -t16 - t5;
-  M[0 + (6 + f) * (4 + f)] = t17 - t5;
-  M[0 + (6 + f) * (5 + f)] = -t18 - t5;
-  M[1 + (6 + f) * (1)] = t1;
-  M[1 + (6 + f) * (2 + f)] = 0.5*L_s*cos_psi*m_s + 1.0*L_s*cos_psi*m_tip - d1*t16 - d1*t5 + 0.21696794755535964*d2*m_s*sin_psi - d2*t5 - d3*t18 - d3*t5;
-  M[1 + (6 + f) * (3 + f)] = t10 + t8;
-  M[1 + (6 + f) * (4 + f)] = 1.0*cos_psi*m_tip - 0.21696794755535964*t7;
-  M[1 + (6 + f) * (5 + f)] = t10 + t13;
-  M[2 + f + (6 + f) * (2 + f)] = 1.0*J_tip + d2*t20 + d3*t20 + d3*t21 + 0.3333333333333333*m_s*t22 + t0*t22 + t0*t23 + t0*t25 + t0*t26 + t23*t24 + t24*t25 + t24*t26;
-  M[2 + f + (6 + f) * (3 + f)] = 0.2844128718549554*t27 + t28 + 1.3765054846725349*t29;
-  M[2 + f + (6 + f) * (4 + f)] = -0.04538339344319348*t27 + t28 + 4.780778410211634*t29;
-  M[2 + f + (6 + f) * (5 + f)] = 0.016208187184872217*t27 + t28 + 7.8486660464895035*t29;
-  M[3 + f + (6 + f) * (3 + f)] = 1.89476734933357*t30 + t31;
-  M[3 + f + (6 + f) * (4 + f)] = t0 + 6.5807677026603555*t30;
-  M[3 + f + (6 + f) * (5 + f)] = t0 + 10.803731860355901*t30;
-  M[4 + f + (6 + f) * (4 + f)] = 22.855842207545678*t30 + t31;
-  M[4 + f + (6 + f) * (5 + f)] = t0 + 37.522733184018115*t30;
-  M[5 + f + (6 + f) * (5 + f)] = 61.60155870931717*t30 + t31;
-  h[0] = -L_s*t10*t38 + 0.4339358951107193*cos_psi*d2_t*m_s*psi_t + 0.3914958780198129*d1*m_s*sin_psi*t38 + 1.0*d1*m_tip*sin_psi*t38 + 1.0*d2*m_tip*sin_psi*t38 - d2*t17*t38 + 0.12721264843305286*d3*m_s*sin_psi*t38 + 1.0*d3*m_tip*sin_psi*t38 - t3*t38*t7 - t32*t34 - t33*t7 - t34*t35 - t34*t36 - t37*t7;
-  h[1] = 0.21696794755535964*cos_psi*d2*m_s*t38 + 0.4339358951107193*d2_t*m_s*psi_t*sin_psi - t11*t38 - t12*t38 - t14*t38 - t15*t38 - t2*t33 - t2*t37 - t32*t39 - t35*t39 - t36*t39 - t38*t4 - t38*t6 - t38*t9;
-  h[2 + f] = d1*t32*t40 + d2*t35*t40 + t19*t42 + t20*t32 + t20*t35 + t20*t36 + t21*t32 + t21*t35 + t21*t36 + t32*t41 + t35*t41 + t40*t42;
-  h[3 + f] = -t24*t43 - t45;
-  h[4 + f] = -d2*t46 - t45;
-  h[5 + f] = -d3*t46 - t45;
+  M[0 + (6 + f) * (2 + f)] = 0.21696794755535964*cos_psi*d2*m_s - t3 - t6 - t8;
+  M[0 + (6 + f) * (3 + f)] = -t9;
+  M[0 + (6 + f) * (4 + f)] = t10;
+  M[0 + (6 + f) * (5 + f)] = -t11;
+  M[1 + (6 + f) * (1)] = t0;
+  M[1 + (6 + f) * (2 + f)] = -d1*t9 - d3*t11 + t12 + t13;
+  M[1 + (6 + f) * (3 + f)] = t5;
+  M[1 + (6 + f) * (4 + f)] = -0.21696794755535964*t4;
+  M[1 + (6 + f) * (5 + f)] = t7;
+  M[2 + f + (6 + f) * (2 + f)] = 0.3333333333333333*(L_s*L_s)*m_s + (d1*d1)*t14 + (d2*d2)*t14 + (d3*d3)*t14;
+  M[2 + f + (6 + f) * (3 + f)] = 0.2844128718549554*t15;
+  M[2 + f + (6 + f) * (4 + f)] = -0.04538339344319348*t15;
+  M[2 + f + (6 + f) * (5 + f)] = 0.016208187184872217*t15;
+  M[3 + f + (6 + f) * (3 + f)] = t14;
+  M[3 + f + (6 + f) * (4 + f)] = 0;
+  M[3 + f + (6 + f) * (5 + f)] = 0;
+  M[4 + f + (6 + f) * (4 + f)] = t14;
+  M[4 + f + (6 + f) * (5 + f)] = 0;
+  M[5 + f + (6 + f) * (5 + f)] = t14;
+  h[0] = 0.4339358951107193*cos_psi*d2_t*m_s*psi_t + 0.3914958780198129*d1*m_s*sin_psi*t19 + 0.12721264843305286*d3*m_s*sin_psi*t19 - t12*t19 - t13*t19 - t16*t17 - t16*t18;
+  h[1] = 0.21696794755535964*cos_psi*d2*m_s*t19 + 0.4339358951107193*d2_t*m_s*psi_t*sin_psi - t17*t20 - t18*t20 - t19*t3 - t19*t6 - t19*t8;
+  h[2 + f] = d1*d1_t*t21 + d2*d2_t*t21 + d3*d3_t*t21;
+  h[3 + f] = -d1*t22;
+  h[4 + f] = -d2*t22;
+  h[5 + f] = -d3*t22;
   dVe[0] = 0;
   dVe[1] = 0;
   dVe[2 + f] = 0;
-  dVe[3 + f] = 3.0905908420815478*d1*t47;
-  dVe[4 + f] = 121.37970462834276*d2*t47;
-  dVe[5 + f] = 951.6365665978627*d3*t47;
+  dVe[3 + f] = 3.0905908420815478*d1*t23;
+  dVe[4 + f] = 121.37970462834276*d2*t23;
+  dVe[5 + f] = 951.6365665978627*d3*t23;
   M[1 + (6 + f) * (0)] = M[0 + (6 + f) * (1)];
   M[2 + f + (6 + f) * (0)] = M[0 + (6 + f) * (2 + f)];
   M[3 + f + (6 + f) * (0)] = M[0 + (6 + f) * (3 + f)];
@@ -126,10 +101,217 @@ void unit_s3_r0_fixed_dynamics(const BodyParams& p, const double* /*J*/, const d
   M[5 + f + (6 + f) * (4 + f)] = M[4 + f + (6 + f) * (5 + f)];
 }
 
-// fixed-length unit, 3 transverse and 0 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.
+// fixed-length unit, 3 transverse and 0 longitudinal modes, without its payload and the joint's rotor and spring.
+// Gravity-gradient potential about D (second order in the body's extent): V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).
+// 195 operations after common-subexpression elimination.
+inline void unit_s3_r0_fixed_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
+  const double m_s = p.slewing.m;
+  const double L_s = p.slewing.L;
+  const double m_J = p.m_J;
+  const double d1 = z[1];
+  const double d2 = z[2];
+  const double d3 = z[3];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double Dx = D[0];
+  const double Dy = D[1];
+  const double t0 = (Dx*Dx) + (Dy*Dy);
+  const double t1 = (1.0/(t0*std::sqrt(t0)));
+  const double t2 = Dx*cos_psi + Dy*sin_psi;
+  const double t3 = 0.5*L_s*m_s;
+  const double t4 = Dx*sin_psi - Dy*cos_psi;
+  const double t5 = -t4;
+  const double t6 = d1*m_s;
+  const double t7 = d2*m_s;
+  const double t8 = d3*m_s;
+  const double t9 = 0.3914958780198129*t6 - 0.21696794755535964*t7 + 0.12721264843305286*t8;
+  const double t10 = -t2*t3 - t5*t9;
+  const double t11 = 0.3333333333333333*(L_s*L_s)*m_s;
+  const double t12 = 0.25*m_s;
+  const double t13 = (d1*d1)*t12 + (d2*d2)*t12 + (d3*d3)*t12;
+  const double t14 = t11 + t13;
+  const double t15 = 0.2844128718549554*L_s*t6 - 0.04538339344319348*L_s*t7 + 0.016208187184872217*L_s*t8;
+  const double t16 = t15*t5;
+  const double t17 = 3*t11*t2 + 3*t16;
+  const double t18 = 3*t13*t5 + 3*t15*t2;
+  const double t19 = -t0*t14 + t17*t2 + t18*t5;
+  const double t20 = (1.0/(t0*t0*std::sqrt(t0)));
+  const double t21 = ((1.0/2.0))*t20;
+  const double t22 = mu*t1;
+  const double t23 = t22*(1.0*m_J + 1.0*m_s);
+  const double t24 = 3*t10*t20;
+  const double t25 = ((5.0/2.0))*t19/(t0*t0*t0*std::sqrt(t0));
+  const double t26 = 2*t14;
+  const double t27 = sin_psi*t15;
+  const double t28 = 3*t2;
+  const double t29 = cos_psi*t15;
+  const double t30 = 3*t5;
+  const double t31 = -t2;
+  const double t32 = m_s*t22*t4;
+  const double t33 = mu*t20;
+  const double t34 = L_s*m_s*t2*t33*t5;
+  const double t35 = 0.25*t33*(-t0 + 3*(t5*t5));
+  V[0] = -mu*(t1*t10 + t19*t21);
+  dV[0] = Dx*t23 - mu*(-Dx*t24 - Dx*t25 + t1*(-cos_psi*t3 + sin_psi*t9) + ((1.0/2.0))*t20*(-Dx*t26 + cos_psi*t17 - sin_psi*t18 + t28*(cos_psi*t11 - t27) + t30*(-sin_psi*t13 + t29)));
+  dV[1] = Dy*t23 - mu*(-Dy*t24 - Dy*t25 + t1*(-cos_psi*t9 - sin_psi*t3) + ((1.0/2.0))*t20*(-Dy*t26 + cos_psi*t18 + sin_psi*t17 + t28*(sin_psi*t11 + t29) + t30*(cos_psi*t13 + t27)));
+  dV[2 + f] = -mu*(t1*(-t3*t5 - t31*t9) + t21*(t17*t5 + t18*t31 + t28*(t11*t5 + t15*t31) + t30*(t13*t31 + t16)));
+  dV[3 + f] = -0.3914958780198129*t32 - 0.8532386155648661*t34 - t35*t6;
+  dV[4 + f] = 0.21696794755535964*t32 + 0.13615018032958046*t34 - t35*t7;
+  dV[5 + f] = -0.12721264843305286*t32 - 0.048624561554616655*t34 - t35*t8;
+}
+
+// fixed-length unit, 3 transverse and 0 longitudinal modes, without its payload and the joint's rotor and spring.
+// Uniform field g along -y: V = g (m D_y + S_y), dV = dV/dq~.
+// 29 operations after common-subexpression elimination.
+inline void unit_s3_r0_fixed_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
+  const double m_s = p.slewing.m;
+  const double L_s = p.slewing.L;
+  const double m_J = p.m_J;
+  const double d1 = z[1];
+  const double d2 = z[2];
+  const double d3 = z[3];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double Dy = D[1];
+  const double t0 = 0.5*L_s*m_s;
+  const double t1 = 1.0*m_J + 1.0*m_s;
+  const double t2 = 0.3914958780198129*m_s;
+  const double t3 = 0.21696794755535964*m_s;
+  const double t4 = 0.12721264843305286*m_s;
+  const double t5 = d1*t2 - d2*t3 + d3*t4;
+  const double t6 = cos_psi*g;
+  V[0] = g*(Dy*t1 + cos_psi*t5 + sin_psi*t0);
+  dV[0] = 0;
+  dV[1] = g*t1;
+  dV[2 + f] = g*(cos_psi*t0 - sin_psi*t5);
+  dV[3 + f] = t2*t6;
+  dV[4 + f] = -t3*t6;
+  dV[5 + f] = t4*t6;
+}
+
+// fixed-length unit, 3 transverse and 0 longitudinal modes, without its payload and the joint's rotor and spring.
+// T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy.
+// 78 operations after common-subexpression elimination.
+inline void unit_s3_r0_fixed_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* cs, const double* zd, BodyEnergy* e) {
+  const double m_s = p.slewing.m;
+  const double L_s = p.slewing.L;
+  const double EI_s = p.slewing.EI;
+  const double m_J = p.m_J;
+  const double psi_t = zd[0];
+  const double d1 = z[1];
+  const double d1_t = zd[1];
+  const double d2 = z[2];
+  const double d2_t = zd[2];
+  const double d3 = z[3];
+  const double d3_t = zd[3];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double t0 = (1.0/L_s);
+  const double t1 = m_s*psi_t;
+  const double t2 = t0*t1;
+  const double t3 = -0.3914958780198129*d1*t2 + 0.21696794755535964*d2*m_s*psi_t*t0 - 0.12721264843305286*d3*t2;
+  const double t4 = L_s*cos_psi;
+  const double t5 = m_s*t0;
+  const double t6 = 0.3914958780198129*d1_t*t5 - 0.21696794755535964*d2_t*t5 + 0.12721264843305286*d3_t*t5 + ((1.0/2.0))*t1;
+  const double t7 = L_s*sin_psi;
+  const double t8 = (psi_t*psi_t);
+  const double t9 = (d1*d1);
+  const double t10 = 0.25*t5;
+  const double t11 = (d2*d2);
+  const double t12 = (d3*d3);
+  e->m = m_J + m_s;
+  e->p_rel[0] = t3*t4 - t6*t7;
+  e->p_rel[1] = t3*t7 + t4*t6;
+  e->T_int = ((1.0/2.0))*L_s*(((1.0/3.0))*L_s*m_s*t8 + 0.5688257437099108*d1_t*t1 - 0.09076678688638697*d2_t*t1 + 0.032416374369744434*d3_t*t1 + t10*((d1_t*d1_t) + t8*t9) + t10*((d2_t*d2_t) + t11*t8) + t10*((d3_t*d3_t) + t12*t8));
+  e->V_e = ((1.0/2.0))*(121.37970462834276*EI_s*t11 + 951.6365665978627*EI_s*t12 + 3.0905908420815478*EI_s*t9)/(L_s*L_s*L_s);
+}
+
+// payload (m_tip, J_tip at the tip) of the fixed-length unit, 3 transverse and 0 longitudinal modes, added to the unit's blocks.
+// q~ = (Dx, Dy, psi, d1, d2, d3); z = q~[2:].  M~ += the payload's mass block, h += its velocity terms (M~ column-major 6x6; f = 1 puts q~[2:] one place further on in M, h (ahead of it the joint wrapper's eta)).
+// 132 operations after common-subexpression elimination.
+inline void unit_s3_r0_fixed_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, int f, double* M, double* h) {
+  const double L_s = p.slewing.L;
+  const double m_tip = p.m_tip;
+  const double J_tip = p.J_tip;
+  const double psi_t = zd[0];
+  const double d1 = z[1];
+  const double d1_t = zd[1];
+  const double d2 = z[2];
+  const double d2_t = zd[2];
+  const double d3 = z[3];
+  const double d3_t = zd[3];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double t0 = 1.0*m_tip;
+  const double t1 = sin_psi*t0;
+  const double t2 = L_s*t1;
+  const double t3 = cos_psi*t0;
+  const double t4 = d1*t3;
+  const double t5 = d2*t3;
+  const double t6 = d3*t3;
+  const double t7 = -t1;
+  const double t8 = 2.0*m_tip;
+  const double t9 = d1*t8;
+  const double t10 = d2*t8;
+  const double t11 = (L_s*L_s);
+  const double t12 = L_s*t0;
+  const double t13 = J_tip/L_s;
+  const double t14 = J_tip/t11;
+  const double t15 = psi_t*t8;
+  const double t16 = cos_psi*t15;
+  const double t17 = (psi_t*psi_t);
+  const double t18 = sin_psi*t15;
+  const double t19 = psi_t*t9;
+  const double t20 = psi_t*t10;
+  const double t21 = d3*t15;
+  const double t22 = t0*t17;
+  const double t23 = -d1*t22 - d2*t22 - d3*t22;
+  M[0 + (6 + f) * (0)] += t0;
+  M[0 + (6 + f) * (2 + f)] += -t2 - t4 - t5 - t6;
+  M[0 + (6 + f) * (3 + f)] += t7;
+  M[0 + (6 + f) * (4 + f)] += t7;
+  M[0 + (6 + f) * (5 + f)] += t7;
+  M[1 + (6 + f) * (1)] += t0;
+  M[1 + (6 + f) * (2 + f)] += 1.0*L_s*cos_psi*m_tip - d1*t1 - d2*t1 - d3*t1;
+  M[1 + (6 + f) * (3 + f)] += t3;
+  M[1 + (6 + f) * (4 + f)] += t3;
+  M[1 + (6 + f) * (5 + f)] += t3;
+  M[2 + f + (6 + f) * (2 + f)] += 1.0*J_tip + (d1*d1)*t0 + (d2*d2)*t0 + d2*t9 + (d3*d3)*t0 + d3*t10 + d3*t9 + t0*t11;
+  M[2 + f + (6 + f) * (3 + f)] += t12 + 1.3765054846725349*t13;
+  M[2 + f + (6 + f) * (4 + f)] += t12 + 4.780778410211634*t13;
+  M[2 + f + (6 + f) * (5 + f)] += t12 + 7.8486660464895035*t13;
+  M[3 + f + (6 + f) * (3 + f)] += t0 + 1.89476734933357*t14;
+  M[3 + f + (6 + f) * (4 + f)] += t0 + 6.5807677026603555*t14;
+  M[3 + f + (6 + f) * (5 + f)] += t0 + 10.803731860355901*t14;
+  M[4 + f + (6 + f) * (4 + f)] += t0 + 22.855842207545678*t14;
+  M[4 + f + (6 + f) * (5 + f)] += t0 + 37.522733184018115*t14;
+  M[5 + f + (6 + f) * (5 + f)] += t0 + 61.60155870931717*t14;
+  h[0] += -L_s*t17*t3 + 1.0*d1*m_tip*sin_psi*t17 - d1_t*t16 + 1.0*d2*m_tip*sin_psi*t17 - d2_t*t16 + 1.0*d3*m_tip*sin_psi*t17 - d3_t*t16;
+  h[1] += -d1_t*t18 - d2_t*t18 - d3_t*t18 - t17*t2 - t17*t4 - t17*t5 - t17*t6;
+  h[2 + f] += d1_t*t19 + d1_t*t20 + d1_t*t21 + d2_t*t19 + d2_t*t20 + d2_t*t21 + d3_t*t19 + d3_t*t20 + d3_t*t21;
+  h[3 + f] += t23;
+  h[4 + f] += t23;
+  h[5 + f] += t23;
+  M[2 + f + (6 + f) * (0)] = M[0 + (6 + f) * (2 + f)];
+  M[3 + f + (6 + f) * (0)] = M[0 + (6 + f) * (3 + f)];
+  M[4 + f + (6 + f) * (0)] = M[0 + (6 + f) * (4 + f)];
+  M[5 + f + (6 + f) * (0)] = M[0 + (6 + f) * (5 + f)];
+  M[2 + f + (6 + f) * (1)] = M[1 + (6 + f) * (2 + f)];
+  M[3 + f + (6 + f) * (1)] = M[1 + (6 + f) * (3 + f)];
+  M[4 + f + (6 + f) * (1)] = M[1 + (6 + f) * (4 + f)];
+  M[5 + f + (6 + f) * (1)] = M[1 + (6 + f) * (5 + f)];
+  M[3 + f + (6 + f) * (2 + f)] = M[2 + f + (6 + f) * (3 + f)];
+  M[4 + f + (6 + f) * (2 + f)] = M[2 + f + (6 + f) * (4 + f)];
+  M[5 + f + (6 + f) * (2 + f)] = M[2 + f + (6 + f) * (5 + f)];
+  M[4 + f + (6 + f) * (3 + f)] = M[3 + f + (6 + f) * (4 + f)];
+  M[5 + f + (6 + f) * (3 + f)] = M[3 + f + (6 + f) * (5 + f)];
+  M[5 + f + (6 + f) * (4 + f)] = M[4 + f + (6 + f) * (5 + f)];
+}
+
+// fixed-length unit, 3 transverse and 0 longitudinal modes, with its payload (m_tip at the tip).
 // Gravity-gradient potential about D (second order in the body's extent): V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).
 // 245 operations after common-subexpression elimination.
-void unit_s3_r0_fixed_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
+inline void unit_s3_r0_fixed_with_payload_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_J = p.m_J;
@@ -200,10 +382,10 @@ void unit_s3_r0_fixed_gravity_gradient(const BodyParams& p, double mu, const dou
   dV[5 + f] = -t46*(t11 + t4) - t47*(t19 + t5) - t49*(d3*t3 + t48);
 }
 
-// fixed-length unit, 3 transverse and 0 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.
+// fixed-length unit, 3 transverse and 0 longitudinal modes, with its payload (m_tip at the tip).
 // Uniform field g along -y: V = g (m D_y + S_y), dV = dV/dq~.
 // 42 operations after common-subexpression elimination.
-void unit_s3_r0_fixed_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
+inline void unit_s3_r0_fixed_with_payload_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_J = p.m_J;
@@ -231,14 +413,11 @@ void unit_s3_r0_fixed_gravity_uniform(const BodyParams& p, double g, const doubl
   dV[5 + f] = t7*(t0 + t5);
 }
 
-// fixed-length unit, 3 transverse and 0 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.
-// T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy.
-// 100 operations after common-subexpression elimination.
-void unit_s3_r0_fixed_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* cs, const double* zd, BodyEnergy* e) {
-  const double m_s = p.slewing.m;
+// payload (m_tip, J_tip at the tip) of the fixed-length unit, 3 transverse and 0 longitudinal modes, added to the unit's blocks.
+// T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy added.
+// 37 operations after common-subexpression elimination.
+inline void unit_s3_r0_fixed_payload_energy(const BodyParams& p, const double* z, const double* cs, const double* zd, BodyEnergy* e) {
   const double L_s = p.slewing.L;
-  const double EI_s = p.slewing.EI;
-  const double m_J = p.m_J;
   const double m_tip = p.m_tip;
   const double J_tip = p.J_tip;
   const double psi_t = zd[0];
@@ -251,28 +430,21 @@ void unit_s3_r0_fixed_energy(const BodyParams& p, const double* /*J*/, const dou
   const double cos_psi = cs[0];
   const double sin_psi = cs[1];
   const double t0 = d1 + d2 + d3;
-  const double t1 = m_s*(-0.3914958780198129*d1*psi_t + 0.21696794755535964*d2*psi_t - 0.12721264843305286*d3*psi_t) - m_tip*psi_t*t0;
-  const double t2 = L_s*psi_t;
-  const double t3 = d1_t + d2_t + d3_t + t2;
-  const double t4 = m_s*(0.3914958780198129*d1_t - 0.21696794755535964*d2_t + 0.12721264843305286*d3_t + ((1.0/2.0))*t2) + m_tip*t3;
-  const double t5 = (psi_t*psi_t);
-  const double t6 = (1.0/L_s);
-  const double t7 = (d1*d1);
-  const double t8 = 0.25*t5;
-  const double t9 = (d2*d2);
-  const double t10 = (d3*d3);
-  e->m = m_J + m_s + m_tip;
-  e->p_rel[0] = cos_psi*t1 - sin_psi*t4;
-  e->p_rel[1] = cos_psi*t4 + sin_psi*t1;
-  e->T_int = 30.800779354658584*J_tip*((0.17538081968568514*d1_t*t6 + 0.6091198659611651*d2_t*t6 + d3_t*t6 + 0.1274101858935982*psi_t)*(0.17538081968568514*d1_t*t6 + 0.6091198659611651*d2_t*t6 + d3_t*t6 + 0.1274101858935982*psi_t)) + ((1.0/2.0))*m_s*(((1.0/3.0))*(L_s*L_s)*t5 + 0.25*(d1_t*d1_t) + 0.5688257437099108*d1_t*t2 + 0.25*(d2_t*d2_t) - 0.09076678688638697*d2_t*t2 + 0.25*(d3_t*d3_t) + 0.032416374369744434*d3_t*t2 + t10*t8 + t7*t8 + t8*t9) + ((1.0/2.0))*m_tip*((t0*t0)*t5 + (t3*t3));
-  e->V_e = ((1.0/2.0))*EI_s*(951.6365665978627*t10 + 3.0905908420815478*t7 + 121.37970462834276*t9)/(L_s*L_s*L_s);
+  const double t1 = m_tip*psi_t*t0;
+  const double t2 = L_s*psi_t + d1_t + d2_t + d3_t;
+  const double t3 = m_tip*t2;
+  const double t4 = (1.0/L_s);
+  e->m += m_tip;
+  e->p_rel[0] += -cos_psi*t1 - sin_psi*t3;
+  e->p_rel[1] += cos_psi*t3 - sin_psi*t1;
+  e->T_int += 30.800779354658584*J_tip*((0.17538081968568514*d1_t*t4 + 0.6091198659611651*d2_t*t4 + d3_t*t4 + 0.1274101858935982*psi_t)*(0.17538081968568514*d1_t*t4 + 0.6091198659611651*d2_t*t4 + d3_t*t4 + 0.1274101858935982*psi_t)) + ((1.0/2.0))*m_tip*((psi_t*psi_t)*(t0*t0) + (t2*t2));
 }
 
 // Attachment of a child at the tip (d = 0) of this body; jq = (d_x, d_y, alpha).
 // g = D_child - D_parent, theta_rel = theta - psi_parent, B = d(g, theta)/d(jq), RC = d(g, theta)/dq~_parent (column-major 3x6, columns 2.. shifted by f),
 // gamma = second-order velocity terms of (g, theta).
 // 203 operations after common-subexpression elimination.
-void unit_s3_r0_fixed_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a) {
+inline void unit_s3_r0_fixed_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a) {
   const double L_s = p.slewing.L;
   const double psi_t = zd[0];
   const double d1 = z[1];
@@ -362,5 +534,29 @@ void unit_s3_r0_fixed_attach(const BodyParams& p, const double* z, const double*
   a->gamma[1] = 2.7530109693450697*cos_psi*d1_t*dx_t*t8 + 9.561556820423268*cos_psi*d2_t*dx_t*t8 + 15.697332092979007*cos_psi*d3_t*dx_t*t8 + 2*cos_psi*dx_t*psi_t - cos_psi*dy*t23 - 3.944304526105059e-31*d1*t36 - d1_t*t33 - 1.67632942359465e-30*d2*t36 - d2_t*t33 - sin_psi*t22 - t1*t34 - t15*t36 - t2*t34 - t20*t32 - t23*t6 - t27*t35 - t28*t35 - t29*t32 - t3*t34;
   a->gamma[2] = 3.944304526105059e-31*d1*t31*t38 - 1.1832913578315177e-30*d1_t*t37 + 8.874685183736383e-30*d2*t31*t38 - 9.663546088957395e-30*d2_t*t37 + 1.0373520903656305e-28*d3*t31*t38 - 2.524354896707238e-29*d3_t*t37;
 }
+
+}  // namespace
+
+// catalogue entry unit_s3_r0_fixed_rigid: the kernels above under the joint wrappers of kernels_internal.hpp
+void unit_s3_r0_fixed_rigid_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe) { unit_dynamics<unit_s3_r0_fixed_dynamics, 6, 0>(p, J, dJ, z, cs, zd, M, h, dVe); }
+void unit_s3_r0_fixed_rigid_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s3_r0_fixed_gravity_gradient, 0>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s3_r0_fixed_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s3_r0_fixed_gravity_uniform, 0>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s3_r0_fixed_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e) { unit_energy<unit_s3_r0_fixed_energy, 0>(p, J, z, cs, zd, e); }
+void unit_s3_r0_fixed_rigid_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s3_r0_fixed_attach, 0>(p, z, cs, zd, jq, jqd, a); }
+void unit_s3_r0_fixed_rigid_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h) { payload_dynamics<unit_s3_r0_fixed_payload_dynamics, 0>(p, z, cs, zd, M, h); }
+void unit_s3_r0_fixed_rigid_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s3_r0_fixed_with_payload_gravity_gradient, 0>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s3_r0_fixed_rigid_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s3_r0_fixed_with_payload_gravity_uniform, 0>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s3_r0_fixed_rigid_payload_energy(const BodyParams& p, const double* z, const double* cs, const double* zd, BodyEnergy* e) { payload_energy<unit_s3_r0_fixed_payload_energy, 0>(p, z, cs, zd, e); }
+
+// catalogue entry unit_s3_r0_fixed_flex: the kernels above under the joint wrappers of kernels_internal.hpp
+void unit_s3_r0_fixed_flex_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe) { unit_dynamics<unit_s3_r0_fixed_dynamics, 6, 1>(p, J, dJ, z, cs, zd, M, h, dVe); }
+void unit_s3_r0_fixed_flex_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s3_r0_fixed_gravity_gradient, 1>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s3_r0_fixed_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s3_r0_fixed_gravity_uniform, 1>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s3_r0_fixed_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e) { unit_energy<unit_s3_r0_fixed_energy, 1>(p, J, z, cs, zd, e); }
+void unit_s3_r0_fixed_flex_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s3_r0_fixed_attach, 1>(p, z, cs, zd, jq, jqd, a); }
+void unit_s3_r0_fixed_flex_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h) { payload_dynamics<unit_s3_r0_fixed_payload_dynamics, 1>(p, z, cs, zd, M, h); }
+void unit_s3_r0_fixed_flex_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s3_r0_fixed_with_payload_gravity_gradient, 1>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s3_r0_fixed_flex_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s3_r0_fixed_with_payload_gravity_uniform, 1>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s3_r0_fixed_flex_payload_energy(const BodyParams& p, const double* z, const double* cs, const double* zd, BodyEnergy* e) { payload_energy<unit_s3_r0_fixed_payload_energy, 1>(p, z, cs, zd, e); }
 
 }  // namespace flexsim::generated

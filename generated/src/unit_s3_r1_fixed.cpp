@@ -8,18 +8,17 @@
 #include "kernels_internal.hpp"
 
 namespace flexsim::generated {
+namespace {
 
-// fixed-length unit, 3 transverse and 1 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.
+// fixed-length unit, 3 transverse and 1 longitudinal modes, without its payload and the joint's rotor and spring.
 // q~ = (Dx, Dy, psi, d1, d2, d3, e1); z = q~[2:].  Mass block M~ (column-major 7x7), velocity terms h = d/dt(dT/dq~') - dT/dq~ at zero accelerations, elastic gradient dVe/dq~; f = 1 puts q~[2:] one place further on in M, h, dVe (ahead of it the joint wrapper's eta).
-// 382 operations after common-subexpression elimination.
-void unit_s3_r1_fixed_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* z, const double* cs, const double* zd, int f, double* M, double* h, double* dVe) {
+// 194 operations after common-subexpression elimination.
+inline void unit_s3_r1_fixed_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* z, const double* cs, const double* zd, int f, double* M, double* h, double* dVe) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double EI_s = p.slewing.EI;
   const double EA_s = p.slewing.EA;
   const double m_J = p.m_J;
-  const double m_tip = p.m_tip;
-  const double J_tip = p.J_tip;
   const double psi_t = zd[0];
   const double d1 = z[1];
   const double d1_t = zd[1];
@@ -32,118 +31,80 @@ void unit_s3_r1_fixed_dynamics(const BodyParams& p, const double* /*J*/, const d
   const double cos_psi = cs[0];
   const double sin_psi = cs[1];
   const double t0 = 1.0*m_s;
-  const double t1 = 1.0*m_tip;
-  const double t2 = 1.0*m_J + t0 + t1;
-  const double t3 = 0.5*m_s;
-  const double t4 = L_s*t3;
-  const double t5 = sin_psi*t4;
-  const double t6 = sin_psi*t1;
-  const double t7 = L_s*t6;
-  const double t8 = cos_psi*m_s;
-  const double t9 = 0.3914958780198129*t8;
-  const double t10 = d1*t9;
-  const double t11 = cos_psi*t1;
-  const double t12 = d1*t11;
-  const double t13 = d2*t11;
-  const double t14 = 0.12721264843305286*t8;
-  const double t15 = d3*t14;
-  const double t16 = d3*t11;
-  const double t17 = m_s*sin_psi;
-  const double t18 = 0.6366197723675814*t17;
-  const double t19 = e1*t18;
-  const double t20 = e1*t6;
-  const double t21 = 0.3914958780198129*t17;
-  const double t22 = 0.21696794755535964*t17;
-  const double t23 = 0.12721264843305286*t17;
-  const double t24 = 0.6366197723675814*t8;
-  const double t25 = cos_psi*t4;
-  const double t26 = L_s*t11;
-  const double t27 = e1*t24;
-  const double t28 = e1*t11;
-  const double t29 = d2*t22;
-  const double t30 = e1*m_s;
-  const double t31 = 2.0*m_tip;
-  const double t32 = L_s*t31;
-  const double t33 = d1*t31;
-  const double t34 = d2*t31;
-  const double t35 = (L_s*L_s);
-  const double t36 = (d1*d1);
-  const double t37 = 0.25*m_s;
-  const double t38 = (d2*d2);
-  const double t39 = (d3*d3);
-  const double t40 = (e1*e1);
-  const double t41 = (1.0/L_s);
-  const double t42 = J_tip*t41;
-  const double t43 = L_s*m_s;
-  const double t44 = L_s*t1;
-  const double t45 = e1*t1;
-  const double t46 = t44 + t45;
-  const double t47 = d1*t1;
-  const double t48 = d2*t1;
-  const double t49 = d3*t1;
-  const double t50 = J_tip/t35;
-  const double t51 = t1 + t37;
-  const double t52 = psi_t*t8;
-  const double t53 = 0.7829917560396258*d1_t;
-  const double t54 = psi_t*t31;
-  const double t55 = d1_t*t54;
-  const double t56 = d2_t*psi_t;
-  const double t57 = t31*t56;
-  const double t58 = 0.2544252968661057*d3_t;
-  const double t59 = d3_t*t54;
-  const double t60 = e1_t*psi_t;
-  const double t61 = t31*t60;
-  const double t62 = (psi_t*psi_t);
-  const double t63 = psi_t*t17;
-  const double t64 = psi_t*t3;
-  const double t65 = psi_t*t33;
-  const double t66 = psi_t*t34;
-  const double t67 = t37*t62;
-  const double t68 = -2.0*e1_t*m_tip*psi_t + t47*t62 + t48*t62 + t49*t62;
-  const double t69 = m_s*psi_t;
-  const double t70 = EI_s/(L_s*L_s*L_s);
-  M[0 + (7 + f) * (0)] = t2;
+  const double t1 = 1.0*m_J + t0;
+  const double t2 = 0.5*m_s;
+  const double t3 = L_s*t2;
+  const double t4 = sin_psi*t3;
+  const double t5 = cos_psi*m_s;
+  const double t6 = 0.3914958780198129*t5;
+  const double t7 = d1*t6;
+  const double t8 = 0.12721264843305286*t5;
+  const double t9 = d3*t8;
+  const double t10 = m_s*sin_psi;
+  const double t11 = 0.6366197723675814*t10;
+  const double t12 = e1*t11;
+  const double t13 = 0.3914958780198129*t10;
+  const double t14 = 0.21696794755535964*t10;
+  const double t15 = 0.12721264843305286*t10;
+  const double t16 = 0.6366197723675814*t5;
+  const double t17 = cos_psi*t3;
+  const double t18 = e1*t16;
+  const double t19 = d2*t14;
+  const double t20 = e1*m_s;
+  const double t21 = 0.25*m_s;
+  const double t22 = L_s*m_s;
+  const double t23 = psi_t*t5;
+  const double t24 = 0.7829917560396258*d1_t;
+  const double t25 = 0.2544252968661057*d3_t;
+  const double t26 = psi_t*t10;
+  const double t27 = (psi_t*psi_t);
+  const double t28 = e1_t*psi_t;
+  const double t29 = psi_t*t2;
+  const double t30 = t21*t27;
+  const double t31 = m_s*psi_t;
+  const double t32 = EI_s/(L_s*L_s*L_s);
+  M[0 + (7 + f) * (0)] = t1;
   M[0 + (7 + f) * (1)] = 0;
-  M[0 + (7 + f) * (2 + f)] = 0.21696794755535964*cos_psi*d2*m_s - t10 - t12 - t13 - t15 - t16 - t19 - t20 - t5 - t7;
-  M[0 + (7 + f) * (3 + f)] = -t21 - t6;
-  M[0 + (7 + f) * (4 + f)] = t22 - t6;
-  M[0 + (7 + f) * (5 + f)] = -t23 - t6;
-  M[0 + (7 + f) * (6 + f)] = t11 + t24;
-  M[1 + (7 + f) * (1)] = t2;
-  M[1 + (7 + f) * (2 + f)] = -d1*t21 - d1*t6 - d2*t6 - d3*t23 - d3*t6 + t25 + t26 + t27 + t28 + t29;
-  M[1 + (7 + f) * (3 + f)] = t11 + t9;
-  M[1 + (7 + f) * (4 + f)] = 1.0*cos_psi*m_tip - 0.21696794755535964*t8;
-  M[1 + (7 + f) * (5 + f)] = t11 + t14;
-  M[1 + (7 + f) * (6 + f)] = t18 + t6;
-  M[2 + f + (7 + f) * (2 + f)] = 1.0*J_tip + 0.8105694691387022*L_s*t30 + d2*t33 + d3*t33 + d3*t34 + e1*t32 + 0.3333333333333333*m_s*t35 + t1*t35 + t1*t36 + t1*t38 + t1*t39 + t1*t40 + t3*t40 + t36*t37 + t37*t38 + t37*t39;
-  M[2 + f + (7 + f) * (3 + f)] = 0.3389309333934056*t30 + 1.3765054846725349*t42 + 0.2844128718549554*t43 + t46;
-  M[2 + f + (7 + f) * (4 + f)] = -0.09679770496729355*t30 + 4.780778410211634*t42 - 0.04538339344319348*t43 + t46;
-  M[2 + f + (7 + f) * (5 + f)] = 0.020404895012973247*t30 + 7.8486660464895035*t42 + 0.016208187184872217*t43 + t46;
-  M[2 + f + (7 + f) * (6 + f)] = -0.3389309333934056*d1*m_s + 0.09679770496729355*d2*m_s - 0.020404895012973247*d3*m_s - t47 - t48 - t49;
-  M[3 + f + (7 + f) * (3 + f)] = 1.89476734933357*t50 + t51;
-  M[3 + f + (7 + f) * (4 + f)] = t1 + 6.5807677026603555*t50;
-  M[3 + f + (7 + f) * (5 + f)] = t1 + 10.803731860355901*t50;
+  M[0 + (7 + f) * (2 + f)] = 0.21696794755535964*cos_psi*d2*m_s - t12 - t4 - t7 - t9;
+  M[0 + (7 + f) * (3 + f)] = -t13;
+  M[0 + (7 + f) * (4 + f)] = t14;
+  M[0 + (7 + f) * (5 + f)] = -t15;
+  M[0 + (7 + f) * (6 + f)] = t16;
+  M[1 + (7 + f) * (1)] = t1;
+  M[1 + (7 + f) * (2 + f)] = -d1*t13 - d3*t15 + t17 + t18 + t19;
+  M[1 + (7 + f) * (3 + f)] = t6;
+  M[1 + (7 + f) * (4 + f)] = -0.21696794755535964*t5;
+  M[1 + (7 + f) * (5 + f)] = t8;
+  M[1 + (7 + f) * (6 + f)] = t11;
+  M[2 + f + (7 + f) * (2 + f)] = 0.3333333333333333*(L_s*L_s)*m_s + 0.8105694691387022*L_s*t20 + (d1*d1)*t21 + (d2*d2)*t21 + (d3*d3)*t21 + (e1*e1)*t2;
+  M[2 + f + (7 + f) * (3 + f)] = 0.3389309333934056*t20 + 0.2844128718549554*t22;
+  M[2 + f + (7 + f) * (4 + f)] = -0.09679770496729355*t20 - 0.04538339344319348*t22;
+  M[2 + f + (7 + f) * (5 + f)] = 0.020404895012973247*t20 + 0.016208187184872217*t22;
+  M[2 + f + (7 + f) * (6 + f)] = -0.3389309333934056*d1*m_s + 0.09679770496729355*d2*m_s - 0.020404895012973247*d3*m_s;
+  M[3 + f + (7 + f) * (3 + f)] = t21;
+  M[3 + f + (7 + f) * (4 + f)] = 0;
+  M[3 + f + (7 + f) * (5 + f)] = 0;
   M[3 + f + (7 + f) * (6 + f)] = 0;
-  M[4 + f + (7 + f) * (4 + f)] = 22.855842207545678*t50 + t51;
-  M[4 + f + (7 + f) * (5 + f)] = t1 + 37.522733184018115*t50;
+  M[4 + f + (7 + f) * (4 + f)] = t21;
+  M[4 + f + (7 + f) * (5 + f)] = 0;
   M[4 + f + (7 + f) * (6 + f)] = 0;
-  M[5 + f + (7 + f) * (5 + f)] = 61.60155870931717*t50 + t51;
+  M[5 + f + (7 + f) * (5 + f)] = t21;
   M[5 + f + (7 + f) * (6 + f)] = 0;
-  M[6 + f + (7 + f) * (6 + f)] = t1 + t3;
-  h[0] = 0.4339358951107193*cos_psi*d2_t*m_s*psi_t - cos_psi*t55 - cos_psi*t57 - cos_psi*t59 + 0.3914958780198129*d1*m_s*sin_psi*t62 + 1.0*d1*m_tip*sin_psi*t62 + 1.0*d2*m_tip*sin_psi*t62 + 0.12721264843305286*d3*m_s*sin_psi*t62 + 1.0*d3*m_tip*sin_psi*t62 - sin_psi*t61 - 1.2732395447351628*t17*t60 - t25*t62 - t26*t62 - t27*t62 - t28*t62 - t29*t62 - t52*t53 - t52*t58;
-  h[1] = 0.21696794755535964*cos_psi*d2*m_s*t62 + 1.2732395447351628*cos_psi*e1_t*m_s*psi_t + 2.0*cos_psi*e1_t*m_tip*psi_t + 0.4339358951107193*d2_t*m_s*psi_t*sin_psi - sin_psi*t55 - sin_psi*t57 - sin_psi*t59 - t10*t62 - t12*t62 - t13*t62 - t15*t62 - t16*t62 - t19*t62 - t20*t62 - t5*t62 - t53*t63 - t58*t63 - t62*t7;
-  h[2 + f] = d1*d1_t*t64 + d1_t*t65 + d1_t*t66 + d2*t3*t56 + d3*d3_t*t64 + d3*t55 + d3*t57 + d3*t59 + d3_t*t65 + d3_t*t66 + e1*t0*t60 + e1*t61 + t32*t60 + t33*t56 + t34*t56 + 0.8105694691387022*t43*t60;
-  h[3 + f] = -d1*t67 + 0.6778618667868112*e1_t*m_s*psi_t - t68;
-  h[4 + f] = -d2*t67 - 0.1935954099345871*m_s*t60 - t68;
-  h[5 + f] = -d3*t67 + 0.040809790025946494*e1_t*m_s*psi_t - t68;
-  h[6 + f] = -0.6778618667868112*d1_t*t69 + 0.1935954099345871*d2_t*m_s*psi_t - 0.040809790025946494*d3_t*t69 - e1*t3*t62 - 0.4052847345693511*t43*t62 - t44*t62 - t45*t62 - t55 - t57 - t59;
+  M[6 + f + (7 + f) * (6 + f)] = t2;
+  h[0] = 0.4339358951107193*cos_psi*d2_t*m_s*psi_t + 0.3914958780198129*d1*m_s*sin_psi*t27 + 0.12721264843305286*d3*m_s*sin_psi*t27 - 1.2732395447351628*e1_t*t26 - t17*t27 - t18*t27 - t19*t27 - t23*t24 - t23*t25;
+  h[1] = 0.21696794755535964*cos_psi*d2*m_s*t27 + 1.2732395447351628*cos_psi*e1_t*m_s*psi_t + 0.4339358951107193*d2_t*m_s*psi_t*sin_psi - t12*t27 - t24*t26 - t25*t26 - t27*t4 - t27*t7 - t27*t9;
+  h[2 + f] = d1*d1_t*t29 + d2*d2_t*t29 + d3*d3_t*t29 + e1*t0*t28 + 0.8105694691387022*t22*t28;
+  h[3 + f] = -d1*t30 + 0.6778618667868112*e1_t*m_s*psi_t;
+  h[4 + f] = -d2*t30 - 0.1935954099345871*e1_t*t31;
+  h[5 + f] = -d3*t30 + 0.040809790025946494*e1_t*m_s*psi_t;
+  h[6 + f] = -0.6778618667868112*d1_t*t31 + 0.1935954099345871*d2_t*m_s*psi_t - 0.040809790025946494*d3_t*t31 - e1*t2*t27 - 0.4052847345693511*t22*t27;
   dVe[0] = 0;
   dVe[1] = 0;
   dVe[2 + f] = 0;
-  dVe[3 + f] = 3.0905908420815478*d1*t70;
-  dVe[4 + f] = 121.37970462834276*d2*t70;
-  dVe[5 + f] = 951.6365665978627*d3*t70;
-  dVe[6 + f] = 1.2337005501361697*EA_s*e1*t41;
+  dVe[3 + f] = 3.0905908420815478*d1*t32;
+  dVe[4 + f] = 121.37970462834276*d2*t32;
+  dVe[5 + f] = 951.6365665978627*d3*t32;
+  dVe[6 + f] = 1.2337005501361697*EA_s*e1/L_s;
   M[1 + (7 + f) * (0)] = M[0 + (7 + f) * (1)];
   M[2 + f + (7 + f) * (0)] = M[0 + (7 + f) * (2 + f)];
   M[3 + f + (7 + f) * (0)] = M[0 + (7 + f) * (3 + f)];
@@ -167,10 +128,253 @@ void unit_s3_r1_fixed_dynamics(const BodyParams& p, const double* /*J*/, const d
   M[6 + f + (7 + f) * (5 + f)] = M[5 + f + (7 + f) * (6 + f)];
 }
 
-// fixed-length unit, 3 transverse and 1 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.
+// fixed-length unit, 3 transverse and 1 longitudinal modes, without its payload and the joint's rotor and spring.
+// Gravity-gradient potential about D (second order in the body's extent): V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).
+// 242 operations after common-subexpression elimination.
+inline void unit_s3_r1_fixed_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
+  const double m_s = p.slewing.m;
+  const double L_s = p.slewing.L;
+  const double m_J = p.m_J;
+  const double d1 = z[1];
+  const double d2 = z[2];
+  const double d3 = z[3];
+  const double e1 = z[4];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double Dx = D[0];
+  const double Dy = D[1];
+  const double t0 = (Dx*Dx) + (Dy*Dy);
+  const double t1 = (1.0/(t0*std::sqrt(t0)));
+  const double t2 = Dx*cos_psi + Dy*sin_psi;
+  const double t3 = 0.5*m_s;
+  const double t4 = e1*m_s;
+  const double t5 = L_s*t3 + 0.6366197723675814*t4;
+  const double t6 = Dx*sin_psi - Dy*cos_psi;
+  const double t7 = -t6;
+  const double t8 = d1*m_s;
+  const double t9 = d2*m_s;
+  const double t10 = d3*m_s;
+  const double t11 = 0.12721264843305286*t10 + 0.3914958780198129*t8 - 0.21696794755535964*t9;
+  const double t12 = -t11*t7 - t2*t5;
+  const double t13 = 0.3333333333333333*(L_s*L_s)*m_s + 0.8105694691387022*L_s*t4 + (e1*e1)*t3;
+  const double t14 = 0.25*m_s;
+  const double t15 = (d1*d1)*t14 + (d2*d2)*t14 + (d3*d3)*t14;
+  const double t16 = t13 + t15;
+  const double t17 = 0.3389309333934056*t4;
+  const double t18 = 0.09679770496729355*t4;
+  const double t19 = 0.020404895012973247*t4;
+  const double t20 = 0.016208187184872217*L_s*t10 + 0.2844128718549554*L_s*t8 - 0.04538339344319348*L_s*t9 + d1*t17 - d2*t18 + d3*t19;
+  const double t21 = t20*t7;
+  const double t22 = 3*t13*t2 + 3*t21;
+  const double t23 = 3*t15*t7 + 3*t2*t20;
+  const double t24 = -t0*t16 + t2*t22 + t23*t7;
+  const double t25 = (1.0/(t0*t0*std::sqrt(t0)));
+  const double t26 = ((1.0/2.0))*t25;
+  const double t27 = 1.0*m_s;
+  const double t28 = mu*t1;
+  const double t29 = t28*(1.0*m_J + t27);
+  const double t30 = 3*t12*t25;
+  const double t31 = ((5.0/2.0))*t24/(t0*t0*t0*std::sqrt(t0));
+  const double t32 = 2*t16;
+  const double t33 = sin_psi*t20;
+  const double t34 = 3*t2;
+  const double t35 = cos_psi*t20;
+  const double t36 = 3*t7;
+  const double t37 = -t2;
+  const double t38 = m_s*t28;
+  const double t39 = t38*t6;
+  const double t40 = L_s*m_s;
+  const double t41 = mu*t25;
+  const double t42 = t34*t41*t7;
+  const double t43 = 0.25*t41*(-t0 + 3*(t7*t7));
+  V[0] = -mu*(t1*t12 + t24*t26);
+  dV[0] = Dx*t29 - mu*(-Dx*t30 - Dx*t31 + t1*(-cos_psi*t5 + sin_psi*t11) + ((1.0/2.0))*t25*(-Dx*t32 + cos_psi*t22 - sin_psi*t23 + t34*(cos_psi*t13 - t33) + t36*(-sin_psi*t15 + t35)));
+  dV[1] = Dy*t29 - mu*(-Dy*t30 - Dy*t31 + t1*(-cos_psi*t11 - sin_psi*t5) + ((1.0/2.0))*t25*(-Dy*t32 + cos_psi*t23 + sin_psi*t22 + t34*(sin_psi*t13 + t35) + t36*(cos_psi*t15 + t33)));
+  dV[2 + f] = -mu*(t1*(-t11*t37 - t5*t7) + t26*(t22*t7 + t23*t37 + t34*(t13*t7 + t20*t37) + t36*(t15*t37 + t21)));
+  dV[3 + f] = -0.3914958780198129*t39 - t42*(t17 + 0.2844128718549554*t40) - t43*t8;
+  dV[4 + f] = 0.21696794755535964*m_s*mu*t1*t6 - t42*(-t18 - 0.04538339344319348*t40) - t43*t9;
+  dV[5 + f] = -t10*t43 - 0.12721264843305286*t39 - t42*(t19 + 0.016208187184872217*t40);
+  dV[6 + f] = -mu*t26*(-t0 + 3*(t2*t2))*(e1*t27 + 0.8105694691387022*t40) - 0.6366197723675814*t37*t38 - t42*(0.020404895012973247*t10 + 0.3389309333934056*t8 - 0.09679770496729355*t9);
+}
+
+// fixed-length unit, 3 transverse and 1 longitudinal modes, without its payload and the joint's rotor and spring.
+// Uniform field g along -y: V = g (m D_y + S_y), dV = dV/dq~.
+// 34 operations after common-subexpression elimination.
+inline void unit_s3_r1_fixed_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
+  const double m_s = p.slewing.m;
+  const double L_s = p.slewing.L;
+  const double m_J = p.m_J;
+  const double d1 = z[1];
+  const double d2 = z[2];
+  const double d3 = z[3];
+  const double e1 = z[4];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double Dy = D[1];
+  const double t0 = 1.0*m_J + 1.0*m_s;
+  const double t1 = 0.6366197723675814*m_s;
+  const double t2 = 0.5*L_s*m_s + e1*t1;
+  const double t3 = 0.3914958780198129*m_s;
+  const double t4 = 0.21696794755535964*m_s;
+  const double t5 = 0.12721264843305286*m_s;
+  const double t6 = d1*t3 - d2*t4 + d3*t5;
+  const double t7 = cos_psi*g;
+  V[0] = g*(Dy*t0 + cos_psi*t6 + sin_psi*t2);
+  dV[0] = 0;
+  dV[1] = g*t0;
+  dV[2 + f] = g*(cos_psi*t2 - sin_psi*t6);
+  dV[3 + f] = t3*t7;
+  dV[4 + f] = -t4*t7;
+  dV[5 + f] = t5*t7;
+  dV[6 + f] = g*sin_psi*t1;
+}
+
+// fixed-length unit, 3 transverse and 1 longitudinal modes, without its payload and the joint's rotor and spring.
+// T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy.
+// 125 operations after common-subexpression elimination.
+inline void unit_s3_r1_fixed_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* cs, const double* zd, BodyEnergy* e) {
+  const double m_s = p.slewing.m;
+  const double L_s = p.slewing.L;
+  const double EI_s = p.slewing.EI;
+  const double EA_s = p.slewing.EA;
+  const double m_J = p.m_J;
+  const double psi_t = zd[0];
+  const double d1 = z[1];
+  const double d1_t = zd[1];
+  const double d2 = z[2];
+  const double d2_t = zd[2];
+  const double d3 = z[3];
+  const double d3_t = zd[3];
+  const double e1 = z[4];
+  const double e1_t = zd[4];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double t0 = (1.0/L_s);
+  const double t1 = m_s*psi_t;
+  const double t2 = t0*t1;
+  const double t3 = -0.3914958780198129*d1*t2 + 0.21696794755535964*d2*m_s*psi_t*t0 - 0.12721264843305286*d3*t2 + 0.6366197723675814*e1_t*m_s*t0;
+  const double t4 = L_s*cos_psi;
+  const double t5 = m_s*t0;
+  const double t6 = 0.3914958780198129*d1_t*t5 - 0.21696794755535964*d2_t*t5 + 0.12721264843305286*d3_t*t5 + 0.6366197723675814*e1*t2 + ((1.0/2.0))*t1;
+  const double t7 = L_s*sin_psi;
+  const double t8 = (psi_t*psi_t);
+  const double t9 = m_s*t8;
+  const double t10 = (d1*d1);
+  const double t11 = 0.25*t5;
+  const double t12 = (d2*d2);
+  const double t13 = (d3*d3);
+  const double t14 = (e1*e1);
+  const double t15 = 2*e1_t*psi_t;
+  e->m = m_J + m_s;
+  e->p_rel[0] = t3*t4 - t6*t7;
+  e->p_rel[1] = t3*t7 + t4*t6;
+  e->T_int = ((1.0/2.0))*L_s*(((1.0/3.0))*L_s*t9 + 0.5688257437099108*d1_t*t1 - 0.09076678688638697*d2_t*t1 + 0.032416374369744434*d3_t*t1 + 0.8105694691387022*e1*t9 + t11*((d1_t*d1_t) + t10*t8) + t11*((d2_t*d2_t) + t12*t8) + t11*((d3_t*d3_t) + t13*t8) + 0.5*t5*((e1_t*e1_t) + t14*t8) + 0.3389309333934056*t5*(-d1*t15 + 2*d1_t*e1*psi_t) - 0.09679770496729355*t5*(-d2*t15 + 2*d2_t*e1*psi_t) + 0.020404895012973247*t5*(-d3*t15 + 2*d3_t*e1*psi_t));
+  e->V_e = 0.6168502750680849*EA_s*t0*t14 + ((1.0/2.0))*(3.0905908420815478*EI_s*t10 + 121.37970462834276*EI_s*t12 + 951.6365665978627*EI_s*t13)/(L_s*L_s*L_s);
+}
+
+// payload (m_tip, J_tip at the tip) of the fixed-length unit, 3 transverse and 1 longitudinal modes, added to the unit's blocks.
+// q~ = (Dx, Dy, psi, d1, d2, d3, e1); z = q~[2:].  M~ += the payload's mass block, h += its velocity terms (M~ column-major 7x7; f = 1 puts q~[2:] one place further on in M, h (ahead of it the joint wrapper's eta)).
+// 178 operations after common-subexpression elimination.
+inline void unit_s3_r1_fixed_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, int f, double* M, double* h) {
+  const double L_s = p.slewing.L;
+  const double m_tip = p.m_tip;
+  const double J_tip = p.J_tip;
+  const double psi_t = zd[0];
+  const double d1 = z[1];
+  const double d1_t = zd[1];
+  const double d2 = z[2];
+  const double d2_t = zd[2];
+  const double d3 = z[3];
+  const double d3_t = zd[3];
+  const double e1 = z[4];
+  const double e1_t = zd[4];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double t0 = 1.0*m_tip;
+  const double t1 = sin_psi*t0;
+  const double t2 = L_s*t1;
+  const double t3 = cos_psi*t0;
+  const double t4 = d1*t3;
+  const double t5 = d2*t3;
+  const double t6 = d3*t3;
+  const double t7 = e1*t1;
+  const double t8 = -t1;
+  const double t9 = 2.0*m_tip;
+  const double t10 = L_s*t9;
+  const double t11 = d1*t9;
+  const double t12 = d2*t9;
+  const double t13 = (L_s*L_s);
+  const double t14 = J_tip/L_s;
+  const double t15 = L_s*t0;
+  const double t16 = e1*t0;
+  const double t17 = t15 + t16;
+  const double t18 = d1*t0;
+  const double t19 = d2*t0;
+  const double t20 = d3*t0;
+  const double t21 = J_tip/t13;
+  const double t22 = psi_t*t9;
+  const double t23 = d1_t*t22;
+  const double t24 = d2_t*t22;
+  const double t25 = d3_t*t22;
+  const double t26 = e1_t*t22;
+  const double t27 = (psi_t*psi_t);
+  const double t28 = psi_t*t11;
+  const double t29 = psi_t*t12;
+  const double t30 = 2.0*e1_t*m_tip*psi_t - t18*t27 - t19*t27 - t20*t27;
+  M[0 + (7 + f) * (0)] += t0;
+  M[0 + (7 + f) * (2 + f)] += -t2 - t4 - t5 - t6 - t7;
+  M[0 + (7 + f) * (3 + f)] += t8;
+  M[0 + (7 + f) * (4 + f)] += t8;
+  M[0 + (7 + f) * (5 + f)] += t8;
+  M[0 + (7 + f) * (6 + f)] += t3;
+  M[1 + (7 + f) * (1)] += t0;
+  M[1 + (7 + f) * (2 + f)] += 1.0*L_s*cos_psi*m_tip + 1.0*cos_psi*e1*m_tip - d1*t1 - d2*t1 - d3*t1;
+  M[1 + (7 + f) * (3 + f)] += t3;
+  M[1 + (7 + f) * (4 + f)] += t3;
+  M[1 + (7 + f) * (5 + f)] += t3;
+  M[1 + (7 + f) * (6 + f)] += t1;
+  M[2 + f + (7 + f) * (2 + f)] += 1.0*J_tip + (d1*d1)*t0 + (d2*d2)*t0 + d2*t11 + (d3*d3)*t0 + d3*t11 + d3*t12 + (e1*e1)*t0 + e1*t10 + t0*t13;
+  M[2 + f + (7 + f) * (3 + f)] += 1.3765054846725349*t14 + t17;
+  M[2 + f + (7 + f) * (4 + f)] += 4.780778410211634*t14 + t17;
+  M[2 + f + (7 + f) * (5 + f)] += 7.8486660464895035*t14 + t17;
+  M[2 + f + (7 + f) * (6 + f)] += -t18 - t19 - t20;
+  M[3 + f + (7 + f) * (3 + f)] += t0 + 1.89476734933357*t21;
+  M[3 + f + (7 + f) * (4 + f)] += t0 + 6.5807677026603555*t21;
+  M[3 + f + (7 + f) * (5 + f)] += t0 + 10.803731860355901*t21;
+  M[4 + f + (7 + f) * (4 + f)] += t0 + 22.855842207545678*t21;
+  M[4 + f + (7 + f) * (5 + f)] += t0 + 37.522733184018115*t21;
+  M[5 + f + (7 + f) * (5 + f)] += t0 + 61.60155870931717*t21;
+  M[6 + f + (7 + f) * (6 + f)] += t0;
+  h[0] += -L_s*t27*t3 - cos_psi*t23 - cos_psi*t24 - cos_psi*t25 + 1.0*d1*m_tip*sin_psi*t27 + 1.0*d2*m_tip*sin_psi*t27 + 1.0*d3*m_tip*sin_psi*t27 - e1*t27*t3 - sin_psi*t26;
+  h[1] += 2.0*cos_psi*e1_t*m_tip*psi_t - sin_psi*t23 - sin_psi*t24 - sin_psi*t25 - t2*t27 - t27*t4 - t27*t5 - t27*t6 - t27*t7;
+  h[2 + f] += d1_t*t28 + d1_t*t29 + d2_t*t28 + d2_t*t29 + d3*t23 + d3*t24 + d3*t25 + d3_t*t28 + d3_t*t29 + e1*t26 + e1_t*psi_t*t10;
+  h[3 + f] += t30;
+  h[4 + f] += t30;
+  h[5 + f] += t30;
+  h[6 + f] += -t15*t27 - t16*t27 - t23 - t24 - t25;
+  M[2 + f + (7 + f) * (0)] = M[0 + (7 + f) * (2 + f)];
+  M[3 + f + (7 + f) * (0)] = M[0 + (7 + f) * (3 + f)];
+  M[4 + f + (7 + f) * (0)] = M[0 + (7 + f) * (4 + f)];
+  M[5 + f + (7 + f) * (0)] = M[0 + (7 + f) * (5 + f)];
+  M[6 + f + (7 + f) * (0)] = M[0 + (7 + f) * (6 + f)];
+  M[2 + f + (7 + f) * (1)] = M[1 + (7 + f) * (2 + f)];
+  M[3 + f + (7 + f) * (1)] = M[1 + (7 + f) * (3 + f)];
+  M[4 + f + (7 + f) * (1)] = M[1 + (7 + f) * (4 + f)];
+  M[5 + f + (7 + f) * (1)] = M[1 + (7 + f) * (5 + f)];
+  M[6 + f + (7 + f) * (1)] = M[1 + (7 + f) * (6 + f)];
+  M[3 + f + (7 + f) * (2 + f)] = M[2 + f + (7 + f) * (3 + f)];
+  M[4 + f + (7 + f) * (2 + f)] = M[2 + f + (7 + f) * (4 + f)];
+  M[5 + f + (7 + f) * (2 + f)] = M[2 + f + (7 + f) * (5 + f)];
+  M[6 + f + (7 + f) * (2 + f)] = M[2 + f + (7 + f) * (6 + f)];
+  M[4 + f + (7 + f) * (3 + f)] = M[3 + f + (7 + f) * (4 + f)];
+  M[5 + f + (7 + f) * (3 + f)] = M[3 + f + (7 + f) * (5 + f)];
+  M[5 + f + (7 + f) * (4 + f)] = M[4 + f + (7 + f) * (5 + f)];
+}
+
+// fixed-length unit, 3 transverse and 1 longitudinal modes, with its payload (m_tip at the tip).
 // Gravity-gradient potential about D (second order in the body's extent): V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).
 // 310 operations after common-subexpression elimination.
-void unit_s3_r1_fixed_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
+inline void unit_s3_r1_fixed_with_payload_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_J = p.m_J;
@@ -255,10 +459,10 @@ void unit_s3_r1_fixed_gravity_gradient(const BodyParams& p, double mu, const dou
   dV[6 + f] = -t47*t56*(t4 + t5) - t58*(0.3389309333934056*d1*m_s - 0.09679770496729355*d2*m_s + 0.020404895012973247*d3*m_s + t15) - t60*(-t0 + 3*(t2*t2))*(e1*t19 + e1*t46 + t20 + 0.8105694691387022*t32);
 }
 
-// fixed-length unit, 3 transverse and 1 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.
+// fixed-length unit, 3 transverse and 1 longitudinal modes, with its payload (m_tip at the tip).
 // Uniform field g along -y: V = g (m D_y + S_y), dV = dV/dq~.
 // 50 operations after common-subexpression elimination.
-void unit_s3_r1_fixed_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
+inline void unit_s3_r1_fixed_with_payload_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_J = p.m_J;
@@ -289,15 +493,11 @@ void unit_s3_r1_fixed_gravity_uniform(const BodyParams& p, double g, const doubl
   dV[6 + f] = g*sin_psi*(t0 + t2);
 }
 
-// fixed-length unit, 3 transverse and 1 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.
-// T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy.
-// 141 operations after common-subexpression elimination.
-void unit_s3_r1_fixed_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* cs, const double* zd, BodyEnergy* e) {
-  const double m_s = p.slewing.m;
+// payload (m_tip, J_tip at the tip) of the fixed-length unit, 3 transverse and 1 longitudinal modes, added to the unit's blocks.
+// T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy added.
+// 36 operations after common-subexpression elimination.
+inline void unit_s3_r1_fixed_payload_energy(const BodyParams& p, const double* z, const double* cs, const double* zd, BodyEnergy* e) {
   const double L_s = p.slewing.L;
-  const double EI_s = p.slewing.EI;
-  const double EA_s = p.slewing.EA;
-  const double m_J = p.m_J;
   const double m_tip = p.m_tip;
   const double J_tip = p.J_tip;
   const double psi_t = zd[0];
@@ -312,32 +512,21 @@ void unit_s3_r1_fixed_energy(const BodyParams& p, const double* /*J*/, const dou
   const double cos_psi = cs[0];
   const double sin_psi = cs[1];
   const double t0 = e1_t - psi_t*(d1 + d2 + d3);
-  const double t1 = d1*psi_t;
-  const double t2 = d3*psi_t;
-  const double t3 = m_s*(0.21696794755535964*d2*psi_t + 0.6366197723675814*e1_t - 0.3914958780198129*t1 - 0.12721264843305286*t2) + m_tip*t0;
-  const double t4 = d1_t + d2_t + d3_t + psi_t*(L_s + e1);
-  const double t5 = e1*psi_t;
-  const double t6 = L_s*psi_t;
-  const double t7 = m_s*(0.3914958780198129*d1_t - 0.21696794755535964*d2_t + 0.12721264843305286*d3_t + 0.6366197723675814*t5 + ((1.0/2.0))*t6) + m_tip*t4;
-  const double t8 = (1.0/L_s);
-  const double t9 = (psi_t*psi_t);
-  const double t10 = (d1*d1);
-  const double t11 = 0.25*t9;
-  const double t12 = (d2*d2);
-  const double t13 = (d3*d3);
-  const double t14 = (e1*e1);
-  e->m = m_J + m_s + m_tip;
-  e->p_rel[0] = cos_psi*t3 - sin_psi*t7;
-  e->p_rel[1] = cos_psi*t7 + sin_psi*t3;
-  e->T_int = 30.800779354658584*J_tip*((0.17538081968568514*d1_t*t8 + 0.6091198659611651*d2_t*t8 + d3_t*t8 + 0.1274101858935982*psi_t)*(0.17538081968568514*d1_t*t8 + 0.6091198659611651*d2_t*t8 + d3_t*t8 + 0.1274101858935982*psi_t)) + ((1.0/2.0))*m_s*(((1.0/3.0))*(L_s*L_s)*t9 + 0.8105694691387022*L_s*e1*t9 + 0.25*(d1_t*d1_t) + 0.6778618667868112*d1_t*t5 + 0.5688257437099108*d1_t*t6 + 0.1935954099345871*d2*e1_t*psi_t + 0.25*(d2_t*d2_t) - 0.1935954099345871*d2_t*t5 - 0.09076678688638697*d2_t*t6 + 0.25*(d3_t*d3_t) + 0.040809790025946494*d3_t*t5 + 0.032416374369744434*d3_t*t6 + 0.5*(e1_t*e1_t) - 0.6778618667868112*e1_t*t1 - 0.040809790025946494*e1_t*t2 + t10*t11 + t11*t12 + t11*t13 + 0.5*t14*t9) + ((1.0/2.0))*m_tip*((t0*t0) + (t4*t4));
-  e->V_e = 0.6168502750680849*EA_s*t14*t8 + ((1.0/2.0))*EI_s*(3.0905908420815478*t10 + 121.37970462834276*t12 + 951.6365665978627*t13)/(L_s*L_s*L_s);
+  const double t1 = cos_psi*m_tip;
+  const double t2 = d1_t + d2_t + d3_t + psi_t*(L_s + e1);
+  const double t3 = m_tip*sin_psi;
+  const double t4 = (1.0/L_s);
+  e->m += m_tip;
+  e->p_rel[0] += t0*t1 - t2*t3;
+  e->p_rel[1] += t0*t3 + t1*t2;
+  e->T_int += 30.800779354658584*J_tip*((0.17538081968568514*d1_t*t4 + 0.6091198659611651*d2_t*t4 + d3_t*t4 + 0.1274101858935982*psi_t)*(0.17538081968568514*d1_t*t4 + 0.6091198659611651*d2_t*t4 + d3_t*t4 + 0.1274101858935982*psi_t)) + ((1.0/2.0))*m_tip*((t0*t0) + (t2*t2));
 }
 
 // Attachment of a child at the tip (d = 0) of this body; jq = (d_x, d_y, alpha).
 // g = D_child - D_parent, theta_rel = theta - psi_parent, B = d(g, theta)/d(jq), RC = d(g, theta)/dq~_parent (column-major 3x7, columns 2.. shifted by f),
 // gamma = second-order velocity terms of (g, theta).
 // 249 operations after common-subexpression elimination.
-void unit_s3_r1_fixed_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a) {
+inline void unit_s3_r1_fixed_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a) {
   const double L_s = p.slewing.L;
   const double psi_t = zd[0];
   const double d1 = z[1];
@@ -438,5 +627,29 @@ void unit_s3_r1_fixed_attach(const BodyParams& p, const double* z, const double*
   a->gamma[1] = -L_s*t42 + 2.7530109693450697*cos_psi*d1_t*dx_t*t8 + 9.561556820423268*cos_psi*d2_t*dx_t*t8 + 15.697332092979007*cos_psi*d3_t*dx_t*t8 + 2.6635766051807433e-31*cos_psi*dx_t*e1*psi_t*t8 + 2*cos_psi*dx_t*psi_t + 2.0*cos_psi*e1_t*psi_t - 3.944304526105059e-31*d1*t40 - d1_t*t23 - 1.67632942359465e-30*d2*t40 - d2_t*t23 + 2.6635766051807433e-31*dx_t*e1_t*sin_psi*t8 - dy*t27 - sin_psi*t25 - sin_psi*t39*t41 - t0*t42 - t17*t40 - t2*t27 - t22*t30 - t27*t3 - t27*t4 - t29*t35 - t33*t36 - t34*t36;
   a->gamma[2] = 3.944304526105059e-31*d1*t37*t44 - 1.1832913578315177e-30*d1_t*t43 + 8.874685183736383e-30*d2*t37*t44 - 9.663546088957395e-30*d2_t*t43 + 1.0373520903656305e-28*d3*t37*t44 - 2.524354896707238e-29*d3_t*t43;
 }
+
+}  // namespace
+
+// catalogue entry unit_s3_r1_fixed_rigid: the kernels above under the joint wrappers of kernels_internal.hpp
+void unit_s3_r1_fixed_rigid_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe) { unit_dynamics<unit_s3_r1_fixed_dynamics, 7, 0>(p, J, dJ, z, cs, zd, M, h, dVe); }
+void unit_s3_r1_fixed_rigid_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s3_r1_fixed_gravity_gradient, 0>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s3_r1_fixed_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s3_r1_fixed_gravity_uniform, 0>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s3_r1_fixed_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e) { unit_energy<unit_s3_r1_fixed_energy, 0>(p, J, z, cs, zd, e); }
+void unit_s3_r1_fixed_rigid_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s3_r1_fixed_attach, 0>(p, z, cs, zd, jq, jqd, a); }
+void unit_s3_r1_fixed_rigid_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h) { payload_dynamics<unit_s3_r1_fixed_payload_dynamics, 0>(p, z, cs, zd, M, h); }
+void unit_s3_r1_fixed_rigid_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s3_r1_fixed_with_payload_gravity_gradient, 0>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s3_r1_fixed_rigid_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s3_r1_fixed_with_payload_gravity_uniform, 0>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s3_r1_fixed_rigid_payload_energy(const BodyParams& p, const double* z, const double* cs, const double* zd, BodyEnergy* e) { payload_energy<unit_s3_r1_fixed_payload_energy, 0>(p, z, cs, zd, e); }
+
+// catalogue entry unit_s3_r1_fixed_flex: the kernels above under the joint wrappers of kernels_internal.hpp
+void unit_s3_r1_fixed_flex_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe) { unit_dynamics<unit_s3_r1_fixed_dynamics, 7, 1>(p, J, dJ, z, cs, zd, M, h, dVe); }
+void unit_s3_r1_fixed_flex_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s3_r1_fixed_gravity_gradient, 1>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s3_r1_fixed_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s3_r1_fixed_gravity_uniform, 1>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s3_r1_fixed_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e) { unit_energy<unit_s3_r1_fixed_energy, 1>(p, J, z, cs, zd, e); }
+void unit_s3_r1_fixed_flex_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s3_r1_fixed_attach, 1>(p, z, cs, zd, jq, jqd, a); }
+void unit_s3_r1_fixed_flex_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h) { payload_dynamics<unit_s3_r1_fixed_payload_dynamics, 1>(p, z, cs, zd, M, h); }
+void unit_s3_r1_fixed_flex_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s3_r1_fixed_with_payload_gravity_gradient, 1>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s3_r1_fixed_flex_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s3_r1_fixed_with_payload_gravity_uniform, 1>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s3_r1_fixed_flex_payload_energy(const BodyParams& p, const double* z, const double* cs, const double* zd, BodyEnergy* e) { payload_energy<unit_s3_r1_fixed_payload_energy, 1>(p, z, cs, zd, e); }
 
 }  // namespace flexsim::generated

@@ -8,17 +8,16 @@
 #include "kernels_internal.hpp"
 
 namespace flexsim::generated {
+namespace {
 
-// fixed-length unit, 4 transverse and 0 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.
+// fixed-length unit, 4 transverse and 0 longitudinal modes, without its payload and the joint's rotor and spring.
 // q~ = (Dx, Dy, psi, d1, d2, d3, d4); z = q~[2:].  Mass block M~ (column-major 7x7), velocity terms h = d/dt(dT/dq~') - dT/dq~ at zero accelerations, elastic gradient dVe/dq~; f = 1 puts q~[2:] one place further on in M, h, dVe (ahead of it the joint wrapper's eta).
-// 369 operations after common-subexpression elimination.
-void unit_s4_r0_fixed_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* z, const double* cs, const double* zd, int f, double* M, double* h, double* dVe) {
+// 158 operations after common-subexpression elimination.
+inline void unit_s4_r0_fixed_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* z, const double* cs, const double* zd, int f, double* M, double* h, double* dVe) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double EI_s = p.slewing.EI;
   const double m_J = p.m_J;
-  const double m_tip = p.m_tip;
-  const double J_tip = p.J_tip;
   const double psi_t = zd[0];
   const double d1 = z[1];
   const double d1_t = zd[1];
@@ -30,107 +29,74 @@ void unit_s4_r0_fixed_dynamics(const BodyParams& p, const double* /*J*/, const d
   const double d4_t = zd[4];
   const double cos_psi = cs[0];
   const double sin_psi = cs[1];
-  const double t0 = 1.0*m_tip;
-  const double t1 = 1.0*m_J + 1.0*m_s + t0;
-  const double t2 = m_s*sin_psi;
-  const double t3 = 0.5*L_s;
-  const double t4 = t2*t3;
-  const double t5 = sin_psi*t0;
-  const double t6 = L_s*t5;
-  const double t7 = cos_psi*m_s;
-  const double t8 = 0.3914958780198129*t7;
-  const double t9 = d1*t8;
-  const double t10 = cos_psi*t0;
-  const double t11 = d1*t10;
-  const double t12 = d2*t10;
-  const double t13 = 0.12721264843305286*t7;
-  const double t14 = d3*t13;
-  const double t15 = d3*t10;
-  const double t16 = d4*t10;
-  const double t17 = 0.3914958780198129*t2;
-  const double t18 = 0.21696794755535964*t2;
-  const double t19 = -t5;
-  const double t20 = 0.12721264843305286*t2;
-  const double t21 = 0.09094901081852429*t2;
-  const double t22 = -1.0*cos_psi*m_tip;
-  const double t23 = 2.0*m_tip;
-  const double t24 = d1*t23;
-  const double t25 = d2*t23;
-  const double t26 = d3*t23;
-  const double t27 = (L_s*L_s);
-  const double t28 = (d1*d1);
-  const double t29 = 0.25*m_s;
-  const double t30 = (d2*d2);
-  const double t31 = (d3*d3);
-  const double t32 = (d4*d4);
-  const double t33 = L_s*m_s;
-  const double t34 = L_s*t0;
-  const double t35 = J_tip/L_s;
-  const double t36 = J_tip/t27;
-  const double t37 = t0 + t29;
-  const double t38 = psi_t*t7;
-  const double t39 = 0.7829917560396258*d1_t;
-  const double t40 = psi_t*t23;
-  const double t41 = cos_psi*t40;
-  const double t42 = 0.2544252968661057*d3_t;
-  const double t43 = (psi_t*psi_t);
-  const double t44 = psi_t*t2;
-  const double t45 = sin_psi*t40;
-  const double t46 = d1_t*psi_t;
-  const double t47 = 0.5*m_s;
-  const double t48 = psi_t*t24;
-  const double t49 = d4*t40;
-  const double t50 = psi_t*t47;
-  const double t51 = psi_t*t25;
-  const double t52 = psi_t*t26;
-  const double t53 = d4*d4_t;
-  const double t54 = d1*t43;
-  const double t55 = t0*t43;
-  const double t56 = d2*t55 + d3*t55 + d4*t55 + t0*t54;
-  const double t57 = t29*t43;
-  const double t58 = EI_s/(L_s*L_s*L_s);
-  M[0 + (7 + f) * (0)] = t1;
+  const double t0 = 1.0*m_J + 1.0*m_s;
+  const double t1 = m_s*sin_psi;
+  const double t2 = 0.5*L_s;
+  const double t3 = t1*t2;
+  const double t4 = cos_psi*m_s;
+  const double t5 = 0.3914958780198129*t4;
+  const double t6 = d1*t5;
+  const double t7 = 0.12721264843305286*t4;
+  const double t8 = d3*t7;
+  const double t9 = 0.3914958780198129*t1;
+  const double t10 = 0.21696794755535964*t1;
+  const double t11 = 0.12721264843305286*t1;
+  const double t12 = 0.09094901081852429*t1;
+  const double t13 = t2*t4;
+  const double t14 = d2*t10;
+  const double t15 = d4*t12;
+  const double t16 = 0.25*m_s;
+  const double t17 = L_s*m_s;
+  const double t18 = psi_t*t4;
+  const double t19 = 0.7829917560396258*d1_t;
+  const double t20 = 0.2544252968661057*d3_t;
+  const double t21 = (psi_t*psi_t);
+  const double t22 = psi_t*t1;
+  const double t23 = 0.5*m_s*psi_t;
+  const double t24 = t16*t21;
+  const double t25 = EI_s/(L_s*L_s*L_s);
+  M[0 + (7 + f) * (0)] = t0;
   M[0 + (7 + f) * (1)] = 0;
-  M[0 + (7 + f) * (2 + f)] = 0.21696794755535964*cos_psi*d2*m_s + 0.09094901081852429*cos_psi*d4*m_s - t11 - t12 - t14 - t15 - t16 - t4 - t6 - t9;
-  M[0 + (7 + f) * (3 + f)] = -t17 - t5;
-  M[0 + (7 + f) * (4 + f)] = t18 + t19;
-  M[0 + (7 + f) * (5 + f)] = -t20 - t5;
-  M[0 + (7 + f) * (6 + f)] = t19 + t21;
-  M[1 + (7 + f) * (1)] = t1;
-  M[1 + (7 + f) * (2 + f)] = 0.5*L_s*cos_psi*m_s + 1.0*L_s*cos_psi*m_tip - d1*t17 - d1*t5 + 0.21696794755535964*d2*m_s*sin_psi - d2*t5 - d3*t20 - d3*t5 + 0.09094901081852429*d4*m_s*sin_psi - d4*t5;
-  M[1 + (7 + f) * (3 + f)] = t10 + t8;
-  M[1 + (7 + f) * (4 + f)] = -t22 - 0.21696794755535964*t7;
-  M[1 + (7 + f) * (5 + f)] = t10 + t13;
-  M[1 + (7 + f) * (6 + f)] = -t22 - 0.09094901081852429*t7;
-  M[2 + f + (7 + f) * (2 + f)] = 1.0*J_tip + d2*t24 + d3*t24 + d3*t25 + d4*t24 + d4*t25 + d4*t26 + 0.3333333333333333*m_s*t27 + t0*t27 + t0*t28 + t0*t30 + t0*t31 + t0*t32 + t28*t29 + t29*t30 + t29*t31 + t29*t32;
-  M[2 + f + (7 + f) * (3 + f)] = 0.2844128718549554*t33 + t34 + 1.3765054846725349*t35;
-  M[2 + f + (7 + f) * (4 + f)] = -0.04538339344319348*t33 + t34 + 4.780778410211634*t35;
-  M[2 + f + (7 + f) * (5 + f)] = 0.016208187184872217*t33 + t34 + 7.8486660464895035*t35;
-  M[2 + f + (7 + f) * (6 + f)] = -0.008271167510425316*t33 + t34 + 10.995909671021469*t35;
-  M[3 + f + (7 + f) * (3 + f)] = 1.89476734933357*t36 + t37;
-  M[3 + f + (7 + f) * (4 + f)] = t0 + 6.5807677026603555*t36;
-  M[3 + f + (7 + f) * (5 + f)] = t0 + 10.803731860355901*t36;
-  M[3 + f + (7 + f) * (6 + f)] = t0 + 15.13592997112482*t36;
-  M[4 + f + (7 + f) * (4 + f)] = 22.855842207545678*t36 + t37;
-  M[4 + f + (7 + f) * (5 + f)] = t0 + 37.522733184018115*t36;
-  M[4 + f + (7 + f) * (6 + f)] = t0 + 52.56900755585675*t36;
-  M[5 + f + (7 + f) * (5 + f)] = 61.60155870931717*t36 + t37;
-  M[5 + f + (7 + f) * (6 + f)] = t0 + 86.30322288521177*t36;
-  M[6 + f + (7 + f) * (6 + f)] = 120.91002949326348*t36 + t37;
-  h[0] = -L_s*t10*t43 + 0.4339358951107193*cos_psi*d2_t*m_s*psi_t + 0.18189802163704857*cos_psi*d4_t*m_s*psi_t + 0.3914958780198129*d1*m_s*sin_psi*t43 + 1.0*d1*m_tip*sin_psi*t43 - d1_t*t41 + 1.0*d2*m_tip*sin_psi*t43 - d2*t18*t43 - d2_t*t41 + 0.12721264843305286*d3*m_s*sin_psi*t43 + 1.0*d3*m_tip*sin_psi*t43 - d3_t*t41 + 1.0*d4*m_tip*sin_psi*t43 - d4*t21*t43 - d4_t*t41 - t3*t43*t7 - t38*t39 - t38*t42;
-  h[1] = 0.21696794755535964*cos_psi*d2*m_s*t43 + 0.09094901081852429*cos_psi*d4*m_s*t43 - d1_t*t45 + 0.4339358951107193*d2_t*m_s*psi_t*sin_psi - d2_t*t45 - d3_t*t45 + 0.18189802163704857*d4_t*m_s*psi_t*sin_psi - d4_t*t45 - t11*t43 - t12*t43 - t14*t43 - t15*t43 - t16*t43 - t39*t44 - t4*t43 - t42*t44 - t43*t6 - t43*t9;
-  h[2 + f] = d1*t46*t47 + d1_t*t49 + d2*d2_t*t50 + d2_t*t48 + d2_t*t49 + d2_t*t51 + d2_t*t52 + d3*d3_t*t50 + d3_t*t48 + d3_t*t49 + d3_t*t51 + d3_t*t52 + d4_t*t48 + d4_t*t51 + d4_t*t52 + t24*t46 + t25*t46 + t26*t46 + t40*t53 + t50*t53;
-  h[3 + f] = -t29*t54 - t56;
-  h[4 + f] = -d2*t57 - t56;
-  h[5 + f] = -d3*t57 - t56;
-  h[6 + f] = -d4*t57 - t56;
+  M[0 + (7 + f) * (2 + f)] = 0.21696794755535964*cos_psi*d2*m_s + 0.09094901081852429*cos_psi*d4*m_s - t3 - t6 - t8;
+  M[0 + (7 + f) * (3 + f)] = -t9;
+  M[0 + (7 + f) * (4 + f)] = t10;
+  M[0 + (7 + f) * (5 + f)] = -t11;
+  M[0 + (7 + f) * (6 + f)] = t12;
+  M[1 + (7 + f) * (1)] = t0;
+  M[1 + (7 + f) * (2 + f)] = -d1*t9 - d3*t11 + t13 + t14 + t15;
+  M[1 + (7 + f) * (3 + f)] = t5;
+  M[1 + (7 + f) * (4 + f)] = -0.21696794755535964*t4;
+  M[1 + (7 + f) * (5 + f)] = t7;
+  M[1 + (7 + f) * (6 + f)] = -0.09094901081852429*t4;
+  M[2 + f + (7 + f) * (2 + f)] = 0.3333333333333333*(L_s*L_s)*m_s + (d1*d1)*t16 + (d2*d2)*t16 + (d3*d3)*t16 + (d4*d4)*t16;
+  M[2 + f + (7 + f) * (3 + f)] = 0.2844128718549554*t17;
+  M[2 + f + (7 + f) * (4 + f)] = -0.04538339344319348*t17;
+  M[2 + f + (7 + f) * (5 + f)] = 0.016208187184872217*t17;
+  M[2 + f + (7 + f) * (6 + f)] = -0.008271167510425316*t17;
+  M[3 + f + (7 + f) * (3 + f)] = t16;
+  M[3 + f + (7 + f) * (4 + f)] = 0;
+  M[3 + f + (7 + f) * (5 + f)] = 0;
+  M[3 + f + (7 + f) * (6 + f)] = 0;
+  M[4 + f + (7 + f) * (4 + f)] = t16;
+  M[4 + f + (7 + f) * (5 + f)] = 0;
+  M[4 + f + (7 + f) * (6 + f)] = 0;
+  M[5 + f + (7 + f) * (5 + f)] = t16;
+  M[5 + f + (7 + f) * (6 + f)] = 0;
+  M[6 + f + (7 + f) * (6 + f)] = t16;
+  h[0] = 0.4339358951107193*cos_psi*d2_t*m_s*psi_t + 0.18189802163704857*cos_psi*d4_t*m_s*psi_t + 0.3914958780198129*d1*m_s*sin_psi*t21 + 0.12721264843305286*d3*m_s*sin_psi*t21 - t13*t21 - t14*t21 - t15*t21 - t18*t19 - t18*t20;
+  h[1] = 0.21696794755535964*cos_psi*d2*m_s*t21 + 0.09094901081852429*cos_psi*d4*m_s*t21 + 0.4339358951107193*d2_t*m_s*psi_t*sin_psi + 0.18189802163704857*d4_t*m_s*psi_t*sin_psi - t19*t22 - t20*t22 - t21*t3 - t21*t6 - t21*t8;
+  h[2 + f] = d1*d1_t*t23 + d2*d2_t*t23 + d3*d3_t*t23 + d4*d4_t*t23;
+  h[3 + f] = -d1*t24;
+  h[4 + f] = -d2*t24;
+  h[5 + f] = -d3*t24;
+  h[6 + f] = -d4*t24;
   dVe[0] = 0;
   dVe[1] = 0;
   dVe[2 + f] = 0;
-  dVe[3 + f] = 3.0905908420815478*d1*t58;
-  dVe[4 + f] = 121.37970462834276*d2*t58;
-  dVe[5 + f] = 951.6365665978627*d3*t58;
-  dVe[6 + f] = 3654.318326279695*d4*t58;
+  dVe[3 + f] = 3.0905908420815478*d1*t25;
+  dVe[4 + f] = 121.37970462834276*d2*t25;
+  dVe[5 + f] = 951.6365665978627*d3*t25;
+  dVe[6 + f] = 3654.318326279695*d4*t25;
   M[1 + (7 + f) * (0)] = M[0 + (7 + f) * (1)];
   M[2 + f + (7 + f) * (0)] = M[0 + (7 + f) * (2 + f)];
   M[3 + f + (7 + f) * (0)] = M[0 + (7 + f) * (3 + f)];
@@ -154,10 +120,246 @@ void unit_s4_r0_fixed_dynamics(const BodyParams& p, const double* /*J*/, const d
   M[6 + f + (7 + f) * (5 + f)] = M[5 + f + (7 + f) * (6 + f)];
 }
 
-// fixed-length unit, 4 transverse and 0 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.
+// fixed-length unit, 4 transverse and 0 longitudinal modes, without its payload and the joint's rotor and spring.
+// Gravity-gradient potential about D (second order in the body's extent): V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).
+// 209 operations after common-subexpression elimination.
+inline void unit_s4_r0_fixed_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
+  const double m_s = p.slewing.m;
+  const double L_s = p.slewing.L;
+  const double m_J = p.m_J;
+  const double d1 = z[1];
+  const double d2 = z[2];
+  const double d3 = z[3];
+  const double d4 = z[4];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double Dx = D[0];
+  const double Dy = D[1];
+  const double t0 = (Dx*Dx) + (Dy*Dy);
+  const double t1 = (1.0/(t0*std::sqrt(t0)));
+  const double t2 = Dx*cos_psi + Dy*sin_psi;
+  const double t3 = 0.5*L_s*m_s;
+  const double t4 = Dx*sin_psi - Dy*cos_psi;
+  const double t5 = -t4;
+  const double t6 = d1*m_s;
+  const double t7 = d2*m_s;
+  const double t8 = d3*m_s;
+  const double t9 = d4*m_s;
+  const double t10 = 0.3914958780198129*t6 - 0.21696794755535964*t7 + 0.12721264843305286*t8 - 0.09094901081852429*t9;
+  const double t11 = -t10*t5 - t2*t3;
+  const double t12 = 0.3333333333333333*(L_s*L_s)*m_s;
+  const double t13 = 0.25*m_s;
+  const double t14 = (d1*d1)*t13 + (d2*d2)*t13 + (d3*d3)*t13 + (d4*d4)*t13;
+  const double t15 = t12 + t14;
+  const double t16 = 0.2844128718549554*L_s*t6 - 0.04538339344319348*L_s*t7 + 0.016208187184872217*L_s*t8 - 0.008271167510425316*L_s*t9;
+  const double t17 = t16*t5;
+  const double t18 = 3*t12*t2 + 3*t17;
+  const double t19 = 3*t14*t5 + 3*t16*t2;
+  const double t20 = -t0*t15 + t18*t2 + t19*t5;
+  const double t21 = (1.0/(t0*t0*std::sqrt(t0)));
+  const double t22 = ((1.0/2.0))*t21;
+  const double t23 = mu*t1;
+  const double t24 = t23*(1.0*m_J + 1.0*m_s);
+  const double t25 = 3*t11*t21;
+  const double t26 = ((5.0/2.0))*t20/(t0*t0*t0*std::sqrt(t0));
+  const double t27 = 2*t15;
+  const double t28 = sin_psi*t16;
+  const double t29 = 3*t2;
+  const double t30 = cos_psi*t16;
+  const double t31 = 3*t5;
+  const double t32 = -t2;
+  const double t33 = m_s*t23*t4;
+  const double t34 = mu*t21;
+  const double t35 = L_s*m_s*t2*t34*t5;
+  const double t36 = 0.25*t34*(-t0 + 3*(t5*t5));
+  V[0] = -mu*(t1*t11 + t20*t22);
+  dV[0] = Dx*t24 - mu*(-Dx*t25 - Dx*t26 + t1*(-cos_psi*t3 + sin_psi*t10) + ((1.0/2.0))*t21*(-Dx*t27 + cos_psi*t18 - sin_psi*t19 + t29*(cos_psi*t12 - t28) + t31*(-sin_psi*t14 + t30)));
+  dV[1] = Dy*t24 - mu*(-Dy*t25 - Dy*t26 + t1*(-cos_psi*t10 - sin_psi*t3) + ((1.0/2.0))*t21*(-Dy*t27 + cos_psi*t19 + sin_psi*t18 + t29*(sin_psi*t12 + t30) + t31*(cos_psi*t14 + t28)));
+  dV[2 + f] = -mu*(t1*(-t10*t32 - t3*t5) + t22*(t18*t5 + t19*t32 + t29*(t12*t5 + t16*t32) + t31*(t14*t32 + t17)));
+  dV[3 + f] = -0.3914958780198129*t33 - 0.8532386155648661*t35 - t36*t6;
+  dV[4 + f] = 0.21696794755535964*t33 + 0.13615018032958046*t35 - t36*t7;
+  dV[5 + f] = -0.12721264843305286*t33 - 0.048624561554616655*t35 - t36*t8;
+  dV[6 + f] = 0.09094901081852429*t33 + 0.024813502531275945*t35 - t36*t9;
+}
+
+// fixed-length unit, 4 transverse and 0 longitudinal modes, without its payload and the joint's rotor and spring.
+// Uniform field g along -y: V = g (m D_y + S_y), dV = dV/dq~.
+// 34 operations after common-subexpression elimination.
+inline void unit_s4_r0_fixed_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
+  const double m_s = p.slewing.m;
+  const double L_s = p.slewing.L;
+  const double m_J = p.m_J;
+  const double d1 = z[1];
+  const double d2 = z[2];
+  const double d3 = z[3];
+  const double d4 = z[4];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double Dy = D[1];
+  const double t0 = 0.5*L_s*m_s;
+  const double t1 = 1.0*m_J + 1.0*m_s;
+  const double t2 = 0.3914958780198129*m_s;
+  const double t3 = 0.21696794755535964*m_s;
+  const double t4 = 0.12721264843305286*m_s;
+  const double t5 = 0.09094901081852429*m_s;
+  const double t6 = d1*t2 - d2*t3 + d3*t4 - d4*t5;
+  const double t7 = cos_psi*g;
+  V[0] = g*(Dy*t1 + cos_psi*t6 + sin_psi*t0);
+  dV[0] = 0;
+  dV[1] = g*t1;
+  dV[2 + f] = g*(cos_psi*t0 - sin_psi*t6);
+  dV[3 + f] = t2*t7;
+  dV[4 + f] = -t3*t7;
+  dV[5 + f] = t4*t7;
+  dV[6 + f] = -t5*t7;
+}
+
+// fixed-length unit, 4 transverse and 0 longitudinal modes, without its payload and the joint's rotor and spring.
+// T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy.
+// 98 operations after common-subexpression elimination.
+inline void unit_s4_r0_fixed_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* cs, const double* zd, BodyEnergy* e) {
+  const double m_s = p.slewing.m;
+  const double L_s = p.slewing.L;
+  const double EI_s = p.slewing.EI;
+  const double m_J = p.m_J;
+  const double psi_t = zd[0];
+  const double d1 = z[1];
+  const double d1_t = zd[1];
+  const double d2 = z[2];
+  const double d2_t = zd[2];
+  const double d3 = z[3];
+  const double d3_t = zd[3];
+  const double d4 = z[4];
+  const double d4_t = zd[4];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double t0 = (1.0/L_s);
+  const double t1 = m_s*psi_t;
+  const double t2 = t0*t1;
+  const double t3 = -0.3914958780198129*d1*t2 + 0.21696794755535964*d2*m_s*psi_t*t0 - 0.12721264843305286*d3*t2 + 0.09094901081852429*d4*m_s*psi_t*t0;
+  const double t4 = L_s*cos_psi;
+  const double t5 = m_s*t0;
+  const double t6 = 0.3914958780198129*d1_t*t5 - 0.21696794755535964*d2_t*t5 + 0.12721264843305286*d3_t*t5 - 0.09094901081852429*d4_t*t5 + ((1.0/2.0))*t1;
+  const double t7 = L_s*sin_psi;
+  const double t8 = (psi_t*psi_t);
+  const double t9 = (d1*d1);
+  const double t10 = 0.25*t5;
+  const double t11 = (d2*d2);
+  const double t12 = (d3*d3);
+  const double t13 = (d4*d4);
+  e->m = m_J + m_s;
+  e->p_rel[0] = t3*t4 - t6*t7;
+  e->p_rel[1] = t3*t7 + t4*t6;
+  e->T_int = ((1.0/2.0))*L_s*(((1.0/3.0))*L_s*m_s*t8 + 0.5688257437099108*d1_t*t1 - 0.09076678688638697*d2_t*t1 + 0.032416374369744434*d3_t*t1 - 0.016542335020850632*d4_t*t1 + t10*((d1_t*d1_t) + t8*t9) + t10*((d2_t*d2_t) + t11*t8) + t10*((d3_t*d3_t) + t12*t8) + t10*((d4_t*d4_t) + t13*t8));
+  e->V_e = ((1.0/2.0))*(121.37970462834276*EI_s*t11 + 951.6365665978627*EI_s*t12 + 3654.318326279695*EI_s*t13 + 3.0905908420815478*EI_s*t9)/(L_s*L_s*L_s);
+}
+
+// payload (m_tip, J_tip at the tip) of the fixed-length unit, 4 transverse and 0 longitudinal modes, added to the unit's blocks.
+// q~ = (Dx, Dy, psi, d1, d2, d3, d4); z = q~[2:].  M~ += the payload's mass block, h += its velocity terms (M~ column-major 7x7; f = 1 puts q~[2:] one place further on in M, h (ahead of it the joint wrapper's eta)).
+// 185 operations after common-subexpression elimination.
+inline void unit_s4_r0_fixed_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, int f, double* M, double* h) {
+  const double L_s = p.slewing.L;
+  const double m_tip = p.m_tip;
+  const double J_tip = p.J_tip;
+  const double psi_t = zd[0];
+  const double d1 = z[1];
+  const double d1_t = zd[1];
+  const double d2 = z[2];
+  const double d2_t = zd[2];
+  const double d3 = z[3];
+  const double d3_t = zd[3];
+  const double d4 = z[4];
+  const double d4_t = zd[4];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double t0 = 1.0*m_tip;
+  const double t1 = sin_psi*t0;
+  const double t2 = L_s*t1;
+  const double t3 = cos_psi*t0;
+  const double t4 = d1*t3;
+  const double t5 = d2*t3;
+  const double t6 = d3*t3;
+  const double t7 = d4*t3;
+  const double t8 = -t1;
+  const double t9 = 2.0*m_tip;
+  const double t10 = d1*t9;
+  const double t11 = d2*t9;
+  const double t12 = d3*t9;
+  const double t13 = (L_s*L_s);
+  const double t14 = L_s*t0;
+  const double t15 = J_tip/L_s;
+  const double t16 = J_tip/t13;
+  const double t17 = psi_t*t9;
+  const double t18 = cos_psi*t17;
+  const double t19 = (psi_t*psi_t);
+  const double t20 = sin_psi*t17;
+  const double t21 = psi_t*t10;
+  const double t22 = d1_t*psi_t;
+  const double t23 = d4*t17;
+  const double t24 = psi_t*t11;
+  const double t25 = psi_t*t12;
+  const double t26 = t0*t19;
+  const double t27 = -d1*t26 - d2*t26 - d3*t26 - d4*t26;
+  M[0 + (7 + f) * (0)] += t0;
+  M[0 + (7 + f) * (2 + f)] += -t2 - t4 - t5 - t6 - t7;
+  M[0 + (7 + f) * (3 + f)] += t8;
+  M[0 + (7 + f) * (4 + f)] += t8;
+  M[0 + (7 + f) * (5 + f)] += t8;
+  M[0 + (7 + f) * (6 + f)] += t8;
+  M[1 + (7 + f) * (1)] += t0;
+  M[1 + (7 + f) * (2 + f)] += 1.0*L_s*cos_psi*m_tip - d1*t1 - d2*t1 - d3*t1 - d4*t1;
+  M[1 + (7 + f) * (3 + f)] += t3;
+  M[1 + (7 + f) * (4 + f)] += t3;
+  M[1 + (7 + f) * (5 + f)] += t3;
+  M[1 + (7 + f) * (6 + f)] += t3;
+  M[2 + f + (7 + f) * (2 + f)] += 1.0*J_tip + (d1*d1)*t0 + (d2*d2)*t0 + d2*t10 + (d3*d3)*t0 + d3*t10 + d3*t11 + (d4*d4)*t0 + d4*t10 + d4*t11 + d4*t12 + t0*t13;
+  M[2 + f + (7 + f) * (3 + f)] += t14 + 1.3765054846725349*t15;
+  M[2 + f + (7 + f) * (4 + f)] += t14 + 4.780778410211634*t15;
+  M[2 + f + (7 + f) * (5 + f)] += t14 + 7.8486660464895035*t15;
+  M[2 + f + (7 + f) * (6 + f)] += t14 + 10.995909671021469*t15;
+  M[3 + f + (7 + f) * (3 + f)] += t0 + 1.89476734933357*t16;
+  M[3 + f + (7 + f) * (4 + f)] += t0 + 6.5807677026603555*t16;
+  M[3 + f + (7 + f) * (5 + f)] += t0 + 10.803731860355901*t16;
+  M[3 + f + (7 + f) * (6 + f)] += t0 + 15.13592997112482*t16;
+  M[4 + f + (7 + f) * (4 + f)] += t0 + 22.855842207545678*t16;
+  M[4 + f + (7 + f) * (5 + f)] += t0 + 37.522733184018115*t16;
+  M[4 + f + (7 + f) * (6 + f)] += t0 + 52.56900755585675*t16;
+  M[5 + f + (7 + f) * (5 + f)] += t0 + 61.60155870931717*t16;
+  M[5 + f + (7 + f) * (6 + f)] += t0 + 86.30322288521177*t16;
+  M[6 + f + (7 + f) * (6 + f)] += t0 + 120.91002949326348*t16;
+  h[0] += -L_s*t19*t3 + 1.0*d1*m_tip*sin_psi*t19 - d1_t*t18 + 1.0*d2*m_tip*sin_psi*t19 - d2_t*t18 + 1.0*d3*m_tip*sin_psi*t19 - d3_t*t18 + 1.0*d4*m_tip*sin_psi*t19 - d4_t*t18;
+  h[1] += -d1_t*t20 - d2_t*t20 - d3_t*t20 - d4_t*t20 - t19*t2 - t19*t4 - t19*t5 - t19*t6 - t19*t7;
+  h[2 + f] += d1_t*t21 + d1_t*t23 + d2_t*t21 + d2_t*t23 + d2_t*t24 + d2_t*t25 + d3_t*t21 + d3_t*t23 + d3_t*t24 + d3_t*t25 + d4_t*t21 + d4_t*t23 + d4_t*t24 + d4_t*t25 + t11*t22 + t12*t22;
+  h[3 + f] += t27;
+  h[4 + f] += t27;
+  h[5 + f] += t27;
+  h[6 + f] += t27;
+  M[2 + f + (7 + f) * (0)] = M[0 + (7 + f) * (2 + f)];
+  M[3 + f + (7 + f) * (0)] = M[0 + (7 + f) * (3 + f)];
+  M[4 + f + (7 + f) * (0)] = M[0 + (7 + f) * (4 + f)];
+  M[5 + f + (7 + f) * (0)] = M[0 + (7 + f) * (5 + f)];
+  M[6 + f + (7 + f) * (0)] = M[0 + (7 + f) * (6 + f)];
+  M[2 + f + (7 + f) * (1)] = M[1 + (7 + f) * (2 + f)];
+  M[3 + f + (7 + f) * (1)] = M[1 + (7 + f) * (3 + f)];
+  M[4 + f + (7 + f) * (1)] = M[1 + (7 + f) * (4 + f)];
+  M[5 + f + (7 + f) * (1)] = M[1 + (7 + f) * (5 + f)];
+  M[6 + f + (7 + f) * (1)] = M[1 + (7 + f) * (6 + f)];
+  M[3 + f + (7 + f) * (2 + f)] = M[2 + f + (7 + f) * (3 + f)];
+  M[4 + f + (7 + f) * (2 + f)] = M[2 + f + (7 + f) * (4 + f)];
+  M[5 + f + (7 + f) * (2 + f)] = M[2 + f + (7 + f) * (5 + f)];
+  M[6 + f + (7 + f) * (2 + f)] = M[2 + f + (7 + f) * (6 + f)];
+  M[4 + f + (7 + f) * (3 + f)] = M[3 + f + (7 + f) * (4 + f)];
+  M[5 + f + (7 + f) * (3 + f)] = M[3 + f + (7 + f) * (5 + f)];
+  M[6 + f + (7 + f) * (3 + f)] = M[3 + f + (7 + f) * (6 + f)];
+  M[5 + f + (7 + f) * (4 + f)] = M[4 + f + (7 + f) * (5 + f)];
+  M[6 + f + (7 + f) * (4 + f)] = M[4 + f + (7 + f) * (6 + f)];
+  M[6 + f + (7 + f) * (5 + f)] = M[5 + f + (7 + f) * (6 + f)];
+}
+
+// fixed-length unit, 4 transverse and 0 longitudinal modes, with its payload (m_tip at the tip).
 // Gravity-gradient potential about D (second order in the body's extent): V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).
 // 284 operations after common-subexpression elimination.
-void unit_s4_r0_fixed_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
+inline void unit_s4_r0_fixed_with_payload_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_J = p.m_J;
@@ -236,10 +438,10 @@ void unit_s4_r0_fixed_gravity_gradient(const BodyParams& p, double mu, const dou
   dV[6 + f] = -t50*(-t12 - t54) - t51*(-t21 - t55) - t53*(d4*t3 + t52);
 }
 
-// fixed-length unit, 4 transverse and 0 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.
+// fixed-length unit, 4 transverse and 0 longitudinal modes, with its payload (m_tip at the tip).
 // Uniform field g along -y: V = g (m D_y + S_y), dV = dV/dq~.
 // 52 operations after common-subexpression elimination.
-void unit_s4_r0_fixed_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
+inline void unit_s4_r0_fixed_with_payload_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_J = p.m_J;
@@ -271,14 +473,11 @@ void unit_s4_r0_fixed_gravity_uniform(const BodyParams& p, double g, const doubl
   dV[6 + f] = t8*(-t6 - t9);
 }
 
-// fixed-length unit, 4 transverse and 0 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.
-// T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy.
-// 121 operations after common-subexpression elimination.
-void unit_s4_r0_fixed_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* cs, const double* zd, BodyEnergy* e) {
-  const double m_s = p.slewing.m;
+// payload (m_tip, J_tip at the tip) of the fixed-length unit, 4 transverse and 0 longitudinal modes, added to the unit's blocks.
+// T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy added.
+// 42 operations after common-subexpression elimination.
+inline void unit_s4_r0_fixed_payload_energy(const BodyParams& p, const double* z, const double* cs, const double* zd, BodyEnergy* e) {
   const double L_s = p.slewing.L;
-  const double EI_s = p.slewing.EI;
-  const double m_J = p.m_J;
   const double m_tip = p.m_tip;
   const double J_tip = p.J_tip;
   const double psi_t = zd[0];
@@ -293,29 +492,21 @@ void unit_s4_r0_fixed_energy(const BodyParams& p, const double* /*J*/, const dou
   const double cos_psi = cs[0];
   const double sin_psi = cs[1];
   const double t0 = d1 + d2 + d3 + d4;
-  const double t1 = m_s*(-0.3914958780198129*d1*psi_t + 0.21696794755535964*d2*psi_t - 0.12721264843305286*d3*psi_t + 0.09094901081852429*d4*psi_t) - m_tip*psi_t*t0;
-  const double t2 = L_s*psi_t;
-  const double t3 = d1_t + d2_t + d3_t + d4_t + t2;
-  const double t4 = m_s*(0.3914958780198129*d1_t - 0.21696794755535964*d2_t + 0.12721264843305286*d3_t - 0.09094901081852429*d4_t + ((1.0/2.0))*t2) + m_tip*t3;
-  const double t5 = (psi_t*psi_t);
-  const double t6 = (1.0/L_s);
-  const double t7 = (d1*d1);
-  const double t8 = 0.25*t5;
-  const double t9 = (d2*d2);
-  const double t10 = (d3*d3);
-  const double t11 = (d4*d4);
-  e->m = m_J + m_s + m_tip;
-  e->p_rel[0] = cos_psi*t1 - sin_psi*t4;
-  e->p_rel[1] = cos_psi*t4 + sin_psi*t1;
-  e->T_int = 60.45501474663174*J_tip*((0.1251834114552765*d1_t*t6 + 0.4347778904378288*d2_t*t6 + 0.7137805130551239*d3_t*t6 + d4_t*t6 + 0.09094290785558123*psi_t)*(0.1251834114552765*d1_t*t6 + 0.4347778904378288*d2_t*t6 + 0.7137805130551239*d3_t*t6 + d4_t*t6 + 0.09094290785558123*psi_t)) + ((1.0/2.0))*m_s*(((1.0/3.0))*(L_s*L_s)*t5 + 0.25*(d1_t*d1_t) + 0.5688257437099108*d1_t*t2 + 0.25*(d2_t*d2_t) - 0.09076678688638697*d2_t*t2 + 0.25*(d3_t*d3_t) + 0.032416374369744434*d3_t*t2 + 0.25*(d4_t*d4_t) - 0.016542335020850632*d4_t*t2 + t10*t8 + t11*t8 + t7*t8 + t8*t9) + ((1.0/2.0))*m_tip*((t0*t0)*t5 + (t3*t3));
-  e->V_e = ((1.0/2.0))*EI_s*(951.6365665978627*t10 + 3654.318326279695*t11 + 3.0905908420815478*t7 + 121.37970462834276*t9)/(L_s*L_s*L_s);
+  const double t1 = m_tip*psi_t*t0;
+  const double t2 = L_s*psi_t + d1_t + d2_t + d3_t + d4_t;
+  const double t3 = m_tip*t2;
+  const double t4 = (1.0/L_s);
+  e->m += m_tip;
+  e->p_rel[0] += -cos_psi*t1 - sin_psi*t3;
+  e->p_rel[1] += cos_psi*t3 - sin_psi*t1;
+  e->T_int += 60.45501474663174*J_tip*((0.1251834114552765*d1_t*t4 + 0.4347778904378288*d2_t*t4 + 0.7137805130551239*d3_t*t4 + d4_t*t4 + 0.09094290785558123*psi_t)*(0.1251834114552765*d1_t*t4 + 0.4347778904378288*d2_t*t4 + 0.7137805130551239*d3_t*t4 + d4_t*t4 + 0.09094290785558123*psi_t)) + ((1.0/2.0))*m_tip*((psi_t*psi_t)*(t0*t0) + (t2*t2));
 }
 
 // Attachment of a child at the tip (d = 0) of this body; jq = (d_x, d_y, alpha).
 // g = D_child - D_parent, theta_rel = theta - psi_parent, B = d(g, theta)/d(jq), RC = d(g, theta)/dq~_parent (column-major 3x7, columns 2.. shifted by f),
 // gamma = second-order velocity terms of (g, theta).
 // 248 operations after common-subexpression elimination.
-void unit_s4_r0_fixed_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a) {
+inline void unit_s4_r0_fixed_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a) {
   const double L_s = p.slewing.L;
   const double psi_t = zd[0];
   const double d1 = z[1];
@@ -419,5 +610,29 @@ void unit_s4_r0_fixed_attach(const BodyParams& p, const double* z, const double*
   a->gamma[1] = 2.7530109693450697*cos_psi*d1_t*dx_t*t9 + 9.561556820423268*cos_psi*d2_t*dx_t*t9 + 15.697332092979007*cos_psi*d3_t*dx_t*t9 + 21.991819342042938*cos_psi*d4_t*dx_t*t9 + 2*cos_psi*dx_t*psi_t - cos_psi*dy*t28 - 3.944304526105059e-31*d1*t45 - d1_t*t40 - 1.67632942359465e-30*d2*t45 - d2_t*t40 - d3_t*t41 - d4_t*t41 - sin_psi*t27 - t1*t42 - t17*t45 - t18*t45 - t2*t42 - t28*t7 - t3*t42 - t32*t43 - t33*t43 - t35*t44 - t36*t44 - t4*t42;
   a->gamma[2] = 3.944304526105059e-31*d1*t38*t47 - 1.1832913578315177e-30*d1_t*t46 + 8.874685183736383e-30*d2*t38*t47 - 9.663546088957395e-30*d2_t*t46 + 1.0373520903656305e-28*d3*t38*t47 - 2.524354896707238e-29*d3_t*t46 - 3.3640603524600726e-29*d4_t*t46;
 }
+
+}  // namespace
+
+// catalogue entry unit_s4_r0_fixed_rigid: the kernels above under the joint wrappers of kernels_internal.hpp
+void unit_s4_r0_fixed_rigid_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe) { unit_dynamics<unit_s4_r0_fixed_dynamics, 7, 0>(p, J, dJ, z, cs, zd, M, h, dVe); }
+void unit_s4_r0_fixed_rigid_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s4_r0_fixed_gravity_gradient, 0>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s4_r0_fixed_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s4_r0_fixed_gravity_uniform, 0>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s4_r0_fixed_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e) { unit_energy<unit_s4_r0_fixed_energy, 0>(p, J, z, cs, zd, e); }
+void unit_s4_r0_fixed_rigid_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s4_r0_fixed_attach, 0>(p, z, cs, zd, jq, jqd, a); }
+void unit_s4_r0_fixed_rigid_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h) { payload_dynamics<unit_s4_r0_fixed_payload_dynamics, 0>(p, z, cs, zd, M, h); }
+void unit_s4_r0_fixed_rigid_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s4_r0_fixed_with_payload_gravity_gradient, 0>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s4_r0_fixed_rigid_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s4_r0_fixed_with_payload_gravity_uniform, 0>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s4_r0_fixed_rigid_payload_energy(const BodyParams& p, const double* z, const double* cs, const double* zd, BodyEnergy* e) { payload_energy<unit_s4_r0_fixed_payload_energy, 0>(p, z, cs, zd, e); }
+
+// catalogue entry unit_s4_r0_fixed_flex: the kernels above under the joint wrappers of kernels_internal.hpp
+void unit_s4_r0_fixed_flex_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe) { unit_dynamics<unit_s4_r0_fixed_dynamics, 7, 1>(p, J, dJ, z, cs, zd, M, h, dVe); }
+void unit_s4_r0_fixed_flex_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s4_r0_fixed_gravity_gradient, 1>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s4_r0_fixed_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s4_r0_fixed_gravity_uniform, 1>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s4_r0_fixed_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e) { unit_energy<unit_s4_r0_fixed_energy, 1>(p, J, z, cs, zd, e); }
+void unit_s4_r0_fixed_flex_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s4_r0_fixed_attach, 1>(p, z, cs, zd, jq, jqd, a); }
+void unit_s4_r0_fixed_flex_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h) { payload_dynamics<unit_s4_r0_fixed_payload_dynamics, 1>(p, z, cs, zd, M, h); }
+void unit_s4_r0_fixed_flex_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s4_r0_fixed_with_payload_gravity_gradient, 1>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s4_r0_fixed_flex_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s4_r0_fixed_with_payload_gravity_uniform, 1>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s4_r0_fixed_flex_payload_energy(const BodyParams& p, const double* z, const double* cs, const double* zd, BodyEnergy* e) { payload_energy<unit_s4_r0_fixed_payload_energy, 1>(p, z, cs, zd, e); }
 
 }  // namespace flexsim::generated

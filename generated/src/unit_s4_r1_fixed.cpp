@@ -8,18 +8,17 @@
 #include "kernels_internal.hpp"
 
 namespace flexsim::generated {
+namespace {
 
-// fixed-length unit, 4 transverse and 1 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.
+// fixed-length unit, 4 transverse and 1 longitudinal modes, without its payload and the joint's rotor and spring.
 // q~ = (Dx, Dy, psi, d1, d2, d3, d4, e1); z = q~[2:].  Mass block M~ (column-major 8x8), velocity terms h = d/dt(dT/dq~') - dT/dq~ at zero accelerations, elastic gradient dVe/dq~; f = 1 puts q~[2:] one place further on in M, h, dVe (ahead of it the joint wrapper's eta).
-// 492 operations after common-subexpression elimination.
-void unit_s4_r1_fixed_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* z, const double* cs, const double* zd, int f, double* M, double* h, double* dVe) {
+// 243 operations after common-subexpression elimination.
+inline void unit_s4_r1_fixed_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* z, const double* cs, const double* zd, int f, double* M, double* h, double* dVe) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double EI_s = p.slewing.EI;
   const double EA_s = p.slewing.EA;
   const double m_J = p.m_J;
-  const double m_tip = p.m_tip;
-  const double J_tip = p.J_tip;
   const double psi_t = zd[0];
   const double d1 = z[1];
   const double d1_t = zd[1];
@@ -34,139 +33,93 @@ void unit_s4_r1_fixed_dynamics(const BodyParams& p, const double* /*J*/, const d
   const double cos_psi = cs[0];
   const double sin_psi = cs[1];
   const double t0 = 1.0*m_s;
-  const double t1 = 1.0*m_tip;
-  const double t2 = 1.0*m_J + t0 + t1;
-  const double t3 = 0.5*m_s;
-  const double t4 = L_s*t3;
-  const double t5 = sin_psi*t4;
-  const double t6 = sin_psi*t1;
-  const double t7 = L_s*t6;
-  const double t8 = cos_psi*m_s;
-  const double t9 = 0.3914958780198129*t8;
-  const double t10 = d1*t9;
-  const double t11 = cos_psi*t1;
-  const double t12 = d1*t11;
-  const double t13 = d2*t11;
-  const double t14 = 0.12721264843305286*t8;
-  const double t15 = d3*t14;
-  const double t16 = d3*t11;
-  const double t17 = d4*t11;
-  const double t18 = m_s*sin_psi;
-  const double t19 = 0.6366197723675814*t18;
-  const double t20 = e1*t19;
-  const double t21 = e1*t6;
-  const double t22 = 0.3914958780198129*t18;
-  const double t23 = 0.21696794755535964*t18;
-  const double t24 = -t6;
-  const double t25 = 0.12721264843305286*t18;
-  const double t26 = 0.09094901081852429*t18;
-  const double t27 = 0.6366197723675814*t8;
-  const double t28 = cos_psi*t4;
-  const double t29 = L_s*t11;
-  const double t30 = e1*t27;
-  const double t31 = e1*t11;
-  const double t32 = d2*t23;
-  const double t33 = d4*t26;
-  const double t34 = -1.0*cos_psi*m_tip;
-  const double t35 = e1*m_s;
-  const double t36 = 2.0*m_tip;
-  const double t37 = L_s*t36;
-  const double t38 = d1*t36;
-  const double t39 = d2*t36;
-  const double t40 = d3*t36;
-  const double t41 = (L_s*L_s);
-  const double t42 = (d1*d1);
-  const double t43 = 0.25*m_s;
-  const double t44 = (d2*d2);
-  const double t45 = (d3*d3);
-  const double t46 = (d4*d4);
-  const double t47 = (e1*e1);
-  const double t48 = (1.0/L_s);
-  const double t49 = J_tip*t48;
-  const double t50 = L_s*m_s;
-  const double t51 = L_s*t1;
-  const double t52 = e1*t1;
-  const double t53 = t51 + t52;
-  const double t54 = d1*t1;
-  const double t55 = d2*t1;
-  const double t56 = d3*t1;
-  const double t57 = d4*t1;
-  const double t58 = J_tip/t41;
-  const double t59 = t1 + t43;
-  const double t60 = psi_t*t8;
-  const double t61 = 0.7829917560396258*d1_t;
-  const double t62 = psi_t*t36;
-  const double t63 = d1_t*t62;
-  const double t64 = d2_t*t62;
-  const double t65 = 0.2544252968661057*d3_t;
-  const double t66 = d3_t*t62;
-  const double t67 = d4_t*t62;
-  const double t68 = e1_t*psi_t;
-  const double t69 = t36*t68;
-  const double t70 = (psi_t*psi_t);
-  const double t71 = psi_t*t18;
-  const double t72 = psi_t*t3;
-  const double t73 = psi_t*t38;
-  const double t74 = d1_t*psi_t;
-  const double t75 = psi_t*t39;
-  const double t76 = psi_t*t40;
-  const double t77 = t43*t70;
-  const double t78 = -2.0*e1_t*m_tip*psi_t + t54*t70 + t55*t70 + t56*t70 + t57*t70;
-  const double t79 = m_s*t68;
-  const double t80 = m_s*psi_t;
-  const double t81 = EI_s/(L_s*L_s*L_s);
-  M[0 + (8 + f) * (0)] = t2;
+  const double t1 = 1.0*m_J + t0;
+  const double t2 = 0.5*m_s;
+  const double t3 = L_s*t2;
+  const double t4 = sin_psi*t3;
+  const double t5 = cos_psi*m_s;
+  const double t6 = 0.3914958780198129*t5;
+  const double t7 = d1*t6;
+  const double t8 = 0.12721264843305286*t5;
+  const double t9 = d3*t8;
+  const double t10 = m_s*sin_psi;
+  const double t11 = 0.6366197723675814*t10;
+  const double t12 = e1*t11;
+  const double t13 = 0.3914958780198129*t10;
+  const double t14 = 0.21696794755535964*t10;
+  const double t15 = 0.12721264843305286*t10;
+  const double t16 = 0.09094901081852429*t10;
+  const double t17 = 0.6366197723675814*t5;
+  const double t18 = cos_psi*t3;
+  const double t19 = e1*t17;
+  const double t20 = d2*t14;
+  const double t21 = d4*t16;
+  const double t22 = e1*m_s;
+  const double t23 = 0.25*m_s;
+  const double t24 = L_s*m_s;
+  const double t25 = psi_t*t5;
+  const double t26 = 0.7829917560396258*d1_t;
+  const double t27 = 0.2544252968661057*d3_t;
+  const double t28 = psi_t*t10;
+  const double t29 = (psi_t*psi_t);
+  const double t30 = e1_t*psi_t;
+  const double t31 = psi_t*t2;
+  const double t32 = t23*t29;
+  const double t33 = m_s*psi_t;
+  const double t34 = e1_t*t33;
+  const double t35 = EI_s/(L_s*L_s*L_s);
+  M[0 + (8 + f) * (0)] = t1;
   M[0 + (8 + f) * (1)] = 0;
-  M[0 + (8 + f) * (2 + f)] = 0.21696794755535964*cos_psi*d2*m_s + 0.09094901081852429*cos_psi*d4*m_s - t10 - t12 - t13 - t15 - t16 - t17 - t20 - t21 - t5 - t7;
-  M[0 + (8 + f) * (3 + f)] = -t22 - t6;
-  M[0 + (8 + f) * (4 + f)] = t23 + t24;
-  M[0 + (8 + f) * (5 + f)] = -t25 - t6;
-  M[0 + (8 + f) * (6 + f)] = t24 + t26;
-  M[0 + (8 + f) * (7 + f)] = t11 + t27;
-  M[1 + (8 + f) * (1)] = t2;
-  M[1 + (8 + f) * (2 + f)] = -d1*t22 - d1*t6 - d2*t6 - d3*t25 - d3*t6 - d4*t6 + t28 + t29 + t30 + t31 + t32 + t33;
-  M[1 + (8 + f) * (3 + f)] = t11 + t9;
-  M[1 + (8 + f) * (4 + f)] = -t34 - 0.21696794755535964*t8;
-  M[1 + (8 + f) * (5 + f)] = t11 + t14;
-  M[1 + (8 + f) * (6 + f)] = -t34 - 0.09094901081852429*t8;
-  M[1 + (8 + f) * (7 + f)] = t19 + t6;
-  M[2 + f + (8 + f) * (2 + f)] = 1.0*J_tip + 0.8105694691387022*L_s*t35 + d2*t38 + d3*t38 + d3*t39 + d4*t38 + d4*t39 + d4*t40 + e1*t37 + 0.3333333333333333*m_s*t41 + t1*t41 + t1*t42 + t1*t44 + t1*t45 + t1*t46 + t1*t47 + t3*t47 + t42*t43 + t43*t44 + t43*t45 + t43*t46;
-  M[2 + f + (8 + f) * (3 + f)] = 0.3389309333934056*t35 + 1.3765054846725349*t49 + 0.2844128718549554*t50 + t53;
-  M[2 + f + (8 + f) * (4 + f)] = -0.09679770496729355*t35 + 4.780778410211634*t49 - 0.04538339344319348*t50 + t53;
-  M[2 + f + (8 + f) * (5 + f)] = 0.020404895012973247*t35 + 7.8486660464895035*t49 + 0.016208187184872217*t50 + t53;
-  M[2 + f + (8 + f) * (6 + f)] = -0.01485462005571128*t35 + 10.995909671021469*t49 - 0.008271167510425316*t50 + t53;
-  M[2 + f + (8 + f) * (7 + f)] = -0.3389309333934056*d1*m_s + 0.09679770496729355*d2*m_s - 0.020404895012973247*d3*m_s + 0.01485462005571128*d4*m_s - t54 - t55 - t56 - t57;
-  M[3 + f + (8 + f) * (3 + f)] = 1.89476734933357*t58 + t59;
-  M[3 + f + (8 + f) * (4 + f)] = t1 + 6.5807677026603555*t58;
-  M[3 + f + (8 + f) * (5 + f)] = t1 + 10.803731860355901*t58;
-  M[3 + f + (8 + f) * (6 + f)] = t1 + 15.13592997112482*t58;
+  M[0 + (8 + f) * (2 + f)] = 0.21696794755535964*cos_psi*d2*m_s + 0.09094901081852429*cos_psi*d4*m_s - t12 - t4 - t7 - t9;
+  M[0 + (8 + f) * (3 + f)] = -t13;
+  M[0 + (8 + f) * (4 + f)] = t14;
+  M[0 + (8 + f) * (5 + f)] = -t15;
+  M[0 + (8 + f) * (6 + f)] = t16;
+  M[0 + (8 + f) * (7 + f)] = t17;
+  M[1 + (8 + f) * (1)] = t1;
+  M[1 + (8 + f) * (2 + f)] = -d1*t13 - d3*t15 + t18 + t19 + t20 + t21;
+  M[1 + (8 + f) * (3 + f)] = t6;
+  M[1 + (8 + f) * (4 + f)] = -0.21696794755535964*t5;
+  M[1 + (8 + f) * (5 + f)] = t8;
+  M[1 + (8 + f) * (6 + f)] = -0.09094901081852429*t5;
+  M[1 + (8 + f) * (7 + f)] = t11;
+  M[2 + f + (8 + f) * (2 + f)] = 0.3333333333333333*(L_s*L_s)*m_s + 0.8105694691387022*L_s*t22 + (d1*d1)*t23 + (d2*d2)*t23 + (d3*d3)*t23 + (d4*d4)*t23 + (e1*e1)*t2;
+  M[2 + f + (8 + f) * (3 + f)] = 0.3389309333934056*t22 + 0.2844128718549554*t24;
+  M[2 + f + (8 + f) * (4 + f)] = -0.09679770496729355*t22 - 0.04538339344319348*t24;
+  M[2 + f + (8 + f) * (5 + f)] = 0.020404895012973247*t22 + 0.016208187184872217*t24;
+  M[2 + f + (8 + f) * (6 + f)] = -0.01485462005571128*t22 - 0.008271167510425316*t24;
+  M[2 + f + (8 + f) * (7 + f)] = -0.3389309333934056*d1*m_s + 0.09679770496729355*d2*m_s - 0.020404895012973247*d3*m_s + 0.01485462005571128*d4*m_s;
+  M[3 + f + (8 + f) * (3 + f)] = t23;
+  M[3 + f + (8 + f) * (4 + f)] = 0;
+  M[3 + f + (8 + f) * (5 + f)] = 0;
+  M[3 + f + (8 + f) * (6 + f)] = 0;
   M[3 + f + (8 + f) * (7 + f)] = 0;
-  M[4 + f + (8 + f) * (4 + f)] = 22.855842207545678*t58 + t59;
-  M[4 + f + (8 + f) * (5 + f)] = t1 + 37.522733184018115*t58;
-  M[4 + f + (8 + f) * (6 + f)] = t1 + 52.56900755585675*t58;
+  M[4 + f + (8 + f) * (4 + f)] = t23;
+  M[4 + f + (8 + f) * (5 + f)] = 0;
+  M[4 + f + (8 + f) * (6 + f)] = 0;
   M[4 + f + (8 + f) * (7 + f)] = 0;
-  M[5 + f + (8 + f) * (5 + f)] = 61.60155870931717*t58 + t59;
-  M[5 + f + (8 + f) * (6 + f)] = t1 + 86.30322288521177*t58;
+  M[5 + f + (8 + f) * (5 + f)] = t23;
+  M[5 + f + (8 + f) * (6 + f)] = 0;
   M[5 + f + (8 + f) * (7 + f)] = 0;
-  M[6 + f + (8 + f) * (6 + f)] = 120.91002949326348*t58 + t59;
+  M[6 + f + (8 + f) * (6 + f)] = t23;
   M[6 + f + (8 + f) * (7 + f)] = 0;
-  M[7 + f + (8 + f) * (7 + f)] = t1 + t3;
-  h[0] = 0.4339358951107193*cos_psi*d2_t*m_s*psi_t + 0.18189802163704857*cos_psi*d4_t*m_s*psi_t - cos_psi*t63 - cos_psi*t64 - cos_psi*t66 - cos_psi*t67 + 0.3914958780198129*d1*m_s*sin_psi*t70 + 1.0*d1*m_tip*sin_psi*t70 + 1.0*d2*m_tip*sin_psi*t70 + 0.12721264843305286*d3*m_s*sin_psi*t70 + 1.0*d3*m_tip*sin_psi*t70 + 1.0*d4*m_tip*sin_psi*t70 - sin_psi*t69 - 1.2732395447351628*t18*t68 - t28*t70 - t29*t70 - t30*t70 - t31*t70 - t32*t70 - t33*t70 - t60*t61 - t60*t65;
-  h[1] = 0.21696794755535964*cos_psi*d2*m_s*t70 + 0.09094901081852429*cos_psi*d4*m_s*t70 + 1.2732395447351628*cos_psi*e1_t*m_s*psi_t + 2.0*cos_psi*e1_t*m_tip*psi_t + 0.4339358951107193*d2_t*m_s*psi_t*sin_psi + 0.18189802163704857*d4_t*m_s*psi_t*sin_psi - sin_psi*t63 - sin_psi*t64 - sin_psi*t66 - sin_psi*t67 - t10*t70 - t12*t70 - t13*t70 - t15*t70 - t16*t70 - t17*t70 - t20*t70 - t21*t70 - t5*t70 - t61*t71 - t65*t71 - t7*t70;
-  h[2 + f] = d1*d1_t*t72 + d1_t*t73 + d2*d2_t*t72 + d2_t*t73 + d2_t*t75 + d2_t*t76 + d3*d3_t*t72 + d3_t*t73 + d3_t*t75 + d3_t*t76 + d4*d4_t*t72 + d4*t63 + d4*t64 + d4*t66 + d4*t67 + d4_t*t73 + d4_t*t75 + d4_t*t76 + e1*t0*t68 + e1*t69 + t37*t68 + t39*t74 + t40*t74 + 0.8105694691387022*t50*t68;
-  h[3 + f] = -d1*t77 + 0.6778618667868112*e1_t*m_s*psi_t - t78;
-  h[4 + f] = -d2*t77 - t78 - 0.1935954099345871*t79;
-  h[5 + f] = -d3*t77 + 0.040809790025946494*e1_t*m_s*psi_t - t78;
-  h[6 + f] = -d4*t77 - t78 - 0.02970924011142256*t79;
-  h[7 + f] = -0.6778618667868112*d1_t*t80 + 0.1935954099345871*d2_t*m_s*psi_t - 0.040809790025946494*d3_t*t80 + 0.02970924011142256*d4_t*m_s*psi_t - e1*t3*t70 - 0.4052847345693511*t50*t70 - t51*t70 - t52*t70 - t63 - t64 - t66 - t67;
+  M[7 + f + (8 + f) * (7 + f)] = t2;
+  h[0] = 0.4339358951107193*cos_psi*d2_t*m_s*psi_t + 0.18189802163704857*cos_psi*d4_t*m_s*psi_t + 0.3914958780198129*d1*m_s*sin_psi*t29 + 0.12721264843305286*d3*m_s*sin_psi*t29 - 1.2732395447351628*e1_t*t28 - t18*t29 - t19*t29 - t20*t29 - t21*t29 - t25*t26 - t25*t27;
+  h[1] = 0.21696794755535964*cos_psi*d2*m_s*t29 + 0.09094901081852429*cos_psi*d4*m_s*t29 + 1.2732395447351628*cos_psi*e1_t*m_s*psi_t + 0.4339358951107193*d2_t*m_s*psi_t*sin_psi + 0.18189802163704857*d4_t*m_s*psi_t*sin_psi - t12*t29 - t26*t28 - t27*t28 - t29*t4 - t29*t7 - t29*t9;
+  h[2 + f] = d1*d1_t*t31 + d2*d2_t*t31 + d3*d3_t*t31 + d4*d4_t*t31 + e1*t0*t30 + 0.8105694691387022*t24*t30;
+  h[3 + f] = -d1*t32 + 0.6778618667868112*e1_t*m_s*psi_t;
+  h[4 + f] = -d2*t32 - 0.1935954099345871*t34;
+  h[5 + f] = -d3*t32 + 0.040809790025946494*e1_t*m_s*psi_t;
+  h[6 + f] = -d4*t32 - 0.02970924011142256*t34;
+  h[7 + f] = -0.6778618667868112*d1_t*t33 + 0.1935954099345871*d2_t*m_s*psi_t - 0.040809790025946494*d3_t*t33 + 0.02970924011142256*d4_t*m_s*psi_t - e1*t2*t29 - 0.4052847345693511*t24*t29;
   dVe[0] = 0;
   dVe[1] = 0;
   dVe[2 + f] = 0;
-  dVe[3 + f] = 3.0905908420815478*d1*t81;
-  dVe[4 + f] = 121.37970462834276*d2*t81;
-  dVe[5 + f] = 951.6365665978627*d3*t81;
-  dVe[6 + f] = 3654.318326279695*d4*t81;
-  dVe[7 + f] = 1.2337005501361697*EA_s*e1*t48;
+  dVe[3 + f] = 3.0905908420815478*d1*t35;
+  dVe[4 + f] = 121.37970462834276*d2*t35;
+  dVe[5 + f] = 951.6365665978627*d3*t35;
+  dVe[6 + f] = 3654.318326279695*d4*t35;
+  dVe[7 + f] = 1.2337005501361697*EA_s*e1/L_s;
   M[1 + (8 + f) * (0)] = M[0 + (8 + f) * (1)];
   M[2 + f + (8 + f) * (0)] = M[0 + (8 + f) * (2 + f)];
   M[3 + f + (8 + f) * (0)] = M[0 + (8 + f) * (3 + f)];
@@ -197,10 +150,285 @@ void unit_s4_r1_fixed_dynamics(const BodyParams& p, const double* /*J*/, const d
   M[7 + f + (8 + f) * (6 + f)] = M[6 + f + (8 + f) * (7 + f)];
 }
 
-// fixed-length unit, 4 transverse and 1 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.
+// fixed-length unit, 4 transverse and 1 longitudinal modes, without its payload and the joint's rotor and spring.
+// Gravity-gradient potential about D (second order in the body's extent): V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).
+// 267 operations after common-subexpression elimination.
+inline void unit_s4_r1_fixed_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
+  const double m_s = p.slewing.m;
+  const double L_s = p.slewing.L;
+  const double m_J = p.m_J;
+  const double d1 = z[1];
+  const double d2 = z[2];
+  const double d3 = z[3];
+  const double d4 = z[4];
+  const double e1 = z[5];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double Dx = D[0];
+  const double Dy = D[1];
+  const double t0 = (Dx*Dx) + (Dy*Dy);
+  const double t1 = (1.0/(t0*std::sqrt(t0)));
+  const double t2 = Dx*cos_psi + Dy*sin_psi;
+  const double t3 = 0.5*m_s;
+  const double t4 = e1*m_s;
+  const double t5 = L_s*t3 + 0.6366197723675814*t4;
+  const double t6 = Dx*sin_psi - Dy*cos_psi;
+  const double t7 = -t6;
+  const double t8 = d1*m_s;
+  const double t9 = d2*m_s;
+  const double t10 = d3*m_s;
+  const double t11 = d4*m_s;
+  const double t12 = 0.12721264843305286*t10 - 0.09094901081852429*t11 + 0.3914958780198129*t8 - 0.21696794755535964*t9;
+  const double t13 = -t12*t7 - t2*t5;
+  const double t14 = 0.3333333333333333*(L_s*L_s)*m_s + 0.8105694691387022*L_s*t4 + (e1*e1)*t3;
+  const double t15 = 0.25*m_s;
+  const double t16 = (d1*d1)*t15 + (d2*d2)*t15 + (d3*d3)*t15 + (d4*d4)*t15;
+  const double t17 = t14 + t16;
+  const double t18 = 0.3389309333934056*t4;
+  const double t19 = 0.09679770496729355*t4;
+  const double t20 = 0.020404895012973247*t4;
+  const double t21 = 0.01485462005571128*t4;
+  const double t22 = 0.016208187184872217*L_s*t10 - 0.008271167510425316*L_s*t11 + 0.2844128718549554*L_s*t8 - 0.04538339344319348*L_s*t9 + d1*t18 - d2*t19 + d3*t20 - d4*t21;
+  const double t23 = t22*t7;
+  const double t24 = 3*t14*t2 + 3*t23;
+  const double t25 = 3*t16*t7 + 3*t2*t22;
+  const double t26 = -t0*t17 + t2*t24 + t25*t7;
+  const double t27 = (1.0/(t0*t0*std::sqrt(t0)));
+  const double t28 = ((1.0/2.0))*t27;
+  const double t29 = 1.0*m_s;
+  const double t30 = mu*t1;
+  const double t31 = t30*(1.0*m_J + t29);
+  const double t32 = 3*t13*t27;
+  const double t33 = ((5.0/2.0))*t26/(t0*t0*t0*std::sqrt(t0));
+  const double t34 = 2*t17;
+  const double t35 = sin_psi*t22;
+  const double t36 = 3*t2;
+  const double t37 = cos_psi*t22;
+  const double t38 = 3*t7;
+  const double t39 = -t2;
+  const double t40 = m_s*t30;
+  const double t41 = t40*t6;
+  const double t42 = L_s*m_s;
+  const double t43 = mu*t27;
+  const double t44 = t36*t43*t7;
+  const double t45 = 0.25*t43*(-t0 + 3*(t7*t7));
+  V[0] = -mu*(t1*t13 + t26*t28);
+  dV[0] = Dx*t31 - mu*(-Dx*t32 - Dx*t33 + t1*(-cos_psi*t5 + sin_psi*t12) + ((1.0/2.0))*t27*(-Dx*t34 + cos_psi*t24 - sin_psi*t25 + t36*(cos_psi*t14 - t35) + t38*(-sin_psi*t16 + t37)));
+  dV[1] = Dy*t31 - mu*(-Dy*t32 - Dy*t33 + t1*(-cos_psi*t12 - sin_psi*t5) + ((1.0/2.0))*t27*(-Dy*t34 + cos_psi*t25 + sin_psi*t24 + t36*(sin_psi*t14 + t37) + t38*(cos_psi*t16 + t35)));
+  dV[2 + f] = -mu*(t1*(-t12*t39 - t5*t7) + t28*(t24*t7 + t25*t39 + t36*(t14*t7 + t22*t39) + t38*(t16*t39 + t23)));
+  dV[3 + f] = -0.3914958780198129*t41 - t44*(t18 + 0.2844128718549554*t42) - t45*t8;
+  dV[4 + f] = 0.21696794755535964*m_s*mu*t1*t6 - t44*(-t19 - 0.04538339344319348*t42) - t45*t9;
+  dV[5 + f] = -t10*t45 - 0.12721264843305286*t41 - t44*(t20 + 0.016208187184872217*t42);
+  dV[6 + f] = 0.09094901081852429*m_s*mu*t1*t6 - t11*t45 - t44*(-t21 - 0.008271167510425316*t42);
+  dV[7 + f] = -mu*t28*(-t0 + 3*(t2*t2))*(e1*t29 + 0.8105694691387022*t42) - 0.6366197723675814*t39*t40 - t44*(0.020404895012973247*t10 - 0.01485462005571128*t11 + 0.3389309333934056*t8 - 0.09679770496729355*t9);
+}
+
+// fixed-length unit, 4 transverse and 1 longitudinal modes, without its payload and the joint's rotor and spring.
+// Uniform field g along -y: V = g (m D_y + S_y), dV = dV/dq~.
+// 39 operations after common-subexpression elimination.
+inline void unit_s4_r1_fixed_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
+  const double m_s = p.slewing.m;
+  const double L_s = p.slewing.L;
+  const double m_J = p.m_J;
+  const double d1 = z[1];
+  const double d2 = z[2];
+  const double d3 = z[3];
+  const double d4 = z[4];
+  const double e1 = z[5];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double Dy = D[1];
+  const double t0 = 1.0*m_J + 1.0*m_s;
+  const double t1 = 0.6366197723675814*m_s;
+  const double t2 = 0.5*L_s*m_s + e1*t1;
+  const double t3 = 0.3914958780198129*m_s;
+  const double t4 = 0.21696794755535964*m_s;
+  const double t5 = 0.12721264843305286*m_s;
+  const double t6 = 0.09094901081852429*m_s;
+  const double t7 = d1*t3 - d2*t4 + d3*t5 - d4*t6;
+  const double t8 = cos_psi*g;
+  V[0] = g*(Dy*t0 + cos_psi*t7 + sin_psi*t2);
+  dV[0] = 0;
+  dV[1] = g*t0;
+  dV[2 + f] = g*(cos_psi*t2 - sin_psi*t7);
+  dV[3 + f] = t3*t8;
+  dV[4 + f] = -t4*t8;
+  dV[5 + f] = t5*t8;
+  dV[6 + f] = -t6*t8;
+  dV[7 + f] = g*sin_psi*t1;
+}
+
+// fixed-length unit, 4 transverse and 1 longitudinal modes, without its payload and the joint's rotor and spring.
+// T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy.
+// 148 operations after common-subexpression elimination.
+inline void unit_s4_r1_fixed_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* cs, const double* zd, BodyEnergy* e) {
+  const double m_s = p.slewing.m;
+  const double L_s = p.slewing.L;
+  const double EI_s = p.slewing.EI;
+  const double EA_s = p.slewing.EA;
+  const double m_J = p.m_J;
+  const double psi_t = zd[0];
+  const double d1 = z[1];
+  const double d1_t = zd[1];
+  const double d2 = z[2];
+  const double d2_t = zd[2];
+  const double d3 = z[3];
+  const double d3_t = zd[3];
+  const double d4 = z[4];
+  const double d4_t = zd[4];
+  const double e1 = z[5];
+  const double e1_t = zd[5];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double t0 = (1.0/L_s);
+  const double t1 = m_s*t0;
+  const double t2 = m_s*psi_t;
+  const double t3 = t0*t2;
+  const double t4 = -0.3914958780198129*d1*t3 + 0.21696794755535964*d2*t3 - 0.12721264843305286*d3*t3 + 0.09094901081852429*d4*t3 + 0.6366197723675814*e1_t*t1;
+  const double t5 = L_s*cos_psi;
+  const double t6 = 0.3914958780198129*d1_t*t1 - 0.21696794755535964*d2_t*t1 + 0.12721264843305286*d3_t*t1 - 0.09094901081852429*d4_t*t1 + 0.6366197723675814*e1*t3 + ((1.0/2.0))*t2;
+  const double t7 = L_s*sin_psi;
+  const double t8 = (psi_t*psi_t);
+  const double t9 = m_s*t8;
+  const double t10 = (d1*d1);
+  const double t11 = 0.25*t1;
+  const double t12 = (d2*d2);
+  const double t13 = (d3*d3);
+  const double t14 = (d4*d4);
+  const double t15 = (e1*e1);
+  const double t16 = 2*e1_t*psi_t;
+  e->m = m_J + m_s;
+  e->p_rel[0] = t4*t5 - t6*t7;
+  e->p_rel[1] = t4*t7 + t5*t6;
+  e->T_int = ((1.0/2.0))*L_s*(((1.0/3.0))*L_s*t9 + 0.5688257437099108*d1_t*t2 - 0.09076678688638697*d2_t*t2 + 0.032416374369744434*d3_t*t2 - 0.016542335020850632*d4_t*t2 + 0.8105694691387022*e1*t9 + 0.5*t1*((e1_t*e1_t) + t15*t8) + 0.3389309333934056*t1*(-d1*t16 + 2*d1_t*e1*psi_t) - 0.09679770496729355*t1*(-d2*t16 + 2*d2_t*e1*psi_t) + 0.020404895012973247*t1*(-d3*t16 + 2*d3_t*e1*psi_t) - 0.01485462005571128*t1*(-d4*t16 + 2*d4_t*e1*psi_t) + t11*((d1_t*d1_t) + t10*t8) + t11*((d2_t*d2_t) + t12*t8) + t11*((d3_t*d3_t) + t13*t8) + t11*((d4_t*d4_t) + t14*t8));
+  e->V_e = 0.6168502750680849*EA_s*t0*t15 + ((1.0/2.0))*(3.0905908420815478*EI_s*t10 + 121.37970462834276*EI_s*t12 + 951.6365665978627*EI_s*t13 + 3654.318326279695*EI_s*t14)/(L_s*L_s*L_s);
+}
+
+// payload (m_tip, J_tip at the tip) of the fixed-length unit, 4 transverse and 1 longitudinal modes, added to the unit's blocks.
+// q~ = (Dx, Dy, psi, d1, d2, d3, d4, e1); z = q~[2:].  M~ += the payload's mass block, h += its velocity terms (M~ column-major 8x8; f = 1 puts q~[2:] one place further on in M, h (ahead of it the joint wrapper's eta)).
+// 235 operations after common-subexpression elimination.
+inline void unit_s4_r1_fixed_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, int f, double* M, double* h) {
+  const double L_s = p.slewing.L;
+  const double m_tip = p.m_tip;
+  const double J_tip = p.J_tip;
+  const double psi_t = zd[0];
+  const double d1 = z[1];
+  const double d1_t = zd[1];
+  const double d2 = z[2];
+  const double d2_t = zd[2];
+  const double d3 = z[3];
+  const double d3_t = zd[3];
+  const double d4 = z[4];
+  const double d4_t = zd[4];
+  const double e1 = z[5];
+  const double e1_t = zd[5];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double t0 = 1.0*m_tip;
+  const double t1 = sin_psi*t0;
+  const double t2 = L_s*t1;
+  const double t3 = cos_psi*t0;
+  const double t4 = d1*t3;
+  const double t5 = d2*t3;
+  const double t6 = d3*t3;
+  const double t7 = d4*t3;
+  const double t8 = e1*t1;
+  const double t9 = -t1;
+  const double t10 = 2.0*m_tip;
+  const double t11 = L_s*t10;
+  const double t12 = d1*t10;
+  const double t13 = d2*t10;
+  const double t14 = d3*t10;
+  const double t15 = (L_s*L_s);
+  const double t16 = J_tip/L_s;
+  const double t17 = L_s*t0;
+  const double t18 = e1*t0;
+  const double t19 = t17 + t18;
+  const double t20 = d1*t0;
+  const double t21 = d2*t0;
+  const double t22 = d3*t0;
+  const double t23 = d4*t0;
+  const double t24 = J_tip/t15;
+  const double t25 = psi_t*t10;
+  const double t26 = d1_t*t25;
+  const double t27 = d2_t*t25;
+  const double t28 = d3_t*t25;
+  const double t29 = d4_t*t25;
+  const double t30 = e1_t*t25;
+  const double t31 = (psi_t*psi_t);
+  const double t32 = psi_t*t12;
+  const double t33 = d1_t*psi_t;
+  const double t34 = psi_t*t13;
+  const double t35 = psi_t*t14;
+  const double t36 = 2.0*e1_t*m_tip*psi_t - t20*t31 - t21*t31 - t22*t31 - t23*t31;
+  M[0 + (8 + f) * (0)] += t0;
+  M[0 + (8 + f) * (2 + f)] += -t2 - t4 - t5 - t6 - t7 - t8;
+  M[0 + (8 + f) * (3 + f)] += t9;
+  M[0 + (8 + f) * (4 + f)] += t9;
+  M[0 + (8 + f) * (5 + f)] += t9;
+  M[0 + (8 + f) * (6 + f)] += t9;
+  M[0 + (8 + f) * (7 + f)] += t3;
+  M[1 + (8 + f) * (1)] += t0;
+  M[1 + (8 + f) * (2 + f)] += 1.0*L_s*cos_psi*m_tip + 1.0*cos_psi*e1*m_tip - d1*t1 - d2*t1 - d3*t1 - d4*t1;
+  M[1 + (8 + f) * (3 + f)] += t3;
+  M[1 + (8 + f) * (4 + f)] += t3;
+  M[1 + (8 + f) * (5 + f)] += t3;
+  M[1 + (8 + f) * (6 + f)] += t3;
+  M[1 + (8 + f) * (7 + f)] += t1;
+  M[2 + f + (8 + f) * (2 + f)] += 1.0*J_tip + (d1*d1)*t0 + (d2*d2)*t0 + d2*t12 + (d3*d3)*t0 + d3*t12 + d3*t13 + (d4*d4)*t0 + d4*t12 + d4*t13 + d4*t14 + (e1*e1)*t0 + e1*t11 + t0*t15;
+  M[2 + f + (8 + f) * (3 + f)] += 1.3765054846725349*t16 + t19;
+  M[2 + f + (8 + f) * (4 + f)] += 4.780778410211634*t16 + t19;
+  M[2 + f + (8 + f) * (5 + f)] += 7.8486660464895035*t16 + t19;
+  M[2 + f + (8 + f) * (6 + f)] += 10.995909671021469*t16 + t19;
+  M[2 + f + (8 + f) * (7 + f)] += -t20 - t21 - t22 - t23;
+  M[3 + f + (8 + f) * (3 + f)] += t0 + 1.89476734933357*t24;
+  M[3 + f + (8 + f) * (4 + f)] += t0 + 6.5807677026603555*t24;
+  M[3 + f + (8 + f) * (5 + f)] += t0 + 10.803731860355901*t24;
+  M[3 + f + (8 + f) * (6 + f)] += t0 + 15.13592997112482*t24;
+  M[4 + f + (8 + f) * (4 + f)] += t0 + 22.855842207545678*t24;
+  M[4 + f + (8 + f) * (5 + f)] += t0 + 37.522733184018115*t24;
+  M[4 + f + (8 + f) * (6 + f)] += t0 + 52.56900755585675*t24;
+  M[5 + f + (8 + f) * (5 + f)] += t0 + 61.60155870931717*t24;
+  M[5 + f + (8 + f) * (6 + f)] += t0 + 86.30322288521177*t24;
+  M[6 + f + (8 + f) * (6 + f)] += t0 + 120.91002949326348*t24;
+  M[7 + f + (8 + f) * (7 + f)] += t0;
+  h[0] += -L_s*t3*t31 - cos_psi*t26 - cos_psi*t27 - cos_psi*t28 - cos_psi*t29 + 1.0*d1*m_tip*sin_psi*t31 + 1.0*d2*m_tip*sin_psi*t31 + 1.0*d3*m_tip*sin_psi*t31 + 1.0*d4*m_tip*sin_psi*t31 - e1*t3*t31 - sin_psi*t30;
+  h[1] += 2.0*cos_psi*e1_t*m_tip*psi_t - sin_psi*t26 - sin_psi*t27 - sin_psi*t28 - sin_psi*t29 - t2*t31 - t31*t4 - t31*t5 - t31*t6 - t31*t7 - t31*t8;
+  h[2 + f] += d1_t*t32 + d2_t*t32 + d2_t*t34 + d2_t*t35 + d3_t*t32 + d3_t*t34 + d3_t*t35 + d4*t26 + d4*t27 + d4*t28 + d4*t29 + d4_t*t32 + d4_t*t34 + d4_t*t35 + e1*t30 + e1_t*psi_t*t11 + t13*t33 + t14*t33;
+  h[3 + f] += t36;
+  h[4 + f] += t36;
+  h[5 + f] += t36;
+  h[6 + f] += t36;
+  h[7 + f] += -t17*t31 - t18*t31 - t26 - t27 - t28 - t29;
+  M[2 + f + (8 + f) * (0)] = M[0 + (8 + f) * (2 + f)];
+  M[3 + f + (8 + f) * (0)] = M[0 + (8 + f) * (3 + f)];
+  M[4 + f + (8 + f) * (0)] = M[0 + (8 + f) * (4 + f)];
+  M[5 + f + (8 + f) * (0)] = M[0 + (8 + f) * (5 + f)];
+  M[6 + f + (8 + f) * (0)] = M[0 + (8 + f) * (6 + f)];
+  M[7 + f + (8 + f) * (0)] = M[0 + (8 + f) * (7 + f)];
+  M[2 + f + (8 + f) * (1)] = M[1 + (8 + f) * (2 + f)];
+  M[3 + f + (8 + f) * (1)] = M[1 + (8 + f) * (3 + f)];
+  M[4 + f + (8 + f) * (1)] = M[1 + (8 + f) * (4 + f)];
+  M[5 + f + (8 + f) * (1)] = M[1 + (8 + f) * (5 + f)];
+  M[6 + f + (8 + f) * (1)] = M[1 + (8 + f) * (6 + f)];
+  M[7 + f + (8 + f) * (1)] = M[1 + (8 + f) * (7 + f)];
+  M[3 + f + (8 + f) * (2 + f)] = M[2 + f + (8 + f) * (3 + f)];
+  M[4 + f + (8 + f) * (2 + f)] = M[2 + f + (8 + f) * (4 + f)];
+  M[5 + f + (8 + f) * (2 + f)] = M[2 + f + (8 + f) * (5 + f)];
+  M[6 + f + (8 + f) * (2 + f)] = M[2 + f + (8 + f) * (6 + f)];
+  M[7 + f + (8 + f) * (2 + f)] = M[2 + f + (8 + f) * (7 + f)];
+  M[4 + f + (8 + f) * (3 + f)] = M[3 + f + (8 + f) * (4 + f)];
+  M[5 + f + (8 + f) * (3 + f)] = M[3 + f + (8 + f) * (5 + f)];
+  M[6 + f + (8 + f) * (3 + f)] = M[3 + f + (8 + f) * (6 + f)];
+  M[5 + f + (8 + f) * (4 + f)] = M[4 + f + (8 + f) * (5 + f)];
+  M[6 + f + (8 + f) * (4 + f)] = M[4 + f + (8 + f) * (6 + f)];
+  M[6 + f + (8 + f) * (5 + f)] = M[5 + f + (8 + f) * (6 + f)];
+}
+
+// fixed-length unit, 4 transverse and 1 longitudinal modes, with its payload (m_tip at the tip).
 // Gravity-gradient potential about D (second order in the body's extent): V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).
 // 358 operations after common-subexpression elimination.
-void unit_s4_r1_fixed_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
+inline void unit_s4_r1_fixed_with_payload_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_J = p.m_J;
@@ -294,10 +522,10 @@ void unit_s4_r1_fixed_gravity_gradient(const BodyParams& p, double mu, const dou
   dV[7 + f] = -t52*t61*(t4 + t5) - t63*(0.3389309333934056*d1*m_s - 0.09679770496729355*d2*m_s + 0.020404895012973247*d3*m_s - 0.01485462005571128*d4*m_s + t16) - t65*(-t0 + 3*(t2*t2))*(e1*t20 + e1*t51 + t21 + 0.8105694691387022*t35);
 }
 
-// fixed-length unit, 4 transverse and 1 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.
+// fixed-length unit, 4 transverse and 1 longitudinal modes, with its payload (m_tip at the tip).
 // Uniform field g along -y: V = g (m D_y + S_y), dV = dV/dq~.
 // 60 operations after common-subexpression elimination.
-void unit_s4_r1_fixed_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
+inline void unit_s4_r1_fixed_with_payload_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
   const double m_s = p.slewing.m;
   const double L_s = p.slewing.L;
   const double m_J = p.m_J;
@@ -332,15 +560,11 @@ void unit_s4_r1_fixed_gravity_uniform(const BodyParams& p, double g, const doubl
   dV[7 + f] = g*sin_psi*(t0 + t2);
 }
 
-// fixed-length unit, 4 transverse and 1 longitudinal modes, payload m_tip, J_tip at the tip, without the joint's rotor and spring.
-// T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy.
-// 167 operations after common-subexpression elimination.
-void unit_s4_r1_fixed_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* cs, const double* zd, BodyEnergy* e) {
-  const double m_s = p.slewing.m;
+// payload (m_tip, J_tip at the tip) of the fixed-length unit, 4 transverse and 1 longitudinal modes, added to the unit's blocks.
+// T = m |D'|^2 / 2 + D'.p_rel + T_int;  V_e elastic energy added.
+// 41 operations after common-subexpression elimination.
+inline void unit_s4_r1_fixed_payload_energy(const BodyParams& p, const double* z, const double* cs, const double* zd, BodyEnergy* e) {
   const double L_s = p.slewing.L;
-  const double EI_s = p.slewing.EI;
-  const double EA_s = p.slewing.EA;
-  const double m_J = p.m_J;
   const double m_tip = p.m_tip;
   const double J_tip = p.J_tip;
   const double psi_t = zd[0];
@@ -357,35 +581,21 @@ void unit_s4_r1_fixed_energy(const BodyParams& p, const double* /*J*/, const dou
   const double cos_psi = cs[0];
   const double sin_psi = cs[1];
   const double t0 = e1_t - psi_t*(d1 + d2 + d3 + d4);
-  const double t1 = d1*psi_t;
-  const double t2 = d2*psi_t;
-  const double t3 = d3*psi_t;
-  const double t4 = d4*psi_t;
-  const double t5 = m_s*(0.6366197723675814*e1_t - 0.3914958780198129*t1 + 0.21696794755535964*t2 - 0.12721264843305286*t3 + 0.09094901081852429*t4) + m_tip*t0;
-  const double t6 = d1_t + d2_t + d3_t + d4_t + psi_t*(L_s + e1);
-  const double t7 = e1*psi_t;
-  const double t8 = L_s*psi_t;
-  const double t9 = m_s*(0.3914958780198129*d1_t - 0.21696794755535964*d2_t + 0.12721264843305286*d3_t - 0.09094901081852429*d4_t + 0.6366197723675814*t7 + ((1.0/2.0))*t8) + m_tip*t6;
-  const double t10 = (1.0/L_s);
-  const double t11 = (psi_t*psi_t);
-  const double t12 = (d1*d1);
-  const double t13 = 0.25*t11;
-  const double t14 = (d2*d2);
-  const double t15 = (d3*d3);
-  const double t16 = (d4*d4);
-  const double t17 = (e1*e1);
-  e->m = m_J + m_s + m_tip;
-  e->p_rel[0] = cos_psi*t5 - sin_psi*t9;
-  e->p_rel[1] = cos_psi*t9 + sin_psi*t5;
-  e->T_int = 60.45501474663174*J_tip*((0.1251834114552765*d1_t*t10 + 0.4347778904378288*d2_t*t10 + 0.7137805130551239*d3_t*t10 + d4_t*t10 + 0.09094290785558123*psi_t)*(0.1251834114552765*d1_t*t10 + 0.4347778904378288*d2_t*t10 + 0.7137805130551239*d3_t*t10 + d4_t*t10 + 0.09094290785558123*psi_t)) + ((1.0/2.0))*m_s*(((1.0/3.0))*(L_s*L_s)*t11 + 0.8105694691387022*L_s*e1*t11 + 0.25*(d1_t*d1_t) + 0.6778618667868112*d1_t*t7 + 0.5688257437099108*d1_t*t8 + 0.25*(d2_t*d2_t) - 0.1935954099345871*d2_t*t7 - 0.09076678688638697*d2_t*t8 + 0.25*(d3_t*d3_t) + 0.040809790025946494*d3_t*t7 + 0.032416374369744434*d3_t*t8 + 0.25*(d4_t*d4_t) - 0.02970924011142256*d4_t*t7 - 0.016542335020850632*d4_t*t8 + 0.5*(e1_t*e1_t) - 0.6778618667868112*e1_t*t1 + 0.1935954099345871*e1_t*t2 - 0.040809790025946494*e1_t*t3 + 0.02970924011142256*e1_t*t4 + 0.5*t11*t17 + t12*t13 + t13*t14 + t13*t15 + t13*t16) + ((1.0/2.0))*m_tip*((t0*t0) + (t6*t6));
-  e->V_e = 0.6168502750680849*EA_s*t10*t17 + ((1.0/2.0))*EI_s*(3.0905908420815478*t12 + 121.37970462834276*t14 + 951.6365665978627*t15 + 3654.318326279695*t16)/(L_s*L_s*L_s);
+  const double t1 = cos_psi*m_tip;
+  const double t2 = d1_t + d2_t + d3_t + d4_t + psi_t*(L_s + e1);
+  const double t3 = m_tip*sin_psi;
+  const double t4 = (1.0/L_s);
+  e->m += m_tip;
+  e->p_rel[0] += t0*t1 - t2*t3;
+  e->p_rel[1] += t0*t3 + t1*t2;
+  e->T_int += 60.45501474663174*J_tip*((0.1251834114552765*d1_t*t4 + 0.4347778904378288*d2_t*t4 + 0.7137805130551239*d3_t*t4 + d4_t*t4 + 0.09094290785558123*psi_t)*(0.1251834114552765*d1_t*t4 + 0.4347778904378288*d2_t*t4 + 0.7137805130551239*d3_t*t4 + d4_t*t4 + 0.09094290785558123*psi_t)) + ((1.0/2.0))*m_tip*((t0*t0) + (t2*t2));
 }
 
 // Attachment of a child at the tip (d = 0) of this body; jq = (d_x, d_y, alpha).
 // g = D_child - D_parent, theta_rel = theta - psi_parent, B = d(g, theta)/d(jq), RC = d(g, theta)/dq~_parent (column-major 3x8, columns 2.. shifted by f),
 // gamma = second-order velocity terms of (g, theta).
 // 294 operations after common-subexpression elimination.
-void unit_s4_r1_fixed_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a) {
+inline void unit_s4_r1_fixed_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a) {
   const double L_s = p.slewing.L;
   const double psi_t = zd[0];
   const double d1 = z[1];
@@ -500,5 +710,29 @@ void unit_s4_r1_fixed_attach(const BodyParams& p, const double* z, const double*
   a->gamma[1] = -L_s*t50 + 2.7530109693450697*cos_psi*d1_t*dx_t*t9 + 9.561556820423268*cos_psi*d2_t*dx_t*t9 + 15.697332092979007*cos_psi*d3_t*dx_t*t9 + 21.991819342042938*cos_psi*d4_t*dx_t*t9 + 2.6635766051807433e-31*cos_psi*dx_t*e1*psi_t*t9 + 2*cos_psi*dx_t*psi_t + 2.0*cos_psi*e1_t*psi_t - 3.944304526105059e-31*d1*t48 - d1_t*t29 - 1.67632942359465e-30*d2*t48 - d2_t*t29 + 2.6635766051807433e-31*dx_t*e1_t*sin_psi*t9 - dy*t33 - sin_psi*t28 - sin_psi*t31 - sin_psi*t47*t49 - t0*t50 - t19*t48 - t2*t33 - t20*t48 - t27*t36 - t3*t33 - t33*t4 - t33*t5 - t39*t44 - t40*t44 - t42*t51 - t43*t51;
   a->gamma[2] = 3.944304526105059e-31*d1*t45*t53 - 1.1832913578315177e-30*d1_t*t52 + 8.874685183736383e-30*d2*t45*t53 - 9.663546088957395e-30*d2_t*t52 + 1.0373520903656305e-28*d3*t45*t53 - 2.524354896707238e-29*d3_t*t52 - 3.3640603524600726e-29*d4_t*t52;
 }
+
+}  // namespace
+
+// catalogue entry unit_s4_r1_fixed_rigid: the kernels above under the joint wrappers of kernels_internal.hpp
+void unit_s4_r1_fixed_rigid_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe) { unit_dynamics<unit_s4_r1_fixed_dynamics, 8, 0>(p, J, dJ, z, cs, zd, M, h, dVe); }
+void unit_s4_r1_fixed_rigid_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s4_r1_fixed_gravity_gradient, 0>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s4_r1_fixed_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s4_r1_fixed_gravity_uniform, 0>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s4_r1_fixed_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e) { unit_energy<unit_s4_r1_fixed_energy, 0>(p, J, z, cs, zd, e); }
+void unit_s4_r1_fixed_rigid_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s4_r1_fixed_attach, 0>(p, z, cs, zd, jq, jqd, a); }
+void unit_s4_r1_fixed_rigid_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h) { payload_dynamics<unit_s4_r1_fixed_payload_dynamics, 0>(p, z, cs, zd, M, h); }
+void unit_s4_r1_fixed_rigid_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s4_r1_fixed_with_payload_gravity_gradient, 0>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s4_r1_fixed_rigid_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s4_r1_fixed_with_payload_gravity_uniform, 0>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s4_r1_fixed_rigid_payload_energy(const BodyParams& p, const double* z, const double* cs, const double* zd, BodyEnergy* e) { payload_energy<unit_s4_r1_fixed_payload_energy, 0>(p, z, cs, zd, e); }
+
+// catalogue entry unit_s4_r1_fixed_flex: the kernels above under the joint wrappers of kernels_internal.hpp
+void unit_s4_r1_fixed_flex_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe) { unit_dynamics<unit_s4_r1_fixed_dynamics, 8, 1>(p, J, dJ, z, cs, zd, M, h, dVe); }
+void unit_s4_r1_fixed_flex_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s4_r1_fixed_gravity_gradient, 1>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s4_r1_fixed_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s4_r1_fixed_gravity_uniform, 1>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s4_r1_fixed_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e) { unit_energy<unit_s4_r1_fixed_energy, 1>(p, J, z, cs, zd, e); }
+void unit_s4_r1_fixed_flex_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s4_r1_fixed_attach, 1>(p, z, cs, zd, jq, jqd, a); }
+void unit_s4_r1_fixed_flex_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h) { payload_dynamics<unit_s4_r1_fixed_payload_dynamics, 1>(p, z, cs, zd, M, h); }
+void unit_s4_r1_fixed_flex_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s4_r1_fixed_with_payload_gravity_gradient, 1>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s4_r1_fixed_flex_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s4_r1_fixed_with_payload_gravity_uniform, 1>(p, field, J, dJ, D, z, cs, V, dV); }
+void unit_s4_r1_fixed_flex_payload_energy(const BodyParams& p, const double* z, const double* cs, const double* zd, BodyEnergy* e) { payload_energy<unit_s4_r1_fixed_payload_energy, 1>(p, z, cs, zd, e); }
 
 }  // namespace flexsim::generated

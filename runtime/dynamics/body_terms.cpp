@@ -18,13 +18,16 @@ void body_terms_body(const Model& m, const Body& b, BodyWork& w, int i) {
   double* __restrict dVg = w.dVg.data();
   w.shape_integrals(b);
   k.dynamics(b.params, w.J.data(), w.dJ.data(), z, w.cs, zd, w.M.data(), w.h.data(), w.dVe.data());
+  if (b.payload) b.payload->dynamics(b.params, z, w.cs, zd, w.M.data(), w.h.data());
   double V = 0;
   switch (m.gravity) {
     case GravityModel::Gradient:
-      k.gravity_gradient(b.params, m.mu, w.J.data(), w.dJ.data(), w.qt.data(), z, w.cs, &V, dVg);
+      (b.payload ? b.payload->gravity_gradient : k.gravity_gradient)(b.params, m.mu, w.J.data(), w.dJ.data(),
+                                                                     w.qt.data(), z, w.cs, &V, dVg);
       break;
     case GravityModel::Uniform:
-      k.gravity_uniform(b.params, m.g, w.J.data(), w.dJ.data(), w.qt.data(), z, w.cs, &V, dVg);
+      (b.payload ? b.payload->gravity_uniform : k.gravity_uniform)(b.params, m.g, w.J.data(), w.dJ.data(),
+                                                                   w.qt.data(), z, w.cs, &V, dVg);
       break;
     default:
       FLEXSIM_UNROLL

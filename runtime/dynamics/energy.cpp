@@ -37,17 +37,20 @@ EnergyTerms energy(const Model& m, Workspace& ws, const double* q, const double*
     w.shape_integrals(b);
     generated::BodyEnergy e{};
     k.energy(b.params, w.J.data(), z, w.cs, w.qtd.data() + 2, &e);
+    if (b.payload) b.payload->energy(b.params, z, w.cs, w.qtd.data() + 2, &e);
     const Eigen::Vector2d D = w.qt.head<2>(), Dd = w.qtd.head<2>();
     const Eigen::Vector2d prel(e.p_rel[0], e.p_rel[1]);
     const double T_rel = Dd.dot(prel) + e.T_int;   // T - m |D'|^2 / 2
     double V_tidal = 0, Vg = 0;
     switch (m.gravity) {
       case GravityModel::Gradient:
-        k.gravity_gradient(b.params, m.mu, w.J.data(), w.dJ.data(), D.data(), z, w.cs, &V_tidal, w.dVg.data());
+        (b.payload ? b.payload->gravity_gradient : k.gravity_gradient)(b.params, m.mu, w.J.data(), w.dJ.data(),
+                                                                       D.data(), z, w.cs, &V_tidal, w.dVg.data());
         Vg = -m.mu * e.m / D.norm() + V_tidal;
         break;
       case GravityModel::Uniform:
-        k.gravity_uniform(b.params, m.g, w.J.data(), w.dJ.data(), D.data(), z, w.cs, &Vg, w.dVg.data());
+        (b.payload ? b.payload->gravity_uniform : k.gravity_uniform)(b.params, m.g, w.J.data(), w.dJ.data(), D.data(),
+                                                                     z, w.cs, &Vg, w.dVg.data());
         V_tidal = Vg;
         break;
       default:

@@ -302,6 +302,7 @@ void add_unit(Model& m, const SystemDesc& desc, std::size_t k) {
   if (u.payload) {
     b.params.m_tip = u.payload->mass;
     b.params.J_tip = u.payload->inertia;
+    b.payload = b.kernel->payload;   // no payload: no payload terms evaluated
   }
   b.offset = static_cast<int>(m.coords.size());
   b.n = b.kernel->n;

@@ -5,8 +5,8 @@
 //
 // A body's decoupled coordinates are q~ = (D_x, D_y, a, [psi], delta_1..s, eps_1..r, [l]): a is the
 // rotor angle eta of a unit with a flexible joint, otherwise the body's inertial angle psi; l is
-// present on telescopic units only.  A unit's kernels always hold its payload: m_tip = J_tip = 0
-// is a unit without one.  Kernels take z = q~[2:] (everything but the frame origin D,
+// present on telescopic units only.  A unit's kernels are the unit without its payload; the
+// payload's kernels (PayloadKernel) add its blocks, for a unit that carries one.  Kernels take z = q~[2:] (everything but the frame origin D,
 // on which only gravity depends) and z' = dz/dt.  Physical parameters are runtime inputs.
 #pragma once
 
@@ -18,7 +18,7 @@ namespace flexsim::generated {
 /// shape integrals of one body.
 inline constexpr int kMinBodyDofs = 3;
 inline constexpr int kMaxBodyDofs = 10;
-inline constexpr int kMaxIntegrals = 213;
+inline constexpr int kMaxIntegrals = 214;
 /// Transverse and longitudinal mode counts in this catalogue: 0..kMaxModes and 0..kMaxLongitudinalModes.
 inline constexpr int kMaxModes = 4;
 inline constexpr int kMaxLongitudinalModes = 1;
@@ -68,6 +68,23 @@ using EnergyFn = void (*)(const BodyParams& p, const double* J, const double* z,
 using AttachFn = void (*)(const BodyParams& p, const double* z, const double* cs, const double* zd,
                           const double* jq, const double* jqd, Attachment* a);
 
+/// A unit's payload, m_tip and J_tip at its tip, for a unit that carries one (a unit's BodyKernel is
+/// the unit without it): `dynamics` and `energy` add the payload's terms to those of the unit's
+/// kernels (M~ += , h += ; m, p_rel, T_int +=); the gravity kernels are the unit's with the payload,
+/// called in place of the unit's (the payload's moments enter the few moments of the expansion:
+/// an additive payload term would repeat the expansion about D).
+using PayloadDynamicsFn = void (*)(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M,
+                                   double* h);
+using PayloadEnergyFn = void (*)(const BodyParams& p, const double* z, const double* cs, const double* zd,
+                                 BodyEnergy* e);
+
+struct PayloadKernel {
+  PayloadDynamicsFn dynamics;
+  GravityFn gravity_gradient;   ///< field = mu
+  GravityFn gravity_uniform;    ///< field = g
+  PayloadEnergyFn energy;
+};
+
 struct BodyKernel {
   const char* name;
   BodyKind kind;
@@ -80,6 +97,7 @@ struct BodyKernel {
   GravityFn gravity_gradient;  ///< field = mu
   GravityFn gravity_uniform;   ///< field = g
   EnergyFn energy;
+  const PayloadKernel* payload;  ///< a unit's payload kernels (nullptr on the platform)
 };
 
 struct AttachKernel {

@@ -81,6 +81,7 @@ inline constexpr int kMaxSpecPerBody = 4;
 struct Body {
   const generated::BodyKernel* kernel = nullptr;
   const generated::AttachKernel* attach = nullptr;   ///< blocks of the next body's attachment (or of the tip)
+  const generated::PayloadKernel* payload = nullptr;   ///< a unit's payload kernels, if it carries one
   generated::BodyParams params;
   int offset = 0;        ///< first index in q (and q~)
   int n = 0;             ///< block size
