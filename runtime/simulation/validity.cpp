@@ -54,6 +54,7 @@ double first_bending_frequency(const Model& m, Workspace& ws, int body) {
   for (int j = 0; j < b.kernel->r; ++j) z[d0 - 2 + s + j] = 0;   // longitudinal modes
   Eigen::MatrixXd K(s, s), Mdd(s, s);
   b.kernel->dynamics(b.params, w.J.data(), w.dJ.data(), z.data(), w.cs, zd.data(), M.data(), h.data(), dVe.data());
+  if (b.payload) b.payload->dynamics(b.params, z.data(), w.cs, zd.data(), M.data(), h.data());   // its mass, not its V_e
   std::vector<double> dVe0 = dVe;
   for (int i = 0; i < s; ++i) {
     for (int j = 0; j < s; ++j) Mdd(i, j) = M[(d0 + i) + n * (d0 + j)];
