@@ -16,11 +16,18 @@ the platform (the mobile base).  The blocks are
 
 On units the offset d is always specified to zero, so after differentiation
 the shape functions are evaluated at the tip x_a = l_p (constants).
+
+With stiffening (MODEL.md §2a) the attachment point moves inward by the parent's foreshortening
+C(x_a) (bodies.Derivation.foreshortening at x_a): the additive blocks are those of
+g = -T(psi_p) [C(x_a), 0] alone (theta is unchanged), scaled by the flag of the parent's
+material at x_a.  They are exact in C: the child's kinetic energy through D_child then also holds
+terms of third and fourth order in the parent's modal coordinates, which a velocity
+transformation cannot leave out (docs/accuracy.md).
 """
 import sympy as sp
 
-from bodies import Derivation
-from integrals import Basis
+from bodies import Derivation, _number
+from integrals import Basis, Integrand, antiderivative, evaluate
 
 
 def _mode_function(mode, order, xi_expr, modes):
@@ -30,10 +37,20 @@ def _mode_function(mode, order, xi_expr, modes):
     return expr.subs(sp.Symbol('xi_tmp'), xi_expr)
 
 
+def _G_function(ma, mb, xi_expr, modes):
+    """G(xi) = int_0^xi phi_a' phi_b' as an expression of xi."""
+    b = Basis('tmp', sp.Symbol('xi_tmp'), modes)
+    anti = antiderivative(Integrand(0, [(ma, 1), (mb, 1)]), modes)
+    expr = b.realize(anti) - _number(evaluate(anti, modes, 0))
+    expr = expr.subs({sym: d for sym, d in b.used.items()})
+    return expr.subs(sp.Symbol('xi_tmp'), xi_expr)
+
+
 class AttachDerivation:
-    def __init__(self, parent_type):
+    def __init__(self, parent_type, stiffening=False):
         self.pt = parent_type
-        self.d = Derivation(parent_type)
+        self.stiffening = stiffening
+        self.d = Derivation(parent_type, stiffening=stiffening)
 
     def derive(self):
         d, pt = self.d, self.pt
@@ -50,18 +67,36 @@ class AttachDerivation:
         v = sum((_mode_function(m, 0, xi_a, d.modes) * q for m, q in zip(d.tmodes, d.delta)), sp.Integer(0))
         slope = sum((_mode_function(m, 1, xi_a, d.modes) * q for m, q in zip(d.tmodes, d.delta)), sp.Integer(0)) / L
         ploc = [xa + u, v + dy]
+        theta_rel = slope + alpha           # theta - psi_p (kept relative: psi_p may be large)
+        if self.stiffening:
+            # the foreshortening's shift alone: C(x_a) = 1/(2L) sum delta_j delta_k (G_jk(xi_a) - G_jk(xi_0))
+            x0 = sp.Rational(1, 2) if pt.kind == 'platform' else 0
+            C = sp.Integer(0)
+            for ma in d.tmodes:
+                for mb in d.tmodes:
+                    if ma.index > mb.index:
+                        continue
+                    w = (1 if ma.index == mb.index else 2) * d.delta[ma.index - 1] * d.delta[mb.index - 1] / (2 * L)
+                    G0 = d.G_constant((ma.index, mb.index), x0) if x0 else 0
+                    C += w * (_G_function(ma, mb, xi_a, d.modes) - G0)
+            flag = d.p['k_d'] if pt.kind == 'unit' and pt.telescopic else d.p['k_s']
+            ploc = [-flag * C, sp.Integer(0)]
+            theta_rel = sp.Integer(0)
         c, s = sp.cos(d.psi), sp.sin(d.psi)
         g = [c * ploc[0] - s * ploc[1], s * ploc[0] + c * ploc[1]]
-        theta_rel = slope + alpha           # theta - psi_p (kept relative: psi_p may be large)
-        f = [g[0], g[1], d.psi + theta_rel]
+        f = [g[0], g[1], (0 if self.stiffening else d.psi) + theta_rel]
 
         joint = [dx, dy, alpha]
         joint_t = [dxt, dyt, alphat]
         y = [q for q in d.z] + joint
         yt = [d.vel[q] for q in d.z] + joint_t
         B = [[sp.diff(fi, qj) for qj in joint] for fi in f]
-        # B = [P 0; b 0 1]: the runtime inverts it blockwise (kinematics.cpp)
-        assert B[0][2] == 0 and B[1][2] == 0 and B[2][1] == 0 and B[2][2] == 1, B
+        # B = [P 0; b 0 1]: the runtime inverts it blockwise (kinematics.cpp); the foreshortening
+        # adds to P only
+        if self.stiffening:
+            assert all(B[i][j] == 0 for i, j in ((0, 2), (1, 2), (2, 0), (2, 1), (2, 2))), B
+        else:
+            assert B[0][2] == 0 and B[1][2] == 0 and B[2][1] == 0 and B[2][2] == 1, B
         RC = [[sp.diff(fi, qj) for qj in d.q] for fi in f]
         # g and theta do not depend on D_p = q~_p[0:2]: the O(N) passes take RC[:, 0:2] + [I; 0]
         # (dD_c/dD_p, d theta/dD_p) as known and multiply by the other columns only

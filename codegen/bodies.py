@@ -143,8 +143,9 @@ def _sym(name):
 
 
 class Derivation:
-    def __init__(self, btype):
+    def __init__(self, btype, stiffening=False):
         self.bt = btype
+        self.stiffening = stiffening
         is_unit = btype.kind == 'unit'
         bc = 'cf' if is_unit else 'ff'
         self.tmodes = [transverse_mode(bc, j) for j in range(1, btype.s + 1)]
@@ -167,10 +168,10 @@ class Derivation:
 
         # parameters (C++ names)
         self.p = {}
-        for name in ['m_s', 'L_s', 'EI_s', 'EA_s']:
+        for name in ['m_s', 'L_s', 'EI_s', 'EA_s'] + (['k_s'] if stiffening else []):
             self.p[name] = _sym(name)
         if btype.telescopic:
-            for name in ['m_d', 'L_d', 'EI_d', 'EA_d']:
+            for name in ['m_d', 'L_d', 'EI_d', 'EA_d'] + (['k_d'] if stiffening else []):
                 self.p[name] = _sym(name)
         if is_unit:
             for name in ['m_J', 'm_tip', 'J_tip']:
@@ -199,8 +200,13 @@ class Derivation:
         self.X = sp.Symbol('X')
         self.Fs = {(m.key, o): sp.Symbol(f"F{o}_{m.family}{m.index}")
                    for m in self.tmodes + self.lmodes for o in range(3)}
-        self.spatial = [self.X] + list(self.Fs.values())
+        # G_jk(X) = int_0^X phi_j' phi_k' dxi (j <= k, transverse modes): the foreshortening's
+        # inner integral (MODEL.md §2a), integrated over a segment by parts (_integral_G)
+        self.Gs = {(a.index, b.index): sp.Symbol(f"G_{a.index}_{b.index}")
+                   for a in self.tmodes for b in self.tmodes if a.index <= b.index}
+        self.spatial = [self.X] + list(self.Fs.values()) + (list(self.Gs.values()) if stiffening else [])
         self._spatial_lookup = {v: k for k, v in self.Fs.items()}
+        self._G_lookup = {v: k for k, v in self.Gs.items()}
 
     # ----- spatial description of a material point -------------------------------------------
     def f(self, mode, order=0):
@@ -239,12 +245,69 @@ class Derivation:
         total = sp.Integer(0)
         for exps, coeff in poly.terms():
             power = exps[0]
-            factors = []
+            factors, inner = [], []
             for sym, e in zip(self.spatial[1:], exps[1:]):
+                if sym in self._G_lookup:
+                    inner += [self._G_lookup[sym]] * e
+                    continue
                 key = self._spatial_lookup[sym]
                 factors += [(self.modes[key[0]], key[1])] * e
-            total += coeff * self._integral(seg, power, factors, weight)
+            if inner:
+                if len(inner) > 1 or factors:
+                    raise AssertionError("foreshortening kept to second order: one G, no other shape factor")
+                total += coeff * weight * self._integral_G(seg, power, inner[0])
+            else:
+                total += coeff * self._integral(seg, power, factors, weight)
         return total
+
+    # ----- foreshortening (MODEL.md §2a) ----------------------------------------------------
+    def _G_factors(self, jk):
+        a, b = jk
+        return [(self.modes[('v', a)], 1), (self.modes[('v', b)], 1)]
+
+    def G_constant(self, jk, xi):
+        """G_jk(xi) at a constant xi (50 digits)."""
+        anti = antiderivative(Integrand(0, self._G_factors(jk)), self.modes)
+        return _number(evaluate(anti, self.modes, xi) - evaluate(anti, self.modes, 0))
+
+    def _G_at_limit(self, seg, which, jk):
+        """G_jk at a segment's lower or upper limit: a constant, or a shape integral J(l) for the
+        moving limits (G(L_s/l) over the slewing segment, G(1) minus the deployable one)."""
+        basis = seg.lo_basis if which == 'lo' else seg.hi_basis
+        if basis is None:
+            return self.G_constant(jk, seg.lo if which == 'lo' else seg.hi)
+        part = self._integral(seg, 0, self._G_factors(jk))
+        return part if which == 'hi' else self.G_constant(jk, 1) - part
+
+    def _limit(self, seg, which):
+        basis = seg.lo_basis if which == 'lo' else seg.hi_basis
+        value = seg.lo if which == 'lo' else seg.hi
+        return self.limit_defs[value] if basis is not None else sp.Integer(value)
+
+    def _integral_G(self, seg, power, jk):
+        """int_seg xi^p G_jk(xi) dxi by parts: [xi^(p+1) G / (p+1)] - int xi^(p+1) phi_j' phi_k' / (p+1)."""
+        lo, hi = self._limit(seg, 'lo'), self._limit(seg, 'hi')
+        ends = hi ** (power + 1) * self._G_at_limit(seg, 'hi', jk) - lo ** (power + 1) * self._G_at_limit(seg, 'lo', jk)
+        return (ends - self._integral(seg, power + 1, self._G_factors(jk))) / (power + 1)
+
+    def foreshortening(self, chi):
+        """C = the inward axial shift of a material point and its material rate C'.
+
+        Units: C = c(x) = 1/2 int_0^x v'^2 = 1/(2 l) sum_jk delta_j delta_k G_jk(xi), the platform
+        the same from its centre, sgn(x) c(x) = 1/(2 L) sum delta_j delta_k (G_jk(xi) - G_jk(1/2)).
+        C' is its rate at a fixed material point, whose xi moves at (l'/l)(chi - xi)."""
+        L = self.length
+        x0 = sp.Rational(1, 2) if self.bt.kind == 'platform' else 0
+        C = sp.Integer(0)
+        C_xi = sp.Integer(0)
+        for (a, b), G in self.Gs.items():
+            w = (1 if a == b else 2) * self.delta[a - 1] * self.delta[b - 1] / (2 * L)
+            C += w * (G - (self.G_constant((a, b), x0) if x0 else 0))
+            C_xi += w * self.f(self.modes[('v', a)], 1) * self.f(self.modes[('v', b)], 1)
+        Ct = sum((sp.diff(C, q) * self.vel[q] for q in self.z), sp.Integer(0))
+        if self.l_var is not None:
+            Ct += C_xi * self.vel[self.l_var] / self.l_var * (chi - self.X)
+        return C, Ct
 
     def _integral(self, seg, power, factors, weight=1):
         if seg.lo_basis is None and seg.hi_basis is None:
@@ -271,6 +334,8 @@ class Derivation:
         subs = {self.X: 1}
         for (key, order), sym in self.Fs.items():
             subs[sym] = _number(self.modes[key].value(1, order))
+        for jk, sym in self.Gs.items():
+            subs[sym] = self.G_constant(jk, 1)
         return expr.subs(subs)
 
     def stiffness_expr(self, seg):
@@ -280,13 +345,52 @@ class Derivation:
         ux = sum((self.f(m, 1) * e for m, e in zip(self.lmodes, self.eps)), sp.Integer(0))
         return self.integrate(vxx ** 2, seg, seg.EI) / L ** 3 + self.integrate(ux ** 2, seg, seg.EA) / L
 
+    def stiffening_energies(self):
+        """The second-order additions of the foreshortening C (MODEL.md §2a) to the body-frame
+        momentum P_b, the internal kinetic energy T_int and the moments S_b, J_b.
+
+        A material point moves to rho - (C, 0), its relative velocity by dv = (-C', -psi' C).
+        P_b and S_b take dv and -C whole (second order already); T_int = 1/2 int |v_rel|^2 dm
+        keeps v0 . dv with the rigid part v0 = (chi l', psi' x) of v_rel, and J_xx = int x^2
+        keeps -2 x C: the products of C with u, v and C are of third and fourth order.  Each
+        segment's share is scaled by its flag k (0 or 1: `stiffening` of its map), the payload's
+        by the flag of the material it rides on."""
+        P = self.p
+        psit = self.vel[self.psi]
+        lt = self.vel[self.l_var] if self.l_var is not None else sp.Integer(0)
+        flag = {'p': P['k_s'], 's': P['k_s'], 'd': P.get('k_d')}
+        Pb, Tint, Sx, Jxx = [sp.Integer(0), sp.Integer(0)], sp.Integer(0), sp.Integer(0), sp.Integer(0)
+
+        def pieces(chi):
+            C, Ct = self.foreshortening(chi)
+            dv, v0 = (-Ct, -psit * C), (chi * lt, psit * self.axial())
+            return [dv[0], dv[1], v0[0] * dv[0] + v0[1] * dv[1], -C, -2 * self.axial() * C]
+
+        for seg in self.segments:
+            w = flag[seg.name] * seg.rho * self.length
+            vals = [w * self.integrate(e, seg) for e in pieces(seg.chi)]
+            Pb = [Pb[0] + vals[0], Pb[1] + vals[1]]
+            Tint, Sx, Jxx = Tint + vals[2], Sx + vals[3], Jxx + vals[4]
+        if self.bt.kind == 'unit':
+            w = (P['k_d'] if self.bt.telescopic else P['k_s']) * P['m_tip']
+            vals = [w * self.at_tip(e) for e in pieces(1 if self.bt.telescopic else 0)]
+            Pb = [Pb[0] + vals[0], Pb[1] + vals[1]]
+            Tint, Sx, Jxx = Tint + vals[2], Sx + vals[3], Jxx + vals[4]
+        zero = sp.Integer(0)
+        return Pb, Tint, [Sx, zero], [[Jxx, zero], [zero, zero]]
+
     # ----- the blocks ---------------------------------------------------------------------------
     def energies(self):
         """The body's energies and moments, and apart from them its payload's (None on the
         platform): each a dict of m, P_b (relative momentum, body frame), T_int, S_b, J_b (first and
         second mass moments) and V_e.  Every block is linear in these, so the payload's blocks are
-        a separate kernel added to the body's, called only for a unit that carries one."""
+        a separate kernel added to the body's, called only for a unit that carries one.  With
+        `stiffening` they are the foreshortening's additions alone (MODEL.md §2a: no mass, no
+        elastic energy; the payload's share inside, scaled by its flag), an additive kernel too."""
         bt, P = self.bt, self.p
+        if self.stiffening:
+            Pb, Tint, Sb, Jb = self.stiffening_energies()
+            return dict(m=sp.Integer(0), Pb=Pb, Tint=Tint, Sb=Sb, Jb=Jb, Ve=sp.Integer(0)), None
         psit = self.vel[self.psi]
         m = sum((seg.rho * self.length * (self.integrate(sp.Integer(1), seg)) for seg in self.segments), sp.Integer(0))
         if bt.kind == 'unit':

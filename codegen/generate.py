@@ -40,6 +40,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 PARAM_CODE = {
     'm_s': 'p.slewing.m', 'L_s': 'p.slewing.L', 'EI_s': 'p.slewing.EI', 'EA_s': 'p.slewing.EA',
     'm_d': 'p.deployable.m', 'L_d': 'p.deployable.L', 'EI_d': 'p.deployable.EI', 'EA_d': 'p.deployable.EA',
+    'k_s': 'p.slewing.stiffening', 'k_d': 'p.deployable.stiffening',
     'm_J': 'p.m_J', 'J_R': 'p.J_R', 'K': 'p.K', 'm_tip': 'p.m_tip', 'J_tip': 'p.J_tip',
 }
 
@@ -213,6 +214,65 @@ def _block_kernels(d, out, name, desc, base, trig, payload):
     return specs
 
 
+def stiffening_kernels(bt):
+    """The additive kernels of the foreshortening (MODEL.md §2a) of a shape set with transverse
+    modes: their own shape integrals, and M~, h, the gravity gradients and the energy pieces
+    added (+=) to those of the body kernels, called for stiffened members only."""
+    d = Derivation(bt, stiffening=True)
+    out = d.derive()
+    n = len(d.q)
+    unit = bt.kind == 'unit'
+    ix = _index(d)
+    ld = f'({n} + f)' if unit else f'{n}'
+    fparam = [('int', 'f')] if unit else []
+    trig, trig_bindings = _trig(d)
+    base = _param_bindings(d) + _z_bindings(d) + trig_bindings + _j_bindings(d)
+    name = f'{bt.name}_stiffening'
+    desc = f"Foreshortening (geometric stiffening, MODEL.md §2a) of the {_describe(bt)}: added to the body kernels"
+
+    def nonzero(pairs):
+        return [(lhs, e) for lhs, e in pairs if sp.sympify(e) != 0]
+    outputs, epilogue = [], []
+    for i in range(n):
+        for j in range(i, n):
+            if sp.sympify(out['M'][i][j]) != 0:
+                outputs.append((f'M[{ix(i)} + {ld} * ({ix(j)})]', out['M'][i][j]))
+                if j > i:
+                    epilogue.append(f'M[{ix(j)} + {ld} * ({ix(i)})] = M[{ix(i)} + {ld} * ({ix(j)})];')
+    outputs += nonzero([(f'h[{ix(i)}]', e) for i, e in enumerate(out['h'])])
+    specs = [KernelSpec(
+        f'{name}_dynamics',
+        [('const BodyParams&', 'p'), ('const double*', 'J'), ('const double*', 'dJ'), ('const double*', 'z'),
+         ('const double*', 'cs'), ('const double*', 'zd')] + fparam + [('double*', 'M'), ('double*', 'h')],
+        f"{desc}.\n// M~ += the second-order mass terms, h += their velocity terms (J, dJ: {name}_integrals).",
+        base, outputs, epilogue, substitutions=trig, accumulate=True)]
+    gsig = [('const BodyParams&', 'p'), ('double', 'mu'), ('const double*', 'J'), ('const double*', 'dJ'),
+            ('const double*', 'D'), ('const double*', 'z'), ('const double*', 'cs')] + fparam + \
+        [('double*', 'V'), ('double*', 'dV')]
+    grav = base + [(d.Dx, 'D[0]'), (d.Dy, 'D[1]'), (out['mu'], 'mu')]
+    specs.append(KernelSpec(
+        f'{name}_gravity_gradient', gsig, f"{desc}.\n// V += the foreshortening's gravity-gradient potential, dV += its gradient.",
+        grav, nonzero([('V[0]', out['Vtidal'])] + [(f'dV[{ix(i)}]', e) for i, e in enumerate(out['dVg'])]),
+        substitutions=trig, accumulate=True))
+    unif = base + [(d.Dx, 'D[0]'), (d.Dy, 'D[1]'), (out['g'], 'g')]
+    specs.append(KernelSpec(
+        f'{name}_gravity_uniform', [(t, 'g' if v == 'mu' else v) for t, v in gsig],
+        f"{desc}.\n// V += g S_y of the foreshortening, dV += its gradient.",
+        unif, nonzero([('V[0]', out['Vu'])] + [(f'dV[{ix(i)}]', e) for i, e in enumerate(out['dVu'])]),
+        substitutions=trig, accumulate=True))
+    specs.append(KernelSpec(
+        f'{name}_energy',
+        [('const BodyParams&', 'p'), ('const double*', 'J'), ('const double*', 'z'), ('const double*', 'cs'),
+         ('const double*', 'zd'), ('BodyEnergy*', 'e')],
+        f"{desc}.\n// p_rel and T_int += the foreshortening's second-order terms.",
+        base, nonzero([('e->p_rel[0]', out['prel'][0]), ('e->p_rel[1]', out['prel'][1]), ('e->T_int', out['Tint'])]),
+        substitutions=trig, accumulate=True))
+    specs.append(attach_kernel(name, bt, stiffening=True)[0])
+    if d.integral_definitions():
+        specs.insert(0, integrals_kernel(name, d))
+    return specs, len(d.integral_definitions())
+
+
 def integrals_kernel(set_name, d):
     defs = d.integral_definitions()
     # the moving limits xs, xd, then the basis values at them, each computed once
@@ -235,8 +295,8 @@ def integrals_kernel(set_name, d):
         bindings, outputs, locals=local_defs)
 
 
-def attach_kernel(set_name, parent_type):
-    ad = AttachDerivation(parent_type)
+def attach_kernel(set_name, parent_type, stiffening=False):
+    ad = AttachDerivation(parent_type, stiffening)
     out = ad.derive()
     d = ad.d
     n = len(d.q)
@@ -257,6 +317,12 @@ def attach_kernel(set_name, parent_type):
             outputs.append((f'a->RC[{i} + 3 * ({ix(j)})]', out['RC'][i][j]))
     outputs += [(f'a->gamma[{i}]', e) for i, e in enumerate(out['gamma'])]
     where = 'at s = d_x on the platform axis' if parent_type.kind == 'platform' else 'at the tip (d = 0)'
+    if stiffening:
+        # phi''(1) = 0 of a clamped-free mode leaves 1e-31 residues of an exact zero at the tip
+        outputs = [(lhs, sp.sympify(e).xreplace({f: 0 for f in sp.sympify(e).atoms(sp.Float) if abs(f) < 1e-25}))
+                   for lhs, e in outputs]
+        outputs = [(lhs, e) for lhs, e in outputs if e != 0]
+        where += " (the foreshortening's additions, MODEL.md §2a, added to the attachment kernel's)"
     return KernelSpec(
         f'{set_name}_attach',
         [('const BodyParams&', 'p'), ('const double*', 'z'), ('const double*', 'cs'), ('const double*', 'zd'),
@@ -265,7 +331,7 @@ def attach_kernel(set_name, parent_type):
         f"// g = D_child - D_parent, theta_rel = theta - psi_parent, B = d(g, theta)/d(jq), RC = d(g, theta)/dq~_parent "
         f"(column-major 3x{n}{', columns 2.. shifted by f' if unit else ''}),\n"
         "// gamma = second-order velocity terms of (g, theta).",
-        bindings, outputs, substitutions=trig), n
+        bindings, outputs, substitutions=trig, accumulate=stiffening), n
 
 
 def build_group(job):
@@ -279,6 +345,13 @@ def build_group(job):
         specs.insert(0, integrals_kernel(set_name, d))
     aspec, n_parent = attach_kernel(set_name, bt)
     specs.append(aspec)
+    stiff = None
+    if s > 0:
+        sspecs, n_sj = stiffening_kernels(bt)
+        specs += sspecs
+        stiff = dict(n_integrals=n_sj, integrals=f'{set_name}_stiffening_integrals' if n_sj else None)
+    for e in [meta]:
+        e['stiffening'] = stiff
     for spec in specs:
         render(spec)
     # the catalogue's entries: the platform as it is, a unit with each joint (f = 0 rigid, 1 flexible)
@@ -350,7 +423,8 @@ def main(argv=None):
     ctx = dict(command=command, groups=groups, modes=modes, longs=longs,
                make_command=f"make generate MODES={min(modes)}-{max(modes)} LONG={min(longs)}-{max(longs)}",
                min_n=min(e['n'] for e in entries), max_n=max(e['n'] for e in entries),
-               max_j=max([e['n_integrals'] for e in entries] + [1]))
+               max_j=max([e['n_integrals'] for e in entries] + [1]),
+               max_sj=max([e['stiffening']['n_integrals'] for e in entries if e['stiffening']] + [1]))
 
     files = {}
     for g in groups:

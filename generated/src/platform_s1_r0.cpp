@@ -212,4 +212,187 @@ void platform_s1_r0_attach(const BodyParams& p, const double* z, const double* c
   a->gamma[2] = -22.373285448061324*t11*t47 + 51.98741073541987*t11*t48 + 2.0835222934072255*t34*t43 + 2.0835222934072255*t4*t47 - 4.927572670322982*t4*t48 + 21.98180250006657*t47*t9 + 4.927572670322982*t48*t6 + 52.91327588288694*t48*t9;
 }
 
+// Foreshortening (geometric stiffening, MODEL.md §2a) of the free-free platform, 1 transverse and 0 longitudinal modes: added to the body kernels.
+// M~ += the second-order mass terms, h += their velocity terms (J, dJ: platform_s1_r0_stiffening_integrals).
+// 13 operations after common-subexpression elimination.
+void platform_s1_r0_stiffening_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* z, const double* /*cs*/, const double* zd, double* M, double* h) {
+  const double m_s = p.slewing.m;
+  const double k_s = p.slewing.stiffening;
+  const double psi_t = zd[0];
+  const double d1 = z[1];
+  const double d1_t = zd[1];
+  const double t0 = k_s*m_s;
+  const double t1 = 0.7624410340977686*t0;
+  M[2 + 4 * (2)] += -(d1*d1)*t1;
+  h[2] += -1.5248820681955373*d1*d1_t*psi_t*t0;
+  h[3] += d1*(psi_t*psi_t)*t1;
+}
+
+// Foreshortening (geometric stiffening, MODEL.md §2a) of the free-free platform, 1 transverse and 0 longitudinal modes: added to the body kernels.
+// V += the foreshortening's gravity-gradient potential, dV += its gradient.
+// 62 operations after common-subexpression elimination.
+void platform_s1_r0_stiffening_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, double* V, double* dV) {
+  const double m_s = p.slewing.m;
+  const double k_s = p.slewing.stiffening;
+  const double d1 = z[1];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double Dx = D[0];
+  const double Dy = D[1];
+  const double t0 = (Dx*Dx) + (Dy*Dy);
+  const double t1 = (d1*d1)*k_s*m_s;
+  const double t2 = Dx*cos_psi + Dy*sin_psi;
+  const double t3 = (t2*t2);
+  const double t4 = 2.2873231022933056*t1;
+  const double t5 = 0.7624410340977686*t0*t1 - t3*t4;
+  const double t6 = (1.0/(t0*t0*std::sqrt(t0)));
+  const double t7 = 1.5248820681955373*t1;
+  const double t8 = 4.574646204586611*t1*t2;
+  const double t9 = ((5.0/2.0))*t5/(t0*t0*t0*std::sqrt(t0));
+  const double t10 = mu*t6;
+  V[0] += -(1.0/2.0)*mu*t5*t6;
+  dV[0] += -mu*(-Dx*t9 + ((1.0/2.0))*t6*(Dx*t7 - cos_psi*t8));
+  dV[1] += -mu*(-Dy*t9 + ((1.0/2.0))*t6*(Dy*t7 - sin_psi*t8));
+  dV[2] += t10*t2*t4*(-Dx*sin_psi + Dy*cos_psi);
+  dV[3] += 0.7624410340977686*d1*k_s*m_s*t10*(-t0 + 3*t3);
+}
+
+// Foreshortening (geometric stiffening, MODEL.md §2a) of the free-free platform, 1 transverse and 0 longitudinal modes: added to the body kernels.
+// V += g S_y of the foreshortening, dV += its gradient.
+// 0 operations after common-subexpression elimination.
+void platform_s1_r0_stiffening_gravity_uniform(const BodyParams& /*p*/, double /*g*/, const double* /*J*/, const double* /*dJ*/, const double* /*D*/, const double* /*z*/, const double* /*cs*/, double* /*V*/, double* /*dV*/) {
+}
+
+// Foreshortening (geometric stiffening, MODEL.md §2a) of the free-free platform, 1 transverse and 0 longitudinal modes: added to the body kernels.
+// p_rel and T_int += the foreshortening's second-order terms.
+// 7 operations after common-subexpression elimination.
+void platform_s1_r0_stiffening_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* /*cs*/, const double* zd, BodyEnergy* e) {
+  const double m_s = p.slewing.m;
+  const double k_s = p.slewing.stiffening;
+  const double psi_t = zd[0];
+  const double d1 = z[1];
+  e->T_int += -0.3812205170488843*(d1*d1)*k_s*m_s*(psi_t*psi_t);
+}
+
+// Attachment of a child at s = d_x on the platform axis (the foreshortening's additions, MODEL.md §2a, added to the attachment kernel's) of this body; jq = (d_x, d_y, alpha).
+// g = D_child - D_parent, theta_rel = theta - psi_parent, B = d(g, theta)/d(jq), RC = d(g, theta)/dq~_parent (column-major 3x4),
+// gamma = second-order velocity terms of (g, theta).
+// 741 operations after common-subexpression elimination.
+void platform_s1_r0_stiffening_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) {
+  const double L_s = p.slewing.L;
+  const double k_s = p.slewing.stiffening;
+  const double psi_t = zd[0];
+  const double d1 = z[1];
+  const double d1_t = zd[1];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double dx = jq[0];
+  const double dx_t = jqd[0];
+  const double t0 = (1.0/L_s);
+  const double t1 = dx*t0;
+  const double t2 = 9.460081489725408*t1;
+  const double t3 = std::exp(-t2);
+  const double t4 = std::exp(t2);
+  const double t5 = 4.730040744862704*t1;
+  const double t6 = t5 + 2.365020372431352;
+  const double t7 = std::sin(t6);
+  const double t8 = (t7*t7);
+  const double t9 = std::cos(t6);
+  const double t10 = (t9*t9);
+  const double t11 = std::exp(-t5);
+  const double t12 = t11*t7;
+  const double t13 = t11*t9;
+  const double t14 = std::exp(t5);
+  const double t15 = t14*t7;
+  const double t16 = t7*t9;
+  const double t17 = k_s*t0;
+  const double t18 = t17*(5.399292409173223*dx*t0 - 0.5809094383579306*t10 - 0.0019268875249785083*t12 - 0.21831670082784263*t13 + 0.0019268875249785083*t14*t9 - 0.21831670082784263*t15 - 0.020510283452932463*t16 - 0.005127570863233116*t3 + 0.005127570863233116*t4 + 0.5809094383579306*t8);
+  const double t19 = (d1*d1);
+  const double t20 = ((1.0/2.0))*t19;
+  const double t21 = t18*t20;
+  const double t22 = -cos_psi*t21;
+  const double t23 = sin_psi*t21;
+  const double t24 = cos_psi*t17;
+  const double t25 = 0.04850723821052693*t0;
+  const double t26 = 0.09701447642105386*t0;
+  const double t27 = t0*t12;
+  const double t28 = t0*t13;
+  const double t29 = t0*t15;
+  const double t30 = t14*t9;
+  const double t31 = t0*t30;
+  const double t32 = t0*t16;
+  const double t33 = t20*(5.399292409173223*t0 - t10*t26 + t25*t3 + t25*t4 + t26*t8 + 1.0417611467036128*t27 + 1.0235326336957808*t28 - 1.0417611467036128*t29 - 1.0235326336957808*t31 + 10.990901250033286*t32);
+  const double t34 = sin_psi*t17;
+  const double t35 = d1*t18;
+  const double t36 = cos_psi*k_s;
+  const double t37 = (1.0/(L_s*L_s));
+  const double t38 = d1*d1_t;
+  const double t39 = 10.798584818346447*t38;
+  const double t40 = dx_t*t37*t39;
+  const double t41 = dx*t36;
+  const double t42 = (d1_t*d1_t);
+  const double t43 = 5.399292409173223*t37;
+  const double t44 = t42*t43;
+  const double t45 = (psi_t*psi_t);
+  const double t46 = 0.005127570863233116*t4;
+  const double t47 = t24*t42;
+  const double t48 = dx_t*t37;
+  const double t49 = t36*t48;
+  const double t50 = 0.09701447642105386*t49;
+  const double t51 = t3*t38;
+  const double t52 = t38*t4;
+  const double t53 = psi_t*t34;
+  const double t54 = (1.0/(L_s*L_s*L_s));
+  const double t55 = (dx_t*dx_t);
+  const double t56 = t19*t36;
+  const double t57 = t54*t55;
+  const double t58 = 0.22944121315655341*t4*t57;
+  const double t59 = t19*t45;
+  const double t60 = t24*t59;
+  const double t61 = 0.5809094383579306*t8;
+  const double t62 = t38*t8;
+  const double t63 = k_s*sin_psi;
+  const double t64 = t19*t63;
+  const double t65 = dx_t*psi_t;
+  const double t66 = t37*t65;
+  const double t67 = 0.09701447642105386*t66;
+  const double t68 = 25.993705367709936*t10*t57;
+  const double t69 = 0.0019268875249785083*t30;
+  const double t70 = t38*t49;
+  const double t71 = 2.0835222934072255*t12;
+  const double t72 = 2.0470652673915617*t13;
+  const double t73 = psi_t*t38;
+  const double t74 = t63*t73;
+  const double t75 = 21.98180250006657*t16;
+  const double t76 = t64*t66;
+  const double t77 = t56*t57;
+  const double t78 = t36*t59;
+  const double t79 = 0.0009634437624892542*t27;
+  const double t80 = 0.10915835041392132*t28;
+  const double t81 = 0.10915835041392132*t29;
+  const double t82 = 0.9177648526262137*t16;
+  const double t83 = 0.010255141726466232*t32;
+  const double t84 = t34*t42;
+  const double t85 = t48*t63;
+  const double t86 = 0.09701447642105386*t85;
+  const double t87 = psi_t*t24;
+  const double t88 = 0.04850723821052693*t66;
+  const double t89 = t34*t59;
+  const double t90 = t38*t85;
+  const double t91 = t56*t66;
+  const double t92 = t57*t64;
+  const double t93 = t59*t63;
+  a->g[0] += t22;
+  a->g[1] += -t23;
+  a->ploc[0] += -t21;
+  a->B[0] += -t24*t33;
+  a->B[1] += -t33*t34;
+  a->RC[0 + 3 * (2)] += t23;
+  a->RC[0 + 3 * (3)] += -cos_psi*t35;
+  a->RC[1 + 3 * (2)] += t22;
+  a->RC[1 + 3 * (3)] += -sin_psi*t35;
+  a->gamma[0] += 0.19402895284210772*cos_psi*d1*d1_t*dx_t*k_s*t10*t37 + 2.0835222934072255*cos_psi*d1*d1_t*dx_t*k_s*t14*t37*t7 + 2.0470652673915617*cos_psi*d1*d1_t*dx_t*k_s*t14*t37*t9 + 2.6996462045866116*cos_psi*dx*k_s*t19*t37*t45 + 0.5809094383579306*cos_psi*k_s*t0*t10*t42 + 0.0019268875249785083*cos_psi*k_s*t0*t11*t42*t7 + 0.21831670082784263*cos_psi*k_s*t0*t11*t42*t9 + 0.0009634437624892542*cos_psi*k_s*t0*t14*t19*t45*t9 + 0.21831670082784263*cos_psi*k_s*t0*t14*t42*t7 + 0.002563785431616558*cos_psi*k_s*t0*t19*t4*t45 + 0.2904547191789653*cos_psi*k_s*t0*t19*t45*t8 + 0.005127570863233116*cos_psi*k_s*t0*t3*t42 + 0.020510283452932463*cos_psi*k_s*t0*t42*t7*t9 + 4.884461865700329*cos_psi*k_s*t11*t19*t54*t55*t7 + 0.043110804622652564*cos_psi*k_s*t14*t19*t54*t55*t7 + 4.884461865700329*cos_psi*k_s*t14*t19*t54*t55*t9 + 0.22944121315655341*cos_psi*k_s*t19*t3*t54*t55 + 25.993705367709936*cos_psi*k_s*t19*t54*t55*t8 + 10.798584818346447*d1*d1_t*dx*k_s*psi_t*sin_psi*t37 + 0.0038537750499570166*d1*d1_t*k_s*psi_t*sin_psi*t0*t14*t9 + 0.010255141726466232*d1*d1_t*k_s*psi_t*sin_psi*t0*t4 + 1.1618188767158613*d1*d1_t*k_s*psi_t*sin_psi*t0*t8 + 1.0417611467036128*dx_t*k_s*psi_t*sin_psi*t11*t19*t37*t7 + 1.0235326336957808*dx_t*k_s*psi_t*sin_psi*t11*t19*t37*t9 + 0.04850723821052693*dx_t*k_s*psi_t*sin_psi*t19*t3*t37 + 0.04850723821052693*dx_t*k_s*psi_t*sin_psi*t19*t37*t4 + 10.990901250033286*dx_t*k_s*psi_t*sin_psi*t19*t37*t7*t9 + 0.09701447642105386*dx_t*k_s*psi_t*sin_psi*t19*t37*t8 + 5.399292409173223*dx_t*k_s*psi_t*sin_psi*t19*t37 - 1.1618188767158613*t10*t38*t53 - 0.2904547191789653*t10*t60 - t10*t64*t67 - 0.043110804622652564*t13*t77 - 1.0417611467036128*t15*t76 - 0.0038537750499570166*t27*t74 - 0.43663340165568526*t28*t74 - 0.43663340165568526*t29*t74 - 0.002563785431616558*t3*t60 - 1.0235326336957808*t30*t76 - 0.041020566905864926*t32*t74 - t36*t40 - t41*t44 - t46*t47 - t47*t61 - t47*t69 - 0.19402895284210772*t49*t62 - t50*t51 - t50*t52 - 0.010255141726466232*t51*t53 - t56*t58 - t56*t68 - t70*t71 - t70*t72 - t70*t75 - t77*t82 - t78*t79 - t78*t80 - t78*t81 - t78*t83;
+  a->gamma[1] += 1.1618188767158613*cos_psi*d1*d1_t*k_s*psi_t*t0*t10 + 0.0038537750499570166*cos_psi*d1*d1_t*k_s*psi_t*t0*t11*t7 + 0.43663340165568526*cos_psi*d1*d1_t*k_s*psi_t*t0*t11*t9 + 0.43663340165568526*cos_psi*d1*d1_t*k_s*psi_t*t0*t14*t7 + 0.010255141726466232*cos_psi*d1*d1_t*k_s*psi_t*t0*t3 + 0.041020566905864926*cos_psi*d1*d1_t*k_s*psi_t*t0*t7*t9 + 0.09701447642105386*cos_psi*dx_t*k_s*psi_t*t10*t19*t37 + 1.0417611467036128*cos_psi*dx_t*k_s*psi_t*t14*t19*t37*t7 + 1.0235326336957808*cos_psi*dx_t*k_s*psi_t*t14*t19*t37*t9 + 0.19402895284210772*d1*d1_t*dx_t*k_s*sin_psi*t10*t37 + 2.0835222934072255*d1*d1_t*dx_t*k_s*sin_psi*t14*t37*t7 + 2.0470652673915617*d1*d1_t*dx_t*k_s*sin_psi*t14*t37*t9 + 2.6996462045866116*dx*k_s*sin_psi*t19*t37*t45 - dx*t44*t63 + 0.5809094383579306*k_s*sin_psi*t0*t10*t42 + 0.0019268875249785083*k_s*sin_psi*t0*t11*t42*t7 + 0.21831670082784263*k_s*sin_psi*t0*t11*t42*t9 + 0.0009634437624892542*k_s*sin_psi*t0*t14*t19*t45*t9 + 0.21831670082784263*k_s*sin_psi*t0*t14*t42*t7 + 0.002563785431616558*k_s*sin_psi*t0*t19*t4*t45 + 0.2904547191789653*k_s*sin_psi*t0*t19*t45*t8 + 0.005127570863233116*k_s*sin_psi*t0*t3*t42 + 0.020510283452932463*k_s*sin_psi*t0*t42*t7*t9 + 4.884461865700329*k_s*sin_psi*t11*t19*t54*t55*t7 + 0.043110804622652564*k_s*sin_psi*t14*t19*t54*t55*t7 + 4.884461865700329*k_s*sin_psi*t14*t19*t54*t55*t9 + 0.22944121315655341*k_s*sin_psi*t19*t3*t54*t55 + 25.993705367709936*k_s*sin_psi*t19*t54*t55*t8 - psi_t*t37*t39*t41 - 0.2904547191789653*t10*t89 - 1.0417611467036128*t12*t91 - 1.0235326336957808*t13*t91 - 0.043110804622652564*t13*t92 - 10.990901250033286*t16*t91 - t3*t56*t88 - 0.002563785431616558*t3*t89 - 0.0038537750499570166*t31*t36*t73 - t4*t56*t88 - t40*t63 - t43*t56*t65 - t46*t84 - t51*t86 - t52*t86 - 0.010255141726466232*t52*t87 - t56*t67*t8 - t58*t64 - t61*t84 - 0.19402895284210772*t62*t85 - 1.1618188767158613*t62*t87 - t64*t68 - t69*t84 - t71*t90 - t72*t90 - t75*t90 - t79*t93 - t80*t93 - t81*t93 - t82*t92 - t83*t93;
+}
+
 }  // namespace flexsim::generated
