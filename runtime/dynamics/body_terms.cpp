@@ -33,6 +33,14 @@ void body_terms_body(const Model& m, const Body& b, BodyWork& w, int i) {
       FLEXSIM_UNROLL
       for (int j = 0; j < n; ++j) dVg[j] = 0;
   }
+  if (const generated::StiffeningKernel* st = b.stiffening) {   // additive: M~, h, dV_g of the foreshortening
+    st->dynamics(b.params, w.Js.data(), w.dJs.data(), z, w.cs, zd, w.M.data(), w.h.data());
+    if (m.gravity == GravityModel::Gradient) {
+      st->gravity_gradient(b.params, m.mu, w.Js.data(), w.dJs.data(), w.qt.data(), z, w.cs, &V, dVg);
+    } else if (m.gravity == GravityModel::Uniform) {
+      st->gravity_uniform(b.params, m.g, w.Js.data(), w.dJs.data(), w.qt.data(), z, w.cs, &V, dVg);
+    }
+  }
   const double* __restrict M = w.M.data();
   const double* __restrict h = w.h.data();
   const double* __restrict dVe = w.dVe.data();
@@ -51,8 +59,9 @@ void body_terms_body(const Model& m, const Body& b, BodyWork& w, int i) {
     if (d.against >= 0) wt[d.against] -= f;
   });
   if (!pd) {
-    throw std::runtime_error("mass block of body " + std::to_string(i) + " (" + k.name +
-                             ") is not positive definite");
+    throw MassBlockError("mass block of body " + std::to_string(i) + " (" + k.name + ") is not positive definite" +
+                             (b.stiffening ? " (the foreshortening's second-order terms far outside the small-slope range)" : ""),
+                         b.stiffening != nullptr);
   }
 }
 

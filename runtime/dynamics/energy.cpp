@@ -38,6 +38,8 @@ EnergyTerms energy(const Model& m, Workspace& ws, const double* q, const double*
     generated::BodyEnergy e{};
     k.energy(b.params, w.J.data(), z, w.cs, w.qtd.data() + 2, &e);
     if (b.payload) b.payload->energy(b.params, z, w.cs, w.qtd.data() + 2, &e);
+    const generated::StiffeningKernel* st = b.stiffening;
+    if (st) st->energy(b.params, w.Js.data(), z, w.cs, w.qtd.data() + 2, &e);
     const Eigen::Vector2d D = w.qt.head<2>(), Dd = w.qtd.head<2>();
     const Eigen::Vector2d prel(e.p_rel[0], e.p_rel[1]);
     const double T_rel = Dd.dot(prel) + e.T_int;   // T - m |D'|^2 / 2
@@ -46,11 +48,13 @@ EnergyTerms energy(const Model& m, Workspace& ws, const double* q, const double*
       case GravityModel::Gradient:
         (b.payload ? b.payload->gravity_gradient : k.gravity_gradient)(b.params, m.mu, w.J.data(), w.dJ.data(),
                                                                        D.data(), z, w.cs, &V_tidal, w.dVg.data());
+        if (st) st->gravity_gradient(b.params, m.mu, w.Js.data(), w.dJs.data(), D.data(), z, w.cs, &V_tidal, w.dVg.data());
         Vg = -m.mu * e.m / D.norm() + V_tidal;
         break;
       case GravityModel::Uniform:
         (b.payload ? b.payload->gravity_uniform : k.gravity_uniform)(b.params, m.g, w.J.data(), w.dJ.data(), D.data(),
                                                                      z, w.cs, &Vg, w.dVg.data());
+        if (st) st->gravity_uniform(b.params, m.g, w.Js.data(), w.dJs.data(), D.data(), z, w.cs, &Vg, w.dVg.data());
         V_tidal = Vg;
         break;
       default:

@@ -59,6 +59,8 @@ void child_kinematics(const Body& pb, const BodyWork& pw, BodyWork& w, const dou
   const int np = small::size<NP>(pb.n);
   generated::Attachment& a = w.att;
   pb.attach->attach(pb.params, pw.qt.data() + 2, pw.cs, pw.qtd.data() + 2, qi, qdi, &a);
+  // a stiffened parent: the attachment point moves inward by its foreshortening (additive blocks)
+  if (pb.stiffening) pb.stiffening->attach(pb.params, pw.qt.data() + 2, pw.cs, pw.qtd.data() + 2, qi, qdi, &a);
   // D_i = D_{i-1} + g;  angle_i = psi_{i-1} + xi_i + alpha_i
   w.qt[0] = pw.qt[0] + a.g[0];
   w.qt[1] = pw.qt[1] + a.g[1];

@@ -32,6 +32,20 @@ void check_segment(const Segment& s, const std::string& key, bool need_ea) {
   require_positive(s.L, key + ".length");
   require_positive(s.EI, key + ".EI");
   if (need_ea) require_positive(s.EA, key + ".EA");
+  if (s.stiffening != 0 && s.stiffening != 1) fail(key + ".stiffening", "must be true or false");
+}
+
+/// The foreshortening kernels (MODEL.md §2a) of a body one of whose members has stiffening on,
+/// or nullptr.  `keys` name the members (slewing, deployable) for the error of a rigid body.
+const gen::StiffeningKernel* stiffening_kernel(const gen::BodyKernel& k, const gen::BodyParams& p,
+                                               const std::string& key_s, const std::string& key_d) {
+  const bool on_s = p.slewing.stiffening != 0, on_d = p.deployable.stiffening != 0;
+  if (!on_s && !on_d) return nullptr;
+  const std::string key = (on_s ? key_s : key_d) + ".stiffening";
+  if (k.s == 0) fail(key, "needs transverse modes (modes >= 1): a member without bending does not shorten");
+  const gen::StiffeningKernel* st = gen::find_stiffening_kernel(k.kind, k.s, k.r, k.telescopic, k.flex_joint);
+  if (!st) fail(key, std::string("no generated foreshortening kernel for ") + k.name);
+  return st;
 }
 
 void check_modes(int s, int r, const std::string& key) {
@@ -64,7 +78,8 @@ void check_coord(const CoordSpec& c, const std::string& key, double lo, double h
     if (c.rate != 0) fail(key + ".rate", "a locked or ramped coordinate starts at rest");
   }
   if (c.mode != CoordMode::Ramps && !c.ramps.empty()) fail(key + ".ramps", "ramps need mode: ramps");
-  check_profile(c.initial, c.ramps, key + ".initial", key + ".ramps", lo, hi);
+  if (c.mode != CoordMode::Ramps && !c.rate_ramps.empty()) fail(key + ".rate_ramps", "rate ramps need mode: ramps");
+  check_profile(c.initial, c.ramps, key + ".initial", key + ".ramps", lo, hi, c.rate_ramps, key + ".rate_ramps");
 }
 
 Coordinate coord(std::string name, CoordKind kind) {
@@ -87,29 +102,91 @@ Coordinate from_spec(std::string name, CoordKind kind, int unit, const CoordSpec
   c.profile.q0 = q0;
   c.profile.v0 = v0;
   c.profile.ramps = spec.ramps;
+  c.profile.rate_ramps = spec.rate_ramps;
   return c;
 }
 
 }  // namespace
 
-void check_profile(double initial, const std::vector<Ramp>& ramps, const std::string& initial_key,
-                   const std::string& ramps_key, double lo, double hi) {
-  require_finite(initial, initial_key);
-  if (initial < lo - 1e-12 || initial > hi + 1e-12) {
-    std::ostringstream os;
-    os << "initial value " << initial << " outside [" << lo << ", " << hi << "]";
-    fail(initial_key, os.str());
-  }
-  double value = initial, t_prev = -INFINITY;
+namespace {
+
+/// t0 >= 0, duration > 0, finite, in time order without overlap: the time rules of both kinds of ramp.
+void check_ramp_times(const std::vector<Ramp>& ramps, const std::string& key) {
+  double t_prev = -INFINITY;
   for (std::size_t i = 0; i < ramps.size(); ++i) {
     const Ramp& r = ramps[i];
-    const std::string rk = ramps_key + "[" + std::to_string(i) + "]";
+    const std::string rk = key + "[" + std::to_string(i) + "]";
     require_finite(r.t0, rk);
     require_finite(r.delta, rk);
     require_positive(r.duration, rk + " duration");
     if (r.t0 < 0) fail(rk, "starts before t = 0");
     if (r.t0 < t_prev - 1e-12) fail(rk, "overlaps the previous ramp of this coordinate");
     t_prev = r.t0 + r.duration;
+  }
+}
+
+void check_rate_ramps(double initial, const std::vector<Ramp>& ramps, const std::string& key, double lo, double hi) {
+  check_ramp_times(ramps, key);
+  if (std::isinf(lo) && std::isinf(hi)) return;
+  Profile p;
+  p.q0 = initial;
+  p.rate_ramps = ramps;
+  double rate = 0;
+  for (std::size_t i = 0; i < ramps.size(); ++i) {
+    const Ramp& r = ramps[i];
+    const std::string rk = key + "[" + std::to_string(i) + "]";
+    // the extremes of q in this phase and before it: its start, its end, and where the rate
+    // (monotonic in a phase) crosses zero, found by bisection
+    std::vector<double> times = {r.t0, r.t0 + r.duration};
+    if ((rate < 0) != (rate + r.delta < 0) && rate != 0) {
+      double a = r.t0, b = r.t0 + r.duration;
+      for (int it = 0; it < 200 && b - a > 1e-12 * r.duration; ++it) {
+        double qd = 0;
+        const double mid = 0.5 * (a + b);
+        p.eval(mid, nullptr, &qd, nullptr);
+        ((qd < 0) == (rate < 0) ? a : b) = mid;
+      }
+      times.push_back(0.5 * (a + b));
+    }
+    for (double t : times) {
+      double q = 0;
+      p.eval(t, &q, nullptr, nullptr);
+      if (q < lo - 1e-12 || q > hi + 1e-12) {
+        std::ostringstream os;
+        os << "reaches " << q << " at t = " << t << " s, outside [" << lo << ", " << hi << "]";
+        fail(rk, os.str());
+      }
+    }
+    rate += r.delta;
+  }
+  if (!ramps.empty() && std::abs(rate) > 1e-12 * std::max(1.0, std::abs(ramps.back().delta))) {
+    std::ostringstream os;
+    os << "ends at the rate " << rate << ": a bounded coordinate ([" << lo << ", " << hi
+       << "]) must come to rest (the rate changes add to 0)";
+    fail(key + "[" + std::to_string(ramps.size() - 1) + "]", os.str());
+  }
+}
+
+}  // namespace
+
+void check_profile(double initial, const std::vector<Ramp>& ramps, const std::string& initial_key,
+                   const std::string& ramps_key, double lo, double hi, const std::vector<Ramp>& rate_ramps,
+                   const std::string& rate_ramps_key) {
+  require_finite(initial, initial_key);
+  if (initial < lo - 1e-12 || initial > hi + 1e-12) {
+    std::ostringstream os;
+    os << "initial value " << initial << " outside [" << lo << ", " << hi << "]";
+    fail(initial_key, os.str());
+  }
+  if (!ramps.empty() && !rate_ramps.empty()) {
+    fail(rate_ramps_key, "a coordinate takes ramps of its value or of its rate, not both");
+  }
+  check_rate_ramps(initial, rate_ramps, rate_ramps_key, lo, hi);
+  check_ramp_times(ramps, ramps_key);
+  double value = initial;
+  for (std::size_t i = 0; i < ramps.size(); ++i) {
+    const Ramp& r = ramps[i];
+    const std::string rk = ramps_key + "[" + std::to_string(i) + "]";
     value += r.delta;   // a sine ramp is monotonic: its extremes are its end points
     if (value < lo - 1e-12 || value > hi + 1e-12) {
       std::ostringstream os;
@@ -145,6 +222,20 @@ void Profile::eval(double t, double* q, double* qd, double* qdd) const {
     v += k * (tau - std::sin(w * tau) / w);
     r += k * (1 - std::cos(w * tau));
     a += k * w * std::sin(w * tau);
+  }
+  for (const Ramp& ramp : rate_ramps) {
+    const double tau = t - ramp.t0;
+    if (tau <= 0) continue;
+    if (tau >= ramp.duration) {   // the ramp's rate change from then on, and what it added up to its end
+      v += ramp.delta * (tau - 0.5 * ramp.duration);
+      r += ramp.delta;
+      continue;
+    }
+    // MODEL.md §4: q' = (dq'/dT)(tau - (dT/2pi) sin(2 pi tau/dT)), q its integral
+    const double w = 2 * kPi / ramp.duration, k = ramp.delta / ramp.duration;
+    v += k * (0.5 * tau * tau - (1 - std::cos(w * tau)) / (w * w));
+    r += k * (tau - std::sin(w * tau) / w);
+    a += k * (1 - std::cos(w * tau));
   }
   if (q) *q = v;
   if (qd) *qd = r;
@@ -235,6 +326,7 @@ void add_platform(Model& m, const SystemDesc& desc) {
   b.offset = 0;
   b.n = b.kernel->n;
   b.psi_local = 2;
+  b.stiffening = stiffening_kernel(*b.kernel, b.params, "platform", "platform");
   b.modal_damping = p.modal_damping;
   b.modal_damping.resize(p.modes, 0.0);
   m.bodies.push_back(b);
@@ -306,6 +398,7 @@ void add_unit(Model& m, const SystemDesc& desc, std::size_t k) {
   }
   b.offset = static_cast<int>(m.coords.size());
   b.n = b.kernel->n;
+  b.stiffening = stiffening_kernel(*b.kernel, b.params, key + ".slewing", key + ".deployable");
   b.psi_local = u.joint.rigid ? 2 : 3;
   b.joint_damping = u.joint.rigid ? 0 : u.joint.damping;
   b.modal_damping = u.modal_damping;

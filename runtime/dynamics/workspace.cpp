@@ -14,6 +14,8 @@ Workspace::Workspace(const Model& m) {
     w.RC.setZero(3, np);
     w.J.assign(b.kernel->n_integrals, 0.0);
     w.dJ.assign(b.kernel->n_integrals, 0.0);
+    w.Js.assign(b.stiffening ? b.stiffening->n_integrals : 0, 0.0);
+    w.dJs.assign(w.Js.size(), 0.0);
     w.M.setZero(n, n);
     w.L.setZero(n, n);
     w.L_inv_diag.setZero(n);

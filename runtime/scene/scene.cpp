@@ -298,10 +298,11 @@ class Map {
   std::map<std::string, YAML::Node> entries_;
 };
 
-const std::vector<std::string> kSegmentKeys = {"mass", "length", "EI", "EA"};
+const std::vector<std::string> kSegmentKeys = {"mass", "length", "EI", "EA", "stiffening"};
 
 /// A beam segment: mass (kg), length (m), EI (N m^2) required; EA (N) required when the body
-/// has longitudinal modes.  Their signs are the model's check.
+/// has longitudinal modes; `stiffening: true` puts the foreshortening of MODEL.md §2a on it
+/// (false by default).  Their signs are the model's check.
 Segment read_segment(const Map& m, bool need_ea) {
   Segment s;
   s.m = m.required_number("mass");
@@ -309,6 +310,7 @@ Segment read_segment(const Map& m, bool need_ea) {
   s.EI = m.required_number("EI");
   if (need_ea) m.require("EA", "is required when longitudinal_modes > 0");
   s.EA = m.number("EA", 0);
+  s.stiffening = m.choice<double>("stiffening", 0, {{"false", 0}, {"true", 1}});
   return s;
 }
 
@@ -349,7 +351,7 @@ CoordSpec read_coordinate(const Map& parent, const std::string& name, Quantity q
   Hints hints = angle ? kAngleHints : kLengthHints;
   hints.emplace_back(angle ? "force" : "torque",
                      angle ? "an angle coordinate takes a `torque` (N m)" : "a length coordinate takes a `force` (N)");
-  const Map m(p, *node, parent.key(name), {"mode", initial, rate, force, "ramps"}, hints);
+  const Map m(p, *node, parent.key(name), {"mode", initial, rate, force, "ramps", "rate_ramps"}, hints);
   c.mode = m.choice<CoordMode>("mode", fallback,
                                {{"free", CoordMode::Free},
                                 {"locked", CoordMode::Locked},
@@ -364,8 +366,11 @@ CoordSpec read_coordinate(const Map& parent, const std::string& name, Quantity q
   if (const YAML::Node* r = m.find("ramps")) {
     c.ramps = read_ramps(p, *r, m.key("ramps"), unit, angle ? "delta_deg" : "delta_m");
   }
-  if (c.mode == CoordMode::Ramps && c.ramps.empty()) {
-    p.fail(m.key("ramps"), "mode: ramps needs at least one ramp [t0, duration, delta]");
+  if (const YAML::Node* r = m.find("rate_ramps")) {
+    c.rate_ramps = read_ramps(p, *r, m.key("rate_ramps"), unit, angle ? "delta_rate_deg_per_s" : "delta_rate_m_per_s");
+  }
+  if (c.mode == CoordMode::Ramps && c.ramps.empty() && c.rate_ramps.empty()) {
+    p.fail(m.key("ramps"), "mode: ramps needs at least one ramp [t0, duration, delta] (or rate_ramps)");
   }
   return c;
 }
@@ -414,8 +419,8 @@ Environment read_environment(Parser& p, const YAML::Node* node) {
 
 PlatformDesc read_platform(Parser& p, const YAML::Node& node) {
   const Map m(p, node, "platform",
-              {"mass", "length", "EI", "EA", "modes", "longitudinal_modes", "pitch", "deflection", "longitudinal",
-               "modal_damping"});
+              {"mass", "length", "EI", "EA", "stiffening", "modes", "longitudinal_modes", "pitch", "deflection",
+               "longitudinal", "modal_damping"});
   PlatformDesc d;
   m.require("modes");
   d.modes = m.count("modes");

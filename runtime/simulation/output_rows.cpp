@@ -155,6 +155,7 @@ std::vector<double> OutputRows::row(Plant& plant, double t, const double* y, con
     generated::Attachment a{};
     const double zero3[3] = {0, 0, 0};
     b.attach->attach(b.params, w.qt.data() + 2, w.cs, w.qtd.data() + 2, zero3, zero3, &a);
+    if (b.stiffening) b.stiffening->attach(b.params, w.qt.data() + 2, w.cs, w.qtd.data() + 2, zero3, zero3, &a);
     const double dx = w.D_rel[0] + a.g[0], dy = w.D_rel[1] + a.g[1];
     // F_1 is the platform frame: its angle's cos and sin are the kinematics' (identity on the ground)
     const double c = orbit ? ws.bodies[0].cs[0] : 1.0, s = orbit ? ws.bodies[0].cs[1] : 0.0;

@@ -108,7 +108,12 @@ void Plant::rhs(double t, const double* y, double* ydot) {
     }
   }
   generalized_forces(t);
-  forward_dynamics(m_, ws_, q_.data(), qd_.data(), Q_.data(), qdd_spec_.data(), qdd_.data(), lambda_.data());
+  try {
+    forward_dynamics(m_, ws_, q_.data(), qd_.data(), Q_.data(), qdd_spec_.data(), qdd_.data(), lambda_.data());
+  } catch (const MassBlockError& e) {
+    if (!e.stiffened) throw;
+    throw RecoverableRhsError(e.what());   // a trial state: a shorter step may stay in range
+  }
   const int ni = n_integrated();
   for (int k = 0; k < ni; ++k) {
     ydot[k] = y[ni + k];

@@ -38,8 +38,14 @@ class Digest {
   void add(const Profile& p) {
     add(p.q0), add(p.v0), add(static_cast<long>(p.ramps.size()));
     for (const Ramp& r : p.ramps) add(r.t0), add(r.duration), add(r.delta);
+    // the options added later enter only when used, so that the digests of earlier scenes stay
+    if (!p.rate_ramps.empty()) add(std::string("rate_ramps")), add(static_cast<long>(p.rate_ramps.size()));
+    for (const Ramp& r : p.rate_ramps) add(r.t0), add(r.duration), add(r.delta);
   }
-  void add(const Segment& g) { add(g.m), add(g.L), add(g.EI), add(g.EA); }
+  void add(const Segment& g) {
+    add(g.m), add(g.L), add(g.EI), add(g.EA);
+    if (g.stiffening != 0) add(std::string("stiffening"));
+  }
   std::string hex() const {
     char buf[17];
     std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h_));

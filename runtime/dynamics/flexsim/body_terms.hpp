@@ -8,6 +8,9 @@
 // the force -c v and takes the power -c v^2 (Plant::power() sums the latter).
 #pragma once
 
+#include <stdexcept>
+#include <string>
+
 #include "flexsim/model.hpp"
 #include "flexsim/workspace.hpp"
 
@@ -33,8 +36,19 @@ inline void for_each_damper(const Body& b, const double* qtd, F&& damper) {
   }
 }
 
+/// A mass block M~_i that is not positive definite.  `stiffened`: the body's kinetic energy holds
+/// the foreshortening's second-order terms (MODEL.md §2a), which keep it positive only for
+/// deflections of the order of the small-slope range (a fixed cantilever loses it at a tip
+/// deflection of half its length): an integrator's trial state far outside that range meets it,
+/// and a shorter step may avoid it.  Without stiffening M~_i is positive for every state.
+class MassBlockError : public std::runtime_error {
+ public:
+  MassBlockError(const std::string& what, bool stiffened_) : std::runtime_error(what), stiffened(stiffened_) {}
+  bool stiffened;
+};
+
 /// M~_i (and its LDL^T factors), h_i, dV_i and w~_i of every body.
-/// Throws std::runtime_error if some M~_i is not positive definite.
+/// Throws MassBlockError if some M~_i is not positive definite.
 void body_terms(const Model& m, Workspace& ws);
 
 }  // namespace flexsim

@@ -26,10 +26,12 @@ class ModelError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// The profile of a specified coordinate: q(t) = q0 + v0 t + sum of sine ramps (Eq. 38).
+/// The profile of a specified coordinate: q(t) = q0 + v0 t + sum of sine ramps (Eq. 38) + the
+/// integrals of the sine ramps of its rate (rate_ramps, MODEL.md §4: the spin-up maneuver).
 struct Profile {
   double q0 = 0, v0 = 0;
   std::vector<Ramp> ramps;
+  std::vector<Ramp> rate_ramps;
   void eval(double t, double* q, double* qd, double* qdd) const;
 };
 
@@ -47,10 +49,14 @@ Range base_range(const PlatformDesc& p);
 /// The one check of a coordinate's values over time, for the specified coordinates
 /// (Model::build) and the controller's desired profiles: a finite initial value in [lo, hi],
 /// sine ramps with t0 >= 0, duration > 0, in time order and not overlapping, and every value
-/// reached in [lo, hi] (a sine ramp is monotonic: its end points are its extremes).  Throws
-/// ModelError naming `initial_key` or `ramps_key`[i].
+/// reached in [lo, hi] (a sine ramp is monotonic: its end points are its extremes).  Rate ramps
+/// (not together with ramps) follow the same rules of time; on a bounded coordinate they must
+/// end at rest and every value reached stay in [lo, hi] (the rate is monotonic in a phase: the
+/// extremes of q are at the phases' ends and where the rate crosses zero).  Throws ModelError
+/// naming `initial_key`, `ramps_key`[i] or `rate_ramps_key`[i].
 void check_profile(double initial, const std::vector<Ramp>& ramps, const std::string& initial_key,
-                   const std::string& ramps_key, double lo, double hi);
+                   const std::string& ramps_key, double lo, double hi, const std::vector<Ramp>& rate_ramps = {},
+                   const std::string& rate_ramps_key = "");
 
 /// The coordinates a controller may drive, by the model's names: pitch and s (orbit scenes),
 /// alpha_k, and length_k of telescopic units.
@@ -82,6 +88,9 @@ struct Body {
   const generated::BodyKernel* kernel = nullptr;
   const generated::AttachKernel* attach = nullptr;   ///< blocks of the next body's attachment (or of the tip)
   const generated::PayloadKernel* payload = nullptr;   ///< a unit's payload kernels, if it carries one
+  /// The foreshortening's additive kernels (MODEL.md §2a) when a member of the body has
+  /// `stiffening: true`, otherwise nullptr: bodies without it do no work for it.
+  const generated::StiffeningKernel* stiffening = nullptr;
   generated::BodyParams params;
   int offset = 0;        ///< first index in q (and q~)
   int n = 0;             ///< block size

@@ -27,6 +27,7 @@ struct CoordSpec {
   double initial = 0;          ///< initial value (for the platform: pitch, psi_1 - theta)
   double rate = 0;             ///< initial rate (relative rates for alpha, l, s; pitch rate)
   std::vector<Ramp> ramps;     ///< Ramps only
+  std::vector<Ramp> rate_ramps;   ///< Ramps only: sine ramps of the rate (delta = rate change), MODEL.md §4
   double force = 0;            ///< Actuated without a controller: constant generalized force
 };
 

@@ -33,6 +33,8 @@ struct BodyWork {
   generated::Attachment att;    ///< raw attachment blocks (for outputs)
   std::vector<double> J, dJ;    ///< length-dependent shape integrals, of the length J_l
   double J_l = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> Js, dJs;  ///< the foreshortening kernels' own shape integrals, of the length Js_l
+  double Js_l = std::numeric_limits<double>::quiet_NaN();
   // per-body terms (body_terms.cpp)
   BodyMat M;                    ///< M~_i
   BodyMat L;                    ///< its LDL^T factors: L below the diagonal, D on it
@@ -60,6 +62,10 @@ struct BodyWork {
     if (body.kernel->integrals && !(l == J_l)) {
       body.kernel->integrals(body.params, l, J.data(), dJ.data());
       J_l = l;
+    }
+    if (body.stiffening && body.stiffening->integrals && !(l == Js_l)) {
+      body.stiffening->integrals(body.params, l, Js.data(), dJs.data());
+      Js_l = l;
     }
   }
 };
