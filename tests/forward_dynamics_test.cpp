@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -120,6 +121,45 @@ TEST_P(ChainTest, OrderNMatchesDenseSolve) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Units, ChainTest, ::testing::Values(1, 2, 3, 5, 8, 13, 20));
+
+// The same with the foreshortening (MODEL.md §2a) on random members: its additive kernels enter
+// M~, h and the attachment blocks, which both solves take from the same place; the O(N) passes
+// must still solve the dense equations they form.  Only systems with a stiffened member count,
+// and only states whose mass blocks are positive definite: the second-order terms make M~
+// indefinite where the body's own M~ is nearly singular (a heavy payload on several tip-normalised
+// modes) even at small deflections (docs/accuracy.md, "Geometric stiffening"); there the
+// forward dynamics refuses with MassBlockError, which is counted and must stay the exception.
+class StiffenedChainTest : public ::testing::TestWithParam<int> {};
+
+TEST_P(StiffenedChainTest, OrderNMatchesDenseSolve) {
+  const int n_units = GetParam();
+  int tested = 0, refused = 0;
+  for (int seed = 0; tested < 6 && seed < 60; ++seed) {
+    std::mt19937 rng(7000 + 100 * n_units + seed);
+    const bool orbit = seed % 2 == 1;
+    const Model m = Model::build(random_system(rng, n_units, orbit, true));
+    if (std::none_of(m.bodies.begin(), m.bodies.end(), [](const Body& b) { return b.stiffening != nullptr; })) continue;
+    const auto s = random_state(m, rng);
+    Workspace ws(m);
+    kinematics(m, ws, s.q.data(), s.qd.data());
+    try {
+      body_terms(m, ws);
+    } catch (const MassBlockError& e) {
+      ASSERT_TRUE(e.stiffened) << e.what();
+      ++refused;
+      continue;
+    }
+    SCOPED_TRACE(std::to_string(n_units) + " units, orbit " + std::to_string(orbit) + " seed " + std::to_string(seed));
+    expect_matches_dense(m, s);
+    ++tested;
+  }
+  std::printf("%d units: %d stiffened chains checked, %d refused (mass block not positive definite)\n", n_units,
+              tested, refused);
+  EXPECT_EQ(tested, 6);
+  EXPECT_LE(refused, tested);
+}
+
+INSTANTIATE_TEST_SUITE_P(Units, StiffenedChainTest, ::testing::Values(1, 3, 8));
 
 // Chains of like units (same block size and specified set as the parent): the O(N) passes take
 // every block size at compile time there, the path of long homogeneous chains.  Parameters
@@ -240,10 +280,12 @@ Eigen::MatrixXd relative_rows(const Model& m, Eigen::MatrixXd RV) {
   return RV;
 }
 
-TEST(VelocityTransformation, MatchesFiniteDifferencesOfTheKinematics) {
+// With `stiffened`, the foreshortening on random members: its attachment blocks (the child's
+// root moves inward by the parent's c) against the kinematics they come from.
+void velocity_transformation_matches_finite_differences(bool stiffened) {
   for (int trial = 0; trial < 6; ++trial) {
-    std::mt19937 rng(900 + trial);
-    const Model m = Model::build(random_system(rng, 1 + trial, trial % 2 == 0));
+    std::mt19937 rng(900 + trial + (stiffened ? 50 : 0));
+    const Model m = Model::build(random_system(rng, 1 + trial, trial % 2 == 0, stiffened));
     Workspace ws(m);
     const auto s = random_state(m, rng);
     DenseSystem sys;
@@ -282,13 +324,20 @@ TEST(VelocityTransformation, MatchesFiniteDifferencesOfTheKinematics) {
   }
 }
 
-TEST(PowerBalance, EnergyRateEqualsPowerOfForces) {
-  // dE/dt along (q', q'') from the O(N) solution equals Q.q' + Lambda.q'_s - dissipation:
-  // this ties the dynamics (M~, h, forces, R^V, multipliers) to the generated energies.
+TEST(VelocityTransformation, MatchesFiniteDifferencesOfTheKinematics) { velocity_transformation_matches_finite_differences(false); }
+
+TEST(VelocityTransformation, MatchesFiniteDifferencesOfTheKinematicsWithStiffening) {
+  velocity_transformation_matches_finite_differences(true);
+}
+
+// dE/dt along (q', q'') from the O(N) solution equals Q.q' + Lambda.q'_s - dissipation:
+// this ties the dynamics (M~, h, forces, R^V, multipliers) to the generated energies; with
+// `stiffened`, the foreshortening's dynamics kernels to its energy kernels.
+void power_balance(bool stiffened) {
   for (int trial = 0; trial < 12; ++trial) {
-    std::mt19937 rng(5000 + trial);
+    std::mt19937 rng(5000 + trial + (stiffened ? 50 : 0));
     const bool orbit = trial % 3 != 0;
-    const Model m = Model::build(random_system(rng, 1 + trial % 6, orbit));
+    const Model m = Model::build(random_system(rng, 1 + trial % 6, orbit, stiffened));
     Workspace ws(m);
     const auto s = random_state(m, rng);
     const Solved on = solve(m, ws, s, false);
@@ -330,6 +379,10 @@ TEST(PowerBalance, EnergyRateEqualsPowerOfForces) {
         << "trial " << trial << " dE/dt " << dEdt << " power " << power << " scale " << scale;
   }
 }
+
+TEST(PowerBalance, EnergyRateEqualsPowerOfForces) { power_balance(false); }
+
+TEST(PowerBalance, EnergyRateEqualsPowerOfForcesWithStiffening) { power_balance(true); }
 
 // A body whose mass block is not positive definite (negative segment masses, which
 // Model::build refuses, forced into the built model's parameters): the forward dynamics must

@@ -633,4 +633,294 @@ std::string attach_name(const ::testing::TestParamInfo<int>& info) { return gen:
 INSTANTIATE_TEST_SUITE_P(Catalogue, AttachKernelTest,
                          ::testing::Range(0, static_cast<int>(gen::attach_kernels().size)), attach_name);
 
+// ---- the foreshortening's additive kernels (MODEL.md §2a) -------------------------------------
+// Against the reference's nested quadrature of C and its bilinear form (reference_model.hpp),
+// against finite differences of the foreshortening's own energy kernels, and the constant-spin
+// case against the closed-form centrifugal tension.  Each case runs the flag combinations of its
+// members (slewing only, deployable only, both), each with and without a payload.
+
+struct StiffCase {
+  int index;
+  bool payload;
+};
+
+std::vector<StiffCase> stiffening_cases() {
+  std::vector<StiffCase> out;
+  for (int i = 0; i < static_cast<int>(gen::stiffening_kernels().size); ++i) {
+    out.push_back({i, false});
+    if (gen::stiffening_kernels().data[i].kind == gen::BodyKind::Unit) out.push_back({i, true});
+  }
+  return out;
+}
+
+/// The flag pairs (k_s, k_d) a shape set takes: the platform and a fixed unit have one member.
+std::vector<std::array<double, 2>> flag_sets(const gen::StiffeningKernel& k) {
+  if (!k.telescopic) return {{1, 0}};
+  return {{1, 1}, {1, 0}, {0, 1}};
+}
+
+struct StiffEval {
+  std::vector<double> J, dJ, M, h;
+  StiffEval(const gen::StiffeningKernel& k, const Case& c)
+      : J(std::max(k.n_integrals, 1)), dJ(J.size()), M(k.n * k.n, 0.0), h(k.n, 0.0) {
+    if (k.integrals) k.integrals(c.p, c.q[k.n - 1], J.data(), dJ.data());
+    k.dynamics(c.p, J.data(), dJ.data(), c.q.data() + 2, trig(k.flex_joint, c.q).data(), c.qd.data() + 2, M.data(),
+               h.data());
+  }
+};
+
+class StiffeningKernelTest : public ::testing::TestWithParam<StiffCase> {
+ protected:
+  const gen::StiffeningKernel& kernel() const { return gen::stiffening_kernels().data[GetParam().index]; }
+  const gen::BodyKernel& body() const {
+    const gen::StiffeningKernel& k = kernel();
+    return *gen::find_body_kernel(k.kind, k.s, k.r, k.telescopic, k.flex_joint);
+  }
+  Case make(std::mt19937& rng, const std::array<double, 2>& flags, bool orbit = false) const {
+    Case c = random_case(body(), GetParam().payload, rng, orbit);
+    c.p.slewing.stiffening = flags[0];
+    c.p.deployable.stiffening = flags[1];
+    c.b.k_s = flags[0];
+    c.b.k_d = flags[1];
+    return c;
+  }
+  std::mt19937 stream(int test) const { return std::mt19937(test + 2 * GetParam().index + (GetParam().payload ? 1 : 0)); }
+  ref::Gauss gauss_{40};   // 40 nodes: the quadrature error of the 4th mode's v'^2 is below 1e-18
+};
+
+// The largest |a - b| / sqrt(M_aa M_bb) over a matrix, relative to the largest such |b| (the
+// size of the addition itself, not of the body's whole mass block).
+double matrix_error(const std::vector<double>& a, const std::vector<std::vector<Real>>& b, const std::vector<double>& M,
+                    int n) {
+  double err = 0, norm = 0;
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      const double s = 1 / std::sqrt(M[i + n * i] * M[j + n * j]);
+      err = std::max(err, std::fabs(a[i + n * j] - static_cast<double>(b[i][j])) * s);
+      norm = std::max(norm, std::fabs(static_cast<double>(b[i][j])) * s);
+    }
+  }
+  return err / norm;
+}
+
+TEST_P(StiffeningKernelTest, MassAndVelocityTermsMatchQuadrature) {
+  const gen::StiffeningKernel& k = kernel();
+  std::mt19937 rng = stream(11000);
+  for (const auto& flags : flag_sets(k)) {
+    for (int trial = 0; trial < 1; ++trial) {
+      const Case c = make(rng, flags);
+      const Eval base(body(), c);   // its M~ scales the coordinates
+      const StiffEval e(k, c);
+      const ref::Kinetic kin = ref::stiffening_kinetic(c.b, to_real(c.q), to_real(c.qd), gauss_);
+      EXPECT_LT(matrix_error(e.M, kin.M, base.M, k.n), kTol) << k.name << " dM, flags " << flags[0] << flags[1];
+      EXPECT_LT(scaled_error(e.h, kin.h, base.M, k.n), kTol) << k.name << " dh, flags " << flags[0] << flags[1];
+    }
+  }
+}
+
+TEST_P(StiffeningKernelTest, EnergyPiecesAndGravityMatchQuadrature) {
+  const gen::StiffeningKernel& k = kernel();
+  std::mt19937 rng = stream(12000);
+  const double mu = 3.986004418e14;
+  for (const auto& flags : flag_sets(k)) {
+    const Case c = make(rng, flags);
+    const StiffEval e(k, c);
+    gen::BodyEnergy en{};
+    k.energy(c.p, e.J.data(), c.q.data() + 2, trig(k.flex_joint, c.q).data(), c.qd.data() + 2, &en);
+    const ref::Kinetic kin = ref::stiffening_kinetic(c.b, to_real(c.q), to_real(c.qd), gauss_);
+    // relative to the momentum's natural size: on the platform the shifts of the two halves
+    // cancel for the symmetric modes (p_rel = 0 exactly in the kernel, 1e-18 in the reference)
+    const double pscale = static_cast<double>(kin.p_abs);
+    EXPECT_NEAR(en.p_rel[0], static_cast<double>(kin.p_rel[0]), kTol * pscale) << k.name;
+    EXPECT_NEAR(en.p_rel[1], static_cast<double>(kin.p_rel[1]), kTol * pscale) << k.name;
+    EXPECT_NEAR(en.T_int, static_cast<double>(kin.T_int), kTol * std::fabs(static_cast<double>(kin.T_int))) << k.name;
+    EXPECT_EQ(en.m, 0.0) << k.name << ": the foreshortening adds no mass";
+
+    const Case co = make(rng, flags, true);
+    const StiffEval eo(k, co);
+    const Eval base(body(), co);
+    double V = 0;
+    std::vector<double> dV(k.n, 0.0);
+    k.gravity_gradient(co.p, mu, eo.J.data(), eo.dJ.data(), co.q.data(), co.q.data() + 2, trig(k.flex_joint, co.q).data(),
+                       &V, dV.data());
+    const Jet Vr = ref::stiffening_gravity_gradient(co.b, ref::line(to_real(co.q), std::vector<Real>(k.n, 0)), gauss_, mu);
+    EXPECT_NEAR(V, static_cast<double>(Vr.v), kTol * std::fabs(static_cast<double>(Vr.v))) << k.name << " gradient V";
+    std::vector<Real> g(k.n);
+    for (int a = 0; a < k.n; ++a) {
+      g[a] = ref::stiffening_gravity_gradient(co.b, ref::line(to_real(co.q), ref::unit(k.n, a)), gauss_, mu).d1;
+    }
+    EXPECT_LT(scaled_error(dV, g, base.M, k.n), kTol) << k.name << " gradient dV";
+
+    double Vu = 0;
+    std::vector<double> dVu(k.n, 0.0);
+    k.gravity_uniform(c.p, 9.81, e.J.data(), e.dJ.data(), c.q.data(), c.q.data() + 2, trig(k.flex_joint, c.q).data(), &Vu,
+                      dVu.data());
+    const auto q0 = ref::line(to_real(c.q), std::vector<Real>(k.n, 0));
+    const Jet Vur = ref::stiffening_gravity_uniform(c.b, q0, gauss_, 9.81);
+    const Jet Vabs = ref::stiffening_gravity_uniform(c.b, q0, gauss_, 9.81, true);   // the natural size
+    EXPECT_NEAR(Vu, static_cast<double>(Vur.v), kTol * static_cast<double>(Vabs.v)) << k.name << " uniform V";
+    std::vector<Real> gu(k.n), gabs(k.n);
+    for (int a = 0; a < k.n; ++a) {
+      const auto qa = ref::line(to_real(c.q), ref::unit(k.n, a));
+      gu[a] = ref::stiffening_gravity_uniform(c.b, qa, gauss_, 9.81).d1;
+      gabs[a] = ref::stiffening_gravity_uniform(c.b, qa, gauss_, 9.81, true).d1;
+    }
+    const Eval bu(body(), c);
+    std::vector<double> zero_n(k.n, 0.0);
+    double natural = 0;
+    scaled_error(zero_n, gabs, bu.M, k.n, &natural);
+    EXPECT_LT(scaled_error(dVu, gu, bu.M, k.n, nullptr, natural), kTol) << k.name << " uniform dV";
+  }
+}
+
+TEST_P(StiffeningKernelTest, ForcesAreDerivativesOfItsEnergies) {
+  // the additive dynamics kernel against finite differences of the additive energy kernel
+  const gen::StiffeningKernel& k = kernel();
+  std::mt19937 rng = stream(13000);
+  const int n = k.n;
+  for (const auto& flags : flag_sets(k)) {
+    const Case c = make(rng, flags);
+    const StiffEval e(k, c);
+    const Eval base(body(), c);
+    auto T = [&](const std::vector<double>& q, const std::vector<double>& qd) {
+      std::vector<double> J(std::max(k.n_integrals, 1)), dJ(J.size());
+      if (k.integrals) k.integrals(c.p, q[n - 1], J.data(), dJ.data());
+      gen::BodyEnergy en{};
+      k.energy(c.p, J.data(), q.data() + 2, trig(k.flex_joint, q).data(), qd.data() + 2, &en);
+      return qd[0] * en.p_rel[0] + qd[1] * en.p_rel[1] + en.T_int;
+    };
+    std::vector<double> zero(n, 0.0), Mfd(n * n);
+    for (int a = 0; a < n; ++a) {
+      for (int b = 0; b < n; ++b) {   // polarisation: exact, T is quadratic in q'
+        std::vector<double> va(zero), vb(zero), vab(zero);
+        va[a] = 1;
+        vb[b] = 1;
+        vab[a] += 1;
+        vab[b] += 1;
+        Mfd[a + n * b] = a == b ? 2 * T(c.q, va) : T(c.q, vab) - T(c.q, va) - T(c.q, vb);
+      }
+    }
+    std::vector<std::vector<Real>> Mr(n, std::vector<Real>(n));
+    for (int a = 0; a < n; ++a) {
+      for (int b = 0; b < n; ++b) Mr[a][b] = Mfd[a + n * b];
+    }
+    EXPECT_LT(matrix_error(e.M, Mr, base.M, n), 1e-12) << k.name << " dM";
+    std::vector<Real> h_fd(n);
+    auto p_a = [&](int a, const std::vector<double>& q) {
+      std::vector<double> vp = c.qd, vm = c.qd;
+      vp[a] += 1;
+      vm[a] -= 1;
+      return 0.5 * (T(q, vp) - T(q, vm));
+    };
+    for (int a = 0; a < n; ++a) {
+      const double hs = 1e-6;
+      std::vector<double> qp = c.q, qm = c.q;
+      for (int j = 0; j < n; ++j) {
+        qp[j] += hs * c.qd[j];
+        qm[j] -= hs * c.qd[j];
+      }
+      h_fd[a] = (p_a(a, qp) - p_a(a, qm)) / (2 * hs) -
+                central([&](const std::vector<double>& q) { return T(q, c.qd); }, c.q, a, step_for(c, a));
+    }
+    // central differences at steps 1e-6..1e-5 (their truncation and round-off: measured up to
+    // 1.1e-7 of the terms over the catalogue); the bound of the body kernels' same check, 1e-6
+    EXPECT_LT(scaled_error(e.h, h_fd, base.M, n), 1e-6) << k.name << " dh";
+  }
+}
+
+/// N(x) = omega^2 (int_x^l rho(xi) xi dxi + m_tip l) of MODEL.md §2a, for the piecewise-constant
+/// density of a unit at length l (slewing on [0, L_s], deployable on [l - L_d, l]).
+double centrifugal_tension(const gen::BodyParams& p, bool tele, double l, double x, double omega) {
+  auto moment = [](double rho, double a, double b) { return b > a ? rho * (b * b - a * a) / 2 : 0.0; };
+  double s = moment(p.slewing.m / p.slewing.L, x, p.slewing.L);
+  if (tele) s += moment(p.deployable.m / p.deployable.L, std::max(x, l - p.deployable.L), l);
+  return omega * omega * (s + p.m_tip * l);
+}
+
+TEST_P(StiffeningKernelTest, ConstantSpinGivesTheCentrifugalStiffening) {
+  // A unit spinning at omega about its fixed root, at rest in its frame: the foreshortening's
+  // velocity terms on the modes are the gradient of 1/2 int_0^l N(x) v'(x)^2 dx, i.e.
+  // dh_j = sum_k delta_k int_0^l N phi_j' phi_k' / l^2 dx, N in closed form, by quadrature.
+  const gen::StiffeningKernel& k = kernel();
+  if (k.kind != gen::BodyKind::Unit) GTEST_SKIP() << "a unit spinning about its root";
+  std::mt19937 rng = stream(14000);
+  Case c = make(rng, {1, 1});
+  std::fill(c.qd.begin(), c.qd.end(), 0.0);
+  const double omega = 2.5;
+  c.qd[c.b.psi()] = omega;
+  const StiffEval e(k, c);
+  const Eval base(body(), c);
+  const double l = k.telescopic ? c.q[c.b.lidx()] : c.p.slewing.L;
+  std::vector<Real> expect(k.n, 0);
+  ref::Gauss g(64);
+  // quadrature over the pieces of [0, l] where N is smooth
+  std::vector<double> cuts = {0, l};
+  if (k.telescopic) cuts = {0, std::min(c.p.slewing.L, l - c.p.deployable.L), std::max(c.p.slewing.L, l - c.p.deployable.L), l};
+  for (int j = 0; j < k.s; ++j) {
+    const ref::BeamMode pj(true, j + 1);
+    Real sum = 0;
+    for (int piece = 0; piece + 1 < static_cast<int>(cuts.size()); ++piece) {
+      const double a = cuts[piece], b = cuts[piece + 1];
+      for (std::size_t i = 0; i < g.x.size(); ++i) {
+        const double x = a + (b - a) * static_cast<double>(g.x[i]);
+        Real vp = 0;
+        for (int m = 0; m < k.s; ++m) vp += ref::BeamMode(true, m + 1)(Jet(x / l), 1).v * c.q[c.b.delta(m)];
+        sum += g.w[i] * (b - a) * centrifugal_tension(c.p, k.telescopic, l, x, omega) * vp * pj(Jet(x / l), 1).v / (l * l);
+      }
+    }
+    expect[c.b.delta(j)] = sum;
+  }
+  std::vector<double> modal(k.n, 0.0);
+  for (int j = 0; j < k.s; ++j) modal[c.b.delta(j)] = e.h[c.b.delta(j)];
+  EXPECT_LT(scaled_error(modal, expect, base.M, k.n), kTol) << k.name;
+}
+
+TEST_P(StiffeningKernelTest, AttachmentShiftMatchesJetDerivatives) {
+  // the additive blocks alone (on a zeroed Attachment) against the jets of -T(psi) (C(x_a), 0)
+  const gen::StiffeningKernel& k = kernel();
+  std::mt19937 rng = stream(15000);
+  const int n = k.n;
+  for (const auto& flags : flag_sets(k)) {
+    const Case c = make(rng, flags);
+    std::vector<double> jq(3, 0.0), jqd(3, 0.0);
+    jq[0] = c.b.platform ? uniform(rng, -0.5, 0.5) * c.p.slewing.L : 0.0;
+    jq[2] = uniform(rng, -2, 2);
+    jqd = {c.b.platform ? uniform(rng, -1, 1) : 0.0, 0.0, uniform(rng, -1, 1)};
+    gen::Attachment out{};
+    k.attach(c.p, c.q.data() + 2, trig(k.flex_joint, c.q).data(), c.qd.data() + 2, jq.data(), jqd.data(), &out);
+    const auto qr = to_real(c.q), jr = to_real(jq);
+    std::vector<Real> zq(n, 0), zj(3, 0);
+    const auto f0 = ref::stiffening_attachment(c.b, ref::line(qr, zq), ref::line(jr, zj), gauss_);
+    // scales: the shift itself, its first and second derivatives' largest entries
+    const double s0 = std::hypot(static_cast<double>(f0[0].v), static_cast<double>(f0[1].v));
+    EXPECT_NEAR(out.g[0], static_cast<double>(f0[0].v), kTol * s0) << k.name;
+    EXPECT_NEAR(out.g[1], static_cast<double>(f0[1].v), kTol * s0) << k.name;
+    EXPECT_EQ(out.theta_rel, 0.0) << k.name << ": the foreshortening does not turn the child";
+    std::vector<std::array<double, 2>> d1(n + 3);
+    double s1 = 0;
+    for (int j = 0; j < n + 3; ++j) {
+      const auto f = j < n ? ref::stiffening_attachment(c.b, ref::line(qr, ref::unit(n, j)), ref::line(jr, zj), gauss_)
+                           : ref::stiffening_attachment(c.b, ref::line(qr, zq), ref::line(jr, ref::unit(3, j - n)), gauss_);
+      d1[j] = {static_cast<double>(f[0].d1), static_cast<double>(f[1].d1)};
+      s1 = std::max({s1, std::fabs(d1[j][0]), std::fabs(d1[j][1])});
+    }
+    for (int j = 0; j < n; ++j) {
+      for (int i = 0; i < 2; ++i) EXPECT_NEAR(out.RC[i + 3 * j], d1[j][i], kTol * s1) << k.name << " RC(" << i << "," << j << ")";
+      EXPECT_EQ(out.RC[2 + 3 * j], 0.0) << k.name;
+    }
+    for (int j = 0; j < 3; ++j) {
+      for (int i = 0; i < 2; ++i) EXPECT_NEAR(out.B[i + 3 * j], d1[n + j][i], kTol * s1) << k.name << " B";
+    }
+    const auto fv = ref::stiffening_attachment(c.b, ref::line(qr, to_real(c.qd)), ref::line(jr, to_real(jqd)), gauss_);
+    const double s2 = std::hypot(static_cast<double>(fv[0].d2), static_cast<double>(fv[1].d2));
+    for (int i = 0; i < 2; ++i) EXPECT_NEAR(out.gamma[i], static_cast<double>(fv[i].d2), kTol * s2) << k.name << " gamma";
+  }
+}
+
+std::string stiffening_name(const ::testing::TestParamInfo<StiffCase>& info) {
+  return std::string(gen::stiffening_kernels().data[info.param.index].name) + (info.param.payload ? "_payload" : "");
+}
+
+INSTANTIATE_TEST_SUITE_P(Catalogue, StiffeningKernelTest, ::testing::ValuesIn(stiffening_cases()), stiffening_name);
+
 }  // namespace

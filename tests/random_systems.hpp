@@ -34,7 +34,9 @@ inline Segment random_segment(std::mt19937& rng, double Llo, double Lhi) {
   return s;
 }
 
-inline SystemDesc random_system(std::mt19937& rng, int n_units, bool orbit) {
+/// `stiffening`: each flexible member also takes the foreshortening (MODEL.md §2a) at random,
+/// drawn after everything else, so that the systems without it are the same as before.
+inline SystemDesc random_system(std::mt19937& rng, int n_units, bool orbit, bool stiffening = false) {
   SystemDesc d;
   d.env.type = orbit ? EnvType::Orbit : EnvType::Ground;
   d.env.gravity = orbit ? GravityModel::Gradient : (pick(rng, 0, 1) ? GravityModel::Uniform : GravityModel::None);
@@ -72,6 +74,15 @@ inline SystemDesc random_system(std::mt19937& rng, int n_units, bool orbit) {
     }
     d.units.push_back(u);
   }
+  if (stiffening) {
+    // every member with bending modes at random; at least one of each stiffened unit's
+    if (d.platform && d.platform->modes > 0) d.platform->beam.stiffening = pick(rng, 0, 1);
+    for (UnitDesc& u : d.units) {
+      if (u.modes == 0) continue;
+      u.slewing.stiffening = pick(rng, 0, 1);
+      if (u.deployable) u.deployable->stiffening = pick(rng, 0, 1);
+    }
+  }
   return d;
 }
 
@@ -94,7 +105,15 @@ inline RandomState random_state(const Model& m, std::mt19937& rng) {
       case CoordKind::R: q = m.r0 + uni(rng, -50, 50); v = uni(rng, -1e-2, 1e-2); break;
       case CoordKind::Theta: q = uni(rng, -3, 3); v = m.n0 * (1 + uni(rng, -1e-6, 1e-6)); break;
       case CoordKind::PlatformPsi: q = uni(rng, -3, 3); v = uni(rng, -0.05, 0.05); break;
-      case CoordKind::Delta: q = uni(rng, -0.3, 0.3); v = uni(rng, -0.5, 0.5); break;
+      case CoordKind::Delta: {
+        // a stiffened body's mass block stays positive only for moderate deflections (the
+        // foreshortening's terms are second order: docs/accuracy.md), the more so with more
+        // modes: its states stay in the small-slope range
+        const double a = m.bodies[c.body].stiffening ? 0.03 : 0.3;
+        q = uni(rng, -a, a);
+        v = uni(rng, -0.5, 0.5);
+        break;
+      }
       case CoordKind::Eps: q = uni(rng, -0.01, 0.01); v = uni(rng, -0.05, 0.05); break;
       case CoordKind::Dx:
         if (c.name == "s") {

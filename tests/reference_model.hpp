@@ -163,6 +163,7 @@ struct RefBody {
   int s = 0, r = 0;
   Seg sl, dp;
   Real m_J = 0, J_R = 0, K = 0, m_tip = 0, J_tip = 0;
+  Real k_s = 0, k_d = 0;   ///< foreshortening on the slewing (platform) and deployable material: 0 or 1
 
   int n() const { return 2 + (flex ? 2 : 1) + s + r + (telescopic ? 1 : 0); }
   int psi() const { return flex ? 3 : 2; }
@@ -272,6 +273,7 @@ struct Kinetic {
   std::vector<std::vector<Real>> M;   // M~
   std::vector<Real> h;                // velocity terms
   Real T = 0, m = 0, p_rel[2] = {0, 0}, T_int = 0;
+  Real p_abs = 0;   // stiffening_kinetic: sum of dm |dR'|, the natural size of p_rel where it cancels
 };
 
 /// Mass block, velocity terms and kinetic energy by quadrature.
@@ -398,6 +400,141 @@ std::array<Jet, 3> attachment(const RefBody& b, const Q& q, const Q& jq) {
   const Jet c = cos(q[b.psi()]), sn = sin(q[b.psi()]);
   const Jet slope = b.v_at(q, xi, 1) / (b.platform ? Jet(b.sl.L) : l);
   return {c * ex - sn * ey, sn * ex + c * ey, q[b.psi()] + slope + jq[2]};
+}
+
+// ---- foreshortening (MODEL.md §2a) ------------------------------------------------------------
+// The second-order terms of the foreshortening C, checked against the generated additive kernels.
+// A material point at axial x moves by dR = -T(psi) (C, 0) with C = 1/2 int_0^x v'^2 dx' (the
+// platform: from its centre, signed), here by a Gauss quadrature of its own on [0, x] (no
+// integration by parts, no closed form).  Kept to second order, T gains int R0' . dR' dm with R0
+// the undeformed material point D + T(psi) (x, 0): dM_ab = int (J0_a . dJ_b + dJ_a . J0_b) dm
+// and dh_a = int (J0_a . dR'' + dJ_a . R0'') dm (the Lagrange operator of a bilinear form).
+
+/// C at a material point of axial coordinate x: 1/2 x int_0^1 v'(x t)^2 dt.
+template <class Q>
+Jet foreshortening(const RefBody& b, const Q& q, Jet x, const Gauss& g) {
+  const Jet L = b.platform ? Jet(b.sl.L) : b.length(q);
+  std::vector<BeamMode> modes;   // built once: each solves for its eigenvalue
+  for (int j = 0; j < b.s; ++j) modes.emplace_back(!b.platform, j + 1);
+  Jet sum;
+  for (std::size_t k = 0; k < g.x.size(); ++k) {
+    const Jet xp = x * Jet(g.x[k]);
+    const Jet xi = b.platform ? xp / L + Jet(0.5L) : xp / L;
+    Jet vp;
+    for (int j = 0; j < b.s; ++j) vp += modes[j](xi, 1) * q[b.delta(j)];
+    vp = vp / L;
+    sum += Jet(g.w[k]) * vp * vp;
+  }
+  return Jet(0.5L) * x * sum;
+}
+
+/// The undeformed point's offset from D and the foreshortening's shift, both inertial.
+template <class Q>
+void stiffening_point(const RefBody& b, const Q& q, Jet x, const Gauss& g, std::array<Jet, 2>& o0,
+                      std::array<Jet, 2>& dR) {
+  const Jet c = cos(q[b.psi()]), sn = sin(q[b.psi()]);
+  const Jet C = foreshortening(b, q, x, g);
+  o0 = {c * x, sn * x};
+  dR = {-(c * C), -(sn * C)};
+}
+
+/// The flag of a material point's member: seg 0 slewing or platform, 1 deployable, -1 the payload
+/// (riding on the deployable material of a telescopic unit).
+inline Real stiffening_flag(const RefBody& b, int seg) {
+  if (seg < 0) return b.telescopic ? b.k_d : b.k_s;
+  return seg == 0 ? b.k_s : b.k_d;
+}
+
+/// The foreshortening's additions to M~, h, p_rel and T_int (Kinetic's fields; m stays 0).
+inline Kinetic stiffening_kinetic(const RefBody& b, const std::vector<Real>& q, const std::vector<Real>& qd,
+                                  const Gauss& g) {
+  const int n = b.n();
+  Kinetic out;
+  out.M.assign(n, std::vector<Real>(n, 0));
+  out.h.assign(n, 0);
+  std::vector<std::vector<std::array<Real, 2>>> J0(n), dJ(n);
+  std::vector<Real> wts;
+  for (int a = 0; a < n; ++a) {
+    const auto qa = line(q, unit(n, a));
+    for_each_mass(b, qa, g, [&](int seg, Jet x, Jet, Real dm) {
+      std::array<Jet, 2> o0, dR;
+      stiffening_point(b, qa, x, g, o0, dR);
+      J0[a].push_back({qa[0].d1 + o0[0].d1, qa[1].d1 + o0[1].d1});
+      dJ[a].push_back({dR[0].d1, dR[1].d1});
+      if (a == 0) wts.push_back(dm * stiffening_flag(b, seg));
+    });
+  }
+  const auto qv = line(q, qd);
+  std::vector<std::array<Real, 2>> v0, a0, dv, da;
+  for_each_mass(b, qv, g, [&](int, Jet x, Jet, Real) {
+    std::array<Jet, 2> o0, dR;
+    stiffening_point(b, qv, x, g, o0, dR);
+    v0.push_back({qv[0].d1 + o0[0].d1, qv[1].d1 + o0[1].d1});
+    a0.push_back({o0[0].d2, o0[1].d2});
+    dv.push_back({dR[0].d1, dR[1].d1});
+    da.push_back({dR[0].d2, dR[1].d2});
+  });
+  for (std::size_t k = 0; k < wts.size(); ++k) {
+    const Real w = wts[k];
+    if (w == 0) continue;
+    for (int a = 0; a < n; ++a) {
+      for (int c = 0; c < n; ++c) {
+        out.M[a][c] += w * (J0[a][k][0] * dJ[c][k][0] + J0[a][k][1] * dJ[c][k][1] + dJ[a][k][0] * J0[c][k][0] +
+                            dJ[a][k][1] * J0[c][k][1]);
+      }
+      out.h[a] += w * (J0[a][k][0] * da[k][0] + J0[a][k][1] * da[k][1] + dJ[a][k][0] * a0[k][0] + dJ[a][k][1] * a0[k][1]);
+    }
+    out.T += w * (v0[k][0] * dv[k][0] + v0[k][1] * dv[k][1]);
+    out.p_rel[0] += w * dv[k][0];
+    out.p_rel[1] += w * dv[k][1];
+    out.p_abs += w * std::hypot(dv[k][0], dv[k][1]);
+  }
+  out.T_int = out.T - qd[0] * out.p_rel[0] - qd[1] * out.p_rel[1];
+  return out;
+}
+
+/// The foreshortening's gravity potentials along a line in q~: the gradient expansion's term
+/// linear in dR about the undeformed point (tidal: the monopole does not change), and g dR_y.
+template <class Q>
+Jet stiffening_gravity_gradient(const RefBody& b, const Q& q, const Gauss& g, Real mu) {
+  Jet V;
+  const Jet r2 = q[0] * q[0] + q[1] * q[1], r = sqrt(r2);
+  const Jet r3 = r2 * r, r5 = r3 * r2;
+  for_each_mass(b, q, g, [&](int seg, Jet x, Jet, Real dm) {
+    const Real w = dm * stiffening_flag(b, seg);
+    if (w == 0) return;
+    std::array<Jet, 2> o0, dR;
+    stiffening_point(b, q, x, g, o0, dR);
+    const Jet Do = q[0] * o0[0] + q[1] * o0[1], Dd = q[0] * dR[0] + q[1] * dR[1];
+    const Jet od = o0[0] * dR[0] + o0[1] * dR[1];
+    V -= Jet(mu * w) * (-Dd / r3 + (Jet(3) * Do * Dd - r2 * od) / r5);
+  });
+  return V;
+}
+
+/// `magnitude`: g sum dm |dR_y| instead, the natural size of V and of its gradient where the
+/// shifts cancel (the symmetric modes of the free-free platform).
+template <class Q>
+Jet stiffening_gravity_uniform(const RefBody& b, const Q& q, const Gauss& gq, Real g, bool magnitude = false) {
+  Jet V;
+  for_each_mass(b, q, gq, [&](int seg, Jet x, Jet, Real dm) {
+    const Real w = dm * stiffening_flag(b, seg);
+    if (w == 0) return;
+    std::array<Jet, 2> o0, dR;
+    stiffening_point(b, q, x, gq, o0, dR);
+    V += Jet(g * w) * (magnitude && dR[1].v < 0 ? -dR[1] : dR[1]);
+  });
+  return V;
+}
+
+/// The foreshortening's shift of a child's attachment point (x_a = s on the platform, l + d_x on
+/// a unit): -T(psi) (k C(x_a), 0), with the flag k of the parent's material there.
+template <class Q>
+std::array<Jet, 2> stiffening_attachment(const RefBody& b, const Q& q, const Q& jq, const Gauss& g) {
+  const Jet xa = b.platform ? jq[0] : b.length(q) + jq[0];
+  const Jet C = foreshortening(b, q, xa, g) * Jet(stiffening_flag(b, b.platform ? 0 : -1));
+  const Jet c = cos(q[b.psi()]), sn = sin(q[b.psi()]);
+  return {-(c * C), -(sn * C)};
 }
 
 }  // namespace flexsim::reference

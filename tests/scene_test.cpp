@@ -318,6 +318,23 @@ TEST(SceneErrors, AnglesAndLengthsNameTheKeyTheyExpect) {
   EXPECT_NE(f.reason.find("`initial` (m)"), std::string::npos) << f.reason;
 }
 
+TEST(SceneFile, StiffeningAndRateRampsAreRead) {
+  // the spin-up beam: stiffening on the slewing segment, alpha by a rate ramp in deg/s
+  const Scene sc = load_scene(std::string(FLEXSIM_SOURCE_DIR) + "/scenes/spinup_beam.yaml");
+  const UnitDesc& u = sc.system.units[0];
+  EXPECT_EQ(u.slewing.stiffening, 1.0);
+  EXPECT_EQ(u.alpha.mode, CoordMode::Ramps);
+  EXPECT_TRUE(u.alpha.ramps.empty());
+  ASSERT_EQ(u.alpha.rate_ramps.size(), 1u);
+  EXPECT_DOUBLE_EQ(u.alpha.rate_ramps[0].t0, 0);
+  EXPECT_DOUBLE_EQ(u.alpha.rate_ramps[0].duration, 15);
+  EXPECT_NEAR(u.alpha.rate_ramps[0].delta, 6.0, 1e-14);   // 343.774... deg/s = 6 rad/s
+  // off unless asked for, on every member
+  const Scene p = parse_scene(std::string(kSmallScene));
+  EXPECT_EQ(p.system.units[0].slewing.stiffening, 0.0);
+  EXPECT_EQ(p.system.platform->beam.stiffening, 0.0);
+}
+
 TEST(SceneErrors, DuplicateKeyPointsAtTheSecondOne) {
   const SceneError e = error_of(std::string(kSmallScene) + "simulation:\n  t_end: 5\n  t_end: 6\n");
   EXPECT_EQ(e.key, "simulation.t_end");
