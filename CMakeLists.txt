@@ -124,7 +124,7 @@ if(FLEXSIM_BUILD_TESTS)
   foreach(name_lib kernels:flexsim_dynamics forward_dynamics:flexsim_dynamics physics:flexsim_simulation
                    control:flexsim_simulation integrator:flexsim_simulation run:flexsim_scene scene:flexsim_scene
                    cli:flexsim_scene lifecycle:flexsim_scene validity:flexsim_scene geometry:flexsim_scene
-                   stiffness:flexsim_scene)
+                   stiffness:flexsim_scene stiffening:flexsim_scene)
     string(REPLACE ":" ";" name_lib ${name_lib})
     list(GET name_lib 0 name)
     list(GET name_lib 1 lib)
@@ -140,6 +140,7 @@ if(FLEXSIM_BUILD_TESTS)
   target_compile_definitions(geometry_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_compile_definitions(validity_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_compile_definitions(stiffness_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  target_compile_definitions(stiffening_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_compile_definitions(cli_test PRIVATE FLEXSIM_BINARY="$<TARGET_FILE:flexsim>"
                                              FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   add_dependencies(cli_test flexsim)

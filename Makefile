@@ -8,6 +8,7 @@
 #   make sanitize   the test suite under AddressSanitizer + UndefinedBehaviorSanitizer
 #   make bench      the benchmarks (bench/)
 #   make generate   regenerate generated/ (MODES=0-4 LONG=0-1 by default)
+#   make spinup     the spin-up beam with and without geometric stiffening (docs/accuracy.md)
 
 MODES ?= 0-4
 LONG ?= 0-1
@@ -22,7 +23,7 @@ DEBS := build-essential cmake libeigen3-dev libsundials-dev libyaml-cpp-dev libg
         python3-dask python3-distributed python3-yaml \
         chromium ffmpeg
 
-.PHONY: all deps build test sanitize bench generate demo cases stress wp fuzz clean figures-motion
+.PHONY: all deps build test sanitize bench generate demo cases stress wp fuzz clean figures-motion spinup
 
 all: build
 
@@ -79,6 +80,11 @@ figures-motion: build
 # stiff and extreme cases under every integrator (docs/stress.md); QUICK=1 shortens the long ones
 stress: build
 	$(PYTHON) tools/stress.py --build $(BUILD) --out out/stress --timeout 300 $(if $(QUICK),--quick)
+
+# the Kane-Ryan-Banerjee spin-up beam with geometric stiffening at 1-4 modes and without it:
+# the convergence table of docs/accuracy.md and docs/figures/spinup_beam.png
+spinup: build
+	$(PYTHON) tools/spinup.py --build $(BUILD) --out out/spinup
 
 # work-precision studies of the paper's cases (docs/accuracy.md), about 20 minutes
 wp: build

@@ -53,6 +53,10 @@ SCENES = {
     'slew_30s': dict(residual_per_rtol=6e4, max_tip=1.0),          # (5.3e-7, adams)
     # beyond the model's validity: must complete with finite outputs and show the blow-up
     'fast_slew_3s': dict(residual_per_rtol=7e11, min_tip=15.0),    # (6.8, bdf-spgmr)
+    # with geometric stiffening: the slew still drives the tip past the truncation's range (failed)
+    'fast_slew_3s_stiffened': dict(residual_per_rtol=7e11),
+    # a spin-up to the same rate in 15 s: bounded with stiffening (diverges without)
+    'spin_up_15m': dict(residual_per_rtol=1e6, max_tip=2.5),
 }
 VERDICTS = ('completed', 'failed')
 EXPECT = re.compile(r'^#\s*expect(?:\s+([\w-]+))?:\s*(\w+)\b(.*)$')
