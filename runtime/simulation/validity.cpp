@@ -72,9 +72,7 @@ double first_bending_frequency(const Model& m, Workspace& ws, int body) {
 }
 
 bool member_stiffened(const Model& m, int body) {
-  (void)m;
-  (void)body;
-  return false;   // MODEL.md §2a's option, once the scene has it: the member's `stiffening` flag
+  return m.bodies[body].stiffening != nullptr;   // a member of the body has `stiffening: true`
 }
 
 std::string Warning::message(double t_span) const {

@@ -54,8 +54,8 @@ namespace flexsim {
 /// body without transverse modes.
 double first_bending_frequency(const Model& m, Workspace& ws, int body);
 
-/// Whether a flexible member carries geometric stiffening (MODEL.md §2a).  The option does not
-/// exist yet: every member is unstiffened.  The spin check skips a stiffened member.
+/// Whether a flexible member carries geometric stiffening (MODEL.md §2a: `stiffening: true` on
+/// one of the body's members).  The spin check skips a stiffened member.
 bool member_stiffened(const Model& m, int body);
 
 struct Warning {
