@@ -172,6 +172,21 @@ TEST(SpinCheck, TheStressScenes) {
   EXPECT_TRUE(run_warnings(scene_file("stress/slew_30s.yaml")).empty());
 }
 
+TEST(SpinCheck, SkipsAStiffenedMember) {
+  // the spin-up beam reaches 1.6 omega_1.  Stiffened (the scene): no spin warning, and none
+  // other (its tip dips to 5.7 % of the length, slope 0.08 rad: inside both bounds).  The same
+  // scene unstiffened warns of the spin before its tip runs away.
+  Scene s = scene_file("spinup_beam.yaml");
+  Simulation stiff(s.system, s.control, s.simulation);
+  ASSERT_EQ(stiff.run_to_end(), RunStatus::Completed);
+  EXPECT_TRUE(stiff.warnings().empty());
+  s.system.units[0].slewing.stiffening = 0;
+  s.simulation.t_end = 12;   // before the unstiffened tip runs away
+  Simulation plain(s.system, s.control, s.simulation);
+  ASSERT_EQ(plain.run_to_end(), RunStatus::Completed);
+  EXPECT_NE(find(plain.warnings(), "spin"), nullptr);
+}
+
 // ---- slope and deflection -----------------------------------------------------------------------
 
 // The first clamped-free mode at rest, deflected by delta at the tip of the 15 m unit: the slope at
