@@ -364,8 +364,11 @@ def build_group(job):
             e['functions'] = [dict(name=f"{e['name']}_{suffix}", params=params,
                                    call=call.format(set=set_name, n=meta['n'], f=e['f']), args=args)
                               for suffix, params, call, args in ENTRY_FUNCTIONS]
-    # a unit's shape-set kernels are local to its file, but for the integrals (the registry's)
-    local = set() if kind == 'platform' else {spec.name for spec in specs if spec.name != f'{set_name}_integrals'}
+    # a unit's shape-set kernels are local to its file, but for the integrals and the foreshortening's
+    # kernels (the registry's, which wraps the latter for each joint)
+    local = set() if kind == 'platform' else {
+        spec.name for spec in specs
+        if spec.name != f'{set_name}_integrals' and not spec.name.startswith(f'{set_name}_stiffening')}
     return dict(file=f'{set_name}.cpp', set=set_name, kind=meta['kind'], n_core=meta['n'], specs=specs,
                 local=sorted(local), entries=entries, seconds=time.process_time() - start)
 

@@ -29,6 +29,11 @@ void platform_s1_r0_gravity_gradient(const BodyParams& p, double mu, const doubl
 void platform_s1_r0_gravity_uniform(const BodyParams& p, double g, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void platform_s1_r0_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void platform_s1_r0_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void platform_s1_r0_stiffening_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h);
+void platform_s1_r0_stiffening_gravity_gradient(const BodyParams& p, double mu, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
+void platform_s1_r0_stiffening_gravity_uniform(const BodyParams& p, double g, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
+void platform_s1_r0_stiffening_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
+void platform_s1_r0_stiffening_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
 
 // platform_s1_r1
 void platform_s1_r1_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
@@ -36,6 +41,11 @@ void platform_s1_r1_gravity_gradient(const BodyParams& p, double mu, const doubl
 void platform_s1_r1_gravity_uniform(const BodyParams& p, double g, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void platform_s1_r1_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void platform_s1_r1_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void platform_s1_r1_stiffening_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h);
+void platform_s1_r1_stiffening_gravity_gradient(const BodyParams& p, double mu, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
+void platform_s1_r1_stiffening_gravity_uniform(const BodyParams& p, double g, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
+void platform_s1_r1_stiffening_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
+void platform_s1_r1_stiffening_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
 
 // platform_s2_r0
 void platform_s2_r0_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
@@ -43,6 +53,11 @@ void platform_s2_r0_gravity_gradient(const BodyParams& p, double mu, const doubl
 void platform_s2_r0_gravity_uniform(const BodyParams& p, double g, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void platform_s2_r0_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void platform_s2_r0_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void platform_s2_r0_stiffening_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h);
+void platform_s2_r0_stiffening_gravity_gradient(const BodyParams& p, double mu, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
+void platform_s2_r0_stiffening_gravity_uniform(const BodyParams& p, double g, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
+void platform_s2_r0_stiffening_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
+void platform_s2_r0_stiffening_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
 
 // platform_s2_r1
 void platform_s2_r1_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
@@ -50,6 +65,11 @@ void platform_s2_r1_gravity_gradient(const BodyParams& p, double mu, const doubl
 void platform_s2_r1_gravity_uniform(const BodyParams& p, double g, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void platform_s2_r1_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void platform_s2_r1_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void platform_s2_r1_stiffening_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h);
+void platform_s2_r1_stiffening_gravity_gradient(const BodyParams& p, double mu, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
+void platform_s2_r1_stiffening_gravity_uniform(const BodyParams& p, double g, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
+void platform_s2_r1_stiffening_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
+void platform_s2_r1_stiffening_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
 
 // platform_s3_r0
 void platform_s3_r0_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
@@ -57,6 +77,11 @@ void platform_s3_r0_gravity_gradient(const BodyParams& p, double mu, const doubl
 void platform_s3_r0_gravity_uniform(const BodyParams& p, double g, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void platform_s3_r0_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void platform_s3_r0_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void platform_s3_r0_stiffening_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h);
+void platform_s3_r0_stiffening_gravity_gradient(const BodyParams& p, double mu, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
+void platform_s3_r0_stiffening_gravity_uniform(const BodyParams& p, double g, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
+void platform_s3_r0_stiffening_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
+void platform_s3_r0_stiffening_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
 
 // platform_s3_r1
 void platform_s3_r1_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
@@ -64,6 +89,11 @@ void platform_s3_r1_gravity_gradient(const BodyParams& p, double mu, const doubl
 void platform_s3_r1_gravity_uniform(const BodyParams& p, double g, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void platform_s3_r1_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void platform_s3_r1_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void platform_s3_r1_stiffening_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h);
+void platform_s3_r1_stiffening_gravity_gradient(const BodyParams& p, double mu, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
+void platform_s3_r1_stiffening_gravity_uniform(const BodyParams& p, double g, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
+void platform_s3_r1_stiffening_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
+void platform_s3_r1_stiffening_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
 
 // platform_s4_r0
 void platform_s4_r0_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
@@ -71,6 +101,11 @@ void platform_s4_r0_gravity_gradient(const BodyParams& p, double mu, const doubl
 void platform_s4_r0_gravity_uniform(const BodyParams& p, double g, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void platform_s4_r0_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void platform_s4_r0_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void platform_s4_r0_stiffening_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h);
+void platform_s4_r0_stiffening_gravity_gradient(const BodyParams& p, double mu, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
+void platform_s4_r0_stiffening_gravity_uniform(const BodyParams& p, double g, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
+void platform_s4_r0_stiffening_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
+void platform_s4_r0_stiffening_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
 
 // platform_s4_r1
 void platform_s4_r1_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
@@ -78,6 +113,11 @@ void platform_s4_r1_gravity_gradient(const BodyParams& p, double mu, const doubl
 void platform_s4_r1_gravity_uniform(const BodyParams& p, double g, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void platform_s4_r1_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void platform_s4_r1_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void platform_s4_r1_stiffening_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h);
+void platform_s4_r1_stiffening_gravity_gradient(const BodyParams& p, double mu, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
+void platform_s4_r1_stiffening_gravity_uniform(const BodyParams& p, double g, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
+void platform_s4_r1_stiffening_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
+void platform_s4_r1_stiffening_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
 
 // unit_s0_r0_fixed
 void unit_s0_r0_fixed_rigid_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
@@ -161,6 +201,11 @@ void unit_s0_r1_tele_flex_with_payload_gravity_uniform(const BodyParams& p, doub
 void unit_s0_r1_tele_flex_payload_energy(const BodyParams& p, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 
 // unit_s1_r0_fixed
+void unit_s1_r0_fixed_stiffening_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, int f, double* M, double* h);
+void unit_s1_r0_fixed_stiffening_gravity_gradient(const BodyParams& p, double mu, const double* J, const double* dJ, const double* D, const double* z, const double* cs, int f, double* V, double* dV);
+void unit_s1_r0_fixed_stiffening_gravity_uniform(const BodyParams& p, double g, const double* J, const double* dJ, const double* D, const double* z, const double* cs, int f, double* V, double* dV);
+void unit_s1_r0_fixed_stiffening_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
+void unit_s1_r0_fixed_stiffening_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a);
 void unit_s1_r0_fixed_rigid_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
 void unit_s1_r0_fixed_rigid_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s1_r0_fixed_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -182,6 +227,12 @@ void unit_s1_r0_fixed_flex_payload_energy(const BodyParams& p, const double* z, 
 
 // unit_s1_r0_tele
 void unit_s1_r0_tele_integrals(const BodyParams& p, double l, double* J, double* dJ);
+void unit_s1_r0_tele_stiffening_integrals(const BodyParams& p, double l, double* J, double* dJ);
+void unit_s1_r0_tele_stiffening_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, int f, double* M, double* h);
+void unit_s1_r0_tele_stiffening_gravity_gradient(const BodyParams& p, double mu, const double* J, const double* dJ, const double* D, const double* z, const double* cs, int f, double* V, double* dV);
+void unit_s1_r0_tele_stiffening_gravity_uniform(const BodyParams& p, double g, const double* J, const double* dJ, const double* D, const double* z, const double* cs, int f, double* V, double* dV);
+void unit_s1_r0_tele_stiffening_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
+void unit_s1_r0_tele_stiffening_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a);
 void unit_s1_r0_tele_rigid_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
 void unit_s1_r0_tele_rigid_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s1_r0_tele_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -202,6 +253,11 @@ void unit_s1_r0_tele_flex_with_payload_gravity_uniform(const BodyParams& p, doub
 void unit_s1_r0_tele_flex_payload_energy(const BodyParams& p, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 
 // unit_s1_r1_fixed
+void unit_s1_r1_fixed_stiffening_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, int f, double* M, double* h);
+void unit_s1_r1_fixed_stiffening_gravity_gradient(const BodyParams& p, double mu, const double* J, const double* dJ, const double* D, const double* z, const double* cs, int f, double* V, double* dV);
+void unit_s1_r1_fixed_stiffening_gravity_uniform(const BodyParams& p, double g, const double* J, const double* dJ, const double* D, const double* z, const double* cs, int f, double* V, double* dV);
+void unit_s1_r1_fixed_stiffening_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
+void unit_s1_r1_fixed_stiffening_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a);
 void unit_s1_r1_fixed_rigid_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
 void unit_s1_r1_fixed_rigid_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s1_r1_fixed_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -223,6 +279,12 @@ void unit_s1_r1_fixed_flex_payload_energy(const BodyParams& p, const double* z, 
 
 // unit_s1_r1_tele
 void unit_s1_r1_tele_integrals(const BodyParams& p, double l, double* J, double* dJ);
+void unit_s1_r1_tele_stiffening_integrals(const BodyParams& p, double l, double* J, double* dJ);
+void unit_s1_r1_tele_stiffening_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, int f, double* M, double* h);
+void unit_s1_r1_tele_stiffening_gravity_gradient(const BodyParams& p, double mu, const double* J, const double* dJ, const double* D, const double* z, const double* cs, int f, double* V, double* dV);
+void unit_s1_r1_tele_stiffening_gravity_uniform(const BodyParams& p, double g, const double* J, const double* dJ, const double* D, const double* z, const double* cs, int f, double* V, double* dV);
+void unit_s1_r1_tele_stiffening_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
+void unit_s1_r1_tele_stiffening_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a);
 void unit_s1_r1_tele_rigid_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
 void unit_s1_r1_tele_rigid_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s1_r1_tele_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -243,6 +305,11 @@ void unit_s1_r1_tele_flex_with_payload_gravity_uniform(const BodyParams& p, doub
 void unit_s1_r1_tele_flex_payload_energy(const BodyParams& p, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 
 // unit_s2_r0_fixed
+void unit_s2_r0_fixed_stiffening_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, int f, double* M, double* h);
+void unit_s2_r0_fixed_stiffening_gravity_gradient(const BodyParams& p, double mu, const double* J, const double* dJ, const double* D, const double* z, const double* cs, int f, double* V, double* dV);
+void unit_s2_r0_fixed_stiffening_gravity_uniform(const BodyParams& p, double g, const double* J, const double* dJ, const double* D, const double* z, const double* cs, int f, double* V, double* dV);
+void unit_s2_r0_fixed_stiffening_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
+void unit_s2_r0_fixed_stiffening_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a);
 void unit_s2_r0_fixed_rigid_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
 void unit_s2_r0_fixed_rigid_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s2_r0_fixed_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -264,6 +331,12 @@ void unit_s2_r0_fixed_flex_payload_energy(const BodyParams& p, const double* z, 
 
 // unit_s2_r0_tele
 void unit_s2_r0_tele_integrals(const BodyParams& p, double l, double* J, double* dJ);
+void unit_s2_r0_tele_stiffening_integrals(const BodyParams& p, double l, double* J, double* dJ);
+void unit_s2_r0_tele_stiffening_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, int f, double* M, double* h);
+void unit_s2_r0_tele_stiffening_gravity_gradient(const BodyParams& p, double mu, const double* J, const double* dJ, const double* D, const double* z, const double* cs, int f, double* V, double* dV);
+void unit_s2_r0_tele_stiffening_gravity_uniform(const BodyParams& p, double g, const double* J, const double* dJ, const double* D, const double* z, const double* cs, int f, double* V, double* dV);
+void unit_s2_r0_tele_stiffening_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
+void unit_s2_r0_tele_stiffening_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a);
 void unit_s2_r0_tele_rigid_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
 void unit_s2_r0_tele_rigid_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s2_r0_tele_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -284,6 +357,11 @@ void unit_s2_r0_tele_flex_with_payload_gravity_uniform(const BodyParams& p, doub
 void unit_s2_r0_tele_flex_payload_energy(const BodyParams& p, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 
 // unit_s2_r1_fixed
+void unit_s2_r1_fixed_stiffening_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, int f, double* M, double* h);
+void unit_s2_r1_fixed_stiffening_gravity_gradient(const BodyParams& p, double mu, const double* J, const double* dJ, const double* D, const double* z, const double* cs, int f, double* V, double* dV);
+void unit_s2_r1_fixed_stiffening_gravity_uniform(const BodyParams& p, double g, const double* J, const double* dJ, const double* D, const double* z, const double* cs, int f, double* V, double* dV);
+void unit_s2_r1_fixed_stiffening_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
+void unit_s2_r1_fixed_stiffening_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a);
 void unit_s2_r1_fixed_rigid_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
 void unit_s2_r1_fixed_rigid_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s2_r1_fixed_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -305,6 +383,12 @@ void unit_s2_r1_fixed_flex_payload_energy(const BodyParams& p, const double* z, 
 
 // unit_s2_r1_tele
 void unit_s2_r1_tele_integrals(const BodyParams& p, double l, double* J, double* dJ);
+void unit_s2_r1_tele_stiffening_integrals(const BodyParams& p, double l, double* J, double* dJ);
+void unit_s2_r1_tele_stiffening_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, int f, double* M, double* h);
+void unit_s2_r1_tele_stiffening_gravity_gradient(const BodyParams& p, double mu, const double* J, const double* dJ, const double* D, const double* z, const double* cs, int f, double* V, double* dV);
+void unit_s2_r1_tele_stiffening_gravity_uniform(const BodyParams& p, double g, const double* J, const double* dJ, const double* D, const double* z, const double* cs, int f, double* V, double* dV);
+void unit_s2_r1_tele_stiffening_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
+void unit_s2_r1_tele_stiffening_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a);
 void unit_s2_r1_tele_rigid_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
 void unit_s2_r1_tele_rigid_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s2_r1_tele_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -325,6 +409,11 @@ void unit_s2_r1_tele_flex_with_payload_gravity_uniform(const BodyParams& p, doub
 void unit_s2_r1_tele_flex_payload_energy(const BodyParams& p, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 
 // unit_s3_r0_fixed
+void unit_s3_r0_fixed_stiffening_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, int f, double* M, double* h);
+void unit_s3_r0_fixed_stiffening_gravity_gradient(const BodyParams& p, double mu, const double* J, const double* dJ, const double* D, const double* z, const double* cs, int f, double* V, double* dV);
+void unit_s3_r0_fixed_stiffening_gravity_uniform(const BodyParams& p, double g, const double* J, const double* dJ, const double* D, const double* z, const double* cs, int f, double* V, double* dV);
+void unit_s3_r0_fixed_stiffening_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
+void unit_s3_r0_fixed_stiffening_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a);
 void unit_s3_r0_fixed_rigid_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
 void unit_s3_r0_fixed_rigid_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s3_r0_fixed_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -346,6 +435,12 @@ void unit_s3_r0_fixed_flex_payload_energy(const BodyParams& p, const double* z, 
 
 // unit_s3_r0_tele
 void unit_s3_r0_tele_integrals(const BodyParams& p, double l, double* J, double* dJ);
+void unit_s3_r0_tele_stiffening_integrals(const BodyParams& p, double l, double* J, double* dJ);
+void unit_s3_r0_tele_stiffening_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, int f, double* M, double* h);
+void unit_s3_r0_tele_stiffening_gravity_gradient(const BodyParams& p, double mu, const double* J, const double* dJ, const double* D, const double* z, const double* cs, int f, double* V, double* dV);
+void unit_s3_r0_tele_stiffening_gravity_uniform(const BodyParams& p, double g, const double* J, const double* dJ, const double* D, const double* z, const double* cs, int f, double* V, double* dV);
+void unit_s3_r0_tele_stiffening_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
+void unit_s3_r0_tele_stiffening_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a);
 void unit_s3_r0_tele_rigid_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
 void unit_s3_r0_tele_rigid_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s3_r0_tele_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -366,6 +461,11 @@ void unit_s3_r0_tele_flex_with_payload_gravity_uniform(const BodyParams& p, doub
 void unit_s3_r0_tele_flex_payload_energy(const BodyParams& p, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 
 // unit_s3_r1_fixed
+void unit_s3_r1_fixed_stiffening_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, int f, double* M, double* h);
+void unit_s3_r1_fixed_stiffening_gravity_gradient(const BodyParams& p, double mu, const double* J, const double* dJ, const double* D, const double* z, const double* cs, int f, double* V, double* dV);
+void unit_s3_r1_fixed_stiffening_gravity_uniform(const BodyParams& p, double g, const double* J, const double* dJ, const double* D, const double* z, const double* cs, int f, double* V, double* dV);
+void unit_s3_r1_fixed_stiffening_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
+void unit_s3_r1_fixed_stiffening_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a);
 void unit_s3_r1_fixed_rigid_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
 void unit_s3_r1_fixed_rigid_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s3_r1_fixed_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -387,6 +487,12 @@ void unit_s3_r1_fixed_flex_payload_energy(const BodyParams& p, const double* z, 
 
 // unit_s3_r1_tele
 void unit_s3_r1_tele_integrals(const BodyParams& p, double l, double* J, double* dJ);
+void unit_s3_r1_tele_stiffening_integrals(const BodyParams& p, double l, double* J, double* dJ);
+void unit_s3_r1_tele_stiffening_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, int f, double* M, double* h);
+void unit_s3_r1_tele_stiffening_gravity_gradient(const BodyParams& p, double mu, const double* J, const double* dJ, const double* D, const double* z, const double* cs, int f, double* V, double* dV);
+void unit_s3_r1_tele_stiffening_gravity_uniform(const BodyParams& p, double g, const double* J, const double* dJ, const double* D, const double* z, const double* cs, int f, double* V, double* dV);
+void unit_s3_r1_tele_stiffening_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
+void unit_s3_r1_tele_stiffening_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a);
 void unit_s3_r1_tele_rigid_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
 void unit_s3_r1_tele_rigid_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s3_r1_tele_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -407,6 +513,11 @@ void unit_s3_r1_tele_flex_with_payload_gravity_uniform(const BodyParams& p, doub
 void unit_s3_r1_tele_flex_payload_energy(const BodyParams& p, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 
 // unit_s4_r0_fixed
+void unit_s4_r0_fixed_stiffening_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, int f, double* M, double* h);
+void unit_s4_r0_fixed_stiffening_gravity_gradient(const BodyParams& p, double mu, const double* J, const double* dJ, const double* D, const double* z, const double* cs, int f, double* V, double* dV);
+void unit_s4_r0_fixed_stiffening_gravity_uniform(const BodyParams& p, double g, const double* J, const double* dJ, const double* D, const double* z, const double* cs, int f, double* V, double* dV);
+void unit_s4_r0_fixed_stiffening_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
+void unit_s4_r0_fixed_stiffening_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a);
 void unit_s4_r0_fixed_rigid_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
 void unit_s4_r0_fixed_rigid_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s4_r0_fixed_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -428,6 +539,12 @@ void unit_s4_r0_fixed_flex_payload_energy(const BodyParams& p, const double* z, 
 
 // unit_s4_r0_tele
 void unit_s4_r0_tele_integrals(const BodyParams& p, double l, double* J, double* dJ);
+void unit_s4_r0_tele_stiffening_integrals(const BodyParams& p, double l, double* J, double* dJ);
+void unit_s4_r0_tele_stiffening_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, int f, double* M, double* h);
+void unit_s4_r0_tele_stiffening_gravity_gradient(const BodyParams& p, double mu, const double* J, const double* dJ, const double* D, const double* z, const double* cs, int f, double* V, double* dV);
+void unit_s4_r0_tele_stiffening_gravity_uniform(const BodyParams& p, double g, const double* J, const double* dJ, const double* D, const double* z, const double* cs, int f, double* V, double* dV);
+void unit_s4_r0_tele_stiffening_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
+void unit_s4_r0_tele_stiffening_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a);
 void unit_s4_r0_tele_rigid_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
 void unit_s4_r0_tele_rigid_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s4_r0_tele_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -448,6 +565,11 @@ void unit_s4_r0_tele_flex_with_payload_gravity_uniform(const BodyParams& p, doub
 void unit_s4_r0_tele_flex_payload_energy(const BodyParams& p, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 
 // unit_s4_r1_fixed
+void unit_s4_r1_fixed_stiffening_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, int f, double* M, double* h);
+void unit_s4_r1_fixed_stiffening_gravity_gradient(const BodyParams& p, double mu, const double* J, const double* dJ, const double* D, const double* z, const double* cs, int f, double* V, double* dV);
+void unit_s4_r1_fixed_stiffening_gravity_uniform(const BodyParams& p, double g, const double* J, const double* dJ, const double* D, const double* z, const double* cs, int f, double* V, double* dV);
+void unit_s4_r1_fixed_stiffening_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
+void unit_s4_r1_fixed_stiffening_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a);
 void unit_s4_r1_fixed_rigid_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
 void unit_s4_r1_fixed_rigid_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s4_r1_fixed_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -469,6 +591,12 @@ void unit_s4_r1_fixed_flex_payload_energy(const BodyParams& p, const double* z, 
 
 // unit_s4_r1_tele
 void unit_s4_r1_tele_integrals(const BodyParams& p, double l, double* J, double* dJ);
+void unit_s4_r1_tele_stiffening_integrals(const BodyParams& p, double l, double* J, double* dJ);
+void unit_s4_r1_tele_stiffening_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, int f, double* M, double* h);
+void unit_s4_r1_tele_stiffening_gravity_gradient(const BodyParams& p, double mu, const double* J, const double* dJ, const double* D, const double* z, const double* cs, int f, double* V, double* dV);
+void unit_s4_r1_tele_stiffening_gravity_uniform(const BodyParams& p, double g, const double* J, const double* dJ, const double* D, const double* z, const double* cs, int f, double* V, double* dV);
+void unit_s4_r1_tele_stiffening_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
+void unit_s4_r1_tele_stiffening_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a);
 void unit_s4_r1_tele_rigid_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
 void unit_s4_r1_tele_rigid_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s4_r1_tele_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -555,6 +683,34 @@ void payload_dynamics(const BodyParams& p, const double* z, const double* cs, co
 template <PayloadEnergyFn core, int F>
 void payload_energy(const BodyParams& p, const double* z, const double* cs, const double* zd, BodyEnergy* e) {
   core(p, z + F, cs, zd + F, e);
+}
+
+// The foreshortening kernels of a unit add to the shape set's entries only, never to eta's.
+using UnitStiffeningCore = void (*)(const BodyParams&, const double*, const double*, const double*, const double*,
+                                    const double*, int, double*, double*);
+
+template <UnitStiffeningCore core, int F>
+void unit_stiffening_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z,
+                              const double* cs, const double* zd, double* M, double* h) {
+  core(p, J, dJ, z + F, cs, zd + F, F, M, h);
+}
+
+template <UnitGravityCore core, int F>
+void unit_stiffening_gravity(const BodyParams& p, double field, const double* J, const double* dJ, const double* D,
+                             const double* z, const double* cs, double* V, double* dV) {
+  core(p, field, J, dJ, D, z + F, cs, F, V, dV);
+}
+
+template <EnergyFn core, int F>
+void unit_stiffening_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd,
+                            BodyEnergy* e) {
+  core(p, J, z + F, cs, zd + F, e);
+}
+
+template <UnitAttachCore core, int F>
+void unit_stiffening_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq,
+                            const double* jqd, Attachment* a) {
+  core(p, z + F, cs, zd + F, jq, jqd, F, a);
 }
 
 }  // namespace flexsim::generated

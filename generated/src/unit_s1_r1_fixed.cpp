@@ -467,6 +467,199 @@ inline void unit_s1_r1_fixed_attach(const BodyParams& p, const double* z, const 
 
 }  // namespace
 
+// Foreshortening (geometric stiffening, MODEL.md §2a) of the fixed-length unit, 1 transverse and 1 longitudinal modes, without its payload and the joint's rotor and spring: added to the body kernels.
+// M~ += the second-order mass terms, h += their velocity terms (J, dJ: unit_s1_r1_fixed_stiffening_integrals).
+// 87 operations after common-subexpression elimination.
+void unit_s1_r1_fixed_stiffening_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* z, const double* cs, const double* zd, int f, double* M, double* h) {
+  const double m_s = p.slewing.m;
+  const double L_s = p.slewing.L;
+  const double k_s = p.slewing.stiffening;
+  const double m_tip = p.m_tip;
+  const double psi_t = zd[0];
+  const double d1 = z[1];
+  const double d1_t = zd[1];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double t0 = (1.0/L_s);
+  const double t1 = (d1*d1);
+  const double t2 = k_s*t1;
+  const double t3 = t0*t2;
+  const double t4 = sin_psi*t3;
+  const double t5 = 0.19635977374928126*m_s;
+  const double t6 = 0.58097228983483*m_tip;
+  const double t7 = d1*k_s;
+  const double t8 = t0*t7;
+  const double t9 = cos_psi*t8;
+  const double t10 = 0.3927195474985625*m_s;
+  const double t11 = 1.16194457966966*m_tip;
+  const double t12 = cos_psi*t3;
+  const double t13 = t12*t5;
+  const double t14 = t12*t6;
+  const double t15 = sin_psi*t8;
+  const double t16 = 0.29833409352706397*m_s;
+  const double t17 = (d1_t*d1_t)*k_s*t0;
+  const double t18 = cos_psi*t17;
+  const double t19 = d1_t*psi_t;
+  const double t20 = t15*t19;
+  const double t21 = 0.785439094997125*m_s;
+  const double t22 = 2.32388915933932*m_tip;
+  const double t23 = (psi_t*psi_t);
+  const double t24 = sin_psi*t17;
+  const double t25 = t19*t9;
+  const double t26 = t19*t7;
+  const double t27 = t23*t7;
+  M[0 + (5 + f) * (2 + f)] += t4*t5 + t4*t6;
+  M[0 + (5 + f) * (3 + f)] += -t10*t9 - t11*t9;
+  M[1 + (5 + f) * (2 + f)] += -t13 - t14;
+  M[1 + (5 + f) * (3 + f)] += -t10*t15 - t11*t15;
+  M[2 + f + (5 + f) * (2 + f)] += -t11*t2 - t16*t2;
+  h[0] += -t10*t18 - t11*t18 + t13*t23 + t14*t23 + t20*t21 + t20*t22;
+  h[1] += 0.19635977374928126*k_s*m_s*sin_psi*t0*t1*t23 + 0.58097228983483*k_s*m_tip*sin_psi*t0*t1*t23 - t10*t24 - t11*t24 - t21*t25 - t22*t25;
+  h[2 + f] += -0.5966681870541279*m_s*t26 - t22*t26;
+  h[3 + f] += t11*t27 + t16*t27;
+  M[2 + f + (5 + f) * (0)] = M[0 + (5 + f) * (2 + f)];
+  M[3 + f + (5 + f) * (0)] = M[0 + (5 + f) * (3 + f)];
+  M[2 + f + (5 + f) * (1)] = M[1 + (5 + f) * (2 + f)];
+  M[3 + f + (5 + f) * (1)] = M[1 + (5 + f) * (3 + f)];
+}
+
+// Foreshortening (geometric stiffening, MODEL.md §2a) of the fixed-length unit, 1 transverse and 1 longitudinal modes, without its payload and the joint's rotor and spring: added to the body kernels.
+// V += the foreshortening's gravity-gradient potential, dV += its gradient.
+// 110 operations after common-subexpression elimination.
+void unit_s1_r1_fixed_stiffening_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
+  const double m_s = p.slewing.m;
+  const double L_s = p.slewing.L;
+  const double k_s = p.slewing.stiffening;
+  const double m_tip = p.m_tip;
+  const double d1 = z[1];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double Dx = D[0];
+  const double Dy = D[1];
+  const double t0 = Dx*cos_psi + Dy*sin_psi;
+  const double t1 = (Dx*Dx) + (Dy*Dy);
+  const double t2 = (1.0/(t1*std::sqrt(t1)));
+  const double t3 = (1.0/L_s);
+  const double t4 = (d1*d1)*k_s;
+  const double t5 = m_s*t4;
+  const double t6 = m_tip*t4;
+  const double t7 = -0.19635977374928126*t3*t5 - 0.58097228983483*t3*t6;
+  const double t8 = t2*t7;
+  const double t9 = (1.0/(t1*t1*std::sqrt(t1)));
+  const double t10 = -0.29833409352706397*t5 - 1.16194457966966*t6;
+  const double t11 = (t0*t0);
+  const double t12 = -t1*t10 + 3*t10*t11;
+  const double t13 = 3*t0*t7*t9;
+  const double t14 = 2*t10;
+  const double t15 = ((1.0/2.0))*t9;
+  const double t16 = ((5.0/2.0))*t12/(t1*t1*t1*std::sqrt(t1));
+  const double t17 = -Dx*sin_psi + Dy*cos_psi;
+  const double t18 = d1*k_s;
+  const double t19 = m_s*t18;
+  const double t20 = m_tip*t18;
+  V[0] += -mu*(-t0*t8 + ((1.0/2.0))*t12*t9);
+  dV[0] += -mu*(Dx*t13 - Dx*t16 - cos_psi*t8 + t15*(-Dx*t14 + 6*cos_psi*t0*t10));
+  dV[1] += -mu*(Dy*t13 - Dy*t16 - sin_psi*t8 + t15*(-Dy*t14 + 6*sin_psi*t0*t10));
+  dV[2 + f] += -mu*(3*t0*t10*t17*t9 - t17*t8);
+  dV[3 + f] += mu*t0*t2*(-0.3927195474985625*t19*t3 - 1.16194457966966*t20*t3) - mu*t15*(-t1 + 3*t11)*(-0.5966681870541279*t19 - 2.32388915933932*t20);
+}
+
+// Foreshortening (geometric stiffening, MODEL.md §2a) of the fixed-length unit, 1 transverse and 1 longitudinal modes, without its payload and the joint's rotor and spring: added to the body kernels.
+// V += g S_y of the foreshortening, dV += its gradient.
+// 21 operations after common-subexpression elimination.
+void unit_s1_r1_fixed_stiffening_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* /*D*/, const double* z, const double* cs, int f, double* V, double* dV) {
+  const double m_s = p.slewing.m;
+  const double L_s = p.slewing.L;
+  const double k_s = p.slewing.stiffening;
+  const double m_tip = p.m_tip;
+  const double d1 = z[1];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double t0 = k_s/L_s;
+  const double t1 = (d1*d1)*t0;
+  const double t2 = g*(-0.19635977374928126*m_s*t1 - 0.58097228983483*m_tip*t1);
+  const double t3 = d1*t0;
+  V[0] += sin_psi*t2;
+  dV[2 + f] += cos_psi*t2;
+  dV[3 + f] += g*sin_psi*(-0.3927195474985625*m_s*t3 - 1.16194457966966*m_tip*t3);
+}
+
+// Foreshortening (geometric stiffening, MODEL.md §2a) of the fixed-length unit, 1 transverse and 1 longitudinal modes, without its payload and the joint's rotor and spring: added to the body kernels.
+// p_rel and T_int += the foreshortening's second-order terms.
+// 33 operations after common-subexpression elimination.
+void unit_s1_r1_fixed_stiffening_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* cs, const double* zd, BodyEnergy* e) {
+  const double m_s = p.slewing.m;
+  const double L_s = p.slewing.L;
+  const double k_s = p.slewing.stiffening;
+  const double m_tip = p.m_tip;
+  const double psi_t = zd[0];
+  const double d1 = z[1];
+  const double d1_t = zd[1];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double t0 = k_s*m_s;
+  const double t1 = (1.0/L_s);
+  const double t2 = d1*d1_t*t1;
+  const double t3 = k_s*m_tip;
+  const double t4 = -0.3927195474985625*t0*t2 - 1.16194457966966*t2*t3;
+  const double t5 = (d1*d1);
+  const double t6 = psi_t*t1*t5;
+  const double t7 = 0.58097228983483*t3;
+  const double t8 = -0.19635977374928126*t0*t6 - t6*t7;
+  const double t9 = (psi_t*psi_t)*t5;
+  e->p_rel[0] += cos_psi*t4 - sin_psi*t8;
+  e->p_rel[1] += cos_psi*t8 + sin_psi*t4;
+  e->T_int += -0.14916704676353199*t0*t9 - t7*t9;
+}
+
+// Attachment of a child at the tip (d = 0) (the foreshortening's additions, MODEL.md §2a, added to the attachment kernel's) of this body; jq = (d_x, d_y, alpha).
+// g = D_child - D_parent, theta_rel = theta - psi_parent, B = d(g, theta)/d(jq), RC = d(g, theta)/dq~_parent (column-major 3x5, columns 2.. shifted by f),
+// gamma = second-order velocity terms of (g, theta).
+// 64 operations after common-subexpression elimination.
+void unit_s1_r1_fixed_stiffening_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* /*jq*/, const double* jqd, int f, Attachment* a) {
+  const double L_s = p.slewing.L;
+  const double k_s = p.slewing.stiffening;
+  const double psi_t = zd[0];
+  const double d1 = z[1];
+  const double d1_t = zd[1];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double dx_t = jqd[0];
+  const double t0 = (1.0/L_s);
+  const double t1 = (d1*d1);
+  const double t2 = k_s*t1;
+  const double t3 = 0.58097228983483*t0*t2;
+  const double t4 = cos_psi*t3;
+  const double t5 = -t4;
+  const double t6 = sin_psi*t3;
+  const double t7 = (1.0/(L_s*L_s));
+  const double t8 = t2*t7;
+  const double t9 = 0.947383674666785*t8;
+  const double t10 = 1.16194457966966*t0;
+  const double t11 = d1*k_s;
+  const double t12 = cos_psi*t11;
+  const double t13 = sin_psi*t10;
+  const double t14 = (d1_t*d1_t)*k_s;
+  const double t15 = d1_t*t12;
+  const double t16 = 3.78953469866714*dx_t*t7;
+  const double t17 = psi_t*sin_psi;
+  const double t18 = d1_t*t11;
+  const double t19 = 2.32388915933932*t0;
+  const double t20 = 1.89476734933357*dx_t*t8;
+  const double t21 = (psi_t*psi_t);
+  a->g[0] += t5;
+  a->g[1] += -t6;
+  a->ploc[0] += -t3;
+  a->B[0] += -cos_psi*t9;
+  a->B[1] += -sin_psi*t9;
+  a->RC[0 + 3 * (2 + f)] += t6;
+  a->RC[0 + 3 * (3 + f)] += -t10*t12;
+  a->RC[1 + 3 * (2 + f)] += t5;
+  a->RC[1 + 3 * (3 + f)] += -t11*t13;
+  a->gamma[0] += -cos_psi*t10*t14 - t15*t16 + t17*t18*t19 + t17*t20 + t21*t4;
+  a->gamma[1] += -cos_psi*psi_t*t20 + 0.58097228983483*k_s*sin_psi*t0*t1*t21 - psi_t*t15*t19 - sin_psi*t16*t18 - t13*t14;
+}
+
 // catalogue entry unit_s1_r1_fixed_rigid: the kernels above under the joint wrappers of kernels_internal.hpp
 void unit_s1_r1_fixed_rigid_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe) { unit_dynamics<unit_s1_r1_fixed_dynamics, 5, 0>(p, J, dJ, z, cs, zd, M, h, dVe); }
 void unit_s1_r1_fixed_rigid_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s1_r1_fixed_gravity_gradient, 0>(p, field, J, dJ, D, z, cs, V, dV); }

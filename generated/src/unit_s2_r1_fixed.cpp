@@ -556,6 +556,319 @@ inline void unit_s2_r1_fixed_attach(const BodyParams& p, const double* z, const 
 
 }  // namespace
 
+// Foreshortening (geometric stiffening, MODEL.md §2a) of the fixed-length unit, 2 transverse and 1 longitudinal modes, without its payload and the joint's rotor and spring: added to the body kernels.
+// M~ += the second-order mass terms, h += their velocity terms (J, dJ: unit_s2_r1_fixed_stiffening_integrals).
+// 274 operations after common-subexpression elimination.
+void unit_s2_r1_fixed_stiffening_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* z, const double* cs, const double* zd, int f, double* M, double* h) {
+  const double m_s = p.slewing.m;
+  const double L_s = p.slewing.L;
+  const double k_s = p.slewing.stiffening;
+  const double m_tip = p.m_tip;
+  const double psi_t = zd[0];
+  const double d1 = z[1];
+  const double d1_t = zd[1];
+  const double d2 = z[2];
+  const double d2_t = zd[2];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double t0 = k_s*m_s;
+  const double t1 = 0.10558009727727916*t0;
+  const double t2 = d1*d2;
+  const double t3 = (1.0/L_s);
+  const double t4 = sin_psi*t3;
+  const double t5 = t2*t4;
+  const double t6 = k_s*m_tip;
+  const double t7 = 1.8449688174154948*t6;
+  const double t8 = (d1*d1);
+  const double t9 = t4*t8;
+  const double t10 = 0.19635977374928126*t0;
+  const double t11 = 0.58097228983483*t6;
+  const double t12 = (d2*d2);
+  const double t13 = t12*t4;
+  const double t14 = 1.0808928366951507*t0;
+  const double t15 = 4.0521748784961185*t6;
+  const double t16 = cos_psi*t3;
+  const double t17 = d1*t16;
+  const double t18 = 0.3927195474985625*t0;
+  const double t19 = 1.16194457966966*t6;
+  const double t20 = d2*t16;
+  const double t21 = 2.1617856733903014*t0;
+  const double t22 = 8.104349756992237*t6;
+  const double t23 = t16*t2;
+  const double t24 = t1*t23;
+  const double t25 = t23*t7;
+  const double t26 = t16*t8;
+  const double t27 = t10*t26;
+  const double t28 = t11*t26;
+  const double t29 = t12*t16;
+  const double t30 = t14*t29;
+  const double t31 = t15*t29;
+  const double t32 = d1*t4;
+  const double t33 = d2*t4;
+  const double t34 = 0.34292764172371354*t0;
+  const double t35 = 3.6899376348309896*t6;
+  const double t36 = 0.29833409352706397*t0;
+  const double t37 = 1.619556216019019*t0;
+  const double t38 = d1_t*t16;
+  const double t39 = d2_t*t0;
+  const double t40 = 0.2111601945545583*t39;
+  const double t41 = d2_t*t35;
+  const double t42 = (d1_t*d1_t);
+  const double t43 = t16*t42;
+  const double t44 = (d2_t*d2_t);
+  const double t45 = t16*t44;
+  const double t46 = psi_t*t32;
+  const double t47 = d1_t*t0;
+  const double t48 = 0.785439094997125*t47;
+  const double t49 = 2.32388915933932*t6;
+  const double t50 = d1_t*t49;
+  const double t51 = psi_t*t33;
+  const double t52 = 0.2111601945545583*t47;
+  const double t53 = d1_t*t35;
+  const double t54 = 4.323571346780603*t39;
+  const double t55 = 16.208699513984474*d2_t*t6;
+  const double t56 = (psi_t*psi_t);
+  const double t57 = d1_t*t4;
+  const double t58 = t4*t42;
+  const double t59 = t4*t44;
+  const double t60 = psi_t*t17;
+  const double t61 = psi_t*t20;
+  const double t62 = d1*psi_t;
+  const double t63 = d1_t*t62;
+  const double t64 = d2_t*t62;
+  const double t65 = d2*psi_t;
+  const double t66 = d1_t*t65;
+  const double t67 = d1*t56;
+  const double t68 = d2*t56;
+  const double t69 = 0.17146382086185677*t0;
+  M[0 + (6 + f) * (2 + f)] += t1*t5 + t10*t9 + t11*t9 + t13*t14 + t13*t15 + t5*t7;
+  M[0 + (6 + f) * (3 + f)] += -t1*t20 - t17*t18 - t17*t19 - t20*t7;
+  M[0 + (6 + f) * (4 + f)] += -t1*t17 - t17*t7 - t20*t21 - t20*t22;
+  M[1 + (6 + f) * (2 + f)] += -t24 - t25 - t27 - t28 - t30 - t31;
+  M[1 + (6 + f) * (3 + f)] += -t1*t33 - t18*t32 - t19*t32 - t33*t7;
+  M[1 + (6 + f) * (4 + f)] += -t1*t32 - t21*t33 - t22*t33 - t32*t7;
+  M[2 + f + (6 + f) * (2 + f)] += -t12*t22 - t12*t37 - t19*t8 - t2*t34 - t2*t35 - t36*t8;
+  h[0] += -t18*t43 - t19*t43 - t21*t45 - t22*t45 + t24*t56 + t25*t56 + t27*t56 + t28*t56 + t30*t56 + t31*t56 - t38*t40 - t38*t41 + t40*t46 + t41*t46 + t46*t48 + t46*t50 + t51*t52 + t51*t53 + t51*t54 + t51*t55;
+  h[1] += 0.10558009727727916*d1*d2*k_s*m_s*sin_psi*t3*t56 + 1.8449688174154948*d1*d2*k_s*m_tip*sin_psi*t3*t56 + 1.0808928366951507*k_s*m_s*sin_psi*t12*t3*t56 + 0.19635977374928126*k_s*m_s*sin_psi*t3*t56*t8 + 4.0521748784961185*k_s*m_tip*sin_psi*t12*t3*t56 + 0.58097228983483*k_s*m_tip*sin_psi*t3*t56*t8 - t18*t58 - t19*t58 - t21*t59 - t22*t59 - t40*t57 - t40*t60 - t41*t57 - t41*t60 - t48*t60 - t50*t60 - t52*t61 - t53*t61 - t54*t61 - t55*t61;
+  h[2 + f] += -0.5966681870541279*t0*t63 - t34*t64 - t34*t66 - t35*t64 - t35*t66 - 3.239112432038038*t39*t65 - t49*t63 - t55*t65;
+  h[3 + f] += t19*t67 + t36*t67 + t68*t69 + t68*t7;
+  h[4 + f] += t22*t68 + t37*t68 + t67*t69 + t67*t7;
+  M[2 + f + (6 + f) * (0)] = M[0 + (6 + f) * (2 + f)];
+  M[3 + f + (6 + f) * (0)] = M[0 + (6 + f) * (3 + f)];
+  M[4 + f + (6 + f) * (0)] = M[0 + (6 + f) * (4 + f)];
+  M[2 + f + (6 + f) * (1)] = M[1 + (6 + f) * (2 + f)];
+  M[3 + f + (6 + f) * (1)] = M[1 + (6 + f) * (3 + f)];
+  M[4 + f + (6 + f) * (1)] = M[1 + (6 + f) * (4 + f)];
+}
+
+// Foreshortening (geometric stiffening, MODEL.md §2a) of the fixed-length unit, 2 transverse and 1 longitudinal modes, without its payload and the joint's rotor and spring: added to the body kernels.
+// V += the foreshortening's gravity-gradient potential, dV += its gradient.
+// 166 operations after common-subexpression elimination.
+void unit_s2_r1_fixed_stiffening_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
+  const double m_s = p.slewing.m;
+  const double L_s = p.slewing.L;
+  const double k_s = p.slewing.stiffening;
+  const double m_tip = p.m_tip;
+  const double d1 = z[1];
+  const double d2 = z[2];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double Dx = D[0];
+  const double Dy = D[1];
+  const double t0 = Dx*cos_psi + Dy*sin_psi;
+  const double t1 = (Dx*Dx) + (Dy*Dy);
+  const double t2 = (1.0/(t1*std::sqrt(t1)));
+  const double t3 = k_s*m_s;
+  const double t4 = d2*t3;
+  const double t5 = (1.0/L_s);
+  const double t6 = 0.10558009727727916*t5;
+  const double t7 = t4*t6;
+  const double t8 = k_s*m_tip;
+  const double t9 = d1*t8;
+  const double t10 = t5*t9;
+  const double t11 = 1.8449688174154948*t10;
+  const double t12 = (d1*d1);
+  const double t13 = t12*t3;
+  const double t14 = t12*t8;
+  const double t15 = (d2*d2);
+  const double t16 = t15*t3;
+  const double t17 = t15*t8;
+  const double t18 = -d1*t7 - d2*t11 - 0.19635977374928126*t13*t5 - 0.58097228983483*t14*t5 - 1.0808928366951507*t16*t5 - 4.0521748784961185*t17*t5;
+  const double t19 = t18*t2;
+  const double t20 = (1.0/(t1*t1*std::sqrt(t1)));
+  const double t21 = 0.34292764172371354*t4;
+  const double t22 = 3.6899376348309896*t9;
+  const double t23 = -d1*t21 - d2*t22 - 0.29833409352706397*t13 - 1.16194457966966*t14 - 1.619556216019019*t16 - 8.104349756992237*t17;
+  const double t24 = (t0*t0);
+  const double t25 = -t1*t23 + 3*t23*t24;
+  const double t26 = 3*t0*t18*t20;
+  const double t27 = 2*t23;
+  const double t28 = ((1.0/2.0))*t20;
+  const double t29 = ((5.0/2.0))*t25/(t1*t1*t1*std::sqrt(t1));
+  const double t30 = -Dx*sin_psi + Dy*cos_psi;
+  const double t31 = d1*t3;
+  const double t32 = d2*t8;
+  const double t33 = t32*t5;
+  const double t34 = -mu*t0*t2;
+  const double t35 = mu*t28*(-t1 + 3*t24);
+  V[0] += -mu*(-t0*t19 + ((1.0/2.0))*t20*t25);
+  dV[0] += -mu*(Dx*t26 - Dx*t29 - cos_psi*t19 + t28*(-Dx*t27 + 6*cos_psi*t0*t23));
+  dV[1] += -mu*(Dy*t26 - Dy*t29 - sin_psi*t19 + t28*(-Dy*t27 + 6*sin_psi*t0*t23));
+  dV[2 + f] += -mu*(3*t0*t20*t23*t30 - t19*t30);
+  dV[3 + f] += -t34*(-1.16194457966966*t10 - 0.3927195474985625*t31*t5 - 1.8449688174154948*t33 - t7) - t35*(-t21 - 0.5966681870541279*t31 - 3.6899376348309896*t32 - 2.32388915933932*t9);
+  dV[4 + f] += -t34*(-t11 - t31*t6 - 8.104349756992237*t33 - 2.1617856733903014*t4*t5) - t35*(-t22 - 0.34292764172371354*t31 - 16.208699513984474*t32 - 3.239112432038038*t4);
+}
+
+// Foreshortening (geometric stiffening, MODEL.md §2a) of the fixed-length unit, 2 transverse and 1 longitudinal modes, without its payload and the joint's rotor and spring: added to the body kernels.
+// V += g S_y of the foreshortening, dV += its gradient.
+// 50 operations after common-subexpression elimination.
+void unit_s2_r1_fixed_stiffening_gravity_uniform(const BodyParams& p, double g, const double* /*J*/, const double* /*dJ*/, const double* /*D*/, const double* z, const double* cs, int f, double* V, double* dV) {
+  const double m_s = p.slewing.m;
+  const double L_s = p.slewing.L;
+  const double k_s = p.slewing.stiffening;
+  const double m_tip = p.m_tip;
+  const double d1 = z[1];
+  const double d2 = z[2];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double t0 = k_s/L_s;
+  const double t1 = m_s*t0;
+  const double t2 = 0.10558009727727916*t1;
+  const double t3 = d2*t2;
+  const double t4 = m_tip*t0;
+  const double t5 = d1*t4;
+  const double t6 = 1.8449688174154948*t5;
+  const double t7 = (d1*d1)*t0;
+  const double t8 = (d2*d2)*t0;
+  const double t9 = g*(-d1*t3 - d2*t6 - 0.19635977374928126*m_s*t7 - 1.0808928366951507*m_s*t8 - 0.58097228983483*m_tip*t7 - 4.0521748784961185*m_tip*t8);
+  const double t10 = d2*t4;
+  const double t11 = g*sin_psi;
+  V[0] += sin_psi*t9;
+  dV[2 + f] += cos_psi*t9;
+  dV[3 + f] += t11*(-0.3927195474985625*d1*t1 - 1.8449688174154948*t10 - t3 - 1.16194457966966*t5);
+  dV[4 + f] += t11*(-d1*t2 - 2.1617856733903014*d2*t1 - 8.104349756992237*t10 - t6);
+}
+
+// Foreshortening (geometric stiffening, MODEL.md §2a) of the fixed-length unit, 2 transverse and 1 longitudinal modes, without its payload and the joint's rotor and spring: added to the body kernels.
+// p_rel and T_int += the foreshortening's second-order terms.
+// 75 operations after common-subexpression elimination.
+void unit_s2_r1_fixed_stiffening_energy(const BodyParams& p, const double* /*J*/, const double* z, const double* cs, const double* zd, BodyEnergy* e) {
+  const double m_s = p.slewing.m;
+  const double L_s = p.slewing.L;
+  const double k_s = p.slewing.stiffening;
+  const double m_tip = p.m_tip;
+  const double psi_t = zd[0];
+  const double d1 = z[1];
+  const double d1_t = zd[1];
+  const double d2 = z[2];
+  const double d2_t = zd[2];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double t0 = (1.0/L_s);
+  const double t1 = d1*t0;
+  const double t2 = 1.8449688174154948*t1;
+  const double t3 = (d1*d1);
+  const double t4 = t0*t3;
+  const double t5 = (d2*d2);
+  const double t6 = t0*t5;
+  const double t7 = k_s*m_tip;
+  const double t8 = t7*(d2*t2 + 0.58097228983483*t4 + 4.0521748784961185*t6);
+  const double t9 = d1*d2;
+  const double t10 = k_s*m_s;
+  const double t11 = -psi_t*t8 + t10*(-0.10558009727727916*psi_t*t0*t9 - 0.19635977374928126*psi_t*t4 - 1.0808928366951507*psi_t*t6);
+  const double t12 = d2*t0;
+  const double t13 = t10*(-0.3927195474985625*d1_t*t1 - 2.1617856733903014*d2_t*t12 + 0.10558009727727916*t0*(-d1*d2_t - d1_t*d2)) + t7*(-d1_t*(1.16194457966966*t1 + 1.8449688174154948*t12) - d2_t*(8.104349756992237*t12 + t2));
+  const double t14 = (psi_t*psi_t);
+  e->p_rel[0] += cos_psi*t13 - sin_psi*t11;
+  e->p_rel[1] += cos_psi*t11 + sin_psi*t13;
+  e->T_int += -L_s*t14*t8 + k_s*m_s*(-0.14916704676353199*t14*t3 - 0.8097781080095094*t14*t5 - 0.17146382086185677*t14*t9);
+}
+
+// Attachment of a child at the tip (d = 0) (the foreshortening's additions, MODEL.md §2a, added to the attachment kernel's) of this body; jq = (d_x, d_y, alpha).
+// g = D_child - D_parent, theta_rel = theta - psi_parent, B = d(g, theta)/d(jq), RC = d(g, theta)/dq~_parent (column-major 3x6, columns 2.. shifted by f),
+// gamma = second-order velocity terms of (g, theta).
+// 164 operations after common-subexpression elimination.
+void unit_s2_r1_fixed_stiffening_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* /*jq*/, const double* jqd, int f, Attachment* a) {
+  const double L_s = p.slewing.L;
+  const double k_s = p.slewing.stiffening;
+  const double psi_t = zd[0];
+  const double d1 = z[1];
+  const double d1_t = zd[1];
+  const double d2 = z[2];
+  const double d2_t = zd[2];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double dx_t = jqd[0];
+  const double t0 = (1.0/L_s);
+  const double t1 = d1*t0;
+  const double t2 = 1.8449688174154948*t1;
+  const double t3 = d2*t2;
+  const double t4 = (d1*d1);
+  const double t5 = 0.58097228983483*t0*t4;
+  const double t6 = (d2*d2);
+  const double t7 = 4.0521748784961185*t0*t6;
+  const double t8 = k_s*(t3 + t5 + t7);
+  const double t9 = -cos_psi*t8;
+  const double t10 = sin_psi*t8;
+  const double t11 = (1.0/(L_s*L_s));
+  const double t12 = d2*t11;
+  const double t13 = d1*t12;
+  const double t14 = t11*t4;
+  const double t15 = t11*t6;
+  const double t16 = k_s*(6.5807677026603555*t13 + 0.947383674666785*t14 + 11.427921103772839*t15);
+  const double t17 = d2*t0;
+  const double t18 = 1.16194457966966*t1 + 1.8449688174154948*t17;
+  const double t19 = cos_psi*k_s;
+  const double t20 = 8.104349756992237*t17 + t2;
+  const double t21 = k_s*sin_psi;
+  const double t22 = t0*t19;
+  const double t23 = 3.6899376348309896*d2_t;
+  const double t24 = d1_t*t23;
+  const double t25 = 1.16194457966966*(d1_t*d1_t);
+  const double t26 = 8.104349756992237*(d2_t*d2_t);
+  const double t27 = dx_t*t19;
+  const double t28 = d1_t*t27;
+  const double t29 = d1*t11;
+  const double t30 = 3.78953469866714*t29;
+  const double t31 = d2_t*t27;
+  const double t32 = 13.161535405320711*t29;
+  const double t33 = 13.161535405320711*t12;
+  const double t34 = 45.711684415091355*t12;
+  const double t35 = psi_t*t21;
+  const double t36 = t1*t35;
+  const double t37 = 2.32388915933932*d1_t;
+  const double t38 = t17*t35;
+  const double t39 = 3.6899376348309896*d1_t;
+  const double t40 = 16.208699513984474*d2_t;
+  const double t41 = dx_t*t35;
+  const double t42 = 13.161535405320711*t13;
+  const double t43 = 1.89476734933357*t14;
+  const double t44 = 22.855842207545678*t15;
+  const double t45 = (psi_t*psi_t);
+  const double t46 = t19*t45;
+  const double t47 = t0*t21;
+  const double t48 = dx_t*t21;
+  const double t49 = d1_t*t48;
+  const double t50 = d2_t*t48;
+  const double t51 = psi_t*t19;
+  const double t52 = t1*t51;
+  const double t53 = t17*t51;
+  const double t54 = psi_t*t27;
+  a->g[0] += t9;
+  a->g[1] += -t10;
+  a->ploc[0] += -t8;
+  a->B[0] += -cos_psi*t16;
+  a->B[1] += -sin_psi*t16;
+  a->RC[0 + 3 * (2 + f)] += t10;
+  a->RC[0 + 3 * (3 + f)] += -t18*t19;
+  a->RC[0 + 3 * (4 + f)] += -t19*t20;
+  a->RC[1 + 3 * (2 + f)] += t9;
+  a->RC[1 + 3 * (3 + f)] += -t18*t21;
+  a->RC[1 + 3 * (4 + f)] += -t20*t21;
+  a->gamma[0] += -t22*t24 - t22*t25 - t22*t26 + t23*t36 - t28*t30 - t28*t33 + t3*t46 - t31*t32 - t31*t34 + t36*t37 + t38*t39 + t38*t40 + t41*t42 + t41*t43 + t41*t44 + t46*t5 + t46*t7;
+  a->gamma[1] += 1.8449688174154948*d1*d2*k_s*sin_psi*t0*t45 + 0.58097228983483*k_s*sin_psi*t0*t4*t45 + 4.0521748784961185*k_s*sin_psi*t0*t45*t6 - t23*t52 - t24*t47 - t25*t47 - t26*t47 - t30*t49 - t32*t50 - t33*t49 - t34*t50 - t37*t52 - t39*t53 - t40*t53 - t42*t54 - t43*t54 - t44*t54;
+}
+
 // catalogue entry unit_s2_r1_fixed_rigid: the kernels above under the joint wrappers of kernels_internal.hpp
 void unit_s2_r1_fixed_rigid_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe) { unit_dynamics<unit_s2_r1_fixed_dynamics, 6, 0>(p, J, dJ, z, cs, zd, M, h, dVe); }
 void unit_s2_r1_fixed_rigid_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s2_r1_fixed_gravity_gradient, 0>(p, field, J, dJ, D, z, cs, V, dV); }

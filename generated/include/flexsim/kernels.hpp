@@ -19,13 +19,17 @@ namespace flexsim::generated {
 inline constexpr int kMinBodyDofs = 3;
 inline constexpr int kMaxBodyDofs = 10;
 inline constexpr int kMaxIntegrals = 214;
+/// Most shape integrals of one body's foreshortening kernels (StiffeningKernel).
+inline constexpr int kMaxStiffeningIntegrals = 60;
 /// Transverse and longitudinal mode counts in this catalogue: 0..kMaxModes and 0..kMaxLongitudinalModes.
 inline constexpr int kMaxModes = 4;
 inline constexpr int kMaxLongitudinalModes = 1;
 
 /// A uniform Euler-Bernoulli segment: mass, length, flexural and axial rigidity.
+/// `stiffening`: 1 puts the foreshortening of MODEL.md §2a on its material (StiffeningKernel), 0 not.
 struct Segment {
   double m = 0, L = 0, EI = 0, EA = 0;
+  double stiffening = 0;
 };
 
 /// Parameters of one body.  The platform uses `slewing` for its beam.
@@ -109,6 +113,28 @@ struct AttachKernel {
   AttachFn attach;
 };
 
+/// The foreshortening (geometric stiffening, MODEL.md §2a) of a body type with transverse modes:
+/// additive kernels, called after the body kernels for a stiffened member only.  `dynamics`
+/// adds to M~ and h, the gravity kernels add to V and dV, `energy` adds to p_rel and T_int,
+/// `attach` to the attachment blocks of the child (the attachment point moves inward by c);
+/// their shape integrals (length-dependent on telescopic units) are their own.
+using StiffeningDynamicsFn = void (*)(const BodyParams& p, const double* J, const double* dJ, const double* z,
+                                      const double* cs, const double* zd, double* M, double* h);
+struct StiffeningKernel {
+  const char* name;
+  BodyKind kind;
+  int s, r;
+  bool telescopic, flex_joint;
+  int n;
+  int n_integrals;
+  IntegralsFn integrals;       ///< nullptr when n_integrals == 0
+  StiffeningDynamicsFn dynamics;
+  GravityFn gravity_gradient;
+  GravityFn gravity_uniform;
+  EnergyFn energy;
+  AttachFn attach;             ///< adds to the Attachment of the body's child (or tip): g, ploc, B, RC, gamma
+};
+
 template <class T>
 struct Span {
   const T* data;
@@ -121,7 +147,10 @@ struct Span {
 const BodyKernel* find_body_kernel(BodyKind kind, int s, int r, bool telescopic, bool flex_joint);
 /// The attachment blocks of a parent body type, or nullptr.
 const AttachKernel* find_attach_kernel(BodyKind kind, int s, int r, bool telescopic, bool flex_joint);
+/// The foreshortening kernels of a body type, or nullptr (no transverse modes, or not in the catalogue).
+const StiffeningKernel* find_stiffening_kernel(BodyKind kind, int s, int r, bool telescopic, bool flex_joint);
 Span<BodyKernel> body_kernels();
+Span<StiffeningKernel> stiffening_kernels();
 Span<AttachKernel> attach_kernels();
 
 }  // namespace flexsim::generated
