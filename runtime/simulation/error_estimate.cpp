@@ -72,27 +72,28 @@ namespace {
 double relative(double diff, double ref) { return ref > 0 ? diff / ref : diff > 0 ? INFINITY : 0.0; }
 }  // namespace
 
+int ErrorEstimator::largest_index() const {
+  int best = -1;
+  double e = -1;   // the first column of the largest d_c (a NaN d_c is never the largest)
+  for (std::size_t k = 0; k < cols_.size(); ++k) {
+    if (relative(max_diff_[k], max_ref_[k]) > e) e = relative(max_diff_[k], max_ref_[k]), best = static_cast<int>(k);
+  }
+  return best;
+}
+
 double ErrorEstimator::largest() const {
-  double e = 0;
-  for (std::size_t k = 0; k < cols_.size(); ++k) e = std::max(e, relative(max_diff_[k], max_ref_[k]));
-  return e;
+  const int k = largest_index();
+  return k < 0 ? 0 : relative(max_diff_[k], max_ref_[k]);
 }
 
 std::string ErrorEstimator::largest_column() const {
-  double e = -1;
-  std::string c;
-  for (std::size_t k = 0; k < cols_.size(); ++k) {
-    if (relative(max_diff_[k], max_ref_[k]) > e) e = relative(max_diff_[k], max_ref_[k]), c = names_[k];
-  }
-  return c;
+  const int k = largest_index();
+  return k < 0 ? "" : names_[k];
 }
 
 double ErrorEstimator::largest_t() const {
-  const std::string c = largest_column();
-  for (std::size_t k = 0; k < cols_.size(); ++k) {
-    if (names_[k] == c) return diff_t_[k];
-  }
-  return 0;
+  const int k = largest_index();
+  return k < 0 ? 0 : diff_t_[k];
 }
 
 std::optional<Warning> ErrorEstimator::warning() const {

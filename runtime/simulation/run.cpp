@@ -244,7 +244,7 @@ void Simulation::resume(const RunState& s) {
   t_reached_ = s.t_reached;
   rows_.restore(s.energy);
   for (int j = 0; j < n_targets; ++j) controller_->restore_saturation(j, s.saturated_rows[j], s.first_saturation_t[j]);
-  if (!s.validity.empty()) guards_->restore(s.validity, s.t_reached, s.rows);   // (none in older states)
+  if (!s.validity.empty()) guards_->restore(s.validity, s.rows);   // (none in older states)
   prior_ = s.stats;   // the integrator has taken no step yet
   wall_s_ = s.wall_time_s;
   resumed_at_ = s.t;

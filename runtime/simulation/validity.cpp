@@ -351,8 +351,7 @@ std::vector<std::string> ValidityGuards::state_lines() const {
   return out;
 }
 
-void ValidityGuards::restore(const std::vector<std::string>& lines, double t_reached, long rows) {
-  (void)t_reached;
+void ValidityGuards::restore(const std::vector<std::string>& lines, long rows) {
   if (lines.size() != checks_.size()) throw std::invalid_argument("the state's validity checks do not match this scene's");
   for (std::size_t i = 0; i < lines.size(); ++i) {
     Warning& w = checks_[i];

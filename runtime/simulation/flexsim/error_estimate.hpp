@@ -56,6 +56,8 @@ class ErrorEstimator {
   std::string message() const;       ///< one line for stderr
 
  private:
+  int largest_index() const;   ///< the column of largest(), -1 if none
+
   std::unique_ptr<Simulation> second_;
   double rtol_;
   std::string method_, status_ = "running";

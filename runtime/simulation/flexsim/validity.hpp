@@ -98,7 +98,7 @@ class ValidityGuards {
 
   /// state.txt lines (without their key) to continue the records; restore() reads them back.
   std::vector<std::string> state_lines() const;
-  void restore(const std::vector<std::string>& lines, double t_reached, long rows);
+  void restore(const std::vector<std::string>& lines, long rows);
 
  private:
   /// One evaluation of check w at t: value[k] for subject[k]; the extreme one is recorded.
