@@ -26,6 +26,23 @@ std::string num(double v) {   // %.17g reads back bit for bit; nan and inf as st
   std::snprintf(buf, sizeof buf, "%.17g", v);
   return buf;
 }
+
+/// The whole file p into text; false if it cannot be opened or read.
+bool read_text(const fs::path& p, std::string& text) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) return false;
+  std::ostringstream s;
+  s << in.rdbuf();
+  text = s.str();
+  return !in.bad();
+}
+
+/// The whole file p, or a FolderError naming it, the system's reason and the remedy.
+std::string read_file(const fs::path& p, const std::string& remedy) {
+  std::string text;
+  if (!read_text(p, text)) throw FolderError(p.string() + ": cannot read (" + std::strerror(errno) + ")" + remedy);
+  return text;
+}
 }  // namespace
 
 namespace {
@@ -344,14 +361,12 @@ std::string previous_geometry_path(const std::string& dir) {
 }
 }  // namespace
 
-void check_geometry_continues(const Simulation& run, const PreviousRun& previous) {
-  if (run.output_rows().members().empty()) return;
+std::string check_geometry_continues(const Simulation& run, const PreviousRun& previous) {
+  if (run.output_rows().members().empty()) return "";
   const std::string head_path = path_in(previous.dir, "geometry.json");
-  std::ifstream hj(head_path);
-  std::stringstream old;
-  old << hj.rdbuf();
+  std::string old;
   const std::string layout = geometry_layout(run);
-  if (!hj || old.str().compare(0, layout.size(), layout) != 0) {
+  if (!read_text(head_path, old) || old.compare(0, layout.size(), layout) != 0) {
     throw FolderError(head_path + ": missing or of another layout (members, frame, points): the earlier frames "
                       "cannot be continued; continue with the run's --geometry-points and --frame, or 0 for none");
   }
@@ -362,6 +377,7 @@ void check_geometry_continues(const Simulation& run, const PreviousRun& previous
   if (ec || size < need) {
     throw FolderError(bin + ": fewer than the " + std::to_string(previous.state.rows) + " frames of the state");
   }
+  return old;
 }
 
 void RunFolder::begin_geometry(const Simulation& run) {
@@ -375,11 +391,8 @@ void RunFolder::begin_geometry(const Simulation& run) {
     PreviousRun p;
     p.dir = previous_dir_;
     p.state.rows = previous_rows_;
-    check_geometry_continues(run, p);
+    const std::string old = check_geometry_continues(run, p);
     const std::string head_path = path_in(previous_dir_, "geometry.json");
-    std::ifstream hj(head_path);
-    std::stringstream old;
-    old << hj.rdbuf();
     const std::string bin = previous_geometry_path(previous_dir_);
     std::ifstream in(bin, std::ios::binary);
     std::vector<char> frames(static_cast<std::size_t>(previous_rows_) * 16 * points);
@@ -389,9 +402,9 @@ void RunFolder::begin_geometry(const Simulation& run) {
     in.close();
     geo_buffer_ = std::move(frames);
     // the earlier frames' times are the earlier rows' (t_k = k output_dt up to the state)
-    const std::size_t at = old.str().find("\"times\": [");
+    const std::size_t at = old.find("\"times\": [");
     if (at == std::string::npos) throw FolderError(head_path + ": no times");
-    std::istringstream ts(old.str().substr(at + 10));
+    std::istringstream ts(old.substr(at + 10));
     for (long k = 0; k < previous_rows_; ++k) {
       double t = 0;
       char sep = 0;
@@ -494,12 +507,9 @@ PreviousRun read_previous_run(const std::string& dir) {
   PreviousRun p;
   p.dir = dir;
   const std::string state_path = path_in(dir, "state.txt");
-  std::ifstream sf(state_path);
-  if (!sf) throw FolderError(state_path + ": cannot read (" + std::strerror(errno) + "): not a folder of a run to continue");
-  std::stringstream ss;
-  ss << sf.rdbuf();
+  const std::string state_text = read_file(state_path, ": not a folder of a run to continue");
   try {
-    p.state = parse_state(ss.str(), state_path);
+    p.state = parse_state(state_text, state_path);
   } catch (const std::invalid_argument& e) {
     throw FolderError(e.what());
   }
@@ -530,14 +540,6 @@ PreviousRun read_previous_run(const std::string& dir) {
 // ---- a run folder read back (flexsim view, flexsim animate) ---------------------------------------
 
 namespace {
-std::string read_file(const fs::path& p, const std::string& remedy) {
-  std::ifstream in(p, std::ios::binary);
-  if (!in) throw FolderError(p.string() + ": cannot read (" + std::strerror(errno) + ")" + remedy);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // the value of "key": in a JSON text written by flexsim (a number or a string), or "" if absent
 std::string json_value(const std::string& text, const std::string& key) {
   const std::string k = "\"" + key + "\": ";

@@ -292,8 +292,9 @@ class RunFolder {
 };
 
 /// Whether `run`'s geometry can continue the previous run's (the same members, frame and points,
-/// and its frames up to the state): nothing to check without geometry.  Throws FolderError.
-void check_geometry_continues(const Simulation& run, const PreviousRun& previous);
+/// and its frames up to the state): nothing to check without geometry.  Throws FolderError;
+/// returns the previous geometry.json's text ("" without geometry).
+std::string check_geometry_continues(const Simulation& run, const PreviousRun& previous);
 
 /// A run folder read back for drawing: geometry.json and geometry.bin (texts), run.json, and the
 /// CSV's columns and rows.  The one check that the files are of one run: the geometry's scene is
