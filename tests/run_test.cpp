@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -174,8 +175,12 @@ TEST(Modes, EveryCoordinateIsLabelledByItsKind) {
       {"s", "base position"},           {"d_y_1", "joint offset"},                {"alpha_1", "slew angle"},
       {"psi_1", "joint"},               {"delta_1_1", "link bending"},            {"eps_1_1", "link axial"},
       {"length_1", "deployment"}};
+  // the elastic ones, whose modes bound a controller's bandwidth (validity.cpp)
+  const std::set<std::string> elastic = {"platform_delta_1", "platform_eps_1", "psi_1", "delta_1_1", "eps_1_1"};
   for (const auto& [name, role] : expected) {
     ASSERT_GE(m.find(name), 0) << name;
     EXPECT_STREQ(coordinate_role(m, name), role) << name;
+    EXPECT_EQ(elastic_coordinate(m, name), elastic.count(name) == 1) << name;
   }
+  EXPECT_FALSE(elastic_coordinate(m, "no_such_coordinate"));
 }

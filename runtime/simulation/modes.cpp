@@ -60,4 +60,11 @@ const char* coordinate_role(const Model& m, const std::string& name) {
   return "";
 }
 
+bool elastic_coordinate(const Model& m, const std::string& name) {
+  const int i = m.find(name);
+  if (i < 0) return false;
+  const CoordKind k = m.coords[i].kind;
+  return k == CoordKind::Delta || k == CoordKind::Eps || k == CoordKind::UnitPsi;
+}
+
 }  // namespace flexsim

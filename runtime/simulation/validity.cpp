@@ -31,11 +31,6 @@ double loop_bandwidth(double kp, double kv) {
   return disc <= 0 ? std::sqrt(kp) : 0.5 * (kv + std::sqrt(disc));
 }
 
-bool flexible_role(const std::string& role) {
-  return role == "platform bending" || role == "link bending" || role == "joint" || role == "platform axial" ||
-         role == "link axial";
-}
-
 std::string member_name(const Model& m, int body) {
   return m.bodies[body].platform ? "platform" : "unit_" + std::to_string(m.bodies[body].unit + 1);
 }
@@ -296,7 +291,7 @@ void ValidityGuards::control_check(Plant& plant, double t, const Controller& c) 
   Plant p(locked);
   double omega_f = INFINITY;
   for (const NaturalMode& mode : natural_modes(p)) {
-    if (!mode.dominant.empty() && flexible_role(coordinate_role(locked, mode.dominant[0].first))) {
+    if (!mode.dominant.empty() && elastic_coordinate(locked, mode.dominant[0].first)) {
       omega_f = std::min(omega_f, mode.omega);
     }
   }

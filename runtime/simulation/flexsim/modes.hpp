@@ -30,4 +30,8 @@ std::vector<double> natural_frequencies(Plant& plant);
 /// "link bending", "deployment"; "" for a name that is not a coordinate of m.
 const char* coordinate_role(const Model& m, const std::string& name);
 
+/// Whether the coordinate `name` of m is elastic: a platform's or unit's bending or axial mode,
+/// or a flexible joint's angle psi_k (false for rigid-body coordinates and unknown names).
+bool elastic_coordinate(const Model& m, const std::string& name);
+
 }  // namespace flexsim
