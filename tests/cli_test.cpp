@@ -277,7 +277,8 @@ TEST(Cli, AbsoluteStateAgreesWithEncke) {
 
 // wp on 5 s of case 1: one row per method and tolerance, errors that fall with the tolerance
 // (measured 750x and 1270x from rtol 1e-5 to 1e-8: at least 30x required) and two references
-// that agree (2e-12 measured; both 5th-order at rtol 1e-13: bound 1e-10).
+// that agree (rk8 at fixed steps h and 2h: 7.4e-14 measured, the 2h run's truncation error;
+// bound 1e-10).
 TEST(Cli, WorkPrecisionOnAShortRun) {
   const fs::path out = fresh_dir("wp");
   const Result r = run("wp " + scene("case1.yaml") + " --out " + out.string() +

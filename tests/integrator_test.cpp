@@ -173,6 +173,49 @@ TEST(EveryMethod, CompiledVectorOperationsGiveTheLibrarysResultsBitForBit) {
   }
 }
 
+// The fixed step (IntegratorOptions::fixed_step, the work-precision reference): every output
+// interval in whole equal steps, and the global error on the cantilever's closed form falling as
+// h^p, p the table's order.  Measured error ratios on halving h: rk8 272 from 1/20 s to 1/40 s
+// (omega h = 0.45, 0.22; finer, round-off takes over), dopri5 30.6 from 1/40 s to 1/80 s; bounds
+// 0.7-1.4 times 2^p (one order less halves the ratio).  A planted bug, the fourth stage's weight
+// left out of y += H sum b_j k_j, makes dopri5's ratio 1.1 (Fehlberg's b_4 is 0).
+TEST(FixedStep, ConvergesAtTheTablesOrderAndLandsOnEveryOutput) {
+  const Model m = cantilever();
+  const double lam = 1.87510406871196116645;
+  const double omega = lam * lam * std::sqrt(5.5e5 / (200 / 7.5 * std::pow(7.5, 4)));
+  struct Case {
+    Method method;
+    int order, per_second;   // the coarser step 1/per_second s
+  };
+  for (const Case c : {Case{Method::Fehlberg8, 8, 20}, Case{Method::DormandPrince, 5, 40}}) {
+    double err[2];
+    for (int k = 0; k < 2; ++k) {
+      Plant plant(m);
+      IntegratorOptions opt;
+      opt.method = c.method;
+      opt.fixed_step = 1.0 / (c.per_second << k);
+      double worst = 0;
+      long rows = 0;
+      const IntegratorStats st = integrate(plant, 2.0, 0.25, opt, [&](double t, const double* y) {
+        EXPECT_EQ(t, 0.25 * rows++);   // on the output time itself, not beside it
+        worst = std::max(worst, std::fabs(y[0] - 0.05 * std::cos(omega * t)));
+      });
+      EXPECT_EQ(st.steps, 2 * (c.per_second << k)) << method_name(c.method);   // 2 s in steps of exactly h
+      err[k] = worst;
+    }
+    const double ratio = err[0] / err[1];
+    std::printf("%-7s fixed step 1/%d s: %.3g m, 1/%d s: %.3g m, ratio %.1f (2^%d = %d)\n", method_name(c.method),
+                c.per_second, err[0], 2 * c.per_second, err[1], ratio, c.order, 1 << c.order);
+    EXPECT_GT(ratio, 0.7 * (1 << c.order)) << method_name(c.method);
+    EXPECT_LT(ratio, 1.4 * (1 << c.order)) << method_name(c.method);
+  }
+  Plant plant(m);
+  IntegratorOptions opt;
+  opt.method = Method::Adams;
+  opt.fixed_step = 0.01;
+  EXPECT_THROW(Integrator(plant, opt), std::invalid_argument);   // the CVODE methods choose their own steps
+}
+
 // `auto` is a name, not a method: an integrator is never made with it.
 TEST(EveryMethod, AutoMustBeResolvedFirst) {
   const Model m = cantilever();

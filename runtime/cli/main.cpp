@@ -102,7 +102,8 @@ const std::vector<CommandSpec>& commands() {
        {{"--out", "DIR", "output folder"},
         {"--t-end", "T", "end time in s (default: the scene's)"},
         {"--methods", "LIST", "integrators, comma-separated (default: " + methods_csv + ")"},
-        {"--rtols", "LIST", "relative tolerances, comma-separated (default: 1e-3,...,1e-10)"}},
+        {"--rtols", "LIST", "relative tolerances, comma-separated (default: 1e-3,...,1e-10)"},
+        {"--ref-step", "H", "the reference's fixed rk8 step in s (default: 0.05 / the spectral radius, dividing the output interval)"}},
        cmd_wp},
       {"view", "DIR", "write DIR/view.html: the run's motion in a browser, one self-contained file (docs/outputs.md)",
        {{"--every", "N", "embed every N-th frame and row only (default 1: all), for a smaller page"}},
@@ -371,6 +372,10 @@ int cmd_wp(const Args& a) {
     opt.rtols.clear();
     for (const std::string& s : split(a.get("--rtols"))) opt.rtols.push_back(parse_number("--rtols", s));
   }
+  if (a.has("--ref-step")) {
+    opt.ref_step = a.number("--ref-step");
+    if (!(opt.ref_step > 0)) throw UsageError("--ref-step must be > 0 s");
+  }
   std::filesystem::create_directories(out);
   const WorkPrecisionResult r = work_precision({scene.system, scene.control, scene.simulation}, opt, [](const WorkPrecisionPoint& p) {
     std::fprintf(stderr, "%-10s rtol %-8.0e %-9s cpu %8.3f s  steps %8ld  error %.3g (end %.3g)  residual %.3g J\n",
@@ -389,7 +394,8 @@ int cmd_wp(const Args& a) {
   std::ostringstream j;
   j << "{\n  \"scene_name\": " << json_string(scene.system.name) << ",\n";
   j << "  \"t_end\": " << json_number(opt.t_end > 0 ? opt.t_end : scene.simulation.t_end) << ",\n";
-  j << "  \"reference\": \"cashkarp5 at rtol 1e-13\",\n  \"second_reference\": \"ark548 at rtol 1e-13\",\n";
+  j << "  \"reference\": \"rk8 at a fixed step\",\n  \"reference_step\": " << json_number(r.reference_step)
+    << ",\n  \"second_reference\": \"rk8 at twice the step\",\n";
   j << "  \"reference_gap_traj\": " << json_number(r.reference_gap_traj) << ",\n";
   j << "  \"reference_gap_end\": " << json_number(r.reference_gap_end) << ",\n";
   j << "  \"reference_cpu_s\": " << json_number(r.reference_cpu_s) << ",\n";
@@ -397,8 +403,8 @@ int cmd_wp(const Args& a) {
   for (std::size_t i = 0; i < r.monitored.size(); ++i) j << (i ? ", " : "") << json_string(r.monitored[i]);
   j << "],\n  \"error_norm\": \"max over monitored outputs c and output times t of |y_c - y_ref,c| / max_t |y_ref,c|\"\n}\n";
   write_file_atomic((std::filesystem::path(out) / "wp.json").string(), j.str());
-  std::fprintf(stderr, "references cashkarp5 / ark548 differ by %.3g (trajectory), %.3g (end) -> %s\n",
-               r.reference_gap_traj, r.reference_gap_end, out.c_str());
+  std::fprintf(stderr, "references rk8 at fixed steps %.3g s / %.3g s differ by %.3g (trajectory), %.3g (end) -> %s\n",
+               r.reference_step, 2 * r.reference_step, r.reference_gap_traj, r.reference_gap_end, out.c_str());
   return 0;
 }
 

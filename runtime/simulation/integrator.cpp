@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <vector>
 
 #include "serial_ops.hpp"
 
@@ -107,6 +108,11 @@ void err_cb(int, const char* module, const char* function, char* msg, void* data
 struct Integrator::Sundials {
   Sundials(Plant& plant, const IntegratorOptions& opt) : plant_(plant), opt_(opt), cb_{&plant, {}} {
     if (opt.method == Method::Auto) throw std::logic_error("integrator auto: resolve_method() first (stiffness.hpp)");
+    const bool explicit_rk = opt.method == Method::DormandPrince || opt.method == Method::Fehlberg8 ||
+                             opt.method == Method::Ark548 || opt.method == Method::CashKarp5;
+    if (opt.fixed_step > 0 && !explicit_rk) {
+      throw std::invalid_argument(std::string("a fixed step needs an explicit method, not ") + method_name(opt.method));
+    }
     if (SUNContext_Create(nullptr, &ctx_) != 0) throw std::runtime_error("SUNContext_Create failed");
     const int n = plant.size();
     y_ = N_VNew_Serial(n, ctx_);
@@ -118,8 +124,7 @@ struct Integrator::Sundials {
       NV_Ith_S(y_, i) = y0[i];
       NV_Ith_S(atol_, i) = opt.rtol * opt.atol_factor * scale[i];
     }
-    erk_ = opt.method == Method::DormandPrince || opt.method == Method::Fehlberg8 || opt.method == Method::Ark548 ||
-           opt.method == Method::CashKarp5;
+    erk_ = explicit_rk;
     if (erk_) {
       mem_ = ERKStepCreate(rhs_cb, 0.0, y_, ctx_);
       check(mem_ != nullptr, "ERKStepCreate");
@@ -133,6 +138,12 @@ struct Integrator::Sundials {
       check(ERKStepSetTableNum(mem_, table) == 0, "ERKStepSetTableNum");
       ERKStepSetMaxNumSteps(mem_, opt.max_steps);
       if (opt.max_step > 0) ERKStepSetMaxStep(mem_, opt.max_step);
+      if (opt.fixed_step > 0) {
+        table_ = ARKodeButcherTable_LoadERK(table);
+        check(table_ != nullptr, "ARKodeButcherTable_LoadERK");
+        for (int j = 0; j < table_->stages; ++j) k_.push_back(N_VClone(y_));
+        ytmp_ = N_VClone(y_);
+      }
     } else {
       const bool adams = opt.method == Method::Adams || opt.method == Method::AdamsFixedPoint;
       mem_ = CVodeCreate(adams ? CV_ADAMS : CV_BDF, ctx_);
@@ -143,6 +154,7 @@ struct Integrator::Sundials {
       check(CVodeSVtolerances(mem_, opt.rtol, atol_) == 0, "CVodeSVtolerances");
       CVodeSetMaxNumSteps(mem_, opt.max_steps);
       if (opt.max_step > 0) CVodeSetMaxStep(mem_, opt.max_step);
+      if (opt.max_order > 0) check(CVodeSetMaxOrd(mem_, opt.max_order) == 0, "CVodeSetMaxOrd");
       if (opt.method == Method::BdfSpgmr) {
         ls_ = SUNLinSol_SPGMR(y_, SUN_PREC_NONE, 0, ctx_);
         check(CVodeSetLinearSolver(mem_, ls_, nullptr) == 0, "CVodeSetLinearSolver");
@@ -161,6 +173,9 @@ struct Integrator::Sundials {
     }
   }
   ~Sundials() {
+    for (N_Vector k : k_) N_VDestroy(k);
+    if (ytmp_) N_VDestroy(ytmp_);
+    if (table_) ARKodeButcherTable_Free(table_);
     if (erk_) {
       ERKStepFree(&mem_);
     } else {
@@ -179,6 +194,7 @@ struct Integrator::Sundials {
 
   /// One step towards tout (the explicit methods: never past it); false on failure.
   bool step(double tout) {
+    if (opt_.fixed_step > 0) return fixed_step(tout);
     int flag;
     if (erk_) {
       ERKStepSetStopTime(mem_, tout);
@@ -187,6 +203,38 @@ struct Integrator::Sundials {
       flag = CVode(mem_, tout, y_, &tn_, CV_ONE_STEP);
     }
     return flag >= 0;
+  }
+
+  /// One step of the explicit table at a fixed step: the output interval [t0, tout] in m equal
+  /// steps of at most fixed_step, t_i = t0 + i (tout - t0) / m with no sum of steps (ARKODE's own
+  /// fixed step, once cut short at a stop time, kept the shortened step, and its step sequence
+  /// drifted: an h/2 reference of case 1 was 1e-9 off an h one after 130 s, 2e-11 without it).
+  bool fixed_step(double tout) {
+    if (tout != fx_tout_) {
+      fx_tout_ = tout;
+      fx_t0_ = tn_;
+      fx_m_ = std::max(1.0, std::ceil((tout - tn_) / opt_.fixed_step * (1 - 1e-12)));
+      fx_i_ = 0;
+    }
+    const double H = (tout - fx_t0_) / fx_m_, t = fx_t0_ + fx_i_ * H;
+    const int S = table_->stages;
+    for (int j = 0; j < S; ++j) {
+      // k_j = f(t + c_j H, y + H sum_l A_jl k_l)
+      N_VScale(1.0, y_, ytmp_);
+      for (int l = 0; l < j; ++l) {
+        if (table_->A[j][l] != 0) N_VLinearSum(1.0, ytmp_, H * table_->A[j][l], k_[l], ytmp_);
+      }
+      ++fx_rhs_;
+      if (rhs_cb(t + table_->c[j] * H, ytmp_, k_[j], &cb_) != 0) return false;
+    }
+    for (int j = 0; j < S; ++j) {
+      if (table_->b[j] != 0) N_VLinearSum(1.0, y_, H * table_->b[j], k_[j], y_);   // y += H sum_j b_j k_j
+    }
+    ++fx_i_;
+    ++fx_steps_;
+    fx_last_ = H;
+    tn_ = fx_i_ == fx_m_ ? tout : fx_t0_ + fx_i_ * H;
+    return true;
   }
 
   /// y(t) for t <= tn into yout (the explicit methods: exactly y_ when t is the step's end).
@@ -203,6 +251,8 @@ struct Integrator::Sundials {
     base_ += stats();
     for (int i = 0; i < plant_.size(); ++i) NV_Ith_S(y_, i) = y[i];
     tn_ = t;
+    fx_tout_ = NAN;
+    fx_steps_ = fx_rhs_ = 0;
     const int flag = erk_ ? ERKStepReInit(mem_, rhs_cb, t, y_) : CVodeReInit(mem_, t, y_);
     check(flag == 0, "ReInit");
   }
@@ -212,7 +262,11 @@ struct Integrator::Sundials {
   IntegratorStats stats() const {
     IntegratorStats s;
     long v = 0;
-    if (erk_) {
+    if (table_) {
+      s.steps = fx_steps_;
+      s.rhs_evals = fx_rhs_;
+      s.last_step = fx_last_;
+    } else if (erk_) {
       long nfe = 0;
       ERKStepGetNumSteps(mem_, &v);
       s.steps = v;
@@ -285,6 +339,12 @@ struct Integrator::Sundials {
   SUNNonlinearSolver nls_ = nullptr;
   void* mem_ = nullptr;
   bool erk_ = false;
+  // the fixed step (fixed_step()): the table, its stages, the interval and the counts
+  ARKodeButcherTable table_ = nullptr;
+  std::vector<N_Vector> k_;
+  N_Vector ytmp_ = nullptr;
+  double fx_tout_ = NAN, fx_t0_ = 0, fx_m_ = 1, fx_last_ = 0;
+  long fx_i_ = 0, fx_steps_ = 0, fx_rhs_ = 0;
 };
 
 Integrator::Integrator(Plant& plant, const IntegratorOptions& opt) : s_(std::make_unique<Sundials>(plant, opt)) {

@@ -5,6 +5,7 @@
 #include <ctime>
 
 #include "flexsim/run.hpp"
+#include "flexsim/stiffness.hpp"
 
 namespace flexsim {
 
@@ -36,7 +37,7 @@ std::vector<int> monitored_columns(const std::vector<std::string>& cols, const M
 }
 
 Trajectory solve(const WorkPrecisionCase& w, Method method, double rtol, double t_end, double dt,
-                 std::vector<std::string>* names) {
+                 std::vector<std::string>* names, double fixed_step = 0) {
   SimulationSettings settings = w.settings;
   settings.t_end = t_end;
   settings.output_dt = dt;
@@ -45,6 +46,7 @@ Trajectory solve(const WorkPrecisionCase& w, Method method, double rtol, double 
   opt.rtol = rtol;
   opt.atol_factor = w.settings.atol_factor;
   opt.max_steps = 100000000;
+  opt.fixed_step = fixed_step;
   Simulation run(w.system, w.control, settings, StateForm::Encke, opt);
   std::vector<std::string> local;
   const std::vector<int> idx = monitored_columns(run.columns(), run.model(), names ? names : &local);
@@ -87,13 +89,24 @@ void compare(const Trajectory& a, const Trajectory& r, double* traj, double* end
 
 }  // namespace
 
+double reference_step(const WorkPrecisionCase& scene, double output_dt) {
+  IntegratorOptions opt;
+  opt.method = Method::Fehlberg8;
+  Simulation run(scene.system, scene.control, scene.settings, StateForm::Encke, opt);
+  const double rho = spectral_radius(run.plant());
+  // the output interval in whole steps of at most kReferenceRhoStep / rho
+  const double steps = std::ceil(output_dt * std::max(rho, 1e-300) / kReferenceRhoStep);
+  return output_dt / std::max(1.0, steps);
+}
+
 WorkPrecisionResult work_precision(const WorkPrecisionCase& scene, const WorkPrecisionOptions& opt,
                                    const std::function<void(const WorkPrecisionPoint&)>& progress) {
   const double t_end = opt.t_end > 0 ? opt.t_end : scene.settings.t_end;
   const double dt = opt.output_dt > 0 ? opt.output_dt : scene.settings.output_dt;
   WorkPrecisionResult out;
-  const Trajectory ref = solve(scene, Method::CashKarp5, opt.ref_rtol, t_end, dt, &out.monitored);
-  const Trajectory ref2 = solve(scene, Method::Ark548, opt.ref_rtol, t_end, dt, nullptr);
+  out.reference_step = opt.ref_step > 0 ? opt.ref_step : reference_step(scene, dt);
+  const Trajectory ref = solve(scene, Method::Fehlberg8, 0.1, t_end, dt, &out.monitored, out.reference_step);
+  const Trajectory ref2 = solve(scene, Method::Fehlberg8, 0.1, t_end, dt, nullptr, 2 * out.reference_step);
   if (!ref.ok || !ref2.ok) throw std::runtime_error("work-precision: a reference solution failed");
   out.reference_cpu_s = ref.cpu_s;
   compare(ref2, ref, &out.reference_gap_traj, &out.reference_gap_end);

@@ -6,9 +6,14 @@
 // relative to that component's amplitude over the reference run, at the output times t_j:
 //   e_c(t_j) = |y_c(t_j) - y_ref,c(t_j)| / max_j |y_ref,c(t_j)|;
 // trajectory error = max over c and j; end error = max over c at t_end.
-// The reference is ARKODE Cash-Karp 5(4) at rtol 1e-13; ARKODE ARK5(4)8L[2]SAb (explicit part) at the same tolerance
-// is run too, and the study reports how far the two references are apart (it must be well below
-// every error it reports).
+// The reference is ARKODE's Fehlberg 8(7) (rk8) at a fixed step h, h dividing the output
+// interval and rho h <= kReferenceRhoStep (rho the spectral radius at t = 0, stiffness.hpp), so
+// that no error control decides its accuracy; the same method at 2h is run too, and the study
+// reports how far the two are apart.  That gap is the error of the 2h run (the h run's is about
+// 100 times smaller, down to round-off, docs/accuracy.md), so it must be well below every error
+// the study reports.  An adaptive reference (Cash-Karp 5(4) at rtol 1e-13, the earlier one)
+// carries an error set by its tolerance that grows with the span: 2.1e-8 over one orbit of
+// case 1, where the fixed-step pair agrees to 1e-10.
 #pragma once
 
 #include <functional>
@@ -27,8 +32,12 @@ struct WorkPrecisionOptions {
   std::vector<double> rtols = {1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12};
   double t_end = 0;        ///< 0: the scene's
   double output_dt = 0;    ///< 0: the scene's
-  double ref_rtol = 1e-13;
+  double ref_step = 0;      ///< s, the reference's fixed step; 0: reference_step()
 };
+
+/// The reference's step: rho h <= kReferenceRhoStep; 0.05 gives a gap of 2e-10 over 100 s of
+/// case 1 between h and 2h (rho = 19.6 1/s, h = 2.5 ms).
+inline constexpr double kReferenceRhoStep = 0.05;
 
 struct WorkPrecisionPoint {
   std::string method;
@@ -43,6 +52,7 @@ struct WorkPrecisionResult {
   std::vector<std::string> monitored;
   double reference_gap_traj = 0, reference_gap_end = 0;   ///< the two references apart
   double reference_cpu_s = 0;
+  double reference_step = 0;   ///< s
   std::vector<WorkPrecisionPoint> points;
 };
 
@@ -52,6 +62,10 @@ struct WorkPrecisionCase {
   std::optional<ControlDesc> control;
   SimulationSettings settings;
 };
+
+/// The reference's fixed step for a scene and output interval: output_dt / ceil(output_dt rho /
+/// kReferenceRhoStep).
+double reference_step(const WorkPrecisionCase& scene, double output_dt);
 
 /// Runs the study; `progress` (may be empty) is told each finished point.
 WorkPrecisionResult work_precision(const WorkPrecisionCase& scene, const WorkPrecisionOptions& opt,
