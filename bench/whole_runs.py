@@ -7,8 +7,10 @@
 1. Targets: one orbit of case 1 (5554 s) and the 100-unit arm over 100 s, each with the scene's
    method and with the faster ones, timed as `flexsim run` (wall and CPU time of the process,
    best of `repeat`).  Then the trajectory error each reached, from `flexsim wp` on the same
-   span, method and rtol (its reference: Cash-Karp 5(4) at rtol 1e-13, docs/accuracy.md; the
-   references alone cost minutes of CPU; --no-errors skips them).
+   span, method and rtol (its reference: rk8 at a fixed step, checked against twice the step,
+   docs/accuracy.md; over one orbit of case 1 the pair costs about 30 s of CPU and agrees to
+   6e-11; --no-errors skips them).  Case 1's rows are the error against run time of the
+   candidates for its target (error <= 1e-8 in 1 s).
 2. Every paper scene with its own settings (the paper's BDF) and with `--integrator auto`,
    this build against `--baseline` (main's binary, built in a scratch folder), interleaved in
    one run: CPU times and their ratio, which the machine's load moves less than wall times.
@@ -53,14 +55,18 @@ def best(exe, scene, extra, tmp, repeat):
     return min(runs, key=lambda r: r[1])
 
 
-def wp_errors(exe, scene, t_end, methods, rtols, tmp):
-    """{(method, rtol): (trajectory error, CPU s)} from one `flexsim wp`."""
+def wp_errors(exe, scene, t_end, points, tmp):
+    """{(method, rtol): (trajectory error, CPU s)} from one `flexsim wp` of the (method, rtol) points."""
     out = tempfile.mkdtemp(dir=tmp)
     cmd = [exe, "wp", os.path.join(ROOT, "scenes", scene + ".yaml"), "--out", out, "--t-end", str(t_end),
-           "--methods", ",".join(methods), "--rtols", ",".join(rtols)]
+           "--points", ",".join(f"{m}:{r}" for m, r in points)]
     p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     if p.returncode != 0:
         sys.exit(f"whole_runs: {' '.join(cmd)} failed: {p.stderr.strip()}")
+    with open(os.path.join(out, "wp.json"), encoding="utf-8") as fh:
+        ref = json.load(fh)
+    print(f"  {scene} over {t_end} s: reference rk8 at h = {ref['reference_step']:.3g} s, "
+          f"{ref['reference_cpu_s']:.1f} CPU s; h against 2h (ref gap) {ref['reference_gap_traj']:.2g}")
     with open(os.path.join(out, "wp.csv"), newline="", encoding="utf-8") as fh:
         rows = list(csv.DictReader(fh))
     return {(r["method"], float(r["rtol"])): (float(r["err_traj"]), float(r["cpu_s"])) for r in rows}
@@ -78,9 +84,12 @@ def main():
     with open("/proc/loadavg", encoding="utf-8") as fh:
         print(f"load average at start: {fh.read().split()[0]} on {os.cpu_count()} cores")
     with tempfile.TemporaryDirectory(prefix="flexsim_whole_runs_") as tmp:
+        if not a.no_errors:
+            print("(errors: trajectory error against flexsim wp's reference, the 'ref gap' line its own check)")
         print("\n1. Targets (best of %d by CPU time)" % a.repeat)
         targets = [
-            ("case1", 5554, [("bdf", "1e-10"), ("adams", "1e-10"), ("adams", "1e-12"), ("adams-fp", "1e-12"),
+            ("case1", 5554, [("bdf", "1e-10"), ("adams", "1e-10"), ("adams", "1e-11"), ("adams", "1e-12"),
+                             ("adams", "1e-13"), ("adams-fp", "1e-12"), ("adams-fp", "1e-13"), ("rk8", "1e-11"),
                              ("auto", "1e-12")]),
             ("stress/arm_100", 100, [("bdf-spgmr", "1e-8"), ("adams-fp", "1e-8"), ("adams-fp", "1e-9"),
                                      ("auto", "1e-8")]),
@@ -91,9 +100,7 @@ def main():
             errors = {}
             if not a.no_errors:
                 span = 10 if (a.quick and scene.startswith("stress/arm")) else t_end
-                methods = sorted({m for m, _ in runs if m != "auto"})
-                rtols = sorted({r for _, r in runs}, key=float)
-                errors = wp_errors(exe, scene, span, methods, rtols, tmp)
+                errors = wp_errors(exe, scene, span, [(m, r) for m, r in runs if m != "auto"], tmp)
             for method, rtol in runs:
                 wall, cpu, j = best(exe, scene, ["--t-end", str(t_end), "--integrator", method, "--rtol", rtol], tmp,
                                     a.repeat)

@@ -307,6 +307,14 @@ TEST(Cli, WorkPrecisionOnAShortRun) {
   const std::string key = "\"reference_gap_traj\": ";
   ASSERT_NE(json.find(key), std::string::npos) << json;
   EXPECT_LT(std::stod(json.substr(json.find(key) + key.size())), 1e-10);
+  // --points: those (method, rtol) pairs only, in their order; a pair without its colon is refused
+  const fs::path pts = fresh_dir("wp_points");
+  ASSERT_EQ(run("wp " + scene("case1.yaml") + " --out " + pts.string() + " --t-end 2 --points dopri5:1e-6,adams:1e-8").code, 0);
+  std::ifstream pin(pts / "wp.csv");
+  std::vector<std::string> rows;
+  for (std::string l; std::getline(pin, l);) rows.push_back(l.substr(0, l.find(",completed")));
+  EXPECT_EQ(rows, (std::vector<std::string>{rows.at(0), "dopri5,9.9999999999999995e-07", "adams,1e-08"}));
+  EXPECT_EQ(run("wp " + scene("case1.yaml") + " --out " + pts.string() + " --points adams").code, 2);
 }
 
 // I/O failures of the atomic writer: an output folder that cannot be made, and a full disk

@@ -103,6 +103,7 @@ const std::vector<CommandSpec>& commands() {
         {"--t-end", "T", "end time in s (default: the scene's)"},
         {"--methods", "LIST", "integrators, comma-separated (default: " + methods_csv + ")"},
         {"--rtols", "LIST", "relative tolerances, comma-separated (default: 1e-3,...,1e-10)"},
+        {"--points", "LIST", "METHOD:RTOL pairs, comma-separated, instead of the grid of --methods and --rtols"},
         {"--ref-step", "H", "the reference's fixed rk8 step in s (default: 0.05 / the spectral radius, dividing the output interval)"}},
        cmd_wp},
       {"view", "DIR", "write DIR/view.html: the run's motion in a browser, one self-contained file (docs/outputs.md)",
@@ -371,6 +372,16 @@ int cmd_wp(const Args& a) {
   if (a.has("--rtols")) {
     opt.rtols.clear();
     for (const std::string& s : split(a.get("--rtols"))) opt.rtols.push_back(parse_number("--rtols", s));
+  }
+  if (a.has("--points")) {
+    for (const std::string& s : split(a.get("--points"))) {
+      const std::size_t colon = s.find(':');
+      Method mth;
+      if (colon == std::string::npos || !method_from_name(s.substr(0, colon), &mth)) {
+        throw UsageError("--points: " + s + " is not METHOD:RTOL (" + user_facing_method_names() + ")");
+      }
+      opt.points.emplace_back(mth, parse_number("--points", s.substr(colon + 1)));
+    }
   }
   if (a.has("--ref-step")) {
     opt.ref_step = a.number("--ref-step");

@@ -110,8 +110,14 @@ WorkPrecisionResult work_precision(const WorkPrecisionCase& scene, const WorkPre
   if (!ref.ok || !ref2.ok) throw std::runtime_error("work-precision: a reference solution failed");
   out.reference_cpu_s = ref.cpu_s;
   compare(ref2, ref, &out.reference_gap_traj, &out.reference_gap_end);
-  for (Method m : opt.methods) {
-    for (double rtol : opt.rtols) {
+  std::vector<std::pair<Method, double>> points = opt.points;
+  if (points.empty()) {
+    for (Method m : opt.methods) {
+      for (double rtol : opt.rtols) points.emplace_back(m, rtol);
+    }
+  }
+  for (const auto& [m, rtol] : points) {
+    {
       const Trajectory tr = solve(scene, m, rtol, t_end, dt, nullptr);
       WorkPrecisionPoint p;
       p.method = method_name(m);

@@ -19,6 +19,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "flexsim/control.hpp"
@@ -33,6 +34,8 @@ struct WorkPrecisionOptions {
   double t_end = 0;        ///< 0: the scene's
   double output_dt = 0;    ///< 0: the scene's
   double ref_step = 0;      ///< s, the reference's fixed step; 0: reference_step()
+  /// (method, rtol) pairs to run instead of the grid methods x rtols, when not empty
+  std::vector<std::pair<Method, double>> points;
 };
 
 /// The reference's step: rho h <= kReferenceRhoStep; 0.05 gives a gap of 2e-10 over 100 s of
