@@ -154,7 +154,6 @@ struct Integrator::Sundials {
       check(CVodeSVtolerances(mem_, opt.rtol, atol_) == 0, "CVodeSVtolerances");
       CVodeSetMaxNumSteps(mem_, opt.max_steps);
       if (opt.max_step > 0) CVodeSetMaxStep(mem_, opt.max_step);
-      if (opt.max_order > 0) check(CVodeSetMaxOrd(mem_, opt.max_order) == 0, "CVodeSetMaxOrd");
       if (opt.method == Method::BdfSpgmr) {
         ls_ = SUNLinSol_SPGMR(y_, SUN_PREC_NONE, 0, ctx_);
         check(CVodeSetLinearSolver(mem_, ls_, nullptr) == 0, "CVodeSetLinearSolver");

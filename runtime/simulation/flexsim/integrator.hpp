@@ -65,8 +65,6 @@ struct IntegratorOptions {
   /// step before an output time is shortened onto it); for the work-precision reference, which
   /// estimates its own error by halving the step.  0: adaptive.  Refused for the CVODE methods.
   double fixed_step = 0;
-  /// The CVODE methods' highest order (Adams: 1-12, BDF: 1-5); 0: the method's own (12, 5).
-  int max_order = 0;
   long max_steps = 1000000;   ///< per output interval
   /// SUNDIALS' own serial vector, dense matrix and LU operations instead of the compiled ones
   /// (serial_ops.hpp): the
