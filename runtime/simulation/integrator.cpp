@@ -242,6 +242,7 @@ struct Integrator::Sundials {
       N_VScale(1.0, y_, yout_);
       return;
     }
+    if (table_) throw std::logic_error("a fixed-step run stops only at output times (t = tout)");
     const int flag = erk_ ? ERKStepGetDky(mem_, t, 0, yout_) : CVodeGetDky(mem_, t, 0, yout_);
     if (flag != 0) throw std::runtime_error("SUNDIALS interpolation failed at t = " + std::to_string(t));
   }

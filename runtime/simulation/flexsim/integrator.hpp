@@ -61,9 +61,10 @@ struct IntegratorOptions {
   double rtol = 1e-8;
   double atol_factor = 1.0;   ///< atol_i = rtol * atol_factor * scale_i
   double max_step = 0;        ///< 0: no limit
-  /// s; > 0: the explicit methods take steps of exactly this size (no error control; the last
-  /// step before an output time is shortened onto it); for the work-precision reference, which
-  /// estimates its own error by halving the step.  0: adaptive.  Refused for the CVODE methods.
+  /// s; > 0: the explicit methods take fixed steps, no error control: each output interval in
+  /// the fewest equal steps of at most this size; for the work-precision reference, which
+  /// checks itself against twice the step.  Such a run stops only at output times (advance_to's
+  /// t = tout).  0: adaptive.  Refused for the CVODE methods.
   double fixed_step = 0;
   long max_steps = 1000000;   ///< per output interval
   /// SUNDIALS' own serial vector, dense matrix and LU operations instead of the compiled ones

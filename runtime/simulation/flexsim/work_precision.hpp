@@ -10,10 +10,10 @@
 // interval and rho h <= kReferenceRhoStep (rho the spectral radius at t = 0, stiffness.hpp), so
 // that no error control decides its accuracy; the same method at 2h is run too, and the study
 // reports how far the two are apart.  That gap is the error of the 2h run (the h run's is about
-// 100 times smaller, down to round-off, docs/accuracy.md), so it must be well below every error
-// the study reports.  An adaptive reference (Cash-Karp 5(4) at rtol 1e-13, the earlier one)
-// carries an error set by its tolerance that grows with the span: 2.1e-8 over one orbit of
-// case 1, where the fixed-step pair agrees to 1e-10.
+// 2^8 = 256 times smaller, down to round-off, docs/accuracy.md), so it must be well below every
+// error the study reports.  An adaptive reference (Cash-Karp 5(4) at rtol 1e-13, the earlier one)
+// carries an error set by its tolerance that grows with the span: it and ARK5(4)8L were 2.1e-8
+// apart over one orbit of case 1, where the fixed-step pair agrees to 5.9e-11.
 #pragma once
 
 #include <functional>
@@ -38,8 +38,8 @@ struct WorkPrecisionOptions {
   std::vector<std::pair<Method, double>> points;
 };
 
-/// The reference's step: rho h <= kReferenceRhoStep; 0.05 gives a gap of 2e-10 over 100 s of
-/// case 1 between h and 2h (rho = 19.6 1/s, h = 2.5 ms).
+/// The reference's step: rho h <= kReferenceRhoStep; 0.05 gives a gap between h and 2h of
+/// 8.4e-13 over 100 s of case 1 and 5.9e-11 over its orbit (rho = 19.6 1/s, h = 2.55 ms).
 inline constexpr double kReferenceRhoStep = 0.05;
 
 struct WorkPrecisionPoint {
