@@ -53,6 +53,9 @@ ENTRY_FUNCTIONS = [
     ('dynamics', 'const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, '
      'const double* zd, double* M, double* h, double* dVe', 'unit_dynamics<{set}_dynamics, {n}, {f}>',
      'p, J, dJ, z, cs, zd, M, h, dVe'),
+    ('locked_dynamics', 'const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, '
+     'const double* zd, double* M, double* h, double* dVe', 'unit_dynamics<{set}_locked_dynamics, {n}, {f}>',
+     'p, J, dJ, z, cs, zd, M, h, dVe'),   # telescopic shape sets only
     ('gravity_gradient', 'const BodyParams& p, double field, const double* J, const double* dJ, const double* D, '
      'const double* z, const double* cs, double* V, double* dV', 'unit_gravity<{set}_gravity_gradient, {f}>',
      'p, field, J, dJ, D, z, cs, V, dV'),
@@ -138,6 +141,8 @@ def body_kernels(bt):
     base = _param_bindings(d) + _z_bindings(d) + trig_bindings + _j_bindings(d)
     desc = _describe(bt)
     specs = _block_kernels(d, d.out, bt.name, desc, base, trig, payload=False)
+    if bt.telescopic:
+        specs.insert(1, locked_dynamics_kernel(d, specs[0]))
     if unit:
         specs += _block_kernels(d, d.payload_out, f'{bt.name}_payload',
                                 f"payload (m_tip, J_tip at the tip) of the {_describe(bt, payload=True)}, added to the unit's blocks",
@@ -145,6 +150,18 @@ def body_kernels(bt):
     meta = dict(name=bt.name, kind='Unit' if unit else 'Platform', s=bt.s, r=bt.r,
                 telescopic=bt.telescopic, n=n, n_integrals=len(d.integral_definitions()), coords=_coord_names(d))
     return specs, meta, d
+
+
+def locked_dynamics_kernel(d, dyn):
+    """The dynamics kernel `dyn` of a telescopic unit at l' = 0: a locked length, or one held between
+    its ramps (most scenes), does no work for the terms of the deployment rate, which are more than
+    half of the velocity terms h (the runtime calls it when l' is exactly 0; M~ and dVe do not
+    depend on l')."""
+    zero = {d.vel[d.l_var]: 0}
+    return KernelSpec(f'{d.bt.name}_locked_dynamics', dyn.params,
+                      dyn.comment + "\n// At l' = 0 (a locked length, or one held between ramps): the terms in l' left out.",
+                      dyn.bindings, [(lhs, sp.sympify(e).xreplace(zero)) for lhs, e in dyn.outputs], dyn.epilogue,
+                      substitutions=dyn.substitutions)
 
 
 def _block_kernels(d, out, name, desc, base, trig, payload):
@@ -363,7 +380,8 @@ def build_group(job):
         for e in entries:
             e['functions'] = [dict(name=f"{e['name']}_{suffix}", params=params,
                                    call=call.format(set=set_name, n=meta['n'], f=e['f']), args=args)
-                              for suffix, params, call, args in ENTRY_FUNCTIONS]
+                              for suffix, params, call, args in ENTRY_FUNCTIONS
+                              if tele or suffix != 'locked_dynamics']
     # a unit's shape-set kernels are local to its file, but for the integrals and the foreshortening's
     # kernels (the registry's, which wraps the latter for each joint)
     local = set() if kind == 'platform' else {

@@ -117,13 +117,15 @@ std::vector<Real> to_real(const std::vector<double>& v) { return std::vector<Rea
 
 // The blocks as the runtime sums them (body_terms.cpp, energy.cpp): a unit's kernels, then its
 // payload's if it carries one; the gravity of a unit with a payload is its payload kernel's.
+// locked = true: a telescopic unit's kernel at l' = 0 (BodyKernel::locked_dynamics) in place of
+// `dynamics`, as body_terms.cpp calls it.
 struct Eval {
   std::vector<double> J, dJ, M, h, dVe;
-  explicit Eval(const gen::BodyKernel& k, const Case& c)
+  explicit Eval(const gen::BodyKernel& k, const Case& c, bool locked = false)
       : J(std::max(k.n_integrals, 1)), dJ(std::max(k.n_integrals, 1)), M(k.n * k.n), h(k.n), dVe(k.n) {
     if (k.integrals) k.integrals(c.p, c.q[k.n - 1], J.data(), dJ.data());
     const auto cs = trig(k.flex_joint, c.q);
-    k.dynamics(c.p, J.data(), dJ.data(), c.q.data() + 2, cs.data(), c.qd.data() + 2, M.data(), h.data(), dVe.data());
+    (locked ? k.locked_dynamics : k.dynamics)(c.p, J.data(), dJ.data(), c.q.data() + 2, cs.data(), c.qd.data() + 2, M.data(), h.data(), dVe.data());
     if (c.b.payload) k.payload->dynamics(c.p, c.q.data() + 2, cs.data(), c.qd.data() + 2, M.data(), h.data());
   }
 };
@@ -240,6 +242,42 @@ TEST_P(BodyKernelTest, EnergyPiecesMatchQuadrature) {
     EXPECT_NEAR(en.T_int, static_cast<double>(kin.T_int), kTol * static_cast<double>(kin.T)) << k.name;
     const Jet Ve = ref::elastic(c.b, ref::line(to_real(c.q), std::vector<Real>(k.n, 0)), gauss_);
     EXPECT_NEAR(en.V_e, static_cast<double>(Ve.v), kTol * static_cast<double>(Ve.v) + 1e-300) << k.name;
+  }
+}
+
+// The kernel of a telescopic unit at rest in l (l' = 0: a locked length, or one held between
+// ramps), which leaves out the terms of l': against the quadrature reference at l' = 0, like the
+// full kernel above, and against the full kernel there (the same terms, but for those that
+// vanish: equal to round-off).  Units of fixed length and the platform have none.
+TEST_P(BodyKernelTest, LockedLengthKernelMatchesQuadratureAtRest) {
+  const gen::BodyKernel& k = kernel();
+  if (!k.telescopic) {
+    EXPECT_EQ(k.locked_dynamics, nullptr) << k.name;
+    return;
+  }
+  ASSERT_NE(k.locked_dynamics, nullptr) << k.name;
+  std::mt19937 rng = stream(1500);
+  for (int trial = 0; trial < 3; ++trial) {
+    Case c = random_case(k, payload(), rng, false);
+    c.qd[c.b.lidx()] = 0;
+    const Eval e(k, c, true), full(k, c);
+    const ref::Kinetic kin = ref::kinetic(c.b, to_real(c.q), to_real(c.qd), gauss_);
+    const int n = k.n;
+    for (int a = 0; a < n; ++a) {
+      for (int b = 0; b < n; ++b) {
+        const double scale = std::sqrt(static_cast<double>(kin.M[a][a] * kin.M[b][b]));
+        EXPECT_NEAR(e.M[a + n * b], static_cast<double>(kin.M[a][b]), kTol * scale)
+            << k.name << " M(" << a << "," << b << ")";
+        // M~ and dVe do not depend on l': the full kernel's, but for the order of the sums that
+        // another elimination of common subexpressions gives (measured: an ulp or two of M's entries)
+        EXPECT_NEAR(e.M[a + n * b], full.M[a + n * b], 1e-14 * scale) << k.name << " M(" << a << "," << b << ")";
+      }
+    }
+    EXPECT_LT(scaled_error(e.dVe, to_real(full.dVe), e.M, n), 1e-14) << k.name << " elastic forces";
+    EXPECT_LT(scaled_error(e.h, kin.h, e.M, n, nullptr, h_floor(kin, c)), kTol) << k.name << " velocity terms";
+    // the full kernel at l' = 0: its terms in l' are exact zeros, the rest summed in another order
+    // (measured over the catalogue: 3.2e-15 at most, unit_s3_r1_tele; the bound leaves a factor 3)
+    EXPECT_LT(scaled_error(e.h, to_real(full.h), e.M, n, nullptr, h_floor(kin, c)), 1e-14) << k.name;
   }
 }
 

@@ -141,6 +141,7 @@ void unit_s0_r0_fixed_flex_payload_energy(const BodyParams& p, const double* z, 
 
 // unit_s0_r0_tele
 void unit_s0_r0_tele_rigid_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
+void unit_s0_r0_tele_rigid_locked_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
 void unit_s0_r0_tele_rigid_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s0_r0_tele_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s0_r0_tele_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
@@ -150,6 +151,7 @@ void unit_s0_r0_tele_rigid_with_payload_gravity_gradient(const BodyParams& p, do
 void unit_s0_r0_tele_rigid_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s0_r0_tele_rigid_payload_energy(const BodyParams& p, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s0_r0_tele_flex_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
+void unit_s0_r0_tele_flex_locked_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
 void unit_s0_r0_tele_flex_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s0_r0_tele_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s0_r0_tele_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
@@ -182,6 +184,7 @@ void unit_s0_r1_fixed_flex_payload_energy(const BodyParams& p, const double* z, 
 // unit_s0_r1_tele
 void unit_s0_r1_tele_integrals(const BodyParams& p, double l, double* J, double* dJ);
 void unit_s0_r1_tele_rigid_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
+void unit_s0_r1_tele_rigid_locked_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
 void unit_s0_r1_tele_rigid_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s0_r1_tele_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s0_r1_tele_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
@@ -191,6 +194,7 @@ void unit_s0_r1_tele_rigid_with_payload_gravity_gradient(const BodyParams& p, do
 void unit_s0_r1_tele_rigid_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s0_r1_tele_rigid_payload_energy(const BodyParams& p, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s0_r1_tele_flex_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
+void unit_s0_r1_tele_flex_locked_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
 void unit_s0_r1_tele_flex_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s0_r1_tele_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s0_r1_tele_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
@@ -234,6 +238,7 @@ void unit_s1_r0_tele_stiffening_gravity_uniform(const BodyParams& p, double g, c
 void unit_s1_r0_tele_stiffening_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s1_r0_tele_stiffening_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a);
 void unit_s1_r0_tele_rigid_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
+void unit_s1_r0_tele_rigid_locked_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
 void unit_s1_r0_tele_rigid_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s1_r0_tele_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s1_r0_tele_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
@@ -243,6 +248,7 @@ void unit_s1_r0_tele_rigid_with_payload_gravity_gradient(const BodyParams& p, do
 void unit_s1_r0_tele_rigid_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s1_r0_tele_rigid_payload_energy(const BodyParams& p, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s1_r0_tele_flex_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
+void unit_s1_r0_tele_flex_locked_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
 void unit_s1_r0_tele_flex_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s1_r0_tele_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s1_r0_tele_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
@@ -286,6 +292,7 @@ void unit_s1_r1_tele_stiffening_gravity_uniform(const BodyParams& p, double g, c
 void unit_s1_r1_tele_stiffening_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s1_r1_tele_stiffening_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a);
 void unit_s1_r1_tele_rigid_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
+void unit_s1_r1_tele_rigid_locked_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
 void unit_s1_r1_tele_rigid_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s1_r1_tele_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s1_r1_tele_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
@@ -295,6 +302,7 @@ void unit_s1_r1_tele_rigid_with_payload_gravity_gradient(const BodyParams& p, do
 void unit_s1_r1_tele_rigid_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s1_r1_tele_rigid_payload_energy(const BodyParams& p, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s1_r1_tele_flex_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
+void unit_s1_r1_tele_flex_locked_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
 void unit_s1_r1_tele_flex_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s1_r1_tele_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s1_r1_tele_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
@@ -338,6 +346,7 @@ void unit_s2_r0_tele_stiffening_gravity_uniform(const BodyParams& p, double g, c
 void unit_s2_r0_tele_stiffening_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s2_r0_tele_stiffening_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a);
 void unit_s2_r0_tele_rigid_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
+void unit_s2_r0_tele_rigid_locked_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
 void unit_s2_r0_tele_rigid_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s2_r0_tele_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s2_r0_tele_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
@@ -347,6 +356,7 @@ void unit_s2_r0_tele_rigid_with_payload_gravity_gradient(const BodyParams& p, do
 void unit_s2_r0_tele_rigid_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s2_r0_tele_rigid_payload_energy(const BodyParams& p, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s2_r0_tele_flex_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
+void unit_s2_r0_tele_flex_locked_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
 void unit_s2_r0_tele_flex_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s2_r0_tele_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s2_r0_tele_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
@@ -390,6 +400,7 @@ void unit_s2_r1_tele_stiffening_gravity_uniform(const BodyParams& p, double g, c
 void unit_s2_r1_tele_stiffening_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s2_r1_tele_stiffening_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a);
 void unit_s2_r1_tele_rigid_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
+void unit_s2_r1_tele_rigid_locked_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
 void unit_s2_r1_tele_rigid_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s2_r1_tele_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s2_r1_tele_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
@@ -399,6 +410,7 @@ void unit_s2_r1_tele_rigid_with_payload_gravity_gradient(const BodyParams& p, do
 void unit_s2_r1_tele_rigid_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s2_r1_tele_rigid_payload_energy(const BodyParams& p, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s2_r1_tele_flex_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
+void unit_s2_r1_tele_flex_locked_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
 void unit_s2_r1_tele_flex_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s2_r1_tele_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s2_r1_tele_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
@@ -442,6 +454,7 @@ void unit_s3_r0_tele_stiffening_gravity_uniform(const BodyParams& p, double g, c
 void unit_s3_r0_tele_stiffening_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s3_r0_tele_stiffening_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a);
 void unit_s3_r0_tele_rigid_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
+void unit_s3_r0_tele_rigid_locked_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
 void unit_s3_r0_tele_rigid_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s3_r0_tele_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s3_r0_tele_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
@@ -451,6 +464,7 @@ void unit_s3_r0_tele_rigid_with_payload_gravity_gradient(const BodyParams& p, do
 void unit_s3_r0_tele_rigid_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s3_r0_tele_rigid_payload_energy(const BodyParams& p, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s3_r0_tele_flex_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
+void unit_s3_r0_tele_flex_locked_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
 void unit_s3_r0_tele_flex_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s3_r0_tele_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s3_r0_tele_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
@@ -494,6 +508,7 @@ void unit_s3_r1_tele_stiffening_gravity_uniform(const BodyParams& p, double g, c
 void unit_s3_r1_tele_stiffening_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s3_r1_tele_stiffening_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a);
 void unit_s3_r1_tele_rigid_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
+void unit_s3_r1_tele_rigid_locked_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
 void unit_s3_r1_tele_rigid_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s3_r1_tele_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s3_r1_tele_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
@@ -503,6 +518,7 @@ void unit_s3_r1_tele_rigid_with_payload_gravity_gradient(const BodyParams& p, do
 void unit_s3_r1_tele_rigid_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s3_r1_tele_rigid_payload_energy(const BodyParams& p, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s3_r1_tele_flex_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
+void unit_s3_r1_tele_flex_locked_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
 void unit_s3_r1_tele_flex_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s3_r1_tele_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s3_r1_tele_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
@@ -546,6 +562,7 @@ void unit_s4_r0_tele_stiffening_gravity_uniform(const BodyParams& p, double g, c
 void unit_s4_r0_tele_stiffening_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s4_r0_tele_stiffening_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a);
 void unit_s4_r0_tele_rigid_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
+void unit_s4_r0_tele_rigid_locked_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
 void unit_s4_r0_tele_rigid_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s4_r0_tele_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s4_r0_tele_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
@@ -555,6 +572,7 @@ void unit_s4_r0_tele_rigid_with_payload_gravity_gradient(const BodyParams& p, do
 void unit_s4_r0_tele_rigid_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s4_r0_tele_rigid_payload_energy(const BodyParams& p, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s4_r0_tele_flex_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
+void unit_s4_r0_tele_flex_locked_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
 void unit_s4_r0_tele_flex_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s4_r0_tele_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s4_r0_tele_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
@@ -598,6 +616,7 @@ void unit_s4_r1_tele_stiffening_gravity_uniform(const BodyParams& p, double g, c
 void unit_s4_r1_tele_stiffening_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s4_r1_tele_stiffening_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a);
 void unit_s4_r1_tele_rigid_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
+void unit_s4_r1_tele_rigid_locked_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
 void unit_s4_r1_tele_rigid_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s4_r1_tele_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s4_r1_tele_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
@@ -607,6 +626,7 @@ void unit_s4_r1_tele_rigid_with_payload_gravity_gradient(const BodyParams& p, do
 void unit_s4_r1_tele_rigid_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s4_r1_tele_rigid_payload_energy(const BodyParams& p, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s4_r1_tele_flex_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
+void unit_s4_r1_tele_flex_locked_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
 void unit_s4_r1_tele_flex_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s4_r1_tele_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s4_r1_tele_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);

@@ -67,6 +67,59 @@ inline void unit_s0_r0_tele_dynamics(const BodyParams& p, const double* /*J*/, c
 }
 
 // telescopic unit, 0 transverse and 0 longitudinal modes, without its payload and the joint's rotor and spring.
+// q~ = (Dx, Dy, psi, l); z = q~[2:].  Mass block M~ (column-major 4x4), velocity terms h = d/dt(dT/dq~') - dT/dq~ at zero accelerations, elastic gradient dVe/dq~; f = 1 puts q~[2:] one place further on in M, h, dVe (ahead of it the joint wrapper's eta).
+// At l' = 0 (a locked length, or one held between ramps): the terms in l' left out.
+// 57 operations after common-subexpression elimination.
+inline void unit_s0_r0_tele_locked_dynamics(const BodyParams& p, const double* /*J*/, const double* /*dJ*/, const double* z, const double* cs, const double* zd, int f, double* M, double* h, double* dVe) {
+  const double m_s = p.slewing.m;
+  const double L_s = p.slewing.L;
+  const double m_d = p.deployable.m;
+  const double L_d = p.deployable.L;
+  const double m_J = p.m_J;
+  const double psi_t = zd[0];
+  const double l = z[1];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double t0 = 1.0*m_d;
+  const double t1 = 1.0*m_J + 1.0*m_s + t0;
+  const double t2 = L_s*m_s;
+  const double t3 = 0.5*sin_psi*t2;
+  const double t4 = sin_psi*t0;
+  const double t5 = l*t4;
+  const double t6 = cos_psi*t0;
+  const double t7 = L_d*m_d;
+  const double t8 = 0.5*cos_psi;
+  const double t9 = t2*t8;
+  const double t10 = l*t6;
+  const double t11 = l*t0;
+  const double t12 = (psi_t*psi_t);
+  M[0 + (4 + f) * (0)] = t1;
+  M[0 + (4 + f) * (1)] = 0;
+  M[0 + (4 + f) * (2 + f)] = 0.5*L_d*m_d*sin_psi - t3 - t5;
+  M[0 + (4 + f) * (3 + f)] = t6;
+  M[1 + (4 + f) * (1)] = t1;
+  M[1 + (4 + f) * (2 + f)] = t10 - t7*t8 + t9;
+  M[1 + (4 + f) * (3 + f)] = t4;
+  M[2 + f + (4 + f) * (2 + f)] = 0.3333333333333333*(L_d*L_d)*m_d - L_d*t11 + 0.3333333333333333*(L_s*L_s)*m_s + (l*l)*t0;
+  M[2 + f + (4 + f) * (3 + f)] = 0;
+  M[3 + f + (4 + f) * (3 + f)] = t0;
+  h[0] = 0.5*L_d*cos_psi*m_d*t12 - t10*t12 - t12*t9;
+  h[1] = 0.5*L_d*m_d*sin_psi*t12 - t12*t3 - t12*t5;
+  h[2 + f] = 0;
+  h[3 + f] = -t11*t12 + 0.5*t12*t7;
+  dVe[0] = 0;
+  dVe[1] = 0;
+  dVe[2 + f] = 0;
+  dVe[3 + f] = 0;
+  M[1 + (4 + f) * (0)] = M[0 + (4 + f) * (1)];
+  M[2 + f + (4 + f) * (0)] = M[0 + (4 + f) * (2 + f)];
+  M[3 + f + (4 + f) * (0)] = M[0 + (4 + f) * (3 + f)];
+  M[2 + f + (4 + f) * (1)] = M[1 + (4 + f) * (2 + f)];
+  M[3 + f + (4 + f) * (1)] = M[1 + (4 + f) * (3 + f)];
+  M[3 + f + (4 + f) * (2 + f)] = M[2 + f + (4 + f) * (3 + f)];
+}
+
+// telescopic unit, 0 transverse and 0 longitudinal modes, without its payload and the joint's rotor and spring.
 // Gravity-gradient potential about D (second order in the body's extent): V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).
 // 113 operations after common-subexpression elimination.
 inline void unit_s0_r0_tele_gravity_gradient(const BodyParams& p, double mu, const double* /*J*/, const double* /*dJ*/, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
@@ -340,6 +393,7 @@ inline void unit_s0_r0_tele_attach(const BodyParams& /*p*/, const double* z, con
 
 // catalogue entry unit_s0_r0_tele_rigid: the kernels above under the joint wrappers of kernels_internal.hpp
 void unit_s0_r0_tele_rigid_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe) { unit_dynamics<unit_s0_r0_tele_dynamics, 4, 0>(p, J, dJ, z, cs, zd, M, h, dVe); }
+void unit_s0_r0_tele_rigid_locked_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe) { unit_dynamics<unit_s0_r0_tele_locked_dynamics, 4, 0>(p, J, dJ, z, cs, zd, M, h, dVe); }
 void unit_s0_r0_tele_rigid_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s0_r0_tele_gravity_gradient, 0>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s0_r0_tele_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s0_r0_tele_gravity_uniform, 0>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s0_r0_tele_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e) { unit_energy<unit_s0_r0_tele_energy, 0>(p, J, z, cs, zd, e); }
@@ -351,6 +405,7 @@ void unit_s0_r0_tele_rigid_payload_energy(const BodyParams& p, const double* z, 
 
 // catalogue entry unit_s0_r0_tele_flex: the kernels above under the joint wrappers of kernels_internal.hpp
 void unit_s0_r0_tele_flex_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe) { unit_dynamics<unit_s0_r0_tele_dynamics, 4, 1>(p, J, dJ, z, cs, zd, M, h, dVe); }
+void unit_s0_r0_tele_flex_locked_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe) { unit_dynamics<unit_s0_r0_tele_locked_dynamics, 4, 1>(p, J, dJ, z, cs, zd, M, h, dVe); }
 void unit_s0_r0_tele_flex_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s0_r0_tele_gravity_gradient, 1>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s0_r0_tele_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s0_r0_tele_gravity_uniform, 1>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s0_r0_tele_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e) { unit_energy<unit_s0_r0_tele_energy, 1>(p, J, z, cs, zd, e); }

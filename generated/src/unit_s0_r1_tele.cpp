@@ -188,6 +188,135 @@ inline void unit_s0_r1_tele_dynamics(const BodyParams& p, const double* J, const
 }
 
 // telescopic unit, 0 transverse and 1 longitudinal modes, without its payload and the joint's rotor and spring.
+// q~ = (Dx, Dy, psi, e1, l); z = q~[2:].  Mass block M~ (column-major 5x5), velocity terms h = d/dt(dT/dq~') - dT/dq~ at zero accelerations, elastic gradient dVe/dq~; f = 1 puts q~[2:] one place further on in M, h, dVe (ahead of it the joint wrapper's eta).
+// At l' = 0 (a locked length, or one held between ramps): the terms in l' left out.
+// 244 operations after common-subexpression elimination.
+inline void unit_s0_r1_tele_locked_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, int f, double* M, double* h, double* dVe) {
+  const double m_s = p.slewing.m;
+  const double L_s = p.slewing.L;
+  const double m_d = p.deployable.m;
+  const double L_d = p.deployable.L;
+  const double m_J = p.m_J;
+  const double psi_t = zd[0];
+  const double e1 = z[1];
+  const double e1_t = zd[1];
+  const double l = z[2];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double J0 = J[0];
+  const double J1 = J[1];
+  const double J2 = J[2];
+  const double J3 = J[3];
+  const double J4 = J[4];
+  const double J5 = J[5];
+  const double J6 = J[6];
+  const double J7 = J[7];
+  const double dJ7 = dJ[7];
+  const double J8 = J[8];
+  const double dJ8 = dJ[8];
+  const double J9 = J[9];
+  const double J10 = J[10];
+  const double J11 = J[11];
+  const double dJ11 = dJ[11];
+  const double J12 = J[12];
+  const double J13 = J[13];
+  const double dJ13 = dJ[13];
+  const double J14 = J[14];
+  const double J15 = J[15];
+  const double J16 = J[16];
+  const double dJ16 = dJ[16];
+  const double J17 = J[17];
+  const double dJ17 = dJ[17];
+  const double t0 = 1.0*m_d;
+  const double t1 = 1.0*m_J + 1.0*m_s + t0;
+  const double t2 = L_s*m_s;
+  const double t3 = 0.5*sin_psi*t2;
+  const double t4 = l*sin_psi*t0;
+  const double t5 = 1.0*l;
+  const double t6 = J1*t5;
+  const double t7 = sin_psi*t6;
+  const double t8 = e1*t7;
+  const double t9 = J3*t5;
+  const double t10 = sin_psi*t9;
+  const double t11 = e1*t10;
+  const double t12 = cos_psi*t6;
+  const double t13 = cos_psi*t9;
+  const double t14 = 1.0*e1;
+  const double t15 = cos_psi*t14;
+  const double t16 = 0.5*cos_psi;
+  const double t17 = t16*t2;
+  const double t18 = cos_psi*l*t0;
+  const double t19 = e1*t12;
+  const double t20 = e1*t13;
+  const double t21 = sin_psi*t14;
+  const double t22 = l*t0;
+  const double t23 = (l*l);
+  const double t24 = 2.0*e1;
+  const double t25 = t23*t24;
+  const double t26 = (e1*e1);
+  const double t27 = J13*t5;
+  const double t28 = J8*t5;
+  const double t29 = (1.0/l);
+  const double t30 = t26*t29;
+  const double t31 = 1.0*t30;
+  const double t32 = e1_t*psi_t;
+  const double t33 = 2.0*t32;
+  const double t34 = l*sin_psi*t33;
+  const double t35 = (psi_t*psi_t);
+  const double t36 = l*t24;
+  const double t37 = t32*t36;
+  const double t38 = J11*t23;
+  const double t39 = J7*t23;
+  const double t40 = e1*t35;
+  const double t41 = 1.0*t35;
+  const double t42 = (e1_t*e1_t);
+  const double t43 = 1.0*t42;
+  const double t44 = 0.5*t42;
+  const double t45 = l*t44;
+  const double t46 = t35*t36;
+  const double t47 = 0.5*t26*t35;
+  const double t48 = t14*t23*t35;
+  const double t49 = l*t47;
+  const double t50 = t14*t29;
+  const double t51 = 0.5*t26/t23;
+  M[0 + (5 + f) * (0)] = t1;
+  M[0 + (5 + f) * (1)] = 0;
+  M[0 + (5 + f) * (2 + f)] = 0.5*L_d*m_d*sin_psi - t11 - t3 - t4 - t8;
+  M[0 + (5 + f) * (3 + f)] = t12 + t13;
+  M[0 + (5 + f) * (4 + f)] = -J0*t15 - J2*t15 + 1.0*J4*cos_psi*e1 + 1.0*cos_psi*m_d;
+  M[1 + (5 + f) * (1)] = t1;
+  M[1 + (5 + f) * (2 + f)] = -L_d*m_d*t16 + t17 + t18 + t19 + t20;
+  M[1 + (5 + f) * (3 + f)] = t10 + t7;
+  M[1 + (5 + f) * (4 + f)] = -J0*t21 - J2*t21 + 1.0*J4*e1*sin_psi + 1.0*m_d*sin_psi;
+  M[2 + f + (5 + f) * (2 + f)] = J11*t25 + J7*t25 + 0.3333333333333333*(L_d*L_d)*m_d - L_d*t22 + 0.3333333333333333*(L_s*L_s)*m_s + t0*t23 + t26*t27 + t26*t28;
+  M[2 + f + (5 + f) * (3 + f)] = 0;
+  M[2 + f + (5 + f) * (4 + f)] = 0;
+  M[3 + f + (5 + f) * (3 + f)] = t27 + t28;
+  M[3 + f + (5 + f) * (4 + f)] = -J10*t14 + 1.0*J14*e1 + 1.0*J3*l - J6*t14;
+  M[4 + f + (5 + f) * (4 + f)] = -2.0*J12*t30 + J15*t31 - J2*t24 + J4*t24 + J5*t31 + J9*t31 + t0;
+  h[0] = -J1*t34 - J3*t34 + 0.5*L_d*cos_psi*m_d*t35 - t17*t35 - t18*t35 - t19*t35 - t20*t35;
+  h[1] = 2.0*J1*cos_psi*e1_t*l*psi_t + 2.0*J3*cos_psi*e1_t*l*psi_t + 0.5*L_d*m_d*sin_psi*t35 - t11*t35 - t3*t35 - t35*t4 - t35*t8;
+  h[2 + f] = J13*t37 + J8*t37 + t33*t38 + t33*t39;
+  h[3 + f] = -t27*t40 - t28*t40 - t38*t41 - t39*t41;
+  h[4 + f] = -J10*t43 - J11*t46 - J13*t44 - J13*t47 + 1.0*J14*t42 - J6*t43 - J7*t46 - J8*t44 - J8*t47 + 0.5*L_d*m_d*t35 - dJ11*t48 - dJ13*t45 - dJ13*t49 - dJ7*t48 - dJ8*t45 - dJ8*t49 - t22*t35;
+  dVe[0] = 0;
+  dVe[1] = 0;
+  dVe[2 + f] = 0;
+  dVe[3 + f] = J16*t50 + J17*t50;
+  dVe[4 + f] = -J16*t51 - J17*t51 + 0.5*dJ16*t26*t29 + 0.5*dJ17*t26*t29;
+  M[1 + (5 + f) * (0)] = M[0 + (5 + f) * (1)];
+  M[2 + f + (5 + f) * (0)] = M[0 + (5 + f) * (2 + f)];
+  M[3 + f + (5 + f) * (0)] = M[0 + (5 + f) * (3 + f)];
+  M[4 + f + (5 + f) * (0)] = M[0 + (5 + f) * (4 + f)];
+  M[2 + f + (5 + f) * (1)] = M[1 + (5 + f) * (2 + f)];
+  M[3 + f + (5 + f) * (1)] = M[1 + (5 + f) * (3 + f)];
+  M[4 + f + (5 + f) * (1)] = M[1 + (5 + f) * (4 + f)];
+  M[3 + f + (5 + f) * (2 + f)] = M[2 + f + (5 + f) * (3 + f)];
+  M[4 + f + (5 + f) * (2 + f)] = M[2 + f + (5 + f) * (4 + f)];
+  M[4 + f + (5 + f) * (3 + f)] = M[3 + f + (5 + f) * (4 + f)];
+}
+
+// telescopic unit, 0 transverse and 1 longitudinal modes, without its payload and the joint's rotor and spring.
 // Gravity-gradient potential about D (second order in the body's extent): V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).
 // 176 operations after common-subexpression elimination.
 inline void unit_s0_r1_tele_gravity_gradient(const BodyParams& p, double mu, const double* J, const double* dJ, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
@@ -717,6 +846,7 @@ void unit_s0_r1_tele_integrals(const BodyParams& p, double l, double* J, double*
 
 // catalogue entry unit_s0_r1_tele_rigid: the kernels above under the joint wrappers of kernels_internal.hpp
 void unit_s0_r1_tele_rigid_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe) { unit_dynamics<unit_s0_r1_tele_dynamics, 5, 0>(p, J, dJ, z, cs, zd, M, h, dVe); }
+void unit_s0_r1_tele_rigid_locked_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe) { unit_dynamics<unit_s0_r1_tele_locked_dynamics, 5, 0>(p, J, dJ, z, cs, zd, M, h, dVe); }
 void unit_s0_r1_tele_rigid_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s0_r1_tele_gravity_gradient, 0>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s0_r1_tele_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s0_r1_tele_gravity_uniform, 0>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s0_r1_tele_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e) { unit_energy<unit_s0_r1_tele_energy, 0>(p, J, z, cs, zd, e); }
@@ -728,6 +858,7 @@ void unit_s0_r1_tele_rigid_payload_energy(const BodyParams& p, const double* z, 
 
 // catalogue entry unit_s0_r1_tele_flex: the kernels above under the joint wrappers of kernels_internal.hpp
 void unit_s0_r1_tele_flex_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe) { unit_dynamics<unit_s0_r1_tele_dynamics, 5, 1>(p, J, dJ, z, cs, zd, M, h, dVe); }
+void unit_s0_r1_tele_flex_locked_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe) { unit_dynamics<unit_s0_r1_tele_locked_dynamics, 5, 1>(p, J, dJ, z, cs, zd, M, h, dVe); }
 void unit_s0_r1_tele_flex_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s0_r1_tele_gravity_gradient, 1>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s0_r1_tele_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s0_r1_tele_gravity_uniform, 1>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s0_r1_tele_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e) { unit_energy<unit_s0_r1_tele_energy, 1>(p, J, z, cs, zd, e); }

@@ -184,6 +184,131 @@ inline void unit_s1_r0_tele_dynamics(const BodyParams& p, const double* J, const
 }
 
 // telescopic unit, 1 transverse and 0 longitudinal modes, without its payload and the joint's rotor and spring.
+// q~ = (Dx, Dy, psi, d1, l); z = q~[2:].  Mass block M~ (column-major 5x5), velocity terms h = d/dt(dT/dq~') - dT/dq~ at zero accelerations, elastic gradient dVe/dq~; f = 1 puts q~[2:] one place further on in M, h, dVe (ahead of it the joint wrapper's eta).
+// At l' = 0 (a locked length, or one held between ramps): the terms in l' left out.
+// 249 operations after common-subexpression elimination.
+inline void unit_s1_r0_tele_locked_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, int f, double* M, double* h, double* dVe) {
+  const double m_s = p.slewing.m;
+  const double L_s = p.slewing.L;
+  const double m_d = p.deployable.m;
+  const double L_d = p.deployable.L;
+  const double m_J = p.m_J;
+  const double psi_t = zd[0];
+  const double d1 = z[1];
+  const double d1_t = zd[1];
+  const double l = z[2];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double J0 = J[0];
+  const double J1 = J[1];
+  const double J2 = J[2];
+  const double J3 = J[3];
+  const double J4 = J[4];
+  const double J5 = J[5];
+  const double J6 = J[6];
+  const double J7 = J[7];
+  const double J8 = J[8];
+  const double dJ8 = dJ[8];
+  const double J9 = J[9];
+  const double dJ9 = dJ[9];
+  const double J10 = J[10];
+  const double J11 = J[11];
+  const double J12 = J[12];
+  const double J13 = J[13];
+  const double dJ13 = dJ[13];
+  const double J14 = J[14];
+  const double J15 = J[15];
+  const double dJ15 = dJ[15];
+  const double J16 = J[16];
+  const double J17 = J[17];
+  const double J18 = J[18];
+  const double dJ18 = dJ[18];
+  const double J19 = J[19];
+  const double dJ19 = dJ[19];
+  const double t0 = 1.0*m_d;
+  const double t1 = 1.0*m_J + 1.0*m_s + t0;
+  const double t2 = L_s*m_s;
+  const double t3 = 0.5*sin_psi*t2;
+  const double t4 = l*sin_psi*t0;
+  const double t5 = 1.0*l;
+  const double t6 = cos_psi*t5;
+  const double t7 = J0*t6;
+  const double t8 = d1*t7;
+  const double t9 = J1*t6;
+  const double t10 = d1*t9;
+  const double t11 = sin_psi*t5;
+  const double t12 = J0*t11;
+  const double t13 = J1*t11;
+  const double t14 = cos_psi*t0;
+  const double t15 = 1.0*d1;
+  const double t16 = sin_psi*t15;
+  const double t17 = 0.5*cos_psi;
+  const double t18 = cos_psi*t15;
+  const double t19 = l*t0;
+  const double t20 = (l*l);
+  const double t21 = (d1*d1);
+  const double t22 = J15*t5;
+  const double t23 = J9*t5;
+  const double t24 = 1.0*t20;
+  const double t25 = d1*t5;
+  const double t26 = t21/l;
+  const double t27 = 1.0*t26;
+  const double t28 = d1_t*psi_t;
+  const double t29 = 2.0*l*t28;
+  const double t30 = cos_psi*t29;
+  const double t31 = (psi_t*psi_t);
+  const double t32 = sin_psi*t29;
+  const double t33 = d1*t29;
+  const double t34 = d1*t31;
+  const double t35 = (d1_t*d1_t);
+  const double t36 = 1.0*t35;
+  const double t37 = 0.5*t35;
+  const double t38 = t28*t5;
+  const double t39 = l*t37;
+  const double t40 = t24*t28;
+  const double t41 = 0.5*t21*t31;
+  const double t42 = l*t41;
+  const double t43 = (1.0/(l*l*l));
+  const double t44 = t15*t43;
+  const double t45 = 1.5*t21/(l*l*l*l);
+  M[0 + (5 + f) * (0)] = t1;
+  M[0 + (5 + f) * (1)] = 0;
+  M[0 + (5 + f) * (2 + f)] = 0.5*L_d*m_d*sin_psi - t10 - t3 - t4 - t8;
+  M[0 + (5 + f) * (3 + f)] = -t12 - t13;
+  M[0 + (5 + f) * (4 + f)] = J2*t16 + J3*t16 - J4*t16 + t14;
+  M[1 + (5 + f) * (1)] = t1;
+  M[1 + (5 + f) * (2 + f)] = -L_d*m_d*t17 + 0.5*L_s*cos_psi*m_s + 1.0*cos_psi*l*m_d - d1*t12 - d1*t13;
+  M[1 + (5 + f) * (3 + f)] = t7 + t9;
+  M[1 + (5 + f) * (4 + f)] = -J2*t18 - J3*t18 + 1.0*J4*cos_psi*d1 + 1.0*m_d*sin_psi;
+  M[2 + f + (5 + f) * (2 + f)] = 0.3333333333333333*(L_d*L_d)*m_d - L_d*t19 + 0.3333333333333333*(L_s*L_s)*m_s + t0*t20 + t21*t22 + t21*t23;
+  M[2 + f + (5 + f) * (3 + f)] = J13*t24 + J8*t24;
+  M[2 + f + (5 + f) * (4 + f)] = -J1*t25 - J11*t25 + 1.0*J3*d1*l - J6*t25;
+  M[3 + f + (5 + f) * (3 + f)] = t22 + t23;
+  M[3 + f + (5 + f) * (4 + f)] = -J12*t15 + 1.0*J16*d1 - J7*t15;
+  M[4 + f + (5 + f) * (4 + f)] = J10*t27 - 2.0*J14*t26 + J17*t27 + J5*t27 + t0;
+  h[0] = 1.0*J0*d1*l*sin_psi*t31 - J0*t30 + 1.0*J1*d1*l*sin_psi*t31 - J1*t30 + 0.5*L_d*cos_psi*m_d*t31 - l*t14*t31 - t17*t2*t31;
+  h[1] = -J0*t32 - J1*t32 + 0.5*L_d*m_d*sin_psi*t31 - t10*t31 - t3*t31 - t31*t4 - t31*t8;
+  h[2 + f] = J15*t33 + J9*t33;
+  h[3 + f] = -t22*t34 - t23*t34;
+  h[4 + f] = -J1*t38 - J11*t38 - J12*t36 - J13*t29 - J15*t37 - J15*t41 + 1.0*J16*t35 + 1.0*J3*d1_t*l*psi_t - J6*t38 - J7*t36 - J8*t29 - J9*t37 - J9*t41 + 0.5*L_d*m_d*t31 - dJ13*t40 - dJ15*t39 - dJ15*t42 - dJ8*t40 - dJ9*t39 - dJ9*t42 - t19*t31;
+  dVe[0] = 0;
+  dVe[1] = 0;
+  dVe[2 + f] = 0;
+  dVe[3 + f] = J18*t44 + J19*t44;
+  dVe[4 + f] = -J18*t45 - J19*t45 + 0.5*dJ18*t21*t43 + 0.5*dJ19*t21*t43;
+  M[1 + (5 + f) * (0)] = M[0 + (5 + f) * (1)];
+  M[2 + f + (5 + f) * (0)] = M[0 + (5 + f) * (2 + f)];
+  M[3 + f + (5 + f) * (0)] = M[0 + (5 + f) * (3 + f)];
+  M[4 + f + (5 + f) * (0)] = M[0 + (5 + f) * (4 + f)];
+  M[2 + f + (5 + f) * (1)] = M[1 + (5 + f) * (2 + f)];
+  M[3 + f + (5 + f) * (1)] = M[1 + (5 + f) * (3 + f)];
+  M[4 + f + (5 + f) * (1)] = M[1 + (5 + f) * (4 + f)];
+  M[3 + f + (5 + f) * (2 + f)] = M[2 + f + (5 + f) * (3 + f)];
+  M[4 + f + (5 + f) * (2 + f)] = M[2 + f + (5 + f) * (4 + f)];
+  M[4 + f + (5 + f) * (3 + f)] = M[3 + f + (5 + f) * (4 + f)];
+}
+
+// telescopic unit, 1 transverse and 0 longitudinal modes, without its payload and the joint's rotor and spring.
 // Gravity-gradient potential about D (second order in the body's extent): V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).
 // 240 operations after common-subexpression elimination.
 inline void unit_s1_r0_tele_gravity_gradient(const BodyParams& p, double mu, const double* J, const double* dJ, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
@@ -1343,6 +1468,7 @@ void unit_s1_r0_tele_stiffening_attach(const BodyParams& p, const double* z, con
 
 // catalogue entry unit_s1_r0_tele_rigid: the kernels above under the joint wrappers of kernels_internal.hpp
 void unit_s1_r0_tele_rigid_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe) { unit_dynamics<unit_s1_r0_tele_dynamics, 5, 0>(p, J, dJ, z, cs, zd, M, h, dVe); }
+void unit_s1_r0_tele_rigid_locked_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe) { unit_dynamics<unit_s1_r0_tele_locked_dynamics, 5, 0>(p, J, dJ, z, cs, zd, M, h, dVe); }
 void unit_s1_r0_tele_rigid_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s1_r0_tele_gravity_gradient, 0>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s1_r0_tele_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s1_r0_tele_gravity_uniform, 0>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s1_r0_tele_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e) { unit_energy<unit_s1_r0_tele_energy, 0>(p, J, z, cs, zd, e); }
@@ -1354,6 +1480,7 @@ void unit_s1_r0_tele_rigid_payload_energy(const BodyParams& p, const double* z, 
 
 // catalogue entry unit_s1_r0_tele_flex: the kernels above under the joint wrappers of kernels_internal.hpp
 void unit_s1_r0_tele_flex_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe) { unit_dynamics<unit_s1_r0_tele_dynamics, 5, 1>(p, J, dJ, z, cs, zd, M, h, dVe); }
+void unit_s1_r0_tele_flex_locked_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe) { unit_dynamics<unit_s1_r0_tele_locked_dynamics, 5, 1>(p, J, dJ, z, cs, zd, M, h, dVe); }
 void unit_s1_r0_tele_flex_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s1_r0_tele_gravity_gradient, 1>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s1_r0_tele_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s1_r0_tele_gravity_uniform, 1>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s1_r0_tele_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e) { unit_energy<unit_s1_r0_tele_energy, 1>(p, J, z, cs, zd, e); }

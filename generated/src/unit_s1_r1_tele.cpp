@@ -332,6 +332,230 @@ inline void unit_s1_r1_tele_dynamics(const BodyParams& p, const double* J, const
 }
 
 // telescopic unit, 1 transverse and 1 longitudinal modes, without its payload and the joint's rotor and spring.
+// q~ = (Dx, Dy, psi, d1, e1, l); z = q~[2:].  Mass block M~ (column-major 6x6), velocity terms h = d/dt(dT/dq~') - dT/dq~ at zero accelerations, elastic gradient dVe/dq~; f = 1 puts q~[2:] one place further on in M, h, dVe (ahead of it the joint wrapper's eta).
+// At l' = 0 (a locked length, or one held between ramps): the terms in l' left out.
+// 542 operations after common-subexpression elimination.
+inline void unit_s1_r1_tele_locked_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, int f, double* M, double* h, double* dVe) {
+  const double m_s = p.slewing.m;
+  const double L_s = p.slewing.L;
+  const double m_d = p.deployable.m;
+  const double L_d = p.deployable.L;
+  const double m_J = p.m_J;
+  const double psi_t = zd[0];
+  const double d1 = z[1];
+  const double d1_t = zd[1];
+  const double e1 = z[2];
+  const double e1_t = zd[2];
+  const double l = z[3];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double J0 = J[0];
+  const double J1 = J[1];
+  const double J2 = J[2];
+  const double J3 = J[3];
+  const double J4 = J[4];
+  const double J5 = J[5];
+  const double J6 = J[6];
+  const double J7 = J[7];
+  const double J8 = J[8];
+  const double J9 = J[9];
+  const double J10 = J[10];
+  const double J11 = J[11];
+  const double J12 = J[12];
+  const double J13 = J[13];
+  const double J14 = J[14];
+  const double J15 = J[15];
+  const double dJ15 = dJ[15];
+  const double J16 = J[16];
+  const double J17 = J[17];
+  const double J18 = J[18];
+  const double dJ18 = dJ[18];
+  const double J19 = J[19];
+  const double dJ19 = dJ[19];
+  const double J20 = J[20];
+  const double dJ20 = dJ[20];
+  const double J21 = J[21];
+  const double dJ21 = dJ[21];
+  const double J22 = J[22];
+  const double J23 = J[23];
+  const double J24 = J[24];
+  const double J25 = J[25];
+  const double J26 = J[26];
+  const double J27 = J[27];
+  const double dJ27 = dJ[27];
+  const double J28 = J[28];
+  const double J29 = J[29];
+  const double J30 = J[30];
+  const double J31 = J[31];
+  const double dJ31 = dJ[31];
+  const double J32 = J[32];
+  const double J33 = J[33];
+  const double dJ33 = dJ[33];
+  const double J34 = J[34];
+  const double J35 = J[35];
+  const double dJ35 = dJ[35];
+  const double J36 = J[36];
+  const double J37 = J[37];
+  const double J38 = J[38];
+  const double J39 = J[39];
+  const double dJ39 = dJ[39];
+  const double J40 = J[40];
+  const double J41 = J[41];
+  const double J42 = J[42];
+  const double dJ42 = dJ[42];
+  const double J43 = J[43];
+  const double dJ43 = dJ[43];
+  const double J44 = J[44];
+  const double dJ44 = dJ[44];
+  const double J45 = J[45];
+  const double dJ45 = dJ[45];
+  const double t0 = 1.0*m_d;
+  const double t1 = 1.0*m_J + 1.0*m_s + t0;
+  const double t2 = L_s*m_s;
+  const double t3 = 0.5*sin_psi*t2;
+  const double t4 = l*sin_psi*t0;
+  const double t5 = 1.0*l;
+  const double t6 = cos_psi*t5;
+  const double t7 = J1*t6;
+  const double t8 = d1*t7;
+  const double t9 = sin_psi*t5;
+  const double t10 = J2*t9;
+  const double t11 = e1*t10;
+  const double t12 = J4*t6;
+  const double t13 = d1*t12;
+  const double t14 = J5*t5;
+  const double t15 = sin_psi*t14;
+  const double t16 = e1*t15;
+  const double t17 = J1*t9;
+  const double t18 = J4*t9;
+  const double t19 = J2*t6;
+  const double t20 = cos_psi*t14;
+  const double t21 = cos_psi*t0;
+  const double t22 = 1.0*e1;
+  const double t23 = cos_psi*t22;
+  const double t24 = 1.0*d1;
+  const double t25 = sin_psi*t24;
+  const double t26 = 0.5*cos_psi;
+  const double t27 = t2*t26;
+  const double t28 = l*t21;
+  const double t29 = e1*t19;
+  const double t30 = e1*t20;
+  const double t31 = sin_psi*t22;
+  const double t32 = cos_psi*t24;
+  const double t33 = l*t0;
+  const double t34 = (l*l);
+  const double t35 = 2.0*e1;
+  const double t36 = t34*t35;
+  const double t37 = (d1*d1);
+  const double t38 = J19*t5;
+  const double t39 = (e1*e1);
+  const double t40 = J21*t5;
+  const double t41 = J33*t5;
+  const double t42 = J39*t5;
+  const double t43 = e1*t5;
+  const double t44 = 1.0*t34;
+  const double t45 = d1*t5;
+  const double t46 = e1*t24;
+  const double t47 = (1.0/l);
+  const double t48 = 1.0*t47;
+  const double t49 = t37*t48;
+  const double t50 = t39*t48;
+  const double t51 = 2.0*t47;
+  const double t52 = 2.0*psi_t;
+  const double t53 = l*t52;
+  const double t54 = d1_t*t53;
+  const double t55 = cos_psi*t54;
+  const double t56 = e1_t*t52;
+  const double t57 = l*sin_psi*t56;
+  const double t58 = (psi_t*psi_t);
+  const double t59 = sin_psi*t54;
+  const double t60 = d1*t54;
+  const double t61 = l*t35;
+  const double t62 = e1_t*psi_t*t61;
+  const double t63 = t34*t56;
+  const double t64 = d1*t58;
+  const double t65 = J20*d1_t;
+  const double t66 = J35*d1_t;
+  const double t67 = e1*t58;
+  const double t68 = t44*t58;
+  const double t69 = (d1_t*d1_t);
+  const double t70 = 1.0*t69;
+  const double t71 = (e1_t*e1_t);
+  const double t72 = 1.0*t71;
+  const double t73 = 0.5*t69;
+  const double t74 = 0.5*t71;
+  const double t75 = d1_t*psi_t;
+  const double t76 = t5*t75;
+  const double t77 = e1_t*psi_t*t24;
+  const double t78 = d1_t*psi_t*t22;
+  const double t79 = psi_t*t22;
+  const double t80 = l*t73;
+  const double t81 = l*t74;
+  const double t82 = t43*t75;
+  const double t83 = t58*t61;
+  const double t84 = t44*t75;
+  const double t85 = 0.5*t58;
+  const double t86 = t37*t85;
+  const double t87 = t39*t85;
+  const double t88 = l*t86;
+  const double t89 = e1*t68;
+  const double t90 = l*t87;
+  const double t91 = (1.0/(l*l*l));
+  const double t92 = t24*t91;
+  const double t93 = t22*t47;
+  const double t94 = 1.5*t37/(l*l*l*l);
+  const double t95 = 0.5*t39/t34;
+  M[0 + (6 + f) * (0)] = t1;
+  M[0 + (6 + f) * (1)] = 0;
+  M[0 + (6 + f) * (2 + f)] = 0.5*L_d*m_d*sin_psi - t11 - t13 - t16 - t3 - t4 - t8;
+  M[0 + (6 + f) * (3 + f)] = -t17 - t18;
+  M[0 + (6 + f) * (4 + f)] = t19 + t20;
+  M[0 + (6 + f) * (5 + f)] = -J0*t23 - J3*t23 + J6*t23 + J7*t25 + J8*t25 - J9*t25 + t21;
+  M[1 + (6 + f) * (1)] = t1;
+  M[1 + (6 + f) * (2 + f)] = -L_d*m_d*t26 - d1*t17 - d1*t18 + t27 + t28 + t29 + t30;
+  M[1 + (6 + f) * (3 + f)] = t12 + t7;
+  M[1 + (6 + f) * (4 + f)] = t10 + t15;
+  M[1 + (6 + f) * (5 + f)] = -J0*t31 - J3*t31 + 1.0*J6*e1*sin_psi - J7*t32 - J8*t32 + 1.0*J9*cos_psi*d1 + 1.0*m_d*sin_psi;
+  M[2 + f + (6 + f) * (2 + f)] = J18*t36 + J31*t36 + 0.3333333333333333*(L_d*L_d)*m_d - L_d*t33 + 0.3333333333333333*(L_s*L_s)*m_s + t0*t34 + t37*t38 + t37*t41 + t39*t40 + t39*t42;
+  M[2 + f + (6 + f) * (3 + f)] = J15*t44 + J20*t43 + J27*t44 + J35*t43;
+  M[2 + f + (6 + f) * (4 + f)] = -J20*t45 - J35*t45;
+  M[2 + f + (6 + f) * (5 + f)] = -J11*t45 + 1.0*J14*d1*e1 - J16*t46 - J23*t45 + 1.0*J26*d1*e1 - J29*t46 - J36*t46 + 1.0*J38*d1*e1 - J4*t45 + 1.0*J8*d1*l;
+  M[3 + f + (6 + f) * (3 + f)] = t38 + t41;
+  M[3 + f + (6 + f) * (4 + f)] = 0;
+  M[3 + f + (6 + f) * (5 + f)] = -J13*t24 - J25*t24 + 1.0*J34*d1;
+  M[4 + f + (6 + f) * (4 + f)] = t40 + t42;
+  M[4 + f + (6 + f) * (5 + f)] = -J17*t22 - J30*t22 + 1.0*J40*e1 + 1.0*J5*l;
+  M[5 + f + (6 + f) * (5 + f)] = J10*t49 + J12*t50 + J22*t49 + J24*t50 - J28*t37*t51 - J3*t35 - J32*t39*t51 + J37*t49 + J41*t50 + J6*t35 + t0;
+  h[0] = 1.0*J1*d1*l*sin_psi*t58 - J1*t55 - J2*t57 + 1.0*J4*d1*l*sin_psi*t58 - J4*t55 - J5*t57 + 0.5*L_d*cos_psi*m_d*t58 - t27*t58 - t28*t58 - t29*t58 - t30*t58;
+  h[1] = -J1*t59 + 2.0*J2*cos_psi*e1_t*l*psi_t - J4*t59 + 2.0*J5*cos_psi*e1_t*l*psi_t + 0.5*L_d*m_d*sin_psi*t58 - t11*t58 - t13*t58 - t16*t58 - t3*t58 - t4*t58 - t58*t8;
+  h[2 + f] = J18*t63 + J19*t60 + J21*t62 + J31*t63 + J33*t60 + J39*t62;
+  h[3 + f] = 2.0*J20*e1_t*l*psi_t + 2.0*J35*e1_t*l*psi_t - t38*t64 - t41*t64;
+  h[4 + f] = -J18*t68 - J31*t68 - t40*t67 - t42*t67 - t53*t65 - t53*t66;
+  h[5 + f] = -J11*t76 - J13*t70 + 1.0*J14*d1*e1_t*psi_t + 1.0*J14*d1_t*e1*psi_t - J15*t54 - J16*t77 - J16*t78 - J17*t72 - J18*t83 - J19*t73 - J19*t86 + 1.0*J20*d1*e1_t*psi_t - J21*t74 - J21*t87 - J23*t76 - J25*t70 + 1.0*J26*d1*e1_t*psi_t + 1.0*J26*d1_t*e1*psi_t - J27*t54 - J29*t77 - J29*t78 - J30*t72 - J31*t83 - J33*t73 - J33*t86 + 1.0*J34*t69 + 1.0*J35*d1*e1_t*psi_t - J36*t77 - J36*t78 + 1.0*J38*d1*e1_t*psi_t + 1.0*J38*d1_t*e1*psi_t - J39*t74 - J39*t87 - J4*t76 + 1.0*J40*t71 + 1.0*J8*d1_t*l*psi_t + 0.5*L_d*m_d*t58 + 1.0*d1*dJ20*e1_t*l*psi_t + 1.0*d1*dJ35*e1_t*l*psi_t - dJ15*t84 - dJ18*t89 - dJ19*t80 - dJ19*t88 - dJ20*t82 - dJ21*t81 - dJ21*t90 - dJ27*t84 - dJ31*t89 - dJ33*t80 - dJ33*t88 - dJ35*t82 - dJ39*t81 - dJ39*t90 - t33*t58 - t65*t79 - t66*t79;
+  dVe[0] = 0;
+  dVe[1] = 0;
+  dVe[2 + f] = 0;
+  dVe[3 + f] = J42*t92 + J44*t92;
+  dVe[4 + f] = J43*t93 + J45*t93;
+  dVe[5 + f] = -J42*t94 - J43*t95 - J44*t94 - J45*t95 + 0.5*dJ42*t37*t91 + 0.5*dJ43*t39*t47 + 0.5*dJ44*t37*t91 + 0.5*dJ45*t39*t47;
+  M[1 + (6 + f) * (0)] = M[0 + (6 + f) * (1)];
+  M[2 + f + (6 + f) * (0)] = M[0 + (6 + f) * (2 + f)];
+  M[3 + f + (6 + f) * (0)] = M[0 + (6 + f) * (3 + f)];
+  M[4 + f + (6 + f) * (0)] = M[0 + (6 + f) * (4 + f)];
+  M[5 + f + (6 + f) * (0)] = M[0 + (6 + f) * (5 + f)];
+  M[2 + f + (6 + f) * (1)] = M[1 + (6 + f) * (2 + f)];
+  M[3 + f + (6 + f) * (1)] = M[1 + (6 + f) * (3 + f)];
+  M[4 + f + (6 + f) * (1)] = M[1 + (6 + f) * (4 + f)];
+  M[5 + f + (6 + f) * (1)] = M[1 + (6 + f) * (5 + f)];
+  M[3 + f + (6 + f) * (2 + f)] = M[2 + f + (6 + f) * (3 + f)];
+  M[4 + f + (6 + f) * (2 + f)] = M[2 + f + (6 + f) * (4 + f)];
+  M[5 + f + (6 + f) * (2 + f)] = M[2 + f + (6 + f) * (5 + f)];
+  M[4 + f + (6 + f) * (3 + f)] = M[3 + f + (6 + f) * (4 + f)];
+  M[5 + f + (6 + f) * (3 + f)] = M[3 + f + (6 + f) * (5 + f)];
+  M[5 + f + (6 + f) * (4 + f)] = M[4 + f + (6 + f) * (5 + f)];
+}
+
+// telescopic unit, 1 transverse and 1 longitudinal modes, without its payload and the joint's rotor and spring.
 // Gravity-gradient potential about D (second order in the body's extent): V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).
 // 322 operations after common-subexpression elimination.
 inline void unit_s1_r1_tele_gravity_gradient(const BodyParams& p, double mu, const double* J, const double* dJ, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
@@ -1805,6 +2029,7 @@ void unit_s1_r1_tele_stiffening_attach(const BodyParams& p, const double* z, con
 
 // catalogue entry unit_s1_r1_tele_rigid: the kernels above under the joint wrappers of kernels_internal.hpp
 void unit_s1_r1_tele_rigid_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe) { unit_dynamics<unit_s1_r1_tele_dynamics, 6, 0>(p, J, dJ, z, cs, zd, M, h, dVe); }
+void unit_s1_r1_tele_rigid_locked_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe) { unit_dynamics<unit_s1_r1_tele_locked_dynamics, 6, 0>(p, J, dJ, z, cs, zd, M, h, dVe); }
 void unit_s1_r1_tele_rigid_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s1_r1_tele_gravity_gradient, 0>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s1_r1_tele_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s1_r1_tele_gravity_uniform, 0>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s1_r1_tele_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e) { unit_energy<unit_s1_r1_tele_energy, 0>(p, J, z, cs, zd, e); }
@@ -1816,6 +2041,7 @@ void unit_s1_r1_tele_rigid_payload_energy(const BodyParams& p, const double* z, 
 
 // catalogue entry unit_s1_r1_tele_flex: the kernels above under the joint wrappers of kernels_internal.hpp
 void unit_s1_r1_tele_flex_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe) { unit_dynamics<unit_s1_r1_tele_dynamics, 6, 1>(p, J, dJ, z, cs, zd, M, h, dVe); }
+void unit_s1_r1_tele_flex_locked_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe) { unit_dynamics<unit_s1_r1_tele_locked_dynamics, 6, 1>(p, J, dJ, z, cs, zd, M, h, dVe); }
 void unit_s1_r1_tele_flex_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s1_r1_tele_gravity_gradient, 1>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s1_r1_tele_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s1_r1_tele_gravity_uniform, 1>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s1_r1_tele_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e) { unit_energy<unit_s1_r1_tele_energy, 1>(p, J, z, cs, zd, e); }

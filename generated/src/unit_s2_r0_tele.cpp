@@ -349,6 +349,240 @@ inline void unit_s2_r0_tele_dynamics(const BodyParams& p, const double* J, const
 }
 
 // telescopic unit, 2 transverse and 0 longitudinal modes, without its payload and the joint's rotor and spring.
+// q~ = (Dx, Dy, psi, d1, d2, l); z = q~[2:].  Mass block M~ (column-major 6x6), velocity terms h = d/dt(dT/dq~') - dT/dq~ at zero accelerations, elastic gradient dVe/dq~; f = 1 puts q~[2:] one place further on in M, h, dVe (ahead of it the joint wrapper's eta).
+// At l' = 0 (a locked length, or one held between ramps): the terms in l' left out.
+// 541 operations after common-subexpression elimination.
+inline void unit_s2_r0_tele_locked_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, int f, double* M, double* h, double* dVe) {
+  const double m_s = p.slewing.m;
+  const double L_s = p.slewing.L;
+  const double m_d = p.deployable.m;
+  const double L_d = p.deployable.L;
+  const double m_J = p.m_J;
+  const double psi_t = zd[0];
+  const double d1 = z[1];
+  const double d1_t = zd[1];
+  const double d2 = z[2];
+  const double d2_t = zd[2];
+  const double l = z[3];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double J0 = J[0];
+  const double J1 = J[1];
+  const double J2 = J[2];
+  const double J3 = J[3];
+  const double J4 = J[4];
+  const double J5 = J[5];
+  const double J6 = J[6];
+  const double J7 = J[7];
+  const double J8 = J[8];
+  const double J9 = J[9];
+  const double J10 = J[10];
+  const double J11 = J[11];
+  const double J12 = J[12];
+  const double J13 = J[13];
+  const double J14 = J[14];
+  const double J15 = J[15];
+  const double J16 = J[16];
+  const double J17 = J[17];
+  const double dJ17 = dJ[17];
+  const double J18 = J[18];
+  const double J19 = J[19];
+  const double J20 = J[20];
+  const double dJ20 = dJ[20];
+  const double J21 = J[21];
+  const double dJ21 = dJ[21];
+  const double J22 = J[22];
+  const double dJ22 = dJ[22];
+  const double J23 = J[23];
+  const double dJ23 = dJ[23];
+  const double J24 = J[24];
+  const double J25 = J[25];
+  const double J26 = J[26];
+  const double J27 = J[27];
+  const double J28 = J[28];
+  const double J29 = J[29];
+  const double J30 = J[30];
+  const double J31 = J[31];
+  const double dJ31 = dJ[31];
+  const double J32 = J[32];
+  const double J33 = J[33];
+  const double J34 = J[34];
+  const double J35 = J[35];
+  const double J36 = J[36];
+  const double dJ36 = dJ[36];
+  const double J37 = J[37];
+  const double J38 = J[38];
+  const double dJ38 = dJ[38];
+  const double J39 = J[39];
+  const double J40 = J[40];
+  const double dJ40 = dJ[40];
+  const double J41 = J[41];
+  const double J42 = J[42];
+  const double J43 = J[43];
+  const double J44 = J[44];
+  const double J45 = J[45];
+  const double dJ45 = dJ[45];
+  const double J46 = J[46];
+  const double J47 = J[47];
+  const double J48 = J[48];
+  const double dJ48 = dJ[48];
+  const double J49 = J[49];
+  const double dJ49 = dJ[49];
+  const double J50 = J[50];
+  const double dJ50 = dJ[50];
+  const double J51 = J[51];
+  const double dJ51 = dJ[51];
+  const double J52 = J[52];
+  const double dJ52 = dJ[52];
+  const double J53 = J[53];
+  const double dJ53 = dJ[53];
+  const double t0 = 1.0*m_d;
+  const double t1 = 1.0*m_J + 1.0*m_s + t0;
+  const double t2 = L_s*m_s;
+  const double t3 = 0.5*sin_psi*t2;
+  const double t4 = l*sin_psi*t0;
+  const double t5 = 1.0*l;
+  const double t6 = cos_psi*t5;
+  const double t7 = J0*t6;
+  const double t8 = d1*t7;
+  const double t9 = J1*t6;
+  const double t10 = d2*t9;
+  const double t11 = J2*t6;
+  const double t12 = d1*t11;
+  const double t13 = J3*t6;
+  const double t14 = d2*t13;
+  const double t15 = sin_psi*t5;
+  const double t16 = J0*t15;
+  const double t17 = J2*t15;
+  const double t18 = J1*t15;
+  const double t19 = J3*t15;
+  const double t20 = cos_psi*t0;
+  const double t21 = 1.0*d1;
+  const double t22 = sin_psi*t21;
+  const double t23 = 1.0*d2;
+  const double t24 = sin_psi*t23;
+  const double t25 = 0.5*cos_psi;
+  const double t26 = cos_psi*t21;
+  const double t27 = cos_psi*t23;
+  const double t28 = l*t0;
+  const double t29 = (l*l);
+  const double t30 = d1*d2;
+  const double t31 = 2.0*l;
+  const double t32 = t30*t31;
+  const double t33 = (d1*d1);
+  const double t34 = J21*t5;
+  const double t35 = (d2*d2);
+  const double t36 = J23*t5;
+  const double t37 = J38*t5;
+  const double t38 = J45*t5;
+  const double t39 = 1.0*t29;
+  const double t40 = d1*t5;
+  const double t41 = d2*t5;
+  const double t42 = J22*t5;
+  const double t43 = J40*t5;
+  const double t44 = (1.0/l);
+  const double t45 = 2.0*t44;
+  const double t46 = t30*t45;
+  const double t47 = 1.0*t44;
+  const double t48 = t33*t47;
+  const double t49 = t35*t47;
+  const double t50 = psi_t*t31;
+  const double t51 = d1_t*t50;
+  const double t52 = cos_psi*t51;
+  const double t53 = d2_t*t50;
+  const double t54 = cos_psi*t53;
+  const double t55 = (psi_t*psi_t);
+  const double t56 = sin_psi*t51;
+  const double t57 = sin_psi*t53;
+  const double t58 = d1*t51;
+  const double t59 = d1*t53;
+  const double t60 = d2*t51;
+  const double t61 = d2*t53;
+  const double t62 = d1*t55;
+  const double t63 = d2*t55;
+  const double t64 = d1_t*d2_t;
+  const double t65 = 1.0*t64;
+  const double t66 = (d1_t*d1_t);
+  const double t67 = 1.0*t66;
+  const double t68 = (d2_t*d2_t);
+  const double t69 = 1.0*t68;
+  const double t70 = 0.5*t66;
+  const double t71 = 0.5*t68;
+  const double t72 = psi_t*t5;
+  const double t73 = d1_t*t72;
+  const double t74 = d2_t*t72;
+  const double t75 = t5*t64;
+  const double t76 = l*t70;
+  const double t77 = l*t71;
+  const double t78 = t21*t63;
+  const double t79 = psi_t*t39;
+  const double t80 = d1_t*t79;
+  const double t81 = d2_t*t79;
+  const double t82 = 0.5*t55;
+  const double t83 = t33*t82;
+  const double t84 = t35*t82;
+  const double t85 = t40*t63;
+  const double t86 = l*t83;
+  const double t87 = l*t84;
+  const double t88 = (1.0/(l*l*l));
+  const double t89 = t21*t88;
+  const double t90 = t23*t88;
+  const double t91 = (1.0/(l*l*l*l));
+  const double t92 = 3.0*t30*t91;
+  const double t93 = 1.5*t91;
+  const double t94 = t33*t93;
+  const double t95 = t35*t93;
+  M[0 + (6 + f) * (0)] = t1;
+  M[0 + (6 + f) * (1)] = 0;
+  M[0 + (6 + f) * (2 + f)] = 0.5*L_d*m_d*sin_psi - t10 - t12 - t14 - t3 - t4 - t8;
+  M[0 + (6 + f) * (3 + f)] = -t16 - t17;
+  M[0 + (6 + f) * (4 + f)] = -t18 - t19;
+  M[0 + (6 + f) * (5 + f)] = J4*t22 + J5*t24 + J6*t22 + J7*t24 - J8*t22 - J9*t24 + t20;
+  M[1 + (6 + f) * (1)] = t1;
+  M[1 + (6 + f) * (2 + f)] = -L_d*m_d*t25 + 0.5*L_s*cos_psi*m_s + 1.0*cos_psi*l*m_d - d1*t16 - d1*t17 - d2*t18 - d2*t19;
+  M[1 + (6 + f) * (3 + f)] = t11 + t7;
+  M[1 + (6 + f) * (4 + f)] = t13 + t9;
+  M[1 + (6 + f) * (5 + f)] = -J4*t26 - J5*t27 - J6*t26 - J7*t27 + 1.0*J8*cos_psi*d1 + 1.0*J9*cos_psi*d2 + 1.0*m_d*sin_psi;
+  M[2 + f + (6 + f) * (2 + f)] = J22*t32 + J40*t32 + 0.3333333333333333*(L_d*L_d)*m_d - L_d*t28 + 0.3333333333333333*(L_s*L_s)*m_s + t0*t29 + t33*t34 + t33*t37 + t35*t36 + t35*t38;
+  M[2 + f + (6 + f) * (3 + f)] = J17*t39 + J31*t39;
+  M[2 + f + (6 + f) * (4 + f)] = J20*t39 + J36*t39;
+  M[2 + f + (6 + f) * (5 + f)] = -J12*t40 - J14*t41 - J2*t40 - J26*t40 - J28*t41 - J3*t41 + 1.0*J6*d1*l + 1.0*J7*d2*l;
+  M[3 + f + (6 + f) * (3 + f)] = t34 + t37;
+  M[3 + f + (6 + f) * (4 + f)] = t42 + t43;
+  M[3 + f + (6 + f) * (5 + f)] = -J15*t21 - J16*t23 - J29*t21 - J30*t23 + 1.0*J39*d1 + 1.0*J41*d2;
+  M[4 + f + (6 + f) * (4 + f)] = t36 + t38;
+  M[4 + f + (6 + f) * (5 + f)] = -J18*t21 - J19*t23 - J33*t21 - J35*t23 + 1.0*J43*d1 + 1.0*J46*d2;
+  M[5 + f + (6 + f) * (5 + f)] = J10*t48 + J11*t46 + J13*t49 + J24*t48 + J25*t46 + J27*t49 - J32*t33*t45 - 4.0*J34*t30*t44 - J37*t35*t45 + J42*t48 + J44*t46 + J47*t49 + t0;
+  h[0] = 1.0*J0*d1*l*sin_psi*t55 - J0*t52 + 1.0*J1*d2*l*sin_psi*t55 - J1*t54 + 1.0*J2*d1*l*sin_psi*t55 - J2*t52 + 1.0*J3*d2*l*sin_psi*t55 - J3*t54 + 0.5*L_d*cos_psi*m_d*t55 - l*t20*t55 - t2*t25*t55;
+  h[1] = -J0*t56 - J1*t57 - J2*t56 - J3*t57 + 0.5*L_d*m_d*sin_psi*t55 - t10*t55 - t12*t55 - t14*t55 - t3*t55 - t4*t55 - t55*t8;
+  h[2 + f] = J21*t58 + J22*t59 + J22*t60 + J23*t61 + J38*t58 + J40*t59 + J40*t60 + J45*t61;
+  h[3 + f] = -t34*t62 - t37*t62 - t42*t63 - t43*t63;
+  h[4 + f] = -t36*t63 - t38*t63 - t42*t62 - t43*t62;
+  h[5 + f] = -J12*t73 - J14*t74 - J15*t67 - J16*t65 - J17*t51 - J18*t65 - J19*t69 - J2*t73 - J20*t53 - J21*t70 - J21*t83 - J22*t65 - J22*t78 - J23*t71 - J23*t84 - J26*t73 - J28*t74 - J29*t67 - J3*t74 - J30*t65 - J31*t51 - J33*t65 - J35*t69 - J36*t53 - J38*t70 - J38*t83 + 1.0*J39*t66 - J40*t65 - J40*t78 + 1.0*J41*d1_t*d2_t + 1.0*J43*d1_t*d2_t - J45*t71 - J45*t84 + 1.0*J46*t68 + 1.0*J6*d1_t*l*psi_t + 1.0*J7*d2_t*l*psi_t + 0.5*L_d*m_d*t55 - dJ17*t80 - dJ20*t81 - dJ21*t76 - dJ21*t86 - dJ22*t75 - dJ22*t85 - dJ23*t77 - dJ23*t87 - dJ31*t80 - dJ36*t81 - dJ38*t76 - dJ38*t86 - dJ40*t75 - dJ40*t85 - dJ45*t77 - dJ45*t87 - t28*t55;
+  dVe[0] = 0;
+  dVe[1] = 0;
+  dVe[2 + f] = 0;
+  dVe[3 + f] = J48*t89 + J49*t90 + J51*t89 + J52*t90;
+  dVe[4 + f] = J49*t89 + J50*t90 + J52*t89 + J53*t90;
+  dVe[5 + f] = -J48*t94 - J49*t92 - J50*t95 - J51*t94 - J52*t92 - J53*t95 + 1.0*d1*d2*dJ49*t88 + 1.0*d1*d2*dJ52*t88 + 0.5*dJ48*t33*t88 + 0.5*dJ50*t35*t88 + 0.5*dJ51*t33*t88 + 0.5*dJ53*t35*t88;
+  M[1 + (6 + f) * (0)] = M[0 + (6 + f) * (1)];
+  M[2 + f + (6 + f) * (0)] = M[0 + (6 + f) * (2 + f)];
+  M[3 + f + (6 + f) * (0)] = M[0 + (6 + f) * (3 + f)];
+  M[4 + f + (6 + f) * (0)] = M[0 + (6 + f) * (4 + f)];
+  M[5 + f + (6 + f) * (0)] = M[0 + (6 + f) * (5 + f)];
+  M[2 + f + (6 + f) * (1)] = M[1 + (6 + f) * (2 + f)];
+  M[3 + f + (6 + f) * (1)] = M[1 + (6 + f) * (3 + f)];
+  M[4 + f + (6 + f) * (1)] = M[1 + (6 + f) * (4 + f)];
+  M[5 + f + (6 + f) * (1)] = M[1 + (6 + f) * (5 + f)];
+  M[3 + f + (6 + f) * (2 + f)] = M[2 + f + (6 + f) * (3 + f)];
+  M[4 + f + (6 + f) * (2 + f)] = M[2 + f + (6 + f) * (4 + f)];
+  M[5 + f + (6 + f) * (2 + f)] = M[2 + f + (6 + f) * (5 + f)];
+  M[4 + f + (6 + f) * (3 + f)] = M[3 + f + (6 + f) * (4 + f)];
+  M[5 + f + (6 + f) * (3 + f)] = M[3 + f + (6 + f) * (5 + f)];
+  M[5 + f + (6 + f) * (4 + f)] = M[4 + f + (6 + f) * (5 + f)];
+}
+
+// telescopic unit, 2 transverse and 0 longitudinal modes, without its payload and the joint's rotor and spring.
 // Gravity-gradient potential about D (second order in the body's extent): V = tidal part (V_g + mu m/|D|), dV = dV_g/dq~ (monopole included).
 // 321 operations after common-subexpression elimination.
 inline void unit_s2_r0_tele_gravity_gradient(const BodyParams& p, double mu, const double* J, const double* dJ, const double* D, const double* z, const double* cs, int f, double* V, double* dV) {
@@ -2656,6 +2890,7 @@ void unit_s2_r0_tele_stiffening_attach(const BodyParams& p, const double* z, con
 
 // catalogue entry unit_s2_r0_tele_rigid: the kernels above under the joint wrappers of kernels_internal.hpp
 void unit_s2_r0_tele_rigid_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe) { unit_dynamics<unit_s2_r0_tele_dynamics, 6, 0>(p, J, dJ, z, cs, zd, M, h, dVe); }
+void unit_s2_r0_tele_rigid_locked_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe) { unit_dynamics<unit_s2_r0_tele_locked_dynamics, 6, 0>(p, J, dJ, z, cs, zd, M, h, dVe); }
 void unit_s2_r0_tele_rigid_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s2_r0_tele_gravity_gradient, 0>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s2_r0_tele_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s2_r0_tele_gravity_uniform, 0>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s2_r0_tele_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e) { unit_energy<unit_s2_r0_tele_energy, 0>(p, J, z, cs, zd, e); }
@@ -2667,6 +2902,7 @@ void unit_s2_r0_tele_rigid_payload_energy(const BodyParams& p, const double* z, 
 
 // catalogue entry unit_s2_r0_tele_flex: the kernels above under the joint wrappers of kernels_internal.hpp
 void unit_s2_r0_tele_flex_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe) { unit_dynamics<unit_s2_r0_tele_dynamics, 6, 1>(p, J, dJ, z, cs, zd, M, h, dVe); }
+void unit_s2_r0_tele_flex_locked_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe) { unit_dynamics<unit_s2_r0_tele_locked_dynamics, 6, 1>(p, J, dJ, z, cs, zd, M, h, dVe); }
 void unit_s2_r0_tele_flex_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s2_r0_tele_gravity_gradient, 1>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s2_r0_tele_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s2_r0_tele_gravity_uniform, 1>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s2_r0_tele_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e) { unit_energy<unit_s2_r0_tele_energy, 1>(p, J, z, cs, zd, e); }

@@ -102,6 +102,9 @@ struct BodyKernel {
   GravityFn gravity_uniform;   ///< field = g
   EnergyFn energy;
   const PayloadKernel* payload;  ///< a unit's payload kernels (nullptr on the platform)
+  /// `dynamics` at l' = 0, without the terms of the deployment rate (telescopic units; nullptr
+  /// otherwise): the runtime calls it in place of `dynamics` when l' is exactly 0.
+  DynamicsFn locked_dynamics;
 };
 
 struct AttachKernel {
