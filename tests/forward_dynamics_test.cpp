@@ -144,6 +144,7 @@ TEST_P(StiffenedChainTest, OrderNMatchesDenseSolve) {
     kinematics(m, ws, s.q.data(), s.qd.data());
     try {
       body_terms(m, ws);
+      factor_constraints(m, ws);   // the mass blocks' LDL^T (factor_mass_block) refuses
     } catch (const MassBlockError& e) {
       ASSERT_TRUE(e.stiffened) << e.what();
       ++refused;

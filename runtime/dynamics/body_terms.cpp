@@ -10,14 +10,17 @@ namespace flexsim {
 namespace {
 
 template <int N>
-void body_terms_body(const Model& m, const Body& b, BodyWork& w, int i) {
+void body_terms_body(const Model& m, const Body& b, BodyWork& w) {
   const generated::BodyKernel& k = *b.kernel;
   const int n = small::size<N>(b.n);
   const double* z = w.qt.data() + 2;
   const double* zd = w.qtd.data() + 2;
   double* __restrict dVg = w.dVg.data();
   w.shape_integrals(b);
-  k.dynamics(b.params, w.J.data(), w.dJ.data(), z, w.cs, zd, w.M.data(), w.h.data(), w.dVe.data());
+  // a telescopic unit at rest in l (a locked length, or held between ramps): the kernel without
+  // the terms of l', which vanish exactly
+  const generated::DynamicsFn dynamics = k.locked_dynamics && w.qtd[n - 1] == 0 ? k.locked_dynamics : k.dynamics;
+  dynamics(b.params, w.J.data(), w.dJ.data(), z, w.cs, zd, w.M.data(), w.h.data(), w.dVe.data());
   if (b.payload) b.payload->dynamics(b.params, z, w.cs, zd, w.M.data(), w.h.data());
   double V = 0;
   switch (m.gravity) {
@@ -46,31 +49,31 @@ void body_terms_body(const Model& m, const Body& b, BodyWork& w, int i) {
   const double* __restrict dVe = w.dVe.data();
   const double* __restrict qtd = w.qtd.data();
   double* __restrict wt = w.w.data();
-  double* __restrict L = w.L.data();
   FLEXSIM_UNROLL
   for (int j = 0; j < n; ++j) wt[j] = h[j] + dVe[j] + dVg[j];
-  small::gemv<N, N>(n, n, 1.0, M, w.c.data(), wt);   // w~ = M~ c + h + dV
-  FLEXSIM_UNROLL
-  for (int j = 0; j < n * n; ++j) L[j] = M[j];
-  const bool pd = small::ldlt<N>(L, n, w.L_inv_diag.data());
+  // w~ = M~ c + h + dV: c_i = R^V' q' has its three joint rows only (kinematics.cpp), so only M~'s
+  // first three columns take part
+  small::gemv<N, 3>(n, 3, 1.0, M, w.c.data(), wt);
   for_each_damper(b, qtd, [wt](const Damper& d) {   // w~ -= Q~_nc
     const double f = d.force();
     wt[d.on] += f;
     if (d.against >= 0) wt[d.against] -= f;
   });
-  if (!pd) {
-    throw MassBlockError("mass block of body " + std::to_string(i) + " (" + k.name + ") is not positive definite" +
-                             (b.stiffening ? " (the foreshortening's second-order terms far outside the small-slope range)" : ""),
-                         b.stiffening != nullptr);
-  }
 }
 
 }  // namespace
 
+void throw_mass_block_error(const Model& m, int i) {
+  const Body& b = m.bodies[i];
+  throw MassBlockError("mass block of body " + std::to_string(i) + " (" + b.kernel->name + ") is not positive definite" +
+                           (b.stiffening ? " (the foreshortening's second-order terms far outside the small-slope range)" : ""),
+                       b.stiffening != nullptr);
+}
+
 void body_terms(const Model& m, Workspace& ws) {
   for (int i = 0; i < static_cast<int>(m.bodies.size()); ++i) {
     const Body& b = m.bodies[i];
-    small::with_size(b.n, [&](auto N) { body_terms_body<decltype(N)::value>(m, b, ws.bodies[i], i); });
+    small::with_size(b.n, [&](auto N) { body_terms_body<decltype(N)::value>(m, b, ws.bodies[i]); });
   }
 }
 

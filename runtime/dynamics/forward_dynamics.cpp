@@ -270,6 +270,7 @@ void step4_body(const Model& m, Workspace& ws, int i, double* qdd) {
 
 void factor_constraints(const Model& m, Workspace& ws) {
   sweep(m, true, [&](int i, auto n, auto p, auto k, auto kp) {
+    factor_mass_block<decltype(n)::value>(m, ws, i);
     if (m.bodies[i].n_spec > 0) factor_body<FLEXSIM_SIZES(n, p, k, kp)>(m, ws, i);
   });
 }

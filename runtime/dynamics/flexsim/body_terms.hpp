@@ -1,5 +1,5 @@
 // The per-body terms of the equations of motion (MODEL.md §3), after kinematics(): from the
-// generated kernels, the mass block M~_i (and its LDL^T factors), the velocity terms h_i, the
+// generated kernels, the mass block M~_i, the velocity terms h_i, the
 // elastic and gravity gradients dV_i, and
 //
 //   w~_i = M~_i c_i + h_i + dV_i/dq~_i - Q~_nc,i,   Q~_nc,i = -(damper forces).
@@ -12,6 +12,7 @@
 #include <string>
 
 #include "flexsim/model.hpp"
+#include "flexsim/small.hpp"
 #include "flexsim/workspace.hpp"
 
 namespace flexsim {
@@ -26,13 +27,14 @@ struct Damper {
 };
 
 /// Calls damper(Damper) for the body's joint damper (on beta' = psi' - eta', a flexible joint)
-/// and its modal dampers (on the transverse modal rates delta'_j), at the rates qtd = q~'_i.
+/// and its modal dampers (on the transverse modal rates delta'_j), at the rates qtd = q~'_i; a
+/// coefficient 0 is no damper (its force and power are zero).
 template <class F>
 inline void for_each_damper(const Body& b, const double* qtd, F&& damper) {
   if (b.joint_damping != 0) damper(Damper{b.joint_damping, qtd[3] - qtd[2], 3, 2});
   const int d0 = b.psi_local + 1;
-  for (std::size_t j = 0; j < b.modal_damping.size(); ++j) {
-    damper(Damper{b.modal_damping[j], qtd[d0 + j], d0 + static_cast<int>(j), -1});
+  for (std::size_t j = 0; j < b.modal_damping.size(); ++j) {   // an undamped mode: no force, no power
+    if (b.modal_damping[j] != 0) damper(Damper{b.modal_damping[j], qtd[d0 + j], d0 + static_cast<int>(j), -1});
   }
 }
 
@@ -47,8 +49,19 @@ class MassBlockError : public std::runtime_error {
   bool stiffened;
 };
 
-/// M~_i (and its LDL^T factors), h_i, dV_i and w~_i of every body.
-/// Throws MassBlockError if some M~_i is not positive definite.
+/// M~_i, h_i, dV_i and w~_i of every body.
 void body_terms(const Model& m, Workspace& ws);
+
+[[noreturn]] void throw_mass_block_error(const Model& m, int i);
+
+/// The LDL^T factors of M~_i (BodyWork::L, L_inv_diag), which the multiplier solver needs
+/// (M^{-1} = A M~^{-1} A^T, forward_dynamics.hpp) and a solver in reduced coordinates does not: its
+/// own step, after body_terms(), called body by body from the solver's outward sweep.  N: the
+/// block size at compile time, or 0.  Throws MassBlockError if M~_i is not positive definite.
+template <int N>
+inline void factor_mass_block(const Model& m, Workspace& ws, int i) {
+  BodyWork& w = ws.bodies[i];
+  if (!small::ldlt<N>(w.M.data(), w.L.data(), m.bodies[i].n, w.L_inv_diag.data())) throw_mass_block_error(m, i);
+}
 
 }  // namespace flexsim

@@ -19,8 +19,10 @@
 
 namespace flexsim {
 
-/// The parts that depend on the configuration only: the constraint rows and the block Thomas
-/// factorization of P^c^T M^{-1} P^c.  After kinematics() and body_terms().
+/// The parts that depend on the configuration only: the LDL^T factors of the mass blocks M~_i
+/// (factor_mass_block, body_terms.hpp), the constraint rows and the block Thomas factorization of
+/// P^c^T M^{-1} P^c.  After kinematics() and body_terms().  Throws MassBlockError if some M~_i is
+/// not positive definite.
 void factor_constraints(const Model& m, Workspace& ws);
 
 /// With the factors in the workspace: q'' and Lambda for forces Q (nullptr: none) and specified

@@ -22,36 +22,44 @@ constexpr int size(int n) {
   return N > 0 ? N : n;
 }
 
-/// In place: A = L D L^T for a symmetric positive definite n x n matrix A (column-major, leading
-/// dimension n).  The strictly lower triangle of A becomes that of the unit lower triangular L,
-/// inv_diag the reciprocals of D.  No square roots: with the divisions they are the longest
-/// latencies of these tiny factorizations.  Returns false unless A is positive definite.
+/// A = L D L^T for a symmetric positive definite n x n matrix A (column-major, leading dimension
+/// n; its lower triangle is read): the strictly lower triangle of L becomes that of the unit lower
+/// triangular factor, its diagonal D, inv_diag the reciprocals of D; L's upper triangle is not
+/// written.  L may be A (in place): each entry of A is read before L's entry at its place is
+/// written.  No square roots: with the divisions they are the longest latencies of these tiny
+/// factorizations.  Returns false unless A is positive definite.
 template <int N = 0>
-inline bool ldlt(double* __restrict A, int n_, double* __restrict inv_diag) {
+inline bool ldlt(const double* A, double* L, int n_, double* __restrict inv_diag) {
   const int n = size<N>(n_);
   FLEXSIM_UNROLL
   for (int j = 0; j < n; ++j) {
     double d = A[j + n * j];
     FLEXSIM_UNROLL
-    for (int k = 0; k < j; ++k) d -= A[j + n * k] * A[j + n * k] * A[k + n * k];   // D_k on the diagonal
+    for (int k = 0; k < j; ++k) d -= L[j + n * k] * L[j + n * k] * L[k + n * k];   // D_k on the diagonal
     if (!(d > 0)) return false;
-    A[j + n * j] = d;
+    L[j + n * j] = d;
     const double inv = 1 / d;
     inv_diag[j] = inv;
     FLEXSIM_UNROLL
     for (int i = j + 1; i < n; ++i) {
       double s = A[i + n * j];
       FLEXSIM_UNROLL
-      for (int k = 0; k < j; ++k) s -= A[i + n * k] * A[j + n * k] * A[k + n * k];
-      A[i + n * j] = s * inv;
+      for (int k = 0; k < j; ++k) s -= L[i + n * k] * L[j + n * k] * L[k + n * k];
+      L[i + n * j] = s * inv;
     }
   }
   return true;
 }
 
+/// In place: A = L D L^T, A's lower triangle overwritten by the factors (ldlt above).
+template <int N = 0>
+inline bool ldlt(double* A, int n_, double* __restrict inv_diag) {
+  return ldlt<N>(A, A, n_, inv_diag);
+}
+
 /// x <- (L D L^T)^{-1} x with the factors of ldlt().
 template <int N = 0>
-inline void ldlt_solve(const double* __restrict L, const double* __restrict inv_diag, int n_, double* __restrict x) {
+[[gnu::always_inline]] inline void ldlt_solve(const double* __restrict L, const double* __restrict inv_diag, int n_, double* __restrict x) {
   const int n = size<N>(n_);
   FLEXSIM_UNROLL
   for (int i = 0; i < n; ++i) {
@@ -71,7 +79,7 @@ inline void ldlt_solve(const double* __restrict L, const double* __restrict inv_
 
 /// x^T y for vectors of length n.
 template <int N = 0>
-inline double dot(int n_, const double* __restrict x, const double* __restrict y) {
+[[gnu::always_inline]] inline double dot(int n_, const double* __restrict x, const double* __restrict y) {
   const int n = size<N>(n_);
   double s = 0;
   FLEXSIM_UNROLL
@@ -81,7 +89,7 @@ inline double dot(int n_, const double* __restrict x, const double* __restrict y
 
 /// y <- y + alpha A x for an m x n column-major A.
 template <int M = 0, int N = 0>
-inline void gemv(int m_, int n_, double alpha, const double* __restrict A, const double* __restrict x,
+[[gnu::always_inline]] inline void gemv(int m_, int n_, double alpha, const double* __restrict A, const double* __restrict x,
                  double* __restrict y) {
   const int m = size<M>(m_), n = size<N>(n_);
   FLEXSIM_UNROLL
@@ -94,7 +102,7 @@ inline void gemv(int m_, int n_, double alpha, const double* __restrict A, const
 
 /// y <- y + alpha A^T x for an m x n column-major A.
 template <int M = 0, int N = 0>
-inline void gemv_t(int m_, int n_, double alpha, const double* __restrict A, const double* __restrict x,
+[[gnu::always_inline]] inline void gemv_t(int m_, int n_, double alpha, const double* __restrict A, const double* __restrict x,
                    double* __restrict y) {
   const int m = size<M>(m_), n = size<N>(n_);
   FLEXSIM_UNROLL
