@@ -55,6 +55,7 @@ sanitize: deps
 bench: build
 	$(BUILD)/flexsim_bench_rhs --benchmark_counters_tabular=true
 	$(BUILD)/flexsim_bench_phases
+	$(BUILD)/flexsim_bench_phases --chain paper1 10 100 1000
 	$(BUILD)/flexsim_bench_accel scenes/case1.yaml 100000
 
 generate: deps
