@@ -66,6 +66,9 @@ ENTRY_FUNCTIONS = [
      'BodyEnergy* e', 'unit_energy<{set}_energy, {f}>', 'p, J, z, cs, zd, e'),
     ('attach', 'const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, '
      'const double* jqd, Attachment* a', 'unit_attach<{set}_attach, {f}>', 'p, z, cs, zd, jq, jqd, a'),
+    ('locked_attach', 'const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, '
+     'const double* jqd, Attachment* a', 'unit_attach<{set}_locked_attach, {f}>', 'p, z, cs, zd, jq, jqd, a'),
+    # telescopic shape sets only
     ('payload_dynamics', 'const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, '
      'double* h', 'payload_dynamics<{set}_payload_dynamics, {f}>', 'p, z, cs, zd, M, h'),
     ('with_payload_gravity_gradient', 'const BodyParams& p, double field, const double* J, const double* dJ, '
@@ -334,10 +337,10 @@ def attach_kernel(set_name, parent_type, stiffening=False):
             outputs.append((f'a->RC[{i} + 3 * ({ix(j)})]', out['RC'][i][j]))
     outputs += [(f'a->gamma[{i}]', e) for i, e in enumerate(out['gamma'])]
     where = 'at s = d_x on the platform axis' if parent_type.kind == 'platform' else 'at the tip (d = 0)'
+    # phi''(1) = 0 of a clamped-free mode leaves 1e-31 residues of an exact zero at the tip
+    outputs = [(lhs, sp.sympify(e).xreplace({f: 0 for f in sp.sympify(e).atoms(sp.Float) if abs(f) < 1e-25}))
+               for lhs, e in outputs]
     if stiffening:
-        # phi''(1) = 0 of a clamped-free mode leaves 1e-31 residues of an exact zero at the tip
-        outputs = [(lhs, sp.sympify(e).xreplace({f: 0 for f in sp.sympify(e).atoms(sp.Float) if abs(f) < 1e-25}))
-                   for lhs, e in outputs]
         outputs = [(lhs, e) for lhs, e in outputs if e != 0]
         where += " (the foreshortening's additions, MODEL.md §2a, added to the attachment kernel's)"
     return KernelSpec(
@@ -351,6 +354,16 @@ def attach_kernel(set_name, parent_type, stiffening=False):
         bindings, outputs, substitutions=trig, accumulate=stiffening), n
 
 
+def locked_attach_kernel(d, att):
+    """The attachment kernel `att` of a telescopic parent at l' = 0 (as locked_dynamics_kernel): the
+    velocity terms gamma without those of the deployment rate."""
+    zero = {d.vel[d.l_var]: 0}
+    return KernelSpec(f'{d.bt.name}_locked_attach', att.params,
+                      att.comment + "\n// At the parent's l' = 0 (a locked length, or one held between ramps): the terms in l' left out.",
+                      att.bindings, [(lhs, sp.sympify(e).xreplace(zero)) for lhs, e in att.outputs],
+                      substitutions=att.substitutions)
+
+
 def build_group(job):
     kind, s, r, tele = job
     start = time.process_time()   # CPU seconds: the machine may be shared
@@ -362,6 +375,8 @@ def build_group(job):
         specs.insert(0, integrals_kernel(set_name, d))
     aspec, n_parent = attach_kernel(set_name, bt)
     specs.append(aspec)
+    if tele:
+        specs.append(locked_attach_kernel(d, aspec))
     stiff = None
     if s > 0:
         sspecs, n_sj = stiffening_kernels(bt)
@@ -381,7 +396,7 @@ def build_group(job):
             e['functions'] = [dict(name=f"{e['name']}_{suffix}", params=params,
                                    call=call.format(set=set_name, n=meta['n'], f=e['f']), args=args)
                               for suffix, params, call, args in ENTRY_FUNCTIONS
-                              if tele or suffix != 'locked_dynamics']
+                              if tele or suffix not in ('locked_dynamics', 'locked_attach')]
     # a unit's shape-set kernels are local to its file, but for the integrals and the foreshortening's
     # kernels (the registry's, which wraps the latter for each joint)
     local = set() if kind == 'platform' else {

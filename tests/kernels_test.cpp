@@ -621,15 +621,16 @@ INSTANTIATE_TEST_SUITE_P(Catalogue, PayloadKernelTest, ::testing::ValuesIn(paylo
 
 class AttachKernelTest : public ::testing::TestWithParam<int> {};
 
-TEST_P(AttachKernelTest, BlocksMatchJetDerivativesOfTheKinematics) {
-  const gen::AttachKernel& a = gen::attach_kernels().data[GetParam()];
+// locked: a telescopic parent's kernel at l' = 0 (AttachKernel::locked_attach), at states with l' = 0.
+void check_attachment(const gen::AttachKernel& a, bool locked, int seed) {
   const gen::BodyKernel* bk =
       gen::find_body_kernel(a.parent_kind, a.s, a.r, a.telescopic, a.flex_joint);
   ASSERT_NE(bk, nullptr);
-  std::mt19937 rng(8000 + GetParam());
+  std::mt19937 rng(seed);
   for (int trial = 0; trial < 4; ++trial) {
     // the payload (m_tip, J_tip) does not enter the attachment: with one on every other shape set
-    const Case c = random_case(*bk, a.s % 2 == 1, rng, false);
+    Case c = random_case(*bk, a.s % 2 == 1, rng, false);
+    if (locked) c.qd[c.b.lidx()] = 0;
     const int n = bk->n;
     std::vector<double> jq(3), jqd(3);
     // on a unit the offset d is specified to zero; on the platform d_x is the base position s
@@ -638,7 +639,8 @@ TEST_P(AttachKernelTest, BlocksMatchJetDerivativesOfTheKinematics) {
     jq[2] = uniform(rng, -2, 2);
     jqd = {uniform(rng, -1, 1), uniform(rng, -1, 1), uniform(rng, -1, 1)};
     gen::Attachment out{};
-    a.attach(c.p, c.q.data() + 2, trig(a.flex_joint, c.q).data(), c.qd.data() + 2, jq.data(), jqd.data(), &out);
+    (locked ? a.locked_attach : a.attach)(c.p, c.q.data() + 2, trig(a.flex_joint, c.q).data(), c.qd.data() + 2, jq.data(),
+                                          jqd.data(), &out);
     const auto qr = to_real(c.q), jr = to_real(jq);
     std::vector<Real> zq(n, 0), zj(3, 0);
     const auto f0 = ref::attachment(c.b, ref::line(qr, zq), ref::line(jr, zj));
@@ -664,6 +666,22 @@ TEST_P(AttachKernelTest, BlocksMatchJetDerivativesOfTheKinematics) {
           << a.name << " gamma";
     }
   }
+}
+
+TEST_P(AttachKernelTest, BlocksMatchJetDerivativesOfTheKinematics) {
+  check_attachment(gen::attach_kernels().data[GetParam()], false, 8000 + GetParam());
+}
+
+// The kernel of a telescopic parent at rest in l, which leaves out the terms of l' in gamma:
+// against the same jet derivatives at l' = 0.  Other parents have none.
+TEST_P(AttachKernelTest, LockedLengthBlocksMatchJetDerivativesAtRest) {
+  const gen::AttachKernel& a = gen::attach_kernels().data[GetParam()];
+  if (a.parent_kind == gen::BodyKind::Platform || !a.telescopic) {
+    EXPECT_EQ(a.locked_attach, nullptr) << a.name;
+    return;
+  }
+  ASSERT_NE(a.locked_attach, nullptr) << a.name;
+  check_attachment(a, true, 8500 + GetParam());
 }
 
 std::string attach_name(const ::testing::TestParamInfo<int>& info) { return gen::attach_kernels().data[info.param].name; }

@@ -146,6 +146,7 @@ void unit_s0_r0_tele_rigid_gravity_gradient(const BodyParams& p, double field, c
 void unit_s0_r0_tele_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s0_r0_tele_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s0_r0_tele_rigid_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void unit_s0_r0_tele_rigid_locked_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
 void unit_s0_r0_tele_rigid_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h);
 void unit_s0_r0_tele_rigid_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s0_r0_tele_rigid_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -156,6 +157,7 @@ void unit_s0_r0_tele_flex_gravity_gradient(const BodyParams& p, double field, co
 void unit_s0_r0_tele_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s0_r0_tele_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s0_r0_tele_flex_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void unit_s0_r0_tele_flex_locked_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
 void unit_s0_r0_tele_flex_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h);
 void unit_s0_r0_tele_flex_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s0_r0_tele_flex_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -189,6 +191,7 @@ void unit_s0_r1_tele_rigid_gravity_gradient(const BodyParams& p, double field, c
 void unit_s0_r1_tele_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s0_r1_tele_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s0_r1_tele_rigid_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void unit_s0_r1_tele_rigid_locked_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
 void unit_s0_r1_tele_rigid_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h);
 void unit_s0_r1_tele_rigid_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s0_r1_tele_rigid_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -199,6 +202,7 @@ void unit_s0_r1_tele_flex_gravity_gradient(const BodyParams& p, double field, co
 void unit_s0_r1_tele_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s0_r1_tele_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s0_r1_tele_flex_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void unit_s0_r1_tele_flex_locked_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
 void unit_s0_r1_tele_flex_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h);
 void unit_s0_r1_tele_flex_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s0_r1_tele_flex_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -243,6 +247,7 @@ void unit_s1_r0_tele_rigid_gravity_gradient(const BodyParams& p, double field, c
 void unit_s1_r0_tele_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s1_r0_tele_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s1_r0_tele_rigid_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void unit_s1_r0_tele_rigid_locked_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
 void unit_s1_r0_tele_rigid_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h);
 void unit_s1_r0_tele_rigid_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s1_r0_tele_rigid_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -253,6 +258,7 @@ void unit_s1_r0_tele_flex_gravity_gradient(const BodyParams& p, double field, co
 void unit_s1_r0_tele_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s1_r0_tele_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s1_r0_tele_flex_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void unit_s1_r0_tele_flex_locked_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
 void unit_s1_r0_tele_flex_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h);
 void unit_s1_r0_tele_flex_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s1_r0_tele_flex_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -297,6 +303,7 @@ void unit_s1_r1_tele_rigid_gravity_gradient(const BodyParams& p, double field, c
 void unit_s1_r1_tele_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s1_r1_tele_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s1_r1_tele_rigid_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void unit_s1_r1_tele_rigid_locked_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
 void unit_s1_r1_tele_rigid_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h);
 void unit_s1_r1_tele_rigid_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s1_r1_tele_rigid_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -307,6 +314,7 @@ void unit_s1_r1_tele_flex_gravity_gradient(const BodyParams& p, double field, co
 void unit_s1_r1_tele_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s1_r1_tele_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s1_r1_tele_flex_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void unit_s1_r1_tele_flex_locked_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
 void unit_s1_r1_tele_flex_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h);
 void unit_s1_r1_tele_flex_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s1_r1_tele_flex_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -351,6 +359,7 @@ void unit_s2_r0_tele_rigid_gravity_gradient(const BodyParams& p, double field, c
 void unit_s2_r0_tele_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s2_r0_tele_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s2_r0_tele_rigid_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void unit_s2_r0_tele_rigid_locked_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
 void unit_s2_r0_tele_rigid_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h);
 void unit_s2_r0_tele_rigid_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s2_r0_tele_rigid_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -361,6 +370,7 @@ void unit_s2_r0_tele_flex_gravity_gradient(const BodyParams& p, double field, co
 void unit_s2_r0_tele_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s2_r0_tele_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s2_r0_tele_flex_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void unit_s2_r0_tele_flex_locked_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
 void unit_s2_r0_tele_flex_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h);
 void unit_s2_r0_tele_flex_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s2_r0_tele_flex_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -405,6 +415,7 @@ void unit_s2_r1_tele_rigid_gravity_gradient(const BodyParams& p, double field, c
 void unit_s2_r1_tele_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s2_r1_tele_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s2_r1_tele_rigid_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void unit_s2_r1_tele_rigid_locked_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
 void unit_s2_r1_tele_rigid_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h);
 void unit_s2_r1_tele_rigid_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s2_r1_tele_rigid_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -415,6 +426,7 @@ void unit_s2_r1_tele_flex_gravity_gradient(const BodyParams& p, double field, co
 void unit_s2_r1_tele_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s2_r1_tele_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s2_r1_tele_flex_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void unit_s2_r1_tele_flex_locked_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
 void unit_s2_r1_tele_flex_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h);
 void unit_s2_r1_tele_flex_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s2_r1_tele_flex_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -459,6 +471,7 @@ void unit_s3_r0_tele_rigid_gravity_gradient(const BodyParams& p, double field, c
 void unit_s3_r0_tele_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s3_r0_tele_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s3_r0_tele_rigid_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void unit_s3_r0_tele_rigid_locked_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
 void unit_s3_r0_tele_rigid_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h);
 void unit_s3_r0_tele_rigid_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s3_r0_tele_rigid_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -469,6 +482,7 @@ void unit_s3_r0_tele_flex_gravity_gradient(const BodyParams& p, double field, co
 void unit_s3_r0_tele_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s3_r0_tele_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s3_r0_tele_flex_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void unit_s3_r0_tele_flex_locked_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
 void unit_s3_r0_tele_flex_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h);
 void unit_s3_r0_tele_flex_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s3_r0_tele_flex_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -513,6 +527,7 @@ void unit_s3_r1_tele_rigid_gravity_gradient(const BodyParams& p, double field, c
 void unit_s3_r1_tele_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s3_r1_tele_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s3_r1_tele_rigid_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void unit_s3_r1_tele_rigid_locked_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
 void unit_s3_r1_tele_rigid_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h);
 void unit_s3_r1_tele_rigid_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s3_r1_tele_rigid_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -523,6 +538,7 @@ void unit_s3_r1_tele_flex_gravity_gradient(const BodyParams& p, double field, co
 void unit_s3_r1_tele_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s3_r1_tele_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s3_r1_tele_flex_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void unit_s3_r1_tele_flex_locked_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
 void unit_s3_r1_tele_flex_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h);
 void unit_s3_r1_tele_flex_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s3_r1_tele_flex_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -567,6 +583,7 @@ void unit_s4_r0_tele_rigid_gravity_gradient(const BodyParams& p, double field, c
 void unit_s4_r0_tele_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s4_r0_tele_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s4_r0_tele_rigid_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void unit_s4_r0_tele_rigid_locked_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
 void unit_s4_r0_tele_rigid_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h);
 void unit_s4_r0_tele_rigid_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s4_r0_tele_rigid_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -577,6 +594,7 @@ void unit_s4_r0_tele_flex_gravity_gradient(const BodyParams& p, double field, co
 void unit_s4_r0_tele_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s4_r0_tele_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s4_r0_tele_flex_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void unit_s4_r0_tele_flex_locked_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
 void unit_s4_r0_tele_flex_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h);
 void unit_s4_r0_tele_flex_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s4_r0_tele_flex_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -621,6 +639,7 @@ void unit_s4_r1_tele_rigid_gravity_gradient(const BodyParams& p, double field, c
 void unit_s4_r1_tele_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s4_r1_tele_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s4_r1_tele_rigid_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void unit_s4_r1_tele_rigid_locked_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
 void unit_s4_r1_tele_rigid_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h);
 void unit_s4_r1_tele_rigid_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s4_r1_tele_rigid_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -631,6 +650,7 @@ void unit_s4_r1_tele_flex_gravity_gradient(const BodyParams& p, double field, co
 void unit_s4_r1_tele_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s4_r1_tele_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s4_r1_tele_flex_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void unit_s4_r1_tele_flex_locked_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
 void unit_s4_r1_tele_flex_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h);
 void unit_s4_r1_tele_flex_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s4_r1_tele_flex_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);

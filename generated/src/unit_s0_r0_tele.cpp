@@ -389,6 +389,59 @@ inline void unit_s0_r0_tele_attach(const BodyParams& /*p*/, const double* z, con
   a->gamma[2] = 0;
 }
 
+// Attachment of a child at the tip (d = 0) of this body; jq = (d_x, d_y, alpha).
+// g = D_child - D_parent, theta_rel = theta - psi_parent, B = d(g, theta)/d(jq), RC = d(g, theta)/dq~_parent (column-major 3x4, columns 2.. shifted by f),
+// gamma = second-order velocity terms of (g, theta).
+// At the parent's l' = 0 (a locked length, or one held between ramps): the terms in l' left out.
+// 29 operations after common-subexpression elimination.
+inline void unit_s0_r0_tele_locked_attach(const BodyParams& /*p*/, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a) {
+  const double psi_t = zd[0];
+  const double l = z[1];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double dx_t = jqd[0];
+  const double dy = jq[1];
+  const double dy_t = jqd[1];
+  const double alpha = jq[2];
+  const double t0 = cos_psi*l;
+  const double t1 = -dy*sin_psi + t0;
+  const double t2 = cos_psi*dy;
+  const double t3 = l*sin_psi;
+  const double t4 = t2 + t3;
+  const double t5 = 2*psi_t;
+  const double t6 = dy_t*t5;
+  const double t7 = (psi_t*psi_t);
+  a->g[0] = t1;
+  a->g[1] = t4;
+  a->ploc[0] = l;
+  a->ploc[1] = dy;
+  a->theta_rel = alpha;
+  a->B[0] = cos_psi;
+  a->B[3] = -sin_psi;
+  a->B[6] = 0;
+  a->B[1] = sin_psi;
+  a->B[4] = cos_psi;
+  a->B[7] = 0;
+  a->B[2] = 0;
+  a->B[5] = 0;
+  a->B[8] = 1;
+  a->RC[0 + 3 * (0)] = 0;
+  a->RC[0 + 3 * (1)] = 0;
+  a->RC[0 + 3 * (2 + f)] = -t4;
+  a->RC[0 + 3 * (3 + f)] = cos_psi;
+  a->RC[1 + 3 * (0)] = 0;
+  a->RC[1 + 3 * (1)] = 0;
+  a->RC[1 + 3 * (2 + f)] = t1;
+  a->RC[1 + 3 * (3 + f)] = sin_psi;
+  a->RC[2 + 3 * (0)] = 0;
+  a->RC[2 + 3 * (1)] = 0;
+  a->RC[2 + 3 * (2 + f)] = 1;
+  a->RC[2 + 3 * (3 + f)] = 0;
+  a->gamma[0] = -cos_psi*t6 - dx_t*sin_psi*t5 + dy*sin_psi*t7 - t0*t7;
+  a->gamma[1] = 2*cos_psi*dx_t*psi_t - sin_psi*t6 - t2*t7 - t3*t7;
+  a->gamma[2] = 0;
+}
+
 }  // namespace
 
 // catalogue entry unit_s0_r0_tele_rigid: the kernels above under the joint wrappers of kernels_internal.hpp
@@ -398,6 +451,7 @@ void unit_s0_r0_tele_rigid_gravity_gradient(const BodyParams& p, double field, c
 void unit_s0_r0_tele_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s0_r0_tele_gravity_uniform, 0>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s0_r0_tele_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e) { unit_energy<unit_s0_r0_tele_energy, 0>(p, J, z, cs, zd, e); }
 void unit_s0_r0_tele_rigid_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s0_r0_tele_attach, 0>(p, z, cs, zd, jq, jqd, a); }
+void unit_s0_r0_tele_rigid_locked_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s0_r0_tele_locked_attach, 0>(p, z, cs, zd, jq, jqd, a); }
 void unit_s0_r0_tele_rigid_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h) { payload_dynamics<unit_s0_r0_tele_payload_dynamics, 0>(p, z, cs, zd, M, h); }
 void unit_s0_r0_tele_rigid_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s0_r0_tele_with_payload_gravity_gradient, 0>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s0_r0_tele_rigid_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s0_r0_tele_with_payload_gravity_uniform, 0>(p, field, J, dJ, D, z, cs, V, dV); }
@@ -410,6 +464,7 @@ void unit_s0_r0_tele_flex_gravity_gradient(const BodyParams& p, double field, co
 void unit_s0_r0_tele_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s0_r0_tele_gravity_uniform, 1>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s0_r0_tele_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e) { unit_energy<unit_s0_r0_tele_energy, 1>(p, J, z, cs, zd, e); }
 void unit_s0_r0_tele_flex_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s0_r0_tele_attach, 1>(p, z, cs, zd, jq, jqd, a); }
+void unit_s0_r0_tele_flex_locked_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s0_r0_tele_locked_attach, 1>(p, z, cs, zd, jq, jqd, a); }
 void unit_s0_r0_tele_flex_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h) { payload_dynamics<unit_s0_r0_tele_payload_dynamics, 1>(p, z, cs, zd, M, h); }
 void unit_s0_r0_tele_flex_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s0_r0_tele_with_payload_gravity_gradient, 1>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s0_r0_tele_flex_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s0_r0_tele_with_payload_gravity_uniform, 1>(p, field, J, dJ, D, z, cs, V, dV); }

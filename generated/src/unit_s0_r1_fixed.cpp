@@ -286,7 +286,7 @@ inline void unit_s0_r1_fixed_payload_energy(const BodyParams& p, const double* z
 // Attachment of a child at the tip (d = 0) of this body; jq = (d_x, d_y, alpha).
 // g = D_child - D_parent, theta_rel = theta - psi_parent, B = d(g, theta)/d(jq), RC = d(g, theta)/dq~_parent (column-major 3x4, columns 2.. shifted by f),
 // gamma = second-order velocity terms of (g, theta).
-// 83 operations after common-subexpression elimination.
+// 56 operations after common-subexpression elimination.
 inline void unit_s0_r1_fixed_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a) {
   const double L_s = p.slewing.L;
   const double psi_t = zd[0];
@@ -303,24 +303,21 @@ inline void unit_s0_r1_fixed_attach(const BodyParams& p, const double* z, const 
   const double t2 = cos_psi*t1 - dy*sin_psi;
   const double t3 = cos_psi*dy;
   const double t4 = sin_psi*t1 + t3;
-  const double t5 = (1.0/L_s);
-  const double t6 = e1*t5;
-  const double t7 = 1.3317883025903717e-31*t6 + 1;
-  const double t8 = 2*psi_t;
-  const double t9 = dy_t*t8;
-  const double t10 = (psi_t*psi_t);
-  const double t11 = L_s*t10;
-  const double t12 = t0*t10;
-  const double t13 = 2.4674011002723395*(dx_t*dx_t)*e1/(L_s*L_s);
+  const double t5 = 2*psi_t;
+  const double t6 = dy_t*t5;
+  const double t7 = (psi_t*psi_t);
+  const double t8 = L_s*t7;
+  const double t9 = t0*t7;
+  const double t10 = 2.4674011002723395*(dx_t*dx_t)*e1/(L_s*L_s);
   a->g[0] = t2;
   a->g[1] = t4;
   a->ploc[0] = t1;
   a->ploc[1] = dy;
   a->theta_rel = alpha;
-  a->B[0] = cos_psi*t7;
+  a->B[0] = cos_psi;
   a->B[3] = -sin_psi;
   a->B[6] = 0;
-  a->B[1] = sin_psi*t7;
+  a->B[1] = sin_psi;
   a->B[4] = cos_psi;
   a->B[7] = 0;
   a->B[2] = 0;
@@ -338,8 +335,8 @@ inline void unit_s0_r1_fixed_attach(const BodyParams& p, const double* z, const 
   a->RC[2 + 3 * (1)] = 0;
   a->RC[2 + 3 * (2 + f)] = 1;
   a->RC[2 + 3 * (3 + f)] = 0;
-  a->gamma[0] = 2.6635766051807433e-31*cos_psi*dx_t*e1_t*t5 - cos_psi*t11 - cos_psi*t12 - cos_psi*t13 - cos_psi*t9 - 2.6635766051807433e-31*dx_t*psi_t*sin_psi*t6 - dx_t*sin_psi*t8 + dy*sin_psi*t10 - 2.0*e1_t*psi_t*sin_psi;
-  a->gamma[1] = 2.6635766051807433e-31*cos_psi*dx_t*e1*psi_t*t5 + 2*cos_psi*dx_t*psi_t + 2.0*cos_psi*e1_t*psi_t + 2.6635766051807433e-31*dx_t*e1_t*sin_psi*t5 - sin_psi*t11 - sin_psi*t12 - sin_psi*t13 - sin_psi*t9 - t10*t3;
+  a->gamma[0] = -cos_psi*t10 - cos_psi*t6 - cos_psi*t8 - cos_psi*t9 - dx_t*sin_psi*t5 + dy*sin_psi*t7 - 2.0*e1_t*psi_t*sin_psi;
+  a->gamma[1] = 2*cos_psi*dx_t*psi_t + 2.0*cos_psi*e1_t*psi_t - sin_psi*t10 - sin_psi*t6 - sin_psi*t8 - sin_psi*t9 - t3*t7;
   a->gamma[2] = 0;
 }
 

@@ -684,7 +684,7 @@ inline void unit_s0_r1_tele_payload_energy(const BodyParams& p, const double* z,
 // Attachment of a child at the tip (d = 0) of this body; jq = (d_x, d_y, alpha).
 // g = D_child - D_parent, theta_rel = theta - psi_parent, B = d(g, theta)/d(jq), RC = d(g, theta)/dq~_parent (column-major 3x5, columns 2.. shifted by f),
 // gamma = second-order velocity terms of (g, theta).
-// 95 operations after common-subexpression elimination.
+// 62 operations after common-subexpression elimination.
 inline void unit_s0_r1_tele_attach(const BodyParams& /*p*/, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a) {
   const double psi_t = zd[0];
   const double e1 = z[1];
@@ -702,30 +702,22 @@ inline void unit_s0_r1_tele_attach(const BodyParams& /*p*/, const double* z, con
   const double t2 = cos_psi*t1 - dy*sin_psi;
   const double t3 = cos_psi*dy;
   const double t4 = sin_psi*t1 + t3;
-  const double t5 = (1.0/l);
-  const double t6 = e1*t5;
-  const double t7 = 1.3317883025903717e-31*t6 + 1;
-  const double t8 = 2*psi_t;
-  const double t9 = dy_t*t8;
-  const double t10 = sin_psi*t8;
-  const double t11 = (psi_t*psi_t);
-  const double t12 = l*t11;
-  const double t13 = t0*t11;
-  const double t14 = e1/(l*l);
-  const double t15 = cos_psi*t14;
-  const double t16 = 2.6635766051807433e-31*dx_t;
-  const double t17 = l_t*t16;
-  const double t18 = 2.4674011002723395*(dx_t*dx_t);
-  const double t19 = sin_psi*t14;
+  const double t5 = 2*psi_t;
+  const double t6 = dy_t*t5;
+  const double t7 = sin_psi*t5;
+  const double t8 = (psi_t*psi_t);
+  const double t9 = l*t8;
+  const double t10 = t0*t8;
+  const double t11 = 2.4674011002723395*(dx_t*dx_t)*e1/(l*l);
   a->g[0] = t2;
   a->g[1] = t4;
   a->ploc[0] = t1;
   a->ploc[1] = dy;
   a->theta_rel = alpha;
-  a->B[0] = cos_psi*t7;
+  a->B[0] = cos_psi;
   a->B[3] = -sin_psi;
   a->B[6] = 0;
-  a->B[1] = sin_psi*t7;
+  a->B[1] = sin_psi;
   a->B[4] = cos_psi;
   a->B[7] = 0;
   a->B[2] = 0;
@@ -746,8 +738,69 @@ inline void unit_s0_r1_tele_attach(const BodyParams& /*p*/, const double* z, con
   a->RC[2 + 3 * (2 + f)] = 1;
   a->RC[2 + 3 * (3 + f)] = 0;
   a->RC[2 + 3 * (4 + f)] = 0;
-  a->gamma[0] = 2.6635766051807433e-31*cos_psi*dx_t*e1_t*t5 - cos_psi*t12 - cos_psi*t13 - cos_psi*t9 - dx_t*t10 + dy*sin_psi*t11 - 2.0*e1_t*psi_t*sin_psi - l_t*t10 - psi_t*sin_psi*t16*t6 - t15*t17 - t15*t18;
-  a->gamma[1] = 2.6635766051807433e-31*cos_psi*dx_t*e1*psi_t*t5 + 2*cos_psi*dx_t*psi_t + 2.0*cos_psi*e1_t*psi_t + 2*cos_psi*l_t*psi_t + 2.6635766051807433e-31*dx_t*e1_t*sin_psi*t5 - sin_psi*t12 - sin_psi*t13 - sin_psi*t9 - t11*t3 - t17*t19 - t18*t19;
+  a->gamma[0] = -cos_psi*t10 - cos_psi*t11 - cos_psi*t6 - cos_psi*t9 - dx_t*t7 + dy*sin_psi*t8 - 2.0*e1_t*psi_t*sin_psi - l_t*t7;
+  a->gamma[1] = 2*cos_psi*dx_t*psi_t + 2.0*cos_psi*e1_t*psi_t + 2*cos_psi*l_t*psi_t - sin_psi*t10 - sin_psi*t11 - sin_psi*t6 - sin_psi*t9 - t3*t8;
+  a->gamma[2] = 0;
+}
+
+// Attachment of a child at the tip (d = 0) of this body; jq = (d_x, d_y, alpha).
+// g = D_child - D_parent, theta_rel = theta - psi_parent, B = d(g, theta)/d(jq), RC = d(g, theta)/dq~_parent (column-major 3x5, columns 2.. shifted by f),
+// gamma = second-order velocity terms of (g, theta).
+// At the parent's l' = 0 (a locked length, or one held between ramps): the terms in l' left out.
+// 56 operations after common-subexpression elimination.
+inline void unit_s0_r1_tele_locked_attach(const BodyParams& /*p*/, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a) {
+  const double psi_t = zd[0];
+  const double e1 = z[1];
+  const double e1_t = zd[1];
+  const double l = z[2];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double dx_t = jqd[0];
+  const double dy = jq[1];
+  const double dy_t = jqd[1];
+  const double alpha = jq[2];
+  const double t0 = 1.0*e1;
+  const double t1 = l + t0;
+  const double t2 = cos_psi*t1 - dy*sin_psi;
+  const double t3 = cos_psi*dy;
+  const double t4 = sin_psi*t1 + t3;
+  const double t5 = 2*psi_t;
+  const double t6 = dy_t*t5;
+  const double t7 = (psi_t*psi_t);
+  const double t8 = l*t7;
+  const double t9 = t0*t7;
+  const double t10 = 2.4674011002723395*(dx_t*dx_t)*e1/(l*l);
+  a->g[0] = t2;
+  a->g[1] = t4;
+  a->ploc[0] = t1;
+  a->ploc[1] = dy;
+  a->theta_rel = alpha;
+  a->B[0] = cos_psi;
+  a->B[3] = -sin_psi;
+  a->B[6] = 0;
+  a->B[1] = sin_psi;
+  a->B[4] = cos_psi;
+  a->B[7] = 0;
+  a->B[2] = 0;
+  a->B[5] = 0;
+  a->B[8] = 1;
+  a->RC[0 + 3 * (0)] = 0;
+  a->RC[0 + 3 * (1)] = 0;
+  a->RC[0 + 3 * (2 + f)] = -t4;
+  a->RC[0 + 3 * (3 + f)] = 1.0*cos_psi;
+  a->RC[0 + 3 * (4 + f)] = cos_psi;
+  a->RC[1 + 3 * (0)] = 0;
+  a->RC[1 + 3 * (1)] = 0;
+  a->RC[1 + 3 * (2 + f)] = t2;
+  a->RC[1 + 3 * (3 + f)] = 1.0*sin_psi;
+  a->RC[1 + 3 * (4 + f)] = sin_psi;
+  a->RC[2 + 3 * (0)] = 0;
+  a->RC[2 + 3 * (1)] = 0;
+  a->RC[2 + 3 * (2 + f)] = 1;
+  a->RC[2 + 3 * (3 + f)] = 0;
+  a->RC[2 + 3 * (4 + f)] = 0;
+  a->gamma[0] = -cos_psi*t10 - cos_psi*t6 - cos_psi*t8 - cos_psi*t9 - dx_t*sin_psi*t5 + dy*sin_psi*t7 - 2.0*e1_t*psi_t*sin_psi;
+  a->gamma[1] = 2*cos_psi*dx_t*psi_t + 2.0*cos_psi*e1_t*psi_t - sin_psi*t10 - sin_psi*t6 - sin_psi*t8 - sin_psi*t9 - t3*t7;
   a->gamma[2] = 0;
 }
 
@@ -851,6 +904,7 @@ void unit_s0_r1_tele_rigid_gravity_gradient(const BodyParams& p, double field, c
 void unit_s0_r1_tele_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s0_r1_tele_gravity_uniform, 0>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s0_r1_tele_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e) { unit_energy<unit_s0_r1_tele_energy, 0>(p, J, z, cs, zd, e); }
 void unit_s0_r1_tele_rigid_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s0_r1_tele_attach, 0>(p, z, cs, zd, jq, jqd, a); }
+void unit_s0_r1_tele_rigid_locked_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s0_r1_tele_locked_attach, 0>(p, z, cs, zd, jq, jqd, a); }
 void unit_s0_r1_tele_rigid_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h) { payload_dynamics<unit_s0_r1_tele_payload_dynamics, 0>(p, z, cs, zd, M, h); }
 void unit_s0_r1_tele_rigid_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s0_r1_tele_with_payload_gravity_gradient, 0>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s0_r1_tele_rigid_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s0_r1_tele_with_payload_gravity_uniform, 0>(p, field, J, dJ, D, z, cs, V, dV); }
@@ -863,6 +917,7 @@ void unit_s0_r1_tele_flex_gravity_gradient(const BodyParams& p, double field, co
 void unit_s0_r1_tele_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s0_r1_tele_gravity_uniform, 1>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s0_r1_tele_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e) { unit_energy<unit_s0_r1_tele_energy, 1>(p, J, z, cs, zd, e); }
 void unit_s0_r1_tele_flex_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s0_r1_tele_attach, 1>(p, z, cs, zd, jq, jqd, a); }
+void unit_s0_r1_tele_flex_locked_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s0_r1_tele_locked_attach, 1>(p, z, cs, zd, jq, jqd, a); }
 void unit_s0_r1_tele_flex_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h) { payload_dynamics<unit_s0_r1_tele_payload_dynamics, 1>(p, z, cs, zd, M, h); }
 void unit_s0_r1_tele_flex_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s0_r1_tele_with_payload_gravity_gradient, 1>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s0_r1_tele_flex_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s0_r1_tele_with_payload_gravity_uniform, 1>(p, field, J, dJ, D, z, cs, V, dV); }

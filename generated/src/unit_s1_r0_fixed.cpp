@@ -308,7 +308,7 @@ inline void unit_s1_r0_fixed_payload_energy(const BodyParams& p, const double* z
 // Attachment of a child at the tip (d = 0) of this body; jq = (d_x, d_y, alpha).
 // g = D_child - D_parent, theta_rel = theta - psi_parent, B = d(g, theta)/d(jq), RC = d(g, theta)/dq~_parent (column-major 3x4, columns 2.. shifted by f),
 // gamma = second-order velocity terms of (g, theta).
-// 95 operations after common-subexpression elimination.
+// 72 operations after common-subexpression elimination.
 inline void unit_s1_r0_fixed_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a) {
   const double L_s = p.slewing.L;
   const double psi_t = zd[0];
@@ -329,16 +329,13 @@ inline void unit_s1_r0_fixed_attach(const BodyParams& p, const double* z, const 
   const double t6 = (1.0/L_s);
   const double t7 = 1.3765054846725349*t6;
   const double t8 = d1*t7;
-  const double t9 = (1.0/(L_s*L_s));
-  const double t10 = d1*t9;
-  const double t11 = 2.0*psi_t;
-  const double t12 = 2*psi_t;
-  const double t13 = dy_t*t12;
-  const double t14 = (psi_t*psi_t);
-  const double t15 = d1_t*sin_psi;
-  const double t16 = 2.7530109693450697*dx_t*t6;
-  const double t17 = d1*psi_t*t16;
-  const double t18 = (dx_t*dx_t);
+  const double t9 = 2.0*psi_t;
+  const double t10 = 2*psi_t;
+  const double t11 = dy_t*t10;
+  const double t12 = (psi_t*psi_t);
+  const double t13 = d1_t*sin_psi;
+  const double t14 = 2.7530109693450697*dx_t*t6;
+  const double t15 = d1*psi_t*t14;
   a->g[0] = t3;
   a->g[1] = t5;
   a->ploc[0] = L_s;
@@ -350,7 +347,7 @@ inline void unit_s1_r0_fixed_attach(const BodyParams& p, const double* z, const 
   a->B[1] = cos_psi*t8 + sin_psi;
   a->B[4] = cos_psi;
   a->B[7] = 0;
-  a->B[2] = -5.9164567891575885e-31*t10;
+  a->B[2] = 0;
   a->B[5] = 0;
   a->B[8] = 1;
   a->RC[0 + 3 * (0)] = 0;
@@ -365,9 +362,9 @@ inline void unit_s1_r0_fixed_attach(const BodyParams& p, const double* z, const 
   a->RC[2 + 3 * (1)] = 0;
   a->RC[2 + 3 * (2 + f)] = 1;
   a->RC[2 + 3 * (3 + f)] = t7;
-  a->gamma[0] = -cos_psi*d1_t*t11 - cos_psi*t13 - cos_psi*t17 + 1.0*d1*sin_psi*t14 + 3.944304526105059e-31*d1*sin_psi*t18*t9 - dx_t*sin_psi*t12 + dy*sin_psi*t14 - t0*t14 - t15*t16;
-  a->gamma[1] = 2.7530109693450697*cos_psi*d1_t*dx_t*t6 + 2*cos_psi*dx_t*psi_t - cos_psi*dy*t14 - cos_psi*t1*t14 - 3.944304526105059e-31*cos_psi*t10*t18 - sin_psi*t13 - sin_psi*t17 - t11*t15 - t14*t4;
-  a->gamma[2] = -1.1832913578315177e-30*d1_t*dx_t*t9 + 3.944304526105059e-31*d1*t18/(L_s*L_s*L_s);
+  a->gamma[0] = -cos_psi*d1_t*t9 - cos_psi*t11 - cos_psi*t15 + 1.0*d1*sin_psi*t12 - dx_t*sin_psi*t10 + dy*sin_psi*t12 - t0*t12 - t13*t14;
+  a->gamma[1] = 2.7530109693450697*cos_psi*d1_t*dx_t*t6 + 2*cos_psi*dx_t*psi_t - cos_psi*dy*t12 - cos_psi*t1*t12 - sin_psi*t11 - sin_psi*t15 - t12*t4 - t13*t9;
+  a->gamma[2] = 0;
 }
 
 }  // namespace

@@ -716,7 +716,7 @@ inline void unit_s1_r0_tele_payload_energy(const BodyParams& p, const double* z,
 // Attachment of a child at the tip (d = 0) of this body; jq = (d_x, d_y, alpha).
 // g = D_child - D_parent, theta_rel = theta - psi_parent, B = d(g, theta)/d(jq), RC = d(g, theta)/dq~_parent (column-major 3x5, columns 2.. shifted by f),
 // gamma = second-order velocity terms of (g, theta).
-// 123 operations after common-subexpression elimination.
+// 102 operations after common-subexpression elimination.
 inline void unit_s1_r0_tele_attach(const BodyParams& /*p*/, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a) {
   const double psi_t = zd[0];
   const double d1 = z[1];
@@ -746,13 +746,10 @@ inline void unit_s1_r0_tele_attach(const BodyParams& /*p*/, const double* z, con
   const double t14 = sin_psi*t12;
   const double t15 = (psi_t*psi_t);
   const double t16 = d1_t*sin_psi;
-  const double t17 = 2.7530109693450697*dx_t*t6;
-  const double t18 = d1*psi_t*t17;
-  const double t19 = (dx_t*dx_t);
+  const double t17 = dx_t*t6;
+  const double t18 = 2.7530109693450697*d1;
+  const double t19 = psi_t*t17*t18;
   const double t20 = 2.7530109693450697*l_t;
-  const double t21 = 3.944304526105059e-31*t19;
-  const double t22 = d1_t*t9;
-  const double t23 = d1/(l*l*l);
   a->g[0] = t3;
   a->g[1] = t5;
   a->ploc[0] = l;
@@ -764,7 +761,7 @@ inline void unit_s1_r0_tele_attach(const BodyParams& /*p*/, const double* z, con
   a->B[1] = cos_psi*t8 + sin_psi;
   a->B[4] = cos_psi;
   a->B[7] = 0;
-  a->B[2] = -5.9164567891575885e-31*t10;
+  a->B[2] = 0;
   a->B[5] = 0;
   a->B[8] = 1;
   a->RC[0 + 3 * (0)] = 0;
@@ -782,9 +779,75 @@ inline void unit_s1_r0_tele_attach(const BodyParams& /*p*/, const double* z, con
   a->RC[2 + 3 * (2 + f)] = 1;
   a->RC[2 + 3 * (3 + f)] = t7;
   a->RC[2 + 3 * (4 + f)] = -1.3765054846725349*t10;
-  a->gamma[0] = -cos_psi*d1_t*t11 - cos_psi*t13 - cos_psi*t18 + 2.7530109693450697*d1*dx_t*l_t*sin_psi*t9 + 1.0*d1*sin_psi*t15 + 3.944304526105059e-31*d1*sin_psi*t19*t9 - dx_t*t14 + dy*sin_psi*t15 - l_t*t14 - t0*t15 - t16*t17;
-  a->gamma[1] = 2.7530109693450697*cos_psi*d1_t*dx_t*t6 + 2*cos_psi*dx_t*psi_t - cos_psi*dx_t*t10*t20 - cos_psi*dy*t15 + 2*cos_psi*l_t*psi_t - cos_psi*t1*t15 - cos_psi*t10*t21 - sin_psi*t13 - sin_psi*t18 - t11*t16 - t15*t4;
-  a->gamma[2] = 2.3665827156630354e-30*dx_t*l_t*t23 - 1.1832913578315177e-30*dx_t*t22 + 2.7530109693450697*(l_t*l_t)*t23 - t20*t22 + t21*t23;
+  a->gamma[0] = -cos_psi*d1_t*t11 - cos_psi*t13 - cos_psi*t19 + 2.7530109693450697*d1*dx_t*l_t*sin_psi*t9 + 1.0*d1*sin_psi*t15 - dx_t*t14 + dy*sin_psi*t15 - l_t*t14 - t0*t15 - 2.7530109693450697*t16*t17;
+  a->gamma[1] = 2.7530109693450697*cos_psi*d1_t*dx_t*t6 + 2*cos_psi*dx_t*psi_t - cos_psi*dx_t*t10*t20 - cos_psi*dy*t15 + 2*cos_psi*l_t*psi_t - cos_psi*t1*t15 - sin_psi*t13 - sin_psi*t19 - t11*t16 - t15*t4;
+  a->gamma[2] = -d1_t*t20*t9 + (l_t*l_t)*t18/(l*l*l);
+}
+
+// Attachment of a child at the tip (d = 0) of this body; jq = (d_x, d_y, alpha).
+// g = D_child - D_parent, theta_rel = theta - psi_parent, B = d(g, theta)/d(jq), RC = d(g, theta)/dq~_parent (column-major 3x5, columns 2.. shifted by f),
+// gamma = second-order velocity terms of (g, theta).
+// At the parent's l' = 0 (a locked length, or one held between ramps): the terms in l' left out.
+// 76 operations after common-subexpression elimination.
+inline void unit_s1_r0_tele_locked_attach(const BodyParams& /*p*/, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a) {
+  const double psi_t = zd[0];
+  const double d1 = z[1];
+  const double d1_t = zd[1];
+  const double l = z[2];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double dx_t = jqd[0];
+  const double dy = jq[1];
+  const double dy_t = jqd[1];
+  const double alpha = jq[2];
+  const double t0 = cos_psi*l;
+  const double t1 = 1.0*d1;
+  const double t2 = dy + t1;
+  const double t3 = -sin_psi*t2 + t0;
+  const double t4 = l*sin_psi;
+  const double t5 = cos_psi*t2 + t4;
+  const double t6 = (1.0/l);
+  const double t7 = 1.3765054846725349*t6;
+  const double t8 = d1*t7;
+  const double t9 = 2.0*psi_t;
+  const double t10 = 2*psi_t;
+  const double t11 = dy_t*t10;
+  const double t12 = (psi_t*psi_t);
+  const double t13 = d1_t*sin_psi;
+  const double t14 = 2.7530109693450697*dx_t*t6;
+  const double t15 = d1*psi_t*t14;
+  a->g[0] = t3;
+  a->g[1] = t5;
+  a->ploc[0] = l;
+  a->ploc[1] = t2;
+  a->theta_rel = alpha + t8;
+  a->B[0] = cos_psi - sin_psi*t8;
+  a->B[3] = -sin_psi;
+  a->B[6] = 0;
+  a->B[1] = cos_psi*t8 + sin_psi;
+  a->B[4] = cos_psi;
+  a->B[7] = 0;
+  a->B[2] = 0;
+  a->B[5] = 0;
+  a->B[8] = 1;
+  a->RC[0 + 3 * (0)] = 0;
+  a->RC[0 + 3 * (1)] = 0;
+  a->RC[0 + 3 * (2 + f)] = -t5;
+  a->RC[0 + 3 * (3 + f)] = -1.0*sin_psi;
+  a->RC[0 + 3 * (4 + f)] = cos_psi;
+  a->RC[1 + 3 * (0)] = 0;
+  a->RC[1 + 3 * (1)] = 0;
+  a->RC[1 + 3 * (2 + f)] = t3;
+  a->RC[1 + 3 * (3 + f)] = 1.0*cos_psi;
+  a->RC[1 + 3 * (4 + f)] = sin_psi;
+  a->RC[2 + 3 * (0)] = 0;
+  a->RC[2 + 3 * (1)] = 0;
+  a->RC[2 + 3 * (2 + f)] = 1;
+  a->RC[2 + 3 * (3 + f)] = t7;
+  a->RC[2 + 3 * (4 + f)] = -1.3765054846725349*d1/(l*l);
+  a->gamma[0] = -cos_psi*d1_t*t9 - cos_psi*t11 - cos_psi*t15 + 1.0*d1*sin_psi*t12 - dx_t*sin_psi*t10 + dy*sin_psi*t12 - t0*t12 - t13*t14;
+  a->gamma[1] = 2.7530109693450697*cos_psi*d1_t*dx_t*t6 + 2*cos_psi*dx_t*psi_t - cos_psi*dy*t12 - cos_psi*t1*t12 - sin_psi*t11 - sin_psi*t15 - t12*t4 - t13*t9;
+  a->gamma[2] = 0;
 }
 
 }  // namespace
@@ -1473,6 +1536,7 @@ void unit_s1_r0_tele_rigid_gravity_gradient(const BodyParams& p, double field, c
 void unit_s1_r0_tele_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s1_r0_tele_gravity_uniform, 0>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s1_r0_tele_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e) { unit_energy<unit_s1_r0_tele_energy, 0>(p, J, z, cs, zd, e); }
 void unit_s1_r0_tele_rigid_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s1_r0_tele_attach, 0>(p, z, cs, zd, jq, jqd, a); }
+void unit_s1_r0_tele_rigid_locked_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s1_r0_tele_locked_attach, 0>(p, z, cs, zd, jq, jqd, a); }
 void unit_s1_r0_tele_rigid_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h) { payload_dynamics<unit_s1_r0_tele_payload_dynamics, 0>(p, z, cs, zd, M, h); }
 void unit_s1_r0_tele_rigid_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s1_r0_tele_with_payload_gravity_gradient, 0>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s1_r0_tele_rigid_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s1_r0_tele_with_payload_gravity_uniform, 0>(p, field, J, dJ, D, z, cs, V, dV); }
@@ -1485,6 +1549,7 @@ void unit_s1_r0_tele_flex_gravity_gradient(const BodyParams& p, double field, co
 void unit_s1_r0_tele_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s1_r0_tele_gravity_uniform, 1>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s1_r0_tele_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e) { unit_energy<unit_s1_r0_tele_energy, 1>(p, J, z, cs, zd, e); }
 void unit_s1_r0_tele_flex_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s1_r0_tele_attach, 1>(p, z, cs, zd, jq, jqd, a); }
+void unit_s1_r0_tele_flex_locked_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s1_r0_tele_locked_attach, 1>(p, z, cs, zd, jq, jqd, a); }
 void unit_s1_r0_tele_flex_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h) { payload_dynamics<unit_s1_r0_tele_payload_dynamics, 1>(p, z, cs, zd, M, h); }
 void unit_s1_r0_tele_flex_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s1_r0_tele_with_payload_gravity_gradient, 1>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s1_r0_tele_flex_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s1_r0_tele_with_payload_gravity_uniform, 1>(p, field, J, dJ, D, z, cs, V, dV); }

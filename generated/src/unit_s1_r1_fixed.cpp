@@ -390,7 +390,7 @@ inline void unit_s1_r1_fixed_payload_energy(const BodyParams& p, const double* z
 // Attachment of a child at the tip (d = 0) of this body; jq = (d_x, d_y, alpha).
 // g = D_child - D_parent, theta_rel = theta - psi_parent, B = d(g, theta)/d(jq), RC = d(g, theta)/dq~_parent (column-major 3x5, columns 2.. shifted by f),
 // gamma = second-order velocity terms of (g, theta).
-// 143 operations after common-subexpression elimination.
+// 94 operations after common-subexpression elimination.
 inline void unit_s1_r1_fixed_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a) {
   const double L_s = p.slewing.L;
   const double psi_t = zd[0];
@@ -413,56 +413,50 @@ inline void unit_s1_r1_fixed_attach(const BodyParams& p, const double* z, const 
   const double t6 = (1.0/L_s);
   const double t7 = 1.3765054846725349*t6;
   const double t8 = d1*t7;
-  const double t9 = e1*t6;
-  const double t10 = 1.3317883025903717e-31*t9 + 1;
-  const double t11 = (1.0/(L_s*L_s));
-  const double t12 = d1*t11;
-  const double t13 = 1.0*sin_psi;
-  const double t14 = 1.0*cos_psi;
-  const double t15 = 2.0*psi_t;
-  const double t16 = 2*psi_t;
-  const double t17 = dy_t*t16;
-  const double t18 = (psi_t*psi_t);
-  const double t19 = cos_psi*t18;
-  const double t20 = d1_t*sin_psi;
-  const double t21 = dx_t*t6;
-  const double t22 = 2.7530109693450697*t21;
-  const double t23 = psi_t*sin_psi;
-  const double t24 = (dx_t*dx_t);
-  const double t25 = 2.4674011002723395*e1*t11*t24;
-  const double t26 = sin_psi*t18;
+  const double t9 = 1.0*sin_psi;
+  const double t10 = 1.0*cos_psi;
+  const double t11 = 2.0*psi_t;
+  const double t12 = 2*psi_t;
+  const double t13 = dy_t*t12;
+  const double t14 = (psi_t*psi_t);
+  const double t15 = cos_psi*t14;
+  const double t16 = d1_t*sin_psi;
+  const double t17 = 2.7530109693450697*dx_t*t6;
+  const double t18 = d1*psi_t*t17;
+  const double t19 = 2.4674011002723395*(dx_t*dx_t)*e1/(L_s*L_s);
+  const double t20 = sin_psi*t14;
   a->g[0] = t4;
   a->g[1] = t5;
   a->ploc[0] = t1;
   a->ploc[1] = t3;
   a->theta_rel = alpha + t8;
-  a->B[0] = cos_psi*t10 - sin_psi*t8;
+  a->B[0] = cos_psi - sin_psi*t8;
   a->B[3] = -sin_psi;
   a->B[6] = 0;
-  a->B[1] = cos_psi*t8 + sin_psi*t10;
+  a->B[1] = cos_psi*t8 + sin_psi;
   a->B[4] = cos_psi;
   a->B[7] = 0;
-  a->B[2] = -5.9164567891575885e-31*t12;
+  a->B[2] = 0;
   a->B[5] = 0;
   a->B[8] = 1;
   a->RC[0 + 3 * (0)] = 0;
   a->RC[0 + 3 * (1)] = 0;
   a->RC[0 + 3 * (2 + f)] = -t5;
-  a->RC[0 + 3 * (3 + f)] = -t13;
-  a->RC[0 + 3 * (4 + f)] = t14;
+  a->RC[0 + 3 * (3 + f)] = -t9;
+  a->RC[0 + 3 * (4 + f)] = t10;
   a->RC[1 + 3 * (0)] = 0;
   a->RC[1 + 3 * (1)] = 0;
   a->RC[1 + 3 * (2 + f)] = t4;
-  a->RC[1 + 3 * (3 + f)] = t14;
-  a->RC[1 + 3 * (4 + f)] = t13;
+  a->RC[1 + 3 * (3 + f)] = t10;
+  a->RC[1 + 3 * (4 + f)] = t9;
   a->RC[2 + 3 * (0)] = 0;
   a->RC[2 + 3 * (1)] = 0;
   a->RC[2 + 3 * (2 + f)] = 1;
   a->RC[2 + 3 * (3 + f)] = t7;
   a->RC[2 + 3 * (4 + f)] = 0;
-  a->gamma[0] = -L_s*t19 - 2.7530109693450697*cos_psi*d1*psi_t*t21 - cos_psi*d1_t*t15 + 2.6635766051807433e-31*cos_psi*dx_t*e1_t*t6 - cos_psi*t17 - cos_psi*t25 + 3.944304526105059e-31*d1*sin_psi*t11*t24 + 1.0*d1*sin_psi*t18 - dx_t*sin_psi*t16 - 2.6635766051807433e-31*dx_t*t23*t9 + dy*sin_psi*t18 - e1_t*sin_psi*t15 - t0*t19 - t20*t22;
-  a->gamma[1] = -L_s*t26 + 2.7530109693450697*cos_psi*d1_t*dx_t*t6 + 2.6635766051807433e-31*cos_psi*dx_t*e1*psi_t*t6 + 2*cos_psi*dx_t*psi_t + 2.0*cos_psi*e1_t*psi_t - 3.944304526105059e-31*cos_psi*t12*t24 - d1*t22*t23 + 2.6635766051807433e-31*dx_t*e1_t*sin_psi*t6 - dy*t19 - sin_psi*t17 - sin_psi*t25 - t0*t26 - t15*t20 - t19*t2;
-  a->gamma[2] = -1.1832913578315177e-30*d1_t*dx_t*t11 + 3.944304526105059e-31*d1*t24/(L_s*L_s*L_s);
+  a->gamma[0] = -L_s*t15 - cos_psi*d1_t*t11 - cos_psi*t13 - cos_psi*t18 - cos_psi*t19 + 1.0*d1*sin_psi*t14 - dx_t*sin_psi*t12 + dy*sin_psi*t14 - e1_t*sin_psi*t11 - t0*t15 - t16*t17;
+  a->gamma[1] = -L_s*t20 + 2.7530109693450697*cos_psi*d1_t*dx_t*t6 + 2*cos_psi*dx_t*psi_t + 2.0*cos_psi*e1_t*psi_t - dy*t15 - sin_psi*t13 - sin_psi*t18 - sin_psi*t19 - t0*t20 - t11*t16 - t15*t2;
+  a->gamma[2] = 0;
 }
 
 }  // namespace

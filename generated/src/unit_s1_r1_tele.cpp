@@ -1131,7 +1131,7 @@ inline void unit_s1_r1_tele_payload_energy(const BodyParams& p, const double* z,
 // Attachment of a child at the tip (d = 0) of this body; jq = (d_x, d_y, alpha).
 // g = D_child - D_parent, theta_rel = theta - psi_parent, B = d(g, theta)/d(jq), RC = d(g, theta)/dq~_parent (column-major 3x6, columns 2.. shifted by f),
 // gamma = second-order velocity terms of (g, theta).
-// 177 operations after common-subexpression elimination.
+// 125 operations after common-subexpression elimination.
 inline void unit_s1_r1_tele_attach(const BodyParams& /*p*/, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a) {
   const double psi_t = zd[0];
   const double d1 = z[1];
@@ -1155,57 +1155,48 @@ inline void unit_s1_r1_tele_attach(const BodyParams& /*p*/, const double* z, con
   const double t6 = (1.0/l);
   const double t7 = 1.3765054846725349*t6;
   const double t8 = d1*t7;
-  const double t9 = e1*t6;
-  const double t10 = 1.3317883025903717e-31*t9 + 1;
+  const double t9 = 1.0*sin_psi;
+  const double t10 = 1.0*cos_psi;
   const double t11 = (1.0/(l*l));
   const double t12 = d1*t11;
-  const double t13 = 1.0*sin_psi;
-  const double t14 = 1.0*cos_psi;
-  const double t15 = 2.0*psi_t;
-  const double t16 = 2*psi_t;
-  const double t17 = dy_t*t16;
-  const double t18 = sin_psi*t16;
-  const double t19 = (psi_t*psi_t);
-  const double t20 = l*t19;
-  const double t21 = t0*t19;
-  const double t22 = d1_t*sin_psi;
-  const double t23 = 2.7530109693450697*dx_t*t6;
-  const double t24 = d1*psi_t*t23;
-  const double t25 = e1*t11;
-  const double t26 = dx_t*l_t;
-  const double t27 = t25*t26;
-  const double t28 = 2.6635766051807433e-31*sin_psi;
-  const double t29 = (dx_t*dx_t);
-  const double t30 = 2.4674011002723395*t25*t29;
-  const double t31 = 2.7530109693450697*l_t;
-  const double t32 = 3.944304526105059e-31*t29;
-  const double t33 = d1_t*t11;
-  const double t34 = d1/(l*l*l);
+  const double t13 = 2.0*psi_t;
+  const double t14 = 2*psi_t;
+  const double t15 = dy_t*t14;
+  const double t16 = sin_psi*t14;
+  const double t17 = (psi_t*psi_t);
+  const double t18 = l*t17;
+  const double t19 = t0*t17;
+  const double t20 = d1_t*sin_psi;
+  const double t21 = dx_t*t6;
+  const double t22 = 2.7530109693450697*d1;
+  const double t23 = psi_t*t21*t22;
+  const double t24 = 2.4674011002723395*(dx_t*dx_t)*e1*t11;
+  const double t25 = 2.7530109693450697*l_t;
   a->g[0] = t4;
   a->g[1] = t5;
   a->ploc[0] = t1;
   a->ploc[1] = t3;
   a->theta_rel = alpha + t8;
-  a->B[0] = cos_psi*t10 - sin_psi*t8;
+  a->B[0] = cos_psi - sin_psi*t8;
   a->B[3] = -sin_psi;
   a->B[6] = 0;
-  a->B[1] = cos_psi*t8 + sin_psi*t10;
+  a->B[1] = cos_psi*t8 + sin_psi;
   a->B[4] = cos_psi;
   a->B[7] = 0;
-  a->B[2] = -5.9164567891575885e-31*t12;
+  a->B[2] = 0;
   a->B[5] = 0;
   a->B[8] = 1;
   a->RC[0 + 3 * (0)] = 0;
   a->RC[0 + 3 * (1)] = 0;
   a->RC[0 + 3 * (2 + f)] = -t5;
-  a->RC[0 + 3 * (3 + f)] = -t13;
-  a->RC[0 + 3 * (4 + f)] = t14;
+  a->RC[0 + 3 * (3 + f)] = -t9;
+  a->RC[0 + 3 * (4 + f)] = t10;
   a->RC[0 + 3 * (5 + f)] = cos_psi;
   a->RC[1 + 3 * (0)] = 0;
   a->RC[1 + 3 * (1)] = 0;
   a->RC[1 + 3 * (2 + f)] = t4;
-  a->RC[1 + 3 * (3 + f)] = t14;
-  a->RC[1 + 3 * (4 + f)] = t13;
+  a->RC[1 + 3 * (3 + f)] = t10;
+  a->RC[1 + 3 * (4 + f)] = t9;
   a->RC[1 + 3 * (5 + f)] = sin_psi;
   a->RC[2 + 3 * (0)] = 0;
   a->RC[2 + 3 * (1)] = 0;
@@ -1213,9 +1204,86 @@ inline void unit_s1_r1_tele_attach(const BodyParams& /*p*/, const double* z, con
   a->RC[2 + 3 * (3 + f)] = t7;
   a->RC[2 + 3 * (4 + f)] = 0;
   a->RC[2 + 3 * (5 + f)] = -1.3765054846725349*t12;
-  a->gamma[0] = -cos_psi*d1_t*t15 + 2.6635766051807433e-31*cos_psi*dx_t*e1_t*t6 - cos_psi*t17 - cos_psi*t20 - cos_psi*t21 - cos_psi*t24 - 2.6635766051807433e-31*cos_psi*t27 - cos_psi*t30 + 2.7530109693450697*d1*dx_t*l_t*sin_psi*t11 + 3.944304526105059e-31*d1*sin_psi*t11*t29 + 1.0*d1*sin_psi*t19 - dx_t*psi_t*t28*t9 - dx_t*t18 + dy*sin_psi*t19 - e1_t*sin_psi*t15 - l_t*t18 - t22*t23;
-  a->gamma[1] = 2.7530109693450697*cos_psi*d1_t*dx_t*t6 + 2.6635766051807433e-31*cos_psi*dx_t*e1*psi_t*t6 + 2*cos_psi*dx_t*psi_t - cos_psi*dx_t*t12*t31 - cos_psi*dy*t19 + 2.0*cos_psi*e1_t*psi_t + 2*cos_psi*l_t*psi_t - cos_psi*t12*t32 - cos_psi*t19*t2 + 2.6635766051807433e-31*dx_t*e1_t*sin_psi*t6 - sin_psi*t17 - sin_psi*t20 - sin_psi*t21 - sin_psi*t24 - sin_psi*t30 - t15*t22 - t27*t28;
-  a->gamma[2] = -1.1832913578315177e-30*dx_t*t33 + 2.7530109693450697*(l_t*l_t)*t34 + 2.3665827156630354e-30*t26*t34 - t31*t33 + t32*t34;
+  a->gamma[0] = -cos_psi*d1_t*t13 - cos_psi*t15 - cos_psi*t18 - cos_psi*t19 - cos_psi*t23 - cos_psi*t24 + 2.7530109693450697*d1*dx_t*l_t*sin_psi*t11 + 1.0*d1*sin_psi*t17 - dx_t*t16 + dy*sin_psi*t17 - e1_t*sin_psi*t13 - l_t*t16 - 2.7530109693450697*t20*t21;
+  a->gamma[1] = 2.7530109693450697*cos_psi*d1_t*dx_t*t6 + 2*cos_psi*dx_t*psi_t - cos_psi*dx_t*t12*t25 - cos_psi*dy*t17 + 2.0*cos_psi*e1_t*psi_t + 2*cos_psi*l_t*psi_t - cos_psi*t17*t2 - sin_psi*t15 - sin_psi*t18 - sin_psi*t19 - sin_psi*t23 - sin_psi*t24 - t13*t20;
+  a->gamma[2] = -d1_t*t11*t25 + (l_t*l_t)*t22/(l*l*l);
+}
+
+// Attachment of a child at the tip (d = 0) of this body; jq = (d_x, d_y, alpha).
+// g = D_child - D_parent, theta_rel = theta - psi_parent, B = d(g, theta)/d(jq), RC = d(g, theta)/dq~_parent (column-major 3x6, columns 2.. shifted by f),
+// gamma = second-order velocity terms of (g, theta).
+// At the parent's l' = 0 (a locked length, or one held between ramps): the terms in l' left out.
+// 100 operations after common-subexpression elimination.
+inline void unit_s1_r1_tele_locked_attach(const BodyParams& /*p*/, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a) {
+  const double psi_t = zd[0];
+  const double d1 = z[1];
+  const double d1_t = zd[1];
+  const double e1 = z[2];
+  const double e1_t = zd[2];
+  const double l = z[3];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double dx_t = jqd[0];
+  const double dy = jq[1];
+  const double dy_t = jqd[1];
+  const double alpha = jq[2];
+  const double t0 = 1.0*e1;
+  const double t1 = l + t0;
+  const double t2 = 1.0*d1;
+  const double t3 = dy + t2;
+  const double t4 = cos_psi*t1 - sin_psi*t3;
+  const double t5 = cos_psi*t3 + sin_psi*t1;
+  const double t6 = (1.0/l);
+  const double t7 = 1.3765054846725349*t6;
+  const double t8 = d1*t7;
+  const double t9 = 1.0*sin_psi;
+  const double t10 = 1.0*cos_psi;
+  const double t11 = (1.0/(l*l));
+  const double t12 = 2.0*psi_t;
+  const double t13 = 2*psi_t;
+  const double t14 = dy_t*t13;
+  const double t15 = (psi_t*psi_t);
+  const double t16 = l*t15;
+  const double t17 = t0*t15;
+  const double t18 = d1_t*sin_psi;
+  const double t19 = 2.7530109693450697*dx_t*t6;
+  const double t20 = d1*psi_t*t19;
+  const double t21 = 2.4674011002723395*(dx_t*dx_t)*e1*t11;
+  a->g[0] = t4;
+  a->g[1] = t5;
+  a->ploc[0] = t1;
+  a->ploc[1] = t3;
+  a->theta_rel = alpha + t8;
+  a->B[0] = cos_psi - sin_psi*t8;
+  a->B[3] = -sin_psi;
+  a->B[6] = 0;
+  a->B[1] = cos_psi*t8 + sin_psi;
+  a->B[4] = cos_psi;
+  a->B[7] = 0;
+  a->B[2] = 0;
+  a->B[5] = 0;
+  a->B[8] = 1;
+  a->RC[0 + 3 * (0)] = 0;
+  a->RC[0 + 3 * (1)] = 0;
+  a->RC[0 + 3 * (2 + f)] = -t5;
+  a->RC[0 + 3 * (3 + f)] = -t9;
+  a->RC[0 + 3 * (4 + f)] = t10;
+  a->RC[0 + 3 * (5 + f)] = cos_psi;
+  a->RC[1 + 3 * (0)] = 0;
+  a->RC[1 + 3 * (1)] = 0;
+  a->RC[1 + 3 * (2 + f)] = t4;
+  a->RC[1 + 3 * (3 + f)] = t10;
+  a->RC[1 + 3 * (4 + f)] = t9;
+  a->RC[1 + 3 * (5 + f)] = sin_psi;
+  a->RC[2 + 3 * (0)] = 0;
+  a->RC[2 + 3 * (1)] = 0;
+  a->RC[2 + 3 * (2 + f)] = 1;
+  a->RC[2 + 3 * (3 + f)] = t7;
+  a->RC[2 + 3 * (4 + f)] = 0;
+  a->RC[2 + 3 * (5 + f)] = -1.3765054846725349*d1*t11;
+  a->gamma[0] = -cos_psi*d1_t*t12 - cos_psi*t14 - cos_psi*t16 - cos_psi*t17 - cos_psi*t20 - cos_psi*t21 + 1.0*d1*sin_psi*t15 - dx_t*sin_psi*t13 + dy*sin_psi*t15 - e1_t*sin_psi*t12 - t18*t19;
+  a->gamma[1] = 2.7530109693450697*cos_psi*d1_t*dx_t*t6 + 2*cos_psi*dx_t*psi_t - cos_psi*dy*t15 + 2.0*cos_psi*e1_t*psi_t - cos_psi*t15*t2 - sin_psi*t14 - sin_psi*t16 - sin_psi*t17 - sin_psi*t20 - sin_psi*t21 - t12*t18;
+  a->gamma[2] = 0;
 }
 
 }  // namespace
@@ -2034,6 +2102,7 @@ void unit_s1_r1_tele_rigid_gravity_gradient(const BodyParams& p, double field, c
 void unit_s1_r1_tele_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s1_r1_tele_gravity_uniform, 0>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s1_r1_tele_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e) { unit_energy<unit_s1_r1_tele_energy, 0>(p, J, z, cs, zd, e); }
 void unit_s1_r1_tele_rigid_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s1_r1_tele_attach, 0>(p, z, cs, zd, jq, jqd, a); }
+void unit_s1_r1_tele_rigid_locked_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s1_r1_tele_locked_attach, 0>(p, z, cs, zd, jq, jqd, a); }
 void unit_s1_r1_tele_rigid_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h) { payload_dynamics<unit_s1_r1_tele_payload_dynamics, 0>(p, z, cs, zd, M, h); }
 void unit_s1_r1_tele_rigid_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s1_r1_tele_with_payload_gravity_gradient, 0>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s1_r1_tele_rigid_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s1_r1_tele_with_payload_gravity_uniform, 0>(p, field, J, dJ, D, z, cs, V, dV); }
@@ -2046,6 +2115,7 @@ void unit_s1_r1_tele_flex_gravity_gradient(const BodyParams& p, double field, co
 void unit_s1_r1_tele_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s1_r1_tele_gravity_uniform, 1>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s1_r1_tele_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e) { unit_energy<unit_s1_r1_tele_energy, 1>(p, J, z, cs, zd, e); }
 void unit_s1_r1_tele_flex_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s1_r1_tele_attach, 1>(p, z, cs, zd, jq, jqd, a); }
+void unit_s1_r1_tele_flex_locked_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s1_r1_tele_locked_attach, 1>(p, z, cs, zd, jq, jqd, a); }
 void unit_s1_r1_tele_flex_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h) { payload_dynamics<unit_s1_r1_tele_payload_dynamics, 1>(p, z, cs, zd, M, h); }
 void unit_s1_r1_tele_flex_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s1_r1_tele_with_payload_gravity_gradient, 1>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s1_r1_tele_flex_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s1_r1_tele_with_payload_gravity_uniform, 1>(p, field, J, dJ, D, z, cs, V, dV); }

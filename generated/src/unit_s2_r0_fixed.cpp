@@ -384,7 +384,7 @@ inline void unit_s2_r0_fixed_payload_energy(const BodyParams& p, const double* z
 // Attachment of a child at the tip (d = 0) of this body; jq = (d_x, d_y, alpha).
 // g = D_child - D_parent, theta_rel = theta - psi_parent, B = d(g, theta)/d(jq), RC = d(g, theta)/dq~_parent (column-major 3x5, columns 2.. shifted by f),
 // gamma = second-order velocity terms of (g, theta).
-// 152 operations after common-subexpression elimination.
+// 107 operations after common-subexpression elimination.
 inline void unit_s2_r0_fixed_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a) {
   const double L_s = p.slewing.L;
   const double psi_t = zd[0];
@@ -409,27 +409,22 @@ inline void unit_s2_r0_fixed_attach(const BodyParams& p, const double* z, const 
   const double t8 = 1.3765054846725349*d1;
   const double t9 = 4.780778410211634*d2;
   const double t10 = t7*t8 + t7*t9;
-  const double t11 = d1*t7;
-  const double t12 = d2*t7;
-  const double t13 = -1.0*sin_psi;
-  const double t14 = 1.0*cos_psi;
-  const double t15 = 2.0*psi_t;
-  const double t16 = d2_t*t15;
-  const double t17 = 2*psi_t;
-  const double t18 = dy_t*t17;
-  const double t19 = (psi_t*psi_t);
-  const double t20 = d1_t*sin_psi;
-  const double t21 = dx_t*t7;
-  const double t22 = 9.561556820423268*sin_psi;
-  const double t23 = dx_t*psi_t;
-  const double t24 = 2.7530109693450697*t11*t23;
-  const double t25 = t12*t23;
-  const double t26 = (1.0/(L_s*L_s));
-  const double t27 = (dx_t*dx_t);
-  const double t28 = cos_psi*t19;
-  const double t29 = cos_psi*t26*t27;
-  const double t30 = dx_t*t26;
-  const double t31 = (1.0/(L_s*L_s*L_s));
+  const double t11 = -1.0*sin_psi;
+  const double t12 = 1.0*cos_psi;
+  const double t13 = 2.0*psi_t;
+  const double t14 = d2_t*t13;
+  const double t15 = 2*psi_t;
+  const double t16 = dy_t*t15;
+  const double t17 = (psi_t*psi_t);
+  const double t18 = d1_t*sin_psi;
+  const double t19 = dx_t*t7;
+  const double t20 = 2.7530109693450697*t19;
+  const double t21 = 9.561556820423268*t19;
+  const double t22 = cos_psi*psi_t;
+  const double t23 = d1*t20;
+  const double t24 = d2*t21;
+  const double t25 = cos_psi*t17;
+  const double t26 = psi_t*sin_psi;
   a->g[0] = t4;
   a->g[1] = t6;
   a->ploc[0] = L_s;
@@ -441,27 +436,27 @@ inline void unit_s2_r0_fixed_attach(const BodyParams& p, const double* z, const 
   a->B[1] = cos_psi*t10 + sin_psi;
   a->B[4] = cos_psi;
   a->B[7] = 0;
-  a->B[2] = t7*(-5.9164567891575885e-31*t11 - 4.831773044478697e-30*t12);
+  a->B[2] = 0;
   a->B[5] = 0;
   a->B[8] = 1;
   a->RC[0 + 3 * (0)] = 0;
   a->RC[0 + 3 * (1)] = 0;
   a->RC[0 + 3 * (2 + f)] = -t6;
-  a->RC[0 + 3 * (3 + f)] = t13;
-  a->RC[0 + 3 * (4 + f)] = t13;
+  a->RC[0 + 3 * (3 + f)] = t11;
+  a->RC[0 + 3 * (4 + f)] = t11;
   a->RC[1 + 3 * (0)] = 0;
   a->RC[1 + 3 * (1)] = 0;
   a->RC[1 + 3 * (2 + f)] = t4;
-  a->RC[1 + 3 * (3 + f)] = t14;
-  a->RC[1 + 3 * (4 + f)] = t14;
+  a->RC[1 + 3 * (3 + f)] = t12;
+  a->RC[1 + 3 * (4 + f)] = t12;
   a->RC[2 + 3 * (0)] = 0;
   a->RC[2 + 3 * (1)] = 0;
   a->RC[2 + 3 * (2 + f)] = 1;
   a->RC[2 + 3 * (3 + f)] = 1.3765054846725349*t7;
   a->RC[2 + 3 * (4 + f)] = 4.780778410211634*t7;
-  a->gamma[0] = -cos_psi*d1_t*t15 - cos_psi*t16 - cos_psi*t18 - cos_psi*t24 - 9.561556820423268*cos_psi*t25 + 1.0*d1*sin_psi*t19 + 3.944304526105059e-31*d1*sin_psi*t26*t27 + 1.0*d2*sin_psi*t19 + 1.67632942359465e-30*d2*sin_psi*t26*t27 - d2_t*t21*t22 - dx_t*sin_psi*t17 + dy*sin_psi*t19 - t0*t19 - 2.7530109693450697*t20*t21;
-  a->gamma[1] = 2.7530109693450697*cos_psi*d1_t*dx_t*t7 + 9.561556820423268*cos_psi*d2_t*dx_t*t7 + 2*cos_psi*dx_t*psi_t - cos_psi*dy*t19 - 3.944304526105059e-31*d1*t29 - 1.67632942359465e-30*d2*t29 - sin_psi*t16 - sin_psi*t18 - sin_psi*t24 - t1*t28 - t15*t20 - t19*t5 - t2*t28 - t22*t25;
-  a->gamma[2] = 3.944304526105059e-31*d1*t27*t31 - 1.1832913578315177e-30*d1_t*t30 + 8.874685183736383e-30*d2*t27*t31 - 9.663546088957395e-30*d2_t*t30;
+  a->gamma[0] = -cos_psi*d1_t*t13 - cos_psi*t14 - cos_psi*t16 + 1.0*d1*sin_psi*t17 + 1.0*d2*sin_psi*t17 - d2_t*sin_psi*t21 - dx_t*sin_psi*t15 + dy*sin_psi*t17 - t0*t17 - t18*t20 - t22*t23 - t22*t24;
+  a->gamma[1] = 2.7530109693450697*cos_psi*d1_t*dx_t*t7 + 9.561556820423268*cos_psi*d2_t*dx_t*t7 + 2*cos_psi*dx_t*psi_t - cos_psi*dy*t17 - sin_psi*t14 - sin_psi*t16 - t1*t25 - t13*t18 - t17*t5 - t2*t25 - t23*t26 - t24*t26;
+  a->gamma[2] = 0;
 }
 
 }  // namespace

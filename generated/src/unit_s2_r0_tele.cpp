@@ -1160,7 +1160,7 @@ inline void unit_s2_r0_tele_payload_energy(const BodyParams& p, const double* z,
 // Attachment of a child at the tip (d = 0) of this body; jq = (d_x, d_y, alpha).
 // g = D_child - D_parent, theta_rel = theta - psi_parent, B = d(g, theta)/d(jq), RC = d(g, theta)/dq~_parent (column-major 3x6, columns 2.. shifted by f),
 // gamma = second-order velocity terms of (g, theta).
-// 199 operations after common-subexpression elimination.
+// 151 operations after common-subexpression elimination.
 inline void unit_s2_r0_tele_attach(const BodyParams& /*p*/, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a) {
   const double psi_t = zd[0];
   const double d1 = z[1];
@@ -1187,37 +1187,26 @@ inline void unit_s2_r0_tele_attach(const BodyParams& /*p*/, const double* z, con
   const double t9 = 4.780778410211634*d2;
   const double t10 = t8 + t9;
   const double t11 = t7*t8 + t7*t9;
-  const double t12 = d1*t7;
-  const double t13 = d2*t7;
-  const double t14 = -1.0*sin_psi;
-  const double t15 = 1.0*cos_psi;
-  const double t16 = (1.0/(l*l));
-  const double t17 = 2.0*psi_t;
-  const double t18 = d2_t*t17;
-  const double t19 = 2*psi_t;
-  const double t20 = dy_t*t19;
-  const double t21 = sin_psi*t19;
-  const double t22 = (psi_t*psi_t);
-  const double t23 = d1_t*sin_psi;
-  const double t24 = dx_t*t7;
-  const double t25 = 9.561556820423268*d2_t;
-  const double t26 = dx_t*psi_t;
-  const double t27 = cos_psi*t26;
-  const double t28 = 2.7530109693450697*t12;
-  const double t29 = 9.561556820423268*t13;
-  const double t30 = (dx_t*dx_t);
-  const double t31 = cos_psi*t22;
-  const double t32 = 2.7530109693450697*d1;
-  const double t33 = dx_t*t16;
-  const double t34 = cos_psi*l_t*t33;
-  const double t35 = sin_psi*t26;
-  const double t36 = 3.944304526105059e-31*d1;
-  const double t37 = cos_psi*t16*t30;
-  const double t38 = l_t*t16;
-  const double t39 = (1.0/(l*l*l));
-  const double t40 = dx_t*l_t*t39;
-  const double t41 = t30*t39;
-  const double t42 = (l_t*l_t)*t39;
+  const double t12 = -1.0*sin_psi;
+  const double t13 = 1.0*cos_psi;
+  const double t14 = (1.0/(l*l));
+  const double t15 = 2.0*psi_t;
+  const double t16 = d2_t*t15;
+  const double t17 = 2*psi_t;
+  const double t18 = dy_t*t17;
+  const double t19 = sin_psi*t17;
+  const double t20 = (psi_t*psi_t);
+  const double t21 = d1_t*sin_psi;
+  const double t22 = dx_t*t7;
+  const double t23 = 9.561556820423268*d2_t;
+  const double t24 = 2.7530109693450697*d1;
+  const double t25 = psi_t*t22;
+  const double t26 = cos_psi*t25;
+  const double t27 = 9.561556820423268*d2;
+  const double t28 = cos_psi*t20;
+  const double t29 = l_t*t14;
+  const double t30 = dx_t*t29;
+  const double t31 = (l_t*l_t)/(l*l*l);
   a->g[0] = t4;
   a->g[1] = t6;
   a->ploc[0] = l;
@@ -1229,30 +1218,113 @@ inline void unit_s2_r0_tele_attach(const BodyParams& /*p*/, const double* z, con
   a->B[1] = cos_psi*t11 + sin_psi;
   a->B[4] = cos_psi;
   a->B[7] = 0;
-  a->B[2] = t7*(-5.9164567891575885e-31*t12 - 4.831773044478697e-30*t13);
+  a->B[2] = 0;
   a->B[5] = 0;
   a->B[8] = 1;
   a->RC[0 + 3 * (0)] = 0;
   a->RC[0 + 3 * (1)] = 0;
   a->RC[0 + 3 * (2 + f)] = -t6;
-  a->RC[0 + 3 * (3 + f)] = t14;
-  a->RC[0 + 3 * (4 + f)] = t14;
+  a->RC[0 + 3 * (3 + f)] = t12;
+  a->RC[0 + 3 * (4 + f)] = t12;
   a->RC[0 + 3 * (5 + f)] = cos_psi;
   a->RC[1 + 3 * (0)] = 0;
   a->RC[1 + 3 * (1)] = 0;
   a->RC[1 + 3 * (2 + f)] = t4;
-  a->RC[1 + 3 * (3 + f)] = t15;
-  a->RC[1 + 3 * (4 + f)] = t15;
+  a->RC[1 + 3 * (3 + f)] = t13;
+  a->RC[1 + 3 * (4 + f)] = t13;
   a->RC[1 + 3 * (5 + f)] = sin_psi;
   a->RC[2 + 3 * (0)] = 0;
   a->RC[2 + 3 * (1)] = 0;
   a->RC[2 + 3 * (2 + f)] = 1;
   a->RC[2 + 3 * (3 + f)] = 1.3765054846725349*t7;
   a->RC[2 + 3 * (4 + f)] = 4.780778410211634*t7;
-  a->RC[2 + 3 * (5 + f)] = -t10*t16;
-  a->gamma[0] = -cos_psi*d1_t*t17 - cos_psi*t18 - cos_psi*t20 + 2.7530109693450697*d1*dx_t*l_t*sin_psi*t16 + 3.944304526105059e-31*d1*sin_psi*t16*t30 + 1.0*d1*sin_psi*t22 + 9.561556820423268*d2*dx_t*l_t*sin_psi*t16 + 1.67632942359465e-30*d2*sin_psi*t16*t30 + 1.0*d2*sin_psi*t22 - dx_t*t21 + dy*sin_psi*t22 - l_t*t21 - sin_psi*t24*t25 - t0*t22 - 2.7530109693450697*t23*t24 - t27*t28 - t27*t29;
-  a->gamma[1] = 2.7530109693450697*cos_psi*d1_t*dx_t*t7 + 9.561556820423268*cos_psi*d2_t*dx_t*t7 + 2*cos_psi*dx_t*psi_t - cos_psi*dy*t22 + 2*cos_psi*l_t*psi_t - 9.561556820423268*d2*t34 - 1.67632942359465e-30*d2*t37 - sin_psi*t18 - sin_psi*t20 - t1*t31 - t17*t23 - t2*t31 - t22*t5 - t28*t35 - t29*t35 - t32*t34 - t36*t37;
-  a->gamma[2] = 2.3665827156630354e-30*d1*t40 - 1.1832913578315177e-30*d1_t*t33 - 2.7530109693450697*d1_t*t38 + 1.9129876951609536e-29*d2*t40 + 8.874685183736383e-30*d2*t41 + 9.561556820423268*d2*t42 - 9.663546088957395e-30*d2_t*t33 - t25*t38 + t32*t42 + t36*t41;
+  a->RC[2 + 3 * (5 + f)] = -t10*t14;
+  a->gamma[0] = -cos_psi*d1_t*t15 - cos_psi*t16 - cos_psi*t18 + 2.7530109693450697*d1*dx_t*l_t*sin_psi*t14 + 1.0*d1*sin_psi*t20 + 9.561556820423268*d2*dx_t*l_t*sin_psi*t14 + 1.0*d2*sin_psi*t20 - dx_t*t19 + dy*sin_psi*t20 - l_t*t19 - sin_psi*t22*t23 - t0*t20 - 2.7530109693450697*t21*t22 - t24*t26 - t26*t27;
+  a->gamma[1] = 2.7530109693450697*cos_psi*d1_t*dx_t*t7 - 9.561556820423268*cos_psi*d2*t30 + 9.561556820423268*cos_psi*d2_t*dx_t*t7 + 2*cos_psi*dx_t*psi_t - cos_psi*dy*t20 + 2*cos_psi*l_t*psi_t - cos_psi*t24*t30 - sin_psi*t16 - sin_psi*t18 - sin_psi*t24*t25 - sin_psi*t25*t27 - t1*t28 - t15*t21 - t2*t28 - t20*t5;
+  a->gamma[2] = -2.7530109693450697*d1_t*t29 - t23*t29 + t24*t31 + t27*t31;
+}
+
+// Attachment of a child at the tip (d = 0) of this body; jq = (d_x, d_y, alpha).
+// g = D_child - D_parent, theta_rel = theta - psi_parent, B = d(g, theta)/d(jq), RC = d(g, theta)/dq~_parent (column-major 3x6, columns 2.. shifted by f),
+// gamma = second-order velocity terms of (g, theta).
+// At the parent's l' = 0 (a locked length, or one held between ramps): the terms in l' left out.
+// 110 operations after common-subexpression elimination.
+inline void unit_s2_r0_tele_locked_attach(const BodyParams& /*p*/, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a) {
+  const double psi_t = zd[0];
+  const double d1 = z[1];
+  const double d1_t = zd[1];
+  const double d2 = z[2];
+  const double d2_t = zd[2];
+  const double l = z[3];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double dx_t = jqd[0];
+  const double dy = jq[1];
+  const double dy_t = jqd[1];
+  const double alpha = jq[2];
+  const double t0 = cos_psi*l;
+  const double t1 = 1.0*d1;
+  const double t2 = 1.0*d2;
+  const double t3 = dy + t1 + t2;
+  const double t4 = -sin_psi*t3 + t0;
+  const double t5 = l*sin_psi;
+  const double t6 = cos_psi*t3 + t5;
+  const double t7 = (1.0/l);
+  const double t8 = 1.3765054846725349*d1;
+  const double t9 = 4.780778410211634*d2;
+  const double t10 = t8 + t9;
+  const double t11 = t7*t8 + t7*t9;
+  const double t12 = -1.0*sin_psi;
+  const double t13 = 1.0*cos_psi;
+  const double t14 = 2.0*psi_t;
+  const double t15 = d2_t*t14;
+  const double t16 = 2*psi_t;
+  const double t17 = dy_t*t16;
+  const double t18 = (psi_t*psi_t);
+  const double t19 = d1_t*sin_psi;
+  const double t20 = dx_t*t7;
+  const double t21 = 2.7530109693450697*t20;
+  const double t22 = 9.561556820423268*t20;
+  const double t23 = cos_psi*psi_t;
+  const double t24 = d1*t21;
+  const double t25 = d2*t22;
+  const double t26 = cos_psi*t18;
+  const double t27 = psi_t*sin_psi;
+  a->g[0] = t4;
+  a->g[1] = t6;
+  a->ploc[0] = l;
+  a->ploc[1] = t3;
+  a->theta_rel = alpha + t10*t7;
+  a->B[0] = cos_psi - sin_psi*t11;
+  a->B[3] = -sin_psi;
+  a->B[6] = 0;
+  a->B[1] = cos_psi*t11 + sin_psi;
+  a->B[4] = cos_psi;
+  a->B[7] = 0;
+  a->B[2] = 0;
+  a->B[5] = 0;
+  a->B[8] = 1;
+  a->RC[0 + 3 * (0)] = 0;
+  a->RC[0 + 3 * (1)] = 0;
+  a->RC[0 + 3 * (2 + f)] = -t6;
+  a->RC[0 + 3 * (3 + f)] = t12;
+  a->RC[0 + 3 * (4 + f)] = t12;
+  a->RC[0 + 3 * (5 + f)] = cos_psi;
+  a->RC[1 + 3 * (0)] = 0;
+  a->RC[1 + 3 * (1)] = 0;
+  a->RC[1 + 3 * (2 + f)] = t4;
+  a->RC[1 + 3 * (3 + f)] = t13;
+  a->RC[1 + 3 * (4 + f)] = t13;
+  a->RC[1 + 3 * (5 + f)] = sin_psi;
+  a->RC[2 + 3 * (0)] = 0;
+  a->RC[2 + 3 * (1)] = 0;
+  a->RC[2 + 3 * (2 + f)] = 1;
+  a->RC[2 + 3 * (3 + f)] = 1.3765054846725349*t7;
+  a->RC[2 + 3 * (4 + f)] = 4.780778410211634*t7;
+  a->RC[2 + 3 * (5 + f)] = -t10/(l*l);
+  a->gamma[0] = -cos_psi*d1_t*t14 - cos_psi*t15 - cos_psi*t17 + 1.0*d1*sin_psi*t18 + 1.0*d2*sin_psi*t18 - d2_t*sin_psi*t22 - dx_t*sin_psi*t16 + dy*sin_psi*t18 - t0*t18 - t19*t21 - t23*t24 - t23*t25;
+  a->gamma[1] = 2.7530109693450697*cos_psi*d1_t*dx_t*t7 + 9.561556820423268*cos_psi*d2_t*dx_t*t7 + 2*cos_psi*dx_t*psi_t - cos_psi*dy*t18 - sin_psi*t15 - sin_psi*t17 - t1*t26 - t14*t19 - t18*t5 - t2*t26 - t24*t27 - t25*t27;
+  a->gamma[2] = 0;
 }
 
 }  // namespace
@@ -2895,6 +2967,7 @@ void unit_s2_r0_tele_rigid_gravity_gradient(const BodyParams& p, double field, c
 void unit_s2_r0_tele_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s2_r0_tele_gravity_uniform, 0>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s2_r0_tele_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e) { unit_energy<unit_s2_r0_tele_energy, 0>(p, J, z, cs, zd, e); }
 void unit_s2_r0_tele_rigid_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s2_r0_tele_attach, 0>(p, z, cs, zd, jq, jqd, a); }
+void unit_s2_r0_tele_rigid_locked_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s2_r0_tele_locked_attach, 0>(p, z, cs, zd, jq, jqd, a); }
 void unit_s2_r0_tele_rigid_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h) { payload_dynamics<unit_s2_r0_tele_payload_dynamics, 0>(p, z, cs, zd, M, h); }
 void unit_s2_r0_tele_rigid_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s2_r0_tele_with_payload_gravity_gradient, 0>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s2_r0_tele_rigid_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s2_r0_tele_with_payload_gravity_uniform, 0>(p, field, J, dJ, D, z, cs, V, dV); }
@@ -2907,6 +2980,7 @@ void unit_s2_r0_tele_flex_gravity_gradient(const BodyParams& p, double field, co
 void unit_s2_r0_tele_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s2_r0_tele_gravity_uniform, 1>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s2_r0_tele_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e) { unit_energy<unit_s2_r0_tele_energy, 1>(p, J, z, cs, zd, e); }
 void unit_s2_r0_tele_flex_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s2_r0_tele_attach, 1>(p, z, cs, zd, jq, jqd, a); }
+void unit_s2_r0_tele_flex_locked_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s2_r0_tele_locked_attach, 1>(p, z, cs, zd, jq, jqd, a); }
 void unit_s2_r0_tele_flex_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h) { payload_dynamics<unit_s2_r0_tele_payload_dynamics, 1>(p, z, cs, zd, M, h); }
 void unit_s2_r0_tele_flex_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s2_r0_tele_with_payload_gravity_gradient, 1>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s2_r0_tele_flex_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s2_r0_tele_with_payload_gravity_uniform, 1>(p, field, J, dJ, D, z, cs, V, dV); }

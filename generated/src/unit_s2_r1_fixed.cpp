@@ -463,7 +463,7 @@ inline void unit_s2_r1_fixed_payload_energy(const BodyParams& p, const double* z
 // Attachment of a child at the tip (d = 0) of this body; jq = (d_x, d_y, alpha).
 // g = D_child - D_parent, theta_rel = theta - psi_parent, B = d(g, theta)/d(jq), RC = d(g, theta)/dq~_parent (column-major 3x6, columns 2.. shifted by f),
 // gamma = second-order velocity terms of (g, theta).
-// 194 operations after common-subexpression elimination.
+// 130 operations after common-subexpression elimination.
 inline void unit_s2_r1_fixed_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a) {
   const double L_s = p.slewing.L;
   const double psi_t = zd[0];
@@ -489,69 +489,58 @@ inline void unit_s2_r1_fixed_attach(const BodyParams& p, const double* z, const 
   const double t7 = (1.0/L_s);
   const double t8 = 1.3765054846725349*d1;
   const double t9 = 4.780778410211634*d2;
-  const double t10 = e1*t7;
-  const double t11 = 1.3317883025903717e-31*t10 + 1;
-  const double t12 = t7*t8 + t7*t9;
-  const double t13 = d1*t7;
-  const double t14 = d2*t7;
-  const double t15 = 1.0*sin_psi;
-  const double t16 = -t15;
-  const double t17 = 1.0*cos_psi;
-  const double t18 = 2.0*psi_t;
-  const double t19 = sin_psi*t18;
-  const double t20 = 2*psi_t;
-  const double t21 = dy_t*t20;
-  const double t22 = (psi_t*psi_t);
-  const double t23 = cos_psi*t22;
-  const double t24 = dx_t*sin_psi*t7;
-  const double t25 = dx_t*psi_t;
-  const double t26 = cos_psi*t25;
-  const double t27 = 2.7530109693450697*t13;
-  const double t28 = 9.561556820423268*t14;
-  const double t29 = sin_psi*t25;
-  const double t30 = (dx_t*dx_t);
-  const double t31 = (1.0/(L_s*L_s));
-  const double t32 = t30*t31;
-  const double t33 = cos_psi*t32;
-  const double t34 = 2.4674011002723395*e1;
-  const double t35 = sin_psi*t22;
-  const double t36 = dx_t*t31;
-  const double t37 = (1.0/(L_s*L_s*L_s));
+  const double t10 = t7*t8 + t7*t9;
+  const double t11 = 1.0*sin_psi;
+  const double t12 = -t11;
+  const double t13 = 1.0*cos_psi;
+  const double t14 = 2.0*psi_t;
+  const double t15 = sin_psi*t14;
+  const double t16 = 2*psi_t;
+  const double t17 = dy_t*t16;
+  const double t18 = (psi_t*psi_t);
+  const double t19 = cos_psi*t18;
+  const double t20 = dx_t*t7;
+  const double t21 = sin_psi*t20;
+  const double t22 = 2.7530109693450697*t21;
+  const double t23 = cos_psi*psi_t*t20;
+  const double t24 = 9.561556820423268*d2;
+  const double t25 = 2.4674011002723395*(dx_t*dx_t)*e1/(L_s*L_s);
+  const double t26 = sin_psi*t18;
   a->g[0] = t5;
   a->g[1] = t6;
   a->ploc[0] = t1;
   a->ploc[1] = t4;
   a->theta_rel = alpha + t7*(t8 + t9);
-  a->B[0] = cos_psi*t11 - sin_psi*t12;
+  a->B[0] = cos_psi - sin_psi*t10;
   a->B[3] = -sin_psi;
   a->B[6] = 0;
-  a->B[1] = cos_psi*t12 + sin_psi*t11;
+  a->B[1] = cos_psi*t10 + sin_psi;
   a->B[4] = cos_psi;
   a->B[7] = 0;
-  a->B[2] = t7*(-5.9164567891575885e-31*t13 - 4.831773044478697e-30*t14);
+  a->B[2] = 0;
   a->B[5] = 0;
   a->B[8] = 1;
   a->RC[0 + 3 * (0)] = 0;
   a->RC[0 + 3 * (1)] = 0;
   a->RC[0 + 3 * (2 + f)] = -t6;
-  a->RC[0 + 3 * (3 + f)] = t16;
-  a->RC[0 + 3 * (4 + f)] = t16;
-  a->RC[0 + 3 * (5 + f)] = t17;
+  a->RC[0 + 3 * (3 + f)] = t12;
+  a->RC[0 + 3 * (4 + f)] = t12;
+  a->RC[0 + 3 * (5 + f)] = t13;
   a->RC[1 + 3 * (0)] = 0;
   a->RC[1 + 3 * (1)] = 0;
   a->RC[1 + 3 * (2 + f)] = t5;
-  a->RC[1 + 3 * (3 + f)] = t17;
-  a->RC[1 + 3 * (4 + f)] = t17;
-  a->RC[1 + 3 * (5 + f)] = t15;
+  a->RC[1 + 3 * (3 + f)] = t13;
+  a->RC[1 + 3 * (4 + f)] = t13;
+  a->RC[1 + 3 * (5 + f)] = t11;
   a->RC[2 + 3 * (0)] = 0;
   a->RC[2 + 3 * (1)] = 0;
   a->RC[2 + 3 * (2 + f)] = 1;
   a->RC[2 + 3 * (3 + f)] = 1.3765054846725349*t7;
   a->RC[2 + 3 * (4 + f)] = 4.780778410211634*t7;
   a->RC[2 + 3 * (5 + f)] = 0;
-  a->gamma[0] = -L_s*t23 - cos_psi*d1_t*t18 - cos_psi*d2_t*t18 + 2.6635766051807433e-31*cos_psi*dx_t*e1_t*t7 - cos_psi*t21 + 1.0*d1*sin_psi*t22 + 3.944304526105059e-31*d1*sin_psi*t30*t31 - 2.7530109693450697*d1_t*t24 + 1.0*d2*sin_psi*t22 + 1.67632942359465e-30*d2*sin_psi*t30*t31 - 9.561556820423268*d2_t*t24 - dx_t*sin_psi*t20 + dy*sin_psi*t22 - e1_t*t19 - t0*t23 - 2.6635766051807433e-31*t10*t29 - t26*t27 - t26*t28 - t33*t34;
-  a->gamma[1] = -L_s*t35 + 2.7530109693450697*cos_psi*d1_t*dx_t*t7 + 9.561556820423268*cos_psi*d2_t*dx_t*t7 + 2.6635766051807433e-31*cos_psi*dx_t*e1*psi_t*t7 + 2*cos_psi*dx_t*psi_t + 2.0*cos_psi*e1_t*psi_t - 3.944304526105059e-31*d1*t33 - d1_t*t19 - 1.67632942359465e-30*d2*t33 - d2_t*t19 + 2.6635766051807433e-31*dx_t*e1_t*sin_psi*t7 - dy*t23 - sin_psi*t21 - sin_psi*t32*t34 - t0*t35 - t2*t23 - t23*t3 - t27*t29 - t28*t29;
-  a->gamma[2] = 3.944304526105059e-31*d1*t30*t37 - 1.1832913578315177e-30*d1_t*t36 + 8.874685183736383e-30*d2*t30*t37 - 9.663546088957395e-30*d2_t*t36;
+  a->gamma[0] = -L_s*t19 - cos_psi*d1_t*t14 - cos_psi*d2_t*t14 - cos_psi*t17 - cos_psi*t25 + 1.0*d1*sin_psi*t18 - 2.7530109693450697*d1*t23 - d1_t*t22 + 1.0*d2*sin_psi*t18 - 9.561556820423268*d2_t*t21 - dx_t*sin_psi*t16 + dy*sin_psi*t18 - e1_t*t15 - t0*t19 - t23*t24;
+  a->gamma[1] = -L_s*t26 + 2.7530109693450697*cos_psi*d1_t*dx_t*t7 + 9.561556820423268*cos_psi*d2_t*dx_t*t7 + 2*cos_psi*dx_t*psi_t + 2.0*cos_psi*e1_t*psi_t - d1*psi_t*t22 - d1_t*t15 - d2_t*t15 - dy*t19 - psi_t*t21*t24 - sin_psi*t17 - sin_psi*t25 - t0*t26 - t19*t2 - t19*t3;
+  a->gamma[2] = 0;
 }
 
 }  // namespace

@@ -1635,7 +1635,7 @@ inline void unit_s2_r1_tele_payload_energy(const BodyParams& p, const double* z,
 // Attachment of a child at the tip (d = 0) of this body; jq = (d_x, d_y, alpha).
 // g = D_child - D_parent, theta_rel = theta - psi_parent, B = d(g, theta)/d(jq), RC = d(g, theta)/dq~_parent (column-major 3x7, columns 2.. shifted by f),
 // gamma = second-order velocity terms of (g, theta).
-// 249 operations after common-subexpression elimination.
+// 170 operations after common-subexpression elimination.
 inline void unit_s2_r1_tele_attach(const BodyParams& /*p*/, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a) {
   const double psi_t = zd[0];
   const double d1 = z[1];
@@ -1663,74 +1663,58 @@ inline void unit_s2_r1_tele_attach(const BodyParams& /*p*/, const double* z, con
   const double t8 = 1.3765054846725349*d1;
   const double t9 = 4.780778410211634*d2;
   const double t10 = t8 + t9;
-  const double t11 = e1*t7;
-  const double t12 = 1.3317883025903717e-31*t11 + 1;
-  const double t13 = t7*t8 + t7*t9;
-  const double t14 = d1*t7;
-  const double t15 = d2*t7;
-  const double t16 = 1.0*sin_psi;
-  const double t17 = -t16;
-  const double t18 = 1.0*cos_psi;
-  const double t19 = (1.0/(l*l));
-  const double t20 = 2.0*psi_t;
-  const double t21 = sin_psi*t20;
-  const double t22 = 2*psi_t;
-  const double t23 = dy_t*t22;
-  const double t24 = sin_psi*t22;
-  const double t25 = (psi_t*psi_t);
-  const double t26 = l*t25;
-  const double t27 = cos_psi*t25;
-  const double t28 = 2.7530109693450697*d1_t;
-  const double t29 = dx_t*sin_psi*t7;
-  const double t30 = 9.561556820423268*d2_t;
-  const double t31 = dx_t*psi_t;
-  const double t32 = cos_psi*t31;
-  const double t33 = 2.7530109693450697*t14;
-  const double t34 = 9.561556820423268*t15;
-  const double t35 = dx_t*t19;
-  const double t36 = l_t*t35;
-  const double t37 = e1*t36;
-  const double t38 = 2.6635766051807433e-31*sin_psi;
-  const double t39 = (dx_t*dx_t);
-  const double t40 = t19*t39;
-  const double t41 = cos_psi*t40;
-  const double t42 = 2.4674011002723395*e1;
-  const double t43 = 2.7530109693450697*d1;
-  const double t44 = cos_psi*t36;
-  const double t45 = sin_psi*t31;
-  const double t46 = 3.944304526105059e-31*d1;
-  const double t47 = l_t*t19;
-  const double t48 = (1.0/(l*l*l));
-  const double t49 = dx_t*l_t*t48;
-  const double t50 = t39*t48;
-  const double t51 = (l_t*l_t)*t48;
+  const double t11 = t7*t8 + t7*t9;
+  const double t12 = 1.0*sin_psi;
+  const double t13 = -t12;
+  const double t14 = 1.0*cos_psi;
+  const double t15 = (1.0/(l*l));
+  const double t16 = 2.0*psi_t;
+  const double t17 = sin_psi*t16;
+  const double t18 = 2*psi_t;
+  const double t19 = dy_t*t18;
+  const double t20 = sin_psi*t18;
+  const double t21 = (psi_t*psi_t);
+  const double t22 = l*t21;
+  const double t23 = cos_psi*t21;
+  const double t24 = 2.7530109693450697*d1_t;
+  const double t25 = dx_t*t7;
+  const double t26 = sin_psi*t25;
+  const double t27 = 9.561556820423268*d2_t;
+  const double t28 = 2.7530109693450697*d1;
+  const double t29 = cos_psi*psi_t*t25;
+  const double t30 = 9.561556820423268*d2;
+  const double t31 = 2.4674011002723395*(dx_t*dx_t)*e1*t15;
+  const double t32 = l_t*t15;
+  const double t33 = cos_psi*dx_t*t32;
+  const double t34 = psi_t*t26;
+  const double t35 = (l_t*l_t)/(l*l*l);
   a->g[0] = t5;
   a->g[1] = t6;
   a->ploc[0] = t1;
   a->ploc[1] = t4;
   a->theta_rel = alpha + t10*t7;
-  a->B[0] = cos_psi*t12 - sin_psi*t13;
+  a->B[0] = cos_psi - sin_psi*t11;
   a->B[3] = -sin_psi;
   a->B[6] = 0;
-  a->B[1] = cos_psi*t13 + sin_psi*t12;
+  a->B[1] = cos_psi*t11 + sin_psi;
   a->B[4] = cos_psi;
   a->B[7] = 0;
-  a->B[2] = t7*(-5.9164567891575885e-31*t14 - 4.831773044478697e-30*t15);
+  a->B[2] = 0;
   a->B[5] = 0;
   a->B[8] = 1;
   a->RC[0 + 3 * (0)] = 0;
   a->RC[0 + 3 * (1)] = 0;
   a->RC[0 + 3 * (2 + f)] = -t6;
-  a->RC[0 + 3 * (3 + f)] = t17;
-  a->RC[0 + 3 * (4 + f)] = t17;
-  a->RC[0 + 3 * (5 + f)] = t18;
+  a->RC[0 + 3 * (3 + f)] = t13;
+  a->RC[0 + 3 * (4 + f)] = t13;
+  a->RC[0 + 3 * (5 + f)] = t14;
   a->RC[0 + 3 * (6 + f)] = cos_psi;
   a->RC[1 + 3 * (0)] = 0;
   a->RC[1 + 3 * (1)] = 0;
   a->RC[1 + 3 * (2 + f)] = t5;
-  a->RC[1 + 3 * (3 + f)] = t18;
-  a->RC[1 + 3 * (4 + f)] = t18;
-  a->RC[1 + 3 * (5 + f)] = t16;
+  a->RC[1 + 3 * (3 + f)] = t14;
+  a->RC[1 + 3 * (4 + f)] = t14;
+  a->RC[1 + 3 * (5 + f)] = t12;
   a->RC[1 + 3 * (6 + f)] = sin_psi;
   a->RC[2 + 3 * (0)] = 0;
   a->RC[2 + 3 * (1)] = 0;
@@ -1738,10 +1722,99 @@ inline void unit_s2_r1_tele_attach(const BodyParams& /*p*/, const double* z, con
   a->RC[2 + 3 * (3 + f)] = 1.3765054846725349*t7;
   a->RC[2 + 3 * (4 + f)] = 4.780778410211634*t7;
   a->RC[2 + 3 * (5 + f)] = 0;
-  a->RC[2 + 3 * (6 + f)] = -t10*t19;
-  a->gamma[0] = -cos_psi*d1_t*t20 - cos_psi*d2_t*t20 + 2.6635766051807433e-31*cos_psi*dx_t*e1_t*t7 - cos_psi*t23 - cos_psi*t26 - 2.6635766051807433e-31*cos_psi*t37 + 2.7530109693450697*d1*dx_t*l_t*sin_psi*t19 + 3.944304526105059e-31*d1*sin_psi*t19*t39 + 1.0*d1*sin_psi*t25 + 9.561556820423268*d2*dx_t*l_t*sin_psi*t19 + 1.67632942359465e-30*d2*sin_psi*t19*t39 + 1.0*d2*sin_psi*t25 - dx_t*t24 + dy*sin_psi*t25 - e1_t*t21 - l_t*t24 - t0*t27 - t11*t31*t38 - t28*t29 - t29*t30 - t32*t33 - t32*t34 - t41*t42;
-  a->gamma[1] = 2.7530109693450697*cos_psi*d1_t*dx_t*t7 + 9.561556820423268*cos_psi*d2_t*dx_t*t7 + 2.6635766051807433e-31*cos_psi*dx_t*e1*psi_t*t7 + 2*cos_psi*dx_t*psi_t - cos_psi*dy*t25 + 2.0*cos_psi*e1_t*psi_t + 2*cos_psi*l_t*psi_t - d1_t*t21 - 1.67632942359465e-30*d2*t41 - 9.561556820423268*d2*t44 - d2_t*t21 + 2.6635766051807433e-31*dx_t*e1_t*sin_psi*t7 - sin_psi*t0*t25 - sin_psi*t23 - sin_psi*t26 - sin_psi*t40*t42 - t2*t27 - t27*t3 - t33*t45 - t34*t45 - t37*t38 - t41*t46 - t43*t44;
-  a->gamma[2] = 2.3665827156630354e-30*d1*t49 - 1.1832913578315177e-30*d1_t*t35 + 1.9129876951609536e-29*d2*t49 + 8.874685183736383e-30*d2*t50 + 9.561556820423268*d2*t51 - 9.663546088957395e-30*d2_t*t35 - t28*t47 - t30*t47 + t43*t51 + t46*t50;
+  a->RC[2 + 3 * (6 + f)] = -t10*t15;
+  a->gamma[0] = -cos_psi*d1_t*t16 - cos_psi*d2_t*t16 - cos_psi*t19 - cos_psi*t22 - cos_psi*t31 + 2.7530109693450697*d1*dx_t*l_t*sin_psi*t15 + 1.0*d1*sin_psi*t21 + 9.561556820423268*d2*dx_t*l_t*sin_psi*t15 + 1.0*d2*sin_psi*t21 - dx_t*t20 + dy*sin_psi*t21 - e1_t*t17 - l_t*t20 - t0*t23 - t24*t26 - t26*t27 - t28*t29 - t29*t30;
+  a->gamma[1] = 2.7530109693450697*cos_psi*d1_t*dx_t*t7 + 9.561556820423268*cos_psi*d2_t*dx_t*t7 + 2*cos_psi*dx_t*psi_t - cos_psi*dy*t21 + 2.0*cos_psi*e1_t*psi_t + 2*cos_psi*l_t*psi_t - d1_t*t17 - 9.561556820423268*d2*t33 - d2_t*t17 - sin_psi*t0*t21 - sin_psi*t19 - sin_psi*t22 - sin_psi*t31 - t2*t23 - t23*t3 - t28*t33 - t28*t34 - t30*t34;
+  a->gamma[2] = -t24*t32 - t27*t32 + t28*t35 + t30*t35;
+}
+
+// Attachment of a child at the tip (d = 0) of this body; jq = (d_x, d_y, alpha).
+// g = D_child - D_parent, theta_rel = theta - psi_parent, B = d(g, theta)/d(jq), RC = d(g, theta)/dq~_parent (column-major 3x7, columns 2.. shifted by f),
+// gamma = second-order velocity terms of (g, theta).
+// At the parent's l' = 0 (a locked length, or one held between ramps): the terms in l' left out.
+// 135 operations after common-subexpression elimination.
+inline void unit_s2_r1_tele_locked_attach(const BodyParams& /*p*/, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a) {
+  const double psi_t = zd[0];
+  const double d1 = z[1];
+  const double d1_t = zd[1];
+  const double d2 = z[2];
+  const double d2_t = zd[2];
+  const double e1 = z[3];
+  const double e1_t = zd[3];
+  const double l = z[4];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double dx_t = jqd[0];
+  const double dy = jq[1];
+  const double dy_t = jqd[1];
+  const double alpha = jq[2];
+  const double t0 = 1.0*e1;
+  const double t1 = l + t0;
+  const double t2 = 1.0*d1;
+  const double t3 = 1.0*d2;
+  const double t4 = dy + t2 + t3;
+  const double t5 = cos_psi*t1 - sin_psi*t4;
+  const double t6 = cos_psi*t4 + sin_psi*t1;
+  const double t7 = (1.0/l);
+  const double t8 = 1.3765054846725349*d1;
+  const double t9 = 4.780778410211634*d2;
+  const double t10 = t8 + t9;
+  const double t11 = t7*t8 + t7*t9;
+  const double t12 = 1.0*sin_psi;
+  const double t13 = -t12;
+  const double t14 = 1.0*cos_psi;
+  const double t15 = (1.0/(l*l));
+  const double t16 = 2.0*psi_t;
+  const double t17 = sin_psi*t16;
+  const double t18 = 2*psi_t;
+  const double t19 = dy_t*t18;
+  const double t20 = (psi_t*psi_t);
+  const double t21 = l*t20;
+  const double t22 = cos_psi*t20;
+  const double t23 = dx_t*t7;
+  const double t24 = sin_psi*t23;
+  const double t25 = 2.7530109693450697*t24;
+  const double t26 = cos_psi*psi_t*t23;
+  const double t27 = 9.561556820423268*d2;
+  const double t28 = 2.4674011002723395*(dx_t*dx_t)*e1*t15;
+  a->g[0] = t5;
+  a->g[1] = t6;
+  a->ploc[0] = t1;
+  a->ploc[1] = t4;
+  a->theta_rel = alpha + t10*t7;
+  a->B[0] = cos_psi - sin_psi*t11;
+  a->B[3] = -sin_psi;
+  a->B[6] = 0;
+  a->B[1] = cos_psi*t11 + sin_psi;
+  a->B[4] = cos_psi;
+  a->B[7] = 0;
+  a->B[2] = 0;
+  a->B[5] = 0;
+  a->B[8] = 1;
+  a->RC[0 + 3 * (0)] = 0;
+  a->RC[0 + 3 * (1)] = 0;
+  a->RC[0 + 3 * (2 + f)] = -t6;
+  a->RC[0 + 3 * (3 + f)] = t13;
+  a->RC[0 + 3 * (4 + f)] = t13;
+  a->RC[0 + 3 * (5 + f)] = t14;
+  a->RC[0 + 3 * (6 + f)] = cos_psi;
+  a->RC[1 + 3 * (0)] = 0;
+  a->RC[1 + 3 * (1)] = 0;
+  a->RC[1 + 3 * (2 + f)] = t5;
+  a->RC[1 + 3 * (3 + f)] = t14;
+  a->RC[1 + 3 * (4 + f)] = t14;
+  a->RC[1 + 3 * (5 + f)] = t12;
+  a->RC[1 + 3 * (6 + f)] = sin_psi;
+  a->RC[2 + 3 * (0)] = 0;
+  a->RC[2 + 3 * (1)] = 0;
+  a->RC[2 + 3 * (2 + f)] = 1;
+  a->RC[2 + 3 * (3 + f)] = 1.3765054846725349*t7;
+  a->RC[2 + 3 * (4 + f)] = 4.780778410211634*t7;
+  a->RC[2 + 3 * (5 + f)] = 0;
+  a->RC[2 + 3 * (6 + f)] = -t10*t15;
+  a->gamma[0] = -cos_psi*d1_t*t16 - cos_psi*d2_t*t16 - cos_psi*t19 - cos_psi*t21 - cos_psi*t28 + 1.0*d1*sin_psi*t20 - 2.7530109693450697*d1*t26 - d1_t*t25 + 1.0*d2*sin_psi*t20 - 9.561556820423268*d2_t*t24 - dx_t*sin_psi*t18 + dy*sin_psi*t20 - e1_t*t17 - t0*t22 - t26*t27;
+  a->gamma[1] = 2.7530109693450697*cos_psi*d1_t*dx_t*t7 + 9.561556820423268*cos_psi*d2_t*dx_t*t7 + 2*cos_psi*dx_t*psi_t - cos_psi*dy*t20 + 2.0*cos_psi*e1_t*psi_t - d1*psi_t*t25 - d1_t*t17 - d2_t*t17 - psi_t*t24*t27 - sin_psi*t0*t20 - sin_psi*t19 - sin_psi*t21 - sin_psi*t28 - t2*t22 - t22*t3;
+  a->gamma[2] = 0;
 }
 
 }  // namespace
@@ -3558,6 +3631,7 @@ void unit_s2_r1_tele_rigid_gravity_gradient(const BodyParams& p, double field, c
 void unit_s2_r1_tele_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s2_r1_tele_gravity_uniform, 0>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s2_r1_tele_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e) { unit_energy<unit_s2_r1_tele_energy, 0>(p, J, z, cs, zd, e); }
 void unit_s2_r1_tele_rigid_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s2_r1_tele_attach, 0>(p, z, cs, zd, jq, jqd, a); }
+void unit_s2_r1_tele_rigid_locked_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s2_r1_tele_locked_attach, 0>(p, z, cs, zd, jq, jqd, a); }
 void unit_s2_r1_tele_rigid_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h) { payload_dynamics<unit_s2_r1_tele_payload_dynamics, 0>(p, z, cs, zd, M, h); }
 void unit_s2_r1_tele_rigid_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s2_r1_tele_with_payload_gravity_gradient, 0>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s2_r1_tele_rigid_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s2_r1_tele_with_payload_gravity_uniform, 0>(p, field, J, dJ, D, z, cs, V, dV); }
@@ -3570,6 +3644,7 @@ void unit_s2_r1_tele_flex_gravity_gradient(const BodyParams& p, double field, co
 void unit_s2_r1_tele_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s2_r1_tele_gravity_uniform, 1>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s2_r1_tele_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e) { unit_energy<unit_s2_r1_tele_energy, 1>(p, J, z, cs, zd, e); }
 void unit_s2_r1_tele_flex_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s2_r1_tele_attach, 1>(p, z, cs, zd, jq, jqd, a); }
+void unit_s2_r1_tele_flex_locked_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s2_r1_tele_locked_attach, 1>(p, z, cs, zd, jq, jqd, a); }
 void unit_s2_r1_tele_flex_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h) { payload_dynamics<unit_s2_r1_tele_payload_dynamics, 1>(p, z, cs, zd, M, h); }
 void unit_s2_r1_tele_flex_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s2_r1_tele_with_payload_gravity_gradient, 1>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s2_r1_tele_flex_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s2_r1_tele_with_payload_gravity_uniform, 1>(p, field, J, dJ, D, z, cs, V, dV); }

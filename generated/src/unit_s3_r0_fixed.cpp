@@ -443,7 +443,7 @@ inline void unit_s3_r0_fixed_payload_energy(const BodyParams& p, const double* z
 // Attachment of a child at the tip (d = 0) of this body; jq = (d_x, d_y, alpha).
 // g = D_child - D_parent, theta_rel = theta - psi_parent, B = d(g, theta)/d(jq), RC = d(g, theta)/dq~_parent (column-major 3x6, columns 2.. shifted by f),
 // gamma = second-order velocity terms of (g, theta).
-// 203 operations after common-subexpression elimination.
+// 141 operations after common-subexpression elimination.
 inline void unit_s3_r0_fixed_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a) {
   const double L_s = p.slewing.L;
   const double psi_t = zd[0];
@@ -472,32 +472,24 @@ inline void unit_s3_r0_fixed_attach(const BodyParams& p, const double* z, const 
   const double t10 = 4.780778410211634*d2;
   const double t11 = 7.8486660464895035*d3;
   const double t12 = t10*t8 + t11*t8 + t8*t9;
-  const double t13 = d1*t8;
-  const double t14 = d2*t8;
-  const double t15 = 1.262177448353619e-29*d3;
-  const double t16 = -1.0*sin_psi;
-  const double t17 = 1.0*cos_psi;
-  const double t18 = cos_psi*psi_t;
-  const double t19 = 2.0*t18;
-  const double t20 = 2.0*d3_t;
-  const double t21 = 2*psi_t;
-  const double t22 = dy_t*t21;
-  const double t23 = (psi_t*psi_t);
-  const double t24 = dx_t*t8;
-  const double t25 = sin_psi*t24;
-  const double t26 = dx_t*t18;
-  const double t27 = 2.7530109693450697*t13;
-  const double t28 = 9.561556820423268*t14;
-  const double t29 = 15.697332092979007*d3*t24;
-  const double t30 = (1.0/(L_s*L_s));
-  const double t31 = (dx_t*dx_t);
-  const double t32 = psi_t*sin_psi;
-  const double t33 = 2.0*t32;
-  const double t34 = cos_psi*t23;
-  const double t35 = dx_t*t32;
-  const double t36 = cos_psi*t30*t31;
-  const double t37 = dx_t*t30;
-  const double t38 = (1.0/(L_s*L_s*L_s));
+  const double t13 = -1.0*sin_psi;
+  const double t14 = 1.0*cos_psi;
+  const double t15 = cos_psi*psi_t;
+  const double t16 = 2.0*t15;
+  const double t17 = 2.0*d3_t;
+  const double t18 = 2*psi_t;
+  const double t19 = dy_t*t18;
+  const double t20 = (psi_t*psi_t);
+  const double t21 = dx_t*t8;
+  const double t22 = sin_psi*t21;
+  const double t23 = t15*t21;
+  const double t24 = 2.7530109693450697*d1;
+  const double t25 = 9.561556820423268*d2;
+  const double t26 = 15.697332092979007*d3;
+  const double t27 = psi_t*sin_psi;
+  const double t28 = 2.0*t27;
+  const double t29 = cos_psi*t20;
+  const double t30 = t21*t27;
   a->g[0] = t5;
   a->g[1] = t7;
   a->ploc[0] = L_s;
@@ -509,20 +501,20 @@ inline void unit_s3_r0_fixed_attach(const BodyParams& p, const double* z, const 
   a->B[1] = cos_psi*t12 + sin_psi;
   a->B[4] = cos_psi;
   a->B[7] = 0;
-  a->B[2] = t8*(-5.9164567891575885e-31*t13 - 4.831773044478697e-30*t14 - t15*t8);
+  a->B[2] = 0;
   a->B[5] = 0;
   a->B[8] = 1;
   a->RC[0 + 3 * (0)] = 0;
   a->RC[0 + 3 * (1)] = 0;
   a->RC[0 + 3 * (2 + f)] = -t7;
-  a->RC[0 + 3 * (3 + f)] = t16;
-  a->RC[0 + 3 * (4 + f)] = t16;
+  a->RC[0 + 3 * (3 + f)] = t13;
+  a->RC[0 + 3 * (4 + f)] = t13;
   a->RC[0 + 3 * (5 + f)] = -1.0*sin_psi;
   a->RC[1 + 3 * (0)] = 0;
   a->RC[1 + 3 * (1)] = 0;
   a->RC[1 + 3 * (2 + f)] = t5;
-  a->RC[1 + 3 * (3 + f)] = t17;
-  a->RC[1 + 3 * (4 + f)] = t17;
+  a->RC[1 + 3 * (3 + f)] = t14;
+  a->RC[1 + 3 * (4 + f)] = t14;
   a->RC[1 + 3 * (5 + f)] = 1.0*cos_psi;
   a->RC[2 + 3 * (0)] = 0;
   a->RC[2 + 3 * (1)] = 0;
@@ -530,9 +522,9 @@ inline void unit_s3_r0_fixed_attach(const BodyParams& p, const double* z, const 
   a->RC[2 + 3 * (3 + f)] = 1.3765054846725349*t8;
   a->RC[2 + 3 * (4 + f)] = 4.780778410211634*t8;
   a->RC[2 + 3 * (5 + f)] = 7.8486660464895035*t8;
-  a->gamma[0] = -cos_psi*t22 + 1.0*d1*sin_psi*t23 + 3.944304526105059e-31*d1*sin_psi*t30*t31 - d1_t*t19 - 2.7530109693450697*d1_t*t25 + 1.0*d2*sin_psi*t23 + 1.67632942359465e-30*d2*sin_psi*t30*t31 - d2_t*t19 - 9.561556820423268*d2_t*t25 + 1.0*d3*sin_psi*t23 + 1.262177448353619e-29*d3*sin_psi*t30*t31 - 15.697332092979007*d3_t*t25 - dx_t*sin_psi*t21 + dy*sin_psi*t23 - t0*t23 - t18*t20 - t18*t29 - t26*t27 - t26*t28;
-  a->gamma[1] = 2.7530109693450697*cos_psi*d1_t*dx_t*t8 + 9.561556820423268*cos_psi*d2_t*dx_t*t8 + 15.697332092979007*cos_psi*d3_t*dx_t*t8 + 2*cos_psi*dx_t*psi_t - cos_psi*dy*t23 - 3.944304526105059e-31*d1*t36 - d1_t*t33 - 1.67632942359465e-30*d2*t36 - d2_t*t33 - sin_psi*t22 - t1*t34 - t15*t36 - t2*t34 - t20*t32 - t23*t6 - t27*t35 - t28*t35 - t29*t32 - t3*t34;
-  a->gamma[2] = 3.944304526105059e-31*d1*t31*t38 - 1.1832913578315177e-30*d1_t*t37 + 8.874685183736383e-30*d2*t31*t38 - 9.663546088957395e-30*d2_t*t37 + 1.0373520903656305e-28*d3*t31*t38 - 2.524354896707238e-29*d3_t*t37;
+  a->gamma[0] = -cos_psi*t19 + 1.0*d1*sin_psi*t20 - d1_t*t16 - 2.7530109693450697*d1_t*t22 + 1.0*d2*sin_psi*t20 - d2_t*t16 - 9.561556820423268*d2_t*t22 + 1.0*d3*sin_psi*t20 - 15.697332092979007*d3_t*t22 - dx_t*sin_psi*t18 + dy*sin_psi*t20 - t0*t20 - t15*t17 - t23*t24 - t23*t25 - t23*t26;
+  a->gamma[1] = 2.7530109693450697*cos_psi*d1_t*dx_t*t8 + 9.561556820423268*cos_psi*d2_t*dx_t*t8 + 15.697332092979007*cos_psi*d3_t*dx_t*t8 + 2*cos_psi*dx_t*psi_t - cos_psi*dy*t20 - d1_t*t28 - d2_t*t28 - sin_psi*t19 - t1*t29 - t17*t27 - t2*t29 - t20*t6 - t24*t30 - t25*t30 - t26*t30 - t29*t3;
+  a->gamma[2] = 0;
 }
 
 }  // namespace

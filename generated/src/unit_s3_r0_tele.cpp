@@ -1715,7 +1715,7 @@ inline void unit_s3_r0_tele_payload_energy(const BodyParams& p, const double* z,
 // Attachment of a child at the tip (d = 0) of this body; jq = (d_x, d_y, alpha).
 // g = D_child - D_parent, theta_rel = theta - psi_parent, B = d(g, theta)/d(jq), RC = d(g, theta)/dq~_parent (column-major 3x7, columns 2.. shifted by f),
 // gamma = second-order velocity terms of (g, theta).
-// 263 operations after common-subexpression elimination.
+// 193 operations after common-subexpression elimination.
 inline void unit_s3_r0_tele_attach(const BodyParams& /*p*/, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a) {
   const double psi_t = zd[0];
   const double d1 = z[1];
@@ -1746,44 +1746,32 @@ inline void unit_s3_r0_tele_attach(const BodyParams& /*p*/, const double* z, con
   const double t11 = 7.8486660464895035*d3;
   const double t12 = t10 + t11 + t9;
   const double t13 = t10*t8 + t11*t8 + t8*t9;
-  const double t14 = d1*t8;
-  const double t15 = d2*t8;
-  const double t16 = 1.262177448353619e-29*d3;
-  const double t17 = -1.0*sin_psi;
-  const double t18 = 1.0*cos_psi;
-  const double t19 = (1.0/(l*l));
-  const double t20 = cos_psi*psi_t;
-  const double t21 = 2.0*t20;
-  const double t22 = 2.0*d3_t;
-  const double t23 = 2*psi_t;
-  const double t24 = dy_t*t23;
-  const double t25 = sin_psi*t23;
-  const double t26 = (psi_t*psi_t);
-  const double t27 = 2.7530109693450697*d1_t;
-  const double t28 = dx_t*t8;
-  const double t29 = sin_psi*t28;
-  const double t30 = 9.561556820423268*d2_t;
-  const double t31 = 15.697332092979007*d3_t;
-  const double t32 = dx_t*t20;
-  const double t33 = 2.7530109693450697*t14;
-  const double t34 = 9.561556820423268*t15;
-  const double t35 = 15.697332092979007*d3;
-  const double t36 = t28*t35;
-  const double t37 = (dx_t*dx_t);
-  const double t38 = psi_t*sin_psi;
-  const double t39 = 2.0*t38;
-  const double t40 = cos_psi*t26;
-  const double t41 = 2.7530109693450697*d1;
-  const double t42 = dx_t*t19;
-  const double t43 = cos_psi*l_t*t42;
-  const double t44 = dx_t*t38;
-  const double t45 = 3.944304526105059e-31*d1;
-  const double t46 = cos_psi*t19*t37;
-  const double t47 = l_t*t19;
-  const double t48 = (1.0/(l*l*l));
-  const double t49 = dx_t*l_t*t48;
-  const double t50 = t37*t48;
-  const double t51 = (l_t*l_t)*t48;
+  const double t14 = -1.0*sin_psi;
+  const double t15 = 1.0*cos_psi;
+  const double t16 = (1.0/(l*l));
+  const double t17 = cos_psi*psi_t;
+  const double t18 = 2.0*t17;
+  const double t19 = 2.0*d3_t;
+  const double t20 = 2*psi_t;
+  const double t21 = dy_t*t20;
+  const double t22 = sin_psi*t20;
+  const double t23 = (psi_t*psi_t);
+  const double t24 = 2.7530109693450697*d1_t;
+  const double t25 = dx_t*t8;
+  const double t26 = sin_psi*t25;
+  const double t27 = 9.561556820423268*d2_t;
+  const double t28 = 15.697332092979007*d3_t;
+  const double t29 = 2.7530109693450697*d1;
+  const double t30 = t17*t25;
+  const double t31 = 9.561556820423268*d2;
+  const double t32 = 15.697332092979007*d3;
+  const double t33 = psi_t*sin_psi;
+  const double t34 = 2.0*t33;
+  const double t35 = cos_psi*t23;
+  const double t36 = l_t*t16;
+  const double t37 = cos_psi*dx_t*t36;
+  const double t38 = t25*t33;
+  const double t39 = (l_t*l_t)/(l*l*l);
   a->g[0] = t5;
   a->g[1] = t7;
   a->ploc[0] = l;
@@ -1795,21 +1783,21 @@ inline void unit_s3_r0_tele_attach(const BodyParams& /*p*/, const double* z, con
   a->B[1] = cos_psi*t13 + sin_psi;
   a->B[4] = cos_psi;
   a->B[7] = 0;
-  a->B[2] = t8*(-5.9164567891575885e-31*t14 - 4.831773044478697e-30*t15 - t16*t8);
+  a->B[2] = 0;
   a->B[5] = 0;
   a->B[8] = 1;
   a->RC[0 + 3 * (0)] = 0;
   a->RC[0 + 3 * (1)] = 0;
   a->RC[0 + 3 * (2 + f)] = -t7;
-  a->RC[0 + 3 * (3 + f)] = t17;
-  a->RC[0 + 3 * (4 + f)] = t17;
+  a->RC[0 + 3 * (3 + f)] = t14;
+  a->RC[0 + 3 * (4 + f)] = t14;
   a->RC[0 + 3 * (5 + f)] = -1.0*sin_psi;
   a->RC[0 + 3 * (6 + f)] = cos_psi;
   a->RC[1 + 3 * (0)] = 0;
   a->RC[1 + 3 * (1)] = 0;
   a->RC[1 + 3 * (2 + f)] = t5;
-  a->RC[1 + 3 * (3 + f)] = t18;
-  a->RC[1 + 3 * (4 + f)] = t18;
+  a->RC[1 + 3 * (3 + f)] = t15;
+  a->RC[1 + 3 * (4 + f)] = t15;
   a->RC[1 + 3 * (5 + f)] = 1.0*cos_psi;
   a->RC[1 + 3 * (6 + f)] = sin_psi;
   a->RC[2 + 3 * (0)] = 0;
@@ -1818,10 +1806,102 @@ inline void unit_s3_r0_tele_attach(const BodyParams& /*p*/, const double* z, con
   a->RC[2 + 3 * (3 + f)] = 1.3765054846725349*t8;
   a->RC[2 + 3 * (4 + f)] = 4.780778410211634*t8;
   a->RC[2 + 3 * (5 + f)] = 7.8486660464895035*t8;
-  a->RC[2 + 3 * (6 + f)] = -t12*t19;
-  a->gamma[0] = -cos_psi*t24 + 2.7530109693450697*d1*dx_t*l_t*sin_psi*t19 + 3.944304526105059e-31*d1*sin_psi*t19*t37 + 1.0*d1*sin_psi*t26 - d1_t*t21 + 9.561556820423268*d2*dx_t*l_t*sin_psi*t19 + 1.67632942359465e-30*d2*sin_psi*t19*t37 + 1.0*d2*sin_psi*t26 - d2_t*t21 + 15.697332092979007*d3*dx_t*l_t*sin_psi*t19 + 1.262177448353619e-29*d3*sin_psi*t19*t37 + 1.0*d3*sin_psi*t26 - dx_t*t25 + dy*sin_psi*t26 - l_t*t25 - t0*t26 - t20*t22 - t20*t36 - t27*t29 - t29*t30 - t29*t31 - t32*t33 - t32*t34;
-  a->gamma[1] = 2.7530109693450697*cos_psi*d1_t*dx_t*t8 + 9.561556820423268*cos_psi*d2_t*dx_t*t8 + 15.697332092979007*cos_psi*d3_t*dx_t*t8 + 2*cos_psi*dx_t*psi_t - cos_psi*dy*t26 + 2*cos_psi*l_t*psi_t - d1_t*t39 - 9.561556820423268*d2*t43 - 1.67632942359465e-30*d2*t46 - d2_t*t39 - sin_psi*t24 - t1*t40 - t16*t46 - t2*t40 - t22*t38 - t26*t6 - t3*t40 - t33*t44 - t34*t44 - t35*t43 - t36*t38 - t41*t43 - t45*t46;
-  a->gamma[2] = 2.3665827156630354e-30*d1*t49 - 1.1832913578315177e-30*d1_t*t42 + 1.9129876951609536e-29*d2*t49 + 8.874685183736383e-30*d2*t50 + 9.561556820423268*d2*t51 - 9.663546088957395e-30*d2_t*t42 + 5.093699516915361e-29*d3*t49 + 1.0373520903656305e-28*d3*t50 - 2.524354896707238e-29*d3_t*t42 - t27*t47 - t30*t47 - t31*t47 + t35*t51 + t41*t51 + t45*t50;
+  a->RC[2 + 3 * (6 + f)] = -t12*t16;
+  a->gamma[0] = -cos_psi*t21 + 2.7530109693450697*d1*dx_t*l_t*sin_psi*t16 + 1.0*d1*sin_psi*t23 - d1_t*t18 + 9.561556820423268*d2*dx_t*l_t*sin_psi*t16 + 1.0*d2*sin_psi*t23 - d2_t*t18 + 15.697332092979007*d3*dx_t*l_t*sin_psi*t16 + 1.0*d3*sin_psi*t23 - dx_t*t22 + dy*sin_psi*t23 - l_t*t22 - t0*t23 - t17*t19 - t24*t26 - t26*t27 - t26*t28 - t29*t30 - t30*t31 - t30*t32;
+  a->gamma[1] = 2.7530109693450697*cos_psi*d1_t*dx_t*t8 + 9.561556820423268*cos_psi*d2_t*dx_t*t8 + 15.697332092979007*cos_psi*d3_t*dx_t*t8 + 2*cos_psi*dx_t*psi_t - cos_psi*dy*t23 + 2*cos_psi*l_t*psi_t - d1_t*t34 - 9.561556820423268*d2*t37 - d2_t*t34 - sin_psi*t21 - t1*t35 - t19*t33 - t2*t35 - t23*t6 - t29*t37 - t29*t38 - t3*t35 - t31*t38 - t32*t37 - t32*t38;
+  a->gamma[2] = -t24*t36 - t27*t36 - t28*t36 + t29*t39 + t31*t39 + t32*t39;
+}
+
+// Attachment of a child at the tip (d = 0) of this body; jq = (d_x, d_y, alpha).
+// g = D_child - D_parent, theta_rel = theta - psi_parent, B = d(g, theta)/d(jq), RC = d(g, theta)/dq~_parent (column-major 3x7, columns 2.. shifted by f),
+// gamma = second-order velocity terms of (g, theta).
+// At the parent's l' = 0 (a locked length, or one held between ramps): the terms in l' left out.
+// 144 operations after common-subexpression elimination.
+inline void unit_s3_r0_tele_locked_attach(const BodyParams& /*p*/, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a) {
+  const double psi_t = zd[0];
+  const double d1 = z[1];
+  const double d1_t = zd[1];
+  const double d2 = z[2];
+  const double d2_t = zd[2];
+  const double d3 = z[3];
+  const double d3_t = zd[3];
+  const double l = z[4];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double dx_t = jqd[0];
+  const double dy = jq[1];
+  const double dy_t = jqd[1];
+  const double alpha = jq[2];
+  const double t0 = cos_psi*l;
+  const double t1 = 1.0*d1;
+  const double t2 = 1.0*d2;
+  const double t3 = 1.0*d3;
+  const double t4 = dy + t1 + t2 + t3;
+  const double t5 = -sin_psi*t4 + t0;
+  const double t6 = l*sin_psi;
+  const double t7 = cos_psi*t4 + t6;
+  const double t8 = (1.0/l);
+  const double t9 = 1.3765054846725349*d1;
+  const double t10 = 4.780778410211634*d2;
+  const double t11 = 7.8486660464895035*d3;
+  const double t12 = t10 + t11 + t9;
+  const double t13 = t10*t8 + t11*t8 + t8*t9;
+  const double t14 = -1.0*sin_psi;
+  const double t15 = 1.0*cos_psi;
+  const double t16 = cos_psi*psi_t;
+  const double t17 = 2.0*t16;
+  const double t18 = 2.0*d3_t;
+  const double t19 = 2*psi_t;
+  const double t20 = dy_t*t19;
+  const double t21 = (psi_t*psi_t);
+  const double t22 = dx_t*t8;
+  const double t23 = sin_psi*t22;
+  const double t24 = t16*t22;
+  const double t25 = 2.7530109693450697*d1;
+  const double t26 = 9.561556820423268*d2;
+  const double t27 = 15.697332092979007*d3;
+  const double t28 = psi_t*sin_psi;
+  const double t29 = 2.0*t28;
+  const double t30 = cos_psi*t21;
+  const double t31 = t22*t28;
+  a->g[0] = t5;
+  a->g[1] = t7;
+  a->ploc[0] = l;
+  a->ploc[1] = t4;
+  a->theta_rel = alpha + t12*t8;
+  a->B[0] = cos_psi - sin_psi*t13;
+  a->B[3] = -sin_psi;
+  a->B[6] = 0;
+  a->B[1] = cos_psi*t13 + sin_psi;
+  a->B[4] = cos_psi;
+  a->B[7] = 0;
+  a->B[2] = 0;
+  a->B[5] = 0;
+  a->B[8] = 1;
+  a->RC[0 + 3 * (0)] = 0;
+  a->RC[0 + 3 * (1)] = 0;
+  a->RC[0 + 3 * (2 + f)] = -t7;
+  a->RC[0 + 3 * (3 + f)] = t14;
+  a->RC[0 + 3 * (4 + f)] = t14;
+  a->RC[0 + 3 * (5 + f)] = -1.0*sin_psi;
+  a->RC[0 + 3 * (6 + f)] = cos_psi;
+  a->RC[1 + 3 * (0)] = 0;
+  a->RC[1 + 3 * (1)] = 0;
+  a->RC[1 + 3 * (2 + f)] = t5;
+  a->RC[1 + 3 * (3 + f)] = t15;
+  a->RC[1 + 3 * (4 + f)] = t15;
+  a->RC[1 + 3 * (5 + f)] = 1.0*cos_psi;
+  a->RC[1 + 3 * (6 + f)] = sin_psi;
+  a->RC[2 + 3 * (0)] = 0;
+  a->RC[2 + 3 * (1)] = 0;
+  a->RC[2 + 3 * (2 + f)] = 1;
+  a->RC[2 + 3 * (3 + f)] = 1.3765054846725349*t8;
+  a->RC[2 + 3 * (4 + f)] = 4.780778410211634*t8;
+  a->RC[2 + 3 * (5 + f)] = 7.8486660464895035*t8;
+  a->RC[2 + 3 * (6 + f)] = -t12/(l*l);
+  a->gamma[0] = -cos_psi*t20 + 1.0*d1*sin_psi*t21 - d1_t*t17 - 2.7530109693450697*d1_t*t23 + 1.0*d2*sin_psi*t21 - d2_t*t17 - 9.561556820423268*d2_t*t23 + 1.0*d3*sin_psi*t21 - 15.697332092979007*d3_t*t23 - dx_t*sin_psi*t19 + dy*sin_psi*t21 - t0*t21 - t16*t18 - t24*t25 - t24*t26 - t24*t27;
+  a->gamma[1] = 2.7530109693450697*cos_psi*d1_t*dx_t*t8 + 9.561556820423268*cos_psi*d2_t*dx_t*t8 + 15.697332092979007*cos_psi*d3_t*dx_t*t8 + 2*cos_psi*dx_t*psi_t - cos_psi*dy*t21 - d1_t*t29 - d2_t*t29 - sin_psi*t20 - t1*t30 - t18*t28 - t2*t30 - t21*t6 - t25*t31 - t26*t31 - t27*t31 - t3*t30;
+  a->gamma[2] = 0;
 }
 
 }  // namespace
@@ -4796,6 +4876,7 @@ void unit_s3_r0_tele_rigid_gravity_gradient(const BodyParams& p, double field, c
 void unit_s3_r0_tele_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s3_r0_tele_gravity_uniform, 0>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s3_r0_tele_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e) { unit_energy<unit_s3_r0_tele_energy, 0>(p, J, z, cs, zd, e); }
 void unit_s3_r0_tele_rigid_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s3_r0_tele_attach, 0>(p, z, cs, zd, jq, jqd, a); }
+void unit_s3_r0_tele_rigid_locked_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s3_r0_tele_locked_attach, 0>(p, z, cs, zd, jq, jqd, a); }
 void unit_s3_r0_tele_rigid_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h) { payload_dynamics<unit_s3_r0_tele_payload_dynamics, 0>(p, z, cs, zd, M, h); }
 void unit_s3_r0_tele_rigid_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s3_r0_tele_with_payload_gravity_gradient, 0>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s3_r0_tele_rigid_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s3_r0_tele_with_payload_gravity_uniform, 0>(p, field, J, dJ, D, z, cs, V, dV); }
@@ -4808,6 +4889,7 @@ void unit_s3_r0_tele_flex_gravity_gradient(const BodyParams& p, double field, co
 void unit_s3_r0_tele_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s3_r0_tele_gravity_uniform, 1>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s3_r0_tele_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e) { unit_energy<unit_s3_r0_tele_energy, 1>(p, J, z, cs, zd, e); }
 void unit_s3_r0_tele_flex_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s3_r0_tele_attach, 1>(p, z, cs, zd, jq, jqd, a); }
+void unit_s3_r0_tele_flex_locked_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s3_r0_tele_locked_attach, 1>(p, z, cs, zd, jq, jqd, a); }
 void unit_s3_r0_tele_flex_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h) { payload_dynamics<unit_s3_r0_tele_payload_dynamics, 1>(p, z, cs, zd, M, h); }
 void unit_s3_r0_tele_flex_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s3_r0_tele_with_payload_gravity_gradient, 1>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s3_r0_tele_flex_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s3_r0_tele_with_payload_gravity_uniform, 1>(p, field, J, dJ, D, z, cs, V, dV); }

@@ -2259,7 +2259,7 @@ inline void unit_s3_r1_tele_payload_energy(const BodyParams& p, const double* z,
 // Attachment of a child at the tip (d = 0) of this body; jq = (d_x, d_y, alpha).
 // g = D_child - D_parent, theta_rel = theta - psi_parent, B = d(g, theta)/d(jq), RC = d(g, theta)/dq~_parent (column-major 3x8, columns 2.. shifted by f),
 // gamma = second-order velocity terms of (g, theta).
-// 319 operations after common-subexpression elimination.
+// 219 operations after common-subexpression elimination.
 inline void unit_s3_r1_tele_attach(const BodyParams& /*p*/, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a) {
   const double psi_t = zd[0];
   const double d1 = z[1];
@@ -2291,82 +2291,63 @@ inline void unit_s3_r1_tele_attach(const BodyParams& /*p*/, const double* z, con
   const double t10 = 4.780778410211634*d2;
   const double t11 = 7.8486660464895035*d3;
   const double t12 = t10 + t11 + t9;
-  const double t13 = e1*t8;
-  const double t14 = 1.3317883025903717e-31*t13 + 1;
-  const double t15 = t10*t8 + t11*t8 + t8*t9;
-  const double t16 = d1*t8;
-  const double t17 = d2*t8;
-  const double t18 = 1.262177448353619e-29*d3;
-  const double t19 = 1.0*sin_psi;
-  const double t20 = -t19;
-  const double t21 = 1.0*cos_psi;
-  const double t22 = (1.0/(l*l));
-  const double t23 = 2.0*psi_t;
-  const double t24 = 2.0*psi_t;
-  const double t25 = sin_psi*t23;
-  const double t26 = 2*psi_t;
-  const double t27 = dy_t*t26;
-  const double t28 = sin_psi*t26;
-  const double t29 = (psi_t*psi_t);
-  const double t30 = l*t29;
-  const double t31 = cos_psi*t29;
-  const double t32 = 2.7530109693450697*d1_t;
-  const double t33 = dx_t*t8;
-  const double t34 = sin_psi*t33;
-  const double t35 = 9.561556820423268*d2_t;
-  const double t36 = d3_t*sin_psi;
-  const double t37 = dx_t*psi_t;
-  const double t38 = cos_psi*t37;
-  const double t39 = 2.7530109693450697*t16;
-  const double t40 = 9.561556820423268*t17;
-  const double t41 = 15.697332092979007*d3;
-  const double t42 = psi_t*t41;
-  const double t43 = dx_t*t22;
-  const double t44 = l_t*t43;
-  const double t45 = e1*t44;
-  const double t46 = 2.6635766051807433e-31*sin_psi;
-  const double t47 = (dx_t*dx_t);
-  const double t48 = t22*t47;
-  const double t49 = cos_psi*t48;
-  const double t50 = 2.4674011002723395*e1;
-  const double t51 = 2.7530109693450697*d1;
-  const double t52 = cos_psi*t44;
-  const double t53 = sin_psi*t37;
-  const double t54 = 3.944304526105059e-31*d1;
-  const double t55 = l_t*t22;
-  const double t56 = (1.0/(l*l*l));
-  const double t57 = dx_t*l_t*t56;
-  const double t58 = t47*t56;
-  const double t59 = (l_t*l_t)*t56;
+  const double t13 = t10*t8 + t11*t8 + t8*t9;
+  const double t14 = 1.0*sin_psi;
+  const double t15 = -t14;
+  const double t16 = 1.0*cos_psi;
+  const double t17 = (1.0/(l*l));
+  const double t18 = 2.0*psi_t;
+  const double t19 = 2.0*psi_t;
+  const double t20 = sin_psi*t18;
+  const double t21 = 2*psi_t;
+  const double t22 = dy_t*t21;
+  const double t23 = sin_psi*t21;
+  const double t24 = (psi_t*psi_t);
+  const double t25 = l*t24;
+  const double t26 = cos_psi*t24;
+  const double t27 = 2.7530109693450697*d1_t;
+  const double t28 = dx_t*t8;
+  const double t29 = sin_psi*t28;
+  const double t30 = 9.561556820423268*d2_t;
+  const double t31 = d3_t*sin_psi;
+  const double t32 = 2.7530109693450697*d1;
+  const double t33 = cos_psi*psi_t*t28;
+  const double t34 = 9.561556820423268*d2;
+  const double t35 = 15.697332092979007*d3;
+  const double t36 = 2.4674011002723395*(dx_t*dx_t)*e1*t17;
+  const double t37 = l_t*t17;
+  const double t38 = cos_psi*dx_t*t37;
+  const double t39 = psi_t*t29;
+  const double t40 = (l_t*l_t)/(l*l*l);
   a->g[0] = t6;
   a->g[1] = t7;
   a->ploc[0] = t1;
   a->ploc[1] = t5;
   a->theta_rel = alpha + t12*t8;
-  a->B[0] = cos_psi*t14 - sin_psi*t15;
+  a->B[0] = cos_psi - sin_psi*t13;
   a->B[3] = -sin_psi;
   a->B[6] = 0;
-  a->B[1] = cos_psi*t15 + sin_psi*t14;
+  a->B[1] = cos_psi*t13 + sin_psi;
   a->B[4] = cos_psi;
   a->B[7] = 0;
-  a->B[2] = t8*(-5.9164567891575885e-31*t16 - 4.831773044478697e-30*t17 - t18*t8);
+  a->B[2] = 0;
   a->B[5] = 0;
   a->B[8] = 1;
   a->RC[0 + 3 * (0)] = 0;
   a->RC[0 + 3 * (1)] = 0;
   a->RC[0 + 3 * (2 + f)] = -t7;
-  a->RC[0 + 3 * (3 + f)] = t20;
-  a->RC[0 + 3 * (4 + f)] = t20;
+  a->RC[0 + 3 * (3 + f)] = t15;
+  a->RC[0 + 3 * (4 + f)] = t15;
   a->RC[0 + 3 * (5 + f)] = -1.0*sin_psi;
-  a->RC[0 + 3 * (6 + f)] = t21;
+  a->RC[0 + 3 * (6 + f)] = t16;
   a->RC[0 + 3 * (7 + f)] = cos_psi;
   a->RC[1 + 3 * (0)] = 0;
   a->RC[1 + 3 * (1)] = 0;
   a->RC[1 + 3 * (2 + f)] = t6;
-  a->RC[1 + 3 * (3 + f)] = t21;
-  a->RC[1 + 3 * (4 + f)] = t21;
+  a->RC[1 + 3 * (3 + f)] = t16;
+  a->RC[1 + 3 * (4 + f)] = t16;
   a->RC[1 + 3 * (5 + f)] = 1.0*cos_psi;
-  a->RC[1 + 3 * (6 + f)] = t19;
+  a->RC[1 + 3 * (6 + f)] = t14;
   a->RC[1 + 3 * (7 + f)] = sin_psi;
   a->RC[2 + 3 * (0)] = 0;
   a->RC[2 + 3 * (1)] = 0;
@@ -2375,10 +2356,110 @@ inline void unit_s3_r1_tele_attach(const BodyParams& /*p*/, const double* z, con
   a->RC[2 + 3 * (4 + f)] = 4.780778410211634*t8;
   a->RC[2 + 3 * (5 + f)] = 7.8486660464895035*t8;
   a->RC[2 + 3 * (6 + f)] = 0;
-  a->RC[2 + 3 * (7 + f)] = -t12*t22;
-  a->gamma[0] = -cos_psi*d1_t*t23 - cos_psi*d2_t*t23 - cos_psi*d3_t*t24 + 2.6635766051807433e-31*cos_psi*dx_t*e1_t*t8 - cos_psi*t27 - cos_psi*t30 - cos_psi*t33*t42 - 2.6635766051807433e-31*cos_psi*t45 + 2.7530109693450697*d1*dx_t*l_t*sin_psi*t22 + 3.944304526105059e-31*d1*sin_psi*t22*t47 + 1.0*d1*sin_psi*t29 + 9.561556820423268*d2*dx_t*l_t*sin_psi*t22 + 1.67632942359465e-30*d2*sin_psi*t22*t47 + 1.0*d2*sin_psi*t29 + 15.697332092979007*d3*dx_t*l_t*sin_psi*t22 + 1.262177448353619e-29*d3*sin_psi*t22*t47 + 1.0*d3*sin_psi*t29 - dx_t*t28 + dy*sin_psi*t29 - e1_t*t25 - l_t*t28 - t0*t31 - t13*t37*t46 - t32*t34 - 15.697332092979007*t33*t36 - t34*t35 - t38*t39 - t38*t40 - t49*t50;
-  a->gamma[1] = 2.7530109693450697*cos_psi*d1_t*dx_t*t8 + 9.561556820423268*cos_psi*d2_t*dx_t*t8 + 15.697332092979007*cos_psi*d3_t*dx_t*t8 + 2.6635766051807433e-31*cos_psi*dx_t*e1*psi_t*t8 + 2*cos_psi*dx_t*psi_t - cos_psi*dy*t29 + 2.0*cos_psi*e1_t*psi_t + 2*cos_psi*l_t*psi_t - d1_t*t25 - 1.67632942359465e-30*d2*t49 - 9.561556820423268*d2*t52 - d2_t*t25 + 2.6635766051807433e-31*dx_t*e1_t*sin_psi*t8 - sin_psi*t0*t29 - sin_psi*t27 - sin_psi*t30 - sin_psi*t48*t50 - t18*t49 - t2*t31 - t24*t36 - t3*t31 - t31*t4 - t34*t42 - t39*t53 - t40*t53 - t41*t52 - t45*t46 - t49*t54 - t51*t52;
-  a->gamma[2] = 2.3665827156630354e-30*d1*t57 - 1.1832913578315177e-30*d1_t*t43 + 1.9129876951609536e-29*d2*t57 + 8.874685183736383e-30*d2*t58 + 9.561556820423268*d2*t59 - 9.663546088957395e-30*d2_t*t43 + 5.093699516915361e-29*d3*t57 + 1.0373520903656305e-28*d3*t58 - 2.524354896707238e-29*d3_t*t43 - 15.697332092979007*d3_t*t55 - t32*t55 - t35*t55 + t41*t59 + t51*t59 + t54*t58;
+  a->RC[2 + 3 * (7 + f)] = -t12*t17;
+  a->gamma[0] = -cos_psi*d1_t*t18 - cos_psi*d2_t*t18 - cos_psi*d3_t*t19 - cos_psi*t22 - cos_psi*t25 - cos_psi*t36 + 2.7530109693450697*d1*dx_t*l_t*sin_psi*t17 + 1.0*d1*sin_psi*t24 + 9.561556820423268*d2*dx_t*l_t*sin_psi*t17 + 1.0*d2*sin_psi*t24 + 15.697332092979007*d3*dx_t*l_t*sin_psi*t17 + 1.0*d3*sin_psi*t24 - dx_t*t23 + dy*sin_psi*t24 - e1_t*t20 - l_t*t23 - t0*t26 - t27*t29 - 15.697332092979007*t28*t31 - t29*t30 - t32*t33 - t33*t34 - t33*t35;
+  a->gamma[1] = 2.7530109693450697*cos_psi*d1_t*dx_t*t8 + 9.561556820423268*cos_psi*d2_t*dx_t*t8 + 15.697332092979007*cos_psi*d3_t*dx_t*t8 + 2*cos_psi*dx_t*psi_t - cos_psi*dy*t24 + 2.0*cos_psi*e1_t*psi_t + 2*cos_psi*l_t*psi_t - d1_t*t20 - 9.561556820423268*d2*t38 - d2_t*t20 - sin_psi*t0*t24 - sin_psi*t22 - sin_psi*t25 - sin_psi*t36 - t19*t31 - t2*t26 - t26*t3 - t26*t4 - t32*t38 - t32*t39 - t34*t39 - t35*t38 - t35*t39;
+  a->gamma[2] = -15.697332092979007*d3_t*t37 - t27*t37 - t30*t37 + t32*t40 + t34*t40 + t35*t40;
+}
+
+// Attachment of a child at the tip (d = 0) of this body; jq = (d_x, d_y, alpha).
+// g = D_child - D_parent, theta_rel = theta - psi_parent, B = d(g, theta)/d(jq), RC = d(g, theta)/dq~_parent (column-major 3x8, columns 2.. shifted by f),
+// gamma = second-order velocity terms of (g, theta).
+// At the parent's l' = 0 (a locked length, or one held between ramps): the terms in l' left out.
+// 173 operations after common-subexpression elimination.
+inline void unit_s3_r1_tele_locked_attach(const BodyParams& /*p*/, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a) {
+  const double psi_t = zd[0];
+  const double d1 = z[1];
+  const double d1_t = zd[1];
+  const double d2 = z[2];
+  const double d2_t = zd[2];
+  const double d3 = z[3];
+  const double d3_t = zd[3];
+  const double e1 = z[4];
+  const double e1_t = zd[4];
+  const double l = z[5];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double dx_t = jqd[0];
+  const double dy = jq[1];
+  const double dy_t = jqd[1];
+  const double alpha = jq[2];
+  const double t0 = 1.0*e1;
+  const double t1 = l + t0;
+  const double t2 = 1.0*d1;
+  const double t3 = 1.0*d2;
+  const double t4 = 1.0*d3;
+  const double t5 = dy + t2 + t3 + t4;
+  const double t6 = cos_psi*t1 - sin_psi*t5;
+  const double t7 = cos_psi*t5 + sin_psi*t1;
+  const double t8 = (1.0/l);
+  const double t9 = 1.3765054846725349*d1;
+  const double t10 = 4.780778410211634*d2;
+  const double t11 = 7.8486660464895035*d3;
+  const double t12 = t10 + t11 + t9;
+  const double t13 = t10*t8 + t11*t8 + t8*t9;
+  const double t14 = 1.0*sin_psi;
+  const double t15 = -t14;
+  const double t16 = 1.0*cos_psi;
+  const double t17 = (1.0/(l*l));
+  const double t18 = 2.0*psi_t;
+  const double t19 = 2.0*psi_t;
+  const double t20 = sin_psi*t18;
+  const double t21 = 2*psi_t;
+  const double t22 = dy_t*t21;
+  const double t23 = (psi_t*psi_t);
+  const double t24 = l*t23;
+  const double t25 = cos_psi*t23;
+  const double t26 = dx_t*t8;
+  const double t27 = sin_psi*t26;
+  const double t28 = 2.7530109693450697*t27;
+  const double t29 = d3_t*sin_psi;
+  const double t30 = 15.697332092979007*t26;
+  const double t31 = cos_psi*psi_t*t26;
+  const double t32 = 9.561556820423268*d2;
+  const double t33 = d3*psi_t;
+  const double t34 = 2.4674011002723395*(dx_t*dx_t)*e1*t17;
+  a->g[0] = t6;
+  a->g[1] = t7;
+  a->ploc[0] = t1;
+  a->ploc[1] = t5;
+  a->theta_rel = alpha + t12*t8;
+  a->B[0] = cos_psi - sin_psi*t13;
+  a->B[3] = -sin_psi;
+  a->B[6] = 0;
+  a->B[1] = cos_psi*t13 + sin_psi;
+  a->B[4] = cos_psi;
+  a->B[7] = 0;
+  a->B[2] = 0;
+  a->B[5] = 0;
+  a->B[8] = 1;
+  a->RC[0 + 3 * (0)] = 0;
+  a->RC[0 + 3 * (1)] = 0;
+  a->RC[0 + 3 * (2 + f)] = -t7;
+  a->RC[0 + 3 * (3 + f)] = t15;
+  a->RC[0 + 3 * (4 + f)] = t15;
+  a->RC[0 + 3 * (5 + f)] = -1.0*sin_psi;
+  a->RC[0 + 3 * (6 + f)] = t16;
+  a->RC[0 + 3 * (7 + f)] = cos_psi;
+  a->RC[1 + 3 * (0)] = 0;
+  a->RC[1 + 3 * (1)] = 0;
+  a->RC[1 + 3 * (2 + f)] = t6;
+  a->RC[1 + 3 * (3 + f)] = t16;
+  a->RC[1 + 3 * (4 + f)] = t16;
+  a->RC[1 + 3 * (5 + f)] = 1.0*cos_psi;
+  a->RC[1 + 3 * (6 + f)] = t14;
+  a->RC[1 + 3 * (7 + f)] = sin_psi;
+  a->RC[2 + 3 * (0)] = 0;
+  a->RC[2 + 3 * (1)] = 0;
+  a->RC[2 + 3 * (2 + f)] = 1;
+  a->RC[2 + 3 * (3 + f)] = 1.3765054846725349*t8;
+  a->RC[2 + 3 * (4 + f)] = 4.780778410211634*t8;
+  a->RC[2 + 3 * (5 + f)] = 7.8486660464895035*t8;
+  a->RC[2 + 3 * (6 + f)] = 0;
+  a->RC[2 + 3 * (7 + f)] = -t12*t17;
+  a->gamma[0] = -cos_psi*d1_t*t18 - cos_psi*d2_t*t18 - cos_psi*d3_t*t19 - cos_psi*t22 - cos_psi*t24 - cos_psi*t30*t33 - cos_psi*t34 + 1.0*d1*sin_psi*t23 - 2.7530109693450697*d1*t31 - d1_t*t28 + 1.0*d2*sin_psi*t23 - 9.561556820423268*d2_t*t27 + 1.0*d3*sin_psi*t23 - dx_t*sin_psi*t21 + dy*sin_psi*t23 - e1_t*t20 - t0*t25 - t29*t30 - t31*t32;
+  a->gamma[1] = 2.7530109693450697*cos_psi*d1_t*dx_t*t8 + 9.561556820423268*cos_psi*d2_t*dx_t*t8 + 15.697332092979007*cos_psi*d3_t*dx_t*t8 + 2*cos_psi*dx_t*psi_t - cos_psi*dy*t23 + 2.0*cos_psi*e1_t*psi_t - d1*psi_t*t28 - d1_t*t20 - d2_t*t20 - psi_t*t27*t32 - sin_psi*t0*t23 - sin_psi*t22 - sin_psi*t24 - sin_psi*t34 - t19*t29 - t2*t25 - t25*t3 - t25*t4 - 15.697332092979007*t27*t33;
+  a->gamma[2] = 0;
 }
 
 }  // namespace
@@ -5579,6 +5660,7 @@ void unit_s3_r1_tele_rigid_gravity_gradient(const BodyParams& p, double field, c
 void unit_s3_r1_tele_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s3_r1_tele_gravity_uniform, 0>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s3_r1_tele_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e) { unit_energy<unit_s3_r1_tele_energy, 0>(p, J, z, cs, zd, e); }
 void unit_s3_r1_tele_rigid_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s3_r1_tele_attach, 0>(p, z, cs, zd, jq, jqd, a); }
+void unit_s3_r1_tele_rigid_locked_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s3_r1_tele_locked_attach, 0>(p, z, cs, zd, jq, jqd, a); }
 void unit_s3_r1_tele_rigid_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h) { payload_dynamics<unit_s3_r1_tele_payload_dynamics, 0>(p, z, cs, zd, M, h); }
 void unit_s3_r1_tele_rigid_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s3_r1_tele_with_payload_gravity_gradient, 0>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s3_r1_tele_rigid_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s3_r1_tele_with_payload_gravity_uniform, 0>(p, field, J, dJ, D, z, cs, V, dV); }
@@ -5591,6 +5673,7 @@ void unit_s3_r1_tele_flex_gravity_gradient(const BodyParams& p, double field, co
 void unit_s3_r1_tele_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s3_r1_tele_gravity_uniform, 1>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s3_r1_tele_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e) { unit_energy<unit_s3_r1_tele_energy, 1>(p, J, z, cs, zd, e); }
 void unit_s3_r1_tele_flex_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s3_r1_tele_attach, 1>(p, z, cs, zd, jq, jqd, a); }
+void unit_s3_r1_tele_flex_locked_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s3_r1_tele_locked_attach, 1>(p, z, cs, zd, jq, jqd, a); }
 void unit_s3_r1_tele_flex_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h) { payload_dynamics<unit_s3_r1_tele_payload_dynamics, 1>(p, z, cs, zd, M, h); }
 void unit_s3_r1_tele_flex_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s3_r1_tele_with_payload_gravity_gradient, 1>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s3_r1_tele_flex_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s3_r1_tele_with_payload_gravity_uniform, 1>(p, field, J, dJ, D, z, cs, V, dV); }

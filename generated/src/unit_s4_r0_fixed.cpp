@@ -505,7 +505,7 @@ inline void unit_s4_r0_fixed_payload_energy(const BodyParams& p, const double* z
 // Attachment of a child at the tip (d = 0) of this body; jq = (d_x, d_y, alpha).
 // g = D_child - D_parent, theta_rel = theta - psi_parent, B = d(g, theta)/d(jq), RC = d(g, theta)/dq~_parent (column-major 3x7, columns 2.. shifted by f),
 // gamma = second-order velocity terms of (g, theta).
-// 248 operations after common-subexpression elimination.
+// 172 operations after common-subexpression elimination.
 inline void unit_s4_r0_fixed_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a) {
   const double L_s = p.slewing.L;
   const double psi_t = zd[0];
@@ -538,39 +538,28 @@ inline void unit_s4_r0_fixed_attach(const BodyParams& p, const double* z, const 
   const double t12 = 7.8486660464895035*d3;
   const double t13 = 10.995909671021469*d4;
   const double t14 = t10*t9 + t11*t9 + t12*t9 + t13*t9;
-  const double t15 = d1*t9;
-  const double t16 = d2*t9;
-  const double t17 = 1.262177448353619e-29*d3;
-  const double t18 = 1.6820301762300363e-29*d4;
-  const double t19 = -1.0*sin_psi;
-  const double t20 = -1.0*sin_psi;
-  const double t21 = 1.0*cos_psi;
-  const double t22 = 1.0*cos_psi;
-  const double t23 = cos_psi*psi_t;
-  const double t24 = 2.0*t23;
-  const double t25 = 2.0*t23;
-  const double t26 = 2*psi_t;
-  const double t27 = dy_t*t26;
-  const double t28 = (psi_t*psi_t);
-  const double t29 = dx_t*t9;
-  const double t30 = sin_psi*t29;
-  const double t31 = dx_t*t23;
-  const double t32 = 2.7530109693450697*t15;
-  const double t33 = 9.561556820423268*t16;
-  const double t34 = t23*t29;
-  const double t35 = 15.697332092979007*d3;
-  const double t36 = 21.991819342042938*d4;
-  const double t37 = (1.0/(L_s*L_s));
-  const double t38 = (dx_t*dx_t);
-  const double t39 = psi_t*sin_psi;
-  const double t40 = 2.0*t39;
-  const double t41 = 2.0*t39;
-  const double t42 = cos_psi*t28;
-  const double t43 = dx_t*t39;
-  const double t44 = t29*t39;
-  const double t45 = cos_psi*t37*t38;
-  const double t46 = dx_t*t37;
-  const double t47 = (1.0/(L_s*L_s*L_s));
+  const double t15 = -1.0*sin_psi;
+  const double t16 = -1.0*sin_psi;
+  const double t17 = 1.0*cos_psi;
+  const double t18 = 1.0*cos_psi;
+  const double t19 = cos_psi*psi_t;
+  const double t20 = 2.0*t19;
+  const double t21 = 2.0*t19;
+  const double t22 = 2*psi_t;
+  const double t23 = dy_t*t22;
+  const double t24 = (psi_t*psi_t);
+  const double t25 = dx_t*t9;
+  const double t26 = sin_psi*t25;
+  const double t27 = t19*t25;
+  const double t28 = 2.7530109693450697*d1;
+  const double t29 = 9.561556820423268*d2;
+  const double t30 = 15.697332092979007*d3;
+  const double t31 = 21.991819342042938*d4;
+  const double t32 = psi_t*sin_psi;
+  const double t33 = 2.0*t32;
+  const double t34 = 2.0*t32;
+  const double t35 = cos_psi*t24;
+  const double t36 = t25*t32;
   a->g[0] = t6;
   a->g[1] = t8;
   a->ploc[0] = L_s;
@@ -582,23 +571,23 @@ inline void unit_s4_r0_fixed_attach(const BodyParams& p, const double* z, const 
   a->B[1] = cos_psi*t14 + sin_psi;
   a->B[4] = cos_psi;
   a->B[7] = 0;
-  a->B[2] = t9*(-5.9164567891575885e-31*t15 - 4.831773044478697e-30*t16 - t17*t9 - t18*t9);
+  a->B[2] = 0;
   a->B[5] = 0;
   a->B[8] = 1;
   a->RC[0 + 3 * (0)] = 0;
   a->RC[0 + 3 * (1)] = 0;
   a->RC[0 + 3 * (2 + f)] = -t8;
-  a->RC[0 + 3 * (3 + f)] = t19;
-  a->RC[0 + 3 * (4 + f)] = t19;
-  a->RC[0 + 3 * (5 + f)] = t20;
-  a->RC[0 + 3 * (6 + f)] = t20;
+  a->RC[0 + 3 * (3 + f)] = t15;
+  a->RC[0 + 3 * (4 + f)] = t15;
+  a->RC[0 + 3 * (5 + f)] = t16;
+  a->RC[0 + 3 * (6 + f)] = t16;
   a->RC[1 + 3 * (0)] = 0;
   a->RC[1 + 3 * (1)] = 0;
   a->RC[1 + 3 * (2 + f)] = t6;
-  a->RC[1 + 3 * (3 + f)] = t21;
-  a->RC[1 + 3 * (4 + f)] = t21;
-  a->RC[1 + 3 * (5 + f)] = t22;
-  a->RC[1 + 3 * (6 + f)] = t22;
+  a->RC[1 + 3 * (3 + f)] = t17;
+  a->RC[1 + 3 * (4 + f)] = t17;
+  a->RC[1 + 3 * (5 + f)] = t18;
+  a->RC[1 + 3 * (6 + f)] = t18;
   a->RC[2 + 3 * (0)] = 0;
   a->RC[2 + 3 * (1)] = 0;
   a->RC[2 + 3 * (2 + f)] = 1;
@@ -606,9 +595,9 @@ inline void unit_s4_r0_fixed_attach(const BodyParams& p, const double* z, const 
   a->RC[2 + 3 * (4 + f)] = 4.780778410211634*t9;
   a->RC[2 + 3 * (5 + f)] = 7.8486660464895035*t9;
   a->RC[2 + 3 * (6 + f)] = 10.995909671021469*t9;
-  a->gamma[0] = -cos_psi*t27 + 1.0*d1*sin_psi*t28 + 3.944304526105059e-31*d1*sin_psi*t37*t38 - d1_t*t24 - 2.7530109693450697*d1_t*t30 + 1.0*d2*sin_psi*t28 + 1.67632942359465e-30*d2*sin_psi*t37*t38 - d2_t*t24 - 9.561556820423268*d2_t*t30 + 1.0*d3*sin_psi*t28 + 1.262177448353619e-29*d3*sin_psi*t37*t38 - d3_t*t25 - 15.697332092979007*d3_t*t30 + 1.0*d4*sin_psi*t28 + 1.6820301762300363e-29*d4*sin_psi*t37*t38 - d4_t*t25 - 21.991819342042938*d4_t*t30 - dx_t*sin_psi*t26 + dy*sin_psi*t28 - t0*t28 - t31*t32 - t31*t33 - t34*t35 - t34*t36;
-  a->gamma[1] = 2.7530109693450697*cos_psi*d1_t*dx_t*t9 + 9.561556820423268*cos_psi*d2_t*dx_t*t9 + 15.697332092979007*cos_psi*d3_t*dx_t*t9 + 21.991819342042938*cos_psi*d4_t*dx_t*t9 + 2*cos_psi*dx_t*psi_t - cos_psi*dy*t28 - 3.944304526105059e-31*d1*t45 - d1_t*t40 - 1.67632942359465e-30*d2*t45 - d2_t*t40 - d3_t*t41 - d4_t*t41 - sin_psi*t27 - t1*t42 - t17*t45 - t18*t45 - t2*t42 - t28*t7 - t3*t42 - t32*t43 - t33*t43 - t35*t44 - t36*t44 - t4*t42;
-  a->gamma[2] = 3.944304526105059e-31*d1*t38*t47 - 1.1832913578315177e-30*d1_t*t46 + 8.874685183736383e-30*d2*t38*t47 - 9.663546088957395e-30*d2_t*t46 + 1.0373520903656305e-28*d3*t38*t47 - 2.524354896707238e-29*d3_t*t46 - 3.3640603524600726e-29*d4_t*t46;
+  a->gamma[0] = -cos_psi*t23 + 1.0*d1*sin_psi*t24 - d1_t*t20 - 2.7530109693450697*d1_t*t26 + 1.0*d2*sin_psi*t24 - d2_t*t20 - 9.561556820423268*d2_t*t26 + 1.0*d3*sin_psi*t24 - d3_t*t21 - 15.697332092979007*d3_t*t26 + 1.0*d4*sin_psi*t24 - d4_t*t21 - 21.991819342042938*d4_t*t26 - dx_t*sin_psi*t22 + dy*sin_psi*t24 - t0*t24 - t27*t28 - t27*t29 - t27*t30 - t27*t31;
+  a->gamma[1] = 2.7530109693450697*cos_psi*d1_t*dx_t*t9 + 9.561556820423268*cos_psi*d2_t*dx_t*t9 + 15.697332092979007*cos_psi*d3_t*dx_t*t9 + 21.991819342042938*cos_psi*d4_t*dx_t*t9 + 2*cos_psi*dx_t*psi_t - cos_psi*dy*t24 - d1_t*t33 - d2_t*t33 - d3_t*t34 - d4_t*t34 - sin_psi*t23 - t1*t35 - t2*t35 - t24*t7 - t28*t36 - t29*t36 - t3*t35 - t30*t36 - t31*t36 - t35*t4;
+  a->gamma[2] = 0;
 }
 
 }  // namespace

@@ -2384,7 +2384,7 @@ inline void unit_s4_r0_tele_payload_energy(const BodyParams& p, const double* z,
 // Attachment of a child at the tip (d = 0) of this body; jq = (d_x, d_y, alpha).
 // g = D_child - D_parent, theta_rel = theta - psi_parent, B = d(g, theta)/d(jq), RC = d(g, theta)/dq~_parent (column-major 3x8, columns 2.. shifted by f),
 // gamma = second-order velocity terms of (g, theta).
-// 323 operations after common-subexpression elimination.
+// 236 operations after common-subexpression elimination.
 inline void unit_s4_r0_tele_attach(const BodyParams& /*p*/, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a) {
   const double psi_t = zd[0];
   const double d1 = z[1];
@@ -2419,51 +2419,37 @@ inline void unit_s4_r0_tele_attach(const BodyParams& /*p*/, const double* z, con
   const double t13 = 10.995909671021469*d4;
   const double t14 = t10 + t11 + t12 + t13;
   const double t15 = t10*t9 + t11*t9 + t12*t9 + t13*t9;
-  const double t16 = d1*t9;
-  const double t17 = d2*t9;
-  const double t18 = 1.262177448353619e-29*d3;
-  const double t19 = 1.6820301762300363e-29*d4;
-  const double t20 = -1.0*sin_psi;
-  const double t21 = -1.0*sin_psi;
-  const double t22 = 1.0*cos_psi;
-  const double t23 = 1.0*cos_psi;
-  const double t24 = (1.0/(l*l));
-  const double t25 = cos_psi*psi_t;
-  const double t26 = 2.0*t25;
-  const double t27 = 2.0*t25;
-  const double t28 = 2*psi_t;
-  const double t29 = dy_t*t28;
-  const double t30 = sin_psi*t28;
-  const double t31 = (psi_t*psi_t);
-  const double t32 = 2.7530109693450697*d1_t;
-  const double t33 = dx_t*t9;
-  const double t34 = sin_psi*t33;
-  const double t35 = 9.561556820423268*d2_t;
-  const double t36 = 15.697332092979007*d3_t;
-  const double t37 = 21.991819342042938*d4_t;
-  const double t38 = dx_t*t25;
-  const double t39 = 2.7530109693450697*t16;
-  const double t40 = 9.561556820423268*t17;
-  const double t41 = 15.697332092979007*d3;
-  const double t42 = t25*t33;
-  const double t43 = 21.991819342042938*d4;
-  const double t44 = (dx_t*dx_t);
-  const double t45 = psi_t*sin_psi;
-  const double t46 = 2.0*t45;
-  const double t47 = 2.0*t45;
-  const double t48 = cos_psi*t31;
-  const double t49 = 2.7530109693450697*d1;
-  const double t50 = dx_t*t24;
-  const double t51 = cos_psi*l_t*t50;
-  const double t52 = dx_t*t45;
-  const double t53 = t33*t45;
-  const double t54 = 3.944304526105059e-31*d1;
-  const double t55 = cos_psi*t24*t44;
-  const double t56 = l_t*t24;
-  const double t57 = (1.0/(l*l*l));
-  const double t58 = dx_t*l_t*t57;
-  const double t59 = t44*t57;
-  const double t60 = (l_t*l_t)*t57;
+  const double t16 = -1.0*sin_psi;
+  const double t17 = -1.0*sin_psi;
+  const double t18 = 1.0*cos_psi;
+  const double t19 = 1.0*cos_psi;
+  const double t20 = (1.0/(l*l));
+  const double t21 = cos_psi*psi_t;
+  const double t22 = 2.0*t21;
+  const double t23 = 2.0*t21;
+  const double t24 = 2*psi_t;
+  const double t25 = dy_t*t24;
+  const double t26 = sin_psi*t24;
+  const double t27 = (psi_t*psi_t);
+  const double t28 = 2.7530109693450697*d1_t;
+  const double t29 = dx_t*t9;
+  const double t30 = sin_psi*t29;
+  const double t31 = 9.561556820423268*d2_t;
+  const double t32 = 15.697332092979007*d3_t;
+  const double t33 = 21.991819342042938*d4_t;
+  const double t34 = 2.7530109693450697*d1;
+  const double t35 = t21*t29;
+  const double t36 = 9.561556820423268*d2;
+  const double t37 = 15.697332092979007*d3;
+  const double t38 = 21.991819342042938*d4;
+  const double t39 = psi_t*sin_psi;
+  const double t40 = 2.0*t39;
+  const double t41 = 2.0*t39;
+  const double t42 = cos_psi*t27;
+  const double t43 = l_t*t20;
+  const double t44 = cos_psi*dx_t*t43;
+  const double t45 = t29*t39;
+  const double t46 = (l_t*l_t)/(l*l*l);
   a->g[0] = t6;
   a->g[1] = t8;
   a->ploc[0] = l;
@@ -2475,24 +2461,24 @@ inline void unit_s4_r0_tele_attach(const BodyParams& /*p*/, const double* z, con
   a->B[1] = cos_psi*t15 + sin_psi;
   a->B[4] = cos_psi;
   a->B[7] = 0;
-  a->B[2] = t9*(-5.9164567891575885e-31*t16 - 4.831773044478697e-30*t17 - t18*t9 - t19*t9);
+  a->B[2] = 0;
   a->B[5] = 0;
   a->B[8] = 1;
   a->RC[0 + 3 * (0)] = 0;
   a->RC[0 + 3 * (1)] = 0;
   a->RC[0 + 3 * (2 + f)] = -t8;
-  a->RC[0 + 3 * (3 + f)] = t20;
-  a->RC[0 + 3 * (4 + f)] = t20;
-  a->RC[0 + 3 * (5 + f)] = t21;
-  a->RC[0 + 3 * (6 + f)] = t21;
+  a->RC[0 + 3 * (3 + f)] = t16;
+  a->RC[0 + 3 * (4 + f)] = t16;
+  a->RC[0 + 3 * (5 + f)] = t17;
+  a->RC[0 + 3 * (6 + f)] = t17;
   a->RC[0 + 3 * (7 + f)] = cos_psi;
   a->RC[1 + 3 * (0)] = 0;
   a->RC[1 + 3 * (1)] = 0;
   a->RC[1 + 3 * (2 + f)] = t6;
-  a->RC[1 + 3 * (3 + f)] = t22;
-  a->RC[1 + 3 * (4 + f)] = t22;
-  a->RC[1 + 3 * (5 + f)] = t23;
-  a->RC[1 + 3 * (6 + f)] = t23;
+  a->RC[1 + 3 * (3 + f)] = t18;
+  a->RC[1 + 3 * (4 + f)] = t18;
+  a->RC[1 + 3 * (5 + f)] = t19;
+  a->RC[1 + 3 * (6 + f)] = t19;
   a->RC[1 + 3 * (7 + f)] = sin_psi;
   a->RC[2 + 3 * (0)] = 0;
   a->RC[2 + 3 * (1)] = 0;
@@ -2501,10 +2487,113 @@ inline void unit_s4_r0_tele_attach(const BodyParams& /*p*/, const double* z, con
   a->RC[2 + 3 * (4 + f)] = 4.780778410211634*t9;
   a->RC[2 + 3 * (5 + f)] = 7.8486660464895035*t9;
   a->RC[2 + 3 * (6 + f)] = 10.995909671021469*t9;
-  a->RC[2 + 3 * (7 + f)] = -t14*t24;
-  a->gamma[0] = -cos_psi*t29 + 2.7530109693450697*d1*dx_t*l_t*sin_psi*t24 + 3.944304526105059e-31*d1*sin_psi*t24*t44 + 1.0*d1*sin_psi*t31 - d1_t*t26 + 9.561556820423268*d2*dx_t*l_t*sin_psi*t24 + 1.67632942359465e-30*d2*sin_psi*t24*t44 + 1.0*d2*sin_psi*t31 - d2_t*t26 + 15.697332092979007*d3*dx_t*l_t*sin_psi*t24 + 1.262177448353619e-29*d3*sin_psi*t24*t44 + 1.0*d3*sin_psi*t31 - d3_t*t27 + 21.991819342042938*d4*dx_t*l_t*sin_psi*t24 + 1.6820301762300363e-29*d4*sin_psi*t24*t44 + 1.0*d4*sin_psi*t31 - d4_t*t27 - dx_t*t30 + dy*sin_psi*t31 - l_t*t30 - t0*t31 - t32*t34 - t34*t35 - t34*t36 - t34*t37 - t38*t39 - t38*t40 - t41*t42 - t42*t43;
-  a->gamma[1] = 2.7530109693450697*cos_psi*d1_t*dx_t*t9 + 9.561556820423268*cos_psi*d2_t*dx_t*t9 + 15.697332092979007*cos_psi*d3_t*dx_t*t9 + 21.991819342042938*cos_psi*d4_t*dx_t*t9 + 2*cos_psi*dx_t*psi_t - cos_psi*dy*t31 + 2*cos_psi*l_t*psi_t - d1_t*t46 - 9.561556820423268*d2*t51 - 1.67632942359465e-30*d2*t55 - d2_t*t46 - d3_t*t47 - d4_t*t47 - sin_psi*t29 - t1*t48 - t18*t55 - t19*t55 - t2*t48 - t3*t48 - t31*t7 - t39*t52 - t4*t48 - t40*t52 - t41*t51 - t41*t53 - t43*t51 - t43*t53 - t49*t51 - t54*t55;
-  a->gamma[2] = 2.3665827156630354e-30*d1*t58 - 1.1832913578315177e-30*d1_t*t50 + 1.9129876951609536e-29*d2*t58 + 8.874685183736383e-30*d2*t59 + 9.561556820423268*d2*t60 - 9.663546088957395e-30*d2_t*t50 + 5.093699516915361e-29*d3*t58 + 1.0373520903656305e-28*d3*t59 - 2.524354896707238e-29*d3_t*t50 + 7.150592697520929e-29*d4*t58 - 3.3640603524600726e-29*d4_t*t50 - t32*t56 - t35*t56 - t36*t56 - t37*t56 + t41*t60 + t43*t60 + t49*t60 + t54*t59;
+  a->RC[2 + 3 * (7 + f)] = -t14*t20;
+  a->gamma[0] = -cos_psi*t25 + 2.7530109693450697*d1*dx_t*l_t*sin_psi*t20 + 1.0*d1*sin_psi*t27 - d1_t*t22 + 9.561556820423268*d2*dx_t*l_t*sin_psi*t20 + 1.0*d2*sin_psi*t27 - d2_t*t22 + 15.697332092979007*d3*dx_t*l_t*sin_psi*t20 + 1.0*d3*sin_psi*t27 - d3_t*t23 + 21.991819342042938*d4*dx_t*l_t*sin_psi*t20 + 1.0*d4*sin_psi*t27 - d4_t*t23 - dx_t*t26 + dy*sin_psi*t27 - l_t*t26 - t0*t27 - t28*t30 - t30*t31 - t30*t32 - t30*t33 - t34*t35 - t35*t36 - t35*t37 - t35*t38;
+  a->gamma[1] = 2.7530109693450697*cos_psi*d1_t*dx_t*t9 + 9.561556820423268*cos_psi*d2_t*dx_t*t9 + 15.697332092979007*cos_psi*d3_t*dx_t*t9 + 21.991819342042938*cos_psi*d4_t*dx_t*t9 + 2*cos_psi*dx_t*psi_t - cos_psi*dy*t27 + 2*cos_psi*l_t*psi_t - d1_t*t40 - 9.561556820423268*d2*t44 - d2_t*t40 - d3_t*t41 - d4_t*t41 - sin_psi*t25 - t1*t42 - t2*t42 - t27*t7 - t3*t42 - t34*t44 - t34*t45 - t36*t45 - t37*t44 - t37*t45 - t38*t44 - t38*t45 - t4*t42;
+  a->gamma[2] = -t28*t43 - t31*t43 - t32*t43 - t33*t43 + t34*t46 + t36*t46 + t37*t46 + t38*t46;
+}
+
+// Attachment of a child at the tip (d = 0) of this body; jq = (d_x, d_y, alpha).
+// g = D_child - D_parent, theta_rel = theta - psi_parent, B = d(g, theta)/d(jq), RC = d(g, theta)/dq~_parent (column-major 3x8, columns 2.. shifted by f),
+// gamma = second-order velocity terms of (g, theta).
+// At the parent's l' = 0 (a locked length, or one held between ramps): the terms in l' left out.
+// 175 operations after common-subexpression elimination.
+inline void unit_s4_r0_tele_locked_attach(const BodyParams& /*p*/, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a) {
+  const double psi_t = zd[0];
+  const double d1 = z[1];
+  const double d1_t = zd[1];
+  const double d2 = z[2];
+  const double d2_t = zd[2];
+  const double d3 = z[3];
+  const double d3_t = zd[3];
+  const double d4 = z[4];
+  const double d4_t = zd[4];
+  const double l = z[5];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double dx_t = jqd[0];
+  const double dy = jq[1];
+  const double dy_t = jqd[1];
+  const double alpha = jq[2];
+  const double t0 = cos_psi*l;
+  const double t1 = 1.0*d1;
+  const double t2 = 1.0*d2;
+  const double t3 = 1.0*d3;
+  const double t4 = 1.0*d4;
+  const double t5 = dy + t1 + t2 + t3 + t4;
+  const double t6 = -sin_psi*t5 + t0;
+  const double t7 = l*sin_psi;
+  const double t8 = cos_psi*t5 + t7;
+  const double t9 = (1.0/l);
+  const double t10 = 1.3765054846725349*d1;
+  const double t11 = 4.780778410211634*d2;
+  const double t12 = 7.8486660464895035*d3;
+  const double t13 = 10.995909671021469*d4;
+  const double t14 = t10 + t11 + t12 + t13;
+  const double t15 = t10*t9 + t11*t9 + t12*t9 + t13*t9;
+  const double t16 = -1.0*sin_psi;
+  const double t17 = -1.0*sin_psi;
+  const double t18 = 1.0*cos_psi;
+  const double t19 = 1.0*cos_psi;
+  const double t20 = cos_psi*psi_t;
+  const double t21 = 2.0*t20;
+  const double t22 = 2.0*t20;
+  const double t23 = 2*psi_t;
+  const double t24 = dy_t*t23;
+  const double t25 = (psi_t*psi_t);
+  const double t26 = dx_t*t9;
+  const double t27 = sin_psi*t26;
+  const double t28 = t20*t26;
+  const double t29 = 2.7530109693450697*d1;
+  const double t30 = 9.561556820423268*d2;
+  const double t31 = 15.697332092979007*d3;
+  const double t32 = 21.991819342042938*d4;
+  const double t33 = psi_t*sin_psi;
+  const double t34 = 2.0*t33;
+  const double t35 = 2.0*t33;
+  const double t36 = cos_psi*t25;
+  const double t37 = t26*t33;
+  a->g[0] = t6;
+  a->g[1] = t8;
+  a->ploc[0] = l;
+  a->ploc[1] = t5;
+  a->theta_rel = alpha + t14*t9;
+  a->B[0] = cos_psi - sin_psi*t15;
+  a->B[3] = -sin_psi;
+  a->B[6] = 0;
+  a->B[1] = cos_psi*t15 + sin_psi;
+  a->B[4] = cos_psi;
+  a->B[7] = 0;
+  a->B[2] = 0;
+  a->B[5] = 0;
+  a->B[8] = 1;
+  a->RC[0 + 3 * (0)] = 0;
+  a->RC[0 + 3 * (1)] = 0;
+  a->RC[0 + 3 * (2 + f)] = -t8;
+  a->RC[0 + 3 * (3 + f)] = t16;
+  a->RC[0 + 3 * (4 + f)] = t16;
+  a->RC[0 + 3 * (5 + f)] = t17;
+  a->RC[0 + 3 * (6 + f)] = t17;
+  a->RC[0 + 3 * (7 + f)] = cos_psi;
+  a->RC[1 + 3 * (0)] = 0;
+  a->RC[1 + 3 * (1)] = 0;
+  a->RC[1 + 3 * (2 + f)] = t6;
+  a->RC[1 + 3 * (3 + f)] = t18;
+  a->RC[1 + 3 * (4 + f)] = t18;
+  a->RC[1 + 3 * (5 + f)] = t19;
+  a->RC[1 + 3 * (6 + f)] = t19;
+  a->RC[1 + 3 * (7 + f)] = sin_psi;
+  a->RC[2 + 3 * (0)] = 0;
+  a->RC[2 + 3 * (1)] = 0;
+  a->RC[2 + 3 * (2 + f)] = 1;
+  a->RC[2 + 3 * (3 + f)] = 1.3765054846725349*t9;
+  a->RC[2 + 3 * (4 + f)] = 4.780778410211634*t9;
+  a->RC[2 + 3 * (5 + f)] = 7.8486660464895035*t9;
+  a->RC[2 + 3 * (6 + f)] = 10.995909671021469*t9;
+  a->RC[2 + 3 * (7 + f)] = -t14/(l*l);
+  a->gamma[0] = -cos_psi*t24 + 1.0*d1*sin_psi*t25 - d1_t*t21 - 2.7530109693450697*d1_t*t27 + 1.0*d2*sin_psi*t25 - d2_t*t21 - 9.561556820423268*d2_t*t27 + 1.0*d3*sin_psi*t25 - d3_t*t22 - 15.697332092979007*d3_t*t27 + 1.0*d4*sin_psi*t25 - d4_t*t22 - 21.991819342042938*d4_t*t27 - dx_t*sin_psi*t23 + dy*sin_psi*t25 - t0*t25 - t28*t29 - t28*t30 - t28*t31 - t28*t32;
+  a->gamma[1] = 2.7530109693450697*cos_psi*d1_t*dx_t*t9 + 9.561556820423268*cos_psi*d2_t*dx_t*t9 + 15.697332092979007*cos_psi*d3_t*dx_t*t9 + 21.991819342042938*cos_psi*d4_t*dx_t*t9 + 2*cos_psi*dx_t*psi_t - cos_psi*dy*t25 - d1_t*t34 - d2_t*t34 - d3_t*t35 - d4_t*t35 - sin_psi*t24 - t1*t36 - t2*t36 - t25*t7 - t29*t37 - t3*t36 - t30*t37 - t31*t37 - t32*t37 - t36*t4;
+  a->gamma[2] = 0;
 }
 
 }  // namespace
@@ -7136,6 +7225,7 @@ void unit_s4_r0_tele_rigid_gravity_gradient(const BodyParams& p, double field, c
 void unit_s4_r0_tele_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s4_r0_tele_gravity_uniform, 0>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s4_r0_tele_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e) { unit_energy<unit_s4_r0_tele_energy, 0>(p, J, z, cs, zd, e); }
 void unit_s4_r0_tele_rigid_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s4_r0_tele_attach, 0>(p, z, cs, zd, jq, jqd, a); }
+void unit_s4_r0_tele_rigid_locked_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s4_r0_tele_locked_attach, 0>(p, z, cs, zd, jq, jqd, a); }
 void unit_s4_r0_tele_rigid_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h) { payload_dynamics<unit_s4_r0_tele_payload_dynamics, 0>(p, z, cs, zd, M, h); }
 void unit_s4_r0_tele_rigid_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s4_r0_tele_with_payload_gravity_gradient, 0>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s4_r0_tele_rigid_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s4_r0_tele_with_payload_gravity_uniform, 0>(p, field, J, dJ, D, z, cs, V, dV); }
@@ -7148,6 +7238,7 @@ void unit_s4_r0_tele_flex_gravity_gradient(const BodyParams& p, double field, co
 void unit_s4_r0_tele_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s4_r0_tele_gravity_uniform, 1>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s4_r0_tele_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e) { unit_energy<unit_s4_r0_tele_energy, 1>(p, J, z, cs, zd, e); }
 void unit_s4_r0_tele_flex_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s4_r0_tele_attach, 1>(p, z, cs, zd, jq, jqd, a); }
+void unit_s4_r0_tele_flex_locked_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s4_r0_tele_locked_attach, 1>(p, z, cs, zd, jq, jqd, a); }
 void unit_s4_r0_tele_flex_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h) { payload_dynamics<unit_s4_r0_tele_payload_dynamics, 1>(p, z, cs, zd, M, h); }
 void unit_s4_r0_tele_flex_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s4_r0_tele_with_payload_gravity_gradient, 1>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s4_r0_tele_flex_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s4_r0_tele_with_payload_gravity_uniform, 1>(p, field, J, dJ, D, z, cs, V, dV); }

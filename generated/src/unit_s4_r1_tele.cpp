@@ -2999,7 +2999,7 @@ inline void unit_s4_r1_tele_payload_energy(const BodyParams& p, const double* z,
 // Attachment of a child at the tip (d = 0) of this body; jq = (d_x, d_y, alpha).
 // g = D_child - D_parent, theta_rel = theta - psi_parent, B = d(g, theta)/d(jq), RC = d(g, theta)/dq~_parent (column-major 3x9, columns 2.. shifted by f),
 // gamma = second-order velocity terms of (g, theta).
-// 379 operations after common-subexpression elimination.
+// 262 operations after common-subexpression elimination.
 inline void unit_s4_r1_tele_attach(const BodyParams& /*p*/, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a) {
   const double psi_t = zd[0];
   const double d1 = z[1];
@@ -3035,91 +3035,70 @@ inline void unit_s4_r1_tele_attach(const BodyParams& /*p*/, const double* z, con
   const double t12 = 7.8486660464895035*d3;
   const double t13 = 10.995909671021469*d4;
   const double t14 = t10 + t11 + t12 + t13;
-  const double t15 = e1*t9;
-  const double t16 = 1.3317883025903717e-31*t15 + 1;
-  const double t17 = t10*t9 + t11*t9 + t12*t9 + t13*t9;
-  const double t18 = d1*t9;
-  const double t19 = d2*t9;
-  const double t20 = 1.262177448353619e-29*d3;
-  const double t21 = 1.6820301762300363e-29*d4;
-  const double t22 = 1.0*sin_psi;
-  const double t23 = -t22;
-  const double t24 = -1.0*sin_psi;
-  const double t25 = 1.0*cos_psi;
-  const double t26 = 1.0*cos_psi;
-  const double t27 = (1.0/(l*l));
-  const double t28 = 2.0*psi_t;
-  const double t29 = 2.0*psi_t;
-  const double t30 = d4_t*t29;
-  const double t31 = sin_psi*t28;
-  const double t32 = 2*psi_t;
-  const double t33 = dy_t*t32;
-  const double t34 = sin_psi*t32;
-  const double t35 = (psi_t*psi_t);
-  const double t36 = l*t35;
-  const double t37 = cos_psi*t35;
-  const double t38 = 2.7530109693450697*d1_t;
-  const double t39 = dx_t*t9;
-  const double t40 = sin_psi*t39;
-  const double t41 = 9.561556820423268*d2_t;
-  const double t42 = d3_t*sin_psi;
-  const double t43 = 21.991819342042938*d4_t;
-  const double t44 = dx_t*psi_t;
-  const double t45 = cos_psi*t44;
-  const double t46 = 2.7530109693450697*t18;
-  const double t47 = 9.561556820423268*t19;
-  const double t48 = 15.697332092979007*d3;
-  const double t49 = cos_psi*psi_t*t39;
-  const double t50 = 21.991819342042938*d4;
-  const double t51 = dx_t*t27;
-  const double t52 = l_t*t51;
-  const double t53 = e1*t52;
-  const double t54 = 2.6635766051807433e-31*sin_psi;
-  const double t55 = (dx_t*dx_t);
-  const double t56 = t27*t55;
-  const double t57 = cos_psi*t56;
-  const double t58 = 2.4674011002723395*e1;
-  const double t59 = 2.7530109693450697*d1;
-  const double t60 = cos_psi*t52;
-  const double t61 = sin_psi*t44;
-  const double t62 = psi_t*t40;
-  const double t63 = 3.944304526105059e-31*d1;
-  const double t64 = l_t*t27;
-  const double t65 = (1.0/(l*l*l));
-  const double t66 = dx_t*l_t*t65;
-  const double t67 = t55*t65;
-  const double t68 = (l_t*l_t)*t65;
+  const double t15 = t10*t9 + t11*t9 + t12*t9 + t13*t9;
+  const double t16 = 1.0*sin_psi;
+  const double t17 = -t16;
+  const double t18 = -1.0*sin_psi;
+  const double t19 = 1.0*cos_psi;
+  const double t20 = 1.0*cos_psi;
+  const double t21 = (1.0/(l*l));
+  const double t22 = 2.0*psi_t;
+  const double t23 = 2.0*psi_t;
+  const double t24 = d4_t*t23;
+  const double t25 = sin_psi*t22;
+  const double t26 = 2*psi_t;
+  const double t27 = dy_t*t26;
+  const double t28 = sin_psi*t26;
+  const double t29 = (psi_t*psi_t);
+  const double t30 = l*t29;
+  const double t31 = cos_psi*t29;
+  const double t32 = 2.7530109693450697*d1_t;
+  const double t33 = dx_t*t9;
+  const double t34 = sin_psi*t33;
+  const double t35 = 9.561556820423268*d2_t;
+  const double t36 = d3_t*sin_psi;
+  const double t37 = 21.991819342042938*d4_t;
+  const double t38 = 2.7530109693450697*d1;
+  const double t39 = cos_psi*psi_t*t33;
+  const double t40 = 9.561556820423268*d2;
+  const double t41 = 15.697332092979007*d3;
+  const double t42 = 21.991819342042938*d4;
+  const double t43 = 2.4674011002723395*(dx_t*dx_t)*e1*t21;
+  const double t44 = l_t*t21;
+  const double t45 = cos_psi*dx_t*t44;
+  const double t46 = psi_t*t34;
+  const double t47 = (l_t*l_t)/(l*l*l);
   a->g[0] = t7;
   a->g[1] = t8;
   a->ploc[0] = t1;
   a->ploc[1] = t6;
   a->theta_rel = alpha + t14*t9;
-  a->B[0] = cos_psi*t16 - sin_psi*t17;
+  a->B[0] = cos_psi - sin_psi*t15;
   a->B[3] = -sin_psi;
   a->B[6] = 0;
-  a->B[1] = cos_psi*t17 + sin_psi*t16;
+  a->B[1] = cos_psi*t15 + sin_psi;
   a->B[4] = cos_psi;
   a->B[7] = 0;
-  a->B[2] = t9*(-5.9164567891575885e-31*t18 - 4.831773044478697e-30*t19 - t20*t9 - t21*t9);
+  a->B[2] = 0;
   a->B[5] = 0;
   a->B[8] = 1;
   a->RC[0 + 3 * (0)] = 0;
   a->RC[0 + 3 * (1)] = 0;
   a->RC[0 + 3 * (2 + f)] = -t8;
-  a->RC[0 + 3 * (3 + f)] = t23;
-  a->RC[0 + 3 * (4 + f)] = t23;
-  a->RC[0 + 3 * (5 + f)] = t24;
-  a->RC[0 + 3 * (6 + f)] = t24;
-  a->RC[0 + 3 * (7 + f)] = t25;
+  a->RC[0 + 3 * (3 + f)] = t17;
+  a->RC[0 + 3 * (4 + f)] = t17;
+  a->RC[0 + 3 * (5 + f)] = t18;
+  a->RC[0 + 3 * (6 + f)] = t18;
+  a->RC[0 + 3 * (7 + f)] = t19;
   a->RC[0 + 3 * (8 + f)] = cos_psi;
   a->RC[1 + 3 * (0)] = 0;
   a->RC[1 + 3 * (1)] = 0;
   a->RC[1 + 3 * (2 + f)] = t7;
-  a->RC[1 + 3 * (3 + f)] = t25;
-  a->RC[1 + 3 * (4 + f)] = t25;
-  a->RC[1 + 3 * (5 + f)] = t26;
-  a->RC[1 + 3 * (6 + f)] = t26;
-  a->RC[1 + 3 * (7 + f)] = t22;
+  a->RC[1 + 3 * (3 + f)] = t19;
+  a->RC[1 + 3 * (4 + f)] = t19;
+  a->RC[1 + 3 * (5 + f)] = t20;
+  a->RC[1 + 3 * (6 + f)] = t20;
+  a->RC[1 + 3 * (7 + f)] = t16;
   a->RC[1 + 3 * (8 + f)] = sin_psi;
   a->RC[2 + 3 * (0)] = 0;
   a->RC[2 + 3 * (1)] = 0;
@@ -3129,10 +3108,122 @@ inline void unit_s4_r1_tele_attach(const BodyParams& /*p*/, const double* z, con
   a->RC[2 + 3 * (5 + f)] = 7.8486660464895035*t9;
   a->RC[2 + 3 * (6 + f)] = 10.995909671021469*t9;
   a->RC[2 + 3 * (7 + f)] = 0;
-  a->RC[2 + 3 * (8 + f)] = -t14*t27;
-  a->gamma[0] = -cos_psi*d1_t*t28 - cos_psi*d2_t*t28 - cos_psi*d3_t*t29 + 2.6635766051807433e-31*cos_psi*dx_t*e1_t*t9 - cos_psi*t30 - cos_psi*t33 - cos_psi*t36 - 2.6635766051807433e-31*cos_psi*t53 + 2.7530109693450697*d1*dx_t*l_t*sin_psi*t27 + 3.944304526105059e-31*d1*sin_psi*t27*t55 + 1.0*d1*sin_psi*t35 + 9.561556820423268*d2*dx_t*l_t*sin_psi*t27 + 1.67632942359465e-30*d2*sin_psi*t27*t55 + 1.0*d2*sin_psi*t35 + 15.697332092979007*d3*dx_t*l_t*sin_psi*t27 + 1.262177448353619e-29*d3*sin_psi*t27*t55 + 1.0*d3*sin_psi*t35 + 21.991819342042938*d4*dx_t*l_t*sin_psi*t27 + 1.6820301762300363e-29*d4*sin_psi*t27*t55 + 1.0*d4*sin_psi*t35 - dx_t*t34 + dy*sin_psi*t35 - e1_t*t31 - l_t*t34 - t0*t37 - t15*t44*t54 - t38*t40 - 15.697332092979007*t39*t42 - t40*t41 - t40*t43 - t45*t46 - t45*t47 - t48*t49 - t49*t50 - t57*t58;
-  a->gamma[1] = 2.7530109693450697*cos_psi*d1_t*dx_t*t9 + 9.561556820423268*cos_psi*d2_t*dx_t*t9 + 15.697332092979007*cos_psi*d3_t*dx_t*t9 + 21.991819342042938*cos_psi*d4_t*dx_t*t9 + 2.6635766051807433e-31*cos_psi*dx_t*e1*psi_t*t9 + 2*cos_psi*dx_t*psi_t - cos_psi*dy*t35 + 2.0*cos_psi*e1_t*psi_t + 2*cos_psi*l_t*psi_t - d1_t*t31 - 1.67632942359465e-30*d2*t57 - 9.561556820423268*d2*t60 - d2_t*t31 + 2.6635766051807433e-31*dx_t*e1_t*sin_psi*t9 - sin_psi*t0*t35 - sin_psi*t30 - sin_psi*t33 - sin_psi*t36 - sin_psi*t56*t58 - t2*t37 - t20*t57 - t21*t57 - t29*t42 - t3*t37 - t37*t4 - t37*t5 - t46*t61 - t47*t61 - t48*t60 - t48*t62 - t50*t60 - t50*t62 - t53*t54 - t57*t63 - t59*t60;
-  a->gamma[2] = 2.3665827156630354e-30*d1*t66 - 1.1832913578315177e-30*d1_t*t51 + 1.9129876951609536e-29*d2*t66 + 8.874685183736383e-30*d2*t67 + 9.561556820423268*d2*t68 - 9.663546088957395e-30*d2_t*t51 + 5.093699516915361e-29*d3*t66 + 1.0373520903656305e-28*d3*t67 - 2.524354896707238e-29*d3_t*t51 - 15.697332092979007*d3_t*t64 + 7.150592697520929e-29*d4*t66 - 3.3640603524600726e-29*d4_t*t51 - t38*t64 - t41*t64 - t43*t64 + t48*t68 + t50*t68 + t59*t68 + t63*t67;
+  a->RC[2 + 3 * (8 + f)] = -t14*t21;
+  a->gamma[0] = -cos_psi*d1_t*t22 - cos_psi*d2_t*t22 - cos_psi*d3_t*t23 - cos_psi*t24 - cos_psi*t27 - cos_psi*t30 - cos_psi*t43 + 2.7530109693450697*d1*dx_t*l_t*sin_psi*t21 + 1.0*d1*sin_psi*t29 + 9.561556820423268*d2*dx_t*l_t*sin_psi*t21 + 1.0*d2*sin_psi*t29 + 15.697332092979007*d3*dx_t*l_t*sin_psi*t21 + 1.0*d3*sin_psi*t29 + 21.991819342042938*d4*dx_t*l_t*sin_psi*t21 + 1.0*d4*sin_psi*t29 - dx_t*t28 + dy*sin_psi*t29 - e1_t*t25 - l_t*t28 - t0*t31 - t32*t34 - 15.697332092979007*t33*t36 - t34*t35 - t34*t37 - t38*t39 - t39*t40 - t39*t41 - t39*t42;
+  a->gamma[1] = 2.7530109693450697*cos_psi*d1_t*dx_t*t9 + 9.561556820423268*cos_psi*d2_t*dx_t*t9 + 15.697332092979007*cos_psi*d3_t*dx_t*t9 + 21.991819342042938*cos_psi*d4_t*dx_t*t9 + 2*cos_psi*dx_t*psi_t - cos_psi*dy*t29 + 2.0*cos_psi*e1_t*psi_t + 2*cos_psi*l_t*psi_t - d1_t*t25 - 9.561556820423268*d2*t45 - d2_t*t25 - sin_psi*t0*t29 - sin_psi*t24 - sin_psi*t27 - sin_psi*t30 - sin_psi*t43 - t2*t31 - t23*t36 - t3*t31 - t31*t4 - t31*t5 - t38*t45 - t38*t46 - t40*t46 - t41*t45 - t41*t46 - t42*t45 - t42*t46;
+  a->gamma[2] = -15.697332092979007*d3_t*t44 - t32*t44 - t35*t44 - t37*t44 + t38*t47 + t40*t47 + t41*t47 + t42*t47;
+}
+
+// Attachment of a child at the tip (d = 0) of this body; jq = (d_x, d_y, alpha).
+// g = D_child - D_parent, theta_rel = theta - psi_parent, B = d(g, theta)/d(jq), RC = d(g, theta)/dq~_parent (column-major 3x9, columns 2.. shifted by f),
+// gamma = second-order velocity terms of (g, theta).
+// At the parent's l' = 0 (a locked length, or one held between ramps): the terms in l' left out.
+// 204 operations after common-subexpression elimination.
+inline void unit_s4_r1_tele_locked_attach(const BodyParams& /*p*/, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, int f, Attachment* a) {
+  const double psi_t = zd[0];
+  const double d1 = z[1];
+  const double d1_t = zd[1];
+  const double d2 = z[2];
+  const double d2_t = zd[2];
+  const double d3 = z[3];
+  const double d3_t = zd[3];
+  const double d4 = z[4];
+  const double d4_t = zd[4];
+  const double e1 = z[5];
+  const double e1_t = zd[5];
+  const double l = z[6];
+  const double cos_psi = cs[0];
+  const double sin_psi = cs[1];
+  const double dx_t = jqd[0];
+  const double dy = jq[1];
+  const double dy_t = jqd[1];
+  const double alpha = jq[2];
+  const double t0 = 1.0*e1;
+  const double t1 = l + t0;
+  const double t2 = 1.0*d1;
+  const double t3 = 1.0*d2;
+  const double t4 = 1.0*d3;
+  const double t5 = 1.0*d4;
+  const double t6 = dy + t2 + t3 + t4 + t5;
+  const double t7 = cos_psi*t1 - sin_psi*t6;
+  const double t8 = cos_psi*t6 + sin_psi*t1;
+  const double t9 = (1.0/l);
+  const double t10 = 1.3765054846725349*d1;
+  const double t11 = 4.780778410211634*d2;
+  const double t12 = 7.8486660464895035*d3;
+  const double t13 = 10.995909671021469*d4;
+  const double t14 = t10 + t11 + t12 + t13;
+  const double t15 = t10*t9 + t11*t9 + t12*t9 + t13*t9;
+  const double t16 = 1.0*sin_psi;
+  const double t17 = -t16;
+  const double t18 = -1.0*sin_psi;
+  const double t19 = 1.0*cos_psi;
+  const double t20 = 1.0*cos_psi;
+  const double t21 = (1.0/(l*l));
+  const double t22 = 2.0*psi_t;
+  const double t23 = 2.0*psi_t;
+  const double t24 = d4_t*t23;
+  const double t25 = sin_psi*t22;
+  const double t26 = 2*psi_t;
+  const double t27 = dy_t*t26;
+  const double t28 = (psi_t*psi_t);
+  const double t29 = l*t28;
+  const double t30 = cos_psi*t28;
+  const double t31 = dx_t*t9;
+  const double t32 = sin_psi*t31;
+  const double t33 = 2.7530109693450697*t32;
+  const double t34 = d3_t*sin_psi;
+  const double t35 = 15.697332092979007*t31;
+  const double t36 = cos_psi*psi_t*t31;
+  const double t37 = 9.561556820423268*d2;
+  const double t38 = d3*psi_t;
+  const double t39 = 21.991819342042938*d4;
+  const double t40 = 2.4674011002723395*(dx_t*dx_t)*e1*t21;
+  const double t41 = psi_t*t32;
+  a->g[0] = t7;
+  a->g[1] = t8;
+  a->ploc[0] = t1;
+  a->ploc[1] = t6;
+  a->theta_rel = alpha + t14*t9;
+  a->B[0] = cos_psi - sin_psi*t15;
+  a->B[3] = -sin_psi;
+  a->B[6] = 0;
+  a->B[1] = cos_psi*t15 + sin_psi;
+  a->B[4] = cos_psi;
+  a->B[7] = 0;
+  a->B[2] = 0;
+  a->B[5] = 0;
+  a->B[8] = 1;
+  a->RC[0 + 3 * (0)] = 0;
+  a->RC[0 + 3 * (1)] = 0;
+  a->RC[0 + 3 * (2 + f)] = -t8;
+  a->RC[0 + 3 * (3 + f)] = t17;
+  a->RC[0 + 3 * (4 + f)] = t17;
+  a->RC[0 + 3 * (5 + f)] = t18;
+  a->RC[0 + 3 * (6 + f)] = t18;
+  a->RC[0 + 3 * (7 + f)] = t19;
+  a->RC[0 + 3 * (8 + f)] = cos_psi;
+  a->RC[1 + 3 * (0)] = 0;
+  a->RC[1 + 3 * (1)] = 0;
+  a->RC[1 + 3 * (2 + f)] = t7;
+  a->RC[1 + 3 * (3 + f)] = t19;
+  a->RC[1 + 3 * (4 + f)] = t19;
+  a->RC[1 + 3 * (5 + f)] = t20;
+  a->RC[1 + 3 * (6 + f)] = t20;
+  a->RC[1 + 3 * (7 + f)] = t16;
+  a->RC[1 + 3 * (8 + f)] = sin_psi;
+  a->RC[2 + 3 * (0)] = 0;
+  a->RC[2 + 3 * (1)] = 0;
+  a->RC[2 + 3 * (2 + f)] = 1;
+  a->RC[2 + 3 * (3 + f)] = 1.3765054846725349*t9;
+  a->RC[2 + 3 * (4 + f)] = 4.780778410211634*t9;
+  a->RC[2 + 3 * (5 + f)] = 7.8486660464895035*t9;
+  a->RC[2 + 3 * (6 + f)] = 10.995909671021469*t9;
+  a->RC[2 + 3 * (7 + f)] = 0;
+  a->RC[2 + 3 * (8 + f)] = -t14*t21;
+  a->gamma[0] = -cos_psi*d1_t*t22 - cos_psi*d2_t*t22 - cos_psi*d3_t*t23 - cos_psi*t24 - cos_psi*t27 - cos_psi*t29 - cos_psi*t35*t38 - cos_psi*t40 + 1.0*d1*sin_psi*t28 - 2.7530109693450697*d1*t36 - d1_t*t33 + 1.0*d2*sin_psi*t28 - 9.561556820423268*d2_t*t32 + 1.0*d3*sin_psi*t28 + 1.0*d4*sin_psi*t28 - 21.991819342042938*d4_t*t32 - dx_t*sin_psi*t26 + dy*sin_psi*t28 - e1_t*t25 - t0*t30 - t34*t35 - t36*t37 - t36*t39;
+  a->gamma[1] = 2.7530109693450697*cos_psi*d1_t*dx_t*t9 + 9.561556820423268*cos_psi*d2_t*dx_t*t9 + 15.697332092979007*cos_psi*d3_t*dx_t*t9 + 21.991819342042938*cos_psi*d4_t*dx_t*t9 + 2*cos_psi*dx_t*psi_t - cos_psi*dy*t28 + 2.0*cos_psi*e1_t*psi_t - d1*psi_t*t33 - d1_t*t25 - d2_t*t25 - sin_psi*t0*t28 - sin_psi*t24 - sin_psi*t27 - sin_psi*t29 - sin_psi*t40 - t2*t30 - t23*t34 - t3*t30 - t30*t4 - t30*t5 - 15.697332092979007*t32*t38 - t37*t41 - t39*t41;
+  a->gamma[2] = 0;
 }
 
 }  // namespace
@@ -8039,6 +8130,7 @@ void unit_s4_r1_tele_rigid_gravity_gradient(const BodyParams& p, double field, c
 void unit_s4_r1_tele_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s4_r1_tele_gravity_uniform, 0>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s4_r1_tele_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e) { unit_energy<unit_s4_r1_tele_energy, 0>(p, J, z, cs, zd, e); }
 void unit_s4_r1_tele_rigid_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s4_r1_tele_attach, 0>(p, z, cs, zd, jq, jqd, a); }
+void unit_s4_r1_tele_rigid_locked_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s4_r1_tele_locked_attach, 0>(p, z, cs, zd, jq, jqd, a); }
 void unit_s4_r1_tele_rigid_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h) { payload_dynamics<unit_s4_r1_tele_payload_dynamics, 0>(p, z, cs, zd, M, h); }
 void unit_s4_r1_tele_rigid_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s4_r1_tele_with_payload_gravity_gradient, 0>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s4_r1_tele_rigid_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s4_r1_tele_with_payload_gravity_uniform, 0>(p, field, J, dJ, D, z, cs, V, dV); }
@@ -8051,6 +8143,7 @@ void unit_s4_r1_tele_flex_gravity_gradient(const BodyParams& p, double field, co
 void unit_s4_r1_tele_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s4_r1_tele_gravity_uniform, 1>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s4_r1_tele_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e) { unit_energy<unit_s4_r1_tele_energy, 1>(p, J, z, cs, zd, e); }
 void unit_s4_r1_tele_flex_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s4_r1_tele_attach, 1>(p, z, cs, zd, jq, jqd, a); }
+void unit_s4_r1_tele_flex_locked_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s4_r1_tele_locked_attach, 1>(p, z, cs, zd, jq, jqd, a); }
 void unit_s4_r1_tele_flex_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h) { payload_dynamics<unit_s4_r1_tele_payload_dynamics, 1>(p, z, cs, zd, M, h); }
 void unit_s4_r1_tele_flex_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s4_r1_tele_with_payload_gravity_gradient, 1>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s4_r1_tele_flex_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s4_r1_tele_with_payload_gravity_uniform, 1>(p, field, J, dJ, D, z, cs, V, dV); }

@@ -58,7 +58,10 @@ template <int NP>
 void child_kinematics(const Body& pb, const BodyWork& pw, BodyWork& w, const double* qi, const double* qdi) {
   const int np = small::size<NP>(pb.n);
   generated::Attachment& a = w.att;
-  pb.attach->attach(pb.params, pw.qt.data() + 2, pw.cs, pw.qtd.data() + 2, qi, qdi, &a);
+  // a telescopic parent at rest in l (locked, or held between ramps): gamma without the terms of l'
+  const generated::AttachFn attach =
+      pb.attach->locked_attach && pw.qtd[pb.n - 1] == 0 ? pb.attach->locked_attach : pb.attach->attach;
+  attach(pb.params, pw.qt.data() + 2, pw.cs, pw.qtd.data() + 2, qi, qdi, &a);
   // a stiffened parent: the attachment point moves inward by its foreshortening (additive blocks)
   if (pb.stiffening) pb.stiffening->attach(pb.params, pw.qt.data() + 2, pw.cs, pw.qtd.data() + 2, qi, qdi, &a);
   // D_i = D_{i-1} + g;  angle_i = psi_{i-1} + xi_i + alpha_i

@@ -114,6 +114,9 @@ struct AttachKernel {
   bool telescopic, flex_joint;
   int n_parent;
   AttachFn attach;
+  /// `attach` at the parent's l' = 0, without the terms of the deployment rate (telescopic
+  /// parents; nullptr otherwise): the runtime calls it in place of `attach` when l' is exactly 0.
+  AttachFn locked_attach;
 };
 
 /// The foreshortening (geometric stiffening, MODEL.md §2a) of a body type with transverse modes:
