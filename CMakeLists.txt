@@ -61,6 +61,7 @@ add_library(flexsim_dynamics STATIC
   runtime/dynamics/body_terms.cpp
   runtime/dynamics/workspace.cpp
   runtime/dynamics/forward_dynamics.cpp
+  runtime/dynamics/articulated.cpp
   runtime/dynamics/dense_dynamics.cpp
   runtime/dynamics/energy.cpp
   runtime/dynamics/geometry.cpp

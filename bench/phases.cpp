@@ -1,5 +1,5 @@
 // Where one forward dynamics spends its time, per body and phase: kinematics(), body_terms(),
-// factor_constraints(), solve_accelerations(), each timed with steady_clock, and the whole
+// factor(), solve_accelerations(), each timed with steady_clock, and the whole
 // forward_dynamics() for comparison.  Best of 100 batches: the machine is shared, and the
 // minimum is the least disturbed.  The chains:
 //   rigid    N uniform rods on rigid revolute joints, no gravity, torques applied (the chain of
@@ -100,7 +100,7 @@ int main(int argc, char** argv) {
       if (t) t[1] = Clock::now();
       body_terms(m, ws);
       if (t) t[2] = Clock::now();
-      factor_constraints(m, ws);
+      factor(m, ws);
       if (t) t[3] = Clock::now();
       solve_accelerations(m, ws, c.Q.data(), true, c.spec.data(), c.qdd.data(), c.lambda.data());
       if (t) t[4] = Clock::now();

@@ -34,12 +34,13 @@ struct Solved {
   Eigen::VectorXd qdd, lambda;
 };
 
-Solved solve(const Model& m, Workspace& ws, const testing::RandomState& s, bool dense) {
+Solved solve(const Model& m, Workspace& ws, const testing::RandomState& s, bool dense,
+             DensePrecision reference = DensePrecision::Extended) {
   Solved out{Eigen::VectorXd(m.n), Eigen::VectorXd(m.specified.size())};
   if (dense) {
     // the assembled system solved in long double: 20-unit random chains reach condition 1e8
     dense_forward_dynamics(m, ws, s.q.data(), s.qd.data(), s.Q.data(), s.qdd_spec.data(), out.qdd.data(),
-                           out.lambda.data(), DensePrecision::Extended);
+                           out.lambda.data(), reference);
   } else {
     forward_dynamics(m, ws, s.q.data(), s.qd.data(), s.Q.data(), s.qdd_spec.data(), out.qdd.data(),
                      out.lambda.data());
@@ -47,63 +48,143 @@ Solved solve(const Model& m, Workspace& ws, const testing::RandomState& s, bool 
   return out;
 }
 
+Model with_solver(Model m, Solver solver) {
+  m.solver = solver;
+  return m;
+}
+
+const char* solver_name(Solver s) { return s == Solver::Articulated ? "articulated" : "multipliers"; }
+
 // The O(N) solve against the dense one (accelerations and multipliers, in mass-normalised
 // units), and the O(N) result in the dense equations themselves: M q'' + F = Q + P Lambda, with
-// the profiles met by the solve.
+// the profiles met by the solve.  Both solvers, each against the reference and the articulated
+// one against the multipliers.
 //
 // Where the differences come from (docs/accuracy.md, "O(N) against the dense solve"):
 //  - the reference solves M, assembled in long double from the same blocks R, R^C, M~, w~, in
 //    long double: its error is at most kappa eps_ld, kappa = cond(E M E) of the equilibrated
 //    mass matrix (E = diag(M_jj^-1/2); 20-unit random chains reach kappa = 8e7);
-//  - the O(N) passes never form M: they apply the factors of M^-1 = A M~^-1 A^T, whose
-//    condition is sqrt(kappa), and their error is a few sqrt(kappa) eps: at most 4.5 sqrt(kappa)
-//    eps in q'' and 4.3 in Lambda over the 68 chains below, 0.01-0.3 on the 20-unit ones.
+//  - the O(N) passes never form M: the multipliers apply the factors of M^-1 = A M~^-1 A^T,
+//    whose condition is sqrt(kappa), and their error is a few sqrt(kappa) eps: at most 4.5
+//    sqrt(kappa) eps in q'' and 4.3 in Lambda over the 68 chains below, 0.01-0.3 on the 20-unit
+//    ones.  The articulated recursion factors the free block body by body (its pivots D_i):
+//    its error stays within the same bound: at most 16.9 sqrt(kappa) eps in q'' and in Lambda
+//    (the multipliers: 4.5 and 8.9) over these chains and StiffenedChainTest's, a 1.8x margin
+//    for it.
 // Bound: 30 sqrt(kappa) eps + kappa eps_ld, a 6.5x margin over the worst chain (the old
 // reference, M rounded to double, was 0.05 kappa eps away: 9.7e-11 at kappa = 7.6e7, above
 // this bound's 6.6e-11).  The residual is the componentwise backward error, which a stable
 // solve keeps at a small multiple of n eps whatever kappa (at most 0.19 n eps): bound 10 n eps.
-void expect_matches_dense(const Model& m, const testing::RandomState& s) {
-  Workspace ws(m);
-  const Solved on = solve(m, ws, s, false);
-  // the solve's own q'' (the specified ones are overwritten by their profiles at the end):
-  // x = R^V q'' with x the workspace's q~'' - R^V' q'
-  Eigen::VectorXd x(m.n);
-  for (std::size_t i = 0; i < m.bodies.size(); ++i) x.segment(m.bodies[i].offset, m.bodies[i].n) = ws.bodies[i].x;
-  const Solved dn = solve(m, ws, s, true);
-  DenseSystem sys;
-  dense_system(m, ws, s.q.data(), s.qd.data(), sys);
-  const Eigen::VectorXd w = sys.M.diagonal().cwiseSqrt();
-  const Eigen::MatrixXd Ms = w.cwiseInverse().asDiagonal() * sys.M * w.cwiseInverse().asDiagonal();
-  const Eigen::VectorXd ev = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Ms, Eigen::EigenvaluesOnly).eigenvalues();
-  const double kappa = ev.maxCoeff() / ev.minCoeff();
-  const double eps = std::numeric_limits<double>::epsilon(), eps_ld = std::numeric_limits<long double>::epsilon();
-  const double tol = 30 * std::sqrt(kappa) * eps + kappa * eps_ld;
-  const double e_qdd = weighted_error(on.qdd, dn.qdd, w);
-  EXPECT_LT(e_qdd, tol) << "cond " << kappa;
-  double e_lam = 0;
-  if (!m.specified.empty()) {
-    Eigen::VectorXd wl(m.specified.size());
-    for (std::size_t r = 0; r < m.specified.size(); ++r) wl[r] = 1 / w[m.specified[r]];
-    e_lam = weighted_error(on.lambda, dn.lambda, wl);
-    EXPECT_LT(e_lam, tol) << "cond " << kappa;
+//
+// Where some M~_i is indefinite (the foreshortening's terms, StiffenedChainTest) M is too and
+// the multipliers refuse: the reference is then the dense elimination of the specified
+// coordinates (DensePrecision::Eliminated), kappa that of its equilibrated M_ff, and only the
+// articulated solve is checked.  The error bound of that case is kappa eps, not sqrt(kappa)
+// eps: the sqrt rested on the factors of M^-1 being those of a definite M~; the elimination of
+// a definite M_ff (the D_i are its pivots) is backward stable, its forward error a modest
+// multiple of kappa eps (measured at most 0.064 kappa_ff eps; bound 0.5).
+struct Worst {
+  double qdd = 0, lambda = 0;   // largest error / (sqrt(kappa) eps) seen, per solver
+};
+Worst worst[3];   // multipliers, articulated, articulated with M~ indefinite (in kappa eps)
+
+enum class Checked { Both, Articulated, Refused };   // which solvers solved the state
+
+Checked expect_matches_dense(const Model& m0, const testing::RandomState& s) {
+  bool multipliers_solved = true;
+  Solved by[2];
+  for (Solver solver : {Solver::Multipliers, Solver::Articulated}) {
+    SCOPED_TRACE(solver_name(solver));
+    const Model m = with_solver(m0, solver);
+    Workspace ws(m);
+    Solved on;
+    try {
+      on = solve(m, ws, s, false);
+    } catch (const MassBlockError& e) {
+      EXPECT_TRUE(e.stiffened) << e.what();
+      if (solver == Solver::Multipliers) {
+        multipliers_solved = false;
+        continue;
+      }
+      // the articulated recursion refuses exactly where the free block M_ff is not positive definite
+      Solved dn;
+      EXPECT_THROW(dn = solve(m, ws, s, true, DensePrecision::Eliminated), std::runtime_error) << e.what();
+      return Checked::Refused;
+    }
+    by[solver == Solver::Articulated] = on;
+    // the solve's own q'' (the specified ones are overwritten by their profiles at the end):
+    // x = R^V q'' with x the workspace's q~'' - R^V' q'
+    Eigen::VectorXd x(m.n);
+    for (std::size_t i = 0; i < m.bodies.size(); ++i) x.segment(m.bodies[i].offset, m.bodies[i].n) = ws.bodies[i].x;
+    DenseSystem sys;
+    dense_system(m, ws, s.q.data(), s.qd.data(), sys);
+    const Eigen::VectorXd w = sys.M.diagonal().cwiseSqrt();
+    const Eigen::MatrixXd Ms = w.cwiseInverse().asDiagonal() * sys.M * w.cwiseInverse().asDiagonal();
+    Eigen::VectorXd ev = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Ms, Eigen::EigenvaluesOnly).eigenvalues();
+    const bool definite = ev.minCoeff() > 0;
+    if (!definite) {   // the free block's condition
+      Eigen::MatrixXd Mff(m.integrated.size(), m.integrated.size());
+      for (std::size_t c = 0; c < m.integrated.size(); ++c) {
+        for (std::size_t r = 0; r < m.integrated.size(); ++r) Mff(r, c) = Ms(m.integrated[r], m.integrated[c]);
+      }
+      ev = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Mff, Eigen::EigenvaluesOnly).eigenvalues();
+    }
+    const double kappa = ev.maxCoeff() / ev.minCoeff();
+    const Solved dn = solve(m, ws, s, true, definite ? DensePrecision::Extended : DensePrecision::Eliminated);
+    const double eps = std::numeric_limits<double>::epsilon(), eps_ld = std::numeric_limits<long double>::epsilon();
+    const double unit = definite ? std::sqrt(kappa) * eps : kappa * eps;
+    const double tol = (definite ? 30 : 0.5) * unit + kappa * eps_ld;
+    const double e_qdd = weighted_error(on.qdd, dn.qdd, w);
+    EXPECT_LT(e_qdd, tol) << "cond " << kappa;
+    Worst& wst = worst[definite ? solver == Solver::Articulated : 2];
+    wst.qdd = std::max(wst.qdd, e_qdd / unit);
+    double e_lam = 0;
+    if (!m.specified.empty()) {
+      Eigen::VectorXd wl(m.specified.size());
+      for (std::size_t r = 0; r < m.specified.size(); ++r) wl[r] = 1 / w[m.specified[r]];
+      e_lam = weighted_error(on.lambda, dn.lambda, wl);
+      EXPECT_LT(e_lam, tol) << "cond " << kappa;
+      wst.lambda = std::max(wst.lambda, e_lam / unit);
+    }
+    // the specified rows of A x = (R^V)^-1 x, the accelerations the solve itself produced
+    const Eigen::VectorXd qdd_solved = sys.RV.lu().solve(x);
+    const double qdd_norm = on.qdd.cwiseAbs().cwiseProduct(w).maxCoeff();
+    double e_spec = 0;
+    for (std::size_t r = 0; r < m.specified.size(); ++r) {
+      const int j = m.specified[r];
+      e_spec = std::max(e_spec, std::fabs(qdd_solved[j] - s.qdd_spec[r]) * w[j] / qdd_norm);
+    }
+    EXPECT_LT(e_spec, tol) << "the solve does not meet the profiles' accelerations";
+    // and its free rows: x is the solve's own, q'' = A x
+    for (int j : m.integrated) {
+      EXPECT_LT(std::fabs(qdd_solved[j] - on.qdd[j]) * w[j] / qdd_norm, tol) << "x and q'' disagree at " << m.coords[j].name;
+    }
+    Eigen::VectorXd res = sys.M * on.qdd + sys.F - Eigen::Map<const Eigen::VectorXd>(s.Q.data(), m.n);
+    for (std::size_t r = 0; r < m.specified.size(); ++r) res[m.specified[r]] -= on.lambda[r];
+    // componentwise backward error: |res_j| / (|M| |q''| + |F| + |Q| + |P Lambda|)_j
+    Eigen::VectorXd scale = sys.M.cwiseAbs() * on.qdd.cwiseAbs() + sys.F.cwiseAbs() +
+                            Eigen::Map<const Eigen::VectorXd>(s.Q.data(), m.n).cwiseAbs();
+    for (std::size_t r = 0; r < m.specified.size(); ++r) scale[m.specified[r]] += std::fabs(on.lambda[r]);
+    const double e_res = res.cwiseAbs().cwiseQuotient(scale).maxCoeff();
+    EXPECT_LT(e_res, 10 * m.n * eps);
+    if (solver == Solver::Articulated && multipliers_solved) {   // the two solvers against each other
+      EXPECT_LT(weighted_error(on.qdd, by[0].qdd, w), tol) << "articulated against multipliers, cond " << kappa;
+      if (!m.specified.empty()) {
+        Eigen::VectorXd wl(m.specified.size());
+        for (std::size_t r = 0; r < m.specified.size(); ++r) wl[r] = 1 / w[m.specified[r]];
+        EXPECT_LT(weighted_error(on.lambda, by[0].lambda, wl), tol) << "articulated against multipliers";
+      }
+    }
   }
-  // the specified rows of A x = (R^V)^-1 x, the accelerations the solve itself produced
-  const Eigen::VectorXd qdd_solved = sys.RV.lu().solve(x);
-  const double qdd_norm = on.qdd.cwiseAbs().cwiseProduct(w).maxCoeff();
-  double e_spec = 0;
-  for (std::size_t r = 0; r < m.specified.size(); ++r) {
-    const int j = m.specified[r];
-    e_spec = std::max(e_spec, std::fabs(qdd_solved[j] - s.qdd_spec[r]) * w[j] / qdd_norm);
+  return multipliers_solved ? Checked::Both : Checked::Articulated;
+}
+
+void print_worst() {
+  for (int a = 0; a < 3; ++a) {
+    std::printf("%s: largest error against the reference %.3g %s in q'', %.3g in Lambda\n",
+                a == 0 ? "multipliers" : a == 1 ? "articulated" : "articulated, M~ indefinite", worst[a].qdd,
+                a == 2 ? "kappa_ff eps" : "sqrt(kappa) eps", worst[a].lambda);
   }
-  EXPECT_LT(e_spec, tol) << "the multipliers do not meet the profiles' accelerations";
-  Eigen::VectorXd res = sys.M * on.qdd + sys.F - Eigen::Map<const Eigen::VectorXd>(s.Q.data(), m.n);
-  for (std::size_t r = 0; r < m.specified.size(); ++r) res[m.specified[r]] -= on.lambda[r];
-  // componentwise backward error: |res_j| / (|M| |q''| + |F| + |Q| + |P Lambda|)_j
-  Eigen::VectorXd scale = sys.M.cwiseAbs() * on.qdd.cwiseAbs() + sys.F.cwiseAbs() +
-                          Eigen::Map<const Eigen::VectorXd>(s.Q.data(), m.n).cwiseAbs();
-  for (std::size_t r = 0; r < m.specified.size(); ++r) scale[m.specified[r]] += std::fabs(on.lambda[r]);
-  const double e_res = res.cwiseAbs().cwiseQuotient(scale).maxCoeff();
-  EXPECT_LT(e_res, 10 * m.n * eps);
 }
 
 class ChainTest : public ::testing::TestWithParam<int> {};
@@ -118,46 +199,41 @@ TEST_P(ChainTest, OrderNMatchesDenseSolve) {
       expect_matches_dense(m, random_state(m, rng));
     }
   }
+  print_worst();
 }
 
 INSTANTIATE_TEST_SUITE_P(Units, ChainTest, ::testing::Values(1, 2, 3, 5, 8, 13, 20));
 
 // The same with the foreshortening (MODEL.md §2a) on random members: its additive kernels enter
 // M~, h and the attachment blocks, which both solves take from the same place; the O(N) passes
-// must still solve the dense equations they form.  Only systems with a stiffened member count,
-// and only states whose mass blocks are positive definite: the second-order terms make M~
-// indefinite where the body's own M~ is nearly singular (a heavy payload on several tip-normalised
-// modes) even at small deflections (docs/accuracy.md, "Geometric stiffening"); there the
-// forward dynamics refuses with MassBlockError, which is counted and must stay the exception.
+// must still solve the dense equations they form.  Only systems with a stiffened member count.
+// The second-order terms make M~ indefinite where the body's own M~ is nearly singular (a heavy
+// payload on several tip-normalised modes) even at small deflections (docs/accuracy.md,
+// "Geometric stiffening"): there the multipliers refuse with MassBlockError, and the
+// articulated recursion, which needs only the free coordinates' block positive definite, is
+// checked against the dense elimination.  Every state must be solved by the articulated one.
 class StiffenedChainTest : public ::testing::TestWithParam<int> {};
 
 TEST_P(StiffenedChainTest, OrderNMatchesDenseSolve) {
   const int n_units = GetParam();
-  int tested = 0, refused = 0;
+  int tested = 0, indefinite = 0, refused = 0;
   for (int seed = 0; tested < 6 && seed < 60; ++seed) {
     std::mt19937 rng(7000 + 100 * n_units + seed);
     const bool orbit = seed % 2 == 1;
     const Model m = Model::build(random_system(rng, n_units, orbit, true));
     if (std::none_of(m.bodies.begin(), m.bodies.end(), [](const Body& b) { return b.stiffening != nullptr; })) continue;
     const auto s = random_state(m, rng);
-    Workspace ws(m);
-    kinematics(m, ws, s.q.data(), s.qd.data());
-    try {
-      body_terms(m, ws);
-      factor_constraints(m, ws);   // the mass blocks' LDL^T (factor_mass_block) refuses
-    } catch (const MassBlockError& e) {
-      ASSERT_TRUE(e.stiffened) << e.what();
-      ++refused;
-      continue;
-    }
     SCOPED_TRACE(std::to_string(n_units) + " units, orbit " + std::to_string(orbit) + " seed " + std::to_string(seed));
-    expect_matches_dense(m, s);
-    ++tested;
+    const Checked c = expect_matches_dense(m, s);
+    indefinite += c == Checked::Articulated;
+    refused += c == Checked::Refused;
+    tested += c != Checked::Refused;
   }
-  std::printf("%d units: %d stiffened chains checked, %d refused (mass block not positive definite)\n", n_units,
-              tested, refused);
+  std::printf("%d units: %d stiffened chains checked, %d of them with an indefinite M~ (multipliers refused); "
+              "%d refused by both (M_ff not positive definite)\n", n_units, tested, indefinite, refused);
+  print_worst();
   EXPECT_EQ(tested, 6);
-  EXPECT_LE(refused, tested);
+  EXPECT_LE(refused, 1);
 }
 
 INSTANTIATE_TEST_SUITE_P(Units, StiffenedChainTest, ::testing::Values(1, 3, 8));
@@ -338,9 +414,11 @@ void power_balance(bool stiffened) {
   for (int trial = 0; trial < 12; ++trial) {
     std::mt19937 rng(5000 + trial + (stiffened ? 50 : 0));
     const bool orbit = trial % 3 != 0;
-    const Model m = Model::build(random_system(rng, 1 + trial % 6, orbit, stiffened));
+    const Model m0 = Model::build(random_system(rng, 1 + trial % 6, orbit, stiffened));
+    const auto s = random_state(m0, rng);
+    for (Solver solver : {Solver::Multipliers, Solver::Articulated}) {
+    const Model m = with_solver(m0, solver);
     Workspace ws(m);
-    const auto s = random_state(m, rng);
     const Solved on = solve(m, ws, s, false);
     double power = 0;
     for (int i = 0; i < m.n; ++i) power += s.Q[i] * s.qd[i];
@@ -377,7 +455,8 @@ void power_balance(bool stiffened) {
     // plus the round-off of the energy differences (E_rel ~ 1e8 J in orbit)
     const double noise = 1e-14 * std::fabs(E_at(0)) / h;
     EXPECT_LT(std::fabs(dEdt - power), 1e-7 * scale + noise)
-        << "trial " << trial << " dE/dt " << dEdt << " power " << power << " scale " << scale;
+        << solver_name(solver) << " trial " << trial << " dE/dt " << dEdt << " power " << power << " scale " << scale;
+    }
   }
 }
 
@@ -408,7 +487,7 @@ TEST(ErrorPaths, MassBlockNotPositiveDefiniteIsRefused) {
 }
 
 // P^T M^-1 P singular: the specified rows of body 1 emptied (its B^-1 zeroed after the body
-// terms, the state a degenerate joint frame would leave): factor_constraints() must refuse with
+// terms, the state a degenerate joint frame would leave): multipliers::factor() must refuse with
 // the body rather than divide by a zero pivot.
 TEST(ErrorPaths, SingularConstraintMatrixIsRefused) {
   std::mt19937 rng(78);
@@ -420,10 +499,10 @@ TEST(ErrorPaths, SingularConstraintMatrixIsRefused) {
   const auto s = random_state(m, rng);
   kinematics(m, ws, s.q.data(), s.qd.data());
   body_terms(m, ws);
-  factor_constraints(m, ws);   // regular: no error
+  multipliers::factor(m, ws);   // regular: no error
   ws.bodies[0].Binv.setZero();
   try {
-    factor_constraints(m, ws);
+    multipliers::factor(m, ws);
     ADD_FAILURE() << "no error for a singular P^T M^-1 P";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("singular at body 0"), std::string::npos) << e.what();

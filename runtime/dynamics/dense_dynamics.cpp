@@ -81,13 +81,50 @@ void solve_kkt(const Model& m, const DenseSystem& sys, const double* Q, const do
   }
 }
 
+// The specified coordinates eliminated instead (long double, from the blocks like solve_kkt's
+// reference): M_ff q''_f = (Q - F)_f - M_fs q''_s, Lambda = (M q'' + F - Q)_s.  It needs only
+// M_ff positive definite, as the articulated recursion does.
+void solve_eliminated(const Model& m, const DenseSystem& sys, const double* Q, const double* qdd_spec, double* qdd,
+                      double* lambda) {
+  using Mat = Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic>;
+  using Vec = Eigen::Matrix<long double, Eigen::Dynamic, 1>;
+  const int n = m.n, ns = static_cast<int>(m.specified.size()), nf = static_cast<int>(m.integrated.size());
+  const Mat I_RC = Mat::Identity(n, n) - sys.RC.cast<long double>();
+  const Mat RV = I_RC.triangularView<Eigen::UnitLower>().solve(sys.R.cast<long double>());
+  const Mat M = RV.transpose() * sys.Mt.cast<long double>() * RV;
+  Vec rhs = -RV.transpose() * sys.w.cast<long double>();
+  if (Q) rhs += Eigen::Map<const Eigen::VectorXd>(Q, n).cast<long double>();
+  Vec a = Vec::Zero(n);
+  for (int r = 0; r < ns; ++r) a[m.specified[r]] = qdd_spec ? qdd_spec[r] : 0.0;
+  Mat Mff(nf, nf);
+  Vec bf(nf);
+  for (int c = 0; c < nf; ++c) {
+    for (int r = 0; r < nf; ++r) Mff(r, c) = M(m.integrated[r], m.integrated[c]);
+  }
+  const Vec Ma_s = M * a;   // M_fs q''_s in the free rows
+  for (int r = 0; r < nf; ++r) bf[r] = rhs[m.integrated[r]] - Ma_s[m.integrated[r]];
+  // equilibrated like solve_kkt: E M_ff E, E = diag(M_jj^{-1/2})
+  const Vec e = Mff.diagonal().cwiseSqrt().cwiseInverse();
+  Eigen::LLT<Mat> llt(e.asDiagonal() * Mff * e.asDiagonal());
+  if (llt.info() != Eigen::Success) throw std::runtime_error("dense free block M_ff is not positive definite");
+  const Vec af = e.asDiagonal() * llt.solve(e.asDiagonal() * bf);
+  for (int r = 0; r < nf; ++r) a[m.integrated[r]] = af[r];
+  const Vec res = M * a - rhs;
+  for (int i = 0; i < n; ++i) qdd[i] = static_cast<double>(a[i]);
+  if (lambda) {
+    for (int r = 0; r < ns; ++r) lambda[r] = static_cast<double>(res[m.specified[r]]);
+  }
+}
+
 }  // namespace
 
 void dense_forward_dynamics(const Model& m, Workspace& ws, const double* q, const double* qd, const double* Q,
                             const double* qdd_spec, double* qdd, double* lambda, DensePrecision precision) {
   DenseSystem sys;
   dense_system(m, ws, q, qd, sys);
-  if (precision == DensePrecision::Extended) {
+  if (precision == DensePrecision::Eliminated) {
+    solve_eliminated(m, sys, Q, qdd_spec, qdd, lambda);
+  } else if (precision == DensePrecision::Extended) {
     solve_kkt<long double>(m, sys, Q, qdd_spec, qdd, lambda);
   } else {
     solve_kkt<double>(m, sys, Q, qdd_spec, qdd, lambda);

@@ -3,73 +3,18 @@
 #include <stdexcept>
 #include <string>
 
+#include "flexsim/articulated.hpp"
 #include "flexsim/body_terms.hpp"
 #include "flexsim/kinematics.hpp"
 #include "flexsim/small.hpp"
+#include "flexsim/sweep.hpp"
 
 namespace flexsim {
 
 namespace {
 
-// The per-body steps take the body's block size N, its number of specified coordinates K and
-// its parent's NP, KP as template arguments (0: known at run time only), so that their small
-// loops unroll.  sweep() calls f(i, N, NP, K, KP) for every body, outward or inward, with the
-// sizes as std::integral_constant.  A body like its parent (same block size and number of
-// specified coordinates: a chain of identical units, where the time goes) continues its
-// parent's run, and a whole run goes through one instantiation with every size fixed, without a
-// dispatch per body; the first body of a run takes its own block size only.
-inline bool like_parent(const Model& m, int i) {
-  return i > 0 && m.bodies[i].n == m.bodies[i - 1].n && m.bodies[i].n_spec == m.bodies[i - 1].n_spec;
-}
-
-using Runtime = std::integral_constant<int, 0>;
-
-// One instantiation per size combination, each its own function (noinline): inlined into one
-// dispatch, the 126 unrolled variants made a single function that took GCC minutes to compile.
-template <class F, class NC, class PC>
-[[gnu::noinline]] void sweep_first(F& f, int i, NC n, PC p) {
-  f(i, n, p, Runtime{}, Runtime{});
-}
-
-template <class F, class NC, class KC>
-[[gnu::noinline]] void sweep_run(F& f, int b, int e, bool outward, NC n, KC k) {   // b + 1 ... e - 1
-  if (outward) {
-    for (int i = b + 1; i < e; ++i) f(i, n, n, k, k);
-  } else {
-    for (int i = e - 1; i > b; --i) f(i, n, n, k, k);
-  }
-}
-
-template <class F>
-void sweep(const Model& m, bool outward, F&& f) {
-  const int N = static_cast<int>(m.bodies.size());
-  auto first = [&](int i) {   // the parent's sizes at run time: few bodies start a run
-    small::with_size(m.bodies[i].n, [&](auto n) { sweep_first(f, i, n, Runtime{}); });
-  };
-  auto rest = [&](int b, int e) {   // bodies b + 1 ... e - 1, all like body b
-    if (e - b < 2) return;
-    small::with_size(m.bodies[b].n, [&](auto n) {
-      small::with_count(m.bodies[b].n_spec, [&](auto k) { sweep_run(f, b, e, outward, n, k); });
-    });
-  };
-  if (outward) {
-    for (int b = 0; b < N;) {
-      int e = b + 1;
-      while (e < N && like_parent(m, e)) ++e;
-      first(b);
-      rest(b, e);
-      b = e;
-    }
-  } else {
-    for (int e = N; e > 0;) {
-      int b = e - 1;
-      while (b > 0 && like_parent(m, b)) --b;
-      rest(b, e);
-      first(b);
-      e = b;
-    }
-  }
-}
+using sweeps::Runtime;
+using sweeps::sweep;
 
 // f(KH, kh) for kh coupled rows (n_spec_joint), KH = K at compile time when they are all K
 // rows of a run's bodies (revolute joints with only their offsets specified), else 0.
@@ -81,8 +26,6 @@ inline void with_rows(int kh, F&& f) {
     f(Runtime{}, kh);
   }
 }
-
-#define FLEXSIM_SIZES(n, p, k, kp) decltype(n)::value, decltype(p)::value, decltype(k)::value, decltype(kp)::value
 
 // Row of A for specified coordinate j of body i, stored as columns g, h of G^T, H^T:
 //   j < 3:  G = e_j^T B_i^{-1} (on q~_i[0:3]),  H = -e_j^T B_i^{-1} RC_i (on q~_{i-1});
@@ -268,7 +211,9 @@ void step4_body(const Model& m, Workspace& ws, int i, double* qdd) {
 
 }  // namespace
 
-void factor_constraints(const Model& m, Workspace& ws) {
+namespace multipliers {
+
+void factor(const Model& m, Workspace& ws) {
   sweep(m, true, [&](int i, auto n, auto p, auto k, auto kp) {
     factor_mass_block<decltype(n)::value>(m, ws, i);
     if (m.bodies[i].n_spec > 0) factor_body<FLEXSIM_SIZES(n, p, k, kp)>(m, ws, i);
@@ -312,14 +257,31 @@ void solve_accelerations(const Model& m, Workspace& ws, const double* Q, bool wi
   }
 }
 
+}  // namespace multipliers
+
+void factor(const Model& m, Workspace& ws) {
+  if (m.solver == Solver::Articulated) {
+    articulated::factor(m, ws);
+  } else {
+    multipliers::factor(m, ws);
+  }
+}
+
+void solve_accelerations(const Model& m, Workspace& ws, const double* Q, bool with_bias, const double* qdd_spec,
+                         double* qdd, double* lambda) {
+  if (m.solver == Solver::Articulated) {
+    articulated::solve_accelerations(m, ws, Q, with_bias, qdd_spec, qdd, lambda);
+  } else {
+    multipliers::solve_accelerations(m, ws, Q, with_bias, qdd_spec, qdd, lambda);
+  }
+}
+
 void forward_dynamics(const Model& m, Workspace& ws, const double* q, const double* qd, const double* Q,
                       const double* qdd_spec, double* qdd, double* lambda) {
   kinematics(m, ws, q, qd);
   body_terms(m, ws);
-  factor_constraints(m, ws);
+  factor(m, ws);
   solve_accelerations(m, ws, Q, true, qdd_spec, qdd, lambda);
 }
-
-#undef FLEXSIM_SIZES
 
 }  // namespace flexsim

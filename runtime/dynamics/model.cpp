@@ -457,6 +457,8 @@ void sort_coordinates(Model& m) {
       if (c.local < 3) ++b.n_spec_joint;
       m.specified.push_back(i);
     } else {
+      Body& b = m.bodies[c.body];
+      b.free[b.n_free++] = c.local;
       m.integrated.push_back(i);
     }
   }
@@ -481,6 +483,7 @@ Model Model::build(const SystemDesc& desc) {
   if (m.bodies.empty()) fail("units", "the system has no bodies");
   bind_attachments(m);
   sort_coordinates(m);
+  m.solver = desc.solver == Solver::Auto ? Solver::Articulated : desc.solver;
   return m;
 }
 

@@ -4,6 +4,12 @@ namespace flexsim {
 
 Workspace::Workspace(const Model& m) {
   bodies.resize(m.bodies.size());
+  int size = 0;
+  for (std::size_t i = 0; i < m.bodies.size(); ++i) {
+    bodies[i].arena = size;
+    size += articulated_size(m.bodies[i]);
+  }
+  arena.assign(size, 0.0);
   for (std::size_t i = 0; i < m.bodies.size(); ++i) {
     const Body& b = m.bodies[i];
     BodyWork& w = bodies[i];

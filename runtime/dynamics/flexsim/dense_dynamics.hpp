@@ -22,10 +22,13 @@ struct DenseSystem {
 /// Assembles the dense matrices at (q, q'); runs kinematics() and body_terms().
 void dense_system(const Model& m, Workspace& ws, const double* q, const double* qd, DenseSystem& out);
 
-enum class DensePrecision { Double, Extended };
+enum class DensePrecision { Double, Extended, Eliminated };
 
 /// Same contract as forward_dynamics().  Extended solves the assembled system in long double
-/// (the tests' reference); Double is the O(n^3) baseline of the benchmark.
+/// (the tests' reference); Double is the O(n^3) baseline of the benchmark.  Eliminated, also in
+/// long double, eliminates the specified coordinates instead of the KKT system:
+/// M_ff q''_f = (Q - F)_f - M_fs q''_s, Lambda = (M q'' + F - Q)_s, which needs only M_ff
+/// positive definite (the articulated recursion's condition; M itself may be indefinite).
 void dense_forward_dynamics(const Model& m, Workspace& ws, const double* q, const double* qd, const double* Q,
                             const double* qdd_spec, double* qdd, double* lambda,
                             DensePrecision precision = DensePrecision::Double);

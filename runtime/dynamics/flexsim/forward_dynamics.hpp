@@ -19,11 +19,13 @@
 
 namespace flexsim {
 
+namespace multipliers {
+
 /// The parts that depend on the configuration only: the LDL^T factors of the mass blocks M~_i
-/// (factor_mass_block, body_terms.hpp), the constraint rows and the block Thomas factorization of
-/// P^c^T M^{-1} P^c.  After kinematics() and body_terms().  Throws MassBlockError if some M~_i is
-/// not positive definite.
-void factor_constraints(const Model& m, Workspace& ws);
+/// (factor_mass_block, body_terms.hpp; throws MassBlockError if one is not positive definite),
+/// the constraint rows and the block Thomas factorization of P^c^T M^{-1} P^c.  After
+/// kinematics() and body_terms().
+void factor(const Model& m, Workspace& ws);
 
 /// With the factors in the workspace: q'' and Lambda for forces Q (nullptr: none) and specified
 /// accelerations qdd_spec (nullptr: zero); with_bias = false leaves out w~ (velocity, gravity,
@@ -32,12 +34,25 @@ void factor_constraints(const Model& m, Workspace& ws);
 void solve_accelerations(const Model& m, Workspace& ws, const double* Q, bool with_bias, const double* qdd_spec,
                          double* qdd, double* lambda);
 
+}  // namespace multipliers
+
+// The model's solver (Model::solver: the multipliers above, or the articulated-body recursion
+// of articulated.hpp, which gives the same q'' and Lambda): every consumer calls these.
+
+/// The configuration's factors, after kinematics() and body_terms().
+void factor(const Model& m, Workspace& ws);
+
+/// q'' and Lambda from the factors, as multipliers::solve_accelerations() describes.
+void solve_accelerations(const Model& m, Workspace& ws, const double* Q, bool with_bias, const double* qdd_spec,
+                         double* qdd, double* lambda);
+
 /// Accelerations of all coordinates and the multipliers of the specified ones.
 ///   q, qd      all n coordinates and rates (specified ones at their profile values)
 ///   Q          applied generalized forces (size n; nullptr for none)
 ///   qdd_spec   accelerations of the specified coordinates, in Model::specified order
-///   qdd        out: n accelerations; lambda: out, Model::specified order (may be nullptr)
-/// kinematics(), body_terms(), factor_constraints(), then solve_accelerations().
+///   qdd        out: n accelerations; lambda: out, Model::specified order (may be nullptr):
+///              Lambda = (M q'' + F - Q)_s, the generalized force that keeps q_s on its profile
+/// kinematics(), body_terms(), factor(), then solve_accelerations().
 void forward_dynamics(const Model& m, Workspace& ws, const double* q, const double* qd, const double* Q,
                       const double* qdd_spec, double* qdd, double* lambda);
 

@@ -102,6 +102,8 @@ struct Body {
   int n_spec = 0;
   int spec[kMaxSpecPerBody] = {0, 0, 0, 0};   ///< local indices of specified coordinates, ascending
   int n_spec_joint = 0;  ///< how many of them are joint coordinates (local index < 3: d_x, d_y, alpha)
+  int n_free = 0;        ///< the others (free and actuated: integrated)
+  int free[generated::kMaxBodyDofs] = {};   ///< their local indices, ascending
 };
 
 class Model {
@@ -119,6 +121,11 @@ class Model {
   std::vector<int> specified;       ///< indices of specified coordinates (the paper's q_s)
   std::vector<int> integrated;      ///< free and actuated coordinates, the integrator's state
   int n = 0;
+  /// The forward dynamics' solver, never Auto: desc.solver, or for Auto the articulated
+  /// recursion (cheaper on every chain measured, docs/performance.md, and it needs only the
+  /// free coordinates' block of the mass matrix positive definite, which the foreshortening's
+  /// terms keep where they make M~_i indefinite: docs/accuracy.md).
+  Solver solver = Solver::Articulated;
 
   int n_units() const { return static_cast<int>(desc.units.size()); }
   /// Body index of unit k (0-based).

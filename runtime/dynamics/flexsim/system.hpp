@@ -85,8 +85,13 @@ struct BaseDesc {
   double mass = 0;                     ///< base point mass, added to joint 1
 };
 
+/// The O(N) solver of the forward dynamics (forward_dynamics.hpp): the paper's multipliers, the
+/// articulated-body recursion (articulated.hpp), or auto (Model::build's choice, model.hpp).
+enum class Solver { Auto, Multipliers, Articulated };
+
 struct SystemDesc {
   std::string name;
+  Solver solver = Solver::Auto;
   Environment env;
   std::optional<PlatformDesc> platform;   ///< orbit scenes only
   BaseDesc base;

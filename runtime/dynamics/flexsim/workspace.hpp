@@ -54,6 +54,9 @@ struct BodyWork {
   double S_low[kMaxS * kMaxS] = {};  ///< k x kp: block (i, i-1)
   double E[kMaxS * kMaxS] = {};   ///< kp x k: S'_{i-1}^{-1} S_{i,i-1}^T, the elimination factor of block i
   double b[kMaxS] = {}, lambda[kMaxS] = {};
+  // articulated-body recursion (articulated.cpp): its blocks at their actual sizes, packed body
+  // after body in Workspace::arena from this offset (ArticulatedBlocks, articulated.cpp)
+  int arena = 0;
 
   /// J and dJ of a telescopic body at its length l = q~_i[n - 1]: the kernel runs only when l
   /// has changed since the last call, so a locked length computes them once.
@@ -70,9 +73,17 @@ struct BodyWork {
   }
 };
 
+/// Doubles of body b's articulated blocks in Workspace::arena: I^A (n x n), U (n x nf),
+/// D (nf x nf) and its inverse pivots (nf), G (nf x 3), p (n), nu (nf), (R_s q''_s)[0:3].
+inline int articulated_size(const Body& b) {
+  const int n = b.n, nf = b.n_free;
+  return n * n + n * nf + nf * nf + nf + 3 * nf + n + nf + 3;
+}
+
 struct Workspace {
   explicit Workspace(const Model& m);
   std::vector<BodyWork> bodies;
+  std::vector<double> arena;   ///< the articulated recursion's blocks (BodyWork::arena)
 };
 
 }  // namespace flexsim
