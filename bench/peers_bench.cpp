@@ -83,9 +83,11 @@ struct FlexsimChain {
   std::vector<int> alpha;   // index in q of each joint angle
   std::vector<double> q, qd, Q, qdd_spec, qdd, lambda, out;
 
+  static inline flexsim::Solver solver = flexsim::Solver::Auto;   // --solver
   static flexsim::SystemDesc desc(int n) {
     flexsim::SystemDesc d = flexsim::bench::rigid_chain(n, kMass, kLength);
     d.name = "peers_chain";
+    d.solver = solver;
     return d;
   }
 
@@ -384,8 +386,12 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--quick") == 0) {
       quick = true;
+    } else if (std::strcmp(argv[i], "--solver") == 0 && i + 1 < argc &&
+               (std::strcmp(argv[i + 1], "multipliers") == 0 || std::strcmp(argv[i + 1], "articulated") == 0)) {
+      FlexsimChain::solver = std::strcmp(argv[++i], "multipliers") == 0 ? flexsim::Solver::Multipliers
+                                                                              : flexsim::Solver::Articulated;
     } else {
-      std::fprintf(stderr, "usage: %s [--quick]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--quick] [--solver multipliers|articulated]\n", argv[0]);
       return 2;
     }
   }

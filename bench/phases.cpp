@@ -11,7 +11,8 @@
 // evaluations of each phase untimed, for `valgrind --tool=callgrind` (each phase is its own
 // function there: inclusive instructions per phase, docs/performance.md).
 //
-//   build/flexsim_bench_phases [--chain rigid|paper1|paper3] [--calls K] [N ...]   (default: 10 100 1000)
+//   build/flexsim_bench_phases [--chain rigid|paper1|paper3] [--solver multipliers|articulated] [--calls K] [N ...]
+//   (default: 10 100 1000; the solver: the model's auto)
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -67,9 +68,17 @@ int main(int argc, char** argv) {
   std::vector<int> sizes;
   std::string chain = "rigid";
   long calls = 0;
+  Solver solver = Solver::Auto;
   for (int a = 1; a < argc; ++a) {
     if (!std::strcmp(argv[a], "--chain") && a + 1 < argc) {
       chain = argv[++a];
+    } else if (!std::strcmp(argv[a], "--solver") && a + 1 < argc) {
+      const std::string v = argv[++a];
+      solver = v == "multipliers" ? Solver::Multipliers : v == "articulated" ? Solver::Articulated : Solver::Auto;
+      if (solver == Solver::Auto) {
+        std::fprintf(stderr, "flexsim_bench_phases: --solver must be multipliers or articulated, not '%s'\n", v.c_str());
+        return 2;
+      }
     } else if (!std::strcmp(argv[a], "--calls") && a + 1 < argc) {
       calls = std::atol(argv[++a]);
     } else {
@@ -92,7 +101,9 @@ int main(int argc, char** argv) {
       return 2;
     }
     Case c = make_case(chain, N);
+    if (solver != Solver::Auto) c.m.solver = solver;
     const Model& m = c.m;
+    if (calls == 0 && N == sizes.front()) std::printf("solver: %s\n", solver_name(m.solver));
     Workspace ws(m);
     auto phases = [&](Clock::time_point* t) {
       if (t) t[0] = Clock::now();

@@ -392,6 +392,7 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("last_step", &PySimulation::last_step)
       .def("columns", &PySimulation::columns)
       .def("coordinates", &PySimulation::coordinates)
+      .def_property_readonly("solver", [](const PySimulation& s) { return std::string(solver_name(s.model().solver)); })
       .def("inputs", &PySimulation::inputs)
       .def("state", &PySimulation::state)
       .def("input", &PySimulation::input)

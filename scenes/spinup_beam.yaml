@@ -6,12 +6,14 @@
 # the final rate is 1.6 times it.  With the geometric stiffening of MODEL.md §2a the tip's
 # deflection relative to the rotating frame dips to about -0.574 m during the spin-up and
 # returns near zero; without it (`stiffening: false`) the small-slope model diverges once the
-# rate passes the bending frequency (docs/accuracy.md, tests/stiffening_test.cpp).  Three modes:
-# with four the second-order terms turn the mass block indefinite at 0.37 m (docs/accuracy.md).
+# rate passes the bending frequency (docs/accuracy.md, tests/stiffening_test.cpp).  Four modes
+# (the minimum converges from 1 to 4: docs/accuracy.md): with four the second-order terms turn
+# M~ indefinite at a tip deflection of 0.37 m, which stops `solver: multipliers`; the default
+# articulated solver needs only the constant modal block definite (the hub is prescribed).
 name: spinup_beam
 environment: {type: ground, gravity: none}
 units:
   - slewing: {mass: 12, length: 10, EI: 14000, stiffening: true}
-    modes: 3
+    modes: 4
     alpha: {initial_deg: 0, mode: ramps, rate_ramps: [[0, 15, 343.77467707849394]]}
 simulation: {t_end: 30, output_dt: 0.05, integrator: bdf, rtol: 1e-10}

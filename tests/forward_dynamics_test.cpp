@@ -53,8 +53,6 @@ Model with_solver(Model m, Solver solver) {
   return m;
 }
 
-const char* solver_name(Solver s) { return s == Solver::Articulated ? "articulated" : "multipliers"; }
-
 // The O(N) solve against the dense one (accelerations and multipliers, in mass-normalised
 // units), and the O(N) result in the dense equations themselves: M q'' + F = Q + P Lambda, with
 // the profiles met by the solve.  Both solvers, each against the reference and the articulated

@@ -166,12 +166,13 @@ SpinRun spin_up(int modes, bool stiffening, double t_end, double rtol = 1e-10) {
 
 TEST(SpinUpBeam, StiffenedTipDipsToTheReferenceAndReturns) {
   // Kane, Ryan, Banerjee (1987): tip minimum about -0.574 m (nonlinear beam elements: -0.5752 m
-  // with 10, -0.5724 m with 20); the assumed-mode model with 3 modes gives it within 3 %.  (With
-  // 4 modes the second-order terms turn the mass block indefinite at a tip deflection of 0.37 m
-  // and the run stops at t = 4.44 s: docs/accuracy.md.)
-  const SpinRun r = spin_up(3, true, 30);
+  // with 10, -0.5724 m with 20); the assumed-mode model with 4 modes gives it within 3 %.  (With
+  // 4 modes the second-order terms turn M~ indefinite at a tip deflection of 0.37 m, t = 4.44 s:
+  // the multiplier solver stops there; the articulated one, which the model chooses for a
+  // stiffened member, needs only the constant modal block definite: docs/accuracy.md.)
+  const SpinRun r = spin_up(4, true, 30);
   ASSERT_FALSE(r.diverged);
-  std::printf("spin-up beam, 3 modes, stiffened: tip minimum %.5f m at t = %.2f s, max |tip| after 20 s %.4f m, "
+  std::printf("spin-up beam, 4 modes, stiffened: tip minimum %.5f m at t = %.2f s, max |tip| after 20 s %.4f m, "
               "max |E - E0 - W| = %.3g J of %.3g J\n",
               r.tip_min, r.t_min, r.tip_after, r.max_residual, r.E_scale);
   EXPECT_NEAR(r.tip_min, -0.574, 0.03 * 0.574);
@@ -181,23 +182,27 @@ TEST(SpinUpBeam, StiffenedTipDipsToTheReferenceAndReturns) {
   // deflection of the rotating cantilever: well under a tenth of the dip
   EXPECT_LT(r.tip_after, 0.1 * 0.574);
   // the work of the hub's constraint torque balances the energy: E - E0 - W is integration error,
-  // measured 6.1e-9 J here (3 modes; 2.6e-8 J with 1 mode) at rtol 1e-10 on E ~ 7e3 J; bound
-  // 1e3 J x rtol, 4x over the 1-mode run
+  // measured 1.7e-9 J here (4 modes; 3.8e-8 J with 1 mode) at rtol 1e-10 on E ~ 7e3 J; bound
+  // 1e3 J x rtol, 2.6x over the 1-mode run
   EXPECT_LT(r.max_residual, 1e3 * 1e-10);
 }
 
 TEST(SpinUpBeam, ConvergesWithTheModeCount) {
   std::vector<double> minima;
-  for (int s = 1; s <= 3; ++s) {
+  for (int s = 1; s <= 4; ++s) {
     const SpinRun r = spin_up(s, true, 15);
     ASSERT_FALSE(r.diverged) << s << " modes";
     minima.push_back(r.tip_min);
     std::printf("spin-up beam, %d mode(s): tip minimum %.6f m at t = %.2f s\n", s, r.tip_min, r.t_min);
   }
-  // the change from 2 to 3 modes is well below that from 1 to 2, and below 0.5 % of the dip
-  // (measured: 4.7e-3 m, then 8.9e-4 m)
+  // the change from 2 to 3 modes is well below that from 1 to 2, and below 0.5 % of the dip, and
+  // that from 3 to 4 well below that from 2 to 3 (measured: 4.7e-3 m, 8.9e-4 m, then 1.06e-4 m:
+  // ratios 0.19 and 0.12); each minimum within the 3 % band of -0.574 m.  The 4-mode run needs
+  // the articulated solver (its M~ turns indefinite at t = 4.44 s: docs/accuracy.md).
   EXPECT_LT(std::fabs(minima[2] - minima[1]), 0.25 * std::fabs(minima[1] - minima[0]));
   EXPECT_LT(std::fabs(minima[2] - minima[1]), 0.005 * 0.574);
+  EXPECT_LT(std::fabs(minima[3] - minima[2]), 0.25 * std::fabs(minima[2] - minima[1]));
+  for (double t : minima) EXPECT_NEAR(t, -0.574, 0.03 * 0.574);
 }
 
 TEST(SpinUpBeam, DivergesWithoutStiffening) {

@@ -471,6 +471,14 @@ Range length_range(const UnitDesc& u) {
   return {std::max(u.slewing.L, u.deployable->L), u.slewing.L + u.deployable->L};
 }
 
+const char* solver_name(Solver s) {
+  switch (s) {
+    case Solver::Multipliers: return "multipliers";
+    case Solver::Articulated: return "articulated";
+    default: return "auto";
+  }
+}
+
 Range base_range(const PlatformDesc& p) { return {-p.beam.L / 2, p.beam.L / 2}; }
 
 Model Model::build(const SystemDesc& desc) {

@@ -505,10 +505,10 @@ std::vector<UnitDesc> read_units(Parser& p, const YAML::Node& node) {
   return units;
 }
 
-SimulationSettings read_simulation(Parser& p, const YAML::Node* node) {
+SimulationSettings read_simulation(Parser& p, const YAML::Node* node, SystemDesc& d) {
   SimulationSettings s;
   if (!node) return s;
-  const Map m(p, *node, "simulation", {"t_end", "output_dt", "integrator", "rtol", "atol_factor", "max_step"});
+  const Map m(p, *node, "simulation", {"t_end", "output_dt", "integrator", "rtol", "atol_factor", "max_step", "solver"});
   auto check = [&](bool ok, const char* k, const std::string& reason) {
     if (!ok) p.fail(m.key(k), reason);
   };
@@ -528,6 +528,9 @@ SimulationSettings read_simulation(Parser& p, const YAML::Node* node) {
   check(s.atol_factor > 0, "atol_factor", "must be > 0");
   s.max_step = m.number("max_step", s.max_step);
   check(s.max_step >= 0, "max_step", "must be >= 0 (0: no limit)");
+  // the forward dynamics' solver belongs to the system (Model::build resolves auto)
+  d.solver = m.choice<Solver>("solver", d.solver,
+                              {{"auto", Solver::Auto}, {"multipliers", Solver::Multipliers}, {"articulated", Solver::Articulated}});
   return s;
 }
 
@@ -714,7 +717,7 @@ Scene parse_scene(const std::string& text, const std::string& name) {
   if (const YAML::Node* n = top.find("units")) d.units = read_units(p, *n);
   // the base carries unit 1; Model::build ignores a base without units
   if (top.has("base") && d.units.empty()) p.fail("base", "needs a unit to carry (units is empty)");
-  scene.simulation = read_simulation(p, top.find("simulation"));
+  scene.simulation = read_simulation(p, top.find("simulation"), d);
   scene.output = read_output(p, top.find("output"));
   if (const YAML::Node* n = top.find("control")) scene.control = read_control(p, *n, d);
   check_builds(p, scene);

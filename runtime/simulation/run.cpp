@@ -301,6 +301,7 @@ std::string Simulation::run_json(const RunSource& source) const {
   j << "  \"output_dt\": " << json_number(settings_.output_dt) << ",\n";
   j << "  \"integrator\": " << json_string(method_name(options_.method)) << ",\n";
   j << "  \"integrator_auto\": " << (choice_.rho > 0 ? json_string(choice_.reason) : "null") << ",\n";
+  j << "  \"solver\": " << json_string(solver_name(model_.solver)) << ",\n";
   j << "  \"rtol\": " << json_number(options_.rtol) << ",\n";
   j << "  \"atol_factor\": " << json_number(options_.atol_factor) << ",\n";
   j << "  \"max_step\": " << json_number(options_.max_step) << ",\n";

@@ -58,6 +58,9 @@ void check_profile(double initial, const std::vector<Ramp>& ramps, const std::st
                    const std::string& ramps_key, double lo, double hi, const std::vector<Ramp>& rate_ramps = {},
                    const std::string& rate_ramps_key = "");
 
+/// "multipliers", "articulated" (or "auto"): the scene's names of Solver.
+const char* solver_name(Solver s);
+
 /// The coordinates a controller may drive, by the model's names: pitch and s (orbit scenes),
 /// alpha_k, and length_k of telescopic units.
 std::vector<std::string> controllable_coordinates(const SystemDesc& d);
