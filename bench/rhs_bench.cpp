@@ -40,8 +40,10 @@ struct Setup {
   }
 };
 
-void BM_OrderN(benchmark::State& state) {
+// OrderN: the model's solver (auto: articulated); OrderNMultipliers: the paper's multipliers.
+void order_n(benchmark::State& state, Solver solver) {
   Setup s(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  if (solver != Solver::Auto) s.model.solver = solver;
   Workspace ws(s.model);
   for (auto _ : state) {
     forward_dynamics(s.model, ws, s.q.data(), s.qd.data(), s.Q.data(), s.qdd_spec.data(), s.qdd.data(),
@@ -51,6 +53,9 @@ void BM_OrderN(benchmark::State& state) {
   state.counters["bodies"] = static_cast<double>(s.model.bodies.size());
   state.counters["dofs"] = s.model.n;
 }
+
+void BM_OrderN(benchmark::State& state) { order_n(state, Solver::Auto); }
+void BM_OrderNMultipliers(benchmark::State& state) { order_n(state, Solver::Multipliers); }
 
 void BM_Dense(benchmark::State& state) {
   Setup s(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
@@ -93,6 +98,7 @@ int main(int argc, char** argv) {
   for (int modes : {1, 3}) {
     for (int n : kSizes) {
       benchmark::RegisterBenchmark("OrderN", BM_OrderN)->Args({n, modes})->Unit(benchmark::kNanosecond);
+      benchmark::RegisterBenchmark("OrderNMultipliers", BM_OrderNMultipliers)->Args({n, modes})->Unit(benchmark::kNanosecond);
       if (n <= g_dense_max) {
         benchmark::RegisterBenchmark("Dense", BM_Dense)
             ->Args({n, modes})
@@ -106,14 +112,16 @@ int main(int argc, char** argv) {
   Collector rep;
   benchmark::RunSpecifiedBenchmarks(&rep);
   for (int modes : {1, 3}) {
-    std::printf("\n%d mode%s per body\n%6s %14s %12s %14s %12s\n", modes, modes > 1 ? "s" : "", "units", "O(N) ns/call",
-                "ns/body", "dense ns/call", "dense/O(N)");
+    std::printf("\n%d mode%s per body (O(N): articulated; multipliers: the paper's)\n%6s %14s %12s %14s %14s %12s\n",
+                modes, modes > 1 ? "s" : "", "units", "O(N) ns/call", "ns/body", "multipliers ns", "dense ns/call",
+                "dense/O(N)");
     const auto& on = rep.ns["OrderN/" + std::to_string(modes)];
+    const auto& mu = rep.ns["OrderNMultipliers/" + std::to_string(modes)];
     const auto& de = rep.ns["Dense/" + std::to_string(modes)];
     for (int n : kSizes) {
       if (!on.count(n)) continue;
       const double bodies = n + 1;
-      std::printf("%6d %14.0f %12.1f", n, on.at(n), on.at(n) / bodies);
+      std::printf("%6d %14.0f %12.1f %14.0f", n, on.at(n), on.at(n) / bodies, mu.count(n) ? mu.at(n) : 0.0);
       if (de.count(n)) {
         std::printf(" %14.0f %12.1f\n", de.at(n), de.at(n) / on.at(n));
       } else {

@@ -115,7 +115,9 @@ void factor_body(const Model& m, Workspace& ws, int i) {
       Ia[r + 3 * s] = acc;
     }
   }
-  // I^A_{i-1} = M~_{i-1} + R^C^T I^a_3 R^C, R^C = [e_0 e_1 R^C_2..]
+  // I^A_{i-1} = M~_{i-1} + R^C^T I^a_3 R^C, R^C = [e_0 e_1 R^C_2..].  (Every entry is formed:
+  // mirroring the lower triangle instead, of I^a_3 or of this, doubled the round-off of the
+  // random chains of forward_dynamics_test in q'' and Lambda; not looked into further.)
   const Body& pb = m.bodies[i - 1];
   const int np = small::size<NP>(pb.n);
   if (np > kMaxN) __builtin_unreachable();
@@ -173,7 +175,7 @@ void backward_body(const Model& m, Workspace& ws, int i, const double* Q, bool w
         for (int a = 0; a < n; ++a) p[a] += IA[a + n * j] * qs[r];
       }
     }
-    small::gemv<N, 3>(n, 3, 1.0, IA, v3, p);
+    if (v3[0] != 0 || v3[1] != 0 || v3[2] != 0) small::gemv<N, 3>(n, 3, 1.0, IA, v3, p);   // d locked: 0
   }
   // nu = D^{-1} (Q_f - R_f^T p')
   FLEXSIM_UNROLL
@@ -228,8 +230,10 @@ void forward_body(const Model& m, Workspace& ws, int i, const double* Q, const d
   FLEXSIM_UNROLL
   for (int a = 3; a < n; ++a) x[a] = 0;
   FLEXSIM_UNROLL
-  for (int r = 0; r < ks; ++r) {
-    if (b.spec[r] >= 3) x[b.spec[r]] = qs ? qs[r] : 0.0;
+  for (int r = 0; r < ks; ++r) {   // specified coordinates follow their profiles exactly
+    const double a = qs ? qs[r] : 0.0;
+    qdd[b.offset + b.spec[r]] = a;
+    if (b.spec[r] >= 3) x[b.spec[r]] = a;
   }
   FLEXSIM_UNROLL
   for (int c = 0; c < nf; ++c) {
@@ -266,35 +270,60 @@ void forward_body(const Model& m, Workspace& ws, int i, const double* Q, const d
 
 }  // namespace
 
-void factor(const Model& m, Workspace& ws) {
+namespace {
+
+void init_tip(const Model& m, Workspace& ws, bool factors, bool with_bias) {
   const int N = static_cast<int>(m.bodies.size());
   const Body& last = m.bodies[N - 1];
-  double* IA = ws.arena.data() + ws.bodies[N - 1].arena;
+  const Blocks k = blocks<0, 0>(last, ws, N - 1);
   const double* M = ws.bodies[N - 1].M.data();
-  for (int j = 0; j < last.n * last.n; ++j) IA[j] = M[j];   // I^A_N = M~_N
-  sweep(m, false, [&](int i, auto n, auto p, auto k, auto kp) { factor_body<FLEXSIM_SIZES(n, p, k, kp)>(m, ws, i); });
+  const double* w = ws.bodies[N - 1].w.data();
+  if (factors) {
+    for (int j = 0; j < last.n * last.n; ++j) k.IA[j] = M[j];   // I^A_N = M~_N
+  } else {
+    for (int j = 0; j < last.n; ++j) k.p[j] = with_bias ? w[j] : 0.0;   // p_N = w~_N
+  }
 }
 
-void solve_accelerations(const Model& m, Workspace& ws, const double* Q, bool with_bias, const double* qdd_spec,
-                         double* qdd, double* lambda) {
-  const int N = static_cast<int>(m.bodies.size());
-  {
-    double* p = blocks<0, 0>(m.bodies[N - 1], ws, N - 1).p;
-    const double* w = ws.bodies[N - 1].w.data();
-    for (int j = 0; j < m.bodies[N - 1].n; ++j) p[j] = with_bias ? w[j] : 0.0;   // p_N = w~_N
-  }
-  int s_index = static_cast<int>(m.specified.size());
-  sweep(m, false, [&](int i, auto n, auto p, auto k, auto kp) {
-    s_index -= m.bodies[i].n_spec;
-    backward_body<FLEXSIM_SIZES(n, p, k, kp)>(m, ws, i, Q, with_bias, qdd_spec ? qdd_spec + s_index : nullptr);
-  });
+// Outward: q''_f, x and Lambda (q''_s: qdd_spec).
+void forward(const Model& m, Workspace& ws, const double* Q, const double* qdd_spec, double* qdd, double* lambda) {
+  int s_index = 0;
   sweep(m, true, [&](int i, auto n, auto p, auto k, auto kp) {
     forward_body<FLEXSIM_SIZES(n, p, k, kp)>(m, ws, i, Q, qdd_spec ? qdd_spec + s_index : nullptr, qdd,
                                              lambda ? lambda + s_index : nullptr);
     s_index += m.bodies[i].n_spec;
   });
-  // specified coordinates follow their profiles exactly
-  for (std::size_t r = 0; r < m.specified.size(); ++r) qdd[m.specified[r]] = qdd_spec ? qdd_spec[r] : 0.0;
+}
+
+}  // namespace
+
+void factor(const Model& m, Workspace& ws) {
+  init_tip(m, ws, true, false);
+  sweep(m, false, [&](int i, auto n, auto p, auto k, auto kp) { factor_body<FLEXSIM_SIZES(n, p, k, kp)>(m, ws, i); });
+}
+
+void solve_accelerations(const Model& m, Workspace& ws, const double* Q, bool with_bias, const double* qdd_spec,
+                         double* qdd, double* lambda) {
+  init_tip(m, ws, false, with_bias);
+  int s_index = static_cast<int>(m.specified.size());
+  sweep(m, false, [&](int i, auto n, auto p, auto k, auto kp) {
+    s_index -= m.bodies[i].n_spec;
+    backward_body<FLEXSIM_SIZES(n, p, k, kp)>(m, ws, i, Q, with_bias, qdd_spec ? qdd_spec + s_index : nullptr);
+  });
+  forward(m, ws, Q, qdd_spec, qdd, lambda);
+}
+
+void factor_and_solve(const Model& m, Workspace& ws, const double* Q, const double* qdd_spec, double* qdd,
+                      double* lambda) {
+  init_tip(m, ws, true, false);
+  init_tip(m, ws, false, true);
+  int s_index = static_cast<int>(m.specified.size());
+  sweep(m, false, [&](int i, auto n, auto p, auto k, auto kp) {
+    s_index -= m.bodies[i].n_spec;
+    factor_body<FLEXSIM_SIZES(n, p, k, kp)>(m, ws, i);
+    backward_body<FLEXSIM_SIZES(n, p, k, kp)>(m, ws, i, Q, true, qdd_spec ? qdd_spec + s_index : nullptr);
+  });
+  forward(m, ws, Q, qdd_spec, qdd, lambda);
 }
 
 }  // namespace flexsim::articulated

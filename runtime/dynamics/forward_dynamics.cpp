@@ -280,8 +280,12 @@ void forward_dynamics(const Model& m, Workspace& ws, const double* q, const doub
                       const double* qdd_spec, double* qdd, double* lambda) {
   kinematics(m, ws, q, qd);
   body_terms(m, ws);
-  factor(m, ws);
-  solve_accelerations(m, ws, Q, true, qdd_spec, qdd, lambda);
+  if (m.solver == Solver::Articulated) {
+    articulated::factor_and_solve(m, ws, Q, qdd_spec, qdd, lambda);   // one pass less than factor + solve
+  } else {
+    multipliers::factor(m, ws);
+    multipliers::solve_accelerations(m, ws, Q, true, qdd_spec, qdd, lambda);
+  }
 }
 
 }  // namespace flexsim

@@ -44,4 +44,9 @@ void factor(const Model& m, Workspace& ws);
 void solve_accelerations(const Model& m, Workspace& ws, const double* Q, bool with_bias, const double* qdd_spec,
                          double* qdd, double* lambda);
 
+/// factor() and solve_accelerations(with_bias = true) in one inward pass instead of two (the
+/// same arithmetic, the same results bit for bit): forward_dynamics() takes it.
+void factor_and_solve(const Model& m, Workspace& ws, const double* Q, const double* qdd_spec, double* qdd,
+                      double* lambda);
+
 }  // namespace flexsim::articulated
