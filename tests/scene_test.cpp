@@ -318,6 +318,14 @@ TEST(SceneErrors, AnglesAndLengthsNameTheKeyTheyExpect) {
   EXPECT_NE(f.reason.find("`initial` (m)"), std::string::npos) << f.reason;
 }
 
+TEST(SceneFile, SolverIsReadAndAutoIsTheArticulatedOne) {
+  const std::string base = "environment: {type: ground, gravity: none}\nunits:\n  - slewing: {mass: 200, length: 7.5, EI: 5.5e5}\n";
+  EXPECT_EQ(parse_scene(base).system.solver, Solver::Auto);
+  EXPECT_EQ(Model::build(parse_scene(base).system).solver, Solver::Articulated);
+  EXPECT_EQ(Model::build(parse_scene(base + "simulation: {solver: multipliers}\n").system).solver, Solver::Multipliers);
+  EXPECT_EQ(Model::build(parse_scene(base + "simulation: {solver: articulated}\n").system).solver, Solver::Articulated);
+}
+
 TEST(SceneFile, StiffeningAndRateRampsAreRead) {
   // the spin-up beam: stiffening on the slewing segment, alpha by a rate ramp in deg/s
   const Scene sc = load_scene(std::string(FLEXSIM_SOURCE_DIR) + "/scenes/spinup_beam.yaml");

@@ -59,3 +59,20 @@ def test_accel_state_and_inputs():
         sim.accel(0.0, q[:-1], qd)
     with pytest.raises(KeyError):
         sim.set_input("theta", 1.0)
+
+
+def test_solver_is_the_scenes_and_both_give_the_same_accelerations():
+    # simulation: {solver}: auto is the articulated recursion; the multipliers give the same q''
+    # and Lambda to round-off (tests/forward_dynamics_test.cpp bounds it per chain from the
+    # conditioning; here case 1: measured 4.6e-15 relative in q'', 1.3e-15 in Lambda; bound 1e-12)
+    scene = flexsim.Scene.load(SCENES[0])
+    sim = flexsim.Simulation(scene)
+    assert sim.solver == "articulated"
+    text = SCENES[0].read_text().replace("simulation: {", "simulation: {solver: multipliers, ", 1)
+    assert text != SCENES[0].read_text()
+    other = flexsim.Simulation(flexsim.Scene.from_yaml(text))
+    assert other.solver == "multipliers"
+    qa, la = sim.accel(0.0, sim.q, sim.qd)
+    qm, lm = other.accel(0.0, other.q, other.qd)
+    assert np.max(np.abs(qa - qm)) <= 1e-12 * np.max(np.abs(qm))
+    assert np.max(np.abs(la - lm)) <= 1e-12 * np.max(np.abs(lm))
