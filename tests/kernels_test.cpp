@@ -196,6 +196,17 @@ class BodyKernelTest : public ::testing::TestWithParam<BodyCase> {
   ref::Gauss gauss_{48};
 };
 
+// M~ entry by entry against the quadrature reference, each relative to sqrt(M_aa M_bb).
+void expect_mass_block_matches(const std::vector<double>& M, const ref::Kinetic& kin, const gen::BodyKernel& k) {
+  const int n = k.n;
+  for (int a = 0; a < n; ++a) {
+    for (int b = 0; b < n; ++b) {
+      const double scale = std::sqrt(static_cast<double>(kin.M[a][a] * kin.M[b][b]));
+      EXPECT_NEAR(M[a + n * b], static_cast<double>(kin.M[a][b]), kTol * scale) << k.name << " M(" << a << "," << b << ")";
+    }
+  }
+}
+
 TEST_P(BodyKernelTest, MassBlockAndVelocityTermsMatchQuadrature) {
   const gen::BodyKernel& k = kernel();
   std::mt19937 rng = stream(1000);
@@ -203,15 +214,8 @@ TEST_P(BodyKernelTest, MassBlockAndVelocityTermsMatchQuadrature) {
     const Case c = random_case(k, payload(), rng, false);
     const Eval e(k, c);
     const ref::Kinetic kin = ref::kinetic(c.b, to_real(c.q), to_real(c.qd), gauss_);
-    const int n = k.n;
-    for (int a = 0; a < n; ++a) {
-      for (int b = 0; b < n; ++b) {
-        const double scale = std::sqrt(static_cast<double>(kin.M[a][a] * kin.M[b][b]));
-        EXPECT_NEAR(e.M[a + n * b], static_cast<double>(kin.M[a][b]), kTol * scale)
-            << k.name << " M(" << a << "," << b << ")";
-      }
-    }
-    EXPECT_LT(scaled_error(e.h, kin.h, e.M, n, nullptr, h_floor(kin, c)), kTol) << k.name << " velocity terms";
+    expect_mass_block_matches(e.M, kin, k);
+    EXPECT_LT(scaled_error(e.h, kin.h, e.M, k.n, nullptr, h_floor(kin, c)), kTol) << k.name << " velocity terms";
   }
 }
 
@@ -263,11 +267,10 @@ TEST_P(BodyKernelTest, LockedLengthKernelMatchesQuadratureAtRest) {
     const Eval e(k, c, true), full(k, c);
     const ref::Kinetic kin = ref::kinetic(c.b, to_real(c.q), to_real(c.qd), gauss_);
     const int n = k.n;
+    expect_mass_block_matches(e.M, kin, k);
     for (int a = 0; a < n; ++a) {
       for (int b = 0; b < n; ++b) {
         const double scale = std::sqrt(static_cast<double>(kin.M[a][a] * kin.M[b][b]));
-        EXPECT_NEAR(e.M[a + n * b], static_cast<double>(kin.M[a][b]), kTol * scale)
-            << k.name << " M(" << a << "," << b << ")";
         // M~ and dVe do not depend on l': the full kernel's, but for the order of the sums that
         // another elimination of common subexpressions gives (measured: an ulp or two of M's entries)
         EXPECT_NEAR(e.M[a + n * b], full.M[a + n * b], 1e-14 * scale) << k.name << " M(" << a << "," << b << ")";
