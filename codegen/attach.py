@@ -37,15 +37,6 @@ def _mode_function(mode, order, xi_expr, modes):
     return expr.subs(sp.Symbol('xi_tmp'), xi_expr)
 
 
-def _G_function(ma, mb, xi_expr, modes):
-    """G(xi) = int_0^xi phi_a' phi_b' as an expression of xi."""
-    b = Basis('tmp', sp.Symbol('xi_tmp'), modes)
-    anti = antiderivative(Integrand(0, [(ma, 1), (mb, 1)]), modes)
-    expr = b.realize(anti) - _number(evaluate(anti, modes, 0))
-    expr = expr.subs({sym: d for sym, d in b.used.items()})
-    return expr.subs(sp.Symbol('xi_tmp'), xi_expr)
-
-
 class AttachDerivation:
     def __init__(self, parent_type, stiffening=False):
         self.pt = parent_type
@@ -68,6 +59,8 @@ class AttachDerivation:
         slope = sum((_mode_function(m, 1, xi_a, d.modes) * q for m, q in zip(d.tmodes, d.delta)), sp.Integer(0)) / L
         ploc = [xa + u, v + dy]
         theta_rel = slope + alpha           # theta - psi_p (kept relative: psi_p may be large)
+        # the foreshortening's G_jk(xi_a) and its xi-derivatives as placeholders G[jk][o] (below)
+        G = {}
         if self.stiffening:
             # the foreshortening's shift alone: C(x_a) = 1/(2L) sum delta_j delta_k (G_jk(xi_a) - G_jk(xi_0))
             x0 = sp.Rational(1, 2) if pt.kind == 'platform' else 0
@@ -76,9 +69,11 @@ class AttachDerivation:
                 for mb in d.tmodes:
                     if ma.index > mb.index:
                         continue
+                    jk = (ma.index, mb.index)
+                    G[jk] = [sp.Symbol(f'Ga{o}_{jk[0]}_{jk[1]}') for o in range(4)]
                     w = (1 if ma.index == mb.index else 2) * d.delta[ma.index - 1] * d.delta[mb.index - 1] / (2 * L)
-                    G0 = d.G_constant((ma.index, mb.index), x0) if x0 else 0
-                    C += w * (_G_function(ma, mb, xi_a, d.modes) - G0)
+                    G0 = d.G_constant(jk, x0) if x0 else 0
+                    C += w * (G[jk][0] - G0)
             flag = d.p['k_d'] if pt.kind == 'unit' and pt.telescopic else d.p['k_s']
             ploc = [-flag * C, sp.Integer(0)]
             theta_rel = sp.Integer(0)
@@ -90,24 +85,65 @@ class AttachDerivation:
         joint_t = [dxt, dyt, alphat]
         y = [q for q in d.z] + joint
         yt = [d.vel[q] for q in d.z] + joint_t
-        B = [[sp.diff(fi, qj) for qj in joint] for fi in f]
+        # Total derivatives, through the placeholders G[jk][o] = d^o G_jk/dxi^o at xi_a (its chain
+        # rule dG[o]/dy = G[o+1] dxi_a/dy): SymPy differentiates a polynomial in them, not the
+        # closed forms of G and of the mode shapes at xi_a, which are put in after (fill) and
+        # cost most of the generation time of a large shape set when differentiated as such.
+        dxi = {y: sp.diff(xi_a, y) for y in set(d.q) | set(joint)}
+
+        def diff(e, y):
+            out = sp.diff(e, y)
+            if dxi.get(y, 0) != 0:
+                used = e.free_symbols
+                for Gj in G.values():
+                    if Gj[3] in used:
+                        raise AssertionError("a third xi-derivative of G at the attachment point")
+                    out += sum((sp.diff(e, Gj[o]) * Gj[o + 1] for o in range(3) if Gj[o] in used),
+                               sp.Integer(0)) * dxi[y]
+            return out
+
+        B = [[diff(fi, qj) for qj in joint] for fi in f]
         # B = [P 0; b 0 1]: the runtime inverts it blockwise (kinematics.cpp); the foreshortening
         # adds to P only
         if self.stiffening:
             assert all(B[i][j] == 0 for i, j in ((0, 2), (1, 2), (2, 0), (2, 1), (2, 2))), B
         else:
             assert B[0][2] == 0 and B[1][2] == 0 and B[2][1] == 0 and B[2][2] == 1, B
-        RC = [[sp.diff(fi, qj) for qj in d.q] for fi in f]
+        RC = [[diff(fi, qj) for qj in d.q] for fi in f]
         # g and theta do not depend on D_p = q~_p[0:2]: the O(N) passes take RC[:, 0:2] + [I; 0]
         # (dD_c/dD_p, d theta/dD_p) as known and multiply by the other columns only
         assert all(row[0] == 0 and row[1] == 0 for row in RC), RC
-        first = [sum((sp.diff(fi, ya) * ta for ya, ta in zip(y, yt)), sp.Integer(0)) for fi in f]
-        gamma = [sum((sp.diff(fo, ya) * ta for ya, ta in zip(y, yt)), sp.Integer(0)) for fo in first]
+        first = [sum((diff(fi, ya) * ta for ya, ta in zip(y, yt)), sp.Integer(0)) for fi in f]
+        gamma = [sum((diff(fo, ya) * ta for ya, ta in zip(y, yt)), sp.Integer(0)) for fo in first]
+
+        # the placeholders' values: G_jk, phi_j' phi_k' and (phi_j' phi_k')' at xi_a.  On a unit
+        # (at the tip, xi_a = 1) numbers, put in; on the platform (xi_a = d_x/L + 1/2) the kernel's
+        # named values, in the bounded basis values at xi_a, each computed once ahead of the outputs
+        values, local_defs = {}, []
+        if G and pt.kind == 'platform':
+            xa = sp.Symbol('xa', real=True)
+            basis = Basis('ba', xa, d.modes)
+            for (a, b), Gj in G.items():
+                ma, mb = d.modes[('v', a)], d.modes[('v', b)]
+                anti = antiderivative(Integrand(0, [(ma, 1), (mb, 1)]), d.modes)
+                p1 = [basis.mode_value(m, 1) for m in (ma, mb)]
+                p2 = [basis.mode_value(m, 2) for m in (ma, mb)]
+                local_defs += [(Gj[0], basis.realize(anti) - _number(evaluate(anti, d.modes, 0))),
+                               (Gj[1], sp.expand(p1[0] * p1[1])),
+                               (Gj[2], sp.expand(p2[0] * p1[1] + p1[0] * p2[1]))]
+            local_defs = [(xa, xi_a)] + sorted(basis.used.items(), key=lambda kv: kv[0].name) + local_defs
+        for (a, b), Gj in G.items():
+            if pt.kind == 'unit':
+                ma, mb = d.modes[('v', a)], d.modes[('v', b)]
+                v1 = [_number(m.value(1, 1)) for m in (ma, mb)]
+                v2 = [_number(m.value(1, 2)) for m in (ma, mb)]
+                values.update({Gj[0]: d.G_constant((a, b), 1), Gj[1]: v1[0] * v1[1],
+                               Gj[2]: v2[0] * v1[1] + v1[0] * v2[1]})
 
         def fix(e):
             if pt.kind == 'unit':
                 e = e.subs(dx, 0)
-            return e
+            return e.xreplace(values) if values else e
 
         self.out = {
             'g': [fix(e) for e in g],
@@ -116,6 +152,6 @@ class AttachDerivation:
             'B': [[fix(e) for e in row] for row in B],
             'RC': [[fix(e) for e in row] for row in RC],
             'gamma': [sp.expand(fix(e)) for e in gamma],
-            'joint': joint, 'joint_t': joint_t,
+            'joint': joint, 'joint_t': joint_t, 'locals': local_defs,
         }
         return self.out

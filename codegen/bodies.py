@@ -336,7 +336,8 @@ class Derivation:
             subs[sym] = _number(self.modes[key].value(1, order))
         for jk, sym in self.Gs.items():
             subs[sym] = self.G_constant(jk, 1)
-        return expr.subs(subs)
+        # placeholder symbols for numbers: xreplace, one pass (subs matches them one by one)
+        return sp.sympify(expr).xreplace(subs)
 
     def stiffness_expr(self, seg):
         """int over the segment of EI v_xx^2 + EA u_x^2, per unit density normalisation."""
@@ -642,4 +643,12 @@ class _Algebra:
         return e.xreplace({self.moment_syms[k]: self.expr(v) for k, v in values.items()})
 
     def expr(self, p):
-        return p.as_expr().xreplace(self.back)
+        """p as a SymPy expression, the inverses' and 1/|D|'s symbols put back (built term by term:
+        as_expr() and then xreplace() walk the large polynomials twice)."""
+        if not hasattr(self, '_gen_exprs'):
+            self._gen_exprs = [self.back.get(g, g) for g in self.gens]
+        gens, to_sympy = self._gen_exprs, self.R.domain.to_sympy
+        terms = []
+        for mon, c in p.items():
+            terms.append(sp.Mul(to_sympy(c), *[gens[i] ** e for i, e in enumerate(mon) if e]))
+        return sp.Add(*terms)

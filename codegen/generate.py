@@ -351,7 +351,7 @@ def attach_kernel(set_name, parent_type, stiffening=False):
         f"// g = D_child - D_parent, theta_rel = theta - psi_parent, B = d(g, theta)/d(jq), RC = d(g, theta)/dq~_parent "
         f"(column-major 3x{n}{', columns 2.. shifted by f' if unit else ''}),\n"
         "// gamma = second-order velocity terms of (g, theta).",
-        bindings, outputs, substitutions=trig, accumulate=stiffening), n
+        bindings, outputs, substitutions=trig, locals=out['locals'], accumulate=stiffening), n
 
 
 def locked_attach_kernel(d, att):

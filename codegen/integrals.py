@@ -130,13 +130,14 @@ class Basis:
                 partial = [(c0 * c1, e0 * e1) for c0, e0 in partial for c1, e1 in self._realize_atom(atom)]
             for c0, e0 in partial:
                 acc[(p, e0)] += c0
-        expr = sp.Integer(0)
+        terms = []
         for (p, e0), c in sorted(acc.items(), key=lambda kv: (kv[0][0], sp.default_sort_key(kv[0][1]))):
             if abs(c.imag) > mp.mpf(10) ** -25 * max(1, abs(c.real)):
                 raise AssertionError("imaginary residue in a realized integral")
             if chop(c.real) != 0:
-                expr += sp.Float(c.real, 30) * self.xi ** p * e0
-        return expr
+                terms.append(sp.Float(c.real, 30) * self.xi ** p * e0)
+        # one Add of all terms: adding them one by one re-sorts the growing sum at every step
+        return sp.Add(*terms)
 
     def mode_value(self, mode, order):
         """Expression of d^order phi/dxi^order at this limit."""

@@ -1475,7 +1475,7 @@ void unit_s1_r0_tele_stiffening_energy(const BodyParams& p, const double* J, con
 // Attachment of a child at the tip (d = 0) (the foreshortening's additions, MODEL.md §2a, added to the attachment kernel's) of this body; jq = (d_x, d_y, alpha).
 // g = D_child - D_parent, theta_rel = theta - psi_parent, B = d(g, theta)/d(jq), RC = d(g, theta)/dq~_parent (column-major 3x5, columns 2.. shifted by f),
 // gamma = second-order velocity terms of (g, theta).
-// 107 operations after common-subexpression elimination.
+// 108 operations after common-subexpression elimination.
 void unit_s1_r0_tele_stiffening_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* /*jq*/, const double* jqd, int f, Attachment* a) {
   const double k_d = p.deployable.stiffening;
   const double psi_t = zd[0];
@@ -1503,8 +1503,8 @@ void unit_s1_r0_tele_stiffening_attach(const BodyParams& p, const double* z, con
   const double t14 = t0*t13;
   const double t15 = 1.16194457966966*sin_psi;
   const double t16 = (d1_t*d1_t)*k_d*t0;
-  const double t17 = dx_t*t9;
-  const double t18 = 3.78953469866714*d1_t*t13;
+  const double t17 = 3.78953469866714*dx_t;
+  const double t18 = d1_t*t13;
   const double t19 = 2.32388915933932*d1_t;
   const double t20 = psi_t*t14*t19;
   const double t21 = (1.0/(l*l*l));
@@ -1525,8 +1525,8 @@ void unit_s1_r0_tele_stiffening_attach(const BodyParams& p, const double* z, con
   a->RC[1 + 3 * (2 + f)] += t6;
   a->RC[1 + 3 * (3 + f)] += -t14*t15;
   a->RC[1 + 3 * (4 + f)] += t11*t3;
-  a->gamma[0] += 3.78953469866714*cos_psi*dx_t*l_t*t22 - 1.16194457966966*l_t*t11*t24 + l_t*t13*t19*t9 + sin_psi*t20 - t12*t16 - t12*t26 - t17*t18 + t23*t25 + t27*t5;
-  a->gamma[1] += 1.16194457966966*cos_psi*k_d*l_t*psi_t*t1*t8 - cos_psi*t20 + 2.32388915933932*d1*d1_t*k_d*l_t*sin_psi*t8 + 3.78953469866714*dx_t*k_d*l_t*sin_psi*t1*t21 + 0.58097228983483*k_d*sin_psi*t0*t1*t27 - t15*t16 - t15*t26 - t17*t25 - t18*t23;
+  a->gamma[0] += cos_psi*l_t*t17*t22 - 1.16194457966966*l_t*t11*t24 + l_t*t13*t19*t9 + sin_psi*t20 - t12*t16 - t12*t26 - t17*t18*t9 + t23*t25 + t27*t5;
+  a->gamma[1] += 1.16194457966966*cos_psi*k_d*l_t*psi_t*t1*t8 - cos_psi*t20 + 2.32388915933932*d1*d1_t*k_d*l_t*sin_psi*t8 + 3.78953469866714*dx_t*k_d*l_t*sin_psi*t1*t21 - dx_t*t25*t9 + 0.58097228983483*k_d*sin_psi*t0*t1*t27 - t15*t16 - t15*t26 - 3.78953469866714*t18*t23;
 }
 
 // catalogue entry unit_s1_r0_tele_rigid: the kernels above under the joint wrappers of kernels_internal.hpp
