@@ -475,8 +475,9 @@ const char* solver_name(Solver s) {
   switch (s) {
     case Solver::Multipliers: return "multipliers";
     case Solver::Articulated: return "articulated";
-    default: return "auto";
+    case Solver::Auto: return "auto";
   }
+  return "auto";
 }
 
 Range base_range(const PlatformDesc& p) { return {-p.beam.L / 2, p.beam.L / 2}; }

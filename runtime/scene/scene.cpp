@@ -529,8 +529,9 @@ SimulationSettings read_simulation(Parser& p, const YAML::Node* node, SystemDesc
   s.max_step = m.number("max_step", s.max_step);
   check(s.max_step >= 0, "max_step", "must be >= 0 (0: no limit)");
   // the forward dynamics' solver belongs to the system (Model::build resolves auto)
-  d.solver = m.choice<Solver>("solver", d.solver,
-                              {{"auto", Solver::Auto}, {"multipliers", Solver::Multipliers}, {"articulated", Solver::Articulated}});
+  std::vector<std::pair<std::string, Solver>> solvers;   // spelled by solver_name, the one place
+  for (Solver v : {Solver::Auto, Solver::Multipliers, Solver::Articulated}) solvers.emplace_back(solver_name(v), v);
+  d.solver = m.choice<Solver>("solver", d.solver, solvers);
   return s;
 }
 
