@@ -33,6 +33,24 @@ void dense_system(const Model& m, Workspace& ws, const double* q, const double* 
 
 namespace {
 
+// M and Q - F in the given scalar type: double, the system's own; long double, assembled again
+// from the blocks R, R^C, M~, w~ (why: solve_kkt).
+template <class Mat, class Vec>
+void assemble(const DenseSystem& sys, const double* Q, Mat& M, Vec& rhs) {
+  using Scalar = typename Mat::Scalar;
+  const int n = static_cast<int>(sys.M.rows());
+  if constexpr (std::is_same_v<Scalar, double>) {
+    M = sys.M;
+    rhs = -sys.F;
+  } else {
+    const Mat I_RC = Mat::Identity(n, n) - sys.RC.cast<Scalar>();
+    const Mat RV = I_RC.template triangularView<Eigen::UnitLower>().solve(sys.R.cast<Scalar>());
+    M = RV.transpose() * sys.Mt.cast<Scalar>() * RV;
+    rhs = -RV.transpose() * sys.w.cast<Scalar>();
+  }
+  if (Q) rhs += Eigen::Map<const Eigen::VectorXd>(Q, n).cast<Scalar>();
+}
+
 // The KKT solve in the given scalar type (double for the benchmark baseline; long double for
 // the tests' reference, where the 20-unit chains reach condition numbers of 1e8).  In long
 // double, M and F are assembled again from the blocks R, R^C, M~, w~: M rounded to double
@@ -46,16 +64,7 @@ void solve_kkt(const Model& m, const DenseSystem& sys, const double* Q, const do
   const int n = m.n, ns = static_cast<int>(m.specified.size());
   Mat M;
   Vec rhs;
-  if constexpr (std::is_same_v<Scalar, double>) {
-    M = sys.M;
-    rhs = -sys.F;
-  } else {
-    const Mat I_RC = Mat::Identity(n, n) - sys.RC.cast<Scalar>();
-    const Mat RV = I_RC.template triangularView<Eigen::UnitLower>().solve(sys.R.cast<Scalar>());
-    M = RV.transpose() * sys.Mt.cast<Scalar>() * RV;
-    rhs = -RV.transpose() * sys.w.cast<Scalar>();
-  }
-  if (Q) rhs += Eigen::Map<const Eigen::VectorXd>(Q, n).cast<Scalar>();
+  assemble(sys, Q, M, rhs);
   // equilibrate: M_s = E M E with E = diag(M_ii^{-1/2}) (the orbit makes M_theta,theta ~ m r^2)
   const Vec e = M.diagonal().cwiseSqrt().cwiseInverse();
   const Mat Ms = e.asDiagonal() * M * e.asDiagonal();
@@ -81,7 +90,7 @@ void solve_kkt(const Model& m, const DenseSystem& sys, const double* Q, const do
   }
 }
 
-// The specified coordinates eliminated instead (long double, from the blocks like solve_kkt's
+// The specified coordinates eliminated instead (long double, assembled like solve_kkt's
 // reference): M_ff q''_f = (Q - F)_f - M_fs q''_s, Lambda = (M q'' + F - Q)_s.  It needs only
 // M_ff positive definite, as the articulated recursion does.
 void solve_eliminated(const Model& m, const DenseSystem& sys, const double* Q, const double* qdd_spec, double* qdd,
@@ -89,11 +98,9 @@ void solve_eliminated(const Model& m, const DenseSystem& sys, const double* Q, c
   using Mat = Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic>;
   using Vec = Eigen::Matrix<long double, Eigen::Dynamic, 1>;
   const int n = m.n, ns = static_cast<int>(m.specified.size()), nf = static_cast<int>(m.integrated.size());
-  const Mat I_RC = Mat::Identity(n, n) - sys.RC.cast<long double>();
-  const Mat RV = I_RC.triangularView<Eigen::UnitLower>().solve(sys.R.cast<long double>());
-  const Mat M = RV.transpose() * sys.Mt.cast<long double>() * RV;
-  Vec rhs = -RV.transpose() * sys.w.cast<long double>();
-  if (Q) rhs += Eigen::Map<const Eigen::VectorXd>(Q, n).cast<long double>();
+  Mat M;
+  Vec rhs;
+  assemble(sys, Q, M, rhs);
   Vec a = Vec::Zero(n);
   for (int r = 0; r < ns; ++r) a[m.specified[r]] = qdd_spec ? qdd_spec[r] : 0.0;
   Mat Mff(nf, nf);
