@@ -39,16 +39,15 @@ inline Blocks blocks(const Body& b, Workspace& ws, int i) {
   return k;
 }
 
+// (R_i^T v)_j for a column j of R_i (the comment above): B's column j against v[0:3] for j < 2,
+// else v[j].
+inline double rt_row(const double* B, int j, const double* v) {
+  return j < 2 ? B[3 * j] * v[0] + B[3 * j + 1] * v[1] + B[3 * j + 2] * v[2] : v[j];
+}
+
 // The free coordinates' count at compile time when the body's size and specified count are.
 template <int N, int K>
 inline constexpr int kFree = (N > 0 && K > 0) ? N - K : 0;
-
-bool stiffened_from(const Model& m, int i) {
-  for (std::size_t j = i; j < m.bodies.size(); ++j) {
-    if (m.bodies[j].stiffening) return true;
-  }
-  return false;
-}
 
 // Inward, body i with I^A_i in place: U, D (factored), G, and the parent's I^A_{i-1}.
 template <int N, int NP, int K, int KP>
@@ -83,17 +82,9 @@ void factor_body(const Model& m, Workspace& ws, int i) {
   for (int c = 0; c < nf; ++c) {
     const double* u = U + n * c;
     FLEXSIM_UNROLL
-    for (int a = c; a < nf; ++a) {
-      const int j = b.free[a];
-      D[a + nf * c] = j < 2 ? B[3 * j] * u[0] + B[3 * j + 1] * u[1] + B[3 * j + 2] * u[2] : u[j];
-    }
+    for (int a = c; a < nf; ++a) D[a + nf * c] = rt_row(B, b.free[a], u);
   }
-  if (!small::ldlt<NF>(D, nf, k.D_inv)) {
-    throw MassBlockError("mass block of body " + std::to_string(i) + " (" + b.kernel->name +
-                             "), of its free coordinates with the bodies outboard articulated, is not positive definite" +
-                             (stiffened_from(m, i) ? " (the foreshortening's second-order terms far outside the small-slope range)" : ""),
-                         stiffened_from(m, i));
-  }
+  if (!small::ldlt<NF>(D, nf, k.D_inv)) throw_mass_block_error(m, i, true);
   if (i == 0) return;
   // G = D^{-1} U_3^T
   FLEXSIM_UNROLL
@@ -181,8 +172,7 @@ void backward_body(const Model& m, Workspace& ws, int i, const double* Q, bool w
   FLEXSIM_UNROLL
   for (int c = 0; c < nf; ++c) {
     const int j = b.free[c];
-    const double rp = j < 2 ? B[3 * j] * p[0] + B[3 * j + 1] * p[1] + B[3 * j + 2] * p[2] : p[j];
-    nu[c] = (Q ? Q[b.offset + j] : 0.0) - rp;
+    nu[c] = (Q ? Q[b.offset + j] : 0.0) - rt_row(B, j, p);
   }
   small::ldlt_solve<NF>(k.D, k.D_inv, nf, nu);
   if (i == 0) return;
@@ -263,7 +253,7 @@ void forward_body(const Model& m, Workspace& ws, int i, const double* Q, const d
   FLEXSIM_UNROLL
   for (int r = 0; r < ks; ++r) {
     const int j = b.spec[r];
-    const double g = j < 2 ? B[3 * j] * g3[0] + B[3 * j + 1] * g3[1] + B[3 * j + 2] * g3[2] : (j == 2 ? g3[2] : g_row(j));
+    const double g = j < 3 ? rt_row(B, j, g3) : g_row(j);   // j = 2: g3[2]
     lambda[r] = g - (Q ? Q[b.offset + j] : 0.0);
   }
 }

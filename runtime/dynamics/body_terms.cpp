@@ -63,11 +63,15 @@ void body_terms_body(const Model& m, const Body& b, BodyWork& w) {
 
 }  // namespace
 
-void throw_mass_block_error(const Model& m, int i) {
+void throw_mass_block_error(const Model& m, int i, bool articulated) {
   const Body& b = m.bodies[i];
-  throw MassBlockError("mass block of body " + std::to_string(i) + " (" + b.kernel->name + ") is not positive definite" +
-                           (b.stiffening ? " (the foreshortening's second-order terms far outside the small-slope range)" : ""),
-                       b.stiffening != nullptr);
+  bool stiffened = b.stiffening != nullptr;
+  for (std::size_t j = i + 1; articulated && j < m.bodies.size(); ++j) stiffened = stiffened || m.bodies[j].stiffening;
+  throw MassBlockError("mass block of body " + std::to_string(i) + " (" + b.kernel->name + ")" +
+                           (articulated ? ", of its free coordinates with the bodies outboard articulated," : "") +
+                           " is not positive definite" +
+                           (stiffened ? " (the foreshortening's second-order terms far outside the small-slope range)" : ""),
+                       stiffened);
 }
 
 void body_terms(const Model& m, Workspace& ws) {

@@ -52,7 +52,10 @@ class MassBlockError : public std::runtime_error {
 /// M~_i, h_i, dV_i and w~_i of every body.
 void body_terms(const Model& m, Workspace& ws);
 
-[[noreturn]] void throw_mass_block_error(const Model& m, int i);
+/// Throws MassBlockError for body i: of M~_i itself, or (articulated) of the block of its free
+/// coordinates with the bodies outboard articulated onto it, which a stiffened outboard body can
+/// also make indefinite.
+[[noreturn]] void throw_mass_block_error(const Model& m, int i, bool articulated = false);
 
 /// The LDL^T factors of M~_i (BodyWork::L, L_inv_diag), which the multiplier solver needs
 /// (M^{-1} = A M~^{-1} A^T, forward_dynamics.hpp) and a solver in reduced coordinates does not: its
