@@ -258,21 +258,20 @@ void forward_body(const Model& m, Workspace& ws, int i, const double* Q, const d
   }
 }
 
-}  // namespace
-
-namespace {
-
-void init_tip(const Model& m, Workspace& ws, bool factors, bool with_bias) {
+// The outermost body's articulated inertia, I^A_N = M~_N (nothing is outboard of it)
+void init_tip_inertia(const Model& m, Workspace& ws) {
   const int N = static_cast<int>(m.bodies.size());
-  const Body& last = m.bodies[N - 1];
-  const Blocks k = blocks<0, 0>(last, ws, N - 1);
+  const Blocks k = blocks<0, 0>(m.bodies[N - 1], ws, N - 1);
   const double* M = ws.bodies[N - 1].M.data();
+  for (int j = 0; j < m.bodies[N - 1].n * m.bodies[N - 1].n; ++j) k.IA[j] = M[j];
+}
+
+// and its bias, p_N = w~_N (0 without the bias)
+void init_tip_bias(const Model& m, Workspace& ws, bool with_bias) {
+  const int N = static_cast<int>(m.bodies.size());
+  const Blocks k = blocks<0, 0>(m.bodies[N - 1], ws, N - 1);
   const double* w = ws.bodies[N - 1].w.data();
-  if (factors) {
-    for (int j = 0; j < last.n * last.n; ++j) k.IA[j] = M[j];   // I^A_N = M~_N
-  } else {
-    for (int j = 0; j < last.n; ++j) k.p[j] = with_bias ? w[j] : 0.0;   // p_N = w~_N
-  }
+  for (int j = 0; j < m.bodies[N - 1].n; ++j) k.p[j] = with_bias ? w[j] : 0.0;
 }
 
 // Outward: q''_f, x and Lambda (q''_s: qdd_spec).
@@ -288,13 +287,13 @@ void forward(const Model& m, Workspace& ws, const double* Q, const double* qdd_s
 }  // namespace
 
 void factor(const Model& m, Workspace& ws) {
-  init_tip(m, ws, true, false);
+  init_tip_inertia(m, ws);
   sweep(m, false, [&](int i, auto n, auto p, auto k, auto kp) { factor_body<FLEXSIM_SIZES(n, p, k, kp)>(m, ws, i); });
 }
 
 void solve_accelerations(const Model& m, Workspace& ws, const double* Q, bool with_bias, const double* qdd_spec,
                          double* qdd, double* lambda) {
-  init_tip(m, ws, false, with_bias);
+  init_tip_bias(m, ws, with_bias);
   int s_index = static_cast<int>(m.specified.size());
   sweep(m, false, [&](int i, auto n, auto p, auto k, auto kp) {
     s_index -= m.bodies[i].n_spec;
@@ -305,8 +304,8 @@ void solve_accelerations(const Model& m, Workspace& ws, const double* Q, bool wi
 
 void factor_and_solve(const Model& m, Workspace& ws, const double* Q, const double* qdd_spec, double* qdd,
                       double* lambda) {
-  init_tip(m, ws, true, false);
-  init_tip(m, ws, false, true);
+  init_tip_inertia(m, ws);
+  init_tip_bias(m, ws, true);
   int s_index = static_cast<int>(m.specified.size());
   sweep(m, false, [&](int i, auto n, auto p, auto k, auto kp) {
     s_index -= m.bodies[i].n_spec;
