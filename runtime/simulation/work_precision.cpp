@@ -117,23 +117,21 @@ WorkPrecisionResult work_precision(const WorkPrecisionCase& scene, const WorkPre
     }
   }
   for (const auto& [m, rtol] : points) {
-    {
-      const Trajectory tr = solve(scene, m, rtol, t_end, dt, nullptr);
-      WorkPrecisionPoint p;
-      p.method = method_name(m);
-      p.rtol = rtol;
-      p.status = tr.ok ? "completed" : "failed";
-      p.cpu_s = tr.cpu_s;
-      p.stats = tr.stats;
-      p.energy_residual = tr.energy_residual;
-      if (tr.ok) {
-        compare(tr, ref, &p.err_traj, &p.err_end);
-      } else {
-        p.err_traj = p.err_end = NAN;
-      }
-      out.points.push_back(p);
-      if (progress) progress(p);
+    const Trajectory tr = solve(scene, m, rtol, t_end, dt, nullptr);
+    WorkPrecisionPoint p;
+    p.method = method_name(m);
+    p.rtol = rtol;
+    p.status = tr.ok ? "completed" : "failed";
+    p.cpu_s = tr.cpu_s;
+    p.stats = tr.stats;
+    p.energy_residual = tr.energy_residual;
+    if (tr.ok) {
+      compare(tr, ref, &p.err_traj, &p.err_end);
+    } else {
+      p.err_traj = p.err_end = NAN;
     }
+    out.points.push_back(p);
+    if (progress) progress(p);
   }
   return out;
 }
