@@ -162,6 +162,7 @@ class PySimulation {
     open_loop_.reset();
     const StateForm form = state_ == "absolute" ? StateForm::Absolute : StateForm::Encke;
     run_ = std::make_unique<Simulation>(scene_.system, scene_.control, scene_.simulation, form);
+    run_->configure_outputs(scene_.output);   // the geometry and full columns of `flexsim run SCENE`
     open_loop_ = std::make_unique<Plant>(run_->model(), form);
     inputs_changed_ = false;
     actuated_.clear();
@@ -258,6 +259,18 @@ class PySimulation {
     return a;
   }
 
+  /// The geometry frames of the rows so far as a (rows, points, 4) float32 array (x0, y0, dx, dy),
+  /// and geometry.json without its frames and times ("" without geometry): what Result.save writes.
+  py::array_t<float> geometry() const {
+    const std::vector<float>& g = run_->kept_geometry();
+    const py::ssize_t points = geometry_points(run_->output_rows().members());
+    const py::ssize_t rows = points > 0 ? static_cast<py::ssize_t>(g.size()) / (4 * points) : 0;
+    py::array_t<float> a({rows, points, py::ssize_t(4)});
+    std::copy(g.begin(), g.end(), a.mutable_data());
+    return a;
+  }
+  std::string geometry_layout() const { return flexsim::geometry_layout(*run_); }
+
   std::string run_json() const { return run_->run_json(RunSource{scene_.path, scene_.text}); }
 
   py::tuple accel(double t, const Array& q_in, const Array& qd_in, const py::object& u) {
@@ -328,18 +341,26 @@ class PySimulation {
   std::vector<int> actuated_;   // indices in q of the actuated coordinates (the inputs)
 };
 
-/// Writes DIR/timeseries.csv and DIR/run.json from a result's rows, as `flexsim run` does
-/// (RunFolder: the same format, each file appearing only when complete).
+/// Writes DIR/timeseries.csv and DIR/run.json from a result's rows, and geometry.bin and
+/// geometry.json from its frames (unless `layout` is empty), as `flexsim run` does (RunFolder: the
+/// same writer and format, each file appearing only when complete).
 void write_run(const std::string& dir, const std::vector<std::string>& columns, const Array& rows,
-               const std::string& run_json) {
+               const std::string& run_json, const std::string& layout,
+               const py::array_t<float, py::array::c_style | py::array::forcecast>& geometry) {
   if (rows.ndim() != 2 || static_cast<std::size_t>(rows.shape(1)) != columns.size()) {
     throw py::value_error("rows must be a (rows, columns) array");
   }
+  const bool frames = !layout.empty();
+  if (frames && (geometry.ndim() != 3 || geometry.shape(0) != rows.shape(0) || geometry.shape(2) != 4)) {
+    throw py::value_error("geometry must be a (rows, points, 4) array, a frame a row");
+  }
   RunFolder folder(dir, columns);
+  if (frames) folder.begin_geometry(layout, static_cast<int>(geometry.shape(1)));
   std::vector<double> row(columns.size());
   for (py::ssize_t r = 0; r < rows.shape(0); ++r) {
     std::copy(rows.data(r, 0), rows.data(r, 0) + columns.size(), row.begin());
     folder.write_row(row);
+    if (frames) folder.write_geometry(geometry.data(r, 0, 0), row[0]);
   }
   folder.finish(run_json);
 }
@@ -399,6 +420,8 @@ PYBIND11_MODULE(_core, m) {
       .def("set_input", &PySimulation::set_input)
       .def("advance", &PySimulation::advance, py::arg("t"), py::arg("wall_limit") = 0.0)
       .def("rows", &PySimulation::rows)
+      .def("geometry", &PySimulation::geometry)
+      .def("geometry_layout", &PySimulation::geometry_layout)
       .def("run_json", &PySimulation::run_json)
       .def("accel", &PySimulation::accel)
       .def("linearize", &PySimulation::linearize)

@@ -8,6 +8,8 @@ import json
 import os
 import re
 
+import numpy as np
+
 from . import _core
 from .errors import SolverError
 
@@ -31,12 +33,16 @@ def column_unit(column):
 
 class Result:
     """The output rows of a run: ``res.t``, ``res["tip_defl_1"]`` (float64 arrays), ``res.columns``,
-    ``res.meta`` (what run.json holds), ``res.to_pandas()``, ``res.save(dir)``; the unit of a
-    column is ``column_unit(name)``."""
+    ``res.meta`` (what run.json holds), ``res.geometry`` (a frame a row, as geometry.bin),
+    ``res.to_pandas()``, ``res.save(dir)``; the unit of a column is ``column_unit(name)``."""
 
-    def __init__(self, columns, rows, run_json):
+    def __init__(self, columns, rows, run_json, geometry_layout="", geometry=None):
         self.columns = list(columns)
         self.rows = rows                 # (rows, columns) float64
+        #: (rows, points, 4) float32: every member's points (x0, y0, dx, dy in m) at each row,
+        #: geometry.bin's frames (docs/outputs.md); None when the scene's output has no geometry
+        self.geometry = geometry if geometry_layout else None
+        self._geometry_layout = geometry_layout
         self._run_json = run_json
         self.meta = json.loads(run_json)
         self._index = {c: i for i, c in enumerate(self.columns)}
@@ -64,9 +70,11 @@ class Result:
         return pd.DataFrame(self.rows.copy(), columns=self.columns)
 
     def save(self, directory):
-        """Writes DIR/timeseries.csv and DIR/run.json, the files ``flexsim run`` writes (the same
-        C++ writer), each appearing only when complete."""
-        _core.write_run(os.fspath(directory), self.columns, self.rows, self._run_json)
+        """Writes DIR/timeseries.csv, DIR/run.json, and geometry.bin and geometry.json when there is
+        geometry: the files ``flexsim run`` writes (the same C++ writer), each appearing only when
+        complete, so that ``flexsim view DIR`` draws the run."""
+        geometry = self.geometry if self.geometry is not None else np.zeros((0, 0, 4), np.float32)
+        _core.write_run(os.fspath(directory), self.columns, self.rows, self._run_json, self._geometry_layout, geometry)
 
     def __repr__(self):
         return f"<flexsim.Result {self.meta['scene_name']!r}: {len(self)} rows, status {self.meta['status']}>"
@@ -178,7 +186,8 @@ class Simulation:
 
     def result(self):
         """The rows so far (since the last reset or run) as a Result."""
-        return Result(self._core.columns(), self._core.rows(), self._core.run_json())
+        return Result(self._core.columns(), self._core.rows(), self._core.run_json(), self._core.geometry_layout(),
+                      self._core.geometry())
 
     # ---- forward dynamics -----------------------------------------------------------------------
 

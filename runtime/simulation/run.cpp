@@ -87,7 +87,11 @@ void Simulation::emit_row(double t, const double* y) {
   guards_->at_row(plant_, t, controller());   // on the kinematics the row has just run
   if (estimator_) estimator_->at_row(row);
   t_reached_ = t;
-  if (keep_rows_) kept_.push_back(row);
+  if (keep_rows_) {
+    kept_.push_back(row);
+    const std::vector<float>& frame = rows_.geometry();
+    kept_geometry_.insert(kept_geometry_.end(), frame.begin(), frame.end());
+  }
   if (on_row_) on_row_(row);
 }
 

@@ -325,11 +325,10 @@ void RunFolder::flush_rows() {
 
 // ---- geometry.bin and geometry.json -------------------------------------------------------------
 
-namespace {
-/// geometry.json up to its frames and times: what two runs' geometries must share to continue one another
 std::string geometry_layout(const Simulation& run) {
   const OutputRows& rows = run.output_rows();
   const std::vector<Member>& members = rows.members();
+  if (members.empty()) return "";
   const int points = geometry_points(members);
   std::ostringstream h;
   h << "{\n  \"format\": \"flexsim-geometry 1\",\n";
@@ -355,17 +354,18 @@ std::string geometry_layout(const Simulation& run) {
   return h.str();
 }
 
+namespace {
 std::string previous_geometry_path(const std::string& dir) {
   const std::string bin = path_in(dir, "geometry.bin.partial");
   return fs::exists(bin) ? bin : path_in(dir, "geometry.bin");
 }
 }  // namespace
 
-std::string check_geometry_continues(const Simulation& run, const PreviousRun& previous) {
-  if (run.output_rows().members().empty()) return "";
+namespace {
+/// check_geometry_continues for a geometry of `layout` and `points`
+std::string check_layout_continues(const std::string& layout, int points, const PreviousRun& previous) {
   const std::string head_path = path_in(previous.dir, "geometry.json");
   std::string old;
-  const std::string layout = geometry_layout(run);
   if (!read_text(head_path, old) || old.compare(0, layout.size(), layout) != 0) {
     throw FolderError(head_path + ": missing or of another layout (members, frame, points): the earlier frames "
                       "cannot be continued; continue with the run's --geometry-points and --frame, or 0 for none");
@@ -373,25 +373,29 @@ std::string check_geometry_continues(const Simulation& run, const PreviousRun& p
   const std::string bin = previous_geometry_path(previous.dir);
   std::error_code ec;
   const auto size = fs::file_size(bin, ec);
-  const std::size_t need = static_cast<std::size_t>(previous.state.rows) * 16 * geometry_points(run.output_rows().members());
+  const std::size_t need = static_cast<std::size_t>(previous.state.rows) * 16 * points;
   if (ec || size < need) {
     throw FolderError(bin + ": fewer than the " + std::to_string(previous.state.rows) + " frames of the state");
   }
   return old;
 }
+}  // namespace
 
-void RunFolder::begin_geometry(const Simulation& run) {
-  const OutputRows& rows = run.output_rows();
-  const std::vector<Member>& members = rows.members();
-  const int points = geometry_points(members);
-  geo_head_ = geometry_layout(run);
+std::string check_geometry_continues(const Simulation& run, const PreviousRun& previous) {
+  if (run.output_rows().members().empty()) return "";
+  return check_layout_continues(geometry_layout(run), geometry_points(run.output_rows().members()), previous);
+}
+
+void RunFolder::begin_geometry(const std::string& layout, int points) {
+  geo_head_ = layout;
+  geo_frame_floats_ = static_cast<std::size_t>(4 * points);
   geo_times_.clear();
   if (!previous_dir_.empty()) {
     // a continued run: the earlier frames first, from a geometry of the same layout
     PreviousRun p;
     p.dir = previous_dir_;
     p.state.rows = previous_rows_;
-    const std::string old = check_geometry_continues(run, p);
+    const std::string old = check_layout_continues(layout, points, p);
     const std::string head_path = path_in(previous_dir_, "geometry.json");
     const std::string bin = previous_geometry_path(previous_dir_);
     std::ifstream in(bin, std::ios::binary);
@@ -423,9 +427,9 @@ void RunFolder::begin_geometry(const Simulation& run) {
   write_geometry_header();
 }
 
-void RunFolder::write_geometry(const std::vector<float>& frame, double t) {
-  const char* p = reinterpret_cast<const char*>(frame.data());   // float32 little-endian on this machine
-  geo_buffer_.insert(geo_buffer_.end(), p, p + frame.size() * sizeof(float));
+void RunFolder::write_geometry(const float* frame, double t) {
+  const char* p = reinterpret_cast<const char*>(frame);   // float32 little-endian on this machine
+  geo_buffer_.insert(geo_buffer_.end(), p, p + geo_frame_floats_ * sizeof(float));
   geo_times_.push_back(t);
   if (geo_buffer_.size() >= (1 << 20)) flush_rows();
 }
@@ -471,7 +475,13 @@ void RunFolder::finish(const std::string& state, const std::string& run_json) {
 
 void write_run_folder(const std::string& dir, const Simulation& run, const RunSource& source, bool force) {
   RunFolder folder(dir, run.columns(), force);
-  for (const std::vector<double>& row : run.rows()) folder.write_row(row);
+  const std::string layout = geometry_layout(run);
+  const int points = geometry_points(run.output_rows().members());
+  if (!layout.empty()) folder.begin_geometry(layout, points);
+  for (std::size_t r = 0; r < run.rows().size(); ++r) {
+    folder.write_row(run.rows()[r]);
+    if (!layout.empty()) folder.write_geometry(run.kept_geometry().data() + r * 4 * points, run.rows()[r][0]);
+  }
   folder.finish(state_text(run.run_state()), run.run_json(source));
 }
 
@@ -480,14 +490,14 @@ RunStatus run_in_folder(Simulation& run, RunFolder& folder, const RunSource& sou
   run.keep_rows(false);
   const bool geometry = !run.output_rows().members().empty();
   if (geometry) {
-    folder.begin_geometry(run);
+    folder.begin_geometry(geometry_layout(run), geometry_points(run.output_rows().members()));
   } else {   // a run continued in its own folder without geometry: the earlier run's would be stale
     remove_output(folder.dir(), "geometry.bin");
     remove_output(folder.dir(), "geometry.json");
   }
   run.on_row([&](const std::vector<double>& row) {
     folder.write_row(row);
-    if (geometry) folder.write_geometry(run.output_rows().geometry(), row[0]);
+    if (geometry) folder.write_geometry(run.output_rows().geometry().data(), row[0]);
     if (on_row) on_row(row);
   });
   const auto checkpoint = [&] { folder.checkpoint(state_text(run.run_state()), run.run_json(source)); };

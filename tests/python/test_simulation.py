@@ -43,6 +43,15 @@ def test_run_equals_the_command_line(tmp_path, name, t_end, options):
     assert res.columns == b["columns"] and res.t.dtype == np.float64 and res.t[-1] == t_end
     df = res.to_pandas()
     assert list(df.columns) == res.columns and np.array_equal(df["tip_defl_1"].to_numpy(), res["tip_defl_1"])
+    # the geometry: the CLI's files byte for byte (the same kinematics and writer), and flexsim view draws it
+    for f in ("geometry.bin", "geometry.json"):
+        assert (tmp_path / "py" / f).read_bytes() == (tmp_path / "cli" / f).read_bytes(), f
+    head = json.loads((tmp_path / "py" / "geometry.json").read_text())
+    assert res.geometry.shape == (len(res), head["points"], 4) and res.geometry.dtype == np.float32
+    assert res.geometry.tobytes() == (tmp_path / "cli" / "geometry.bin").read_bytes()
+    v = cli("view", tmp_path / "py")
+    assert v.stdout == "" and v.stderr.strip() == str(tmp_path / "py" / "view.html")
+    assert f'"frames": {len(res)},' in (tmp_path / "py" / "view.html").read_text()
 
 
 def test_advance_in_pieces_gives_the_same_rows_as_run():
@@ -218,3 +227,11 @@ def test_every_output_column_has_the_unit_docs_outputs_md_gives():
         columns = flexsim.Simulation(flexsim.Scene.load(scene_path(name + ".yaml")))._core.columns()
         assert set(columns) <= set(documented), (name, set(columns) - set(documented))
     assert column_unit("no_such_column") == ""
+
+
+def test_a_scene_without_geometry_saves_none(tmp_path):
+    scene = flexsim.Scene.load(scene_path("cantilever.yaml")).replace({"output.geometry_points": 0})
+    res = flexsim.Simulation(scene).run(t_end=0.2)
+    assert res.geometry is None
+    res.save(tmp_path / "py")
+    assert sorted(p.name for p in (tmp_path / "py").iterdir()) == ["run.json", "timeseries.csv"]

@@ -21,7 +21,8 @@
 //                       (stopped on request; interrupted_by() says by what).  Every output row
 //                       before the end is out, and nothing after it.
 //   rows                each output row goes to the row callback, if set, and is kept in
-//                       rows() unless keep_rows(false).
+//                       rows() unless keep_rows(false), with its geometry frame in
+//                       kept_geometry() when the outputs have geometry.
 //   run_state()         everything needed to continue: the integrated state at t() (bit for bit),
 //                       the output count, the energy record (E0, W is in the state), the
 //                       controller's counters and the integrator's settings and counts;
@@ -133,6 +134,9 @@ class Simulation {
   void on_row(RowCallback callback) { on_row_ = std::move(callback); }
   void keep_rows(bool keep) { keep_rows_ = keep; }
   const std::vector<std::vector<double>>& rows() const { return kept_; }
+  /// The geometry frames of rows() (OutputRows::geometry() at each), one after the other;
+  /// empty without geometry.
+  const std::vector<float>& kept_geometry() const { return kept_geometry_; }
 
   /// See the header comment.  Returns status(): Running (t_target < t_end reached),
   /// Completed (t_end reached), Interrupted, Failed or Refused (failure() says why; the rows
@@ -213,6 +217,7 @@ class Simulation {
   RowCallback on_row_;
   bool keep_rows_ = true;
   std::vector<std::vector<double>> kept_;
+  std::vector<float> kept_geometry_;
   std::atomic<bool> stop_requested_{false};
   std::atomic<int> stop_signal_{0};
   std::function<bool()> stop_check_;
@@ -271,11 +276,13 @@ class RunFolder {
   void finish(const std::string& run_json) { finish("", run_json); }
   const std::string& dir() const { return dir_; }
 
-  /// Starts geometry.bin for the rows of `run` (which has geometry); a continued run's earlier
-  /// frames are copied from the previous folder's geometry.bin (or .partial), which must have
-  /// the same members and frame.  Throws FolderError.
-  void begin_geometry(const Simulation& run);
-  void write_geometry(const std::vector<float>& frame, double t);
+  /// Starts geometry.bin, frames of `points` points, with geometry.json from `layout`
+  /// (geometry_layout() of the run); a continued run's earlier frames are copied from the
+  /// previous folder's geometry.bin (or .partial), which must have the same layout.  Throws
+  /// FolderError.
+  void begin_geometry(const std::string& layout, int points);
+  /// Appends the frame of the row at t (16 * points bytes: `points` times x0, y0, dx, dy).
+  void write_geometry(const float* frame, double t);
 
  private:
   void flush_rows();
@@ -287,9 +294,14 @@ class RunFolder {
   long previous_rows_ = 0;
   std::unique_ptr<AtomicFile> geo_;
   std::string geo_head_;           // geometry.json without its frames and times
+  std::size_t geo_frame_floats_ = 0;
   std::vector<double> geo_times_;
   std::vector<char> geo_buffer_;
 };
+
+/// geometry.json up to its frames and times (members, frame, points, the scene and its digest):
+/// what two runs' geometries share to continue one another; "" when `run` has no geometry.
+std::string geometry_layout(const Simulation& run);
 
 /// Whether `run`'s geometry can continue the previous run's (the same members, frame and points,
 /// and its frames up to the state): nothing to check without geometry.  Throws FolderError;
@@ -308,7 +320,7 @@ struct RunFiles {
 };
 RunFiles read_run_files(const std::string& dir);
 
-/// Writes a run's kept rows, state and run.json into DIR (RunFolder).
+/// Writes a run's kept rows (and their geometry frames), state and run.json into DIR (RunFolder).
 void write_run_folder(const std::string& dir, const Simulation& run, const RunSource& source, bool force = false);
 
 /// Runs `run` to its end into `folder`: rows as they come (and to `on_row`, if set), a
