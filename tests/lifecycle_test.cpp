@@ -214,13 +214,14 @@ struct Proc {
   fs::path err;
 };
 
-Proc spawn(const std::vector<std::string>& args, const fs::path& err) {
+/// The executable with `args`, its stderr to `err`, its stdout to `out` (default: /dev/null).
+Proc spawn(const std::vector<std::string>& args, const fs::path& err, const fs::path& out = "/dev/null") {
   const pid_t pid = fork();
   if (pid == 0) {
     const int fd = open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     dup2(fd, 2);
-    const int nul = open("/dev/null", O_WRONLY);
-    dup2(nul, 1);
+    const int o = open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(o, 1);
     std::vector<char*> argv{const_cast<char*>(kBin.c_str())};
     for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
     argv.push_back(nullptr);
@@ -239,14 +240,16 @@ int wait_for(const Proc& p) {
 
 struct Result {
   int code;
-  std::string err;
+  std::string err, out;
 };
 
 Result run_cli(const std::vector<std::string>& args) {
   const fs::path err = fs::temp_directory_path() / ("flexsim_lifecycle_err_" + std::to_string(::getpid()));
-  const int code = wait_for(spawn(args, err));
-  Result r{code, read_text(err)};
+  const fs::path out = fs::temp_directory_path() / ("flexsim_lifecycle_out_" + std::to_string(::getpid()));
+  const int code = wait_for(spawn(args, err, out));
+  Result r{code, read_text(err), read_text(out)};
   fs::remove(err);
+  fs::remove(out);
   return r;
 }
 
@@ -354,6 +357,53 @@ TEST(Lifecycle, KilledRunResumesFromItsLastCheckpoint) {
   EXPECT_EQ(rows.back().substr(0, 4), "400,");
   fs::remove_all(out);
   fs::remove_all(ref);
+  fs::remove(out.string() + ".err");
+}
+
+// flexsim view on a killed run (docs/outputs.md): its whole frames so far, in DIR.view.html beside
+// the folder (nothing written into it), with the refusals of a finished run's files for the
+// partial ones: another scene, another system digest, other times.  tests/viewer_test.py draws it.
+TEST(Lifecycle, AKilledRunIsViewedSoFarAndItsPartialFilesAreCheckedAsAFinishedRunsAre) {
+  const fs::path out = fresh_dir("killview"), page = out.string() + ".view.html";
+  const Proc p = spawn({"run", scene_path("case1.yaml"), "--out", out.string(), "--t-end", "100000",
+                        "--checkpoint-every", "100"},
+                       out.string() + ".err");
+  wait_until_state(out, 200);
+  kill(p.pid, SIGKILL);
+  EXPECT_EQ(wait_for(p), 1000 + SIGKILL);
+  ASSERT_EQ(json_value(read_text(out / "run.json"), "status"), "\"running\"");
+  const Result r = run_cli({"view", out.string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find(out.string() + ": partial: run.json says running (the run is still going, or was killed)"),
+            std::string::npos) << r.out;
+  EXPECT_EQ(r.err, page.string() + "\n");
+  EXPECT_FALSE(fs::exists(out / "view.html"));
+  // as many frames as geometry.bin.partial has whole frames and timeseries.csv.partial rows
+  const std::string head = read_text(out / "geometry.json"), html = read_text(page);
+  const long frame_bytes = std::stol(json_value(head, "frame_bytes"));
+  const long frames = std::min(static_cast<long>(fs::file_size(out / "geometry.bin.partial")) / frame_bytes,
+                               static_cast<long>(whole_rows(out / "timeseries.csv.partial").size()));
+  EXPECT_GE(frames, 101);
+  EXPECT_NE(html.find("\"partial\": true"), std::string::npos);
+  EXPECT_NE(html.find("\"frames\": " + std::to_string(frames) + ","), std::string::npos);
+  // the partial files of two runs are refused as the finished ones are
+  const auto refused = [&](const std::string& from, const std::string& to, const std::string& why) {
+    std::string edited = head;
+    ASSERT_NE(edited.find(from), std::string::npos) << from;
+    edited.replace(edited.find(from), from.size(), to);
+    std::ofstream(out / "geometry.json") << edited;
+    const Result v = run_cli({"view", out.string()});
+    EXPECT_EQ(v.code, 2) << from;
+    EXPECT_NE(v.err.find(why), std::string::npos) << v.err;
+    EXPECT_NE(v.err.find("not of the run beside it"), std::string::npos) << v.err;
+  };
+  fs::remove(page);
+  refused("\"scene_name\": \"case1\"", "\"scene_name\": \"case2\"", "scene case2, run.json's case1");
+  const std::string digest = "\"system_digest\": \"" + json_value(head, "system_digest").substr(1, 4);
+  refused(digest, "\"system_digest\": \"zzzz", "system digest zzzz");
+  refused("\"times\": [0, 2,", "\"times\": [0, 2.5,", "frame 1 at t = 2.5 s, row 1 of " + (out / "timeseries.csv.partial").string());
+  EXPECT_FALSE(fs::exists(page));
+  fs::remove_all(out);
   fs::remove(out.string() + ".err");
 }
 

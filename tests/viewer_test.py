@@ -9,7 +9,14 @@ On a short run of case 1 (600 s): the page loads without console errors or excep
 the drawn tip of the last unit is where the CSV's x_e, y_e put it (the pixel at the page's own
 transform of that point, zoomed to 40 px/m, has the tip's colour, one 14 px away has not); scrubbing to the end
 changes the picture (and the tip is where the CSV's last row puts it); play advances time.  The
-frame rate while playing is printed as a benchmark figure (not asserted).  Chromium is started
+frame rate while playing is printed as a benchmark figure (not asserted).
+
+Runs still going or killed (run.json says running; geometry.bin.partial, timeseries.csv.partial):
+a run SIGKILLed after some frames is drawn up to its last whole frame that has its row (counted
+here from the files' sizes and lines), its page says so and goes beside the folder, which stays
+as it was; the same run with its last frame cut in half and half a row appended is drawn to the
+frame before; a run viewed again and again while it runs is drawn so far each time, and ends
+with the files of an undisturbed run, byte for byte.  Chromium is started
 and stopped here: it is closed over the protocol, then killed by its pid if it lingers.
 """
 import base64
@@ -224,6 +231,92 @@ def main():
             js("flexsimView.setFrame(Math.round(flexsimView.frames * 0.3)); flexsimView.setMagnification(20)")
             r = browser.send("Page.captureScreenshot", {"format": "png"}, session=s)
             pathlib.Path(shot).write_bytes(base64.b64decode(r["data"]))
+
+        # ---- runs still going or killed: their whole frames so far --------------------------------
+        def navigate(page):
+            browser.send("Page.navigate", {"url": page.as_uri()}, session=s)
+            browser.wait_event("Page.loadEventFired")
+
+        def whole_rows(d):   # the lines of timeseries.csv.partial that end with a newline
+            text = (d / "timeseries.csv.partial").read_text()
+            return list(csv.DictReader(text[:text.rfind("\n") + 1].splitlines()))
+
+        def frame_bytes(d):
+            return json.loads((d / "geometry.json").read_text())["frame_bytes"]
+
+        def folder_state(d):
+            return sorted((p.name, p.stat().st_size, p.stat().st_mtime_ns) for p in d.iterdir())
+
+        def view_partial(d, label, expect_frames, expect_rows):
+            """flexsim view on a partial run: exit 0, partial on stdout, the page beside the folder,
+            drawing `expect_frames` frames, the last at the tip of expect_rows[-1]."""
+            before = folder_state(d)
+            r = subprocess.run([str(exe), "view", str(d)], capture_output=True, text=True)
+            page = d.parent / (d.name + ".view.html")
+            check(r.returncode == 0 and "partial" in r.stdout and "killed" in r.stdout,
+                  f"{label}: flexsim view exits 0 and says on stdout the run is partial: {r.stdout.strip()!r} {r.stderr.strip()!r}")
+            check(folder_state(d) == before and page.exists(),
+                  f"{label}: nothing written into the run folder; the page is {page.name} beside it")
+            navigate(page)
+            check(js("flexsimView.partial") is True and js("flexsimView.frames") == expect_frames,
+                  f"{label}: the page holds the {expect_frames} whole frames with their rows: {js('flexsimView.frames')}")
+            note = js("document.getElementById('partial').hidden ? '' : document.getElementById('partial').textContent")
+            t_last = float(expect_rows[-1]["t"])
+            check("Partial run" in note and "still going or was killed" in note and f"t = {t_last:g} s" in note,
+                  f"{label}: the page says plainly it is partial, to t = {t_last:g} s: {note!r}")
+            js("flexsimView.setFrame(flexsimView.frames - 1)")
+            check(js("flexsimView.time") == t_last, f"{label}: its last frame is at the last row's t = {t_last:g} s")
+            tip_pixel_check(expect_rows[-1], f"{label}, the last frame")
+
+        case1 = str(src / "scenes/case1.yaml")
+        killed = tmp / "killed"
+        # no --checkpoint-every: geometry.json counts the first frame only, the frames follow in 64 KiB of rows
+        proc = subprocess.Popen([str(exe), "run", case1, "--t-end", "100000", "--out", str(killed)],
+                                stderr=subprocess.DEVNULL)
+        while proc.poll() is None and len(whole_rows(killed) if (killed / "run.json").exists() else []) < 200:
+            time.sleep(0.05)
+        proc.kill()   # SIGKILL: this test's own run, by its pid
+        proc.wait()
+        rows_k = whole_rows(killed)
+        frames_k = min((killed / "geometry.bin.partial").stat().st_size // frame_bytes(killed), len(rows_k))
+        check(json.loads((killed / "run.json").read_text())["status"] == "running" and
+              json.loads((killed / "geometry.json").read_text())["frames"] < frames_k,
+              f"killed: run.json says running, its header counts fewer frames than the {frames_k} written")
+        view_partial(killed, "killed", frames_k, rows_k[:frames_k])
+        # its last frame cut in half and half a row appended: drawn to the frame before
+        cut = tmp / "cut"
+        shutil.copytree(killed, cut)
+        with open(cut / "geometry.bin.partial", "r+b") as f:
+            f.truncate((frames_k - 1) * frame_bytes(cut) + frame_bytes(cut) // 2)
+        with open(cut / "timeseries.csv.partial", "a") as f:
+            f.write("123456,0.5")
+        view_partial(cut, "a half frame and a half row", frames_k - 1, rows_k[:frames_k - 1])
+
+        # a run viewed while it runs: its frames so far each time (beyond its header's first one), the run undisturbed
+        live, ref = tmp / "live", tmp / "live_ref"
+        args = ["--t-end", "2000"]
+        proc = subprocess.Popen([str(exe), "run", case1, *args, "--out", str(live)], stderr=subprocess.DEVNULL)
+        seen = []
+        while proc.poll() is None:
+            if (live / "run.json").exists() and whole_rows(live):
+                r = subprocess.run([str(exe), "view", str(live)], capture_output=True, text=True)
+                if proc.poll() is None:   # still running when the view ended
+                    check(r.returncode == 0 and "partial" in r.stdout and r.stderr.strip() == str(live) + ".view.html",
+                          f"live: flexsim view while running: {r.stdout.strip()!r} {r.stderr.strip()!r}")
+                    seen.append(int(r.stdout.split(" frames")[0].rsplit(" ", 1)[1]))
+            time.sleep(0.2)
+        check(proc.returncode == 0 and len(seen) >= 2 and seen == sorted(seen) and seen[-1] > 1,
+              f"live: viewed {len(seen)} times while running, frames {seen} so far each time")
+        subprocess.run([str(exe), "run", case1, *args, "--out", str(ref)], check=True, stderr=subprocess.DEVNULL)
+        for name in ("timeseries.csv", "geometry.bin", "geometry.json"):
+            check((live / name).read_bytes() == (ref / name).read_bytes(), f"live: its {name} is an undisturbed run's, byte for byte")
+        with open(ref / "timeseries.csv") as f:
+            rows_ref = list(csv.DictReader(f))
+        navigate(live.parent / "live.view.html")
+        n = js("flexsimView.frames")
+        check(js("flexsimView.partial") is True and n == seen[-1], f"live: the last page written while running holds {seen[-1]} frames: {n}")
+        js("flexsimView.setFrame(flexsimView.frames - 1)")
+        tip_pixel_check(rows_ref[n - 1], "live, the last frame of the last page")
         errors = [e for e in browser.events
                   if e.get("method") == "Runtime.exceptionThrown"
                   or (e.get("method") == "Runtime.consoleAPICalled" and e["params"]["type"] in ("error", "assert"))

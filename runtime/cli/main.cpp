@@ -106,8 +106,10 @@ const std::vector<CommandSpec>& commands() {
         {"--points", "LIST", "METHOD:RTOL pairs, comma-separated, instead of the grid of --methods and --rtols"},
         {"--ref-step", "H", "the reference's fixed rk8 step in s (default: 0.05 / the spectral radius, dividing the output interval)"}},
        cmd_wp},
-      {"view", "DIR", "write DIR/view.html: the run's motion in a browser, one self-contained file (docs/outputs.md)",
-       {{"--every", "N", "embed every N-th frame and row only (default 1: all), for a smaller page"}},
+      {"view", "DIR", "write DIR/view.html: the run's motion in a browser, one self-contained file (docs/outputs.md); "
+                      "of a run still going or killed, its frames so far, to DIR.view.html beside the folder",
+       {{"--every", "N", "embed every N-th frame and row only (default 1: all), for a smaller page"},
+        {"--out", "FILE", "write the page to FILE instead"}},
        cmd_view},
   };
   return table;
@@ -426,8 +428,12 @@ int cmd_view(const Args& a) {
     if (!(n >= 1 && n == std::floor(n) && n <= 1e9)) throw UsageError("--every must be an integer >= 1");
     every = static_cast<int>(n);
   }
-  const std::string out = cli::write_view(a.scene, every);
-  std::fprintf(stderr, "%s\n", out.c_str());
+  const cli::View v = cli::write_view(a.scene, every, a.get("--out"));
+  if (v.partial) {
+    std::printf("%s: partial: run.json says running (the run is still going, or was killed): %ld frames to t = %.6g s "
+                "of t_end = %.6g s\n", a.scene.c_str(), v.frames, v.t_last, v.t_end);
+  }
+  std::fprintf(stderr, "%s\n", v.path.c_str());
   return 0;
 }
 

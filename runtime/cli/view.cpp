@@ -44,12 +44,11 @@ std::string script_safe(std::string s) {
 
 }  // namespace
 
-std::string write_view(const std::string& dir, int every) {
-  const fs::path d(dir);
+View write_view(const std::string& dir, int every, const std::string& out) {
   if (every < 1) throw ViewError("--every must be >= 1");
   RunFiles f;
   try {
-    f = read_run_files(dir);
+    f = read_run_files(dir, true);
   } catch (const FolderError& e) {
     throw ViewError(e.what());
   }
@@ -82,7 +81,8 @@ std::string write_view(const std::string& dir, int every) {
   std::string cols_json = "[";
   for (std::size_t j = 0; j < columns.size(); ++j) cols_json += (j ? ", " : "") + json_string(columns[j]);
   cols_json += "]";
-  const std::string data = "{\"geometry\": " + h + ",\n\"run\": " + run + ",\n\"csv\": {\"columns\": " + cols_json +
+  const std::string data = "{\"geometry\": " + h + ",\n\"run\": " + run + ",\n\"partial\": " + (f.partial ? "true" : "false") +
+                           ",\n\"csv\": {\"columns\": " + cols_json +
                            ", \"rows\": " + std::to_string(keep.size()) + "},\n\"geometry_b64\": \"" +
                            base64(g.data(), g.size()) + "\",\n\"csv_b64\": \"" +
                            base64(reinterpret_cast<const char*>(c.data()), c.size() * sizeof(double)) + "\"}";
@@ -90,9 +90,26 @@ std::string write_view(const std::string& dir, int every) {
   const std::string mark = "__FLEXSIM_DATA__";
   const std::size_t at = page.find(mark);
   page.replace(at, mark.size(), script_safe(data));
-  const std::string out = (d / "view.html").string();
-  write_file_atomic(out, page);
-  return out;
+  View v;
+  if (!out.empty()) {
+    v.path = out;
+  } else if (f.partial) {   // beside the folder: DIR.view.html
+    const fs::path d = fs::absolute(dir).lexically_normal();
+    const fs::path folder = d.has_filename() ? d : d.parent_path();
+    v.path = (folder.parent_path() / (folder.filename().string() + ".view.html")).string();
+  } else {
+    v.path = (fs::path(dir) / "view.html").string();
+  }
+  try {
+    write_file_atomic(v.path, page);
+  } catch (const std::runtime_error& e) {
+    throw ViewError(e.what());
+  }
+  v.partial = f.partial;
+  v.frames = static_cast<long>(keep.size());
+  v.t_last = rows[keep.back()][0];
+  v.t_end = std::strtod(run.substr(run.find("\"t_end\": ") + 9).c_str(), nullptr);
+  return v;
 }
 
 }  // namespace flexsim::cli

@@ -563,20 +563,41 @@ std::string json_value(const std::string& text, const std::string& key) {
 
 }  // namespace
 
-RunFiles read_run_files(const std::string& dir) {
+namespace {
+/// read_run_files; `retry`: once more if a run ends (renames its .partial files) while being read
+RunFiles read_run_files(const std::string& dir, bool partial_ok, bool retry) {
   const fs::path d(dir);
   const std::string no_geometry = ": the run wrote no geometry (run it again with --geometry-points K >= 2)";
-  const std::string head = read_file(d / "geometry.json", no_geometry);
-  const std::string bin = read_file(d / "geometry.bin", no_geometry);
-  const std::string csv_text = read_file(d / "timeseries.csv", "");
   const std::string run = read_file(d / "run.json", "");
+  // a run still going or killed: run.json says "running", its rows and frames so far are in the
+  // .partial files (or, in the moment between their renaming and run.json's, in the final ones)
+  std::error_code ec;
+  const bool partial = json_value(run, "status") == "running";
+  if (partial && !partial_ok) {
+    throw FolderError((d / "run.json").string() + ": status running: the run is still going or was killed, its frames " +
+                      "are in geometry.bin.partial (flexsim view " + dir + " draws them so far; continue a killed run " +
+                      "with flexsim run SCENE --from " + dir + ")");
+  }
+  const auto newest = [&](const char* name) {
+    const fs::path p = d / (std::string(name) + ".partial");
+    return partial && fs::exists(p, ec) ? p : d / name;
+  };
+  const fs::path gfile = newest("geometry.bin"), cfile = newest("timeseries.csv");
+  // the header first: the frames it counts were written before it (RunFolder::checkpoint)
+  const std::string head = read_file(d / "geometry.json", no_geometry);
+  std::string bin, csv_text;
+  if (!read_text(gfile, bin) || !read_text(cfile, csv_text)) {
+    if (partial && retry) return read_run_files(dir, partial_ok, false);   // a .partial renamed meanwhile: the run has just ended
+    bin = read_file(gfile, no_geometry), csv_text = read_file(cfile, "");   // the error, naming the file
+  }
+  if (partial) csv_text.erase(csv_text.rfind('\n') + 1);   // whole lines only (npos + 1 = 0: none)
   const long frames = std::atol(json_value(head, "frames").c_str());
   const long frame_bytes = std::atol(json_value(head, "frame_bytes").c_str());
-  const std::string gpath = (d / "geometry.bin").string(), hpath = (d / "geometry.json").string();
+  const std::string gpath = gfile.string(), hpath = (d / "geometry.json").string(), cpath = cfile.string();
   if (json_value(head, "format") != "flexsim-geometry 1" || frame_bytes <= 0) {
     throw FolderError(hpath + ": not a flexsim geometry header (format \"flexsim-geometry 1\")");
   }
-  if (static_cast<long>(bin.size()) != frames * frame_bytes) {
+  if (!partial && static_cast<long>(bin.size()) != frames * frame_bytes) {
     throw FolderError(gpath + ": " + std::to_string(bin.size()) + " bytes, its header " + hpath + " says " +
                     std::to_string(frames) + " frames of " + std::to_string(frame_bytes));
   }
@@ -585,7 +606,6 @@ RunFiles read_run_files(const std::string& dir) {
   if (json_value(head, "scene_name") != json_value(run, "scene_name")) {
     throw FolderError(hpath + ": scene " + json_value(head, "scene_name") + ", run.json's " + json_value(run, "scene_name") + stale);
   }
-  std::error_code ec;
   if (fs::exists(d / "state.txt", ec)) {
     const std::string state = read_file(d / "state.txt", "");
     const std::size_t at = state.find("\nsystem_digest ");
@@ -611,19 +631,25 @@ RunFiles read_run_files(const std::string& dir) {
     for (std::string v; std::getline(ls, v, ',');) {
       char* end = nullptr;
       r.push_back(std::strtod(v.c_str(), &end));
-      if (v.empty() || *end != '\0') throw FolderError((d / "timeseries.csv").string() + ": not a number: '" + v + "'");
+      if (v.empty() || *end != '\0') throw FolderError(cpath + ": not a number: '" + v + "'");
     }
-    if (r.size() != columns.size()) throw FolderError((d / "timeseries.csv").string() + ": a row of " + std::to_string(r.size()) + " values, " + std::to_string(columns.size()) + " columns");
+    if (r.size() != columns.size()) throw FolderError(cpath + ": a row of " + std::to_string(r.size()) + " values, " + std::to_string(columns.size()) + " columns");
     rows.push_back(std::move(r));
   }
-  const std::string cpath = (d / "timeseries.csv").string();
-  if (static_cast<long>(rows.size()) != frames) {
+  // a partial run: as many whole frames as it has whole rows (either file may be ahead of the other)
+  long shown = frames;
+  if (partial) {
+    shown = std::min(static_cast<long>(bin.size()) / frame_bytes, static_cast<long>(rows.size()));
+    if (shown == 0) throw FolderError(gpath + ": no whole frame with its row yet (the run has just started?)");
+    bin.resize(static_cast<std::size_t>(shown * frame_bytes));
+    rows.resize(static_cast<std::size_t>(shown));
+  } else if (static_cast<long>(rows.size()) != frames) {
     throw FolderError(hpath + ": " + std::to_string(frames) + " frames, " + cpath + " " + std::to_string(rows.size()) + " rows" + stale);
   }
-  {
+  {   // the header's times, as far as they go (a partial run's header is of its last checkpoint)
     const std::size_t at = head.find("\"times\": [");
     std::istringstream ts(at == std::string::npos ? "" : head.substr(at + 10));
-    for (long k = 0; k < frames; ++k) {
+    for (long k = 0; k < std::min(frames, shown); ++k) {
       double t = NAN;
       char sep = 0;
       ts >> t >> sep;
@@ -634,13 +660,17 @@ RunFiles read_run_files(const std::string& dir) {
   }
   RunFiles f;
   f.geometry_json = head;
-  f.geometry_bin = bin;
+  f.geometry_bin = std::move(bin);
   f.run_json = run;
   f.columns = std::move(columns);
   f.rows = std::move(rows);
-  f.frames = frames;
+  f.frames = shown;
   f.frame_bytes = frame_bytes;
+  f.partial = partial;
   return f;
 }
+}  // namespace
+
+RunFiles read_run_files(const std::string& dir, bool partial_ok) { return read_run_files(dir, partial_ok, true); }
 
 }  // namespace flexsim

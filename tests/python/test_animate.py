@@ -62,3 +62,20 @@ def test_a_folder_mixing_two_runs_is_refused(case3, tmp_path):
     assert not (tmp_path / "x.gif").exists()
     r = cli("animate", case3, "--out", tmp_path / "x.png", check=False)
     assert r.returncode == 2 and ".gif or an .mp4" in r.stderr
+
+
+def test_a_run_still_going_or_killed_is_refused_with_what_to_do(case3, tmp_path):
+    # what a killed run leaves (run.json "running", the .partial files): flexsim view draws it so
+    # far (tests/viewer_test.py), an animation waits for the whole run
+    killed = tmp_path / "killed"
+    shutil.copytree(case3, killed)
+    for f in ("geometry.bin", "timeseries.csv"):
+        (killed / f).rename(killed / (f + ".partial"))
+    run = json.loads((killed / "run.json").read_text())
+    run["status"] = "running"
+    (killed / "run.json").write_text(json.dumps(run))
+    r = cli("animate", killed, "--out", tmp_path / "x.gif", check=False)
+    assert r.returncode == 2 and not (tmp_path / "x.gif").exists()
+    assert "status running: the run is still going or was killed" in r.stderr and "--from" in r.stderr, r.stderr
+    v = cli("view", killed)
+    assert "partial" in v.stdout and (tmp_path / "killed.view.html").exists() and not (killed / "view.html").exists()

@@ -312,13 +312,19 @@ std::string check_geometry_continues(const Simulation& run, const PreviousRun& p
 /// CSV's columns and rows.  The one check that the files are of one run: the geometry's scene is
 /// run.json's, its system digest state.txt's (if there), its size its header's, and its frames
 /// the CSV's rows at the same times.  Throws FolderError naming the file and the reason.
+/// A run still going or killed (run.json says "running", its frames in geometry.bin.partial) is
+/// refused unless `partial_ok`; then its whole frames and rows so far are read (`partial`):
+/// geometry.bin.partial up to its last whole frame, timeseries.csv.partial up to its last whole
+/// line, as many of each as both have.  The header's frames and times, written at the last
+/// checkpoint, may count fewer: its times are checked as far as they go.  Nothing is written.
 struct RunFiles {
   std::string geometry_json, geometry_bin, run_json;
   std::vector<std::string> columns;
   std::vector<std::vector<double>> rows;
   long frames = 0, frame_bytes = 0;
+  bool partial = false;   ///< the whole frames so far of a run still going or killed
 };
-RunFiles read_run_files(const std::string& dir);
+RunFiles read_run_files(const std::string& dir, bool partial_ok = false);
 
 /// Writes a run's kept rows (and their geometry frames), state and run.json into DIR (RunFolder).
 void write_run_folder(const std::string& dir, const Simulation& run, const RunSource& source, bool force = false);
