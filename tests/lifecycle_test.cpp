@@ -407,6 +407,38 @@ TEST(Lifecycle, AKilledRunIsViewedSoFarAndItsPartialFilesAreCheckedAsAFinishedRu
   fs::remove(out.string() + ".err");
 }
 
+// A run in progress writes its rows and frames at least every second (not only every 64 KiB), and
+// flexsim view draws them while it runs.  Case 1 with a row every 20 s: 11 rows a second on this
+// machine under load (28 rows after 2.5 s), 64 KiB (225 rows) only after 10-20 s.
+TEST(Lifecycle, ARunInProgressIsViewedWithItsRowsOfTheLastSecond) {
+  std::string text = read_text(scene_path("case1.yaml"));
+  const std::string dt = "output_dt: 2,";
+  ASSERT_NE(text.find(dt), std::string::npos);
+  text.replace(text.find(dt), dt.size(), "output_dt: 20,");
+  const fs::path dir = fresh_dir("live"), out = dir / "out";
+  fs::create_directories(dir);
+  std::ofstream(dir / "slow_rows.yaml") << text;
+  const Proc p = spawn({"run", (dir / "slow_rows.yaml").string(), "--out", out.string(), "--t-end", "1e6"},
+                       dir / "run.err");
+  wait_until_state(out, 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(2500));
+  const Result r = run_cli({"view", out.string()});
+  const std::size_t rows = whole_rows(out / "timeseries.csv.partial").size();
+  EXPECT_EQ(waitpid(p.pid, nullptr, WNOHANG), 0);   // still running
+  kill(p.pid, SIGKILL);
+  EXPECT_EQ(wait_for(p), 1000 + SIGKILL);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_GT(rows, 1u);      // the first row is written at the start, the others by the second
+  EXPECT_LT(rows, 225u);    // before the first 64 KiB
+  const std::size_t at = r.out.find("frames to t = ");
+  ASSERT_NE(at, std::string::npos) << r.out;
+  const long frames = std::stol(r.out.substr(r.out.rfind(' ', at - 2) + 1));
+  EXPECT_GT(frames, 1) << r.out;
+  EXPECT_LE(static_cast<std::size_t>(frames), rows) << r.out;
+  std::printf("a run viewed after 2.5 s: %zu rows, %ld frames drawn\n", rows, frames);
+  fs::remove_all(dir);   // the page too: dir/out.view.html
+}
+
 // case 1 with a free length: the deployable segment is thrown to its end stop within 25 s and
 // the integrator gives up (cli_test.cpp checks the diagnostic)
 TEST(Lifecycle, AFailedRunLeavesWholeRowsItsStateAndRunJson) {

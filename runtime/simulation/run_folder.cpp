@@ -1,6 +1,7 @@
 // A run's folder (the folder rule, whole CSV rows, checkpoints) and the state file state.txt:
 // the lifecycle of run.hpp on disk.
 #include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <cstdint>
@@ -306,10 +307,12 @@ void RunFolder::write_row(const std::vector<double>& row) {
     buffer_ += buf;
   }
   buffer_ += '\n';
-  if (buffer_.size() >= (1 << 16)) flush_rows();
+  // every 64 KiB, and at least every second for a reader watching the run (flexsim view)
+  if (buffer_.size() >= (1 << 16) || std::chrono::steady_clock::now() - flushed_ >= std::chrono::seconds(1)) flush_rows();
 }
 
 void RunFolder::flush_rows() {
+  flushed_ = std::chrono::steady_clock::now();
   if (geo_ && !geo_buffer_.empty()) {   // whole frames, with one write
     if (std::fwrite(geo_buffer_.data(), 1, geo_buffer_.size(), geo_->get()) != geo_buffer_.size()) {
       throw FolderError("cannot write " + path_in(dir_, "geometry.bin.partial") + ": " + std::strerror(errno));

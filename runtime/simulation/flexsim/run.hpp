@@ -37,6 +37,7 @@
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -252,7 +253,8 @@ PreviousRun read_previous_run(const std::string& dir);
 /// deleted whenever a run starts in DIR (continued or not).
 /// Continuing a run (`previous`: its rows come first) into its own folder needs no force.
 ///   timeseries.csv   written to timeseries.csv.partial in whole rows (a row buffer flushed
-///                    with one write), renamed by finish(); a killed run leaves whole rows.
+///                    with one write every 64 KiB and at least every second), renamed by
+///                    finish(); a killed run leaves whole rows.
 ///   state.txt        the state at the last checkpoint or at the end (state_text()).
 ///   run.json         written at the start and at every checkpoint with status "running",
 ///                    and by finish() with the final status.
@@ -290,6 +292,7 @@ class RunFolder {
   std::string dir_, json_path_, state_path_;
   std::unique_ptr<AtomicFile> csv_;
   std::string buffer_;
+  std::chrono::steady_clock::time_point flushed_;   // the last flush_rows()
   std::string previous_dir_;
   long previous_rows_ = 0;
   std::unique_ptr<AtomicFile> geo_;
