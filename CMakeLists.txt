@@ -73,6 +73,7 @@ flexsim_runtime_options(flexsim_dynamics)
 add_library(flexsim_simulation STATIC
   runtime/simulation/plant.cpp
   runtime/simulation/integrator.cpp
+  runtime/simulation/exponential_adams.cpp
   runtime/simulation/serial_ops.cpp
   runtime/simulation/control.cpp
   runtime/simulation/output_rows.cpp

@@ -293,7 +293,8 @@ TEST(Cli, WorkPrecisionOnAShortRun) {
     std::vector<std::string> f;
     std::stringstream ls(line);
     for (std::string v; std::getline(ls, v, ',');) f.push_back(v);
-    ASSERT_EQ(f.size(), 11u) << line;
+    ASSERT_EQ(f.size(), 12u) << line;
+    EXPECT_EQ(f[11], "0") << line;   // max_step: none
     EXPECT_EQ(f[2], "completed") << line;
     err[f[0]].push_back(std::stod(f[8]));
   }
@@ -309,11 +310,17 @@ TEST(Cli, WorkPrecisionOnAShortRun) {
   EXPECT_LT(std::stod(json.substr(json.find(key) + key.size())), 1e-10);
   // --points: those (method, rtol) pairs only, in their order; a pair without its colon is refused
   const fs::path pts = fresh_dir("wp_points");
-  ASSERT_EQ(run("wp " + scene("case1.yaml") + " --out " + pts.string() + " --t-end 2 --points dopri5:1e-6,adams:1e-8").code, 0);
+  // exp-adams:H: the step H (wp.csv's max_step), at the scene's rtol
+  ASSERT_EQ(run("wp " + scene("case1.yaml") + " --out " + pts.string() +
+                " --t-end 2 --points dopri5:1e-6,adams:1e-8,exp-adams:0.01").code, 0);
   std::ifstream pin(pts / "wp.csv");
-  std::vector<std::string> rows;
-  for (std::string l; std::getline(pin, l);) rows.push_back(l.substr(0, l.find(",completed")));
-  EXPECT_EQ(rows, (std::vector<std::string>{rows.at(0), "dopri5,9.9999999999999995e-07", "adams,1e-08"}));
+  std::vector<std::string> rows, steps;
+  for (std::string l; std::getline(pin, l);) {
+    rows.push_back(l.substr(0, l.find(",completed")));
+    steps.push_back(l.substr(l.rfind(',') + 1));
+  }
+  EXPECT_EQ(rows, (std::vector<std::string>{rows.at(0), "dopri5,9.9999999999999995e-07", "adams,1e-08", "exp-adams,1e-10"}));
+  EXPECT_EQ(steps, (std::vector<std::string>{"max_step", "0", "0", "0.01"}));
   EXPECT_EQ(run("wp " + scene("case1.yaml") + " --out " + pts.string() + " --points adams").code, 2);
 }
 

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "flexsim/exponential_adams.hpp"
 #include "flexsim/integrator.hpp"
 #include "flexsim/plant.hpp"
 
@@ -120,6 +121,7 @@ TEST(EveryMethod, FollowsTheCantileverClosedForm) {
     IntegratorOptions opt;
     opt.method = mn.method;
     opt.rtol = 1e-10;
+    if (fixed_step_method(mn.name)) opt.max_step = 0.02;   // omega h = 0.18
     double worst = 0;
     const IntegratorStats st = integrate(plant, 2.0, 0.25, opt, [&](double t, const double* y) {
       worst = std::max(worst, std::fabs(y[0] - 0.05 * std::cos(omega * t)));
@@ -162,6 +164,9 @@ TEST(EveryMethod, CompiledVectorOperationsGiveTheLibrarysResultsBitForBit) {
       IntegratorOptions opt;
       opt.method = mn.method;
       opt.rtol = 1e-10;
+      // exp-adams: stable where |df/dy - J| h is below about 1e-3 (docs/numerics.md); the
+      // slewing beam's Coriolis terms, 2 alpha' = 0.4 1/s, are not at 0.02 s (a blow-up at 0.38 s)
+      if (fixed_step_method(mn.name)) opt.max_step = 0.002;
       opt.library_vector_ops = library == 1;
       stats[library] = integrate(plant, 2.0, 0.5, opt, [&](double, const double* y) {
         ends[library].assign(y, y + plant.size());
@@ -223,6 +228,101 @@ TEST(EveryMethod, AutoMustBeResolvedFirst) {
   IntegratorOptions opt;
   opt.method = Method::Auto;
   EXPECT_THROW(Integrator(plant, opt), std::logic_error);
+}
+
+
+// ---- exp-adams (exponential_adams.hpp) ---------------------------------------------------------
+
+// At J = 0 the weights are h times the classical Adams-Bashforth coefficients of the backward
+// differences (Hairer, Nørsett & Wanner I, III.1: 1, 1/2, 5/12, 3/8, 251/720, ...); at a scalar
+// J = z, the first two are phi_1(z) = (e^z - 1)/z and phi_2(z) = (e^z - 1 - z)/z^2, and on a
+// rotation generator [[0, w], [-w, 0]] (w h = 5: ten doublings of the series) phi_1 is
+// (e^{iwh} - 1)/(iwh) in its real form.
+TEST(ExponentialAdams, WeightsAreAdamsBashforthsAndPhiFunctions) {
+  const double gamma[12] = {1.0,           1.0 / 2,          5.0 / 12,          3.0 / 8,
+                            251.0 / 720,   95.0 / 288,       19087.0 / 60480,   5257.0 / 17280,
+                            1070017.0 / 3628800, 25713.0 / 89600, 26842253.0 / 95800320, 4777223.0 / 17418240};
+  const ExponentialAdams ab(Eigen::MatrixXd::Zero(1, 1), 0.5, 12);
+  for (int j = 0; j < 12; ++j) EXPECT_NEAR(ab.weights()(0, j), 0.5 * gamma[j], 1e-16) << "nabla^" << j;
+  for (double z : {-0.3, -1.7, 2.5}) {
+    const ExponentialAdams e(Eigen::MatrixXd::Constant(1, 1, z), 1.0, 3);
+    EXPECT_NEAR(e.weights()(0, 0), std::expm1(z) / z, 1e-15 * std::fabs(std::expm1(z) / z)) << z;
+    EXPECT_NEAR(e.weights()(0, 1), (std::expm1(z) - z) / (z * z), 1e-14) << z;
+  }
+  Eigen::MatrixXd W(2, 2);
+  W << 0, 5, -5, 0;
+  const ExponentialAdams r(W, 1.0, 1);
+  const double re = std::sin(5.0) / 5, im = (1 - std::cos(5.0)) / 5;   // (e^{5i} - 1)/(5i) = re + i im
+  EXPECT_NEAR(r.weights()(0, 0), re, 1e-15);
+  EXPECT_NEAR(r.weights()(1, 1), re, 1e-15);
+  EXPECT_NEAR(std::fabs(r.weights()(0, 1)), im, 1e-15);
+  EXPECT_NEAR(r.weights()(0, 1), -r.weights()(1, 0), 1e-15);
+}
+
+// The order on a closed form: x'' = -x (y = (x, x'), x = cos t) with J the matrix of a
+// frequency 0.1 % off (w0^2 = 0.998: N = (0, -0.002 x)), k = kExpAdamsOrder, the first k values
+// exact, over 20 s at w h = 0.5 and 0.25.  Measured: errors 8.4e-7 and 2.4e-10, ratio 3445
+// (2^12 = 4096); bounds 0.6-1.6 times 2^k (one order less halves it).  A planted bug, p_j's
+// recursion with (s + j) for (s + j - 1), gives ratio 2 (and fails the weights' test).
+TEST(ExponentialAdams, ConvergesAtItsOrderOnAnOscillatorWithAnOffJacobian) {
+  const int k = kExpAdamsOrder;
+  Eigen::MatrixXd J(2, 2);
+  J << 0, 1, -0.998, 0;
+  double err[2];
+  for (int level = 0; level < 2; ++level) {
+    const double h = 0.5 / (1 << level);
+    ExponentialAdams ea(J, h, k);
+    double y[2], f[2];
+    for (int i = 0; i < k; ++i) {
+      const double t = i * h;
+      y[0] = std::cos(t), y[1] = -std::sin(t);
+      f[0] = y[1], f[1] = -y[0];
+      ea.push(y, f);
+    }
+    double worst = 0;
+    const int steps = static_cast<int>(std::lround(20 / h));
+    for (int n = k - 1; n < steps; ++n) {
+      ea.advance(y);
+      f[0] = y[1], f[1] = -y[0];
+      ea.push(y, f);
+      worst = std::max(worst, std::fabs(y[0] - std::cos((n + 1) * h)));
+    }
+    err[level] = worst;
+  }
+  const double ratio = err[0] / err[1];
+  std::printf("exp-adams k = %d: w h = 0.5: %.3g, 0.25: %.3g, ratio %.0f (2^k = %d)\n", k, err[0], err[1], ratio, 1 << k);
+  EXPECT_GT(ratio, 0.6 * (1 << k));
+  EXPECT_LT(ratio, 1.6 * (1 << k));
+}
+
+// Through the integrator: every output interval in whole equal steps of at most max_step, one
+// right-hand side a step after the start (the Jacobian's 2n + 1 evaluations and k - 1 starting
+// steps of 4 rk8 substeps); on the linear cantilever the linear part is all there is, so the
+// result is its closed form to round-off (measured 2.5e-13 m), at a step (omega h = 0.75) where
+// rk8 at a fixed step would be about 7e-8 m off (its stability polynomial, 48 steps); bound
+// 1e-11 m, 2e-10 of the amplitude.  No max_step: refused.
+TEST(ExponentialAdams, StepsOnEveryOutputWithOneRightHandSideAStep) {
+  const Model m = cantilever();
+  const double lam = 1.87510406871196116645;
+  const double omega = lam * lam * std::sqrt(5.5e5 / (200 / 7.5 * std::pow(7.5, 4)));
+  Plant plant(m);
+  IntegratorOptions opt;
+  opt.method = Method::ExponentialAdams;
+  opt.max_step = 0.1;
+  double worst = 0;
+  long rows = 0;
+  const IntegratorStats st = integrate(plant, 4.0, 0.25, opt, [&](double t, const double* y) {
+    EXPECT_EQ(t, 0.25 * rows++);
+    worst = std::max(worst, std::fabs(y[0] - 0.05 * std::cos(omega * t)));
+  });
+  const int n = plant.size(), steps = 4 * 3 * 4;   // 0.25 s in 3 steps of 0.0833 s
+  EXPECT_EQ(st.steps, steps);
+  EXPECT_EQ(st.rhs_evals, (2 * n + 1) + (kExpAdamsOrder - 1) * 4 * 13 + steps);
+  std::printf("exp-adams on the cantilever at h = %.4g s: max |delta - closed form| %.2g m\n", 0.25 / 3, worst);
+  EXPECT_LT(worst, 1e-11);
+  Plant again(m);
+  opt.max_step = 0;
+  EXPECT_THROW(Integrator(again, opt), std::invalid_argument);
 }
 
 }  // namespace

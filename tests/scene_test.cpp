@@ -350,6 +350,17 @@ TEST(SceneErrors, DuplicateKeyPointsAtTheSecondOne) {
   EXPECT_NE(e.reason.find("line 5"), std::string::npos) << e.reason;
 }
 
+// exp-adams takes fixed steps of max_step: without one the scene names the integrator's key
+TEST(SceneErrors, AFixedStepIntegratorNeedsMaxStep) {
+  const SceneError e = error_of(std::string(kSmallScene) + "simulation:\n  integrator: exp-adams\n");
+  EXPECT_EQ(e.key, "simulation.integrator");
+  EXPECT_EQ(e.line, 5);
+  EXPECT_NE(e.reason.find("max_step"), std::string::npos) << e.reason;
+  const Scene ok = parse_scene(std::string(kSmallScene) + "simulation: {integrator: exp-adams, max_step: 0.01}\n");
+  EXPECT_EQ(ok.simulation.integrator, "exp-adams");
+  EXPECT_DOUBLE_EQ(ok.simulation.max_step, 0.01);
+}
+
 TEST(SceneErrors, ModelChecksCarryTheSceneKeyAndLine) {
   // Model::build says units[0].alpha.rate; the file says rate_deg
   const SceneError e = error_of(std::string(kSmallScene) + "    alpha:\n      rate_deg: 3\n");

@@ -73,7 +73,11 @@ int cmd_wp(const Args& a);
 int cmd_view(const Args& a);
 
 const std::vector<CommandSpec>& commands() {
-  static const std::string methods = user_facing_method_names("|"), methods_csv = user_facing_method_names(",");
+  static const std::string methods = user_facing_method_names("|"), wp_methods = [] {
+    std::string s;   // the study's own default list
+    for (Method m : WorkPrecisionOptions{}.methods) s += (s.empty() ? "" : ",") + std::string(method_name(m));
+    return s;
+  }();
   static const std::string integrator_help = "integrator (" + methods + "; default: the scene's)";
   static const std::vector<CommandSpec> table = {
       {"run", "SCENE --out DIR | --from DIR", "integrate a scene into DIR: timeseries.csv, run.json, state.txt, geometry.bin, geometry.json",
@@ -84,6 +88,7 @@ const std::vector<CommandSpec>& commands() {
         {"--checkpoint-every", "T", "write state.txt and run.json every T s of simulated time (default: at the end)"},
         {"--integrator", "NAME", integrator_help},
         {"--rtol", "X", "relative tolerance in (0, 0.1] (default: the scene's)"},
+        {"--max-step", "H", "largest step in s, > 0 (default: the scene's max_step); exp-adams' fixed step"},
         {"--state", "encke|absolute", "orbit as deviations from the reference orbit (default) or absolute"},
         {"--error-estimate", nullptr, "integrate a second time at rtol/100 in lockstep: the largest relative difference of the outputs"},
         {"--geometry-points", "K", "points along each beam in geometry.bin, >= 2, or 0 for none (default: the scene's, 16)"},
@@ -101,9 +106,9 @@ const std::vector<CommandSpec>& commands() {
       {"wp", "SCENE --out DIR", "work-precision study: wp.csv, wp.json in DIR (docs/accuracy.md)",
        {{"--out", "DIR", "output folder"},
         {"--t-end", "T", "end time in s (default: the scene's)"},
-        {"--methods", "LIST", "integrators, comma-separated (default: " + methods_csv + ")"},
+        {"--methods", "LIST", "integrators, comma-separated (default: " + wp_methods + ")"},
         {"--rtols", "LIST", "relative tolerances, comma-separated (default: 1e-3,...,1e-10)"},
-        {"--points", "LIST", "METHOD:RTOL pairs, comma-separated, instead of the grid of --methods and --rtols"},
+        {"--points", "LIST", "METHOD:RTOL pairs, comma-separated, instead of the grid of --methods and --rtols (exp-adams:H: its max_step H in s)"},
         {"--ref-step", "H", "the reference's fixed rk8 step in s (default: 0.05 / the spectral radius, dividing the output interval)"}},
        cmd_wp},
       {"view", "DIR", "write DIR/view.html: the run's motion in a browser, one self-contained file (docs/outputs.md); "
@@ -228,6 +233,13 @@ void apply_run_options(const Args& a, SimulationSettings* sim) {
   if (a.has("--t-end")) {
     sim->t_end = a.number("--t-end");
     if (!(sim->t_end > 0)) throw UsageError("--t-end must be > 0");
+  }
+  if (a.has("--max-step")) {
+    sim->max_step = a.number("--max-step");
+    if (!(sim->max_step > 0)) throw UsageError("--max-step must be > 0 s");
+  }
+  if (fixed_step_method(sim->integrator) && !(sim->max_step > 0)) {
+    throw UsageError(sim->integrator + " takes fixed steps: give --max-step H (s) or the scene's max_step");
   }
 }
 
@@ -391,17 +403,24 @@ int cmd_wp(const Args& a) {
   }
   std::filesystem::create_directories(out);
   const WorkPrecisionResult r = work_precision({scene.system, scene.control, scene.simulation}, opt, [](const WorkPrecisionPoint& p) {
-    std::fprintf(stderr, "%-10s rtol %-8.0e %-9s cpu %8.3f s  steps %8ld  error %.3g (end %.3g)  residual %.3g J\n",
-                 p.method.c_str(), p.rtol, p.status.c_str(), p.cpu_s, p.stats.steps, p.err_traj, p.err_end,
-                 p.energy_residual);
+    char setting[32];
+    if (fixed_step_method(p.method)) {
+      std::snprintf(setting, sizeof setting, "step %.3g", p.max_step);
+    } else {
+      std::snprintf(setting, sizeof setting, "rtol %.0e", p.rtol);
+    }
+    std::fprintf(stderr, "%-10s %-13s %-9s cpu %8.3f s  steps %8ld  rhs %9ld  error %.3g (end %.3g)  residual %.3g J\n",
+                 p.method.c_str(), setting, p.status.c_str(), p.cpu_s, p.stats.steps, p.stats.rhs_evals,
+                 p.err_traj, p.err_end, p.energy_residual);
   });
   std::ostringstream csv;
   csv << "method,rtol,status,cpu_s,steps,rhs_evaluations,jacobian_evaluations,linear_iterations,err_traj,err_end,"
-         "energy_residual_J\n";
+         "energy_residual_J,max_step\n";
   for (const WorkPrecisionPoint& p : r.points) {
     csv << p.method << "," << json_number(p.rtol) << "," << p.status << "," << json_number(p.cpu_s) << ","
         << p.stats.steps << "," << p.stats.rhs_evals << "," << p.stats.jac_evals << "," << p.stats.lin_iters << ","
-        << json_number(p.err_traj) << "," << json_number(p.err_end) << "," << json_number(p.energy_residual) << "\n";
+        << json_number(p.err_traj) << "," << json_number(p.err_end) << "," << json_number(p.energy_residual) << ","
+        << json_number(p.max_step) << "\n";
   }
   write_file_atomic((std::filesystem::path(out) / "wp.csv").string(), csv.str());
   std::ostringstream j;

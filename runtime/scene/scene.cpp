@@ -528,6 +528,8 @@ SimulationSettings read_simulation(Parser& p, const YAML::Node* node, SystemDesc
   check(s.atol_factor > 0, "atol_factor", "must be > 0");
   s.max_step = m.number("max_step", s.max_step);
   check(s.max_step >= 0, "max_step", "must be >= 0 (0: no limit)");
+  check(s.max_step > 0 || !fixed_step_method(s.integrator), "integrator",
+        s.integrator + " takes fixed steps: give max_step > 0 (s), its step");
   // the forward dynamics' solver belongs to the system (Model::build resolves auto)
   std::vector<std::pair<std::string, Solver>> solvers;   // spelled by solver_name, the one place
   for (Solver v : {Solver::Auto, Solver::Multipliers, Solver::Articulated}) solvers.emplace_back(solver_name(v), v);

@@ -24,6 +24,10 @@ bool compared_column(const std::string& c) {
 ErrorEstimator::ErrorEstimator(const SystemDesc& system, const std::optional<ControlDesc>& control,
                                const SimulationSettings& settings, StateForm form, const IntegratorOptions& first)
     : rtol_(std::max(first.rtol * kErrorEstimateRtolFactor, kErrorEstimateMinRtol)), method_(method_name(first.method)) {
+  if (first.method == Method::ExponentialAdams) {
+    // no tolerance to tighten: its error is that of the step (a run at half the step measures it)
+    throw std::invalid_argument("the error estimate tightens rtol, which exp-adams does not have: compare a run at half its max_step");
+  }
   IntegratorOptions o = first;
   o.rtol = rtol_;
   o.max_steps = std::max(o.max_steps, 100 * first.max_steps);   // a hundredfold tighter tolerance: more steps

@@ -14,18 +14,20 @@
 #include <sstream>
 #include <vector>
 
+#include "flexsim/exponential_adams.hpp"
 #include "serial_ops.hpp"
 
 namespace flexsim {
 
 // ---- names and settings -----------------------------------------------------------------------
 
-const MethodName kMethodNames[9] = {{"bdf", Method::BdfDense, true},
+const MethodName kMethodNames[10] = {{"bdf", Method::BdfDense, true},
                                     {"bdf-spgmr", Method::BdfSpgmr, true},
                                     {"adams", Method::Adams, true},
                                     {"adams-fp", Method::AdamsFixedPoint, true},
                                     {"dopri5", Method::DormandPrince, true},
                                     {"rk8", Method::Fehlberg8, true},
+                                    {"exp-adams", Method::ExponentialAdams, true},
                                     {"ark548", Method::Ark548, false},
                                     {"cashkarp5", Method::CashKarp5, false},
                                     {"auto", Method::Auto, true}};
@@ -56,6 +58,11 @@ std::string user_facing_method_names(const char* separator) {
 }
 
 bool valid_rtol(double rtol) { return rtol > 0 && rtol <= 0.1; }
+
+bool fixed_step_method(const std::string& integrator) {
+  Method m;
+  return method_from_name(integrator, &m, false) && m == Method::ExponentialAdams;
+}
 
 IntegratorOptions integrator_options(const SimulationSettings& s) {
   IntegratorOptions opt;
@@ -108,8 +115,14 @@ void err_cb(int, const char* module, const char* function, char* msg, void* data
 struct Integrator::Sundials {
   Sundials(Plant& plant, const IntegratorOptions& opt) : plant_(plant), opt_(opt), cb_{&plant, {}} {
     if (opt.method == Method::Auto) throw std::logic_error("integrator auto: resolve_method() first (stiffness.hpp)");
+    const bool exp_adams = opt.method == Method::ExponentialAdams;
     const bool explicit_rk = opt.method == Method::DormandPrince || opt.method == Method::Fehlberg8 ||
-                             opt.method == Method::Ark548 || opt.method == Method::CashKarp5;
+                             opt.method == Method::Ark548 || opt.method == Method::CashKarp5 || exp_adams;
+    if (exp_adams) {
+      // its step: the fewest equal steps of at most max_step in each output interval
+      if (!(opt.max_step > 0)) throw std::invalid_argument("exp-adams takes fixed steps: give max_step > 0 (s), its step");
+      opt_.fixed_step = opt.max_step;
+    }
     if (opt.fixed_step > 0 && !explicit_rk) {
       throw std::invalid_argument(std::string("a fixed step needs an explicit method, not ") + method_name(opt.method));
     }
@@ -132,13 +145,13 @@ struct Integrator::Sundials {
       ERKStepSetErrHandlerFn(mem_, err_cb, &cb_);
       check(ERKStepSVtolerances(mem_, opt.rtol, atol_) == 0, "ERKStepSVtolerances");
       ARKODE_ERKTableID table = ARKODE_DORMAND_PRINCE_7_4_5;
-      if (opt.method == Method::Fehlberg8) table = ARKODE_FEHLBERG_13_7_8;
+      if (opt.method == Method::Fehlberg8 || exp_adams) table = ARKODE_FEHLBERG_13_7_8;
       if (opt.method == Method::Ark548) table = ARKODE_ARK548L2SAb_ERK_8_4_5;
       if (opt.method == Method::CashKarp5) table = ARKODE_CASH_KARP_6_4_5;
       check(ERKStepSetTableNum(mem_, table) == 0, "ERKStepSetTableNum");
       ERKStepSetMaxNumSteps(mem_, opt.max_steps);
       if (opt.max_step > 0) ERKStepSetMaxStep(mem_, opt.max_step);
-      if (opt.fixed_step > 0) {
+      if (opt_.fixed_step > 0) {
         table_ = ARKodeButcherTable_LoadERK(table);
         check(table_ != nullptr, "ARKodeButcherTable_LoadERK");
         for (int j = 0; j < table_->stages; ++j) k_.push_back(N_VClone(y_));
@@ -193,6 +206,7 @@ struct Integrator::Sundials {
 
   /// One step towards tout (the explicit methods: never past it); false on failure.
   bool step(double tout) {
+    if (opt_.method == Method::ExponentialAdams) return exp_adams_step(tout);
     if (opt_.fixed_step > 0) return fixed_step(tout);
     int flag;
     if (erk_) {
@@ -204,18 +218,30 @@ struct Integrator::Sundials {
     return flag >= 0;
   }
 
-  /// One step of the explicit table at a fixed step: the output interval [t0, tout] in m equal
-  /// steps of at most fixed_step, t_i = t0 + i (tout - t0) / m with no sum of steps (ARKODE's own
-  /// fixed step, once cut short at a stop time, kept the shortened step, and its step sequence
-  /// drifted: an h/2 reference of case 1 was 1e-9 off an h one after 130 s, 2e-11 without it).
-  bool fixed_step(double tout) {
+  /// The next fixed step towards tout: the output interval [t0, tout] in m equal steps of at
+  /// most fixed_step, t_i = t0 + i (tout - t0) / m with no sum of steps (ARKODE's own fixed step,
+  /// once cut short at a stop time, kept the shortened step, and its step sequence drifted: an
+  /// h/2 reference of case 1 was 1e-9 off an h one after 130 s, 2e-11 without it).  Sets *t, *H.
+  void next_fixed_step(double tout, double* t, double* H) {
     if (tout != fx_tout_) {
       fx_tout_ = tout;
       fx_t0_ = tn_;
       fx_m_ = std::max(1.0, std::ceil((tout - tn_) / opt_.fixed_step * (1 - 1e-12)));
       fx_i_ = 0;
     }
-    const double H = (tout - fx_t0_) / fx_m_, t = fx_t0_ + fx_i_ * H;
+    *H = (tout - fx_t0_) / fx_m_;
+    *t = fx_t0_ + fx_i_ * *H;
+  }
+  /// After a fixed step: its counts and tn.
+  void end_fixed_step(double tout, double H) {
+    ++fx_i_;
+    ++fx_steps_;
+    fx_last_ = H;
+    tn_ = fx_i_ == fx_m_ ? tout : fx_t0_ + fx_i_ * H;
+  }
+
+  /// One step of the explicit table from (t, y_) to t + H, in y_.
+  bool table_step(double t, double H) {
     const int S = table_->stages;
     for (int j = 0; j < S; ++j) {
       // k_j = f(t + c_j H, y + H sum_l A_jl k_l)
@@ -229,11 +255,74 @@ struct Integrator::Sundials {
     for (int j = 0; j < S; ++j) {
       if (table_->b[j] != 0) N_VLinearSum(1.0, y_, H * table_->b[j], k_[j], y_);   // y += H sum_j b_j k_j
     }
-    ++fx_i_;
-    ++fx_steps_;
-    fx_last_ = H;
-    tn_ = fx_i_ == fx_m_ ? tout : fx_t0_ + fx_i_ * H;
     return true;
+  }
+
+  /// One step of the explicit table at a fixed step (next_fixed_step()).
+  bool fixed_step(double tout) {
+    double t, H;
+    next_fixed_step(tout, &t, &H);
+    if (!table_step(t, H)) return false;
+    end_fixed_step(tout, H);
+    return true;
+  }
+
+  /// One step of the exponential Adams method (exponential_adams.hpp) at a fixed step
+  /// (next_fixed_step()).  At the start, and wherever the step changes (a shorter last output
+  /// interval) or the plant's inputs do (reinit()): J = df/dy at (t, y) by central differences,
+  /// then the first k - 1 steps by the rk8 table in 4 substeps each (at omega h = 0.3, rk8's
+  /// error on an oscillation is 3e-17 of its amplitude a substep: its stability polynomial), one
+  /// right-hand side a step after that.  Its rhs_evals count the Jacobian's columns and the
+  /// starting steps.  A fixed step has no error test: a step too large for it ends as a
+  /// right-hand side that is not finite or cannot be evaluated (IntegratorError).
+  bool exp_adams_step(double tout) {
+    double t, H;
+    next_fixed_step(tout, &t, &H);
+    if (!ea_ || std::fabs(H - ea_->h()) > 1e-12 * H) {
+      if (!start_exp_adams(t, H)) return false;
+    }
+    double* y = N_VGetArrayPointer(y_);
+    if (ea_->ready()) {
+      ea_->advance(y);
+    } else {
+      for (int sub = 0; sub < 4; ++sub) {
+        if (!table_step(t + sub * H / 4, H / 4)) return false;
+      }
+    }
+    ++fx_rhs_;
+    if (rhs_cb(t + H, y_, ytmp_, &cb_) != 0) return false;
+    ea_->push(y, N_VGetArrayPointer(ytmp_));
+    end_fixed_step(tout, H);
+    return true;
+  }
+
+  bool start_exp_adams(double t, double H) {
+    const int n = plant_.size();
+    const std::vector<double> scale = plant_.state_scale();
+    Eigen::MatrixXd J(n, n);
+    N_Vector yp = N_VClone(y_), fp = N_VClone(y_), fm = N_VClone(y_);
+    bool ok = true;
+    for (int j = 0; j < n && ok; ++j) {
+      // central difference: O(d^2) truncation, round-off eps |f| / d
+      const double d = 1e-5 * std::max(std::fabs(NV_Ith_S(y_, j)), scale[j]);
+      N_VScale(1.0, y_, yp);
+      NV_Ith_S(yp, j) += d;
+      ok = rhs_cb(t, yp, fp, &cb_) == 0;
+      NV_Ith_S(yp, j) -= 2 * d;
+      ok = ok && rhs_cb(t, yp, fm, &cb_) == 0;
+      fx_rhs_ += 2;
+      for (int i = 0; i < n && ok; ++i) J(i, j) = (NV_Ith_S(fp, i) - NV_Ith_S(fm, i)) / (2 * d);
+    }
+    ok = ok && rhs_cb(t, y_, fp, &cb_) == 0;
+    ++fx_rhs_;
+    if (ok) {
+      ea_ = std::make_unique<ExponentialAdams>(J, H, kExpAdamsOrder);
+      ea_->push(N_VGetArrayPointer(y_), N_VGetArrayPointer(fp));
+    }
+    N_VDestroy(yp);
+    N_VDestroy(fp);
+    N_VDestroy(fm);
+    return ok;
   }
 
   /// y(t) for t <= tn into yout (the explicit methods: exactly y_ when t is the step's end).
@@ -253,6 +342,7 @@ struct Integrator::Sundials {
     tn_ = t;
     fx_tout_ = NAN;
     fx_steps_ = fx_rhs_ = 0;
+    ea_.reset();
     const int flag = erk_ ? ERKStepReInit(mem_, rhs_cb, t, y_) : CVodeReInit(mem_, t, y_);
     check(flag == 0, "ReInit");
   }
@@ -303,8 +393,9 @@ struct Integrator::Sundials {
     std::ostringstream os;
     os << "integrator failed at t = " << t << " s (last step " << s.last_step << " s";
     N_Vector ele = N_VClone(y_), ewt = N_VClone(y_);
-    const int a = erk_ ? ERKStepGetEstLocalErrors(mem_, ele) : CVodeGetEstLocalErrors(mem_, ele);
-    const int b = erk_ ? ERKStepGetErrWeights(mem_, ewt) : CVodeGetErrWeights(mem_, ewt);
+    // a fixed step (table_) has no error estimate: SUNDIALS' would be of no step it took
+    const int a = table_ ? -1 : erk_ ? ERKStepGetEstLocalErrors(mem_, ele) : CVodeGetEstLocalErrors(mem_, ele);
+    const int b = table_ ? -1 : erk_ ? ERKStepGetErrWeights(mem_, ewt) : CVodeGetErrWeights(mem_, ewt);
     if (a == 0 && b == 0) {
       int worst = 0;
       double wmax = -1;
@@ -345,6 +436,7 @@ struct Integrator::Sundials {
   N_Vector ytmp_ = nullptr;
   double fx_tout_ = NAN, fx_t0_ = 0, fx_m_ = 1, fx_last_ = 0;
   long fx_i_ = 0, fx_steps_ = 0, fx_rhs_ = 0;
+  std::unique_ptr<ExponentialAdams> ea_;   // exp-adams: the method at the current step
 };
 
 Integrator::Integrator(Plant& plant, const IntegratorOptions& opt) : s_(std::make_unique<Sundials>(plant, opt)) {

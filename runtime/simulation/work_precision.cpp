@@ -36,7 +36,7 @@ std::vector<int> monitored_columns(const std::vector<std::string>& cols, const M
   return idx;
 }
 
-Trajectory solve(const WorkPrecisionCase& w, Method method, double rtol, double t_end, double dt,
+Trajectory solve(const WorkPrecisionCase& w, Method method, double rtol, double max_step, double t_end, double dt,
                  std::vector<std::string>* names, double fixed_step = 0) {
   SimulationSettings settings = w.settings;
   settings.t_end = t_end;
@@ -45,6 +45,7 @@ Trajectory solve(const WorkPrecisionCase& w, Method method, double rtol, double 
   opt.method = method;
   opt.rtol = rtol;
   opt.atol_factor = w.settings.atol_factor;
+  opt.max_step = max_step;
   opt.max_steps = 100000000;
   opt.fixed_step = fixed_step;
   Simulation run(w.system, w.control, settings, StateForm::Encke, opt);
@@ -105,8 +106,8 @@ WorkPrecisionResult work_precision(const WorkPrecisionCase& scene, const WorkPre
   const double dt = opt.output_dt > 0 ? opt.output_dt : scene.settings.output_dt;
   WorkPrecisionResult out;
   out.reference_step = opt.ref_step > 0 ? opt.ref_step : reference_step(scene, dt);
-  const Trajectory ref = solve(scene, Method::Fehlberg8, 0.1, t_end, dt, &out.monitored, out.reference_step);
-  const Trajectory ref2 = solve(scene, Method::Fehlberg8, 0.1, t_end, dt, nullptr, 2 * out.reference_step);
+  const Trajectory ref = solve(scene, Method::Fehlberg8, 0.1, 0, t_end, dt, &out.monitored, out.reference_step);
+  const Trajectory ref2 = solve(scene, Method::Fehlberg8, 0.1, 0, t_end, dt, nullptr, 2 * out.reference_step);
   if (!ref.ok || !ref2.ok) throw std::runtime_error("work-precision: a reference solution failed");
   out.reference_cpu_s = ref.cpu_s;
   compare(ref2, ref, &out.reference_gap_traj, &out.reference_gap_end);
@@ -116,11 +117,14 @@ WorkPrecisionResult work_precision(const WorkPrecisionCase& scene, const WorkPre
       for (double rtol : opt.rtols) points.emplace_back(m, rtol);
     }
   }
-  for (const auto& [m, rtol] : points) {
-    const Trajectory tr = solve(scene, m, rtol, t_end, dt, nullptr);
+  for (const auto& [m, value] : points) {
+    const bool fixed = fixed_step_method(method_name(m));
+    const double rtol = fixed ? scene.settings.rtol : value, max_step = fixed ? value : 0;
+    const Trajectory tr = solve(scene, m, rtol, max_step, t_end, dt, nullptr);
     WorkPrecisionPoint p;
     p.method = method_name(m);
     p.rtol = rtol;
+    p.max_step = max_step;
     p.status = tr.ok ? "completed" : "failed";
     p.cpu_s = tr.cpu_s;
     p.stats = tr.stats;

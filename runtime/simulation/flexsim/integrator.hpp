@@ -2,7 +2,10 @@
 //
 // Methods: CVODE BDF (the paper's Gear method) with a dense direct or a matrix-free SPGMR
 // linear solver, CVODE Adams with a Newton corrector on a dense difference-quotient Jacobian
-// (adams) or a fixed-point corrector, no Jacobian and no linear solve (adams-fp), ARKODE explicit Dormand-Prince 5(4) and Fehlberg 8(7); and two
+// (adams) or a fixed-point corrector, no Jacobian and no linear solve (adams-fp), ARKODE explicit Dormand-Prince 5(4) and Fehlberg 8(7);
+// the exponential Adams method of order kExpAdamsOrder at a fixed step of at most max_step
+// (exp-adams, exponential_adams.hpp: no error control, for long runs of oscillating systems at
+// tight accuracy, docs/numerics.md); and two
 // more explicit ARKODE tables, reference-only (the work-precision study's references):
 // Kennedy-Carpenter ARK5(4)8L[2]SAb (ark548) and Cash-Karp 5(4) (cashkarp5).
 //
@@ -23,7 +26,21 @@
 
 namespace flexsim {
 
-enum class Method { BdfDense, BdfSpgmr, Adams, AdamsFixedPoint, DormandPrince, Fehlberg8, Ark548, CashKarp5, Auto };
+enum class Method {
+  BdfDense,
+  BdfSpgmr,
+  Adams,
+  AdamsFixedPoint,
+  DormandPrince,
+  Fehlberg8,
+  ExponentialAdams,
+  Ark548,
+  CashKarp5,
+  Auto
+};
+
+/// exp-adams' order: 12 (docs/numerics.md, "exp-adams": over one orbit of case 1 ...).
+inline constexpr int kExpAdamsOrder = 12;
 
 /// The one table of integrator names: name, method, and whether scenes and the command line
 /// may choose it (the reference-only methods are run by the work-precision study itself).
@@ -34,7 +51,7 @@ struct MethodName {
   Method method;
   bool user_facing;
 };
-extern const MethodName kMethodNames[9];
+extern const MethodName kMethodNames[10];
 
 /// The method of a name; false if unknown, or reference-only and `user_facing_only`.
 bool method_from_name(const std::string& name, Method* out, bool user_facing_only = true);
@@ -54,6 +71,9 @@ struct SimulationSettings {
 
 /// The rules of SimulationSettings' values, one place for the scene parser and the command line.
 bool valid_rtol(double rtol);                ///< rtol in (0, 0.1]
+/// Whether the integrator of this name takes fixed steps of max_step (exp-adams), which it then
+/// needs > 0; it has no error control and ignores rtol and atol_factor.
+bool fixed_step_method(const std::string& integrator);
 inline constexpr const char* kRtolRange = "(0, 0.1]";
 
 struct IntegratorOptions {
@@ -67,6 +87,7 @@ struct IntegratorOptions {
   /// t = tout).  0: adaptive.  Refused for the CVODE methods.
   double fixed_step = 0;
   long max_steps = 1000000;   ///< per output interval
+  // exp-adams (Method::ExponentialAdams) steps at fixed_step = max_step, which it needs > 0
   /// SUNDIALS' own serial vector, dense matrix and LU operations instead of the compiled ones
   /// (serial_ops.hpp): the
   /// same results bit for bit, slower; for the test that says so.

@@ -34,7 +34,8 @@ struct WorkPrecisionOptions {
   double t_end = 0;        ///< 0: the scene's
   double output_dt = 0;    ///< 0: the scene's
   double ref_step = 0;      ///< s, the reference's fixed step; 0: reference_step()
-  /// (method, rtol) pairs to run instead of the grid methods x rtols, when not empty
+  /// (method, rtol) pairs to run instead of the grid methods x rtols, when not empty; for a
+  /// fixed-step method (exp-adams) the number is its max_step in s (the scene's rtol stays)
   std::vector<std::pair<Method, double>> points;
 };
 
@@ -45,6 +46,7 @@ inline constexpr double kReferenceRhoStep = 0.05;
 struct WorkPrecisionPoint {
   std::string method;
   double rtol = 0;
+  double max_step = 0;     ///< s; 0: none (exp-adams: its step)
   std::string status;      ///< completed | failed
   double cpu_s = 0;
   IntegratorStats stats;
