@@ -10,7 +10,8 @@
    span, method and rtol (its reference: rk8 at a fixed step, checked against twice the step,
    docs/accuracy.md; over one orbit of case 1 the pair costs about 30 s of CPU and agrees to
    6e-11; --no-errors skips them).  Case 1's rows are the error against run time of the
-   candidates for its target (error <= 1e-8 in 1 s).
+   candidates for its target (error <= 1e-8 in 1 s); exp-adams's setting is its fixed step
+   (--max-step, s), every other method's its rtol.
 2. Every paper scene with its own settings (the paper's BDF) and with `--integrator auto`,
    this build against `--baseline` (main's binary, built in a scratch folder), interleaved in
    one run: CPU times and their ratio, which the machine's load moves less than wall times.
@@ -50,13 +51,18 @@ def timed_run(exe, scene, extra, tmp):
         return wall, cpu, json.load(fh)
 
 
+def setting_args(method, value):
+    """The command-line options of a method's setting: exp-adams's is its step, the others' rtol."""
+    return ["--max-step", value] if method == "exp-adams" else ["--rtol", value]
+
+
 def best(exe, scene, extra, tmp, repeat):
     runs = [timed_run(exe, scene, extra, tmp) for _ in range(repeat)]
     return min(runs, key=lambda r: r[1])
 
 
 def wp_errors(exe, scene, t_end, points, tmp):
-    """{(method, rtol): (trajectory error, CPU s)} from one `flexsim wp` of the (method, rtol) points."""
+    """{(method, setting): (trajectory error, CPU s)} from one `flexsim wp` of the (method, setting) points."""
     out = tempfile.mkdtemp(dir=tmp)
     cmd = [exe, "wp", os.path.join(ROOT, "scenes", scene + ".yaml"), "--out", out, "--t-end", str(t_end),
            "--points", ",".join(f"{m}:{r}" for m, r in points)]
@@ -69,7 +75,8 @@ def wp_errors(exe, scene, t_end, points, tmp):
           f"{ref['reference_cpu_s']:.1f} CPU s; h against 2h (ref gap) {ref['reference_gap_traj']:.2g}")
     with open(os.path.join(out, "wp.csv"), newline="", encoding="utf-8") as fh:
         rows = list(csv.DictReader(fh))
-    return {(r["method"], float(r["rtol"])): (float(r["err_traj"]), float(r["cpu_s"])) for r in rows}
+    return {(r["method"], float(r["max_step"] if r["method"] == "exp-adams" else r["rtol"])):
+            (float(r["err_traj"]), float(r["cpu_s"])) for r in rows}
 
 
 def main():
@@ -90,11 +97,11 @@ def main():
         targets = [
             ("case1", 5554, [("bdf", "1e-10"), ("adams", "1e-10"), ("adams", "1e-11"), ("adams", "1e-12"),
                              ("adams", "1e-13"), ("adams-fp", "1e-12"), ("adams-fp", "1e-13"), ("rk8", "1e-11"),
-                             ("auto", "1e-12")]),
+                             ("auto", "1e-12"), ("exp-adams", "0.008"), ("exp-adams", "0.0075")]),
             ("stress/arm_100", 100, [("bdf-spgmr", "1e-8"), ("adams-fp", "1e-8"), ("adams-fp", "1e-9"),
                                      ("auto", "1e-8")]),
         ]
-        print(f"{'scene':16} {'t_end':>6} {'method':10} {'chosen':10} {'rtol':>6} {'wall s':>8} {'CPU s':>8} "
+        print(f"{'scene':16} {'t_end':>6} {'method':10} {'chosen':10} {'setting':>7} {'wall s':>8} {'CPU s':>8} "
               f"{'steps':>9} {'rhs':>9} {'error':>9}")
         for scene, t_end, runs in targets:
             errors = {}
@@ -102,10 +109,10 @@ def main():
                 span = 10 if (a.quick and scene.startswith("stress/arm")) else t_end
                 errors = wp_errors(exe, scene, span, [(m, r) for m, r in runs if m != "auto"], tmp)
             for method, rtol in runs:
-                wall, cpu, j = best(exe, scene, ["--t-end", str(t_end), "--integrator", method, "--rtol", rtol], tmp,
-                                    a.repeat)
+                wall, cpu, j = best(exe, scene, ["--t-end", str(t_end), "--integrator", method] +
+                                    setting_args(method, rtol), tmp, a.repeat)
                 err = errors.get((j["integrator"], float(rtol)), (float("nan"), 0))[0]
-                print(f"{scene:16} {t_end:6g} {method:10} {j['integrator']:10} {rtol:>6} {wall:8.2f} {cpu:8.2f} "
+                print(f"{scene:16} {t_end:6g} {method:10} {j['integrator']:10} {rtol:>7} {wall:8.2f} {cpu:8.2f} "
                       f"{j['steps']:9d} {j['rhs_evaluations']:9d} {err:9.2g}")
             if errors and a.quick and scene.startswith("stress/arm"):
                 print("  (the arm's error over its first 10 s: --quick)")

@@ -479,8 +479,13 @@ void print_summary(const Simulation& run, const std::string& out) {
   const OutputRows::EnergyRecord& e = run.output_rows().energy_record();
   std::fprintf(stderr, "%s: completed to t = %.6g s (a row every %g s) in %.3g s wall\n",
                run.model().desc.name.c_str(), run.t(), run.settings().output_dt, run.wall_time_s());
-  std::fprintf(stderr, "  integrator %s, rtol %.3g: %ld steps, %ld right-hand sides, %ld Jacobians\n",
-               method_name(o.method), o.rtol, st.steps, st.rhs_evals, st.jac_evals);
+  if (fixed_step_method(method_name(o.method))) {
+    std::fprintf(stderr, "  integrator %s, fixed step of at most %.3g s: %ld steps, %ld right-hand sides, %ld Jacobians\n",
+                 method_name(o.method), o.max_step, st.steps, st.rhs_evals, st.jac_evals);
+  } else {
+    std::fprintf(stderr, "  integrator %s, rtol %.3g: %ld steps, %ld right-hand sides, %ld Jacobians\n",
+                 method_name(o.method), o.rtol, st.steps, st.rhs_evals, st.jac_evals);
+  }
   const double ref = e.reference();
   std::fprintf(stderr, "  energy: E_ref = %s = %.6g J; max |E - E0 - W| = %.3g J = %.3g %% of E_ref", e.reference_name(),
                ref, e.max_abs_residual, ref > 0 ? 100 * e.max_abs_residual / ref : 0.0);
