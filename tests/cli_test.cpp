@@ -232,13 +232,14 @@ double monitored_gap(const Columns& a, const Columns& b) {
 // of case 1 (rk8 is 1.2e-9 from Cash-Karp 5(4); the two reference methods, not offered by
 // run, are exercised by the wp test below).  The gaps are the methods' global errors: 1.1e-7
 // for both BDF variants, 3e-9 for Adams, 2e-9 for dopri5 (docs/accuracy.md: BDF is the least
-// accurate at a given rtol).  Bound 1e-6, 9x over BDF.  Energy residual: case 1's 1e9 J x rtol
-// (tests/physics_test.cpp), 0.1 J; the largest is 2.1e-3 J (bdf-spgmr).
+// accurate at a given rtol), 8.3e-11 for exp-adams at a fixed 8 ms.  Bound 1e-6, 9x over BDF.
+// Energy residual: case 1's 1e9 J x rtol (tests/physics_test.cpp), 0.1 J; the largest is
+// 2.1e-3 J (bdf-spgmr).
 TEST(Cli, EveryIntegratorRunsCase1AndAgreesWithTheReference) {
-  const auto run_with = [](const std::string& method) {
+  const auto run_with = [](const std::string& method, const std::string& extra = "") {
     const fs::path out = fresh_dir("method_" + method);
     const Result r =
-        run("run " + scene("case1.yaml") + " --out " + out.string() + " --t-end 10 --integrator " + method);
+        run("run " + scene("case1.yaml") + " --out " + out.string() + " --t-end 10 --integrator " + method + extra);
     EXPECT_EQ(r.code, 0) << method << ": " << r.err;
     EXPECT_NE(read_text(out / "run.json").find("\"integrator\": \"" + method + "\""), std::string::npos) << method;
     return read_csv(out / "timeseries.csv");
@@ -254,6 +255,13 @@ TEST(Cli, EveryIntegratorRunsCase1AndAgreesWithTheReference) {
     std::printf("%-9s against rk8: %.2g, max |energy_residual| %.2g J\n", method, gap,
                 max_abs(c.at("energy_residual")));
   }
+  // exp-adams at a fixed step of 8 ms (its case 1 setting, docs/accuracy.md); without one, refused
+  const auto e = run_with("exp-adams", " --max-step 0.008");
+  const double gap = monitored_gap(e, ref);
+  EXPECT_LT(gap, 1e-6);
+  EXPECT_LE(max_abs(e.at("energy_residual")), 0.1);
+  std::printf("exp-adams against rk8: %.2g, max |energy_residual| %.2g J\n", gap, max_abs(e.at("energy_residual")));
+  EXPECT_EQ(run("run " + scene("case1.yaml") + " --out " + fresh_dir("no_step").string() + " --integrator exp-adams").code, 2);
 }
 
 // The absolute state (r, theta, ... integrated directly) and Encke's deviations from the
@@ -322,6 +330,7 @@ TEST(Cli, WorkPrecisionOnAShortRun) {
   EXPECT_EQ(rows, (std::vector<std::string>{rows.at(0), "dopri5,9.9999999999999995e-07", "adams,1e-08", "exp-adams,1e-10"}));
   EXPECT_EQ(steps, (std::vector<std::string>{"max_step", "0", "0", "0.01"}));
   EXPECT_EQ(run("wp " + scene("case1.yaml") + " --out " + pts.string() + " --points adams").code, 2);
+  EXPECT_EQ(run("wp " + scene("case1.yaml") + " --out " + pts.string() + " --points exp-adams:0").code, 2);   // no step
 }
 
 // I/O failures of the atomic writer: an output folder that cannot be made, and a full disk

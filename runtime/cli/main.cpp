@@ -395,6 +395,9 @@ int cmd_wp(const Args& a) {
         throw UsageError("--points: " + s + " is not METHOD:RTOL (" + user_facing_method_names() + ")");
       }
       opt.points.emplace_back(mth, parse_number("--points", s.substr(colon + 1)));
+      if (fixed_step_method(method_name(mth)) && !(opt.points.back().second > 0)) {
+        throw UsageError("--points: " + s + ": the number is " + method_name(mth) + "'s step, > 0 s");
+      }
     }
   }
   if (a.has("--ref-step")) {
