@@ -236,7 +236,7 @@ TEST(EveryMethod, AutoMustBeResolvedFirst) {
 // At J = 0 the weights are h times the classical Adams-Bashforth coefficients of the backward
 // differences (Hairer, Nørsett & Wanner I, III.1: 1, 1/2, 5/12, 3/8, 251/720, ...); at a scalar
 // J = z, the first two are phi_1(z) = (e^z - 1)/z and phi_2(z) = (e^z - 1 - z)/z^2, and on a
-// rotation generator [[0, w], [-w, 0]] (w h = 5: ten doublings of the series) phi_1 is
+// rotation generator [[0, w], [-w, 0]] (w h = 5: four doublings of the series) phi_1 is
 // (e^{iwh} - 1)/(iwh) in its real form.
 TEST(ExponentialAdams, WeightsAreAdamsBashforthsAndPhiFunctions) {
   const double gamma[12] = {1.0,           1.0 / 2,          5.0 / 12,          3.0 / 8,

@@ -44,13 +44,16 @@ class ExponentialAdams {
   void advance(double* y);
   /// [h phi_1(hJ), h g_1(hJ), ..., h g_{k-1}(hJ)]: for the tests (at J = 0, h times the
   /// Adams-Bashforth coefficients of the backward differences, 1, 1/2, 5/12, 3/8, ...).
-  const Eigen::MatrixXd& weights() const { return G_; }
+  using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  const RowMajor& weights() const { return G_; }
 
  private:
   int n_, k_;
   double h_;
-  Eigen::MatrixXd J_;
-  Eigen::MatrixXd G_;          // n x nk: [h phi_1, h g_1, ..., h g_{k-1}]
+  // row-major: y += G z is n dot products of length nk (Eigen's column-major product of a
+  // 13 x 156 matrix was 27 % of a case 1 run's samples, this one 18 %)
+  RowMajor J_;
+  RowMajor G_;                 // n x nk: [h phi_1, h g_1, ..., h g_{k-1}]
   Eigen::VectorXd z_;          // [f_n; nabla N_n; ...; nabla^{k-1} N_n]
   Eigen::VectorXd d_;          // nabla^0 .. nabla^{k-1} N_n, n each
   Eigen::VectorXd y_, c_;      // y_n and its compensated-sum carry
