@@ -36,7 +36,8 @@ class ExponentialAdams {
   int order() const { return k_; }
   double h() const { return h_; }
   /// Appends the newest point (y_n, f_n = f(t_n, y_n)) to the history: the differences of
-  /// N = f - J y.  y must be the y that advance() left (its round-off is carried on).
+  /// N = f - J y.  For the y advance() left the compensated sum's carry is kept; any other y (a
+  /// starting step) starts it at zero.
   void push(const double* y, const double* f);
   /// Whether the history holds k values (advance() may be called).
   bool ready() const { return count_ >= k_; }
