@@ -484,9 +484,9 @@ TEST(ErrorPaths, MassBlockNotPositiveDefiniteIsRefused) {
   }
 }
 
-// P^T M^-1 P singular: the specified rows of body 1 emptied (its B^-1 zeroed after the body
-// terms, the state a degenerate joint frame would leave): multipliers::factor() must refuse with
-// the body rather than divide by a zero pivot.
+// P^T M^-1 P singular: the specified rows of body 0 emptied (its B zeroed after the body terms,
+// a degenerate joint frame, so that B^-1, which factor() forms, has no finite entry):
+// multipliers::factor() must refuse with the body rather than return a factorization.
 TEST(ErrorPaths, SingularConstraintMatrixIsRefused) {
   std::mt19937 rng(78);
   SystemDesc d = random_system(rng, 2, false);
@@ -498,7 +498,7 @@ TEST(ErrorPaths, SingularConstraintMatrixIsRefused) {
   kinematics(m, ws, s.q.data(), s.qd.data());
   body_terms(m, ws);
   multipliers::factor(m, ws);   // regular: no error
-  ws.bodies[0].Binv.setZero();
+  ws.bodies[0].B.setZero();
   try {
     multipliers::factor(m, ws);
     ADD_FAILURE() << "no error for a singular P^T M^-1 P";

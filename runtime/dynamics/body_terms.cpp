@@ -15,13 +15,14 @@ void body_terms_body(const Model& m, const Body& b, BodyWork& w) {
   const int n = small::size<N>(b.n);
   const double* z = w.qt.data() + 2;
   const double* zd = w.qtd.data() + 2;
-  double* __restrict dVg = w.dVg.data();
+  // h_i, dV_e,i and dV_g,i only make w~: on the stack, not in the workspace
+  double h[kMaxN], dVe[kMaxN], dVg[kMaxN];
   w.shape_integrals(b);
   // a telescopic unit at rest in l (a locked length, or held between ramps): the kernel without
   // the terms of l', which vanish exactly
   const generated::DynamicsFn dynamics = k.locked_dynamics && w.qtd[n - 1] == 0 ? k.locked_dynamics : k.dynamics;
-  dynamics(b.params, w.J.data(), w.dJ.data(), z, w.cs, zd, w.M.data(), w.h.data(), w.dVe.data());
-  if (b.payload) b.payload->dynamics(b.params, z, w.cs, zd, w.M.data(), w.h.data());
+  dynamics(b.params, w.J.data(), w.dJ.data(), z, w.cs, zd, w.M.data(), h, dVe);
+  if (b.payload) b.payload->dynamics(b.params, z, w.cs, zd, w.M.data(), h);
   double V = 0;
   switch (m.gravity) {
     case GravityModel::Gradient:
@@ -37,7 +38,7 @@ void body_terms_body(const Model& m, const Body& b, BodyWork& w) {
       for (int j = 0; j < n; ++j) dVg[j] = 0;
   }
   if (const generated::StiffeningKernel* st = b.stiffening) {   // additive: M~, h, dV_g of the foreshortening
-    st->dynamics(b.params, w.Js.data(), w.dJs.data(), z, w.cs, zd, w.M.data(), w.h.data());
+    st->dynamics(b.params, w.Js.data(), w.dJs.data(), z, w.cs, zd, w.M.data(), h);
     if (m.gravity == GravityModel::Gradient) {
       st->gravity_gradient(b.params, m.mu, w.Js.data(), w.dJs.data(), w.qt.data(), z, w.cs, &V, dVg);
     } else if (m.gravity == GravityModel::Uniform) {
@@ -45,8 +46,6 @@ void body_terms_body(const Model& m, const Body& b, BodyWork& w) {
     }
   }
   const double* __restrict M = w.M.data();
-  const double* __restrict h = w.h.data();
-  const double* __restrict dVe = w.dVe.data();
   const double* __restrict qtd = w.qtd.data();
   double* __restrict wt = w.w.data();
   FLEXSIM_UNROLL

@@ -44,17 +44,18 @@ EnergyTerms energy(const Model& m, Workspace& ws, const double* q, const double*
     const Eigen::Vector2d prel(e.p_rel[0], e.p_rel[1]);
     const double T_rel = Dd.dot(prel) + e.T_int;   // T - m |D'|^2 / 2
     double V_tidal = 0, Vg = 0;
+    double dVg[kMaxN];   // the gravity kernels' gradient, not needed here
     switch (m.gravity) {
       case GravityModel::Gradient:
         (b.payload ? b.payload->gravity_gradient : k.gravity_gradient)(b.params, m.mu, w.J.data(), w.dJ.data(),
-                                                                       D.data(), z, w.cs, &V_tidal, w.dVg.data());
-        if (st) st->gravity_gradient(b.params, m.mu, w.Js.data(), w.dJs.data(), D.data(), z, w.cs, &V_tidal, w.dVg.data());
+                                                                       D.data(), z, w.cs, &V_tidal, dVg);
+        if (st) st->gravity_gradient(b.params, m.mu, w.Js.data(), w.dJs.data(), D.data(), z, w.cs, &V_tidal, dVg);
         Vg = -m.mu * e.m / D.norm() + V_tidal;
         break;
       case GravityModel::Uniform:
         (b.payload ? b.payload->gravity_uniform : k.gravity_uniform)(b.params, m.g, w.J.data(), w.dJ.data(), D.data(),
-                                                                     z, w.cs, &Vg, w.dVg.data());
-        if (st) st->gravity_uniform(b.params, m.g, w.Js.data(), w.dJs.data(), D.data(), z, w.cs, &Vg, w.dVg.data());
+                                                                     z, w.cs, &Vg, dVg);
+        if (st) st->gravity_uniform(b.params, m.g, w.Js.data(), w.dJs.data(), D.data(), z, w.cs, &Vg, dVg);
         V_tidal = Vg;
         break;
       default:

@@ -27,6 +27,21 @@ inline void with_rows(int kh, F&& f) {
   }
 }
 
+// B = d(D, angle)/d(d_x, d_y, alpha) = [P 0; b 0 1]: alpha turns the body about its root and
+// d_y does not change the joint angle (asserted by codegen/attach.py), so
+// B^{-1} = [P^{-1} 0; -b e_1^T P^{-1} 1] with the 2 x 2 inverse of P.  Column-major 3 x 3.
+void joint_block_inverse(const double* __restrict B, double* __restrict Bi) {
+  const double inv_det = 1 / (B[0] * B[4] - B[3] * B[1]);
+  Bi[0] = B[4] * inv_det;
+  Bi[3] = -B[3] * inv_det;
+  Bi[1] = -B[1] * inv_det;
+  Bi[4] = B[0] * inv_det;
+  Bi[2] = -B[2] * Bi[0];
+  Bi[5] = -B[2] * Bi[3];
+  Bi[6] = Bi[7] = 0;
+  Bi[8] = 1;
+}
+
 // Row of A for specified coordinate j of body i, stored as columns g, h of G^T, H^T:
 //   j < 3:  G = e_j^T B_i^{-1} (on q~_i[0:3]),  H = -e_j^T B_i^{-1} RC_i (on q~_{i-1});
 //   j >= 3: G = e_j^T, H = 0.
@@ -215,6 +230,7 @@ namespace multipliers {
 
 void factor(const Model& m, Workspace& ws) {
   sweep(m, true, [&](int i, auto n, auto p, auto k, auto kp) {
+    joint_block_inverse(ws.bodies[i].B.data(), ws.bodies[i].Binv.data());
     factor_mass_block<decltype(n)::value>(m, ws, i);
     if (m.bodies[i].n_spec > 0) factor_body<FLEXSIM_SIZES(n, p, k, kp)>(m, ws, i);
   });

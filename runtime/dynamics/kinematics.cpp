@@ -8,21 +8,6 @@ namespace flexsim {
 
 namespace {
 
-// B = d(D, angle)/d(d_x, d_y, alpha) = [P 0; b 0 1]: alpha turns the body about its root and
-// d_y does not change the joint angle (asserted by codegen/attach.py), so
-// B^{-1} = [P^{-1} 0; -b e_1^T P^{-1} 1] with the 2 x 2 inverse of P.  Column-major 3 x 3.
-void joint_block_inverse(const double* __restrict B, double* __restrict Bi) {
-  const double inv_det = 1 / (B[0] * B[4] - B[3] * B[1]);
-  Bi[0] = B[4] * inv_det;
-  Bi[3] = -B[3] * inv_det;
-  Bi[1] = -B[1] * inv_det;
-  Bi[4] = B[0] * inv_det;
-  Bi[2] = -B[2] * Bi[0];
-  Bi[5] = -B[2] * Bi[3];
-  Bi[6] = Bi[7] = 0;
-  Bi[8] = 1;
-}
-
 // The root body: the orbit's polar map or the ground's inertial point.
 void root_kinematics(const Body& b, BodyWork& w, const double* qi, const double* qdi) {
   double* B = w.B.data();
@@ -57,7 +42,7 @@ void root_kinematics(const Body& b, BodyWork& w, const double* qi, const double*
 template <int NP>
 void child_kinematics(const Body& pb, const BodyWork& pw, BodyWork& w, const double* qi, const double* qdi) {
   const int np = small::size<NP>(pb.n);
-  generated::Attachment& a = w.att;
+  generated::Attachment a;   // every field written by the kernel; only ploc is kept (outputs)
   // a telescopic parent at rest in l (locked, or held between ramps): gamma without the terms of l'
   const generated::AttachFn attach =
       pb.attach->locked_attach && pw.qtd[pb.n - 1] == 0 ? pb.attach->locked_attach : pb.attach->attach;
@@ -70,6 +55,8 @@ void child_kinematics(const Body& pb, const BodyWork& pw, BodyWork& w, const dou
   w.D_rel[0] = pw.D_rel[0] + a.g[0];
   w.D_rel[1] = pw.D_rel[1] + a.g[1];
   w.qt[2] = pw.qt[pb.psi_local] + a.theta_rel;
+  w.ploc[0] = a.ploc[0];
+  w.ploc[1] = a.ploc[1];
   double* __restrict B = w.B.data();
   double* __restrict RC = w.RC.data();
   for (int j = 0; j < 9; ++j) B[j] = a.B[j];
@@ -113,7 +100,6 @@ void kinematics_body(const Model& m, Workspace& ws, const double* q, const doubl
   const double psi = w.qt[b.psi_local];   // one argument, so that sin and cos fuse into sincos
   w.cs[0] = std::cos(psi);
   w.cs[1] = std::sin(psi);
-  joint_block_inverse(w.B.data(), w.Binv.data());
 }
 
 }  // namespace

@@ -26,9 +26,6 @@ Workspace::Workspace(const Model& m) {
     w.L.setZero(n, n);
     w.L_inv_diag.setZero(n);
     w.w.setZero(n);
-    w.h.setZero(n);
-    w.dVe.setZero(n);
-    w.dVg.setZero(n);
     w.x.setZero(n);
   }
 }

@@ -135,7 +135,7 @@ std::vector<double> OutputRows::row(Plant& plant, double t, const double* y, con
       p.attach->attach(p.params, pw.qt.data() + 2, pw.cs, pw.qtd.data() + 2, jq, zero3, &a);
       v.push_back(a.ploc[1]);
     }
-    if (units) v.push_back(ws.bodies[1].att.ploc[1]);   // at the base, x = s
+    if (units) v.push_back(ws.bodies[1].ploc[1]);   // at the base, x = s
   }
   for (int k = 0; k < m.n_units(); ++k) {
     const int i = m.unit_body(k);
@@ -179,8 +179,8 @@ std::vector<double> OutputRows::row(Plant& plant, double t, const double* y, con
     for (int k = 0; k < m.n_units(); ++k) {
       const BodyWork& w = ws.bodies[m.unit_body(k)];
       if (orbit && k == 0) {   // on the platform: its attachment blocks give it in F_1 itself (no round-off of a turn)
-        v.push_back(w.att.ploc[0]);
-        v.push_back(w.att.ploc[1]);
+        v.push_back(w.ploc[0]);
+        v.push_back(w.ploc[1]);
         continue;
       }
       v.push_back(c * w.D_rel[0] + s * w.D_rel[1]);

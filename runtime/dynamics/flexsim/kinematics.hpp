@@ -35,7 +35,8 @@ inline void rc_gemv_t(int np, double alpha, const double* __restrict RC, const d
   small::gemv_t<3, (NP > 0 ? NP - 2 : 0)>(3, np - 2, alpha, RC + 6, x, y + 2);
 }
 
-/// Fills qt, qtd, D_rel, B, Binv, RC, c, att of every body.
+/// Fills qt, qtd, D_rel, Dd_rel, cs, ploc, B, RC, c of every body (B^{-1} only the multiplier
+/// solver needs: its factor() forms it).
 void kinematics(const Model& m, Workspace& ws, const double* q, const double* qd);
 
 }  // namespace flexsim

@@ -27,10 +27,10 @@ struct BodyWork {
   Eigen::Vector2d D_rel;        ///< D_i - D_root: small, free of the orbit radius
   Eigen::Vector2d Dd_rel;       ///< D'_i - D'_root
   double cs[2] = {1, 0};        ///< cos and sin of the body's angle psi_i (the kernels' cs)
-  Eigen::Matrix3d B, Binv;      ///< R_i restricted to (q_i[0:3] -> q~_i[0:3]), and its inverse
+  Eigen::Matrix3d B;            ///< R_i restricted to (q_i[0:3] -> q~_i[0:3])
   RCMat RC;                     ///< R^C_{i-1}: 3 x n_{i-1} (zero-width for the root)
   BodyVec c;                    ///< (R^V' q')_i: velocity-product part of q~''_i
-  generated::Attachment att;    ///< raw attachment blocks (for outputs)
+  double ploc[2] = {0, 0};      ///< the attachment point in the parent's frame (Attachment::ploc, for outputs)
   std::vector<double> J, dJ;    ///< length-dependent shape integrals, of the length J_l
   double J_l = std::numeric_limits<double>::quiet_NaN();
   std::vector<double> Js, dJs;  ///< the foreshortening kernels' own shape integrals, of the length Js_l
@@ -40,9 +40,9 @@ struct BodyWork {
   BodyMat L;                    ///< its LDL^T factors: L below the diagonal, D on it
   BodyVec L_inv_diag;           ///< reciprocals of D
   BodyVec w;                    ///< w~_i = M~_i c_i + h_i + dV_i/dq~_i - Q~_nc,i (dampers)
-  BodyVec h, dVe, dVg;          ///< the pieces of w~ (kept for tests and diagnostics)
   // O(N) solve (forward_dynamics.cpp).  The constraint blocks are plain column-major arrays
   // with the actual sizes as leading dimensions (k = n_spec, n, and the parent's kp, np).
+  Eigen::Matrix3d Binv;         ///< B^{-1} (multipliers::factor)
   double zt[3] = {0, 0, 0};     ///< (R_i^{-T} Q_i)[0:3]
   BodyVec x;                    ///< M~^{-1} (A^T (Q + P^c Lambda) - w~) = q~'' - c
   double Gt[kMaxN * kMaxS] = {};  ///< n x k: rows of A = R^{-1}(I - R^C) of the specified coordinates, block i, transposed
