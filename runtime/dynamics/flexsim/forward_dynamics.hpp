@@ -21,8 +21,9 @@ namespace flexsim {
 
 namespace multipliers {
 
-/// The parts that depend on the configuration only: the LDL^T factors of the mass blocks M~_i
-/// (factor_mass_block, body_terms.hpp; throws MassBlockError if one is not positive definite),
+/// The parts that depend on the configuration only: the joint blocks' inverses B_i^{-1}, the
+/// LDL^T factors of the mass blocks M~_i (factor_mass_block, body_terms.hpp; throws
+/// MassBlockError if one is not positive definite),
 /// the constraint rows and the block Thomas factorization of P^c^T M^{-1} P^c.  After
 /// kinematics() and body_terms().
 void factor(const Model& m, Workspace& ws);
