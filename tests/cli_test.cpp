@@ -262,6 +262,14 @@ TEST(Cli, EveryIntegratorRunsCase1AndAgreesWithTheReference) {
   EXPECT_LE(max_abs(e.at("energy_residual")), 0.1);
   std::printf("exp-adams against rk8: %.2g, max |energy_residual| %.2g J\n", gap, max_abs(e.at("energy_residual")));
   EXPECT_EQ(run("run " + scene("case1.yaml") + " --out " + fresh_dir("no_step").string() + " --integrator exp-adams").code, 2);
+  // and on a system too large for its O(n^3) start (the 1000-unit arm, 4009 states), refused at
+  // once (with the old code it spent hours in the matrix functions), nothing written
+  const fs::path big_dir = fresh_dir("too_big");
+  const auto big = run("run " + scene("stress/arm_1000.yaml") + " --out " + big_dir.string() +
+                       " --integrator exp-adams --max-step 0.001");
+  EXPECT_EQ(big.code, 1);
+  EXPECT_NE(big.err.find("4009 states, over its limit of 1000"), std::string::npos) << big.err;
+  EXPECT_FALSE(fs::exists(big_dir));
 }
 
 // The absolute state (r, theta, ... integrated directly) and Encke's deviations from the

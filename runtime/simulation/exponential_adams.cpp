@@ -19,18 +19,17 @@ std::vector<MatrixL> phi_functions(const MatrixL& Z, int kmax) {
   const int s = norm > 0.5L ? static_cast<int>(std::ceil(std::log2(norm / 0.5L))) : 0;
   const MatrixL X = Z / std::ldexp(1.0L, s);
   const MatrixL I = MatrixL::Identity(n, n);
-  std::vector<MatrixL> phi(kmax + 1);
-  for (int j = 0; j <= kmax; ++j) {
-    // sum_{r=0..R} X^r / (r+j)! by Horner: ((X/(R+j) + I) X/(R-1+j) + I) ... / j!; 1/2^R / R! < 1e-30
-    const int R = 24;
-    MatrixL P = I;
-    for (int r = R; r >= 1; --r) P = I + X * P / static_cast<long double>(r + j);
-    long double fact = 1;
-    for (int i = 2; i <= j; ++i) fact *= i;
-    phi[j] = P / fact;
-  }
   std::vector<long double> inv_fact(kmax + 1, 1.0L);
   for (int i = 1; i <= kmax; ++i) inv_fact[i] = inv_fact[i - 1] / i;
+  // phi_kmax(X) = sum_{r=0..R} X^r / (r+kmax)! by Horner: ((X/(R+kmax) + I) X/(R-1+kmax) + I) ...
+  // / kmax!; 1/2^R / R! < 1e-30.  Then downwards phi_j = X phi_{j+1} + I / j!, whose error a
+  // step is multiplied by ||X|| <= 1/2: one series, not one for each j (36 products, not 312)
+  const int R = 24;
+  MatrixL P = I;
+  for (int r = R; r >= 1; --r) P = I + X * P / static_cast<long double>(r + kmax);
+  std::vector<MatrixL> phi(kmax + 1);
+  phi[kmax] = P * inv_fact[kmax];
+  for (int j = kmax - 1; j >= 0; --j) phi[j] = X * phi[j + 1] + I * inv_fact[j];
   for (int d = 0; d < s; ++d) {
     std::vector<MatrixL> next(kmax + 1);
     for (int j = 0; j <= kmax; ++j) {

@@ -121,6 +121,11 @@ struct Integrator::Sundials {
     if (exp_adams) {
       // its step: the fewest equal steps of at most max_step in each output interval
       if (!(opt.max_step > 0)) throw std::invalid_argument("exp-adams takes fixed steps: give max_step > 0 (s), its step");
+      if (plant.size() > kExpAdamsMaxStates) {
+        throw std::invalid_argument("integrator exp-adams forms n x n matrix functions of its Jacobian at the start, O(n^3): " +
+                                    std::to_string(plant.size()) + " states, over its limit of " +
+                                    std::to_string(kExpAdamsMaxStates) + " (use adams-fp or bdf-spgmr)");
+      }
       opt_.fixed_step = opt.max_step;
     }
     if (opt.fixed_step > 0 && !explicit_rk) {

@@ -41,6 +41,10 @@ enum class Method {
 
 /// exp-adams' order: 12 (docs/numerics.md, "exp-adams": over one orbit of case 1 ...).
 inline constexpr int kExpAdamsOrder = 12;
+/// exp-adams' largest state: its start forms the n x n matrix functions phi_j(hJ) in long double,
+/// O(n^3) (20 s of CPU at the 100-unit arm's 604 states, about 90 s at 1000; the 1000-unit
+/// arm's 6004 would take hours), and again at every restart.
+inline constexpr int kExpAdamsMaxStates = 1000;
 
 /// The one table of integrator names: name, method, and whether scenes and the command line
 /// may choose it (the reference-only methods are run by the work-precision study itself).
