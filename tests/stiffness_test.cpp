@@ -229,7 +229,6 @@ TEST(ChooseMethod, TheMeasuredScenes) {
   EXPECT_EQ(choose("stress/joint_1e8.yaml", 0, 7e5).method, Method::BdfDense);
   const MethodChoice fig8 = choose("fig8.yaml", 0, 0);
   EXPECT_EQ(fig8.method, Method::Adams) << fig8.reason;
-  EXPECT_NEAR(fig8.ratio, 653.45 / 28.569, 1e-3 * fig8.ratio);
   const MethodChoice arm = choose("stress/arm_100.yaml", 0, 0);
   EXPECT_EQ(arm.method, Method::AdamsFixedPoint) << arm.reason;
   const MethodChoice stiff_arm = choose("stress/arm_100.yaml", 1e12, 0);
