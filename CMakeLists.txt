@@ -19,7 +19,7 @@ find_package(yaml-cpp REQUIRED)
 
 # The instrumented builds (sanitizers, fuzzing) check memory and undefined behaviour, not speed:
 # they leave out the unroll pragmas of the small kernels (FLEXSIM_UNROLL, small.hpp), whose
-# unrolled variants made the instrumented forward_dynamics.cpp take 4 minutes to compile.
+# unrolled variants made the instrumented multiplier solver (multipliers.cpp) take 4 minutes to compile.
 if(FLEXSIM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_compile_definitions(FLEXSIM_UNROLL=)
@@ -61,6 +61,7 @@ add_library(flexsim_dynamics STATIC
   runtime/dynamics/body_terms.cpp
   runtime/dynamics/workspace.cpp
   runtime/dynamics/forward_dynamics.cpp
+  runtime/dynamics/multipliers.cpp
   runtime/dynamics/articulated.cpp
   runtime/dynamics/dense_dynamics.cpp
   runtime/dynamics/energy.cpp

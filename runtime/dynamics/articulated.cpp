@@ -15,7 +15,7 @@ using sweeps::sweep;
 
 // Column j of R_i restricted to rows 0:3 is B_i's column j for j = 0, 1 (the offsets d, or r and
 // theta of the orbit's polar map); B_i's column 2 is e_2 (alpha turns the body about its root:
-// forward_dynamics.cpp's joint_block_inverse relies on it too), so for j >= 2 the column is e_j.
+// multipliers.cpp's joint_block_inverse relies on it too), so for j >= 2 the column is e_j.
 
 // Body i's blocks in the arena (workspace.hpp, articulated_size), sizes N, NF at compile time
 // or n, nf.

@@ -1,4 +1,4 @@
-// The body loops of the O(N) solvers (forward_dynamics.cpp, articulated.cpp) with the block sizes
+// The body loops of the O(N) solvers (multipliers.cpp, articulated.cpp) with the block sizes
 // fixed at compile time where it pays.
 //
 // The per-body steps take the body's block size N, its number of specified coordinates K and

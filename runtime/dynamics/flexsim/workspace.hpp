@@ -40,7 +40,7 @@ struct BodyWork {
   BodyMat L;                    ///< its LDL^T factors: L below the diagonal, D on it
   BodyVec L_inv_diag;           ///< reciprocals of D
   BodyVec w;                    ///< w~_i = M~_i c_i + h_i + dV_i/dq~_i - Q~_nc,i (dampers)
-  // O(N) solve (forward_dynamics.cpp).  The constraint blocks are plain column-major arrays
+  // O(N) solve with multipliers (multipliers.cpp).  The constraint blocks are plain column-major arrays
   // with the actual sizes as leading dimensions (k = n_spec, n, and the parent's kp, np).
   Eigen::Matrix3d Binv;         ///< B^{-1} (multipliers::factor)
   double zt[3] = {0, 0, 0};     ///< (R_i^{-T} Q_i)[0:3]
