@@ -297,13 +297,18 @@ def main():
         args = ["--t-end", "2000"]
         proc = subprocess.Popen([str(exe), "run", case1, *args, "--out", str(live)], stderr=subprocess.DEVNULL)
         seen = []
+        last_page = None   # the frames of the last live.view.html written (a view that read the run as partial)
         while proc.poll() is None:
             if (live / "run.json").exists() and whole_rows(live):
                 r = subprocess.run([str(exe), "view", str(live)], capture_output=True, text=True)
+                frames_said = int(r.stdout.split(" frames")[0].rsplit(" ", 1)[1]) if "partial" in r.stdout else None
+                if frames_said is not None:   # also a view that the run's end overtook: its page is the newest
+                    last_page = frames_said
                 if proc.poll() is None:   # still running when the view ended
-                    check(r.returncode == 0 and "partial" in r.stdout and r.stderr.strip() == str(live) + ".view.html",
+                    check(r.returncode == 0 and frames_said is not None and r.stderr.strip() == str(live) + ".view.html",
                           f"live: flexsim view while running: {r.stdout.strip()!r} {r.stderr.strip()!r}")
-                    seen.append(int(r.stdout.split(" frames")[0].rsplit(" ", 1)[1]))
+                    if frames_said is not None:
+                        seen.append(frames_said)
             time.sleep(0.2)
         check(proc.returncode == 0 and len(seen) >= 2 and seen == sorted(seen) and seen[-1] > 1,
               f"live: viewed {len(seen)} times while running, frames {seen} so far each time")
@@ -314,7 +319,7 @@ def main():
             rows_ref = list(csv.DictReader(f))
         navigate(live.parent / "live.view.html")
         n = js("flexsimView.frames")
-        check(js("flexsimView.partial") is True and n == seen[-1], f"live: the last page written while running holds {seen[-1]} frames: {n}")
+        check(js("flexsimView.partial") is True and n == last_page, f"live: the last page written while running holds {last_page} frames: {n}")
         js("flexsimView.setFrame(flexsimView.frames - 1)")
         tip_pixel_check(rows_ref[n - 1], "live, the last frame of the last page")
         errors = [e for e in browser.events
