@@ -395,7 +395,7 @@ int cmd_wp(const Args& a) {
         throw UsageError("--points: " + s + " is not METHOD:RTOL (" + user_facing_method_names() + ")");
       }
       opt.points.emplace_back(mth, parse_number("--points", s.substr(colon + 1)));
-      if (fixed_step_method(method_name(mth)) && !(opt.points.back().second > 0)) {
+      if (fixed_step_method(mth) && !(opt.points.back().second > 0)) {
         throw UsageError("--points: " + s + ": the number is " + method_name(mth) + "'s step, > 0 s");
       }
     }
@@ -482,7 +482,7 @@ void print_summary(const Simulation& run, const std::string& out) {
   const OutputRows::EnergyRecord& e = run.output_rows().energy_record();
   std::fprintf(stderr, "%s: completed to t = %.6g s (a row every %g s) in %.3g s wall\n",
                run.model().desc.name.c_str(), run.t(), run.settings().output_dt, run.wall_time_s());
-  if (fixed_step_method(method_name(o.method))) {
+  if (fixed_step_method(o.method)) {
     std::fprintf(stderr, "  integrator %s, fixed step of at most %.3g s: %ld steps, %ld right-hand sides, %ld Jacobians\n",
                  method_name(o.method), o.max_step, st.steps, st.rhs_evals, st.jac_evals);
   } else {

@@ -108,7 +108,7 @@ View write_view(const std::string& dir, int every, const std::string& out) {
   v.partial = f.partial;
   v.frames = static_cast<long>(keep.size());
   v.t_last = rows[keep.back()][0];
-  v.t_end = std::strtod(run.substr(run.find("\"t_end\": ") + 9).c_str(), nullptr);
+  v.t_end = f.t_end;
   return v;
 }
 

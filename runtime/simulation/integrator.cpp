@@ -59,9 +59,11 @@ std::string user_facing_method_names(const char* separator) {
 
 bool valid_rtol(double rtol) { return rtol > 0 && rtol <= 0.1; }
 
+bool fixed_step_method(Method method) { return method == Method::ExponentialAdams; }
+
 bool fixed_step_method(const std::string& integrator) {
   Method m;
-  return method_from_name(integrator, &m, false) && m == Method::ExponentialAdams;
+  return method_from_name(integrator, &m, false) && fixed_step_method(m);
 }
 
 IntegratorOptions integrator_options(const SimulationSettings& s) {

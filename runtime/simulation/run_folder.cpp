@@ -670,6 +670,7 @@ RunFiles read_run_files(const std::string& dir, bool partial_ok, bool retry) {
   f.frames = shown;
   f.frame_bytes = frame_bytes;
   f.partial = partial;
+  f.t_end = std::strtod(json_value(run, "t_end").c_str(), nullptr);
   return f;
 }
 }  // namespace

@@ -118,7 +118,7 @@ WorkPrecisionResult work_precision(const WorkPrecisionCase& scene, const WorkPre
     }
   }
   for (const auto& [m, value] : points) {
-    const bool fixed = fixed_step_method(method_name(m));
+    const bool fixed = fixed_step_method(m);
     const double rtol = fixed ? scene.settings.rtol : value, max_step = fixed ? value : 0;
     const Trajectory tr = solve(scene, m, rtol, max_step, t_end, dt, nullptr);
     WorkPrecisionPoint p;

@@ -43,7 +43,7 @@ enum class Method {
 inline constexpr int kExpAdamsOrder = 12;
 /// exp-adams' largest state: its start forms the n x n matrix functions phi_j(hJ) in long double,
 /// O(n^3) (20 s of CPU at the 100-unit arm's 604 states, about 90 s at 1000; the 1000-unit
-/// arm's 6004 would take hours), and again at every restart.
+/// arm's 4009 would take hours), and again at every restart.
 inline constexpr int kExpAdamsMaxStates = 1000;
 
 /// The one table of integrator names: name, method, and whether scenes and the command line
@@ -77,7 +77,8 @@ struct SimulationSettings {
 bool valid_rtol(double rtol);                ///< rtol in (0, 0.1]
 /// Whether the integrator of this name takes fixed steps of max_step (exp-adams), which it then
 /// needs > 0; it has no error control and ignores rtol and atol_factor.
-bool fixed_step_method(const std::string& integrator);
+bool fixed_step_method(Method method);
+bool fixed_step_method(const std::string& integrator);   ///< of a name (false if unknown)
 inline constexpr const char* kRtolRange = "(0, 0.1]";
 
 struct IntegratorOptions {
@@ -90,8 +91,7 @@ struct IntegratorOptions {
   /// checks itself against twice the step.  Such a run stops only at output times (advance_to's
   /// t = tout).  0: adaptive.  Refused for the CVODE methods.
   double fixed_step = 0;
-  long max_steps = 1000000;   ///< per output interval
-  // exp-adams (Method::ExponentialAdams) steps at fixed_step = max_step, which it needs > 0
+  long max_steps = 1000000;   ///< per output interval (exp-adams steps at fixed_step = max_step, which it needs > 0)
   /// SUNDIALS' own serial vector, dense matrix and LU operations instead of the compiled ones
   /// (serial_ops.hpp): the
   /// same results bit for bit, slower; for the test that says so.

@@ -38,6 +38,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -326,6 +327,7 @@ struct RunFiles {
   std::vector<std::vector<double>> rows;
   long frames = 0, frame_bytes = 0;
   bool partial = false;   ///< the whole frames so far of a run still going or killed
+  double t_end = NAN;     ///< run.json's t_end (s)
 };
 RunFiles read_run_files(const std::string& dir, bool partial_ok = false);
 
