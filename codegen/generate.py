@@ -66,6 +66,8 @@ ENTRY_FUNCTIONS = [
      'BodyEnergy* e', 'unit_energy<{set}_energy, {f}>', 'p, J, z, cs, zd, e'),
     ('attach', 'const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, '
      'const double* jqd, Attachment* a', 'unit_attach<{set}_attach, {f}>', 'p, z, cs, zd, jq, jqd, a'),
+    ('relative_angle', 'const BodyParams& p, const double* z, const double* jq, double* theta_rel',
+     'unit_relative_angle<{set}_relative_angle, {f}>', 'p, z, jq, theta_rel'),
     ('locked_attach', 'const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, '
      'const double* jqd, Attachment* a', 'unit_attach<{set}_locked_attach, {f}>', 'p, z, cs, zd, jq, jqd, a'),
     # telescopic shape sets only
@@ -354,6 +356,18 @@ def attach_kernel(set_name, parent_type, stiffening=False):
         bindings, outputs, substitutions=trig, locals=out['locals'], accumulate=stiffening), n
 
 
+def relative_angle_kernel(att):
+    """theta_rel of the attachment kernel `att` alone.  It reads neither cos psi nor sin psi of the
+    parent, so the kinematics takes every body's angle first and their cosines and sines in one
+    batch (runtime/dynamics/sincos.cpp) before the attachment kernels that need them."""
+    (theta_rel,) = [e for lhs, e in att.outputs if lhs == 'a->theta_rel']
+    name = att.name[:-len('_attach')] + '_relative_angle'
+    return KernelSpec(name, [('const BodyParams&', 'p'), ('const double*', 'z'), ('const double*', 'jq'),
+                             ('double*', 'theta_rel')],
+                      "theta_rel = theta - psi_parent of the child, as in the attachment kernel " + att.name,
+                      att.bindings, [('theta_rel[0]', theta_rel)])
+
+
 def locked_attach_kernel(d, att):
     """The attachment kernel `att` of a telescopic parent at l' = 0 (as locked_dynamics_kernel): the
     velocity terms gamma without those of the deployment rate."""
@@ -375,6 +389,7 @@ def build_group(job):
         specs.insert(0, integrals_kernel(set_name, d))
     aspec, n_parent = attach_kernel(set_name, bt)
     specs.append(aspec)
+    specs.append(relative_angle_kernel(aspec))
     if tele:
         specs.append(locked_attach_kernel(d, aspec))
     stiff = None

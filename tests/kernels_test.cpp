@@ -650,6 +650,9 @@ void check_attachment(const gen::AttachKernel& a, bool locked, int seed) {
     EXPECT_NEAR(out.g[0], static_cast<double>(f0[0].v), kTol * 20);
     EXPECT_NEAR(out.g[1], static_cast<double>(f0[1].v), kTol * 20);
     EXPECT_NEAR(out.theta_rel, static_cast<double>(f0[2].v - qr[c.b.psi()]), kTol);
+    double theta_rel = 0;   // the same angle from its own kernel, which the kinematics calls ahead of any cs
+    a.relative_angle(c.p, c.q.data() + 2, jq.data(), &theta_rel);
+    EXPECT_NEAR(theta_rel, static_cast<double>(f0[2].v - qr[c.b.psi()]), kTol) << a.name << " relative_angle";
     const double cth = std::cos(c.q[c.b.psi()]), sth = std::sin(c.q[c.b.psi()]);
     EXPECT_NEAR(out.ploc[0], cth * out.g[0] + sth * out.g[1], 1e-12 * 20);
     EXPECT_NEAR(out.ploc[1], -sth * out.g[0] + cth * out.g[1], 1e-12 * 20);

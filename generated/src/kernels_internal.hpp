@@ -15,6 +15,7 @@ void platform_s0_r0_gravity_gradient(const BodyParams& p, double mu, const doubl
 void platform_s0_r0_gravity_uniform(const BodyParams& p, double g, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void platform_s0_r0_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void platform_s0_r0_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void platform_s0_r0_relative_angle(const BodyParams& p, const double* z, const double* jq, double* theta_rel);
 
 // platform_s0_r1
 void platform_s0_r1_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
@@ -22,6 +23,7 @@ void platform_s0_r1_gravity_gradient(const BodyParams& p, double mu, const doubl
 void platform_s0_r1_gravity_uniform(const BodyParams& p, double g, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void platform_s0_r1_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void platform_s0_r1_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void platform_s0_r1_relative_angle(const BodyParams& p, const double* z, const double* jq, double* theta_rel);
 
 // platform_s1_r0
 void platform_s1_r0_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h, double* dVe);
@@ -29,6 +31,7 @@ void platform_s1_r0_gravity_gradient(const BodyParams& p, double mu, const doubl
 void platform_s1_r0_gravity_uniform(const BodyParams& p, double g, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void platform_s1_r0_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void platform_s1_r0_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void platform_s1_r0_relative_angle(const BodyParams& p, const double* z, const double* jq, double* theta_rel);
 void platform_s1_r0_stiffening_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h);
 void platform_s1_r0_stiffening_gravity_gradient(const BodyParams& p, double mu, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void platform_s1_r0_stiffening_gravity_uniform(const BodyParams& p, double g, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -41,6 +44,7 @@ void platform_s1_r1_gravity_gradient(const BodyParams& p, double mu, const doubl
 void platform_s1_r1_gravity_uniform(const BodyParams& p, double g, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void platform_s1_r1_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void platform_s1_r1_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void platform_s1_r1_relative_angle(const BodyParams& p, const double* z, const double* jq, double* theta_rel);
 void platform_s1_r1_stiffening_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h);
 void platform_s1_r1_stiffening_gravity_gradient(const BodyParams& p, double mu, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void platform_s1_r1_stiffening_gravity_uniform(const BodyParams& p, double g, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -53,6 +57,7 @@ void platform_s2_r0_gravity_gradient(const BodyParams& p, double mu, const doubl
 void platform_s2_r0_gravity_uniform(const BodyParams& p, double g, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void platform_s2_r0_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void platform_s2_r0_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void platform_s2_r0_relative_angle(const BodyParams& p, const double* z, const double* jq, double* theta_rel);
 void platform_s2_r0_stiffening_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h);
 void platform_s2_r0_stiffening_gravity_gradient(const BodyParams& p, double mu, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void platform_s2_r0_stiffening_gravity_uniform(const BodyParams& p, double g, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -65,6 +70,7 @@ void platform_s2_r1_gravity_gradient(const BodyParams& p, double mu, const doubl
 void platform_s2_r1_gravity_uniform(const BodyParams& p, double g, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void platform_s2_r1_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void platform_s2_r1_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void platform_s2_r1_relative_angle(const BodyParams& p, const double* z, const double* jq, double* theta_rel);
 void platform_s2_r1_stiffening_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h);
 void platform_s2_r1_stiffening_gravity_gradient(const BodyParams& p, double mu, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void platform_s2_r1_stiffening_gravity_uniform(const BodyParams& p, double g, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -77,6 +83,7 @@ void platform_s3_r0_gravity_gradient(const BodyParams& p, double mu, const doubl
 void platform_s3_r0_gravity_uniform(const BodyParams& p, double g, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void platform_s3_r0_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void platform_s3_r0_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void platform_s3_r0_relative_angle(const BodyParams& p, const double* z, const double* jq, double* theta_rel);
 void platform_s3_r0_stiffening_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h);
 void platform_s3_r0_stiffening_gravity_gradient(const BodyParams& p, double mu, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void platform_s3_r0_stiffening_gravity_uniform(const BodyParams& p, double g, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -89,6 +96,7 @@ void platform_s3_r1_gravity_gradient(const BodyParams& p, double mu, const doubl
 void platform_s3_r1_gravity_uniform(const BodyParams& p, double g, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void platform_s3_r1_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void platform_s3_r1_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void platform_s3_r1_relative_angle(const BodyParams& p, const double* z, const double* jq, double* theta_rel);
 void platform_s3_r1_stiffening_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h);
 void platform_s3_r1_stiffening_gravity_gradient(const BodyParams& p, double mu, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void platform_s3_r1_stiffening_gravity_uniform(const BodyParams& p, double g, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -101,6 +109,7 @@ void platform_s4_r0_gravity_gradient(const BodyParams& p, double mu, const doubl
 void platform_s4_r0_gravity_uniform(const BodyParams& p, double g, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void platform_s4_r0_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void platform_s4_r0_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void platform_s4_r0_relative_angle(const BodyParams& p, const double* z, const double* jq, double* theta_rel);
 void platform_s4_r0_stiffening_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h);
 void platform_s4_r0_stiffening_gravity_gradient(const BodyParams& p, double mu, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void platform_s4_r0_stiffening_gravity_uniform(const BodyParams& p, double g, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -113,6 +122,7 @@ void platform_s4_r1_gravity_gradient(const BodyParams& p, double mu, const doubl
 void platform_s4_r1_gravity_uniform(const BodyParams& p, double g, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void platform_s4_r1_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void platform_s4_r1_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void platform_s4_r1_relative_angle(const BodyParams& p, const double* z, const double* jq, double* theta_rel);
 void platform_s4_r1_stiffening_dynamics(const BodyParams& p, const double* J, const double* dJ, const double* z, const double* cs, const double* zd, double* M, double* h);
 void platform_s4_r1_stiffening_gravity_gradient(const BodyParams& p, double mu, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void platform_s4_r1_stiffening_gravity_uniform(const BodyParams& p, double g, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -125,6 +135,7 @@ void unit_s0_r0_fixed_rigid_gravity_gradient(const BodyParams& p, double field, 
 void unit_s0_r0_fixed_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s0_r0_fixed_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s0_r0_fixed_rigid_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void unit_s0_r0_fixed_rigid_relative_angle(const BodyParams& p, const double* z, const double* jq, double* theta_rel);
 void unit_s0_r0_fixed_rigid_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h);
 void unit_s0_r0_fixed_rigid_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s0_r0_fixed_rigid_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -134,6 +145,7 @@ void unit_s0_r0_fixed_flex_gravity_gradient(const BodyParams& p, double field, c
 void unit_s0_r0_fixed_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s0_r0_fixed_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s0_r0_fixed_flex_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void unit_s0_r0_fixed_flex_relative_angle(const BodyParams& p, const double* z, const double* jq, double* theta_rel);
 void unit_s0_r0_fixed_flex_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h);
 void unit_s0_r0_fixed_flex_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s0_r0_fixed_flex_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -146,6 +158,7 @@ void unit_s0_r0_tele_rigid_gravity_gradient(const BodyParams& p, double field, c
 void unit_s0_r0_tele_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s0_r0_tele_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s0_r0_tele_rigid_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void unit_s0_r0_tele_rigid_relative_angle(const BodyParams& p, const double* z, const double* jq, double* theta_rel);
 void unit_s0_r0_tele_rigid_locked_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
 void unit_s0_r0_tele_rigid_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h);
 void unit_s0_r0_tele_rigid_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -157,6 +170,7 @@ void unit_s0_r0_tele_flex_gravity_gradient(const BodyParams& p, double field, co
 void unit_s0_r0_tele_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s0_r0_tele_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s0_r0_tele_flex_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void unit_s0_r0_tele_flex_relative_angle(const BodyParams& p, const double* z, const double* jq, double* theta_rel);
 void unit_s0_r0_tele_flex_locked_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
 void unit_s0_r0_tele_flex_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h);
 void unit_s0_r0_tele_flex_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -169,6 +183,7 @@ void unit_s0_r1_fixed_rigid_gravity_gradient(const BodyParams& p, double field, 
 void unit_s0_r1_fixed_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s0_r1_fixed_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s0_r1_fixed_rigid_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void unit_s0_r1_fixed_rigid_relative_angle(const BodyParams& p, const double* z, const double* jq, double* theta_rel);
 void unit_s0_r1_fixed_rigid_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h);
 void unit_s0_r1_fixed_rigid_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s0_r1_fixed_rigid_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -178,6 +193,7 @@ void unit_s0_r1_fixed_flex_gravity_gradient(const BodyParams& p, double field, c
 void unit_s0_r1_fixed_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s0_r1_fixed_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s0_r1_fixed_flex_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void unit_s0_r1_fixed_flex_relative_angle(const BodyParams& p, const double* z, const double* jq, double* theta_rel);
 void unit_s0_r1_fixed_flex_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h);
 void unit_s0_r1_fixed_flex_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s0_r1_fixed_flex_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -191,6 +207,7 @@ void unit_s0_r1_tele_rigid_gravity_gradient(const BodyParams& p, double field, c
 void unit_s0_r1_tele_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s0_r1_tele_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s0_r1_tele_rigid_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void unit_s0_r1_tele_rigid_relative_angle(const BodyParams& p, const double* z, const double* jq, double* theta_rel);
 void unit_s0_r1_tele_rigid_locked_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
 void unit_s0_r1_tele_rigid_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h);
 void unit_s0_r1_tele_rigid_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -202,6 +219,7 @@ void unit_s0_r1_tele_flex_gravity_gradient(const BodyParams& p, double field, co
 void unit_s0_r1_tele_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s0_r1_tele_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s0_r1_tele_flex_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void unit_s0_r1_tele_flex_relative_angle(const BodyParams& p, const double* z, const double* jq, double* theta_rel);
 void unit_s0_r1_tele_flex_locked_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
 void unit_s0_r1_tele_flex_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h);
 void unit_s0_r1_tele_flex_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -219,6 +237,7 @@ void unit_s1_r0_fixed_rigid_gravity_gradient(const BodyParams& p, double field, 
 void unit_s1_r0_fixed_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s1_r0_fixed_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s1_r0_fixed_rigid_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void unit_s1_r0_fixed_rigid_relative_angle(const BodyParams& p, const double* z, const double* jq, double* theta_rel);
 void unit_s1_r0_fixed_rigid_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h);
 void unit_s1_r0_fixed_rigid_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s1_r0_fixed_rigid_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -228,6 +247,7 @@ void unit_s1_r0_fixed_flex_gravity_gradient(const BodyParams& p, double field, c
 void unit_s1_r0_fixed_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s1_r0_fixed_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s1_r0_fixed_flex_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void unit_s1_r0_fixed_flex_relative_angle(const BodyParams& p, const double* z, const double* jq, double* theta_rel);
 void unit_s1_r0_fixed_flex_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h);
 void unit_s1_r0_fixed_flex_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s1_r0_fixed_flex_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -247,6 +267,7 @@ void unit_s1_r0_tele_rigid_gravity_gradient(const BodyParams& p, double field, c
 void unit_s1_r0_tele_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s1_r0_tele_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s1_r0_tele_rigid_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void unit_s1_r0_tele_rigid_relative_angle(const BodyParams& p, const double* z, const double* jq, double* theta_rel);
 void unit_s1_r0_tele_rigid_locked_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
 void unit_s1_r0_tele_rigid_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h);
 void unit_s1_r0_tele_rigid_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -258,6 +279,7 @@ void unit_s1_r0_tele_flex_gravity_gradient(const BodyParams& p, double field, co
 void unit_s1_r0_tele_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s1_r0_tele_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s1_r0_tele_flex_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void unit_s1_r0_tele_flex_relative_angle(const BodyParams& p, const double* z, const double* jq, double* theta_rel);
 void unit_s1_r0_tele_flex_locked_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
 void unit_s1_r0_tele_flex_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h);
 void unit_s1_r0_tele_flex_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -275,6 +297,7 @@ void unit_s1_r1_fixed_rigid_gravity_gradient(const BodyParams& p, double field, 
 void unit_s1_r1_fixed_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s1_r1_fixed_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s1_r1_fixed_rigid_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void unit_s1_r1_fixed_rigid_relative_angle(const BodyParams& p, const double* z, const double* jq, double* theta_rel);
 void unit_s1_r1_fixed_rigid_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h);
 void unit_s1_r1_fixed_rigid_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s1_r1_fixed_rigid_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -284,6 +307,7 @@ void unit_s1_r1_fixed_flex_gravity_gradient(const BodyParams& p, double field, c
 void unit_s1_r1_fixed_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s1_r1_fixed_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s1_r1_fixed_flex_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void unit_s1_r1_fixed_flex_relative_angle(const BodyParams& p, const double* z, const double* jq, double* theta_rel);
 void unit_s1_r1_fixed_flex_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h);
 void unit_s1_r1_fixed_flex_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s1_r1_fixed_flex_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -303,6 +327,7 @@ void unit_s1_r1_tele_rigid_gravity_gradient(const BodyParams& p, double field, c
 void unit_s1_r1_tele_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s1_r1_tele_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s1_r1_tele_rigid_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void unit_s1_r1_tele_rigid_relative_angle(const BodyParams& p, const double* z, const double* jq, double* theta_rel);
 void unit_s1_r1_tele_rigid_locked_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
 void unit_s1_r1_tele_rigid_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h);
 void unit_s1_r1_tele_rigid_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -314,6 +339,7 @@ void unit_s1_r1_tele_flex_gravity_gradient(const BodyParams& p, double field, co
 void unit_s1_r1_tele_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s1_r1_tele_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s1_r1_tele_flex_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void unit_s1_r1_tele_flex_relative_angle(const BodyParams& p, const double* z, const double* jq, double* theta_rel);
 void unit_s1_r1_tele_flex_locked_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
 void unit_s1_r1_tele_flex_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h);
 void unit_s1_r1_tele_flex_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -331,6 +357,7 @@ void unit_s2_r0_fixed_rigid_gravity_gradient(const BodyParams& p, double field, 
 void unit_s2_r0_fixed_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s2_r0_fixed_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s2_r0_fixed_rigid_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void unit_s2_r0_fixed_rigid_relative_angle(const BodyParams& p, const double* z, const double* jq, double* theta_rel);
 void unit_s2_r0_fixed_rigid_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h);
 void unit_s2_r0_fixed_rigid_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s2_r0_fixed_rigid_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -340,6 +367,7 @@ void unit_s2_r0_fixed_flex_gravity_gradient(const BodyParams& p, double field, c
 void unit_s2_r0_fixed_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s2_r0_fixed_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s2_r0_fixed_flex_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void unit_s2_r0_fixed_flex_relative_angle(const BodyParams& p, const double* z, const double* jq, double* theta_rel);
 void unit_s2_r0_fixed_flex_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h);
 void unit_s2_r0_fixed_flex_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s2_r0_fixed_flex_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -359,6 +387,7 @@ void unit_s2_r0_tele_rigid_gravity_gradient(const BodyParams& p, double field, c
 void unit_s2_r0_tele_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s2_r0_tele_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s2_r0_tele_rigid_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void unit_s2_r0_tele_rigid_relative_angle(const BodyParams& p, const double* z, const double* jq, double* theta_rel);
 void unit_s2_r0_tele_rigid_locked_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
 void unit_s2_r0_tele_rigid_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h);
 void unit_s2_r0_tele_rigid_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -370,6 +399,7 @@ void unit_s2_r0_tele_flex_gravity_gradient(const BodyParams& p, double field, co
 void unit_s2_r0_tele_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s2_r0_tele_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s2_r0_tele_flex_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void unit_s2_r0_tele_flex_relative_angle(const BodyParams& p, const double* z, const double* jq, double* theta_rel);
 void unit_s2_r0_tele_flex_locked_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
 void unit_s2_r0_tele_flex_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h);
 void unit_s2_r0_tele_flex_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -387,6 +417,7 @@ void unit_s2_r1_fixed_rigid_gravity_gradient(const BodyParams& p, double field, 
 void unit_s2_r1_fixed_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s2_r1_fixed_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s2_r1_fixed_rigid_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void unit_s2_r1_fixed_rigid_relative_angle(const BodyParams& p, const double* z, const double* jq, double* theta_rel);
 void unit_s2_r1_fixed_rigid_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h);
 void unit_s2_r1_fixed_rigid_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s2_r1_fixed_rigid_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -396,6 +427,7 @@ void unit_s2_r1_fixed_flex_gravity_gradient(const BodyParams& p, double field, c
 void unit_s2_r1_fixed_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s2_r1_fixed_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s2_r1_fixed_flex_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void unit_s2_r1_fixed_flex_relative_angle(const BodyParams& p, const double* z, const double* jq, double* theta_rel);
 void unit_s2_r1_fixed_flex_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h);
 void unit_s2_r1_fixed_flex_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s2_r1_fixed_flex_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -415,6 +447,7 @@ void unit_s2_r1_tele_rigid_gravity_gradient(const BodyParams& p, double field, c
 void unit_s2_r1_tele_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s2_r1_tele_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s2_r1_tele_rigid_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void unit_s2_r1_tele_rigid_relative_angle(const BodyParams& p, const double* z, const double* jq, double* theta_rel);
 void unit_s2_r1_tele_rigid_locked_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
 void unit_s2_r1_tele_rigid_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h);
 void unit_s2_r1_tele_rigid_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -426,6 +459,7 @@ void unit_s2_r1_tele_flex_gravity_gradient(const BodyParams& p, double field, co
 void unit_s2_r1_tele_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s2_r1_tele_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s2_r1_tele_flex_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void unit_s2_r1_tele_flex_relative_angle(const BodyParams& p, const double* z, const double* jq, double* theta_rel);
 void unit_s2_r1_tele_flex_locked_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
 void unit_s2_r1_tele_flex_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h);
 void unit_s2_r1_tele_flex_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -443,6 +477,7 @@ void unit_s3_r0_fixed_rigid_gravity_gradient(const BodyParams& p, double field, 
 void unit_s3_r0_fixed_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s3_r0_fixed_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s3_r0_fixed_rigid_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void unit_s3_r0_fixed_rigid_relative_angle(const BodyParams& p, const double* z, const double* jq, double* theta_rel);
 void unit_s3_r0_fixed_rigid_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h);
 void unit_s3_r0_fixed_rigid_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s3_r0_fixed_rigid_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -452,6 +487,7 @@ void unit_s3_r0_fixed_flex_gravity_gradient(const BodyParams& p, double field, c
 void unit_s3_r0_fixed_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s3_r0_fixed_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s3_r0_fixed_flex_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void unit_s3_r0_fixed_flex_relative_angle(const BodyParams& p, const double* z, const double* jq, double* theta_rel);
 void unit_s3_r0_fixed_flex_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h);
 void unit_s3_r0_fixed_flex_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s3_r0_fixed_flex_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -471,6 +507,7 @@ void unit_s3_r0_tele_rigid_gravity_gradient(const BodyParams& p, double field, c
 void unit_s3_r0_tele_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s3_r0_tele_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s3_r0_tele_rigid_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void unit_s3_r0_tele_rigid_relative_angle(const BodyParams& p, const double* z, const double* jq, double* theta_rel);
 void unit_s3_r0_tele_rigid_locked_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
 void unit_s3_r0_tele_rigid_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h);
 void unit_s3_r0_tele_rigid_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -482,6 +519,7 @@ void unit_s3_r0_tele_flex_gravity_gradient(const BodyParams& p, double field, co
 void unit_s3_r0_tele_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s3_r0_tele_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s3_r0_tele_flex_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void unit_s3_r0_tele_flex_relative_angle(const BodyParams& p, const double* z, const double* jq, double* theta_rel);
 void unit_s3_r0_tele_flex_locked_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
 void unit_s3_r0_tele_flex_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h);
 void unit_s3_r0_tele_flex_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -499,6 +537,7 @@ void unit_s3_r1_fixed_rigid_gravity_gradient(const BodyParams& p, double field, 
 void unit_s3_r1_fixed_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s3_r1_fixed_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s3_r1_fixed_rigid_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void unit_s3_r1_fixed_rigid_relative_angle(const BodyParams& p, const double* z, const double* jq, double* theta_rel);
 void unit_s3_r1_fixed_rigid_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h);
 void unit_s3_r1_fixed_rigid_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s3_r1_fixed_rigid_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -508,6 +547,7 @@ void unit_s3_r1_fixed_flex_gravity_gradient(const BodyParams& p, double field, c
 void unit_s3_r1_fixed_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s3_r1_fixed_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s3_r1_fixed_flex_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void unit_s3_r1_fixed_flex_relative_angle(const BodyParams& p, const double* z, const double* jq, double* theta_rel);
 void unit_s3_r1_fixed_flex_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h);
 void unit_s3_r1_fixed_flex_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s3_r1_fixed_flex_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -527,6 +567,7 @@ void unit_s3_r1_tele_rigid_gravity_gradient(const BodyParams& p, double field, c
 void unit_s3_r1_tele_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s3_r1_tele_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s3_r1_tele_rigid_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void unit_s3_r1_tele_rigid_relative_angle(const BodyParams& p, const double* z, const double* jq, double* theta_rel);
 void unit_s3_r1_tele_rigid_locked_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
 void unit_s3_r1_tele_rigid_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h);
 void unit_s3_r1_tele_rigid_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -538,6 +579,7 @@ void unit_s3_r1_tele_flex_gravity_gradient(const BodyParams& p, double field, co
 void unit_s3_r1_tele_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s3_r1_tele_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s3_r1_tele_flex_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void unit_s3_r1_tele_flex_relative_angle(const BodyParams& p, const double* z, const double* jq, double* theta_rel);
 void unit_s3_r1_tele_flex_locked_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
 void unit_s3_r1_tele_flex_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h);
 void unit_s3_r1_tele_flex_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -555,6 +597,7 @@ void unit_s4_r0_fixed_rigid_gravity_gradient(const BodyParams& p, double field, 
 void unit_s4_r0_fixed_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s4_r0_fixed_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s4_r0_fixed_rigid_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void unit_s4_r0_fixed_rigid_relative_angle(const BodyParams& p, const double* z, const double* jq, double* theta_rel);
 void unit_s4_r0_fixed_rigid_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h);
 void unit_s4_r0_fixed_rigid_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s4_r0_fixed_rigid_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -564,6 +607,7 @@ void unit_s4_r0_fixed_flex_gravity_gradient(const BodyParams& p, double field, c
 void unit_s4_r0_fixed_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s4_r0_fixed_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s4_r0_fixed_flex_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void unit_s4_r0_fixed_flex_relative_angle(const BodyParams& p, const double* z, const double* jq, double* theta_rel);
 void unit_s4_r0_fixed_flex_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h);
 void unit_s4_r0_fixed_flex_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s4_r0_fixed_flex_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -583,6 +627,7 @@ void unit_s4_r0_tele_rigid_gravity_gradient(const BodyParams& p, double field, c
 void unit_s4_r0_tele_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s4_r0_tele_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s4_r0_tele_rigid_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void unit_s4_r0_tele_rigid_relative_angle(const BodyParams& p, const double* z, const double* jq, double* theta_rel);
 void unit_s4_r0_tele_rigid_locked_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
 void unit_s4_r0_tele_rigid_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h);
 void unit_s4_r0_tele_rigid_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -594,6 +639,7 @@ void unit_s4_r0_tele_flex_gravity_gradient(const BodyParams& p, double field, co
 void unit_s4_r0_tele_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s4_r0_tele_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s4_r0_tele_flex_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void unit_s4_r0_tele_flex_relative_angle(const BodyParams& p, const double* z, const double* jq, double* theta_rel);
 void unit_s4_r0_tele_flex_locked_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
 void unit_s4_r0_tele_flex_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h);
 void unit_s4_r0_tele_flex_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -611,6 +657,7 @@ void unit_s4_r1_fixed_rigid_gravity_gradient(const BodyParams& p, double field, 
 void unit_s4_r1_fixed_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s4_r1_fixed_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s4_r1_fixed_rigid_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void unit_s4_r1_fixed_rigid_relative_angle(const BodyParams& p, const double* z, const double* jq, double* theta_rel);
 void unit_s4_r1_fixed_rigid_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h);
 void unit_s4_r1_fixed_rigid_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s4_r1_fixed_rigid_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -620,6 +667,7 @@ void unit_s4_r1_fixed_flex_gravity_gradient(const BodyParams& p, double field, c
 void unit_s4_r1_fixed_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s4_r1_fixed_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s4_r1_fixed_flex_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void unit_s4_r1_fixed_flex_relative_angle(const BodyParams& p, const double* z, const double* jq, double* theta_rel);
 void unit_s4_r1_fixed_flex_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h);
 void unit_s4_r1_fixed_flex_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s4_r1_fixed_flex_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -639,6 +687,7 @@ void unit_s4_r1_tele_rigid_gravity_gradient(const BodyParams& p, double field, c
 void unit_s4_r1_tele_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s4_r1_tele_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s4_r1_tele_rigid_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void unit_s4_r1_tele_rigid_relative_angle(const BodyParams& p, const double* z, const double* jq, double* theta_rel);
 void unit_s4_r1_tele_rigid_locked_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
 void unit_s4_r1_tele_rigid_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h);
 void unit_s4_r1_tele_rigid_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -650,6 +699,7 @@ void unit_s4_r1_tele_flex_gravity_gradient(const BodyParams& p, double field, co
 void unit_s4_r1_tele_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
 void unit_s4_r1_tele_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e);
 void unit_s4_r1_tele_flex_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
+void unit_s4_r1_tele_flex_relative_angle(const BodyParams& p, const double* z, const double* jq, double* theta_rel);
 void unit_s4_r1_tele_flex_locked_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a);
 void unit_s4_r1_tele_flex_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h);
 void unit_s4_r1_tele_flex_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV);
@@ -670,6 +720,7 @@ using UnitGravityCore = void (*)(const BodyParams&, double, const double*, const
                                  const double*, const double*, int, double*, double*);
 using UnitAttachCore = void (*)(const BodyParams&, const double*, const double*, const double*, const double*,
                                 const double*, int, Attachment*);
+using UnitRelativeAngleCore = void (*)(const BodyParams&, const double*, const double*, double*);
 using PayloadDynamicsCore = void (*)(const BodyParams&, const double*, const double*, const double*, int, double*,
                                     double*);
 
@@ -710,6 +761,11 @@ void unit_attach(const BodyParams& p, const double* z, const double* cs, const d
                  const double* jqd, Attachment* a) {
   core(p, z + F, cs, zd + F, jq, jqd, F, a);
   if (F == 1) a->RC[6] = a->RC[7] = a->RC[8] = 0;
+}
+
+template <UnitRelativeAngleCore core, int F>
+void unit_relative_angle(const BodyParams& p, const double* z, const double* jq, double* theta_rel) {
+  core(p, z + F, jq, theta_rel);
 }
 
 // The payload's dynamics and energy kernels add to the unit's, never in a's row (the payload does

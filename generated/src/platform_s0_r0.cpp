@@ -134,4 +134,11 @@ void platform_s0_r0_attach(const BodyParams& /*p*/, const double* /*z*/, const d
   a->gamma[2] = 0;
 }
 
+// theta_rel = theta - psi_parent of the child, as in the attachment kernel platform_s0_r0_attach
+// 0 operations after common-subexpression elimination.
+void platform_s0_r0_relative_angle(const BodyParams& /*p*/, const double* /*z*/, const double* jq, double* theta_rel) {
+  const double alpha = jq[2];
+  theta_rel[0] = alpha;
+}
+
 }  // namespace flexsim::generated

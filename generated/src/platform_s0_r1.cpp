@@ -192,4 +192,11 @@ void platform_s0_r1_attach(const BodyParams& p, const double* z, const double* c
   a->gamma[2] = 0;
 }
 
+// theta_rel = theta - psi_parent of the child, as in the attachment kernel platform_s0_r1_attach
+// 0 operations after common-subexpression elimination.
+void platform_s0_r1_relative_angle(const BodyParams& /*p*/, const double* /*z*/, const double* jq, double* theta_rel) {
+  const double alpha = jq[2];
+  theta_rel[0] = alpha;
+}
+
 }  // namespace flexsim::generated

@@ -212,6 +212,19 @@ void platform_s1_r0_attach(const BodyParams& p, const double* z, const double* c
   a->gamma[2] = -22.373285448061324*t11*t47 + 51.98741073541987*t11*t48 + 2.0835222934072255*t34*t43 + 2.0835222934072255*t4*t47 - 4.927572670322982*t4*t48 + 21.98180250006657*t47*t9 + 4.927572670322982*t48*t6 + 52.91327588288694*t48*t9;
 }
 
+// theta_rel = theta - psi_parent of the child, as in the attachment kernel platform_s1_r0_attach
+// 18 operations after common-subexpression elimination.
+void platform_s1_r0_relative_angle(const BodyParams& p, const double* z, const double* jq, double* theta_rel) {
+  const double L_s = p.slewing.L;
+  const double d1 = z[1];
+  const double dx = jq[0];
+  const double alpha = jq[2];
+  const double t0 = (1.0/L_s);
+  const double t1 = 4.730040744862704*dx*t0;
+  const double t2 = t1 + 2.365020372431352;
+  theta_rel[0] = alpha + d1*t0*(0.22024358835282112*std::exp(t1) - 2.365020372431352*std::sin(t2) - 2.3236377534317225*std::cos(t2) - 0.22024358835282112*std::exp(-t1));
+}
+
 // Foreshortening (geometric stiffening, MODEL.md §2a) of the free-free platform, 1 transverse and 0 longitudinal modes: added to the body kernels.
 // M~ += the second-order mass terms, h += their velocity terms (J, dJ: platform_s1_r0_stiffening_integrals).
 // 13 operations after common-subexpression elimination.

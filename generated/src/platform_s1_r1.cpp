@@ -270,6 +270,19 @@ void platform_s1_r1_attach(const BodyParams& p, const double* z, const double* c
   a->gamma[2] = 2.0835222934072255*t10*t70 + 4.927572670322982*t10*t71 + 52.91327588288694*t13*t71 - 22.373285448061324*t15*t70 + 51.98741073541987*t15*t71 + 21.98180250006657*t43*t69 + 2.0835222934072255*t70*t8 - 4.927572670322982*t71*t8;
 }
 
+// theta_rel = theta - psi_parent of the child, as in the attachment kernel platform_s1_r1_attach
+// 18 operations after common-subexpression elimination.
+void platform_s1_r1_relative_angle(const BodyParams& p, const double* z, const double* jq, double* theta_rel) {
+  const double L_s = p.slewing.L;
+  const double d1 = z[1];
+  const double dx = jq[0];
+  const double alpha = jq[2];
+  const double t0 = (1.0/L_s);
+  const double t1 = 4.730040744862704*dx*t0;
+  const double t2 = t1 + 2.365020372431352;
+  theta_rel[0] = alpha + d1*t0*(0.22024358835282112*std::exp(t1) - 2.365020372431352*std::sin(t2) - 2.3236377534317225*std::cos(t2) - 0.22024358835282112*std::exp(-t1));
+}
+
 // Foreshortening (geometric stiffening, MODEL.md §2a) of the free-free platform, 1 transverse and 1 longitudinal modes: added to the body kernels.
 // M~ += the second-order mass terms, h += their velocity terms (J, dJ: platform_s1_r1_stiffening_integrals).
 // 13 operations after common-subexpression elimination.

@@ -284,6 +284,23 @@ void platform_s2_r0_attach(const BodyParams& p, const double* z, const double* c
   a->gamma[2] = 61.672822867920246*d2_t*t22*t85 + 51.98741073541987*t11*t90 - t15*t88 + t17*t88 - 61.720761887490376*t20*t87 - 242.16464886369738*t20*t92 - 242.35288632877877*t22*t92 + 2.0835222934072255*t4*t86 - 4.927572670322982*t4*t90 - 22.373285448061324*t52*t85 + 2.0835222934072255*t6*t86 + 4.927572670322982*t6*t90 + t60*t91 + t63*t91 + 21.98180250006657*t86*t9 + 52.91327588288694*t9*t90;
 }
 
+// theta_rel = theta - psi_parent of the child, as in the attachment kernel platform_s2_r0_attach
+// 33 operations after common-subexpression elimination.
+void platform_s2_r0_relative_angle(const BodyParams& p, const double* z, const double* jq, double* theta_rel) {
+  const double L_s = p.slewing.L;
+  const double d1 = z[1];
+  const double d2 = z[2];
+  const double dx = jq[0];
+  const double alpha = jq[2];
+  const double t0 = (1.0/L_s);
+  const double t1 = dx*t0;
+  const double t2 = 4.730040744862704*t1;
+  const double t3 = t2 + 2.365020372431352;
+  const double t4 = 7.853204624095838*t1;
+  const double t5 = t4 + 3.926602312047919;
+  theta_rel[0] = alpha + t0*(d1*(0.22024358835282112*std::exp(t2) - 2.365020372431352*std::sin(t3) - 2.3236377534317225*std::cos(t3) - 0.22024358835282112*std::exp(-t2)) + d2*(0.07742548946850172*std::exp(t4) + 3.926602312047919*std::sin(t5) + 3.929654506780184*std::cos(t5) + 0.07742548946850172*std::exp(-t4)));
+}
+
 // Foreshortening (geometric stiffening, MODEL.md §2a) of the free-free platform, 2 transverse and 0 longitudinal modes: added to the body kernels.
 // M~ += the second-order mass terms, h += their velocity terms (J, dJ: platform_s2_r0_stiffening_integrals).
 // 67 operations after common-subexpression elimination.

@@ -339,6 +339,26 @@ void platform_s3_r0_attach(const BodyParams& p, const double* z, const double* c
   a->gamma[2] = 61.672822867920246*d2_t*t112*t22 + 51.98741073541987*t11*t118 - 22.373285448061324*t112*t71 - 120.90339172712378*t112*t73 + 2.0835222934072255*t113*t4 + 2.0835222934072255*t113*t6 + 21.98180250006657*t113*t9 - 61.720761887490376*t114*t20 - t115*t15 + t115*t17 + 0.4951825072441545*t116*t26 + 0.4951825072441545*t116*t28 + 120.89933543349368*t116*t31 - 4.927572670322982*t118*t4 + 4.927572670322982*t118*t6 + 52.91327588288694*t118*t9 + t119*t81 + t119*t84 - 2.7224163289475727*t120*t26 + 2.7224163289475727*t120*t28 + 664.7031408578744*t120*t31 + 664.6808401508581*t120*t33 - 242.16464886369738*t121*t20 - 242.35288632877877*t121*t22;
 }
 
+// theta_rel = theta - psi_parent of the child, as in the attachment kernel platform_s3_r0_attach
+// 48 operations after common-subexpression elimination.
+void platform_s3_r0_relative_angle(const BodyParams& p, const double* z, const double* jq, double* theta_rel) {
+  const double L_s = p.slewing.L;
+  const double d1 = z[1];
+  const double d2 = z[2];
+  const double d3 = z[3];
+  const double dx = jq[0];
+  const double alpha = jq[2];
+  const double t0 = (1.0/L_s);
+  const double t1 = dx*t0;
+  const double t2 = 4.730040744862704*t1;
+  const double t3 = t2 + 2.365020372431352;
+  const double t4 = 7.853204624095838*t1;
+  const double t5 = t4 + 3.926602312047919;
+  const double t6 = 10.995607838001671*t1;
+  const double t7 = t6 + 5.497803919000836;
+  theta_rel[0] = alpha + t0*(d1*(0.22024358835282112*std::exp(t2) - 2.365020372431352*std::sin(t3) - 2.3236377534317225*std::cos(t3) - 0.22024358835282112*std::exp(-t2)) + d2*(0.07742548946850172*std::exp(t4) + 3.926602312047919*std::sin(t5) + 3.929654506780184*std::cos(t5) + 0.07742548946850172*std::exp(-t4)) + d3*(0.02251728665389309*std::exp(t6) - 5.497803919000836*std::sin(t7) - 5.497619468368826*std::cos(t7) - 0.02251728665389309*std::exp(-t6)));
+}
+
 // Foreshortening (geometric stiffening, MODEL.md §2a) of the free-free platform, 3 transverse and 0 longitudinal modes: added to the body kernels.
 // M~ += the second-order mass terms, h += their velocity terms (J, dJ: platform_s3_r0_stiffening_integrals).
 // 143 operations after common-subexpression elimination.

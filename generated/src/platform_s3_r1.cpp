@@ -393,6 +393,26 @@ void platform_s3_r1_attach(const BodyParams& p, const double* z, const double* c
   a->gamma[2] = 61.672822867920246*d2_t*t118*t25 - 22.373285448061324*t118*t77 - 120.90339172712378*t118*t79 + 21.98180250006657*t119*t12 + 2.0835222934072255*t119*t7 + 2.0835222934072255*t119*t9 + 52.91327588288694*t12*t124 - 61.720761887490376*t120*t23 - t121*t18 + t121*t20 + 0.4951825072441545*t122*t29 + 0.4951825072441545*t122*t31 + 120.89933543349368*t122*t34 + 51.98741073541987*t124*t14 - 4.927572670322982*t124*t7 + 4.927572670322982*t124*t9 + t125*t87 + t125*t90 - 2.7224163289475727*t126*t29 + 2.7224163289475727*t126*t31 + 664.7031408578744*t126*t34 + 664.6808401508581*t126*t36 - 242.16464886369738*t127*t23 - 242.35288632877877*t127*t25;
 }
 
+// theta_rel = theta - psi_parent of the child, as in the attachment kernel platform_s3_r1_attach
+// 48 operations after common-subexpression elimination.
+void platform_s3_r1_relative_angle(const BodyParams& p, const double* z, const double* jq, double* theta_rel) {
+  const double L_s = p.slewing.L;
+  const double d1 = z[1];
+  const double d2 = z[2];
+  const double d3 = z[3];
+  const double dx = jq[0];
+  const double alpha = jq[2];
+  const double t0 = (1.0/L_s);
+  const double t1 = dx*t0;
+  const double t2 = 4.730040744862704*t1;
+  const double t3 = t2 + 2.365020372431352;
+  const double t4 = 7.853204624095838*t1;
+  const double t5 = t4 + 3.926602312047919;
+  const double t6 = 10.995607838001671*t1;
+  const double t7 = t6 + 5.497803919000836;
+  theta_rel[0] = alpha + t0*(d1*(0.22024358835282112*std::exp(t2) - 2.365020372431352*std::sin(t3) - 2.3236377534317225*std::cos(t3) - 0.22024358835282112*std::exp(-t2)) + d2*(0.07742548946850172*std::exp(t4) + 3.926602312047919*std::sin(t5) + 3.929654506780184*std::cos(t5) + 0.07742548946850172*std::exp(-t4)) + d3*(0.02251728665389309*std::exp(t6) - 5.497803919000836*std::sin(t7) - 5.497619468368826*std::cos(t7) - 0.02251728665389309*std::exp(-t6)));
+}
+
 // Foreshortening (geometric stiffening, MODEL.md §2a) of the free-free platform, 3 transverse and 1 longitudinal modes: added to the body kernels.
 // M~ += the second-order mass terms, h += their velocity terms (J, dJ: platform_s3_r1_stiffening_integrals).
 // 143 operations after common-subexpression elimination.

@@ -406,6 +406,29 @@ void platform_s4_r0_attach(const BodyParams& p, const double* z, const double* c
   a->gamma[2] = 61.672822867920246*d2_t*t147*t22 + 199.8594481272009*d4_t*t147*t44 + t104*t156 + t107*t156 + 51.98741073541987*t11*t155 - 22.373285448061324*t147*t90 - 120.90339172712378*t147*t92 + 2.0835222934072255*t148*t4 + 2.0835222934072255*t148*t6 + 21.98180250006657*t148*t9 - 61.720761887490376*t149*t20 - t15*t150 + t150*t17 + 0.4951825072441545*t151*t26 + 0.4951825072441545*t151*t28 + 120.89933543349368*t151*t31 - 199.85973790294636*t152*t42 - t153*t37 + t153*t39 - 4.927572670322982*t155*t4 + 4.927572670322982*t155*t6 + 52.91327588288694*t155*t9 - 2.7224163289475727*t157*t26 + 2.7224163289475727*t157*t28 + 664.7031408578744*t157*t31 + 664.6808401508581*t157*t33 - 1412.723046582813*t158*t42 - 1412.7250948866474*t158*t44 + t159*t37 + t159*t39 - 242.16464886369738*t160*t20 - 242.35288632877877*t160*t22;
 }
 
+// theta_rel = theta - psi_parent of the child, as in the attachment kernel platform_s4_r0_attach
+// 63 operations after common-subexpression elimination.
+void platform_s4_r0_relative_angle(const BodyParams& p, const double* z, const double* jq, double* theta_rel) {
+  const double L_s = p.slewing.L;
+  const double d1 = z[1];
+  const double d2 = z[2];
+  const double d3 = z[3];
+  const double d4 = z[4];
+  const double dx = jq[0];
+  const double alpha = jq[2];
+  const double t0 = (1.0/L_s);
+  const double t1 = dx*t0;
+  const double t2 = 4.730040744862704*t1;
+  const double t3 = t2 + 2.365020372431352;
+  const double t4 = 7.853204624095838*t1;
+  const double t5 = t4 + 3.926602312047919;
+  const double t6 = 10.995607838001671*t1;
+  const double t7 = t6 + 5.497803919000836;
+  const double t8 = 14.137165491257464*t1;
+  const double t9 = t8 + 7.068582745628732;
+  theta_rel[0] = alpha + t0*(d1*(0.22024358835282112*std::exp(t2) - 2.365020372431352*std::sin(t3) - 2.3236377534317225*std::cos(t3) - 0.22024358835282112*std::exp(-t2)) + d2*(0.07742548946850172*std::exp(t4) + 3.926602312047919*std::sin(t5) + 3.929654506780184*std::cos(t5) + 0.07742548946850172*std::exp(-t4)) + d3*(0.02251728665389309*std::exp(t6) - 5.497803919000836*std::sin(t7) - 5.497619468368826*std::cos(t7) - 0.02251728665389309*std::exp(-t6)) + d4*(0.006018471105075342*std::exp(t8) + 7.068582745628732*std::sin(t9) + 7.06859299435029*std::cos(t9) + 0.006018471105075342*std::exp(-t8)));
+}
+
 // Foreshortening (geometric stiffening, MODEL.md §2a) of the free-free platform, 4 transverse and 0 longitudinal modes: added to the body kernels.
 // M~ += the second-order mass terms, h += their velocity terms (J, dJ: platform_s4_r0_stiffening_integrals).
 // 283 operations after common-subexpression elimination.

@@ -543,6 +543,16 @@ inline void unit_s2_r1_fixed_attach(const BodyParams& p, const double* z, const 
   a->gamma[2] = 0;
 }
 
+// theta_rel = theta - psi_parent of the child, as in the attachment kernel unit_s2_r1_fixed_attach
+// 5 operations after common-subexpression elimination.
+inline void unit_s2_r1_fixed_relative_angle(const BodyParams& p, const double* z, const double* jq, double* theta_rel) {
+  const double L_s = p.slewing.L;
+  const double d1 = z[1];
+  const double d2 = z[2];
+  const double alpha = jq[2];
+  theta_rel[0] = alpha + (1.3765054846725349*d1 + 4.780778410211634*d2)/L_s;
+}
+
 }  // namespace
 
 // Foreshortening (geometric stiffening, MODEL.md §2a) of the fixed-length unit, 2 transverse and 1 longitudinal modes, without its payload and the joint's rotor and spring: added to the body kernels.
@@ -862,6 +872,7 @@ void unit_s2_r1_fixed_rigid_gravity_gradient(const BodyParams& p, double field, 
 void unit_s2_r1_fixed_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s2_r1_fixed_gravity_uniform, 0>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s2_r1_fixed_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e) { unit_energy<unit_s2_r1_fixed_energy, 0>(p, J, z, cs, zd, e); }
 void unit_s2_r1_fixed_rigid_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s2_r1_fixed_attach, 0>(p, z, cs, zd, jq, jqd, a); }
+void unit_s2_r1_fixed_rigid_relative_angle(const BodyParams& p, const double* z, const double* jq, double* theta_rel) { unit_relative_angle<unit_s2_r1_fixed_relative_angle, 0>(p, z, jq, theta_rel); }
 void unit_s2_r1_fixed_rigid_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h) { payload_dynamics<unit_s2_r1_fixed_payload_dynamics, 0>(p, z, cs, zd, M, h); }
 void unit_s2_r1_fixed_rigid_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s2_r1_fixed_with_payload_gravity_gradient, 0>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s2_r1_fixed_rigid_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s2_r1_fixed_with_payload_gravity_uniform, 0>(p, field, J, dJ, D, z, cs, V, dV); }
@@ -873,6 +884,7 @@ void unit_s2_r1_fixed_flex_gravity_gradient(const BodyParams& p, double field, c
 void unit_s2_r1_fixed_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s2_r1_fixed_gravity_uniform, 1>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s2_r1_fixed_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e) { unit_energy<unit_s2_r1_fixed_energy, 1>(p, J, z, cs, zd, e); }
 void unit_s2_r1_fixed_flex_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s2_r1_fixed_attach, 1>(p, z, cs, zd, jq, jqd, a); }
+void unit_s2_r1_fixed_flex_relative_angle(const BodyParams& p, const double* z, const double* jq, double* theta_rel) { unit_relative_angle<unit_s2_r1_fixed_relative_angle, 1>(p, z, jq, theta_rel); }
 void unit_s2_r1_fixed_flex_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h) { payload_dynamics<unit_s2_r1_fixed_payload_dynamics, 1>(p, z, cs, zd, M, h); }
 void unit_s2_r1_fixed_flex_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s2_r1_fixed_with_payload_gravity_gradient, 1>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s2_r1_fixed_flex_with_payload_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s2_r1_fixed_with_payload_gravity_uniform, 1>(p, field, J, dJ, D, z, cs, V, dV); }

@@ -2362,6 +2362,17 @@ inline void unit_s3_r1_tele_attach(const BodyParams& /*p*/, const double* z, con
   a->gamma[2] = -15.697332092979007*d3_t*t37 - t27*t37 - t30*t37 + t32*t40 + t34*t40 + t35*t40;
 }
 
+// theta_rel = theta - psi_parent of the child, as in the attachment kernel unit_s3_r1_tele_attach
+// 7 operations after common-subexpression elimination.
+inline void unit_s3_r1_tele_relative_angle(const BodyParams& /*p*/, const double* z, const double* jq, double* theta_rel) {
+  const double d1 = z[1];
+  const double d2 = z[2];
+  const double d3 = z[3];
+  const double l = z[5];
+  const double alpha = jq[2];
+  theta_rel[0] = alpha + (1.3765054846725349*d1 + 4.780778410211634*d2 + 7.8486660464895035*d3)/l;
+}
+
 // Attachment of a child at the tip (d = 0) of this body; jq = (d_x, d_y, alpha).
 // g = D_child - D_parent, theta_rel = theta - psi_parent, B = d(g, theta)/d(jq), RC = d(g, theta)/dq~_parent (column-major 3x8, columns 2.. shifted by f),
 // gamma = second-order velocity terms of (g, theta).
@@ -5666,6 +5677,7 @@ void unit_s3_r1_tele_rigid_gravity_gradient(const BodyParams& p, double field, c
 void unit_s3_r1_tele_rigid_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s3_r1_tele_gravity_uniform, 0>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s3_r1_tele_rigid_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e) { unit_energy<unit_s3_r1_tele_energy, 0>(p, J, z, cs, zd, e); }
 void unit_s3_r1_tele_rigid_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s3_r1_tele_attach, 0>(p, z, cs, zd, jq, jqd, a); }
+void unit_s3_r1_tele_rigid_relative_angle(const BodyParams& p, const double* z, const double* jq, double* theta_rel) { unit_relative_angle<unit_s3_r1_tele_relative_angle, 0>(p, z, jq, theta_rel); }
 void unit_s3_r1_tele_rigid_locked_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s3_r1_tele_locked_attach, 0>(p, z, cs, zd, jq, jqd, a); }
 void unit_s3_r1_tele_rigid_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h) { payload_dynamics<unit_s3_r1_tele_payload_dynamics, 0>(p, z, cs, zd, M, h); }
 void unit_s3_r1_tele_rigid_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s3_r1_tele_with_payload_gravity_gradient, 0>(p, field, J, dJ, D, z, cs, V, dV); }
@@ -5679,6 +5691,7 @@ void unit_s3_r1_tele_flex_gravity_gradient(const BodyParams& p, double field, co
 void unit_s3_r1_tele_flex_gravity_uniform(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s3_r1_tele_gravity_uniform, 1>(p, field, J, dJ, D, z, cs, V, dV); }
 void unit_s3_r1_tele_flex_energy(const BodyParams& p, const double* J, const double* z, const double* cs, const double* zd, BodyEnergy* e) { unit_energy<unit_s3_r1_tele_energy, 1>(p, J, z, cs, zd, e); }
 void unit_s3_r1_tele_flex_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s3_r1_tele_attach, 1>(p, z, cs, zd, jq, jqd, a); }
+void unit_s3_r1_tele_flex_relative_angle(const BodyParams& p, const double* z, const double* jq, double* theta_rel) { unit_relative_angle<unit_s3_r1_tele_relative_angle, 1>(p, z, jq, theta_rel); }
 void unit_s3_r1_tele_flex_locked_attach(const BodyParams& p, const double* z, const double* cs, const double* zd, const double* jq, const double* jqd, Attachment* a) { unit_attach<unit_s3_r1_tele_locked_attach, 1>(p, z, cs, zd, jq, jqd, a); }
 void unit_s3_r1_tele_flex_payload_dynamics(const BodyParams& p, const double* z, const double* cs, const double* zd, double* M, double* h) { payload_dynamics<unit_s3_r1_tele_payload_dynamics, 1>(p, z, cs, zd, M, h); }
 void unit_s3_r1_tele_flex_with_payload_gravity_gradient(const BodyParams& p, double field, const double* J, const double* dJ, const double* D, const double* z, const double* cs, double* V, double* dV) { unit_gravity<unit_s3_r1_tele_with_payload_gravity_gradient, 1>(p, field, J, dJ, D, z, cs, V, dV); }

@@ -71,6 +71,8 @@ using EnergyFn = void (*)(const BodyParams& p, const double* J, const double* z,
                           const double* zd, BodyEnergy* e);
 using AttachFn = void (*)(const BodyParams& p, const double* z, const double* cs, const double* zd,
                           const double* jq, const double* jqd, Attachment* a);
+/// theta_rel of AttachFn alone, which needs no cs: the angles of a chain before any cos and sin.
+using RelativeAngleFn = void (*)(const BodyParams& p, const double* z, const double* jq, double* theta_rel);
 
 /// A unit's payload, m_tip and J_tip at its tip, for a unit that carries one (a unit's BodyKernel is
 /// the unit without it): `dynamics` and `energy` add the payload's terms to those of the unit's
@@ -117,6 +119,7 @@ struct AttachKernel {
   /// `attach` at the parent's l' = 0, without the terms of the deployment rate (telescopic
   /// parents; nullptr otherwise): the runtime calls it in place of `attach` when l' is exactly 0.
   AttachFn locked_attach;
+  RelativeAngleFn relative_angle;   ///< attach's theta_rel alone
 };
 
 /// The foreshortening (geometric stiffening, MODEL.md §2a) of a body type with transverse modes:
