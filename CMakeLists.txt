@@ -58,6 +58,7 @@ endfunction()
 add_library(flexsim_dynamics STATIC
   runtime/dynamics/model.cpp
   runtime/dynamics/kinematics.cpp
+  runtime/dynamics/cos_sin.cpp
   runtime/dynamics/body_terms.cpp
   runtime/dynamics/workspace.cpp
   runtime/dynamics/forward_dynamics.cpp
@@ -70,6 +71,9 @@ add_library(flexsim_dynamics STATIC
 target_include_directories(flexsim_dynamics PUBLIC runtime/dynamics)
 target_link_libraries(flexsim_dynamics PUBLIC flexsim_generated Eigen3::Eigen)
 flexsim_runtime_options(flexsim_dynamics)
+# one loop over the chain's angles, vectorized; no fused multiply-adds, so that its AVX2 clone and
+# its baseline one give the same bits (cos_sin.cpp)
+set_source_files_properties(runtime/dynamics/cos_sin.cpp PROPERTIES COMPILE_OPTIONS "-ftree-vectorize;-ffp-contract=off")
 
 add_library(flexsim_simulation STATIC
   runtime/simulation/plant.cpp
@@ -124,7 +128,8 @@ if(FLEXSIM_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   # each test links the lowest library it tests
-  foreach(name_lib kernels:flexsim_dynamics forward_dynamics:flexsim_dynamics physics:flexsim_simulation
+  foreach(name_lib kernels:flexsim_dynamics cos_sin:flexsim_dynamics forward_dynamics:flexsim_dynamics
+                   physics:flexsim_simulation
                    control:flexsim_simulation integrator:flexsim_simulation run:flexsim_scene scene:flexsim_scene
                    cli:flexsim_scene lifecycle:flexsim_scene validity:flexsim_scene geometry:flexsim_scene
                    stiffness:flexsim_scene stiffening:flexsim_scene)
