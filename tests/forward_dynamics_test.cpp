@@ -66,13 +66,18 @@ Model with_solver(Model m, Solver solver) {
 //    whose condition is sqrt(kappa), and their error is a few sqrt(kappa) eps: at most 4.5
 //    sqrt(kappa) eps in q'' and 4.3 in Lambda over the 68 chains below, 0.01-0.3 on the 20-unit
 //    ones.  The articulated recursion factors the free block body by body (its pivots D_i):
-//    its error stays within the same bound: at most 16.9 sqrt(kappa) eps in q'' and in Lambda
-//    (the multipliers: 4.5 and 8.9) over these chains and StiffenedChainTest's, a 1.8x margin
-//    for it.
+//    its error stays within the same bound: at most 17.1 sqrt(kappa) eps in q'' and 16.9 in
+//    Lambda (the multipliers: 4.5 and 8.9) over these chains and StiffenedChainTest's, a 1.75x
+//    margin for it.
 // Bound: 30 sqrt(kappa) eps + kappa eps_ld, a 6.5x margin over the worst chain (the old
 // reference, M rounded to double, was 0.05 kappa eps away: 9.7e-11 at kappa = 7.6e7, above
-// this bound's 6.6e-11).  The residual is the componentwise backward error, which a stable
-// solve keeps at a small multiple of n eps whatever kappa (at most 0.19 n eps): bound 10 n eps.
+// this bound's 6.6e-11).  The residual is the normwise backward error in the same units, which a
+// backward-stable solve keeps at a small multiple of n eps whatever kappa: at most 0.35 n eps
+// (the multipliers; the articulated recursion 0.055) over these chains and StiffenedChainTest's,
+// bound 2 n eps.  Not the componentwise backward error, row by row: neither solver bounds that
+// (their forward error is normwise, and a row with small entries takes errors of the large ones
+// through M): on a stiffened chain in orbit the multipliers reached 9.8 n eps, and 10.8 after
+// the cos and sin of the angles changed by an ulp (cos_sin.cpp), the articulated one 2.5.
 //
 // Where some M~_i is indefinite (the foreshortening's terms, StiffenedChainTest) M is too and
 // the multipliers refuse: the reference is then the dense elimination of the specified
@@ -83,6 +88,7 @@ Model with_solver(Model m, Solver solver) {
 // multiple of kappa eps (measured at most 0.064 kappa_ff eps; bound 0.5).
 struct Worst {
   double qdd = 0, lambda = 0;   // largest error / (sqrt(kappa) eps) seen, per solver
+  double residual = 0;          // largest backward error / (n eps)
 };
 Worst worst[3];   // multipliers, articulated, articulated with M~ indefinite (in kappa eps)
 
@@ -157,14 +163,24 @@ Checked expect_matches_dense(const Model& m0, const testing::RandomState& s) {
     for (int j : m.integrated) {
       EXPECT_LT(std::fabs(qdd_solved[j] - on.qdd[j]) * w[j] / qdd_norm, tol) << "x and q'' disagree at " << m.coords[j].name;
     }
-    Eigen::VectorXd res = sys.M * on.qdd + sys.F - Eigen::Map<const Eigen::VectorXd>(s.Q.data(), m.n);
-    for (std::size_t r = 0; r < m.specified.size(); ++r) res[m.specified[r]] -= on.lambda[r];
-    // componentwise backward error: |res_j| / (|M| |q''| + |F| + |Q| + |P Lambda|)_j
-    Eigen::VectorXd scale = sys.M.cwiseAbs() * on.qdd.cwiseAbs() + sys.F.cwiseAbs() +
-                            Eigen::Map<const Eigen::VectorXd>(s.Q.data(), m.n).cwiseAbs();
-    for (std::size_t r = 0; r < m.specified.size(); ++r) scale[m.specified[r]] += std::fabs(on.lambda[r]);
-    const double e_res = res.cwiseAbs().cwiseQuotient(scale).maxCoeff();
-    EXPECT_LT(e_res, 10 * m.n * eps);
+    // the residual in long double (its own round-off in double would be up to n eps of the scale)
+    using VecLd = Eigen::Matrix<long double, Eigen::Dynamic, 1>;
+    const Eigen::Map<const Eigen::VectorXd> Q(s.Q.data(), m.n);
+    VecLd res = sys.M.cast<long double>() * on.qdd.cast<long double>() + sys.F.cast<long double>() -
+                Q.cast<long double>();
+    Eigen::VectorXd rhs = sys.F.cwiseAbs() + Q.cwiseAbs();
+    for (std::size_t r = 0; r < m.specified.size(); ++r) {
+      res[m.specified[r]] -= on.lambda[r];
+      rhs[m.specified[r]] += std::fabs(on.lambda[r]);
+    }
+    // normwise backward error in the mass-normalised units of the errors above (E = diag(w)^-1):
+    // |E res| / (|E |M| E| |E^-1 q''| + |E (|F| + |Q| + |P Lambda|)|), infinity norms
+    const Eigen::VectorXd e = w.cwiseInverse();
+    const double M_norm = (e.asDiagonal() * sys.M.cwiseAbs() * e.asDiagonal()).rowwise().sum().maxCoeff();
+    const double e_res = static_cast<double>((e.cast<long double>().asDiagonal() * res).cwiseAbs().maxCoeff()) /
+                         (M_norm * on.qdd.cwiseProduct(w).cwiseAbs().maxCoeff() + e.cwiseProduct(rhs).maxCoeff());
+    wst.residual = std::max(wst.residual, e_res / (m.n * eps));
+    EXPECT_LT(e_res, 2 * m.n * eps);
     if (solver == Solver::Articulated && multipliers_solved) {   // the two solvers against each other
       EXPECT_LT(weighted_error(on.qdd, by[0].qdd, w), tol) << "articulated against multipliers, cond " << kappa;
       if (!m.specified.empty()) {
@@ -179,9 +195,9 @@ Checked expect_matches_dense(const Model& m0, const testing::RandomState& s) {
 
 void print_worst() {
   for (int a = 0; a < 3; ++a) {
-    std::printf("%s: largest error against the reference %.3g %s in q'', %.3g in Lambda\n",
+    std::printf("%s: largest error against the reference %.3g %s in q'', %.3g in Lambda; backward error %.3g n eps\n",
                 a == 0 ? "multipliers" : a == 1 ? "articulated" : "articulated, M~ indefinite", worst[a].qdd,
-                a == 2 ? "kappa_ff eps" : "sqrt(kappa) eps", worst[a].lambda);
+                a == 2 ? "kappa_ff eps" : "sqrt(kappa) eps", worst[a].lambda, worst[a].residual);
   }
 }
 

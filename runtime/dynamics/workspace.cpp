@@ -10,6 +10,9 @@ Workspace::Workspace(const Model& m) {
     size += articulated_size(m.bodies[i]);
   }
   arena.assign(size, 0.0);
+  psi.assign(m.bodies.size(), 0.0);
+  cos_psi.assign(m.bodies.size(), 1.0);
+  sin_psi.assign(m.bodies.size(), 0.0);
   for (std::size_t i = 0; i < m.bodies.size(); ++i) {
     const Body& b = m.bodies[i];
     BodyWork& w = bodies[i];

@@ -84,6 +84,8 @@ struct Workspace {
   explicit Workspace(const Model& m);
   std::vector<BodyWork> bodies;
   std::vector<double> arena;   ///< the articulated recursion's blocks (BodyWork::arena)
+  /// every body's angle psi_i and its cos and sin, contiguous for the kinematics' batch (cos_sin.hpp)
+  std::vector<double> psi, cos_psi, sin_psi;
 };
 
 }  // namespace flexsim
