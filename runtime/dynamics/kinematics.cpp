@@ -58,9 +58,7 @@ void child_kinematics(const Body& pb, const BodyWork& pw, BodyWork& w, const dou
   double* __restrict B = w.B.data();
   double* __restrict RC = w.RC.data();
   for (int j = 0; j < 9; ++j) B[j] = a.B[j];
-  RC[0] = RC[4] = 1;   // dD_i/dD_{i-1} = I: g and the angle do not depend on D_{i-1}
-  RC[1] = RC[2] = RC[3] = RC[5] = 0;
-  FLEXSIM_UNROLL
+  FLEXSIM_UNROLL   // RC's first two columns, [I; 0], are the workspace's from its construction
   for (int j = 6; j < 3 * np; ++j) RC[j] = a.RC[j];
   // velocity relative to the parent's frame origin first: D'_i - D'_{i-1} stays free of the
   // 7.7 km/s orbital velocity and of its round-off (it enters the energy at that velocity)

@@ -21,6 +21,9 @@ Workspace::Workspace(const Model& m) {
     w.qtd.setZero(n);
     w.c.setZero(n);
     w.RC.setZero(3, np);
+    // its first two columns, dD_i/dD_{i-1} = I and d angle_i/dD_{i-1} = 0 (g and the angle do not
+    // depend on D_{i-1}), once: the kinematics writes only the others
+    if (np > 0) w.RC(0, 0) = w.RC(1, 1) = 1;
     w.J.assign(b.kernel->n_integrals, 0.0);
     w.dJ.assign(b.kernel->n_integrals, 0.0);
     w.Js.assign(b.stiffening ? b.stiffening->n_integrals : 0, 0.0);
