@@ -10,7 +10,9 @@
 // are relative (the first from the inertial x axis), as in every engine here.
 //
 // Timed calls (a changed state is loaded every call, in each engine):
-//   flexsim   forward_dynamics(m, ws, q, qd, Q, qdd_spec, qdd, lambda)
+//   flexsim   forward_dynamics(m, ws, q, qd, Q, nullptr, qdd, nullptr): the accelerations only, as
+//             the peers compute them (no joint reactions Lambda; the rigid joints' offsets d,
+//             specified at 0, have no acceleration: qdd_spec nullptr)
 //   MuJoCo    copy qpos, qvel; mj_forward(m, d); read d->qacc     (qfrc_applied set once)
 //             and, for reference, the smooth part only: mj_fwdPosition, mj_fwdVelocity,
 //             mj_fwdAcceleration; read d->qacc_smooth
@@ -81,7 +83,7 @@ struct FlexsimChain {
   flexsim::Model m;
   flexsim::Workspace ws;
   std::vector<int> alpha;   // index in q of each joint angle
-  std::vector<double> q, qd, Q, qdd_spec, qdd, lambda, out;
+  std::vector<double> q, qd, Q, qdd, out;
 
   static inline flexsim::Solver solver = flexsim::Solver::Auto;   // --solver
   static flexsim::SystemDesc desc(int n) {
@@ -93,7 +95,7 @@ struct FlexsimChain {
 
   explicit FlexsimChain(int n)
       : m(flexsim::Model::build(desc(n))), ws(m), q(m.n, 0.0), qd(m.n, 0.0), Q(m.n, 0.0),
-        qdd_spec(m.specified.size(), 0.0), qdd(m.n, 0.0), lambda(m.specified.size(), 0.0), out(n, 0.0) {
+        qdd(m.n, 0.0), out(n, 0.0) {
     for (int k = 0; k < n; ++k) alpha.push_back(m.index(m.unit_body(k), 2));
     // the model must be what the brief describes: per unit (d_x, d_y, alpha), d specified
     if (m.n != 3 * n || static_cast<int>(m.specified.size()) != 2 * n) {
@@ -112,7 +114,7 @@ struct FlexsimChain {
     }
   }
   void eval() {
-    flexsim::forward_dynamics(m, ws, q.data(), qd.data(), Q.data(), qdd_spec.data(), qdd.data(), lambda.data());
+    flexsim::forward_dynamics(m, ws, q.data(), qd.data(), Q.data(), nullptr, qdd.data(), nullptr);
   }
   const std::vector<double>& accel() {
     for (size_t k = 0; k < alpha.size(); ++k) out[k] = qdd[alpha[k]];

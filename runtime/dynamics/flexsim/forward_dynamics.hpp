@@ -50,7 +50,7 @@ void solve_accelerations(const Model& m, Workspace& ws, const double* Q, bool wi
 /// Accelerations of all coordinates and the multipliers of the specified ones.
 ///   q, qd      all n coordinates and rates (specified ones at their profile values)
 ///   Q          applied generalized forces (size n; nullptr for none)
-///   qdd_spec   accelerations of the specified coordinates, in Model::specified order
+///   qdd_spec   accelerations of the specified coordinates, in Model::specified order (nullptr: zero)
 ///   qdd        out: n accelerations; lambda: out, Model::specified order (may be nullptr):
 ///              Lambda = (M q'' + F - Q)_s, the generalized force that keeps q_s on its profile
 /// kinematics(), body_terms(), factor(), then solve_accelerations().
