@@ -221,6 +221,31 @@ TEST(FixedStep, ConvergesAtTheTablesOrderAndLandsOnEveryOutput) {
   EXPECT_THROW(Integrator(plant, opt), std::invalid_argument);   // the CVODE methods choose their own steps
 }
 
+// A fixed step has no error control, so its options' tolerances have no effect
+// (IntegratorOptions::fixed_step): the work-precision reference gives none.  The same outputs bit
+// for bit at rtol 0.1, atol_factor 7 and at the defaults, for the reference's table and exp-adams.
+// A planted bug, the fixed step scaled by 1 + rtol 1e-9, makes them differ.
+TEST(FixedStep, TolerancesHaveNoEffect) {
+  const Model m = cantilever();
+  for (const Method method : {Method::Fehlberg8, Method::ExponentialAdams}) {
+    std::vector<std::vector<double>> out[2];
+    for (int k = 0; k < 2; ++k) {
+      Plant plant(m);
+      IntegratorOptions opt;
+      opt.method = method;
+      if (method == Method::ExponentialAdams) {
+        opt.max_step = 0.02;
+      } else {
+        opt.fixed_step = 0.02;
+      }
+      if (k == 1) opt.rtol = 0.1, opt.atol_factor = 7;
+      integrate(plant, 2.0, 0.25, opt, [&](double, const double* y) { out[k].emplace_back(y, y + plant.size()); });
+    }
+    ASSERT_EQ(out[0].size(), 9u) << method_name(method);
+    EXPECT_EQ(out[0], out[1]) << method_name(method);
+  }
+}
+
 // `auto` is a name, not a method: an integrator is never made with it.
 TEST(EveryMethod, AutoMustBeResolvedFirst) {
   const Model m = cantilever();

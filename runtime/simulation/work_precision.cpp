@@ -36,18 +36,13 @@ std::vector<int> monitored_columns(const std::vector<std::string>& cols, const M
   return idx;
 }
 
-Trajectory solve(const WorkPrecisionCase& w, Method method, double rtol, double max_step, double t_end, double dt,
-                 std::vector<std::string>* names, double fixed_step = 0) {
+// A run of the scene with its settings but the span, the output interval and the integrator's options.
+Trajectory solve(const WorkPrecisionCase& w, IntegratorOptions opt, double t_end, double dt,
+                 std::vector<std::string>* names) {
   SimulationSettings settings = w.settings;
   settings.t_end = t_end;
   settings.output_dt = dt;
-  IntegratorOptions opt;
-  opt.method = method;
-  opt.rtol = rtol;
-  opt.atol_factor = w.settings.atol_factor;
-  opt.max_step = max_step;
   opt.max_steps = 100000000;
-  opt.fixed_step = fixed_step;
   Simulation run(w.system, w.control, settings, StateForm::Encke, opt);
   std::vector<std::string> local;
   const std::vector<int> idx = monitored_columns(run.columns(), run.model(), names ? names : &local);
@@ -88,6 +83,27 @@ void compare(const Trajectory& a, const Trajectory& r, double* traj, double* end
   }
 }
 
+// The reference: rk8 at the fixed step h.  A fixed step has no error control, so the options give
+// no tolerance (IntegratorOptions::fixed_step: rtol and atol_factor have no effect).
+IntegratorOptions reference_options(double h) {
+  IntegratorOptions opt;
+  opt.method = Method::Fehlberg8;
+  opt.fixed_step = h;
+  return opt;
+}
+
+// A point of the study: `method` at `rtol` with the scene's atol_factor; a fixed-step method
+// (exp-adams) at its step max_step, with the scene's rtol, which it ignores (as `flexsim run
+// --integrator exp-adams --max-step H`, whose run.json has the scene's rtol).
+IntegratorOptions point_options(const WorkPrecisionCase& w, Method method, double rtol, double max_step) {
+  IntegratorOptions opt;
+  opt.method = method;
+  opt.rtol = rtol;
+  opt.atol_factor = w.settings.atol_factor;
+  opt.max_step = max_step;
+  return opt;
+}
+
 }  // namespace
 
 double reference_step(const WorkPrecisionCase& scene, double output_dt) {
@@ -106,8 +122,8 @@ WorkPrecisionResult work_precision(const WorkPrecisionCase& scene, const WorkPre
   const double dt = opt.output_dt > 0 ? opt.output_dt : scene.settings.output_dt;
   WorkPrecisionResult out;
   out.reference_step = opt.ref_step > 0 ? opt.ref_step : reference_step(scene, dt);
-  const Trajectory ref = solve(scene, Method::Fehlberg8, 0.1, 0, t_end, dt, &out.monitored, out.reference_step);
-  const Trajectory ref2 = solve(scene, Method::Fehlberg8, 0.1, 0, t_end, dt, nullptr, 2 * out.reference_step);
+  const Trajectory ref = solve(scene, reference_options(out.reference_step), t_end, dt, &out.monitored);
+  const Trajectory ref2 = solve(scene, reference_options(2 * out.reference_step), t_end, dt, nullptr);
   if (!ref.ok || !ref2.ok) throw std::runtime_error("work-precision: a reference solution failed");
   out.reference_cpu_s = ref.cpu_s;
   compare(ref2, ref, &out.reference_gap_traj, &out.reference_gap_end);
@@ -120,7 +136,7 @@ WorkPrecisionResult work_precision(const WorkPrecisionCase& scene, const WorkPre
   for (const auto& [m, value] : points) {
     const bool fixed = fixed_step_method(m);
     const double rtol = fixed ? scene.settings.rtol : value, max_step = fixed ? value : 0;
-    const Trajectory tr = solve(scene, m, rtol, max_step, t_end, dt, nullptr);
+    const Trajectory tr = solve(scene, point_options(scene, m, rtol, max_step), t_end, dt, nullptr);
     WorkPrecisionPoint p;
     p.method = method_name(m);
     p.rtol = rtol;

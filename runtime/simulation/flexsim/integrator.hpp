@@ -86,10 +86,10 @@ struct IntegratorOptions {
   double rtol = 1e-8;
   double atol_factor = 1.0;   ///< atol_i = rtol * atol_factor * scale_i
   double max_step = 0;        ///< 0: no limit
-  /// s; > 0: the explicit methods take fixed steps, no error control: each output interval in
-  /// the fewest equal steps of at most this size; for the work-precision reference, which
-  /// checks itself against twice the step.  Such a run stops only at output times (advance_to's
-  /// t = tout).  0: adaptive.  Refused for the CVODE methods.
+  /// s; > 0: the explicit methods take fixed steps, no error control (rtol and atol_factor have
+  /// no effect): each output interval in the fewest equal steps of at most this size; for the
+  /// work-precision reference, which checks itself against twice the step.  Such a run stops
+  /// only at output times (advance_to's t = tout).  0: adaptive.  Refused for the CVODE methods.
   double fixed_step = 0;
   long max_steps = 1000000;   ///< per output interval (exp-adams steps at fixed_step = max_step, which it needs > 0)
   /// SUNDIALS' own serial vector, dense matrix and LU operations instead of the compiled ones
