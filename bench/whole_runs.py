@@ -52,8 +52,11 @@ def timed_run(exe, scene, extra, tmp):
 
 
 def setting_args(method, value):
-    """The command-line options of a method's setting: exp-adams's is its step, the others' rtol."""
-    return ["--max-step", value] if method == "exp-adams" else ["--rtol", value]
+    """The command-line options of a method's setting: a fixed-step method's (exp-adams) is its
+    step, the others' rtol (the C++ rule, through the build's module)."""
+    from flexsim.simulation import fixed_step_method
+
+    return ["--max-step", value] if fixed_step_method(method) else ["--rtol", value]
 
 
 def best(exe, scene, extra, tmp, repeat):
@@ -63,6 +66,8 @@ def best(exe, scene, extra, tmp, repeat):
 
 def wp_errors(exe, scene, t_end, points, tmp):
     """{(method, setting): (trajectory error, CPU s)} from one `flexsim wp` of the (method, setting) points."""
+    from flexsim.simulation import fixed_step_method
+
     out = tempfile.mkdtemp(dir=tmp)
     cmd = [exe, "wp", os.path.join(ROOT, "scenes", scene + ".yaml"), "--out", out, "--t-end", str(t_end),
            "--points", ",".join(f"{m}:{r}" for m, r in points)]
@@ -75,7 +80,7 @@ def wp_errors(exe, scene, t_end, points, tmp):
           f"{ref['reference_cpu_s']:.1f} CPU s; h against 2h (ref gap) {ref['reference_gap_traj']:.2g}")
     with open(os.path.join(out, "wp.csv"), newline="", encoding="utf-8") as fh:
         rows = list(csv.DictReader(fh))
-    return {(r["method"], float(r["max_step"] if r["method"] == "exp-adams" else r["rtol"])):
+    return {(r["method"], float(r["max_step"] if fixed_step_method(r["method"]) else r["rtol"])):
             (float(r["err_traj"]), float(r["cpu_s"])) for r in rows}
 
 
@@ -88,6 +93,7 @@ def main():
     ap.add_argument("--quick", action="store_true")
     a = ap.parse_args()
     exe = os.path.join(a.build, "flexsim")
+    sys.path.insert(0, os.path.join(a.build, "python"))   # the build's module: its fixed-step rule
     with open("/proc/loadavg", encoding="utf-8") as fh:
         print(f"load average at start: {fh.read().split()[0]} on {os.cpu_count()} cores")
     with tempfile.TemporaryDirectory(prefix="flexsim_whole_runs_") as tmp:

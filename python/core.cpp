@@ -427,6 +427,8 @@ PYBIND11_MODULE(_core, m) {
       .def("linearize", &PySimulation::linearize)
       .def("modes", &PySimulation::modes);
 
+  // the fixed-step rule (integrator.hpp): whether a method's setting is its step, not rtol
+  m.def("fixed_step_method", py::overload_cast<const std::string&>(&fixed_step_method), py::arg("integrator"));
   m.def("write_run", &write_run);
   // the one check that a folder's geometry is of the run beside it (run.hpp: read_run_files)
   m.def("check_run_files", [](const std::string& dir) { read_run_files(dir); }, py::arg("dir"));

@@ -31,6 +31,12 @@ def column_unit(column):
     return ""
 
 
+def fixed_step_method(integrator):
+    """Whether the integrator of this name takes fixed steps of max_step, its setting instead of
+    rtol, which it ignores (``"exp-adams"``; the C++ rule, integrator.hpp); False for an unknown name."""
+    return _core.fixed_step_method(integrator)
+
+
 class Result:
     """The output rows of a run: ``res.t``, ``res["tip_defl_1"]`` (float64 arrays), ``res.columns``,
     ``res.meta`` (what run.json holds), ``res.geometry`` (a frame a row, as geometry.bin),

@@ -2,6 +2,7 @@
 user's controller against the closed form, reset, results, solver failures, Ctrl-C."""
 
 import json
+import re
 import select
 import signal
 import subprocess
@@ -12,6 +13,7 @@ import numpy as np
 import pytest
 
 import flexsim
+from flexsim.simulation import fixed_step_method
 from conftest import SOURCE, cli, scene_path
 
 RIGID_ARM = {   # one rigid unit on the ground, no gravity: alpha'' = u / I
@@ -235,3 +237,21 @@ def test_a_scene_without_geometry_saves_none(tmp_path):
     assert res.geometry is None
     res.save(tmp_path / "py")
     assert sorted(p.name for p in (tmp_path / "py").iterdir()) == ["run.json", "timeseries.csv"]
+
+
+def test_fixed_step_method_is_the_integrators_own_rule():
+    # fixed_step_method (the bench's rule, bench/whole_runs.py) against what the integrator does:
+    # a scene without max_step is refused exactly by the methods whose setting is their step
+    scene = flexsim.Scene.load(scene_path("cantilever.yaml"))
+    with pytest.raises(ValueError) as e:
+        flexsim.Simulation(scene, integrator="no-such-method")
+    names = re.search(r"\((.*)\)", str(e.value)).group(1).split(" | ")
+    assert "exp-adams" in names and "bdf" in names
+    for name in names:
+        try:
+            flexsim.Simulation(scene, integrator=name)
+            refused = False
+        except ValueError as err:
+            refused = "fixed steps" in str(err)
+        assert fixed_step_method(name) == refused, name
+    assert not fixed_step_method("no-such-method")
