@@ -26,6 +26,11 @@
 
 --dask-defaults builds the clusters with Dask's default settings instead of the sweep's
 (flexsim.sweeps.LOCAL_CLUSTER_CONFIG): the comparison of the two.
+
+--geometry, alone (no cluster): what a case that is not saved saves by computing no geometry
+frames (run_case: Simulation(..., geometry=False)): the CPU s (this thread's) of the first
+`runs` cases' runs with and without geometry, interleaved case by case (each first every other
+case), `repeat` rounds; the least of the rounds for each, and their ratio.
 """
 
 import argparse
@@ -130,17 +135,51 @@ def plain_pool(spec, n):
         return time.perf_counter() - t0
 
 
+def geometry_cpu(spec, runs, repeat):
+    """The first `runs` cases' runs with and without geometry, interleaved case by case (each
+    first every other case), `repeat` rounds: (CPU s with geometry, CPU s without), each the
+    least of the rounds, and the median of the paired differences (a case with minus the same
+    case without, run one after the other: they share the machine's load)."""
+    import statistics
+
+    from flexsim.sweeps import Spec, build_cases
+
+    cases = build_cases(Spec(spec))[:runs]
+    best = {True: float("inf"), False: float("inf")}
+    pairs = []
+    for _ in range(repeat):
+        total = {True: 0.0, False: 0.0}
+        for i, c in enumerate(cases):
+            t = {}
+            for g in ((True, False) if i % 2 == 0 else (False, True)):   # neither always first
+                t0 = time.thread_time()
+                flexsim.Simulation(flexsim.Scene.from_yaml(c.scene.text, c.scene.path), geometry=g).run()
+                t[g] = time.thread_time() - t0
+            total = {g: total[g] + t[g] for g in total}
+            pairs.append(t[True] - t[False])
+        best = {g: min(best[g], total[g]) for g in best}
+    return best[True], best[False], statistics.median(pairs)
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--runs", type=int, default=40)
     ap.add_argument("--repeat", type=int, default=2)
     ap.add_argument("--dask-defaults", action="store_true", help="clusters with Dask's default settings")
+    ap.add_argument("--geometry", action="store_true", help="only the CPU of the cases' geometry frames")
     a = ap.parse_args()
     case1 = {"scene": os.path.join(ROOT, "scenes", "case1.yaml"), "overrides": {"simulation.t_end": 200},
              "metrics": {"peak_tip": "max_abs(tip_defl_1)", "final_pitch": "final(pitch_deg)"}}
     masses = [100 + 900 * i / (a.runs - 1) for i in range(a.runs)]
     spec = {**case1, "grid": {"units[0].payload.mass": masses}}
     print(f"load average before: {os.getloadavg()}")
+    if a.geometry:
+        on, off, pair = geometry_cpu(spec, a.runs, a.repeat)
+        print(f"{a.runs} cases' runs, least of {a.repeat} interleaved rounds: {on:.3f} CPU s with geometry, "
+              f"{off:.3f} s without: {100 * (on - off) / on:.2f} % saved; median of the {a.runs * a.repeat} paired "
+              f"differences {1e3 * pair:.2f} ms a case, {100 * pair * a.runs / on:.2f} %")
+        print(f"load average after: {os.getloadavg()}")
+        return
     print("clusters: " + ("Dask's defaults" if a.dask_defaults else "flexsim.sweeps.local_cluster"))
     own = own_cpu(spec, 4)
     clusters = {n: cluster(n, a.dask_defaults) for n in (1, 2)}

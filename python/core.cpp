@@ -124,6 +124,7 @@ struct Settings {
   double t_end = 0;         // 0 keeps the scene's
   double output_dt = 0;     // 0 keeps the scene's
   std::string state = "encke";
+  bool geometry = true;     // false: no geometry frames, as the scene's output.geometry_points: 0
 };
 
 /// A run session (flexsim/run.hpp: the command line's run loop) with the caller's inputs, and
@@ -150,6 +151,7 @@ class PySimulation {
       throw py::value_error("unknown integrator " + sim.integrator + " (" + user_facing_method_names() + ")");
     }
     if (state_ != "encke" && state_ != "absolute") throw py::value_error("state is 'encke' or 'absolute'");
+    if (!s.geometry) scene_.output.geometry_points = 0;
     reset();
   }
 
@@ -400,7 +402,8 @@ PYBIND11_MODULE(_core, m) {
       .def_readwrite("rtol", &Settings::rtol)
       .def_readwrite("t_end", &Settings::t_end)
       .def_readwrite("output_dt", &Settings::output_dt)
-      .def_readwrite("state", &Settings::state);
+      .def_readwrite("state", &Settings::state)
+      .def_readwrite("geometry", &Settings::geometry);
 
   py::class_<PySimulation>(m, "Simulation")
       .def(py::init<const Scene&, const Settings&>())

@@ -91,12 +91,14 @@ class Simulation:
 
     ``integrator`` (bdf | bdf-spgmr | adams | dopri5 | rk8), ``rtol``, ``t_end`` and ``output_dt``
     override the scene's; ``state`` is ``"encke"`` (default) or ``"absolute"``, as
-    ``flexsim run --state``.
+    ``flexsim run --state``; ``geometry=False`` computes and keeps no geometry frames (the
+    scene's ``output.geometry_points: 0``: ``Result.geometry`` None).
     """
 
-    def __init__(self, scene, integrator=None, rtol=None, state="encke", t_end=None, output_dt=None):
+    def __init__(self, scene, integrator=None, rtol=None, state="encke", t_end=None, output_dt=None, geometry=True):
         self.scene = scene
-        self._settings = dict(integrator=integrator, rtol=rtol, state=state, t_end=t_end, output_dt=output_dt)
+        self._settings = dict(integrator=integrator, rtol=rtol, state=state, t_end=t_end, output_dt=output_dt,
+                              geometry=geometry)
         self._core = _core.Simulation(scene._core, self._make_settings(**self._settings))
         coords = self._core.coordinates()
         self.coordinates = [name for name, _ in coords]   #: names of q, in order
@@ -107,7 +109,7 @@ class Simulation:
         self.specified = [c for c, m in coords if m in ("locked", "ramps")]
 
     @staticmethod
-    def _make_settings(integrator=None, rtol=None, state="encke", t_end=None, output_dt=None):
+    def _make_settings(integrator=None, rtol=None, state="encke", t_end=None, output_dt=None, geometry=True):
         # 0 and "" mean "the scene's" to _core: a caller's 0 is refused here, not taken for that
         for name, v in (("rtol", rtol), ("t_end", t_end), ("output_dt", output_dt)):
             if v is not None and not float(v) > 0:
@@ -118,6 +120,7 @@ class Simulation:
         s.t_end = 0.0 if t_end is None else float(t_end)
         s.output_dt = 0.0 if output_dt is None else float(output_dt)
         s.state = state
+        s.geometry = bool(geometry)
         return s
 
     # ---- whole runs ---------------------------------------------------------------------------

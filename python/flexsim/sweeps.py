@@ -250,14 +250,18 @@ def run_case(scene_text, name, settings, metrics):
     ``build`` (build_id()).
 
     ``settings``: ``state``, ``case_timeout`` (s of wall time: the run stops at the first step
-    past it, so the worker is freed), ``save_dir`` (writes timeseries.csv and run.json there).
+    past it, so the worker is freed), ``save_dir`` (writes the run's folder there: timeseries.csv,
+    run.json, and the geometry, which only a saved run computes: the metrics see none).
     """
     build = build_id()   # once a process
     start = time.perf_counter()
     out = {"status": "ok", "message": "", "metrics": {k: math.nan for k in metrics}, "worker": _worker(),
            "build": build}
     try:
-        sim = Simulation(Scene.from_yaml(scene_text, name), state=settings.get("state", "encke"))
+        # the geometry frames are the viewer's drawing of a saved run: a case that is not saved
+        # computes none (docs/sweeps.md)
+        sim = Simulation(Scene.from_yaml(scene_text, name), state=settings.get("state", "encke"),
+                         geometry=bool(settings.get("save_dir")))
         timeout = settings.get("case_timeout")
         # the run's stop check reads the clock at every step: past case_timeout the run stops at
         # a step boundary and the worker is free (cancelling a Dask future would not stop it)

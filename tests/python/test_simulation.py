@@ -237,6 +237,13 @@ def test_a_scene_without_geometry_saves_none(tmp_path):
     assert res.geometry is None
     res.save(tmp_path / "py")
     assert sorted(p.name for p in (tmp_path / "py").iterdir()) == ["run.json", "timeseries.csv"]
+    # geometry=False is the same switch on a scene with geometry: no frames, the same rows bit for bit
+    full = flexsim.Scene.load(scene_path("cantilever.yaml"))
+    off = flexsim.Simulation(full, geometry=False)
+    assert off._core.geometry_layout() == ""
+    rows = off.run(t_end=0.2)
+    on = flexsim.Simulation(full).run(t_end=0.2)
+    assert rows.geometry is None and on.geometry is not None and np.array_equal(rows.rows, on.rows)
 
 
 def test_fixed_step_method_is_the_integrators_own_rule():

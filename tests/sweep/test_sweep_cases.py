@@ -194,6 +194,33 @@ def test_the_build_id_is_a_digest_of_the_compiled_core(tmp_path, monkeypatch):
     assert sweeps.build_id.__wrapped__() != real
 
 
+def test_a_case_not_saved_computes_and_holds_no_geometry(tmp_path, monkeypatch):
+    # the geometry frames are the viewer's drawing of a saved run: without save_runs a case's run
+    # has no geometry (no members to draw: none computed, no frame held), with it every row has its
+    # frame and runs/ its geometry.bin; the table is the same either way but the wall times
+    ran = []
+
+    class Recorded(flexsim.Simulation):
+        def advance(self, t, wall_limit=None):
+            ran.append(self)
+            return super().advance(t, wall_limit)
+
+    monkeypatch.setattr(sweeps, "Simulation", Recorded)
+    sweep = {**CANTILEVER, "grid": {"units[0].slewing.EI": [3e5, 8e5]}}
+    plain = flexsim.sweep(sweep, out=tmp_path / "plain", workers=0, plots=False)
+    assert len(ran) == 2
+    for sim in ran:
+        assert sim._core.geometry_layout() == "" and sim._core.geometry().size == 0 and sim.result().geometry is None
+    ran.clear()
+    saved = flexsim.sweep(sweep, out=tmp_path / "saved", workers=0, plots=False, save_runs=True)
+    assert len(ran) == 2
+    for sim in ran:
+        res = sim.result()
+        assert res.geometry.shape[0] == len(res) and res.geometry.shape[1] > 0
+    assert len(list((tmp_path / "saved" / "runs").glob("*/geometry.bin"))) == 2
+    assert saved.drop(columns="wall_s").equals(plain.drop(columns="wall_s"))
+
+
 def test_progress_line(capsys):
     spec = {**CANTILEVER, "grid": {"simulation.integrator": ["bdf", "dopri5"]},
                  "overrides": {"simulation.t_end": 0.5}}
