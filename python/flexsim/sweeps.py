@@ -173,18 +173,53 @@ class Spec:
         return [{k: float(v[i]) for k, v in columns.items()} for i in range(self.samples)]
 
 
+def build_inputs():
+    """The files a case's numbers come from, whose bytes build_id() digests: the compiled core
+    (the scene parser, the dynamics, the generated kernels, the integrators' driver and the
+    binding, statically linked), the shared libraries it loads (SUNDIALS, yaml-cpp, libm and the
+    C and C++ runtimes: ldd's list, as the loader resolves them here), numpy's core (the metrics'
+    arithmetic) and the package's modules on a case's path (run_case: the scene, the simulation,
+    the metrics).  Not the command line, the viewer or the docs: a rebuild of those alone leaves
+    every one of these files as it was (the build is reproducible: docs/sweeps.md)."""
+    import subprocess
+
+    import numpy.core._multiarray_umath as umath
+
+    from . import scene, simulation, sweep_metrics
+
+    p = subprocess.run(["ldd", _core.__file__], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    if p.returncode != 0:
+        raise RuntimeError(f"flexsim.sweeps.build_inputs: ldd {_core.__file__} failed: {p.stderr.strip()}")
+    libraries = []
+    for line in p.stdout.splitlines():   # "libm.so.6 => /lib/.../libm.so.6 (0x...)", "/lib64/ld-linux... (0x...)"
+        name, _, target = line.strip().partition(" => ")
+        path = (target if target else name).rsplit(" (0x", 1)[0]
+        if path == "not found":
+            raise RuntimeError(f"flexsim.sweeps.build_inputs: {_core.__file__} needs {name}: not found")
+        if path.startswith("/"):   # not the kernel's vdso, which is no file
+            libraries.append(os.path.realpath(path))
+    return [_core.__file__, *sorted(set(libraries)), umath.__file__,
+            *(m.__file__ for m in (scene, simulation, sweep_metrics, sys.modules[__name__]))]
+
+
+@functools.lru_cache(maxsize=None)
+def build_files():
+    """{path: sha256 of its bytes} of build_inputs(), once a process (sweep.json records it)."""
+    digests = {}
+    for path in build_inputs():
+        with open(path, "rb") as f:
+            digests[path] = hashlib.sha256(f.read()).hexdigest()
+    return digests
+
+
 @functools.lru_cache(maxsize=None)
 def build_id():
-    """What computes a row's numbers: flexsim's version and a digest of the compiled core (the
-    whole solver, statically linked) and of the metrics' code, e.g. ``0.1+3f9c0a17b2e4``.  A
-    case's hash holds it, so a rerun with another build runs every case again."""
-    from . import sweep_metrics
-
-    h = hashlib.sha256()
-    for path in (_core.__file__, sweep_metrics.__file__):
-        with open(path, "rb") as f:
-            h.update(f.read())
-    return f"{_core.__version__}+{h.hexdigest()[:12]}"
+    """What computes a row's numbers: flexsim's version and a digest of build_files() (the bytes
+    of build_inputs(), not their paths), e.g. ``0.1+3f9c0a17b2e4``.  A case's hash holds it, so a
+    rerun with another build, other shared libraries or another numpy runs every case again, and
+    a worker whose files differ from the client's gives errors, not rows."""
+    digests = "".join(d + "\n" for d in build_files().values())
+    return f"{_core.__version__}+{hashlib.sha256(digests.encode()).hexdigest()[:12]}"
 
 
 class Case:
@@ -383,7 +418,8 @@ def _versions():
     import distributed
     import pandas
 
-    return {"flexsim": _core.__version__, "flexsim_build": build_id(), "python": platform.python_version(),
+    return {"flexsim": _core.__version__, "flexsim_build": build_id(), "flexsim_build_files": build_files(),
+            "python": platform.python_version(),
             "numpy": np.__version__,
             "pandas": pandas.__version__, "dask": dask.__version__, "distributed": distributed.__version__}
 

@@ -1,7 +1,9 @@
 """Sweep files to cases, metrics, outputs and resume (serial runs, no Dask processes)."""
 
 import csv
+import hashlib
 import json
+import os
 import subprocess
 import time
 
@@ -180,18 +182,47 @@ def test_another_flexsim_build_runs_every_case_again(tmp_path, monkeypatch, caps
     assert flexsim.sweep(sweep, out=tmp_path, workers=0, plots=False)["wall_s"].equals(again["wall_s"])  # kept
 
 
-def test_the_build_id_is_a_digest_of_the_compiled_core(tmp_path, monkeypatch):
-    # the same version with one byte of the solver changed is another build
-    real = sweeps.build_id.__wrapped__()
-    assert real == sweeps.build_id() and real.startswith(flexsim.__version__ + "+")
-    core = bytearray(open(sweeps._core.__file__, "rb").read())
-    core[len(core) // 2] ^= 1
-    (tmp_path / "core.so").write_bytes(bytes(core))
-
-    class Core:
-        __file__, __version__ = str(tmp_path / "core.so"), sweeps._core.__version__
-    monkeypatch.setattr(sweeps, "_core", Core)
-    assert sweeps.build_id.__wrapped__() != real
+def test_the_build_id_is_a_digest_of_every_file_a_case_runs(tmp_path, monkeypatch):
+    # what a case's numbers come from: the compiled core, the shared libraries the loader gives it
+    # (here, independently: the files mapped into this process, which has imported the core), numpy's
+    # core and the package's modules on a case's path; not the command line or the viewer
+    inputs = sweeps.build_inputs()
+    with open("/proc/self/maps") as f:
+        mapped = {line.split()[-1] for line in f if "/" in line}
+    import numpy.core._multiarray_umath as umath
+    needed = [p for p in mapped if any(os.path.basename(p).startswith(lib) for lib in
+                                       ("libsundials_cvode", "libsundials_arkode", "libyaml-cpp", "libm.",
+                                        "libstdc++", "libc.", "libgcc_s"))]
+    assert len(needed) == 7 and set(needed) <= set(inputs), (needed, inputs)
+    for f in (sweeps._core.__file__, umath.__file__, sweeps.__file__, flexsim.simulation.__file__,
+              flexsim.scene.__file__, flexsim.sweep_metrics.__file__):
+        assert f in inputs
+    assert not any(os.path.basename(p) in ("flexsim", "view.html") or "/cli/" in p for p in inputs)
+    assert sweeps.build_files() == {p: hashlib.sha256(open(p, "rb").read()).hexdigest() for p in inputs}
+    real = sweeps.build_id()
+    assert real.startswith(flexsim.__version__ + "+")
+    # each file's bytes are in it (one bit of any one changes it), their paths are not (another
+    # folder with the same files is the same build)
+    copies = []
+    for i, p in enumerate(inputs):
+        copies.append(tmp_path / f"{i}_{os.path.basename(p)}")
+        copies[-1].write_bytes(open(p, "rb").read())
+    monkeypatch.setattr(sweeps, "build_inputs", lambda: [str(c) for c in copies])
+    try:
+        sweeps.build_files.cache_clear(), sweeps.build_id.cache_clear()
+        assert sweeps.build_id() == real
+        for c in copies:
+            data = bytearray(c.read_bytes())
+            data[len(data) // 2] ^= 1
+            c.write_bytes(bytes(data))
+            sweeps.build_files.cache_clear(), sweeps.build_id.cache_clear()
+            assert sweeps.build_id() != real, c.name
+            data[len(data) // 2] ^= 1
+            c.write_bytes(bytes(data))
+    finally:
+        monkeypatch.undo()
+        sweeps.build_files.cache_clear(), sweeps.build_id.cache_clear()
+    assert sweeps.build_id() == real
 
 
 def test_a_case_not_saved_computes_and_holds_no_geometry(tmp_path, monkeypatch):
