@@ -408,7 +408,7 @@ TEST(Lifecycle, AKilledRunIsViewedSoFarAndItsPartialFilesAreCheckedAsAFinishedRu
 }
 
 // A run in progress writes its rows and frames at least every second (not only every 64 KiB), and
-// flexsim view draws them while it runs.  Case 1 with a row every 20 s: 11 rows a second on this
+// flexsim view draws them while it runs; run_being_written() says it is, and not once it is killed.  Case 1 with a row every 20 s: 11 rows a second on this
 // machine under load (28 rows after 2.5 s), 64 KiB (225 rows) only after 10-20 s.
 TEST(Lifecycle, ARunInProgressIsViewedWithItsRowsOfTheLastSecond) {
   std::string text = read_text(scene_path("case1.yaml"));
@@ -425,8 +425,10 @@ TEST(Lifecycle, ARunInProgressIsViewedWithItsRowsOfTheLastSecond) {
   const Result r = run_cli({"view", out.string()});
   const std::size_t rows = whole_rows(out / "timeseries.csv.partial").size();
   EXPECT_EQ(waitpid(p.pid, nullptr, WNOHANG), 0);   // still running
+  EXPECT_TRUE(run_being_written(out.string()));      // its lock on timeseries.csv.partial (view --follow)
   kill(p.pid, SIGKILL);
   EXPECT_EQ(wait_for(p), 1000 + SIGKILL);
+  EXPECT_FALSE(run_being_written(out.string()));     // let go by the system: a killed run
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_GT(rows, 1u);      // the first row is written at the start, the others by the second
   EXPECT_LT(rows, 225u);    // before the first 64 KiB

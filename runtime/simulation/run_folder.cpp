@@ -11,6 +11,10 @@
 #include <limits>
 #include <sstream>
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include "flexsim/run.hpp"
 
 namespace flexsim {
@@ -293,6 +297,9 @@ RunFolder::RunFolder(const std::string& dir, const std::vector<std::string>& col
     throw FolderError("output folder " + dir + ": " + e.what());
   }
   std::setvbuf(csv_->get(), nullptr, _IONBF, 0);   // flush_rows() writes whole rows with one write()
+  // the sign that this run is being written (run_being_written()): a shared lock on the rows'
+  // .partial file, taken before run.json is, and let go when it closes, however the process ends
+  flock(fileno(csv_->get()), LOCK_SH);
   buffer_ = header + "\n";
   if (previous) {
     for (const std::string& r : previous->rows) buffer_ += r + "\n";
@@ -670,11 +677,21 @@ RunFiles read_run_files(const std::string& dir, bool partial_ok, bool retry) {
   f.frames = shown;
   f.frame_bytes = frame_bytes;
   f.partial = partial;
+  f.status = json_value(run, "status");
   f.t_end = std::strtod(json_value(run, "t_end").c_str(), nullptr);
+  f.fixed_step = fixed_step_method(json_value(run, "integrator"));
   return f;
 }
 }  // namespace
 
 RunFiles read_run_files(const std::string& dir, bool partial_ok) { return read_run_files(dir, partial_ok, true); }
+
+bool run_being_written(const std::string& dir) {
+  const int fd = ::open(path_in(dir, "timeseries.csv.partial").c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return false;
+  const bool held = flock(fd, LOCK_EX | LOCK_NB) != 0 && errno == EWOULDBLOCK;   // RunFolder's shared lock
+  ::close(fd);   // and with it this test's lock, if it got one
+  return held;
+}
 
 }  // namespace flexsim

@@ -327,9 +327,17 @@ struct RunFiles {
   std::vector<std::vector<double>> rows;
   long frames = 0, frame_bytes = 0;
   bool partial = false;   ///< the whole frames so far of a run still going or killed
+  std::string status;     ///< run.json's status
   double t_end = NAN;     ///< run.json's t_end (s)
+  bool fixed_step = false;   ///< run.json's integrator takes fixed steps (fixed_step_method()): max_step applies, not rtol
 };
 RunFiles read_run_files(const std::string& dir, bool partial_ok = false);
+
+/// Whether a process is writing the run in DIR now: RunFolder holds a shared lock (flock) on
+/// DIR/timeseries.csv.partial from its start until the file is closed, which the system does
+/// however the process ends (SIGKILL too).  False for a killed run, a finished one, or in the
+/// moment a run renames its files at its end.  Local file systems (flock).
+bool run_being_written(const std::string& dir);
 
 /// Writes a run's kept rows (and their geometry frames), state and run.json into DIR (RunFolder).
 void write_run_folder(const std::string& dir, const Simulation& run, const RunSource& source, bool force = false);
