@@ -16,8 +16,15 @@ a run SIGKILLed after some frames is drawn up to its last whole frame that has i
 here from the files' sizes and lines), its page says so and goes beside the folder, which stays
 as it was; the same run with its last frame cut in half and half a row appended is drawn to the
 frame before; a run viewed again and again while it runs is drawn so far each time, and ends
-with the files of an undisturbed run, byte for byte.  Chromium is started
-and stopped here: it is closed over the protocol, then killed by its pid if it lingers.
+with the files of an undisturbed run, byte for byte.
+
+The subtitle and table say the step control that applies: rtol for a bdf run, "fixed step of at
+most 0.008 s" and max_step (no rtol) for an exp-adams one.  The grid: its axes named in metres,
+and each labelled line drawn (a grid-coloured pixel) where the label's value falls at the scale
+and place measured from two CSV points drawn where the page puts them (the tip and the joint).
+
+Chromium is started and stopped here: it is closed over the protocol, then killed by its pid if
+it lingers.
 """
 import base64
 import csv
@@ -169,6 +176,14 @@ def main():
             browser.send(domain + ".enable", session=s)
         browser.send("Emulation.setDeviceMetricsOverride",
                      {"width": 1280, "height": 900, "deviceScaleFactor": 1, "mobile": False}, session=s)
+        # the texts drawn on the picture, as the canvas receives them (not as the page reports them)
+        browser.send("Page.addScriptToEvaluateOnNewDocument", {"source": """
+            window.__texts = [];
+            const fillText = CanvasRenderingContext2D.prototype.fillText;
+            CanvasRenderingContext2D.prototype.fillText = function (t, x, y) {
+              if (this.canvas.id === "scene") window.__texts.push([String(t), x, y, this.textAlign]);
+              return fillText.apply(this, arguments);
+            };"""}, session=s)
         browser.send("Page.navigate", {"url": page.as_uri()}, session=s)
         browser.wait_event("Page.loadEventFired")
 
@@ -208,6 +223,74 @@ def main():
 
         check(js("flexsimView.frames") == len(rows), f"the page holds the run's {len(rows)} frames")
         tip_pixel_check(rows[0], "t = 0")
+        # ---- the subtitle says the step control that applies: rtol for bdf, the step for exp-adams --------
+        def subtitle_check(label, want, not_want, rows_want, rows_not):
+            sub = js("document.getElementById('subtitle').textContent")
+            keys = js("[...document.querySelectorAll('#metatable tr')].map((r) => r.cells[0].textContent)")
+            check(want in sub and not_want not in sub, f"{label}: the subtitle says {want!r}, not {not_want!r}: {sub!r}")
+            check(all(k in keys for k in rows_want) and not any(k in keys for k in rows_not),
+                  f"{label}: the table shows {rows_want}, not {rows_not}: {keys}")
+        run_json = json.loads((run / "run.json").read_text())
+        check(run_json["integrator"] == "bdf" and run_json["max_step"] == 0, "case 1 runs bdf without a max_step")
+        subtitle_check("bdf", f"bdf, rtol {run_json['rtol']:g},", "fixed step", ["rtol"], ["max_step"])
+        # exp-adams takes fixed steps (docs/numerics.md): its max_step is its step, it has no tolerance
+        ea = tmp / "exp_adams"
+        subprocess.run([str(exe), "run", str(src / "scenes/case1.yaml"), "--t-end", "100", "--integrator", "exp-adams",
+                        "--max-step", "0.008", "--out", str(ea)], check=True, stderr=subprocess.DEVNULL)
+        subprocess.run([str(exe), "view", str(ea)], check=True, stderr=subprocess.DEVNULL)
+        browser.send("Page.navigate", {"url": (ea / "view.html").resolve().as_uri()}, session=s)
+        browser.wait_event("Page.loadEventFired")
+        subtitle_check("exp-adams", "exp-adams, fixed step of at most 0.008 s,", "rtol", ["max_step"], ["rtol"])
+        browser.send("Page.navigate", {"url": page.as_uri()}, session=s)
+        browser.wait_event("Page.loadEventFired")
+
+        # ---- the grid: its lines labelled with their world coordinates in metres -------------------------
+        def pixel_at(px, py):   # the page's pixel at page coordinates (px, py), from a screenshot
+            return png_pixels(screenshot(round(px), round(py), 1, 1))[2][0][0]
+        r0 = rows[0]
+        tip = tip_in_lvlh(r0)
+        p = math.radians(float(r0["pitch_deg"]))
+        jx, jy = float(r0["joint_x_1"]), float(r0["joint_y_1"])
+        joint = (math.cos(p) * jx - math.sin(p) * jy, math.sin(p) * jx + math.cos(p) * jy)
+        js("flexsimView.setFrame(0); flexsimView.fit(); window.__texts = []; flexsimView.fit()")
+        # the picture's scale and place, from two of the CSV's points drawn where the page puts them
+        red = tuple(int(js("flexsimView.tipColor")[i:i + 2], 16) for i in (1, 3, 5))
+        tp, jp = js(f"flexsimView.worldToPage({tip[0]}, {tip[1]})"), js(f"flexsimView.worldToPage({joint[0]}, {joint[1]})")
+        check(max(abs(a - b) for a, b in zip(pixel_at(*tp), red)) <= 40 and
+              max(abs(a - b) for a, b in zip(pixel_at(*jp), (0x44, 0x44, 0x44))) <= 40,
+              f"the whole-run view: the CSV's tip and joint are drawn at {tp} and {jp} (red, dark grey)")
+        ppm = math.hypot(tp[0] - jp[0], tp[1] - jp[1]) / math.hypot(tip[0] - joint[0], tip[1] - joint[1])
+        texts = js("window.__texts")
+        c0 = js("(() => { const c = document.getElementById('scene'), r = c.getBoundingClientRect();"
+                " return [r.left + c.clientLeft, r.top + c.clientTop, c.width, c.height]; })()")
+        titles = [t for t, *_ in texts if "(m)" in t]
+        check(any(t.startswith("\u2191 x (m), local vertical") for t in titles) and
+              any(t.startswith("\u2190 y (m), orbit direction") for t in titles),
+              f"the axes are named, in metres, as geometry.json's lvlh frame is: {titles}")
+        step = js("flexsimView.gridStep")
+        check(any(t.endswith(f"grid {step:g} m") for t in titles) and 60 <= step * ppm < 150,
+              f"the grid's step, {step:g} m, is said and is {step * ppm:.0f} px at the {ppm:.2f} px/m of the drawn points")
+        number = lambda t: float(t) if t.lstrip("-").replace(".", "", 1).isdigit() else None
+        # a label is drawn 1.5 px above (x) or right of (y) its line, on the left and bottom edges
+        left = [(number(t), round(y + 1.5)) for t, x, y, a in texts if x == 3 and number(t) is not None]
+        bottom = [(number(t), round(x - 2.5)) for t, x, y, a in texts if y == c0[3] - 4 and number(t) is not None]
+        check(len(left) >= 3 and len(bottom) >= 3, f"{len(left)} labels of x on the left edge, {len(bottom)} of y at the bottom")
+        grid = {(0xe3, 0xe3, 0xe3), (0xc4, 0xc4, 0xc4)}
+        tp0 = js(f"flexsimView.worldToCanvas({tip[0]}, {tip[1]})")
+        bad = []
+        for v, row in left:   # the line labelled x = v: where the drawn points put x = v (ppm from the tip), drawn there
+            want = tp0[1] - (v - tip[0]) * ppm
+            line = pixel_at(c0[0] + 40, c0[1] + row)
+            if abs(row + 0.5 - want) > 1.5 or line not in grid:
+                bad.append(("x", v, row, round(want, 1), line))
+        for v, col in bottom:
+            want = tp0[0] - (v - tip[1]) * ppm
+            line = pixel_at(c0[0] + col, c0[1] + c0[3] - 36)
+            if abs(col + 0.5 - want) > 1.5 or line not in grid:
+                bad.append(("y", v, col, round(want, 1), line))
+        check(not bad, f"each labelled grid line is drawn at its coordinate (within 1.5 px) in metres: {bad}")
+        between = pixel_at(c0[0] + 40, c0[1] + left[-1][1] + round(step * ppm / 2))   # below the top line
+        check(between == (255, 255, 255), f"half a step from a grid line, the background: {between}")
         rect = js("(() => { const r = document.getElementById('scene').getBoundingClientRect();"
                   " return [r.left, r.top, r.width, r.height]; })()")
         first = screenshot(*rect)

@@ -82,6 +82,7 @@ View write_view(const std::string& dir, int every, const std::string& out) {
   for (std::size_t j = 0; j < columns.size(); ++j) cols_json += (j ? ", " : "") + json_string(columns[j]);
   cols_json += "]";
   const std::string data = "{\"geometry\": " + h + ",\n\"run\": " + run + ",\n\"partial\": " + (f.partial ? "true" : "false") +
+                           ",\n\"fixed_step\": " + (f.fixed_step ? "true" : "false") +
                            ",\n\"csv\": {\"columns\": " + cols_json +
                            ", \"rows\": " + std::to_string(keep.size()) + "},\n\"geometry_b64\": \"" +
                            base64(g.data(), g.size()) + "\",\n\"csv_b64\": \"" +
