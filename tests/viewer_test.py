@@ -16,15 +16,21 @@ a run SIGKILLed after some frames is drawn up to its last whole frame that has i
 here from the files' sizes and lines), its page says so and goes beside the folder, which stays
 as it was; the same run with its last frame cut in half and half a row appended is drawn to the
 frame before; a run viewed again and again while it runs is drawn so far each time, and ends
-with the files of an undisturbed run, byte for byte.
+with the files of an undisturbed run, byte for byte; once it has ended, its DIR.view.html leads
+to DIR/view.html.
 
 The subtitle and table say the step control that applies: rtol for a bdf run, "fixed step of at
 most 0.008 s" and max_step (no rtol) for an exp-adams one.  The grid: its axes named in metres,
 and each labelled line drawn (a grid-coloured pixel) where the label's value falls at the scale
 and place measured from two CSV points drawn where the page puts them (the tip and the joint).
 
-Chromium is started and stopped here: it is closed over the protocol, then killed by its pid if
-it lingers.
+flexsim view --follow on a real run of case 1 (8000 s, about 10 s of wall time): the open page
+reloads itself with more frames, keeping its magnification, plots and newest frame (polled, 60 s
+deadlines), and when the run ends the follower exits 0 and the page lands on the finished run's,
+byte for byte what flexsim view writes of it; a second follower stopped by SIGINT (exit 130), a
+page whose follower stopped without a word (written 60 s back) and a killed run (exit 1) each
+leave a page that says why and does not reload.  Chromium is started
+and stopped here: it is closed over the protocol, then killed by its pid if it lingers.
 """
 import base64
 import csv
@@ -32,7 +38,9 @@ import json
 import math
 import os
 import pathlib
+import re
 import shutil
+import signal
 import struct
 import subprocess
 import sys
@@ -194,6 +202,21 @@ def main():
                 raise RuntimeError(f"{expr}: {r['exceptionDetails']}")
             return r["result"].get("value")
 
+        def poll(expr, deadline, what):
+            """the first true value of expr within `deadline` s (0.25 s apart; a page reloading meanwhile is
+            asked again), else a failed check and None"""
+            end = time.time() + deadline
+            while time.time() < end:
+                try:
+                    v = js(expr)
+                    if v:
+                        return v
+                except RuntimeError:   # its context went with a reload
+                    pass
+                time.sleep(0.25)
+            check(False, f"{what}: not within {deadline} s")
+            return None
+
         def screenshot(x, y, w, h):
             r = browser.send("Page.captureScreenshot", {"format": "png", "clip": {"x": x, "y": y, "width": w,
                                                                                     "height": h, "scale": 1}}, session=s)
@@ -223,6 +246,7 @@ def main():
 
         check(js("flexsimView.frames") == len(rows), f"the page holds the run's {len(rows)} frames")
         tip_pixel_check(rows[0], "t = 0")
+
         # ---- the subtitle says the step control that applies: rtol for bdf, the step for exp-adams --------
         def subtitle_check(label, want, not_want, rows_want, rows_not):
             sub = js("document.getElementById('subtitle').textContent")
@@ -316,7 +340,8 @@ def main():
             pathlib.Path(shot).write_bytes(base64.b64decode(r["data"]))
 
         # ---- runs still going or killed: their whole frames so far --------------------------------
-        def navigate(page):
+        def navigate(page):   # the load events of earlier pages (a followed page reloads itself) are not this one's
+            browser.events = [e for e in browser.events if e.get("method") != "Page.loadEventFired"]
             browser.send("Page.navigate", {"url": page.as_uri()}, session=s)
             browser.wait_event("Page.loadEventFired")
 
@@ -381,12 +406,14 @@ def main():
         proc = subprocess.Popen([str(exe), "run", case1, *args, "--out", str(live)], stderr=subprocess.DEVNULL)
         seen = []
         last_page = None   # the frames of the last live.view.html written (a view that read the run as partial)
+        overtaken = False  # a view that found the run ended: live.view.html then leads to live/view.html
         while proc.poll() is None:
             if (live / "run.json").exists() and whole_rows(live):
                 r = subprocess.run([str(exe), "view", str(live)], capture_output=True, text=True)
                 frames_said = int(r.stdout.split(" frames")[0].rsplit(" ", 1)[1]) if "partial" in r.stdout else None
                 if frames_said is not None:   # also a view that the run's end overtook: its page is the newest
                     last_page = frames_said
+                overtaken = overtaken or "now leads to" in r.stdout
                 if proc.poll() is None:   # still running when the view ended
                     check(r.returncode == 0 and frames_said is not None and r.stderr.strip() == str(live) + ".view.html",
                           f"live: flexsim view while running: {r.stdout.strip()!r} {r.stderr.strip()!r}")
@@ -401,10 +428,95 @@ def main():
         with open(ref / "timeseries.csv") as f:
             rows_ref = list(csv.DictReader(f))
         navigate(live.parent / "live.view.html")
-        n = js("flexsimView.frames")
-        check(js("flexsimView.partial") is True and n == last_page, f"live: the last page written while running holds {last_page} frames: {n}")
+        if overtaken:   # the last view read the run ended, wrote its page and made live.view.html lead there
+            n = poll("location.pathname.endsWith('/live/view.html') && window.flexsimView && flexsimView.partial === false"
+                     " && flexsimView.frames", 30, "live: live.view.html leads to live/view.html")
+            check(n == len(rows_ref), f"live: a view found the run ended: live.view.html leads to its page, {len(rows_ref)} frames: {n}")
+        else:
+            n = js("flexsimView.frames")
+            check(js("flexsimView.partial") is True and n == last_page, f"live: the last page written while running holds {last_page} frames: {n}")
         js("flexsimView.setFrame(flexsimView.frames - 1)")
         tip_pixel_check(rows_ref[n - 1], "live, the last frame of the last page")
+        # the page of the run while it ran, once the run has ended: flexsim view replaces it by one that leads to the run's own
+        r = subprocess.run([str(exe), "view", str(live)], capture_output=True, text=True)
+        check(r.returncode == 0 and f"{live}.view.html: the page of the run while it ran, now leads to {live}/view.html" in r.stdout,
+              f"ended: flexsim view of the finished run says the page beside it now leads to its own: {r.stdout.strip()!r}")
+        navigate(live.parent / "live.view.html")
+        here = poll("location.pathname.endsWith('/live/view.html') && window.flexsimView && flexsimView.partial === false"
+                    " && flexsimView.frames", 30, "ended: live.view.html leads to live/view.html")
+        check(here == len(rows_ref), f"ended: live.view.html leads to the finished run's page, {len(rows_ref)} frames: {here}")
+
+        # ---- flexsim view --follow: the page follows a real run, reloading itself, to the run's final page --------
+        follow = tmp / "follow"
+        args = ["--t-end", "8000"]   # about 10 s of wall time: some rewrites of the page at 2 s
+        proc = subprocess.Popen([str(exe), "run", case1, *args, "--out", str(follow)], stderr=subprocess.DEVNULL)
+        end = time.time() + 60
+        while not (follow / "run.json").exists() and time.time() < end:
+            time.sleep(0.05)
+        fa = subprocess.Popen([str(exe), "view", "--follow", str(follow)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        fb = subprocess.Popen([str(exe), "view", "--follow", str(follow), "--out", str(tmp / "b.html")],
+                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        live_page = tmp / "follow.view.html"
+        end = time.time() + 60
+        while not (live_page.exists() and (tmp / "b.html").exists()) and time.time() < end:
+            time.sleep(0.05)
+        # a follower stopped by Ctrl-C: its page says so and no longer reloads
+        fb.send_signal(signal.SIGINT)   # this test's own follower, by its pid
+        out_b, _ = fb.communicate(timeout=60)
+        check(fb.returncode == 130 and "following stopped by SIGINT" in out_b and "no longer reloads" in out_b,
+              f"follow, Ctrl-C: exit 130, said on stdout: {fb.returncode} {out_b.strip()!r}")
+        # the followed page: it reloads itself with more frames, keeping the magnification, the plots, the last frame
+        navigate(live_page)
+        check(js("flexsimView.following") is True and js("flexsimView.frame") == js("flexsimView.frames") - 1,
+              "follow: the page follows the run, at its newest frame")
+        n0 = js("flexsimView.frames")
+        js("flexsimView.setMagnification(20); flexsimView.setPlots(['pitch_deg', 'beta_deg_1']); flexsimView.saveState();"
+           " window.__notReloaded = true")
+        n1 = poll("window.__notReloaded === undefined && window.flexsimView && flexsimView.frames", 60, "follow: a reload")
+        if n1:
+            check(n1 > n0 and js("flexsimView.magnification") == 20 and js("flexsimView.plots") == ["pitch_deg", "beta_deg_1"]
+                  and js("flexsimView.frame") == n1 - 1,
+                  f"follow: reloaded by itself with more frames ({n0} -> {n1}), the magnification, plots and newest frame kept")
+        out_a, err_a = fa.communicate(timeout=300)
+        proc.wait()
+        check(fa.returncode == 0 and "following: " in out_a and "the run has ended (completed" in out_a and
+              f"{live_page} leads there" in out_a and err_a.strip() == f"{follow}/view.html",
+              f"follow: exit 0 when the run ended, said on stdout: {fa.returncode} {out_a.strip()!r} {err_a.strip()!r}")
+        # the open page ends on the finished run's page, the same as flexsim view of the finished run writes
+        with open(follow / "timeseries.csv") as f:
+            n_final = len(list(csv.DictReader(f)))
+        here = poll("location.pathname.endsWith('/follow/view.html') && window.flexsimView && flexsimView.partial === false"
+                    " && flexsimView.frames", 60, "follow: the open page leads to the finished run's page")
+        check(here == n_final and js("flexsimView.magnification") == 20 and js("flexsimView.frame") == n_final - 1,
+              f"follow: the open page is the finished run's ({here} frames of {n_final}), magnification and last frame kept")
+        subprocess.run([str(exe), "view", str(follow), "--out", str(tmp / "again.html")], check=True, capture_output=True)
+        check((follow / "view.html").read_bytes() == (tmp / "again.html").read_bytes(),
+              "follow: its final page is byte for byte flexsim view's of the finished run")
+        # the Ctrl-C'd follower's page and a page whose follower stopped without a word (its written time put 60 s
+        # back): neither reloads itself (their interval is 2 s), and each says why
+        text = (tmp / "b.html").read_text()
+        at = text.index('"follow": {"interval_s": ')
+        stale = re.sub(r'"written": ([0-9.e+]+)', lambda m: f'"written": {float(m.group(1)) - 60!r}', text[at:], count=1)
+        (tmp / "stale.html").write_text(text[:at] + re.sub(r'"ended": "', '"ended": null, "was": "', stale, count=1))
+        for name, flag, said in (("b.html", "following", "Following stopped by SIGINT"),
+                                 ("stale.html", "stale", "No longer followed: flexsim view --follow last wrote this page")):
+            navigate(tmp / name)
+            js("window.__notReloaded = true")
+            note = js("document.getElementById('partial').textContent")
+            check(js("flexsimView.following") is False and (flag == "following" or js("flexsimView.stale") is True) and said in note,
+                  f"follow, {name}: the page no longer follows, and says why: {note!r}")
+            time.sleep(5)
+            check(js("window.__notReloaded") is True, f"follow, {name}: the page has not reloaded itself in 5 s")
+        # a killed run, followed: found killed (no process writes it), exit 1, the page says so
+        r = subprocess.run([str(exe), "view", "--follow", str(killed)], capture_output=True, text=True, timeout=120)
+        check(r.returncode == 1 and "it was killed" in r.stdout, f"follow, a killed run: exit 1, said: {r.stdout.strip()!r}")
+        navigate(killed.parent / "killed.view.html")
+        note = js("document.getElementById('partial').textContent")
+        check(js("flexsimView.following") is False and "no process writes the run: it was killed" in note and
+              js("flexsimView.frames") == frames_k, f"follow, a killed run: the page keeps its {frames_k} frames and says why: {note!r}")
+        r = subprocess.run([str(exe), "view", "--follow", str(tmp / "nothing")], capture_output=True, text=True, timeout=60)
+        check(r.returncode == 2 and "nothing/run.json: cannot read" in r.stderr, f"follow, no run: exit 2, {r.stderr.strip()!r}")
+
         errors = [e for e in browser.events
                   if e.get("method") == "Runtime.exceptionThrown"
                   or (e.get("method") == "Runtime.consoleAPICalled" and e["params"]["type"] in ("error", "assert"))

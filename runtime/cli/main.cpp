@@ -10,14 +10,15 @@
 //
 // Exit status (kExitCodes, also in the help and the README):
 //   0 the run completed (other commands: success)
-//   1 the integrator failed, or a file could not be written during the run
+//   1 the integrator failed, or a file could not be written during the run; view --follow: the run was killed
 //   2 refused before running: usage, scene, output folder, or state to continue (nothing written)
 //   3 the controller refused a state during the run
-//   130, 143 interrupted by SIGINT, SIGTERM (128 + the signal's number)
+//   130, 143 interrupted by SIGINT, SIGTERM (128 + the signal's number); view --follow: following stopped
 #include <signal.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <csignal>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -114,7 +115,9 @@ const std::vector<CommandSpec>& commands() {
       {"view", "DIR", "write DIR/view.html: the run's motion in a browser, one self-contained file (docs/outputs.md); "
                       "of a run still going or killed, its frames so far, to DIR.view.html beside the folder",
        {{"--every", "N", "embed every N-th frame and row only (default 1: all), for a smaller page"},
-        {"--out", "FILE", "write the page to FILE instead"}},
+        {"--out", "FILE", "write the page to FILE instead"},
+        {"--follow", nullptr, "of a run going on: rewrite DIR.view.html every 2 s or more, the page reloading itself, "
+                              "until the run ends (then DIR/view.html, and DIR.view.html leads there), is killed (exit 1) or Ctrl-C"}},
        cmd_view},
   };
   return table;
@@ -126,10 +129,10 @@ struct ExitCode {
 };
 const ExitCode kExitCodes[] = {
     {0, "success (run: completed)"},
-    {1, "the integrator failed, or a file could not be written (run.json: failed)"},
+    {1, "the integrator failed, or a file could not be written (run.json: failed); view --follow: the run was killed"},
     {2, "refused before running: usage, scene, output folder or state to continue; nothing written"},
     {3, "the controller refused a state during the run (run.json: refused)"},
-    {130, "interrupted by SIGINT (Ctrl-C); 143: by SIGTERM (run.json: interrupted)"},
+    {130, "interrupted by SIGINT (Ctrl-C); 143: by SIGTERM (run.json: interrupted; view --follow: following stopped)"},
 };
 
 std::string command_help(const CommandSpec& c) {
@@ -443,6 +446,50 @@ int cmd_wp(const Args& a) {
   return 0;
 }
 
+volatile std::sig_atomic_t g_follow_stop = 0;   // the signal that stops flexsim view --follow
+extern "C" void on_follow_signal(int sig) { g_follow_stop = sig; }
+
+/// flexsim view --follow DIR: cli::follow_view, each way it ends said on stdout, and its exit status
+int follow_view(const Args& a, int every) {
+  struct sigaction sa {};
+  sa.sa_handler = on_follow_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  const std::string& dir = a.scene;
+  const cli::Followed f = cli::follow_view(dir, every, a.get("--out"), g_follow_stop, [&](const cli::View& v, double interval) {
+    std::printf("%s: following: %s, %ld frames to t = %.6g s of t_end = %.6g s, rewritten every %.3g s or more and "
+                "reloading itself while the run goes on (Ctrl-C stops)\n", dir.c_str(), v.path.c_str(), v.frames, v.t_last,
+                v.t_end, interval);
+    std::fflush(stdout);
+  });
+  const cli::View& v = f.page;
+  switch (f.end) {
+    case cli::Followed::End::Ended:
+      std::printf("%s: the run has ended (%s, %ld frames to t = %.6g s): %s%s%s\n", dir.c_str(), v.status.c_str(), v.frames,
+                  v.t_last, v.path.c_str(), v.led_here.empty() ? "" : "; ", v.led_here.empty() ? "" : (v.led_here + " leads there").c_str());
+      std::fprintf(stderr, "%s\n", v.path.c_str());
+      return 0;
+    case cli::Followed::End::Killed:
+      std::printf("%s: run.json says running, but no process writes the run: it was killed; %s keeps its %ld frames to "
+                  "t = %.6g s and no longer reloads (continue the run with flexsim run SCENE --from %s)\n",
+                  dir.c_str(), f.live.c_str(), v.frames, v.t_last, dir.c_str());
+      std::fprintf(stderr, "%s\n", f.live.c_str());
+      return 1;
+    case cli::Followed::End::Stopped:
+      if (v.path.empty()) {
+        std::printf("%s: following stopped by %s before the run had a whole frame: no page written\n", dir.c_str(),
+                    g_follow_stop == SIGTERM ? "SIGTERM" : "SIGINT");
+        return 128 + g_follow_stop;
+      }
+      std::printf("%s: following stopped by %s: %s keeps its %ld frames to t = %.6g s and no longer reloads\n", dir.c_str(),
+                  g_follow_stop == SIGTERM ? "SIGTERM" : "SIGINT", f.live.c_str(), v.frames, v.t_last);
+      std::fprintf(stderr, "%s\n", f.live.c_str());
+      return 128 + g_follow_stop;
+  }
+  return 1;
+}
+
 int cmd_view(const Args& a) {
   int every = 1;
   if (a.has("--every")) {
@@ -450,11 +497,13 @@ int cmd_view(const Args& a) {
     if (!(n >= 1 && n == std::floor(n) && n <= 1e9)) throw UsageError("--every must be an integer >= 1");
     every = static_cast<int>(n);
   }
+  if (a.has("--follow")) return follow_view(a, every);
   const cli::View v = cli::write_view(a.scene, every, a.get("--out"));
   if (v.partial) {
     std::printf("%s: partial: run.json says running (the run is still going, or was killed): %ld frames to t = %.6g s "
                 "of t_end = %.6g s\n", a.scene.c_str(), v.frames, v.t_last, v.t_end);
   }
+  if (!v.led_here.empty()) std::printf("%s: the page of the run while it ran, now leads to %s\n", v.led_here.c_str(), v.path.c_str());
   std::fprintf(stderr, "%s\n", v.path.c_str());
   return 0;
 }

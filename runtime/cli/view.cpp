@@ -1,5 +1,8 @@
 #include "view.hpp"
 
+#include <algorithm>
+#include <cctype>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -7,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <thread>
 #include <vector>
 
 #include "flexsim/files.hpp"
@@ -42,19 +46,34 @@ std::string script_safe(std::string s) {
   return s;
 }
 
-}  // namespace
+// a page of flexsim view (the template's or lead_page()'s): the one that may be replaced
+const char* const kGenerator = "<meta name=\"generator\" content=\"flexsim view\">";
 
-View write_view(const std::string& dir, int every, const std::string& out) {
-  if (every < 1) throw ViewError("--every must be >= 1");
-  RunFiles f;
+RunFiles read_run(const std::string& dir) {
   try {
-    f = read_run_files(dir, true);
+    return read_run_files(dir, true);
   } catch (const FolderError& e) {
     throw ViewError(e.what());
   }
+}
+
+void write_page(const std::string& path, const std::string& text) {
+  try {
+    write_file_atomic(path, text);
+  } catch (const std::runtime_error& e) {
+    throw ViewError(e.what());
+  }
+}
+
+/// The page's data (the JSON in the template) but its "follow" field, and what it holds.
+struct Page {
+  std::string body;
+  View view;
+};
+
+Page page_data(const RunFiles& f, int every) {
   const std::string& head = f.geometry_json;
   const std::string& bin = f.geometry_bin;
-  const std::string& run = f.run_json;
   const std::vector<std::string>& columns = f.columns;
   const std::vector<std::vector<double>>& rows = f.rows;
   const long frames = f.frames, frame_bytes = f.frame_bytes;
@@ -81,36 +100,189 @@ View write_view(const std::string& dir, int every, const std::string& out) {
   std::string cols_json = "[";
   for (std::size_t j = 0; j < columns.size(); ++j) cols_json += (j ? ", " : "") + json_string(columns[j]);
   cols_json += "]";
-  const std::string data = "{\"geometry\": " + h + ",\n\"run\": " + run + ",\n\"partial\": " + (f.partial ? "true" : "false") +
-                           ",\n\"fixed_step\": " + (f.fixed_step ? "true" : "false") +
-                           ",\n\"csv\": {\"columns\": " + cols_json +
-                           ", \"rows\": " + std::to_string(keep.size()) + "},\n\"geometry_b64\": \"" +
-                           base64(g.data(), g.size()) + "\",\n\"csv_b64\": \"" +
-                           base64(reinterpret_cast<const char*>(c.data()), c.size() * sizeof(double)) + "\"}";
+  Page p;
+  p.body = "{\"geometry\": " + h + ",\n\"run\": " + f.run_json + ",\n\"partial\": " + (f.partial ? "true" : "false") +
+           ",\n\"fixed_step\": " + (f.fixed_step ? "true" : "false") + ",\n\"csv\": {\"columns\": " + cols_json +
+           ", \"rows\": " + std::to_string(keep.size()) + "},\n\"geometry_b64\": \"" + base64(g.data(), g.size()) +
+           "\",\n\"csv_b64\": \"" + base64(reinterpret_cast<const char*>(c.data()), c.size() * sizeof(double)) + "\"";
+  p.view.partial = f.partial;
+  p.view.frames = static_cast<long>(keep.size());
+  p.view.t_last = rows[keep.back()][0];
+  p.view.t_end = f.t_end;
+  p.view.status = f.status;
+  return p;
+}
+
+/// The template with the data; `follow`: "null" (a page no one rewrites) or follow_json().
+std::string page_text(const Page& p, const std::string& follow) {
   std::string page = kViewTemplate;
   const std::string mark = "__FLEXSIM_DATA__";
-  const std::size_t at = page.find(mark);
-  page.replace(at, mark.size(), script_safe(data));
-  View v;
-  if (!out.empty()) {
-    v.path = out;
-  } else if (f.partial) {   // beside the folder: DIR.view.html
-    const fs::path d = fs::absolute(dir).lexically_normal();
-    const fs::path folder = d.has_filename() ? d : d.parent_path();
-    v.path = (folder.parent_path() / (folder.filename().string() + ".view.html")).string();
-  } else {
-    v.path = (fs::path(dir) / "view.html").string();
+  page.replace(page.find(mark), mark.size(), script_safe(p.body + ",\n\"follow\": " + follow + "}"));
+  return page;
+}
+
+/// The page's "follow": it reloads itself every interval_s (reload()s are its own) unless
+/// `ended` says why following ended; `written` (Unix s) lets it see a follower that stopped
+/// without a word.
+std::string follow_json(double interval, const std::string& ended) {
+  const double now = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+  return "{\"interval_s\": " + json_number(interval) + ", \"written\": " + json_number(now) +
+         ", \"ended\": " + (ended.empty() ? "null" : json_string(ended)) + "}";
+}
+
+fs::path folder_of(const std::string& dir) {
+  const fs::path d = fs::absolute(dir).lexically_normal();
+  return d.has_filename() ? d : d.parent_path();
+}
+
+std::string beside(const std::string& dir) {   // DIR.view.html
+  const fs::path folder = folder_of(dir);
+  return (folder.parent_path() / (folder.filename().string() + ".view.html")).string();
+}
+
+bool written_by_flexsim_view(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string start(2048, '\0');
+  in.read(&start[0], static_cast<std::streamsize>(start.size()));
+  start.resize(static_cast<std::size_t>(in.gcount()));
+  return start.find(kGenerator) != std::string::npos;
+}
+
+std::string html_escape(const std::string& s) {
+  std::string out;
+  for (const char ch : s) {
+    switch (ch) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += ch;
+    }
   }
-  try {
-    write_file_atomic(v.path, page);
-  } catch (const std::runtime_error& e) {
-    throw ViewError(e.what());
+  return out;
+}
+
+/// DIR.view.html once the run has ended: a page leading to DIR/view.html (keeping the address's
+/// #state), a relative address, so that it holds wherever the two are moved together.
+std::string lead_page(const std::string& dir, const std::string& status) {
+  const std::string name = folder_of(dir).filename().string();
+  std::string url;
+  for (const unsigned char ch : name + "/view.html") {
+    if (std::isalnum(ch) || std::strchr("-._~/", ch)) {
+      url += static_cast<char>(ch);
+    } else {
+      char buf[4];
+      std::snprintf(buf, sizeof buf, "%%%02X", ch);
+      url += buf;
+    }
   }
-  v.partial = f.partial;
-  v.frames = static_cast<long>(keep.size());
-  v.t_last = rows[keep.back()][0];
-  v.t_end = f.t_end;
+  return std::string("<!DOCTYPE html>\n<!-- flexsim view: the page of a run while it ran, beside its folder; the run has ended,\n"
+                     "     and this page leads to the folder's own view.html (docs/outputs.md). -->\n"
+                     "<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n") + kGenerator +
+         "\n<title>flexsim view: " + html_escape(name) + " has ended</title>\n<script>location.replace(" +
+         script_safe(json_string(url)) + " + location.hash);</script>\n</head>\n<body><p>The run in " + html_escape(name) +
+         " has ended (" + html_escape(status) + "): its page is <a href=\"" + html_escape(url) + "\">" +
+         html_escape(name) + "/view.html</a>.</p></body>\n</html>\n";
+}
+
+/// A finished run's page to `out` or DIR/view.html; DIR.view.html, if flexsim view wrote it, leads there.
+View write_final(const std::string& dir, const RunFiles& f, int every, const std::string& out) {
+  const Page p = page_data(f, every);
+  View v = p.view;
+  v.path = out.empty() ? (fs::path(dir) / "view.html").string() : out;
+  write_page(v.path, page_text(p, "null"));
+  const std::string live = beside(dir);
+  std::error_code ec;
+  if (out.empty() && fs::exists(live, ec) && written_by_flexsim_view(live)) {
+    write_page(live, lead_page(dir, f.status));
+    v.led_here = live;
+  }
   return v;
+}
+
+bool sleep_unless_stopped(double seconds, const volatile std::sig_atomic_t& stop) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (!stop && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  return !stop;
+}
+
+}  // namespace
+
+View write_view(const std::string& dir, int every, const std::string& out) {
+  if (every < 1) throw ViewError("--every must be >= 1");
+  const RunFiles f = read_run(dir);
+  if (!f.partial) return write_final(dir, f, every, out);
+  const Page p = page_data(f, every);
+  View v = p.view;
+  v.path = out.empty() ? beside(dir) : out;   // beside the folder: DIR.view.html
+  write_page(v.path, page_text(p, "null"));
+  return v;
+}
+
+Followed follow_view(const std::string& dir, int every, const std::string& out, const volatile std::sig_atomic_t& stop,
+                     const std::function<void(const View&, double)>& on_first_page) {
+  if (every < 1) throw ViewError("--every must be >= 1");
+  Followed r;
+  r.live = out.empty() ? beside(dir) : out;
+  std::error_code ec;
+  // a run that has just started: its folder is there, its run.json not yet (it loads the scene and builds the model)
+  const auto start = std::chrono::steady_clock::now();
+  while (fs::is_directory(dir, ec) && !fs::exists(fs::path(dir) / "run.json", ec) && !run_being_written(dir) &&
+         std::chrono::steady_clock::now() - start < std::chrono::seconds(30) && sleep_unless_stopped(0.2, stop)) {
+  }
+  Page last;                 // the last live page's data (last.view.path empty: none yet)
+  double interval = 2;
+  int unwritten = 0;         // polls in a row finding a "running" run that no process writes
+  std::chrono::steady_clock::time_point failing_since{};   // reads failing since (none: the epoch)
+  const auto end_live = [&](const std::string& why) {   // the live page says why following ended
+    if (!last.view.path.empty()) write_page(r.live, page_text(last, follow_json(interval, why)));
+  };
+  for (;;) {
+    const auto t0 = std::chrono::steady_clock::now();   // reading and writing a page: the interval's measure
+    RunFiles f;
+    std::string failure;
+    try {
+      f = read_run_files(dir, true);
+    } catch (const FolderError& e) {
+      failure = e.what();
+    }
+    if (failure.empty() && !f.partial) {   // the run has ended: its page, and DIR.view.html leads there
+      r.page = write_final(dir, f, every, out);
+      r.end = Followed::End::Ended;
+      return r;
+    }
+    const bool written = run_being_written(dir);
+    // a read that fails while the run is written: its first frame not yet there, for at most 30 s
+    if (failure.empty()) failing_since = {};
+    else if (failing_since == std::chrono::steady_clock::time_point{}) failing_since = std::chrono::steady_clock::now();
+    if (!failure.empty() && (!written || std::chrono::steady_clock::now() - failing_since > std::chrono::seconds(30))) {
+      end_live("following ended: " + failure);
+      throw ViewError(failure);
+    }
+    if (failure.empty()) {
+      Page p = page_data(f, every);
+      p.view.path = r.live;
+      write_page(r.live, page_text(p, follow_json(interval, "")));
+      const bool first = last.view.path.empty();
+      last = std::move(p);
+      r.page = last.view;
+      if (first && on_first_page) on_first_page(last.view, interval);
+      interval = std::max(2.0, 5 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    }
+    unwritten = written ? 0 : unwritten + 1;
+    if (unwritten >= 2 && !last.view.path.empty()) {
+      end_live("following ended: run.json says running, but no process writes the run: it was killed "
+               "(continue it with flexsim run SCENE --from " + dir + ")");
+      r.end = Followed::End::Killed;
+      return r;
+    }
+    if (!sleep_unless_stopped(interval, stop)) {
+      end_live(std::string("following stopped by ") + (stop == SIGTERM ? "SIGTERM" : "SIGINT") +
+               ": the frames as they were then (flexsim view --follow " + dir + " to follow again)");
+      r.end = Followed::End::Stopped;
+      return r;
+    }
+  }
 }
 
 }  // namespace flexsim::cli
