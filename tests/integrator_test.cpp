@@ -165,8 +165,10 @@ TEST(EveryMethod, CompiledVectorOperationsGiveTheLibrarysResultsBitForBit) {
       opt.method = mn.method;
       opt.rtol = 1e-10;
       // exp-adams: stable where |df/dy - J| h is below about 1e-3 (docs/numerics.md); the
-      // slewing beam's Coriolis terms, 2 alpha' = 0.4 1/s, are not at 0.02 s (a blow-up at 0.38 s)
-      if (fixed_step_method(mn.name)) opt.max_step = 0.002;
+      // slewing beam's Coriolis terms, 2 alpha' = 0.4 1/s, are not at 0.02 s (a blow-up at 0.38 s),
+      // nor quite at 0.002 s (its local error estimate grows from 0.08 to 0.59 in 2 s and stops
+      // the run at 0.032 s); at 0.001 s it stays below 1.5e-4
+      if (fixed_step_method(mn.name)) opt.max_step = 0.001;
       opt.library_vector_ops = library == 1;
       stats[library] = integrate(plant, 2.0, 0.5, opt, [&](double, const double* y) {
         ends[library].assign(y, y + plant.size());
@@ -318,6 +320,62 @@ TEST(ExponentialAdams, ConvergesAtItsOrderOnAnOscillatorWithAnOffJacobian) {
   std::printf("exp-adams k = %d: w h = 0.5: %.3g, 0.25: %.3g, ratio %.0f (2^k = %d)\n", k, err[0], err[1], ratio, 1 << k);
   EXPECT_GT(ratio, 0.6 * (1 << k));
   EXPECT_LT(ratio, 1.6 * (1 << k));
+}
+
+// The local error estimate (exponential_adams.hpp) against the true local error of one step, on
+// a closed form: y' = J y + b e^t with J = [[0, 1], [-1, 0]] (an oscillator at w = 1), whose
+// solution y = c e^t, c = (I - J)^-1 b, makes N = b e^t exactly.  The history exact at
+// T - k h, ..., T - h, one step to T, le against y(T) - y_k at h = 0.4, 0.2, 0.1, with T = 3 +
+// k h / 2 (the nodes' centre fixed at t = 3, so that the true error falls as h^13 without the
+// e^t of a moving window).  Measured: le / true 1.0096, 1.0044, 0.9957 (x) and 1.0060, 1.0030,
+// 0.9983 (x'); the true error falls by 8985 and 8470 (x), 8209 and 8123 (x') on halving h
+// (2^13 = 8192: order 12, local error h^13; x's coarse pair is the furthest, by the h^14 of
+// g_k(hJ)'s coupling of x' into x).  Bounds: the ratio within 3 % of 1 (the estimate's own error:
+// O(h) where N^(k) varies, and g_k taken as a multiple of g_{k-1}, within 2 %), the fall 0.9-1.15
+// times 2^13 (an order more or less doubles or halves it).  A planted bug, the estimate from
+// nabla^{k-1} N (the last term of the sum: the error of the method of order k - 1, h^12), gives
+// ratios 3.1, 5.5 and 10.6, doubling with each halving of h.
+TEST(ExponentialAdams, LocalErrorEstimateIsTheStepsErrorAndFallsAsHToThe13) {
+  const int k = kExpAdamsOrder;
+  Eigen::MatrixXd J(2, 2);
+  J << 0, 1, -1, 0;
+  const Eigen::Vector2d b(1, 1);
+  const Eigen::Vector2d c = (Eigen::Matrix2d::Identity() - J).inverse() * b;
+  double truth[3][2];
+  for (int level = 0; level < 3; ++level) {
+    const double h = 0.4 / (1 << level), T = 3 + k * h / 2;
+    ExponentialAdams ea(J, h, k);
+    Eigen::Vector2d y, f;
+    for (int i = 0; i < k; ++i) {
+      const double t = T - (k - i) * h;
+      y = c * std::exp(t);
+      f = J * y + b * std::exp(t);
+      ea.push(y.data(), f.data());
+    }
+    EXPECT_FALSE(ea.has_local_error());
+    ea.advance(y.data());
+    f = J * y + b * std::exp(T);
+    ea.push(y.data(), f.data());
+    ASSERT_TRUE(ea.has_local_error());
+    const Eigen::VectorXd& le = ea.local_error();
+    for (int i = 0; i < 2; ++i) {
+      truth[level][i] = c[i] * std::exp(T) - y[i];
+      const double ratio = le[i] / truth[level][i];
+      std::printf("exp-adams one step to t = %g at h = %g: component %d: true %.4g, estimate / true %.5f\n", T, h, i,
+                  truth[level][i], ratio);
+      EXPECT_GT(ratio, 0.97) << "h " << h << " component " << i;
+      EXPECT_LT(ratio, 1.03) << "h " << h << " component " << i;
+    }
+  }
+  for (int level = 0; level < 2; ++level) {
+    for (int i = 0; i < 2; ++i) {
+      const double fall = truth[level][i] / truth[level + 1][i];
+      std::printf("  component %d: the true local error falls by %.0f from h = %g to %g (2^13 = 8192)\n", i, fall,
+                  0.4 / (1 << level), 0.2 / (1 << level));
+      EXPECT_GT(fall, 0.9 * 8192) << i;
+      EXPECT_LT(fall, 1.15 * 8192) << i;
+    }
+  }
 }
 
 // Through the integrator: every output interval in whole equal steps of at most max_step, one

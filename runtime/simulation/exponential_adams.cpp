@@ -50,7 +50,8 @@ ExponentialAdams::ExponentialAdams(const Eigen::MatrixXd& J, double h, int k)
   const std::vector<MatrixL> phi = phi_functions(static_cast<long double>(h) * J.cast<long double>(), k);
   G_.resize(n_, n_ * k);
   std::vector<long double> d(1, 1.0L);   // p_j(s) = s (s+1) ... (s+j-1) / j!, coefficients d_jm of s^m
-  for (int j = 0; j < k; ++j) {
+  long double gamma[2] = {0, 0};         // gamma_{k-1}, gamma_k: int_0^1 p_j = sum_m d_jm / (m + 1)
+  for (int j = 0; j <= k; ++j) {
     if (j > 0) {
       std::vector<long double> next(d.size() + 1, 0.0L);
       for (std::size_t m = 0; m < d.size(); ++m) {
@@ -59,6 +60,10 @@ ExponentialAdams::ExponentialAdams(const Eigen::MatrixXd& J, double h, int k)
       }
       d.swap(next);
     }
+    if (j >= k - 1) {
+      for (std::size_t m = 0; m < d.size(); ++m) gamma[j - (k - 1)] += d[m] / static_cast<long double>(m + 1);
+    }
+    if (j == k) break;
     MatrixL g = MatrixL::Zero(n_, n_);   // g_j = sum_m d_jm m! phi_{m+1}
     long double mfact = 1;
     for (std::size_t m = 0; m < d.size(); ++m) {
@@ -67,8 +72,11 @@ ExponentialAdams::ExponentialAdams(const Eigen::MatrixXd& J, double h, int k)
     }
     G_.middleCols(n_ * j, n_) = (static_cast<long double>(h) * g).cast<double>();
   }
+  L_ = (static_cast<double>(gamma[1] / gamma[0]) * G_.middleCols(n_ * (k - 1), n_)).eval();
   z_.setZero(n_ * k);
   d_.setZero(n_ * k);
+  dk_.setZero(n_);
+  le_.setZero(n_);
   y_.setZero(n_);
   c_.setZero(n_);
   tmp_.setZero(n_);
@@ -88,10 +96,17 @@ void ExponentialAdams::push(const double* y, const double* f) {
       d_[n_ * j + i] = d_[n_ * (j - 1) + i] - prev;
       prev = old;
     }
+    dk_[i] = d_[n_ * (k_ - 1) + i] - prev;   // nabla^k (new) = nabla^{k-1} (new) - nabla^{k-1} (old)
   }
   z_.head(n_) = fv;
   z_.tail(n_ * (k_ - 1)) = d_.tail(n_ * (k_ - 1));
   ++count_;
+}
+
+const Eigen::VectorXd& ExponentialAdams::local_error() {
+  if (!has_local_error()) throw std::logic_error("ExponentialAdams::local_error before k + 1 values are pushed");
+  le_.noalias() = L_ * dk_;   // le = (gamma_k / gamma_{k-1}) h g_{k-1}(hJ) nabla^k N_{n+1}
+  return le_;
 }
 
 void ExponentialAdams::advance(double* y) {

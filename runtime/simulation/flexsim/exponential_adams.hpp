@@ -17,6 +17,17 @@
 // orbit of case 1 the pitch then drifted 5.8e-10 in 556 s; differences of a smooth history
 // are exact, the g_j are small, and the increment adds to y_n with a compensated sum.
 //
+// The local error of a step (docs/numerics.md, "Its local error"): P interpolates N at k points;
+// the polynomial through the k + 1 points n+1, ..., n-k+1 differs from it by p_k(s) nabla^k N_{n+1},
+// so the step's local error is, to O(h^{k+2}),
+//
+//   le_{n+1} = h g_k(hJ) nabla^k N_{n+1}      (Milne's device: corrector of order k+1 - predictor),
+//
+// with g_k(hJ) taken as (gamma_k / gamma_{k-1}) g_{k-1}(hJ), gamma_j = g_j(0) = int_0^1 p_j: the
+// weight already formed for nabla^{k-1} (no matrix function more at the start; within 2 % of
+// g_k(z) for every scalar z, since p_k = p_{k-1} (s + k - 1) / k and (s + k - 1) / k lies in
+// [1 - 1/k, 1]).  It costs one subtraction a component in push() and an n x n product.
+//
 // Why (docs/numerics.md): the linear part is integrated exactly, so a fast oscillation of J
 // (case 1's 19.6 rad/s bending mode) has no phase error of its own; the error is that of
 // Adams-Bashforth on N, which is smaller than f by about how far the solution's Jacobian moves
@@ -41,6 +52,11 @@ class ExponentialAdams {
   void push(const double* y, const double* f);
   /// Whether the history holds k values (advance() may be called).
   bool ready() const { return count_ >= k_; }
+  /// Whether the history holds k + 1 values: local_error() of the newest step may be called.
+  bool has_local_error() const { return count_ > k_; }
+  /// The estimated local error le_{n+1} (above) of the step to the newest y pushed, as if it had
+  /// been taken from the history before it (whatever took it: advance() or a starting step).
+  const Eigen::VectorXd& local_error();
   /// y <- y_{n+1} from the newest point pushed and the history.
   void advance(double* y);
   /// [h phi_1(hJ), h g_1(hJ), ..., h g_{k-1}(hJ)]: for the tests (at J = 0, h times the
@@ -57,6 +73,9 @@ class ExponentialAdams {
   RowMajor G_;                 // n x nk: [h phi_1, h g_1, ..., h g_{k-1}]
   Eigen::VectorXd z_;          // [f_n; nabla N_n; ...; nabla^{k-1} N_n]
   Eigen::VectorXd d_;          // nabla^0 .. nabla^{k-1} N_n, n each
+  Eigen::VectorXd dk_;         // nabla^k N of the newest point (once k + 1 are pushed)
+  RowMajor L_;                 // n x n: (gamma_k / gamma_{k-1}) h g_{k-1}(hJ)
+  Eigen::VectorXd le_;         // local_error()
   Eigen::VectorXd y_, c_;      // y_n and its compensated-sum carry
   Eigen::VectorXd tmp_;        // n: J y, G z
   int count_ = 0;
