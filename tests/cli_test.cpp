@@ -262,6 +262,16 @@ TEST(Cli, EveryIntegratorRunsCase1AndAgreesWithTheReference) {
   EXPECT_LE(max_abs(e.at("energy_residual")), 0.1);
   std::printf("exp-adams against rk8: %.2g, max |energy_residual| %.2g J\n", gap, max_abs(e.at("energy_residual")));
   EXPECT_EQ(run("run " + scene("case1.yaml") + " --out " + fresh_dir("no_step").string() + " --integrator exp-adams").code, 2);
+  // its local error estimate's bound: > 0, or refused; a bound below what the run makes (at 8 ms
+  // up to 1.2e-8 of delta_1_1_rate's size in 10 s) ends it, failed, with the reason
+  EXPECT_EQ(run("run " + scene("case1.yaml") + " --out " + fresh_dir("bad_bound").string() +
+                " --integrator exp-adams --max-step 0.008 --max-local-error 0").code, 2);
+  const fs::path tight = fresh_dir("tight_bound");
+  const auto stopped = run("run " + scene("case1.yaml") + " --out " + tight.string() +
+                           " --t-end 10 --integrator exp-adams --max-step 0.008 --max-local-error 1e-9");
+  EXPECT_EQ(stopped.code, 1) << stopped.err;
+  EXPECT_NE(stopped.err.find("over max_local_error 1e-09"), std::string::npos) << stopped.err;
+  EXPECT_NE(read_text(tight / "run.json").find("\"max_local_error\": 1.0000000000000001e-09"), std::string::npos);
   // and on a system too large for its O(n^3) start (the 1000-unit arm, 4009 states), refused at
   // once (with the old code it spent hours in the matrix functions), nothing written
   const fs::path big_dir = fresh_dir("too_big");

@@ -359,6 +359,14 @@ TEST(SceneErrors, AFixedStepIntegratorNeedsMaxStep) {
   const Scene ok = parse_scene(std::string(kSmallScene) + "simulation: {integrator: exp-adams, max_step: 0.01}\n");
   EXPECT_EQ(ok.simulation.integrator, "exp-adams");
   EXPECT_DOUBLE_EQ(ok.simulation.max_step, 0.01);
+  EXPECT_EQ(ok.simulation.max_local_error, kExpAdamsMaxLocalError);
+  // the bound of its local error estimate: > 0
+  const Scene bound = parse_scene(std::string(kSmallScene) +
+                                  "simulation: {integrator: exp-adams, max_step: 0.01, max_local_error: 1e-6}\n");
+  EXPECT_EQ(bound.simulation.max_local_error, 1e-6);
+  const SceneError zero = error_of(std::string(kSmallScene) + "simulation: {max_local_error: 0}\n");
+  EXPECT_EQ(zero.key, "simulation.max_local_error");
+  EXPECT_NE(zero.reason.find("> 0"), std::string::npos) << zero.reason;
 }
 
 TEST(SceneErrors, ModelChecksCarryTheSceneKeyAndLine) {

@@ -1,6 +1,8 @@
 // The validity guards (validity.hpp) and the error estimate (error_estimate.hpp): each check on a
 // scene that triggers it and on one that does not, its numbers against closed forms or an
-// independent computation, and the estimate against the true error of a run.
+// independent computation, and the estimate against the true error of a run; exp-adams' local
+// error estimate (exponential_adams.hpp) against the true error of one step of case 1, and what
+// it does to a run.
 #include "flexsim/validity.hpp"
 
 #include <gtest/gtest.h>
@@ -13,6 +15,7 @@
 #include <vector>
 
 #include "flexsim/error_estimate.hpp"
+#include "flexsim/exponential_adams.hpp"
 #include "flexsim/modes.hpp"
 #include "flexsim/run.hpp"
 #include "flexsim/scene.hpp"
@@ -401,6 +404,165 @@ TEST(ErrorEstimate, AWarningAboveOnePerCent) {
       EXPECT_NE(run.run_json({"case1", ""}).find("\"kind\": \"error_estimate\""), std::string::npos);
     }
   }
+}
+
+}  // namespace
+
+namespace {
+
+// ---- exp-adams' local error estimate (exponential_adams.hpp, integrator.cpp) -------------------
+
+/// One exp-adams step of case 1 to T from the exact history at T - k h, ..., T - h (rk8 at a
+/// fixed step of h/32 from a Fehlberg 8(7) run at rtol 1e-13 to T - k h), J the central
+/// differences at T - k h: the true local error and the estimate, each as its largest component
+/// relative to |y_i| + scale_i (the run's norm at atol_factor 1), and that component's name.
+struct OneStep {
+  double truth = 0, estimate = 0;
+  std::string truth_in, estimate_in;
+};
+OneStep one_exp_adams_step(const Model& m, double T, double h) {
+  const int k = kExpAdamsOrder;
+  Plant plant(m);
+  const int n = plant.size();
+  const std::vector<double> scale = plant.state_scale();
+  const double t0 = T - k * h;
+  IntegratorOptions tight;
+  tight.method = Method::Fehlberg8;
+  tight.rtol = 1e-13;
+  tight.max_steps = 100000000;
+  Integrator to_t0(plant, tight);
+  if (t0 > 0) to_t0.advance_to(t0, t0);
+  IntegratorOptions fine;
+  fine.method = Method::Fehlberg8;
+  fine.fixed_step = h / 32;
+  Plant history_plant(m);
+  Integrator history(history_plant, fine);
+  history.reinit(t0, to_t0.y());
+  std::vector<std::vector<double>> Y{std::vector<double>(to_t0.y(), to_t0.y() + n)};
+  for (int i = 1; i <= k; ++i) {
+    history.advance_to(t0 + i * h, t0 + i * h);
+    Y.emplace_back(history.y(), history.y() + n);
+  }
+  Eigen::MatrixXd J(n, n);
+  std::vector<double> f(n), fp(n), fm(n);
+  for (int j = 0; j < n; ++j) {
+    const double d = 1e-5 * std::max(std::fabs(Y[0][j]), scale[j]);
+    std::vector<double> yp = Y[0];
+    yp[j] += d;
+    plant.rhs(t0, yp.data(), fp.data());
+    yp[j] -= 2 * d;
+    plant.rhs(t0, yp.data(), fm.data());
+    for (int i = 0; i < n; ++i) J(i, j) = (fp[i] - fm[i]) / (2 * d);
+  }
+  ExponentialAdams ea(J, h, k);
+  for (int i = 0; i < k; ++i) {
+    plant.rhs(t0 + i * h, Y[i].data(), f.data());
+    ea.push(Y[i].data(), f.data());
+  }
+  std::vector<double> y(n);
+  ea.advance(y.data());
+  plant.rhs(T, y.data(), f.data());
+  ea.push(y.data(), f.data());
+  const Eigen::VectorXd& le = ea.local_error();
+  OneStep o;
+  for (int i = 0; i < n; ++i) {
+    const double size = std::fabs(Y[k][i]) + scale[i];
+    const double truth = std::fabs(Y[k][i] - y[i]) / size, estimate = std::fabs(le[i]) / size;
+    if (truth > o.truth) o.truth = truth, o.truth_in = plant.state_name(i);
+    if (estimate > o.estimate) o.estimate = estimate, o.estimate_in = plant.state_name(i);
+  }
+  return o;
+}
+
+// Case 1 (the system exp-adams is for: J off df/dy by the librating, vibrating motion): the
+// estimate of one step against its true local error, at steps ending at t = 0.2, 20 and 50 s,
+// h = 16 ms and 8 ms (case 1's setting).  Measured: estimate / true 0.996, 0.975, 0.997 at 16 ms
+// and 1.000, 0.995, 1.004 at 8 ms, always largest in delta_1_1_rate (the 19.6 rad/s mode's rate),
+// true errors 1.3e-10 to 1.1e-5 of |y| + scale.  Bound: 0.8-1.25 (the estimate's own error is
+// O(h) times how fast N^(12) moves, and N carries the modes' harmonics, up to 3 x 19.6 rad/s;
+// at 32 ms the ratio reached 1.2, at t = 3052 s).  On halving h the true error falls by 6300,
+// 4300 and 5200 (2^13 = 8192): h^13 short of its asymptote, which would need 6 h 60 rad/s << 1,
+// where the rhs's round-off (1e-12 of |y| + scale, at 4 ms) is already reached; the closed form
+// in integrator_test shows the h^13.
+TEST(ExpAdamsLocalError, IsTheTrueLocalErrorOfAStepOfCase1) {
+  const Scene s = scene_file("case1.yaml");
+  const Model m = Model::build(s.system);
+  for (double T : {0.2, 20.0, 50.0}) {
+    for (double h : {0.016, 0.008}) {
+      const OneStep o = one_exp_adams_step(m, T, h);
+      std::printf("case 1, one step to t = %g s at h = %g s: true %.3g (%s), estimate %.3g (%s), ratio %.3f\n", T, h,
+                  o.truth, o.truth_in.c_str(), o.estimate, o.estimate_in.c_str(), o.estimate / o.truth);
+      ASSERT_GT(o.truth, 1e-11) << T << " " << h;   // above the rhs's round-off
+      EXPECT_EQ(o.estimate_in, o.truth_in) << T << " " << h;
+      EXPECT_GT(o.estimate / o.truth, 0.8) << T << " " << h;
+      EXPECT_LT(o.estimate / o.truth, 1.25) << T << " " << h;
+    }
+  }
+}
+
+// A run that goes unstable is stopped by the estimate, with the reason recorded: case 2 at 4 ms
+// (docs/numerics.md: it blows up), whose estimate first passes 1e-6 at 2.47 s and the bound 1e-2
+// at 2.68 s.  Without a bound (1e300) the same run ends at 3.09 s as before the estimate, on a
+// right-hand side that is not finite, and its rows up to the stop are the stopped run's, bit for
+// bit: the estimate only observes.
+TEST(ExpAdamsLocalError, AnUnstableRunIsStoppedWithTheReason) {
+  Scene s = scene_file("case2.yaml");
+  s.simulation.integrator = "exp-adams";
+  s.simulation.max_step = 0.004;
+  Simulation run(s.system, s.control, s.simulation);
+  ASSERT_EQ(run.run_to_end(), RunStatus::Failed);
+  const IntegratorStats st = run.stats();
+  std::printf("case 2 at 4 ms: stopped at t = %g s, %s\n", run.t_reached(), run.failure().c_str());
+  EXPECT_GT(st.local_error, kExpAdamsMaxLocalError);
+  EXPECT_NE(run.failure().find("local error estimate"), std::string::npos) << run.failure();
+  EXPECT_NE(run.failure().find("over max_local_error 0.01"), std::string::npos) << run.failure();
+  EXPECT_NE(run.failure().find("largest weighted local error in " + run.plant().state_name(st.local_error_in)),
+            std::string::npos) << run.failure();
+  const std::string json = run.run_json({"case2", ""});
+  EXPECT_NE(json.find("\"status\": \"failed\""), std::string::npos);
+  EXPECT_NE(json.find("\"local_error_estimate\": {\"largest\": " + json_number(st.local_error)), std::string::npos);
+
+  s.simulation.max_local_error = 1e300;
+  Simulation unbounded(s.system, s.control, s.simulation);
+  ASSERT_EQ(unbounded.run_to_end(), RunStatus::Failed);
+  std::printf("  without a bound: at t = %g s, %s\n", unbounded.t_reached(), unbounded.failure().c_str());
+  EXPECT_NE(unbounded.failure().find("not finite"), std::string::npos) << unbounded.failure();
+  EXPECT_GT(unbounded.t_reached(), run.t_reached());
+  ASSERT_GE(unbounded.rows().size(), run.rows().size());
+  for (std::size_t i = 0; i < run.rows().size(); ++i) ASSERT_EQ(unbounded.rows()[i], run.rows()[i]) << i;
+}
+
+// A stable run records its largest estimate (case 1 at 8 ms over 20 s: 1.5e-7 of delta_1_1_rate's
+// size), in run.json, state.txt and across a continued run, whose largest is the larger of its
+// two parts'.
+TEST(ExpAdamsLocalError, IsRecordedInRunJsonAndTheStateAndContinues) {
+  Scene s = scene_file("case1.yaml");
+  s.simulation.integrator = "exp-adams";
+  s.simulation.max_step = 0.008;
+  s.simulation.t_end = 10;
+  Simulation a(s.system, s.control, s.simulation);
+  ASSERT_EQ(a.run_to_end(), RunStatus::Completed);
+  const IntegratorStats sa = a.stats();
+  std::printf("case 1 at 8 ms, 10 s: largest local error estimate %.3g (%s at t = %g s)\n", sa.local_error,
+              a.plant().state_name(sa.local_error_in).c_str(), sa.local_error_t);
+  EXPECT_GT(sa.local_error, 0);
+  EXPECT_LT(sa.local_error, kExpAdamsMaxLocalError);
+  EXPECT_NE(a.run_json({"case1", ""}).find("\"component\": \"" + a.plant().state_name(sa.local_error_in) + "\""),
+            std::string::npos);
+  const RunState state = parse_state(state_text(a.run_state()), "state.txt");
+  EXPECT_EQ(state.stats.local_error, sa.local_error);
+  EXPECT_EQ(state.stats.local_error_t, sa.local_error_t);
+  EXPECT_EQ(state.stats.local_error_in, sa.local_error_in);
+  EXPECT_EQ(state.max_local_error, kExpAdamsMaxLocalError);
+  s.simulation.t_end = 20;
+  Simulation b(s.system, s.control, continued_settings(s.simulation, state));
+  b.resume(state);
+  ASSERT_EQ(b.run_to_end(), RunStatus::Completed);
+  EXPECT_GE(b.stats().local_error, sa.local_error);
+  // a method with its own error control has none of this
+  s.simulation.integrator = "bdf";
+  Simulation c(s.system, s.control, s.simulation);
+  EXPECT_NE(c.run_json({"case1", ""}).find("\"local_error_estimate\": null"), std::string::npos);
 }
 
 }  // namespace

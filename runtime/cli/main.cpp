@@ -90,6 +90,7 @@ const std::vector<CommandSpec>& commands() {
         {"--integrator", "NAME", integrator_help},
         {"--rtol", "X", "relative tolerance in (0, 0.1] (default: the scene's)"},
         {"--max-step", "H", "largest step in s, > 0 (default: the scene's max_step); exp-adams' fixed step"},
+        {"--max-local-error", "E", "exp-adams: a step whose local error estimate exceeds E (relative to the state's size, > 0) ends the run (default: the scene's max_local_error, 1e-2)"},
         {"--state", "encke|absolute", "orbit as deviations from the reference orbit (default) or absolute"},
         {"--error-estimate", nullptr, "integrate a second time at rtol/100 in lockstep: the largest relative difference of the outputs"},
         {"--geometry-points", "K", "points along each beam in geometry.bin, >= 2, or 0 for none (default: the scene's, 16)"},
@@ -240,6 +241,10 @@ void apply_run_options(const Args& a, SimulationSettings* sim) {
   if (a.has("--max-step")) {
     sim->max_step = a.number("--max-step");
     if (!(sim->max_step > 0)) throw UsageError("--max-step must be > 0 s");
+  }
+  if (a.has("--max-local-error")) {
+    sim->max_local_error = a.number("--max-local-error");
+    if (!valid_max_local_error(sim->max_local_error)) throw UsageError("--max-local-error must be > 0");
   }
   if (fixed_step_method(sim->integrator) && !(sim->max_step > 0)) {
     throw UsageError(sim->integrator + " takes fixed steps: give --max-step H (s) or the scene's max_step");
@@ -534,6 +539,10 @@ void print_summary(const Simulation& run, const std::string& out) {
   if (fixed_step_method(o.method)) {
     std::fprintf(stderr, "  integrator %s, fixed step of at most %.3g s: %ld steps, %ld right-hand sides, %ld Jacobians\n",
                  method_name(o.method), o.max_step, st.steps, st.rhs_evals, st.jac_evals);
+    if (st.local_error_in >= 0) {
+      std::fprintf(stderr, "  local error estimate of a step: at most %.3g of the state's size (%s, t = %.6g s; bound %.3g)\n",
+                   st.local_error, run.plant().state_name(st.local_error_in).c_str(), st.local_error_t, o.max_local_error);
+    }
   } else {
     std::fprintf(stderr, "  integrator %s, rtol %.3g: %ld steps, %ld right-hand sides, %ld Jacobians\n",
                  method_name(o.method), o.rtol, st.steps, st.rhs_evals, st.jac_evals);

@@ -508,7 +508,8 @@ std::vector<UnitDesc> read_units(Parser& p, const YAML::Node& node) {
 SimulationSettings read_simulation(Parser& p, const YAML::Node* node, SystemDesc& d) {
   SimulationSettings s;
   if (!node) return s;
-  const Map m(p, *node, "simulation", {"t_end", "output_dt", "integrator", "rtol", "atol_factor", "max_step", "solver"});
+  const Map m(p, *node, "simulation", {"t_end", "output_dt", "integrator", "rtol", "atol_factor", "max_step",
+                                         "max_local_error", "solver"});
   auto check = [&](bool ok, const char* k, const std::string& reason) {
     if (!ok) p.fail(m.key(k), reason);
   };
@@ -530,6 +531,8 @@ SimulationSettings read_simulation(Parser& p, const YAML::Node* node, SystemDesc
   check(s.max_step >= 0, "max_step", "must be >= 0 (0: no limit)");
   check(s.max_step > 0 || !fixed_step_method(s.integrator), "integrator",
         s.integrator + " takes fixed steps: give max_step > 0 (s), its step");
+  s.max_local_error = m.number("max_local_error", s.max_local_error);
+  check(valid_max_local_error(s.max_local_error), "max_local_error", "must be > 0");
   // the forward dynamics' solver belongs to the system (Model::build resolves auto)
   std::vector<std::pair<std::string, Solver>> solvers;   // spelled by solver_name, the one place
   for (Solver v : {Solver::Auto, Solver::Multipliers, Solver::Articulated}) solvers.emplace_back(solver_name(v), v);

@@ -59,6 +59,8 @@ std::string user_facing_method_names(const char* separator) {
 
 bool valid_rtol(double rtol) { return rtol > 0 && rtol <= 0.1; }
 
+bool valid_max_local_error(double e) { return e > 0; }
+
 bool fixed_step_method(Method method) { return method == Method::ExponentialAdams; }
 
 bool fixed_step_method(const std::string& integrator) {
@@ -74,6 +76,7 @@ IntegratorOptions integrator_options(const SimulationSettings& s) {
   opt.rtol = s.rtol;
   opt.atol_factor = s.atol_factor;
   opt.max_step = s.max_step;
+  opt.max_local_error = s.max_local_error;
   return opt;
 }
 
@@ -128,6 +131,7 @@ struct Integrator::Sundials {
                                     std::to_string(plant.size()) + " states, over its limit of " +
                                     std::to_string(kExpAdamsMaxStates) + " (use adams-fp or bdf-spgmr)");
       }
+      if (!valid_max_local_error(opt.max_local_error)) throw std::invalid_argument("exp-adams: max_local_error must be > 0");
       opt_.fixed_step = opt.max_step;
     }
     if (opt.fixed_step > 0 && !explicit_rk) {
@@ -143,6 +147,7 @@ struct Integrator::Sundials {
     for (int i = 0; i < n; ++i) {
       NV_Ith_S(y_, i) = y0[i];
       NV_Ith_S(atol_, i) = opt.rtol * opt.atol_factor * scale[i];
+      if (exp_adams) le_size_.push_back(opt.atol_factor * scale[i]);
     }
     erk_ = explicit_rk;
     if (erk_) {
@@ -280,8 +285,9 @@ struct Integrator::Sundials {
   /// then the first k - 1 steps by the rk8 table in 4 substeps each (at omega h = 0.3, rk8's
   /// error on an oscillation is 3e-17 of its amplitude a substep: its stability polynomial), one
   /// right-hand side a step after that.  Its rhs_evals count the Jacobian's columns and the
-  /// starting steps.  A fixed step has no error test: a step too large for it ends as a
-  /// right-hand side that is not finite or cannot be evaluated (IntegratorError).
+  /// starting steps.  Its error test: local_error_test() after every step from the (k + 1)-th
+  /// value of a start on; a step too large for it ends the run there, or as a right-hand side
+  /// that is not finite or cannot be evaluated (IntegratorError).
   bool exp_adams_step(double tout) {
     double t, H;
     next_fixed_step(tout, &t, &H);
@@ -299,8 +305,38 @@ struct Integrator::Sundials {
     ++fx_rhs_;
     if (rhs_cb(t + H, y_, ytmp_, &cb_) != 0) return false;
     ea_->push(y, N_VGetArrayPointer(ytmp_));
+    if (ea_->has_local_error() && !local_error_test(t + H)) return false;
     end_fixed_step(tout, H);
     return true;
+  }
+
+  /// exp-adams' error test of the step to t: its local error estimate le (exponential_adams.hpp)
+  /// relative to the state's size, r = max_i |le_i| / (|y_i| + atol_factor scale_i), is recorded
+  /// (the largest in stats()); r > max_local_error fails the step, and since the step is fixed,
+  /// the run (false, with the reason).
+  bool local_error_test(double t) {
+    // the largest |le_i| / s_i, s_i = |y_i| + atol_factor scale_i, as a / b: no division a
+    // component (a NaN, which rhs_cb's check of f leaves to an overflow, takes over and fails)
+    const Eigen::VectorXd& le = ea_->local_error();
+    double a = std::fabs(le[0]), b = std::fabs(NV_Ith_S(y_, 0)) + le_size_[0];
+    le_last_in_ = 0;
+    for (int i = 1; i < plant_.size(); ++i) {
+      const double e = std::fabs(le[i]), s = std::fabs(NV_Ith_S(y_, i)) + le_size_[i];
+      if (!(e * b <= a * s)) a = e, b = s, le_last_in_ = i;
+    }
+    const double r = a / b;
+    if (le_max_in_ < 0 || r > le_max_ || std::isnan(r)) {
+      le_max_ = r;
+      le_max_t_ = t;
+      le_max_in_ = le_last_in_;
+    }
+    if (r <= opt_.max_local_error) return true;
+    std::ostringstream os;
+    os << "exp-adams: the local error estimate of the step to t = " << t << " s is " << r << " of the size of "
+       << plant_.state_name(le_last_in_) << " (|y| + atol_factor scale), over max_local_error " << opt_.max_local_error
+       << ": the step is too large here, for accuracy or stability (docs/numerics.md); a smaller max_step";
+    cb_.error = os.str();
+    return false;
   }
 
   bool start_exp_adams(double t, double H) {
@@ -349,6 +385,8 @@ struct Integrator::Sundials {
     tn_ = t;
     fx_tout_ = NAN;
     fx_steps_ = fx_rhs_ = 0;
+    le_max_ = le_max_t_ = 0;
+    le_max_in_ = le_last_in_ = -1;
     ea_.reset();
     const int flag = erk_ ? ERKStepReInit(mem_, rhs_cb, t, y_) : CVodeReInit(mem_, t, y_);
     check(flag == 0, "ReInit");
@@ -363,6 +401,9 @@ struct Integrator::Sundials {
       s.steps = fx_steps_;
       s.rhs_evals = fx_rhs_;
       s.last_step = fx_last_;
+      s.local_error = le_max_;
+      s.local_error_t = le_max_t_;
+      s.local_error_in = le_max_in_;
     } else if (erk_) {
       long nfe = 0;
       ERKStepGetNumSteps(mem_, &v);
@@ -414,6 +455,8 @@ struct Integrator::Sundials {
         }
       }
       os << ", largest weighted local error in " << plant_.state_name(worst);
+    } else if (ea_ && le_last_in_ >= 0) {   // exp-adams' own estimate of its last step
+      os << ", largest weighted local error in " << plant_.state_name(le_last_in_);
     }
     N_VDestroy(ele);
     N_VDestroy(ewt);
@@ -444,6 +487,11 @@ struct Integrator::Sundials {
   double fx_tout_ = NAN, fx_t0_ = 0, fx_m_ = 1, fx_last_ = 0;
   long fx_i_ = 0, fx_steps_ = 0, fx_rhs_ = 0;
   std::unique_ptr<ExponentialAdams> ea_;   // exp-adams: the method at the current step
+  // exp-adams' error test (local_error_test()): the largest estimate since the last
+  // reinit(), its time and component, and the component of the last step's (-1: none)
+  double le_max_ = 0, le_max_t_ = 0;
+  int le_max_in_ = -1, le_last_in_ = -1;
+  std::vector<double> le_size_;   // atol_factor scale_i
 };
 
 Integrator::Integrator(Plant& plant, const IntegratorOptions& opt) : s_(std::make_unique<Sundials>(plant, opt)) {

@@ -197,6 +197,7 @@ RunState Simulation::run_state() const {
   s.rtol = options_.rtol;
   s.atol_factor = options_.atol_factor;
   s.max_step = options_.max_step;
+  s.max_local_error = options_.max_local_error;
   s.output_dt = settings_.output_dt;
   s.t = t();
   s.rows = next_output_;
@@ -283,6 +284,16 @@ std::string Simulation::control_json() const {
   return cj.str();
 }
 
+std::string Simulation::local_error_json(const IntegratorStats& st) const {
+  if (options_.method != Method::ExponentialAdams) return "null";
+  std::ostringstream o;
+  o << "{\"largest\": " << json_number(st.local_error) << ", \"t\": " << json_number(st.local_error_t)
+    << ", \"component\": " << (st.local_error_in < 0 ? "null" : json_string(plant_.state_name(st.local_error_in)))
+    << ",\n    \"norm\": \"max over the steps and the state's components i of |le_i| / (|y_i| + atol_factor scale_i), "
+       "le = h g_k(hJ) nabla^k N the step's estimated local error (docs/numerics.md)\"}";
+  return o.str();
+}
+
 std::string Simulation::run_json(const RunSource& source) const {
   const IntegratorStats st = stats();
   const OutputRows& obs = rows_;
@@ -309,6 +320,7 @@ std::string Simulation::run_json(const RunSource& source) const {
   j << "  \"rtol\": " << json_number(options_.rtol) << ",\n";
   j << "  \"atol_factor\": " << json_number(options_.atol_factor) << ",\n";
   j << "  \"max_step\": " << json_number(options_.max_step) << ",\n";
+  j << "  \"max_local_error\": " << json_number(options_.max_local_error) << ",\n";
   j << "  \"state\": " << json_string(form_name(form_)) << ",\n";
   j << "  \"steps\": " << st.steps << ",\n";
   j << "  \"rhs_evaluations\": " << st.rhs_evals << ",\n";
@@ -316,6 +328,7 @@ std::string Simulation::run_json(const RunSource& source) const {
   j << "  \"linear_iterations\": " << st.lin_iters << ",\n";
   j << "  \"error_test_failures\": " << st.err_test_fails << ",\n";
   j << "  \"last_step\": " << json_number(st.last_step) << ",\n";
+  j << "  \"local_error_estimate\": " << local_error_json(st) << ",\n";
   j << "  \"wall_time_s\": " << json_number(wall) << ",\n";
   j << "  \"real_time_factor\": " << json_number(wall > 0 ? t_reached_ / wall : 0) << ",\n";
   const OutputRows::EnergyRecord& er = obs.energy_record();

@@ -113,6 +113,7 @@ SimulationSettings continued_settings(const SimulationSettings& scene, const Run
   s.rtol = state.rtol;
   s.atol_factor = state.atol_factor;
   s.max_step = state.max_step;
+  s.max_local_error = state.max_local_error;
   return s;
 }
 
@@ -125,6 +126,7 @@ std::string state_text(const RunState& s) {
   o << "state_form " << s.state_form << "\n";
   o << "integrator " << s.integrator << "\n";
   o << "rtol " << num(s.rtol) << "\natol_factor " << num(s.atol_factor) << "\nmax_step " << num(s.max_step) << "\n";
+  o << "max_local_error " << num(s.max_local_error) << "\n";
   o << "output_dt " << num(s.output_dt) << "\n";
   o << "t " << num(s.t) << "\nrows " << s.rows << "\nt_reached " << num(s.t_reached) << "\n";
   const OutputRows::EnergyRecord& e = s.energy;
@@ -136,6 +138,9 @@ std::string state_text(const RunState& s) {
   o << "steps " << st.steps << "\nrhs_evaluations " << st.rhs_evals << "\njacobian_evaluations " << st.jac_evals
     << "\nlinear_iterations " << st.lin_iters << "\nerror_test_failures " << st.err_test_fails
     << "\nnonlinear_failures " << st.nonlin_fails << "\nwall_time_s " << num(s.wall_time_s) << "\n";
+  if (st.local_error_in >= 0) {
+    o << "local_error " << num(st.local_error) << " " << num(st.local_error_t) << " " << st.local_error_in << "\n";
+  }
   for (std::size_t j = 0; j < s.saturated_rows.size(); ++j) {
     o << "saturation " << s.saturated_rows[j] << " " << num(s.first_saturation_t[j]) << "\n";
   }
@@ -184,6 +189,7 @@ RunState parse_state(const std::string& text, const std::string& path) {
     else if (key == "rtol") s.rtol = to_double(value);
     else if (key == "atol_factor") s.atol_factor = to_double(value);
     else if (key == "max_step") s.max_step = to_double(value);
+    else if (key == "max_local_error") s.max_local_error = to_double(value);
     else if (key == "output_dt") s.output_dt = to_double(value);
     else if (key == "t") s.t = to_double(value), have_t = true;
     else if (key == "rows") s.rows = to_long(value);
@@ -202,6 +208,12 @@ RunState parse_state(const std::string& text, const std::string& path) {
     else if (key == "nonlinear_failures") st.nonlin_fails = to_long(value);
     else if (key == "wall_time_s") s.wall_time_s = to_double(value);
     else if (key == "validity") s.validity.push_back(value);
+    else if (key == "local_error") {
+      std::istringstream v(value);
+      std::string e, t, i;
+      if (!(v >> e >> t >> i)) fail("local_error needs three values");
+      st.local_error = to_double(e), st.local_error_t = to_double(t), st.local_error_in = static_cast<int>(to_long(i));
+    }
     else if (key == "saturation" || key == "y") {
       const std::size_t sp2 = value.rfind(' ');
       if (sp2 == std::string::npos) fail(key + " needs two values");

@@ -93,14 +93,15 @@ IntegratorOptions reference_options(double h) {
 }
 
 // A point of the study: `method` at `rtol` with the scene's atol_factor; a fixed-step method
-// (exp-adams) at its step max_step, with the scene's rtol, which it ignores (as `flexsim run
-// --integrator exp-adams --max-step H`, whose run.json has the scene's rtol).
+// (exp-adams) at its step max_step, with the scene's rtol, which it ignores, and max_local_error
+// (as `flexsim run --integrator exp-adams --max-step H`, whose run.json has the scene's rtol).
 IntegratorOptions point_options(const WorkPrecisionCase& w, Method method, double rtol, double max_step) {
   IntegratorOptions opt;
   opt.method = method;
   opt.rtol = rtol;
   opt.atol_factor = w.settings.atol_factor;
   opt.max_step = max_step;
+  opt.max_local_error = w.settings.max_local_error;
   return opt;
 }
 

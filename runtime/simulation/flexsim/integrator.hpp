@@ -4,8 +4,9 @@
 // linear solver, CVODE Adams with a Newton corrector on a dense difference-quotient Jacobian
 // (adams) or a fixed-point corrector, no Jacobian and no linear solve (adams-fp), ARKODE explicit Dormand-Prince 5(4) and Fehlberg 8(7);
 // the exponential Adams method of order kExpAdamsOrder at a fixed step of at most max_step
-// (exp-adams, exponential_adams.hpp: no error control, for long runs of oscillating systems at
-// tight accuracy, docs/numerics.md); and two
+// (exp-adams, exponential_adams.hpp: no step size control, a local error estimate that ends the
+// run beyond max_local_error, for long runs of oscillating systems at tight accuracy,
+// docs/numerics.md); and two
 // more explicit ARKODE tables, reference-only (the work-precision study's references):
 // Kennedy-Carpenter ARK5(4)8L[2]SAb (ark548) and Cash-Karp 5(4) (cashkarp5).
 //
@@ -45,6 +46,10 @@ inline constexpr int kExpAdamsOrder = 12;
 /// O(n^3) (20 s of CPU at the 100-unit arm's 604 states, about 90 s at 1000; the 1000-unit
 /// arm's 4009 would take hours), and again at every restart.
 inline constexpr int kExpAdamsMaxStates = 1000;
+/// exp-adams' default bound on its local error estimate (IntegratorStats::local_error): 1e-2, 11
+/// times the largest of the paper scenes' stable runs (9e-4, case 3 and 4 at 1.4 ms where a
+/// profile's ramp ends), reached by the unstable ones 0.1-9 s before they blow up (docs/numerics.md).
+inline constexpr double kExpAdamsMaxLocalError = 1e-2;
 
 /// The one table of integrator names: name, method, and whether scenes and the command line
 /// may choose it (the reference-only methods are run by the work-precision study itself).
@@ -71,21 +76,26 @@ struct SimulationSettings {
   double rtol = 1e-8;
   double atol_factor = 1;          ///< atol_i = rtol * atol_factor * nominal size of component i
   double max_step = 0;             ///< s; 0: none
+  /// exp-adams: the bound on its local error estimate (IntegratorStats::local_error), > 0
+  double max_local_error = kExpAdamsMaxLocalError;
 };
 
 /// The rules of SimulationSettings' values, one place for the scene parser and the command line.
 bool valid_rtol(double rtol);                ///< rtol in (0, 0.1]
 /// Whether the integrator of this name takes fixed steps of max_step (exp-adams), which it then
-/// needs > 0; it has no error control and ignores rtol and atol_factor.
+/// needs > 0; it has no step size control and ignores rtol (its local error estimate is weighted
+/// with atol_factor, and bounded by max_local_error).
 bool fixed_step_method(Method method);
 bool fixed_step_method(const std::string& integrator);   ///< of a name (false if unknown)
 inline constexpr const char* kRtolRange = "(0, 0.1]";
+bool valid_max_local_error(double e);        ///< > 0 (and not NaN)
 
 struct IntegratorOptions {
   Method method = Method::BdfDense;
   double rtol = 1e-8;
   double atol_factor = 1.0;   ///< atol_i = rtol * atol_factor * scale_i
   double max_step = 0;        ///< 0: no limit
+  double max_local_error = kExpAdamsMaxLocalError;   ///< exp-adams: a step's estimate beyond it fails the run
   /// s; > 0: the explicit methods take fixed steps, no error control (rtol and atol_factor have
   /// no effect): each output interval in the fewest equal steps of at most this size; for the
   /// work-precision reference, which checks itself against twice the step.  Such a run stops
@@ -98,17 +108,28 @@ struct IntegratorOptions {
   bool library_vector_ops = false;
 };
 
-/// The options of a settings' integrator, rtol, atol_factor and max_step; throws
+/// The options of a settings' integrator, rtol, atol_factor, max_step and max_local_error; throws
 /// std::invalid_argument for an integrator name that is not user-facing.
 IntegratorOptions integrator_options(const SimulationSettings& s);
 
 struct IntegratorStats {
   long steps = 0, rhs_evals = 0, jac_evals = 0, lin_iters = 0, err_test_fails = 0, nonlin_fails = 0;
   double last_step = 0;
-  /// Adds another stretch's counts (a restarted integrator, a continued run); last_step stays.
+  /// exp-adams: the largest local error estimate of a step relative to the state's size,
+  /// max_i |le_i| / (|y_i| + atol_factor scale_i) (scale: Plant::state_scale; docs/numerics.md:
+  /// the rtol at which CVODE's error test, in the max norm, would just have passed the step;
+  /// above max_local_error the run fails), the time at the end of that step and the state
+  /// component i (Plant::state_name); -1 before any estimate (other methods: always).
+  double local_error = 0, local_error_t = 0;
+  int local_error_in = -1;
+  /// Adds another stretch's counts (a restarted integrator, a continued run); last_step stays,
+  /// the largest local error estimate is the larger one.
   IntegratorStats& operator+=(const IntegratorStats& o) {
     steps += o.steps, rhs_evals += o.rhs_evals, jac_evals += o.jac_evals, lin_iters += o.lin_iters;
     err_test_fails += o.err_test_fails, nonlin_fails += o.nonlin_fails;
+    if (o.local_error_in >= 0 && (local_error_in < 0 || o.local_error > local_error)) {
+      local_error = o.local_error, local_error_t = o.local_error_t, local_error_in = o.local_error_in;
+    }
     return *this;
   }
 };

@@ -77,6 +77,7 @@ struct RunState {
   std::string state_form;             ///< "encke" | "absolute": the form of y
   std::string integrator;             ///< the run's method, tolerances and output interval
   double rtol = 0, atol_factor = 0, max_step = 0, output_dt = 0;
+  double max_local_error = kExpAdamsMaxLocalError;   ///< (absent from older states: the default)
   double t = 0;                       ///< time of y: a step boundary or an output time
   long rows = 0;                      ///< output rows produced: t_0 .. t_{rows-1}
   double t_reached = 0;               ///< the last row's time
@@ -120,6 +121,7 @@ class Simulation {
 
   const Model& model() const { return model_; }
   Plant& plant() { return plant_; }
+  const Plant& plant() const { return plant_; }
   const Controller* controller() const { return controller_ ? &*controller_ : nullptr; }
   const OutputRows& output_rows() const { return rows_; }
   /// The full columns and the geometry of the rows (OutputRows::configure); before advance().
@@ -198,6 +200,9 @@ class Simulation {
 
  private:
   void emit_row(double t, const double* y);
+  /// run.json's "local_error_estimate": exp-adams' largest local error estimate
+  /// (IntegratorStats::local_error), its time and component; "null" for the other methods.
+  std::string local_error_json(const IntegratorStats& st) const;
   void full_state(std::vector<double>* q, std::vector<double>* qd) const;
   void end(RunStatus status, const std::string& why);
 
