@@ -350,6 +350,8 @@ double relative_difference(const Simulation& a, const Simulation& ref) {
 // 5(4) at rtol 1e-13 (the work-precision study's reference).  The estimate differs from the true
 // error by the second run's own error; at a hundredth of the tolerance that is a few per cent, and
 // the bound allows a factor 2 either way (BDF's error does not follow the tolerance exactly).
+// exp-adams at 16 ms, whose second run takes 8 ms: measured 7.554e-8 against 7.554e-8 (ratio
+// 1.0000: the second run's error is 2^-12 of the first's and more, docs/numerics.md); bound 10 %.
 TEST(ErrorEstimate, IsWithinAFactorTwoOfTheTrueError) {
   Scene s = scene_file("case1.yaml");
   s.simulation.t_end = 20;
@@ -360,21 +362,24 @@ TEST(ErrorEstimate, IsWithinAFactorTwoOfTheTrueError) {
   tight.max_steps = 100000000;
   Simulation ref(s.system, s.control, s.simulation, StateForm::Encke, tight);
   ASSERT_EQ(ref.run_to_end(), RunStatus::Completed);
-  for (const char* method : {"bdf", "dopri5"}) {
+  for (const char* method : {"bdf", "dopri5", "exp-adams"}) {
+    const bool fixed = fixed_step_method(method);
     s.simulation.integrator = method;
     s.simulation.rtol = 1e-6;
+    s.simulation.max_step = fixed ? 0.016 : 0;
     Simulation run(s.system, s.control, s.simulation);
     run.estimate_error();
     ASSERT_EQ(run.run_to_end(), RunStatus::Completed);
     const ErrorEstimator& e = *run.error_estimator();
     EXPECT_EQ(e.status(), "completed");
-    EXPECT_EQ(e.rtol(), 1e-8);
+    EXPECT_EQ(e.rtol(), fixed ? 1e-6 : 1e-8);
+    EXPECT_EQ(e.max_step(), fixed ? 0.008 : 0);
     const double truth = relative_difference(run, ref);
-    std::printf("%s rtol 1e-6: estimate %.4g, true error %.4g (ratio %.4f)\n", method, e.largest(), truth,
-                e.largest() / truth);
+    std::printf("%s %s: estimate %.4g, true error %.4g (ratio %.4f)\n", method, fixed ? "max_step 0.016" : "rtol 1e-6",
+                e.largest(), truth, e.largest() / truth);
     ASSERT_GT(truth, 1e-8) << method;   // an error well above the reference's own
-    EXPECT_GT(e.largest(), 0.5 * truth) << method;
-    EXPECT_LT(e.largest(), 2 * truth) << method;
+    EXPECT_GT(e.largest(), (fixed ? 0.9 : 0.5) * truth) << method;
+    EXPECT_LT(e.largest(), (fixed ? 1.1 : 2) * truth) << method;
     EXPECT_NE(run.run_json({"case1", ""}).find("\"largest_relative_difference\": " + json_number(e.largest())),
               std::string::npos);
   }

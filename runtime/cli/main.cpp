@@ -92,7 +92,7 @@ const std::vector<CommandSpec>& commands() {
         {"--max-step", "H", "largest step in s, > 0 (default: the scene's max_step); exp-adams' fixed step"},
         {"--max-local-error", "E", "exp-adams: a step whose local error estimate exceeds E (relative to the state's size, > 0) ends the run (default: the scene's max_local_error, 1e-2)"},
         {"--state", "encke|absolute", "orbit as deviations from the reference orbit (default) or absolute"},
-        {"--error-estimate", nullptr, "integrate a second time at rtol/100 in lockstep: the largest relative difference of the outputs"},
+        {"--error-estimate", nullptr, "integrate a second time at rtol/100 (exp-adams: at half its step) in lockstep: the largest relative difference of the outputs"},
         {"--geometry-points", "K", "points along each beam in geometry.bin, >= 2, or 0 for none (default: the scene's, 16)"},
         {"--frame", "lvlh|inertial", "axes of geometry.bin: the orbiting local vertical (default) or inertial"},
         {"--full", nullptr, "add every coordinate and rate to timeseries.csv (q_NAME, qd_NAME)"}},

@@ -23,13 +23,13 @@ bool compared_column(const std::string& c) {
 
 ErrorEstimator::ErrorEstimator(const SystemDesc& system, const std::optional<ControlDesc>& control,
                                const SimulationSettings& settings, StateForm form, const IntegratorOptions& first)
-    : rtol_(std::max(first.rtol * kErrorEstimateRtolFactor, kErrorEstimateMinRtol)), method_(method_name(first.method)) {
-  if (first.method == Method::ExponentialAdams) {
-    // no tolerance to tighten: its error is that of the step (a run at half the step measures it)
-    throw std::invalid_argument("the error estimate tightens rtol, which exp-adams does not have: compare a run at half its max_step");
-  }
+    : fixed_(fixed_step_method(first.method)),
+      rtol_(fixed_ ? first.rtol : std::max(first.rtol * kErrorEstimateRtolFactor, kErrorEstimateMinRtol)),
+      max_step_(fixed_ ? first.max_step * kErrorEstimateStepFactor : first.max_step),
+      method_(method_name(first.method)) {
   IntegratorOptions o = first;
   o.rtol = rtol_;
+  o.max_step = max_step_;
   o.max_steps = std::max(o.max_steps, 100 * first.max_steps);   // a hundredfold tighter tolerance: more steps
   second_ = std::make_unique<Simulation>(system, control, settings, form, o);
   second_->keep_rows(false);
@@ -109,8 +109,9 @@ std::optional<Warning> ErrorEstimator::warning() const {
   w.quantity = "max |y - y_second| / max |y_second|";
   w.bound = kErrorEstimateWarning;
   char r[32];
-  std::snprintf(r, sizeof r, "%.3g", rtol_);
-  w.why = std::string("the second integration at rtol ") + r + " differs by more than 1 % of the column's amplitude";
+  std::snprintf(r, sizeof r, "%.3g", fixed_ ? max_step_ : rtol_);
+  w.why = std::string("the second integration at ") + (fixed_ ? "max_step " : "rtol ") + r +
+          " differs by more than 1 % of the column's amplitude";
   w.rows = compared_;
   w.first_t = w.worst_t = largest_t();
   w.worst = largest();
@@ -120,6 +121,7 @@ std::optional<Warning> ErrorEstimator::warning() const {
 std::string ErrorEstimator::json() const {
   std::ostringstream o;
   o << "{\"method\": " << json_string(method_) << ", \"rtol\": " << json_number(rtol_)
+    << ", \"max_step\": " << json_number(max_step_)
     << ", \"status\": " << json_string(status_) << ", \"rows_compared\": " << compared_
     << ", \"t_compared\": " << json_number(t_compared_) << ", \"largest_relative_difference\": " << json_number(largest())
     << ", \"column\": " << json_string(largest_column()) << ", \"t\": " << json_number(largest_t())
@@ -138,9 +140,10 @@ std::string ErrorEstimator::json() const {
 std::string ErrorEstimator::message() const {
   char b[512];
   std::snprintf(b, sizeof b,
-                "error estimate: the outputs differ from a second %s run at rtol %.3g by at most %.3g of a column's "
+                "error estimate: the outputs differ from a second %s run at %s %.3g by at most %.3g of a column's "
                 "amplitude (%s at t = %.6g s; %ld rows compared, second run %s)",
-                method_.c_str(), rtol_, largest(), largest_column().c_str(), largest_t(), compared_, status_.c_str());
+                method_.c_str(), fixed_ ? "max_step" : "rtol", fixed_ ? max_step_ : rtol_, largest(),
+                largest_column().c_str(), largest_t(), compared_, status_.c_str());
   return b;
 }
 

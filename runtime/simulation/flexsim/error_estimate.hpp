@@ -1,10 +1,13 @@
-// How far to trust a run: a second integration of the same run at a tighter tolerance, in
-// lockstep with it, and the largest relative difference of the physical outputs.
+// How far to trust a run: a second integration of the same run at a tighter tolerance (at a fixed
+// step: at half the step), in lockstep with it, and the largest relative difference of the
+// physical outputs.
 //
 // The second run has the same method, state form, atol factor and maximum step, and rtol/100
 // (at least 1e-14).  For a method whose error follows its tolerance, the second run's own error is
 // about 1 % of the first's, so the difference is the first run's error to within a few per cent
-// (tests/error_estimate_test.cpp checks it against a Cash-Karp reference at rtol 1e-13).
+// (tests/validity_test.cpp checks it against a Cash-Karp reference at rtol 1e-13).  A fixed-step
+// method (exp-adams) has no tolerance to tighten: its second run takes half its step, and for
+// its order 12 the second run's error is 2^-12 of the first's (the same test).
 //
 // Compared columns: every CSV column but t, orbits, r, theta and the energy columns (the energy has
 // its own figure, E - E0 - W; r and theta would be measured against the orbit radius and the
@@ -31,6 +34,7 @@ struct RunState;
 
 inline constexpr double kErrorEstimateRtolFactor = 0.01;
 inline constexpr double kErrorEstimateMinRtol = 1e-14;
+inline constexpr double kErrorEstimateStepFactor = 0.5;   ///< a fixed-step method's second run: half the step
 inline constexpr double kErrorEstimateWarning = 0.01;   ///< a warning above 1 % (a figure's resolution)
 
 class ErrorEstimator {
@@ -45,7 +49,8 @@ class ErrorEstimator {
   /// compares.  A second run that fails stops the comparison there (status()).
   void at_row(const std::vector<double>& row);
 
-  double rtol() const { return rtol_; }
+  double rtol() const { return rtol_; }          ///< the second run's (a fixed-step method's: the first's)
+  double max_step() const { return max_step_; }  ///< the second run's (a fixed-step method's: half the first's)
   const std::string& status() const { return status_; }   ///< "running", "completed", or its failure
   double largest() const;            ///< max_c d_c (0 before any row)
   std::string largest_column() const;
@@ -59,7 +64,8 @@ class ErrorEstimator {
   int largest_index() const;   ///< the column of largest(), -1 if none
 
   std::unique_ptr<Simulation> second_;
-  double rtol_;
+  bool fixed_;   // a fixed-step method: the second run at half the step, not at a tighter rtol
+  double rtol_, max_step_;
   std::string method_, status_ = "running";
   std::vector<std::string> names_;
   std::vector<int> cols_;
