@@ -263,7 +263,7 @@ TEST(Cli, EveryIntegratorRunsCase1AndAgreesWithTheReference) {
   std::printf("exp-adams against rk8: %.2g, max |energy_residual| %.2g J\n", gap, max_abs(e.at("energy_residual")));
   EXPECT_EQ(run("run " + scene("case1.yaml") + " --out " + fresh_dir("no_step").string() + " --integrator exp-adams").code, 2);
   // its local error estimate's bound: > 0, or refused; a bound below what the run makes (at 8 ms
-  // up to 1.2e-8 of delta_1_1_rate's size in 10 s) ends it, failed, with the reason
+  // up to 1.25e-8 of delta_1_1_rate's size in 10 s) ends it, failed, with the reason
   EXPECT_EQ(run("run " + scene("case1.yaml") + " --out " + fresh_dir("bad_bound").string() +
                 " --integrator exp-adams --max-step 0.008 --max-local-error 0").code, 2);
   const fs::path tight = fresh_dir("tight_bound");

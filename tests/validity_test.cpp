@@ -482,11 +482,11 @@ OneStep one_exp_adams_step(const Model& m, double T, double h) {
 // Case 1 (the system exp-adams is for: J off df/dy by the librating, vibrating motion): the
 // estimate of one step against its true local error, at steps ending at t = 0.2, 20 and 50 s,
 // h = 16 ms and 8 ms (case 1's setting).  Measured: estimate / true 0.996, 0.975, 0.997 at 16 ms
-// and 1.000, 0.995, 1.004 at 8 ms, always largest in delta_1_1_rate (the 19.6 rad/s mode's rate),
-// true errors 1.3e-10 to 1.1e-5 of |y| + scale.  Bound: 0.8-1.25 (the estimate's own error is
+// and 1.001, 0.992, 1.006 at 8 ms, always largest in delta_1_1_rate (the 19.6 rad/s mode's rate),
+// true errors 1.25e-10 to 1.1e-5 of |y| + scale.  Bound: 0.8-1.25 (the estimate's own error is
 // O(h) times how fast N^(12) moves, and N carries the modes' harmonics, up to 3 x 19.6 rad/s;
-// at 32 ms the ratio reached 1.2, at t = 3052 s).  On halving h the true error falls by 6300,
-// 4300 and 5200 (2^13 = 8192): h^13 short of its asymptote, which would need 6 h 60 rad/s << 1,
+// at 32 ms the ratio reached 1.2, at t = 3052 s).  On halving h the true error falls by 6400,
+// 4000 and 5400 (2^13 = 8192): h^13 short of its asymptote, which would need 6 h 60 rad/s << 1,
 // where the rhs's round-off (1e-12 of |y| + scale, at 4 ms) is already reached; the closed form
 // in integrator_test shows the h^13.
 TEST(ExpAdamsLocalError, IsTheTrueLocalErrorOfAStepOfCase1) {
@@ -506,10 +506,12 @@ TEST(ExpAdamsLocalError, IsTheTrueLocalErrorOfAStepOfCase1) {
 }
 
 // A run that goes unstable is stopped by the estimate, with the reason recorded: case 2 at 4 ms
-// (docs/numerics.md: it blows up), whose estimate first passes 1e-6 at 2.47 s and the bound 1e-2
-// at 2.68 s.  Without a bound (1e300) the same run ends at 3.09 s as before the estimate, on a
-// right-hand side that is not finite, and its rows up to the stop are the stopped run's, bit for
-// bit: the estimate only observes.
+// (docs/numerics.md: it blows up), whose estimate passes the bound 1e-2 at 2.63 s (at 2.68 s
+// at af34454, before the relative_angle kernels and the batched cos and sin: the blow-up's times
+// move with round-off).
+// Without a bound (1e300) the same run ends at 3.01 s as before the estimate, on a right-hand
+// side that is not finite, and its rows up to the stop are the stopped run's, bit for bit: the
+// estimate only observes.
 TEST(ExpAdamsLocalError, AnUnstableRunIsStoppedWithTheReason) {
   Scene s = scene_file("case2.yaml");
   s.simulation.integrator = "exp-adams";
@@ -537,9 +539,9 @@ TEST(ExpAdamsLocalError, AnUnstableRunIsStoppedWithTheReason) {
   for (std::size_t i = 0; i < run.rows().size(); ++i) ASSERT_EQ(unbounded.rows()[i], run.rows()[i]) << i;
 }
 
-// A stable run records its largest estimate (case 1 at 8 ms over 20 s: 1.5e-7 of delta_1_1_rate's
-// size), in run.json, state.txt and across a continued run, whose largest is the larger of its
-// two parts'.
+// A stable run records its largest estimate (case 1 at 8 ms over 10 s: 1.25e-8 of
+// delta_1_1_rate's size), in run.json, state.txt and across a continued run (to 20 s), whose
+// largest is the larger of its two parts'.
 TEST(ExpAdamsLocalError, IsRecordedInRunJsonAndTheStateAndContinues) {
   Scene s = scene_file("case1.yaml");
   s.simulation.integrator = "exp-adams";
