@@ -57,6 +57,7 @@ void child_kinematics(const Body& pb, const BodyWork& pw, BodyWork& w, const dou
   w.ploc[1] = a.ploc[1];
   double* __restrict B = w.B.data();
   double* __restrict RC = w.RC.data();
+  FLEXSIM_UNROLL
   for (int j = 0; j < 9; ++j) B[j] = a.B[j];
   FLEXSIM_UNROLL   // RC's first two columns, [I; 0], are the workspace's from its construction
   for (int j = 6; j < 3 * np; ++j) RC[j] = a.RC[j];
@@ -67,6 +68,7 @@ void child_kinematics(const Body& pb, const BodyWork& pw, BodyWork& w, const dou
   // RC's columns 2.. only: its [I; 0] part, the parent's own D', is added after the increment
   small::gemv<3, (NP > 0 ? NP - 2 : 0)>(3, np - 2, 1.0, RC + 6, pw.qtd.data() + 2, inc);
   double* __restrict c = w.c.data();
+  FLEXSIM_UNROLL
   for (int j = 0; j < 3; ++j) c[j] = a.gamma[j];
   rc_gemv<NP>(np, 1.0, RC, pw.c.data(), c);   // c_i = gamma_i + RC c_{i-1}
   w.qtd[0] = inc[0] + pw.qtd[0];
