@@ -493,6 +493,12 @@ Model Model::build(const SystemDesc& desc) {
   bind_attachments(m);
   sort_coordinates(m);
   m.solver = desc.solver == Solver::Auto ? Solver::Articulated : desc.solver;
+  for (int b = 0, N = static_cast<int>(m.bodies.size()); b < N;) {   // runs of like bodies
+    int e = b + 1;
+    while (e < N && m.bodies[e].n == m.bodies[e - 1].n && m.bodies[e].n_spec == m.bodies[e - 1].n_spec) ++e;
+    m.runs.emplace_back(b, e);
+    b = e;
+  }
   return m;
 }
 

@@ -13,6 +13,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "flexsim/kernels.hpp"
@@ -129,6 +130,9 @@ class Model {
   /// free coordinates' block of the mass matrix positive definite, which the foreshortening's
   /// terms keep where they make M~_i indefinite: docs/accuracy.md).
   Solver solver = Solver::Articulated;
+  /// The bodies as runs [first, end) of like bodies, outward: each body after a run's first has
+  /// its parent's block size and specified count (the solvers' sweeps, sweep.hpp).
+  std::vector<std::pair<int, int>> runs;
 
   int n_units() const { return static_cast<int>(desc.units.size()); }
   /// Body index of unit k (0-based).

@@ -6,7 +6,7 @@
 // loops unroll.  sweep() calls f(i, N, NP, K, KP) for every body, outward or inward, with the
 // sizes as std::integral_constant.  A body like its parent (same block size and number of
 // specified coordinates: a chain of identical units, where the time goes) continues its
-// parent's run, and a whole run goes through one instantiation with every size fixed, without a
+// parent's run (Model::runs), and a whole run goes through one instantiation with every size fixed, without a
 // dispatch per body; the first body of a run takes its own block size only.
 #pragma once
 
@@ -16,10 +16,6 @@
 #include "flexsim/small.hpp"
 
 namespace flexsim::sweeps {
-
-inline bool like_parent(const Model& m, int i) {
-  return i > 0 && m.bodies[i].n == m.bodies[i - 1].n && m.bodies[i].n_spec == m.bodies[i - 1].n_spec;
-}
 
 using Runtime = std::integral_constant<int, 0>;
 
@@ -41,7 +37,6 @@ template <class F, class NC, class KC>
 
 template <class F>
 void sweep(const Model& m, bool outward, F&& f) {
-  const int N = static_cast<int>(m.bodies.size());
   auto first = [&](int i) {   // the parent's sizes at run time: few bodies start a run
     small::with_size(m.bodies[i].n, [&](auto n) { sweep_first(f, i, n, Runtime{}); });
   };
@@ -52,20 +47,14 @@ void sweep(const Model& m, bool outward, F&& f) {
     });
   };
   if (outward) {
-    for (int b = 0; b < N;) {
-      int e = b + 1;
-      while (e < N && like_parent(m, e)) ++e;
+    for (const auto& [b, e] : m.runs) {
       first(b);
       rest(b, e);
-      b = e;
     }
   } else {
-    for (int e = N; e > 0;) {
-      int b = e - 1;
-      while (b > 0 && like_parent(m, b)) --b;
-      rest(b, e);
-      first(b);
-      e = b;
+    for (auto r = m.runs.rbegin(); r != m.runs.rend(); ++r) {
+      rest(r->first, r->second);
+      first(r->first);
     }
   }
 }
