@@ -359,7 +359,7 @@ def attach_kernel(set_name, parent_type, stiffening=False):
 def relative_angle_kernel(att):
     """theta_rel of the attachment kernel `att` alone.  It reads neither cos psi nor sin psi of the
     parent, so the kinematics takes every body's angle first and their cosines and sines in one
-    batch (runtime/dynamics/sincos.cpp) before the attachment kernels that need them."""
+    batch (runtime/dynamics/cos_sin.cpp) before the attachment kernels that need them."""
     (theta_rel,) = [e for lhs, e in att.outputs if lhs == 'a->theta_rel']
     name = att.name[:-len('_attach')] + '_relative_angle'
     return KernelSpec(name, [('const BodyParams&', 'p'), ('const double*', 'z'), ('const double*', 'jq'),
