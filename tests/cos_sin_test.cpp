@@ -6,6 +6,7 @@
 // |x| < pi/4, where k = 0).  glibc's cos and sin are within 0.52 ulp on the same angles.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -31,7 +32,9 @@ Errors errors(const std::vector<double>& x) {
     const double got[2] = {c[i], s[i]};
     for (int j = 0; j < 2; ++j) {
       const double err = static_cast<double>(fabsl(got[j] - exact[j]));
-      const double ulp = std::ldexp(1.0, std::ilogb(static_cast<double>(exact[j])) - 52);
+      const double v = static_cast<double>(exact[j]);   // sin 0 = 0: no ilogb (INT_MIN)
+      const double ulp = v == 0 ? std::numeric_limits<double>::denorm_min()
+                                : std::ldexp(1.0, std::max(std::ilogb(v), -1022) - 52);
       e.ulp = std::max(e.ulp, err / ulp);
       e.abs = std::max(e.abs, err);
     }
