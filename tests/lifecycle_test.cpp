@@ -374,7 +374,7 @@ TEST(Lifecycle, AKilledRunIsViewedSoFarAndItsPartialFilesAreCheckedAsAFinishedRu
   ASSERT_EQ(json_value(read_text(out / "run.json"), "status"), "\"running\"");
   const Result r = run_cli({"view", out.string()});
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(r.out.find(out.string() + ": partial: run.json says running (the run is still going, or was killed)"),
+  EXPECT_NE(r.out.find(out.string() + ": partial: run.json says running, and no process writes it (the run was killed;"),
             std::string::npos) << r.out;
   EXPECT_EQ(r.err, page.string() + "\n");
   EXPECT_FALSE(fs::exists(out / "view.html"));
@@ -430,6 +430,8 @@ TEST(Lifecycle, ARunInProgressIsViewedWithItsRowsOfTheLastSecond) {
   EXPECT_EQ(wait_for(p), 1000 + SIGKILL);
   EXPECT_FALSE(run_being_written(out.string()));     // let go by the system: a killed run
   ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find(": partial: run.json says running, and a process is writing it (the run is still going;"),
+            std::string::npos) << r.out;
   EXPECT_GT(rows, 1u);      // the first row is written at the start, the others by the second
   EXPECT_LT(rows, 225u);    // before the first 64 KiB
   const std::size_t at = r.out.find("frames to t = ");

@@ -504,9 +504,11 @@ int cmd_view(const Args& a) {
   }
   if (a.has("--follow")) return follow_view(a, every);
   const cli::View v = cli::write_view(a.scene, every, a.get("--out"));
-  if (v.partial) {
-    std::printf("%s: partial: run.json says running (the run is still going, or was killed): %ld frames to t = %.6g s "
-                "of t_end = %.6g s\n", a.scene.c_str(), v.frames, v.t_last, v.t_end);
+  if (v.partial) {   // which of the two run.json's "running" means: the run's lock (run_being_written)
+    std::printf("%s: partial: run.json says running, and %s: %ld frames to t = %.6g s of t_end = %.6g s\n", a.scene.c_str(),
+                run_being_written(a.scene) ? "a process is writing it (the run is still going; flexsim view --follow follows it)"
+                                           : "no process writes it (the run was killed; flexsim run SCENE --from DIR continues it)",
+                v.frames, v.t_last, v.t_end);
   }
   if (!v.led_here.empty()) std::printf("%s: the page of the run while it ran, now leads to %s\n", v.led_here.c_str(), v.path.c_str());
   std::fprintf(stderr, "%s\n", v.path.c_str());
