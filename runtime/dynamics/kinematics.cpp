@@ -113,10 +113,9 @@ void angles(const Model& m, Workspace& ws, const double* q, const double* qd) {
       pb.attach->relative_angle(pb.params, pw.qt.data() + 2, qi, &theta_rel);
       w.qt[2] = pw.qt[pb.psi_local] + theta_rel;
     }
-    for (int j = 3; j < b.n; ++j) {
+    for (int j = 3; j < b.n; ++j) {   // (c_i past its joint rows is 0: the workspace's, never written)
       w.qt[j] = qi[j];
       w.qtd[j] = qdi[j];
-      w.c[j] = 0;
     }
     ws.psi[i] = w.qt[b.psi_local];
   }

@@ -19,7 +19,7 @@ Workspace::Workspace(const Model& m) {
     const int n = b.n, np = i > 0 ? m.bodies[i - 1].n : 0;
     w.qt.setZero(n);
     w.qtd.setZero(n);
-    w.c.setZero(n);
+    w.c.setZero(n);   // its rows past the joint's three stay 0: the kinematics writes rows 0-2 only
     w.RC.setZero(3, np);
     // its first two columns, dD_i/dD_{i-1} = I and d angle_i/dD_{i-1} = 0 (g and the angle do not
     // depend on D_{i-1}), once: the kinematics writes only the others
