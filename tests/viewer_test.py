@@ -408,7 +408,11 @@ def main():
         last_page = None   # the frames of the last live.view.html written (a view that read the run as partial)
         overtaken = False  # a view that found the run ended: live.view.html then leads to live/view.html
         while proc.poll() is None:
-            if (live / "run.json").exists() and whole_rows(live):
+            try:
+                started = (live / "run.json").exists() and whole_rows(live)
+            except FileNotFoundError:   # the run ended between the two: its rows are timeseries.csv now
+                started = False
+            if started:
                 r = subprocess.run([str(exe), "view", str(live)], capture_output=True, text=True)
                 frames_said = int(r.stdout.split(" frames")[0].rsplit(" ", 1)[1]) if "partial" in r.stdout else None
                 if frames_said is not None:   # also a view that the run's end overtook: its page is the newest
