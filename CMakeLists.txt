@@ -41,8 +41,9 @@ target_include_directories(flexsim_generated PUBLIC generated/include)
 # -fno-tree-vectorize: see the runtime below (the 3-mode paper chain: 3150 -> 2400 ns per unit)
 target_compile_options(flexsim_generated PRIVATE -O2 -fno-tree-vectorize -Wall -Wno-unused-variable)
 
-# ---- runtime: four libraries, one direction of dependency ----------------------------------
-# dynamics (Eigen, the generated kernels) <- simulation (SUNDIALS) <- scene (yaml-cpp) <- cli.
+# ---- runtime: libraries by layer, one direction of dependency ------------------------------
+# dynamics (Eigen, the generated kernels) <- simulation (five rooms below; SUNDIALS) <- scene
+# (yaml-cpp) <- cli.
 # Each library's folder holds its own flexsim/ headers and only it and its dependants see them,
 # so an include against the direction (a dynamics file including a simulation or scene header,
 # the simulation including scene.hpp or yaml-cpp) does not compile.
@@ -75,32 +76,61 @@ flexsim_runtime_options(flexsim_dynamics)
 # its baseline one give the same bits (cos_sin.cpp)
 set_source_files_properties(runtime/dynamics/cos_sin.cpp PROPERTIES COMPILE_OPTIONS "-ftree-vectorize;-ffp-contract=off")
 
-add_library(flexsim_simulation STATIC
-  runtime/simulation/plant.cpp
-  runtime/simulation/integrator.cpp
-  runtime/simulation/exponential_adams.cpp
-  runtime/simulation/serial_ops.cpp
-  runtime/simulation/control.cpp
-  runtime/simulation/output_rows.cpp
-  runtime/simulation/files.cpp
-  runtime/simulation/run.cpp
-  runtime/simulation/run_folder.cpp
-  runtime/simulation/validity.cpp
-  runtime/simulation/error_estimate.cpp
-  runtime/simulation/modes.cpp
-  runtime/simulation/stiffness.cpp
-  runtime/simulation/linearize.cpp
-  runtime/simulation/work_precision.cpp
+# The simulation layer is five rooms, each its own library and include root, one direction:
+# io (atomic files) and dynamics <- plant (the first-order system, controller, output rows)
+# <- integration (SUNDIALS and the fixed-step methods) and analysis (linear model, modes,
+# validity) <- run (the run session, its folder, error estimate, work-precision study).
+# flexsim_simulation is all of them (docs/architecture.md).
+add_library(flexsim_io STATIC runtime/io/files.cpp)
+target_include_directories(flexsim_io PUBLIC runtime/io)
+flexsim_runtime_options(flexsim_io)
+
+add_library(flexsim_plant STATIC
+  runtime/plant/plant.cpp
+  runtime/plant/control.cpp
+  runtime/plant/output_rows.cpp
 )
-target_include_directories(flexsim_simulation PUBLIC runtime/simulation)
-target_link_libraries(flexsim_simulation PUBLIC flexsim_dynamics)
-target_link_libraries(flexsim_simulation PRIVATE SUNDIALS::cvode SUNDIALS::arkode SUNDIALS::nvecserial
+target_include_directories(flexsim_plant PUBLIC runtime/plant)
+target_link_libraries(flexsim_plant PUBLIC flexsim_dynamics)
+flexsim_runtime_options(flexsim_plant)
+
+add_library(flexsim_integration STATIC
+  runtime/integration/integrator.cpp
+  runtime/integration/exponential_adams.cpp
+  runtime/integration/serial_ops.cpp
+  runtime/integration/stiffness.cpp
+)
+target_include_directories(flexsim_integration PUBLIC runtime/integration)
+target_link_libraries(flexsim_integration PUBLIC flexsim_plant)
+target_link_libraries(flexsim_integration PRIVATE SUNDIALS::cvode SUNDIALS::arkode SUNDIALS::nvecserial
                       SUNDIALS::sunlinsoldense SUNDIALS::sunlinsolspgmr SUNDIALS::sunmatrixdense
                       SUNDIALS::sunnonlinsolfixedpoint)
-flexsim_runtime_options(flexsim_simulation)
+flexsim_runtime_options(flexsim_integration)
 # element-wise loops only (no reductions are reordered without -ffast-math): vectorizing them
 # leaves every result bit for bit (serial_ops.hpp)
-set_source_files_properties(runtime/simulation/serial_ops.cpp PROPERTIES COMPILE_OPTIONS "-ftree-vectorize")
+set_source_files_properties(runtime/integration/serial_ops.cpp PROPERTIES COMPILE_OPTIONS "-ftree-vectorize")
+
+add_library(flexsim_analysis STATIC
+  runtime/analysis/linearize.cpp
+  runtime/analysis/modes.cpp
+  runtime/analysis/validity.cpp
+)
+target_include_directories(flexsim_analysis PUBLIC runtime/analysis)
+target_link_libraries(flexsim_analysis PUBLIC flexsim_plant flexsim_io)
+flexsim_runtime_options(flexsim_analysis)
+
+add_library(flexsim_run STATIC
+  runtime/run/run.cpp
+  runtime/run/run_folder.cpp
+  runtime/run/error_estimate.cpp
+  runtime/run/work_precision.cpp
+)
+target_include_directories(flexsim_run PUBLIC runtime/run)
+target_link_libraries(flexsim_run PUBLIC flexsim_integration flexsim_analysis flexsim_io)
+flexsim_runtime_options(flexsim_run)
+
+add_library(flexsim_simulation INTERFACE)
+target_link_libraries(flexsim_simulation INTERFACE flexsim_run)
 
 add_library(flexsim_scene STATIC runtime/scene/scene.cpp)
 target_include_directories(flexsim_scene PUBLIC runtime/scene)
@@ -238,7 +268,7 @@ if(FLEXSIM_BUILD_FUZZ)
   endif()
   # Coverage feedback and sanitizers in the runtime libraries (the parser and Model::build), and their
   # runtime libraries in whatever links it; the generated kernels stay uninstrumented.
-  foreach(lib flexsim_dynamics flexsim_simulation flexsim_scene)
+  foreach(lib flexsim_dynamics flexsim_io flexsim_plant flexsim_integration flexsim_analysis flexsim_run flexsim_scene)
     target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link,address,undefined
                            -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
     target_compile_definitions(${lib} PRIVATE FLEXSIM_UNROLL=)

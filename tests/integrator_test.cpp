@@ -1,4 +1,4 @@
-// The integrator driver (runtime/simulation/integrator.cpp): a right-hand side that is not finite is a
+// The integrator driver (runtime/integration/integrator.cpp): a right-hand side that is not finite is a
 // recoverable failure (the step is retried smaller), and one that stays non-finite ends the run
 // with a diagnostic naming the state component and the time, under CVODE and ARKODE alike.
 #include <gtest/gtest.h>

@@ -1,9 +1,12 @@
 #!/usr/bin/python3
-"""The runtime's layers (README "How it is built"): dynamics <- simulation <- scene <- cli.
+"""The runtime's layers (README "How it is built", docs/architecture.md):
 
-The include roots of the CMake targets already refuse a flexsim header of a higher layer; this
-check refuses the third-party headers of a higher layer too, which live in /usr/include where no
-include path can hide them: SUNDIALS only in simulation/integrator.cpp, yaml-cpp only in scene/.
+    dynamics, io <- plant <- integration, analysis <- run <- scene <- cli
+
+(plant, integration, analysis and run are the simulation layer's rooms).  The include roots of the
+CMake targets already refuse a flexsim header of a higher layer; this check refuses the
+third-party headers of a higher layer too, which live in /usr/include where no include path can
+hide them: SUNDIALS only in integration/'s sources (never its headers), yaml-cpp only in scene/.
 
     /usr/bin/python3 tests/layers.py SOURCE_DIR       (exit 1 and the offending lines)
 """
@@ -14,11 +17,16 @@ import sys
 ROOT = pathlib.Path(sys.argv[1] if len(sys.argv) > 1 else ".")
 # layer -> (flexsim layers it may include, third-party prefixes it may include)
 SUNDIALS = ("arkode/", "cvode/", "nvector/", "sundials/", "sunlinsol/", "sunmatrix/")
+SIMULATION = {"dynamics", "io", "plant", "integration", "analysis", "run"}
 ALLOWED = {
     "dynamics": ({"dynamics"}, ()),
-    "simulation": ({"dynamics", "simulation"}, SUNDIALS),
-    "scene": ({"dynamics", "simulation", "scene"}, ("yaml-cpp/",)),
-    "cli": ({"dynamics", "simulation", "scene", "cli"}, ()),
+    "io": ({"io"}, ()),
+    "plant": ({"dynamics", "plant"}, ()),
+    "integration": ({"dynamics", "plant", "integration"}, SUNDIALS),
+    "analysis": ({"dynamics", "io", "plant", "analysis"}, ()),
+    "run": (SIMULATION, ()),
+    "scene": (SIMULATION | {"scene"}, ("yaml-cpp/",)),
+    "cli": (SIMULATION | {"scene", "cli"}, ()),
 }
 FOREIGN = SUNDIALS + ("yaml-cpp/",)
 INCLUDE = re.compile(r'^\s*#\s*include\s*[<"]([^">]+)[">]')
@@ -42,6 +50,16 @@ for layer, (layers, third_party) in ALLOWED.items():
             # third-party headers of a higher layer; a public header never includes SUNDIALS
             if inc.startswith(FOREIGN) and (not inc.startswith(third_party) or is_header):
                 bad.append(f"{f}:{n}: {layer} includes {inc}")
+# every source file is named in its room's row of the README's table ("How it is built")
+readme = (ROOT / "README.md").read_text()
+for layer in ALLOWED:
+    row = next((l for l in readme.splitlines() if l.startswith(f"| `runtime/{layer}/`")), None)
+    if row is None:
+        bad.append(f"README.md: no row for runtime/{layer}/ in the table of rooms")
+        continue
+    for f in sorted((ROOT / "runtime" / layer).glob("*.cpp")):
+        if f"`{f.name}`" not in row:
+            bad.append(f"README.md: runtime/{layer}/{f.name} is not named in its room's row")
 if bad:
     print("\n".join(bad))
     sys.exit(1)

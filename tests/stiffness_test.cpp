@@ -1,4 +1,4 @@
-// The scene's stiffness and `integrator: auto` (runtime/simulation/stiffness.cpp): the spectral
+// The scene's stiffness and `integrator: auto` (runtime/integration/stiffness.cpp): the spectral
 // radius by power iteration against a closed form and against the eigenvalues of a dense
 // Jacobian built here by central differences; the rule on closed-form spectra (a damped
 // oscillator); the dense spectrum against a damped cantilever's closed form; the dominant

@@ -1,4 +1,4 @@
-"""Linear models about a state (runtime/simulation linearize.hpp does the work)."""
+"""Linear models about a state (runtime/analysis/flexsim/linearize.hpp does the work)."""
 
 import json
 import os
