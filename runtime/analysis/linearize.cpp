@@ -30,35 +30,72 @@ Eigen::VectorXd derivative(G&& g, std::vector<double>& y, int j, double h) {
   return (4 * d2 - d1) / 3;
 }
 
-}  // namespace
-
-LinearModel linearize(Plant& plant, double t, const std::vector<double>& y, bool hold_orbit) {
+/// The states x: every integrated coordinate and its rate but r and theta when the orbit is held.
+void select_states(const Plant& plant, bool hold_orbit, LinearModel* lm) {
   const Model& m = plant.model();
   const int ni = plant.n_integrated();
-  LinearModel lm;
-  lm.t = t;
   std::vector<int> kept;
   for (int k = 0; k < ni; ++k) {
     const CoordKind kind = m.coords[m.integrated[k]].kind;
     if (hold_orbit && (kind == CoordKind::R || kind == CoordKind::Theta)) continue;
     kept.push_back(k);
   }
-  for (int k : kept) lm.state_index.push_back(k);
-  for (int k : kept) lm.state_index.push_back(ni + k);
-  const int nx = static_cast<int>(lm.state_index.size());
-  for (int i : lm.state_index) lm.states.push_back(plant.state_name(i));
+  for (int k : kept) lm->state_index.push_back(k);
+  for (int k : kept) lm->state_index.push_back(ni + k);
+  for (int i : lm->state_index) lm->states.push_back(plant.state_name(i));
+}
 
-  // outputs: the physical CSV columns (a fresh OutputRows: its energy reference is not used)
-  OutputRows obs(m);
+/// The outputs z: the physical CSV columns, without time, the orbit and the energy figures.
+std::vector<int> select_outputs(const OutputRows& obs, LinearModel* lm) {
   const std::set<std::string> left_out = {"t", "orbits", "r", "theta", "energy", "energy_var_pct", "energy_residual"};
   std::vector<int> out_cols;
   for (std::size_t c = 0; c < obs.columns().size(); ++c) {
     if (!left_out.count(obs.columns()[c])) {
       out_cols.push_back(static_cast<int>(c));
-      lm.outputs.push_back(obs.columns()[c]);
+      lm->outputs.push_back(obs.columns()[c]);
     }
   }
+  return out_cols;
+}
+
+/// B: column j is d q''/d Q_j of the actuated coordinate j, from the factors of the last
+/// evaluation left in the plant's workspace (rate rows; the position rows are 0).
+void input_matrix(Plant& plant, LinearModel* lm) {
+  const Model& m = plant.model();
+  const int ni = plant.n_integrated();
+  const int nx = static_cast<int>(lm->state_index.size());
+  std::vector<int> act;
+  for (int c : m.integrated) {
+    if (m.coords[c].mode == CoordMode::Actuated) {
+      act.push_back(c);
+      lm->inputs.push_back(m.coords[c].name);
+    }
+  }
+  lm->B = Eigen::MatrixXd::Zero(nx, static_cast<int>(act.size()));
+  std::vector<double> Q(m.n, 0.0), qdd(m.n), lambda(m.specified.size());
+  for (std::size_t j = 0; j < act.size(); ++j) {
+    Q[act[j]] = 1;
+    solve_accelerations(m, plant.workspace(), Q.data(), false, nullptr, qdd.data(), lambda.data());
+    Q[act[j]] = 0;
+    for (int r = 0; r < nx; ++r) {
+      const int i = lm->state_index[r];
+      if (i >= ni) lm->B(r, j) = qdd[m.integrated[i - ni]];
+    }
+  }
+}
+
+}  // namespace
+
+LinearModel linearize(Plant& plant, double t, const std::vector<double>& y, bool hold_orbit) {
+  LinearModel lm;
+  lm.t = t;
+  select_states(plant, hold_orbit, &lm);
+  OutputRows obs(plant.model());   // a fresh one: its energy reference is not used
+  const std::vector<int> out_cols = select_outputs(obs, &lm);
+  const int nx = static_cast<int>(lm.state_index.size());
   const int nz = static_cast<int>(out_cols.size());
+
+  // x' = f(x) and z = g(x), the integrated state's other components held at y
   std::vector<double> ydot(plant.size());
   auto f = [&](const std::vector<double>& yy) {
     plant.rhs(t, yy.data(), ydot.data());
@@ -73,6 +110,7 @@ LinearModel linearize(Plant& plant, double t, const std::vector<double>& y, bool
     return v;
   };
 
+  // A = df/dx, C = dg/dx
   std::vector<double> yy(y);
   const std::vector<double> scale = plant.state_scale();
   lm.A.resize(nx, nx);
@@ -88,30 +126,11 @@ LinearModel linearize(Plant& plant, double t, const std::vector<double>& y, bool
     lm.C.col(c) = derivative(z, yy, j, h);
   }
   lm.f0 = f(yy);
-
-  // B: column j is d q''/d Q_j of the actuated coordinate j, from the factors of the evaluation
-  // at (t*, y*) that f(yy) has just left in the workspace (before z, whose
-  // energy evaluation reruns the kinematics)
-  std::vector<int> act;
-  for (int c : m.integrated) {
-    if (m.coords[c].mode == CoordMode::Actuated) {
-      act.push_back(c);
-      lm.inputs.push_back(m.coords[c].name);
-    }
-  }
-  lm.B = Eigen::MatrixXd::Zero(nx, static_cast<int>(act.size()));
-  std::vector<double> Q(m.n, 0.0), qdd(m.n), lambda(m.specified.size());
-  for (std::size_t j = 0; j < act.size(); ++j) {
-    Q[act[j]] = 1;
-    solve_accelerations(m, plant.workspace(), Q.data(), false, nullptr, qdd.data(), lambda.data());
-    Q[act[j]] = 0;
-    for (int r = 0; r < nx; ++r) {
-      const int i = lm.state_index[r];
-      if (i >= ni) lm.B(r, j) = qdd[m.integrated[i - ni]];   // rate rows; position rows are 0
-    }
-  }
+  // B from the factors f(yy) has just left in the workspace, before z, whose energy evaluation
+  // reruns the kinematics
+  input_matrix(plant, &lm);
   lm.z0 = z(yy);
-  lm.D = Eigen::MatrixXd::Zero(nz, static_cast<int>(act.size()));
+  lm.D = Eigen::MatrixXd::Zero(nz, static_cast<int>(lm.inputs.size()));
   return lm;
 }
 
