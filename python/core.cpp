@@ -249,6 +249,7 @@ class PySimulation {
   }
 
   std::string failure() const { return run_->failure(); }
+  double failure_t() const { return run_->failure_t(); }
   double last_step() const { return run_->stats().last_step; }
 
   /// The rows so far as a (rows, columns) array.
@@ -414,6 +415,7 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("status", &PySimulation::status)
       .def_property_readonly("failure", &PySimulation::failure)
       .def_property_readonly("last_step", &PySimulation::last_step)
+      .def_property_readonly("failure_t", &PySimulation::failure_t)
       .def("columns", &PySimulation::columns)
       .def("coordinates", &PySimulation::coordinates)
       .def_property_readonly("solver", [](const PySimulation& s) { return std::string(solver_name(s.model().solver)); })

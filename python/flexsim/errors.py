@@ -19,7 +19,8 @@ class SceneError(FlexsimError, ValueError):
 
 
 class SolverError(FlexsimError, RuntimeError):
-    """The integrator failed.  Attributes: ``t`` (time reached), ``last_step`` (s), ``component``
+    """The integrator failed.  Attributes: ``t`` (the failure time: where the integrator gave up,
+    after the last row; for a controller's refusal, its time), ``last_step`` (s), ``component``
     (the state component that dominated the local error, when known) and ``result`` (a
     :class:`flexsim.Result` with the rows computed up to the failure)."""
 

@@ -189,7 +189,7 @@ class Simulation:
         if status in ("failed", "refused"):   # the integrator or the controller gave up
             msg = self._core.failure
             m = re.search(r"largest weighted local error in (\S+?)\)?[:,)]", msg + ")")
-            raise SolverError(msg, t=self._core.t, last_step=self._core.last_step,
+            raise SolverError(msg, t=self._core.failure_t, last_step=self._core.last_step,
                               component=m.group(1) if m else "", result=self.result())
         return status
 

@@ -95,9 +95,10 @@ void Simulation::emit_row(double t, const double* y) {
   if (on_row_) on_row_(row);
 }
 
-void Simulation::end(RunStatus status, const std::string& why) {
+void Simulation::end(RunStatus status, const std::string& why, double t) {
   status_ = status;
   failure_ = why;
+  failure_t_ = t;
 }
 
 RunStatus Simulation::advance(double t_target) {
@@ -134,12 +135,12 @@ RunStatus Simulation::advance(double t_target) {
     if (status_ == RunStatus::Running && integ_.t() >= t_end) status_ = RunStatus::Completed;
   } catch (const IntegratorError& e) {
     if (refusal_.empty()) {
-      end(RunStatus::Failed, e.what());
+      end(RunStatus::Failed, e.what(), e.t);
     } else {
-      end(RunStatus::Refused, "the controller refused at t = " + json_number(e.t) + " s: " + refusal_);
+      end(RunStatus::Refused, "the controller refused at t = " + json_number(e.t) + " s: " + refusal_, e.t);
     }
   } catch (const ControlError& e) {   // at an output row
-    end(RunStatus::Refused, std::string("the controller refused: ") + e.what());
+    end(RunStatus::Refused, std::string("the controller refused: ") + e.what(), integ_.t());   // the row's time
   }
   wall_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return status_;

@@ -130,7 +130,10 @@ def test_solver_failure_raises_solver_error():
     assert 0 < err.t < 1 and err.last_step > 0
     assert "left its range" in str(err) and "integrator failed at t =" in str(err)
     assert err.result.meta["status"] == "failed" and len(err.result) >= 1
-    assert err.result.t[-1] <= err.t
+    # e.t is the failure time, the message's (6 digits there), past the last row and the time
+    # the run stands at (sim.t: the last output time it reached)
+    said = float(re.search(r"integrator failed at t = (\S+) s", str(err)).group(1))
+    assert err.t == pytest.approx(said, rel=1e-5) and err.t > err.result.t[-1] == sim.t
     if "largest weighted local error in" in str(err):
         assert err.component and err.component in str(err)
 

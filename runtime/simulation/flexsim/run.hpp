@@ -171,6 +171,9 @@ class Simulation {
 
   RunStatus status() const { return status_; }
   const std::string& failure() const { return failure_; }
+  /// When the run failed or was refused: the integrator's time at the failure (beyond t(), the
+  /// last output time reached), or the row's at which the controller refused; NaN otherwise.
+  double failure_t() const { return failure_t_; }
   /// What interrupted the run: "SIGINT", "SIGTERM", "request" (request_stop()), "stop check".
   const std::string& interrupted_by() const { return interrupted_by_; }
   IntegratorStats stats() const;
@@ -204,7 +207,7 @@ class Simulation {
   /// (IntegratorStats::local_error), its time and component; "null" for the other methods.
   std::string local_error_json(const IntegratorStats& st) const;
   void full_state(std::vector<double>* q, std::vector<double>* qd) const;
-  void end(RunStatus status, const std::string& why);
+  void end(RunStatus status, const std::string& why, double t);
 
   Plant& controlled_plant(const std::optional<ControlDesc>& control);
 
@@ -230,6 +233,7 @@ class Simulation {
   std::function<bool()> stop_check_;
   RunStatus status_ = RunStatus::Running;
   std::string failure_, interrupted_by_;
+  double failure_t_ = NAN;
   long next_output_ = 0;   // k of the next output time t_k
   double t_reached_ = 0, wall_s_ = 0, resumed_at_;
   std::string digest_;   // system_digest(model_, control)
