@@ -155,6 +155,13 @@ class PySimulation {
     reset();
   }
 
+  /// One line a triggered validity check and the error estimate, as `flexsim run` prints them.
+  std::vector<std::pair<std::string, std::string>> warnings() const {
+    std::vector<std::pair<std::string, std::string>> v;
+    for (const Warning& w : run_->warnings()) v.emplace_back(w.kind, w.message(run_->t_reached()));
+    return v;
+  }
+
   const Model& model() const { return run_->model(); }
   Plant& plant() { return run_->plant(); }
 
@@ -416,6 +423,7 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("failure", &PySimulation::failure)
       .def_property_readonly("last_step", &PySimulation::last_step)
       .def_property_readonly("failure_t", &PySimulation::failure_t)
+      .def("warnings", &PySimulation::warnings)
       .def("columns", &PySimulation::columns)
       .def("coordinates", &PySimulation::coordinates)
       .def_property_readonly("solver", [](const PySimulation& s) { return std::string(solver_name(s.model().solver)); })

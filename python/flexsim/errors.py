@@ -27,3 +27,14 @@ class SolverError(FlexsimError, RuntimeError):
     def __init__(self, message, t=0.0, last_step=0.0, component="", result=None):
         super().__init__(message)
         self.t, self.last_step, self.component, self.result = t, last_step, component, result
+
+
+class FlexsimWarning(UserWarning):
+    """A validity check that held in a run, or the error estimate's warning: the line that ``flexsim
+    run`` prints after ``flexsim: warning:``, issued with :func:`warnings.warn` when a run ends.
+    Attribute: ``kind`` (spin | slope | deflection | control_bandwidth | saturation | error_estimate,
+    docs/outputs.md)."""
+
+    def __init__(self, message, kind=""):
+        super().__init__(message)
+        self.kind = kind

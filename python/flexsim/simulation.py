@@ -7,11 +7,12 @@ the same code as ``flexsim run``; this file only shapes them for Python.
 import json
 import os
 import re
+import warnings
 
 import numpy as np
 
 from . import _core
-from .errors import SolverError
+from .errors import FlexsimWarning, SolverError
 
 
 # The unit of each output column (docs/outputs.md, "Columns and units"): name patterns, the first
@@ -137,7 +138,7 @@ class Simulation:
             self._core = _core.Simulation(self.scene._core, self._make_settings(**s))
         else:
             self._core.reset()
-        self.advance(self._core.t_end)
+        self._advance(self._core.t_end, None, stacklevel=3)
         return self.result()
 
     # ---- stepping -----------------------------------------------------------------------------
@@ -182,10 +183,19 @@ class Simulation:
         the way.  After set_input changed a force the integrator restarts at the current state
         (its history belongs to the old force).  Raises SolverError if the integrator fails.
         With ``wall_limit`` (s) it stops at the first step past that much wall time and returns
-        "interrupted" (advance continues from there)."""
+        "interrupted" (advance continues from there).  When the run ends (completed, failed or
+        refused), each validity warning is issued once as a FlexsimWarning (``warnings.warn``)."""
+        return self._advance(t, wall_limit, stacklevel=3)
+
+    def _advance(self, t, wall_limit, stacklevel):
         if wall_limit is not None and not float(wall_limit) > 0:
             raise ValueError("wall_limit must be > 0")
+        ended = ("completed", "failed", "refused")
+        was_over = self._core.status in ended
         status = self._core.advance(float(t), float(wall_limit or 0.0))
+        if status in ended and not was_over:   # the run's end: its warnings, once, as flexsim run prints them
+            for kind, message in self._core.warnings():
+                warnings.warn(FlexsimWarning(message, kind), stacklevel=stacklevel)
         if status in ("failed", "refused"):   # the integrator or the controller gave up
             msg = self._core.failure
             m = re.search(r"largest weighted local error in (\S+?)\)?[:,)]", msg + ")")

@@ -265,3 +265,22 @@ def test_fixed_step_method_is_the_integrators_own_rule():
             refused = "fixed steps" in str(err)
         assert fixed_step_method(name) == refused, name
     assert not fixed_step_method("no-such-method")
+
+
+def test_validity_warnings_reach_python_as_the_command_line_prints_them(tmp_path):
+    # fig8's controller is within a factor 5 of the lowest flexible mode: control_bandwidth
+    path = scene_path("fig8.yaml")
+    printed = [line.removeprefix("flexsim: warning: ") for line in
+               cli("run", path, "--out", tmp_path / "cli", "--t-end", 2).stderr.splitlines()
+               if line.startswith("flexsim: warning: ")]
+    sim = flexsim.Simulation(flexsim.Scene.load(str(path)), t_end=2)
+    with pytest.warns(flexsim.FlexsimWarning) as caught:
+        res = sim.run()
+    assert printed and [str(w.message) for w in caught] == printed
+    assert [w.message.kind for w in caught] == [w["kind"] for w in res.meta["warnings"]]
+    assert caught[0].filename == __file__   # issued at the caller's line
+    import warnings
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        sim.advance(5)   # the run has ended: its warnings are not issued again
+        flexsim.Simulation(flexsim.Scene.load(scene_path("case1.yaml")), t_end=2).run()   # a run without any
