@@ -49,6 +49,12 @@ const double* data_of(const Array& a, std::size_t n, const char* what) {
   return a.data();
 }
 
+/// A folder that Result.save refuses or cannot write: flexsim.FolderError in Python.
+struct FolderException : std::runtime_error {
+  FolderException(const std::string& why, std::string dir) : std::runtime_error(why), dir(std::move(dir)) {}
+  std::string dir;
+};
+
 // ---- scenes as Python data -------------------------------------------------------------------
 
 /// A plain YAML scalar as the YAML 1.2 core schema reads it: null, bool, int, float, else str.
@@ -131,8 +137,16 @@ struct Settings {
 /// the open-loop plant for accel() and linearize().
 class PySimulation {
  public:
-  PySimulation(const Scene& scene, const Settings& s) : scene_(scene), state_(s.state) {
-    SimulationSettings& sim = scene_.simulation;
+  PySimulation(const Scene& scene, const Settings& s) : scene_(scene), settings_(s), state_(s.state) {
+    apply(s, &scene_.simulation);
+    if (state_ != "encke" && state_ != "absolute") throw py::value_error("state is 'encke' or 'absolute'");
+    if (!s.geometry) scene_.output.geometry_points = 0;
+    reset();
+  }
+
+  /// The caller's settings over a run's (0 and "" keep the run's), checked as the command line does.
+  static void apply(const Settings& s, SimulationSettings* run) {
+    SimulationSettings& sim = *run;
     if (!s.integrator.empty()) sim.integrator = s.integrator;
     if (s.rtol != 0) {
       if (!valid_rtol(s.rtol)) throw py::value_error(std::string("rtol must be in ") + kRtolRange);
@@ -150,10 +164,37 @@ class PySimulation {
     if (!method_from_name(sim.integrator, &m)) {
       throw py::value_error("unknown integrator " + sim.integrator + " (" + user_facing_method_names() + ")");
     }
-    if (state_ != "encke" && state_ != "absolute") throw py::value_error("state is 'encke' or 'absolute'");
-    if (!s.geometry) scene_.output.geometry_points = 0;
-    reset();
   }
+
+  /// Continues from a state (state.txt's text), as `flexsim run SCENE --from DIR` does: a new run
+  /// of the scene with the state's integrator, tolerances and form (continued_settings), the
+  /// caller's settings over them, resumed at the state's time and output row.
+  void set_state(const std::string& text, const std::string& name) {
+    RunState st;
+    try {
+      st = parse_state(text, name);
+    } catch (const std::invalid_argument& e) {
+      throw py::value_error(e.what());
+    }
+    SimulationSettings sim = continued_settings(scene_.simulation, st);
+    apply(settings_, &sim);
+    if (st.state_form != "encke" && st.state_form != "absolute") throw py::value_error(name + ": state_form is encke or absolute");
+    const SimulationSettings kept = scene_.simulation;
+    const std::string kept_form = state_;
+    scene_.simulation = sim;
+    state_ = st.state_form;
+    reset();
+    try {
+      run_->resume(st);
+    } catch (const std::invalid_argument& e) {   // another scene's state: back to this run's own start
+      scene_.simulation = kept, state_ = kept_form;
+      reset();
+      throw py::value_error(name + ": " + e.what());
+    }
+  }
+
+  /// state.txt's text of the run now (Simulation::run_state): what set_state and --from continue.
+  std::string state_text() const { return flexsim::state_text(run_->run_state()); }
 
   /// One line a triggered validity check and the error estimate, as `flexsim run` prints them.
   std::vector<std::pair<std::string, std::string>> warnings() const {
@@ -344,6 +385,7 @@ class PySimulation {
   }
 
   Scene scene_;
+  Settings settings_;   // the caller's, over a continued state's (set_state)
   std::string state_;
   std::unique_ptr<Simulation> run_;
   std::unique_ptr<Plant> open_loop_;
@@ -351,12 +393,28 @@ class PySimulation {
   std::vector<int> actuated_;   // indices in q of the actuated coordinates (the inputs)
 };
 
+/// RunFolder(dir, columns, force), its refusal a flexsim.FolderError whose remedy is Python's:
+/// the folder rule's reason is the command line's, its remedy (after "): ") names its flags.
+RunFolder open_folder(const std::string& dir, const std::vector<std::string>& columns, bool force) {
+  try {
+    return RunFolder(dir, columns, force);
+  } catch (const FolderError& e) {
+    std::string why = e.what();
+    const std::size_t remedy = why.find("): give --force");
+    if (remedy != std::string::npos) {
+      why = why.substr(0, remedy + 1) + ": save(..., force=True) replaces it, or save into another folder";
+    }
+    throw FolderException(why, dir);
+  }
+}
+
 /// Writes DIR/timeseries.csv and DIR/run.json from a result's rows, and geometry.bin and
 /// geometry.json from its frames (unless `layout` is empty), as `flexsim run` does (RunFolder: the
 /// same writer and format, each file appearing only when complete).
 void write_run(const std::string& dir, const std::vector<std::string>& columns, const Array& rows,
                const std::string& run_json, const std::string& layout,
-               const py::array_t<float, py::array::c_style | py::array::forcecast>& geometry) {
+               const py::array_t<float, py::array::c_style | py::array::forcecast>& geometry, const std::string& state,
+               bool force) {
   if (rows.ndim() != 2 || static_cast<std::size_t>(rows.shape(1)) != columns.size()) {
     throw py::value_error("rows must be a (rows, columns) array");
   }
@@ -364,7 +422,7 @@ void write_run(const std::string& dir, const std::vector<std::string>& columns, 
   if (frames && (geometry.ndim() != 3 || geometry.shape(0) != rows.shape(0) || geometry.shape(2) != 4)) {
     throw py::value_error("geometry must be a (rows, points, 4) array, a frame a row");
   }
-  RunFolder folder(dir, columns);
+  RunFolder folder = open_folder(dir, columns, force);
   if (frames) folder.begin_geometry(layout, static_cast<int>(geometry.shape(1)));
   std::vector<double> row(columns.size());
   for (py::ssize_t r = 0; r < rows.shape(0); ++r) {
@@ -372,7 +430,7 @@ void write_run(const std::string& dir, const std::vector<std::string>& columns, 
     folder.write_row(row);
     if (frames) folder.write_geometry(geometry.data(r, 0, 0), row[0]);
   }
-  folder.finish(run_json);
+  folder.finish(state, run_json);
 }
 
 }  // namespace
@@ -384,12 +442,19 @@ PYBIND11_MODULE(_core, m) {
   // a handle kept for the life of the process (no destructor running after the interpreter ends)
   static const py::handle scene_error = 
       py::object(py::module_::import("flexsim.errors").attr("SceneError")).release();
+  static const py::handle folder_error = py::object(py::module_::import("flexsim.errors").attr("FolderError")).release();
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
     } catch (const SceneError& e) {
       py::object err = scene_error(e.what(), e.file, e.key, e.line, e.reason);
       PyErr_SetObject(scene_error.ptr(), err.ptr());
+    } catch (const FolderException& e) {
+      py::object err = folder_error(e.what(), e.dir);
+      PyErr_SetObject(folder_error.ptr(), err.ptr());
+    } catch (const FolderError& e) {   // a folder that cannot be written (RunFolder's rows, finish)
+      py::object err = folder_error(e.what(), "");
+      PyErr_SetObject(folder_error.ptr(), err.ptr());
     }
   });
 
@@ -423,6 +488,8 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("failure", &PySimulation::failure)
       .def_property_readonly("last_step", &PySimulation::last_step)
       .def_property_readonly("failure_t", &PySimulation::failure_t)
+      .def("state_text", &PySimulation::state_text)
+      .def("set_state", &PySimulation::set_state, py::arg("text"), py::arg("name") = "<state>")
       .def("warnings", &PySimulation::warnings)
       .def("columns", &PySimulation::columns)
       .def("coordinates", &PySimulation::coordinates)

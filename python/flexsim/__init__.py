@@ -9,7 +9,7 @@ The C++ core does the work; this package is its Python face (docs/python.md)::
     res.t, res["tip_defl_1"]
 """
 
-from .errors import FlexsimError, FlexsimWarning, SceneError, SolverError  # noqa: F401  (first: _core uses them)
+from .errors import FlexsimError, FlexsimWarning, FolderError, SceneError, SolverError  # noqa: F401  (first: _core uses them)
 from . import _core
 from .scene import Scene  # noqa: F401
 from .simulation import Result, Simulation  # noqa: F401
@@ -19,7 +19,7 @@ from . import animate  # noqa: F401  (flexsim.animate.animate: a run folder as a
 
 __version__ = _core.__version__
 __all__ = ["Scene", "Simulation", "Result", "LinearModel", "linearize", "modes", "SceneError", "SolverError",
-           "FlexsimError", "FlexsimWarning", "sweep", "SweepError", "__version__"]
+           "FolderError", "FlexsimError", "FlexsimWarning", "sweep", "SweepError", "__version__"]
 
 
 def modes(scene):

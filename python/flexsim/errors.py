@@ -29,6 +29,16 @@ class SolverError(FlexsimError, RuntimeError):
         self.t, self.last_step, self.component, self.result = t, last_step, component, result
 
 
+class FolderError(FlexsimError, OSError):
+    """A folder that :meth:`flexsim.Result.save` refuses or cannot write: one that holds another run
+    (``save(dir, force=True)`` replaces it), one that cannot be made or written.  Attribute:
+    ``folder``.  Nothing of the result is written."""
+
+    def __init__(self, message, folder=""):
+        super().__init__(message)
+        self.folder = folder
+
+
 class FlexsimWarning(UserWarning):
     """A validity check that held in a run, or the error estimate's warning: the line that ``flexsim
     run`` prints after ``flexsim: warning:``, issued with :func:`warnings.warn` when a run ends.

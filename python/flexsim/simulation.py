@@ -6,6 +6,7 @@ the same code as ``flexsim run``; this file only shapes them for Python.
 
 import json
 import os
+import pathlib
 import re
 import warnings
 
@@ -41,9 +42,10 @@ def fixed_step_method(integrator):
 class Result:
     """The output rows of a run: ``res.t``, ``res["tip_defl_1"]`` (float64 arrays), ``res.columns``,
     ``res.meta`` (what run.json holds), ``res.geometry`` (a frame a row, as geometry.bin),
-    ``res.to_pandas()``, ``res.save(dir)``; the unit of a column is ``column_unit(name)``."""
+    ``res.state`` (state.txt's text), ``res.to_pandas()``, ``res.save(dir)``, ``Result.load(dir)``;
+    the unit of a column is ``column_unit(name)``."""
 
-    def __init__(self, columns, rows, run_json, geometry_layout="", geometry=None):
+    def __init__(self, columns, rows, run_json, geometry_layout="", geometry=None, state=None):
         self.columns = list(columns)
         self.rows = rows                 # (rows, columns) float64
         #: (rows, points, 4) float32: every member's points (x0, y0, dx, dy in m) at each row,
@@ -52,7 +54,31 @@ class Result:
         self._geometry_layout = geometry_layout
         self._run_json = run_json
         self.meta = json.loads(run_json)
+        #: state.txt's text: where the run is at its last row, to continue it
+        #: (``Simulation.set_state(res)``, ``flexsim run SCENE --from DIR`` after ``save(DIR)``); None
+        #: for a folder without one
+        self.state = state
         self._index = {c: i for i, c in enumerate(self.columns)}
+
+    @classmethod
+    def load(cls, directory):
+        """The run in a folder that ``flexsim run`` or :meth:`save` wrote: timeseries.csv's rows (as
+        written, ``%.15g``), run.json, geometry.bin's frames (checked to be of the run beside them,
+        as ``flexsim view`` does) and state.txt, when they are there."""
+        d = pathlib.Path(directory)
+        run_json = (d / "run.json").read_text()
+        with open(d / "timeseries.csv") as f:
+            columns = f.readline().strip().split(",")
+        rows = np.loadtxt(d / "timeseries.csv", delimiter=",", skiprows=1, ndmin=2).reshape(-1, len(columns))
+        layout, geometry = "", None
+        if (d / "geometry.json").exists():
+            _core.check_run_files(os.fspath(d))   # the one check that the geometry is of these rows
+            head = (d / "geometry.json").read_text()
+            layout = head[:head.index('  "frames": ')]   # geometry_layout(): the header up to its frames
+            points = json.loads(head)["points"]
+            geometry = np.fromfile(d / "geometry.bin", dtype="<f4").reshape(-1, points, 4)
+        state = (d / "state.txt").read_text() if (d / "state.txt").exists() else None
+        return cls(columns, rows, run_json, layout, geometry, state)
 
     def __getitem__(self, column):
         try:
@@ -76,12 +102,15 @@ class Result:
 
         return pd.DataFrame(self.rows.copy(), columns=self.columns)
 
-    def save(self, directory):
-        """Writes DIR/timeseries.csv, DIR/run.json, and geometry.bin and geometry.json when there is
-        geometry: the files ``flexsim run`` writes (the same C++ writer), each appearing only when
-        complete, so that ``flexsim view DIR`` draws the run."""
+    def save(self, directory, force=False):
+        """Writes DIR/timeseries.csv, DIR/run.json, DIR/state.txt, and geometry.bin and
+        geometry.json when there is geometry: the files ``flexsim run`` writes (the same C++
+        writer), each appearing only when complete, so that ``flexsim view DIR`` draws the run and
+        ``flexsim run SCENE --from DIR`` continues it.  A folder holding another run raises
+        FolderError unless ``force=True``, which replaces it (the command line's folder rule)."""
         geometry = self.geometry if self.geometry is not None else np.zeros((0, 0, 4), np.float32)
-        _core.write_run(os.fspath(directory), self.columns, self.rows, self._run_json, self._geometry_layout, geometry)
+        _core.write_run(os.fspath(directory), self.columns, self.rows, self._run_json, self._geometry_layout, geometry,
+                        self.state or "", bool(force))
 
     def __repr__(self):
         return f"<flexsim.Result {self.meta['scene_name']!r}: {len(self)} rows, status {self.meta['status']}>"
@@ -170,6 +199,17 @@ class Simulation:
         """All rates at t (a new array)."""
         return self._core.state()[1]
 
+    def set_state(self, state):
+        """Continues from a state, as ``flexsim run SCENE --from DIR`` does: ``state`` is a Result
+        (its ``state``, e.g. ``Result.load(DIR)``) or state.txt's text.  The state's integrator,
+        tolerances and form apply, the ones given to this Simulation over them; its time, output
+        row, energy record and checks go on from there, and ``result()`` holds the rows after it.
+        A state of another scene or maneuver raises ValueError (this simulation is then reset)."""
+        text = state.state if isinstance(state, Result) else state
+        if not isinstance(text, str):
+            raise ValueError("set_state takes a Result with a state or state.txt's text")
+        self._core.set_state(text)
+
     def input(self, name):
         return self._core.input(name)
 
@@ -206,7 +246,7 @@ class Simulation:
     def result(self):
         """The rows so far (since the last reset or run) as a Result."""
         return Result(self._core.columns(), self._core.rows(), self._core.run_json(), self._core.geometry_layout(),
-                      self._core.geometry())
+                      self._core.geometry(), self._core.state_text())
 
     # ---- forward dynamics -----------------------------------------------------------------------
 

@@ -48,6 +48,10 @@ def test_run_equals_the_command_line(tmp_path, name, t_end, options):
     # the geometry: the CLI's files byte for byte (the same kinematics and writer), and flexsim view draws it
     for f in ("geometry.bin", "geometry.json"):
         assert (tmp_path / "py" / f).read_bytes() == (tmp_path / "cli" / f).read_bytes(), f
+    # state.txt too, but its wall time (tests/python/test_continue.py continues it with --from)
+    state = [(tmp_path / d / "state.txt").read_text().splitlines() for d in ("py", "cli")]
+    assert [[x for x in s if not x.startswith("wall_time_s ")] for s in state] == [
+        [x for x in state[1] if not x.startswith("wall_time_s ")]] * 2
     head = json.loads((tmp_path / "py" / "geometry.json").read_text())
     assert res.geometry.shape == (len(res), head["points"], 4) and res.geometry.dtype == np.float32
     assert res.geometry.tobytes() == (tmp_path / "cli" / "geometry.bin").read_bytes()
@@ -239,7 +243,8 @@ def test_a_scene_without_geometry_saves_none(tmp_path):
     res = flexsim.Simulation(scene).run(t_end=0.2)
     assert res.geometry is None
     res.save(tmp_path / "py")
-    assert sorted(p.name for p in (tmp_path / "py").iterdir()) == ["run.json", "timeseries.csv"]
+    assert sorted(p.name for p in (tmp_path / "py").iterdir()) == ["run.json", "state.txt", "timeseries.csv"]
+    assert flexsim.Result.load(tmp_path / "py").geometry is None
     # geometry=False is the same switch on a scene with geometry: no frames, the same rows bit for bit
     full = flexsim.Scene.load(scene_path("cantilever.yaml"))
     off = flexsim.Simulation(full, geometry=False)
