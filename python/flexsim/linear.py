@@ -36,6 +36,13 @@ class LinearModel:
         ui = [self.inputs.index(u) for u in inputs] if inputs is not None else slice(None)
         return self.A, self.B[:, ui], self.C[zi, :], self.D[zi, :][:, ui]
 
+    def to_scipy(self, outputs=None, inputs=None):
+        """A scipy.signal.StateSpace of (A, B, C, D), restricted as :meth:`ss` (the deviations:
+        f0 and z0 are not in it)."""
+        from scipy import signal
+
+        return signal.StateSpace(*self.ss(outputs, inputs))
+
     def save(self, path):
         """Writes PATH (.npz: A, B, C, D, x0, f0, z0, t and the names)."""
         np.savez(os.fspath(path), A=self.A, B=self.B, C=self.C, D=self.D, x0=self.x0, f0=self.f0, z0=self.z0,

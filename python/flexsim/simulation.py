@@ -97,10 +97,13 @@ class Result:
         return self["t"]
 
     def to_pandas(self):
-        """A pandas DataFrame, one column per output column."""
+        """A pandas DataFrame indexed by time (the index ``t``, s), one column per other output column."""
         import pandas as pd
 
-        return pd.DataFrame(self.rows.copy(), columns=self.columns)
+        it = self._index["t"]
+        others = [c for c in self.columns if c != "t"]
+        return pd.DataFrame(np.delete(self.rows, it, axis=1), columns=others,
+                            index=pd.Index(self.rows[:, it].copy(), name="t"))
 
     def save(self, directory, force=False):
         """Writes DIR/timeseries.csv, DIR/run.json, DIR/state.txt, and geometry.bin and

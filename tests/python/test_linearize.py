@@ -117,6 +117,20 @@ def test_command_line_files_equal_python(tmp_path):
     assert np.array_equal(z["A"], lm.A) and list(z["states"]) == lm.states
 
 
+def test_to_scipy_is_the_state_space_of_the_chosen_outputs_and_inputs():
+    scene = flexsim.Scene.load(scene_path("case1.yaml")).replace({"units[0].alpha.mode": "actuated"})
+    lm = flexsim.linearize(scene)
+    sys = lm.to_scipy(outputs=["tip_defl_1"], inputs=["alpha_1"])
+    assert isinstance(sys, scipy.signal.StateSpace)
+    z, u = lm.outputs.index("tip_defl_1"), lm.inputs.index("alpha_1")
+    assert np.array_equal(sys.A, lm.A) and np.array_equal(sys.B[:, 0], lm.B[:, u])
+    assert np.array_equal(sys.C[0], lm.C[z]) and sys.D.shape == (1, 1)
+    w = 0.7   # its frequency response against C (jw I - A)^-1 B by hand
+    g = lm.C[z] @ np.linalg.solve(1j * w * np.eye(len(lm.states)) - lm.A, lm.B[:, u])
+    assert scipy.signal.freqresp(sys, [w])[1][0] == pytest.approx(g, rel=1e-9)
+    assert lm.to_scipy().C.shape == lm.C.shape   # all outputs and inputs by default
+
+
 def test_about_a_given_state():
     sim = flexsim.Simulation(flexsim.Scene.load(scene_path("cantilever.yaml")))
     q, qd = sim.q, sim.qd

@@ -43,8 +43,11 @@ def test_run_equals_the_command_line(tmp_path, name, t_end, options):
         a.pop(k), b.pop(k)
     assert a == b and res.meta["status"] == "completed" and res.meta["t_reached"] == t_end
     assert res.columns == b["columns"] and res.t.dtype == np.float64 and res.t[-1] == t_end
-    df = res.to_pandas()
-    assert list(df.columns) == res.columns and np.array_equal(df["tip_defl_1"].to_numpy(), res["tip_defl_1"])
+    df = res.to_pandas()   # indexed by time
+    assert df.index.name == "t" and np.array_equal(df.index.to_numpy(), res.t)
+    assert list(df.columns) == [c for c in res.columns if c != "t"]
+    assert np.array_equal(df["tip_defl_1"].to_numpy(), res["tip_defl_1"])
+    assert df.loc[t_end, "tip_defl_1"] == res["tip_defl_1"][-1]
     # the geometry: the CLI's files byte for byte (the same kinematics and writer), and flexsim view draws it
     for f in ("geometry.bin", "geometry.json"):
         assert (tmp_path / "py" / f).read_bytes() == (tmp_path / "cli" / f).read_bytes(), f
