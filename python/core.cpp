@@ -510,6 +510,14 @@ PYBIND11_MODULE(_core, m) {
   // the fixed-step rule (integrator.hpp): whether a method's setting is its step, not rtol
   m.def("fixed_step_method", py::overload_cast<const std::string&>(&fixed_step_method), py::arg("integrator"));
   m.def("write_run", &write_run);
+  // the user-facing integrator names (integrator.hpp: kMethodNames), for the docstrings and messages
+  m.def("integrator_names", [] {
+    std::vector<std::string> v;
+    for (const MethodName& n : kMethodNames) {
+      if (n.user_facing) v.push_back(n.name);
+    }
+    return v;
+  });
   // the one check that a folder's geometry is of the run beside it (run.hpp: read_run_files)
   m.def("check_run_files", [](const std::string& dir) { read_run_files(dir); }, py::arg("dir"));
 }

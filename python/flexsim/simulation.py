@@ -15,6 +15,9 @@ import numpy as np
 from . import _core
 from .errors import FlexsimWarning, SolverError
 
+#: the integrator names a scene or Simulation takes (the C++ table, integrator.hpp)
+INTEGRATORS = tuple(_core.integrator_names())
+
 
 # The unit of each output column (docs/outputs.md, "Columns and units"): name patterns, the first
 # that matches the whole name.
@@ -122,7 +125,7 @@ class Result:
 class Simulation:
     """A scene made ready to integrate: the C++ run session of ``flexsim run``.
 
-    ``integrator`` (bdf | bdf-spgmr | adams | dopri5 | rk8), ``rtol``, ``t_end`` and ``output_dt``
+    ``integrator`` ({integrators}), ``rtol``, ``t_end`` and ``output_dt``
     override the scene's; ``state`` is ``"encke"`` (default) or ``"absolute"``, as
     ``flexsim run --state``; ``geometry=False`` computes and keeps no geometry frames (the
     scene's ``output.geometry_points: 0``: ``Result.geometry`` None).
@@ -140,6 +143,8 @@ class Simulation:
         self.solver = self._core.solver                   #: the forward dynamics' solver: 'articulated' or 'multipliers'
         #: the specified coordinates (locked or on ramps), the order of accel()'s multipliers
         self.specified = [c for c, m in coords if m in ("locked", "ramps")]
+
+    __doc__ = __doc__.format(integrators=" | ".join(INTEGRATORS))
 
     @staticmethod
     def _make_settings(integrator=None, rtol=None, state="encke", t_end=None, output_dt=None, geometry=True):

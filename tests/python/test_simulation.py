@@ -275,6 +275,15 @@ def test_fixed_step_method_is_the_integrators_own_rule():
     assert not fixed_step_method("no-such-method")
 
 
+def test_the_docstrings_integrator_list_is_the_cores():
+    # the names the core accepts, from its own refusal (integrator.hpp's table), against the docstring
+    with pytest.raises(ValueError) as e:
+        flexsim.Simulation(flexsim.Scene.load(scene_path("cantilever.yaml")), integrator="no-such-method")
+    names = re.search(r"\((.*)\)", str(e.value)).group(1).split(" | ")
+    assert list(flexsim.simulation.INTEGRATORS) == names
+    assert "``integrator`` (" + " | ".join(names) + ")" in " ".join(flexsim.Simulation.__doc__.split())
+
+
 def test_validity_warnings_reach_python_as_the_command_line_prints_them(tmp_path):
     # fig8's controller is within a factor 5 of the lowest flexible mode: control_bandwidth
     path = scene_path("fig8.yaml")
