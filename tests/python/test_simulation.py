@@ -113,10 +113,14 @@ def test_user_pd_controller_against_the_closed_form():
         x = phi @ x + gamma * u_exact
         worst = max(worst, abs(sim.q[ia] - x[0]), abs(sim.qd[ia] - x[1]) / w)
     print("PD: worst deviation from the sampled closed form", worst)
-    # the integration error over 500 restarts: 1.3e-8 at rtol 1e-10, 1.5e-10 at rtol 1e-12 (this
-    # scene); the bound leaves a factor 6.  A wrong inertia, a lost input or a force applied a step
-    # late would be off by 1e-3 or more.
+    # the integration error over 500 restarts at rtol 1e-12: 4.3e-11 (this scene); the bound leaves
+    # a factor 23.  A wrong inertia, a lost input or a force applied a step late would be off by
+    # 1e-3 or more.
     assert worst < 1e-9, worst
+    # docs/python.md states the measured figure: to the digits it shows
+    doc = " ".join((SOURCE / "docs" / "python.md").read_text().split())
+    said = re.search(r"meets the sampled closed form x_\{k\+1\} = Φx_k \+ Γu_k to (\S+) rad at rtol 1e-12", doc)
+    assert said and said.group(1) == f"{worst:.1e}", (said and said.group(1), worst)
     assert abs(x[0] - alpha_d) < 1e-3   # it did settle (critically damped, 5 s = 10 / omega)
     res = sim.result()
     assert len(res) == 501 and res["alpha_deg_1"][-1] == pytest.approx(np.degrees(sim.q[ia]), rel=1e-12)
