@@ -19,10 +19,32 @@ class SceneError(FlexsimError, ValueError):
 
 
 class SolverError(FlexsimError, RuntimeError):
-    """The integrator failed.  Attributes: ``t`` (time reached), ``last_step`` (s), ``component``
+    """The integrator failed.  Attributes: ``t`` (the failure time: where the integrator gave up,
+    after the last row; for a controller's refusal, its time), ``last_step`` (s), ``component``
     (the state component that dominated the local error, when known) and ``result`` (a
     :class:`flexsim.Result` with the rows computed up to the failure)."""
 
     def __init__(self, message, t=0.0, last_step=0.0, component="", result=None):
         super().__init__(message)
         self.t, self.last_step, self.component, self.result = t, last_step, component, result
+
+
+class FolderError(FlexsimError, OSError):
+    """A folder that :meth:`flexsim.Result.save` refuses or cannot write: one that holds another run
+    (``save(dir, force=True)`` replaces it), one that cannot be made or written.  Attribute:
+    ``folder``.  Nothing of the result is written."""
+
+    def __init__(self, message, folder=""):
+        super().__init__(message)
+        self.folder = folder
+
+
+class FlexsimWarning(UserWarning):
+    """A validity check that held in a run, or the error estimate's warning: the line that ``flexsim
+    run`` prints after ``flexsim: warning:``, issued with :func:`warnings.warn` when a run ends.
+    Attribute: ``kind`` (spin | slope | deflection | control_bandwidth | saturation | error_estimate,
+    docs/outputs.md)."""
+
+    def __init__(self, message, kind=""):
+        super().__init__(message)
+        self.kind = kind

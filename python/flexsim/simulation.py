@@ -6,12 +6,17 @@ the same code as ``flexsim run``; this file only shapes them for Python.
 
 import json
 import os
+import pathlib
 import re
+import warnings
 
 import numpy as np
 
 from . import _core
-from .errors import SolverError
+from .errors import FlexsimWarning, SolverError
+
+#: the integrator names a scene or Simulation takes (the C++ table, integrator.hpp)
+INTEGRATORS = tuple(_core.integrator_names())
 
 
 # The unit of each output column (docs/outputs.md, "Columns and units"): name patterns, the first
@@ -40,9 +45,10 @@ def fixed_step_method(integrator):
 class Result:
     """The output rows of a run: ``res.t``, ``res["tip_defl_1"]`` (float64 arrays), ``res.columns``,
     ``res.meta`` (what run.json holds), ``res.geometry`` (a frame a row, as geometry.bin),
-    ``res.to_pandas()``, ``res.save(dir)``; the unit of a column is ``column_unit(name)``."""
+    ``res.state`` (state.txt's text), ``res.to_pandas()``, ``res.save(dir)``, ``Result.load(dir)``;
+    the unit of a column is ``column_unit(name)``."""
 
-    def __init__(self, columns, rows, run_json, geometry_layout="", geometry=None):
+    def __init__(self, columns, rows, run_json, geometry_layout="", geometry=None, state=None):
         self.columns = list(columns)
         self.rows = rows                 # (rows, columns) float64
         #: (rows, points, 4) float32: every member's points (x0, y0, dx, dy in m) at each row,
@@ -51,7 +57,31 @@ class Result:
         self._geometry_layout = geometry_layout
         self._run_json = run_json
         self.meta = json.loads(run_json)
+        #: state.txt's text: where the run is at its last row, to continue it
+        #: (``Simulation.set_state(res)``, ``flexsim run SCENE --from DIR`` after ``save(DIR)``); None
+        #: for a folder without one
+        self.state = state
         self._index = {c: i for i, c in enumerate(self.columns)}
+
+    @classmethod
+    def load(cls, directory):
+        """The run in a folder that ``flexsim run`` or :meth:`save` wrote: timeseries.csv's rows (as
+        written, ``%.15g``), run.json, geometry.bin's frames (checked to be of the run beside them,
+        as ``flexsim view`` does) and state.txt, when they are there."""
+        d = pathlib.Path(directory)
+        run_json = (d / "run.json").read_text()
+        with open(d / "timeseries.csv") as f:
+            columns = f.readline().strip().split(",")
+        rows = np.loadtxt(d / "timeseries.csv", delimiter=",", skiprows=1, ndmin=2).reshape(-1, len(columns))
+        layout, geometry = "", None
+        if (d / "geometry.json").exists():
+            _core.check_run_files(os.fspath(d))   # the one check that the geometry is of these rows
+            head = (d / "geometry.json").read_text()
+            layout = head[:head.index('  "frames": ')]   # geometry_layout(): the header up to its frames
+            points = json.loads(head)["points"]
+            geometry = np.fromfile(d / "geometry.bin", dtype="<f4").reshape(-1, points, 4)
+        state = (d / "state.txt").read_text() if (d / "state.txt").exists() else None
+        return cls(columns, rows, run_json, layout, geometry, state)
 
     def __getitem__(self, column):
         try:
@@ -70,17 +100,23 @@ class Result:
         return self["t"]
 
     def to_pandas(self):
-        """A pandas DataFrame, one column per output column."""
+        """A pandas DataFrame indexed by time (the index ``t``, s), one column per other output column."""
         import pandas as pd
 
-        return pd.DataFrame(self.rows.copy(), columns=self.columns)
+        it = self._index["t"]
+        others = [c for c in self.columns if c != "t"]
+        return pd.DataFrame(np.delete(self.rows, it, axis=1), columns=others,
+                            index=pd.Index(self.rows[:, it].copy(), name="t"))
 
-    def save(self, directory):
-        """Writes DIR/timeseries.csv, DIR/run.json, and geometry.bin and geometry.json when there is
-        geometry: the files ``flexsim run`` writes (the same C++ writer), each appearing only when
-        complete, so that ``flexsim view DIR`` draws the run."""
+    def save(self, directory, force=False):
+        """Writes DIR/timeseries.csv, DIR/run.json, DIR/state.txt, and geometry.bin and
+        geometry.json when there is geometry: the files ``flexsim run`` writes (the same C++
+        writer), each appearing only when complete, so that ``flexsim view DIR`` draws the run and
+        ``flexsim run SCENE --from DIR`` continues it.  A folder holding another run raises
+        FolderError unless ``force=True``, which replaces it (the command line's folder rule)."""
         geometry = self.geometry if self.geometry is not None else np.zeros((0, 0, 4), np.float32)
-        _core.write_run(os.fspath(directory), self.columns, self.rows, self._run_json, self._geometry_layout, geometry)
+        _core.write_run(os.fspath(directory), self.columns, self.rows, self._run_json, self._geometry_layout, geometry,
+                        self.state or "", bool(force))
 
     def __repr__(self):
         return f"<flexsim.Result {self.meta['scene_name']!r}: {len(self)} rows, status {self.meta['status']}>"
@@ -89,7 +125,7 @@ class Result:
 class Simulation:
     """A scene made ready to integrate: the C++ run session of ``flexsim run``.
 
-    ``integrator`` (bdf | bdf-spgmr | adams | dopri5 | rk8), ``rtol``, ``t_end`` and ``output_dt``
+    ``integrator`` ({integrators}), ``rtol``, ``t_end`` and ``output_dt``
     override the scene's; ``state`` is ``"encke"`` (default) or ``"absolute"``, as
     ``flexsim run --state``; ``geometry=False`` computes and keeps no geometry frames (the
     scene's ``output.geometry_points: 0``: ``Result.geometry`` None).
@@ -107,6 +143,8 @@ class Simulation:
         self.solver = self._core.solver                   #: the forward dynamics' solver: 'articulated' or 'multipliers'
         #: the specified coordinates (locked or on ramps), the order of accel()'s multipliers
         self.specified = [c for c, m in coords if m in ("locked", "ramps")]
+
+    __doc__ = __doc__.format(integrators=" | ".join(INTEGRATORS))
 
     @staticmethod
     def _make_settings(integrator=None, rtol=None, state="encke", t_end=None, output_dt=None, geometry=True):
@@ -137,7 +175,7 @@ class Simulation:
             self._core = _core.Simulation(self.scene._core, self._make_settings(**s))
         else:
             self._core.reset()
-        self.advance(self._core.t_end)
+        self._advance(self._core.t_end, None, stacklevel=3)
         return self.result()
 
     # ---- stepping -----------------------------------------------------------------------------
@@ -169,6 +207,17 @@ class Simulation:
         """All rates at t (a new array)."""
         return self._core.state()[1]
 
+    def set_state(self, state):
+        """Continues from a state, as ``flexsim run SCENE --from DIR`` does: ``state`` is a Result
+        (its ``state``, e.g. ``Result.load(DIR)``) or state.txt's text.  The state's integrator,
+        tolerances and form apply, the ones given to this Simulation over them; its time, output
+        row, energy record and checks go on from there, and ``result()`` holds the rows after it.
+        A state of another scene or maneuver raises ValueError (this simulation is then reset)."""
+        text = state.state if isinstance(state, Result) else state
+        if not isinstance(text, str):
+            raise ValueError("set_state takes a Result with a state or state.txt's text")
+        self._core.set_state(text)
+
     def input(self, name):
         return self._core.input(name)
 
@@ -182,21 +231,30 @@ class Simulation:
         the way.  After set_input changed a force the integrator restarts at the current state
         (its history belongs to the old force).  Raises SolverError if the integrator fails.
         With ``wall_limit`` (s) it stops at the first step past that much wall time and returns
-        "interrupted" (advance continues from there)."""
+        "interrupted" (advance continues from there).  When the run ends (completed, failed or
+        refused), each validity warning is issued once as a FlexsimWarning (``warnings.warn``)."""
+        return self._advance(t, wall_limit, stacklevel=3)
+
+    def _advance(self, t, wall_limit, stacklevel):
         if wall_limit is not None and not float(wall_limit) > 0:
             raise ValueError("wall_limit must be > 0")
+        ended = ("completed", "failed", "refused")
+        was_over = self._core.status in ended
         status = self._core.advance(float(t), float(wall_limit or 0.0))
+        if status in ended and not was_over:   # the run's end: its warnings, once, as flexsim run prints them
+            for kind, message in self._core.warnings():
+                warnings.warn(FlexsimWarning(message, kind), stacklevel=stacklevel)
         if status in ("failed", "refused"):   # the integrator or the controller gave up
             msg = self._core.failure
             m = re.search(r"largest weighted local error in (\S+?)\)?[:,)]", msg + ")")
-            raise SolverError(msg, t=self._core.t, last_step=self._core.last_step,
+            raise SolverError(msg, t=self._core.failure_t, last_step=self._core.last_step,
                               component=m.group(1) if m else "", result=self.result())
         return status
 
     def result(self):
         """The rows so far (since the last reset or run) as a Result."""
         return Result(self._core.columns(), self._core.rows(), self._core.run_json(), self._core.geometry_layout(),
-                      self._core.geometry())
+                      self._core.geometry(), self._core.state_text())
 
     # ---- forward dynamics -----------------------------------------------------------------------
 

@@ -43,11 +43,18 @@ def test_run_equals_the_command_line(tmp_path, name, t_end, options):
         a.pop(k), b.pop(k)
     assert a == b and res.meta["status"] == "completed" and res.meta["t_reached"] == t_end
     assert res.columns == b["columns"] and res.t.dtype == np.float64 and res.t[-1] == t_end
-    df = res.to_pandas()
-    assert list(df.columns) == res.columns and np.array_equal(df["tip_defl_1"].to_numpy(), res["tip_defl_1"])
+    df = res.to_pandas()   # indexed by time
+    assert df.index.name == "t" and np.array_equal(df.index.to_numpy(), res.t)
+    assert list(df.columns) == [c for c in res.columns if c != "t"]
+    assert np.array_equal(df["tip_defl_1"].to_numpy(), res["tip_defl_1"])
+    assert df.loc[t_end, "tip_defl_1"] == res["tip_defl_1"][-1]
     # the geometry: the CLI's files byte for byte (the same kinematics and writer), and flexsim view draws it
     for f in ("geometry.bin", "geometry.json"):
         assert (tmp_path / "py" / f).read_bytes() == (tmp_path / "cli" / f).read_bytes(), f
+    # state.txt too, but its wall time (tests/python/test_continue.py continues it with --from)
+    state = [(tmp_path / d / "state.txt").read_text().splitlines() for d in ("py", "cli")]
+    assert [[x for x in s if not x.startswith("wall_time_s ")] for s in state] == [
+        [x for x in state[1] if not x.startswith("wall_time_s ")]] * 2
     head = json.loads((tmp_path / "py" / "geometry.json").read_text())
     assert res.geometry.shape == (len(res), head["points"], 4) and res.geometry.dtype == np.float32
     assert res.geometry.tobytes() == (tmp_path / "cli" / "geometry.bin").read_bytes()
@@ -106,10 +113,14 @@ def test_user_pd_controller_against_the_closed_form():
         x = phi @ x + gamma * u_exact
         worst = max(worst, abs(sim.q[ia] - x[0]), abs(sim.qd[ia] - x[1]) / w)
     print("PD: worst deviation from the sampled closed form", worst)
-    # the integration error over 500 restarts: 1.3e-8 at rtol 1e-10, 1.5e-10 at rtol 1e-12 (this
-    # scene); the bound leaves a factor 6.  A wrong inertia, a lost input or a force applied a step
-    # late would be off by 1e-3 or more.
+    # the integration error over 500 restarts at rtol 1e-12: 4.3e-11 (this scene); the bound leaves
+    # a factor 23.  A wrong inertia, a lost input or a force applied a step late would be off by
+    # 1e-3 or more.
     assert worst < 1e-9, worst
+    # docs/python.md states the measured figure: to the digits it shows
+    doc = " ".join((SOURCE / "docs" / "python.md").read_text().split())
+    said = re.search(r"meets the sampled closed form x_\{k\+1\} = Φx_k \+ Γu_k to (\S+) rad at rtol 1e-12", doc)
+    assert said and said.group(1) == f"{worst:.1e}", (said and said.group(1), worst)
     assert abs(x[0] - alpha_d) < 1e-3   # it did settle (critically damped, 5 s = 10 / omega)
     res = sim.result()
     assert len(res) == 501 and res["alpha_deg_1"][-1] == pytest.approx(np.degrees(sim.q[ia]), rel=1e-12)
@@ -130,7 +141,10 @@ def test_solver_failure_raises_solver_error():
     assert 0 < err.t < 1 and err.last_step > 0
     assert "left its range" in str(err) and "integrator failed at t =" in str(err)
     assert err.result.meta["status"] == "failed" and len(err.result) >= 1
-    assert err.result.t[-1] <= err.t
+    # e.t is the failure time, the message's (6 digits there), past the last row and the time
+    # the run stands at (sim.t: the last output time it reached)
+    said = float(re.search(r"integrator failed at t = (\S+) s", str(err)).group(1))
+    assert err.t == pytest.approx(said, rel=1e-5) and err.t > err.result.t[-1] == sim.t
     if "largest weighted local error in" in str(err):
         assert err.component and err.component in str(err)
 
@@ -236,7 +250,8 @@ def test_a_scene_without_geometry_saves_none(tmp_path):
     res = flexsim.Simulation(scene).run(t_end=0.2)
     assert res.geometry is None
     res.save(tmp_path / "py")
-    assert sorted(p.name for p in (tmp_path / "py").iterdir()) == ["run.json", "timeseries.csv"]
+    assert sorted(p.name for p in (tmp_path / "py").iterdir()) == ["run.json", "state.txt", "timeseries.csv"]
+    assert flexsim.Result.load(tmp_path / "py").geometry is None
     # geometry=False is the same switch on a scene with geometry: no frames, the same rows bit for bit
     full = flexsim.Scene.load(scene_path("cantilever.yaml"))
     off = flexsim.Simulation(full, geometry=False)
@@ -262,3 +277,31 @@ def test_fixed_step_method_is_the_integrators_own_rule():
             refused = "fixed steps" in str(err)
         assert fixed_step_method(name) == refused, name
     assert not fixed_step_method("no-such-method")
+
+
+def test_the_docstrings_integrator_list_is_the_cores():
+    # the names the core accepts, from its own refusal (integrator.hpp's table), against the docstring
+    with pytest.raises(ValueError) as e:
+        flexsim.Simulation(flexsim.Scene.load(scene_path("cantilever.yaml")), integrator="no-such-method")
+    names = re.search(r"\((.*)\)", str(e.value)).group(1).split(" | ")
+    assert list(flexsim.simulation.INTEGRATORS) == names
+    assert "``integrator`` (" + " | ".join(names) + ")" in " ".join(flexsim.Simulation.__doc__.split())
+
+
+def test_validity_warnings_reach_python_as_the_command_line_prints_them(tmp_path):
+    # fig8's controller is within a factor 5 of the lowest flexible mode: control_bandwidth
+    path = scene_path("fig8.yaml")
+    printed = [line.removeprefix("flexsim: warning: ") for line in
+               cli("run", path, "--out", tmp_path / "cli", "--t-end", 2).stderr.splitlines()
+               if line.startswith("flexsim: warning: ")]
+    sim = flexsim.Simulation(flexsim.Scene.load(str(path)), t_end=2)
+    with pytest.warns(flexsim.FlexsimWarning) as caught:
+        res = sim.run()
+    assert printed and [str(w.message) for w in caught] == printed
+    assert [w.message.kind for w in caught] == [w["kind"] for w in res.meta["warnings"]]
+    assert caught[0].filename == __file__   # issued at the caller's line
+    import warnings
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        sim.advance(5)   # the run has ended: its warnings are not issued again
+        flexsim.Simulation(flexsim.Scene.load(scene_path("case1.yaml")), t_end=2).run()   # a run without any
