@@ -44,45 +44,81 @@ class AttachDerivation:
         self.d = Derivation(parent_type, stiffening=stiffening)
 
     def derive(self):
-        d, pt = self.d, self.pt
+        """The blocks of MODEL.md §2 as SymPy expressions (self.out), in four steps: the
+        attachment point, the offset g and angle theta of the child, their derivatives, and the
+        values of the foreshortening's placeholders."""
+        d = self.d
         dx, dy, alpha = sp.symbols('dx dy alpha', real=True)
         dxt, dyt, alphat = sp.symbols('dx_t dy_t alpha_t', real=True)
-        L = d.length
-        if pt.kind == 'platform':
-            xa = dx
-            xi_a = dx / L + sp.Rational(1, 2)
-        else:
-            xa = L + dx
-            xi_a = (L + dx) / L
-        u = sum((_mode_function(m, 0, xi_a, d.modes) * e for m, e in zip(d.lmodes, d.eps)), sp.Integer(0))
-        v = sum((_mode_function(m, 0, xi_a, d.modes) * q for m, q in zip(d.tmodes, d.delta)), sp.Integer(0))
-        slope = sum((_mode_function(m, 1, xi_a, d.modes) * q for m, q in zip(d.tmodes, d.delta)), sp.Integer(0)) / L
-        ploc = [xa + u, v + dy]
-        theta_rel = slope + alpha           # theta - psi_p (kept relative: psi_p may be large)
-        # the foreshortening's G_jk(xi_a) and its xi-derivatives as placeholders G[jk][o] (below)
-        G = {}
+        joint, joint_t = [dx, dy, alpha], [dxt, dyt, alphat]
+        xa, xi_a = self._attachment_point(dx)
         if self.stiffening:
-            # the foreshortening's shift alone: C(x_a) = 1/(2L) sum delta_j delta_k (G_jk(xi_a) - G_jk(xi_0))
-            x0 = sp.Rational(1, 2) if pt.kind == 'platform' else 0
-            C = sp.Integer(0)
-            for ma in d.tmodes:
-                for mb in d.tmodes:
-                    if ma.index > mb.index:
-                        continue
-                    jk = (ma.index, mb.index)
-                    G[jk] = [sp.Symbol(f'Ga{o}_{jk[0]}_{jk[1]}') for o in range(4)]
-                    w = (1 if ma.index == mb.index else 2) * d.delta[ma.index - 1] * d.delta[mb.index - 1] / (2 * L)
-                    G0 = d.G_constant(jk, x0) if x0 else 0
-                    C += w * (G[jk][0] - G0)
-            flag = d.p['k_d'] if pt.kind == 'unit' and pt.telescopic else d.p['k_s']
-            ploc = [-flag * C, sp.Integer(0)]
-            theta_rel = sp.Integer(0)
+            G, ploc, theta_rel = self._foreshortening()
+        else:
+            G = {}
+            ploc, theta_rel = self._offset(xa, xi_a, dy, alpha)
         c, s = sp.cos(d.psi), sp.sin(d.psi)
         g = [c * ploc[0] - s * ploc[1], s * ploc[0] + c * ploc[1]]
         f = [g[0], g[1], (0 if self.stiffening else d.psi) + theta_rel]
+        B, RC, gamma = self._blocks(f, G, xi_a, joint, joint_t)
+        values, local_defs = self._placeholder_values(G, xi_a)
 
-        joint = [dx, dy, alpha]
-        joint_t = [dxt, dyt, alphat]
+        def fix(e):
+            if self.pt.kind == 'unit':
+                e = e.subs(dx, 0)
+            return e.xreplace(values) if values else e
+
+        self.out = {
+            'g': [fix(e) for e in g],
+            'ploc': [fix(e) for e in ploc],
+            'theta_rel': fix(theta_rel),
+            'B': [[fix(e) for e in row] for row in B],
+            'RC': [[fix(e) for e in row] for row in RC],
+            'gamma': [sp.expand(fix(e)) for e in gamma],
+            'joint': joint, 'joint_t': joint_t, 'locals': local_defs,
+        }
+        return self.out
+
+    def _attachment_point(self, dx):
+        """x_a on the parent (s on the platform, l_p + d_x on a unit) and xi_a = x_a / L on the
+        shapes' interval."""
+        L = self.d.length
+        if self.pt.kind == 'platform':
+            return dx, dx / L + sp.Rational(1, 2)
+        return L + dx, (L + dx) / L
+
+    def _offset(self, xa, xi_a, dy, alpha):
+        """g in the parent's frame, [x_a + u_p(x_a), v_p(x_a) + d_y], and theta - psi_p =
+        v_p'(x_a) + alpha (kept relative: psi_p may be large)."""
+        d = self.d
+        u = sum((_mode_function(m, 0, xi_a, d.modes) * e for m, e in zip(d.lmodes, d.eps)), sp.Integer(0))
+        v = sum((_mode_function(m, 0, xi_a, d.modes) * q for m, q in zip(d.tmodes, d.delta)), sp.Integer(0))
+        slope = sum((_mode_function(m, 1, xi_a, d.modes) * q for m, q in zip(d.tmodes, d.delta)), sp.Integer(0)) / d.length
+        return [xa + u, v + dy], slope + alpha
+
+    def _foreshortening(self):
+        """The foreshortening's shift alone, g = -T(psi_p) [k C(x_a), 0] with
+        C(x_a) = 1/(2L) sum delta_j delta_k (G_jk(xi_a) - G_jk(xi_0)), its G_jk(xi_a) and their
+        xi-derivatives as placeholders G[jk][o] (k the flag of the parent's material at x_a)."""
+        d, pt = self.d, self.pt
+        L = d.length
+        x0 = sp.Rational(1, 2) if pt.kind == 'platform' else 0
+        G, C = {}, sp.Integer(0)
+        for ma in d.tmodes:
+            for mb in d.tmodes:
+                if ma.index > mb.index:
+                    continue
+                jk = (ma.index, mb.index)
+                G[jk] = [sp.Symbol(f'Ga{o}_{jk[0]}_{jk[1]}') for o in range(4)]
+                w = (1 if ma.index == mb.index else 2) * d.delta[ma.index - 1] * d.delta[mb.index - 1] / (2 * L)
+                G0 = d.G_constant(jk, x0) if x0 else 0
+                C += w * (G[jk][0] - G0)
+        flag = d.p['k_d'] if pt.kind == 'unit' and pt.telescopic else d.p['k_s']
+        return G, [-flag * C, sp.Integer(0)], sp.Integer(0)
+
+    def _blocks(self, f, G, xi_a, joint, joint_t):
+        """B = df/d(joint), RC = df/dq~_p and gamma = sum_ab d^2 f/dy_a dy_b y'_a y'_b."""
+        d = self.d
         y = [q for q in d.z] + joint
         yt = [d.vel[q] for q in d.z] + joint_t
         # Total derivatives, through the placeholders G[jk][o] = d^o G_jk/dxi^o at xi_a (its chain
@@ -115,10 +151,13 @@ class AttachDerivation:
         assert all(row[0] == 0 and row[1] == 0 for row in RC), RC
         first = [sum((diff(fi, ya) * ta for ya, ta in zip(y, yt)), sp.Integer(0)) for fi in f]
         gamma = [sum((diff(fo, ya) * ta for ya, ta in zip(y, yt)), sp.Integer(0)) for fo in first]
+        return B, RC, gamma
 
-        # the placeholders' values: G_jk, phi_j' phi_k' and (phi_j' phi_k')' at xi_a.  On a unit
-        # (at the tip, xi_a = 1) numbers, put in; on the platform (xi_a = d_x/L + 1/2) the kernel's
-        # named values, in the bounded basis values at xi_a, each computed once ahead of the outputs
+    def _placeholder_values(self, G, xi_a):
+        """The placeholders' values: G_jk, phi_j' phi_k' and (phi_j' phi_k')' at xi_a.  On a unit
+        (at the tip, xi_a = 1) numbers, put in; on the platform (xi_a = d_x/L + 1/2) the kernel's
+        named values, in the bounded basis values at xi_a, each computed once ahead of the outputs."""
+        d, pt = self.d, self.pt
         values, local_defs = {}, []
         if G and pt.kind == 'platform':
             xa = sp.Symbol('xa', real=True)
@@ -139,19 +178,4 @@ class AttachDerivation:
                 v2 = [_number(m.value(1, 2)) for m in (ma, mb)]
                 values.update({Gj[0]: d.G_constant((a, b), 1), Gj[1]: v1[0] * v1[1],
                                Gj[2]: v2[0] * v1[1] + v1[0] * v2[1]})
-
-        def fix(e):
-            if pt.kind == 'unit':
-                e = e.subs(dx, 0)
-            return e.xreplace(values) if values else e
-
-        self.out = {
-            'g': [fix(e) for e in g],
-            'ploc': [fix(e) for e in ploc],
-            'theta_rel': fix(theta_rel),
-            'B': [[fix(e) for e in row] for row in B],
-            'RC': [[fix(e) for e in row] for row in RC],
-            'gamma': [sp.expand(fix(e)) for e in gamma],
-            'joint': joint, 'joint_t': joint_t, 'locals': local_defs,
-        }
-        return self.out
+        return values, local_defs
