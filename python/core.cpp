@@ -432,6 +432,8 @@ PYBIND11_MODULE(_core, m) {
 
   // the fixed-step rule (integrator.hpp): whether a method's setting is its step, not rtol
   m.def("fixed_step_method", py::overload_cast<const std::string&>(&fixed_step_method), py::arg("integrator"));
+  // the unit of an output column (output_rows.hpp), the viewer's and Python's one rule
+  m.def("column_unit", &column_unit, py::arg("column"));
   m.def("write_run", &write_run);
   // the one check that a folder's geometry is of the run beside it (run.hpp: read_run_files)
   m.def("check_run_files", [](const std::string& dir) { read_run_files(dir); }, py::arg("dir"));

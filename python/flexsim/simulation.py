@@ -14,21 +14,11 @@ from . import _core
 from .errors import SolverError
 
 
-# The unit of each output column (docs/outputs.md, "Columns and units"): name patterns, the first
-# that matches the whole name.
-UNITS = ((r"t", "s"), (r"orbits", "orbits"), (r"theta", "rad"), (r"(err_)?\w+_deg(_\d+)?", "deg"),
-         (r"energy_var_pct", "%"), (r"energy|energy_residual", "J"),
-         (r"r|s|x_e|y_e|err_s|platform_defl_(plus|minus|base)|(err_)?length_\d+|tip_defl_\d+|joint_[xy]_\d+", "m"),
-         (r"u_(pitch|alpha_\d+)", "N m"), (r"u_(s|length_\d+)", "N"))
-
-
 def column_unit(column):
     """The unit of an output column: ``column_unit("tip_defl_1") == "m"``, ``"deg"``, ``"J"``,
-    ... (docs/outputs.md); "" for a column it does not know."""
-    for pattern, unit in UNITS:
-        if re.fullmatch(pattern, column):
-            return unit
-    return ""
+    ... (docs/outputs.md); "" for a column it does not know.  The C++ rule (output_rows.hpp),
+    which flexsim view's plots also use."""
+    return _core.column_unit(column)
 
 
 def fixed_step_method(integrator):

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <regex>
+#include <utility>
 
 #include "flexsim/kinematics.hpp"
 
@@ -19,6 +21,25 @@ bool frame_from_name(const std::string& name, GeometryFrame* f) {
   else if (name == "inertial") *f = GeometryFrame::Inertial;
   else return false;
   return true;
+}
+
+std::string column_unit(const std::string& column) {
+  // name patterns, the first that matches the whole name
+  static const std::vector<std::pair<std::regex, std::string>> units = [] {
+    std::vector<std::pair<std::regex, std::string>> u;
+    for (const auto& [pattern, unit] : std::vector<std::pair<const char*, const char*>>{
+             {"t", "s"}, {"orbits", "orbits"}, {"theta", "rad"}, {"(err_)?\\w+_deg(_\\d+)?", "deg"},
+             {"energy_var_pct", "%"}, {"energy|energy_residual", "J"},
+             {"r|s|x_e|y_e|err_s|platform_defl_(plus|minus|base)|(err_)?length_\\d+|tip_defl_\\d+|joint_[xy]_\\d+", "m"},
+             {"u_(pitch|alpha_\\d+)", "N m"}, {"u_(s|length_\\d+)", "N"}}) {
+      u.emplace_back(std::regex(pattern), unit);
+    }
+    return u;
+  }();
+  for (const auto& [pattern, unit] : units) {
+    if (std::regex_match(column, pattern)) return unit;
+  }
+  return "";
 }
 
 OutputRows::OutputRows(const Model& m) : m_(m), ws0_(m) {

@@ -21,6 +21,11 @@ enum class GeometryFrame { Lvlh, Inertial };
 const char* frame_name(GeometryFrame f);
 bool frame_from_name(const std::string& name, GeometryFrame* f);
 
+/// The unit of an output column (docs/outputs.md, "Columns and units"): column_unit("tip_defl_1")
+/// == "m", "deg", "J", "N m", ...; "" for a column it does not know (--full's q_NAME, qd_NAME).
+/// The one rule: flexsim view's plots and the Python module's column_unit() ask it.
+std::string column_unit(const std::string& column);
+
 /// What a run writes besides the physical columns: a scene's `output:` section, or the command line.
 struct OutputSettings {
   int geometry_points = 16;   ///< points of every beam in geometry.bin (>= 2), 0: no geometry
