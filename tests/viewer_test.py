@@ -9,7 +9,8 @@ On a short run of case 1 (600 s): the page loads without console errors or excep
 the drawn tip of the last unit is where the CSV's x_e, y_e put it (the pixel at the page's own
 transform of that point, zoomed to 40 px/m, has the tip's colour, one 14 px away has not); scrubbing to the end
 changes the picture (and the tip is where the CSV's last row puts it); play advances time.  The
-frame rate while playing is printed as a benchmark figure (not asserted).
+frame rate while playing is printed as a benchmark figure (not asserted).  Each scenario is a function,
+called in turn by main() on one browser tab (Test).
 
 Runs still going or killed (run.json says running; geometry.bin.partial, timeseries.csv.partial):
 a run SIGKILLed after some frames is drawn up to its last whole frame that has its row (counted
@@ -154,385 +155,465 @@ def png_pixels(data):
         prev = line
     return w, h, rows
 
+class Test:
+    """One run of this test: the flexsim binary, the source tree, a scratch folder, the browser's
+    page (one tab, its session) and the checks' failures."""
+
+    def __init__(self, exe, src, tmp):
+        self.exe, self.src, self.tmp = exe, src, tmp
+        self.case1 = str(src / "scenes/case1.yaml")
+        self.failures = []
+        self.browser = Browser(tmp / "profile")
+
+    def check(self, ok, what):
+        print(("ok   " if ok else "FAIL ") + what)
+        if not ok:
+            self.failures.append(what)
+
+    def open_tab(self):
+        b = self.browser
+        target = b.send("Target.createTarget", {"url": "about:blank"})["targetId"]
+        self.s = b.send("Target.attachToTarget", {"targetId": target, "flatten": True})["sessionId"]
+        for domain in ("Runtime", "Log", "Page"):
+            b.send(domain + ".enable", session=self.s)
+        b.send("Emulation.setDeviceMetricsOverride",
+               {"width": 1280, "height": 900, "deviceScaleFactor": 1, "mobile": False}, session=self.s)
+        # the texts drawn on the picture, as the canvas receives them (not as the page reports them)
+        b.send("Page.addScriptToEvaluateOnNewDocument", {"source": """
+            window.__texts = [];
+            const fillText = CanvasRenderingContext2D.prototype.fillText;
+            CanvasRenderingContext2D.prototype.fillText = function (t, x, y) {
+              if (this.canvas.id === "scene") window.__texts.push([String(t), x, y, this.textAlign]);
+              return fillText.apply(this, arguments);
+            };"""}, session=self.s)
+
+    def navigate(self, page):   # the load events of earlier pages (a followed page reloads itself) are not this one's
+        b = self.browser
+        b.events = [e for e in b.events if e.get("method") != "Page.loadEventFired"]
+        b.send("Page.navigate", {"url": pathlib.Path(page).resolve().as_uri()}, session=self.s)
+        b.wait_event("Page.loadEventFired")
+
+    def js(self, expr):
+        r = self.browser.send("Runtime.evaluate", {"expression": expr, "returnByValue": True, "awaitPromise": True},
+                              session=self.s)
+        if "exceptionDetails" in r:
+            raise RuntimeError(f"{expr}: {r['exceptionDetails']}")
+        return r["result"].get("value")
+
+    def poll(self, expr, deadline, what):
+        """the first true value of expr within `deadline` s (0.25 s apart; a page reloading meanwhile is
+        asked again), else a failed check and None"""
+        end = time.time() + deadline
+        while time.time() < end:
+            try:
+                v = self.js(expr)
+                if v:
+                    return v
+            except RuntimeError:   # its context went with a reload
+                pass
+            time.sleep(0.25)
+        self.check(False, f"{what}: not within {deadline} s")
+        return None
+
+    def screenshot(self, x, y, w, h):
+        r = self.browser.send("Page.captureScreenshot", {"format": "png", "clip": {"x": x, "y": y, "width": w,
+                                                                                 "height": h, "scale": 1}}, session=self.s)
+        return base64.b64decode(r["data"])
+
+    def pixel_at(self, px, py):   # the page's pixel at page coordinates (px, py), from a screenshot
+        return png_pixels(self.screenshot(round(px), round(py), 1, 1))[2][0][0]
+
+    def tip_color(self):
+        return tuple(int(self.js("flexsimView.tipColor")[i:i + 2], 16) for i in (1, 3, 5))
+
+    def flexsim(self, *args, **kw):
+        return subprocess.run([str(self.exe), *map(str, args)], **kw)
+
+
+def near(c, color, by=40):
+    return max(abs(a - b) for a, b in zip(c, color)) <= by
+
+
+def in_lvlh(row, x, y):   # a point of the CSV in F_1 (x_e, y_e; joint_x_k, joint_y_k), turned by the pitch into the local vertical frame
+    p = math.radians(float(row["pitch_deg"]))
+    xe, ye = float(row[x]), float(row[y])
+    return math.cos(p) * xe - math.sin(p) * ye, math.sin(p) * xe + math.cos(p) * ye
+
+
+def tip_in_lvlh(row):
+    return in_lvlh(row, "x_e", "y_e")
+
+
+def tip_pixel_check(t, row, label):
+    # zoomed to 40 px/m about the CSV's tip: the tip's disc (5 px) then bounds the error at
+    # 0.12 m, the 14 px test at 0.35 m (a tip drawn without its 1 m deflection would be 40 px off)
+    x, y = tip_in_lvlh(row)
+    t.js(f"flexsimView.setView({x}, {y}, 40)")
+    px, py = t.js(f"flexsimView.worldToPage({x}, {y})")
+    w, h, pix = png_pixels(t.screenshot(round(px) - 20, round(py) - 20, 41, 41))
+    color = t.tip_color()
+    t.check(near(pix[20][20], color), f"{label}: the pixel at the CSV's tip ({x:.3f}, {y:.3f}) m -> ({px:.1f}, {py:.1f}) "
+                                      f"px has the tip's colour: {pix[20][20]}")
+    t.check(not near(pix[20][34], color) and not near(pix[6][20], color),
+            f"{label}: 14 px beside it has not: {pix[20][34]}, {pix[6][20]}")
+    drawn = t.js("flexsimView.tipWorld()")
+    t.check(math.hypot(drawn[0] - x, drawn[1] - y) < 1e-4,
+            f"{label}: the drawn tip {drawn} is the CSV's within 1e-4 m (float32 geometry)")
+    t.js("flexsimView.fit()")
+
+
+def case1_page(t):
+    """A short run of case 1 viewed: the page holds its frames; the tip at t = 0 is the CSV's."""
+    run = t.tmp / "case1"
+    t.flexsim("run", t.case1, "--t-end", "600", "--out", run, "--force", check=True, stderr=subprocess.DEVNULL)
+    t.flexsim("view", run, check=True, stderr=subprocess.DEVNULL)
+    with open(run / "timeseries.csv") as f:
+        rows = list(csv.DictReader(f))
+    page = run / "view.html"
+    print(f"view.html: {page.stat().st_size / 1e6:.2f} MB, {len(rows)} frames")
+    t.navigate(page)
+    t.check(t.js("flexsimView.frames") == len(rows), f"the page holds the run's {len(rows)} frames")
+    tip_pixel_check(t, rows[0], "t = 0")
+    return run, rows
+
+
+def subtitle_check(t, label, want, not_want, rows_want, rows_not):
+    sub = t.js("document.getElementById('subtitle').textContent")
+    keys = t.js("[...document.querySelectorAll('#metatable tr')].map((r) => r.cells[0].textContent)")
+    t.check(want in sub and not_want not in sub, f"{label}: the subtitle says {want!r}, not {not_want!r}: {sub!r}")
+    t.check(all(k in keys for k in rows_want) and not any(k in keys for k in rows_not),
+            f"{label}: the table shows {rows_want}, not {rows_not}: {keys}")
+
+
+def step_control(t, run):
+    """The subtitle and table say the step control that applies: rtol for bdf, the step for exp-adams."""
+    run_json = json.loads((run / "run.json").read_text())
+    t.check(run_json["integrator"] == "bdf" and run_json["max_step"] == 0, "case 1 runs bdf without a max_step")
+    subtitle_check(t, "bdf", f"bdf, rtol {run_json['rtol']:g},", "fixed step", ["rtol"], ["max_step"])
+    # exp-adams takes fixed steps (docs/numerics.md): its max_step is its step, it has no tolerance
+    ea = t.tmp / "exp_adams"
+    t.flexsim("run", t.case1, "--t-end", "100", "--integrator", "exp-adams", "--max-step", "0.008", "--out", ea,
+              check=True, stderr=subprocess.DEVNULL)
+    t.flexsim("view", ea, check=True, stderr=subprocess.DEVNULL)
+    t.navigate(ea / "view.html")
+    subtitle_check(t, "exp-adams", "exp-adams, fixed step of at most 0.008 s,", "rtol", ["max_step"], ["rtol"])
+    t.navigate(run / "view.html")
+
+
+def number(text):   # a label's value, or None if it is not a plain number
+    try:
+        return float(text)
+    except ValueError:
+        return None
+
+
+def scene_box(t):   # the picture's canvas: page left and top of its content, its width and height
+    return t.js("(() => { const c = document.getElementById('scene'), r = c.getBoundingClientRect();"
+                " return [r.left + c.clientLeft, r.top + c.clientTop, c.width, c.height]; })()")
+
+
+def grid(t, rows):
+    """The grid: its axes named in metres, and each labelled line drawn (a grid-coloured pixel) where the
+    label's value falls at the scale and place measured from two CSV points drawn where the page puts them."""
+    tip, joint = tip_in_lvlh(rows[0]), in_lvlh(rows[0], "joint_x_1", "joint_y_1")
+    t.js("flexsimView.setFrame(0); flexsimView.fit(); window.__texts = []; flexsimView.fit()")
+    tp, jp = t.js(f"flexsimView.worldToPage({tip[0]}, {tip[1]})"), t.js(f"flexsimView.worldToPage({joint[0]}, {joint[1]})")
+    t.check(near(t.pixel_at(*tp), t.tip_color()) and near(t.pixel_at(*jp), (0x44, 0x44, 0x44)),
+            f"the whole-run view: the CSV's tip and joint are drawn at {tp} and {jp} (red, dark grey)")
+    ppm = math.hypot(tp[0] - jp[0], tp[1] - jp[1]) / math.hypot(tip[0] - joint[0], tip[1] - joint[1])
+    texts = t.js("window.__texts")
+    c0 = scene_box(t)
+    titles = [s for s, *_ in texts if "(m)" in s]
+    t.check(any(s.startswith("\u2191 x (m), local vertical") for s in titles) and
+            any(s.startswith("\u2190 y (m), orbit direction") for s in titles),
+            f"the axes are named, in metres, as geometry.json's lvlh frame is: {titles}")
+    step = t.js("flexsimView.gridStep")
+    t.check(any(s.endswith(f"grid {step:g} m") for s in titles) and 60 <= step * ppm < 150,
+            f"the grid's step, {step:g} m, is said and is {step * ppm:.0f} px at the {ppm:.2f} px/m of the drawn points")
+    # a label is drawn 1.5 px above (x) or right of (y) its line, on the left and bottom edges
+    left = [(number(s), round(y + 1.5)) for s, x, y, a in texts if x == 3 and number(s) is not None]
+    bottom = [(number(s), round(x - 2.5)) for s, x, y, a in texts if y == c0[3] - 4 and number(s) is not None]
+    t.check(len(left) >= 3 and len(bottom) >= 3, f"{len(left)} labels of x on the left edge, {len(bottom)} of y at the bottom")
+    lines = {(0xe3, 0xe3, 0xe3), (0xc4, 0xc4, 0xc4)}
+    tp0 = t.js(f"flexsimView.worldToCanvas({tip[0]}, {tip[1]})")
+    bad = []
+    for v, row in left:   # the line labelled x = v: where the drawn points put x = v (ppm from the tip), drawn there
+        want = tp0[1] - (v - tip[0]) * ppm
+        line = t.pixel_at(c0[0] + 40, c0[1] + row)
+        if abs(row + 0.5 - want) > 1.5 or line not in lines:
+            bad.append(("x", v, row, round(want, 1), line))
+    for v, col in bottom:
+        want = tp0[0] - (v - tip[1]) * ppm
+        line = t.pixel_at(c0[0] + col, c0[1] + c0[3] - 36)
+        if abs(col + 0.5 - want) > 1.5 or line not in lines:
+            bad.append(("y", v, col, round(want, 1), line))
+    t.check(not bad, f"each labelled grid line is drawn at its coordinate (within 1.5 px) in metres: {bad}")
+    between = t.pixel_at(c0[0] + 40, c0[1] + left[-1][1] + round(step * ppm / 2))   # below the top line
+    t.check(between == (255, 255, 255), f"half a step from a grid line, the background: {between}")
+
+
+def scrub_and_play(t, rows, shot):
+    """Scrubbing to the end changes the picture, the tip is the CSV's last; play advances time; the frame
+    rate while playing is printed (a benchmark figure, not a timed test); --screenshot's picture."""
+    rect = t.js("(() => { const r = document.getElementById('scene').getBoundingClientRect();"
+                " return [r.left, r.top, r.width, r.height]; })()")
+    first = t.screenshot(*rect)
+    t.js("flexsimView.setFrame(flexsimView.frames - 1)")
+    t.check(t.js("flexsimView.time") == float(rows[-1]["t"]), "scrubbed to the last frame")
+    t.check(t.screenshot(*rect) != first, "scrubbing to the end changes the picture")
+    tip_pixel_check(t, rows[-1], "the end")
+    t.js("flexsimView.setFrame(0)")
+    t.js("flexsimView.setSpeed(10); flexsimView.play()")
+    time.sleep(0.5)
+    t1 = t.js("flexsimView.time")
+    t.check(t.js("flexsimView.playing") and t1 > 0, f"play advances time: t = {t1} s after 0.5 s at 10x")
+    n0, w0 = t.js("flexsimView.drawn"), time.time()
+    time.sleep(2.0)
+    n1, w1 = t.js("flexsimView.drawn"), time.time()
+    t.js("flexsimView.pause()")
+    print(f"BENCHMARK viewer frame rate, case 1 ({t.js('flexsimView.points')} points a frame): "
+          f"{(n1 - n0) / (w1 - w0):.1f} frames/s headless")
+    if shot:
+        t.js("flexsimView.setFrame(Math.round(flexsimView.frames * 0.3)); flexsimView.setMagnification(20)")
+        r = t.browser.send("Page.captureScreenshot", {"format": "png"}, session=t.s)
+        pathlib.Path(shot).write_bytes(base64.b64decode(r["data"]))
+
+
+def whole_rows(d):   # the lines of timeseries.csv.partial that end with a newline
+    text = (d / "timeseries.csv.partial").read_text()
+    return list(csv.DictReader(text[:text.rfind("\n") + 1].splitlines()))
+
+
+def frame_bytes(d):
+    return json.loads((d / "geometry.json").read_text())["frame_bytes"]
+
+
+def folder_state(d):
+    return sorted((p.name, p.stat().st_size, p.stat().st_mtime_ns) for p in d.iterdir())
+
+
+def view_partial(t, d, label, expect_frames, expect_rows):
+    """flexsim view on a partial run: exit 0, partial on stdout, the page beside the folder,
+    drawing `expect_frames` frames, the last at the tip of expect_rows[-1]."""
+    before = folder_state(d)
+    r = t.flexsim("view", d, capture_output=True, text=True)
+    page = d.parent / (d.name + ".view.html")
+    t.check(r.returncode == 0 and "partial" in r.stdout and "killed" in r.stdout,
+            f"{label}: flexsim view exits 0 and says on stdout the run is partial: {r.stdout.strip()!r} {r.stderr.strip()!r}")
+    t.check(folder_state(d) == before and page.exists(),
+            f"{label}: nothing written into the run folder; the page is {page.name} beside it")
+    t.navigate(page)
+    t.check(t.js("flexsimView.partial") is True and t.js("flexsimView.frames") == expect_frames,
+            f"{label}: the page holds the {expect_frames} whole frames with their rows: {t.js('flexsimView.frames')}")
+    note = t.js("document.getElementById('partial').hidden ? '' : document.getElementById('partial').textContent")
+    t_last = float(expect_rows[-1]["t"])
+    t.check("Partial run" in note and "still going or was killed" in note and f"t = {t_last:g} s" in note,
+            f"{label}: the page says plainly it is partial, to t = {t_last:g} s: {note!r}")
+    t.js("flexsimView.setFrame(flexsimView.frames - 1)")
+    t.check(t.js("flexsimView.time") == t_last, f"{label}: its last frame is at the last row's t = {t_last:g} s")
+    tip_pixel_check(t, expect_rows[-1], f"{label}, the last frame")
+
+
+def killed_run(t):
+    """A run SIGKILLed after some frames: drawn to its last whole frame with its row; the same with its last
+    frame cut in half and half a row appended: to the frame before.  Returns the folder and its frames."""
+    killed = t.tmp / "killed"
+    # no --checkpoint-every: geometry.json counts the first frame only, the frames follow in 64 KiB of rows
+    proc = subprocess.Popen([str(t.exe), "run", t.case1, "--t-end", "100000", "--out", str(killed)],
+                            stderr=subprocess.DEVNULL)
+    while proc.poll() is None and len(whole_rows(killed) if (killed / "run.json").exists() else []) < 200:
+        time.sleep(0.05)
+    proc.kill()   # SIGKILL: this test's own run, by its pid
+    proc.wait()
+    rows_k = whole_rows(killed)
+    frames_k = min((killed / "geometry.bin.partial").stat().st_size // frame_bytes(killed), len(rows_k))
+    t.check(json.loads((killed / "run.json").read_text())["status"] == "running" and
+            json.loads((killed / "geometry.json").read_text())["frames"] < frames_k,
+            f"killed: run.json says running, its header counts fewer frames than the {frames_k} written")
+    view_partial(t, killed, "killed", frames_k, rows_k[:frames_k])
+    cut = t.tmp / "cut"
+    shutil.copytree(killed, cut)
+    with open(cut / "geometry.bin.partial", "r+b") as f:
+        f.truncate((frames_k - 1) * frame_bytes(cut) + frame_bytes(cut) // 2)
+    with open(cut / "timeseries.csv.partial", "a") as f:
+        f.write("123456,0.5")
+    view_partial(t, cut, "a half frame and a half row", frames_k - 1, rows_k[:frames_k - 1])
+    return killed, frames_k
+
+
+def view_while_running(t, live):
+    """flexsim view again and again while a run goes on: its frames so far each time (beyond its header's
+    first one).  Returns the frames seen, the last partial page's and whether a view found the run ended."""
+    proc = subprocess.Popen([str(t.exe), "run", t.case1, "--t-end", "2000", "--out", str(live)], stderr=subprocess.DEVNULL)
+    seen = []
+    last_page = None   # the frames of the last live.view.html written (a view that read the run as partial)
+    overtaken = False  # a view that found the run ended: live.view.html then leads to live/view.html
+    while proc.poll() is None:
+        try:
+            started = (live / "run.json").exists() and whole_rows(live)
+        except FileNotFoundError:   # the run ended between the two: its rows are timeseries.csv now
+            started = False
+        if started:
+            r = t.flexsim("view", live, capture_output=True, text=True)
+            frames_said = int(r.stdout.split(" frames")[0].rsplit(" ", 1)[1]) if "partial" in r.stdout else None
+            if frames_said is not None:   # also a view that the run's end overtook: its page is the newest
+                last_page = frames_said
+            overtaken = overtaken or "now leads to" in r.stdout
+            if proc.poll() is None:   # still running when the view ended
+                t.check(r.returncode == 0 and frames_said is not None and r.stderr.strip() == str(live) + ".view.html",
+                        f"live: flexsim view while running: {r.stdout.strip()!r} {r.stderr.strip()!r}")
+                if frames_said is not None:
+                    seen.append(frames_said)
+        time.sleep(0.2)
+    t.check(proc.returncode == 0 and len(seen) >= 2 and seen == sorted(seen) and seen[-1] > 1,
+            f"live: viewed {len(seen)} times while running, frames {seen} so far each time")
+    return last_page, overtaken
+
+
+def live_run(t):
+    """A run viewed while it runs is undisturbed (its files an undisturbed run's, byte for byte), its last page
+    drawn so far; once it has ended, flexsim view makes DIR.view.html lead to DIR/view.html."""
+    live, ref = t.tmp / "live", t.tmp / "live_ref"
+    last_page, overtaken = view_while_running(t, live)
+    t.flexsim("run", t.case1, "--t-end", "2000", "--out", ref, check=True, stderr=subprocess.DEVNULL)
+    for name in ("timeseries.csv", "geometry.bin", "geometry.json"):
+        t.check((live / name).read_bytes() == (ref / name).read_bytes(), f"live: its {name} is an undisturbed run's, byte for byte")
+    with open(ref / "timeseries.csv") as f:
+        rows_ref = list(csv.DictReader(f))
+    t.navigate(live.parent / "live.view.html")
+    if overtaken:   # the last view read the run ended, wrote its page and made live.view.html lead there
+        n = t.poll("location.pathname.endsWith('/live/view.html') && window.flexsimView && flexsimView.partial === false"
+                   " && flexsimView.frames", 30, "live: live.view.html leads to live/view.html")
+        t.check(n == len(rows_ref), f"live: a view found the run ended: live.view.html leads to its page, {len(rows_ref)} frames: {n}")
+    else:
+        n = t.js("flexsimView.frames")
+        t.check(t.js("flexsimView.partial") is True and n == last_page,
+                f"live: the last page written while running holds {last_page} frames: {n}")
+    t.js("flexsimView.setFrame(flexsimView.frames - 1)")
+    tip_pixel_check(t, rows_ref[n - 1], "live, the last frame of the last page")
+    # the page of the run while it ran, once the run has ended: flexsim view replaces it by one that leads to the run's own
+    r = t.flexsim("view", live, capture_output=True, text=True)
+    t.check(r.returncode == 0 and f"{live}.view.html: the page of the run while it ran, now leads to {live}/view.html" in r.stdout,
+            f"ended: flexsim view of the finished run says the page beside it now leads to its own: {r.stdout.strip()!r}")
+    t.navigate(live.parent / "live.view.html")
+    here = t.poll("location.pathname.endsWith('/live/view.html') && window.flexsimView && flexsimView.partial === false"
+                  " && flexsimView.frames", 30, "ended: live.view.html leads to live/view.html")
+    t.check(here == len(rows_ref), f"ended: live.view.html leads to the finished run's page, {len(rows_ref)} frames: {here}")
+
+
+def start_following(t, follow):
+    """A real run of case 1 (8000 s, about 10 s of wall time: some rewrites of the page at 2 s) and two followers
+    of it; the second (--out b.html) stopped by SIGINT: exit 130, said.  Returns the run and the first follower."""
+    proc = subprocess.Popen([str(t.exe), "run", t.case1, "--t-end", "8000", "--out", str(follow)], stderr=subprocess.DEVNULL)
+    end = time.time() + 60
+    while not (follow / "run.json").exists() and time.time() < end:
+        time.sleep(0.05)
+    fa = subprocess.Popen([str(t.exe), "view", "--follow", str(follow)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    fb = subprocess.Popen([str(t.exe), "view", "--follow", str(follow), "--out", str(t.tmp / "b.html")],
+                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    end = time.time() + 60
+    while not ((t.tmp / "follow.view.html").exists() and (t.tmp / "b.html").exists()) and time.time() < end:
+        time.sleep(0.05)
+    fb.send_signal(signal.SIGINT)   # this test's own follower, by its pid
+    out_b, _ = fb.communicate(timeout=60)
+    t.check(fb.returncode == 130 and "following stopped by SIGINT" in out_b and "no longer reloads" in out_b,
+            f"follow, Ctrl-C: exit 130, said on stdout: {fb.returncode} {out_b.strip()!r}")
+    return proc, fa
+
+
+def follow_run(t):
+    """flexsim view --follow: the open page reloads itself with more frames, keeping its magnification, plots and
+    newest frame (polled, 60 s deadlines); when the run ends the follower
+    exits 0 and the page lands on the finished run's, byte for byte what flexsim view writes of it."""
+    follow, live_page = t.tmp / "follow", t.tmp / "follow.view.html"
+    proc, fa = start_following(t, follow)
+    t.navigate(live_page)
+    t.check(t.js("flexsimView.following") is True and t.js("flexsimView.frame") == t.js("flexsimView.frames") - 1,
+            "follow: the page follows the run, at its newest frame")
+    n0 = t.js("flexsimView.frames")
+    t.js("flexsimView.setMagnification(20); flexsimView.setPlots(['pitch_deg', 'beta_deg_1']); flexsimView.saveState();"
+         " window.__notReloaded = true")
+    n1 = t.poll("window.__notReloaded === undefined && window.flexsimView && flexsimView.frames", 60, "follow: a reload")
+    if n1:
+        t.check(n1 > n0 and t.js("flexsimView.magnification") == 20 and t.js("flexsimView.plots") == ["pitch_deg", "beta_deg_1"]
+                and t.js("flexsimView.frame") == n1 - 1,
+                f"follow: reloaded by itself with more frames ({n0} -> {n1}), the magnification, plots and newest frame kept")
+    out_a, err_a = fa.communicate(timeout=300)
+    proc.wait()
+    t.check(fa.returncode == 0 and "following: " in out_a and "the run has ended (completed" in out_a and
+            f"{live_page} leads there" in out_a and err_a.strip() == f"{follow}/view.html",
+            f"follow: exit 0 when the run ended, said on stdout: {fa.returncode} {out_a.strip()!r} {err_a.strip()!r}")
+    with open(follow / "timeseries.csv") as f:
+        final = list(csv.DictReader(f))
+    # the open page ends on the finished run's page, the same as flexsim view of the finished run writes
+    here = t.poll("location.pathname.endsWith('/follow/view.html') && window.flexsimView && flexsimView.partial === false"
+                  " && flexsimView.frames", 60, "follow: the open page leads to the finished run's page")
+    t.check(here == len(final) and t.js("flexsimView.magnification") == 20 and t.js("flexsimView.frame") == len(final) - 1,
+            f"follow: the open page is the finished run's ({here} frames of {len(final)}), magnification and last frame kept")
+    t.flexsim("view", follow, "--out", t.tmp / "again.html", check=True, capture_output=True)
+    t.check((follow / "view.html").read_bytes() == (t.tmp / "again.html").read_bytes(),
+            "follow: its final page is byte for byte flexsim view's of the finished run")
+
+
+def follow_stopped(t, killed, frames_k):
+    """The Ctrl-C'd follower's page and a page whose follower stopped without a word (its written time put 60 s
+    back): neither reloads itself (their interval is 2 s), and each says why; a killed run, followed: exit 1,
+    its page says so; no run: exit 2."""
+    text = (t.tmp / "b.html").read_text()
+    at = text.index('"follow": {"interval_s": ')
+    stale = re.sub(r'"written": ([0-9.e+]+)', lambda m: f'"written": {float(m.group(1)) - 60!r}', text[at:], count=1)
+    (t.tmp / "stale.html").write_text(text[:at] + re.sub(r'"ended": "', '"ended": null, "was": "', stale, count=1))
+    for name, flag, said in (("b.html", "following", "Following stopped by SIGINT"),
+                             ("stale.html", "stale", "No longer followed: flexsim view --follow last wrote this page")):
+        t.navigate(t.tmp / name)
+        t.js("window.__notReloaded = true")
+        note = t.js("document.getElementById('partial').textContent")
+        t.check(t.js("flexsimView.following") is False and (flag == "following" or t.js("flexsimView.stale") is True) and
+                said in note, f"follow, {name}: the page no longer follows, and says why: {note!r}")
+        time.sleep(5)
+        t.check(t.js("window.__notReloaded") is True, f"follow, {name}: the page has not reloaded itself in 5 s")
+    r = t.flexsim("view", "--follow", killed, capture_output=True, text=True, timeout=120)
+    t.check(r.returncode == 1 and "it was killed" in r.stdout, f"follow, a killed run: exit 1, said: {r.stdout.strip()!r}")
+    t.navigate(killed.parent / "killed.view.html")
+    note = t.js("document.getElementById('partial').textContent")
+    t.check(t.js("flexsimView.following") is False and "no process writes the run: it was killed" in note and
+            t.js("flexsimView.frames") == frames_k, f"follow, a killed run: the page keeps its {frames_k} frames and says why: {note!r}")
+    r = t.flexsim("view", "--follow", t.tmp / "nothing", capture_output=True, text=True, timeout=60)
+    t.check(r.returncode == 2 and "nothing/run.json: cannot read" in r.stderr, f"follow, no run: exit 2, {r.stderr.strip()!r}")
+
+
+def console_errors(t):
+    errors = [e for e in t.browser.events
+              if e.get("method") == "Runtime.exceptionThrown"
+              or (e.get("method") == "Runtime.consoleAPICalled" and e["params"]["type"] in ("error", "assert"))
+              or (e.get("method") == "Log.entryAdded" and e["params"]["entry"]["level"] == "error")]
+    t.check(not errors, f"no console errors or exceptions ({json.dumps(errors)[:500]})")
+
 
 def main():
     exe, src = pathlib.Path(sys.argv[1]), pathlib.Path(sys.argv[2])
     keep = sys.argv[sys.argv.index("--keep") + 1] if "--keep" in sys.argv else None
     shot = sys.argv[sys.argv.index("--screenshot") + 1] if "--screenshot" in sys.argv else None
     tmp = pathlib.Path(keep or tempfile.mkdtemp(prefix="flexsim_view_"))
-    failures = []
-
-    def check(ok, what):
-        print(("ok   " if ok else "FAIL ") + what)
-        if not ok:
-            failures.append(what)
-
-    run = tmp / "case1"
-    subprocess.run([str(exe), "run", str(src / "scenes/case1.yaml"), "--t-end", "600", "--out", str(run), "--force"],
-                   check=True, stderr=subprocess.DEVNULL)
-    subprocess.run([str(exe), "view", str(run)], check=True, stderr=subprocess.DEVNULL)
-    with open(run / "timeseries.csv") as f:
-        rows = list(csv.DictReader(f))
-    page = (run / "view.html").resolve()
-    print(f"view.html: {page.stat().st_size / 1e6:.2f} MB, {len(rows)} frames")
-
-    browser = Browser(tmp / "profile")
+    t = Test(exe, src, tmp)
     try:
-        target = browser.send("Target.createTarget", {"url": "about:blank"})["targetId"]
-        s = browser.send("Target.attachToTarget", {"targetId": target, "flatten": True})["sessionId"]
-        for domain in ("Runtime", "Log", "Page"):
-            browser.send(domain + ".enable", session=s)
-        browser.send("Emulation.setDeviceMetricsOverride",
-                     {"width": 1280, "height": 900, "deviceScaleFactor": 1, "mobile": False}, session=s)
-        # the texts drawn on the picture, as the canvas receives them (not as the page reports them)
-        browser.send("Page.addScriptToEvaluateOnNewDocument", {"source": """
-            window.__texts = [];
-            const fillText = CanvasRenderingContext2D.prototype.fillText;
-            CanvasRenderingContext2D.prototype.fillText = function (t, x, y) {
-              if (this.canvas.id === "scene") window.__texts.push([String(t), x, y, this.textAlign]);
-              return fillText.apply(this, arguments);
-            };"""}, session=s)
-        browser.send("Page.navigate", {"url": page.as_uri()}, session=s)
-        browser.wait_event("Page.loadEventFired")
-
-        def js(expr):
-            r = browser.send("Runtime.evaluate", {"expression": expr, "returnByValue": True, "awaitPromise": True},
-                             session=s)
-            if "exceptionDetails" in r:
-                raise RuntimeError(f"{expr}: {r['exceptionDetails']}")
-            return r["result"].get("value")
-
-        def poll(expr, deadline, what):
-            """the first true value of expr within `deadline` s (0.25 s apart; a page reloading meanwhile is
-            asked again), else a failed check and None"""
-            end = time.time() + deadline
-            while time.time() < end:
-                try:
-                    v = js(expr)
-                    if v:
-                        return v
-                except RuntimeError:   # its context went with a reload
-                    pass
-                time.sleep(0.25)
-            check(False, f"{what}: not within {deadline} s")
-            return None
-
-        def screenshot(x, y, w, h):
-            r = browser.send("Page.captureScreenshot", {"format": "png", "clip": {"x": x, "y": y, "width": w,
-                                                                                    "height": h, "scale": 1}}, session=s)
-            return base64.b64decode(r["data"])
-
-        def tip_in_lvlh(row):   # the CSV's x_e, y_e are in F_1: turned by the pitch into the local vertical frame
-            p = math.radians(float(row["pitch_deg"]))
-            xe, ye = float(row["x_e"]), float(row["y_e"])
-            return math.cos(p) * xe - math.sin(p) * ye, math.sin(p) * xe + math.cos(p) * ye
-
-        def tip_pixel_check(row, label):
-            # zoomed to 40 px/m about the CSV's tip: the tip's disc (5 px) then bounds the error at
-            # 0.12 m, the 14 px test at 0.35 m (a tip drawn without its 1 m deflection would be 40 px off)
-            x, y = tip_in_lvlh(row)
-            js(f"flexsimView.setView({x}, {y}, 40)")
-            px, py = js(f"flexsimView.worldToPage({x}, {y})")
-            w, h, pix = png_pixels(screenshot(round(px) - 20, round(py) - 20, 41, 41))
-            color = tuple(int(js("flexsimView.tipColor")[i:i + 2], 16) for i in (1, 3, 5))
-            near = lambda c: max(abs(a - b) for a, b in zip(c, color)) <= 40
-            check(near(pix[20][20]), f"{label}: the pixel at the CSV's tip ({x:.3f}, {y:.3f}) m -> ({px:.1f}, {py:.1f}) "
-                                     f"px has the tip's colour: {pix[20][20]}")
-            check(not near(pix[20][34]) and not near(pix[6][20]), f"{label}: 14 px beside it has not: {pix[20][34]}, {pix[6][20]}")
-            drawn = js("flexsimView.tipWorld()")
-            check(math.hypot(drawn[0] - x, drawn[1] - y) < 1e-4,
-                  f"{label}: the drawn tip {drawn} is the CSV's within 1e-4 m (float32 geometry)")
-            js("flexsimView.fit()")
-
-        check(js("flexsimView.frames") == len(rows), f"the page holds the run's {len(rows)} frames")
-        tip_pixel_check(rows[0], "t = 0")
-
-        # ---- the subtitle says the step control that applies: rtol for bdf, the step for exp-adams --------
-        def subtitle_check(label, want, not_want, rows_want, rows_not):
-            sub = js("document.getElementById('subtitle').textContent")
-            keys = js("[...document.querySelectorAll('#metatable tr')].map((r) => r.cells[0].textContent)")
-            check(want in sub and not_want not in sub, f"{label}: the subtitle says {want!r}, not {not_want!r}: {sub!r}")
-            check(all(k in keys for k in rows_want) and not any(k in keys for k in rows_not),
-                  f"{label}: the table shows {rows_want}, not {rows_not}: {keys}")
-        run_json = json.loads((run / "run.json").read_text())
-        check(run_json["integrator"] == "bdf" and run_json["max_step"] == 0, "case 1 runs bdf without a max_step")
-        subtitle_check("bdf", f"bdf, rtol {run_json['rtol']:g},", "fixed step", ["rtol"], ["max_step"])
-        # exp-adams takes fixed steps (docs/numerics.md): its max_step is its step, it has no tolerance
-        ea = tmp / "exp_adams"
-        subprocess.run([str(exe), "run", str(src / "scenes/case1.yaml"), "--t-end", "100", "--integrator", "exp-adams",
-                        "--max-step", "0.008", "--out", str(ea)], check=True, stderr=subprocess.DEVNULL)
-        subprocess.run([str(exe), "view", str(ea)], check=True, stderr=subprocess.DEVNULL)
-        browser.send("Page.navigate", {"url": (ea / "view.html").resolve().as_uri()}, session=s)
-        browser.wait_event("Page.loadEventFired")
-        subtitle_check("exp-adams", "exp-adams, fixed step of at most 0.008 s,", "rtol", ["max_step"], ["rtol"])
-        browser.send("Page.navigate", {"url": page.as_uri()}, session=s)
-        browser.wait_event("Page.loadEventFired")
-
-        # ---- the grid: its lines labelled with their world coordinates in metres -------------------------
-        def pixel_at(px, py):   # the page's pixel at page coordinates (px, py), from a screenshot
-            return png_pixels(screenshot(round(px), round(py), 1, 1))[2][0][0]
-        r0 = rows[0]
-        tip = tip_in_lvlh(r0)
-        p = math.radians(float(r0["pitch_deg"]))
-        jx, jy = float(r0["joint_x_1"]), float(r0["joint_y_1"])
-        joint = (math.cos(p) * jx - math.sin(p) * jy, math.sin(p) * jx + math.cos(p) * jy)
-        js("flexsimView.setFrame(0); flexsimView.fit(); window.__texts = []; flexsimView.fit()")
-        # the picture's scale and place, from two of the CSV's points drawn where the page puts them
-        red = tuple(int(js("flexsimView.tipColor")[i:i + 2], 16) for i in (1, 3, 5))
-        tp, jp = js(f"flexsimView.worldToPage({tip[0]}, {tip[1]})"), js(f"flexsimView.worldToPage({joint[0]}, {joint[1]})")
-        check(max(abs(a - b) for a, b in zip(pixel_at(*tp), red)) <= 40 and
-              max(abs(a - b) for a, b in zip(pixel_at(*jp), (0x44, 0x44, 0x44))) <= 40,
-              f"the whole-run view: the CSV's tip and joint are drawn at {tp} and {jp} (red, dark grey)")
-        ppm = math.hypot(tp[0] - jp[0], tp[1] - jp[1]) / math.hypot(tip[0] - joint[0], tip[1] - joint[1])
-        texts = js("window.__texts")
-        c0 = js("(() => { const c = document.getElementById('scene'), r = c.getBoundingClientRect();"
-                " return [r.left + c.clientLeft, r.top + c.clientTop, c.width, c.height]; })()")
-        titles = [t for t, *_ in texts if "(m)" in t]
-        check(any(t.startswith("\u2191 x (m), local vertical") for t in titles) and
-              any(t.startswith("\u2190 y (m), orbit direction") for t in titles),
-              f"the axes are named, in metres, as geometry.json's lvlh frame is: {titles}")
-        step = js("flexsimView.gridStep")
-        check(any(t.endswith(f"grid {step:g} m") for t in titles) and 60 <= step * ppm < 150,
-              f"the grid's step, {step:g} m, is said and is {step * ppm:.0f} px at the {ppm:.2f} px/m of the drawn points")
-        number = lambda t: float(t) if t.lstrip("-").replace(".", "", 1).isdigit() else None
-        # a label is drawn 1.5 px above (x) or right of (y) its line, on the left and bottom edges
-        left = [(number(t), round(y + 1.5)) for t, x, y, a in texts if x == 3 and number(t) is not None]
-        bottom = [(number(t), round(x - 2.5)) for t, x, y, a in texts if y == c0[3] - 4 and number(t) is not None]
-        check(len(left) >= 3 and len(bottom) >= 3, f"{len(left)} labels of x on the left edge, {len(bottom)} of y at the bottom")
-        grid = {(0xe3, 0xe3, 0xe3), (0xc4, 0xc4, 0xc4)}
-        tp0 = js(f"flexsimView.worldToCanvas({tip[0]}, {tip[1]})")
-        bad = []
-        for v, row in left:   # the line labelled x = v: where the drawn points put x = v (ppm from the tip), drawn there
-            want = tp0[1] - (v - tip[0]) * ppm
-            line = pixel_at(c0[0] + 40, c0[1] + row)
-            if abs(row + 0.5 - want) > 1.5 or line not in grid:
-                bad.append(("x", v, row, round(want, 1), line))
-        for v, col in bottom:
-            want = tp0[0] - (v - tip[1]) * ppm
-            line = pixel_at(c0[0] + col, c0[1] + c0[3] - 36)
-            if abs(col + 0.5 - want) > 1.5 or line not in grid:
-                bad.append(("y", v, col, round(want, 1), line))
-        check(not bad, f"each labelled grid line is drawn at its coordinate (within 1.5 px) in metres: {bad}")
-        between = pixel_at(c0[0] + 40, c0[1] + left[-1][1] + round(step * ppm / 2))   # below the top line
-        check(between == (255, 255, 255), f"half a step from a grid line, the background: {between}")
-        rect = js("(() => { const r = document.getElementById('scene').getBoundingClientRect();"
-                  " return [r.left, r.top, r.width, r.height]; })()")
-        first = screenshot(*rect)
-        js("flexsimView.setFrame(flexsimView.frames - 1)")
-        check(js("flexsimView.time") == float(rows[-1]["t"]), "scrubbed to the last frame")
-        check(screenshot(*rect) != first, "scrubbing to the end changes the picture")
-        tip_pixel_check(rows[-1], "the end")
-        js("flexsimView.setFrame(0)")
-        js("flexsimView.setSpeed(10); flexsimView.play()")
-        time.sleep(0.5)
-        t1 = js("flexsimView.time")
-        check(js("flexsimView.playing") and t1 > 0, f"play advances time: t = {t1} s after 0.5 s at 10x")
-        # the frame rate while playing (a benchmark figure, not a timed test)
-        n0, w0 = js("flexsimView.drawn"), time.time()
-        time.sleep(2.0)
-        n1, w1 = js("flexsimView.drawn"), time.time()
-        js("flexsimView.pause()")
-        print(f"BENCHMARK viewer frame rate, case 1 ({js('flexsimView.points')} points a frame): "
-              f"{(n1 - n0) / (w1 - w0):.1f} frames/s headless")
-        if shot:
-            js("flexsimView.setFrame(Math.round(flexsimView.frames * 0.3)); flexsimView.setMagnification(20)")
-            r = browser.send("Page.captureScreenshot", {"format": "png"}, session=s)
-            pathlib.Path(shot).write_bytes(base64.b64decode(r["data"]))
-
-        # ---- runs still going or killed: their whole frames so far --------------------------------
-        def navigate(page):   # the load events of earlier pages (a followed page reloads itself) are not this one's
-            browser.events = [e for e in browser.events if e.get("method") != "Page.loadEventFired"]
-            browser.send("Page.navigate", {"url": page.as_uri()}, session=s)
-            browser.wait_event("Page.loadEventFired")
-
-        def whole_rows(d):   # the lines of timeseries.csv.partial that end with a newline
-            text = (d / "timeseries.csv.partial").read_text()
-            return list(csv.DictReader(text[:text.rfind("\n") + 1].splitlines()))
-
-        def frame_bytes(d):
-            return json.loads((d / "geometry.json").read_text())["frame_bytes"]
-
-        def folder_state(d):
-            return sorted((p.name, p.stat().st_size, p.stat().st_mtime_ns) for p in d.iterdir())
-
-        def view_partial(d, label, expect_frames, expect_rows):
-            """flexsim view on a partial run: exit 0, partial on stdout, the page beside the folder,
-            drawing `expect_frames` frames, the last at the tip of expect_rows[-1]."""
-            before = folder_state(d)
-            r = subprocess.run([str(exe), "view", str(d)], capture_output=True, text=True)
-            page = d.parent / (d.name + ".view.html")
-            check(r.returncode == 0 and "partial" in r.stdout and "killed" in r.stdout,
-                  f"{label}: flexsim view exits 0 and says on stdout the run is partial: {r.stdout.strip()!r} {r.stderr.strip()!r}")
-            check(folder_state(d) == before and page.exists(),
-                  f"{label}: nothing written into the run folder; the page is {page.name} beside it")
-            navigate(page)
-            check(js("flexsimView.partial") is True and js("flexsimView.frames") == expect_frames,
-                  f"{label}: the page holds the {expect_frames} whole frames with their rows: {js('flexsimView.frames')}")
-            note = js("document.getElementById('partial').hidden ? '' : document.getElementById('partial').textContent")
-            t_last = float(expect_rows[-1]["t"])
-            check("Partial run" in note and "still going or was killed" in note and f"t = {t_last:g} s" in note,
-                  f"{label}: the page says plainly it is partial, to t = {t_last:g} s: {note!r}")
-            js("flexsimView.setFrame(flexsimView.frames - 1)")
-            check(js("flexsimView.time") == t_last, f"{label}: its last frame is at the last row's t = {t_last:g} s")
-            tip_pixel_check(expect_rows[-1], f"{label}, the last frame")
-
-        case1 = str(src / "scenes/case1.yaml")
-        killed = tmp / "killed"
-        # no --checkpoint-every: geometry.json counts the first frame only, the frames follow in 64 KiB of rows
-        proc = subprocess.Popen([str(exe), "run", case1, "--t-end", "100000", "--out", str(killed)],
-                                stderr=subprocess.DEVNULL)
-        while proc.poll() is None and len(whole_rows(killed) if (killed / "run.json").exists() else []) < 200:
-            time.sleep(0.05)
-        proc.kill()   # SIGKILL: this test's own run, by its pid
-        proc.wait()
-        rows_k = whole_rows(killed)
-        frames_k = min((killed / "geometry.bin.partial").stat().st_size // frame_bytes(killed), len(rows_k))
-        check(json.loads((killed / "run.json").read_text())["status"] == "running" and
-              json.loads((killed / "geometry.json").read_text())["frames"] < frames_k,
-              f"killed: run.json says running, its header counts fewer frames than the {frames_k} written")
-        view_partial(killed, "killed", frames_k, rows_k[:frames_k])
-        # its last frame cut in half and half a row appended: drawn to the frame before
-        cut = tmp / "cut"
-        shutil.copytree(killed, cut)
-        with open(cut / "geometry.bin.partial", "r+b") as f:
-            f.truncate((frames_k - 1) * frame_bytes(cut) + frame_bytes(cut) // 2)
-        with open(cut / "timeseries.csv.partial", "a") as f:
-            f.write("123456,0.5")
-        view_partial(cut, "a half frame and a half row", frames_k - 1, rows_k[:frames_k - 1])
-
-        # a run viewed while it runs: its frames so far each time (beyond its header's first one), the run undisturbed
-        live, ref = tmp / "live", tmp / "live_ref"
-        args = ["--t-end", "2000"]
-        proc = subprocess.Popen([str(exe), "run", case1, *args, "--out", str(live)], stderr=subprocess.DEVNULL)
-        seen = []
-        last_page = None   # the frames of the last live.view.html written (a view that read the run as partial)
-        overtaken = False  # a view that found the run ended: live.view.html then leads to live/view.html
-        while proc.poll() is None:
-            try:
-                started = (live / "run.json").exists() and whole_rows(live)
-            except FileNotFoundError:   # the run ended between the two: its rows are timeseries.csv now
-                started = False
-            if started:
-                r = subprocess.run([str(exe), "view", str(live)], capture_output=True, text=True)
-                frames_said = int(r.stdout.split(" frames")[0].rsplit(" ", 1)[1]) if "partial" in r.stdout else None
-                if frames_said is not None:   # also a view that the run's end overtook: its page is the newest
-                    last_page = frames_said
-                overtaken = overtaken or "now leads to" in r.stdout
-                if proc.poll() is None:   # still running when the view ended
-                    check(r.returncode == 0 and frames_said is not None and r.stderr.strip() == str(live) + ".view.html",
-                          f"live: flexsim view while running: {r.stdout.strip()!r} {r.stderr.strip()!r}")
-                    if frames_said is not None:
-                        seen.append(frames_said)
-            time.sleep(0.2)
-        check(proc.returncode == 0 and len(seen) >= 2 and seen == sorted(seen) and seen[-1] > 1,
-              f"live: viewed {len(seen)} times while running, frames {seen} so far each time")
-        subprocess.run([str(exe), "run", case1, *args, "--out", str(ref)], check=True, stderr=subprocess.DEVNULL)
-        for name in ("timeseries.csv", "geometry.bin", "geometry.json"):
-            check((live / name).read_bytes() == (ref / name).read_bytes(), f"live: its {name} is an undisturbed run's, byte for byte")
-        with open(ref / "timeseries.csv") as f:
-            rows_ref = list(csv.DictReader(f))
-        navigate(live.parent / "live.view.html")
-        if overtaken:   # the last view read the run ended, wrote its page and made live.view.html lead there
-            n = poll("location.pathname.endsWith('/live/view.html') && window.flexsimView && flexsimView.partial === false"
-                     " && flexsimView.frames", 30, "live: live.view.html leads to live/view.html")
-            check(n == len(rows_ref), f"live: a view found the run ended: live.view.html leads to its page, {len(rows_ref)} frames: {n}")
-        else:
-            n = js("flexsimView.frames")
-            check(js("flexsimView.partial") is True and n == last_page, f"live: the last page written while running holds {last_page} frames: {n}")
-        js("flexsimView.setFrame(flexsimView.frames - 1)")
-        tip_pixel_check(rows_ref[n - 1], "live, the last frame of the last page")
-        # the page of the run while it ran, once the run has ended: flexsim view replaces it by one that leads to the run's own
-        r = subprocess.run([str(exe), "view", str(live)], capture_output=True, text=True)
-        check(r.returncode == 0 and f"{live}.view.html: the page of the run while it ran, now leads to {live}/view.html" in r.stdout,
-              f"ended: flexsim view of the finished run says the page beside it now leads to its own: {r.stdout.strip()!r}")
-        navigate(live.parent / "live.view.html")
-        here = poll("location.pathname.endsWith('/live/view.html') && window.flexsimView && flexsimView.partial === false"
-                    " && flexsimView.frames", 30, "ended: live.view.html leads to live/view.html")
-        check(here == len(rows_ref), f"ended: live.view.html leads to the finished run's page, {len(rows_ref)} frames: {here}")
-
-        # ---- flexsim view --follow: the page follows a real run, reloading itself, to the run's final page --------
-        follow = tmp / "follow"
-        args = ["--t-end", "8000"]   # about 10 s of wall time: some rewrites of the page at 2 s
-        proc = subprocess.Popen([str(exe), "run", case1, *args, "--out", str(follow)], stderr=subprocess.DEVNULL)
-        end = time.time() + 60
-        while not (follow / "run.json").exists() and time.time() < end:
-            time.sleep(0.05)
-        fa = subprocess.Popen([str(exe), "view", "--follow", str(follow)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-        fb = subprocess.Popen([str(exe), "view", "--follow", str(follow), "--out", str(tmp / "b.html")],
-                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-        live_page = tmp / "follow.view.html"
-        end = time.time() + 60
-        while not (live_page.exists() and (tmp / "b.html").exists()) and time.time() < end:
-            time.sleep(0.05)
-        # a follower stopped by Ctrl-C: its page says so and no longer reloads
-        fb.send_signal(signal.SIGINT)   # this test's own follower, by its pid
-        out_b, _ = fb.communicate(timeout=60)
-        check(fb.returncode == 130 and "following stopped by SIGINT" in out_b and "no longer reloads" in out_b,
-              f"follow, Ctrl-C: exit 130, said on stdout: {fb.returncode} {out_b.strip()!r}")
-        # the followed page: it reloads itself with more frames, keeping the magnification, the plots, the last frame
-        navigate(live_page)
-        check(js("flexsimView.following") is True and js("flexsimView.frame") == js("flexsimView.frames") - 1,
-              "follow: the page follows the run, at its newest frame")
-        n0 = js("flexsimView.frames")
-        js("flexsimView.setMagnification(20); flexsimView.setPlots(['pitch_deg', 'beta_deg_1']); flexsimView.saveState();"
-           " window.__notReloaded = true")
-        n1 = poll("window.__notReloaded === undefined && window.flexsimView && flexsimView.frames", 60, "follow: a reload")
-        if n1:
-            check(n1 > n0 and js("flexsimView.magnification") == 20 and js("flexsimView.plots") == ["pitch_deg", "beta_deg_1"]
-                  and js("flexsimView.frame") == n1 - 1,
-                  f"follow: reloaded by itself with more frames ({n0} -> {n1}), the magnification, plots and newest frame kept")
-        out_a, err_a = fa.communicate(timeout=300)
-        proc.wait()
-        check(fa.returncode == 0 and "following: " in out_a and "the run has ended (completed" in out_a and
-              f"{live_page} leads there" in out_a and err_a.strip() == f"{follow}/view.html",
-              f"follow: exit 0 when the run ended, said on stdout: {fa.returncode} {out_a.strip()!r} {err_a.strip()!r}")
-        # the open page ends on the finished run's page, the same as flexsim view of the finished run writes
-        with open(follow / "timeseries.csv") as f:
-            n_final = len(list(csv.DictReader(f)))
-        here = poll("location.pathname.endsWith('/follow/view.html') && window.flexsimView && flexsimView.partial === false"
-                    " && flexsimView.frames", 60, "follow: the open page leads to the finished run's page")
-        check(here == n_final and js("flexsimView.magnification") == 20 and js("flexsimView.frame") == n_final - 1,
-              f"follow: the open page is the finished run's ({here} frames of {n_final}), magnification and last frame kept")
-        subprocess.run([str(exe), "view", str(follow), "--out", str(tmp / "again.html")], check=True, capture_output=True)
-        check((follow / "view.html").read_bytes() == (tmp / "again.html").read_bytes(),
-              "follow: its final page is byte for byte flexsim view's of the finished run")
-        # the Ctrl-C'd follower's page and a page whose follower stopped without a word (its written time put 60 s
-        # back): neither reloads itself (their interval is 2 s), and each says why
-        text = (tmp / "b.html").read_text()
-        at = text.index('"follow": {"interval_s": ')
-        stale = re.sub(r'"written": ([0-9.e+]+)', lambda m: f'"written": {float(m.group(1)) - 60!r}', text[at:], count=1)
-        (tmp / "stale.html").write_text(text[:at] + re.sub(r'"ended": "', '"ended": null, "was": "', stale, count=1))
-        for name, flag, said in (("b.html", "following", "Following stopped by SIGINT"),
-                                 ("stale.html", "stale", "No longer followed: flexsim view --follow last wrote this page")):
-            navigate(tmp / name)
-            js("window.__notReloaded = true")
-            note = js("document.getElementById('partial').textContent")
-            check(js("flexsimView.following") is False and (flag == "following" or js("flexsimView.stale") is True) and said in note,
-                  f"follow, {name}: the page no longer follows, and says why: {note!r}")
-            time.sleep(5)
-            check(js("window.__notReloaded") is True, f"follow, {name}: the page has not reloaded itself in 5 s")
-        # a killed run, followed: found killed (no process writes it), exit 1, the page says so
-        r = subprocess.run([str(exe), "view", "--follow", str(killed)], capture_output=True, text=True, timeout=120)
-        check(r.returncode == 1 and "it was killed" in r.stdout, f"follow, a killed run: exit 1, said: {r.stdout.strip()!r}")
-        navigate(killed.parent / "killed.view.html")
-        note = js("document.getElementById('partial').textContent")
-        check(js("flexsimView.following") is False and "no process writes the run: it was killed" in note and
-              js("flexsimView.frames") == frames_k, f"follow, a killed run: the page keeps its {frames_k} frames and says why: {note!r}")
-        r = subprocess.run([str(exe), "view", "--follow", str(tmp / "nothing")], capture_output=True, text=True, timeout=60)
-        check(r.returncode == 2 and "nothing/run.json: cannot read" in r.stderr, f"follow, no run: exit 2, {r.stderr.strip()!r}")
-
-        errors = [e for e in browser.events
-                  if e.get("method") == "Runtime.exceptionThrown"
-                  or (e.get("method") == "Runtime.consoleAPICalled" and e["params"]["type"] in ("error", "assert"))
-                  or (e.get("method") == "Log.entryAdded" and e["params"]["entry"]["level"] == "error")]
-        check(not errors, f"no console errors or exceptions ({json.dumps(errors)[:500]})")
+        t.open_tab()
+        run, rows = case1_page(t)
+        step_control(t, run)
+        grid(t, rows)
+        scrub_and_play(t, rows, shot)
+        killed, frames_k = killed_run(t)
+        live_run(t)
+        follow_run(t)
+        follow_stopped(t, killed, frames_k)
+        console_errors(t)
     finally:
-        browser.close()
+        t.browser.close()
         if not keep:
             shutil.rmtree(tmp, ignore_errors=True)
-    check(browser.proc.poll() is not None, "chromium stopped")
-    if failures:
-        print(f"{len(failures)} check(s) failed")
+    t.check(t.browser.proc.poll() is not None, "chromium stopped")
+    if t.failures:
+        print(f"{len(t.failures)} check(s) failed")
         sys.exit(1)
 
 
