@@ -21,7 +21,12 @@ with the files of an undisturbed run, byte for byte; once it has ended, its DIR.
 to DIR/view.html.
 
 The subtitle and table say the step control that applies: rtol for a bdf run, "fixed step of at
-most 0.008 s" and max_step (no rtol) for an exp-adams one.  The grid: its axes named in metres,
+most 0.008 s" and max_step (no rtol) for an exp-adams one.  The table's numbers are run.json's to
+6 significant digits.  Every column's plot names both axes with their units (docs/outputs.md's
+table, which tests/python/test_simulation.py checks against column_unit) and labels at least three
+ticks on each, 1, 2 or 5 x 10^k apart on linear scales, and the cursor's dot is where those ticks
+put the CSV's value at the cursor's time.  A partial page's table gives its last frame's time as
+t_reached; a followed page's grows with its frames.  The grid: its axes named in metres,
 and each labelled line drawn (a grid-coloured pixel) where the label's value falls at the scale
 and place measured from two CSV points drawn where the page puts them (the tip and the joint).
 
@@ -178,12 +183,14 @@ class Test:
             b.send(domain + ".enable", session=self.s)
         b.send("Emulation.setDeviceMetricsOverride",
                {"width": 1280, "height": 900, "deviceScaleFactor": 1, "mobile": False}, session=self.s)
-        # the texts drawn on the picture, as the canvas receives them (not as the page reports them)
+        # the texts drawn on the picture and the plots, as the canvas receives them (not as the page reports them)
         b.send("Page.addScriptToEvaluateOnNewDocument", {"source": """
-            window.__texts = [];
+            window.__texts = []; window.__plotTexts = [];
             const fillText = CanvasRenderingContext2D.prototype.fillText;
             CanvasRenderingContext2D.prototype.fillText = function (t, x, y) {
               if (this.canvas.id === "scene") window.__texts.push([String(t), x, y, this.textAlign]);
+              if (this.canvas.dataset.column !== undefined)
+                window.__plotTexts.push([this.canvas.dataset.column, String(t), x, y, this.textAlign]);
               return fillText.apply(this, arguments);
             };"""}, session=self.s)
 
@@ -352,6 +359,104 @@ def grid(t, rows):
     t.check(between == (255, 255, 255), f"half a step from a grid line, the background: {between}")
 
 
+def documented_units(src):
+    """docs/outputs.md's table of the columns' units (tests/python/test_simulation.py checks it against
+    column_unit, the C++ rule the page's units come from), k = 1, 2, ... read as the unit numbers 1 to 5"""
+    text = (src / "docs" / "outputs.md").read_text().split("### Columns and units", 1)[1]
+    units = {}
+    for cells in re.findall(r"^\| (.+) \| (.+) \|$", text.split("\n## ", 1)[0], re.M)[1:]:
+        for name in re.findall(r"`(\w+)`", cells[0]):
+            for k in "12345":
+                units[name.replace("_k", "_" + k)] = cells[1]
+    return units
+
+
+def linear_fit(pairs):   # (value, pixel) pairs -> pixel = a + b value, and the largest residual (px)
+    n = len(pairs)
+    mv, mp = sum(v for v, _ in pairs) / n, sum(p for _, p in pairs) / n
+    b = sum((v - mv) * (p - mp) for v, p in pairs) / sum((v - mv) ** 2 for v, _ in pairs)
+    a = mp - b * mv
+    return a, b, max(abs(a + b * v - p) for v, p in pairs)
+
+
+def tick_problems(values):   # what is wrong with a scale's tick values: too few, uneven, or not 1, 2, 5 x 10^k apart
+    if len(values) < 3:
+        return f"{len(values)} ticks"
+    steps = [b - a for a, b in zip(values, values[1:])]
+    step = steps[0]
+    mantissa = step / 10 ** math.floor(math.log10(step) + 1e-9) if step > 0 else 0
+    if any(abs(d - step) > 1e-6 * step for d in steps) or not any(abs(mantissa - m) < 1e-6 for m in (1, 2, 5)):
+        return f"steps {steps}"
+    return ""
+
+
+def plot_axes(t, name, unit, row, frame):
+    """One plot of column `name`: both axes titled with their units, at least three numeric ticks on each,
+    1, 2 or 5 x 10^k apart and drawn where their values fall, which the cursor at the CSV's (t, value) of
+    `frame` (row) shows: its dot is where the ticks put that point.  What is wrong, or ""."""
+    t.js(f"window.__plotTexts = []; flexsimView.setPlots([{json.dumps(name)}]); flexsimView.setFrame({frame})")
+    texts = [(s, x, y, a) for c, s, x, y, a in t.js("window.__plotTexts") if c == name]
+    titles = [s for s, x, y, a in texts if number(s) is None]
+    # NAME (UNIT), or NAME - (OFFSET) (UNIT) for a column drawn less a round offset (r, energy)
+    title = [m for s in titles for m in [re.fullmatch(re.escape(name) + r"(?: - \((\S+)\))?" +
+                                                     (re.escape(f" ({unit})") if unit else ""), s)] if m]
+    if not title or "t (s)" not in titles:
+        return f"axis titles {titles}, not {name!r} ({unit}) and 't (s)'"
+    offset = float(title[0].group(1) or 0)
+    ys = sorted((number(s), y) for s, x, y, a in texts if a == "right" and number(s) is not None)
+    xs = sorted((number(s), x) for s, x, y, a in texts if a == "center" and number(s) is not None)
+    wrong = tick_problems([v for v, _ in ys]) or tick_problems([v for v, _ in xs])
+    if wrong:
+        return f"ticks: {wrong}: {ys} {xs}"
+    (ay, by, ry), (ax, bx, rx) = linear_fit(ys), linear_fit(xs)
+    if ry > 0.01 or rx > 0.01 or not by < 0 < bx:
+        return f"tick labels not on linear scales ({ry:.3g}, {rx:.3g} px off): {ys} {xs}"
+    left, top = t.js(f"(() => {{ const c = document.querySelector('canvas[data-column={json.dumps(name)}]'), "
+                     "r = c.getBoundingClientRect(); return [r.left + c.clientLeft, r.top + c.clientTop]; })()")
+    px, py = left + ax + bx * float(row["t"]), top + ay + by * (float(row[name]) - offset)
+    # the dot (3 px radius) in the page's column 2 px right of the cursor's line: its red pixels centred on py
+    red, x = t.tip_color(), round(px + 2)
+    column = [c[0] for c in png_pixels(t.screenshot(x, round(py) - 15, 1, 31))[2]]
+    reds = [round(py) - 15 + i for i, c in enumerate(column) if near(c, red, 80)]
+    beside = png_pixels(t.screenshot(x + 5, round(py) - 15, 1, 31))[2]
+    if not reds or abs(sum(reds) / len(reds) + 0.5 - py) > 1.5 or any(near(c[0], red, 80) for c in beside):
+        return f"the cursor's dot is not where the ticks put (t, {name}) = ({row['t']}, {row[name]}): at {py:.1f} px, red at {reds}"
+    return ""
+
+
+def plots(t, rows):
+    """Every column's plot: axes with units and tick values (plot_axes)."""
+    units = documented_units(t.src)
+    columns = [c for c in t.js("flexsimView.columns") if c != "t"]
+    t.check(all(c in units for c in columns), f"every column of case 1 has a unit: {[c for c in columns if c not in units]}")
+    frame = round(len(rows) * 0.37)
+    bad = {c: w for c in columns for w in [plot_axes(t, c, units.get(c, ""), rows[frame], frame)] if w}
+    t.check(not bad, f"the plots of {len(columns)} columns: axes titled with their units ('t (s)', e.g. 'pitch_deg (deg)'), "
+                     f"3 or more ticks a axis at 1, 2, 5 x 10^k, drawn where their values are: {bad}")
+    t.navigate(t.tmp / "case1" / "view.html")   # its default plots again
+
+
+def significant_digits(text):   # of a plain or exponent number's text
+    mantissa = re.sub(r"[eE].*", "", text.lstrip("-")).replace(".", "").lstrip("0")
+    return len(mantissa.rstrip("0")) if "." not in text else len(mantissa)
+
+
+def table_cells(t):
+    return dict(t.js("[...document.querySelectorAll('#metatable tr')].map((r) => [r.cells[0].textContent, r.cells[1].textContent])"))
+
+
+def table(t, run):
+    """The table's numbers: run.json's, to 6 significant digits (integers as they are)."""
+    run_json = json.loads((run / "run.json").read_text())
+    cells = table_cells(t)
+    numeric = {k: v for k, v in cells.items() if isinstance(run_json.get(k), (int, float)) and not isinstance(run_json[k], bool)}
+    bad = {k: v for k, v in numeric.items()
+           if number(v) is None or significant_digits(v) > 6 or
+           (number(v) != float(f"{run_json[k]:.6g}") if isinstance(run_json[k], float) else v != str(run_json[k]))}
+    t.check(len(numeric) >= 8 and "wall_time_s" in numeric and "max_abs_energy_residual_J" in numeric and not bad,
+            f"the table's {len(numeric)} numbers are run.json's to 6 significant digits: {bad or numeric}")
+
+
 def scrub_and_play(t, rows, shot):
     """Scrubbing to the end changes the picture, the tip is the CSV's last; play advances time; the frame
     rate while playing is printed (a benchmark figure, not a timed test); --screenshot's picture."""
@@ -392,6 +497,13 @@ def folder_state(d):
     return sorted((p.name, p.stat().st_size, p.stat().st_mtime_ns) for p in d.iterdir())
 
 
+def t_reached_check(t, label, t_last):
+    """a partial page's table: t_reached is its last whole frame's time, not run.json's (its last checkpoint's)"""
+    cell = table_cells(t).get("t_reached", "")
+    t.check(cell.startswith(f"{t_last:g} (the last whole frame so far"),
+            f"{label}: the table's t_reached is the last frame's, {t_last:g} s: {cell!r}")
+
+
 def view_partial(t, d, label, expect_frames, expect_rows):
     """flexsim view on a partial run: exit 0, partial on stdout, the page beside the folder,
     drawing `expect_frames` frames, the last at the tip of expect_rows[-1]."""
@@ -409,6 +521,7 @@ def view_partial(t, d, label, expect_frames, expect_rows):
     t_last = float(expect_rows[-1]["t"])
     t.check("Partial run" in note and "still going or was killed" in note and f"t = {t_last:g} s" in note,
             f"{label}: the page says plainly it is partial, to t = {t_last:g} s: {note!r}")
+    t_reached_check(t, label, t_last)
     t.js("flexsimView.setFrame(flexsimView.frames - 1)")
     t.check(t.js("flexsimView.time") == t_last, f"{label}: its last frame is at the last row's t = {t_last:g} s")
     tip_pixel_check(t, expect_rows[-1], f"{label}, the last frame")
@@ -523,17 +636,18 @@ def start_following(t, follow):
 
 def follow_run(t):
     """flexsim view --follow: the open page reloads itself with more frames, keeping its magnification, plots and
-    newest frame (polled, 60 s deadlines); when the run ends the follower
+    newest frame, its table's t_reached growing with them (polled, 60 s deadlines); when the run ends the follower
     exits 0 and the page lands on the finished run's, byte for byte what flexsim view writes of it."""
     follow, live_page = t.tmp / "follow", t.tmp / "follow.view.html"
     proc, fa = start_following(t, follow)
     t.navigate(live_page)
     t.check(t.js("flexsimView.following") is True and t.js("flexsimView.frame") == t.js("flexsimView.frames") - 1,
             "follow: the page follows the run, at its newest frame")
-    n0 = t.js("flexsimView.frames")
+    n0, reached0 = t.js("flexsimView.frames"), table_cells(t).get("t_reached", "")
     t.js("flexsimView.setMagnification(20); flexsimView.setPlots(['pitch_deg', 'beta_deg_1']); flexsimView.saveState();"
          " window.__notReloaded = true")
     n1 = t.poll("window.__notReloaded === undefined && window.flexsimView && flexsimView.frames", 60, "follow: a reload")
+    reached1 = table_cells(t).get("t_reached", "") if n1 else ""
     if n1:
         t.check(n1 > n0 and t.js("flexsimView.magnification") == 20 and t.js("flexsimView.plots") == ["pitch_deg", "beta_deg_1"]
                 and t.js("flexsimView.frame") == n1 - 1,
@@ -545,6 +659,11 @@ def follow_run(t):
             f"follow: exit 0 when the run ended, said on stdout: {fa.returncode} {out_a.strip()!r} {err_a.strip()!r}")
     with open(follow / "timeseries.csv") as f:
         final = list(csv.DictReader(f))
+    # t_reached as it grew: the time of each page's last frame (the finished run's rows n0 and n1)
+    want = [f"{float(final[n - 1]['t']):g} (the last whole frame so far" for n in (n0, n1 or n0 + 1)]
+    t.check(reached0.startswith(want[0]) and reached1.startswith(want[1]) and n1 > n0,
+            f"follow: the table's t_reached grows with the frames, {want[0].split()[0]} then {want[1].split()[0]} s: "
+            f"{reached0!r}, {reached1!r}")
     # the open page ends on the finished run's page, the same as flexsim view of the finished run writes
     here = t.poll("location.pathname.endsWith('/follow/view.html') && window.flexsimView && flexsimView.partial === false"
                   " && flexsimView.frames", 60, "follow: the open page leads to the finished run's page")
@@ -601,6 +720,8 @@ def main():
         run, rows = case1_page(t)
         step_control(t, run)
         grid(t, rows)
+        table(t, run)
+        plots(t, rows)
         scrub_and_play(t, rows, shot)
         killed, frames_k = killed_run(t)
         live_run(t)

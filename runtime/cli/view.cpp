@@ -97,13 +97,19 @@ Page page_data(const RunFiles& f, int every) {
     for (std::size_t r = 0; r < keep.size(); ++r) h += (r ? ", " : "") + json_number(rows[keep[r]][0]);
     h += "]\n}";
   }
-  std::string cols_json = "[";
-  for (std::size_t j = 0; j < columns.size(); ++j) cols_json += (j ? ", " : "") + json_string(columns[j]);
+  // the columns and their units (column_unit(), the one rule), for the plots' axes
+  std::string cols_json = "[", units_json = "[";
+  for (std::size_t j = 0; j < columns.size(); ++j) {
+    cols_json += (j ? ", " : "") + json_string(columns[j]);
+    units_json += (j ? ", " : "") + json_string(column_unit(columns[j]));
+  }
   cols_json += "]";
+  units_json += "]";
   Page p;
   p.body = "{\"geometry\": " + h + ",\n\"run\": " + f.run_json + ",\n\"partial\": " + (f.partial ? "true" : "false") +
            ",\n\"fixed_step\": " + (f.fixed_step ? "true" : "false") + ",\n\"csv\": {\"columns\": " + cols_json +
-           ", \"rows\": " + std::to_string(keep.size()) + "},\n\"geometry_b64\": \"" + base64(g.data(), g.size()) +
+           ", \"units\": " + units_json + ", \"rows\": " + std::to_string(keep.size()) +
+           "},\n\"geometry_b64\": \"" + base64(g.data(), g.size()) +
            "\",\n\"csv_b64\": \"" + base64(reinterpret_cast<const char*>(c.data()), c.size() * sizeof(double)) + "\"";
   p.view.partial = f.partial;
   p.view.frames = static_cast<long>(keep.size());
