@@ -509,6 +509,8 @@ PYBIND11_MODULE(_core, m) {
 
   // the fixed-step rule (integrator.hpp): whether a method's setting is its step, not rtol
   m.def("fixed_step_method", py::overload_cast<const std::string&>(&fixed_step_method), py::arg("integrator"));
+  // the unit of an output column (output_rows.hpp), the viewer's and Python's one rule
+  m.def("column_unit", &column_unit, py::arg("column"));
   m.def("write_run", &write_run);
   // the user-facing integrator names (integrator.hpp: kMethodNames), for the docstrings and messages
   m.def("integrator_names", [] {
