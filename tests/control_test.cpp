@@ -2,6 +2,7 @@
 // the flexible one (Fig. 8), and energy-consistent.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -10,6 +11,7 @@
 
 #include "flexsim/control.hpp"
 #include "flexsim/integrator.hpp"
+#include "flexsim/run.hpp"
 
 // Counting the heap allocations of a call: malloc interposed in this test program, forwarding
 // to glibc's (Eigen allocates through malloc, not operator new).  Not under AddressSanitizer,
@@ -189,6 +191,44 @@ TEST(Control, OnTheFlexiblePlantTheErrorsSettleWithinAHundredthOfAnOrbit) {
   }
   EXPECT_LE(tr.max_residual, 1e5 * rtol) << "energy residual with the controller on";
   std::printf("flexible plant with control: max |E - E0 - W| = %.3g J\n", tr.max_residual);
+}
+
+// Issue 23: Fig. 8 with its base sliding by ramps of its rate (s: mode ramps, rate_ramps) died at
+// its first row, where the validity guard's locked copy of the controlled configuration kept the
+// rate ramps of the coordinate it had locked, and Model::build refused that copy.  The run
+// completes, the guard's check ran, and every target is within the paper's 2 % settling of its
+// initial error after 2.5 t_s (the base's slide of 1 m is specified, so the rigid design feeds it
+// forward; the errors' own bounds are the test above's).
+TEST(Control, AControlledSceneWithARateRampedBaseRunsAndIsControlled) {
+  SystemDesc d = fig8(true);
+  d.base.s.mode = CoordMode::Ramps;
+  d.base.s.rate_ramps = {{0, 10, 0.1}, {10, 10, -0.1}};
+  const double T_orbit = 2 * kPi / Model::build(d).n0, ts = 0.004 * T_orbit;
+  SimulationSettings sim;
+  sim.t_end = 0.012 * T_orbit;
+  sim.output_dt = 0.5;
+  sim.integrator = "bdf";
+  Simulation run(d, fig8_control(ts), sim);
+  ASSERT_EQ(run.run_to_end(), RunStatus::Completed) << run.failure();
+  long bandwidth_checks = 0;   // the locked copy was built: the guard's control check ran
+  for (const Warning& w : run.validity().checks()) {
+    if (w.kind == "control_bandwidth") bandwidth_checks = w.checked;
+  }
+  EXPECT_GT(bandwidth_checks, 0);
+  const std::vector<std::string>& cols = run.columns();
+  for (const char* name : {"err_pitch_deg", "err_alpha_deg_1", "err_length_1"}) {
+    const std::size_t c = std::find(cols.begin(), cols.end(), name) - cols.begin();
+    ASSERT_LT(c, cols.size()) << name;
+    const double e0 = std::fabs(run.rows().front()[c]);
+    double worst_after = 0;
+    for (const std::vector<double>& row : run.rows()) {
+      if (row[0] >= 2.5 * ts) worst_after = std::max(worst_after, std::fabs(row[c]));
+    }
+    EXPECT_LT(worst_after, 0.02 * e0) << name;
+    std::printf("fig8 with a rate-ramped base, %s: max |e| after 2.5 t_s = %.3g of |e0|\n", name, worst_after / e0);
+  }
+  const double s_end = run.q()[run.model().find("s")];
+  EXPECT_NEAR(s_end, 1.0, 1e-9);   // the integral of the two sine ramps of the rate: 0.1 m/s x 10 s
 }
 
 TEST(Control, WithoutControlThePitchAtTheLocalHorizontalDiverges) {

@@ -263,10 +263,12 @@ void ValidityGuards::control_check(Plant& plant, double t, const Controller& c) 
   const auto place = [&](CoordSpec& spec, const std::string& name, double v) {
     const bool lock = spec.mode == CoordMode::Ramps || spec.mode == CoordMode::Locked ||
                       std::find(controlled.begin(), controlled.end(), name) != controlled.end();
-    if (lock) spec.mode = CoordMode::Locked;
-    spec.initial = v;
-    spec.rate = 0;
-    spec.ramps.clear();
+    // a fresh spec, not the old one edited: no ramps of either kind (value or rate) survive
+    CoordSpec at;
+    at.mode = lock ? CoordMode::Locked : spec.mode;
+    at.initial = v;
+    at.force = spec.force;
+    spec = at;
   };
   if (d.platform) {
     place(d.platform->pitch, "pitch", value("pitch") - q[1]);   // pitch = psi_1 - theta
