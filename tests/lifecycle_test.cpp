@@ -5,6 +5,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -163,6 +164,22 @@ TEST(RunSession, AStopRequestedBetweenAdvanceCallsIsNotLost) {
   EXPECT_EQ(run.advance(1), RunStatus::Completed);   // the stop consumed the request
 }
 
+// Issue 23: an exception from anything during advance() (here the row callback's, as a row's
+// file write would throw) ends the run, failed, with its reason at that row; it does not escape.
+TEST(RunSession, AnExceptionDuringAdvanceEndsTheRunFailedWithItsReason) {
+  const Scene s = scene("cantilever.yaml", 1, "bdf");
+  Simulation run(s.system, s.control, s.simulation);
+  int rows = 0;
+  run.on_row([&](const std::vector<double>&) {
+    if (++rows == 3) throw std::runtime_error("cannot write the third row");
+  });
+  EXPECT_EQ(run.run_to_end(), RunStatus::Failed);
+  EXPECT_NE(run.failure().find("cannot write the third row"), std::string::npos) << run.failure();
+  EXPECT_EQ(rows, 3);
+  EXPECT_EQ(run.advance(1), RunStatus::Failed);   // a failed run does not advance any more
+  EXPECT_EQ(rows, 3);
+}
+
 TEST(RunState, ResumeRefusesAStateThatDoesNotFit) {
   const Scene s = scene("fig8.yaml", 2, "bdf");
   Simulation a(s.system, s.control, s.simulation);
@@ -214,10 +231,13 @@ struct Proc {
   fs::path err;
 };
 
-/// The executable with `args`, its stderr to `err`, its stdout to `out` (default: /dev/null).
-Proc spawn(const std::vector<std::string>& args, const fs::path& err, const fs::path& out = "/dev/null") {
+/// The executable with `args`, its stderr to `err`, its stdout to `out` (default: /dev/null);
+/// `in_child` runs in the child before the executable does (a limit on it, a signal ignored).
+Proc spawn(const std::vector<std::string>& args, const fs::path& err, const fs::path& out = "/dev/null",
+           const std::function<void()>& in_child = {}) {
   const pid_t pid = fork();
   if (pid == 0) {
+    if (in_child) in_child();
     const int fd = open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     dup2(fd, 2);
     const int o = open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
@@ -633,6 +653,50 @@ TEST(Lifecycle, AControllerThatRefusesDuringTheRunEndsItWithStatusRefused) {
   EXPECT_LT(t_last, 25);   // ... and ended before t_end
   EXPECT_GE(state_time(out), t_last);
   fs::remove_all(out);
+}
+
+// Issue 23: any fault during a run, once its folder is open, ends it failed, with run.json and
+// its reason, whole rows and frames and state.txt; never as a refused scene (exit 2) with its
+// files left as if it were still running.  The fault is a real one, no hook: the file-size limit
+// (RLIMIT_FSIZE, with SIGXFSZ ignored) fails the write that takes geometry.bin.partial or
+// timeseries.csv.partial past 256 KiB (EFBIG); state.txt and run.json stay far below it.  The
+// files are then a killed run's, and --from continues it to the end.
+TEST(Lifecycle, AFileThatCannotBeWrittenDuringTheRunEndsItFailedWithWholeRowsStateAndRunJson) {
+  const fs::path out = fresh_dir("efbig"), err = out.string() + ".err";
+  constexpr rlim_t kLimit = 256 << 10;
+  const std::vector<std::string> args = {"run", scene_path("case1.yaml"), "--out", out.string(), "--rtol", "1e-6",
+                                         "--checkpoint-every", "100"};
+  const Proc p = spawn(args, err, "/dev/null", [] {
+    const rlimit limit{kLimit, kLimit};
+    setrlimit(RLIMIT_FSIZE, &limit);
+    signal(SIGXFSZ, SIG_IGN);   // kept across exec: the write fails instead of killing the process
+  });
+  EXPECT_EQ(wait_for(p), 1);
+  const std::string msg = read_text(err);
+  EXPECT_NE(msg.find("File too large"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("continue with: flexsim run " + scene_path("case1.yaml") + " --from " + out.string()),
+            std::string::npos) << msg;
+  EXPECT_EQ(std::count(msg.begin(), msg.end(), '\n'), 1) << msg;
+  const std::string json = read_text(out / "run.json");
+  EXPECT_EQ(json_value(json, "status"), "\"failed\"");
+  EXPECT_NE(json_value(json, "failure").find(".partial: File too large"), std::string::npos) << json;
+  const std::vector<std::string> rows = whole_rows(out / "timeseries.csv.partial");
+  const long frame_bytes = std::stol(json_value(read_text(out / "geometry.json"), "frame_bytes"));
+  const auto geometry_bytes = static_cast<long>(fs::file_size(out / "geometry.bin.partial"));
+  EXPECT_EQ(geometry_bytes % frame_bytes, 0);   // whole frames
+  EXPECT_LE(static_cast<rlim_t>(geometry_bytes), kLimit);
+  const double t_cp = state_time(out);
+  ASSERT_GE(t_cp, 100);   // a checkpoint before the fault
+  EXPECT_GE(std::stod(rows.back()), t_cp);   // its rows and frames are in the files
+  EXPECT_GE(geometry_bytes / frame_bytes, static_cast<long>(t_cp / 2) + 1);
+  const Result r = run_cli({"run", scene_path("case1.yaml"), "--from", out.string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(json_value(read_text(out / "run.json"), "status"), "\"completed\"");
+  const std::vector<std::string> all = whole_rows(out / "timeseries.csv");
+  EXPECT_EQ(std::stod(all.back()), 5554);
+  for (std::size_t i = 0; i < all.size() && std::stod(all[i]) <= t_cp; ++i) EXPECT_EQ(all[i], rows[i]) << i;
+  fs::remove_all(out);
+  fs::remove(err);
 }
 
 // A ground scene that starts at rest (E0 = 0): no constant 100 %, the residual against the

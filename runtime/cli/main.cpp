@@ -619,8 +619,12 @@ int cmd_run(const Args& a) {
   // one line a triggered validity check (saturation among them) and the error estimate
   for (const Warning& w : run.warnings()) std::fprintf(stderr, "flexsim: warning: %s\n", w.message(run.t_reached()).c_str());
   if (const ErrorEstimator* e = run.error_estimator()) std::fprintf(stderr, "flexsim: %s\n", e->message().c_str());
-  const std::string kept = "rows to t = " + json_number(run.t_reached()) + " s, the state at t = " +
-                           json_number(run.t()) + " s and run.json (status " + status_name(status) + ") in " + out;
+  const std::string kept =
+      folder.write_error().empty()
+          ? "rows to t = " + json_number(run.t_reached()) + " s, the state at t = " + json_number(run.t()) +
+                " s and run.json (status " + status_name(status) + ") in " + out
+          : "the whole rows written in timeseries.csv.partial, the state of the last checkpoint in state.txt and "
+            "run.json (status failed) in " + out + "; continue with: flexsim run " + a.scene + " --from " + out;
   switch (status) {
     case RunStatus::Completed:
       print_summary(run, out);

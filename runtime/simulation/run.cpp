@@ -140,6 +140,8 @@ RunStatus Simulation::advance(double t_target) {
     }
   } catch (const ControlError& e) {   // at an output row
     end(RunStatus::Refused, std::string("the controller refused: ") + e.what());
+  } catch (const std::exception& e) {   // anything else during the run (a row's file, a check) ends it too
+    end(RunStatus::Failed, "at t = " + json_number(integ_.t()) + " s: " + e.what());
   }
   wall_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return status_;

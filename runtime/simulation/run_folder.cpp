@@ -286,6 +286,18 @@ void prepare_folder(const std::string& dir, bool force, bool continuing_here) {
   }
 }
 
+/// Appends n bytes to f with one write; on a failure f is cut back to its `*written` bytes, its
+/// whole rows or frames, and the reason is returned ("" when written).
+std::string append_whole(std::FILE* f, const std::string& path, const char* data, std::size_t n, long* written) {
+  if (std::fwrite(data, 1, n, f) == n) {
+    *written += static_cast<long>(n);
+    return "";
+  }
+  const std::string why = "cannot write " + path + ": " + std::strerror(errno);
+  if (ftruncate(fileno(f), *written) != 0) return why + " (nor cut it back to its whole rows: " + std::strerror(errno) + ")";
+  return why;
+}
+
 bool same_folder(const std::string& a, const std::string& b) {
   std::error_code ec;
   return fs::exists(a, ec) && fs::exists(b, ec) && fs::equivalent(a, b, ec);
@@ -332,17 +344,23 @@ void RunFolder::write_row(const std::vector<double>& row) {
 
 void RunFolder::flush_rows() {
   flushed_ = std::chrono::steady_clock::now();
+  if (!write_error_.empty()) throw FolderError(write_error_);   // nothing more after a failed write
   if (geo_ && !geo_buffer_.empty()) {   // whole frames, with one write
-    if (std::fwrite(geo_buffer_.data(), 1, geo_buffer_.size(), geo_->get()) != geo_buffer_.size()) {
-      throw FolderError("cannot write " + path_in(dir_, "geometry.bin.partial") + ": " + std::strerror(errno));
-    }
+    const std::string why = append_whole(geo_->get(), path_in(dir_, "geometry.bin.partial"), geo_buffer_.data(),
+                                         geo_buffer_.size(), &geo_bytes_);
+    if (!why.empty()) broken(why);
     geo_buffer_.clear();
   }
   if (buffer_.empty()) return;
-  if (std::fwrite(buffer_.data(), 1, buffer_.size(), csv_->get()) != buffer_.size()) {
-    throw FolderError("cannot write " + path_in(dir_, "timeseries.csv.partial") + ": " + std::strerror(errno));
-  }
+  const std::string why =
+      append_whole(csv_->get(), path_in(dir_, "timeseries.csv.partial"), buffer_.data(), buffer_.size(), &csv_bytes_);
+  if (!why.empty()) broken(why);
   buffer_.clear();
+}
+
+void RunFolder::broken(const std::string& why) {
+  write_error_ = why;
+  throw FolderError(why);
 }
 
 // ---- geometry.bin and geometry.json -------------------------------------------------------------
@@ -469,28 +487,32 @@ void RunFolder::write_geometry_header() {
 
 void RunFolder::checkpoint(const std::string& state, const std::string& run_json) {
   flush_rows();
-  if (geo_) {
-    try {
-      write_geometry_header();
-    } catch (const std::runtime_error& e) {
-      throw FolderError(e.what());
-    }
-  }
   try {
+    if (geo_) write_geometry_header();
     if (!state.empty()) write_file_atomic(state_path_, state);
     write_file_atomic(json_path_, run_json);
   } catch (const std::runtime_error& e) {
-    throw FolderError(e.what());
+    broken(e.what());
   }
 }
 
 void RunFolder::finish(const std::string& state, const std::string& run_json) {
+  if (!write_error_.empty()) {
+    // a write failed: the files stay as a killed run's (whole rows and frames in the .partial
+    // files, state.txt of the last checkpoint, which they hold, for --from), run.json says why
+    try {
+      write_file_atomic(json_path_, run_json);
+    } catch (const std::runtime_error& e) {
+      throw FolderError(std::string(e.what()) + " (after " + write_error_ + ")");
+    }
+    return;
+  }
   flush_rows();
   try {
     csv_->commit();
     if (geo_) geo_->commit();
   } catch (const std::runtime_error& e) {
-    throw FolderError(e.what());
+    broken(e.what());
   }
   checkpoint(state, run_json);
 }
@@ -517,21 +539,26 @@ RunStatus run_in_folder(Simulation& run, RunFolder& folder, const RunSource& sou
     remove_output(folder.dir(), "geometry.bin");
     remove_output(folder.dir(), "geometry.json");
   }
-  run.on_row([&](const std::vector<double>& row) {
+  run.on_row([&](const std::vector<double>& row) {   // a write that fails here fails the run (advance())
     folder.write_row(row);
     if (geometry) folder.write_geometry(run.output_rows().geometry().data(), row[0]);
     if (on_row) on_row(row);
   });
   const auto checkpoint = [&] { folder.checkpoint(state_text(run.run_state()), run.run_json(source)); };
-  run.advance(run.t());   // the first row (none for a resumed run), then a "running" run.json and state
-  checkpoint();
-  const double every = checkpoint_every > 0 ? checkpoint_every : std::numeric_limits<double>::infinity();
-  double next = (std::floor(run.t() / every) + 1) * every;
-  while (run.advance(std::min(next, run.t_end())) == RunStatus::Running) {
-    checkpoint();
-    while (next <= run.t()) next += every;
+  try {
+    // the first row (none for a resumed run), then a "running" run.json and state
+    if (run.advance(run.t()) == RunStatus::Running) checkpoint();
+    const double every = checkpoint_every > 0 ? checkpoint_every : std::numeric_limits<double>::infinity();
+    double next = (std::floor(run.t() / every) + 1) * every;
+    while (run.status() == RunStatus::Running && run.advance(std::min(next, run.t_end())) == RunStatus::Running) {
+      checkpoint();
+      while (next <= run.t()) next += every;
+    }
+    folder.finish(state_text(run.run_state()), run.run_json(source));
+  } catch (const std::exception& e) {   // a file that cannot be written ends the run, failed, and run.json says so
+    if (run.status() != RunStatus::Failed) run.fail(e.what());
+    folder.finish(state_text(run.run_state()), run.run_json(source));
   }
-  folder.finish(state_text(run.run_state()), run.run_json(source));
   return run.status();
 }
 

@@ -156,6 +156,9 @@ class Simulation {
   }
   /// Polled between steps with request_stop()'s flag (e.g. Python's signal check); may be empty.
   void set_stop_check(std::function<bool()> check) { stop_check_ = std::move(check); }
+  /// Ends the run, failed, with the reason (a fault of the caller's during it: a file that cannot
+  /// be written); after a failure already recorded, `why` is added to its reason.
+  void fail(const std::string& why) { end(RunStatus::Failed, failure_.empty() ? why : failure_ + "; then " + why); }
 
   double t() const { return integ_.t(); }
   double t_end() const { return settings_.t_end; }
@@ -283,6 +286,10 @@ class RunFolder {
   /// Without a state (rows saved from elsewhere, e.g. a Python result): no state.txt.
   void finish(const std::string& run_json) { finish("", run_json); }
   const std::string& dir() const { return dir_; }
+  /// Why a write of the run's files failed ("" while none has): every later write is refused,
+  /// and finish() writes run.json alone, leaving the whole rows and frames written so far in the
+  /// .partial files and state.txt of the last checkpoint, as a killed run's (--from continues it).
+  const std::string& write_error() const { return write_error_; }
 
   /// Starts geometry.bin, frames of `points` points, with geometry.json from `layout`
   /// (geometry_layout() of the run); a continued run's earlier frames are copied from the
@@ -293,7 +300,10 @@ class RunFolder {
   void write_geometry(const float* frame, double t);
 
  private:
+  /// Rows and frames written with one write each; a failed write cuts its file back to whole
+  /// rows or frames and breaks the folder (write_error()).
   void flush_rows();
+  [[noreturn]] void broken(const std::string& why);
   void write_geometry_header();
   std::string dir_, json_path_, state_path_;
   std::unique_ptr<AtomicFile> csv_;
@@ -306,6 +316,8 @@ class RunFolder {
   std::size_t geo_frame_floats_ = 0;
   std::vector<double> geo_times_;
   std::vector<char> geo_buffer_;
+  long csv_bytes_ = 0, geo_bytes_ = 0;   // written whole
+  std::string write_error_;
 };
 
 /// geometry.json up to its frames and times (members, frame, points, the scene and its digest):
