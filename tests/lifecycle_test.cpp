@@ -655,6 +655,91 @@ TEST(Lifecycle, AControllerThatRefusesDuringTheRunEndsItWithStatusRefused) {
   fs::remove_all(out);
 }
 
+/// The words of `line` (split at spaces).
+std::vector<std::string> words(const std::string& line) {
+  std::vector<std::string> w;
+  std::istringstream in(line);
+  for (std::string x; in >> x;) w.push_back(x);
+  return w;
+}
+
+// Issue 23: --from continues a run to its own t_end (state.txt's), not the scene's, and the
+// "continue with" command printed on SIGINT does that as printed (flexsim: this build's).
+// case1's scene ends at 5554 s; the run asked for 6000 s at rtol 1e-6, which it keeps too.
+TEST(Lifecycle, AnInterruptedRunContinuesToItsOwnTEndByTheCommandItPrinted) {
+  const fs::path out = fresh_dir("continue_printed"), err = out.string() + ".err";
+  const Proc p = spawn({"run", scene_path("case1.yaml"), "--out", out.string(), "--t-end", "6000", "--rtol", "1e-6"}, err);
+  wait_until_state(out, 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  kill(p.pid, SIGINT);
+  ASSERT_EQ(wait_for(p), 130) << read_text(err);
+  const std::string msg = read_text(err), mark = "continue with: ";
+  ASSERT_NE(msg.find(mark), std::string::npos) << msg;
+  std::vector<std::string> cmd = words(msg.substr(msg.find(mark) + mark.size()));
+  ASSERT_GT(cmd.size(), 1u);
+  ASSERT_EQ(cmd.front(), "flexsim") << msg;
+  cmd.erase(cmd.begin());
+  const Result r = run_cli(cmd);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string json = read_text(out / "run.json");
+  EXPECT_EQ(json_value(json, "status"), "\"completed\"");
+  EXPECT_EQ(json_value(json, "t_end"), "6000");
+  EXPECT_EQ(std::stod(json_value(json, "rtol")), 1e-6);
+  EXPECT_EQ(std::stod(whole_rows(out / "timeseries.csv").back()), 6000);
+  fs::remove_all(out);
+  fs::remove(err);
+}
+
+// Issue 23: a simulation or output setting given with --from is honoured (run.json records it) or
+// refused before anything is written (exit 2) with a reason that names it; never ignored.
+TEST(Lifecycle, EverySettingGivenWithFromIsHonouredOrRefused) {
+  const fs::path dir = fresh_dir("from_settings"), a = dir / "a";
+  const std::string sc = scene_path("case1.yaml");
+  ASSERT_EQ(run_cli({"run", sc, "--out", a.string(), "--t-end", "20", "--rtol", "1e-6"}).code, 0);
+  int n = 0;
+  const auto from = [&](std::vector<std::string> extra) {
+    const fs::path b = dir / ("b" + std::to_string(n++));
+    std::vector<std::string> args = {"run", sc, "--from", a.string(), "--out", b.string(), "--t-end", "30"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const Result r = run_cli(args);
+    return std::make_pair(r, b);
+  };
+  const std::vector<std::pair<std::vector<std::string>, std::pair<std::string, std::string>>> honoured = {
+      {{"--integrator", "adams"}, {"integrator", "\"adams\""}},
+      {{"--rtol", "1e-7"}, {"rtol", "9.9999999999999995e-08"}},
+      {{"--max-step", "0.5"}, {"max_step", "0.5"}},
+      {{"--integrator", "exp-adams", "--max-step", "0.002", "--max-local-error", "0.5"}, {"max_local_error", "0.5"}},
+      {{"--state", "encke"}, {"state", "\"encke\""}},
+      {{"--t-end", "40"}, {"t_end", "40"}},
+  };
+  for (const auto& [extra, key_value] : honoured) {
+    const auto [r, b] = from(extra);
+    EXPECT_EQ(r.code, 0) << extra.front() << ": " << r.err;
+    const std::string json = read_text(b / "run.json");
+    EXPECT_EQ(json_value(json, key_value.first), key_value.second) << extra.front();
+  }
+  {
+    const auto [r, b] = from({"--error-estimate"});
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(json_value(read_text(b / "run.json"), "error_estimate"), "null");
+  }
+  const std::vector<std::pair<std::vector<std::string>, std::string>> refused = {
+      {{"--state", "absolute"}, "(--state)"},
+      {{"--full"}, "--full"},
+      {{"--geometry-points", "4"}, "--geometry-points"},
+      {{"--frame", "inertial"}, "--frame"},
+      {{"--max-local-error", "0.5"}, "--max-local-error: "},
+      {{"--integrator", "exp-adams", "--max-step", "0.002", "--rtol", "1e-3"}, "--rtol: exp-adams takes fixed steps"},
+  };
+  for (const auto& [extra, reason] : refused) {
+    const auto [r, b] = from(extra);
+    EXPECT_EQ(r.code, 2) << extra.front() << ": " << r.err;
+    EXPECT_NE(r.err.find(reason), std::string::npos) << extra.front() << ": " << r.err;
+    EXPECT_FALSE(fs::exists(b / "run.json")) << extra.front();
+  }
+  fs::remove_all(dir);
+}
+
 // Issue 23: any fault during a run, once its folder is open, ends it failed, with run.json and
 // its reason, whole rows and frames and state.txt; never as a refused scene (exit 2) with its
 // files left as if it were still running.  The fault is a real one, no hook: the file-size limit

@@ -84,8 +84,8 @@ const std::vector<CommandSpec>& commands() {
       {"run", "SCENE --out DIR | --from DIR", "integrate a scene into DIR: timeseries.csv, run.json, state.txt, geometry.bin, geometry.json",
        {{"--out", "DIR", "output folder; refused if it holds another run (see --force); default with --from: that folder"},
         {"--force", nullptr, "replace the run in --out: delete its run.json, timeseries.csv, state.txt and *.png"},
-        {"--from", "DIR", "continue the run in DIR from its state.txt (its integrator and tolerances unless given)"},
-        {"--t-end", "T", "end time in s (default: the scene's); with --from, beyond the state's time"},
+        {"--from", "DIR", "continue the run in DIR from its state.txt (its t_end, integrator, tolerances and state form unless given)"},
+        {"--t-end", "T", "end time in s (default: the scene's; with --from, the run's), beyond the state's time"},
         {"--checkpoint-every", "T", "write state.txt and run.json every T s of simulated time (default: at the end)"},
         {"--integrator", "NAME", integrator_help},
         {"--rtol", "X", "relative tolerance in (0, 0.1] (default: the scene's)"},
@@ -246,8 +246,17 @@ void apply_run_options(const Args& a, SimulationSettings* sim) {
     sim->max_local_error = a.number("--max-local-error");
     if (!valid_max_local_error(sim->max_local_error)) throw UsageError("--max-local-error must be > 0");
   }
-  if (fixed_step_method(sim->integrator) && !(sim->max_step > 0)) {
+  // a setting given is one that applies (with --from, to the integrator the run continues with)
+  const bool fixed = fixed_step_method(sim->integrator);
+  if (fixed && !(sim->max_step > 0)) {
     throw UsageError(sim->integrator + " takes fixed steps: give --max-step H (s) or the scene's max_step");
+  }
+  if (fixed && a.has("--rtol")) {
+    throw UsageError("--rtol: " + sim->integrator + " takes fixed steps of --max-step and has no tolerance");
+  }
+  if (!fixed && a.has("--max-local-error")) {
+    throw UsageError("--max-local-error: the bound of a fixed-step integrator's local error (exp-adams); " +
+                     sim->integrator + " controls its steps by --rtol");
   }
 }
 
@@ -573,6 +582,7 @@ int cmd_run(const Args& a) {
   if (!from.empty()) {
     previous = read_previous_run(from);
     sim = continued_settings(sim, previous->state);
+    if (previous->state.t_end > 0) sim.t_end = previous->state.t_end;   // the run's own end (older states: the scene's)
     form = previous->state.state_form == "absolute" ? StateForm::Absolute : StateForm::Encke;
   }
   apply_run_options(a, &sim);

@@ -201,6 +201,7 @@ RunState Simulation::run_state() const {
   s.max_step = options_.max_step;
   s.max_local_error = options_.max_local_error;
   s.output_dt = settings_.output_dt;
+  s.t_end = settings_.t_end;
   s.t = t();
   s.rows = next_output_;
   s.t_reached = t_reached_;

@@ -127,7 +127,7 @@ std::string state_text(const RunState& s) {
   o << "integrator " << s.integrator << "\n";
   o << "rtol " << num(s.rtol) << "\natol_factor " << num(s.atol_factor) << "\nmax_step " << num(s.max_step) << "\n";
   o << "max_local_error " << num(s.max_local_error) << "\n";
-  o << "output_dt " << num(s.output_dt) << "\n";
+  o << "output_dt " << num(s.output_dt) << "\nt_end " << num(s.t_end) << "\n";
   o << "t " << num(s.t) << "\nrows " << s.rows << "\nt_reached " << num(s.t_reached) << "\n";
   const OutputRows::EnergyRecord& e = s.energy;
   o << "E0 " << num(e.E0) << "\nE0_rel " << num(e.E0_rel) << "\nmax_abs_W " << num(e.max_abs_W) << "\nmax_abs_dE "
@@ -191,6 +191,7 @@ RunState parse_state(const std::string& text, const std::string& path) {
     else if (key == "max_step") s.max_step = to_double(value);
     else if (key == "max_local_error") s.max_local_error = to_double(value);
     else if (key == "output_dt") s.output_dt = to_double(value);
+    else if (key == "t_end") s.t_end = to_double(value);
     else if (key == "t") s.t = to_double(value), have_t = true;
     else if (key == "rows") s.rows = to_long(value);
     else if (key == "t_reached") s.t_reached = to_double(value);
@@ -310,7 +311,8 @@ RunFolder::RunFolder(const std::string& dir, const std::vector<std::string>& col
   std::string header;
   for (std::size_t i = 0; i < columns.size(); ++i) header += (i ? "," : "") + columns[i];
   if (previous && previous->header != header) {
-    throw FolderError(path_in(previous->dir, "timeseries.csv") + ": its columns are not this run's: another scene?");
+    throw FolderError(path_in(previous->dir, "timeseries.csv") + ": its columns are not this run's: continue with its " +
+                      "output settings (--full, the scene's output.full), or is it another scene?");
   }
   prepare_folder(dir, force, previous && same_folder(previous->dir, dir));
   if (previous) previous_dir_ = previous->dir, previous_rows_ = previous->state.rows;

@@ -78,6 +78,7 @@ struct RunState {
   std::string integrator;             ///< the run's method, tolerances and output interval
   double rtol = 0, atol_factor = 0, max_step = 0, output_dt = 0;
   double max_local_error = kExpAdamsMaxLocalError;   ///< (absent from older states: the default)
+  double t_end = 0;                   ///< the run's end time (0: absent from older states)
   double t = 0;                       ///< time of y: a step boundary or an output time
   long rows = 0;                      ///< output rows produced: t_0 .. t_{rows-1}
   double t_reached = 0;               ///< the last row's time
@@ -99,7 +100,8 @@ struct RunState {
 std::string system_digest(const Model& model, const std::optional<ControlDesc>& control);
 
 /// The settings of a run that continues `state`: the scene's, with the state's integrator,
-/// tolerances and maximum step (a restart continues the same run).
+/// tolerances and maximum step (a restart continues the same run).  t_end stays the caller's
+/// (flexsim run --from: the state's own t_end, unless --t-end).
 SimulationSettings continued_settings(const SimulationSettings& scene, const RunState& state);
 
 /// state.txt: one "key value" a line, doubles as %.17g (they read back bit for bit).
