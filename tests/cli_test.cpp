@@ -3,6 +3,7 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -12,6 +13,8 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include "flexsim/work_precision.hpp"
 
 namespace {
 
@@ -376,6 +379,38 @@ TEST(Cli, UsageErrorsExitWithTwo) {
   EXPECT_EQ(run("run " + scene("case1.yaml")).code, 2);   // no --out
   EXPECT_EQ(run("run " + scene("case1.yaml") + " --out /tmp/x --rtol -1").code, 2);
   EXPECT_EQ(run("check /nonexistent/scene.yaml").code, 2);
+}
+
+// Issue 23: the defaults `wp --help` states are the study's own (WorkPrecisionOptions,
+// kReferenceRhoStep), read back from the help's text.
+TEST(Cli, WpHelpStatesTheStudysOwnDefaults) {
+  const Result r = run("wp --help");
+  ASSERT_EQ(r.code, 0);
+  const auto default_of = [&](const std::string& flag) {
+    const std::size_t at = r.out.find("      " + flag + " "), d = r.out.find("(default: ", at);
+    EXPECT_NE(at, std::string::npos) << flag;
+    EXPECT_LT(d, r.out.find('\n', at)) << flag;
+    const std::size_t b = d + 10;
+    return r.out.substr(b, r.out.find_first_of(") ", b) - b);
+  };
+  const flexsim::WorkPrecisionOptions code;
+  std::vector<flexsim::Method> methods;
+  std::stringstream ms(default_of("--methods"));
+  for (std::string m; std::getline(ms, m, ',');) {
+    flexsim::Method x;
+    EXPECT_TRUE(flexsim::method_from_name(m, &x)) << m;
+    methods.push_back(x);
+  }
+  EXPECT_EQ(methods, code.methods);
+  std::vector<double> rtols;
+  std::stringstream rs(default_of("--rtols"));
+  for (std::string x; std::getline(rs, x, ',');) {
+    char* end = nullptr;
+    rtols.push_back(std::strtod(x.c_str(), &end));
+    EXPECT_EQ(*end, '\0') << x;
+  }
+  EXPECT_EQ(rtols, code.rtols);
+  EXPECT_EQ(std::strtod(default_of("--ref-step").c_str(), nullptr), flexsim::kReferenceRhoStep);
 }
 
 }  // namespace

@@ -825,6 +825,38 @@ TEST(Lifecycle, EnergyFiguresOfASceneStartingAtRest) {
   fs::remove_all(out);
 }
 
+// Issue 23: what --force deletes is said once, in the code (force_deletes(), the folder rule's
+// own lists): the help is made from it, and README.md's row and docs/outputs.md must say it too.
+TEST(Lifecycle, WhatForceDeletesIsTheCodesListInTheHelpTheReadmeAndTheDocs) {
+  const std::string list = force_deletes();
+  const auto plain = [](std::string text) {   // without markdown's backticks and line breaks
+    text.erase(std::remove(text.begin(), text.end(), '`'), text.end());
+    std::string out;
+    for (std::size_t i = 0; i < text.size(); ++i) {
+      if (text[i] != '\n') {
+        out += text[i];
+        continue;
+      }
+      out += ' ';
+      while (i + 1 < text.size() && text[i + 1] == ' ') ++i;
+    }
+    return out;
+  };
+  const Result help = run_cli({"run", "--help"});
+  EXPECT_NE(help.out.find("--force") , std::string::npos);
+  EXPECT_NE(plain(help.out).find("delete its " + list), std::string::npos) << help.out;
+  const std::string readme = read_text(kSrc + "/README.md");
+  const std::size_t row = readme.find("| | `--force` |");
+  ASSERT_NE(row, std::string::npos);
+  EXPECT_NE(plain(readme.substr(row, readme.find('\n', row) - row)).find(list), std::string::npos)
+      << "README.md's --force row does not say: " << list;
+  const std::string outputs = read_text(kSrc + "/docs/outputs.md");
+  const std::size_t item = outputs.find("- `--force` deletes");
+  ASSERT_NE(item, std::string::npos);
+  EXPECT_NE(plain(outputs.substr(item, outputs.find("\n-", item) - item)).find(list), std::string::npos)
+      << "docs/outputs.md's --force item does not say: " << list;
+}
+
 TEST(Lifecycle, EveryCommandHasHelpAndEveryOptionIsInTheReadme) {
   const std::string readme = read_text(kSrc + "/README.md");
   for (const std::string cmd : {"run", "check", "modes", "accel", "wp"}) {

@@ -73,27 +73,44 @@ int cmd_accel(const Args& a);
 int cmd_wp(const Args& a);
 int cmd_view(const Args& a);
 
+/// A default as the help prints it: a power of ten below 0.1 as 1eN (1e-3, not %g's 0.001 or 1e-05), else %g.
+std::string help_number(double v) {
+  const double e = v > 0 ? std::round(std::log10(v)) : 0;
+  if (e <= -2 && v == std::pow(10.0, e)) return "1e" + std::to_string(static_cast<int>(e));
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
 const std::vector<CommandSpec>& commands() {
+  // every default the help states is the code's own (WorkPrecisionOptions, OutputSettings, ...)
+  static const WorkPrecisionOptions wp;
   static const std::string methods = user_facing_method_names("|"), wp_methods = [] {
-    std::string s;   // the study's own default list
-    for (Method m : WorkPrecisionOptions{}.methods) s += (s.empty() ? "" : ",") + std::string(method_name(m));
+    std::string s;
+    for (Method m : wp.methods) s += (s.empty() ? "" : ",") + std::string(method_name(m));
+    return s;
+  }(), wp_rtols = [] {
+    std::string s;
+    for (double r : wp.rtols) s += (s.empty() ? "" : ",") + help_number(r);
     return s;
   }();
   static const std::string integrator_help = "integrator (" + methods + "; default: the scene's)";
   static const std::vector<CommandSpec> table = {
       {"run", "SCENE --out DIR | --from DIR", "integrate a scene into DIR: timeseries.csv, run.json, state.txt, geometry.bin, geometry.json",
        {{"--out", "DIR", "output folder; refused if it holds another run (see --force); default with --from: that folder"},
-        {"--force", nullptr, "replace the run in --out: delete its run.json, timeseries.csv, state.txt and *.png"},
+        {"--force", nullptr, "replace the run in --out: delete its " + force_deletes()},
         {"--from", "DIR", "continue the run in DIR from its state.txt (its t_end, integrator, tolerances and state form unless given)"},
         {"--t-end", "T", "end time in s (default: the scene's; with --from, the run's), beyond the state's time"},
         {"--checkpoint-every", "T", "write state.txt and run.json every T s of simulated time (default: at the end)"},
         {"--integrator", "NAME", integrator_help},
         {"--rtol", "X", "relative tolerance in (0, 0.1] (default: the scene's)"},
         {"--max-step", "H", "largest step in s, > 0 (default: the scene's max_step); exp-adams' fixed step"},
-        {"--max-local-error", "E", "exp-adams: a step whose local error estimate exceeds E (relative to the state's size, > 0) ends the run (default: the scene's max_local_error, 1e-2)"},
+        {"--max-local-error", "E", "exp-adams: a step whose local error estimate exceeds E (relative to the state's size, > 0) ends the run (default: the scene's max_local_error, " +
+                                     help_number(kExpAdamsMaxLocalError) + ")"},
         {"--state", "encke|absolute", "orbit as deviations from the reference orbit (default) or absolute"},
         {"--error-estimate", nullptr, "integrate a second time at rtol/100 (exp-adams: at half its step) in lockstep: the largest relative difference of the outputs"},
-        {"--geometry-points", "K", "points along each beam in geometry.bin, >= 2, or 0 for none (default: the scene's, 16)"},
+        {"--geometry-points", "K", "points along each beam in geometry.bin, >= 2, or 0 for none (default: the scene's, " +
+                                   std::to_string(OutputSettings{}.geometry_points) + ")"},
         {"--frame", "lvlh|inertial", "axes of geometry.bin: the orbiting local vertical (default) or inertial"},
         {"--full", nullptr, "add every coordinate and rate to timeseries.csv (q_NAME, qd_NAME)"}},
        cmd_run},
@@ -109,9 +126,10 @@ const std::vector<CommandSpec>& commands() {
        {{"--out", "DIR", "output folder"},
         {"--t-end", "T", "end time in s (default: the scene's)"},
         {"--methods", "LIST", "integrators, comma-separated (default: " + wp_methods + ")"},
-        {"--rtols", "LIST", "relative tolerances, comma-separated (default: 1e-3,...,1e-10)"},
+        {"--rtols", "LIST", "relative tolerances, comma-separated (default: " + wp_rtols + ")"},
         {"--points", "LIST", "METHOD:RTOL pairs, comma-separated, instead of the grid of --methods and --rtols (exp-adams:H: its max_step H in s)"},
-        {"--ref-step", "H", "the reference's fixed rk8 step in s (default: 0.05 / the spectral radius, dividing the output interval)"}},
+        {"--ref-step", "H", "the reference's fixed rk8 step in s (default: " + help_number(kReferenceRhoStep) +
+                                " / the spectral radius, dividing the output interval)"}},
        cmd_wp},
       {"view", "DIR", "write DIR/view.html: the run's motion in a browser, one self-contained file (docs/outputs.md); "
                       "of a run still going or killed, its frames so far, to DIR.view.html beside the folder",

@@ -240,6 +240,8 @@ RunState parse_state(const std::string& text, const std::string& path) {
 
 namespace {
 const char* const kRunFiles[] = {"run.json", "timeseries.csv", "state.txt", "geometry.json", "geometry.bin"};
+const char* const kRunFigures[] = {".png", ".gif", ".mp4"};   // tools/plot.py's figures, flexsim animate's animations
+const char* const kViewPage = "view.html";
 
 /// Deletes DIR/NAME and DIR/NAME.partial if they are there.
 void remove_output(const std::string& dir, const std::string& name) {
@@ -280,7 +282,9 @@ void prepare_folder(const std::string& dir, bool force, bool continuing_here) {
   found.insert(found.end(), partial.begin(), partial.end());
   for (const auto& e : fs::directory_iterator(dir, ec)) {
     const fs::path ext = e.path().extension();   // figures and animations of the old run
-    if (ext == ".png" || ext == ".gif" || ext == ".mp4") found.push_back(e.path());
+    for (const char* figure : kRunFigures) {
+      if (ext == figure) found.push_back(e.path());
+    }
   }
   for (const fs::path& p : found) {
     if (!fs::remove(p, ec) && ec) throw FolderError("output folder " + dir + ": cannot delete " + p.string() + ": " + ec.message());
@@ -305,6 +309,14 @@ bool same_folder(const std::string& a, const std::string& b) {
 }
 }  // namespace
 
+std::string force_deletes() {
+  std::string s;
+  for (const char* name : kRunFiles) s += (s.empty() ? "" : ", ") + std::string(name);
+  std::string figures;
+  for (const char* ext : kRunFigures) figures += (figures.empty() ? "*" : ", *") + std::string(ext);
+  return s + " (and their .partial files), " + kViewPage + " and " + figures;
+}
+
 RunFolder::RunFolder(const std::string& dir, const std::vector<std::string>& columns, bool force,
                      const PreviousRun* previous)
     : dir_(dir), json_path_(path_in(dir, "run.json")), state_path_(path_in(dir, "state.txt")) {
@@ -316,7 +328,7 @@ RunFolder::RunFolder(const std::string& dir, const std::vector<std::string>& col
   }
   prepare_folder(dir, force, previous && same_folder(previous->dir, dir));
   if (previous) previous_dir_ = previous->dir, previous_rows_ = previous->state.rows;
-  remove_output(dir, "view.html");   // a page of the folder's earlier rows (flexsim view DIR draws it again)
+  remove_output(dir, kViewPage);   // a page of the folder's earlier rows (flexsim view DIR draws it again)
   try {
     csv_ = std::make_unique<AtomicFile>(path_in(dir, "timeseries.csv"));
   } catch (const std::runtime_error& e) {

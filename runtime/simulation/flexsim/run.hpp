@@ -322,6 +322,10 @@ class RunFolder {
   std::string write_error_;
 };
 
+/// What --force deletes of the run in a folder (the folder rule above), as the help and the README
+/// say it: "run.json, timeseries.csv, ... (and their .partial files), view.html and *.png, ...".
+std::string force_deletes();
+
 /// geometry.json up to its frames and times (members, frame, points, the scene and its digest):
 /// what two runs' geometries share to continue one another; "" when `run` has no geometry.
 std::string geometry_layout(const Simulation& run);
