@@ -381,6 +381,33 @@ TEST(Cli, UsageErrorsExitWithTwo) {
   EXPECT_EQ(run("check /nonexistent/scene.yaml").code, 2);
 }
 
+// Issue 23: a command-line error is one line: the reason, "did you mean" when an option, a command
+// or an integrator name is close to one (as a scene's keys have), and where the usage is, which is
+// printed only with --help.
+TEST(Cli, CommandLineErrorsAreOneLineWithTheNearestName) {
+  const std::string sc = scene("case1.yaml"), out = fresh_dir("usage").string();
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"run " + sc + " --out " + out + " --rtl 1e-6", "flexsim: unknown option --rtl for run (did you mean `--rtol`?)"},
+      {"rnu " + sc, "flexsim: unknown command `rnu` (did you mean `run`?)"},
+      {"run " + sc + " --out " + out + " --integrator bfd", "--integrator: unknown integrator `bfd` (did you mean `bdf`?)"},
+      {"wp " + sc + " --out " + out + " --methods bdf,adasm", "--methods: unknown integrator `adasm` (did you mean `adams`?)"},
+      {"wp " + sc + " --out " + out + " --points rk88:1e-6", "--points: unknown integrator `rk88` (did you mean `rk8`?)"},
+      {"run " + sc + " --out " + out + " --rtol -1", "flexsim: --rtol must be in (0, 0.1] (flexsim run --help: the usage)"},
+      {"run " + sc + " --out " + out + " --zzz", "flexsim: unknown option --zzz for run (flexsim run --help: the usage)"},
+  };
+  for (const auto& [args, says] : cases) {
+    const Result r = run(args);
+    EXPECT_EQ(r.code, 2) << args;
+    EXPECT_NE(r.err.find(says), std::string::npos) << args << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << ": " << r.err;
+    EXPECT_EQ(r.err.find("usage"), r.err.rfind("usage")) << r.err;   // the pointer to it, not the usage
+  }
+  EXPECT_FALSE(fs::exists(out));
+  const Result help = run("run --help");
+  EXPECT_EQ(help.code, 0);
+  EXPECT_NE(help.out.find("usage:\n  flexsim run"), std::string::npos) << help.out;
+}
+
 // Issue 23: the defaults `wp --help` states are the study's own (WorkPrecisionOptions,
 // kReferenceRhoStep), read back from the help's text.
 TEST(Cli, WpHelpStatesTheStudysOwnDefaults) {

@@ -735,6 +735,7 @@ TEST(Lifecycle, EverySettingGivenWithFromIsHonouredOrRefused) {
     const auto [r, b] = from(extra);
     EXPECT_EQ(r.code, 2) << extra.front() << ": " << r.err;
     EXPECT_NE(r.err.find(reason), std::string::npos) << extra.front() << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
     EXPECT_FALSE(fs::exists(b / "run.json")) << extra.front();
   }
   fs::remove_all(dir);

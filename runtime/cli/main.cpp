@@ -200,6 +200,24 @@ struct Args {
   double number(const std::string& flag) const { return parse_number(flag, get(flag)); }
 };
 
+/// " (did you mean `NEAR`?)" when one of `words` is close to `word` (closest(), as for a scene's keys), else "".
+std::string did_you_mean(const std::string& word, const std::vector<std::string>& words) {
+  const std::string near = closest(word, words);
+  return near.empty() ? "" : " (did you mean `" + near + "`?)";
+}
+
+/// The method named `name` (a user-facing one), or a UsageError that says `what` and the names.
+Method integrator_named(const std::string& what, const std::string& name) {
+  Method m;
+  if (method_from_name(name, &m)) return m;
+  std::vector<std::string> names;
+  for (const MethodName& n : kMethodNames) {
+    if (n.user_facing) names.push_back(n.name);
+  }
+  throw UsageError(what + ": unknown integrator `" + name + "`" + did_you_mean(name, names) + "; one of " +
+                   user_facing_method_names());
+}
+
 std::vector<std::string> split(const std::string& s) {
   std::vector<std::string> out;
   std::stringstream ss(s);
@@ -210,10 +228,12 @@ std::vector<std::string> split(const std::string& s) {
 Args parse_args(int argc, char** argv) {
   if (argc < 2) throw UsageError("no command");
   Args a;
+  std::vector<std::string> names = {"sweep", "animate"};
   for (const CommandSpec& c : commands()) {
     if (argv[1] == std::string(c.name)) a.command = &c;
+    names.push_back(c.name);
   }
-  if (!a.command) throw UsageError("unknown command " + std::string(argv[1]));
+  if (!a.command) throw UsageError("unknown command `" + std::string(argv[1]) + "`" + did_you_mean(argv[1], names));
   for (int i = 2; i < argc; ++i) {
     const std::string s = argv[i];
     if (s == "--help" || s == "-h") {
@@ -228,7 +248,9 @@ Args parse_args(int argc, char** argv) {
       if (spec->value && i + 1 >= argc) throw UsageError(s + " needs a value (" + spec->value + ")");
       a.opts[s] = spec->value ? argv[++i] : "";
     } else if (!s.empty() && s[0] == '-') {
-      throw UsageError("unknown option " + s + " for " + a.command->name);
+      std::vector<std::string> flags;
+      for (const OptionSpec& o : a.command->options) flags.push_back(o.flag);
+      throw UsageError("unknown option " + s + " for " + a.command->name + did_you_mean(s, flags));
     } else if (a.scene.empty()) {
       a.scene = s;
     } else {
@@ -242,11 +264,8 @@ Args parse_args(int argc, char** argv) {
 /// The run options that change a scene's settings, checked before anything is written.
 void apply_run_options(const Args& a, SimulationSettings* sim) {
   if (a.has("--integrator")) {
-    Method m;
     sim->integrator = a.get("--integrator");
-    if (!method_from_name(sim->integrator, &m)) {
-      throw UsageError("unknown integrator " + sim->integrator + " (" + user_facing_method_names() + ")");
-    }
+    integrator_named("--integrator", sim->integrator);
   }
   if (a.has("--rtol")) {
     sim->rtol = a.number("--rtol");
@@ -410,13 +429,7 @@ int cmd_wp(const Args& a) {
   if (a.has("--t-end")) opt.t_end = a.number("--t-end");
   if (a.has("--methods")) {
     opt.methods.clear();
-    for (const std::string& s : split(a.get("--methods"))) {
-      Method mth;
-      if (!method_from_name(s, &mth)) {
-        throw UsageError("unknown integrator " + s + " (" + user_facing_method_names() + ")");
-      }
-      opt.methods.push_back(mth);
-    }
+    for (const std::string& s : split(a.get("--methods"))) opt.methods.push_back(integrator_named("--methods", s));
   }
   if (a.has("--rtols")) {
     opt.rtols.clear();
@@ -425,10 +438,8 @@ int cmd_wp(const Args& a) {
   if (a.has("--points")) {
     for (const std::string& s : split(a.get("--points"))) {
       const std::size_t colon = s.find(':');
-      Method mth;
-      if (colon == std::string::npos || !method_from_name(s.substr(0, colon), &mth)) {
-        throw UsageError("--points: " + s + " is not METHOD:RTOL (" + user_facing_method_names() + ")");
-      }
+      if (colon == std::string::npos) throw UsageError("--points: " + s + " is not METHOD:RTOL");
+      const Method mth = integrator_named("--points", s.substr(0, colon));
       opt.points.emplace_back(mth, parse_number("--points", s.substr(colon + 1)));
       if (fixed_step_method(mth) && !(opt.points.back().second > 0)) {
         throw UsageError("--points: " + s + ": the number is " + method_name(mth) + "'s step, > 0 s");
@@ -717,12 +728,12 @@ int main(int argc, char** argv) {
     }
     scene = a.scene;
     return a.command->run(a);
-  } catch (const UsageError& e) {   // that command's usage, or the whole help without a command
-    std::string help = usage();
+  } catch (const UsageError& e) {   // one line: the reason and where the help is (the usage only with --help)
+    std::string help = "flexsim --help";
     for (const CommandSpec& c : commands()) {
-      if (argc >= 2 && argv[1] == std::string(c.name)) help = "usage:\n" + command_help(c);
+      if (argc >= 2 && argv[1] == std::string(c.name)) help = "flexsim " + std::string(c.name) + " --help";
     }
-    std::fprintf(stderr, "flexsim: %s\n%s", e.what(), help.c_str());
+    std::fprintf(stderr, "flexsim: %s (%s: the usage)\n", e.what(), help.c_str());
     return 2;
   } catch (const SceneError& e) {
     std::fprintf(stderr, "flexsim: %s\n", e.what());

@@ -71,7 +71,8 @@ int edit_distance(const std::string& a, const std::string& b) {
   return d[n][m];
 }
 
-/// The first of `words` closest to `word`, if one is within distance 2; "" otherwise.
+}  // namespace
+
 std::string closest(const std::string& word, const std::vector<std::string>& words) {
   std::string best;
   int best_distance = 3;
@@ -85,6 +86,8 @@ std::string closest(const std::string& word, const std::vector<std::string>& wor
   }
   return best;
 }
+
+namespace {
 
 std::string join(const std::vector<std::string>& words, const std::string& separator) {
   std::string s;

@@ -5,6 +5,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <optional>
 
@@ -38,5 +39,10 @@ Scene load_scene(const std::string& path);
 
 /// The same from text (`name` stands for the file in messages).
 Scene parse_scene(const std::string& text, const std::string& name = "<string>");
+
+/// The first of `words` closest to `word` (an insertion, deletion, substitution or swap of two
+/// neighbours each count 1), if one is within 2; "" otherwise: the "did you mean" of the scene's
+/// keys and words, and of the command line's options and integrator names.
+std::string closest(const std::string& word, const std::vector<std::string>& words);
 
 }  // namespace flexsim
