@@ -10,7 +10,7 @@
 //
 // Exit status (kExitCodes, also in the help and the README):
 //   0 the run completed (other commands: success)
-//   1 the integrator failed, or a file could not be written during the run; view --follow: the run was killed
+//   1 the integrator failed, or any other fault during the run (a file that could not be written); view --follow: the run was killed
 //   2 refused before running: usage, scene, output folder, or state to continue (nothing written)
 //   3 the controller refused a state during the run
 //   130, 143 interrupted by SIGINT, SIGTERM (128 + the signal's number); view --follow: following stopped
@@ -148,7 +148,7 @@ struct ExitCode {
 };
 const ExitCode kExitCodes[] = {
     {0, "success (run: completed)"},
-    {1, "the integrator failed, or a file could not be written (run.json: failed); view --follow: the run was killed"},
+    {1, "the integrator failed, or another fault during the run, a file that could not be written among them (run.json: failed); view --follow: the run was killed"},
     {2, "refused before running: usage, scene, output folder or state to continue; nothing written"},
     {3, "the controller refused a state during the run (run.json: refused)"},
     {130, "interrupted by SIGINT (Ctrl-C); 143: by SIGTERM (run.json: interrupted; view --follow: following stopped)"},

@@ -16,7 +16,8 @@
 //                       advance() calls.  Between any two steps it polls the stop request
 //                       (request_stop(), async-signal-safe, and the stop check): a stopped
 //                       run ends at that step boundary and can be advanced again.
-//   how a run ends      status(): Completed (t_end reached), Failed (the integrator gave up),
+//   how a run ends      status(): Completed (t_end reached), Failed (the integrator gave up, or
+//                       anything else threw during advance(): its reason in failure()),
 //                       Refused (the controller could not act at a later state), Interrupted
 //                       (stopped on request; interrupted_by() says by what).  Every output row
 //                       before the end is out, and nothing after it.
