@@ -5,6 +5,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -163,6 +164,22 @@ TEST(RunSession, AStopRequestedBetweenAdvanceCallsIsNotLost) {
   EXPECT_EQ(run.advance(1), RunStatus::Completed);   // the stop consumed the request
 }
 
+// Issue 23: an exception from anything during advance() (here the row callback's, as a row's
+// file write would throw) ends the run, failed, with its reason at that row; it does not escape.
+TEST(RunSession, AnExceptionDuringAdvanceEndsTheRunFailedWithItsReason) {
+  const Scene s = scene("cantilever.yaml", 1, "bdf");
+  Simulation run(s.system, s.control, s.simulation);
+  int rows = 0;
+  run.on_row([&](const std::vector<double>&) {
+    if (++rows == 3) throw std::runtime_error("cannot write the third row");
+  });
+  EXPECT_EQ(run.run_to_end(), RunStatus::Failed);
+  EXPECT_NE(run.failure().find("cannot write the third row"), std::string::npos) << run.failure();
+  EXPECT_EQ(rows, 3);
+  EXPECT_EQ(run.advance(1), RunStatus::Failed);   // a failed run does not advance any more
+  EXPECT_EQ(rows, 3);
+}
+
 TEST(RunState, ResumeRefusesAStateThatDoesNotFit) {
   const Scene s = scene("fig8.yaml", 2, "bdf");
   Simulation a(s.system, s.control, s.simulation);
@@ -214,10 +231,13 @@ struct Proc {
   fs::path err;
 };
 
-/// The executable with `args`, its stderr to `err`, its stdout to `out` (default: /dev/null).
-Proc spawn(const std::vector<std::string>& args, const fs::path& err, const fs::path& out = "/dev/null") {
+/// The executable with `args`, its stderr to `err`, its stdout to `out` (default: /dev/null);
+/// `in_child` runs in the child before the executable does (a limit on it, a signal ignored).
+Proc spawn(const std::vector<std::string>& args, const fs::path& err, const fs::path& out = "/dev/null",
+           const std::function<void()>& in_child = {}) {
   const pid_t pid = fork();
   if (pid == 0) {
+    if (in_child) in_child();
     const int fd = open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     dup2(fd, 2);
     const int o = open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
@@ -635,6 +655,136 @@ TEST(Lifecycle, AControllerThatRefusesDuringTheRunEndsItWithStatusRefused) {
   fs::remove_all(out);
 }
 
+/// The words of `line` (split at spaces).
+std::vector<std::string> words(const std::string& line) {
+  std::vector<std::string> w;
+  std::istringstream in(line);
+  for (std::string x; in >> x;) w.push_back(x);
+  return w;
+}
+
+// Issue 23: --from continues a run to its own t_end (state.txt's), not the scene's, and the
+// "continue with" command printed on SIGINT does that as printed (flexsim: this build's).
+// case1's scene ends at 5554 s; the run asked for 6000 s at rtol 1e-6, which it keeps too.
+TEST(Lifecycle, AnInterruptedRunContinuesToItsOwnTEndByTheCommandItPrinted) {
+  const fs::path out = fresh_dir("continue_printed"), err = out.string() + ".err";
+  const Proc p = spawn({"run", scene_path("case1.yaml"), "--out", out.string(), "--t-end", "6000", "--rtol", "1e-6"}, err);
+  wait_until_state(out, 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  kill(p.pid, SIGINT);
+  ASSERT_EQ(wait_for(p), 130) << read_text(err);
+  const std::string msg = read_text(err), mark = "continue with: ";
+  ASSERT_NE(msg.find(mark), std::string::npos) << msg;
+  std::vector<std::string> cmd = words(msg.substr(msg.find(mark) + mark.size()));
+  ASSERT_GT(cmd.size(), 1u);
+  ASSERT_EQ(cmd.front(), "flexsim") << msg;
+  cmd.erase(cmd.begin());
+  const Result r = run_cli(cmd);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string json = read_text(out / "run.json");
+  EXPECT_EQ(json_value(json, "status"), "\"completed\"");
+  EXPECT_EQ(json_value(json, "t_end"), "6000");
+  EXPECT_EQ(std::stod(json_value(json, "rtol")), 1e-6);
+  EXPECT_EQ(std::stod(whole_rows(out / "timeseries.csv").back()), 6000);
+  fs::remove_all(out);
+  fs::remove(err);
+}
+
+// Issue 23: a simulation or output setting given with --from is honoured (run.json records it) or
+// refused before anything is written (exit 2) with a reason that names it; never ignored.
+TEST(Lifecycle, EverySettingGivenWithFromIsHonouredOrRefused) {
+  const fs::path dir = fresh_dir("from_settings"), a = dir / "a";
+  const std::string sc = scene_path("case1.yaml");
+  ASSERT_EQ(run_cli({"run", sc, "--out", a.string(), "--t-end", "20", "--rtol", "1e-6"}).code, 0);
+  int n = 0;
+  const auto from = [&](std::vector<std::string> extra) {
+    const fs::path b = dir / ("b" + std::to_string(n++));
+    std::vector<std::string> args = {"run", sc, "--from", a.string(), "--out", b.string(), "--t-end", "30"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const Result r = run_cli(args);
+    return std::make_pair(r, b);
+  };
+  const std::vector<std::pair<std::vector<std::string>, std::pair<std::string, std::string>>> honoured = {
+      {{"--integrator", "adams"}, {"integrator", "\"adams\""}},
+      {{"--rtol", "1e-7"}, {"rtol", "9.9999999999999995e-08"}},
+      {{"--max-step", "0.5"}, {"max_step", "0.5"}},
+      {{"--integrator", "exp-adams", "--max-step", "0.002", "--max-local-error", "0.5"}, {"max_local_error", "0.5"}},
+      {{"--state", "encke"}, {"state", "\"encke\""}},
+      {{"--t-end", "40"}, {"t_end", "40"}},
+  };
+  for (const auto& [extra, key_value] : honoured) {
+    const auto [r, b] = from(extra);
+    EXPECT_EQ(r.code, 0) << extra.front() << ": " << r.err;
+    const std::string json = read_text(b / "run.json");
+    EXPECT_EQ(json_value(json, key_value.first), key_value.second) << extra.front();
+  }
+  {
+    const auto [r, b] = from({"--error-estimate"});
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(json_value(read_text(b / "run.json"), "error_estimate"), "null");
+  }
+  const std::vector<std::pair<std::vector<std::string>, std::string>> refused = {
+      {{"--state", "absolute"}, "(--state)"},
+      {{"--full"}, "--full"},
+      {{"--geometry-points", "4"}, "--geometry-points"},
+      {{"--frame", "inertial"}, "--frame"},
+      {{"--max-local-error", "0.5"}, "--max-local-error: "},
+      {{"--integrator", "exp-adams", "--max-step", "0.002", "--rtol", "1e-3"}, "--rtol: exp-adams takes fixed steps"},
+  };
+  for (const auto& [extra, reason] : refused) {
+    const auto [r, b] = from(extra);
+    EXPECT_EQ(r.code, 2) << extra.front() << ": " << r.err;
+    EXPECT_NE(r.err.find(reason), std::string::npos) << extra.front() << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_FALSE(fs::exists(b / "run.json")) << extra.front();
+  }
+  fs::remove_all(dir);
+}
+
+// Issue 23: any fault during a run, once its folder is open, ends it failed, with run.json and
+// its reason, whole rows and frames and state.txt; never as a refused scene (exit 2) with its
+// files left as if it were still running.  The fault is a real one, no hook: the file-size limit
+// (RLIMIT_FSIZE, with SIGXFSZ ignored) fails the write that takes geometry.bin.partial or
+// timeseries.csv.partial past 256 KiB (EFBIG); state.txt and run.json stay far below it.  The
+// files are then a killed run's, and --from continues it to the end.
+TEST(Lifecycle, AFileThatCannotBeWrittenDuringTheRunEndsItFailedWithWholeRowsStateAndRunJson) {
+  const fs::path out = fresh_dir("efbig"), err = out.string() + ".err";
+  constexpr rlim_t kLimit = 256 << 10;
+  const std::vector<std::string> args = {"run", scene_path("case1.yaml"), "--out", out.string(), "--rtol", "1e-6",
+                                         "--checkpoint-every", "100"};
+  const Proc p = spawn(args, err, "/dev/null", [] {
+    const rlimit limit{kLimit, kLimit};
+    setrlimit(RLIMIT_FSIZE, &limit);
+    signal(SIGXFSZ, SIG_IGN);   // kept across exec: the write fails instead of killing the process
+  });
+  EXPECT_EQ(wait_for(p), 1);
+  const std::string msg = read_text(err);
+  EXPECT_NE(msg.find("File too large"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("continue with: flexsim run " + scene_path("case1.yaml") + " --from " + out.string()),
+            std::string::npos) << msg;
+  EXPECT_EQ(std::count(msg.begin(), msg.end(), '\n'), 1) << msg;
+  const std::string json = read_text(out / "run.json");
+  EXPECT_EQ(json_value(json, "status"), "\"failed\"");
+  EXPECT_NE(json_value(json, "failure").find(".partial: File too large"), std::string::npos) << json;
+  const std::vector<std::string> rows = whole_rows(out / "timeseries.csv.partial");
+  const long frame_bytes = std::stol(json_value(read_text(out / "geometry.json"), "frame_bytes"));
+  const auto geometry_bytes = static_cast<long>(fs::file_size(out / "geometry.bin.partial"));
+  EXPECT_EQ(geometry_bytes % frame_bytes, 0);   // whole frames
+  EXPECT_LE(static_cast<rlim_t>(geometry_bytes), kLimit);
+  const double t_cp = state_time(out);
+  ASSERT_GE(t_cp, 100);   // a checkpoint before the fault
+  EXPECT_GE(std::stod(rows.back()), t_cp);   // its rows and frames are in the files
+  EXPECT_GE(geometry_bytes / frame_bytes, static_cast<long>(t_cp / 2) + 1);
+  const Result r = run_cli({"run", scene_path("case1.yaml"), "--from", out.string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(json_value(read_text(out / "run.json"), "status"), "\"completed\"");
+  const std::vector<std::string> all = whole_rows(out / "timeseries.csv");
+  EXPECT_EQ(std::stod(all.back()), 5554);
+  for (std::size_t i = 0; i < all.size() && std::stod(all[i]) <= t_cp; ++i) EXPECT_EQ(all[i], rows[i]) << i;
+  fs::remove_all(out);
+  fs::remove(err);
+}
+
 // A ground scene that starts at rest (E0 = 0): no constant 100 %, the residual against the
 // energy that flowed through the run, and run.json says which scale.
 TEST(Lifecycle, EnergyFiguresOfASceneStartingAtRest) {
@@ -674,6 +824,38 @@ TEST(Lifecycle, EnergyFiguresOfASceneStartingAtRest) {
   EXPECT_LE(hi, 100 + 1e-9);
   EXPECT_GT(hi - lo, 1);
   fs::remove_all(out);
+}
+
+// Issue 23: what --force deletes is said once, in the code (force_deletes(), the folder rule's
+// own lists): the help is made from it, and README.md's row and docs/outputs.md must say it too.
+TEST(Lifecycle, WhatForceDeletesIsTheCodesListInTheHelpTheReadmeAndTheDocs) {
+  const std::string list = force_deletes();
+  const auto plain = [](std::string text) {   // without markdown's backticks and line breaks
+    text.erase(std::remove(text.begin(), text.end(), '`'), text.end());
+    std::string out;
+    for (std::size_t i = 0; i < text.size(); ++i) {
+      if (text[i] != '\n') {
+        out += text[i];
+        continue;
+      }
+      out += ' ';
+      while (i + 1 < text.size() && text[i + 1] == ' ') ++i;
+    }
+    return out;
+  };
+  const Result help = run_cli({"run", "--help"});
+  EXPECT_NE(help.out.find("--force") , std::string::npos);
+  EXPECT_NE(plain(help.out).find("delete its " + list), std::string::npos) << help.out;
+  const std::string readme = read_text(kSrc + "/README.md");
+  const std::size_t row = readme.find("| | `--force` |");
+  ASSERT_NE(row, std::string::npos);
+  EXPECT_NE(plain(readme.substr(row, readme.find('\n', row) - row)).find(list), std::string::npos)
+      << "README.md's --force row does not say: " << list;
+  const std::string outputs = read_text(kSrc + "/docs/outputs.md");
+  const std::size_t item = outputs.find("- `--force` deletes");
+  ASSERT_NE(item, std::string::npos);
+  EXPECT_NE(plain(outputs.substr(item, outputs.find("\n-", item) - item)).find(list), std::string::npos)
+      << "docs/outputs.md's --force item does not say: " << list;
 }
 
 TEST(Lifecycle, EveryCommandHasHelpAndEveryOptionIsInTheReadme) {

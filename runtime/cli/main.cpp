@@ -10,7 +10,7 @@
 //
 // Exit status (kExitCodes, also in the help and the README):
 //   0 the run completed (other commands: success)
-//   1 the integrator failed, or a file could not be written during the run; view --follow: the run was killed
+//   1 the integrator failed, or any other fault during the run (a file that could not be written); view --follow: the run was killed
 //   2 refused before running: usage, scene, output folder, or state to continue (nothing written)
 //   3 the controller refused a state during the run
 //   130, 143 interrupted by SIGINT, SIGTERM (128 + the signal's number); view --follow: following stopped
@@ -73,27 +73,44 @@ int cmd_accel(const Args& a);
 int cmd_wp(const Args& a);
 int cmd_view(const Args& a);
 
+/// A default as the help prints it: a power of ten below 0.1 as 1eN (1e-3, not %g's 0.001 or 1e-05), else %g.
+std::string help_number(double v) {
+  const double e = v > 0 ? std::round(std::log10(v)) : 0;
+  if (e <= -2 && v == std::pow(10.0, e)) return "1e" + std::to_string(static_cast<int>(e));
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
 const std::vector<CommandSpec>& commands() {
+  // every default the help states is the code's own (WorkPrecisionOptions, OutputSettings, ...)
+  static const WorkPrecisionOptions wp;
   static const std::string methods = user_facing_method_names("|"), wp_methods = [] {
-    std::string s;   // the study's own default list
-    for (Method m : WorkPrecisionOptions{}.methods) s += (s.empty() ? "" : ",") + std::string(method_name(m));
+    std::string s;
+    for (Method m : wp.methods) s += (s.empty() ? "" : ",") + std::string(method_name(m));
+    return s;
+  }(), wp_rtols = [] {
+    std::string s;
+    for (double r : wp.rtols) s += (s.empty() ? "" : ",") + help_number(r);
     return s;
   }();
   static const std::string integrator_help = "integrator (" + methods + "; default: the scene's)";
   static const std::vector<CommandSpec> table = {
       {"run", "SCENE --out DIR | --from DIR", "integrate a scene into DIR: timeseries.csv, run.json, state.txt, geometry.bin, geometry.json",
        {{"--out", "DIR", "output folder; refused if it holds another run (see --force); default with --from: that folder"},
-        {"--force", nullptr, "replace the run in --out: delete its run.json, timeseries.csv, state.txt and *.png"},
-        {"--from", "DIR", "continue the run in DIR from its state.txt (its integrator and tolerances unless given)"},
-        {"--t-end", "T", "end time in s (default: the scene's); with --from, beyond the state's time"},
+        {"--force", nullptr, "replace the run in --out: delete its " + force_deletes()},
+        {"--from", "DIR", "continue the run in DIR from its state.txt (its t_end, integrator, tolerances and state form unless given)"},
+        {"--t-end", "T", "end time in s (default: the scene's; with --from, the run's), beyond the state's time"},
         {"--checkpoint-every", "T", "write state.txt and run.json every T s of simulated time (default: at the end)"},
         {"--integrator", "NAME", integrator_help},
         {"--rtol", "X", "relative tolerance in (0, 0.1] (default: the scene's)"},
         {"--max-step", "H", "largest step in s, > 0 (default: the scene's max_step); exp-adams' fixed step"},
-        {"--max-local-error", "E", "exp-adams: a step whose local error estimate exceeds E (relative to the state's size, > 0) ends the run (default: the scene's max_local_error, 1e-2)"},
+        {"--max-local-error", "E", "exp-adams: a step whose local error estimate exceeds E (relative to the state's size, > 0) ends the run (default: the scene's max_local_error, " +
+                                     help_number(kExpAdamsMaxLocalError) + ")"},
         {"--state", "encke|absolute", "orbit as deviations from the reference orbit (default) or absolute"},
         {"--error-estimate", nullptr, "integrate a second time at rtol/100 (exp-adams: at half its step) in lockstep: the largest relative difference of the outputs"},
-        {"--geometry-points", "K", "points along each beam in geometry.bin, >= 2, or 0 for none (default: the scene's, 16)"},
+        {"--geometry-points", "K", "points along each beam in geometry.bin, >= 2, or 0 for none (default: the scene's, " +
+                                   std::to_string(OutputSettings{}.geometry_points) + ")"},
         {"--frame", "lvlh|inertial", "axes of geometry.bin: the orbiting local vertical (default) or inertial"},
         {"--full", nullptr, "add every coordinate and rate to timeseries.csv (q_NAME, qd_NAME)"}},
        cmd_run},
@@ -109,9 +126,10 @@ const std::vector<CommandSpec>& commands() {
        {{"--out", "DIR", "output folder"},
         {"--t-end", "T", "end time in s (default: the scene's)"},
         {"--methods", "LIST", "integrators, comma-separated (default: " + wp_methods + ")"},
-        {"--rtols", "LIST", "relative tolerances, comma-separated (default: 1e-3,...,1e-10)"},
+        {"--rtols", "LIST", "relative tolerances, comma-separated (default: " + wp_rtols + ")"},
         {"--points", "LIST", "METHOD:RTOL pairs, comma-separated, instead of the grid of --methods and --rtols (exp-adams:H: its max_step H in s)"},
-        {"--ref-step", "H", "the reference's fixed rk8 step in s (default: 0.05 / the spectral radius, dividing the output interval)"}},
+        {"--ref-step", "H", "the reference's fixed rk8 step in s (default: " + help_number(kReferenceRhoStep) +
+                                " / the spectral radius, dividing the output interval)"}},
        cmd_wp},
       {"view", "DIR", "write DIR/view.html: the run's motion in a browser, one self-contained file (docs/outputs.md); "
                       "of a run still going or killed, its frames so far, to DIR.view.html beside the folder",
@@ -130,7 +148,7 @@ struct ExitCode {
 };
 const ExitCode kExitCodes[] = {
     {0, "success (run: completed)"},
-    {1, "the integrator failed, or a file could not be written (run.json: failed); view --follow: the run was killed"},
+    {1, "the integrator failed, or another fault during the run, a file that could not be written among them (run.json: failed); view --follow: the run was killed"},
     {2, "refused before running: usage, scene, output folder or state to continue; nothing written"},
     {3, "the controller refused a state during the run (run.json: refused)"},
     {130, "interrupted by SIGINT (Ctrl-C); 143: by SIGTERM (run.json: interrupted; view --follow: following stopped)"},
@@ -182,6 +200,24 @@ struct Args {
   double number(const std::string& flag) const { return parse_number(flag, get(flag)); }
 };
 
+/// " (did you mean `NEAR`?)" when one of `words` is close to `word` (closest(), as for a scene's keys), else "".
+std::string did_you_mean(const std::string& word, const std::vector<std::string>& words) {
+  const std::string near = closest(word, words);
+  return near.empty() ? "" : " (did you mean `" + near + "`?)";
+}
+
+/// The method named `name` (a user-facing one), or a UsageError that says `what` and the names.
+Method integrator_named(const std::string& what, const std::string& name) {
+  Method m;
+  if (method_from_name(name, &m)) return m;
+  std::vector<std::string> names;
+  for (const MethodName& n : kMethodNames) {
+    if (n.user_facing) names.push_back(n.name);
+  }
+  throw UsageError(what + ": unknown integrator `" + name + "`" + did_you_mean(name, names) + "; one of " +
+                   user_facing_method_names());
+}
+
 std::vector<std::string> split(const std::string& s) {
   std::vector<std::string> out;
   std::stringstream ss(s);
@@ -192,10 +228,12 @@ std::vector<std::string> split(const std::string& s) {
 Args parse_args(int argc, char** argv) {
   if (argc < 2) throw UsageError("no command");
   Args a;
+  std::vector<std::string> names = {"sweep", "animate"};
   for (const CommandSpec& c : commands()) {
     if (argv[1] == std::string(c.name)) a.command = &c;
+    names.push_back(c.name);
   }
-  if (!a.command) throw UsageError("unknown command " + std::string(argv[1]));
+  if (!a.command) throw UsageError("unknown command `" + std::string(argv[1]) + "`" + did_you_mean(argv[1], names));
   for (int i = 2; i < argc; ++i) {
     const std::string s = argv[i];
     if (s == "--help" || s == "-h") {
@@ -210,7 +248,9 @@ Args parse_args(int argc, char** argv) {
       if (spec->value && i + 1 >= argc) throw UsageError(s + " needs a value (" + spec->value + ")");
       a.opts[s] = spec->value ? argv[++i] : "";
     } else if (!s.empty() && s[0] == '-') {
-      throw UsageError("unknown option " + s + " for " + a.command->name);
+      std::vector<std::string> flags;
+      for (const OptionSpec& o : a.command->options) flags.push_back(o.flag);
+      throw UsageError("unknown option " + s + " for " + a.command->name + did_you_mean(s, flags));
     } else if (a.scene.empty()) {
       a.scene = s;
     } else {
@@ -224,11 +264,8 @@ Args parse_args(int argc, char** argv) {
 /// The run options that change a scene's settings, checked before anything is written.
 void apply_run_options(const Args& a, SimulationSettings* sim) {
   if (a.has("--integrator")) {
-    Method m;
     sim->integrator = a.get("--integrator");
-    if (!method_from_name(sim->integrator, &m)) {
-      throw UsageError("unknown integrator " + sim->integrator + " (" + user_facing_method_names() + ")");
-    }
+    integrator_named("--integrator", sim->integrator);
   }
   if (a.has("--rtol")) {
     sim->rtol = a.number("--rtol");
@@ -246,8 +283,17 @@ void apply_run_options(const Args& a, SimulationSettings* sim) {
     sim->max_local_error = a.number("--max-local-error");
     if (!valid_max_local_error(sim->max_local_error)) throw UsageError("--max-local-error must be > 0");
   }
-  if (fixed_step_method(sim->integrator) && !(sim->max_step > 0)) {
+  // a setting given is one that applies (with --from, to the integrator the run continues with)
+  const bool fixed = fixed_step_method(sim->integrator);
+  if (fixed && !(sim->max_step > 0)) {
     throw UsageError(sim->integrator + " takes fixed steps: give --max-step H (s) or the scene's max_step");
+  }
+  if (fixed && a.has("--rtol")) {
+    throw UsageError("--rtol: " + sim->integrator + " takes fixed steps of --max-step and has no tolerance");
+  }
+  if (!fixed && a.has("--max-local-error")) {
+    throw UsageError("--max-local-error: the bound of a fixed-step integrator's local error (exp-adams); " +
+                     sim->integrator + " controls its steps by --rtol");
   }
 }
 
@@ -383,13 +429,7 @@ int cmd_wp(const Args& a) {
   if (a.has("--t-end")) opt.t_end = a.number("--t-end");
   if (a.has("--methods")) {
     opt.methods.clear();
-    for (const std::string& s : split(a.get("--methods"))) {
-      Method mth;
-      if (!method_from_name(s, &mth)) {
-        throw UsageError("unknown integrator " + s + " (" + user_facing_method_names() + ")");
-      }
-      opt.methods.push_back(mth);
-    }
+    for (const std::string& s : split(a.get("--methods"))) opt.methods.push_back(integrator_named("--methods", s));
   }
   if (a.has("--rtols")) {
     opt.rtols.clear();
@@ -398,10 +438,8 @@ int cmd_wp(const Args& a) {
   if (a.has("--points")) {
     for (const std::string& s : split(a.get("--points"))) {
       const std::size_t colon = s.find(':');
-      Method mth;
-      if (colon == std::string::npos || !method_from_name(s.substr(0, colon), &mth)) {
-        throw UsageError("--points: " + s + " is not METHOD:RTOL (" + user_facing_method_names() + ")");
-      }
+      if (colon == std::string::npos) throw UsageError("--points: " + s + " is not METHOD:RTOL");
+      const Method mth = integrator_named("--points", s.substr(0, colon));
       opt.points.emplace_back(mth, parse_number("--points", s.substr(colon + 1)));
       if (fixed_step_method(mth) && !(opt.points.back().second > 0)) {
         throw UsageError("--points: " + s + ": the number is " + method_name(mth) + "'s step, > 0 s");
@@ -573,6 +611,7 @@ int cmd_run(const Args& a) {
   if (!from.empty()) {
     previous = read_previous_run(from);
     sim = continued_settings(sim, previous->state);
+    if (previous->state.t_end > 0) sim.t_end = previous->state.t_end;   // the run's own end (older states: the scene's)
     form = previous->state.state_form == "absolute" ? StateForm::Absolute : StateForm::Encke;
   }
   apply_run_options(a, &sim);
@@ -619,8 +658,12 @@ int cmd_run(const Args& a) {
   // one line a triggered validity check (saturation among them) and the error estimate
   for (const Warning& w : run.warnings()) std::fprintf(stderr, "flexsim: warning: %s\n", w.message(run.t_reached()).c_str());
   if (const ErrorEstimator* e = run.error_estimator()) std::fprintf(stderr, "flexsim: %s\n", e->message().c_str());
-  const std::string kept = "rows to t = " + json_number(run.t_reached()) + " s, the state at t = " +
-                           json_number(run.t()) + " s and run.json (status " + status_name(status) + ") in " + out;
+  const std::string kept =
+      folder.write_error().empty()
+          ? "rows to t = " + json_number(run.t_reached()) + " s, the state at t = " + json_number(run.t()) +
+                " s and run.json (status " + status_name(status) + ") in " + out
+          : "the whole rows written in timeseries.csv.partial, the state of the last checkpoint in state.txt and "
+            "run.json (status failed) in " + out + "; continue with: flexsim run " + a.scene + " --from " + out;
   switch (status) {
     case RunStatus::Completed:
       print_summary(run, out);
@@ -685,12 +728,12 @@ int main(int argc, char** argv) {
     }
     scene = a.scene;
     return a.command->run(a);
-  } catch (const UsageError& e) {   // that command's usage, or the whole help without a command
-    std::string help = usage();
+  } catch (const UsageError& e) {   // one line: the reason and where the help is (the usage only with --help)
+    std::string help = "flexsim --help";
     for (const CommandSpec& c : commands()) {
-      if (argc >= 2 && argv[1] == std::string(c.name)) help = "usage:\n" + command_help(c);
+      if (argc >= 2 && argv[1] == std::string(c.name)) help = "flexsim " + std::string(c.name) + " --help";
     }
-    std::fprintf(stderr, "flexsim: %s\n%s", e.what(), help.c_str());
+    std::fprintf(stderr, "flexsim: %s (%s: the usage)\n", e.what(), help.c_str());
     return 2;
   } catch (const SceneError& e) {
     std::fprintf(stderr, "flexsim: %s\n", e.what());

@@ -141,6 +141,8 @@ RunStatus Simulation::advance(double t_target) {
     }
   } catch (const ControlError& e) {   // at an output row
     end(RunStatus::Refused, std::string("the controller refused: ") + e.what(), integ_.t());   // the row's time
+  } catch (const std::exception& e) {   // anything else during the run (a row's file, a check) ends it too
+    end(RunStatus::Failed, "at t = " + json_number(integ_.t()) + " s: " + e.what(), integ_.t());
   }
   wall_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return status_;
@@ -200,6 +202,7 @@ RunState Simulation::run_state() const {
   s.max_step = options_.max_step;
   s.max_local_error = options_.max_local_error;
   s.output_dt = settings_.output_dt;
+  s.t_end = settings_.t_end;
   s.t = t();
   s.rows = next_output_;
   s.t_reached = t_reached_;

@@ -16,7 +16,8 @@
 //                       advance() calls.  Between any two steps it polls the stop request
 //                       (request_stop(), async-signal-safe, and the stop check): a stopped
 //                       run ends at that step boundary and can be advanced again.
-//   how a run ends      status(): Completed (t_end reached), Failed (the integrator gave up),
+//   how a run ends      status(): Completed (t_end reached), Failed (the integrator gave up, or
+//                       anything else threw during advance(): its reason in failure()),
 //                       Refused (the controller could not act at a later state), Interrupted
 //                       (stopped on request; interrupted_by() says by what).  Every output row
 //                       before the end is out, and nothing after it.
@@ -78,6 +79,7 @@ struct RunState {
   std::string integrator;             ///< the run's method, tolerances and output interval
   double rtol = 0, atol_factor = 0, max_step = 0, output_dt = 0;
   double max_local_error = kExpAdamsMaxLocalError;   ///< (absent from older states: the default)
+  double t_end = 0;                   ///< the run's end time (0: absent from older states)
   double t = 0;                       ///< time of y: a step boundary or an output time
   long rows = 0;                      ///< output rows produced: t_0 .. t_{rows-1}
   double t_reached = 0;               ///< the last row's time
@@ -99,7 +101,8 @@ struct RunState {
 std::string system_digest(const Model& model, const std::optional<ControlDesc>& control);
 
 /// The settings of a run that continues `state`: the scene's, with the state's integrator,
-/// tolerances and maximum step (a restart continues the same run).
+/// tolerances and maximum step (a restart continues the same run).  t_end stays the caller's
+/// (flexsim run --from: the state's own t_end, unless --t-end).
 SimulationSettings continued_settings(const SimulationSettings& scene, const RunState& state);
 
 /// state.txt: one "key value" a line, doubles as %.17g (they read back bit for bit).
@@ -156,6 +159,9 @@ class Simulation {
   }
   /// Polled between steps with request_stop()'s flag (e.g. Python's signal check); may be empty.
   void set_stop_check(std::function<bool()> check) { stop_check_ = std::move(check); }
+  /// Ends the run, failed, with the reason (a fault of the caller's during it: a file that cannot
+  /// be written); after a failure already recorded, `why` is added to its reason.
+  void fail(const std::string& why) { end(RunStatus::Failed, failure_.empty() ? why : failure_ + "; then " + why); }
 
   double t() const { return integ_.t(); }
   double t_end() const { return settings_.t_end; }
@@ -287,6 +293,10 @@ class RunFolder {
   /// Without a state (rows saved from elsewhere, e.g. a Python result): no state.txt.
   void finish(const std::string& run_json) { finish("", run_json); }
   const std::string& dir() const { return dir_; }
+  /// Why a write of the run's files failed ("" while none has): every later write is refused,
+  /// and finish() writes run.json alone, leaving the whole rows and frames written so far in the
+  /// .partial files and state.txt of the last checkpoint, as a killed run's (--from continues it).
+  const std::string& write_error() const { return write_error_; }
 
   /// Starts geometry.bin, frames of `points` points, with geometry.json from `layout`
   /// (geometry_layout() of the run); a continued run's earlier frames are copied from the
@@ -297,7 +307,10 @@ class RunFolder {
   void write_geometry(const float* frame, double t);
 
  private:
+  /// Rows and frames written with one write each; a failed write cuts its file back to whole
+  /// rows or frames and breaks the folder (write_error()).
   void flush_rows();
+  [[noreturn]] void broken(const std::string& why);
   void write_geometry_header();
   std::string dir_, json_path_, state_path_;
   std::unique_ptr<AtomicFile> csv_;
@@ -310,7 +323,13 @@ class RunFolder {
   std::size_t geo_frame_floats_ = 0;
   std::vector<double> geo_times_;
   std::vector<char> geo_buffer_;
+  long csv_bytes_ = 0, geo_bytes_ = 0;   // written whole
+  std::string write_error_;
 };
+
+/// What --force deletes of the run in a folder (the folder rule above), as the help and the README
+/// say it: "run.json, timeseries.csv, ... (and their .partial files), view.html and *.png, ...".
+std::string force_deletes();
 
 /// geometry.json up to its frames and times (members, frame, points, the scene and its digest):
 /// what two runs' geometries share to continue one another; "" when `run` has no geometry.
