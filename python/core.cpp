@@ -4,6 +4,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <charconv>
@@ -11,6 +12,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -63,10 +65,12 @@ py::object scalar(const YAML::Node& n) {
   const char* end = s.data() + s.size();
   const char* b = s.data() + (s[0] == '+' ? 1 : 0);
   auto [pi, ei] = std::from_chars(b, end, i);
-  if (ei == std::errc() && pi == end) return py::int_(i);
-  char* stop = nullptr;
-  const double d = std::strtod(s.c_str(), &stop);
-  if (stop == s.c_str() + s.size() && (std::isfinite(d) || s.find_first_of("nN") == std::string::npos)) {
+  if (ei == std::errc() && pi == end && (b == s.data() || *b != '-')) return py::int_(i);
+  // a number as the scene parser's Parser::number reads it (scene.cpp): std::from_chars, which
+  // takes no hex (0x10 is a string, as a scene refuses it) and no locale; `inf` and `nan` are words
+  double d = 0;
+  const auto [pd, ed] = std::from_chars(b, end, d);
+  if (ed == std::errc() && pd == end && (b == s.data() || *b != '-') && s.find_first_of("nN") == std::string::npos) {
     return py::float_(d);
   }
   if (s == ".inf" || s == ".Inf" || s == "+.inf") return py::float_(INFINITY);
@@ -91,6 +95,60 @@ py::object to_python(const YAML::Node& n) {
     }
     default:
       return py::none();
+  }
+}
+
+/// The documents' starts (a YAML::Parser's events), to count them.
+struct DocumentStarts : YAML::EventHandler {
+  std::vector<YAML::Mark> marks;
+  void OnDocumentStart(const YAML::Mark& mark) override { marks.push_back(mark); }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
+/// The 1-based line of every key path below `n` ("grid.units[0].payload.mass", "metrics[1]").
+void key_lines(const YAML::Node& n, const std::string& path, py::dict& lines) {
+  if (n.IsMap()) {
+    for (const auto& kv : n) {
+      const std::string key = path.empty() ? kv.first.Scalar() : path + "." + kv.first.Scalar();
+      lines[py::str(key)] = kv.first.Mark().line + 1;
+      key_lines(kv.second, key, lines);
+    }
+  } else if (n.IsSequence()) {
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      const std::string key = path + "[" + std::to_string(i) + "]";
+      lines[py::str(key)] = n[i].Mark().line + 1;
+      key_lines(n[i], key, lines);
+    }
+  }
+}
+
+/// A YAML file other than a scene (a sweep file) read as a scene is: yaml-cpp, one document, the
+/// scalars by scalar() above (YAML 1.2's core schema, as Scene.to_dict gives a scene), syntax
+/// errors as SceneError with the line.  Returns (data, {key path: line}).  As scene.cpp's
+/// load_document, the documents are counted first: yaml-cpp 0.7's Load stops quietly at a `,`
+/// outside a flow collection (its issue #1040), which the second "document" shows.
+py::tuple load_yaml(const std::string& text, const std::string& name) {
+  try {
+    std::istringstream in(text);
+    YAML::Parser events(in);
+    DocumentStarts starts;
+    if (events.HandleNextDocument(starts) && events.HandleNextDocument(starts)) {
+      const YAML::Mark at = starts.marks.back();
+      throw SceneError(name, "", at.line + 1, "YAML syntax error: a second document or an unexpected `,`");
+    }
+    const YAML::Node root = YAML::Load(text);
+    py::dict lines;
+    key_lines(root, "", lines);
+    return py::make_tuple(to_python(root), lines);
+  } catch (const YAML::Exception& e) {
+    throw SceneError(name, "", e.mark.line >= 0 ? e.mark.line + 1 : 0, "YAML syntax error: " + e.msg);
   }
 }
 
@@ -433,6 +491,7 @@ PYBIND11_MODULE(_core, m) {
   // the fixed-step rule (integrator.hpp): whether a method's setting is its step, not rtol
   m.def("fixed_step_method", py::overload_cast<const std::string&>(&fixed_step_method), py::arg("integrator"));
   m.def("write_run", &write_run);
+  m.def("load_yaml", &load_yaml, py::arg("text"), py::arg("name") = "<string>");
   // the one check that a folder's geometry is of the run beside it (run.hpp: read_run_files)
   m.def("check_run_files", [](const std::string& dir) { read_run_files(dir); }, py::arg("dir"));
 }

@@ -44,9 +44,9 @@ class SweepError(FlexsimError, ValueError):
     """A sweep file that cannot be run: ``file``, ``key`` (e.g. ``monte_carlo.vary.platform.mass``)
     and ``reason``; for invalid cases the message lists each with its parameters."""
 
-    def __init__(self, message, file="", key="", reason=""):
+    def __init__(self, message, file="", key="", reason="", line=0):
         super().__init__(message)
-        self.file, self.key, self.reason = file, key, reason
+        self.file, self.key, self.reason, self.line = file, key, reason, line
 
 
 # ---- the sweep file -----------------------------------------------------------------------------
@@ -55,8 +55,7 @@ class Spec:
     """A parsed sweep file: base scene, overrides, grid, Monte Carlo, metrics and run settings."""
 
     def __init__(self, source):
-        import yaml
-
+        self.lines = {}   # key path -> line of the file
         if isinstance(source, dict):
             self.file, self.text, d, base_dir = "<dict>", json.dumps(source, indent=1, default=repr), source, os.getcwd()
         else:
@@ -64,9 +63,12 @@ class Spec:
             try:
                 with open(self.file) as f:
                     self.text = f.read()
-                d = yaml.safe_load(self.text)
-            except (OSError, yaml.YAMLError) as e:
-                raise SweepError(f"{self.file}: {e}", self.file, "", str(e)) from None
+            except OSError as e:
+                raise SweepError(f"{self.file}: {e.strerror}", self.file, "", e.strerror) from None
+            try:   # the scene files' reader (yaml-cpp, YAML 1.2's core schema): 5e3 is a number in both
+                d, self.lines = _core.load_yaml(self.text, self.file)
+            except SceneError as e:
+                raise SweepError(str(e), self.file, "", e.reason, e.line) from None
             base_dir = os.path.dirname(os.path.abspath(self.file))
         self.raw = d
         if not isinstance(d, dict):
@@ -96,7 +98,17 @@ class Spec:
         return list(self.grid) + list(self.vary)
 
     def _fail(self, key, reason):
-        raise SweepError(f"{self.file}: {key or '(top)'}: {reason}", self.file, key, reason)
+        line = self._line(key)
+        where = f"{self.file}:{line}" if line else self.file
+        raise SweepError(f"{where}: {key or '(top)'}: {reason}", self.file, key, reason, line)
+
+    def _line(self, key):
+        """The line of key, or of its longest prefix in the file (0 for a dict or none)."""
+        while key:
+            if key in self.lines:
+                return self.lines[key]
+            key = key[:max(key.rfind("."), key.rfind("["), 0)]
+        return 0
 
     def _mapping(self, d, key):
         v = d.get(key) or {}
