@@ -8,7 +8,8 @@ A metric is written ``function(column[, number][, after: t0])``::
                                      quote it in YAML: "rms(beta_deg_1, after: 100)")
     settling_time(err_alpha_deg_1, 0.02)
                                      the first output time from which on |x| stays within
-                                     0.02 max|x| (nan if the last row is outside the band)
+                                     0.02 max|x| (nan if it is not inside for the last two
+                                     rows: never settled)
 
 or, from Python, any callable ``f(result) -> float`` on a :class:`flexsim.Result`.  The same
 function computes a metric on a Dask worker and in a serial run, so the two agree bit for bit.
@@ -36,12 +37,14 @@ def _rms(x, t):
 
 
 def _settling_time(x, t, tol):
+    """t at the first row from which on |x| <= tol max|x|, if the band holds for two rows or more:
+    the last row alone inside is a crossing seen once, not a settling (nan, as never settled)."""
     a = np.abs(x)
     outside = np.nonzero(a > tol * np.max(a))[0]
     if len(outside) == 0:
         return t[0]
-    last = outside[-1]
-    return t[last + 1] if last + 1 < len(t) else np.nan
+    first_inside = outside[-1] + 1
+    return t[first_inside] if first_inside < len(t) - 1 else np.nan
 
 
 # name -> (function, number of positional numbers after the column)

@@ -103,7 +103,8 @@ def test_metrics_on_known_rows():
     assert Metric.parse("rms(x, after=3)")(res) == Metric.parse("rms(x, after: 3)")(res)
     # band 0.02 * 10 = 0.2: the last row outside is t = 2 (|-0.3|), settled from t = 3 on
     assert Metric.parse("settling_time(x, 0.02)")(res) == 3.0
-    assert Metric.parse("settling_time(x, 0.01)")(res) == 5.0    # band 0.1: 0.15 at t = 4 is outside
+    # band 0.1: 0.15 at t = 4 is outside, the last row alone is inside: a crossing, not settled at t_end
+    assert np.isnan(Metric.parse("settling_time(x, 0.01)")(res))
     assert np.isnan(Metric.parse("settling_time(x, 0.001)")(res))  # the last row is outside: never
     assert Metric.parse("settling_time(x, 0.04, after: 1)")(res) == 3.0   # band 0.2 of max 5 from t = 1
 
