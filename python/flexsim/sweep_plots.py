@@ -1,5 +1,6 @@
-"""A sweep's plots (matplotlib PNG): each metric against each grid parameter; for Monte Carlo the
-histogram of each metric and a scatter matrix of the dispersed parameters and the metrics.  A
+"""A sweep's plots (matplotlib PNG): each metric against each grid parameter (a line for each value
+of the other grid parameters); for Monte Carlo the histogram of each metric and a scatter matrix of
+the dispersed parameters and the metrics.  A
 metric's axis carries its unit (the output column's, docs/outputs.md); an axis whose values are
 far from 1 is scaled by a power of ten named in its label ("final_pitch_err (1e-11 deg)"), never
 by an offset text that would overlap its neighbours."""
@@ -9,16 +10,16 @@ import os
 
 
 def plot_sweep(df, spec, directory):
-    """Writes the PNGs into directory; returns their paths.  Only the cases with status ok."""
+    """Writes the PNGs into directory; returns their paths.  The metrics are the cases with status
+    ok; a case without a value (a metric that is nan: never settled) or not ok is counted and
+    marked, never dropped silently, and a metric no case has is said so, not an error."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     import pandas as pd
-    from matplotlib.ticker import ScalarFormatter
 
-    ok = df[df["status"] == "ok"]
-    if ok.empty:
+    if df.empty:
         return []
     os.makedirs(directory, exist_ok=True)
     written = []
@@ -30,58 +31,125 @@ def plot_sweep(df, spec, directory):
         plt.close(fig)
         written.append(path)
 
-    metrics = [m for m in spec.metrics if pd.api.types.is_numeric_dtype(ok[m])]
-
-    def unit(m):   # a callable metric has no known unit
-        return getattr(spec.metrics.get(m), "unit", "")
-
-    def spec_of(m):
-        return getattr(spec.metrics[m], "spec", m)
-
+    metrics = [m for m in spec.metrics if pd.api.types.is_numeric_dtype(df[m])]
     for key in spec.grid:
-        if not pd.api.types.is_numeric_dtype(ok[key]):
+        if not pd.api.types.is_numeric_dtype(df[key]):
             continue
         for m in metrics:
-            fig, ax = plt.subplots(figsize=(5, 3.5))
-            if spec.vary:   # a grid with Monte Carlo: every sample, and the mean per grid value
-                ax.plot(ok[key], ok[m], ".", alpha=0.3, label="samples")
-                mean = ok.groupby(key)[m].mean()
-                ax.plot(mean.index, mean.values, "o-", label="mean")
-                ax.legend()
-            else:
-                s = ok.sort_values(key)
-                ax.plot(s[key], s[m], "o-")
-            ax.set_xlabel(key)
-            ax.set_ylabel(f"{m} = {spec_of(m)}" + (f" ({unit(m)})" if unit(m) else ""))
-            ax.ticklabel_format(axis="y", useOffset=False)
-            ax.grid(True, alpha=0.3)
+            fig, ax = plt.subplots(figsize=(5.5, 3.8))
+            _against(ax, df, key, m, spec)
             save(fig, f"{m}_vs_{_file(key)}.png")
     if spec.vary:
         for m in metrics:
             fig, ax = plt.subplots(figsize=(5, 3.5))
-            factor, label = _scale(ok[m], unit(m))
-            ax.hist(ok[m].dropna() / factor, bins="auto")
-            ax.set_xlabel(f"{m} = {spec_of(m)}{label}")
-            ax.ticklabel_format(axis="x", useOffset=False)
-            ax.set_ylabel("cases")
-            u = f" {unit(m)}" if unit(m) else ""
-            ax.set_title(f"{len(ok)} cases, mean {ok[m].mean():.4g}{u}, sd {ok[m].std():.3g}{u}", fontsize=9)
+            _histogram(ax, df, m, spec)
             save(fig, f"hist_{m}.png")
-        table = {}
-        for c in list(spec.vary) + metrics:
-            factor, label = _scale(ok[c], unit(c) if c in metrics else "")
-            table[_wrap(f"{c}{label}")] = ok[c] / factor
-        size = min(2.0 * len(table), 11.0)   # inches: 880 px at most
-        axes = pd.plotting.scatter_matrix(pd.DataFrame(table), figsize=(size, size), s=4,
-                                          alpha=0.5, diagonal="hist")
-        for ax in axes.flatten():
-            for axis in (ax.xaxis, ax.yaxis):   # the outer axes' tick labels (the inner have none)
-                if isinstance(axis.get_major_formatter(), ScalarFormatter):
-                    axis.get_major_formatter().set_useOffset(False)
-            ax.xaxis.label.set_size(7)
-            ax.yaxis.label.set_size(7)
-        save(axes[0, 0].get_figure(), "scatter_matrix.png", dpi=80)
+        fig = _scatter_matrix(df[df["status"] == "ok"], spec, metrics, pd)
+        if fig is not None:
+            save(fig, "scatter_matrix.png", dpi=80)
     return written
+
+
+def _unit(spec, m):   # a callable metric has no known unit
+    return getattr(spec.metrics.get(m), "unit", "")
+
+
+def _name(spec, m):
+    return f"{m} = {getattr(spec.metrics[m], 'spec', m)}"
+
+
+def _none(spec, m):
+    """What a case without a value of m is: a settling time's never settled."""
+    return "never settled" if getattr(spec.metrics[m], "function", "") == "settling_time" else "without a value"
+
+
+def _against(ax, df, key, m, spec):
+    """m against the grid parameter key: a line (with Monte Carlo: the samples and their mean) for
+    each combination of the other grid parameters, in its own colour, not averaged over them; at
+    the bottom the cases without a value (v) and those not ok (x)."""
+    import matplotlib.transforms as transforms
+
+    others = [k for k in spec.grid if k != key and df[k].nunique() > 1]
+    ok = df[df["status"] == "ok"]
+    groups = ok.groupby(others[0] if len(others) == 1 else others, sort=True) if others else [((), ok)]
+    for i, (values, g) in enumerate(groups):
+        values = values if isinstance(values, tuple) else (values,)
+        label = ", ".join(f"{k} = {v:g}" if isinstance(v, float) else f"{k} = {v}" for k, v in zip(others, values))
+        if spec.vary:   # every sample, and the mean of those with a value per grid value
+            ax.plot(g[key], g[m], ".", alpha=0.3, color=f"C{i % 10}")
+            mean = g.groupby(key)[m].mean()
+            ax.plot(mean.index, mean.values, "o-", color=f"C{i % 10}", label=label or "mean")
+        else:
+            s = g.sort_values(key)
+            ax.plot(s[key], s[m], "o-", color=f"C{i % 10}", label=label or None)
+    bottom = transforms.blended_transform_factory(ax.transData, ax.transAxes)
+    none, failed = ok[ok[m].isna()], df[df["status"] != "ok"]
+    if len(none):
+        ax.plot(none[key], [0.03] * len(none), "v", color="0.4", transform=bottom,
+                label=f"{_none(spec, m)} ({len(none)})")
+    if len(failed):
+        ax.plot(failed[key], [0.03] * len(failed), "x", color="red", transform=bottom,
+                label=f"not ok ({len(failed)}: {', '.join(sorted(set(failed['status'])))})")
+    if others or spec.vary or len(none) or len(failed):
+        ax.legend(fontsize=7)
+    ax.set_xlabel(key)
+    ax.set_ylabel(_name(spec, m) + (f" ({_unit(spec, m)})" if _unit(spec, m) else ""))
+    ax.ticklabel_format(axis="y", useOffset=False)
+    ax.grid(True, alpha=0.3)
+
+
+def _histogram(ax, df, m, spec):
+    """The values of m over the cases that have one; the title counts those that have none."""
+    ok = df[df["status"] == "ok"]
+    values = ok[m].dropna()
+    factor, label = _scale(values, _unit(spec, m))
+    if len(values):
+        ax.hist(values / factor, bins="auto")
+    else:
+        ax.text(0.5, 0.5, "no case has a value", transform=ax.transAxes, ha="center", va="center")
+    ax.set_xlabel(f"{_name(spec, m)}{label}")
+    ax.ticklabel_format(axis="x", useOffset=False)
+    ax.set_ylabel("cases")
+    u = f" {_unit(spec, m)}" if _unit(spec, m) else ""
+    title = f"{len(values)} of {len(df)} cases"
+    if len(values):
+        title += f", mean {values.mean():.4g}{u}, sd {values.std():.3g}{u}"
+    if len(ok) > len(values):
+        title += f"; {len(ok) - len(values)} {_none(spec, m)}"
+    if len(df) > len(ok):
+        title += f"; {len(df) - len(ok)} not ok"
+    ax.set_title(title, fontsize=8)
+
+
+def _scatter_matrix(ok, spec, metrics, pd):
+    """The dispersed parameters and the metrics of the ok cases, each against each; a metric no
+    case has is left out (named in the title)."""
+    import warnings
+
+    from matplotlib.ticker import ScalarFormatter
+
+    empty = [m for m in metrics if ok[m].isna().all()]
+    if ok.empty:
+        return None
+    table = {}
+    for c in list(spec.vary) + [m for m in metrics if m not in empty]:
+        factor, label = _scale(ok[c], _unit(spec, c) if c in metrics else "")
+        table[_wrap(f"{c}{label}")] = ok[c] / factor
+    size = min(2.0 * len(table), 11.0)   # inches: 880 px at most
+    with warnings.catch_warnings():   # a constant column's "identical low and high xlims"
+        warnings.filterwarnings("ignore", message="Attempting to set identical")
+        axes = pd.plotting.scatter_matrix(pd.DataFrame(table), figsize=(max(size, 3.0), max(size, 3.0)), s=4,
+                                          alpha=0.5, diagonal="hist")
+    for ax in axes.flatten():
+        for axis in (ax.xaxis, ax.yaxis):   # the outer axes' tick labels (the inner have none)
+            if isinstance(axis.get_major_formatter(), ScalarFormatter):
+                axis.get_major_formatter().set_useOffset(False)
+        ax.xaxis.label.set_size(7)
+        ax.yaxis.label.set_size(7)
+    fig = axes.flatten()[0].get_figure()
+    if empty:
+        fig.suptitle(f"no case has a value of {', '.join(empty)}", fontsize=8)
+    return fig
 
 
 def _scale(values, unit):
