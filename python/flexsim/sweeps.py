@@ -23,6 +23,7 @@ import json
 import math
 import os
 import platform
+import signal
 import sys
 import time
 
@@ -38,6 +39,18 @@ FINAL = ("ok", "failed")   # a rerun keeps these rows; timeout and error cases r
 SECTIONS = ("scene", "overrides", "grid", "monte_carlo", "metrics", "settings")
 SETTINGS = ("state", "case_timeout", "save_runs")
 DISTRIBUTIONS = ("normal", "uniform", "lognormal")
+
+
+class WorkerError(FlexsimError, RuntimeError):
+    """The cluster cannot run the cases: no worker, or workers that cannot import flexsim."""
+
+
+class Terminated(BaseException):
+    """SIGTERM (or SIGHUP) in `flexsim sweep`: the sweep stops as at Ctrl-C, recorded interrupted."""
+
+    def __init__(self, signal_name):
+        super().__init__(signal_name)
+        self.signal = signal_name
 
 
 class SweepError(FlexsimError, ValueError):
@@ -559,7 +572,7 @@ def sweep(source, out=None, workers=None, scheduler=None, client=None, case_time
                 s["save_dir"] = os.path.join(os.path.abspath(out), "runs", f"{c.index:05d}_{c.hash}")
             return s
 
-        state = "interrupted"
+        state, reason = "interrupted", ""
         table.open()
         try:
             if client is None:
@@ -569,13 +582,26 @@ def sweep(source, out=None, workers=None, scheduler=None, client=None, case_time
                     table.flush()
                     bar.update(r["status"])
             else:
+                _check_workers(client, connect_timeout)
                 _run_on(client, todo, case_settings, spec.metrics, table, bar)
-            state = "completed"
+            state, reason = "completed", ""
+        except WorkerError as e:
+            state, reason = "failed", str(e)
+            raise
+        except Terminated as e:
+            reason = e.signal
+            raise
+        except KeyboardInterrupt:
+            reason = "SIGINT"
+            raise
+        except Exception as e:
+            state, reason = "failed", f"{type(e).__name__}: {e}"
+            raise
         finally:
             bar.close()
             table.close()
             if out is not None:
-                summary = _summary(spec, cases, table, client, settings, started, state)
+                summary = _summary(spec, cases, table, client, settings, started, state, reason)
                 _write_atomic(os.path.join(out, "sweep.json"), json.dumps(summary, indent=1) + "\n")
     finally:
         if own and client is not None:
@@ -623,12 +649,31 @@ def _run_on(client, todo, case_settings, metrics, table, bar):
         client.cancel([f for f, _ in futures.values()])
 
 
-def _summary(spec, cases, table, client, settings, started, state):
+def _check_workers(client, timeout):
+    """Raises WorkerError unless the cluster has a worker within timeout s and each of its
+    workers imports flexsim: a worker that cannot unpickle a case's task (no flexsim on its
+    PYTHONPATH) closes, and the scheduler would wait for another for ever.  `eval` is a builtin,
+    which any worker can unpickle; it returns the worker's build_id()."""
+    try:
+        client.wait_for_workers(1, timeout=timeout)
+    except TimeoutError:
+        raise WorkerError(f"no Dask worker joined the scheduler at {client.scheduler.address} "
+                          f"within {timeout:g} s") from None
+    builds = client.run(eval, "__import__('flexsim.sweeps').sweeps.build_id()", on_error="return")
+    broken = {w: e for w, e in sorted(builds.items()) if isinstance(e, BaseException)}
+    if broken:
+        w, e = next(iter(broken.items()))
+        raise WorkerError(f"{len(broken)} of {len(builds)} Dask worker(s) cannot import flexsim, e.g. {w}: "
+                          f"{type(e).__name__}: {e} (a worker needs flexsim's build/python on its "
+                          "PYTHONPATH: docs/sweeps.md, \"On a cluster\")")
+
+
+def _summary(spec, cases, table, client, settings, started, state, reason=""):
     counts = {}
     for c in cases:
         s = table.status(c.index) or "pending"
         counts[s] = counts.get(s, 0) + 1
-    return {"sweep_file": spec.file, "sweep": spec.text, "state": state, "versions": _versions(),
+    return {"sweep_file": spec.file, "sweep": spec.text, "state": state, "reason": reason, "versions": _versions(),
             "scheduler": client.scheduler.address if client is not None else "serial",
             "workers": len(client.scheduler_info()["workers"]) if client is not None else 0,
             "settings": settings, "cases": len(cases), "kept_from_before": table.kept,
@@ -654,6 +699,12 @@ def main(argv=None):
     p.add_argument("--connect-timeout", type=float, default=10, help="seconds to reach --scheduler")
     p.add_argument("--no-plots", action="store_true")
     a = p.parse_args(argv)
+
+    def terminate(signum, frame):
+        raise Terminated(signal.Signals(signum).name)
+
+    for sig in (signal.SIGTERM, signal.SIGHUP):
+        signal.signal(sig, terminate)
     try:
         df = sweep(a.sweep_file, out=a.out, workers=a.workers, scheduler=a.scheduler,
                    case_timeout=a.case_timeout, save_runs=a.save_runs or None, plots=not a.no_plots,
@@ -661,13 +712,13 @@ def main(argv=None):
     except (SweepError, SceneError) as e:
         print(f"flexsim sweep: {e}", file=sys.stderr)
         return 2
-    except ConnectionError as e:
+    except (ConnectionError, WorkerError) as e:
         print(f"flexsim sweep: {e}", file=sys.stderr)
         return 1
-    except KeyboardInterrupt:
-        print(f"flexsim sweep: interrupted; the finished cases are in {a.out}/sweep.csv, "
-              "the same command resumes", file=sys.stderr)
-        return 130
+    except (KeyboardInterrupt, Terminated) as e:
+        print(f"flexsim sweep: interrupted{' by ' + e.signal if isinstance(e, Terminated) else ''}; the finished "
+              f"cases are in {a.out}/sweep.csv, the same command resumes", file=sys.stderr)
+        return 128 + (getattr(signal, e.signal) if isinstance(e, Terminated) else signal.SIGINT)
     counts = df["status"].value_counts().to_dict()
     print(f"flexsim sweep: {len(df)} cases, " + ", ".join(f"{n} {s}" for s, n in sorted(counts.items()))
           + f"; {os.path.join(a.out, 'sweep.csv')}")

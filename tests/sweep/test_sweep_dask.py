@@ -2,6 +2,7 @@
 an unreachable scheduler, and a `dask scheduler` with two `dask worker` processes."""
 
 import csv
+import json
 import os
 import pathlib
 import signal
@@ -203,3 +204,55 @@ def test_dask_scheduler_and_two_dask_workers_give_the_serial_numbers(tmp_path, p
     assert len(df) == 20 and set(df["status"]) == {"ok"}
     assert set(df["worker"]) <= workers, (set(df["worker"]), workers)
     assert same_numbers(df, serial)
+
+
+def test_a_worker_that_cannot_import_flexsim_fails_fast_and_says_why(tmp_path, processes):
+    # a real `dask worker` whose PYTHONPATH lacks flexsim: it cannot unpickle a case's task, closes,
+    # and the scheduler, without workers, would wait for ever (sweep.json left `running`)
+    from distributed import Client
+
+    address = f"tcp://127.0.0.1:{free_port()}"
+    log = open(tmp_path / "dask.log", "w")
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+    processes.append(start(["/usr/bin/dask", "scheduler", "--host", "127.0.0.1", "--port", address.rsplit(":", 1)[1],
+                            "--no-dashboard"], env=env, stdout=log, stderr=log, cwd=tmp_path))
+    processes.append(start(["/usr/bin/dask", "worker", address, "--host", "127.0.0.1", "--nthreads", "1",
+                            "--no-dashboard"], env=env, stdout=log, stderr=log, cwd=tmp_path))
+    with Client(address, timeout=30) as c:
+        c.wait_for_workers(1, timeout=60)
+    sweep = write_sweep(tmp_path, case1_sweep(3, [100, 200]))
+    t0 = time.monotonic()
+    r = subprocess.run([BINARY, "sweep", sweep, "--out", tmp_path / "out", "--scheduler", address, "--no-plots"],
+                       capture_output=True, text=True, timeout=120)
+    wall = time.monotonic() - t0
+    assert r.returncode == 1, r.stderr
+    assert "1 of 1 Dask worker(s) cannot import flexsim" in r.stderr
+    assert "ModuleNotFoundError: No module named 'flexsim'" in r.stderr
+    info = json.loads((tmp_path / "out" / "sweep.json").read_text())
+    assert info["state"] == "failed" and "No module named 'flexsim'" in info["reason"], info
+    # the client's own start (Python, Dask, the build id) is most of it; the bound is for a loaded machine
+    assert wall < 30, wall
+
+
+def test_sigterm_leaves_the_sweep_interrupted_and_its_rows_kept(tmp_path):
+    sweep = write_sweep(tmp_path, case1_sweep(60, [100, 150, 200, 250, 300, 400, 500, 600, 800, 1000]))
+    cmd = [BINARY, "sweep", sweep, "--out", tmp_path / "out", "--workers", "2", "--no-plots"]
+    p = start(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    csv_path = tmp_path / "out" / "sweep.csv"
+    try:
+        deadline = time.monotonic() + 90
+        while not (csv_path.exists() and len(rows(csv_path)) >= 2) and time.monotonic() < deadline:
+            time.sleep(0.05)
+        os.kill(p.pid, signal.SIGTERM)    # the sweep's process alone, as `kill PID` or a batch system
+        out, err = p.communicate(timeout=60)
+    finally:
+        if p.poll() is None:
+            os.killpg(p.pid, signal.SIGKILL)
+            p.wait()
+    assert p.returncode == 143, err
+    assert "interrupted by SIGTERM" in err
+    info = json.loads((tmp_path / "out" / "sweep.json").read_text())
+    assert info["state"] == "interrupted" and info["reason"] == "SIGTERM", info
+    kept = rows(csv_path)
+    assert 2 <= len(kept) < 10 and {r["status"] for r in kept} == {"ok"}
+    assert info["totals"]["ok"] == len(kept)
