@@ -315,8 +315,8 @@ def run_case(scene_text, name, settings, metrics):
     """
     build = build_id()   # once a process
     start = time.perf_counter()
-    out = {"status": "ok", "message": "", "metrics": {k: math.nan for k in metrics}, "worker": _worker(),
-           "build": build}
+    out = {"status": "ok", "message": "", "warnings": "", "metrics": {k: math.nan for k in metrics},
+           "worker": _worker(), "build": build}
     try:
         # the geometry frames are the viewer's drawing of a saved run: a case that is not saved
         # computes none (docs/sweeps.md)
@@ -337,10 +337,19 @@ def run_case(scene_text, name, settings, metrics):
         out["status"], out["message"], res = "failed", str(e), e.result
     except Exception as e:   # noqa: BLE001  a metric or a scene that fails: recorded, the sweep goes on
         out["status"], out["message"], res = "error", f"{type(e).__name__}: {e}", None
+    if res is not None:
+        out["warnings"] = warnings_cell(res.meta.get("warnings", []))
     if settings.get("save_dir") and res is not None:
         res.save(settings["save_dir"])
     out["wall_s"] = time.perf_counter() - start
     return out
+
+
+def warnings_cell(warnings):
+    """sweep.csv's `warnings`: run.json's validity warnings of a case (those the command line prints),
+    each as ``kind: quantity > bound, worst W (subject)``, joined by "; "; empty when there is none."""
+    return "; ".join(f"{w['kind']}: {w['quantity']} {'<' if w['warns_when'] == 'below' else '>'} {w['bound']:.4g}, "
+                     f"worst {w['worst']:.4g} ({w['subject']})" for w in warnings)
 
 
 def _worker():
@@ -377,7 +386,7 @@ class Table:
 
     def __init__(self, path, spec, cases):
         self.path = path
-        self.header = ["case", *spec.keys, *spec.metrics, "status", "wall_s", "worker", "message", "hash"]
+        self.header = ["case", *spec.keys, *spec.metrics, "status", "wall_s", "worker", "message", "warnings", "hash"]
         self.rows = {}   # case index -> [cells]
         self.dropped = 0   # rows in the file that are not kept
         self._file, self._pending = None, []
@@ -399,7 +408,8 @@ class Table:
     def add(self, case, result):
         cells = [str(case.index), *(_cell(case.params[k]) for k in self.header[1:1 + len(case.params)]),
                  *(_cell(result["metrics"][k]) for k in result["metrics"]),
-                 result["status"], _cell(result["wall_s"]), result["worker"], result["message"], case.hash]
+                 result["status"], _cell(result["wall_s"]), result["worker"], result["message"],
+                 result.get("warnings", ""), case.hash]
         self.rows[case.index] = cells
         self._pending.append(cells)
 
@@ -533,6 +543,8 @@ def sweep(source, out=None, workers=None, scheduler=None, client=None, case_time
 
     table = Table(os.path.join(out, "sweep.csv") if out is not None else None, spec, cases)
     todo = [c for c in cases if table.status(c.index) not in FINAL]
+    if table.kept:
+        print(f"flexsim sweep: resuming {table.path}: {table.kept} kept, {len(todo)} to run", file=sys.stderr)
     if table.dropped:
         print(f"flexsim sweep: {table.dropped} row(s) of {table.path} are not reused: not finished cases of this "
               f"sweep as it is now (a timeout or an error, or another scene, settings, metrics or flexsim build "
@@ -682,7 +694,7 @@ def _summary(spec, cases, table, client, settings, started, state, reason=""):
 
 def _frame(table, pd):
     return pd.read_csv(io.StringIO(table.text()), float_precision="round_trip", keep_default_na=False,
-                       na_values={c: ["nan"] for c in table.header if c not in ("message", "worker", "status")})
+                       na_values={c: ["nan"] for c in table.header if c not in ("message", "worker", "status", "warnings")})
 
 
 # ---- command line -------------------------------------------------------------------------------

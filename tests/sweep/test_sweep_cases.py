@@ -115,7 +115,7 @@ def test_serial_sweep_equals_plain_runs_and_resumes(tmp_path):
                          "peak_python": lambda res: float(np.max(res["tip_defl_1"]))}}
     df = flexsim.sweep(sweep, out=tmp_path, workers=0)
     assert list(df.columns) == ["case", "units[0].slewing.EI", "peak_tip", "final_tip", "tip_rms", "peak_python",
-                                "status", "wall_s", "worker", "message", "hash"]
+                                "status", "wall_s", "worker", "message", "warnings", "hash"]
     base = flexsim.Scene.load(SOURCE / "scenes" / "cantilever.yaml")
     for i, ei in enumerate([3e5, 5.5e5, 8e5]):
         # the sweep's task (a case from its scene text) gives a plain run's numbers bit for bit
@@ -325,3 +325,32 @@ def test_plots_carry_the_metrics_units_and_name_their_scale(tmp_path, monkeypatc
     names = [n for axes in labels["scatter_matrix.png"] for n in axes[:2] if n]
     assert "peak_tip (m)" in names and any(n.startswith("energy_residual\n(1e-") for n in names), names
     assert all(not t for axes in labels.values() for a in axes for t in a[2:]), labels   # no offset texts
+
+
+def test_the_warnings_column_holds_each_case_s_validity_warnings(tmp_path):
+    # a 1 m initial tip deflection on the 7.5 m cantilever is past the 0.1 x length of the
+    # small-deflection model: run.json warns (docs/outputs.md), and so does the case's row
+    sweep = {**CANTILEVER, "overrides": {"simulation.t_end": 0.2},
+             "grid": {"units[0].deflection.initial": [[0.05], [1.0]]}}
+    df = flexsim.sweep(sweep, out=tmp_path, workers=0, plots=False)
+    base = flexsim.Scene.load(SOURCE / "scenes" / "cantilever.yaml")
+    for i, e in enumerate([0.05, 1.0]):
+        res = flexsim.Simulation(base.replace({"units[0].deflection.initial": [e], "simulation.t_end": 0.2})).run()
+        assert df["warnings"][i] == sweeps.warnings_cell(res.meta["warnings"])
+    assert df["warnings"][0] == "" and "deflection: " in df["warnings"][1], df["warnings"]
+    assert rows_of(tmp_path)[1]["warnings"] == df["warnings"][1]
+
+
+def test_a_resumed_sweep_says_so(tmp_path, capsys):
+    sweep = {**CANTILEVER, "grid": {"units[0].slewing.EI": [3e5, 5.5e5, 8e5]}}
+    flexsim.sweep(sweep, out=tmp_path, workers=0, plots=False)
+    assert "resuming" not in capsys.readouterr().err
+    text = (tmp_path / "sweep.csv").read_text().splitlines(keepends=True)
+    (tmp_path / "sweep.csv").write_text("".join(text[:-1]))
+    flexsim.sweep(sweep, out=tmp_path, workers=0, plots=False)
+    assert f"flexsim sweep: resuming {tmp_path / 'sweep.csv'}: 2 kept, 1 to run\n" in capsys.readouterr().err
+
+
+def rows_of(directory):
+    with open(directory / "sweep.csv", newline="") as f:
+        return list(csv.DictReader(f))
