@@ -273,6 +273,20 @@ def build_cases(spec):
     """Every case of the sweep, each scene built and validated by the scene parser, and the run's
     columns checked against the metrics.  Raises SweepError listing each invalid case with its
     parameters and the scene's error (key path); nothing has run then."""
+    cases, invalid = valid_cases(spec)
+    if invalid:
+        raise SweepError(f"{spec.file}: {len(invalid)} invalid case(s), nothing was run:\n  " + _listed(invalid),
+                         spec.file, "", "invalid cases")
+    return cases
+
+
+def _listed(lines, shown=20):
+    return "\n  ".join(lines[:shown] + ([f"... and {len(lines) - shown} more"] if len(lines) > shown else []))
+
+
+def valid_cases(spec):
+    """(the valid cases, each invalid one as "case INDEX {params}: the scene's error"): build_cases'
+    checks; a case whose scene is an earlier case's is invalid (a case is its hash)."""
     settings = {"state": spec.settings.get("state", "encke")}
     metric_ids = {name: _metric_id(m) for name, m in spec.metrics.items()}
     points = [dict(zip(spec.grid, values)) for values in itertools.product(*spec.grid.values())]
@@ -290,16 +304,14 @@ def build_cases(spec):
             errors.append(f"case {index} {json.dumps(params)}: {e}")
             continue
         cases.append(Case(index, params, scene, settings, metric_ids))
-    seen = {}
+    seen, unique = {}, []
     for c in cases:   # a case is its hash (resume): two cases with one scene would be one
         if c.hash in seen:
             errors.append(f"case {c.index} {json.dumps(c.params)}: the same scene as case {seen[c.hash]}")
-        seen.setdefault(c.hash, c.index)
-    if errors:
-        shown = errors[:20] + ([f"... and {len(errors) - 20} more"] if len(errors) > 20 else [])
-        raise SweepError(f"{spec.file}: {len(errors)} invalid case(s), nothing was run:\n  "
-                         + "\n  ".join(shown), spec.file, "", "invalid cases")
-    return cases
+        else:
+            seen[c.hash] = c.index
+            unique.append(c)
+    return unique, sorted(errors, key=lambda e: int(e.split()[1]))
 
 
 # ---- one case, on a worker ----------------------------------------------------------------------
@@ -518,7 +530,7 @@ def local_cluster(n_workers):
 # ---- the sweep ----------------------------------------------------------------------------------
 
 def sweep(source, out=None, workers=None, scheduler=None, client=None, case_timeout=None, save_runs=None,
-          progress=None, plots=True, connect_timeout=10):
+          progress=None, plots=True, connect_timeout=10, scheduler_file=None, skip_invalid=False):
     """Runs a sweep file (a path or a dict as the YAML would give; metric values may be callables
     ``f(result) -> float``) and returns its table as a pandas DataFrame (sweep.csv's columns).
 
@@ -528,11 +540,17 @@ def sweep(source, out=None, workers=None, scheduler=None, client=None, case_time
     With ``out`` the outputs go to that folder (sweep.csv, sweep.json, cases.jsonl, plots/,
     runs/ with save_runs) and a rerun resumes: cases already there with status ok or failed are
     not run again.  ``case_timeout`` and ``save_runs`` override the file's ``settings:``.
+    ``scheduler_file``: the JSON file ``dask scheduler --scheduler-file`` writes, for ``scheduler``.
+    ``skip_invalid``: the valid cases run and the invalid ones are reported (stderr, sweep.json's
+    ``invalid_cases``) instead of refusing the sweep.
     """
     import pandas as pd
 
     spec = source if isinstance(source, Spec) else Spec(source)
-    cases = build_cases(spec)
+    cases, invalid = valid_cases(spec) if skip_invalid else (build_cases(spec), [])
+    if invalid:
+        print(f"flexsim sweep: {spec.file}: {len(invalid)} invalid case(s), not run:\n  " + _listed(invalid),
+              file=sys.stderr)
     settings = {"state": spec.settings.get("state", "encke"),
                 "case_timeout": case_timeout if case_timeout is not None else spec.settings.get("case_timeout")}
     save_runs = save_runs if save_runs is not None else bool(spec.settings.get("save_runs", False))
@@ -555,11 +573,14 @@ def sweep(source, out=None, workers=None, scheduler=None, client=None, case_time
     if own:
         from distributed import Client
 
-        if scheduler:
+        if scheduler_file and not os.path.isfile(scheduler_file):
+            raise ConnectionError(f"{scheduler_file}: no such scheduler file (dask scheduler --scheduler-file)")
+        if scheduler or scheduler_file:
+            where = f"at {scheduler}" if scheduler else f"of {scheduler_file}"
             try:
-                client = Client(scheduler, timeout=connect_timeout)
-            except (OSError, TimeoutError) as e:
-                raise ConnectionError(f"cannot reach the Dask scheduler at {scheduler}: {e}") from None
+                client = Client(scheduler, scheduler_file=scheduler_file, timeout=connect_timeout)
+            except (OSError, TimeoutError, ValueError) as e:
+                raise ConnectionError(f"cannot reach the Dask scheduler {where}: {e}") from None
         else:
             cluster = local_cluster(workers or os.cpu_count())
             client = Client(cluster)
@@ -574,7 +595,7 @@ def sweep(source, out=None, workers=None, scheduler=None, client=None, case_time
                 for c in cases))
         bar = Progress(len(cases), len(cases) - len(todo),
                        sys.stderr.isatty() if progress is None else progress)
-        summary = _summary(spec, cases, table, client, settings, started, "running")
+        summary = _summary(spec, cases, table, client, settings, started, "running", invalid=invalid)
         if out is not None:
             _write_atomic(os.path.join(out, "sweep.json"), json.dumps(summary, indent=1) + "\n")
 
@@ -613,7 +634,7 @@ def sweep(source, out=None, workers=None, scheduler=None, client=None, case_time
             bar.close()
             table.close()
             if out is not None:
-                summary = _summary(spec, cases, table, client, settings, started, state, reason)
+                summary = _summary(spec, cases, table, client, settings, started, state, reason, invalid)
                 _write_atomic(os.path.join(out, "sweep.json"), json.dumps(summary, indent=1) + "\n")
     finally:
         if own and client is not None:
@@ -680,7 +701,7 @@ def _check_workers(client, timeout):
                           "PYTHONPATH: docs/sweeps.md, \"On a cluster\")")
 
 
-def _summary(spec, cases, table, client, settings, started, state, reason=""):
+def _summary(spec, cases, table, client, settings, started, state, reason="", invalid=()):
     counts = {}
     for c in cases:
         s = table.status(c.index) or "pending"
@@ -689,7 +710,7 @@ def _summary(spec, cases, table, client, settings, started, state, reason=""):
             "scheduler": client.scheduler.address if client is not None else "serial",
             "workers": len(client.scheduler_info()["workers"]) if client is not None else 0,
             "settings": settings, "cases": len(cases), "kept_from_before": table.kept,
-            "totals": counts, "wall_s": time.time() - started}
+            "totals": counts, "invalid_cases": list(invalid), "wall_s": time.time() - started}
 
 
 def _frame(table, pd):
@@ -705,12 +726,21 @@ def main(argv=None):
     p.add_argument("--out", required=True, help="output folder (sweep.csv, sweep.json, cases.jsonl, plots/)")
     p.add_argument("--workers", type=int, default=None,
                    help="worker processes of the local cluster (default: one per core; 0: serial, here)")
-    p.add_argument("--scheduler", default=None, help="address of a running Dask scheduler, tcp://host:8786")
+    where = p.add_mutually_exclusive_group()
+    where.add_argument("--scheduler", default=None, help="address of a running Dask scheduler, tcp://host:8786")
+    where.add_argument("--scheduler-file", default=None,
+                       help="the JSON file of a running Dask scheduler (dask scheduler --scheduler-file FILE)")
     p.add_argument("--case-timeout", type=float, default=None, help="wall seconds a case may run")
     p.add_argument("--save-runs", action="store_true", help="also write each case's run folder (runs/)")
     p.add_argument("--connect-timeout", type=float, default=10, help="seconds to reach --scheduler")
     p.add_argument("--no-plots", action="store_true")
+    p.add_argument("--skip-invalid", action="store_true",
+                   help="run the valid cases and report the invalid ones (default: refuse the sweep)")
+    p.add_argument("--dask-log", action="store_true",
+                   help="Dask's own log (INFO: stale worker folders purged, connections) on stderr")
     a = p.parse_args(argv)
+    if not a.dask_log:   # read when distributed is imported, here and in the workers it starts
+        os.environ.setdefault("DASK_LOGGING__DISTRIBUTED", "warning")
 
     def terminate(signum, frame):
         raise Terminated(signal.Signals(signum).name)
@@ -720,7 +750,8 @@ def main(argv=None):
     try:
         df = sweep(a.sweep_file, out=a.out, workers=a.workers, scheduler=a.scheduler,
                    case_timeout=a.case_timeout, save_runs=a.save_runs or None, plots=not a.no_plots,
-                   connect_timeout=a.connect_timeout)
+                   connect_timeout=a.connect_timeout, scheduler_file=a.scheduler_file,
+                   skip_invalid=a.skip_invalid)
     except (SweepError, SceneError) as e:
         print(f"flexsim sweep: {e}", file=sys.stderr)
         return 2

@@ -354,3 +354,17 @@ def test_a_resumed_sweep_says_so(tmp_path, capsys):
 def rows_of(directory):
     with open(directory / "sweep.csv", newline="") as f:
         return list(csv.DictReader(f))
+
+
+def test_skip_invalid_runs_the_valid_cases_and_reports_the_others(tmp_path):
+    sweep = write_sweep(tmp_path, {**CANTILEVER, "grid": {"units[0].slewing.mass": [200, -5, 100, 200]}})
+    r = subprocess.run([BINARY, "sweep", sweep, "--out", tmp_path / "out", "--workers", "0", "--no-plots",
+                        "--skip-invalid"], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert "2 invalid case(s), not run:" in r.stderr
+    assert 'case 1 {"units[0].slewing.mass": -5}: ' in r.stderr and "units[0].slewing.mass: must be > 0" in r.stderr
+    assert 'case 3 {"units[0].slewing.mass": 200}: the same scene as case 0' in r.stderr
+    assert [row["case"] for row in rows_of(tmp_path / "out")] == ["0", "2"]
+    info = json.loads((tmp_path / "out" / "sweep.json").read_text())
+    assert len(info["invalid_cases"]) == 2 and info["invalid_cases"][0].startswith("case 1 ")
+    assert info["cases"] == 2 and info["totals"] == {"ok": 2}

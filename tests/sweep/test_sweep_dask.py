@@ -177,14 +177,16 @@ def test_an_unreachable_scheduler_is_a_clear_error_and_writes_nothing(tmp_path):
 
 
 def test_dask_scheduler_and_two_dask_workers_give_the_serial_numbers(tmp_path, processes):
+    # the sweep finds the scheduler by the file it writes (--scheduler-file), as under a batch system
     from distributed import Client
 
     port = free_port()
     address = f"tcp://127.0.0.1:{port}"
     env = dict(os.environ, PYTHONPATH=os.environ.get("PYTHONPATH", str(SOURCE / "build" / "python")))
     log = open(tmp_path / "dask.log", "w")
+    scheduler_file = tmp_path / "scheduler.json"
     processes.append(start(["/usr/bin/dask", "scheduler", "--host", "127.0.0.1", "--port", port,
-                            "--no-dashboard"], env=env, stdout=log, stderr=log))
+                            "--no-dashboard", "--scheduler-file", scheduler_file], env=env, stdout=log, stderr=log))
     for i in range(2):
         processes.append(start(["/usr/bin/dask", "worker", address, "--host", "127.0.0.1", "--nthreads", "1",
                                 "--nworkers", "1", "--no-dashboard", "--name", f"w{i}"], env=env, stdout=log,
@@ -194,9 +196,10 @@ def test_dask_scheduler_and_two_dask_workers_give_the_serial_numbers(tmp_path, p
         workers = set(c.scheduler_info()["workers"])
     masses = [100 + 40 * i for i in range(20)]
     sweep = write_sweep(tmp_path, case1_sweep(3, masses))
-    r = subprocess.run([BINARY, "sweep", sweep, "--out", tmp_path / "out", "--scheduler", address, "--no-plots"],
-                       capture_output=True, text=True, timeout=180)
+    r = subprocess.run([BINARY, "sweep", sweep, "--out", tmp_path / "out", "--scheduler-file", scheduler_file,
+                        "--no-plots"], capture_output=True, text=True, timeout=180)
     assert r.returncode == 0, r.stderr
+    assert json.loads((tmp_path / "out" / "sweep.json").read_text())["scheduler"] == address
     import pandas as pd
     serial = flexsim.sweep(str(sweep), workers=0)
     df = pd.read_csv(tmp_path / "out" / "sweep.csv", float_precision="round_trip", keep_default_na=False,
@@ -256,3 +259,25 @@ def test_sigterm_leaves_the_sweep_interrupted_and_its_rows_kept(tmp_path):
     kept = rows(csv_path)
     assert 2 <= len(kept) < 10 and {r["status"] for r in kept} == {"ok"}
     assert info["totals"]["ok"] == len(kept)
+
+
+def test_dask_s_own_log_is_kept_off_the_terminal_unless_asked_for(tmp_path):
+    # a stale worker folder of a killed run: Dask purges it with an INFO line on stderr at each start
+    space = tmp_path / "dask-worker-space"
+    space.mkdir()
+    (space / "worker-stale").mkdir()
+    (space / "worker-stale.dirlock").write_text("")
+    sweep = write_sweep(tmp_path, case1_sweep(1, [100]))
+    env = dict(os.environ, DASK_TEMPORARY_DIRECTORY=str(tmp_path))
+    env.pop("DASK_LOGGING__DISTRIBUTED", None)
+    quiet = subprocess.run([BINARY, "sweep", sweep, "--out", tmp_path / "quiet", "--workers", "1", "--no-plots"],
+                           capture_output=True, text=True, timeout=120, env=env)
+    assert quiet.returncode == 0, quiet.stderr
+    assert not (space / "worker-stale").exists()                 # purged, silently
+    assert quiet.stderr == "", quiet.stderr
+    (space / "worker-stale").mkdir()
+    (space / "worker-stale.dirlock").write_text("")
+    told = subprocess.run([BINARY, "sweep", sweep, "--out", tmp_path / "told", "--workers", "1", "--no-plots",
+                           "--dask-log"], capture_output=True, text=True, timeout=120, env=env)
+    assert told.returncode == 0, told.stderr
+    assert "distributed.diskutils - INFO - Found stale lock file and directory" in told.stderr
