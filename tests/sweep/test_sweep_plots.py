@@ -3,6 +3,7 @@ parameters (python/flexsim/sweep_plots.py)."""
 
 import math
 import subprocess
+import warnings
 
 import matplotlib.figure
 import pandas as pd
@@ -34,7 +35,11 @@ def test_a_metric_no_case_has_is_reported_not_a_crash(tmp_path, figures):
     spec = {"scene": CANTILEVER, "overrides": {"simulation.t_end": 1},
             "monte_carlo": {"samples": 4, "seed": 1, "vary": {"units[0].slewing.EI": {"uniform": [5e5, 6e5]}}},
             "metrics": {"peak_tip": "max_abs(tip_defl_1)", "settle": "settling_time(tip_defl_1, 0.001)"}}
-    df = flexsim.sweep(spec, out=tmp_path / "py", workers=0)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        df = flexsim.sweep(spec, out=tmp_path / "py", workers=0)
+    # peak_tip is the initial 0.05 m in every case: a constant column, drawn without pandas' warning
+    assert not [w for w in caught if "identical low and high" in str(w.message)], [str(w.message) for w in caught]
     assert df["settle"].isna().all() and list(df["status"]) == ["ok"] * 4
     title = figures["hist_settle.png"].axes[0].get_title()
     assert title == "0 of 4 cases; 4 never settled", title
