@@ -7,6 +7,37 @@ by an offset text that would overlap its neighbours."""
 
 import math
 import os
+import re
+
+# The unit of a scene key path (docs/scenes.md's tables), for a parameter's axis: patterns of the
+# whole path, the first that matches; tests/sweep/test_sweep_plots.py checks them against every
+# numeric key of those tables and every coordinate key.
+_UNIT = r"units\[\d+\]"
+PARAMETER_UNITS = (
+    (rf"(platform|base|{_UNIT}\.(joint|slewing|deployable|payload))\.mass", "kg"),
+    (rf"({_UNIT}\.joint\.rotor_inertia|{_UNIT}\.payload\.inertia)", "kg m²"),
+    (rf"{_UNIT}\.joint\.stiffness", "N m/rad"), (rf"{_UNIT}\.joint\.damping", "N m s/rad"),
+    (rf"(platform|{_UNIT}\.(slewing|deployable))\.length", "m"),
+    (rf"(platform|{_UNIT}\.(slewing|deployable))\.EI", "N m²"),
+    (rf"(platform|{_UNIT}\.(slewing|deployable))\.EA", "N"),
+    (rf"(platform\.pitch|{_UNIT}\.alpha)\.initial_deg|{_UNIT}\.beta\.initial_deg", "deg"),
+    (rf"(platform\.pitch|{_UNIT}\.alpha)\.rate_deg|{_UNIT}\.beta\.rate_deg", "deg/s"),
+    (rf"(platform\.pitch|{_UNIT}\.alpha)\.torque", "N m"),
+    (rf"(base\.s|{_UNIT}\.length)\.initial", "m"), (rf"(base\.s|{_UNIT}\.length)\.rate", "m/s"),
+    (rf"(base\.s|{_UNIT}\.length)\.force", "N"),
+    (r"environment\.(altitude|earth_radius)", "m"), (r"environment\.g", "m/s²"),
+    (r"environment\.true_anomaly_deg", "deg"), (r"environment\.mu", "m³/s²"),
+    (r"simulation\.(t_end|output_dt|max_step)|control\.settling_time", "s"),
+)
+
+
+def parameter_unit(path):
+    """The unit of a scene value by its key path: ``parameter_unit("units[0].payload.mass") ==
+    "kg"`` (docs/scenes.md); "" for one without a unit or not known."""
+    for pattern, unit in PARAMETER_UNITS:
+        if re.fullmatch(pattern, path):
+            return unit
+    return ""
 
 
 def plot_sweep(df, spec, directory):
@@ -92,7 +123,7 @@ def _against(ax, df, key, m, spec):
                 label=f"not ok ({len(failed)}: {', '.join(sorted(set(failed['status'])))})")
     if others or spec.vary or len(none) or len(failed):
         ax.legend(fontsize=7)
-    ax.set_xlabel(key)
+    ax.set_xlabel(key + (f" ({parameter_unit(key)})" if parameter_unit(key) else ""))
     ax.set_ylabel(_name(spec, m) + (f" ({_unit(spec, m)})" if _unit(spec, m) else ""))
     ax.ticklabel_format(axis="y", useOffset=False)
     ax.grid(True, alpha=0.3)
@@ -133,7 +164,7 @@ def _scatter_matrix(ok, spec, metrics, pd):
         return None
     table = {}
     for c in list(spec.vary) + [m for m in metrics if m not in empty]:
-        factor, label = _scale(ok[c], _unit(spec, c) if c in metrics else "")
+        factor, label = _scale(ok[c], _unit(spec, c) if c in metrics else parameter_unit(c))
         table[_wrap(f"{c}{label}")] = ok[c] / factor
     size = min(2.0 * len(table), 11.0)   # inches: 880 px at most
     with warnings.catch_warnings():   # a constant column's "identical low and high xlims"

@@ -2,6 +2,7 @@
 parameters (python/flexsim/sweep_plots.py)."""
 
 import math
+import re
 import subprocess
 import warnings
 
@@ -63,6 +64,7 @@ def test_a_grid_plot_is_not_averaged_over_the_other_parameter_and_shows_failed_c
                        "status": ["ok", "ok", "ok", "ok", "failed", "ok"]})
     plot_sweep(df, spec, str(tmp_path))
     ax = figures["peak_vs_units_0__slewing_EI.png"].axes[0]
+    assert ax.get_xlabel() == "units[0].slewing.EI (N m²)"                # the key's unit (docs/scenes.md)
     lines = {line.get_label(): (list(line.get_xdata()), list(line.get_ydata())) for line in ax.get_lines()}
     # one line a mass, each through its own cases only (not one line zigzagging through both)
     assert lines["units[0].slewing.mass = 100"] == ([3e5, 5e5], [1.0, 3.0])
@@ -71,3 +73,42 @@ def test_a_grid_plot_is_not_averaged_over_the_other_parameter_and_shows_failed_c
     settle = {line.get_label(): list(line.get_xdata()) for line in figures[
         "settle_vs_units_0__slewing_EI.png"].axes[0].get_lines()}
     assert settle["never settled (1)"] == [3e5]
+
+
+def documented_units():
+    """{key path: unit} of docs/scenes.md: each numeric key of a section's table (under its path),
+    and each key of the coordinates' table, `initial_deg` (deg), at each coordinate."""
+    prefixes = {"## environment": ["environment."], "## platform": ["platform."], "## base": ["base."],
+                "**joint**": ["units[0].joint."], "**segment**": ["units[0].slewing.", "units[0].deployable."],
+                "## simulation": ["simulation."], "## control": ["control."], "## Coordinates": "coordinates"}
+    units, where, tables_seen = {}, None, 0
+    for line in (SOURCE / "docs" / "scenes.md").read_text().splitlines():
+        head = next((h for h in prefixes if line.startswith(h)), None)
+        if head or line.startswith("## "):
+            where, tables_seen = prefixes.get(head), 0
+        if line.startswith("| key"):
+            tables_seen += 1
+        if not line.startswith("| ") or where is None or tables_seen != 1:   # a section's first table only
+            continue
+        cells = [c.strip() for c in line.strip("|").split("|")]
+        if where == "coordinates":
+            for column, paths in ((cells[1], ["platform.pitch.", "units[0].alpha."]),
+                                  (cells[2], ["base.s.", "units[0].length."])):
+                for key, unit in re.findall(r"`(\w+)` \(([^)]+)\)", column):
+                    units.update({p + key: unit for p in paths})
+        elif cells[1].startswith("number"):
+            units.update({p + cells[0].strip("`"): cells[2] for p in where})
+    return units
+
+
+def test_a_parameter_axis_carries_the_scene_key_s_unit():
+    from flexsim.sweep_plots import parameter_unit
+
+    documented = documented_units()
+    assert len(documented) >= 30 and documented["units[0].joint.stiffness"] == "N m/rad", documented
+    assert {k: parameter_unit(k) for k in documented} == documented
+    # the prose of the units' table: payload `mass` (kg) and `inertia` (kg m²), beta in deg, deg/s
+    assert [parameter_unit(k) for k in ("units[2].payload.mass", "units[0].payload.inertia",
+                                        "units[1].beta.initial_deg", "units[1].beta.rate_deg")] == \
+        ["kg", "kg m²", "deg", "deg/s"]
+    assert parameter_unit("name") == "" and parameter_unit("simulation.rtol") == ""
