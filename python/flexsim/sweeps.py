@@ -523,8 +523,10 @@ def local_cluster(n_workers):
     from distributed import LocalCluster
 
     with dask.config.set(LOCAL_CLUSTER_CONFIG):   # read when the servers start, passed to the workers
+        # the scheduler serves HTTP even without a dashboard (no bokeh on Debian's), by default on
+        # 8787 with a warning on stderr when that is taken: any free port, and no warning
         return LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True, host="127.0.0.1",
-                            dashboard_address=None)
+                            dashboard_address="127.0.0.1:0")
 
 
 # ---- the sweep ----------------------------------------------------------------------------------

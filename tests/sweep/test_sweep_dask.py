@@ -270,8 +270,17 @@ def test_dask_s_own_log_is_kept_off_the_terminal_unless_asked_for(tmp_path):
     sweep = write_sweep(tmp_path, case1_sweep(1, [100]))
     env = dict(os.environ, DASK_TEMPORARY_DIRECTORY=str(tmp_path))
     env.pop("DASK_LOGGING__DISTRIBUTED", None)
-    quiet = subprocess.run([BINARY, "sweep", sweep, "--out", tmp_path / "quiet", "--workers", "1", "--no-plots"],
-                           capture_output=True, text=True, timeout=120, env=env)
+    # and the port of Dask's HTTP server, 8787, taken (by another cluster): it warned "Port 8787 is
+    # already in use" on stderr
+    taken = socket.socket()
+    try:
+        taken.bind(("", 8787))
+        taken.listen()
+    except OSError:
+        pass   # taken already
+    with taken:
+        quiet = subprocess.run([BINARY, "sweep", sweep, "--out", tmp_path / "quiet", "--workers", "1",
+                                "--no-plots"], capture_output=True, text=True, timeout=120, env=env)
     assert quiet.returncode == 0, quiet.stderr
     assert not (space / "worker-stale").exists()                 # purged, silently
     assert quiet.stderr == "", quiet.stderr
