@@ -25,6 +25,7 @@ import os
 import platform
 import signal
 import sys
+import threading
 import time
 
 import numpy as np
@@ -618,7 +619,7 @@ def sweep(source, out=None, workers=None, scheduler=None, client=None, case_time
                     bar.update(r["status"])
             else:
                 _check_workers(client, connect_timeout)
-                _run_on(client, todo, case_settings, spec.metrics, table, bar)
+                _run_on(client, todo, case_settings, spec.metrics, table, bar, connect_timeout)
             state, reason = "completed", ""
         except WorkerError as e:
             state, reason = "failed", str(e)
@@ -652,10 +653,11 @@ def sweep(source, out=None, workers=None, scheduler=None, client=None, case_time
     return df
 
 
-def _run_on(client, todo, case_settings, metrics, table, bar):
+def _run_on(client, todo, case_settings, metrics, table, bar, no_worker_timeout):
     """One impure task a case (its own key), submitted at once; rows are appended as batches of
     cases complete, a batch's results fetched in one gather.  A case whose task failed (e.g. its
-    workers were killed too often) is recorded with status error."""
+    workers were killed too often) is recorded with status error; a cluster left without workers
+    for no_worker_timeout s is a WorkerError."""
     from distributed import as_completed
 
     # one map call, not a submit a case: Dask reads the caller's source for each call (7 ms)
@@ -663,8 +665,12 @@ def _run_on(client, todo, case_settings, metrics, table, bar):
                            [case_settings(c) for c in todo], metrics=metrics, pure=False,
                            key=[f"flexsim-case-{c.index}-{c.hash}-{os.urandom(4).hex()}" for c in todo])
     futures = {f.key: (f, c) for f, c in zip(submitted, todo)}
+    watch = _NoWorkers(client, submitted, no_worker_timeout)
+    watch.start()
     try:
         for batch in as_completed([f for f, _ in futures.values()]).batches():
+            if watch.reason:
+                raise WorkerError(watch.reason)
             done = [f for f in batch if f.status == "finished"]
             results = dict(zip((f.key for f in done), client.gather(done)))
             for f in batch:
@@ -681,7 +687,33 @@ def _run_on(client, todo, case_settings, metrics, table, bar):
                 bar.update(r["status"])
             table.flush()
     finally:
+        watch.stop.set()
         client.cancel([f for f, _ in futures.values()])
+
+
+class _NoWorkers(threading.Thread):
+    """Watches the cluster while the cases run: once it has had no worker for `timeout` s (they
+    died, and no nanny restarts them), it cancels the cases, which the scheduler would hold for
+    ever, and says why in `reason`."""
+
+    def __init__(self, client, futures, timeout):
+        super().__init__(daemon=True, name="flexsim-sweep-workers")
+        self.client, self.futures, self.timeout = client, futures, timeout
+        self.reason, self.stop = "", threading.Event()
+
+    def run(self):
+        since = None
+        while not self.stop.wait(min(2.0, self.timeout / 2)):
+            try:
+                workers = self.client.scheduler_info()["workers"]
+            except Exception:   # noqa: BLE001  the client is closing: the sweep is ending anyway
+                return
+            since = None if workers else since or time.monotonic()
+            if since is not None and time.monotonic() - since >= self.timeout:
+                self.reason = (f"the Dask scheduler at {self.client.scheduler.address} has had no worker for "
+                               f"{self.timeout:g} s: they died (their logs say why) and none replaced them")
+                self.client.cancel(self.futures)
+                return
 
 
 def _check_workers(client, timeout):

@@ -290,3 +290,37 @@ def test_dask_s_own_log_is_kept_off_the_terminal_unless_asked_for(tmp_path):
                            "--dask-log"], capture_output=True, text=True, timeout=120, env=env)
     assert told.returncode == 0, told.stderr
     assert "distributed.diskutils - INFO - Found stale lock file and directory" in told.stderr
+
+
+def test_a_cluster_left_without_workers_fails_the_sweep_not_a_wait_for_ever(tmp_path, processes):
+    # one `dask worker --no-nanny` killed mid-sweep: nothing restarts it, and the scheduler would
+    # hold the remaining cases for ever
+    address = f"tcp://127.0.0.1:{free_port()}"
+    env = dict(os.environ, PYTHONPATH=os.environ.get("PYTHONPATH", str(SOURCE / "build" / "python")))
+    log = open(tmp_path / "dask.log", "w")
+    processes.append(start(["/usr/bin/dask", "scheduler", "--host", "127.0.0.1", "--port", address.rsplit(":", 1)[1],
+                            "--no-dashboard"], env=env, stdout=log, stderr=log))
+    worker = start(["/usr/bin/dask", "worker", address, "--host", "127.0.0.1", "--nthreads", "1", "--no-nanny",
+                    "--no-dashboard"], env=env, stdout=log, stderr=log)
+    processes.append(worker)
+    from distributed import Client
+    with Client(address, timeout=30) as c:
+        c.wait_for_workers(1, timeout=60)
+    sweep = write_sweep(tmp_path, case1_sweep(60, [100, 150, 200, 250, 300, 400, 500, 600, 800, 1000]))
+    p = start([BINARY, "sweep", sweep, "--out", tmp_path / "out", "--scheduler", address, "--no-plots",
+               "--connect-timeout", "3"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    processes.append(p)
+    csv_path = tmp_path / "out" / "sweep.csv"
+    deadline = time.monotonic() + 90
+    while not (csv_path.exists() and len(rows(csv_path)) >= 1) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    os.killpg(worker.pid, signal.SIGKILL)
+    killed = time.monotonic()
+    out, err = p.communicate(timeout=90)
+    assert p.returncode == 1, err
+    assert "has had no worker for 3 s" in err
+    assert time.monotonic() - killed < 3 + 10      # the bound, and the watch's polls on a loaded machine
+    info = json.loads((tmp_path / "out" / "sweep.json").read_text())
+    assert info["state"] == "failed" and "no worker" in info["reason"], info
+    kept = rows(csv_path)
+    assert 1 <= len(kept) < 10 and {r["status"] for r in kept} == {"ok"}
