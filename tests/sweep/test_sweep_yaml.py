@@ -68,3 +68,11 @@ def test_sweep_file_errors_carry_their_line(tmp_path):
     with pytest.raises(SweepError) as e:
         Spec(path)
     assert str(e.value).startswith(f"{path}:2: YAML syntax error") and e.value.line == 2
+
+
+def test_scene_values_that_are_not_numbers_stay_strings_through_replace():
+    # Scene.to_dict (the tree a sweep's replace edits) read numbers with strtod: `0x10` became
+    # 16.0, so a scene named 0x10 was renamed 16.0 by any replace; `+-5` was -5
+    scene = Scene.from_yaml(CANTILEVER.replace("name: cantilever", "name: 0x10"))
+    assert scene.to_dict()["name"] == "0x10"
+    assert scene.replace({"simulation.t_end": 1}).name == "0x10"
