@@ -766,7 +766,9 @@ def main(argv=None):
                        help="the JSON file of a running Dask scheduler (dask scheduler --scheduler-file FILE)")
     p.add_argument("--case-timeout", type=float, default=None, help="wall seconds a case may run")
     p.add_argument("--save-runs", action="store_true", help="also write each case's run folder (runs/)")
-    p.add_argument("--connect-timeout", type=float, default=10, help="seconds to reach --scheduler")
+    p.add_argument("--connect-timeout", type=float, default=10,
+                   help="seconds to reach the scheduler, for a first worker to join, and a cluster may be left "
+                        "without workers before the sweep fails")
     p.add_argument("--no-plots", action="store_true")
     p.add_argument("--skip-invalid", action="store_true",
                    help="run the valid cases and report the invalid ones (default: refuse the sweep)")
