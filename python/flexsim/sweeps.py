@@ -105,6 +105,12 @@ class Spec:
         for key in self.settings:
             if key not in SETTINGS:
                 self._fail(f"settings.{key}", f"unknown setting (known: {', '.join(SETTINGS)})")
+        save_runs, timeout = self.settings.get("save_runs", False), self.settings.get("case_timeout")
+        if not isinstance(save_runs, bool):   # YAML 1.2: `yes` is a word, not true
+            self._fail("settings.save_runs", f"true or false, found {save_runs!r}")
+        if timeout is not None and (isinstance(timeout, bool) or not isinstance(timeout, (int, float))
+                                    or not timeout > 0 or not math.isfinite(timeout)):
+            self._fail("settings.case_timeout", f"seconds of wall time, a number > 0, found {timeout!r}")
 
     @property
     def keys(self):

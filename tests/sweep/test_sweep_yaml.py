@@ -76,3 +76,16 @@ def test_scene_values_that_are_not_numbers_stay_strings_through_replace():
     scene = Scene.from_yaml(CANTILEVER.replace("name: cantilever", "name: 0x10"))
     assert scene.to_dict()["name"] == "0x10"
     assert scene.replace({"simulation.t_end": 1}).name == "0x10"
+
+
+@pytest.mark.parametrize("setting, reason", [("save_runs: yes", "true or false, found 'yes'"),
+                                             ("case_timeout: 0", "a number > 0, found 0"),
+                                             ("case_timeout: 1 min", "a number > 0, found '1 min'")])
+def test_settings_are_checked_with_their_line(tmp_path, setting, reason):
+    path = tmp_path / "sweep.yaml"
+    path.write_text(f"scene: {SOURCE / 'scenes' / 'cantilever.yaml'}\n"
+                    "metrics: {peak: max_abs(tip_defl_1)}\n"
+                    f"settings:\n  {setting}\n")
+    with pytest.raises(SweepError) as e:
+        Spec(path)
+    assert str(e.value).startswith(f"{path}:4: settings.{setting.split(':')[0]}: ") and reason in str(e.value)
