@@ -53,14 +53,16 @@ const double* data_of(const Array& a, std::size_t n, const char* what) {
 
 // ---- scenes as Python data -------------------------------------------------------------------
 
-/// A plain YAML scalar as the YAML 1.2 core schema reads it: null, bool, int, float, else str.
-/// Quoted scalars stay strings.
+/// A plain YAML scalar as the YAML 1.2 core schema reads it: null, bool, int, float, else str,
+/// with the scene parser's numbers (below) and booleans: only `true` and `false`, the words its
+/// boolean keys take (scene.cpp, `choice`), so `True` stays the string a scene refuses.  Quoted
+/// scalars stay strings.
 py::object scalar(const YAML::Node& n) {
   const std::string& s = n.Scalar();
   if (n.Tag() != "?") return py::str(s);
   if (s.empty() || s == "~" || s == "null" || s == "Null" || s == "NULL") return py::none();
-  if (s == "true" || s == "True" || s == "TRUE") return py::bool_(true);
-  if (s == "false" || s == "False" || s == "FALSE") return py::bool_(false);
+  if (s == "true") return py::bool_(true);
+  if (s == "false") return py::bool_(false);
   long long i = 0;
   const char* end = s.data() + s.size();
   const char* b = s.data() + (s[0] == '+' ? 1 : 0);

@@ -42,10 +42,11 @@ def outcome(read, *args):
 
 
 # YAML 1.2 core schema: 5e3, .5 and 010 are numbers; 1_000 (YAML 1.1), 0x10 (the scene parser takes
-# no hex), inf, yes/no/on (1.1 booleans) and quoted numbers are not numbers
+# no hex), inf, yes/no/on (1.1 booleans) and quoted numbers are not numbers; the scene parser's
+# booleans are true and false only (not the core schema's True, FALSE)
 @pytest.mark.parametrize("mass", ["5e3", "5.0e3", "1e-3", ".5", "+7", "010", "200", "2.5E+2",
                                   "0x10", "1_000", "inf", ".inf", ".nan", "'200'", "yes", "-5"])
-@pytest.mark.parametrize("full", ["true", "false", "yes", "no", "on"])
+@pytest.mark.parametrize("full", ["true", "false", "True", "FALSE", "yes", "no", "on"])
 def test_a_value_means_the_same_in_a_sweep_file_and_a_scene_file(tmp_path, mass, full):
     in_scene = outcome(scene_file, tmp_path, mass, full)
     assert outcome(sweep_file, tmp_path, mass, full) == in_scene
