@@ -77,6 +77,8 @@ def test_scene_values_that_are_not_numbers_stay_strings_through_replace():
     scene = Scene.from_yaml(CANTILEVER.replace("name: cantilever", "name: 0x10"))
     assert scene.to_dict()["name"] == "0x10"
     assert scene.replace({"simulation.t_end": 1}).name == "0x10"
+    named_true = Scene.from_yaml(CANTILEVER.replace("name: cantilever", "name: True"))
+    assert named_true.replace({"simulation.t_end": 1}).name == "True"
 
 
 @pytest.mark.parametrize("setting, reason", [("save_runs: yes", "true or false, found 'yes'"),
