@@ -580,19 +580,7 @@ def sweep(source, out=None, workers=None, scheduler=None, client=None, case_time
     # connect before writing anything: an unreachable scheduler leaves no output behind
     own, cluster = client is None and workers != 0 and bool(todo), None
     if own:
-        from distributed import Client
-
-        if scheduler_file and not os.path.isfile(scheduler_file):
-            raise ConnectionError(f"{scheduler_file}: no such scheduler file (dask scheduler --scheduler-file)")
-        if scheduler or scheduler_file:
-            where = f"at {scheduler}" if scheduler else f"of {scheduler_file}"
-            try:
-                client = Client(scheduler, scheduler_file=scheduler_file, timeout=connect_timeout)
-            except (OSError, TimeoutError, ValueError) as e:
-                raise ConnectionError(f"cannot reach the Dask scheduler {where}: {e}") from None
-        else:
-            cluster = local_cluster(workers or os.cpu_count())
-            client = Client(cluster)
+        client, cluster = _connect(scheduler, scheduler_file, workers, connect_timeout)
     elif workers == 0 or not todo:
         client = None
     started = time.time()
@@ -614,7 +602,6 @@ def sweep(source, out=None, workers=None, scheduler=None, client=None, case_time
                 s["save_dir"] = os.path.join(os.path.abspath(out), "runs", f"{c.index:05d}_{c.hash}")
             return s
 
-        state, reason = "interrupted", ""
         table.open()
         try:
             if client is None:
@@ -627,17 +614,8 @@ def sweep(source, out=None, workers=None, scheduler=None, client=None, case_time
                 _check_workers(client, connect_timeout)
                 _run_on(client, todo, case_settings, spec.metrics, table, bar, connect_timeout)
             state, reason = "completed", ""
-        except WorkerError as e:
-            state, reason = "failed", str(e)
-            raise
-        except Terminated as e:
-            reason = e.signal
-            raise
-        except KeyboardInterrupt:
-            reason = "SIGINT"
-            raise
-        except Exception as e:
-            state, reason = "failed", f"{type(e).__name__}: {e}"
+        except BaseException as e:
+            state, reason = _how_it_ended(e)
             raise
         finally:
             bar.close()
@@ -657,6 +635,32 @@ def sweep(source, out=None, workers=None, scheduler=None, client=None, case_time
 
         plot_sweep(df, spec, os.path.join(out, "plots"))
     return df
+
+
+def _connect(scheduler, scheduler_file, workers, timeout):
+    """(client, cluster): a client of the scheduler at `scheduler` or of `scheduler_file`, or of a
+    new LocalCluster of `workers` processes (cluster None otherwise); ConnectionError if none."""
+    from distributed import Client
+
+    if scheduler_file and not os.path.isfile(scheduler_file):
+        raise ConnectionError(f"{scheduler_file}: no such scheduler file (dask scheduler --scheduler-file)")
+    if not (scheduler or scheduler_file):
+        cluster = local_cluster(workers or os.cpu_count())
+        return Client(cluster), cluster
+    try:
+        return Client(scheduler, scheduler_file=scheduler_file, timeout=timeout), None
+    except (OSError, TimeoutError, ValueError) as e:
+        where = f"at {scheduler}" if scheduler else f"of {scheduler_file}"
+        raise ConnectionError(f"cannot reach the Dask scheduler {where}: {e}") from None
+
+
+def _how_it_ended(e):
+    """sweep.json's state and reason for what stopped a sweep: a signal (interrupted) or an error."""
+    if isinstance(e, Terminated):
+        return "interrupted", e.signal
+    if isinstance(e, KeyboardInterrupt):
+        return "interrupted", "SIGINT"
+    return "failed", str(e) if isinstance(e, WorkerError) else f"{type(e).__name__}: {e}"
 
 
 def _run_on(client, todo, case_settings, metrics, table, bar, no_worker_timeout):
