@@ -122,6 +122,16 @@ class Spec:
         where = f"{self.file}:{line}" if line else self.file
         raise SweepError(f"{where}: {key or '(top)'}: {reason}", self.file, key, reason, line)
 
+    def case_error(self, e):
+        """A case's scene error at the line of this file that sets the key it names (grid,
+        monte_carlo.vary, overrides, metrics): the scene text a case is parsed from is made
+        by Scene.replace, and its lines are in no file; the scene's own message otherwise."""
+        key = getattr(e, "key", "")
+        for path in (f"grid.{key}", f"monte_carlo.vary.{key}", f"overrides.{key}", key):
+            if key and path in self.lines:
+                return f"{self.file}:{self.lines[path]}: {path}: {e.reason}"
+        return str(e)
+
     def _line(self, key):
         """The line of key, or of its longest prefix in the file (0 for a dict or none)."""
         while key:
@@ -305,10 +315,10 @@ def valid_cases(spec):
             columns = Simulation(scene, state=settings["state"])._core.columns()
             for name, m in spec.metrics.items():
                 if isinstance(m, Metric) and m.column not in columns:
-                    raise SceneError(f"metrics.{name}: no output column `{m.column}` "
-                                     f"(columns: {', '.join(columns)})", spec.file, f"metrics.{name}")
+                    reason = f"no output column `{m.column}` (columns: {', '.join(columns)})"
+                    raise SceneError(f"metrics.{name}: {reason}", spec.file, f"metrics.{name}", 0, reason)
         except (SceneError, ValueError) as e:
-            errors.append(f"case {index} {json.dumps(params)}: {e}")
+            errors.append(f"case {index} {json.dumps(params)}: {spec.case_error(e)}")
             continue
         cases.append(Case(index, params, scene, settings, metric_ids))
     seen, unique = {}, []

@@ -52,8 +52,10 @@ def test_an_invalid_case_is_reported_with_its_parameters_and_nothing_runs(tmp_pa
     r = subprocess.run([BINARY, "sweep", sweep, "--out", tmp_path / "out", "--workers", "0"],
                        capture_output=True, text=True)
     assert r.returncode == 2, r.stderr
-    assert 'case 1 {"units[0].slewing.mass": -5}' in r.stderr
-    assert "units[0].slewing.mass" in r.stderr.split("case 1", 1)[1]   # the scene error's key path
+    # at the sweep file's line of the grid key (the case's scene text, made by replace, is in no file)
+    line = sweep.read_text().splitlines().index("  units[0].slewing.mass:") + 1
+    assert f'case 1 {{"units[0].slewing.mass": -5}}: {sweep}:{line}: grid.units[0].slewing.mass: must be > 0' \
+        in r.stderr, r.stderr
     assert "case 0" not in r.stderr and "case 2" not in r.stderr
     assert not (tmp_path / "out").exists()
 
