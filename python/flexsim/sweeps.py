@@ -23,7 +23,9 @@ import json
 import math
 import os
 import platform
+import signal
 import sys
+import threading
 import time
 
 import numpy as np
@@ -40,13 +42,25 @@ SETTINGS = ("state", "case_timeout", "save_runs")
 DISTRIBUTIONS = ("normal", "uniform", "lognormal")
 
 
+class WorkerError(FlexsimError, RuntimeError):
+    """The cluster cannot run the cases: no worker, or workers that cannot import flexsim."""
+
+
+class Terminated(BaseException):
+    """SIGTERM (or SIGHUP) in `flexsim sweep`: the sweep stops as at Ctrl-C, recorded interrupted."""
+
+    def __init__(self, signal_name):
+        super().__init__(signal_name)
+        self.signal = signal_name
+
+
 class SweepError(FlexsimError, ValueError):
     """A sweep file that cannot be run: ``file``, ``key`` (e.g. ``monte_carlo.vary.platform.mass``)
     and ``reason``; for invalid cases the message lists each with its parameters."""
 
-    def __init__(self, message, file="", key="", reason=""):
+    def __init__(self, message, file="", key="", reason="", line=0):
         super().__init__(message)
-        self.file, self.key, self.reason = file, key, reason
+        self.file, self.key, self.reason, self.line = file, key, reason, line
 
 
 # ---- the sweep file -----------------------------------------------------------------------------
@@ -55,8 +69,7 @@ class Spec:
     """A parsed sweep file: base scene, overrides, grid, Monte Carlo, metrics and run settings."""
 
     def __init__(self, source):
-        import yaml
-
+        self.lines = {}   # key path -> line of the file
         if isinstance(source, dict):
             self.file, self.text, d, base_dir = "<dict>", json.dumps(source, indent=1, default=repr), source, os.getcwd()
         else:
@@ -64,9 +77,12 @@ class Spec:
             try:
                 with open(self.file) as f:
                     self.text = f.read()
-                d = yaml.safe_load(self.text)
-            except (OSError, yaml.YAMLError) as e:
-                raise SweepError(f"{self.file}: {e}", self.file, "", str(e)) from None
+            except OSError as e:
+                raise SweepError(f"{self.file}: {e.strerror}", self.file, "", e.strerror) from None
+            try:   # the scene files' reader (yaml-cpp, YAML 1.2's core schema): 5e3 is a number in both
+                d, self.lines = _core.load_yaml(self.text, self.file)
+            except SceneError as e:
+                raise SweepError(str(e), self.file, "", e.reason, e.line) from None
             base_dir = os.path.dirname(os.path.abspath(self.file))
         self.raw = d
         if not isinstance(d, dict):
@@ -89,6 +105,12 @@ class Spec:
         for key in self.settings:
             if key not in SETTINGS:
                 self._fail(f"settings.{key}", f"unknown setting (known: {', '.join(SETTINGS)})")
+        save_runs, timeout = self.settings.get("save_runs", False), self.settings.get("case_timeout")
+        if not isinstance(save_runs, bool):   # YAML 1.2: `yes` is a word, not true
+            self._fail("settings.save_runs", f"true or false, found {save_runs!r}")
+        if timeout is not None and (isinstance(timeout, bool) or not isinstance(timeout, (int, float))
+                                    or not timeout > 0 or not math.isfinite(timeout)):
+            self._fail("settings.case_timeout", f"seconds of wall time, a number > 0, found {timeout!r}")
 
     @property
     def keys(self):
@@ -96,7 +118,27 @@ class Spec:
         return list(self.grid) + list(self.vary)
 
     def _fail(self, key, reason):
-        raise SweepError(f"{self.file}: {key or '(top)'}: {reason}", self.file, key, reason)
+        line = self._line(key)
+        where = f"{self.file}:{line}" if line else self.file
+        raise SweepError(f"{where}: {key or '(top)'}: {reason}", self.file, key, reason, line)
+
+    def case_error(self, e):
+        """A case's scene error at the line of this file that sets the key it names (grid,
+        monte_carlo.vary, overrides, metrics): the scene text a case is parsed from is made
+        by Scene.replace, and its lines are in no file; the scene's own message otherwise."""
+        key = getattr(e, "key", "")
+        for path in (f"grid.{key}", f"monte_carlo.vary.{key}", f"overrides.{key}", key):
+            if key and path in self.lines:
+                return f"{self.file}:{self.lines[path]}: {path}: {e.reason}"
+        return str(e)
+
+    def _line(self, key):
+        """The line of key, or of its longest prefix in the file (0 for a dict or none)."""
+        while key:
+            if key in self.lines:
+                return self.lines[key]
+            key = key[:max(key.rfind("."), key.rfind("["), 0)]
+        return 0
 
     def _mapping(self, d, key):
         v = d.get(key) or {}
@@ -248,6 +290,20 @@ def build_cases(spec):
     """Every case of the sweep, each scene built and validated by the scene parser, and the run's
     columns checked against the metrics.  Raises SweepError listing each invalid case with its
     parameters and the scene's error (key path); nothing has run then."""
+    cases, invalid = valid_cases(spec)
+    if invalid:
+        raise SweepError(f"{spec.file}: {len(invalid)} invalid case(s), nothing was run:\n  " + _listed(invalid),
+                         spec.file, "", "invalid cases")
+    return cases
+
+
+def _listed(lines, shown=20):
+    return "\n  ".join(lines[:shown] + ([f"... and {len(lines) - shown} more"] if len(lines) > shown else []))
+
+
+def valid_cases(spec):
+    """(the valid cases, each invalid one as "case INDEX {params}: the scene's error"): build_cases'
+    checks; a case whose scene is an earlier case's is invalid (a case is its hash)."""
     settings = {"state": spec.settings.get("state", "encke")}
     metric_ids = {name: _metric_id(m) for name, m in spec.metrics.items()}
     points = [dict(zip(spec.grid, values)) for values in itertools.product(*spec.grid.values())]
@@ -259,22 +315,20 @@ def build_cases(spec):
             columns = Simulation(scene, state=settings["state"])._core.columns()
             for name, m in spec.metrics.items():
                 if isinstance(m, Metric) and m.column not in columns:
-                    raise SceneError(f"metrics.{name}: no output column `{m.column}` "
-                                     f"(columns: {', '.join(columns)})", spec.file, f"metrics.{name}")
+                    reason = f"no output column `{m.column}` (columns: {', '.join(columns)})"
+                    raise SceneError(f"metrics.{name}: {reason}", spec.file, f"metrics.{name}", 0, reason)
         except (SceneError, ValueError) as e:
-            errors.append(f"case {index} {json.dumps(params)}: {e}")
+            errors.append(f"case {index} {json.dumps(params)}: {spec.case_error(e)}")
             continue
         cases.append(Case(index, params, scene, settings, metric_ids))
-    seen = {}
+    seen, unique = {}, []
     for c in cases:   # a case is its hash (resume): two cases with one scene would be one
         if c.hash in seen:
             errors.append(f"case {c.index} {json.dumps(c.params)}: the same scene as case {seen[c.hash]}")
-        seen.setdefault(c.hash, c.index)
-    if errors:
-        shown = errors[:20] + ([f"... and {len(errors) - 20} more"] if len(errors) > 20 else [])
-        raise SweepError(f"{spec.file}: {len(errors)} invalid case(s), nothing was run:\n  "
-                         + "\n  ".join(shown), spec.file, "", "invalid cases")
-    return cases
+        else:
+            seen[c.hash] = c.index
+            unique.append(c)
+    return unique, sorted(errors, key=lambda e: int(e.split()[1]))
 
 
 # ---- one case, on a worker ----------------------------------------------------------------------
@@ -290,8 +344,8 @@ def run_case(scene_text, name, settings, metrics):
     """
     build = build_id()   # once a process
     start = time.perf_counter()
-    out = {"status": "ok", "message": "", "metrics": {k: math.nan for k in metrics}, "worker": _worker(),
-           "build": build}
+    out = {"status": "ok", "message": "", "warnings": "", "metrics": {k: math.nan for k in metrics},
+           "worker": _worker(), "build": build}
     try:
         # the geometry frames are the viewer's drawing of a saved run: a case that is not saved
         # computes none (docs/sweeps.md)
@@ -312,10 +366,19 @@ def run_case(scene_text, name, settings, metrics):
         out["status"], out["message"], res = "failed", str(e), e.result
     except Exception as e:   # noqa: BLE001  a metric or a scene that fails: recorded, the sweep goes on
         out["status"], out["message"], res = "error", f"{type(e).__name__}: {e}", None
+    if res is not None:
+        out["warnings"] = warnings_cell(res.meta.get("warnings", []))
     if settings.get("save_dir") and res is not None:
         res.save(settings["save_dir"])
     out["wall_s"] = time.perf_counter() - start
     return out
+
+
+def warnings_cell(warnings):
+    """sweep.csv's `warnings`: run.json's validity warnings of a case (those the command line prints),
+    each as ``kind: quantity > bound, worst W (subject)``, joined by "; "; empty when there is none."""
+    return "; ".join(f"{w['kind']}: {w['quantity']} {'<' if w['warns_when'] == 'below' else '>'} {w['bound']:.4g}, "
+                     f"worst {w['worst']:.4g} ({w['subject']})" for w in warnings)
 
 
 def _worker():
@@ -352,7 +415,7 @@ class Table:
 
     def __init__(self, path, spec, cases):
         self.path = path
-        self.header = ["case", *spec.keys, *spec.metrics, "status", "wall_s", "worker", "message", "hash"]
+        self.header = ["case", *spec.keys, *spec.metrics, "status", "wall_s", "worker", "message", "warnings", "hash"]
         self.rows = {}   # case index -> [cells]
         self.dropped = 0   # rows in the file that are not kept
         self._file, self._pending = None, []
@@ -374,7 +437,8 @@ class Table:
     def add(self, case, result):
         cells = [str(case.index), *(_cell(case.params[k]) for k in self.header[1:1 + len(case.params)]),
                  *(_cell(result["metrics"][k]) for k in result["metrics"]),
-                 result["status"], _cell(result["wall_s"]), result["worker"], result["message"], case.hash]
+                 result["status"], _cell(result["wall_s"]), result["worker"], result["message"],
+                 result.get("warnings", ""), case.hash]
         self.rows[case.index] = cells
         self._pending.append(cells)
 
@@ -476,14 +540,16 @@ def local_cluster(n_workers):
     from distributed import LocalCluster
 
     with dask.config.set(LOCAL_CLUSTER_CONFIG):   # read when the servers start, passed to the workers
+        # the scheduler serves HTTP even without a dashboard (no bokeh on Debian's), by default on
+        # 8787 with a warning on stderr when that is taken: any free port, and no warning
         return LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True, host="127.0.0.1",
-                            dashboard_address=None)
+                            dashboard_address="127.0.0.1:0")
 
 
 # ---- the sweep ----------------------------------------------------------------------------------
 
 def sweep(source, out=None, workers=None, scheduler=None, client=None, case_timeout=None, save_runs=None,
-          progress=None, plots=True, connect_timeout=10):
+          progress=None, plots=True, connect_timeout=10, scheduler_file=None, skip_invalid=False):
     """Runs a sweep file (a path or a dict as the YAML would give; metric values may be callables
     ``f(result) -> float``) and returns its table as a pandas DataFrame (sweep.csv's columns).
 
@@ -493,11 +559,17 @@ def sweep(source, out=None, workers=None, scheduler=None, client=None, case_time
     With ``out`` the outputs go to that folder (sweep.csv, sweep.json, cases.jsonl, plots/,
     runs/ with save_runs) and a rerun resumes: cases already there with status ok or failed are
     not run again.  ``case_timeout`` and ``save_runs`` override the file's ``settings:``.
+    ``scheduler_file``: the JSON file ``dask scheduler --scheduler-file`` writes, for ``scheduler``.
+    ``skip_invalid``: the valid cases run and the invalid ones are reported (stderr, sweep.json's
+    ``invalid_cases``) instead of refusing the sweep.
     """
     import pandas as pd
 
     spec = source if isinstance(source, Spec) else Spec(source)
-    cases = build_cases(spec)
+    cases, invalid = valid_cases(spec) if skip_invalid else (build_cases(spec), [])
+    if invalid:
+        print(f"flexsim sweep: {spec.file}: {len(invalid)} invalid case(s), not run:\n  " + _listed(invalid),
+              file=sys.stderr)
     settings = {"state": spec.settings.get("state", "encke"),
                 "case_timeout": case_timeout if case_timeout is not None else spec.settings.get("case_timeout")}
     save_runs = save_runs if save_runs is not None else bool(spec.settings.get("save_runs", False))
@@ -508,6 +580,8 @@ def sweep(source, out=None, workers=None, scheduler=None, client=None, case_time
 
     table = Table(os.path.join(out, "sweep.csv") if out is not None else None, spec, cases)
     todo = [c for c in cases if table.status(c.index) not in FINAL]
+    if table.kept:
+        print(f"flexsim sweep: resuming {table.path}: {table.kept} kept, {len(todo)} to run", file=sys.stderr)
     if table.dropped:
         print(f"flexsim sweep: {table.dropped} row(s) of {table.path} are not reused: not finished cases of this "
               f"sweep as it is now (a timeout or an error, or another scene, settings, metrics or flexsim build "
@@ -516,16 +590,7 @@ def sweep(source, out=None, workers=None, scheduler=None, client=None, case_time
     # connect before writing anything: an unreachable scheduler leaves no output behind
     own, cluster = client is None and workers != 0 and bool(todo), None
     if own:
-        from distributed import Client
-
-        if scheduler:
-            try:
-                client = Client(scheduler, timeout=connect_timeout)
-            except (OSError, TimeoutError) as e:
-                raise ConnectionError(f"cannot reach the Dask scheduler at {scheduler}: {e}") from None
-        else:
-            cluster = local_cluster(workers or os.cpu_count())
-            client = Client(cluster)
+        client, cluster = _connect(scheduler, scheduler_file, workers, connect_timeout)
     elif workers == 0 or not todo:
         client = None
     started = time.time()
@@ -537,7 +602,7 @@ def sweep(source, out=None, workers=None, scheduler=None, client=None, case_time
                 for c in cases))
         bar = Progress(len(cases), len(cases) - len(todo),
                        sys.stderr.isatty() if progress is None else progress)
-        summary = _summary(spec, cases, table, client, settings, started, "running")
+        summary = _summary(spec, cases, table, client, settings, started, "running", invalid=invalid)
         if out is not None:
             _write_atomic(os.path.join(out, "sweep.json"), json.dumps(summary, indent=1) + "\n")
 
@@ -547,7 +612,6 @@ def sweep(source, out=None, workers=None, scheduler=None, client=None, case_time
                 s["save_dir"] = os.path.join(os.path.abspath(out), "runs", f"{c.index:05d}_{c.hash}")
             return s
 
-        state = "interrupted"
         table.open()
         try:
             if client is None:
@@ -557,13 +621,17 @@ def sweep(source, out=None, workers=None, scheduler=None, client=None, case_time
                     table.flush()
                     bar.update(r["status"])
             else:
-                _run_on(client, todo, case_settings, spec.metrics, table, bar)
-            state = "completed"
+                _check_workers(client, connect_timeout)
+                _run_on(client, todo, case_settings, spec.metrics, table, bar, connect_timeout)
+            state, reason = "completed", ""
+        except BaseException as e:
+            state, reason = _how_it_ended(e)
+            raise
         finally:
             bar.close()
             table.close()
             if out is not None:
-                summary = _summary(spec, cases, table, client, settings, started, state)
+                summary = _summary(spec, cases, table, client, settings, started, state, reason, invalid)
                 _write_atomic(os.path.join(out, "sweep.json"), json.dumps(summary, indent=1) + "\n")
     finally:
         if own and client is not None:
@@ -579,10 +647,37 @@ def sweep(source, out=None, workers=None, scheduler=None, client=None, case_time
     return df
 
 
-def _run_on(client, todo, case_settings, metrics, table, bar):
+def _connect(scheduler, scheduler_file, workers, timeout):
+    """(client, cluster): a client of the scheduler at `scheduler` or of `scheduler_file`, or of a
+    new LocalCluster of `workers` processes (cluster None otherwise); ConnectionError if none."""
+    from distributed import Client
+
+    if scheduler_file and not os.path.isfile(scheduler_file):
+        raise ConnectionError(f"{scheduler_file}: no such scheduler file (dask scheduler --scheduler-file)")
+    if not (scheduler or scheduler_file):
+        cluster = local_cluster(workers or os.cpu_count())
+        return Client(cluster), cluster
+    try:
+        return Client(scheduler, scheduler_file=scheduler_file, timeout=timeout), None
+    except (OSError, TimeoutError, ValueError) as e:
+        where = f"at {scheduler}" if scheduler else f"of {scheduler_file}"
+        raise ConnectionError(f"cannot reach the Dask scheduler {where}: {e}") from None
+
+
+def _how_it_ended(e):
+    """sweep.json's state and reason for what stopped a sweep: a signal (interrupted) or an error."""
+    if isinstance(e, Terminated):
+        return "interrupted", e.signal
+    if isinstance(e, KeyboardInterrupt):
+        return "interrupted", "SIGINT"
+    return "failed", str(e) if isinstance(e, WorkerError) else f"{type(e).__name__}: {e}"
+
+
+def _run_on(client, todo, case_settings, metrics, table, bar, no_worker_timeout):
     """One impure task a case (its own key), submitted at once; rows are appended as batches of
     cases complete, a batch's results fetched in one gather.  A case whose task failed (e.g. its
-    workers were killed too often) is recorded with status error."""
+    workers were killed too often) is recorded with status error; a cluster left without workers
+    for no_worker_timeout s is a WorkerError."""
     from distributed import as_completed
 
     # one map call, not a submit a case: Dask reads the caller's source for each call (7 ms)
@@ -590,8 +685,12 @@ def _run_on(client, todo, case_settings, metrics, table, bar):
                            [case_settings(c) for c in todo], metrics=metrics, pure=False,
                            key=[f"flexsim-case-{c.index}-{c.hash}-{os.urandom(4).hex()}" for c in todo])
     futures = {f.key: (f, c) for f, c in zip(submitted, todo)}
+    watch = _NoWorkers(client, submitted, no_worker_timeout)
+    watch.start()
     try:
         for batch in as_completed([f for f, _ in futures.values()]).batches():
+            if watch.reason:
+                raise WorkerError(watch.reason)
             done = [f for f in batch if f.status == "finished"]
             results = dict(zip((f.key for f in done), client.gather(done)))
             for f in batch:
@@ -608,24 +707,69 @@ def _run_on(client, todo, case_settings, metrics, table, bar):
                 bar.update(r["status"])
             table.flush()
     finally:
+        watch.stop.set()
         client.cancel([f for f, _ in futures.values()])
 
 
-def _summary(spec, cases, table, client, settings, started, state):
+class _NoWorkers(threading.Thread):
+    """Watches the cluster while the cases run: once it has had no worker for `timeout` s (they
+    died, and no nanny restarts them), it cancels the cases, which the scheduler would hold for
+    ever, and says why in `reason`."""
+
+    def __init__(self, client, futures, timeout):
+        super().__init__(daemon=True, name="flexsim-sweep-workers")
+        self.client, self.futures, self.timeout = client, futures, timeout
+        self.reason, self.stop = "", threading.Event()
+
+    def run(self):
+        since = None
+        while not self.stop.wait(min(2.0, self.timeout / 2)):
+            try:
+                workers = self.client.scheduler_info()["workers"]
+            except Exception:   # noqa: BLE001  the client is closing: the sweep is ending anyway
+                return
+            since = None if workers else since or time.monotonic()
+            if since is not None and time.monotonic() - since >= self.timeout:
+                self.reason = (f"the Dask scheduler at {self.client.scheduler.address} has had no worker for "
+                               f"{self.timeout:g} s: they died (their logs say why) and none replaced them")
+                self.client.cancel(self.futures)
+                return
+
+
+def _check_workers(client, timeout):
+    """Raises WorkerError unless the cluster has a worker within timeout s and each of its
+    workers imports flexsim: a worker that cannot unpickle a case's task (no flexsim on its
+    PYTHONPATH) closes, and the scheduler would wait for another for ever.  `eval` is a builtin,
+    which any worker can unpickle; it returns the worker's build_id()."""
+    try:
+        client.wait_for_workers(1, timeout=timeout)
+    except TimeoutError:
+        raise WorkerError(f"no Dask worker joined the scheduler at {client.scheduler.address} "
+                          f"within {timeout:g} s") from None
+    builds = client.run(eval, "__import__('flexsim.sweeps').sweeps.build_id()", on_error="return")
+    broken = {w: e for w, e in sorted(builds.items()) if isinstance(e, BaseException)}
+    if broken:
+        w, e = next(iter(broken.items()))
+        raise WorkerError(f"{len(broken)} of {len(builds)} Dask worker(s) cannot import flexsim, e.g. {w}: "
+                          f"{type(e).__name__}: {e} (a worker needs flexsim's build/python on its "
+                          "PYTHONPATH: docs/sweeps.md, \"On a cluster\")")
+
+
+def _summary(spec, cases, table, client, settings, started, state, reason="", invalid=()):
     counts = {}
     for c in cases:
         s = table.status(c.index) or "pending"
         counts[s] = counts.get(s, 0) + 1
-    return {"sweep_file": spec.file, "sweep": spec.text, "state": state, "versions": _versions(),
+    return {"sweep_file": spec.file, "sweep": spec.text, "state": state, "reason": reason, "versions": _versions(),
             "scheduler": client.scheduler.address if client is not None else "serial",
             "workers": len(client.scheduler_info()["workers"]) if client is not None else 0,
             "settings": settings, "cases": len(cases), "kept_from_before": table.kept,
-            "totals": counts, "wall_s": time.time() - started}
+            "totals": counts, "invalid_cases": list(invalid), "wall_s": time.time() - started}
 
 
 def _frame(table, pd):
     return pd.read_csv(io.StringIO(table.text()), float_precision="round_trip", keep_default_na=False,
-                       na_values={c: ["nan"] for c in table.header if c not in ("message", "worker", "status")})
+                       na_values={c: ["nan"] for c in table.header if c not in ("message", "worker", "status", "warnings")})
 
 
 # ---- command line -------------------------------------------------------------------------------
@@ -636,26 +780,44 @@ def main(argv=None):
     p.add_argument("--out", required=True, help="output folder (sweep.csv, sweep.json, cases.jsonl, plots/)")
     p.add_argument("--workers", type=int, default=None,
                    help="worker processes of the local cluster (default: one per core; 0: serial, here)")
-    p.add_argument("--scheduler", default=None, help="address of a running Dask scheduler, tcp://host:8786")
+    where = p.add_mutually_exclusive_group()
+    where.add_argument("--scheduler", default=None, help="address of a running Dask scheduler, tcp://host:8786")
+    where.add_argument("--scheduler-file", default=None,
+                       help="the JSON file of a running Dask scheduler (dask scheduler --scheduler-file FILE)")
     p.add_argument("--case-timeout", type=float, default=None, help="wall seconds a case may run")
     p.add_argument("--save-runs", action="store_true", help="also write each case's run folder (runs/)")
-    p.add_argument("--connect-timeout", type=float, default=10, help="seconds to reach --scheduler")
+    p.add_argument("--connect-timeout", type=float, default=10,
+                   help="seconds to reach the scheduler, for a first worker to join, and a cluster may be left "
+                        "without workers before the sweep fails")
     p.add_argument("--no-plots", action="store_true")
+    p.add_argument("--skip-invalid", action="store_true",
+                   help="run the valid cases and report the invalid ones (default: refuse the sweep)")
+    p.add_argument("--dask-log", action="store_true",
+                   help="Dask's own log (INFO: stale worker folders purged, connections) on stderr")
     a = p.parse_args(argv)
+    if not a.dask_log:   # read when distributed is imported, here and in the workers it starts
+        os.environ.setdefault("DASK_LOGGING__DISTRIBUTED", "warning")
+
+    def terminate(signum, frame):
+        raise Terminated(signal.Signals(signum).name)
+
+    for sig in (signal.SIGTERM, signal.SIGHUP):
+        signal.signal(sig, terminate)
     try:
         df = sweep(a.sweep_file, out=a.out, workers=a.workers, scheduler=a.scheduler,
                    case_timeout=a.case_timeout, save_runs=a.save_runs or None, plots=not a.no_plots,
-                   connect_timeout=a.connect_timeout)
+                   connect_timeout=a.connect_timeout, scheduler_file=a.scheduler_file,
+                   skip_invalid=a.skip_invalid)
     except (SweepError, SceneError) as e:
         print(f"flexsim sweep: {e}", file=sys.stderr)
         return 2
-    except ConnectionError as e:
+    except (ConnectionError, WorkerError) as e:
         print(f"flexsim sweep: {e}", file=sys.stderr)
         return 1
-    except KeyboardInterrupt:
-        print(f"flexsim sweep: interrupted; the finished cases are in {a.out}/sweep.csv, "
-              "the same command resumes", file=sys.stderr)
-        return 130
+    except (KeyboardInterrupt, Terminated) as e:
+        print(f"flexsim sweep: interrupted{' by ' + e.signal if isinstance(e, Terminated) else ''}; the finished "
+              f"cases are in {a.out}/sweep.csv, the same command resumes", file=sys.stderr)
+        return 128 + (getattr(signal, e.signal) if isinstance(e, Terminated) else signal.SIGINT)
     counts = df["status"].value_counts().to_dict()
     print(f"flexsim sweep: {len(df)} cases, " + ", ".join(f"{n} {s}" for s, n in sorted(counts.items()))
           + f"; {os.path.join(a.out, 'sweep.csv')}")

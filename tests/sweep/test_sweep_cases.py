@@ -52,8 +52,10 @@ def test_an_invalid_case_is_reported_with_its_parameters_and_nothing_runs(tmp_pa
     r = subprocess.run([BINARY, "sweep", sweep, "--out", tmp_path / "out", "--workers", "0"],
                        capture_output=True, text=True)
     assert r.returncode == 2, r.stderr
-    assert 'case 1 {"units[0].slewing.mass": -5}' in r.stderr
-    assert "units[0].slewing.mass" in r.stderr.split("case 1", 1)[1]   # the scene error's key path
+    # at the sweep file's line of the grid key (the case's scene text, made by replace, is in no file)
+    line = sweep.read_text().splitlines().index("  units[0].slewing.mass:") + 1
+    assert f'case 1 {{"units[0].slewing.mass": -5}}: {sweep}:{line}: grid.units[0].slewing.mass: must be > 0' \
+        in r.stderr, r.stderr
     assert "case 0" not in r.stderr and "case 2" not in r.stderr
     assert not (tmp_path / "out").exists()
 
@@ -103,7 +105,8 @@ def test_metrics_on_known_rows():
     assert Metric.parse("rms(x, after=3)")(res) == Metric.parse("rms(x, after: 3)")(res)
     # band 0.02 * 10 = 0.2: the last row outside is t = 2 (|-0.3|), settled from t = 3 on
     assert Metric.parse("settling_time(x, 0.02)")(res) == 3.0
-    assert Metric.parse("settling_time(x, 0.01)")(res) == 5.0    # band 0.1: 0.15 at t = 4 is outside
+    # band 0.1: 0.15 at t = 4 is outside, the last row alone is inside: a crossing, not settled at t_end
+    assert np.isnan(Metric.parse("settling_time(x, 0.01)")(res))
     assert np.isnan(Metric.parse("settling_time(x, 0.001)")(res))  # the last row is outside: never
     assert Metric.parse("settling_time(x, 0.04, after: 1)")(res) == 3.0   # band 0.2 of max 5 from t = 1
 
@@ -114,7 +117,7 @@ def test_serial_sweep_equals_plain_runs_and_resumes(tmp_path):
                          "peak_python": lambda res: float(np.max(res["tip_defl_1"]))}}
     df = flexsim.sweep(sweep, out=tmp_path, workers=0)
     assert list(df.columns) == ["case", "units[0].slewing.EI", "peak_tip", "final_tip", "tip_rms", "peak_python",
-                                "status", "wall_s", "worker", "message", "hash"]
+                                "status", "wall_s", "worker", "message", "warnings", "hash"]
     base = flexsim.Scene.load(SOURCE / "scenes" / "cantilever.yaml")
     for i, ei in enumerate([3e5, 5.5e5, 8e5]):
         # the sweep's task (a case from its scene text) gives a plain run's numbers bit for bit
@@ -324,3 +327,46 @@ def test_plots_carry_the_metrics_units_and_name_their_scale(tmp_path, monkeypatc
     names = [n for axes in labels["scatter_matrix.png"] for n in axes[:2] if n]
     assert "peak_tip (m)" in names and any(n.startswith("energy_residual\n(1e-") for n in names), names
     assert all(not t for axes in labels.values() for a in axes for t in a[2:]), labels   # no offset texts
+
+
+def test_the_warnings_column_holds_each_case_s_validity_warnings(tmp_path):
+    # a 1 m initial tip deflection on the 7.5 m cantilever is past the 0.1 x length of the
+    # small-deflection model: run.json warns (docs/outputs.md), and so does the case's row
+    sweep = {**CANTILEVER, "overrides": {"simulation.t_end": 0.2},
+             "grid": {"units[0].deflection.initial": [[0.05], [1.0]]}}
+    df = flexsim.sweep(sweep, out=tmp_path, workers=0, plots=False)
+    base = flexsim.Scene.load(SOURCE / "scenes" / "cantilever.yaml")
+    for i, e in enumerate([0.05, 1.0]):
+        res = flexsim.Simulation(base.replace({"units[0].deflection.initial": [e], "simulation.t_end": 0.2})).run()
+        assert df["warnings"][i] == sweeps.warnings_cell(res.meta["warnings"])
+    assert df["warnings"][0] == "" and "deflection: " in df["warnings"][1], df["warnings"]
+    assert rows_of(tmp_path)[1]["warnings"] == df["warnings"][1]
+
+
+def test_a_resumed_sweep_says_so(tmp_path, capsys):
+    sweep = {**CANTILEVER, "grid": {"units[0].slewing.EI": [3e5, 5.5e5, 8e5]}}
+    flexsim.sweep(sweep, out=tmp_path, workers=0, plots=False)
+    assert "resuming" not in capsys.readouterr().err
+    text = (tmp_path / "sweep.csv").read_text().splitlines(keepends=True)
+    (tmp_path / "sweep.csv").write_text("".join(text[:-1]))
+    flexsim.sweep(sweep, out=tmp_path, workers=0, plots=False)
+    assert f"flexsim sweep: resuming {tmp_path / 'sweep.csv'}: 2 kept, 1 to run\n" in capsys.readouterr().err
+
+
+def rows_of(directory):
+    with open(directory / "sweep.csv", newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def test_skip_invalid_runs_the_valid_cases_and_reports_the_others(tmp_path):
+    sweep = write_sweep(tmp_path, {**CANTILEVER, "grid": {"units[0].slewing.mass": [200, -5, 100, 200]}})
+    r = subprocess.run([BINARY, "sweep", sweep, "--out", tmp_path / "out", "--workers", "0", "--no-plots",
+                        "--skip-invalid"], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert "2 invalid case(s), not run:" in r.stderr
+    assert 'case 1 {"units[0].slewing.mass": -5}: ' in r.stderr and "units[0].slewing.mass: must be > 0" in r.stderr
+    assert 'case 3 {"units[0].slewing.mass": 200}: the same scene as case 0' in r.stderr
+    assert [row["case"] for row in rows_of(tmp_path / "out")] == ["0", "2"]
+    info = json.loads((tmp_path / "out" / "sweep.json").read_text())
+    assert len(info["invalid_cases"]) == 2 and info["invalid_cases"][0].startswith("case 1 ")
+    assert info["cases"] == 2 and info["totals"] == {"ok": 2}

@@ -2,6 +2,7 @@
 an unreachable scheduler, and a `dask scheduler` with two `dask worker` processes."""
 
 import csv
+import json
 import os
 import pathlib
 import signal
@@ -176,14 +177,16 @@ def test_an_unreachable_scheduler_is_a_clear_error_and_writes_nothing(tmp_path):
 
 
 def test_dask_scheduler_and_two_dask_workers_give_the_serial_numbers(tmp_path, processes):
+    # the sweep finds the scheduler by the file it writes (--scheduler-file), as under a batch system
     from distributed import Client
 
     port = free_port()
     address = f"tcp://127.0.0.1:{port}"
     env = dict(os.environ, PYTHONPATH=os.environ.get("PYTHONPATH", str(SOURCE / "build" / "python")))
     log = open(tmp_path / "dask.log", "w")
+    scheduler_file = tmp_path / "scheduler.json"
     processes.append(start(["/usr/bin/dask", "scheduler", "--host", "127.0.0.1", "--port", port,
-                            "--no-dashboard"], env=env, stdout=log, stderr=log))
+                            "--no-dashboard", "--scheduler-file", scheduler_file], env=env, stdout=log, stderr=log))
     for i in range(2):
         processes.append(start(["/usr/bin/dask", "worker", address, "--host", "127.0.0.1", "--nthreads", "1",
                                 "--nworkers", "1", "--no-dashboard", "--name", f"w{i}"], env=env, stdout=log,
@@ -193,9 +196,10 @@ def test_dask_scheduler_and_two_dask_workers_give_the_serial_numbers(tmp_path, p
         workers = set(c.scheduler_info()["workers"])
     masses = [100 + 40 * i for i in range(20)]
     sweep = write_sweep(tmp_path, case1_sweep(3, masses))
-    r = subprocess.run([BINARY, "sweep", sweep, "--out", tmp_path / "out", "--scheduler", address, "--no-plots"],
-                       capture_output=True, text=True, timeout=180)
+    r = subprocess.run([BINARY, "sweep", sweep, "--out", tmp_path / "out", "--scheduler-file", scheduler_file,
+                        "--no-plots"], capture_output=True, text=True, timeout=180)
     assert r.returncode == 0, r.stderr
+    assert json.loads((tmp_path / "out" / "sweep.json").read_text())["scheduler"] == address
     import pandas as pd
     serial = flexsim.sweep(str(sweep), workers=0)
     df = pd.read_csv(tmp_path / "out" / "sweep.csv", float_precision="round_trip", keep_default_na=False,
@@ -203,3 +207,120 @@ def test_dask_scheduler_and_two_dask_workers_give_the_serial_numbers(tmp_path, p
     assert len(df) == 20 and set(df["status"]) == {"ok"}
     assert set(df["worker"]) <= workers, (set(df["worker"]), workers)
     assert same_numbers(df, serial)
+
+
+def test_a_worker_that_cannot_import_flexsim_fails_fast_and_says_why(tmp_path, processes):
+    # a real `dask worker` whose PYTHONPATH lacks flexsim: it cannot unpickle a case's task, closes,
+    # and the scheduler, without workers, would wait for ever (sweep.json left `running`)
+    from distributed import Client
+
+    address = f"tcp://127.0.0.1:{free_port()}"
+    log = open(tmp_path / "dask.log", "w")
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+    processes.append(start(["/usr/bin/dask", "scheduler", "--host", "127.0.0.1", "--port", address.rsplit(":", 1)[1],
+                            "--no-dashboard"], env=env, stdout=log, stderr=log, cwd=tmp_path))
+    processes.append(start(["/usr/bin/dask", "worker", address, "--host", "127.0.0.1", "--nthreads", "1",
+                            "--no-dashboard"], env=env, stdout=log, stderr=log, cwd=tmp_path))
+    with Client(address, timeout=30) as c:
+        c.wait_for_workers(1, timeout=60)
+    sweep = write_sweep(tmp_path, case1_sweep(3, [100, 200]))
+    t0 = time.monotonic()
+    r = subprocess.run([BINARY, "sweep", sweep, "--out", tmp_path / "out", "--scheduler", address, "--no-plots"],
+                       capture_output=True, text=True, timeout=120)
+    wall = time.monotonic() - t0
+    assert r.returncode == 1, r.stderr
+    assert "1 of 1 Dask worker(s) cannot import flexsim" in r.stderr
+    assert "ModuleNotFoundError: No module named 'flexsim'" in r.stderr
+    info = json.loads((tmp_path / "out" / "sweep.json").read_text())
+    assert info["state"] == "failed" and "No module named 'flexsim'" in info["reason"], info
+    # the client's own start (Python, Dask, the build id) is most of it; the bound is for a loaded machine
+    assert wall < 30, wall
+
+
+def test_sigterm_leaves_the_sweep_interrupted_and_its_rows_kept(tmp_path):
+    sweep = write_sweep(tmp_path, case1_sweep(60, [100, 150, 200, 250, 300, 400, 500, 600, 800, 1000]))
+    cmd = [BINARY, "sweep", sweep, "--out", tmp_path / "out", "--workers", "2", "--no-plots"]
+    p = start(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    csv_path = tmp_path / "out" / "sweep.csv"
+    try:
+        deadline = time.monotonic() + 90
+        while not (csv_path.exists() and len(rows(csv_path)) >= 2) and time.monotonic() < deadline:
+            time.sleep(0.05)
+        os.kill(p.pid, signal.SIGTERM)    # the sweep's process alone, as `kill PID` or a batch system
+        out, err = p.communicate(timeout=60)
+    finally:
+        if p.poll() is None:
+            os.killpg(p.pid, signal.SIGKILL)
+            p.wait()
+    assert p.returncode == 143, err
+    assert "interrupted by SIGTERM" in err
+    info = json.loads((tmp_path / "out" / "sweep.json").read_text())
+    assert info["state"] == "interrupted" and info["reason"] == "SIGTERM", info
+    kept = rows(csv_path)
+    assert 2 <= len(kept) < 10 and {r["status"] for r in kept} == {"ok"}
+    assert info["totals"]["ok"] == len(kept)
+
+
+def test_dask_s_own_log_is_kept_off_the_terminal_unless_asked_for(tmp_path):
+    # a stale worker folder of a killed run: Dask purges it with an INFO line on stderr at each start
+    space = tmp_path / "dask-worker-space"
+    space.mkdir()
+    (space / "worker-stale").mkdir()
+    (space / "worker-stale.dirlock").write_text("")
+    sweep = write_sweep(tmp_path, case1_sweep(1, [100]))
+    env = dict(os.environ, DASK_TEMPORARY_DIRECTORY=str(tmp_path))
+    env.pop("DASK_LOGGING__DISTRIBUTED", None)
+    # and the port of Dask's HTTP server, 8787, taken (by another cluster): it warned "Port 8787 is
+    # already in use" on stderr
+    taken = socket.socket()
+    try:
+        taken.bind(("", 8787))
+        taken.listen()
+    except OSError:
+        pass   # taken already
+    with taken:
+        quiet = subprocess.run([BINARY, "sweep", sweep, "--out", tmp_path / "quiet", "--workers", "1",
+                                "--no-plots"], capture_output=True, text=True, timeout=120, env=env)
+    assert quiet.returncode == 0, quiet.stderr
+    assert not (space / "worker-stale").exists()                 # purged, silently
+    assert quiet.stderr == "", quiet.stderr
+    (space / "worker-stale").mkdir()
+    (space / "worker-stale.dirlock").write_text("")
+    told = subprocess.run([BINARY, "sweep", sweep, "--out", tmp_path / "told", "--workers", "1", "--no-plots",
+                           "--dask-log"], capture_output=True, text=True, timeout=120, env=env)
+    assert told.returncode == 0, told.stderr
+    assert "distributed.diskutils - INFO - Found stale lock file and directory" in told.stderr
+
+
+def test_a_cluster_left_without_workers_fails_the_sweep_not_a_wait_for_ever(tmp_path, processes):
+    # one `dask worker --no-nanny` killed mid-sweep: nothing restarts it, and the scheduler would
+    # hold the remaining cases for ever
+    address = f"tcp://127.0.0.1:{free_port()}"
+    env = dict(os.environ, PYTHONPATH=os.environ.get("PYTHONPATH", str(SOURCE / "build" / "python")))
+    log = open(tmp_path / "dask.log", "w")
+    processes.append(start(["/usr/bin/dask", "scheduler", "--host", "127.0.0.1", "--port", address.rsplit(":", 1)[1],
+                            "--no-dashboard"], env=env, stdout=log, stderr=log))
+    worker = start(["/usr/bin/dask", "worker", address, "--host", "127.0.0.1", "--nthreads", "1", "--no-nanny",
+                    "--no-dashboard"], env=env, stdout=log, stderr=log)
+    processes.append(worker)
+    from distributed import Client
+    with Client(address, timeout=30) as c:
+        c.wait_for_workers(1, timeout=60)
+    sweep = write_sweep(tmp_path, case1_sweep(60, [100, 150, 200, 250, 300, 400, 500, 600, 800, 1000]))
+    p = start([BINARY, "sweep", sweep, "--out", tmp_path / "out", "--scheduler", address, "--no-plots",
+               "--connect-timeout", "3"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    processes.append(p)
+    csv_path = tmp_path / "out" / "sweep.csv"
+    deadline = time.monotonic() + 90
+    while not (csv_path.exists() and len(rows(csv_path)) >= 1) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    os.killpg(worker.pid, signal.SIGKILL)
+    killed = time.monotonic()
+    out, err = p.communicate(timeout=90)
+    assert p.returncode == 1, err
+    assert "has had no worker for 3 s" in err
+    assert time.monotonic() - killed < 3 + 10      # the bound, and the watch's polls on a loaded machine
+    info = json.loads((tmp_path / "out" / "sweep.json").read_text())
+    assert info["state"] == "failed" and "no worker" in info["reason"], info
+    kept = rows(csv_path)
+    assert 1 <= len(kept) < 10 and {r["status"] for r in kept} == {"ok"}
