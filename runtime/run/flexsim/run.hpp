@@ -160,8 +160,14 @@ class Simulation {
   /// Polled between steps with request_stop()'s flag (e.g. Python's signal check); may be empty.
   void set_stop_check(std::function<bool()> check) { stop_check_ = std::move(check); }
   /// Ends the run, failed, with the reason (a fault of the caller's during it: a file that cannot
-  /// be written); after a failure already recorded, `why` is added to its reason.
-  void fail(const std::string& why) { end(RunStatus::Failed, failure_.empty() ? why : failure_ + "; then " + why); }
+  /// be written); after a failure already recorded, `why` is added to its reason and its time kept.
+  void fail(const std::string& why) {
+    if (failure_.empty()) {
+      end(RunStatus::Failed, why, t());
+    } else {
+      end(RunStatus::Failed, failure_ + "; then " + why, failure_t_);
+    }
+  }
 
   double t() const { return integ_.t(); }
   double t_end() const { return settings_.t_end; }
