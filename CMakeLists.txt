@@ -78,6 +78,9 @@ set_source_files_properties(runtime/dynamics/cos_sin.cpp PROPERTIES COMPILE_OPTI
 add_library(flexsim_simulation STATIC
   runtime/simulation/plant.cpp
   runtime/simulation/integrator.cpp
+  runtime/simulation/cvode_family.cpp
+  runtime/simulation/arkode_family.cpp
+  runtime/simulation/fixed_step_family.cpp
   runtime/simulation/exponential_adams.cpp
   runtime/simulation/serial_ops.cpp
   runtime/simulation/control.cpp

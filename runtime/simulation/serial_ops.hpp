@@ -1,6 +1,6 @@
 // Compiled replacements for the hottest operations of SUNDIALS' serial N_Vector, dense
 // SUNMatrix and dense linear solver (private to the simulation library: included by
-// integrator.cpp only).
+// the integrator and its families only).
 //
 // Debian's libsundials 6.4.1 is built without optimization (its N_VLinearSum_Serial keeps
 // every loop variable on the stack: about 20 instructions an element), and CVODE calls the

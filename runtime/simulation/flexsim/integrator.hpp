@@ -1,4 +1,6 @@
-// The SUNDIALS driver: integrates a Plant's first-order system y' = f(t, y) (plant.hpp).
+// The integrator driver: integrates a Plant's first-order system y' = f(t, y) (plant.hpp) by
+// one of the methods of kMethodNames, each of a family behind one interface (method_family.hpp:
+// CVODE, ARKODE, the fixed-step tables, exp-adams).
 //
 // Methods: CVODE BDF (the paper's Gear method) with a dense direct or a matrix-free SPGMR
 // linear solver, CVODE Adams with a Newton corrector on a dense difference-quotient Jacobian
@@ -60,12 +62,22 @@ struct MethodName {
   Method method;
   bool user_facing;
 };
-extern const MethodName kMethodNames[10];
+inline constexpr MethodName kMethodNames[] = {{"bdf", Method::BdfDense, true},
+                                             {"bdf-spgmr", Method::BdfSpgmr, true},
+                                             {"adams", Method::Adams, true},
+                                             {"adams-fp", Method::AdamsFixedPoint, true},
+                                             {"dopri5", Method::DormandPrince, true},
+                                             {"rk8", Method::Fehlberg8, true},
+                                             {"exp-adams", Method::ExponentialAdams, true},
+                                             {"ark548", Method::Ark548, false},
+                                             {"cashkarp5", Method::CashKarp5, false},
+                                             {"auto", Method::Auto, true}};
 
 /// The method of a name; false if unknown, or reference-only and `user_facing_only`.
 bool method_from_name(const std::string& name, Method* out, bool user_facing_only = true);
 const char* method_name(Method m);
-/// "bdf | bdf-spgmr | adams | dopri5 | rk8": the user-facing names, for messages and usage text.
+/// The user-facing names of kMethodNames between separators ("bdf | bdf-spgmr | ... | auto"), for
+/// messages and usage text.
 std::string user_facing_method_names(const char* separator = " | ");
 
 /// What a run integrates and how, as a scene's `simulation:` section gives it.
@@ -144,7 +156,10 @@ class IntegratorError : public std::runtime_error {
   IntegratorStats stats;   ///< up to the failure
 };
 
-/// One SUNDIALS integrator on a plant, from t = 0 and the plant's initial state.
+class MethodFamily;   // method_family.hpp: CVODE, ARKODE, the fixed-step tables, exp-adams
+
+/// One integrator on a plant, from t = 0 and the plant's initial state: the family of its
+/// method (method_family.hpp) and the steps towards the output times.
 class Integrator {
  public:
   Integrator(Plant& plant, const IntegratorOptions& opt);
@@ -166,8 +181,7 @@ class Integrator {
   IntegratorStats stats() const;
 
  private:
-  struct Sundials;
-  std::unique_ptr<Sundials> s_;
+  std::unique_ptr<MethodFamily> f_;
   double t_ = 0;
 };
 
