@@ -97,6 +97,12 @@ TEST(EnergyConservation, Case1WithFreeLength) {
   d.platform->deflection = {0.01};
   const EnergyRun r = run_energy(d, 200, 1e-12);
   EXPECT_LE(r.max_rel, 1e-12) << "|dE/E0| = " << r.max_rel * 100 << " %";
+  // E - E0 - W (|dE/E0| above is of the orbit's energy, 3.5e12 J: it would let 3.5 J through)
+  // falls with rtol to 8.6e-8 J at 1e-10 (2.8e-5 J at 1e-7), then rises with the steps'
+  // round-off: 4.1e-8, 6.2e-8 and 1.6e-7 J at rtol 1e-11, 1e-12 and 1e-13 (1.4e5 to 3e5 steps).
+  // Bound 5e-7 J, 8x over the 6.2e-8 J measured here: a wrong energy or power term of the
+  // sliding segment larger than that fails it.
+  EXPECT_LE(r.max_residual, 5e-7) << "|E - E0 - W| = " << r.max_residual << " J";
   std::printf("case 1 with a free length: max |dE/E0| = %.3g %%, max |E - E0 - W| = %.3g J\n", r.max_rel * 100,
               r.max_residual);
 }
@@ -151,7 +157,9 @@ TEST(Frequencies, CantileverFirstMode) {
   ASSERT_EQ(f.size(), 1u);
   const double lam = 1.87510406871196116645;
   const double exact = lam * lam * std::sqrt(5.5e5 / (200 / 7.5 * std::pow(7.5, 4)));
-  EXPECT_NEAR(f[0], exact, 1e-8 * exact);
+  // the linear modal dynamics: the difference-quotient Jacobian of natural_frequencies() is exact
+  // up to round-off (measured 2.2e-16; bound 1e-14, 50 eps, as the free-free mode's below)
+  EXPECT_NEAR(f[0], exact, 1e-14 * exact);
   EXPECT_NEAR(f[0], 8.977, 8.977e-4);   // MODEL.md §8, within 0.01 %
 }
 
@@ -182,27 +190,34 @@ TEST(Frequencies, PlatformFirstFreeFreeModeAndLibration) {
 }
 
 TEST(Frequencies, RigidPlatformLibrationPeriodIsOrbitOverRootThree) {
+  // The rigid platform's pitch from the local vertical is a pendulum in 2 psi:
+  // psi'' = -(3/2) n0^2 sin 2 psi, of small-amplitude period T0 = T_orbit / sqrt 3.
   SystemDesc d;
   d.env.type = EnvType::Orbit;
   PlatformDesc p;
   p.beam = {120000, 120, 5.5e8, 0};
   p.pitch.mode = CoordMode::Free;
-  p.pitch.initial = 0.5 * kDeg;
+  const double psi0 = 0.5 * kDeg;
+  p.pitch.initial = psi0;
   d.platform = p;
   const Model m = Model::build(d);
   Plant plant(m);
   const std::vector<double> f = natural_frequencies(plant);
   ASSERT_EQ(f.size(), 1u);
-  const double T_orbit = 2 * kPi / m.n0, T_lib = 2 * kPi / f[0];
-  EXPECT_NEAR(T_lib, T_orbit / std::sqrt(3.0), 1e-3 * T_orbit / std::sqrt(3.0));
+  const double T_orbit = 2 * kPi / m.n0, T0 = T_orbit / std::sqrt(3.0), T_lib = 2 * kPi / f[0];
+  // linearized at psi0: omega^2 = 3 n0^2 cos 2 psi0 (7.6e-5 off T0 at 0.5 deg).  Measured 8.3e-13
+  // off that; not the difference quotient's truncation (3e-15, the free-free test above): the
+  // model beyond the pendulum about a state that is not an equilibrium.  Bound 1e-11.
+  EXPECT_NEAR(T_lib, T0 / std::sqrt(std::cos(2 * psi0)), 1e-11 * T0);
   EXPECT_NEAR(T_lib / 60, 53.4, 0.1);   // MODEL.md §8: 53.4 min
-  // and in the time domain: a half period of the small-amplitude libration by zero crossings
+  // and in the time domain: a half period of the libration by zero crossings
   IntegratorOptions opt;
   opt.rtol = 1e-10;
+  const double dt = 10;   // s between rows
   const int ip = m.find("pitch");
   std::vector<double> q(m.n), qd(m.n);
   double prev_t = 0, prev_pitch = 0, first_crossing = -1, second_crossing = -1;
-  integrate(plant, 0.8 * T_lib, 10.0, opt, [&](double t, const double* y) {
+  integrate(plant, 0.8 * T_lib, dt, opt, [&](double t, const double* y) {
     plant.full_state(t, y, q.data(), qd.data());
     const double pitch = q[ip] - q[1];
     if (t > 0 && prev_pitch > 0 && pitch <= 0 && first_crossing < 0) {
@@ -214,7 +229,19 @@ TEST(Frequencies, RigidPlatformLibrationPeriodIsOrbitOverRootThree) {
     prev_pitch = pitch;
   });
   ASSERT_GT(second_crossing, 0);
-  EXPECT_NEAR(2 * (second_crossing - first_crossing), T_orbit / std::sqrt(3.0), 1e-3 * T_orbit / std::sqrt(3.0));
+  // the pendulum's period at amplitude 2 psi0: T0 (2 / pi) K(sin psi0) = T0 / AGM(1, cos psi0)
+  // (1.9e-5 over T0 at 0.5 deg)
+  double a = 1, b = std::cos(psi0);
+  for (int i = 0; i < 6; ++i) {
+    const double an = (a + b) / 2;
+    b = std::sqrt(a * b);
+    a = an;
+  }
+  // what is left: each crossing's linear interpolation between rows, on sin(omega t) off by
+  // omega^2 a b (b - a) / 6 at row distances a, b from the zero, at most omega^2 dt^3 / (36 sqrt 3);
+  // twice the difference of two: 7.7e-8 T0 at most (measured 3.3e-8), and rtol 1e-10's error
+  const double w = 2 * kPi / T0, interpolation = 4 * w * w * std::pow(dt, 3) / (36 * std::sqrt(3.0));
+  EXPECT_NEAR(2 * (second_crossing - first_crossing), T0 / a, interpolation + 100 * opt.rtol * T0);
 }
 
 }  // namespace
