@@ -107,10 +107,14 @@ TEST(RunSession, StateAtAnyTimeAndReinit) {
   ASSERT_GE(dd, 0);
   EXPECT_EQ(run.q()[dd], 0.05);   // the scene's initial deflection, before any advance()
   run.advance(0.123);
-  // the cantilever's free vibration delta = 0.05 cos(omega t), omega = 8.977 rad/s (scenes/cantilever.yaml)
-  const double w = 8.977, delta = 0.05 * std::cos(w * 0.123);
-  EXPECT_NEAR(run.q()[dd], delta, 0.05 * 1e-3);   // omega to 4 digits: 1e-3 of the amplitude
-  EXPECT_NEAR(run.qd()[dd], -0.05 * w * std::sin(w * 0.123), 0.05 * w * 1e-3);
+  // the cantilever's free vibration delta = 0.05 cos(omega t) (scenes/cantilever.yaml), omega =
+  // lambda_1^2 sqrt(EI / (m L^3)) of the clamped-free beam, lambda_1 the first root of
+  // cos x cosh x = -1; within the integration error at the scene's rtol 1e-10 (measured 5.8e-10
+  // and 7.9e-10 of the amplitudes: 6-8 rtol; bound 100 rtol)
+  const double lambda1 = 1.87510406871196116645, rtol = s.simulation.rtol;
+  const double w = lambda1 * lambda1 * std::sqrt(5.5e5 / (200 / 7.5 * std::pow(7.5, 4))), delta = 0.05 * std::cos(w * 0.123);
+  EXPECT_NEAR(run.q()[dd], delta, 0.05 * 100 * rtol);
+  EXPECT_NEAR(run.qd()[dd], -0.05 * w * std::sin(w * 0.123), 0.05 * w * 100 * rtol);
   // restarting from the same state changes the steps, not the solution (rtol 1e-10)
   const Rows whole = rows_in_one_call(s);
   run.reinit();
@@ -118,7 +122,11 @@ TEST(RunSession, StateAtAnyTimeAndReinit) {
   ASSERT_EQ(run.rows().size(), whole.size());
   const int col = 2;   // tip_defl_1 (t, alpha_deg_1, length_1 before it)
   ASSERT_EQ(run.columns()[3], "tip_defl_1");
-  for (std::size_t i = 0; i < whole.size(); ++i) EXPECT_NEAR(run.rows()[i][col + 1], whole[i][col + 1], 1e-8);
+  // each run within its global error at rtol 1e-10: measured 7.5e-11 m, 15 rtol of the 0.05 m
+  // amplitude; bound 100 rtol of it
+  for (std::size_t i = 0; i < whole.size(); ++i) {
+    EXPECT_NEAR(run.rows()[i][col + 1], whole[i][col + 1], 0.05 * 100 * rtol) << "t = " << whole[i][0];
+  }
   EXPECT_THROW(run.reinit(std::vector<double>(1, 0.0)), std::invalid_argument);
 }
 
