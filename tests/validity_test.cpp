@@ -64,17 +64,21 @@ const Warning* find(const std::vector<Warning>& ws, const std::string& kind) {
 // ---- omega_1 ----------------------------------------------------------------------------------
 
 TEST(FirstBendingFrequency, ClosedFormsOfTheUniformCantileverAndTheFreeFreePlatform) {
+  // Each from the model's own modal mass and stiffness of a uniform beam, whose mode shapes are
+  // the closed forms': what is left is round-off (measured 2.2e-16 to 4.4e-16; bound 1e-14, 50 eps).
   // 15 m: the two segments end to end, a uniform cantilever: lambda_1^2 sqrt(EI / (rho l^4))
   const double rho = 200 / 7.5, EI = 5.5e5;
   const double w15 = kLambda1 * kLambda1 * std::sqrt(EI / (rho * std::pow(15.0, 4)));
-  EXPECT_NEAR(first_frequency_at_start(ground_unit(15, "{initial_deg: 0, mode: locked}").system, 0) / w15, 1, 1e-12);
+  EXPECT_NEAR(first_frequency_at_start(ground_unit(15, "{initial_deg: 0, mode: locked}").system, 0) / w15, 1, 1e-14);
   EXPECT_NEAR(w15, 2.2443, 1e-4);   // docs/stress.md
   // the 7.5 m fixed-length cantilever (MODEL.md §8: 8.977 rad/s)
-  EXPECT_NEAR(first_frequency_at_start(scene_file("cantilever.yaml").system, 0), 8.977, 5e-4);
+  const double w75 = kLambda1 * kLambda1 * std::sqrt(EI / (rho * std::pow(7.5, 4)));
+  EXPECT_NEAR(first_frequency_at_start(scene_file("cantilever.yaml").system, 0) / w75, 1, 1e-14);
+  EXPECT_NEAR(w75, 8.977, 5e-4);   // MODEL.md §8
   // the platform's first free-free mode, lambda = 4.730040745 (MODEL.md §8: 1.1523 rad/s)
   const double lp = 4.730040744862704;
   const double wp = lp * lp * std::sqrt(5.5e8 / (120000.0 / 120 * std::pow(120.0, 4)));
-  EXPECT_NEAR(first_frequency_at_start(scene_file("case1.yaml").system, 0) / wp, 1, 1e-12);
+  EXPECT_NEAR(first_frequency_at_start(scene_file("case1.yaml").system, 0) / wp, 1, 1e-14);
 }
 
 // With overlapping segments, a payload (and its inertia) and several modes: the clamped unit's
