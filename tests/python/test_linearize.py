@@ -37,17 +37,23 @@ def test_eigenvalues_equal_flexsim_modes(name):
 def test_closed_forms():
     cant = flexsim.linearize(flexsim.Scene.load(scene_path("cantilever.yaml")))
     exact = LAMBDA_1**2 * np.sqrt(5.5e5 / (200 / 7.5 * 7.5**4))
-    assert cant.frequencies() == pytest.approx([exact], rel=1e-9)
+    # about the deflected initial state the differences' rounding, eps |f| / (h |f'|) at h = 1e-4
+    # of the component's size (linearize.cpp), is left: measured 1.7e-12; bound 1e-11
+    assert cant.frequencies() == pytest.approx([exact], rel=1e-11)
     assert cant.states == ["delta_1_1", "delta_1_1_rate"]
-    # the free-free platform in orbit: lambda^2 sqrt(EI/(rho L^4)) (gravity gradient adds ~1e-6)
-    # and the pitch libration at sqrt(3) n0
+    # the free-free platform in orbit: lambda^2 sqrt(EI/(rho L^4)) and the pitch libration at
+    # sqrt(3) n0, both exact for this model at pitch 0 (the gravity gradient and the orbit's
+    # rotation add no stiffness to the along-track bending: physics_test's Frequencies).  About
+    # the equilibrium the differences are of small accelerations, the Richardson step's
+    # truncation on the tidal torque ~ sin 2 psi is of h^4: round-off is left (measured 4.4e-16
+    # and 2.2e-16; bound 1e-14, 50 eps)
     plat = flexsim.Scene.from_dict({"name": "plat", "environment": {"type": "orbit", "altitude": 400e3},
                                     "platform": {"mass": 120000, "length": 120, "EI": 5.5e8, "modes": 1,
                                                  "pitch": {"initial_deg": 0, "mode": "free"}}})
     w = flexsim.linearize(plat).frequencies()
     n0 = np.sqrt(3.986004418e14 / (6378.137e3 + 400e3) ** 3)
-    assert w[0] == pytest.approx(np.sqrt(3) * n0, rel=1e-6)
-    assert w[1] == pytest.approx(LAMBDA_FF**2 * np.sqrt(5.5e8 / (1000 * 120**4)), rel=1e-5)
+    assert w[0] == pytest.approx(np.sqrt(3) * n0, rel=1e-14)
+    assert w[1] == pytest.approx(LAMBDA_FF**2 * np.sqrt(5.5e8 / (1000 * 120**4)), rel=1e-14)
 
 
 def rate_rows_by_differences(sim, lm, h):
