@@ -497,7 +497,9 @@ void parse_anything(const std::string& text) {
 }  // namespace
 
 TEST(SceneRobustness, TruncationsOfGoodScenes) {
-  for (const fs::path& f : yaml_files(kScenes / "good")) {
+  const std::vector<fs::path> files = yaml_files(kScenes / "good");
+  ASSERT_GE(files.size(), 4u);   // as EveryGoodSceneBuilds: an empty folder would pass, nothing parsed
+  for (const fs::path& f : files) {
     const std::string text = read_text(f);
     for (std::size_t n = 0; n <= text.size(); ++n) parse_anything(text.substr(0, n));
   }
