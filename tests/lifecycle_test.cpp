@@ -110,9 +110,9 @@ TEST_P(SplitRun, TwoHalvesGiveTheRowsOfOneRun) {
   ASSERT_EQ(rows.size(), ref.size());
   // The restart re-initializes the integrator (order 1, a new step sequence): each run is
   // within its global error of the exact solution, the local tolerance rtol |y| + atol summed
-  // over the steps.  Measured: bdf 90 rtol, dopri5 0.2 rtol of the column's scale; the bound
-  // 1e3 rtol leaves a margin of ten over bdf.
-  const double rtol = s.simulation.rtol, bound = 1e3 * rtol;
+  // over the steps.  Measured: bdf 40 rtol, dopri5 0.21 rtol of the column's scale; bounds
+  // about ten times those, 500 and 2 rtol.
+  const double rtol = s.simulation.rtol, bound = (std::string(GetParam()) == "bdf" ? 500 : 2) * rtol;
   // energy_residual is itself an error (round-off and truncation, ~1e-9 of E): checked below
   // as a whole, not against its own scale.
   double worst = 0;
