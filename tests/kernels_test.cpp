@@ -899,12 +899,23 @@ double centrifugal_tension(const gen::BodyParams& p, bool tele, double l, double
   return omega * omega * (s + p.m_tip * l);
 }
 
-TEST_P(StiffeningKernelTest, ConstantSpinGivesTheCentrifugalStiffening) {
+/// The units' cases only (unit_stiffening_cases()): a unit spinning about its root.
+class UnitStiffeningKernelTest : public StiffeningKernelTest {};
+
+std::vector<StiffCase> unit_stiffening_cases() {
+  std::vector<StiffCase> out;
+  for (const StiffCase& c : stiffening_cases()) {
+    if (gen::stiffening_kernels().data[c.index].kind == gen::BodyKind::Unit) out.push_back(c);
+  }
+  return out;
+}
+
+TEST_P(UnitStiffeningKernelTest, ConstantSpinGivesTheCentrifugalStiffening) {
   // A unit spinning at omega about its fixed root, at rest in its frame: the foreshortening's
   // velocity terms on the modes are the gradient of 1/2 int_0^l N(x) v'(x)^2 dx, i.e.
   // dh_j = sum_k delta_k int_0^l N phi_j' phi_k' / l^2 dx, N in closed form, by quadrature.
   const gen::StiffeningKernel& k = kernel();
-  if (k.kind != gen::BodyKind::Unit) GTEST_SKIP() << "a unit spinning about its root";
+  ASSERT_EQ(k.kind, gen::BodyKind::Unit);
   std::mt19937 rng = stream(14000);
   Case c = make(rng, {1, 1});
   std::fill(c.qd.begin(), c.qd.end(), 0.0);
@@ -984,5 +995,7 @@ std::string stiffening_name(const ::testing::TestParamInfo<StiffCase>& info) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Catalogue, StiffeningKernelTest, ::testing::ValuesIn(stiffening_cases()), stiffening_name);
+INSTANTIATE_TEST_SUITE_P(Catalogue, UnitStiffeningKernelTest, ::testing::ValuesIn(unit_stiffening_cases()),
+                         stiffening_name);
 
 }  // namespace
