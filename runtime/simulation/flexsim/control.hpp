@@ -66,7 +66,6 @@ class Controller {
   std::vector<std::string> column_names() const;
   std::vector<double> column_values(double t, const double* q, const double* qd);
 
-  const Model& rigid_model() const { return rigid_; }
   /// Desired value, rate and acceleration of target j at t.
   void desired(int j, double t, double* q, double* qd, double* qdd) const;
   int n_targets() const { return static_cast<int>(names_.size()); }

@@ -183,7 +183,6 @@ class Simulation {
   /// std::invalid_argument when the state does not fit (other coordinates, state form or
   /// output interval, or t_end not beyond state.t).
   void resume(const RunState& state);
-  double resumed_at() const { return resumed_at_; }   ///< NaN unless resumed
 
   /// The validity checks (validity.hpp) at every output row, and the warnings so far: theirs and
   /// the error estimate's.
@@ -254,8 +253,8 @@ PreviousRun read_previous_run(const std::string& dir);
 
 /// A run's folder.  The folder rule: DIR is created if need be; a DIR that holds another run
 /// (run.json, timeseries.csv, state.txt, geometry.json or geometry.bin) is refused unless
-/// `force`, which deletes them, their .partial files and the PNG figures beside them
-/// (tools/plot.py's, made from that run).  view.html, a page of the folder's earlier rows, is
+/// `force`, which deletes them, their .partial files and the figures and animations beside them
+/// (*.png, *.gif, *.mp4: tools/plot.py's, made from that run).  view.html, a page of the folder's earlier rows, is
 /// deleted whenever a run starts in DIR (continued or not).
 /// Continuing a run (`previous`: its rows come first) into its own folder needs no force.
 ///   timeseries.csv   written to timeseries.csv.partial in whole rows (a row buffer flushed
