@@ -83,7 +83,7 @@ const std::vector<CommandSpec>& commands() {
   static const std::vector<CommandSpec> table = {
       {"run", "SCENE --out DIR | --from DIR", "integrate a scene into DIR: timeseries.csv, run.json, state.txt, geometry.bin, geometry.json",
        {{"--out", "DIR", "output folder; refused if it holds another run (see --force); default with --from: that folder"},
-        {"--force", nullptr, "replace the run in --out: delete its run.json, timeseries.csv, state.txt and *.png"},
+        {"--force", nullptr, "replace the run in --out: delete its files (docs/outputs.md), view.html and *.png, *.gif, *.mp4"},
         {"--from", "DIR", "continue the run in DIR from its state.txt (its integrator and tolerances unless given)"},
         {"--t-end", "T", "end time in s (default: the scene's); with --from, beyond the state's time"},
         {"--checkpoint-every", "T", "write state.txt and run.json every T s of simulated time (default: at the end)"},

@@ -45,12 +45,10 @@ enum class Method {
 /// exp-adams' order: 12 (docs/numerics.md, "exp-adams": over one orbit of case 1 ...).
 inline constexpr int kExpAdamsOrder = 12;
 /// exp-adams' largest state: its start forms the n x n matrix functions phi_j(hJ) in long double,
-/// O(n^3) (20 s of CPU at the 100-unit arm's 604 states, about 90 s at 1000; the 1000-unit
-/// arm's 4009 would take hours), and again at every restart.
+/// O(n^3), and again at every restart (their cost: docs/numerics.md, "exp-adams").
 inline constexpr int kExpAdamsMaxStates = 1000;
-/// exp-adams' default bound on its local error estimate (IntegratorStats::local_error): 1e-2, 11
-/// times the largest of the paper scenes' stable runs (9e-4, case 3 and 4 at 1.4 ms where a
-/// profile's ramp ends), reached by the unstable ones 0.1-9 s before they blow up (docs/numerics.md).
+/// exp-adams' default bound on its local error estimate (IntegratorStats::local_error), from what
+/// the paper scenes' stable and unstable runs make (docs/numerics.md, "Its local error").
 inline constexpr double kExpAdamsMaxLocalError = 1e-2;
 
 /// The one table of integrator names: name, method, and whether scenes and the command line
