@@ -248,6 +248,51 @@ TEST(FixedStep, TolerancesHaveNoEffect) {
   }
 }
 
+// Every family's restart (method_family.hpp): reinit at the state an integrator has reached
+// leaves y() that state bit for bit, the counts go on from the stretch before (steps and
+// right-hand sides add up, the last step is the new stretch's), and the solution goes on as
+// before: every method of kMethodNames and the fixed-step tables, on the cantilever to 1 s, a
+// restart, then to 2 s, within the closed form's bound of FollowsTheCantileverClosedForm.
+TEST(EveryMethod, ReinitContinuesTheCountsAndTheSolution) {
+  const Model m = cantilever();
+  const double lam = 1.87510406871196116645;
+  const double omega = lam * lam * std::sqrt(5.5e5 / (200 / 7.5 * std::pow(7.5, 4)));
+  for (const MethodName& mn : kMethodNames) {
+    if (mn.method == Method::Auto) continue;
+    for (const double fixed : {0.0, 0.005}) {
+      if (fixed > 0 && (fixed_step_method(mn.method) || mn.method == Method::BdfDense || mn.method == Method::BdfSpgmr ||
+                        mn.method == Method::Adams || mn.method == Method::AdamsFixedPoint)) {
+        continue;   // a fixed step: the explicit tables only
+      }
+      const std::string what = std::string(mn.name) + (fixed > 0 ? " at a fixed step" : "");
+      Plant plant(m);
+      IntegratorOptions opt;
+      opt.method = mn.method;
+      opt.rtol = 1e-10;
+      opt.fixed_step = fixed;
+      if (fixed_step_method(mn.method)) opt.max_step = 0.02;
+      Integrator integ(plant, opt);
+      for (int k = 1; k <= 4; ++k) integ.advance_to(0.25 * k, 0.25 * k);
+      const IntegratorStats before = integ.stats();
+      const std::vector<double> y1(integ.y(), integ.y() + plant.size());
+      integ.reinit(1.0, y1.data());
+      EXPECT_EQ(std::vector<double>(integ.y(), integ.y() + plant.size()), y1) << what;
+      EXPECT_EQ(integ.t(), 1.0) << what;
+      EXPECT_EQ(integ.stats().steps, before.steps) << what;
+      double worst = 0;
+      for (int k = 5; k <= 8; ++k) {
+        integ.advance_to(0.25 * k, 0.25 * k);
+        worst = std::max(worst, std::fabs(integ.y()[0] - 0.05 * std::cos(omega * integ.t())));
+      }
+      const IntegratorStats after = integ.stats();
+      EXPECT_GT(after.steps, before.steps) << what;
+      EXPECT_GT(after.rhs_evals, before.rhs_evals) << what;
+      EXPECT_GT(after.last_step, 0) << what;
+      EXPECT_LT(worst, 1e-8) << what;
+    }
+  }
+}
+
 // `auto` is a name, not a method: an integrator is never made with it.
 TEST(EveryMethod, AutoMustBeResolvedFirst) {
   const Model m = cantilever();
