@@ -3,7 +3,8 @@
 
 The include roots of the CMake targets already refuse a flexsim header of a higher layer; this
 check refuses the third-party headers of a higher layer too, which live in /usr/include where no
-include path can hide them: SUNDIALS only in simulation/integrator.cpp, yaml-cpp only in scene/.
+include path can hide them: SUNDIALS only in simulation/'s sources and private headers (the
+integrator's families, serial_ops), never in a public flexsim/ header; yaml-cpp only in scene/.
 
     /usr/bin/python3 tests/layers.py SOURCE_DIR       (exit 1 and the offending lines)
 """

@@ -419,7 +419,7 @@ TEST(ErrorEstimate, AWarningAboveOnePerCent) {
 
 namespace {
 
-// ---- exp-adams' local error estimate (exponential_adams.hpp, integrator.cpp) -------------------
+// ---- exp-adams' local error estimate (exponential_adams.hpp, fixed_step_family.cpp) -----------
 
 /// One exp-adams step of case 1 to T from the exact history at T - k h, ..., T - h (rk8 at a
 /// fixed step of h/32 from a Fehlberg 8(7) run at rtol 1e-13 to T - k h), J the central
