@@ -60,7 +60,7 @@ IntegratorOptions integrator_options(const SimulationSettings& s) {
   return opt;
 }
 
-// ---- the families' common part ------------------------------------------------------------
+// ---- the families' common part ----------------------------------------------------------------
 
 int rhs_cb(realtype t, N_Vector y, N_Vector ydot, void* data) {
   auto* cb = static_cast<Callback*>(data);
