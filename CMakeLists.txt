@@ -96,6 +96,9 @@ flexsim_runtime_options(flexsim_plant)
 
 add_library(flexsim_integration STATIC
   runtime/integration/integrator.cpp
+  runtime/integration/cvode_family.cpp
+  runtime/integration/arkode_family.cpp
+  runtime/integration/fixed_step_family.cpp
   runtime/integration/exponential_adams.cpp
   runtime/integration/serial_ops.cpp
   runtime/integration/stiffness.cpp

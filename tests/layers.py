@@ -6,7 +6,8 @@
 (plant, integration, analysis and run are the simulation layer's rooms).  The include roots of the
 CMake targets already refuse a flexsim header of a higher layer; this check refuses the
 third-party headers of a higher layer too, which live in /usr/include where no include path can
-hide them: SUNDIALS only in integration/'s sources (never its headers), yaml-cpp only in scene/.
+hide them: SUNDIALS only in integration/'s sources and private headers (the method families,
+serial_ops), never in a public flexsim/ header; yaml-cpp only in scene/.
 
     /usr/bin/python3 tests/layers.py SOURCE_DIR       (exit 1 and the offending lines)
 """
