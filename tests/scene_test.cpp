@@ -421,6 +421,69 @@ TEST(SceneErrors, StrayCommaIsASyntaxError) {
   EXPECT_EQ(error_of(",\n").reason, "YAML syntax error: unexpected `,`");
 }
 
+// Issue 23: a tab in the indentation, which YAML forbids, was reported as yaml-cpp's "illegal map
+// value" (or "illegal tab when looking for indentation", at a later line for a blank line).
+TEST(SceneErrors, ATabInTheIndentationIsNamedAtItsLine) {
+  const std::string forbids = "YAML forbids tabs";
+  for (const char* text : {"platform:\n\tmass: 1000\n", "units:\n  -\tslewing: {mass: 1}\n",
+                           "units:\n  - \tslewing: {mass: 1}\n", "platform: {mass: 1}\n \t\nunits: []\n",
+                           "platform: {mass: 1}\n\t"}) {
+    SCOPED_TRACE(text);
+    const SceneError e = error_of(text);
+    EXPECT_TRUE(e.key.empty()) << e.what();
+    EXPECT_EQ(e.line, 2) << e.what();
+    EXPECT_NE(e.reason.find(forbids), std::string::npos) << e.what();
+  }
+  // a tab between a key and its value is YAML's separation, and a comment line may hold one
+  const std::string separated = std::string(kSmallScene) + "\t# a comment\nsimulation: {t_end:\t5}\n";
+  EXPECT_EQ(parse_scene(separated).simulation.t_end, 5);
+}
+
+// Issue 23: a desired value out of its coordinate's range was called an "initial value".
+TEST(SceneErrors, ADesiredValueOutOfRangeIsCalledADesiredValue) {
+  const SceneError e = error_of(read_text(kScenes / "bad" / "control_desired_out_of_range.yaml"));
+  EXPECT_EQ(e.key, "control.coordinates.length_1.desired");
+  EXPECT_EQ(e.reason, "desired value 40 outside [7.5, 15]");
+  const SceneError i = error_of(read_text(kScenes / "bad" / "length_too_long.yaml"));
+  EXPECT_EQ(i.reason.rfind("initial value ", 0), 0u) << i.what();
+}
+
+// Issue 23: with several errors the one on the earliest line is reported, whatever the sections'
+// order in the file; the parser used to read the sections in its own order (and an unknown top
+// key before any section).
+TEST(SceneErrors, TheFirstErrorInFileOrderIsReported) {
+  const std::string units = "units:\n  - slewing: {mass: -20, length: 2, EI: 1e4}\n";   // the model's check
+  const std::string bad_units = "units:\n  - slewing: {mass: x, length: 2, EI: 1e4}\n";
+  const std::string platform = "platform: {mass: 1000, length: 10, EI: 1e6, modes: 0}\n";
+  struct Case {
+    std::string text, key;
+    int line;
+  };
+  const std::vector<Case> cases = {
+      {"simulation: {t_end: -1}\n" + platform + bad_units, "simulation.t_end", 1},
+      {platform + bad_units + "simulation: {t_end: -1}\n", "units[0].slewing.mass", 3},
+      {"output: {frame: lvhl}\n" + platform + bad_units, "output.frame", 1},
+      {platform + "simulaton: {t_end: 1}\n" + bad_units, "simulaton", 2},
+      {platform + bad_units + "simulaton: {t_end: 1}\n", "units[0].slewing.mass", 3},
+      {"name: 'a b'\n" + platform + bad_units, "name", 1},
+      {"control: {coordinates: {alpha_1: {desired_deg: 1, kp: -1}}}\n" + platform +
+           "units:\n  - slewing: {mass: 20, length: 2, EI: 1e4}\n    alpha: {mode: actuated}\noutput: {frame: x}\n",
+       "control.coordinates.alpha_1.kp", 1},
+      // control needs the units: a unit that fails is reported, not control's echo of it
+      {"control: {coordinates: {alpha_2: {desired_deg: 1}}}\n" + platform +
+           "units:\n  - slewing: {mass: 20, length: 2, EI: 1e4}\n  - slewing: {mass: x}\n",
+       "units[1].slewing.mass", 5},
+      // the model's checks come after every section is read
+      {"simulation: {t_end: -1}\n" + platform + units, "simulation.t_end", 1},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.text);
+    const SceneError e = error_of(c.text);
+    EXPECT_EQ(e.key, c.key) << e.what();
+    EXPECT_EQ(e.line, c.line) << e.what();
+  }
+}
+
 TEST(SceneErrors, EmptyTextAndMissingFile) {
   EXPECT_EQ(error_of("").reason, "the scene is empty");
   EXPECT_EQ(error_of("~\n").reason, "the scene is empty");

@@ -174,8 +174,10 @@ void check_profile(double initial, const std::vector<Ramp>& ramps, const std::st
                    const std::string& rate_ramps_key) {
   require_finite(initial, initial_key);
   if (initial < lo - 1e-12 || initial > hi + 1e-12) {
+    // the value is named by its key's last word: a coordinate's initial value, a controller's desired value
+    const std::string leaf = initial_key.substr(initial_key.rfind('.') + 1);
     std::ostringstream os;
-    os << "initial value " << initial << " outside [" << lo << ", " << hi << "]";
+    os << leaf.substr(0, leaf.find("_deg")) << " value " << initial << " outside [" << lo << ", " << hi << "]";
     fail(initial_key, os.str());
   }
   if (!ramps.empty() && !rate_ramps.empty()) {

@@ -231,28 +231,19 @@ class Parser {
 class Map {
  public:
   /// `hints` are keys that belong elsewhere, with what to write instead (`initial` on an angle).
+  /// With `errors`, a key's error is added there and the key left out, not thrown (the top level,
+  /// whose errors are reported in file order with its sections').
   Map(Parser& p, const YAML::Node& node, std::string path, const std::vector<std::string>& known,
-      const Hints& hints = {})
+      const Hints& hints = {}, std::vector<SceneError>* errors = nullptr)
       : p_(p), path_(std::move(path)) {
     if (!node.IsMap()) p.fail(path_, "expected a map of keys, found " + describe(node));
     for (const auto& entry : node) {
-      const YAML::Node& k = entry.first;
-      if (!k.IsScalar()) p.fail_at(path_, line_of(k), "a key must be a plain word, found " + describe(k));
-      const std::string name = k.Scalar(), full = key(name);
-      // yaml-cpp keeps both entries of a repeated key and would let the first one win quietly
-      if (entries_.count(name)) {
-        p.fail_at(full, line_of(k), "duplicate key (first given on line " + std::to_string(p.line(full)) + ")");
+      try {
+        add(entry.first, entry.second, known, hints);
+      } catch (const SceneError& e) {
+        if (!errors) throw;
+        errors->push_back(e);
       }
-      p.record(full, k);
-      if (std::find(known.begin(), known.end(), name) == known.end()) {
-        for (const auto& [wrong, instead] : hints) {
-          if (wrong == name) p.fail(full, "unknown key: " + instead);
-        }
-        const std::string near = closest(name, known);
-        p.fail(full, near.empty() ? "unknown key (this level takes " + join(known, ", ") + ")"
-                                  : "unknown key (did you mean `" + near + "`?)");
-      }
-      entries_.emplace(name, entry.second);
     }
   }
 
@@ -293,6 +284,25 @@ class Map {
   }
 
  private:
+  void add(const YAML::Node& k, const YAML::Node& value, const std::vector<std::string>& known, const Hints& hints) {
+    if (!k.IsScalar()) p_.fail_at(path_, line_of(k), "a key must be a plain word, found " + describe(k));
+    const std::string name = k.Scalar(), full = key(name);
+    // yaml-cpp keeps both entries of a repeated key and would let the first one win quietly
+    if (entries_.count(name)) {
+      p_.fail_at(full, line_of(k), "duplicate key (first given on line " + std::to_string(p_.line(full)) + ")");
+    }
+    p_.record(full, k);
+    if (std::find(known.begin(), known.end(), name) == known.end()) {
+      for (const auto& [wrong, instead] : hints) {
+        if (wrong == name) p_.fail(full, "unknown key: " + instead);
+      }
+      const std::string near = closest(name, known);
+      p_.fail(full, near.empty() ? "unknown key (this level takes " + join(known, ", ") + ")"
+                                 : "unknown key (did you mean `" + near + "`?)");
+    }
+    entries_.emplace(name, value);
+  }
+
   Parser& p_;
   std::string path_;
   std::map<std::string, YAML::Node> entries_;
@@ -626,8 +636,31 @@ class DocumentStarts : public YAML::EventHandler {
   void OnMapEnd() override {}
 };
 
+/// YAML forbids tabs in indentation (YAML 1.2, section 6.1), where yaml-cpp says "illegal map
+/// value" or "illegal tab when looking for indentation".  A tab before a line's first character
+/// (a sequence's `- ` counts as indentation) is refused at its line; a comment line may hold one.
+void refuse_indenting_tabs(const Parser& p, const std::string& text) {
+  int line = 1;
+  bool indent = true, tab = false;
+  for (std::size_t i = 0; i <= text.size(); ++i) {
+    const char c = i < text.size() ? text[i] : '\n';
+    const bool dash = c == '-' && i + 1 < text.size() && (text[i + 1] == ' ' || text[i + 1] == '\t');
+    if (indent && c == '\t') {
+      tab = true;
+    } else if (indent && (c == ' ' || c == '\r' || dash)) {
+    } else {
+      if (indent && tab && c != '#') {
+        p.fail_at("", line, "a tab in the indentation: YAML forbids tabs there, indent with spaces");
+      }
+      indent = c == '\n';
+      if (c == '\n') ++line, tab = false;
+    }
+  }
+}
+
 /// The one YAML document of the text; syntax errors carry yaml-cpp's line.
 YAML::Node load_document(const Parser& p, const std::string& text) {
+  refuse_indenting_tabs(p, text);
   try {
     // Not YAML::LoadAll: yaml-cpp 0.7 loops for ever on a `,` outside any flow collection
     // (yaml-cpp issue #1040: its parser reports an empty document there without consuming the
@@ -703,29 +736,61 @@ SceneError::SceneError(std::string f, std::string k, int l, std::string r)
     : std::runtime_error(error_text(f, k, l, r)), file(std::move(f)), key(std::move(k)), reason(std::move(r)),
       line(l) {}
 
+/// The scene's sections are read one by one, and of their errors the one on the earliest line
+/// is reported: a scene's errors in file order.  A section that needs another is read only when
+/// that one was read without error (base and control need the environment, control the
+/// platform and the units): its errors could be the other's echo.  Model::build's and the
+/// controller's checks come after, on a scene whose every section was read.
 Scene parse_scene(const std::string& text, const std::string& name) {
   Parser p(name);
   const YAML::Node root = load_document(p, text);
-  const Map top(p, root, "", {"name", "environment", "platform", "base", "units", "control", "simulation", "output"});
+  std::vector<SceneError> errors;
+  const Map top(p, root, "", {"name", "environment", "platform", "base", "units", "control", "simulation", "output"},
+                {}, &errors);
   Scene scene;
   scene.path = name;
   scene.text = text;
   SystemDesc& d = scene.system;
-  d.name = read_name(p, top);
-  d.env = read_environment(p, top.find("environment"));
-  if (const YAML::Node* n = top.find("platform")) d.platform = read_platform(p, *n);
-  if (const YAML::Node* n = top.find("base")) {
+  std::vector<std::string> failed;
+  const auto section = [&](const std::string& key, const std::vector<std::string>& needs, auto read) {
+    for (const std::string& n : needs) {
+      if (std::find(failed.begin(), failed.end(), n) != failed.end()) return;
+    }
+    try {
+      read();
+    } catch (const SceneError& e) {
+      errors.push_back(e);
+      failed.push_back(key);
+    }
+  };
+  section("name", {}, [&] { d.name = read_name(p, top); });
+  section("environment", {}, [&] { d.env = read_environment(p, top.find("environment")); });
+  section("platform", {}, [&] {
+    if (const YAML::Node* n = top.find("platform")) d.platform = read_platform(p, *n);
+  });
+  section("units", {}, [&] {
+    if (const YAML::Node* n = top.find("units")) d.units = read_units(p, *n);
+  });
+  section("base", {"environment", "units"}, [&] {
+    const YAML::Node* n = top.find("base");
+    if (!n) return;
     if (d.env.type != EnvType::Orbit) {
       p.fail("base", "only in orbit scenes (a ground scene's first joint is fixed at the origin)");
     }
     d.base = read_base(p, *n);
+    // the base carries unit 1; Model::build ignores a base without units
+    if (d.units.empty()) p.fail("base", "needs a unit to carry (units is empty)");
+  });
+  section("simulation", {}, [&] { scene.simulation = read_simulation(p, top.find("simulation"), d); });
+  section("output", {}, [&] { scene.output = read_output(p, top.find("output")); });
+  section("control", {"environment", "platform", "units"}, [&] {
+    if (const YAML::Node* n = top.find("control")) scene.control = read_control(p, *n, d);
+  });
+  if (!errors.empty()) {   // the earliest line first; an error without a line after those with one
+    const auto order = [](const SceneError& e) { return e.line > 0 ? e.line : std::numeric_limits<int>::max(); };
+    throw *std::min_element(errors.begin(), errors.end(),
+                            [&](const SceneError& a, const SceneError& b) { return order(a) < order(b); });
   }
-  if (const YAML::Node* n = top.find("units")) d.units = read_units(p, *n);
-  // the base carries unit 1; Model::build ignores a base without units
-  if (top.has("base") && d.units.empty()) p.fail("base", "needs a unit to carry (units is empty)");
-  scene.simulation = read_simulation(p, top.find("simulation"), d);
-  scene.output = read_output(p, top.find("output"));
-  if (const YAML::Node* n = top.find("control")) scene.control = read_control(p, *n, d);
   check_builds(p, scene);
   return scene;
 }
