@@ -153,9 +153,27 @@ TEST(Cli, AccelOfTheCantileverIsMinusOmegaSquaredDelta) {
   std::stringstream ss(r.out);
   std::string name;
   double v = 0, dd = 0;
-  while (ss >> name >> v) {
+  std::string unit, line;
+  while (std::getline(ss, line)) {   // NAME VALUE UNIT
+    std::istringstream ls(line);
+    ASSERT_TRUE(ls >> name >> v >> unit) << line;
     if (name == "delta_1_1") dd = v;
+    if (name == "delta_1_1") EXPECT_EQ(unit, "m/s^2");   // a modal amplitude is metres (the tip's deflection)
   }
+  // case 1's: the angles in rad/s^2, the lengths in m/s^2 (issue 23: accel printed no units)
+  const Result c1 = run("accel " + scene("case1.yaml"));
+  ASSERT_EQ(c1.code, 0) << c1.err;
+  std::map<std::string, std::string> units;
+  std::stringstream s1(c1.out);
+  while (std::getline(s1, line)) {
+    std::istringstream ls(line);
+    ASSERT_TRUE(ls >> name >> v >> unit) << line;
+    units[name] = unit;
+  }
+  EXPECT_EQ(units["r"], "m/s^2");
+  EXPECT_EQ(units["theta"], "rad/s^2");
+  EXPECT_EQ(units["pitch"], "rad/s^2");
+  EXPECT_EQ(units["platform_delta_1"], "m/s^2");
   const double lam = 1.87510406871196116645, w = lam * lam * std::sqrt(5.5e5 / (200 / 7.5 * std::pow(7.5, 4)));
   EXPECT_NEAR(dd, -w * w * 0.05, 1e-9 * w * w);
 }
@@ -165,6 +183,36 @@ TEST(Cli, CheckAcceptsThePapersScenes) {
     const Result r = run("check " + scene(s));
     EXPECT_EQ(r.code, 0) << s << ": " << r.err;
   }
+}
+
+// Issue 23: `check` said "1 bodies", and did not say what `run` warns of at t = 0.  Its preview is
+// the run's own first row: the warnings it names are those of a run whose first_t is 0.
+TEST(Cli, CheckCountsInTheSingularAndPreviewsTheWarningsOfTheFirstRow) {
+  const Result one = run("check " + scene("cantilever.yaml"));
+  ASSERT_EQ(one.code, 0) << one.err;
+  EXPECT_NE(one.out.find("(1 body, "), std::string::npos) << one.out;
+  const Result r = run("check " + scene("fig8.yaml"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::vector<std::string> previewed;
+  std::stringstream lines(r.out);
+  const std::string tag = "warning at t = 0: ";
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind(tag, 0) == 0) previewed.push_back(line.substr(tag.size(), line.find(':', tag.size()) - tag.size()));
+  }
+  EXPECT_FALSE(previewed.empty()) << r.out;   // fig8's controller is within 5 of a flexible mode
+  const fs::path out = fresh_dir("check_preview");
+  const Result full = run("run " + scene("fig8.yaml") + " --t-end 0.5 --out " + out.string());
+  ASSERT_EQ(full.code, 0) << full.err;
+  const std::string json = read_text(out / "run.json");
+  const std::size_t from = json.find("\"warnings\": ["), to = json.find("\"validity_checks\"");
+  ASSERT_LT(from, to);
+  std::vector<std::string> at_zero;
+  for (std::size_t k = json.find("{\"kind\": \"", from); k < to; k = json.find("{\"kind\": \"", k + 1)) {
+    const std::size_t name = k + 10, t = json.find("\"first_t\": ", k);
+    if (t < to && std::stod(json.substr(t + 11)) == 0) at_zero.push_back(json.substr(name, json.find('"', name) - name));
+  }
+  EXPECT_EQ(previewed, at_zero) << r.out << json.substr(from, to - from);
+  fs::remove_all(out);
 }
 
 TEST(Cli, MalformedScenesAreRefusedWithTheirKeyAndNothingIsWritten) {

@@ -289,12 +289,22 @@ class Progress {
 
 // ---- commands ---------------------------------------------------------------------------------
 
+/// Validates the scene and previews the validity warnings `run` gives at t = 0: the run's own
+/// first output row (advance(0) computes it and nothing else; nothing is written).
 int cmd_check(const Args& a) {
   const Scene scene = load_scene(a.scene);
-  const Simulation run(scene.system, scene.control, scene.simulation);   // builds and tries the controller
+  Simulation run(scene.system, scene.control, scene.simulation);   // builds and tries the controller
   const Model& m = run.model();
-  std::printf("%s: ok (%zu bodies, %d coordinates: %zu integrated, %zu specified)\n", a.scene.c_str(),
-              m.bodies.size(), m.n, m.integrated.size(), m.specified.size());
+  const auto count = [](std::size_t k, const char* one, const char* many) {
+    return std::to_string(k) + " " + (k == 1 ? one : many);
+  };
+  std::printf("%s: ok (%s, %s: %zu integrated, %zu specified)\n", a.scene.c_str(),
+              count(m.bodies.size(), "body", "bodies").c_str(),
+              count(static_cast<std::size_t>(m.n), "coordinate", "coordinates").c_str(), m.integrated.size(),
+              m.specified.size());
+  run.keep_rows(false);
+  run.advance(0.0);
+  for (const Warning& w : run.warnings()) std::printf("warning at t = 0: %s\n", w.message(0).c_str());
   return 0;
 }
 
@@ -370,7 +380,10 @@ int cmd_accel(const Args& a) {
       name = "beta_" + std::to_string(co.unit + 1);
       v = qdd[c] - (w.x[2] + w.c[2]);   // beta'' = psi'' - eta'', eta'' = (q~'')_2 = x_2 + c_2
     }
-    std::printf("%s %.12g\n", name.c_str(), v);
+    // the angles' accelerations in rad/s^2, the lengths' and the modal amplitudes' (m) in m/s^2
+    const bool angle = co.kind == CoordKind::Theta || co.kind == CoordKind::PlatformPsi ||
+                       co.kind == CoordKind::Alpha || co.kind == CoordKind::UnitPsi;
+    std::printf("%s %.12g %s\n", name.c_str(), v, angle ? "rad/s^2" : "m/s^2");
   }
   return 0;
 }

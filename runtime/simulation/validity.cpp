@@ -75,7 +75,7 @@ std::string Warning::message(double t_span) const {
   o << kind << ": " << quantity << (below ? " < " : " > ") << num(bound) << " from t = " << num(first_t)
     << " s, worst " << num(worst) << " (" << subject << ") at t = " << num(worst_t) << " s";
   if (kind != "error_estimate") {
-    o << ", for " << num(duration) << " s (" << num(t_span > 0 ? 100 * duration / t_span : 0) << " % of the run)";
+    if (t_span > 0) o << ", for " << num(duration) << " s (" << num(100 * duration / t_span) << " % of the run)";
     if (subjects.size() > 1) {
       o << "; at";
       for (const std::string& s : subjects) o << " " << s;

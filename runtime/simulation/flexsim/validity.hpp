@@ -75,7 +75,7 @@ struct Warning {
   std::string extreme_subject;
   double last_t = -1;     ///< the last evaluation (-1: none)
 
-  std::string message(double t_span) const;   ///< one line for stderr
+  std::string message(double t_span) const;   ///< one line for stderr (t_span 0: without the time it held)
   std::string json(double t_span) const;
 };
 
