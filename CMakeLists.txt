@@ -86,6 +86,7 @@ add_library(flexsim_simulation STATIC
   runtime/simulation/run.cpp
   runtime/simulation/run_folder.cpp
   runtime/simulation/validity.cpp
+  runtime/simulation/run_summary.cpp
   runtime/simulation/error_estimate.cpp
   runtime/simulation/modes.cpp
   runtime/simulation/stiffness.cpp
@@ -132,7 +133,7 @@ if(FLEXSIM_BUILD_TESTS)
                    physics:flexsim_simulation
                    control:flexsim_simulation integrator:flexsim_simulation run:flexsim_scene scene:flexsim_scene
                    cli:flexsim_scene lifecycle:flexsim_scene validity:flexsim_scene geometry:flexsim_scene
-                   stiffness:flexsim_scene stiffening:flexsim_scene)
+                   stiffness:flexsim_scene stiffening:flexsim_scene run_summary:flexsim_scene)
     string(REPLACE ":" ";" name_lib ${name_lib})
     list(GET name_lib 0 name)
     list(GET name_lib 1 lib)
@@ -149,6 +150,7 @@ if(FLEXSIM_BUILD_TESTS)
   target_compile_definitions(validity_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_compile_definitions(stiffness_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_compile_definitions(stiffening_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  target_compile_definitions(run_summary_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_compile_definitions(cli_test PRIVATE FLEXSIM_BINARY="$<TARGET_FILE:flexsim>"
                                              FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   add_dependencies(cli_test flexsim)

@@ -109,6 +109,8 @@ def column_stats(path):
     out = {'rows': len(rows), 'nan': False}
     for key in ('energy_residual', 'energy_var_pct', 'pitch_deg'):
         vals = [float(r[key]) for r in rows if key in r]
+        if key == 'energy_var_pct':   # NaN where E0 = 0 is not the energy scale (docs/outputs.md)
+            vals = [v for v in vals if not math.isnan(v)]
         if vals:
             out['nan'] |= any(math.isnan(v) for v in vals)
             out['max_' + key] = max(abs(v) for v in vals)

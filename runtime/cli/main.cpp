@@ -570,6 +570,7 @@ void print_summary(const Simulation& run, const std::string& out) {
     std::fprintf(stderr, "; max |E - E0| / |E0| = %.3g %%", e.max_abs_var_pct);
   }
   std::fputc('\n', stderr);
+  if (const RunSummary* f = run.summary(); f && !f->line().empty()) std::fprintf(stderr, "  %s\n", f->line().c_str());
   std::fprintf(stderr, "  -> %s (timeseries.csv, run.json, state.txt%s)\n", out.c_str(),
                run.output_rows().members().empty() ? "" : ", geometry.bin, geometry.json");
 }

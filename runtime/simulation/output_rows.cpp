@@ -162,12 +162,13 @@ std::vector<double> OutputRows::row(Plant& plant, double t, const double* y, con
     v.push_back(c * dx + s * dy);
     v.push_back(-s * dx + c * dy);
   }
-  // (E - E0)/E_ref, E_ref = max(|E0|, |W|, |E - E0| so far): a system at rest in no field has E0 = 0
+  // (E - E0)/|E0| while |E0| is E_ref = max(|E0|, |W|, |E - E0| so far); NaN once it is not (a
+  // system that starts at rest in no field has E0 = 0: against it a change reads as 100 %)
   r.max_abs_W = std::max(r.max_abs_W, std::fabs(W));
   r.max_abs_dE = std::max(r.max_abs_dE, std::fabs(e.E_rel - r.E0_rel));
-  const double scale = r.reference();
-  const double var = scale > 0 ? (e.E_rel - r.E0_rel) / scale * 100 : 0.0, res = e.E_rel - r.E0_rel - W;
-  r.max_abs_var_pct = std::max(r.max_abs_var_pct, std::fabs(var));
+  const double scale = r.reference(), dE = e.E_rel - r.E0_rel, res = dE - W;
+  const double var = scale == 0 ? 0.0 : r.var_defined() ? dE / std::fabs(r.E0) * 100 : NAN;
+  if (r.var_defined()) r.max_abs_var_pct = std::max(r.max_abs_var_pct, std::fabs(var));
   r.max_abs_residual = std::max(r.max_abs_residual, std::fabs(res));
   v.push_back(e.E());
   v.push_back(var);

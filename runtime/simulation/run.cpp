@@ -85,6 +85,15 @@ void Simulation::emit_row(double t, const double* y) {
   }
   const std::vector<double> row = rows_.row(plant_, t, y, extra);
   guards_->at_row(plant_, t, controller());   // on the kinematics the row has just run
+  if (!summary_) {   // the columns are final at the first row
+    std::vector<std::string> controlled, control_columns;
+    for (int j = 0; controller_ && j < controller_->n_targets(); ++j) {
+      controlled.push_back(model_.coords[controller_->plant_index(j)].name);
+    }
+    if (controller_) control_columns = controller_->column_names();
+    summary_.emplace(rows_.columns(), controlled, control_columns);
+  }
+  summary_->at_row(row);
   if (estimator_) estimator_->at_row(row);
   t_reached_ = t;
   if (keep_rows_) {
@@ -351,6 +360,7 @@ std::string Simulation::run_json(const RunSource& source) const {
   for (std::size_t i = 0; i < warns.size(); ++i) j << (i ? ",\n    " : "\n    ") << warns[i].json(t_reached_);
   j << (warns.empty() ? "],\n" : "\n  ],\n");
   j << "  \"validity_checks\": " << guards_->checks_json(t_reached_) << ",\n";
+  j << "  \"summary\": " << (summary_ ? summary_->json() : "null") << ",\n";
   j << "  \"error_estimate\": " << (estimator_ ? estimator_->json() : "null") << ",\n";
   // the state at t(): all coordinates and rates (state.txt holds the integrated state itself)
   std::vector<double> q, qd;

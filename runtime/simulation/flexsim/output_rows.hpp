@@ -35,11 +35,12 @@ struct OutputSettings {
 ///   joint's position in F_1, as x_e, y_e), any extra columns, and last, with OutputSettings::full,
 ///   q_NAME, qd_NAME of every coordinate (Model::coords).
 /// energy_residual = E - E0 - W (J; W: work of actuators, constraint forces and dampers) and
-/// energy_var_pct = (E - E0) / E_ref * 100, both from the energy relative to the reference orbit.
-/// E_ref, the run's energy scale so far, is the largest of |E0|, |W| and |E - E0| up to the row:
-/// |E0| (the paper's measure) for the orbiting scenes; for a system that starts at rest (E0 = 0),
-/// where (E - E0)/|E0| does not exist, the energy that has flowed in or out (|E - E0| <= E_ref:
-/// the column stays within +-100 %).
+/// energy_var_pct = (E - E0) / |E0| * 100 (the paper's measure), both from the energy relative to
+/// the reference orbit.  E_ref, the run's energy scale so far, is the largest of |E0|, |W| and
+/// |E - E0| up to the row: |E0| for the orbiting scenes.  For a system that starts at rest
+/// (E0 = 0) it is the energy that has flowed in or out, and (E - E0) / |E0| does not exist:
+/// energy_var_pct is NaN from the first row at which |E0| is not E_ref (0 while E_ref is 0), and
+/// energy_residual against E_ref is the figure of the balance.
 class OutputRows {
  public:
   explicit OutputRows(const Model& m);
@@ -60,6 +61,9 @@ class OutputRows {
     double max_abs_var_pct = 0, max_abs_residual = 0;
     /// E_ref = max(|E0|, max |W|, max |E - E0|) (J), and which it is: "|E0|", "max |W|", "max |E - E0|".
     double reference() const { return std::max({std::fabs(E0), max_abs_W, max_abs_dE}); }
+    /// Whether (E - E0) / |E0| is the energy variation: |E0| is E_ref (on every row so far, as
+    /// E_ref only grows).
+    bool var_defined() const { return std::fabs(E0) >= std::max(max_abs_W, max_abs_dE); }
     const char* reference_name() const {
       return std::fabs(E0) >= std::max(max_abs_W, max_abs_dE) ? "|E0|" : max_abs_W >= max_abs_dE ? "max |W|"
                                                                                                    : "max |E - E0|";
@@ -75,7 +79,8 @@ class OutputRows {
   const std::vector<float>& geometry() const { return geometry_; }
   const std::vector<Member>& members() const { return members_; }
 
-  double max_abs_energy_var_pct() const { return rec_.max_abs_var_pct; }
+  /// The largest |energy_var_pct|; NaN when it does not exist (EnergyRecord::var_defined).
+  double max_abs_energy_var_pct() const { return rec_.var_defined() ? rec_.max_abs_var_pct : NAN; }
   double max_abs_energy_residual() const { return rec_.max_abs_residual; }
 
  private:

@@ -50,6 +50,7 @@
 #include "flexsim/integrator.hpp"
 #include "flexsim/output_rows.hpp"
 #include "flexsim/plant.hpp"
+#include "flexsim/run_summary.hpp"
 #include "flexsim/stiffness.hpp"
 #include "flexsim/validity.hpp"
 
@@ -189,6 +190,8 @@ class Simulation {
   /// the error estimate's.
   const ValidityGuards& validity() const { return *guards_; }
   std::vector<Warning> warnings() const;
+  /// The run's key figures (run_summary.hpp) over the rows so far; nullptr before the first row.
+  const RunSummary* summary() const { return summary_ ? &*summary_ : nullptr; }
   /// Integrates a second copy of the run in lockstep at a tighter tolerance (error_estimate.hpp):
   /// run.json's "error_estimate".  Before any advance(), after resume() if the run continues one.
   void estimate_error();
@@ -221,6 +224,7 @@ class Simulation {
   std::optional<ControlDesc> control_desc_;
   std::unique_ptr<ValidityGuards> guards_;
   std::unique_ptr<ErrorEstimator> estimator_;
+  std::optional<RunSummary> summary_;   // made at the first row, when the columns are final
   RowCallback on_row_;
   bool keep_rows_ = true;
   std::vector<std::vector<double>> kept_;

@@ -1,0 +1,131 @@
+#include "flexsim/run_summary.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "flexsim/files.hpp"
+
+namespace flexsim {
+
+namespace {
+
+int index_of(const std::vector<std::string>& columns, const std::string& name) {
+  const auto it = std::find(columns.begin(), columns.end(), name);
+  return it == columns.end() ? -1 : static_cast<int>(it - columns.begin());
+}
+
+void update(RunSummary::Peak& p, double t, double x) {
+  if (std::isnan(p.t) || std::fabs(x) > p.value) p.value = std::fabs(x), p.t = t;
+}
+
+std::string num(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.4g", v);
+  return b;
+}
+
+/// The unit of an err_ column: degrees for the angles (err_pitch_deg, err_alpha_deg_k), metres otherwise.
+const char* error_unit(const std::string& column) { return column.find("_deg") != std::string::npos ? "deg" : "m"; }
+/// The unit of an input: a torque on an angle (u_pitch, u_alpha_k), a force on a length (u_s, u_length_k).
+const char* input_unit(const std::string& column) {
+  return column == "u_pitch" || column.rfind("u_alpha_", 0) == 0 ? "N m" : "N";
+}
+
+}  // namespace
+
+RunSummary::RunSummary(const std::vector<std::string>& columns, const std::vector<std::string>& controlled,
+                       const std::vector<std::string>& control_columns)
+    : from_t_(NAN) {
+  for (int k = 1;; ++k) {
+    const int i = index_of(columns, "tip_defl_" + std::to_string(k));
+    if (i < 0) break;
+    tips_.push_back(Peak{"unit_" + std::to_string(k), i, 0, NAN});
+  }
+  const std::size_t n = controlled.size();
+  for (std::size_t j = 0; j < n && 2 * n <= control_columns.size(); ++j) {
+    const int u = index_of(columns, control_columns[j]), e = index_of(columns, control_columns[n + j]);
+    if (u >= 0) control_.push_back(Peak{control_columns[j], u, 0, NAN});
+    if (e >= 0) tracking_.push_back(Tracking{controlled[j], control_columns[n + j], e, NAN, 0, NAN, 0});
+  }
+}
+
+double RunSummary::Tracking::settling_time() const { return inside_rows >= 2 ? inside_since : NAN; }
+
+void RunSummary::at_row(const std::vector<double>& row) {
+  const double t = row[0];
+  if (std::isnan(from_t_)) from_t_ = t;
+  for (Peak& p : tips_) update(p, t, row[p.column]);
+  for (Peak& p : control_) update(p, t, row[p.column]);
+  for (Tracking& k : tracking_) {
+    const double e = std::fabs(row[k.index]);
+    k.final_error = row[k.index];
+    k.peak_error = std::max(k.peak_error, e);   // a new peak is outside its band (0.02 < 1)
+    if (e <= k.band()) {
+      if (k.inside_rows++ == 0) k.inside_since = t;
+    } else {
+      k.inside_rows = 0;
+      k.inside_since = NAN;
+    }
+  }
+}
+
+std::string RunSummary::json() const {
+  std::ostringstream o;
+  const auto peaks = [&o](const std::vector<Peak>& ps, const char* unit_key) {
+    o << "{";
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      o << (i ? ", " : "") << json_string(ps[i].name) << ": {\"" << unit_key << "\": " << json_number(ps[i].value)
+        << ", \"t\": " << json_number(ps[i].t) << "}";
+    }
+    o << "}";
+  };
+  o << "{\"from_t\": " << json_number(from_t_) << ", \"peak_tip_deflection\": ";
+  peaks(tips_, "value_m");
+  o << ", \"tracking\": {";
+  for (std::size_t i = 0; i < tracking_.size(); ++i) {
+    const Tracking& k = tracking_[i];
+    o << (i ? ", " : "") << json_string(k.coordinate) << ": {\"column\": " << json_string(k.column)
+      << ", \"unit\": " << json_string(error_unit(k.column)) << ", \"final_error\": " << json_number(k.final_error)
+      << ", \"peak_error\": " << json_number(k.peak_error) << ", \"settling_band\": " << json_number(k.band())
+      << ", \"settling_time_s\": " << json_number(k.settling_time()) << "}";
+  }
+  o << "}, \"peak_control\": {";
+  for (std::size_t i = 0; i < control_.size(); ++i) {
+    const Peak& p = control_[i];
+    o << (i ? ", " : "") << json_string(p.name) << ": {\"value\": " << json_number(p.value)
+      << ", \"unit\": " << json_string(input_unit(p.name)) << ", \"t\": " << json_number(p.t) << "}";
+  }
+  o << "}}";
+  return o.str();
+}
+
+std::string RunSummary::line() const {
+  std::vector<std::string> groups;
+  const auto group = [&groups](const std::string& head, const std::vector<std::string>& items) {
+    if (items.empty()) return;
+    std::string g = head;
+    for (std::size_t i = 0; i < items.size(); ++i) g += (i ? "; " : " ") + items[i];
+    groups.push_back(g);
+  };
+  std::vector<std::string> tips, tracking, control;
+  for (const Peak& p : tips_) tips.push_back(p.name + " " + num(p.value) + " m (t = " + num(p.t) + " s)");
+  for (const Tracking& k : tracking_) {
+    const double ts = k.settling_time();
+    tracking.push_back(k.coordinate + " final error " + num(k.final_error) + " " + error_unit(k.column) + ", " +
+                       (std::isnan(ts) ? "not settled" : "settled from t = " + num(ts) + " s") + " (peak error " +
+                       num(k.peak_error) + ")");
+  }
+  for (const Peak& p : control_) {
+    control.push_back(p.name + " " + num(p.value) + " " + input_unit(p.name) + " (t = " + num(p.t) + " s)");
+  }
+  group("peak tip deflection:", tips);
+  group("tracking (settling band " + num(100 * kSettlingBand) + " % of the peak error):", tracking);
+  group("peak |control|:", control);
+  std::string s;
+  for (std::size_t i = 0; i < groups.size(); ++i) s += (i ? "\n  " : "") + groups[i];
+  return s;
+}
+
+}  // namespace flexsim
