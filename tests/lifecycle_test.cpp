@@ -635,7 +635,7 @@ TEST(Lifecycle, AControllerThatRefusesDuringTheRunEndsItWithStatusRefused) {
   fs::remove_all(out);
 }
 
-// A ground scene that starts at rest (E0 = 0): no constant 100 %, the residual against the
+// A ground scene that starts at rest (E0 = 0): no energy variation, the residual against the
 // energy that flowed through the run, and run.json says which scale.
 TEST(Lifecycle, EnergyFiguresOfASceneStartingAtRest) {
   const fs::path out = fresh_dir("rest");
@@ -649,7 +649,9 @@ TEST(Lifecycle, EnergyFiguresOfASceneStartingAtRest) {
   EXPECT_NEAR(std::stod(json_value(json, "max_abs_energy_residual_pct")), 100 * res / ref, 1e-12 * 100 * res / ref);
   EXPECT_NE(r.err.find("E_ref = max |E - E0|"), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find("/ |E0|"), std::string::npos) << r.err;   // no (E - E0)/|E0| without E0
-  // the column: within +-100 %, not constant
+  // the column (issue 23: it was the change against the largest change, and read up to 100 %):
+  // 0 while nothing has flowed, then nan, as there is no E0 to measure against
+  EXPECT_EQ(json_value(json, "max_abs_energy_var_pct"), "null");
   std::ifstream in(out / "timeseries.csv");
   std::string header, line;
   std::getline(in, header);
@@ -662,17 +664,20 @@ TEST(Lifecycle, EnergyFiguresOfASceneStartingAtRest) {
     }
   }
   ASSERT_GT(col, 0);
-  double lo = 1e300, hi = -1e300;
+  long zeros = 0, nans = 0, rows = 0;
+  bool after_nan = false;
   while (std::getline(in, line)) {
     std::stringstream ls(line);
     std::string v;
     for (int i = 0; i <= col; ++i) std::getline(ls, v, ',');
-    lo = std::min(lo, std::stod(v));
-    hi = std::max(hi, std::stod(v));
+    const double x = std::stod(v);
+    ++rows;
+    if (std::isnan(x)) ++nans, after_nan = true;
+    else EXPECT_TRUE(x == 0 && !after_nan) << line;
+    if (x == 0) ++zeros;
   }
-  EXPECT_GE(lo, -100 - 1e-9);
-  EXPECT_LE(hi, 100 + 1e-9);
-  EXPECT_GT(hi - lo, 1);
+  EXPECT_GT(zeros, 0);   // the slew starts at t = 1 s
+  EXPECT_GT(nans, rows / 2);
   fs::remove_all(out);
 }
 
