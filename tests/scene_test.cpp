@@ -484,6 +484,22 @@ TEST(SceneErrors, TheFirstErrorInFileOrderIsReported) {
   }
 }
 
+// Issue 23: optional limits of an angle, limits_deg: [lo, hi]; a ramp or a desired profile that
+// leaves them is refused, in degrees as the file gives them (the model works in radians).
+TEST(SceneFile, LimitsOfAnAngleAreReadAndProfilesBeyondThemRefusedInDegrees) {
+  const Scene s = parse_scene(std::string(kSmallScene) + "    alpha: {mode: free, limits_deg: [-30, 45]}\n");
+  EXPECT_NEAR(s.system.units[0].alpha.lo, -30 * kDeg, 1e-15);
+  EXPECT_NEAR(s.system.units[0].alpha.hi, 45 * kDeg, 1e-15);
+  EXPECT_TRUE(std::isinf(s.system.platform->pitch.hi));   // none given: none
+  const Model m = Model::build(s.system);
+  EXPECT_EQ(m.coords[m.find("alpha_1")].range.hi, s.system.units[0].alpha.hi);
+  EXPECT_EQ(error_of(read_text(kScenes / "bad" / "limits_ramp_beyond.yaml")).reason, "reaches 100, outside [-90, 90]");
+  EXPECT_EQ(error_of(read_text(kScenes / "bad" / "limits_desired_beyond.yaml")).reason,
+            "reaches 120, outside [-45, 90]");
+  EXPECT_EQ(error_of(read_text(kScenes / "bad" / "limits_initial_beyond.yaml")).reason,
+            "initial value 10 outside [-5, 5]");
+}
+
 TEST(SceneErrors, EmptyTextAndMissingFile) {
   EXPECT_EQ(error_of("").reason, "the scene is empty");
   EXPECT_EQ(error_of("~\n").reason, "the scene is empty");

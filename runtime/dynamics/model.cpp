@@ -69,8 +69,13 @@ void check_vector(const std::vector<double>& v, int size, const std::string& key
   for (double x : v) require_finite(x, key);
 }
 
-/// Checks a coordinate's specification; `lo`/`hi` bound its values (check_profile).
-void check_coord(const CoordSpec& c, const std::string& key, double lo, double hi) {
+/// Checks a coordinate's specification; `lo`/`hi` bound its values (check_profile), and so do an
+/// angle's limits (CoordSpec::lo, hi; `angle`: reported in degrees).
+void check_coord(const CoordSpec& c, const std::string& key, double lo, double hi, bool angle = false) {
+  if (!(c.lo < c.hi) || std::isnan(c.lo) || std::isnan(c.hi)) fail(key + ".limits", "must be [lo, hi] with lo < hi");
+  if (!angle && (std::isfinite(c.lo) || std::isfinite(c.hi))) fail(key + ".limits", "only an angle takes limits");
+  lo = std::max(lo, c.lo);
+  hi = std::min(hi, c.hi);
   require_finite(c.initial, key + ".initial");
   require_finite(c.rate, key + ".rate");
   require_finite(c.force, key + ".force");
@@ -79,7 +84,8 @@ void check_coord(const CoordSpec& c, const std::string& key, double lo, double h
   }
   if (c.mode != CoordMode::Ramps && !c.ramps.empty()) fail(key + ".ramps", "ramps need mode: ramps");
   if (c.mode != CoordMode::Ramps && !c.rate_ramps.empty()) fail(key + ".rate_ramps", "rate ramps need mode: ramps");
-  check_profile(c.initial, c.ramps, key + ".initial", key + ".ramps", lo, hi, c.rate_ramps, key + ".rate_ramps");
+  check_profile(c.initial, c.ramps, key + ".initial", key + ".ramps", lo, hi, c.rate_ramps, key + ".rate_ramps",
+                angle);
 }
 
 Coordinate coord(std::string name, CoordKind kind) {
@@ -125,7 +131,15 @@ void check_ramp_times(const std::vector<Ramp>& ramps, const std::string& key) {
   }
 }
 
-void check_rate_ramps(double initial, const std::vector<Ramp>& ramps, const std::string& key, double lo, double hi) {
+/// A value as a message gives it: an angle in degrees (`scale` 180/pi), a length in metres.
+std::string shown(double v, double scale) {
+  std::ostringstream os;
+  os << v * scale;
+  return os.str();
+}
+
+void check_rate_ramps(double initial, const std::vector<Ramp>& ramps, const std::string& key, double lo, double hi,
+                      double scale) {
   check_ramp_times(ramps, key);
   if (std::isinf(lo) && std::isinf(hi)) return;
   Profile p;
@@ -153,7 +167,8 @@ void check_rate_ramps(double initial, const std::vector<Ramp>& ramps, const std:
       p.eval(t, &q, nullptr, nullptr);
       if (q < lo - 1e-12 || q > hi + 1e-12) {
         std::ostringstream os;
-        os << "reaches " << q << " at t = " << t << " s, outside [" << lo << ", " << hi << "]";
+        os << "reaches " << shown(q, scale) << " at t = " << t << " s, outside [" << shown(lo, scale) << ", "
+           << shown(hi, scale) << "]";
         fail(rk, os.str());
       }
     }
@@ -161,7 +176,8 @@ void check_rate_ramps(double initial, const std::vector<Ramp>& ramps, const std:
   }
   if (!ramps.empty() && std::abs(rate) > 1e-12 * std::max(1.0, std::abs(ramps.back().delta))) {
     std::ostringstream os;
-    os << "ends at the rate " << rate << ": a bounded coordinate ([" << lo << ", " << hi
+    os << "ends at the rate " << shown(rate, scale) << ": a bounded coordinate ([" << shown(lo, scale) << ", "
+       << shown(hi, scale)
        << "]) must come to rest (the rate changes add to 0)";
     fail(key + "[" + std::to_string(ramps.size() - 1) + "]", os.str());
   }
@@ -171,29 +187,26 @@ void check_rate_ramps(double initial, const std::vector<Ramp>& ramps, const std:
 
 void check_profile(double initial, const std::vector<Ramp>& ramps, const std::string& initial_key,
                    const std::string& ramps_key, double lo, double hi, const std::vector<Ramp>& rate_ramps,
-                   const std::string& rate_ramps_key) {
+                   const std::string& rate_ramps_key, bool degrees) {
+  const double scale = degrees ? 180 / 3.14159265358979323846 : 1;
+  const std::string range = "[" + shown(lo, scale) + ", " + shown(hi, scale) + "]";
   require_finite(initial, initial_key);
   if (initial < lo - 1e-12 || initial > hi + 1e-12) {
     // the value is named by its key's last word: a coordinate's initial value, a controller's desired value
     const std::string leaf = initial_key.substr(initial_key.rfind('.') + 1);
-    std::ostringstream os;
-    os << leaf.substr(0, leaf.find("_deg")) << " value " << initial << " outside [" << lo << ", " << hi << "]";
-    fail(initial_key, os.str());
+    fail(initial_key, leaf.substr(0, leaf.find("_deg")) + " value " + shown(initial, scale) + " outside " + range);
   }
   if (!ramps.empty() && !rate_ramps.empty()) {
     fail(rate_ramps_key, "a coordinate takes ramps of its value or of its rate, not both");
   }
-  check_rate_ramps(initial, rate_ramps, rate_ramps_key, lo, hi);
+  check_rate_ramps(initial, rate_ramps, rate_ramps_key, lo, hi, scale);
   check_ramp_times(ramps, ramps_key);
   double value = initial;
   for (std::size_t i = 0; i < ramps.size(); ++i) {
     const Ramp& r = ramps[i];
-    const std::string rk = ramps_key + "[" + std::to_string(i) + "]";
     value += r.delta;   // a sine ramp is monotonic: its extremes are its end points
     if (value < lo - 1e-12 || value > hi + 1e-12) {
-      std::ostringstream os;
-      os << "reaches " << value << ", outside [" << lo << ", " << hi << "]";
-      fail(rk, os.str());
+      fail(ramps_key + "[" + std::to_string(i) + "]", "reaches " + shown(value, scale) + ", outside " + range);
     }
   }
 }
@@ -320,7 +333,7 @@ void add_platform(Model& m, const SystemDesc& desc) {
   check_vector(p.longitudinal, p.longitudinal_modes, "platform.longitudinal.initial");
   check_vector(p.longitudinal_rate, p.longitudinal_modes, "platform.longitudinal.rate");
   check_damping(p.modal_damping, p.modes, "platform.modal_damping");
-  check_coord(p.pitch, "platform.pitch", -INFINITY, INFINITY);
+  check_coord(p.pitch, "platform.pitch", -INFINITY, INFINITY, true);
   Body b;
   b.kernel = gen::find_body_kernel(gen::BodyKind::Platform, p.modes, p.longitudinal_modes, false, false);
   b.platform = true;
@@ -340,8 +353,10 @@ void add_platform(Model& m, const SystemDesc& desc) {
   th.rate = m.n0;
   add_coordinate(m, th);
   // psi_1 = theta + pitch; a specified pitch rides the initial circular orbit (MODEL.md §9)
-  add_coordinate(m, from_spec("pitch", CoordKind::PlatformPsi, -1, p.pitch, env.theta0 + p.pitch.initial,
-                              m.n0 + p.pitch.rate, m.n0));
+  Coordinate pitch = from_spec("pitch", CoordKind::PlatformPsi, -1, p.pitch, env.theta0 + p.pitch.initial,
+                               m.n0 + p.pitch.rate, m.n0);
+  pitch.range = {p.pitch.lo, p.pitch.hi};   // of the pitch psi_1 - theta, as the desired pitch is
+  add_coordinate(m, pitch);
   add_modal_coordinates(m, "platform_delta_", CoordKind::Delta, p.modes, -1, p.deflection, p.deflection_rate);
   add_modal_coordinates(m, "platform_eps_", CoordKind::Eps, p.longitudinal_modes, -1, p.longitudinal,
                         p.longitudinal_rate);
@@ -371,7 +386,7 @@ void check_unit(const UnitDesc& u, const std::string& key) {
   check_vector(u.longitudinal, u.longitudinal_modes, key + ".longitudinal.initial");
   check_vector(u.longitudinal_rate, u.longitudinal_modes, key + ".longitudinal.rate");
   check_damping(u.modal_damping, u.modes, key + ".modal_damping");
-  check_coord(u.alpha, key + ".alpha", -INFINITY, INFINITY);
+  check_coord(u.alpha, key + ".alpha", -INFINITY, INFINITY, true);
   if (tele) check_coord(u.length, key + ".length", length_range(u).lo, length_range(u).hi);
 }
 
@@ -423,7 +438,9 @@ void add_unit(Model& m, const SystemDesc& desc, std::size_t k) {
   Coordinate dy = from_spec("d_y_" + num, CoordKind::Dy, unit, CoordSpec{}, 0, 0, 0);
   dy.range = {0, 0};
   add_coordinate(m, dy);
-  add_coordinate(m, from_spec("alpha_" + num, CoordKind::Alpha, unit, u.alpha, u.alpha.initial, u.alpha.rate, 0));
+  Coordinate alpha = from_spec("alpha_" + num, CoordKind::Alpha, unit, u.alpha, u.alpha.initial, u.alpha.rate, 0);
+  alpha.range = {u.alpha.lo, u.alpha.hi};
+  add_coordinate(m, alpha);
   if (!u.joint.rigid) {
     Coordinate ps = coord("psi_" + num, CoordKind::UnitPsi);   // set from beta(0) by initial_state()
     ps.unit = unit;

@@ -361,7 +361,9 @@ CoordSpec read_coordinate(const Map& parent, const std::string& name, Quantity q
   Hints hints = angle ? kAngleHints : kLengthHints;
   hints.emplace_back(angle ? "force" : "torque",
                      angle ? "an angle coordinate takes a `torque` (N m)" : "a length coordinate takes a `force` (N)");
-  const Map m(p, *node, parent.key(name), {"mode", initial, rate, force, "ramps", "rate_ramps"}, hints);
+  std::vector<std::string> keys = {"mode", initial, rate, force, "ramps", "rate_ramps"};
+  if (angle) keys.push_back("limits_deg");
+  const Map m(p, *node, parent.key(name), keys, hints);
   c.mode = m.choice<CoordMode>("mode", fallback,
                                {{"free", CoordMode::Free},
                                 {"locked", CoordMode::Locked},
@@ -378,6 +380,12 @@ CoordSpec read_coordinate(const Map& parent, const std::string& name, Quantity q
   }
   if (const YAML::Node* r = m.find("rate_ramps")) {
     c.rate_ramps = read_ramps(p, *r, m.key("rate_ramps"), unit, angle ? "delta_rate_deg_per_s" : "delta_rate_m_per_s");
+  }
+  if (const YAML::Node* n = m.find("limits_deg")) {   // lo < hi: the model's check
+    const std::vector<double> limits = p.numbers(*n, m.key("limits_deg"));
+    if (limits.size() != 2) p.fail(m.key("limits_deg"), "expected [lo, hi], two numbers (degrees)");
+    c.lo = kDegree * limits[0];
+    c.hi = kDegree * limits[1];
   }
   if (c.mode == CoordMode::Ramps && c.ramps.empty() && c.rate_ramps.empty()) {
     p.fail(m.key("ramps"), "mode: ramps needs at least one ramp [t0, duration, delta] (or rate_ramps)");
@@ -708,6 +716,7 @@ YAML::Node load_document(const Parser& p, const std::string& text) {
       if (leaf == "initial") key = parent + ".initial_deg";
       if (leaf == "rate") key = parent + ".rate_deg";
       if (leaf == "force") key = parent + ".torque";
+      if (leaf == "limits") key = parent + ".limits_deg";
     }
   }
   p.fail(key, reason);

@@ -88,7 +88,8 @@ Controller::Controller(const Model& plant, const ControlDesc& desc)
     // the rule of a specified coordinate's profile, in the coordinate's range
     const Range range = plant.coords[ip].range;
     const std::string desired_key = key + (is_angle_coordinate(t.coordinate) ? ".desired_deg" : ".desired");
-    check_profile(t.desired.initial, t.desired.ramps, desired_key, key + ".ramps", range.lo, range.hi);
+    check_profile(t.desired.initial, t.desired.ramps, desired_key, key + ".ramps", range.lo, range.hi, {}, "",
+                  is_angle_coordinate(t.coordinate));   // (an angle's range: its limits, in degrees in messages)
     // the desired pitch rides the reference orbit: psi_d = theta(0) + pitch_d + n0 t (+ ramps)
     Profile p;
     const bool pitch = t.coordinate == "pitch";

@@ -54,10 +54,11 @@ Range base_range(const PlatformDesc& p);
 /// (not together with ramps) follow the same rules of time; on a bounded coordinate they must
 /// end at rest and every value reached stay in [lo, hi] (the rate is monotonic in a phase: the
 /// extremes of q are at the phases' ends and where the rate crosses zero).  Throws ModelError
-/// naming `initial_key`, `ramps_key`[i] or `rate_ramps_key`[i].
+/// naming `initial_key`, `ramps_key`[i] or `rate_ramps_key`[i]; an angle's values (`degrees`)
+/// are given in degrees, as a scene writes them.
 void check_profile(double initial, const std::vector<Ramp>& ramps, const std::string& initial_key,
                    const std::string& ramps_key, double lo, double hi, const std::vector<Ramp>& rate_ramps = {},
-                   const std::string& rate_ramps_key = "");
+                   const std::string& rate_ramps_key = "", bool degrees = false);
 
 /// "multipliers", "articulated" (or "auto"): the scene's names of Solver.
 const char* solver_name(Solver s);
@@ -81,7 +82,8 @@ struct Coordinate {
   Profile profile;    ///< specified coordinates
   double initial = 0, rate = 0;   ///< q(0) and q'(0)
   double force = 0;   ///< Actuated: constant generalized force
-  Range range;        ///< the values it may take: l and s bounded, d_x and d_y 0 off the platform
+  Range range;        ///< the values it may take: l and s bounded, d_x and d_y 0 off the platform,
+                      ///< alpha and pitch (psi_1 - theta, not q) within their limits (CoordSpec::lo, hi)
   bool specified() const { return mode == CoordMode::Locked || mode == CoordMode::Ramps; }
 };
 

@@ -2,6 +2,7 @@
 // units and radians.  Model::build() checks it and turns it into the solver's data.
 #pragma once
 
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -29,6 +30,10 @@ struct CoordSpec {
   std::vector<Ramp> ramps;     ///< Ramps only
   std::vector<Ramp> rate_ramps;   ///< Ramps only: sine ramps of the rate (delta = rate change), MODEL.md §4
   double force = 0;            ///< Actuated without a controller: constant generalized force
+  /// Limits of an angle (a scene's limits_deg, radians; pitch and alpha_k): a specified or desired
+  /// profile stays within them (Model::build, the controller), a free or actuated angle that
+  /// leaves them is a validity warning (validity.hpp).  Infinite: none.
+  double lo = -std::numeric_limits<double>::infinity(), hi = std::numeric_limits<double>::infinity();
 };
 
 struct JointDesc {
