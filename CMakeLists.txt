@@ -87,6 +87,7 @@ add_library(flexsim_simulation STATIC
   runtime/simulation/run_folder.cpp
   runtime/simulation/validity.cpp
   runtime/simulation/run_summary.cpp
+  runtime/simulation/contact.cpp
   runtime/simulation/error_estimate.cpp
   runtime/simulation/modes.cpp
   runtime/simulation/stiffness.cpp

@@ -304,6 +304,99 @@ TEST(SaturationCheck, DurationAndShareFromTheRowsOfTheClippedInput) {
 }
 
 // A run continued from its state keeps the records: the warnings of one run.
+// Issue 23: a free angle that leaves its limits_deg is a warning with its time.  A rigid unit
+// in no field turns at its initial rate: alpha = 10 deg/s t passes 44 deg at t = 4.4 s.
+TEST(LimitsCheck, AFreeAngleBeyondItsLimitsWarnsFromTheFirstRowPastThem) {
+  const auto scene = [](int hi) {
+    return parse_scene("environment: {type: ground, gravity: none}\nunits:\n"
+                       "  - slewing: {mass: 200, length: 7.5, EI: 5.5e5}\n"
+                       "    alpha: {mode: free, rate_deg: 10, limits_deg: [-90, " + std::to_string(hi) + "]}\n"
+                       "simulation: {t_end: 6, output_dt: 0.25, integrator: bdf, rtol: 1e-10}\n");
+  };
+  const std::vector<Warning> ws = run_warnings(scene(44));
+  const Warning* w = find(ws, "limits");
+  ASSERT_NE(w, nullptr);
+  EXPECT_EQ(w->subject, "alpha_1");
+  EXPECT_EQ(w->first_t, 4.5);   // the first row past 4.4 s
+  EXPECT_EQ(w->worst_t, 6);
+  EXPECT_NEAR(w->worst, 60 - 44, 1e-6);   // degrees beyond
+  EXPECT_NEAR(w->duration, 7 * 0.25, 1e-12);   // the intervals ending at the rows 4.5 .. 6 s
+  EXPECT_EQ(find(run_warnings(scene(61)), "limits"), nullptr);   // it reaches 60 deg
+}
+
+// Issue 23: a slew drove the end effector through the platform without a word.  A rigid 7.5 m
+// unit at the platform's centre, slewed from 90 deg by a sine ramp over 10 s: by 100 deg it
+// passes through the platform when alpha = 180 deg, where the ramp's share
+// tau - sin(2 pi tau) / (2 pi) is 0.9; by 89 deg it stops 7.5 sin(1 deg) = 0.131 m short.
+TEST(ContactCheck, ASlewThroughThePlatformWarnsAndANarrowMissDoesNot) {
+  const auto scene = [](double delta) {
+    return parse_scene("platform: {mass: 120000, length: 120, EI: 5.5e8, modes: 0}\nunits:\n"
+                       "  - slewing: {mass: 200, length: 7.5, EI: 5.5e5}\n"
+                       "    alpha: {initial_deg: 90, mode: ramps, ramps: [[0, 10, " + std::to_string(delta) + "]]}\n"
+                       "simulation: {t_end: 12, output_dt: 0.1, integrator: bdf, rtol: 1e-10}\n");
+  };
+  double lo = 0, hi = 1;   // tau of the crossing, by bisection
+  for (int i = 0; i < 100; ++i) {
+    const double tau = 0.5 * (lo + hi);
+    (tau - std::sin(2 * kPi * tau) / (2 * kPi) < 0.9 ? lo : hi) = tau;
+  }
+  const double t_cross = 10 * hi;
+  const std::vector<Warning> ws = run_warnings(scene(100));
+  const Warning* w = find(ws, "contact");
+  ASSERT_NE(w, nullptr);
+  EXPECT_EQ(w->subject, "platform+unit_1");
+  EXPECT_GT(w->first_t, t_cross);
+  EXPECT_LE(w->first_t, t_cross + 0.1 + 1e-9);   // the first row past the crossing
+  EXPECT_NEAR(w->worst, -7.5 * std::sin(10 * kPi / 180), 1e-6);   // through it by the tip's depth
+  EXPECT_GE(w->worst_t, 10);
+  EXPECT_NEAR(w->duration, std::round((12 - w->first_t) / 0.1 + 1) * 0.1, 1e-9);
+  // the narrow miss: no warning, and the record says how close it came
+  const Scene miss = scene(89);
+  Simulation run(miss.system, miss.control, miss.simulation);
+  ASSERT_EQ(run.run_to_end(), RunStatus::Completed);
+  EXPECT_EQ(find(run.warnings(), "contact"), nullptr);
+  for (const Warning& c : run.validity().checks()) {
+    if (c.kind == "contact") EXPECT_NEAR(c.extreme, 7.5 * std::sin(kPi / 180), 1e-6);
+  }
+  // nothing to watch on a ground arm of one or two units: no check at all
+  const Scene ground = ground_unit(15, "{initial_deg: 0, mode: locked}");
+  const Model m = Model::build(ground.system);
+  const ValidityGuards g(m, nullptr, 1, 0.1);
+  for (const Warning& c : g.checks()) EXPECT_NE(c.kind, "contact");
+}
+
+// Members apart: unit 2 (10 m) on the tip of unit 1 (7.5 m, upright on the platform) folds back by
+// alpha_2; its tip is 7.5 + 10 cos(alpha_2) above the platform, through it past 138.59 deg.
+TEST(ContactCheck, ALinkFoldedBackThroughThePlatformWarnsAndANarrowMissDoesNot) {
+  const auto scene = [](double delta) {
+    return parse_scene("platform: {mass: 120000, length: 120, EI: 5.5e8, modes: 0}\nunits:\n"
+                       "  - slewing: {mass: 200, length: 7.5, EI: 5.5e5}\n    alpha: {initial_deg: 90}\n"
+                       "  - slewing: {mass: 100, length: 10, EI: 5.5e5}\n"
+                       "    alpha: {mode: ramps, ramps: [[0, 10, " + std::to_string(delta) + "]]}\n"
+                       "simulation: {t_end: 11, output_dt: 0.1, integrator: bdf, rtol: 1e-10}\n");
+  };
+  const double crossing = std::acos(-0.75);   // alpha_2 (rad) where the tip reaches the platform
+  double lo = 0, hi = 1;
+  for (int i = 0; i < 100; ++i) {
+    const double tau = 0.5 * (lo + hi);
+    ((170 * kPi / 180) * (tau - std::sin(2 * kPi * tau) / (2 * kPi)) < crossing ? lo : hi) = tau;
+  }
+  const std::vector<Warning> ws = run_warnings(scene(170));
+  const Warning* w = find(ws, "contact");
+  ASSERT_NE(w, nullptr);
+  EXPECT_EQ(w->subject, "platform+slewing_2");
+  EXPECT_GT(w->first_t, 10 * hi);
+  EXPECT_LE(w->first_t, 10 * hi + 0.1 + 1e-9);
+  EXPECT_LT(w->worst, 0);
+  const Scene miss = scene(138);
+  Simulation run(miss.system, miss.control, miss.simulation);
+  ASSERT_EQ(run.run_to_end(), RunStatus::Completed);
+  EXPECT_EQ(find(run.warnings(), "contact"), nullptr);
+  for (const Warning& c : run.validity().checks()) {
+    if (c.kind == "contact") EXPECT_NEAR(c.extreme, 7.5 + 10 * std::cos(138 * kPi / 180), 1e-6);
+  }
+}
+
 TEST(ValidityRecords, ContinueAcrossAResume) {
   const Scene s = fig8(22.22, 8, "20");
   Simulation whole(s.system, s.control, s.simulation);

@@ -18,6 +18,7 @@ constexpr double kSlopeBound = 0.1;        // rad
 constexpr double kDeflectionBound = 0.1;   // of the length
 constexpr double kBandwidthFactor = 5;     // omega_f / omega_c
 constexpr int kControlChecks = 20;         // evaluations of the controlled configuration's modes over t_end
+constexpr double kPi = 3.14159265358979323846;
 
 std::string num(double v) {
   char b[32];
@@ -109,7 +110,7 @@ std::string Warning::json(double t_span) const {
 }
 
 ValidityGuards::ValidityGuards(const Model& m, const Controller* controller, double t_end, double output_dt)
-    : m_(m), freq_l_(m.bodies.size(), NAN), freq_(m.bodies.size(), 0), t_end_(t_end) {
+    : m_(m), contact_watch_(m), freq_l_(m.bodies.size(), NAN), freq_(m.bodies.size(), 0), t_end_(t_end) {
   const auto add = [this](const char* kind, const std::string& quantity, double bound, bool below,
                           const std::string& why) {
     Warning w;
@@ -138,6 +139,20 @@ ValidityGuards::ValidityGuards(const Model& m, const Controller* controller, dou
     deflection_ = add("deflection", "|tip deflection| / length (platform: end deflection / half length)",
                       kDeflectionBound, false, "beyond the small-deflection range of the linear kinematics: at 0.1 the dropped foreshortening is "
                       "6 % of the tip deflection");
+  }
+  if (!contact_watch_.empty()) {
+    contact_ = add("contact", "clearance (m) of members not attached to each other (< 0: through)", 0, true,
+                   "members pass through one another (the model's beams do not collide): a maneuver drove a "
+                   "link through the platform or another link");
+  }
+  for (int i = 0; i < m.n; ++i) {   // the angles with limits that the run, not a profile, moves
+    const Coordinate& c = m.coords[i];
+    const bool angle = c.kind == CoordKind::Alpha || c.kind == CoordKind::PlatformPsi;
+    if (angle && !c.specified() && (std::isfinite(c.range.lo) || std::isfinite(c.range.hi))) limit_coord_.push_back(i);
+  }
+  if (!limit_coord_.empty()) {
+    limits_ = add("limits", "degrees beyond limits_deg", 0, false,
+                  "a free or actuated angle left the limits its scene gives it (limits_deg)");
   }
   if (controller) {
     bandwidth_ = add("control_bandwidth", "omega_f / omega_c", kBandwidthFactor, true,
@@ -236,6 +251,22 @@ void ValidityGuards::at_row(Plant& plant, double t, const Controller* controller
     }
     record(slope_, t, v, who);
     record(deflection_, t, v2, who);
+  }
+  if (contact_ >= 0) {
+    contact_watch_.clearances(ws, &v);
+    record(contact_, t, v, contact_watch_.names());
+  }
+  if (limits_ >= 0) {
+    v.clear();
+    who.clear();
+    const std::vector<double>& q = plant.q();
+    for (int i : limit_coord_) {
+      const Coordinate& c = m_.coords[i];
+      const double x = c.kind == CoordKind::PlatformPsi ? q[i] - q[1] : q[i];   // pitch = psi_1 - theta
+      v.push_back(std::max(c.range.lo - x, x - c.range.hi) * (180 / kPi));
+      who.push_back(c.name);
+    }
+    record(limits_, t, v, who);
   }
   if (controller) {
     if (rows_seen_ % control_stride_ == 0 || t >= t_end_) control_check(plant, t, *controller);

@@ -33,6 +33,12 @@
 //                      Evaluated at the first row, at about 20 rows evenly spread over t_end and at
 //                      t_end.
 //   saturation         |u demanded| / u_max >= 1 for a controlled coordinate with a limit.
+//   contact            members not attached to each other that pass through one another: the
+//                      clearance of contact.hpp < 0 (the beams have no thickness; the model lets
+//                      them pass).  Only scenes with such a pair are watched (contact.hpp).
+//   limits             a free or actuated angle (pitch, alpha_k) beyond the limits_deg its scene
+//                      gives it: the degrees by which it is outside [lo, hi] > 0 (a specified
+//                      or desired profile that leaves them is refused when the scene loads).
 //   error_estimate     added by the error estimate (error_estimate.hpp) when the largest relative
 //                      difference exceeds 1 %.
 // The checks run at output rows only, on the kinematics the output row has just computed: no cost
@@ -42,6 +48,7 @@
 #include <string>
 #include <vector>
 
+#include "flexsim/contact.hpp"
 #include "flexsim/control.hpp"
 #include "flexsim/plant.hpp"
 
@@ -59,7 +66,7 @@ double first_bending_frequency(const Model& m, Workspace& ws, int body);
 bool member_stiffened(const Model& m, int body);
 
 struct Warning {
-  std::string kind;       ///< spin | slope | deflection | control_bandwidth | saturation | error_estimate
+  std::string kind;       ///< spin | slope | deflection | control_bandwidth | saturation | contact | limits | error_estimate
   std::string subject;    ///< where the worst value was: platform, unit_k, a controlled coordinate, a CSV column
   std::vector<std::string> subjects;   ///< every member or coordinate at which the check held
   std::string quantity;   ///< what `worst` and `bound` measure
@@ -106,8 +113,11 @@ class ValidityGuards {
   void control_check(Plant& plant, double t, const Controller& c);
 
   const Model& m_;
+  ContactWatch contact_watch_;
+  int contact_ = -1;
   std::vector<Warning> checks_;
-  int spin_ = -1, slope_ = -1, deflection_ = -1, bandwidth_ = -1, saturation_ = -1;   // in checks_, -1: none
+  int spin_ = -1, slope_ = -1, deflection_ = -1, bandwidth_ = -1, saturation_ = -1, limits_ = -1;   // in checks_, -1: none
+  std::vector<int> limit_coord_;   // the coordinates the limits check watches
   std::vector<int> spin_body_, flex_body_;   // the bodies the spin and the slope/deflection checks watch
   std::vector<int> saturation_target_;
   std::vector<double> freq_l_, freq_;   // per body: the length of the cached omega_1

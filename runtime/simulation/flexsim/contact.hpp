@@ -1,0 +1,55 @@
+// Contact between the members of the planar system: the validity check `contact` (validity.hpp,
+// docs/outputs.md).  The beams (platform, slewing and deployable segments, MODEL.md §1) are
+// lines without thickness, drawn by the run's own geometry (geometry.hpp): kPoints points a beam
+// when members apart are watched, its ends only for unit 1 on the platform alone:
+//
+//   apart members      (not attached to each other: the platform and unit k >= 2, unit j and
+//                      unit k >= j + 2): their polylines' clearance, the least distance between
+//                      their segments; two crossing segments give minus the least distance from
+//                      an end of one to the other (how far they are through each other).
+//   unit 1 on the      its tip's signed distance from the platform's chord, positive on the side
+//   platform           the tip starts on, while its foot on the chord lies within the platform's
+//                      ends (else the distance to the chord): a slew that drives the link through
+//                      the platform turns it negative.  (Its root is on the platform, so the
+//                      polylines always touch there.)
+// A unit and the next one share a joint: a link folding back over its parent is the joint angle's
+// limit (limits_deg), not watched here.  A scene with no such pair (a ground arm of one or two
+// units) watches nothing and pays nothing.
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "flexsim/geometry.hpp"
+
+namespace flexsim {
+
+class ContactWatch {
+ public:
+  static constexpr int kPoints = 5;   ///< points per beam of a pair apart: a deflected beam's polyline
+
+  explicit ContactWatch(const Model& m);
+  bool empty() const { return names_.empty(); }
+  /// The watched pairs' names ("platform+slewing_2", "platform+unit_1"), in the order of clearances().
+  const std::vector<std::string>& names() const { return names_; }
+  /// Every watched pair's clearance (m; < 0: through each other) at the kinematics in `ws`.  The
+  /// first call fixes unit 1's side of the platform.  Pairs are measured closest bounding box
+  /// first; one whose boxes are apart and farther than the least clearance so far gets the
+  /// boxes' distance, a lower bound of its clearance (> 0, and not the least): the check's record
+  /// (what held, the least value) is that of every clearance measured.
+  void clearances(const Workspace& ws, std::vector<double>* value);
+
+ private:
+  const Model& m_;
+  std::vector<Member> members_;              // the beams watched
+  std::vector<int> first_;                   // each member's first point in xy_
+  std::vector<std::pair<int, int>> pairs_;   // members apart
+  std::vector<std::string> names_;
+  int platform_ = -1, tip_ = -1;             // unit 1 on a platform: the platform's member, unit 1's tip point
+  double side_ = 0;                          // +-1: the side of the chord unit 1's tip starts on; 0: not yet
+  std::vector<double> xy_, box_, gap_;       // points; per member x_lo, x_hi, y_lo, y_hi; per pair the boxes' gap
+  std::vector<int> order_;
+};
+
+}  // namespace flexsim
