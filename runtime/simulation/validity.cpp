@@ -253,8 +253,8 @@ void ValidityGuards::at_row(Plant& plant, double t, const Controller* controller
     record(deflection_, t, v2, who);
   }
   if (contact_ >= 0) {
-    contact_watch_.clearances(ws, &v);
-    record(contact_, t, v, contact_watch_.names());
+    contact_watch_.clearances(ws, &v, &who);
+    record(contact_, t, v, who);
   }
   if (limits_ >= 0) {
     v.clear();

@@ -14,7 +14,8 @@
 //                      polylines always touch there.)
 // A unit and the next one share a joint: a link folding back over its parent is the joint angle's
 // limit (limits_deg), not watched here.  A scene with no such pair (a ground arm of one or two
-// units) watches nothing and pays nothing.
+// units) watches nothing and pays nothing; pairs whose bounding boxes are apart by more than
+// kNear times the longest beam are not measured (their closest approach is not recorded).
 #pragma once
 
 #include <string>
@@ -27,29 +28,28 @@ namespace flexsim {
 
 class ContactWatch {
  public:
-  static constexpr int kPoints = 5;   ///< points per beam of a pair apart: a deflected beam's polyline
+  static constexpr int kPoints = 5;          ///< points per beam of a pair apart: a deflected beam's polyline
+  static constexpr double kNear = 0.1;       ///< pairs measured: bounding boxes within kNear of the longest beam
 
   explicit ContactWatch(const Model& m);
-  bool empty() const { return names_.empty(); }
-  /// The watched pairs' names ("platform+slewing_2", "platform+unit_1"), in the order of clearances().
-  const std::vector<std::string>& names() const { return names_; }
-  /// Every watched pair's clearance (m; < 0: through each other) at the kinematics in `ws`.  The
-  /// first call fixes unit 1's side of the platform.  Pairs are measured closest bounding box
-  /// first; one whose boxes are apart and farther than the least clearance so far gets the
-  /// boxes' distance, a lower bound of its clearance (> 0, and not the least): the check's record
-  /// (what held, the least value) is that of every clearance measured.
-  void clearances(const Workspace& ws, std::vector<double>* value);
+  bool empty() const { return !apart_ && tip_ < 0; }
+  /// The clearance (m; < 0: through each other) of every pair apart whose bounding boxes come
+  /// within kNear times the longest beam (found by sweeping the boxes along x: no cost per pair
+  /// of a long arm), and of unit 1 on the platform, with their names ("platform+slewing_2",
+  /// "platform+unit_1"), at the kinematics in `ws`.  No pair near: one value, +infinity, named
+  /// "".  The first call fixes unit 1's side of the platform and the nearness.
+  void clearances(const Workspace& ws, std::vector<double>* value, std::vector<std::string>* name);
 
  private:
   const Model& m_;
-  std::vector<Member> members_;              // the beams watched
-  std::vector<int> first_;                   // each member's first point in xy_
-  std::vector<std::pair<int, int>> pairs_;   // members apart
-  std::vector<std::string> names_;
-  int platform_ = -1, tip_ = -1;             // unit 1 on a platform: the platform's member, unit 1's tip point
-  double side_ = 0;                          // +-1: the side of the chord unit 1's tip starts on; 0: not yet
-  std::vector<double> xy_, box_, gap_;       // points; per member x_lo, x_hi, y_lo, y_hi; per pair the boxes' gap
-  std::vector<int> order_;
+  std::vector<Member> members_;   // the beams watched
+  std::vector<int> first_;        // each member's first point in xy_
+  bool apart_ = false;            // some members are apart
+  int platform_ = -1, tip_ = -1;  // unit 1 on a platform: the platform's member, unit 1's tip point
+  double side_ = 0;               // +-1: the side of the chord unit 1's tip starts on; 0: not yet
+  double near_ = -1;              // kNear times the longest beam (-1: not yet)
+  std::vector<double> xy_, box_;  // points; per member x_lo, x_hi, y_lo, y_hi
+  std::vector<int> by_x_;         // the members by x_lo
 };
 
 }  // namespace flexsim
