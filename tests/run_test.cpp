@@ -155,7 +155,7 @@ TEST(RunSession, DescriptionsAreCheckedWithoutTheSceneParser) {
     Simulation sim(s.system, ctl, s.simulation);
     ADD_FAILURE() << "built";
   } catch (const ModelError& e) {
-    EXPECT_EQ(std::string(e.what()), "control.coordinates.length_1.desired: initial value 40 outside [7.5, 15]");
+    EXPECT_EQ(std::string(e.what()), "control.coordinates.length_1.desired: desired value 40 outside [7.5, 15]");
   }
 }
 
