@@ -74,6 +74,15 @@ ContactWatch::ContactWatch(const Model& m) : m_(m), members_(beams(m, 2)) {
     by_x_.push_back(static_cast<int>(i));
   }
   if (platform_ < 0) tip_ = -1;   // a ground arm: unit 1's root is the fixed ground point
+  for (const Body& b : m.bodies) {   // the nearness: kNear of the longest beam (segment lengths)
+    near_ = std::max({near_, kNear * b.params.slewing.L, b.kernel->telescopic ? kNear * b.params.deployable.L : 0.0});
+  }
+  // the side unit 1 starts on: its direction (cos alpha_1, sin alpha_1) in the platform's frame
+  // against the platform's axis (its points run from -L_p/2 to L_p/2); along the axis, none
+  if (tip_ >= 0) {
+    const double s = std::sin(m.coords[m.find("alpha_1")].initial);
+    side_ = s > 0 ? 1 : s < 0 ? -1 : 0;
+  }
 }
 
 void ContactWatch::clearances(const Workspace& ws, std::vector<double>* value, std::vector<std::string>* name) {
@@ -90,14 +99,6 @@ void ContactWatch::clearances(const Workspace& ws, std::vector<double>* value, s
         b[0] = std::min(b[0], xy_[2 * p]), b[1] = std::max(b[1], xy_[2 * p]);
         b[2] = std::min(b[2], xy_[2 * p + 1]), b[3] = std::max(b[3], xy_[2 * p + 1]);
       }
-    }
-    if (near_ < 0) {   // the nearness, once: kNear of the longest beam, end to end, at the first call
-      double longest = 0;
-      for (std::size_t i = 0; i < members_.size(); ++i) {
-        const P d = point(first_[i] + members_[i].points - 1) - point(first_[i]);
-        longest = std::max(longest, std::sqrt(dot(d, d)));
-      }
-      near_ = kNear * longest;
     }
     std::sort(by_x_.begin(), by_x_.end(), [this](int a, int b) { return box_[4 * a] < box_[4 * b]; });
     for (std::size_t a = 0; a < by_x_.size(); ++a) {   // sweep: the boxes that start before this one ends
@@ -124,12 +125,11 @@ void ContactWatch::clearances(const Workspace& ws, std::vector<double>* value, s
     const P a = point(first_[platform_]), b = point(first_[platform_] + members_[platform_].points - 1), tip = point(tip_);
     const P ab = b - a;
     const double u = dot(tip - a, ab) / dot(ab, ab), d = cross(ab, tip - a) / std::sqrt(dot(ab, ab));
-    if (side_ == 0 && d != 0) side_ = d > 0 ? 1 : -1;
     value->push_back(u >= 0 && u <= 1 && side_ != 0 ? side_ * d : point_segment(tip, a, b));
     name->push_back("platform+unit_1");
   }
-  if (value->empty()) {
-    value->push_back(INFINITY);
+  if (value->empty()) {   // no pair near: the nearness bounds every clearance from below (finite: state.txt reads it back)
+    value->push_back(near_);
     name->push_back("");
   }
 }

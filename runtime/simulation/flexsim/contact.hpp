@@ -8,7 +8,8 @@
 //                      their segments; two crossing segments give minus the least distance from
 //                      an end of one to the other (how far they are through each other).
 //   unit 1 on the      its tip's signed distance from the platform's chord, positive on the side
-//   platform           the tip starts on, while its foot on the chord lies within the platform's
+//   platform           the unit starts on (of sin alpha_1(0): a continued run keeps it; a unit
+//                      that starts along the platform has none), while its foot on the chord lies within the platform's
 //                      ends (else the distance to the chord): a slew that drives the link through
 //                      the platform turns it negative.  (Its root is on the platform, so the
 //                      polylines always touch there.)
@@ -36,8 +37,8 @@ class ContactWatch {
   /// The clearance (m; < 0: through each other) of every pair apart whose bounding boxes come
   /// within kNear times the longest beam (found by sweeping the boxes along x: no cost per pair
   /// of a long arm), and of unit 1 on the platform, with their names ("platform+slewing_2",
-  /// "platform+unit_1"), at the kinematics in `ws`.  No pair near: one value, +infinity, named
-  /// "".  The first call fixes unit 1's side of the platform and the nearness.
+  /// "platform+unit_1"), at the kinematics in `ws`.  No pair near: one value, the nearness (a
+  /// lower bound of every clearance), named "".
   void clearances(const Workspace& ws, std::vector<double>* value, std::vector<std::string>* name);
 
  private:
@@ -46,8 +47,8 @@ class ContactWatch {
   std::vector<int> first_;        // each member's first point in xy_
   bool apart_ = false;            // some members are apart
   int platform_ = -1, tip_ = -1;  // unit 1 on a platform: the platform's member, unit 1's tip point
-  double side_ = 0;               // +-1: the side of the chord unit 1's tip starts on; 0: not yet
-  double near_ = -1;              // kNear times the longest beam (-1: not yet)
+  double side_ = 0;               // +-1: the side of the chord unit 1 starts on (sin alpha_1(0)); 0: none
+  double near_ = 0;               // kNear times the longest segment (the platform's, L_s, L_d)
   std::vector<double> xy_, box_;  // points; per member x_lo, x_hi, y_lo, y_hi
   std::vector<int> by_x_;         // the members by x_lo
 };
