@@ -335,10 +335,12 @@ TEST(ContactCheck, ASlewThroughThePlatformWarnsAndANarrowMissDoesNot) {
                        "    alpha: {initial_deg: 90, mode: ramps, ramps: [[0, 10, " + std::to_string(delta) + "]]}\n"
                        "simulation: {t_end: 12, output_dt: 0.1, integrator: bdf, rtol: 1e-10}\n");
   };
+  // through by more than the touch, 1e-3 of the platform's 120 m: alpha = 180 deg + asin(0.12 / 7.5)
+  const double touch = ContactWatch::kTouch * 120, through = (kPi + std::asin(touch / 7.5) - kPi / 2) / (100 * kPi / 180);
   double lo = 0, hi = 1;   // tau of the crossing, by bisection
   for (int i = 0; i < 100; ++i) {
     const double tau = 0.5 * (lo + hi);
-    (tau - std::sin(2 * kPi * tau) / (2 * kPi) < 0.9 ? lo : hi) = tau;
+    (tau - std::sin(2 * kPi * tau) / (2 * kPi) < through ? lo : hi) = tau;
   }
   const double t_cross = 10 * hi;
   const std::vector<Warning> ws = run_warnings(scene(100));
@@ -366,7 +368,9 @@ TEST(ContactCheck, ASlewThroughThePlatformWarnsAndANarrowMissDoesNot) {
 }
 
 // Members apart: unit 2 (10 m) on the tip of unit 1 (7.5 m, upright on the platform) folds back by
-// alpha_2; its tip is 7.5 + 10 cos(alpha_2) above the platform, through it past 138.59 deg.
+// alpha_2; its tip is 7.5 + 10 cos(alpha_2) above the platform, through it past 138.59 deg, and
+// by more than the touch (0.12 m) past acos(-0.762).  (The polylines' depth is the least an end
+// of their crossing segments must move to uncross them: near the crossing, the tip's.)
 TEST(ContactCheck, ALinkFoldedBackThroughThePlatformWarnsAndANarrowMissDoesNot) {
   const auto scene = [](double delta) {
     return parse_scene("platform: {mass: 120000, length: 120, EI: 5.5e8, modes: 0}\nunits:\n"
@@ -375,19 +379,21 @@ TEST(ContactCheck, ALinkFoldedBackThroughThePlatformWarnsAndANarrowMissDoesNot) 
                        "    alpha: {mode: ramps, ramps: [[0, 10, " + std::to_string(delta) + "]]}\n"
                        "simulation: {t_end: 11, output_dt: 0.1, integrator: bdf, rtol: 1e-10}\n");
   };
-  const double crossing = std::acos(-0.75);   // alpha_2 (rad) where the tip reaches the platform
+  const double crossing = std::acos(-(7.5 + ContactWatch::kTouch * 120) / 10);   // alpha_2 (rad): the tip 0.12 m through
   double lo = 0, hi = 1;
   for (int i = 0; i < 100; ++i) {
     const double tau = 0.5 * (lo + hi);
-    ((170 * kPi / 180) * (tau - std::sin(2 * kPi * tau) / (2 * kPi)) < crossing ? lo : hi) = tau;
+    ((160 * kPi / 180) * (tau - std::sin(2 * kPi * tau) / (2 * kPi)) < crossing ? lo : hi) = tau;
   }
-  const std::vector<Warning> ws = run_warnings(scene(170));
+  const std::vector<Warning> ws = run_warnings(scene(160));
   const Warning* w = find(ws, "contact");
   ASSERT_NE(w, nullptr);
   EXPECT_EQ(w->subject, "platform+slewing_2");
+  // through by at most the tip's 1.90 m (the least an end must move: here the platform's point at x = 0)
+  EXPECT_LT(w->worst, -ContactWatch::kTouch * 120);
+  EXPECT_GE(w->worst, 7.5 + 10 * std::cos(160 * kPi / 180) - 1e-9);
   EXPECT_GT(w->first_t, 10 * hi);
   EXPECT_LE(w->first_t, 10 * hi + 0.1 + 1e-9);
-  EXPECT_LT(w->worst, 0);
   const Scene miss = scene(138);
   Simulation run(miss.system, miss.control, miss.simulation);
   ASSERT_EQ(run.run_to_end(), RunStatus::Completed);

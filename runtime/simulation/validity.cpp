@@ -141,7 +141,8 @@ ValidityGuards::ValidityGuards(const Model& m, const Controller* controller, dou
                       "6 % of the tip deflection");
   }
   if (!contact_watch_.empty()) {
-    contact_ = add("contact", "clearance (m) of members not attached to each other (< 0: through)", 0, true,
+    contact_ = add("contact", "clearance (m) of members not attached to each other (< 0: through)",
+                   -contact_watch_.touch(), true,
                    "members pass through one another (the model's beams do not collide): a maneuver drove a "
                    "link through the platform or another link");
   }

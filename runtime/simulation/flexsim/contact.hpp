@@ -31,9 +31,15 @@ class ContactWatch {
  public:
   static constexpr int kPoints = 5;          ///< points per beam of a pair apart: a deflected beam's polyline
   static constexpr double kNear = 0.1;       ///< pairs measured: bounding boxes within kNear of the longest beam
+  /// Members within kTouch of the longest beam through each other touch: the check warns below
+  /// minus that (beams have no thickness; a paper maneuver, case 4, brings the end effector to the
+  /// platform, 1.7 cm through it as the links bend, and starts with unit 2's root on it).
+  static constexpr double kTouch = 1e-3;
 
   explicit ContactWatch(const Model& m);
   bool empty() const { return !apart_ && tip_ < 0; }
+  /// kTouch times the longest segment (m): a clearance below minus this is through.
+  double touch() const { return kTouch / kNear * near_; }
   /// The clearance (m; < 0: through each other) of every pair apart whose bounding boxes come
   /// within kNear times the longest beam (found by sweeping the boxes along x: no cost per pair
   /// of a long arm), and of unit 1 on the platform, with their names ("platform+slewing_2",
