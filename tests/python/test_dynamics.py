@@ -13,7 +13,8 @@ SCENES = [scene_path("case1.yaml"), scene_path("fig8.yaml"), scene_path("cantile
 def cli_accel(path):
     out = {}
     for line in cli("accel", path).stdout.splitlines():
-        name, value = line.split()
+        name, value, unit = line.split()   # NAME VALUE UNIT (rad/s^2 for the angles, m/s^2 otherwise)
+        assert unit in ("rad/s^2", "m/s^2"), line
         out[name] = float(value)
     return out
 
