@@ -70,7 +70,8 @@ ContactWatch::ContactWatch(const Model& m) : m_(m), members_(beams(m, 2)) {
   box_.assign(4 * members_.size(), 0.0);
   for (std::size_t i = 0; i < members_.size(); ++i) {
     if (members_[i].kind == MemberKind::Platform) platform_ = static_cast<int>(i);
-    if (members_[i].unit == 0) tip_ = first_[i] + members_[i].points - 1;   // the deployable segment's, after the slewing one's
+    // unit 1's tip: the last point of its last beam (the deployable segment follows the slewing one)
+    if (members_[i].unit == 0) tip_ = first_[i] + members_[i].points - 1;
     by_x_.push_back(static_cast<int>(i));
   }
   if (platform_ < 0) tip_ = -1;   // a ground arm: unit 1's root is the fixed ground point
@@ -122,13 +123,14 @@ void ContactWatch::clearances(const Workspace& ws, std::vector<double>* value, s
     }
   }
   if (tip_ >= 0) {
-    const P a = point(first_[platform_]), b = point(first_[platform_] + members_[platform_].points - 1), tip = point(tip_);
+    const P a = point(first_[platform_]), b = point(first_[platform_] + members_[platform_].points - 1);
+    const P tip = point(tip_);
     const P ab = b - a;
     const double u = dot(tip - a, ab) / dot(ab, ab), d = cross(ab, tip - a) / std::sqrt(dot(ab, ab));
     value->push_back(u >= 0 && u <= 1 && side_ != 0 ? side_ * d : point_segment(tip, a, b));
     name->push_back("platform+unit_1");
   }
-  if (value->empty()) {   // no pair near: the nearness bounds every clearance from below (finite: state.txt reads it back)
+  if (value->empty()) {   // no pair near: the nearness bounds every clearance (finite: state.txt reads it back)
     value->push_back(near_);
     name->push_back("");
   }
