@@ -124,6 +124,20 @@ TEST(RunSummary, AControlledRunsSummaryIsItsRowsAndGoesToRunJson) {
   EXPECT_NE(f->json().find("\"settling_time_s\""), std::string::npos);
 }
 
+// A continued run summarises the rows it computes itself, and says from when (from_t).
+TEST(RunSummary, AContinuedRunSummarisesItsOwnRowsFromFromT) {
+  const Scene s = load_scene((fs::path(FLEXSIM_SOURCE_DIR) / "tests" / "scenes" / "good" / "controlled.yaml").string());
+  Simulation first(s.system, s.control, s.simulation);
+  ASSERT_EQ(first.advance(30), RunStatus::Running);
+  Simulation rest(s.system, s.control, s.simulation);
+  rest.resume(first.run_state());
+  ASSERT_EQ(rest.run_to_end(), RunStatus::Completed);
+  ASSERT_NE(rest.summary(), nullptr);
+  EXPECT_EQ(rest.summary()->from_t(), rest.rows().front()[0]);
+  EXPECT_GT(rest.summary()->from_t(), 30 - 1e-9);
+  EXPECT_NE(rest.summary()->json().find("\"from_t\": " + json_number(rest.rows().front()[0])), std::string::npos);
+}
+
 // Issue 23: a scene that starts at rest in no field has E0 = 0, and energy_var_pct, the change
 // against the largest change so far, read 100 % as soon as a slew put energy in.
 TEST(EnergyVariation, IsNaNWhereE0IsNotTheEnergyScaleAndThePapersMeasureOnAnOrbit) {
