@@ -117,6 +117,7 @@ add_library(flexsim_analysis STATIC
   runtime/analysis/linearize.cpp
   runtime/analysis/modes.cpp
   runtime/analysis/validity.cpp
+  runtime/analysis/contact.cpp
 )
 target_include_directories(flexsim_analysis PUBLIC runtime/analysis)
 target_link_libraries(flexsim_analysis PUBLIC flexsim_plant flexsim_io)
@@ -125,6 +126,7 @@ flexsim_runtime_options(flexsim_analysis)
 add_library(flexsim_run STATIC
   runtime/run/run.cpp
   runtime/run/run_folder.cpp
+  runtime/run/run_summary.cpp
   runtime/run/error_estimate.cpp
   runtime/run/work_precision.cpp
 )
@@ -165,7 +167,7 @@ if(FLEXSIM_BUILD_TESTS)
                    physics:flexsim_simulation
                    control:flexsim_simulation integrator:flexsim_simulation run:flexsim_scene scene:flexsim_scene
                    cli:flexsim_scene lifecycle:flexsim_scene validity:flexsim_scene geometry:flexsim_scene
-                   stiffness:flexsim_scene stiffening:flexsim_scene)
+                   stiffness:flexsim_scene stiffening:flexsim_scene run_summary:flexsim_scene)
     string(REPLACE ":" ";" name_lib ${name_lib})
     list(GET name_lib 0 name)
     list(GET name_lib 1 lib)
@@ -182,6 +184,7 @@ if(FLEXSIM_BUILD_TESTS)
   target_compile_definitions(validity_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_compile_definitions(stiffness_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_compile_definitions(stiffening_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  target_compile_definitions(run_summary_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_compile_definitions(cli_test PRIVATE FLEXSIM_BINARY="$<TARGET_FILE:flexsim>"
                                              FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   add_dependencies(cli_test flexsim)
