@@ -280,3 +280,7 @@ if(FLEXSIM_BUILD_FUZZ)
                          -fno-omit-frame-pointer -Wall -Wextra)
   target_link_options(scene_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
 endif()
+
+# ---- installed like a library: the install tree and its CMake package (cmake/install.cmake);
+# the Debian package (cmake/package.cmake, make deb); docs/install.md ---------------------------
+include(cmake/install.cmake)

@@ -9,6 +9,8 @@
 #   make bench      the benchmarks (bench/)
 #   make generate   regenerate generated/ (MODES=0-4 LONG=0-1 by default)
 #   make spinup     the spin-up beam with and without geometric stiffening (docs/accuracy.md)
+#   make install    install into PREFIX (default /usr/local): the command, the libraries, their
+#                   headers and CMake package, the Python package, the man page (docs/install.md)
 
 MODES ?= 0-4
 LONG ?= 0-1
@@ -23,7 +25,7 @@ DEBS := build-essential cmake libeigen3-dev libsundials-dev libyaml-cpp-dev libg
         python3-dask python3-distributed python3-yaml \
         chromium ffmpeg
 
-.PHONY: all deps build test sanitize bench generate demo cases stress wp fuzz clean figures-motion spinup
+.PHONY: all deps build install test sanitize bench generate demo cases stress wp fuzz clean figures-motion spinup
 
 all: build
 
@@ -39,6 +41,12 @@ $(BUILD)/Makefile: CMakeLists.txt generated/sources.cmake
 
 build: deps $(BUILD)/Makefile
 	cmake --build $(BUILD) -j $(JOBS)
+
+# PREFIX/bin/flexsim, lib/, include/flexsim/, lib/cmake/flexsim/, lib/python3/dist-packages/flexsim/,
+# share/flexsim/, share/man/ (cmake/install.cmake)
+PREFIX ?= /usr/local
+install: build
+	cmake --install $(BUILD) --prefix $(PREFIX)
 
 # every test but the full regeneration of generated/ (label `full`: `cd build && ctest -L full`)
 test: build

@@ -643,13 +643,15 @@ int cmd_run(const Args& a) {
 
 /// `flexsim sweep ...` is the Python module's (a study drives Dask), and so is `flexsim animate ...`
 /// (matplotlib): replaces this process by `/usr/bin/python3 -m flexsim sweep|animate ...` with the package next to this executable
-/// (build/python) first on PYTHONPATH, so its exit status and signals are the sweep's own.
+/// (build/python) or, installed, the one at FLEXSIM_PYTHONDIR_FROM_BIN from it (cmake/install.cmake) first on
+/// PYTHONPATH, so its exit status and signals are the sweep's own.
 /// argv[0] is the full path: Python takes sys.executable from it, and Dask starts its worker
 /// processes with sys.executable.
 int exec_python(int argc, char** argv) {
   std::error_code ec;
   const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  std::string path = (exe.parent_path() / "python").string();
+  std::string path = (exe.parent_path() / "python").string() + ":" +
+                     (exe.parent_path() / FLEXSIM_PYTHONDIR_FROM_BIN).lexically_normal().string();
   if (const char* old = std::getenv("PYTHONPATH"); old != nullptr && *old != '\0') path += std::string(":") + old;
   setenv("PYTHONPATH", path.c_str(), 1);
   std::vector<char*> args = {const_cast<char*>("/usr/bin/python3"), const_cast<char*>("-m"), const_cast<char*>("flexsim")};
