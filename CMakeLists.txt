@@ -284,3 +284,4 @@ endif()
 # ---- installed like a library: the install tree and its CMake package (cmake/install.cmake);
 # the Debian package (cmake/package.cmake, make deb); docs/install.md ---------------------------
 include(cmake/install.cmake)
+include(cmake/package.cmake)

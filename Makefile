@@ -11,6 +11,7 @@
 #   make spinup     the spin-up beam with and without geometric stiffening (docs/accuracy.md)
 #   make install    install into PREFIX (default /usr/local): the command, the libraries, their
 #                   headers and CMake package, the Python package, the man page (docs/install.md)
+#   make deb        the same as a Debian package, $(BUILD)/flexsim_VERSION_ARCH.deb (apt-get install ./...)
 
 MODES ?= 0-4
 LONG ?= 0-1
@@ -25,7 +26,7 @@ DEBS := build-essential cmake libeigen3-dev libsundials-dev libyaml-cpp-dev libg
         python3-dask python3-distributed python3-yaml \
         chromium ffmpeg
 
-.PHONY: all deps build install test sanitize bench generate demo cases stress wp fuzz clean figures-motion spinup
+.PHONY: all deps build install deb test sanitize bench generate demo cases stress wp fuzz clean figures-motion spinup
 
 all: build
 
@@ -47,6 +48,10 @@ build: deps $(BUILD)/Makefile
 PREFIX ?= /usr/local
 install: build
 	cmake --install $(BUILD) --prefix $(PREFIX)
+
+# $(BUILD)/flexsim_VERSION_ARCH.deb: the install tree under /usr (CPack, cmake/package.cmake)
+deb: build
+	cd $(BUILD) && cpack
 
 # every test but the full regeneration of generated/ (label `full`: `cd build && ctest -L full`)
 test: build
