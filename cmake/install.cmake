@@ -102,4 +102,9 @@ if(FLEXSIM_BUILD_TESTS AND FLEXSIM_BUILD_PYTHON AND NOT FLEXSIM_SANITIZE)
   add_test(NAME install_tree
            COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/install_tree.py ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
   set_tests_properties(install_tree PROPERTIES TIMEOUT 120)
+  # ctest pip_venv (tests/pip_venv.py): pip install --no-index --no-build-isolation of the source
+  # into a temporary venv (setup.py builds the module in this build tree: nothing is compiled again)
+  add_test(NAME pip_venv
+           COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/pip_venv.py ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
+  set_tests_properties(pip_venv PROPERTIES TIMEOUT 120)
 endif()
