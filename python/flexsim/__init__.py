@@ -9,6 +9,17 @@ The C++ core does the work; this package is its Python face (docs/python.md)::
     res.t, res["tip_defl_1"]
 """
 
+import sys
+
+try:
+    import numpy  # noqa: F401  (the package and its binding need it)
+except ImportError:
+    _message = (f"flexsim needs numpy, which this Python ({sys.executable}) does not have: use Debian's "
+                "/usr/bin/python3 (numpy from python3-numpy, make deps) or a venv made from it with --system-site-packages")
+    if hasattr(sys, "ps1"):   # an interactive session: an ImportError, which leaves the session running
+        raise ImportError(_message) from None
+    raise SystemExit(_message)   # a script or python -c: this one line on stderr, not a traceback
+
 from .errors import FlexsimError, FlexsimWarning, FolderError, SceneError, SolverError  # noqa: F401  (first: _core uses them)
 from . import _core
 from .scene import Scene  # noqa: F401
