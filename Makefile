@@ -107,7 +107,7 @@ wp: build
 	  $(PYTHON) tools/plot_wp.py out/wp/$$1 || exit 1; done
 
 clean:
-	rm -rf $(BUILD) build-asan
+	rm -rf $(BUILD) build-asan build-pip
 
 # flexsim against MuJoCo 2.2 and Simbody 3.7 on the same rigid chain (bench/peers_bench.cpp), in
 # its own build folder.  Installs the two engines' Debian packages if they are missing.
