@@ -24,31 +24,31 @@ set(FLEXSIM_INSTALL_CMAKEDIR "${CMAKE_INSTALL_LIBDIR}/cmake/flexsim")
 # the libraries and the name each has in the package (flexsim::<name>)
 set(FLEXSIM_INSTALLED_LIBRARIES generated dynamics io plant integration analysis run simulation scene)
 
-# Each room's headers are under its own include root (runtime/ROOM/flexsim/) so that the build
-# refuses an include against the layers; installed they share include/flexsim/, which needs their
-# file names to be unique across the rooms: checked here, at configure time.
-set(_flexsim_header_roots generated/include runtime/dynamics runtime/io runtime/plant runtime/integration
-    runtime/analysis runtime/run runtime/scene)
-set(_flexsim_header_names)
-foreach(root IN LISTS _flexsim_header_roots)
-  file(GLOB headers CONFIGURE_DEPENDS RELATIVE ${CMAKE_SOURCE_DIR}/${root}/flexsim ${CMAKE_SOURCE_DIR}/${root}/flexsim/*.hpp)
-  foreach(h IN LISTS headers)
-    if(h IN_LIST _flexsim_header_names)
-      message(FATAL_ERROR "${root}/flexsim/${h}: a header of that name is in another room; "
-                          "installed, all share include/flexsim/ (cmake/install.cmake)")
-    endif()
-    list(APPEND _flexsim_header_names ${h})
-  endforeach()
-  install(DIRECTORY ${root}/flexsim DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")
-endforeach()
-
-# In the build tree every library's include root is its source folder; installed, it is include/.
+# Each library's headers are under its own include root (runtime/ROOM/flexsim/, generated/include/
+# flexsim/) so that the build refuses an include against the layers; installed, they share
+# include/flexsim/, which needs their file names to be unique across the roots: checked here, at
+# configure time.  In the build tree a library's include root is its source folder; installed,
+# include/.
+set(_flexsim_header_names)   # each header's name, and the root it is under
+set(_flexsim_header_roots)
 foreach(name IN LISTS FLEXSIM_INSTALLED_LIBRARIES)
-  get_target_property(dirs flexsim_${name} INTERFACE_INCLUDE_DIRECTORIES)
+  get_target_property(roots flexsim_${name} INTERFACE_INCLUDE_DIRECTORIES)
   set(interface_dirs)
-  if(dirs)
-    foreach(dir IN LISTS dirs)
-      list(APPEND interface_dirs "$<BUILD_INTERFACE:${dir}>")
+  if(roots)   # (not flexsim_simulation, which is its parts)
+    foreach(root IN LISTS roots)
+      file(GLOB headers CONFIGURE_DEPENDS RELATIVE ${root}/flexsim ${root}/flexsim/*.hpp)
+      foreach(h IN LISTS headers)
+        list(FIND _flexsim_header_names ${h} other)
+        if(other GREATER_EQUAL 0)
+          list(GET _flexsim_header_roots ${other} other_root)
+          message(FATAL_ERROR "${root}/flexsim/${h}: ${other_root}/flexsim/ has a header of that name; "
+                              "installed, both would be include/flexsim/${h} (cmake/install.cmake)")
+        endif()
+        list(APPEND _flexsim_header_names ${h})
+        list(APPEND _flexsim_header_roots ${root})
+      endforeach()
+      install(DIRECTORY ${root}/flexsim DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")
+      list(APPEND interface_dirs "$<BUILD_INTERFACE:${root}>")
     endforeach()
     list(APPEND interface_dirs "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>")
   endif()
