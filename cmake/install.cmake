@@ -80,13 +80,17 @@ if(FLEXSIM_BUILD_PYTHON)
   install(FILES ${FLEXSIM_PY_SOURCES} DESTINATION ${FLEXSIM_INSTALL_PYTHONDIR}/flexsim COMPONENT python)
 endif()
 
-# the man page: `flexsim --help` (the command table of main.cpp) in roff
-add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/flexsim.1
-                   COMMAND ${CMAKE_COMMAND} -DFLEXSIM=$<TARGET_FILE:flexsim> -DVERSION=${PROJECT_VERSION}
-                           -DOUT=${CMAKE_BINARY_DIR}/flexsim.1 -P ${CMAKE_SOURCE_DIR}/cmake/manpage.cmake
-                   DEPENDS flexsim ${CMAKE_SOURCE_DIR}/cmake/manpage.cmake)
-add_custom_target(flexsim_manpage ALL DEPENDS ${CMAKE_BINARY_DIR}/flexsim.1)
-install(FILES ${CMAKE_BINARY_DIR}/flexsim.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+# the man page: `flexsim --help` (the command table of main.cpp) in roff; not in the instrumented
+# builds (make sanitize, make fuzz), which are not installed and whose executable should not run
+# in the build
+if(NOT FLEXSIM_SANITIZE AND NOT FLEXSIM_BUILD_FUZZ)
+  add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/flexsim.1
+                     COMMAND ${CMAKE_COMMAND} -DFLEXSIM=$<TARGET_FILE:flexsim> -DVERSION=${PROJECT_VERSION}
+                             -DOUT=${CMAKE_BINARY_DIR}/flexsim.1 -P ${CMAKE_SOURCE_DIR}/cmake/manpage.cmake
+                     DEPENDS flexsim ${CMAKE_SOURCE_DIR}/cmake/manpage.cmake)
+  add_custom_target(flexsim_manpage ALL DEPENDS ${CMAKE_BINARY_DIR}/flexsim.1)
+  install(FILES ${CMAKE_BINARY_DIR}/flexsim.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+endif()
 
 install(DIRECTORY scenes/ DESTINATION ${CMAKE_INSTALL_DATADIR}/flexsim/scenes FILES_MATCHING PATTERN "*.yaml")
 install(DIRECTORY examples/ DESTINATION ${CMAKE_INSTALL_DATADIR}/flexsim/examples
