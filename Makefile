@@ -9,6 +9,9 @@
 #   make bench      the benchmarks (bench/)
 #   make generate   regenerate generated/ (MODES=0-4 LONG=0-1 by default)
 #   make spinup     the spin-up beam with and without geometric stiffening (docs/accuracy.md)
+#   make install    install into PREFIX (default /usr/local): the command, the libraries, their
+#                   headers and CMake package, the Python package, the man page (docs/install.md)
+#   make deb        the same as a Debian package, $(BUILD)/flexsim_VERSION_ARCH.deb (apt-get install ./...)
 
 MODES ?= 0-4
 LONG ?= 0-1
@@ -20,10 +23,10 @@ SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 DEBS := build-essential cmake libeigen3-dev libsundials-dev libyaml-cpp-dev libgtest-dev libbenchmark-dev \
         python3 python3-sympy python3-jinja2 python3-numpy python3-matplotlib python3-mpmath python3-pytest \
         clang libclang-rt-14-dev python3-dev pybind11-dev python3-pybind11 python3-pandas python3-scipy \
-        python3-dask python3-distributed python3-yaml \
+        python3-dask python3-distributed python3-yaml python3-venv python3-setuptools python3-wheel \
         chromium ffmpeg
 
-.PHONY: all deps build test sanitize bench generate demo cases stress wp fuzz clean figures-motion spinup
+.PHONY: all deps build install deb test sanitize bench generate demo cases stress wp fuzz clean figures-motion spinup
 
 all: build
 
@@ -39,6 +42,16 @@ $(BUILD)/Makefile: CMakeLists.txt generated/sources.cmake
 
 build: deps $(BUILD)/Makefile
 	cmake --build $(BUILD) -j $(JOBS)
+
+# PREFIX/bin/flexsim, lib/, include/flexsim/, lib/cmake/flexsim/, lib/python3/dist-packages/flexsim/,
+# share/flexsim/, share/man/ (cmake/install.cmake)
+PREFIX ?= /usr/local
+install: build
+	cmake --install $(BUILD) --prefix $(PREFIX)
+
+# $(BUILD)/flexsim_VERSION_ARCH.deb: the install tree under /usr (CPack, cmake/package.cmake)
+deb: build
+	cd $(BUILD) && cpack
 
 # every test but the full regeneration of generated/ (label `full`: `cd build && ctest -L full`)
 test: build
@@ -94,7 +107,7 @@ wp: build
 	  $(PYTHON) tools/plot_wp.py out/wp/$$1 || exit 1; done
 
 clean:
-	rm -rf $(BUILD) build-asan
+	rm -rf $(BUILD) build-asan build-pip
 
 # flexsim against MuJoCo 2.2 and Simbody 3.7 on the same rigid chain (bench/peers_bench.cpp), in
 # its own build folder.  Installs the two engines' Debian packages if they are missing.
