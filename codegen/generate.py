@@ -2,6 +2,7 @@
 """flexsim code generator: derives the per-body kernels and writes generated/.
 
     /usr/bin/python3 codegen/generate.py --out generated [--modes 0-4] [--long 0-1] [--jobs 2]
+    /usr/bin/python3 codegen/generate.py --set unit_s6_r0_fixed --out FOLDER   (one shape set, on demand)
 
 For every transverse mode count s in --modes and longitudinal count r in --long it
 emits one C++ file per shape set (platform; fixed-length unit; telescopic unit),
@@ -22,6 +23,7 @@ import hashlib
 import json
 import multiprocessing
 import os
+import re
 import sys
 import time
 
@@ -399,6 +401,7 @@ def build_group(job):
         stiff = dict(n_integrals=n_sj, integrals=f'{set_name}_stiffening_integrals' if n_sj else None)
     for e in [meta]:
         e['stiffening'] = stiff
+    derived = time.process_time()
     for spec in specs:
         render(spec)
     # the catalogue's entries: the platform as it is, a unit with each joint (f = 0 rigid, 1 flexible)
@@ -418,7 +421,8 @@ def build_group(job):
         spec.name for spec in specs
         if spec.name != f'{set_name}_integrals' and not spec.name.startswith(f'{set_name}_stiffening')}
     return dict(file=f'{set_name}.cpp', set=set_name, kind=meta['kind'], n_core=meta['n'], specs=specs,
-                local=sorted(local), entries=entries, seconds=time.process_time() - start)
+                local=sorted(local), entries=entries, seconds=time.process_time() - start,
+                derive_seconds=derived - start, code_seconds=time.process_time() - derived)
 
 
 def _hash_text(text):
@@ -442,13 +446,52 @@ def fingerprint(command):
     return dict(command=command, tools=tools, inputs=h.hexdigest())
 
 
+def shape_set_job(name):
+    """The build_group job of a shape set's name (PlatformType.name or UnitType.name), or ValueError."""
+    m = re.fullmatch(r'(platform|unit)_s(\d+)_r(\d+)(_fixed|_tele)?', name)
+    job = m and (m[1], int(m[2]), int(m[3]), m[4] == '_tele')
+    bt = job and (PlatformType(job[1], job[2]) if job[0] == 'platform' else UnitType(job[1], job[2], job[3]))
+    if not bt or bt.name != name:
+        raise ValueError(f"{name}: not a shape set's name (platform_sS_rR, unit_sS_rR_fixed or unit_sS_rR_tele)")
+    return job
+
+
+def emit_set(name, out):
+    """One shape set alone into the folder `out`, for the runtime's on-demand kernels
+    (runtime/dynamics/kernel_provider.cpp): its kernels (NAME.cpp), their declarations
+    (kernels_internal.hpp) and its tables (ondemand.cpp), compiled against the catalogue's
+    include/flexsim/kernels.hpp.  A progress line a stage on stderr."""
+    g = build_group(shape_set_job(name))
+    print(f"flexsim kernels: {name}: derivation {g['derive_seconds']:.1f} CPU s", file=sys.stderr, flush=True)
+    start = time.process_time()
+    env = jinja2.Environment(loader=jinja2.FileSystemLoader(os.path.join(HERE, 'templates')),
+                             undefined=jinja2.StrictUndefined, trim_blocks=True, lstrip_blocks=True,
+                             keep_trailing_newline=True)
+    ctx = dict(command=f"/usr/bin/python3 codegen/generate.py --set {name} --out FOLDER", groups=[g])
+    files = {g['file']: 'kernels.cpp.jinja', 'kernels_internal.hpp': 'kernels_internal.hpp.jinja',
+             'ondemand.cpp': 'ondemand.cpp.jinja'}
+    os.makedirs(out, exist_ok=True)
+    for rel, template in files.items():
+        text = env.get_template(template).render(template=template, group=g, **ctx)
+        with open(os.path.join(out, rel), 'w', encoding='utf-8') as fh:
+            fh.write(text)
+    print(f"flexsim kernels: {name}: code {g['code_seconds'] + time.process_time() - start:.1f} CPU s "
+          f"({sum(s.ops for s in g['specs'])} operations)", file=sys.stderr, flush=True)
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument('--out', required=True, help='output folder (generated/)')
     ap.add_argument('--modes', default='0-4', help='transverse mode counts, e.g. 0-4 or 1,3')
     ap.add_argument('--long', default='0-1', help='longitudinal mode counts, e.g. 0-1')
     ap.add_argument('--jobs', type=int, default=os.cpu_count() or 1)
+    ap.add_argument('--set', help='one shape set alone (e.g. unit_s6_r0_fixed) into --out, for the on-demand kernels')
     args = ap.parse_args(argv)
+    if args.set:
+        try:
+            return emit_set(args.set, args.out)
+        except ValueError as e:
+            sys.exit(f"generate.py: --set {e}")
     modes, longs = parse_range(args.modes), parse_range(args.long)
     jobs = []
     for s in modes:
