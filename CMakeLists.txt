@@ -39,7 +39,9 @@ include(generated/sources.cmake)
 add_library(flexsim_generated STATIC ${FLEXSIM_GENERATED_SOURCES})
 target_include_directories(flexsim_generated PUBLIC generated/include)
 # -fno-tree-vectorize: see the runtime below (the 3-mode paper chain: 3150 -> 2400 ns per unit)
-target_compile_options(flexsim_generated PRIVATE -O2 -fno-tree-vectorize -Wall -Wno-unused-variable)
+# (the same flags compile the kernels built on demand, runtime/dynamics/kernel_provider.cpp)
+set(FLEXSIM_KERNEL_FLAGS -O2 -fno-tree-vectorize)
+target_compile_options(flexsim_generated PRIVATE ${FLEXSIM_KERNEL_FLAGS} -Wall -Wno-unused-variable)
 
 # ---- runtime: libraries by layer, one direction of dependency ------------------------------
 # dynamics (Eigen, the generated kernels) <- simulation (five rooms below; SUNDIALS) <- scene
@@ -68,9 +70,15 @@ add_library(flexsim_dynamics STATIC
   runtime/dynamics/dense_dynamics.cpp
   runtime/dynamics/energy.cpp
   runtime/dynamics/geometry.cpp
+  runtime/dynamics/kernel_provider.cpp
 )
 target_include_directories(flexsim_dynamics PUBLIC runtime/dynamics)
-target_link_libraries(flexsim_dynamics PUBLIC flexsim_generated Eigen3::Eigen)
+target_link_libraries(flexsim_dynamics PUBLIC flexsim_generated Eigen3::Eigen ${CMAKE_DL_LIBS})
+# where the kernels a scene needs beyond the catalogue come from (each overridable at run time,
+# flexsim/kernel_provider.hpp): the generator, the kernels' header, the compiler and its flags
+list(JOIN FLEXSIM_KERNEL_FLAGS " " FLEXSIM_KERNEL_FLAGS_TEXT)
+set_source_files_properties(runtime/dynamics/kernel_provider.cpp PROPERTIES COMPILE_DEFINITIONS
+  "FLEXSIM_KERNEL_CODEGEN_DIR=\"${CMAKE_SOURCE_DIR}/codegen\";FLEXSIM_KERNEL_INCLUDE_DIR=\"${CMAKE_SOURCE_DIR}/generated/include\";FLEXSIM_KERNEL_CXX=\"${CMAKE_CXX_COMPILER}\";FLEXSIM_KERNEL_FLAGS=\"${FLEXSIM_KERNEL_FLAGS_TEXT}\"")
 flexsim_runtime_options(flexsim_dynamics)
 # one loop over the chain's angles, vectorized; no fused multiply-adds, so that its AVX2 clone and
 # its baseline one give the same bits (cos_sin.cpp)
@@ -185,6 +193,15 @@ if(FLEXSIM_BUILD_TESTS)
   target_compile_definitions(lifecycle_test PRIVATE FLEXSIM_BINARY="$<TARGET_FILE:flexsim>"
                                                    FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   add_dependencies(lifecycle_test flexsim)
+  # kernels built on demand: one shape set beyond the catalogue built into a fresh cache, checked
+  # by kernels_test.cpp's code as the catalogue's are, and the cache's mechanics (one ctest test:
+  # its cases are known only once the shape set is built)
+  add_executable(kernels_ondemand_test tests/kernel_provider_test.cpp tests/kernels_test.cpp)
+  target_link_libraries(kernels_ondemand_test PRIVATE flexsim_dynamics GTest::gtest)
+  target_include_directories(kernels_ondemand_test PRIVATE tests)
+  target_compile_definitions(kernels_ondemand_test PRIVATE FLEXSIM_ONDEMAND_SET="unit_s6_r0_fixed")
+  add_test(NAME kernels_ondemand COMMAND kernels_ondemand_test)
+  set_tests_properties(kernels_ondemand PROPERTIES TIMEOUT 600)
   add_test(NAME layers COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/layers.py ${CMAKE_SOURCE_DIR})
   if(FLEXSIM_BUILD_PYTHON)
     # the Python module's suite (tests/python) and the example scripts (examples/), against the

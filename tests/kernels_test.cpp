@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "flexsim/kernel_provider.hpp"
 #include "flexsim/kernels.hpp"
 #include "reference_model.hpp"
 
@@ -26,6 +27,29 @@ using ref::Jet;
 using ref::Real;
 
 namespace {
+
+// The kernels under test: the catalogue's, or (kernels_ondemand_test, which compiles this file a
+// second time) those of one shape set built on demand into a fresh cache, the same checks.
+#ifdef FLEXSIM_ONDEMAND_SET
+const flexsim::kernels::KernelTables& tested() { return flexsim::kernels::load_shape_set(FLEXSIM_ONDEMAND_SET); }
+gen::Span<gen::BodyKernel> tested_bodies() { return tested().bodies; }
+gen::Span<gen::AttachKernel> tested_attachments() { return tested().attachments; }
+gen::Span<gen::StiffeningKernel> tested_stiffening() { return tested().stiffening; }
+#else
+gen::Span<gen::BodyKernel> tested_bodies() { return gen::body_kernels(); }
+gen::Span<gen::AttachKernel> tested_attachments() { return gen::attach_kernels(); }
+gen::Span<gen::StiffeningKernel> tested_stiffening() { return gen::stiffening_kernels(); }
+#endif
+
+const gen::BodyKernel* tested_body(gen::BodyKind kind, int s, int r, bool telescopic, bool flex_joint) {
+  for (const gen::BodyKernel& k : tested_bodies()) {
+    if (k.kind == kind && k.s == s && k.r == r &&
+        (kind == gen::BodyKind::Platform || (k.telescopic == telescopic && k.flex_joint == flex_joint))) {
+      return &k;
+    }
+  }
+  return nullptr;
+}
 
 constexpr double kTol = 1e-12;   // generated vs quadrature, relative
 
@@ -180,16 +204,16 @@ struct BodyCase {
 
 std::vector<BodyCase> body_cases() {
   std::vector<BodyCase> out;
-  for (int i = 0; i < static_cast<int>(gen::body_kernels().size); ++i) {
+  for (int i = 0; i < static_cast<int>(tested_bodies().size); ++i) {
     out.push_back({i, false});
-    if (gen::body_kernels().data[i].kind == gen::BodyKind::Unit) out.push_back({i, true});
+    if (tested_bodies().data[i].kind == gen::BodyKind::Unit) out.push_back({i, true});
   }
   return out;
 }
 
 class BodyKernelTest : public ::testing::TestWithParam<BodyCase> {
  protected:
-  const gen::BodyKernel& kernel() const { return gen::body_kernels().data[GetParam().index]; }
+  const gen::BodyKernel& kernel() const { return tested_bodies().data[GetParam().index]; }
   bool payload() const { return GetParam().payload; }
   /// A random stream of its own for each test and case.
   std::mt19937 stream(int test) const { return std::mt19937(test + 2 * GetParam().index + (payload() ? 1 : 0)); }
@@ -605,7 +629,7 @@ TEST_P(BodyKernelTest, ForcesAreDerivativesOfTheGeneratedEnergies) {
 }
 
 std::string body_name(const ::testing::TestParamInfo<BodyCase>& info) {
-  return std::string(gen::body_kernels().data[info.param.index].name) + (info.param.payload ? "_payload" : "");
+  return std::string(tested_bodies().data[info.param.index].name) + (info.param.payload ? "_payload" : "");
 }
 
 INSTANTIATE_TEST_SUITE_P(Catalogue, BodyKernelTest, ::testing::ValuesIn(body_cases()), body_name);
@@ -627,7 +651,7 @@ class AttachKernelTest : public ::testing::TestWithParam<int> {};
 // locked: a telescopic parent's kernel at l' = 0 (AttachKernel::locked_attach), at states with l' = 0.
 void check_attachment(const gen::AttachKernel& a, bool locked, int seed) {
   const gen::BodyKernel* bk =
-      gen::find_body_kernel(a.parent_kind, a.s, a.r, a.telescopic, a.flex_joint);
+      tested_body(a.parent_kind, a.s, a.r, a.telescopic, a.flex_joint);
   ASSERT_NE(bk, nullptr);
   std::mt19937 rng(seed);
   for (int trial = 0; trial < 4; ++trial) {
@@ -675,13 +699,13 @@ void check_attachment(const gen::AttachKernel& a, bool locked, int seed) {
 }
 
 TEST_P(AttachKernelTest, BlocksMatchJetDerivativesOfTheKinematics) {
-  check_attachment(gen::attach_kernels().data[GetParam()], false, 8000 + GetParam());
+  check_attachment(tested_attachments().data[GetParam()], false, 8000 + GetParam());
 }
 
 // The kernel of a telescopic parent at rest in l, which leaves out the terms of l' in gamma:
 // against the same jet derivatives at l' = 0.  Other parents have none.
 TEST_P(AttachKernelTest, LockedLengthBlocksMatchJetDerivativesAtRest) {
-  const gen::AttachKernel& a = gen::attach_kernels().data[GetParam()];
+  const gen::AttachKernel& a = tested_attachments().data[GetParam()];
   if (a.parent_kind == gen::BodyKind::Platform || !a.telescopic) {
     EXPECT_EQ(a.locked_attach, nullptr) << a.name;
     return;
@@ -690,10 +714,10 @@ TEST_P(AttachKernelTest, LockedLengthBlocksMatchJetDerivativesAtRest) {
   check_attachment(a, true, 8500 + GetParam());
 }
 
-std::string attach_name(const ::testing::TestParamInfo<int>& info) { return gen::attach_kernels().data[info.param].name; }
+std::string attach_name(const ::testing::TestParamInfo<int>& info) { return tested_attachments().data[info.param].name; }
 
 INSTANTIATE_TEST_SUITE_P(Catalogue, AttachKernelTest,
-                         ::testing::Range(0, static_cast<int>(gen::attach_kernels().size)), attach_name);
+                         ::testing::Range(0, static_cast<int>(tested_attachments().size)), attach_name);
 
 // ---- the foreshortening's additive kernels (MODEL.md §2a) -------------------------------------
 // Against the reference's nested quadrature of C and its bilinear form (reference_model.hpp),
@@ -708,9 +732,9 @@ struct StiffCase {
 
 std::vector<StiffCase> stiffening_cases() {
   std::vector<StiffCase> out;
-  for (int i = 0; i < static_cast<int>(gen::stiffening_kernels().size); ++i) {
+  for (int i = 0; i < static_cast<int>(tested_stiffening().size); ++i) {
     out.push_back({i, false});
-    if (gen::stiffening_kernels().data[i].kind == gen::BodyKind::Unit) out.push_back({i, true});
+    if (tested_stiffening().data[i].kind == gen::BodyKind::Unit) out.push_back({i, true});
   }
   return out;
 }
@@ -733,10 +757,10 @@ struct StiffEval {
 
 class StiffeningKernelTest : public ::testing::TestWithParam<StiffCase> {
  protected:
-  const gen::StiffeningKernel& kernel() const { return gen::stiffening_kernels().data[GetParam().index]; }
+  const gen::StiffeningKernel& kernel() const { return tested_stiffening().data[GetParam().index]; }
   const gen::BodyKernel& body() const {
     const gen::StiffeningKernel& k = kernel();
-    return *gen::find_body_kernel(k.kind, k.s, k.r, k.telescopic, k.flex_joint);
+    return *tested_body(k.kind, k.s, k.r, k.telescopic, k.flex_joint);
   }
   Case make(std::mt19937& rng, const std::array<double, 2>& flags, bool orbit = false) const {
     Case c = random_case(body(), GetParam().payload, rng, orbit);
@@ -980,7 +1004,7 @@ TEST_P(StiffeningKernelTest, AttachmentShiftMatchesJetDerivatives) {
 }
 
 std::string stiffening_name(const ::testing::TestParamInfo<StiffCase>& info) {
-  return std::string(gen::stiffening_kernels().data[info.param.index].name) + (info.param.payload ? "_payload" : "");
+  return std::string(tested_stiffening().data[info.param.index].name) + (info.param.payload ? "_payload" : "");
 }
 
 INSTANTIATE_TEST_SUITE_P(Catalogue, StiffeningKernelTest, ::testing::ValuesIn(stiffening_cases()), stiffening_name);

@@ -391,16 +391,19 @@ TEST(SceneErrors, ModelChecksCarryTheSceneKeyAndLine) {
   EXPECT_EQ(f.reason, "duration must be > 0");
 }
 
-TEST(SceneErrors, MoreModesThanTheCatalogueNamesTheCommandThatBuildsThem) {
+// Mode counts beyond the catalogue are built on demand (kernels_ondemand); a body larger than the
+// runtime's buffers (kMaxBodyDofs, from the catalogue) is refused before any build.
+TEST(SceneErrors, MoreModesThanTheRuntimesBuffersNamesTheCommandThatBuildsThem) {
   namespace gen = flexsim::generated;
-  const std::string modes = std::to_string(gen::kMaxModes + 2);
+  const std::string modes = std::to_string(gen::kMaxBodyDofs);   // q~ = 3 + modes
   const SceneError e = error_of(std::string(kSmallScene) + "    modes: " + modes + "\n");
   EXPECT_EQ(e.key, "units[0].modes");
   EXPECT_EQ(e.line, 4);
   const std::string command = "`make generate MODES=0-" + modes + " LONG=0-" +
                               std::to_string(gen::kMaxLongitudinalModes) + "` then `make`";
   EXPECT_NE(e.reason.find(command), std::string::npos) << e.reason;
-  EXPECT_NE(e.reason.find("holds 0-" + std::to_string(gen::kMaxModes) + " transverse"), std::string::npos) << e.reason;
+  EXPECT_NE(e.reason.find("more than the runtime's buffers hold (" + std::to_string(gen::kMaxBodyDofs)), std::string::npos)
+      << e.reason;
 }
 
 TEST(SceneErrors, SyntaxErrorsCarryYamlCppsLine) {

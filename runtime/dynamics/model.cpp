@@ -1,5 +1,7 @@
 #include "flexsim/model.hpp"
 
+#include "flexsim/kernel_provider.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -43,22 +45,23 @@ const gen::StiffeningKernel* stiffening_kernel(const gen::BodyKernel& k, const g
   if (!on_s && !on_d) return nullptr;
   const std::string key = (on_s ? key_s : key_d) + ".stiffening";
   if (k.s == 0) fail(key, "needs transverse modes (modes >= 1): a member without bending does not shorten");
-  const gen::StiffeningKernel* st = gen::find_stiffening_kernel(k.kind, k.s, k.r, k.telescopic, k.flex_joint);
+  const gen::StiffeningKernel* st = kernels::find_stiffening(k.kind, k.s, k.r, k.telescopic, k.flex_joint);
   if (!st) fail(key, std::string("no generated foreshortening kernel for ") + k.name);
   return st;
 }
 
 void check_modes(int s, int r, const std::string& key) {
-  const std::string build = " (the generated catalogue holds 0-" + std::to_string(gen::kMaxModes) +
-                            " transverse and 0-" + std::to_string(gen::kMaxLongitudinalModes) +
-                            " longitudinal modes; build more with `make generate MODES=0-" +
-                            std::to_string(std::max(s, gen::kMaxModes)) + " LONG=0-" +
-                            std::to_string(std::max(r, gen::kMaxLongitudinalModes)) + "` then `make`)";
   if (s < 0) fail(key + ".modes", "must be >= 0");
   if (r < 0) fail(key + ".longitudinal_modes", "must be >= 0");
-  if (s > gen::kMaxModes) fail(key + ".modes", "must be in 0.." + std::to_string(gen::kMaxModes) + build);
-  if (r > gen::kMaxLongitudinalModes) {
-    fail(key + ".longitudinal_modes", "must be in 0.." + std::to_string(gen::kMaxLongitudinalModes) + build);
+}
+
+/// A body type's kernels (the catalogue's, or built on demand: kernel_provider.hpp), an error of
+/// its `key` (.modes) when they cannot be had.
+const gen::BodyKernel* body_kernel(gen::BodyKind kind, int s, int r, bool tele, bool flex, const std::string& key) {
+  try {
+    return kernels::find_body(kind, s, r, tele, flex);
+  } catch (const kernels::KernelError& e) {
+    fail(key + ".modes", e.what());
   }
 }
 
@@ -320,7 +323,7 @@ void add_platform(Model& m, const SystemDesc& desc) {
   check_damping(p.modal_damping, p.modes, "platform.modal_damping");
   check_coord(p.pitch, "platform.pitch", -INFINITY, INFINITY);
   Body b;
-  b.kernel = gen::find_body_kernel(gen::BodyKind::Platform, p.modes, p.longitudinal_modes, false, false);
+  b.kernel = body_kernel(gen::BodyKind::Platform, p.modes, p.longitudinal_modes, false, false, "platform");
   b.platform = true;
   b.params.slewing = p.beam;
   b.offset = 0;
@@ -383,7 +386,7 @@ void add_unit(Model& m, const SystemDesc& desc, std::size_t k) {
   const bool on_platform = (k == 0 && desc.env.type == EnvType::Orbit);
   check_unit(u, key);
   Body b;
-  b.kernel = gen::find_body_kernel(gen::BodyKind::Unit, u.modes, u.longitudinal_modes, tele, !u.joint.rigid);
+  b.kernel = body_kernel(gen::BodyKind::Unit, u.modes, u.longitudinal_modes, tele, !u.joint.rigid, key);
   if (!b.kernel) fail(key, "no generated kernel for this unit type");
   b.unit = static_cast<int>(k);
   b.params.slewing = u.slewing;
@@ -441,7 +444,7 @@ void add_unit(Model& m, const SystemDesc& desc, std::size_t k) {
 void bind_attachments(Model& m) {
   for (Body& b : m.bodies) {
     const gen::BodyKernel& k = *b.kernel;
-    b.attach = gen::find_attach_kernel(k.kind, k.s, k.r, k.telescopic, k.flex_joint);
+    b.attach = kernels::find_attach(k.kind, k.s, k.r, k.telescopic, k.flex_joint);
     if (!b.attach) fail("units", std::string("no attachment kernel for ") + k.name);
   }
 }

@@ -1,3 +1,3 @@
 # expect-key: platform.modes
-# why: more transverse modes than the generated catalogue holds (Model::build names the command).
+# why: a body larger than the runtime's buffers hold (kMaxBodyDofs), refused before any kernel is built on demand.
 platform: {mass: 120000, length: 120, EI: 5.5e8, modes: 99}
