@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -368,6 +369,43 @@ TEST(Cli, OutputErrorsAreReportedAndLeaveNoFinishedFiles) {
   EXPECT_NE(r.err.find("No space left on device"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out / "timeseries.csv"));
   EXPECT_FALSE(fs::exists(out / "run.json"));
+}
+
+// flexsim kernels: a catalogue scene needs nothing built; one beyond the catalogue with building
+// off (FLEXSIM_KERNELS_ON_DEMAND=0) is an error of its modes key with the remedy, exit 2; list and
+// clear on a cache folder (kernels_ondemand builds and loads real entries).
+TEST(Cli, KernelsBuildListAndClear) {
+  const fs::path cache = fresh_dir("kernel_cache");
+  setenv("FLEXSIM_KERNEL_CACHE", cache.c_str(), 1);
+  Result r = run("kernels build " + scene("case1.yaml"));
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("platform_s1_r0: in the catalogue"), std::string::npos) << r.out;
+  EXPECT_EQ(r.err, "");
+  const fs::path six = fresh_dir("six_modes.yaml");
+  std::ofstream(six) << "environment: {type: ground, gravity: none}\nunits:\n"
+                        "  - slewing: {mass: 200, length: 7.5, EI: 5.5e5}\n    alpha: {initial_deg: 0, mode: locked}\n"
+                        "    modes: 6\n";
+  setenv("FLEXSIM_KERNELS_ON_DEMAND", "0", 1);
+  r = run("kernels build " + six.string());
+  unsetenv("FLEXSIM_KERNELS_ON_DEMAND");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find(six.string() + ":5: units[0].modes: unit_s6_r0_fixed is not in the catalogue"), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("FLEXSIM_KERNELS_ON_DEMAND=0 keeps it from being built: unset it"), std::string::npos) << r.err;
+  fs::create_directories(cache / "unit_s9_r0_fixed-0123456789abcdef");   // an entry of another build
+  r = run("kernels list");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find(cache.string() + ": 1 entries"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("unit_s9_r0_fixed"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("built for another generator, header or compiler"), std::string::npos) << r.out;
+  r = run("kernels clear");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("1 entries removed"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(cache / "unit_s9_r0_fixed-0123456789abcdef"));
+  EXPECT_EQ(run("kernels frobnicate").code, 2);
+  unsetenv("FLEXSIM_KERNEL_CACHE");
+  fs::remove_all(cache);
+  fs::remove(six);
 }
 
 TEST(Cli, UsageErrorsExitWithTwo) {

@@ -33,6 +33,7 @@
 
 #include "flexsim/control.hpp"
 #include "flexsim/error_estimate.hpp"
+#include "flexsim/kernel_provider.hpp"
 #include "flexsim/linearize.hpp"
 #include "flexsim/modes.hpp"
 #include "flexsim/run.hpp"
@@ -72,6 +73,7 @@ int cmd_linearize(const Args& a);
 int cmd_accel(const Args& a);
 int cmd_wp(const Args& a);
 int cmd_view(const Args& a);
+int cmd_kernels(const Args& a);
 
 const std::vector<CommandSpec>& commands() {
   static const std::string methods = user_facing_method_names("|"), wp_methods = [] {
@@ -120,6 +122,9 @@ const std::vector<CommandSpec>& commands() {
         {"--follow", nullptr, "of a run going on: rewrite DIR.view.html every 2 s or more, the page reloading itself, "
                               "until the run ends (then DIR/view.html, and DIR.view.html leads there), is killed (exit 1) or Ctrl-C"}},
        cmd_view},
+      {"kernels", "list | build SCENE | clear", "the kernels built on demand for scenes beyond the catalogue (docs/scenes.md): "
+                                               "list the cache, build a scene's ahead of its runs, or clear the cache",
+       {}, cmd_kernels},
   };
   return table;
 }
@@ -171,6 +176,7 @@ double parse_number(const std::string& opt, const std::string& text) {
 struct Args {
   const CommandSpec* command = nullptr;
   std::string scene;
+  std::string operand;   ///< kernels build's SCENE (scene holds the action)
   std::map<std::string, std::string> opts;
   bool help = false;
 
@@ -213,6 +219,8 @@ Args parse_args(int argc, char** argv) {
       throw UsageError("unknown option " + s + " for " + a.command->name);
     } else if (a.scene.empty()) {
       a.scene = s;
+    } else if (a.command->run == cmd_kernels && a.operand.empty()) {
+      a.operand = s;
     } else {
       throw UsageError("unexpected argument " + s);
     }
@@ -658,6 +666,37 @@ int exec_python(int argc, char** argv) {
   execv("/usr/bin/python3", args.data());
   std::fprintf(stderr, "flexsim %s: cannot run /usr/bin/python3: %s\n", argv[1], std::strerror(errno));
   return 1;
+}
+
+/// The cache of the kernels built on demand (flexsim/kernel_provider.hpp): its entries, the kernels
+/// of a scene built ahead of its runs (as a run would: Model::build asks for them), or none.
+int cmd_kernels(const Args& a) {
+  if (a.scene == "build") {
+    if (a.operand.empty()) throw UsageError("kernels build needs a scene file");
+    const Scene scene = load_scene(a.operand);   // builds the model, and so the kernels it lacks
+    for (const Body& b : Model::build(scene.system).bodies) {
+      const generated::BodyKernel& k = *b.kernel;
+      const bool committed = generated::find_body_kernel(k.kind, k.s, k.r, k.telescopic, k.flex_joint) == &k;
+      std::printf("%s: %s\n", k.name, committed ? "in the catalogue" : "built on demand (cached)");
+    }
+    return 0;
+  }
+  if (!a.operand.empty()) throw UsageError("unexpected argument " + a.operand);
+  if (a.scene == "list") {
+    const std::vector<kernels::CacheEntry> entries = kernels::cache_entries();
+    std::printf("%s: %zu entries\n", kernels::kernel_paths().cache.c_str(), entries.size());
+    for (const kernels::CacheEntry& e : entries) {
+      std::printf("  %-22s %8.1f MB  %s  %s\n", e.set.c_str(), e.bytes / 1e6, e.valid ? "valid" : e.problem.c_str(),
+                  e.folder.c_str());
+    }
+    return 0;
+  }
+  if (a.scene == "clear") {
+    const int n = kernels::clear_cache();
+    std::printf("%s: %d entries removed\n", kernels::kernel_paths().cache.c_str(), n);
+    return 0;
+  }
+  throw UsageError("unknown action " + a.scene + " for kernels (list, build SCENE or clear)");
 }
 
 }  // namespace
