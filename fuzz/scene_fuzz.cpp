@@ -8,6 +8,13 @@
 
 #include "flexsim/scene.hpp"
 
+// Mode counts beyond the catalogue are refused (a SceneError), not built on demand: a build takes
+// seconds, which libFuzzer's -timeout counts as a hang.
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  setenv("FLEXSIM_KERNELS_ON_DEMAND", "0", 1);
+  return 0;
+}
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   try {

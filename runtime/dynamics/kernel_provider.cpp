@@ -257,7 +257,7 @@ void check_capacity(gen::BodyKind kind, int s, int r, bool tele, bool flex) {
     throw KernelError(std::to_string(n) + " coordinates in one body (" + std::to_string(s) + " transverse, " +
                       std::to_string(r) + " longitudinal modes) are more than the runtime's buffers hold (" +
                       std::to_string(gen::kMaxBodyDofs) + ", the catalogue's largest body): use fewer, or add them "
-                      "to the catalogue with `make generate MODES=0-" + std::to_string(s) + " LONG=0-" +
+                      "to the catalogue with `make generate MODES=0-" + std::to_string(std::max(s, gen::kMaxModes)) + " LONG=0-" +
                       std::to_string(std::max(r, gen::kMaxLongitudinalModes)) + "` then `make`");
   }
 }

@@ -55,13 +55,13 @@ void check_modes(int s, int r, const std::string& key) {
   if (r < 0) fail(key + ".longitudinal_modes", "must be >= 0");
 }
 
-/// A body type's kernels (the catalogue's, or built on demand: kernel_provider.hpp), an error of
-/// its `key` (.modes) when they cannot be had.
+/// A body type's kernels (the catalogue's, or built on demand: kernel_provider.hpp), or an error of
+/// the mode count that took it beyond the catalogue (`key`.modes, else .longitudinal_modes).
 const gen::BodyKernel* body_kernel(gen::BodyKind kind, int s, int r, bool tele, bool flex, const std::string& key) {
   try {
     return kernels::find_body(kind, s, r, tele, flex);
   } catch (const kernels::KernelError& e) {
-    fail(key + ".modes", e.what());
+    fail(key + (s > gen::kMaxModes || r <= gen::kMaxLongitudinalModes ? ".modes" : ".longitudinal_modes"), e.what());
   }
 }
 
