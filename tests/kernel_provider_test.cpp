@@ -114,6 +114,22 @@ TEST(KernelProvider, ADamagedEntryIsRebuiltNotLoaded) {
   EXPECT_EQ(count(again.output, "building"), 0) << again.output;
 }
 
+// A change of the generator (one byte of codegen/) is another key: the old entry is not loaded.
+TEST(KernelProvider, AChangedGeneratorIsAnotherEntry) {
+  const fs::path cache = g_cache / "changed", codegen = g_cache / "codegen";
+  ASSERT_EQ(run_child(kSmall, cache_env(cache), "before").status, 0);
+  fs::copy(kernels::kernel_paths().codegen, codegen, fs::copy_options::recursive);
+  std::ofstream(codegen / "shapes.py", std::ios::app) << "# changed\n";
+  const Child c = run_child(kSmall, cache_env(cache) + " FLEXSIM_CODEGEN_DIR=" + codegen.string(), "after");
+  EXPECT_EQ(c.status, 0) << c.output;
+  EXPECT_EQ(count(c.output, "building it into"), 1) << c.output;
+  int entries = 0;
+  for (const fs::directory_entry& e : fs::directory_iterator(cache)) {
+    if (e.is_directory() && e.path().filename().string().rfind(kSmall, 0) == 0) ++entries;
+  }
+  EXPECT_EQ(entries, 2);
+}
+
 TEST(KernelProvider, AnUnwritableCacheSaysWhatToDo) {
   // under a regular file: no folder can be made there, whoever runs the test
   const Child c = run_child(kSmall, "FLEXSIM_KERNEL_CACHE=/etc/passwd/kernels", "unwritable");

@@ -164,8 +164,11 @@ bool open_object(const fs::path& entry, KernelTables* t, std::string* why) {
   return true;
 }
 
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+/// "12.3 s" since t0, for a progress line (without touching std::cerr's format, which is the process's).
+std::string seconds_since(std::chrono::steady_clock::time_point t0) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f s", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  return buf;
 }
 
 /// generate.py --set `name` and the compiler into `tmp`, then the manifest: a complete entry.
@@ -193,9 +196,7 @@ void build_entry(const std::string& name, const KernelPaths& p, const std::strin
                       "): install g++, or set FLEXSIM_CXX to a C++17 compiler");
   }
   std::ofstream(tmp / kManifest) << key << "object " << hex(fnv1a(read_file(tmp / kObject))) << "\n";
-  std::cerr << "flexsim kernels: " << name << ": compilation " << std::fixed;
-  std::cerr.precision(1);
-  std::cerr << seconds_since(t0) << " s\n";
+  std::cerr << "flexsim kernels: " << name << ": compilation " << seconds_since(t0) << "\n";
 }
 
 /// An exclusive lock on the entry's lock file, held until the returned descriptor is closed.
@@ -241,7 +242,7 @@ KernelTables build_and_open(const std::string& name, const KernelPaths& p, const
     fs::remove_all(entry, ec);
     fs::rename(tmp, entry);
     if (!open_object(entry, &t, &why)) throw KernelError("the kernels of " + name + " built but do not load: " + why);
-    std::cerr << "flexsim kernels: " << name << ": ready in " << seconds_since(t0) << " s\n";
+    std::cerr << "flexsim kernels: " << name << ": ready in " << seconds_since(t0) << "\n";
     close(fd);
     return t;
   } catch (...) {
