@@ -456,11 +456,22 @@ def shape_set_job(name):
     return job
 
 
+def tool_files():
+    """The installed files of the generator's tools (SymPy, mpmath, Jinja2), each with its size and
+    time in ns: an entry built on demand is valid only while they are unchanged, which the runtime
+    checks without starting Python (kernel_provider.cpp)."""
+    lines = []
+    for module in (sp, mpmath, jinja2):
+        st = os.stat(module.__file__)
+        lines.append(f"{os.path.abspath(module.__file__)} {st.st_size} {st.st_mtime_ns}")
+    return '\n'.join(lines) + '\n'
+
+
 def emit_set(name, out):
     """One shape set alone into the folder `out`, for the runtime's on-demand kernels
     (runtime/dynamics/kernel_provider.cpp): its kernels (NAME.cpp), their declarations
     (kernels_internal.hpp) and its tables (ondemand.cpp), compiled against the catalogue's
-    include/flexsim/kernels.hpp.  A progress line a stage on stderr."""
+    include/flexsim/kernels.hpp, and the tools' files (tools.txt).  A progress line a stage on stderr."""
     g = build_group(shape_set_job(name))
     print(f"flexsim kernels: {name}: derivation {g['derive_seconds']:.1f} CPU s", file=sys.stderr, flush=True)
     start = time.process_time()
@@ -471,8 +482,10 @@ def emit_set(name, out):
     files = {g['file']: 'kernels.cpp.jinja', 'kernels_internal.hpp': 'kernels_internal.hpp.jinja',
              'ondemand.cpp': 'ondemand.cpp.jinja'}
     os.makedirs(out, exist_ok=True)
-    for rel, template in files.items():
-        text = env.get_template(template).render(template=template, group=g, **ctx)
+    texts = {rel: env.get_template(template).render(template=template, group=g, **ctx)
+             for rel, template in files.items()}
+    texts['tools.txt'] = tool_files()
+    for rel, text in texts.items():
         with open(os.path.join(out, rel), 'w', encoding='utf-8') as fh:
             fh.write(text)
     print(f"flexsim kernels: {name}: code {g['code_seconds'] + time.process_time() - start:.1f} CPU s "

@@ -4,6 +4,7 @@
 #include <fcntl.h>
 #include <spawn.h>
 #include <sys/file.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -135,11 +136,28 @@ std::string key_material(const KernelPaths& p) {
 const char* kObject = "kernels.so";
 const char* kManifest = "manifest.txt";
 
-/// Why the entry is not valid for `key` ("" if it is): missing, another key, a damaged object.
+/// Whether the generator's tools are the files they were at the entry's build: tools.txt (written
+/// by generate.py --set) holds each one's path, size and time in ns.  A SymPy upgrade is a rebuild.
+bool tools_unchanged(const fs::path& entry) {
+  std::istringstream tools(read_file(entry / "tools.txt"));
+  int n = 0;
+  for (std::string path; tools >> path; ++n) {
+    long long size = -1, ns = -1;
+    tools >> size >> ns;
+    struct stat st;
+    if (stat(path.c_str(), &st) != 0 || st.st_size != size || st.st_mtim.tv_sec * 1000000000LL + st.st_mtim.tv_nsec != ns) {
+      return false;
+    }
+  }
+  return n > 0;
+}
+
+/// Why the entry is not valid for `key` ("" if it is): missing, another key or tools, a damaged object.
 std::string entry_problem(const fs::path& entry, const std::string& key) {
   const std::string manifest = read_file(entry / kManifest);
   if (manifest.empty()) return "no manifest";
   if (manifest.compare(0, key.size(), key) != 0) return "built for another generator, header or compiler";
+  if (!tools_unchanged(entry)) return "SymPy, mpmath or Jinja2 changed since it was built";
   const std::string object = read_file(entry / kObject);
   if (manifest.substr(key.size()) != "object " + hex(fnv1a(object)) + "\n") return "its object's checksum does not match";
   return "";
