@@ -403,6 +403,9 @@ TEST(Cli, KernelsBuildListAndClear) {
   EXPECT_NE(r.out.find("1 entries removed"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(cache / "unit_s9_r0_fixed-0123456789abcdef"));
   EXPECT_EQ(run("kernels frobnicate").code, 2);
+  r = run("kernels");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("flexsim: no action (list, build SCENE or clear)"), std::string::npos) << r.err;
   unsetenv("FLEXSIM_KERNEL_CACHE");
   fs::remove_all(cache);
   fs::remove(six);

@@ -225,6 +225,7 @@ Args parse_args(int argc, char** argv) {
       throw UsageError("unexpected argument " + s);
     }
   }
+  if (a.scene.empty() && a.command->run == cmd_kernels) throw UsageError("no action (list, build SCENE or clear)");
   if (a.scene.empty()) throw UsageError(a.command->run == cmd_view ? "no run folder" : "no scene file");
   return a;
 }
