@@ -1,10 +1,10 @@
 #include "flexsim/model.hpp"
 
-#include "flexsim/kernel_provider.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+
+#include "flexsim/kernel_provider.hpp"
 
 namespace flexsim {
 namespace gen = generated;
@@ -58,11 +58,14 @@ void check_modes(int s, int r, const std::string& key) {
 /// A body type's kernels (the catalogue's, or built on demand: kernel_provider.hpp), or an error of
 /// the mode count that took it beyond the catalogue (`key`.modes, else .longitudinal_modes).
 const gen::BodyKernel* body_kernel(gen::BodyKind kind, int s, int r, bool tele, bool flex, const std::string& key) {
+  const gen::BodyKernel* k = nullptr;
   try {
-    return kernels::find_body(kind, s, r, tele, flex);
+    k = kernels::find_body(kind, s, r, tele, flex);
   } catch (const kernels::KernelError& e) {
     fail(key + (s > gen::kMaxModes || r <= gen::kMaxLongitudinalModes ? ".modes" : ".longitudinal_modes"), e.what());
   }
+  if (!k) fail(key, "no generated kernel for this body type");
+  return k;
 }
 
 void check_vector(const std::vector<double>& v, int size, const std::string& key) {
@@ -387,7 +390,6 @@ void add_unit(Model& m, const SystemDesc& desc, std::size_t k) {
   check_unit(u, key);
   Body b;
   b.kernel = body_kernel(gen::BodyKind::Unit, u.modes, u.longitudinal_modes, tele, !u.joint.rigid, key);
-  if (!b.kernel) fail(key, "no generated kernel for this unit type");
   b.unit = static_cast<int>(k);
   b.params.slewing = u.slewing;
   if (tele) b.params.deployable = *u.deployable;
