@@ -929,7 +929,7 @@ class UnitStiffeningKernelTest : public StiffeningKernelTest {};
 std::vector<StiffCase> unit_stiffening_cases() {
   std::vector<StiffCase> out;
   for (const StiffCase& c : stiffening_cases()) {
-    if (gen::stiffening_kernels().data[c.index].kind == gen::BodyKind::Unit) out.push_back(c);
+    if (tested_stiffening().data[c.index].kind == gen::BodyKind::Unit) out.push_back(c);
   }
   return out;
 }
