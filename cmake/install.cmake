@@ -10,6 +10,7 @@
 #                                            where Debian's /usr/bin/python3 looks under /usr)
 #   share/man/man1/flexsim.1                 the man page, made from `flexsim --help`
 #   share/flexsim/{scenes,examples}/         the paper's scenes and the example scripts
+#   share/flexsim/codegen/                   the code generator, for kernels on demand (kernel_provider.hpp)
 #   share/doc/flexsim/                       README.md and docs/
 #
 # Components: `python` is the Python package alone (setup.py installs it with it); the rest is the
@@ -93,6 +94,9 @@ if(NOT FLEXSIM_SANITIZE AND NOT FLEXSIM_BUILD_FUZZ)
 endif()
 
 install(DIRECTORY scenes/ DESTINATION ${CMAKE_INSTALL_DATADIR}/flexsim/scenes FILES_MATCHING PATTERN "*.yaml")
+# the generator of kernels on demand, which an installed flexsim finds beside it (kernel_provider.cpp)
+install(DIRECTORY codegen/ DESTINATION ${CMAKE_INSTALL_DATADIR}/flexsim/codegen
+        PATTERN __pycache__ EXCLUDE PATTERN "*.pyc" EXCLUDE)
 install(DIRECTORY examples/ DESTINATION ${CMAKE_INSTALL_DATADIR}/flexsim/examples
         PATTERN __pycache__ EXCLUDE PATTERN "*.pyc" EXCLUDE)
 install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
@@ -105,7 +109,7 @@ install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/docs)
 if(FLEXSIM_BUILD_TESTS AND FLEXSIM_BUILD_PYTHON AND NOT FLEXSIM_SANITIZE)
   add_test(NAME install_tree
            COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/install_tree.py ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
-  set_tests_properties(install_tree PROPERTIES TIMEOUT 120)
+  set_tests_properties(install_tree PROPERTIES TIMEOUT 240)
   # ctest pip_venv (tests/pip_venv.py): pip install --no-index --no-build-isolation of the source
   # into a temporary venv (setup.py builds the module in this build tree: nothing is compiled again)
   add_test(NAME pip_venv

@@ -86,6 +86,33 @@ def check_python(prefix, tmp, reference_csv):
     assert "usage: flexsim sweep" in helptext, helptext
 
 
+KERNEL_SCENE = """name: five_modes
+environment: {type: ground, gravity: none}
+units:
+  - slewing: {mass: 200, length: 7.5, EI: 5.5e5}
+    modes: 5
+    alpha: {initial_deg: 0, mode: locked}
+simulation: {t_end: 1, output_dt: 0.1}
+"""
+
+
+def check_kernels(prefix, tmp):
+    """An installed flexsim builds a kernel on demand with its own generator and kernels' header
+    (share/flexsim/codegen, include/), not the source tree's, wherever the tree was moved."""
+    env = clean_env(FLEXSIM_KERNEL_CACHE=str(tmp / "kernel_cache"))
+    for var in ("FLEXSIM_CODEGEN_DIR", "FLEXSIM_KERNEL_INCLUDE"):
+        env.pop(var, None)
+    listing = run([prefix / "bin" / "flexsim", "kernels", "list"], cwd=tmp, env=env)
+    expected = f"generator {prefix / 'share' / 'flexsim' / 'codegen'}, kernels' header in {prefix / 'include'}"
+    assert expected in listing, f"flexsim kernels list: {listing!r}, expected {expected!r}"
+    scene = tmp / "five_modes.yaml"
+    scene.write_text(KERNEL_SCENE)
+    t0 = time.monotonic()
+    run([prefix / "bin" / "flexsim", "kernels", "build", scene], cwd=tmp, env=env)
+    print(f"kernels: unit_s5_r0_fixed built on demand from the installed generator in {time.monotonic() - t0:.1f} s")
+    run([prefix / "bin" / "flexsim", "run", scene, "--out", tmp / "five_modes"], cwd=tmp, env=env)
+
+
 def main():
     build, source = (pathlib.Path(a).resolve() for a in sys.argv[1:3])
     with tempfile.TemporaryDirectory(prefix="flexsim_install_") as tmp:
@@ -102,6 +129,7 @@ def main():
         reference_csv = (tmp / "case1" / "timeseries.csv").read_text()
         check_consumer(prefix, source, tmp, reference_csv)
         check_python(prefix, tmp, reference_csv)
+        check_kernels(prefix, tmp)
     print("install_tree: ok")
 
 

@@ -744,7 +744,9 @@ int cmd_kernels(const Args& a) {
   if (!a.operand.empty()) throw UsageError("unexpected argument " + a.operand);
   if (a.scene == "list") {
     const std::vector<kernels::CacheEntry> entries = kernels::cache_entries();
-    std::printf("%s: %zu entries\n", kernels::kernel_paths().cache.c_str(), entries.size());
+    const kernels::KernelPaths paths = kernels::kernel_paths();
+    std::printf("generator %s, kernels' header in %s\n", paths.codegen.c_str(), paths.include.c_str());
+    std::printf("%s: %zu entries\n", paths.cache.c_str(), entries.size());
     for (const kernels::CacheEntry& e : entries) {
       std::printf("  %-22s %8.1f MB  %s  %s\n", e.set.c_str(), e.bytes / 1e6, e.valid ? "valid" : e.problem.c_str(),
                   e.folder.c_str());

@@ -308,10 +308,37 @@ const KernelTables& on_demand(gen::BodyKind kind, int s, int r, bool tele, bool 
 
 }  // namespace
 
+namespace {
+
+/// The prefix of the installed tree this code runs from (PREFIX/bin/flexsim, or the Python
+/// module under PREFIX/lib/.../flexsim/), found by the object that holds this function: the
+/// nearest folder one to five levels above its folder with share/flexsim/codegen/ and
+/// include/flexsim/kernels.hpp, which the install lays out (cmake/install.cmake).  Empty in the
+/// build tree, whose kernels come from the source tree.  An installed flexsim so builds with the
+/// generator and the kernels' header it was installed with, wherever the tree was moved, never
+/// with a source tree that may have changed since.
+fs::path installed_prefix() {
+  Dl_info info{};
+  if (dladdr(reinterpret_cast<void*>(&installed_prefix), &info) == 0 || info.dli_fname == nullptr) return {};
+  std::error_code ec;
+  fs::path dir = fs::canonical(info.dli_fname, ec).parent_path();
+  if (ec) return {};
+  for (int up = 1; up <= 5 && dir != dir.root_path(); ++up) {
+    dir = dir.parent_path();
+    if (fs::is_directory(dir / "share/flexsim/codegen", ec) && fs::is_regular_file(dir / "include/flexsim/kernels.hpp", ec)) {
+      return dir;
+    }
+  }
+  return {};
+}
+
+}  // namespace
+
 KernelPaths kernel_paths() {
   KernelPaths p;
-  p.codegen = env_or("FLEXSIM_CODEGEN_DIR", FLEXSIM_KERNEL_CODEGEN_DIR);
-  p.include = env_or("FLEXSIM_KERNEL_INCLUDE", FLEXSIM_KERNEL_INCLUDE_DIR);
+  const fs::path prefix = installed_prefix();
+  p.codegen = env_or("FLEXSIM_CODEGEN_DIR", prefix.empty() ? FLEXSIM_KERNEL_CODEGEN_DIR : (prefix / "share/flexsim/codegen").string());
+  p.include = env_or("FLEXSIM_KERNEL_INCLUDE", prefix.empty() ? FLEXSIM_KERNEL_INCLUDE_DIR : (prefix / "include").string());
   p.python = env_or("FLEXSIM_PYTHON", "/usr/bin/python3");
   p.cxx = env_or("FLEXSIM_CXX", FLEXSIM_KERNEL_CXX);
   const std::string home = env_or("HOME", fs::temp_directory_path().string());

@@ -26,7 +26,8 @@ class KernelError : public std::runtime_error {
 
 /// Where the on-demand kernels come from and go, each overridable by an environment variable
 /// (the one place that knows them): FLEXSIM_CODEGEN_DIR (the generator, default the source
-/// tree's codegen/), FLEXSIM_KERNEL_INCLUDE (the folder of flexsim/kernels.hpp), FLEXSIM_PYTHON,
+/// tree's codegen/, or an installed tree's share/flexsim/codegen/), FLEXSIM_KERNEL_INCLUDE (the
+/// folder of flexsim/kernels.hpp: generated/include/, or the installed include/), FLEXSIM_PYTHON,
 /// FLEXSIM_CXX (default the compiler flexsim was built with), FLEXSIM_KERNEL_CACHE (default
 /// $XDG_CACHE_HOME/flexsim/kernels, or ~/.cache/flexsim/kernels).
 struct KernelPaths {
