@@ -11,28 +11,14 @@ Packs the build tree with CPack's DEB generator into a temporary folder, then:
     the same scene (the same rows) and `flexsim sweep --help`, which finds the package itself.
 """
 
-import os
 import pathlib
-import subprocess
 import sys
 import tempfile
 import time
 
+from installed import clean_env, run
+
 T_END = "20"   # s of case 1
-
-
-def run(cmd, **kw):
-    """Runs cmd, failing the test with its output if it fails."""
-    p = subprocess.run([str(c) for c in cmd], capture_output=True, text=True, **kw)
-    if p.returncode != 0:
-        sys.exit(f"FAILED: {' '.join(map(str, cmd))} (exit {p.returncode})\n{p.stdout}\n{p.stderr}")
-    return p.stdout
-
-
-def clean_env(**extra):
-    env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "FLEXSIM_BINARY")}
-    env.update(extra)
-    return env
 
 
 def pack(build, tmp):

@@ -12,30 +12,15 @@ package must be relocatable), and from outside the source tree:
   - the installed `flexsim sweep --help` finds the installed package by itself (no PYTHONPATH).
 """
 
-import os
 import pathlib
 import shutil
-import subprocess
 import sys
 import tempfile
 import time
 
+from installed import clean_env, run
+
 T_END = "20"   # s of case 1: ten output rows
-
-
-def run(cmd, **kw):
-    """Runs cmd, failing the test with its output if it fails."""
-    p = subprocess.run([str(c) for c in cmd], capture_output=True, text=True, **kw)
-    if p.returncode != 0:
-        sys.exit(f"FAILED: {' '.join(map(str, cmd))} (exit {p.returncode})\n{p.stdout}\n{p.stderr}")
-    return p.stdout
-
-
-def clean_env(**extra):
-    """The environment without the build's PYTHONPATH (the installed tree has to stand alone)."""
-    env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "FLEXSIM_BINARY")}
-    env.update(extra)
-    return env
 
 
 def public_headers(source):

@@ -9,12 +9,12 @@ builds the module in BUILD, already built, so nothing is compiled again), and fr
   - a 20 s run of case 1 gives the rows the build tree's module gives.
 """
 
-import os
 import pathlib
-import subprocess
 import sys
 import tempfile
 import time
+
+from installed import clean_env, run
 
 T_END = "20"   # s of case 1
 
@@ -26,20 +26,6 @@ print(",".join(res.columns))
 for row in res.rows:
     print(",".join("%.15g" % v for v in row))
 """
-
-
-def run(cmd, **kw):
-    """Runs cmd, failing the test with its output if it fails."""
-    p = subprocess.run([str(c) for c in cmd], capture_output=True, text=True, **kw)
-    if p.returncode != 0:
-        sys.exit(f"FAILED: {' '.join(map(str, cmd))} (exit {p.returncode})\n{p.stdout}\n{p.stderr}")
-    return p.stdout
-
-
-def clean_env(**extra):
-    env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "FLEXSIM_BINARY")}
-    env.update(extra)
-    return env
 
 
 def package_files(folder):
