@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "flexsim/files.hpp"
+#include "flexsim/output_rows.hpp"
 
 namespace flexsim {
 
@@ -26,12 +27,6 @@ std::string num(double v) {
   return b;
 }
 
-/// The unit of an err_ column: degrees for the angles (err_pitch_deg, err_alpha_deg_k), metres otherwise.
-const char* error_unit(const std::string& column) { return column.find("_deg") != std::string::npos ? "deg" : "m"; }
-/// The unit of an input: a torque on an angle (u_pitch, u_alpha_k), a force on a length (u_s, u_length_k).
-const char* input_unit(const std::string& column) {
-  return column == "u_pitch" || column.rfind("u_alpha_", 0) == 0 ? "N m" : "N";
-}
 
 }  // namespace
 
@@ -87,7 +82,7 @@ std::string RunSummary::json() const {
   for (std::size_t i = 0; i < tracking_.size(); ++i) {
     const Tracking& k = tracking_[i];
     o << (i ? ", " : "") << json_string(k.coordinate) << ": {\"column\": " << json_string(k.column)
-      << ", \"unit\": " << json_string(error_unit(k.column)) << ", \"final_error\": " << json_number(k.final_error)
+      << ", \"unit\": " << json_string(column_unit(k.column)) << ", \"final_error\": " << json_number(k.final_error)
       << ", \"peak_error\": " << json_number(k.peak_error) << ", \"settling_band\": " << json_number(k.band())
       << ", \"settling_time_s\": " << json_number(k.settling_time()) << "}";
   }
@@ -95,7 +90,7 @@ std::string RunSummary::json() const {
   for (std::size_t i = 0; i < control_.size(); ++i) {
     const Peak& p = control_[i];
     o << (i ? ", " : "") << json_string(p.name) << ": {\"value\": " << json_number(p.value)
-      << ", \"unit\": " << json_string(input_unit(p.name)) << ", \"t\": " << json_number(p.t) << "}";
+      << ", \"unit\": " << json_string(column_unit(p.name)) << ", \"t\": " << json_number(p.t) << "}";
   }
   o << "}}";
   return o.str();
@@ -113,12 +108,12 @@ std::string RunSummary::line() const {
   for (const Peak& p : tips_) tips.push_back(p.name + " " + num(p.value) + " m (t = " + num(p.t) + " s)");
   for (const Tracking& k : tracking_) {
     const double ts = k.settling_time();
-    tracking.push_back(k.coordinate + " final error " + num(k.final_error) + " " + error_unit(k.column) + ", " +
+    tracking.push_back(k.coordinate + " final error " + num(k.final_error) + " " + column_unit(k.column) + ", " +
                        (std::isnan(ts) ? "not settled" : "settled from t = " + num(ts) + " s") + " (peak error " +
                        num(k.peak_error) + ")");
   }
   for (const Peak& p : control_) {
-    control.push_back(p.name + " " + num(p.value) + " " + input_unit(p.name) + " (t = " + num(p.t) + " s)");
+    control.push_back(p.name + " " + num(p.value) + " " + column_unit(p.name) + " (t = " + num(p.t) + " s)");
   }
   group("peak tip deflection:", tips);
   group("tracking (settling band " + num(100 * kSettlingBand) + " % of the peak error):", tracking);
