@@ -70,6 +70,7 @@ bench: build
 	$(BUILD)/flexsim_bench_phases
 	$(BUILD)/flexsim_bench_phases --chain paper1 10 100 1000
 	$(BUILD)/flexsim_bench_accel scenes/case1.yaml 100000
+	$(BUILD)/flexsim_bench_kernel_call
 
 generate: deps
 	PYTHONHASHSEED=0 $(PYTHON) codegen/generate.py --out generated --modes $(MODES) --long $(LONG) --jobs $(JOBS)
