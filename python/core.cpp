@@ -573,13 +573,7 @@ PYBIND11_MODULE(_core, m) {
   m.def("column_unit", &column_unit, py::arg("column"));
   m.def("write_run", &write_run);
   // the user-facing integrator names (integrator.hpp: kMethodNames), for the docstrings and messages
-  m.def("integrator_names", [] {
-    std::vector<std::string> v;
-    for (const MethodName& n : kMethodNames) {
-      if (n.user_facing) v.push_back(n.name);
-    }
-    return v;
-  });
+  m.def("integrator_names", &user_facing_methods);
   m.def("load_yaml", &load_yaml, py::arg("text"), py::arg("name") = "<string>");
   // the one check that a folder's geometry is of the run beside it (run.hpp: read_run_files)
   m.def("check_run_files", [](const std::string& dir) { read_run_files(dir); }, py::arg("dir"));

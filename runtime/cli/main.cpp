@@ -216,11 +216,7 @@ std::string did_you_mean(const std::string& word, const std::vector<std::string>
 Method integrator_named(const std::string& what, const std::string& name) {
   Method m;
   if (method_from_name(name, &m)) return m;
-  std::vector<std::string> names;
-  for (const MethodName& n : kMethodNames) {
-    if (n.user_facing) names.push_back(n.name);
-  }
-  throw UsageError(what + ": unknown integrator `" + name + "`" + did_you_mean(name, names) + "; one of " +
+  throw UsageError(what + ": unknown integrator `" + name + "`" + did_you_mean(name, user_facing_methods()) + "; one of " +
                    user_facing_method_names());
 }
 

@@ -194,7 +194,7 @@ void check_rate_ramps(double initial, const std::vector<Ramp>& ramps, const std:
 void check_profile(double initial, const std::vector<Ramp>& ramps, const std::string& initial_key,
                    const std::string& ramps_key, double lo, double hi, const std::vector<Ramp>& rate_ramps,
                    const std::string& rate_ramps_key, bool degrees) {
-  const double scale = degrees ? 180 / 3.14159265358979323846 : 1;
+  const double scale = degrees ? 180 / kPi : 1;
   const std::string range = "[" + shown(lo, scale) + ", " + shown(hi, scale) + "]";
   require_finite(initial, initial_key);
   if (initial < lo - 1e-12 || initial > hi + 1e-12) {

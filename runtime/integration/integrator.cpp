@@ -29,11 +29,17 @@ const char* method_name(Method m) {
   return "?";
 }
 
+std::vector<std::string> user_facing_methods() {
+  std::vector<std::string> names;
+  for (const MethodName& m : kMethodNames) {
+    if (m.user_facing) names.push_back(m.name);
+  }
+  return names;
+}
+
 std::string user_facing_method_names(const char* separator) {
   std::string s;
-  for (const MethodName& m : kMethodNames) {
-    if (m.user_facing) s += (s.empty() ? "" : separator) + std::string(m.name);
-  }
+  for (const std::string& name : user_facing_methods()) s += (s.empty() ? "" : separator) + name;
   return s;
 }
 

@@ -74,8 +74,9 @@ inline constexpr MethodName kMethodNames[] = {{"bdf", Method::BdfDense, true},
 /// The method of a name; false if unknown, or reference-only and `user_facing_only`.
 bool method_from_name(const std::string& name, Method* out, bool user_facing_only = true);
 const char* method_name(Method m);
-/// The user-facing names of kMethodNames between separators ("bdf | bdf-spgmr | ... | auto"), for
-/// messages and usage text.
+/// The user-facing names of kMethodNames, in its order: for "did you mean", Python's INTEGRATORS.
+std::vector<std::string> user_facing_methods();
+/// The same between separators ("bdf | bdf-spgmr | ... | auto"), for messages and usage text.
 std::string user_facing_method_names(const char* separator = " | ");
 
 /// What a run integrates and how, as a scene's `simulation:` section gives it.
