@@ -129,7 +129,9 @@ def test_a_killed_worker_loses_no_case(tmp_path):
     assert same_numbers(df, serial), (df, serial)
 
 
-def test_ctrl_c_keeps_finished_rows_and_the_same_command_completes(tmp_path):
+def signalled_after_two_rows(tmp_path, send):
+    """A ten-case sweep on two workers, `send(pid)` once two of its rows are in sweep.csv: the
+    sweep file, the command, sweep.csv's path, the exit status and stderr."""
     sweep = write_sweep(tmp_path, case1_sweep(60, [100, 150, 200, 250, 300, 400, 500, 600, 800, 1000]))
     cmd = [BINARY, "sweep", sweep, "--out", tmp_path / "out", "--workers", "2", "--no-plots"]
     p = start(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
@@ -138,13 +140,19 @@ def test_ctrl_c_keeps_finished_rows_and_the_same_command_completes(tmp_path):
         deadline = time.monotonic() + 90
         while not (csv_path.exists() and len(rows(csv_path)) >= 2) and time.monotonic() < deadline:
             time.sleep(0.05)
-        os.killpg(p.pid, signal.SIGINT)    # as a terminal's Ctrl-C: the whole process group
-        out, err = p.communicate(timeout=60)
+        send(p.pid)
+        _, err = p.communicate(timeout=60)
     finally:
         if p.poll() is None:
             os.killpg(p.pid, signal.SIGKILL)
             p.wait()
-    assert p.returncode == 130, err
+    return sweep, cmd, csv_path, p.returncode, err
+
+
+def test_ctrl_c_keeps_finished_rows_and_the_same_command_completes(tmp_path):
+    # as a terminal's Ctrl-C: the whole process group
+    sweep, cmd, csv_path, code, err = signalled_after_two_rows(tmp_path, lambda pid: os.killpg(pid, signal.SIGINT))
+    assert code == 130, err
     before = rows(csv_path)
     assert 2 <= len(before) < 10 and {r["status"] for r in before} == {"ok"}, before
     r = subprocess.run(cmd, capture_output=True, text=True, timeout=180)
@@ -238,21 +246,9 @@ def test_a_worker_that_cannot_import_flexsim_fails_fast_and_says_why(tmp_path, p
 
 
 def test_sigterm_leaves_the_sweep_interrupted_and_its_rows_kept(tmp_path):
-    sweep = write_sweep(tmp_path, case1_sweep(60, [100, 150, 200, 250, 300, 400, 500, 600, 800, 1000]))
-    cmd = [BINARY, "sweep", sweep, "--out", tmp_path / "out", "--workers", "2", "--no-plots"]
-    p = start(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    csv_path = tmp_path / "out" / "sweep.csv"
-    try:
-        deadline = time.monotonic() + 90
-        while not (csv_path.exists() and len(rows(csv_path)) >= 2) and time.monotonic() < deadline:
-            time.sleep(0.05)
-        os.kill(p.pid, signal.SIGTERM)    # the sweep's process alone, as `kill PID` or a batch system
-        out, err = p.communicate(timeout=60)
-    finally:
-        if p.poll() is None:
-            os.killpg(p.pid, signal.SIGKILL)
-            p.wait()
-    assert p.returncode == 143, err
+    # the sweep's process alone, as `kill PID` or a batch system
+    _, _, csv_path, code, err = signalled_after_two_rows(tmp_path, lambda pid: os.kill(pid, signal.SIGTERM))
+    assert code == 143, err
     assert "interrupted by SIGTERM" in err
     info = json.loads((tmp_path / "out" / "sweep.json").read_text())
     assert info["state"] == "interrupted" and info["reason"] == "SIGTERM", info
