@@ -16,6 +16,7 @@ endif()
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(SUNDIALS REQUIRED)
 find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 
 # The instrumented builds (sanitizers, fuzzing) check memory and undefined behaviour, not speed:
 # they leave out the unroll pragmas of the small kernels (FLEXSIM_UNROLL, small.hpp), whose
@@ -91,6 +92,7 @@ set_source_files_properties(runtime/dynamics/cos_sin.cpp PROPERTIES COMPILE_OPTI
 # flexsim_simulation is all of them (docs/architecture.md).
 add_library(flexsim_io STATIC runtime/io/files.cpp)
 target_include_directories(flexsim_io PUBLIC runtime/io)
+target_link_libraries(flexsim_io PUBLIC nlohmann_json::nlohmann_json)   # flexsim/json.hpp, header-only
 flexsim_runtime_options(flexsim_io)
 
 add_library(flexsim_plant STATIC

@@ -15,11 +15,13 @@
 #include <string>
 #include <vector>
 
+#include "flexsim/json.hpp"
 #include "flexsim/work_precision.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
+using flexsim::Json;
 constexpr double kPi = 3.14159265358979323846;
 
 const std::string kBin = FLEXSIM_BINARY;
@@ -207,15 +209,12 @@ TEST(Cli, CheckCountsInTheSingularAndPreviewsTheWarningsOfTheFirstRow) {
   const fs::path out = fresh_dir("check_preview");
   const Result full = run("run " + scene("fig8.yaml") + " --t-end 0.5 --out " + out.string());
   ASSERT_EQ(full.code, 0) << full.err;
-  const std::string json = read_text(out / "run.json");
-  const std::size_t from = json.find("\"warnings\": ["), to = json.find("\"validity_checks\"");
-  ASSERT_LT(from, to);
+  const Json warnings = Json::parse(read_text(out / "run.json"))["warnings"];
   std::vector<std::string> at_zero;
-  for (std::size_t k = json.find("{\"kind\": \"", from); k < to; k = json.find("{\"kind\": \"", k + 1)) {
-    const std::size_t name = k + 10, t = json.find("\"first_t\": ", k);
-    if (t < to && std::stod(json.substr(t + 11)) == 0) at_zero.push_back(json.substr(name, json.find('"', name) - name));
+  for (const Json& w : warnings) {
+    if (w["first_t"] == 0) at_zero.push_back(w["kind"]);
   }
-  EXPECT_EQ(previewed, at_zero) << r.out << json.substr(from, to - from);
+  EXPECT_EQ(previewed, at_zero) << r.out << warnings.dump();
   fs::remove_all(out);
 }
 
@@ -420,6 +419,37 @@ TEST(Cli, OutputErrorsAreReportedAndLeaveNoFinishedFiles) {
   EXPECT_NE(r.err.find("No space left on device"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out / "timeseries.csv"));
   EXPECT_FALSE(fs::exists(out / "run.json"));
+}
+
+// flexsim view reads a run's JSON files with the JSON library: a run.json or geometry.json that is
+// not JSON is refused with the file, its line and why, exit 2, and no page (it used to be pasted
+// into the page as it was: a page whose data did not parse).
+TEST(Cli, ViewRefusesAFileThatIsNotJsonAndWritesNoPage) {
+  const fs::path out = fresh_dir("view_not_json");
+  ASSERT_EQ(run("run " + scene("case1.yaml") + " --out " + out.string() + " --t-end 50").code, 0);
+  const std::string run_json = read_text(out / "run.json"), geometry = read_text(out / "geometry.json");
+  const auto lines_to = [](const std::string& s, std::size_t at) { return 1 + std::count(s.begin(), s.begin() + at, '\n'); };
+  struct Damage {
+    const char* file;
+    std::string text;
+    long line;
+  };
+  const std::size_t cut = run_json.rfind('}'), key = geometry.find("\"members\"");
+  for (const Damage& d : {Damage{"run.json", run_json.substr(0, cut), lines_to(run_json, cut)},
+                          Damage{"geometry.json", geometry.substr(0, key) + geometry.substr(key + 1),
+                                 lines_to(geometry, key)}}) {
+    std::ofstream(out / d.file) << d.text;
+    const Result r = run("view " + out.string());
+    EXPECT_EQ(r.code, 2) << d.file << ": " << r.err;
+    EXPECT_NE(r.err.find((out / d.file).string() + ":" + std::to_string(d.line) + ": not JSON: "), std::string::npos)
+        << r.err;
+    EXPECT_FALSE(fs::exists(out / "view.html")) << d.file;
+    std::ofstream(out / "run.json") << run_json;
+    std::ofstream(out / "geometry.json") << geometry;
+  }
+  EXPECT_EQ(run("view " + out.string()).code, 0);   // the undamaged folder
+  EXPECT_TRUE(fs::exists(out / "view.html"));
+  fs::remove_all(out);
 }
 
 // flexsim kernels: a catalogue scene needs nothing built; one beyond the catalogue with building

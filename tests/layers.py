@@ -7,7 +7,8 @@
 CMake targets already refuse a flexsim header of a higher layer; this check refuses the
 third-party headers of a higher layer too, which live in /usr/include where no include path can
 hide them: SUNDIALS only in integration/'s sources and private headers (the method families,
-serial_ops), never in a public flexsim/ header; yaml-cpp only in scene/.
+serial_ops), never in a public flexsim/ header; yaml-cpp only in scene/; the JSON library
+(nlohmann-json, flexsim/json.hpp) only where io's headers are seen: io, analysis, run, scene, cli.
 
     /usr/bin/python3 tests/layers.py SOURCE_DIR       (exit 1 and the offending lines)
 """
@@ -18,18 +19,19 @@ import sys
 ROOT = pathlib.Path(sys.argv[1] if len(sys.argv) > 1 else ".")
 # layer -> (flexsim layers it may include, third-party prefixes it may include)
 SUNDIALS = ("arkode/", "cvode/", "nvector/", "sundials/", "sunlinsol/", "sunmatrix/")
+JSON = ("nlohmann/",)   # header-only, and in public headers too (flexsim/json.hpp)
 SIMULATION = {"dynamics", "io", "plant", "integration", "analysis", "run"}
 ALLOWED = {
     "dynamics": ({"dynamics"}, ()),
-    "io": ({"io"}, ()),
+    "io": ({"io"}, JSON),
     "plant": ({"dynamics", "plant"}, ()),
     "integration": ({"dynamics", "plant", "integration"}, SUNDIALS),
-    "analysis": ({"dynamics", "io", "plant", "analysis"}, ()),
-    "run": (SIMULATION, ()),
-    "scene": (SIMULATION | {"scene"}, ("yaml-cpp/",)),
-    "cli": (SIMULATION | {"scene", "cli"}, ()),
+    "analysis": ({"dynamics", "io", "plant", "analysis"}, JSON),
+    "run": (SIMULATION, JSON),
+    "scene": (SIMULATION | {"scene"}, ("yaml-cpp/",) + JSON),
+    "cli": (SIMULATION | {"scene", "cli"}, JSON),
 }
-FOREIGN = SUNDIALS + ("yaml-cpp/",)
+FOREIGN = SUNDIALS + ("yaml-cpp/",) + JSON
 INCLUDE = re.compile(r'^\s*#\s*include\s*[<"]([^">]+)[">]')
 
 headers = {}   # "flexsim/NAME.hpp" -> layer
@@ -49,7 +51,7 @@ for layer, (layers, third_party) in ALLOWED.items():
             if inc in headers and headers[inc] not in layers:
                 bad.append(f"{f}:{n}: {layer} includes {inc} of the {headers[inc]} layer")
             # third-party headers of a higher layer; a public header never includes SUNDIALS
-            if inc.startswith(FOREIGN) and (not inc.startswith(third_party) or is_header):
+            if inc.startswith(FOREIGN) and (not inc.startswith(third_party) or (is_header and not inc.startswith(JSON))):
                 bad.append(f"{f}:{n}: {layer} includes {inc}")
 # every source file is named in its room's row of the README's table ("How it is built")
 readme = (ROOT / "README.md").read_text()

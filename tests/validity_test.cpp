@@ -16,6 +16,7 @@
 
 #include "flexsim/error_estimate.hpp"
 #include "flexsim/exponential_adams.hpp"
+#include "flexsim/json.hpp"
 #include "flexsim/modes.hpp"
 #include "flexsim/run.hpp"
 #include "flexsim/scene.hpp"
@@ -509,7 +510,8 @@ TEST(ErrorEstimate, AWarningAboveOnePerCent) {
     if (w) {
       EXPECT_EQ(w->subject, "tip_defl_1");
       EXPECT_EQ(w->worst, run.error_estimator()->largest());
-      EXPECT_NE(run.run_json({"case1", ""}).find("\"kind\": \"error_estimate\""), std::string::npos);
+      const Json warnings = Json::parse(run.run_json({"case1", ""}))["warnings"];
+      EXPECT_TRUE(std::any_of(warnings.begin(), warnings.end(), [](const Json& j) { return j["kind"] == "error_estimate"; }));
     }
   }
 }

@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <set>
 
 #include "flexsim/forward_dynamics.hpp"
 #include "flexsim/files.hpp"
+#include "flexsim/json.hpp"
 #include "flexsim/output_rows.hpp"
 
 namespace flexsim {
@@ -140,27 +142,22 @@ namespace flexsim {
 
 namespace {
 
+/// %.17g reads back bit for bit (the number rule of timeseries.csv, run_folder.cpp).
 std::string matrix_csv(const Eigen::MatrixXd& M) {
   std::string s;
   if (M.cols() == 0) return s;
+  char buf[32];
   for (int r = 0; r < M.rows(); ++r) {
-    for (int c = 0; c < M.cols(); ++c) s += (c ? "," : "") + json_number(M(r, c));
+    for (int c = 0; c < M.cols(); ++c) {
+      std::snprintf(buf, sizeof buf, "%s%.17g", c ? "," : "", M(r, c));
+      s += buf;
+    }
     s += "\n";
   }
   return s;
 }
 
-std::string json_list(const std::vector<std::string>& v) {
-  std::string s = "[";
-  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + json_string(v[i]);
-  return s + "]";
-}
-
-std::string json_list(const Eigen::VectorXd& v) {
-  std::string s = "[";
-  for (int i = 0; i < v.size(); ++i) s += (i ? ", " : "") + json_number(v[i]);
-  return s + "]";
-}
+std::vector<double> values(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
 
 }  // namespace
 
@@ -171,15 +168,10 @@ void write_linear_model(const LinearModel& lm, const std::string& dir) {
   write_file_atomic((d / "B.csv").string(), matrix_csv(lm.B));
   write_file_atomic((d / "C.csv").string(), matrix_csv(lm.C));
   write_file_atomic((d / "D.csv").string(), matrix_csv(lm.D));
-  std::string j = "{\n";
-  j += "  \"t\": " + json_number(lm.t) + ",\n";
-  j += "  \"states\": " + json_list(lm.states) + ",\n";
-  j += "  \"inputs\": " + json_list(lm.inputs) + ",\n";
-  j += "  \"outputs\": " + json_list(lm.outputs) + ",\n";
-  j += "  \"x0\": " + json_list(lm.x0) + ",\n";
-  j += "  \"f0\": " + json_list(lm.f0) + ",\n";
-  j += "  \"z0\": " + json_list(lm.z0) + "\n}\n";
-  write_file_atomic((d / "names.json").string(), j);
+  const Json names = {{"t", lm.t},           {"states", lm.states}, {"inputs", lm.inputs},
+                      {"outputs", lm.outputs}, {"x0", values(lm.x0)}, {"f0", values(lm.f0)},
+                      {"z0", values(lm.z0)}};
+  write_file_atomic((d / "names.json").string(), json_text(names));
 }
 
 }  // namespace flexsim

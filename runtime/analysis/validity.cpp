@@ -6,7 +6,6 @@
 #include <cstdio>
 #include <sstream>
 
-#include "flexsim/files.hpp"
 #include "flexsim/modes.hpp"
 
 namespace flexsim {
@@ -86,27 +85,28 @@ std::string Warning::message(double t_span) const {
   return o.str();
 }
 
-std::string Warning::json(double t_span) const {
-  std::ostringstream o;
-  o << "{\"kind\": " << json_string(kind) << ", \"quantity\": " << json_string(quantity)
-    << ", \"bound\": " << json_number(bound) << ", \"warns_when\": " << json_string(below ? "below" : "above");
+Json Warning::json(double t_span) const {
+  Json o = {{"kind", kind}, {"quantity", quantity}, {"bound", bound}, {"warns_when", below ? "below" : "above"}};
   if (rows > 0) {
-    o << ", \"subject\": " << json_string(subject) << ", \"subjects\": [";
-    for (std::size_t i = 0; i < subjects.size(); ++i) o << (i ? ", " : "") << json_string(subjects[i]);
-    o << "], \"first_t\": " << json_number(first_t) << ", \"worst\": " << json_number(worst)
-      << ", \"worst_t\": " << json_number(worst_t);
+    o["subject"] = subject;
+    o["subjects"] = subjects;
+    o["first_t"] = first_t;
+    o["worst"] = worst;
+    o["worst_t"] = worst_t;
     if (kind != "error_estimate") {
-      o << ", \"duration_s\": " << json_number(duration)
-        << ", \"share\": " << json_number(t_span > 0 ? duration / t_span : 0) << ", \"rows\": " << rows;
+      o["duration_s"] = duration;
+      o["share"] = t_span > 0 ? duration / t_span : 0;
+      o["rows"] = rows;
     }
   }
   if (kind != "error_estimate") {
-    o << ", \"evaluations\": " << checked << ", \"extreme\": " << (checked ? json_number(extreme) : "null")
-      << ", \"extreme_subject\": " << json_string(extreme_subject)
-      << ", \"extreme_t\": " << (checked ? json_number(extreme_t) : "null");
+    o["evaluations"] = checked;
+    o["extreme"] = checked ? Json(extreme) : Json();
+    o["extreme_subject"] = extreme_subject;
+    o["extreme_t"] = checked ? Json(extreme_t) : Json();
   }
-  o << ", \"why\": " << json_string(why) << "}";
-  return o.str();
+  o["why"] = why;
+  return o;
 }
 
 ValidityGuards::ValidityGuards(const Model& m, const Controller* controller, double t_end, double output_dt)
@@ -346,10 +346,10 @@ std::vector<Warning> ValidityGuards::warnings() const {
   return out;
 }
 
-std::string ValidityGuards::checks_json(double t_span) const {
-  std::string s = "[";
-  for (std::size_t i = 0; i < checks_.size(); ++i) s += (i ? ",\n    " : "\n    ") + checks_[i].json(t_span);
-  return s + (checks_.empty() ? "]" : "\n  ]");
+Json ValidityGuards::checks_json(double t_span) const {
+  Json list = Json::array();
+  for (const Warning& w : checks_) list.push_back(w.json(t_span));
+  return list;
 }
 
 namespace {

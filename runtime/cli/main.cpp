@@ -33,6 +33,7 @@
 
 #include "flexsim/control.hpp"
 #include "flexsim/error_estimate.hpp"
+#include "flexsim/json.hpp"
 #include "flexsim/kernel_provider.hpp"
 #include "flexsim/linearize.hpp"
 #include "flexsim/modes.hpp"
@@ -368,20 +369,16 @@ int cmd_modes(const Args& a) {
   const std::vector<NaturalMode> modes = natural_modes(plant);
   constexpr double kTwoPi = 6.283185307179586477;
   if (a.has("--json")) {
-    std::printf("{\"scene_name\": %s, \"modes\": [", json_string(m.desc.name).c_str());
-    for (std::size_t k = 0; k < modes.size(); ++k) {
-      const NaturalMode& mode = modes[k];
-      std::printf("%s\n  {\"omega_rad_s\": %s, \"frequency_hz\": %s, \"period_s\": %s, \"dominant\": [", k ? "," : "",
-                  json_number(mode.omega).c_str(), json_number(mode.omega / kTwoPi).c_str(),
-                  json_number(kTwoPi / mode.omega).c_str());
-      for (std::size_t i = 0; i < mode.dominant.size(); ++i) {
-        const auto& [name, share] = mode.dominant[i];
-        std::printf("%s{\"coordinate\": %s, \"role\": %s, \"share\": %s}", i ? ", " : "", json_string(name).c_str(),
-                    json_string(coordinate_role(m, name)).c_str(), json_number(share).c_str());
+    Json list = Json::array();
+    for (const NaturalMode& mode : modes) {
+      Json dominant = Json::array();
+      for (const auto& [name, share] : mode.dominant) {
+        dominant.push_back({{"coordinate", name}, {"role", coordinate_role(m, name)}, {"share", share}});
       }
-      std::printf("]}");
+      list.push_back({{"omega_rad_s", mode.omega}, {"frequency_hz", mode.omega / kTwoPi},
+                      {"period_s", kTwoPi / mode.omega}, {"dominant", dominant}});
     }
-    std::printf("\n]}\n");
+    std::fputs(json_text({{"scene_name", m.desc.name}, {"modes", list}}).c_str(), stdout);
     return 0;
   }
   std::printf("%4s  %15s  %13s  %12s  %s\n", "mode", "omega (rad/s)", "f (Hz)", "period (s)",

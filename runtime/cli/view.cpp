@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "flexsim/files.hpp"
+#include "flexsim/json.hpp"
 #include "flexsim/run.hpp"
 
 namespace flexsim::cli {
@@ -67,12 +68,25 @@ void write_page(const std::string& path, const std::string& text) {
 
 /// The page's data (the JSON in the template) but its "follow" field, and what it holds.
 struct Page {
-  std::string body;
+  Json data;
   View view;
 };
 
-Page page_data(const RunFiles& f, int every) {
-  const std::string& head = f.geometry_json;
+/// DIR/NAME's text (read by read_run_files) as JSON; not JSON: "DIR/NAME:LINE: not JSON: why".
+Json parsed(const std::string& dir, const char* name, const std::string& text) {
+  try {
+    return Json::parse(text);
+  } catch (const Json::parse_error& e) {
+    const std::size_t at = std::min<std::size_t>(e.byte, text.size());
+    const long line = 1 + std::count(text.begin(), text.begin() + static_cast<long>(at), '\n');
+    const std::string what = e.what(), after = ": ";
+    const std::size_t why = what.find(after, what.find("column"));   // nlohmann's "... at line L, column C: why"
+    throw ViewError((fs::path(dir) / name).string() + ":" + std::to_string(line) +
+                    ": not JSON: " + (why == std::string::npos ? what : what.substr(why + after.size())));
+  }
+}
+
+Page page_data(const std::string& dir, const RunFiles& f, int every) {
   const std::string& bin = f.geometry_bin;
   const std::vector<std::string>& columns = f.columns;
   const std::vector<std::vector<double>>& rows = f.rows;
@@ -84,33 +98,28 @@ Page page_data(const RunFiles& f, int every) {
   std::string g;
   g.reserve(keep.size() * frame_bytes);
   for (long k : keep) g.append(bin, static_cast<std::size_t>(k * frame_bytes), static_cast<std::size_t>(frame_bytes));
-  std::vector<double> c(columns.size() * keep.size());
+  std::vector<double> c(columns.size() * keep.size()), times;
   for (std::size_t j = 0; j < columns.size(); ++j) {
     for (std::size_t r = 0; r < keep.size(); ++r) c[j * keep.size() + r] = rows[keep[r]][j];
   }
+  for (long k : keep) times.push_back(rows[k][0]);
   // the header with the kept frames and their times
-  std::string h = head;
-  {
-    const std::size_t fa = h.find("\"frames\": ");
-    h.erase(fa);
-    h += "\"frames\": " + std::to_string(keep.size()) + ",\n  \"every\": " + std::to_string(every) + ",\n  \"times\": [";
-    for (std::size_t r = 0; r < keep.size(); ++r) h += (r ? ", " : "") + json_number(rows[keep[r]][0]);
-    h += "]\n}";
-  }
+  Json geometry = parsed(dir, "geometry.json", f.geometry_json);
+  geometry.erase("times");
+  geometry["frames"] = keep.size();
+  geometry["every"] = every;
+  geometry["times"] = times;
   // the columns and their units (column_unit(), the one rule), for the plots' axes
-  std::string cols_json = "[", units_json = "[";
-  for (std::size_t j = 0; j < columns.size(); ++j) {
-    cols_json += (j ? ", " : "") + json_string(columns[j]);
-    units_json += (j ? ", " : "") + json_string(column_unit(columns[j]));
-  }
-  cols_json += "]";
-  units_json += "]";
+  std::vector<std::string> units;
+  for (const std::string& col : columns) units.push_back(column_unit(col));
   Page p;
-  p.body = "{\"geometry\": " + h + ",\n\"run\": " + f.run_json + ",\n\"partial\": " + (f.partial ? "true" : "false") +
-           ",\n\"fixed_step\": " + (f.fixed_step ? "true" : "false") + ",\n\"csv\": {\"columns\": " + cols_json +
-           ", \"units\": " + units_json + ", \"rows\": " + std::to_string(keep.size()) +
-           "},\n\"geometry_b64\": \"" + base64(g.data(), g.size()) +
-           "\",\n\"csv_b64\": \"" + base64(reinterpret_cast<const char*>(c.data()), c.size() * sizeof(double)) + "\"";
+  p.data = {{"geometry", geometry},
+            {"run", parsed(dir, "run.json", f.run_json)},
+            {"partial", f.partial},
+            {"fixed_step", f.fixed_step},
+            {"csv", {{"columns", columns}, {"units", units}, {"rows", keep.size()}}},
+            {"geometry_b64", base64(g.data(), g.size())},
+            {"csv_b64", base64(reinterpret_cast<const char*>(c.data()), c.size() * sizeof(double))}};
   p.view.partial = f.partial;
   p.view.frames = static_cast<long>(keep.size());
   p.view.t_last = rows[keep.back()][0];
@@ -119,21 +128,22 @@ Page page_data(const RunFiles& f, int every) {
   return p;
 }
 
-/// The template with the data; `follow`: "null" (a page no one rewrites) or follow_json().
-std::string page_text(const Page& p, const std::string& follow) {
+/// The template with the data; `follow`: null (a page no one rewrites) or follow_json().
+std::string page_text(const Page& p, const Json& follow) {
+  Json data = p.data;
+  data["follow"] = follow;
   std::string page = kViewTemplate;
   const std::string mark = "__FLEXSIM_DATA__";
-  page.replace(page.find(mark), mark.size(), script_safe(p.body + ",\n\"follow\": " + follow + "}"));
+  page.replace(page.find(mark), mark.size(), script_safe(json_text(data, -1)));
   return page;
 }
 
 /// The page's "follow": it reloads itself every interval_s (reload()s are its own) unless
 /// `ended` says why following ended; `written` (Unix s) lets it see a follower that stopped
 /// without a word.
-std::string follow_json(double interval, const std::string& ended) {
+Json follow_json(double interval, const std::string& ended) {
   const double now = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
-  return "{\"interval_s\": " + json_number(interval) + ", \"written\": " + json_number(now) +
-         ", \"ended\": " + (ended.empty() ? "null" : json_string(ended)) + "}";
+  return {{"interval_s", interval}, {"written", now}, {"ended", ended.empty() ? Json() : Json(ended)}};
 }
 
 fs::path folder_of(const std::string& dir) {
@@ -186,17 +196,17 @@ std::string lead_page(const std::string& dir, const std::string& status) {
                      "     and this page leads to the folder's own view.html (docs/outputs.md). -->\n"
                      "<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n") + kGenerator +
          "\n<title>flexsim view: " + html_escape(name) + " has ended</title>\n<script>location.replace(" +
-         script_safe(json_string(url)) + " + location.hash);</script>\n</head>\n<body><p>The run in " + html_escape(name) +
+         script_safe(json_text(url, -1)) + " + location.hash);</script>\n</head>\n<body><p>The run in " + html_escape(name) +
          " has ended (" + html_escape(status) + "): its page is <a href=\"" + html_escape(url) + "\">" +
          html_escape(name) + "/view.html</a>.</p></body>\n</html>\n";
 }
 
 /// A finished run's page to `out` or DIR/view.html; DIR.view.html, if flexsim view wrote it, leads there.
 View write_final(const std::string& dir, const RunFiles& f, int every, const std::string& out) {
-  const Page p = page_data(f, every);
+  const Page p = page_data(dir, f, every);
   View v = p.view;
   v.path = out.empty() ? (fs::path(dir) / "view.html").string() : out;
-  write_page(v.path, page_text(p, "null"));
+  write_page(v.path, page_text(p, nullptr));
   const std::string live = beside(dir);
   std::error_code ec;
   if (out.empty() && fs::exists(live, ec) && written_by_flexsim_view(live)) {
@@ -218,10 +228,10 @@ View write_view(const std::string& dir, int every, const std::string& out) {
   if (every < 1) throw ViewError("--every must be >= 1");
   const RunFiles f = read_run(dir);
   if (!f.partial) return write_final(dir, f, every, out);
-  const Page p = page_data(f, every);
+  const Page p = page_data(dir, f, every);
   View v = p.view;
   v.path = out.empty() ? beside(dir) : out;   // beside the folder: DIR.view.html
-  write_page(v.path, page_text(p, "null"));
+  write_page(v.path, page_text(p, nullptr));
   return v;
 }
 
@@ -266,7 +276,7 @@ Followed follow_view(const std::string& dir, int every, const std::string& out, 
       throw ViewError(failure);
     }
     if (failure.empty()) {
-      Page p = page_data(f, every);
+      Page p = page_data(dir, f, every);
       p.view.path = r.live;
       write_page(r.live, page_text(p, follow_json(interval, "")));
       const bool first = last.view.path.empty();

@@ -50,6 +50,7 @@
 
 #include "flexsim/contact.hpp"
 #include "flexsim/control.hpp"
+#include "flexsim/json.hpp"
 #include "flexsim/plant.hpp"
 
 namespace flexsim {
@@ -83,7 +84,7 @@ struct Warning {
   double last_t = -1;     ///< the last evaluation (-1: none)
 
   std::string message(double t_span) const;   ///< one line for stderr (t_span 0: without the time it held)
-  std::string json(double t_span) const;
+  Json json(double t_span) const;   ///< run.json's entry (docs/outputs.md)
 };
 
 class ValidityGuards {
@@ -101,7 +102,7 @@ class ValidityGuards {
   std::vector<Warning> warnings() const;
   /// run.json's "validity_checks": every check, with its extreme value, as a JSON list.
   /// t_span: the run's span (0 .. t_reached).
-  std::string checks_json(double t_span) const;
+  Json checks_json(double t_span) const;
 
   /// state.txt lines (without their key) to continue the records; restore() reads them back.
   std::vector<std::string> state_lines() const;
