@@ -124,40 +124,29 @@ void OutputRows::add_columns(const std::vector<std::string>& names) {
   n_extra_ += static_cast<int>(names.size());
 }
 
-std::vector<double> OutputRows::row(Plant& plant, double t, const double* y, const std::vector<double>& extra) {
-  const Model& m = m_;
-  const EnergyTerms e = plant.energy(t, y);   // runs the kinematics into the plant's workspace
-  Workspace& ws = plant.workspace();
-  const std::vector<double>& q = plant.q();
-  const double W = y[plant.size() - 1];
-  EnergyRecord& r = rec_;
-  if (!r.have_E0) {
-    r.E0 = e.E();
-    r.E0_rel = e.E_rel;
-    r.have_E0 = true;
+namespace {
+
+/// orbits, r, theta, pitch_deg, platform_defl_plus, _minus (the platform's attachment blocks
+/// evaluated at +L/2 and -L/2) and _base (at x = s)
+void orbit_columns(const Model& m, const Workspace& ws, const std::vector<double>& q, double t, std::vector<double>& v) {
+  const Body& p = m.bodies[0];
+  const BodyWork& pw = ws.bodies[0];
+  v.push_back(t * m.n0 / (2 * kPi));
+  v.push_back(q[0]);
+  v.push_back(q[1]);
+  v.push_back((q[2] - q[1]) * kRad2Deg);
+  generated::Attachment a{};
+  const double zero3[3] = {0, 0, 0};
+  for (double x : {0.5, -0.5}) {
+    const double jq[3] = {x * p.params.slewing.L, 0, 0};
+    p.attach->attach(p.params, pw.qt.data() + 2, pw.cs, pw.qtd.data() + 2, jq, zero3, &a);
+    v.push_back(a.ploc[1]);
   }
-  const bool orbit = m.env == EnvType::Orbit;
-  const bool units = m.n_units() > 0;
-  std::vector<double> v;
-  v.reserve(names_.size());
-  v.push_back(t);
-  if (orbit) {
-    const Body& p = m.bodies[0];
-    const BodyWork& pw = ws.bodies[0];
-    v.push_back(t * m.n0 / (2 * kPi));
-    v.push_back(q[0]);
-    v.push_back(q[1]);
-    v.push_back((q[2] - q[1]) * kRad2Deg);
-    // platform deflection at +L/2 and -L/2: the platform's attachment blocks evaluated there
-    generated::Attachment a{};
-    const double zero3[3] = {0, 0, 0};
-    for (double x : {0.5, -0.5}) {
-      const double jq[3] = {x * p.params.slewing.L, 0, 0};
-      p.attach->attach(p.params, pw.qt.data() + 2, pw.cs, pw.qtd.data() + 2, jq, zero3, &a);
-      v.push_back(a.ploc[1]);
-    }
-    if (units) v.push_back(ws.bodies[1].ploc[1]);   // at the base, x = s
-  }
+  if (m.n_units() > 0) v.push_back(ws.bodies[1].ploc[1]);
+}
+
+/// alpha_deg_k, beta_deg_k (a flexible joint), length_k, tip_defl_k of every unit
+void unit_columns(const Model& m, const Workspace& ws, const std::vector<double>& q, std::vector<double>& v) {
   for (int k = 0; k < m.n_units(); ++k) {
     const int i = m.unit_body(k);
     const Body& b = m.bodies[i];
@@ -169,22 +158,32 @@ std::vector<double> OutputRows::row(Plant& plant, double t, const double* y, con
     for (int j = 0; j < b.kernel->s; ++j) tip += w.qt[b.psi_local + 1 + j];   // phi_j(1) = 1
     v.push_back(tip);
   }
-  if (units) {
-    // end effector: the last unit's tip, relative to D_1 and in the platform frame F_1
-    const Body& b = m.bodies.back();
-    const BodyWork& w = ws.bodies.back();
-    generated::Attachment a{};
-    const double zero3[3] = {0, 0, 0};
-    b.attach->attach(b.params, w.qt.data() + 2, w.cs, w.qtd.data() + 2, zero3, zero3, &a);
-    if (b.stiffening) b.stiffening->attach(b.params, w.qt.data() + 2, w.cs, w.qtd.data() + 2, zero3, zero3, &a);
-    const double dx = w.D_rel[0] + a.g[0], dy = w.D_rel[1] + a.g[1];
-    // F_1 is the platform frame: its angle's cos and sin are the kinematics' (identity on the ground)
-    const double c = orbit ? ws.bodies[0].cs[0] : 1.0, s = orbit ? ws.bodies[0].cs[1] : 0.0;
-    v.push_back(c * dx + s * dy);
-    v.push_back(-s * dx + c * dy);
-  }
-  // (E - E0)/|E0| while |E0| is E_ref = max(|E0|, |W|, |E - E0| so far); NaN once it is not (a
-  // system that starts at rest in no field has E0 = 0: against it a change reads as 100 %)
+}
+
+/// F_1, the platform frame: its angle's cos and sin are the kinematics' (identity on the ground)
+std::pair<double, double> platform_cos_sin(const Model& m, const Workspace& ws) {
+  const bool orbit = m.env == EnvType::Orbit;
+  return {orbit ? ws.bodies[0].cs[0] : 1.0, orbit ? ws.bodies[0].cs[1] : 0.0};
+}
+
+/// x_e, y_e: the last unit's tip, relative to D_1 and in F_1
+void end_effector_columns(const Model& m, const Workspace& ws, std::vector<double>& v) {
+  const Body& b = m.bodies.back();
+  const BodyWork& w = ws.bodies.back();
+  generated::Attachment a{};
+  const double zero3[3] = {0, 0, 0};
+  b.attach->attach(b.params, w.qt.data() + 2, w.cs, w.qtd.data() + 2, zero3, zero3, &a);
+  if (b.stiffening) b.stiffening->attach(b.params, w.qt.data() + 2, w.cs, w.qtd.data() + 2, zero3, zero3, &a);
+  const double dx = w.D_rel[0] + a.g[0], dy = w.D_rel[1] + a.g[1];
+  const auto [c, s] = platform_cos_sin(m, ws);
+  v.push_back(c * dx + s * dy);
+  v.push_back(-s * dx + c * dy);
+}
+
+/// energy, energy_var_pct, energy_residual, and the record of their extremes.
+/// (E - E0)/|E0| while |E0| is E_ref = max(|E0|, |W|, |E - E0| so far); NaN once it is not (a
+/// system that starts at rest in no field has E0 = 0: against it a change reads as 100 %)
+void energy_columns(const EnergyTerms& e, double W, OutputRows::EnergyRecord& r, std::vector<double>& v) {
   r.max_abs_W = std::max(r.max_abs_W, std::fabs(W));
   r.max_abs_dE = std::max(r.max_abs_dE, std::fabs(e.E_rel - r.E0_rel));
   const double scale = r.reference(), dE = e.E_rel - r.E0_rel, res = dE - W;
@@ -194,21 +193,46 @@ std::vector<double> OutputRows::row(Plant& plant, double t, const double* y, con
   v.push_back(e.E());
   v.push_back(var);
   v.push_back(res);
-  if (orbit && units) v.push_back(q[m.bodies[1].offset]);
-  {
-    // each joint's position D_k - D_1 in F_1 (as x_e, y_e)
-    const double c = orbit ? ws.bodies[0].cs[0] : 1.0, s = orbit ? ws.bodies[0].cs[1] : 0.0;
-    for (int k = 0; k < m.n_units(); ++k) {
-      const BodyWork& w = ws.bodies[m.unit_body(k)];
-      if (orbit && k == 0) {   // on the platform: its attachment blocks give it in F_1 itself (no round-off of a turn)
-        v.push_back(w.ploc[0]);
-        v.push_back(w.ploc[1]);
-        continue;
-      }
-      v.push_back(c * w.D_rel[0] + s * w.D_rel[1]);
-      v.push_back(-s * w.D_rel[0] + c * w.D_rel[1]);
+}
+
+/// joint_x_k, joint_y_k: each joint's position D_k - D_1 in F_1 (as x_e, y_e)
+void joint_columns(const Model& m, const Workspace& ws, std::vector<double>& v) {
+  const bool orbit = m.env == EnvType::Orbit;
+  const auto [c, s] = platform_cos_sin(m, ws);
+  for (int k = 0; k < m.n_units(); ++k) {
+    const BodyWork& w = ws.bodies[m.unit_body(k)];
+    if (orbit && k == 0) {   // on the platform: its attachment blocks give it in F_1 itself (no round-off of a turn)
+      v.push_back(w.ploc[0]);
+      v.push_back(w.ploc[1]);
+      continue;
     }
+    v.push_back(c * w.D_rel[0] + s * w.D_rel[1]);
+    v.push_back(-s * w.D_rel[0] + c * w.D_rel[1]);
   }
+}
+
+}  // namespace
+
+std::vector<double> OutputRows::row(Plant& plant, double t, const double* y, const std::vector<double>& extra) {
+  const EnergyTerms e = plant.energy(t, y);   // runs the kinematics into the plant's workspace
+  const Workspace& ws = plant.workspace();
+  const std::vector<double>& q = plant.q();
+  if (!rec_.have_E0) {
+    rec_.E0 = e.E();
+    rec_.E0_rel = e.E_rel;
+    rec_.have_E0 = true;
+  }
+  const bool orbit = m_.env == EnvType::Orbit;
+  const bool units = m_.n_units() > 0;
+  std::vector<double> v;
+  v.reserve(names_.size());
+  v.push_back(t);
+  if (orbit) orbit_columns(m_, ws, q, t, v);
+  unit_columns(m_, ws, q, v);
+  if (units) end_effector_columns(m_, ws, v);
+  energy_columns(e, y[plant.size() - 1], rec_, v);   // the last state component is the work W
+  if (orbit && units) v.push_back(q[m_.bodies[1].offset]);   // s
+  joint_columns(m_, ws, v);
   for (int i = 0; i < n_extra_; ++i) v.push_back(i < static_cast<int>(extra.size()) ? extra[i] : NAN);
   if (settings_.full) {
     v.insert(v.end(), q.begin(), q.end());
