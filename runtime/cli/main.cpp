@@ -615,28 +615,20 @@ void print_summary(const Simulation& run, const std::string& out) {
                run.output_rows().members().empty() ? "" : ", geometry.bin, geometry.json");
 }
 
-int cmd_run(const Args& a) {
-  // every check before anything is written: scene, options, the state to continue, the folder
-  Scene scene = load_scene(a.scene);
-  const std::string from = a.get("--from");
-  const std::string out = a.get("--out", from);
-  if (out.empty()) throw UsageError("run needs --out DIR (or --from DIR)");
+/// What `flexsim run` is asked to do: the scene, the state to continue and the settings with the
+/// command line's options applied.
+struct RunRequest {
+  Scene scene;
+  std::string from, out;
   std::optional<PreviousRun> previous;
-  SimulationSettings sim = scene.simulation;
+  SimulationSettings sim;
   StateForm form = StateForm::Encke;
-  if (!from.empty()) {
-    previous = read_previous_run(from);
-    sim = continued_settings(sim, previous->state);
-    if (previous->state.t_end > 0) sim.t_end = previous->state.t_end;   // the run's own end (older states: the scene's)
-    form = previous->state.state_form == "absolute" ? StateForm::Absolute : StateForm::Encke;
-  }
-  apply_run_options(a, &sim);
-  if (a.has("--state")) {
-    const std::string f = a.get("--state");
-    if (f != "encke" && f != "absolute") throw UsageError("--state is encke or absolute");
-    form = f == "absolute" ? StateForm::Absolute : StateForm::Encke;
-  }
-  OutputSettings output = scene.output;
+  OutputSettings output;
+  double checkpoint_every = 0;   ///< 0: at the end
+};
+
+/// The outputs: the scene's `output:` with --geometry-points, --frame and --full.
+OutputSettings output_options(const Args& a, OutputSettings output) {
   if (a.has("--geometry-points")) {
     const double k = a.number("--geometry-points");
     if (!(k == 0 || (k >= 2 && k <= 1000 && k == std::floor(k)))) {
@@ -646,26 +638,68 @@ int cmd_run(const Args& a) {
   }
   if (a.has("--frame") && !frame_from_name(a.get("--frame"), &output.frame)) throw UsageError("--frame is lvlh or inertial");
   if (a.has("--full")) output.full = true;
-  const double every = a.has("--checkpoint-every") ? a.number("--checkpoint-every") : 0;
-  if (a.has("--checkpoint-every") && !(every > 0)) throw UsageError("--checkpoint-every must be > 0");
-  Simulation run(scene.system, scene.control, sim, form);
-  run.configure_outputs(output);
-  if (previous) {
+  return output;
+}
+
+/// Every check before anything is written: the scene, the state to continue, the options.
+RunRequest run_request(const Args& a) {
+  RunRequest r;
+  r.scene = load_scene(a.scene);
+  r.from = a.get("--from");
+  r.out = a.get("--out", r.from);
+  if (r.out.empty()) throw UsageError("run needs --out DIR (or --from DIR)");
+  r.sim = r.scene.simulation;
+  if (!r.from.empty()) {
+    r.previous = read_previous_run(r.from);
+    const RunState& state = r.previous->state;
+    r.sim = continued_settings(r.sim, state);
+    if (state.t_end > 0) r.sim.t_end = state.t_end;   // the run's own end (older states: the scene's)
+    r.form = state.state_form == "absolute" ? StateForm::Absolute : StateForm::Encke;
+  }
+  apply_run_options(a, &r.sim);
+  if (a.has("--state")) {
+    const std::string f = a.get("--state");
+    if (f != "encke" && f != "absolute") throw UsageError("--state is encke or absolute");
+    r.form = f == "absolute" ? StateForm::Absolute : StateForm::Encke;
+  }
+  r.output = output_options(a, r.scene.output);
+  r.checkpoint_every = a.has("--checkpoint-every") ? a.number("--checkpoint-every") : 0;
+  if (a.has("--checkpoint-every") && !(r.checkpoint_every > 0)) throw UsageError("--checkpoint-every must be > 0");
+  return r;
+}
+
+/// What a run that did not complete leaves in its folder, and how to continue it.
+std::string what_is_kept(const Simulation& run, const RunFolder& folder, RunStatus status, const std::string& scene,
+                         const std::string& out) {
+  if (!folder.write_error().empty()) {
+    return "the whole rows written in timeseries.csv.partial, the state of the last checkpoint in state.txt and "
+           "run.json (status failed) in " + out + "; continue with: flexsim run " + scene + " --from " + out;
+  }
+  char t[128];
+  std::snprintf(t, sizeof t, "rows to t = %.17g s, the state at t = %.17g s", run.t_reached(), run.t());
+  return t + std::string(" and run.json (status ") + status_name(status) + ") in " + out;
+}
+
+int cmd_run(const Args& a) {
+  const RunRequest q = run_request(a);
+  Simulation run(q.scene.system, q.scene.control, q.sim, q.form);
+  run.configure_outputs(q.output);
+  if (q.previous) {
     try {
-      run.resume(previous->state);
+      run.resume(q.previous->state);
     } catch (const std::invalid_argument& e) {
-      throw FolderError("--from " + from + ": " + e.what());
+      throw FolderError("--from " + q.from + ": " + e.what());
     }
   }
   if (a.has("--error-estimate")) run.estimate_error();
-  if (previous) check_geometry_continues(run, *previous);   // before anything is written
-  RunFolder folder(out, run.columns(), a.has("--force"), previous ? &*previous : nullptr);
+  if (q.previous) check_geometry_continues(run, *q.previous);   // before anything is written
+  RunFolder folder(q.out, run.columns(), a.has("--force"), q.previous ? &*q.previous : nullptr);
 
-  const RunSource source{scene.path, scene.text, from};
-  Progress progress(sim.t_end);
+  const RunSource source{q.scene.path, q.scene.text, q.from};
+  Progress progress(q.sim.t_end);
   g_run = &run;
   catch_stop_signals(true);
-  const RunStatus status = run_in_folder(run, folder, source, every, [&](const std::vector<double>& row) {
+  const RunStatus status = run_in_folder(run, folder, source, q.checkpoint_every, [&](const std::vector<double>& row) {
     progress.update(row[0]);
   });
   catch_stop_signals(false);
@@ -674,12 +708,8 @@ int cmd_run(const Args& a) {
   // one line a triggered validity check (saturation among them) and the error estimate
   for (const Warning& w : run.warnings()) std::fprintf(stderr, "flexsim: warning: %s\n", w.message(run.t_reached()).c_str());
   if (const ErrorEstimator* e = run.error_estimator()) std::fprintf(stderr, "flexsim: %s\n", e->message().c_str());
-  const std::string kept =
-      folder.write_error().empty()
-          ? "rows to t = " + json_number(run.t_reached()) + " s, the state at t = " + json_number(run.t()) +
-                " s and run.json (status " + status_name(status) + ") in " + out
-          : "the whole rows written in timeseries.csv.partial, the state of the last checkpoint in state.txt and "
-            "run.json (status failed) in " + out + "; continue with: flexsim run " + a.scene + " --from " + out;
+  const std::string& out = q.out;
+  const std::string kept = what_is_kept(run, folder, status, a.scene, out);
   switch (status) {
     case RunStatus::Completed:
       print_summary(run, out);
