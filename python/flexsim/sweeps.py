@@ -570,22 +570,9 @@ def sweep(source, out=None, workers=None, scheduler=None, client=None, case_time
     if invalid:
         print(f"flexsim sweep: {spec.file}: {len(invalid)} invalid case(s), not run:\n  " + _listed(invalid),
               file=sys.stderr)
-    settings = {"state": spec.settings.get("state", "encke"),
-                "case_timeout": case_timeout if case_timeout is not None else spec.settings.get("case_timeout")}
-    save_runs = save_runs if save_runs is not None else bool(spec.settings.get("save_runs", False))
-    if settings["case_timeout"] is not None and not float(settings["case_timeout"]) > 0:
-        raise SweepError(f"{spec.file}: case_timeout must be > 0 s", spec.file, "settings.case_timeout")
-    if save_runs and out is None:
-        raise SweepError("save_runs needs an output folder (out)", spec.file, "settings.save_runs")
-
+    settings, save_runs = _sweep_settings(spec, out, case_timeout, save_runs)
     table = Table(os.path.join(out, "sweep.csv") if out is not None else None, spec, cases)
-    todo = [c for c in cases if table.status(c.index) not in FINAL]
-    if table.kept:
-        print(f"flexsim sweep: resuming {table.path}: {table.kept} kept, {len(todo)} to run", file=sys.stderr)
-    if table.dropped:
-        print(f"flexsim sweep: {table.dropped} row(s) of {table.path} are not reused: not finished cases of this "
-              f"sweep as it is now (a timeout or an error, or another scene, settings, metrics or flexsim build "
-              f"than {build_id()})", file=sys.stderr)
+    todo = _to_run(table, cases)
 
     # connect before writing anything: an unreachable scheduler leaves no output behind
     own, cluster = client is None and workers != 0 and bool(todo), None
@@ -602,27 +589,11 @@ def sweep(source, out=None, workers=None, scheduler=None, client=None, case_time
                 for c in cases))
         bar = Progress(len(cases), len(cases) - len(todo),
                        sys.stderr.isatty() if progress is None else progress)
-        summary = _summary(spec, cases, table, client, settings, started, "running", invalid=invalid)
-        if out is not None:
-            _write_atomic(os.path.join(out, "sweep.json"), json.dumps(summary, indent=1) + "\n")
-
-        def case_settings(c):
-            s = dict(settings)
-            if save_runs:
-                s["save_dir"] = os.path.join(os.path.abspath(out), "runs", f"{c.index:05d}_{c.hash}")
-            return s
-
+        _write_summary(out, _summary(spec, cases, table, client, settings, started, "running", invalid=invalid))
         table.open()
         try:
-            if client is None:
-                for c in todo:
-                    r = run_case(c.scene.text, c.scene.path, case_settings(c), spec.metrics)
-                    table.add(c, r)
-                    table.flush()
-                    bar.update(r["status"])
-            else:
-                _check_workers(client, connect_timeout)
-                _run_on(client, todo, case_settings, spec.metrics, table, bar, connect_timeout)
+            _run_cases(client, todo, _case_settings(settings, save_runs, out), spec.metrics, table, bar,
+                       connect_timeout)
             state, reason = "completed", ""
         except BaseException as e:
             state, reason = _how_it_ended(e)
@@ -630,9 +601,7 @@ def sweep(source, out=None, workers=None, scheduler=None, client=None, case_time
         finally:
             bar.close()
             table.close()
-            if out is not None:
-                summary = _summary(spec, cases, table, client, settings, started, state, reason, invalid)
-                _write_atomic(os.path.join(out, "sweep.json"), json.dumps(summary, indent=1) + "\n")
+            _write_summary(out, _summary(spec, cases, table, client, settings, started, state, reason, invalid))
     finally:
         if own and client is not None:
             client.close()
@@ -645,6 +614,58 @@ def sweep(source, out=None, workers=None, scheduler=None, client=None, case_time
 
         plot_sweep(df, spec, os.path.join(out, "plots"))
     return df
+
+
+def _sweep_settings(spec, out, case_timeout, save_runs):
+    """(settings, save_runs): the file's ``settings:`` with the call's overrides, checked."""
+    settings = {"state": spec.settings.get("state", "encke"),
+                "case_timeout": case_timeout if case_timeout is not None else spec.settings.get("case_timeout")}
+    save_runs = save_runs if save_runs is not None else bool(spec.settings.get("save_runs", False))
+    if settings["case_timeout"] is not None and not float(settings["case_timeout"]) > 0:
+        raise SweepError(f"{spec.file}: case_timeout must be > 0 s", spec.file, "settings.case_timeout")
+    if save_runs and out is None:
+        raise SweepError("save_runs needs an output folder (out)", spec.file, "settings.save_runs")
+    return settings, save_runs
+
+
+def _to_run(table, cases):
+    """The cases not finished in the table (a rerun resumes), saying what is kept and what is not."""
+    todo = [c for c in cases if table.status(c.index) not in FINAL]
+    if table.kept:
+        print(f"flexsim sweep: resuming {table.path}: {table.kept} kept, {len(todo)} to run", file=sys.stderr)
+    if table.dropped:
+        print(f"flexsim sweep: {table.dropped} row(s) of {table.path} are not reused: not finished cases of this "
+              f"sweep as it is now (a timeout or an error, or another scene, settings, metrics or flexsim build "
+              f"than {build_id()})", file=sys.stderr)
+    return todo
+
+
+def _case_settings(settings, save_runs, out):
+    """A case's settings: the sweep's, and with save_runs the folder of its run."""
+    def of(c):
+        s = dict(settings)
+        if save_runs:
+            s["save_dir"] = os.path.join(os.path.abspath(out), "runs", f"{c.index:05d}_{c.hash}")
+        return s
+    return of
+
+
+def _write_summary(out, summary):
+    if out is not None:
+        _write_atomic(os.path.join(out, "sweep.json"), json.dumps(summary, indent=1) + "\n")
+
+
+def _run_cases(client, todo, case_settings, metrics, table, bar, timeout):
+    """The cases here, one after the other (client None), or on the client's cluster."""
+    if client is None:
+        for c in todo:
+            r = run_case(c.scene.text, c.scene.path, case_settings(c), metrics)
+            table.add(c, r)
+            table.flush()
+            bar.update(r["status"])
+    else:
+        _check_workers(client, timeout)
+        _run_on(client, todo, case_settings, metrics, table, bar, timeout)
 
 
 def _connect(scheduler, scheduler_file, workers, timeout):
