@@ -134,7 +134,8 @@ std::string page_text(const Page& p, const Json& follow) {
   data["follow"] = follow;
   std::string page = kViewTemplate;
   const std::string mark = "__FLEXSIM_DATA__";
-  page.replace(page.find(mark), mark.size(), script_safe(json_text(data, -1)));
+  // indent 0: a value a line, as long as one line with ", " between values, and greppable
+  page.replace(page.find(mark), mark.size(), script_safe(json_text(data, 0)));
   return page;
 }
 
