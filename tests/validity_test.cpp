@@ -303,7 +303,14 @@ TEST(SaturationCheck, DurationAndShareFromTheRowsOfTheClippedInput) {
   EXPECT_NEAR(w->duration, duration, 1e-9);
   EXPECT_GT(w->worst, 1);
   EXPECT_EQ(w->rows, run.controller()->saturated_count(2));
-  EXPECT_NE(run.run_json({"fig8", ""}).find("\"share\": " + json_number(duration / 20)), std::string::npos);
+  int in_run_json = 0;   // run.json's entry: the share of the run's 20 s
+  const Json run_json = Json::parse(run.run_json({"fig8", ""}));
+  for (const Json& entry : run_json["warnings"]) {
+    if (entry["kind"] != "saturation") continue;
+    ++in_run_json;
+    EXPECT_EQ(entry["share"].get<double>(), duration / 20);
+  }
+  EXPECT_EQ(in_run_json, 1);
   // a limit far above the demand: no warning
   EXPECT_EQ(find(run_warnings(fig8(22.22, 20, "1e9")), "saturation"), nullptr);
 }
