@@ -679,9 +679,11 @@ def follow_stopped(t, killed, frames_k):
     back): neither reloads itself (their interval is 2 s), and each says why; a killed run, followed: exit 1,
     its page says so; no run: exit 2."""
     text = (t.tmp / "b.html").read_text()
-    at = text.index('"follow": {"interval_s": ')
-    stale = re.sub(r'"written": ([0-9.e+]+)', lambda m: f'"written": {float(m.group(1)) - 60!r}', text[at:], count=1)
-    (t.tmp / "stale.html").write_text(text[:at] + re.sub(r'"ended": "', '"ended": null, "was": "', stale, count=1))
+    m = re.search(r'<script id="flexsim-data" type="application/json">(.*?)</script>', text, re.S)
+    data = json.loads(m.group(1))   # the page's data, as the page reads it
+    data["follow"].update(written=data["follow"]["written"] - 60, ended=None)
+    stale = json.dumps(data).replace("</", "<\\/")
+    (t.tmp / "stale.html").write_text(text[:m.start(1)] + stale + text[m.end(1):])
     for name, flag, said in (("b.html", "following", "Following stopped by SIGINT"),
                              ("stale.html", "stale", "No longer followed: flexsim view --follow last wrote this page")):
         t.navigate(t.tmp / name)
