@@ -205,83 +205,92 @@ void ValidityGuards::record(int check, double t, const std::vector<double>& valu
 
 void ValidityGuards::at_row(Plant& plant, double t, const Controller* controller) {
   Workspace& ws = plant.workspace();
-  std::vector<double> v, v2;
-  std::vector<std::string> who;
-  if (spin_ >= 0) {
-    for (int i : spin_body_) {
-      const Body& b = m_.bodies[i];
-      const BodyWork& w = ws.bodies[i];
-      const double l = b.kernel->telescopic ? w.qt[b.n - 1] : b.params.slewing.L;
-      if (!(l == freq_l_[i])) {   // omega_1 at the current length, once per length
-        freq_[i] = first_bending_frequency(m_, ws, i);
-        freq_l_[i] = l;
-      }
-      v.push_back(std::fabs(w.qtd[b.psi_local]) / freq_[i]);
-      who.push_back(member_name(m_, i));
-    }
-    record(spin_, t, v, who);
-  }
-  if (slope_ >= 0) {
-    v.clear();
-    who.clear();
-    for (int i : flex_body_) {
-      const Body& b = m_.bodies[i];
-      const BodyWork& w = ws.bodies[i];
-      double slope = 0, defl = 0;
-      generated::Attachment a{};
-      const double zero3[3] = {0, 0, 0};
-      if (b.platform) {   // the ends: the attachment blocks there (theta_rel = v'(x), ploc[1] = v(x))
-        const double L = b.params.slewing.L;
-        for (double x : {0.5 * L, -0.5 * L}) {
-          const double jq[3] = {x, 0, 0};
-          b.attach->attach(b.params, w.qt.data() + 2, w.cs, w.qtd.data() + 2, jq, zero3, &a);
-          slope = std::max(slope, std::fabs(a.theta_rel));
-          defl = std::max(defl, std::fabs(a.ploc[1]) / (0.5 * L));
-        }
-      } else {   // the tip: theta_rel = v'(l), and the delta_j sum to v(l)
-        b.attach->attach(b.params, w.qt.data() + 2, w.cs, w.qtd.data() + 2, zero3, zero3, &a);
-        const double l = b.kernel->telescopic ? w.qt[b.n - 1] : b.params.slewing.L;
-        double tip = 0;
-        for (int j = 0; j < b.kernel->s; ++j) tip += w.qt[b.psi_local + 1 + j];
-        slope = std::fabs(a.theta_rel);
-        defl = std::fabs(tip) / l;
-      }
-      v.push_back(slope);
-      v2.push_back(defl);
-      who.push_back(member_name(m_, i));
-    }
-    record(slope_, t, v, who);
-    record(deflection_, t, v2, who);
-  }
+  if (spin_ >= 0) spin_check(ws, t);
+  if (slope_ >= 0) slope_check(ws, t);
   if (contact_ >= 0) {
+    std::vector<double> v;
+    std::vector<std::string> who;
     contact_watch_.clearances(ws, &v, &who);
     record(contact_, t, v, who);
   }
-  if (limits_ >= 0) {
-    v.clear();
-    who.clear();
-    const std::vector<double>& q = plant.q();
-    for (int i : limit_coord_) {
-      const Coordinate& c = m_.coords[i];
-      const double x = c.kind == CoordKind::PlatformPsi ? q[i] - q[1] : q[i];   // pitch = psi_1 - theta
-      v.push_back(std::max(c.range.lo - x, x - c.range.hi) * (180 / kPi));
-      who.push_back(c.name);
-    }
-    record(limits_, t, v, who);
-  }
+  if (limits_ >= 0) limits_check(plant.q(), t);
   if (controller) {
     if (rows_seen_ % control_stride_ == 0 || t >= t_end_) control_check(plant, t, *controller);
-    if (saturation_ >= 0) {
-      v.clear();
-      who.clear();
-      for (int j : saturation_target_) {
-        v.push_back(std::fabs(controller->demanded(j)) / controller->u_max(j));
-        who.push_back(m_.coords[controller->plant_index(j)].name);
-      }
-      record(saturation_, t, v, who);
-    }
+    if (saturation_ >= 0) saturation_check(*controller, t);
   }
   ++rows_seen_;
+}
+
+void ValidityGuards::spin_check(Workspace& ws, double t) {
+  std::vector<double> v;
+  std::vector<std::string> who;
+  for (int i : spin_body_) {
+    const Body& b = m_.bodies[i];
+    const BodyWork& w = ws.bodies[i];
+    const double l = b.kernel->telescopic ? w.qt[b.n - 1] : b.params.slewing.L;
+    if (!(l == freq_l_[i])) {   // omega_1 at the current length, once per length
+      freq_[i] = first_bending_frequency(m_, ws, i);
+      freq_l_[i] = l;
+    }
+    v.push_back(std::fabs(w.qtd[b.psi_local]) / freq_[i]);
+    who.push_back(member_name(m_, i));
+  }
+  record(spin_, t, v, who);
+}
+
+void ValidityGuards::slope_check(const Workspace& ws, double t) {
+  std::vector<double> slopes, deflections;
+  std::vector<std::string> who;
+  for (int i : flex_body_) {
+    const Body& b = m_.bodies[i];
+    const BodyWork& w = ws.bodies[i];
+    double slope = 0, defl = 0;
+    generated::Attachment a{};
+    const double zero3[3] = {0, 0, 0};
+    if (b.platform) {   // the ends: the attachment blocks there (theta_rel = v'(x), ploc[1] = v(x))
+      const double L = b.params.slewing.L;
+      for (double x : {0.5 * L, -0.5 * L}) {
+        const double jq[3] = {x, 0, 0};
+        b.attach->attach(b.params, w.qt.data() + 2, w.cs, w.qtd.data() + 2, jq, zero3, &a);
+        slope = std::max(slope, std::fabs(a.theta_rel));
+        defl = std::max(defl, std::fabs(a.ploc[1]) / (0.5 * L));
+      }
+    } else {   // the tip: theta_rel = v'(l), and the delta_j sum to v(l)
+      b.attach->attach(b.params, w.qt.data() + 2, w.cs, w.qtd.data() + 2, zero3, zero3, &a);
+      const double l = b.kernel->telescopic ? w.qt[b.n - 1] : b.params.slewing.L;
+      double tip = 0;
+      for (int j = 0; j < b.kernel->s; ++j) tip += w.qt[b.psi_local + 1 + j];
+      slope = std::fabs(a.theta_rel);
+      defl = std::fabs(tip) / l;
+    }
+    slopes.push_back(slope);
+    deflections.push_back(defl);
+    who.push_back(member_name(m_, i));
+  }
+  record(slope_, t, slopes, who);
+  record(deflection_, t, deflections, who);
+}
+
+void ValidityGuards::limits_check(const std::vector<double>& q, double t) {
+  std::vector<double> v;
+  std::vector<std::string> who;
+  for (int i : limit_coord_) {
+    const Coordinate& c = m_.coords[i];
+    const double x = c.kind == CoordKind::PlatformPsi ? q[i] - q[1] : q[i];   // pitch = psi_1 - theta
+    v.push_back(std::max(c.range.lo - x, x - c.range.hi) * (180 / kPi));
+    who.push_back(c.name);
+  }
+  record(limits_, t, v, who);
+}
+
+void ValidityGuards::saturation_check(const Controller& controller, double t) {
+  std::vector<double> v;
+  std::vector<std::string> who;
+  for (int j : saturation_target_) {
+    v.push_back(std::fabs(controller.demanded(j)) / controller.u_max(j));
+    who.push_back(m_.coords[controller.plant_index(j)].name);
+  }
+  record(saturation_, t, v, who);
 }
 
 void ValidityGuards::control_check(Plant& plant, double t, const Controller& c) {

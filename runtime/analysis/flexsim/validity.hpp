@@ -111,6 +111,11 @@ class ValidityGuards {
  private:
   /// One evaluation of check w at t: value[k] for subject[k]; the extreme one is recorded.
   void record(int check, double t, const std::vector<double>& value, const std::vector<std::string>& subject);
+  // the checks of one row (at_row), each recorded at t
+  void spin_check(Workspace& ws, double t);
+  void slope_check(const Workspace& ws, double t);   // slope and deflection
+  void limits_check(const std::vector<double>& q, double t);
+  void saturation_check(const Controller& c, double t);
   void control_check(Plant& plant, double t, const Controller& c);
 
   const Model& m_;
