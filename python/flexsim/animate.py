@@ -56,35 +56,12 @@ def animate(run_dir, out, magnify=1.0, duration=None, fps=15, width=640, title=N
     if not 1 <= magnify <= 1000:
         raise ValueError("magnify must be in [1, 1000]")
     head, geo, columns, data, run = load(run_dir)
-    n = head["frames"]
     times = np.asarray(head["times"])
-    count = n if duration is None else max(2, int(round(duration * fps)))
-    count = min(n, count if duration is not None else min(n, 20 * fps))
-    pick = np.unique(np.linspace(0, n - 1, count).round().astype(int))
+    pick = _picked_frames(head["frames"], duration, fps)
     pts = geo[:, :, :2] + magnify * geo[:, :, 2:]          # the drawn points of every frame
-    # the screen: X = -y (orbit direction to the left), Y = x (local vertical up)
-    X, Y = -pts[pick, :, 1], pts[pick, :, 0]
-    pad = 0.08 * max(np.ptp(X), np.ptp(Y), 1.0)
-    xlim, ylim = (X.min() - pad, X.max() + pad), (Y.min() - pad, Y.max() + pad)
-    aspect = (ylim[1] - ylim[0]) / (xlim[1] - xlim[0])
-    dpi = 100
-    fig = plt.figure(figsize=(width / dpi, max(2.0, min(1.2 * width / dpi, width / dpi * aspect + 0.5))), dpi=dpi)
-    ax = fig.add_axes([0.02, 0.02, 0.96, 0.88])
-    ax.set_xlim(*xlim)
-    ax.set_ylim(*ylim)
-    ax.set_aspect("equal")
-    ax.set_xticks([])
-    ax.set_yticks([])
-    for s in ax.spines.values():
-        s.set_color("#ccc")
+    fig, ax, xlim, ylim = _figure(plt, pts[pick], width)
     members = head["members"]
-    last_unit = max(m["unit"] for m in members)
-    tip = None
-    for m in members:
-        if m["unit"] == last_unit and m["kind"] in ("payload", "deployable", "slewing"):
-            if tip is None or m["kind"] == "payload" or (m["kind"] == "deployable" and members[tip]["kind"] == "slewing"):
-                tip = members.index(m)
-    tip_point = members[tip]["offset"] + members[tip]["points"] - 1 if tip is not None else None
+    tip_point = _tip_point(members)
     lines = []
     for m in members:
         if m["kind"] in COLORS:
@@ -93,14 +70,8 @@ def animate(run_dir, out, magnify=1.0, duration=None, fps=15, width=640, title=N
     joints = [m["offset"] for m in members if m["kind"] in ("joint", "base")]
     (jdots,) = ax.plot([], [], "s", color="#444", ms=4)
     (tdot,) = ax.plot([], [], "o", color=TIP, ms=6)
-    if head.get("environment") == "orbit" and head["frame"] == "lvlh":   # the frame's fixed directions
-        L = 0.07 * max(xlim[1] - xlim[0], ylim[1] - ylim[0])
-        x0, y0 = xlim[0] + 1.3 * L, ylim[0] + 0.4 * L
-        kw = dict(head_width=0.18 * L, head_length=0.25 * L, length_includes_head=True, color="#999")
-        ax.arrow(x0, y0, 0, L, **kw)
-        ax.text(x0 + 0.15 * L, y0 + 0.8 * L, "local\nvertical", color="#777", fontsize=7)
-        ax.arrow(x0, y0, -L, 0, **kw)
-        ax.text(x0 - L, y0 + 0.2 * L, "orbit", color="#777", fontsize=7)
+    if head.get("environment") == "orbit" and head["frame"] == "lvlh":
+        _frame_arrows(ax, xlim, ylim)
     name = title or run.get("scene_name", "")
     label = fig.text(0.03, 0.94, "", fontsize=10)
 
@@ -115,16 +86,73 @@ def animate(run_dir, out, magnify=1.0, duration=None, fps=15, width=640, title=N
         label.set_text(f"{name}   t = {times[f]:7.1f} s" + (f"   deflection \u00d7{magnify:g}" if magnify > 1 else ""))
         return [ln for _, ln in lines] + [jdots, tdot, label]
 
-    anim = animation.FuncAnimation(fig, draw, frames=len(pick), blit=False)
-    tmp = out + ".partial" + ext   # the writers pick the format by the extension
+    _save(animation.FuncAnimation(fig, draw, frames=len(pick), blit=False), out, ext, fps)
+    plt.close(fig)
+    return len(pick)
+
+
+def _picked_frames(n, duration, fps):
+    """The frames drawn: duration * fps of the n (at least 2), else up to 20 s of them, evenly spread."""
+    count = n if duration is None else max(2, int(round(duration * fps)))
+    count = min(n, count if duration is not None else min(n, 20 * fps))
+    return np.unique(np.linspace(0, n - 1, count).round().astype(int))
+
+
+def _figure(plt, pts, width):
+    """(figure, axes, xlim, ylim) that hold the drawn points `pts` [frames, points, 2] of every
+    frame: X = -y (orbit direction to the left), Y = x (local vertical up)."""
+    X, Y = -pts[:, :, 1], pts[:, :, 0]
+    pad = 0.08 * max(np.ptp(X), np.ptp(Y), 1.0)
+    xlim, ylim = (X.min() - pad, X.max() + pad), (Y.min() - pad, Y.max() + pad)
+    aspect = (ylim[1] - ylim[0]) / (xlim[1] - xlim[0])
+    dpi = 100
+    fig = plt.figure(figsize=(width / dpi, max(2.0, min(1.2 * width / dpi, width / dpi * aspect + 0.5))), dpi=dpi)
+    ax = fig.add_axes([0.02, 0.02, 0.96, 0.88])
+    ax.set_xlim(*xlim)
+    ax.set_ylim(*ylim)
+    ax.set_aspect("equal")
+    ax.set_xticks([])
+    ax.set_yticks([])
+    for s in ax.spines.values():
+        s.set_color("#ccc")
+    return fig, ax, xlim, ylim
+
+
+def _tip_point(members):
+    """The end effector's point: the last unit's payload, else its deployable segment's tip, else
+    its slewing segment's (None without units)."""
+    last_unit = max(m["unit"] for m in members)
+    tip = None
+    for m in members:
+        if m["unit"] == last_unit and m["kind"] in ("payload", "deployable", "slewing"):
+            if tip is None or m["kind"] == "payload" or (m["kind"] == "deployable" and members[tip]["kind"] == "slewing"):
+                tip = members.index(m)
+    return members[tip]["offset"] + members[tip]["points"] - 1 if tip is not None else None
+
+
+def _frame_arrows(ax, xlim, ylim):
+    """The local vertical frame's fixed directions, in the lower left corner."""
+    L = 0.07 * max(xlim[1] - xlim[0], ylim[1] - ylim[0])
+    x0, y0 = xlim[0] + 1.3 * L, ylim[0] + 0.4 * L
+    kw = dict(head_width=0.18 * L, head_length=0.25 * L, length_includes_head=True, color="#999")
+    ax.arrow(x0, y0, 0, L, **kw)
+    ax.text(x0 + 0.15 * L, y0 + 0.8 * L, "local\nvertical", color="#777", fontsize=7)
+    ax.arrow(x0, y0, -L, 0, **kw)
+    ax.text(x0 - L, y0 + 0.2 * L, "orbit", color="#777", fontsize=7)
+
+
+def _save(anim, out, ext, fps):
+    """Writes FILE.partial.EXT (the writers pick the format by the extension), then renames it."""
+    import matplotlib
+    from matplotlib import animation
+
+    tmp = out + ".partial" + ext
     if ext == ".gif":
         anim.save(tmp, writer=animation.PillowWriter(fps=fps))
     else:
         matplotlib.rcParams["animation.ffmpeg_path"] = "/usr/bin/ffmpeg"
         anim.save(tmp, writer=animation.FFMpegWriter(fps=fps, codec="libx264", extra_args=["-pix_fmt", "yuv420p"]))
-    plt.close(fig)
     os.replace(tmp, out)
-    return len(pick)
 
 
 def main(argv=None):
