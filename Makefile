@@ -20,7 +20,7 @@ BUILD ?= build
 PYTHON := /usr/bin/python3
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-DEBS := build-essential cmake libeigen3-dev libsundials-dev libyaml-cpp-dev libgtest-dev libbenchmark-dev \
+DEBS := build-essential cmake libeigen3-dev libsundials-dev libyaml-cpp-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev \
         python3 python3-sympy python3-jinja2 python3-numpy python3-matplotlib python3-mpmath python3-pytest \
         clang libclang-rt-14-dev python3-dev pybind11-dev python3-pybind11 python3-pandas python3-scipy \
         python3-dask python3-distributed python3-yaml python3-venv python3-setuptools python3-wheel \

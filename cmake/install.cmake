@@ -63,7 +63,7 @@ install(TARGETS flexsim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(EXPORT flexsim-targets NAMESPACE flexsim:: DESTINATION ${FLEXSIM_INSTALL_CMAKEDIR})
 
 # the package's config: relocatable (paths relative to the file), with the dependencies the
-# exported targets name (Eigen3::Eigen publicly, SUNDIALS and yaml-cpp as the static libraries' links)
+# exported targets name (Eigen3::Eigen publicly, SUNDIALS, yaml-cpp and nlohmann_json as the static libraries' links)
 configure_package_config_file(cmake/flexsim-config.cmake.in ${CMAKE_BINARY_DIR}/flexsim-config.cmake
                               INSTALL_DESTINATION ${FLEXSIM_INSTALL_CMAKEDIR})
 write_basic_package_version_file(${CMAKE_BINARY_DIR}/flexsim-config-version.cmake COMPATIBILITY SameMinorVersion)

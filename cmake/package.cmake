@@ -21,7 +21,7 @@ set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "python3 (>= 3.11), python3-numpy")
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS
     "python3-pandas, python3-scipy, python3-matplotlib, python3-yaml, python3-dask, python3-distributed, ffmpeg, python3-sympy, python3-jinja2, python3-mpmath, g++")   # the last four: kernels on demand
-set(CPACK_DEBIAN_PACKAGE_SUGGESTS "libeigen3-dev (>= 3.4), libsundials-dev, libyaml-cpp-dev, cmake")
+set(CPACK_DEBIAN_PACKAGE_SUGGESTS "libeigen3-dev (>= 3.4), libsundials-dev, libyaml-cpp-dev, nlohmann-json3-dev, cmake")
 include(CPack)
 
 # ctest deb_package (tests/deb_package.py): packed into a temporary folder, apt-get's simulated

@@ -18,7 +18,7 @@
 
 #include "flexsim/linearize.hpp"
 #include "flexsim/modes.hpp"
-#include "flexsim/run.hpp"
+#include "flexsim/run_folder.hpp"
 #include "flexsim/scene.hpp"
 
 namespace py = pybind11;

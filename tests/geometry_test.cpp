@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "flexsim/error_estimate.hpp"
 #include "flexsim/kinematics.hpp"
 #include "flexsim/run.hpp"
 #include "flexsim/scene.hpp"
@@ -360,7 +361,7 @@ TEST(Geometry, FullColumnsComeAfterEveryOtherColumn) {
   ASSERT_EQ(b.size(), a.size() + 2 * full.model().n);
   EXPECT_TRUE(std::equal(a.begin(), a.end(), b.begin()));
   EXPECT_EQ(a.back(), "err_length_1");
-  full.estimate_error();
+  estimate_error(full);
   ASSERT_EQ(full.run_to_end(), RunStatus::Completed);
   ASSERT_EQ(plain.run_to_end(), RunStatus::Completed);
   for (std::size_t c = 0; c < a.size(); ++c) EXPECT_EQ(full.rows().back()[c], plain.rows().back()[c]) << a[c];

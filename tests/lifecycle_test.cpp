@@ -22,7 +22,7 @@
 #include <thread>
 #include <vector>
 
-#include "flexsim/run.hpp"
+#include "flexsim/run_folder.hpp"
 #include "flexsim/scene.hpp"
 
 namespace {
@@ -77,6 +77,99 @@ TEST(RunState, StateFileReadsBackBitForBit) {
   EXPECT_EQ(state_text(b), state_text(a));
   EXPECT_THROW(parse_state("not a state\n", "x"), std::invalid_argument);
   EXPECT_THROW(parse_state(state_text(a) + "bogus 1\n", "x"), std::invalid_argument);
+}
+
+// Every member of RunState through state.txt and back: state_file.cpp's one table of keys both
+// writes and reads each (a key dropped from the table, or read into another member, fails here).
+TEST(RunState, EveryMemberThroughTheKeyTable) {
+  RunState a;
+  a.scene_name = "a scene", a.system_digest = "0123456789abcdef", a.state_form = "absolute";
+  a.integrator = "exp-adams";
+  a.rtol = 1.5e-7, a.atol_factor = 2.5e-3, a.max_step = 0.0125, a.max_local_error = 3.5e-4;
+  a.output_dt = 0.1 + 0.2, a.t_end = 123.25, a.t = 45.678901234567891, a.rows = 457, a.t_reached = 45.6;
+  a.names = {"r", "theta dot", "W"}, a.y = {7e6, -1.0 / 3, 2.5e-300};
+  a.energy.have_E0 = true;
+  a.energy.E0 = -1.25e9, a.energy.E0_rel = 3.75, a.energy.max_abs_W = 11, a.energy.max_abs_dE = 13;
+  a.energy.max_abs_var_pct = 1.7e-5, a.energy.max_abs_residual = 1.9e-4;
+  a.saturated_rows = {3, 0}, a.first_saturation_t = {1.5, NAN};
+  IntegratorStats& st = a.stats;
+  st.steps = 101, st.rhs_evals = 202, st.jac_evals = 303, st.lin_iters = 404, st.err_test_fails = 505;
+  st.nonlin_fails = 606, st.local_error = 7.5e-3, st.local_error_t = 8.25, st.local_error_in = 1;
+  a.wall_time_s = 9.875;
+  a.validity = {"contact 1 2 3", "stiffening 4"};
+  const RunState b = parse_state(state_text(a), "state.txt");
+  EXPECT_EQ(b.scene_name, a.scene_name);
+  EXPECT_EQ(b.system_digest, a.system_digest);
+  EXPECT_EQ(b.state_form, a.state_form);
+  EXPECT_EQ(b.integrator, a.integrator);
+  EXPECT_EQ(b.rtol, a.rtol);
+  EXPECT_EQ(b.atol_factor, a.atol_factor);
+  EXPECT_EQ(b.max_step, a.max_step);
+  EXPECT_EQ(b.max_local_error, a.max_local_error);
+  EXPECT_EQ(b.output_dt, a.output_dt);
+  EXPECT_EQ(b.t_end, a.t_end);
+  EXPECT_EQ(b.t, a.t);
+  EXPECT_EQ(b.rows, a.rows);
+  EXPECT_EQ(b.t_reached, a.t_reached);
+  EXPECT_EQ(b.names, a.names);
+  EXPECT_EQ(b.y, a.y);
+  EXPECT_TRUE(b.energy.have_E0);
+  EXPECT_EQ(b.energy.E0, a.energy.E0);
+  EXPECT_EQ(b.energy.E0_rel, a.energy.E0_rel);
+  EXPECT_EQ(b.energy.max_abs_W, a.energy.max_abs_W);
+  EXPECT_EQ(b.energy.max_abs_dE, a.energy.max_abs_dE);
+  EXPECT_EQ(b.energy.max_abs_var_pct, a.energy.max_abs_var_pct);
+  EXPECT_EQ(b.energy.max_abs_residual, a.energy.max_abs_residual);
+  EXPECT_EQ(b.saturated_rows, a.saturated_rows);
+  ASSERT_EQ(b.first_saturation_t.size(), 2u);
+  EXPECT_EQ(b.first_saturation_t[0], 1.5);
+  EXPECT_TRUE(std::isnan(b.first_saturation_t[1]));
+  EXPECT_EQ(b.stats.steps, st.steps);
+  EXPECT_EQ(b.stats.rhs_evals, st.rhs_evals);
+  EXPECT_EQ(b.stats.jac_evals, st.jac_evals);
+  EXPECT_EQ(b.stats.lin_iters, st.lin_iters);
+  EXPECT_EQ(b.stats.err_test_fails, st.err_test_fails);
+  EXPECT_EQ(b.stats.nonlin_fails, st.nonlin_fails);
+  EXPECT_EQ(b.stats.local_error, st.local_error);
+  EXPECT_EQ(b.stats.local_error_t, st.local_error_t);
+  EXPECT_EQ(b.stats.local_error_in, st.local_error_in);
+  EXPECT_EQ(b.wall_time_s, a.wall_time_s);
+  EXPECT_EQ(b.validity, a.validity);
+  // each key of the table is written (one line a value), in the table's order
+  std::vector<std::string> written;
+  std::istringstream lines(state_text(a));
+  for (std::string line; std::getline(lines, line);) {
+    const std::string key = line.substr(0, line.find(' '));
+    if (line[0] != '#' && line.rfind("flexsim-state", 0) != 0 && (written.empty() || written.back() != key)) {
+      written.push_back(key);
+    }
+  }
+  EXPECT_EQ(written, state_keys());
+}
+
+// A state without a required key, or with a value that does not read, is refused naming the
+// file, the line and the key.
+TEST(RunState, AMissingKeyOrABadValueIsNamed) {
+  RunState a;
+  a.state_form = "encke", a.t = 1, a.rows = 2, a.names = {"W"}, a.y = {0};
+  const std::string text = state_text(a);
+  const auto refusal = [](const std::string& t) {
+    try {
+      parse_state(t, "dir/state.txt");
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  std::string no_t = text;
+  no_t.erase(no_t.find("\nt 1\n") + 1, 4);
+  const int lines = static_cast<int>(std::count(no_t.begin(), no_t.end(), '\n'));
+  EXPECT_EQ(refusal(no_t), "dir/state.txt:" + std::to_string(lines) + ": t: missing: the state is incomplete");
+  std::string bad_rows = text;
+  bad_rows.replace(bad_rows.find("\nrows 2\n"), 8, "\nrows 2x\n");
+  const int at = static_cast<int>(std::count(bad_rows.begin(), bad_rows.begin() + bad_rows.find("rows 2x"), '\n')) + 1;
+  EXPECT_EQ(refusal(bad_rows), "dir/state.txt:" + std::to_string(at) + ": rows: not an integer: '2x'");
+  EXPECT_EQ(refusal(text + "bogus 1\n"), "dir/state.txt:" + std::to_string(lines + 2) + ": bogus: unknown key");
 }
 
 // fig8: a controller (its columns, counters and work W run on), an implicit (CVODE,

@@ -1,7 +1,7 @@
 // The run session of flexsim/run.hpp: the rows do not depend on how a caller divides the run
 // into advance() calls or where it stops and resumes, the run folder is written atomically, and
 // run_json() says how the run ended.
-#include "flexsim/run.hpp"
+#include "flexsim/run_folder.hpp"
 
 #include <gtest/gtest.h>
 

@@ -16,6 +16,7 @@
 
 #include "flexsim/error_estimate.hpp"
 #include "flexsim/exponential_adams.hpp"
+#include "flexsim/files.hpp"
 #include "flexsim/modes.hpp"
 #include "flexsim/run.hpp"
 #include "flexsim/scene.hpp"
@@ -471,9 +472,8 @@ TEST(ErrorEstimate, IsWithinAFactorTwoOfTheTrueError) {
     s.simulation.rtol = 1e-6;
     s.simulation.max_step = fixed ? 0.016 : 0;
     Simulation run(s.system, s.control, s.simulation);
-    run.estimate_error();
+    const ErrorEstimator& e = estimate_error(run);
     ASSERT_EQ(run.run_to_end(), RunStatus::Completed);
-    const ErrorEstimator& e = *run.error_estimator();
     EXPECT_EQ(e.status(), "completed");
     EXPECT_EQ(e.rtol(), fixed ? 1e-6 : 1e-8);
     EXPECT_EQ(e.max_step(), fixed ? 0.008 : 0);
@@ -500,15 +500,15 @@ TEST(ErrorEstimate, AWarningAboveOnePerCent) {
   for (double rtol : {1e-3, 1e-6}) {
     s.simulation.rtol = rtol;
     Simulation run(s.system, s.control, s.simulation);
-    run.estimate_error();
+    const ErrorEstimator& e = estimate_error(run);
     ASSERT_EQ(run.run_to_end(), RunStatus::Completed);
     const std::vector<Warning> ws = run.warnings();
     const Warning* w = find(ws, "error_estimate");
-    EXPECT_EQ(w != nullptr, run.error_estimator()->largest() > 0.01) << rtol;
+    EXPECT_EQ(w != nullptr, e.largest() > 0.01) << rtol;
     EXPECT_EQ(w != nullptr, rtol == 1e-3);
     if (w) {
       EXPECT_EQ(w->subject, "tip_defl_1");
-      EXPECT_EQ(w->worst, run.error_estimator()->largest());
+      EXPECT_EQ(w->worst, e.largest());
       EXPECT_NE(run.run_json({"case1", ""}).find("\"kind\": \"error_estimate\""), std::string::npos);
     }
   }

@@ -36,7 +36,7 @@
 #include "flexsim/kernel_provider.hpp"
 #include "flexsim/linearize.hpp"
 #include "flexsim/modes.hpp"
-#include "flexsim/run.hpp"
+#include "flexsim/run_folder.hpp"
 #include "flexsim/scene.hpp"
 #include "flexsim/work_precision.hpp"
 #include "view.hpp"
@@ -660,7 +660,7 @@ int cmd_run(const Args& a) {
       throw FolderError("--from " + from + ": " + e.what());
     }
   }
-  if (a.has("--error-estimate")) run.estimate_error();
+  if (a.has("--error-estimate")) estimate_error(run);
   if (previous) check_geometry_continues(run, *previous);   // before anything is written
   RunFolder folder(out, run.columns(), a.has("--force"), previous ? &*previous : nullptr);
 
@@ -676,7 +676,7 @@ int cmd_run(const Args& a) {
   if (status != RunStatus::Completed) progress.end();
   // one line a triggered validity check (saturation among them) and the error estimate
   for (const Warning& w : run.warnings()) std::fprintf(stderr, "flexsim: warning: %s\n", w.message(run.t_reached()).c_str());
-  if (const ErrorEstimator* e = run.error_estimator()) std::fprintf(stderr, "flexsim: %s\n", e->message().c_str());
+  if (const RowObserver* e = run.observer()) std::fprintf(stderr, "flexsim: %s\n", e->message().c_str());
   const std::string kept =
       folder.write_error().empty()
           ? "rows to t = " + json_number(run.t_reached()) + " s, the state at t = " + json_number(run.t()) +

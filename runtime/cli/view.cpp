@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "flexsim/files.hpp"
-#include "flexsim/run.hpp"
+#include "flexsim/run_folder.hpp"
 
 namespace flexsim::cli {
 

@@ -6,7 +6,6 @@
 #include <sstream>
 
 #include "flexsim/files.hpp"
-#include "flexsim/run.hpp"
 
 namespace flexsim {
 
@@ -135,6 +134,14 @@ std::string ErrorEstimator::json() const {
   }
   o << "}}";
   return o.str();
+}
+
+ErrorEstimator& estimate_error(Simulation& run) {
+  auto e = std::make_unique<ErrorEstimator>(run.model().desc, run.control_desc(), run.settings(), run.state_form(),
+                                            run.integrator_options());
+  ErrorEstimator& estimator = *e;
+  run.observe(std::move(e));
+  return estimator;
 }
 
 std::string ErrorEstimator::message() const {

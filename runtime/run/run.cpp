@@ -6,7 +6,7 @@
 #include <csignal>
 #include <sstream>
 
-#include "flexsim/error_estimate.hpp"
+#include "flexsim/files.hpp"
 
 namespace flexsim {
 
@@ -94,7 +94,7 @@ void Simulation::emit_row(double t, const double* y) {
     summary_.emplace(rows_.columns(), controlled, control_columns);
   }
   summary_->at_row(row);
-  if (estimator_) estimator_->at_row(row);
+  if (observer_) observer_->at_row(row);
   t_reached_ = t;
   if (keep_rows_) {
     kept_.push_back(row);
@@ -270,16 +270,16 @@ void Simulation::resume(const RunState& s) {
 
 std::vector<Warning> Simulation::warnings() const {
   std::vector<Warning> w = guards_->warnings();
-  if (estimator_) {
-    if (const std::optional<Warning> e = estimator_->warning()) w.push_back(*e);
+  if (observer_) {
+    if (const std::optional<Warning> e = observer_->warning()) w.push_back(*e);
   }
   return w;
 }
 
-void Simulation::estimate_error() {
-  if (next_output_ != 0 && std::isnan(resumed_at_)) throw std::logic_error("estimate_error: the run has already advanced");
-  estimator_ = std::make_unique<ErrorEstimator>(model_.desc, control_desc_, settings_, form_, options_);
-  if (!std::isnan(resumed_at_)) estimator_->resume(run_state());
+void Simulation::observe(std::unique_ptr<RowObserver> observer) {
+  if (next_output_ != 0 && std::isnan(resumed_at_)) throw std::logic_error("observe: the run has already advanced");
+  observer_ = std::move(observer);
+  if (!std::isnan(resumed_at_)) observer_->resume(run_state());
 }
 
 std::string Simulation::control_json() const {
@@ -365,7 +365,7 @@ std::string Simulation::run_json(const RunSource& source) const {
   j << (warns.empty() ? "],\n" : "\n  ],\n");
   j << "  \"validity_checks\": " << guards_->checks_json(t_reached_) << ",\n";
   j << "  \"summary\": " << (summary_ ? summary_->json() : "null") << ",\n";
-  j << "  \"error_estimate\": " << (estimator_ ? estimator_->json() : "null") << ",\n";
+  j << "  \"error_estimate\": " << (observer_ ? observer_->json() : "null") << ",\n";
   // the state at t(): all coordinates and rates (state.txt holds the integrated state itself)
   std::vector<double> q, qd;
   full_state(&q, &qd);

@@ -25,29 +25,28 @@
 
 #include "flexsim/control.hpp"
 #include "flexsim/integrator.hpp"
+#include "flexsim/run.hpp"
 #include "flexsim/validity.hpp"
 
 namespace flexsim {
-
-class Simulation;
-struct RunState;
 
 inline constexpr double kErrorEstimateRtolFactor = 0.01;
 inline constexpr double kErrorEstimateMinRtol = 1e-14;
 inline constexpr double kErrorEstimateStepFactor = 0.5;   ///< a fixed-step method's second run: half the step
 inline constexpr double kErrorEstimateWarning = 0.01;   ///< a warning above 1 % (a figure's resolution)
 
-class ErrorEstimator {
+/// The second run, a RowObserver of the first (run.hpp): it owns the second Simulation.
+class ErrorEstimator : public RowObserver {
  public:
   /// The second run of a run with these descriptions and the first run's integrator options.
   ErrorEstimator(const SystemDesc& system, const std::optional<ControlDesc>& control,
                  const SimulationSettings& settings, StateForm form, const IntegratorOptions& first);
-  ~ErrorEstimator();
+  ~ErrorEstimator() override;
   /// Continues from the first run's state (a continued run compares the rows after it).
-  void resume(const RunState& state);
+  void resume(const RunState& state) override;
   /// At a row of the first run (its columns): advances the second run to the row's time and
   /// compares.  A second run that fails stops the comparison there (status()).
-  void at_row(const std::vector<double>& row);
+  void at_row(const std::vector<double>& row) override;
 
   double rtol() const { return rtol_; }          ///< the second run's (a fixed-step method's: the first's)
   double max_step() const { return max_step_; }  ///< the second run's (a fixed-step method's: half the first's)
@@ -56,9 +55,9 @@ class ErrorEstimator {
   std::string largest_column() const;
   double largest_t() const;
   /// The warning when largest() > kErrorEstimateWarning.
-  std::optional<Warning> warning() const;
-  std::string json() const;          ///< run.json's "error_estimate"
-  std::string message() const;       ///< one line for stderr
+  std::optional<Warning> warning() const override;
+  std::string json() const override;      ///< run.json's "error_estimate"
+  std::string message() const override;   ///< one line for stderr
 
  private:
   int largest_index() const;   ///< the column of largest(), -1 if none
@@ -74,5 +73,10 @@ class ErrorEstimator {
   long compared_ = 0;
   double t_compared_ = 0;
 };
+
+/// Installs run's error estimate: an ErrorEstimator of its descriptions, settings, state form and
+/// integrator options, which the run owns (Simulation::observe: before any advance(), after
+/// resume() if the run continues one).  Returns it.
+ErrorEstimator& estimate_error(Simulation& run);
 
 }  // namespace flexsim

@@ -1,0 +1,44 @@
+// The files of a run folder, for its writer (run_folder.cpp) and its reader (run_files.cpp):
+// a file's path in the folder and its whole text.  Private to the run room.
+#pragma once
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "flexsim/run_files.hpp"
+
+namespace flexsim::folder {
+
+inline std::string path_in(const std::string& dir, const std::string& name) {
+  return (std::filesystem::path(dir) / name).string();
+}
+
+/// The whole file p into text; false if it cannot be opened or read.
+inline bool read_text(const std::filesystem::path& p, std::string& text) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) return false;
+  std::ostringstream s;
+  s << in.rdbuf();
+  text = s.str();
+  return !in.bad();
+}
+
+/// The whole file p, or a FolderError naming it, the system's reason and the remedy.
+inline std::string read_file(const std::filesystem::path& p, const std::string& remedy) {
+  std::string text;
+  if (!read_text(p, text)) throw FolderError(p.string() + ": cannot read (" + std::strerror(errno) + ")" + remedy);
+  return text;
+}
+
+/// The newer of DIR/NAME.partial (a run going on or killed) and DIR/NAME.
+inline std::string newest(const std::string& dir, const std::string& name) {
+  const std::string partial = path_in(dir, name + ".partial");
+  std::error_code ec;
+  return std::filesystem::exists(partial, ec) ? partial : path_in(dir, name);
+}
+
+}  // namespace flexsim::folder
