@@ -131,7 +131,7 @@ target_include_directories(flexsim_analysis PUBLIC runtime/analysis)
 target_link_libraries(flexsim_analysis PUBLIC flexsim_plant flexsim_io)
 flexsim_runtime_options(flexsim_analysis)
 
-find_package(nlohmann_json 3 REQUIRED)   # the run room's JSON: run.json, geometry.json, wp.json and their reader
+find_package(nlohmann_json 3 REQUIRED)   # the run room's JSON (public: run.hpp returns it): run.json, geometry.json, wp.json, their reader
 add_library(flexsim_run STATIC
   runtime/run/run.cpp
   runtime/run/state_file.cpp
@@ -142,7 +142,7 @@ add_library(flexsim_run STATIC
   runtime/run/work_precision.cpp
 )
 target_include_directories(flexsim_run PUBLIC runtime/run)
-target_link_libraries(flexsim_run PUBLIC flexsim_integration flexsim_analysis flexsim_io PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(flexsim_run PUBLIC flexsim_integration flexsim_analysis flexsim_io nlohmann_json::nlohmann_json)
 flexsim_runtime_options(flexsim_run)
 
 add_library(flexsim_simulation INTERFACE)

@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "flexsim/work_precision.hpp"
 
 namespace {
@@ -207,15 +209,12 @@ TEST(Cli, CheckCountsInTheSingularAndPreviewsTheWarningsOfTheFirstRow) {
   const fs::path out = fresh_dir("check_preview");
   const Result full = run("run " + scene("fig8.yaml") + " --t-end 0.5 --out " + out.string());
   ASSERT_EQ(full.code, 0) << full.err;
-  const std::string json = read_text(out / "run.json");
-  const std::size_t from = json.find("\"warnings\": ["), to = json.find("\"validity_checks\"");
-  ASSERT_LT(from, to);
+  const nlohmann::ordered_json warnings = nlohmann::ordered_json::parse(read_text(out / "run.json"))["warnings"];
   std::vector<std::string> at_zero;
-  for (std::size_t k = json.find("{\"kind\": \"", from); k < to; k = json.find("{\"kind\": \"", k + 1)) {
-    const std::size_t name = k + 10, t = json.find("\"first_t\": ", k);
-    if (t < to && std::stod(json.substr(t + 11)) == 0) at_zero.push_back(json.substr(name, json.find('"', name) - name));
+  for (const auto& w : warnings) {
+    if (w["first_t"] == 0) at_zero.push_back(w["kind"]);
   }
-  EXPECT_EQ(previewed, at_zero) << r.out << json.substr(from, to - from);
+  EXPECT_EQ(previewed, at_zero) << r.out << warnings.dump(2);
   fs::remove_all(out);
 }
 
@@ -323,7 +322,7 @@ TEST(Cli, EveryIntegratorRunsCase1AndAgreesWithTheReference) {
                            " --t-end 10 --integrator exp-adams --max-step 0.008 --max-local-error 1e-9");
   EXPECT_EQ(stopped.code, 1) << stopped.err;
   EXPECT_NE(stopped.err.find("over max_local_error 1e-09"), std::string::npos) << stopped.err;
-  EXPECT_NE(read_text(tight / "run.json").find("\"max_local_error\": 1.0000000000000001e-09"), std::string::npos);
+  EXPECT_EQ(nlohmann::ordered_json::parse(read_text(tight / "run.json"))["max_local_error"], 1e-9);
   // and on a system too large for its O(n^3) start (the 1000-unit arm, 4009 states), refused at
   // once (with the old code it spent hours in the matrix functions), nothing written
   const fs::path big_dir = fresh_dir("too_big");

@@ -22,6 +22,8 @@
 #include <thread>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "flexsim/run_folder.hpp"
 #include "flexsim/scene.hpp"
 
@@ -30,6 +32,7 @@ namespace {
 namespace fs = std::filesystem;
 using namespace flexsim;
 using Rows = std::vector<std::vector<double>>;
+using Json = nlohmann::ordered_json;
 
 const std::string kBin = FLEXSIM_BINARY;
 const std::string kSrc = FLEXSIM_SOURCE_DIR;
@@ -397,12 +400,10 @@ std::vector<std::string> whole_rows(const fs::path& csv) {
   return rows;
 }
 
+/// The value of `key` in a JSON object's text, as JSON text ("<none>" if absent)
 std::string json_value(const std::string& json, const std::string& key) {
-  const std::string k = "\"" + key + "\": ";
-  const std::size_t i = json.find(k);
-  if (i == std::string::npos) return "<none>";
-  const std::size_t j = json.find_first_of(",\n", i + k.size());
-  return json.substr(i + k.size(), j - i - k.size());
+  const Json j = Json::parse(json);
+  return j.contains(key) ? j[key].dump() : "<none>";
 }
 
 class Interrupt : public ::testing::TestWithParam<int> {};
@@ -459,7 +460,8 @@ TEST(Lifecycle, KilledRunResumesFromItsLastCheckpoint) {
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string json = read_text(out / "run.json");
   EXPECT_EQ(json_value(json, "status"), "\"completed\"");
-  EXPECT_NE(json.find("\"resumed_from\": {\"folder\": \"" + out.string() + "\", \"t\": "), std::string::npos);
+  EXPECT_EQ(Json::parse(json)["resumed_from"]["folder"], out.string());
+  EXPECT_GT(Json::parse(json)["resumed_from"]["t"], 0);
   const std::vector<std::string> rows = whole_rows(out / "timeseries.csv");
   ASSERT_EQ(run_cli({"run", scene_path("case1.yaml"), "--out", ref.string(), "--t-end", t_end}).code, 0);
   const std::vector<std::string> ref_rows = whole_rows(ref / "timeseries.csv");
@@ -500,21 +502,25 @@ TEST(Lifecycle, AKilledRunIsViewedSoFarAndItsPartialFilesAreCheckedAsAFinishedRu
   EXPECT_NE(html.find("\"partial\": true"), std::string::npos);
   EXPECT_NE(html.find("\"frames\": " + std::to_string(frames) + ","), std::string::npos);
   // the partial files of two runs are refused as the finished ones are
-  const auto refused = [&](const std::string& from, const std::string& to, const std::string& why) {
-    std::string edited = head;
-    ASSERT_NE(edited.find(from), std::string::npos) << from;
-    edited.replace(edited.find(from), from.size(), to);
-    std::ofstream(out / "geometry.json") << edited;
+  const Json head_json = Json::parse(head);
+  const auto refused = [&](const char* key, const Json& value, const std::string& why) {
+    Json edited = head_json;
+    ASSERT_TRUE(edited.contains(key)) << key;
+    edited[key] = value;
+    std::ofstream(out / "geometry.json") << edited.dump(2);
     const Result v = run_cli({"view", out.string()});
-    EXPECT_EQ(v.code, 2) << from;
+    EXPECT_EQ(v.code, 2) << key;
     EXPECT_NE(v.err.find(why), std::string::npos) << v.err;
     EXPECT_NE(v.err.find("not of the run beside it"), std::string::npos) << v.err;
   };
   fs::remove(page);
-  refused("\"scene_name\": \"case1\"", "\"scene_name\": \"case2\"", "scene case2, run.json's case1");
-  const std::string digest = "\"system_digest\": \"" + json_value(head, "system_digest").substr(1, 4);
-  refused(digest, "\"system_digest\": \"zzzz", "system digest zzzz");
-  refused("\"times\": [0, 2,", "\"times\": [0, 2.5,", "frame 1 at t = 2.5 s, row 1 of " + (out / "timeseries.csv.partial").string());
+  ASSERT_EQ(head_json["scene_name"], "case1");
+  refused("scene_name", "case2", "scene case2, run.json's case1");
+  refused("system_digest", "zzzz" + head_json["system_digest"].get<std::string>().substr(4), "system digest zzzz");
+  Json times = head_json["times"];
+  ASSERT_EQ(times[1], 2);
+  times[1] = 2.5;
+  refused("times", times, "frame 1 at t = 2.5 s, row 1 of " + (out / "timeseries.csv.partial").string());
   EXPECT_FALSE(fs::exists(page));
   fs::remove_all(out);
   fs::remove(out.string() + ".err");
@@ -776,7 +782,7 @@ TEST(Lifecycle, AnInterruptedRunContinuesToItsOwnTEndByTheCommandItPrinted) {
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string json = read_text(out / "run.json");
   EXPECT_EQ(json_value(json, "status"), "\"completed\"");
-  EXPECT_EQ(json_value(json, "t_end"), "6000");
+  EXPECT_EQ(Json::parse(json)["t_end"], 6000);
   EXPECT_EQ(std::stod(json_value(json, "rtol")), 1e-6);
   EXPECT_EQ(std::stod(whole_rows(out / "timeseries.csv").back()), 6000);
   fs::remove_all(out);
@@ -799,11 +805,11 @@ TEST(Lifecycle, EverySettingGivenWithFromIsHonouredOrRefused) {
   };
   const std::vector<std::pair<std::vector<std::string>, std::pair<std::string, std::string>>> honoured = {
       {{"--integrator", "adams"}, {"integrator", "\"adams\""}},
-      {{"--rtol", "1e-7"}, {"rtol", "9.9999999999999995e-08"}},
+      {{"--rtol", "1e-7"}, {"rtol", Json(1e-7).dump()}},
       {{"--max-step", "0.5"}, {"max_step", "0.5"}},
       {{"--integrator", "exp-adams", "--max-step", "0.002", "--max-local-error", "0.5"}, {"max_local_error", "0.5"}},
       {{"--state", "encke"}, {"state", "\"encke\""}},
-      {{"--t-end", "40"}, {"t_end", "40"}},
+      {{"--t-end", "40"}, {"t_end", Json(40.0).dump()}},
   };
   for (const auto& [extra, key_value] : honoured) {
     const auto [r, b] = from(extra);

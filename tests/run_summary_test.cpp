@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "flexsim/run.hpp"
 #include "flexsim/scene.hpp"
 
@@ -119,9 +121,10 @@ TEST(RunSummary, AControlledRunsSummaryIsItsRowsAndGoesToRunJson) {
   ASSERT_EQ(f->tip_deflection().size(), 1u);
   EXPECT_EQ(f->tip_deflection()[0].value, tip);
   EXPECT_EQ(f->control().size(), 3u);
-  const std::string json = run.run_json(RunSource{"controlled.yaml", ""});
-  EXPECT_NE(json.find("\"summary\": " + f->json()), std::string::npos);
-  EXPECT_NE(f->json().find("\"settling_time_s\""), std::string::npos);
+  const nlohmann::ordered_json json = nlohmann::ordered_json::parse(run.run_json(RunSource{"controlled.yaml", ""}));
+  EXPECT_EQ(json["summary"].dump(), f->json().dump());   // (a NaN, not settled, is null in both)
+  EXPECT_EQ(json["summary"]["tracking"].size(), 3u);
+  for (const auto& k : json["summary"]["tracking"]) EXPECT_TRUE(k.contains("settling_time_s")) << k;
 }
 
 // A continued run summarises the rows it computes itself, and says from when (from_t).
@@ -135,7 +138,7 @@ TEST(RunSummary, AContinuedRunSummarisesItsOwnRowsFromFromT) {
   ASSERT_NE(rest.summary(), nullptr);
   EXPECT_EQ(rest.summary()->from_t(), rest.rows().front()[0]);
   EXPECT_GT(rest.summary()->from_t(), 30 - 1e-9);
-  EXPECT_NE(rest.summary()->json().find("\"from_t\": " + json_number(rest.rows().front()[0])), std::string::npos);
+  EXPECT_EQ(rest.summary()->json()["from_t"].get<double>(), rest.rows().front()[0]);
 }
 
 // Issue 23: a scene that starts at rest in no field has E0 = 0, and energy_var_pct, the change

@@ -16,8 +16,11 @@
 
 #include <unistd.h>
 
+#include <nlohmann/json.hpp>
+
 #include "flexsim/modes.hpp"
 #include "flexsim/scene.hpp"
+#include "flexsim/work_precision.hpp"
 
 namespace {
 
@@ -145,6 +148,83 @@ TEST(RunSession, FolderHoldsTheRowsAndRunJson) {
   EXPECT_EQ(j.str(), run.run_json({s.path, s.text}));
   EXPECT_NE(j.str().find("\"status\": \"completed\""), std::string::npos);
   EXPECT_FALSE(fs::exists(dir / "timeseries.csv.partial"));
+  fs::remove_all(dir);
+}
+
+// The folder's reader parses its JSON files (nlohmann-json3), not their layout: run.json and
+// geometry.json rewritten compact, their keys in reverse order, read as written (the substring
+// search it replaced found no "status": , "frames":  or "format": in them).
+TEST(RunFiles, TheReaderParsesTheJsonNotItsLayout) {
+  const Scene s = scene("cantilever.yaml", 0.5, "bdf");
+  Simulation run(s.system, s.control, s.simulation);
+  run.configure_outputs(s.output);   // with geometry
+  run.run_to_end();
+  const fs::path dir = fs::temp_directory_path() / ("flexsim_run_files_" + std::to_string(::getpid()));
+  write_run_folder(dir.string(), run, {s.path, s.text});
+  const RunFiles a = read_run_files(dir.string());
+  ASSERT_EQ(a.frames, 51);
+  for (const char* name : {"run.json", "geometry.json"}) {
+    std::ifstream in(dir / name);
+    const nlohmann::ordered_json j = nlohmann::ordered_json::parse(in);
+    std::vector<std::string> keys;
+    for (auto it = j.begin(); it != j.end(); ++it) keys.push_back(it.key());
+    nlohmann::ordered_json backwards = nlohmann::ordered_json::object();
+    for (auto k = keys.rbegin(); k != keys.rend(); ++k) backwards[*k] = j[*k];
+    std::ofstream(dir / name) << backwards.dump();
+  }
+  const RunFiles b = read_run_files(dir.string());
+  EXPECT_EQ(b.frames, a.frames);
+  EXPECT_EQ(b.frame_bytes, a.frame_bytes);
+  EXPECT_EQ(b.rows, a.rows);
+  EXPECT_EQ(b.columns, a.columns);
+  EXPECT_EQ(b.geometry_bin, a.geometry_bin);
+  EXPECT_EQ(b.status, "completed");
+  EXPECT_EQ(b.t_end, 0.5);
+  EXPECT_FALSE(b.fixed_step);
+  EXPECT_FALSE(b.partial);
+  fs::remove_all(dir);
+}
+
+// The study writes its own files (write_work_precision, not the command line): wp.csv a row a
+// point, numbers as %.17g and null where not finite, and wp.json's keys in their order.
+TEST(WorkPrecision, TheStudyWritesWpCsvAndWpJson) {
+  WorkPrecisionResult r;
+  r.scene_name = "case \"1\"";
+  r.t_end = 5;
+  r.monitored = {"pitch_deg", "tip_defl_1"};
+  r.reference_step = 0.0025, r.reference_gap_traj = 1.5e-12, r.reference_gap_end = 2.5e-13, r.reference_cpu_s = 0.75;
+  WorkPrecisionPoint p;
+  p.method = "dopri5", p.rtol = 1e-6, p.status = "completed", p.cpu_s = 0.125, p.err_traj = 0.1, p.err_end = 3e-7;
+  p.stats.steps = 10, p.stats.rhs_evals = 70, p.stats.jac_evals = 0, p.stats.lin_iters = 0, p.energy_residual = 4.5e-9;
+  WorkPrecisionPoint f = p;
+  f.method = "exp-adams", f.status = "failed", f.err_traj = f.err_end = NAN, f.max_step = 0.01;
+  r.points = {p, f};
+  const fs::path dir = fs::temp_directory_path() / ("flexsim_wp_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  write_work_precision(dir.string(), r);
+  std::ifstream csv(dir / "wp.csv");
+  std::stringstream c;
+  c << csv.rdbuf();
+  EXPECT_EQ(c.str(),
+            "method,rtol,status,cpu_s,steps,rhs_evaluations,jacobian_evaluations,linear_iterations,err_traj,err_end,"
+            "energy_residual_J,max_step\n"
+            "dopri5,9.9999999999999995e-07,completed,0.125,10,70,0,0,0.10000000000000001,2.9999999999999999e-07,"
+            "4.4999999999999998e-09,0\n"
+            "exp-adams,9.9999999999999995e-07,failed,0.125,10,70,0,0,null,null,4.4999999999999998e-09,0.01\n");
+  std::ifstream in(dir / "wp.json");
+  const nlohmann::ordered_json j = nlohmann::ordered_json::parse(in);
+  std::vector<std::string> keys;
+  for (auto it = j.begin(); it != j.end(); ++it) keys.push_back(it.key());
+  EXPECT_EQ(keys, (std::vector<std::string>{"scene_name", "t_end", "reference", "reference_step", "second_reference",
+                                            "reference_gap_traj", "reference_gap_end", "reference_cpu_s", "monitored",
+                                            "error_norm"}));
+  EXPECT_EQ(j["scene_name"], r.scene_name);
+  EXPECT_EQ(j["t_end"], 5);
+  EXPECT_EQ(j["reference_step"], r.reference_step);
+  EXPECT_EQ(j["reference_gap_traj"], r.reference_gap_traj);
+  EXPECT_EQ(j["reference_gap_end"], r.reference_gap_end);
+  EXPECT_EQ(j["reference_cpu_s"], r.reference_cpu_s);
+  EXPECT_EQ(j["monitored"], r.monitored);
   fs::remove_all(dir);
 }
 

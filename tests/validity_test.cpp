@@ -14,9 +14,10 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "flexsim/error_estimate.hpp"
 #include "flexsim/exponential_adams.hpp"
-#include "flexsim/files.hpp"
 #include "flexsim/modes.hpp"
 #include "flexsim/run.hpp"
 #include "flexsim/scene.hpp"
@@ -25,6 +26,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using namespace flexsim;
+using Json = nlohmann::ordered_json;
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kLambda1 = 1.8751040687119611;   // cos λ cosh λ = -1
@@ -303,7 +305,12 @@ TEST(SaturationCheck, DurationAndShareFromTheRowsOfTheClippedInput) {
   EXPECT_NEAR(w->duration, duration, 1e-9);
   EXPECT_GT(w->worst, 1);
   EXPECT_EQ(w->rows, run.controller()->saturated_count(2));
-  EXPECT_NE(run.run_json({"fig8", ""}).find("\"share\": " + json_number(duration / 20)), std::string::npos);
+  const Json json = Json::parse(run.run_json({"fig8", ""}));
+  bool shared = false;   // run.json's warning of this check, its share of the run's 20 s
+  for (const auto& wj : json["warnings"]) {
+    if (wj["kind"] == w->kind && wj["subject"] == w->subject) shared = wj["share"] == duration / 20;
+  }
+  EXPECT_TRUE(shared) << json["warnings"].dump(2);
   // a limit far above the demand: no warning
   EXPECT_EQ(find(run_warnings(fig8(22.22, 20, "1e9")), "saturation"), nullptr);
 }
@@ -483,8 +490,7 @@ TEST(ErrorEstimate, IsWithinAFactorTwoOfTheTrueError) {
     ASSERT_GT(truth, 1e-8) << method;   // an error well above the reference's own
     EXPECT_GT(e.largest(), (fixed ? 0.9 : 0.5) * truth) << method;
     EXPECT_LT(e.largest(), (fixed ? 1.1 : 2) * truth) << method;
-    EXPECT_NE(run.run_json({"case1", ""}).find("\"largest_relative_difference\": " + json_number(e.largest())),
-              std::string::npos);
+    EXPECT_EQ(Json::parse(run.run_json({"case1", ""}))["error_estimate"]["largest_relative_difference"], e.largest());
   }
 }
 
@@ -630,7 +636,7 @@ TEST(ExpAdamsLocalError, AnUnstableRunIsStoppedWithTheReason) {
             std::string::npos) << run.failure();
   const std::string json = run.run_json({"case2", ""});
   EXPECT_NE(json.find("\"status\": \"failed\""), std::string::npos);
-  EXPECT_NE(json.find("\"local_error_estimate\": {\"largest\": " + json_number(st.local_error)), std::string::npos);
+  EXPECT_EQ(Json::parse(json)["local_error_estimate"]["largest"], st.local_error);
 
   s.simulation.max_local_error = 1e300;
   Simulation unbounded(s.system, s.control, s.simulation);

@@ -67,7 +67,7 @@ class Result:
         if (d / "geometry.json").exists():
             _core.check_run_files(os.fspath(d))   # the one check that the geometry is of these rows
             head = (d / "geometry.json").read_text()
-            layout = head[:head.index('  "frames": ')]   # geometry_layout(): the header up to its frames
+            layout = head   # the layout save() writes again: the header, whose frames and times it leaves out
             points = json.loads(head)["points"]
             geometry = np.fromfile(d / "geometry.bin", dtype="<f4").reshape(-1, points, 4)
         state = (d / "state.txt").read_text() if (d / "state.txt").exists() else None

@@ -480,28 +480,7 @@ int cmd_wp(const Args& a) {
                  p.method.c_str(), setting, p.status.c_str(), p.cpu_s, p.stats.steps, p.stats.rhs_evals,
                  p.err_traj, p.err_end, p.energy_residual);
   });
-  std::ostringstream csv;
-  csv << "method,rtol,status,cpu_s,steps,rhs_evaluations,jacobian_evaluations,linear_iterations,err_traj,err_end,"
-         "energy_residual_J,max_step\n";
-  for (const WorkPrecisionPoint& p : r.points) {
-    csv << p.method << "," << json_number(p.rtol) << "," << p.status << "," << json_number(p.cpu_s) << ","
-        << p.stats.steps << "," << p.stats.rhs_evals << "," << p.stats.jac_evals << "," << p.stats.lin_iters << ","
-        << json_number(p.err_traj) << "," << json_number(p.err_end) << "," << json_number(p.energy_residual) << ","
-        << json_number(p.max_step) << "\n";
-  }
-  write_file_atomic((std::filesystem::path(out) / "wp.csv").string(), csv.str());
-  std::ostringstream j;
-  j << "{\n  \"scene_name\": " << json_string(scene.system.name) << ",\n";
-  j << "  \"t_end\": " << json_number(opt.t_end > 0 ? opt.t_end : scene.simulation.t_end) << ",\n";
-  j << "  \"reference\": \"rk8 at a fixed step\",\n  \"reference_step\": " << json_number(r.reference_step)
-    << ",\n  \"second_reference\": \"rk8 at twice the step\",\n";
-  j << "  \"reference_gap_traj\": " << json_number(r.reference_gap_traj) << ",\n";
-  j << "  \"reference_gap_end\": " << json_number(r.reference_gap_end) << ",\n";
-  j << "  \"reference_cpu_s\": " << json_number(r.reference_cpu_s) << ",\n";
-  j << "  \"monitored\": [";
-  for (std::size_t i = 0; i < r.monitored.size(); ++i) j << (i ? ", " : "") << json_string(r.monitored[i]);
-  j << "],\n  \"error_norm\": \"max over monitored outputs c and output times t of |y_c - y_ref,c| / max_t |y_ref,c|\"\n}\n";
-  write_file_atomic((std::filesystem::path(out) / "wp.json").string(), j.str());
+  write_work_precision(out, r);
   std::fprintf(stderr, "references rk8 at fixed steps %.3g s / %.3g s differ by %.3g (trajectory), %.3g (end) -> %s\n",
                r.reference_step, 2 * r.reference_step, r.reference_gap_traj, r.reference_gap_end, out.c_str());
   return 0;

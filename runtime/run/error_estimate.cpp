@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <sstream>
 
-#include "flexsim/files.hpp"
+#include <nlohmann/json.hpp>
 
 namespace flexsim {
 
@@ -117,23 +117,22 @@ std::optional<Warning> ErrorEstimator::warning() const {
   return w;
 }
 
-std::string ErrorEstimator::json() const {
-  std::ostringstream o;
-  o << "{\"method\": " << json_string(method_) << ", \"rtol\": " << json_number(rtol_)
-    << ", \"max_step\": " << json_number(max_step_)
-    << ", \"status\": " << json_string(status_) << ", \"rows_compared\": " << compared_
-    << ", \"t_compared\": " << json_number(t_compared_) << ", \"largest_relative_difference\": " << json_number(largest())
-    << ", \"column\": " << json_string(largest_column()) << ", \"t\": " << json_number(largest_t())
-    << ",\n    \"normalization\": \"per column: max over the rows of |y - y_second| / max over the rows of |y_second|\""
-    << ",\n    \"columns\": {";
-  bool first = true;
+nlohmann::ordered_json ErrorEstimator::json() const {
+  nlohmann::ordered_json columns = nlohmann::ordered_json::object();
   for (std::size_t k = 0; k < cols_.size(); ++k) {
-    if (max_ref_[k] == 0 && max_diff_[k] == 0) continue;
-    o << (first ? "" : ", ") << json_string(names_[k]) << ": " << json_number(relative(max_diff_[k], max_ref_[k]));
-    first = false;
+    if (max_ref_[k] != 0 || max_diff_[k] != 0) columns[names_[k]] = relative(max_diff_[k], max_ref_[k]);
   }
-  o << "}}";
-  return o.str();
+  return {{"method", method_},
+          {"rtol", rtol_},
+          {"max_step", max_step_},
+          {"status", status_},
+          {"rows_compared", compared_},
+          {"t_compared", t_compared_},
+          {"largest_relative_difference", largest()},
+          {"column", largest_column()},
+          {"t", largest_t()},
+          {"normalization", "per column: max over the rows of |y - y_second| / max over the rows of |y_second|"},
+          {"columns", columns}};
 }
 
 ErrorEstimator& estimate_error(Simulation& run) {

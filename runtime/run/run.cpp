@@ -4,11 +4,23 @@
 #include <chrono>
 #include <cmath>
 #include <csignal>
+#include <cstdio>
 #include <sstream>
 
-#include "flexsim/files.hpp"
+#include <nlohmann/json.hpp>
 
 namespace flexsim {
+
+using Json = nlohmann::ordered_json;
+
+namespace {
+/// A time or interval in a message, as %.17g: the double itself
+std::string exact(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+}  // namespace
 
 const char* status_name(RunStatus s) {
   switch (s) {
@@ -146,12 +158,12 @@ RunStatus Simulation::advance(double t_target) {
     if (refusal_.empty()) {
       end(RunStatus::Failed, e.what(), e.t);
     } else {
-      end(RunStatus::Refused, "the controller refused at t = " + json_number(e.t) + " s: " + refusal_, e.t);
+      end(RunStatus::Refused, "the controller refused at t = " + exact(e.t) + " s: " + refusal_, e.t);
     }
   } catch (const ControlError& e) {   // at an output row
     end(RunStatus::Refused, std::string("the controller refused: ") + e.what(), integ_.t());   // the row's time
   } catch (const std::exception& e) {   // anything else during the run (a row's file, a check) ends it too
-    end(RunStatus::Failed, "at t = " + json_number(integ_.t()) + " s: " + e.what(), integ_.t());
+    end(RunStatus::Failed, "at t = " + exact(integ_.t()) + " s: " + e.what(), integ_.t());
   }
   wall_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return status_;
@@ -247,13 +259,13 @@ void Simulation::resume(const RunState& s) {
            std::to_string(names.size()) + "): is it a state of another scene?");
   }
   if (s.output_dt != settings_.output_dt) {
-    refuse("the state's output_dt is " + json_number(s.output_dt) + " s, this run's " +
-           json_number(settings_.output_dt) + " s: the output times would not continue");
+    refuse("the state's output_dt is " + exact(s.output_dt) + " s, this run's " +
+           exact(settings_.output_dt) + " s: the output times would not continue");
   }
   const int n_targets = controller_ ? controller_->n_targets() : 0;
   if (static_cast<int>(s.saturated_rows.size()) != n_targets) refuse("the state's control targets do not match");
   if (!(s.t < settings_.t_end)) {
-    refuse("the state is at t = " + json_number(s.t) + " s, not before t_end = " + json_number(settings_.t_end) +
+    refuse("the state is at t = " + exact(s.t) + " s, not before t_end = " + exact(settings_.t_end) +
            " s (--t-end)");
   }
   if (s.rows < 1) refuse("the state has no output row");
@@ -282,102 +294,88 @@ void Simulation::observe(std::unique_ptr<RowObserver> observer) {
   if (!std::isnan(resumed_at_)) observer_->resume(run_state());
 }
 
-std::string Simulation::control_json() const {
-  if (!controller_) return "null";
+Json Simulation::control_json() const {
+  if (!controller_) return nullptr;
   const Controller& ctl = *controller_;
-  std::ostringstream cj;
-  cj << "{\"targets\": [";
+  Json targets = Json::array();
   for (int j = 0; j < ctl.n_targets(); ++j) {
-    const std::string name = model_.coords[ctl.plant_index(j)].name;
-    cj << (j ? ", " : "") << "{\"coordinate\": " << json_string(name) << ", \"omega\": " << json_number(ctl.omega(j))
-       << ", \"saturated_rows\": " << ctl.saturated_count(j)
-       << ", \"first_saturation_t\": " << json_number(ctl.first_saturation(j)) << "}";
+    targets.push_back({{"coordinate", model_.coords[ctl.plant_index(j)].name},
+                       {"omega", ctl.omega(j)},
+                       {"saturated_rows", ctl.saturated_count(j)},
+                       {"first_saturation_t", ctl.first_saturation(j)}});
   }
-  cj << "]}";
-  return cj.str();
+  return {{"targets", targets}};
 }
 
-std::string Simulation::local_error_json(const IntegratorStats& st) const {
-  if (options_.method != Method::ExponentialAdams) return "null";
-  std::ostringstream o;
-  o << "{\"largest\": " << json_number(st.local_error) << ", \"t\": " << json_number(st.local_error_t)
-    << ", \"component\": " << (st.local_error_in < 0 ? "null" : json_string(plant_.state_name(st.local_error_in)))
-    << ",\n    \"norm\": \"max over the steps and the state's components i of |le_i| / (|y_i| + atol_factor scale_i), "
-       "le = h g_k(hJ) nabla^k N the step's estimated local error (docs/numerics.md)\"}";
-  return o.str();
+Json Simulation::local_error_json(const IntegratorStats& st) const {
+  if (options_.method != Method::ExponentialAdams) return nullptr;
+  return {{"largest", st.local_error},
+          {"t", st.local_error_t},
+          {"component", st.local_error_in < 0 ? Json(nullptr) : Json(plant_.state_name(st.local_error_in))},
+          {"norm", "max over the steps and the state's components i of |le_i| / (|y_i| + atol_factor scale_i), "
+                   "le = h g_k(hJ) nabla^k N the step's estimated local error (docs/numerics.md)"}};
+}
+
+Json Simulation::final_state_json() const {
+  // the state at t(): all coordinates and rates (state.txt holds the integrated state itself)
+  std::vector<double> q, qd;
+  full_state(&q, &qd);
+  Json jq = Json::object(), jqd = Json::object();
+  for (int i = 0; i < model_.n; ++i) jq[model_.coords[i].name] = q[i], jqd[model_.coords[i].name] = qd[i];
+  return {{"t", t()}, {"state_file", "state.txt"}, {"W", integ_.y()[plant_.size() - 1]}, {"q", jq}, {"qd", jqd}};
 }
 
 std::string Simulation::run_json(const RunSource& source) const {
   const IntegratorStats st = stats();
-  const OutputRows& obs = rows_;
-  const double wall = wall_s_;
-  std::ostringstream j;
-  j << "{\n";
-  j << "  \"scene_name\": " << json_string(model_.desc.name) << ",\n";
-  j << "  \"scene_path\": " << json_string(source.scene_path) << ",\n";
-  j << "  \"status\": " << json_string(status_name(status_)) << ",\n";
-  j << "  \"failure\": " << (failure_.empty() ? "null" : json_string(failure_)) << ",\n";
-  j << "  \"interrupted_by\": " << (interrupted_by_.empty() ? "null" : json_string(interrupted_by_)) << ",\n";
-  j << "  \"resumed_from\": ";
-  if (std::isnan(resumed_at_)) {
-    j << "null,\n";
-  } else {
-    j << "{\"folder\": " << json_string(source.resumed_from) << ", \"t\": " << json_number(resumed_at_) << "},\n";
-  }
-  j << "  \"t_end\": " << json_number(settings_.t_end) << ",\n";
-  j << "  \"t_reached\": " << json_number(t_reached_) << ",\n";
-  j << "  \"output_dt\": " << json_number(settings_.output_dt) << ",\n";
-  j << "  \"integrator\": " << json_string(method_name(options_.method)) << ",\n";
-  j << "  \"integrator_auto\": " << (choice_.rho > 0 ? json_string(choice_.reason) : "null") << ",\n";
-  j << "  \"solver\": " << json_string(solver_name(model_.solver)) << ",\n";
-  j << "  \"rtol\": " << json_number(options_.rtol) << ",\n";
-  j << "  \"atol_factor\": " << json_number(options_.atol_factor) << ",\n";
-  j << "  \"max_step\": " << json_number(options_.max_step) << ",\n";
-  j << "  \"max_local_error\": " << json_number(options_.max_local_error) << ",\n";
-  j << "  \"state\": " << json_string(form_name(form_)) << ",\n";
-  j << "  \"steps\": " << st.steps << ",\n";
-  j << "  \"rhs_evaluations\": " << st.rhs_evals << ",\n";
-  j << "  \"jacobian_evaluations\": " << st.jac_evals << ",\n";
-  j << "  \"linear_iterations\": " << st.lin_iters << ",\n";
-  j << "  \"error_test_failures\": " << st.err_test_fails << ",\n";
-  j << "  \"last_step\": " << json_number(st.last_step) << ",\n";
-  j << "  \"local_error_estimate\": " << local_error_json(st) << ",\n";
-  j << "  \"wall_time_s\": " << json_number(wall) << ",\n";
-  j << "  \"real_time_factor\": " << json_number(wall > 0 ? t_reached_ / wall : 0) << ",\n";
-  const OutputRows::EnergyRecord& er = obs.energy_record();
-  j << "  \"energy_reference\": " << json_string(er.reference_name()) << ",\n";
-  j << "  \"energy_reference_J\": " << json_number(er.reference()) << ",\n";
-  j << "  \"max_abs_energy_var_pct\": " << json_number(obs.max_abs_energy_var_pct()) << ",\n";
-  j << "  \"max_abs_energy_residual_J\": " << json_number(obs.max_abs_energy_residual()) << ",\n";
-  j << "  \"max_abs_energy_residual_pct\": "
-    << json_number(er.reference() > 0 ? 100 * obs.max_abs_energy_residual() / er.reference() : 0) << ",\n";
-  j << "  \"bodies\": " << model_.bodies.size() << ",\n";
-  j << "  \"coordinates\": " << model_.n << ",\n";
-  j << "  \"integrated_coordinates\": " << model_.integrated.size() << ",\n";
-  j << "  \"specified_coordinates\": " << model_.specified.size() << ",\n";
-  j << "  \"columns\": [";
-  for (std::size_t i = 0; i < obs.columns().size(); ++i) j << (i ? ", " : "") << json_string(obs.columns()[i]);
-  j << "],\n";
-  j << "  \"control\": " << control_json() << ",\n";
-  const std::vector<Warning> warns = warnings();
-  j << "  \"warnings\": [";
-  for (std::size_t i = 0; i < warns.size(); ++i) j << (i ? ",\n    " : "\n    ") << warns[i].json(t_reached_);
-  j << (warns.empty() ? "],\n" : "\n  ],\n");
-  j << "  \"validity_checks\": " << guards_->checks_json(t_reached_) << ",\n";
-  j << "  \"summary\": " << (summary_ ? summary_->json() : "null") << ",\n";
-  j << "  \"error_estimate\": " << (observer_ ? observer_->json() : "null") << ",\n";
-  // the state at t(): all coordinates and rates (state.txt holds the integrated state itself)
-  std::vector<double> q, qd;
-  full_state(&q, &qd);
-  j << "  \"final_state\": {\"t\": " << json_number(t()) << ", \"state_file\": \"state.txt\", \"W\": "
-    << json_number(integ_.y()[plant_.size() - 1]) << ",\n    \"q\": {";
-  for (int i = 0; i < model_.n; ++i) j << (i ? ", " : "") << json_string(model_.coords[i].name) << ": " << json_number(q[i]);
-  j << "},\n    \"qd\": {";
-  for (int i = 0; i < model_.n; ++i) j << (i ? ", " : "") << json_string(model_.coords[i].name) << ": " << json_number(qd[i]);
-  j << "}},\n";
-  j << "  \"scene_yaml\": " << json_string(source.scene_yaml) << "\n";
-  j << "}\n";
-  return j.str();
+  const OutputRows::EnergyRecord& er = rows_.energy_record();
+  const auto text_or_null = [](const std::string& s) { return s.empty() ? Json(nullptr) : Json(s); };
+  Json j;
+  j["scene_name"] = model_.desc.name;
+  j["scene_path"] = source.scene_path;
+  j["status"] = status_name(status_);
+  j["failure"] = text_or_null(failure_);
+  j["interrupted_by"] = text_or_null(interrupted_by_);
+  j["resumed_from"] = std::isnan(resumed_at_) ? Json(nullptr) : Json{{"folder", source.resumed_from}, {"t", resumed_at_}};
+  j["t_end"] = settings_.t_end;
+  j["t_reached"] = t_reached_;
+  j["output_dt"] = settings_.output_dt;
+  j["integrator"] = method_name(options_.method);
+  j["integrator_auto"] = choice_.rho > 0 ? Json(choice_.reason) : Json(nullptr);
+  j["solver"] = solver_name(model_.solver);
+  j["rtol"] = options_.rtol;
+  j["atol_factor"] = options_.atol_factor;
+  j["max_step"] = options_.max_step;
+  j["max_local_error"] = options_.max_local_error;
+  j["state"] = form_name(form_);
+  j["steps"] = st.steps;
+  j["rhs_evaluations"] = st.rhs_evals;
+  j["jacobian_evaluations"] = st.jac_evals;
+  j["linear_iterations"] = st.lin_iters;
+  j["error_test_failures"] = st.err_test_fails;
+  j["last_step"] = st.last_step;
+  j["local_error_estimate"] = local_error_json(st);
+  j["wall_time_s"] = wall_s_;
+  j["real_time_factor"] = wall_s_ > 0 ? t_reached_ / wall_s_ : 0;
+  j["energy_reference"] = er.reference_name();
+  j["energy_reference_J"] = er.reference();
+  j["max_abs_energy_var_pct"] = rows_.max_abs_energy_var_pct();
+  j["max_abs_energy_residual_J"] = rows_.max_abs_energy_residual();
+  j["max_abs_energy_residual_pct"] = er.reference() > 0 ? 100 * rows_.max_abs_energy_residual() / er.reference() : 0;
+  j["bodies"] = model_.bodies.size();
+  j["coordinates"] = model_.n;
+  j["integrated_coordinates"] = model_.integrated.size();
+  j["specified_coordinates"] = model_.specified.size();
+  j["columns"] = rows_.columns();
+  j["control"] = control_json();
+  j["warnings"] = Json::array();
+  for (const Warning& w : warnings()) j["warnings"].push_back(Json::parse(w.json(t_reached_)));
+  j["validity_checks"] = Json::parse(guards_->checks_json(t_reached_));
+  j["summary"] = summary_ ? summary_->json() : Json(nullptr);
+  j["error_estimate"] = observer_ ? observer_->json() : Json(nullptr);
+  j["final_state"] = final_state_json();
+  j["scene_yaml"] = source.scene_yaml;
+  // a scene's text that is not UTF-8 is written with U+FFFD in place of its invalid bytes
+  return j.dump(2, ' ', false, Json::error_handler_t::replace) + "\n";
 }
 
 }  // namespace flexsim

@@ -5,14 +5,19 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <optional>
 #include <sstream>
 
 #include <sys/file.h>
 #include <unistd.h>
+
+#include <nlohmann/json.hpp>
 
 #include "folder_files.hpp"
 
@@ -21,6 +26,7 @@ namespace flexsim {
 namespace fs = std::filesystem;
 using folder::path_in;
 using folder::read_text;
+using Json = nlohmann::ordered_json;
 
 // ---- the run folder ---------------------------------------------------------------------------
 
@@ -168,36 +174,51 @@ std::string geometry_layout(const Simulation& run) {
   const std::vector<Member>& members = rows.members();
   if (members.empty()) return "";
   const int points = geometry_points(members);
-  std::ostringstream h;
-  h << "{\n  \"format\": \"flexsim-geometry 1\",\n";
-  h << "  \"scene_name\": " << json_string(run.model().desc.name) << ",\n";
-  h << "  \"system_digest\": " << json_string(run.run_state().system_digest) << ",\n";
-  h << "  \"environment\": " << json_string(run.model().env == EnvType::Orbit ? "orbit" : "ground") << ",\n";
-  h << "  \"frame\": " << json_string(frame_name(rows.settings().frame)) << ",\n";
-  h << "  \"origin\": \"D_1, the platform's frame origin (the ground point on a ground scene)\",\n";
-  h << "  \"units\": \"m\",\n  \"dtype\": \"float32 little-endian\",\n";
-  h << "  \"values_per_point\": [\"x0\", \"y0\", \"dx\", \"dy\"],\n";
-  h << "  \"beam_points\": " << rows.settings().geometry_points << ",\n";
-  h << "  \"points\": " << points << ",\n  \"frame_bytes\": " << 16 * points << ",\n";
-  h << "  \"output_dt\": " << json_number(run.settings().output_dt) << ",\n";
-  h << "  \"members\": [";
+  Json list = Json::array();
   int offset = 0;
-  for (std::size_t i = 0; i < members.size(); ++i) {
-    const Member& mb = members[i];
-    h << (i ? "," : "") << "\n    {\"name\": " << json_string(mb.name) << ", \"kind\": " << json_string(member_kind_name(mb.kind))
-      << ", \"unit\": " << (mb.unit + 1) << ", \"offset\": " << offset << ", \"points\": " << mb.points << "}";
+  for (const Member& mb : members) {
+    list.push_back({{"name", mb.name}, {"kind", member_kind_name(mb.kind)}, {"unit", mb.unit + 1}, {"offset", offset},
+                    {"points", mb.points}});
     offset += mb.points;
   }
-  h << "\n  ],\n";
-  return h.str();
+  Json h;
+  h["format"] = "flexsim-geometry 1";
+  h["scene_name"] = run.model().desc.name;
+  h["system_digest"] = run.run_state().system_digest;
+  h["environment"] = run.model().env == EnvType::Orbit ? "orbit" : "ground";
+  h["frame"] = frame_name(rows.settings().frame);
+  h["origin"] = "D_1, the platform's frame origin (the ground point on a ground scene)";
+  h["units"] = "m";
+  h["dtype"] = "float32 little-endian";
+  h["values_per_point"] = {"x0", "y0", "dx", "dy"};
+  h["beam_points"] = rows.settings().geometry_points;
+  h["points"] = points;
+  h["frame_bytes"] = 16 * points;
+  h["output_dt"] = run.settings().output_dt;
+  h["members"] = list;
+  return h.dump(2);
 }
 
 namespace {
-/// check_geometry_continues for a geometry of `layout` and `points`
-std::string check_layout_continues(const std::string& layout, int points, const PreviousRun& previous) {
+/// A geometry header's layout: the header without its frames and times, or nullopt if `text`
+/// is not a JSON object
+std::optional<Json> layout_of(const std::string& text) {
+  Json h = Json::parse(text, nullptr, false);
+  if (h.is_discarded() || !h.is_object()) return std::nullopt;
+  h.erase("frames");
+  h.erase("times");
+  return h;
+}
+
+/// check_geometry_continues for a geometry of `layout` and `points`: the previous header's
+/// times of the state's rows
+std::vector<double> check_layout_continues(const std::string& layout, int points, const PreviousRun& previous) {
   const std::string head_path = path_in(previous.dir, "geometry.json");
   std::string old;
-  if (!read_text(head_path, old) || old.compare(0, layout.size(), layout) != 0) {
+  const std::optional<Json> mine = layout_of(layout);
+  std::optional<Json> theirs;
+  if (read_text(head_path, old)) theirs = layout_of(old);
+  if (!mine || !theirs || *mine != *theirs) {
     throw FolderError(head_path + ": missing or of another layout (members, frame, points): the earlier frames "
                       "cannot be continued; continue with the run's --geometry-points and --frame, or 0 for none");
   }
@@ -208,17 +229,35 @@ std::string check_layout_continues(const std::string& layout, int points, const 
   if (ec || size < need) {
     throw FolderError(bin + ": fewer than the " + std::to_string(previous.state.rows) + " frames of the state");
   }
-  return old;
+  // the earlier frames' times are the earlier rows' (t_k = k output_dt up to the state)
+  const Json all = Json::parse(old);
+  const auto times = all.find("times");
+  std::vector<double> t;
+  for (long k = 0; times != all.end() && times->is_array() && k < static_cast<long>(times->size()) &&
+                   k < previous.state.rows && (*times)[k].is_number(); ++k) {
+    t.push_back((*times)[k].get<double>());
+  }
+  if (static_cast<long>(t.size()) < previous.state.rows) throw FolderError(head_path + ": fewer times than the state's rows");
+  return t;
+}
+
+/// t as the CSV's rows write it (%.15g): the header's times are the rows' t column
+double as_written(double t) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.15g", t);
+  return std::strtod(buf, nullptr);
 }
 }  // namespace
 
-std::string check_geometry_continues(const Simulation& run, const PreviousRun& previous) {
-  if (run.output_rows().members().empty()) return "";
-  return check_layout_continues(geometry_layout(run), geometry_points(run.output_rows().members()), previous);
+void check_geometry_continues(const Simulation& run, const PreviousRun& previous) {
+  if (run.output_rows().members().empty()) return;
+  check_layout_continues(geometry_layout(run), geometry_points(run.output_rows().members()), previous);
 }
 
 void RunFolder::begin_geometry(const std::string& layout, int points) {
-  geo_head_ = layout;
+  const std::optional<Json> head = layout_of(layout);
+  if (!head) throw FolderError("output folder " + dir_ + ": the geometry's layout is not a JSON object");
+  geo_head_ = head->dump();
   geo_frame_floats_ = static_cast<std::size_t>(4 * points);
   geo_times_.clear();
   if (!previous_dir_.empty()) {
@@ -226,27 +265,14 @@ void RunFolder::begin_geometry(const std::string& layout, int points) {
     PreviousRun p;
     p.dir = previous_dir_;
     p.state.rows = previous_rows_;
-    const std::string old = check_layout_continues(layout, points, p);
-    const std::string head_path = path_in(previous_dir_, "geometry.json");
+    geo_times_ = check_layout_continues(layout, points, p);
     const std::string bin = folder::newest(previous_dir_, "geometry.bin");
     std::ifstream in(bin, std::ios::binary);
     std::vector<char> frames(static_cast<std::size_t>(previous_rows_) * 16 * points);
     if (!in.read(frames.data(), static_cast<std::streamsize>(frames.size()))) {
       throw FolderError(bin + ": fewer than the " + std::to_string(previous_rows_) + " frames of the state");
     }
-    in.close();
     geo_buffer_ = std::move(frames);
-    // the earlier frames' times are the earlier rows' (t_k = k output_dt up to the state)
-    const std::size_t at = old.find("\"times\": [");
-    if (at == std::string::npos) throw FolderError(head_path + ": no times");
-    std::istringstream ts(old.substr(at + 10));
-    for (long k = 0; k < previous_rows_; ++k) {
-      double t = 0;
-      char sep = 0;
-      if (!(ts >> t)) throw FolderError(head_path + ": fewer times than the state's rows");
-      geo_times_.push_back(t);
-      ts >> sep;
-    }
   }
   // opened after the earlier frames are read: a run continued in its own folder replaces its own .partial
   try {
@@ -261,19 +287,15 @@ void RunFolder::begin_geometry(const std::string& layout, int points) {
 void RunFolder::write_geometry(const float* frame, double t) {
   const char* p = reinterpret_cast<const char*>(frame);   // float32 little-endian on this machine
   geo_buffer_.insert(geo_buffer_.end(), p, p + geo_frame_floats_ * sizeof(float));
-  geo_times_.push_back(t);
+  geo_times_.push_back(as_written(t));
   if (geo_buffer_.size() >= (1 << 20)) flush_rows();
 }
 
 void RunFolder::write_geometry_header() {
-  std::string j = geo_head_ + "  \"frames\": " + std::to_string(geo_times_.size()) + ",\n  \"times\": [";
-  for (std::size_t k = 0; k < geo_times_.size(); ++k) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%s%.15g", k ? ", " : "", geo_times_[k]);
-    j += buf;
-  }
-  j += "]\n}\n";
-  write_file_atomic(path_in(dir_, "geometry.json"), j);
+  Json h = Json::parse(geo_head_);
+  h["frames"] = geo_times_.size();
+  h["times"] = geo_times_;
+  write_file_atomic(path_in(dir_, "geometry.json"), h.dump(2) + "\n");
 }
 
 void RunFolder::checkpoint(const std::string& state, const std::string& run_json) {

@@ -5,7 +5,8 @@
 #include <cstdio>
 #include <sstream>
 
-#include "flexsim/files.hpp"
+#include <nlohmann/json.hpp>
+
 #include "flexsim/output_rows.hpp"
 
 namespace flexsim {
@@ -66,34 +67,23 @@ void RunSummary::at_row(const std::vector<double>& row) {
   }
 }
 
-std::string RunSummary::json() const {
-  std::ostringstream o;
-  const auto peaks = [&o](const std::vector<Peak>& ps, const char* unit_key) {
-    o << "{";
-    for (std::size_t i = 0; i < ps.size(); ++i) {
-      o << (i ? ", " : "") << json_string(ps[i].name) << ": {\"" << unit_key << "\": " << json_number(ps[i].value)
-        << ", \"t\": " << json_number(ps[i].t) << "}";
-    }
-    o << "}";
+nlohmann::ordered_json RunSummary::json() const {
+  using Json = nlohmann::ordered_json;
+  const auto peaks = [](const std::vector<Peak>& ps, const char* unit_key) {
+    Json o = Json::object();
+    for (const Peak& p : ps) o[p.name] = Json{{unit_key, p.value}, {"t", p.t}};
+    return o;
   };
-  o << "{\"from_t\": " << json_number(from_t_) << ", \"peak_tip_deflection\": ";
-  peaks(tips_, "value_m");
-  o << ", \"tracking\": {";
-  for (std::size_t i = 0; i < tracking_.size(); ++i) {
-    const Tracking& k = tracking_[i];
-    o << (i ? ", " : "") << json_string(k.coordinate) << ": {\"column\": " << json_string(k.column)
-      << ", \"unit\": " << json_string(column_unit(k.column)) << ", \"final_error\": " << json_number(k.final_error)
-      << ", \"peak_error\": " << json_number(k.peak_error) << ", \"settling_band\": " << json_number(k.band())
-      << ", \"settling_time_s\": " << json_number(k.settling_time()) << "}";
+  Json tracking = Json::object();
+  for (const Tracking& k : tracking_) {
+    tracking[k.coordinate] = {{"column", k.column},           {"unit", column_unit(k.column)},
+                              {"final_error", k.final_error}, {"peak_error", k.peak_error},
+                              {"settling_band", k.band()},    {"settling_time_s", k.settling_time()}};
   }
-  o << "}, \"peak_control\": {";
-  for (std::size_t i = 0; i < control_.size(); ++i) {
-    const Peak& p = control_[i];
-    o << (i ? ", " : "") << json_string(p.name) << ": {\"value\": " << json_number(p.value)
-      << ", \"unit\": " << json_string(column_unit(p.name)) << ", \"t\": " << json_number(p.t) << "}";
-  }
-  o << "}}";
-  return o.str();
+  Json control = Json::object();
+  for (const Peak& p : control_) control[p.name] = {{"value", p.value}, {"unit", column_unit(p.name)}, {"t", p.t}};
+  return {{"from_t", from_t_}, {"peak_tip_deflection", peaks(tips_, "value_m")}, {"tracking", tracking},
+          {"peak_control", control}};
 }
 
 std::string RunSummary::line() const {

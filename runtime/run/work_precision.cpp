@@ -2,8 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <ctime>
+#include <filesystem>
 
+#include <nlohmann/json.hpp>
+
+#include "flexsim/files.hpp"
 #include "flexsim/run.hpp"
 #include "flexsim/stiffness.hpp"
 
@@ -122,6 +127,8 @@ WorkPrecisionResult work_precision(const WorkPrecisionCase& scene, const WorkPre
   const double t_end = opt.t_end > 0 ? opt.t_end : scene.settings.t_end;
   const double dt = opt.output_dt > 0 ? opt.output_dt : scene.settings.output_dt;
   WorkPrecisionResult out;
+  out.scene_name = scene.system.name;
+  out.t_end = t_end;
   out.reference_step = opt.ref_step > 0 ? opt.ref_step : reference_step(scene, dt);
   const Trajectory ref = solve(scene, reference_options(out.reference_step), t_end, dt, &out.monitored);
   const Trajectory ref2 = solve(scene, reference_options(2 * out.reference_step), t_end, dt, nullptr);
@@ -155,6 +162,42 @@ WorkPrecisionResult work_precision(const WorkPrecisionCase& scene, const WorkPre
     if (progress) progress(p);
   }
   return out;
+}
+
+namespace {
+/// a number of wp.csv: %.17g (the double itself), null where not finite
+std::string csv_number(double v) {
+  if (!std::isfinite(v)) return "null";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+}  // namespace
+
+void write_work_precision(const std::string& dir, const WorkPrecisionResult& r) {
+  std::string csv =
+      "method,rtol,status,cpu_s,steps,rhs_evaluations,jacobian_evaluations,linear_iterations,err_traj,err_end,"
+      "energy_residual_J,max_step\n";
+  for (const WorkPrecisionPoint& p : r.points) {
+    const IntegratorStats& st = p.stats;
+    csv += p.method + "," + csv_number(p.rtol) + "," + p.status + "," + csv_number(p.cpu_s) + "," +
+           std::to_string(st.steps) + "," + std::to_string(st.rhs_evals) + "," + std::to_string(st.jac_evals) + "," +
+           std::to_string(st.lin_iters) + "," + csv_number(p.err_traj) + "," + csv_number(p.err_end) + "," +
+           csv_number(p.energy_residual) + "," + csv_number(p.max_step) + "\n";
+  }
+  write_file_atomic((std::filesystem::path(dir) / "wp.csv").string(), csv);
+  const nlohmann::ordered_json j = {
+      {"scene_name", r.scene_name},
+      {"t_end", r.t_end},
+      {"reference", "rk8 at a fixed step"},
+      {"reference_step", r.reference_step},
+      {"second_reference", "rk8 at twice the step"},
+      {"reference_gap_traj", r.reference_gap_traj},
+      {"reference_gap_end", r.reference_gap_end},
+      {"reference_cpu_s", r.reference_cpu_s},
+      {"monitored", r.monitored},
+      {"error_norm", "max over monitored outputs c and output times t of |y_c - y_ref,c| / max_t |y_ref,c|"}};
+  write_file_atomic((std::filesystem::path(dir) / "wp.json").string(), j.dump(2) + "\n");
 }
 
 }  // namespace flexsim

@@ -56,7 +56,7 @@ class ErrorEstimator : public RowObserver {
   double largest_t() const;
   /// The warning when largest() > kErrorEstimateWarning.
   std::optional<Warning> warning() const override;
-  std::string json() const override;      ///< run.json's "error_estimate"
+  nlohmann::ordered_json json() const override;   ///< run.json's "error_estimate"
   std::string message() const override;   ///< one line for stderr
 
  private:

@@ -46,6 +46,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json_fwd.hpp>
+
 #include "flexsim/control.hpp"
 #include "flexsim/integrator.hpp"
 #include "flexsim/output_rows.hpp"
@@ -73,7 +75,7 @@ class RowObserver {
   virtual void resume(const RunState& state) = 0;
   virtual void at_row(const std::vector<double>& row) = 0;
   virtual std::optional<Warning> warning() const = 0;
-  virtual std::string json() const = 0;      ///< run.json's "error_estimate"
+  virtual nlohmann::ordered_json json() const = 0;   ///< run.json's "error_estimate"
   virtual std::string message() const = 0;   ///< one line for stderr
 };
 
@@ -185,15 +187,16 @@ class Simulation {
   void observe(std::unique_ptr<RowObserver> observer);
   const RowObserver* observer() const { return observer_.get(); }
 
-  /// run.json's "control" value ("null" without a controller).
-  std::string control_json() const;
+  /// run.json's "control" value (null without a controller).
+  nlohmann::ordered_json control_json() const;
   std::string run_json(const RunSource& source) const;
 
  private:
   void emit_row(double t, const double* y);
   /// run.json's "local_error_estimate": exp-adams' largest local error estimate
-  /// (IntegratorStats::local_error), its time and component; "null" for the other methods.
-  std::string local_error_json(const IntegratorStats& st) const;
+  /// (IntegratorStats::local_error), its time and component; null for the other methods.
+  nlohmann::ordered_json local_error_json(const IntegratorStats& st) const;
+  nlohmann::ordered_json final_state_json() const;   ///< run.json's "final_state"
   void full_state(std::vector<double>* q, std::vector<double>* qd) const;
   void end(RunStatus status, const std::string& why, double t);
 

@@ -50,7 +50,8 @@ class RunFolder {
   const std::string& write_error() const { return write_error_; }
 
   /// Starts geometry.bin, frames of `points` points, with geometry.json from `layout`
-  /// (geometry_layout() of the run); a continued run's earlier frames are copied from the
+  /// (geometry_layout() of the run, or a geometry.json, whose frames and times are left out:
+  /// Python's Result.save of a folder it loaded); a continued run's earlier frames are copied from the
   /// previous folder's geometry.bin (or .partial), which must have the same layout.  Throws
   /// FolderError.
   void begin_geometry(const std::string& layout, int points);
@@ -70,7 +71,7 @@ class RunFolder {
   std::string previous_dir_;
   long previous_rows_ = 0;
   std::unique_ptr<AtomicFile> geo_;
-  std::string geo_head_;           // geometry.json without its frames and times
+  std::string geo_head_;           // geometry.json without its frames and times (the layout's JSON)
   std::size_t geo_frame_floats_ = 0;
   std::vector<double> geo_times_;
   std::vector<char> geo_buffer_;
@@ -82,14 +83,14 @@ class RunFolder {
 /// say it: "run.json, timeseries.csv, ... (and their .partial files), view.html and *.png, ...".
 std::string force_deletes();
 
-/// geometry.json up to its frames and times (members, frame, points, the scene and its digest):
-/// what two runs' geometries share to continue one another; "" when `run` has no geometry.
+/// geometry.json without its frames and times (members, frame, points, the scene and its
+/// digest), a JSON object's text: what two runs' geometries share to continue one another; ""
+/// when `run` has no geometry.
 std::string geometry_layout(const Simulation& run);
 
-/// Whether `run`'s geometry can continue the previous run's (the same members, frame and points,
-/// and its frames up to the state): nothing to check without geometry.  Throws FolderError;
-/// returns the previous geometry.json's text ("" without geometry).
-std::string check_geometry_continues(const Simulation& run, const PreviousRun& previous);
+/// Whether `run`'s geometry can continue the previous run's (the same layout, and its frames and
+/// times up to the state): nothing to check without geometry.  Throws FolderError.
+void check_geometry_continues(const Simulation& run, const PreviousRun& previous);
 
 /// Writes a run's kept rows (and their geometry frames), state and run.json into DIR (RunFolder).
 void write_run_folder(const std::string& dir, const Simulation& run, const RunSource& source, bool force = false);

@@ -19,6 +19,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json_fwd.hpp>
+
 namespace flexsim {
 
 class RunSummary {
@@ -51,7 +53,7 @@ class RunSummary {
   const std::vector<Peak>& control() const { return control_; }
   double from_t() const { return from_t_; }   ///< the first row summarised (NaN: none yet)
 
-  std::string json() const;
+  nlohmann::ordered_json json() const;   ///< run.json's "summary"
   /// The summary lines' figures (a line a group: tip deflections, tracking, control; joined by
   /// "\n  "), "" when the run has none (no unit, no controller).
   std::string line() const;

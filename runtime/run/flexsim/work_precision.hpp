@@ -54,6 +54,8 @@ struct WorkPrecisionPoint {
 };
 
 struct WorkPrecisionResult {
+  std::string scene_name;
+  double t_end = 0;   ///< s, the study's span
   std::vector<std::string> monitored;
   double reference_gap_traj = 0, reference_gap_end = 0;   ///< the two references apart
   double reference_cpu_s = 0;
@@ -75,5 +77,10 @@ double reference_step(const WorkPrecisionCase& scene, double output_dt);
 /// Runs the study; `progress` (may be empty) is told each finished point.
 WorkPrecisionResult work_precision(const WorkPrecisionCase& scene, const WorkPrecisionOptions& opt,
                                    const std::function<void(const WorkPrecisionPoint&)>& progress);
+
+/// The study's files in DIR (docs/accuracy.md), each appearing complete: wp.csv, a row a point
+/// (numbers as %.17g, null where not finite), and wp.json, the scene, the references and the
+/// monitored outputs.
+void write_work_precision(const std::string& dir, const WorkPrecisionResult& r);
 
 }  // namespace flexsim
