@@ -2,8 +2,8 @@
 // drawing (read_run_files: flexsim view, flexsim animate), and whether a run is writing it.
 #include "flexsim/run_files.hpp"
 
-#include <cerrno>
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -52,7 +52,7 @@ PreviousRun read_previous_run(const std::string& dir) {
   if (!p.rows.empty()) {   // the last row kept is the state's last output time (rows are "%.15g")
     const double t = std::strtod(p.rows.back().c_str(), nullptr);
     if (!(std::fabs(t - p.state.t_reached) <= 1e-12 * std::max(1.0, std::fabs(t)))) {
-      char at[80];
+      char at[128];
       std::snprintf(at, sizeof at, "t = %.17g s, the state's at %.17g s", t, p.state.t_reached);
       throw FolderError(csv + ": row " + std::to_string(p.rows.size()) + " is at " + at + ": the files are of different runs");
     }
@@ -156,7 +156,7 @@ void check_times(const Json& head, const RunFiles& f, long frames, const std::st
   for (long k = 0; k < std::min(frames, f.frames); ++k) {
     const double t = k < static_cast<long>(times.size()) && times[k].is_number() ? times[k].get<double>() : NAN;
     if (!(std::fabs(t - f.rows[k][0]) <= 1e-9 * std::max(1.0, std::fabs(t)))) {
-      char at[96];
+      char at[128];
       std::snprintf(at, sizeof at, "frame %ld at t = %.17g s, row %ld of ", k, t, k);
       char row_t[40];
       std::snprintf(row_t, sizeof row_t, " at %.17g s", f.rows[k][0]);
