@@ -7,7 +7,8 @@
 CMake targets already refuse a flexsim header of a higher layer; this check refuses the
 third-party headers of a higher layer too, which live in /usr/include where no include path can
 hide them: SUNDIALS only in integration/'s sources and private headers (the method families,
-serial_ops), never in a public flexsim/ header; yaml-cpp only in scene/.
+serial_ops), never in a public flexsim/ header; yaml-cpp only in scene/.  And no include cycle
+between two files of the runtime (NAME.cpp with flexsim/NAME.hpp).
 
     /usr/bin/python3 tests/layers.py SOURCE_DIR       (exit 1 and the offending lines)
 """
@@ -61,6 +62,20 @@ for layer in ALLOWED:
     for f in sorted((ROOT / "runtime" / layer).glob("*.cpp")):
         if f"`{f.name}`" not in row:
             bad.append(f"README.md: runtime/{layer}/{f.name} is not named in its room's row")
+# no include cycle between a room's files: a file NAME.cpp with its header flexsim/NAME.hpp is one
+# node, its includes of the others' headers its edges (run.cpp and error_estimate.cpp were one)
+nodes = {f.stem: (f, f.parent / "flexsim" / (f.stem + ".hpp")) for f in (ROOT / "runtime").glob("*/*.cpp")
+         if (f.parent / "flexsim" / (f.stem + ".hpp")).exists()}
+edges = {n: {m.group(1)[len("flexsim/"):-len(".hpp")] for f in files for m in map(INCLUDE.match, f.read_text().splitlines())
+             if m and m.group(1).startswith("flexsim/")} & (nodes.keys() - {n}) for n, files in nodes.items()}
+for start in sorted(nodes):
+    paths = [[start]]
+    while paths:
+        path = paths.pop()
+        if start in edges[path[-1]]:
+            bad.append("include cycle: " + " -> ".join(f"{n}.cpp" for n in path + [start]))
+            break
+        paths += [path + [n] for n in edges[path[-1]] if n not in path]
 if bad:
     print("\n".join(bad))
     sys.exit(1)

@@ -185,6 +185,52 @@ TEST(RunFiles, TheReaderParsesTheJsonNotItsLayout) {
   fs::remove_all(dir);
 }
 
+// A RowObserver is the caller's (the error estimate is one, installed by estimate_error): the run
+// tells it a continued run's state and every row it produces, and takes its warning and its
+// record into run.json's "error_estimate".
+class RowCounter : public RowObserver {
+ public:
+  void resume(const RunState& state) override { resumed_rows = state.rows; }
+  void at_row(const std::vector<double>& row) override { times.push_back(row[0]); }
+  std::optional<Warning> warning() const override {
+    Warning w;
+    w.kind = "error_estimate", w.subject = "rows", w.rows = static_cast<long>(times.size());
+    return w;
+  }
+  nlohmann::ordered_json json() const override { return {{"rows_seen", times.size()}}; }
+  std::string message() const override { return std::to_string(times.size()) + " rows seen"; }
+  long resumed_rows = -1;
+  std::vector<double> times;
+};
+
+TEST(RunSession, AnObserverTheCallerInstallsSeesEveryRowAndGoesToRunJson) {
+  const Scene s = scene("cantilever.yaml", 0.5, "bdf");
+  Simulation first(s.system, s.control, s.simulation);
+  auto own = std::make_unique<RowCounter>();
+  const RowCounter& seen = *own;
+  first.observe(std::move(own));
+  ASSERT_EQ(first.advance(0.2), RunStatus::Running);
+  std::vector<double> times;
+  for (const auto& r : first.rows()) times.push_back(r[0]);
+  EXPECT_EQ(seen.times, times);
+  EXPECT_EQ(seen.resumed_rows, -1);
+  EXPECT_THROW(first.observe(std::make_unique<RowCounter>()), std::logic_error);   // after advance(): too late
+  const nlohmann::ordered_json j = nlohmann::ordered_json::parse(first.run_json({s.path, s.text}));
+  EXPECT_EQ(j["error_estimate"]["rows_seen"], times.size());
+  ASSERT_EQ(first.warnings().size(), 1u);
+  EXPECT_EQ(first.warnings().front().subject, "rows");
+  // a continued run's observer, installed after resume(), starts from the state
+  Simulation rest(s.system, s.control, s.simulation);
+  rest.resume(first.run_state());
+  auto next = std::make_unique<RowCounter>();
+  const RowCounter& later = *next;
+  rest.observe(std::move(next));
+  ASSERT_EQ(rest.run_to_end(), RunStatus::Completed);
+  EXPECT_EQ(later.resumed_rows, static_cast<long>(times.size()));
+  EXPECT_EQ(later.times.size(), rest.rows().size());
+  EXPECT_EQ(later.times.front(), rest.rows().front()[0]);
+}
+
 // The study writes its own files (write_work_precision, not the command line): wp.csv a row a
 // point, numbers as %.17g and null where not finite, and wp.json's keys in their order.
 TEST(WorkPrecision, TheStudyWritesWpCsvAndWpJson) {
