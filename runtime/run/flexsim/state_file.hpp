@@ -51,8 +51,9 @@ SimulationSettings continued_settings(const SimulationSettings& scene, const Run
 
 /// state.txt's text.
 std::string state_text(const RunState& s);
-/// Reads state_text(); throws std::invalid_argument "PATH:LINE: KEY: reason" (a missing
-/// required key: "PATH:LINE: KEY: missing" at the last line).
+/// Reads state_text(); throws std::invalid_argument "PATH:LINE: KEY: reason" (an unknown key, a
+/// value that does not read; a required key missing: at the last line), or "PATH:1: not a
+/// flexsim state file".
 RunState parse_state(const std::string& text, const std::string& path);
 /// The keys of state.txt in the order state_text() writes them (the table's).
 std::vector<std::string> state_keys();
