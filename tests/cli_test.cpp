@@ -322,7 +322,7 @@ TEST(Cli, EveryIntegratorRunsCase1AndAgreesWithTheReference) {
                            " --t-end 10 --integrator exp-adams --max-step 0.008 --max-local-error 1e-9");
   EXPECT_EQ(stopped.code, 1) << stopped.err;
   EXPECT_NE(stopped.err.find("over max_local_error 1e-09"), std::string::npos) << stopped.err;
-  EXPECT_NE(read_text(tight / "run.json").find("\"max_local_error\": 1.0000000000000001e-09"), std::string::npos);
+  EXPECT_EQ(nlohmann::ordered_json::parse(read_text(tight / "run.json"))["max_local_error"], 1e-9);
   // and on a system too large for its O(n^3) start (the 1000-unit arm, 4009 states), refused at
   // once (with the old code it spent hours in the matrix functions), nothing written
   const fs::path big_dir = fresh_dir("too_big");

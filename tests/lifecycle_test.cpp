@@ -22,7 +22,9 @@
 #include <thread>
 #include <vector>
 
-#include "flexsim/run.hpp"
+#include <nlohmann/json.hpp>
+
+#include "flexsim/run_folder.hpp"
 #include "flexsim/scene.hpp"
 
 namespace {
@@ -30,6 +32,7 @@ namespace {
 namespace fs = std::filesystem;
 using namespace flexsim;
 using Rows = std::vector<std::vector<double>>;
+using Json = nlohmann::ordered_json;
 
 const std::string kBin = FLEXSIM_BINARY;
 const std::string kSrc = FLEXSIM_SOURCE_DIR;
@@ -77,6 +80,99 @@ TEST(RunState, StateFileReadsBackBitForBit) {
   EXPECT_EQ(state_text(b), state_text(a));
   EXPECT_THROW(parse_state("not a state\n", "x"), std::invalid_argument);
   EXPECT_THROW(parse_state(state_text(a) + "bogus 1\n", "x"), std::invalid_argument);
+}
+
+// Every member of RunState through state.txt and back: state_file.cpp's one table of keys both
+// writes and reads each (a key dropped from the table, or read into another member, fails here).
+TEST(RunState, EveryMemberThroughTheKeyTable) {
+  RunState a;
+  a.scene_name = "a scene", a.system_digest = "0123456789abcdef", a.state_form = "absolute";
+  a.integrator = "exp-adams";
+  a.rtol = 1.5e-7, a.atol_factor = 2.5e-3, a.max_step = 0.0125, a.max_local_error = 3.5e-4;
+  a.output_dt = 0.1 + 0.2, a.t_end = 123.25, a.t = 45.678901234567891, a.rows = 457, a.t_reached = 45.6;
+  a.names = {"r", "theta dot", "W"}, a.y = {7e6, -1.0 / 3, 2.5e-300};
+  a.energy.have_E0 = true;
+  a.energy.E0 = -1.25e9, a.energy.E0_rel = 3.75, a.energy.max_abs_W = 11, a.energy.max_abs_dE = 13;
+  a.energy.max_abs_var_pct = 1.7e-5, a.energy.max_abs_residual = 1.9e-4;
+  a.saturated_rows = {3, 0}, a.first_saturation_t = {1.5, NAN};
+  IntegratorStats& st = a.stats;
+  st.steps = 101, st.rhs_evals = 202, st.jac_evals = 303, st.lin_iters = 404, st.err_test_fails = 505;
+  st.nonlin_fails = 606, st.local_error = 7.5e-3, st.local_error_t = 8.25, st.local_error_in = 1;
+  a.wall_time_s = 9.875;
+  a.validity = {"contact 1 2 3", "stiffening 4"};
+  const RunState b = parse_state(state_text(a), "state.txt");
+  EXPECT_EQ(b.scene_name, a.scene_name);
+  EXPECT_EQ(b.system_digest, a.system_digest);
+  EXPECT_EQ(b.state_form, a.state_form);
+  EXPECT_EQ(b.integrator, a.integrator);
+  EXPECT_EQ(b.rtol, a.rtol);
+  EXPECT_EQ(b.atol_factor, a.atol_factor);
+  EXPECT_EQ(b.max_step, a.max_step);
+  EXPECT_EQ(b.max_local_error, a.max_local_error);
+  EXPECT_EQ(b.output_dt, a.output_dt);
+  EXPECT_EQ(b.t_end, a.t_end);
+  EXPECT_EQ(b.t, a.t);
+  EXPECT_EQ(b.rows, a.rows);
+  EXPECT_EQ(b.t_reached, a.t_reached);
+  EXPECT_EQ(b.names, a.names);
+  EXPECT_EQ(b.y, a.y);
+  EXPECT_TRUE(b.energy.have_E0);
+  EXPECT_EQ(b.energy.E0, a.energy.E0);
+  EXPECT_EQ(b.energy.E0_rel, a.energy.E0_rel);
+  EXPECT_EQ(b.energy.max_abs_W, a.energy.max_abs_W);
+  EXPECT_EQ(b.energy.max_abs_dE, a.energy.max_abs_dE);
+  EXPECT_EQ(b.energy.max_abs_var_pct, a.energy.max_abs_var_pct);
+  EXPECT_EQ(b.energy.max_abs_residual, a.energy.max_abs_residual);
+  EXPECT_EQ(b.saturated_rows, a.saturated_rows);
+  ASSERT_EQ(b.first_saturation_t.size(), 2u);
+  EXPECT_EQ(b.first_saturation_t[0], 1.5);
+  EXPECT_TRUE(std::isnan(b.first_saturation_t[1]));
+  EXPECT_EQ(b.stats.steps, st.steps);
+  EXPECT_EQ(b.stats.rhs_evals, st.rhs_evals);
+  EXPECT_EQ(b.stats.jac_evals, st.jac_evals);
+  EXPECT_EQ(b.stats.lin_iters, st.lin_iters);
+  EXPECT_EQ(b.stats.err_test_fails, st.err_test_fails);
+  EXPECT_EQ(b.stats.nonlin_fails, st.nonlin_fails);
+  EXPECT_EQ(b.stats.local_error, st.local_error);
+  EXPECT_EQ(b.stats.local_error_t, st.local_error_t);
+  EXPECT_EQ(b.stats.local_error_in, st.local_error_in);
+  EXPECT_EQ(b.wall_time_s, a.wall_time_s);
+  EXPECT_EQ(b.validity, a.validity);
+  // each key of the table is written (one line a value), in the table's order
+  std::vector<std::string> written;
+  std::istringstream lines(state_text(a));
+  for (std::string line; std::getline(lines, line);) {
+    const std::string key = line.substr(0, line.find(' '));
+    if (line[0] != '#' && line.rfind("flexsim-state", 0) != 0 && (written.empty() || written.back() != key)) {
+      written.push_back(key);
+    }
+  }
+  EXPECT_EQ(written, state_keys());
+}
+
+// A state without a required key, or with a value that does not read, is refused naming the
+// file, the line and the key.
+TEST(RunState, AMissingKeyOrABadValueIsNamed) {
+  RunState a;
+  a.state_form = "encke", a.t = 1, a.rows = 2, a.names = {"W"}, a.y = {0};
+  const std::string text = state_text(a);
+  const auto refusal = [](const std::string& t) {
+    try {
+      parse_state(t, "dir/state.txt");
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  std::string no_t = text;
+  no_t.erase(no_t.find("\nt 1\n") + 1, 4);
+  const int lines = static_cast<int>(std::count(no_t.begin(), no_t.end(), '\n'));
+  EXPECT_EQ(refusal(no_t), "dir/state.txt:" + std::to_string(lines) + ": t: missing: the state is incomplete");
+  std::string bad_rows = text;
+  bad_rows.replace(bad_rows.find("\nrows 2\n"), 8, "\nrows 2x\n");
+  const int at = static_cast<int>(std::count(bad_rows.begin(), bad_rows.begin() + bad_rows.find("rows 2x"), '\n')) + 1;
+  EXPECT_EQ(refusal(bad_rows), "dir/state.txt:" + std::to_string(at) + ": rows: not an integer: '2x'");
+  EXPECT_EQ(refusal(text + "bogus 1\n"), "dir/state.txt:" + std::to_string(lines + 2) + ": bogus: unknown key");
 }
 
 // fig8: a controller (its columns, counters and work W run on), an implicit (CVODE,
@@ -304,12 +400,10 @@ std::vector<std::string> whole_rows(const fs::path& csv) {
   return rows;
 }
 
+/// The value of `key` in a JSON object's text, as JSON text ("<none>" if absent)
 std::string json_value(const std::string& json, const std::string& key) {
-  const std::string k = "\"" + key + "\": ";
-  const std::size_t i = json.find(k);
-  if (i == std::string::npos) return "<none>";
-  const std::size_t j = json.find_first_of(",\n", i + k.size());
-  return json.substr(i + k.size(), j - i - k.size());
+  const Json j = Json::parse(json);
+  return j.contains(key) ? j[key].dump() : "<none>";
 }
 
 class Interrupt : public ::testing::TestWithParam<int> {};
@@ -366,7 +460,8 @@ TEST(Lifecycle, KilledRunResumesFromItsLastCheckpoint) {
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string json = read_text(out / "run.json");
   EXPECT_EQ(json_value(json, "status"), "\"completed\"");
-  EXPECT_NE(json.find("\"resumed_from\": {\"folder\": \"" + out.string() + "\", \"t\": "), std::string::npos);
+  EXPECT_EQ(Json::parse(json)["resumed_from"]["folder"], out.string());
+  EXPECT_GT(Json::parse(json)["resumed_from"]["t"], 0);
   const std::vector<std::string> rows = whole_rows(out / "timeseries.csv");
   ASSERT_EQ(run_cli({"run", scene_path("case1.yaml"), "--out", ref.string(), "--t-end", t_end}).code, 0);
   const std::vector<std::string> ref_rows = whole_rows(ref / "timeseries.csv");
@@ -407,21 +502,25 @@ TEST(Lifecycle, AKilledRunIsViewedSoFarAndItsPartialFilesAreCheckedAsAFinishedRu
   EXPECT_NE(html.find("\"partial\": true"), std::string::npos);
   EXPECT_NE(html.find("\"frames\": " + std::to_string(frames) + ","), std::string::npos);
   // the partial files of two runs are refused as the finished ones are
-  const auto refused = [&](const std::string& from, const std::string& to, const std::string& why) {
-    std::string edited = head;
-    ASSERT_NE(edited.find(from), std::string::npos) << from;
-    edited.replace(edited.find(from), from.size(), to);
-    std::ofstream(out / "geometry.json") << edited;
+  const Json head_json = Json::parse(head);
+  const auto refused = [&](const char* key, const Json& value, const std::string& why) {
+    Json edited = head_json;
+    ASSERT_TRUE(edited.contains(key)) << key;
+    edited[key] = value;
+    std::ofstream(out / "geometry.json") << edited.dump(2);
     const Result v = run_cli({"view", out.string()});
-    EXPECT_EQ(v.code, 2) << from;
+    EXPECT_EQ(v.code, 2) << key;
     EXPECT_NE(v.err.find(why), std::string::npos) << v.err;
     EXPECT_NE(v.err.find("not of the run beside it"), std::string::npos) << v.err;
   };
   fs::remove(page);
-  refused("\"scene_name\": \"case1\"", "\"scene_name\": \"case2\"", "scene case2, run.json's case1");
-  const std::string digest = "\"system_digest\": \"" + json_value(head, "system_digest").substr(1, 4);
-  refused(digest, "\"system_digest\": \"zzzz", "system digest zzzz");
-  refused("\"times\": [0, 2,", "\"times\": [0, 2.5,", "frame 1 at t = 2.5 s, row 1 of " + (out / "timeseries.csv.partial").string());
+  ASSERT_EQ(head_json["scene_name"], "case1");
+  refused("scene_name", "case2", "scene case2, run.json's case1");
+  refused("system_digest", "zzzz" + head_json["system_digest"].get<std::string>().substr(4), "system digest zzzz");
+  Json times = head_json["times"];
+  ASSERT_EQ(times[1], 2);
+  times[1] = 2.5;
+  refused("times", times, "frame 1 at t = 2.5 s, row 1 of " + (out / "timeseries.csv.partial").string());
   EXPECT_FALSE(fs::exists(page));
   fs::remove_all(out);
   fs::remove(out.string() + ".err");
@@ -683,7 +782,7 @@ TEST(Lifecycle, AnInterruptedRunContinuesToItsOwnTEndByTheCommandItPrinted) {
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string json = read_text(out / "run.json");
   EXPECT_EQ(json_value(json, "status"), "\"completed\"");
-  EXPECT_EQ(json_value(json, "t_end"), "6000");
+  EXPECT_EQ(Json::parse(json)["t_end"], 6000);
   EXPECT_EQ(std::stod(json_value(json, "rtol")), 1e-6);
   EXPECT_EQ(std::stod(whole_rows(out / "timeseries.csv").back()), 6000);
   fs::remove_all(out);
@@ -706,11 +805,11 @@ TEST(Lifecycle, EverySettingGivenWithFromIsHonouredOrRefused) {
   };
   const std::vector<std::pair<std::vector<std::string>, std::pair<std::string, std::string>>> honoured = {
       {{"--integrator", "adams"}, {"integrator", "\"adams\""}},
-      {{"--rtol", "1e-7"}, {"rtol", "9.9999999999999995e-08"}},
+      {{"--rtol", "1e-7"}, {"rtol", Json(1e-7).dump()}},
       {{"--max-step", "0.5"}, {"max_step", "0.5"}},
       {{"--integrator", "exp-adams", "--max-step", "0.002", "--max-local-error", "0.5"}, {"max_local_error", "0.5"}},
       {{"--state", "encke"}, {"state", "\"encke\""}},
-      {{"--t-end", "40"}, {"t_end", "40"}},
+      {{"--t-end", "40"}, {"t_end", Json(40.0).dump()}},
   };
   for (const auto& [extra, key_value] : honoured) {
     const auto [r, b] = from(extra);

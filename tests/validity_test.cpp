@@ -25,6 +25,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using namespace flexsim;
+using Json = nlohmann::ordered_json;
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kLambda1 = 1.8751040687119611;   // cos λ cosh λ = -1
@@ -479,9 +480,8 @@ TEST(ErrorEstimate, IsWithinAFactorTwoOfTheTrueError) {
     s.simulation.rtol = 1e-6;
     s.simulation.max_step = fixed ? 0.016 : 0;
     Simulation run(s.system, s.control, s.simulation);
-    run.estimate_error();
+    const ErrorEstimator& e = estimate_error(run);
     ASSERT_EQ(run.run_to_end(), RunStatus::Completed);
-    const ErrorEstimator& e = *run.error_estimator();
     EXPECT_EQ(e.status(), "completed");
     EXPECT_EQ(e.rtol(), fixed ? 1e-6 : 1e-8);
     EXPECT_EQ(e.max_step(), fixed ? 0.008 : 0);
@@ -491,8 +491,7 @@ TEST(ErrorEstimate, IsWithinAFactorTwoOfTheTrueError) {
     ASSERT_GT(truth, 1e-8) << method;   // an error well above the reference's own
     EXPECT_GT(e.largest(), (fixed ? 0.9 : 0.5) * truth) << method;
     EXPECT_LT(e.largest(), (fixed ? 1.1 : 2) * truth) << method;
-    EXPECT_NE(run.run_json({"case1", ""}).find("\"largest_relative_difference\": " + json_number(e.largest())),
-              std::string::npos);
+    EXPECT_EQ(Json::parse(run.run_json({"case1", ""}))["error_estimate"]["largest_relative_difference"], e.largest());
   }
 }
 
@@ -508,15 +507,15 @@ TEST(ErrorEstimate, AWarningAboveOnePerCent) {
   for (double rtol : {1e-3, 1e-6}) {
     s.simulation.rtol = rtol;
     Simulation run(s.system, s.control, s.simulation);
-    run.estimate_error();
+    const ErrorEstimator& e = estimate_error(run);
     ASSERT_EQ(run.run_to_end(), RunStatus::Completed);
     const std::vector<Warning> ws = run.warnings();
     const Warning* w = find(ws, "error_estimate");
-    EXPECT_EQ(w != nullptr, run.error_estimator()->largest() > 0.01) << rtol;
+    EXPECT_EQ(w != nullptr, e.largest() > 0.01) << rtol;
     EXPECT_EQ(w != nullptr, rtol == 1e-3);
     if (w) {
       EXPECT_EQ(w->subject, "tip_defl_1");
-      EXPECT_EQ(w->worst, run.error_estimator()->largest());
+      EXPECT_EQ(w->worst, e.largest());
       const Json warnings = Json::parse(run.run_json({"case1", ""}))["warnings"];
       EXPECT_TRUE(std::any_of(warnings.begin(), warnings.end(), [](const Json& j) { return j["kind"] == "error_estimate"; }));
     }
@@ -639,7 +638,7 @@ TEST(ExpAdamsLocalError, AnUnstableRunIsStoppedWithTheReason) {
             std::string::npos) << run.failure();
   const std::string json = run.run_json({"case2", ""});
   EXPECT_NE(json.find("\"status\": \"failed\""), std::string::npos);
-  EXPECT_NE(json.find("\"local_error_estimate\": {\"largest\": " + json_number(st.local_error)), std::string::npos);
+  EXPECT_EQ(Json::parse(json)["local_error_estimate"]["largest"], st.local_error);
 
   s.simulation.max_local_error = 1e300;
   Simulation unbounded(s.system, s.control, s.simulation);

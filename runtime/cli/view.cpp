@@ -15,7 +15,7 @@
 
 #include "flexsim/files.hpp"
 #include "flexsim/json.hpp"
-#include "flexsim/run.hpp"
+#include "flexsim/run_files.hpp"
 
 namespace flexsim::cli {
 
@@ -75,14 +75,9 @@ struct Page {
 /// DIR/NAME's text (read by read_run_files) as JSON; not JSON: "DIR/NAME:LINE: not JSON: why".
 Json parsed(const std::string& dir, const char* name, const std::string& text) {
   try {
-    return Json::parse(text);
-  } catch (const Json::parse_error& e) {
-    const std::size_t at = std::min<std::size_t>(e.byte, text.size());
-    const long line = 1 + std::count(text.begin(), text.begin() + static_cast<long>(at), '\n');
-    const std::string what = e.what(), after = ": ";
-    const std::size_t why = what.find(after, what.find("column"));   // nlohmann's "... at line L, column C: why"
-    throw ViewError((fs::path(dir) / name).string() + ":" + std::to_string(line) +
-                    ": not JSON: " + (why == std::string::npos ? what : what.substr(why + after.size())));
+    return parse_json_text(text, (fs::path(dir) / name).string());
+  } catch (const std::runtime_error& e) {
+    throw ViewError(e.what());
   }
 }
 

@@ -26,8 +26,4 @@ class AtomicFile {
 /// Writes `text` to `path` atomically.
 void write_file_atomic(const std::string& path, const std::string& text);
 
-/// Minimal JSON text building for run.json.
-std::string json_string(const std::string& s);
-std::string json_number(double v);
-
 }  // namespace flexsim
