@@ -2,6 +2,7 @@
 // units and radians.  Model::build() checks it and turns it into the solver's data.
 #pragma once
 
+#include <array>
 #include <limits>
 #include <optional>
 #include <string>
@@ -42,10 +43,18 @@ struct JointDesc {
   bool rigid = true;           ///< K = infinity: beta == 0, no rotor angle
   double stiffness = 0;        ///< K (flexible joints)
   double damping = 0;          ///< viscous joint damper c (flexible joints)
+  std::array<double, 3> axis{0, 0, 1};   ///< spatial model: the unit joint axis a_k in the attachment frame
 };
 
 struct Payload {
-  double mass = 0, inertia = 0;
+  double mass = 0, inertia = 0;         ///< inertia: J_z (the planar model's, about the orbit normal)
+  double inertia_x = 0, inertia_y = 0;  ///< spatial model: J_x, J_y, principal in the tip frame
+};
+
+/// Spatial model: a rigid hub at the platform origin, principal inertia in F_1 (SPATIAL.md S2).
+struct Hub {
+  double mass = 0;
+  std::array<double, 3> inertia{0, 0, 0};   ///< J_x, J_y, J_z
 };
 
 struct UnitDesc {
@@ -67,12 +76,15 @@ struct PlatformDesc {
   Segment beam;
   int modes = 0, longitudinal_modes = 0;
   CoordSpec pitch;                     ///< Locked: psi_1 = psi_1(0) + theta'(0) t
+  CoordSpec roll, yaw;                 ///< spatial model: the z-y-x angles after pitch (SPATIAL.md S2)
+  Hub hub;                             ///< spatial model
   std::vector<double> deflection, deflection_rate;
   std::vector<double> longitudinal, longitudinal_rate;
   std::vector<double> modal_damping;
 };
 
-enum class EnvType { Orbit, Ground };
+/// Free: no gravity, nothing fixed (the spatial model so far; SPATIAL.md S1).
+enum class EnvType { Orbit, Ground, Free };
 enum class GravityModel { Gradient, Exact, None, Uniform };
 
 struct Environment {
@@ -94,8 +106,12 @@ struct BaseDesc {
 /// articulated-body recursion (articulated.hpp), or auto (Model::build's choice, model.hpp).
 enum class Solver { Auto, Multipliers, Articulated };
 
+/// Which physics: the planar model (MODEL.md) or the spatial one (SPATIAL.md, flexsim/spatial/).
+enum class ModelKind { Planar, Spatial };
+
 struct SystemDesc {
   std::string name;
+  ModelKind model = ModelKind::Planar;
   Solver solver = Solver::Auto;
   Environment env;
   std::optional<PlatformDesc> platform;   ///< orbit scenes only

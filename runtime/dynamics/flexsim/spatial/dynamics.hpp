@@ -1,0 +1,104 @@
+// The spatial model (SPATIAL.md), rigid units so far: the system as a chain of rigid bodies, its
+// O(N) forward dynamics (the articulated-body recursion with the specified coordinates
+// eliminated, articulated.cpp), a dense long-double reference with its own kinematics
+// (dense_dynamics.cpp) and the energies and angular momentum (energy.cpp).  docs/spatial.md.
+//
+// Coordinates q (Model::names): free scenes x_1, y_1, z_1 (the platform origin D_1, inertial),
+// pitch, roll, yaw (R_z(p) R_y(r) R_x(y) = C_1), s (the base on the platform axis); then per unit
+// alpha_k, [beta_k] (flexible joints), [length_k] (telescopic units).  Ground scenes: the units'
+// coordinates only, unit 1 hanging at the inertial origin, alpha_1 measured from F_I.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <string>
+#include <vector>
+
+#include "flexsim/system.hpp"
+
+namespace flexsim::spatial {
+
+using Vec3 = Eigen::Vector3d;
+using Mat3 = Eigen::Matrix3d;
+
+/// One body of the recursion's chain: a rigid body hanging from the previous one (or the root)
+/// by a one-coordinate joint.  Its frame: revolute C = C_parent Rot(axis, q), D = D_parent +
+/// C_parent offset; prismatic (along x of the parent frame) C = C_parent, D = D_parent +
+/// C_parent (offset + q e_x).
+struct Node {
+  enum Type { Revolute, Prismatic } type = Revolute;
+  int coord = 0;                 ///< index of the joint's coordinate in q
+  Vec3 axis = Vec3::UnitZ();     ///< unit vector, parent (= own) frame; prismatic: e_x
+  Vec3 offset = Vec3::Zero();    ///< joint point in the parent's frame
+  double mass = 0;               ///< the body's rigid inertia in its own frame, about its origin:
+  Vec3 h = Vec3::Zero();         ///<   first moment m c
+  Mat3 I = Mat3::Zero();         ///<   rotational inertia about the origin
+  double K = 0, c = 0;           ///< spring and damper on the coordinate (a flexible joint's beta)
+};
+
+struct Model {
+  /// Checks the description and builds the chain; throws std::invalid_argument naming the key
+  /// of what this slice does not support (modes > 0, longitudinal modes, orbit scenes, a
+  /// flexible platform), of a zero axis, or of a free yaw without hub J_x > 0.
+  static Model build(const SystemDesc& desc);
+
+  int size() const { return n; }                  ///< n, the length of q
+  int alpha(int k) const { return unit_alpha[k]; }    ///< index of unit k's alpha in q
+  int beta(int k) const { return unit_beta[k]; }      ///< index of unit k's beta (-1: rigid joint)
+  int length(int k) const { return unit_length[k]; }  ///< index of unit k's l (-1: fixed length)
+
+  SystemDesc desc;
+  int n = 0;
+  std::vector<std::string> names;   ///< coordinate names, q's order
+  std::vector<int> specified;       ///< indices of specified coordinates, the order of qdd_spec/lambda
+  std::vector<int> integrated;      ///< the others
+  std::vector<char> is_specified;   ///< per coordinate
+  bool free_root = false;           ///< free scenes: q[0..5] = x_1, y_1, z_1, pitch, roll, yaw
+  double root_mass = 0;             ///< free scenes: the platform and hub (h = 0 about D_1)
+  Mat3 root_I = Mat3::Zero();       ///<   and their inertia about D_1, in F_1
+  Vec3 gravity = Vec3::Zero();      ///< uniform field, inertial (ground scenes: (0, -g, 0) or 0)
+  std::vector<Node> nodes;          ///< the chain, root outward
+  std::vector<int> unit_alpha, unit_beta, unit_length;   ///< per unit, as alpha(), beta(), length()
+};
+
+/// Per-call scratch of the recursion, sized once by the model (no allocation per call).
+struct Workspace {
+  explicit Workspace(const Model& m);
+  struct NodeWork {
+    Mat3 E;                 ///< parent -> own coordinates
+    Vec3 r;                 ///< own origin in the parent's coordinates
+    Vec3 w, v;              ///< spatial velocity (omega, velocity of the origin), own coordinates
+    Vec3 cw, cv;            ///< velocity-product acceleration v x (S q')
+    Mat3 A, B, M;           ///< articulated inertia [[A, B], [B^T, M]] (A, M symmetric)
+    Vec3 pw, pv;            ///< articulated bias force (moment about the origin, force)
+    Vec3 Uw, Uv;            ///< U = I^A S
+    double D = 0, u = 0;    ///< S^T U, Q - S^T p^A
+    Vec3 aw, av;            ///< spatial acceleration
+  };
+  std::vector<NodeWork> nodes;
+};
+
+/// Accelerations of all coordinates and the multipliers of the specified ones (the contract of
+/// flexsim::forward_dynamics): Q applied generalized forces (nullptr: none), qdd_spec the
+/// specified coordinates' accelerations in Model::specified order (nullptr: zero), lambda
+/// (nullptr: not wanted) = (M q'' + F - Q)_s, F the velocity, gravity, spring and damper terms.
+/// O(N): the articulated-body recursion in 6 x 6 blocks.
+void forward_dynamics(const Model& m, Workspace& ws, const double* q, const double* qd, const double* Q,
+                      const double* qdd_spec, double* qdd, double* lambda);
+
+/// The same accelerations and multipliers from the dense Lagrangian equations M q'' = Q - h(q, q'),
+/// assembled and solved in long double from kinematics of their own (Jacobians of every body's
+/// mass centre and rotation, the velocity terms exact), the specified coordinates eliminated.
+/// O(n^3): the tests' reference.  `M_out` (may be nullptr) receives M(q), n x n, column-major.
+void dense_forward_dynamics(const Model& m, const double* q, const double* qd, const double* Q,
+                            const double* qdd_spec, long double* qdd, long double* lambda,
+                            long double* M_out = nullptr);
+
+/// T, from the same independent kinematics.
+double kinetic_energy(const Model& m, const double* q, const double* qd);
+/// Springs and the uniform field.
+double potential_energy(const Model& m, const double* q);
+/// The angular momentum about the system's mass centre, inertial components (SPATIAL.md S6).
+std::array<double, 3> angular_momentum(const Model& m, const double* q, const double* qd);
+
+}  // namespace flexsim::spatial
