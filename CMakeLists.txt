@@ -71,6 +71,11 @@ add_library(flexsim_dynamics STATIC
   runtime/dynamics/energy.cpp
   runtime/dynamics/geometry.cpp
   runtime/dynamics/kernel_provider.cpp
+  runtime/dynamics/spatial/model.cpp
+  runtime/dynamics/spatial/articulated.cpp
+  runtime/dynamics/spatial/reference.cpp
+  runtime/dynamics/spatial/dense_dynamics.cpp
+  runtime/dynamics/spatial/energy.cpp
 )
 target_include_directories(flexsim_dynamics PUBLIC runtime/dynamics)
 target_link_libraries(flexsim_dynamics PUBLIC flexsim_generated Eigen3::Eigen ${CMAKE_DL_LIBS})
@@ -175,7 +180,8 @@ if(FLEXSIM_BUILD_TESTS)
                    physics:flexsim_simulation
                    control:flexsim_simulation integrator:flexsim_simulation run:flexsim_scene scene:flexsim_scene
                    cli:flexsim_scene lifecycle:flexsim_scene validity:flexsim_scene geometry:flexsim_scene
-                   stiffness:flexsim_scene stiffening:flexsim_scene run_summary:flexsim_scene)
+                   stiffness:flexsim_scene stiffening:flexsim_scene run_summary:flexsim_scene
+                   spatial_dynamics:flexsim_dynamics spatial_model:flexsim_dynamics)
     string(REPLACE ":" ";" name_lib ${name_lib})
     list(GET name_lib 0 name)
     list(GET name_lib 1 lib)

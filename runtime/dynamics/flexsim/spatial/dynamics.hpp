@@ -52,7 +52,7 @@ struct Model {
   std::vector<std::string> names;   ///< coordinate names, q's order
   std::vector<int> specified;       ///< indices of specified coordinates, the order of qdd_spec/lambda
   std::vector<int> integrated;      ///< the others
-  std::vector<char> is_specified;   ///< per coordinate
+  std::vector<int> slot;            ///< per coordinate: its place in `specified` (-1: integrated)
   bool free_root = false;           ///< free scenes: q[0..5] = x_1, y_1, z_1, pitch, roll, yaw
   double root_mass = 0;             ///< free scenes: the platform and hub (h = 0 about D_1)
   Mat3 root_I = Mat3::Zero();       ///<   and their inertia about D_1, in F_1
@@ -76,6 +76,8 @@ struct Workspace {
     Vec3 aw, av;            ///< spatial acceleration
   };
   std::vector<NodeWork> nodes;
+  NodeWork root;            ///< free scenes: the platform (E, r unused)
+  Mat3 root_C, root_Eb;     ///< C_1 and E_b: omega_1 = E_b (p', r', y') in F_1
 };
 
 /// Accelerations of all coordinates and the multipliers of the specified ones (the contract of

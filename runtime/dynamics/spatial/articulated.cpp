@@ -1,0 +1,239 @@
+// The articulated-body recursion of the spatial chain (Featherstone's hybrid dynamics), O(N):
+// spatial vectors in each body's own coordinates, motion (omega, v) with v the velocity of the
+// body point at the origin, force (n, f) with n the moment about the origin.
+//
+//   pass 1 (out):  v_i = X_i v_p + S_i q'_i,   c_i = v_i x S_i q'_i,   p_i = v_i x* I_i v_i
+//   pass 2 (in):   U = I^A S,  D = S^T U,  u = Q_i - S^T p^A
+//                  free:      I^a = I^A - U U^T / D,   p^a = p^A + I^a c + U u / D
+//                  specified: I^a = I^A,               p^a = p^A + I^A (c + S q''_i)
+//                  I^A_p += X^T I^a X,   p^A_p += X^T p^a
+//   root:          ground: a_0 = (0, -g);  free: S_0^T (I^A_0 (S_0 q''_0 + c_0) + p^A_0) = Q_0 + Lambda_0
+//   pass 3 (out):  a' = X a_p + c;  free: q''_i = (u - U^T a') / D;  a = a' + S q''_i
+//                  specified: Lambda_i = S^T (I^A a + p^A) - Q_i
+// X = [[E, 0], [-E [r]x, E]] is applied by its 3 x 3 blocks; S is the axis (revolute) or e_x
+// (prismatic); the articulated inertia [[A, B], [B^T, M]] is carried as three 3 x 3 blocks.
+#include <Eigen/Cholesky>
+#include <Eigen/Geometry>
+#include <cmath>
+
+#include "flexsim/spatial/dynamics.hpp"
+
+namespace flexsim::spatial {
+
+namespace {
+
+using W = Workspace::NodeWork;
+
+Mat3 skew(const Vec3& r) {
+  Mat3 R;
+  R << 0, -r.z(), r.y(), r.z(), 0, -r.x(), -r.y(), r.x(), 0;
+  return R;
+}
+
+/// Rot(a, q)^T (Rodrigues): parent to own coordinates.
+Mat3 rotation_transposed(const Vec3& a, double q) {
+  const double c = std::cos(q), s = std::sin(q);
+  Mat3 E = (1 - c) * a * a.transpose();
+  E.diagonal().array() += c;
+  E += s * skew(-a);
+  return E;
+}
+
+/// A rigid body's inertia as the articulated one's start, and its bias force v x* I v.
+void start_body(W& w, double mass, const Vec3& h, const Mat3& I) {
+  w.A = I;
+  w.B = skew(h);
+  w.M = Mat3::Identity() * mass;
+  const Vec3 n = I * w.w + h.cross(w.v), f = mass * w.v - h.cross(w.w);
+  w.pw = w.w.cross(n) + w.v.cross(f);
+  w.pv = w.w.cross(f);
+}
+
+/// Parent += X^T child: the congruence of the articulated inertia and the bias force.
+void add_to_parent(const W& c, W& p) {
+  const Mat3 Et = c.E.transpose();
+  const Mat3 A = Et * c.A * c.E, B = Et * c.B * c.E, M = Et * c.M * c.E;
+  const Mat3 R = skew(c.r), RM = R * M, BR = B * R;
+  p.A += A - BR - BR.transpose() - RM * R;   // A - B R + R B^T - R M R, (B R)^T = -R B^T
+  p.B += B + RM;
+  p.M += M;
+  const Vec3 fw = Et * c.pw, fv = Et * c.pv;
+  p.pw += fw + c.r.cross(fv);
+  p.pv += fv;
+}
+
+/// The platform's body velocity from the coordinates' rates: omega_1 = E_b (p', r', y')
+/// (C_1 = R_z(p) R_y(r) R_x(y), own coordinates), v = C_1^T D_1'; and c_0 = S_0' q'_0.
+void root_velocity(const Model& m, Workspace& ws, const double* q, const double* qd) {
+  const double cr = std::cos(q[4]), sr = std::sin(q[4]), cy = std::cos(q[5]), sy = std::sin(q[5]);
+  const double pd = qd[3], rd = qd[4], yd = qd[5];
+  Mat3& Eb = ws.root_Eb;   // columns R_x(y)^T R_y(r)^T e_z, R_x(y)^T e_y, e_x
+  Eb << -sr, 0, 1, sy * cr, cy, 0, cy * cr, -sy, 0;
+  ws.root_C = Eigen::AngleAxisd(q[3], Vec3::UnitZ()).toRotationMatrix() *
+              Eigen::AngleAxisd(q[4], Vec3::UnitY()).toRotationMatrix() *
+              Eigen::AngleAxisd(q[5], Vec3::UnitX()).toRotationMatrix();
+  W& w = ws.root;
+  w.w = Eb * Vec3(pd, rd, yd);
+  w.v = ws.root_C.transpose() * Vec3(qd[0], qd[1], qd[2]);
+  // E_b' (p', r', y') and (C^T)' D' = -omega x v
+  w.cw = Vec3(-cr * rd, cy * cr * yd - sy * sr * rd, -sy * cr * yd - cy * sr * rd) * pd + Vec3(0, -sy * yd, -cy * yd) * rd;
+  w.cv = -w.w.cross(w.v);
+  start_body(w, m.root_mass, Vec3::Zero(), m.root_I);
+}
+
+/// The platform's six equations S_0^T (I^A (S_0 q''_0 + c_0) + p^A) = Q_0 + Lambda_0, with
+/// S_0 = [[0, E_b], [C^T, 0]] (rows omega, v; columns D_1, angles), the specified ones given.
+void root_acceleration(const Model& m, Workspace& ws, const double* Q, const double* qdd_spec, double* qdd,
+                       double* lambda) {
+  const W& w = ws.root;
+  const Mat3 &C = ws.root_C, &Eb = ws.root_Eb;
+  Eigen::Matrix<double, 6, 6> K;
+  K.topLeftCorner<3, 3>() = C * w.M * C.transpose();
+  K.topRightCorner<3, 3>() = C * w.B.transpose() * Eb;
+  K.bottomLeftCorner<3, 3>() = K.topRightCorner<3, 3>().transpose();
+  K.bottomRightCorner<3, 3>() = Eb.transpose() * w.A * Eb;
+  const Vec3 fw = w.A * w.cw + w.B * w.cv + w.pw, fv = w.B.transpose() * w.cw + w.M * w.cv + w.pv;
+  Eigen::Matrix<double, 6, 1> rhs, x;
+  rhs << C * fv, Eb.transpose() * fw;
+  for (int j = 0; j < 6; ++j) {
+    rhs[j] = (Q ? Q[j] : 0) - rhs[j];
+    x[j] = m.slot[j] >= 0 && qdd_spec ? qdd_spec[m.slot[j]] : 0;
+  }
+  int free[6], nf = 0;
+  for (int j = 0; j < 6; ++j) if (m.slot[j] < 0) free[nf++] = j;
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6> Kff(nf, nf);
+  Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1> b(nf);
+  for (int r = 0; r < nf; ++r) {
+    b[r] = rhs[free[r]];
+    for (int j = 0; j < 6; ++j) if (m.slot[j] >= 0) b[r] -= K(free[r], j) * x[j];
+    for (int c = 0; c < nf; ++c) Kff(r, c) = K(free[r], free[c]);
+  }
+  if (nf > 0) {
+    const Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1> xf = Kff.llt().solve(b);
+    for (int r = 0; r < nf; ++r) x[free[r]] = xf[r];
+  }
+  const Eigen::Matrix<double, 6, 1> res = K * x - rhs;
+  for (int j = 0; j < 6; ++j) {
+    qdd[j] = x[j];
+    if (m.slot[j] >= 0 && lambda) lambda[m.slot[j]] = res[j];
+  }
+  ws.root.aw = Eb * x.tail<3>() + w.cw;
+  ws.root.av = C.transpose() * x.head<3>() + w.cv;
+}
+
+void pass_out(const Model& m, Workspace& ws, const double* q, const double* qd) {
+  const W* parent = m.free_root ? &ws.root : nullptr;
+  for (std::size_t i = 0; i < m.nodes.size(); ++i) {
+    const Node& b = m.nodes[i];
+    W& w = ws.nodes[i];
+    const double qi = q[b.coord], vi = qd[b.coord];
+    const Vec3 wp = parent ? parent->w : Vec3::Zero(), vp = parent ? parent->v : Vec3::Zero();
+    if (b.type == Node::Revolute) {
+      w.E = rotation_transposed(b.axis, qi);
+      w.r = b.offset;
+      w.w = w.E * wp + b.axis * vi;
+      w.v = w.E * (vp - w.r.cross(wp));
+      w.cw = w.w.cross(b.axis) * vi;
+      w.cv = w.v.cross(b.axis) * vi;
+    } else {
+      w.E.setIdentity();
+      w.r = b.offset + Vec3::UnitX() * qi;
+      w.w = wp;
+      w.v = vp - w.r.cross(wp) + Vec3::UnitX() * vi;
+      w.cw.setZero();
+      w.cv = w.w.cross(Vec3::UnitX()) * vi;
+    }
+    start_body(w, b.mass, b.h, b.I);
+    parent = &w;
+  }
+}
+
+void pass_in(const Model& m, Workspace& ws, const double* q, const double* qd, const double* Q,
+             const double* qdd_spec) {
+  for (int i = static_cast<int>(m.nodes.size()) - 1; i >= 0; --i) {
+    const Node& b = m.nodes[i];
+    W& w = ws.nodes[i];
+    const double force = (Q ? Q[b.coord] : 0) - b.K * q[b.coord] - b.c * qd[b.coord];
+    if (b.type == Node::Revolute) {
+      w.Uw = w.A * b.axis;
+      w.Uv = w.B.transpose() * b.axis;
+      w.D = b.axis.dot(w.Uw);
+      w.u = force - b.axis.dot(w.pw);
+    } else {
+      w.Uw = w.B.col(0);
+      w.Uv = w.M.col(0);
+      w.D = w.Uv.x();
+      w.u = force - w.pv.x();
+    }
+    const int s = m.slot[b.coord];
+    Vec3 xw = w.cw, xv = w.cv;   // c, or c + S q''_s
+    if (s >= 0) {
+      const double a = qdd_spec ? qdd_spec[s] : 0;
+      if (b.type == Node::Revolute) xw += b.axis * a; else xv.x() += a;
+    } else {
+      const double iD = 1 / w.D;
+      w.A -= iD * w.Uw * w.Uw.transpose();
+      w.B -= iD * w.Uw * w.Uv.transpose();
+      w.M -= iD * w.Uv * w.Uv.transpose();
+      w.pw += iD * w.u * w.Uw;
+      w.pv += iD * w.u * w.Uv;
+    }
+    w.pw += w.A * xw + w.B * xv;
+    w.pv += w.B.transpose() * xw + w.M * xv;
+    if (i > 0) {
+      add_to_parent(w, ws.nodes[i - 1]);
+    } else if (m.free_root) {
+      add_to_parent(w, ws.root);
+    }
+  }
+}
+
+}  // namespace
+
+void forward_dynamics(const Model& m, Workspace& ws, const double* q, const double* qd, const double* Q,
+                      const double* qdd_spec, double* qdd, double* lambda) {
+  if (m.free_root) root_velocity(m, ws, q, qd);
+  pass_out(m, ws, q, qd);
+  pass_in(m, ws, q, qd, Q, qdd_spec);
+  Vec3 aw = Vec3::Zero(), av = -m.gravity;   // ground: the field as the root's acceleration
+  if (m.free_root) {
+    root_acceleration(m, ws, Q, qdd_spec, qdd, lambda);
+    aw = ws.root.aw;
+    av = ws.root.av;
+  }
+  for (std::size_t i = 0; i < m.nodes.size(); ++i) {
+    const Node& b = m.nodes[i];
+    W& w = ws.nodes[i];
+    // a' = X a_p + c
+    Vec3 xw = w.E * aw, xv = w.E * (av - w.r.cross(aw));
+    const int s = m.slot[b.coord];
+    const bool rev = b.type == Node::Revolute;
+    if (s < 0) {   // the free coordinate's acceleration from a' (p^a already holds I^a c)
+      const double a = (w.u - w.Uw.dot(xw + w.cw) - w.Uv.dot(xv + w.cv)) / w.D;
+      qdd[b.coord] = a;
+      xw += w.cw;
+      xv += w.cv;
+      if (rev) xw += b.axis * a; else xv.x() += a;
+    } else {   // Lambda = U^T X a_p + S^T p^a - Q_i   (p^a = p^A + I^A (c + S q''_s))
+      const double a = qdd_spec ? qdd_spec[s] : 0;
+      qdd[b.coord] = a;
+      if (lambda) {
+        const double force = (Q ? Q[b.coord] : 0) - b.K * q[b.coord] - b.c * qd[b.coord];
+        lambda[s] = w.Uw.dot(xw) + w.Uv.dot(xv) + (rev ? b.axis.dot(w.pw) : w.pv.x()) - force;
+      }
+      xw += w.cw;
+      xv += w.cv;
+      if (rev) xw += b.axis * a; else xv.x() += a;
+    }
+    w.aw = aw = xw;
+    w.av = av = xv;
+  }
+}
+
+}  // namespace flexsim::spatial
+
+namespace flexsim::spatial {
+
+Workspace::Workspace(const Model& m) : nodes(m.nodes.size()) {}
+
+}  // namespace flexsim::spatial

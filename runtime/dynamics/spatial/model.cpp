@@ -1,0 +1,196 @@
+// The spatial model's chain (SPATIAL.md S2, S3 with no deflection): the description checked and
+// turned into the recursion's bodies.  docs/spatial.md, "The tree".
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "flexsim/spatial/dynamics.hpp"
+
+namespace flexsim::spatial {
+
+namespace {
+
+[[noreturn]] void fail(const std::string& key, const std::string& why) { throw std::invalid_argument(key + ": " + why); }
+
+void require_nonnegative(double v, const std::string& key) {
+  if (!std::isfinite(v) || v < 0) fail(key, "must be a finite number >= 0");
+}
+
+void require_positive(double v, const std::string& key) {
+  if (!std::isfinite(v) || !(v > 0)) fail(key, "must be a finite number > 0");
+}
+
+int add_coordinate(Model& m, const std::string& name, CoordMode mode) {
+  m.names.push_back(name);
+  const bool spec = mode == CoordMode::Locked || mode == CoordMode::Ramps;
+  m.slot.push_back(spec ? static_cast<int>(m.specified.size()) : -1);
+  (spec ? m.specified : m.integrated).push_back(m.n);
+  return m.n++;
+}
+
+/// A line mass m on [x0, x1] of the x axis: first moment and inertia about the origin.
+void add_line_mass(Node& b, double m, double x0, double x1) {
+  b.mass += m;
+  b.h.x() += m * (x0 + x1) / 2;
+  const double second = m * (x0 * x0 + x0 * x1 + x1 * x1) / 3;   // int x^2 dm
+  b.I(1, 1) += second;
+  b.I(2, 2) += second;
+}
+
+/// A point mass at x on the x axis with principal inertia J in the body's axes.
+void add_point(Node& b, double m, double x, const Vec3& J) {
+  b.mass += m;
+  b.h.x() += m * x;
+  b.I += J.asDiagonal();
+  b.I(1, 1) += m * x * x;
+  b.I(2, 2) += m * x * x;
+}
+
+void check_unit(const UnitDesc& u, const std::string& key) {
+  if (u.modes != 0) fail(key + ".modes", "the spatial model has rigid units only so far (modes: 0)");
+  if (u.longitudinal_modes != 0) fail(key + ".longitudinal_modes", "the spatial model has rigid units only so far");
+  require_positive(u.slewing.L, key + ".slewing.length");
+  require_nonnegative(u.slewing.m, key + ".slewing.mass");
+  if (u.deployable) {
+    require_positive(u.deployable->L, key + ".deployable.length");
+    require_nonnegative(u.deployable->m, key + ".deployable.mass");
+  }
+  require_nonnegative(u.joint.mass, key + ".joint.mass");
+  require_nonnegative(u.joint.rotor_inertia, key + ".joint.rotor_inertia");
+  if (!u.joint.rigid) {
+    require_nonnegative(u.joint.stiffness, key + ".joint.stiffness");
+    require_nonnegative(u.joint.damping, key + ".joint.damping");
+  }
+  const Vec3 a(u.joint.axis[0], u.joint.axis[1], u.joint.axis[2]);
+  if (!a.allFinite() || a.norm() == 0) fail(key + ".joint.axis", "must be a nonzero vector");
+  if (u.payload) {
+    require_nonnegative(u.payload->mass, key + ".payload.mass");
+    require_nonnegative(u.payload->inertia_x, key + ".payload.inertia");
+    require_nonnegative(u.payload->inertia_y, key + ".payload.inertia");
+    require_nonnegative(u.payload->inertia, key + ".payload.inertia");
+  }
+}
+
+/// Unit k's bodies: [rotor (flexible joint)], the slewing body, [the deployable body], hanging
+/// from the previous node at `offset`; returns the offset of the unit's tip in its last node.
+Vec3 add_unit(Model& m, const UnitDesc& u, int k, const Vec3& offset) {
+  const std::string num = std::to_string(k + 1);
+  const Vec3 a = Vec3(u.joint.axis[0], u.joint.axis[1], u.joint.axis[2]).normalized();
+  const Mat3 rotor = u.joint.rotor_inertia * a * a.transpose();   // J_R a a^T
+  const bool tele = u.deployable.has_value();
+  Vec3 J_tip = Vec3::Zero();
+  double m_tip = 0;
+  if (u.payload) {
+    m_tip = u.payload->mass;
+    J_tip = Vec3(u.payload->inertia_x, u.payload->inertia_y, u.payload->inertia);
+  }
+  Node slew;
+  slew.axis = a;
+  slew.offset = offset;
+  slew.coord = add_coordinate(m, "alpha_" + num, u.alpha.mode);
+  m.unit_alpha.push_back(slew.coord);
+  slew.mass = u.joint.mass;   // m_J at D_k, the origin
+  if (u.joint.rigid) {
+    slew.I = rotor;
+    m.unit_beta.push_back(-1);
+  } else {   // the rotor turns alpha about a, the unit beta further
+    Node r = slew;
+    r.I = rotor;
+    m.nodes.push_back(r);
+    slew = Node{};
+    slew.axis = a;
+    slew.coord = add_coordinate(m, "beta_" + num, CoordMode::Free);
+    slew.K = u.joint.stiffness;
+    slew.c = u.joint.damping;
+    m.unit_beta.push_back(slew.coord);
+  }
+  add_line_mass(slew, u.slewing.m, 0, u.slewing.L);
+  if (!tele) {
+    add_point(slew, m_tip, u.slewing.L, J_tip);
+    m.nodes.push_back(slew);
+    m.unit_length.push_back(-1);
+    return Vec3(u.slewing.L, 0, 0);
+  }
+  m.nodes.push_back(slew);
+  Node dep;   // origin at the tip x = l: the deployable material on [-L_d, 0], the payload at 0
+  dep.type = Node::Prismatic;
+  dep.axis = Vec3::UnitX();
+  dep.coord = add_coordinate(m, "length_" + num, u.length.mode);
+  m.unit_length.push_back(dep.coord);
+  add_line_mass(dep, u.deployable->m, -u.deployable->L, 0);
+  add_point(dep, m_tip, 0, J_tip);
+  m.nodes.push_back(dep);
+  return Vec3::Zero();
+}
+
+/// Free scenes: the rigid platform (line mass on [-L_p/2, L_p/2] and hub) is the root, 6 dof;
+/// the base s a prismatic body along x_1 carrying the base mass and unit 1's joint mass.
+void add_platform(Model& m, const SystemDesc& d) {
+  if (!d.platform) fail("platform", "a free scene needs a platform");
+  const PlatformDesc& p = *d.platform;
+  if (p.modes != 0) fail("platform.modes", "the spatial model has a rigid platform only so far (modes: 0)");
+  if (p.longitudinal_modes != 0) fail("platform.longitudinal_modes", "the spatial model has a rigid platform only so far");
+  require_positive(p.beam.L, "platform.length");
+  require_nonnegative(p.beam.m, "platform.mass");
+  require_nonnegative(p.hub.mass, "platform.hub.mass");
+  for (double J : p.hub.inertia) require_nonnegative(J, "platform.hub.inertia");
+  m.free_root = true;
+  for (const char* x : {"x_1", "y_1", "z_1"}) add_coordinate(m, x, CoordMode::Free);
+  add_coordinate(m, "pitch", p.pitch.mode);
+  add_coordinate(m, "roll", p.roll.mode);
+  const int yaw = add_coordinate(m, "yaw", p.yaw.mode);
+  if (m.slot[yaw] < 0 && !(p.hub.inertia[0] > 0)) {
+    fail("platform.hub.inertia", "a free yaw needs J_x > 0 (a line-mass platform has no inertia about its axis)");
+  }
+  m.root_mass = p.beam.m + p.hub.mass;
+  const double across = p.beam.m * p.beam.L * p.beam.L / 12;
+  m.root_I = Vec3(p.hub.inertia[0], p.hub.inertia[1] + across, p.hub.inertia[2] + across).asDiagonal();
+  if (m.root_mass <= 0) fail("platform.mass", "a free platform needs mass");
+}
+
+}  // namespace
+
+Model Model::build(const SystemDesc& d) {
+  Model m;
+  m.desc = d;
+  if (d.env.type == EnvType::Orbit) fail("environment.type", "the spatial model has ground and free scenes only so far");
+  if (d.units.empty() && d.env.type == EnvType::Ground) fail("units", "a ground scene needs at least one unit");
+  for (std::size_t k = 0; k < d.units.size(); ++k) check_unit(d.units[k], "units[" + std::to_string(k) + "]");
+  if (d.env.type == EnvType::Free) {
+    if (d.env.gravity != GravityModel::None && d.env.gravity != GravityModel::Gradient) {
+      fail("environment.gravity", "a free scene has no gravity");
+    }
+    add_platform(m, d);
+    require_nonnegative(d.base.mass, "base.mass");
+    if (!d.units.empty()) {
+      Node base;
+      base.type = Node::Prismatic;
+      base.axis = Vec3::UnitX();
+      base.coord = add_coordinate(m, "s", d.base.s.mode);
+      m.nodes.push_back(base);
+    }
+  } else {
+    if (d.platform) fail("platform", "a ground scene has no platform (its first joint is fixed at the origin)");
+    if (d.env.gravity == GravityModel::Uniform) {
+      if (!std::isfinite(d.env.g)) fail("environment.g", "must be a finite number");
+      m.gravity = Vec3(0, -d.env.g, 0);
+    } else if (d.env.gravity != GravityModel::None) {
+      fail("environment.gravity", "a ground scene takes gravity: none or uniform");
+    }
+  }
+  Vec3 tip = Vec3::Zero();
+  for (std::size_t k = 0; k < d.units.size(); ++k) {
+    // the joint mass of unit 1 in a free scene rides on the base body, at the same point
+    if (k == 0 && m.free_root) {
+      m.nodes.back().mass = d.units[0].joint.mass + d.base.mass;
+      UnitDesc u = d.units[0];
+      u.joint.mass = 0;
+      tip = add_unit(m, u, 0, tip);
+    } else {
+      tip = add_unit(m, d.units[k], static_cast<int>(k), tip);
+    }
+  }
+  return m;
+}
+
+}  // namespace flexsim::spatial
