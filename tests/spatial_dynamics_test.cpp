@@ -37,10 +37,11 @@ std::array<double, 3> random_axis(std::mt19937& rng) {
 
 UnitDesc random_unit(std::mt19937& rng, bool planar) {
   UnitDesc u;
-  u.slewing = Segment{uni(rng, 20, 300), uni(rng, 2, 10), 0, 0, 0};
+  u.slewing = Segment{uni(rng, 20, 300), uni(rng, 2, 10), 1e6, 0, 0};
   if (pick(rng, 0, 1)) {
-    u.deployable = Segment{uni(rng, 10, 200), uni(rng, 0.5, 1) * u.slewing.L, 0, 0, 0};
+    u.deployable = Segment{uni(rng, 10, 200), uni(rng, 0.5, 1) * u.slewing.L, 1e6, 0, 0};
     u.length = random_mode(rng);
+    u.length.initial = u.slewing.L + u.deployable->L / 2;   // within [max(L_s, L_d), L_s + L_d]
   }
   u.joint.mass = uni(rng, 0, 50);
   // line masses have no inertia about their axes: the rotor's keeps alpha's row of M nonzero
@@ -72,7 +73,7 @@ SystemDesc random_system(std::mt19937& rng, Scene scene, int units) {
   d.env.gravity = scene == Scene::GroundGravity ? GravityModel::Uniform : GravityModel::None;
   if (scene == Scene::Free) {
     PlatformDesc p;
-    p.beam = Segment{uni(rng, 1e3, 1e5), uni(rng, 10, 120), 0, 0, 0};
+    p.beam = Segment{uni(rng, 1e3, 1e5), uni(rng, 10, 120), 1e9, 0, 0};
     p.hub.mass = uni(rng, 0, 1e3);
     p.hub.inertia = {uni(rng, 10, 1e4), uni(rng, 0, 1e4), uni(rng, 0, 1e4)};
     p.pitch = random_mode(rng);
@@ -171,6 +172,239 @@ TEST(SpatialChainTest, RecursionMatchesDenseReference) {
     }
   }
   std::printf("%d chains: worst q'' %.2f, Lambda %.2f sqrt(kappa) eps\n", solved, worst_qdd, worst_lambda);
+}
+
+// The bound of RecursionMatchesDenseReference carried to a quantity linear in q'', G q'' + g:
+// with w = sqrt(diag M) and max_j w_j |dq''_j| <= 30 sqrt(kappa) eps max_j w_j |q''_j|,
+// |G dq''| <= sum_j |G_j| / w_j 30 sqrt(kappa) eps max_j w_j |q''_j|.
+struct Bound {
+  Eigen::MatrixXd M;
+  double kappa;
+  VecX w;
+  explicit Bound(const Model& m, const State& s) : M(m.n, m.n) {
+    std::vector<long double> qdd(m.n), M_l(m.n * m.n);
+    dense_forward_dynamics(m, s.q.data(), s.qd.data(), nullptr, nullptr, qdd.data(), nullptr, M_l.data());
+    for (int i = 0; i < m.n * m.n; ++i) M.data()[i] = static_cast<double>(M_l[i]);
+    w = M.diagonal().cwiseSqrt();
+    const Eigen::MatrixXd Ms = w.cwiseInverse().asDiagonal() * M * w.cwiseInverse().asDiagonal();
+    const VecX ev = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Ms, Eigen::EigenvaluesOnly).eigenvalues();
+    kappa = ev.maxCoeff() / ev.minCoeff();
+  }
+  /// the bound on |G dq''| for a row G (size n), in units of sqrt(kappa) eps
+  double unit(const VecX& G, const std::vector<long double>& qdd) const {
+    double norm = 0;
+    for (int j = 0; j < w.size(); ++j) norm = std::max(norm, w[j] * std::fabs(static_cast<double>(qdd[j])));
+    return G.cwiseAbs().cwiseQuotient(w).sum() * norm * std::sqrt(kappa) * std::numeric_limits<double>::epsilon();
+  }
+};
+
+std::vector<long double> recursion_qdd(const Model& m, const State& s, std::vector<double>* lambda = nullptr) {
+  Workspace ws(m);
+  std::vector<double> qdd(m.n), lam(m.specified.size());
+  forward_dynamics(m, ws, s.q.data(), s.qd.data(), s.Q.data(), s.qdd_spec.data(), qdd.data(), lam.data());
+  if (lambda) *lambda = lam;
+  return std::vector<long double>(qdd.begin(), qdd.end());
+}
+
+// A free system with no external force (the platform's six coordinates free and unforced; the
+// joints' torques, dampers, springs and multipliers act between bodies): dH/dt = 0 and dP/dt = 0,
+// computed in long double from the recursion's q'' (reference::momentum_rates), within the
+// recursion's error bound carried through dH/dt = G_H q'' + ..., dP/dt = G_P q'' + ...
+// (G_H = sum I Jw + m (x - x_c) x Jx, G_P = sum m Jx, from the elements' Jacobians).
+TEST(SpatialFreeSystemTest, MomentumRatesVanish) {
+  std::mt19937 rng(11);
+  double worst = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    SystemDesc d = random_system(rng, Scene::Free, pick(rng, 1, 8));
+    d.platform->pitch.mode = d.platform->roll.mode = d.platform->yaw.mode = CoordMode::Free;
+    const Model m = Model::build(d);
+    State s = random_state(m, rng);
+    for (int j = 0; j < 6; ++j) s.Q[j] = 0;
+    const std::vector<long double> qdd = recursion_qdd(m, s);
+    reference::V3 dH, dP;
+    reference::momentum_rates(m, s.q.data(), s.qd.data(), qdd.data(), dH, dP);
+    const std::vector<reference::Mass> es = reference::masses(m, s.q.data(), s.qd.data(), nullptr, true);
+    reference::V3 xc = reference::V3::Zero();
+    long double M = 0;
+    for (const reference::Mass& e : es) xc += e.m * e.x, M += e.m;
+    xc /= M;
+    reference::MatX GH = reference::MatX::Zero(3, m.n), GP = GH;
+    for (const reference::Mass& e : es) {
+      GH += e.I * e.Jw;
+      for (int j = 0; j < m.n; ++j) GH.col(j) += e.m * (e.x - xc).cross(reference::V3(e.Jx.col(j)));
+      GP += e.m * e.Jx;
+    }
+    const Bound bound(m, s);
+    for (int i = 0; i < 3; ++i) {
+      const double uH = bound.unit(GH.row(i).cast<double>().transpose(), qdd);
+      const double uP = bound.unit(GP.row(i).cast<double>().transpose(), qdd);
+      EXPECT_LT(std::fabs(static_cast<double>(dH[i])), 30 * uH) << "trial " << trial << " H_" << i;
+      EXPECT_LT(std::fabs(static_cast<double>(dP[i])), 30 * uP) << "trial " << trial << " P_" << i;
+      worst = std::max({worst, std::fabs(static_cast<double>(dH[i])) / uH, std::fabs(static_cast<double>(dP[i])) / uP});
+    }
+  }
+  std::printf("momentum rates: worst %.3f of the bound's sqrt(kappa) eps\n", worst);
+}
+
+// The power balance dE/dt = Q.q' + Lambda.q'_s - sum c beta'^2 (the multipliers' power on the
+// specified coordinates), the energy's rate from the recursion's q'' in long double
+// (reference::energy_rate), on ground, gravity and free scenes with every pattern; the bound
+// carried through dE/dt = q'^T M q'' + ... (G = q'^T M).
+TEST(SpatialChainTest, PowerBalance) {
+  std::mt19937 rng(13);
+  double worst = 0;
+  for (Scene scene : {Scene::Ground, Scene::GroundGravity, Scene::Free}) {
+    for (int trial = 0; trial < 30; ++trial) {
+      const Model m = Model::build(random_system(rng, scene, pick(rng, 1, 8)));
+      const State s = random_state(m, rng);
+      std::vector<double> lambda;
+      const std::vector<long double> qdd = recursion_qdd(m, s, &lambda);
+      long double power = 0;
+      for (int j = 0; j < m.n; ++j) power += static_cast<long double>(s.Q[j]) * s.qd[j];
+      for (std::size_t r = 0; r < m.specified.size(); ++r) power += static_cast<long double>(lambda[r]) * s.qd[m.specified[r]];
+      for (std::size_t k = 0; k < m.desc.units.size(); ++k) {
+        const int b = m.beta(k);
+        if (b >= 0) power -= static_cast<long double>(m.desc.units[k].joint.damping) * s.qd[b] * s.qd[b];
+      }
+      const long double rate = reference::energy_rate(m, s.q.data(), s.qd.data(), qdd.data());
+      const Bound bound(m, s);
+      const double unit = bound.unit(bound.M * Eigen::Map<const VecX>(s.qd.data(), m.n), qdd);
+      // the multipliers' power carries their error too, bounded as RecursionMatchesDenseReference's:
+      // |dLambda_r| <= w_r 30 sqrt(kappa) eps max_r' |Lambda_r'| / w_r'
+      double lam_norm = 0, lam_unit = 0;
+      for (std::size_t r = 0; r < m.specified.size(); ++r) lam_norm = std::max(lam_norm, std::fabs(lambda[r]) / bound.w[m.specified[r]]);
+      for (std::size_t r = 0; r < m.specified.size(); ++r) lam_unit += std::fabs(s.qd[m.specified[r]]) * bound.w[m.specified[r]];
+      lam_unit *= lam_norm * std::sqrt(bound.kappa) * std::numeric_limits<double>::epsilon();
+      const double err = static_cast<double>(std::fabs(rate - power));
+      EXPECT_LT(err, 30 * (unit + lam_unit)) << "scene " << static_cast<int>(scene) << " trial " << trial;
+      worst = std::max(worst, err / (unit + lam_unit));
+    }
+  }
+  std::printf("power balance: worst %.3f of the bound's sqrt(kappa) eps\n", worst);
+}
+
+// Planar reduction: a planar scene (every axis z, nothing out of the plane) as a spatial one.
+// Ground scenes against the planar ground model; free scenes against the planar orbit model
+// with gravity: none (a free-floating platform, polar r, theta of D_1, psi_1 the inertial pitch),
+// the free scene's roll and yaw free with a hub diag(J, J, 0) (SPATIAL.md S7).  The planar
+// coordinates from the spatial ones: psi_k = sum_j<=k (alpha_j + beta_j) (+ psi_1), x = r cos theta,
+// y = r sin theta; generalized forces on alpha, l, s and pitch only (the same virtual motions in
+// both), so the multipliers of the specified alpha, l, s and pitch are the same.
+struct PlanarPair {
+  flexsim::Model planar;
+  Model spatial;
+};
+
+double polar(double x, double y, double& th) {
+  th = std::atan2(y, x);
+  return std::hypot(x, y);
+}
+
+void expect_planar_reduction(const SystemDesc& d, std::mt19937& rng) {
+  SystemDesc dp = d;
+  dp.model = ModelKind::Planar;
+  if (d.env.type == EnvType::Free) {
+    dp.env.type = EnvType::Orbit;
+    dp.env.gravity = GravityModel::None;
+  }
+  const flexsim::Model pm = flexsim::Model::build(dp);
+  const Model sm = Model::build(d);
+  State s = random_state(sm, rng);
+  for (int i = 0; i < sm.n; ++i) {
+    const std::string& c = sm.names[i];
+    const bool forced = c == "pitch" || c == "s" || c.rfind("alpha_", 0) == 0 || c.rfind("length_", 0) == 0;
+    if (!forced) s.Q[i] = 0;
+    if (c == "z_1" || c == "roll" || c == "yaw") s.q[i] = s.qd[i] = 0;
+  }
+  Workspace ws(sm);
+  std::vector<double> qdd(sm.n), lambda(sm.specified.size());
+  forward_dynamics(sm, ws, s.q.data(), s.qd.data(), s.Q.data(), s.qdd_spec.data(), qdd.data(), lambda.data());
+  auto index = [&](const std::string& name) {
+    for (int i = 0; i < sm.n; ++i) if (sm.names[i] == name) return i;
+    return -1;
+  };
+  // the planar state
+  const int n = pm.n;
+  std::vector<double> q(n, 0), qd(n, 0), Q(n, 0), spec(pm.specified.size(), 0), pqdd(n), plambda(pm.specified.size());
+  double psi = 0, psid = 0, th = 0, r = 0, thd = 0, rd = 0;
+  if (sm.free_root) {
+    r = polar(s.q[0], s.q[1], th);
+    rd = (s.q[0] * s.qd[0] + s.q[1] * s.qd[1]) / r;
+    thd = (s.q[0] * s.qd[1] - s.q[1] * s.qd[0]) / (r * r);
+    psi = s.q[3];
+    psid = s.qd[3];
+  }
+  for (int i = 0; i < n; ++i) {
+    const std::string& c = pm.coords[i].name;
+    if (c == "r") q[i] = r, qd[i] = rd;
+    if (c == "theta") q[i] = th, qd[i] = thd;
+    if (c.rfind("psi_", 0) == 0) {   // a flexible joint's unit angle: after the previous units'
+      const int k = std::stoi(c.substr(4)) - 1;
+      double a = psi, ad = psid;
+      for (int j = 0; j <= k; ++j) {
+        a += s.q[sm.alpha(j)] + (sm.beta(j) >= 0 ? s.q[sm.beta(j)] : 0);
+        ad += s.qd[sm.alpha(j)] + (sm.beta(j) >= 0 ? s.qd[sm.beta(j)] : 0);
+      }
+      q[i] = a, qd[i] = ad;
+    }
+    const int j = index(c);
+    if (j >= 0) q[i] = s.q[j], qd[i] = s.qd[j], Q[i] = s.Q[j];
+  }
+  for (std::size_t r = 0; r < pm.specified.size(); ++r) {
+    const int j = index(pm.coords[pm.specified[r]].name);
+    if (j >= 0) spec[r] = s.qdd_spec[sm.slot[j]];
+  }
+  flexsim::Workspace pws(pm);
+  flexsim::forward_dynamics(pm, pws, q.data(), qd.data(), Q.data(), spec.data(), pqdd.data(), plambda.data());
+  // the spatial accelerations in planar coordinates
+  std::vector<double> mapped(n, 0);
+  double scale = 0;
+  for (int i = 0; i < n; ++i) {
+    const std::string& c = pm.coords[i].name;
+    double a = 0;
+    if (sm.free_root && (c == "r" || c == "theta")) {
+      const double xdd = qdd[0], ydd = qdd[1], cs = std::cos(th), sn = std::sin(th);
+      a = c == "r" ? xdd * cs + ydd * sn + r * thd * thd : (-xdd * sn + ydd * cs - 2 * rd * thd) / r;
+    } else if (c.rfind("psi_", 0) == 0) {
+      const int k = std::stoi(c.substr(4)) - 1;
+      a = sm.free_root ? qdd[3] : 0;
+      for (int j = 0; j <= k; ++j) a += qdd[sm.alpha(j)] + (sm.beta(j) >= 0 ? qdd[sm.beta(j)] : 0);
+    } else if (index(c) >= 0) {
+      a = qdd[index(c)];
+    }
+    mapped[i] = a;
+    scale = std::max(scale, std::fabs(pqdd[i]));
+  }
+  for (int i = 0; i < n; ++i) EXPECT_NEAR(mapped[i], pqdd[i], 1e-12 * scale) << pm.coords[i].name;
+  for (const char* c : {"z_1", "roll", "yaw"}) {
+    if (index(c) >= 0) EXPECT_EQ(qdd[index(c)], 0) << c;
+  }
+  double lscale = 0;
+  for (double l : plambda) lscale = std::max(lscale, std::fabs(l));
+  for (std::size_t r = 0; r < pm.specified.size(); ++r) {
+    const int j = index(pm.coords[pm.specified[r]].name);
+    if (j >= 0) EXPECT_NEAR(lambda[sm.slot[j]], plambda[r], 1e-12 * lscale) << pm.coords[pm.specified[r]].name;
+  }
+}
+
+TEST(SpatialPlanarReductionTest, GroundAndFreeScenesGiveThePlanarAccelerations) {
+  std::mt19937 rng(7);
+  for (Scene scene : {Scene::Ground, Scene::GroundGravity, Scene::Free}) {
+    for (int trial = 0; trial < 30; ++trial) {
+      SystemDesc d = random_system(rng, scene, pick(rng, 1, 6));
+      for (UnitDesc& u : d.units) {
+        u.joint.axis = {0, 0, 1};
+        if (u.payload) u.payload->inertia_x = u.payload->inertia_y = 0;
+      }
+      if (d.platform) {
+        const double J = d.platform->hub.inertia[0];
+        d.platform->hub = Hub{0, {J, J, 0}};
+        d.platform->roll.mode = d.platform->yaw.mode = CoordMode::Free;
+      }
+      SCOPED_TRACE("scene " + std::to_string(static_cast<int>(scene)) + " trial " + std::to_string(trial));
+      expect_planar_reduction(d, rng);
+    }
+  }
 }
 
 }  // namespace
