@@ -303,9 +303,11 @@ double polar(double x, double y, double& th) {
 void expect_planar_reduction(const SystemDesc& d, std::mt19937& rng) {
   SystemDesc dp = d;
   dp.model = ModelKind::Planar;
-  if (d.env.type == EnvType::Free) {
+  if (d.env.type == EnvType::Free) {   // no hub, roll or yaw in the planar model
     dp.env.type = EnvType::Orbit;
     dp.env.gravity = GravityModel::None;
+    dp.platform->hub = Hub{};
+    dp.platform->roll = dp.platform->yaw = CoordSpec{};
   }
   const flexsim::Model pm = flexsim::Model::build(dp);
   const Model sm = Model::build(d);

@@ -1,1 +1,141 @@
+// The spatial model's description: what Model::build refuses (naming the key), its coordinates,
+// and what the planar model refuses of the spatial additions to system.hpp.
 #include <gtest/gtest.h>
+
+#include <functional>
+#include <stdexcept>
+#include <string>
+
+#include "flexsim/model.hpp"
+#include "flexsim/spatial/dynamics.hpp"
+
+namespace flexsim::spatial {
+namespace {
+
+UnitDesc rod(bool telescopic = false, bool flexible = false) {
+  UnitDesc u;
+  u.slewing = Segment{200, 7.5, 1e6, 0, 0};
+  if (telescopic) {
+    u.deployable = Segment{100, 5, 1e6, 0, 0};
+    u.length.initial = 10;
+  }
+  u.joint.rotor_inertia = 1;
+  if (flexible) {
+    u.joint.rigid = false;
+    u.joint.stiffness = 1e3;
+  }
+  return u;
+}
+
+SystemDesc free_scene() {
+  SystemDesc d;
+  d.model = ModelKind::Spatial;
+  d.env.type = EnvType::Free;
+  d.env.gravity = GravityModel::None;
+  PlatformDesc p;
+  p.beam = Segment{1e4, 50, 1e9, 0, 0};
+  p.yaw.mode = CoordMode::Free;
+  p.hub.inertia = {100, 0, 0};
+  d.platform = p;
+  d.units = {rod(true, true), rod()};
+  return d;
+}
+
+/// build throws std::invalid_argument whose message starts with `key: `
+void expect_refused(const SystemDesc& d, const std::string& key) {
+  try {
+    Model::build(d);
+    ADD_FAILURE() << "not refused: " << key;
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()).rfind(key + ": ", 0), 0u) << e.what();
+  }
+}
+
+TEST(SpatialModelTest, CoordinatesOfAFreeScene) {
+  const Model m = Model::build(free_scene());
+  const std::vector<std::string> names = {"x_1", "y_1", "z_1", "pitch", "roll", "yaw", "s",
+                                          "alpha_1", "beta_1", "length_1", "alpha_2"};
+  EXPECT_EQ(m.names, names);
+  EXPECT_EQ(m.size(), 11);
+  EXPECT_EQ(m.alpha(0), 7);
+  EXPECT_EQ(m.beta(0), 8);
+  EXPECT_EQ(m.length(0), 9);
+  EXPECT_EQ(m.alpha(1), 10);
+  EXPECT_EQ(m.beta(1), -1);
+  // the CoordSpec default is locked: pitch, roll, s, alpha_1, l_1, alpha_2 specified
+  const std::vector<int> specified = {3, 4, 6, 7, 9, 10};
+  EXPECT_EQ(m.specified, specified);
+}
+
+TEST(SpatialModelTest, RefusesWhatItCannotRepresentNamingTheKey) {
+  const std::vector<std::pair<std::string, std::function<void(SystemDesc&)>>> cases = {
+      {"units[1].joint.axis", [](SystemDesc& d) { d.units[1].joint.axis = {0, 0, 0}; }},
+      {"units[0].joint.axis", [](SystemDesc& d) { d.units[0].joint.axis = {0, NAN, 1}; }},
+      {"units[1].modes", [](SystemDesc& d) { d.units[1].modes = 1; }},
+      {"units[0].longitudinal_modes", [](SystemDesc& d) { d.units[0].longitudinal_modes = 1; }},
+      {"platform.modes", [](SystemDesc& d) { d.platform->modes = 2; }},
+      {"platform.longitudinal_modes", [](SystemDesc& d) { d.platform->longitudinal_modes = 1; }},
+      {"platform.hub.inertia", [](SystemDesc& d) { d.platform->hub.inertia[0] = 0; }},
+      {"environment.type", [](SystemDesc& d) { d.env.type = EnvType::Orbit; }},
+      {"environment.gravity", [](SystemDesc& d) { d.env.gravity = GravityModel::Uniform; }},
+      {"platform", [](SystemDesc& d) { d.platform.reset(); }},
+      {"units[0].payload.mass", [](SystemDesc& d) { d.units[0].payload = Payload{-1, 0}; }},
+  };
+  for (const auto& [key, change] : cases) {
+    SystemDesc d = free_scene();
+    change(d);
+    expect_refused(d, key);
+  }
+  // a yaw that is specified needs no inertia about the platform axis
+  SystemDesc d = free_scene();
+  d.platform->hub.inertia[0] = 0;
+  d.platform->yaw.mode = CoordMode::Locked;
+  EXPECT_NO_THROW(Model::build(d));
+}
+
+TEST(SpatialModelTest, PlanarModelRefusesTheSpatialAdditions) {
+  SystemDesc g;
+  g.env.type = EnvType::Ground;
+  g.env.gravity = GravityModel::None;
+  g.units = {rod()};
+  EXPECT_NO_THROW(flexsim::Model::build(g));
+  const std::vector<std::pair<std::string, std::function<void(SystemDesc&)>>> cases = {
+      {"model", [](SystemDesc& d) { d.model = ModelKind::Spatial; }},
+      {"environment.type", [](SystemDesc& d) { d.env.type = EnvType::Free; }},
+      {"units[0].joint.axis", [](SystemDesc& d) { d.units[0].joint.axis = {0, 1, 0}; }},
+      {"units[0].joint.axis", [](SystemDesc& d) { d.units[0].joint.axis = {0, 0, -1}; }},
+  };
+  for (const auto& [key, change] : cases) {
+    SystemDesc d = g;
+    change(d);
+    try {
+      flexsim::Model::build(d);
+      ADD_FAILURE() << "not refused: " << key;
+    } catch (const flexsim::ModelError& e) {
+      EXPECT_EQ(std::string(e.what()).rfind(key + ": ", 0), 0u) << e.what();
+    }
+  }
+  SystemDesc o = free_scene();   // an orbit scene with a hub, a free roll
+  o.model = ModelKind::Planar;
+  o.env.type = EnvType::Orbit;
+  o.env.gravity = GravityModel::Gradient;
+  o.platform->yaw = CoordSpec{};
+  o.units = {rod()};
+  o.platform->hub = Hub{};
+  EXPECT_NO_THROW(flexsim::Model::build(o));
+  for (const std::string key : {"platform.hub", "platform.roll", "platform.yaw"}) {
+    SystemDesc d = o;
+    if (key == "platform.hub") d.platform->hub.mass = 10;
+    if (key == "platform.roll") d.platform->roll.mode = CoordMode::Free;
+    if (key == "platform.yaw") d.platform->yaw.initial = 0.1;
+    try {
+      flexsim::Model::build(d);
+      ADD_FAILURE() << "not refused: " << key;
+    } catch (const flexsim::ModelError& e) {
+      EXPECT_EQ(std::string(e.what()).rfind(key + ": ", 0), 0u) << e.what();
+    }
+  }
+}
+
+}  // namespace
+}  // namespace flexsim::spatial

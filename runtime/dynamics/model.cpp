@@ -488,6 +488,23 @@ void sort_coordinates(Model& m) {
   }
 }
 
+/// What the planar model cannot represent of system.hpp's spatial additions is refused, not
+/// ignored (payload J_x and J_y are: a planar payload turns about z only).
+void refuse_spatial(const SystemDesc& d) {
+  if (d.model == ModelKind::Spatial) fail("model", "a spatial system is built by flexsim::spatial::Model");
+  if (d.env.type == EnvType::Free) fail("environment.type", "free scenes need model: spatial");
+  for (std::size_t k = 0; k < d.units.size(); ++k) {
+    const auto& a = d.units[k].joint.axis;
+    if (a[0] != 0 || a[1] != 0 || !(a[2] > 0)) fail("units[" + std::to_string(k) + "].joint.axis", "the planar model turns about z only");
+  }
+  if (!d.platform) return;
+  const Hub& h = d.platform->hub;
+  if (h.mass != 0 || h.inertia[0] != 0 || h.inertia[1] != 0 || h.inertia[2] != 0) fail("platform.hub", "needs model: spatial");
+  for (const auto& [c, key] : {std::pair{&d.platform->roll, "platform.roll"}, std::pair{&d.platform->yaw, "platform.yaw"}}) {
+    if (c->mode != CoordMode::Locked || c->initial != 0 || c->rate != 0 || !c->ramps.empty()) fail(key, "needs model: spatial");
+  }
+}
+
 }  // namespace
 
 Range length_range(const UnitDesc& u) {
@@ -509,6 +526,7 @@ Range base_range(const PlatformDesc& p) { return {-p.beam.L / 2, p.beam.L / 2}; 
 Model Model::build(const SystemDesc& desc) {
   Model m;
   m.desc = desc;
+  refuse_spatial(desc);
   set_environment(m, desc);
   if (desc.env.type == EnvType::Orbit) add_platform(m, desc);
   require_nonnegative(desc.base.mass, "base.mass");
