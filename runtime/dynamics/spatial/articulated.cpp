@@ -49,16 +49,50 @@ void start_body(W& w, double mass, const Vec3& h, const Mat3& I) {
   w.pv = w.w.cross(f);
 }
 
-/// Parent += X^T child: the congruence of the articulated inertia and the bias force.
-void add_to_parent(const W& c, W& p) {
-  const Mat3 Et = c.E.transpose();
-  const Mat3 A = Et * c.A * c.E, B = Et * c.B * c.E, M = Et * c.M * c.E;
-  const Mat3 R = skew(c.r), RM = R * M, BR = B * R;
-  p.A += A - BR - BR.transpose() - RM * R;   // A - B R + R B^T - R M R, (B R)^T = -R B^T
+/// R X R^T for R = Rot(e_i, q) (= E^T), by the rows and columns of the (j, k) plane.
+void rotate_about(int i, double c, double s, Mat3& X) {
+  const int j = (i + 1) % 3, k = (i + 2) % 3;
+  for (int col = 0; col < 3; ++col) {
+    const double xj = X(j, col), xk = X(k, col);
+    X(j, col) = c * xj - s * xk;
+    X(k, col) = s * xj + c * xk;
+  }
+  for (int row = 0; row < 3; ++row) {
+    const double xj = X(row, j), xk = X(row, k);
+    X(row, j) = c * xj - s * xk;
+    X(row, k) = s * xj + c * xk;
+  }
+}
+
+/// Parent += X^T child: the congruence of the articulated inertia and the bias force,
+///   [[A, B], [B^T, M]] -> E^T (.) E by blocks, then with R = [r]x:
+///   A + R B^T - B R - R M R,   B + R M,   M;   (n, f) -> (E^T n + r x E^T f, E^T f).
+void add_to_parent(const Node& b, const W& c, W& p) {
+  Mat3 A = c.A, B = c.B, M = c.M;
+  if (b.type == Node::Prismatic) {
+  } else if (b.axis_index >= 0) {   // E^T = Rot(e_i, q): E(j, j) = cos, E(k, j) = -sin
+    const int j = (b.axis_index + 1) % 3, k = (b.axis_index + 2) % 3;
+    const double cs = c.E(j, j), sn = -c.E(k, j);
+    rotate_about(b.axis_index, cs, sn, A);
+    rotate_about(b.axis_index, cs, sn, B);
+    rotate_about(b.axis_index, cs, sn, M);
+  } else {
+    A = c.E.transpose() * A * c.E;
+    B = c.E.transpose() * B * c.E;
+    M = c.E.transpose() * M * c.E;
+  }
+  const Vec3& r = c.r;
+  Mat3 BR, RM, RMR;   // B [r]x by rows (b^T [r]x = (b x r)^T), [r]x M by columns
+  for (int i = 0; i < 3; ++i) {
+    BR.row(i) = Vec3(B.row(i)).cross(r);
+    RM.col(i) = r.cross(Vec3(M.col(i)));
+  }
+  for (int i = 0; i < 3; ++i) RMR.row(i) = Vec3(RM.row(i)).cross(r);
+  p.A += A - BR - BR.transpose() - RMR;   // R B^T = -(B R)^T
   p.B += B + RM;
   p.M += M;
-  const Vec3 fw = Et * c.pw, fv = Et * c.pv;
-  p.pw += fw + c.r.cross(fv);
+  const Vec3 fw = c.E.transpose() * c.pw, fv = c.E.transpose() * c.pv;
+  p.pw += fw + r.cross(fv);
   p.pv += fv;
 }
 
@@ -181,9 +215,9 @@ void pass_in(const Model& m, Workspace& ws, const double* q, const double* qd, c
     w.pw += w.A * xw + w.B * xv;
     w.pv += w.B.transpose() * xw + w.M * xv;
     if (i > 0) {
-      add_to_parent(w, ws.nodes[i - 1]);
+      add_to_parent(b, w, ws.nodes[i - 1]);
     } else if (m.free_root) {
-      add_to_parent(w, ws.root);
+      add_to_parent(b, w, ws.root);
     }
   }
 }

@@ -86,6 +86,8 @@ Vec3 add_unit(Model& m, const UnitDesc& u, int k, const Vec3& offset) {
   }
   Node slew;
   slew.axis = a;
+  slew.axis_index = -1;
+  for (int i = 0; i < 3; ++i) if (a == Vec3::Unit(i)) slew.axis_index = i;
   slew.offset = offset;
   slew.coord = add_coordinate(m, "alpha_" + num, u.alpha.mode);
   m.unit_alpha.push_back(slew.coord);
@@ -97,8 +99,10 @@ Vec3 add_unit(Model& m, const UnitDesc& u, int k, const Vec3& offset) {
     Node r = slew;
     r.I = rotor;
     m.nodes.push_back(r);
+    const int axis_index = slew.axis_index;
     slew = Node{};
     slew.axis = a;
+    slew.axis_index = axis_index;
     slew.coord = add_coordinate(m, "beta_" + num, CoordMode::Free);
     slew.K = u.joint.stiffness;
     slew.c = u.joint.damping;
@@ -115,6 +119,7 @@ Vec3 add_unit(Model& m, const UnitDesc& u, int k, const Vec3& offset) {
   Node dep;   // origin at the tip x = l: the deployable material on [-L_d, 0], the payload at 0
   dep.type = Node::Prismatic;
   dep.axis = Vec3::UnitX();
+  dep.axis_index = 0;
   dep.coord = add_coordinate(m, "length_" + num, u.length.mode);
   m.unit_length.push_back(dep.coord);
   add_line_mass(dep, u.deployable->m, -u.deployable->L, 0);
@@ -166,6 +171,7 @@ Model Model::build(const SystemDesc& d) {
       Node base;
       base.type = Node::Prismatic;
       base.axis = Vec3::UnitX();
+      base.axis_index = 0;
       base.coord = add_coordinate(m, "s", d.base.s.mode);
       m.nodes.push_back(base);
     }

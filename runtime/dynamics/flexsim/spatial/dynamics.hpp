@@ -29,6 +29,7 @@ struct Node {
   enum Type { Revolute, Prismatic } type = Revolute;
   int coord = 0;                 ///< index of the joint's coordinate in q
   Vec3 axis = Vec3::UnitZ();     ///< unit vector, parent (= own) frame; prismatic: e_x
+  int axis_index = 2;            ///< revolute about e_0, e_1 or e_2 (its rotations by 2 x 2 blocks); -1: another axis
   Vec3 offset = Vec3::Zero();    ///< joint point in the parent's frame
   double mass = 0;               ///< the body's rigid inertia in its own frame, about its origin:
   Vec3 h = Vec3::Zero();         ///<   first moment m c
