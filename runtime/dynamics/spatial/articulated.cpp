@@ -49,18 +49,52 @@ void start_body(W& w, double mass, const Vec3& h, const Mat3& I) {
   w.pv = w.w.cross(f);
 }
 
-/// R X R^T for R = Rot(e_i, q) (= E^T), by the rows and columns of the (j, k) plane.
-void rotate_about(int i, double c, double s, Mat3& X) {
-  const int j = (i + 1) % 3, k = (i + 2) % 3;
+/// R X R^T for R = Rot(e_I, q) (= E^T), by the rows and columns of the (J, K) plane.
+template <int I>
+void rotate_plane(double c, double s, Mat3& X) {
+  constexpr int J = (I + 1) % 3, K = (I + 2) % 3;
   for (int col = 0; col < 3; ++col) {
-    const double xj = X(j, col), xk = X(k, col);
-    X(j, col) = c * xj - s * xk;
-    X(k, col) = s * xj + c * xk;
+    const double xj = X(J, col), xk = X(K, col);
+    X(J, col) = c * xj - s * xk;
+    X(K, col) = s * xj + c * xk;
   }
   for (int row = 0; row < 3; ++row) {
-    const double xj = X(row, j), xk = X(row, k);
-    X(row, j) = c * xj - s * xk;
-    X(row, k) = s * xj + c * xk;
+    const double xj = X(row, J), xk = X(row, K);
+    X(row, J) = c * xj - s * xk;
+    X(row, K) = s * xj + c * xk;
+  }
+}
+
+/// y = Rot(e_I, q)^T x (sign 1: parent to own coordinates, E x) or Rot(e_I, q) x (sign -1: E^T x).
+template <int I>
+Vec3 turn_plane(double c, double s, const Vec3& x) {
+  constexpr int J = (I + 1) % 3, K = (I + 2) % 3;
+  Vec3 y;
+  y[I] = x[I];
+  y[J] = c * x[J] + s * x[K];
+  y[K] = c * x[K] - s * x[J];
+  return y;
+}
+
+Vec3 turn(const Node& b, double c, double s, const Mat3& E, const Vec3& x, bool inverse) {
+  if (b.type == Node::Prismatic) return x;
+  switch (b.axis_index) {
+    case 0: return turn_plane<0>(c, inverse ? -s : s, x);
+    case 1: return turn_plane<1>(c, inverse ? -s : s, x);
+    case 2: return turn_plane<2>(c, inverse ? -s : s, x);
+    default: return inverse ? Vec3(E.transpose() * x) : Vec3(E * x);
+  }
+}
+
+/// E x (parent to own coordinates) and E^T x: a joint about e_i turns the (j, k) plane only.
+Vec3 to_child(const Node& b, const W& w, const Vec3& x) { return turn(b, w.cs, w.sn, w.E, x, false); }
+Vec3 to_parent(const Node& b, const W& w, const Vec3& x) { return turn(b, w.cs, w.sn, w.E, x, true); }
+
+void rotate_about(int i, double c, double s, Mat3& X) {
+  switch (i) {
+    case 0: rotate_plane<0>(c, s, X); break;
+    case 1: rotate_plane<1>(c, s, X); break;
+    default: rotate_plane<2>(c, s, X); break;
   }
 }
 
@@ -70,12 +104,10 @@ void rotate_about(int i, double c, double s, Mat3& X) {
 void add_to_parent(const Node& b, const W& c, W& p) {
   Mat3 A = c.A, B = c.B, M = c.M;
   if (b.type == Node::Prismatic) {
-  } else if (b.axis_index >= 0) {   // E^T = Rot(e_i, q): E(j, j) = cos, E(k, j) = -sin
-    const int j = (b.axis_index + 1) % 3, k = (b.axis_index + 2) % 3;
-    const double cs = c.E(j, j), sn = -c.E(k, j);
-    rotate_about(b.axis_index, cs, sn, A);
-    rotate_about(b.axis_index, cs, sn, B);
-    rotate_about(b.axis_index, cs, sn, M);
+  } else if (b.axis_index >= 0) {   // E^T = Rot(e_i, q)
+    rotate_about(b.axis_index, c.cs, c.sn, A);
+    rotate_about(b.axis_index, c.cs, c.sn, B);
+    rotate_about(b.axis_index, c.cs, c.sn, M);
   } else {
     A = c.E.transpose() * A * c.E;
     B = c.E.transpose() * B * c.E;
@@ -91,7 +123,7 @@ void add_to_parent(const Node& b, const W& c, W& p) {
   p.A += A - BR - BR.transpose() - RMR;   // R B^T = -(B R)^T
   p.B += B + RM;
   p.M += M;
-  const Vec3 fw = c.E.transpose() * c.pw, fv = c.E.transpose() * c.pv;
+  const Vec3 fw = to_parent(b, c, c.pw), fv = to_parent(b, c, c.pv);
   p.pw += fw + r.cross(fv);
   p.pv += fv;
 }
@@ -163,14 +195,18 @@ void pass_out(const Model& m, Workspace& ws, const double* q, const double* qd) 
     const double qi = q[b.coord], vi = qd[b.coord];
     const Vec3 wp = parent ? parent->w : Vec3::Zero(), vp = parent ? parent->v : Vec3::Zero();
     if (b.type == Node::Revolute) {
-      w.E = rotation_transposed(b.axis, qi);
+      if (b.axis_index >= 0) {
+        w.cs = std::cos(qi);
+        w.sn = std::sin(qi);
+      } else {
+        w.E = rotation_transposed(b.axis, qi);
+      }
       w.r = b.offset;
-      w.w = w.E * wp + b.axis * vi;
-      w.v = w.E * (vp - w.r.cross(wp));
+      w.w = to_child(b, w, wp) + b.axis * vi;
+      w.v = to_child(b, w, vp - w.r.cross(wp));
       w.cw = w.w.cross(b.axis) * vi;
       w.cv = w.v.cross(b.axis) * vi;
     } else {
-      w.E.setIdentity();
       w.r = b.offset + Vec3::UnitX() * qi;
       w.w = wp;
       w.v = vp - w.r.cross(wp) + Vec3::UnitX() * vi;
@@ -206,11 +242,16 @@ void pass_in(const Model& m, Workspace& ws, const double* q, const double* qd, c
       if (b.type == Node::Revolute) xw += b.axis * a; else xv.x() += a;
     } else {
       const double iD = 1 / w.D;
-      w.A -= iD * w.Uw * w.Uw.transpose();
-      w.B -= iD * w.Uw * w.Uv.transpose();
-      w.M -= iD * w.Uv * w.Uv.transpose();
-      w.pw += iD * w.u * w.Uw;
-      w.pv += iD * w.u * w.Uv;
+      const Vec3 Yw = iD * w.Uw, Yv = iD * w.Uv;   // I^a = I^A - U U^T / D
+      for (int c = 0; c < 3; ++c) {
+        for (int r = 0; r < 3; ++r) {
+          w.A(r, c) -= Yw[r] * w.Uw[c];
+          w.B(r, c) -= Yw[r] * w.Uv[c];
+          w.M(r, c) -= Yv[r] * w.Uv[c];
+        }
+      }
+      w.pw += w.u * Yw;
+      w.pv += w.u * Yv;
     }
     w.pw += w.A * xw + w.B * xv;
     w.pv += w.B.transpose() * xw + w.M * xv;
@@ -239,7 +280,7 @@ void forward_dynamics(const Model& m, Workspace& ws, const double* q, const doub
     const Node& b = m.nodes[i];
     W& w = ws.nodes[i];
     // a' = X a_p + c
-    Vec3 xw = w.E * aw, xv = w.E * (av - w.r.cross(aw));
+    Vec3 xw = to_child(b, w, aw), xv = to_child(b, w, av - w.r.cross(aw));
     const int s = m.slot[b.coord];
     const bool rev = b.type == Node::Revolute;
     if (s < 0) {   // the free coordinate's acceleration from a' (p^a already holds I^a c)

@@ -66,7 +66,8 @@ struct Model {
 struct Workspace {
   explicit Workspace(const Model& m);
   struct NodeWork {
-    Mat3 E;                 ///< parent -> own coordinates
+    Mat3 E;                 ///< parent -> own coordinates (a joint about another axis than e_i)
+    double cs = 1, sn = 0;  ///< a joint about e_i: E = Rot(e_i, q)^T by its cosine and sine
     Vec3 r;                 ///< own origin in the parent's coordinates
     Vec3 w, v;              ///< spatial velocity (omega, velocity of the origin), own coordinates
     Vec3 cw, cv;            ///< velocity-product acceleration v x (S q')
