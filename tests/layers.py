@@ -34,8 +34,8 @@ INCLUDE = re.compile(r'^\s*#\s*include\s*[<"]([^">]+)[">]')
 
 headers = {}   # "flexsim/NAME.hpp" -> layer
 for layer in ALLOWED:
-    for h in (ROOT / "runtime" / layer / "flexsim").glob("*.hpp"):
-        headers["flexsim/" + h.name] = layer
+    for h in (ROOT / "runtime" / layer / "flexsim").rglob("*.hpp"):   # flexsim/spatial/ too
+        headers["flexsim/" + h.relative_to(ROOT / "runtime" / layer / "flexsim").as_posix()] = layer
 
 bad = []
 for layer, (layers, third_party) in ALLOWED.items():
@@ -58,9 +58,10 @@ for layer in ALLOWED:
     if row is None:
         bad.append(f"README.md: no row for runtime/{layer}/ in the table of rooms")
         continue
-    for f in sorted((ROOT / "runtime" / layer).glob("*.cpp")):
-        if f"`{f.name}`" not in row:
-            bad.append(f"README.md: runtime/{layer}/{f.name} is not named in its room's row")
+    for f in sorted((ROOT / "runtime" / layer).rglob("*.cpp")):   # spatial/model.cpp by its path in the room
+        name = f.relative_to(ROOT / "runtime" / layer).as_posix()
+        if f"`{name}`" not in row:
+            bad.append(f"README.md: runtime/{layer}/{name} is not named in its room's row")
 if bad:
     print("\n".join(bad))
     sys.exit(1)

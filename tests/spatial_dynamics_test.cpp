@@ -124,7 +124,7 @@ double weighted_error(const VecX& a, const VecX& b, const VecX& w) {
   return ((a - b).cwiseAbs().cwiseProduct(w)).maxCoeff() / (norm > 0 ? norm : 1);
 }
 
-double worst_qdd = 0, worst_lambda = 0;   // in sqrt(kappa) eps
+double worst_qdd = 0, worst_lambda = 0, worst_kappa = 0;   // errors in sqrt(kappa) eps
 
 // The recursion against the dense reference with the bound of forward_dynamics_test.cpp's
 // articulated solve: 30 sqrt(kappa) eps + kappa eps_ld, kappa = cond(E M E), E = diag(M_jj^-1/2).
@@ -142,6 +142,7 @@ void expect_matches_dense(const Model& m, const State& s) {
   const VecX ev = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Ms, Eigen::EigenvaluesOnly).eigenvalues();
   ASSERT_GT(ev.minCoeff(), 0);
   const double kappa = ev.maxCoeff() / ev.minCoeff();
+  worst_kappa = std::max(worst_kappa, kappa);
   const double eps = std::numeric_limits<double>::epsilon(), eps_ld = std::numeric_limits<long double>::epsilon();
   const double unit = std::sqrt(kappa) * eps, tol = 30 * unit + kappa * eps_ld;
   VecX ref(m.n), ref_l(m.specified.size());
@@ -171,7 +172,8 @@ TEST(SpatialChainTest, RecursionMatchesDenseReference) {
       ++solved;
     }
   }
-  std::printf("%d chains: worst q'' %.2f, Lambda %.2f sqrt(kappa) eps\n", solved, worst_qdd, worst_lambda);
+  std::printf("%d chains (kappa up to %.1e): worst q'' %.2f, Lambda %.2f sqrt(kappa) eps\n", solved, worst_kappa,
+              worst_qdd, worst_lambda);
 }
 
 // The bound of RecursionMatchesDenseReference carried to a quantity linear in q'', G q'' + g:
