@@ -2,6 +2,7 @@
 // and what the planar model refuses of the spatial additions to system.hpp.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <functional>
 #include <stdexcept>
 #include <string>
@@ -135,6 +136,40 @@ TEST(SpatialModelTest, PlanarModelRefusesTheSpatialAdditions) {
       EXPECT_EQ(std::string(e.what()).rfind(key + ": ", 0), 0u) << e.what();
     }
   }
+}
+
+}  // namespace
+}  // namespace flexsim::spatial
+
+namespace flexsim::spatial {
+namespace {
+
+// A line mass turning about its own axis has no inertia to move: the recursion says which
+// coordinate instead of dividing by D = 0.
+TEST(SpatialModelTest, ACoordinateWithoutInertiaIsRefusedByName) {
+  SystemDesc d;
+  d.model = ModelKind::Spatial;
+  d.env.type = EnvType::Ground;
+  d.env.gravity = GravityModel::None;
+  d.units = {rod(), rod()};
+  d.units[1].joint.rotor_inertia = 0;
+  d.units[1].joint.axis = {1, 0, 0};
+  d.units[0].alpha.mode = d.units[1].alpha.mode = CoordMode::Free;
+  const Model m = Model::build(d);
+  Workspace ws(m);
+  std::vector<double> q(m.n, 0.1), qd(m.n, 0.2), qdd(m.n);
+  try {
+    forward_dynamics(m, ws, q.data(), qd.data(), nullptr, nullptr, qdd.data(), nullptr);
+    ADD_FAILURE() << "not refused";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("alpha_2"), std::string::npos) << e.what();
+  }
+  d.units[1].payload = Payload{1, 0};   // a payload inertia about x: now it moves
+  d.units[1].payload->inertia_x = 2;
+  const Model m2 = Model::build(d);
+  Workspace ws2(m2);
+  EXPECT_NO_THROW(forward_dynamics(m2, ws2, q.data(), qd.data(), nullptr, nullptr, qdd.data(), nullptr));
+  EXPECT_TRUE(std::isfinite(qdd[1]));
 }
 
 }  // namespace

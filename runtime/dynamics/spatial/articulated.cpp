@@ -15,6 +15,8 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "flexsim/spatial/dynamics.hpp"
 
@@ -147,6 +149,13 @@ void root_velocity(const Model& m, Workspace& ws, const double* q, const double*
   start_body(w, m.root_mass, Vec3::Zero(), m.root_I);
 }
 
+/// A free coordinate with no inertia left to move it (D_i <= 0: a body turning about an axis it
+/// has no inertia about, as a line mass about its own), or a non-finite state.
+[[noreturn]] void not_definite(const std::string& what) {
+  throw std::runtime_error("spatial forward dynamics: the articulated inertia of " + what +
+                           " is not positive definite (no inertia about the axis, or a non-finite state)");
+}
+
 /// The platform's six equations S_0^T (I^A (S_0 q''_0 + c_0) + p^A) = Q_0 + Lambda_0, with
 /// S_0 = [[0, E_b], [C^T, 0]] (rows omega, v; columns D_1, angles), the specified ones given.
 void root_acceleration(const Model& m, Workspace& ws, const double* Q, const double* qdd_spec, double* qdd,
@@ -175,7 +184,9 @@ void root_acceleration(const Model& m, Workspace& ws, const double* Q, const dou
     for (int c = 0; c < nf; ++c) Kff(r, c) = K(free[r], free[c]);
   }
   if (nf > 0) {
-    const Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1> xf = Kff.llt().solve(b);
+    const Eigen::LLT<decltype(Kff)> llt(Kff);
+    if (llt.info() != Eigen::Success) not_definite("the platform's free coordinates");
+    const Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1> xf = llt.solve(b);
     for (int r = 0; r < nf; ++r) x[free[r]] = xf[r];
   }
   const Eigen::Matrix<double, 6, 1> res = K * x - rhs;
@@ -241,6 +252,7 @@ void pass_in(const Model& m, Workspace& ws, const double* q, const double* qd, c
       const double a = qdd_spec ? qdd_spec[s] : 0;
       if (b.type == Node::Revolute) xw += b.axis * a; else xv.x() += a;
     } else {
+      if (!(w.D > 0)) not_definite(m.names[b.coord]);   // also NaN
       const double iD = 1 / w.D;
       const Vec3 Yw = iD * w.Uw, Yv = iD * w.Uv;   // I^a = I^A - U U^T / D
       for (int c = 0; c < 3; ++c) {
