@@ -25,6 +25,7 @@ namespace flexsim::spatial {
 namespace {
 
 using W = Workspace::NodeWork;
+using Art = Workspace::Articulated;
 
 Mat3 skew(const Vec3& r) {
   Mat3 R;
@@ -42,13 +43,13 @@ Mat3 rotation_transposed(const Vec3& a, double q) {
 }
 
 /// A rigid body's inertia as the articulated one's start, and its bias force v x* I v.
-void start_body(W& w, double mass, const Vec3& h, const Mat3& I) {
-  w.A = I;
-  w.B = skew(h);
-  w.M = Mat3::Identity() * mass;
+void start_body(Art& a, const W& w, double mass, const Vec3& h, const Mat3& I) {
+  a.A = I;
+  a.B = skew(h);
+  a.M = Mat3::Identity() * mass;
   const Vec3 n = I * w.w + h.cross(w.v), f = mass * w.v - h.cross(w.w);
-  w.pw = w.w.cross(n) + w.v.cross(f);
-  w.pv = w.w.cross(f);
+  a.pw = w.w.cross(n) + w.v.cross(f);
+  a.pv = w.w.cross(f);
 }
 
 /// R X R^T for R = Rot(e_I, q) (= E^T), by the rows and columns of the (J, K) plane.
@@ -103,8 +104,8 @@ void rotate_about(int i, double c, double s, Mat3& X) {
 /// Parent += X^T child: the congruence of the articulated inertia and the bias force,
 ///   [[A, B], [B^T, M]] -> E^T (.) E by blocks, then with R = [r]x:
 ///   A + R B^T - B R - R M R,   B + R M,   M;   (n, f) -> (E^T n + r x E^T f, E^T f).
-void add_to_parent(const Node& b, const W& c, W& p) {
-  Mat3 A = c.A, B = c.B, M = c.M;
+void add_to_parent(const Node& b, const W& c, const Art& ca, Art& p) {
+  Mat3 A = ca.A, B = ca.B, M = ca.M;
   if (b.type == Node::Prismatic) {
   } else if (b.axis_index >= 0) {   // E^T = Rot(e_i, q)
     rotate_about(b.axis_index, c.cs, c.sn, A);
@@ -125,14 +126,14 @@ void add_to_parent(const Node& b, const W& c, W& p) {
   p.A += A - BR - BR.transpose() - RMR;   // R B^T = -(B R)^T
   p.B += B + RM;
   p.M += M;
-  const Vec3 fw = to_parent(b, c, c.pw), fv = to_parent(b, c, c.pv);
+  const Vec3 fw = to_parent(b, c, ca.pw), fv = to_parent(b, c, ca.pv);
   p.pw += fw + r.cross(fv);
   p.pv += fv;
 }
 
 /// The platform's body velocity from the coordinates' rates: omega_1 = E_b (p', r', y')
 /// (C_1 = R_z(p) R_y(r) R_x(y), own coordinates), v = C_1^T D_1'; and c_0 = S_0' q'_0.
-void root_velocity(const Model& m, Workspace& ws, const double* q, const double* qd) {
+void root_velocity(Workspace& ws, const double* q, const double* qd) {
   const double cr = std::cos(q[4]), sr = std::sin(q[4]), cy = std::cos(q[5]), sy = std::sin(q[5]);
   const double pd = qd[3], rd = qd[4], yd = qd[5];
   Mat3& Eb = ws.root_Eb;   // columns R_x(y)^T R_y(r)^T e_z, R_x(y)^T e_y, e_x
@@ -146,7 +147,6 @@ void root_velocity(const Model& m, Workspace& ws, const double* q, const double*
   // E_b' (p', r', y') and (C^T)' D' = -omega x v
   w.cw = Vec3(-cr * rd, cy * cr * yd - sy * sr * rd, -sy * cr * yd - cy * sr * rd) * pd + Vec3(0, -sy * yd, -cy * yd) * rd;
   w.cv = -w.w.cross(w.v);
-  start_body(w, m.root_mass, Vec3::Zero(), m.root_I);
 }
 
 /// A free coordinate with no inertia left to move it (D_i <= 0: a body turning about an axis it
@@ -161,13 +161,14 @@ void root_velocity(const Model& m, Workspace& ws, const double* q, const double*
 void root_acceleration(const Model& m, Workspace& ws, const double* Q, const double* qdd_spec, double* qdd,
                        double* lambda) {
   const W& w = ws.root;
+  const Art& ra = ws.root_body;
   const Mat3 &C = ws.root_C, &Eb = ws.root_Eb;
   Eigen::Matrix<double, 6, 6> K;
-  K.topLeftCorner<3, 3>() = C * w.M * C.transpose();
-  K.topRightCorner<3, 3>() = C * w.B.transpose() * Eb;
+  K.topLeftCorner<3, 3>() = C * ra.M * C.transpose();
+  K.topRightCorner<3, 3>() = C * ra.B.transpose() * Eb;
   K.bottomLeftCorner<3, 3>() = K.topRightCorner<3, 3>().transpose();
-  K.bottomRightCorner<3, 3>() = Eb.transpose() * w.A * Eb;
-  const Vec3 fw = w.A * w.cw + w.B * w.cv + w.pw, fv = w.B.transpose() * w.cw + w.M * w.cv + w.pv;
+  K.bottomRightCorner<3, 3>() = Eb.transpose() * ra.A * Eb;
+  const Vec3 fw = ra.A * w.cw + ra.B * w.cv + ra.pw, fv = ra.B.transpose() * w.cw + ra.M * w.cv + ra.pv;
   Eigen::Matrix<double, 6, 1> rhs, x;
   rhs << C * fv, Eb.transpose() * fw;
   for (int j = 0; j < 6; ++j) {
@@ -224,54 +225,61 @@ void pass_out(const Model& m, Workspace& ws, const double* q, const double* qd) 
       w.cw.setZero();
       w.cv = w.w.cross(Vec3::UnitX()) * vi;
     }
-    start_body(w, b.mass, b.h, b.I);
     parent = &w;
   }
 }
 
+/// The inward pass: each body's articulated inertia, its own plus the child's turned into its
+/// frame (a chain: the child's is passed in two alternating buffers, never stored).
 void pass_in(const Model& m, Workspace& ws, const double* q, const double* qd, const double* Q,
              const double* qdd_spec) {
+  Art buf[2];
+  const Art* child = nullptr;
   for (int i = static_cast<int>(m.nodes.size()) - 1; i >= 0; --i) {
     const Node& b = m.nodes[i];
     W& w = ws.nodes[i];
+    Art& a = buf[i & 1];
+    start_body(a, w, b.mass, b.h, b.I);
+    if (child) add_to_parent(m.nodes[i + 1], ws.nodes[i + 1], *child, a);
     const double force = (Q ? Q[b.coord] : 0) - b.K * q[b.coord] - b.c * qd[b.coord];
     if (b.type == Node::Revolute) {
-      w.Uw = w.A * b.axis;
-      w.Uv = w.B.transpose() * b.axis;
+      w.Uw = a.A * b.axis;
+      w.Uv = a.B.transpose() * b.axis;
       w.D = b.axis.dot(w.Uw);
-      w.u = force - b.axis.dot(w.pw);
+      w.u = force - b.axis.dot(a.pw);
     } else {
-      w.Uw = w.B.col(0);
-      w.Uv = w.M.col(0);
+      w.Uw = a.B.col(0);
+      w.Uv = a.M.col(0);
       w.D = w.Uv.x();
-      w.u = force - w.pv.x();
+      w.u = force - a.pv.x();
     }
     const int s = m.slot[b.coord];
     Vec3 xw = w.cw, xv = w.cv;   // c, or c + S q''_s
     if (s >= 0) {
-      const double a = qdd_spec ? qdd_spec[s] : 0;
-      if (b.type == Node::Revolute) xw += b.axis * a; else xv.x() += a;
+      const double acc = qdd_spec ? qdd_spec[s] : 0;
+      if (b.type == Node::Revolute) xw += b.axis * acc; else xv.x() += acc;
     } else {
       if (!(w.D > 0)) not_definite(m.names[b.coord]);   // also NaN
       const double iD = 1 / w.D;
       const Vec3 Yw = iD * w.Uw, Yv = iD * w.Uv;   // I^a = I^A - U U^T / D
       for (int c = 0; c < 3; ++c) {
         for (int r = 0; r < 3; ++r) {
-          w.A(r, c) -= Yw[r] * w.Uw[c];
-          w.B(r, c) -= Yw[r] * w.Uv[c];
-          w.M(r, c) -= Yv[r] * w.Uv[c];
+          a.A(r, c) -= Yw[r] * w.Uw[c];
+          a.B(r, c) -= Yw[r] * w.Uv[c];
+          a.M(r, c) -= Yv[r] * w.Uv[c];
         }
       }
-      w.pw += w.u * Yw;
-      w.pv += w.u * Yv;
+      a.pw += w.u * Yw;
+      a.pv += w.u * Yv;
     }
-    w.pw += w.A * xw + w.B * xv;
-    w.pv += w.B.transpose() * xw + w.M * xv;
-    if (i > 0) {
-      add_to_parent(b, w, ws.nodes[i - 1]);
-    } else if (m.free_root) {
-      add_to_parent(b, w, ws.root);
-    }
+    a.pw += a.A * xw + a.B * xv;
+    a.pv += a.B.transpose() * xw + a.M * xv;
+    if (s >= 0) w.sp = b.type == Node::Revolute ? b.axis.dot(a.pw) : a.pv.x();
+    child = &a;
+  }
+  if (m.free_root) {
+    start_body(ws.root_body, ws.root, m.root_mass, Vec3::Zero(), m.root_I);
+    if (child) add_to_parent(m.nodes[0], ws.nodes[0], *child, ws.root_body);
   }
 }
 
@@ -279,7 +287,7 @@ void pass_in(const Model& m, Workspace& ws, const double* q, const double* qd, c
 
 void forward_dynamics(const Model& m, Workspace& ws, const double* q, const double* qd, const double* Q,
                       const double* qdd_spec, double* qdd, double* lambda) {
-  if (m.free_root) root_velocity(m, ws, q, qd);
+  if (m.free_root) root_velocity(ws, q, qd);
   pass_out(m, ws, q, qd);
   pass_in(m, ws, q, qd, Q, qdd_spec);
   Vec3 aw = Vec3::Zero(), av = -m.gravity;   // ground: the field as the root's acceleration
@@ -306,7 +314,7 @@ void forward_dynamics(const Model& m, Workspace& ws, const double* q, const doub
       qdd[b.coord] = a;
       if (lambda) {
         const double force = (Q ? Q[b.coord] : 0) - b.K * q[b.coord] - b.c * qd[b.coord];
-        lambda[s] = w.Uw.dot(xw) + w.Uv.dot(xv) + (rev ? b.axis.dot(w.pw) : w.pv.x()) - force;
+        lambda[s] = w.Uw.dot(xw) + w.Uv.dot(xv) + w.sp - force;
       }
       xw += w.cw;
       xv += w.cv;

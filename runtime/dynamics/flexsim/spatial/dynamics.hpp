@@ -71,14 +71,20 @@ struct Workspace {
     Vec3 r;                 ///< own origin in the parent's coordinates
     Vec3 w, v;              ///< spatial velocity (omega, velocity of the origin), own coordinates
     Vec3 cw, cv;            ///< velocity-product acceleration v x (S q')
-    Mat3 A, B, M;           ///< articulated inertia [[A, B], [B^T, M]] (A, M symmetric)
-    Vec3 pw, pv;            ///< articulated bias force (moment about the origin, force)
     Vec3 Uw, Uv;            ///< U = I^A S
     double D = 0, u = 0;    ///< S^T U, Q - S^T p^A
+    double sp = 0;          ///< specified coordinates: S^T p^a
     Vec3 aw, av;            ///< spatial acceleration
   };
+  /// An articulated inertia [[A, B], [B^T, M]] (A, M symmetric) and bias force (moment about
+  /// the origin, force); the chain's are passed inward body to body, never stored.
+  struct Articulated {
+    Mat3 A, B, M;
+    Vec3 pw, pv;
+  };
   std::vector<NodeWork> nodes;
-  NodeWork root;            ///< free scenes: the platform (E, r unused)
+  NodeWork root;            ///< free scenes: the platform's velocity and acceleration (E, r unused)
+  Articulated root_body;    ///< and its articulated inertia, the whole chain's
   Mat3 root_C, root_Eb;     ///< C_1 and E_b: omega_1 = E_b (p', r', y') in F_1
 };
 
