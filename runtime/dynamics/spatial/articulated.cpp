@@ -18,6 +18,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "flexsim/cos_sin.hpp"
 #include "flexsim/spatial/dynamics.hpp"
 
 namespace flexsim::spatial {
@@ -33,9 +34,8 @@ Mat3 skew(const Vec3& r) {
   return R;
 }
 
-/// Rot(a, q)^T (Rodrigues): parent to own coordinates.
-Mat3 rotation_transposed(const Vec3& a, double q) {
-  const double c = std::cos(q), s = std::sin(q);
+/// Rot(a, q)^T (Rodrigues) from c = cos q, s = sin q: parent to own coordinates.
+Mat3 rotation_transposed(const Vec3& a, double c, double s) {
   Mat3 E = (1 - c) * a * a.transpose();
   E.diagonal().array() += c;
   E += s * skew(-a);
@@ -104,8 +104,8 @@ void rotate_about(int i, double c, double s, Mat3& X) {
 /// Parent += X^T child: the congruence of the articulated inertia and the bias force,
 ///   [[A, B], [B^T, M]] -> E^T (.) E by blocks, then with R = [r]x:
 ///   A + R B^T - B R - R M R,   B + R M,   M;   (n, f) -> (E^T n + r x E^T f, E^T f).
-void add_to_parent(const Node& b, const W& c, const Art& ca, Art& p) {
-  Mat3 A = ca.A, B = ca.B, M = ca.M;
+void add_to_parent(const Node& b, const W& c, Art& ca, Art& p) {   // ca: turned in place, then dead
+  Mat3 &A = ca.A, &B = ca.B, &M = ca.M;
   if (b.type == Node::Prismatic) {
   } else if (b.axis_index >= 0) {   // E^T = Rot(e_i, q)
     rotate_about(b.axis_index, c.cs, c.sn, A);
@@ -200,6 +200,9 @@ void root_acceleration(const Model& m, Workspace& ws, const double* Q, const dou
 }
 
 void pass_out(const Model& m, Workspace& ws, const double* q, const double* qd) {
+  const int N = static_cast<int>(m.nodes.size());
+  for (int i = 0; i < N; ++i) ws.angle[i] = q[m.nodes[i].coord];   // a prismatic body's l: unused
+  cos_sin(N, ws.angle.data(), ws.cosine.data(), ws.sine.data());
   const W* parent = m.free_root ? &ws.root : nullptr;
   for (std::size_t i = 0; i < m.nodes.size(); ++i) {
     const Node& b = m.nodes[i];
@@ -207,12 +210,9 @@ void pass_out(const Model& m, Workspace& ws, const double* q, const double* qd) 
     const double qi = q[b.coord], vi = qd[b.coord];
     const Vec3 wp = parent ? parent->w : Vec3::Zero(), vp = parent ? parent->v : Vec3::Zero();
     if (b.type == Node::Revolute) {
-      if (b.axis_index >= 0) {
-        w.cs = std::cos(qi);
-        w.sn = std::sin(qi);
-      } else {
-        w.E = rotation_transposed(b.axis, qi);
-      }
+      w.cs = ws.cosine[i];
+      w.sn = ws.sine[i];
+      if (b.axis_index < 0) w.E = rotation_transposed(b.axis, w.cs, w.sn);
       w.r = b.offset;
       w.w = to_child(b, w, wp) + b.axis * vi;
       w.v = to_child(b, w, vp - w.r.cross(wp));
@@ -234,7 +234,7 @@ void pass_out(const Model& m, Workspace& ws, const double* q, const double* qd) 
 void pass_in(const Model& m, Workspace& ws, const double* q, const double* qd, const double* Q,
              const double* qdd_spec) {
   Art buf[2];
-  const Art* child = nullptr;
+  Art* child = nullptr;
   for (int i = static_cast<int>(m.nodes.size()) - 1; i >= 0; --i) {
     const Node& b = m.nodes[i];
     W& w = ws.nodes[i];
@@ -329,6 +329,7 @@ void forward_dynamics(const Model& m, Workspace& ws, const double* q, const doub
 
 namespace flexsim::spatial {
 
-Workspace::Workspace(const Model& m) : nodes(m.nodes.size()) {}
+Workspace::Workspace(const Model& m)
+    : nodes(m.nodes.size()), angle(m.nodes.size()), cosine(m.nodes.size()), sine(m.nodes.size()) {}
 
 }  // namespace flexsim::spatial

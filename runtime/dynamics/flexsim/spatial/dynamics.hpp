@@ -83,6 +83,7 @@ struct Workspace {
     Vec3 pw, pv;
   };
   std::vector<NodeWork> nodes;
+  std::vector<double> angle, cosine, sine;   ///< every body's joint coordinate, its cos and sin in one batch
   NodeWork root;            ///< free scenes: the platform's velocity and acceleration (E, r unused)
   Articulated root_body;    ///< and its articulated inertia, the whole chain's
   Mat3 root_C, root_Eb;     ///< C_1 and E_b: omega_1 = E_b (p', r', y') in F_1
