@@ -28,6 +28,10 @@ namespace {
 using W = Workspace::NodeWork;
 using Art = Workspace::Articulated;
 
+// The plane turns inlined into the passes: GCC at -O2 keeps them calls (a switch on the axis
+// each), which cost some 10 % of a call on the z-y chain.
+#define FLEXSIM_ALWAYS_INLINE [[gnu::always_inline]] inline
+
 Mat3 skew(const Vec3& r) {
   Mat3 R;
   R << 0, -r.z(), r.y(), r.z(), 0, -r.x(), -r.y(), r.x(), 0;
@@ -79,7 +83,7 @@ Vec3 turn_plane(double c, double s, const Vec3& x) {
   return y;
 }
 
-Vec3 turn(const Node& b, double c, double s, const Mat3& E, const Vec3& x, bool inverse) {
+FLEXSIM_ALWAYS_INLINE Vec3 turn(const Node& b, double c, double s, const Mat3& E, const Vec3& x, bool inverse) {
   if (b.type == Node::Prismatic) return x;
   switch (b.axis_index) {
     case 0: return turn_plane<0>(c, inverse ? -s : s, x);
@@ -90,10 +94,10 @@ Vec3 turn(const Node& b, double c, double s, const Mat3& E, const Vec3& x, bool 
 }
 
 /// E x (parent to own coordinates) and E^T x: a joint about e_i turns the (j, k) plane only.
-Vec3 to_child(const Node& b, const W& w, const Vec3& x) { return turn(b, w.cs, w.sn, w.E, x, false); }
-Vec3 to_parent(const Node& b, const W& w, const Vec3& x) { return turn(b, w.cs, w.sn, w.E, x, true); }
+FLEXSIM_ALWAYS_INLINE Vec3 to_child(const Node& b, const W& w, const Vec3& x) { return turn(b, w.cs, w.sn, w.E, x, false); }
+FLEXSIM_ALWAYS_INLINE Vec3 to_parent(const Node& b, const W& w, const Vec3& x) { return turn(b, w.cs, w.sn, w.E, x, true); }
 
-void rotate_about(int i, double c, double s, Mat3& X) {
+FLEXSIM_ALWAYS_INLINE void rotate_about(int i, double c, double s, Mat3& X) {
   switch (i) {
     case 0: rotate_plane<0>(c, s, X); break;
     case 1: rotate_plane<1>(c, s, X); break;
