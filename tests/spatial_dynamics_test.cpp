@@ -285,6 +285,64 @@ TEST(SpatialChainTest, PowerBalance) {
   std::printf("power balance: worst %.3f of the bound's sqrt(kappa) eps\n", worst);
 }
 
+// The API's energies and momentum: T = 1/2 q'^T M q' with the dense reference's M (assembled from
+// the Jacobians, not from the elements' velocities) on random chains; closed forms for a spinning
+// platform (T, H) and a rod and payload in the field (V).
+TEST(SpatialEnergyTest, KineticEnergyIsTheMassMatrixForm) {
+  std::mt19937 rng(17);
+  for (Scene scene : {Scene::Ground, Scene::Free}) {
+    for (int trial = 0; trial < 20; ++trial) {
+      const Model m = Model::build(random_system(rng, scene, pick(rng, 1, 8)));
+      const State s = random_state(m, rng);
+      std::vector<long double> qdd(m.n), M(m.n * m.n);
+      dense_forward_dynamics(m, s.q.data(), s.qd.data(), nullptr, nullptr, qdd.data(), nullptr, M.data());
+      long double T = 0;
+      for (int i = 0; i < m.n; ++i) {
+        for (int j = 0; j < m.n; ++j) T += 0.5L * s.qd[i] * M[i + j * m.n] * s.qd[j];
+      }
+      EXPECT_NEAR(kinetic_energy(m, s.q.data(), s.qd.data()), static_cast<double>(T), 1e-13 * static_cast<double>(T));
+    }
+  }
+}
+
+TEST(SpatialEnergyTest, ClosedForms) {
+  // a free platform alone, pitching at p' and drifting at D': T and H about its centre
+  SystemDesc d;
+  d.model = ModelKind::Spatial;
+  d.env.type = EnvType::Free;
+  d.env.gravity = GravityModel::None;
+  PlatformDesc p;
+  p.beam = Segment{1200, 30, 1e9, 0, 0};
+  p.hub = Hub{300, {50, 60, 70}};
+  p.pitch.mode = p.roll.mode = p.yaw.mode = CoordMode::Free;
+  d.platform = p;
+  const Model m = Model::build(d);
+  const std::vector<double> q = {1, 2, 3, 0.4, 0, 0}, qd = {0.1, -0.2, 0.3, 0.05, 0, 0};
+  const double J = 70 + 1200.0 * 30 * 30 / 12, mass = 1500;
+  EXPECT_NEAR(kinetic_energy(m, q.data(), qd.data()), 0.5 * J * 0.05 * 0.05 + 0.5 * mass * 0.14, 1e-12 * mass);
+  const std::array<double, 3> H = angular_momentum(m, q.data(), qd.data());
+  EXPECT_NEAR(H[0], 0, 1e-12 * J);
+  EXPECT_NEAR(H[1], 0, 1e-12 * J);
+  EXPECT_NEAR(H[2], J * 0.05, 1e-12 * J);
+  // a ground rod (200 kg, 6 m) with a 50 kg payload at alpha about z, in g; a flexible joint's spring
+  SystemDesc g;
+  g.model = ModelKind::Spatial;
+  g.env.type = EnvType::Ground;
+  g.env.gravity = GravityModel::Uniform;
+  g.env.g = 9.81;
+  UnitDesc u;
+  u.slewing = Segment{200, 6, 1e6, 0, 0};
+  u.payload = Payload{50, 1};
+  u.joint.rigid = false;
+  u.joint.stiffness = 400;
+  u.joint.rotor_inertia = 1;
+  g.units = {u};
+  const Model mg = Model::build(g);
+  const std::vector<double> qg = {0.3, 0.1};   // alpha, beta
+  const double V = 9.81 * (200 * 3 + 50 * 6) * std::sin(0.4) + 0.5 * 400 * 0.01;
+  EXPECT_NEAR(potential_energy(mg, qg.data()), V, 1e-12 * V);
+}
+
 // Planar reduction: a planar scene (every axis z, nothing out of the plane) as a spatial one.
 // Ground scenes against the planar ground model; free scenes against the planar orbit model
 // with gravity: none (a free-floating platform, polar r, theta of D_1, psi_1 the inertial pitch),
