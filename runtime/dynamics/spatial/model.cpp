@@ -162,6 +162,7 @@ Model Model::build(const SystemDesc& d) {
   if (d.units.empty() && d.env.type == EnvType::Ground) fail("units", "a ground scene needs at least one unit");
   for (std::size_t k = 0; k < d.units.size(); ++k) check_unit(d.units[k], "units[" + std::to_string(k) + "]");
   if (d.env.type == EnvType::Free) {
+    // no field at all; Gradient is only Environment's default (an orbit's), read as none here
     if (d.env.gravity != GravityModel::None && d.env.gravity != GravityModel::Gradient) {
       fail("environment.gravity", "a free scene has no gravity");
     }
