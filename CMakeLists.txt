@@ -72,6 +72,11 @@ add_library(flexsim_dynamics STATIC
   runtime/dynamics/energy.cpp
   runtime/dynamics/geometry.cpp
   runtime/dynamics/kernel_provider.cpp
+  runtime/dynamics/spatial/model.cpp
+  runtime/dynamics/spatial/articulated.cpp
+  runtime/dynamics/spatial/reference.cpp
+  runtime/dynamics/spatial/dense_dynamics.cpp
+  runtime/dynamics/spatial/energy.cpp
 )
 target_include_directories(flexsim_dynamics PUBLIC runtime/dynamics)
 target_link_libraries(flexsim_dynamics PUBLIC flexsim_generated Eigen3::Eigen ${CMAKE_DL_LIBS})
@@ -84,6 +89,10 @@ flexsim_runtime_options(flexsim_dynamics)
 # one loop over the chain's angles, vectorized; no fused multiply-adds, so that its AVX2 clone and
 # its baseline one give the same bits (cos_sin.cpp)
 set_source_files_properties(runtime/dynamics/cos_sin.cpp PROPERTIES COMPILE_OPTIONS "-ftree-vectorize;-ffp-contract=off")
+# the spatial recursion's 3-vectors and 3 x 3 blocks: vectorized it is some 20 % faster a body on
+# issue 25's z-y chain (1.9 -> 1.55 us at N = 10, 195 -> 160 us at N = 1000), unlike the planar
+# passes above; no reassociation, so the same bits
+set_source_files_properties(runtime/dynamics/spatial/articulated.cpp PROPERTIES COMPILE_OPTIONS "-ftree-vectorize")
 
 # The simulation layer is five rooms, each its own library and include root, one direction:
 # io (atomic files) and dynamics <- plant (the first-order system, controller, output rows)
@@ -180,7 +189,8 @@ if(FLEXSIM_BUILD_TESTS)
                    physics:flexsim_simulation
                    control:flexsim_simulation integrator:flexsim_simulation run:flexsim_scene scene:flexsim_scene
                    cli:flexsim_scene lifecycle:flexsim_scene validity:flexsim_scene geometry:flexsim_scene
-                   stiffness:flexsim_scene stiffening:flexsim_scene run_summary:flexsim_scene)
+                   stiffness:flexsim_scene stiffening:flexsim_scene run_summary:flexsim_scene
+                   spatial_dynamics:flexsim_dynamics spatial_model:flexsim_dynamics)
     string(REPLACE ":" ";" name_lib ${name_lib})
     list(GET name_lib 0 name)
     list(GET name_lib 1 lib)
