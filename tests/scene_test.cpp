@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -278,6 +280,114 @@ TEST(SceneGood, OutputSection) {
   EXPECT_EQ(error_of(std::string(kSmallScene) + "output: {geometry_points: 2.5}\n").key, "output.geometry_points");
   EXPECT_EQ(error_of(std::string(kSmallScene) + "output: {frame: lvhl}\n").key, "output.frame");
   EXPECT_EQ(error_of(std::string(kSmallScene) + "output: {points: 3}\n").key, "output.points");
+}
+
+// ---- a planar scene's SystemDesc, every field -------------------------------------------------
+
+namespace {
+
+/// Every field of a SystemDesc as of 17ea051 (the spatial ones of that commit among them), one
+/// `path = value` a line (%.17g), so that two parses compare field by field.  The fields added
+/// since are left to their own test (SpatialFieldsOfAPlanarSceneStayAtTheirDefaults).
+class Dump {
+ public:
+  void add(const std::string& k, double v) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.17g", v);
+    text += k + " = " + buf + "\n";
+  }
+  void add(const std::string& k, const std::vector<double>& v) {
+    for (std::size_t i = 0; i < v.size(); ++i) add(k + "[" + std::to_string(i) + "]", v[i]);
+    add(k + ".size", static_cast<double>(v.size()));
+  }
+  void segment(const std::string& k, const Segment& s) {
+    add(k + ".m", s.m), add(k + ".L", s.L), add(k + ".EI", s.EI), add(k + ".EA", s.EA);
+    add(k + ".stiffening", s.stiffening);
+  }
+  void coordinate(const std::string& k, const CoordSpec& c) {
+    add(k + ".mode", static_cast<double>(c.mode)), add(k + ".initial", c.initial), add(k + ".rate", c.rate);
+    add(k + ".force", c.force), add(k + ".lo", c.lo), add(k + ".hi", c.hi);
+    for (const auto& [name, ramps] : {std::pair{"ramps", &c.ramps}, std::pair{"rate_ramps", &c.rate_ramps}}) {
+      for (std::size_t i = 0; i < ramps->size(); ++i) {
+        const Ramp& r = (*ramps)[i];
+        add(k + "." + name + "[" + std::to_string(i) + "]", {r.t0, r.duration, r.delta});
+      }
+    }
+  }
+  std::string text;
+};
+
+std::string planar_fields(const SystemDesc& d) {
+  Dump o;
+  o.text = "name = " + d.name + "\n";
+  o.add("model", static_cast<double>(d.model)), o.add("solver", static_cast<double>(d.solver));
+  const Environment& e = d.env;
+  o.add("env.type", static_cast<double>(e.type)), o.add("env.altitude", e.altitude);
+  o.add("env.gravity", static_cast<double>(e.gravity)), o.add("env.g", e.g), o.add("env.mu", e.mu);
+  o.add("env.earth_radius", e.earth_radius), o.add("env.theta0", e.theta0);
+  if (d.platform) {
+    const PlatformDesc& p = *d.platform;
+    o.segment("platform.beam", p.beam);
+    o.add("platform.modes", p.modes), o.add("platform.longitudinal_modes", p.longitudinal_modes);
+    o.coordinate("platform.pitch", p.pitch), o.coordinate("platform.roll", p.roll), o.coordinate("platform.yaw", p.yaw);
+    o.add("platform.hub", {p.hub.mass, p.hub.inertia[0], p.hub.inertia[1], p.hub.inertia[2]});
+    o.add("platform.deflection", p.deflection), o.add("platform.deflection_rate", p.deflection_rate);
+    o.add("platform.longitudinal", p.longitudinal), o.add("platform.longitudinal_rate", p.longitudinal_rate);
+    o.add("platform.modal_damping", p.modal_damping);
+  }
+  o.coordinate("base.s", d.base.s), o.add("base.mass", d.base.mass);
+  for (std::size_t k = 0; k < d.units.size(); ++k) {
+    const UnitDesc& u = d.units[k];
+    const std::string n = "units[" + std::to_string(k) + "]";
+    o.add(n + ".joint", {u.joint.mass, u.joint.rotor_inertia, u.joint.rigid ? 1.0 : 0.0, u.joint.stiffness,
+                         u.joint.damping, u.joint.axis[0], u.joint.axis[1], u.joint.axis[2]});
+    o.segment(n + ".slewing", u.slewing);
+    if (u.deployable) o.segment(n + ".deployable", *u.deployable);
+    o.add(n + ".modes", u.modes), o.add(n + ".longitudinal_modes", u.longitudinal_modes);
+    if (u.payload) o.add(n + ".payload", {u.payload->mass, u.payload->inertia, u.payload->inertia_x, u.payload->inertia_y});
+    o.coordinate(n + ".alpha", u.alpha), o.coordinate(n + ".length", u.length);
+    o.add(n + ".deflection", u.deflection), o.add(n + ".deflection_rate", u.deflection_rate);
+    o.add(n + ".longitudinal", u.longitudinal), o.add(n + ".longitudinal_rate", u.longitudinal_rate);
+    o.add(n + ".beta", {u.beta0, u.beta_rate0});
+    o.add(n + ".modal_damping", u.modal_damping);
+  }
+  return o.text;
+}
+
+/// The planar scenes of the source tree: scenes/ (not scenes/spatial/) and tests/scenes/good/.
+std::vector<fs::path> planar_scene_files() {
+  std::vector<fs::path> files = yaml_files(kScenes / "good");
+  const fs::path top = fs::path(FLEXSIM_SOURCE_DIR) / "scenes";
+  for (const fs::path& dir : {top, top / "stress"}) {
+    for (const fs::path& f : yaml_files(dir)) files.push_back(f);
+  }
+  return files;
+}
+
+/// FNV-1a, 64 bits, in hex: a short fingerprint of a dump.
+std::string fingerprint(const std::string& text) {
+  unsigned long long h = 14695981039346656037ull;
+  for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
+  char buf[20];
+  std::snprintf(buf, sizeof buf, "%016llx", h);
+  return buf;
+}
+
+}  // namespace
+
+// tests/scenes/planar_systems.txt holds the fingerprint of planar_fields() of every planar scene
+// as the parser gave it before the spatial keys (written by this test with
+// FLEXSIM_WRITE_PLANAR_SYSTEMS=1 at 17ea051, the parser of that commit).
+TEST(SceneGood, PlanarScenesGiveTheSystemTheyGaveBeforeTheSpatialKeys) {
+  std::string all;
+  for (const fs::path& f : planar_scene_files()) {
+    const std::string dump = planar_fields(load_scene(f.string()).system);
+    all += fs::relative(f, FLEXSIM_SOURCE_DIR).string() + " " + fingerprint(dump) + "\n";
+    if (f.filename() == "case1.yaml") all += dump;   // one in full, to read where a field moved
+  }
+  const fs::path golden = kScenes / "planar_systems.txt";
+  if (std::getenv("FLEXSIM_WRITE_PLANAR_SYSTEMS")) std::ofstream(golden, std::ios::binary) << all;
+  EXPECT_EQ(all, read_text(golden));
 }
 
 // ---- messages ---------------------------------------------------------------------------------
