@@ -57,11 +57,25 @@ struct Hub {
   std::array<double, 3> inertia{0, 0, 0};   ///< J_x, J_y, J_z
 };
 
+/// Spatial model: a segment's bending along z_k and its twist (SPATIAL.md S3), beside Segment's
+/// bending along y_k.  A spatial scene's EI_w is the segment's EI unless given.
+struct SegmentW {
+  double EI_w = 0;                     ///< N m^2, bending in the x-z plane
+  double GJ = 0;                       ///< N m^2, torsional rigidity
+  double torsional_inertia = 0;        ///< iota, kg m: the cross-section's polar inertia per length
+};
+
+/// Twist modes a unit may carry (SPATIAL.md S3's sum over j), the scene's torsion_modes 0..this.
+constexpr int kMaxTorsionModes = 1;
+
 struct UnitDesc {
   JointDesc joint;
   Segment slewing;
   std::optional<Segment> deployable;   ///< absent: fixed length l = L_s
-  int modes = 0;                       ///< transverse modes s
+  SegmentW slewing_w, deployable_w;    ///< spatial model (deployable_w only with a deployable)
+  int modes = 0;                       ///< transverse modes s (bending along y_k)
+  int modes_w = 0;                     ///< spatial model: modes of w_k (a spatial scene's default: modes)
+  int torsion_modes = 0;               ///< spatial model: twist modes, 0..kMaxTorsionModes
   int longitudinal_modes = 0;          ///< r
   std::optional<Payload> payload;
   CoordSpec alpha;                     ///< ground scenes: unit 1's alpha is inertial
@@ -70,17 +84,23 @@ struct UnitDesc {
   std::vector<double> longitudinal, longitudinal_rate;    ///< eps(0), eps'(0)
   double beta0 = 0, beta_rate0 = 0;    ///< flexible joints: initial deflection (MODEL.md §9: 0)
   std::vector<double> modal_damping;   ///< viscous coefficient per transverse mode (N s/m)
+  std::vector<double> deflection_w, deflection_w_rate;    ///< spatial model: w's modal coordinates at t = 0
+  std::vector<double> twist, twist_rate;                  ///< spatial model: tau's modal coordinates (rad)
+  std::vector<double> modal_damping_w;                    ///< spatial model: per mode of w (N s/m)
 };
 
 struct PlatformDesc {
   Segment beam;
+  double EI_w = 0;                     ///< spatial model: bending along z_1 (a spatial scene's default: beam.EI)
   int modes = 0, longitudinal_modes = 0;
+  int modes_w = 0;                     ///< spatial model: modes of w_p (a spatial scene's default: modes)
   CoordSpec pitch;                     ///< Locked: psi_1 = psi_1(0) + theta'(0) t
   CoordSpec roll, yaw;                 ///< spatial model: the z-y-x angles after pitch (SPATIAL.md S2)
   Hub hub;                             ///< spatial model
   std::vector<double> deflection, deflection_rate;
   std::vector<double> longitudinal, longitudinal_rate;
   std::vector<double> modal_damping;
+  std::vector<double> deflection_w, deflection_w_rate, modal_damping_w;   ///< spatial model: w_p's
 };
 
 /// Free: no gravity, nothing fixed (the spatial model so far; SPATIAL.md S1).

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "flexsim/spatial/dynamics.hpp"
 
@@ -48,6 +49,14 @@ void add_point(Node& b, double m, double x, const Vec3& J) {
 
 void check_unit(const UnitDesc& u, const std::string& key) {
   if (u.modes != 0) fail(key + ".modes", "the spatial model has rigid units only so far (modes: 0)");
+  if (u.modes_w != 0) fail(key + ".modes_w", "the spatial model has rigid units only so far (modes_w: 0)");
+  if (u.torsion_modes != 0) fail(key + ".torsion_modes", "the spatial model has rigid units only so far (torsion_modes: 0)");
+  for (const auto& [list, name] : {std::pair{&u.deflection, "deflection"}, std::pair{&u.deflection_rate, "deflection"},
+                                   std::pair{&u.deflection_w, "deflection_w"}, std::pair{&u.deflection_w_rate, "deflection_w"},
+                                   std::pair{&u.twist, "twist"}, std::pair{&u.twist_rate, "twist"},
+                                   std::pair{&u.modal_damping, "modal_damping"}, std::pair{&u.modal_damping_w, "modal_damping_w"}}) {
+    if (!list->empty()) fail(key + "." + name, "a rigid unit has no modal coordinates (one entry per mode: none)");
+  }
   if (u.longitudinal_modes != 0) fail(key + ".longitudinal_modes", "the spatial model has rigid units only so far");
   require_positive(u.slewing.L, key + ".slewing.length");
   require_nonnegative(u.slewing.m, key + ".slewing.mass");
@@ -135,6 +144,12 @@ void add_platform(Model& m, const SystemDesc& d) {
   const PlatformDesc& p = *d.platform;
   if (p.modes != 0) fail("platform.modes", "the spatial model has a rigid platform only so far (modes: 0)");
   if (p.longitudinal_modes != 0) fail("platform.longitudinal_modes", "the spatial model has a rigid platform only so far");
+  if (p.modes_w != 0) fail("platform.modes_w", "the spatial model has a rigid platform only so far (modes_w: 0)");
+  for (const auto& [list, name] : {std::pair{&p.deflection, "deflection"}, std::pair{&p.deflection_rate, "deflection"},
+                                   std::pair{&p.deflection_w, "deflection_w"}, std::pair{&p.deflection_w_rate, "deflection_w"},
+                                   std::pair{&p.modal_damping, "modal_damping"}, std::pair{&p.modal_damping_w, "modal_damping_w"}}) {
+    if (!list->empty()) fail(std::string("platform.") + name, "a rigid platform has no modal coordinates (one entry per mode: none)");
+  }
   require_positive(p.beam.L, "platform.length");
   require_nonnegative(p.beam.m, "platform.mass");
   require_nonnegative(p.hub.mass, "platform.hub.mass");
