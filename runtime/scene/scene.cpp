@@ -13,6 +13,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
@@ -22,11 +23,13 @@
 #include <map>
 #include <optional>
 #include <sstream>
+#include <stdexcept>
 #include <utility>
 #include <vector>
 
 #include "flexsim/control.hpp"
 #include "flexsim/model.hpp"
+#include "flexsim/spatial/dynamics.hpp"
 
 namespace flexsim {
 
@@ -311,12 +314,31 @@ class Map {
   std::map<std::string, YAML::Node> entries_;
 };
 
-const std::vector<std::string> kSegmentKeys = {"mass", "length", "EI", "EA", "stiffening"};
+/// Keys of the spatial model only (SPATIAL.md), per level: a planar scene refuses them by name.
+const std::vector<std::string> kSpatialSegmentKeys = {"EI_w", "GJ", "torsional_inertia"};
+const std::vector<std::string> kSpatialPlatformKeys = {"EI_w", "modes_w", "deflection_w", "modal_damping_w",
+                                                       "roll", "yaw", "hub"};
+const std::vector<std::string> kSpatialUnitKeys = {"modes_w", "torsion_modes", "deflection_w", "twist",
+                                                   "modal_damping_w"};
+const std::vector<std::string> kSpatialJointKeys = {"axis"};
+
+std::vector<std::string> plus(std::vector<std::string> a, const std::vector<std::string>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+/// Refuses, in a planar scene, the keys of `m` that only the spatial model has.
+void refuse_spatial_keys(const Map& m, bool spatial, const std::vector<std::string>& keys) {
+  for (const std::string& k : keys) m.only_if(spatial, k, "only in spatial scenes (model: spatial)");
+}
+
+const std::vector<std::string> kSegmentKeys = plus({"mass", "length", "EI", "EA", "stiffening"}, kSpatialSegmentKeys);
 
 /// A beam segment: mass (kg), length (m), EI (N m^2) required; EA (N) required when the body
 /// has longitudinal modes; `stiffening: true` puts the foreshortening of MODEL.md §2a on it
 /// (false by default).  Their signs are the model's check.
-Segment read_segment(const Map& m, bool need_ea) {
+Segment read_segment(const Map& m, bool need_ea, bool spatial) {
+  refuse_spatial_keys(m, spatial, kSpatialSegmentKeys);
   Segment s;
   s.m = m.required_number("mass");
   s.L = m.required_number("length");
@@ -325,6 +347,19 @@ Segment read_segment(const Map& m, bool need_ea) {
   s.EA = m.number("EA", 0);
   s.stiffening = m.choice<double>("stiffening", 0, {{"false", 0}, {"true", 1}});
   return s;
+}
+
+/// A segment's spatial data (spatial scenes): EI_w (default: the segment's EI); GJ (N m^2) and
+/// torsional_inertia (kg m) required when the unit twists.  Their signs are the model's check.
+SegmentW read_segment_w(const Map& m, const Segment& s, bool need_twist) {
+  SegmentW w;
+  w.EI_w = m.number("EI_w", s.EI);
+  for (const char* k : {"GJ", "torsional_inertia"}) {
+    if (need_twist) m.require(k, "is required when torsion_modes > 0");
+  }
+  w.GJ = m.number("GJ", 0);
+  w.torsional_inertia = m.number("torsional_inertia", 0);
+  return w;
 }
 
 /// Sine ramps [[t0, duration, delta], ...]; `unit` converts delta (degrees to radians).
@@ -408,17 +443,19 @@ void read_modal(const Map& parent, const std::string& name, std::vector<double>&
 }
 
 /// Viscous modal damping, one coefficient (N s/m, >= 0) per transverse mode.
-std::vector<double> read_modal_damping(const Map& parent) {
-  const YAML::Node* node = parent.find("modal_damping");
+std::vector<double> read_modal_damping(const Map& parent, const std::string& name = "modal_damping") {
+  const YAML::Node* node = parent.find(name);
   if (!node) return {};
-  return parent.parser().numbers(*node, parent.key("modal_damping"));   // signs: Model::build's check
+  return parent.parser().numbers(*node, parent.key(name));   // signs: Model::build's check
 }
 
 Environment read_environment(Parser& p, const YAML::Node* node) {
   Environment env;
   if (!node) return env;
   const Map m(p, *node, "environment", {"type", "altitude", "gravity", "g", "true_anomaly_deg", "mu", "earth_radius"});
-  env.type = m.choice<EnvType>("type", EnvType::Orbit, {{"orbit", EnvType::Orbit}, {"ground", EnvType::Ground}});
+  // free: which model runs it is the model's check (the planar one refuses it)
+  env.type = m.choice<EnvType>("type", EnvType::Orbit,
+                               {{"orbit", EnvType::Orbit}, {"ground", EnvType::Ground}, {"free", EnvType::Free}});
   const bool orbit = env.type == EnvType::Orbit;
   for (const char* k : {"altitude", "true_anomaly_deg", "mu", "earth_radius"}) {
     m.only_if(orbit, k, "only in orbit scenes (type: orbit)");
@@ -430,6 +467,9 @@ Environment read_environment(Parser& p, const YAML::Node* node) {
                                         {"none", GravityModel::None},
                                         {"uniform", GravityModel::Uniform}});
   m.only_if(env.gravity == GravityModel::Uniform, "g", "only with gravity: uniform");
+  // the models read a free scene's Environment default (gradient) as none: only the file tells them apart
+  m.only_if(env.type != EnvType::Free || env.gravity == GravityModel::None, "gravity",
+            "a free scene has no gravity (none, the default)");
   env.altitude = m.number("altitude", env.altitude);
   env.g = m.number("g", env.g);
   env.mu = m.number("mu", env.mu);
@@ -438,19 +478,45 @@ Environment read_environment(Parser& p, const YAML::Node* node) {
   return env;
 }
 
-PlatformDesc read_platform(Parser& p, const YAML::Node& node) {
+/// Three finite numbers [x, y, z].
+std::array<double, 3> read_three(Parser& p, const YAML::Node& n, const std::string& key, const std::string& what) {
+  if (!n.IsSequence() || n.size() != 3) p.fail(key, "expected " + what + ", found " + describe(n));
+  const std::vector<double> v = p.numbers(n, key);
+  return {v[0], v[1], v[2]};
+}
+
+/// The hub (spatial scenes): {mass (kg), inertia: [J_x, J_y, J_z] (kg m^2)}, both optional.
+Hub read_hub(Parser& p, const YAML::Node& node, const std::string& key) {
+  const Map m(p, node, key, {"mass", "inertia"});
+  Hub h;
+  h.mass = m.number("mass", 0);
+  if (const YAML::Node* n = m.find("inertia")) h.inertia = read_three(p, *n, m.key("inertia"), "[J_x, J_y, J_z]");
+  return h;
+}
+
+PlatformDesc read_platform(Parser& p, const YAML::Node& node, bool spatial) {
   const Map m(p, node, "platform",
-              {"mass", "length", "EI", "EA", "stiffening", "modes", "longitudinal_modes", "pitch", "deflection",
-               "longitudinal", "modal_damping"});
+              plus({"mass", "length", "EI", "EA", "stiffening", "modes", "longitudinal_modes", "pitch", "deflection",
+                    "longitudinal", "modal_damping"},
+                   kSpatialPlatformKeys));
+  refuse_spatial_keys(m, spatial, kSpatialPlatformKeys);
   PlatformDesc d;
   m.require("modes");
   d.modes = m.count("modes");
   d.longitudinal_modes = m.count("longitudinal_modes");
-  d.beam = read_segment(m, d.longitudinal_modes > 0);
+  d.beam = read_segment(m, d.longitudinal_modes > 0, true);   // the platform's spatial keys are above
   d.pitch = read_coordinate(m, "pitch", Quantity::Angle, CoordMode::Free);
   read_modal(m, "deflection", d.deflection, d.deflection_rate);
   read_modal(m, "longitudinal", d.longitudinal, d.longitudinal_rate);
   d.modal_damping = read_modal_damping(m);
+  if (!spatial) return d;   // roll, yaw locked at 0 and no hub: the planar model's SystemDesc
+  d.EI_w = m.number("EI_w", d.beam.EI);
+  d.modes_w = m.has("modes_w") ? m.count("modes_w") : d.modes;
+  d.roll = read_coordinate(m, "roll", Quantity::Angle, CoordMode::Free);
+  d.yaw = read_coordinate(m, "yaw", Quantity::Angle, CoordMode::Free);
+  if (const YAML::Node* n = m.find("hub")) d.hub = read_hub(p, *n, m.key("hub"));
+  read_modal(m, "deflection_w", d.deflection_w, d.deflection_w_rate);
+  d.modal_damping_w = read_modal_damping(m, "modal_damping_w");
   return d;
 }
 
@@ -462,10 +528,45 @@ BaseDesc read_base(Parser& p, const YAML::Node& node) {
   return b;
 }
 
+/// A joint axis: `z`, `y`, `x` or three numbers, normalised.  A zero vector is passed on as it
+/// is: refusing it is the model's check (spatial::Model::build), one rule.
+std::array<double, 3> read_axis(Parser& p, const YAML::Node& n, const std::string& key) {
+  if (!n.IsSequence()) {
+    return p.choice<std::array<double, 3>>(n, key, {{"z", {0, 0, 1}}, {"y", {0, 1, 0}}, {"x", {1, 0, 0}}});
+  }
+  std::array<double, 3> a = read_three(p, n, key, "`z`, `y`, `x` or three numbers [a_x, a_y, a_z]");
+  const double big = std::max({std::abs(a[0]), std::abs(a[1]), std::abs(a[2])});   // no overflow in the norm
+  if (big == 0) return a;
+  for (double& x : a) x /= big;
+  const double norm = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+  for (double& x : a) x /= norm;
+  return a;
+}
+
+/// A payload: mass (kg, required) and inertia (kg m^2): a number (the planar J_z; in a spatial
+/// scene the same about every axis, SPATIAL.md S3) or, in spatial scenes, [J_x, J_y, J_z].
+Payload read_payload(Parser& p, const YAML::Node& node, const std::string& key, bool spatial) {
+  const Map m(p, node, key, {"mass", "inertia"});
+  Payload d;
+  d.mass = m.required_number("mass");
+  const YAML::Node* n = m.find("inertia");
+  if (n && n->IsSequence()) {
+    if (!spatial) p.fail(m.key("inertia"), "three inertias [J_x, J_y, J_z] only in spatial scenes (model: spatial)");
+    const std::array<double, 3> J = read_three(p, *n, m.key("inertia"), "a number or [J_x, J_y, J_z]");
+    d.inertia_x = J[0], d.inertia_y = J[1], d.inertia = J[2];
+  } else if (n) {
+    d.inertia = p.number(*n, m.key("inertia"), "a number or [J_x, J_y, J_z]");
+    if (spatial) d.inertia_x = d.inertia_y = d.inertia;
+  }
+  return d;
+}
+
 /// stiffness: a number (a flexible joint) or `rigid` (the default); damping only when flexible.
-JointDesc read_joint(Parser& p, const YAML::Node& node, const std::string& key) {
-  const Map m(p, node, key, {"mass", "rotor_inertia", "stiffness", "damping"});
+JointDesc read_joint(Parser& p, const YAML::Node& node, const std::string& key, bool spatial) {
+  const Map m(p, node, key, plus({"mass", "rotor_inertia", "stiffness", "damping"}, kSpatialJointKeys));
+  refuse_spatial_keys(m, spatial, kSpatialJointKeys);
   JointDesc j;
+  if (const YAML::Node* a = m.find("axis")) j.axis = read_axis(p, *a, m.key("axis"));
   j.mass = m.number("mass", 0);
   j.rotor_inertia = m.number("rotor_inertia", 0);
   const YAML::Node* k = m.find("stiffness");
@@ -478,23 +579,33 @@ JointDesc read_joint(Parser& p, const YAML::Node& node, const std::string& key) 
   return j;
 }
 
-UnitDesc read_unit(Parser& p, const YAML::Node& node, const std::string& key) {
+UnitDesc read_unit(Parser& p, const YAML::Node& node, const std::string& key, bool spatial) {
   const Map m(p, node, key,
-              {"joint", "slewing", "deployable", "modes", "longitudinal_modes", "payload", "alpha", "length",
-               "deflection", "longitudinal", "beta", "modal_damping"});
+              plus({"joint", "slewing", "deployable", "modes", "longitudinal_modes", "payload", "alpha", "length",
+                    "deflection", "longitudinal", "beta", "modal_damping"},
+                   kSpatialUnitKeys));
+  refuse_spatial_keys(m, spatial, kSpatialUnitKeys);
   UnitDesc u;
   u.modes = m.count("modes");
   u.longitudinal_modes = m.count("longitudinal_modes");
+  if (spatial) {
+    u.modes_w = m.has("modes_w") ? m.count("modes_w") : u.modes;
+    u.torsion_modes = m.count("torsion_modes");
+    if (u.torsion_modes > kMaxTorsionModes) {
+      p.fail(m.key("torsion_modes"), "must be an integer in 0.." + std::to_string(kMaxTorsionModes));
+    }
+  }
   const bool need_ea = u.longitudinal_modes > 0;
-  u.slewing = read_segment(Map(p, m.require("slewing"), m.key("slewing"), kSegmentKeys), need_ea);
+  const Map slewing(p, m.require("slewing"), m.key("slewing"), kSegmentKeys);
+  u.slewing = read_segment(slewing, need_ea, spatial);
+  if (spatial) u.slewing_w = read_segment_w(slewing, u.slewing, u.torsion_modes > 0);
   if (const YAML::Node* n = m.find("deployable")) {
-    u.deployable = read_segment(Map(p, *n, m.key("deployable"), kSegmentKeys), need_ea);
+    const Map deployable(p, *n, m.key("deployable"), kSegmentKeys);
+    u.deployable = read_segment(deployable, need_ea, spatial);
+    if (spatial) u.deployable_w = read_segment_w(deployable, *u.deployable, u.torsion_modes > 0);
   }
-  if (const YAML::Node* n = m.find("joint")) u.joint = read_joint(p, *n, m.key("joint"));
-  if (const YAML::Node* n = m.find("payload")) {
-    const Map pm(p, *n, m.key("payload"), {"mass", "inertia"});
-    u.payload = Payload{pm.required_number("mass"), pm.number("inertia", 0)};
-  }
+  if (const YAML::Node* n = m.find("joint")) u.joint = read_joint(p, *n, m.key("joint"), spatial);
+  if (const YAML::Node* n = m.find("payload")) u.payload = read_payload(p, *n, m.key("payload"), spatial);
   u.alpha = read_coordinate(m, "alpha", Quantity::Angle, CoordMode::Locked);
   // l: a coordinate of telescopic units only, which must say where it starts
   if (u.deployable) {
@@ -512,16 +623,19 @@ UnitDesc read_unit(Parser& p, const YAML::Node& node, const std::string& key) {
     u.beta_rate0 = kDegree * b.number("rate_deg", 0);
   }
   u.modal_damping = read_modal_damping(m);
+  read_modal(m, "deflection_w", u.deflection_w, u.deflection_w_rate);
+  read_modal(m, "twist", u.twist, u.twist_rate);
+  u.modal_damping_w = read_modal_damping(m, "modal_damping_w");
   return u;
 }
 
-std::vector<UnitDesc> read_units(Parser& p, const YAML::Node& node) {
+std::vector<UnitDesc> read_units(Parser& p, const YAML::Node& node, bool spatial) {
   if (!node.IsSequence()) p.fail("units", "expected a list of units, found " + describe(node));
   std::vector<UnitDesc> units;
   for (const YAML::Node& n : node) {
     const std::string key = "units[" + std::to_string(units.size()) + "]";
     p.record(key, n);
-    units.push_back(read_unit(p, n, key));
+    units.push_back(read_unit(p, n, key, spatial));
   }
   return units;
 }
@@ -558,6 +672,8 @@ SimulationSettings read_simulation(Parser& p, const YAML::Node* node, SystemDesc
   std::vector<std::pair<std::string, Solver>> solvers;   // spelled by solver_name, the one place
   for (Solver v : {Solver::Auto, Solver::Multipliers, Solver::Articulated}) solvers.emplace_back(solver_name(v), v);
   d.solver = m.choice<Solver>("solver", d.solver, solvers);
+  check(d.model != ModelKind::Spatial || d.solver != Solver::Multipliers, "solver",
+        "multipliers only in planar scenes (model: planar): the spatial model runs the articulated recursion");
   return s;
 }
 
@@ -700,8 +816,7 @@ YAML::Node load_document(const Parser& p, const std::string& text) {
 /// A ModelError as a SceneError.  The model names the keys as SystemDesc holds them: angles
 /// without the `_deg` of the file and `force` for a torque; a ramp's key may be followed by a
 /// word ("units[0].alpha.ramps[1] duration: must be > 0").
-[[noreturn]] void report(const Parser& p, const ModelError& e) {
-  const std::string message = e.what();
+[[noreturn]] void report(const Parser& p, const std::string& message) {
   const std::size_t colon = message.find(": ");
   if (colon == std::string::npos) p.fail("", message);
   std::string key = message.substr(0, colon), reason = message.substr(colon + 2);
@@ -727,7 +842,18 @@ YAML::Node load_document(const Parser& p, const std::string& text) {
 
 /// Model::build's checks (masses > 0, ranges of l and s, ramps in order, ...) and the
 /// controller's (controlled coordinates actuated, gains, u_max), with the scene's keys and lines.
+/// A spatial scene: spatial::Model::build's (what the spatial model does not run yet among them).
 void check_builds(const Parser& p, const Scene& scene) {
+  if (scene.system.model == ModelKind::Spatial) {
+    try {
+      spatial::Model::build(scene.system);
+    } catch (const std::invalid_argument& e) {
+      report(p, e.what());
+    } catch (const ModelError& e) {
+      report(p, e.what());
+    }
+    return;
+  }
   try {
     const Model m = Model::build(scene.system);
     if (scene.control) {
@@ -738,7 +864,7 @@ void check_builds(const Parser& p, const Scene& scene) {
       }
     }
   } catch (const ModelError& e) {
-    report(p, e);
+    report(p, e.what());
   }
 }
 
@@ -757,8 +883,9 @@ Scene parse_scene(const std::string& text, const std::string& name) {
   Parser p(name);
   const YAML::Node root = load_document(p, text);
   std::vector<SceneError> errors;
-  const Map top(p, root, "", {"name", "environment", "platform", "base", "units", "control", "simulation", "output"},
-                {}, &errors);
+  const Map top(p, root, "",
+                {"name", "model", "environment", "platform", "base", "units", "control", "simulation", "output"}, {},
+                &errors);
   Scene scene;
   scene.path = name;
   scene.text = text;
@@ -776,27 +903,33 @@ Scene parse_scene(const std::string& text, const std::string& name) {
     }
   };
   section("name", {}, [&] { d.name = read_name(p, top); });
-  section("environment", {}, [&] { d.env = read_environment(p, top.find("environment")); });
-  section("platform", {}, [&] {
-    if (const YAML::Node* n = top.find("platform")) d.platform = read_platform(p, *n);
+  section("model", {}, [&] {
+    d.model = top.choice<ModelKind>("model", ModelKind::Planar, {{"planar", ModelKind::Planar}, {"spatial", ModelKind::Spatial}});
   });
-  section("units", {}, [&] {
-    if (const YAML::Node* n = top.find("units")) d.units = read_units(p, *n);
+  const bool spatial = d.model == ModelKind::Spatial;   // the sections' keys depend on it
+  section("environment", {"model"}, [&] { d.env = read_environment(p, top.find("environment")); });
+  section("platform", {"model"}, [&] {
+    if (const YAML::Node* n = top.find("platform")) d.platform = read_platform(p, *n, spatial);
+  });
+  section("units", {"model"}, [&] {
+    if (const YAML::Node* n = top.find("units")) d.units = read_units(p, *n, spatial);
   });
   section("base", {"environment", "units"}, [&] {
     const YAML::Node* n = top.find("base");
     if (!n) return;
-    if (d.env.type != EnvType::Orbit) {
-      p.fail("base", "only in orbit scenes (a ground scene's first joint is fixed at the origin)");
+    if (d.env.type == EnvType::Ground) {
+      p.fail("base", "only in orbit and free scenes (a ground scene's first joint is fixed at the origin)");
     }
     d.base = read_base(p, *n);
     // the base carries unit 1; Model::build ignores a base without units
     if (d.units.empty()) p.fail("base", "needs a unit to carry (units is empty)");
   });
-  section("simulation", {}, [&] { scene.simulation = read_simulation(p, top.find("simulation"), d); });
+  section("simulation", {"model"}, [&] { scene.simulation = read_simulation(p, top.find("simulation"), d); });
   section("output", {}, [&] { scene.output = read_output(p, top.find("output")); });
   section("control", {"environment", "platform", "units"}, [&] {
-    if (const YAML::Node* n = top.find("control")) scene.control = read_control(p, *n, d);
+    const YAML::Node* n = top.find("control");
+    if (n && spatial) p.fail("control", "the controller works on the planar model only so far (model: planar)");
+    if (n) scene.control = read_control(p, *n, d);
   });
   if (!errors.empty()) {   // the earliest line first; an error without a line after those with one
     const auto order = [](const SceneError& e) { return e.line > 0 ? e.line : std::numeric_limits<int>::max(); };
