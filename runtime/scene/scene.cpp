@@ -874,13 +874,13 @@ SceneError::SceneError(std::string f, std::string k, int l, std::string r)
     : std::runtime_error(error_text(f, k, l, r)), file(std::move(f)), key(std::move(k)), reason(std::move(r)),
       line(l) {}
 
+namespace {
+
 /// The scene's sections are read one by one, and of their errors the one on the earliest line
 /// is reported: a scene's errors in file order.  A section that needs another is read only when
 /// that one was read without error (base and control need the environment, control the
-/// platform and the units): its errors could be the other's echo.  Model::build's and the
-/// controller's checks come after, on a scene whose every section was read.
-Scene parse_scene(const std::string& text, const std::string& name) {
-  Parser p(name);
+/// platform and the units, every system section the model): its errors could be the other's echo.
+Scene read_sections(Parser& p, const std::string& text, const std::string& name) {
   const YAML::Node root = load_document(p, text);
   std::vector<SceneError> errors;
   const Map top(p, root, "",
@@ -936,8 +936,35 @@ Scene parse_scene(const std::string& text, const std::string& name) {
     throw *std::min_element(errors.begin(), errors.end(),
                             [&](const SceneError& a, const SceneError& b) { return order(a) < order(b); });
   }
+  return scene;
+}
+
+}  // namespace
+
+/// Model::build's and the controller's checks come after, on a scene whose every section was read.
+Scene parse_scene(const std::string& text, const std::string& name) {
+  Parser p(name);
+  Scene scene = read_sections(p, text, name);
   check_builds(p, scene);
   return scene;
+}
+
+Scene read_scene(const std::string& text, const std::string& name) {
+  Parser p(name);
+  return read_sections(p, text, name);
+}
+
+std::vector<std::string> spatial_scene_keys() {
+  std::vector<std::string> keys;
+  const auto add = [&](const std::string& level, const std::vector<std::string>& names) {
+    for (const std::string& k : names) keys.push_back(level + k);
+  };
+  add("platform.", kSpatialPlatformKeys);
+  add("units[k].", kSpatialUnitKeys);
+  add("units[k].joint.", kSpatialJointKeys);
+  add("units[k].slewing.", kSpatialSegmentKeys);
+  add("units[k].deployable.", kSpatialSegmentKeys);
+  return keys;
 }
 
 Scene load_scene(const std::string& path) {

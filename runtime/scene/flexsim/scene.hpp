@@ -40,6 +40,15 @@ Scene load_scene(const std::string& path);
 /// The same from text (`name` stands for the file in messages).
 Scene parse_scene(const std::string& text, const std::string& name = "<string>");
 
+/// The scene as written, without the model's and the controller's checks (parse_scene's last
+/// step): every file-level rule holds, but its SystemDesc may be one that no model builds yet (a
+/// flexible spatial unit).  For tools that look at what a scene says, and the parser's tests.
+Scene read_scene(const std::string& text, const std::string& name = "<string>");
+
+/// The keys only spatial scenes take (`model: spatial`), as paths with `units[k]` for every unit:
+/// a planar scene refuses each by name.  docs/scenes.md's spatial table is checked against it.
+std::vector<std::string> spatial_scene_keys();
+
 /// The first of `words` closest to `word` (an insertion, deletion, substitution or swap of two
 /// neighbours each count 1), if one is within 2; "" otherwise: the "did you mean" of the scene's
 /// keys and words, and of the command line's options and integrator names.
