@@ -6,6 +6,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -388,6 +389,284 @@ TEST(SceneGood, PlanarScenesGiveTheSystemTheyGaveBeforeTheSpatialKeys) {
   const fs::path golden = kScenes / "planar_systems.txt";
   if (std::getenv("FLEXSIM_WRITE_PLANAR_SYSTEMS")) std::ofstream(golden, std::ios::binary) << all;
   EXPECT_EQ(all, read_text(golden));
+}
+
+// ---- spatial scenes ---------------------------------------------------------------------------
+
+namespace {
+
+/// Every spatial key with a value of its own (read_scene: flexible bodies no model builds yet).
+const char* kEverySpatialKey = R"(model: spatial
+environment: {type: free}
+platform:
+  mass: 1000
+  length: 10
+  EI: 1e6
+  EI_w: 2e6
+  modes: 2
+  modes_w: 1
+  deflection_w: {initial: [0.25], rate: [0.5]}
+  modal_damping_w: [3]
+  roll: {initial_deg: 2, mode: locked}
+  yaw: {initial_deg: -3, mode: actuated, torque: 7}
+  hub: {mass: 40, inertia: [11, 12, 13]}
+base: {s: {initial: 1}}
+units:
+  - joint: {axis: [0, 3, 4]}
+    slewing: {mass: 20, length: 2, EI: 1e4, EI_w: 3e4, GJ: 5e3, torsional_inertia: 0.125}
+    deployable: {mass: 10, length: 1.5, EI: 2e4, EI_w: 4e4, GJ: 6e3, torsional_inertia: 0.0625}
+    length: {initial: 3}
+    modes: 1
+    modes_w: 2
+    torsion_modes: 1
+    deflection_w: {initial: [0.01, 0.02], rate: [0.03, 0.04]}
+    twist: {initial: [0.05], rate: [0.06]}
+    modal_damping_w: [0.7, 0.8]
+    payload: {mass: 4, inertia: [0.5, 0.75, 1.5]}
+  - joint: {axis: y}
+    slewing: {mass: 20, length: 2, EI: 1e4}
+    payload: {mass: 4, inertia: 2.5}
+)";
+
+struct Field {
+  const char* key;                       ///< the scene key
+  double expected;                       ///< its value in SystemDesc (SI, radians)
+  double (*get)(const SystemDesc&);      ///< the field
+};
+
+const PlatformDesc& platform(const SystemDesc& d) { return *d.platform; }
+const UnitDesc& unit(const SystemDesc& d, int k) { return d.units[k]; }
+
+const Field kSpatialFields[] = {
+    {"model", 1, [](const SystemDesc& d) { return double(d.model); }},
+    {"environment.type", double(EnvType::Free), [](const SystemDesc& d) { return double(d.env.type); }},
+    {"environment.gravity (default)", double(GravityModel::None), [](const SystemDesc& d) { return double(d.env.gravity); }},
+    {"platform.EI_w", 2e6, [](const SystemDesc& d) { return platform(d).EI_w; }},
+    {"platform.modes_w", 1, [](const SystemDesc& d) { return double(platform(d).modes_w); }},
+    {"platform.deflection_w.initial", 0.25, [](const SystemDesc& d) { return platform(d).deflection_w.at(0); }},
+    {"platform.deflection_w.rate", 0.5, [](const SystemDesc& d) { return platform(d).deflection_w_rate.at(0); }},
+    {"platform.modal_damping_w", 3, [](const SystemDesc& d) { return platform(d).modal_damping_w.at(0); }},
+    {"platform.roll.initial_deg", 2 * kDeg, [](const SystemDesc& d) { return platform(d).roll.initial; }},
+    {"platform.roll.mode", double(CoordMode::Locked), [](const SystemDesc& d) { return double(platform(d).roll.mode); }},
+    {"platform.yaw.initial_deg", -3 * kDeg, [](const SystemDesc& d) { return platform(d).yaw.initial; }},
+    {"platform.yaw.torque", 7, [](const SystemDesc& d) { return platform(d).yaw.force; }},
+    {"platform.hub.mass", 40, [](const SystemDesc& d) { return platform(d).hub.mass; }},
+    {"platform.hub.inertia[0]", 11, [](const SystemDesc& d) { return platform(d).hub.inertia[0]; }},
+    {"platform.hub.inertia[1]", 12, [](const SystemDesc& d) { return platform(d).hub.inertia[1]; }},
+    {"platform.hub.inertia[2]", 13, [](const SystemDesc& d) { return platform(d).hub.inertia[2]; }},
+    {"units[0].joint.axis[0]", 0, [](const SystemDesc& d) { return unit(d, 0).joint.axis[0]; }},
+    {"units[0].joint.axis[1] (normalised)", 0.6, [](const SystemDesc& d) { return unit(d, 0).joint.axis[1]; }},
+    {"units[0].joint.axis[2] (normalised)", 0.8, [](const SystemDesc& d) { return unit(d, 0).joint.axis[2]; }},
+    {"units[0].slewing.EI_w", 3e4, [](const SystemDesc& d) { return unit(d, 0).slewing_w.EI_w; }},
+    {"units[0].slewing.GJ", 5e3, [](const SystemDesc& d) { return unit(d, 0).slewing_w.GJ; }},
+    {"units[0].slewing.torsional_inertia", 0.125, [](const SystemDesc& d) { return unit(d, 0).slewing_w.torsional_inertia; }},
+    {"units[0].deployable.EI_w", 4e4, [](const SystemDesc& d) { return unit(d, 0).deployable_w.EI_w; }},
+    {"units[0].deployable.GJ", 6e3, [](const SystemDesc& d) { return unit(d, 0).deployable_w.GJ; }},
+    {"units[0].deployable.torsional_inertia", 0.0625, [](const SystemDesc& d) { return unit(d, 0).deployable_w.torsional_inertia; }},
+    {"units[0].modes_w", 2, [](const SystemDesc& d) { return double(unit(d, 0).modes_w); }},
+    {"units[0].torsion_modes", 1, [](const SystemDesc& d) { return double(unit(d, 0).torsion_modes); }},
+    {"units[0].deflection_w.initial[1]", 0.02, [](const SystemDesc& d) { return unit(d, 0).deflection_w.at(1); }},
+    {"units[0].deflection_w.rate[1]", 0.04, [](const SystemDesc& d) { return unit(d, 0).deflection_w_rate.at(1); }},
+    {"units[0].twist.initial", 0.05, [](const SystemDesc& d) { return unit(d, 0).twist.at(0); }},
+    {"units[0].twist.rate", 0.06, [](const SystemDesc& d) { return unit(d, 0).twist_rate.at(0); }},
+    {"units[0].modal_damping_w[1]", 0.8, [](const SystemDesc& d) { return unit(d, 0).modal_damping_w.at(1); }},
+    {"units[0].payload.inertia[0]", 0.5, [](const SystemDesc& d) { return unit(d, 0).payload->inertia_x; }},
+    {"units[0].payload.inertia[1]", 0.75, [](const SystemDesc& d) { return unit(d, 0).payload->inertia_y; }},
+    {"units[0].payload.inertia[2]", 1.5, [](const SystemDesc& d) { return unit(d, 0).payload->inertia; }},
+    // defaults
+    {"platform.pitch.mode (default)", double(CoordMode::Free), [](const SystemDesc& d) { return double(platform(d).pitch.mode); }},
+    {"units[1].joint.axis[1] (y)", 1, [](const SystemDesc& d) { return unit(d, 1).joint.axis[1]; }},
+    {"units[1].modes_w (default: modes)", 0, [](const SystemDesc& d) { return double(unit(d, 1).modes_w); }},
+    {"units[1].torsion_modes (default)", 0, [](const SystemDesc& d) { return double(unit(d, 1).torsion_modes); }},
+    {"units[1].slewing.EI_w (default: EI)", 1e4, [](const SystemDesc& d) { return unit(d, 1).slewing_w.EI_w; }},
+    {"units[1].payload.inertia: J_x = the number", 2.5, [](const SystemDesc& d) { return unit(d, 1).payload->inertia_x; }},
+    {"units[1].payload.inertia: J_y = the number", 2.5, [](const SystemDesc& d) { return unit(d, 1).payload->inertia_y; }},
+    {"units[1].payload.inertia: J_z = the number", 2.5, [](const SystemDesc& d) { return unit(d, 1).payload->inertia; }},
+};
+
+/// The scene key path of a spatial_scene_keys() entry for unit 0.
+std::string unit0(std::string key) {
+  const std::size_t at = key.find("units[k]");
+  if (at != std::string::npos) key.replace(at, 8, "units[0]");
+  return key;
+}
+
+/// A scene whose `key` (a spatial_scene_keys() path, unit 0) holds `value`, the rest planar.
+std::string planar_scene_with(const std::string& key, const std::string& value) {
+  const std::string leaf = key.substr(key.rfind('.') + 1);
+  std::string unit = "  - slewing: {mass: 20, length: 2, EI: 1e4}\n";
+  std::string platform = "platform: {mass: 1000, length: 10, EI: 1e6, modes: 0}\n";
+  if (key.rfind("platform.", 0) == 0) platform = "platform: {mass: 1000, length: 10, EI: 1e6, modes: 0, " + leaf + ": " + value + "}\n";
+  if (key == "units[0]." + leaf) unit += "    " + leaf + ": " + value + "\n";
+  if (key == "units[0].joint." + leaf) unit += "    joint: {" + leaf + ": " + value + "}\n";
+  if (key == "units[0].slewing." + leaf) unit = "  - slewing: {mass: 20, length: 2, EI: 1e4, " + leaf + ": " + value + "}\n";
+  if (key == "units[0].deployable." + leaf) {
+    unit += "    deployable: {mass: 10, length: 1.5, EI: 1e4, " + leaf + ": " + value + "}\n    length: {initial: 3}\n";
+  }
+  return platform + "units:\n" + unit;
+}
+
+}  // namespace
+
+TEST(SceneSpatial, EveryKeyGoesToItsField) {
+  const SystemDesc d = read_scene(kEverySpatialKey).system;
+  ASSERT_TRUE(d.platform.has_value());
+  ASSERT_EQ(d.units.size(), 2u);
+  for (const Field& f : kSpatialFields) {
+    SCOPED_TRACE(f.key);
+    EXPECT_NEAR(f.get(d), f.expected, 1e-15 * std::abs(f.expected));
+  }
+  // the planar keys beside them, as a planar scene reads them
+  EXPECT_DOUBLE_EQ(d.platform->beam.EI, 1e6);
+  EXPECT_EQ(d.platform->modes, 2);
+  EXPECT_DOUBLE_EQ(d.base.s.initial, 1);
+  // and the model's checks refuse what it cannot build yet, at its key and line
+  const SceneError e = error_of(kEverySpatialKey, "all.yaml");
+  EXPECT_EQ(e.key, "units[0].modes");
+  EXPECT_EQ(e.line, 21);
+}
+
+TEST(SceneSpatial, DefaultsOfASpatialScene) {
+  const SystemDesc d = parse_scene(
+      "model: spatial\nenvironment: {type: free}\nplatform: {mass: 1000, length: 10, EI: 1e6, modes: 0, hub: {inertia: [1, 0, 0]}}\n"
+      "units:\n  - slewing: {mass: 20, length: 2, EI: 1e4}\n").system;
+  EXPECT_EQ(d.platform->roll.mode, CoordMode::Free);   // roll and yaw free, as pitch
+  EXPECT_EQ(d.platform->yaw.mode, CoordMode::Free);
+  EXPECT_EQ(d.platform->pitch.mode, CoordMode::Free);
+  EXPECT_DOUBLE_EQ(d.platform->EI_w, 1e6);              // EI_w = EI
+  EXPECT_DOUBLE_EQ(d.platform->hub.mass, 0);
+  EXPECT_EQ(d.base.s.mode, CoordMode::Locked);
+  EXPECT_EQ(d.units[0].joint.axis, (std::array<double, 3>{0, 0, 1}));   // z
+  EXPECT_DOUBLE_EQ(d.units[0].slewing_w.EI_w, 1e4);
+  EXPECT_EQ(d.env.gravity, GravityModel::None);
+  const SystemDesc w = read_scene(
+      "model: spatial\nenvironment: {type: ground}\nunits:\n  - slewing: {mass: 20, length: 2, EI: 1e4}\n    modes: 3\n").system;
+  EXPECT_EQ(w.units[0].modes_w, 3);                      // modes_w = modes
+  const SystemDesc x = read_scene(
+      "model: spatial\nenvironment: {type: ground}\nunits:\n  - slewing: {mass: 20, length: 2, EI: 1e4}\n"
+      "    joint: {axis: x}\n  - slewing: {mass: 20, length: 2, EI: 1e4}\n    joint: {axis: [0, 0, -1e300]}\n").system;
+  EXPECT_EQ(x.units[0].joint.axis, (std::array<double, 3>{1, 0, 0}));
+  EXPECT_EQ(x.units[1].joint.axis, (std::array<double, 3>{0, 0, -1}));   // normalised without overflow
+}
+
+// A planar scene's spatial fields stay at SystemDesc's defaults (roll and yaw locked at 0, no
+// hub, axis z, nothing of w or twist), so the planar model sees what it saw before them.
+TEST(SceneSpatial, SpatialFieldsOfAPlanarSceneStayAtTheirDefaults) {
+  const UnitDesc u0{};
+  const PlatformDesc p0{};
+  for (const fs::path& f : planar_scene_files()) {
+    SCOPED_TRACE(f.string());
+    const SystemDesc d = load_scene(f.string()).system;
+    EXPECT_EQ(d.model, ModelKind::Planar);
+    if (d.platform) {
+      EXPECT_EQ(d.platform->EI_w, p0.EI_w);
+      EXPECT_EQ(d.platform->modes_w, p0.modes_w);
+      EXPECT_TRUE(d.platform->deflection_w.empty() && d.platform->deflection_w_rate.empty() &&
+                  d.platform->modal_damping_w.empty());
+    }
+    for (const UnitDesc& u : d.units) {
+      EXPECT_EQ(u.modes_w, u0.modes_w);
+      EXPECT_EQ(u.torsion_modes, u0.torsion_modes);
+      for (const SegmentW* s : {&u.slewing_w, &u.deployable_w}) {
+        EXPECT_EQ(s->EI_w, 0);
+        EXPECT_EQ(s->GJ, 0);
+        EXPECT_EQ(s->torsional_inertia, 0);
+      }
+      EXPECT_TRUE(u.deflection_w.empty() && u.deflection_w_rate.empty() && u.twist.empty() && u.twist_rate.empty() &&
+                  u.modal_damping_w.empty());
+    }
+  }
+}
+
+TEST(SceneSpatial, EverySpatialKeyIsRefusedInAPlanarSceneByName) {
+  const std::vector<std::string> keys = spatial_scene_keys();
+  EXPECT_EQ(keys.size(), 19u);
+  for (const std::string& k : keys) {
+    const std::string key = unit0(k);
+    SCOPED_TRACE(key);
+    const std::string leaf = key.substr(key.rfind('.') + 1);
+    const std::string value = leaf == "hub" || leaf == "roll" || leaf == "yaw" || leaf == "deflection_w" || leaf == "twist"
+                                  ? "{}"
+                                  : leaf == "modal_damping_w" ? "[]" : leaf == "axis" ? "z" : leaf == "torsion_modes" ? "0" : "1";
+    const std::string text = planar_scene_with(key, value);
+    const SceneError e = error_of(text);
+    EXPECT_EQ(e.key, key) << e.what() << "\n" << text;
+    EXPECT_EQ(e.reason, "only in spatial scenes (model: spatial)");
+    EXPECT_NO_THROW(read_scene("model: spatial\n" + text)) << text;   // and read in a spatial one
+  }
+}
+
+TEST(SceneSpatial, PeersChainIsIssue25sState) {
+  const SystemDesc d = load_scene((fs::path(FLEXSIM_SOURCE_DIR) / "scenes" / "spatial" / "peers_chain_10.yaml").string()).system;
+  ASSERT_EQ(d.units.size(), 10u);
+  EXPECT_EQ(d.env.type, EnvType::Ground);
+  EXPECT_EQ(d.env.gravity, GravityModel::None);
+  for (int k = 1; k <= 10; ++k) {
+    SCOPED_TRACE(k);
+    const UnitDesc& u = d.units[k - 1];
+    EXPECT_EQ(u.joint.axis, (k % 2 ? std::array<double, 3>{0, 0, 1} : std::array<double, 3>{0, 1, 0}));
+    EXPECT_EQ(u.slewing.m, 200);
+    EXPECT_EQ(u.slewing.L, 7.5);
+    EXPECT_FALSE(u.payload.has_value());
+    EXPECT_TRUE(u.joint.rigid && u.joint.mass == 0 && u.joint.rotor_inertia == 0);
+    EXPECT_EQ(u.alpha.mode, CoordMode::Actuated);
+    EXPECT_NEAR(u.alpha.initial, 0.1 * std::sin(k), 1e-16);   // degrees to radians: a few ulp
+    EXPECT_NEAR(u.alpha.rate, 0.2 * std::cos(k), 1e-16);
+    EXPECT_EQ(u.alpha.force, 10 * std::sin(2 * k));
+  }
+}
+
+// Every scene file of the source tree loads (scenes/ and its folders: stress/, spatial/).
+TEST(SceneFiles, EveryFileUnderScenesLoads) {
+  int spatial = 0, n = 0;
+  for (const fs::directory_entry& e : fs::recursive_directory_iterator(fs::path(FLEXSIM_SOURCE_DIR) / "scenes")) {
+    if (e.path().extension() != ".yaml" || e.path().filename() == "arm_1000.yaml") continue;   // arm_100 stands for it
+    SCOPED_TRACE(e.path().string());
+    try {
+      spatial += load_scene(e.path().string()).system.model == ModelKind::Spatial;
+      ++n;
+    } catch (const SceneError& error) {
+      ADD_FAILURE() << error.what();
+    }
+  }
+  EXPECT_GE(n, 26);
+  EXPECT_GE(spatial, 4);
+}
+
+// docs/scenes.md's table of the spatial keys names exactly spatial_scene_keys().
+TEST(SceneSpatial, DocsTableNamesTheParsersSpatialKeys) {
+  std::vector<std::string> documented;
+  bool in_section = false;
+  for (std::istringstream lines(read_text(fs::path(FLEXSIM_SOURCE_DIR) / "docs" / "scenes.md")); !lines.eof();) {
+    std::string line;
+    std::getline(lines, line);
+    if (line.rfind("## ", 0) == 0) in_section = line == "## Spatial scenes";
+    if (!in_section || line.rfind("| `", 0) != 0) continue;
+    const std::size_t end = line.find('`', 3);
+    const std::string key = line.substr(3, end - 3);
+    if (key.find('.') != std::string::npos) documented.push_back(key);
+  }
+  std::vector<std::string> keys = spatial_scene_keys();
+  std::sort(keys.begin(), keys.end());
+  std::sort(documented.begin(), documented.end());
+  EXPECT_EQ(documented, keys);
+}
+
+// The spatial examples of README.md ("A scene") and docs/scenes.md ("Spatial scenes") load.
+TEST(SceneSpatial, TheDocsExamplesLoad) {
+  int n = 0;
+  for (const char* doc : {"README.md", "docs/scenes.md"}) {
+    const std::string text = read_text(fs::path(FLEXSIM_SOURCE_DIR) / doc);
+    for (std::size_t at = text.find("```yaml\n"); at != std::string::npos; at = text.find("```yaml\n", at + 1)) {
+      const std::size_t begin = at + 8, end = text.find("```", begin);
+      const std::string block = text.substr(begin, end - begin);
+      if (block.rfind("model: spatial", 0) != 0) continue;
+      SCOPED_TRACE(std::string(doc) + "\n" + block);
+      EXPECT_NO_THROW(parse_scene(block, doc));
+      ++n;
+    }
+  }
+  EXPECT_EQ(n, 2);
 }
 
 // ---- messages ---------------------------------------------------------------------------------
