@@ -81,6 +81,13 @@ TEST(SpatialModelTest, RefusesWhatItCannotRepresentNamingTheKey) {
       {"environment.gravity", [](SystemDesc& d) { d.env.gravity = GravityModel::Uniform; }},
       {"platform", [](SystemDesc& d) { d.platform.reset(); }},
       {"units[0].payload.mass", [](SystemDesc& d) { d.units[0].payload = Payload{-1, 0}; }},
+      {"units[1].modes_w", [](SystemDesc& d) { d.units[1].modes_w = 1; }},
+      {"units[0].torsion_modes", [](SystemDesc& d) { d.units[0].torsion_modes = 1; }},
+      {"units[1].deflection", [](SystemDesc& d) { d.units[1].deflection = {0.1}; }},
+      {"units[1].twist", [](SystemDesc& d) { d.units[1].twist_rate = {0.1}; }},
+      {"units[0].modal_damping_w", [](SystemDesc& d) { d.units[0].modal_damping_w = {1}; }},
+      {"platform.modes_w", [](SystemDesc& d) { d.platform->modes_w = 1; }},
+      {"platform.deflection_w", [](SystemDesc& d) { d.platform->deflection_w = {0.1}; }},
   };
   for (const auto& [key, change] : cases) {
     SystemDesc d = free_scene();
@@ -105,6 +112,13 @@ TEST(SpatialModelTest, PlanarModelRefusesTheSpatialAdditions) {
       {"environment.type", [](SystemDesc& d) { d.env.type = EnvType::Free; }},
       {"units[0].joint.axis", [](SystemDesc& d) { d.units[0].joint.axis = {0, 1, 0}; }},
       {"units[0].joint.axis", [](SystemDesc& d) { d.units[0].joint.axis = {0, 0, -1}; }},
+      {"units[0].modes_w", [](SystemDesc& d) { d.units[0].modes_w = 1; }},
+      {"units[0].torsion_modes", [](SystemDesc& d) { d.units[0].torsion_modes = 1; }},
+      {"units[0].slewing", [](SystemDesc& d) { d.units[0].slewing_w.EI_w = 1e6; }},
+      {"units[0].deployable", [](SystemDesc& d) { d.units[0].deployable_w.GJ = 1e3; }},
+      {"units[0].deflection_w", [](SystemDesc& d) { d.units[0].deflection_w_rate = {0}; }},
+      {"units[0].twist", [](SystemDesc& d) { d.units[0].twist = {0}; }},
+      {"units[0].modal_damping_w", [](SystemDesc& d) { d.units[0].modal_damping_w = {0}; }},
   };
   for (const auto& [key, change] : cases) {
     SystemDesc d = g;
@@ -124,8 +138,13 @@ TEST(SpatialModelTest, PlanarModelRefusesTheSpatialAdditions) {
   o.units = {rod()};
   o.platform->hub = Hub{};
   EXPECT_NO_THROW(flexsim::Model::build(o));
-  for (const std::string key : {"platform.hub", "platform.roll", "platform.yaw"}) {
+  for (const std::string key : {"platform.hub", "platform.roll", "platform.yaw", "platform.EI_w", "platform.modes_w",
+                                "platform.deflection_w", "platform.modal_damping_w"}) {
     SystemDesc d = o;
+    if (key == "platform.EI_w") d.platform->EI_w = 1e9;
+    if (key == "platform.modes_w") d.platform->modes_w = 1;
+    if (key == "platform.deflection_w") d.platform->deflection_w = {0};
+    if (key == "platform.modal_damping_w") d.platform->modal_damping_w = {0};
     if (key == "platform.hub") d.platform->hub.mass = 10;
     if (key == "platform.roll") d.platform->roll.mode = CoordMode::Free;
     if (key == "platform.yaw") d.platform->yaw.initial = 0.1;

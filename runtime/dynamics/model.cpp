@@ -494,10 +494,25 @@ void refuse_spatial(const SystemDesc& d) {
   if (d.model == ModelKind::Spatial) fail("model", "a spatial system is built by flexsim::spatial::Model");
   if (d.env.type == EnvType::Free) fail("environment.type", "free scenes need model: spatial");
   for (std::size_t k = 0; k < d.units.size(); ++k) {
-    const auto& a = d.units[k].joint.axis;
-    if (a[0] != 0 || a[1] != 0 || !(a[2] > 0)) fail("units[" + std::to_string(k) + "].joint.axis", "the planar model turns about z only");
+    const UnitDesc& u = d.units[k];
+    const std::string unit = "units[" + std::to_string(k) + "]";
+    const auto& a = u.joint.axis;
+    if (a[0] != 0 || a[1] != 0 || !(a[2] > 0)) fail(unit + ".joint.axis", "the planar model turns about z only");
+    if (u.modes_w != 0) fail(unit + ".modes_w", "needs model: spatial");
+    if (u.torsion_modes != 0) fail(unit + ".torsion_modes", "needs model: spatial");
+    for (const auto& [w, key] : {std::pair{&u.slewing_w, ".slewing"}, std::pair{&u.deployable_w, ".deployable"}}) {
+      if (w->EI_w != 0 || w->GJ != 0 || w->torsional_inertia != 0) fail(unit + key, "EI_w, GJ, torsional_inertia need model: spatial");
+    }
+    if (!u.deflection_w.empty() || !u.deflection_w_rate.empty()) fail(unit + ".deflection_w", "needs model: spatial");
+    if (!u.twist.empty() || !u.twist_rate.empty()) fail(unit + ".twist", "needs model: spatial");
+    if (!u.modal_damping_w.empty()) fail(unit + ".modal_damping_w", "needs model: spatial");
   }
   if (!d.platform) return;
+  const PlatformDesc& p = *d.platform;
+  if (p.EI_w != 0) fail("platform.EI_w", "needs model: spatial");
+  if (p.modes_w != 0) fail("platform.modes_w", "needs model: spatial");
+  if (!p.deflection_w.empty() || !p.deflection_w_rate.empty()) fail("platform.deflection_w", "needs model: spatial");
+  if (!p.modal_damping_w.empty()) fail("platform.modal_damping_w", "needs model: spatial");
   const Hub& h = d.platform->hub;
   if (h.mass != 0 || h.inertia[0] != 0 || h.inertia[1] != 0 || h.inertia[2] != 0) fail("platform.hub", "needs model: spatial");
   for (const auto& [c, key] : {std::pair{&d.platform->roll, "platform.roll"}, std::pair{&d.platform->yaw, "platform.yaw"}}) {
