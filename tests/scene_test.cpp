@@ -968,8 +968,11 @@ void parse_anything(const std::string& text) {
 }  // namespace
 
 TEST(SceneRobustness, TruncationsOfGoodScenes) {
-  const std::vector<fs::path> files = yaml_files(kScenes / "good");
+  std::vector<fs::path> files = yaml_files(kScenes / "good");
   ASSERT_GE(files.size(), 4u);   // as EveryGoodSceneBuilds: an empty folder would pass, nothing parsed
+  for (const char* spatial : {"free_arm_3.yaml", "ground_arm_gravity.yaml"}) {   // and the spatial model's checks
+    files.push_back(fs::path(FLEXSIM_SOURCE_DIR) / "scenes" / "spatial" / spatial);
+  }
   for (const fs::path& f : files) {
     const std::string text = read_text(f);
     for (std::size_t n = 0; n <= text.size(); ++n) parse_anything(text.substr(0, n));
@@ -979,10 +982,11 @@ TEST(SceneRobustness, TruncationsOfGoodScenes) {
 TEST(SceneRobustness, MutationsAndGarbage) {
   std::mt19937 rng(20240601);
   const std::string alphabet = "{}[]:,-#&*!|>'\"%@`?~. \n\t0123456789eE+-.abcdefghijklmnopqrstuvwxyz_";
-  const std::string base = read_text(kScenes / "good" / "maneuver.yaml");
+  const std::string planar = read_text(kScenes / "good" / "maneuver.yaml");
+  const std::string spatial = read_text(fs::path(FLEXSIM_SOURCE_DIR) / "scenes" / "spatial" / "free_arm_3.yaml");
   auto pick = [&](std::size_t n) { return std::uniform_int_distribution<std::size_t>(0, n - 1)(rng); };
-  for (int trial = 0; trial < 3000; ++trial) {
-    std::string text = base;
+  for (int trial = 0; trial < 4000; ++trial) {
+    std::string text = trial % 4 == 3 ? spatial : planar;
     const int edits = 1 + static_cast<int>(pick(8));
     for (int k = 0; k < edits; ++k) {
       const std::size_t at = pick(text.size() + 1);
