@@ -279,7 +279,7 @@ if(FLEXSIM_BUILD_PEERS)
     endif()
   endforeach()
   set_target_properties(mujoco::mujoco PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_flexsim_mj_inc_ok}")
-  add_executable(flexsim_bench_peers bench/peers_bench.cpp bench/chains.cpp)
+  add_executable(flexsim_bench_peers bench/peers_bench.cpp bench/chains.cpp bench/mjcf.cpp)
   target_link_libraries(flexsim_bench_peers PRIVATE flexsim_dynamics mujoco::mujoco ${Simbody_LIBRARIES})
   # Debian builds Simbody without NDEBUG, and the layout of SimTK::CacheEntryInfo (inline in
   # StateImpl.h) depends on it: a client compiled with -DNDEBUG corrupts the State.  So this

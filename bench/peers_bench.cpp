@@ -41,6 +41,8 @@
 #include "flexsim/model.hpp"
 #include "flexsim/workspace.hpp"
 #include "chains.hpp"
+#include "mjcf.hpp"
+#include "timing.hpp"
 
 namespace {
 
@@ -125,59 +127,15 @@ struct FlexsimChain {
 };
 
 // ---- MuJoCo ------------------------------------------------------------------------------------
-// MuJoCo's XML parser (tinyxml2) refuses elements nested deeper than 100, and a chain is nested
-// N deep, so the MJCF is split into files of kBodiesPerFile nested bodies, each <include>-ing the
-// next inside its innermost body (every file is parsed on its own; the include is expanded in
-// place, so the compiled model is the same as from one file -- checked for N <= 50).
-constexpr int kBodiesPerFile = 50;
-
-std::string mjcf_bodies(int first, int last, int n, int per_file) {
+/// Body k's opening element: frame at joint k, rod along the body's x axis.
+std::string mjcf_body(int k) {
   std::ostringstream x;
   x.precision(17);
-  for (int k = first; k < last; ++k) {
-    // body frame at joint k; rod along the body's x axis
-    x << "<body name=\"rod" << k << "\" pos=\"" << (k == 0 ? 0.0 : kLength) << " 0 0\">"
-      << "<joint name=\"j" << k << "\" type=\"hinge\" axis=\"0 0 1\" pos=\"0 0 0\" damping=\"0\" armature=\"0\"/>"
-      << "<inertial pos=\"" << kLength / 2 << " 0 0\" mass=\"" << kMass << "\" diaginertia=\"" << kIaxial << " "
-      << kIcm << " " << kIcm << "\"/>\n";
-  }
-  if (last < n) x << "<include file=\"chain_" << last / per_file << ".xml\"/>\n";
-  for (int k = first; k < last; ++k) x << "</body>";
-  x << "\n";
+  x << "<body name=\"rod" << k << "\" pos=\"" << (k == 0 ? 0.0 : kLength) << " 0 0\">"
+    << "<joint name=\"j" << k << "\" type=\"hinge\" axis=\"0 0 1\" pos=\"0 0 0\" damping=\"0\" armature=\"0\"/>"
+    << "<inertial pos=\"" << kLength / 2 << " 0 0\" mass=\"" << kMass << "\" diaginertia=\"" << kIaxial << " "
+    << kIcm << " " << kIcm << "\"/>";
   return x.str();
-}
-
-/// (file name, contents); the first one is the model.
-std::vector<std::pair<std::string, std::string>> mjcf(int n, int per_file) {
-  std::vector<std::pair<std::string, std::string>> files;
-  const int first_last = std::min(n, per_file);
-  files.emplace_back("chain_0.xml", "<mujoco model=\"peers_chain\">\n"
-                                    "  <compiler angle=\"radian\" inertiafromgeom=\"false\"/>\n"
-                                    "  <option gravity=\"0 0 0\" timestep=\"0.001\"/>\n"
-                                    "  <worldbody>\n" +
-                                        mjcf_bodies(0, first_last, n, per_file) + "  </worldbody>\n</mujoco>\n");
-  for (int first = per_file; first < n; first += per_file) {
-    files.emplace_back("chain_" + std::to_string(first / per_file) + ".xml",
-                       "<mujoco>\n" + mjcf_bodies(first, std::min(n, first + per_file), n, per_file) + "</mujoco>\n");
-  }
-  return files;
-}
-
-mjModel* load_mjcf(int n, int per_file) {
-  const auto files = mjcf(n, per_file);
-  auto vfs = std::make_unique<mjVFS>();   // ~2 MB: not on the stack
-  mj_defaultVFS(vfs.get());
-  for (const auto& [name, xml] : files) {
-    if (mj_makeEmptyFileVFS(vfs.get(), name.c_str(), static_cast<int>(xml.size())) != 0) {
-      throw std::runtime_error("mujoco: VFS");
-    }
-    std::memcpy(vfs->filedata[mj_findFileVFS(vfs.get(), name.c_str())], xml.data(), xml.size());
-  }
-  char err[1000] = "";
-  mjModel* m = mj_loadXML(files[0].first.c_str(), vfs.get(), err, sizeof err);
-  mj_deleteVFS(vfs.get());
-  if (!m) throw std::runtime_error(std::string("mujoco: ") + err);
-  return m;
 }
 
 struct MujocoChain {
@@ -186,8 +144,8 @@ struct MujocoChain {
   int n;
   std::vector<double> q, qd, out;
 
-  explicit MujocoChain(int n_, int per_file = kBodiesPerFile) : n(n_), out(n_, 0.0) {
-    m = load_mjcf(n, per_file);
+  explicit MujocoChain(int n_, int per_file = 50) : n(n_), out(n_, 0.0) {
+    m = flexsim::bench::load_nested_mjcf("peers_chain", n, mjcf_body, per_file);
     d = mj_makeData(m);
     if (m->nv != n || m->nq != n || m->nbody != n + 1) throw std::runtime_error("mujoco: unexpected sizes");
     for (int b = 1; b <= n; ++b) {
@@ -315,64 +273,9 @@ struct SimbodyChain {
 };
 
 // ---- measurement -------------------------------------------------------------------------------
-/// max_k |a_k - ref_k| / max_k |ref_k|   (infinity-norm relative difference)
-double rel_diff(const std::vector<double>& a, const std::vector<double>& ref) {
-  double num = 0, den = 0;
-  for (size_t k = 0; k < ref.size(); ++k) {
-    num = std::max(num, std::fabs(a[k] - ref[k]));
-    den = std::max(den, std::fabs(ref[k]));
-  }
-  return num / den;
-}
-
-volatile double g_sink = 0;
-
-/// One timed call sequence: batches of `iters` calls sized to take >= batch_s; the result is
-/// the minimum over batches of the time per call.  The engines' batches are interleaved (one
-/// batch of each engine per round) so that load from other processes hits them alike.
-struct Timing {
-  std::function<double(long)> run;   // seconds for `iters` calls
-  long iters = 1;
-  double best = 1e300;
-
-  template <class F, class R>
-  Timing(F call, R result) {
-    run = [call, result](long iters) mutable {
-      using clock = std::chrono::steady_clock;
-      const auto t0 = clock::now();
-      for (long i = 0; i < iters; ++i) {
-        call();
-        g_sink = g_sink + result();   // keep the result alive
-      }
-      return std::chrono::duration<double>(clock::now() - t0).count();
-    };
-  }
-  void calibrate(double batch_s) {
-    run(1);   // warm up
-    double t = run(iters);
-    while (t < batch_s) {
-      iters = std::max(2 * iters, static_cast<long>(iters * 1.2 * batch_s / std::max(t, 1e-9)));
-      t = run(iters);
-    }
-    best = t / iters;
-  }
-  void sample() { best = std::min(best, run(iters) / iters); }
-  double ns() const { return best * 1e9; }
-};
-
-double slope(const std::vector<double>& x, const std::vector<double>& y) {
-  // least-squares slope of log y against log x
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  const double n = static_cast<double>(x.size());
-  for (size_t i = 0; i < x.size(); ++i) {
-    const double lx = std::log(x[i]), ly = std::log(y[i]);
-    sx += lx;
-    sy += ly;
-    sxx += lx * lx;
-    sxy += lx * ly;
-  }
-  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
-}
+using flexsim::bench::rel_diff;
+using flexsim::bench::slope;
+using flexsim::bench::Timing;
 
 struct Row {
   int n;
@@ -498,18 +401,18 @@ int main(int argc, char** argv) {
     }
 
     std::vector<Timing> t;
-    t.emplace_back([&] { fx.eval(); }, [&] { return fx.qdd[fx.alpha.back()]; });
-    t.emplace_back([&] { mj.eval(); }, [&] { return mj.d->qacc[n - 1]; });
-    t.emplace_back([&] { mj.eval_smooth(); }, [&] { return mj.d->qacc_smooth[n - 1]; });
-    t.emplace_back([&] { sb.eval(); }, [&] { return sb.s.getUDot()[n - 1]; });
+    t.emplace_back([&](long) { fx.eval(); }, [&] { return fx.qdd[fx.alpha.back()]; });
+    t.emplace_back([&](long) { mj.eval(); }, [&] { return mj.d->qacc[n - 1]; });
+    t.emplace_back([&](long) { mj.eval_smooth(); }, [&] { return mj.d->qacc_smooth[n - 1]; });
+    t.emplace_back([&](long) { sb.eval(); }, [&] { return sb.s.getUDot()[n - 1]; });
     for (Timing& x : t) x.calibrate(batch_s);
     for (int round = 1; round < reps; ++round) {
       for (Timing& x : t) x.sample();
     }
-    r.t_fx = t[0].ns();
-    r.t_mj = t[1].ns();
-    r.t_mjs = t[2].ns();
-    r.t_sb = t[3].ns();
+    r.t_fx = t[0].min_ns();
+    r.t_mj = t[1].min_ns();
+    r.t_mjs = t[2].min_ns();
+    r.t_sb = t[3].min_ns();
     rows.push_back(r);
     std::fprintf(stderr, "  N = %4d done\n", n);
   }
