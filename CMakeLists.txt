@@ -264,11 +264,21 @@ if(FLEXSIM_BUILD_BENCH)
   target_compile_options(flexsim_bench_accel PRIVATE -Wall -Wextra)
 endif()
 
-# ---- peers: flexsim against MuJoCo 2.2 and Simbody 3.7 (bench/peers_bench.cpp) ----------------
-option(FLEXSIM_BUILD_PEERS "MuJoCo/Simbody comparison benchmark" OFF)
+# ---- peers: flexsim against MuJoCo 2.2, Simbody 3.7 and DART 6.12 (bench/peers_bench.cpp, the
+# planar chain; bench/peers_spatial_bench.cpp, the spatial one) ---------------------------------
+option(FLEXSIM_BUILD_PEERS "MuJoCo/Simbody/DART comparison benchmarks" OFF)
+# the benchmarks need the peers; the test suite takes them where they are installed
 if(FLEXSIM_BUILD_PEERS)
-  find_package(mujoco REQUIRED)
-  find_package(Simbody REQUIRED)
+  set(_flexsim_peers_find REQUIRED)
+else()
+  set(_flexsim_peers_find QUIET)
+endif()
+if(FLEXSIM_BUILD_PEERS OR FLEXSIM_BUILD_TESTS)
+  find_package(mujoco ${_flexsim_peers_find})
+  find_package(Simbody ${_flexsim_peers_find})
+  find_package(DART 6.12 CONFIG ${_flexsim_peers_find} COMPONENTS dart)
+endif()
+if(mujoco_FOUND AND Simbody_FOUND AND DART_FOUND)
   # Debian's libmujoco-dev 2.2.2 exports /usr/include/libqhull_r/ without depending on
   # libqhull-dev; MuJoCo's public headers do not need it, so drop include paths that do not exist.
   get_target_property(_flexsim_mj_inc mujoco::mujoco INTERFACE_INCLUDE_DIRECTORIES)
@@ -279,12 +289,25 @@ if(FLEXSIM_BUILD_PEERS)
     endif()
   endforeach()
   set_target_properties(mujoco::mujoco PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_flexsim_mj_inc_ok}")
-  add_executable(flexsim_bench_peers bench/peers_bench.cpp bench/chains.cpp bench/mjcf.cpp)
-  target_link_libraries(flexsim_bench_peers PRIVATE flexsim_dynamics mujoco::mujoco ${Simbody_LIBRARIES})
+  # the chains in the peers' engines, one file an engine (bench/spatial_chain.hpp)
+  add_library(flexsim_peer_chains STATIC bench/mjcf.cpp bench/spatial_chain.cpp bench/spatial_mujoco.cpp
+                                         bench/spatial_simbody.cpp bench/spatial_dart.cpp)
+  target_link_libraries(flexsim_peer_chains PUBLIC mujoco::mujoco PRIVATE ${Simbody_LIBRARIES} dart)
+  target_include_directories(flexsim_peer_chains PUBLIC bench)
+  target_compile_options(flexsim_peer_chains PRIVATE -Wall -Wextra)
   # Debian builds Simbody without NDEBUG, and the layout of SimTK::CacheEntryInfo (inline in
-  # StateImpl.h) depends on it: a client compiled with -DNDEBUG corrupts the State.  So this
-  # file is compiled with NDEBUG undefined (flexsim's own code is in flexsim_dynamics, unaffected).
+  # StateImpl.h) depends on it: a client compiled with -DNDEBUG corrupts the State.  So the files
+  # that include Simbody.h are compiled with NDEBUG undefined (flexsim's own code is in
+  # flexsim_dynamics, unaffected).
+  set_source_files_properties(bench/spatial_simbody.cpp PROPERTIES COMPILE_OPTIONS -UNDEBUG)
+endif()
+if(FLEXSIM_BUILD_PEERS)
+  add_executable(flexsim_bench_peers bench/peers_bench.cpp bench/chains.cpp)
+  target_link_libraries(flexsim_bench_peers PRIVATE flexsim_dynamics flexsim_peer_chains ${Simbody_LIBRARIES})
   target_compile_options(flexsim_bench_peers PRIVATE -UNDEBUG -Wall -Wextra)
+  add_executable(flexsim_bench_peers_spatial bench/peers_spatial_bench.cpp bench/chains.cpp)
+  target_link_libraries(flexsim_bench_peers_spatial PRIVATE flexsim_dynamics flexsim_peer_chains)
+  target_compile_options(flexsim_bench_peers_spatial PRIVATE -Wall -Wextra)
 endif()
 
 # ---- fuzzing: libFuzzer on the scene parser (make fuzz) ---------------------------------------

@@ -110,9 +110,10 @@ wp: build
 clean:
 	rm -rf $(BUILD) build-asan build-pip
 
-# flexsim against MuJoCo 2.2 and Simbody 3.7 on the same rigid chain (bench/peers_bench.cpp), in
-# its own build folder.  Installs the two engines' Debian packages if they are missing.
-PEER_DEBS := libmujoco-dev libsimbody-dev
+# flexsim against MuJoCo 2.2 and Simbody 3.7 on the same planar rigid chain (bench/peers_bench.cpp)
+# and against MuJoCo, Simbody and DART 6.12 on the spatial one (bench/peers_spatial_bench.cpp), in
+# their own build folder.  Installs the engines' Debian packages if they are missing.
+PEER_DEBS := libmujoco-dev libsimbody-dev libdart-dev
 PEERS_BUILD ?= build-peers
 
 # whole runs (bench/whole_runs.py, docs/performance.md): the targets of issue 16 with the error
@@ -129,8 +130,9 @@ bench-peers: deps
 	  $(SUDO) apt-get update -qq && DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq $$missing; \
 	fi
 	cmake -S . -B $(PEERS_BUILD) -DCMAKE_BUILD_TYPE=Release -DFLEXSIM_BUILD_PEERS=ON -DFLEXSIM_BUILD_TESTS=OFF
-	cmake --build $(PEERS_BUILD) -j $(JOBS) --target flexsim_bench_peers
+	cmake --build $(PEERS_BUILD) -j $(JOBS) --target flexsim_bench_peers flexsim_bench_peers_spatial
 	$(PEERS_BUILD)/flexsim_bench_peers
+	$(PEERS_BUILD)/flexsim_bench_peers_spatial
 
 # make fuzz: libFuzzer (clang, ASan + UBSan) on the scene parser for FUZZ_SECONDS, starting from
 # the test scenes; the corpus it grows and any crash file stay in build-fuzz/, not in the tree.
