@@ -1,5 +1,7 @@
 #include "chains.hpp"
 
+#include <array>
+
 namespace flexsim::bench {
 
 SystemDesc paper_chain(int n_units, int modes) {
@@ -43,6 +45,17 @@ SystemDesc rigid_chain(int n, double m, double L) {
     u.joint.rotor_inertia = 0;
     u.alpha.mode = CoordMode::Actuated;
     d.units.push_back(u);
+  }
+  return d;
+}
+
+SystemDesc spatial_rigid_chain(int n, double m, double L) {
+  SystemDesc d = rigid_chain(n, m, L);
+  d.name = "spatial_rigid_chain";
+  d.model = ModelKind::Spatial;
+  for (int k = 0; k < n; ++k) {
+    // unit k + 1: z for odd, y for even
+    d.units[k].joint.axis = k % 2 == 0 ? std::array<double, 3>{0, 0, 1} : std::array<double, 3>{0, 1, 0};
   }
   return d;
 }

@@ -1,5 +1,5 @@
 // Systems for the benchmarks: the paper's platform carrying a chain of n identical units, and
-// the rigid chain of the comparison with MuJoCo and Simbody.
+// the rigid chains of the comparison with MuJoCo, Simbody and DART (planar and spatial).
 #pragma once
 
 #include "flexsim/system.hpp"
@@ -13,5 +13,10 @@ SystemDesc paper_chain(int n_units, int modes = 1);
 /// The rigid chain of the peer comparison: ground, no gravity, n uniform rods of mass m and
 /// length L on rigid revolute joints without joint mass or rotor, alpha actuated.
 SystemDesc rigid_chain(int n, double m = 200, double L = 7.5);
+
+/// The spatial rigid chain of issue 25 (model: spatial): rigid_chain with the joints about z, y,
+/// z, ... of the parent's tip frame.  The peers' builders (spatial_chain.hpp) spell the same
+/// alternation on their own, so that the comparison checks this one.
+SystemDesc spatial_rigid_chain(int n, double m = 200, double L = 7.5);
 
 }  // namespace flexsim::bench

@@ -1,5 +1,5 @@
-// The spatial rigid chain of issue 25 in the peers' engines (MuJoCo 2.2, Simbody 3.7, DART 6.12),
-// for bench/peers_spatial_bench.cpp and tests/peers_spatial_test.cpp.
+// The spatial rigid chain of issue 25 in flexsim and in the peers' engines (MuJoCo 2.2, Simbody
+// 3.7, DART 6.12), for bench/peers_spatial_bench.cpp and tests/peers_spatial_test.cpp.
 //
 // N uniform rods (line masses of length L = 7.5 m and mass m = 200 kg along the body's x axis),
 // rod 1 hinged at the origin, rod k hinged at the tip of rod k-1; joint k turns about the axis
@@ -51,17 +51,24 @@ class PeerChain {
   virtual double last_qdd() = 0;
   /// |M qdd + c - tau| / max(|M qdd|, |tau|) (infinity norms) at the last forward()'s state: how
   /// well the accelerations qdd satisfy this engine's own equations of motion (its inverse
-  /// dynamics), relative to the size of their terms.
+  /// dynamics), relative to the size of their terms.  flexsim's O(N) recursion: NaN (its
+  /// equations are those of flexsim_dense_chain).
   virtual double residual(const std::vector<double>& qdd) = 0;
   /// 1/2 qd^T M qd at the last forward()'s state.
   virtual double kinetic_energy() = 0;
 };
 
 /// The chain in each engine; throws std::runtime_error if the engine's compiled model is not
-/// the chain (sizes, mass properties, joint types and order).  axial: the inertia about each
-/// rod's own axis (kIaxial, or another value to measure its effect).
+/// the chain (sizes, mass properties, joint types and order).  flexsim's rods are line masses
+/// (bench::spatial_rigid_chain, chains.cpp); a peer's have the inertia `axial` about their own
+/// axis (kIaxial, or another value to measure its effect).
+std::unique_ptr<PeerChain> flexsim_chain(int n);
 std::unique_ptr<PeerChain> mujoco_chain(int n, double axial = kIaxial);
 std::unique_ptr<PeerChain> simbody_chain(int n, double axial = kIaxial);
 std::unique_ptr<PeerChain> dart_chain(int n, double axial = kIaxial);
+
+/// flexsim's dense long-double solve (spatial::dense_forward_dynamics), O(N^3): 0.8 s at N = 200,
+/// 150 s at N = 1000.
+std::unique_ptr<PeerChain> flexsim_dense_chain(int n);
 
 }  // namespace flexsim::bench::spatial

@@ -23,7 +23,7 @@ class SimbodyChain : public PeerChain {
     const Body::Rigid rod(MassProperties(kMass, com, Inertia(axial, kIcm, kIcm).shiftFromMassCenter(com, kMass)));
     MobilizedBody parent = matter_.Ground();
     for (int k = 1; k <= n; ++k) {
-      const Rotation z_to_axis = joint_axis(k) == 'z' ? Rotation() : Rotation(-Pi / 2, XAxis);
+      const Rotation z_to_axis(joint_axis(k) == 'z' ? 0.0 : -Pi / 2, XAxis);
       MobilizedBody::Pin pin(parent, Transform(z_to_axis, Vec3(k == 1 ? 0.0 : kLength, 0, 0)), rod,
                              Transform(z_to_axis, Vec3(0)));
       pins_.push_back(pin);
