@@ -29,6 +29,7 @@ struct Node {
   enum Type { Revolute, Prismatic } type = Revolute;
   int coord = 0;                 ///< index of the joint's coordinate in q
   Vec3 axis = Vec3::UnitZ();     ///< unit vector, parent (= own) frame; prismatic: e_x
+  int axis_index = 2;            ///< revolute about e_0, e_1 or e_2 (its rotations by 2 x 2 blocks); -1: another axis
   Vec3 offset = Vec3::Zero();    ///< joint point in the parent's frame
   double mass = 0;               ///< the body's rigid inertia in its own frame, about its origin:
   Vec3 h = Vec3::Zero();         ///<   first moment m c
@@ -65,7 +66,8 @@ struct Model {
 struct Workspace {
   explicit Workspace(const Model& m);
   struct NodeWork {
-    Mat3 E;                 ///< parent -> own coordinates
+    Mat3 E;                 ///< parent -> own coordinates (a joint about another axis than e_i)
+    double cs = 1, sn = 0;  ///< a joint about e_i: E = Rot(e_i, q)^T by its cosine and sine
     Vec3 r;                 ///< own origin in the parent's coordinates
     Vec3 w, v;              ///< spatial velocity (omega, velocity of the origin), own coordinates
     Vec3 cw, cv;            ///< velocity-product acceleration v x (S q')
