@@ -273,13 +273,15 @@ endif()
 # ---- peers: flexsim against MuJoCo 2.2, Simbody 3.7 and DART 6.12 (bench/peers_bench.cpp, the
 # planar chain; bench/peers_spatial_bench.cpp, the spatial one) ---------------------------------
 option(FLEXSIM_BUILD_PEERS "MuJoCo/Simbody/DART comparison benchmarks" OFF)
-# the benchmarks need the peers; the test suite takes them where they are installed
+# the benchmarks need the peers; the test suite takes them where they are installed, except in the
+# sanitizer build, whose -fno-sanitize-recover would judge the peers' inline header code and
+# their uninstrumented libraries (flexsim's spatial recursion is spatial_dynamics_test's there)
 if(FLEXSIM_BUILD_PEERS)
   set(_flexsim_peers_find REQUIRED)
 else()
   set(_flexsim_peers_find QUIET)
 endif()
-if(FLEXSIM_BUILD_PEERS OR FLEXSIM_BUILD_TESTS)
+if(FLEXSIM_BUILD_PEERS OR (FLEXSIM_BUILD_TESTS AND NOT FLEXSIM_SANITIZE))
   find_package(mujoco ${_flexsim_peers_find})
   find_package(Simbody ${_flexsim_peers_find})
   find_package(DART 6.12 CONFIG ${_flexsim_peers_find} COMPONENTS dart)
