@@ -47,10 +47,10 @@
 namespace {
 
 // ---- the chain's data --------------------------------------------------------------------------
-constexpr double kMass = 200.0;                          // kg
-constexpr double kLength = 7.5;                          // m
-constexpr double kIcm = kMass * kLength * kLength / 12;  // 937.5 kg m^2 about the centre, about z
-constexpr double kIaxial = 1e-9;                         // out-of-plane filler where > 0 is required
+constexpr double kMass = flexsim::bench::kRodMass;
+constexpr double kLength = flexsim::bench::kRodLength;
+constexpr double kIcm = flexsim::bench::kRodIcm;            // about z
+constexpr double kIaxial = flexsim::bench::kRodAxialFiller;   // out of the plane
 const std::vector<int> kSizes = {1, 2, 5, 10, 20, 50, 100, 200, 500, 1000};
 
 struct ChainState {

@@ -30,10 +30,8 @@
 
 namespace {
 
+using namespace flexsim::bench;
 using namespace flexsim::bench::spatial;
-using flexsim::bench::rel_diff;
-using flexsim::bench::slope;
-using flexsim::bench::Timing;
 
 using Factory = std::function<std::unique_ptr<PeerChain>(int)>;
 
@@ -52,15 +50,15 @@ const std::vector<Engine> kEngines = {{"fx", [](int n) { return flexsim_chain(n)
                                       {"SB", [](int n) { return simbody_chain(n); }, true, 1000},
                                       {"DA", [](int n) { return dart_chain(n); }, true, 1000}};
 
-/// The line masses' filler: Simbody with no inertia about a rod's axis against kIaxial.
+/// The line masses' filler: Simbody with no inertia about a rod's axis against kRodAxialFiller.
 void print_filler_effect(int n) {
   const ChainState s = issue_state(n);
-  auto filled = simbody_chain(n, kIaxial), line = simbody_chain(n, 0.0);
+  auto filled = simbody_chain(n, kRodAxialFiller), line = simbody_chain(n, 0.0);
   filled->set_torques(s.tau);
   line->set_torques(s.tau);
   filled->forward(s);
   line->forward(s);
-  std::printf("filler I_axial = %g kg m^2 at N = %d: %s's qdd differs from the line masses' by %.1e\n", kIaxial, n,
+  std::printf("filler I_axial = %g kg m^2 at N = %d: %s's qdd differs from the line masses' by %.1e\n", kRodAxialFiller, n,
               filled->name().c_str(), rel_diff(filled->qdd(), line->qdd()));
 }
 
@@ -166,8 +164,8 @@ int main(int argc, char** argv) {
   std::vector<std::string> names;
   for (const Engine& e : kEngines) names.push_back(e.make(1)->name() + " (" + e.tag + ")");
 
-  std::printf("spatial rigid chain: rods m = %g kg, L = %g m, I_cm = %g kg m^2, joints z, y, z, ...\n", kMass, kLength,
-              kIcm);
+  std::printf("spatial rigid chain: rods m = %g kg, L = %g m, I_cm = %g kg m^2, joints z, y, z, ...\n", kRodMass, kRodLength,
+              kRodIcm);
   std::printf("engines:");
   for (const std::string& s : names) std::printf(" %s", s.c_str());
   std::printf("\ntiming: median over %d interleaved batches of >= %.0f ms, two states alternated\n", batches,

@@ -13,14 +13,9 @@
 #include <string>
 #include <vector>
 
-namespace flexsim::bench::spatial {
+#include "chains.hpp"
 
-constexpr double kMass = 200.0;                          // kg
-constexpr double kLength = 7.5;                          // m
-constexpr double kIcm = kMass * kLength * kLength / 12;  // 937.5 kg m^2 about the centre, across the rod
-/// Inertia about the rod's own axis where an engine needs > 0 (a line mass has none; the error
-/// it adds is of relative order kIaxial / kIcm ~ 1e-12, measured by the benchmark).
-constexpr double kIaxial = 1e-9;
+namespace flexsim::bench::spatial {
 
 /// Joint k's axis (k = 1..N) in the parent's tip frame: 'z' for odd k, 'y' for even k.
 char joint_axis(int k);
@@ -61,11 +56,11 @@ class PeerChain {
 /// The chain in each engine; throws std::runtime_error if the engine's compiled model is not
 /// the chain (sizes, mass properties, joint types and order).  flexsim's rods are line masses
 /// (bench::spatial_rigid_chain, chains.cpp); a peer's have the inertia `axial` about their own
-/// axis (kIaxial, or another value to measure its effect).
+/// axis (kRodAxialFiller, or another value to measure its effect).
 std::unique_ptr<PeerChain> flexsim_chain(int n);
-std::unique_ptr<PeerChain> mujoco_chain(int n, double axial = kIaxial);
-std::unique_ptr<PeerChain> simbody_chain(int n, double axial = kIaxial);
-std::unique_ptr<PeerChain> dart_chain(int n, double axial = kIaxial);
+std::unique_ptr<PeerChain> mujoco_chain(int n, double axial = kRodAxialFiller);
+std::unique_ptr<PeerChain> simbody_chain(int n, double axial = kRodAxialFiller);
+std::unique_ptr<PeerChain> dart_chain(int n, double axial = kRodAxialFiller);
 
 /// flexsim's dense long-double solve (spatial::dense_forward_dynamics), O(N^3): 0.8 s at N = 200,
 /// 150 s at N = 1000.

@@ -23,13 +23,13 @@ class DartChain : public PeerChain {
     using namespace dart::dynamics;
     skel_->setGravity(Eigen::Vector3d::Zero());
     // Inertia(mass, centre of mass, moment of inertia about the centre of mass) in the body frame
-    const Inertia rod(kMass, Eigen::Vector3d(kLength / 2, 0, 0), Eigen::Vector3d(axial, kIcm, kIcm).asDiagonal());
+    const Inertia rod(kRodMass, Eigen::Vector3d(kRodLength / 2, 0, 0), Eigen::Vector3d(axial, kRodIcm, kRodIcm).asDiagonal());
     BodyNode* parent = nullptr;
     for (int k = 1; k <= n; ++k) {
       RevoluteJoint::Properties joint;
       joint.mName = "j" + std::to_string(k);
       joint.mAxis = joint_axis(k) == 'z' ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitY();
-      joint.mT_ParentBodyToJoint = Eigen::Translation3d(k == 1 ? 0.0 : kLength, 0, 0);
+      joint.mT_ParentBodyToJoint = Eigen::Translation3d(k == 1 ? 0.0 : kRodLength, 0, 0);
       joint.mT_ChildBodyToJoint = Eigen::Isometry3d::Identity();
       BodyNode::Properties body;
       body.mName = "rod" + std::to_string(k);
@@ -43,7 +43,7 @@ class DartChain : public PeerChain {
       const BodyNode* b = skel_->getBodyNode(k);
       const auto* j = dynamic_cast<const RevoluteJoint*>(b->getParentJoint());
       if (!j || b->getIndexInSkeleton() != static_cast<std::size_t>(k) || j->getIndexInSkeleton(0) != static_cast<std::size_t>(k) ||
-          b->getMass() != kMass || j->getDampingCoefficient(0) != 0 || j->getSpringStiffness(0) != 0 ||
+          b->getMass() != kRodMass || j->getDampingCoefficient(0) != 0 || j->getSpringStiffness(0) != 0 ||
           j->getCoulombFriction(0) != 0 || j->getActuatorType() != Joint::FORCE) {
         throw std::runtime_error("dart: model differs from the chain at body " + std::to_string(k + 1));
       }

@@ -16,7 +16,7 @@ namespace {
 namespace fs = flexsim::spatial;
 
 fs::Model build_model(int n) {
-  fs::Model m = fs::Model::build(spatial_rigid_chain(n, kMass, kLength));
+  fs::Model m = fs::Model::build(spatial_rigid_chain(n, kRodMass, kRodLength));
   if (m.size() != n || !m.specified.empty()) throw std::runtime_error("flexsim: unexpected coordinates");
   for (int k = 0; k < n; ++k) {
     if (m.beta(k) != -1 || m.length(k) != -1) throw std::runtime_error("flexsim: unit " + std::to_string(k + 1));

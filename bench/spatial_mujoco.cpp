@@ -18,11 +18,11 @@ namespace {
 std::string mjcf_body(int k, double axial) {
   std::ostringstream x;
   x.precision(17);
-  x << "<body name=\"rod" << k + 1 << "\" pos=\"" << (k == 0 ? 0.0 : kLength) << " 0 0\">"
+  x << "<body name=\"rod" << k + 1 << "\" pos=\"" << (k == 0 ? 0.0 : kRodLength) << " 0 0\">"
     << "<joint type=\"hinge\" axis=\"" << (joint_axis(k + 1) == 'z' ? "0 0 1" : "0 1 0")
     << "\" pos=\"0 0 0\" damping=\"0\" armature=\"0\"/>"
-    << "<inertial pos=\"" << kLength / 2 << " 0 0\" mass=\"" << kMass << "\" diaginertia=\"" << axial << " " << kIcm
-    << " " << kIcm << "\"/>";
+    << "<inertial pos=\"" << kRodLength / 2 << " 0 0\" mass=\"" << kRodMass << "\" diaginertia=\"" << axial << " " << kRodIcm
+    << " " << kRodIcm << "\"/>";
   return x.str();
 }
 
@@ -38,8 +38,8 @@ class MujocoChain : public PeerChain {
       const double* iq = m_->body_iquat + 4 * b;
       const double* ax = m_->jnt_axis + 3 * (b - 1);
       const bool z = joint_axis(b) == 'z';
-      const bool ok = m_->body_mass[b] == kMass && std::fabs(I[0] - axial) <= 1e-15 && I[1] == kIcm &&
-                      I[2] == kIcm && ip[0] == kLength / 2 && ip[1] == 0 && ip[2] == 0 && iq[0] == 1 &&
+      const bool ok = m_->body_mass[b] == kRodMass && std::fabs(I[0] - axial) <= 1e-15 && I[1] == kRodIcm &&
+                      I[2] == kRodIcm && ip[0] == kRodLength / 2 && ip[1] == 0 && ip[2] == 0 && iq[0] == 1 &&
                       iq[1] == 0 && iq[2] == 0 && iq[3] == 0 && m_->jnt_type[b - 1] == mjJNT_HINGE &&
                       m_->jnt_bodyid[b - 1] == b && m_->dof_armature[b - 1] == 0 && m_->dof_damping[b - 1] == 0 &&
                       ax[0] == 0 && ax[1] == (z ? 0 : 1) && ax[2] == (z ? 1 : 0);

@@ -12,8 +12,8 @@
 
 namespace {
 
+using namespace flexsim::bench;
 using namespace flexsim::bench::spatial;
-using flexsim::bench::rel_diff;
 
 constexpr int kN = 10;
 
@@ -35,7 +35,7 @@ TEST(PeersSpatial, RecursionMatchesPeers) {
   for (const ChainState& s : {issue_state(kN), other_state(kN)}) {
     const std::vector<double> ours = qdd_at(*fx, s);
     for (auto make : {mujoco_chain, simbody_chain, dart_chain}) {
-      auto peer = make(kN, kIaxial);
+      auto peer = make(kN, kRodAxialFiller);
       EXPECT_LE(rel_diff(qdd_at(*peer, s), ours), 1e-9) << peer->name();
     }
   }
