@@ -50,16 +50,27 @@ const std::vector<Engine> kEngines = {{"fx", [](int n) { return flexsim_chain(n)
                                       {"SB", [](int n) { return simbody_chain(n); }, true, 1000},
                                       {"DA", [](int n) { return dart_chain(n); }, true, 1000}};
 
-/// The line masses' filler: Simbody with no inertia about a rod's axis against kRodAxialFiller.
-void print_filler_effect(int n) {
-  const ChainState s = issue_state(n);
-  auto filled = simbody_chain(n, kRodAxialFiller), line = simbody_chain(n, 0.0);
-  filled->set_torques(s.tau);
-  line->set_torques(s.tau);
-  filled->forward(s);
-  line->forward(s);
-  std::printf("filler I_axial = %g kg m^2 at N = %d: %s's qdd differs from the line masses' by %.1e\n", kRodAxialFiller, n,
-              filled->name().c_str(), rel_diff(filled->qdd(), line->qdd()));
+/// The line masses' filler: Simbody (which accepts zero) with no inertia about a rod's axis
+/// against kRodAxialFiller, the largest difference over the sizes up to 100.
+void print_filler_effect(const std::vector<int>& sizes) {
+  double worst = 0;
+  int at = 0;
+  for (int n : sizes) {
+    if (n > 100) continue;
+    const ChainState s = issue_state(n);
+    auto filled = simbody_chain(n, kRodAxialFiller), line = simbody_chain(n, 0.0);
+    filled->set_torques(s.tau);
+    line->set_torques(s.tau);
+    filled->forward(s);
+    line->forward(s);
+    const double d = rel_diff(filled->qdd(), line->qdd());
+    if (d >= worst) {
+      worst = d;
+      at = n;
+    }
+  }
+  std::printf("filler I_axial = %g kg m^2: Simbody's qdd differs from the line masses' by %.1e at most (N = %d; "
+              "N <= 100)\n", kRodAxialFiller, worst, at);
 }
 
 struct Row {
@@ -170,7 +181,7 @@ int main(int argc, char** argv) {
   for (const std::string& s : names) std::printf(" %s", s.c_str());
   std::printf("\ntiming: median over %d interleaved batches of >= %.0f ms, two states alternated\n", batches,
               batch_s * 1e3);
-  print_filler_effect(10);
+  print_filler_effect(sizes);
   std::printf("\n");
   std::fflush(stdout);
 

@@ -24,58 +24,64 @@ fs::Model build_model(int n) {
   return m;
 }
 
-class FlexsimChain : public PeerChain {
+/// What flexsim's recursion and its dense solve share: the model and the state in its coordinates.
+class FlexsimCoordinates : public PeerChain {
  public:
-  explicit FlexsimChain(int n) : n_(n), m_(build_model(n)), ws_(m_), q_(n), qd_(n), Q_(n), qdd_(n), out_(n) {}
-
-  std::string name() const override { return "flexsim"; }
+  explicit FlexsimCoordinates(int n) : n_(n), m_(build_model(n)), q_(n), qd_(n), Q_(n), out_(n) {}
   void set_torques(const std::vector<double>& tau) override {
     for (int k = 0; k < n_; ++k) Q_[m_.alpha(k)] = tau[k];
   }
-  void forward(const ChainState& s) override {
+  double kinetic_energy() override { return fs::kinetic_energy(m_, q_.data(), qd_.data()); }
+
+ protected:
+  void load(const ChainState& s) {
     for (int k = 0; k < n_; ++k) {
       q_[m_.alpha(k)] = s.q[k];
       qd_[m_.alpha(k)] = s.qd[k];
     }
-    fs::forward_dynamics(m_, ws_, q_.data(), qd_.data(), Q_.data(), nullptr, qdd_.data(), nullptr);
   }
-  const std::vector<double>& qdd() override {
-    for (int k = 0; k < n_; ++k) out_[k] = qdd_[m_.alpha(k)];
+  /// qdd in q's order to the joints' order.
+  template <class T>
+  const std::vector<double>& joints(const std::vector<T>& qdd) {
+    for (int k = 0; k < n_; ++k) out_[k] = static_cast<double>(qdd[m_.alpha(k)]);
     return out_;
   }
-  double last_qdd() override { return qdd_[m_.alpha(n_ - 1)]; }
-  double residual(const std::vector<double>&) override { return NAN; }   // its equations: the dense solve's
-  double kinetic_energy() override { return fs::kinetic_energy(m_, q_.data(), qd_.data()); }
 
- private:
   int n_;
   fs::Model m_;
+  std::vector<double> q_, qd_, Q_, out_;
+};
+
+class FlexsimChain : public FlexsimCoordinates {
+ public:
+  explicit FlexsimChain(int n) : FlexsimCoordinates(n), ws_(m_), qdd_(n) {}
+
+  std::string name() const override { return "flexsim"; }
+  void forward(const ChainState& s) override {
+    load(s);
+    fs::forward_dynamics(m_, ws_, q_.data(), qd_.data(), Q_.data(), nullptr, qdd_.data(), nullptr);
+  }
+  const std::vector<double>& qdd() override { return joints(qdd_); }
+  double last_qdd() override { return qdd_[m_.alpha(n_ - 1)]; }
+  double residual(const std::vector<double>&) override { return NAN; }   // its equations: the dense solve's
+
+ private:
   fs::Workspace ws_;
-  std::vector<double> q_, qd_, Q_, qdd_, out_;
+  std::vector<double> qdd_;
 };
 
 /// The dense long-double solve: the same model, M(q) q'' = Q - h(q, q') assembled from kinematics
 /// of its own (spatial::dense_forward_dynamics), O(N^3).
-class DenseChain : public PeerChain {
+class DenseChain : public FlexsimCoordinates {
  public:
-  explicit DenseChain(int n)
-      : n_(n), m_(build_model(n)), q_(n), qd_(n), Q_(n), qdd_(n), M_(static_cast<size_t>(n) * n), out_(n) {}
+  explicit DenseChain(int n) : FlexsimCoordinates(n), qdd_(n), M_(static_cast<size_t>(n) * n) {}
 
   std::string name() const override { return "flexsim dense"; }
-  void set_torques(const std::vector<double>& tau) override {
-    for (int k = 0; k < n_; ++k) Q_[m_.alpha(k)] = tau[k];
-  }
   void forward(const ChainState& s) override {
-    for (int k = 0; k < n_; ++k) {
-      q_[m_.alpha(k)] = s.q[k];
-      qd_[m_.alpha(k)] = s.qd[k];
-    }
+    load(s);
     fs::dense_forward_dynamics(m_, q_.data(), qd_.data(), Q_.data(), nullptr, qdd_.data(), nullptr, M_.data());
   }
-  const std::vector<double>& qdd() override {
-    for (int k = 0; k < n_; ++k) out_[k] = static_cast<double>(qdd_[m_.alpha(k)]);
-    return out_;
-  }
+  const std::vector<double>& qdd() override { return joints(qdd_); }
   double last_qdd() override { return static_cast<double>(qdd_[m_.alpha(n_ - 1)]); }
   double residual(const std::vector<double>& a) override {
     // M qdd_dense = Q - h, so M a + h - Q = M (a - qdd_dense)
@@ -92,14 +98,9 @@ class DenseChain : public PeerChain {
     }
     return static_cast<double>(r / scale);
   }
-  double kinetic_energy() override { return fs::kinetic_energy(m_, q_.data(), qd_.data()); }
 
  private:
-  int n_;
-  fs::Model m_;
-  std::vector<double> q_, qd_, Q_;
   std::vector<long double> qdd_, M_;
-  std::vector<double> out_;
 };
 
 }  // namespace
