@@ -19,6 +19,7 @@
 #include <cstdio>
 #include <cstring>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -44,11 +45,12 @@ struct Engine {
 
 /// The engines in the order of the tables.  The first, flexsim's O(N) recursion, is the
 /// reference of the agreement table and the others' times are given over its.
-const std::vector<Engine> kEngines = {{"fx", [](int n) { return flexsim_chain(n); }, true, 1000},
+constexpr int kAny = std::numeric_limits<int>::max();
+const std::vector<Engine> kEngines = {{"fx", [](int n) { return flexsim_chain(n); }, true, kAny},
                                       {"dense", [](int n) { return flexsim_dense_chain(n); }, false, 200},
-                                      {"MJ", [](int n) { return mujoco_chain(n); }, true, 1000},
-                                      {"SB", [](int n) { return simbody_chain(n); }, true, 1000},
-                                      {"DA", [](int n) { return dart_chain(n); }, true, 1000}};
+                                      {"MJ", [](int n) { return mujoco_chain(n); }, true, kAny},
+                                      {"SB", [](int n) { return simbody_chain(n); }, true, kAny},
+                                      {"DA", [](int n) { return dart_chain(n); }, true, kAny}};
 
 /// The line masses' filler: Simbody (which accepts zero) with no inertia about a rod's axis
 /// against kRodAxialFiller, the largest difference over the sizes up to 100.
