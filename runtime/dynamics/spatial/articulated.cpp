@@ -7,7 +7,8 @@
 //                  free:      I^a = I^A - U U^T / D,   p^a = p^A + I^a c + U u / D
 //                  specified: I^a = I^A,               p^a = p^A + I^A (c + S q''_i)
 //                  I^A_p += X^T I^a X,   p^A_p += X^T p^a
-//   root:          ground: a_0 = (0, -g);  free: S_0^T (I^A_0 (S_0 q''_0 + c_0) + p^A_0) = Q_0 + Lambda_0
+//   orbit:         the Earth's pull (n, f) on every body (field.cpp) as p_i -= (n, f), a deployable's Q_l with Q_i
+//   root:          ground: a_0 = (0, -g);  free, orbit: S_0^T (I^A_0 (S_0 q''_0 + c_0) + p^A_0) = Q_0 + Lambda_0
 //   pass 3 (out):  a' = X a_p + c;  free: q''_i = (u - U^T a') / D;  a = a' + S q''_i
 //                  specified: Lambda_i = S^T (I^A a + p^A) - Q_i
 // X = [[E, 0], [-E [r]x, E]] is applied by its 3 x 3 blocks; S is the axis (revolute) or e_x
@@ -136,8 +137,10 @@ void add_to_parent(const Node& b, const W& c, Art& ca, Art& p) {   // ca: turned
 }
 
 /// The platform's body velocity from the coordinates' rates: omega_1 = E_b (p', r', y')
-/// (C_1 = R_z(p) R_y(r) R_x(y), own coordinates), v = C_1^T D_1'; and c_0 = S_0' q'_0.
-void root_velocity(Workspace& ws, const double* q, const double* qd) {
+/// (C_1 = R_z(p) R_y(r) R_x(y), own coordinates), v = C_1^T D_1' = G (q'_0, q'_1, q'_2); and
+/// c_0 = S_0' q'_0.  Orbit: D_1' = [e_r, r e_theta, e_z] (r', theta', z'), its rate's product
+/// term 2 r' theta' e_theta - r theta'^2 e_r.
+void root_velocity(const Model& m, Workspace& ws, const double* q, const double* qd) {
   const double cr = std::cos(q[4]), sr = std::sin(q[4]), cy = std::cos(q[5]), sy = std::sin(q[5]);
   const double pd = qd[3], rd = qd[4], yd = qd[5];
   Mat3& Eb = ws.root_Eb;   // columns R_x(y)^T R_y(r)^T e_z, R_x(y)^T e_y, e_x
@@ -146,11 +149,30 @@ void root_velocity(Workspace& ws, const double* q, const double* qd) {
               Eigen::AngleAxisd(q[4], Vec3::UnitY()).toRotationMatrix() *
               Eigen::AngleAxisd(q[5], Vec3::UnitX()).toRotationMatrix();
   W& w = ws.root;
+  Vec3 cD = Vec3::Zero();
+  if (m.orbit) {
+    const double ct = std::cos(q[1]), st = std::sin(q[1]);
+    Mat3 JD;
+    JD << ct, -q[0] * st, 0, st, q[0] * ct, 0, 0, 0, 1;
+    ws.root_G = ws.root_C.transpose() * JD;
+    cD = Vec3(-st, ct, 0) * (2 * qd[0] * qd[1]) - Vec3(ct, st, 0) * (q[0] * qd[1] * qd[1]);
+    ws.root_field.d = ws.root_C.transpose() * Vec3(q[0] * ct, q[0] * st, q[2]);
+  } else {
+    ws.root_G = ws.root_C.transpose();
+  }
   w.w = Eb * Vec3(pd, rd, yd);
-  w.v = ws.root_C.transpose() * Vec3(qd[0], qd[1], qd[2]);
   // E_b' (p', r', y') and (C^T)' D' = -omega x v
   w.cw = Vec3(-cr * rd, cy * cr * yd - sy * sr * rd, -sy * cr * yd - cy * sr * rd) * pd + Vec3(0, -sy * yd, -cy * yd) * rd;
-  w.cv = -w.w.cross(w.v);
+  if (m.orbit) {
+    // in the inertial frame moving with D_1' at this instant (the same accelerations): v_1 = 0,
+    // c_0 = C^T cD.  With the orbital 7.6 km/s in v, p = v x* I v keeps m v x v, which rounds
+    // to eps m |v|^2 ~ 1e-8 m against the tidal forces' 1e-6 m.
+    w.v.setZero();
+    w.cv = ws.root_C.transpose() * cD;
+  } else {
+    w.v = ws.root_G * Vec3(qd[0], qd[1], qd[2]);
+    w.cv = -w.w.cross(w.v);
+  }
 }
 
 /// A free coordinate with no inertia left to move it (D_i <= 0: a body turning about an axis it
@@ -161,20 +183,20 @@ void root_velocity(Workspace& ws, const double* q, const double* qd) {
 }
 
 /// The platform's six equations S_0^T (I^A (S_0 q''_0 + c_0) + p^A) = Q_0 + Lambda_0, with
-/// S_0 = [[0, E_b], [C^T, 0]] (rows omega, v; columns D_1, angles), the specified ones given.
+/// S_0 = [[0, E_b], [G, 0]] (rows omega, v; columns D_1's coordinates, angles), the specified ones given.
 void root_acceleration(const Model& m, Workspace& ws, const double* Q, const double* qdd_spec, double* qdd,
                        double* lambda) {
   const W& w = ws.root;
   const Art& ra = ws.root_body;
-  const Mat3 &C = ws.root_C, &Eb = ws.root_Eb;
+  const Mat3 &G = ws.root_G, &Eb = ws.root_Eb;
   Eigen::Matrix<double, 6, 6> K;
-  K.topLeftCorner<3, 3>() = C * ra.M * C.transpose();
-  K.topRightCorner<3, 3>() = C * ra.B.transpose() * Eb;
+  K.topLeftCorner<3, 3>() = G.transpose() * ra.M * G;
+  K.topRightCorner<3, 3>() = G.transpose() * ra.B.transpose() * Eb;
   K.bottomLeftCorner<3, 3>() = K.topRightCorner<3, 3>().transpose();
   K.bottomRightCorner<3, 3>() = Eb.transpose() * ra.A * Eb;
   const Vec3 fw = ra.A * w.cw + ra.B * w.cv + ra.pw, fv = ra.B.transpose() * w.cw + ra.M * w.cv + ra.pv;
   Eigen::Matrix<double, 6, 1> rhs, x;
-  rhs << C * fv, Eb.transpose() * fw;
+  rhs << G.transpose() * fv, Eb.transpose() * fw;
   for (int j = 0; j < 6; ++j) {
     rhs[j] = (Q ? Q[j] : 0) - rhs[j];
     x[j] = m.slot[j] >= 0 && qdd_spec ? qdd_spec[m.slot[j]] : 0;
@@ -200,7 +222,7 @@ void root_acceleration(const Model& m, Workspace& ws, const double* Q, const dou
     if (m.slot[j] >= 0 && lambda) lambda[m.slot[j]] = res[j];
   }
   ws.root.aw = Eb * x.tail<3>() + w.cw;
-  ws.root.av = C.transpose() * x.head<3>() + w.cv;
+  ws.root.av = G * x.head<3>() + w.cv;
 }
 
 void pass_out(const Model& m, Workspace& ws, const double* q, const double* qd) {
@@ -229,6 +251,7 @@ void pass_out(const Model& m, Workspace& ws, const double* q, const double* qd) 
       w.cw.setZero();
       w.cv = w.w.cross(Vec3::UnitX()) * vi;
     }
+    if (m.orbit) ws.field[i].d = to_child(b, w, (i ? ws.field[i - 1].d : ws.root_field.d) + w.r);
     parent = &w;
   }
 }
@@ -244,8 +267,13 @@ void pass_in(const Model& m, Workspace& ws, const double* q, const double* qd, c
     W& w = ws.nodes[i];
     Art& a = buf[i & 1];
     start_body(a, w, b.mass, b.h, b.I);
+    double force = (Q ? Q[b.coord] : 0) - b.K * q[b.coord] - b.c * qd[b.coord];
+    if (m.orbit) {   // the Earth's pull, an external force: p = v x* I v - f_ext
+      a.pw -= ws.field[i].n;
+      a.pv -= ws.field[i].f;
+      force += ws.field[i].Q;
+    }
     if (child) add_to_parent(m.nodes[i + 1], ws.nodes[i + 1], *child, a);
-    const double force = (Q ? Q[b.coord] : 0) - b.K * q[b.coord] - b.c * qd[b.coord];
     if (b.type == Node::Revolute) {
       w.Uw = a.A * b.axis;
       w.Uv = a.B.transpose() * b.axis;
@@ -283,6 +311,10 @@ void pass_in(const Model& m, Workspace& ws, const double* q, const double* qd, c
   }
   if (m.free_root) {
     start_body(ws.root_body, ws.root, m.root_mass, Vec3::Zero(), m.root_I);
+    if (m.orbit) {
+      ws.root_body.pw -= ws.root_field.n;
+      ws.root_body.pv -= ws.root_field.f;
+    }
     if (child) add_to_parent(m.nodes[0], ws.nodes[0], *child, ws.root_body);
   }
 }
@@ -291,8 +323,9 @@ void pass_in(const Model& m, Workspace& ws, const double* q, const double* qd, c
 
 void forward_dynamics(const Model& m, Workspace& ws, const double* q, const double* qd, const double* Q,
                       const double* qdd_spec, double* qdd, double* lambda) {
-  if (m.free_root) root_velocity(ws, q, qd);
+  if (m.free_root) root_velocity(m, ws, q, qd);
   pass_out(m, ws, q, qd);
+  if (m.orbit) earth_field(m, ws);
   pass_in(m, ws, q, qd, Q, qdd_spec);
   Vec3 aw = Vec3::Zero(), av = -m.gravity;   // ground: the field as the root's acceleration
   if (m.free_root) {
@@ -317,7 +350,7 @@ void forward_dynamics(const Model& m, Workspace& ws, const double* q, const doub
       const double a = qdd_spec ? qdd_spec[s] : 0;
       qdd[b.coord] = a;
       if (lambda) {
-        const double force = (Q ? Q[b.coord] : 0) - b.K * q[b.coord] - b.c * qd[b.coord];
+        const double force = (Q ? Q[b.coord] : 0) - b.K * q[b.coord] - b.c * qd[b.coord] + (m.orbit ? ws.field[i].Q : 0);
         lambda[s] = w.Uw.dot(xw) + w.Uv.dot(xv) + w.sp - force;
       }
       xw += w.cw;
@@ -334,6 +367,7 @@ void forward_dynamics(const Model& m, Workspace& ws, const double* q, const doub
 namespace flexsim::spatial {
 
 Workspace::Workspace(const Model& m)
-    : nodes(m.nodes.size()), angle(m.nodes.size()), cosine(m.nodes.size()), sine(m.nodes.size()) {}
+    : nodes(m.nodes.size()), angle(m.nodes.size()), cosine(m.nodes.size()), sine(m.nodes.size()),
+      field(m.orbit ? m.nodes.size() : 0) {}
 
 }  // namespace flexsim::spatial

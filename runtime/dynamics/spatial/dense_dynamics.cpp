@@ -1,6 +1,6 @@
 // The spatial model's dense reference, O(n^3), in long double: the Lagrangian equations
 //   M(q) q'' + h(q, q') = Q,   M = sum_e m_e Jx_e^T Jx_e + Jw_e^T I_e Jw_e,
-//   h = sum_e m_e Jx_e^T (a_e - g) + Jw_e^T (I_e w'_e + w_e x I_e w_e) + K beta + c beta'
+//   h = sum_e m_e Jx_e^T (a_e - g) + Jw_e^T (I_e w'_e + w_e x I_e w_e) + K beta + c beta' - Q_earth
 // (a_e, w'_e the elements' accelerations at q'' = 0: the velocity terms exact), from the
 // independent kinematics of reference.cpp; the specified coordinates eliminated:
 //   M_ff q''_f = (Q - h)_f - M_fs q''_s,   Lambda = (M q'' + h - Q)_s.
@@ -24,6 +24,10 @@ void dense_forward_dynamics(const Model& m, const double* q, const double* qd, c
     M += e.m * e.Jx.transpose() * e.Jx + e.Jw.transpose() * e.I * e.Jw;
     h += e.Jx.transpose() * (e.m * (e.a - g)) + e.Jw.transpose() * (e.I * e.dw + e.w.cross(e.I * e.w));
   }
+  Real V;
+  Eigen::Matrix<Real, Eigen::Dynamic, 1> Qg;
+  reference::earth_field(m, q, V, Qg);   // orbit scenes: the Earth's generalized forces
+  h -= Qg;
   for (std::size_t u = 0; u < m.desc.units.size(); ++u) {
     const int b = m.beta(u);
     if (b >= 0) h[b] += Real(m.desc.units[u].joint.stiffness) * q[b] + Real(m.desc.units[u].joint.damping) * qd[b];

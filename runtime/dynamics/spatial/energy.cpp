@@ -1,5 +1,5 @@
 // The spatial model's energies and angular momentum (SPATIAL.md S4, S6), from the elements of
-// reference.cpp: T = sum 1/2 m |x'|^2 + 1/2 w.I w, V = sum -m g.x + 1/2 K beta^2,
+// reference.cpp: T = sum 1/2 m |x'|^2 + 1/2 w.I w, V = sum -m g.x + 1/2 K beta^2 + V_earth (orbit),
 // H = sum I w + m (x - x_c) x (x' - x_c') about the mass centre x_c, inertial components.
 #include <Eigen/Geometry>
 
@@ -22,6 +22,10 @@ double potential_energy(const Model& m, const double* q) {
   const V3 g = m.gravity.cast<Real>();
   Real V = 0;
   for (const Mass& e : reference::masses(m, q, rest.data(), nullptr, false)) V -= e.m * g.dot(e.x);
+  Real Vg;
+  Eigen::Matrix<Real, Eigen::Dynamic, 1> Qg;
+  reference::earth_field(m, q, Vg, Qg);
+  V += Vg;
   for (std::size_t u = 0; u < m.desc.units.size(); ++u) {
     const int b = m.beta(u);
     if (b >= 0) V += Real(m.desc.units[u].joint.stiffness) * q[b] * q[b] / 2;

@@ -31,6 +31,7 @@ int add_coordinate(Model& m, const std::string& name, CoordMode mode) {
 /// A line mass m on [x0, x1] of the x axis: first moment and inertia about the origin.
 void add_line_mass(Node& b, double m, double x0, double x1) {
   b.mass += m;
+  b.lines.push_back({m, x0, x1});
   b.h.x() += m * (x0 + x1) / 2;
   const double second = m * (x0 * x0 + x0 * x1 + x1 * x1) / 3;   // int x^2 dm
   b.I(1, 1) += second;
@@ -40,6 +41,9 @@ void add_line_mass(Node& b, double m, double x0, double x1) {
 /// A point mass at x on the x axis with principal inertia J in the body's axes.
 void add_point(Node& b, double m, double x, const Vec3& J) {
   b.mass += m;
+  b.points.push_back({m, x});
+  b.J_own += J;
+  b.J_at = x;
   b.h.x() += m * x;
   b.I += J.asDiagonal();
   b.I(1, 1) += m * x * x;
@@ -92,6 +96,7 @@ Vec3 add_unit(Model& m, const UnitDesc& u, int k, const Vec3& offset) {
   slew.coord = add_coordinate(m, "alpha_" + num, u.alpha.mode);
   m.unit_alpha.push_back(slew.coord);
   slew.mass = u.joint.mass;   // m_J at D_k, the origin
+  slew.points.push_back({u.joint.mass, 0});
   if (u.joint.rigid) {
     slew.I = rotor;
     m.unit_beta.push_back(-1);
@@ -121,6 +126,7 @@ Vec3 add_unit(Model& m, const UnitDesc& u, int k, const Vec3& offset) {
   dep.axis = Vec3::UnitX();
   dep.axis_index = 0;
   dep.coord = add_coordinate(m, "length_" + num, u.length.mode);
+  dep.expanded_by_parent = true;   // about D_k, as the planar unit's
   m.unit_length.push_back(dep.coord);
   add_line_mass(dep, u.deployable->m, -u.deployable->L, 0);
   add_point(dep, m_tip, 0, J_tip);
@@ -128,10 +134,28 @@ Vec3 add_unit(Model& m, const UnitDesc& u, int k, const Vec3& offset) {
   return Vec3::Zero();
 }
 
-/// Free scenes: the rigid platform (line mass on [-L_p/2, L_p/2] and hub) is the root, 6 dof;
-/// the base s a prismatic body along x_1 carrying the base mass and unit 1's joint mass.
+/// Orbit scenes: the field, the reference circular orbit (MODEL.md §9) and the platform's
+/// material for it.
+void set_orbit(Model& m, const SystemDesc& d) {
+  const Environment& env = d.env;
+  require_positive(env.mu, "environment.mu");
+  require_positive(env.earth_radius, "environment.earth_radius");
+  if (!std::isfinite(env.altitude) || env.altitude <= -env.earth_radius) {
+    fail("environment.altitude", "must be finite and put the orbit outside the Earth's centre");
+  }
+  if (!std::isfinite(env.theta0)) fail("environment.theta0", "must be a finite number");
+  if (env.gravity == GravityModel::Uniform) fail("environment.gravity", "uniform gravity needs type: ground");
+  m.orbit = true;
+  m.field = env.gravity;
+  m.mu = env.mu;
+  m.r0 = env.earth_radius + env.altitude;
+  m.n0 = std::sqrt(env.mu / (m.r0 * m.r0 * m.r0));
+}
+
+/// Free and orbit scenes: the rigid platform (line mass on [-L_p/2, L_p/2] and hub) is the root,
+/// 6 dof; the base s a prismatic body along x_1 carrying the base mass and unit 1's joint mass.
 void add_platform(Model& m, const SystemDesc& d) {
-  if (!d.platform) fail("platform", "a free scene needs a platform");
+  if (!d.platform) fail("platform", std::string("a") + (m.orbit ? "n orbit" : " free") + " scene needs a platform");
   const PlatformDesc& p = *d.platform;
   if (p.modes != 0) fail("platform.modes", "the spatial model has a rigid platform only so far (modes: 0)");
   if (p.longitudinal_modes != 0) fail("platform.longitudinal_modes", "the spatial model has a rigid platform only so far");
@@ -140,7 +164,8 @@ void add_platform(Model& m, const SystemDesc& d) {
   require_nonnegative(p.hub.mass, "platform.hub.mass");
   for (double J : p.hub.inertia) require_nonnegative(J, "platform.hub.inertia");
   m.free_root = true;
-  for (const char* x : {"x_1", "y_1", "z_1"}) add_coordinate(m, x, CoordMode::Free);
+  static const char* const origin[2][3] = {{"x_1", "y_1", "z_1"}, {"r", "theta", "z_1"}};
+  for (const char* x : origin[m.orbit]) add_coordinate(m, x, CoordMode::Free);
   add_coordinate(m, "pitch", p.pitch.mode);
   add_coordinate(m, "roll", p.roll.mode);
   const int yaw = add_coordinate(m, "yaw", p.yaw.mode);
@@ -151,6 +176,8 @@ void add_platform(Model& m, const SystemDesc& d) {
   const double across = p.beam.m * p.beam.L * p.beam.L / 12;
   m.root_I = Vec3(p.hub.inertia[0], p.hub.inertia[1] + across, p.hub.inertia[2] + across).asDiagonal();
   if (m.root_mass <= 0) fail("platform.mass", "a free platform needs mass");
+  add_line_mass(m.root_gravity, p.beam.m, -p.beam.L / 2, p.beam.L / 2);
+  add_point(m.root_gravity, p.hub.mass, 0, Vec3(p.hub.inertia[0], p.hub.inertia[1], p.hub.inertia[2]));
 }
 
 }  // namespace
@@ -158,12 +185,12 @@ void add_platform(Model& m, const SystemDesc& d) {
 Model Model::build(const SystemDesc& d) {
   Model m;
   m.desc = d;
-  if (d.env.type == EnvType::Orbit) fail("environment.type", "the spatial model has ground and free scenes only so far");
   if (d.units.empty() && d.env.type == EnvType::Ground) fail("units", "a ground scene needs at least one unit");
   for (std::size_t k = 0; k < d.units.size(); ++k) check_unit(d.units[k], "units[" + std::to_string(k) + "]");
-  if (d.env.type == EnvType::Free) {
-    // no field at all; Gradient is only Environment's default (an orbit's), read as none here
-    if (d.env.gravity != GravityModel::None && d.env.gravity != GravityModel::Gradient) {
+  if (d.env.type == EnvType::Orbit) set_orbit(m, d);
+  if (d.env.type == EnvType::Free || d.env.type == EnvType::Orbit) {
+    // no field at all in a free scene; Gradient is only Environment's default (an orbit's), read as none there
+    if (d.env.type == EnvType::Free && d.env.gravity != GravityModel::None && d.env.gravity != GravityModel::Gradient) {
       fail("environment.gravity", "a free scene has no gravity");
     }
     add_platform(m, d);
@@ -175,6 +202,9 @@ Model Model::build(const SystemDesc& d) {
       base.axis_index = 0;
       base.coord = add_coordinate(m, "s", d.base.s.mode);
       m.nodes.push_back(base);
+    } else {   // no units, no s: the base mass sits at the platform's origin (as the reference has it)
+      m.root_mass += d.base.mass;
+      m.root_gravity.points.push_back({d.base.mass, 0});
     }
   } else {
     if (d.platform) fail("platform", "a ground scene has no platform (its first joint is fixed at the origin)");
@@ -190,6 +220,7 @@ Model Model::build(const SystemDesc& d) {
     // the joint mass of unit 1 in a free scene rides on the base body, at the same point
     if (k == 0 && m.free_root) {
       m.nodes.back().mass = d.units[0].joint.mass + d.base.mass;
+      m.nodes.back().points.push_back({m.nodes.back().mass, 0});
       UnitDesc u = d.units[0];
       u.joint.mass = 0;
       tip = add_unit(m, u, 0, tip);

@@ -74,9 +74,14 @@ Frame move(const Frame& F, const V3& p, int slide, const Kin& k) {
   return G;
 }
 
-/// An element of mass m with mass centre c and inertia I about it, both in F's axes.
-void add(std::vector<Mass>& out, const Frame& F, Real m, const V3& c, const M3& I, const Kin& k) {
+/// An element of mass m with mass centre c and inertia I about it, both in F's axes, in the
+/// field about `anchor` (a line mass of length L along x: half = L/2 e_x; rigid: its inertia's own).
+void add(std::vector<Mass>& out, const Frame& F, Real m, const V3& c, const M3& I, const Kin& k, int anchor,
+         bool rigid, Real L = 0) {
   Mass e;
+  e.anchor = anchor;
+  e.rigid = rigid;
+  e.half = F.C.col(0) * (L / 2);
   const V3 rho = F.C * c;
   e.m = m;
   e.x = F.D + rho;
@@ -94,8 +99,8 @@ void add(std::vector<Mass>& out, const Frame& F, Real m, const V3& c, const M3& 
 
 M3 across(Real m, Real L) { return V3(0, m * L * L / 12, m * L * L / 12).asDiagonal(); }
 
-/// The free platform: D_1 = (q0, q1, q2), C_1 = R_z(p) R_y(r) R_x(y).
-Frame platform(Frame F, const Kin& k) {
+/// The platform: D_1 = (q0, q1, q2) (free), (q0 cos q1, q0 sin q1, q2) (orbit), C_1 = R_z(p) R_y(r) R_x(y).
+Frame platform(Frame F, const Kin& k, bool orbit) {
   const Real p = k.q[3], r = k.q[4];
   const V3 u1 = V3::UnitZ(), u2 = rotation(V3::UnitZ(), p) * V3::UnitY(),
            u3 = rotation(V3::UnitZ(), p) * rotation(V3::UnitY(), r) * V3::UnitX();
@@ -103,12 +108,22 @@ Frame platform(Frame F, const Kin& k) {
   const Real pd = k.qd[3], rd = k.qd[4], yd = k.qd[5];
   F.w = u1 * pd + u2 * rd + u3 * yd;
   F.dw = u1 * k.acc(3) + u2 * k.acc(4) + u3 * k.acc(5) + (u1 * pd).cross(u2) * rd + (u1 * pd + u2 * rd).cross(u3) * yd;
-  for (int j = 0; j < 3; ++j) {
-    F.D[j] = k.q[j];
-    F.v[j] = k.qd[j];
-    F.a[j] = k.acc(j);
-    if (k.jac) F.JD(j, j) = 1;
+  M3 JD = M3::Identity();
+  V3 cD = V3::Zero();   // D'' = JD q''_0 + cD
+  if (orbit) {
+    const Real r = k.q[0], t = k.q[1], ct = std::cos(t), st = std::sin(t);
+    const V3 er(ct, st, 0), et(-st, ct, 0);
+    JD.col(0) = er;
+    JD.col(1) = r * et;
+    cD = 2 * Real(k.qd[0]) * Real(k.qd[1]) * et - r * Real(k.qd[1]) * Real(k.qd[1]) * er;
+    F.D = r * er + V3::UnitZ() * Real(k.q[2]);
+  } else {
+    for (int j = 0; j < 3; ++j) F.D[j] = k.q[j];
   }
+  const V3 qd0(k.qd[0], k.qd[1], k.qd[2]), qdd0(k.acc(0), k.acc(1), k.acc(2));
+  F.v = JD * qd0;
+  F.a = JD * qdd0 + cD;
+  if (k.jac) F.JD.leftCols(3) = JD;
   if (k.jac) {
     F.Jw.col(3) = u1;
     F.Jw.col(4) = u2;
@@ -119,44 +134,54 @@ Frame platform(Frame F, const Kin& k) {
 
 }  // namespace
 
-std::vector<Mass> masses(const Model& m, const double* q, const double* qd, const long double* qdd, bool jacobians) {
+std::vector<Mass> masses(const Model& m, const double* q, const double* qd, const long double* qdd, bool jacobians,
+                         std::vector<Anchor>* anchors) {
   const Kin k{q, qd, qdd, jacobians, m.n};
   const SystemDesc& d = m.desc;
   std::vector<Mass> out;
+  std::vector<Anchor> points;
+  auto anchor = [&](const Frame& F) {
+    points.push_back(Anchor{F.D, F.JD});
+    return static_cast<int>(points.size()) - 1;
+  };
   Frame F;
   if (jacobians) F.JD = F.Jw = MatX::Zero(3, m.n);
   int base_s = -1;
   if (m.free_root) {
-    F = platform(F, k);
+    F = platform(F, k, m.orbit);
     const PlatformDesc& p = *d.platform;
-    add(out, F, p.beam.m, V3::Zero(), across(p.beam.m, p.beam.L), k);
-    add(out, F, p.hub.mass, V3::Zero(), V3(p.hub.inertia[0], p.hub.inertia[1], p.hub.inertia[2]).asDiagonal(), k);
+    const int a1 = anchor(F);
+    add(out, F, p.beam.m, V3::Zero(), across(p.beam.m, p.beam.L), k, a1, false, p.beam.L);
+    add(out, F, p.hub.mass, V3::Zero(), V3(p.hub.inertia[0], p.hub.inertia[1], p.hub.inertia[2]).asDiagonal(), k, a1,
+        true);
     for (int i = 6; i < m.n; ++i) if (m.names[i] == "s") base_s = i;
     F = move(F, V3::Zero(), base_s, k);
-    add(out, F, d.base.mass, V3::Zero(), M3::Zero(), k);
+    add(out, F, d.base.mass, V3::Zero(), M3::Zero(), k, anchor(F), true);
   }
   for (std::size_t u = 0; u < d.units.size(); ++u) {
     const UnitDesc& U = d.units[u];
     const V3 a(U.joint.axis[0], U.joint.axis[1], U.joint.axis[2]);
     const int ia = m.alpha(u), ib = m.beta(u), il = m.length(u);
-    add(out, F, U.joint.mass, V3::Zero(), M3::Zero(), k);
+    const int ak = anchor(F);   // D_k: the unit's material is expanded about it
+    add(out, F, U.joint.mass, V3::Zero(), M3::Zero(), k, ak, true);
     const Frame rotor = turn(F, a, {ia}, k);
-    add(out, rotor, 0, V3::Zero(), U.joint.rotor_inertia * a.normalized() * a.normalized().transpose(), k);
+    add(out, rotor, 0, V3::Zero(), U.joint.rotor_inertia * a.normalized() * a.normalized().transpose(), k, -1, true);
     const Frame unit = ib >= 0 ? turn(F, a, {ia, ib}, k) : rotor;
     const Real Ls = U.slewing.L;
-    add(out, unit, U.slewing.m, V3(Ls / 2, 0, 0), across(U.slewing.m, Ls), k);
+    add(out, unit, U.slewing.m, V3(Ls / 2, 0, 0), across(U.slewing.m, Ls), k, ak, false, Ls);
     const Frame tip = move(unit, V3::Zero(), il, k);   // x = l along x_k (or L_s below)
     const Frame end = il >= 0 ? tip : move(unit, V3(Ls, 0, 0), -1, k);
     if (il >= 0) {
       const Real Ld = U.deployable->L;
-      add(out, end, U.deployable->m, V3(-Ld / 2, 0, 0), across(U.deployable->m, Ld), k);
+      add(out, end, U.deployable->m, V3(-Ld / 2, 0, 0), across(U.deployable->m, Ld), k, ak, false, Ld);
     }
     if (U.payload) {
       const Payload& P = *U.payload;
-      add(out, end, P.mass, V3::Zero(), V3(P.inertia_x, P.inertia_y, P.inertia).asDiagonal(), k);
+      add(out, end, P.mass, V3::Zero(), V3(P.inertia_x, P.inertia_y, P.inertia).asDiagonal(), k, ak, true);
     }
     F = end;
   }
+  if (anchors) *anchors = std::move(points);
   return out;
 }
 
@@ -164,6 +189,10 @@ Real energy_rate(const Model& m, const double* q, const double* qd, const long d
   Real rate = 0;
   const V3 g = m.gravity.cast<Real>();
   for (const Mass& e : masses(m, q, qd, qdd, false)) rate += e.m * e.v.dot(e.a - g) + e.w.dot(e.I * e.dw);
+  Real Vg;
+  Eigen::Matrix<Real, Eigen::Dynamic, 1> Qg;
+  earth_field(m, q, Vg, Qg);   // dV/dt = -Q . q'
+  for (int j = 0; j < m.n; ++j) rate -= Qg[j] * qd[j];
   for (std::size_t u = 0; u < m.desc.units.size(); ++u) {
     const int b = m.beta(u);
     if (b >= 0) rate += Real(m.desc.units[u].joint.stiffness) * q[b] * qd[b];

@@ -4,7 +4,10 @@
 // (dense_dynamics.cpp) and the energies and angular momentum (energy.cpp).  docs/spatial.md.
 //
 // Coordinates q (Model::names): free scenes x_1, y_1, z_1 (the platform origin D_1, inertial),
-// pitch, roll, yaw (R_z(p) R_y(r) R_x(y) = C_1), s (the base on the platform axis); then per unit
+// pitch, roll, yaw (R_z(p) R_y(r) R_x(y) = C_1), s (the base on the platform axis); orbit scenes
+// r, theta, z_1 (D_1 = (r cos theta, r sin theta, z_1): Encke's reference r0, theta0 + n0 t, 0
+// is linear in t), pitch (psi_1 = theta + pitch, inertial, as the planar model's), roll, yaw, s;
+// then per unit
 // alpha_k, [beta_k] (flexible joints), [length_k] (telescopic units).  Ground scenes: the units'
 // coordinates only, unit 1 hanging at the inertial origin, alpha_1 measured from F_I.
 #pragma once
@@ -35,12 +38,22 @@ struct Node {
   Vec3 h = Vec3::Zero();         ///<   first moment m c
   Mat3 I = Mat3::Zero();         ///<   rotational inertia about the origin
   double K = 0, c = 0;           ///< spring and damper on the coordinate (a flexible joint's beta)
+  // the Earth's field (orbit scenes): the body's material on its x axis, line masses and points
+  // (a rotor has none), a rigid inertia (payload) about its own centre J_at e_x; a deployable
+  // body's material is expanded about its unit's origin, its parent's (SPATIAL.md S4)
+  struct LineMass { double m, x0, x1; };
+  struct PointMass { double m, x; };
+  std::vector<LineMass> lines;
+  std::vector<PointMass> points;
+  Vec3 J_own = Vec3::Zero();     ///< principal inertia, own axes
+  double J_at = 0;
+  bool expanded_by_parent = false;
 };
 
 struct Model {
   /// Checks the description and builds the chain; throws std::invalid_argument naming the key
-  /// of what this slice does not support (modes > 0, longitudinal modes, orbit scenes, a
-  /// flexible platform), of a zero axis, or of a free yaw without hub J_x > 0.
+  /// of what this slice does not support (modes > 0, longitudinal modes, a flexible platform),
+  /// of a zero axis, of a free yaw without hub J_x > 0, or of an orbit that is not one.
   static Model build(const SystemDesc& desc);
 
   int size() const { return n; }                  ///< n, the length of q
@@ -54,7 +67,12 @@ struct Model {
   std::vector<int> specified;       ///< indices of specified coordinates, the order of qdd_spec/lambda
   std::vector<int> integrated;      ///< the others
   std::vector<int> slot;            ///< per coordinate: its place in `specified` (-1: integrated)
-  bool free_root = false;           ///< free scenes: q[0..5] = x_1, y_1, z_1, pitch, roll, yaw
+  bool free_root = false;           ///< free and orbit scenes: q[0..5] the platform's (above)
+  bool orbit = false;               ///< orbit scenes: D_1 = (r cos theta, r sin theta, z_1)
+  GravityModel field = GravityModel::None;   ///< orbit scenes: gradient, exact or none
+  double mu = 0;                    ///< the Earth's
+  double r0 = 0, n0 = 0;            ///< the reference circular orbit: radius, rate sqrt(mu / r0^3)
+  Node root_gravity;                ///< orbit scenes: the platform's line mass and hub (J_own) for the field
   double root_mass = 0;             ///< free scenes: the platform and hub (h = 0 about D_1)
   Mat3 root_I = Mat3::Zero();       ///<   and their inertia about D_1, in F_1
   Vec3 gravity = Vec3::Zero();      ///< uniform field, inertial (ground scenes: (0, -g, 0) or 0)
@@ -87,7 +105,20 @@ struct Workspace {
   NodeWork root;            ///< free scenes: the platform's velocity and acceleration (E, r unused)
   Articulated root_body;    ///< and its articulated inertia, the whole chain's
   Mat3 root_C, root_Eb;     ///< C_1 and E_b: omega_1 = E_b (p', r', y') in F_1
+  Mat3 root_G;              ///< v_1 = G (q'_0, q'_1, q'_2): C_1^T (free), C_1^T [e_r, r e_theta, e_z] (orbit)
+  struct Field {            ///< orbit scenes, per body (own coordinates): the Earth's pull
+    Vec3 d;                 ///<   the origin's position from the Earth's centre
+    Vec3 n, f;              ///<   moment about the origin and force
+    double Q = 0;           ///<   generalized force on the body's coordinate (a deployable's l)
+  };
+  std::vector<Field> field;
+  Field root_field;
 };
+
+/// The Earth's field on the chain's bodies (orbit scenes; Workspace::field) at the positions
+/// pass 1 left in the workspace, O(N): the gradient expansion or the exact potential
+/// (Model::field).  forward_dynamics calls it.
+void earth_field(const Model& m, Workspace& ws);
 
 /// Accelerations of all coordinates and the multipliers of the specified ones (the contract of
 /// flexsim::forward_dynamics): Q applied generalized forces (nullptr: none), qdd_spec the
@@ -107,7 +138,7 @@ void dense_forward_dynamics(const Model& m, const double* q, const double* qd, c
 
 /// T, from the same independent kinematics.
 double kinetic_energy(const Model& m, const double* q, const double* qd);
-/// Springs and the uniform field.
+/// Springs, the uniform field and the Earth's (orbit scenes: gradient or exact, as the dynamics).
 double potential_energy(const Model& m, const double* q);
 /// The angular momentum about the system's mass centre, inertial components (SPATIAL.md S6).
 std::array<double, 3> angular_momentum(const Model& m, const double* q, const double* qd);

@@ -24,10 +24,28 @@ struct Mass {
   V3 x, v, a, w, dw;
   M3 I;
   MatX Jx, Jw;
+  // the Earth's field (SPATIAL.md S4): the anchor the element's mass is expanded about (an index
+  // into `anchors`; -1: no field, a rotor); its inertia a rigid body's (MacCullagh about x) or a
+  // line mass's (expanded with its mass about the anchor), half its length along its axis
+  int anchor = -1;
+  bool rigid = false;
+  V3 half = V3::Zero();
 };
 
-/// The elements at (q, q', q'') (qdd nullptr: zero, which gives the velocity-product accelerations).
-std::vector<Mass> masses(const Model& m, const double* q, const double* qd, const long double* qdd, bool jacobians);
+/// An expansion point of the gradient potential (a body frame's origin) and its Jacobian.
+struct Anchor {
+  V3 x;
+  MatX Jx;
+};
+
+/// The elements at (q, q', q'') (qdd nullptr: zero, which gives the velocity-product accelerations);
+/// `anchors` (may be nullptr) receives the expansion points.
+std::vector<Mass> masses(const Model& m, const double* q, const double* qd, const long double* qdd, bool jacobians,
+                         std::vector<Anchor>* anchors = nullptr);
+
+/// The Earth's potential V (orbit scenes, Model::field) and its generalized forces Q = -dV/dq
+/// (size n), exact derivatives of the expansion or of the quadrature through the Jacobians.
+void earth_field(const Model& m, const double* q, Real& V, Eigen::Matrix<Real, Eigen::Dynamic, 1>& Q);
 
 /// d/dt (T + V) from the accelerations q'' (energies as kinetic_energy + potential_energy).
 Real energy_rate(const Model& m, const double* q, const double* qd, const long double* qdd);
