@@ -230,8 +230,8 @@ TEST(SpatialOrbitTest, RecursionMatchesDenseReference) {
 // rigid platform and units) as a spatial one against the planar orbit model with the same field,
 // both in r, theta, psi_1 (the planar "pitch" is psi_1 = theta + pitch; the spatial one the same).
 // With roll and yaw free the hub diag(J, J, 0) they need adds no planar inertia and no tidal
-// moment, but MacCullagh's term -mu (tr J - 3 e.J e) / (2 R^3) = mu J / (2 r^3) in the plane pulls
-// the orbit out by Q_r = 3 mu J / (2 r^4), which the planar model (no hub) is given as a force.
+// moment; MacCullagh's term -mu (tr J - 3 e.J e) / (2 R^3) = mu J / (2 r^3) in the plane pulls the
+// orbit out by 3 mu J / (2 r^4), 1.5 J / (m r^2) <= 4e-13 of the pull here, below the tolerance.
 // A payload's planar J_z has no gravity term in the planar model (MODEL.md's payload is a point in
 // the field) and is left out here.  The dense long-double solve to 1e-12 of the largest
 // acceleration of the state or of the orbit's gravity mu / r^2 (both models' accelerations are
@@ -276,7 +276,6 @@ void expect_planar_reduction(const SystemDesc& d, std::mt19937& rng, bool quiet)
     }
     const int j = index(c);
     if (j >= 0) q[i] = s.q[j], qd[i] = s.qd[j], Q[i] = s.Q[j];
-    if (c == "r") Q[i] += 1.5 * sm.mu * d.platform->hub.inertia[0] / std::pow(s.q[0], 4);
   }
   for (std::size_t r = 0; r < pm.specified.size(); ++r) {
     const int j = index(pm.coords[pm.specified[r]].name);
@@ -442,8 +441,8 @@ TEST(SpatialOrbitTest, GradientExpansionAgainstExactPotentialWithinItsRemainder)
     }
     for (int r : mg.specified) EXPECT_EQ(dq[r], 0);
   }
-  std::printf("gradient against exact: worst %.3f of the bound; the bound on a joint's q'' at least %.1e of it\n",
-              worst, smallest);
+  std::printf("gradient against exact: worst %.3f of the bound; the bound as small as %.1e of a joint's q''\n", worst,
+              smallest);
 }
 
 }  // namespace
