@@ -445,5 +445,41 @@ TEST(SpatialOrbitTest, GradientExpansionAgainstExactPotentialWithinItsRemainder)
               smallest);
 }
 
+// The reference's generalized forces of the field are -dV/dq of its potential (the energies'
+// V_earth, potential_energy): central differences of V in long double with steps h (1 m for r and
+// z_1, 1e-4 otherwise: 1e-4 m at r), within h^2 of the third derivative (below 1e-7 |Q|, the
+// potential's scale over r, or over a body, being at least 1e3 h) and the rounding of V,
+// 4 eps_ld |V| / h; and potential_energy is that V (plus springs) to eps.
+TEST(SpatialOrbitTest, FieldForcesAreThePotentialsGradient) {
+  std::mt19937 rng(37);
+  for (GravityModel field : {GravityModel::Gradient, GravityModel::Exact}) {
+    for (int trial = 0; trial < 10; ++trial) {
+      const Model m = Model::build(random_orbit_system(rng, field, pick(rng, 1, 4), false));
+      const State s = orbit_state(m, rng, true);
+      reference::Real V;
+      Eigen::Matrix<reference::Real, Eigen::Dynamic, 1> Q, unused;
+      reference::earth_field(m, s.q.data(), V, Q);
+      long double springs = 0;
+      for (std::size_t k = 0; k < m.desc.units.size(); ++k) {
+        if (m.beta(k) >= 0) springs += 0.5L * m.desc.units[k].joint.stiffness * s.q[m.beta(k)] * s.q[m.beta(k)];
+      }
+      EXPECT_NEAR(potential_energy(m, s.q.data()), static_cast<double>(V + springs), 4e-16 * std::fabs(static_cast<double>(V)));
+      const long double Qmax = Q.cwiseAbs().maxCoeff();
+      for (int j = 0; j < m.n; ++j) {
+        const double h = j == 0 || j == 2 ? 1 : 1e-4;
+        std::vector<double> a = s.q, b = s.q;
+        a[j] += h;
+        b[j] -= h;
+        reference::Real Va, Vb;
+        reference::earth_field(m, a.data(), Va, unused);
+        reference::earth_field(m, b.data(), Vb, unused);
+        const long double fd = -(Va - Vb) / (2 * h);
+        const long double tol = 1e-7L * Qmax + 4 * std::numeric_limits<long double>::epsilon() * std::fabs(V) / h;
+        EXPECT_LE(std::fabs(fd - Q[j]), tol) << "field " << static_cast<int>(field) << " trial " << trial << " " << m.names[j];
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace flexsim::spatial
