@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <functional>
 #include <cstdio>
 #include <limits>
 #include <random>
@@ -477,6 +478,35 @@ TEST(SpatialOrbitTest, FieldForcesAreThePotentialsGradient) {
         const long double tol = 1e-7L * Qmax + 4 * std::numeric_limits<long double>::epsilon() * std::fabs(V) / h;
         EXPECT_LE(std::fabs(fd - Q[j]), tol) << "field " << static_cast<int>(field) << " trial " << trial << " " << m.names[j];
       }
+    }
+  }
+}
+
+// An orbit scene's coordinates and reference orbit, and what it refuses by key.
+TEST(SpatialOrbitTest, CoordinatesAndRefusals) {
+  std::mt19937 rng(41);
+  const SystemDesc d = random_orbit_system(rng, GravityModel::Gradient, 1, false);
+  const Model m = Model::build(d);
+  const std::vector<std::string> head = {"r", "theta", "z_1", "pitch", "roll", "yaw", "s"};
+  EXPECT_EQ(std::vector<std::string>(m.names.begin(), m.names.begin() + 7), head);
+  EXPECT_TRUE(m.orbit && m.free_root);
+  EXPECT_EQ(m.r0, d.env.earth_radius + d.env.altitude);
+  EXPECT_EQ(m.n0, std::sqrt(d.env.mu / (m.r0 * m.r0 * m.r0)));
+  const std::vector<std::pair<std::string, std::function<void(SystemDesc&)>>> cases = {
+      {"environment.altitude", [](SystemDesc& o) { o.env.altitude = NAN; }},
+      {"environment.earth_radius", [](SystemDesc& o) { o.env.earth_radius = 0; }},
+      {"environment.theta0", [](SystemDesc& o) { o.env.theta0 = INFINITY; }},
+      {"environment.gravity", [](SystemDesc& o) { o.env.gravity = GravityModel::Uniform; }},
+      {"platform", [](SystemDesc& o) { o.platform.reset(); }},
+  };
+  for (const auto& [key, change] : cases) {
+    SystemDesc o = d;
+    change(o);
+    try {
+      Model::build(o);
+      ADD_FAILURE() << "not refused: " << key;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_EQ(std::string(e.what()).rfind(key + ": ", 0), 0u) << e.what();
     }
   }
 }
