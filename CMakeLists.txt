@@ -60,6 +60,7 @@ function(flexsim_runtime_options target)
 endfunction()
 
 add_library(flexsim_dynamics STATIC
+  runtime/dynamics/coordinates.cpp
   runtime/dynamics/model.cpp
   runtime/dynamics/kinematics.cpp
   runtime/dynamics/cos_sin.cpp

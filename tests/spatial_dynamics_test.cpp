@@ -95,7 +95,7 @@ State random_state(const Model& m, std::mt19937& rng) {
   State s{std::vector<double>(m.n), std::vector<double>(m.n), std::vector<double>(m.n),
           std::vector<double>(m.specified.size())};
   for (int i = 0; i < m.n; ++i) {
-    const std::string& name = m.names[i];
+    const std::string& name = m.coords[i].name;
     s.q[i] = uni(rng, -3, 3);
     s.qd[i] = uni(rng, -0.5, 0.5);
     s.Q[i] = uni(rng, -100, 100);
@@ -373,7 +373,7 @@ void expect_planar_reduction(const SystemDesc& d, std::mt19937& rng) {
   const Model sm = Model::build(d);
   State s = random_state(sm, rng);
   for (int i = 0; i < sm.n; ++i) {
-    const std::string& c = sm.names[i];
+    const std::string& c = sm.coords[i].name;
     const bool forced = c == "pitch" || c == "s" || c.rfind("alpha_", 0) == 0 || c.rfind("length_", 0) == 0;
     if (!forced) s.Q[i] = 0;
     if (c == "z_1" || c == "roll" || c == "yaw") s.q[i] = s.qd[i] = 0;
@@ -382,7 +382,7 @@ void expect_planar_reduction(const SystemDesc& d, std::mt19937& rng) {
   std::vector<double> qdd(sm.n), lambda(sm.specified.size());
   forward_dynamics(sm, ws, s.q.data(), s.qd.data(), s.Q.data(), s.qdd_spec.data(), qdd.data(), lambda.data());
   auto index = [&](const std::string& name) {
-    for (int i = 0; i < sm.n; ++i) if (sm.names[i] == name) return i;
+    for (int i = 0; i < sm.n; ++i) if (sm.coords[i].name == name) return i;
     return -1;
   };
   // the planar state

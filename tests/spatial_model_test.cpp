@@ -42,12 +42,12 @@ SystemDesc free_scene() {
   return d;
 }
 
-/// build throws std::invalid_argument whose message starts with `key: `
+/// build throws ModelError (the planar model's) whose message starts with `key: `
 void expect_refused(const SystemDesc& d, const std::string& key) {
   try {
     Model::build(d);
     ADD_FAILURE() << "not refused: " << key;
-  } catch (const std::invalid_argument& e) {
+  } catch (const ModelError& e) {
     EXPECT_EQ(std::string(e.what()).rfind(key + ": ", 0), 0u) << e.what();
   }
 }
@@ -56,7 +56,9 @@ TEST(SpatialModelTest, CoordinatesOfAFreeScene) {
   const Model m = Model::build(free_scene());
   const std::vector<std::string> names = {"x_1", "y_1", "z_1", "pitch", "roll", "yaw", "s",
                                           "alpha_1", "beta_1", "length_1", "alpha_2"};
-  EXPECT_EQ(m.names, names);
+  std::vector<std::string> built;
+  for (const Coordinate& c : m.coords) built.push_back(c.name);
+  EXPECT_EQ(built, names);
   EXPECT_EQ(m.size(), 11);
   EXPECT_EQ(m.alpha(0), 7);
   EXPECT_EQ(m.beta(0), 8);
@@ -92,6 +94,43 @@ TEST(SpatialModelTest, RefusesWhatItCannotRepresentNamingTheKey) {
   d.platform->hub.inertia[0] = 0;
   d.platform->yaw.mode = CoordMode::Locked;
   EXPECT_NO_THROW(Model::build(d));
+}
+
+// The coordinates' machinery is the planar model's (coordinates.hpp): the same checks of a
+// coordinate's specification by the same keys, and the profiles, ranges and initial values carried.
+TEST(SpatialModelTest, CoordinatesAreCheckedAndCarriedAsThePlanarModelDoes) {
+  const std::vector<std::pair<std::string, std::function<void(SystemDesc&)>>> cases = {
+      {"units[0].alpha.rate", [](SystemDesc& d) { d.units[0].alpha.rate = 0.1; }},   // locked: at rest
+      {"units[1].alpha.ramps[0]", [](SystemDesc& d) {
+         d.units[1].alpha.mode = CoordMode::Ramps;
+         d.units[1].alpha.hi = 1;
+         d.units[1].alpha.ramps = {Ramp{0, 2, 5}};   // reaches 5 rad, above the limit 1
+       }},
+      {"units[0].length.initial", [](SystemDesc& d) { d.units[0].length.initial = 20; }},   // beyond L_s + L_d
+      {"base.s.initial", [](SystemDesc& d) { d.base.s.initial = 30; }},   // beyond L_p / 2
+      {"platform.roll.ramps", [](SystemDesc& d) { d.platform->roll.ramps = {Ramp{0, 0.1, 1}}; }},   // not mode: ramps
+  };
+  for (const auto& [key, change] : cases) {
+    SystemDesc d = free_scene();
+    change(d);
+    expect_refused(d, key);
+  }
+  SystemDesc d = free_scene();
+  d.units[1].alpha.mode = CoordMode::Ramps;
+  d.units[1].alpha.initial = 0.2;
+  d.units[1].alpha.ramps = {Ramp{1, 4, 0.5}};
+  d.units[0].beta0 = 0.01;
+  d.units[0].beta_rate0 = -0.02;
+  const Model m = Model::build(d);
+  double q = 0, qd = 0, qdd = 0;
+  m.coords[m.alpha(1)].profile.eval(10, &q, &qd, &qdd);
+  EXPECT_DOUBLE_EQ(q, 0.7);
+  EXPECT_EQ(m.coords[m.alpha(1)].kind, CoordKind::Alpha);
+  EXPECT_EQ(m.coords[m.beta(0)].initial, 0.01);
+  EXPECT_EQ(m.coords[m.beta(0)].rate, -0.02);
+  EXPECT_EQ(m.coords[m.length(0)].range.lo, 7.5);
+  EXPECT_EQ(m.coords[m.length(0)].range.hi, 12.5);
+  EXPECT_EQ(m.find("yaw"), 5);
 }
 
 TEST(SpatialModelTest, PlanarModelRefusesTheSpatialAdditions) {

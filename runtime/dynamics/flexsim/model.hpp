@@ -16,49 +16,11 @@
 #include <utility>
 #include <vector>
 
+#include "flexsim/coordinates.hpp"
 #include "flexsim/kernels.hpp"
 #include "flexsim/system.hpp"
 
 namespace flexsim {
-
-/// A system that cannot be built; the message starts with the scene key it concerns.
-class ModelError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
-/// The profile of a specified coordinate: q(t) = q0 + v0 t + sum of sine ramps (Eq. 38) + the
-/// integrals of the sine ramps of its rate (rate_ramps, MODEL.md §4: the spin-up maneuver).
-struct Profile {
-  double q0 = 0, v0 = 0;
-  std::vector<Ramp> ramps;
-  std::vector<Ramp> rate_ramps;
-  void eval(double t, double* q, double* qd, double* qdd) const;
-};
-
-/// A closed interval of coordinate values.
-struct Range {
-  double lo = -std::numeric_limits<double>::infinity(), hi = std::numeric_limits<double>::infinity();
-};
-
-/// The range of a unit's length l: [max(L_s, L_d), L_s + L_d] (the deployable link stays inside
-/// the slewing one and overlaps it); L_s for a unit of fixed length.
-Range length_range(const UnitDesc& u);
-/// The range of the base position s on the platform: [-L_p/2, L_p/2].
-Range base_range(const PlatformDesc& p);
-
-/// The one check of a coordinate's values over time, for the specified coordinates
-/// (Model::build) and the controller's desired profiles: a finite initial value in [lo, hi],
-/// sine ramps with t0 >= 0, duration > 0, in time order and not overlapping, and every value
-/// reached in [lo, hi] (a sine ramp is monotonic: its end points are its extremes).  Rate ramps
-/// (not together with ramps) follow the same rules of time; on a bounded coordinate they must
-/// end at rest and every value reached stay in [lo, hi] (the rate is monotonic in a phase: the
-/// extremes of q are at the phases' ends and where the rate crosses zero).  Throws ModelError
-/// naming `initial_key`, `ramps_key`[i] or `rate_ramps_key`[i]; an angle's values (`degrees`)
-/// are given in degrees, as a scene writes them.
-void check_profile(double initial, const std::vector<Ramp>& ramps, const std::string& initial_key,
-                   const std::string& ramps_key, double lo, double hi, const std::vector<Ramp>& rate_ramps = {},
-                   const std::string& rate_ramps_key = "", bool degrees = false);
 
 /// "multipliers", "articulated" (or "auto"): the scene's names of Solver.
 const char* solver_name(Solver s);
@@ -69,23 +31,6 @@ std::vector<std::string> controllable_coordinates(const SystemDesc& d);
 /// Whether a controllable coordinate is an angle (pitch, alpha_k): degrees in scene files and
 /// in the error columns.
 bool is_angle_coordinate(const std::string& name);
-
-enum class CoordKind { R, Theta, PlatformPsi, Delta, Eps, Dx, Dy, Alpha, UnitPsi, Length };
-
-struct Coordinate {
-  std::string name;   ///< r, theta, pitch, platform_delta_1, s, d_x_2, alpha_1, psi_1, delta_1_1, length_1, ...
-  CoordKind kind;
-  int body = 0;       ///< body index
-  int local = 0;      ///< index within the body's block of q
-  int unit = -1;      ///< unit number (0-based) for unit coordinates
-  CoordMode mode = CoordMode::Free;
-  Profile profile;    ///< specified coordinates
-  double initial = 0, rate = 0;   ///< q(0) and q'(0)
-  double force = 0;   ///< Actuated: constant generalized force
-  Range range;        ///< the values it may take: l and s bounded, d_x and d_y 0 off the platform,
-                      ///< alpha and pitch (psi_1 - theta, not q) within their limits (CoordSpec::lo, hi)
-  bool specified() const { return mode == CoordMode::Locked || mode == CoordMode::Ramps; }
-};
 
 /// Largest number of specified coordinates of one body (d_x, d_y, alpha, l).
 inline constexpr int kMaxSpecPerBody = 4;
@@ -112,7 +57,7 @@ struct Body {
   int free[generated::kMaxBodyDofs] = {};   ///< their local indices, ascending
 };
 
-class Model {
+class Model : public Coordinates {
  public:
   /// Checks the description and binds it to the generated kernels; throws ModelError.
   static Model build(const SystemDesc& desc);
@@ -123,10 +68,6 @@ class Model {
   double mu = 0, g = 0;
   double r0 = 0, n0 = 0;   ///< reference circular orbit: radius and mean motion (orbit scenes)
   std::vector<Body> bodies;
-  std::vector<Coordinate> coords;   ///< q in order, size n
-  std::vector<int> specified;       ///< indices of specified coordinates (the paper's q_s)
-  std::vector<int> integrated;      ///< free and actuated coordinates, the integrator's state
-  int n = 0;
   /// The forward dynamics' solver, never Auto: desc.solver, or for Auto the articulated
   /// recursion (cheaper on every chain measured, docs/performance.md, and it needs only the
   /// free coordinates' block of the mass matrix positive definite, which the foreshortening's
@@ -141,8 +82,6 @@ class Model {
   int unit_body(int k) const { return k + (env == EnvType::Orbit ? 1 : 0); }
   /// Index in q of a body's local coordinate.
   int index(int body, int local) const { return bodies[body].offset + local; }
-  /// Index in q of a coordinate by name, or -1.
-  int find(const std::string& name) const;
 };
 
 }  // namespace flexsim

@@ -263,7 +263,7 @@ void pass_in(const Model& m, Workspace& ws, const double* q, const double* qd, c
       const double acc = qdd_spec ? qdd_spec[s] : 0;
       if (b.type == Node::Revolute) xw += b.axis * acc; else xv.x() += acc;
     } else {
-      if (!(w.D > 0)) not_definite(m.names[b.coord]);   // also NaN
+      if (!(w.D > 0)) not_definite(m.coords[b.coord].name);   // also NaN
       const double iD = 1 / w.D;
       const Vec3 Yw = iD * w.Uw, Yv = iD * w.Uv;   // I^a = I^A - U U^T / D
       for (int c = 0; c < 3; ++c) {

@@ -10,7 +10,7 @@ namespace flexsim::spatial {
 
 namespace {
 
-[[noreturn]] void fail(const std::string& key, const std::string& why) { throw std::invalid_argument(key + ": " + why); }
+[[noreturn]] void fail(const std::string& key, const std::string& why) { throw ModelError(key + ": " + why); }
 
 void require_nonnegative(double v, const std::string& key) {
   if (!std::isfinite(v) || v < 0) fail(key, "must be a finite number >= 0");
@@ -20,12 +20,22 @@ void require_positive(double v, const std::string& key) {
   if (!std::isfinite(v) || !(v > 0)) fail(key, "must be a finite number > 0");
 }
 
-int add_coordinate(Model& m, const std::string& name, CoordMode mode) {
-  m.names.push_back(name);
-  const bool spec = mode == CoordMode::Locked || mode == CoordMode::Ramps;
+/// Appends a coordinate to q (the planar model's machinery: coordinates.hpp).
+int add_coordinate(Model& m, Coordinate c) {
+  const bool spec = c.specified();
   m.slot.push_back(spec ? static_cast<int>(m.specified.size()) : -1);
   (spec ? m.specified : m.integrated).push_back(m.n);
+  m.coords.push_back(std::move(c));
   return m.n++;
+}
+
+/// A coordinate of the scene's specification `spec` (key), checked within [lo, hi].
+int add_coordinate(Model& m, const std::string& name, CoordKind kind, int unit, const CoordSpec& spec,
+                   const std::string& key, Range range, bool angle) {
+  check_coord(spec, key, range.lo, range.hi, angle);
+  Coordinate c = from_spec(name, kind, unit, spec, spec.initial, spec.rate, 0);
+  c.range = angle ? Range{spec.lo, spec.hi} : range;
+  return add_coordinate(m, std::move(c));
 }
 
 /// A line mass m on [x0, x1] of the x axis: first moment and inertia about the origin.
@@ -45,6 +55,8 @@ void add_point(Node& b, double m, double x, const Vec3& J) {
   b.I(1, 1) += m * x * x;
   b.I(2, 2) += m * x * x;
 }
+
+constexpr Range kAll{};
 
 void check_unit(const UnitDesc& u, const std::string& key) {
   if (u.modes != 0) fail(key + ".modes", "the spatial model has rigid units only so far (modes: 0)");
@@ -89,7 +101,8 @@ Vec3 add_unit(Model& m, const UnitDesc& u, int k, const Vec3& offset) {
   slew.axis_index = -1;
   for (int i = 0; i < 3; ++i) if (a == Vec3::Unit(i)) slew.axis_index = i;
   slew.offset = offset;
-  slew.coord = add_coordinate(m, "alpha_" + num, u.alpha.mode);
+  const std::string key = "units[" + std::to_string(k) + "]";
+  slew.coord = add_coordinate(m, "alpha_" + num, CoordKind::Alpha, k, u.alpha, key + ".alpha", kAll, true);
   m.unit_alpha.push_back(slew.coord);
   slew.mass = u.joint.mass;   // m_J at D_k, the origin
   if (u.joint.rigid) {
@@ -103,7 +116,11 @@ Vec3 add_unit(Model& m, const UnitDesc& u, int k, const Vec3& offset) {
     slew = Node{};
     slew.axis = a;
     slew.axis_index = axis_index;
-    slew.coord = add_coordinate(m, "beta_" + num, CoordMode::Free);
+    Coordinate beta = coord("beta_" + num, CoordKind::Beta);   // free, from the scene's beta(0)
+    beta.unit = k;
+    beta.initial = u.beta0;
+    beta.rate = u.beta_rate0;
+    slew.coord = add_coordinate(m, std::move(beta));
     slew.K = u.joint.stiffness;
     slew.c = u.joint.damping;
     m.unit_beta.push_back(slew.coord);
@@ -120,7 +137,8 @@ Vec3 add_unit(Model& m, const UnitDesc& u, int k, const Vec3& offset) {
   dep.type = Node::Prismatic;
   dep.axis = Vec3::UnitX();
   dep.axis_index = 0;
-  dep.coord = add_coordinate(m, "length_" + num, u.length.mode);
+  dep.coord = add_coordinate(m, "length_" + num, CoordKind::Length, k, u.length, key + ".length", length_range(u),
+                             false);
   m.unit_length.push_back(dep.coord);
   add_line_mass(dep, u.deployable->m, -u.deployable->L, 0);
   add_point(dep, m_tip, 0, J_tip);
@@ -140,10 +158,12 @@ void add_platform(Model& m, const SystemDesc& d) {
   require_nonnegative(p.hub.mass, "platform.hub.mass");
   for (double J : p.hub.inertia) require_nonnegative(J, "platform.hub.inertia");
   m.free_root = true;
-  for (const char* x : {"x_1", "y_1", "z_1"}) add_coordinate(m, x, CoordMode::Free);
-  add_coordinate(m, "pitch", p.pitch.mode);
-  add_coordinate(m, "roll", p.roll.mode);
-  const int yaw = add_coordinate(m, "yaw", p.yaw.mode);
+  add_coordinate(m, coord("x_1", CoordKind::X));
+  add_coordinate(m, coord("y_1", CoordKind::Y));
+  add_coordinate(m, coord("z_1", CoordKind::Z));
+  add_coordinate(m, "pitch", CoordKind::PlatformPsi, -1, p.pitch, "platform.pitch", kAll, true);
+  add_coordinate(m, "roll", CoordKind::Roll, -1, p.roll, "platform.roll", kAll, true);
+  const int yaw = add_coordinate(m, "yaw", CoordKind::Yaw, -1, p.yaw, "platform.yaw", kAll, true);
   if (m.slot[yaw] < 0 && !(p.hub.inertia[0] > 0)) {
     fail("platform.hub.inertia", "a free yaw needs J_x > 0 (a line-mass platform has no inertia about its axis)");
   }
@@ -173,7 +193,7 @@ Model Model::build(const SystemDesc& d) {
       base.type = Node::Prismatic;
       base.axis = Vec3::UnitX();
       base.axis_index = 0;
-      base.coord = add_coordinate(m, "s", d.base.s.mode);
+      base.coord = add_coordinate(m, "s", CoordKind::Dx, 0, d.base.s, "base.s", base_range(*d.platform), false);
       m.nodes.push_back(base);
     }
   } else {

@@ -131,7 +131,7 @@ std::vector<Mass> masses(const Model& m, const double* q, const double* qd, cons
     const PlatformDesc& p = *d.platform;
     add(out, F, p.beam.m, V3::Zero(), across(p.beam.m, p.beam.L), k);
     add(out, F, p.hub.mass, V3::Zero(), V3(p.hub.inertia[0], p.hub.inertia[1], p.hub.inertia[2]).asDiagonal(), k);
-    for (int i = 6; i < m.n; ++i) if (m.names[i] == "s") base_s = i;
+    for (int i = 6; i < m.n; ++i) if (m.coords[i].name == "s") base_s = i;
     F = move(F, V3::Zero(), base_s, k);
     add(out, F, d.base.mass, V3::Zero(), M3::Zero(), k);
   }

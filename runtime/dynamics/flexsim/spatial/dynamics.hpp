@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "flexsim/coordinates.hpp"
 #include "flexsim/system.hpp"
 
 namespace flexsim::spatial {
@@ -37,8 +38,9 @@ struct Node {
   double K = 0, c = 0;           ///< spring and damper on the coordinate (a flexible joint's beta)
 };
 
-struct Model {
-  /// Checks the description and builds the chain; throws std::invalid_argument naming the key
+/// Its coordinates (Coordinates: names, modes, profiles, ranges) as the planar model's.
+struct Model : Coordinates {
+  /// Checks the description and builds the chain; throws ModelError (coordinates.hpp) naming the key
   /// of what this slice does not support (modes > 0, longitudinal modes, orbit scenes, a
   /// flexible platform), of a zero axis, or of a free yaw without hub J_x > 0.
   static Model build(const SystemDesc& desc);
@@ -49,10 +51,6 @@ struct Model {
   int length(int k) const { return unit_length[k]; }  ///< index of unit k's l (-1: fixed length)
 
   SystemDesc desc;
-  int n = 0;
-  std::vector<std::string> names;   ///< coordinate names, q's order
-  std::vector<int> specified;       ///< indices of specified coordinates, the order of qdd_spec/lambda
-  std::vector<int> integrated;      ///< the others
   std::vector<int> slot;            ///< per coordinate: its place in `specified` (-1: integrated)
   bool free_root = false;           ///< free scenes: q[0..5] = x_1, y_1, z_1, pitch, roll, yaw
   double root_mass = 0;             ///< free scenes: the platform and hub (h = 0 about D_1)
