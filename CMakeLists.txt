@@ -78,6 +78,8 @@ add_library(flexsim_dynamics STATIC
   runtime/dynamics/spatial/reference.cpp
   runtime/dynamics/spatial/dense_dynamics.cpp
   runtime/dynamics/spatial/energy.cpp
+  runtime/dynamics/dynamics.cpp
+  runtime/dynamics/spatial/dynamics.cpp
 )
 target_include_directories(flexsim_dynamics PUBLIC runtime/dynamics)
 target_link_libraries(flexsim_dynamics PUBLIC flexsim_generated Eigen3::Eigen ${CMAKE_DL_LIBS})
@@ -191,7 +193,8 @@ if(FLEXSIM_BUILD_TESTS)
                    control:flexsim_simulation integrator:flexsim_simulation run:flexsim_scene scene:flexsim_scene
                    cli:flexsim_scene lifecycle:flexsim_scene validity:flexsim_scene geometry:flexsim_scene
                    stiffness:flexsim_scene stiffening:flexsim_scene run_summary:flexsim_scene
-                   spatial_dynamics:flexsim_dynamics spatial_model:flexsim_dynamics)
+                   spatial_dynamics:flexsim_dynamics spatial_model:flexsim_dynamics
+                   spatial_plant:flexsim_simulation)
     string(REPLACE ":" ";" name_lib ${name_lib})
     list(GET name_lib 0 name)
     list(GET name_lib 1 lib)

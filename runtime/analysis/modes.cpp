@@ -41,7 +41,7 @@ std::vector<double> natural_frequencies(Plant& plant) {
   return w;
 }
 
-const char* coordinate_role(const Model& m, const std::string& name) {
+const char* coordinate_role(const Coordinates& m, const std::string& name) {
   const int i = m.find(name);
   if (i < 0) return "";
   const Coordinate& c = m.coords[i];
@@ -56,15 +56,18 @@ const char* coordinate_role(const Model& m, const std::string& name) {
     case CoordKind::Alpha: return "slew angle";
     case CoordKind::UnitPsi: return "joint";
     case CoordKind::Length: return "deployment";
+    case CoordKind::X: case CoordKind::Y: case CoordKind::Z: return "platform position";
+    case CoordKind::Roll: case CoordKind::Yaw: return "libration";
+    case CoordKind::Beta: return "joint";
   }
   return "";
 }
 
-bool elastic_coordinate(const Model& m, const std::string& name) {
+bool elastic_coordinate(const Coordinates& m, const std::string& name) {
   const int i = m.find(name);
   if (i < 0) return false;
   const CoordKind k = m.coords[i].kind;
-  return k == CoordKind::Delta || k == CoordKind::Eps || k == CoordKind::UnitPsi;
+  return k == CoordKind::Delta || k == CoordKind::Eps || k == CoordKind::UnitPsi || k == CoordKind::Beta;
 }
 
 }  // namespace flexsim

@@ -309,7 +309,10 @@ void sort_coordinates(Model& m) {
 /// What the planar model cannot represent of system.hpp's spatial additions is refused, not
 /// ignored (payload J_x and J_y are: a planar payload turns about z only).
 void refuse_spatial(const SystemDesc& d) {
-  if (d.model == ModelKind::Spatial) fail("model", "a spatial system is built by flexsim::spatial::Model");
+  if (d.model == ModelKind::Spatial) {
+    fail("model", "a spatial system is built by flexsim::spatial::Model; it runs through the plant only so far, its "
+                  "output rows, run folder and controller are not built yet (docs/spatial.md, \"What runs\")");
+  }
   if (d.env.type == EnvType::Free) fail("environment.type", "free scenes need model: spatial");
   for (std::size_t k = 0; k < d.units.size(); ++k) {
     const auto& a = d.units[k].joint.axis;

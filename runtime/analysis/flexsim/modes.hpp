@@ -27,11 +27,12 @@ std::vector<double> natural_frequencies(Plant& plant);
 /// What a coordinate is, to read a mode by: "orbit radius", "orbit angle", "libration" (pitch),
 /// "platform bending", "base position", "joint offset", "slew angle", "joint" (a unit's
 /// absolute angle psi_k, whose difference to the slew angle is the joint's deflection),
-/// "link bending", "deployment"; "" for a name that is not a coordinate of m.
-const char* coordinate_role(const Model& m, const std::string& name);
+/// "link bending", "deployment"; the spatial model's "platform position" (x_1, y_1, z_1),
+/// "libration" (roll, yaw) and "joint" (a flexible joint's beta_k, elastic); "" for a name that is not a coordinate of m.
+const char* coordinate_role(const Coordinates& m, const std::string& name);
 
 /// Whether the coordinate `name` of m is elastic: a platform's or unit's bending or axial mode,
 /// or a flexible joint's angle psi_k (false for rigid-body coordinates and unknown names).
-bool elastic_coordinate(const Model& m, const std::string& name);
+bool elastic_coordinate(const Coordinates& m, const std::string& name);
 
 }  // namespace flexsim

@@ -10,10 +10,12 @@
 #pragma once
 
 #include <functional>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "flexsim/dynamics.hpp"
 #include "flexsim/energy.hpp"
 #include "flexsim/model.hpp"
 #include "flexsim/workspace.hpp"
@@ -31,13 +33,19 @@ class RecoverableRhsError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// The plant of either model: it asks the model (Dynamics) once per evaluation.
 class Plant {
  public:
   explicit Plant(const Model& m, StateForm form = StateForm::Encke);
+  explicit Plant(const spatial::Model& m, StateForm form = StateForm::Encke);
 
-  const Model& model() const { return m_; }
-  int size() const { return 2 * static_cast<int>(m_.integrated.size()) + 1; }
-  int n_integrated() const { return static_cast<int>(m_.integrated.size()); }
+  /// The planar model, for what still reads its bodies (output rows, controller, analyses);
+  /// throws std::logic_error on the spatial model's plant (spatial()).
+  const Model& model() const;
+  const spatial::Model* spatial() const { return dyn_->spatial(); }
+  const Coordinates& coordinates() const { return c_; }
+  int size() const { return 2 * static_cast<int>(c_.integrated.size()) + 1; }
+  int n_integrated() const { return static_cast<int>(c_.integrated.size()); }
 
   /// The initial state of MODEL.md §9 (beta(0) from the scene, W = 0).
   std::vector<double> initial_state() const;
@@ -63,7 +71,8 @@ class Plant {
   const std::vector<double>& qd() const { return qd_; }
   const std::vector<double>& qdd() const { return qdd_; }
   const std::vector<double>& lambda() const { return lambda_; }
-  Workspace& workspace() { return ws_; }
+  /// The planar model's workspace (as model()).
+  Workspace& workspace();
   /// Nominal magnitude of each state component, for absolute tolerances (atol = rtol * scale).
   std::vector<double> state_scale() const;
   /// Name of state component i, for diagnostics ("y_q:alpha_1", "y_v:delta_1_1", "W").
@@ -73,11 +82,13 @@ class Plant {
   std::function<void(double t, const double* q, const double* qd, double* Q)> extra_forces;
 
  private:
-  const Model& m_;
+  std::unique_ptr<Dynamics> dyn_;
+  const Coordinates& c_;
   StateForm form_;
-  Workspace ws_;
+  std::vector<int> lengths_;              // the telescopic units' l, checked against their ranges
   std::vector<double> ref0_, ref_rate_;   // per integrated coordinate
   std::vector<double> q_, qd_, qdd_, Q_, qdd_spec_, lambda_, force_;
+  Plant(std::unique_ptr<Dynamics> dyn, StateForm form);
   void generalized_forces(double t);
   double power() const;
 };

@@ -1,0 +1,214 @@
+// The spatial model through the plant (Dynamics, plant.hpp) and an integrator: a free arm
+// keeps its angular momentum, and its energy balances the work of its drives (SPATIAL.md S7).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <map>
+#include <string>
+
+#include "flexsim/integrator.hpp"
+#include "flexsim/spatial/dynamics.hpp"
+#include "flexsim/spatial/reference.hpp"
+
+namespace flexsim {
+namespace {
+
+UnitDesc rod(std::array<double, 3> axis) {
+  UnitDesc u;
+  u.slewing = Segment{200, 7.5, 1e6, 0, 0};
+  u.joint.axis = axis;
+  u.joint.mass = 20;
+  u.joint.rotor_inertia = 1;
+  return u;
+}
+
+/// A free platform pitching, rolling and yawing with three units about z, y and an oblique
+/// axis: alpha_1 ramped, alpha_2 driven by a constant torque, alpha_3 free behind a flexible
+/// joint (spring, no damper).  Nothing outside acts on it.
+SystemDesc free_arm() {
+  SystemDesc d;
+  d.model = ModelKind::Spatial;
+  d.env.type = EnvType::Free;
+  d.env.gravity = GravityModel::None;
+  PlatformDesc p;
+  p.beam = Segment{1e4, 50, 1e9, 0, 0};
+  p.hub.inertia = {500, 0, 0};
+  for (auto [c, rate] : {std::pair{&p.pitch, 0.01}, std::pair{&p.roll, -0.02}, std::pair{&p.yaw, 0.015}}) {
+    c->mode = CoordMode::Free;
+    c->rate = rate;
+  }
+  d.platform = p;
+  d.base.s.initial = 10;
+  UnitDesc u1 = rod({0, 0, 1});
+  u1.alpha.mode = CoordMode::Ramps;
+  u1.alpha.initial = 0.3;
+  u1.alpha.ramps = {Ramp{10, 30, 0.5}};
+  UnitDesc u2 = rod({0, 1, 0});
+  u2.alpha.mode = CoordMode::Actuated;
+  u2.alpha.force = 2;
+  u2.alpha.initial = 0.2;
+  UnitDesc u3 = rod({1, 1, 1});
+  u3.alpha.mode = CoordMode::Free;
+  u3.alpha.rate = 0.05;
+  u3.joint.rigid = false;
+  u3.joint.stiffness = 1e3;
+  u3.beta0 = 0.01;
+  d.units = {u1, u2, u3};
+  return d;
+}
+
+struct Balance {
+  double H_rel = 0;      // max |H - H0| / |H0|
+  double residual = 0;   // max |E - E0 - W| / E_ref, E_ref = max(|E0|, |W|, |E - E0|)
+  double W = 0;          // the drives' work at the end (J)
+  IntegratorStats stats;
+};
+
+Balance run_free_arm(double rtol) {
+  const spatial::Model m = spatial::Model::build(free_arm());
+  Plant plant(m);
+  IntegratorOptions opt;
+  opt.method = Method::Adams;
+  opt.rtol = rtol;
+  Balance b;
+  std::vector<double> q(m.n), qd(m.n);
+  std::array<double, 3> H0{};
+  double E0 = 0, E_ref = 0, max_dev = 0;
+  bool first = true;
+  b.stats = integrate(plant, 100, 1.0, opt, [&](double t, const double* y) {
+    plant.full_state(t, y, q.data(), qd.data());
+    const std::array<double, 3> H = spatial::angular_momentum(m, q.data(), qd.data());
+    const double E = plant.energy(t, y).E(), W = y[plant.size() - 1];
+    if (first) {
+      H0 = H;
+      E0 = E;
+      first = false;
+    }
+    b.H_rel = std::max(b.H_rel, std::hypot(H[0] - H0[0], H[1] - H0[1], H[2] - H0[2]) /
+                                    std::hypot(H0[0], H0[1], H0[2]));
+    E_ref = std::max({E_ref, std::fabs(E0), std::fabs(W), std::fabs(E - E0)});
+    max_dev = std::max(max_dev, std::fabs(E - E0 - W));
+    b.W = W;
+  });
+  b.residual = max_dev / E_ref;
+  return b;
+}
+
+// H about the mass centre is conserved: the ramp's motor, the torque and the spring act
+// between the bodies.  The energy changes by the drives' work W (the ramp's multiplier and the
+// torque): E - E0 - W is the integration error, which falls with rtol as the planar model's
+// (physics_test: 1e9 J x rtol on E_rel ~ 7.7e5 J, 1.3e3 x rtol of its energy; here 1e3 x rtol of
+// E_ref).  A wrong power term, or H of a wrong velocity term, leaves a floor.
+TEST(SpatialPlant, FreeArmKeepsItsAngularMomentumAndBalancesItsEnergy) {
+  const Balance r = run_free_arm(1e-12);
+  EXPECT_LE(r.H_rel, 1e-10);
+  EXPECT_LE(r.residual, 1e3 * 1e-12);
+  EXPECT_GT(std::fabs(r.W), 1.0) << "the drives do work";   // the check is not of a system at rest
+  const Balance coarse = run_free_arm(1e-9);
+  EXPECT_GE(coarse.residual, 20 * r.residual) << "the residual does not fall with rtol";
+  std::printf("free 3-unit arm, 100 s, adams rtol 1e-12: max |dH|/|H0| = %.3g, max |E - E0 - W| / E_ref = %.3g "
+              "(%.3g at rtol 1e-9), W = %.6g J, %ld steps\n",
+              r.H_rel, r.residual, coarse.residual, r.W, r.stats.steps);
+}
+
+/// A ground chain of the stress kinds with rigid units: a flexible joint with a rotor under a
+/// ramped slew, a telescopic unit deploying by a ramp, a free joint with a payload; gravity.
+SystemDesc ground_chain(ModelKind model) {
+  SystemDesc d;
+  d.model = model;
+  d.env.type = EnvType::Ground;
+  d.env.gravity = GravityModel::Uniform;
+  d.env.g = 9.81;
+  UnitDesc u1 = rod({0, 0, 1});
+  u1.joint.rigid = false;
+  u1.joint.stiffness = 2e4;
+  u1.joint.damping = 5;
+  u1.joint.rotor_inertia = 3;
+  u1.alpha.mode = CoordMode::Ramps;
+  u1.alpha.initial = -0.4;
+  u1.alpha.ramps = {Ramp{1, 6, 0.8}};
+  u1.beta0 = 0.002;
+  UnitDesc u2 = rod({0, 0, 1});
+  u2.deployable = Segment{100, 5, 1e6, 0, 0};
+  u2.length.mode = CoordMode::Ramps;
+  u2.length.initial = 8;
+  u2.length.ramps = {Ramp{2, 5, 3}};
+  u2.alpha.initial = 0.5;
+  UnitDesc u3 = rod({0, 0, 1});
+  u3.alpha.mode = CoordMode::Free;
+  u3.alpha.initial = -0.3;
+  u3.payload = Payload{50, 2};
+  d.units = {u1, u2, u3};
+  return d;
+}
+
+/// The run's values of a plant at every output time: by name, each coordinate, the absolute
+/// angle psi_k of every unit (planar: psi_k of a flexible joint, else the angles' sum; spatial:
+/// sum of alpha_j + beta_j), E and W.
+using Series = std::map<std::string, std::vector<double>>;
+
+Series run_ground(Plant& plant, double rtol, const std::function<void(const double*, const double*)>& extra = {}) {
+  const Coordinates& c = plant.coordinates();
+  IntegratorOptions opt;
+  opt.method = Method::Adams;
+  opt.rtol = rtol;
+  std::vector<double> q(c.n), qd(c.n);
+  Series out;
+  integrate(plant, 20, 0.25, opt, [&](double t, const double* y) {
+    plant.full_state(t, y, q.data(), qd.data());
+    double psi = 0;
+    int k = 0;
+    for (int i = 0; i < c.n; ++i) {
+      const Coordinate& co = c.coords[i];
+      if (co.kind == CoordKind::Alpha || co.kind == CoordKind::Length) out[co.name].push_back(q[i]);
+      if (co.kind == CoordKind::Alpha) psi += q[i];
+      if (co.kind == CoordKind::Beta) psi += q[i];
+      if (co.kind == CoordKind::UnitPsi) psi = q[i];
+      const bool unit_end = i + 1 == c.n || (c.coords[i + 1].unit != co.unit);
+      if (unit_end && co.unit >= 0) out["psi_" + std::to_string(++k)].push_back(psi);
+    }
+    out["E"].push_back(plant.energy(t, y).E());
+    out["W"].push_back(y[plant.size() - 1]);
+    if (extra) extra(q.data(), qd.data());
+  });
+  return out;
+}
+
+// Planar reduction through the plant: the ground chain written as spatial (every axis z) runs as
+// the planar model does, each value to 1e-8 of its range over the run, and nothing leaves the
+// plane: every mass element's z, z' and H_x, H_y exactly 0.
+TEST(SpatialPlant, GroundChainAsSpatialRunsAsThePlanarModel) {
+  const Model pm = Model::build(ground_chain(ModelKind::Planar));
+  const spatial::Model sm = spatial::Model::build(ground_chain(ModelKind::Spatial));
+  Plant pp(pm), sp(sm);
+  const Series planar = run_ground(pp, 1e-12);
+  double out_of_plane = 0;
+  const Series spatial = run_ground(sp, 1e-12, [&](const double* q, const double* qd) {
+    for (const spatial::reference::Mass& e : spatial::reference::masses(sm, q, qd, nullptr, false)) {
+      out_of_plane = std::max({out_of_plane, std::fabs(static_cast<double>(e.x.z())),
+                               std::fabs(static_cast<double>(e.v.z()))});
+    }
+    const std::array<double, 3> H = spatial::angular_momentum(sm, q, qd);
+    out_of_plane = std::max({out_of_plane, std::fabs(H[0]), std::fabs(H[1])});
+  });
+  ASSERT_EQ(planar.size(), spatial.size());
+  for (const auto& [name, p] : planar) {
+    const std::vector<double>& s = spatial.at(name);
+    ASSERT_EQ(p.size(), s.size()) << name;
+    const auto [lo, hi] = std::minmax_element(p.begin(), p.end());
+    const double range = *hi - *lo;   // 0: a locked coordinate, the same value throughout
+    double worst = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) worst = std::max(worst, std::fabs(s[i] - p[i]));
+    EXPECT_LE(worst, 1e-8 * range) << name;
+    if (range == 0) continue;
+    std::printf("%-9s range %-12.6g worst difference %.3g of it\n", name.c_str(), range, worst / range);
+  }
+  EXPECT_EQ(out_of_plane, 0);
+}
+
+}  // namespace
+}  // namespace flexsim
