@@ -452,6 +452,21 @@ TEST(Cli, ViewRefusesAFileThatIsNotJsonAndWritesNoPage) {
   fs::remove_all(out);
 }
 
+// A run folder whose geometry.json says dims: 3 (a spatial run's, three coordinates a point) is
+// refused by flexsim view by the file and key, exit 2, no page: the viewer draws planar runs only.
+TEST(Cli, ViewRefusesASpatialRunsGeometry) {
+  const fs::path out = fresh_dir("view_dims_3");
+  ASSERT_EQ(run("run " + scene("case3.yaml") + " --out " + out.string() + " --t-end 5").code, 0);
+  std::string geometry = read_text(out / "geometry.json");
+  geometry.insert(geometry.find('{') + 1, "\n  \"dims\": 3,");
+  std::ofstream(out / "geometry.json") << geometry;
+  const Result r = run("view " + out.string());
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find((out / "geometry.json").string() + ": dims: 3: "), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out / "view.html"));
+  fs::remove_all(out);
+}
+
 // flexsim kernels: a catalogue scene needs nothing built; one beyond the catalogue with building
 // off (FLEXSIM_KERNELS_ON_DEMAND=0) is an error of its modes key with the remedy, exit 2; list and
 // clear on a cache folder (kernels_ondemand builds and loads real entries).

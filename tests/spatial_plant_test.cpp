@@ -11,6 +11,7 @@
 #include <string>
 
 #include "flexsim/integrator.hpp"
+#include "flexsim/output_rows.hpp"
 #include "flexsim/spatial/dynamics.hpp"
 #include "flexsim/spatial/reference.hpp"
 
@@ -146,68 +147,73 @@ SystemDesc ground_chain(ModelKind model) {
   return d;
 }
 
-/// The run's values of a plant at every output time: by name, each coordinate, the absolute
-/// angle psi_k of every unit (planar: psi_k of a flexible joint, else the angles' sum; spatial:
-/// sum of alpha_j + beta_j), E and W.
+/// The rows of a run at every output time, by column (OutputRows of the plant's model).
 using Series = std::map<std::string, std::vector<double>>;
 
-Series run_ground(Plant& plant, double rtol, const std::function<void(const double*, const double*)>& extra = {}) {
-  const Coordinates& c = plant.coordinates();
+Series run_ground(Plant& plant, OutputRows& rows, const std::function<void(const double*, const double*)>& extra = {}) {
   IntegratorOptions opt;
   opt.method = Method::Adams;
-  opt.rtol = rtol;
-  std::vector<double> q(c.n), qd(c.n);
+  opt.rtol = 1e-12;
   Series out;
   integrate(plant, 20, 0.25, opt, [&](double t, const double* y) {
-    plant.full_state(t, y, q.data(), qd.data());
-    double psi = 0;
-    int k = 0;
-    for (int i = 0; i < c.n; ++i) {
-      const Coordinate& co = c.coords[i];
-      if (co.kind == CoordKind::Alpha || co.kind == CoordKind::Length) out[co.name].push_back(q[i]);
-      if (co.kind == CoordKind::Alpha) psi += q[i];
-      if (co.kind == CoordKind::Beta) psi += q[i];
-      if (co.kind == CoordKind::UnitPsi) psi = q[i];
-      const bool unit_end = i + 1 == c.n || (c.coords[i + 1].unit != co.unit);
-      if (unit_end && co.unit >= 0) out["psi_" + std::to_string(++k)].push_back(psi);
-    }
-    out["E"].push_back(plant.energy(t, y).E());
-    out["W"].push_back(y[plant.size() - 1]);
-    if (extra) extra(q.data(), qd.data());
+    const std::vector<double> v = rows.row(plant, t, y);
+    for (std::size_t i = 0; i < v.size(); ++i) out[rows.columns()[i]].push_back(v[i]);
+    if (extra) extra(plant.q().data(), plant.qd().data());
   });
   return out;
 }
 
-// Planar reduction through the plant: the ground chain written as spatial (every axis z) runs as
-// the planar model does, each value to 1e-8 of its range over the run, and nothing leaves the
-// plane: every mass element's z, z' and H_x, H_y exactly 0.
+// Planar reduction through the plant and the output rows: the ground chain written as spatial
+// (every axis z) runs as the planar one, each column both have to 1e-8 of its range over the run
+// at rtol 1e-12, and nothing leaves the plane: z_e, joint_z_k, H_x, H_y and every mass element's
+// z and z' exactly 0.
 TEST(SpatialPlant, GroundChainAsSpatialRunsAsThePlanarModel) {
   const Model pm = Model::build(ground_chain(ModelKind::Planar));
   const spatial::Model sm = spatial::Model::build(ground_chain(ModelKind::Spatial));
   Plant pp(pm), sp(sm);
-  const Series planar = run_ground(pp, 1e-12);
-  double out_of_plane = 0;
-  const Series spatial = run_ground(sp, 1e-12, [&](const double* q, const double* qd) {
+  OutputRows prow(pm), srow(sm);
+  const std::vector<std::string> columns = {
+      "t", "alpha_deg_1", "beta_deg_1", "length_1", "alpha_deg_2", "length_2", "alpha_deg_3", "length_3", "x_e", "y_e",
+      "z_e", "energy", "energy_var_pct", "energy_residual", "joint_x_1", "joint_y_1", "joint_z_1", "joint_x_2",
+      "joint_y_2", "joint_z_2", "joint_x_3", "joint_y_3", "joint_z_3", "H_x", "H_y", "H_z"};
+  EXPECT_EQ(srow.columns(), columns);
+  const Series planar = run_ground(pp, prow);
+  double elements = 0;   // the largest |z|, |z'| of a mass element
+  const Series spatial = run_ground(sp, srow, [&](const double* q, const double* qd) {
     for (const spatial::reference::Mass& e : spatial::reference::masses(sm, q, qd, nullptr, false)) {
-      out_of_plane = std::max({out_of_plane, std::fabs(static_cast<double>(e.x.z())),
-                               std::fabs(static_cast<double>(e.v.z()))});
+      elements = std::max({elements, std::fabs(static_cast<double>(e.x.z())), std::fabs(static_cast<double>(e.v.z()))});
     }
-    const std::array<double, 3> H = spatial::angular_momentum(sm, q, qd);
-    out_of_plane = std::max({out_of_plane, std::fabs(H[0]), std::fabs(H[1])});
   });
-  ASSERT_EQ(planar.size(), spatial.size());
-  for (const auto& [name, p] : planar) {
-    const std::vector<double>& s = spatial.at(name);
+  int compared = 0;
+  for (const auto& [name, s] : spatial) {
+    const bool out_of_plane = name == "z_e" || name.rfind("joint_z_", 0) == 0 || name == "H_x" || name == "H_y";
+    if (out_of_plane) {
+      for (double x : s) ASSERT_EQ(x, 0) << name;
+      continue;
+    }
+    if (!planar.count(name)) continue;   // H_z: the planar rows have none
+    const std::vector<double>& p = planar.at(name);
     ASSERT_EQ(p.size(), s.size()) << name;
-    const auto [lo, hi] = std::minmax_element(p.begin(), p.end());
-    const double range = *hi - *lo;   // 0: a locked coordinate, the same value throughout
+    // the range of the values that exist (energy_var_pct is NaN once |E0| is not E_ref, in both);
+    // 0: a locked coordinate or a fixed length, the same throughout.  E - E0 - W is each run's
+    // integration error, of the energy's scale: it is held to 1e-8 of the energy's range.
+    const std::vector<double>& of = name == "energy_residual" ? planar.at("energy") : p;
+    double lo = INFINITY, hi = -INFINITY;
+    for (double x : of) {
+      if (std::isfinite(x)) lo = std::min(lo, x), hi = std::max(hi, x);
+    }
+    const double range = hi - lo;
     double worst = 0;
-    for (std::size_t i = 0; i < p.size(); ++i) worst = std::max(worst, std::fabs(s[i] - p[i]));
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (std::isnan(p[i]) != std::isnan(s[i])) ADD_FAILURE() << name << " NaN in one model only at row " << i;
+      if (!std::isnan(p[i])) worst = std::max(worst, std::fabs(s[i] - p[i]));
+    }
     EXPECT_LE(worst, 1e-8 * range) << name;
-    if (range == 0) continue;
-    std::printf("%-9s range %-12.6g worst difference %.3g of it\n", name.c_str(), range, worst / range);
+    ++compared;
+    if (range > 0) std::printf("%-16s range %-12.6g worst difference %.3g of it\n", name.c_str(), range, worst / range);
   }
-  EXPECT_EQ(out_of_plane, 0);
+  EXPECT_EQ(compared, static_cast<int>(columns.size()) - 7);   // all but z_e, joint_z_1..3, H_x, H_y (zero) and H_z
+  EXPECT_EQ(elements, 0);
 }
 
 }  // namespace

@@ -1,11 +1,13 @@
 #include "flexsim/output_rows.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <regex>
 #include <utility>
 
 #include "flexsim/kinematics.hpp"
+#include "flexsim/spatial/dynamics.hpp"
 
 namespace flexsim {
 
@@ -30,7 +32,8 @@ std::string column_unit(const std::string& column) {
     for (const auto& [pattern, unit] : std::vector<std::pair<const char*, const char*>>{
              {"t", "s"}, {"orbits", "orbits"}, {"theta", "rad"}, {"(err_)?\\w+_deg(_\\d+)?", "deg"},
              {"energy_var_pct", "%"}, {"energy|energy_residual", "J"},
-             {"r|s|x_e|y_e|err_s|platform_defl_(plus|minus|base)|(err_)?length_\\d+|tip_defl_\\d+|joint_[xy]_\\d+", "m"},
+             {"r|s|x_e|y_e|z_e|err_s|platform_defl_(plus|minus|base)|(err_)?length_\\d+|tip_defl_\\d+|joint_[xyz]_\\d+", "m"},
+             {"H_[xyz]", "kg m^2/s"},
              {"u_(pitch|alpha_\\d+)", "N m"}, {"u_(s|length_\\d+)", "N"}}) {
       u.emplace_back(std::regex(pattern), unit);
     }
@@ -42,7 +45,7 @@ std::string column_unit(const std::string& column) {
   return "";
 }
 
-OutputRows::OutputRows(const Model& m) : m_(m), ws0_(m) {
+OutputRows::OutputRows(const Model& m) : m_(&m), c_(m), ws0_(std::make_unique<Workspace>(m)) {
   const bool orbit = m.env == EnvType::Orbit;
   const bool units = m.n_units() > 0;
   names_ = {"t"};
@@ -73,21 +76,44 @@ OutputRows::OutputRows(const Model& m) : m_(m), ws0_(m) {
   }
 }
 
+OutputRows::OutputRows(const spatial::Model& m) : sm_(&m), c_(m) {
+  const int n_units = static_cast<int>(m.desc.units.size());
+  names_ = {"t"};
+  if (m.free_root) names_.insert(names_.end(), {"pitch_deg", "roll_deg", "yaw_deg"});
+  for (int k = 0; k < n_units; ++k) {
+    const std::string num = std::to_string(k + 1);
+    names_.push_back("alpha_deg_" + num);
+    if (m.beta(k) >= 0) names_.push_back("beta_deg_" + num);
+    names_.push_back("length_" + num);
+  }
+  if (n_units > 0) names_.insert(names_.end(), {"x_e", "y_e", "z_e"});
+  names_.insert(names_.end(), {"energy", "energy_var_pct", "energy_residual"});
+  if (m.free_root && n_units > 0) names_.push_back("s");
+  for (int k = 0; k < n_units; ++k) {
+    for (const char* c : {"joint_x_", "joint_y_", "joint_z_"}) names_.push_back(c + std::to_string(k + 1));
+  }
+  names_.insert(names_.end(), {"H_x", "H_y", "H_z"});
+}
+
 void OutputRows::configure(const OutputSettings& settings) {
   // the full columns come last, after any extra ones: the columns before them are those of a run
   // without them (the error estimate's second run compares by index)
   if (settings.full && !settings_.full) {
-    for (const Coordinate& c : m_.coords) names_.push_back("q_" + c.name);
-    for (const Coordinate& c : m_.coords) names_.push_back("qd_" + c.name);
+    for (const Coordinate& c : c_.coords) names_.push_back("q_" + c.name);
+    for (const Coordinate& c : c_.coords) names_.push_back("qd_" + c.name);
   } else if (!settings.full && settings_.full) {
-    names_.resize(names_.size() - 2 * m_.n);
+    names_.resize(names_.size() - 2 * c_.n);
+  }
+  if (sm_ && settings.geometry_points > 0) {
+    throw ModelError("output.geometry_points: the spatial model's geometry (geometry.bin with dims: 3) is not written "
+                     "yet; set 0");
   }
   settings_ = settings;
-  if (m_.env != EnvType::Orbit) settings_.frame = GeometryFrame::Inertial;   // no local vertical
+  if (!m_ || m_->env != EnvType::Orbit) settings_.frame = GeometryFrame::Inertial;   // no local vertical
   members_.clear();
   geometry_.clear();
   if (settings_.geometry_points > 0) {
-    members_ = geometry_members(m_, settings_.geometry_points);
+    members_ = geometry_members(*m_, settings_.geometry_points);
     const int n = geometry_points(members_);
     xy_.assign(2 * n, 0.0);
     xy0_.assign(2 * n, 0.0);
@@ -99,13 +125,13 @@ void OutputRows::sample(Plant& plant) {
   // the workspace holds the kinematics of (t, y) (plant.energy); the rigid configuration is
   // the same outward pass with the modal coordinates zeroed
   Workspace& ws = plant.workspace();
-  sample_geometry(m_, ws, members_, xy_.data());
+  sample_geometry(*m_, ws, members_, xy_.data());
   q0_ = plant.q();
-  for (const Coordinate& c : m_.coords) {
-    if (c.kind == CoordKind::Delta || c.kind == CoordKind::Eps) q0_[&c - m_.coords.data()] = 0;
+  for (const Coordinate& c : m_->coords) {
+    if (c.kind == CoordKind::Delta || c.kind == CoordKind::Eps) q0_[&c - m_->coords.data()] = 0;
   }
-  kinematics(m_, ws0_, q0_.data(), plant.qd().data());
-  sample_geometry(m_, ws0_, members_, xy0_.data());
+  kinematics(*m_, *ws0_, q0_.data(), plant.qd().data());
+  sample_geometry(*m_, *ws0_, members_, xy0_.data());
   // local vertical frame: the inertial axes turned by -theta (x along D_1, y along the orbit)
   double c = 1, s = 0;
   if (settings_.frame == GeometryFrame::Lvlh) c = std::cos(plant.q()[1]), s = -std::sin(plant.q()[1]);
@@ -120,7 +146,7 @@ void OutputRows::sample(Plant& plant) {
 }
 
 void OutputRows::add_columns(const std::vector<std::string>& names) {
-  names_.insert(names_.end() - (settings_.full ? 2 * m_.n : 0), names.begin(), names.end());
+  names_.insert(names_.end() - (settings_.full ? 2 * c_.n : 0), names.begin(), names.end());
   n_extra_ += static_cast<int>(names.size());
 }
 
@@ -211,28 +237,63 @@ void joint_columns(const Model& m, const Workspace& ws, std::vector<double>& v) 
   }
 }
 
+/// The spatial model's [pitch_deg, roll_deg, yaw_deg], alpha_deg_k, [beta_deg_k], length_k and
+/// x_e, y_e, z_e (the tip relative to D_1, in F_1)
+void spatial_unit_columns(const spatial::Model& m, const std::vector<double>& q, const spatial::Vec3& tip,
+                          std::vector<double>& v) {
+  if (m.free_root) {
+    for (int i = 3; i < 6; ++i) v.push_back(q[i] * kRad2Deg);   // pitch, roll, yaw
+  }
+  const int n_units = static_cast<int>(m.desc.units.size());
+  for (int k = 0; k < n_units; ++k) {
+    v.push_back(q[m.alpha(k)] * kRad2Deg);
+    if (m.beta(k) >= 0) v.push_back(q[m.beta(k)] * kRad2Deg);
+    v.push_back(m.length(k) >= 0 ? q[m.length(k)] : m.desc.units[k].slewing.L);
+  }
+  if (n_units > 0) v.insert(v.end(), tip.data(), tip.data() + 3);
+}
+
+/// [s], joint_x_k, joint_y_k, joint_z_k (D_k - D_1 in F_1) and H_x, H_y, H_z (about the mass centre, inertial)
+void spatial_joint_columns(const spatial::Model& m, const std::vector<double>& q, const std::vector<double>& qd,
+                           const std::vector<spatial::Vec3>& joints, std::vector<double>& v) {
+  if (m.free_root && !joints.empty()) v.push_back(q[m.find("s")]);
+  for (const spatial::Vec3& D : joints) v.insert(v.end(), D.data(), D.data() + 3);
+  const std::array<double, 3> H = spatial::angular_momentum(m, q.data(), qd.data());
+  v.insert(v.end(), H.begin(), H.end());
+}
+
 }  // namespace
 
 std::vector<double> OutputRows::row(Plant& plant, double t, const double* y, const std::vector<double>& extra) {
   const EnergyTerms e = plant.energy(t, y);   // runs the kinematics into the plant's workspace
-  const Workspace& ws = plant.workspace();
   const std::vector<double>& q = plant.q();
   if (!rec_.have_E0) {
     rec_.E0 = e.E();
     rec_.E0_rel = e.E_rel;
     rec_.have_E0 = true;
   }
-  const bool orbit = m_.env == EnvType::Orbit;
-  const bool units = m_.n_units() > 0;
   std::vector<double> v;
   v.reserve(names_.size());
   v.push_back(t);
-  if (orbit) orbit_columns(m_, ws, q, t, v);
-  unit_columns(m_, ws, q, v);
-  if (units) end_effector_columns(m_, ws, v);
-  energy_columns(e, y[plant.size() - 1], rec_, v);   // the last state component is the work W
-  if (orbit && units) v.push_back(q[m_.bodies[1].offset]);   // s
-  joint_columns(m_, ws, v);
+  if (sm_) {
+    std::vector<spatial::Vec3> joints;
+    spatial::Vec3 tip;
+    spatial::joint_points(*sm_, q.data(), joints, tip);
+    spatial_unit_columns(*sm_, q, tip, v);
+    energy_columns(e, y[plant.size() - 1], rec_, v);
+    spatial_joint_columns(*sm_, q, plant.qd(), joints, v);
+  } else {
+    const Workspace& ws = plant.workspace();
+    const Model& m = *m_;
+    const bool orbit = m.env == EnvType::Orbit;
+    const bool units = m.n_units() > 0;
+    if (orbit) orbit_columns(m, ws, q, t, v);
+    unit_columns(m, ws, q, v);
+    if (units) end_effector_columns(m, ws, v);
+    energy_columns(e, y[plant.size() - 1], rec_, v);   // the last state component is the work W
+    if (orbit && units) v.push_back(q[m.bodies[1].offset]);   // s
+    joint_columns(m, ws, v);
+  }
   for (int i = 0; i < n_extra_; ++i) v.push_back(i < static_cast<int>(extra.size()) ? extra[i] : NAN);
   if (settings_.full) {
     v.insert(v.end(), q.begin(), q.end());

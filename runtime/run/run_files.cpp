@@ -196,6 +196,10 @@ RunFiles read_run_files(const std::string& dir, bool partial_ok, bool retry) {
   }
   if (f.partial) csv_text.erase(csv_text.rfind('\n') + 1);   // whole lines only (npos + 1 = 0: none)
   const Json head = parse_json(f.geometry_json, hpath);
+  if (head.contains("dims") && head["dims"] != 2) {   // a spatial run's three coordinates a point: issue 26
+    throw FolderError(hpath + ": dims: " + head["dims"].dump() +
+                      ": a spatial run's geometry is not read yet (the viewer draws planar runs, dims 2)");
+  }
   const auto [frames, frame_bytes] = geometry_size(head, hpath, f.geometry_bin, gpath, f.partial);
   check_one_run(head, run, d);
   parse_csv(csv_text, cpath, f);

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -49,6 +50,13 @@ struct OutputSettings {
 class OutputRows {
  public:
   explicit OutputRows(const Model& m);
+  /// The spatial model's rows (SPATIAL.md S6): t, [pitch_deg, roll_deg, yaw_deg], alpha_deg_k,
+  /// beta_deg_k (flexible joints), length_k, x_e, y_e, z_e, energy, energy_var_pct,
+  /// energy_residual, [s], joint_x_k, joint_y_k, joint_z_k, H_x, H_y, H_z ([...]: free scenes;
+  /// positions relative to D_1 in F_1, H about the mass centre, inertial), then the extra and full
+  /// columns as above.  Its units are rigid: no deflection columns.  No geometry yet: configure()
+  /// refuses geometry points.
+  explicit OutputRows(const spatial::Model& m);
   const std::vector<std::string>& columns() const { return names_; }
   /// The full columns and the geometry (OutputSettings); before the first row.
   void configure(const OutputSettings& settings);
@@ -89,14 +97,16 @@ class OutputRows {
   double max_abs_energy_residual() const { return rec_.max_abs_residual; }
 
  private:
-  const Model& m_;
+  const Model* m_ = nullptr;             // the planar model, or
+  const spatial::Model* sm_ = nullptr;   // the spatial one
+  const Coordinates& c_;
   std::vector<std::string> names_;
   int n_extra_ = 0;
   EnergyRecord rec_;
   OutputSettings settings_{0, GeometryFrame::Lvlh, false};   // nothing until configure()
   std::vector<Member> members_;
   std::vector<float> geometry_;
-  Workspace ws0_;                            // the kinematics without the modal coordinates
+  std::unique_ptr<Workspace> ws0_;           // the kinematics without the modal coordinates (planar)
   std::vector<double> q0_, xy_, xy0_;
   void sample(Plant& plant);
 };

@@ -103,6 +103,10 @@ void dense_forward_dynamics(const Model& m, const double* q, const double* qd, c
                             const double* qdd_spec, long double* qdd, long double* lambda,
                             long double* M_out = nullptr);
 
+/// Unit k's joint point D_k (joints[k]) and the last unit's tip, relative to D_1 in F_1's axes
+/// (ground scenes: the inertial origin and axes): the outputs' joint_x/y/z_k and x_e, y_e, z_e.
+void joint_points(const Model& m, const double* q, std::vector<Vec3>& joints, Vec3& tip);
+
 /// T, from the same independent kinematics.
 double kinetic_energy(const Model& m, const double* q, const double* qd);
 /// Springs and the uniform field.
