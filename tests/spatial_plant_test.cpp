@@ -12,6 +12,7 @@
 
 #include "flexsim/integrator.hpp"
 #include "flexsim/output_rows.hpp"
+#include "flexsim/stiffness.hpp"
 #include "flexsim/spatial/dynamics.hpp"
 #include "flexsim/spatial/reference.hpp"
 
@@ -214,6 +215,43 @@ TEST(SpatialPlant, GroundChainAsSpatialRunsAsThePlanarModel) {
   }
   EXPECT_EQ(compared, static_cast<int>(columns.size()) - 7);   // all but z_e, joint_z_1..3, H_x, H_y (zero) and H_z
   EXPECT_EQ(elements, 0);
+}
+
+// Every integrator of the table (auto resolved from the spatial plant's own Jacobian) runs the
+// free arm for 5 s and keeps its H; the planar-only parts of the plant and the rows refuse the
+// spatial model by name, they never read a planar model that is not there.
+TEST(SpatialPlant, EveryIntegratorRunsItAndThePlanarOnlyPartsRefuseIt) {
+  const spatial::Model m = spatial::Model::build(free_arm());
+  for (const MethodName& name : kMethodNames) {
+    Plant plant(m);
+    IntegratorOptions opt;
+    opt.method = name.method;
+    opt.rtol = 1e-9;
+    if (name.method == Method::ExponentialAdams) opt.max_step = 1e-3;
+    if (name.method == Method::Auto) opt = resolve_method(opt, plant, 1.0, nullptr);
+    std::vector<double> q(m.n), qd(m.n);
+    std::array<double, 3> H0{};
+    double dH = 0;
+    integrate(plant, 5, 1.0, opt, [&](double t, const double* y) {
+      plant.full_state(t, y, q.data(), qd.data());
+      const std::array<double, 3> H = spatial::angular_momentum(m, q.data(), qd.data());
+      if (t == 0) H0 = H;
+      dH = std::max(dH, std::hypot(H[0] - H0[0], H[1] - H0[1], H[2] - H0[2]) / std::hypot(H0[0], H0[1], H0[2]));
+    });
+    EXPECT_LE(dH, 1e-6) << name.name;
+  }
+  Plant plant(m);
+  EXPECT_THROW(plant.model(), std::logic_error);
+  EXPECT_THROW(plant.workspace(), std::logic_error);
+  OutputRows rows(m);
+  try {
+    rows.configure(OutputSettings{16, GeometryFrame::Inertial, false});
+    ADD_FAILURE() << "geometry points accepted";
+  } catch (const ModelError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("output.geometry_points: ", 0), 0u) << e.what();
+  }
+  EXPECT_NO_THROW(rows.configure(OutputSettings{0, GeometryFrame::Inertial, true}));   // --full
+  EXPECT_EQ(rows.columns().size(), 30u + 2 * m.n);   // t, 3 angles, 7 of the units, 3 tip, 3 energy, s, 9 joint, 3 H
 }
 
 }  // namespace
