@@ -12,6 +12,7 @@
 
 #include "flexsim/integrator.hpp"
 #include "flexsim/output_rows.hpp"
+#include "flexsim/run.hpp"
 #include "flexsim/stiffness.hpp"
 #include "flexsim/spatial/dynamics.hpp"
 #include "flexsim/spatial/reference.hpp"
@@ -252,6 +253,20 @@ TEST(SpatialPlant, EveryIntegratorRunsItAndThePlanarOnlyPartsRefuseIt) {
   }
   EXPECT_NO_THROW(rows.configure(OutputSettings{0, GeometryFrame::Inertial, true}));   // --full
   EXPECT_EQ(rows.columns().size(), 30u + 2 * m.n);   // t, 3 angles, 7 of the units, 3 tip, 3 energy, s, 9 joint, 3 H
+}
+
+// A run of a spatial scene is refused by its key until the run room takes either model
+// (docs/spatial.md, "What runs"), not started on a model it cannot write.
+TEST(SpatialPlant, ASimulationOfTheSpatialModelIsRefusedByItsKey) {
+  SimulationSettings settings;
+  settings.t_end = 1;
+  try {
+    Simulation run(free_arm(), std::nullopt, settings, StateForm::Encke);
+    ADD_FAILURE() << "a spatial scene's run was started";
+  } catch (const ModelError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("model: ", 0), 0u) << e.what();
+    EXPECT_NE(std::string(e.what()).find("runs through the plant only so far"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
