@@ -60,6 +60,7 @@ function(flexsim_runtime_options target)
 endfunction()
 
 add_library(flexsim_dynamics STATIC
+  runtime/dynamics/coordinates.cpp
   runtime/dynamics/model.cpp
   runtime/dynamics/kinematics.cpp
   runtime/dynamics/cos_sin.cpp
@@ -79,6 +80,9 @@ add_library(flexsim_dynamics STATIC
   runtime/dynamics/spatial/energy.cpp
   runtime/dynamics/spatial/field.cpp
   runtime/dynamics/spatial/reference_field.cpp
+  runtime/dynamics/dynamics.cpp
+  runtime/dynamics/spatial/dynamics.cpp
+  runtime/dynamics/spatial/points.cpp
 )
 target_include_directories(flexsim_dynamics PUBLIC runtime/dynamics)
 target_link_libraries(flexsim_dynamics PUBLIC flexsim_generated Eigen3::Eigen ${CMAKE_DL_LIBS})
@@ -193,7 +197,7 @@ if(FLEXSIM_BUILD_TESTS)
                    cli:flexsim_scene lifecycle:flexsim_scene validity:flexsim_scene geometry:flexsim_scene
                    stiffness:flexsim_scene stiffening:flexsim_scene run_summary:flexsim_scene
                    spatial_dynamics:flexsim_dynamics spatial_model:flexsim_dynamics
-                   spatial_orbit:flexsim_dynamics)
+                   spatial_orbit:flexsim_dynamics spatial_plant:flexsim_simulation)
     string(REPLACE ":" ";" name_lib ${name_lib})
     list(GET name_lib 0 name)
     list(GET name_lib 1 lib)

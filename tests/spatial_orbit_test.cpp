@@ -99,7 +99,7 @@ State orbit_state(const Model& m, std::mt19937& rng, bool quiet) {
           std::vector<double>(m.specified.size())};
   const double rate = quiet ? 1e-3 : 0.5, force = quiet ? 1e-3 : 100, acc = quiet ? 1e-6 : 0.3;
   for (int i = 0; i < m.n; ++i) {
-    const std::string& name = m.names[i];
+    const std::string& name = m.coords[i].name;
     s.q[i] = uni(rng, -3, 3);
     s.qd[i] = uni(rng, -rate, rate);
     s.Q[i] = uni(rng, -force, force);
@@ -249,7 +249,7 @@ void expect_planar_reduction(const SystemDesc& d, std::mt19937& rng, bool quiet)
   const Model sm = Model::build(d);
   State s = orbit_state(sm, rng, quiet);
   for (int i = 0; i < sm.n; ++i) {
-    const std::string& c = sm.names[i];
+    const std::string& c = sm.coords[i].name;
     const bool forced = c == "pitch" || c == "s" || c.rfind("alpha_", 0) == 0 || c.rfind("length_", 0) == 0;
     if (!forced) s.Q[i] = 0;
     if (c == "z_1" || c == "roll" || c == "yaw") {
@@ -259,7 +259,7 @@ void expect_planar_reduction(const SystemDesc& d, std::mt19937& rng, bool quiet)
   }
   const VecX qdd = recursion(sm, s);
   auto index = [&](const std::string& name) {
-    for (int i = 0; i < sm.n; ++i) if (sm.names[i] == name) return i;
+    for (int i = 0; i < sm.n; ++i) if (sm.coords[i].name == name) return i;
     return -1;
   };
   const int n = pm.n;
@@ -436,9 +436,9 @@ TEST(SpatialOrbitTest, GradientExpansionAgainstExactPotentialWithinItsRemainder)
       double bound = 0;
       for (int k = 0; k < nf; ++k) bound += std::fabs(Minv(r, k)) * B[mg.integrated[k]];
       const double tol = bound + 2 * 30 * unit * floor / w[i];
-      EXPECT_LE(std::fabs(dq[i]), tol) << "trial " << trial << " " << mg.names[i];
+      EXPECT_LE(std::fabs(dq[i]), tol) << "trial " << trial << " " << mg.coords[i].name;
       worst = std::max(worst, std::fabs(dq[i]) / tol);
-      if (mg.names[i].rfind("alpha_", 0) == 0 && std::fabs(qg[i]) > 0) smallest = std::min(smallest, bound / std::fabs(qg[i]));
+      if (mg.coords[i].name.rfind("alpha_", 0) == 0 && std::fabs(qg[i]) > 0) smallest = std::min(smallest, bound / std::fabs(qg[i]));
     }
     for (int r : mg.specified) EXPECT_EQ(dq[r], 0);
   }
@@ -476,7 +476,7 @@ TEST(SpatialOrbitTest, FieldForcesAreThePotentialsGradient) {
         reference::earth_field(m, b.data(), Vb, unused);
         const long double fd = -(Va - Vb) / (2 * h);
         const long double tol = 1e-7L * Qmax + 4 * std::numeric_limits<long double>::epsilon() * std::fabs(V) / h;
-        EXPECT_LE(std::fabs(fd - Q[j]), tol) << "field " << static_cast<int>(field) << " trial " << trial << " " << m.names[j];
+        EXPECT_LE(std::fabs(fd - Q[j]), tol) << "field " << static_cast<int>(field) << " trial " << trial << " " << m.coords[j].name;
       }
     }
   }
@@ -488,7 +488,9 @@ TEST(SpatialOrbitTest, CoordinatesAndRefusals) {
   const SystemDesc d = random_orbit_system(rng, GravityModel::Gradient, 1, false);
   const Model m = Model::build(d);
   const std::vector<std::string> head = {"r", "theta", "z_1", "pitch", "roll", "yaw", "s"};
-  EXPECT_EQ(std::vector<std::string>(m.names.begin(), m.names.begin() + 7), head);
+  std::vector<std::string> names;
+  for (int i = 0; i < 7; ++i) names.push_back(m.coords[i].name);
+  EXPECT_EQ(names, head);
   EXPECT_TRUE(m.orbit && m.free_root);
   EXPECT_EQ(m.r0, d.env.earth_radius + d.env.altitude);
   EXPECT_EQ(m.n0, std::sqrt(d.env.mu / (m.r0 * m.r0 * m.r0)));
@@ -505,7 +507,7 @@ TEST(SpatialOrbitTest, CoordinatesAndRefusals) {
     try {
       Model::build(o);
       ADD_FAILURE() << "not refused: " << key;
-    } catch (const std::invalid_argument& e) {
+    } catch (const ModelError& e) {
       EXPECT_EQ(std::string(e.what()).rfind(key + ": ", 0), 0u) << e.what();
     }
   }

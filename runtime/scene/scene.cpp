@@ -847,8 +847,6 @@ void check_builds(const Parser& p, const Scene& scene) {
   if (scene.system.model == ModelKind::Spatial) {
     try {
       spatial::Model::build(scene.system);
-    } catch (const std::invalid_argument& e) {
-      report(p, e.what());
     } catch (const ModelError& e) {
       report(p, e.what());
     }

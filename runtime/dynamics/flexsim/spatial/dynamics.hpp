@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "flexsim/coordinates.hpp"
 #include "flexsim/system.hpp"
 
 namespace flexsim::spatial {
@@ -50,8 +51,9 @@ struct Node {
   bool expanded_by_parent = false;
 };
 
-struct Model {
-  /// Checks the description and builds the chain; throws std::invalid_argument naming the key
+/// Its coordinates (Coordinates: names, modes, profiles, ranges) as the planar model's.
+struct Model : Coordinates {
+  /// Checks the description and builds the chain; throws ModelError (coordinates.hpp) naming the key
   /// of what this slice does not support (modes > 0, longitudinal modes, a flexible platform),
   /// of a zero axis, of a free yaw without hub J_x > 0, or of an orbit that is not one.
   static Model build(const SystemDesc& desc);
@@ -62,10 +64,6 @@ struct Model {
   int length(int k) const { return unit_length[k]; }  ///< index of unit k's l (-1: fixed length)
 
   SystemDesc desc;
-  int n = 0;
-  std::vector<std::string> names;   ///< coordinate names, q's order
-  std::vector<int> specified;       ///< indices of specified coordinates, the order of qdd_spec/lambda
-  std::vector<int> integrated;      ///< the others
   std::vector<int> slot;            ///< per coordinate: its place in `specified` (-1: integrated)
   bool free_root = false;           ///< free and orbit scenes: q[0..5] the platform's (above)
   bool orbit = false;               ///< orbit scenes: D_1 = (r cos theta, r sin theta, z_1)
@@ -135,6 +133,10 @@ void forward_dynamics(const Model& m, Workspace& ws, const double* q, const doub
 void dense_forward_dynamics(const Model& m, const double* q, const double* qd, const double* Q,
                             const double* qdd_spec, long double* qdd, long double* lambda,
                             long double* M_out = nullptr);
+
+/// Unit k's joint point D_k (joints[k]) and the last unit's tip, relative to D_1 in F_1's axes
+/// (ground scenes: the inertial origin and axes): the outputs' joint_x/y/z_k and x_e, y_e, z_e.
+void joint_points(const Model& m, const double* q, std::vector<Vec3>& joints, Vec3& tip);
 
 /// T, from the same independent kinematics.
 double kinetic_energy(const Model& m, const double* q, const double* qd);
