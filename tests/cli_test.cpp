@@ -16,6 +16,8 @@
 #include <vector>
 
 #include "flexsim/json.hpp"
+#include "flexsim/scene.hpp"
+#include "flexsim/spatial/dynamics.hpp"
 #include "flexsim/work_precision.hpp"
 
 namespace {
@@ -575,3 +577,47 @@ TEST(Cli, WpHelpStatesTheStudysOwnDefaults) {
 }
 
 }  // namespace
+
+// A spatial scene: `check` says it is valid and what runs it, `accel` prints q'' at t = 0, which
+// the dense long-double solve of the same scene gives independently (the peers' chain of issue 25:
+// every joint actuated by its torque, nothing specified); the commands that cannot run it yet
+// refuse it by its key, exit 2, nothing written.
+TEST(Cli, SpatialSceneChecksAccelsAndIsRefusedWhereItCannotRunYet) {
+  const std::string path = scene("spatial/peers_chain_10.yaml");
+  Result r = run("check " + path);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find(path + ": ok (spatial, 10 units, 10 coordinates: 10 integrated, 0 specified)"), std::string::npos)
+      << r.out;
+  r = run("accel " + path);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const flexsim::Scene sc = flexsim::load_scene(path);
+  const flexsim::spatial::Model m = flexsim::spatial::Model::build(sc.system);
+  std::vector<double> q(m.n), qd(m.n), Q(m.n, 0.0);
+  for (int i = 0; i < m.n; ++i) q[i] = m.coords[i].initial, qd[i] = m.coords[i].rate, Q[i] = m.coords[i].force;
+  std::vector<long double> qdd(m.n);
+  flexsim::spatial::dense_forward_dynamics(m, q.data(), qd.data(), Q.data(), nullptr, qdd.data(), nullptr);
+  long double largest = 0;
+  for (long double v : qdd) largest = std::max(largest, std::fabs(v));
+  std::istringstream lines(r.out);
+  std::string name, unit;
+  double v = 0;
+  int k = 0;
+  while (lines >> name >> v >> unit) {
+    ASSERT_LT(k, m.n);
+    EXPECT_EQ(name, m.coords[k].name);
+    EXPECT_EQ(unit, "rad/s^2");
+    // printed to 12 digits (%.12g): 1e-11 of the largest, the recursion's round-off far below
+    EXPECT_NEAR(v, static_cast<double>(qdd[k]), 1e-11 * static_cast<double>(largest)) << name;
+    ++k;
+  }
+  EXPECT_EQ(k, m.n) << r.out;
+  const fs::path out = fresh_dir("spatial_run");
+  fs::remove_all(out);
+  for (const std::string cmd : {"run " + path + " --out " + out.string(), "modes " + path, "linearize " + path + " --out " + out.string(),
+                                "wp " + path + " --out " + out.string()}) {
+    r = run(cmd);
+    EXPECT_EQ(r.code, 2) << cmd << ": " << r.err;
+    EXPECT_NE(r.err.find(path + ": model: spatial: flexsim "), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(out)) << cmd;
+  }
+}

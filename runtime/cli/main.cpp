@@ -39,6 +39,7 @@
 #include "flexsim/modes.hpp"
 #include "flexsim/run_folder.hpp"
 #include "flexsim/scene.hpp"
+#include "flexsim/spatial/dynamics.hpp"
 #include "flexsim/work_precision.hpp"
 #include "view.hpp"
 
@@ -343,8 +344,31 @@ class Progress {
 
 /// Validates the scene and previews the validity warnings `run` gives at t = 0: the run's own
 /// first output row (advance(0) computes it and nothing else; nothing is written).
+/// What the spatial model runs so far, for the commands that cannot run it yet.
+const char* const kSpatialRuns =
+    "the spatial model runs through `flexsim check` and `flexsim accel` so far, not yet through run, wp, modes "
+    "or linearize (docs/spatial.md, \"What runs\")";
+
+/// check of a spatial scene: the scene loaded (every key and spatial::Model::build's checks), its
+/// coordinates, and what the spatial model runs.
+int check_spatial(const Args& a, const Scene& scene) {
+  const spatial::Model m = spatial::Model::build(scene.system);
+  std::printf("%s: ok (spatial, %zu units, %d coordinates: %zu integrated, %zu specified); %s\n", a.scene.c_str(),
+              scene.system.units.size(), m.n, m.integrated.size(), m.specified.size(), kSpatialRuns);
+  return 0;
+}
+
+/// The commands that need the run room or the planar analyses refuse a spatial scene by its key.
+void refuse_spatial(const Scene& scene, const char* command) {
+  if (scene.system.model == ModelKind::Spatial) {
+    throw ModelError(scene.path + ": model: spatial: flexsim " + command + " does not run spatial scenes yet; " +
+                     kSpatialRuns);
+  }
+}
+
 int cmd_check(const Args& a) {
   const Scene scene = load_scene(a.scene);
+  if (scene.system.model == ModelKind::Spatial) return check_spatial(a, scene);
   Simulation run(scene.system, scene.control, scene.simulation);   // builds and tries the controller
   const Model& m = run.model();
   const auto count = [](std::size_t k, const char* one, const char* many) {
@@ -364,6 +388,7 @@ int cmd_check(const Args& a) {
 /// each mode's dominant coordinates with what they are (coordinate_role) and their share.
 int cmd_modes(const Args& a) {
   const Scene scene = load_scene(a.scene);
+  refuse_spatial(scene, "modes");
   const Model m = Model::build(scene.system);
   Plant plant(m);
   const std::vector<NaturalMode> modes = natural_modes(plant);
@@ -399,6 +424,7 @@ int cmd_linearize(const Args& a) {
   const std::string out = a.get("--out");
   if (out.empty()) throw UsageError("linearize needs --out DIR");
   const Scene scene = load_scene(a.scene);
+  refuse_spatial(scene, "linearize");
   const Model m = Model::build(scene.system);
   Plant plant(m);   // the open-loop plant: a scene's controller is left out
   const LinearModel lm = linearize(plant, 0.0, plant.initial_state());
@@ -408,8 +434,27 @@ int cmd_linearize(const Args& a) {
   return 0;
 }
 
+/// accel of a spatial scene: q'' of the integrated coordinates at t = 0, through the plant.
+int accel_spatial(const Scene& scene) {
+  const spatial::Model m = spatial::Model::build(scene.system);
+  Plant plant(m);
+  const std::vector<double> y = plant.initial_state();
+  std::vector<double> ydot(y.size());
+  plant.rhs(0, y.data(), ydot.data());
+  const std::vector<double>& qdd = plant.qdd();
+  for (int c : m.integrated) {
+    const Coordinate& co = m.coords[c];
+    const double v = co.kind == CoordKind::PlatformPsi && m.orbit ? qdd[c] - qdd[1] : qdd[c];   // pitch'' = psi_1'' - theta''
+    const bool angle = co.kind == CoordKind::Theta || co.kind == CoordKind::PlatformPsi || co.kind == CoordKind::Roll ||
+                       co.kind == CoordKind::Yaw || co.kind == CoordKind::Alpha || co.kind == CoordKind::Beta;
+    std::printf("%s %.12g %s\n", co.name.c_str(), v, angle ? "rad/s^2" : "m/s^2");
+  }
+  return 0;
+}
+
 int cmd_accel(const Args& a) {
   const Scene scene = load_scene(a.scene);
+  if (scene.system.model == ModelKind::Spatial) return accel_spatial(scene);
   const Model m = Model::build(scene.system);
   Plant plant(m);
   const std::vector<double> y = plant.initial_state();
@@ -440,6 +485,7 @@ int cmd_wp(const Args& a) {
   const std::string out = a.get("--out");
   if (out.empty()) throw UsageError("wp needs --out DIR");
   const Scene scene = load_scene(a.scene);
+  refuse_spatial(scene, "wp");
   WorkPrecisionOptions opt;
   if (a.has("--t-end")) opt.t_end = a.number("--t-end");
   if (a.has("--methods")) {
@@ -624,6 +670,7 @@ OutputSettings output_options(const Args& a, OutputSettings output) {
 RunRequest run_request(const Args& a) {
   RunRequest r;
   r.scene = load_scene(a.scene);
+  refuse_spatial(r.scene, "run");
   r.from = a.get("--from");
   r.out = a.get("--out", r.from);
   if (r.out.empty()) throw UsageError("run needs --out DIR (or --from DIR)");
