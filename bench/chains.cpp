@@ -60,4 +60,4 @@ SystemDesc spatial_rigid_chain(int n, double m, double L) {
   return d;
 }
 
-}  // namespace flexsim::bench
+}   // namespace flexsim::bench

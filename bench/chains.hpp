@@ -7,8 +7,8 @@
 namespace flexsim::bench {
 
 /// The rods of the peers' chains, planar and spatial: uniform line masses.
-constexpr double kRodMass = 200.0;                                    // kg
-constexpr double kRodLength = 7.5;                                    // m
+constexpr double kRodMass = 200.0;   // kg
+constexpr double kRodLength = 7.5;   // m
 constexpr double kRodIcm = kRodMass * kRodLength * kRodLength / 12;   // 937.5 kg m^2 about the centre, across the rod
 /// The inertia about a rod's own axis where a peer needs > 0 (MuJoCo refuses 0, DART warns).
 constexpr double kRodAxialFiller = 1e-9;
@@ -26,4 +26,4 @@ SystemDesc rigid_chain(int n, double m = kRodMass, double L = kRodLength);
 /// alternation on their own, so that the comparison checks this one.
 SystemDesc spatial_rigid_chain(int n, double m = kRodMass, double L = kRodLength);
 
-}  // namespace flexsim::bench
+}   // namespace flexsim::bench

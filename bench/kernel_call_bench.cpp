@@ -55,7 +55,7 @@ const gen::BodyKernel* committed(const char* name) {
   return nullptr;
 }
 
-}  // namespace
+}   // namespace
 
 int main(int argc, char** argv) {
   std::vector<std::string> sets(argv + 1, argv + argc);
@@ -94,8 +94,9 @@ int main(int argc, char** argv) {
           a = std::min(a, ns_per_call(*c, p, calls));
           b = std::min(b, ns_per_call(k, p, calls));
         }
-        std::printf("BENCHMARK kernel_call %-26s committed %8.1f ns, on demand %8.1f ns, ratio %.3f (fastest of 21 rounds)\n",
-                    k.name, a, b, b / a);
+        std::printf(
+            "BENCHMARK kernel_call %-26s committed %8.1f ns, on demand %8.1f ns, ratio %.3f (fastest of 21 rounds)\n",
+            k.name, a, b, b / a);
       }
     }
   } catch (const std::exception& e) {

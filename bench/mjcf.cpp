@@ -21,15 +21,16 @@ std::string nested(int first, int last, int n, int per_file, const std::function
   return x + "\n";
 }
 
-}  // namespace
+}   // namespace
 
 mjModel* load_nested_mjcf(const std::string& model_name, int n, const std::function<std::string(int)>& body,
                           int per_file) {
   std::vector<std::pair<std::string, std::string>> files;   // (name, contents); the first is the model
-  files.emplace_back(file_name(0, per_file), "<mujoco model=\"" + model_name + "\">\n"
-                                             "  <compiler angle=\"radian\" inertiafromgeom=\"false\"/>\n"
-                                             "  <option gravity=\"0 0 0\" timestep=\"0.001\"/>\n"
-                                             "  <worldbody>\n" +
+  files.emplace_back(file_name(0, per_file), "<mujoco model=\"" + model_name +
+                                                 "\">\n"
+                                                 "  <compiler angle=\"radian\" inertiafromgeom=\"false\"/>\n"
+                                                 "  <option gravity=\"0 0 0\" timestep=\"0.001\"/>\n"
+                                                 "  <worldbody>\n" +
                                                  nested(0, std::min(n, per_file), n, per_file, body) +
                                                  "  </worldbody>\n</mujoco>\n");
   for (int first = per_file; first < n; first += per_file) {
@@ -51,4 +52,4 @@ mjModel* load_nested_mjcf(const std::string& model_name, int n, const std::funct
   return m;
 }
 
-}  // namespace flexsim::bench
+}   // namespace flexsim::bench

@@ -19,4 +19,4 @@ namespace flexsim::bench {
 mjModel* load_nested_mjcf(const std::string& model_name, int n, const std::function<std::string(int)>& body,
                           int per_file = 50);
 
-}  // namespace flexsim::bench
+}   // namespace flexsim::bench

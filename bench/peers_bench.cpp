@@ -49,7 +49,7 @@ namespace {
 // ---- the chain's data --------------------------------------------------------------------------
 constexpr double kMass = flexsim::bench::kRodMass;
 constexpr double kLength = flexsim::bench::kRodLength;
-constexpr double kIcm = flexsim::bench::kRodIcm;            // about z
+constexpr double kIcm = flexsim::bench::kRodIcm;   // about z
 constexpr double kIaxial = flexsim::bench::kRodAxialFiller;   // out of the plane
 const std::vector<int> kSizes = {1, 2, 5, 10, 20, 50, 100, 200, 500, 1000};
 
@@ -96,8 +96,7 @@ struct FlexsimChain {
   }
 
   explicit FlexsimChain(int n)
-      : m(flexsim::Model::build(desc(n))), ws(m), q(m.n, 0.0), qd(m.n, 0.0), Q(m.n, 0.0),
-        qdd(m.n, 0.0), out(n, 0.0) {
+      : m(flexsim::Model::build(desc(n))), ws(m), q(m.n, 0.0), qd(m.n, 0.0), Q(m.n, 0.0), qdd(m.n, 0.0), out(n, 0.0) {
     for (int k = 0; k < n; ++k) alpha.push_back(m.index(m.unit_body(k), 2));
     // the model must be what the brief describes: per unit (d_x, d_y, alpha), d specified
     if (m.n != 3 * n || static_cast<int>(m.specified.size()) != 2 * n) {
@@ -115,9 +114,7 @@ struct FlexsimChain {
       Q[alpha[k]] = s.tau[k];
     }
   }
-  void eval() {
-    flexsim::forward_dynamics(m, ws, q.data(), qd.data(), Q.data(), nullptr, qdd.data(), nullptr);
-  }
+  void eval() { flexsim::forward_dynamics(m, ws, q.data(), qd.data(), Q.data(), nullptr, qdd.data(), nullptr); }
   const std::vector<double>& accel() {
     for (size_t k = 0; k < alpha.size(); ++k) out[k] = qdd[alpha[k]];
     return out;
@@ -133,8 +130,8 @@ std::string mjcf_body(int k) {
   x.precision(17);
   x << "<body name=\"rod" << k << "\" pos=\"" << (k == 0 ? 0.0 : kLength) << " 0 0\">"
     << "<joint name=\"j" << k << "\" type=\"hinge\" axis=\"0 0 1\" pos=\"0 0 0\" damping=\"0\" armature=\"0\"/>"
-    << "<inertial pos=\"" << kLength / 2 << " 0 0\" mass=\"" << kMass << "\" diaginertia=\"" << kIaxial << " "
-    << kIcm << " " << kIcm << "\"/>";
+    << "<inertial pos=\"" << kLength / 2 << " 0 0\" mass=\"" << kMass << "\" diaginertia=\"" << kIaxial << " " << kIcm
+    << " " << kIcm << "\"/>";
   return x.str();
 }
 
@@ -152,10 +149,10 @@ struct MujocoChain {
       const double* I = m->body_inertia + 3 * b;
       const double* ip = m->body_ipos + 3 * b;
       const double* iq = m->body_iquat + 4 * b;
-      const bool ok = m->body_mass[b] == kMass && std::fabs(I[0] - kIaxial) < 1e-15 && I[1] == kIcm &&
-                      I[2] == kIcm && ip[0] == kLength / 2 && ip[1] == 0 && ip[2] == 0 && iq[0] == 1 &&
-                      iq[1] == 0 && iq[2] == 0 && iq[3] == 0 && m->dof_armature[b - 1] == 0 &&
-                      m->dof_damping[b - 1] == 0 && m->jnt_type[b - 1] == mjJNT_HINGE;
+      const bool ok = m->body_mass[b] == kMass && std::fabs(I[0] - kIaxial) < 1e-15 && I[1] == kIcm && I[2] == kIcm &&
+                      ip[0] == kLength / 2 && ip[1] == 0 && ip[2] == 0 && iq[0] == 1 && iq[1] == 0 && iq[2] == 0 &&
+                      iq[3] == 0 && m->dof_armature[b - 1] == 0 && m->dof_damping[b - 1] == 0 &&
+                      m->jnt_type[b - 1] == mjJNT_HINGE;
       if (!ok) throw std::runtime_error("mujoco: compiled mass properties differ from the model");
     }
   }
@@ -280,11 +277,11 @@ using flexsim::bench::Timing;
 struct Row {
   int n;
   double t_fx, t_mj, t_mjs, t_sb;
-  double e_mj, e_mjs, e_sb;        // acceleration difference against flexsim
-  double ke_mj, ke_sb;             // kinetic-energy difference against flexsim (relative)
+  double e_mj, e_mjs, e_sb;   // acceleration difference against flexsim
+  double ke_mj, ke_sb;   // kinetic-energy difference against flexsim (relative)
 };
 
-}  // namespace
+}   // namespace
 
 int main(int argc, char** argv) {
   bool quick = false;
@@ -293,8 +290,8 @@ int main(int argc, char** argv) {
       quick = true;
     } else if (std::strcmp(argv[i], "--solver") == 0 && i + 1 < argc &&
                (std::strcmp(argv[i + 1], "multipliers") == 0 || std::strcmp(argv[i + 1], "articulated") == 0)) {
-      FlexsimChain::solver = std::strcmp(argv[++i], "multipliers") == 0 ? flexsim::Solver::Multipliers
-                                                                              : flexsim::Solver::Articulated;
+      FlexsimChain::solver =
+          std::strcmp(argv[++i], "multipliers") == 0 ? flexsim::Solver::Multipliers : flexsim::Solver::Articulated;
     } else {
       std::fprintf(stderr, "usage: %s [--quick] [--solver multipliers|articulated]\n", argv[0]);
       return 2;
@@ -304,11 +301,13 @@ int main(int argc, char** argv) {
   const int reps = quick ? 3 : 15;
   int sb_major = 0, sb_minor = 0, sb_build = 0;
   SimTK_version_simbody(&sb_major, &sb_minor, &sb_build);
-  std::printf("flexsim vs MuJoCo %s vs Simbody %d.%d: rigid planar chain, rods m = %g kg, L = %g m, "
-              "I_cm = %g kg m^2\n",
-              mj_versionString(), sb_major, sb_minor, kMass, kLength, kIcm);
-  std::printf("timing: min over %d interleaved batches of >= %.0f ms; accuracy: max|a - a_flexsim| / max|a_flexsim|\n\n", reps,
-              batch_s * 1e3);
+  std::printf(
+      "flexsim vs MuJoCo %s vs Simbody %d.%d: rigid planar chain, rods m = %g kg, L = %g m, "
+      "I_cm = %g kg m^2\n",
+      mj_versionString(), sb_major, sb_minor, kMass, kLength, kIcm);
+  std::printf(
+      "timing: min over %d interleaved batches of >= %.0f ms; accuracy: max|a - a_flexsim| / max|a_flexsim|\n\n", reps,
+      batch_s * 1e3);
 
   // ---- analytic checks of the convention: one rod, and two rods at rest ----
   {
@@ -417,18 +416,20 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "  N = %4d done\n", n);
   }
 
-  std::printf("%5s %12s %12s %12s %9s %9s | %9s %9s | %12s\n", "N", "flexsim ns", "MuJoCo ns", "Simbody ns",
-              "MJ/fx", "SB/fx", "acc MJ", "acc SB", "MJ smooth ns");
+  std::printf("%5s %12s %12s %12s %9s %9s | %9s %9s | %12s\n", "N", "flexsim ns", "MuJoCo ns", "Simbody ns", "MJ/fx",
+              "SB/fx", "acc MJ", "acc SB", "MJ smooth ns");
   for (const Row& r : rows) {
     std::printf("%5d %12.0f %12.0f %12.0f %9.2f %9.2f | %9.1e %9.1e | %12.0f\n", r.n, r.t_fx, r.t_mj, r.t_sb,
                 r.t_mj / r.t_fx, r.t_sb / r.t_fx, r.e_mj, r.e_sb, r.t_mjs);
   }
-  std::printf("\nkinetic energy 1/2 qd^T M qd, max relative difference against flexsim over all N: "
-              "MuJoCo %.1e, Simbody %.1e\n",
-              std::max_element(rows.begin(), rows.end(), [](const Row& a, const Row& b) { return a.ke_mj < b.ke_mj; })->ke_mj,
-              std::max_element(rows.begin(), rows.end(), [](const Row& a, const Row& b) { return a.ke_sb < b.ke_sb; })->ke_sb);
-  std::printf("MuJoCo smooth pipeline (mj_fwdPosition/Velocity/Acceleration, qacc_smooth) max acc. difference: %.1e\n",
-              std::max_element(rows.begin(), rows.end(), [](const Row& a, const Row& b) { return a.e_mjs < b.e_mjs; })->e_mjs);
+  std::printf(
+      "\nkinetic energy 1/2 qd^T M qd, max relative difference against flexsim over all N: "
+      "MuJoCo %.1e, Simbody %.1e\n",
+      std::max_element(rows.begin(), rows.end(), [](const Row& a, const Row& b) { return a.ke_mj < b.ke_mj; })->ke_mj,
+      std::max_element(rows.begin(), rows.end(), [](const Row& a, const Row& b) { return a.ke_sb < b.ke_sb; })->ke_sb);
+  std::printf(
+      "MuJoCo smooth pipeline (mj_fwdPosition/Velocity/Acceleration, qacc_smooth) max acc. difference: %.1e\n",
+      std::max_element(rows.begin(), rows.end(), [](const Row& a, const Row& b) { return a.e_mjs < b.e_mjs; })->e_mjs);
 
   std::vector<double> x, yf, ym, yms, ys;
   for (const Row& r : rows) {
@@ -439,9 +440,10 @@ int main(int argc, char** argv) {
     yms.push_back(r.t_mjs);
     ys.push_back(r.t_sb);
   }
-  std::printf("cost exponent, log-log least-squares slope over N = 100..1000: flexsim %.2f, MuJoCo %.2f "
-              "(smooth %.2f), Simbody %.2f\n",
-              slope(x, yf), slope(x, ym), slope(x, yms), slope(x, ys));
+  std::printf(
+      "cost exponent, log-log least-squares slope over N = 100..1000: flexsim %.2f, MuJoCo %.2f "
+      "(smooth %.2f), Simbody %.2f\n",
+      slope(x, yf), slope(x, ym), slope(x, yms), slope(x, ys));
   if (failed) {
     std::fprintf(stderr, "FAIL: engines disagree for N <= 10 (see above)\n");
     return 1;

@@ -39,8 +39,8 @@ using Factory = std::function<std::unique_ptr<PeerChain>(int)>;
 struct Engine {
   const char* tag;   // in the column heads
   Factory make;
-  bool timed;        // the dense solve is not
-  int max_n;         // the largest N it is built for
+  bool timed;   // the dense solve is not
+  int max_n;   // the largest N it is built for
 };
 
 /// The engines in the order of the tables.  The first, flexsim's O(N) recursion, is the
@@ -71,16 +71,18 @@ void print_filler_effect(const std::vector<int>& sizes) {
       at = n;
     }
   }
-  std::printf("filler I_axial = %g kg m^2: Simbody's qdd differs from the line masses' by %.1e at most (N = %d; "
-              "N <= 100)\n", kRodAxialFiller, worst, at);
+  std::printf(
+      "filler I_axial = %g kg m^2: Simbody's qdd differs from the line masses' by %.1e at most (N = %d; "
+      "N <= 100)\n",
+      kRodAxialFiller, worst, at);
 }
 
 struct Row {
   int n = 0;
-  std::vector<double> ns;     // median time per call, per engine (NaN: not timed, the engines disagree)
+  std::vector<double> ns;   // median time per call, per engine (NaN: not timed, the engines disagree)
   std::vector<double> diff;   // max|qdd - qdd_ref| / max|qdd_ref| per engine
   std::vector<double> res_ref;   // the reference's qdd in each engine's equations (PeerChain::residual)
-  double kinetic = 0;         // the largest relative difference of 1/2 qd^T M qd of any two
+  double kinetic = 0;   // the largest relative difference of 1/2 qd^T M qd of any two
 };
 
 /// The chains at issue_state(n) (a null chain: not built at this N): each engine's
@@ -116,8 +118,10 @@ bool agrees(const Row& r, const std::vector<std::string>& names) {
   bool ok = true;
   for (size_t i = 1; i < names.size(); ++i) {
     if (!(std::isnan(r.diff[i]) || r.diff[i] <= 1e-9 || r.res_ref[i] <= 1e-9)) {
-      std::fprintf(stderr, "FAIL N=%d: %s's qdd differs from %s's by %.3e, and its equations do not hold there "
-                   "(%.3e)\n", r.n, names[i].c_str(), names[0].c_str(), r.diff[i], r.res_ref[i]);
+      std::fprintf(stderr,
+                   "FAIL N=%d: %s's qdd differs from %s's by %.3e, and its equations do not hold there "
+                   "(%.3e)\n",
+                   r.n, names[i].c_str(), names[0].c_str(), r.diff[i], r.res_ref[i]);
       ok = false;
     }
   }
@@ -158,7 +162,7 @@ void print_e(double x) {
   }
 }
 
-}  // namespace
+}   // namespace
 
 int main(int argc, char** argv) {
   bool quick = false;
@@ -170,15 +174,15 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  const std::vector<int> sizes = quick ? std::vector<int>{1, 10, 100, 1000}
-                                       : std::vector<int>{1, 2, 5, 10, 20, 50, 100, 200, 500, 1000};
+  const std::vector<int> sizes =
+      quick ? std::vector<int>{1, 10, 100, 1000} : std::vector<int>{1, 2, 5, 10, 20, 50, 100, 200, 500, 1000};
   const double batch_s = quick ? 0.01 : 0.03;
   const int batches = quick ? 5 : 15;
   std::vector<std::string> names;
   for (const Engine& e : kEngines) names.push_back(e.make(1)->name() + " (" + e.tag + ")");
 
-  std::printf("spatial rigid chain: rods m = %g kg, L = %g m, I_cm = %g kg m^2, joints z, y, z, ...\n", kRodMass, kRodLength,
-              kRodIcm);
+  std::printf("spatial rigid chain: rods m = %g kg, L = %g m, I_cm = %g kg m^2, joints z, y, z, ...\n", kRodMass,
+              kRodLength, kRodIcm);
   std::printf("engines:");
   for (const std::string& s : names) std::printf(" %s", s.c_str());
   std::printf("\ntiming: median over %d interleaved batches of >= %.0f ms, two states alternated\n", batches,
@@ -206,7 +210,8 @@ int main(int argc, char** argv) {
   for (size_t i = 1; i < kEngines.size(); ++i) {
     if (kEngines[i].timed) peers.push_back(i);
   }
-  std::printf("\ntime per call, ns (median), each peer's over flexsim's, and the fastest peer's\n%5s %10s", "N", "fx ns");
+  std::printf("\ntime per call, ns (median), each peer's over flexsim's, and the fastest peer's\n%5s %10s", "N",
+              "fx ns");
   for (size_t i : peers) std::printf(" %10s", (std::string(kEngines[i].tag) + " ns").c_str());
   for (size_t i : peers) std::printf(" %7s", (std::string(kEngines[i].tag) + "/fx").c_str());
   std::printf(" %8s\n", "best/fx");
@@ -220,9 +225,11 @@ int main(int argc, char** argv) {
     for (size_t i : peers) std::printf(" %7.2f", r.ns[i] / r.ns[0]);
     std::printf(" %8.2f\n", best / r.ns[0]);
   }
-  std::printf("\nagreement at issue 25's state: d = max|qdd - qdd_fx| / max|qdd_fx|; r = |M qdd_fx + c - tau| / "
-              "max(|M qdd_fx|, |tau|) in each engine's own equations of motion (dense: up to N = %d); KE: the largest "
-              "relative difference of two engines' 1/2 qd^T M qd\n%5s", kEngines[1].max_n, "N");
+  std::printf(
+      "\nagreement at issue 25's state: d = max|qdd - qdd_fx| / max|qdd_fx|; r = |M qdd_fx + c - tau| / "
+      "max(|M qdd_fx|, |tau|) in each engine's own equations of motion (dense: up to N = %d); KE: the largest "
+      "relative difference of two engines' 1/2 qd^T M qd\n%5s",
+      kEngines[1].max_n, "N");
   for (size_t i = 1; i < kEngines.size(); ++i) std::printf(" %8s", (std::string("d ") + kEngines[i].tag).c_str());
   for (size_t i = 1; i < kEngines.size(); ++i) std::printf(" %8s", (std::string("r ") + kEngines[i].tag).c_str());
   std::printf(" %8s\n", "KE");

@@ -62,7 +62,7 @@ Case make_case(const std::string& chain, int N) {
   return c;
 }
 
-}  // namespace
+}   // namespace
 
 int main(int argc, char** argv) {
   std::vector<int> sizes;
@@ -76,7 +76,8 @@ int main(int argc, char** argv) {
       const std::string v = argv[++a];
       solver = v == "multipliers" ? Solver::Multipliers : v == "articulated" ? Solver::Articulated : Solver::Auto;
       if (solver == Solver::Auto) {
-        std::fprintf(stderr, "flexsim_bench_phases: --solver must be multipliers or articulated, not '%s'\n", v.c_str());
+        std::fprintf(stderr, "flexsim_bench_phases: --solver must be multipliers or articulated, not '%s'\n",
+                     v.c_str());
         return 2;
       }
     } else if (!std::strcmp(argv[a], "--calls") && a + 1 < argc) {

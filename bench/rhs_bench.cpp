@@ -30,8 +30,15 @@ struct Setup {
   Plant plant;
   std::vector<double> y, ydot, q, qd, Q, qdd, qdd_spec, lambda;
   Setup(int n, int modes)
-      : model(Model::build(bench::paper_chain(n, modes))), plant(model), y(plant.initial_state()), ydot(y.size()),
-        q(model.n), qd(model.n), Q(model.n, 0.0), qdd(model.n), qdd_spec(model.specified.size(), 0.0),
+      : model(Model::build(bench::paper_chain(n, modes))),
+        plant(model),
+        y(plant.initial_state()),
+        ydot(y.size()),
+        q(model.n),
+        qd(model.n),
+        Q(model.n, 0.0),
+        qdd(model.n),
+        qdd_spec(model.specified.size(), 0.0),
         lambda(model.specified.size()) {
     plant.full_state(0, y.data(), q.data(), qd.data());
     for (int c : model.integrated) {
@@ -84,7 +91,7 @@ class Collector : public benchmark::ConsoleReporter {
   }
 };
 
-}  // namespace
+}   // namespace
 
 int main(int argc, char** argv) {
   std::vector<char*> args;
@@ -98,7 +105,9 @@ int main(int argc, char** argv) {
   for (int modes : {1, 3}) {
     for (int n : kSizes) {
       benchmark::RegisterBenchmark("OrderN", BM_OrderN)->Args({n, modes})->Unit(benchmark::kNanosecond);
-      benchmark::RegisterBenchmark("OrderNMultipliers", BM_OrderNMultipliers)->Args({n, modes})->Unit(benchmark::kNanosecond);
+      benchmark::RegisterBenchmark("OrderNMultipliers", BM_OrderNMultipliers)
+          ->Args({n, modes})
+          ->Unit(benchmark::kNanosecond);
       if (n <= g_dense_max) {
         benchmark::RegisterBenchmark("Dense", BM_Dense)
             ->Args({n, modes})

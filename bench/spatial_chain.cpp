@@ -25,4 +25,4 @@ ChainState other_state(int n) {
   return s;
 }
 
-}  // namespace flexsim::bench::spatial
+}   // namespace flexsim::bench::spatial

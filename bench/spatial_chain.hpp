@@ -66,4 +66,4 @@ std::unique_ptr<PeerChain> dart_chain(int n, double axial = kRodAxialFiller);
 /// 150 s at N = 1000.
 std::unique_ptr<PeerChain> flexsim_dense_chain(int n);
 
-}  // namespace flexsim::bench::spatial
+}   // namespace flexsim::bench::spatial

@@ -23,7 +23,8 @@ class DartChain : public PeerChain {
     using namespace dart::dynamics;
     skel_->setGravity(Eigen::Vector3d::Zero());
     // Inertia(mass, centre of mass, moment of inertia about the centre of mass) in the body frame
-    const Inertia rod(kRodMass, Eigen::Vector3d(kRodLength / 2, 0, 0), Eigen::Vector3d(axial, kRodIcm, kRodIcm).asDiagonal());
+    const Inertia rod(kRodMass, Eigen::Vector3d(kRodLength / 2, 0, 0),
+                      Eigen::Vector3d(axial, kRodIcm, kRodIcm).asDiagonal());
     BodyNode* parent = nullptr;
     for (int k = 1; k <= n; ++k) {
       RevoluteJoint::Properties joint;
@@ -42,9 +43,10 @@ class DartChain : public PeerChain {
     for (int k = 0; k < n; ++k) {
       const BodyNode* b = skel_->getBodyNode(k);
       const auto* j = dynamic_cast<const RevoluteJoint*>(b->getParentJoint());
-      if (!j || b->getIndexInSkeleton() != static_cast<std::size_t>(k) || j->getIndexInSkeleton(0) != static_cast<std::size_t>(k) ||
-          b->getMass() != kRodMass || j->getDampingCoefficient(0) != 0 || j->getSpringStiffness(0) != 0 ||
-          j->getCoulombFriction(0) != 0 || j->getActuatorType() != Joint::FORCE) {
+      if (!j || b->getIndexInSkeleton() != static_cast<std::size_t>(k) ||
+          j->getIndexInSkeleton(0) != static_cast<std::size_t>(k) || b->getMass() != kRodMass ||
+          j->getDampingCoefficient(0) != 0 || j->getSpringStiffness(0) != 0 || j->getCoulombFriction(0) != 0 ||
+          j->getActuatorType() != Joint::FORCE) {
         throw std::runtime_error("dart: model differs from the chain at body " + std::to_string(k + 1));
       }
     }
@@ -78,8 +80,8 @@ class DartChain : public PeerChain {
   std::vector<double> out_;
 };
 
-}  // namespace
+}   // namespace
 
 std::unique_ptr<PeerChain> dart_chain(int n, double axial) { return std::make_unique<DartChain>(n, axial); }
 
-}  // namespace flexsim::bench::spatial
+}   // namespace flexsim::bench::spatial

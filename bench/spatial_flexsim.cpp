@@ -103,10 +103,10 @@ class DenseChain : public FlexsimCoordinates {
   std::vector<long double> qdd_, M_;
 };
 
-}  // namespace
+}   // namespace
 
 std::unique_ptr<PeerChain> flexsim_chain(int n) { return std::make_unique<FlexsimChain>(n); }
 
 std::unique_ptr<PeerChain> flexsim_dense_chain(int n) { return std::make_unique<DenseChain>(n); }
 
-}  // namespace flexsim::bench::spatial
+}   // namespace flexsim::bench::spatial

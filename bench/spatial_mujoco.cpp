@@ -21,8 +21,8 @@ std::string mjcf_body(int k, double axial) {
   x << "<body name=\"rod" << k + 1 << "\" pos=\"" << (k == 0 ? 0.0 : kRodLength) << " 0 0\">"
     << "<joint type=\"hinge\" axis=\"" << (joint_axis(k + 1) == 'z' ? "0 0 1" : "0 1 0")
     << "\" pos=\"0 0 0\" damping=\"0\" armature=\"0\"/>"
-    << "<inertial pos=\"" << kRodLength / 2 << " 0 0\" mass=\"" << kRodMass << "\" diaginertia=\"" << axial << " " << kRodIcm
-    << " " << kRodIcm << "\"/>";
+    << "<inertial pos=\"" << kRodLength / 2 << " 0 0\" mass=\"" << kRodMass << "\" diaginertia=\"" << axial << " "
+    << kRodIcm << " " << kRodIcm << "\"/>";
   return x.str();
 }
 
@@ -90,8 +90,8 @@ class MujocoChain : public PeerChain {
   std::vector<double> out_;
 };
 
-}  // namespace
+}   // namespace
 
 std::unique_ptr<PeerChain> mujoco_chain(int n, double axial) { return std::make_unique<MujocoChain>(n, axial); }
 
-}  // namespace flexsim::bench::spatial
+}   // namespace flexsim::bench::spatial

@@ -16,11 +16,13 @@ namespace {
 
 class SimbodyChain : public PeerChain {
  public:
-  SimbodyChain(int n, double axial) : matter_(system_), forces_(system_), applied_(forces_, matter_), n_(n), out_(n, 0.0) {
+  SimbodyChain(int n, double axial)
+      : matter_(system_), forces_(system_), applied_(forces_, matter_), n_(n), out_(n, 0.0) {
     using namespace SimTK;
     const Vec3 com(kRodLength / 2, 0, 0);
     // MassProperties takes the inertia about the body origin (the joint), so shift it there
-    const Body::Rigid rod(MassProperties(kRodMass, com, Inertia(axial, kRodIcm, kRodIcm).shiftFromMassCenter(com, kRodMass)));
+    const Body::Rigid rod(
+        MassProperties(kRodMass, com, Inertia(axial, kRodIcm, kRodIcm).shiftFromMassCenter(com, kRodMass)));
     MobilizedBody parent = matter_.Ground();
     for (int k = 1; k <= n; ++k) {
       const Rotation z_to_axis(joint_axis(k) == 'z' ? 0.0 : -Pi / 2, XAxis);
@@ -37,8 +39,8 @@ class SimbodyChain : public PeerChain {
       const MassProperties& mp = pins_[k].getBodyMassProperties(s_);
       const Vec3 moments = mp.calcCentralInertia().getMoments();
       if (pins_[k].getFirstQIndex(s_) != k || pins_[k].getFirstUIndex(s_) != k || mp.getMass() != kRodMass ||
-          mp.getMassCenter() != com || std::fabs(moments[1] - kRodIcm) > 1e-12 || std::fabs(moments[2] - kRodIcm) > 1e-12 ||
-          std::fabs(moments[0] - axial) > 1e-9) {
+          mp.getMassCenter() != com || std::fabs(moments[1] - kRodIcm) > 1e-12 ||
+          std::fabs(moments[2] - kRodIcm) > 1e-12 || std::fabs(moments[0] - axial) > 1e-9) {
         throw std::runtime_error("simbody: model differs from the chain at body " + std::to_string(k + 1));
       }
     }
@@ -95,8 +97,8 @@ class SimbodyChain : public PeerChain {
   std::vector<double> out_;
 };
 
-}  // namespace
+}   // namespace
 
 std::unique_ptr<PeerChain> simbody_chain(int n, double axial) { return std::make_unique<SimbodyChain>(n, axial); }
 
-}  // namespace flexsim::bench::spatial
+}   // namespace flexsim::bench::spatial

@@ -28,7 +28,7 @@ inline volatile double g_sink = 0;
 struct Timing {
   std::function<double(long)> run;   // seconds for `iters` calls
   long iters = 1;
-  std::vector<double> per_call;      // seconds, one a batch
+  std::vector<double> per_call;   // seconds, one a batch
 
   /// call(i): the i-th call; result(): a value of its output, kept alive.
   template <class F, class R>
@@ -76,4 +76,4 @@ inline double slope(const std::vector<double>& x, const std::vector<double>& y) 
   return (n * sxy - sx * sy) / (n * sxx - sx * sx);
 }
 
-}  // namespace flexsim::bench
+}   // namespace flexsim::bench

@@ -186,11 +186,11 @@ std::string block_yaml(const std::string& text) {
 
 struct Settings {
   std::string integrator;   // "" keeps the scene's
-  double rtol = 0;          // 0 keeps the scene's
-  double t_end = 0;         // 0 keeps the scene's
-  double output_dt = 0;     // 0 keeps the scene's
+  double rtol = 0;   // 0 keeps the scene's
+  double t_end = 0;   // 0 keeps the scene's
+  double output_dt = 0;   // 0 keeps the scene's
   std::string state = "encke";
-  bool geometry = true;     // false: no geometry frames, as the scene's output.geometry_points: 0
+  bool geometry = true;   // false: no geometry frames, as the scene's output.geometry_points: 0
 };
 
 /// A run session (flexsim/run.hpp: the command line's run loop) with the caller's inputs, and
@@ -238,7 +238,8 @@ class PySimulation {
     }
     SimulationSettings sim = continued_settings(scene_.simulation, st);
     apply(settings_, &sim);
-    if (st.state_form != "encke" && st.state_form != "absolute") throw py::value_error(name + ": state_form is encke or absolute");
+    if (st.state_form != "encke" && st.state_form != "absolute")
+      throw py::value_error(name + ": state_form is encke or absolute");
     const SimulationSettings kept = scene_.simulation;
     const std::string kept_form = state_;
     scene_.simulation = sim;
@@ -493,16 +494,16 @@ void write_run(const std::string& dir, const std::vector<std::string>& columns, 
   folder.finish(state, run_json);
 }
 
-}  // namespace
+}   // namespace
 
 PYBIND11_MODULE(_core, m) {
   m.doc() = "flexsim's C++ core (use the flexsim package, not this module)";
   m.attr("__version__") = FLEXSIM_VERSION;
 
   // a handle kept for the life of the process (no destructor running after the interpreter ends)
-  static const py::handle scene_error = 
-      py::object(py::module_::import("flexsim.errors").attr("SceneError")).release();
-  static const py::handle folder_error = py::object(py::module_::import("flexsim.errors").attr("FolderError")).release();
+  static const py::handle scene_error = py::object(py::module_::import("flexsim.errors").attr("SceneError")).release();
+  static const py::handle folder_error =
+      py::object(py::module_::import("flexsim.errors").attr("FolderError")).release();
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
@@ -576,5 +577,6 @@ PYBIND11_MODULE(_core, m) {
   m.def("integrator_names", &user_facing_methods);
   m.def("load_yaml", &load_yaml, py::arg("text"), py::arg("name") = "<string>");
   // the one check that a folder's geometry is of the run beside it (run.hpp: read_run_files)
-  m.def("check_run_files", [](const std::string& dir) { read_run_files(dir); }, py::arg("dir"));
+  m.def(
+      "check_run_files", [](const std::string& dir) { read_run_files(dir); }, py::arg("dir"));
 }

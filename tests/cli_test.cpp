@@ -104,7 +104,7 @@ TEST(Cli, Case1ConservesEnergyToThePapersFigure) {
   ASSERT_GE(c.at("t").size(), 100u);
   EXPECT_DOUBLE_EQ(c.at("t").back(), 200);
   EXPECT_LE(max_abs(c.at("energy_var_pct")), 1e-12);   // the paper: "of the order of 1e-12 %"
-  EXPECT_LE(max_abs(c.at("energy_residual")), 0.02);    // J
+  EXPECT_LE(max_abs(c.at("energy_residual")), 0.02);   // J
   std::printf("case 1, 200 s: max |energy_var_pct| = %.3g %%, max |energy_residual| = %.3g J\n",
               max_abs(c.at("energy_var_pct")), max_abs(c.at("energy_residual")));
   // the locked coordinates sit exactly at their values; the pitch starts at 30 deg
@@ -187,7 +187,8 @@ TEST(Cli, AccelOfTheCantileverIsMinusOmegaSquaredDelta) {
 }
 
 TEST(Cli, CheckAcceptsThePapersScenes) {
-  for (const char* s : {"case1.yaml", "case2.yaml", "case2_rigid.yaml", "case3.yaml", "case4.yaml", "cantilever.yaml"}) {
+  for (const char* s :
+       {"case1.yaml", "case2.yaml", "case2_rigid.yaml", "case3.yaml", "case4.yaml", "cantilever.yaml"}) {
     const Result r = run("check " + scene(s));
     EXPECT_EQ(r.code, 0) << s << ": " << r.err;
   }
@@ -314,11 +315,15 @@ TEST(Cli, EveryIntegratorRunsCase1AndAgreesWithTheReference) {
   EXPECT_LT(gap, 1e-6);
   EXPECT_LE(max_abs(e.at("energy_residual")), 0.1);
   std::printf("exp-adams against rk8: %.2g, max |energy_residual| %.2g J\n", gap, max_abs(e.at("energy_residual")));
-  EXPECT_EQ(run("run " + scene("case1.yaml") + " --out " + fresh_dir("no_step").string() + " --integrator exp-adams").code, 2);
+  EXPECT_EQ(
+      run("run " + scene("case1.yaml") + " --out " + fresh_dir("no_step").string() + " --integrator exp-adams").code,
+      2);
   // its local error estimate's bound: > 0, or refused; a bound below what the run makes (at 8 ms
   // up to 1.25e-8 of delta_1_1_rate's size in 10 s) ends it, failed, with the reason
   EXPECT_EQ(run("run " + scene("case1.yaml") + " --out " + fresh_dir("bad_bound").string() +
-                " --integrator exp-adams --max-step 0.008 --max-local-error 0").code, 2);
+                " --integrator exp-adams --max-step 0.008 --max-local-error 0")
+                .code,
+            2);
   const fs::path tight = fresh_dir("tight_bound");
   const auto stopped = run("run " + scene("case1.yaml") + " --out " + tight.string() +
                            " --t-end 10 --integrator exp-adams --max-step 0.008 --max-local-error 1e-9");
@@ -391,14 +396,17 @@ TEST(Cli, WorkPrecisionOnAShortRun) {
   const fs::path pts = fresh_dir("wp_points");
   // exp-adams:H: the step H (wp.csv's max_step), at the scene's rtol
   ASSERT_EQ(run("wp " + scene("case1.yaml") + " --out " + pts.string() +
-                " --t-end 2 --points dopri5:1e-6,adams:1e-8,exp-adams:0.01").code, 0);
+                " --t-end 2 --points dopri5:1e-6,adams:1e-8,exp-adams:0.01")
+                .code,
+            0);
   std::ifstream pin(pts / "wp.csv");
   std::vector<std::string> rows, steps;
   for (std::string l; std::getline(pin, l);) {
     rows.push_back(l.substr(0, l.find(",completed")));
     steps.push_back(l.substr(l.rfind(',') + 1));
   }
-  EXPECT_EQ(rows, (std::vector<std::string>{rows.at(0), "dopri5,9.9999999999999995e-07", "adams,1e-08", "exp-adams,1e-10"}));
+  EXPECT_EQ(rows,
+            (std::vector<std::string>{rows.at(0), "dopri5,9.9999999999999995e-07", "adams,1e-08", "exp-adams,1e-10"}));
   EXPECT_EQ(steps, (std::vector<std::string>{"max_step", "0", "0", "0.01"}));
   EXPECT_EQ(run("wp " + scene("case1.yaml") + " --out " + pts.string() + " --points adams").code, 2);
   EXPECT_EQ(run("wp " + scene("case1.yaml") + " --out " + pts.string() + " --points exp-adams:0").code, 2);   // no step
@@ -430,16 +438,18 @@ TEST(Cli, ViewRefusesAFileThatIsNotJsonAndWritesNoPage) {
   const fs::path out = fresh_dir("view_not_json");
   ASSERT_EQ(run("run " + scene("case1.yaml") + " --out " + out.string() + " --t-end 50").code, 0);
   const std::string run_json = read_text(out / "run.json"), geometry = read_text(out / "geometry.json");
-  const auto lines_to = [](const std::string& s, std::size_t at) { return 1 + std::count(s.begin(), s.begin() + at, '\n'); };
+  const auto lines_to = [](const std::string& s, std::size_t at) {
+    return 1 + std::count(s.begin(), s.begin() + at, '\n');
+  };
   struct Damage {
     const char* file;
     std::string text;
     long line;
   };
   const std::size_t cut = run_json.rfind('}'), key = geometry.find("\"members\"");
-  for (const Damage& d : {Damage{"run.json", run_json.substr(0, cut), lines_to(run_json, cut)},
-                          Damage{"geometry.json", geometry.substr(0, key) + geometry.substr(key + 1),
-                                 lines_to(geometry, key)}}) {
+  for (const Damage& d :
+       {Damage{"run.json", run_json.substr(0, cut), lines_to(run_json, cut)},
+        Damage{"geometry.json", geometry.substr(0, key) + geometry.substr(key + 1), lines_to(geometry, key)}}) {
     std::ofstream(out / d.file) << d.text;
     const Result r = run("view " + out.string());
     EXPECT_EQ(r.code, 2) << d.file << ": " << r.err;
@@ -487,7 +497,8 @@ TEST(Cli, KernelsBuildListAndClear) {
   r = run("kernels build " + six.string());
   unsetenv("FLEXSIM_KERNELS_ON_DEMAND");
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find(six.string() + ":5: units[0].modes: unit_s6_r0_fixed is not in the catalogue"), std::string::npos)
+  EXPECT_NE(r.err.find(six.string() + ":5: units[0].modes: unit_s6_r0_fixed is not in the catalogue"),
+            std::string::npos)
       << r.err;
   EXPECT_NE(r.err.find("FLEXSIM_KERNELS_ON_DEMAND=0 keeps it from being built: unset it"), std::string::npos) << r.err;
   fs::create_directories(cache / "unit_s9_r0_fixed-0123456789abcdef");   // an entry of another build
@@ -525,11 +536,16 @@ TEST(Cli, CommandLineErrorsAreOneLineWithTheNearestName) {
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"run " + sc + " --out " + out + " --rtl 1e-6", "flexsim: unknown option --rtl for run (did you mean `--rtol`?)"},
       {"rnu " + sc, "flexsim: unknown command `rnu` (did you mean `run`?)"},
-      {"run " + sc + " --out " + out + " --integrator bfd", "--integrator: unknown integrator `bfd` (did you mean `bdf`?)"},
-      {"wp " + sc + " --out " + out + " --methods bdf,adasm", "--methods: unknown integrator `adasm` (did you mean `adams`?)"},
-      {"wp " + sc + " --out " + out + " --points rk88:1e-6", "--points: unknown integrator `rk88` (did you mean `rk8`?)"},
-      {"run " + sc + " --out " + out + " --rtol -1", "flexsim: --rtol must be in (0, 0.1] (flexsim run --help: the usage)"},
-      {"run " + sc + " --out " + out + " --zzz", "flexsim: unknown option --zzz for run (flexsim run --help: the usage)"},
+      {"run " + sc + " --out " + out + " --integrator bfd",
+       "--integrator: unknown integrator `bfd` (did you mean `bdf`?)"},
+      {"wp " + sc + " --out " + out + " --methods bdf,adasm",
+       "--methods: unknown integrator `adasm` (did you mean `adams`?)"},
+      {"wp " + sc + " --out " + out + " --points rk88:1e-6",
+       "--points: unknown integrator `rk88` (did you mean `rk8`?)"},
+      {"run " + sc + " --out " + out + " --rtol -1",
+       "flexsim: --rtol must be in (0, 0.1] (flexsim run --help: the usage)"},
+      {"run " + sc + " --out " + out + " --zzz",
+       "flexsim: unknown option --zzz for run (flexsim run --help: the usage)"},
   };
   for (const auto& [args, says] : cases) {
     const Result r = run(args);
@@ -576,7 +592,7 @@ TEST(Cli, WpHelpStatesTheStudysOwnDefaults) {
   EXPECT_EQ(std::strtod(default_of("--ref-step").c_str(), nullptr), flexsim::kReferenceRhoStep);
 }
 
-}  // namespace
+}   // namespace
 
 // A spatial scene: `check` says it is valid and what runs it, `accel` prints q'' at t = 0, which
 // the dense long-double solve of the same scene gives independently (the peers' chain of issue 25:
@@ -586,7 +602,8 @@ TEST(Cli, SpatialSceneChecksAccelsAndIsRefusedWhereItCannotRunYet) {
   const std::string path = scene("spatial/peers_chain_10.yaml");
   Result r = run("check " + path);
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(r.out.find(path + ": ok (spatial, 10 units, 10 coordinates: 10 integrated, 0 specified)"), std::string::npos)
+  EXPECT_NE(r.out.find(path + ": ok (spatial, 10 units, 10 coordinates: 10 integrated, 0 specified)"),
+            std::string::npos)
       << r.out;
   r = run("accel " + path);
   ASSERT_EQ(r.code, 0) << r.err;
@@ -613,8 +630,9 @@ TEST(Cli, SpatialSceneChecksAccelsAndIsRefusedWhereItCannotRunYet) {
   EXPECT_EQ(k, m.n) << r.out;
   const fs::path out = fresh_dir("spatial_run");
   fs::remove_all(out);
-  for (const std::string cmd : {"run " + path + " --out " + out.string(), "modes " + path, "linearize " + path + " --out " + out.string(),
-                                "wp " + path + " --out " + out.string()}) {
+  for (const std::string cmd :
+       {"run " + path + " --out " + out.string(), "modes " + path, "linearize " + path + " --out " + out.string(),
+        "wp " + path + " --out " + out.string()}) {
     r = run(cmd);
     EXPECT_EQ(r.code, 2) << cmd << ": " << r.err;
     EXPECT_NE(r.err.find(path + ": model: spatial: flexsim "), std::string::npos) << r.err;

@@ -94,7 +94,8 @@ struct Trace {
 
 Trace run(const Model& m, Controller* ctl, double t_end, double dt, double rtol) {
   Plant plant(m);
-  if (ctl) plant.extra_forces = [ctl](double t, const double* q, const double* qd, double* Q) { ctl->apply(t, q, qd, Q); };
+  if (ctl)
+    plant.extra_forces = [ctl](double t, const double* q, const double* qd, double* Q) { ctl->apply(t, q, qd, Q); };
   IntegratorOptions opt;
   opt.rtol = rtol;
   Trace tr;
@@ -361,5 +362,5 @@ TEST(Control, ControlledCoordinatesMustBeActuated) {
   EXPECT_THROW(Controller(m, fig8_control(20)), ControlError);
 }
 
-}  // namespace
-}  // namespace flexsim
+}   // namespace
+}   // namespace flexsim

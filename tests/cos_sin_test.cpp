@@ -33,8 +33,8 @@ Errors errors(const std::vector<double>& x) {
     for (int j = 0; j < 2; ++j) {
       const double err = static_cast<double>(fabsl(got[j] - exact[j]));
       const double v = static_cast<double>(exact[j]);   // sin 0 = 0: no ilogb (INT_MIN)
-      const double ulp = v == 0 ? std::numeric_limits<double>::denorm_min()
-                                : std::ldexp(1.0, std::max(std::ilogb(v), -1022) - 52);
+      const double ulp =
+          v == 0 ? std::numeric_limits<double>::denorm_min() : std::ldexp(1.0, std::max(std::ilogb(v), -1022) - 52);
       e.ulp = std::max(e.ulp, err / ulp);
       e.abs = std::max(e.abs, err);
     }
@@ -107,4 +107,4 @@ TEST(CosSin, TheSameBitsAtEveryPositionOfTheBatch) {
   }
 }
 
-}  // namespace
+}   // namespace

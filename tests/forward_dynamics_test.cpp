@@ -42,8 +42,7 @@ Solved solve(const Model& m, Workspace& ws, const testing::RandomState& s, bool 
     dense_forward_dynamics(m, ws, s.q.data(), s.qd.data(), s.Q.data(), s.qdd_spec.data(), out.qdd.data(),
                            out.lambda.data(), reference);
   } else {
-    forward_dynamics(m, ws, s.q.data(), s.qd.data(), s.Q.data(), s.qdd_spec.data(), out.qdd.data(),
-                     out.lambda.data());
+    forward_dynamics(m, ws, s.q.data(), s.qd.data(), s.Q.data(), s.qdd_spec.data(), out.qdd.data(), out.lambda.data());
   }
   return out;
 }
@@ -88,7 +87,7 @@ Model with_solver(Model m, Solver solver) {
 // multiple of kappa eps (measured at most 0.064 kappa_ff eps; bound 0.5).
 struct Worst {
   double qdd = 0, lambda = 0;   // largest error / (sqrt(kappa) eps) seen, per solver
-  double residual = 0;          // largest backward error / (n eps)
+  double residual = 0;   // largest backward error / (n eps)
 };
 Worst worst[3];   // multipliers, articulated, articulated with M~ indefinite (in kappa eps)
 
@@ -161,13 +160,14 @@ Checked expect_matches_dense(const Model& m0, const testing::RandomState& s) {
     EXPECT_LT(e_spec, tol) << "the solve does not meet the profiles' accelerations";
     // and its free rows: x is the solve's own, q'' = A x
     for (int j : m.integrated) {
-      EXPECT_LT(std::fabs(qdd_solved[j] - on.qdd[j]) * w[j] / qdd_norm, tol) << "x and q'' disagree at " << m.coords[j].name;
+      EXPECT_LT(std::fabs(qdd_solved[j] - on.qdd[j]) * w[j] / qdd_norm, tol)
+          << "x and q'' disagree at " << m.coords[j].name;
     }
     // the residual in long double (its own round-off in double would be up to n eps of the scale)
     using VecLd = Eigen::Matrix<long double, Eigen::Dynamic, 1>;
     const Eigen::Map<const Eigen::VectorXd> Q(s.Q.data(), m.n);
-    VecLd res = sys.M.cast<long double>() * on.qdd.cast<long double>() + sys.F.cast<long double>() -
-                Q.cast<long double>();
+    VecLd res =
+        sys.M.cast<long double>() * on.qdd.cast<long double>() + sys.F.cast<long double>() - Q.cast<long double>();
     Eigen::VectorXd rhs = sys.F.cwiseAbs() + Q.cwiseAbs();
     for (std::size_t r = 0; r < m.specified.size(); ++r) {
       res[m.specified[r]] -= on.lambda[r];
@@ -196,8 +196,10 @@ Checked expect_matches_dense(const Model& m0, const testing::RandomState& s) {
 void print_worst() {
   for (int a = 0; a < 3; ++a) {
     std::printf("%s: largest error against the reference %.3g %s in q'', %.3g in Lambda; backward error %.3g n eps\n",
-                a == 0 ? "multipliers" : a == 1 ? "articulated" : "articulated, M~ indefinite", worst[a].qdd,
-                a == 2 ? "kappa_ff eps" : "sqrt(kappa) eps", worst[a].lambda, worst[a].residual);
+                a == 0   ? "multipliers"
+                : a == 1 ? "articulated"
+                         : "articulated, M~ indefinite",
+                worst[a].qdd, a == 2 ? "kappa_ff eps" : "sqrt(kappa) eps", worst[a].lambda, worst[a].residual);
   }
 }
 
@@ -209,7 +211,8 @@ TEST_P(ChainTest, OrderNMatchesDenseSolve) {
     for (int trial = 0; trial < 4; ++trial) {
       std::mt19937 rng(100 * n_units + 10 * orbit + trial);
       const Model m = Model::build(random_system(rng, n_units, orbit));
-      SCOPED_TRACE(std::to_string(n_units) + " units, orbit " + std::to_string(orbit) + " trial " + std::to_string(trial));
+      SCOPED_TRACE(std::to_string(n_units) + " units, orbit " + std::to_string(orbit) + " trial " +
+                   std::to_string(trial));
       expect_matches_dense(m, random_state(m, rng));
     }
   }
@@ -243,8 +246,10 @@ TEST_P(StiffenedChainTest, OrderNMatchesDenseSolve) {
     refused += c == Checked::Refused;
     tested += c != Checked::Refused;
   }
-  std::printf("%d units: %d stiffened chains checked, %d of them with an indefinite M~ (multipliers refused); "
-              "%d refused by both (M_ff not positive definite)\n", n_units, tested, indefinite, refused);
+  std::printf(
+      "%d units: %d stiffened chains checked, %d of them with an indefinite M~ (multipliers refused); "
+      "%d refused by both (M_ff not positive definite)\n",
+      n_units, tested, indefinite, refused);
   print_worst();
   EXPECT_EQ(tested, 6);
   EXPECT_LE(refused, 1);
@@ -275,7 +280,8 @@ TEST(LikeUnitsChain, OrderNMatchesDenseSolve) {
       u.payload = first.payload;
       u.alpha = first.alpha;
       u.length = first.length;
-      if (u.deployable) u.length.initial = 0.5 * (std::max(u.slewing.L, u.deployable->L) + u.slewing.L + u.deployable->L);
+      if (u.deployable)
+        u.length.initial = 0.5 * (std::max(u.slewing.L, u.deployable->L) + u.slewing.L + u.deployable->L);
       u.modal_damping.assign(u.modes, 0.0);
       d.units.push_back(u);
     }
@@ -347,7 +353,8 @@ TEST(ReusedWorkspace, SameResultAsAFreshOne) {
       Workspace fresh(m);
       const Solved a = solve(m, reused, s, false);
       const Solved b = solve(m, fresh, s, false);
-      for (int j = 0; j < m.n; ++j) ASSERT_EQ(a.qdd[j], b.qdd[j]) << "trial " << trial << " step " << step << " q''_" << j;
+      for (int j = 0; j < m.n; ++j)
+        ASSERT_EQ(a.qdd[j], b.qdd[j]) << "trial " << trial << " step " << step << " q''_" << j;
     }
   }
   EXPECT_GT(telescopic, 4);   // the chains have length-dependent integrals to keep
@@ -415,7 +422,9 @@ void velocity_transformation_matches_finite_differences(bool stiffened) {
   }
 }
 
-TEST(VelocityTransformation, MatchesFiniteDifferencesOfTheKinematics) { velocity_transformation_matches_finite_differences(false); }
+TEST(VelocityTransformation, MatchesFiniteDifferencesOfTheKinematics) {
+  velocity_transformation_matches_finite_differences(false);
+}
 
 TEST(VelocityTransformation, MatchesFiniteDifferencesOfTheKinematicsWithStiffening) {
   velocity_transformation_matches_finite_differences(true);
@@ -431,45 +440,45 @@ void power_balance(bool stiffened) {
     const Model m0 = Model::build(random_system(rng, 1 + trial % 6, orbit, stiffened));
     const auto s = random_state(m0, rng);
     for (Solver solver : {Solver::Multipliers, Solver::Articulated}) {
-    const Model m = with_solver(m0, solver);
-    Workspace ws(m);
-    const Solved on = solve(m, ws, s, false);
-    double power = 0;
-    for (int i = 0; i < m.n; ++i) power += s.Q[i] * s.qd[i];
-    for (std::size_t r = 0; r < m.specified.size(); ++r) power += on.lambda[r] * s.qd[m.specified[r]];
-    kinematics(m, ws, s.q.data(), s.qd.data());
-    for (std::size_t i = 0; i < m.bodies.size(); ++i) {
-      const Body& b = m.bodies[i];
-      const BodyWork& w = ws.bodies[i];
-      if (b.joint_damping != 0) power -= b.joint_damping * std::pow(w.qtd[3] - w.qtd[2], 2);
-      for (std::size_t j = 0; j < b.modal_damping.size(); ++j) {
-        power -= b.modal_damping[j] * std::pow(w.qtd[b.psi_local + 1 + j], 2);
+      const Model m = with_solver(m0, solver);
+      Workspace ws(m);
+      const Solved on = solve(m, ws, s, false);
+      double power = 0;
+      for (int i = 0; i < m.n; ++i) power += s.Q[i] * s.qd[i];
+      for (std::size_t r = 0; r < m.specified.size(); ++r) power += on.lambda[r] * s.qd[m.specified[r]];
+      kinematics(m, ws, s.q.data(), s.qd.data());
+      for (std::size_t i = 0; i < m.bodies.size(); ++i) {
+        const Body& b = m.bodies[i];
+        const BodyWork& w = ws.bodies[i];
+        if (b.joint_damping != 0) power -= b.joint_damping * std::pow(w.qtd[3] - w.qtd[2], 2);
+        for (std::size_t j = 0; j < b.modal_damping.size(); ++j) {
+          power -= b.modal_damping[j] * std::pow(w.qtd[b.psi_local + 1 + j], 2);
+        }
       }
-    }
-    auto E_at = [&](double h) {
-      std::vector<double> q(m.n), qd(m.n);
-      for (int i = 0; i < m.n; ++i) {
-        q[i] = s.q[i] + h * s.qd[i] + 0.5 * h * h * on.qdd[i];
-        qd[i] = s.qd[i] + h * on.qdd[i];
-      }
-      if (!orbit) return energy(m, ws, q.data(), qd.data()).E_rel;
-      OrbitDeviation dev;   // r - r0 without the round-off of r itself
-      dev.dr = (s.q[0] - m.r0) + h * s.qd[0] + 0.5 * h * h * on.qdd[0];
-      dev.dr_t = qd[0];
-      dev.dtheta_t = (s.qd[1] - m.n0) + h * on.qdd[1];
-      return energy(m, ws, q.data(), qd.data(), &dev).E_rel;
-    };
-    const double h = 1e-6;   // random stiff modes reach 3000 rad/s: (omega h)^4 ~ 1e-10
-    const double dEdt = (8 * (E_at(h) - E_at(-h)) - (E_at(2 * h) - E_at(-2 * h))) / (12 * h);
-    // natural scale: the largest power exchanged, |q'_j| |M q'' + F|_j
-    DenseSystem sys;
-    dense_system(m, ws, s.q.data(), s.qd.data(), sys);
-    const Eigen::VectorXd qdv = Eigen::Map<const Eigen::VectorXd>(s.qd.data(), m.n);
-    const double scale = (qdv.cwiseAbs().cwiseProduct((sys.M * on.qdd).cwiseAbs() + sys.F.cwiseAbs())).sum();
-    // plus the round-off of the energy differences (E_rel ~ 1e8 J in orbit)
-    const double noise = 1e-14 * std::fabs(E_at(0)) / h;
-    EXPECT_LT(std::fabs(dEdt - power), 1e-7 * scale + noise)
-        << solver_name(solver) << " trial " << trial << " dE/dt " << dEdt << " power " << power << " scale " << scale;
+      auto E_at = [&](double h) {
+        std::vector<double> q(m.n), qd(m.n);
+        for (int i = 0; i < m.n; ++i) {
+          q[i] = s.q[i] + h * s.qd[i] + 0.5 * h * h * on.qdd[i];
+          qd[i] = s.qd[i] + h * on.qdd[i];
+        }
+        if (!orbit) return energy(m, ws, q.data(), qd.data()).E_rel;
+        OrbitDeviation dev;   // r - r0 without the round-off of r itself
+        dev.dr = (s.q[0] - m.r0) + h * s.qd[0] + 0.5 * h * h * on.qdd[0];
+        dev.dr_t = qd[0];
+        dev.dtheta_t = (s.qd[1] - m.n0) + h * on.qdd[1];
+        return energy(m, ws, q.data(), qd.data(), &dev).E_rel;
+      };
+      const double h = 1e-6;   // random stiff modes reach 3000 rad/s: (omega h)^4 ~ 1e-10
+      const double dEdt = (8 * (E_at(h) - E_at(-h)) - (E_at(2 * h) - E_at(-2 * h))) / (12 * h);
+      // natural scale: the largest power exchanged, |q'_j| |M q'' + F|_j
+      DenseSystem sys;
+      dense_system(m, ws, s.q.data(), s.qd.data(), sys);
+      const Eigen::VectorXd qdv = Eigen::Map<const Eigen::VectorXd>(s.qd.data(), m.n);
+      const double scale = (qdv.cwiseAbs().cwiseProduct((sys.M * on.qdd).cwiseAbs() + sys.F.cwiseAbs())).sum();
+      // plus the round-off of the energy differences (E_rel ~ 1e8 J in orbit)
+      const double noise = 1e-14 * std::fabs(E_at(0)) / h;
+      EXPECT_LT(std::fabs(dEdt - power), 1e-7 * scale + noise)
+          << solver_name(solver) << " trial " << trial << " dE/dt " << dEdt << " power " << power << " scale " << scale;
     }
   }
 }
@@ -523,5 +532,5 @@ TEST(ErrorPaths, SingularConstraintMatrixIsRefused) {
   }
 }
 
-}  // namespace
-}  // namespace flexsim
+}   // namespace
+}   // namespace flexsim

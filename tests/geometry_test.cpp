@@ -110,10 +110,13 @@ std::vector<Pt> independent_points(const Model& m, const std::vector<double>& q,
   // the platform: v_p(x) = sum phi^ff_j(x / L + 1/2) delta_j (no longitudinal modes here)
   const auto vp = [&](LD x, int order) {
     LD v = 0;
-    for (int j = 0; j < sp; ++j) v += beam_mode(false, j, x / Lp + 0.5L, order) * Q("platform_delta_" + std::to_string(j + 1));
+    for (int j = 0; j < sp; ++j)
+      v += beam_mode(false, j, x / Lp + 0.5L, order) * Q("platform_delta_" + std::to_string(j + 1));
     return order ? v / Lp : v;
   };
-  const auto T = [](LD psi, LD a, LD b) { return Pt{std::cos(psi) * a - std::sin(psi) * b, std::sin(psi) * a + std::cos(psi) * b}; };
+  const auto T = [](LD psi, LD a, LD b) {
+    return Pt{std::cos(psi) * a - std::sin(psi) * b, std::sin(psi) * a + std::cos(psi) * b};
+  };
   std::vector<Pt> D(d.units.size() + 1), out;
   std::vector<LD> psi(d.units.size() + 1);
   D[0] = {0, 0};
@@ -129,7 +132,8 @@ std::vector<Pt> independent_points(const Model& m, const std::vector<double>& q,
     if (k + 1 < d.units.size()) {
       LD v = 0, u = 0;
       for (int j = 0; j < d.units[k].modes; ++j) v += Q("delta_" + n + "_" + std::to_string(j + 1));
-      for (int j = 0; j < d.units[k].longitudinal_modes; ++j) u += std::sin((2 * j + 1) * pi / 2) * Q("eps_" + n + "_" + std::to_string(j + 1));
+      for (int j = 0; j < d.units[k].longitudinal_modes; ++j)
+        u += std::sin((2 * j + 1) * pi / 2) * Q("eps_" + n + "_" + std::to_string(j + 1));
       const Pt g = T(psi[k + 1], len[k] + u, v);
       D[k + 2] = {D[k + 1].x + g.x, D[k + 1].y + g.y};
     }
@@ -138,7 +142,8 @@ std::vector<Pt> independent_points(const Model& m, const std::vector<double>& q,
     const std::string n = std::to_string(k + 1);
     const LD xi = x / len[k];
     LD v = 0, u = 0;
-    for (int j = 0; j < d.units[k].modes; ++j) v += beam_mode(true, j, xi, 0) * Q("delta_" + n + "_" + std::to_string(j + 1));
+    for (int j = 0; j < d.units[k].modes; ++j)
+      v += beam_mode(true, j, xi, 0) * Q("delta_" + n + "_" + std::to_string(j + 1));
     for (int j = 0; j < d.units[k].longitudinal_modes; ++j) {
       u += std::sin((2 * j + 1) * pi * xi / 2) * Q("eps_" + n + "_" + std::to_string(j + 1));
     }
@@ -155,15 +160,23 @@ std::vector<Pt> independent_points(const Model& m, const std::vector<double>& q,
           out.push_back(T(psi1, x, vp(x, 0)));
           break;
         }
-        case MemberKind::Base: out.push_back(D[1]); break;
-        case MemberKind::Joint: out.push_back(D[mb.unit + 1]); break;
-        case MemberKind::Slewing: out.push_back(unit_point(mb.unit, f * u->slewing.L)); break;
+        case MemberKind::Base:
+          out.push_back(D[1]);
+          break;
+        case MemberKind::Joint:
+          out.push_back(D[mb.unit + 1]);
+          break;
+        case MemberKind::Slewing:
+          out.push_back(unit_point(mb.unit, f * u->slewing.L));
+          break;
         case MemberKind::Deployable: {
           const LD Ld = u->deployable->L;
           out.push_back(unit_point(mb.unit, len[mb.unit] - Ld + f * Ld));
           break;
         }
-        case MemberKind::Payload: out.push_back(unit_point(mb.unit, len[mb.unit])); break;
+        case MemberKind::Payload:
+          out.push_back(unit_point(mb.unit, len[mb.unit]));
+          break;
       }
     }
   }
@@ -209,7 +222,8 @@ TEST(Geometry, ModeShapesAreTheTextbookOnes) {
       for (bool cf : {true, false}) {
         const double tol = 1e-14 + 10 * std::exp(static_cast<double>(lambda(cf ? -1 : 1, j + 1))) * 1.1e-19;
         EXPECT_NEAR(cf ? clamped_free_mode(j, xi) : free_free_mode(j, xi), static_cast<double>(beam_mode(cf, j, xi, 0)),
-                    tol) << (cf ? "cf " : "ff ") << j << " " << xi;
+                    tol)
+            << (cf ? "cf " : "ff ") << j << " " << xi;
       }
     }
   }
@@ -296,7 +310,8 @@ TEST(Geometry, RigidPartHasNoModalCoordinates) {
   }
   // the elastic displacement of the platform's ends is the CSV's platform deflection there
   // (no longitudinal modes: (dx, dy) is T(psi_1) (0, v_p))
-  EXPECT_NEAR(std::hypot(g[4 * (n - 1) + 2], g[4 * (n - 1) + 3]), std::fabs(o.rows.back()[column(o, "platform_defl_plus")]), 2e-6);
+  EXPECT_NEAR(std::hypot(g[4 * (n - 1) + 2], g[4 * (n - 1) + 3]),
+              std::fabs(o.rows.back()[column(o, "platform_defl_plus")]), 2e-6);
   EXPECT_NEAR(std::hypot(g[2], g[3]), std::fabs(o.rows.back()[column(o, "platform_defl_minus")]), 2e-6);
   EXPECT_GT(std::fabs(o.rows.back()[column(o, "platform_defl_plus")]), 0.1);
 }
@@ -367,4 +382,4 @@ TEST(Geometry, FullColumnsComeAfterEveryOtherColumn) {
   for (std::size_t c = 0; c < a.size(); ++c) EXPECT_EQ(full.rows().back()[c], plain.rows().back()[c]) << a[c];
 }
 
-}  // namespace
+}   // namespace

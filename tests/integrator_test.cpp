@@ -170,9 +170,8 @@ TEST(EveryMethod, CompiledVectorOperationsGiveTheLibrarysResultsBitForBit) {
       // the run at 0.032 s); at 0.001 s it stays below 1.5e-4
       if (fixed_step_method(mn.name)) opt.max_step = 0.001;
       opt.library_vector_ops = library == 1;
-      stats[library] = integrate(plant, 2.0, 0.5, opt, [&](double, const double* y) {
-        ends[library].assign(y, y + plant.size());
-      });
+      stats[library] =
+          integrate(plant, 2.0, 0.5, opt, [&](double, const double* y) { ends[library].assign(y, y + plant.size()); });
     }
     EXPECT_EQ(stats[0].steps, stats[1].steps) << mn.name;
     ASSERT_EQ(ends[0].size(), ends[1].size());
@@ -260,8 +259,9 @@ TEST(EveryMethod, ReinitContinuesTheCountsAndTheSolution) {
   for (const MethodName& mn : kMethodNames) {
     if (mn.method == Method::Auto) continue;
     for (const double fixed : {0.0, 0.005}) {
-      if (fixed > 0 && (fixed_step_method(mn.method) || mn.method == Method::BdfDense || mn.method == Method::BdfSpgmr ||
-                        mn.method == Method::Adams || mn.method == Method::AdamsFixedPoint)) {
+      if (fixed > 0 &&
+          (fixed_step_method(mn.method) || mn.method == Method::BdfDense || mn.method == Method::BdfSpgmr ||
+           mn.method == Method::Adams || mn.method == Method::AdamsFixedPoint)) {
         continue;   // a fixed step: the explicit tables only
       }
       const std::string what = std::string(mn.name) + (fixed > 0 ? " at a fixed step" : "");
@@ -302,7 +302,6 @@ TEST(EveryMethod, AutoMustBeResolvedFirst) {
   EXPECT_THROW(Integrator(plant, opt), std::logic_error);
 }
 
-
 // ---- exp-adams (exponential_adams.hpp) ---------------------------------------------------------
 
 // At J = 0 the weights are h times the classical Adams-Bashforth coefficients of the backward
@@ -311,9 +310,18 @@ TEST(EveryMethod, AutoMustBeResolvedFirst) {
 // rotation generator [[0, w], [-w, 0]] (w h = 5: four doublings of the series) phi_1 is
 // (e^{iwh} - 1)/(iwh) in its real form.
 TEST(ExponentialAdams, WeightsAreAdamsBashforthsAndPhiFunctions) {
-  const double gamma[12] = {1.0,           1.0 / 2,          5.0 / 12,          3.0 / 8,
-                            251.0 / 720,   95.0 / 288,       19087.0 / 60480,   5257.0 / 17280,
-                            1070017.0 / 3628800, 25713.0 / 89600, 26842253.0 / 95800320, 4777223.0 / 17418240};
+  const double gamma[12] = {1.0,
+                            1.0 / 2,
+                            5.0 / 12,
+                            3.0 / 8,
+                            251.0 / 720,
+                            95.0 / 288,
+                            19087.0 / 60480,
+                            5257.0 / 17280,
+                            1070017.0 / 3628800,
+                            25713.0 / 89600,
+                            26842253.0 / 95800320,
+                            4777223.0 / 17418240};
   const ExponentialAdams ab(Eigen::MatrixXd::Zero(1, 1), 0.5, 12);
   for (int j = 0; j < 12; ++j) EXPECT_NEAR(ab.weights()(0, j), 0.5 * gamma[j], 1e-16) << "nabla^" << j;
   for (double z : {-0.3, -1.7, 2.5}) {
@@ -362,7 +370,8 @@ TEST(ExponentialAdams, ConvergesAtItsOrderOnAnOscillatorWithAnOffJacobian) {
     err[level] = worst;
   }
   const double ratio = err[0] / err[1];
-  std::printf("exp-adams k = %d: w h = 0.5: %.3g, 0.25: %.3g, ratio %.0f (2^k = %d)\n", k, err[0], err[1], ratio, 1 << k);
+  std::printf("exp-adams k = %d: w h = 0.5: %.3g, 0.25: %.3g, ratio %.0f (2^k = %d)\n", k, err[0], err[1], ratio,
+              1 << k);
   EXPECT_GT(ratio, 0.6 * (1 << k));
   EXPECT_LT(ratio, 1.6 * (1 << k));
 }
@@ -453,5 +462,5 @@ TEST(ExponentialAdams, StepsOnEveryOutputWithOneRightHandSideAStep) {
   EXPECT_THROW(Integrator(again, opt), std::invalid_argument);
 }
 
-}  // namespace
-}  // namespace flexsim
+}   // namespace
+}   // namespace flexsim

@@ -170,7 +170,8 @@ TEST(KernelProvider, ABodyBeyondTheRuntimesBuffersIsRefusedBeforeBuilding) {
     FAIL() << "no error";
   } catch (const kernels::KernelError& e) {
     EXPECT_NE(std::string(e.what()).find("more than the runtime's buffers hold (" + std::to_string(gen::kMaxBodyDofs)),
-              std::string::npos) << e.what();
+              std::string::npos)
+        << e.what();
   }
   EXPECT_FALSE(fs::exists(g_cache / (kernels::shape_set_name(gen::BodyKind::Unit, s, 0, false) + ".lock")));
 }
@@ -187,7 +188,7 @@ TEST(KernelProvider, OnDemandOffRefusesWithTheRemedy) {
   unsetenv("FLEXSIM_KERNELS_ON_DEMAND");
 }
 
-}  // namespace
+}   // namespace
 
 int main(int argc, char** argv) {
   if (argc == 3 && std::string(argv[1]) == "--child") {

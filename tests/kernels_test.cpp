@@ -149,13 +149,14 @@ struct Eval {
       : J(std::max(k.n_integrals, 1)), dJ(std::max(k.n_integrals, 1)), M(k.n * k.n), h(k.n), dVe(k.n) {
     if (k.integrals) k.integrals(c.p, c.q[k.n - 1], J.data(), dJ.data());
     const auto cs = trig(k.flex_joint, c.q);
-    (locked ? k.locked_dynamics : k.dynamics)(c.p, J.data(), dJ.data(), c.q.data() + 2, cs.data(), c.qd.data() + 2, M.data(), h.data(), dVe.data());
+    (locked ? k.locked_dynamics : k.dynamics)(c.p, J.data(), dJ.data(), c.q.data() + 2, cs.data(), c.qd.data() + 2,
+                                              M.data(), h.data(), dVe.data());
     if (c.b.payload) k.payload->dynamics(c.p, c.q.data() + 2, cs.data(), c.qd.data() + 2, M.data(), h.data());
   }
 };
 
-void energy(const gen::BodyKernel& k, bool payload, const gen::BodyParams& p, const double* J, const std::vector<double>& q,
-            const std::vector<double>& qd, gen::BodyEnergy* e) {
+void energy(const gen::BodyKernel& k, bool payload, const gen::BodyParams& p, const double* J,
+            const std::vector<double>& q, const std::vector<double>& qd, gen::BodyEnergy* e) {
   const auto cs = trig(k.flex_joint, q);
   k.energy(p, J, q.data() + 2, cs.data(), qd.data() + 2, e);
   if (payload) k.payload->energy(p, q.data() + 2, cs.data(), qd.data() + 2, e);
@@ -226,7 +227,8 @@ void expect_mass_block_matches(const std::vector<double>& M, const ref::Kinetic&
   for (int a = 0; a < n; ++a) {
     for (int b = 0; b < n; ++b) {
       const double scale = std::sqrt(static_cast<double>(kin.M[a][a] * kin.M[b][b]));
-      EXPECT_NEAR(M[a + n * b], static_cast<double>(kin.M[a][b]), kTol * scale) << k.name << " M(" << a << "," << b << ")";
+      EXPECT_NEAR(M[a + n * b], static_cast<double>(kin.M[a][b]), kTol * scale)
+          << k.name << " M(" << a << "," << b << ")";
     }
   }
 }
@@ -367,7 +369,8 @@ TEST_P(BodyKernelTest, UniformGravityMatchesQuadrature) {
   const Jet Vr = ref::gravity_uniform(c.b, ref::line(to_real(c.q), std::vector<Real>(k.n, 0)), gauss_, 9.81);
   EXPECT_NEAR(V, static_cast<double>(Vr.v), kTol * std::fabs(static_cast<double>(Vr.v))) << k.name;
   std::vector<Real> g(k.n);
-  for (int a = 0; a < k.n; ++a) g[a] = ref::gravity_uniform(c.b, ref::line(to_real(c.q), ref::unit(k.n, a)), gauss_, 9.81).d1;
+  for (int a = 0; a < k.n; ++a)
+    g[a] = ref::gravity_uniform(c.b, ref::line(to_real(c.q), ref::unit(k.n, a)), gauss_, 9.81).d1;
   EXPECT_LT(scaled_error(dV, g, e.M, k.n), kTol) << k.name;
 }
 
@@ -482,16 +485,21 @@ TEST_P(PayloadKernelTest, MatchTheReferencesPayload) {
         gravity_gradient(k, false, c.p, mu, ej.J.data(), ej.dJ.data(), c.q, &Vb, dVb.data());
         V -= Vb;
         for (int a = 0; a < n; ++a) dV[a] -= dVb[a];
-        const Real Vt = ref::gravity_gradient(c.b, q0, gauss_, mu, true).v - ref::gravity_gradient(bare, q0, gauss_, mu, true).v;
-        EXPECT_NEAR(V, static_cast<double>(Vt), kTol * std::fabs(static_cast<double>(Vt))) << k.name << " payload tidal";
+        const Real Vt =
+            ref::gravity_gradient(c.b, q0, gauss_, mu, true).v - ref::gravity_gradient(bare, q0, gauss_, mu, true).v;
+        EXPECT_NEAR(V, static_cast<double>(Vt), kTol * std::fabs(static_cast<double>(Vt)))
+            << k.name << " payload tidal";
         const ref::Kinetic kp = ref::kinetic(c.b, to_real(c.q), to_real(c.qd), gauss_);
         const ref::Kinetic k0 = ref::kinetic(bare, to_real(c.q), to_real(c.qd), gauss_);
         std::vector<Real> W(n), g_t(n), g_all(n);
         for (int a = 0; a < n; ++a) {
           W[a] = kp.M[a][a] - k0.M[a][a];
           const auto qa = ref::line(to_real(c.q), ref::unit(n, a));
-          g_t[a] = a < 2 ? 0 : ref::gravity_gradient(c.b, qa, gauss_, mu, true).d1 - ref::gravity_gradient(bare, qa, gauss_, mu, true).d1;
-          g_all[a] = ref::gravity_gradient(c.b, qa, gauss_, mu, false).d1 - ref::gravity_gradient(bare, qa, gauss_, mu, false).d1;
+          g_t[a] = a < 2 ? 0
+                         : ref::gravity_gradient(c.b, qa, gauss_, mu, true).d1 -
+                               ref::gravity_gradient(bare, qa, gauss_, mu, true).d1;
+          g_all[a] = ref::gravity_gradient(c.b, qa, gauss_, mu, false).d1 -
+                     ref::gravity_gradient(bare, qa, gauss_, mu, false).d1;
         }
         // the tidal part along psi, delta, eps, l on its own (on D the monopole is 1e11 times larger)
         std::vector<double> tidal = dV;
@@ -623,7 +631,8 @@ TEST_P(BodyKernelTest, ForcesAreDerivativesOfTheGeneratedEnergies) {
   std::vector<Real> g_fd(n);
   for (int a = 0; a < n; ++a) {
     const bool D = a < 2;
-    g_fd[a] = central([&](const std::vector<double>& q) { return eno.Vg(q, mu, D); }, co.q, a, D ? 1.0 : step_for(co, a));
+    g_fd[a] =
+        central([&](const std::vector<double>& q) { return eno.Vg(q, mu, D); }, co.q, a, D ? 1.0 : step_for(co, a));
   }
   EXPECT_LT(scaled_error(dV, g_fd, eo.M, n), tol) << k.name << " gravity forces";
 }
@@ -650,8 +659,7 @@ class AttachKernelTest : public ::testing::TestWithParam<int> {};
 
 // locked: a telescopic parent's kernel at l' = 0 (AttachKernel::locked_attach), at states with l' = 0.
 void check_attachment(const gen::AttachKernel& a, bool locked, int seed) {
-  const gen::BodyKernel* bk =
-      tested_body(a.parent_kind, a.s, a.r, a.telescopic, a.flex_joint);
+  const gen::BodyKernel* bk = tested_body(a.parent_kind, a.s, a.r, a.telescopic, a.flex_joint);
   ASSERT_NE(bk, nullptr);
   std::mt19937 rng(seed);
   for (int trial = 0; trial < 4; ++trial) {
@@ -666,8 +674,8 @@ void check_attachment(const gen::AttachKernel& a, bool locked, int seed) {
     jq[2] = uniform(rng, -2, 2);
     jqd = {uniform(rng, -1, 1), uniform(rng, -1, 1), uniform(rng, -1, 1)};
     gen::Attachment out{};
-    (locked ? a.locked_attach : a.attach)(c.p, c.q.data() + 2, trig(a.flex_joint, c.q).data(), c.qd.data() + 2, jq.data(),
-                                          jqd.data(), &out);
+    (locked ? a.locked_attach : a.attach)(c.p, c.q.data() + 2, trig(a.flex_joint, c.q).data(), c.qd.data() + 2,
+                                          jq.data(), jqd.data(), &out);
     const auto qr = to_real(c.q), jr = to_real(jq);
     std::vector<Real> zq(n, 0), zj(3, 0);
     const auto f0 = ref::attachment(c.b, ref::line(qr, zq), ref::line(jr, zj));
@@ -682,17 +690,20 @@ void check_attachment(const gen::AttachKernel& a, bool locked, int seed) {
     EXPECT_NEAR(out.ploc[1], -sth * out.g[0] + cth * out.g[1], 1e-12 * 20);
     for (int j = 0; j < 3; ++j) {
       const auto f = ref::attachment(c.b, ref::line(qr, zq), ref::line(jr, ref::unit(3, j)));
-      for (int i = 0; i < 3; ++i) EXPECT_NEAR(out.B[i + 3 * j], static_cast<double>(f[i].d1), kTol * 10) << a.name << " B";
+      for (int i = 0; i < 3; ++i)
+        EXPECT_NEAR(out.B[i + 3 * j], static_cast<double>(f[i].d1), kTol * 10) << a.name << " B";
     }
     for (int j = 0; j < n; ++j) {
       const auto f = ref::attachment(c.b, ref::line(qr, ref::unit(n, j)), ref::line(jr, zj));
       for (int i = 0; i < 3; ++i) {
-        EXPECT_NEAR(out.RC[i + 3 * j], static_cast<double>(f[i].d1), kTol * 20) << a.name << " RC(" << i << "," << j << ")";
+        EXPECT_NEAR(out.RC[i + 3 * j], static_cast<double>(f[i].d1), kTol * 20)
+            << a.name << " RC(" << i << "," << j << ")";
       }
     }
     const auto fv = ref::attachment(c.b, ref::line(qr, to_real(c.qd)), ref::line(jr, to_real(jqd)));
     for (int i = 0; i < 3; ++i) {
-      EXPECT_NEAR(out.gamma[i], static_cast<double>(fv[i].d2), kTol * 20 * (1 + std::fabs(static_cast<double>(fv[i].d2))))
+      EXPECT_NEAR(out.gamma[i], static_cast<double>(fv[i].d2),
+                  kTol * 20 * (1 + std::fabs(static_cast<double>(fv[i].d2))))
           << a.name << " gamma";
     }
   }
@@ -714,10 +725,12 @@ TEST_P(AttachKernelTest, LockedLengthBlocksMatchJetDerivativesAtRest) {
   check_attachment(a, true, 8500 + GetParam());
 }
 
-std::string attach_name(const ::testing::TestParamInfo<int>& info) { return tested_attachments().data[info.param].name; }
+std::string attach_name(const ::testing::TestParamInfo<int>& info) {
+  return tested_attachments().data[info.param].name;
+}
 
-INSTANTIATE_TEST_SUITE_P(Catalogue, AttachKernelTest,
-                         ::testing::Range(0, static_cast<int>(tested_attachments().size)), attach_name);
+INSTANTIATE_TEST_SUITE_P(Catalogue, AttachKernelTest, ::testing::Range(0, static_cast<int>(tested_attachments().size)),
+                         attach_name);
 
 // ---- the foreshortening's additive kernels (MODEL.md §2a) -------------------------------------
 // Against the reference's nested quadrature of C and its bilinear form (reference_model.hpp),
@@ -770,7 +783,9 @@ class StiffeningKernelTest : public ::testing::TestWithParam<StiffCase> {
     c.b.k_d = flags[1];
     return c;
   }
-  std::mt19937 stream(int test) const { return std::mt19937(test + 2 * GetParam().index + (GetParam().payload ? 1 : 0)); }
+  std::mt19937 stream(int test) const {
+    return std::mt19937(test + 2 * GetParam().index + (GetParam().payload ? 1 : 0));
+  }
   ref::Gauss gauss_{40};   // 40 nodes: the quadrature error of the 4th mode's v'^2 is below 1e-18
 };
 
@@ -827,9 +842,10 @@ TEST_P(StiffeningKernelTest, EnergyPiecesAndGravityMatchQuadrature) {
     const Eval base(body(), co);
     double V = 0;
     std::vector<double> dV(k.n, 0.0);
-    k.gravity_gradient(co.p, mu, eo.J.data(), eo.dJ.data(), co.q.data(), co.q.data() + 2, trig(k.flex_joint, co.q).data(),
-                       &V, dV.data());
-    const Jet Vr = ref::stiffening_gravity_gradient(co.b, ref::line(to_real(co.q), std::vector<Real>(k.n, 0)), gauss_, mu);
+    k.gravity_gradient(co.p, mu, eo.J.data(), eo.dJ.data(), co.q.data(), co.q.data() + 2,
+                       trig(k.flex_joint, co.q).data(), &V, dV.data());
+    const Jet Vr =
+        ref::stiffening_gravity_gradient(co.b, ref::line(to_real(co.q), std::vector<Real>(k.n, 0)), gauss_, mu);
     EXPECT_NEAR(V, static_cast<double>(Vr.v), kTol * std::fabs(static_cast<double>(Vr.v))) << k.name << " gradient V";
     std::vector<Real> g(k.n);
     for (int a = 0; a < k.n; ++a) {
@@ -839,8 +855,8 @@ TEST_P(StiffeningKernelTest, EnergyPiecesAndGravityMatchQuadrature) {
 
     double Vu = 0;
     std::vector<double> dVu(k.n, 0.0);
-    k.gravity_uniform(c.p, 9.81, e.J.data(), e.dJ.data(), c.q.data(), c.q.data() + 2, trig(k.flex_joint, c.q).data(), &Vu,
-                      dVu.data());
+    k.gravity_uniform(c.p, 9.81, e.J.data(), e.dJ.data(), c.q.data(), c.q.data() + 2, trig(k.flex_joint, c.q).data(),
+                      &Vu, dVu.data());
     const auto q0 = ref::line(to_real(c.q), std::vector<Real>(k.n, 0));
     const Jet Vur = ref::stiffening_gravity_uniform(c.b, q0, gauss_, 9.81);
     const Jet Vabs = ref::stiffening_gravity_uniform(c.b, q0, gauss_, 9.81, true);   // the natural size
@@ -952,7 +968,8 @@ TEST_P(UnitStiffeningKernelTest, ConstantSpinGivesTheCentrifugalStiffening) {
   ref::Gauss g(64);
   // quadrature over the pieces of [0, l] where N is smooth
   std::vector<double> cuts = {0, l};
-  if (k.telescopic) cuts = {0, std::min(c.p.slewing.L, l - c.p.deployable.L), std::max(c.p.slewing.L, l - c.p.deployable.L), l};
+  if (k.telescopic)
+    cuts = {0, std::min(c.p.slewing.L, l - c.p.deployable.L), std::max(c.p.slewing.L, l - c.p.deployable.L), l};
   for (int j = 0; j < k.s; ++j) {
     const ref::BeamMode pj(true, j + 1);
     Real sum = 0;
@@ -962,7 +979,8 @@ TEST_P(UnitStiffeningKernelTest, ConstantSpinGivesTheCentrifugalStiffening) {
         const double x = a + (b - a) * static_cast<double>(g.x[i]);
         Real vp = 0;
         for (int m = 0; m < k.s; ++m) vp += ref::BeamMode(true, m + 1)(Jet(x / l), 1).v * c.q[c.b.delta(m)];
-        sum += g.w[i] * (b - a) * centrifugal_tension(c.p, k.telescopic, l, x, omega) * vp * pj(Jet(x / l), 1).v / (l * l);
+        sum +=
+            g.w[i] * (b - a) * centrifugal_tension(c.p, k.telescopic, l, x, omega) * vp * pj(Jet(x / l), 1).v / (l * l);
       }
     }
     expect[c.b.delta(j)] = sum;
@@ -996,13 +1014,15 @@ TEST_P(StiffeningKernelTest, AttachmentShiftMatchesJetDerivatives) {
     std::vector<std::array<double, 2>> d1(n + 3);
     double s1 = 0;
     for (int j = 0; j < n + 3; ++j) {
-      const auto f = j < n ? ref::stiffening_attachment(c.b, ref::line(qr, ref::unit(n, j)), ref::line(jr, zj), gauss_)
-                           : ref::stiffening_attachment(c.b, ref::line(qr, zq), ref::line(jr, ref::unit(3, j - n)), gauss_);
+      const auto f =
+          j < n ? ref::stiffening_attachment(c.b, ref::line(qr, ref::unit(n, j)), ref::line(jr, zj), gauss_)
+                : ref::stiffening_attachment(c.b, ref::line(qr, zq), ref::line(jr, ref::unit(3, j - n)), gauss_);
       d1[j] = {static_cast<double>(f[0].d1), static_cast<double>(f[1].d1)};
       s1 = std::max({s1, std::fabs(d1[j][0]), std::fabs(d1[j][1])});
     }
     for (int j = 0; j < n; ++j) {
-      for (int i = 0; i < 2; ++i) EXPECT_NEAR(out.RC[i + 3 * j], d1[j][i], kTol * s1) << k.name << " RC(" << i << "," << j << ")";
+      for (int i = 0; i < 2; ++i)
+        EXPECT_NEAR(out.RC[i + 3 * j], d1[j][i], kTol * s1) << k.name << " RC(" << i << "," << j << ")";
       EXPECT_EQ(out.RC[2 + 3 * j], 0.0) << k.name;
     }
     for (int j = 0; j < 3; ++j) {
@@ -1010,7 +1030,8 @@ TEST_P(StiffeningKernelTest, AttachmentShiftMatchesJetDerivatives) {
     }
     const auto fv = ref::stiffening_attachment(c.b, ref::line(qr, to_real(c.qd)), ref::line(jr, to_real(jqd)), gauss_);
     const double s2 = std::hypot(static_cast<double>(fv[0].d2), static_cast<double>(fv[1].d2));
-    for (int i = 0; i < 2; ++i) EXPECT_NEAR(out.gamma[i], static_cast<double>(fv[i].d2), kTol * s2) << k.name << " gamma";
+    for (int i = 0; i < 2; ++i)
+      EXPECT_NEAR(out.gamma[i], static_cast<double>(fv[i].d2), kTol * s2) << k.name << " gamma";
   }
 }
 
@@ -1022,4 +1043,4 @@ INSTANTIATE_TEST_SUITE_P(Catalogue, StiffeningKernelTest, ::testing::ValuesIn(st
 INSTANTIATE_TEST_SUITE_P(Catalogue, UnitStiffeningKernelTest, ::testing::ValuesIn(unit_stiffening_cases()),
                          stiffening_name);
 
-}  // namespace
+}   // namespace

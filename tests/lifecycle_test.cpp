@@ -305,7 +305,8 @@ TEST(RunState, ResumeRefusesAStateThatDoesNotFit) {
       b.resume(st);
       ADD_FAILURE() << what << ": resumed";
     } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find("another system or maneuver"), std::string::npos) << what << ": " << e.what();
+      EXPECT_NE(std::string(e.what()).find("another system or maneuver"), std::string::npos)
+          << what << ": " << e.what();
     }
   };
   refused("joint stiffness", [](Scene& c) { c.system.units[0].joint.stiffness *= 1.001; });
@@ -443,9 +444,9 @@ INSTANTIATE_TEST_SUITE_P(Signals, Interrupt, ::testing::Values(SIGINT, SIGTERM))
 TEST(Lifecycle, KilledRunResumesFromItsLastCheckpoint) {
   const fs::path out = fresh_dir("kill"), ref = fresh_dir("kill_ref");
   const std::string t_end = "400";
-  const Proc p = spawn({"run", scene_path("case1.yaml"), "--out", out.string(), "--t-end", t_end,
-                        "--checkpoint-every", "20"},
-                       out.string() + ".err");
+  const Proc p =
+      spawn({"run", scene_path("case1.yaml"), "--out", out.string(), "--t-end", t_end, "--checkpoint-every", "20"},
+            out.string() + ".err");
   wait_until_state(out, 100);
   kill(p.pid, SIGKILL);
   EXPECT_EQ(wait_for(p), 1000 + SIGKILL);
@@ -480,17 +481,19 @@ TEST(Lifecycle, KilledRunResumesFromItsLastCheckpoint) {
 // partial ones: another scene, another system digest, other times.  tests/viewer_test.py draws it.
 TEST(Lifecycle, AKilledRunIsViewedSoFarAndItsPartialFilesAreCheckedAsAFinishedRunsAre) {
   const fs::path out = fresh_dir("killview"), page = out.string() + ".view.html";
-  const Proc p = spawn({"run", scene_path("case1.yaml"), "--out", out.string(), "--t-end", "100000",
-                        "--checkpoint-every", "100"},
-                       out.string() + ".err");
+  const Proc p =
+      spawn({"run", scene_path("case1.yaml"), "--out", out.string(), "--t-end", "100000", "--checkpoint-every", "100"},
+            out.string() + ".err");
   wait_until_state(out, 200);
   kill(p.pid, SIGKILL);
   EXPECT_EQ(wait_for(p), 1000 + SIGKILL);
   ASSERT_EQ(json_value(read_text(out / "run.json"), "status"), "\"running\"");
   const Result r = run_cli({"view", out.string()});
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(r.out.find(out.string() + ": partial: run.json says running, and no process writes it (the run was killed;"),
-            std::string::npos) << r.out;
+  EXPECT_NE(
+      r.out.find(out.string() + ": partial: run.json says running, and no process writes it (the run was killed;"),
+      std::string::npos)
+      << r.out;
   EXPECT_EQ(r.err, page.string() + "\n");
   EXPECT_FALSE(fs::exists(out / "view.html"));
   // as many frames as geometry.bin.partial has whole frames and timeseries.csv.partial rows
@@ -537,22 +540,23 @@ TEST(Lifecycle, ARunInProgressIsViewedWithItsRowsOfTheLastSecond) {
   const fs::path dir = fresh_dir("live"), out = dir / "out";
   fs::create_directories(dir);
   std::ofstream(dir / "slow_rows.yaml") << text;
-  const Proc p = spawn({"run", (dir / "slow_rows.yaml").string(), "--out", out.string(), "--t-end", "1e6"},
-                       dir / "run.err");
+  const Proc p =
+      spawn({"run", (dir / "slow_rows.yaml").string(), "--out", out.string(), "--t-end", "1e6"}, dir / "run.err");
   wait_until_state(out, 0);
   std::this_thread::sleep_for(std::chrono::milliseconds(2500));
   const Result r = run_cli({"view", out.string()});
   const std::size_t rows = whole_rows(out / "timeseries.csv.partial").size();
   EXPECT_EQ(waitpid(p.pid, nullptr, WNOHANG), 0);   // still running
-  EXPECT_TRUE(run_being_written(out.string()));      // its lock on timeseries.csv.partial (view --follow)
+  EXPECT_TRUE(run_being_written(out.string()));   // its lock on timeseries.csv.partial (view --follow)
   kill(p.pid, SIGKILL);
   EXPECT_EQ(wait_for(p), 1000 + SIGKILL);
-  EXPECT_FALSE(run_being_written(out.string()));     // let go by the system: a killed run
+  EXPECT_FALSE(run_being_written(out.string()));   // let go by the system: a killed run
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find(": partial: run.json says running, and a process is writing it (the run is still going;"),
-            std::string::npos) << r.out;
-  EXPECT_GT(rows, 1u);      // the first row is written at the start, the others by the second
-  EXPECT_LT(rows, 225u);    // before the first 64 KiB
+            std::string::npos)
+      << r.out;
+  EXPECT_GT(rows, 1u);   // the first row is written at the start, the others by the second
+  EXPECT_LT(rows, 225u);   // before the first 64 KiB
   const std::size_t at = r.out.find("frames to t = ");
   ASSERT_NE(at, std::string::npos) << r.out;
   const long frames = std::stol(r.out.substr(r.out.rfind(' ', at - 2) + 1));
@@ -599,7 +603,7 @@ TEST(Lifecycle, AFolderHoldingAnotherRunIsRefusedUnlessForce) {
   std::vector<std::string> forced = run;
   forced.push_back("--force");
   EXPECT_EQ(run_cli(forced).code, 0);
-  EXPECT_FALSE(fs::exists(out / "tip.png"));    // the old run's figures go
+  EXPECT_FALSE(fs::exists(out / "tip.png"));   // the old run's figures go
   EXPECT_TRUE(fs::exists(out / "notes.txt"));   // other files stay
   fs::remove_all(out);
 }
@@ -694,7 +698,8 @@ TEST(Lifecycle, AFolderNeverMixesTheFilesOfTwoRuns) {
   // continuing with another geometry layout is refused before anything is written
   const std::string csv_before = read_text(out / "timeseries.csv");
   ASSERT_EQ(run_cli({"view", out.string()}).code, 0);
-  r = run_cli({"run", scene_path("cantilever.yaml"), "--from", out.string(), "--t-end", "1.2", "--geometry-points", "5"});
+  r = run_cli(
+      {"run", scene_path("cantilever.yaml"), "--from", out.string(), "--t-end", "1.2", "--geometry-points", "5"});
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("of another layout"), std::string::npos) << r.err;
   EXPECT_TRUE(fs::exists(out / "view.html"));   // untouched
@@ -725,7 +730,8 @@ TEST(Lifecycle, AControllerThatCannotActAtTheStartRefusesTheScene) {
   EXPECT_EQ(r.code, 2) << r.err;
   for (const Result& x : {c, r}) {
     EXPECT_NE(x.err.find(sc.string() + ": control: Q'_dr,c is singular or ill-conditioned at t = 0 s"),
-              std::string::npos) << x.err;
+              std::string::npos)
+        << x.err;
     EXPECT_EQ(x.err.find("control: control:"), std::string::npos) << x.err;
   }
   EXPECT_FALSE(fs::exists(out)) << "output written for a refused scene";
@@ -748,7 +754,7 @@ TEST(Lifecycle, AControllerThatRefusesDuringTheRunEndsItWithStatusRefused) {
   const std::vector<std::string> rows = whole_rows(out / "timeseries.csv");
   ASSERT_GT(rows.size(), 2u);
   const double t_last = std::stod(rows.back());
-  EXPECT_GT(t_last, 0);    // it ran ...
+  EXPECT_GT(t_last, 0);   // it ran ...
   EXPECT_LT(t_last, 25);   // ... and ended before t_end
   EXPECT_GE(state_time(out), t_last);
   fs::remove_all(out);
@@ -767,7 +773,8 @@ std::vector<std::string> words(const std::string& line) {
 // case1's scene ends at 5554 s; the run asked for 6000 s at rtol 1e-6, which it keeps too.
 TEST(Lifecycle, AnInterruptedRunContinuesToItsOwnTEndByTheCommandItPrinted) {
   const fs::path out = fresh_dir("continue_printed"), err = out.string() + ".err";
-  const Proc p = spawn({"run", scene_path("case1.yaml"), "--out", out.string(), "--t-end", "6000", "--rtol", "1e-6"}, err);
+  const Proc p =
+      spawn({"run", scene_path("case1.yaml"), "--out", out.string(), "--t-end", "6000", "--rtol", "1e-6"}, err);
   wait_until_state(out, 0);
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   kill(p.pid, SIGINT);
@@ -849,8 +856,8 @@ TEST(Lifecycle, EverySettingGivenWithFromIsHonouredOrRefused) {
 TEST(Lifecycle, AFileThatCannotBeWrittenDuringTheRunEndsItFailedWithWholeRowsStateAndRunJson) {
   const fs::path out = fresh_dir("efbig"), err = out.string() + ".err";
   constexpr rlim_t kLimit = 256 << 10;
-  const std::vector<std::string> args = {"run", scene_path("case1.yaml"), "--out", out.string(), "--rtol", "1e-6",
-                                         "--checkpoint-every", "100"};
+  const std::vector<std::string> args = {"run",  scene_path("case1.yaml"), "--out", out.string(), "--rtol",
+                                         "1e-6", "--checkpoint-every",     "100"};
   const Proc p = spawn(args, err, "/dev/null", [] {
     const rlimit limit{kLimit, kLimit};
     setrlimit(RLIMIT_FSIZE, &limit);
@@ -860,7 +867,8 @@ TEST(Lifecycle, AFileThatCannotBeWrittenDuringTheRunEndsItFailedWithWholeRowsSta
   const std::string msg = read_text(err);
   EXPECT_NE(msg.find("File too large"), std::string::npos) << msg;
   EXPECT_NE(msg.find("continue with: flexsim run " + scene_path("case1.yaml") + " --from " + out.string()),
-            std::string::npos) << msg;
+            std::string::npos)
+      << msg;
   EXPECT_EQ(std::count(msg.begin(), msg.end(), '\n'), 1) << msg;
   const std::string json = read_text(out / "run.json");
   EXPECT_EQ(json_value(json, "status"), "\"failed\"");
@@ -921,8 +929,10 @@ TEST(Lifecycle, EnergyFiguresOfASceneStartingAtRest) {
     for (int i = 0; i <= col; ++i) std::getline(ls, v, ',');
     const double x = std::stod(v);
     ++rows;
-    if (std::isnan(x)) ++nans, after_nan = true;
-    else EXPECT_TRUE(x == 0 && !after_nan) << line;
+    if (std::isnan(x))
+      ++nans, after_nan = true;
+    else
+      EXPECT_TRUE(x == 0 && !after_nan) << line;
     if (x == 0) ++zeros;
   }
   EXPECT_GT(zeros, 0);   // the slew starts at t = 1 s
@@ -948,7 +958,7 @@ TEST(Lifecycle, WhatForceDeletesIsTheCodesListInTheHelpTheReadmeAndTheDocs) {
     return out;
   };
   const Result help = run_cli({"run", "--help"});
-  EXPECT_NE(help.out.find("--force") , std::string::npos);
+  EXPECT_NE(help.out.find("--force"), std::string::npos);
   EXPECT_NE(plain(help.out).find("delete its " + list), std::string::npos) << help.out;
   const std::string readme = read_text(kSrc + "/README.md");
   const std::size_t row = readme.find("| | `--force` |");
@@ -986,4 +996,4 @@ TEST(Lifecycle, EveryCommandHasHelpAndEveryOptionIsInTheReadme) {
   for (const char* code : {"130", "143", "| 3 "}) EXPECT_NE(readme.find(code), std::string::npos) << code;
 }
 
-}  // namespace
+}   // namespace

@@ -41,4 +41,4 @@ TEST(PeersSpatial, RecursionMatchesPeers) {
   }
 }
 
-}  // namespace
+}   // namespace

@@ -43,8 +43,8 @@ SystemDesc case1(CoordMode length_mode) {
 }
 
 struct EnergyRun {
-  double max_rel = 0;       // max |E - E0| / |E0|
-  double max_residual = 0;  // max |E - E0 - W| (J)
+  double max_rel = 0;   // max |E - E0| / |E0|
+  double max_residual = 0;   // max |E - E0 - W| (J)
   IntegratorStats stats;
 };
 
@@ -84,9 +84,10 @@ TEST(EnergyConservation, Case1JointsLocked) {
   // integration error: 100 times the tolerance, about 100 times the residual (measured 72)
   const EnergyRun coarse = run_energy(case1(CoordMode::Locked), 200, 1e-10);
   EXPECT_GE(coarse.max_residual, 20 * r.max_residual) << "the residual does not fall with rtol";
-  std::printf("case 1, 200 s, rtol 1e-12: max |dE/E0| = %.3g %%, max |E - E0 - W| = %.3g J (%.3g J at rtol 1e-10), "
-              "%ld steps\n",
-              r.max_rel * 100, r.max_residual, coarse.max_residual, r.stats.steps);
+  std::printf(
+      "case 1, 200 s, rtol 1e-12: max |dE/E0| = %.3g %%, max |E - E0 - W| = %.3g J (%.3g J at rtol 1e-10), "
+      "%ld steps\n",
+      r.max_rel * 100, r.max_residual, coarse.max_residual, r.stats.steps);
 }
 
 TEST(EnergyConservation, Case1WithFreeLength) {
@@ -244,5 +245,5 @@ TEST(Frequencies, RigidPlatformLibrationPeriodIsOrbitOverRootThree) {
   EXPECT_NEAR(2 * (second_crossing - first_crossing), T0 / a, interpolation + 100 * opt.rtol * T0);
 }
 
-}  // namespace
-}  // namespace flexsim
+}   // namespace
+}   // namespace flexsim

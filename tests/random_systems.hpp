@@ -13,15 +13,21 @@
 
 namespace flexsim::testing {
 
-inline double uni(std::mt19937& rng, double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); }
+inline double uni(std::mt19937& rng, double lo, double hi) {
+  return std::uniform_real_distribution<double>(lo, hi)(rng);
+}
 inline int pick(std::mt19937& rng, int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng); }
 
 inline CoordMode random_mode(std::mt19937& rng) {
   switch (pick(rng, 0, 3)) {
-    case 0: return CoordMode::Free;
-    case 1: return CoordMode::Locked;
-    case 2: return CoordMode::Ramps;
-    default: return CoordMode::Actuated;
+    case 0:
+      return CoordMode::Free;
+    case 1:
+      return CoordMode::Locked;
+    case 2:
+      return CoordMode::Ramps;
+    default:
+      return CoordMode::Actuated;
   }
 }
 
@@ -102,9 +108,18 @@ inline RandomState random_state(const Model& m, std::mt19937& rng) {
     double& q = s.q[i];
     double& v = s.qd[i];
     switch (c.kind) {
-      case CoordKind::R: q = m.r0 + uni(rng, -50, 50); v = uni(rng, -1e-2, 1e-2); break;
-      case CoordKind::Theta: q = uni(rng, -3, 3); v = m.n0 * (1 + uni(rng, -1e-6, 1e-6)); break;
-      case CoordKind::PlatformPsi: q = uni(rng, -3, 3); v = uni(rng, -0.05, 0.05); break;
+      case CoordKind::R:
+        q = m.r0 + uni(rng, -50, 50);
+        v = uni(rng, -1e-2, 1e-2);
+        break;
+      case CoordKind::Theta:
+        q = uni(rng, -3, 3);
+        v = m.n0 * (1 + uni(rng, -1e-6, 1e-6));
+        break;
+      case CoordKind::PlatformPsi:
+        q = uni(rng, -3, 3);
+        v = uni(rng, -0.05, 0.05);
+        break;
       case CoordKind::Delta: {
         // a stiffened body's mass block stays positive only for moderate deflections (the
         // foreshortening's terms are second order: docs/accuracy.md), the more so with more
@@ -114,7 +129,10 @@ inline RandomState random_state(const Model& m, std::mt19937& rng) {
         v = uni(rng, -0.5, 0.5);
         break;
       }
-      case CoordKind::Eps: q = uni(rng, -0.01, 0.01); v = uni(rng, -0.05, 0.05); break;
+      case CoordKind::Eps:
+        q = uni(rng, -0.01, 0.01);
+        v = uni(rng, -0.05, 0.05);
+        break;
       case CoordKind::Dx:
         if (c.name == "s") {
           const double L = m.desc.platform->beam.L;
@@ -122,8 +140,13 @@ inline RandomState random_state(const Model& m, std::mt19937& rng) {
           v = uni(rng, -0.5, 0.5);
         }
         break;   // other offsets are specified at 0
-      case CoordKind::Dy: break;
-      case CoordKind::Alpha: case CoordKind::UnitPsi: q = uni(rng, -3, 3); v = uni(rng, -0.5, 0.5); break;
+      case CoordKind::Dy:
+        break;
+      case CoordKind::Alpha:
+      case CoordKind::UnitPsi:
+        q = uni(rng, -3, 3);
+        v = uni(rng, -0.5, 0.5);
+        break;
       case CoordKind::Length: {
         const UnitDesc& u = m.desc.units[c.unit];
         const double lo = std::max(u.slewing.L, u.deployable->L), hi = u.slewing.L + u.deployable->L;
@@ -152,4 +175,4 @@ inline RandomState random_state(const Model& m, std::mt19937& rng) {
   return s;
 }
 
-}  // namespace flexsim::testing
+}   // namespace flexsim::testing

@@ -20,13 +20,15 @@ using Real = long double;
 struct Jet {
   Real v = 0, d1 = 0, d2 = 0;
   Jet() = default;
-  Jet(Real x) : v(x) {}  // NOLINT: constants promote implicitly
+  Jet(Real x) : v(x) {}   // NOLINT: constants promote implicitly
   Jet(Real x, Real a, Real b) : v(x), d1(a), d2(b) {}
 };
 inline Jet operator+(Jet a, Jet b) { return {a.v + b.v, a.d1 + b.d1, a.d2 + b.d2}; }
 inline Jet operator-(Jet a, Jet b) { return {a.v - b.v, a.d1 - b.d1, a.d2 - b.d2}; }
 inline Jet operator-(Jet a) { return {-a.v, -a.d1, -a.d2}; }
-inline Jet operator*(Jet a, Jet b) { return {a.v * b.v, a.d1 * b.v + a.v * b.d1, a.d2 * b.v + 2 * a.d1 * b.d1 + a.v * b.d2}; }
+inline Jet operator*(Jet a, Jet b) {
+  return {a.v * b.v, a.d1 * b.v + a.v * b.d1, a.d2 * b.v + 2 * a.d1 * b.d1 + a.v * b.d2};
+}
 inline Jet operator/(Jet a, Jet b) {
   const Real inv = 1 / b.v;
   const Jet q{a.v * inv, 0, 0};
@@ -98,9 +100,15 @@ struct BeamMode {
     const Real sign = (order % 2 == 0) ? 1 : -1;
     Jet f = Jet(A) * ep + Jet(sign * B) * em;
     switch (order) {   // derivatives of c (cos z - sigma sin z)
-      case 0: f += Jet(c) * (co - Jet(sigma) * si); break;
-      case 1: f += Jet(c) * (-si - Jet(sigma) * co); break;
-      default: f += Jet(c) * (-co + Jet(sigma) * si); break;
+      case 0:
+        f += Jet(c) * (co - Jet(sigma) * si);
+        break;
+      case 1:
+        f += Jet(c) * (-si - Jet(sigma) * co);
+        break;
+      default:
+        f += Jet(c) * (-co + Jet(sigma) * si);
+        break;
     }
     Real scale = 1;
     for (int i = 0; i < order; ++i) scale *= lam;
@@ -173,13 +181,15 @@ struct RefBody {
 
   /// One material point: a segment and a node in it.
   struct Point {
-    int seg;          // 0 slewing/platform, 1 deployable
-    Real node;        // in [0, 1] along the segment's material
+    int seg;   // 0 slewing/platform, 1 deployable
+    Real node;   // in [0, 1] along the segment's material
   };
 
   /// Length of the body at q (l, or the fixed length).
   template <class Q>
-  Jet length(const Q& q) const { return telescopic ? q[lidx()] : Jet(sl.L); }
+  Jet length(const Q& q) const {
+    return telescopic ? q[lidx()] : Jet(sl.L);
+  }
 
   /// Axial coordinate x and xi of a material point.
   template <class Q>
@@ -191,9 +201,9 @@ struct RefBody {
       return;
     }
     if (p.seg == 0) {
-      x = Jet(sl.L * p.node);                  // slewing material: fixed x
+      x = Jet(sl.L * p.node);   // slewing material: fixed x
     } else {
-      x = l - Jet(dp.L) + Jet(dp.L * p.node);  // deployable material slides with l
+      x = l - Jet(dp.L) + Jet(dp.L * p.node);   // deployable material slides with l
     }
     xi = x / l;
   }
@@ -271,7 +281,7 @@ void for_each_mass(const RefBody& b, const Q& q, const Gauss& g, F&& f) {
 
 struct Kinetic {
   std::vector<std::vector<Real>> M;   // M~
-  std::vector<Real> h;                // velocity terms
+  std::vector<Real> h;   // velocity terms
   Real T = 0, m = 0, p_rel[2] = {0, 0}, T_int = 0;
   Real p_abs = 0;   // stiffening_kinetic: sum of dm |dR'|, the natural size of p_rel where it cancels
 };
@@ -482,7 +492,8 @@ inline Kinetic stiffening_kinetic(const RefBody& b, const std::vector<Real>& q, 
         out.M[a][c] += w * (J0[a][k][0] * dJ[c][k][0] + J0[a][k][1] * dJ[c][k][1] + dJ[a][k][0] * J0[c][k][0] +
                             dJ[a][k][1] * J0[c][k][1]);
       }
-      out.h[a] += w * (J0[a][k][0] * da[k][0] + J0[a][k][1] * da[k][1] + dJ[a][k][0] * a0[k][0] + dJ[a][k][1] * a0[k][1]);
+      out.h[a] +=
+          w * (J0[a][k][0] * da[k][0] + J0[a][k][1] * da[k][1] + dJ[a][k][0] * a0[k][0] + dJ[a][k][1] * a0[k][1]);
     }
     out.T += w * (v0[k][0] * dv[k][0] + v0[k][1] * dv[k][1]);
     out.p_rel[0] += w * dv[k][0];
@@ -537,4 +548,4 @@ std::array<Jet, 2> stiffening_attachment(const RefBody& b, const Q& q, const Q& 
   return {-(c * C), -(sn * C)};
 }
 
-}  // namespace flexsim::reference
+}   // namespace flexsim::reference

@@ -44,7 +44,7 @@ double settling_time_backwards(const std::vector<std::vector<double>>& rows, int
   return rows.size() - first >= 2 ? rows[first][0] : NAN;
 }
 
-}  // namespace
+}   // namespace
 
 TEST(RunSummary, SettlingTimeOfTheCriticallyDampedErrorIsItsTwoPerCentTime) {
   // e(t) = e0 (1 + w t) exp(-w t): within 2 % of e0 from w t = 5.8335 (critically_damped_gains)
@@ -106,7 +106,9 @@ TEST(RunSummary, AControlledRunsSummaryIsItsRowsAndGoesToRunJson) {
   const RunSummary* f = run.summary();
   ASSERT_NE(f, nullptr);
   const std::vector<std::string>& c = run.columns();
-  const auto col = [&](const std::string& name) { return static_cast<int>(std::find(c.begin(), c.end(), name) - c.begin()); };
+  const auto col = [&](const std::string& name) {
+    return static_cast<int>(std::find(c.begin(), c.end(), name) - c.begin());
+  };
   ASSERT_EQ(f->tracking().size(), 3u);
   for (const RunSummary::Tracking& k : f->tracking()) {
     SCOPED_TRACE(k.coordinate);

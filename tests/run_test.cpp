@@ -115,7 +115,8 @@ TEST(RunSession, StateAtAnyTimeAndReinit) {
   // cos x cosh x = -1; within the integration error at the scene's rtol 1e-10 (measured 5.8e-10
   // and 7.9e-10 of the amplitudes: 6-8 rtol; bound 100 rtol)
   const double lambda1 = 1.87510406871196116645, rtol = s.simulation.rtol;
-  const double w = lambda1 * lambda1 * std::sqrt(5.5e5 / (200 / 7.5 * std::pow(7.5, 4))), delta = 0.05 * std::cos(w * 0.123);
+  const double w = lambda1 * lambda1 * std::sqrt(5.5e5 / (200 / 7.5 * std::pow(7.5, 4))),
+               delta = 0.05 * std::cos(w * 0.123);
   EXPECT_NEAR(run.q()[dd], delta, 0.05 * 100 * rtol);
   EXPECT_NEAR(run.qd()[dd], -0.05 * w * std::sin(w * 0.123), 0.05 * w * 100 * rtol);
   // restarting from the same state changes the steps, not the solution (rtol 1e-10)
@@ -293,7 +294,7 @@ TEST(RunSession, DescriptionsAreCheckedWithoutTheSceneParser) {
   }
 }
 
-}  // namespace
+}   // namespace
 
 // flexsim modes' labels (coordinate_role): every kind of coordinate named for what it is; the
 // axial modes eps are not the base position s, which is unit 1's d_x on a platform.
@@ -304,11 +305,16 @@ TEST(Modes, EveryCoordinateIsLabelledByItsKind) {
   s.system.units[0].longitudinal_modes = 1;
   s.system.units[0].slewing.EA = s.system.units[0].deployable->EA = 1e8;
   const Model m = Model::build(s.system);
-  const std::vector<std::pair<const char*, const char*>> expected = {
-      {"pitch", "libration"},           {"platform_delta_1", "platform bending"}, {"platform_eps_1", "platform axial"},
-      {"s", "base position"},           {"d_y_1", "joint offset"},                {"alpha_1", "slew angle"},
-      {"psi_1", "joint"},               {"delta_1_1", "link bending"},            {"eps_1_1", "link axial"},
-      {"length_1", "deployment"}};
+  const std::vector<std::pair<const char*, const char*>> expected = {{"pitch", "libration"},
+                                                                     {"platform_delta_1", "platform bending"},
+                                                                     {"platform_eps_1", "platform axial"},
+                                                                     {"s", "base position"},
+                                                                     {"d_y_1", "joint offset"},
+                                                                     {"alpha_1", "slew angle"},
+                                                                     {"psi_1", "joint"},
+                                                                     {"delta_1_1", "link bending"},
+                                                                     {"eps_1_1", "link axial"},
+                                                                     {"length_1", "deployment"}};
   // the elastic ones, whose modes bound a controller's bandwidth (validity.cpp)
   const std::set<std::string> elastic = {"platform_delta_1", "platform_eps_1", "psi_1", "delta_1_1", "eps_1_1"};
   for (const auto& [name, role] : expected) {

@@ -101,7 +101,7 @@ const char* kSmallScene =
     "units:\n"
     "  - slewing: {mass: 20, length: 2, EI: 1e4}\n";
 
-}  // namespace
+}   // namespace
 
 // ---- good scenes ------------------------------------------------------------------------------
 
@@ -345,7 +345,8 @@ std::string planar_fields(const SystemDesc& d) {
     o.segment(n + ".slewing", u.slewing);
     if (u.deployable) o.segment(n + ".deployable", *u.deployable);
     o.add(n + ".modes", u.modes), o.add(n + ".longitudinal_modes", u.longitudinal_modes);
-    if (u.payload) o.add(n + ".payload", {u.payload->mass, u.payload->inertia, u.payload->inertia_x, u.payload->inertia_y});
+    if (u.payload)
+      o.add(n + ".payload", {u.payload->mass, u.payload->inertia, u.payload->inertia_x, u.payload->inertia_y});
     o.coordinate(n + ".alpha", u.alpha), o.coordinate(n + ".length", u.length);
     o.add(n + ".deflection", u.deflection), o.add(n + ".deflection_rate", u.deflection_rate);
     o.add(n + ".longitudinal", u.longitudinal), o.add(n + ".longitudinal_rate", u.longitudinal_rate);
@@ -374,7 +375,7 @@ std::string fingerprint(const std::string& text) {
   return buf;
 }
 
-}  // namespace
+}   // namespace
 
 // tests/scenes/planar_systems.txt holds the fingerprint of planar_fields() of every planar scene
 // as the parser gave it before the spatial keys (written by this test with
@@ -429,9 +430,9 @@ units:
 )";
 
 struct Field {
-  const char* key;                       ///< the scene key
-  double expected;                       ///< its value in SystemDesc (SI, radians)
-  double (*get)(const SystemDesc&);      ///< the field
+  const char* key;   ///< the scene key
+  double expected;   ///< its value in SystemDesc (SI, radians)
+  double (*get)(const SystemDesc&);   ///< the field
 };
 
 const PlatformDesc& platform(const SystemDesc& d) { return *d.platform; }
@@ -440,14 +441,16 @@ const UnitDesc& unit(const SystemDesc& d, int k) { return d.units[k]; }
 const Field kSpatialFields[] = {
     {"model", 1, [](const SystemDesc& d) { return double(d.model); }},
     {"environment.type", double(EnvType::Free), [](const SystemDesc& d) { return double(d.env.type); }},
-    {"environment.gravity (default)", double(GravityModel::None), [](const SystemDesc& d) { return double(d.env.gravity); }},
+    {"environment.gravity (default)", double(GravityModel::None),
+     [](const SystemDesc& d) { return double(d.env.gravity); }},
     {"platform.EI_w", 2e6, [](const SystemDesc& d) { return platform(d).EI_w; }},
     {"platform.modes_w", 1, [](const SystemDesc& d) { return double(platform(d).modes_w); }},
     {"platform.deflection_w.initial", 0.25, [](const SystemDesc& d) { return platform(d).deflection_w.at(0); }},
     {"platform.deflection_w.rate", 0.5, [](const SystemDesc& d) { return platform(d).deflection_w_rate.at(0); }},
     {"platform.modal_damping_w", 3, [](const SystemDesc& d) { return platform(d).modal_damping_w.at(0); }},
     {"platform.roll.initial_deg", 2 * kDeg, [](const SystemDesc& d) { return platform(d).roll.initial; }},
-    {"platform.roll.mode", double(CoordMode::Locked), [](const SystemDesc& d) { return double(platform(d).roll.mode); }},
+    {"platform.roll.mode", double(CoordMode::Locked),
+     [](const SystemDesc& d) { return double(platform(d).roll.mode); }},
     {"platform.yaw.initial_deg", -3 * kDeg, [](const SystemDesc& d) { return platform(d).yaw.initial; }},
     {"platform.yaw.torque", 7, [](const SystemDesc& d) { return platform(d).yaw.force; }},
     {"platform.hub.mass", 40, [](const SystemDesc& d) { return platform(d).hub.mass; }},
@@ -459,10 +462,12 @@ const Field kSpatialFields[] = {
     {"units[0].joint.axis[2] (normalised)", 0.8, [](const SystemDesc& d) { return unit(d, 0).joint.axis[2]; }},
     {"units[0].slewing.EI_w", 3e4, [](const SystemDesc& d) { return unit(d, 0).slewing_w.EI_w; }},
     {"units[0].slewing.GJ", 5e3, [](const SystemDesc& d) { return unit(d, 0).slewing_w.GJ; }},
-    {"units[0].slewing.torsional_inertia", 0.125, [](const SystemDesc& d) { return unit(d, 0).slewing_w.torsional_inertia; }},
+    {"units[0].slewing.torsional_inertia", 0.125,
+     [](const SystemDesc& d) { return unit(d, 0).slewing_w.torsional_inertia; }},
     {"units[0].deployable.EI_w", 4e4, [](const SystemDesc& d) { return unit(d, 0).deployable_w.EI_w; }},
     {"units[0].deployable.GJ", 6e3, [](const SystemDesc& d) { return unit(d, 0).deployable_w.GJ; }},
-    {"units[0].deployable.torsional_inertia", 0.0625, [](const SystemDesc& d) { return unit(d, 0).deployable_w.torsional_inertia; }},
+    {"units[0].deployable.torsional_inertia", 0.0625,
+     [](const SystemDesc& d) { return unit(d, 0).deployable_w.torsional_inertia; }},
     {"units[0].modes_w", 2, [](const SystemDesc& d) { return double(unit(d, 0).modes_w); }},
     {"units[0].torsion_modes", 1, [](const SystemDesc& d) { return double(unit(d, 0).torsion_modes); }},
     {"units[0].deflection_w.initial[1]", 0.02, [](const SystemDesc& d) { return unit(d, 0).deflection_w.at(1); }},
@@ -474,14 +479,18 @@ const Field kSpatialFields[] = {
     {"units[0].payload.inertia[1]", 0.75, [](const SystemDesc& d) { return unit(d, 0).payload->inertia_y; }},
     {"units[0].payload.inertia[2]", 1.5, [](const SystemDesc& d) { return unit(d, 0).payload->inertia; }},
     // defaults
-    {"platform.pitch.mode (default)", double(CoordMode::Free), [](const SystemDesc& d) { return double(platform(d).pitch.mode); }},
+    {"platform.pitch.mode (default)", double(CoordMode::Free),
+     [](const SystemDesc& d) { return double(platform(d).pitch.mode); }},
     {"units[1].joint.axis[1] (y)", 1, [](const SystemDesc& d) { return unit(d, 1).joint.axis[1]; }},
     {"units[1].modes_w (default: modes)", 0, [](const SystemDesc& d) { return double(unit(d, 1).modes_w); }},
     {"units[1].torsion_modes (default)", 0, [](const SystemDesc& d) { return double(unit(d, 1).torsion_modes); }},
     {"units[1].slewing.EI_w (default: EI)", 1e4, [](const SystemDesc& d) { return unit(d, 1).slewing_w.EI_w; }},
-    {"units[1].payload.inertia: J_x = the number", 2.5, [](const SystemDesc& d) { return unit(d, 1).payload->inertia_x; }},
-    {"units[1].payload.inertia: J_y = the number", 2.5, [](const SystemDesc& d) { return unit(d, 1).payload->inertia_y; }},
-    {"units[1].payload.inertia: J_z = the number", 2.5, [](const SystemDesc& d) { return unit(d, 1).payload->inertia; }},
+    {"units[1].payload.inertia: J_x = the number", 2.5,
+     [](const SystemDesc& d) { return unit(d, 1).payload->inertia_x; }},
+    {"units[1].payload.inertia: J_y = the number", 2.5,
+     [](const SystemDesc& d) { return unit(d, 1).payload->inertia_y; }},
+    {"units[1].payload.inertia: J_z = the number", 2.5,
+     [](const SystemDesc& d) { return unit(d, 1).payload->inertia; }},
 };
 
 /// The scene key path of a spatial_scene_keys() entry for unit 0.
@@ -496,17 +505,19 @@ std::string planar_scene_with(const std::string& key, const std::string& value) 
   const std::string leaf = key.substr(key.rfind('.') + 1);
   std::string unit = "  - slewing: {mass: 20, length: 2, EI: 1e4}\n";
   std::string platform = "platform: {mass: 1000, length: 10, EI: 1e6, modes: 0}\n";
-  if (key.rfind("platform.", 0) == 0) platform = "platform: {mass: 1000, length: 10, EI: 1e6, modes: 0, " + leaf + ": " + value + "}\n";
+  if (key.rfind("platform.", 0) == 0)
+    platform = "platform: {mass: 1000, length: 10, EI: 1e6, modes: 0, " + leaf + ": " + value + "}\n";
   if (key == "units[0]." + leaf) unit += "    " + leaf + ": " + value + "\n";
   if (key == "units[0].joint." + leaf) unit += "    joint: {" + leaf + ": " + value + "}\n";
-  if (key == "units[0].slewing." + leaf) unit = "  - slewing: {mass: 20, length: 2, EI: 1e4, " + leaf + ": " + value + "}\n";
+  if (key == "units[0].slewing." + leaf)
+    unit = "  - slewing: {mass: 20, length: 2, EI: 1e4, " + leaf + ": " + value + "}\n";
   if (key == "units[0].deployable." + leaf) {
     unit += "    deployable: {mass: 10, length: 1.5, EI: 1e4, " + leaf + ": " + value + "}\n    length: {initial: 3}\n";
   }
   return platform + "units:\n" + unit;
 }
 
-}  // namespace
+}   // namespace
 
 TEST(SceneSpatial, EveryKeyGoesToItsField) {
   const SystemDesc d = read_scene(kEverySpatialKey).system;
@@ -528,23 +539,29 @@ TEST(SceneSpatial, EveryKeyGoesToItsField) {
 
 TEST(SceneSpatial, DefaultsOfASpatialScene) {
   const SystemDesc d = parse_scene(
-      "model: spatial\nenvironment: {type: free}\nplatform: {mass: 1000, length: 10, EI: 1e6, modes: 0, hub: {inertia: [1, 0, 0]}}\n"
-      "units:\n  - slewing: {mass: 20, length: 2, EI: 1e4}\n").system;
+                           "model: spatial\nenvironment: {type: free}\nplatform: {mass: 1000, length: 10, EI: 1e6, "
+                           "modes: 0, hub: {inertia: [1, 0, 0]}}\n"
+                           "units:\n  - slewing: {mass: 20, length: 2, EI: 1e4}\n")
+                           .system;
   EXPECT_EQ(d.platform->roll.mode, CoordMode::Free);   // roll and yaw free, as pitch
   EXPECT_EQ(d.platform->yaw.mode, CoordMode::Free);
   EXPECT_EQ(d.platform->pitch.mode, CoordMode::Free);
-  EXPECT_DOUBLE_EQ(d.platform->EI_w, 1e6);              // EI_w = EI
+  EXPECT_DOUBLE_EQ(d.platform->EI_w, 1e6);   // EI_w = EI
   EXPECT_DOUBLE_EQ(d.platform->hub.mass, 0);
   EXPECT_EQ(d.base.s.mode, CoordMode::Locked);
   EXPECT_EQ(d.units[0].joint.axis, (std::array<double, 3>{0, 0, 1}));   // z
   EXPECT_DOUBLE_EQ(d.units[0].slewing_w.EI_w, 1e4);
   EXPECT_EQ(d.env.gravity, GravityModel::None);
   const SystemDesc w = read_scene(
-      "model: spatial\nenvironment: {type: ground}\nunits:\n  - slewing: {mass: 20, length: 2, EI: 1e4}\n    modes: 3\n").system;
-  EXPECT_EQ(w.units[0].modes_w, 3);                      // modes_w = modes
-  const SystemDesc x = read_scene(
-      "model: spatial\nenvironment: {type: ground}\nunits:\n  - slewing: {mass: 20, length: 2, EI: 1e4}\n"
-      "    joint: {axis: x}\n  - slewing: {mass: 20, length: 2, EI: 1e4}\n    joint: {axis: [0, 0, -1e300]}\n").system;
+                           "model: spatial\nenvironment: {type: ground}\nunits:\n  - slewing: {mass: 20, length: 2, "
+                           "EI: 1e4}\n    modes: 3\n")
+                           .system;
+  EXPECT_EQ(w.units[0].modes_w, 3);   // modes_w = modes
+  const SystemDesc x =
+      read_scene(
+          "model: spatial\nenvironment: {type: ground}\nunits:\n  - slewing: {mass: 20, length: 2, EI: 1e4}\n"
+          "    joint: {axis: x}\n  - slewing: {mass: 20, length: 2, EI: 1e4}\n    joint: {axis: [0, 0, -1e300]}\n")
+          .system;
   EXPECT_EQ(x.units[0].joint.axis, (std::array<double, 3>{1, 0, 0}));
   EXPECT_EQ(x.units[1].joint.axis, (std::array<double, 3>{0, 0, -1}));   // normalised without overflow
 }
@@ -585,9 +602,12 @@ TEST(SceneSpatial, EverySpatialKeyIsRefusedInAPlanarSceneByName) {
     const std::string key = unit0(k);
     SCOPED_TRACE(key);
     const std::string leaf = key.substr(key.rfind('.') + 1);
-    const std::string value = leaf == "hub" || leaf == "roll" || leaf == "yaw" || leaf == "deflection_w" || leaf == "twist"
-                                  ? "{}"
-                                  : leaf == "modal_damping_w" ? "[]" : leaf == "axis" ? "z" : leaf == "torsion_modes" ? "0" : "1";
+    const std::string value =
+        leaf == "hub" || leaf == "roll" || leaf == "yaw" || leaf == "deflection_w" || leaf == "twist" ? "{}"
+        : leaf == "modal_damping_w"                                                                   ? "[]"
+        : leaf == "axis"                                                                              ? "z"
+        : leaf == "torsion_modes"                                                                     ? "0"
+                                                                                                      : "1";
     const std::string text = planar_scene_with(key, value);
     const SceneError e = error_of(text);
     EXPECT_EQ(e.key, key) << e.what() << "\n" << text;
@@ -597,7 +617,8 @@ TEST(SceneSpatial, EverySpatialKeyIsRefusedInAPlanarSceneByName) {
 }
 
 TEST(SceneSpatial, PeersChainIsIssue25sState) {
-  const SystemDesc d = load_scene((fs::path(FLEXSIM_SOURCE_DIR) / "scenes" / "spatial" / "peers_chain_10.yaml").string()).system;
+  const SystemDesc d =
+      load_scene((fs::path(FLEXSIM_SOURCE_DIR) / "scenes" / "spatial" / "peers_chain_10.yaml").string()).system;
   ASSERT_EQ(d.units.size(), 10u);
   EXPECT_EQ(d.env.type, EnvType::Ground);
   EXPECT_EQ(d.env.gravity, GravityModel::None);
@@ -708,7 +729,8 @@ TEST(SceneErrors, AnglesAndLengthsNameTheKeyTheyExpect) {
 }
 
 TEST(SceneFile, SolverIsReadAndAutoIsTheArticulatedOne) {
-  const std::string base = "environment: {type: ground, gravity: none}\nunits:\n  - slewing: {mass: 200, length: 7.5, EI: 5.5e5}\n";
+  const std::string base =
+      "environment: {type: ground, gravity: none}\nunits:\n  - slewing: {mass: 200, length: 7.5, EI: 5.5e5}\n";
   EXPECT_EQ(parse_scene(base).system.solver, Solver::Auto);
   EXPECT_EQ(Model::build(parse_scene(base).system).solver, Solver::Articulated);
   EXPECT_EQ(Model::build(parse_scene(base + "simulation: {solver: multipliers}\n").system).solver, Solver::Multipliers);
@@ -788,10 +810,11 @@ TEST(SceneErrors, MoreModesThanTheRuntimesBuffersNamesTheCommandThatBuildsThem) 
   const SceneError e = error_of(std::string(kSmallScene) + "    modes: " + modes + "\n");
   EXPECT_EQ(e.key, "units[0].modes");
   EXPECT_EQ(e.line, 4);
-  const std::string command = "`make generate MODES=0-" + modes + " LONG=0-" +
-                              std::to_string(gen::kMaxLongitudinalModes) + "` then `make`";
+  const std::string command =
+      "`make generate MODES=0-" + modes + " LONG=0-" + std::to_string(gen::kMaxLongitudinalModes) + "` then `make`";
   EXPECT_NE(e.reason.find(command), std::string::npos) << e.reason;
-  EXPECT_NE(e.reason.find("more than the runtime's buffers hold (" + std::to_string(gen::kMaxBodyDofs)), std::string::npos)
+  EXPECT_NE(e.reason.find("more than the runtime's buffers hold (" + std::to_string(gen::kMaxBodyDofs)),
+            std::string::npos)
       << e.reason;
 }
 
@@ -817,9 +840,9 @@ TEST(SceneErrors, StrayCommaIsASyntaxError) {
 // value" (or "illegal tab when looking for indentation", at a later line for a blank line).
 TEST(SceneErrors, ATabInTheIndentationIsNamedAtItsLine) {
   const std::string forbids = "YAML forbids tabs";
-  for (const char* text : {"platform:\n\tmass: 1000\n", "units:\n  -\tslewing: {mass: 1}\n",
-                           "units:\n  - \tslewing: {mass: 1}\n", "platform: {mass: 1}\n \t\nunits: []\n",
-                           "platform: {mass: 1}\n\t"}) {
+  for (const char* text :
+       {"platform:\n\tmass: 1000\n", "units:\n  -\tslewing: {mass: 1}\n", "units:\n  - \tslewing: {mass: 1}\n",
+        "platform: {mass: 1}\n \t\nunits: []\n", "platform: {mass: 1}\n\t"}) {
     SCOPED_TRACE(text);
     const SceneError e = error_of(text);
     EXPECT_TRUE(e.key.empty()) << e.what();
@@ -965,7 +988,7 @@ void parse_anything(const std::string& text) {
   }
 }
 
-}  // namespace
+}   // namespace
 
 TEST(SceneRobustness, TruncationsOfGoodScenes) {
   std::vector<fs::path> files = yaml_files(kScenes / "good");

@@ -28,10 +28,14 @@ CoordSpec random_mode(std::mt19937& rng) {
 
 std::array<double, 3> random_axis(std::mt19937& rng) {
   switch (pick(rng, 0, 3)) {
-    case 0: return {0, 0, 1};
-    case 1: return {0, 1, 0};
-    case 2: return {1, 0, 0};
-    default: return {uni(rng, -1, 1), uni(rng, -1, 1), uni(rng, -1, 1) + 1.5};   // not normalised: build does it
+    case 0:
+      return {0, 0, 1};
+    case 1:
+      return {0, 1, 0};
+    case 2:
+      return {1, 0, 0};
+    default:
+      return {uni(rng, -1, 1), uni(rng, -1, 1), uni(rng, -1, 1) + 1.5};   // not normalised: build does it
   }
 }
 
@@ -263,7 +267,8 @@ TEST(SpatialChainTest, PowerBalance) {
       const std::vector<long double> qdd = recursion_qdd(m, s, &lambda);
       long double power = 0;
       for (int j = 0; j < m.n; ++j) power += static_cast<long double>(s.Q[j]) * s.qd[j];
-      for (std::size_t r = 0; r < m.specified.size(); ++r) power += static_cast<long double>(lambda[r]) * s.qd[m.specified[r]];
+      for (std::size_t r = 0; r < m.specified.size(); ++r)
+        power += static_cast<long double>(lambda[r]) * s.qd[m.specified[r]];
       for (std::size_t k = 0; k < m.desc.units.size(); ++k) {
         const int b = m.beta(k);
         if (b >= 0) power -= static_cast<long double>(m.desc.units[k].joint.damping) * s.qd[b] * s.qd[b];
@@ -274,8 +279,10 @@ TEST(SpatialChainTest, PowerBalance) {
       // the multipliers' power carries their error too, bounded as RecursionMatchesDenseReference's:
       // |dLambda_r| <= w_r 30 sqrt(kappa) eps max_r' |Lambda_r'| / w_r'
       double lam_norm = 0, lam_unit = 0;
-      for (std::size_t r = 0; r < m.specified.size(); ++r) lam_norm = std::max(lam_norm, std::fabs(lambda[r]) / bound.w[m.specified[r]]);
-      for (std::size_t r = 0; r < m.specified.size(); ++r) lam_unit += std::fabs(s.qd[m.specified[r]]) * bound.w[m.specified[r]];
+      for (std::size_t r = 0; r < m.specified.size(); ++r)
+        lam_norm = std::max(lam_norm, std::fabs(lambda[r]) / bound.w[m.specified[r]]);
+      for (std::size_t r = 0; r < m.specified.size(); ++r)
+        lam_unit += std::fabs(s.qd[m.specified[r]]) * bound.w[m.specified[r]];
       lam_unit *= lam_norm * std::sqrt(bound.kappa) * std::numeric_limits<double>::epsilon();
       const double err = static_cast<double>(std::fabs(rate - power));
       EXPECT_LT(err, 30 * (unit + lam_unit)) << "scene " << static_cast<int>(scene) << " trial " << trial;
@@ -382,7 +389,8 @@ void expect_planar_reduction(const SystemDesc& d, std::mt19937& rng) {
   std::vector<double> qdd(sm.n), lambda(sm.specified.size());
   forward_dynamics(sm, ws, s.q.data(), s.qd.data(), s.Q.data(), s.qdd_spec.data(), qdd.data(), lambda.data());
   auto index = [&](const std::string& name) {
-    for (int i = 0; i < sm.n; ++i) if (sm.coords[i].name == name) return i;
+    for (int i = 0; i < sm.n; ++i)
+      if (sm.coords[i].name == name) return i;
     return -1;
   };
   // the planar state
@@ -469,5 +477,5 @@ TEST(SpatialPlanarReductionTest, GroundAndFreeScenesGiveThePlanarAccelerations) 
   }
 }
 
-}  // namespace
-}  // namespace flexsim::spatial
+}   // namespace
+}   // namespace flexsim::spatial

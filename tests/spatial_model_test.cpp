@@ -54,8 +54,8 @@ void expect_refused(const SystemDesc& d, const std::string& key) {
 
 TEST(SpatialModelTest, CoordinatesOfAFreeScene) {
   const Model m = Model::build(free_scene());
-  const std::vector<std::string> names = {"x_1", "y_1", "z_1", "pitch", "roll", "yaw", "s",
-                                          "alpha_1", "beta_1", "length_1", "alpha_2"};
+  const std::vector<std::string> names = {"x_1", "y_1",     "z_1",    "pitch",    "roll",   "yaw",
+                                          "s",   "alpha_1", "beta_1", "length_1", "alpha_2"};
   std::vector<std::string> built;
   for (const Coordinate& c : m.coords) built.push_back(c.name);
   EXPECT_EQ(built, names);
@@ -72,8 +72,14 @@ TEST(SpatialModelTest, CoordinatesOfAFreeScene) {
 
 TEST(SpatialModelTest, RefusesWhatItCannotRepresentNamingTheKey) {
   const std::vector<std::pair<std::string, std::function<void(SystemDesc&)>>> cases = {
-      {"units[1].joint.axis", [](SystemDesc& d) { d.units[1].joint.axis = {0, 0, 0}; }},
-      {"units[0].joint.axis", [](SystemDesc& d) { d.units[0].joint.axis = {0, NAN, 1}; }},
+      {"units[1].joint.axis",
+       [](SystemDesc& d) {
+         d.units[1].joint.axis = {0, 0, 0};
+       }},
+      {"units[0].joint.axis",
+       [](SystemDesc& d) {
+         d.units[0].joint.axis = {0, NAN, 1};
+       }},
       {"units[1].modes", [](SystemDesc& d) { d.units[1].modes = 1; }},
       {"units[0].longitudinal_modes", [](SystemDesc& d) { d.units[0].longitudinal_modes = 1; }},
       {"platform.modes", [](SystemDesc& d) { d.platform->modes = 2; }},
@@ -83,7 +89,10 @@ TEST(SpatialModelTest, RefusesWhatItCannotRepresentNamingTheKey) {
       {"environment.mu", [](SystemDesc& d) { d.env.type = EnvType::Orbit, d.env.mu = 0; }},
       {"environment.gravity", [](SystemDesc& d) { d.env.gravity = GravityModel::Uniform; }},
       {"platform", [](SystemDesc& d) { d.platform.reset(); }},
-      {"units[0].payload.mass", [](SystemDesc& d) { d.units[0].payload = Payload{-1, 0}; }},
+      {"units[0].payload.mass",
+       [](SystemDesc& d) {
+         d.units[0].payload = Payload{-1, 0};
+       }},
       {"units[1].modes_w", [](SystemDesc& d) { d.units[1].modes_w = 1; }},
       {"units[0].torsion_modes", [](SystemDesc& d) { d.units[0].torsion_modes = 1; }},
       {"units[1].deflection", [](SystemDesc& d) { d.units[1].deflection = {0.1}; }},
@@ -109,14 +118,18 @@ TEST(SpatialModelTest, RefusesWhatItCannotRepresentNamingTheKey) {
 TEST(SpatialModelTest, CoordinatesAreCheckedAndCarriedAsThePlanarModelDoes) {
   const std::vector<std::pair<std::string, std::function<void(SystemDesc&)>>> cases = {
       {"units[0].alpha.rate", [](SystemDesc& d) { d.units[0].alpha.rate = 0.1; }},   // locked: at rest
-      {"units[1].alpha.ramps[0]", [](SystemDesc& d) {
+      {"units[1].alpha.ramps[0]",
+       [](SystemDesc& d) {
          d.units[1].alpha.mode = CoordMode::Ramps;
          d.units[1].alpha.hi = 1;
          d.units[1].alpha.ramps = {Ramp{0, 2, 5}};   // reaches 5 rad, above the limit 1
        }},
       {"units[0].length.initial", [](SystemDesc& d) { d.units[0].length.initial = 20; }},   // beyond L_s + L_d
       {"base.s.initial", [](SystemDesc& d) { d.base.s.initial = 30; }},   // beyond L_p / 2
-      {"platform.roll.ramps", [](SystemDesc& d) { d.platform->roll.ramps = {Ramp{0, 0.1, 1}}; }},   // not mode: ramps
+      {"platform.roll.ramps",
+       [](SystemDesc& d) {
+         d.platform->roll.ramps = {Ramp{0, 0.1, 1}};
+       }},   // not mode: ramps
   };
   for (const auto& [key, change] : cases) {
     SystemDesc d = free_scene();
@@ -150,8 +163,14 @@ TEST(SpatialModelTest, PlanarModelRefusesTheSpatialAdditions) {
   const std::vector<std::pair<std::string, std::function<void(SystemDesc&)>>> cases = {
       {"model", [](SystemDesc& d) { d.model = ModelKind::Spatial; }},
       {"environment.type", [](SystemDesc& d) { d.env.type = EnvType::Free; }},
-      {"units[0].joint.axis", [](SystemDesc& d) { d.units[0].joint.axis = {0, 1, 0}; }},
-      {"units[0].joint.axis", [](SystemDesc& d) { d.units[0].joint.axis = {0, 0, -1}; }},
+      {"units[0].joint.axis",
+       [](SystemDesc& d) {
+         d.units[0].joint.axis = {0, 1, 0};
+       }},
+      {"units[0].joint.axis",
+       [](SystemDesc& d) {
+         d.units[0].joint.axis = {0, 0, -1};
+       }},
       {"units[0].modes_w", [](SystemDesc& d) { d.units[0].modes_w = 1; }},
       {"units[0].torsion_modes", [](SystemDesc& d) { d.units[0].torsion_modes = 1; }},
       {"units[0].slewing", [](SystemDesc& d) { d.units[0].slewing_w.EI_w = 1e6; }},
@@ -197,8 +216,8 @@ TEST(SpatialModelTest, PlanarModelRefusesTheSpatialAdditions) {
   }
 }
 
-}  // namespace
-}  // namespace flexsim::spatial
+}   // namespace
+}   // namespace flexsim::spatial
 
 namespace flexsim::spatial {
 namespace {
@@ -231,5 +250,5 @@ TEST(SpatialModelTest, ACoordinateWithoutInertiaIsRefusedByName) {
   EXPECT_TRUE(std::isfinite(qdd[1]));
 }
 
-}  // namespace
-}  // namespace flexsim::spatial
+}   // namespace
+}   // namespace flexsim::spatial

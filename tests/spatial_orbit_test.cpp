@@ -35,10 +35,14 @@ CoordSpec random_mode(std::mt19937& rng) {
 
 std::array<double, 3> random_axis(std::mt19937& rng) {
   switch (pick(rng, 0, 3)) {
-    case 0: return {0, 0, 1};
-    case 1: return {0, 1, 0};
-    case 2: return {1, 0, 0};
-    default: return {uni(rng, -1, 1), uni(rng, -1, 1), uni(rng, -1, 1) + 1.5};
+    case 0:
+      return {0, 0, 1};
+    case 1:
+      return {0, 1, 0};
+    case 2:
+      return {1, 0, 0};
+    default:
+      return {uni(rng, -1, 1), uni(rng, -1, 1), uni(rng, -1, 1) + 1.5};
   }
 }
 
@@ -223,8 +227,10 @@ TEST(SpatialOrbitTest, RecursionMatchesDenseReference) {
       ++solved;
     }
   }
-  std::printf("%d orbit chains (kappa up to %.1e): worst q'' %.2f, Lambda %.2f sqrt(kappa) eps; %d over 30 with "
-              "their field-free twin as far over\n", solved, worst_kappa, worst_qdd, worst_lambda, over_bound);
+  std::printf(
+      "%d orbit chains (kappa up to %.1e): worst q'' %.2f, Lambda %.2f sqrt(kappa) eps; %d over 30 with "
+      "their field-free twin as far over\n",
+      solved, worst_kappa, worst_qdd, worst_lambda, over_bound);
 }
 
 // Planar reduction (SPATIAL.md S7): a planar orbit scene (every axis z, nothing out of the plane,
@@ -259,7 +265,8 @@ void expect_planar_reduction(const SystemDesc& d, std::mt19937& rng, bool quiet)
   }
   const VecX qdd = recursion(sm, s);
   auto index = [&](const std::string& name) {
-    for (int i = 0; i < sm.n; ++i) if (sm.coords[i].name == name) return i;
+    for (int i = 0; i < sm.n; ++i)
+      if (sm.coords[i].name == name) return i;
     return -1;
   };
   const int n = pm.n;
@@ -423,7 +430,8 @@ TEST(SpatialOrbitTest, GradientExpansionAgainstExactPotentialWithinItsRemainder)
     const Eigen::MatrixXd M = dense_M(mg, s);
     const int nf = static_cast<int>(mg.integrated.size());
     Eigen::MatrixXd Mff(nf, nf);
-    for (int r = 0; r < nf; ++r) for (int k = 0; k < nf; ++k) Mff(r, k) = M(mg.integrated[r], mg.integrated[k]);
+    for (int r = 0; r < nf; ++r)
+      for (int k = 0; k < nf; ++k) Mff(r, k) = M(mg.integrated[r], mg.integrated[k]);
     const Eigen::MatrixXd Minv = Mff.inverse();
     const VecX w = M.diagonal().cwiseSqrt();
     const Eigen::MatrixXd Ms = w.cwiseInverse().asDiagonal() * M * w.cwiseInverse().asDiagonal();
@@ -438,7 +446,8 @@ TEST(SpatialOrbitTest, GradientExpansionAgainstExactPotentialWithinItsRemainder)
       const double tol = bound + 2 * 30 * unit * floor / w[i];
       EXPECT_LE(std::fabs(dq[i]), tol) << "trial " << trial << " " << mg.coords[i].name;
       worst = std::max(worst, std::fabs(dq[i]) / tol);
-      if (mg.coords[i].name.rfind("alpha_", 0) == 0 && std::fabs(qg[i]) > 0) smallest = std::min(smallest, bound / std::fabs(qg[i]));
+      if (mg.coords[i].name.rfind("alpha_", 0) == 0 && std::fabs(qg[i]) > 0)
+        smallest = std::min(smallest, bound / std::fabs(qg[i]));
     }
     for (int r : mg.specified) EXPECT_EQ(dq[r], 0);
   }
@@ -464,7 +473,8 @@ TEST(SpatialOrbitTest, FieldForcesAreThePotentialsGradient) {
       for (std::size_t k = 0; k < m.desc.units.size(); ++k) {
         if (m.beta(k) >= 0) springs += 0.5L * m.desc.units[k].joint.stiffness * s.q[m.beta(k)] * s.q[m.beta(k)];
       }
-      EXPECT_NEAR(potential_energy(m, s.q.data()), static_cast<double>(V + springs), 4e-16 * std::fabs(static_cast<double>(V)));
+      EXPECT_NEAR(potential_energy(m, s.q.data()), static_cast<double>(V + springs),
+                  4e-16 * std::fabs(static_cast<double>(V)));
       const long double Qmax = Q.cwiseAbs().maxCoeff();
       for (int j = 0; j < m.n; ++j) {
         const double h = j == 0 || j == 2 ? 1 : 1e-4;
@@ -476,7 +486,8 @@ TEST(SpatialOrbitTest, FieldForcesAreThePotentialsGradient) {
         reference::earth_field(m, b.data(), Vb, unused);
         const long double fd = -(Va - Vb) / (2 * h);
         const long double tol = 1e-7L * Qmax + 4 * std::numeric_limits<long double>::epsilon() * std::fabs(V) / h;
-        EXPECT_LE(std::fabs(fd - Q[j]), tol) << "field " << static_cast<int>(field) << " trial " << trial << " " << m.coords[j].name;
+        EXPECT_LE(std::fabs(fd - Q[j]), tol)
+            << "field " << static_cast<int>(field) << " trial " << trial << " " << m.coords[j].name;
       }
     }
   }
@@ -513,5 +524,5 @@ TEST(SpatialOrbitTest, CoordinatesAndRefusals) {
   }
 }
 
-}  // namespace
-}  // namespace flexsim::spatial
+}   // namespace
+}   // namespace flexsim::spatial

@@ -65,9 +65,9 @@ SystemDesc free_arm() {
 }
 
 struct Balance {
-  double H_rel = 0;      // max |H - H0| / |H0|
+  double H_rel = 0;   // max |H - H0| / |H0|
   double residual = 0;   // max |E - E0 - W| / E_ref, E_ref = max(|E0|, |W|, |E - E0|)
-  double W = 0;          // the drives' work at the end (J)
+  double W = 0;   // the drives' work at the end (J)
   IntegratorStats stats;
 };
 
@@ -91,8 +91,7 @@ Balance run_free_arm(double rtol) {
       E0 = E;
       first = false;
     }
-    b.H_rel = std::max(b.H_rel, std::hypot(H[0] - H0[0], H[1] - H0[1], H[2] - H0[2]) /
-                                    std::hypot(H0[0], H0[1], H0[2]));
+    b.H_rel = std::max(b.H_rel, std::hypot(H[0] - H0[0], H[1] - H0[1], H[2] - H0[2]) / std::hypot(H0[0], H0[1], H0[2]));
     E_ref = std::max({E_ref, std::fabs(E0), std::fabs(W), std::fabs(E - E0)});
     max_dev = std::max(max_dev, std::fabs(E - E0 - W));
     b.W = W;
@@ -113,9 +112,10 @@ TEST(SpatialPlant, FreeArmKeepsItsAngularMomentumAndBalancesItsEnergy) {
   EXPECT_GT(std::fabs(r.W), 1.0) << "the drives do work";   // the check is not of a system at rest
   const Balance coarse = run_free_arm(1e-9);
   EXPECT_GE(coarse.residual, 20 * r.residual) << "the residual does not fall with rtol";
-  std::printf("free 3-unit arm, 100 s, adams rtol 1e-12: max |dH|/|H0| = %.3g, max |E - E0 - W| / E_ref = %.3g "
-              "(%.3g at rtol 1e-9), W = %.6g J, %ld steps\n",
-              r.H_rel, r.residual, coarse.residual, r.W, r.stats.steps);
+  std::printf(
+      "free 3-unit arm, 100 s, adams rtol 1e-12: max |dH|/|H0| = %.3g, max |E - E0 - W| / E_ref = %.3g "
+      "(%.3g at rtol 1e-9), W = %.6g J, %ld steps\n",
+      r.H_rel, r.residual, coarse.residual, r.W, r.stats.steps);
 }
 
 /// A ground chain of the stress kinds with rigid units: a flexible joint with a rotor under a
@@ -175,9 +175,10 @@ TEST(SpatialPlant, GroundChainAsSpatialRunsAsThePlanarModel) {
   Plant pp(pm), sp(sm);
   OutputRows prow(pm), srow(sm);
   const std::vector<std::string> columns = {
-      "t", "alpha_deg_1", "beta_deg_1", "length_1", "alpha_deg_2", "length_2", "alpha_deg_3", "length_3", "x_e", "y_e",
-      "z_e", "energy", "energy_var_pct", "energy_residual", "joint_x_1", "joint_y_1", "joint_z_1", "joint_x_2",
-      "joint_y_2", "joint_z_2", "joint_x_3", "joint_y_3", "joint_z_3", "H_x", "H_y", "H_z"};
+      "t",         "alpha_deg_1", "beta_deg_1", "length_1",  "alpha_deg_2", "length_2",       "alpha_deg_3",
+      "length_3",  "x_e",         "y_e",        "z_e",       "energy",      "energy_var_pct", "energy_residual",
+      "joint_x_1", "joint_y_1",   "joint_z_1",  "joint_x_2", "joint_y_2",   "joint_z_2",      "joint_x_3",
+      "joint_y_3", "joint_z_3",   "H_x",        "H_y",       "H_z"};
   EXPECT_EQ(srow.columns(), columns);
   const Series planar = run_ground(pp, prow);
   double elements = 0;   // the largest |z|, |z'| of a mass element
@@ -269,5 +270,5 @@ TEST(SpatialPlant, ASimulationOfTheSpatialModelIsRefusedByItsKey) {
   }
 }
 
-}  // namespace
-}  // namespace flexsim
+}   // namespace
+}   // namespace flexsim

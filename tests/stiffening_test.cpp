@@ -84,26 +84,31 @@ TEST(RateRamps, CheckProfileKeepsTheRampRulesInOnePlace) {
     }
     return std::string();
   };
-  EXPECT_NE(message([] { check_profile(0, {}, "x.initial", "x.ramps", -INFINITY, INFINITY, {{-1, 2, 1}}, "x.rate_ramps"); })
-                .find("x.rate_ramps[0]"),
+  EXPECT_NE(message([] {
+              check_profile(0, {}, "x.initial", "x.ramps", -INFINITY, INFINITY, {{-1, 2, 1}}, "x.rate_ramps");
+            }).find("x.rate_ramps[0]"),
             std::string::npos);
-  EXPECT_NE(message([] { check_profile(0, {}, "x.initial", "x.ramps", -INFINITY, INFINITY, {{0, 2, 1}, {1, 2, 1}},
-                                       "x.rate_ramps"); })
-                .find("overlaps"),
+  EXPECT_NE(message([] {
+              check_profile(0, {}, "x.initial", "x.ramps", -INFINITY, INFINITY, {{0, 2, 1}, {1, 2, 1}}, "x.rate_ramps");
+            }).find("overlaps"),
             std::string::npos);
-  EXPECT_NE(message([] { check_profile(0, {{0, 1, 1}}, "x.initial", "x.ramps", -INFINITY, INFINITY, {{2, 2, 1}},
-                                       "x.rate_ramps"); })
-                .find("not both"),
+  EXPECT_NE(message([] {
+              check_profile(0, {{0, 1, 1}}, "x.initial", "x.ramps", -INFINITY, INFINITY, {{2, 2, 1}}, "x.rate_ramps");
+            }).find("not both"),
             std::string::npos);
   // a bounded coordinate: it must come to rest, and inside its range (here [0, 10])
-  EXPECT_NE(message([] { check_profile(5, {}, "l.initial", "l.ramps", 0, 10, {{0, 2, 1}}, "l.rate_ramps"); })
-                .find("come to rest"),
+  EXPECT_NE(message([] {
+              check_profile(5, {}, "l.initial", "l.ramps", 0, 10, {{0, 2, 1}}, "l.rate_ramps");
+            }).find("come to rest"),
             std::string::npos);
   // 1 m/s over 2 s and back over 2 s: q rises by 1 + 1 = 2 m, from 9 m past 10
-  EXPECT_NE(message([] { check_profile(9, {}, "l.initial", "l.ramps", 0, 10, {{0, 2, 1}, {2, 2, -1}}, "l.rate_ramps"); })
-                .find("l.rate_ramps[1]"),
+  EXPECT_NE(message([] {
+              check_profile(9, {}, "l.initial", "l.ramps", 0, 10, {{0, 2, 1}, {2, 2, -1}}, "l.rate_ramps");
+            }).find("l.rate_ramps[1]"),
             std::string::npos);
-  EXPECT_EQ(message([] { check_profile(5, {}, "l.initial", "l.ramps", 0, 10, {{0, 2, 1}, {2, 2, -1}}, "l.rate_ramps"); }),
+  EXPECT_EQ(message([] {
+              check_profile(5, {}, "l.initial", "l.ramps", 0, 10, {{0, 2, 1}, {2, 2, -1}}, "l.rate_ramps");
+            }),
             "");
   // a reversal inside a phase: +1 m/s, then -2 m/s of change (the rate crosses zero halfway, where
   // q peaks at 1 + 1/2 + 2/pi^2 = 1.70 m above its start), then +1 back to rest.  The phases' ends
@@ -172,9 +177,10 @@ TEST(SpinUpBeam, StiffenedTipDipsToTheReferenceAndReturns) {
   // stiffened member, needs only the constant modal block definite: docs/accuracy.md.)
   const SpinRun r = spin_up(4, true, 30);
   ASSERT_FALSE(r.diverged);
-  std::printf("spin-up beam, 4 modes, stiffened: tip minimum %.5f m at t = %.2f s, max |tip| after 20 s %.4f m, "
-              "max |E - E0 - W| = %.3g J of %.3g J\n",
-              r.tip_min, r.t_min, r.tip_after, r.max_residual, r.E_scale);
+  std::printf(
+      "spin-up beam, 4 modes, stiffened: tip minimum %.5f m at t = %.2f s, max |tip| after 20 s %.4f m, "
+      "max |E - E0 - W| = %.3g J of %.3g J\n",
+      r.tip_min, r.t_min, r.tip_after, r.max_residual, r.E_scale);
   EXPECT_NEAR(r.tip_min, -0.574, 0.03 * 0.574);
   EXPECT_GT(r.t_min, 5);
   EXPECT_LT(r.t_min, 15);   // during the spin-up
@@ -209,9 +215,10 @@ TEST(SpinUpBeam, DivergesWithoutStiffening) {
   // The paper's small-slope model: the spin softens the beam by Omega^2 and nothing stiffens it;
   // past the first bending frequency (3.8 rad/s, reached at t = 10.7 s) the tip runs away.
   const SpinRun r = spin_up(1, false, 30);
-  std::printf("spin-up beam, 1 mode, unstiffened: max |tip| %.3g m%s\n", r.tip_max_abs, r.diverged ? " (stopped at 100 m)" : "");
+  std::printf("spin-up beam, 1 mode, unstiffened: max |tip| %.3g m%s\n", r.tip_max_abs,
+              r.diverged ? " (stopped at 100 m)" : "");
   EXPECT_GT(r.tip_max_abs, 100 * 0.574);
 }
 
-}  // namespace
-}  // namespace flexsim
+}   // namespace
+}   // namespace flexsim

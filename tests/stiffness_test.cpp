@@ -161,8 +161,8 @@ TEST(JacobianSpectrum, DampedCantileverClosedForm) {
       // ratio 1 at any output step; the motion's turn between rows decides Adams or BDF
       const MethodChoice c100 = choose_method(p.plant, 100), c1000 = choose_method(p.plant, 1000);
       EXPECT_NEAR(c1000.ratio, 1, 1e-9);
-      EXPECT_EQ(c100.method, Method::Adams) << c100.reason;           // 898 rad a row
-      EXPECT_EQ(c1000.method, Method::BdfDense) << c1000.reason;      // 8977 rad a row
+      EXPECT_EQ(c100.method, Method::Adams) << c100.reason;   // 898 rad a row
+      EXPECT_EQ(c1000.method, Method::BdfDense) << c1000.reason;   // 8977 rad a row
       EXPECT_NE(c1000.reason.find("non-stiff"), std::string::npos) << c1000.reason;
     }
     if (zeta == 1000) {
@@ -262,4 +262,4 @@ TEST(ChooseMethod, ARunWithAutoRecordsTheChoice) {
   EXPECT_NE(named.run_json(RunSource{}).find("\"integrator_auto\": null"), std::string::npos);
 }
 
-}  // namespace
+}   // namespace

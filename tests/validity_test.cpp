@@ -30,20 +30,23 @@ using Json = nlohmann::ordered_json;
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kLambda1 = 1.8751040687119611;   // cos λ cosh λ = -1
 
-Scene scene_file(const std::string& file) { return load_scene((fs::path(FLEXSIM_SOURCE_DIR) / "scenes" / file).string()); }
+Scene scene_file(const std::string& file) {
+  return load_scene((fs::path(FLEXSIM_SOURCE_DIR) / "scenes" / file).string());
+}
 
 /// A ground scene of one telescopic 200 + 200 kg, 7.5 + 7.5 m unit (EI 5.5e5), rigid joint, alpha
 /// locked or slewed by `alpha`, at length l, with `extra` appended to the unit's map.
-Scene ground_unit(double l, const std::string& alpha, const std::string& extra = "", double t_end = 1,
-                  double dt = 0.01, int modes = 1) {
-  const std::string text = "name: unit\nenvironment: {type: ground, gravity: none}\nunits:\n"
-                           "  - joint: {mass: 20, rotor_inertia: 10, stiffness: rigid}\n"
-                           "    slewing: {mass: 200, length: 7.5, EI: 5.5e5}\n"
-                           "    deployable: {mass: 200, length: 7.5, EI: 5.5e5}\n"
-                           "    modes: " + std::to_string(modes) + "\n    alpha: " + alpha +
-                           "\n    length: {initial: " + std::to_string(l) + ", mode: locked}\n" + extra +
-                           "simulation: {t_end: " + std::to_string(t_end) + ", output_dt: " + std::to_string(dt) +
-                           ", integrator: bdf, rtol: 1e-10}\n";
+Scene ground_unit(double l, const std::string& alpha, const std::string& extra = "", double t_end = 1, double dt = 0.01,
+                  int modes = 1) {
+  const std::string text =
+      "name: unit\nenvironment: {type: ground, gravity: none}\nunits:\n"
+      "  - joint: {mass: 20, rotor_inertia: 10, stiffness: rigid}\n"
+      "    slewing: {mass: 200, length: 7.5, EI: 5.5e5}\n"
+      "    deployable: {mass: 200, length: 7.5, EI: 5.5e5}\n"
+      "    modes: " +
+      std::to_string(modes) + "\n    alpha: " + alpha + "\n    length: {initial: " + std::to_string(l) +
+      ", mode: locked}\n" + extra + "simulation: {t_end: " + std::to_string(t_end) +
+      ", output_dt: " + std::to_string(dt) + ", integrator: bdf, rtol: 1e-10}\n";
   return parse_scene(text);
 }
 
@@ -89,8 +92,8 @@ TEST(FirstBendingFrequency, ClosedFormsOfTheUniformCantileverAndTheFreeFreePlatf
 TEST(FirstBendingFrequency, EqualsTheLowestModeOfTheLinearizedClampedUnit) {
   for (int modes : {1, 3}) {
     for (double l : {7.5, 10.0, 13.0}) {
-      const Scene s = ground_unit(l, "{initial_deg: 0, mode: locked}", "    payload: {mass: 400, inertia: 50}\n", 1,
-                                  0.01, modes);
+      const Scene s =
+          ground_unit(l, "{initial_deg: 0, mode: locked}", "    payload: {mass: 400, inertia: 50}\n", 1, 0.01, modes);
       const Model m = Model::build(s.system);
       Plant p(m);
       const double w = natural_frequencies(p).front();
@@ -106,7 +109,9 @@ TEST(FirstBendingFrequency, EqualsTheLowestModeOfTheLinearizedClampedUnit) {
 // N = int_x^1 xi dxi = (1 - x^2)/2 (1.193), and the tip's foreshortening 1/2 int phi'^2 (0.58).
 TEST(ValidityBounds, TheStatedReasonsHold) {
   const double L = kLambda1, sg = (std::cosh(L) + std::cos(L)) / (std::sinh(L) + std::sin(L));
-  const auto phi = [&](double x) { return std::cosh(L * x) - std::cos(L * x) - sg * (std::sinh(L * x) - std::sin(L * x)); };
+  const auto phi = [&](double x) {
+    return std::cosh(L * x) - std::cos(L * x) - sg * (std::sinh(L * x) - std::sin(L * x));
+  };
   const auto dphi = [&](double x) {
     return L * (std::sinh(L * x) + std::sin(L * x) - sg * (std::cosh(L * x) - std::cos(L * x)));
   };
@@ -127,12 +132,12 @@ TEST(ValidityBounds, TheStatedReasonsHold) {
       }
     }
   }
-  EXPECT_NEAR(m, 0.25, 1e-13);            // the modal mass of the tip-normalized mode: a check of the rule
-  EXPECT_NEAR(g / m, 1.1933, 1e-4);       // kappa: 0.3^2 kappa = 10.7 % of omega_1^2 at the spin bound
-  EXPECT_NEAR(c, 0.5810, 1e-4);           // c = 0.581 e^2 / l
+  EXPECT_NEAR(m, 0.25, 1e-13);   // the modal mass of the tip-normalized mode: a check of the rule
+  EXPECT_NEAR(g / m, 1.1933, 1e-4);   // kappa: 0.3^2 kappa = 10.7 % of omega_1^2 at the spin bound
+  EXPECT_NEAR(c, 0.5810, 1e-4);   // c = 0.581 e^2 / l
   const double slope_ratio = dphi(1) / n1;   // v'(l) = 1.3765 e / l
   EXPECT_NEAR(c * 0.1 / slope_ratio, 0.042, 5e-4);   // at |v'| = 0.1: c / e = 4.2 %
-  EXPECT_NEAR(c * 0.1, 0.058, 5e-4);                  // at e = 0.1 l: 5.8 %
+  EXPECT_NEAR(c * 0.1, 0.058, 5e-4);   // at e = 0.1 l: 5.8 %
   EXPECT_NEAR(std::pow(1 + 0.01, 1.5) - 1, 0.015, 1e-4);
 }
 
@@ -215,7 +220,7 @@ TEST(SlopeAndDeflectionChecks, TheirValuesAgainstTheClampedFreeModeAndTheirBound
     const Warning* ws_slope = find(ws, "slope");
     const Warning* ws_defl = find(ws, "deflection");
     EXPECT_EQ(ws_slope != nullptr, slope > 0.1) << delta;   // 0.092, 0.128, 0.147
-    EXPECT_EQ(ws_defl != nullptr, defl > 0.1) << delta;     // 0.067, 0.093, 0.107
+    EXPECT_EQ(ws_defl != nullptr, defl > 0.1) << delta;   // 0.067, 0.093, 0.107
     if (ws_slope) {
       EXPECT_EQ(ws_slope->first_t, 0);
       EXPECT_NEAR(ws_slope->worst / slope, 1, 1e-9);
@@ -321,10 +326,13 @@ TEST(SaturationCheck, DurationAndShareFromTheRowsOfTheClippedInput) {
 // in no field turns at its initial rate: alpha = 10 deg/s t passes 44 deg at t = 4.4 s.
 TEST(LimitsCheck, AFreeAngleBeyondItsLimitsWarnsFromTheFirstRowPastThem) {
   const auto scene = [](int hi) {
-    return parse_scene("environment: {type: ground, gravity: none}\nunits:\n"
-                       "  - slewing: {mass: 200, length: 7.5, EI: 5.5e5}\n"
-                       "    alpha: {mode: free, rate_deg: 10, limits_deg: [-90, " + std::to_string(hi) + "]}\n"
-                       "simulation: {t_end: 6, output_dt: 0.25, integrator: bdf, rtol: 1e-10}\n");
+    return parse_scene(
+        "environment: {type: ground, gravity: none}\nunits:\n"
+        "  - slewing: {mass: 200, length: 7.5, EI: 5.5e5}\n"
+        "    alpha: {mode: free, rate_deg: 10, limits_deg: [-90, " +
+        std::to_string(hi) +
+        "]}\n"
+        "simulation: {t_end: 6, output_dt: 0.25, integrator: bdf, rtol: 1e-10}\n");
   };
   const std::vector<Warning> ws = run_warnings(scene(44));
   const Warning* w = find(ws, "limits");
@@ -343,13 +351,17 @@ TEST(LimitsCheck, AFreeAngleBeyondItsLimitsWarnsFromTheFirstRowPastThem) {
 // tau - sin(2 pi tau) / (2 pi) is 0.9; by 89 deg it stops 7.5 sin(1 deg) = 0.131 m short.
 TEST(ContactCheck, ASlewThroughThePlatformWarnsAndANarrowMissDoesNot) {
   const auto scene = [](double delta) {
-    return parse_scene("platform: {mass: 120000, length: 120, EI: 5.5e8, modes: 0}\nunits:\n"
-                       "  - slewing: {mass: 200, length: 7.5, EI: 5.5e5}\n"
-                       "    alpha: {initial_deg: 90, mode: ramps, ramps: [[0, 10, " + std::to_string(delta) + "]]}\n"
-                       "simulation: {t_end: 12, output_dt: 0.1, integrator: bdf, rtol: 1e-10}\n");
+    return parse_scene(
+        "platform: {mass: 120000, length: 120, EI: 5.5e8, modes: 0}\nunits:\n"
+        "  - slewing: {mass: 200, length: 7.5, EI: 5.5e5}\n"
+        "    alpha: {initial_deg: 90, mode: ramps, ramps: [[0, 10, " +
+        std::to_string(delta) +
+        "]]}\n"
+        "simulation: {t_end: 12, output_dt: 0.1, integrator: bdf, rtol: 1e-10}\n");
   };
   // through by more than the touch, 1e-3 of the platform's 120 m: alpha = 180 deg + asin(0.12 / 7.5)
-  const double touch = ContactWatch::kTouch * 120, through = (kPi + std::asin(touch / 7.5) - kPi / 2) / (100 * kPi / 180);
+  const double touch = ContactWatch::kTouch * 120,
+               through = (kPi + std::asin(touch / 7.5) - kPi / 2) / (100 * kPi / 180);
   double lo = 0, hi = 1;   // tau of the crossing, by bisection
   for (int i = 0; i < 100; ++i) {
     const double tau = 0.5 * (lo + hi);
@@ -386,13 +398,17 @@ TEST(ContactCheck, ASlewThroughThePlatformWarnsAndANarrowMissDoesNot) {
 // of their crossing segments must move to uncross them: near the crossing, the tip's.)
 TEST(ContactCheck, ALinkFoldedBackThroughThePlatformWarnsAndANarrowMissDoesNot) {
   const auto scene = [](double delta) {
-    return parse_scene("platform: {mass: 120000, length: 120, EI: 5.5e8, modes: 0}\nunits:\n"
-                       "  - slewing: {mass: 200, length: 7.5, EI: 5.5e5}\n    alpha: {initial_deg: 90}\n"
-                       "  - slewing: {mass: 100, length: 10, EI: 5.5e5}\n"
-                       "    alpha: {mode: ramps, ramps: [[0, 10, " + std::to_string(delta) + "]]}\n"
-                       "simulation: {t_end: 11, output_dt: 0.1, integrator: bdf, rtol: 1e-10}\n");
+    return parse_scene(
+        "platform: {mass: 120000, length: 120, EI: 5.5e8, modes: 0}\nunits:\n"
+        "  - slewing: {mass: 200, length: 7.5, EI: 5.5e5}\n    alpha: {initial_deg: 90}\n"
+        "  - slewing: {mass: 100, length: 10, EI: 5.5e5}\n"
+        "    alpha: {mode: ramps, ramps: [[0, 10, " +
+        std::to_string(delta) +
+        "]]}\n"
+        "simulation: {t_end: 11, output_dt: 0.1, integrator: bdf, rtol: 1e-10}\n");
   };
-  const double crossing = std::acos(-(7.5 + ContactWatch::kTouch * 120) / 10);   // alpha_2 (rad): the tip 0.12 m through
+  const double crossing =
+      std::acos(-(7.5 + ContactWatch::kTouch * 120) / 10);   // alpha_2 (rad): the tip 0.12 m through
   double lo = 0, hi = 1;
   for (int i = 0; i < 100; ++i) {
     const double tau = 0.5 * (lo + hi);
@@ -445,7 +461,8 @@ double relative_difference(const Simulation& a, const Simulation& ref) {
   const std::vector<std::string>& cols = a.columns();
   double worst = 0;
   for (std::size_t c = 0; c < cols.size(); ++c) {
-    if (cols[c] == "t" || cols[c] == "orbits" || cols[c] == "r" || cols[c] == "theta" || cols[c].rfind("energy", 0) == 0) {
+    if (cols[c] == "t" || cols[c] == "orbits" || cols[c] == "r" || cols[c] == "theta" ||
+        cols[c].rfind("energy", 0) == 0) {
       continue;
     }
     double diff = 0, amp = 0;
@@ -495,7 +512,7 @@ TEST(ErrorEstimate, IsWithinAFactorTwoOfTheTrueError) {
   }
 }
 
-}  // namespace
+}   // namespace
 
 namespace {
 
@@ -517,12 +534,13 @@ TEST(ErrorEstimate, AWarningAboveOnePerCent) {
       EXPECT_EQ(w->subject, "tip_defl_1");
       EXPECT_EQ(w->worst, e.largest());
       const Json warnings = Json::parse(run.run_json({"case1", ""}))["warnings"];
-      EXPECT_TRUE(std::any_of(warnings.begin(), warnings.end(), [](const Json& j) { return j["kind"] == "error_estimate"; }));
+      EXPECT_TRUE(
+          std::any_of(warnings.begin(), warnings.end(), [](const Json& j) { return j["kind"] == "error_estimate"; }));
     }
   }
 }
 
-}  // namespace
+}   // namespace
 
 namespace {
 
@@ -635,7 +653,8 @@ TEST(ExpAdamsLocalError, AnUnstableRunIsStoppedWithTheReason) {
   EXPECT_NE(run.failure().find("local error estimate"), std::string::npos) << run.failure();
   EXPECT_NE(run.failure().find("over max_local_error 0.01"), std::string::npos) << run.failure();
   EXPECT_NE(run.failure().find("largest weighted local error in " + run.plant().state_name(st.local_error_in)),
-            std::string::npos) << run.failure();
+            std::string::npos)
+      << run.failure();
   const std::string json = run.run_json({"case2", ""});
   EXPECT_NE(json.find("\"status\": \"failed\""), std::string::npos);
   EXPECT_EQ(Json::parse(json)["local_error_estimate"]["largest"], st.local_error);
@@ -683,4 +702,4 @@ TEST(ExpAdamsLocalError, IsRecordedInRunJsonAndTheStateAndContinues) {
   EXPECT_NE(c.run_json({"case1", ""}).find("\"local_error_estimate\": null"), std::string::npos);
 }
 
-}  // namespace
+}   // namespace

@@ -26,11 +26,11 @@ double point_segment(P p, P a, P b) { return std::sqrt(point_segment2(p, a, b));
 /// The clearance of segments ab and cd: their distance, or, when they cross, minus the least
 /// distance from an end of one to the other.
 double segment_clearance(P a, P b, P c, P d) {
-  const double e2 = std::min({point_segment2(a, c, d), point_segment2(b, c, d), point_segment2(c, a, b),
-                              point_segment2(d, a, b)});
+  const double e2 =
+      std::min({point_segment2(a, c, d), point_segment2(b, c, d), point_segment2(c, a, b), point_segment2(d, a, b)});
   const double d1 = cross(b - a, c - a), d2 = cross(b - a, d - a), d3 = cross(d - c, a - c), d4 = cross(d - c, b - c);
-  const bool cross_each_other = ((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0)) && d1 != 0 && d2 != 0 && d3 != 0 &&
-                                d4 != 0;
+  const bool cross_each_other =
+      ((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0)) && d1 != 0 && d2 != 0 && d3 != 0 && d4 != 0;
   return cross_each_other ? -std::sqrt(e2) : std::sqrt(e2);
 }
 
@@ -59,7 +59,7 @@ bool any_apart(const std::vector<Member>& bs) {
   return false;
 }
 
-}  // namespace
+}   // namespace
 
 ContactWatch::ContactWatch(const Model& m) : m_(m), members_(beams(m, 2)) {
   apart_ = any_apart(members_);
@@ -136,4 +136,4 @@ void ContactWatch::clearances(const Workspace& ws, std::vector<double>* value, s
   }
 }
 
-}  // namespace flexsim
+}   // namespace flexsim

@@ -86,7 +86,7 @@ void input_matrix(Plant& plant, LinearModel* lm) {
   }
 }
 
-}  // namespace
+}   // namespace
 
 LinearModel linearize(Plant& plant, double t, const std::vector<double>& y, bool hold_orbit) {
   LinearModel lm;
@@ -136,7 +136,7 @@ LinearModel linearize(Plant& plant, double t, const std::vector<double>& y, bool
   return lm;
 }
 
-}  // namespace flexsim
+}   // namespace flexsim
 
 namespace flexsim {
 
@@ -159,7 +159,7 @@ std::string matrix_csv(const Eigen::MatrixXd& M) {
 
 std::vector<double> values(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
 
-}  // namespace
+}   // namespace
 
 void write_linear_model(const LinearModel& lm, const std::string& dir) {
   std::filesystem::create_directories(dir);
@@ -168,10 +168,9 @@ void write_linear_model(const LinearModel& lm, const std::string& dir) {
   write_file_atomic((d / "B.csv").string(), matrix_csv(lm.B));
   write_file_atomic((d / "C.csv").string(), matrix_csv(lm.C));
   write_file_atomic((d / "D.csv").string(), matrix_csv(lm.D));
-  const Json names = {{"t", lm.t},           {"states", lm.states}, {"inputs", lm.inputs},
-                      {"outputs", lm.outputs}, {"x0", values(lm.x0)}, {"f0", values(lm.f0)},
-                      {"z0", values(lm.z0)}};
+  const Json names = {{"t", lm.t},           {"states", lm.states}, {"inputs", lm.inputs}, {"outputs", lm.outputs},
+                      {"x0", values(lm.x0)}, {"f0", values(lm.f0)}, {"z0", values(lm.z0)}};
   write_file_atomic((d / "names.json").string(), json_text(names));
 }
 
-}  // namespace flexsim
+}   // namespace flexsim

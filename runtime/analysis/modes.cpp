@@ -46,19 +46,35 @@ const char* coordinate_role(const Coordinates& m, const std::string& name) {
   if (i < 0) return "";
   const Coordinate& c = m.coords[i];
   switch (c.kind) {
-    case CoordKind::R: return "orbit radius";
-    case CoordKind::Theta: return "orbit angle";
-    case CoordKind::PlatformPsi: return "libration";
-    case CoordKind::Delta: return c.unit < 0 ? "platform bending" : "link bending";
-    case CoordKind::Eps: return c.unit < 0 ? "platform axial" : "link axial";
-    case CoordKind::Dx: return c.name == "s" ? "base position" : "joint offset";   // d_x of unit 1 on a platform is s
-    case CoordKind::Dy: return "joint offset";
-    case CoordKind::Alpha: return "slew angle";
-    case CoordKind::UnitPsi: return "joint";
-    case CoordKind::Length: return "deployment";
-    case CoordKind::X: case CoordKind::Y: case CoordKind::Z: return "platform position";
-    case CoordKind::Roll: case CoordKind::Yaw: return "libration";
-    case CoordKind::Beta: return "joint";
+    case CoordKind::R:
+      return "orbit radius";
+    case CoordKind::Theta:
+      return "orbit angle";
+    case CoordKind::PlatformPsi:
+      return "libration";
+    case CoordKind::Delta:
+      return c.unit < 0 ? "platform bending" : "link bending";
+    case CoordKind::Eps:
+      return c.unit < 0 ? "platform axial" : "link axial";
+    case CoordKind::Dx:
+      return c.name == "s" ? "base position" : "joint offset";   // d_x of unit 1 on a platform is s
+    case CoordKind::Dy:
+      return "joint offset";
+    case CoordKind::Alpha:
+      return "slew angle";
+    case CoordKind::UnitPsi:
+      return "joint";
+    case CoordKind::Length:
+      return "deployment";
+    case CoordKind::X:
+    case CoordKind::Y:
+    case CoordKind::Z:
+      return "platform position";
+    case CoordKind::Roll:
+    case CoordKind::Yaw:
+      return "libration";
+    case CoordKind::Beta:
+      return "joint";
   }
   return "";
 }
@@ -70,4 +86,4 @@ bool elastic_coordinate(const Coordinates& m, const std::string& name) {
   return k == CoordKind::Delta || k == CoordKind::Eps || k == CoordKind::UnitPsi || k == CoordKind::Beta;
 }
 
-}  // namespace flexsim
+}   // namespace flexsim

@@ -12,11 +12,11 @@ namespace flexsim {
 
 namespace {
 
-constexpr double kSpinFraction = 0.3;      // |psi'| / omega_1 (validity.hpp: why)
-constexpr double kSlopeBound = 0.1;        // rad
+constexpr double kSpinFraction = 0.3;   // |psi'| / omega_1 (validity.hpp: why)
+constexpr double kSlopeBound = 0.1;   // rad
 constexpr double kDeflectionBound = 0.1;   // of the length
-constexpr double kBandwidthFactor = 5;     // omega_f / omega_c
-constexpr int kControlChecks = 20;         // evaluations of the controlled configuration's modes over t_end
+constexpr double kBandwidthFactor = 5;   // omega_f / omega_c
+constexpr int kControlChecks = 20;   // evaluations of the controlled configuration's modes over t_end
 constexpr double kPi = 3.14159265358979323846;
 
 std::string num(double v) {
@@ -35,7 +35,7 @@ std::string member_name(const Model& m, int body) {
   return m.bodies[body].platform ? "platform" : "unit_" + std::to_string(m.bodies[body].unit + 1);
 }
 
-}  // namespace
+}   // namespace
 
 double first_bending_frequency(const Model& m, Workspace& ws, int body) {
   const Body& b = m.bodies[body];
@@ -49,7 +49,8 @@ double first_bending_frequency(const Model& m, Workspace& ws, int body) {
   for (int j = 0; j < b.kernel->r; ++j) z[d0 - 2 + s + j] = 0;   // longitudinal modes
   Eigen::MatrixXd K(s, s), Mdd(s, s);
   b.kernel->dynamics(b.params, w.J.data(), w.dJ.data(), z.data(), w.cs, zd.data(), M.data(), h.data(), dVe.data());
-  if (b.payload) b.payload->dynamics(b.params, z.data(), w.cs, zd.data(), M.data(), h.data());   // its mass, not its V_e
+  if (b.payload)
+    b.payload->dynamics(b.params, z.data(), w.cs, zd.data(), M.data(), h.data());   // its mass, not its V_e
   std::vector<double> dVe0 = dVe;
   for (int i = 0; i < s; ++i) {
     for (int j = 0; j < s; ++j) Mdd(i, j) = M[(d0 + i) + n * (d0 + j)];
@@ -72,8 +73,8 @@ bool member_stiffened(const Model& m, int body) {
 
 std::string Warning::message(double t_span) const {
   std::ostringstream o;
-  o << kind << ": " << quantity << (below ? " < " : " > ") << num(bound) << " from t = " << num(first_t)
-    << " s, worst " << num(worst) << " (" << subject << ") at t = " << num(worst_t) << " s";
+  o << kind << ": " << quantity << (below ? " < " : " > ") << num(bound) << " from t = " << num(first_t) << " s, worst "
+    << num(worst) << " (" << subject << ") at t = " << num(worst_t) << " s";
   if (kind != "error_estimate") {
     if (t_span > 0) o << ", for " << num(duration) << " s (" << num(100 * duration / t_span) << " % of the run)";
     if (subjects.size() > 1) {
@@ -136,9 +137,10 @@ ValidityGuards::ValidityGuards(const Model& m, const Controller* controller, dou
     slope_ = add("slope", "|v'| (rad) at a unit's tip or the platform's ends", kSlopeBound, false,
                  "beyond the small-slope range: at 0.1 rad the curvature is off by 1.5 % and the dropped "
                  "foreshortening is 4 % of the tip deflection");
-    deflection_ = add("deflection", "|tip deflection| / length (platform: end deflection / half length)",
-                      kDeflectionBound, false, "beyond the small-deflection range of the linear kinematics: at 0.1 the dropped foreshortening is "
-                      "6 % of the tip deflection");
+    deflection_ =
+        add("deflection", "|tip deflection| / length (platform: end deflection / half length)", kDeflectionBound, false,
+            "beyond the small-deflection range of the linear kinematics: at 0.1 the dropped foreshortening is "
+            "6 % of the tip deflection");
   }
   if (!contact_watch_.empty()) {
     contact_ = add("contact", "clearance (m) of members not attached to each other (< 0: through)",
@@ -174,7 +176,9 @@ ValidityGuards::ValidityGuards(const Model& m, const Controller* controller, dou
 void ValidityGuards::record(int check, double t, const std::vector<double>& value,
                             const std::vector<std::string>& subject) {
   Warning& w = checks_[check];
-  const auto holds = [&w](double v) { return w.below ? v < w.bound : w.kind == "saturation" ? v >= w.bound : v > w.bound; };
+  const auto holds = [&w](double v) {
+    return w.below ? v < w.bound : w.kind == "saturation" ? v >= w.bound : v > w.bound;
+  };
   const auto worse = [&w](double a, double b) { return w.below ? a < b : a > b; };
   std::size_t k = 0;   // the extreme value of this evaluation
   for (std::size_t i = 1; i < value.size(); ++i) {
@@ -376,7 +380,7 @@ std::vector<std::string> split_list(const std::string& s) {
 }
 std::string word(const std::string& s) { return s.empty() ? "-" : s; }
 std::string unword(const std::string& s) { return s == "-" ? "" : s; }
-}  // namespace
+}   // namespace
 
 std::vector<std::string> ValidityGuards::state_lines() const {
   std::vector<std::string> out;
@@ -390,7 +394,8 @@ std::vector<std::string> ValidityGuards::state_lines() const {
 }
 
 void ValidityGuards::restore(const std::vector<std::string>& lines, long rows) {
-  if (lines.size() != checks_.size()) throw std::invalid_argument("the state's validity checks do not match this scene's");
+  if (lines.size() != checks_.size())
+    throw std::invalid_argument("the state's validity checks do not match this scene's");
   for (std::size_t i = 0; i < lines.size(); ++i) {
     Warning& w = checks_[i];
     std::istringstream in(lines[i]);
@@ -407,4 +412,4 @@ void ValidityGuards::restore(const std::vector<std::string>& lines, long rows) {
   rows_seen_ = rows;
 }
 
-}  // namespace flexsim
+}   // namespace flexsim

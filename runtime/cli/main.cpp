@@ -89,62 +89,89 @@ std::string help_number(double v) {
 const std::vector<CommandSpec>& commands() {
   // every default the help states is the code's own (WorkPrecisionOptions, OutputSettings, ...)
   static const WorkPrecisionOptions wp;
-  static const std::string methods = user_facing_method_names("|"), wp_methods = [] {
-    std::string s;
-    for (Method m : wp.methods) s += (s.empty() ? "" : ",") + std::string(method_name(m));
-    return s;
-  }(), wp_rtols = [] {
-    std::string s;
-    for (double r : wp.rtols) s += (s.empty() ? "" : ",") + help_number(r);
-    return s;
-  }();
+  static const std::string methods = user_facing_method_names("|"),
+                           wp_methods =
+                               [] {
+                                 std::string s;
+                                 for (Method m : wp.methods) s += (s.empty() ? "" : ",") + std::string(method_name(m));
+                                 return s;
+                               }(),
+                           wp_rtols = [] {
+                             std::string s;
+                             for (double r : wp.rtols) s += (s.empty() ? "" : ",") + help_number(r);
+                             return s;
+                           }();
   static const std::string integrator_help = "integrator (" + methods + "; default: the scene's)";
   static const std::vector<CommandSpec> table = {
-      {"run", "SCENE --out DIR | --from DIR", "integrate a scene into DIR: timeseries.csv, run.json, state.txt, geometry.bin, geometry.json",
-       {{"--out", "DIR", "output folder; refused if it holds another run (see --force); default with --from: that folder"},
+      {"run",
+       "SCENE --out DIR | --from DIR",
+       "integrate a scene into DIR: timeseries.csv, run.json, state.txt, geometry.bin, geometry.json",
+       {{"--out", "DIR",
+         "output folder; refused if it holds another run (see --force); default with --from: that folder"},
         {"--force", nullptr, "replace the run in --out: delete its " + force_deletes()},
-        {"--from", "DIR", "continue the run in DIR from its state.txt (its t_end, integrator, tolerances and state form unless given)"},
+        {"--from", "DIR",
+         "continue the run in DIR from its state.txt (its t_end, integrator, tolerances and state form unless given)"},
         {"--t-end", "T", "end time in s (default: the scene's; with --from, the run's), beyond the state's time"},
         {"--checkpoint-every", "T", "write state.txt and run.json every T s of simulated time (default: at the end)"},
         {"--integrator", "NAME", integrator_help},
         {"--rtol", "X", "relative tolerance in (0, 0.1] (default: the scene's)"},
         {"--max-step", "H", "largest step in s, > 0 (default: the scene's max_step); exp-adams' fixed step"},
-        {"--max-local-error", "E", "exp-adams: a step whose local error estimate exceeds E (relative to the state's size, > 0) ends the run (default: the scene's max_local_error, " +
-                                     help_number(kExpAdamsMaxLocalError) + ")"},
+        {"--max-local-error", "E",
+         "exp-adams: a step whose local error estimate exceeds E (relative to the state's size, > 0) ends the run "
+         "(default: the scene's max_local_error, " +
+             help_number(kExpAdamsMaxLocalError) + ")"},
         {"--state", "encke|absolute", "orbit as deviations from the reference orbit (default) or absolute"},
-        {"--error-estimate", nullptr, "integrate a second time at rtol/100 (exp-adams: at half its step) in lockstep: the largest relative difference of the outputs"},
-        {"--geometry-points", "K", "points along each beam in geometry.bin, >= 2, or 0 for none (default: the scene's, " +
-                                   std::to_string(OutputSettings{}.geometry_points) + ")"},
+        {"--error-estimate", nullptr,
+         "integrate a second time at rtol/100 (exp-adams: at half its step) in lockstep: the largest relative "
+         "difference of the outputs"},
+        {"--geometry-points", "K",
+         "points along each beam in geometry.bin, >= 2, or 0 for none (default: the scene's, " +
+             std::to_string(OutputSettings{}.geometry_points) + ")"},
         {"--frame", "lvlh|inertial", "axes of geometry.bin: the orbiting local vertical (default) or inertial"},
         {"--full", nullptr, "add every coordinate and rate to timeseries.csv (q_NAME, qd_NAME)"}},
        cmd_run},
       {"check", "SCENE", "validate a scene (and its controller at t = 0) without running it", {}, cmd_check},
-      {"modes", "SCENE", "natural modes about the initial state: rad/s, Hz, period, the coordinates that dominate",
+      {"modes",
+       "SCENE",
+       "natural modes about the initial state: rad/s, Hz, period, the coordinates that dominate",
        {{"--json", nullptr, "print the modes as JSON instead of a table"}},
        cmd_modes},
-      {"linearize", "SCENE --out DIR", "A, B, C, D of the open-loop plant about the initial state (linearize.hpp)",
+      {"linearize",
+       "SCENE --out DIR",
+       "A, B, C, D of the open-loop plant about the initial state (linearize.hpp)",
        {{"--out", "DIR", "output folder"}},
        cmd_linearize},
       {"accel", "SCENE", "accelerations of the integrated coordinates at t = 0", {}, cmd_accel},
-      {"wp", "SCENE --out DIR", "work-precision study: wp.csv, wp.json in DIR (docs/accuracy.md)",
+      {"wp",
+       "SCENE --out DIR",
+       "work-precision study: wp.csv, wp.json in DIR (docs/accuracy.md)",
        {{"--out", "DIR", "output folder"},
         {"--t-end", "T", "end time in s (default: the scene's)"},
         {"--methods", "LIST", "integrators, comma-separated (default: " + wp_methods + ")"},
         {"--rtols", "LIST", "relative tolerances, comma-separated (default: " + wp_rtols + ")"},
-        {"--points", "LIST", "METHOD:RTOL pairs, comma-separated, instead of the grid of --methods and --rtols (exp-adams:H: its max_step H in s)"},
-        {"--ref-step", "H", "the reference's fixed rk8 step in s (default: " + help_number(kReferenceRhoStep) +
-                                " / the spectral radius, dividing the output interval)"}},
+        {"--points", "LIST",
+         "METHOD:RTOL pairs, comma-separated, instead of the grid of --methods and --rtols (exp-adams:H: its max_step "
+         "H in s)"},
+        {"--ref-step", "H",
+         "the reference's fixed rk8 step in s (default: " + help_number(kReferenceRhoStep) +
+             " / the spectral radius, dividing the output interval)"}},
        cmd_wp},
-      {"view", "DIR", "write DIR/view.html: the run's motion in a browser, one self-contained file (docs/outputs.md); "
-                      "of a run still going or killed, its frames so far, to DIR.view.html beside the folder",
+      {"view",
+       "DIR",
+       "write DIR/view.html: the run's motion in a browser, one self-contained file (docs/outputs.md); "
+       "of a run still going or killed, its frames so far, to DIR.view.html beside the folder",
        {{"--every", "N", "embed every N-th frame and row only (default 1: all), for a smaller page"},
         {"--out", "FILE", "write the page to FILE instead"},
-        {"--follow", nullptr, "of a run going on: rewrite DIR.view.html every 2 s or more, the page reloading itself, "
-                              "until the run ends (then DIR/view.html, and DIR.view.html leads there), is killed (exit 1) or Ctrl-C"}},
+        {"--follow", nullptr,
+         "of a run going on: rewrite DIR.view.html every 2 s or more, the page reloading itself, "
+         "until the run ends (then DIR/view.html, and DIR.view.html leads there), is killed (exit 1) or Ctrl-C"}},
        cmd_view},
-      {"kernels", "list | build SCENE | clear", "the kernels built on demand for scenes beyond the catalogue (docs/scenes.md): "
-                                               "list the cache, build a scene's ahead of its runs, or clear the cache",
-       {}, cmd_kernels},
+      {"kernels",
+       "list | build SCENE | clear",
+       "the kernels built on demand for scenes beyond the catalogue (docs/scenes.md): "
+       "list the cache, build a scene's ahead of its runs, or clear the cache",
+       {},
+       cmd_kernels},
   };
   return table;
 }
@@ -155,7 +182,9 @@ struct ExitCode {
 };
 const ExitCode kExitCodes[] = {
     {0, "success (run: completed)"},
-    {1, "the integrator failed, or another fault during the run, a file that could not be written among them (run.json: failed); view --follow: the run was killed"},
+    {1,
+     "the integrator failed, or another fault during the run, a file that could not be written among them (run.json: "
+     "failed); view --follow: the run was killed"},
     {2, "refused before running: usage, scene, output folder or state to continue; nothing written"},
     {3, "the controller refused a state during the run (run.json: refused)"},
     {130, "interrupted by SIGINT (Ctrl-C); 143: by SIGTERM (run.json: interrupted; view --follow: following stopped)"},
@@ -218,8 +247,8 @@ std::string did_you_mean(const std::string& word, const std::vector<std::string>
 Method integrator_named(const std::string& what, const std::string& name) {
   Method m;
   if (method_from_name(name, &m)) return m;
-  throw UsageError(what + ": unknown integrator `" + name + "`" + did_you_mean(name, user_facing_methods()) + "; one of " +
-                   user_facing_method_names());
+  throw UsageError(what + ": unknown integrator `" + name + "`" + did_you_mean(name, user_facing_methods()) +
+                   "; one of " + user_facing_method_names());
 }
 
 std::vector<std::string> split(const std::string& s) {
@@ -400,8 +429,10 @@ int cmd_modes(const Args& a) {
       for (const auto& [name, share] : mode.dominant) {
         dominant.push_back({{"coordinate", name}, {"role", coordinate_role(m, name)}, {"share", share}});
       }
-      list.push_back({{"omega_rad_s", mode.omega}, {"frequency_hz", mode.omega / kTwoPi},
-                      {"period_s", kTwoPi / mode.omega}, {"dominant", dominant}});
+      list.push_back({{"omega_rad_s", mode.omega},
+                      {"frequency_hz", mode.omega / kTwoPi},
+                      {"period_s", kTwoPi / mode.omega},
+                      {"dominant", dominant}});
     }
     std::fputs(json_text({{"scene_name", m.desc.name}, {"modes", list}}).c_str(), stdout);
     return 0;
@@ -429,8 +460,8 @@ int cmd_linearize(const Args& a) {
   Plant plant(m);   // the open-loop plant: a scene's controller is left out
   const LinearModel lm = linearize(plant, 0.0, plant.initial_state());
   write_linear_model(lm, out);
-  std::fprintf(stderr, "%s: %zu states, %zu inputs, %zu outputs -> %s\n", scene.system.name.c_str(),
-               lm.states.size(), lm.inputs.size(), lm.outputs.size(), out.c_str());
+  std::fprintf(stderr, "%s: %zu states, %zu inputs, %zu outputs -> %s\n", scene.system.name.c_str(), lm.states.size(),
+               lm.inputs.size(), lm.outputs.size(), out.c_str());
   return 0;
 }
 
@@ -444,7 +475,8 @@ int accel_spatial(const Scene& scene) {
   const std::vector<double>& qdd = plant.qdd();
   for (int c : m.integrated) {
     const Coordinate& co = m.coords[c];
-    const double v = co.kind == CoordKind::PlatformPsi && m.orbit ? qdd[c] - qdd[1] : qdd[c];   // pitch'' = psi_1'' - theta''
+    const double v =
+        co.kind == CoordKind::PlatformPsi && m.orbit ? qdd[c] - qdd[1] : qdd[c];   // pitch'' = psi_1'' - theta''
     const bool angle = co.kind == CoordKind::Theta || co.kind == CoordKind::PlatformPsi || co.kind == CoordKind::Roll ||
                        co.kind == CoordKind::Yaw || co.kind == CoordKind::Alpha || co.kind == CoordKind::Beta;
     std::printf("%s %.12g %s\n", co.name.c_str(), v, angle ? "rad/s^2" : "m/s^2");
@@ -512,17 +544,19 @@ int cmd_wp(const Args& a) {
     if (!(opt.ref_step > 0)) throw UsageError("--ref-step must be > 0 s");
   }
   std::filesystem::create_directories(out);
-  const WorkPrecisionResult r = work_precision({scene.system, scene.control, scene.simulation}, opt, [](const WorkPrecisionPoint& p) {
-    char setting[32];
-    if (fixed_step_method(p.method)) {
-      std::snprintf(setting, sizeof setting, "step %.3g", p.max_step);
-    } else {
-      std::snprintf(setting, sizeof setting, "rtol %.0e", p.rtol);
-    }
-    std::fprintf(stderr, "%-10s %-13s %-9s cpu %8.3f s  steps %8ld  rhs %9ld  error %.3g (end %.3g)  residual %.3g J\n",
-                 p.method.c_str(), setting, p.status.c_str(), p.cpu_s, p.stats.steps, p.stats.rhs_evals,
-                 p.err_traj, p.err_end, p.energy_residual);
-  });
+  const WorkPrecisionResult r =
+      work_precision({scene.system, scene.control, scene.simulation}, opt, [](const WorkPrecisionPoint& p) {
+        char setting[32];
+        if (fixed_step_method(p.method)) {
+          std::snprintf(setting, sizeof setting, "step %.3g", p.max_step);
+        } else {
+          std::snprintf(setting, sizeof setting, "rtol %.0e", p.rtol);
+        }
+        std::fprintf(stderr,
+                     "%-10s %-13s %-9s cpu %8.3f s  steps %8ld  rhs %9ld  error %.3g (end %.3g)  residual %.3g J\n",
+                     p.method.c_str(), setting, p.status.c_str(), p.cpu_s, p.stats.steps, p.stats.rhs_evals, p.err_traj,
+                     p.err_end, p.energy_residual);
+      });
   write_work_precision(out, r);
   std::fprintf(stderr, "references rk8 at fixed steps %.3g s / %.3g s differ by %.3g (trajectory), %.3g (end) -> %s\n",
                r.reference_step, 2 * r.reference_step, r.reference_gap_traj, r.reference_gap_end, out.c_str());
@@ -540,23 +574,27 @@ int follow_view(const Args& a, int every) {
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
   const std::string& dir = a.scene;
-  const cli::Followed f = cli::follow_view(dir, every, a.get("--out"), g_follow_stop, [&](const cli::View& v, double interval) {
-    std::printf("%s: following: %s, %ld frames to t = %.6g s of t_end = %.6g s, rewritten every %.3g s or more and "
-                "reloading itself while the run goes on (Ctrl-C stops)\n", dir.c_str(), v.path.c_str(), v.frames, v.t_last,
-                v.t_end, interval);
-    std::fflush(stdout);
-  });
+  const cli::Followed f =
+      cli::follow_view(dir, every, a.get("--out"), g_follow_stop, [&](const cli::View& v, double interval) {
+        std::printf(
+            "%s: following: %s, %ld frames to t = %.6g s of t_end = %.6g s, rewritten every %.3g s or more and "
+            "reloading itself while the run goes on (Ctrl-C stops)\n",
+            dir.c_str(), v.path.c_str(), v.frames, v.t_last, v.t_end, interval);
+        std::fflush(stdout);
+      });
   const cli::View& v = f.page;
   switch (f.end) {
     case cli::Followed::End::Ended:
-      std::printf("%s: the run has ended (%s, %ld frames to t = %.6g s): %s%s%s\n", dir.c_str(), v.status.c_str(), v.frames,
-                  v.t_last, v.path.c_str(), v.led_here.empty() ? "" : "; ", v.led_here.empty() ? "" : (v.led_here + " leads there").c_str());
+      std::printf("%s: the run has ended (%s, %ld frames to t = %.6g s): %s%s%s\n", dir.c_str(), v.status.c_str(),
+                  v.frames, v.t_last, v.path.c_str(), v.led_here.empty() ? "" : "; ",
+                  v.led_here.empty() ? "" : (v.led_here + " leads there").c_str());
       std::fprintf(stderr, "%s\n", v.path.c_str());
       return 0;
     case cli::Followed::End::Killed:
-      std::printf("%s: run.json says running, but no process writes the run: it was killed; %s keeps its %ld frames to "
-                  "t = %.6g s and no longer reloads (continue the run with flexsim run SCENE --from %s)\n",
-                  dir.c_str(), f.live.c_str(), v.frames, v.t_last, dir.c_str());
+      std::printf(
+          "%s: run.json says running, but no process writes the run: it was killed; %s keeps its %ld frames to "
+          "t = %.6g s and no longer reloads (continue the run with flexsim run SCENE --from %s)\n",
+          dir.c_str(), f.live.c_str(), v.frames, v.t_last, dir.c_str());
       std::fprintf(stderr, "%s\n", f.live.c_str());
       return 1;
     case cli::Followed::End::Stopped:
@@ -565,8 +603,8 @@ int follow_view(const Args& a, int every) {
                     g_follow_stop == SIGTERM ? "SIGTERM" : "SIGINT");
         return 128 + g_follow_stop;
       }
-      std::printf("%s: following stopped by %s: %s keeps its %ld frames to t = %.6g s and no longer reloads\n", dir.c_str(),
-                  g_follow_stop == SIGTERM ? "SIGTERM" : "SIGINT", f.live.c_str(), v.frames, v.t_last);
+      std::printf("%s: following stopped by %s: %s keeps its %ld frames to t = %.6g s and no longer reloads\n",
+                  dir.c_str(), g_follow_stop == SIGTERM ? "SIGTERM" : "SIGINT", f.live.c_str(), v.frames, v.t_last);
       std::fprintf(stderr, "%s\n", f.live.c_str());
       return 128 + g_follow_stop;
   }
@@ -583,12 +621,15 @@ int cmd_view(const Args& a) {
   if (a.has("--follow")) return follow_view(a, every);
   const cli::View v = cli::write_view(a.scene, every, a.get("--out"));
   if (v.partial) {   // which of the two run.json's "running" means: the run's lock (run_being_written)
-    std::printf("%s: partial: run.json says running, and %s: %ld frames to t = %.6g s of t_end = %.6g s\n", a.scene.c_str(),
-                run_being_written(a.scene) ? "a process is writing it (the run is still going; flexsim view --follow follows it)"
-                                           : "no process writes it (the run was killed; flexsim run SCENE --from DIR continues it)",
+    std::printf("%s: partial: run.json says running, and %s: %ld frames to t = %.6g s of t_end = %.6g s\n",
+                a.scene.c_str(),
+                run_being_written(a.scene)
+                    ? "a process is writing it (the run is still going; flexsim view --follow follows it)"
+                    : "no process writes it (the run was killed; flexsim run SCENE --from DIR continues it)",
                 v.frames, v.t_last, v.t_end);
   }
-  if (!v.led_here.empty()) std::printf("%s: the page of the run while it ran, now leads to %s\n", v.led_here.c_str(), v.path.c_str());
+  if (!v.led_here.empty())
+    std::printf("%s: the page of the run while it ran, now leads to %s\n", v.led_here.c_str(), v.path.c_str());
   std::fprintf(stderr, "%s\n", v.path.c_str());
   return 0;
 }
@@ -614,22 +655,24 @@ void print_summary(const Simulation& run, const std::string& out) {
   const IntegratorStats st = run.stats();
   const IntegratorOptions& o = run.integrator_options();
   const OutputRows::EnergyRecord& e = run.output_rows().energy_record();
-  std::fprintf(stderr, "%s: completed to t = %.6g s (a row every %g s) in %.3g s wall\n",
-               run.model().desc.name.c_str(), run.t(), run.settings().output_dt, run.wall_time_s());
+  std::fprintf(stderr, "%s: completed to t = %.6g s (a row every %g s) in %.3g s wall\n", run.model().desc.name.c_str(),
+               run.t(), run.settings().output_dt, run.wall_time_s());
   if (fixed_step_method(o.method)) {
-    std::fprintf(stderr, "  integrator %s, fixed step of at most %.3g s: %ld steps, %ld right-hand sides, %ld Jacobians\n",
+    std::fprintf(stderr,
+                 "  integrator %s, fixed step of at most %.3g s: %ld steps, %ld right-hand sides, %ld Jacobians\n",
                  method_name(o.method), o.max_step, st.steps, st.rhs_evals, st.jac_evals);
     if (st.local_error_in >= 0) {
-      std::fprintf(stderr, "  local error estimate of a step: at most %.3g of the state's size (%s, t = %.6g s; bound %.3g)\n",
-                   st.local_error, run.plant().state_name(st.local_error_in).c_str(), st.local_error_t, o.max_local_error);
+      std::fprintf(
+          stderr, "  local error estimate of a step: at most %.3g of the state's size (%s, t = %.6g s; bound %.3g)\n",
+          st.local_error, run.plant().state_name(st.local_error_in).c_str(), st.local_error_t, o.max_local_error);
     }
   } else {
     std::fprintf(stderr, "  integrator %s, rtol %.3g: %ld steps, %ld right-hand sides, %ld Jacobians\n",
                  method_name(o.method), o.rtol, st.steps, st.rhs_evals, st.jac_evals);
   }
   const double ref = e.reference();
-  std::fprintf(stderr, "  energy: E_ref = %s = %.6g J; max |E - E0 - W| = %.3g J = %.3g %% of E_ref", e.reference_name(),
-               ref, e.max_abs_residual, ref > 0 ? 100 * e.max_abs_residual / ref : 0.0);
+  std::fprintf(stderr, "  energy: E_ref = %s = %.6g J; max |E - E0 - W| = %.3g J = %.3g %% of E_ref",
+               e.reference_name(), ref, e.max_abs_residual, ref > 0 ? 100 * e.max_abs_residual / ref : 0.0);
   // (E - E0)/E_ref is the paper's measure when E_ref is |E0|; otherwise it is the energy put in
   if (std::string(e.reference_name()) == "|E0|") {
     std::fprintf(stderr, "; max |E - E0| / |E0| = %.3g %%", e.max_abs_var_pct);
@@ -661,7 +704,8 @@ OutputSettings output_options(const Args& a, OutputSettings output) {
     }
     output.geometry_points = static_cast<int>(k);
   }
-  if (a.has("--frame") && !frame_from_name(a.get("--frame"), &output.frame)) throw UsageError("--frame is lvlh or inertial");
+  if (a.has("--frame") && !frame_from_name(a.get("--frame"), &output.frame))
+    throw UsageError("--frame is lvlh or inertial");
   if (a.has("--full")) output.full = true;
   return output;
 }
@@ -699,7 +743,8 @@ std::string what_is_kept(const Simulation& run, const RunFolder& folder, RunStat
                          const std::string& out) {
   if (!folder.write_error().empty()) {
     return "the whole rows written in timeseries.csv.partial, the state of the last checkpoint in state.txt and "
-           "run.json (status failed) in " + out + "; continue with: flexsim run " + scene + " --from " + out;
+           "run.json (status failed) in " +
+           out + "; continue with: flexsim run " + scene + " --from " + out;
   }
   char t[128];
   std::snprintf(t, sizeof t, "rows to t = %.17g s, the state at t = %.17g s", run.t_reached(), run.t());
@@ -725,14 +770,14 @@ int cmd_run(const Args& a) {
   Progress progress(q.sim.t_end);
   g_run = &run;
   catch_stop_signals(true);
-  const RunStatus status = run_in_folder(run, folder, source, q.checkpoint_every, [&](const std::vector<double>& row) {
-    progress.update(row[0]);
-  });
+  const RunStatus status = run_in_folder(run, folder, source, q.checkpoint_every,
+                                         [&](const std::vector<double>& row) { progress.update(row[0]); });
   catch_stop_signals(false);
   g_run = nullptr;
   if (status != RunStatus::Completed) progress.end();
   // one line a triggered validity check (saturation among them) and the error estimate
-  for (const Warning& w : run.warnings()) std::fprintf(stderr, "flexsim: warning: %s\n", w.message(run.t_reached()).c_str());
+  for (const Warning& w : run.warnings())
+    std::fprintf(stderr, "flexsim: warning: %s\n", w.message(run.t_reached()).c_str());
   if (const RowObserver* e = run.observer()) std::fprintf(stderr, "flexsim: %s\n", e->message().c_str());
   const std::string& out = q.out;
   const std::string kept = what_is_kept(run, folder, status, a.scene, out);
@@ -741,9 +786,9 @@ int cmd_run(const Args& a) {
       print_summary(run, out);
       return 0;
     case RunStatus::Interrupted: {
-      std::fprintf(stderr, "flexsim: %s: interrupted by %s at t = %.6g s; %s; continue with: flexsim run %s --from %s\n",
-                   a.scene.c_str(), run.interrupted_by().c_str(), run.t(), kept.c_str(), a.scene.c_str(),
-                   out.c_str());
+      std::fprintf(stderr,
+                   "flexsim: %s: interrupted by %s at t = %.6g s; %s; continue with: flexsim run %s --from %s\n",
+                   a.scene.c_str(), run.interrupted_by().c_str(), run.t(), kept.c_str(), a.scene.c_str(), out.c_str());
       const std::string& by = run.interrupted_by();
       return by == "SIGTERM" ? 128 + SIGTERM : 128 + SIGINT;
     }
@@ -769,7 +814,8 @@ int exec_python(int argc, char** argv) {
                      (exe.parent_path() / FLEXSIM_PYTHONDIR_FROM_BIN).lexically_normal().string();
   if (const char* old = std::getenv("PYTHONPATH"); old != nullptr && *old != '\0') path += std::string(":") + old;
   setenv("PYTHONPATH", path.c_str(), 1);
-  std::vector<char*> args = {const_cast<char*>("/usr/bin/python3"), const_cast<char*>("-m"), const_cast<char*>("flexsim")};
+  std::vector<char*> args = {const_cast<char*>("/usr/bin/python3"), const_cast<char*>("-m"),
+                             const_cast<char*>("flexsim")};
   for (int i = 1; i < argc; ++i) args.push_back(argv[i]);
   args.push_back(nullptr);
   execv("/usr/bin/python3", args.data());
@@ -810,7 +856,7 @@ int cmd_kernels(const Args& a) {
   throw UsageError("unknown action " + a.scene + " for kernels (list, build SCENE or clear)");
 }
 
-}  // namespace
+}   // namespace
 
 int main(int argc, char** argv) {
   if (argc >= 2 && (std::strcmp(argv[1], "sweep") == 0 || std::strcmp(argv[1], "animate") == 0)) {
@@ -818,8 +864,8 @@ int main(int argc, char** argv) {
   }
   std::string scene;
   try {
-    if (argc >= 2 && (std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0 ||
-                      std::strcmp(argv[1], "help") == 0)) {
+    if (argc >= 2 &&
+        (std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0 || std::strcmp(argv[1], "help") == 0)) {
       if (argc >= 3) {
         for (const CommandSpec& c : commands()) {
           if (argv[2] == std::string(c.name)) return std::fputs(("usage:\n" + command_help(c)).c_str(), stdout), 0;

@@ -164,11 +164,20 @@ std::string html_escape(const std::string& s) {
   std::string out;
   for (const char ch : s) {
     switch (ch) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += ch;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += ch;
     }
   }
   return out;
@@ -188,13 +197,15 @@ std::string lead_page(const std::string& dir, const std::string& status) {
       url += buf;
     }
   }
-  return std::string("<!DOCTYPE html>\n<!-- flexsim view: the page of a run while it ran, beside its folder; the run has ended,\n"
-                     "     and this page leads to the folder's own view.html (docs/outputs.md). -->\n"
-                     "<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n") + kGenerator +
-         "\n<title>flexsim view: " + html_escape(name) + " has ended</title>\n<script>location.replace(" +
-         script_safe(json_text(url, -1)) + " + location.hash);</script>\n</head>\n<body><p>The run in " + html_escape(name) +
-         " has ended (" + html_escape(status) + "): its page is <a href=\"" + html_escape(url) + "\">" +
-         html_escape(name) + "/view.html</a>.</p></body>\n</html>\n";
+  return std::string(
+             "<!DOCTYPE html>\n<!-- flexsim view: the page of a run while it ran, beside its folder; the run has "
+             "ended,\n"
+             "     and this page leads to the folder's own view.html (docs/outputs.md). -->\n"
+             "<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n") +
+         kGenerator + "\n<title>flexsim view: " + html_escape(name) + " has ended</title>\n<script>location.replace(" +
+         script_safe(json_text(url, -1)) + " + location.hash);</script>\n</head>\n<body><p>The run in " +
+         html_escape(name) + " has ended (" + html_escape(status) + "): its page is <a href=\"" + html_escape(url) +
+         "\">" + html_escape(name) + "/view.html</a>.</p></body>\n</html>\n";
 }
 
 /// A finished run's page to `out` or DIR/view.html; DIR.view.html, if flexsim view wrote it, leads there.
@@ -218,7 +229,7 @@ bool sleep_unless_stopped(double seconds, const volatile std::sig_atomic_t& stop
   return !stop;
 }
 
-}  // namespace
+}   // namespace
 
 View write_view(const std::string& dir, int every, const std::string& out) {
   if (every < 1) throw ViewError("--every must be >= 1");
@@ -242,9 +253,9 @@ Followed follow_view(const std::string& dir, int every, const std::string& out, 
   while (fs::is_directory(dir, ec) && !fs::exists(fs::path(dir) / "run.json", ec) && !run_being_written(dir) &&
          std::chrono::steady_clock::now() - start < std::chrono::seconds(30) && sleep_unless_stopped(0.2, stop)) {
   }
-  Page last;                 // the last live page's data (last.view.path empty: none yet)
+  Page last;   // the last live page's data (last.view.path empty: none yet)
   double interval = 2;
-  int unwritten = 0;         // polls in a row finding a "running" run that no process writes
+  int unwritten = 0;   // polls in a row finding a "running" run that no process writes
   std::chrono::steady_clock::time_point failing_since{};   // reads failing since (none: the epoch)
   const auto end_live = [&](const std::string& why) {   // the live page says why following ended
     if (!last.view.path.empty()) write_page(r.live, page_text(last, follow_json(interval, why)));
@@ -265,8 +276,10 @@ Followed follow_view(const std::string& dir, int every, const std::string& out, 
     }
     const bool written = run_being_written(dir);
     // a read that fails while the run is written: its first frame not yet there, for at most 30 s
-    if (failure.empty()) failing_since = {};
-    else if (failing_since == std::chrono::steady_clock::time_point{}) failing_since = std::chrono::steady_clock::now();
+    if (failure.empty())
+      failing_since = {};
+    else if (failing_since == std::chrono::steady_clock::time_point{})
+      failing_since = std::chrono::steady_clock::now();
     if (!failure.empty() && (!written || std::chrono::steady_clock::now() - failing_since > std::chrono::seconds(30))) {
       end_live("following ended: " + failure);
       throw ViewError(failure);
@@ -283,8 +296,10 @@ Followed follow_view(const std::string& dir, int every, const std::string& out, 
     }
     unwritten = written ? 0 : unwritten + 1;
     if (unwritten >= 2 && !last.view.path.empty()) {
-      end_live("following ended: run.json says running, but no process writes the run: it was killed "
-               "(continue it with flexsim run SCENE --from " + dir + ")");
+      end_live(
+          "following ended: run.json says running, but no process writes the run: it was killed "
+          "(continue it with flexsim run SCENE --from " +
+          dir + ")");
       r.end = Followed::End::Killed;
       return r;
     }
@@ -297,4 +312,4 @@ Followed follow_view(const std::string& dir, int every, const std::string& out, 
   }
 }
 
-}  // namespace flexsim::cli
+}   // namespace flexsim::cli

@@ -20,13 +20,13 @@ class ViewError : public std::runtime_error {
 
 /// The page written by write_view().
 struct View {
-  std::string path;        ///< the page
-  bool partial = false;    ///< of a run still going or killed: its whole frames so far (RunFiles::partial)
-  long frames = 0;         ///< the frames in the page
-  double t_last = 0;       ///< the last one's time (s)
-  double t_end = 0;        ///< the run's t_end (s)
-  std::string status;      ///< run.json's status
-  std::string led_here;    ///< DIR.view.html, the page of the run while it ran, now leading to `path` ("" if none)
+  std::string path;   ///< the page
+  bool partial = false;   ///< of a run still going or killed: its whole frames so far (RunFiles::partial)
+  long frames = 0;   ///< the frames in the page
+  double t_last = 0;   ///< the last one's time (s)
+  double t_end = 0;   ///< the run's t_end (s)
+  std::string status;   ///< run.json's status
+  std::string led_here;   ///< DIR.view.html, the page of the run while it ran, now leading to `path` ("" if none)
 };
 
 /// Writes the page atomically with every `every`-th frame and row (1: all) to `out`, by default
@@ -43,12 +43,12 @@ View write_view(const std::string& dir, int every = 1, const std::string& out = 
 /// How follow_view() ended.
 struct Followed {
   enum class End {
-    Ended,     ///< run.json says the run ended: its final page written (`page`), the live one leads there
-    Killed,    ///< run.json says running but no process writes the run (run_being_written()), twice in a row
+    Ended,   ///< run.json says the run ended: its final page written (`page`), the live one leads there
+    Killed,   ///< run.json says running but no process writes the run (run_being_written()), twice in a row
     Stopped,   ///< `stop` was set (SIGINT, SIGTERM): the live page keeps its frames and no longer reloads
   };
   End end = End::Ended;
-  View page;          ///< the last page written
+  View page;   ///< the last page written
   std::string live;   ///< the live page (DIR.view.html or `out`)
 };
 
@@ -64,4 +64,4 @@ struct Followed {
 Followed follow_view(const std::string& dir, int every, const std::string& out, const volatile std::sig_atomic_t& stop,
                      const std::function<void(const View&, double interval)>& on_first_page);
 
-}  // namespace flexsim::cli
+}   // namespace flexsim::cli

@@ -284,7 +284,7 @@ void forward(const Model& m, Workspace& ws, const double* Q, const double* qdd_s
   });
 }
 
-}  // namespace
+}   // namespace
 
 void factor(const Model& m, Workspace& ws) {
   init_tip_inertia(m, ws);
@@ -315,4 +315,4 @@ void factor_and_solve(const Model& m, Workspace& ws, const double* Q, const doub
   forward(m, ws, Q, qdd_spec, qdd, lambda);
 }
 
-}  // namespace flexsim::articulated
+}   // namespace flexsim::articulated

@@ -30,8 +30,8 @@ void body_terms_body(const Model& m, const Body& b, BodyWork& w) {
                                                                      w.qt.data(), z, w.cs, &V, dVg);
       break;
     case GravityModel::Uniform:
-      (b.payload ? b.payload->gravity_uniform : k.gravity_uniform)(b.params, m.g, w.J.data(), w.dJ.data(),
-                                                                   w.qt.data(), z, w.cs, &V, dVg);
+      (b.payload ? b.payload->gravity_uniform : k.gravity_uniform)(b.params, m.g, w.J.data(), w.dJ.data(), w.qt.data(),
+                                                                   z, w.cs, &V, dVg);
       break;
     default:
       FLEXSIM_UNROLL
@@ -60,17 +60,18 @@ void body_terms_body(const Model& m, const Body& b, BodyWork& w) {
   });
 }
 
-}  // namespace
+}   // namespace
 
 void throw_mass_block_error(const Model& m, int i, bool articulated) {
   const Body& b = m.bodies[i];
   bool stiffened = b.stiffening != nullptr;
   for (std::size_t j = i + 1; articulated && j < m.bodies.size(); ++j) stiffened = stiffened || m.bodies[j].stiffening;
-  throw MassBlockError("mass block of body " + std::to_string(i) + " (" + b.kernel->name + ")" +
-                           (articulated ? ", of its free coordinates with the bodies outboard articulated," : "") +
-                           " is not positive definite" +
-                           (stiffened ? " (the foreshortening's second-order terms far outside the small-slope range)" : ""),
-                       stiffened);
+  throw MassBlockError(
+      "mass block of body " + std::to_string(i) + " (" + b.kernel->name + ")" +
+          (articulated ? ", of its free coordinates with the bodies outboard articulated," : "") +
+          " is not positive definite" +
+          (stiffened ? " (the foreshortening's second-order terms far outside the small-slope range)" : ""),
+      stiffened);
 }
 
 void body_terms(const Model& m, Workspace& ws) {
@@ -80,4 +81,4 @@ void body_terms(const Model& m, Workspace& ws) {
   }
 }
 
-}  // namespace flexsim
+}   // namespace flexsim

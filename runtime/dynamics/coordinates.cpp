@@ -25,7 +25,7 @@ void require_finite(double v, const std::string& key) {
   if (!std::isfinite(v)) fail(key, "must be a finite number");
 }
 
-}  // namespace
+}   // namespace
 
 namespace {
 
@@ -90,13 +90,12 @@ void check_rate_ramps(double initial, const std::vector<Ramp>& ramps, const std:
   if (!ramps.empty() && std::abs(rate) > 1e-12 * std::max(1.0, std::abs(ramps.back().delta))) {
     std::ostringstream os;
     os << "ends at the rate " << shown(rate, scale) << ": a bounded coordinate ([" << shown(lo, scale) << ", "
-       << shown(hi, scale)
-       << "]) must come to rest (the rate changes add to 0)";
+       << shown(hi, scale) << "]) must come to rest (the rate changes add to 0)";
     fail(key + "[" + std::to_string(ramps.size() - 1) + "]", os.str());
   }
 }
 
-}  // namespace
+}   // namespace
 
 void check_profile(double initial, const std::vector<Ramp>& ramps, const std::string& initial_key,
                    const std::string& ramps_key, double lo, double hi, const std::vector<Ramp>& rate_ramps,
@@ -139,8 +138,7 @@ void check_coord(const CoordSpec& c, const std::string& key, double lo, double h
   }
   if (c.mode != CoordMode::Ramps && !c.ramps.empty()) fail(key + ".ramps", "ramps need mode: ramps");
   if (c.mode != CoordMode::Ramps && !c.rate_ramps.empty()) fail(key + ".rate_ramps", "rate ramps need mode: ramps");
-  check_profile(c.initial, c.ramps, key + ".initial", key + ".ramps", lo, hi, c.rate_ramps, key + ".rate_ramps",
-                angle);
+  check_profile(c.initial, c.ramps, key + ".initial", key + ".ramps", lo, hi, c.rate_ramps, key + ".rate_ramps", angle);
 }
 
 Coordinate coord(std::string name, CoordKind kind) {
@@ -215,4 +213,4 @@ int Coordinates::find(const std::string& name) const {
   return -1;
 }
 
-}  // namespace flexsim
+}   // namespace flexsim

@@ -26,10 +26,10 @@ constexpr double kTwoOverPi = 0x1.45f306dc9c883p-1;
 constexpr double kPio2[3] = {0x1.921fb54400000p+0, 0x1.0b4611a600000p-34, 0x1.3198a2e037073p-69};
 constexpr double kRoundShift = 0x1.8p52;   // (y + 1.5 2^52) - 1.5 2^52 rounds y to an integer (|y| < 2^51)
 
-}  // namespace
+}   // namespace
 
-__attribute__((target_clones("avx2", "default")))
-void cos_sin(int n, const double* __restrict x, double* __restrict c, double* __restrict s) {
+__attribute__((target_clones("avx2", "default"))) void cos_sin(int n, const double* __restrict x, double* __restrict c,
+                                                               double* __restrict s) {
   for (int i = 0; i < n; ++i) {
     const double xi = x[i];
     // k = round(x 2/pi): its low bits are those of the rounded sum's significand (2^51 + k); no
@@ -46,17 +46,16 @@ void cos_sin(int n, const double* __restrict x, double* __restrict c, double* __
                  z * (1.0 / 120 +
                       z * (-1.0 / 5040 +
                            z * (1.0 / 362880 +
-                                z * (-1.0 / 39916800 +
-                                     z * (1.0 / 6227020800 + z * (-1.0 / 1307674368000 + z * (1.0 / 355687428096000))))))));
+                                z * (-1.0 / 39916800 + z * (1.0 / 6227020800 + z * (-1.0 / 1307674368000 +
+                                                                                    z * (1.0 / 355687428096000))))))));
     const double cos_r =
         1.0 +
-        z * (-0.5 +
-             z * (1.0 / 24 +
-                  z * (-1.0 / 720 +
-                       z * (1.0 / 40320 +
-                            z * (-1.0 / 3628800 +
-                                 z * (1.0 / 479001600 +
-                                      z * (-1.0 / 87178291200 + z * (1.0 / 20922789888000 + z * (-1.0 / 6402373705728000)))))))));
+        z * (-0.5 + z * (1.0 / 24 +
+                         z * (-1.0 / 720 + z * (1.0 / 40320 + z * (-1.0 / 3628800 +
+                                                                   z * (1.0 / 479001600 +
+                                                                        z * (-1.0 / 87178291200 +
+                                                                             z * (1.0 / 20922789888000 +
+                                                                                  z * (-1.0 / 6402373705728000)))))))));
     const double sv = (k & 1) ? cos_r : sin_r, cv = (k & 1) ? sin_r : cos_r;
     s[i] = (k & 2) ? -sv : sv;
     c[i] = ((k + 1) & 2) ? -cv : cv;
@@ -69,4 +68,4 @@ void cos_sin(int n, const double* __restrict x, double* __restrict c, double* __
   }
 }
 
-}  // namespace flexsim
+}   // namespace flexsim

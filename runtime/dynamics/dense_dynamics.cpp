@@ -123,7 +123,7 @@ void solve_eliminated(const Model& m, const DenseSystem& sys, const double* Q, c
   }
 }
 
-}  // namespace
+}   // namespace
 
 void dense_forward_dynamics(const Model& m, Workspace& ws, const double* q, const double* qd, const double* Q,
                             const double* qdd_spec, double* qdd, double* lambda, DensePrecision precision) {
@@ -138,4 +138,4 @@ void dense_forward_dynamics(const Model& m, Workspace& ws, const double* q, cons
   }
 }
 
-}  // namespace flexsim
+}   // namespace flexsim

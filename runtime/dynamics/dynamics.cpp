@@ -54,8 +54,8 @@ void PlanarDynamics::initial_coordinates(double* q, double* qd) {
   }
 }
 
-}  // namespace
+}   // namespace
 
 std::unique_ptr<Dynamics> planar_dynamics(const Model& m) { return std::make_unique<PlanarDynamics>(m); }
 
-}  // namespace flexsim
+}   // namespace flexsim

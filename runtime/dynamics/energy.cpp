@@ -70,8 +70,8 @@ EnergyTerms energy(const Model& m, Workspace& ws, const double* q, const double*
       // |D|^2 - r0^2 = 2 D_ref.dD + |dD|^2 with D_ref = r0 e_r
       const double rr = D.norm();
       const double dr = (2 * m.r0 * e_r.dot(dD) + dD.squaredNorm()) / (rr + m.r0);
-      out.E_rel += e.m * Vref.dot(dDd) + 0.5 * e.m * dDd.squaredNorm() + T_rel + m.mu * e.m * dr / (rr * m.r0) +
-                   V_tidal + e.V_e;
+      out.E_rel +=
+          e.m * Vref.dot(dDd) + 0.5 * e.m * dDd.squaredNorm() + T_rel + m.mu * e.m * dr / (rr * m.r0) + V_tidal + e.V_e;
     }
   }
   if (orbit) {
@@ -82,4 +82,4 @@ EnergyTerms energy(const Model& m, Workspace& ws, const double* q, const double*
   return out;
 }
 
-}  // namespace flexsim
+}   // namespace flexsim

@@ -38,4 +38,4 @@ void forward_dynamics(const Model& m, Workspace& ws, const double* q, const doub
   }
 }
 
-}  // namespace flexsim
+}   // namespace flexsim

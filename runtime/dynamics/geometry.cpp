@@ -64,7 +64,9 @@ const Shape& shape(bool clamped_free, int j) {
   return clamped_free ? table.first[j] : table.second[j];
 }
 
-double unit_length(const Body& b, const BodyWork& w) { return b.kernel->telescopic ? w.qt[b.n - 1] : b.params.slewing.L; }
+double unit_length(const Body& b, const BodyWork& w) {
+  return b.kernel->telescopic ? w.qt[b.n - 1] : b.params.slewing.L;
+}
 
 // R(x) - D_1 of unit body b at axial position x of its frame: D_rel + T(psi) [x + u(x), v(x)]
 void unit_point(const Body& b, const BodyWork& w, double x, double* xy) {
@@ -88,7 +90,7 @@ void platform_point(const Body& b, const BodyWork& w, double x, double* xy) {
   xy[0] = w.D_rel[0] + a.g[0];
   xy[1] = w.D_rel[1] + a.g[1];
 }
-}  // namespace
+}   // namespace
 
 double clamped_free_mode(int j, double xi) {
   const Shape& s = shape(true, j);
@@ -102,12 +104,18 @@ double free_free_mode(int j, double xi) {
 
 const char* member_kind_name(MemberKind k) {
   switch (k) {
-    case MemberKind::Platform: return "platform";
-    case MemberKind::Base: return "base";
-    case MemberKind::Joint: return "joint";
-    case MemberKind::Slewing: return "slewing";
-    case MemberKind::Deployable: return "deployable";
-    case MemberKind::Payload: return "payload";
+    case MemberKind::Platform:
+      return "platform";
+    case MemberKind::Base:
+      return "base";
+    case MemberKind::Joint:
+      return "joint";
+    case MemberKind::Slewing:
+      return "slewing";
+    case MemberKind::Deployable:
+      return "deployable";
+    case MemberKind::Payload:
+      return "payload";
   }
   return "?";
 }
@@ -169,4 +177,4 @@ void sample_geometry(const Model& m, const Workspace& ws, const std::vector<Memb
   }
 }
 
-}  // namespace flexsim
+}   // namespace flexsim

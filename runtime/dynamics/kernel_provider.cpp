@@ -64,7 +64,9 @@ std::string codegen_hash(const fs::path& dir) {
     const std::string ext = it->path().extension().string();
     if (it->is_regular_file() && (ext == ".py" || ext == ".jinja")) files.push_back(it->path());
   }
-  if (files.empty()) throw KernelError("no code generator in " + dir.string() + " (set FLEXSIM_CODEGEN_DIR to the source tree's codegen/)");
+  if (files.empty())
+    throw KernelError("no code generator in " + dir.string() +
+                      " (set FLEXSIM_CODEGEN_DIR to the source tree's codegen/)");
   std::sort(files.begin(), files.end());
   std::uint64_t h = fnv1a("codegen");
   for (const fs::path& f : files) h = fnv1a(fs::relative(f, dir).string() + '\0' + read_file(f) + '\0', h);
@@ -129,8 +131,8 @@ std::string key_material(const KernelPaths& p) {
   std::string flags;
   for (const std::string& f : p.flags) flags += " " + f;
   return "codegen " + codegen_hash(p.codegen) + "\nheader " +
-         hex(fnv1a(read_file(fs::path(p.include) / "flexsim" / "kernels.hpp"))) + "\ncompiler " +
-         compiler_identity(p) + "\nflags" + flags + "\npython " + p.python + "\n";
+         hex(fnv1a(read_file(fs::path(p.include) / "flexsim" / "kernels.hpp"))) + "\ncompiler " + compiler_identity(p) +
+         "\nflags" + flags + "\npython " + p.python + "\n";
 }
 
 const char* kObject = "kernels.so";
@@ -145,7 +147,8 @@ bool tools_unchanged(const fs::path& entry) {
     long long size = -1, ns = -1;
     tools >> size >> ns;
     struct stat st;
-    if (stat(path.c_str(), &st) != 0 || st.st_size != size || st.st_mtim.tv_sec * 1000000000LL + st.st_mtim.tv_nsec != ns) {
+    if (stat(path.c_str(), &st) != 0 || st.st_size != size ||
+        st.st_mtim.tv_sec * 1000000000LL + st.st_mtim.tv_nsec != ns) {
       return false;
     }
   }
@@ -159,11 +162,13 @@ std::string entry_problem(const fs::path& entry, const std::string& key) {
   if (manifest.compare(0, key.size(), key) != 0) return "built for another generator, header or compiler";
   if (!tools_unchanged(entry)) return "SymPy, mpmath or Jinja2 changed since it was built";
   const std::string object = read_file(entry / kObject);
-  if (manifest.substr(key.size()) != "object " + hex(fnv1a(object)) + "\n") return "its object's checksum does not match";
+  if (manifest.substr(key.size()) != "object " + hex(fnv1a(object)) + "\n")
+    return "its object's checksum does not match";
   return "";
 }
 
-using TablesFn = void (*)(gen::Span<gen::BodyKernel>*, gen::Span<gen::AttachKernel>*, gen::Span<gen::StiffeningKernel>*);
+using TablesFn = void (*)(gen::Span<gen::BodyKernel>*, gen::Span<gen::AttachKernel>*,
+                          gen::Span<gen::StiffeningKernel>*);
 
 /// dlopen of a valid entry's object; false with `why` when it does not load.
 bool open_object(const fs::path& entry, KernelTables* t, std::string* why) {
@@ -185,7 +190,8 @@ bool open_object(const fs::path& entry, KernelTables* t, std::string* why) {
 /// "12.3 s" since t0, for a progress line (without touching std::cerr's format, which is the process's).
 std::string seconds_since(std::chrono::steady_clock::time_point t0) {
   char buf[32];
-  std::snprintf(buf, sizeof buf, "%.1f s", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  std::snprintf(buf, sizeof buf, "%.1f s",
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   return buf;
 }
 
@@ -196,10 +202,12 @@ void build_entry(const std::string& name, const KernelPaths& p, const std::strin
   std::vector<char*> env = {const_cast<char*>("PYTHONHASHSEED=0")};   // the same bytes every time (make generate's)
   for (char** e = environ; *e; ++e) env.push_back(*e);
   env.push_back(nullptr);
-  const int gen_rc = run({p.python, (fs::path(p.codegen) / "generate.py").string(), "--set", name, "--out", tmp.string()},
-                         log, true, &why, env.data());
+  const int gen_rc =
+      run({p.python, (fs::path(p.codegen) / "generate.py").string(), "--set", name, "--out", tmp.string()}, log, true,
+          &why, env.data());
   if (gen_rc != 0) {
-    throw KernelError("the kernel generator failed for " + name + " (" + (gen_rc < 0 ? p.python + ": " + why : "see " + log) +
+    throw KernelError("the kernel generator failed for " + name + " (" +
+                      (gen_rc < 0 ? p.python + ": " + why : "see " + log) +
                       "): it needs /usr/bin/python3 with SymPy and Jinja2 (FLEXSIM_PYTHON)");
   }
   const auto t0 = std::chrono::steady_clock::now();
@@ -210,7 +218,8 @@ void build_entry(const std::string& name, const KernelPaths& p, const std::strin
                        (tmp / (name + ".cpp")).string(), (tmp / "ondemand.cpp").string()});
   const int cc_rc = run(cc, log, false, &why);
   if (cc_rc != 0) {
-    throw KernelError("compiling the kernels of " + name + " failed (" + (cc_rc < 0 ? p.cxx + ": " + why : "see " + log) +
+    throw KernelError("compiling the kernels of " + name + " failed (" +
+                      (cc_rc < 0 ? p.cxx + ": " + why : "see " + log) +
                       "): install g++, or set FLEXSIM_CXX to a C++17 compiler");
   }
   std::ofstream(tmp / kManifest) << key << "object " << hex(fnv1a(read_file(tmp / kObject))) << "\n";
@@ -275,8 +284,10 @@ void check_capacity(gen::BodyKind kind, int s, int r, bool tele, bool flex) {
   if (n > gen::kMaxBodyDofs) {
     throw KernelError(std::to_string(n) + " coordinates in one body (" + std::to_string(s) + " transverse, " +
                       std::to_string(r) + " longitudinal modes) are more than the runtime's buffers hold (" +
-                      std::to_string(gen::kMaxBodyDofs) + ", the catalogue's largest body): use fewer, or add them "
-                      "to the catalogue with `make generate MODES=0-" + std::to_string(std::max(s, gen::kMaxModes)) + " LONG=0-" +
+                      std::to_string(gen::kMaxBodyDofs) +
+                      ", the catalogue's largest body): use fewer, or add them "
+                      "to the catalogue with `make generate MODES=0-" +
+                      std::to_string(std::max(s, gen::kMaxModes)) + " LONG=0-" +
                       std::to_string(std::max(r, gen::kMaxLongitudinalModes)) + "` then `make`");
   }
 }
@@ -285,7 +296,10 @@ template <class K>
 const K* match(gen::Span<K> table, gen::BodyKind kind, int s, int r, bool tele, bool flex) {
   for (const K& k : table) {
     const gen::BodyKind kk = [&] {
-      if constexpr (std::is_same_v<K, gen::AttachKernel>) return k.parent_kind; else return k.kind;
+      if constexpr (std::is_same_v<K, gen::AttachKernel>)
+        return k.parent_kind;
+      else
+        return k.kind;
     }();
     if (kk == kind && k.s == s && k.r == r &&
         (kind == gen::BodyKind::Platform || (k.telescopic == tele && k.flex_joint == flex))) {
@@ -300,13 +314,14 @@ const KernelTables& on_demand(gen::BodyKind kind, int s, int r, bool tele, bool 
   const std::string name = shape_set_name(kind, s, r, tele);
   if (env_or("FLEXSIM_KERNELS_ON_DEMAND", "1") == "0") {
     throw KernelError(name + " is not in the catalogue (" + std::to_string(gen::kMaxModes) + " transverse, " +
-                      std::to_string(gen::kMaxLongitudinalModes) + " longitudinal modes at most) and "
+                      std::to_string(gen::kMaxLongitudinalModes) +
+                      " longitudinal modes at most) and "
                       "FLEXSIM_KERNELS_ON_DEMAND=0 keeps it from being built: unset it");
   }
   return load_shape_set(name);
 }
 
-}  // namespace
+}   // namespace
 
 namespace {
 
@@ -325,20 +340,23 @@ fs::path installed_prefix() {
   if (ec) return {};
   for (int up = 1; up <= 5 && dir != dir.root_path(); ++up) {
     dir = dir.parent_path();
-    if (fs::is_directory(dir / "share/flexsim/codegen", ec) && fs::is_regular_file(dir / "include/flexsim/kernels.hpp", ec)) {
+    if (fs::is_directory(dir / "share/flexsim/codegen", ec) &&
+        fs::is_regular_file(dir / "include/flexsim/kernels.hpp", ec)) {
       return dir;
     }
   }
   return {};
 }
 
-}  // namespace
+}   // namespace
 
 KernelPaths kernel_paths() {
   KernelPaths p;
   const fs::path prefix = installed_prefix();
-  p.codegen = env_or("FLEXSIM_CODEGEN_DIR", prefix.empty() ? FLEXSIM_KERNEL_CODEGEN_DIR : (prefix / "share/flexsim/codegen").string());
-  p.include = env_or("FLEXSIM_KERNEL_INCLUDE", prefix.empty() ? FLEXSIM_KERNEL_INCLUDE_DIR : (prefix / "include").string());
+  p.codegen = env_or("FLEXSIM_CODEGEN_DIR",
+                     prefix.empty() ? FLEXSIM_KERNEL_CODEGEN_DIR : (prefix / "share/flexsim/codegen").string());
+  p.include =
+      env_or("FLEXSIM_KERNEL_INCLUDE", prefix.empty() ? FLEXSIM_KERNEL_INCLUDE_DIR : (prefix / "include").string());
   p.python = env_or("FLEXSIM_PYTHON", "/usr/bin/python3");
   p.cxx = env_or("FLEXSIM_CXX", FLEXSIM_KERNEL_CXX);
   const std::string home = env_or("HOME", fs::temp_directory_path().string());
@@ -403,7 +421,8 @@ std::vector<CacheEntry> cache_entries() {
     CacheEntry e;
     e.folder = it->path().string();
     e.set = folder.substr(0, folder.rfind('-'));
-    e.problem = folder == e.set + "-" + hex(fnv1a(key)) ? entry_problem(it->path(), key) : "built for another generator, header or compiler";
+    e.problem = folder == e.set + "-" + hex(fnv1a(key)) ? entry_problem(it->path(), key)
+                                                        : "built for another generator, header or compiler";
     e.valid = e.problem.empty();
     for (const fs::directory_entry& f : fs::recursive_directory_iterator(it->path(), ec)) {
       if (f.is_regular_file()) e.bytes += static_cast<long long>(f.file_size());
@@ -429,4 +448,4 @@ int clear_cache() {
   return n;
 }
 
-}  // namespace flexsim::kernels
+}   // namespace flexsim::kernels

@@ -60,7 +60,7 @@ void child_kinematics(const Body& pb, const BodyWork& pw, BodyWork& w, const dou
   FLEXSIM_UNROLL
   for (int j = 0; j < 9; ++j) B[j] = a.B[j];
   FLEXSIM_UNROLL   // RC's first two columns, [I; 0], are the workspace's from its construction
-  for (int j = 6; j < 3 * np; ++j) RC[j] = a.RC[j];
+      for (int j = 6; j < 3 * np; ++j) RC[j] = a.RC[j];
   // velocity relative to the parent's frame origin first: D'_i - D'_{i-1} stays free of the
   // 7.7 km/s orbital velocity and of its round-off (it enters the energy at that velocity)
   double inc[3] = {0, 0, 0};
@@ -121,7 +121,7 @@ void angles(const Model& m, Workspace& ws, const double* q, const double* qd) {
   }
 }
 
-}  // namespace
+}   // namespace
 
 void kinematics(const Model& m, Workspace& ws, const double* q, const double* qd) {
   angles(m, ws, q, qd);
@@ -132,4 +132,4 @@ void kinematics(const Model& m, Workspace& ws, const double* q, const double* qd
   for (int i = 0; i < N; ++i) kinematics_body(m, ws, q, qd, i);
 }
 
-}  // namespace flexsim
+}   // namespace flexsim

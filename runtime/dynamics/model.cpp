@@ -74,7 +74,7 @@ void check_vector(const std::vector<double>& v, int size, const std::string& key
   for (double x : v) require_finite(x, key);
 }
 
-}  // namespace
+}   // namespace
 
 std::vector<std::string> controllable_coordinates(const SystemDesc& d) {
   std::vector<std::string> names;
@@ -177,8 +177,8 @@ void add_platform(Model& m, const SystemDesc& desc) {
   th.rate = m.n0;
   add_coordinate(m, th);
   // psi_1 = theta + pitch; a specified pitch rides the initial circular orbit (MODEL.md §9)
-  Coordinate pitch = from_spec("pitch", CoordKind::PlatformPsi, -1, p.pitch, env.theta0 + p.pitch.initial,
-                               m.n0 + p.pitch.rate, m.n0);
+  Coordinate pitch =
+      from_spec("pitch", CoordKind::PlatformPsi, -1, p.pitch, env.theta0 + p.pitch.initial, m.n0 + p.pitch.rate, m.n0);
   pitch.range = {p.pitch.lo, p.pitch.hi};   // of the pitch psi_1 - theta, as the desired pitch is
   add_coordinate(m, pitch);
   add_modal_coordinates(m, "platform_delta_", CoordKind::Delta, p.modes, -1, p.deflection, p.deflection_rate);
@@ -310,8 +310,9 @@ void sort_coordinates(Model& m) {
 /// ignored (payload J_x and J_y are: a planar payload turns about z only).
 void refuse_spatial(const SystemDesc& d) {
   if (d.model == ModelKind::Spatial) {
-    fail("model", "a spatial system is built by flexsim::spatial::Model; it runs through the plant only so far, its "
-                  "output rows, run folder and controller are not built yet (docs/spatial.md, \"What runs\")");
+    fail("model",
+         "a spatial system is built by flexsim::spatial::Model; it runs through the plant only so far, its "
+         "output rows, run folder and controller are not built yet (docs/spatial.md, \"What runs\")");
   }
   if (d.env.type == EnvType::Free) fail("environment.type", "free scenes need model: spatial");
   for (std::size_t k = 0; k < d.units.size(); ++k) {
@@ -322,7 +323,8 @@ void refuse_spatial(const SystemDesc& d) {
     if (u.modes_w != 0) fail(unit + ".modes_w", "needs model: spatial");
     if (u.torsion_modes != 0) fail(unit + ".torsion_modes", "needs model: spatial");
     for (const auto& [w, key] : {std::pair{&u.slewing_w, ".slewing"}, std::pair{&u.deployable_w, ".deployable"}}) {
-      if (w->EI_w != 0 || w->GJ != 0 || w->torsional_inertia != 0) fail(unit + key, "EI_w, GJ, torsional_inertia need model: spatial");
+      if (w->EI_w != 0 || w->GJ != 0 || w->torsional_inertia != 0)
+        fail(unit + key, "EI_w, GJ, torsional_inertia need model: spatial");
     }
     if (!u.deflection_w.empty() || !u.deflection_w_rate.empty()) fail(unit + ".deflection_w", "needs model: spatial");
     if (!u.twist.empty() || !u.twist_rate.empty()) fail(unit + ".twist", "needs model: spatial");
@@ -335,19 +337,25 @@ void refuse_spatial(const SystemDesc& d) {
   if (!p.deflection_w.empty() || !p.deflection_w_rate.empty()) fail("platform.deflection_w", "needs model: spatial");
   if (!p.modal_damping_w.empty()) fail("platform.modal_damping_w", "needs model: spatial");
   const Hub& h = d.platform->hub;
-  if (h.mass != 0 || h.inertia[0] != 0 || h.inertia[1] != 0 || h.inertia[2] != 0) fail("platform.hub", "needs model: spatial");
-  for (const auto& [c, key] : {std::pair{&d.platform->roll, "platform.roll"}, std::pair{&d.platform->yaw, "platform.yaw"}}) {
-    if (c->mode != CoordMode::Locked || c->initial != 0 || c->rate != 0 || !c->ramps.empty()) fail(key, "needs model: spatial");
+  if (h.mass != 0 || h.inertia[0] != 0 || h.inertia[1] != 0 || h.inertia[2] != 0)
+    fail("platform.hub", "needs model: spatial");
+  for (const auto& [c, key] :
+       {std::pair{&d.platform->roll, "platform.roll"}, std::pair{&d.platform->yaw, "platform.yaw"}}) {
+    if (c->mode != CoordMode::Locked || c->initial != 0 || c->rate != 0 || !c->ramps.empty())
+      fail(key, "needs model: spatial");
   }
 }
 
-}  // namespace
+}   // namespace
 
 const char* solver_name(Solver s) {
   switch (s) {
-    case Solver::Multipliers: return "multipliers";
-    case Solver::Articulated: return "articulated";
-    case Solver::Auto: return "auto";
+    case Solver::Multipliers:
+      return "multipliers";
+    case Solver::Articulated:
+      return "articulated";
+    case Solver::Auto:
+      return "auto";
   }
   return "auto";
 }
@@ -373,4 +381,4 @@ Model Model::build(const SystemDesc& desc) {
   return m;
 }
 
-}  // namespace flexsim
+}   // namespace flexsim

@@ -225,7 +225,7 @@ void step4_body(const Model& m, Workspace& ws, int i, double* qdd) {
   for (int j = 3; j < n; ++j) qdd[b.offset + j] = w.x[j];
 }
 
-}  // namespace
+}   // namespace
 
 namespace multipliers {
 
@@ -274,6 +274,6 @@ void solve_accelerations(const Model& m, Workspace& ws, const double* Q, bool wi
   }
 }
 
-}  // namespace multipliers
+}   // namespace multipliers
 
-}  // namespace flexsim
+}   // namespace flexsim

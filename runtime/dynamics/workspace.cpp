@@ -36,4 +36,4 @@ Workspace::Workspace(const Model& m) {
   }
 }
 
-}  // namespace flexsim
+}   // namespace flexsim

@@ -86,10 +86,10 @@ class ArkodeFamily : public MethodFamily {
   void* mem_ = nullptr;
 };
 
-}  // namespace
+}   // namespace
 
 std::unique_ptr<MethodFamily> make_arkode_family(Plant& plant, const IntegratorOptions& opt) {
   return std::make_unique<ArkodeFamily>(plant, opt);
 }
 
-}  // namespace flexsim
+}   // namespace flexsim

@@ -100,10 +100,10 @@ class CvodeFamily : public MethodFamily {
   SUNNonlinearSolver nls_ = nullptr;
 };
 
-}  // namespace
+}   // namespace
 
 std::unique_ptr<MethodFamily> make_cvode_family(Plant& plant, const IntegratorOptions& opt) {
   return std::make_unique<CvodeFamily>(plant, opt);
 }
 
-}  // namespace flexsim
+}   // namespace flexsim

@@ -42,15 +42,16 @@ std::vector<MatrixL> phi_functions(const MatrixL& Z, int kmax) {
   return phi;
 }
 
-}  // namespace
+}   // namespace
 
 ExponentialAdams::ExponentialAdams(const Eigen::MatrixXd& J, double h, int k)
     : n_(static_cast<int>(J.rows())), k_(k), h_(h), J_(J) {
-  if (J.rows() != J.cols() || !(h > 0) || k < 1) throw std::invalid_argument("ExponentialAdams: J square, h > 0, k >= 1");
+  if (J.rows() != J.cols() || !(h > 0) || k < 1)
+    throw std::invalid_argument("ExponentialAdams: J square, h > 0, k >= 1");
   const std::vector<MatrixL> phi = phi_functions(static_cast<long double>(h) * J.cast<long double>(), k);
   G_.resize(n_, n_ * k);
   std::vector<long double> d(1, 1.0L);   // p_j(s) = s (s+1) ... (s+j-1) / j!, coefficients d_jm of s^m
-  long double gamma[2] = {0, 0};         // gamma_{k-1}, gamma_k: int_0^1 p_j = sum_m d_jm / (m + 1)
+  long double gamma[2] = {0, 0};   // gamma_{k-1}, gamma_k: int_0^1 p_j = sum_m d_jm / (m + 1)
   for (int j = 0; j <= k; ++j) {
     if (j > 0) {
       std::vector<long double> next(d.size() + 1, 0.0L);
@@ -121,4 +122,4 @@ void ExponentialAdams::advance(double* y) {
   }
 }
 
-}  // namespace flexsim
+}   // namespace flexsim

@@ -45,7 +45,7 @@ class StepSequence {
  private:
   double h_max_, tout_ = NAN, t0_ = 0;
   double m_ = 1;   // steps in [t0, tout]
-  long i_ = 0;     // steps taken of them
+  long i_ = 0;   // steps taken of them
 };
 
 /// One step of an explicit Butcher table on the vectors of y (their operations: serial_ops.hpp).
@@ -146,8 +146,7 @@ class FixedStepFamily : public FixedSteps {
 /// as a right-hand side that is not finite or cannot be evaluated (IntegratorError).
 class ExpAdamsFamily : public FixedSteps {
  public:
-  ExpAdamsFamily(Plant& plant, const IntegratorOptions& opt)
-      : FixedSteps(plant, opt, opt.max_step), f_(N_VClone(y)) {
+  ExpAdamsFamily(Plant& plant, const IntegratorOptions& opt) : FixedSteps(plant, opt, opt.max_step), f_(N_VClone(y)) {
     const std::vector<double> scale = plant.state_scale();
     for (int i = 0; i < plant.size(); ++i) error_scale_.push_back(opt.atol_factor * scale[i]);
   }
@@ -195,9 +194,9 @@ class ExpAdamsFamily : public FixedSteps {
   bool start(double t, double H);
   bool local_error_test(double t);
 
-  N_Vector f_;                              // f at the newest point
-  std::unique_ptr<ExponentialAdams> ea_;    // the method at the current step
-  std::vector<double> error_scale_;         // atol_factor scale_i
+  N_Vector f_;   // f at the newest point
+  std::unique_ptr<ExponentialAdams> ea_;   // the method at the current step
+  std::vector<double> error_scale_;   // atol_factor scale_i
   // local_error_test(): the largest estimate since the last restart, its time and component,
   // and the component of the last step's (-1: none)
   double worst_ = 0, worst_t_ = 0;
@@ -263,7 +262,7 @@ bool ExpAdamsFamily::local_error_test(double t) {
   return false;
 }
 
-}  // namespace
+}   // namespace
 
 std::unique_ptr<MethodFamily> make_fixed_step_family(Plant& plant, const IntegratorOptions& opt) {
   return std::make_unique<FixedStepFamily>(plant, opt);
@@ -273,12 +272,14 @@ std::unique_ptr<MethodFamily> make_exp_adams_family(Plant& plant, const Integrat
   // its step: the fewest equal steps of at most max_step in each output interval
   if (!(opt.max_step > 0)) throw std::invalid_argument("exp-adams takes fixed steps: give max_step > 0 (s), its step");
   if (plant.size() > kExpAdamsMaxStates) {
-    throw std::invalid_argument("integrator exp-adams forms n x n matrix functions of its Jacobian at the start, O(n^3): " +
-                                std::to_string(plant.size()) + " states, over its limit of " +
-                                std::to_string(kExpAdamsMaxStates) + " (use adams-fp or bdf-spgmr)");
+    throw std::invalid_argument(
+        "integrator exp-adams forms n x n matrix functions of its Jacobian at the start, O(n^3): " +
+        std::to_string(plant.size()) + " states, over its limit of " + std::to_string(kExpAdamsMaxStates) +
+        " (use adams-fp or bdf-spgmr)");
   }
-  if (!valid_max_local_error(opt.max_local_error)) throw std::invalid_argument("exp-adams: max_local_error must be > 0");
+  if (!valid_max_local_error(opt.max_local_error))
+    throw std::invalid_argument("exp-adams: max_local_error must be > 0");
   return std::make_unique<ExpAdamsFamily>(plant, opt);
 }
 
-}  // namespace flexsim
+}   // namespace flexsim

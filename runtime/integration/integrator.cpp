@@ -235,4 +235,4 @@ IntegratorStats integrate(Plant& plant, double t_end, double output_dt, const In
   return integ.stats();
 }
 
-}  // namespace flexsim
+}   // namespace flexsim

@@ -60,9 +60,9 @@ class MethodFamily {
   const IntegratorOptions opt;
   Callback cb;
   SUNContext ctx = nullptr;
-  N_Vector y = nullptr;      // the state at tn (its clones do the compiled operations, serial_ops.hpp)
+  N_Vector y = nullptr;   // the state at tn (its clones do the compiled operations, serial_ops.hpp)
   N_Vector yout = nullptr;   // at the last output
-  double tn = 0;             // the time of the last step
+  double tn = 0;   // the time of the last step
 
  protected:
   static void check(bool ok, const char* what);
@@ -100,4 +100,4 @@ std::unique_ptr<MethodFamily> make_fixed_step_family(Plant& plant, const Integra
 /// opt.fixed_step = opt.max_step > 0.
 std::unique_ptr<MethodFamily> make_exp_adams_family(Plant& plant, const IntegratorOptions& opt);
 
-}  // namespace flexsim
+}   // namespace flexsim

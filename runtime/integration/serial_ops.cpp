@@ -197,7 +197,7 @@ int dense_solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, double /
   return SUNLS_SUCCESS;
 }
 
-}  // namespace
+}   // namespace
 
 void use_compiled_dense_ops(SUNMatrix A, SUNLinearSolver S) {
   A->ops->scaleaddi = scale_add_identity;
@@ -215,4 +215,4 @@ void use_compiled_serial_ops(N_Vector v) {
   v->ops->nvinv = inverse;
 }
 
-}  // namespace flexsim
+}   // namespace flexsim

@@ -23,4 +23,4 @@ void use_compiled_serial_ops(N_Vector v);
 /// and the dense linear solver's LU factorization and solve (SUNDlsMat_denseGETRF / GETRS).
 void use_compiled_dense_ops(SUNMatrix A, SUNLinearSolver S);
 
-}  // namespace flexsim
+}   // namespace flexsim

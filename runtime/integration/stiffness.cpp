@@ -84,7 +84,7 @@ double power_iteration(ScaledJacobian& J, int iterations, std::vector<double>& u
   return std::exp(log_sum / counted);
 }
 
-}  // namespace
+}   // namespace
 
 double spectral_radius(Plant& plant, int iterations) {
   ScaledJacobian J(plant);
@@ -146,7 +146,7 @@ Stiffness finish(Stiffness s) {
   return s;
 }
 
-}  // namespace
+}   // namespace
 
 Stiffness classify_spectrum(const std::vector<std::complex<double>>& eigenvalues, double output_dt) {
   Stiffness s;
@@ -180,9 +180,12 @@ MethodChoice choose_method(Plant& plant, double output_dt) {
   MethodChoice c;
   c.rho = s.rho;
   c.ratio = s.ratio;
-  if (s.stiff) c.method = dense ? Method::BdfDense : Method::BdfSpgmr;
-  else if (unfollowed && dense) c.method = Method::BdfDense;
-  else c.method = dense ? Method::Adams : Method::AdamsFixedPoint;
+  if (s.stiff)
+    c.method = dense ? Method::BdfDense : Method::BdfSpgmr;
+  else if (unfollowed && dense)
+    c.method = Method::BdfDense;
+  else
+    c.method = dense ? Method::Adams : Method::AdamsFixedPoint;
   std::ostringstream os;
   os << "rho / omega_resolve = " << s.rho << " / " << s.omega_resolve << " = " << s.ratio << (s.stiff ? " > " : " <= ")
      << kStiffRatio << " (" << (s.stiff ? "stiff" : "non-stiff") << "; fastest eigenvalue " << s.fastest.real()
@@ -211,4 +214,4 @@ IntegratorOptions resolve_method(const IntegratorOptions& options, Plant& plant,
   return o;
 }
 
-}  // namespace flexsim
+}   // namespace flexsim

@@ -31,4 +31,4 @@ void write_file_atomic(const std::string& path, const std::string& text) {
   f.commit();
 }
 
-}  // namespace flexsim
+}   // namespace flexsim

@@ -46,7 +46,7 @@ std::string column_of(const std::string& coordinate, bool error) {
   return "err_" + coordinate;
 }
 
-}  // namespace
+}   // namespace
 
 void critically_damped_gains(double settling_time, double* kp, double* kv) {
   // e(t) = e0 (1 + omega t) exp(-omega t) falls to 2 % at omega t = 5.8335
@@ -207,4 +207,4 @@ std::vector<double> Controller::column_values(double t, const double* q, const d
   return out;
 }
 
-}  // namespace flexsim
+}   // namespace flexsim

@@ -14,14 +14,17 @@ namespace flexsim {
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kRad2Deg = 180 / kPi;
-}  // namespace
+}   // namespace
 
 const char* frame_name(GeometryFrame f) { return f == GeometryFrame::Inertial ? "inertial" : "lvlh"; }
 
 bool frame_from_name(const std::string& name, GeometryFrame* f) {
-  if (name == "lvlh") *f = GeometryFrame::Lvlh;
-  else if (name == "inertial") *f = GeometryFrame::Inertial;
-  else return false;
+  if (name == "lvlh")
+    *f = GeometryFrame::Lvlh;
+  else if (name == "inertial")
+    *f = GeometryFrame::Inertial;
+  else
+    return false;
   return true;
 }
 
@@ -30,11 +33,17 @@ std::string column_unit(const std::string& column) {
   static const std::vector<std::pair<std::regex, std::string>> units = [] {
     std::vector<std::pair<std::regex, std::string>> u;
     for (const auto& [pattern, unit] : std::vector<std::pair<const char*, const char*>>{
-             {"t", "s"}, {"orbits", "orbits"}, {"theta", "rad"}, {"(err_)?\\w+_deg(_\\d+)?", "deg"},
-             {"energy_var_pct", "%"}, {"energy|energy_residual", "J"},
-             {"r|s|x_e|y_e|z_e|err_s|platform_defl_(plus|minus|base)|(err_)?length_\\d+|tip_defl_\\d+|joint_[xyz]_\\d+", "m"},
+             {"t", "s"},
+             {"orbits", "orbits"},
+             {"theta", "rad"},
+             {"(err_)?\\w+_deg(_\\d+)?", "deg"},
+             {"energy_var_pct", "%"},
+             {"energy|energy_residual", "J"},
+             {"r|s|x_e|y_e|z_e|err_s|platform_defl_(plus|minus|base)|(err_)?length_\\d+|tip_defl_\\d+|joint_[xyz]_\\d+",
+              "m"},
              {"H_[xyz]", "kg m^2/s"},
-             {"u_(pitch|alpha_\\d+)", "N m"}, {"u_(s|length_\\d+)", "N"}}) {
+             {"u_(pitch|alpha_\\d+)", "N m"},
+             {"u_(s|length_\\d+)", "N"}}) {
       u.emplace_back(std::regex(pattern), unit);
     }
     return u;
@@ -105,8 +114,9 @@ void OutputRows::configure(const OutputSettings& settings) {
     names_.resize(names_.size() - 2 * c_.n);
   }
   if (sm_ && settings.geometry_points > 0) {
-    throw ModelError("output.geometry_points: the spatial model's geometry (geometry.bin with dims: 3) is not written "
-                     "yet; set 0");
+    throw ModelError(
+        "output.geometry_points: the spatial model's geometry (geometry.bin with dims: 3) is not written "
+        "yet; set 0");
   }
   settings_ = settings;
   if (!m_ || m_->env != EnvType::Orbit) settings_.frame = GeometryFrame::Inertial;   // no local vertical
@@ -154,7 +164,8 @@ namespace {
 
 /// orbits, r, theta, pitch_deg, platform_defl_plus, _minus (the platform's attachment blocks
 /// evaluated at +L/2 and -L/2) and _base (at x = s)
-void orbit_columns(const Model& m, const Workspace& ws, const std::vector<double>& q, double t, std::vector<double>& v) {
+void orbit_columns(const Model& m, const Workspace& ws, const std::vector<double>& q, double t,
+                   std::vector<double>& v) {
   const Body& p = m.bodies[0];
   const BodyWork& pw = ws.bodies[0];
   v.push_back(t * m.n0 / (2 * kPi));
@@ -262,7 +273,7 @@ void spatial_joint_columns(const spatial::Model& m, const std::vector<double>& q
   v.insert(v.end(), H.begin(), H.end());
 }
 
-}  // namespace
+}   // namespace
 
 std::vector<double> OutputRows::row(Plant& plant, double t, const double* y, const std::vector<double>& extra) {
   const EnergyTerms e = plant.energy(t, y);   // runs the kinematics into the plant's workspace
@@ -303,4 +314,4 @@ std::vector<double> OutputRows::row(Plant& plant, double t, const double* y, con
   return v;
 }
 
-}  // namespace flexsim
+}   // namespace flexsim

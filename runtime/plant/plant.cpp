@@ -15,8 +15,16 @@ Plant::Plant(const Model& m, StateForm form) : Plant(planar_dynamics(m), form) {
 Plant::Plant(const spatial::Model& m, StateForm form) : Plant(spatial_dynamics(m), form) {}
 
 Plant::Plant(std::unique_ptr<Dynamics> dyn, StateForm form)
-    : dyn_(std::move(dyn)), c_(dyn_->coordinates()), form_(form), q_(c_.n), qd_(c_.n), qdd_(c_.n), Q_(c_.n),
-      qdd_spec_(c_.specified.size()), lambda_(c_.specified.size()), force_(c_.n, 0.0) {
+    : dyn_(std::move(dyn)),
+      c_(dyn_->coordinates()),
+      form_(form),
+      q_(c_.n),
+      qd_(c_.n),
+      qdd_(c_.n),
+      Q_(c_.n),
+      qdd_spec_(c_.specified.size()),
+      lambda_(c_.specified.size()),
+      force_(c_.n, 0.0) {
   for (int c : c_.integrated) {
     if (c_.coords[c].mode == CoordMode::Actuated) force_[c] = c_.coords[c].force;
   }
@@ -160,10 +168,21 @@ std::vector<double> Plant::state_scale() const {
     const Coordinate& c = c_.coords[c_.integrated[k]];
     double pos = 1e-2, rate = 1e-2;   // angles (rad), lengths and base (m)
     switch (c.kind) {
-      case CoordKind::R: pos = 1.0; rate = 1e-3; break;                 // orbit radius deviation (m)
-      case CoordKind::Theta: pos = 1.0 / dyn_->r0(); rate = 1e-3 / dyn_->r0(); break;   // along-track ~ 1 m
-      case CoordKind::Delta: case CoordKind::Eps: pos = 1e-3; rate = 1e-3; break;   // modal (m)
-      default: break;
+      case CoordKind::R:
+        pos = 1.0;
+        rate = 1e-3;
+        break;   // orbit radius deviation (m)
+      case CoordKind::Theta:
+        pos = 1.0 / dyn_->r0();
+        rate = 1e-3 / dyn_->r0();
+        break;   // along-track ~ 1 m
+      case CoordKind::Delta:
+      case CoordKind::Eps:
+        pos = 1e-3;
+        rate = 1e-3;
+        break;   // modal (m)
+      default:
+        break;
     }
     s[k] = pos;
     s[ni + k] = rate;
@@ -179,4 +198,4 @@ std::string Plant::state_name(int i) const {
   return i < ni ? name : name + "_rate";
 }
 
-}  // namespace flexsim
+}   // namespace flexsim

@@ -17,7 +17,7 @@ bool compared_column(const std::string& c) {
   return true;
 }
 
-}  // namespace
+}   // namespace
 
 ErrorEstimator::ErrorEstimator(const SystemDesc& system, const std::optional<ControlDesc>& control,
                                const SimulationSettings& settings, StateForm form, const IntegratorOptions& first)
@@ -72,7 +72,7 @@ void ErrorEstimator::at_row(const std::vector<double>& row) {
 
 namespace {
 double relative(double diff, double ref) { return ref > 0 ? diff / ref : diff > 0 ? INFINITY : 0.0; }
-}  // namespace
+}   // namespace
 
 int ErrorEstimator::largest_index() const {
   int best = -1;
@@ -152,4 +152,4 @@ std::string ErrorEstimator::message() const {
   return b;
 }
 
-}  // namespace flexsim
+}   // namespace flexsim

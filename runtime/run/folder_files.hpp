@@ -41,4 +41,4 @@ inline std::string newest(const std::string& dir, const std::string& name) {
   return std::filesystem::exists(partial, ec) ? partial : path_in(dir, name);
 }
 
-}  // namespace flexsim::folder
+}   // namespace flexsim::folder

@@ -10,7 +10,6 @@
 
 namespace flexsim {
 
-
 namespace {
 /// A time or interval in a message, as %.17g: the double itself
 std::string exact(double v) {
@@ -18,25 +17,34 @@ std::string exact(double v) {
   std::snprintf(buf, sizeof buf, "%.17g", v);
   return buf;
 }
-}  // namespace
+}   // namespace
 
 const char* status_name(RunStatus s) {
   switch (s) {
-    case RunStatus::Running: return "running";
-    case RunStatus::Completed: return "completed";
-    case RunStatus::Failed: return "failed";
-    case RunStatus::Refused: return "refused";
-    case RunStatus::Interrupted: return "interrupted";
+    case RunStatus::Running:
+      return "running";
+    case RunStatus::Completed:
+      return "completed";
+    case RunStatus::Failed:
+      return "failed";
+    case RunStatus::Refused:
+      return "refused";
+    case RunStatus::Interrupted:
+      return "interrupted";
   }
   return "?";
 }
 
 std::string signal_name(int sig) {
   switch (sig) {
-    case SIGINT: return "SIGINT";
-    case SIGTERM: return "SIGTERM";
-    case SIGHUP: return "SIGHUP";
-    case SIGQUIT: return "SIGQUIT";
+    case SIGINT:
+      return "SIGINT";
+    case SIGTERM:
+      return "SIGTERM";
+    case SIGHUP:
+      return "SIGHUP";
+    case SIGQUIT:
+      return "SIGQUIT";
   }
   return "signal " + std::to_string(sig);
 }
@@ -208,7 +216,7 @@ void Simulation::reinit(const std::vector<double>& y) {
 
 namespace {
 const char* form_name(StateForm f) { return f == StateForm::Absolute ? "absolute" : "encke"; }
-}  // namespace
+}   // namespace
 
 RunState Simulation::run_state() const {
   RunState s;
@@ -257,14 +265,13 @@ void Simulation::resume(const RunState& s) {
            std::to_string(names.size()) + "): is it a state of another scene?");
   }
   if (s.output_dt != settings_.output_dt) {
-    refuse("the state's output_dt is " + exact(s.output_dt) + " s, this run's " +
-           exact(settings_.output_dt) + " s: the output times would not continue");
+    refuse("the state's output_dt is " + exact(s.output_dt) + " s, this run's " + exact(settings_.output_dt) +
+           " s: the output times would not continue");
   }
   const int n_targets = controller_ ? controller_->n_targets() : 0;
   if (static_cast<int>(s.saturated_rows.size()) != n_targets) refuse("the state's control targets do not match");
   if (!(s.t < settings_.t_end)) {
-    refuse("the state is at t = " + exact(s.t) + " s, not before t_end = " + exact(settings_.t_end) +
-           " s (--t-end)");
+    refuse("the state is at t = " + exact(s.t) + " s, not before t_end = " + exact(settings_.t_end) + " s (--t-end)");
   }
   if (s.rows < 1) refuse("the state has no output row");
   integ_.reinit(s.t, s.y.data());
@@ -310,8 +317,9 @@ Json Simulation::local_error_json(const IntegratorStats& st) const {
   return {{"largest", st.local_error},
           {"t", st.local_error_t},
           {"component", st.local_error_in < 0 ? Json(nullptr) : Json(plant_.state_name(st.local_error_in))},
-          {"norm", "max over the steps and the state's components i of |le_i| / (|y_i| + atol_factor scale_i), "
-                   "le = h g_k(hJ) nabla^k N the step's estimated local error (docs/numerics.md)"}};
+          {"norm",
+           "max over the steps and the state's components i of |le_i| / (|y_i| + atol_factor scale_i), "
+           "le = h g_k(hJ) nabla^k N the step's estimated local error (docs/numerics.md)"}};
 }
 
 Json Simulation::final_state_json() const {
@@ -333,7 +341,8 @@ std::string Simulation::run_json(const RunSource& source) const {
   j["status"] = status_name(status_);
   j["failure"] = text_or_null(failure_);
   j["interrupted_by"] = text_or_null(interrupted_by_);
-  j["resumed_from"] = std::isnan(resumed_at_) ? Json(nullptr) : Json{{"folder", source.resumed_from}, {"t", resumed_at_}};
+  j["resumed_from"] =
+      std::isnan(resumed_at_) ? Json(nullptr) : Json{{"folder", source.resumed_from}, {"t", resumed_at_}};
   j["t_end"] = settings_.t_end;
   j["t_reached"] = t_reached_;
   j["output_dt"] = settings_.output_dt;
@@ -376,4 +385,4 @@ std::string Simulation::run_json(const RunSource& source) const {
   return json_text(j);
 }
 
-}  // namespace flexsim
+}   // namespace flexsim

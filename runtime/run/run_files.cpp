@@ -54,19 +54,20 @@ PreviousRun read_previous_run(const std::string& dir) {
     if (!(std::fabs(t - p.state.t_reached) <= 1e-12 * std::max(1.0, std::fabs(t)))) {
       char at[128];
       std::snprintf(at, sizeof at, "t = %.17g s, the state's at %.17g s", t, p.state.t_reached);
-      throw FolderError(csv + ": row " + std::to_string(p.rows.size()) + " is at " + at + ": the files are of different runs");
+      throw FolderError(csv + ": row " + std::to_string(p.rows.size()) + " is at " + at +
+                        ": the files are of different runs");
     }
   }
   return p;
 }
-
 
 // ---- a run folder read back (flexsim view, flexsim animate) ---------------------------------------
 
 namespace {
 
 const char* const kNoGeometry = ": the run wrote no geometry (run it again with --geometry-points K >= 2)";
-const char* const kStale = ": the geometry is not of the run beside it (run it again, or with --force into a clean folder)";
+const char* const kStale =
+    ": the geometry is not of the run beside it (run it again, or with --force into a clean folder)";
 
 /// The JSON object in the file `path` of text `text`, or a FolderError naming it (and the line
 /// where it stops being JSON)
@@ -181,17 +182,20 @@ RunFiles read_run_files(const std::string& dir, bool partial_ok, bool retry) {
   f.status = text_of(run, "status");
   f.partial = f.status == "running";
   if (f.partial && !partial_ok) {
-    throw FolderError((d / "run.json").string() + ": status running: the run is still going or was killed, its frames " +
-                      "are in geometry.bin.partial (flexsim view " + dir + " draws them so far; continue a killed run " +
-                      "with flexsim run SCENE --from " + dir + ")");
+    throw FolderError((d / "run.json").string() +
+                      ": status running: the run is still going or was killed, its frames " +
+                      "are in geometry.bin.partial (flexsim view " + dir +
+                      " draws them so far; continue a killed run " + "with flexsim run SCENE --from " + dir + ")");
   }
   const auto newest = [&](const char* name) { return f.partial ? folder::newest(dir, name) : path_in(dir, name); };
-  const std::string gpath = newest("geometry.bin"), cpath = newest("timeseries.csv"), hpath = path_in(dir, "geometry.json");
+  const std::string gpath = newest("geometry.bin"), cpath = newest("timeseries.csv"),
+                    hpath = path_in(dir, "geometry.json");
   // the header first: the frames it counts were written before it (RunFolder::checkpoint)
   f.geometry_json = read_file(hpath, kNoGeometry);
   std::string csv_text;
   if (!read_text(gpath, f.geometry_bin) || !read_text(cpath, csv_text)) {
-    if (f.partial && retry) return read_run_files(dir, partial_ok, false);   // a .partial renamed meanwhile: the run has just ended
+    if (f.partial && retry)
+      return read_run_files(dir, partial_ok, false);   // a .partial renamed meanwhile: the run has just ended
     f.geometry_bin = read_file(gpath, kNoGeometry), csv_text = read_file(cpath, "");   // the error, naming the file
   }
   if (f.partial) csv_text.erase(csv_text.rfind('\n') + 1);   // whole lines only (npos + 1 = 0: none)
@@ -212,15 +216,15 @@ RunFiles read_run_files(const std::string& dir, bool partial_ok, bool retry) {
     f.geometry_bin.resize(static_cast<std::size_t>(f.frames * frame_bytes));
     f.rows.resize(static_cast<std::size_t>(f.frames));
   } else if (static_cast<long>(f.rows.size()) != frames) {
-    throw FolderError(hpath + ": " + std::to_string(frames) + " frames, " + cpath + " " + std::to_string(f.rows.size()) +
-                      " rows" + kStale);
+    throw FolderError(hpath + ": " + std::to_string(frames) + " frames, " + cpath + " " +
+                      std::to_string(f.rows.size()) + " rows" + kStale);
   }
   check_times(head, f, frames, hpath, cpath);
   f.t_end = number_of(run, "t_end");
   f.fixed_step = fixed_step_method(text_of(run, "integrator"));
   return f;
 }
-}  // namespace
+}   // namespace
 
 RunFiles read_run_files(const std::string& dir, bool partial_ok) { return read_run_files(dir, partial_ok, true); }
 
@@ -232,4 +236,4 @@ bool run_being_written(const std::string& dir) {
   return held;
 }
 
-}  // namespace flexsim
+}   // namespace flexsim

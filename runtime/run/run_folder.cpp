@@ -75,7 +75,8 @@ void prepare_folder(const std::string& dir, bool force, bool continuing_here) {
     }
   }
   for (const fs::path& p : found) {
-    if (!fs::remove(p, ec) && ec) throw FolderError("output folder " + dir + ": cannot delete " + p.string() + ": " + ec.message());
+    if (!fs::remove(p, ec) && ec)
+      throw FolderError("output folder " + dir + ": cannot delete " + p.string() + ": " + ec.message());
   }
 }
 
@@ -87,7 +88,8 @@ std::string append_whole(std::FILE* f, const std::string& path, const char* data
     return "";
   }
   const std::string why = "cannot write " + path + ": " + std::strerror(errno);
-  if (ftruncate(fileno(f), *written) != 0) return why + " (nor cut it back to its whole rows: " + std::strerror(errno) + ")";
+  if (ftruncate(fileno(f), *written) != 0)
+    return why + " (nor cut it back to its whole rows: " + std::strerror(errno) + ")";
   return why;
 }
 
@@ -95,7 +97,7 @@ bool same_folder(const std::string& a, const std::string& b) {
   std::error_code ec;
   return fs::exists(a, ec) && fs::exists(b, ec) && fs::equivalent(a, b, ec);
 }
-}  // namespace
+}   // namespace
 
 std::string force_deletes() {
   std::string s;
@@ -111,7 +113,8 @@ RunFolder::RunFolder(const std::string& dir, const std::vector<std::string>& col
   std::string header;
   for (std::size_t i = 0; i < columns.size(); ++i) header += (i ? "," : "") + columns[i];
   if (previous && previous->header != header) {
-    throw FolderError(path_in(previous->dir, "timeseries.csv") + ": its columns are not this run's: continue with its " +
+    throw FolderError(path_in(previous->dir, "timeseries.csv") +
+                      ": its columns are not this run's: continue with its " +
                       "output settings (--full, the scene's output.full), or is it another scene?");
   }
   prepare_folder(dir, force, previous && same_folder(previous->dir, dir));
@@ -141,7 +144,8 @@ void RunFolder::write_row(const std::vector<double>& row) {
   }
   buffer_ += '\n';
   // every 64 KiB, and at least every second for a reader watching the run (flexsim view)
-  if (buffer_.size() >= (1 << 16) || std::chrono::steady_clock::now() - flushed_ >= std::chrono::seconds(1)) flush_rows();
+  if (buffer_.size() >= (1 << 16) || std::chrono::steady_clock::now() - flushed_ >= std::chrono::seconds(1))
+    flush_rows();
 }
 
 void RunFolder::flush_rows() {
@@ -175,7 +179,10 @@ std::string geometry_layout(const Simulation& run) {
   Json list = Json::array();
   int offset = 0;
   for (const Member& mb : members) {
-    list.push_back({{"name", mb.name}, {"kind", member_kind_name(mb.kind)}, {"unit", mb.unit + 1}, {"offset", offset},
+    list.push_back({{"name", mb.name},
+                    {"kind", member_kind_name(mb.kind)},
+                    {"unit", mb.unit + 1},
+                    {"offset", offset},
                     {"points", mb.points}});
     offset += mb.points;
   }
@@ -217,7 +224,8 @@ std::vector<double> check_layout_continues(const std::string& layout, int points
   std::optional<Json> theirs;
   if (read_text(head_path, old)) theirs = layout_of(old);
   if (!mine || !theirs || *mine != *theirs) {
-    throw FolderError(head_path + ": missing or of another layout (members, frame, points): the earlier frames "
+    throw FolderError(head_path +
+                      ": missing or of another layout (members, frame, points): the earlier frames "
                       "cannot be continued; continue with the run's --geometry-points and --frame, or 0 for none");
   }
   const std::string bin = folder::newest(previous.dir, "geometry.bin");
@@ -232,10 +240,12 @@ std::vector<double> check_layout_continues(const std::string& layout, int points
   const auto times = all.find("times");
   std::vector<double> t;
   for (long k = 0; times != all.end() && times->is_array() && k < static_cast<long>(times->size()) &&
-                   k < previous.state.rows && (*times)[k].is_number(); ++k) {
+                   k < previous.state.rows && (*times)[k].is_number();
+       ++k) {
     t.push_back((*times)[k].get<double>());
   }
-  if (static_cast<long>(t.size()) < previous.state.rows) throw FolderError(head_path + ": fewer times than the state's rows");
+  if (static_cast<long>(t.size()) < previous.state.rows)
+    throw FolderError(head_path + ": fewer times than the state's rows");
   return t;
 }
 
@@ -245,7 +255,7 @@ double as_written(double t) {
   std::snprintf(buf, sizeof buf, "%.15g", t);
   return std::strtod(buf, nullptr);
 }
-}  // namespace
+}   // namespace
 
 void check_geometry_continues(const Simulation& run, const PreviousRun& previous) {
   if (run.output_rows().members().empty()) return;
@@ -373,4 +383,4 @@ RunStatus run_in_folder(Simulation& run, RunFolder& folder, const RunSource& sou
   return run.status();
 }
 
-}  // namespace flexsim
+}   // namespace flexsim

@@ -27,8 +27,7 @@ std::string num(double v) {
   return b;
 }
 
-
-}  // namespace
+}   // namespace
 
 RunSummary::RunSummary(const std::vector<std::string>& columns, const std::vector<std::string>& controlled,
                        const std::vector<std::string>& control_columns)
@@ -80,7 +79,9 @@ Json RunSummary::json() const {
   }
   Json control = Json::object();
   for (const Peak& p : control_) control[p.name] = {{"value", p.value}, {"unit", column_unit(p.name)}, {"t", p.t}};
-  return {{"from_t", from_t_}, {"peak_tip_deflection", peaks(tips_, "value_m")}, {"tracking", tracking},
+  return {{"from_t", from_t_},
+          {"peak_tip_deflection", peaks(tips_, "value_m")},
+          {"tracking", tracking},
           {"peak_control", control}};
 }
 
@@ -111,4 +112,4 @@ std::string RunSummary::line() const {
   return s;
 }
 
-}  // namespace flexsim
+}   // namespace flexsim

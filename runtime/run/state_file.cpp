@@ -77,34 +77,59 @@ StateKey field(const char* name, Get get, bool required = false) {
 /// Every key in the order of the file.
 const std::vector<StateKey>& state_table() {
   static const std::vector<StateKey> table{
-      field("scene_name", [](auto& s) -> auto& { return s.scene_name; }),
-      field("system_digest", [](auto& s) -> auto& { return s.system_digest; }),
-      field("state_form", [](auto& s) -> auto& { return s.state_form; }, true),
-      field("integrator", [](auto& s) -> auto& { return s.integrator; }),
-      field("rtol", [](auto& s) -> auto& { return s.rtol; }),
-      field("atol_factor", [](auto& s) -> auto& { return s.atol_factor; }),
-      field("max_step", [](auto& s) -> auto& { return s.max_step; }),
-      field("max_local_error", [](auto& s) -> auto& { return s.max_local_error; }),
-      field("output_dt", [](auto& s) -> auto& { return s.output_dt; }),
-      field("t_end", [](auto& s) -> auto& { return s.t_end; }),
-      field("t", [](auto& s) -> auto& { return s.t; }, true),
-      field("rows", [](auto& s) -> auto& { return s.rows; }),
-      field("t_reached", [](auto& s) -> auto& { return s.t_reached; }),
+      field(
+          "scene_name", [](auto& s) -> auto& { return s.scene_name; }),
+      field(
+          "system_digest", [](auto& s) -> auto& { return s.system_digest; }),
+      field(
+          "state_form", [](auto& s) -> auto& { return s.state_form; }, true),
+      field(
+          "integrator", [](auto& s) -> auto& { return s.integrator; }),
+      field(
+          "rtol", [](auto& s) -> auto& { return s.rtol; }),
+      field(
+          "atol_factor", [](auto& s) -> auto& { return s.atol_factor; }),
+      field(
+          "max_step", [](auto& s) -> auto& { return s.max_step; }),
+      field(
+          "max_local_error", [](auto& s) -> auto& { return s.max_local_error; }),
+      field(
+          "output_dt", [](auto& s) -> auto& { return s.output_dt; }),
+      field(
+          "t_end", [](auto& s) -> auto& { return s.t_end; }),
+      field(
+          "t", [](auto& s) -> auto& { return s.t; }, true),
+      field(
+          "rows", [](auto& s) -> auto& { return s.rows; }),
+      field(
+          "t_reached", [](auto& s) -> auto& { return s.t_reached; }),
       // E0 read says that the record has it (an older state's energy record starts afresh without)
       {"E0", false, [](const RunState& s) { return Values{num(s.energy.E0)}; },
        [](RunState& s, const std::string& v) { s.energy.E0 = to_double(v), s.energy.have_E0 = true; }},
-      field("E0_rel", [](auto& s) -> auto& { return s.energy.E0_rel; }),
-      field("max_abs_W", [](auto& s) -> auto& { return s.energy.max_abs_W; }),
-      field("max_abs_dE", [](auto& s) -> auto& { return s.energy.max_abs_dE; }),
-      field("max_abs_energy_var_pct", [](auto& s) -> auto& { return s.energy.max_abs_var_pct; }),
-      field("max_abs_energy_residual", [](auto& s) -> auto& { return s.energy.max_abs_residual; }),
-      field("steps", [](auto& s) -> auto& { return s.stats.steps; }),
-      field("rhs_evaluations", [](auto& s) -> auto& { return s.stats.rhs_evals; }),
-      field("jacobian_evaluations", [](auto& s) -> auto& { return s.stats.jac_evals; }),
-      field("linear_iterations", [](auto& s) -> auto& { return s.stats.lin_iters; }),
-      field("error_test_failures", [](auto& s) -> auto& { return s.stats.err_test_fails; }),
-      field("nonlinear_failures", [](auto& s) -> auto& { return s.stats.nonlin_fails; }),
-      field("wall_time_s", [](auto& s) -> auto& { return s.wall_time_s; }),
+      field(
+          "E0_rel", [](auto& s) -> auto& { return s.energy.E0_rel; }),
+      field(
+          "max_abs_W", [](auto& s) -> auto& { return s.energy.max_abs_W; }),
+      field(
+          "max_abs_dE", [](auto& s) -> auto& { return s.energy.max_abs_dE; }),
+      field(
+          "max_abs_energy_var_pct", [](auto& s) -> auto& { return s.energy.max_abs_var_pct; }),
+      field(
+          "max_abs_energy_residual", [](auto& s) -> auto& { return s.energy.max_abs_residual; }),
+      field(
+          "steps", [](auto& s) -> auto& { return s.stats.steps; }),
+      field(
+          "rhs_evaluations", [](auto& s) -> auto& { return s.stats.rhs_evals; }),
+      field(
+          "jacobian_evaluations", [](auto& s) -> auto& { return s.stats.jac_evals; }),
+      field(
+          "linear_iterations", [](auto& s) -> auto& { return s.stats.lin_iters; }),
+      field(
+          "error_test_failures", [](auto& s) -> auto& { return s.stats.err_test_fails; }),
+      field(
+          "nonlinear_failures", [](auto& s) -> auto& { return s.stats.nonlin_fails; }),
+      field(
+          "wall_time_s", [](auto& s) -> auto& { return s.wall_time_s; }),
       // exp-adams' largest local error estimate: "VALUE T INDEX", absent before the first
       {"local_error", false,
        [](const RunState& s) {
@@ -158,7 +183,7 @@ const StateKey* key_named(const std::string& name) {
   }
   return nullptr;
 }
-}  // namespace
+}   // namespace
 
 std::vector<std::string> state_keys() {
   std::vector<std::string> names;
@@ -180,7 +205,9 @@ RunState parse_state(const std::string& text, const std::string& path) {
   std::istringstream in(text);
   std::set<std::string> seen;
   int n = 0;
-  const auto fail = [&](const std::string& why) { throw std::invalid_argument(path + ":" + std::to_string(n) + ": " + why); };
+  const auto fail = [&](const std::string& why) {
+    throw std::invalid_argument(path + ":" + std::to_string(n) + ": " + why);
+  };
   for (std::string line; std::getline(in, line);) {
     if (++n == 1) {
       if (line != kStateMagic) fail("not a flexsim state file (first line '" + std::string(kStateMagic) + "')");
@@ -247,7 +274,7 @@ class Digest {
   }
   std::uint64_t h_ = 14695981039346656037ull;
 };
-}  // namespace
+}   // namespace
 
 std::string system_digest(const Model& m, const std::optional<ControlDesc>& control) {
   Digest d;
@@ -274,4 +301,4 @@ std::string system_digest(const Model& m, const std::optional<ControlDesc>& cont
   return d.hex();
 }
 
-}  // namespace flexsim
+}   // namespace flexsim

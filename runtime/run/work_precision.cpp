@@ -23,7 +23,8 @@ struct Trajectory {
   bool ok = true;
 };
 
-std::vector<int> monitored_columns(const std::vector<std::string>& cols, const Model& m, std::vector<std::string>* names) {
+std::vector<int> monitored_columns(const std::vector<std::string>& cols, const Model& m,
+                                   std::vector<std::string>* names) {
   std::vector<int> idx;
   for (std::size_t i = 0; i < cols.size(); ++i) {
     const std::string& c = cols[i];
@@ -110,7 +111,7 @@ IntegratorOptions point_options(const WorkPrecisionCase& w, Method method, doubl
   return opt;
 }
 
-}  // namespace
+}   // namespace
 
 double reference_step(const WorkPrecisionCase& scene, double output_dt) {
   IntegratorOptions opt;
@@ -172,7 +173,7 @@ std::string csv_number(double v) {
   std::snprintf(buf, sizeof buf, "%.17g", v);
   return buf;
 }
-}  // namespace
+}   // namespace
 
 void write_work_precision(const std::string& dir, const WorkPrecisionResult& r) {
   std::string csv =
@@ -200,4 +201,4 @@ void write_work_precision(const std::string& dir, const WorkPrecisionResult& r) 
   write_file_atomic((std::filesystem::path(dir) / "wp.json").string(), json_text(j));
 }
 
-}  // namespace flexsim
+}   // namespace flexsim

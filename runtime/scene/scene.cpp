@@ -74,7 +74,7 @@ int edit_distance(const std::string& a, const std::string& b) {
   return d[n][m];
 }
 
-}  // namespace
+}   // namespace
 
 std::string closest(const std::string& word, const std::vector<std::string>& words) {
   std::string best;
@@ -317,7 +317,7 @@ class Map {
 /// Keys of the spatial model only (SPATIAL.md), per level: a planar scene refuses them by name.
 const std::vector<std::string> kSpatialSegmentKeys = {"EI_w", "GJ", "torsional_inertia"};
 const std::vector<std::string> kSpatialPlatformKeys = {"EI_w", "modes_w", "deflection_w", "modal_damping_w",
-                                                       "roll", "yaw", "hub"};
+                                                       "roll", "yaw",     "hub"};
 const std::vector<std::string> kSpatialUnitKeys = {"modes_w", "torsion_modes", "deflection_w", "twist",
                                                    "modal_damping_w"};
 const std::vector<std::string> kSpatialJointKeys = {"axis"};
@@ -432,8 +432,7 @@ CoordSpec read_coordinate(const Map& parent, const std::string& name, Quantity q
 }
 
 /// Modal initial conditions {initial: [...], rate: [...]}, one number per mode.
-void read_modal(const Map& parent, const std::string& name, std::vector<double>& initial,
-                std::vector<double>& rate) {
+void read_modal(const Map& parent, const std::string& name, std::vector<double>& initial, std::vector<double>& rate) {
   const YAML::Node* node = parent.find(name);
   if (!node) return;
   Parser& p = parent.parser();
@@ -643,8 +642,8 @@ std::vector<UnitDesc> read_units(Parser& p, const YAML::Node& node, bool spatial
 SimulationSettings read_simulation(Parser& p, const YAML::Node* node, SystemDesc& d) {
   SimulationSettings s;
   if (!node) return s;
-  const Map m(p, *node, "simulation", {"t_end", "output_dt", "integrator", "rtol", "atol_factor", "max_step",
-                                         "max_local_error", "solver"});
+  const Map m(p, *node, "simulation",
+              {"t_end", "output_dt", "integrator", "rtol", "atol_factor", "max_step", "max_local_error", "solver"});
   auto check = [&](bool ok, const char* k, const std::string& reason) {
     if (!ok) p.fail(m.key(k), reason);
   };
@@ -684,9 +683,11 @@ OutputSettings read_output(Parser& p, const YAML::Node* node) {
   const Map m(p, *node, "output", {"geometry_points", "frame", "full"});
   if (m.has("geometry_points")) {
     o.geometry_points = m.count("geometry_points");
-    if (o.geometry_points == 1) p.fail(m.key("geometry_points"), "must be 0 (no geometry) or >= 2 (points along each beam)");
+    if (o.geometry_points == 1)
+      p.fail(m.key("geometry_points"), "must be 0 (no geometry) or >= 2 (points along each beam)");
   }
-  o.frame = m.choice<GeometryFrame>("frame", o.frame, {{"lvlh", GeometryFrame::Lvlh}, {"inertial", GeometryFrame::Inertial}});
+  o.frame =
+      m.choice<GeometryFrame>("frame", o.frame, {{"lvlh", GeometryFrame::Lvlh}, {"inertial", GeometryFrame::Inertial}});
   o.full = m.choice<bool>("full", o.full, {{"true", true}, {"false", false}});
   return o;
 }
@@ -866,10 +867,13 @@ void check_builds(const Parser& p, const Scene& scene) {
   }
 }
 
-}  // namespace
+}   // namespace
 
 SceneError::SceneError(std::string f, std::string k, int l, std::string r)
-    : std::runtime_error(error_text(f, k, l, r)), file(std::move(f)), key(std::move(k)), reason(std::move(r)),
+    : std::runtime_error(error_text(f, k, l, r)),
+      file(std::move(f)),
+      key(std::move(k)),
+      reason(std::move(r)),
       line(l) {}
 
 namespace {
@@ -902,7 +906,8 @@ Scene read_sections(Parser& p, const std::string& text, const std::string& name)
   };
   section("name", {}, [&] { d.name = read_name(p, top); });
   section("model", {}, [&] {
-    d.model = top.choice<ModelKind>("model", ModelKind::Planar, {{"planar", ModelKind::Planar}, {"spatial", ModelKind::Spatial}});
+    d.model = top.choice<ModelKind>("model", ModelKind::Planar,
+                                    {{"planar", ModelKind::Planar}, {"spatial", ModelKind::Spatial}});
   });
   const bool spatial = d.model == ModelKind::Spatial;   // the sections' keys depend on it
   section("environment", {"model"}, [&] { d.env = read_environment(p, top.find("environment")); });
@@ -937,7 +942,7 @@ Scene read_sections(Parser& p, const std::string& text, const std::string& name)
   return scene;
 }
 
-}  // namespace
+}   // namespace
 
 /// Model::build's and the controller's checks come after, on a scene whose every section was read.
 Scene parse_scene(const std::string& text, const std::string& name) {
@@ -975,4 +980,4 @@ Scene load_scene(const std::string& path) {
   return parse_scene(text.str(), path);
 }
 
-}  // namespace flexsim
+}   // namespace flexsim

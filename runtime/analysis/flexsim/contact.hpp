@@ -29,8 +29,8 @@ namespace flexsim {
 
 class ContactWatch {
  public:
-  static constexpr int kPoints = 5;          ///< points per beam of a pair apart: a deflected beam's polyline
-  static constexpr double kNear = 0.1;       ///< pairs measured: bounding boxes within kNear of the longest beam
+  static constexpr int kPoints = 5;   ///< points per beam of a pair apart: a deflected beam's polyline
+  static constexpr double kNear = 0.1;   ///< pairs measured: bounding boxes within kNear of the longest beam
   /// Members within kTouch of the longest beam through each other touch: the check warns below
   /// minus that (beams have no thickness; a paper maneuver, case 4, brings the end effector to the
   /// platform, 1.7 cm through it as the links bend, and starts with unit 2's root on it).
@@ -50,13 +50,13 @@ class ContactWatch {
  private:
   const Model& m_;
   std::vector<Member> members_;   // the beams watched
-  std::vector<int> first_;        // each member's first point in xy_
-  bool apart_ = false;            // some members are apart
-  int platform_ = -1, tip_ = -1;  // unit 1 on a platform: the platform's member, unit 1's tip point
-  double side_ = 0;               // +-1: the side of the chord unit 1 starts on (sin alpha_1(0)); 0: none
-  double near_ = 0;               // kNear times the longest segment (the platform's, L_s, L_d)
-  std::vector<double> xy_, box_;  // points; per member x_lo, x_hi, y_lo, y_hi
-  std::vector<int> by_x_;         // the members by x_lo
+  std::vector<int> first_;   // each member's first point in xy_
+  bool apart_ = false;   // some members are apart
+  int platform_ = -1, tip_ = -1;   // unit 1 on a platform: the platform's member, unit 1's tip point
+  double side_ = 0;   // +-1: the side of the chord unit 1 starts on (sin alpha_1(0)); 0: none
+  double near_ = 0;   // kNear times the longest segment (the platform's, L_s, L_d)
+  std::vector<double> xy_, box_;   // points; per member x_lo, x_hi, y_lo, y_hi
+  std::vector<int> by_x_;   // the members by x_lo
 };
 
-}  // namespace flexsim
+}   // namespace flexsim

@@ -21,20 +21,20 @@
 namespace flexsim {
 
 struct LinearModel {
-  double t = 0;                     ///< t*
+  double t = 0;   ///< t*
   Eigen::MatrixXd A, B, C, D;
-  Eigen::VectorXd x0, f0, z0;       ///< y* (kept components), f(t*, y*), z(t*, y*)
-  std::vector<std::string> states;  ///< positions (coordinate names) then rates (NAME_rate)
-  std::vector<std::string> inputs;  ///< actuated coordinates (generalized force of each)
-  std::vector<std::string> outputs; ///< CSV columns, without t, orbits, r, theta and the energy ones
-  std::vector<int> state_index;     ///< kept components of the plant's state y
+  Eigen::VectorXd x0, f0, z0;   ///< y* (kept components), f(t*, y*), z(t*, y*)
+  std::vector<std::string> states;   ///< positions (coordinate names) then rates (NAME_rate)
+  std::vector<std::string> inputs;   ///< actuated coordinates (generalized force of each)
+  std::vector<std::string> outputs;   ///< CSV columns, without t, orbits, r, theta and the energy ones
+  std::vector<int> state_index;   ///< kept components of the plant's state y
 };
 
 /// In orbit, hold_orbit leaves r and theta out of the state: the orbit stays the reference
 /// circle (their coupling with the manipulator is of second order), as `flexsim modes` does.
 LinearModel linearize(Plant& plant, double t, const std::vector<double>& y, bool hold_orbit = true);
 
-}  // namespace flexsim
+}   // namespace flexsim
 
 namespace flexsim {
 
@@ -43,4 +43,4 @@ namespace flexsim {
 /// x0, f0, z0), each atomically.
 void write_linear_model(const LinearModel& lm, const std::string& dir);
 
-}  // namespace flexsim
+}   // namespace flexsim

@@ -35,4 +35,4 @@ const char* coordinate_role(const Coordinates& m, const std::string& name);
 /// or a flexible joint's angle psi_k (false for rigid-body coordinates and unknown names).
 bool elastic_coordinate(const Coordinates& m, const std::string& name);
 
-}  // namespace flexsim
+}   // namespace flexsim

@@ -67,12 +67,13 @@ double first_bending_frequency(const Model& m, Workspace& ws, int body);
 bool member_stiffened(const Model& m, int body);
 
 struct Warning {
-  std::string kind;       ///< spin | slope | deflection | control_bandwidth | saturation | contact | limits | error_estimate
-  std::string subject;    ///< where the worst value was: platform, unit_k, a controlled coordinate, a CSV column
+  std::string
+      kind;   ///< spin | slope | deflection | control_bandwidth | saturation | contact | limits | error_estimate
+  std::string subject;   ///< where the worst value was: platform, unit_k, a controlled coordinate, a CSV column
   std::vector<std::string> subjects;   ///< every member or coordinate at which the check held
   std::string quantity;   ///< what `worst` and `bound` measure
   double bound = 0;
-  bool below = false;     ///< the check holds when the value falls below the bound (control_bandwidth)
+  bool below = false;   ///< the check holds when the value falls below the bound (control_bandwidth)
   std::string why;
   // the record: over the rows at which the check held (rows > 0: a warning)
   long rows = 0;
@@ -81,7 +82,7 @@ struct Warning {
   long checked = 0;
   double extreme = 0, extreme_t = 0;
   std::string extreme_subject;
-  double last_t = -1;     ///< the last evaluation (-1: none)
+  double last_t = -1;   ///< the last evaluation (-1: none)
 
   std::string message(double t_span) const;   ///< one line for stderr (t_span 0: without the time it held)
   Json json(double t_span) const;   ///< run.json's entry (docs/outputs.md)
@@ -122,7 +123,8 @@ class ValidityGuards {
   ContactWatch contact_watch_;
   int contact_ = -1;
   std::vector<Warning> checks_;
-  int spin_ = -1, slope_ = -1, deflection_ = -1, bandwidth_ = -1, saturation_ = -1, limits_ = -1;   // in checks_, -1: none
+  int spin_ = -1, slope_ = -1, deflection_ = -1, bandwidth_ = -1, saturation_ = -1,
+      limits_ = -1;   // in checks_, -1: none
   std::vector<int> limit_coord_;   // the coordinates the limits check watches
   std::vector<int> spin_body_, flex_body_;   // the bodies the spin and the slope/deflection checks watch
   std::vector<int> saturation_target_;
@@ -131,4 +133,4 @@ class ValidityGuards {
   long rows_seen_ = 0, control_stride_ = 1;
 };
 
-}  // namespace flexsim
+}   // namespace flexsim

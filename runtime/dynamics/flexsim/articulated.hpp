@@ -49,4 +49,4 @@ void solve_accelerations(const Model& m, Workspace& ws, const double* Q, bool wi
 void factor_and_solve(const Model& m, Workspace& ws, const double* Q, const double* qdd_spec, double* qdd,
                       double* lambda);
 
-}  // namespace flexsim::articulated
+}   // namespace flexsim::articulated

@@ -22,8 +22,8 @@ namespace flexsim {
 struct Damper {
   double c, v;
   int on, against;
-  double force() const { return c * v; }            ///< c v, the term of w~[on] (= -Q~_nc[on])
-  double power() const { return -(c * v * v); }     ///< -c v^2 <= 0
+  double force() const { return c * v; }   ///< c v, the term of w~[on] (= -Q~_nc[on])
+  double power() const { return -(c * v * v); }   ///< -c v^2 <= 0
 };
 
 /// Calls damper(Damper) for the body's joint damper (on beta' = psi' - eta', a flexible joint)
@@ -67,4 +67,4 @@ inline void factor_mass_block(const Model& m, Workspace& ws, int i) {
   if (!small::ldlt<N>(w.M.data(), w.L.data(), m.bodies[i].n, w.L_inv_diag.data())) throw_mass_block_error(m, i);
 }
 
-}  // namespace flexsim
+}   // namespace flexsim

@@ -61,23 +61,23 @@ enum class CoordKind { R, Theta, PlatformPsi, Delta, Eps, Dx, Dy, Alpha, UnitPsi
 struct Coordinate {
   std::string name;   ///< r, theta, pitch, platform_delta_1, s, d_x_2, alpha_1, psi_1, delta_1_1, length_1, ...
   CoordKind kind;
-  int body = 0;       ///< body index
-  int local = 0;      ///< index within the body's block of q
-  int unit = -1;      ///< unit number (0-based) for unit coordinates
+  int body = 0;   ///< body index
+  int local = 0;   ///< index within the body's block of q
+  int unit = -1;   ///< unit number (0-based) for unit coordinates
   CoordMode mode = CoordMode::Free;
-  Profile profile;    ///< specified coordinates
+  Profile profile;   ///< specified coordinates
   double initial = 0, rate = 0;   ///< q(0) and q'(0)
   double force = 0;   ///< Actuated: constant generalized force
-  Range range;        ///< the values it may take: l and s bounded, d_x and d_y 0 off the platform,
-                      ///< alpha and pitch (psi_1 - theta, not q) within their limits (CoordSpec::lo, hi)
+  Range range;   ///< the values it may take: l and s bounded, d_x and d_y 0 off the platform,
+      ///< alpha and pitch (psi_1 - theta, not q) within their limits (CoordSpec::lo, hi)
   bool specified() const { return mode == CoordMode::Locked || mode == CoordMode::Ramps; }
 };
 
 /// The coordinates of a model, q's order, and the two lists the plant and the solvers use.
 struct Coordinates {
   std::vector<Coordinate> coords;   ///< q in order, size n
-  std::vector<int> specified;       ///< indices of specified coordinates (the paper's q_s)
-  std::vector<int> integrated;      ///< free and actuated coordinates, the integrator's state
+  std::vector<int> specified;   ///< indices of specified coordinates (the paper's q_s)
+  std::vector<int> integrated;   ///< free and actuated coordinates, the integrator's state
   int n = 0;
   /// Index in q of a coordinate by name, or -1.
   int find(const std::string& name) const;
@@ -94,4 +94,4 @@ Coordinate coord(std::string name, CoordKind kind);
 Coordinate from_spec(std::string name, CoordKind kind, int unit, const CoordSpec& spec, double q0, double rate,
                      double v0);
 
-}  // namespace flexsim
+}   // namespace flexsim

@@ -13,4 +13,4 @@ void cos_sin(int n, const double* x, double* c, double* s);
 /// its three-part pi/2 times k are exact).
 inline constexpr double kCosSinReduced = 1.0e6;
 
-}  // namespace flexsim
+}   // namespace flexsim

@@ -16,7 +16,7 @@ namespace flexsim {
 
 struct DenseSystem {
   Eigen::MatrixXd R, RC, RV, Mt, M;   ///< R, R^C, R^V, M~ (block diagonal), M
-  Eigen::VectorXd w, F;               ///< w~ and F = R^V^T w~
+  Eigen::VectorXd w, F;   ///< w~ and F = R^V^T w~
 };
 
 /// Assembles the dense matrices at (q, q'); runs kinematics() and body_terms().
@@ -33,4 +33,4 @@ void dense_forward_dynamics(const Model& m, Workspace& ws, const double* q, cons
                             const double* qdd_spec, double* qdd, double* lambda,
                             DensePrecision precision = DensePrecision::Double);
 
-}  // namespace flexsim
+}   // namespace flexsim

@@ -48,4 +48,4 @@ class Dynamics {
 std::unique_ptr<Dynamics> planar_dynamics(const Model& m);
 std::unique_ptr<Dynamics> spatial_dynamics(const spatial::Model& m);
 
-}  // namespace flexsim
+}   // namespace flexsim

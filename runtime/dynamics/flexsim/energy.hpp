@@ -24,9 +24,9 @@ struct OrbitDeviation {
 
 struct EnergyTerms {
   double T = 0, V_g = 0, V_e = 0;   ///< absolute parts (orbit: T and V_g are huge)
-  double E_ref = 0;                 ///< energy of the reference circular orbit of the total mass (0 on ground)
-  double E_rel = 0;                 ///< E - E_ref, accurate to round-off of the small terms
-  double mass = 0;                  ///< total mass
+  double E_ref = 0;   ///< energy of the reference circular orbit of the total mass (0 on ground)
+  double E_rel = 0;   ///< E - E_ref, accurate to round-off of the small terms
+  double mass = 0;   ///< total mass
   double E() const { return E_ref + E_rel; }
 };
 
@@ -34,4 +34,4 @@ struct EnergyTerms {
 EnergyTerms energy(const Model& m, Workspace& ws, const double* q, const double* qd,
                    const OrbitDeviation* dev = nullptr);
 
-}  // namespace flexsim
+}   // namespace flexsim

@@ -35,7 +35,7 @@ void factor(const Model& m, Workspace& ws);
 void solve_accelerations(const Model& m, Workspace& ws, const double* Q, bool with_bias, const double* qdd_spec,
                          double* qdd, double* lambda);
 
-}  // namespace multipliers
+}   // namespace multipliers
 
 // The model's solver (Model::solver: the multipliers above, or the articulated-body recursion
 // of articulated.hpp, which gives the same q'' and Lambda): every consumer calls these.
@@ -57,4 +57,4 @@ void solve_accelerations(const Model& m, Workspace& ws, const double* Q, bool wi
 void forward_dynamics(const Model& m, Workspace& ws, const double* q, const double* qd, const double* Q,
                       const double* qdd_spec, double* qdd, double* lambda);
 
-}  // namespace flexsim
+}   // namespace flexsim

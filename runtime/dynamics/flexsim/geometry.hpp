@@ -33,8 +33,8 @@ const char* member_kind_name(MemberKind k);
 struct Member {
   std::string name;   ///< "platform", "base", "joint_1", "slewing_1", "deployable_1", "payload_1"
   MemberKind kind;
-  int body = 0;       ///< body index
-  int unit = -1;      ///< unit number (0-based), -1 for the platform and the base
+  int body = 0;   ///< body index
+  int unit = -1;   ///< unit number (0-based), -1 for the platform and the base
   int points = 1;
 };
 
@@ -52,4 +52,4 @@ void sample_geometry(const Model& m, const Workspace& ws, const std::vector<Memb
 double clamped_free_mode(int j, double xi);
 double free_free_mode(int j, double xi);
 
-}  // namespace flexsim
+}   // namespace flexsim

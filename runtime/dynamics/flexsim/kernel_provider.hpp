@@ -70,4 +70,4 @@ std::vector<CacheEntry> cache_entries();
 /// Removes every entry, lock and unfinished build of the cache folder; returns how many entries.
 int clear_cache();
 
-}  // namespace flexsim::kernels
+}   // namespace flexsim::kernels

@@ -39,4 +39,4 @@ inline void rc_gemv_t(int np, double alpha, const double* __restrict RC, const d
 /// solver needs: its factor() forms it).
 void kinematics(const Model& m, Workspace& ws, const double* q, const double* qd);
 
-}  // namespace flexsim
+}   // namespace flexsim

@@ -43,17 +43,17 @@ struct Body {
   /// `stiffening: true`, otherwise nullptr: bodies without it do no work for it.
   const generated::StiffeningKernel* stiffening = nullptr;
   generated::BodyParams params;
-  int offset = 0;        ///< first index in q (and q~)
-  int n = 0;             ///< block size
-  int psi_local = 2;     ///< index of psi within q~ (3 with a flexible joint)
-  int unit = -1;         ///< unit number, -1 for the platform
+  int offset = 0;   ///< first index in q (and q~)
+  int n = 0;   ///< block size
+  int psi_local = 2;   ///< index of psi within q~ (3 with a flexible joint)
+  int unit = -1;   ///< unit number, -1 for the platform
   bool platform = false;
   double joint_damping = 0;
   std::vector<double> modal_damping;   ///< per transverse mode
   int n_spec = 0;
   int spec[kMaxSpecPerBody] = {0, 0, 0, 0};   ///< local indices of specified coordinates, ascending
-  int n_spec_joint = 0;  ///< how many of them are joint coordinates (local index < 3: d_x, d_y, alpha)
-  int n_free = 0;        ///< the others (free and actuated: integrated)
+  int n_spec_joint = 0;   ///< how many of them are joint coordinates (local index < 3: d_x, d_y, alpha)
+  int n_free = 0;   ///< the others (free and actuated: integrated)
   int free[generated::kMaxBodyDofs] = {};   ///< their local indices, ascending
 };
 
@@ -84,4 +84,4 @@ class Model : public Coordinates {
   int index(int body, int local) const { return bodies[body].offset + local; }
 };
 
-}  // namespace flexsim
+}   // namespace flexsim

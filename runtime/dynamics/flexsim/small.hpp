@@ -59,7 +59,8 @@ inline bool ldlt(double* A, int n_, double* __restrict inv_diag) {
 
 /// x <- (L D L^T)^{-1} x with the factors of ldlt().
 template <int N = 0>
-[[gnu::always_inline]] inline void ldlt_solve(const double* __restrict L, const double* __restrict inv_diag, int n_, double* __restrict x) {
+[[gnu::always_inline]] inline void ldlt_solve(const double* __restrict L, const double* __restrict inv_diag, int n_,
+                                              double* __restrict x) {
   const int n = size<N>(n_);
   FLEXSIM_UNROLL
   for (int i = 0; i < n; ++i) {
@@ -89,8 +90,8 @@ template <int N = 0>
 
 /// y <- y + alpha A x for an m x n column-major A.
 template <int M = 0, int N = 0>
-[[gnu::always_inline]] inline void gemv(int m_, int n_, double alpha, const double* __restrict A, const double* __restrict x,
-                 double* __restrict y) {
+[[gnu::always_inline]] inline void gemv(int m_, int n_, double alpha, const double* __restrict A,
+                                        const double* __restrict x, double* __restrict y) {
   const int m = size<M>(m_), n = size<N>(n_);
   FLEXSIM_UNROLL
   for (int j = 0; j < n; ++j) {
@@ -102,8 +103,8 @@ template <int M = 0, int N = 0>
 
 /// y <- y + alpha A^T x for an m x n column-major A.
 template <int M = 0, int N = 0>
-[[gnu::always_inline]] inline void gemv_t(int m_, int n_, double alpha, const double* __restrict A, const double* __restrict x,
-                   double* __restrict y) {
+[[gnu::always_inline]] inline void gemv_t(int m_, int n_, double alpha, const double* __restrict A,
+                                          const double* __restrict x, double* __restrict y) {
   const int m = size<M>(m_), n = size<N>(n_);
   FLEXSIM_UNROLL
   for (int j = 0; j < n; ++j) {
@@ -133,12 +134,22 @@ inline void with_size(int n, F&& f) {
 template <class F>
 inline void with_count(int k, F&& f) {
   switch (k) {
-    case 1: f(std::integral_constant<int, 1>{}); break;
-    case 2: f(std::integral_constant<int, 2>{}); break;
-    case 3: f(std::integral_constant<int, 3>{}); break;
-    case 4: f(std::integral_constant<int, 4>{}); break;
-    default: f(std::integral_constant<int, 0>{}); break;
+    case 1:
+      f(std::integral_constant<int, 1>{});
+      break;
+    case 2:
+      f(std::integral_constant<int, 2>{});
+      break;
+    case 3:
+      f(std::integral_constant<int, 3>{});
+      break;
+    case 4:
+      f(std::integral_constant<int, 4>{});
+      break;
+    default:
+      f(std::integral_constant<int, 0>{});
+      break;
   }
 }
 
-}  // namespace flexsim::small
+}   // namespace flexsim::small

@@ -59,6 +59,6 @@ void sweep(const Model& m, bool outward, F&& f) {
   }
 }
 
-}  // namespace flexsim::sweeps
+}   // namespace flexsim::sweeps
 
 #define FLEXSIM_SIZES(n, p, k, kp) decltype(n)::value, decltype(p)::value, decltype(k)::value, decltype(kp)::value

@@ -87,22 +87,36 @@ Vec3 turn_plane(double c, double s, const Vec3& x) {
 FLEXSIM_ALWAYS_INLINE Vec3 turn(const Node& b, double c, double s, const Mat3& E, const Vec3& x, bool inverse) {
   if (b.type == Node::Prismatic) return x;
   switch (b.axis_index) {
-    case 0: return turn_plane<0>(c, inverse ? -s : s, x);
-    case 1: return turn_plane<1>(c, inverse ? -s : s, x);
-    case 2: return turn_plane<2>(c, inverse ? -s : s, x);
-    default: return inverse ? Vec3(E.transpose() * x) : Vec3(E * x);
+    case 0:
+      return turn_plane<0>(c, inverse ? -s : s, x);
+    case 1:
+      return turn_plane<1>(c, inverse ? -s : s, x);
+    case 2:
+      return turn_plane<2>(c, inverse ? -s : s, x);
+    default:
+      return inverse ? Vec3(E.transpose() * x) : Vec3(E * x);
   }
 }
 
 /// E x (parent to own coordinates) and E^T x: a joint about e_i turns the (j, k) plane only.
-FLEXSIM_ALWAYS_INLINE Vec3 to_child(const Node& b, const W& w, const Vec3& x) { return turn(b, w.cs, w.sn, w.E, x, false); }
-FLEXSIM_ALWAYS_INLINE Vec3 to_parent(const Node& b, const W& w, const Vec3& x) { return turn(b, w.cs, w.sn, w.E, x, true); }
+FLEXSIM_ALWAYS_INLINE Vec3 to_child(const Node& b, const W& w, const Vec3& x) {
+  return turn(b, w.cs, w.sn, w.E, x, false);
+}
+FLEXSIM_ALWAYS_INLINE Vec3 to_parent(const Node& b, const W& w, const Vec3& x) {
+  return turn(b, w.cs, w.sn, w.E, x, true);
+}
 
 FLEXSIM_ALWAYS_INLINE void rotate_about(int i, double c, double s, Mat3& X) {
   switch (i) {
-    case 0: rotate_plane<0>(c, s, X); break;
-    case 1: rotate_plane<1>(c, s, X); break;
-    default: rotate_plane<2>(c, s, X); break;
+    case 0:
+      rotate_plane<0>(c, s, X);
+      break;
+    case 1:
+      rotate_plane<1>(c, s, X);
+      break;
+    default:
+      rotate_plane<2>(c, s, X);
+      break;
   }
 }
 
@@ -162,7 +176,8 @@ void root_velocity(const Model& m, Workspace& ws, const double* q, const double*
   }
   w.w = Eb * Vec3(pd, rd, yd);
   // E_b' (p', r', y') and (C^T)' D' = -omega x v
-  w.cw = Vec3(-cr * rd, cy * cr * yd - sy * sr * rd, -sy * cr * yd - cy * sr * rd) * pd + Vec3(0, -sy * yd, -cy * yd) * rd;
+  w.cw =
+      Vec3(-cr * rd, cy * cr * yd - sy * sr * rd, -sy * cr * yd - cy * sr * rd) * pd + Vec3(0, -sy * yd, -cy * yd) * rd;
   if (m.orbit) {
     // in the inertial frame moving with D_1' at this instant (the same accelerations): v_1 = 0,
     // c_0 = C^T cD.  With the orbital 7.6 km/s in v, p = v x* I v keeps m v x v, which rounds
@@ -202,12 +217,14 @@ void root_acceleration(const Model& m, Workspace& ws, const double* Q, const dou
     x[j] = m.slot[j] >= 0 && qdd_spec ? qdd_spec[m.slot[j]] : 0;
   }
   int free[6], nf = 0;
-  for (int j = 0; j < 6; ++j) if (m.slot[j] < 0) free[nf++] = j;
+  for (int j = 0; j < 6; ++j)
+    if (m.slot[j] < 0) free[nf++] = j;
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6> Kff(nf, nf);
   Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1> b(nf);
   for (int r = 0; r < nf; ++r) {
     b[r] = rhs[free[r]];
-    for (int j = 0; j < 6; ++j) if (m.slot[j] >= 0) b[r] -= K(free[r], j) * x[j];
+    for (int j = 0; j < 6; ++j)
+      if (m.slot[j] >= 0) b[r] -= K(free[r], j) * x[j];
     for (int c = 0; c < nf; ++c) Kff(r, c) = K(free[r], free[c]);
   }
   if (nf > 0) {
@@ -289,7 +306,10 @@ void pass_in(const Model& m, Workspace& ws, const double* q, const double* qd, c
     Vec3 xw = w.cw, xv = w.cv;   // c, or c + S q''_s
     if (s >= 0) {
       const double acc = qdd_spec ? qdd_spec[s] : 0;
-      if (b.type == Node::Revolute) xw += b.axis * acc; else xv.x() += acc;
+      if (b.type == Node::Revolute)
+        xw += b.axis * acc;
+      else
+        xv.x() += acc;
     } else {
       if (!(w.D > 0)) not_definite(m.coords[b.coord].name);   // also NaN
       const double iD = 1 / w.D;
@@ -319,7 +339,7 @@ void pass_in(const Model& m, Workspace& ws, const double* q, const double* qd, c
   }
 }
 
-}  // namespace
+}   // namespace
 
 void forward_dynamics(const Model& m, Workspace& ws, const double* q, const double* qd, const double* Q,
                       const double* qdd_spec, double* qdd, double* lambda) {
@@ -345,29 +365,39 @@ void forward_dynamics(const Model& m, Workspace& ws, const double* q, const doub
       qdd[b.coord] = a;
       xw += w.cw;
       xv += w.cv;
-      if (rev) xw += b.axis * a; else xv.x() += a;
+      if (rev)
+        xw += b.axis * a;
+      else
+        xv.x() += a;
     } else {   // Lambda = U^T X a_p + S^T p^a - Q_i   (p^a = p^A + I^A (c + S q''_s))
       const double a = qdd_spec ? qdd_spec[s] : 0;
       qdd[b.coord] = a;
       if (lambda) {
-        const double force = (Q ? Q[b.coord] : 0) - b.K * q[b.coord] - b.c * qd[b.coord] + (m.orbit ? ws.field[i].Q : 0);
+        const double force =
+            (Q ? Q[b.coord] : 0) - b.K * q[b.coord] - b.c * qd[b.coord] + (m.orbit ? ws.field[i].Q : 0);
         lambda[s] = w.Uw.dot(xw) + w.Uv.dot(xv) + w.sp - force;
       }
       xw += w.cw;
       xv += w.cv;
-      if (rev) xw += b.axis * a; else xv.x() += a;
+      if (rev)
+        xw += b.axis * a;
+      else
+        xv.x() += a;
     }
     w.aw = aw = xw;
     w.av = av = xv;
   }
 }
 
-}  // namespace flexsim::spatial
+}   // namespace flexsim::spatial
 
 namespace flexsim::spatial {
 
 Workspace::Workspace(const Model& m)
-    : nodes(m.nodes.size()), angle(m.nodes.size()), cosine(m.nodes.size()), sine(m.nodes.size()),
+    : nodes(m.nodes.size()),
+      angle(m.nodes.size()),
+      cosine(m.nodes.size()),
+      sine(m.nodes.size()),
       field(m.orbit ? m.nodes.size() : 0) {}
 
-}  // namespace flexsim::spatial
+}   // namespace flexsim::spatial

@@ -14,8 +14,8 @@ namespace flexsim::spatial {
 using reference::MatX;
 using reference::Real;
 
-void dense_forward_dynamics(const Model& m, const double* q, const double* qd, const double* Q,
-                            const double* qdd_spec, long double* qdd, long double* lambda, long double* M_out) {
+void dense_forward_dynamics(const Model& m, const double* q, const double* qd, const double* Q, const double* qdd_spec,
+                            long double* qdd, long double* lambda, long double* M_out) {
   const int n = m.n;
   MatX M = MatX::Zero(n, n);
   Eigen::Matrix<Real, Eigen::Dynamic, 1> h = Eigen::Matrix<Real, Eigen::Dynamic, 1>::Zero(n);
@@ -49,8 +49,9 @@ void dense_forward_dynamics(const Model& m, const double* q, const double* qd, c
   for (int r = 0; r < nf; ++r) x[m.integrated[r]] = xf[r];
   const Eigen::Matrix<Real, Eigen::Dynamic, 1> res = M * x - rhs;
   for (int i = 0; i < n; ++i) qdd[i] = x[i];
-  if (lambda) for (std::size_t r = 0; r < m.specified.size(); ++r) lambda[r] = res[m.specified[r]];
+  if (lambda)
+    for (std::size_t r = 0; r < m.specified.size(); ++r) lambda[r] = res[m.specified[r]];
   if (M_out) Eigen::Map<MatX>(M_out, n, n) = M;
 }
 
-}  // namespace flexsim::spatial
+}   // namespace flexsim::spatial

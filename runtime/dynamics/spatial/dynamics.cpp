@@ -42,8 +42,8 @@ class SpatialDynamics final : public Dynamics {
   spatial::Workspace ws_;
 };
 
-}  // namespace
+}   // namespace
 
 std::unique_ptr<Dynamics> spatial_dynamics(const spatial::Model& m) { return std::make_unique<SpatialDynamics>(m); }
 
-}  // namespace flexsim
+}   // namespace flexsim

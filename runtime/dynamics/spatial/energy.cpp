@@ -13,7 +13,8 @@ using reference::V3;
 
 double kinetic_energy(const Model& m, const double* q, const double* qd) {
   Real T = 0;
-  for (const Mass& e : reference::masses(m, q, qd, nullptr, false)) T += e.m * e.v.squaredNorm() / 2 + e.w.dot(e.I * e.w) / 2;
+  for (const Mass& e : reference::masses(m, q, qd, nullptr, false))
+    T += e.m * e.v.squaredNorm() / 2 + e.w.dot(e.I * e.w) / 2;
   return static_cast<double>(T);
 }
 
@@ -49,4 +50,4 @@ std::array<double, 3> angular_momentum(const Model& m, const double* q, const do
   return {static_cast<double>(H.x()), static_cast<double>(H.y()), static_cast<double>(H.z())};
 }
 
-}  // namespace flexsim::spatial
+}   // namespace flexsim::spatial

@@ -123,7 +123,7 @@ void gradient_pull(const Model& m, Workspace& ws, int i, const Node& b, Workspac
   if (carries) ws.field[i + 1].Q = -(C.m * e.dh.x() + 2 * (e.dS * C.h).x());
 }
 
-}  // namespace
+}   // namespace
 
 void earth_field(const Model& m, Workspace& ws) {
   auto reset = [](Workspace::Field& F) {
@@ -135,10 +135,16 @@ void earth_field(const Model& m, Workspace& ws) {
   for (Workspace::Field& F : ws.field) reset(F);
   if (m.field == GravityModel::None) return;
   const bool exact = m.field == GravityModel::Exact;
-  if (exact) exact_pull(m.mu, m.root_gravity, ws.root_field); else gradient_pull(m, ws, -1, m.root_gravity, ws.root_field);
+  if (exact)
+    exact_pull(m.mu, m.root_gravity, ws.root_field);
+  else
+    gradient_pull(m, ws, -1, m.root_gravity, ws.root_field);
   for (std::size_t i = 0; i < m.nodes.size(); ++i) {
-    if (exact) exact_pull(m.mu, m.nodes[i], ws.field[i]); else gradient_pull(m, ws, static_cast<int>(i), m.nodes[i], ws.field[i]);
+    if (exact)
+      exact_pull(m.mu, m.nodes[i], ws.field[i]);
+    else
+      gradient_pull(m, ws, static_cast<int>(i), m.nodes[i], ws.field[i]);
   }
 }
 
-}  // namespace flexsim::spatial
+}   // namespace flexsim::spatial

@@ -66,11 +66,13 @@ constexpr Range kAll{};
 void check_unit(const UnitDesc& u, const std::string& key) {
   if (u.modes != 0) fail(key + ".modes", "the spatial model has rigid units only so far (modes: 0)");
   if (u.modes_w != 0) fail(key + ".modes_w", "the spatial model has rigid units only so far (modes_w: 0)");
-  if (u.torsion_modes != 0) fail(key + ".torsion_modes", "the spatial model has rigid units only so far (torsion_modes: 0)");
-  for (const auto& [list, name] : {std::pair{&u.deflection, "deflection"}, std::pair{&u.deflection_rate, "deflection"},
-                                   std::pair{&u.deflection_w, "deflection_w"}, std::pair{&u.deflection_w_rate, "deflection_w"},
-                                   std::pair{&u.twist, "twist"}, std::pair{&u.twist_rate, "twist"},
-                                   std::pair{&u.modal_damping, "modal_damping"}, std::pair{&u.modal_damping_w, "modal_damping_w"}}) {
+  if (u.torsion_modes != 0)
+    fail(key + ".torsion_modes", "the spatial model has rigid units only so far (torsion_modes: 0)");
+  for (const auto& [list, name] :
+       {std::pair{&u.deflection, "deflection"}, std::pair{&u.deflection_rate, "deflection"},
+        std::pair{&u.deflection_w, "deflection_w"}, std::pair{&u.deflection_w_rate, "deflection_w"},
+        std::pair{&u.twist, "twist"}, std::pair{&u.twist_rate, "twist"}, std::pair{&u.modal_damping, "modal_damping"},
+        std::pair{&u.modal_damping_w, "modal_damping_w"}}) {
     if (!list->empty()) fail(key + "." + name, "a rigid unit has no modal coordinates (one entry per mode: none)");
   }
   if (u.longitudinal_modes != 0) fail(key + ".longitudinal_modes", "the spatial model has rigid units only so far");
@@ -112,7 +114,8 @@ Vec3 add_unit(Model& m, const UnitDesc& u, int k, const Vec3& offset) {
   Node slew;
   slew.axis = a;
   slew.axis_index = -1;
-  for (int i = 0; i < 3; ++i) if (a == Vec3::Unit(i)) slew.axis_index = i;
+  for (int i = 0; i < 3; ++i)
+    if (a == Vec3::Unit(i)) slew.axis_index = i;
   slew.offset = offset;
   const std::string key = "units[" + std::to_string(k) + "]";
   slew.coord = add_coordinate(m, "alpha_" + num, CoordKind::Alpha, k, u.alpha, key + ".alpha", kAll, true);
@@ -151,8 +154,8 @@ Vec3 add_unit(Model& m, const UnitDesc& u, int k, const Vec3& offset) {
   dep.type = Node::Prismatic;
   dep.axis = Vec3::UnitX();
   dep.axis_index = 0;
-  dep.coord = add_coordinate(m, "length_" + num, CoordKind::Length, k, u.length, key + ".length", length_range(u),
-                             false);
+  dep.coord =
+      add_coordinate(m, "length_" + num, CoordKind::Length, k, u.length, key + ".length", length_range(u), false);
   dep.expanded_by_parent = true;   // about D_k, as the planar unit's
   m.unit_length.push_back(dep.coord);
   add_line_mass(dep, u.deployable->m, -u.deployable->L, 0);
@@ -185,12 +188,15 @@ void add_platform(Model& m, const SystemDesc& d) {
   if (!d.platform) fail("platform", std::string("a") + (m.orbit ? "n orbit" : " free") + " scene needs a platform");
   const PlatformDesc& p = *d.platform;
   if (p.modes != 0) fail("platform.modes", "the spatial model has a rigid platform only so far (modes: 0)");
-  if (p.longitudinal_modes != 0) fail("platform.longitudinal_modes", "the spatial model has a rigid platform only so far");
+  if (p.longitudinal_modes != 0)
+    fail("platform.longitudinal_modes", "the spatial model has a rigid platform only so far");
   if (p.modes_w != 0) fail("platform.modes_w", "the spatial model has a rigid platform only so far (modes_w: 0)");
-  for (const auto& [list, name] : {std::pair{&p.deflection, "deflection"}, std::pair{&p.deflection_rate, "deflection"},
-                                   std::pair{&p.deflection_w, "deflection_w"}, std::pair{&p.deflection_w_rate, "deflection_w"},
-                                   std::pair{&p.modal_damping, "modal_damping"}, std::pair{&p.modal_damping_w, "modal_damping_w"}}) {
-    if (!list->empty()) fail(std::string("platform.") + name, "a rigid platform has no modal coordinates (one entry per mode: none)");
+  for (const auto& [list, name] :
+       {std::pair{&p.deflection, "deflection"}, std::pair{&p.deflection_rate, "deflection"},
+        std::pair{&p.deflection_w, "deflection_w"}, std::pair{&p.deflection_w_rate, "deflection_w"},
+        std::pair{&p.modal_damping, "modal_damping"}, std::pair{&p.modal_damping_w, "modal_damping_w"}}) {
+    if (!list->empty())
+      fail(std::string("platform.") + name, "a rigid platform has no modal coordinates (one entry per mode: none)");
   }
   require_positive(p.beam.L, "platform.length");
   require_nonnegative(p.beam.m, "platform.mass");
@@ -231,7 +237,7 @@ void add_platform(Model& m, const SystemDesc& d) {
   add_point(m.root_gravity, p.hub.mass, 0, Vec3(p.hub.inertia[0], p.hub.inertia[1], p.hub.inertia[2]));
 }
 
-}  // namespace
+}   // namespace
 
 Model Model::build(const SystemDesc& d) {
   Model m;
@@ -282,4 +288,4 @@ Model Model::build(const SystemDesc& d) {
   return m;
 }
 
-}  // namespace flexsim::spatial
+}   // namespace flexsim::spatial

@@ -24,4 +24,4 @@ void joint_points(const Model& m, const double* q, std::vector<Vec3>& joints, Ve
   tip = last < 0 || m.length(last) >= 0 ? D : Vec3(D + C * Vec3(m.desc.units[last].slewing.L, 0, 0));
 }
 
-}  // namespace flexsim::spatial
+}   // namespace flexsim::spatial

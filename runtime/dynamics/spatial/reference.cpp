@@ -76,8 +76,8 @@ Frame move(const Frame& F, const V3& p, int slide, const Kin& k) {
 
 /// An element of mass m with mass centre c and inertia I about it, both in F's axes, in the
 /// field about `anchor` (a line mass of length L along x: half = L/2 e_x; rigid: its inertia's own).
-void add(std::vector<Mass>& out, const Frame& F, Real m, const V3& c, const M3& I, const Kin& k, int anchor,
-         bool rigid, Real L = 0) {
+void add(std::vector<Mass>& out, const Frame& F, Real m, const V3& c, const M3& I, const Kin& k, int anchor, bool rigid,
+         Real L = 0) {
   Mass e;
   e.anchor = anchor;
   e.rigid = rigid;
@@ -132,7 +132,7 @@ Frame platform(Frame F, const Kin& k, bool orbit) {
   return F;
 }
 
-}  // namespace
+}   // namespace
 
 std::vector<Mass> masses(const Model& m, const double* q, const double* qd, const long double* qdd, bool jacobians,
                          std::vector<Anchor>* anchors) {
@@ -154,7 +154,8 @@ std::vector<Mass> masses(const Model& m, const double* q, const double* qd, cons
     add(out, F, p.beam.m, V3::Zero(), across(p.beam.m, p.beam.L), k, a1, false, p.beam.L);
     add(out, F, p.hub.mass, V3::Zero(), V3(p.hub.inertia[0], p.hub.inertia[1], p.hub.inertia[2]).asDiagonal(), k, a1,
         true);
-    for (int i = 6; i < m.n; ++i) if (m.coords[i].name == "s") base_s = i;
+    for (int i = 6; i < m.n; ++i)
+      if (m.coords[i].name == "s") base_s = i;
     F = move(F, V3::Zero(), base_s, k);
     add(out, F, d.base.mass, V3::Zero(), M3::Zero(), k, anchor(F), true);
   }
@@ -216,4 +217,4 @@ void momentum_rates(const Model& m, const double* q, const double* qd, const lon
   for (const Mass& e : es) dH += e.I * e.dw + e.w.cross(e.I * e.w) + e.m * (e.x - xc).cross(e.a - ac);
 }
 
-}  // namespace flexsim::spatial::reference
+}   // namespace flexsim::spatial::reference

@@ -118,7 +118,7 @@ Real exact(const Model& m, const std::vector<Mass>& es, VecX& Q) {
   return V;
 }
 
-}  // namespace
+}   // namespace
 
 void earth_field(const Model& m, const double* q, Real& V, VecX& Q) {
   Q = VecX::Zero(m.n);
@@ -130,4 +130,4 @@ void earth_field(const Model& m, const double* q, Real& V, VecX& Q) {
   V = m.field == GravityModel::Exact ? exact(m, es, Q) : gradient(m, es, anchors, Q);
 }
 
-}  // namespace flexsim::spatial::reference
+}   // namespace flexsim::spatial::reference

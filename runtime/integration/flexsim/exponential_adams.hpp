@@ -70,15 +70,15 @@ class ExponentialAdams {
   // row-major: y += G z is n dot products of length nk (Eigen's column-major product of a
   // 13 x 156 matrix was 27 % of a case 1 run's samples, this one 18 %)
   RowMajor J_;
-  RowMajor G_;                 // n x nk: [h phi_1, h g_1, ..., h g_{k-1}]
-  Eigen::VectorXd z_;          // [f_n; nabla N_n; ...; nabla^{k-1} N_n]
-  Eigen::VectorXd d_;          // nabla^0 .. nabla^{k-1} N_n, n each
-  Eigen::VectorXd dk_;         // nabla^k N of the newest point (once k + 1 are pushed)
-  RowMajor L_;                 // n x n: (gamma_k / gamma_{k-1}) h g_{k-1}(hJ)
-  Eigen::VectorXd le_;         // local_error()
-  Eigen::VectorXd y_, c_;      // y_n and its compensated-sum carry
-  Eigen::VectorXd tmp_;        // n: J y, G z
+  RowMajor G_;   // n x nk: [h phi_1, h g_1, ..., h g_{k-1}]
+  Eigen::VectorXd z_;   // [f_n; nabla N_n; ...; nabla^{k-1} N_n]
+  Eigen::VectorXd d_;   // nabla^0 .. nabla^{k-1} N_n, n each
+  Eigen::VectorXd dk_;   // nabla^k N of the newest point (once k + 1 are pushed)
+  RowMajor L_;   // n x n: (gamma_k / gamma_{k-1}) h g_{k-1}(hJ)
+  Eigen::VectorXd le_;   // local_error()
+  Eigen::VectorXd y_, c_;   // y_n and its compensated-sum carry
+  Eigen::VectorXd tmp_;   // n: J y, G z
   int count_ = 0;
 };
 
-}  // namespace flexsim
+}   // namespace flexsim

@@ -61,15 +61,15 @@ struct MethodName {
   bool user_facing;
 };
 inline constexpr MethodName kMethodNames[] = {{"bdf", Method::BdfDense, true},
-                                             {"bdf-spgmr", Method::BdfSpgmr, true},
-                                             {"adams", Method::Adams, true},
-                                             {"adams-fp", Method::AdamsFixedPoint, true},
-                                             {"dopri5", Method::DormandPrince, true},
-                                             {"rk8", Method::Fehlberg8, true},
-                                             {"exp-adams", Method::ExponentialAdams, true},
-                                             {"ark548", Method::Ark548, false},
-                                             {"cashkarp5", Method::CashKarp5, false},
-                                             {"auto", Method::Auto, true}};
+                                              {"bdf-spgmr", Method::BdfSpgmr, true},
+                                              {"adams", Method::Adams, true},
+                                              {"adams-fp", Method::AdamsFixedPoint, true},
+                                              {"dopri5", Method::DormandPrince, true},
+                                              {"rk8", Method::Fehlberg8, true},
+                                              {"exp-adams", Method::ExponentialAdams, true},
+                                              {"ark548", Method::Ark548, false},
+                                              {"cashkarp5", Method::CashKarp5, false},
+                                              {"auto", Method::Auto, true}};
 
 /// The method of a name; false if unknown, or reference-only and `user_facing_only`.
 bool method_from_name(const std::string& name, Method* out, bool user_facing_only = true);
@@ -81,31 +81,31 @@ std::string user_facing_method_names(const char* separator = " | ");
 
 /// What a run integrates and how, as a scene's `simulation:` section gives it.
 struct SimulationSettings {
-  double t_end = 100;              ///< s
-  double output_dt = 1;            ///< s between output rows
-  std::string integrator = "auto"; ///< a user-facing name of kMethodNames (auto: stiffness.hpp)
+  double t_end = 100;   ///< s
+  double output_dt = 1;   ///< s between output rows
+  std::string integrator = "auto";   ///< a user-facing name of kMethodNames (auto: stiffness.hpp)
   double rtol = 1e-8;
-  double atol_factor = 1;          ///< atol_i = rtol * atol_factor * nominal size of component i
-  double max_step = 0;             ///< s; 0: none
+  double atol_factor = 1;   ///< atol_i = rtol * atol_factor * nominal size of component i
+  double max_step = 0;   ///< s; 0: none
   /// exp-adams: the bound on its local error estimate (IntegratorStats::local_error), > 0
   double max_local_error = kExpAdamsMaxLocalError;
 };
 
 /// The rules of SimulationSettings' values, one place for the scene parser and the command line.
-bool valid_rtol(double rtol);                ///< rtol in (0, 0.1]
+bool valid_rtol(double rtol);   ///< rtol in (0, 0.1]
 /// Whether the integrator of this name takes fixed steps of max_step (exp-adams), which it then
 /// needs > 0; it has no step size control and ignores rtol (its local error estimate is weighted
 /// with atol_factor, and bounded by max_local_error).
 bool fixed_step_method(Method method);
 bool fixed_step_method(const std::string& integrator);   ///< of a name (false if unknown)
 inline constexpr const char* kRtolRange = "(0, 0.1]";
-bool valid_max_local_error(double e);        ///< > 0 (and not NaN)
+bool valid_max_local_error(double e);   ///< > 0 (and not NaN)
 
 struct IntegratorOptions {
   Method method = Method::BdfDense;
   double rtol = 1e-8;
   double atol_factor = 1.0;   ///< atol_i = rtol * atol_factor * scale_i
-  double max_step = 0;        ///< 0: no limit
+  double max_step = 0;   ///< 0: no limit
   double max_local_error = kExpAdamsMaxLocalError;   ///< exp-adams: a step's estimate beyond it fails the run
   /// s; > 0: the explicit methods take fixed steps, no error control (rtol and atol_factor have
   /// no effect): each output interval in the fewest equal steps of at most this size; for the
@@ -189,4 +189,4 @@ class Integrator {
 IntegratorStats integrate(Plant& plant, double t_end, double output_dt, const IntegratorOptions& opt,
                           const std::function<void(double, const double*)>& output);
 
-}  // namespace flexsim
+}   // namespace flexsim

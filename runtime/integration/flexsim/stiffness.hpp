@@ -62,11 +62,11 @@ std::complex<double> dominant_eigenvalue(Plant& plant, int iterations = kPowerIt
 std::vector<std::complex<double>> jacobian_spectrum(Plant& plant);
 
 struct Stiffness {
-  double rho = 0;                 ///< max |lambda|, 1/s
+  double rho = 0;   ///< max |lambda|, 1/s
   std::complex<double> fastest;   ///< the eigenvalue of that modulus
-  double omega_resolve = 0;       ///< max(|lambda| of the persistent eigenvalues, 1 / output_dt)
-  double ratio = 0;               ///< rho / omega_resolve
-  bool stiff = false;             ///< ratio > kStiffRatio
+  double omega_resolve = 0;   ///< max(|lambda| of the persistent eigenvalues, 1 / output_dt)
+  double ratio = 0;   ///< rho / omega_resolve
+  bool stiff = false;   ///< ratio > kStiffRatio
 };
 
 /// The rule above on all eigenvalues of J.
@@ -77,9 +77,9 @@ Stiffness classify_dominant(std::complex<double> dominant, double output_dt);
 
 struct MethodChoice {
   Method method;
-  double rho = 0;            ///< max |lambda|, 1/s (0: no choice made, a method was named)
-  double ratio = 0;          ///< rho / omega_resolve
-  std::string reason;        ///< one line for run.json and the command line
+  double rho = 0;   ///< max |lambda|, 1/s (0: no choice made, a method was named)
+  double ratio = 0;   ///< rho / omega_resolve
+  std::string reason;   ///< one line for run.json and the command line
 };
 
 /// The method `auto` stands for on this plant at this output step.
@@ -90,4 +90,4 @@ MethodChoice choose_method(Plant& plant, double output_dt);
 IntegratorOptions resolve_method(const IntegratorOptions& options, Plant& plant, double output_dt,
                                  MethodChoice* choice = nullptr);
 
-}  // namespace flexsim
+}   // namespace flexsim

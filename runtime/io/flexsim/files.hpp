@@ -26,4 +26,4 @@ class AtomicFile {
 /// Writes `text` to `path` atomically.
 void write_file_atomic(const std::string& path, const std::string& text);
 
-}  // namespace flexsim
+}   // namespace flexsim

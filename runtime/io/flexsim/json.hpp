@@ -35,4 +35,4 @@ inline Json parse_json_text(const std::string& text, const std::string& path) {
   }
 }
 
-}  // namespace flexsim
+}   // namespace flexsim

@@ -29,15 +29,15 @@
 namespace flexsim {
 
 struct ControlTarget {
-  std::string coordinate;        ///< pitch | s | alpha_k | length_k (the plant's coordinate names)
-  CoordSpec desired;             ///< q_d(t): initial value and sine ramps (radians; pitch: the desired pitch)
-  double settling_time = 0;      ///< 2 % settling time (s); 0: use the scene's
-  double kp = 0, kv = 0;         ///< explicit gains (both > 0), overriding the settling time
+  std::string coordinate;   ///< pitch | s | alpha_k | length_k (the plant's coordinate names)
+  CoordSpec desired;   ///< q_d(t): initial value and sine ramps (radians; pitch: the desired pitch)
+  double settling_time = 0;   ///< 2 % settling time (s); 0: use the scene's
+  double kp = 0, kv = 0;   ///< explicit gains (both > 0), overriding the settling time
   double u_max = std::numeric_limits<double>::infinity();   ///< actuator limit |u| <= u_max
 };
 
 struct ControlDesc {
-  double settling_time = 0;      ///< 2 % settling time of every target without its own
+  double settling_time = 0;   ///< 2 % settling time of every target without its own
   std::vector<ControlTarget> targets;
 };
 
@@ -89,8 +89,8 @@ class Controller {
   const Model& plant_;
   Model rigid_;
   Workspace ws_;
-  std::vector<int> to_plant_;                 // rigid coordinate i -> plant coordinate index
-  std::vector<int> plant_idx_, rigid_idx_;    // controlled coordinates
+  std::vector<int> to_plant_;   // rigid coordinate i -> plant coordinate index
+  std::vector<int> plant_idx_, rigid_idx_;   // controlled coordinates
   std::vector<Profile> desired_;
   std::vector<double> kp_, kv_, omega_, umax_, u_;
   std::vector<long> sat_count_;
@@ -104,4 +104,4 @@ class Controller {
   Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
 };
 
-}  // namespace flexsim
+}   // namespace flexsim

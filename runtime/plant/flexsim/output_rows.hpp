@@ -31,7 +31,7 @@ std::string column_unit(const std::string& column);
 struct OutputSettings {
   int geometry_points = 16;   ///< points of every beam in geometry.bin (>= 2), 0: no geometry
   GeometryFrame frame = GeometryFrame::Lvlh;
-  bool full = false;          ///< add q_NAME and qd_NAME of every coordinate to the rows
+  bool full = false;   ///< add q_NAME and qd_NAME of every coordinate to the rows
 };
 
 /// Computes the rows of timeseries.csv.  Columns, in this order, those that exist in the scene:
@@ -78,8 +78,9 @@ class OutputRows {
     /// E_ref only grows).
     bool var_defined() const { return std::fabs(E0) >= std::max(max_abs_W, max_abs_dE); }
     const char* reference_name() const {
-      return std::fabs(E0) >= std::max(max_abs_W, max_abs_dE) ? "|E0|" : max_abs_W >= max_abs_dE ? "max |W|"
-                                                                                                   : "max |E - E0|";
+      return std::fabs(E0) >= std::max(max_abs_W, max_abs_dE) ? "|E0|"
+             : max_abs_W >= max_abs_dE                        ? "max |W|"
+                                                              : "max |E - E0|";
     }
   };
   const EnergyRecord& energy_record() const { return rec_; }
@@ -97,7 +98,7 @@ class OutputRows {
   double max_abs_energy_residual() const { return rec_.max_abs_residual; }
 
  private:
-  const Model* m_ = nullptr;             // the planar model, or
+  const Model* m_ = nullptr;   // the planar model, or
   const spatial::Model* sm_ = nullptr;   // the spatial one
   const Coordinates& c_;
   std::vector<std::string> names_;
@@ -106,9 +107,9 @@ class OutputRows {
   OutputSettings settings_{0, GeometryFrame::Lvlh, false};   // nothing until configure()
   std::vector<Member> members_;
   std::vector<float> geometry_;
-  std::unique_ptr<Workspace> ws0_;           // the kinematics without the modal coordinates (planar)
+  std::unique_ptr<Workspace> ws0_;   // the kinematics without the modal coordinates (planar)
   std::vector<double> q0_, xy_, xy0_;
   void sample(Plant& plant);
 };
 
-}  // namespace flexsim
+}   // namespace flexsim

@@ -85,7 +85,7 @@ class Plant {
   std::unique_ptr<Dynamics> dyn_;
   const Coordinates& c_;
   StateForm form_;
-  std::vector<int> lengths_;              // the telescopic units' l, checked against their ranges
+  std::vector<int> lengths_;   // the telescopic units' l, checked against their ranges
   std::vector<double> ref0_, ref_rate_;   // per integrated coordinate
   std::vector<double> q_, qd_, qdd_, Q_, qdd_spec_, lambda_, force_;
   Plant(std::unique_ptr<Dynamics> dyn, StateForm form);
@@ -93,4 +93,4 @@ class Plant {
   double power() const;
 };
 
-}  // namespace flexsim
+}   // namespace flexsim

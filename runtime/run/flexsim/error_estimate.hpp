@@ -48,10 +48,10 @@ class ErrorEstimator : public RowObserver {
   /// compares.  A second run that fails stops the comparison there (status()).
   void at_row(const std::vector<double>& row) override;
 
-  double rtol() const { return rtol_; }          ///< the second run's (a fixed-step method's: the first's)
-  double max_step() const { return max_step_; }  ///< the second run's (a fixed-step method's: half the first's)
+  double rtol() const { return rtol_; }   ///< the second run's (a fixed-step method's: the first's)
+  double max_step() const { return max_step_; }   ///< the second run's (a fixed-step method's: half the first's)
   const std::string& status() const { return status_; }   ///< "running", "completed", or its failure
-  double largest() const;            ///< max_c d_c (0 before any row)
+  double largest() const;   ///< max_c d_c (0 before any row)
   std::string largest_column() const;
   double largest_t() const;
   /// The warning when largest() > kErrorEstimateWarning.
@@ -79,4 +79,4 @@ class ErrorEstimator : public RowObserver {
 /// resume() if the run continues one).  Returns it.
 ErrorEstimator& estimate_error(Simulation& run);
 
-}  // namespace flexsim
+}   // namespace flexsim

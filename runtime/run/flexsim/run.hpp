@@ -167,7 +167,7 @@ class Simulation {
   const std::string& interrupted_by() const { return interrupted_by_; }
   IntegratorStats stats() const;
   double t_reached() const { return t_reached_; }   ///< time of the last output row
-  double wall_time_s() const { return wall_s_; }    ///< spent in advance()
+  double wall_time_s() const { return wall_s_; }   ///< spent in advance()
 
   RunState run_state() const;
   /// Continues from `state` (of a run of the same scene): the integrator restarts at state.t
@@ -208,9 +208,9 @@ class Simulation {
   Plant plant_;
   OutputRows rows_;
   std::optional<Controller> controller_;
-  std::string refusal_;        // before options_: the controller may refuse while auto measures rho
-  MethodChoice choice_;        // what `auto` stood for (choice_.rho = 0: a method was named)
-  IntegratorOptions options_;  // after controlled_plant(): auto sees the closed loop
+  std::string refusal_;   // before options_: the controller may refuse while auto measures rho
+  MethodChoice choice_;   // what `auto` stood for (choice_.rho = 0: a method was named)
+  IntegratorOptions options_;   // after controlled_plant(): auto sees the closed loop
   Integrator integ_;
   std::optional<ControlDesc> control_desc_;
   std::unique_ptr<ValidityGuards> guards_;
@@ -229,7 +229,7 @@ class Simulation {
   long next_output_ = 0;   // k of the next output time t_k
   double t_reached_ = 0, wall_s_ = 0, resumed_at_;
   std::string digest_;   // system_digest(model_, control)
-  IntegratorStats prior_;  // counts of the runs this one continues
+  IntegratorStats prior_;   // counts of the runs this one continues
 };
 
-}  // namespace flexsim
+}   // namespace flexsim

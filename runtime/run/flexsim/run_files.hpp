@@ -23,7 +23,7 @@ class FolderError : public std::runtime_error {
 struct PreviousRun {
   std::string dir;
   RunState state;
-  std::string header;              ///< the CSV's first line
+  std::string header;   ///< the CSV's first line
   std::vector<std::string> rows;   ///< its data lines t_0 .. t_{rows-1}
 };
 PreviousRun read_previous_run(const std::string& dir);
@@ -43,9 +43,10 @@ struct RunFiles {
   std::vector<std::vector<double>> rows;
   long frames = 0, frame_bytes = 0;
   bool partial = false;   ///< the whole frames so far of a run still going or killed
-  std::string status;     ///< run.json's status
-  double t_end = NAN;     ///< run.json's t_end (s)
-  bool fixed_step = false;   ///< run.json's integrator takes fixed steps (fixed_step_method()): max_step applies, not rtol
+  std::string status;   ///< run.json's status
+  double t_end = NAN;   ///< run.json's t_end (s)
+  bool fixed_step =
+      false;   ///< run.json's integrator takes fixed steps (fixed_step_method()): max_step applies, not rtol
 };
 RunFiles read_run_files(const std::string& dir, bool partial_ok = false);
 
@@ -55,4 +56,4 @@ RunFiles read_run_files(const std::string& dir, bool partial_ok = false);
 /// moment a run renames its files at its end.  Local file systems (flock).
 bool run_being_written(const std::string& dir);
 
-}  // namespace flexsim
+}   // namespace flexsim

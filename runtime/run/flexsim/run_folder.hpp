@@ -71,7 +71,7 @@ class RunFolder {
   std::string previous_dir_;
   long previous_rows_ = 0;
   std::unique_ptr<AtomicFile> geo_;
-  std::string geo_head_;           // geometry.json without its frames and times (the layout's JSON)
+  std::string geo_head_;   // geometry.json without its frames and times (the layout's JSON)
   std::size_t geo_frame_floats_ = 0;
   std::vector<double> geo_times_;
   std::vector<char> geo_buffer_;
@@ -101,4 +101,4 @@ void write_run_folder(const std::string& dir, const Simulation& run, const RunSo
 RunStatus run_in_folder(Simulation& run, RunFolder& folder, const RunSource& source, double checkpoint_every = 0,
                         const Simulation::RowCallback& on_row = {});
 
-}  // namespace flexsim
+}   // namespace flexsim

@@ -35,7 +35,7 @@ class RunSummary {
   void at_row(const std::vector<double>& row);
 
   struct Peak {
-    std::string name;      ///< unit_k, or the input's column
+    std::string name;   ///< unit_k, or the input's column
     int column = 0;
     double value = 0, t = 0;   ///< the largest |x| and its time (NaN before a row)
   };
@@ -44,7 +44,7 @@ class RunSummary {
     int index = 0;
     double final_error = 0, peak_error = 0;
     double inside_since = 0;   ///< the first row of the last stretch inside the band (NaN: outside)
-    long inside_rows = 0;      ///< the rows of that stretch
+    long inside_rows = 0;   ///< the rows of that stretch
     double settling_time() const;   ///< inside_since when inside_rows >= 2, NaN otherwise
     double band() const { return kSettlingBand * peak_error; }
   };
@@ -64,4 +64,4 @@ class RunSummary {
   double from_t_;
 };
 
-}  // namespace flexsim
+}   // namespace flexsim

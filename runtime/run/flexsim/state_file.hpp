@@ -18,23 +18,23 @@ namespace flexsim {
 /// Where a run is, to continue it (Simulation::run_state(), resume(); the file state.txt).
 struct RunState {
   std::string scene_name;
-  std::string system_digest;          ///< system_digest() of the run's system and controller
-  std::string state_form;             ///< "encke" | "absolute": the form of y
-  std::string integrator;             ///< the run's method, tolerances and output interval
+  std::string system_digest;   ///< system_digest() of the run's system and controller
+  std::string state_form;   ///< "encke" | "absolute": the form of y
+  std::string integrator;   ///< the run's method, tolerances and output interval
   double rtol = 0, atol_factor = 0, max_step = 0, output_dt = 0;
   double max_local_error = kExpAdamsMaxLocalError;   ///< (absent from older states: the default)
-  double t_end = 0;                   ///< the run's end time (0: absent from older states)
-  double t = 0;                       ///< time of y: a step boundary or an output time
-  long rows = 0;                      ///< output rows produced: t_0 .. t_{rows-1}
-  double t_reached = 0;               ///< the last row's time
-  std::vector<std::string> names;     ///< Plant::state_name of each component of y
-  std::vector<double> y;              ///< [y_q, y_v, W] at t
+  double t_end = 0;   ///< the run's end time (0: absent from older states)
+  double t = 0;   ///< time of y: a step boundary or an output time
+  long rows = 0;   ///< output rows produced: t_0 .. t_{rows-1}
+  double t_reached = 0;   ///< the last row's time
+  std::vector<std::string> names;   ///< Plant::state_name of each component of y
+  std::vector<double> y;   ///< [y_q, y_v, W] at t
   OutputRows::EnergyRecord energy;
   std::vector<long> saturated_rows;   ///< per control target
   std::vector<double> first_saturation_t;
-  IntegratorStats stats;              ///< counts so far
+  IntegratorStats stats;   ///< counts so far
   double wall_time_s = 0;
-  std::vector<std::string> validity;  ///< the validity checks' records (ValidityGuards::state_lines)
+  std::vector<std::string> validity;   ///< the validity checks' records (ValidityGuards::state_lines)
 };
 
 /// What a state belongs to, as 16 hex digits (FNV-1a of the values): the system and its maneuver
@@ -58,4 +58,4 @@ RunState parse_state(const std::string& text, const std::string& path);
 /// The keys of state.txt in the order state_text() writes them (the table's).
 std::vector<std::string> state_keys();
 
-}  // namespace flexsim
+}   // namespace flexsim

@@ -28,12 +28,12 @@
 namespace flexsim {
 
 struct WorkPrecisionOptions {
-  std::vector<Method> methods = {Method::BdfDense, Method::BdfSpgmr, Method::Adams, Method::AdamsFixedPoint,
-                                 Method::DormandPrince, Method::Fehlberg8};
+  std::vector<Method> methods = {Method::BdfDense,        Method::BdfSpgmr,      Method::Adams,
+                                 Method::AdamsFixedPoint, Method::DormandPrince, Method::Fehlberg8};
   std::vector<double> rtols = {1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12};
-  double t_end = 0;        ///< 0: the scene's
-  double output_dt = 0;    ///< 0: the scene's
-  double ref_step = 0;      ///< s, the reference's fixed step; 0: reference_step()
+  double t_end = 0;   ///< 0: the scene's
+  double output_dt = 0;   ///< 0: the scene's
+  double ref_step = 0;   ///< s, the reference's fixed step; 0: reference_step()
   /// (method, rtol) pairs to run instead of the grid methods x rtols, when not empty; for a
   /// fixed-step method (exp-adams) the number is its max_step in s (the scene's rtol stays)
   std::vector<std::pair<Method, double>> points;
@@ -46,8 +46,8 @@ inline constexpr double kReferenceRhoStep = 0.05;
 struct WorkPrecisionPoint {
   std::string method;
   double rtol = 0;
-  double max_step = 0;     ///< s; 0: none (exp-adams: its step)
-  std::string status;      ///< completed | failed
+  double max_step = 0;   ///< s; 0: none (exp-adams: its step)
+  std::string status;   ///< completed | failed
   double cpu_s = 0;
   IntegratorStats stats;
   double err_traj = 0, err_end = 0, energy_residual = 0;
@@ -83,4 +83,4 @@ WorkPrecisionResult work_precision(const WorkPrecisionCase& scene, const WorkPre
 /// monitored outputs.
 void write_work_precision(const std::string& dir, const WorkPrecisionResult& r);
 
-}  // namespace flexsim
+}   // namespace flexsim

@@ -25,11 +25,11 @@ class SceneError : public std::runtime_error {
 };
 
 struct Scene {
-  std::string path;                ///< the file it came from ("<string>" for parse_scene)
-  std::string text;                ///< the YAML text itself (echoed into run.json)
+  std::string path;   ///< the file it came from ("<string>" for parse_scene)
+  std::string text;   ///< the YAML text itself (echoed into run.json)
   SystemDesc system;
   SimulationSettings simulation;
-  OutputSettings output;           ///< the `output:` section (geometry, full columns)
+  OutputSettings output;   ///< the `output:` section (geometry, full columns)
   std::optional<ControlDesc> control;   ///< the `control:` section (feedback linearization)
 };
 
@@ -54,4 +54,4 @@ std::vector<std::string> spatial_scene_keys();
 /// keys and words, and of the command line's options and integrator names.
 std::string closest(const std::string& word, const std::vector<std::string>& words);
 
-}  // namespace flexsim
+}   // namespace flexsim

@@ -31,22 +31,26 @@ using Mat3 = Eigen::Matrix3d;
 /// C_parent (offset + q e_x).
 struct Node {
   enum Type { Revolute, Prismatic } type = Revolute;
-  int coord = 0;                 ///< index of the joint's coordinate in q
-  Vec3 axis = Vec3::UnitZ();     ///< unit vector, parent (= own) frame; prismatic: e_x
-  int axis_index = 2;            ///< revolute about e_0, e_1 or e_2 (its rotations by 2 x 2 blocks); -1: another axis
-  Vec3 offset = Vec3::Zero();    ///< joint point in the parent's frame
-  double mass = 0;               ///< the body's rigid inertia in its own frame, about its origin:
-  Vec3 h = Vec3::Zero();         ///<   first moment m c
-  Mat3 I = Mat3::Zero();         ///<   rotational inertia about the origin
-  double K = 0, c = 0;           ///< spring and damper on the coordinate (a flexible joint's beta)
+  int coord = 0;   ///< index of the joint's coordinate in q
+  Vec3 axis = Vec3::UnitZ();   ///< unit vector, parent (= own) frame; prismatic: e_x
+  int axis_index = 2;   ///< revolute about e_0, e_1 or e_2 (its rotations by 2 x 2 blocks); -1: another axis
+  Vec3 offset = Vec3::Zero();   ///< joint point in the parent's frame
+  double mass = 0;   ///< the body's rigid inertia in its own frame, about its origin:
+  Vec3 h = Vec3::Zero();   ///<   first moment m c
+  Mat3 I = Mat3::Zero();   ///<   rotational inertia about the origin
+  double K = 0, c = 0;   ///< spring and damper on the coordinate (a flexible joint's beta)
   // the Earth's field (orbit scenes): the body's material on its x axis, line masses and points
   // (a rotor has none), a rigid inertia (payload) about its own centre J_at e_x; a deployable
   // body's material is expanded about its unit's origin, its parent's (SPATIAL.md S4)
-  struct LineMass { double m, x0, x1; };
-  struct PointMass { double m, x; };
+  struct LineMass {
+    double m, x0, x1;
+  };
+  struct PointMass {
+    double m, x;
+  };
   std::vector<LineMass> lines;
   std::vector<PointMass> points;
-  Vec3 J_own = Vec3::Zero();     ///< principal inertia, own axes
+  Vec3 J_own = Vec3::Zero();   ///< principal inertia, own axes
   double J_at = 0;
   bool expanded_by_parent = false;
 };
@@ -58,23 +62,23 @@ struct Model : Coordinates {
   /// of a zero axis, of a free yaw without hub J_x > 0, or of an orbit that is not one.
   static Model build(const SystemDesc& desc);
 
-  int size() const { return n; }                  ///< n, the length of q
-  int alpha(int k) const { return unit_alpha[k]; }    ///< index of unit k's alpha in q
-  int beta(int k) const { return unit_beta[k]; }      ///< index of unit k's beta (-1: rigid joint)
-  int length(int k) const { return unit_length[k]; }  ///< index of unit k's l (-1: fixed length)
+  int size() const { return n; }   ///< n, the length of q
+  int alpha(int k) const { return unit_alpha[k]; }   ///< index of unit k's alpha in q
+  int beta(int k) const { return unit_beta[k]; }   ///< index of unit k's beta (-1: rigid joint)
+  int length(int k) const { return unit_length[k]; }   ///< index of unit k's l (-1: fixed length)
 
   SystemDesc desc;
-  std::vector<int> slot;            ///< per coordinate: its place in `specified` (-1: integrated)
-  bool free_root = false;           ///< free and orbit scenes: q[0..5] the platform's (above)
-  bool orbit = false;               ///< orbit scenes: D_1 = (r cos theta, r sin theta, z_1)
+  std::vector<int> slot;   ///< per coordinate: its place in `specified` (-1: integrated)
+  bool free_root = false;   ///< free and orbit scenes: q[0..5] the platform's (above)
+  bool orbit = false;   ///< orbit scenes: D_1 = (r cos theta, r sin theta, z_1)
   GravityModel field = GravityModel::None;   ///< orbit scenes: gradient, exact or none
-  double mu = 0;                    ///< the Earth's
-  double r0 = 0, n0 = 0;            ///< the reference circular orbit: radius, rate sqrt(mu / r0^3)
-  Node root_gravity;                ///< orbit scenes: the platform's line mass and hub (J_own) for the field
-  double root_mass = 0;             ///< free scenes: the platform and hub (h = 0 about D_1)
-  Mat3 root_I = Mat3::Zero();       ///<   and their inertia about D_1, in F_1
-  Vec3 gravity = Vec3::Zero();      ///< uniform field, inertial (ground scenes: (0, -g, 0) or 0)
-  std::vector<Node> nodes;          ///< the chain, root outward
+  double mu = 0;   ///< the Earth's
+  double r0 = 0, n0 = 0;   ///< the reference circular orbit: radius, rate sqrt(mu / r0^3)
+  Node root_gravity;   ///< orbit scenes: the platform's line mass and hub (J_own) for the field
+  double root_mass = 0;   ///< free scenes: the platform and hub (h = 0 about D_1)
+  Mat3 root_I = Mat3::Zero();   ///<   and their inertia about D_1, in F_1
+  Vec3 gravity = Vec3::Zero();   ///< uniform field, inertial (ground scenes: (0, -g, 0) or 0)
+  std::vector<Node> nodes;   ///< the chain, root outward
   std::vector<int> unit_alpha, unit_beta, unit_length;   ///< per unit, as alpha(), beta(), length()
 };
 
@@ -82,15 +86,15 @@ struct Model : Coordinates {
 struct Workspace {
   explicit Workspace(const Model& m);
   struct NodeWork {
-    Mat3 E;                 ///< parent -> own coordinates (a joint about another axis than e_i)
-    double cs = 1, sn = 0;  ///< a joint about e_i: E = Rot(e_i, q)^T by its cosine and sine
-    Vec3 r;                 ///< own origin in the parent's coordinates
-    Vec3 w, v;              ///< spatial velocity (omega, velocity of the origin), own coordinates
-    Vec3 cw, cv;            ///< velocity-product acceleration v x (S q')
-    Vec3 Uw, Uv;            ///< U = I^A S
-    double D = 0, u = 0;    ///< S^T U, Q - S^T p^A
-    double sp = 0;          ///< specified coordinates: S^T p^a
-    Vec3 aw, av;            ///< spatial acceleration
+    Mat3 E;   ///< parent -> own coordinates (a joint about another axis than e_i)
+    double cs = 1, sn = 0;   ///< a joint about e_i: E = Rot(e_i, q)^T by its cosine and sine
+    Vec3 r;   ///< own origin in the parent's coordinates
+    Vec3 w, v;   ///< spatial velocity (omega, velocity of the origin), own coordinates
+    Vec3 cw, cv;   ///< velocity-product acceleration v x (S q')
+    Vec3 Uw, Uv;   ///< U = I^A S
+    double D = 0, u = 0;   ///< S^T U, Q - S^T p^A
+    double sp = 0;   ///< specified coordinates: S^T p^a
+    Vec3 aw, av;   ///< spatial acceleration
   };
   /// An articulated inertia [[A, B], [B^T, M]] (A, M symmetric) and bias force (moment about
   /// the origin, force); the chain's are passed inward body to body, never stored.
@@ -100,14 +104,14 @@ struct Workspace {
   };
   std::vector<NodeWork> nodes;
   std::vector<double> angle, cosine, sine;   ///< every body's joint coordinate, its cos and sin in one batch
-  NodeWork root;            ///< free scenes: the platform's velocity and acceleration (E, r unused)
-  Articulated root_body;    ///< and its articulated inertia, the whole chain's
-  Mat3 root_C, root_Eb;     ///< C_1 and E_b: omega_1 = E_b (p', r', y') in F_1
-  Mat3 root_G;              ///< v_1 = G (q'_0, q'_1, q'_2): C_1^T (free), C_1^T [e_r, r e_theta, e_z] (orbit)
-  struct Field {            ///< orbit scenes, per body (own coordinates): the Earth's pull
-    Vec3 d;                 ///<   the origin's position from the Earth's centre
-    Vec3 n, f;              ///<   moment about the origin and force
-    double Q = 0;           ///<   generalized force on the body's coordinate (a deployable's l)
+  NodeWork root;   ///< free scenes: the platform's velocity and acceleration (E, r unused)
+  Articulated root_body;   ///< and its articulated inertia, the whole chain's
+  Mat3 root_C, root_Eb;   ///< C_1 and E_b: omega_1 = E_b (p', r', y') in F_1
+  Mat3 root_G;   ///< v_1 = G (q'_0, q'_1, q'_2): C_1^T (free), C_1^T [e_r, r e_theta, e_z] (orbit)
+  struct Field {   ///< orbit scenes, per body (own coordinates): the Earth's pull
+    Vec3 d;   ///<   the origin's position from the Earth's centre
+    Vec3 n, f;   ///<   moment about the origin and force
+    double Q = 0;   ///<   generalized force on the body's coordinate (a deployable's l)
   };
   std::vector<Field> field;
   Field root_field;
@@ -130,9 +134,8 @@ void forward_dynamics(const Model& m, Workspace& ws, const double* q, const doub
 /// assembled and solved in long double from kinematics of their own (Jacobians of every body's
 /// mass centre and rotation, the velocity terms exact), the specified coordinates eliminated.
 /// O(n^3): the tests' reference.  `M_out` (may be nullptr) receives M(q), n x n, column-major.
-void dense_forward_dynamics(const Model& m, const double* q, const double* qd, const double* Q,
-                            const double* qdd_spec, long double* qdd, long double* lambda,
-                            long double* M_out = nullptr);
+void dense_forward_dynamics(const Model& m, const double* q, const double* qd, const double* Q, const double* qdd_spec,
+                            long double* qdd, long double* lambda, long double* M_out = nullptr);
 
 /// Unit k's joint point D_k (joints[k]) and the last unit's tip, relative to D_1 in F_1's axes
 /// (ground scenes: the inertial origin and axes): the outputs' joint_x/y/z_k and x_e, y_e, z_e.
@@ -145,4 +148,4 @@ double potential_energy(const Model& m, const double* q);
 /// The angular momentum about the system's mass centre, inertial components (SPATIAL.md S6).
 std::array<double, 3> angular_momentum(const Model& m, const double* q, const double* qd);
 
-}  // namespace flexsim::spatial
+}   // namespace flexsim::spatial

@@ -53,4 +53,4 @@ Real energy_rate(const Model& m, const double* q, const double* qd, const long d
 /// dH/dt about the mass centre and dP/dt, inertial, from the accelerations q''.
 void momentum_rates(const Model& m, const double* q, const double* qd, const long double* qdd, V3& dH, V3& dP);
 
-}  // namespace flexsim::spatial::reference
+}   // namespace flexsim::spatial::reference
