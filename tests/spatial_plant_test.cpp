@@ -255,17 +255,28 @@ TEST(SpatialPlant, EveryIntegratorRunsItAndThePlanarOnlyPartsRefuseIt) {
   EXPECT_EQ(rows.columns().size(), 30u + 2 * m.n);   // t, 3 angles, 7 of the units, 3 tip, 3 energy, s, 9 joint, 3 H
 }
 
-// A run of a spatial scene is refused by its key until the run room takes either model
-// (docs/spatial.md, "What runs"), not started on a model it cannot write.
-TEST(SpatialPlant, ASimulationOfTheSpatialModelIsRefusedByItsKey) {
+// A Simulation of a spatial scene runs on the spatial model (docs/spatial.md, "What runs"): its
+// plant and rows are the spatial model's, the planar-only parts say so (model(), validity()
+// throw, never read a planar model that is not there), and a controller is refused by its key.
+TEST(SpatialPlant, ASimulationOfTheSpatialModelRunsOnItAndRefusesAController) {
   SimulationSettings settings;
   settings.t_end = 1;
+  settings.output_dt = 0.1;
+  settings.rtol = 1e-10;
+  Simulation run(free_arm(), std::nullopt, settings, StateForm::Encke);
+  ASSERT_NE(run.spatial_model(), nullptr);
+  EXPECT_EQ(run.plant().spatial(), run.spatial_model());
+  EXPECT_EQ(run.columns(), OutputRows(*run.spatial_model()).columns());
+  EXPECT_THROW(run.model(), std::logic_error);
+  EXPECT_THROW(run.validity(), std::logic_error);
+  ASSERT_EQ(run.run_to_end(), RunStatus::Completed) << run.failure();
+  EXPECT_EQ(run.rows().size(), 11u);
+  EXPECT_TRUE(run.warnings().empty());
   try {
-    Simulation run(free_arm(), std::nullopt, settings, StateForm::Encke);
-    ADD_FAILURE() << "a spatial scene's run was started";
+    Simulation controlled(free_arm(), ControlDesc{}, settings, StateForm::Encke);
+    ADD_FAILURE() << "a spatial run with a controller was started";
   } catch (const ModelError& e) {
-    EXPECT_EQ(std::string(e.what()).rfind("model: ", 0), 0u) << e.what();
-    EXPECT_NE(std::string(e.what()).find("runs through the plant only so far"), std::string::npos) << e.what();
+    EXPECT_EQ(std::string(e.what()).rfind("control: ", 0), 0u) << e.what();
   }
 }
 

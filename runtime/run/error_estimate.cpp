@@ -135,7 +135,7 @@ Json ErrorEstimator::json() const {
 }
 
 ErrorEstimator& estimate_error(Simulation& run) {
-  auto e = std::make_unique<ErrorEstimator>(run.model().desc, run.control_desc(), run.settings(), run.state_form(),
+  auto e = std::make_unique<ErrorEstimator>(run.desc(), run.control_desc(), run.settings(), run.state_form(),
                                             run.integrator_options());
   ErrorEstimator& estimator = *e;
   run.observe(std::move(e));

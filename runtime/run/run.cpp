@@ -10,8 +10,27 @@
 
 namespace flexsim {
 
-
 namespace {
+std::unique_ptr<const Model> build_planar(const SystemDesc& system) {
+  if (system.model == ModelKind::Spatial) return nullptr;
+  return std::make_unique<const Model>(Model::build(system));
+}
+
+std::unique_ptr<const spatial::Model> build_spatial(const SystemDesc& system, const std::optional<ControlDesc>& control) {
+  if (system.model != ModelKind::Spatial) return nullptr;
+  if (control) throw ModelError("control: the controller works on the planar model only so far (model: planar)");
+  return std::make_unique<const spatial::Model>(spatial::Model::build(system));
+}
+
+/// run.json's "validity_checks" of a spatial run: validity.hpp's checks are the planar model's.
+Json not_run_checks() {
+  Json list = Json::array();
+  list.push_back({{"kind", "none"},
+                  {"why", "not run: the validity checks (flexsim/validity.hpp) are the planar model's; a spatial run "
+                          "has none yet (docs/spatial.md, \"What runs\")"}});
+  return list;
+}
+
 /// A time or interval in a message, as %.17g: the double itself
 std::string exact(double v) {
   char buf[32];
@@ -49,27 +68,38 @@ Simulation::Simulation(const SystemDesc& system, const std::optional<ControlDesc
                        const SimulationSettings& settings, StateForm form, const IntegratorOptions& options)
     : settings_(settings),
       form_(form),
-      model_(Model::build(system)),
-      plant_(model_, form),
-      rows_(model_),
+      planar_(build_planar(system)),
+      spatial_(build_spatial(system, control)),
+      plant_(spatial_ ? Plant(*spatial_, form) : Plant(*planar_, form)),
+      rows_(spatial_ ? OutputRows(*spatial_) : OutputRows(*planar_)),
       options_(resolve_method(options, controlled_plant(control), settings.output_dt, &choice_)),
       integ_(plant_, options_),
       control_desc_(control),
       resumed_at_(NAN),
-      digest_(system_digest(model_, control)) {
+      digest_(spatial_ ? system_digest(*spatial_) : system_digest(*planar_, control)) {
   if (controller_) {
     rows_.add_columns(controller_->column_names());
     // the controller must act at the initial state, or the scene is refused before any output
-    std::vector<double> q, qd, Q(model_.n, 0.0);
+    std::vector<double> q, qd, Q(planar_->n, 0.0);
     full_state(&q, &qd);
     controller_->apply(0.0, q.data(), qd.data(), Q.data());
   }
-  guards_ = std::make_unique<ValidityGuards>(model_, controller(), settings_.t_end, settings_.output_dt);
+  if (planar_) guards_ = std::make_unique<ValidityGuards>(*planar_, controller(), settings_.t_end, settings_.output_dt);
+}
+
+const Model& Simulation::model() const {
+  if (!planar_) throw std::logic_error("Simulation::model(): a spatial run has no planar model (spatial_model())");
+  return *planar_;
+}
+
+const ValidityGuards& Simulation::validity() const {
+  if (!guards_) throw std::logic_error("Simulation::validity(): a spatial run has no validity checks");
+  return *guards_;
 }
 
 Plant& Simulation::controlled_plant(const std::optional<ControlDesc>& control) {
   if (control) {
-    controller_.emplace(model_, *control);
+    controller_.emplace(*planar_, *control);   // (a spatial run's control is refused by build_spatial())
     Controller* c = &*controller_;
     // a refusal inside the right-hand side reaches advance() as an integrator failure: keep its reason
     plant_.extra_forces = [c, this](double t, const double* q, const double* qd, double* Q) {
@@ -89,16 +119,16 @@ Simulation::~Simulation() = default;
 void Simulation::emit_row(double t, const double* y) {
   std::vector<double> extra;
   if (controller_) {
-    std::vector<double> q(model_.n), qd(model_.n);
+    std::vector<double> q(planar_->n), qd(planar_->n);
     plant_.full_state(t, y, q.data(), qd.data());
     extra = controller_->column_values(t, q.data(), qd.data());
   }
   const std::vector<double> row = rows_.row(plant_, t, y, extra);
-  guards_->at_row(plant_, t, controller());   // on the kinematics the row has just run
+  if (guards_) guards_->at_row(plant_, t, controller());   // on the kinematics the row has just run
   if (!summary_) {   // the columns are final at the first row
     std::vector<std::string> controlled, control_columns;
     for (int j = 0; controller_ && j < controller_->n_targets(); ++j) {
-      controlled.push_back(model_.coords[controller_->plant_index(j)].name);
+      controlled.push_back(planar_->coords[controller_->plant_index(j)].name);
     }
     if (controller_) control_columns = controller_->column_names();
     summary_.emplace(rows_.columns(), controlled, control_columns);
@@ -179,8 +209,8 @@ std::vector<double> Simulation::y() const {
 }
 
 void Simulation::full_state(std::vector<double>* q, std::vector<double>* qd) const {
-  q->assign(model_.n, 0.0);
-  qd->assign(model_.n, 0.0);
+  q->assign(coordinates().n, 0.0);
+  qd->assign(coordinates().n, 0.0);
   plant_.full_state(t(), integ_.y(), q->data(), qd->data());
 }
 
@@ -212,7 +242,7 @@ const char* form_name(StateForm f) { return f == StateForm::Absolute ? "absolute
 
 RunState Simulation::run_state() const {
   RunState s;
-  s.scene_name = model_.desc.name;
+  s.scene_name = desc().name;
   s.system_digest = digest_;
   s.state_form = form_name(form_);
   s.integrator = method_name(options_.method);
@@ -236,7 +266,7 @@ RunState Simulation::run_state() const {
   }
   s.stats = stats();
   s.wall_time_s = wall_s_;
-  s.validity = guards_->state_lines();
+  if (guards_) s.validity = guards_->state_lines();
   return s;
 }
 
@@ -272,14 +302,14 @@ void Simulation::resume(const RunState& s) {
   t_reached_ = s.t_reached;
   rows_.restore(s.energy);
   for (int j = 0; j < n_targets; ++j) controller_->restore_saturation(j, s.saturated_rows[j], s.first_saturation_t[j]);
-  if (!s.validity.empty()) guards_->restore(s.validity, s.rows);   // (none in older states)
+  if (guards_ && !s.validity.empty()) guards_->restore(s.validity, s.rows);   // (none in older states)
   prior_ = s.stats;   // the integrator has taken no step yet
   wall_s_ = s.wall_time_s;
   resumed_at_ = s.t;
 }
 
 std::vector<Warning> Simulation::warnings() const {
-  std::vector<Warning> w = guards_->warnings();
+  std::vector<Warning> w = guards_ ? guards_->warnings() : std::vector<Warning>{};
   if (observer_) {
     if (const std::optional<Warning> e = observer_->warning()) w.push_back(*e);
   }
@@ -297,7 +327,7 @@ Json Simulation::control_json() const {
   const Controller& ctl = *controller_;
   Json targets = Json::array();
   for (int j = 0; j < ctl.n_targets(); ++j) {
-    targets.push_back({{"coordinate", model_.coords[ctl.plant_index(j)].name},
+    targets.push_back({{"coordinate", planar_->coords[ctl.plant_index(j)].name},
                        {"omega", ctl.omega(j)},
                        {"saturated_rows", ctl.saturated_count(j)},
                        {"first_saturation_t", ctl.first_saturation(j)}});
@@ -319,7 +349,8 @@ Json Simulation::final_state_json() const {
   std::vector<double> q, qd;
   full_state(&q, &qd);
   Json jq = Json::object(), jqd = Json::object();
-  for (int i = 0; i < model_.n; ++i) jq[model_.coords[i].name] = q[i], jqd[model_.coords[i].name] = qd[i];
+  const Coordinates& c = coordinates();
+  for (int i = 0; i < c.n; ++i) jq[c.coords[i].name] = q[i], jqd[c.coords[i].name] = qd[i];
   return {{"t", t()}, {"state_file", "state.txt"}, {"W", integ_.y()[plant_.size() - 1]}, {"q", jq}, {"qd", jqd}};
 }
 
@@ -328,7 +359,7 @@ std::string Simulation::run_json(const RunSource& source) const {
   const OutputRows::EnergyRecord& er = rows_.energy_record();
   const auto text_or_null = [](const std::string& s) { return s.empty() ? Json(nullptr) : Json(s); };
   Json j;
-  j["scene_name"] = model_.desc.name;
+  j["scene_name"] = desc().name;
   j["scene_path"] = source.scene_path;
   j["status"] = status_name(status_);
   j["failure"] = text_or_null(failure_);
@@ -339,7 +370,7 @@ std::string Simulation::run_json(const RunSource& source) const {
   j["output_dt"] = settings_.output_dt;
   j["integrator"] = method_name(options_.method);
   j["integrator_auto"] = choice_.rho > 0 ? Json(choice_.reason) : Json(nullptr);
-  j["solver"] = solver_name(model_.solver);
+  j["solver"] = solver_name(spatial_ ? Solver::Articulated : planar_->solver);   // the spatial model's only one
   j["rtol"] = options_.rtol;
   j["atol_factor"] = options_.atol_factor;
   j["max_step"] = options_.max_step;
@@ -359,15 +390,16 @@ std::string Simulation::run_json(const RunSource& source) const {
   j["max_abs_energy_var_pct"] = rows_.max_abs_energy_var_pct();
   j["max_abs_energy_residual_J"] = rows_.max_abs_energy_residual();
   j["max_abs_energy_residual_pct"] = er.reference() > 0 ? 100 * rows_.max_abs_energy_residual() / er.reference() : 0;
-  j["bodies"] = model_.bodies.size();
-  j["coordinates"] = model_.n;
-  j["integrated_coordinates"] = model_.integrated.size();
-  j["specified_coordinates"] = model_.specified.size();
+  const Coordinates& c = coordinates();
+  j["bodies"] = spatial_ ? spatial_->nodes.size() + (spatial_->free_root ? 1 : 0) : planar_->bodies.size();
+  j["coordinates"] = c.n;
+  j["integrated_coordinates"] = c.integrated.size();
+  j["specified_coordinates"] = c.specified.size();
   j["columns"] = rows_.columns();
   j["control"] = control_json();
   j["warnings"] = Json::array();
   for (const Warning& w : warnings()) j["warnings"].push_back(w.json(t_reached_));
-  j["validity_checks"] = guards_->checks_json(t_reached_);
+  j["validity_checks"] = guards_ ? guards_->checks_json(t_reached_) : not_run_checks();
   j["summary"] = summary_ ? summary_->json() : Json(nullptr);
   j["error_estimate"] = observer_ ? observer_->json() : Json(nullptr);
   j["final_state"] = final_state_json();

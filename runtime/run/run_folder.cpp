@@ -181,9 +181,9 @@ std::string geometry_layout(const Simulation& run) {
   }
   Json h;
   h["format"] = "flexsim-geometry 1";
-  h["scene_name"] = run.model().desc.name;
+  h["scene_name"] = run.desc().name;
   h["system_digest"] = run.run_state().system_digest;
-  h["environment"] = run.model().env == EnvType::Orbit ? "orbit" : "ground";
+  h["environment"] = run.model().env == EnvType::Orbit ? "orbit" : "ground";   // (no geometry on spatial runs yet)
   h["frame"] = frame_name(rows.settings().frame);
   h["origin"] = "D_1, the platform's frame origin (the ground point on a ground scene)";
   h["units"] = "m";

@@ -2,6 +2,8 @@
 // reads it; and system_digest, what a state belongs to.
 #include "flexsim/state_file.hpp"
 
+#include "flexsim/spatial/dynamics.hpp"
+
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -249,6 +251,37 @@ class Digest {
 };
 }  // namespace
 
+namespace {
+void add_coordinates(Digest& d, const Coordinates& m) {
+  for (const Coordinate& c : m.coords) {
+    d.add(c.name), d.add(static_cast<long>(c.mode)), d.add(c.initial), d.add(c.rate), d.add(c.force);
+    d.add(c.profile);
+  }
+}
+void add(Digest& d, const spatial::Vec3& v) { d.add(v.x()), d.add(v.y()), d.add(v.z()); }
+void add(Digest& d, const spatial::Node& b) {
+  d.add(static_cast<long>(b.type)), d.add(static_cast<long>(b.coord));
+  add(d, b.axis), add(d, b.offset), add(d, b.h), add(d, b.J_own);
+  d.add(b.mass), d.add(b.K), d.add(b.c), d.add(b.J_at);
+  for (int i = 0; i < 9; ++i) d.add(b.I(i));
+  for (const spatial::Node::LineMass& l : b.lines) d.add(l.m), d.add(l.x0), d.add(l.x1);
+  for (const spatial::Node::PointMass& p : b.points) d.add(p.m), d.add(p.x);
+}
+}  // namespace
+
+std::string system_digest(const spatial::Model& m) {
+  Digest d;
+  d.add(std::string("spatial"));
+  d.add(static_cast<long>(m.desc.env.type)), d.add(static_cast<long>(m.field)), d.add(m.mu), d.add(m.r0);
+  add(d, m.gravity);
+  d.add(m.root_mass);
+  for (int i = 0; i < 9; ++i) d.add(m.root_I(i));
+  add(d, m.root_gravity);
+  for (const spatial::Node& b : m.nodes) add(d, b);   // the chain as the recursion sees it
+  add_coordinates(d, m);
+  return d.hex();
+}
+
 std::string system_digest(const Model& m, const std::optional<ControlDesc>& control) {
   Digest d;
   d.add(static_cast<long>(m.env)), d.add(static_cast<long>(m.gravity)), d.add(m.mu), d.add(m.g), d.add(m.r0);
@@ -259,10 +292,7 @@ std::string system_digest(const Model& m, const std::optional<ControlDesc>& cont
     d.add(p.m_J), d.add(p.J_R), d.add(p.K), d.add(p.m_tip), d.add(p.J_tip), d.add(b.joint_damping);
     for (double c : b.modal_damping) d.add(c);
   }
-  for (const Coordinate& c : m.coords) {
-    d.add(c.name), d.add(static_cast<long>(c.mode)), d.add(c.initial), d.add(c.rate), d.add(c.force);
-    d.add(c.profile);
-  }
+  add_coordinates(d, m);
   if (control) {
     d.add(control->settling_time);
     for (const ControlTarget& t : control->targets) {

@@ -34,6 +34,8 @@
 //   observers           a RowObserver the caller installs (the error estimate, error_estimate.hpp)
 //                       sees every row and adds its warning and its record to run.json's.
 // The run's folder (writer) is run_folder.hpp, its reader run_files.hpp.
+// Either model (SystemDesc::model): a spatial run has no controller (refused by `control`) and no
+// validity checks (validity.hpp is the planar model's; run.json says they were not run).
 // Not movable: the plant and the controller refer to the model.
 #pragma once
 
@@ -53,6 +55,7 @@
 #include "flexsim/output_rows.hpp"
 #include "flexsim/plant.hpp"
 #include "flexsim/run_summary.hpp"
+#include "flexsim/spatial/dynamics.hpp"
 #include "flexsim/state_file.hpp"
 #include "flexsim/stiffness.hpp"
 #include "flexsim/validity.hpp"
@@ -98,7 +101,12 @@ class Simulation {
   Simulation(const Simulation&) = delete;
   Simulation& operator=(const Simulation&) = delete;
 
-  const Model& model() const { return model_; }
+  /// The planar model; throws std::logic_error on a spatial run (spatial_model()).
+  const Model& model() const;
+  /// The spatial model (`model: spatial`), nullptr on a planar run.
+  const spatial::Model* spatial_model() const { return spatial_.get(); }
+  const SystemDesc& desc() const { return spatial_ ? spatial_->desc : planar_->desc; }
+  const Coordinates& coordinates() const { return plant_.coordinates(); }
   Plant& plant() { return plant_; }
   const Plant& plant() const { return plant_; }
   const Controller* controller() const { return controller_ ? &*controller_ : nullptr; }
@@ -177,8 +185,9 @@ class Simulation {
   void resume(const RunState& state);
 
   /// The validity checks (validity.hpp) at every output row, and the warnings so far: theirs and
-  /// the error estimate's.
-  const ValidityGuards& validity() const { return *guards_; }
+  /// the error estimate's.  The checks are the planar model's: validity() throws std::logic_error
+  /// on a spatial run, which has none.
+  const ValidityGuards& validity() const;
   std::vector<Warning> warnings() const;
   /// The run's key figures (run_summary.hpp) over the rows so far; nullptr before the first row.
   const RunSummary* summary() const { return summary_ ? &*summary_ : nullptr; }
@@ -204,7 +213,8 @@ class Simulation {
 
   SimulationSettings settings_;
   StateForm form_;
-  Model model_;
+  std::unique_ptr<const Model> planar_;            // the scene's model, one of the two
+  std::unique_ptr<const spatial::Model> spatial_;
   Plant plant_;
   OutputRows rows_;
   std::optional<Controller> controller_;
@@ -228,7 +238,7 @@ class Simulation {
   double failure_t_ = NAN;
   long next_output_ = 0;   // k of the next output time t_k
   double t_reached_ = 0, wall_s_ = 0, resumed_at_;
-  std::string digest_;   // system_digest(model_, control)
+  std::string digest_;   // system_digest() of the model and the controller
   IntegratorStats prior_;  // counts of the runs this one continues
 };
 
