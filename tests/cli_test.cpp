@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "flexsim/json.hpp"
+#include "flexsim/output_rows.hpp"
 #include "flexsim/scene.hpp"
 #include "flexsim/spatial/dynamics.hpp"
 #include "flexsim/work_precision.hpp"
@@ -582,7 +583,7 @@ TEST(Cli, WpHelpStatesTheStudysOwnDefaults) {
 // the dense long-double solve of the same scene gives independently (the peers' chain of issue 25:
 // every joint actuated by its torque, nothing specified); the commands that cannot run it yet
 // refuse it by its key, exit 2, nothing written.
-TEST(Cli, SpatialSceneChecksAccelsAndIsRefusedWhereItCannotRunYet) {
+TEST(Cli, SpatialSceneChecksAccelsRunsAndIsRefusedWhereItCannotRunYet) {
   const std::string path = scene("spatial/peers_chain_10.yaml");
   Result r = run("check " + path);
   ASSERT_EQ(r.code, 0) << r.err;
@@ -613,11 +614,123 @@ TEST(Cli, SpatialSceneChecksAccelsAndIsRefusedWhereItCannotRunYet) {
   EXPECT_EQ(k, m.n) << r.out;
   const fs::path out = fresh_dir("spatial_run");
   fs::remove_all(out);
-  for (const std::string cmd : {"run " + path + " --out " + out.string(), "modes " + path, "linearize " + path + " --out " + out.string(),
-                                "wp " + path + " --out " + out.string()}) {
+  for (const std::string cmd : {"modes " + path, "linearize " + path + " --out " + out.string(), "wp " + path + " --out " + out.string(),
+                                "run " + path + " --out " + out.string() + " --geometry-points 8"}) {
     r = run(cmd);
     EXPECT_EQ(r.code, 2) << cmd << ": " << r.err;
-    EXPECT_NE(r.err.find(path + ": model: spatial: flexsim "), std::string::npos) << r.err;
+    EXPECT_TRUE(r.err.find(path + ": model: spatial: flexsim ") != std::string::npos ||
+                r.err.find("--geometry-points: a spatial run writes no geometry") != std::string::npos)
+        << r.err;
     EXPECT_FALSE(fs::exists(out)) << cmd;
   }
+}
+
+// ---- spatial runs (issue 25): flexsim run of a spatial scene ----------------------------------
+
+/// The columns of a CSV in the header's order.
+std::vector<std::string> csv_header(const fs::path& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> names;
+  std::stringstream hs(line);
+  for (std::string s; std::getline(hs, s, ',');) names.push_back(s);
+  return names;
+}
+
+// The free 3-unit arm (mixed axes, a ramp, a driven torque, no dissipation) through flexsim run:
+// SPATIAL.md S6's columns (those of OutputRows(spatial::Model)), H about the mass centre constant
+// to 1e-10 of |H| over the whole 100 s (issue 25's bound) with dopri5 at the scene's rtol 1e-12
+// (the scene's bdf keeps it to 1.9e-9 only: the multistep methods' global error at that rtol,
+// docs/spatial.md), run.json saying the planar validity checks were not run, state.txt, and no
+// geometry.
+TEST(Cli, SpatialRunKeepsTheAngularMomentumOfTheFreeArm) {
+  const std::string path = scene("spatial/free_arm_3.yaml");
+  const fs::path out = fresh_dir("spatial_free_arm");
+  const Result r = run("run " + path + " --out " + out.string() + " --integrator dopri5");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const flexsim::spatial::Model m = flexsim::spatial::Model::build(flexsim::load_scene(path).system);
+  EXPECT_EQ(csv_header(out / "timeseries.csv"), flexsim::OutputRows(m).columns());
+  auto cols = read_csv(out / "timeseries.csv");
+  ASSERT_EQ(cols["t"].size(), 1001u);
+  const std::array<const char*, 3> h = {"H_x", "H_y", "H_z"};
+  double norm = 0;
+  for (const char* c : h) norm += cols[c][0] * cols[c][0];
+  norm = std::sqrt(norm);
+  ASSERT_GT(norm, 0);
+  for (const char* c : h) {
+    double drift = 0;
+    for (double v : cols[c]) drift = std::max(drift, std::fabs(v - cols[c][0]));
+    EXPECT_LE(drift, 1e-10 * norm) << c;
+  }
+  EXPECT_GT(max_abs(cols["roll_deg"]), 0);   // out of the plane
+  const Json j = Json::parse(read_text(out / "run.json"));
+  EXPECT_EQ(j["status"], "completed");
+  EXPECT_EQ(j["coordinates"], m.n);
+  ASSERT_EQ(j["validity_checks"].size(), 1u);
+  EXPECT_EQ(j["validity_checks"][0]["kind"], "none");
+  EXPECT_NE(j["validity_checks"][0]["why"].get<std::string>().find("not run"), std::string::npos);
+  EXPECT_TRUE(fs::exists(out / "state.txt"));
+  EXPECT_FALSE(fs::exists(out / "geometry.bin"));
+  EXPECT_FALSE(fs::exists(out / "geometry.json"));
+  fs::remove_all(out);
+}
+
+// --from continues a spatial run: its rows to the split are the first run's text, the rest those
+// of one straight run to the restart's tolerance (lifecycle_test's SplitRun: bdf, 500 rtol of
+// the column's scale; energy_residual is itself an error), and a state of another system (a
+// payload 1 kg heavier) is refused by its digest.
+TEST(Cli, SpatialRunContinuesFromItsState) {
+  const std::string path = scene("spatial/free_arm_3.yaml");
+  const fs::path a = fresh_dir("spatial_half_a"), b = fresh_dir("spatial_half_b"), w = fresh_dir("spatial_whole");
+  ASSERT_EQ(run("run " + path + " --out " + a.string() + " --t-end 5").code, 0);
+  Result r = run("run " + path + " --from " + a.string() + " --out " + b.string() + " --t-end 10");
+  ASSERT_EQ(r.code, 0) << r.err;
+  ASSERT_EQ(run("run " + path + " --out " + w.string() + " --t-end 10").code, 0);
+  auto split = read_csv(b / "timeseries.csv"), whole = read_csv(w / "timeseries.csv"), first = read_csv(a / "timeseries.csv");
+  ASSERT_EQ(split["t"].size(), whole["t"].size());
+  const double bound = 500 * 1e-12;   // the scene's rtol
+  for (const auto& [name, ref] : whole) {
+    if (name == "energy_residual") continue;
+    const double scale = std::max(max_abs(ref), 1e-300);
+    for (std::size_t i = 0; i < ref.size(); ++i) {
+      ASSERT_EQ(std::isnan(split[name][i]), std::isnan(ref[i])) << name << " row " << i;
+      if (std::isnan(ref[i])) continue;   // energy_var_pct where E0 = 0
+      if (i < first["t"].size()) {
+        ASSERT_EQ(split[name][i], first[name][i]) << name << " row " << i;
+      }
+      EXPECT_LE(std::fabs(split[name][i] - ref[i]), bound * scale) << name << " at t = " << whole["t"][i];
+    }
+  }
+  EXPECT_EQ(Json::parse(read_text(b / "run.json"))["resumed_from"]["folder"], a.string());
+  // another system: the state's digest refuses it, nothing written
+  std::string text = read_text(path);
+  const std::string payload = "payload: {mass: 30,";
+  ASSERT_NE(text.find(payload), std::string::npos);
+  text.replace(text.find(payload), payload.size(), "payload: {mass: 31,");
+  const fs::path other = fs::temp_directory_path() / ("flexsim_cli_spatial_other_" + std::to_string(::getpid()) + ".yaml");
+  std::ofstream(other) << text;
+  const fs::path c = fresh_dir("spatial_other");
+  r = run("run " + other.string() + " --from " + a.string() + " --out " + c.string() + " --t-end 10");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("digest"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(c));
+  for (const fs::path& d : {a, b, w, c, other}) fs::remove_all(d);
+}
+
+// --error-estimate on a spatial run: the second run on the same spatial model, lockstep over
+// every row, its estimate in run.json (well below the 1 % warning at rtol 1e-12).
+TEST(Cli, SpatialRunWritesItsErrorEstimate) {
+  const std::string path = scene("spatial/free_arm_3.yaml");
+  const fs::path out = fresh_dir("spatial_estimate");
+  const Result r = run("run " + path + " --out " + out.string() + " --t-end 2 --error-estimate");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Json e = Json::parse(read_text(out / "run.json"))["error_estimate"];
+  ASSERT_TRUE(e.is_object()) << e.dump();
+  EXPECT_EQ(e["status"], "completed");
+  EXPECT_EQ(e["rows_compared"], 21);
+  EXPECT_GT(e["largest_relative_difference"].get<double>(), 0);
+  EXPECT_LT(e["largest_relative_difference"].get<double>(), 1e-6);
+  EXPECT_NE(r.err.find("error estimate: "), std::string::npos) << r.err;
+  fs::remove_all(out);
 }

@@ -346,8 +346,8 @@ class Progress {
 /// first output row (advance(0) computes it and nothing else; nothing is written).
 /// What the spatial model runs so far, for the commands that cannot run it yet.
 const char* const kSpatialRuns =
-    "the spatial model runs through `flexsim check` and `flexsim accel` so far, not yet through run, wp, modes "
-    "or linearize (docs/spatial.md, \"What runs\")";
+    "the spatial model runs through `flexsim check`, `flexsim accel` and `flexsim run` so far (no geometry, "
+    "controller or validity checks yet), not yet through wp, modes or linearize (docs/spatial.md, \"What runs\")";
 
 /// check of a spatial scene: the scene loaded (every key and spatial::Model::build's checks), its
 /// coordinates, and what the spatial model runs.
@@ -615,7 +615,7 @@ void print_summary(const Simulation& run, const std::string& out) {
   const IntegratorOptions& o = run.integrator_options();
   const OutputRows::EnergyRecord& e = run.output_rows().energy_record();
   std::fprintf(stderr, "%s: completed to t = %.6g s (a row every %g s) in %.3g s wall\n",
-               run.model().desc.name.c_str(), run.t(), run.settings().output_dt, run.wall_time_s());
+               run.desc().name.c_str(), run.t(), run.settings().output_dt, run.wall_time_s());
   if (fixed_step_method(o.method)) {
     std::fprintf(stderr, "  integrator %s, fixed step of at most %.3g s: %ld steps, %ld right-hand sides, %ld Jacobians\n",
                  method_name(o.method), o.max_step, st.steps, st.rhs_evals, st.jac_evals);
@@ -670,7 +670,6 @@ OutputSettings output_options(const Args& a, OutputSettings output) {
 RunRequest run_request(const Args& a) {
   RunRequest r;
   r.scene = load_scene(a.scene);
-  refuse_spatial(r.scene, "run");
   r.from = a.get("--from");
   r.out = a.get("--out", r.from);
   if (r.out.empty()) throw UsageError("run needs --out DIR (or --from DIR)");
@@ -688,7 +687,13 @@ RunRequest run_request(const Args& a) {
     if (f != "encke" && f != "absolute") throw UsageError("--state is encke or absolute");
     r.form = f == "absolute" ? StateForm::Absolute : StateForm::Encke;
   }
+  // a spatial run writes no geometry yet (OutputRows refuses its points): none by default
+  if (r.scene.system.model == ModelKind::Spatial) r.scene.output.geometry_points = 0;
   r.output = output_options(a, r.scene.output);
+  if (r.scene.system.model == ModelKind::Spatial && r.output.geometry_points > 0) {
+    throw UsageError("--geometry-points: a spatial run writes no geometry yet (geometry.bin with three coordinates a "
+                     "point comes next, docs/spatial.md); give 0 or leave it out");
+  }
   r.checkpoint_every = a.has("--checkpoint-every") ? a.number("--checkpoint-every") : 0;
   if (a.has("--checkpoint-every") && !(r.checkpoint_every > 0)) throw UsageError("--checkpoint-every must be > 0");
   return r;
