@@ -198,6 +198,11 @@ struct Settings {
 class PySimulation {
  public:
   PySimulation(const Scene& scene, const Settings& s) : scene_(scene), settings_(s), state_(s.state) {
+    if (scene.system.model == ModelKind::Spatial) {   // its plant and rows have no Python side yet
+      throw SceneError(scene.path, "model", 0,
+                       "the Python module does not run spatial scenes yet (the command line does: flexsim run, "
+                       "check, accel; docs/spatial.md)");
+    }
     apply(s, &scene_.simulation);
     if (state_ != "encke" && state_ != "absolute") throw py::value_error("state is 'encke' or 'absolute'");
     if (!s.geometry) scene_.output.geometry_points = 0;

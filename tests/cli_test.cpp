@@ -658,14 +658,14 @@ std::vector<std::string> csv_header(const fs::path& path) {
 
 // The free 3-unit arm (mixed axes, a ramp, a driven torque, no dissipation) through flexsim run:
 // SPATIAL.md S6's columns (those of OutputRows(spatial::Model)), H about the mass centre constant
-// to 1e-10 of |H| over the whole 100 s (issue 25's bound) with dopri5 at the scene's rtol 1e-12
-// (the scene's bdf keeps it to 1.9e-9 only: the multistep methods' global error at that rtol,
-// docs/spatial.md), run.json saying the planar validity checks were not run, state.txt, and no
+// to 1e-10 of |H| over the whole 100 s (issue 25's bound) with the scene's dopri5 at rtol 1e-12
+// (3.4e-12; bdf keeps it to 1.9e-9 only, adams to 1.3e-9: the multistep methods' global error at
+// that rtol, docs/spatial.md), run.json saying the planar validity checks were not run, state.txt, and no
 // geometry.
 TEST(Cli, SpatialRunKeepsTheAngularMomentumOfTheFreeArm) {
   const std::string path = scene("spatial/free_arm_3.yaml");
   const fs::path out = fresh_dir("spatial_free_arm");
-  const Result r = run("run " + path + " --out " + out.string() + " --integrator dopri5");
+  const Result r = run("run " + path + " --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.err;
   const flexsim::spatial::Model m = flexsim::spatial::Model::build(flexsim::load_scene(path).system);
   EXPECT_EQ(csv_header(out / "timeseries.csv"), flexsim::OutputRows(m).columns());

@@ -311,8 +311,8 @@ void sort_coordinates(Model& m) {
 void refuse_spatial(const SystemDesc& d) {
   if (d.model == ModelKind::Spatial) {
     fail("model",
-         "a spatial system is built by flexsim::spatial::Model; it runs through the plant only so far, its "
-         "output rows, run folder and controller are not built yet (docs/spatial.md, \"What runs\")");
+         "a spatial system is built by flexsim::spatial::Model, not by the planar model (docs/spatial.md, "
+         "\"What runs\")");
   }
   if (d.env.type == EnvType::Free) fail("environment.type", "free scenes need model: spatial");
   for (std::size_t k = 0; k < d.units.size(); ++k) {

@@ -29,4 +29,5 @@ units:
     slewing: {mass: 40, length: 3, EI: 1e5}
     payload: {mass: 30, inertia: [2, 1, 1]}
     alpha: {initial_deg: -10, rate_deg: 3, mode: free}
-simulation: {t_end: 100, output_dt: 0.1, integrator: bdf, rtol: 1e-12}
+# dopri5: H to 3.4e-12 of |H| over the 100 s at rtol 1e-12 (bdf 1.9e-9, adams 1.3e-9: their global error)
+simulation: {t_end: 100, output_dt: 0.1, integrator: dopri5, rtol: 1e-12}
