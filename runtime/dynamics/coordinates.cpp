@@ -10,24 +10,25 @@
 
 namespace flexsim {
 
+[[noreturn]] void model_error(const std::string& key, const std::string& why) { throw ModelError(key + ": " + why); }
+
+void require_finite(double v, const std::string& key) {
+  if (!std::isfinite(v)) model_error(key, "must be a finite number");
+}
+
+void require_positive(double v, const std::string& key) {
+  require_finite(v, key);
+  if (!(v > 0)) model_error(key, "must be > 0");
+}
+
+void require_nonnegative(double v, const std::string& key) {
+  require_finite(v, key);
+  if (v < 0) model_error(key, "must be >= 0");
+}
+
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-
-[[noreturn]] void fail(const std::string& key, const std::string& why) { throw ModelError(key + ": " + why); }
-
-void require_positive(double v, const std::string& key) {
-  if (!std::isfinite(v)) fail(key, "must be a finite number");
-  if (!(v > 0)) fail(key, "must be > 0");
-}
-
-void require_finite(double v, const std::string& key) {
-  if (!std::isfinite(v)) fail(key, "must be a finite number");
-}
-
-}   // namespace
-
-namespace {
 
 /// t0 >= 0, duration > 0, finite, in time order without overlap: the time rules of both kinds of ramp.
 void check_ramp_times(const std::vector<Ramp>& ramps, const std::string& key) {
@@ -38,8 +39,8 @@ void check_ramp_times(const std::vector<Ramp>& ramps, const std::string& key) {
     require_finite(r.t0, rk);
     require_finite(r.delta, rk);
     require_positive(r.duration, rk + " duration");
-    if (r.t0 < 0) fail(rk, "starts before t = 0");
-    if (r.t0 < t_prev - 1e-12) fail(rk, "overlaps the previous ramp of this coordinate");
+    if (r.t0 < 0) model_error(rk, "starts before t = 0");
+    if (r.t0 < t_prev - 1e-12) model_error(rk, "overlaps the previous ramp of this coordinate");
     t_prev = r.t0 + r.duration;
   }
 }
@@ -82,7 +83,7 @@ void check_rate_ramps(double initial, const std::vector<Ramp>& ramps, const std:
         std::ostringstream os;
         os << "reaches " << shown(q, scale) << " at t = " << t << " s, outside [" << shown(lo, scale) << ", "
            << shown(hi, scale) << "]";
-        fail(rk, os.str());
+        model_error(rk, os.str());
       }
     }
     rate += r.delta;
@@ -91,7 +92,7 @@ void check_rate_ramps(double initial, const std::vector<Ramp>& ramps, const std:
     std::ostringstream os;
     os << "ends at the rate " << shown(rate, scale) << ": a bounded coordinate ([" << shown(lo, scale) << ", "
        << shown(hi, scale) << "]) must come to rest (the rate changes add to 0)";
-    fail(key + "[" + std::to_string(ramps.size() - 1) + "]", os.str());
+    model_error(key + "[" + std::to_string(ramps.size() - 1) + "]", os.str());
   }
 }
 
@@ -106,10 +107,11 @@ void check_profile(double initial, const std::vector<Ramp>& ramps, const std::st
   if (initial < lo - 1e-12 || initial > hi + 1e-12) {
     // the value is named by its key's last word: a coordinate's initial value, a controller's desired value
     const std::string leaf = initial_key.substr(initial_key.rfind('.') + 1);
-    fail(initial_key, leaf.substr(0, leaf.find("_deg")) + " value " + shown(initial, scale) + " outside " + range);
+    model_error(initial_key,
+                leaf.substr(0, leaf.find("_deg")) + " value " + shown(initial, scale) + " outside " + range);
   }
   if (!ramps.empty() && !rate_ramps.empty()) {
-    fail(rate_ramps_key, "a coordinate takes ramps of its value or of its rate, not both");
+    model_error(rate_ramps_key, "a coordinate takes ramps of its value or of its rate, not both");
   }
   check_rate_ramps(initial, rate_ramps, rate_ramps_key, lo, hi, scale);
   check_ramp_times(ramps, ramps_key);
@@ -118,7 +120,7 @@ void check_profile(double initial, const std::vector<Ramp>& ramps, const std::st
     const Ramp& r = ramps[i];
     value += r.delta;   // a sine ramp is monotonic: its extremes are its end points
     if (value < lo - 1e-12 || value > hi + 1e-12) {
-      fail(ramps_key + "[" + std::to_string(i) + "]", "reaches " + shown(value, scale) + ", outside " + range);
+      model_error(ramps_key + "[" + std::to_string(i) + "]", "reaches " + shown(value, scale) + ", outside " + range);
     }
   }
 }
@@ -126,18 +128,21 @@ void check_profile(double initial, const std::vector<Ramp>& ramps, const std::st
 /// Checks a coordinate's specification; `lo`/`hi` bound its values (check_profile), and so do an
 /// angle's limits (CoordSpec::lo, hi; `angle`: reported in degrees).
 void check_coord(const CoordSpec& c, const std::string& key, double lo, double hi, bool angle) {
-  if (!(c.lo < c.hi) || std::isnan(c.lo) || std::isnan(c.hi)) fail(key + ".limits", "must be [lo, hi] with lo < hi");
-  if (!angle && (std::isfinite(c.lo) || std::isfinite(c.hi))) fail(key + ".limits", "only an angle takes limits");
+  if (!(c.lo < c.hi) || std::isnan(c.lo) || std::isnan(c.hi))
+    model_error(key + ".limits", "must be [lo, hi] with lo < hi");
+  if (!angle && (std::isfinite(c.lo) || std::isfinite(c.hi)))
+    model_error(key + ".limits", "only an angle takes limits");
   lo = std::max(lo, c.lo);
   hi = std::min(hi, c.hi);
   require_finite(c.initial, key + ".initial");
   require_finite(c.rate, key + ".rate");
   require_finite(c.force, key + ".force");
   if (c.mode == CoordMode::Locked || c.mode == CoordMode::Ramps) {
-    if (c.rate != 0) fail(key + ".rate", "a locked or ramped coordinate starts at rest");
+    if (c.rate != 0) model_error(key + ".rate", "a locked or ramped coordinate starts at rest");
   }
-  if (c.mode != CoordMode::Ramps && !c.ramps.empty()) fail(key + ".ramps", "ramps need mode: ramps");
-  if (c.mode != CoordMode::Ramps && !c.rate_ramps.empty()) fail(key + ".rate_ramps", "rate ramps need mode: ramps");
+  if (c.mode != CoordMode::Ramps && !c.ramps.empty()) model_error(key + ".ramps", "ramps need mode: ramps");
+  if (c.mode != CoordMode::Ramps && !c.rate_ramps.empty())
+    model_error(key + ".rate_ramps", "rate ramps need mode: ramps");
   check_profile(c.initial, c.ramps, key + ".initial", key + ".ramps", lo, hi, c.rate_ramps, key + ".rate_ramps", angle);
 }
 

@@ -12,28 +12,12 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-[[noreturn]] void fail(const std::string& key, const std::string& why) { throw ModelError(key + ": " + why); }
-
-void require_positive(double v, const std::string& key) {
-  if (!std::isfinite(v)) fail(key, "must be a finite number");
-  if (!(v > 0)) fail(key, "must be > 0");
-}
-
-void require_nonnegative(double v, const std::string& key) {
-  if (!std::isfinite(v)) fail(key, "must be a finite number");
-  if (v < 0) fail(key, "must be >= 0");
-}
-
-void require_finite(double v, const std::string& key) {
-  if (!std::isfinite(v)) fail(key, "must be a finite number");
-}
-
 void check_segment(const Segment& s, const std::string& key, bool need_ea) {
   require_positive(s.m, key + ".mass");
   require_positive(s.L, key + ".length");
   require_positive(s.EI, key + ".EI");
   if (need_ea) require_positive(s.EA, key + ".EA");
-  if (s.stiffening != 0 && s.stiffening != 1) fail(key + ".stiffening", "must be true or false");
+  if (s.stiffening != 0 && s.stiffening != 1) model_error(key + ".stiffening", "must be true or false");
 }
 
 /// The foreshortening kernels (MODEL.md §2a) of a body one of whose members has stiffening on,
@@ -43,15 +27,15 @@ const gen::StiffeningKernel* stiffening_kernel(const gen::BodyKernel& k, const g
   const bool on_s = p.slewing.stiffening != 0, on_d = p.deployable.stiffening != 0;
   if (!on_s && !on_d) return nullptr;
   const std::string key = (on_s ? key_s : key_d) + ".stiffening";
-  if (k.s == 0) fail(key, "needs transverse modes (modes >= 1): a member without bending does not shorten");
+  if (k.s == 0) model_error(key, "needs transverse modes (modes >= 1): a member without bending does not shorten");
   const gen::StiffeningKernel* st = kernels::find_stiffening(k.kind, k.s, k.r, k.telescopic, k.flex_joint);
-  if (!st) fail(key, std::string("no generated foreshortening kernel for ") + k.name);
+  if (!st) model_error(key, std::string("no generated foreshortening kernel for ") + k.name);
   return st;
 }
 
 void check_modes(int s, int r, const std::string& key) {
-  if (s < 0) fail(key + ".modes", "must be >= 0");
-  if (r < 0) fail(key + ".longitudinal_modes", "must be >= 0");
+  if (s < 0) model_error(key + ".modes", "must be >= 0");
+  if (r < 0) model_error(key + ".longitudinal_modes", "must be >= 0");
 }
 
 /// A body type's kernels (the catalogue's, or built on demand: kernel_provider.hpp), or an error of
@@ -61,15 +45,16 @@ const gen::BodyKernel* body_kernel(gen::BodyKind kind, int s, int r, bool tele, 
   try {
     k = kernels::find_body(kind, s, r, tele, flex);
   } catch (const kernels::KernelError& e) {
-    fail(key + (s > gen::kMaxModes || r <= gen::kMaxLongitudinalModes ? ".modes" : ".longitudinal_modes"), e.what());
+    model_error(key + (s > gen::kMaxModes || r <= gen::kMaxLongitudinalModes ? ".modes" : ".longitudinal_modes"),
+                e.what());
   }
-  if (!k) fail(key, "no generated kernel for this body type");
+  if (!k) model_error(key, "no generated kernel for this body type");
   return k;
 }
 
 void check_vector(const std::vector<double>& v, int size, const std::string& key) {
   if (!v.empty() && static_cast<int>(v.size()) != size) {
-    fail(key, "has " + std::to_string(v.size()) + " entries, expected " + std::to_string(size));
+    model_error(key, "has " + std::to_string(v.size()) + " entries, expected " + std::to_string(size));
   }
   for (double x : v) require_finite(x, key);
 }
@@ -101,24 +86,27 @@ void set_environment(Model& m, const SystemDesc& desc) {
   if (env.type == EnvType::Orbit) {
     require_positive(env.earth_radius, "environment.earth_radius");
     require_finite(env.altitude, "environment.altitude");
-    if (env.altitude <= -env.earth_radius) fail("environment.altitude", "puts the orbit inside the Earth's centre");
+    if (env.altitude <= -env.earth_radius)
+      model_error("environment.altitude", "puts the orbit inside the Earth's centre");
     require_finite(env.theta0, "environment.theta0");
-    if (env.gravity == GravityModel::Uniform) fail("environment.gravity", "uniform gravity needs type: ground");
-    if (!desc.platform) fail("platform", "an orbit scene needs a platform");
+    if (env.gravity == GravityModel::Uniform) model_error("environment.gravity", "uniform gravity needs type: ground");
+    if (!desc.platform) model_error("platform", "an orbit scene needs a platform");
     m.r0 = env.earth_radius + env.altitude;
     m.n0 = std::sqrt(env.mu / (m.r0 * m.r0 * m.r0));
   } else {
-    if (desc.platform) fail("platform", "a ground scene has no platform (its first joint is fixed at the origin)");
-    if (desc.units.empty()) fail("units", "a ground scene needs at least one unit");
+    if (desc.platform)
+      model_error("platform", "a ground scene has no platform (its first joint is fixed at the origin)");
+    if (desc.units.empty()) model_error("units", "a ground scene needs at least one unit");
     if (env.gravity == GravityModel::Gradient || env.gravity == GravityModel::Exact) {
-      fail("environment.gravity", "a ground scene takes gravity: none or uniform");
+      model_error("environment.gravity", "a ground scene takes gravity: none or uniform");
     }
     if (env.gravity == GravityModel::Uniform) require_finite(env.g, "environment.g");
   }
   if (env.gravity == GravityModel::Exact) {
-    fail("environment.gravity",
-         "exact (quadrature) gravity is not offered: the gradient expansion leaves out at most 2e-7 of the tidal "
-         "potential on the paper's scenes (docs/scenes.md); use gradient");
+    model_error(
+        "environment.gravity",
+        "exact (quadrature) gravity is not offered: the gradient expansion leaves out at most 2e-7 of the tidal "
+        "potential on the paper's scenes (docs/scenes.md); use gradient");
   }
 }
 
@@ -199,7 +187,7 @@ void check_unit(const UnitDesc& u, const std::string& key) {
     require_finite(u.beta0, key + ".beta.initial");
     require_finite(u.beta_rate0, key + ".beta.rate");
   } else if (u.joint.damping != 0) {
-    fail(key + ".joint.damping", "a rigid joint has no damper");
+    model_error(key + ".joint.damping", "a rigid joint has no damper");
   }
   if (u.payload) {
     require_nonnegative(u.payload->mass, key + ".payload.mass");
@@ -284,7 +272,7 @@ void bind_attachments(Model& m) {
   for (Body& b : m.bodies) {
     const gen::BodyKernel& k = *b.kernel;
     b.attach = kernels::find_attach(k.kind, k.s, k.r, k.telescopic, k.flex_joint);
-    if (!b.attach) fail("units", std::string("no attachment kernel for ") + k.name);
+    if (!b.attach) model_error("units", std::string("no attachment kernel for ") + k.name);
   }
 }
 
@@ -310,39 +298,41 @@ void sort_coordinates(Model& m) {
 /// ignored (payload J_x and J_y are: a planar payload turns about z only).
 void refuse_spatial(const SystemDesc& d) {
   if (d.model == ModelKind::Spatial) {
-    fail("model",
-         "a spatial system is built by flexsim::spatial::Model, not by the planar model (docs/spatial.md, "
-         "\"What runs\")");
+    model_error("model",
+                "a spatial system is built by flexsim::spatial::Model, not by the planar model (docs/spatial.md, "
+                "\"What runs\")");
   }
-  if (d.env.type == EnvType::Free) fail("environment.type", "free scenes need model: spatial");
+  if (d.env.type == EnvType::Free) model_error("environment.type", "free scenes need model: spatial");
   for (std::size_t k = 0; k < d.units.size(); ++k) {
     const UnitDesc& u = d.units[k];
     const std::string unit = "units[" + std::to_string(k) + "]";
     const auto& a = u.joint.axis;
-    if (a[0] != 0 || a[1] != 0 || !(a[2] > 0)) fail(unit + ".joint.axis", "the planar model turns about z only");
-    if (u.modes_w != 0) fail(unit + ".modes_w", "needs model: spatial");
-    if (u.torsion_modes != 0) fail(unit + ".torsion_modes", "needs model: spatial");
+    if (a[0] != 0 || a[1] != 0 || !(a[2] > 0)) model_error(unit + ".joint.axis", "the planar model turns about z only");
+    if (u.modes_w != 0) model_error(unit + ".modes_w", "needs model: spatial");
+    if (u.torsion_modes != 0) model_error(unit + ".torsion_modes", "needs model: spatial");
     for (const auto& [w, key] : {std::pair{&u.slewing_w, ".slewing"}, std::pair{&u.deployable_w, ".deployable"}}) {
       if (w->EI_w != 0 || w->GJ != 0 || w->torsional_inertia != 0)
-        fail(unit + key, "EI_w, GJ, torsional_inertia need model: spatial");
+        model_error(unit + key, "EI_w, GJ, torsional_inertia need model: spatial");
     }
-    if (!u.deflection_w.empty() || !u.deflection_w_rate.empty()) fail(unit + ".deflection_w", "needs model: spatial");
-    if (!u.twist.empty() || !u.twist_rate.empty()) fail(unit + ".twist", "needs model: spatial");
-    if (!u.modal_damping_w.empty()) fail(unit + ".modal_damping_w", "needs model: spatial");
+    if (!u.deflection_w.empty() || !u.deflection_w_rate.empty())
+      model_error(unit + ".deflection_w", "needs model: spatial");
+    if (!u.twist.empty() || !u.twist_rate.empty()) model_error(unit + ".twist", "needs model: spatial");
+    if (!u.modal_damping_w.empty()) model_error(unit + ".modal_damping_w", "needs model: spatial");
   }
   if (!d.platform) return;
   const PlatformDesc& p = *d.platform;
-  if (p.EI_w != 0) fail("platform.EI_w", "needs model: spatial");
-  if (p.modes_w != 0) fail("platform.modes_w", "needs model: spatial");
-  if (!p.deflection_w.empty() || !p.deflection_w_rate.empty()) fail("platform.deflection_w", "needs model: spatial");
-  if (!p.modal_damping_w.empty()) fail("platform.modal_damping_w", "needs model: spatial");
+  if (p.EI_w != 0) model_error("platform.EI_w", "needs model: spatial");
+  if (p.modes_w != 0) model_error("platform.modes_w", "needs model: spatial");
+  if (!p.deflection_w.empty() || !p.deflection_w_rate.empty())
+    model_error("platform.deflection_w", "needs model: spatial");
+  if (!p.modal_damping_w.empty()) model_error("platform.modal_damping_w", "needs model: spatial");
   const Hub& h = d.platform->hub;
   if (h.mass != 0 || h.inertia[0] != 0 || h.inertia[1] != 0 || h.inertia[2] != 0)
-    fail("platform.hub", "needs model: spatial");
+    model_error("platform.hub", "needs model: spatial");
   for (const auto& [c, key] :
        {std::pair{&d.platform->roll, "platform.roll"}, std::pair{&d.platform->yaw, "platform.yaw"}}) {
     if (c->mode != CoordMode::Locked || c->initial != 0 || c->rate != 0 || !c->ramps.empty())
-      fail(key, "needs model: spatial");
+      model_error(key, "needs model: spatial");
   }
 }
 
@@ -368,7 +358,7 @@ Model Model::build(const SystemDesc& desc) {
   if (desc.env.type == EnvType::Orbit) add_platform(m, desc);
   require_nonnegative(desc.base.mass, "base.mass");
   for (std::size_t k = 0; k < desc.units.size(); ++k) add_unit(m, desc, k);
-  if (m.bodies.empty()) fail("units", "the system has no bodies");
+  if (m.bodies.empty()) model_error("units", "the system has no bodies");
   bind_attachments(m);
   sort_coordinates(m);
   m.solver = desc.solver == Solver::Auto ? Solver::Articulated : desc.solver;

@@ -19,6 +19,13 @@ class ModelError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// The rules of a description's numbers, each with its one message (ModelError "KEY: why"):
+/// every model's build checks its keys with these.
+[[noreturn]] void model_error(const std::string& key, const std::string& why);
+void require_finite(double v, const std::string& key);
+void require_positive(double v, const std::string& key);
+void require_nonnegative(double v, const std::string& key);
+
 /// The profile of a specified coordinate: q(t) = q0 + v0 t + sum of sine ramps (Eq. 38) + the
 /// integrals of the sine ramps of its rate (rate_ramps, MODEL.md §4: the spin-up maneuver).
 struct Profile {

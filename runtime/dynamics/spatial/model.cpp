@@ -11,16 +11,6 @@ namespace flexsim::spatial {
 
 namespace {
 
-[[noreturn]] void fail(const std::string& key, const std::string& why) { throw ModelError(key + ": " + why); }
-
-void require_nonnegative(double v, const std::string& key) {
-  if (!std::isfinite(v) || v < 0) fail(key, "must be a finite number >= 0");
-}
-
-void require_positive(double v, const std::string& key) {
-  if (!std::isfinite(v) || !(v > 0)) fail(key, "must be a finite number > 0");
-}
-
 /// Appends a coordinate to q (the planar model's machinery: coordinates.hpp).
 int add_coordinate(Model& m, Coordinate c) {
   const bool spec = c.specified();
@@ -64,18 +54,20 @@ void add_point(Node& b, double m, double x, const Vec3& J) {
 constexpr Range kAll{};
 
 void check_unit(const UnitDesc& u, const std::string& key) {
-  if (u.modes != 0) fail(key + ".modes", "the spatial model has rigid units only so far (modes: 0)");
-  if (u.modes_w != 0) fail(key + ".modes_w", "the spatial model has rigid units only so far (modes_w: 0)");
+  if (u.modes != 0) model_error(key + ".modes", "the spatial model has rigid units only so far (modes: 0)");
+  if (u.modes_w != 0) model_error(key + ".modes_w", "the spatial model has rigid units only so far (modes_w: 0)");
   if (u.torsion_modes != 0)
-    fail(key + ".torsion_modes", "the spatial model has rigid units only so far (torsion_modes: 0)");
+    model_error(key + ".torsion_modes", "the spatial model has rigid units only so far (torsion_modes: 0)");
   for (const auto& [list, name] :
        {std::pair{&u.deflection, "deflection"}, std::pair{&u.deflection_rate, "deflection"},
         std::pair{&u.deflection_w, "deflection_w"}, std::pair{&u.deflection_w_rate, "deflection_w"},
         std::pair{&u.twist, "twist"}, std::pair{&u.twist_rate, "twist"}, std::pair{&u.modal_damping, "modal_damping"},
         std::pair{&u.modal_damping_w, "modal_damping_w"}}) {
-    if (!list->empty()) fail(key + "." + name, "a rigid unit has no modal coordinates (one entry per mode: none)");
+    if (!list->empty())
+      model_error(key + "." + name, "a rigid unit has no modal coordinates (one entry per mode: none)");
   }
-  if (u.longitudinal_modes != 0) fail(key + ".longitudinal_modes", "the spatial model has rigid units only so far");
+  if (u.longitudinal_modes != 0)
+    model_error(key + ".longitudinal_modes", "the spatial model has rigid units only so far");
   require_positive(u.slewing.L, key + ".slewing.length");
   require_nonnegative(u.slewing.m, key + ".slewing.mass");
   if (u.deployable) {
@@ -89,7 +81,7 @@ void check_unit(const UnitDesc& u, const std::string& key) {
     require_nonnegative(u.joint.damping, key + ".joint.damping");
   }
   const Vec3 a(u.joint.axis[0], u.joint.axis[1], u.joint.axis[2]);
-  if (!a.allFinite() || a.norm() == 0) fail(key + ".joint.axis", "must be a nonzero vector");
+  if (!a.allFinite() || a.norm() == 0) model_error(key + ".joint.axis", "must be a nonzero vector");
   if (u.payload) {
     require_nonnegative(u.payload->mass, key + ".payload.mass");
     require_nonnegative(u.payload->inertia_x, key + ".payload.inertia");
@@ -171,10 +163,10 @@ void set_orbit(Model& m, const SystemDesc& d) {
   require_positive(env.mu, "environment.mu");
   require_positive(env.earth_radius, "environment.earth_radius");
   if (!std::isfinite(env.altitude) || env.altitude <= -env.earth_radius) {
-    fail("environment.altitude", "must be finite and put the orbit outside the Earth's centre");
+    model_error("environment.altitude", "must be finite and put the orbit outside the Earth's centre");
   }
-  if (!std::isfinite(env.theta0)) fail("environment.theta0", "must be a finite number");
-  if (env.gravity == GravityModel::Uniform) fail("environment.gravity", "uniform gravity needs type: ground");
+  if (!std::isfinite(env.theta0)) model_error("environment.theta0", "must be a finite number");
+  if (env.gravity == GravityModel::Uniform) model_error("environment.gravity", "uniform gravity needs type: ground");
   m.orbit = true;
   m.field = env.gravity;
   m.mu = env.mu;
@@ -185,18 +177,21 @@ void set_orbit(Model& m, const SystemDesc& d) {
 /// Free and orbit scenes: the rigid platform (line mass on [-L_p/2, L_p/2] and hub) is the root,
 /// 6 dof; the base s a prismatic body along x_1 carrying the base mass and unit 1's joint mass.
 void add_platform(Model& m, const SystemDesc& d) {
-  if (!d.platform) fail("platform", std::string("a") + (m.orbit ? "n orbit" : " free") + " scene needs a platform");
+  if (!d.platform)
+    model_error("platform", std::string("a") + (m.orbit ? "n orbit" : " free") + " scene needs a platform");
   const PlatformDesc& p = *d.platform;
-  if (p.modes != 0) fail("platform.modes", "the spatial model has a rigid platform only so far (modes: 0)");
+  if (p.modes != 0) model_error("platform.modes", "the spatial model has a rigid platform only so far (modes: 0)");
   if (p.longitudinal_modes != 0)
-    fail("platform.longitudinal_modes", "the spatial model has a rigid platform only so far");
-  if (p.modes_w != 0) fail("platform.modes_w", "the spatial model has a rigid platform only so far (modes_w: 0)");
+    model_error("platform.longitudinal_modes", "the spatial model has a rigid platform only so far");
+  if (p.modes_w != 0)
+    model_error("platform.modes_w", "the spatial model has a rigid platform only so far (modes_w: 0)");
   for (const auto& [list, name] :
        {std::pair{&p.deflection, "deflection"}, std::pair{&p.deflection_rate, "deflection"},
         std::pair{&p.deflection_w, "deflection_w"}, std::pair{&p.deflection_w_rate, "deflection_w"},
         std::pair{&p.modal_damping, "modal_damping"}, std::pair{&p.modal_damping_w, "modal_damping_w"}}) {
     if (!list->empty())
-      fail(std::string("platform.") + name, "a rigid platform has no modal coordinates (one entry per mode: none)");
+      model_error(std::string("platform.") + name,
+                  "a rigid platform has no modal coordinates (one entry per mode: none)");
   }
   require_positive(p.beam.L, "platform.length");
   require_nonnegative(p.beam.m, "platform.mass");
@@ -227,12 +222,13 @@ void add_platform(Model& m, const SystemDesc& d) {
   add_coordinate(m, "roll", CoordKind::Roll, -1, p.roll, "platform.roll", kAll, true);
   const int yaw = add_coordinate(m, "yaw", CoordKind::Yaw, -1, p.yaw, "platform.yaw", kAll, true);
   if (m.slot[yaw] < 0 && !(p.hub.inertia[0] > 0)) {
-    fail("platform.hub.inertia", "a free yaw needs J_x > 0 (a line-mass platform has no inertia about its axis)");
+    model_error("platform.hub.inertia",
+                "a free yaw needs J_x > 0 (a line-mass platform has no inertia about its axis)");
   }
   m.root_mass = p.beam.m + p.hub.mass;
   const double across = p.beam.m * p.beam.L * p.beam.L / 12;
   m.root_I = Vec3(p.hub.inertia[0], p.hub.inertia[1] + across, p.hub.inertia[2] + across).asDiagonal();
-  if (m.root_mass <= 0) fail("platform.mass", "a free platform needs mass");
+  if (m.root_mass <= 0) model_error("platform.mass", "a free platform needs mass");
   add_line_mass(m.root_gravity, p.beam.m, -p.beam.L / 2, p.beam.L / 2);
   add_point(m.root_gravity, p.hub.mass, 0, Vec3(p.hub.inertia[0], p.hub.inertia[1], p.hub.inertia[2]));
 }
@@ -242,13 +238,13 @@ void add_platform(Model& m, const SystemDesc& d) {
 Model Model::build(const SystemDesc& d) {
   Model m;
   m.desc = d;
-  if (d.units.empty() && d.env.type == EnvType::Ground) fail("units", "a ground scene needs at least one unit");
+  if (d.units.empty() && d.env.type == EnvType::Ground) model_error("units", "a ground scene needs at least one unit");
   for (std::size_t k = 0; k < d.units.size(); ++k) check_unit(d.units[k], "units[" + std::to_string(k) + "]");
   if (d.env.type == EnvType::Orbit) set_orbit(m, d);
   if (d.env.type == EnvType::Free || d.env.type == EnvType::Orbit) {
     // no field at all in a free scene; Gradient is only Environment's default (an orbit's), read as none there
     if (d.env.type == EnvType::Free && d.env.gravity != GravityModel::None && d.env.gravity != GravityModel::Gradient) {
-      fail("environment.gravity", "a free scene has no gravity");
+      model_error("environment.gravity", "a free scene has no gravity");
     }
     add_platform(m, d);
     require_nonnegative(d.base.mass, "base.mass");
@@ -264,12 +260,12 @@ Model Model::build(const SystemDesc& d) {
       m.root_gravity.points.push_back({d.base.mass, 0});
     }
   } else {
-    if (d.platform) fail("platform", "a ground scene has no platform (its first joint is fixed at the origin)");
+    if (d.platform) model_error("platform", "a ground scene has no platform (its first joint is fixed at the origin)");
     if (d.env.gravity == GravityModel::Uniform) {
-      if (!std::isfinite(d.env.g)) fail("environment.g", "must be a finite number");
+      if (!std::isfinite(d.env.g)) model_error("environment.g", "must be a finite number");
       m.gravity = Vec3(0, -d.env.g, 0);
     } else if (d.env.gravity != GravityModel::None) {
-      fail("environment.gravity", "a ground scene takes gravity: none or uniform");
+      model_error("environment.gravity", "a ground scene takes gravity: none or uniform");
     }
   }
   Vec3 tip = Vec3::Zero();
