@@ -360,30 +360,24 @@ void forward_dynamics(const Model& m, Workspace& ws, const double* q, const doub
     Vec3 xw = to_child(b, w, aw), xv = to_child(b, w, av - w.r.cross(aw));
     const int s = m.slot[b.coord];
     const bool rev = b.type == Node::Revolute;
-    if (s < 0) {   // the free coordinate's acceleration from a' (p^a already holds I^a c)
-      const double a = (w.u - w.Uw.dot(xw + w.cw) - w.Uv.dot(xv + w.cv)) / w.D;
-      qdd[b.coord] = a;
-      xw += w.cw;
-      xv += w.cv;
-      if (rev)
-        xw += b.axis * a;
-      else
-        xv.x() += a;
-    } else {   // Lambda = U^T X a_p + S^T p^a - Q_i   (p^a = p^A + I^A (c + S q''_s))
-      const double a = qdd_spec ? qdd_spec[s] : 0;
-      qdd[b.coord] = a;
+    double a;   // the coordinate's acceleration
+    if (s < 0) {   // free: from a' (p^a already holds I^a c)
+      a = (w.u - w.Uw.dot(xw + w.cw) - w.Uv.dot(xv + w.cv)) / w.D;
+    } else {   // specified; Lambda = U^T X a_p + S^T p^a - Q_i   (p^a = p^A + I^A (c + S q''_s))
+      a = qdd_spec ? qdd_spec[s] : 0;
       if (lambda) {
         const double force =
             (Q ? Q[b.coord] : 0) - b.K * q[b.coord] - b.c * qd[b.coord] + (m.orbit ? ws.field[i].Q : 0);
         lambda[s] = w.Uw.dot(xw) + w.Uv.dot(xv) + w.sp - force;
       }
-      xw += w.cw;
-      xv += w.cv;
-      if (rev)
-        xw += b.axis * a;
-      else
-        xv.x() += a;
     }
+    qdd[b.coord] = a;
+    xw += w.cw;
+    xv += w.cv;
+    if (rev)
+      xw += b.axis * a;
+    else
+      xv.x() += a;
     w.aw = aw = xw;
     w.av = av = xv;
   }
