@@ -60,13 +60,23 @@ fs::path fresh_dir(const std::string& name) {
   return d;
 }
 
-std::map<std::string, std::vector<double>> read_csv(const fs::path& path) {
+/// The columns of a CSV in the header's order.
+std::vector<std::string> csv_header(const fs::path& path) {
   std::ifstream in(path);
   std::string line;
   std::getline(in, line);
   std::vector<std::string> names;
   std::stringstream hs(line);
   for (std::string s; std::getline(hs, s, ',');) names.push_back(s);
+  return names;
+}
+
+/// A CSV's columns by name.
+std::map<std::string, std::vector<double>> read_csv(const fs::path& path) {
+  const std::vector<std::string> names = csv_header(path);
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);   // the header
   std::map<std::string, std::vector<double>> cols;
   while (std::getline(in, line)) {
     std::stringstream ls(line);
@@ -644,17 +654,6 @@ TEST(Cli, SpatialSceneChecksAccelsRunsAndIsRefusedWhereItCannotRunYet) {
 }
 
 // ---- spatial runs (issue 25): flexsim run of a spatial scene ----------------------------------
-
-/// The columns of a CSV in the header's order.
-std::vector<std::string> csv_header(const fs::path& path) {
-  std::ifstream in(path);
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> names;
-  std::stringstream hs(line);
-  for (std::string s; std::getline(hs, s, ',');) names.push_back(s);
-  return names;
-}
 
 // The free 3-unit arm (mixed axes, a ramp, a driven torque, no dissipation) through flexsim run:
 // SPATIAL.md S6's columns (those of OutputRows(spatial::Model)), H about the mass centre constant
