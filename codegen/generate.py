@@ -540,6 +540,7 @@ def main(argv=None):
     for rel, name in ((os.path.join('src', 'kernels_internal.hpp'), 'kernels_internal.hpp.jinja'),
                       (os.path.join('src', 'registry.cpp'), 'registry.cpp.jinja'),
                       (os.path.join('include', 'flexsim', 'kernels.hpp'), 'kernels.hpp.jinja'),
+                      (os.path.join('include', 'flexsim', 'spatial_kernels.hpp'), 'spatial_kernels.hpp.jinja'),
                       ('sources.cmake', 'sources.cmake.jinja'), ('README.md', 'README.md.jinja')):
         files[rel] = env.get_template(name).render(template=name, **ctx)
     # what codegen_fresh checks in seconds: the inputs' hash and every output's

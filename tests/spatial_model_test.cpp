@@ -70,6 +70,38 @@ TEST(SpatialModelTest, CoordinatesOfAFreeScene) {
   EXPECT_EQ(m.specified, specified);
 }
 
+TEST(SpatialModelTest, AFlexibleUnitsModalCoordinatesFollowItsJoint) {
+  SystemDesc d = free_scene();
+  UnitDesc& u = d.units[1];
+  u.modes = 2;
+  u.modes_w = 1;
+  u.torsion_modes = 1;
+  u.slewing_w = SegmentW{3e5, 2e5, 0.5};
+  u.deflection = {0.1, 0.2};
+  u.modal_damping_w = {3};
+  u.payload = Payload{5, 2, 1, 1};
+  const Model m = Model::build(d);
+  std::vector<std::string> tail;
+  for (std::size_t i = m.coords.size() - 5; i < m.coords.size(); ++i) tail.push_back(m.coords[i].name);
+  const std::vector<std::string> names = {"alpha_2", "delta_2_1", "delta_2_2", "delta_w_2_1", "tau_2_1"};
+  EXPECT_EQ(tail, names);
+  ASSERT_EQ(m.flex.size(), 1u);
+  const Flex& f = m.flex[0];
+  EXPECT_EQ(m.unit_flex, (std::vector<int>{-1, 0}));
+  EXPECT_EQ(f.eta0, m.alpha(1) + 1);
+  EXPECT_EQ(f.size(), 4);
+  EXPECT_EQ(m.nodes[f.node].flex, 0);
+  EXPECT_EQ(m.nodes[f.node].coord, m.alpha(1));
+  EXPECT_EQ(f.damping, (std::vector<double>{0, 0, 3, 0}));
+  EXPECT_EQ(f.params.m_tip, 5);
+  EXPECT_EQ(f.params.EI_w, 3e5);
+  EXPECT_EQ(m.coords[f.eta0 + 1].initial, 0.2);
+  // the payload's rotary inertia turns with the tip frame: a Fixed node after the body
+  ASSERT_EQ(static_cast<int>(m.nodes.size()), f.node + 2);
+  EXPECT_EQ(m.nodes.back().type, Node::Fixed);
+  EXPECT_EQ(m.nodes.back().I.diagonal(), Vec3(1, 1, 2));   // Payload{m, J_z, J_x, J_y}
+}
+
 TEST(SpatialModelTest, RefusesWhatItCannotRepresentNamingTheKey) {
   const std::vector<std::pair<std::string, std::function<void(SystemDesc&)>>> cases = {
       {"units[1].joint.axis",
@@ -80,7 +112,7 @@ TEST(SpatialModelTest, RefusesWhatItCannotRepresentNamingTheKey) {
        [](SystemDesc& d) {
          d.units[0].joint.axis = {0, NAN, 1};
        }},
-      {"units[1].modes", [](SystemDesc& d) { d.units[1].modes = 1; }},
+      {"units[0].modes", [](SystemDesc& d) { d.units[0].modes = 1; }},   // telescopic: rigid so far
       {"units[0].longitudinal_modes", [](SystemDesc& d) { d.units[0].longitudinal_modes = 1; }},
       {"platform.modes", [](SystemDesc& d) { d.platform->modes = 2; }},
       {"platform.longitudinal_modes", [](SystemDesc& d) { d.platform->longitudinal_modes = 1; }},
@@ -93,10 +125,13 @@ TEST(SpatialModelTest, RefusesWhatItCannotRepresentNamingTheKey) {
        [](SystemDesc& d) {
          d.units[0].payload = Payload{-1, 0};
        }},
-      {"units[1].modes_w", [](SystemDesc& d) { d.units[1].modes_w = 1; }},
-      {"units[0].torsion_modes", [](SystemDesc& d) { d.units[0].torsion_modes = 1; }},
-      {"units[1].deflection", [](SystemDesc& d) { d.units[1].deflection = {0.1}; }},
-      {"units[1].twist", [](SystemDesc& d) { d.units[1].twist_rate = {0.1}; }},
+      {"units[1].slewing.EI_w", [](SystemDesc& d) { d.units[1].modes_w = 1; }},
+      {"units[1].modes_w", [](SystemDesc& d) { d.units[1].modes_w = -1; }},
+      {"units[1].torsion_modes", [](SystemDesc& d) { d.units[1].torsion_modes = 2; }},
+      {"units[1].slewing.GJ", [](SystemDesc& d) { d.units[1].torsion_modes = 1; }},
+      {"units[1].slewing.stiffening", [](SystemDesc& d) { d.units[1].slewing.stiffening = 1; }},
+      {"units[1].deflection.initial", [](SystemDesc& d) { d.units[1].deflection = {0.1}; }},
+      {"units[1].twist.rate", [](SystemDesc& d) { d.units[1].twist_rate = {0.1}; }},
       {"units[0].modal_damping_w", [](SystemDesc& d) { d.units[0].modal_damping_w = {1}; }},
       {"platform.modes_w", [](SystemDesc& d) { d.platform->modes_w = 1; }},
       {"platform.deflection_w", [](SystemDesc& d) { d.platform->deflection_w = {0.1}; }},

@@ -75,6 +75,8 @@ const char* coordinate_role(const Coordinates& m, const std::string& name) {
       return "libration";
     case CoordKind::Beta:
       return "joint";
+    case CoordKind::Twist:
+      return "link twist";
   }
   return "";
 }
@@ -83,7 +85,8 @@ bool elastic_coordinate(const Coordinates& m, const std::string& name) {
   const int i = m.find(name);
   if (i < 0) return false;
   const CoordKind k = m.coords[i].kind;
-  return k == CoordKind::Delta || k == CoordKind::Eps || k == CoordKind::UnitPsi || k == CoordKind::Beta;
+  return k == CoordKind::Delta || k == CoordKind::Eps || k == CoordKind::UnitPsi || k == CoordKind::Beta ||
+         k == CoordKind::Twist;
 }
 
 }   // namespace flexsim

@@ -26,6 +26,18 @@ void require_nonnegative(double v, const std::string& key) {
   if (v < 0) model_error(key, "must be >= 0");
 }
 
+void check_vector(const std::vector<double>& v, int size, const std::string& key) {
+  if (!v.empty() && static_cast<int>(v.size()) != size) {
+    model_error(key, "has " + std::to_string(v.size()) + " entries, expected " + std::to_string(size));
+  }
+  for (double x : v) require_finite(x, key);
+}
+
+void check_damping(const std::vector<double>& c, int modes, const std::string& key) {
+  check_vector(c, modes, key);
+  for (double x : c) require_nonnegative(x, key);
+}
+
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;

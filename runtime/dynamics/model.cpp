@@ -52,13 +52,6 @@ const gen::BodyKernel* body_kernel(gen::BodyKind kind, int s, int r, bool tele, 
   return k;
 }
 
-void check_vector(const std::vector<double>& v, int size, const std::string& key) {
-  if (!v.empty() && static_cast<int>(v.size()) != size) {
-    model_error(key, "has " + std::to_string(v.size()) + " entries, expected " + std::to_string(size));
-  }
-  for (double x : v) require_finite(x, key);
-}
-
 }   // namespace
 
 std::vector<std::string> controllable_coordinates(const SystemDesc& d) {
@@ -127,11 +120,6 @@ void add_modal_coordinates(Model& m, const std::string& prefix, CoordKind kind, 
     c.rate = rate.empty() ? 0 : rate[j];
     add_coordinate(m, c);
   }
-}
-
-void check_damping(const std::vector<double>& c, int modes, const std::string& key) {
-  check_vector(c, modes, key);
-  for (double x : c) require_nonnegative(x, key);
 }
 
 /// The platform body (r, theta, psi_1, delta, eps), orbit scenes.

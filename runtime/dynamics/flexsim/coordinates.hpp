@@ -25,6 +25,10 @@ class ModelError : public std::runtime_error {
 void require_finite(double v, const std::string& key);
 void require_positive(double v, const std::string& key);
 void require_nonnegative(double v, const std::string& key);
+/// A per-mode list: empty (all zero) or `size` finite entries.
+void check_vector(const std::vector<double>& v, int size, const std::string& key);
+/// Modal damping coefficients: a per-mode list of entries >= 0.
+void check_damping(const std::vector<double>& c, int modes, const std::string& key);
 
 /// The profile of a specified coordinate: q(t) = q0 + v0 t + sum of sine ramps (Eq. 38) + the
 /// integrals of the sine ramps of its rate (rate_ramps, MODEL.md §4: the spin-up maneuver).
@@ -63,7 +67,25 @@ void check_profile(double initial, const std::vector<Ramp>& ramps, const std::st
 /// Dx, Dy (a unit's root offset; d_x of unit 1 named s), Alpha, UnitPsi (a flexible joint's
 /// rotor side, absolute), Length.  Spatial adds the free platform's position X, Y, Z and its
 /// Roll and Yaw beside PlatformPsi (its pitch), and Beta (a flexible joint's angle, relative).
-enum class CoordKind { R, Theta, PlatformPsi, Delta, Eps, Dx, Dy, Alpha, UnitPsi, Length, X, Y, Z, Roll, Yaw, Beta };
+enum class CoordKind {
+  R,
+  Theta,
+  PlatformPsi,
+  Delta,
+  Eps,
+  Dx,
+  Dy,
+  Alpha,
+  UnitPsi,
+  Length,
+  X,
+  Y,
+  Z,
+  Roll,
+  Yaw,
+  Beta,
+  Twist
+};
 
 struct Coordinate {
   std::string name;   ///< r, theta, pitch, platform_delta_1, s, d_x_2, alpha_1, psi_1, delta_1_1, length_1, ...

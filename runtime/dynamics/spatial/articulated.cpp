@@ -392,6 +392,10 @@ Workspace::Workspace(const Model& m)
       angle(m.nodes.size()),
       cosine(m.nodes.size()),
       sine(m.nodes.size()),
-      field(m.orbit ? m.nodes.size() : 0) {}
+      field(m.orbit ? m.nodes.size() : 0) {
+  if (!m.flex.empty())
+    model_error("units[" + std::to_string(m.flex[0].unit) + "].modes",
+                "the spatial recursion has rigid units only so far (modes, modes_w, torsion_modes: 0)");
+}
 
 }   // namespace flexsim::spatial

@@ -1,4 +1,4 @@
-// The spatial model's chain (SPATIAL.md S2, S3 with no deflection): the description checked and
+// The spatial model's chain (SPATIAL.md S2, S3; flexible units of fixed length): the description checked and
 // turned into the recursion's bodies.  docs/spatial.md, "The tree".
 #include <cmath>
 #include <stdexcept>
@@ -53,21 +53,40 @@ void add_point(Node& b, double m, double x, const Vec3& J) {
 
 constexpr Range kAll{};
 
-void check_unit(const UnitDesc& u, const std::string& key) {
-  if (u.modes != 0) model_error(key + ".modes", "the spatial model has rigid units only so far (modes: 0)");
-  if (u.modes_w != 0) model_error(key + ".modes_w", "the spatial model has rigid units only so far (modes_w: 0)");
-  if (u.torsion_modes != 0)
-    model_error(key + ".torsion_modes", "the spatial model has rigid units only so far (torsion_modes: 0)");
-  for (const auto& [list, name] :
-       {std::pair{&u.deflection, "deflection"}, std::pair{&u.deflection_rate, "deflection"},
-        std::pair{&u.deflection_w, "deflection_w"}, std::pair{&u.deflection_w_rate, "deflection_w"},
-        std::pair{&u.twist, "twist"}, std::pair{&u.twist_rate, "twist"}, std::pair{&u.modal_damping, "modal_damping"},
-        std::pair{&u.modal_damping_w, "modal_damping_w"}}) {
-    if (!list->empty())
-      model_error(key + "." + name, "a rigid unit has no modal coordinates (one entry per mode: none)");
-  }
+/// Unit k's modal data: bending in two planes and twist on a fixed-length unit (SPATIAL.md S3).
+void check_unit_modes(const UnitDesc& u, const std::string& key) {
+  const bool flexible = u.modes != 0 || u.modes_w != 0 || u.torsion_modes != 0;
+  if (u.modes < 0) model_error(key + ".modes", "must be >= 0");
+  if (u.modes_w < 0) model_error(key + ".modes_w", "must be >= 0");
+  if (u.torsion_modes < 0 || u.torsion_modes > kMaxTorsionModes)
+    model_error(key + ".torsion_modes", "must be 0.." + std::to_string(kMaxTorsionModes));
   if (u.longitudinal_modes != 0)
-    model_error(key + ".longitudinal_modes", "the spatial model has rigid units only so far");
+    model_error(key + ".longitudinal_modes", "the spatial model has no longitudinal modes so far");
+  if (flexible && u.deployable)
+    model_error(key + ".modes", "a telescopic spatial unit is rigid so far (modes, modes_w, torsion_modes: 0)");
+  check_vector(u.deflection, u.modes, key + ".deflection.initial");
+  check_vector(u.deflection_rate, u.modes, key + ".deflection.rate");
+  check_vector(u.deflection_w, u.modes_w, key + ".deflection_w.initial");
+  check_vector(u.deflection_w_rate, u.modes_w, key + ".deflection_w.rate");
+  check_vector(u.twist, u.torsion_modes, key + ".twist.initial");
+  check_vector(u.twist_rate, u.torsion_modes, key + ".twist.rate");
+  check_damping(u.modal_damping, u.modes, key + ".modal_damping");
+  check_damping(u.modal_damping_w, u.modes_w, key + ".modal_damping_w");
+  if (u.modes > 0) require_positive(u.slewing.EI, key + ".slewing.EI");
+  if (u.modes_w > 0) require_positive(u.slewing_w.EI_w, key + ".slewing.EI_w");
+  if (u.torsion_modes > 0) {
+    require_positive(u.slewing_w.GJ, key + ".slewing.GJ");
+    require_positive(u.slewing_w.torsional_inertia, key + ".slewing.torsional_inertia");
+  }
+  if (u.slewing.stiffening != 0 && u.slewing.stiffening != 1)
+    model_error(key + ".slewing.stiffening", "must be true or false");
+  if (u.slewing.stiffening != 0 && u.modes + u.modes_w == 0)
+    model_error(key + ".slewing.stiffening",
+                "needs bending modes (modes or modes_w >= 1): a member without bending does not shorten");
+}
+
+void check_unit(const UnitDesc& u, const std::string& key) {
+  check_unit_modes(u, key);
   require_positive(u.slewing.L, key + ".slewing.length");
   require_nonnegative(u.slewing.m, key + ".slewing.mass");
   if (u.deployable) {
@@ -88,6 +107,62 @@ void check_unit(const UnitDesc& u, const std::string& key) {
     require_nonnegative(u.payload->inertia_y, key + ".payload.inertia");
     require_nonnegative(u.payload->inertia, key + ".payload.inertia");
   }
+}
+
+/// Unit k's modal coordinates, `count` of them from `initial` and `rate` (empty: zero).
+void add_modal_coordinates(Model& m, const std::string& prefix, CoordKind kind, int count, int unit,
+                           const std::vector<double>& initial, const std::vector<double>& rate) {
+  for (int j = 0; j < count; ++j) {
+    Coordinate c = coord(prefix + std::to_string(j + 1), kind);
+    c.unit = unit;
+    c.initial = initial.empty() ? 0 : initial[j];
+    c.rate = rate.empty() ? 0 : rate[j];
+    add_coordinate(m, std::move(c));
+  }
+}
+
+/// A fixed-length unit with modes: `slew` (its joint and rigid part: m_J, a rigid joint's rotor)
+/// becomes the flexible body of Model::Flex, its line mass and the payload's point mass the
+/// kernel's, the payload's rotary inertia a Fixed node at the tip; returns the next unit's offset
+/// in the tip frame (zero).
+Vec3 add_flexible_body(Model& m, const UnitDesc& u, int k, Node& slew, double m_tip, const Vec3& J_tip) {
+  const std::string num = std::to_string(k + 1);
+  Flex f;
+  f.unit = k;
+  f.node = static_cast<int>(m.nodes.size());
+  f.eta0 = m.n;
+  f.nv = u.modes;
+  f.nw = u.modes_w;
+  f.nt = u.torsion_modes;
+  f.stiffening = u.slewing.stiffening != 0;
+  f.params.m = u.slewing.m;
+  f.params.L = u.slewing.L;
+  f.params.EI = u.slewing.EI;
+  f.params.EI_w = u.slewing_w.EI_w;
+  f.params.GJ = u.slewing_w.GJ;
+  f.params.iota = u.slewing_w.torsional_inertia;
+  f.params.m_tip = m_tip;
+  f.damping = u.modal_damping;
+  f.damping.resize(f.nv, 0.0);
+  for (int j = 0; j < f.nw; ++j) f.damping.push_back(u.modal_damping_w.empty() ? 0 : u.modal_damping_w[j]);
+  f.damping.resize(f.size(), 0.0);
+  add_modal_coordinates(m, "delta_" + num + "_", CoordKind::Delta, f.nv, k, u.deflection, u.deflection_rate);
+  add_modal_coordinates(m, "delta_w_" + num + "_", CoordKind::Delta, f.nw, k, u.deflection_w, u.deflection_w_rate);
+  add_modal_coordinates(m, "tau_" + num + "_", CoordKind::Twist, f.nt, k, u.twist, u.twist_rate);
+  slew.flex = static_cast<int>(m.flex.size());
+  m.unit_flex.back() = slew.flex;
+  m.flex.push_back(std::move(f));
+  m.nodes.push_back(slew);
+  m.unit_length.push_back(-1);
+  if (J_tip != Vec3::Zero()) {   // turning with the tip frame C_k R_z(v'(L)) R_y(-w'(L)) R_x(tau(L))
+    Node payload;
+    payload.type = Node::Fixed;
+    payload.coord = -1;
+    payload.I = J_tip.asDiagonal();
+    payload.J_own = J_tip;
+    m.nodes.push_back(payload);
+  }
+  return Vec3::Zero();
 }
 
 /// Unit k's bodies: [rotor (flexible joint)], the slewing body, [the deployable body], hanging
@@ -111,6 +186,7 @@ Vec3 add_unit(Model& m, const UnitDesc& u, int k, const Vec3& offset) {
   slew.offset = offset;
   const std::string key = "units[" + std::to_string(k) + "]";
   slew.coord = add_coordinate(m, "alpha_" + num, CoordKind::Alpha, k, u.alpha, key + ".alpha", kAll, true);
+  m.unit_flex.push_back(-1);
   m.unit_alpha.push_back(slew.coord);
   slew.mass = u.joint.mass;   // m_J at D_k, the origin
   slew.points.push_back({u.joint.mass, 0});
@@ -134,6 +210,7 @@ Vec3 add_unit(Model& m, const UnitDesc& u, int k, const Vec3& offset) {
     slew.c = u.joint.damping;
     m.unit_beta.push_back(slew.coord);
   }
+  if (u.modes + u.modes_w + u.torsion_modes > 0) return add_flexible_body(m, u, k, slew, m_tip, J_tip);
   add_line_mass(slew, u.slewing.m, 0, u.slewing.L);
   if (!tele) {
     add_point(slew, m_tip, u.slewing.L, J_tip);

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "flexsim/coordinates.hpp"
+#include "flexsim/spatial_kernels.hpp"
 #include "flexsim/system.hpp"
 
 namespace flexsim::spatial {
@@ -25,13 +26,17 @@ namespace flexsim::spatial {
 using Vec3 = Eigen::Vector3d;
 using Mat3 = Eigen::Matrix3d;
 
-/// One body of the recursion's chain: a rigid body hanging from the previous one (or the root)
+/// One body of the recursion's chain: a body hanging from the previous one (or the root)
 /// by a one-coordinate joint.  Its frame: revolute C = C_parent Rot(axis, q), D = D_parent +
-/// C_parent offset; prismatic (along x of the parent frame) C = C_parent, D = D_parent +
-/// C_parent (offset + q e_x).
+/// C_parent offset;
+/// prismatic (along x of the parent frame) C = C_parent, D = D_parent + C_parent (offset + q e_x);
+/// fixed (no coordinate, `coord` -1) C = C_parent, D = D_parent + C_parent offset.  A child of a
+/// flexible body (Model::Flex) hangs at its parent's deflected tip: `offset` and the parent frame
+/// are then the tip's (SPATIAL.md S3's attachment frame), which move with the parent's eta.
 struct Node {
-  enum Type { Revolute, Prismatic } type = Revolute;
+  enum Type { Revolute, Prismatic, Fixed } type = Revolute;
   int coord = 0;   ///< index of the joint's coordinate in q
+  int flex = -1;   ///< index in Model::flex when this body is a flexible unit body (its rigid part here)
   Vec3 axis = Vec3::UnitZ();   ///< unit vector, parent (= own) frame; prismatic: e_x
   int axis_index = 2;   ///< revolute about e_0, e_1 or e_2 (its rotations by 2 x 2 blocks); -1: another axis
   Vec3 offset = Vec3::Zero();   ///< joint point in the parent's frame
@@ -53,6 +58,22 @@ struct Node {
   Vec3 J_own = Vec3::Zero();   ///< principal inertia, own axes
   double J_at = 0;
   bool expanded_by_parent = false;
+};
+
+/// A fixed-length unit's flexible slewing body (SPATIAL.md S3): its line mass, twist and the tip's
+/// point mass through the generated kernel of its shape set (flexsim/spatial_kernels.hpp); the
+/// joint mass and a rigid joint's rotor stay the Node's rigid inertia, the payload's rotary
+/// inertia a Fixed node at the tip.  Its modal coordinates eta are contiguous in q from eta0:
+/// delta_k_1..nv (v along y_k), delta_w_k_1..nw (w along z_k), tau_k_1..nt (twist).
+struct Flex {
+  int unit = 0;   ///< k
+  int node = 0;   ///< its body in Model::nodes
+  int eta0 = 0, nv = 0, nw = 0, nt = 0;
+  int size() const { return nv + nw + nt; }
+  bool stiffening = false;   ///< the foreshortening of MODEL.md §2a (the kernel's stiffening_*)
+  generated::SpatialUnitParams params;
+  const generated::SpatialUnitKernel* kernel = nullptr;   ///< nullptr until the kernels are built
+  std::vector<double> damping;   ///< viscous coefficient per modal coordinate (v, w; twist 0)
 };
 
 /// Its coordinates (Coordinates: names, modes, profiles, ranges) as the planar model's.
@@ -80,6 +101,8 @@ struct Model : Coordinates {
   Vec3 gravity = Vec3::Zero();   ///< uniform field, inertial (ground scenes: (0, -g, 0) or 0)
   std::vector<Node> nodes;   ///< the chain, root outward
   std::vector<int> unit_alpha, unit_beta, unit_length;   ///< per unit, as alpha(), beta(), length()
+  std::vector<Flex> flex;   ///< the flexible bodies, root outward
+  std::vector<int> unit_flex;   ///< per unit: its index in `flex` (-1: a rigid unit)
 };
 
 /// Per-call scratch of the recursion, sized once by the model (no allocation per call).
