@@ -1,5 +1,5 @@
 # expect-key: units[0].modes
-# why: the planar stress scene slew_30s as spatial: the spatial model has rigid units only so far, refused at load.
+# why: the planar stress scene slew_30s as spatial: a telescopic spatial unit is rigid so far, refused at load.
 model: spatial
 environment: {type: ground, gravity: none}
 units:

@@ -1,4 +1,4 @@
-# expect-key: units[0].deflection_w
+# expect-key: units[0].deflection_w.initial
 # why: a unit with no modes of w (modes_w: 0, the default with modes: 0) has no initial w deflection to give.
 model: spatial
 environment: {type: ground, gravity: none}
