@@ -83,6 +83,7 @@ add_library(flexsim_dynamics STATIC
   runtime/dynamics/dynamics.cpp
   runtime/dynamics/spatial/dynamics.cpp
   runtime/dynamics/spatial/points.cpp
+  runtime/dynamics/spatial/geometry.cpp
 )
 target_include_directories(flexsim_dynamics PUBLIC runtime/dynamics)
 target_link_libraries(flexsim_dynamics PUBLIC flexsim_generated Eigen3::Eigen ${CMAKE_DL_LIBS})

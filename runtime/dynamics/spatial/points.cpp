@@ -1,27 +1,51 @@
-// The joints' points and the end effector of the spatial chain (SPATIAL.md S6's joint_*_k and
-// x_e, y_e, z_e): the bodies' frames composed outward from F_1, C = C_p Rot(a, q) and
-// D = D_p + C_p o for a revolute joint, D = D_p + C_p (o + q e_x) for a prismatic one.
+// The bodies' frames of the spatial chain relative to F_1, and from them the joints' points and
+// the end effector (SPATIAL.md S6's joint_*_k and x_e, y_e, z_e): composed outward from F_1,
+// C = C_p Rot(a, q) and D = D_p + C_p o for a revolute joint, D = D_p + C_p (o + q e_x) for a
+// prismatic one, C = C_p and D = D_p + C_p o for a fixed one.
 #include <Eigen/Geometry>
 
 #include "flexsim/spatial/dynamics.hpp"
 
 namespace flexsim::spatial {
 
+Mat3 platform_attitude(const double* q) {
+  return (Eigen::AngleAxisd(q[3], Vec3::UnitZ()) * Eigen::AngleAxisd(q[4], Vec3::UnitY()) *
+          Eigen::AngleAxisd(q[5], Vec3::UnitX()))
+      .toRotationMatrix();
+}
+
+void node_frames(const Model& m, const double* q, std::vector<Mat3>& C, std::vector<Vec3>& D) {
+  C.resize(m.nodes.size());
+  D.resize(m.nodes.size());
+  Mat3 Cp = Mat3::Identity();   // relative to F_1: the root's own position and attitude left out
+  Vec3 Dp = Vec3::Zero();
+  for (std::size_t i = 0; i < m.nodes.size(); ++i) {
+    const Node& b = m.nodes[i];
+    const Vec3 o = b.type == Node::Prismatic ? Vec3(b.offset + q[b.coord] * Vec3::UnitX()) : b.offset;
+    Dp += Cp * o;
+    if (b.type == Node::Revolute) Cp = Cp * Eigen::AngleAxisd(q[b.coord], b.axis).toRotationMatrix();
+    C[i] = Cp;
+    D[i] = Dp;
+  }
+}
+
 void joint_points(const Model& m, const double* q, std::vector<Vec3>& joints, Vec3& tip) {
   const std::size_t units = m.desc.units.size();
   joints.assign(units, Vec3::Zero());
-  Mat3 C = Mat3::Identity();   // relative to F_1: the root's own position and attitude left out
-  Vec3 D = Vec3::Zero();
+  std::vector<Mat3> C;
+  std::vector<Vec3> D;
+  node_frames(m, q, C, D);
   std::size_t k = 0;
-  for (const Node& b : m.nodes) {
-    const Vec3 o = b.type == Node::Prismatic ? Vec3(b.offset + q[b.coord] * Vec3::UnitX()) : b.offset;
-    D += C * o;
-    if (b.type == Node::Revolute) C = C * Eigen::AngleAxisd(q[b.coord], b.axis).toRotationMatrix();
-    if (k < units && b.coord == m.alpha(static_cast<int>(k))) joints[k++] = D;
+  for (std::size_t i = 0; i < m.nodes.size() && k < units; ++i) {
+    if (m.nodes[i].coord == m.alpha(static_cast<int>(k))) joints[k++] = D[i];
   }
   // the last unit's tip: its deployable body's origin, or x = L_s on its slewing body
   const int last = static_cast<int>(units) - 1;
-  tip = last < 0 || m.length(last) >= 0 ? D : Vec3(D + C * Vec3(m.desc.units[last].slewing.L, 0, 0));
+  if (last < 0) {
+    tip = Vec3::Zero();
+    return;
+  }
+  tip = m.length(last) >= 0 ? D.back() : Vec3(D.back() + C.back() * Vec3(m.desc.units[last].slewing.L, 0, 0));
 }
 
 }   // namespace flexsim::spatial

@@ -160,6 +160,12 @@ void forward_dynamics(const Model& m, Workspace& ws, const double* q, const doub
 void dense_forward_dynamics(const Model& m, const double* q, const double* qd, const double* Q, const double* qdd_spec,
                             long double* qdd, long double* lambda, long double* M_out = nullptr);
 
+/// C_1 = R_z(pitch) R_y(roll) R_x(yaw) of a free or orbit scene's platform, q[3..5] (points.cpp).
+Mat3 platform_attitude(const double* q);
+/// Every node's frame relative to F_1 (ground scenes: F_I): its axes C[i] in F_1's and its
+/// origin D[i] - D_1, composed outward as the Node's comment says (points.cpp).
+void node_frames(const Model& m, const double* q, std::vector<Mat3>& C, std::vector<Vec3>& D);
+
 /// Unit k's joint point D_k (joints[k]) and the last unit's tip, relative to D_1 in F_1's axes
 /// (ground scenes: the inertial origin and axes): the outputs' joint_x/y/z_k and x_e, y_e, z_e.
 void joint_points(const Model& m, const double* q, std::vector<Vec3>& joints, Vec3& tip);
