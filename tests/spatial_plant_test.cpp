@@ -246,14 +246,27 @@ TEST(SpatialPlant, EveryIntegratorRunsItAndThePlanarOnlyPartsRefuseIt) {
   EXPECT_THROW(plant.model(), std::logic_error);
   EXPECT_THROW(plant.workspace(), std::logic_error);
   OutputRows rows(m);
-  try {
-    rows.configure(OutputSettings{16, GeometryFrame::Inertial, false});
-    ADD_FAILURE() << "geometry points accepted";
-  } catch (const ModelError& e) {
-    EXPECT_EQ(std::string(e.what()).rfind("output.geometry_points: ", 0), 0u) << e.what();
-  }
+  // its geometry: three coordinates a point, the points of the planar members' rule (platform,
+  // base, per unit joint and slewing: 2 + 3 x 17), the frame inertial in a free scene
+  rows.configure(OutputSettings{16, GeometryFrame::Lvlh, false});
+  EXPECT_EQ(rows.geometry_dims(), 3);
+  EXPECT_EQ(geometry_points(rows.members()), 16 + 1 + 3 * 17);
+  EXPECT_EQ(rows.geometry().size(), 6u * geometry_points(rows.members()));
+  EXPECT_EQ(rows.settings().frame, GeometryFrame::Inertial);
   EXPECT_NO_THROW(rows.configure(OutputSettings{0, GeometryFrame::Inertial, true}));   // --full
   EXPECT_EQ(rows.columns().size(), 30u + 2 * m.n);   // t, 3 angles, 7 of the units, 3 tip, 3 energy, s, 9 joint, 3 H
+  EXPECT_TRUE(rows.members().empty());
+  // a flexible unit's deflected points are not sampled yet: refused by the key, not drawn rigid
+  SystemDesc flexible = free_arm();
+  flexible.units[1].modes = 1;
+  const spatial::Model fm = spatial::Model::build(flexible);
+  OutputRows frows(fm);
+  try {
+    frows.configure(OutputSettings{16, GeometryFrame::Inertial, false});
+    ADD_FAILURE() << "a flexible unit's geometry sampled";
+  } catch (const ModelError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("output.geometry_points: unit 2 is flexible", 0), 0u) << e.what();
+  }
 }
 
 // A Simulation of a spatial scene runs on the spatial model (docs/spatial.md, "What runs"): its

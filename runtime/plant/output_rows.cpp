@@ -8,6 +8,7 @@
 
 #include "flexsim/kinematics.hpp"
 #include "flexsim/spatial/dynamics.hpp"
+#include "flexsim/spatial/geometry.hpp"
 
 namespace flexsim {
 
@@ -113,25 +114,22 @@ void OutputRows::configure(const OutputSettings& settings) {
   } else if (!settings.full && settings_.full) {
     names_.resize(names_.size() - 2 * c_.n);
   }
-  if (sm_ && settings.geometry_points > 0) {
-    throw ModelError(
-        "output.geometry_points: the spatial model's geometry (geometry.bin with dims: 3) is not written "
-        "yet; set 0");
-  }
   settings_ = settings;
-  if (!m_ || m_->env != EnvType::Orbit) settings_.frame = GeometryFrame::Inertial;   // no local vertical
+  const bool orbit = m_ ? m_->env == EnvType::Orbit : sm_->orbit;
+  if (!orbit) settings_.frame = GeometryFrame::Inertial;   // no local vertical
   members_.clear();
   geometry_.clear();
   if (settings_.geometry_points > 0) {
-    members_ = geometry_members(*m_, settings_.geometry_points);
-    const int n = geometry_points(members_);
-    xy_.assign(2 * n, 0.0);
-    xy0_.assign(2 * n, 0.0);
-    geometry_.assign(4 * n, 0.0f);
+    members_ = m_ ? geometry_members(*m_, settings_.geometry_points)
+                  : spatial::geometry_members(*sm_, settings_.geometry_points);
+    const int n = geometry_points(members_), dims = geometry_dims();
+    xy_.assign(dims * n, 0.0);
+    xy0_.assign(dims * n, 0.0);
+    geometry_.assign(2 * dims * n, 0.0f);
   }
 }
 
-void OutputRows::sample(Plant& plant) {
+void OutputRows::sample_planar(Plant& plant) {
   // the workspace holds the kinematics of (t, y) (plant.energy); the rigid configuration is
   // the same outward pass with the modal coordinates zeroed
   Workspace& ws = plant.workspace();
@@ -142,16 +140,45 @@ void OutputRows::sample(Plant& plant) {
   }
   kinematics(*m_, *ws0_, q0_.data(), plant.qd().data());
   sample_geometry(*m_, *ws0_, members_, xy0_.data());
-  // local vertical frame: the inertial axes turned by -theta (x along D_1, y along the orbit)
+}
+
+void OutputRows::sample_spatial(const std::vector<double>& q) {
+  spatial::sample_geometry(*sm_, members_, q.data(), xy_.data());
+  // the rigid configuration: the modal coordinates zeroed; a chain of rigid units has none, so
+  // its deflection is exactly 0
+  q0_ = q;
+  bool modal = false;
+  for (const Coordinate& c : sm_->coords) {
+    if (c.kind == CoordKind::Delta || c.kind == CoordKind::Eps || c.kind == CoordKind::Twist) {
+      q0_[&c - sm_->coords.data()] = 0;
+      modal = true;
+    }
+  }
+  if (modal)
+    spatial::sample_geometry(*sm_, members_, q0_.data(), xy0_.data());
+  else
+    xy0_ = xy_;
+}
+
+void OutputRows::sample(Plant& plant) {
+  if (sm_)
+    sample_spatial(plant.q());
+  else
+    sample_planar(plant);
+  // local vertical frame: the inertial axes turned by -theta about the orbit normal (x along D_1, y along the orbit)
   double c = 1, s = 0;
   if (settings_.frame == GeometryFrame::Lvlh) c = std::cos(plant.q()[1]), s = -std::sin(plant.q()[1]);
-  for (std::size_t p = 0; p < xy_.size() / 2; ++p) {
-    const double x0 = xy0_[2 * p], y0 = xy0_[2 * p + 1];
-    const double dx = xy_[2 * p] - x0, dy = xy_[2 * p + 1] - y0;
-    geometry_[4 * p] = static_cast<float>(c * x0 - s * y0);
-    geometry_[4 * p + 1] = static_cast<float>(s * x0 + c * y0);
-    geometry_[4 * p + 2] = static_cast<float>(c * dx - s * dy);
-    geometry_[4 * p + 3] = static_cast<float>(s * dx + c * dy);
+  const std::size_t dims = geometry_dims();
+  for (std::size_t p = 0; p < xy_.size() / dims; ++p) {   // (x0, y0, [z0,] dx, dy, [dz])
+    const double* a = &xy0_[dims * p];
+    const double* b = &xy_[dims * p];
+    float* g = &geometry_[2 * dims * p];
+    const double dx = b[0] - a[0], dy = b[1] - a[1];
+    g[0] = static_cast<float>(c * a[0] - s * a[1]);
+    g[1] = static_cast<float>(s * a[0] + c * a[1]);
+    g[dims] = static_cast<float>(c * dx - s * dy);
+    g[dims + 1] = static_cast<float>(s * dx + c * dy);
+    if (dims == 3) g[2] = static_cast<float>(a[2]), g[5] = static_cast<float>(b[2] - a[2]);
   }
 }
 

@@ -54,8 +54,8 @@ class OutputRows {
   /// beta_deg_k (flexible joints), length_k, x_e, y_e, z_e, energy, energy_var_pct,
   /// energy_residual, [s], joint_x_k, joint_y_k, joint_z_k, H_x, H_y, H_z ([...]: free scenes;
   /// positions relative to D_1 in F_1, H about the mass centre, inertial), then the extra and full
-  /// columns as above.  Its units are rigid: no deflection columns.  No geometry yet: configure()
-  /// refuses geometry points.
+  /// columns as above.  Its units are rigid: no deflection columns.  Its geometry has three
+  /// coordinates a point (geometry_dims(), flexsim/spatial/geometry.hpp).
   explicit OutputRows(const spatial::Model& m);
   const std::vector<std::string>& columns() const { return names_; }
   /// The full columns and the geometry (OutputSettings); before the first row.
@@ -87,10 +87,13 @@ class OutputRows {
   void restore(const EnergyRecord& r) { rec_ = r; }
 
   /// The geometry of the last row (empty without geometry): for every point of members(), in
-  /// the frame of settings(), (x0, y0, dx, dy) in m: x0, y0 the point with every modal
-  /// coordinate (delta, eps) set to zero and the rest as they are, dx, dy the elastic
-  /// displacement, so x0 + dx, y0 + dy is the point itself and x0 + M dx a drawing magnified M times.
+  /// the frame of settings(), (x0, y0, dx, dy) in m (the spatial model's: (x0, y0, z0, dx, dy,
+  /// dz)): x0, y0 the point with every modal coordinate (delta, eps, tau) set to zero and the
+  /// rest as they are, dx, dy the elastic displacement, so x0 + dx, y0 + dy is the point itself
+  /// and x0 + M dx a drawing magnified M times.
   const std::vector<float>& geometry() const { return geometry_; }
+  /// Coordinates a point of geometry(): 2 (planar), 3 (spatial); 2 geometry_dims() floats a point.
+  int geometry_dims() const { return sm_ ? 3 : 2; }
   const std::vector<Member>& members() const { return members_; }
 
   /// The largest |energy_var_pct|; NaN when it does not exist (EnergyRecord::var_defined).
@@ -108,8 +111,10 @@ class OutputRows {
   std::vector<Member> members_;
   std::vector<float> geometry_;
   std::unique_ptr<Workspace> ws0_;   // the kinematics without the modal coordinates (planar)
-  std::vector<double> q0_, xy_, xy0_;
-  void sample(Plant& plant);
+  std::vector<double> q0_, xy_, xy0_;   // the points (geometry_dims() values each) and their rigid configuration
+  void sample(Plant& plant);   // xy_, xy0_ by the model's kinematics, then the frame's turn
+  void sample_planar(Plant& plant);
+  void sample_spatial(const std::vector<double>& q);
 };
 
 }   // namespace flexsim
