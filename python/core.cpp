@@ -485,11 +485,12 @@ void write_run(const std::string& dir, const std::vector<std::string>& columns, 
     throw py::value_error("rows must be a (rows, columns) array");
   }
   const bool frames = !layout.empty();
-  if (frames && (geometry.ndim() != 3 || geometry.shape(0) != rows.shape(0) || geometry.shape(2) != 4)) {
-    throw py::value_error("geometry must be a (rows, points, 4) array, a frame a row");
+  if (frames && (geometry.ndim() != 3 || geometry.shape(0) != rows.shape(0) ||
+                 (geometry.shape(2) != 4 && geometry.shape(2) != 6))) {
+    throw py::value_error("geometry must be a (rows, points, 4) array (a spatial run's: 6), a frame a row");
   }
   RunFolder folder = open_folder(dir, columns, force);
-  if (frames) folder.begin_geometry(layout, static_cast<int>(geometry.shape(1)));
+  if (frames) folder.begin_geometry(layout, static_cast<std::size_t>(geometry.shape(1) * geometry.shape(2)));
   std::vector<double> row(columns.size());
   for (py::ssize_t r = 0; r < rows.shape(0); ++r) {
     std::copy(rows.data(r, 0), rows.data(r, 0) + columns.size(), row.begin());

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -19,6 +20,7 @@
 #include "flexsim/output_rows.hpp"
 #include "flexsim/scene.hpp"
 #include "flexsim/spatial/dynamics.hpp"
+#include "flexsim/spatial/reference.hpp"
 #include "flexsim/work_precision.hpp"
 
 namespace {
@@ -642,13 +644,10 @@ TEST(Cli, SpatialSceneChecksAccelsRunsAndIsRefusedWhereItCannotRunYet) {
   const fs::path out = fresh_dir("spatial_run");
   fs::remove_all(out);
   for (const std::string cmd :
-       {"modes " + path, "linearize " + path + " --out " + out.string(), "wp " + path + " --out " + out.string(),
-        "run " + path + " --out " + out.string() + " --geometry-points 8"}) {
+       {"modes " + path, "linearize " + path + " --out " + out.string(), "wp " + path + " --out " + out.string()}) {
     r = run(cmd);
     EXPECT_EQ(r.code, 2) << cmd << ": " << r.err;
-    EXPECT_TRUE(r.err.find(path + ": model: spatial: flexsim ") != std::string::npos ||
-                r.err.find("--geometry-points: a spatial run writes no geometry") != std::string::npos)
-        << r.err;
+    EXPECT_NE(r.err.find(path + ": model: spatial: flexsim "), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(out)) << cmd;
   }
 }
@@ -659,8 +658,8 @@ TEST(Cli, SpatialSceneChecksAccelsRunsAndIsRefusedWhereItCannotRunYet) {
 // SPATIAL.md S6's columns (those of OutputRows(spatial::Model)), H about the mass centre constant
 // to 1e-10 of |H| over the whole 100 s (issue 25's bound) with the scene's dopri5 at rtol 1e-12
 // (3.4e-12; bdf keeps it to 1.9e-9 only, adams to 1.3e-9: the multistep methods' global error at
-// that rtol, docs/spatial.md), run.json saying the planar validity checks were not run, state.txt, and no
-// geometry.
+// that rtol, docs/spatial.md), run.json saying the planar validity checks were not run, state.txt, and
+// its geometry with three coordinates a point (SpatialRunsGeometryIsTheReferencesKinematics).
 TEST(Cli, SpatialRunKeepsTheAngularMomentumOfTheFreeArm) {
   const std::string path = scene("spatial/free_arm_3.yaml");
   const fs::path out = fresh_dir("spatial_free_arm");
@@ -688,8 +687,7 @@ TEST(Cli, SpatialRunKeepsTheAngularMomentumOfTheFreeArm) {
   EXPECT_EQ(j["validity_checks"][0]["kind"], "none");
   EXPECT_NE(j["validity_checks"][0]["why"].get<std::string>().find("not run"), std::string::npos);
   EXPECT_TRUE(fs::exists(out / "state.txt"));
-  EXPECT_FALSE(fs::exists(out / "geometry.bin"));
-  EXPECT_FALSE(fs::exists(out / "geometry.json"));
+  EXPECT_EQ(Json::parse(read_text(out / "geometry.json"))["dims"], 3);
   fs::remove_all(out);
 }
 
@@ -751,5 +749,204 @@ TEST(Cli, SpatialRunWritesItsErrorEstimate) {
   EXPECT_GT(e["largest_relative_difference"].get<double>(), 0);
   EXPECT_LT(e["largest_relative_difference"].get<double>(), 1e-6);
   EXPECT_NE(r.err.find("error estimate: "), std::string::npos) << r.err;
+  fs::remove_all(out);
+}
+
+// ---- a spatial run's geometry (issue 25): geometry.bin with three coordinates a point ----------
+
+namespace {
+
+/// geometry.bin's float32 values
+std::vector<float> read_floats(const fs::path& p) {
+  const std::string bytes = read_text(p);
+  std::vector<float> v(bytes.size() / sizeof(float));
+  std::memcpy(v.data(), bytes.data(), v.size() * sizeof(float));
+  return v;
+}
+
+/// What the reference's mass elements (spatial/reference.cpp, in its order: the platform's line
+/// mass, hub and base, then per unit its joint mass, rotor, slewing line mass, [deployable line
+/// mass], [payload]) say member `name`'s point j of `points` is: the element's mass centre x, a
+/// line mass's material from x - half to x + half.
+Eigen::Vector3d reference_point(const flexsim::spatial::Model& m,
+                                const std::vector<flexsim::spatial::reference::Mass>& e, const std::string& name, int j,
+                                int points) {
+  std::map<std::string, std::size_t> at;
+  std::size_t i = 0;
+  if (m.free_root) at["platform"] = 0, at["base"] = 2, i = 3;
+  for (std::size_t u = 0; u < m.desc.units.size(); ++u, i += 3) {
+    const std::string num = std::to_string(u + 1);
+    at["joint_" + num] = i, at["slewing_" + num] = i + 2;   // i + 1: the rotor, at the joint
+    if (m.desc.units[u].deployable) at["deployable_" + num] = i + 3, ++i;
+    if (m.desc.units[u].payload) at["payload_" + num] = i + 3, ++i;
+  }
+  const flexsim::spatial::reference::Mass& el = e.at(at.at(name));
+  const double f = points > 1 ? 2.0 * j / (points - 1) - 1 : 0;   // -1 .. 1 along a line mass
+  return (el.x + f * el.half).cast<double>();
+}
+
+/// Every point of a spatial run's geometry.bin (run with --full) against the reference's
+/// kinematics at the CSV's q of its row: relative to D_1, turned by -theta in lvlh; float32,
+/// so to 1e-6 of the system's size; the deflections of rigid units exactly 0.  Returns the
+/// number of values compared.
+long expect_geometry_is_the_references(const std::string& path, const fs::path& out) {
+  const flexsim::spatial::Model m = flexsim::spatial::Model::build(flexsim::load_scene(path).system);
+  const Json head = Json::parse(read_text(out / "geometry.json"));
+  EXPECT_EQ(head["dims"], 3);
+  EXPECT_EQ(head["values_per_point"], Json({"x0", "y0", "z0", "dx", "dy", "dz"}));
+  const int points = head["points"];
+  EXPECT_EQ(head["frame_bytes"], 24 * points);
+  const std::vector<float> g = read_floats(out / "geometry.bin");
+  auto c = read_csv(out / "timeseries.csv");
+  const std::size_t rows = c["t"].size();
+  EXPECT_EQ(g.size(), rows * 6 * points);
+  EXPECT_EQ(head["frames"], rows);
+  const bool lvlh = head["frame"] == "lvlh";
+  EXPECT_EQ(lvlh, m.orbit && head["frame"] != "inertial");
+  long compared = 0;
+  for (std::size_t r = 0; r < rows && g.size() == rows * 6 * points; r += 7) {
+    std::vector<double> q(m.n), qd(m.n);
+    for (int i = 0; i < m.n; ++i) q[i] = c["q_" + m.coords[i].name][r], qd[i] = c["qd_" + m.coords[i].name][r];
+    const auto e = flexsim::spatial::reference::masses(m, q.data(), qd.data(), nullptr, false);
+    const Eigen::Vector3d D1 = m.free_root ? Eigen::Vector3d(e[0].x.cast<double>()) : Eigen::Vector3d::Zero();
+    const Eigen::Matrix3d T =
+        lvlh ? Eigen::AngleAxisd(-q[1], Eigen::Vector3d::UnitZ()).toRotationMatrix() : Eigen::Matrix3d::Identity();
+    double size = 0;
+    std::vector<Eigen::Vector3d> want;
+    for (const Json& mb : head["members"]) {
+      for (int j = 0; j < mb["points"].get<int>(); ++j) {
+        want.push_back(T * (reference_point(m, e, mb["name"], j, mb["points"]) - D1));
+        size = std::max(size, want.back().norm());
+      }
+    }
+    EXPECT_EQ(static_cast<int>(want.size()), points);
+    for (int p = 0; p < points && p < static_cast<int>(want.size()); ++p) {
+      const float* v = &g[(r * points + p) * 6];
+      for (int k = 0; k < 3; ++k) {
+        EXPECT_NEAR(v[k], want[p][k], 1e-6 * size) << path << " row " << r << " point " << p << " axis " << k;
+        EXPECT_EQ(v[3 + k], 0.0f) << "a rigid unit's deflection, point " << p;
+        compared += 2;
+      }
+    }
+  }
+  return compared;
+}
+
+}   // namespace
+
+// A spatial run's geometry.bin (dims 3, geometry.json's layout) holds every member's points as the
+// reference's independent long-double kinematics places its mass elements at the rows' q: the free
+// arm (a telescopic unit, an oblique axis, a payload), the orbit's arm in lvlh and --frame inertial,
+// the ground arm (a flexible joint).  The members are the planar model's rule.
+TEST(Cli, SpatialRunsGeometryIsTheReferencesKinematics) {
+  const fs::path out = fresh_dir("spatial_geometry");
+  for (const auto& [name, options] : std::vector<std::pair<std::string, std::string>>{
+           {"spatial/free_arm_3.yaml", "--t-end 30"},
+           {"spatial/orbit_platform_arm.yaml", "--t-end 40"},
+           {"spatial/orbit_platform_arm.yaml", "--t-end 40 --frame inertial"},
+           {"spatial/ground_arm_gravity.yaml", "--t-end 8"}}) {
+    const std::string path = scene(name);
+    const Result r = run("run " + path + " --out " + out.string() + " --force --full --geometry-points 5 " + options);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_GT(expect_geometry_is_the_references(path, out), 100) << name;
+  }
+  const Json head = Json::parse(read_text(out / "geometry.json"));   // the ground arm's
+  std::vector<std::string> names;
+  for (const Json& mb : head["members"]) names.push_back(mb["name"]);
+  EXPECT_EQ(names, (std::vector<std::string>{"joint_1", "slewing_1", "joint_2", "slewing_2", "payload_2"}));
+  EXPECT_EQ(head["environment"], "ground");
+  EXPECT_EQ(head["frame"], "inertial");
+  fs::remove_all(out);
+}
+
+// A planar scene written as spatial (every axis z; in orbit roll and yaw locked) writes the planar run's
+// geometry: x, y of every point to float round-off (both runs' doubles agree to far below a
+// float's step at these metres: spatial_plant_test's 1e-8 of their ranges), z and every
+// deflection exactly 0; in orbit in lvlh and inertial, and on the ground.
+TEST(Cli, PlanarSceneAsSpatialWritesThePlanarGeometry) {
+  const fs::path dir = fresh_dir("planar_as_spatial");
+  fs::create_directories(dir);
+  const std::string orbit =
+      "name: planar_as_spatial\n"
+      "environment: {type: orbit, altitude: 400e3, gravity: gradient}\n"
+      "platform: {mass: 2000, length: 10, EI: 5.5e8, modes: 0, pitch: {initial_deg: 2}@}\n"
+      "base: {mass: 50, s: {initial: 3, mode: locked}}\n"
+      "units:\n"
+      "  - joint: {mass: 20, rotor_inertia: 10}\n"
+      "    slewing: {mass: 200, length: 7.5, EI: 5.5e5}\n"
+      "    deployable: {mass: 100, length: 5, EI: 5.5e5}\n"
+      "    modes: 0\n"
+      "    payload: {mass: 30, inertia: 2}\n"
+      "    alpha: {initial_deg: 10, mode: ramps, ramps: [[1, 10, 45]]}\n"
+      "    length: {initial: 9, mode: ramps, ramps: [[2, 10, 2]]}\n"
+      "simulation: {t_end: 15, output_dt: 0.5, integrator: bdf, rtol: 1e-10}\n";
+  std::string ground = read_text(scene("spatial/slew_30s_rigid.yaml"));
+  ground.erase(ground.find("model: spatial\n"), 15);
+  for (const auto& [text, options] : std::vector<std::pair<std::string, std::string>>{
+           {orbit, ""}, {orbit, " --frame inertial"}, {ground, " --t-end 5"}}) {
+    // the spatial platform's roll and yaw locked (free, they would need a hub, which the planar model has not)
+    std::string planar = text, spatial = text;
+    if (const auto at = text.find('@'); at != std::string::npos) {
+      planar.erase(at, 1);
+      spatial.replace(at, 1, ", roll: {mode: locked}, yaw: {mode: locked}");
+    }
+    std::ofstream(dir / "planar.yaml") << planar;
+    std::ofstream(dir / "spatial.yaml") << "model: spatial\n" << spatial;
+    for (const char* kind : {"planar", "spatial"}) {
+      const Result r = run("run " + (dir / (std::string(kind) + ".yaml")).string() + " --force --out " +
+                           (dir / kind).string() + options);
+      ASSERT_EQ(r.code, 0) << kind << ": " << r.err;
+    }
+    const Json hp = Json::parse(read_text(dir / "planar" / "geometry.json"));
+    const Json hs = Json::parse(read_text(dir / "spatial" / "geometry.json"));
+    EXPECT_EQ(hs["members"], hp["members"]);
+    EXPECT_EQ(hs["frame"], hp["frame"]);
+    EXPECT_EQ(hs["environment"], hp["environment"]);
+    EXPECT_FALSE(hp.contains("dims"));   // the planar header as before
+    const std::vector<float> p = read_floats(dir / "planar" / "geometry.bin");
+    const std::vector<float> s = read_floats(dir / "spatial" / "geometry.bin");
+    ASSERT_EQ(p.size() / 4, s.size() / 6);
+    ASSERT_GT(p.size(), 0u);
+    for (std::size_t i = 0; i < p.size() / 4; ++i) {
+      for (int k = 0; k < 2; ++k) {   // a float's step at the value, the doubles' difference far below
+        EXPECT_NEAR(s[6 * i + k], p[4 * i + k], std::ldexp(std::fabs(p[4 * i + k]), -23) + 1e-7) << i << options;
+        EXPECT_EQ(s[6 * i + 3 + k], 0.0f) << i;
+        EXPECT_EQ(p[4 * i + 2 + k], 0.0f) << i;
+      }
+      EXPECT_EQ(s[6 * i + 2], 0.0f) << i;   // z
+      EXPECT_EQ(s[6 * i + 5], 0.0f) << i;   // dz
+    }
+  }
+  fs::remove_all(dir);
+}
+
+// --geometry-points on a spatial run as on a planar one: 0 writes none, a count it cannot take
+// is refused by the option (exit 2, nothing written), a scene's output.geometry_points is its
+// default; flexsim view refuses the 3D run by its geometry.json and dims, exit 2, no page.
+TEST(Cli, SpatialRunsGeometryPointsAndTheViewersRefusal) {
+  const std::string path = scene("spatial/ground_arm_gravity.yaml");
+  const fs::path out = fresh_dir("spatial_geometry_points");
+  for (const char* bad : {"1", "-2", "2.5", "1001"}) {
+    const Result r = run("run " + path + " --out " + out.string() + " --geometry-points " + bad);
+    EXPECT_EQ(r.code, 2) << bad;
+    EXPECT_NE(r.err.find("--geometry-points must be 0 (none) or an integer in 2..1000"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(out)) << bad;
+  }
+  Result r = run("run " + path + " --out " + out.string() + " --t-end 1 --geometry-points 0");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_FALSE(fs::exists(out / "geometry.bin"));
+  EXPECT_FALSE(fs::exists(out / "geometry.json"));
+  r = run("run " + path + " --out " + out.string() + " --t-end 1 --force");   // the scene's default, 16
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Json head = Json::parse(read_text(out / "geometry.json"));
+  EXPECT_EQ(head["beam_points"], flexsim::OutputSettings{}.geometry_points);
+  EXPECT_EQ(fs::file_size(out / "geometry.bin"),
+            head["frames"].get<std::size_t>() * head["frame_bytes"].get<std::size_t>());
+  r = run("view " + out.string());
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find((out / "geometry.json").string() + ": dims: 3: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("issue 26"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out / "view.html"));
+  EXPECT_FALSE(fs::exists(out.string() + ".view.html"));
   fs::remove_all(out);
 }

@@ -31,6 +31,9 @@ def load(run_dir):
     _core.check_run_files(run_dir)
     with open(os.path.join(run_dir, "geometry.json")) as f:
         head = json.load(f)
+    if head.get("dims", 2) != 2:   # as flexsim view: the 3D drawing is issue 26's
+        raise RuntimeError(f"{os.path.join(run_dir, 'geometry.json')}: dims: {head['dims']}: a spatial run's "
+                           "geometry; the animation draws planar runs (dims 2) only")
     geo = np.fromfile(os.path.join(run_dir, "geometry.bin"), dtype="<f4").reshape(head["frames"], head["points"], 4)
     with open(os.path.join(run_dir, "timeseries.csv")) as f:
         reader = csv.reader(f)

@@ -68,8 +68,9 @@ class Result:
             _core.check_run_files(os.fspath(d))   # the one check that the geometry is of these rows
             head = (d / "geometry.json").read_text()
             layout = head   # the layout save() writes again: the header, whose frames and times it leaves out
-            points = json.loads(head)["points"]
-            geometry = np.fromfile(d / "geometry.bin", dtype="<f4").reshape(-1, points, 4)
+            h = json.loads(head)
+            values = 2 * h.get("dims", 2)   # x0, y0, dx, dy; a spatial run's (dims 3) with z0, dz
+            geometry = np.fromfile(d / "geometry.bin", dtype="<f4").reshape(-1, h["points"], values)
         state = (d / "state.txt").read_text() if (d / "state.txt").exists() else None
         return cls(columns, rows, run_json, layout, geometry, state)
 

@@ -375,7 +375,7 @@ class Progress {
 /// first output row (advance(0) computes it and nothing else; nothing is written).
 /// What the spatial model runs so far, for the commands that cannot run it yet.
 const char* const kSpatialRuns =
-    "the spatial model runs through `flexsim check`, `flexsim accel` and `flexsim run` so far (no geometry, "
+    "the spatial model runs through `flexsim check`, `flexsim accel` and `flexsim run` so far (no "
     "controller or validity checks yet), not yet through wp, modes or linearize (docs/spatial.md, \"What runs\")";
 
 /// check of a spatial scene: the scene loaded (every key and spatial::Model::build's checks), its
@@ -731,14 +731,7 @@ RunRequest run_request(const Args& a) {
     if (f != "encke" && f != "absolute") throw UsageError("--state is encke or absolute");
     r.form = f == "absolute" ? StateForm::Absolute : StateForm::Encke;
   }
-  // a spatial run writes no geometry yet (OutputRows refuses its points): none by default
-  if (r.scene.system.model == ModelKind::Spatial) r.scene.output.geometry_points = 0;
   r.output = output_options(a, r.scene.output);
-  if (r.scene.system.model == ModelKind::Spatial && r.output.geometry_points > 0) {
-    throw UsageError(
-        "--geometry-points: a spatial run writes no geometry yet (geometry.bin with three coordinates a "
-        "point comes next, docs/spatial.md); give 0 or leave it out");
-  }
   r.checkpoint_every = a.has("--checkpoint-every") ? a.number("--checkpoint-every") : 0;
   if (a.has("--checkpoint-every") && !(r.checkpoint_every > 0)) throw UsageError("--checkpoint-every must be > 0");
   return r;

@@ -200,10 +200,9 @@ RunFiles read_run_files(const std::string& dir, bool partial_ok, bool retry) {
   }
   if (f.partial) csv_text.erase(csv_text.rfind('\n') + 1);   // whole lines only (npos + 1 = 0: none)
   const Json head = parse_json(f.geometry_json, hpath);
-  if (head.contains("dims") && head["dims"] != 2) {   // a spatial run's three coordinates a point: issue 26
-    throw FolderError(hpath + ": dims: " + head["dims"].dump() +
-                      ": a spatial run's geometry is not read yet (the viewer draws planar runs, dims 2)");
-  }
+  // a planar run's header has no dims; a spatial run's says 3
+  f.dims = head.contains("dims") ? (head["dims"] == 3 ? 3 : head["dims"] == 2 ? 2 : 0) : 2;
+  if (f.dims == 0) throw FolderError(hpath + ": dims: " + head["dims"].dump() + ": not 2 (planar) or 3 (spatial)");
   const auto [frames, frame_bytes] = geometry_size(head, hpath, f.geometry_bin, gpath, f.partial);
   check_one_run(head, run, d);
   parse_csv(csv_text, cpath, f);

@@ -190,15 +190,19 @@ std::string geometry_layout(const Simulation& run) {
   h["format"] = "flexsim-geometry 1";
   h["scene_name"] = run.desc().name;
   h["system_digest"] = run.run_state().system_digest;
-  h["environment"] = run.model().env == EnvType::Orbit ? "orbit" : "ground";   // (no geometry on spatial runs yet)
+  const EnvType env = run.desc().env.type;
+  h["environment"] = env == EnvType::Orbit ? "orbit" : env == EnvType::Free ? "free" : "ground";
   h["frame"] = frame_name(rows.settings().frame);
   h["origin"] = "D_1, the platform's frame origin (the ground point on a ground scene)";
   h["units"] = "m";
   h["dtype"] = "float32 little-endian";
-  h["values_per_point"] = {"x0", "y0", "dx", "dy"};
+  // a planar run's header has no dims (two coordinates a point, as before there were three)
+  const int dims = rows.geometry_dims();
+  if (dims == 3) h["dims"] = 3;
+  h["values_per_point"] = dims == 3 ? Json{"x0", "y0", "z0", "dx", "dy", "dz"} : Json{"x0", "y0", "dx", "dy"};
   h["beam_points"] = rows.settings().geometry_points;
   h["points"] = points;
-  h["frame_bytes"] = 16 * points;
+  h["frame_bytes"] = 2 * dims * sizeof(float) * points;
   h["output_dt"] = run.settings().output_dt;
   h["members"] = list;
   return h.dump(2);
@@ -215,9 +219,11 @@ std::optional<Json> layout_of(const std::string& text) {
   return h;
 }
 
-/// check_geometry_continues for a geometry of `layout` and `points`: the previous header's
-/// times of the state's rows
-std::vector<double> check_layout_continues(const std::string& layout, int points, const PreviousRun& previous) {
+/// A layout's frame_bytes (geometry_layout() writes it)
+std::size_t frame_bytes_of(const Json& layout) { return layout.at("frame_bytes").get<std::size_t>(); }
+
+/// check_geometry_continues for a geometry of `layout`: the previous header's times of the state's rows
+std::vector<double> check_layout_continues(const std::string& layout, const PreviousRun& previous) {
   const std::string head_path = path_in(previous.dir, "geometry.json");
   std::string old;
   const std::optional<Json> mine = layout_of(layout);
@@ -231,7 +237,7 @@ std::vector<double> check_layout_continues(const std::string& layout, int points
   const std::string bin = folder::newest(previous.dir, "geometry.bin");
   std::error_code ec;
   const auto size = fs::file_size(bin, ec);
-  const std::size_t need = static_cast<std::size_t>(previous.state.rows) * 16 * points;
+  const std::size_t need = static_cast<std::size_t>(previous.state.rows) * frame_bytes_of(*mine);
   if (ec || size < need) {
     throw FolderError(bin + ": fewer than the " + std::to_string(previous.state.rows) + " frames of the state");
   }
@@ -259,24 +265,30 @@ double as_written(double t) {
 
 void check_geometry_continues(const Simulation& run, const PreviousRun& previous) {
   if (run.output_rows().members().empty()) return;
-  check_layout_continues(geometry_layout(run), geometry_points(run.output_rows().members()), previous);
+  check_layout_continues(geometry_layout(run), previous);
 }
 
-void RunFolder::begin_geometry(const std::string& layout, int points) {
+void RunFolder::begin_geometry(const std::string& layout, std::size_t frame_floats) {
   const std::optional<Json> head = layout_of(layout);
   if (!head) throw FolderError("output folder " + dir_ + ": the geometry's layout is not a JSON object");
+  const auto bytes = head->find("frame_bytes");
+  if (bytes == head->end() || !bytes->is_number_unsigned() || *bytes != frame_floats * sizeof(float)) {
+    throw FolderError("output folder " + dir_ + ": the geometry's layout has frame_bytes " +
+                      (bytes == head->end() ? std::string("none") : bytes->dump()) + ", its frames " +
+                      std::to_string(frame_floats * sizeof(float)));
+  }
   geo_head_ = head->dump();
-  geo_frame_floats_ = static_cast<std::size_t>(4 * points);
+  geo_frame_floats_ = frame_floats;
   geo_times_.clear();
   if (!previous_dir_.empty()) {
     // a continued run: the earlier frames first, from a geometry of the same layout
     PreviousRun p;
     p.dir = previous_dir_;
     p.state.rows = previous_rows_;
-    geo_times_ = check_layout_continues(layout, points, p);
+    geo_times_ = check_layout_continues(layout, p);
     const std::string bin = folder::newest(previous_dir_, "geometry.bin");
     std::ifstream in(bin, std::ios::binary);
-    std::vector<char> frames(static_cast<std::size_t>(previous_rows_) * 16 * points);
+    std::vector<char> frames(static_cast<std::size_t>(previous_rows_) * frame_floats * sizeof(float));
     if (!in.read(frames.data(), static_cast<std::streamsize>(frames.size()))) {
       throw FolderError(bin + ": fewer than the " + std::to_string(previous_rows_) + " frames of the state");
     }
@@ -341,11 +353,11 @@ void RunFolder::finish(const std::string& state, const std::string& run_json) {
 void write_run_folder(const std::string& dir, const Simulation& run, const RunSource& source, bool force) {
   RunFolder folder(dir, run.columns(), force);
   const std::string layout = geometry_layout(run);
-  const int points = geometry_points(run.output_rows().members());
-  if (!layout.empty()) folder.begin_geometry(layout, points);
+  const std::size_t floats = run.output_rows().geometry().size();   // a frame's
+  if (!layout.empty()) folder.begin_geometry(layout, floats);
   for (std::size_t r = 0; r < run.rows().size(); ++r) {
     folder.write_row(run.rows()[r]);
-    if (!layout.empty()) folder.write_geometry(run.kept_geometry().data() + r * 4 * points, run.rows()[r][0]);
+    if (!layout.empty()) folder.write_geometry(run.kept_geometry().data() + r * floats, run.rows()[r][0]);
   }
   folder.finish(state_text(run.run_state()), run.run_json(source));
 }
@@ -355,7 +367,7 @@ RunStatus run_in_folder(Simulation& run, RunFolder& folder, const RunSource& sou
   run.keep_rows(false);
   const bool geometry = !run.output_rows().members().empty();
   if (geometry) {
-    folder.begin_geometry(geometry_layout(run), geometry_points(run.output_rows().members()));
+    folder.begin_geometry(geometry_layout(run), run.output_rows().geometry().size());
   } else {   // a run continued in its own folder without geometry: the earlier run's would be stale
     remove_output(folder.dir(), "geometry.bin");
     remove_output(folder.dir(), "geometry.json");

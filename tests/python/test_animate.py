@@ -79,3 +79,12 @@ def test_a_run_still_going_or_killed_is_refused_with_what_to_do(case3, tmp_path)
     assert "status running: the run is still going or was killed" in r.stderr and "--from" in r.stderr, r.stderr
     v = cli("view", killed)
     assert "partial" in v.stdout and (tmp_path / "killed.view.html").exists() and not (killed / "view.html").exists()
+
+
+def test_a_spatial_run_is_refused_by_its_dims(tmp_path):
+    # geometry.json dims 3: the animation, as flexsim view, draws planar runs only (the 3D drawing: issue 26)
+    d = tmp_path / "spatial"
+    cli("run", scene_path("spatial/ground_arm_gravity.yaml"), "--t-end", "1", "--out", d)
+    r = cli("animate", d, "--out", tmp_path / "x.gif", check=False)
+    assert r.returncode == 2 and not (tmp_path / "x.gif").exists()
+    assert f"{d / 'geometry.json'}: dims: 3: " in r.stderr, r.stderr

@@ -314,3 +314,17 @@ def test_a_spatial_scene_is_refused_by_its_model_key():
         flexsim.Simulation(scene)
     assert e.value.key == "model"
     assert "spatial" in str(e.value)
+
+
+def test_a_spatial_runs_folder_loads_and_saves_its_three_coordinates_a_point(tmp_path):
+    # flexsim run of a spatial scene writes geometry.bin with dims 3 (x0, y0, z0, dx, dy, dz a point):
+    # Result.load reads its frames as (rows, points, 6) and save writes the same bytes again
+    d = tmp_path / "run"
+    cli("run", scene_path("spatial/ground_arm_gravity.yaml"), "--t-end", "2", "--out", d)
+    head = json.loads((d / "geometry.json").read_text())
+    assert head["dims"] == 3
+    res = flexsim.Result.load(d)
+    assert res.geometry.shape == (len(res.rows), head["points"], 6)
+    assert np.abs(res.geometry[..., 2]).max() > 0   # joint 2 turns about y: out of the X-Y plane
+    res.save(tmp_path / "again")
+    assert (tmp_path / "again" / "geometry.bin").read_bytes() == (d / "geometry.bin").read_bytes()

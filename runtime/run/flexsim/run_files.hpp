@@ -42,6 +42,7 @@ struct RunFiles {
   std::vector<std::string> columns;
   std::vector<std::vector<double>> rows;
   long frames = 0, frame_bytes = 0;
+  int dims = 2;   ///< coordinates a point: 2 (planar run), 3 (spatial run: geometry.json's dims)
   bool partial = false;   ///< the whole frames so far of a run still going or killed
   std::string status;   ///< run.json's status
   double t_end = NAN;   ///< run.json's t_end (s)

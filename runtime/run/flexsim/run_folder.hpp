@@ -49,13 +49,15 @@ class RunFolder {
   /// .partial files and state.txt of the last checkpoint, as a killed run's (--from continues it).
   const std::string& write_error() const { return write_error_; }
 
-  /// Starts geometry.bin, frames of `points` points, with geometry.json from `layout`
+  /// Starts geometry.bin, frames of `frame_floats` floats (the layout's frame_bytes, else refused),
+  /// with geometry.json from `layout`
   /// (geometry_layout() of the run, or a geometry.json, whose frames and times are left out:
   /// Python's Result.save of a folder it loaded); a continued run's earlier frames are copied from the
   /// previous folder's geometry.bin (or .partial), which must have the same layout.  Throws
   /// FolderError.
-  void begin_geometry(const std::string& layout, int points);
-  /// Appends the frame of the row at t (16 * points bytes: `points` times x0, y0, dx, dy).
+  void begin_geometry(const std::string& layout, std::size_t frame_floats);
+  /// Appends the frame of the row at t (frame_floats floats: per point x0, y0, dx, dy, or
+  /// x0, y0, z0, dx, dy, dz with dims 3).
   void write_geometry(const float* frame, double t);
 
  private:
