@@ -31,5 +31,23 @@ set(FLEXSIM_GENERATED_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/src/unit_s4_r0_tele.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/unit_s4_r1_fixed.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/unit_s4_r1_tele.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v0_w0_t1.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v0_w1_t0.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v0_w1_t1.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v0_w2_t0.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v0_w2_t1.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v1_w0_t0.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v1_w0_t1.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v1_w1_t0.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v1_w1_t1.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v1_w2_t0.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v1_w2_t1.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v2_w0_t0.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v2_w0_t1.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v2_w1_t0.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v2_w1_t1.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v2_w2_t0.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v2_w2_t1.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/registry.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_registry.cpp
 )

@@ -1,0 +1,420 @@
+// The generated spatial unit kernels (generated/include/flexsim/spatial_kernels.hpp, codegen/spatial.py)
+// against an independent long-double evaluation of the same body (SPATIAL.md S3, S4; MODEL.md §2a):
+// its own clamped-free shapes (MODEL.md's lambda refined by Newton on cos l cosh l = -1), the twist
+// shapes sin((2j - 1) pi xi / 2), Gauss-Legendre quadrature (kNodes points, nested for the
+// foreshortening c(x) = 1/2 int_0^x (v'^2 + w'^2)).  The kinetic energy T(u) is a quadratic form
+// in u: M by polarization, dM/deta by central differences (M is quadratic in eta: exact up to
+// round-off), the bias by the contract's Boltzmann-Hamel formula from those; the tip and the
+// moments likewise by differences of their quadratic forms; the moments' truncation to second
+// order in eta from the polynomial in a scale of eta (degree 4, five points).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "flexsim/spatial_kernels.hpp"
+
+namespace gen = flexsim::generated;
+using Real = long double;
+using Vec = std::vector<Real>;
+
+namespace {
+
+constexpr int kNodes = 32;   // Gauss-Legendre points on [0, 1]: exact to long-double round-off here
+// Kernel (double) against the long-double reference: |kernel - ref| <= kTol (1 + the output's
+// largest |ref|).  An output of the kernels sums at most about a hundred rounded products, each
+// bounded by that scale: its round-off is below 100 x 1.1e-16, which kTol is; the reference's
+// own error (long double, quadrature exact to its round-off) is a thousand times smaller.
+constexpr double kTol = 1e-14;
+
+/// One Gauss-Legendre rule on [0, 1] (Newton on P_n from the Chebyshev guesses).
+struct Rule {
+  std::array<Real, kNodes> x, w;
+  Rule() {
+    const Real pi = std::acos(Real(-1));
+    for (int i = 0; i < kNodes; ++i) {
+      Real z = std::cos(pi * (i + Real(0.75)) / (kNodes + Real(0.5))), dp = 0;
+      for (int it = 0; it < 100; ++it) {
+        Real p0 = 1, p1 = z;
+        for (int k = 2; k <= kNodes; ++k) {
+          const Real p2 = ((2 * k - 1) * z * p1 - (k - 1) * p0) / k;
+          p0 = p1;
+          p1 = p2;
+        }
+        dp = kNodes * (z * p1 - p0) / (z * z - 1);
+        const Real dz = p1 / dp;
+        z -= dz;
+        if (std::fabs(dz) < 1e-30L) break;
+      }
+      x[i] = (1 - z) / 2;
+      w[i] = 1 / ((1 - z * z) * dp * dp);   // 2 / ((1 - z^2) P_n'^2), halved for [0, 1]
+    }
+  }
+};
+const Rule& rule() {
+  static const Rule r;
+  return r;
+}
+
+/// Clamped-free mode j (1-based) normalised to 1 at xi = 1: phi, phi', phi'' in xi.
+struct Mode {
+  Real lam, sigma, norm;
+  explicit Mode(int j) {
+    const Real guess[] = {1.875104069L, 4.694091133L, 7.854757438L, 10.995540735L};   // MODEL.md §1
+    lam = guess[j - 1];
+    for (int it = 0; it < 50; ++it) lam -= (std::cos(lam) * std::cosh(lam) + 1) /
+                                           (std::cos(lam) * std::sinh(lam) - std::sin(lam) * std::cosh(lam));
+    sigma = (std::cosh(lam) + std::cos(lam)) / (std::sinh(lam) + std::sin(lam));
+    norm = 1;
+    norm = d(1, 0);
+  }
+  Real d(Real xi, int order) const {
+    const Real a = lam * xi, ch = std::cosh(a), sh = std::sinh(a), c = std::cos(a), s = std::sin(a);
+    const Real v[] = {ch - c - sigma * (sh - s), lam * (sh + s - sigma * (ch - c)),
+                      lam * lam * (ch + c - sigma * (sh + s))};
+    return v[order] / norm;
+  }
+};
+
+/// The body's shapes tabulated at the quadrature nodes xi_0..xi_{kNodes-1} and at the tip
+/// (index kNodes, xi = 1), and the foreshortening's inner integrals there.
+struct Body {
+  gen::SpatialUnitParams p;
+  int nv, nw, nt, n;
+  std::vector<std::array<std::array<Real, kNodes + 1>, 3>> phi_t;   // [j][order][node]
+  std::vector<std::array<std::array<Real, kNodes + 1>, 2>> psi_t;
+  // G[node][i][j] = int_0^xi phi_i' phi_j' dxi' (Gauss-Legendre on [0, xi])
+  std::vector<std::vector<std::vector<Real>>> G;
+
+  Body(const gen::SpatialUnitParams& params, int nv_, int nw_, int nt_)
+      : p(params), nv(nv_), nw(nw_), nt(nt_), n(6 + nv_ + nw_ + nt_) {
+    const int nb = std::max(nv, nw);
+    std::vector<Mode> modes;
+    for (int j = 1; j <= nb; ++j) modes.emplace_back(j);
+    auto node = [](int i) { return i < kNodes ? rule().x[i] : Real(1); };
+    phi_t.resize(nb);
+    psi_t.resize(nt);
+    for (int i = 0; i <= kNodes; ++i) {
+      for (int j = 0; j < nb; ++j)
+        for (int o = 0; o < 3; ++o) phi_t[j][o][i] = modes[j].d(node(i), o);
+      for (int j = 0; j < nt; ++j) {
+        const Real a = (2 * j + 1) * std::acos(Real(-1)) / 2;
+        psi_t[j][0][i] = std::sin(a * node(i));
+        psi_t[j][1][i] = a * std::cos(a * node(i));
+      }
+    }
+    G.assign(kNodes + 1, std::vector<std::vector<Real>>(nb, std::vector<Real>(nb, 0)));
+    for (int i = 0; i <= kNodes; ++i)
+      for (int q = 0; q < kNodes; ++q) {
+        const Real s = rule().x[q] * node(i), dxi = rule().w[q] * node(i);
+        for (int a = 0; a < nb; ++a)
+          for (int b = 0; b < nb; ++b) G[i][a][b] += dxi * modes[a].d(s, 1) * modes[b].d(s, 1);
+      }
+  }
+  Real xi(int i) const { return i < kNodes ? rule().x[i] : Real(1); }
+  // v, w (order o in x) of the modal amplitudes q = eta or eta' at node i
+  Real v(const Vec& q, int i, int o = 0) const {
+    Real s = 0;
+    for (int j = 0; j < nv; ++j) s += phi_t[j][o][i] * q[j];
+    return s / std::pow(Real(p.L), o);
+  }
+  Real w(const Vec& q, int i, int o = 0) const {
+    Real s = 0;
+    for (int j = 0; j < nw; ++j) s += phi_t[j][o][i] * q[nv + j];
+    return s / std::pow(Real(p.L), o);
+  }
+  Real tau(const Vec& q, int i) const {
+    Real s = 0;
+    for (int j = 0; j < nt; ++j) s += psi_t[j][0][i] * q[nv + nw + j];
+    return s;
+  }
+  // c(x) = 1/2 int_0^x (v'^2 + w'^2) dx' = 1/(2L) sum eta_a eta_b G_ab, and its rate
+  std::array<Real, 2> c(const Vec& eta, const Vec& etad, int i) const {
+    Real c = 0, cd = 0;
+    for (const auto [off, len] : {std::array<int, 2>{0, nv}, {nv, nw}}) {
+      for (int a = 0; a < len; ++a)
+        for (int b = 0; b < len; ++b) {
+          c += G[i][a][b] * eta[off + a] * eta[off + b] / (2 * p.L);
+          cd += G[i][a][b] * eta[off + a] * etad[off + b] / p.L;
+        }
+    }
+    return {c, cd};
+  }
+};
+
+using Vec3 = std::array<Real, 3>;
+Vec3 cross(const Vec3& a, const Vec3& b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+Real dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+/// int f dm over the line mass (m d xi) plus the tip's point mass, f of the node (kNodes: the tip).
+Real over_body(const Body& b, const std::function<Real(int)>& f) {
+  Real s = 0;
+  for (int i = 0; i < kNodes; ++i) s += rule().w[i] * f(i);
+  return b.p.m * s + b.p.m_tip * f(kNodes);
+}
+
+/// T0 (stiffening = false) or T_c (true) at eta for the speeds u = (omega, v, eta').
+Real kinetic(const Body& b, const Vec& eta, const Vec& u, bool stiffening) {
+  const Vec3 om{u[0], u[1], u[2]}, vel{u[3], u[4], u[5]};
+  const Vec etad(u.begin() + 6, u.end());
+  const Real L = b.p.L;
+  if (stiffening) {   // T_c = - int (v + omega x x e_x) . (omega x c e_x + c' e_x) dm
+    return -over_body(b, [&](int i) {
+      const auto [c, cd] = b.c(eta, etad, i);
+      const Vec3 om_x = cross(om, {L * b.xi(i), 0, 0}), om_c = cross(om, {c, 0, 0});
+      return dot({vel[0] + om_x[0], vel[1] + om_x[1], vel[2] + om_x[2]}, {om_c[0] + cd, om_c[1], om_c[2]});
+    });
+  }
+  Real T = over_body(b, [&](int i) {
+    const Vec3 r = cross(om, {L * b.xi(i), b.v(eta, i), b.w(eta, i)});
+    const Vec3 V{vel[0] + r[0], vel[1] + r[1] + b.v(etad, i), vel[2] + r[2] + b.w(etad, i)};
+    return dot(V, V) / 2;
+  });
+  for (int i = 0; i < kNodes && b.nt; ++i) {   // 1/2 int iota (omega_x + tau')^2 dx
+    const Real rate = om[0] + b.tau(etad, i);
+    T += rule().w[i] * L * b.p.iota * rate * rate / 2;
+  }
+  return T;
+}
+
+/// M(eta) by polarization of the quadratic form T.
+std::vector<Real> mass(const Body& b, const Vec& eta, bool stiffening) {
+  const int n = b.n;
+  std::vector<Real> M(n * n), Ti(n);
+  auto T = [&](int i, int j) {
+    Vec u(n, 0);
+    u[i] += 1;
+    u[j] += 1;
+    return kinetic(b, eta, u, stiffening);
+  };
+  for (int i = 0; i < n; ++i) Ti[i] = T(i, i) / 4;   // T(2 e_i) = 4 T(e_i)
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) M[i + n * j] = i == j ? 2 * Ti[i] : T(i, j) - Ti[i] - Ti[j];
+  return M;
+}
+
+/// Central differences in eta_k of a function quadratic in eta (exact up to round-off).
+template <class F>
+auto d_eta(const Vec& eta, int k, F f) {
+  Vec a = eta, b = eta;
+  a[k] += 1;
+  b[k] -= 1;
+  auto fa = f(a), fb = f(b);
+  for (size_t i = 0; i < fa.size(); ++i) fa[i] = (fa[i] - fb[i]) / 2;
+  return fa;
+}
+
+/// The contract's b = (sum_k dM/deta_k eta'_k) u + [omega x p_w + v x p_v; omega x p_v; -u^T dM/deta u / 2].
+Vec bias(const Body& b, const Vec& eta, const Vec& u, bool stiffening) {
+  const int n = b.n;
+  const auto M = mass(b, eta, stiffening);
+  Vec out(n, 0), p(n, 0);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) p[i] += M[i + n * j] * u[j];
+  for (int k = 0; k < n - 6; ++k) {
+    const auto dM = d_eta(eta, k, [&](const Vec& e) { return mass(b, e, stiffening); });
+    Real quad = 0;
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) {
+        out[i] += dM[i + n * j] * u[6 + k] * u[j];
+        quad += u[i] * dM[i + n * j] * u[j];
+      }
+    out[6 + k] -= quad / 2;
+  }
+  const Vec3 om{u[0], u[1], u[2]}, vel{u[3], u[4], u[5]}, pw{p[0], p[1], p[2]}, pv{p[3], p[4], p[5]};
+  const Vec3 a = cross(om, pw), c = cross(vel, pv), d = cross(om, pv);
+  for (int i = 0; i < 3; ++i) {
+    out[i] += a[i] + c[i];
+    out[3 + i] += d[i];
+  }
+  return out;
+}
+
+/// h (3) and S (9, column-major) of rho = (x - s c, v, w), untruncated.
+Vec moments_full(const Body& b, const Vec& eta, Real s) {
+  Vec out(12, 0);
+  const Vec zero(eta.size(), 0);
+  for (int i = 0; i < 12; ++i) {
+    out[i] = over_body(b, [&](int q) {
+      const Vec3 r{b.p.L * b.xi(q) - s * b.c(eta, zero, q)[0], b.v(eta, q), b.w(eta, q)};
+      return i < 3 ? r[i] : r[(i - 3) % 3] * r[(i - 3) / 3];
+    });
+  }
+  return out;
+}
+
+/// (h, S) to second order in eta: the coefficients of e^0..e^2 of the degree-4 polynomial
+/// f(e) = moments_full(e eta), from f at e = 0, +-1, +-2.
+Vec moments(const Body& b, const Vec& eta, bool stiffening) {
+  auto at = [&](Real e) {
+    Vec x = eta;
+    for (auto& v : x) v *= e;
+    return moments_full(b, x, stiffening ? 1 : 0);
+  };
+  const Vec f0 = at(0), f1 = at(1), fm1 = at(-1), f2 = at(2), fm2 = at(-2);
+  Vec out(12);
+  for (int i = 0; i < 12; ++i) {
+    const Real a1 = (8 * (f1[i] - fm1[i]) - (f2[i] - fm2[i])) / 12;               // e^1
+    const Real a2 = (16 * (f1[i] + fm1[i]) - (f2[i] + fm2[i]) - 30 * f0[i]) / 24;   // e^2
+    out[i] = f0[i] + a1 + a2;
+  }
+  if (stiffening) {   // the foreshortening's additions alone
+    const Vec plain = moments(b, eta, false);
+    for (int i = 0; i < 12; ++i) out[i] -= plain[i];
+  }
+  return out;
+}
+
+/// (r, theta) of the tip.
+Vec tip(const Body& b, const Vec& eta, Real k) {
+  const Vec zero(eta.size(), 0);
+  const int t = kNodes;
+  return {b.p.L - k * b.c(eta, zero, t)[0], b.v(eta, t), b.w(eta, t), b.v(eta, t, 1), b.w(eta, t, 1), b.tau(eta, t)};
+}
+
+Real scale(const std::vector<Real>& ref) {
+  Real s = 0;
+  for (Real x : ref) s = std::max(s, std::fabs(x));
+  return s;
+}
+
+double g_worst = 0;   // the largest |kernel - ref| / (1 + scale) seen, printed at the end
+
+void expect_near(const std::string& what, const double* got, const std::vector<Real>& ref, double offset = 0) {
+  const Real s = 1 + scale(ref);
+  for (size_t i = 0; i < ref.size(); ++i) {
+    const double err = double(std::fabs(Real(got[i]) - offset - ref[i]) / s);
+    g_worst = std::max(g_worst, err);
+    EXPECT_LE(err, kTol) << what << "[" << i << "]: kernel " << got[i] - offset << ", reference " << double(ref[i]);
+  }
+}
+
+struct Shape {
+  int nv, nw, nt;
+};
+std::vector<Shape> catalogue() {
+  std::vector<Shape> out;
+  for (int nv = 0; nv <= 2; ++nv)
+    for (int nw = 0; nw <= 2; ++nw)
+      for (int nt = 0; nt <= 1; ++nt)
+        if (nv + nw + nt) out.push_back({nv, nw, nt});
+  return out;
+}
+
+class SpatialKernels : public ::testing::TestWithParam<Shape> {};
+
+TEST(SpatialKernelCatalogue, HoldsTheShapeSetsAndNoOthers) {
+  for (const Shape& s : catalogue()) {
+    const gen::SpatialUnitKernel* k = gen::find_spatial_unit_kernel(s.nv, s.nw, s.nt);
+    ASSERT_NE(k, nullptr) << s.nv << s.nw << s.nt;
+    EXPECT_EQ(k->nv, s.nv);
+    EXPECT_EQ(k->nw, s.nw);
+    EXPECT_EQ(k->nt, s.nt);
+    EXPECT_EQ(k->n, 6 + s.nv + s.nw + s.nt);
+    EXPECT_EQ(k->stiffening_mass == nullptr, s.nv + s.nw == 0);
+  }
+  EXPECT_EQ(gen::find_spatial_unit_kernel(0, 0, 0), nullptr);
+  EXPECT_EQ(gen::find_spatial_unit_kernel(3, 0, 0), nullptr);
+  EXPECT_EQ(gen::find_spatial_unit_kernel(0, 0, 2), nullptr);
+}
+
+TEST_P(SpatialKernels, AgainstQuadrature) {
+  const Shape s = GetParam();
+  const gen::SpatialUnitKernel* k = gen::find_spatial_unit_kernel(s.nv, s.nw, s.nt);
+  ASSERT_NE(k, nullptr);
+  std::mt19937 rng(1000 * s.nv + 100 * s.nw + 10 * s.nt);
+  std::uniform_real_distribution<double> pos(0.5, 2.0), sym(-1.0, 1.0);
+  const int n = k->n, m = n - 6;
+  g_worst = 0;
+  for (int trial = 0; trial < 3; ++trial) {
+    gen::SpatialUnitParams p;
+    p.m = pos(rng), p.L = pos(rng), p.EI = pos(rng), p.EI_w = pos(rng), p.GJ = pos(rng), p.iota = pos(rng);
+    p.m_tip = trial == 0 ? 0.0 : pos(rng);   // the first trial without a tip mass
+    const Body b(p, s.nv, s.nw, s.nt);
+    std::vector<double> eta(m), etad(m), u(n);
+    for (auto& x : eta) x = 0.3 * sym(rng);
+    for (auto& x : etad) x = sym(rng);
+    for (auto& x : u) x = sym(rng);
+    const Vec eta_l(eta.begin(), eta.end()), etad_l(etad.begin(), etad.end()), u_l(u.begin(), u.end());
+    const std::string at = "(" + std::to_string(s.nv) + "," + std::to_string(s.nw) + "," + std::to_string(s.nt) +
+                           ") trial " + std::to_string(trial) + " ";
+    for (bool stiff : {false, true}) {
+      if (stiff && !k->stiffening_mass) continue;
+      const std::string w = at + (stiff ? "stiffening_" : "");
+      // added, not written: each output starts at 1 and the 1 is taken off
+      std::vector<double> M(n * n, 1.0), bb(n, 1.0), h(3, 1.0), S(9, 1.0), dh(3 * m, 1.0), dS(9 * m, 1.0);
+      (stiff ? k->stiffening_mass : k->mass)(b.p, eta.data(), M.data());
+      (stiff ? k->stiffening_bias : k->bias)(b.p, eta.data(), u.data(), bb.data());
+      (stiff ? k->stiffening_moments : k->moments)(b.p, eta.data(), h.data(), S.data(), dh.data(), dS.data());
+      expect_near(w + "mass", M.data(), mass(b, eta_l, stiff), 1.0);
+      expect_near(w + "bias", bb.data(), bias(b, eta_l, u_l, stiff), 1.0);
+      const Vec hS = moments(b, eta_l, stiff);
+      expect_near(w + "h", h.data(), Vec(hS.begin(), hS.begin() + 3), 1.0);
+      expect_near(w + "S", S.data(), Vec(hS.begin() + 3, hS.end()), 1.0);
+      std::vector<Real> dh_ref, dS_ref;
+      for (int q = 0; q < m; ++q) {
+        const Vec d = d_eta(eta_l, q, [&](const Vec& e) { return moments(b, e, stiff); });
+        dh_ref.insert(dh_ref.end(), d.begin(), d.begin() + 3);
+        dS_ref.insert(dS_ref.end(), d.begin() + 3, d.end());
+      }
+      expect_near(w + "dh", dh.data(), dh_ref, 1.0);
+      expect_near(w + "dS", dS.data(), dS_ref, 1.0);
+    }
+    std::vector<double> K(m, 7.0);   // written
+    k->stiffness(b.p, K.data());
+    std::vector<Real> K_ref;
+    for (int q = 0; q < m; ++q) {
+      Real integral = 0;
+      for (int i = 0; i < kNodes; ++i) {
+        const Real f = q < s.nv + s.nw ? b.phi_t[q < s.nv ? q : q - s.nv][2][i] : b.psi_t[q - s.nv - s.nw][1][i];
+        integral += rule().w[i] * f * f;
+      }
+      const Real L = b.p.L;
+      K_ref.push_back(q < s.nv ? b.p.EI * integral / (L * L * L)
+                               : q < s.nv + s.nw ? b.p.EI_w * integral / (L * L * L) : b.p.GJ * integral / L);
+    }
+    expect_near(at + "stiffness", K.data(), K_ref);
+    for (double flag : {0.0, 1.0}) {
+      std::vector<double> r(3, 7.0), J(3 * m, 7.0), rdd(3, 7.0), th(3, 7.0), dth(3 * m, 7.0);   // written
+      k->tip(b.p, flag, eta.data(), etad.data(), r.data(), J.data(), rdd.data(), th.data(), dth.data());
+      const Vec ref = tip(b, eta_l, flag);
+      std::vector<Real> J_ref, dth_ref, rdd_ref(3);
+      for (int q = 0; q < m; ++q) {
+        const Vec d = d_eta(eta_l, q, [&](const Vec& e) { return tip(b, e, flag); });
+        J_ref.insert(J_ref.end(), d.begin(), d.begin() + 3);
+        dth_ref.insert(dth_ref.end(), d.begin() + 3, d.end());
+      }
+      Vec ep = eta_l, em = eta_l;   // d^2 r (eta', eta'): second difference along eta' (r quadratic)
+      for (int q = 0; q < m; ++q) {
+        ep[q] += etad_l[q];
+        em[q] -= etad_l[q];
+      }
+      const Vec rp = tip(b, ep, flag), rm = tip(b, em, flag);
+      for (int i = 0; i < 3; ++i) rdd_ref[i] = rp[i] - 2 * ref[i] + rm[i];
+      const std::string w = at + "tip k=" + std::to_string(int(flag)) + " ";
+      expect_near(w + "r", r.data(), Vec(ref.begin(), ref.begin() + 3));
+      expect_near(w + "theta", th.data(), Vec(ref.begin() + 3, ref.end()));
+      expect_near(w + "J", J.data(), J_ref);
+      expect_near(w + "dtheta", dth.data(), dth_ref);
+      expect_near(w + "rdd", rdd.data(), rdd_ref);
+    }
+  }
+  std::printf("(%d, %d, %d): largest error %.2g of the output's scale (bound %.0e)\n", s.nv, s.nw, s.nt, g_worst,
+              kTol);
+}
+
+INSTANTIATE_TEST_SUITE_P(Catalogue, SpatialKernels, ::testing::ValuesIn(catalogue()),
+                         [](const ::testing::TestParamInfo<Shape>& i) {
+                           return "v" + std::to_string(i.param.nv) + "_w" + std::to_string(i.param.nw) + "_t" +
+                                  std::to_string(i.param.nt);
+                         });
+
+}   // namespace
