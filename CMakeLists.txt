@@ -197,7 +197,8 @@ if(FLEXSIM_BUILD_TESTS)
                    cli:flexsim_scene lifecycle:flexsim_scene validity:flexsim_scene geometry:flexsim_scene
                    stiffness:flexsim_scene stiffening:flexsim_scene run_summary:flexsim_scene
                    spatial_dynamics:flexsim_dynamics spatial_model:flexsim_dynamics
-                   spatial_orbit:flexsim_dynamics spatial_plant:flexsim_simulation)
+                   spatial_orbit:flexsim_dynamics spatial_plant:flexsim_simulation
+                   spatial_kernels:flexsim_generated)
     string(REPLACE ":" ";" name_lib ${name_lib})
     list(GET name_lib 0 name)
     list(GET name_lib 1 lib)
