@@ -9,7 +9,8 @@
 // velocity, v the velocity of its origin D_k, eta = (delta_1..nv, delta_w_1..nw, tau_1..nt) its
 // modal coordinates (v along y_k, w along z_k in the clamped-free shapes phi(x/L); twist in
 // sin((2j - 1) pi x / (2L))); n = 6 + nv + nw + nt.  The kinetic energy of the line mass on
-// [0, L], its twist's rotary inertia and the tip's point mass is T = u^T M(eta) u / 2 exactly
+// [0, L], its twist's rotary inertia (a shape set with twist modes only, nt > 0: SPATIAL.md S3)
+// and the tip's point mass is T = u^T M(eta) u / 2 exactly
 // (with stiffening, T's terms up to second order in eta, MODEL.md §2a: the foreshortening c
 // times the rigid motion of the frame).
 #pragma once
@@ -30,7 +31,7 @@ using SpatialMassFn = void (*)(const SpatialUnitParams& p, const double* eta, do
 /// b = (sum_k dM/deta_k eta'_k) u + [omega x p_w + v x p_v; omega x p_v; -u^T dM/deta u / 2],
 /// p = M u, so that M u' + b is the body's generalized inertia force (n about D_k, f, Q_eta).
 using SpatialBiasFn = void (*)(const SpatialUnitParams& p, const double* eta, const double* u, double* b);
-/// The diagonal of the stiffness K (nv + nw + nt): V_e = eta^T K eta / 2.
+/// The diagonal of the stiffness K (nv + nw + nt): V_e = eta^T K eta / 2.  Written, not added.
 using SpatialStiffnessFn = void (*)(const SpatialUnitParams& p, double* K);
 /// The tip x = L in F_k: r = (L - k c(L), v(L), w(L)), J = dr/deta (3 x (n - 6), column-major),
 /// rdd = d^2 r/deta^2 (eta', eta') (3), the tip frame's angles theta = (v'(L), w'(L), tau(L))
@@ -38,7 +39,8 @@ using SpatialStiffnessFn = void (*)(const SpatialUnitParams& p, double* K);
 /// eta: dtheta, 3 x (n - 6) column-major); k the stiffening flag (0 or 1).  Written, not added.
 using SpatialTipFn = void (*)(const SpatialUnitParams& p, double k, const double* eta, const double* etad, double* r,
                               double* J, double* rdd, double* theta, double* dtheta);
-/// The mass moments about D_k in F_k (the gravity-gradient expansion's): h = int rho dm (3),
+/// The mass moments about D_k in F_k (the gravity-gradient expansion's), over the line mass and the
+/// tip's point mass: h = int rho dm (3),
 /// S = int rho rho^T dm (3 x 3 column-major) and their derivatives dh (3 x (n - 6)),
 /// dS (9 x (n - 6)), column-major; added.  rho = (x - k c(x), v(x), w(x)) to second order in eta.
 using SpatialMomentsFn = void (*)(const SpatialUnitParams& p, const double* eta, double* h, double* S, double* dh,
