@@ -411,6 +411,29 @@ TEST_P(SpatialKernels, AgainstQuadrature) {
               kTol);
 }
 
+// SPATIAL.md S7: a uniform cantilever spinning at Omega about z (normal to it), one mode: the
+// velocity terms' stiffness d b_eta / d eta at eta = eta' = 0 over the modal mass is, with
+// stiffening, 1.1933 Omega^2 out of the plane (flap, w) and 0.1933 Omega^2 in it (lag, v), without
+// it 0 and -1 (Southwell, to S7's four decimals).
+double southwell(int nv, int nw, bool stiffening) {
+  const gen::SpatialUnitKernel* k = gen::find_spatial_unit_kernel(nv, nw, 0);
+  gen::SpatialUnitParams p;
+  p.m = 3.0, p.L = 2.5, p.EI = 1.0, p.EI_w = 1.0;
+  const double Omega = 0.7, eta = 1.0;   // b_eta is linear in eta at eta' = 0
+  std::vector<double> M(49, 0.0), b(7, 0.0), u{0, 0, Omega, 0, 0, 0, 0};
+  k->mass(p, &eta, M.data());
+  k->bias(p, &eta, u.data(), b.data());
+  if (stiffening) k->stiffening_bias(p, &eta, u.data(), b.data());
+  return b[6] / eta / (M[6 + 7 * 6] * Omega * Omega);
+}
+
+TEST(SpatialUnitPhysics, SouthwellSpinningCantilever) {
+  EXPECT_NEAR(southwell(0, 1, true), 1.1933, 5e-5);
+  EXPECT_NEAR(southwell(1, 0, true), 0.1933, 5e-5);
+  EXPECT_NEAR(southwell(0, 1, false), 0.0, 1e-14);
+  EXPECT_NEAR(southwell(1, 0, false), -1.0, 1e-14);
+}
+
 INSTANTIATE_TEST_SUITE_P(Catalogue, SpatialKernels, ::testing::ValuesIn(catalogue()),
                          [](const ::testing::TestParamInfo<Shape>& i) {
                            return "v" + std::to_string(i.param.nv) + "_w" + std::to_string(i.param.nw) + "_t" +
