@@ -68,8 +68,8 @@ struct Mode {
   explicit Mode(int j) {
     const Real guess[] = {1.875104069L, 4.694091133L, 7.854757438L, 10.995540735L};   // MODEL.md §1
     lam = guess[j - 1];
-    for (int it = 0; it < 50; ++it) lam -= (std::cos(lam) * std::cosh(lam) + 1) /
-                                           (std::cos(lam) * std::sinh(lam) - std::sin(lam) * std::cosh(lam));
+    for (int it = 0; it < 50; ++it)
+      lam -= (std::cos(lam) * std::cosh(lam) + 1) / (std::cos(lam) * std::sinh(lam) - std::sin(lam) * std::cosh(lam));
     sigma = (std::cosh(lam) + std::cos(lam)) / (std::sinh(lam) + std::sin(lam));
     norm = 1;
     norm = d(1, 0);
@@ -262,7 +262,7 @@ Vec moments(const Body& b, const Vec& eta, bool stiffening) {
   const Vec f0 = at(0), f1 = at(1), fm1 = at(-1), f2 = at(2), fm2 = at(-2);
   Vec out(12);
   for (int i = 0; i < 12; ++i) {
-    const Real a1 = (8 * (f1[i] - fm1[i]) - (f2[i] - fm2[i])) / 12;               // e^1
+    const Real a1 = (8 * (f1[i] - fm1[i]) - (f2[i] - fm2[i])) / 12;   // e^1
     const Real a2 = (16 * (f1[i] + fm1[i]) - (f2[i] + fm2[i]) - 30 * f0[i]) / 24;   // e^2
     out[i] = f0[i] + a1 + a2;
   }
@@ -378,8 +378,9 @@ TEST_P(SpatialKernels, AgainstQuadrature) {
         integral += rule().w[i] * f * f;
       }
       const Real L = b.p.L;
-      K_ref.push_back(q < s.nv ? b.p.EI * integral / (L * L * L)
-                               : q < s.nv + s.nw ? b.p.EI_w * integral / (L * L * L) : b.p.GJ * integral / L);
+      K_ref.push_back(q < s.nv          ? b.p.EI * integral / (L * L * L)
+                      : q < s.nv + s.nw ? b.p.EI_w * integral / (L * L * L)
+                                        : b.p.GJ * integral / L);
     }
     expect_near(at + "stiffness", K.data(), K_ref);
     for (double flag : {0.0, 1.0}) {
@@ -407,8 +408,7 @@ TEST_P(SpatialKernels, AgainstQuadrature) {
       expect_near(w + "rdd", rdd.data(), rdd_ref);
     }
   }
-  std::printf("(%d, %d, %d): largest error %.2g of the output's scale (bound %.0e)\n", s.nv, s.nw, s.nt, g_worst,
-              kTol);
+  std::printf("(%d, %d, %d): largest error %.2g of the output's scale (bound %.0e)\n", s.nv, s.nw, s.nt, g_worst, kTol);
 }
 
 // SPATIAL.md S7: a uniform cantilever spinning at Omega about z (normal to it), one mode: the
@@ -432,6 +432,19 @@ TEST(SpatialUnitPhysics, SouthwellSpinningCantilever) {
   EXPECT_NEAR(southwell(1, 0, true), 0.1933, 5e-5);
   EXPECT_NEAR(southwell(0, 1, false), 0.0, 1e-14);
   EXPECT_NEAR(southwell(1, 0, false), -1.0, 1e-14);
+}
+
+// SPATIAL.md S7: uniform clamped-free twist, omega = (pi / 2L) sqrt(GJ / iota): K / M of the one twist mode.
+TEST(SpatialUnitPhysics, TwistFrequency) {
+  const gen::SpatialUnitKernel* k = gen::find_spatial_unit_kernel(0, 0, 1);
+  gen::SpatialUnitParams p;
+  p.m = 3.0, p.L = 2.5, p.GJ = 1.7, p.iota = 0.4, p.m_tip = 0.9;   // twist moves no mass
+  const double eta = 0.2, pi = std::acos(-1.0);
+  std::vector<double> M(49, 0.0), K(1);
+  k->mass(p, &eta, M.data());
+  k->stiffness(p, K.data());
+  const double expected = std::pow(pi / (2 * p.L), 2) * p.GJ / p.iota;
+  EXPECT_NEAR(K[0] / M[6 + 7 * 6], expected, 1e-14 * expected);
 }
 
 INSTANTIATE_TEST_SUITE_P(Catalogue, SpatialKernels, ::testing::ValuesIn(catalogue()),
