@@ -198,11 +198,6 @@ struct Settings {
 class PySimulation {
  public:
   PySimulation(const Scene& scene, const Settings& s) : scene_(scene), settings_(s), state_(s.state) {
-    if (scene.system.model == ModelKind::Spatial) {   // its plant and rows have no Python side yet
-      throw SceneError(scene.path, "model", 0,
-                       "the Python module does not run spatial scenes yet (the command line does: flexsim run, "
-                       "check, accel; docs/spatial.md)");
-    }
     apply(s, &scene_.simulation);
     if (state_ != "encke" && state_ != "absolute") throw py::value_error("state is 'encke' or 'absolute'");
     if (!s.geometry) scene_.output.geometry_points = 0;
@@ -269,7 +264,18 @@ class PySimulation {
     return v;
   }
 
-  const Model& model() const { return run_->model(); }
+  /// The coordinates of either model (q's names, modes and order).
+  const Coordinates& coords() const { return run_->coordinates(); }
+  /// The planar model, for what only it has (the linear model, the natural modes); a spatial
+  /// run refuses `what` at its `model` key, as the command line refuses `flexsim CMD`.
+  const Model& planar(const char* what) const {
+    if (run_->spatial_model()) {
+      throw SceneError(scene_.path, "model", 0,
+                       std::string("spatial: flexsim.") + what +
+                           " does not run spatial scenes yet (docs/spatial.md, \"What runs\")");
+    }
+    return run_->model();
+  }
   Plant& plant() { return run_->plant(); }
 
   /// A new run from t = 0, with the scene's inputs.
@@ -279,11 +285,12 @@ class PySimulation {
     const StateForm form = state_ == "absolute" ? StateForm::Absolute : StateForm::Encke;
     run_ = std::make_unique<Simulation>(scene_.system, scene_.control, scene_.simulation, form);
     run_->configure_outputs(scene_.output);   // the geometry and full columns of `flexsim run SCENE`
-    open_loop_ = std::make_unique<Plant>(run_->model(), form);
+    const spatial::Model* sm = run_->spatial_model();
+    open_loop_ = sm ? std::make_unique<Plant>(*sm, form) : std::make_unique<Plant>(run_->model(), form);
     inputs_changed_ = false;
     actuated_.clear();
-    for (int c : model().integrated) {
-      if (model().coords[c].mode == CoordMode::Actuated) actuated_.push_back(c);
+    for (int c : coords().integrated) {
+      if (coords().coords[c].mode == CoordMode::Actuated) actuated_.push_back(c);
     }
   }
 
@@ -304,13 +311,13 @@ class PySimulation {
   py::list coordinates() const {
     static const char* kModes[] = {"free", "locked", "ramps", "actuated"};
     py::list l;
-    for (const Coordinate& c : model().coords) l.append(py::make_tuple(c.name, kModes[static_cast<int>(c.mode)]));
+    for (const Coordinate& c : coords().coords) l.append(py::make_tuple(c.name, kModes[static_cast<int>(c.mode)]));
     return l;
   }
 
   std::vector<std::string> inputs() const {
     std::vector<std::string> v;
-    for (int c : actuated()) v.push_back(model().coords[c].name);
+    for (int c : actuated()) v.push_back(coords().coords[c].name);
     return v;
   }
 
@@ -376,13 +383,15 @@ class PySimulation {
     return a;
   }
 
-  /// The geometry frames of the rows so far as a (rows, points, 4) float32 array (x0, y0, dx, dy),
-  /// and geometry.json without its frames and times ("" without geometry): what Result.save writes.
+  /// The geometry frames of the rows so far as a (rows, points, 4) float32 array (x0, y0, dx, dy;
+  /// a spatial run's (rows, points, 6): x0, y0, z0, dx, dy, dz), and geometry.json without its
+  /// frames and times ("" without geometry): what Result.save writes.
   py::array_t<float> geometry() const {
     const std::vector<float>& g = run_->kept_geometry();
     const py::ssize_t points = geometry_points(run_->output_rows().members());
-    const py::ssize_t rows = points > 0 ? static_cast<py::ssize_t>(g.size()) / (4 * points) : 0;
-    py::array_t<float> a({rows, points, py::ssize_t(4)});
+    const py::ssize_t values = 2 * run_->output_rows().geometry_dims();
+    const py::ssize_t rows = points > 0 ? static_cast<py::ssize_t>(g.size()) / (values * points) : 0;
+    py::array_t<float> a({rows, points, values});
     std::copy(g.begin(), g.end(), a.mutable_data());
     return a;
   }
@@ -391,7 +400,7 @@ class PySimulation {
   std::string run_json() const { return run_->run_json(RunSource{scene_.path, scene_.text}); }
 
   py::tuple accel(double t, const Array& q_in, const Array& qd_in, const py::object& u) {
-    const std::size_t n = static_cast<std::size_t>(model().n);
+    const std::size_t n = static_cast<std::size_t>(coords().n);
     const double* q = data_of(q_in, n, "q");
     const double* qd = data_of(qd_in, n, "qd");
     Plant& p = open_loop();
@@ -400,19 +409,20 @@ class PySimulation {
       const double* uu = data_of(ua, actuated_.size(), "u");
       for (std::size_t j = 0; j < actuated_.size(); ++j) p.set_input(actuated_[j], uu[j]);
     }
-    Array qdd(static_cast<py::ssize_t>(n)), lambda(static_cast<py::ssize_t>(model().specified.size()));
+    Array qdd(static_cast<py::ssize_t>(n)), lambda(static_cast<py::ssize_t>(coords().specified.size()));
     p.accelerations(t, q, qd, qdd.mutable_data(), lambda.mutable_data());
     return py::make_tuple(qdd, lambda);
   }
 
   py::dict linearize(const py::object& t_in, const py::object& q_in, const py::object& qd_in, bool hold_orbit) {
+    planar("linearize");
     Plant& p = open_loop();
     double t = 0;
     std::vector<double> y = p.initial_state();
     if (!t_in.is_none()) t = t_in.cast<double>();
     if (!q_in.is_none() || !qd_in.is_none()) {
       if (q_in.is_none() || qd_in.is_none()) throw py::value_error("give both q and qd, or neither");
-      const std::size_t n = static_cast<std::size_t>(model().n);
+      const std::size_t n = static_cast<std::size_t>(coords().n);
       const Array qa = q_in.cast<Array>(), qda = qd_in.cast<Array>();
       y = p.state_of(t, data_of(qa, n, "q"), data_of(qda, n, "qd"));
     }
@@ -433,6 +443,7 @@ class PySimulation {
   }
 
   py::list modes() {
+    planar("modes");
     py::list l;
     for (const NaturalMode& m : natural_modes(open_loop())) l.append(py::make_tuple(m.omega, m.dominant));
     return l;
@@ -441,8 +452,8 @@ class PySimulation {
  private:
   const std::vector<int>& actuated() const { return actuated_; }
   int actuated_index(const std::string& name) const {
-    const int c = model().find(name);
-    if (c < 0 || model().coords[c].mode != CoordMode::Actuated) {
+    const int c = coords().find(name);
+    if (c < 0 || coords().coords[c].mode != CoordMode::Actuated) {
       std::string known;
       for (const std::string& s : inputs()) known += (known.empty() ? "" : ", ") + s;
       throw py::key_error("no actuated coordinate " + name + " (inputs: " + (known.empty() ? "none" : known) + ")");
@@ -560,7 +571,6 @@ PYBIND11_MODULE(_core, m) {
       .def("warnings", &PySimulation::warnings)
       .def("columns", &PySimulation::columns)
       .def("coordinates", &PySimulation::coordinates)
-      .def_property_readonly("solver", [](const PySimulation& s) { return std::string(solver_name(s.model().solver)); })
       .def("inputs", &PySimulation::inputs)
       .def("state", &PySimulation::state)
       .def("input", &PySimulation::input)

@@ -131,7 +131,9 @@ class Simulation:
         self.coordinates = [name for name, _ in coords]   #: names of q, in order
         self.coordinate_modes = dict(coords)              #: name -> free | locked | ramps | actuated
         self.inputs = self._core.inputs()                 #: the actuated coordinates, set_input's names
-        self.solver = self._core.solver                   #: the forward dynamics' solver: 'articulated' or 'multipliers'
+        #: the forward dynamics' solver: 'articulated' or 'multipliers' (run.json's, the one rule of
+        #: which ran: a spatial scene's is always 'articulated')
+        self.solver = json.loads(self._core.run_json())["solver"]
         #: the specified coordinates (locked or on ramps), the order of accel()'s multipliers
         self.specified = [c for c, m in coords if m in ("locked", "ramps")]
 

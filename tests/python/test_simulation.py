@@ -307,15 +307,6 @@ def test_validity_warnings_reach_python_as_the_command_line_prints_them(tmp_path
         flexsim.Simulation(flexsim.Scene.load(scene_path("case1.yaml")), t_end=2).run()   # a run without any
 
 
-def test_a_spatial_scene_is_refused_by_its_model_key():
-    """The module has no spatial side yet: a SceneError at `model`, not a C++ logic_error."""
-    scene = flexsim.Scene.load(str(scene_path("spatial/free_arm_3.yaml")))
-    with pytest.raises(flexsim.SceneError) as e:
-        flexsim.Simulation(scene)
-    assert e.value.key == "model"
-    assert "spatial" in str(e.value)
-
-
 def test_a_spatial_runs_folder_loads_and_saves_its_three_coordinates_a_point(tmp_path):
     # flexsim run of a spatial scene writes geometry.bin with dims 3 (x0, y0, z0, dx, dy, dz a point):
     # Result.load reads its frames as (rows, points, 6) and save writes the same bytes again
