@@ -401,6 +401,9 @@ def _write_atomic(path, text):
 
 
 def _cell(v):
+    # a list or mapping value (a joint axis, a hub) as JSON, which json.loads and a scene read back
+    if isinstance(v, (list, dict)):
+        return json.dumps(v)
     return repr(v) if isinstance(v, float) else str(v)
 
 
