@@ -152,7 +152,7 @@ def test_replace_takes_the_spatial_keys():
         "platform.hub": {"mass": 400, "inertia": [900, 500, 700]}, "platform.modes_w": 0, "platform.EI_w": 4e8,
         "units[0].modes_w": 0, "units[0].torsion_modes": 0, "units[0].slewing.EI_w": 6e5,
         "units[0].slewing.GJ": 3e5, "units[0].slewing.torsional_inertia": 0.2,
-        "units[2].payload.inertia": [3, 2, 2], "environment.type": "free"})
+        "units[2].payload.inertia": [3, 2, 2]})
     d = changed.to_dict()
     assert d["units"][1]["joint"]["axis"] == [0, 0.6, 0.8] and d["platform"]["hub"]["inertia"] == [900, 500, 700]
     sim = flexsim.Simulation(changed)
@@ -165,6 +165,12 @@ def test_replace_takes_the_spatial_keys():
     same = flexsim.Scene.from_yaml(changed.to_yaml())
     s2 = flexsim.Simulation(same)
     assert np.array_equal(s2.accel(0.0, s2.q, s2.qd)[0], sim.accel(0.0, sim.q, sim.qd)[0])
+    # the orbiting arm set free: no orbit coordinates, the platform origin's instead
+    orbit = flexsim.Scene.load(scene_path("spatial/orbit_platform_arm.yaml"))
+    assert "theta" in flexsim.Simulation(orbit).coordinates
+    free = flexsim.Simulation(orbit.replace({"environment": {"type": "free"}}))
+    assert "theta" not in free.coordinates and {"x_1", "y_1", "z_1"} <= set(free.coordinates)
+    assert free.run(t_end=1).meta["status"] == "completed"
 
 
 BAD = SOURCE / "tests" / "scenes" / "bad"
@@ -194,3 +200,13 @@ def test_a_spatial_key_in_a_planar_scene_is_refused_by_its_key():
     with pytest.raises(flexsim.SceneError) as e:
         flexsim.Scene.load(scene_path("case1.yaml")).replace({"units[0].joint.axis": "y"})
     assert e.value.key == "units[0].joint.axis" and "only in spatial scenes" in e.value.reason
+
+
+def test_a_misspelt_spatial_key_is_refused_by_its_key():
+    scene = flexsim.Scene.load(FREE_ARM)
+    with pytest.raises(flexsim.SceneError) as e:
+        scene.replace({"units[0].joint.axs": "y"})
+    assert e.value.key == "units[0].joint.axs" and e.value.reason == "unknown key (did you mean `axis`?)"
+    with pytest.raises(flexsim.SceneError) as e:
+        scene.replace({"platform.hub.inertia": [800, 600]})
+    assert e.value.key == "platform.hub.inertia" and e.value.line > 0   # the line in the replaced scene's text
