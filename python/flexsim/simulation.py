@@ -131,9 +131,6 @@ class Simulation:
         self.coordinates = [name for name, _ in coords]   #: names of q, in order
         self.coordinate_modes = dict(coords)              #: name -> free | locked | ramps | actuated
         self.inputs = self._core.inputs()                 #: the actuated coordinates, set_input's names
-        #: the forward dynamics' solver: 'articulated' or 'multipliers' (run.json's, the one rule of
-        #: which ran: a spatial scene's is always 'articulated')
-        self.solver = json.loads(self._core.run_json())["solver"]
         #: the specified coordinates (locked or on ramps), the order of accel()'s multipliers
         self.specified = [c for c, m in coords if m in ("locked", "ramps")]
 
@@ -153,6 +150,13 @@ class Simulation:
         s.state = state
         s.geometry = bool(geometry)
         return s
+
+    @property
+    def solver(self):
+        """The forward dynamics' solver: 'articulated' or 'multipliers' (run.json's, the one rule of
+        which runs: a spatial scene's is always 'articulated'); read when asked, as run.json costs
+        some 27 us to write."""
+        return json.loads(self._core.run_json())["solver"]
 
     # ---- whole runs ---------------------------------------------------------------------------
 
