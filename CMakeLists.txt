@@ -193,7 +193,7 @@ if(FLEXSIM_BUILD_TESTS)
   include(GoogleTest)
   # each test links the lowest library it tests
   foreach(name_lib kernels:flexsim_dynamics cos_sin:flexsim_dynamics forward_dynamics:flexsim_dynamics
-                   physics:flexsim_simulation
+                   physics:flexsim_simulation modes:flexsim_simulation
                    control:flexsim_simulation integrator:flexsim_simulation run:flexsim_scene scene:flexsim_scene
                    cli:flexsim_scene lifecycle:flexsim_scene validity:flexsim_scene geometry:flexsim_scene
                    stiffness:flexsim_scene stiffening:flexsim_scene run_summary:flexsim_scene

@@ -4,9 +4,9 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <set>
 
-#include "flexsim/forward_dynamics.hpp"
 #include "flexsim/files.hpp"
 #include "flexsim/json.hpp"
 #include "flexsim/output_rows.hpp"
@@ -32,14 +32,17 @@ Eigen::VectorXd derivative(G&& g, std::vector<double>& y, int j, double h) {
   return (4 * d2 - d1) / 3;
 }
 
-/// The states x: every integrated coordinate and its rate but r and theta when the orbit is held.
+/// The states x: every integrated coordinate and its rate but the orbit's (r and theta, and a
+/// spatial orbit's z_1) when the orbit is held.
 void select_states(const Plant& plant, bool hold_orbit, LinearModel* lm) {
-  const Model& m = plant.model();
+  const Coordinates& m = plant.coordinates();
+  const bool orbit = plant.spatial() && m.find("r") >= 0;   // a spatial orbit's D_1 = (r cos theta, r sin theta, z_1)
   const int ni = plant.n_integrated();
   std::vector<int> kept;
   for (int k = 0; k < ni; ++k) {
     const CoordKind kind = m.coords[m.integrated[k]].kind;
-    if (hold_orbit && (kind == CoordKind::R || kind == CoordKind::Theta)) continue;
+    const bool of_orbit = kind == CoordKind::R || kind == CoordKind::Theta || (orbit && kind == CoordKind::Z);
+    if (hold_orbit && of_orbit) continue;
     kept.push_back(k);
   }
   for (int k : kept) lm->state_index.push_back(k);
@@ -60,10 +63,11 @@ std::vector<int> select_outputs(const OutputRows& obs, LinearModel* lm) {
   return out_cols;
 }
 
-/// B: column j is d q''/d Q_j of the actuated coordinate j, from the factors of the last
-/// evaluation left in the plant's workspace (rate rows; the position rows are 0).
-void input_matrix(Plant& plant, LinearModel* lm) {
-  const Model& m = plant.model();
+/// B: column j is d q''/d Q_j of the actuated coordinate j (rate rows; the position rows are 0).
+/// q'' is affine in Q (M q'' = Q - F), so q''(Q + e_j) - q''(Q) is the column itself, exact but
+/// for round-off, on either model's forward dynamics at the state (t, y).
+void input_matrix(Plant& plant, double t, const std::vector<double>& y, LinearModel* lm) {
+  const Coordinates& m = plant.coordinates();
   const int ni = plant.n_integrated();
   const int nx = static_cast<int>(lm->state_index.size());
   std::vector<int> act;
@@ -74,16 +78,25 @@ void input_matrix(Plant& plant, LinearModel* lm) {
     }
   }
   lm->B = Eigen::MatrixXd::Zero(nx, static_cast<int>(act.size()));
-  std::vector<double> Q(m.n, 0.0), qdd(m.n), lambda(m.specified.size());
+  std::vector<double> q(m.n), qd(m.n), qdd0(m.n), qdd(m.n), lambda(m.specified.size());
+  plant.full_state(t, y.data(), q.data(), qd.data());
+  plant.accelerations(t, q.data(), qd.data(), qdd0.data(), lambda.data());
   for (std::size_t j = 0; j < act.size(); ++j) {
-    Q[act[j]] = 1;
-    solve_accelerations(m, plant.workspace(), Q.data(), false, nullptr, qdd.data(), lambda.data());
-    Q[act[j]] = 0;
+    const double Q0 = plant.input(act[j]);
+    plant.set_input(act[j], Q0 + 1);
+    plant.accelerations(t, q.data(), qd.data(), qdd.data(), lambda.data());
+    plant.set_input(act[j], Q0);
     for (int r = 0; r < nx; ++r) {
       const int i = lm->state_index[r];
-      if (i >= ni) lm->B(r, j) = qdd[m.integrated[i - ni]];
+      if (i >= ni) lm->B(r, j) = qdd[m.integrated[i - ni]] - qdd0[m.integrated[i - ni]];
     }
   }
+}
+
+/// The physical outputs of the plant's model.
+std::unique_ptr<OutputRows> output_rows(const Plant& plant) {
+  if (plant.spatial()) return std::make_unique<OutputRows>(*plant.spatial());
+  return std::make_unique<OutputRows>(plant.model());
 }
 
 }   // namespace
@@ -92,8 +105,8 @@ LinearModel linearize(Plant& plant, double t, const std::vector<double>& y, bool
   LinearModel lm;
   lm.t = t;
   select_states(plant, hold_orbit, &lm);
-  OutputRows obs(plant.model());   // a fresh one: its energy reference is not used
-  const std::vector<int> out_cols = select_outputs(obs, &lm);
+  const std::unique_ptr<OutputRows> obs = output_rows(plant);   // a fresh one: its energy reference is not used
+  const std::vector<int> out_cols = select_outputs(*obs, &lm);
   const int nx = static_cast<int>(lm.state_index.size());
   const int nz = static_cast<int>(out_cols.size());
 
@@ -106,7 +119,7 @@ LinearModel linearize(Plant& plant, double t, const std::vector<double>& y, bool
     return v;
   };
   auto z = [&](const std::vector<double>& yy) {
-    const std::vector<double> row = obs.row(plant, t, yy.data());
+    const std::vector<double> row = obs->row(plant, t, yy.data());
     Eigen::VectorXd v(nz);
     for (int r = 0; r < nz; ++r) v[r] = row[out_cols[r]];
     return v;
@@ -128,9 +141,7 @@ LinearModel linearize(Plant& plant, double t, const std::vector<double>& y, bool
     lm.C.col(c) = derivative(z, yy, j, h);
   }
   lm.f0 = f(yy);
-  // B from the factors f(yy) has just left in the workspace, before z, whose energy evaluation
-  // reruns the kinematics
-  input_matrix(plant, &lm);
+  input_matrix(plant, t, y, &lm);
   lm.z0 = z(yy);
   lm.D = Eigen::MatrixXd::Zero(nz, static_cast<int>(lm.inputs.size()));
   return lm;

@@ -5,11 +5,12 @@
 //   x' = f0 + A x + B u,      z = z0 + C x + D u,
 //
 // A = df/dy and C = dz/dy by central differences with one Richardson step (error O(h^4)),
-// B = d q''/du exactly: the response of the forward dynamics to a unit force (no bias terms),
-// one O(N) solve per input; D = 0, since no CSV output depends on the forces.  The specified
+// B = d q''/du exactly but for round-off: q'' is affine in u, so a unit force's change of q'' is
+// the column, one O(N) solve per input; D = 0, since no CSV output depends on the forces.  The specified
 // coordinates stay on their profiles at t*.  The model is the given plant's: `flexsim linearize`
 // and the Python module give it the open-loop plant (a scene's controller left out, what one
-// designs a controller on).  f0 = f(t*, y*) is zero at an equilibrium.
+// designs a controller on).  f0 = f(t*, y*) is zero at an equilibrium.  Either model: only the
+// plant's coordinates, its forward dynamics and its output rows are read (a spatial plant's too).
 #pragma once
 
 #include <Eigen/Core>
@@ -30,8 +31,8 @@ struct LinearModel {
   std::vector<int> state_index;   ///< kept components of the plant's state y
 };
 
-/// In orbit, hold_orbit leaves r and theta out of the state: the orbit stays the reference
-/// circle (their coupling with the manipulator is of second order), as `flexsim modes` does.
+/// In orbit, hold_orbit leaves r and theta (and the spatial model's z_1) out of the state: the
+/// orbit stays the reference circle (their coupling with the manipulator is of second order), as `flexsim modes` does.
 LinearModel linearize(Plant& plant, double t, const std::vector<double>& y, bool hold_orbit = true);
 
 }   // namespace flexsim

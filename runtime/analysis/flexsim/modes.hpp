@@ -1,5 +1,5 @@
-// Natural modes about the initial state: the eigenvalues of the linear model's A (linearize.hpp,
-// orbit held), and for each frequency the coordinates that dominate its eigenvector.
+// Natural modes about the initial state: the eigenvalues lambda of the linear model's A
+// (linearize.hpp, orbit held), and for each the coordinates that dominate its eigenvector.
 #pragma once
 
 #include <string>
@@ -10,15 +10,45 @@
 
 namespace flexsim {
 
+/// One root of A: a conjugate pair (once, Im lambda > 0) or a real root.
 struct NaturalMode {
-  double omega = 0;   ///< rad/s
+  double omega = 0;   ///< Im lambda (rad/s): the damped frequency, 0 for a real root
+  double sigma = 0;   ///< Re lambda (1/s): > 0 grows
+  double omega_n = 0;   ///< |lambda| (rad/s)
+  /// -Re lambda / |lambda|: 0 undamped, 1 a decaying real root, -1 a growing one, < 0 growth;
+  /// NaN for a zero root (|lambda| <= ModeReport::zero)
+  double zeta = 0;
+  bool oscillatory = true;   ///< Im lambda > ModeReport::zero
+  bool unstable = false;   ///< Re lambda > ModeReport::zero
   /// Coordinates whose share of the eigenvector is >= 0.1 of the largest, largest first.  A
   /// share is |v_i| / (nominal size of coordinate i, Plant::state_scale), normalized to 1.
   std::vector<std::pair<std::string, double>> dominant;
 };
 
-/// The modes of the linearized system about the initial state, by ascending frequency: one per
-/// conjugate pair of eigenvalues of A (real eigenvalues, drift or divergence, have none).
+/// Every root of the linearized system about the initial state, and whether that state is an
+/// equilibrium.  In units of the nominal sizes (x~ = S^-1 x, S = Plant::state_scale), the residual
+/// rho = max_i |f~0_i| / max_i sum_j |A~_ij| over the rate rows i (the accelerations): the state's
+/// accelerations as the fraction of a nominal deviation that would cause them.  The position
+/// rows are left out: a steady rate (a flexible joint's absolute psi_k turning with the orbit)
+/// is no acceleration.
+struct ModeReport {
+  std::vector<NaturalMode> modes;   ///< by ascending |lambda|, pairs and real roots alike
+  double residual = 0;   ///< rho
+  std::string residual_coordinate;   ///< the coordinate of the largest |f~0_i|, "" if none
+  bool equilibrium = true;   ///< rho <= kEquilibrium; otherwise the modes are of a moving state
+  /// The size of lambda (rad/s) at or below which a root's part is zero: A's differences are good
+  /// to ~1e-12 of |A~|_inf (linearize.cpp's step), and a double zero root (a coordinate without
+  /// stiffness: drift) splits by the square root of A's error, so zero = sqrt(1e-12 |A~|_inf).
+  double zero = 0;
+};
+/// rho's bound of an equilibrium: accelerations a deviation of 1e-6 nominal size would cause (in
+/// orbit the tidal accelerations' round-off, eps of the 8 m/s^2 of gravity, is some 1e-8 of rho).
+constexpr double kEquilibrium = 1e-6;
+
+ModeReport mode_report(Plant& plant);
+
+/// The oscillatory modes (conjugate pairs) by ascending frequency omega, stable or not; real
+/// roots, drift or divergence, are in mode_report's list only.
 std::vector<NaturalMode> natural_modes(Plant& plant);
 
 /// Their frequencies (rad/s, ascending).
@@ -28,7 +58,8 @@ std::vector<double> natural_frequencies(Plant& plant);
 /// "platform bending", "base position", "joint offset", "slew angle", "joint" (a unit's
 /// absolute angle psi_k, whose difference to the slew angle is the joint's deflection),
 /// "link bending", "deployment"; the spatial model's "platform position" (x_1, y_1, z_1),
-/// "libration" (roll, yaw) and "joint" (a flexible joint's beta_k, elastic); "" for a name that is not a coordinate of m.
+/// "libration" (roll, yaw), "joint" (a flexible joint's beta_k, elastic), "link bending"
+/// (delta_w_k_j too) and "link twist" (tau_k_j); "" for a name that is not a coordinate of m.
 const char* coordinate_role(const Coordinates& m, const std::string& name);
 
 /// Whether the coordinate `name` of m is elastic: a platform's or unit's bending or axial mode,
