@@ -41,8 +41,9 @@ struct ModeReport {
   /// stiffness: drift) splits by the square root of A's error, so zero = sqrt(1e-12 |A~|_inf).
   double zero = 0;
 };
-/// rho's bound of an equilibrium: accelerations a deviation of 1e-6 nominal size would cause (in
-/// orbit the tidal accelerations' round-off, eps of the 8 m/s^2 of gravity, is some 1e-8 of rho).
+/// rho's bound of an equilibrium: accelerations a deviation of 1e-6 nominal size would cause, far
+/// above round-off (0 on modes_test's orbiting platforms at their equilibria, planar and spatial)
+/// and far below a state that moves (3.5 at pitch -88 deg, 0.82 for case 1's initial pitch and deflection).
 constexpr double kEquilibrium = 1e-6;
 
 ModeReport mode_report(Plant& plant);
