@@ -157,10 +157,13 @@ TEST(Cli, ModesOfTheCantilever) {
   std::getline(ss, header);
   EXPECT_NE(header.find("omega (rad/s)"), std::string::npos) << r.out;
   int k = 0;
-  double w = 0, f = 0, period = 0;
-  std::string name;
-  ss >> k >> w >> f >> period >> name;
+  double w = 0, f = 0, period = 0, zeta = 1, re = 1;
+  std::string name, root, growth;
+  ss >> k >> w >> f >> period >> zeta >> re >> root >> growth >> name;
   EXPECT_EQ(k, 1);
+  EXPECT_EQ(zeta, 0);   // no damping: an exact pair
+  EXPECT_EQ(root, "pair");
+  EXPECT_EQ(growth, "-");
   EXPECT_NEAR(w, 8.977, 8.977e-4);   // +-0.01 %
   EXPECT_NEAR(f, w / (2 * kPi), 5e-6 * f);   // printed to 6 significant digits: 5e-6 relative at most
   EXPECT_NEAR(period, 2 * kPi / w, 5e-6 * period);
@@ -609,9 +612,8 @@ TEST(Cli, WpHelpStatesTheStudysOwnDefaults) {
 
 // A spatial scene: `check` says it is valid and what runs it, `accel` prints q'' at t = 0, which
 // the dense long-double solve of the same scene gives independently (the peers' chain of issue 25:
-// every joint actuated by its torque, nothing specified); the commands that cannot run it yet
-// refuse it by its key, exit 2, nothing written.
-TEST(Cli, SpatialSceneChecksAccelsRunsAndIsRefusedWhereItCannotRunYet) {
+// every joint actuated by its torque, nothing specified); linearize writes its linear model.
+TEST(Cli, SpatialSceneChecksAccelsAndLinearizes) {
   const std::string path = scene("spatial/peers_chain_10.yaml");
   Result r = run("check " + path);
   ASSERT_EQ(r.code, 0) << r.err;
@@ -641,15 +643,88 @@ TEST(Cli, SpatialSceneChecksAccelsRunsAndIsRefusedWhereItCannotRunYet) {
     ++k;
   }
   EXPECT_EQ(k, m.n) << r.out;
-  const fs::path out = fresh_dir("spatial_run");
-  fs::remove_all(out);
-  for (const std::string cmd :
-       {"modes " + path, "linearize " + path + " --out " + out.string(), "wp " + path + " --out " + out.string()}) {
-    r = run(cmd);
-    EXPECT_EQ(r.code, 2) << cmd << ": " << r.err;
-    EXPECT_NE(r.err.find(path + ": model: spatial: flexsim "), std::string::npos) << r.err;
-    EXPECT_FALSE(fs::exists(out)) << cmd;
+  // linearize and modes run it on the spatial plant (modes_test checks their numbers): the ten
+  // actuated joints are the inputs, their angles and rates the states
+  const fs::path out = fresh_dir("spatial_linearize");
+  r = run("linearize " + path + " --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* f : {"A.csv", "B.csv", "C.csv", "D.csv"}) EXPECT_TRUE(fs::exists(out / f)) << f;
+  const Json names = Json::parse(read_text(out / "names.json"));
+  EXPECT_EQ(names["states"].size(), 20u);
+  EXPECT_EQ(names["inputs"].size(), 10u);
+  EXPECT_EQ(names["outputs"][0], flexsim::OutputRows(m).columns()[1]);   // the spatial rows, t left out
+  r = run("modes " + path + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(Json::parse(r.out)["modes"].is_array()) << r.out;
+}
+
+// flexsim wp of a spatial scene (issue 25's runs list): the free arm, its output every 5 s over 60 s,
+// against rk8 at a fixed 10 ms (the default step from the spectral radius, 0.83 s, leaves the
+// references 2e-3 apart across the ramps: the pair's gap, printed, says so): wp.csv and wp.json
+// written, the platform's attitude monitored, and the error falling with the tolerance.
+TEST(Cli, WorkPrecisionOfASpatialScene) {
+  const fs::path dir = fresh_dir("spatial_wp");
+  fs::create_directories(dir);
+  std::string text = read_text(scene("spatial/free_arm_3.yaml"));
+  const std::string dt = "output_dt: 0.1";
+  ASSERT_NE(text.find(dt), std::string::npos);
+  text.replace(text.find(dt), dt.size(), "output_dt: 5");
+  const fs::path sc = dir / "free_arm_3.yaml";
+  std::ofstream(sc) << text;
+  const Result r = run("wp " + sc.string() + " --out " + (dir / "wp").string() +
+                       " --t-end 60 --ref-step 0.01 --points dopri5:1e-3,dopri5:1e-6,dopri5:1e-9");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Json j = Json::parse(read_text(dir / "wp" / "wp.json"));
+  EXPECT_EQ(j["monitored"], Json({"pitch_deg", "roll_deg", "yaw_deg"}));
+  EXPECT_LT(j["reference_gap_traj"].get<double>(), 1e-10);
+  const std::vector<std::string> header = csv_header(dir / "wp" / "wp.csv");
+  const auto col = std::find(header.begin(), header.end(), "err_traj") - header.begin();
+  std::ifstream in(dir / "wp" / "wp.csv");
+  std::string line;
+  std::getline(in, line);
+  std::vector<double> err;   // the accuracy column, one row a tolerance
+  while (std::getline(in, line)) {
+    std::stringstream row(line);
+    std::string cell;
+    for (long c = 0; c <= col; ++c) std::getline(row, cell, ',');
+    err.push_back(std::stod(cell));
   }
+  ASSERT_EQ(err.size(), 3u);
+  EXPECT_LT(err[1], 0.1 * err[0]);
+  EXPECT_LT(err[2], 0.1 * err[1]);
+  EXPECT_LT(err[2], 1e-5);
+}
+
+// flexsim modes reports what the linearization has (issue 26): a rigid platform at pitch -88 deg,
+// near the along-track position, is not at an equilibrium and grows: the table lists its real
+// roots with GROWING and says the state is not an equilibrium; --json has the fields.
+TEST(Cli, ModesSaysGrowingRootsAndANonEquilibrium) {
+  const fs::path dir = fresh_dir("modes_88");
+  fs::create_directories(dir);
+  const fs::path sc = dir / "tilted.yaml";
+  std::ofstream(sc) << "name: tilted\nenvironment: {type: orbit}\nplatform:\n  mass: 120000\n  length: 120\n"
+                       "  EI: 5.5e8\n  modes: 0\n  pitch: {initial_deg: -88, mode: free}\n";
+  Result r = run("modes " + sc.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("real  GROWING  pitch libration (1.00)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("the initial state is NOT an equilibrium: acceleration residual"), std::string::npos) << r.out;
+  r = run("modes " + sc.string() + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Json j = Json::parse(r.out);
+  EXPECT_EQ(j["equilibrium"], false);
+  EXPECT_GT(j["equilibrium_residual"].get<double>(), 1);
+  EXPECT_EQ(j["residual_coordinate"], "pitch");
+  ASSERT_EQ(j["modes"].size(), 2u);
+  int growing = 0;
+  for (const Json& m : j["modes"]) {
+    EXPECT_EQ(m["root"], "real");
+    EXPECT_EQ(m["omega_rad_s"], 0.0);
+    EXPECT_TRUE(m["period_s"].is_null());
+    EXPECT_EQ(std::fabs(m["damping_ratio"].get<double>()), 1.0);
+    EXPECT_EQ(m["unstable"].get<bool>(), m["real_part_1_s"].get<double>() > 0);
+    growing += m["unstable"].get<bool>();
+  }
+  EXPECT_EQ(growing, 1);
 }
 
 // ---- spatial runs (issue 25): flexsim run of a spatial scene ----------------------------------

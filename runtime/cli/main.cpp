@@ -26,6 +26,7 @@
 #include <cstring>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -133,7 +134,8 @@ const std::vector<CommandSpec>& commands() {
       {"check", "SCENE", "validate a scene (and its controller at t = 0) without running it", {}, cmd_check},
       {"modes",
        "SCENE",
-       "natural modes about the initial state: rad/s, Hz, period, the coordinates that dominate",
+       "every root of the linearization about the initial state: rad/s, Hz, period, damping ratio, real "
+       "and growing roots, the coordinates that dominate, whether the state is an equilibrium",
        {{"--json", nullptr, "print the modes as JSON instead of a table"}},
        cmd_modes},
       {"linearize",
@@ -373,10 +375,10 @@ class Progress {
 
 /// Validates the scene and previews the validity warnings `run` gives at t = 0: the run's own
 /// first output row (advance(0) computes it and nothing else; nothing is written).
-/// What the spatial model runs so far, for the commands that cannot run it yet.
+/// What the spatial model runs so far (flexsim check says it).
 const char* const kSpatialRuns =
-    "the spatial model runs through `flexsim check`, `flexsim accel` and `flexsim run` so far (no "
-    "controller or validity checks yet), not yet through wp, modes or linearize (docs/spatial.md, \"What runs\")";
+    "the spatial model runs through `flexsim check`, `accel`, `run`, `modes`, `linearize` and `wp` so far (no "
+    "controller or validity checks yet; docs/spatial.md, \"What runs\")";
 
 /// check of a spatial scene: the scene loaded (every key and spatial::Model::build's checks), its
 /// coordinates, and what the spatial model runs.
@@ -387,13 +389,21 @@ int check_spatial(const Args& a, const Scene& scene) {
   return 0;
 }
 
-/// The commands that need the run room or the planar analyses refuse a spatial scene by its key.
-void refuse_spatial(const Scene& scene, const char* command) {
-  if (scene.system.model == ModelKind::Spatial) {
-    throw ModelError(scene.path + ": model: spatial: flexsim " + command + " does not run spatial scenes yet; " +
-                     kSpatialRuns);
+/// The open-loop plant of a scene on its own model, planar or spatial (a scene's controller left out).
+struct OpenLoop {
+  std::unique_ptr<const Model> planar;
+  std::unique_ptr<const spatial::Model> spatial;
+  std::unique_ptr<Plant> plant;
+  explicit OpenLoop(const SystemDesc& d) {
+    if (d.model == ModelKind::Spatial) {
+      spatial = std::make_unique<const spatial::Model>(spatial::Model::build(d));
+      plant = std::make_unique<Plant>(*spatial);
+    } else {
+      planar = std::make_unique<const Model>(Model::build(d));
+      plant = std::make_unique<Plant>(*planar);
+    }
   }
-}
+};
 
 int cmd_check(const Args& a) {
   const Scene scene = load_scene(a.scene);
@@ -413,41 +423,84 @@ int cmd_check(const Args& a) {
   return 0;
 }
 
-/// The natural modes, with omega in rad/s, f = omega / 2 pi in Hz and the period 1/f in s, and
-/// each mode's dominant coordinates with what they are (coordinate_role) and their share.
+/// What a root is (NaturalMode): "pair" (oscillatory), "real", "zero".
+const char* root_kind(const NaturalMode& mode, const ModeReport& rep) {
+  return mode.oscillatory ? "pair" : mode.omega_n > rep.zero ? "real" : "zero";
+}
+
+/// The line that says whether the initial state is an equilibrium (ModeReport).
+std::string equilibrium_line(const ModeReport& rep) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "%.3g (largest at %s)", rep.residual,
+                rep.residual_coordinate.empty() ? "-" : rep.residual_coordinate.c_str());
+  if (rep.equilibrium) {
+    return std::string("the initial state is an equilibrium: acceleration residual ") + buf +
+           " <= " + help_number(kEquilibrium);
+  }
+  return std::string("the initial state is NOT an equilibrium: acceleration residual ") + buf + " > " +
+         help_number(kEquilibrium) + ": these are the modes of the linearization about a moving state";
+}
+
+/// flexsim modes --json: the report with every root
+Json modes_json(const std::string& name, const ModeReport& rep, const Coordinates& c) {
+  constexpr double kTwoPi = 6.283185307179586477;
+  Json list = Json::array();
+  for (const NaturalMode& mode : rep.modes) {
+    Json dominant = Json::array();
+    for (const auto& [coord, share] : mode.dominant) {
+      dominant.push_back({{"coordinate", coord}, {"role", coordinate_role(c, coord)}, {"share", share}});
+    }
+    list.push_back({{"root", root_kind(mode, rep)},
+                    {"omega_rad_s", mode.omega},
+                    {"frequency_hz", mode.omega / kTwoPi},
+                    {"period_s", mode.oscillatory ? kTwoPi / mode.omega : NAN},
+                    {"real_part_1_s", mode.sigma},
+                    {"magnitude_rad_s", mode.omega_n},
+                    {"damping_ratio", mode.zeta},
+                    {"unstable", mode.unstable},
+                    {"dominant", dominant}});
+  }
+  return {{"scene_name", name},
+          {"equilibrium", rep.equilibrium},
+          {"equilibrium_residual", rep.residual},
+          {"residual_coordinate", rep.residual_coordinate},
+          {"zero_rad_s", rep.zero},
+          {"modes", list}};
+}
+
+/// The roots of the linearization about the initial state (mode_report), by |lambda|: omega =
+/// Im lambda in rad/s, f = omega / 2 pi in Hz and the period 1/f in s (of a pair), the damping
+/// ratio, Re lambda, the kind of root, GROWING where Re lambda > 0, and each mode's dominant
+/// coordinates with what they are (coordinate_role) and their share; then whether the state is
+/// an equilibrium.
 int cmd_modes(const Args& a) {
   const Scene scene = load_scene(a.scene);
-  refuse_spatial(scene, "modes");
-  const Model m = Model::build(scene.system);
-  Plant plant(m);
-  const std::vector<NaturalMode> modes = natural_modes(plant);
-  constexpr double kTwoPi = 6.283185307179586477;
+  const OpenLoop ol(scene.system);
+  const Coordinates& c = ol.plant->coordinates();
+  const ModeReport rep = mode_report(*ol.plant);
   if (a.has("--json")) {
-    Json list = Json::array();
-    for (const NaturalMode& mode : modes) {
-      Json dominant = Json::array();
-      for (const auto& [name, share] : mode.dominant) {
-        dominant.push_back({{"coordinate", name}, {"role", coordinate_role(m, name)}, {"share", share}});
-      }
-      list.push_back({{"omega_rad_s", mode.omega},
-                      {"frequency_hz", mode.omega / kTwoPi},
-                      {"period_s", kTwoPi / mode.omega},
-                      {"dominant", dominant}});
-    }
-    std::fputs(json_text({{"scene_name", m.desc.name}, {"modes", list}}).c_str(), stdout);
+    std::fputs(json_text(modes_json(scene.system.name, rep, c)).c_str(), stdout);
     return 0;
   }
-  std::printf("%4s  %15s  %13s  %12s  %s\n", "mode", "omega (rad/s)", "f (Hz)", "period (s)",
-              "dominant coordinates (share of the eigenvector, largest = 1)");
-  for (std::size_t k = 0; k < modes.size(); ++k) {
-    const NaturalMode& mode = modes[k];
-    std::printf("%4zu  %15.10g  %13.6g  %12.6g  ", k + 1, mode.omega, mode.omega / kTwoPi, kTwoPi / mode.omega);
+  constexpr double kTwoPi = 6.283185307179586477;
+  std::printf("%4s  %15s  %13s  %12s  %10s  %12s  %4s  %7s  %s\n", "mode", "omega (rad/s)", "f (Hz)", "period (s)",
+              "zeta", "Re (1/s)", "root", "growth", "dominant coordinates (share of the eigenvector, largest = 1)");
+  for (std::size_t k = 0; k < rep.modes.size(); ++k) {
+    const NaturalMode& mode = rep.modes[k];
+    if (mode.oscillatory) {
+      std::printf("%4zu  %15.10g  %13.6g  %12.6g  ", k + 1, mode.omega, mode.omega / kTwoPi, kTwoPi / mode.omega);
+    } else {
+      std::printf("%4zu  %15.10g  %13s  %12s  ", k + 1, 0.0, "-", "-");
+    }
+    std::printf("%10.3g  %12.6g  %4s  %7s  ", mode.zeta, mode.sigma, root_kind(mode, rep),
+                mode.unstable ? "GROWING" : "-");
     for (std::size_t i = 0; i < mode.dominant.size(); ++i) {
       const auto& [name, share] = mode.dominant[i];
-      std::printf("%s%s %s (%.2f)", i ? ", " : "", name.c_str(), coordinate_role(m, name), share);
+      std::printf("%s%s %s (%.2f)", i ? ", " : "", name.c_str(), coordinate_role(c, name), share);
     }
     std::printf("\n");
   }
+  std::printf("%s\n", equilibrium_line(rep).c_str());
   return 0;
 }
 
@@ -455,10 +508,8 @@ int cmd_linearize(const Args& a) {
   const std::string out = a.get("--out");
   if (out.empty()) throw UsageError("linearize needs --out DIR");
   const Scene scene = load_scene(a.scene);
-  refuse_spatial(scene, "linearize");
-  const Model m = Model::build(scene.system);
-  Plant plant(m);   // the open-loop plant: a scene's controller is left out
-  const LinearModel lm = linearize(plant, 0.0, plant.initial_state());
+  const OpenLoop ol(scene.system);   // the open-loop plant: a scene's controller is left out
+  const LinearModel lm = linearize(*ol.plant, 0.0, ol.plant->initial_state());
   write_linear_model(lm, out);
   std::fprintf(stderr, "%s: %zu states, %zu inputs, %zu outputs -> %s\n", scene.system.name.c_str(), lm.states.size(),
                lm.inputs.size(), lm.outputs.size(), out.c_str());
@@ -517,7 +568,6 @@ int cmd_wp(const Args& a) {
   const std::string out = a.get("--out");
   if (out.empty()) throw UsageError("wp needs --out DIR");
   const Scene scene = load_scene(a.scene);
-  refuse_spatial(scene, "wp");
   WorkPrecisionOptions opt;
   if (a.has("--t-end")) opt.t_end = a.number("--t-end");
   if (a.has("--methods")) {

@@ -23,16 +23,19 @@ struct Trajectory {
   bool ok = true;
 };
 
-std::vector<int> monitored_columns(const std::vector<std::string>& cols, const Model& m,
+// Either model's: the platform's attitude (pitch, and the spatial roll and yaw), the joints'
+// deflections, the tips'; on ground the slew angles that are not specified.
+std::vector<int> monitored_columns(const std::vector<std::string>& cols, const Simulation& run,
                                    std::vector<std::string>* names) {
+  const Coordinates& m = run.coordinates();
   std::vector<int> idx;
   for (std::size_t i = 0; i < cols.size(); ++i) {
     const std::string& c = cols[i];
-    bool take = c == "pitch_deg" || c.rfind("beta_deg_", 0) == 0 || c.rfind("tip_defl_", 0) == 0;
-    if (m.env == EnvType::Ground && c.rfind("alpha_deg_", 0) == 0) {
-      const int k = std::stoi(c.substr(10)) - 1;
-      take = m.coords[m.index(m.unit_body(k), 2)].mode != CoordMode::Locked &&
-             m.coords[m.index(m.unit_body(k), 2)].mode != CoordMode::Ramps;
+    bool take = c == "pitch_deg" || c == "roll_deg" || c == "yaw_deg" || c.rfind("beta_deg_", 0) == 0 ||
+                c.rfind("tip_defl_", 0) == 0;
+    if (run.desc().env.type == EnvType::Ground && c.rfind("alpha_deg_", 0) == 0) {
+      const CoordMode mode = m.coords[m.find("alpha_" + c.substr(10))].mode;
+      take = mode != CoordMode::Locked && mode != CoordMode::Ramps;
     }
     if (take) {
       idx.push_back(static_cast<int>(i));
@@ -51,7 +54,7 @@ Trajectory solve(const WorkPrecisionCase& w, IntegratorOptions opt, double t_end
   opt.max_steps = 100000000;
   Simulation run(w.system, w.control, settings, StateForm::Encke, opt);
   std::vector<std::string> local;
-  const std::vector<int> idx = monitored_columns(run.columns(), run.model(), names ? names : &local);
+  const std::vector<int> idx = monitored_columns(run.columns(), run, names ? names : &local);
   Trajectory tr;
   run.keep_rows(false);
   run.on_row([&](const std::vector<double>& row) {

@@ -16,7 +16,8 @@ LAMBDA_FF = 4.73004074486270402602  # first root of cos x cosh x = 1 (free-free)
 
 @pytest.mark.parametrize("name", ["case1.yaml", "case2.yaml", "fig8.yaml", "cantilever.yaml"])
 def test_eigenvalues_equal_flexsim_modes(name):
-    modes = json.loads(cli("modes", scene_path(name), "--json").stdout)["modes"]
+    report = json.loads(cli("modes", scene_path(name), "--json").stdout)
+    modes = [m for m in report["modes"] if m["root"] == "pair"]   # the oscillatory ones, as frequencies()
     cli_w = np.array([m["omega_rad_s"] for m in modes])
     lm = flexsim.linearize(flexsim.Scene.load(scene_path(name)))
     # the same matrix, eigenvalues by numpy instead of Eigen
