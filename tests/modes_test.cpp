@@ -218,5 +218,37 @@ TEST(Modes, NonEquilibriumStateIsSaid) {
   EXPECT_LT(at0.residual, 1e-12);
 }
 
+// Every coordinate of a spatial scene has a role to read a mode by (coordinate_role): the free
+// platform's position and angles, the base, a rigid and a flexible joint's unit.
+TEST(Modes, EverySpatialCoordinateHasARole) {
+  SystemDesc d;
+  d.model = ModelKind::Spatial;
+  d.env.type = EnvType::Free;
+  d.env.gravity = GravityModel::None;
+  PlatformDesc p;
+  p.beam = Segment{1e4, 50, 1e9, 0, 0};
+  p.hub.inertia = {500, 0, 0};
+  p.pitch.mode = p.roll.mode = p.yaw.mode = CoordMode::Free;
+  d.platform = p;
+  d.base.s.mode = CoordMode::Free;
+  UnitDesc u;
+  u.slewing = Segment{200, 7.5, 1e6, 0, 0};
+  u.alpha.mode = CoordMode::Free;
+  UnitDesc flexible = u;
+  flexible.joint.rigid = false;
+  flexible.joint.stiffness = 1e3;
+  d.units = {u, flexible};
+  const spatial::Model m = spatial::Model::build(d);
+  const std::vector<std::pair<std::string, std::string>> expected = {
+      {"x_1", "platform position"}, {"y_1", "platform position"}, {"z_1", "platform position"},
+      {"pitch", "libration"},       {"roll", "libration"},        {"yaw", "libration"},
+      {"s", "base position"},       {"alpha_1", "slew angle"},    {"alpha_2", "slew angle"},
+      {"beta_2", "joint"}};
+  ASSERT_EQ(m.coords.size(), expected.size());
+  for (const auto& [name, role] : expected) EXPECT_EQ(coordinate_role(m, name), role) << name;
+  EXPECT_TRUE(elastic_coordinate(m, "beta_2"));
+  EXPECT_FALSE(elastic_coordinate(m, "roll"));
+}
+
 }   // namespace
 }   // namespace flexsim
