@@ -266,16 +266,6 @@ class PySimulation {
 
   /// The coordinates of either model (q's names, modes and order).
   const Coordinates& coords() const { return run_->coordinates(); }
-  /// The planar model, for what only it has (the linear model, the natural modes); a spatial
-  /// run refuses `what` at its `model` key, as the command line refuses `flexsim CMD`.
-  const Model& planar(const char* what) const {
-    if (run_->spatial_model()) {
-      throw SceneError(scene_.path, "model", 0,
-                       std::string("spatial: flexsim.") + what +
-                           " does not run spatial scenes yet (docs/spatial.md, \"What runs\")");
-    }
-    return run_->model();
-  }
   Plant& plant() { return run_->plant(); }
 
   /// A new run from t = 0, with the scene's inputs.
@@ -415,7 +405,6 @@ class PySimulation {
   }
 
   py::dict linearize(const py::object& t_in, const py::object& q_in, const py::object& qd_in, bool hold_orbit) {
-    planar("linearize");
     Plant& p = open_loop();
     double t = 0;
     std::vector<double> y = p.initial_state();
@@ -442,11 +431,48 @@ class PySimulation {
     return d;
   }
 
+  /// The oscillatory modes (natural_modes): (omega, [(coordinate, share), ...]) by ascending omega.
   py::list modes() {
-    planar("modes");
     py::list l;
     for (const NaturalMode& m : natural_modes(open_loop())) l.append(py::make_tuple(m.omega, m.dominant));
     return l;
+  }
+
+  /// Every root about the initial state and whether it is an equilibrium (mode_report), as the
+  /// dict of `flexsim modes --json` (its keys, a NaN as None where the JSON has null; test_linearize
+  /// and test_spatial compare the two).
+  py::dict mode_report() {
+    constexpr double kTwoPi = 6.283185307179586477;
+    const ModeReport rep = flexsim::mode_report(open_loop());
+    const auto number = [](double v) { return std::isnan(v) ? py::object(py::none()) : py::object(py::float_(v)); };
+    py::list roots;
+    for (const NaturalMode& m : rep.modes) {
+      py::list dominant;
+      for (const auto& [coord, share] : m.dominant) {
+        py::dict d;
+        d["coordinate"] = coord, d["role"] = coordinate_role(coords(), coord), d["share"] = share;
+        dominant.append(d);
+      }
+      py::dict r;
+      r["root"] = m.oscillatory ? "pair" : m.omega_n > rep.zero ? "real" : "zero";
+      r["omega_rad_s"] = m.omega;
+      r["frequency_hz"] = m.omega / kTwoPi;
+      r["period_s"] = number(m.oscillatory ? kTwoPi / m.omega : NAN);
+      r["real_part_1_s"] = m.sigma;
+      r["magnitude_rad_s"] = m.omega_n;
+      r["damping_ratio"] = number(m.zeta);
+      r["unstable"] = m.unstable;
+      r["dominant"] = dominant;
+      roots.append(r);
+    }
+    py::dict d;
+    d["scene_name"] = scene_.system.name;
+    d["equilibrium"] = rep.equilibrium;
+    d["equilibrium_residual"] = rep.residual;
+    d["residual_coordinate"] = rep.residual_coordinate;
+    d["zero_rad_s"] = rep.zero;
+    d["modes"] = roots;
+    return d;
   }
 
  private:
@@ -582,7 +608,8 @@ PYBIND11_MODULE(_core, m) {
       .def("run_json", &PySimulation::run_json)
       .def("accel", &PySimulation::accel)
       .def("linearize", &PySimulation::linearize)
-      .def("modes", &PySimulation::modes);
+      .def("modes", &PySimulation::modes)
+      .def("mode_report", &PySimulation::mode_report);
 
   // the fixed-step rule (integrator.hpp): whether a method's setting is its step, not rtol
   m.def("fixed_step_method", py::overload_cast<const std::string&>(&fixed_step_method), py::arg("integrator"));

@@ -33,6 +33,9 @@ def test_eigenvalues_equal_flexsim_modes(name):
     py_modes = flexsim.modes(flexsim.Scene.load(scene_path(name)))
     assert [[(c, round(s, 12)) for c, s in m[1]] for m in py_modes] == \
         [[(d["coordinate"], round(d["share"], 12)) for d in m["dominant"]] for m in modes]
+    # still the list of (omega, dominant) pairs it was, and beside it the whole report, every digit
+    assert isinstance(py_modes, list) and all(isinstance(m, tuple) and len(m) == 2 for m in py_modes)
+    assert py_modes.report == report
 
 
 def test_closed_forms():

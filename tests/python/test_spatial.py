@@ -135,13 +135,53 @@ def test_spatial_inputs_drive_the_run():
     assert np.array_equal(sim.result().rows, cli_like.rows)   # the force from t = 0: the same run
 
 
-@pytest.mark.parametrize("what", ["linearize", "modes"])
-def test_what_reads_the_planar_model_refuses_a_spatial_scene_at_model(what):
-    scene = flexsim.Scene.load(FREE_ARM)
-    with pytest.raises(flexsim.SceneError) as e:
-        getattr(flexsim, what)(scene)
-    assert e.value.key == "model" and e.value.file == str(FREE_ARM)
-    assert f"spatial: flexsim.{what} does not run spatial scenes yet" in str(e.value)
+SPATIAL_SCENES = [FREE_ARM, scene_path("spatial/orbit_platform_arm.yaml"), scene_path("spatial/peers_chain_10.yaml")]
+
+
+@pytest.mark.parametrize("path", SPATIAL_SCENES, ids=lambda p: p.stem)
+def test_spatial_linearize_equals_the_command_line(tmp_path, path):
+    cli("linearize", path, "--out", tmp_path)
+    lm = flexsim.linearize(flexsim.Scene.load(path))
+    for m in "ABCD":
+        text = (tmp_path / f"{m}.csv").read_text()   # a matrix without columns is an empty file
+        got = np.loadtxt(text.splitlines(), delimiter=",", ndmin=2) if text else np.zeros(getattr(lm, m).shape)
+        assert np.array_equal(got, getattr(lm, m)), m   # %.17g: exact
+    names = json.loads((tmp_path / "names.json").read_text())
+    assert names["states"] == lm.states and names["inputs"] == lm.inputs and names["outputs"] == lm.outputs
+    for v in ("x0", "f0", "z0"):
+        assert np.array_equal(np.array(names[v], float), getattr(lm, v)), v
+    assert lm.to_scipy().A.shape == (len(lm.states), len(lm.states))
+
+
+@pytest.mark.parametrize("path", SPATIAL_SCENES, ids=lambda p: p.stem)
+def test_spatial_modes_equal_the_command_line(path):
+    report = json.loads(cli("modes", path, "--json").stdout)
+    modes = flexsim.modes(flexsim.Scene.load(path))
+    assert modes.report == report   # every root, kind, number (round-trip digits) and the residual
+    pairs = sorted((m for m in report["modes"] if m["root"] == "pair"), key=lambda m: m["omega_rad_s"])
+    assert list(modes) == [(m["omega_rad_s"], [(d["coordinate"], d["share"]) for d in m["dominant"]]) for m in pairs]
+    assert modes.equilibrium == report["equilibrium"] and modes.residual == report["equilibrium_residual"]
+
+
+def test_a_growing_root_of_a_spatial_scene_is_flagged():
+    """A rigid platform along track (pitch 90 deg, roll and yaw locked) is an unstable
+    equilibrium of pitch'' = -(3/2) n0^2 sin 2 pitch (modes_test's planar one written as
+    spatial): the real roots +-sqrt(3) n0, the positive one growing."""
+    scene = flexsim.Scene.from_dict({
+        "name": "along_track", "model": "spatial", "environment": {"type": "orbit", "altitude": 400e3},
+        "platform": {"mass": 120000, "length": 120, "EI": 5.5e8, "modes": 0,
+                     "pitch": {"initial_deg": 90, "mode": "free"},
+                     "roll": {"initial_deg": 0, "mode": "locked"}, "yaw": {"initial_deg": 0, "mode": "locked"}}})
+    modes = flexsim.modes(scene)
+    lam = np.sqrt(3) * np.sqrt(3.986004418e14 / (6378.137e3 + 400e3) ** 3)
+    assert modes.equilibrium and modes.residual < 1e-12
+    assert list(modes) == []   # no pair: the oscillatory list is empty
+    assert [r["root"] for r in modes.roots] == ["real", "real"]
+    (grows,) = modes.growing
+    assert grows["real_part_1_s"] == pytest.approx(lam, rel=1e-9) and grows["damping_ratio"] == -1
+    assert grows["period_s"] is None and grows["dominant"][0]["coordinate"] == "pitch"
+    decays = [r for r in modes.roots if not r["unstable"]]
+    assert decays[0]["real_part_1_s"] == pytest.approx(-lam, rel=1e-9)
 
 
 def test_replace_takes_the_spatial_keys():
