@@ -10,9 +10,9 @@ class LinearModel:
     """``x' = f0 + A x + B u``, ``z = z0 + C x + D u`` about (t, x0).
 
     x: deviations of the free (integrated) coordinates and their rates from x0 (names in
-    ``states``; in orbit the orbit's r and theta are held on the reference circle); u: the
-    generalized forces added on the actuated coordinates (``inputs``); z: the CSV's physical
-    output columns (``outputs``: no t, orbits, r, theta or energy columns).  f0 is zero at an
+    ``states``; in orbit the orbit's r and theta, and a spatial scene's z_1, are held on the
+    reference circle); u: the generalized forces added on the actuated coordinates (``inputs``);
+    z: the CSV's physical output columns (``outputs``: no t, orbits, r, theta or energy columns).  f0 is zero at an
     equilibrium.
     """
 
@@ -55,7 +55,7 @@ class LinearModel:
 
 
 def linearize(scene_or_sim, t=None, q=None, qd=None, hold_orbit=True):
-    """The linear model about the initial state of a Scene or Simulation, or about (t, q, qd),
+    """The linear model about the initial state of a Scene or Simulation (planar or spatial), or about (t, q, qd),
     all coordinates, with the specified ones on their profiles at t as the model holds them;
     what ``flexsim linearize`` writes.  A Simulation's current inputs are in f0."""
     from .simulation import Simulation

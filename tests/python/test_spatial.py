@@ -151,6 +151,8 @@ def test_spatial_linearize_equals_the_command_line(tmp_path, path):
     for v in ("x0", "f0", "z0"):
         assert np.array_equal(np.array(names[v], float), getattr(lm, v)), v
     assert lm.to_scipy().A.shape == (len(lm.states), len(lm.states))
+    sim = flexsim.Simulation(flexsim.Scene.load(path))   # about a given (t, q, qd): the same point, the same A
+    assert np.array_equal(flexsim.linearize(sim, t=0.0, q=sim.q, qd=sim.qd).A, lm.A)
 
 
 @pytest.mark.parametrize("path", SPATIAL_SCENES, ids=lambda p: p.stem)
