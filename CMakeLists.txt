@@ -75,6 +75,7 @@ add_library(flexsim_dynamics STATIC
   runtime/dynamics/kernel_provider.cpp
   runtime/dynamics/spatial/model.cpp
   runtime/dynamics/spatial/articulated.cpp
+  runtime/dynamics/spatial/flexible_body.cpp
   runtime/dynamics/spatial/reference.cpp
   runtime/dynamics/spatial/dense_dynamics.cpp
   runtime/dynamics/spatial/energy.cpp

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <unsupported/Eigen/AutoDiff>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -475,6 +476,246 @@ TEST(SpatialPlanarReductionTest, GroundAndFreeScenesGiveThePlanarAccelerations) 
       expect_planar_reduction(d, rng);
     }
   }
+}
+
+// ---------------------------------------------------------------------------------------------
+// A flexible body's blocks (flexible_body.cpp) against the rigid recursion: a test kernel whose
+// four "modal" coordinates eta = (s, theta_0, theta_1, theta_2) are joints in disguise (the tip
+// r = (L + s, 0, 0), its frame R_z(theta_0) R_y(-theta_1) R_x(theta_2)), carrying a rigid body at
+// the tip (mass m_tip at d in the tip frame, inertia J_T about its centre) beside the body's line
+// mass on [0, L].  Its T = u^T M(eta) u / 2 is that system's, M from the tip frame's velocity in
+// its own axes (the rates of the z-y-x angles there, not the recursion's body-axes form), b from
+// the header's Boltzmann-Hamel form with dM/deta by automatic differentiation.  The same system
+// is a rigid chain: the unit's body with the line mass, then a prismatic joint along x at L and
+// revolute joints about z, -y and x carrying the tip body (and the payload's rotary inertia, the
+// flexible model's Fixed node there), the next unit hanging from the last.
+namespace disguise {
+
+using AD = Eigen::AutoDiffScalar<Eigen::Matrix<double, 4, 1>>;
+Vec3 d_tip(0.3, -0.2, 0.1);
+double m_T = 10;   // the tip body's mass beyond the payload's m_tip (the slide s has inertia on a last unit)
+Mat3 J_T = Vec3(2.0, 3.0, 1.5).asDiagonal();
+double K_eta[4] = {50, 80, 120, 60};
+
+template <class T>
+using M3 = Eigen::Matrix<T, 3, 3>;
+template <class T>
+M3<T> rot(int axis, T a) {
+  using std::cos;
+  using std::sin;
+  const T c = cos(a), s = sin(a);
+  M3<T> R = M3<T>::Identity();
+  const int j = (axis + 1) % 3, k = (axis + 2) % 3;
+  R(j, j) = c, R(j, k) = -s, R(k, j) = s, R(k, k) = c;
+  return R;
+}
+template <class T>
+M3<T> cross(const Eigen::Matrix<T, 3, 1>& r) {
+  M3<T> R;
+  R << T(0), -r.z(), r.y(), r.z(), T(0), -r.x(), -r.y(), r.x(), T(0);
+  return R;
+}
+
+/// M(eta) (10 x 10) over u = (omega, v, eta') of the disguised body.
+template <class T>
+Eigen::Matrix<T, 10, 10> mass(const generated::SpatialUnitParams& p, const T* eta) {
+  using V3T = Eigen::Matrix<T, 3, 1>;
+  const M3<T> Rx = rot<T>(0, eta[3]), Ry = rot<T>(1, -eta[2]), Rz = rot<T>(2, eta[1]);
+  const M3<T> Et = (Rz * Ry * Rx).transpose();
+  const V3T r(T(p.L) + eta[0], T(0), T(0));
+  Eigen::Matrix<T, 6, 10> Psi = Eigen::Matrix<T, 6, 10>::Zero();   // tip frame's velocity, tip axes
+  Psi.template block<3, 3>(0, 0) = Et;
+  Psi.template block<3, 3>(3, 3) = Et;
+  Psi.template block<3, 3>(3, 0) = -Et * cross<T>(r);
+  Psi.template block<3, 1>(3, 6) = Et.col(0);
+  Psi.template block<3, 1>(0, 7) = Rx.transpose() * Ry.transpose() * V3T::UnitZ();
+  Psi.template block<3, 1>(0, 8) = -(Rx.transpose() * V3T::UnitY());
+  Psi.template block<3, 1>(0, 9) = V3T::UnitX();
+  const V3T d = d_tip.cast<T>();
+  const T mt(p.m_tip + m_T);
+  Eigen::Matrix<T, 6, 6> I;
+  I << J_T.cast<T>() + mt * (d.squaredNorm() * M3<T>::Identity() - d * d.transpose()), mt * cross<T>(d),
+      mt * cross<T>(d).transpose(), mt * M3<T>::Identity();
+  Eigen::Matrix<T, 10, 10> M = Psi.transpose() * I * Psi;
+  const double m = p.m, L = p.L;   // the line mass, constant in the body's frame
+  M(1, 1) += T(m * L * L / 3), M(2, 2) += T(m * L * L / 3);
+  for (int i = 3; i < 6; ++i) M(i, i) += T(m);
+  const M3<T> H = cross<T>(V3T(T(m * L / 2), T(0), T(0)));
+  M.template block<3, 3>(0, 3) += H;
+  M.template block<3, 3>(3, 0) += H.transpose();
+  return M;
+}
+
+void kernel_mass(const generated::SpatialUnitParams& p, const double* eta, double* out) {
+  Eigen::Map<Eigen::Matrix<double, 10, 10>>(out) += mass<double>(p, eta);
+}
+
+void kernel_bias(const generated::SpatialUnitParams& p, const double* eta, const double* u, double* out) {
+  AD e[4];
+  for (int k = 0; k < 4; ++k) e[k] = AD(eta[k], 4, k);
+  const Eigen::Matrix<AD, 10, 10> Ma = mass<AD>(p, e);
+  const Eigen::Map<const Eigen::Matrix<double, 10, 1>> U(u);
+  Eigen::Matrix<double, 10, 1> b = Eigen::Matrix<double, 10, 1>::Zero(), P = mass<double>(p, eta) * U;
+  for (int k = 0; k < 4; ++k) {
+    Eigen::Matrix<double, 10, 10> dM;
+    for (int i = 0; i < 100; ++i) dM.data()[i] = Ma.data()[i].derivatives()[k];
+    b += dM * U * u[6 + k];
+    b[6 + k] -= U.dot(dM * U) / 2;
+  }
+  const Vec3 w = U.head<3>(), v = U.segment<3>(3), pw = P.head<3>(), pv = P.segment<3>(3);
+  b.head<3>() += w.cross(pw) + v.cross(pv);
+  b.segment<3>(3) += w.cross(pv);
+  Eigen::Map<Eigen::Matrix<double, 10, 1>>(out) += b;
+}
+
+void kernel_stiffness(const generated::SpatialUnitParams&, double* K) {
+  for (int k = 0; k < 4; ++k) K[k] = K_eta[k];
+}
+
+void kernel_tip(const generated::SpatialUnitParams& p, double, const double* eta, const double*, double* r, double* J,
+                double* rdd, double* theta, double* dtheta) {
+  r[0] = p.L + eta[0], r[1] = r[2] = 0;
+  for (int i = 0; i < 12; ++i) J[i] = dtheta[i] = 0;
+  J[0] = 1;
+  for (int i = 0; i < 3; ++i) {
+    rdd[i] = 0;
+    theta[i] = eta[1 + i];
+    dtheta[3 * (1 + i) + i] = 1;
+  }
+}
+
+const generated::SpatialUnitKernel kernel{"disguise", 2, 2, 0,       10,      kernel_mass, kernel_bias,
+                                          nullptr,    nullptr, nullptr, nullptr, kernel_stiffness, kernel_tip};
+
+/// The flexible model of `d` (its flexible units' kernels the test's) and the same system as a rigid chain.
+void models(const SystemDesc& d, Model& flex, Model& rigid) {
+  flex = Model::build(d);
+  for (Flex& f : flex.flex) f.kernel = &kernel;
+  rigid = flex;
+  rigid.flex.clear();
+  std::vector<Node> nodes;
+  for (std::size_t i = 0; i < flex.nodes.size(); ++i) {
+    Node b = flex.nodes[i];
+    if (b.type == Node::Fixed) {   // the payload's rotary inertia: on the tip body, same frame
+      nodes.back().I += b.I;
+      continue;
+    }
+    if (b.flex < 0) {
+      nodes.push_back(b);
+      continue;
+    }
+    const Flex& f = flex.flex[b.flex];
+    const double m = f.params.m, L = f.params.L, mt = f.params.m_tip + m_T;
+    b.flex = -1;
+    b.mass += m;
+    b.h.x() += m * L / 2;
+    b.I(1, 1) += m * L * L / 3, b.I(2, 2) += m * L * L / 3;
+    nodes.push_back(b);
+    Node slide;
+    slide.type = Node::Prismatic;
+    slide.axis = Vec3::UnitX();
+    slide.axis_index = 0;
+    slide.coord = f.eta0;
+    slide.offset = Vec3(L, 0, 0);
+    const Vec3 axes[3] = {Vec3::UnitZ(), -Vec3::UnitY(), Vec3::UnitX()};
+    const int index[3] = {2, -1, 0};
+    for (int j = 0; j < 4; ++j) {
+      Node n = slide;
+      if (j > 0) n.type = Node::Revolute, n.axis = axes[j - 1], n.axis_index = index[j - 1], n.offset.setZero();
+      n.coord = f.eta0 + j;
+      n.K = K_eta[j];
+      n.c = f.damping[j];
+      nodes.push_back(n);
+    }
+    Node& t = nodes.back();
+    t.mass = mt;
+    t.h = mt * d_tip;
+    t.I = J_T + mt * (d_tip.squaredNorm() * Mat3::Identity() - d_tip * d_tip.transpose());
+  }
+  rigid.nodes = nodes;
+}
+
+/// M of a rigid chain from the recursion's responses to unit forces at rest (every coordinate
+/// free, no springs, no gravity: the response is M^-1 e_j alone, not a difference).
+Eigen::MatrixXd mass_matrix(Model m, const std::vector<double>& q) {
+  m.slot.assign(m.n, -1);
+  m.specified.clear();
+  m.gravity.setZero();
+  for (Node& b : m.nodes) b.K = 0;
+  Workspace ws(m);
+  const std::vector<double> zero(m.n, 0.0);
+  std::vector<double> Q(m.n, 0.0), base(m.n), col(m.n);
+  forward_dynamics(m, ws, q.data(), zero.data(), Q.data(), nullptr, base.data(), nullptr);
+  Eigen::MatrixXd Minv(m.n, m.n);
+  for (int j = 0; j < m.n; ++j) {
+    Q[j] = 1;
+    forward_dynamics(m, ws, q.data(), zero.data(), Q.data(), nullptr, col.data(), nullptr);
+    Q[j] = 0;
+    for (int i = 0; i < m.n; ++i) Minv(i, j) = col[i] - base[i];
+  }
+  return Minv.inverse();
+}
+
+}   // namespace disguise
+
+// Random chains of every kind above with some fixed-length units flexible (the disguised kernel):
+// q'' and Lambda of the flexible recursion against the rigid one's, each within 30 sqrt(kappa) eps
+// of the exact solution, so within 60 sqrt(kappa) eps of each other (kappa of M from the rigid
+// recursion's responses).
+TEST(SpatialFlexibleBodyTest, DisguisedJointsMatchTheRigidRecursion) {
+  std::mt19937 rng(29);
+  double worst_q = 0, worst_l = 0;
+  int flexible = 0;
+  for (Scene scene : {Scene::Ground, Scene::GroundGravity, Scene::Free}) {
+    for (int trial = 0; trial < 30; ++trial) {
+      SystemDesc d = random_system(rng, scene, pick(rng, 1, 6));
+      for (UnitDesc& u : d.units) {
+        if (u.deployable || pick(rng, 0, 2) == 0) continue;
+        u.modes = 2, u.modes_w = 2;
+        u.slewing_w.EI_w = u.slewing.EI;
+        u.modal_damping = {uni(rng, 0, 5), uni(rng, 0, 5)};
+        u.modal_damping_w = {uni(rng, 0, 5), uni(rng, 0, 5)};
+        ++flexible;
+      }
+      Model mf, mr;
+      disguise::models(d, mf, mr);
+      State s = random_state(mf, rng);
+      for (const Flex& f : mf.flex)   // deflections as beta's in random_state: s (r = L + s) and the tip's angles
+        for (int j = 0; j < 4; ++j) s.q[f.eta0 + j] = uni(rng, -0.3, 0.3);
+      Workspace wf(mf), wr(mr);
+      VecX qf(mf.n), qr(mf.n), lf(mf.specified.size()), lr(mf.specified.size());
+      forward_dynamics(mf, wf, s.q.data(), s.qd.data(), s.Q.data(), s.qdd_spec.data(), qf.data(), lf.data());
+      forward_dynamics(mr, wr, s.q.data(), s.qd.data(), s.Q.data(), s.qdd_spec.data(), qr.data(), lr.data());
+      // the joints' points and the tip through the deflected tips (points.cpp): the rigid chain's
+      // frames; its last unit's tip is the last node's origin when that unit is flexible
+      std::vector<Vec3> jf, jr;
+      Vec3 tf, tr;
+      joint_points(mf, s.q.data(), jf, tf);
+      if (mf.unit_flex.back() >= 0) mr.desc.units.back().slewing.L = 0;
+      joint_points(mr, s.q.data(), jr, tr);
+      double size = 0;
+      for (const UnitDesc& u : d.units) size += u.slewing.L + (u.deployable ? u.deployable->L : 0);
+      for (std::size_t k = 0; k < jf.size(); ++k) EXPECT_LT((jf[k] - jr[k]).norm(), 1e-13 * size) << "joint " << k;
+      EXPECT_LT((tf - tr).norm(), 1e-13 * size);
+      const Eigen::MatrixXd M = disguise::mass_matrix(mr, s.q);
+      const VecX w = M.diagonal().cwiseSqrt();
+      const Eigen::MatrixXd Ms = w.cwiseInverse().asDiagonal() * M * w.cwiseInverse().asDiagonal();
+      const VecX ev = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Ms, Eigen::EigenvaluesOnly).eigenvalues();
+      const double unit = std::sqrt(ev.maxCoeff() / ev.minCoeff()) * std::numeric_limits<double>::epsilon();
+      const double e = weighted_error(qf, qr, w);
+      EXPECT_LT(e, 60 * unit) << "scene " << static_cast<int>(scene) << " trial " << trial;
+      worst_q = std::max(worst_q, e / unit);
+      if (!mf.specified.empty()) {
+        VecX wl(mf.specified.size());
+        for (std::size_t r = 0; r < mf.specified.size(); ++r) wl[r] = 1 / w[mf.specified[r]];
+        const double el = weighted_error(lf, lr, wl);
+        EXPECT_LT(el, 60 * unit) << "scene " << static_cast<int>(scene) << " trial " << trial;
+        worst_l = std::max(worst_l, el / unit);
+      }
+    }
+  }
+  std::printf("disguised flexible bodies (%d): worst q'' %.2f, Lambda %.2f sqrt(kappa) eps\n", flexible, worst_q,
+              worst_l);
 }
 
 }   // namespace

@@ -13,6 +13,9 @@
 //                  specified: Lambda_i = S^T (I^A a + p^A) - Q_i
 // X = [[E, 0], [-E [r]x, E]] is applied by its 3 x 3 blocks; S is the axis (revolute) or e_x
 // (prismatic); the articulated inertia [[A, B], [B^T, M]] is carried as three 3 x 3 blocks.
+// A flexible body (flexible_body.cpp) works on (6 + m) blocks: its modal coordinates are
+// eliminated before its joint, and its children hang from its tip frame, which moves with eta.
+// A fixed body (a payload's rotary inertia at a flexible tip) has no coordinate: X a_p, no joint.
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 #include <cmath>
@@ -20,6 +23,7 @@
 #include <string>
 
 #include "flexsim/cos_sin.hpp"
+#include "flexible_body.hpp"
 #include "flexsim/spatial/dynamics.hpp"
 
 namespace flexsim::spatial {
@@ -85,7 +89,7 @@ Vec3 turn_plane(double c, double s, const Vec3& x) {
 }
 
 FLEXSIM_ALWAYS_INLINE Vec3 turn(const Node& b, double c, double s, const Mat3& E, const Vec3& x, bool inverse) {
-  if (b.type == Node::Prismatic) return x;
+  if (b.type != Node::Revolute) return x;
   switch (b.axis_index) {
     case 0:
       return turn_plane<0>(c, inverse ? -s : s, x);
@@ -125,7 +129,7 @@ FLEXSIM_ALWAYS_INLINE void rotate_about(int i, double c, double s, Mat3& X) {
 ///   A + R B^T - B R - R M R,   B + R M,   M;   (n, f) -> (E^T n + r x E^T f, E^T f).
 void add_to_parent(const Node& b, const W& c, Art& ca, Art& p) {   // ca: turned in place, then dead
   Mat3 &A = ca.A, &B = ca.B, &M = ca.M;
-  if (b.type == Node::Prismatic) {
+  if (b.type != Node::Revolute) {
   } else if (b.axis_index >= 0) {   // E^T = Rot(e_i, q)
     rotate_about(b.axis_index, c.cs, c.sn, A);
     rotate_about(b.axis_index, c.cs, c.sn, B);
@@ -244,13 +248,13 @@ void root_acceleration(const Model& m, Workspace& ws, const double* Q, const dou
 
 void pass_out(const Model& m, Workspace& ws, const double* q, const double* qd) {
   const int N = static_cast<int>(m.nodes.size());
-  for (int i = 0; i < N; ++i) ws.angle[i] = q[m.nodes[i].coord];   // a prismatic body's l: unused
+  for (int i = 0; i < N; ++i) ws.angle[i] = m.nodes[i].coord >= 0 ? q[m.nodes[i].coord] : 0;   // l: unused
   cos_sin(N, ws.angle.data(), ws.cosine.data(), ws.sine.data());
   const W* parent = m.free_root ? &ws.root : nullptr;
   for (std::size_t i = 0; i < m.nodes.size(); ++i) {
     const Node& b = m.nodes[i];
     W& w = ws.nodes[i];
-    const double qi = q[b.coord], vi = qd[b.coord];
+    const double qi = b.coord >= 0 ? q[b.coord] : 0, vi = b.coord >= 0 ? qd[b.coord] : 0;
     const Vec3 wp = parent ? parent->w : Vec3::Zero(), vp = parent ? parent->v : Vec3::Zero();
     if (b.type == Node::Revolute) {
       w.cs = ws.cosine[i];
@@ -261,7 +265,7 @@ void pass_out(const Model& m, Workspace& ws, const double* q, const double* qd) 
       w.v = to_child(b, w, vp - w.r.cross(wp));
       w.cw = w.w.cross(b.axis) * vi;
       w.cv = w.v.cross(b.axis) * vi;
-    } else {
+    } else {   // prismatic along e_x, or fixed (qi = vi = 0)
       w.r = b.offset + Vec3::UnitX() * qi;
       w.w = wp;
       w.v = vp - w.r.cross(wp) + Vec3::UnitX() * vi;
@@ -270,6 +274,10 @@ void pass_out(const Model& m, Workspace& ws, const double* q, const double* qd) 
     }
     if (m.orbit) ws.field[i].d = to_child(b, w, (i ? ws.field[i - 1].d : ws.root_field.d) + w.r);
     parent = &w;
+    if (b.flex >= 0) {   // the children hang from the tip frame
+      flex_velocity(m.flex[b.flex], ws.flex[b.flex], w, q, qd);
+      parent = &ws.flex[b.flex].tip;
+    }
   }
 }
 
@@ -284,13 +292,20 @@ void pass_in(const Model& m, Workspace& ws, const double* q, const double* qd, c
     W& w = ws.nodes[i];
     Art& a = buf[i & 1];
     start_body(a, w, b.mass, b.h, b.I);
-    double force = (Q ? Q[b.coord] : 0) - b.K * q[b.coord] - b.c * qd[b.coord];
     if (m.orbit) {   // the Earth's pull, an external force: p = v x* I v - f_ext
       a.pw -= ws.field[i].n;
       a.pv -= ws.field[i].f;
-      force += ws.field[i].Q;
     }
-    if (child) add_to_parent(m.nodes[i + 1], ws.nodes[i + 1], *child, a);
+    if (b.flex >= 0) {   // the children at the tip, then the modal coordinates eliminated
+      Art tip{Mat3::Zero(), Mat3::Zero(), Mat3::Zero(), Vec3::Zero(), Vec3::Zero()};
+      if (child) add_to_parent(m.nodes[i + 1], ws.nodes[i + 1], *child, tip);
+      flex_articulated(m, m.flex[b.flex], ws.flex[b.flex], q, qd, Q, child ? &tip : nullptr, a);
+    } else if (child) {
+      add_to_parent(m.nodes[i + 1], ws.nodes[i + 1], *child, a);
+    }
+    child = &a;
+    if (b.type == Node::Fixed) continue;
+    double force = (Q ? Q[b.coord] : 0) - b.K * q[b.coord] - b.c * qd[b.coord] + (m.orbit ? ws.field[i].Q : 0);
     if (b.type == Node::Revolute) {
       w.Uw = a.A * b.axis;
       w.Uv = a.B.transpose() * b.axis;
@@ -327,7 +342,6 @@ void pass_in(const Model& m, Workspace& ws, const double* q, const double* qd, c
     a.pw += a.A * xw + a.B * xv;
     a.pv += a.B.transpose() * xw + a.M * xv;
     if (s >= 0) w.sp = b.type == Node::Revolute ? b.axis.dot(a.pw) : a.pv.x();
-    child = &a;
   }
   if (m.free_root) {
     start_body(ws.root_body, ws.root, m.root_mass, Vec3::Zero(), m.root_I);
@@ -358,6 +372,11 @@ void forward_dynamics(const Model& m, Workspace& ws, const double* q, const doub
     W& w = ws.nodes[i];
     // a' = X a_p + c
     Vec3 xw = to_child(b, w, aw), xv = to_child(b, w, av - w.r.cross(aw));
+    if (b.type == Node::Fixed) {
+      w.aw = aw = xw;
+      w.av = av = xv;
+      continue;
+    }
     const int s = m.slot[b.coord];
     const bool rev = b.type == Node::Revolute;
     double a;   // the coordinate's acceleration
@@ -380,6 +399,12 @@ void forward_dynamics(const Model& m, Workspace& ws, const double* q, const doub
       xv.x() += a;
     w.aw = aw = xw;
     w.av = av = xv;
+    if (b.flex >= 0) {   // eta'', and the tip's acceleration for the children
+      Workspace::FlexWork& fw = ws.flex[b.flex];
+      flex_acceleration(m.flex[b.flex], fw, aw, av, qdd);
+      aw = fw.tip.aw;
+      av = fw.tip.av;
+    }
   }
 }
 
@@ -393,9 +418,12 @@ Workspace::Workspace(const Model& m)
       cosine(m.nodes.size()),
       sine(m.nodes.size()),
       field(m.orbit ? m.nodes.size() : 0) {
-  if (!m.flex.empty())
-    model_error("units[" + std::to_string(m.flex[0].unit) + "].modes",
-                "the spatial recursion has rigid units only so far (modes, modes_w, torsion_modes: 0)");
+  flex.reserve(m.flex.size());
+  for (const Flex& f : m.flex) {
+    if (!f.kernel)
+      model_error("units[" + std::to_string(f.unit) + "].modes", "no generated spatial kernel for this unit's modes");
+    flex.emplace_back(f.size());
+  }
 }
 
 }   // namespace flexsim::spatial

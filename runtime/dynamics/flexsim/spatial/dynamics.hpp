@@ -12,6 +12,7 @@
 // coordinates only, unit 1 hanging at the inertial origin, alpha_1 measured from F_I.
 #pragma once
 
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <array>
 #include <string>
@@ -138,6 +139,28 @@ struct Workspace {
   };
   std::vector<Field> field;
   Field root_field;
+  /// A flexible body's (flexible_body.cpp): its speeds u = (omega, v, eta'), its tip frame (a
+  /// NodeWork: E, r, velocity, its velocity-product term c, acceleration) and Phi, the tip's
+  /// velocity from eta'; the modal coordinates' elimination Mhat = LL^T, Yhat, u_eta.
+  static constexpr int kMaxEta = 2 * generated::kMaxModes + kMaxTorsionModes;
+  using MatE = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxEta, kMaxEta>;
+  using Mat6E = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kMaxEta>;
+  using Mat3E = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxEta>;
+  using VecE = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxEta, 1>;
+  using MatN = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6 + kMaxEta, 6 + kMaxEta>;
+  using VecN = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6 + kMaxEta, 1>;
+  struct FlexWork {
+    explicit FlexWork(int m);
+    VecN u, b;   ///< the body's speeds and bias
+    MatN M;   ///< its mass matrix
+    NodeWork tip;
+    Vec3 theta, rdd;
+    Mat3E J, dtheta;   ///< dr/deta, dtheta/deta (the kernel's tip)
+    Mat6E Phi, Y;   ///< Phi; Yhat
+    Eigen::LLT<MatE> llt;   ///< of Mhat
+    VecE u_eta;
+  };
+  std::vector<FlexWork> flex;
 };
 
 /// The Earth's field on the chain's bodies (orbit scenes; Workspace::field) at the positions
