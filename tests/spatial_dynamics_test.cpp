@@ -718,5 +718,41 @@ TEST(SpatialFlexibleBodyTest, DisguisedJointsMatchTheRigidRecursion) {
               worst_l);
 }
 
+// Model::build takes each flexible unit's kernel from the catalogue, and names units[k].modes
+// where the catalogue has none for its set (the first set past it, found from the catalogue
+// itself) or where the unit would run in the Earth's field (its modes' field terms are not there).
+TEST(SpatialFlexibleBodyTest, TheCatalogueGivesTheKernelOrTheKeyIsRefused) {
+  std::mt19937 rng(3);
+  SystemDesc d = random_system(rng, Scene::Ground, 2);
+  for (UnitDesc& u : d.units) u.deployable.reset(), u.length = CoordSpec{};
+  UnitDesc& u = d.units[1];
+  u.modes = 1, u.modes_w = 1, u.torsion_modes = 1;
+  u.slewing_w = SegmentW{3e5, 2e5, 0.5};
+  const Model m = Model::build(d);
+  ASSERT_EQ(m.flex.size(), 1u);
+  EXPECT_EQ(m.flex[0].kernel, generated::find_spatial_unit_kernel(1, 1, 1));
+  ASSERT_NE(m.flex[0].kernel, nullptr);
+  int past = 1;
+  while (generated::find_spatial_unit_kernel(past, 0, 0)) ++past;
+  u.modes = past, u.modes_w = 0, u.torsion_modes = 0;
+  try {
+    Model::build(d);
+    ADD_FAILURE() << "modes " << past << " not refused";
+  } catch (const ModelError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("units[1].modes: ", 0), 0u) << e.what();
+  }
+  u.modes = 1;
+  d.env.type = EnvType::Orbit;
+  d.env.gravity = GravityModel::Gradient;
+  d.platform = PlatformDesc{};
+  d.platform->beam = Segment{1e4, 50, 1e9, 0, 0};
+  try {
+    Model::build(d);
+    ADD_FAILURE() << "orbit not refused";
+  } catch (const ModelError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("units[1].modes: ", 0), 0u) << e.what();
+  }
+}
+
 }   // namespace
 }   // namespace flexsim::spatial

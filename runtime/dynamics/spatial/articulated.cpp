@@ -419,11 +419,7 @@ Workspace::Workspace(const Model& m)
       sine(m.nodes.size()),
       field(m.orbit ? m.nodes.size() : 0) {
   flex.reserve(m.flex.size());
-  for (const Flex& f : m.flex) {
-    if (!f.kernel)
-      model_error("units[" + std::to_string(f.unit) + "].modes", "no generated spatial kernel for this unit's modes");
-    flex.emplace_back(f.size());
-  }
+  for (const Flex& f : m.flex) flex.emplace_back(f.size());   // Model::build found each one's kernel
 }
 
 }   // namespace flexsim::spatial

@@ -73,14 +73,15 @@ struct Flex {
   int size() const { return nv + nw + nt; }
   bool stiffening = false;   ///< the foreshortening of MODEL.md §2a (the kernel's stiffening_*)
   generated::SpatialUnitParams params;
-  const generated::SpatialUnitKernel* kernel = nullptr;   ///< nullptr until the kernels are built
+  const generated::SpatialUnitKernel* kernel = nullptr;   ///< the catalogue's (find_spatial_unit_kernel)
   std::vector<double> damping;   ///< viscous coefficient per modal coordinate (v, w; twist 0)
 };
 
 /// Its coordinates (Coordinates: names, modes, profiles, ranges) as the planar model's.
 struct Model : Coordinates {
   /// Checks the description and builds the chain; throws ModelError (coordinates.hpp) naming the key
-  /// of what this slice does not support (modes > 0, longitudinal modes, a flexible platform),
+  /// of what this slice does not support (a set of modes without a generated kernel, a flexible unit in
+  /// orbit or telescopic, longitudinal modes, a flexible platform),
   /// of a zero axis, of a free yaw without hub J_x > 0, or of an orbit that is not one.
   static Model build(const SystemDesc& desc);
 
