@@ -154,6 +154,13 @@ void add_to_parent(const Node& b, const W& c, Art& ca, Art& p) {   // ca: turned
   p.pv += fv;
 }
 
+/// A flexible body's tip frame as a joint of another axis: its X by NodeWork's E and r.
+const Node kTipJoint = [] {
+  Node n;
+  n.axis_index = -1;
+  return n;
+}();
+
 /// The platform's body velocity from the coordinates' rates: omega_1 = E_b (p', r', y')
 /// (C_1 = R_z(p) R_y(r) R_x(y), own coordinates), v = C_1^T D_1' = G (q'_0, q'_1, q'_2); and
 /// c_0 = S_0' q'_0.  Orbit: D_1' = [e_r, r e_theta, e_z] (r', theta', z'), its rate's product
@@ -296,10 +303,16 @@ void pass_in(const Model& m, Workspace& ws, const double* q, const double* qd, c
       a.pw -= ws.field[i].n;
       a.pv -= ws.field[i].f;
     }
-    if (b.flex >= 0) {   // the children at the tip, then the modal coordinates eliminated
-      Art tip{Mat3::Zero(), Mat3::Zero(), Mat3::Zero(), Vec3::Zero(), Vec3::Zero()};
-      if (child) add_to_parent(m.nodes[i + 1], ws.nodes[i + 1], *child, tip);
-      flex_articulated(m, m.flex[b.flex], ws.flex[b.flex], q, qd, Q, child ? &tip : nullptr, a);
+    if (b.flex >= 0) {   // the children at the tip, by [X, Phi]; then the modal coordinates eliminated
+      const Flex& f = m.flex[b.flex];
+      Workspace::FlexWork& fw = ws.flex[b.flex];
+      if (child) {
+        Art tip{Mat3::Zero(), Mat3::Zero(), Mat3::Zero(), Vec3::Zero(), Vec3::Zero()};
+        add_to_parent(m.nodes[i + 1], ws.nodes[i + 1], *child, tip);
+        flex_coupling(f, fw, tip);
+        add_to_parent(kTipJoint, fw.tip, tip, a);
+      }
+      flex_articulated(m, f, fw, q, qd, Q, child != nullptr, a);
     } else if (child) {
       add_to_parent(m.nodes[i + 1], ws.nodes[i + 1], *child, a);
     }

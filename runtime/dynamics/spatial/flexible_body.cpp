@@ -10,140 +10,232 @@
 //
 // (omega_rel = E^T G theta', the tip frame's rate relative to the body in its own axes).  Pass 2
 // adds the children's articulated inertia P and bias p at the tip through Psi = [X, Phi]:
-// M += Psi^T P Psi, b += Psi^T (p + P c); then with Yhat = M_{r,eta}, Mhat = M_{eta,eta},
-// u_eta = Q_eta - b_eta:  I^A = M_rr - Yhat Mhat^-1 Yhat^T,  p^A = b_r + Yhat Mhat^-1 u_eta.
+// M += Psi^T P Psi, b += Psi^T (p + P c) (the X X block by the rigid congruence); then with
+// Yhat = M_{r,eta}, Mhat = M_{eta,eta}, u_eta = Q_eta - b_eta:
+//   I^A = M_rr - Yhat Mhat^-1 Yhat^T,  p^A = b_r + Yhat Mhat^-1 u_eta,  eta'' = Mhat^-1 (u_eta - Yhat^T a).
+// Each step has the body's size m at compile time (one instance per m of the catalogue).
 #include "flexible_body.hpp"
 
 #include <Eigen/Geometry>
-
 #include <cmath>
 #include <stdexcept>
 
 namespace flexsim::spatial {
 
 using FW = Workspace::FlexWork;
-using Mat6 = Eigen::Matrix<double, 6, 6>;
-using Vec6 = Eigen::Matrix<double, 6, 1>;
+using Art = Workspace::Articulated;
 
 Workspace::FlexWork::FlexWork(int m)
-    : u(6 + m), b(6 + m), M(6 + m, 6 + m), J(3, m), dtheta(3, m), Phi(6, m), Y(6, m), llt(m), u_eta(m) {}
+    : u(6 + m), J(3, m), dtheta(3, m), Phi(6, m), Y(6, m), Mhat(m, m), b(m), Z(m, 6), x(m) {}
 
 namespace {
 
-/// The tip frame's rate relative to the body, omega_rel = G theta' (body axes): G's columns.
-Mat3 rate_columns(const Vec3& theta) {
-  const double c0 = std::cos(theta[0]), s0 = std::sin(theta[0]), c1 = std::cos(theta[1]), s1 = std::sin(theta[1]);
-  Mat3 G;
-  G << 0, s0, c0 * c1, 0, -c0, s0 * c1, 1, 0, s1;
-  return G;
+template <int R, int C>
+using Map = Eigen::Map<Eigen::Matrix<double, R, C>>;
+
+/// X = A^-1 B for a symmetric positive definite A (n x n, fixed: Eigen's LLT solves are generic
+/// calls at these sizes) by its Cholesky factor, in place; false if A is not definite.
+template <int NE, int C>
+bool cholesky_solve(Eigen::Matrix<double, NE, NE>& A, Eigen::Matrix<double, NE, C>& B) {
+  for (int j = 0; j < NE; ++j) {   // A = L L^T, L in the lower triangle
+    double d = A(j, j);
+    for (int k = 0; k < j; ++k) d -= A(j, k) * A(j, k);
+    if (!(d > 0)) return false;   // also NaN
+    A(j, j) = std::sqrt(d);
+    for (int i = j + 1; i < NE; ++i) {
+      double x = A(i, j);
+      for (int k = 0; k < j; ++k) x -= A(i, k) * A(j, k);
+      A(i, j) = x / A(j, j);
+    }
+  }
+  for (int c = 0; c < C; ++c) {
+    for (int i = 0; i < NE; ++i) {   // L y = b
+      double x = B(i, c);
+      for (int k = 0; k < i; ++k) x -= A(i, k) * B(k, c);
+      B(i, c) = x / A(i, i);
+    }
+    for (int i = NE - 1; i >= 0; --i) {   // L^T x = y
+      double x = B(i, c);
+      for (int k = i + 1; k < NE; ++k) x -= A(k, i) * B(k, c);
+      B(i, c) = x / A(i, i);
+    }
+  }
+  return true;
 }
 
-/// E^T = (R_z(theta_0) R_y(-theta_1) R_x(theta_2))^T: body to tip axes.
-Mat3 tip_rotation_transposed(const Vec3& theta) {
-  const Mat3 E = (Eigen::AngleAxisd(theta[0], Vec3::UnitZ()) * Eigen::AngleAxisd(-theta[1], Vec3::UnitY()) *
-                  Eigen::AngleAxisd(theta[2], Vec3::UnitX()))
-                     .toRotationMatrix();
-  return E.transpose();
+/// The blocks of a body with NE modal coordinates.
+template <int NE>
+struct Blocks {
+  static constexpr int N = 6 + NE;
+
+  static void velocity(const Flex& f, FW& fw, const Workspace::NodeWork& body, const double* q, const double* qd) {
+    const double* etad = qd + f.eta0;
+    Vec3 r;
+    f.kernel->tip(f.params, f.stiffening ? 1 : 0, q + f.eta0, etad, r.data(), fw.J.data(), fw.rdd.data(),
+                  fw.theta.data(), fw.dtheta.data());
+    const Eigen::Map<const Eigen::Matrix<double, NE, 1>> rate(etad);
+    fw.u.head<3>() = body.w;
+    fw.u.segment<3>(3) = body.v;
+    Map<NE, 1>(fw.u.data() + 6) = rate;
+    const double c0 = std::cos(fw.theta[0]), s0 = std::sin(fw.theta[0]), c1 = std::cos(fw.theta[1]),
+                 s1 = std::sin(fw.theta[1]), c2 = std::cos(fw.theta[2]), s2 = std::sin(fw.theta[2]);
+    Mat3 G, E;   // G's columns; E = R_z(theta_0) R_y(-theta_1) R_x(theta_2)
+    G << 0, s0, c0 * c1, 0, -c0, s0 * c1, 1, 0, s1;
+    E << c0 * c1, -s0 * c2 - c0 * s1 * s2, s0 * s2 - c0 * s1 * c2,   //
+        s0 * c1, c0 * c2 - s0 * s1 * s2, -c0 * s2 - s0 * s1 * c2,   //
+        s1, c1 * s2, c1 * c2;
+    const Mat3 Et = E.transpose();
+    fw.tip.E = Et;
+    fw.tip.r = r;
+    const Map<3, NE> J(fw.J.data()), dtheta(fw.dtheta.data());
+    Map<6, NE> Phi(fw.Phi.data());
+    Phi.template topRows<3>() = Et * G * dtheta;
+    Phi.template bottomRows<3>() = Et * J;
+    const Vec3 th = dtheta * rate, rd = J * rate;   // theta', r'
+    const Vec3 g1 = G.col(1) * th[1];
+    const Vec3 rel = Et * (G * th);   // omega_rel in tip axes
+    const Vec3 wt = Et * body.w;
+    fw.tip.w = wt + rel;
+    fw.tip.v = Et * (body.v + body.w.cross(r) + rd);
+    fw.tip.cw = Et * (Vec3(-g1.y(), g1.x(), 0) * th[0] + (Vec3::UnitZ() * th[0] + g1).cross(G.col(2) * th[2])) -
+                rel.cross(wt);
+    fw.tip.cv = Et * (body.w.cross(rd) + fw.rdd) - rel.cross(fw.tip.v);
+  }
+
+  static void coupling(FW& fw, Art& tip) {
+    const Vec3 &cw = fw.tip.cw, &cv = fw.tip.cv;
+    tip.pw += tip.A * cw + tip.B * cv;   // p + P c
+    tip.pv += tip.B.transpose() * cw + tip.M * cv;
+    const Map<6, NE> Phi(fw.Phi.data());
+    Eigen::Matrix<double, 6, NE> PPhi;
+    PPhi.template topRows<3>() = tip.A * Phi.template topRows<3>() + tip.B * Phi.template bottomRows<3>();
+    PPhi.template bottomRows<3>() =
+        tip.B.transpose() * Phi.template topRows<3>() + tip.M * Phi.template bottomRows<3>();
+    Map<6, NE> Y(fw.Y.data());
+    const Mat3 E = fw.tip.E.transpose();
+    for (int j = 0; j < NE; ++j) {   // X^T (n, f) = (E n + r x E f, E f)
+      const Vec3 fv = E * PPhi.col(j).template tail<3>();
+      Y.col(j) << E * PPhi.col(j).template head<3>() + fw.tip.r.cross(fv), fv;
+    }
+    Map<NE, NE>(fw.Mhat.data()) = Phi.transpose() * PPhi;
+    Eigen::Matrix<double, 6, 1> p;
+    p << tip.pw, tip.pv;
+    Map<NE, 1>(fw.b.data()) = Phi.transpose() * p;
+  }
+
+  static void articulated(const Model& m, const Flex& f, FW& fw, const double* q, const double* qd, const double* Q,
+                          bool with_tip, Art& a) {
+    const double* eta = q + f.eta0;
+    Eigen::Matrix<double, N, N> M = Eigen::Matrix<double, N, N>::Zero();
+    Eigen::Matrix<double, N, 1> b = Eigen::Matrix<double, N, 1>::Zero();
+    f.kernel->mass(f.params, eta, M.data());
+    f.kernel->bias(f.params, eta, fw.u.data(), b.data());
+    if (f.stiffening) {
+      f.kernel->stiffening_mass(f.params, eta, M.data());
+      f.kernel->stiffening_bias(f.params, eta, fw.u.data(), b.data());
+    }
+    a.A += M.template topLeftCorner<3, 3>();
+    a.B += M.template block<3, 3>(0, 3);
+    a.M += M.template block<3, 3>(3, 3);
+    a.pw += b.template head<3>();
+    a.pv += b.template segment<3>(3);
+    Eigen::Matrix<double, 6, NE> Y = M.template topRightCorner<6, NE>();
+    Eigen::Matrix<double, NE, NE> Mhat = M.template bottomRightCorner<NE, NE>();
+    double K[NE];
+    f.kernel->stiffness(f.params, K);
+    Eigen::Matrix<double, NE, 1> u_eta;
+    for (int j = 0; j < NE; ++j) {
+      const int i = f.eta0 + j;
+      u_eta[j] = (Q ? Q[i] : 0) - K[j] * q[i] - f.damping[j] * qd[i] - b[6 + j];
+    }
+    if (with_tip) {
+      Y += Map<6, NE>(fw.Y.data());
+      Mhat += Map<NE, NE>(fw.Mhat.data());
+      u_eta -= Map<NE, 1>(fw.b.data());
+    }
+    Eigen::Matrix<double, NE, 7> ZX;   // Mhat^-1 [Yhat^T, u_eta]
+    ZX << Y.transpose(), u_eta;
+    if (!cholesky_solve(Mhat, ZX))
+      throw std::runtime_error("spatial forward dynamics: the modal mass of " + m.coords[f.eta0].name +
+                               " and its unit's is not positive definite (a non-finite state)");
+    Map<NE, 6> Z(fw.Z.data());
+    Map<NE, 1> x(fw.x.data());
+    Z = ZX.template leftCols<6>();
+    x = ZX.col(6);
+    const Eigen::Matrix<double, 6, 6> YZ = Y * Z;
+    const Eigen::Matrix<double, 6, 1> Yx = Y * x;
+    a.A -= YZ.template topLeftCorner<3, 3>();
+    a.B -= YZ.template topRightCorner<3, 3>();
+    a.M -= YZ.template bottomRightCorner<3, 3>();
+    a.pw += Yx.template head<3>();
+    a.pv += Yx.template tail<3>();
+  }
+
+  static void acceleration(const Flex& f, FW& fw, const Vec3& aw, const Vec3& av, double* qdd) {
+    Eigen::Matrix<double, 6, 1> a;
+    a << aw, av;
+    const Eigen::Matrix<double, NE, 1> etadd = Map<NE, 1>(fw.x.data()) - Map<NE, 6>(fw.Z.data()) * a;
+    Map<NE, 1>(qdd + f.eta0) = etadd;
+    const Map<6, NE> Phi(fw.Phi.data());
+    const Eigen::Matrix<double, 6, 1> pe = Phi * etadd;
+    fw.tip.aw = fw.tip.E * aw + pe.template head<3>() + fw.tip.cw;
+    fw.tip.av = fw.tip.E * (av - fw.tip.r.cross(aw)) + pe.template tail<3>() + fw.tip.cv;
+  }
+};
+
+/// Calls F<NE>::run(args...) for the body's NE = f.size().
+template <template <int> class F, class... Args>
+void dispatch(int ne, Args&&... args) {
+  static_assert(Workspace::kMaxEta == 9, "one case per size");
+  switch (ne) {
+    case 1: return F<1>::run(args...);
+    case 2: return F<2>::run(args...);
+    case 3: return F<3>::run(args...);
+    case 4: return F<4>::run(args...);
+    case 5: return F<5>::run(args...);
+    case 6: return F<6>::run(args...);
+    case 7: return F<7>::run(args...);
+    case 8: return F<8>::run(args...);
+    default: return F<9>::run(args...);
+  }
 }
 
-/// X = [[E^T, 0], [-E^T [r]x, E^T]]: body to tip frame.
-Mat6 tip_transform(const FW& fw) {
-  Mat3 R;
-  R << 0, -fw.tip.r.z(), fw.tip.r.y(), fw.tip.r.z(), 0, -fw.tip.r.x(), -fw.tip.r.y(), fw.tip.r.x(), 0;
-  Mat6 X = Mat6::Zero();
-  X.topLeftCorner<3, 3>() = fw.tip.E;
-  X.bottomRightCorner<3, 3>() = fw.tip.E;
-  X.bottomLeftCorner<3, 3>() = -fw.tip.E * R;
-  return X;
-}
+template <int NE>
+struct Velocity {
+  template <class... A>
+  static void run(A&&... a) { Blocks<NE>::velocity(a...); }
+};
+template <int NE>
+struct Coupling {
+  template <class... A>
+  static void run(A&&... a) { Blocks<NE>::coupling(a...); }
+};
+template <int NE>
+struct Articulated {
+  template <class... A>
+  static void run(A&&... a) { Blocks<NE>::articulated(a...); }
+};
+template <int NE>
+struct Acceleration {
+  template <class... A>
+  static void run(A&&... a) { Blocks<NE>::acceleration(a...); }
+};
 
 }   // namespace
 
 void flex_velocity(const Flex& f, FW& fw, const Workspace::NodeWork& body, const double* q, const double* qd) {
-  const int m = f.size();
-  const double* eta = q + f.eta0;
-  const double* etad = qd + f.eta0;
-  Vec3 r;
-  f.kernel->tip(f.params, f.stiffening ? 1 : 0, eta, etad, r.data(), fw.J.data(), fw.rdd.data(), fw.theta.data(),
-                fw.dtheta.data());
-  const Eigen::Map<const Eigen::VectorXd> rate(etad, m);
-  fw.u << body.w, body.v, rate;
-  const Mat3 G = rate_columns(fw.theta);
-  const Mat3& Et = fw.tip.E = tip_rotation_transposed(fw.theta);
-  fw.tip.r = r;
-  fw.Phi.topRows<3>() = Et * G * fw.dtheta;
-  fw.Phi.bottomRows<3>() = Et * fw.J;
-  const Vec3 th = fw.dtheta * rate, rd = fw.J * rate;   // theta', r'
-  const Vec3 g1 = G.col(1) * th[1];
-  const Vec3 rel = Et * (G * th);   // omega_rel in tip axes
-  fw.tip.w = Et * body.w + rel;
-  fw.tip.v = Et * (body.v + body.w.cross(r) + rd);
-  fw.tip.cw = Et * (Vec3::UnitZ().cross(g1) * th[0] + (Vec3::UnitZ() * th[0] + g1).cross(G.col(2) * th[2])) -
-              rel.cross(Et * body.w);
-  fw.tip.cv = Et * (body.w.cross(rd) + fw.rdd) - rel.cross(fw.tip.v);
+  dispatch<Velocity>(f.size(), f, fw, body, q, qd);
 }
 
+void flex_coupling(const Flex& f, FW& fw, Art& tip) { dispatch<Coupling>(f.size(), fw, tip); }
+
 void flex_articulated(const Model& m, const Flex& f, FW& fw, const double* q, const double* qd, const double* Q,
-                      const Workspace::Articulated* tip, Workspace::Articulated& a) {
-  const int ne = f.size(), n = 6 + ne;
-  const double* eta = q + f.eta0;
-  fw.M.setZero();
-  fw.b.setZero();
-  f.kernel->mass(f.params, eta, fw.M.data());
-  f.kernel->bias(f.params, eta, fw.u.data(), fw.b.data());
-  if (f.stiffening) {
-    f.kernel->stiffening_mass(f.params, eta, fw.M.data());
-    f.kernel->stiffening_bias(f.params, eta, fw.u.data(), fw.b.data());
-  }
-  // the rigid part [[A, B], [B^T, M]] and v x* I v
-  fw.M.topLeftCorner<3, 3>() += a.A;
-  fw.M.block<3, 3>(0, 3) += a.B;
-  fw.M.block<3, 3>(3, 0) += a.B.transpose();
-  fw.M.block<3, 3>(3, 3) += a.M;
-  fw.b.head<3>() += a.pw;
-  fw.b.segment<3>(3) += a.pv;
-  if (tip) {   // the children at the tip: Psi^T P Psi, Psi^T (p + P c)
-    Mat6 P;
-    P << tip->A, tip->B, tip->B.transpose(), tip->M;
-    Vec6 p, c;
-    p << tip->pw, tip->pv;
-    c << fw.tip.cw, fw.tip.cv;
-    p += P * c;
-    Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 6 + Workspace::kMaxEta> Psi(6, n);
-    Psi << tip_transform(fw), fw.Phi;
-    const auto PPsi = (P * Psi).eval();
-    fw.M.noalias() += Psi.transpose() * PPsi;
-    fw.b.noalias() += Psi.transpose() * p;
-  }
-  double K[Workspace::kMaxEta];
-  f.kernel->stiffness(f.params, K);
-  for (int j = 0; j < ne; ++j) {
-    const int i = f.eta0 + j;
-    fw.u_eta[j] = (Q ? Q[i] : 0) - K[j] * q[i] - f.damping[j] * qd[i] - fw.b[6 + j];
-  }
-  fw.Y = fw.M.topRightCorner(6, ne);
-  fw.llt.compute(fw.M.bottomRightCorner(ne, ne));
-  if (fw.llt.info() != Eigen::Success)
-    throw std::runtime_error("spatial forward dynamics: the modal mass of " + m.coords[f.eta0].name +
-                             " and its unit's is not positive definite (a non-finite state)");
-  const Eigen::Matrix<double, Eigen::Dynamic, 6, 0, Workspace::kMaxEta, 6> Z = fw.llt.solve(fw.Y.transpose());
-  const Vec6 pa = fw.b.head<6>() + fw.Y * fw.llt.solve(fw.u_eta);
-  const Mat6 Ia = fw.M.topLeftCorner<6, 6>() - fw.Y * Z;
-  a.A = Ia.topLeftCorner<3, 3>();
-  a.B = Ia.topRightCorner<3, 3>();
-  a.M = Ia.bottomRightCorner<3, 3>();
-  a.pw = pa.head<3>();
-  a.pv = pa.tail<3>();
+                      bool with_tip, Art& a) {
+  dispatch<Articulated>(f.size(), m, f, fw, q, qd, Q, with_tip, a);
 }
 
 void flex_acceleration(const Flex& f, FW& fw, const Vec3& aw, const Vec3& av, double* qdd) {
-  Vec6 a;
-  a << aw, av;
-  const Workspace::VecE etadd = fw.llt.solve(fw.u_eta - fw.Y.transpose() * a);
-  for (int j = 0; j < f.size(); ++j) qdd[f.eta0 + j] = etadd[j];
-  const Vec6 aT = tip_transform(fw) * a + fw.Phi * etadd;
-  fw.tip.aw = aT.head<3>() + fw.tip.cw;
-  fw.tip.av = aT.tail<3>() + fw.tip.cv;
+  dispatch<Acceleration>(f.size(), f, fw, aw, av, qdd);
 }
 
 }   // namespace flexsim::spatial

@@ -12,7 +12,6 @@
 // coordinates only, unit 1 hanging at the inertial origin, alpha_1 measured from F_I.
 #pragma once
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <array>
 #include <string>
@@ -141,25 +140,26 @@ struct Workspace {
   std::vector<Field> field;
   Field root_field;
   /// A flexible body's (flexible_body.cpp): its speeds u = (omega, v, eta'), its tip frame (a
-  /// NodeWork: E, r, velocity, its velocity-product term c, acceleration) and Phi, the tip's
-  /// velocity from eta'; the modal coordinates' elimination Mhat = LL^T, Yhat, u_eta.
+  /// NodeWork: E, r, velocity, its velocity-product term c, acceleration), Phi (the tip's velocity
+  /// from eta'), the children's coupling through Phi and the elimination: eta'' = x - Z a.
   static constexpr int kMaxEta = 2 * generated::kMaxModes + kMaxTorsionModes;
   using MatE = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxEta, kMaxEta>;
   using Mat6E = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kMaxEta>;
+  using MatE6 = Eigen::Matrix<double, Eigen::Dynamic, 6, 0, kMaxEta, 6>;
   using Mat3E = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxEta>;
   using VecE = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxEta, 1>;
-  using MatN = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6 + kMaxEta, 6 + kMaxEta>;
   using VecN = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6 + kMaxEta, 1>;
   struct FlexWork {
     explicit FlexWork(int m);
-    VecN u, b;   ///< the body's speeds and bias
-    MatN M;   ///< its mass matrix
+    VecN u;   ///< the body's speeds
     NodeWork tip;
     Vec3 theta, rdd;
     Mat3E J, dtheta;   ///< dr/deta, dtheta/deta (the kernel's tip)
-    Mat6E Phi, Y;   ///< Phi; Yhat
-    Eigen::LLT<MatE> llt;   ///< of Mhat
-    VecE u_eta;
+    Mat6E Phi, Y;   ///< Phi; the children's X^T P Phi
+    MatE Mhat;   ///<   Phi^T P Phi
+    VecE b;   ///<   Phi^T (p + P c)
+    MatE6 Z;   ///< Mhat^-1 Yhat^T
+    VecE x;   ///< Mhat^-1 u_eta
   };
   std::vector<FlexWork> flex;
 };
