@@ -80,6 +80,7 @@ add_library(flexsim_dynamics STATIC
   runtime/dynamics/spatial/energy.cpp
   runtime/dynamics/spatial/field.cpp
   runtime/dynamics/spatial/reference_field.cpp
+  runtime/dynamics/spatial/reference_shapes.cpp
   runtime/dynamics/dynamics.cpp
   runtime/dynamics/spatial/dynamics.cpp
   runtime/dynamics/spatial/points.cpp
@@ -197,7 +198,8 @@ if(FLEXSIM_BUILD_TESTS)
                    cli:flexsim_scene lifecycle:flexsim_scene validity:flexsim_scene geometry:flexsim_scene
                    stiffness:flexsim_scene stiffening:flexsim_scene run_summary:flexsim_scene
                    spatial_dynamics:flexsim_dynamics spatial_model:flexsim_dynamics
-                   spatial_orbit:flexsim_dynamics spatial_plant:flexsim_simulation)
+                   spatial_orbit:flexsim_dynamics spatial_plant:flexsim_simulation
+                   spatial_reference:flexsim_dynamics)
     string(REPLACE ":" ";" name_lib ${name_lib})
     list(GET name_lib 0 name)
     list(GET name_lib 1 lib)

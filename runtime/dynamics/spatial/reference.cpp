@@ -11,6 +11,8 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace flexsim::spatial::reference {
 
@@ -40,16 +42,18 @@ struct Kin {
   Real acc(int i) const { return qdd ? qdd[i] : 0; }
 };
 
-/// The frame turned by the sum of coordinates `idx` about a (in F's axes).
-Frame turn(const Frame& F, const V3& a_local, std::initializer_list<int> idx, const Kin& k) {
+using Terms = std::vector<std::pair<int, Real>>;   // an angle sum_i w_i q_i: (i, w_i)
+
+/// The frame turned by the angle sum_i w_i q_i about a (in F's axes).
+Frame turn(const Frame& F, const V3& a_local, const Terms& terms, const Kin& k) {
   Frame G = F;
   const V3 a = F.C * a_local.normalized();
   Real t = 0, td = 0, tdd = 0;
-  for (int i : idx) {
-    t += k.q[i];
-    td += k.qd[i];
-    tdd += k.acc(i);
-    if (k.jac) G.Jw.col(i) += a;
+  for (const auto& [i, w] : terms) {
+    t += w * k.q[i];
+    td += w * k.qd[i];
+    tdd += w * k.acc(i);
+    if (k.jac) G.Jw.col(i) += w * a;
   }
   G.C = F.C * rotation(a_local, t);
   G.w = F.w + a * td;
@@ -97,6 +101,140 @@ void add(std::vector<Mass>& out, const Frame& F, Real m, const V3& c, const M3& 
   out.push_back(std::move(e));
 }
 
+/// A point (D + C p) or a vector (C p) of F's body whose local coordinates p(q) move with rates
+/// pd, pdd (F's axes), dp/dq_i the local columns `cols`: its value, rates and Jacobian.
+struct Moving {
+  V3 x, v, a;
+  MatX J;
+};
+using Columns = std::vector<std::pair<int, V3>>;
+
+Moving follow(const Frame& F, const V3& p, const V3& pd, const V3& pdd, const Columns& cols, bool point, const Kin& k) {
+  const V3 rho = F.C * p, rhod = F.C * pd;
+  Moving r{rho, F.w.cross(rho) + rhod, F.dw.cross(rho) + F.w.cross(F.w.cross(rho)) + 2 * F.w.cross(rhod) + F.C * pdd,
+           MatX()};
+  if (point) {
+    r.x += F.D;
+    r.v += F.v;
+    r.a += F.a;
+  }
+  if (k.jac) {
+    r.J = -cross_matrix(rho) * F.Jw;
+    if (point) r.J += F.JD;
+    for (const auto& [i, dp] : cols) r.J.col(i) += F.C * dp;
+  }
+  return r;
+}
+
+/// A flexible unit's axis at x = xi L in its frame: p = (x, v, w) with its rates and columns, and
+/// the foreshortening c = 1/2 int_0^x (v'^2 + w'^2) dx' (Gauss points on [0, x]: c is a quadratic
+/// form in eta, so c' and c'' follow exactly) with its columns along e_x.
+struct Axis {
+  V3 p = V3::Zero(), pd = V3::Zero(), pdd = V3::Zero();
+  Columns cols, ccols;
+  Real c = 0, cd = 0, cdd = 0;
+};
+
+Axis axis_at(const Flex& f, Real L, Real xi, const Kin& k) {
+  Axis s;
+  s.p.x() = xi * L;
+  const int n_modes[2] = {f.nv, f.nw}, first[2] = {f.eta0, f.eta0 + f.nv};   // v along y_k, w along z_k
+  for (int d = 0; d < 2; ++d) {
+    for (int j = 0; j < n_modes[d]; ++j) {
+      const int i = first[d] + j;
+      const Real phi = clamped_free(j + 1, xi, 0);
+      s.p[d + 1] += phi * k.q[i];
+      s.pd[d + 1] += phi * k.qd[i];
+      s.pdd[d + 1] += phi * k.acc(i);
+      s.cols.emplace_back(i, V3::Unit(d + 1) * phi);
+    }
+  }
+  if (!f.stiffening || xi == 0) return s;
+  const Quadrature& g = gauss_legendre();
+  std::vector<Real> dc(f.nv + f.nw, 0);
+  for (std::size_t r = 0; r < g.x.size(); ++r) {
+    const Real wr = g.w[r] * xi * L;   // dx' on [0, x]
+    for (int d = 0; d < 2; ++d) {
+      Real sl = 0, sld = 0, sldd = 0;   // the slope v' (or w') at x' = g.x[r] x and its rates
+      std::vector<Real> dphi(n_modes[d]);
+      for (int j = 0; j < n_modes[d]; ++j) {
+        const int i = first[d] + j;
+        dphi[j] = clamped_free(j + 1, g.x[r] * xi, 1) / L;
+        sl += dphi[j] * k.q[i];
+        sld += dphi[j] * k.qd[i];
+        sldd += dphi[j] * k.acc(i);
+      }
+      s.c += wr * sl * sl / 2;
+      s.cd += wr * sl * sld;
+      s.cdd += wr * (sld * sld + sl * sldd);
+      for (int j = 0; j < n_modes[d]; ++j) dc[first[d] - f.eta0 + j] += wr * sl * dphi[j];
+    }
+  }
+  for (int j = 0; j < f.nv + f.nw; ++j) s.ccols.emplace_back(f.eta0 + j, V3::UnitX() * dc[j]);
+  return s;
+}
+
+/// The mass dm at the axis point s of the unit frame F: its element P_0 = D_k + C_k p and, stiffened,
+/// its pair (P_r = D_k + C_k x e_x, P_c = C_k c e_x); returns the exact point P_0 - P_c.
+Moving point_mass(std::vector<Mass>& out, std::vector<Pair>* pairs, const Frame& F, const Axis& s, Real dm, bool stiff,
+                  const Kin& k, int anchor) {
+  Moving P0 = follow(F, s.p, s.pd, s.pdd, s.cols, true, k);
+  Mass e;
+  e.m = dm;
+  e.x = P0.x;
+  e.v = P0.v;
+  e.a = P0.a;
+  e.w = F.w;
+  e.dw = F.dw;
+  e.I = M3::Zero();
+  e.Jx = P0.J;
+  e.Jw = F.Jw;
+  e.anchor = anchor;
+  e.rigid = true;
+  out.push_back(std::move(e));
+  if (!stiff) return P0;
+  if (!pairs) throw std::logic_error("reference::masses: a stiffened unit needs its pairs");
+  const V3 ex = V3::UnitX();
+  const Moving Pr = follow(F, ex * s.p.x(), V3::Zero(), V3::Zero(), {}, true, k);
+  const Moving Pc = follow(F, ex * s.c, ex * s.cd, ex * s.cdd, s.ccols, false, k);
+  pairs->push_back(Pair{dm, Pr.x, Pr.v, Pr.a, Pc.x, Pc.v, Pc.a, Pr.J, Pc.J});
+  P0.x -= Pc.x;
+  P0.v -= Pc.v;
+  P0.a -= Pc.a;
+  if (k.jac) P0.J -= Pc.J;
+  return P0;
+}
+
+/// Unit U's flexible body in its frame F (SPATIAL.md S3): the line mass m / L and the twist's
+/// rotary elements iota dx e_x e_x^T (angular velocity omega_k + x_k tau') at the Gauss points, the
+/// tip mass at x = L; returns the tip frame, at P_0(L) - P_c(L) (exact), turned
+/// C_k R_z(v'(L)) R_y(-w'(L)) R_x(tau(L)).
+Frame flexible_unit(std::vector<Mass>& out, std::vector<Pair>* pairs, const Frame& F, const UnitDesc& U, const Flex& f,
+                    const Kin& k, int anchor) {
+  const Real L = U.slewing.L, iota = U.slewing_w.torsional_inertia;
+  const Quadrature& g = gauss_legendre();
+  const int t0 = f.eta0 + f.nv + f.nw;
+  for (std::size_t r = 0; r < g.x.size(); ++r) {
+    point_mass(out, pairs, F, axis_at(f, L, g.x[r], k), U.slewing.m * g.w[r], f.stiffening, k, anchor);
+    if (f.nt == 0) continue;
+    Terms tau;
+    for (int j = 0; j < f.nt; ++j) tau.emplace_back(t0 + j, twist_shape(j + 1, g.x[r], 0));
+    add(out, turn(F, V3::UnitX(), tau, k), 0, V3::Zero(), V3(iota * L * g.w[r], 0, 0).asDiagonal(), k, -1, true);
+  }
+  const Moving tip =
+      point_mass(out, pairs, F, axis_at(f, L, 1, k), U.payload ? U.payload->mass : 0, f.stiffening, k, anchor);
+  Frame T = F;
+  T.D = tip.x;
+  T.v = tip.v;
+  T.a = tip.a;
+  if (k.jac) T.JD = tip.J;
+  Terms slope_v, slope_w, tau;
+  for (int j = 0; j < f.nv; ++j) slope_v.emplace_back(f.eta0 + j, clamped_free(j + 1, 1, 1) / L);
+  for (int j = 0; j < f.nw; ++j) slope_w.emplace_back(f.eta0 + f.nv + j, -clamped_free(j + 1, 1, 1) / L);
+  for (int j = 0; j < f.nt; ++j) tau.emplace_back(t0 + j, twist_shape(j + 1, 1, 0));
+  return turn(turn(turn(T, V3::UnitZ(), slope_v, k), V3::UnitY(), slope_w, k), V3::UnitX(), tau, k);
+}
+
 M3 across(Real m, Real L) { return V3(0, m * L * L / 12, m * L * L / 12).asDiagonal(); }
 
 /// The platform: D_1 = (q0, q1, q2) (free), (q0 cos q1, q0 sin q1, q2) (orbit), C_1 = R_z(p) R_y(r) R_x(y).
@@ -135,8 +273,9 @@ Frame platform(Frame F, const Kin& k, bool orbit) {
 }   // namespace
 
 std::vector<Mass> masses(const Model& m, const double* q, const double* qd, const long double* qdd, bool jacobians,
-                         std::vector<Anchor>* anchors) {
+                         std::vector<Anchor>* anchors, std::vector<Pair>* pairs) {
   const Kin k{q, qd, qdd, jacobians, m.n};
+  if (pairs) pairs->clear();
   const SystemDesc& d = m.desc;
   std::vector<Mass> out;
   std::vector<Anchor> points;
@@ -165,9 +304,20 @@ std::vector<Mass> masses(const Model& m, const double* q, const double* qd, cons
     const int ia = m.alpha(u), ib = m.beta(u), il = m.length(u);
     const int ak = anchor(F);   // D_k: the unit's material is expanded about it
     add(out, F, U.joint.mass, V3::Zero(), M3::Zero(), k, ak, true);
-    const Frame rotor = turn(F, a, {ia}, k);
+    const Frame rotor = turn(F, a, {{ia, 1}}, k);
     add(out, rotor, 0, V3::Zero(), U.joint.rotor_inertia * a.normalized() * a.normalized().transpose(), k, -1, true);
-    const Frame unit = ib >= 0 ? turn(F, a, {ia, ib}, k) : rotor;
+    const Frame unit = ib >= 0 ? turn(F, a, {{ia, 1}, {ib, 1}}, k) : rotor;
+    if (m.unit_flex[u] >= 0) {
+      const std::string key = "units[" + std::to_string(u) + "].modes";
+      if (m.orbit)
+        model_error(key, "the dense reference has no flexible unit in orbit so far (modes, modes_w, torsion_modes: 0)");
+      F = flexible_unit(out, pairs, unit, U, m.flex[m.unit_flex[u]], k, ak);
+      if (U.payload) {   // its mass is the tip's point; its rotary inertia turns with the tip frame
+        const Payload& P = *U.payload;
+        add(out, F, 0, V3::Zero(), V3(P.inertia_x, P.inertia_y, P.inertia).asDiagonal(), k, ak, true);
+      }
+      continue;
+    }
     const Real Ls = U.slewing.L;
     add(out, unit, U.slewing.m, V3(Ls / 2, 0, 0), across(U.slewing.m, Ls), k, ak, false, Ls);
     const Frame tip = move(unit, V3::Zero(), il, k);   // x = l along x_k (or L_s below)
@@ -186,35 +336,88 @@ std::vector<Mass> masses(const Model& m, const double* q, const double* qd, cons
   return out;
 }
 
+Real springs(const Model& m, const double* q, Eigen::Matrix<Real, Eigen::Dynamic, 1>* grad) {
+  Real V = 0;
+  if (grad) grad->setZero(m.n);
+  // one quadratic term r^2 K / 2, r = sum_i dr_i q_i
+  auto term = [&](Real K, const Terms& r) {
+    Real value = 0;
+    for (const auto& [i, w] : r) value += w * q[i];
+    V += K * value * value / 2;
+    if (grad)
+      for (const auto& [i, w] : r) (*grad)[i] += K * value * w;
+  };
+  for (std::size_t u = 0; u < m.desc.units.size(); ++u) {
+    const UnitDesc& U = m.desc.units[u];
+    if (m.beta(u) >= 0) term(U.joint.stiffness, {{m.beta(u), 1}});
+    if (m.unit_flex[u] < 0) continue;
+    const Flex& f = m.flex[m.unit_flex[u]];
+    const Real L = U.slewing.L;
+    const Quadrature& g = gauss_legendre();
+    for (std::size_t r = 0; r < g.x.size(); ++r) {   // v'', w'' and tau' at x = xi L
+      Terms v, w, tau;
+      for (int j = 0; j < f.nv; ++j) v.emplace_back(f.eta0 + j, clamped_free(j + 1, g.x[r], 2) / (L * L));
+      for (int j = 0; j < f.nw; ++j) w.emplace_back(f.eta0 + f.nv + j, clamped_free(j + 1, g.x[r], 2) / (L * L));
+      for (int j = 0; j < f.nt; ++j) tau.emplace_back(f.eta0 + f.nv + f.nw + j, twist_shape(j + 1, g.x[r], 1) / L);
+      const Real dx = L * g.w[r];
+      term(U.slewing.EI * dx, v);
+      term(U.slewing_w.EI_w * dx, w);
+      term(U.slewing_w.GJ * dx, tau);
+    }
+  }
+  return V;
+}
+
+Eigen::Matrix<Real, Eigen::Dynamic, 1> dampers(const Model& m, const double* qd) {
+  Eigen::Matrix<Real, Eigen::Dynamic, 1> f = Eigen::Matrix<Real, Eigen::Dynamic, 1>::Zero(m.n);
+  for (std::size_t u = 0; u < m.desc.units.size(); ++u)
+    if (m.beta(u) >= 0) f[m.beta(u)] += Real(m.desc.units[u].joint.damping) * qd[m.beta(u)];
+  for (const Flex& fl : m.flex)
+    for (int j = 0; j < fl.size(); ++j) f[fl.eta0 + j] += Real(fl.damping[j]) * qd[fl.eta0 + j];
+  return f;
+}
+
+Moments moments(const std::vector<Mass>& es, const std::vector<Pair>& pairs) {
+  Moments r;
+  for (const Mass& e : es) {
+    r.m += e.m;
+    r.x += e.m * e.x;
+    r.v += e.m * e.v;
+    r.a += e.m * e.a;
+  }
+  for (const Pair& p : pairs) {
+    r.x -= p.m * p.xc;
+    r.v -= p.m * p.vc;
+    r.a -= p.m * p.ac;
+  }
+  return r;
+}
+
 Real energy_rate(const Model& m, const double* q, const double* qd, const long double* qdd) {
   Real rate = 0;
   const V3 g = m.gravity.cast<Real>();
-  for (const Mass& e : masses(m, q, qd, qdd, false)) rate += e.m * e.v.dot(e.a - g) + e.w.dot(e.I * e.dw);
+  std::vector<Pair> pairs;
+  for (const Mass& e : masses(m, q, qd, qdd, false, nullptr, &pairs))
+    rate += e.m * e.v.dot(e.a - g) + e.w.dot(e.I * e.dw);
+  for (const Pair& p : pairs) rate -= p.m * (p.vr.dot(p.ac) + p.vc.dot(p.ar - g));   // d/dt (-m P_r'.P_c' + m g.P_c)
   Real Vg;
-  Eigen::Matrix<Real, Eigen::Dynamic, 1> Qg;
+  Eigen::Matrix<Real, Eigen::Dynamic, 1> Qg, dVs;
   earth_field(m, q, Vg, Qg);   // dV/dt = -Q . q'
-  for (int j = 0; j < m.n; ++j) rate -= Qg[j] * qd[j];
-  for (std::size_t u = 0; u < m.desc.units.size(); ++u) {
-    const int b = m.beta(u);
-    if (b >= 0) rate += Real(m.desc.units[u].joint.stiffness) * q[b] * qd[b];
-  }
+  springs(m, q, &dVs);
+  for (int j = 0; j < m.n; ++j) rate += (dVs[j] - Qg[j]) * qd[j];
   return rate;
 }
 
 void momentum_rates(const Model& m, const double* q, const double* qd, const long double* qdd, V3& dH, V3& dP) {
-  const std::vector<Mass> es = masses(m, q, qd, qdd, false);
-  Real M = 0;
-  V3 xc = V3::Zero(), ac = V3::Zero();
-  for (const Mass& e : es) {
-    M += e.m;
-    xc += e.m * e.x;
-    ac += e.m * e.a;
-  }
-  dP = ac;
-  xc /= M;
-  ac /= M;
-  dH.setZero();   // d/dt sum I w + m (x - x_c) x (v - v_c): the (v - v_c) x (v - v_c) terms vanish
-  for (const Mass& e : es) dH += e.I * e.dw + e.w.cross(e.I * e.w) + e.m * (e.x - xc).cross(e.a - ac);
+  std::vector<Pair> pairs;
+  const std::vector<Mass> es = masses(m, q, qd, qdd, false, nullptr, &pairs);
+  const Moments c = moments(es, pairs);
+  dP = c.a;
+  // about the origin d/dt (sum I w + m x x x' - m (P_r x P_c' + P_c x P_r')), the velocities' own
+  // products vanishing; about the mass centre less d/dt (X x V) / m = X x A / m
+  dH = -c.x.cross(c.a) / c.m;
+  for (const Mass& e : es) dH += e.I * e.dw + e.w.cross(e.I * e.w) + e.m * e.x.cross(e.a);
+  for (const Pair& p : pairs) dH -= p.m * (p.xr.cross(p.ac) + p.xc.cross(p.ar));
 }
 
 }   // namespace flexsim::spatial::reference

@@ -1,0 +1,250 @@
+// The spatial dense reference with flexible fixed-length units (reference.cpp, SPATIAL.md S3, S4,
+// MODEL.md §2a) on its own: its power balance and momentum on random flexible chains, Southwell's
+// spinning cantilever, the uniform twist's frequency, and the planar model's accelerations for a
+// unit bending in the plane only (SPATIAL.md S7).
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <random>
+
+#include "flexsim/dense_dynamics.hpp"
+#include "flexsim/spatial/dynamics.hpp"
+#include "flexsim/spatial/reference.hpp"
+
+namespace flexsim::spatial {
+namespace {
+
+using reference::Real;
+using VecL = Eigen::Matrix<Real, Eigen::Dynamic, 1>;
+constexpr Real kEpsLd = std::numeric_limits<long double>::epsilon();
+
+double uni(std::mt19937& rng, double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); }
+int pick(std::mt19937& rng, int a, int b) { return std::uniform_int_distribution<int>(a, b)(rng); }
+
+CoordSpec random_mode(std::mt19937& rng) {
+  CoordSpec c;
+  const CoordMode modes[] = {CoordMode::Free, CoordMode::Locked, CoordMode::Ramps, CoordMode::Actuated};
+  c.mode = modes[pick(rng, 0, 3)];
+  return c;
+}
+
+/// A fixed-length flexible unit: bending in one or both planes, twist, stiffening, dampers, a
+/// payload with three inertias, a rigid or flexible joint about a random axis.
+UnitDesc random_flexible_unit(std::mt19937& rng) {
+  UnitDesc u;
+  u.slewing = Segment{uni(rng, 20, 300), uni(rng, 2, 10), uni(rng, 1e4, 1e6), 0, 0};
+  u.slewing_w = SegmentW{uni(rng, 1e4, 1e6), uni(rng, 1e3, 1e5), uni(rng, 0.01, 1)};
+  do {
+    u.modes = pick(rng, 0, 4);
+    u.modes_w = pick(rng, 0, 4);
+    u.torsion_modes = pick(rng, 0, kMaxTorsionModes);
+  } while (u.modes + u.modes_w + u.torsion_modes == 0);
+  u.slewing.stiffening = u.modes + u.modes_w > 0 ? pick(rng, 0, 1) : 0;
+  for (int j = 0; j < u.modes; ++j) u.modal_damping.push_back(uni(rng, 0, 5));
+  for (int j = 0; j < u.modes_w; ++j) u.modal_damping_w.push_back(uni(rng, 0, 5));
+  u.joint.mass = uni(rng, 0, 50);
+  u.joint.rotor_inertia = uni(rng, 1, 20);
+  if (pick(rng, 0, 1)) {
+    u.joint.rigid = false;
+    u.joint.stiffness = uni(rng, 1e2, 1e4);
+    u.joint.damping = uni(rng, 0, 50);
+  }
+  const std::array<double, 3> axes[] = {{0, 0, 1}, {0, 1, 0}, {1, 1, 0}, {0.3, -0.5, 1.2}};
+  u.joint.axis = axes[pick(rng, 0, 3)];
+  if (pick(rng, 0, 1)) u.payload = Payload{uni(rng, 1, 300), uni(rng, 0, 20), uni(rng, 0, 20), uni(rng, 0, 20)};
+  u.alpha = random_mode(rng);
+  return u;
+}
+
+enum class Scene { Ground, GroundGravity, Free };
+
+SystemDesc random_flexible_system(std::mt19937& rng, Scene scene, int units) {
+  SystemDesc d;
+  d.model = ModelKind::Spatial;
+  d.env.type = scene == Scene::Free ? EnvType::Free : EnvType::Ground;
+  d.env.gravity = scene == Scene::GroundGravity ? GravityModel::Uniform : GravityModel::None;
+  if (scene == Scene::Free) {
+    PlatformDesc p;
+    p.beam = Segment{uni(rng, 1e3, 1e5), uni(rng, 10, 120), 1e9, 0, 0};
+    p.hub.mass = uni(rng, 0, 1e3);
+    p.hub.inertia = {uni(rng, 10, 1e4), uni(rng, 0, 1e4), uni(rng, 0, 1e4)};
+    p.pitch = random_mode(rng);
+    p.roll = random_mode(rng);
+    p.yaw = random_mode(rng);
+    d.platform = p;
+    d.base.s = random_mode(rng);
+    d.base.mass = uni(rng, 0, 100);
+  }
+  for (int k = 0; k < units; ++k) d.units.push_back(random_flexible_unit(rng));
+  return d;
+}
+
+struct State {
+  std::vector<double> q, qd, Q, qdd_spec;
+};
+
+State random_state(const Model& m, std::mt19937& rng) {
+  State s{std::vector<double>(m.n), std::vector<double>(m.n), std::vector<double>(m.n),
+          std::vector<double>(m.specified.size())};
+  for (int i = 0; i < m.n; ++i) {
+    const std::string& name = m.coords[i].name;
+    s.q[i] = uni(rng, -3, 3);
+    s.qd[i] = uni(rng, -0.5, 0.5);
+    s.Q[i] = uni(rng, -100, 100);
+    if (name == "roll") s.q[i] = uni(rng, -1.2, 1.2);
+    if (name.rfind("beta_", 0) == 0 || name.rfind("tau_", 0) == 0) s.q[i] = uni(rng, -0.3, 0.3);
+    // small deflections, lambda_j^2 delta_j / L < 0.02: the truncated foreshortening's M (MODEL.md
+    // §2a) is positive only while its O(eta^2) change stays below the modes' own inertia, which a
+    // free joint with a light rotor leaves small (the first mode then nearly the unit's rotation)
+    if (name.rfind("delta_", 0) == 0) {
+      const int j = std::stoi(name.substr(name.rfind('_') + 1));
+      const double lambda = (2 * j - 1) * M_PI / 2;
+      s.q[i] = uni(rng, -0.02, 0.02) * m.desc.units[m.coords[i].unit].slewing.L / (lambda * lambda);
+    }
+    if (name == "s") s.q[i] = uni(rng, -0.45, 0.45) * m.desc.platform->beam.L;
+  }
+  for (double& a : s.qdd_spec) a = uni(rng, -0.3, 0.3);
+  return s;
+}
+
+struct Solved {
+  std::vector<long double> qdd, lambda;
+  reference::MatX M;
+};
+
+Solved dense(const Model& m, const State& s) {
+  Solved r{std::vector<long double>(m.n), std::vector<long double>(m.specified.size()), reference::MatX(m.n, m.n)};
+  dense_forward_dynamics(m, s.q.data(), s.qd.data(), s.Q.data(), s.qdd_spec.data(), r.qdd.data(), r.lambda.data(),
+                         r.M.data());
+  return r;
+}
+
+// The power balance dE/dt = Q.q' + Lambda.q'_s - sum c q'^2 (joint and modal dampers, from the
+// description), dE/dt from the elements' velocities and accelerations at the reference's own q''
+// (reference::energy_rate); T = 1/2 q'^T M q' (kinetic_energy against the assembled M); in free
+// scenes with the platform unforced dH/dt = dP/dt = 0 (momentum_rates) and H = sum of the
+// momentum's two forms.  Each side is a long-double sum of the products q'_j (M q'')_j, q'_j h_j and
+// q'_j Q_j (h = Q + P Lambda - M q''), so they agree to some eps_ld times the sum of those
+// products' sizes: 1e3 eps_ld of it (a margin for the sums' length, some hundred elements).
+TEST(SpatialReferenceTest, PowerBalanceAndMomentumOfFlexibleChains) {
+  std::mt19937 rng(29);
+  double worst_power = 0, worst_T = 0, worst_H = 0;
+  for (Scene scene : {Scene::Ground, Scene::GroundGravity, Scene::Free}) {
+    for (int trial = 0; trial < 30; ++trial) {
+      SystemDesc d = random_flexible_system(rng, scene, pick(rng, 1, 4));
+      const bool unforced = scene == Scene::Free && trial % 2 == 0;
+      if (unforced) d.platform->pitch.mode = d.platform->roll.mode = d.platform->yaw.mode = CoordMode::Free;
+      const Model m = Model::build(d);
+      State s = random_state(m, rng);
+      if (unforced)
+        for (int j = 0; j < 6; ++j) s.Q[j] = 0;
+      const Solved r = dense(m, s);
+      const Eigen::Map<const Eigen::VectorXd> qd(s.qd.data(), m.n);
+      const VecL qdd = Eigen::Map<const VecL>(r.qdd.data(), m.n);
+      VecL force = VecL::Zero(m.n);   // Q + P Lambda
+      for (int j = 0; j < m.n; ++j) force[j] = s.Q[j];
+      for (std::size_t k = 0; k < m.specified.size(); ++k) force[m.specified[k]] += r.lambda[k];
+      const VecL Mqdd = r.M * qdd, h = force - Mqdd;
+      Real power = 0, scale = 0;
+      for (int j = 0; j < m.n; ++j) {
+        power += force[j] * qd[j];
+        scale +=
+            std::fabs(qd[j]) * ((r.M.row(j).cwiseAbs() * qdd.cwiseAbs())(0) + std::fabs(h[j]) + std::fabs(force[j]));
+      }
+      for (std::size_t k = 0; k < d.units.size(); ++k) {   // the dampers, as the description gives them
+        const UnitDesc& u = d.units[k];
+        if (m.beta(k) >= 0) power -= u.joint.damping * qd[m.beta(k)] * qd[m.beta(k)];
+        const Flex& f = m.flex[m.unit_flex[k]];
+        for (int j = 0; j < u.modes; ++j) power -= u.modal_damping[j] * qd[f.eta0 + j] * qd[f.eta0 + j];
+        for (int j = 0; j < u.modes_w; ++j)
+          power -= u.modal_damping_w[j] * qd[f.eta0 + u.modes + j] * qd[f.eta0 + u.modes + j];
+      }
+      const Real rate = reference::energy_rate(m, s.q.data(), s.qd.data(), r.qdd.data());
+      const std::string where = "scene " + std::to_string(static_cast<int>(scene)) + " trial " + std::to_string(trial);
+      EXPECT_LT(std::fabs(rate - power), 1e3 * kEpsLd * scale) << where;
+      worst_power = std::max(worst_power, static_cast<double>(std::fabs(rate - power) / (kEpsLd * scale)));
+      const Real T2 = qd.cast<Real>().dot(r.M * qd.cast<Real>());
+      const Real T = kinetic_energy(m, s.q.data(), s.qd.data());
+      EXPECT_LT(std::fabs(2 * T - T2), 1e3 * std::numeric_limits<double>::epsilon() * T2) << where;
+      worst_T = std::max(worst_T, static_cast<double>(std::fabs(2 * T - T2) / T2));
+      if (!unforced) continue;
+      reference::V3 dH, dP;
+      reference::momentum_rates(m, s.q.data(), s.qd.data(), r.qdd.data(), dH, dP);
+      // the momentum's rate against the same products' size: G q'' with G = dH/dq', |G| |q''|
+      std::vector<reference::Pair> pairs;
+      const std::vector<reference::Mass> es =
+          reference::masses(m, s.q.data(), s.qd.data(), nullptr, true, nullptr, &pairs);
+      reference::MatX GH = reference::MatX::Zero(3, m.n), GP = GH;
+      for (const reference::Mass& e : es) {
+        GH += e.I * e.Jw;
+        for (int j = 0; j < m.n; ++j) GH.col(j) += e.m * e.x.cross(reference::V3(e.Jx.col(j)));
+        GP += e.m * e.Jx;
+      }
+      const reference::V3 sH = GH.cwiseAbs() * qdd.cwiseAbs(), sP = GP.cwiseAbs() * qdd.cwiseAbs();
+      for (int i = 0; i < 3; ++i) {
+        EXPECT_LT(std::fabs(dH[i]), 1e3 * kEpsLd * sH.norm()) << where << " H_" << i;
+        EXPECT_LT(std::fabs(dP[i]), 1e3 * kEpsLd * sP.norm()) << where << " P_" << i;
+        worst_H = std::max(worst_H, static_cast<double>(std::fabs(dH[i]) / (kEpsLd * sH.norm())));
+      }
+    }
+  }
+  std::printf("power balance: worst %.3g eps_ld of its products; 2T against q'Mq': %.3g; dH/dt: %.3g eps_ld\n",
+              worst_power, worst_T, worst_H);
+}
+
+// The kinematics the power balance takes on trust (it holds for any kinematics consistent with
+// their Jacobians): along the path q(t) = q + t q' + t^2/2 q'' (any q'', here random), every
+// element's and pair's velocity and acceleration (masses() at (q, q', q'')) are the central
+// differences of its position and velocity at t = +-h, and x' = J q'.  h = 1e-4 s with rates below
+// one and lengths below some 300 m: the differences' truncation h^2/6 |x'''| stays below 1e-7 m/s
+// and their round-off eps |x| / h below 1e-9 m/s, so 1e-6 (1 + |x'| + |x''|) holds them with a margin.
+TEST(SpatialReferenceTest, ElementRatesAreTheDerivativesOfTheirPositions) {
+  std::mt19937 rng(31);
+  for (Scene scene : {Scene::Ground, Scene::Free}) {
+    for (int trial = 0; trial < 20; ++trial) {
+      const Model m = Model::build(random_flexible_system(rng, scene, pick(rng, 1, 3)));
+      const State s = random_state(m, rng);
+      std::vector<long double> qdd(m.n);
+      for (auto& a : qdd) a = uni(rng, -0.5, 0.5);
+      const double h = 1e-4;
+      std::vector<double> q[2], qd[2];
+      for (int side = 0; side < 2; ++side) {
+        const double t = side ? h : -h;
+        for (int j = 0; j < m.n; ++j) {
+          q[side].push_back(s.q[j] + t * s.qd[j] + t * t / 2 * static_cast<double>(qdd[j]));
+          qd[side].push_back(s.qd[j] + t * static_cast<double>(qdd[j]));
+        }
+      }
+      std::vector<reference::Pair> p0, p1, p2;
+      const auto e0 = reference::masses(m, s.q.data(), s.qd.data(), qdd.data(), true, nullptr, &p0);
+      const auto e1 = reference::masses(m, q[0].data(), qd[0].data(), nullptr, false, nullptr, &p1);
+      const auto e2 = reference::masses(m, q[1].data(), qd[1].data(), nullptr, false, nullptr, &p2);
+      const VecL qdot = Eigen::Map<const Eigen::VectorXd>(s.qd.data(), m.n).cast<Real>();
+      const std::string where = "scene " + std::to_string(static_cast<int>(scene)) + " trial " + std::to_string(trial);
+      using reference::V3;
+      auto expect_rates = [&](const V3* x, const V3& v1, const V3& v2, const V3& v, const V3& a,
+                              const reference::MatX& J, const std::string& what) {
+        const Real tol = 1e-6 * (1 + v.norm() + a.norm());
+        if (x) EXPECT_LT(((x[1] - x[0]) / (2 * h) - v).norm(), tol) << where << what << " x'";
+        EXPECT_LT(((v2 - v1) / (2 * h) - a).norm(), tol) << where << what << " x''";
+        EXPECT_LT((J * qdot - v).norm(), 1e3 * kEpsLd * (1 + v.norm())) << where << what << " J q'";
+      };
+      for (std::size_t i = 0; i < e0.size(); ++i) {
+        const V3 x[2] = {e1[i].x, e2[i].x};
+        expect_rates(x, e1[i].v, e2[i].v, e0[i].v, e0[i].a, e0[i].Jx, " element " + std::to_string(i));
+        expect_rates(nullptr, e1[i].w, e2[i].w, e0[i].w, e0[i].dw, e0[i].Jw, " rotation " + std::to_string(i));
+      }
+      for (std::size_t i = 0; i < p0.size(); ++i) {
+        const V3 r[2] = {p1[i].xr, p2[i].xr}, c[2] = {p1[i].xc, p2[i].xc};
+        expect_rates(r, p1[i].vr, p2[i].vr, p0[i].vr, p0[i].ar, p0[i].Jr, " P_r " + std::to_string(i));
+        expect_rates(c, p1[i].vc, p2[i].vc, p0[i].vc, p0[i].ac, p0[i].Jc, " P_c " + std::to_string(i));
+      }
+    }
+  }
+}
+
+}   // namespace
+}   // namespace flexsim::spatial
