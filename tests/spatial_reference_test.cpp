@@ -246,5 +246,193 @@ TEST(SpatialReferenceTest, ElementRatesAreTheDerivativesOfTheirPositions) {
   }
 }
 
+/// A ground unit of the spatial model, alpha specified (its rate given, q''_alpha = 0).
+SystemDesc ground_unit(double L, double m, double EI, int nv, int nw, int nt, bool stiffening) {
+  SystemDesc d;
+  d.model = ModelKind::Spatial;
+  d.env.type = EnvType::Ground;
+  d.env.gravity = GravityModel::None;
+  UnitDesc u;
+  u.slewing = Segment{m, L, EI, 0, stiffening ? 1.0 : 0.0};
+  u.slewing_w = SegmentW{EI, 3e5, 0.2};
+  u.modes = nv;
+  u.modes_w = nw;
+  u.torsion_modes = nt;
+  u.joint.rotor_inertia = 10;
+  u.alpha.mode = CoordMode::Locked;
+  d.units.push_back(u);
+  return d;
+}
+
+/// The linearization of the reference's modal accelerations at eta = 0, alpha' = Omega:
+/// K = -d eta'' / d eta and D = -d eta'' / d eta' by central differences (step 1e-7: the
+/// accelerations' cubic terms then 1e-14 of the linear ones, long-double round-off far below).
+void linearize(const Model& m, double Omega, reference::MatX& K, reference::MatX& D) {
+  const int e0 = m.flex[0].eta0, ne = m.flex[0].size();
+  K.resize(ne, ne);
+  D.resize(ne, ne);
+  for (int j = 0; j < ne; ++j) {
+    for (int rate = 0; rate < 2; ++rate) {
+      std::vector<long double> a[2];
+      double step[2];
+      for (int side = 0; side < 2; ++side) {
+        std::vector<double> q(m.n, 0.0), qd(m.n, 0.0), Q(m.n, 0.0), spec(m.specified.size(), 0.0);
+        qd[m.alpha(0)] = Omega;
+        (rate ? qd : q)[e0 + j] = side ? 1e-7 : -1e-7;
+        step[side] = (rate ? qd : q)[e0 + j];
+        a[side].resize(m.n);
+        dense_forward_dynamics(m, q.data(), qd.data(), Q.data(), spec.data(), a[side].data(), nullptr);
+      }
+      for (int i = 0; i < ne; ++i) (rate ? D : K)(i, j) = -(a[1][e0 + i] - a[0][e0 + i]) / (step[1] - step[0]);
+    }
+  }
+}
+
+/// The test's own first clamped-free mode (cosh - cos - sigma (sinh - sin), MODEL.md §1, its root
+/// by Newton) and Simpson's rule on 4000 intervals (error some 1e-15 here), ratios that do not
+/// depend on the mode's normalisation: Southwell's
+/// coefficient kappa = 1/2 int (1 - xi^2) phi'^2 / int phi^2 and w0^2 = EI int phi''^2 / (rho L^4 int phi^2).
+struct FirstMode {
+  Real kappa, w0;
+};
+FirstMode first_mode(double L, double m, double EI) {
+  Real l = 1.875;
+  for (int it = 0; it < 50; ++it)
+    l -= (std::cos(l) * std::cosh(l) + 1) / (std::cos(l) * std::sinh(l) - std::sin(l) * std::cosh(l));
+  const Real sigma = (std::cosh(l) + std::cos(l)) / (std::sinh(l) + std::sin(l));
+  auto phi = [&](Real x, int order) {   // d^order of cosh - cos - sigma (sinh - sin), order 0, 1, 2
+    const Real ch = std::cosh(l * x), sh = std::sinh(l * x), c = std::cos(l * x), s = std::sin(l * x);
+    const Real v[3] = {ch - c - sigma * (sh - s), l * (sh + s - sigma * (ch - c)), l * l * (ch + c - sigma * (sh + s))};
+    return v[order];
+  };
+  const int N = 4000;
+  Real mass = 0, geo = 0, stiff = 0;
+  for (int i = 0; i <= N; ++i) {
+    const Real x = Real(i) / N, w = (i == 0 || i == N ? 1 : i % 2 ? 4 : 2) / (3 * Real(N));
+    mass += w * phi(x, 0) * phi(x, 0);
+    geo += w * (1 - x * x) * phi(x, 1) * phi(x, 1) / 2;
+    stiff += w * phi(x, 2) * phi(x, 2);
+  }
+  return {geo / mass, std::sqrt(EI * stiff / (m / L * std::pow(Real(L), 4) * mass))};
+}
+
+// SPATIAL.md S7, Southwell: a 7.5 m, 200 kg, EI 5.5e5 cantilever with one mode in each plane on a
+// joint about z spinning at Omega: with stiffening flap^2 = w0^2 + kappa Omega^2 (w along z) and lag^2 =
+// w0^2 + (kappa - 1) Omega^2 (v in the spin plane), kappa = 1.1933; without, flap = w0 and lag^2 =
+// w0^2 - Omega^2.  The reference's linearized frequencies against the test's own kappa and w0 to
+// 1e-9; kappa to Southwell's four digits and w0 to MODEL.md §8's 8.977 rad/s.
+TEST(SpatialReferenceTest, SouthwellSpinningCantilever) {
+  const double L = 7.5, mass = 200, EI = 5.5e5;
+  const FirstMode mode = first_mode(L, mass, EI);
+  EXPECT_NEAR(static_cast<double>(mode.kappa), 1.1933, 5e-5);
+  EXPECT_NEAR(static_cast<double>(mode.w0), 8.977, 5e-4);
+  for (bool stiffening : {true, false}) {
+    const Model m = Model::build(ground_unit(L, mass, EI, 1, 1, 0, stiffening));
+    for (double Omega : {1.0, 3.0, 6.0}) {
+      reference::MatX K, D;
+      linearize(m, Omega, K, D);
+      const Real w02 = mode.w0 * mode.w0, O2 = Omega * Omega;
+      const Real flap2 = stiffening ? w02 + mode.kappa * O2 : w02,
+                 lag2 = stiffening ? w02 + (mode.kappa - 1) * O2 : w02 - O2;
+      SCOPED_TRACE("Omega " + std::to_string(Omega) + (stiffening ? " stiffened" : ""));
+      EXPECT_NEAR(static_cast<double>(std::sqrt(K(0, 0))), static_cast<double>(std::sqrt(lag2)),
+                  1e-9 * std::sqrt(lag2));
+      EXPECT_NEAR(static_cast<double>(std::sqrt(K(1, 1))), static_cast<double>(std::sqrt(flap2)),
+                  1e-9 * std::sqrt(flap2));
+      // the two planes uncoupled and no gyroscopic terms at eta = 0
+      EXPECT_LT(std::fabs(K(0, 1)) + std::fabs(K(1, 0)), 1e-9 * w02);
+      EXPECT_LT(D.cwiseAbs().maxCoeff(), 1e-9 * mode.w0);
+      std::printf("Omega %g%s: lag %.12Lf flap %.12Lf rad/s (expected %.12Lf, %.12Lf)\n", Omega,
+                  stiffening ? " stiffened" : "", std::sqrt(K(0, 0)), std::sqrt(K(1, 1)), std::sqrt(lag2),
+                  std::sqrt(flap2));
+    }
+  }
+}
+
+// SPATIAL.md S7: a uniform clamped-free twist, w = (pi / 2L) sqrt(GJ / iota), the single mode
+// sin(pi x / 2L) exact, from the reference's linearized twist acceleration, also spinning at 3 rad/s
+// about z (the twist's axis x_k normal to the spin: no stiffening of its own).
+TEST(SpatialReferenceTest, UniformTwistFrequency) {
+  const double L = 7.5;
+  for (double Omega : {0.0, 3.0}) {
+    SystemDesc d = ground_unit(L, 200, 5.5e5, 0, 0, 1, false);
+    const double GJ = d.units[0].slewing_w.GJ, iota = d.units[0].slewing_w.torsional_inertia;
+    const Model m = Model::build(d);
+    reference::MatX K, D;
+    linearize(m, Omega, K, D);
+    const double w = M_PI / (2 * L) * std::sqrt(GJ / iota);
+    EXPECT_NEAR(static_cast<double>(std::sqrt(K(0, 0))), w, 1e-10 * w) << "Omega " << Omega;
+  }
+}
+
+// SPATIAL.md S7's planar reduction for flexible units: ground scenes of one or two fixed-length
+// units bending along y only (joint axes z, no w modes, no twist), payloads of mass and J_z, with
+// and without gravity and stiffening, give the planar model's accelerations (its dense solve in
+// long double, flexsim::dense_forward_dynamics) to 1e-12 (mass-normalised): the planar kernels' shapes, truncation
+// and exact attachment (codegen/attach.py) against the reference's own.
+TEST(SpatialReferenceTest, PlanarFlexibleUnitsGiveThePlanarAccelerations) {
+  std::mt19937 rng(37);
+  double worst = 0;
+  for (int trial = 0; trial < 24; ++trial) {
+    SystemDesc d;
+    d.model = ModelKind::Spatial;
+    d.env.type = EnvType::Ground;
+    d.env.gravity = trial % 2 ? GravityModel::Uniform : GravityModel::None;
+    const bool stiffening = trial % 4 >= 2;
+    const int units = trial % 8 >= 4 ? 2 : 1;
+    for (int k = 0; k < units; ++k) {
+      UnitDesc u;
+      u.slewing = Segment{uni(rng, 20, 300), uni(rng, 2, 10), uni(rng, 1e4, 1e6), 0, stiffening ? 1.0 : 0.0};
+      u.modes = pick(rng, 1, 4);
+      u.joint.mass = uni(rng, 0, 50);
+      u.joint.rotor_inertia = uni(rng, 1, 20);
+      u.payload = Payload{uni(rng, 1, 300), uni(rng, 0, 20)};
+      u.alpha.mode = CoordMode::Free;
+      d.units.push_back(u);
+    }
+    SystemDesc dp = d;
+    dp.model = ModelKind::Planar;
+    const flexsim::Model pm = flexsim::Model::build(dp);
+    const Model sm = Model::build(d);
+    const State s = random_state(sm, rng);
+    // the planar coordinates by name; the planar joints' offsets d_x, d_y (no spatial coordinate)
+    // specified to zero
+    std::vector<double> q(pm.n, 0.0), qd(pm.n, 0.0), Q(pm.n, 0.0), pqdd(pm.n), spec(pm.specified.size(), 0.0);
+    std::vector<int> index(pm.n, -1);
+    for (int i = 0; i < pm.n; ++i) {
+      for (int j = 0; j < sm.n; ++j)
+        if (sm.coords[j].name == pm.coords[i].name) index[i] = j;
+      if (index[i] < 0) {
+        ASSERT_TRUE(pm.coords[i].name.rfind("d_", 0) == 0) << pm.coords[i].name;
+        continue;
+      }
+      q[i] = s.q[index[i]], qd[i] = s.qd[index[i]], Q[i] = s.Q[index[i]];
+    }
+    flexsim::Workspace ws(pm);
+    flexsim::dense_forward_dynamics(pm, ws, q.data(), qd.data(), Q.data(), spec.data(), pqdd.data(), nullptr,
+                                    DensePrecision::Eliminated);
+    std::vector<long double> qdd(sm.n);
+    reference::MatX M(sm.n, sm.n);
+    dense_forward_dynamics(sm, s.q.data(), s.qd.data(), s.Q.data(), nullptr, qdd.data(), nullptr, M.data());
+    // mass-normalised, as the spatial and planar tests' bounds: |a_j - b_j| w_j / max_j |b_j| w_j, w = sqrt(M_jj);
+    // 1e-12, or the planar kernels' double round-off 30 sqrt(kappa) eps where that is larger (forward_dynamics_test's)
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(M.cast<double>());
+    const double kappa = eig.eigenvalues().maxCoeff() / eig.eigenvalues().minCoeff();
+    const double bound = std::max(1e-12, 30 * std::sqrt(kappa) * std::numeric_limits<double>::epsilon());
+    double scale = 0;
+    for (int i = 0; i < pm.n; ++i)
+      if (index[i] >= 0)
+        scale = std::max(scale, std::fabs(pqdd[i]) * std::sqrt(static_cast<double>(M(index[i], index[i]))));
+    for (int i = 0; i < pm.n; ++i) {
+      if (index[i] < 0) continue;
+      const double w = std::sqrt(static_cast<double>(M(index[i], index[i])));
+      const double a = static_cast<double>(qdd[index[i]]), err = std::fabs(a - pqdd[i]) * w / scale;
+      EXPECT_LT(err, bound) << "trial " << trial << " " << pm.coords[i].name << ": " << a << " against " << pqdd[i];
+      worst = std::max(worst, err);
+    }
+  }
+  std::printf("planar flexible units: worst %.3g of max |q''_j| sqrt(M_jj)\n", worst);
+}
+
 }   // namespace
 }   // namespace flexsim::spatial
