@@ -326,6 +326,7 @@ TEST(SpatialReferenceTest, SouthwellSpinningCantilever) {
   const FirstMode mode = first_mode(L, mass, EI);
   EXPECT_NEAR(static_cast<double>(mode.kappa), 1.1933, 5e-5);
   EXPECT_NEAR(static_cast<double>(mode.w0), 8.977, 5e-4);
+  Real worst = 0;
   for (bool stiffening : {true, false}) {
     const Model m = Model::build(ground_unit(L, mass, EI, 1, 1, 0, stiffening));
     for (double Omega : {1.0, 3.0, 6.0}) {
@@ -342,11 +343,12 @@ TEST(SpatialReferenceTest, SouthwellSpinningCantilever) {
       // the two planes uncoupled and no gyroscopic terms at eta = 0
       EXPECT_LT(std::fabs(K(0, 1)) + std::fabs(K(1, 0)), 1e-9 * w02);
       EXPECT_LT(D.cwiseAbs().maxCoeff(), 1e-9 * mode.w0);
-      std::printf("Omega %g%s: lag %.12Lf flap %.12Lf rad/s (expected %.12Lf, %.12Lf)\n", Omega,
-                  stiffening ? " stiffened" : "", std::sqrt(K(0, 0)), std::sqrt(K(1, 1)), std::sqrt(lag2),
-                  std::sqrt(flap2));
+      worst = std::max({worst, std::fabs(std::sqrt(K(0, 0)) / std::sqrt(lag2) - 1),
+                        std::fabs(std::sqrt(K(1, 1)) / std::sqrt(flap2) - 1)});
     }
   }
+  std::printf("Southwell: kappa %.6Lf, w0 %.6Lf rad/s; lag and flap at worst %.2Le relative\n", mode.kappa, mode.w0,
+              worst);
 }
 
 // SPATIAL.md S7: a uniform clamped-free twist, w = (pi / 2L) sqrt(GJ / iota), the single mode
@@ -362,6 +364,7 @@ TEST(SpatialReferenceTest, UniformTwistFrequency) {
     linearize(m, Omega, K, D);
     const double w = M_PI / (2 * L) * std::sqrt(GJ / iota);
     EXPECT_NEAR(static_cast<double>(std::sqrt(K(0, 0))), w, 1e-10 * w) << "Omega " << Omega;
+    std::printf("twist at Omega %g: %.3Le relative\n", Omega, std::fabs(std::sqrt(K(0, 0)) / w - 1));
   }
 }
 
@@ -432,6 +435,27 @@ TEST(SpatialReferenceTest, PlanarFlexibleUnitsGiveThePlanarAccelerations) {
     }
   }
   std::printf("planar flexible units: worst %.3g of max |q''_j| sqrt(M_jj)\n", worst);
+}
+
+// An orbit scene with a flexible unit: the reference has no field for its deflections yet, and
+// says so naming the unit's key rather than leaving the deflection out of the Earth's pull.
+TEST(SpatialReferenceTest, OrbitWithFlexibleUnitsIsRefused) {
+  SystemDesc d = ground_unit(7.5, 200, 5.5e5, 1, 1, 0, false);
+  d.env = Environment{};   // orbit, gradient
+  PlatformDesc p;
+  p.beam = Segment{1.2e5, 120, 5.5e8, 0, 0};
+  d.platform = p;
+  const Model m = Model::build(d);
+  std::vector<double> q(m.n, 0.0), qd(m.n, 0.0);
+  for (int i = 0; i < m.n; ++i) q[i] = m.coords[i].initial;
+  std::vector<long double> qdd(m.n);
+  try {
+    dense_forward_dynamics(m, q.data(), qd.data(), nullptr, nullptr, qdd.data(), nullptr);
+    ADD_FAILURE() << "no refusal";
+  } catch (const ModelError& e) {
+    EXPECT_NE(std::string(e.what()).find("units[0].modes"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(kinetic_energy(m, q.data(), qd.data()), ModelError);
 }
 
 }   // namespace
