@@ -81,6 +81,7 @@ add_library(flexsim_dynamics STATIC
   runtime/dynamics/spatial/energy.cpp
   runtime/dynamics/spatial/field.cpp
   runtime/dynamics/spatial/reference_field.cpp
+  runtime/dynamics/spatial/reference_shapes.cpp
   runtime/dynamics/dynamics.cpp
   runtime/dynamics/spatial/dynamics.cpp
   runtime/dynamics/spatial/points.cpp
@@ -199,7 +200,7 @@ if(FLEXSIM_BUILD_TESTS)
                    stiffness:flexsim_scene stiffening:flexsim_scene run_summary:flexsim_scene
                    spatial_dynamics:flexsim_dynamics spatial_model:flexsim_dynamics
                    spatial_orbit:flexsim_dynamics spatial_plant:flexsim_simulation
-                   spatial_kernels:flexsim_generated)
+                   spatial_kernels:flexsim_generated spatial_reference:flexsim_dynamics)
     string(REPLACE ":" ";" name_lib ${name_lib})
     list(GET name_lib 0 name)
     list(GET name_lib 1 lib)
