@@ -100,7 +100,8 @@ set_source_files_properties(runtime/dynamics/cos_sin.cpp PROPERTIES COMPILE_OPTI
 # the spatial recursion's 3-vectors and 3 x 3 blocks: vectorized it is some 20 % faster a body on
 # issue 25's z-y chain (1.9 -> 1.55 us at N = 10, 195 -> 160 us at N = 1000), unlike the planar
 # passes above; no reassociation, so the same bits
-set_source_files_properties(runtime/dynamics/spatial/articulated.cpp PROPERTIES COMPILE_OPTIONS "-ftree-vectorize")
+set_source_files_properties(runtime/dynamics/spatial/articulated.cpp runtime/dynamics/spatial/flexible_body.cpp
+                            PROPERTIES COMPILE_OPTIONS "-ftree-vectorize")
 
 # The simulation layer is five rooms, each its own library and include root, one direction:
 # io (atomic files) and dynamics <- plant (the first-order system, controller, output rows)
