@@ -63,6 +63,17 @@ bool cholesky_solve(Eigen::Matrix<double, NE, NE>& A, Eigen::Matrix<double, NE, 
   return true;
 }
 
+/// The tip frame's axes E = R_z(theta_0) R_y(-theta_1) R_x(theta_2) in the body's, and G, whose
+/// columns give its rate relative to the body: omega_rel = G theta' (body axes).
+void tip_axes(const Vec3& theta, Mat3& G, Mat3& E) {
+  const double c0 = std::cos(theta[0]), s0 = std::sin(theta[0]), c1 = std::cos(theta[1]), s1 = std::sin(theta[1]),
+               c2 = std::cos(theta[2]), s2 = std::sin(theta[2]);
+  G << 0, s0, c0 * c1, 0, -c0, s0 * c1, 1, 0, s1;
+  E << c0 * c1, -s0 * c2 - c0 * s1 * s2, s0 * s2 - c0 * s1 * c2,   //
+      s0 * c1, c0 * c2 - s0 * s1 * s2, -c0 * s2 - s0 * s1 * c2,   //
+      s1, c1 * s2, c1 * c2;
+}
+
 /// The blocks of a body with NE modal coordinates.
 template <int NE>
 struct Blocks {
@@ -77,13 +88,8 @@ struct Blocks {
     fw.u.head<3>() = body.w;
     fw.u.segment<3>(3) = body.v;
     Map<NE, 1>(fw.u.data() + 6) = rate;
-    const double c0 = std::cos(fw.theta[0]), s0 = std::sin(fw.theta[0]), c1 = std::cos(fw.theta[1]),
-                 s1 = std::sin(fw.theta[1]), c2 = std::cos(fw.theta[2]), s2 = std::sin(fw.theta[2]);
-    Mat3 G, E;   // G's columns; E = R_z(theta_0) R_y(-theta_1) R_x(theta_2)
-    G << 0, s0, c0 * c1, 0, -c0, s0 * c1, 1, 0, s1;
-    E << c0 * c1, -s0 * c2 - c0 * s1 * s2, s0 * s2 - c0 * s1 * c2,   //
-        s0 * c1, c0 * c2 - s0 * s1 * s2, -c0 * s2 - s0 * s1 * c2,   //
-        s1, c1 * s2, c1 * c2;
+    Mat3 G, E;
+    tip_axes(fw.theta, G, E);
     const Mat3 Et = E.transpose();
     fw.tip.E = Et;
     fw.tip.r = r;
@@ -222,6 +228,14 @@ struct Acceleration {
 };
 
 }   // namespace
+
+void flex_tip_frame(const Flex& f, const double* q, Vec3& r, Mat3& E) {
+  double J[3 * Workspace::kMaxEta], dtheta[3 * Workspace::kMaxEta], rate[Workspace::kMaxEta] = {};
+  Vec3 rdd, theta;
+  f.kernel->tip(f.params, f.stiffening ? 1 : 0, q + f.eta0, rate, r.data(), J, rdd.data(), theta.data(), dtheta);
+  Mat3 G;
+  tip_axes(theta, G, E);
+}
 
 void flex_velocity(const Flex& f, FW& fw, const Workspace::NodeWork& body, const double* q, const double* qd) {
   dispatch<Velocity>(f.size(), f, fw, body, q, qd);

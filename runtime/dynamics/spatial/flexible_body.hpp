@@ -5,6 +5,9 @@
 
 namespace flexsim::spatial {
 
+/// The tip frame at q: its origin r(eta) and axes E in the body's (the kernel's tip kinematics).
+void flex_tip_frame(const Flex& f, const double* q, Vec3& r, Mat3& E);
+
 /// Pass 1: the body's speeds u = (omega, v, eta') and its tip frame (SPATIAL.md S3): r(eta),
 /// E^T = (R_z(theta_0) R_y(-theta_1) R_x(theta_2))^T, Phi and the tip's velocity and its velocity-product term.
 void flex_velocity(const Flex& f, Workspace::FlexWork& fw, const Workspace::NodeWork& body, const double* q,

@@ -5,23 +5,10 @@
 // with the attachment frame C_p R_z(theta_0) R_y(-theta_1) R_x(theta_2), is the children's parent.
 #include <Eigen/Geometry>
 
+#include "flexible_body.hpp"
 #include "flexsim/spatial/dynamics.hpp"
 
 namespace flexsim::spatial {
-
-namespace {
-
-/// The tip frame of flexible body f at q: its origin r(eta) and axes in the body's.
-void flexible_tip(const Flex& f, const double* q, Vec3& r, Mat3& E) {
-  double J[3 * Workspace::kMaxEta], dtheta[3 * Workspace::kMaxEta], rate[Workspace::kMaxEta] = {};
-  Vec3 rdd, theta;
-  f.kernel->tip(f.params, f.stiffening ? 1 : 0, q + f.eta0, rate, r.data(), J, rdd.data(), theta.data(), dtheta);
-  E = (Eigen::AngleAxisd(theta[0], Vec3::UnitZ()) * Eigen::AngleAxisd(-theta[1], Vec3::UnitY()) *
-       Eigen::AngleAxisd(theta[2], Vec3::UnitX()))
-          .toRotationMatrix();
-}
-
-}   // namespace
 
 void joint_points(const Model& m, const double* q, std::vector<Vec3>& joints, Vec3& tip) {
   const std::size_t units = m.desc.units.size();
@@ -39,7 +26,7 @@ void joint_points(const Model& m, const double* q, std::vector<Vec3>& joints, Ve
     if (b.flex >= 0) {
       Vec3 r;
       Mat3 E;
-      flexible_tip(m.flex[b.flex], q, r, E);
+      flex_tip_frame(m.flex[b.flex], q, r, E);
       D += C * r;
       C = C * E;
     }
