@@ -1,9 +1,12 @@
 // The bodies' frames of the spatial chain relative to F_1, and from them the joints' points and
 // the end effector (SPATIAL.md S6's joint_*_k and x_e, y_e, z_e): composed outward from F_1,
 // C = C_p Rot(a, q) and D = D_p + C_p o for a revolute joint, D = D_p + C_p (o + q e_x) for a
-// prismatic one, C = C_p and D = D_p + C_p o for a fixed one.
+// prismatic one, C = C_p and D = D_p + C_p o for a fixed one; after a flexible body its deflected
+// tip (SPATIAL.md S3, the kernel's tip kinematics), D + C r(eta) with the attachment frame
+// C R_z(theta_0) R_y(-theta_1) R_x(theta_2), is the next body's parent frame.
 #include <Eigen/Geometry>
 
+#include "flexible_body.hpp"
 #include "flexsim/spatial/dynamics.hpp"
 
 namespace flexsim::spatial {
@@ -14,7 +17,7 @@ Mat3 platform_attitude(const double* q) {
       .toRotationMatrix();
 }
 
-void node_frames(const Model& m, const double* q, std::vector<Mat3>& C, std::vector<Vec3>& D) {
+void node_frames(const Model& m, const double* q, std::vector<Mat3>& C, std::vector<Vec3>& D, Vec3* end) {
   C.resize(m.nodes.size());
   D.resize(m.nodes.size());
   Mat3 Cp = Mat3::Identity();   // relative to F_1: the root's own position and attitude left out
@@ -26,7 +29,15 @@ void node_frames(const Model& m, const double* q, std::vector<Mat3>& C, std::vec
     if (b.type == Node::Revolute) Cp = Cp * Eigen::AngleAxisd(q[b.coord], b.axis).toRotationMatrix();
     C[i] = Cp;
     D[i] = Dp;
+    if (b.flex >= 0) {   // the children hang at the deflected tip
+      Vec3 r;
+      Mat3 E;
+      flex_tip_frame(m.flex[b.flex], q, r, E);
+      Dp += Cp * r;
+      Cp = Cp * E;
+    }
   }
+  if (end) *end = Dp;
 }
 
 void joint_points(const Model& m, const double* q, std::vector<Vec3>& joints, Vec3& tip) {
@@ -34,18 +45,26 @@ void joint_points(const Model& m, const double* q, std::vector<Vec3>& joints, Ve
   joints.assign(units, Vec3::Zero());
   std::vector<Mat3> C;
   std::vector<Vec3> D;
-  node_frames(m, q, C, D);
+  Vec3 end;
+  node_frames(m, q, C, D, &end);
   std::size_t k = 0;
   for (std::size_t i = 0; i < m.nodes.size() && k < units; ++i) {
     if (m.nodes[i].coord == m.alpha(static_cast<int>(k))) joints[k++] = D[i];
   }
-  // the last unit's tip: its deployable body's origin, or x = L_s on its slewing body
+  // the last unit's tip: its deployable body's origin, a flexible body's deflected tip (the chain's
+  // end frame, a payload's Fixed node there too), or x = L_s on its slewing body
   const int last = static_cast<int>(units) - 1;
   if (last < 0) {
     tip = Vec3::Zero();
     return;
   }
-  tip = m.length(last) >= 0 ? D.back() : Vec3(D.back() + C.back() * Vec3(m.desc.units[last].slewing.L, 0, 0));
+  if (m.length(last) >= 0) {
+    tip = D.back();
+  } else if (m.unit_flex[last] >= 0) {
+    tip = end;
+  } else {
+    tip = D.back() + C.back() * Vec3(m.desc.units[last].slewing.L, 0, 0);
+  }
 }
 
 }   // namespace flexsim::spatial

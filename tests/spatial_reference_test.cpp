@@ -1,0 +1,462 @@
+// The spatial dense reference with flexible fixed-length units (reference.cpp, SPATIAL.md S3, S4,
+// MODEL.md §2a) on its own: its power balance and momentum on random flexible chains, Southwell's
+// spinning cantilever, the uniform twist's frequency, and the planar model's accelerations for a
+// unit bending in the plane only (SPATIAL.md S7).
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <random>
+
+#include "flexsim/dense_dynamics.hpp"
+#include "flexsim/spatial/dynamics.hpp"
+#include "flexsim/spatial/reference.hpp"
+
+namespace flexsim::spatial {
+namespace {
+
+using reference::Real;
+using VecL = Eigen::Matrix<Real, Eigen::Dynamic, 1>;
+constexpr Real kEpsLd = std::numeric_limits<long double>::epsilon();
+
+double uni(std::mt19937& rng, double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); }
+int pick(std::mt19937& rng, int a, int b) { return std::uniform_int_distribution<int>(a, b)(rng); }
+
+CoordSpec random_mode(std::mt19937& rng) {
+  CoordSpec c;
+  const CoordMode modes[] = {CoordMode::Free, CoordMode::Locked, CoordMode::Ramps, CoordMode::Actuated};
+  c.mode = modes[pick(rng, 0, 3)];
+  return c;
+}
+
+/// A fixed-length flexible unit: bending in one or both planes, twist, stiffening, dampers, a
+/// payload with three inertias, a rigid or flexible joint about a random axis.
+UnitDesc random_flexible_unit(std::mt19937& rng) {
+  UnitDesc u;
+  u.slewing = Segment{uni(rng, 20, 300), uni(rng, 2, 10), uni(rng, 1e4, 1e6), 0, 0};
+  u.slewing_w = SegmentW{uni(rng, 1e4, 1e6), uni(rng, 1e3, 1e5), uni(rng, 0.01, 1)};
+  do {
+    u.modes = pick(rng, 0, 4);
+    u.modes_w = pick(rng, 0, 4);
+    u.torsion_modes = pick(rng, 0, kMaxTorsionModes);
+  } while (u.modes + u.modes_w + u.torsion_modes == 0);
+  u.slewing.stiffening = u.modes + u.modes_w > 0 ? pick(rng, 0, 1) : 0;
+  for (int j = 0; j < u.modes; ++j) u.modal_damping.push_back(uni(rng, 0, 5));
+  for (int j = 0; j < u.modes_w; ++j) u.modal_damping_w.push_back(uni(rng, 0, 5));
+  u.joint.mass = uni(rng, 0, 50);
+  u.joint.rotor_inertia = uni(rng, 1, 20);
+  if (pick(rng, 0, 1)) {
+    u.joint.rigid = false;
+    u.joint.stiffness = uni(rng, 1e2, 1e4);
+    u.joint.damping = uni(rng, 0, 50);
+  }
+  const std::array<double, 3> axes[] = {{0, 0, 1}, {0, 1, 0}, {1, 1, 0}, {0.3, -0.5, 1.2}};
+  u.joint.axis = axes[pick(rng, 0, 3)];
+  if (pick(rng, 0, 1)) u.payload = Payload{uni(rng, 1, 300), uni(rng, 0, 20), uni(rng, 0, 20), uni(rng, 0, 20)};
+  u.alpha = random_mode(rng);
+  return u;
+}
+
+enum class Scene { Ground, GroundGravity, Free };
+
+SystemDesc random_flexible_system(std::mt19937& rng, Scene scene, int units) {
+  SystemDesc d;
+  d.model = ModelKind::Spatial;
+  d.env.type = scene == Scene::Free ? EnvType::Free : EnvType::Ground;
+  d.env.gravity = scene == Scene::GroundGravity ? GravityModel::Uniform : GravityModel::None;
+  if (scene == Scene::Free) {
+    PlatformDesc p;
+    p.beam = Segment{uni(rng, 1e3, 1e5), uni(rng, 10, 120), 1e9, 0, 0};
+    p.hub.mass = uni(rng, 0, 1e3);
+    p.hub.inertia = {uni(rng, 10, 1e4), uni(rng, 0, 1e4), uni(rng, 0, 1e4)};
+    p.pitch = random_mode(rng);
+    p.roll = random_mode(rng);
+    p.yaw = random_mode(rng);
+    d.platform = p;
+    d.base.s = random_mode(rng);
+    d.base.mass = uni(rng, 0, 100);
+  }
+  for (int k = 0; k < units; ++k) d.units.push_back(random_flexible_unit(rng));
+  return d;
+}
+
+struct State {
+  std::vector<double> q, qd, Q, qdd_spec;
+};
+
+State random_state(const Model& m, std::mt19937& rng) {
+  State s{std::vector<double>(m.n), std::vector<double>(m.n), std::vector<double>(m.n),
+          std::vector<double>(m.specified.size())};
+  for (int i = 0; i < m.n; ++i) {
+    const std::string& name = m.coords[i].name;
+    s.q[i] = uni(rng, -3, 3);
+    s.qd[i] = uni(rng, -0.5, 0.5);
+    s.Q[i] = uni(rng, -100, 100);
+    if (name == "roll") s.q[i] = uni(rng, -1.2, 1.2);
+    if (name.rfind("beta_", 0) == 0 || name.rfind("tau_", 0) == 0) s.q[i] = uni(rng, -0.3, 0.3);
+    // small deflections, lambda_j^2 delta_j / L < 0.02: the truncated foreshortening's M (MODEL.md
+    // §2a) is positive only while its O(eta^2) change stays below the modes' own inertia, which a
+    // free joint with a light rotor leaves small (the first mode then nearly the unit's rotation)
+    if (name.rfind("delta_", 0) == 0) {
+      const int j = std::stoi(name.substr(name.rfind('_') + 1));
+      const double lambda = (2 * j - 1) * M_PI / 2;
+      s.q[i] = uni(rng, -0.02, 0.02) * m.desc.units[m.coords[i].unit].slewing.L / (lambda * lambda);
+    }
+    if (name == "s") s.q[i] = uni(rng, -0.45, 0.45) * m.desc.platform->beam.L;
+  }
+  for (double& a : s.qdd_spec) a = uni(rng, -0.3, 0.3);
+  return s;
+}
+
+struct Solved {
+  std::vector<long double> qdd, lambda;
+  reference::MatX M;
+};
+
+Solved dense(const Model& m, const State& s) {
+  Solved r{std::vector<long double>(m.n), std::vector<long double>(m.specified.size()), reference::MatX(m.n, m.n)};
+  dense_forward_dynamics(m, s.q.data(), s.qd.data(), s.Q.data(), s.qdd_spec.data(), r.qdd.data(), r.lambda.data(),
+                         r.M.data());
+  return r;
+}
+
+// The power balance dE/dt = Q.q' + Lambda.q'_s - sum c q'^2 (joint and modal dampers, from the
+// description), dE/dt from the elements' velocities and accelerations at the reference's own q''
+// (reference::energy_rate); T = 1/2 q'^T M q' (kinetic_energy against the assembled M); in free
+// scenes with the platform unforced dH/dt = dP/dt = 0 (momentum_rates) and H = sum of the
+// momentum's two forms.  Each side is a long-double sum of the products q'_j (M q'')_j, q'_j h_j and
+// q'_j Q_j (h = Q + P Lambda - M q''), so they agree to some eps_ld times the sum of those
+// products' sizes: 1e3 eps_ld of it (a margin for the sums' length, some hundred elements).
+TEST(SpatialReferenceTest, PowerBalanceAndMomentumOfFlexibleChains) {
+  std::mt19937 rng(29);
+  double worst_power = 0, worst_T = 0, worst_H = 0;
+  for (Scene scene : {Scene::Ground, Scene::GroundGravity, Scene::Free}) {
+    for (int trial = 0; trial < 30; ++trial) {
+      SystemDesc d = random_flexible_system(rng, scene, pick(rng, 1, 4));
+      const bool unforced = scene == Scene::Free && trial % 2 == 0;
+      if (unforced) d.platform->pitch.mode = d.platform->roll.mode = d.platform->yaw.mode = CoordMode::Free;
+      const Model m = Model::build(d);
+      State s = random_state(m, rng);
+      if (unforced)
+        for (int j = 0; j < 6; ++j) s.Q[j] = 0;
+      const Solved r = dense(m, s);
+      const Eigen::Map<const Eigen::VectorXd> qd(s.qd.data(), m.n);
+      const VecL qdd = Eigen::Map<const VecL>(r.qdd.data(), m.n);
+      VecL force = VecL::Zero(m.n);   // Q + P Lambda
+      for (int j = 0; j < m.n; ++j) force[j] = s.Q[j];
+      for (std::size_t k = 0; k < m.specified.size(); ++k) force[m.specified[k]] += r.lambda[k];
+      const VecL Mqdd = r.M * qdd, h = force - Mqdd;
+      Real power = 0, scale = 0;
+      for (int j = 0; j < m.n; ++j) {
+        power += force[j] * qd[j];
+        scale +=
+            std::fabs(qd[j]) * ((r.M.row(j).cwiseAbs() * qdd.cwiseAbs())(0) + std::fabs(h[j]) + std::fabs(force[j]));
+      }
+      for (std::size_t k = 0; k < d.units.size(); ++k) {   // the dampers, as the description gives them
+        const UnitDesc& u = d.units[k];
+        if (m.beta(k) >= 0) power -= u.joint.damping * qd[m.beta(k)] * qd[m.beta(k)];
+        const Flex& f = m.flex[m.unit_flex[k]];
+        for (int j = 0; j < u.modes; ++j) power -= u.modal_damping[j] * qd[f.eta0 + j] * qd[f.eta0 + j];
+        for (int j = 0; j < u.modes_w; ++j)
+          power -= u.modal_damping_w[j] * qd[f.eta0 + u.modes + j] * qd[f.eta0 + u.modes + j];
+      }
+      const Real rate = reference::energy_rate(m, s.q.data(), s.qd.data(), r.qdd.data());
+      const std::string where = "scene " + std::to_string(static_cast<int>(scene)) + " trial " + std::to_string(trial);
+      EXPECT_LT(std::fabs(rate - power), 1e3 * kEpsLd * scale) << where;
+      worst_power = std::max(worst_power, static_cast<double>(std::fabs(rate - power) / (kEpsLd * scale)));
+      const Real T2 = qd.cast<Real>().dot(r.M * qd.cast<Real>());
+      const Real T = kinetic_energy(m, s.q.data(), s.qd.data());
+      EXPECT_LT(std::fabs(2 * T - T2), 1e3 * std::numeric_limits<double>::epsilon() * T2) << where;
+      worst_T = std::max(worst_T, static_cast<double>(std::fabs(2 * T - T2) / T2));
+      if (!unforced) continue;
+      reference::V3 dH, dP;
+      reference::momentum_rates(m, s.q.data(), s.qd.data(), r.qdd.data(), dH, dP);
+      // the momentum's rate against the same products' size: G q'' with G = dH/dq', |G| |q''|
+      std::vector<reference::Pair> pairs;
+      const std::vector<reference::Mass> es =
+          reference::masses(m, s.q.data(), s.qd.data(), nullptr, true, nullptr, &pairs);
+      reference::MatX GH = reference::MatX::Zero(3, m.n), GP = GH;
+      for (const reference::Mass& e : es) {
+        GH += e.I * e.Jw;
+        for (int j = 0; j < m.n; ++j) GH.col(j) += e.m * e.x.cross(reference::V3(e.Jx.col(j)));
+        GP += e.m * e.Jx;
+      }
+      const reference::V3 sH = GH.cwiseAbs() * qdd.cwiseAbs(), sP = GP.cwiseAbs() * qdd.cwiseAbs();
+      for (int i = 0; i < 3; ++i) {
+        EXPECT_LT(std::fabs(dH[i]), 1e3 * kEpsLd * sH.norm()) << where << " H_" << i;
+        EXPECT_LT(std::fabs(dP[i]), 1e3 * kEpsLd * sP.norm()) << where << " P_" << i;
+        worst_H = std::max(worst_H, static_cast<double>(std::fabs(dH[i]) / (kEpsLd * sH.norm())));
+      }
+    }
+  }
+  std::printf("power balance: worst %.3g eps_ld of its products; 2T against q'Mq': %.3g; dH/dt: %.3g eps_ld\n",
+              worst_power, worst_T, worst_H);
+}
+
+// The kinematics the power balance takes on trust (it holds for any kinematics consistent with
+// their Jacobians): along the path q(t) = q + t q' + t^2/2 q'' (any q'', here random), every
+// element's and pair's velocity and acceleration (masses() at (q, q', q'')) are the central
+// differences of its position and velocity at t = +-h, and x' = J q'.  h = 1e-4 s with rates below
+// one and lengths below some 300 m: the differences' truncation h^2/6 |x'''| stays below 1e-7 m/s
+// and their round-off eps |x| / h below 1e-9 m/s, so 1e-6 (1 + |x'| + |x''|) holds them with a margin.
+TEST(SpatialReferenceTest, ElementRatesAreTheDerivativesOfTheirPositions) {
+  std::mt19937 rng(31);
+  for (Scene scene : {Scene::Ground, Scene::Free}) {
+    for (int trial = 0; trial < 20; ++trial) {
+      const Model m = Model::build(random_flexible_system(rng, scene, pick(rng, 1, 3)));
+      const State s = random_state(m, rng);
+      std::vector<long double> qdd(m.n);
+      for (auto& a : qdd) a = uni(rng, -0.5, 0.5);
+      const double h = 1e-4;
+      std::vector<double> q[2], qd[2];
+      for (int side = 0; side < 2; ++side) {
+        const double t = side ? h : -h;
+        for (int j = 0; j < m.n; ++j) {
+          q[side].push_back(s.q[j] + t * s.qd[j] + t * t / 2 * static_cast<double>(qdd[j]));
+          qd[side].push_back(s.qd[j] + t * static_cast<double>(qdd[j]));
+        }
+      }
+      std::vector<reference::Pair> p0, p1, p2;
+      const auto e0 = reference::masses(m, s.q.data(), s.qd.data(), qdd.data(), true, nullptr, &p0);
+      const auto e1 = reference::masses(m, q[0].data(), qd[0].data(), nullptr, false, nullptr, &p1);
+      const auto e2 = reference::masses(m, q[1].data(), qd[1].data(), nullptr, false, nullptr, &p2);
+      const VecL qdot = Eigen::Map<const Eigen::VectorXd>(s.qd.data(), m.n).cast<Real>();
+      const std::string where = "scene " + std::to_string(static_cast<int>(scene)) + " trial " + std::to_string(trial);
+      using reference::V3;
+      auto expect_rates = [&](const V3* x, const V3& v1, const V3& v2, const V3& v, const V3& a,
+                              const reference::MatX& J, const std::string& what) {
+        const Real tol = 1e-6 * (1 + v.norm() + a.norm());
+        if (x) EXPECT_LT(((x[1] - x[0]) / (2 * h) - v).norm(), tol) << where << what << " x'";
+        EXPECT_LT(((v2 - v1) / (2 * h) - a).norm(), tol) << where << what << " x''";
+        EXPECT_LT((J * qdot - v).norm(), 1e3 * kEpsLd * (1 + v.norm())) << where << what << " J q'";
+      };
+      for (std::size_t i = 0; i < e0.size(); ++i) {
+        const V3 x[2] = {e1[i].x, e2[i].x};
+        expect_rates(x, e1[i].v, e2[i].v, e0[i].v, e0[i].a, e0[i].Jx, " element " + std::to_string(i));
+        expect_rates(nullptr, e1[i].w, e2[i].w, e0[i].w, e0[i].dw, e0[i].Jw, " rotation " + std::to_string(i));
+      }
+      for (std::size_t i = 0; i < p0.size(); ++i) {
+        const V3 r[2] = {p1[i].xr, p2[i].xr}, c[2] = {p1[i].xc, p2[i].xc};
+        expect_rates(r, p1[i].vr, p2[i].vr, p0[i].vr, p0[i].ar, p0[i].Jr, " P_r " + std::to_string(i));
+        expect_rates(c, p1[i].vc, p2[i].vc, p0[i].vc, p0[i].ac, p0[i].Jc, " P_c " + std::to_string(i));
+      }
+    }
+  }
+}
+
+/// A ground unit of the spatial model, alpha specified (its rate given, q''_alpha = 0).
+SystemDesc ground_unit(double L, double m, double EI, int nv, int nw, int nt, bool stiffening) {
+  SystemDesc d;
+  d.model = ModelKind::Spatial;
+  d.env.type = EnvType::Ground;
+  d.env.gravity = GravityModel::None;
+  UnitDesc u;
+  u.slewing = Segment{m, L, EI, 0, stiffening ? 1.0 : 0.0};
+  u.slewing_w = SegmentW{EI, 3e5, 0.2};
+  u.modes = nv;
+  u.modes_w = nw;
+  u.torsion_modes = nt;
+  u.joint.rotor_inertia = 10;
+  u.alpha.mode = CoordMode::Locked;
+  d.units.push_back(u);
+  return d;
+}
+
+/// The linearization of the reference's modal accelerations at eta = 0, alpha' = Omega:
+/// K = -d eta'' / d eta and D = -d eta'' / d eta' by central differences (step 1e-7: the
+/// accelerations' cubic terms then 1e-14 of the linear ones, long-double round-off far below).
+void linearize(const Model& m, double Omega, reference::MatX& K, reference::MatX& D) {
+  const int e0 = m.flex[0].eta0, ne = m.flex[0].size();
+  K.resize(ne, ne);
+  D.resize(ne, ne);
+  for (int j = 0; j < ne; ++j) {
+    for (int rate = 0; rate < 2; ++rate) {
+      std::vector<long double> a[2];
+      double step[2];
+      for (int side = 0; side < 2; ++side) {
+        std::vector<double> q(m.n, 0.0), qd(m.n, 0.0), Q(m.n, 0.0), spec(m.specified.size(), 0.0);
+        qd[m.alpha(0)] = Omega;
+        (rate ? qd : q)[e0 + j] = side ? 1e-7 : -1e-7;
+        step[side] = (rate ? qd : q)[e0 + j];
+        a[side].resize(m.n);
+        dense_forward_dynamics(m, q.data(), qd.data(), Q.data(), spec.data(), a[side].data(), nullptr);
+      }
+      for (int i = 0; i < ne; ++i) (rate ? D : K)(i, j) = -(a[1][e0 + i] - a[0][e0 + i]) / (step[1] - step[0]);
+    }
+  }
+}
+
+/// The test's own first clamped-free mode (cosh - cos - sigma (sinh - sin), MODEL.md §1, its root
+/// by Newton) and Simpson's rule on 4000 intervals (error some 1e-15 here), ratios that do not
+/// depend on the mode's normalisation: Southwell's
+/// coefficient kappa = 1/2 int (1 - xi^2) phi'^2 / int phi^2 and w0^2 = EI int phi''^2 / (rho L^4 int phi^2).
+struct FirstMode {
+  Real kappa, w0;
+};
+FirstMode first_mode(double L, double m, double EI) {
+  Real l = 1.875;
+  for (int it = 0; it < 50; ++it)
+    l -= (std::cos(l) * std::cosh(l) + 1) / (std::cos(l) * std::sinh(l) - std::sin(l) * std::cosh(l));
+  const Real sigma = (std::cosh(l) + std::cos(l)) / (std::sinh(l) + std::sin(l));
+  auto phi = [&](Real x, int order) {   // d^order of cosh - cos - sigma (sinh - sin), order 0, 1, 2
+    const Real ch = std::cosh(l * x), sh = std::sinh(l * x), c = std::cos(l * x), s = std::sin(l * x);
+    const Real v[3] = {ch - c - sigma * (sh - s), l * (sh + s - sigma * (ch - c)), l * l * (ch + c - sigma * (sh + s))};
+    return v[order];
+  };
+  const int N = 4000;
+  Real mass = 0, geo = 0, stiff = 0;
+  for (int i = 0; i <= N; ++i) {
+    const Real x = Real(i) / N, w = (i == 0 || i == N ? 1 : i % 2 ? 4 : 2) / (3 * Real(N));
+    mass += w * phi(x, 0) * phi(x, 0);
+    geo += w * (1 - x * x) * phi(x, 1) * phi(x, 1) / 2;
+    stiff += w * phi(x, 2) * phi(x, 2);
+  }
+  return {geo / mass, std::sqrt(EI * stiff / (m / L * std::pow(Real(L), 4) * mass))};
+}
+
+// SPATIAL.md S7, Southwell: a 7.5 m, 200 kg, EI 5.5e5 cantilever with one mode in each plane on a
+// joint about z spinning at Omega: with stiffening flap^2 = w0^2 + kappa Omega^2 (w along z) and lag^2 =
+// w0^2 + (kappa - 1) Omega^2 (v in the spin plane), kappa = 1.1933; without, flap = w0 and lag^2 =
+// w0^2 - Omega^2.  The reference's linearized frequencies against the test's own kappa and w0 to
+// 1e-9; kappa to Southwell's four digits and w0 to MODEL.md §8's 8.977 rad/s.
+TEST(SpatialReferenceTest, SouthwellSpinningCantilever) {
+  const double L = 7.5, mass = 200, EI = 5.5e5;
+  const FirstMode mode = first_mode(L, mass, EI);
+  EXPECT_NEAR(static_cast<double>(mode.kappa), 1.1933, 5e-5);
+  EXPECT_NEAR(static_cast<double>(mode.w0), 8.977, 5e-4);
+  Real worst = 0;
+  for (bool stiffening : {true, false}) {
+    const Model m = Model::build(ground_unit(L, mass, EI, 1, 1, 0, stiffening));
+    for (double Omega : {1.0, 3.0, 6.0}) {
+      reference::MatX K, D;
+      linearize(m, Omega, K, D);
+      const Real w02 = mode.w0 * mode.w0, O2 = Omega * Omega;
+      const Real flap2 = stiffening ? w02 + mode.kappa * O2 : w02,
+                 lag2 = stiffening ? w02 + (mode.kappa - 1) * O2 : w02 - O2;
+      SCOPED_TRACE("Omega " + std::to_string(Omega) + (stiffening ? " stiffened" : ""));
+      EXPECT_NEAR(static_cast<double>(std::sqrt(K(0, 0))), static_cast<double>(std::sqrt(lag2)),
+                  1e-9 * std::sqrt(lag2));
+      EXPECT_NEAR(static_cast<double>(std::sqrt(K(1, 1))), static_cast<double>(std::sqrt(flap2)),
+                  1e-9 * std::sqrt(flap2));
+      // the two planes uncoupled and no gyroscopic terms at eta = 0
+      EXPECT_LT(std::fabs(K(0, 1)) + std::fabs(K(1, 0)), 1e-9 * w02);
+      EXPECT_LT(D.cwiseAbs().maxCoeff(), 1e-9 * mode.w0);
+      worst = std::max({worst, std::fabs(std::sqrt(K(0, 0)) / std::sqrt(lag2) - 1),
+                        std::fabs(std::sqrt(K(1, 1)) / std::sqrt(flap2) - 1)});
+    }
+  }
+  std::printf("Southwell: kappa %.6Lf, w0 %.6Lf rad/s; lag and flap at worst %.2Le relative\n", mode.kappa, mode.w0,
+              worst);
+}
+
+// SPATIAL.md S7: a uniform clamped-free twist, w = (pi / 2L) sqrt(GJ / iota), the single mode
+// sin(pi x / 2L) exact, from the reference's linearized twist acceleration, also spinning at 3 rad/s
+// about z (the twist's axis x_k normal to the spin: no stiffening of its own).
+TEST(SpatialReferenceTest, UniformTwistFrequency) {
+  const double L = 7.5;
+  for (double Omega : {0.0, 3.0}) {
+    SystemDesc d = ground_unit(L, 200, 5.5e5, 0, 0, 1, false);
+    const double GJ = d.units[0].slewing_w.GJ, iota = d.units[0].slewing_w.torsional_inertia;
+    const Model m = Model::build(d);
+    reference::MatX K, D;
+    linearize(m, Omega, K, D);
+    const double w = M_PI / (2 * L) * std::sqrt(GJ / iota);
+    EXPECT_NEAR(static_cast<double>(std::sqrt(K(0, 0))), w, 1e-10 * w) << "Omega " << Omega;
+    std::printf("twist at Omega %g: %.3Le relative\n", Omega, std::fabs(std::sqrt(K(0, 0)) / w - 1));
+  }
+}
+
+// SPATIAL.md S7's planar reduction for flexible units: ground scenes of one or two fixed-length
+// units bending along y only (joint axes z, no w modes, no twist), payloads of mass and J_z, with
+// and without gravity and stiffening, give the planar model's accelerations (its dense solve in
+// long double, flexsim::dense_forward_dynamics) to 1e-12 (mass-normalised): the planar kernels' shapes, truncation
+// and exact attachment (codegen/attach.py) against the reference's own.
+TEST(SpatialReferenceTest, PlanarFlexibleUnitsGiveThePlanarAccelerations) {
+  std::mt19937 rng(37);
+  double worst = 0;
+  for (int trial = 0; trial < 24; ++trial) {
+    SystemDesc d;
+    d.model = ModelKind::Spatial;
+    d.env.type = EnvType::Ground;
+    d.env.gravity = trial % 2 ? GravityModel::Uniform : GravityModel::None;
+    const bool stiffening = trial % 4 >= 2;
+    const int units = trial % 8 >= 4 ? 2 : 1;
+    for (int k = 0; k < units; ++k) {
+      UnitDesc u;
+      u.slewing = Segment{uni(rng, 20, 300), uni(rng, 2, 10), uni(rng, 1e4, 1e6), 0, stiffening ? 1.0 : 0.0};
+      u.modes = pick(rng, 1, 4);
+      u.joint.mass = uni(rng, 0, 50);
+      u.joint.rotor_inertia = uni(rng, 1, 20);
+      u.payload = Payload{uni(rng, 1, 300), uni(rng, 0, 20)};
+      u.alpha.mode = CoordMode::Free;
+      d.units.push_back(u);
+    }
+    SystemDesc dp = d;
+    dp.model = ModelKind::Planar;
+    const flexsim::Model pm = flexsim::Model::build(dp);
+    const Model sm = Model::build(d);
+    const State s = random_state(sm, rng);
+    // the planar coordinates by name; the planar joints' offsets d_x, d_y (no spatial coordinate)
+    // specified to zero
+    std::vector<double> q(pm.n, 0.0), qd(pm.n, 0.0), Q(pm.n, 0.0), pqdd(pm.n), spec(pm.specified.size(), 0.0);
+    std::vector<int> index(pm.n, -1);
+    for (int i = 0; i < pm.n; ++i) {
+      for (int j = 0; j < sm.n; ++j)
+        if (sm.coords[j].name == pm.coords[i].name) index[i] = j;
+      if (index[i] < 0) {
+        ASSERT_TRUE(pm.coords[i].name.rfind("d_", 0) == 0) << pm.coords[i].name;
+        continue;
+      }
+      q[i] = s.q[index[i]], qd[i] = s.qd[index[i]], Q[i] = s.Q[index[i]];
+    }
+    flexsim::Workspace ws(pm);
+    flexsim::dense_forward_dynamics(pm, ws, q.data(), qd.data(), Q.data(), spec.data(), pqdd.data(), nullptr,
+                                    DensePrecision::Eliminated);
+    std::vector<long double> qdd(sm.n);
+    reference::MatX M(sm.n, sm.n);
+    dense_forward_dynamics(sm, s.q.data(), s.qd.data(), s.Q.data(), nullptr, qdd.data(), nullptr, M.data());
+    // mass-normalised, as the spatial and planar tests' bounds: |a_j - b_j| w_j / max_j |b_j| w_j, w = sqrt(M_jj);
+    // 1e-12, or the planar kernels' double round-off 30 sqrt(kappa) eps where that is larger (forward_dynamics_test's)
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(M.cast<double>());
+    const double kappa = eig.eigenvalues().maxCoeff() / eig.eigenvalues().minCoeff();
+    const double bound = std::max(1e-12, 30 * std::sqrt(kappa) * std::numeric_limits<double>::epsilon());
+    double scale = 0;
+    for (int i = 0; i < pm.n; ++i)
+      if (index[i] >= 0)
+        scale = std::max(scale, std::fabs(pqdd[i]) * std::sqrt(static_cast<double>(M(index[i], index[i]))));
+    for (int i = 0; i < pm.n; ++i) {
+      if (index[i] < 0) continue;
+      const double w = std::sqrt(static_cast<double>(M(index[i], index[i])));
+      const double a = static_cast<double>(qdd[index[i]]), err = std::fabs(a - pqdd[i]) * w / scale;
+      EXPECT_LT(err, bound) << "trial " << trial << " " << pm.coords[i].name << ": " << a << " against " << pqdd[i];
+      worst = std::max(worst, err);
+    }
+  }
+  std::printf("planar flexible units: worst %.3g of max |q''_j| sqrt(M_jj)\n", worst);
+}
+
+// An orbit scene with a flexible unit: the reference has no field for its deflections yet, and
+// says so naming the unit's key rather than leaving the deflection out of the Earth's pull.
+TEST(SpatialReferenceTest, OrbitWithFlexibleUnitsIsRefused) {
+  SystemDesc d = ground_unit(7.5, 200, 5.5e5, 1, 1, 0, false);
+  d.env = Environment{};   // orbit, gradient
+  PlatformDesc p;
+  p.beam = Segment{1.2e5, 120, 5.5e8, 0, 0};
+  d.platform = p;
+  const Model m = Model::build(d);
+  std::vector<double> q(m.n, 0.0), qd(m.n, 0.0);
+  for (int i = 0; i < m.n; ++i) q[i] = m.coords[i].initial;
+  std::vector<long double> qdd(m.n);
+  try {
+    dense_forward_dynamics(m, q.data(), qd.data(), nullptr, nullptr, qdd.data(), nullptr);
+    ADD_FAILURE() << "no refusal";
+  } catch (const ModelError& e) {
+    EXPECT_NE(std::string(e.what()).find("units[0].modes"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(kinetic_energy(m, q.data(), qd.data()), ModelError);
+}
+
+}   // namespace
+}   // namespace flexsim::spatial
