@@ -75,11 +75,13 @@ add_library(flexsim_dynamics STATIC
   runtime/dynamics/kernel_provider.cpp
   runtime/dynamics/spatial/model.cpp
   runtime/dynamics/spatial/articulated.cpp
+  runtime/dynamics/spatial/flexible_body.cpp
   runtime/dynamics/spatial/reference.cpp
   runtime/dynamics/spatial/dense_dynamics.cpp
   runtime/dynamics/spatial/energy.cpp
   runtime/dynamics/spatial/field.cpp
   runtime/dynamics/spatial/reference_field.cpp
+  runtime/dynamics/spatial/reference_shapes.cpp
   runtime/dynamics/dynamics.cpp
   runtime/dynamics/spatial/dynamics.cpp
   runtime/dynamics/spatial/points.cpp
@@ -99,7 +101,8 @@ set_source_files_properties(runtime/dynamics/cos_sin.cpp PROPERTIES COMPILE_OPTI
 # the spatial recursion's 3-vectors and 3 x 3 blocks: vectorized it is some 20 % faster a body on
 # issue 25's z-y chain (1.9 -> 1.55 us at N = 10, 195 -> 160 us at N = 1000), unlike the planar
 # passes above; no reassociation, so the same bits
-set_source_files_properties(runtime/dynamics/spatial/articulated.cpp PROPERTIES COMPILE_OPTIONS "-ftree-vectorize")
+set_source_files_properties(runtime/dynamics/spatial/articulated.cpp runtime/dynamics/spatial/flexible_body.cpp
+                            PROPERTIES COMPILE_OPTIONS "-ftree-vectorize")
 
 # The simulation layer is five rooms, each its own library and include root, one direction:
 # io (atomic files) and dynamics <- plant (the first-order system, controller, output rows)
@@ -199,7 +202,7 @@ if(FLEXSIM_BUILD_TESTS)
                    stiffness:flexsim_scene stiffening:flexsim_scene run_summary:flexsim_scene
                    spatial_dynamics:flexsim_dynamics spatial_model:flexsim_dynamics
                    spatial_orbit:flexsim_dynamics spatial_plant:flexsim_simulation
-                   spatial_kernels:flexsim_generated)
+                   spatial_kernels:flexsim_generated spatial_reference:flexsim_dynamics)
     string(REPLACE ":" ";" name_lib ${name_lib})
     list(GET name_lib 0 name)
     list(GET name_lib 1 lib)

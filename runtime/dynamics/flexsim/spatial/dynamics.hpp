@@ -72,14 +72,15 @@ struct Flex {
   int size() const { return nv + nw + nt; }
   bool stiffening = false;   ///< the foreshortening of MODEL.md §2a (the kernel's stiffening_*)
   generated::SpatialUnitParams params;
-  const generated::SpatialUnitKernel* kernel = nullptr;   ///< nullptr until the kernels are built
+  const generated::SpatialUnitKernel* kernel = nullptr;   ///< the catalogue's (find_spatial_unit_kernel)
   std::vector<double> damping;   ///< viscous coefficient per modal coordinate (v, w; twist 0)
 };
 
 /// Its coordinates (Coordinates: names, modes, profiles, ranges) as the planar model's.
 struct Model : Coordinates {
   /// Checks the description and builds the chain; throws ModelError (coordinates.hpp) naming the key
-  /// of what this slice does not support (modes > 0, longitudinal modes, a flexible platform),
+  /// of what this slice does not support (a set of modes without a generated kernel, a flexible unit in
+  /// orbit or telescopic, longitudinal modes, a flexible platform),
   /// of a zero axis, of a free yaw without hub J_x > 0, or of an orbit that is not one.
   static Model build(const SystemDesc& desc);
 
@@ -138,6 +139,29 @@ struct Workspace {
   };
   std::vector<Field> field;
   Field root_field;
+  /// A flexible body's (flexible_body.cpp): its speeds u = (omega, v, eta'), its tip frame (a
+  /// NodeWork: E, r, velocity, its velocity-product term c, acceleration), Phi (the tip's velocity
+  /// from eta'), the children's coupling through Phi and the elimination: eta'' = x - Z a.
+  static constexpr int kMaxEta = 2 * generated::kMaxModes + kMaxTorsionModes;
+  using MatE = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxEta, kMaxEta>;
+  using Mat6E = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kMaxEta>;
+  using MatE6 = Eigen::Matrix<double, Eigen::Dynamic, 6, 0, kMaxEta, 6>;
+  using Mat3E = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxEta>;
+  using VecE = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxEta, 1>;
+  using VecN = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6 + kMaxEta, 1>;
+  struct FlexWork {
+    explicit FlexWork(int m);
+    VecN u;   ///< the body's speeds
+    NodeWork tip;
+    Vec3 theta, rdd;
+    Mat3E J, dtheta;   ///< dr/deta, dtheta/deta (the kernel's tip)
+    Mat6E Phi, Y;   ///< Phi; the children's X^T P Phi
+    MatE Mhat;   ///<   Phi^T P Phi
+    VecE b;   ///<   Phi^T (p + P c)
+    MatE6 Z;   ///< Mhat^-1 Yhat^T
+    VecE x;   ///< Mhat^-1 u_eta
+  };
+  std::vector<FlexWork> flex;
 };
 
 /// The Earth's field on the chain's bodies (orbit scenes; Workspace::field) at the positions
@@ -163,8 +187,9 @@ void dense_forward_dynamics(const Model& m, const double* q, const double* qd, c
 /// C_1 = R_z(pitch) R_y(roll) R_x(yaw) of a free or orbit scene's platform, q[3..5] (points.cpp).
 Mat3 platform_attitude(const double* q);
 /// Every node's frame relative to F_1 (ground scenes: F_I): its axes C[i] in F_1's and its
-/// origin D[i] - D_1, composed outward as the Node's comment says (points.cpp).
-void node_frames(const Model& m, const double* q, std::vector<Mat3>& C, std::vector<Vec3>& D);
+/// origin D[i] - D_1, composed outward as the Node's comment says (points.cpp); `end` (may be
+/// nullptr) the origin of the frame the last body hands on (after a flexible body: its deflected tip).
+void node_frames(const Model& m, const double* q, std::vector<Mat3>& C, std::vector<Vec3>& D, Vec3* end = nullptr);
 
 /// Unit k's joint point D_k (joints[k]) and the last unit's tip, relative to D_1 in F_1's axes
 /// (ground scenes: the inertial origin and axes): the outputs' joint_x/y/z_k and x_e, y_e, z_e.
