@@ -1,4 +1,5 @@
-// The spatial model (SPATIAL.md), rigid units so far: the system as a chain of rigid bodies, its
+// The spatial model (SPATIAL.md): the system as a chain of bodies (rigid, and fixed-length flexible
+// units through their generated kernels, flexible_body.cpp), its
 // O(N) forward dynamics (the articulated-body recursion with the specified coordinates
 // eliminated, articulated.cpp), a dense long-double reference with its own kinematics
 // (dense_dynamics.cpp) and the energies and angular momentum (energy.cpp).  docs/spatial.md.
