@@ -596,8 +596,16 @@ void kernel_tip(const generated::SpatialUnitParams& p, double, const double* eta
   }
 }
 
-const generated::SpatialUnitKernel kernel{"disguise", 2, 2, 0,       10,      kernel_mass, kernel_bias,
-                                          nullptr,    nullptr, nullptr, nullptr, kernel_stiffness, kernel_tip};
+const generated::SpatialUnitKernel kernel = [] {
+  generated::SpatialUnitKernel k{};
+  k.name = "disguise";
+  k.nv = 2, k.nw = 2, k.nt = 0, k.n = 10;   // nv + nw = 4 modal coordinates, as its model's unit has
+  k.mass = kernel_mass;
+  k.bias = kernel_bias;
+  k.stiffness = kernel_stiffness;
+  k.tip = kernel_tip;
+  return k;
+}();
 
 /// The flexible model of `d` (its flexible units' kernels the test's) and the same system as a rigid chain.
 void models(const SystemDesc& d, Model& flex, Model& rigid) {
@@ -817,9 +825,10 @@ TEST(SpatialFlexibleBodyTest, RecursionMatchesDenseReference) {
       ++chains;
     }
   }
-  std::printf("%d chains, %d flexible units (kappa up to %.1e): worst q'' %.2f, Lambda %.2f sqrt(kappa) eps; "
-              "%d beyond 30 sqrt(kappa) eps\n",
-              chains, flexible, worst_kappa, worst_qdd, worst_lambda, over);
+  std::printf(
+      "%d chains, %d flexible units (kappa up to %.1e): worst q'' %.2f, Lambda %.2f sqrt(kappa) eps; "
+      "%d beyond 30 sqrt(kappa) eps\n",
+      chains, flexible, worst_kappa, worst_qdd, worst_lambda, over);
 }
 
 }   // namespace

@@ -103,8 +103,8 @@ struct Blocks {
     const Vec3 wt = Et * body.w;
     fw.tip.w = wt + rel;
     fw.tip.v = Et * (body.v + body.w.cross(r) + rd);
-    fw.tip.cw = Et * (Vec3(-g1.y(), g1.x(), 0) * th[0] + (Vec3::UnitZ() * th[0] + g1).cross(G.col(2) * th[2])) -
-                rel.cross(wt);
+    fw.tip.cw =
+        Et * (Vec3(-g1.y(), g1.x(), 0) * th[0] + (Vec3::UnitZ() * th[0] + g1).cross(G.col(2) * th[2])) - rel.cross(wt);
     fw.tip.cv = Et * (body.w.cross(rd) + fw.rdd) - rel.cross(fw.tip.v);
   }
 
@@ -194,37 +194,54 @@ template <template <int> class F, class... Args>
 void dispatch(int ne, Args&&... args) {
   static_assert(Workspace::kMaxEta == 9, "one case per size");
   switch (ne) {
-    case 1: return F<1>::run(args...);
-    case 2: return F<2>::run(args...);
-    case 3: return F<3>::run(args...);
-    case 4: return F<4>::run(args...);
-    case 5: return F<5>::run(args...);
-    case 6: return F<6>::run(args...);
-    case 7: return F<7>::run(args...);
-    case 8: return F<8>::run(args...);
-    default: return F<9>::run(args...);
+    case 1:
+      return F<1>::run(args...);
+    case 2:
+      return F<2>::run(args...);
+    case 3:
+      return F<3>::run(args...);
+    case 4:
+      return F<4>::run(args...);
+    case 5:
+      return F<5>::run(args...);
+    case 6:
+      return F<6>::run(args...);
+    case 7:
+      return F<7>::run(args...);
+    case 8:
+      return F<8>::run(args...);
+    default:
+      return F<9>::run(args...);
   }
 }
 
 template <int NE>
 struct Velocity {
   template <class... A>
-  static void run(A&&... a) { Blocks<NE>::velocity(a...); }
+  static void run(A&&... a) {
+    Blocks<NE>::velocity(a...);
+  }
 };
 template <int NE>
 struct Coupling {
   template <class... A>
-  static void run(A&&... a) { Blocks<NE>::coupling(a...); }
+  static void run(A&&... a) {
+    Blocks<NE>::coupling(a...);
+  }
 };
 template <int NE>
 struct Articulated {
   template <class... A>
-  static void run(A&&... a) { Blocks<NE>::articulated(a...); }
+  static void run(A&&... a) {
+    Blocks<NE>::articulated(a...);
+  }
 };
 template <int NE>
 struct Acceleration {
   template <class... A>
-  static void run(A&&... a) { Blocks<NE>::acceleration(a...); }
+  static void run(A&&... a) {
+    Blocks<NE>::acceleration(a...);
+  }
 };
 
 }   // namespace

@@ -148,9 +148,9 @@ Vec3 add_flexible_body(Model& m, const UnitDesc& u, int k, Node& slew, double m_
   f.damping.resize(f.size(), 0.0);
   f.kernel = generated::find_spatial_unit_kernel(f.nv, f.nw, f.nt);
   if (!f.kernel || f.size() > Workspace::kMaxEta)
-    model_error("units[" + std::to_string(k) + "].modes", "the spatial kernel catalogue has no unit with modes " +
-                                                              std::to_string(f.nv) + ", modes_w " + std::to_string(f.nw) +
-                                                              ", torsion_modes " + std::to_string(f.nt));
+    model_error("units[" + std::to_string(k) + "].modes",
+                "the spatial kernel catalogue has no unit with modes " + std::to_string(f.nv) + ", modes_w " +
+                    std::to_string(f.nw) + ", torsion_modes " + std::to_string(f.nt));
   if (m.orbit)
     model_error("units[" + std::to_string(k) + "].modes",
                 "a flexible spatial unit runs in ground and free scenes only so far (its modes in the Earth's field)");
