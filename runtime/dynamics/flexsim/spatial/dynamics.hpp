@@ -1,4 +1,5 @@
-// The spatial model (SPATIAL.md), rigid units so far: the system as a chain of rigid bodies, its
+// The spatial model (SPATIAL.md): the system as a chain of rigid bodies and flexible fixed-length
+// units (Flex, flexible_body.cpp), its
 // O(N) forward dynamics (the articulated-body recursion with the specified coordinates
 // eliminated, articulated.cpp), a dense long-double reference with its own kinematics
 // (dense_dynamics.cpp) and the energies and angular momentum (energy.cpp).  docs/spatial.md.
@@ -8,7 +9,8 @@
 // r, theta, z_1 (D_1 = (r cos theta, r sin theta, z_1): Encke's reference r0, theta0 + n0 t, 0
 // is linear in t), pitch (psi_1 = theta + pitch, inertial, as the planar model's), roll, yaw, s;
 // then per unit
-// alpha_k, [beta_k] (flexible joints), [length_k] (telescopic units).  Ground scenes: the units'
+// alpha_k, [beta_k] (flexible joints), [length_k] (telescopic units), [delta_k_j, delta_w_k_j, tau_k_1]
+// (a flexible unit's modal coordinates).  Ground scenes: the units'
 // coordinates only, unit 1 hanging at the inertial origin, alpha_1 measured from F_I.
 #pragma once
 
