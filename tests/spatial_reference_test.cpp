@@ -437,25 +437,98 @@ TEST(SpatialReferenceTest, PlanarFlexibleUnitsGiveThePlanarAccelerations) {
   std::printf("planar flexible units: worst %.3g of max |q''_j| sqrt(M_jj)\n", worst);
 }
 
-// An orbit scene with a flexible unit: the reference has no field for its deflections yet, and
-// says so naming the unit's key rather than leaving the deflection out of the Earth's pull.
-TEST(SpatialReferenceTest, OrbitWithFlexibleUnitsIsRefused) {
-  SystemDesc d = ground_unit(7.5, 200, 5.5e5, 1, 1, 0, false);
-  d.env = Environment{};   // orbit, gradient
-  PlatformDesc p;
-  p.beam = Segment{1.2e5, 120, 5.5e8, 0, 0};
-  d.platform = p;
-  const Model m = Model::build(d);
-  std::vector<double> q(m.n, 0.0), qd(m.n, 0.0);
-  for (int i = 0; i < m.n; ++i) q[i] = m.coords[i].initial;
-  std::vector<long double> qdd(m.n);
-  try {
-    dense_forward_dynamics(m, q.data(), qd.data(), nullptr, nullptr, qdd.data(), nullptr);
-    ADD_FAILURE() << "no refusal";
-  } catch (const ModelError& e) {
-    EXPECT_NE(std::string(e.what()).find("units[0].modes"), std::string::npos) << e.what();
+// Orbit scenes with flexible units (gradient and exact fields, stiffening on and off): the
+// reference's generalized forces of the field are -dV/dq of its potential, by central differences
+// in long double as spatial_orbit_test's (steps 1 m for r and z_1, 1e-4 otherwise; within 1e-7 of
+// the largest |Q| plus V's rounding 4 eps_ld |V| / h), so the stiffened points' P_0 - P_c enter
+// the field through their pairs consistently.
+TEST(SpatialReferenceTest, OrbitFieldForcesAreThePotentialsGradient) {
+  std::mt19937 rng(41);
+  for (GravityModel field : {GravityModel::Gradient, GravityModel::Exact}) {
+    for (int trial = 0; trial < 10; ++trial) {
+      SystemDesc d = random_flexible_system(rng, Scene::Free, pick(rng, 1, 3));
+      d.env = Environment{};   // orbit at 400 km
+      d.env.gravity = field;
+      const Model m = Model::build(d);
+      State s = random_state(m, rng);
+      s.q[0] = m.r0 + uni(rng, -1e3, 1e3);
+      s.q[2] = uni(rng, -100, 100);
+      Real V;
+      VecL Q, unused;
+      reference::earth_field(m, s.q.data(), V, Q);
+      EXPECT_NEAR(potential_energy(m, s.q.data()), static_cast<double>(V + reference::springs(m, s.q.data(), nullptr)),
+                  4e-16 * std::fabs(static_cast<double>(V)));
+      const Real Qmax = Q.cwiseAbs().maxCoeff();
+      for (int j = 0; j < m.n; ++j) {
+        const double h = j == 0 || j == 2 ? 1 : 1e-4;
+        std::vector<double> a = s.q, b = s.q;
+        a[j] += h;
+        b[j] -= h;
+        Real Va, Vb;
+        reference::earth_field(m, a.data(), Va, unused);
+        reference::earth_field(m, b.data(), Vb, unused);
+        const Real fd = -(Va - Vb) / (2 * h), tol = 1e-7L * Qmax + 4 * kEpsLd * std::fabs(V) / h;
+        EXPECT_LE(std::fabs(fd - Q[j]), tol)
+            << "field " << static_cast<int>(field) << " trial " << trial << " " << m.coords[j].name;
+      }
+    }
   }
-  EXPECT_THROW(kinetic_energy(m, q.data(), qd.data()), ModelError);
+}
+
+// The gradient field against the exact one on the same orbit chains (larger deflections:
+// lambda_j^2 delta_j / L up to 0.3, no solve here): their potentials differ by the expansion's
+// remainder only, |f(P + rho) - T_2| <= |D^3 f| rho^3 / 6 <= mu m rho^3 / (R - rho)^4 per element
+// (spatial_orbit_test's |D^3 f| <= 6 mu m / |x|^4; rho to the element's farthest point) and, per
+// stiffened pair, its grad f taken to first order about the anchor, 3 mu m |P_c| rho_r^2 / (R - rho_r)^4;
+// plus both sums' rounding, 4 eps_ld |V|.  The pairs' own field, m g.P_c at the pull's g = mu / r^2,
+// is far larger than that here: leaving them out of either field fails.
+TEST(SpatialReferenceTest, OrbitGradientFieldAgainstExactWithinItsRemainder) {
+  std::mt19937 rng(43);
+  double worst = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    SystemDesc d = random_flexible_system(rng, Scene::Free, pick(rng, 1, 3));
+    for (UnitDesc& u : d.units) u.slewing.stiffening = u.modes + u.modes_w > 0;
+    d.env = Environment{};
+    Real V[2];
+    State s;
+    for (int f = 0; f < 2; ++f) {
+      d.env.gravity = f ? GravityModel::Exact : GravityModel::Gradient;
+      const Model m = Model::build(d);
+      if (f == 0) {
+        s = random_state(m, rng);
+        s.q[0] = m.r0 + uni(rng, -1e3, 1e3);
+        s.q[2] = uni(rng, -100, 100);
+        for (int i = 0; i < m.n; ++i) {
+          const std::string& name = m.coords[i].name;
+          if (name.rfind("delta_", 0) != 0) continue;
+          const double lambda = (2 * std::stoi(name.substr(name.rfind('_') + 1)) - 1) * M_PI / 2;
+          s.q[i] = uni(rng, -0.3, 0.3) * m.desc.units[m.coords[i].unit].slewing.L / (lambda * lambda);
+        }
+      }
+      VecL Q;
+      reference::earth_field(m, s.q.data(), V[f], Q);
+    }
+    const Model m = Model::build(d);
+    std::vector<reference::Anchor> anchors;
+    std::vector<reference::Pair> pairs;
+    const std::vector<double> rest(m.n, 0.0);
+    const auto es = reference::masses(m, s.q.data(), rest.data(), nullptr, false, &anchors, &pairs);
+    Real bound = 4 * kEpsLd * std::fabs(V[0]), pair_field = 0;
+    for (const reference::Mass& e : es) {
+      if (e.anchor < 0) continue;
+      const Real R = anchors[e.anchor].x.norm(), rho = (e.x - anchors[e.anchor].x).norm() + e.half.norm();
+      bound += m.mu * e.m * rho * rho * rho / std::pow(R - rho, 4);
+    }
+    for (const reference::Pair& p : pairs) {
+      const Real R = anchors[p.anchor].x.norm(), rho = (p.xr - anchors[p.anchor].x).norm();
+      bound += 3 * m.mu * p.m * p.xc.norm() * rho * rho / std::pow(R - rho, 4);
+      pair_field += m.mu / (R * R) * p.m * p.xc.norm();
+    }
+    EXPECT_LT(std::fabs(V[0] - V[1]), bound) << "trial " << trial;
+    worst = std::max(worst, static_cast<double>(std::fabs(V[0] - V[1]) / bound));
+    if (!pairs.empty()) EXPECT_GT(pair_field, 10 * bound) << "trial " << trial << ": the check would not see the pairs";
+  }
+  std::printf("gradient against exact: worst %.3g of the remainder's bound\n", worst);
 }
 
 }   // namespace

@@ -12,7 +12,6 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <stdexcept>
-#include <string>
 
 namespace flexsim::spatial::reference {
 
@@ -197,7 +196,7 @@ Moving point_mass(std::vector<Mass>& out, std::vector<Pair>* pairs, const Frame&
   const V3 ex = V3::UnitX();
   const Moving Pr = follow(F, ex * s.p.x(), V3::Zero(), V3::Zero(), {}, true, k);
   const Moving Pc = follow(F, ex * s.c, ex * s.cd, ex * s.cdd, s.ccols, false, k);
-  pairs->push_back(Pair{dm, Pr.x, Pr.v, Pr.a, Pc.x, Pc.v, Pc.a, Pr.J, Pc.J});
+  pairs->push_back(Pair{dm, Pr.x, Pr.v, Pr.a, Pc.x, Pc.v, Pc.a, Pr.J, Pc.J, anchor});
   P0.x -= Pc.x;
   P0.v -= Pc.v;
   P0.a -= Pc.a;
@@ -308,9 +307,6 @@ std::vector<Mass> masses(const Model& m, const double* q, const double* qd, cons
     add(out, rotor, 0, V3::Zero(), U.joint.rotor_inertia * a.normalized() * a.normalized().transpose(), k, -1, true);
     const Frame unit = ib >= 0 ? turn(F, a, {{ia, 1}, {ib, 1}}, k) : rotor;
     if (m.unit_flex[u] >= 0) {
-      const std::string key = "units[" + std::to_string(u) + "].modes";
-      if (m.orbit)
-        model_error(key, "the dense reference has no flexible unit in orbit so far (modes, modes_w, torsion_modes: 0)");
       F = flexible_unit(out, pairs, unit, U, m.flex[m.unit_flex[u]], k, ak);
       if (U.payload) {   // its mass is the tip's point; its rotary inertia turns with the tip frame
         const Payload& P = *U.payload;

@@ -9,6 +9,10 @@
 // the expansion's derivatives exact, no differences.
 // exact: -mu m / |x| of every point, a line mass by 4-point Gauss-Legendre along x_e + t half
 // (the point's Jacobian Jx_e - t [half]x Jw_e), rigid inertias as above.
+// A stiffened element's point P_0 - P_c (reference.hpp's Pair) to second order in the deflection
+// (MODEL.md §2a: P_c only times the rigid P_r): gradient, its group's h - m P_c and
+// S - m (rho_r P_c^T + P_c rho_r^T), rho_r = P_r - P; exact, -grad(-mu m / |x|) at P_r . P_c,
+// V = -mu m P_r.P_c / |P_r|^3.
 #include <Eigen/Geometry>
 #include <cmath>
 
@@ -60,7 +64,24 @@ Real expansion(Real mu, const V3& P, const MatX& JP, const Group& g, VecX& Q) {
   return -mu * (g.m / R - P.dot(g.h) * iR3 + (3 * PSP - R2 * trS) * iR5 / 2);
 }
 
-Real gradient(const Model& m, const std::vector<Mass>& es, const std::vector<Anchor>& anchors, VecX& Q) {
+/// The stiffened elements' pairs in their anchors' groups.
+void add_pairs(std::vector<Group>& groups, const std::vector<Pair>& pairs, const std::vector<Anchor>& anchors) {
+  for (const Pair& p : pairs) {
+    Group& g = groups[p.anchor];
+    const V3 rho = p.xr - anchors[p.anchor].x;
+    const MatX drho = p.Jr - anchors[p.anchor].Jx;
+    g.h -= p.m * p.xc;
+    g.dh -= p.m * p.Jc;
+    g.S -= p.m * (rho * p.xc.transpose() + p.xc * rho.transpose());
+    for (std::size_t j = 0; j < g.dS.size(); ++j) {
+      const V3 d = drho.col(j), dc = p.Jc.col(j);
+      g.dS[j] -= p.m * (d * p.xc.transpose() + rho * dc.transpose() + dc * rho.transpose() + p.xc * d.transpose());
+    }
+  }
+}
+
+Real gradient(const Model& m, const std::vector<Mass>& es, const std::vector<Pair>& pairs,
+              const std::vector<Anchor>& anchors, VecX& Q) {
   const Real mu = m.mu;
   Real V = 0;
   std::vector<Group> groups(anchors.size(), Group(m.n));
@@ -86,11 +107,12 @@ Real gradient(const Model& m, const std::vector<Mass>& es, const std::vector<Anc
       V += expansion(mu, e.x, e.Jx, own, Q);
     }
   }
+  add_pairs(groups, pairs, anchors);
   for (std::size_t a = 0; a < anchors.size(); ++a) V += expansion(mu, anchors[a].x, anchors[a].Jx, groups[a], Q);
   return V;
 }
 
-Real exact(const Model& m, const std::vector<Mass>& es, VecX& Q) {
+Real exact(const Model& m, const std::vector<Mass>& es, const std::vector<Pair>& pairs, VecX& Q) {
   static constexpr Real t[4] = {-0.861136311594052575224L, -0.339981043584856264803L, 0.339981043584856264803L,
                                 0.861136311594052575224L};
   static constexpr Real w[4] = {0.347854845137453857373L, 0.652145154862546142627L, 0.652145154862546142627L,
@@ -115,6 +137,12 @@ Real exact(const Model& m, const std::vector<Mass>& es, VecX& Q) {
       for (int i = 0; i < 4; ++i) point(e.m * w[i] / 2, e.x + t[i] * e.half, e.Jx - t[i] * cross_matrix(e.half) * e.Jw);
     }
   }
+  for (const Pair& p : pairs) {
+    const Real R2 = p.xr.squaredNorm(), iR3 = 1 / (R2 * std::sqrt(R2)), rc = p.xr.dot(p.xc);
+    V -= mu * p.m * rc * iR3;
+    const V3 dVdr = -mu * p.m * iR3 * (p.xc - 3 * rc / R2 * p.xr), dVdc = -mu * p.m * iR3 * p.xr;
+    Q -= p.Jr.transpose() * dVdr + p.Jc.transpose() * dVdc;
+  }
   return V;
 }
 
@@ -126,8 +154,9 @@ void earth_field(const Model& m, const double* q, Real& V, VecX& Q) {
   if (!m.orbit || m.field == GravityModel::None) return;
   const std::vector<double> rest(m.n, 0.0);
   std::vector<Anchor> anchors;
-  const std::vector<Mass> es = masses(m, q, rest.data(), nullptr, true, &anchors);
-  V = m.field == GravityModel::Exact ? exact(m, es, Q) : gradient(m, es, anchors, Q);
+  std::vector<Pair> pairs;
+  const std::vector<Mass> es = masses(m, q, rest.data(), nullptr, true, &anchors, &pairs);
+  V = m.field == GravityModel::Exact ? exact(m, es, pairs, Q) : gradient(m, es, pairs, anchors, Q);
 }
 
 }   // namespace flexsim::spatial::reference

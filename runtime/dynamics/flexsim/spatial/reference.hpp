@@ -42,6 +42,7 @@ struct Pair {
   Real m = 0;
   V3 xr, vr, ar, xc, vc, ac;
   MatX Jr, Jc;
+  int anchor = -1;   ///< the unit's expansion point (Mass::anchor) for the Earth's field
 };
 
 /// An expansion point of the gradient potential (a body frame's origin) and its Jacobian.
@@ -52,8 +53,7 @@ struct Anchor {
 
 /// The elements at (q, q', q'') (qdd nullptr: zero, which gives the velocity-product accelerations);
 /// `anchors` (may be nullptr) receives the expansion points, `pairs` the stiffened elements'
-/// foreshortening (nullptr only for a model without stiffening: logic_error otherwise).  An orbit
-/// scene with flexible units is refused (ModelError naming units[k].modes) so far.
+/// foreshortening (nullptr only for a model without stiffening: logic_error otherwise).
 std::vector<Mass> masses(const Model& m, const double* q, const double* qd, const long double* qdd, bool jacobians,
                          std::vector<Anchor>* anchors = nullptr, std::vector<Pair>* pairs = nullptr);
 
