@@ -7,6 +7,11 @@
 //                                                    (+ C_p e_x q'' + 2 omega_p x C_p e_x q')
 // and the free platform's z-y-x angles by their inertial axes e_z, R_z(p) e_y, R_z(p) R_y(r) e_x.
 // Mass elements carry their own mass centre and inertia about it (line masses m L^2 / 12 across).
+// A flexible unit's body (fixed length): point masses at the Gauss points and the tip, each at
+//   P_0 = D_k + C_k p(q), p = (x, v, w):  P_0' = D_k' + omega x C_k p + C_k p',
+//                                        P_0'' = D_k'' + omega' x C_k p + omega x (omega x C_k p) + 2 omega x C_k p' + C_k p''
+// with, stiffened, their pairs (P_r, P_c = C_k c e_x the same way); the twist by rotary elements
+// turned by tau(x) about x_k; its tip frame by three turns by angles linear in eta (v'(L), -w'(L), tau(L)).
 #include "flexsim/spatial/reference.hpp"
 
 #include <Eigen/Geometry>
