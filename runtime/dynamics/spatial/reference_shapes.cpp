@@ -5,6 +5,8 @@
 // a = (1 - sigma) e^l / 2, b = (1 + sigma) / 2, so that no term exceeds O(1) (cosh 11 is 3e4);
 // and Gauss-Legendre nodes on [0, 1] by Newton's method on P_n.
 #include <cmath>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "flexsim/spatial/reference.hpp"
@@ -40,8 +42,14 @@ Mode make_mode(int j) {
 }
 
 const Mode& mode(int j) {
-  static std::vector<Mode> modes;
-  while (static_cast<int>(modes.size()) < j) modes.push_back(make_mode(static_cast<int>(modes.size()) + 1));
+  // built once (a static's initialisation is thread-safe), beyond any unit's modes
+  static const std::vector<Mode> modes = [] {
+    std::vector<Mode> r;
+    for (int i = 1; i <= 16; ++i) r.push_back(make_mode(i));
+    return r;
+  }();
+  if (j < 1 || j > static_cast<int>(modes.size()))
+    throw std::out_of_range("reference: clamped-free mode " + std::to_string(j));
   return modes[j - 1];
 }
 
