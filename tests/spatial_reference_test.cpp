@@ -1,7 +1,8 @@
 // The spatial dense reference with flexible fixed-length units (reference.cpp, SPATIAL.md S3, S4,
-// MODEL.md §2a) on its own: its power balance and momentum on random flexible chains, Southwell's
-// spinning cantilever, the uniform twist's frequency, and the planar model's accelerations for a
-// unit bending in the plane only (SPATIAL.md S7).
+// MODEL.md §2a) on its own: its power balance and momentum on random flexible chains, its elements'
+// rates against differences of their positions, Southwell's spinning cantilever, the uniform
+// twist's frequency, the planar model's accelerations for units bending in the plane only
+// (SPATIAL.md S7), and in orbit its field's forces and its gradient field against the exact one.
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
