@@ -1,9 +1,9 @@
 # The planar stress scene slew_30s (scenes/stress/: a full 360 deg slew of a fully deployed unit
 # in 30 s, peak rate 0.42 rad/s) written as spatial: every joint about z (the default), nothing
 # out of the plane, so a run must give the planar outputs with every out-of-plane column zero
-# (SPATIAL.md S7).  Rigid (modes: 0) where the planar scene has one mode: the spatial model has
-# rigid units only so far, and the flexible scene as spatial is refused at units[0].modes
-# (tests/scenes/bad/spatial_flexible_unit.yaml).
+# (SPATIAL.md S7).  Rigid (modes: 0) where the planar scene has one mode: its unit is telescopic,
+# and a telescopic spatial unit is rigid so far (the flexible scene as spatial is refused at
+# units[0].modes: tests/scenes/bad/spatial_flexible_unit.yaml).
 name: slew_30s_rigid
 model: spatial
 environment: {type: ground, gravity: none}
