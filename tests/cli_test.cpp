@@ -995,6 +995,167 @@ TEST(Cli, PlanarSceneAsSpatialWritesThePlanarGeometry) {
   fs::remove_all(dir);
 }
 
+namespace {
+
+// A ground arm of two flexible fixed-length units: v and w bending in 2 + 2 modes, twist and the
+// foreshortening on the first, 1 + 1 + 1 modes and a payload on the second, every modal family
+// moving from its initial values; joint 1 slews by a ramp about z, joint 2 is free about y.
+const char* const kFlexibleArm =
+    "name: flexible_arm\n"
+    "model: spatial\n"
+    "environment: {type: ground, gravity: uniform, g: 9.81}\n"
+    "units:\n"
+    "  - joint: {axis: z, mass: 5, rotor_inertia: 2}\n"
+    "    slewing: {mass: 20, length: 2, EI: 1e4, EI_w: 2e4, GJ: 5e3, torsional_inertia: 0.125, stiffening: true}\n"
+    "    modes: 2\n"
+    "    modes_w: 2\n"
+    "    torsion_modes: 1\n"
+    "    deflection: {initial: [0.05, 0.01]}\n"
+    "    deflection_w: {initial: [0.03, -0.01], rate: [0.1, 0]}\n"
+    "    twist: {initial: [0.02], rate: [0.3]}\n"
+    "    alpha: {initial_deg: -60, mode: ramps, ramps: [[0.5, 2, 45]]}\n"
+    "  - joint: {axis: y, mass: 2, rotor_inertia: 0.5}\n"
+    "    slewing: {mass: 10, length: 1.5, EI: 5e3, GJ: 2e3, torsional_inertia: 0.05}\n"
+    "    modes: 1\n"
+    "    modes_w: 1\n"
+    "    torsion_modes: 1\n"
+    "    payload: {mass: 4, inertia: [0.02, 0.05, 0.05]}\n"
+    "    alpha: {initial_deg: 30, mode: free}\n"
+    "simulation: {t_end: 3, output_dt: 0.1, integrator: dopri5, rtol: 1e-10}\n";
+
+/// Unit u's axis at xi (SPATIAL.md S3) from the reference's own shapes and Gauss points, in the
+/// unit's frame: (x - c(x), v(x), w(x)), c = 1/2 int_0^x (v'^2 + w'^2) with stiffening.
+Eigen::Vector3d reference_axis(const flexsim::spatial::Model& m, int u, const std::vector<double>& q, double xi) {
+  namespace ref = flexsim::spatial::reference;
+  const flexsim::spatial::Flex& f = m.flex[m.unit_flex[u]];
+  const long double L = m.desc.units[u].slewing.L;
+  auto bend = [&](int first, int n, long double x, int order) {
+    long double s = 0;
+    for (int j = 0; j < n; ++j) s += ref::clamped_free(j + 1, x, order) * q[first + j];
+    return s;
+  };
+  long double c = 0;
+  if (f.stiffening) {
+    const ref::Quadrature& g = ref::gauss_legendre();
+    for (std::size_t r = 0; r < g.x.size(); ++r) {
+      const long double sv = bend(f.eta0, f.nv, g.x[r] * xi, 1) / L, sw = bend(f.eta0 + f.nv, f.nw, g.x[r] * xi, 1) / L;
+      c += g.w[r] * xi * L * (sv * sv + sw * sw) / 2;
+    }
+  }
+  return Eigen::Vector3d(double(xi * L - c), double(bend(f.eta0, f.nv, xi, 0)), double(bend(f.eta0 + f.nv, f.nw, xi, 0)));
+}
+
+/// Unit u's frame (D_k, C_k) from the reference's mass elements: its joint's element is D_k, its
+/// last Gauss element D_k + C_k (xi L, v, w) (without the foreshortening, which its pair holds)
+/// with the unit's modal coordinates set to (0...), (1, 0...) and (0.., 1 (w's first), 0..) gives
+/// C_k's columns.  Each unit needs v and w modes.
+void reference_frame(const flexsim::spatial::Model& m, int u, std::vector<double> q, std::size_t joint,
+                     Eigen::Vector3d& D, Eigen::Matrix3d& C) {
+  namespace ref = flexsim::spatial::reference;
+  const flexsim::spatial::Flex& f = m.flex[m.unit_flex[u]];
+  const std::size_t last = joint + 2 + (ref::kGaussPoints - 1) * (f.nt > 0 ? 2 : 1);   // after the joint, rotor
+  const long double xi = ref::gauss_legendre().x.back(), L = m.desc.units[u].slewing.L;
+  const std::vector<double> rates(m.n, 0.0);
+  auto element = [&](int set) -> Eigen::Vector3d {
+    for (int i = 0; i < f.size(); ++i) q[f.eta0 + i] = i == set ? 1 : 0;
+    std::vector<ref::Pair> pairs;   // a stiffened unit's, unused
+    const auto e = ref::masses(m, q.data(), rates.data(), nullptr, false, nullptr, &pairs);
+    D = e.at(joint).x.cast<double>();
+    return Eigen::Vector3d(e.at(last).x.cast<double>()) - D;
+  };
+  C.col(0) = element(-1) / double(xi * L);
+  C.col(1) = (element(0) - C.col(0) * double(xi * L)) / double(ref::clamped_free(1, xi, 0));
+  C.col(2) = (element(f.nv) - C.col(0) * double(xi * L)) / double(ref::clamped_free(1, xi, 0));
+}
+
+}   // namespace
+
+// A flexible spatial run's SPATIAL.md S6 columns and geometry: tip_defl_k and tip_defl_w_k are
+// the sums of the unit's --full modal columns (phi_j(1) = 1), twist_deg_k tau(L) by the
+// reference's twist shapes; geometry.bin's payload and last slewing point are x_e, y_e, z_e
+// (float32), every slewing point of both units is the reference's kinematics of the deflected
+// axis (its frames from its mass elements, its own shapes and foreshortening) to 1e-6 of the
+// arm's size, and dx, dy, dz the displacement from the points with the modal coordinates zeroed.
+TEST(Cli, SpatialFlexibleRunsTipColumnsAndGeometry) {
+  namespace ref = flexsim::spatial::reference;
+  const fs::path dir = fresh_dir("spatial_flexible");
+  fs::create_directories(dir);
+  std::ofstream(dir / "arm.yaml") << kFlexibleArm;
+  const Result r = run("run " + (dir / "arm.yaml").string() + " --out " + (dir / "out").string() +
+                       " --full --geometry-points 5");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const flexsim::spatial::Model m = flexsim::spatial::Model::build(flexsim::load_scene((dir / "arm.yaml").string()).system);
+  auto c = read_csv(dir / "out" / "timeseries.csv");
+  const std::size_t rows = c["t"].size();
+  ASSERT_EQ(rows, 31u);
+  for (int u = 0; u < 2; ++u) {
+    const flexsim::spatial::Flex& f = m.flex[m.unit_flex[u]];
+    const std::string num = std::to_string(u + 1);
+    for (std::size_t i = 0; i < rows; ++i) {
+      double v = 0, w = 0;
+      long double tau = 0;
+      for (int j = 0; j < f.nv; ++j) v += c["q_" + m.coords[f.eta0 + j].name][i];
+      for (int j = 0; j < f.nw; ++j) w += c["q_" + m.coords[f.eta0 + f.nv + j].name][i];
+      for (int j = 0; j < f.nt; ++j)
+        tau += ref::twist_shape(j + 1, 1, 0) * c["q_" + m.coords[f.eta0 + f.nv + f.nw + j].name][i];
+      EXPECT_NEAR(c["tip_defl_" + num][i], v, 1e-14) << num << " row " << i;
+      EXPECT_NEAR(c["tip_defl_w_" + num][i], w, 1e-14) << num << " row " << i;
+      EXPECT_NEAR(c["twist_deg_" + num][i], double(tau) * 180 / kPi, 1e-12) << num << " row " << i;
+    }
+    EXPECT_GT(max_abs(c["tip_defl_" + num]), 0.01);
+    EXPECT_GT(max_abs(c["tip_defl_w_" + num]), 0.01);
+    EXPECT_GT(max_abs(c["twist_deg_" + num]), 0.5);
+  }
+  const Json head = Json::parse(read_text(dir / "out" / "geometry.json"));
+  std::map<std::string, std::pair<int, int>> at;   // name: offset, points
+  for (const Json& mb : head["members"]) at[mb["name"]] = {mb["offset"], mb["points"]};
+  ASSERT_EQ(at.size(), 5u);   // joint_1, slewing_1, joint_2, slewing_2, payload_2
+  const int points = head["points"];
+  const std::vector<float> g = read_floats(dir / "out" / "geometry.bin");
+  ASSERT_EQ(g.size(), rows * 6 * points);
+  auto at_row = [&](std::size_t row, int p) { return &g[(row * points + p) * 6]; };
+  auto point = [&](std::size_t row, int p, int k) { return at_row(row, p)[k] + at_row(row, p)[3 + k]; };
+  const double size = 3.5;   // the arm's reach, 2 + 1.5 m
+  long compared = 0;
+  for (std::size_t i = 0; i < rows; ++i) {
+    const double e[3] = {c["x_e"][i], c["y_e"][i], c["z_e"][i]};
+    for (int k = 0; k < 3; ++k) {   // x0, dx and their sum rounded to float
+      for (int p : {at["payload_2"].first, at["slewing_2"].first + 4}) {
+        const double round_off =
+            std::ldexp(std::fabs(at_row(i, p)[k]) + std::fabs(at_row(i, p)[3 + k]) + std::fabs(e[k]), -23);
+        EXPECT_NEAR(point(i, p, k), e[k], round_off) << "row " << i << " point " << p;
+      }
+    }
+    if (i % 5) continue;
+    std::vector<double> q(m.n), q0(m.n);   // q0: the rigid configuration, every modal coordinate 0
+    for (int n = 0; n < m.n; ++n) q[n] = c["q_" + m.coords[n].name][i];
+    q0 = q;
+    for (const flexsim::spatial::Flex& f : m.flex)
+      for (int j = 0; j < f.size(); ++j) q0[f.eta0 + j] = 0;
+    std::size_t joint = 0;   // the reference's elements: per unit its joint, rotor, 24 Gauss points and rotary ones, tip, payload
+    for (int u = 0; u < 2; ++u) {
+      Eigen::Vector3d D, D0;
+      Eigen::Matrix3d C, C0;
+      reference_frame(m, u, q, joint, D, C);
+      reference_frame(m, u, q0, joint, D0, C0);
+      const flexsim::spatial::Flex& f = m.flex[m.unit_flex[u]];
+      const auto [offset, n] = at["slewing_" + std::to_string(u + 1)];
+      for (int p = 0; p < n; ++p) {
+        const double xi = double(p) / (n - 1);
+        const Eigen::Vector3d want = D + C * reference_axis(m, u, q, xi), rigid = D0 + C0 * reference_axis(m, u, q0, xi);
+        for (int k = 0; k < 3; ++k) {
+          EXPECT_NEAR(point(i, offset + p, k), want[k], 1e-6 * size) << "unit " << u + 1 << " row " << i << " point " << p;
+          EXPECT_NEAR(g[(i * points + offset + p) * 6 + 3 + k], want[k] - rigid[k], 1e-6 * size) << "unit " << u + 1;
+          compared += 2;
+        }
+      }
+      joint += 2 + ref::kGaussPoints * (f.nt > 0 ? 2 : 1) + 1 + (m.desc.units[u].payload ? 1 : 0);
+    }
+  }
+  EXPECT_EQ(compared, 7 * 2 * 5 * 6);
+  fs::remove_all(dir);
+}
+
 // --geometry-points on a spatial run as on a planar one: 0 writes none, a count it cannot take
 // is refused by the option (exit 2, nothing written), a scene's output.geometry_points is its
 // default; flexsim view refuses the 3D run by its geometry.json and dims, exit 2, no page.

@@ -167,18 +167,22 @@ Series run_ground(Plant& plant, OutputRows& rows, const std::function<void(const
 
 // Planar reduction through the plant and the output rows: the ground chain written as spatial
 // (every axis z) runs as the planar one, each column both have to 1e-8 of its range over the run
-// at rtol 1e-12, and nothing leaves the plane: z_e, joint_z_k, H_x, H_y and every mass element's
-// z and z' exactly 0.
+// at rtol 1e-12 (tip_defl_k too: 0 on these rigid units in both), and nothing leaves the plane:
+// z_e, joint_z_k, H_x, H_y, tip_defl_w_k, twist_deg_k and every mass element's z and z' exactly 0.
 TEST(SpatialPlant, GroundChainAsSpatialRunsAsThePlanarModel) {
   const Model pm = Model::build(ground_chain(ModelKind::Planar));
   const spatial::Model sm = spatial::Model::build(ground_chain(ModelKind::Spatial));
   Plant pp(pm), sp(sm);
   OutputRows prow(pm), srow(sm);
-  const std::vector<std::string> columns = {
-      "t",         "alpha_deg_1", "beta_deg_1", "length_1",  "alpha_deg_2", "length_2",       "alpha_deg_3",
-      "length_3",  "x_e",         "y_e",        "z_e",       "energy",      "energy_var_pct", "energy_residual",
+  std::vector<std::string> columns = {"t", "alpha_deg_1", "beta_deg_1"};
+  for (const char* k : {"1", "2", "3"}) {
+    if (k[0] != '1') columns.push_back(std::string("alpha_deg_") + k);
+    for (const char* c : {"length_", "tip_defl_", "tip_defl_w_", "twist_deg_"}) columns.push_back(c + std::string(k));
+  }
+  columns.insert(columns.end(), {
+      "x_e",         "y_e",        "z_e",       "energy",      "energy_var_pct", "energy_residual",
       "joint_x_1", "joint_y_1",   "joint_z_1",  "joint_x_2", "joint_y_2",   "joint_z_2",      "joint_x_3",
-      "joint_y_3", "joint_z_3",   "H_x",        "H_y",       "H_z"};
+      "joint_y_3", "joint_z_3",   "H_x",        "H_y",       "H_z"});
   EXPECT_EQ(srow.columns(), columns);
   const Series planar = run_ground(pp, prow);
   double elements = 0;   // the largest |z|, |z'| of a mass element
@@ -189,7 +193,8 @@ TEST(SpatialPlant, GroundChainAsSpatialRunsAsThePlanarModel) {
   });
   int compared = 0;
   for (const auto& [name, s] : spatial) {
-    const bool out_of_plane = name == "z_e" || name.rfind("joint_z_", 0) == 0 || name == "H_x" || name == "H_y";
+    const bool out_of_plane = name == "z_e" || name.rfind("joint_z_", 0) == 0 || name == "H_x" || name == "H_y" ||
+                              name.rfind("tip_defl_w_", 0) == 0 || name.rfind("twist_deg_", 0) == 0;
     if (out_of_plane) {
       for (double x : s) ASSERT_EQ(x, 0) << name;
       continue;
@@ -215,7 +220,8 @@ TEST(SpatialPlant, GroundChainAsSpatialRunsAsThePlanarModel) {
     ++compared;
     if (range > 0) std::printf("%-16s range %-12.6g worst difference %.3g of it\n", name.c_str(), range, worst / range);
   }
-  EXPECT_EQ(compared, static_cast<int>(columns.size()) - 7);   // all but z_e, joint_z_1..3, H_x, H_y (zero) and H_z
+  // all but z_e, joint_z_1..3, H_x, H_y, tip_defl_w_1..3, twist_deg_1..3 (zero) and H_z
+  EXPECT_EQ(compared, static_cast<int>(columns.size()) - 13);
   EXPECT_EQ(elements, 0);
 }
 
@@ -254,19 +260,17 @@ TEST(SpatialPlant, EveryIntegratorRunsItAndThePlanarOnlyPartsRefuseIt) {
   EXPECT_EQ(rows.geometry().size(), 6u * geometry_points(rows.members()));
   EXPECT_EQ(rows.settings().frame, GeometryFrame::Inertial);
   EXPECT_NO_THROW(rows.configure(OutputSettings{0, GeometryFrame::Inertial, true}));   // --full
-  EXPECT_EQ(rows.columns().size(), 30u + 2 * m.n);   // t, 3 angles, 7 of the units, 3 tip, 3 energy, s, 9 joint, 3 H
+  // t, 3 angles, 16 of the units (tip_defl_k, tip_defl_w_k, twist_deg_k 0 on rigid ones, as the
+  // planar rows' tip_defl_k), 3 tip, 3 energy, s, 9 joint, 3 H
+  EXPECT_EQ(rows.columns().size(), 39u + 2 * m.n);
   EXPECT_TRUE(rows.members().empty());
-  // a flexible unit's deflected points are not sampled yet: refused by the key, not drawn rigid
+  // a flexible unit's geometry is sampled (cli_test's SpatialFlexibleRunsTipColumnsAndGeometry), not refused
   SystemDesc flexible = free_arm();
   flexible.units[1].modes = 1;
   const spatial::Model fm = spatial::Model::build(flexible);
   OutputRows frows(fm);
-  try {
-    frows.configure(OutputSettings{16, GeometryFrame::Inertial, false});
-    ADD_FAILURE() << "a flexible unit's geometry sampled";
-  } catch (const ModelError& e) {
-    EXPECT_EQ(std::string(e.what()).rfind("output.geometry_points: unit 2 is flexible", 0), 0u) << e.what();
-  }
+  EXPECT_NO_THROW(frows.configure(OutputSettings{16, GeometryFrame::Inertial, false}));
+  EXPECT_EQ(geometry_points(frows.members()), 16 + 1 + 3 * 17);
 }
 
 // A Simulation of a spatial scene runs on the spatial model (docs/spatial.md, "What runs"): its

@@ -35,6 +35,11 @@ struct Shape {
     return 0.5 * (one_minus_sigma * std::exp(a) + (1 + sigma) * std::exp(-a)) + kc * std::cos(a) -
            sigma * ks * std::sin(a);
   }
+  double slope(double xi) const {   // d raw / d xi
+    const double a = lam * xi;
+    return lam * (0.5 * (one_minus_sigma * std::exp(a) - (1 + sigma) * std::exp(-a)) - kc * std::sin(a) -
+                  sigma * ks * std::cos(a));
+  }
 };
 
 Shape make_shape(bool clamped_free, int j) {
@@ -95,6 +100,11 @@ void platform_point(const Body& b, const BodyWork& w, double x, double* xy) {
 double clamped_free_mode(int j, double xi) {
   const Shape& s = shape(true, j);
   return s.raw(xi) / s.norm;
+}
+
+double clamped_free_slope(int j, double xi) {
+  const Shape& s = shape(true, j);
+  return s.slope(xi) / s.norm;
 }
 
 double free_free_mode(int j, double xi) {

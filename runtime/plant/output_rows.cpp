@@ -40,7 +40,7 @@ std::string column_unit(const std::string& column) {
              {"(err_)?\\w+_deg(_\\d+)?", "deg"},
              {"energy_var_pct", "%"},
              {"energy|energy_residual", "J"},
-             {"r|s|x_e|y_e|z_e|err_s|platform_defl_(plus|minus|base)|(err_)?length_\\d+|tip_defl_\\d+|joint_[xyz]_\\d+",
+             {"r|s|x_e|y_e|z_e|err_s|platform_defl_(plus|minus|base)|(err_)?length_\\d+|tip_defl_(w_)?\\d+|joint_[xyz]_\\d+",
               "m"},
              {"H_[xyz]", "kg m^2/s"},
              {"u_(pitch|alpha_\\d+)", "N m"},
@@ -94,7 +94,7 @@ OutputRows::OutputRows(const spatial::Model& m) : sm_(&m), c_(m) {
     const std::string num = std::to_string(k + 1);
     names_.push_back("alpha_deg_" + num);
     if (m.beta(k) >= 0) names_.push_back("beta_deg_" + num);
-    names_.push_back("length_" + num);
+    for (const char* c : {"length_", "tip_defl_", "tip_defl_w_", "twist_deg_"}) names_.push_back(c + num);
   }
   if (n_units > 0) names_.insert(names_.end(), {"x_e", "y_e", "z_e"});
   names_.insert(names_.end(), {"energy", "energy_var_pct", "energy_residual"});
@@ -275,8 +275,27 @@ void joint_columns(const Model& m, const Workspace& ws, std::vector<double>& v) 
   }
 }
 
-/// The spatial model's [pitch_deg, roll_deg, yaw_deg], alpha_deg_k, [beta_deg_k], length_k and
-/// x_e, y_e, z_e (the tip relative to D_1, in F_1)
+/// tip_defl_k, tip_defl_w_k (the sums of v's and w's modal coordinates: phi_j(1) = 1, as the
+/// planar tip_defl_k) and twist_deg_k (tau(L), the kernel's tip angle theta_2) of a flexible
+/// unit; 0 for a rigid one, as the planar rows' tip_defl_k
+void spatial_tip_columns(const spatial::Model& m, int k, const std::vector<double>& q, std::vector<double>& v) {
+  if (m.unit_flex[k] < 0) {
+    v.insert(v.end(), 3, 0.0);
+    return;
+  }
+  const spatial::Flex& f = m.flex[m.unit_flex[k]];
+  const double* eta = q.data() + f.eta0;
+  double defl = 0, defl_w = 0;
+  for (int j = 0; j < f.nv; ++j) defl += eta[j];
+  for (int j = 0; j < f.nw; ++j) defl_w += eta[f.nv + j];
+  constexpr int kMax = spatial::Workspace::kMaxEta;
+  double r[3], J[3 * kMax], rdd[3], theta[3], dtheta[3 * kMax], rate[kMax] = {};
+  f.kernel->tip(f.params, f.stiffening ? 1 : 0, eta, rate, r, J, rdd, theta, dtheta);
+  v.insert(v.end(), {defl, defl_w, theta[2] * kRad2Deg});
+}
+
+/// The spatial model's [pitch_deg, roll_deg, yaw_deg], alpha_deg_k, [beta_deg_k], length_k,
+/// tip_defl_k, tip_defl_w_k, twist_deg_k and x_e, y_e, z_e (the tip relative to D_1, in F_1)
 void spatial_unit_columns(const spatial::Model& m, const std::vector<double>& q, const spatial::Vec3& tip,
                           std::vector<double>& v) {
   if (m.free_root) {
@@ -287,6 +306,7 @@ void spatial_unit_columns(const spatial::Model& m, const std::vector<double>& q,
     v.push_back(q[m.alpha(k)] * kRad2Deg);
     if (m.beta(k) >= 0) v.push_back(q[m.beta(k)] * kRad2Deg);
     v.push_back(m.length(k) >= 0 ? q[m.length(k)] : m.desc.units[k].slewing.L);
+    spatial_tip_columns(m, k, q, v);
   }
   if (n_units > 0) v.insert(v.end(), tip.data(), tip.data() + 3);
 }

@@ -50,6 +50,8 @@ void sample_geometry(const Model& m, const Workspace& ws, const std::vector<Memb
 /// The clamped-free (free-free) eigenfunction j (0-based) of MODEL.md §1 at xi in [0, 1],
 /// normalised to 1 at xi = 1, in a form without the cancellation of cosh against sinh.
 double clamped_free_mode(int j, double xi);
+/// d/dxi of clamped_free_mode(j, xi).
+double clamped_free_slope(int j, double xi);
 double free_free_mode(int j, double xi);
 
 }   // namespace flexsim

@@ -1,8 +1,11 @@
 // The spatial chain's members and their points (flexsim/spatial/geometry.hpp).
 #include "flexsim/spatial/geometry.hpp"
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
+
+#include "flexible_body.hpp"
 
 namespace flexsim::spatial {
 
@@ -13,6 +16,43 @@ int node_of(const Model& m, int coord) {
     if (m.nodes[i].coord == coord) return static_cast<int>(i);
   }
   throw std::logic_error("spatial geometry: no body moves by coordinate " + std::to_string(coord));
+}
+
+/// The slopes' squares (v'^2 + w'^2) / 2 at x = xi L: the foreshortening's integrand
+double half_slope_squared(const Flex& f, double L, const double* q, double xi) {
+  double sv = 0, sw = 0;
+  for (int j = 0; j < f.nv; ++j) sv += clamped_free_slope(j, xi) * q[f.eta0 + j];
+  for (int j = 0; j < f.nw; ++j) sw += clamped_free_slope(j, xi) * q[f.eta0 + f.nv + j];
+  return (sv * sv + sw * sw) / (2 * L * L);
+}
+
+/// A flexible unit's axis at `points` even x = 0 .. L of its frame (SPATIAL.md S3):
+///   r(x) = (x - c(x), v(x), w(x)),  v = sum_j phi_j(x / L) delta_j, w = sum_j phi_j(x / L) delta_w_j,
+/// with stiffening c(x) = 1/2 int_0^x (v'^2 + w'^2) dx', summed interval by interval by 5-point
+/// Gauss-Legendre on parts of at most L / 32 (the slopes' squares of 4 modes vary as sin(22 xi):
+/// round-off); twist turns the section about the axis and moves no axis point.
+void flexible_axis(const Flex& f, double L, const double* q, int points, Vec3* r) {
+  static const double gx[5] = {-0.9061798459386640, -0.5384693101056831, 0.0, 0.5384693101056831,
+                               0.9061798459386640};
+  static const double gw[5] = {0.2369268850561891, 0.4786286704993665, 0.5688888888888889, 0.4786286704993665,
+                               0.2369268850561891};
+  const double step = 1.0 / (points - 1);
+  const int parts = static_cast<int>(std::ceil(32 * step));
+  double c = 0;
+  for (int i = 0; i < points; ++i) {
+    const double xi = i * step;
+    if (f.stiffening && i > 0) {
+      const double h = step / parts;
+      for (int p = 0; p < parts; ++p) {
+        const double mid = xi - step + (p + 0.5) * h;
+        for (int g = 0; g < 5; ++g) c += gw[g] * h / 2 * L * half_slope_squared(f, L, q, mid + gx[g] * h / 2);
+      }
+    }
+    double v = 0, w = 0;
+    for (int j = 0; j < f.nv; ++j) v += clamped_free_mode(j, xi) * q[f.eta0 + j];
+    for (int j = 0; j < f.nw; ++j) w += clamped_free_mode(j, xi) * q[f.eta0 + f.nv + j];
+    r[i] = Vec3(xi * L - c, v, w);
+  }
 }
 }   // namespace
 
@@ -27,10 +67,6 @@ std::vector<Member> geometry_members(const Model& m, int k) {
   for (int u = 0; u < n_units; ++u) {
     const UnitDesc& d = m.desc.units[u];
     const std::string num = std::to_string(u + 1);
-    if (m.unit_flex[u] >= 0) {
-      model_error("output.geometry_points",
-                  "unit " + num + " is flexible, whose deflected points are not sampled yet; set 0");
-    }
     const int slewing = node_of(m, m.beta(u) >= 0 ? m.beta(u) : m.alpha(u));
     out.push_back({"joint_" + num, MemberKind::Joint, node_of(m, m.alpha(u)), u, 1});
     out.push_back({"slewing_" + num, MemberKind::Slewing, slewing, u, k});
@@ -43,9 +79,17 @@ std::vector<Member> geometry_members(const Model& m, int k) {
   return out;
 }
 
-void body_points(const Model& m, const Member& mb, const double* /*q: a flexible body's eta*/, Vec3* r) {
-  // a flexible unit's slewing material (Model::Flex, refused by geometry_members so far) goes
-  // here: r(x) = (x, v(x), w(x)) from its eta in q, the rest of the chain at its deflected tip
+void body_points(const Model& m, const Member& mb, const double* q, Vec3* r) {
+  const int flex = mb.unit >= 0 ? m.unit_flex[mb.unit] : -1;
+  if (flex >= 0 && mb.kind == MemberKind::Slewing) {
+    flexible_axis(m.flex[flex], m.desc.units[mb.unit].slewing.L, q, mb.points, r);
+    return;
+  }
+  if (flex >= 0 && mb.kind == MemberKind::Payload) {   // at the deflected tip: the kernel's r(eta)
+    Mat3 E;
+    flex_tip_frame(m.flex[flex], q, r[0], E);
+    return;
+  }
   const double last = mb.points > 1 ? mb.points - 1 : 1;
   double x0 = 0, length = 0;   // the material x0 .. x0 + length on the body's x axis
   switch (mb.kind) {

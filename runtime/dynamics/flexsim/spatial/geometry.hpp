@@ -4,9 +4,9 @@
 //
 //   R(x) = C_1 (D_i + C_i r_i(x))        r_i(x) = (x, 0, 0) for a rigid body
 //
-// relative to D_1, in inertial axes (ground scenes: F_I itself).  A flexible body's deflection
-// (Model::Flex: r_i(x) = (x, v(x), w(x))) belongs in body_points(), the one place that knows a
-// body's material.
+// relative to D_1, in inertial axes (ground scenes: F_I itself); a flexible body's (Model::Flex)
+// r_i(x) = (x - c(x), v(x), w(x)) from its modal coordinates (SPATIAL.md S3).  body_points() is
+// the one place that knows a body's material.
 #pragma once
 
 #include <vector>
@@ -19,14 +19,15 @@ namespace flexsim::spatial {
 /// The members of the chain, beams at k >= 2 points; Member::body is the node the points are
 /// given in (-1: the platform, in F_1).  As the planar model's: the platform and the base in free
 /// and orbit scenes (the base with units), per unit its joint, slewing material, deployable
-/// material (telescopic units) and payload (a payload mass or inertia).  A flexible unit
-/// (Model::Flex) is refused so far, ModelError naming output.geometry_points.
+/// material (telescopic units) and payload (a payload mass or inertia).
 std::vector<Member> geometry_members(const Model& m, int k);
 
 /// Member mb's points r(x) in its body's own frame at the coordinates q, mb.points of them, evenly
 /// spaced along its material, ends included: the platform x = -L_p/2 .. L_p/2, the base and a
 /// joint their node's origin, slewing x = 0 .. L_s, deployable x = -L_d .. 0 (its body's origin
-/// is the tip), a payload the tip.
+/// is the tip), a payload the tip; a flexible unit's slewing material deflected, (x - c(x), v(x),
+/// w(x)) with the clamped-free shapes of geometry.hpp (c with stiffening only), its payload at the
+/// kernel's deflected tip r(eta).
 void body_points(const Model& m, const Member& mb, const double* q, Vec3* r);
 
 /// Every member's points relative to D_1 in inertial axes (F_I's origin on the ground), 3 values
