@@ -1156,6 +1156,63 @@ TEST(Cli, SpatialFlexibleRunsTipColumnsAndGeometry) {
   fs::remove_all(dir);
 }
 
+// A planar flexible scene written as spatial (one fixed-length unit of two modes on the ground,
+// about z, slewed by a ramp from a bent start): the planar run's tip_defl_1 to 1e-8 of its range
+// (each run's integration error at rtol 1e-12), tip_defl_w_1 and twist_deg_1 exactly 0, and the
+// planar geometry: x, y and dx, dy of every point to a float's step (+1e-7 m, the existing
+// planar-as-spatial bound), z and dz exactly 0.
+TEST(Cli, PlanarFlexibleSceneAsSpatialWritesThePlanarTipAndGeometry) {
+  const fs::path dir = fresh_dir("planar_flexible_as_spatial");
+  fs::create_directories(dir);
+  const std::string scene_text =
+      "name: planar_flexible_as_spatial\n"
+      "environment: {type: ground, gravity: none}\n"
+      "units:\n"
+      "  - joint: {mass: 5, rotor_inertia: 2}\n"
+      "    slewing: {mass: 20, length: 3, EI: 2e4}\n"
+      "    modes: 2\n"
+      "    deflection: {initial: [0.05, 0.005]}\n"
+      "    payload: {mass: 2}\n"
+      "    alpha: {initial_deg: 0, mode: ramps, ramps: [[0.5, 2, 60]]}\n"
+      "simulation: {t_end: 4, output_dt: 0.05, integrator: dopri5, rtol: 1e-12}\n";
+  std::ofstream(dir / "planar.yaml") << scene_text;
+  std::ofstream(dir / "spatial.yaml") << "model: spatial\n" << scene_text;
+  for (const char* kind : {"planar", "spatial"}) {
+    const Result r = run("run " + (dir / (std::string(kind) + ".yaml")).string() + " --out " + (dir / kind).string() +
+                         " --geometry-points 9");
+    ASSERT_EQ(r.code, 0) << kind << ": " << r.err;
+  }
+  auto p = read_csv(dir / "planar" / "timeseries.csv"), s = read_csv(dir / "spatial" / "timeseries.csv");
+  ASSERT_EQ(p["t"].size(), s["t"].size());
+  const std::vector<double>& tip = p["tip_defl_1"];
+  const double range = *std::max_element(tip.begin(), tip.end()) - *std::min_element(tip.begin(), tip.end());
+  EXPECT_GT(range, 0.05);
+  for (std::size_t i = 0; i < tip.size(); ++i) {
+    EXPECT_NEAR(s["tip_defl_1"][i], tip[i], 1e-8 * range) << "row " << i;
+    EXPECT_EQ(s["tip_defl_w_1"][i], 0) << "row " << i;
+    EXPECT_EQ(s["twist_deg_1"][i], 0) << "row " << i;
+  }
+  const Json hp = Json::parse(read_text(dir / "planar" / "geometry.json"));
+  const Json hs = Json::parse(read_text(dir / "spatial" / "geometry.json"));
+  EXPECT_EQ(hs["members"], hp["members"]);
+  const std::vector<float> gp = read_floats(dir / "planar" / "geometry.bin");
+  const std::vector<float> gs = read_floats(dir / "spatial" / "geometry.bin");
+  ASSERT_EQ(gp.size() / 4, gs.size() / 6);
+  ASSERT_GT(gp.size(), 0u);
+  float deflection = 0;
+  for (std::size_t i = 0; i < gp.size() / 4; ++i) {
+    for (int k = 0; k < 2; ++k) {
+      EXPECT_NEAR(gs[6 * i + k], gp[4 * i + k], std::ldexp(std::fabs(gp[4 * i + k]), -23) + 1e-7) << i;
+      EXPECT_NEAR(gs[6 * i + 3 + k], gp[4 * i + 2 + k], std::ldexp(std::fabs(gp[4 * i + 2 + k]), -23) + 1e-7) << i;
+      deflection = std::max(deflection, std::fabs(gp[4 * i + 2 + k]));
+    }
+    EXPECT_EQ(gs[6 * i + 2], 0.0f) << i;   // z
+    EXPECT_EQ(gs[6 * i + 5], 0.0f) << i;   // dz
+  }
+  EXPECT_GT(deflection, 0.01f);
+  fs::remove_all(dir);
+}
+
 // --geometry-points on a spatial run as on a planar one: 0 writes none, a count it cannot take
 // is refused by the option (exit 2, nothing written), a scene's output.geometry_points is its
 // default; flexsim view refuses the 3D run by its geometry.json and dims, exit 2, no page.
