@@ -999,7 +999,8 @@ namespace {
 
 // A ground arm of two flexible fixed-length units: v and w bending in 2 + 2 modes, twist and the
 // foreshortening on the first, 1 + 1 + 1 modes and a payload on the second, every modal family
-// moving from its initial values; joint 1 slews by a ramp about z, joint 2 is free about y.
+// moving from its initial values, modal dampers on the first; joint 1 slews by a ramp about z,
+// joint 2 is free about y.
 const char* const kFlexibleArm =
     "name: flexible_arm\n"
     "model: spatial\n"
@@ -1013,6 +1014,8 @@ const char* const kFlexibleArm =
     "    deflection: {initial: [0.05, 0.01]}\n"
     "    deflection_w: {initial: [0.03, -0.01], rate: [0.1, 0]}\n"
     "    twist: {initial: [0.02], rate: [0.3]}\n"
+    "    modal_damping: [2, 1]\n"
+    "    modal_damping_w: [3, 1]\n"
     "    alpha: {initial_deg: -60, mode: ramps, ramps: [[0.5, 2, 45]]}\n"
     "  - joint: {axis: y, mass: 2, rotor_inertia: 0.5}\n"
     "    slewing: {mass: 10, length: 1.5, EI: 5e3, GJ: 2e3, torsional_inertia: 0.05}\n"
@@ -1076,6 +1079,8 @@ void reference_frame(const flexsim::spatial::Model& m, int u, std::vector<double
 // (float32), every slewing point of both units is the reference's kinematics of the deflected
 // axis (its frames from its mass elements, its own shapes and foreshortening) to 1e-6 of the
 // arm's size, and dx, dy, dz the displacement from the points with the modal coordinates zeroed.
+// Its energy balances: E (with the elastic energy) - E0 - W (with the modal dampers' power) to
+// 1e3 rtol of E_ref, the planar energy tests' bound.
 TEST(Cli, SpatialFlexibleRunsTipColumnsAndGeometry) {
   namespace ref = flexsim::spatial::reference;
   const fs::path dir = fresh_dir("spatial_flexible");
@@ -1088,6 +1093,8 @@ TEST(Cli, SpatialFlexibleRunsTipColumnsAndGeometry) {
   auto c = read_csv(dir / "out" / "timeseries.csv");
   const std::size_t rows = c["t"].size();
   ASSERT_EQ(rows, 31u);
+  const double E_ref = Json::parse(read_text(dir / "out" / "run.json"))["energy_reference_J"];
+  EXPECT_LE(max_abs(c["energy_residual"]), 1e3 * 1e-10 * E_ref);   // the scene's rtol
   for (int u = 0; u < 2; ++u) {
     const flexsim::spatial::Flex& f = m.flex[m.unit_flex[u]];
     const std::string num = std::to_string(u + 1);

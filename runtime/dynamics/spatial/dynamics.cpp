@@ -1,5 +1,5 @@
 // The spatial model behind the Dynamics interface: the O(N) recursion (articulated.cpp) for
-// q'' and the multipliers, the joint dampers' power, and the energies of energy.cpp.
+// q'' and the multipliers, the joint and modal dampers' power, and the energies of energy.cpp.
 #include "flexsim/spatial/dynamics.hpp"
 
 #include "flexsim/dynamics.hpp"
@@ -19,9 +19,12 @@ class SpatialDynamics final : public Dynamics {
     spatial::forward_dynamics(m_, ws_, q, qd, Q, qdd_spec, qdd, lambda);
   }
   double damper_power(const double* qd) const override {
-    double p = 0;   // -c beta'^2 of every flexible joint's damper
+    double p = 0;   // -c beta'^2 of every flexible joint's damper, -c_j eta_j'^2 of every modal one
     for (const spatial::Node& b : m_.nodes) {
       if (b.c != 0) p -= b.c * qd[b.coord] * qd[b.coord];
+    }
+    for (const spatial::Flex& f : m_.flex) {
+      for (int j = 0; j < f.size(); ++j) p -= f.damping[j] * qd[f.eta0 + j] * qd[f.eta0 + j];
     }
     return p;
   }
