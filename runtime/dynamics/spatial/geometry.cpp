@@ -29,8 +29,10 @@ double half_slope_squared(const Flex& f, double L, const double* q, double xi) {
 /// A flexible unit's axis at `points` even x = 0 .. L of its frame (SPATIAL.md S3):
 ///   r(x) = (x - c(x), v(x), w(x)),  v = sum_j phi_j(x / L) delta_j, w = sum_j phi_j(x / L) delta_w_j,
 /// with stiffening c(x) = 1/2 int_0^x (v'^2 + w'^2) dx', summed interval by interval by 5-point
-/// Gauss-Legendre on parts of at most L / 32 (the slopes' squares of 4 modes vary as sin(22 xi):
-/// round-off); twist turns the section about the axis and moves no axis point.
+/// Gauss-Legendre on parts of at most L / 32: the slopes' squares of modes up to j vary as
+/// sin(2 lambda_j xi), 0.3 rad a part for the catalogue's 2 modes (the rule's error (h w)^10 4e-13
+/// of the part, round-off), 1.5 rad for 8 (2e-11); twist turns the section about the axis and
+/// moves no axis point.
 void flexible_axis(const Flex& f, double L, const double* q, int points, Vec3* r) {
   static const double gx[5] = {-0.9061798459386640, -0.5384693101056831, 0.0, 0.5384693101056831,
                                0.9061798459386640};
