@@ -1076,7 +1076,7 @@ void reference_frame(const flexsim::spatial::Model& m, int u, std::vector<double
 // A flexible spatial run's SPATIAL.md S6 columns and geometry: tip_defl_k and tip_defl_w_k are
 // the sums of the unit's --full modal columns (phi_j(1) = 1), twist_deg_k tau(L) by the
 // reference's twist shapes; geometry.bin's payload and last slewing point are x_e, y_e, z_e
-// (float32), every slewing point of both units is the reference's kinematics of the deflected
+// (float32), the first unit's end joint 2's point, every slewing point of both units is the reference's kinematics of the deflected
 // axis (its frames from its mass elements, its own shapes and foreshortening) to 1e-6 of the
 // arm's size, and dx, dy, dz the displacement from the points with the modal coordinates zeroed.
 // Its energy balances: E (with the elastic energy) - E0 - W (with the modal dampers' power) to
@@ -1131,6 +1131,14 @@ TEST(Cli, SpatialFlexibleRunsTipColumnsAndGeometry) {
         const double round_off =
             std::ldexp(std::fabs(at_row(i, p)[k]) + std::fabs(at_row(i, p)[3 + k]) + std::fabs(e[k]), -23);
         EXPECT_NEAR(point(i, p, k), e[k], round_off) << "row " << i << " point " << p;
+      }
+      // the stiffened unit's end (its c(L) by the geometry's quadrature) is joint 2 (the kernel's tip)
+      const int end = at["slewing_1"].first + 4, joint2 = at["joint_2"].first;
+      const double joint_2[3] = {c["joint_x_2"][i], c["joint_y_2"][i], c["joint_z_2"][i]};
+      for (int p : {joint2, end}) {
+        const double round_off =
+            std::ldexp(std::fabs(at_row(i, p)[k]) + std::fabs(at_row(i, p)[3 + k]) + std::fabs(joint_2[k]), -23);
+        EXPECT_NEAR(point(i, p, k), joint_2[k], round_off) << "row " << i << " point " << p;
       }
     }
     if (i % 5) continue;
