@@ -202,7 +202,8 @@ if(FLEXSIM_BUILD_TESTS)
                    stiffness:flexsim_scene stiffening:flexsim_scene run_summary:flexsim_scene
                    spatial_dynamics:flexsim_dynamics spatial_model:flexsim_dynamics
                    spatial_orbit:flexsim_dynamics spatial_plant:flexsim_simulation
-                   spatial_kernels:flexsim_generated spatial_reference:flexsim_dynamics)
+                   spatial_kernels:flexsim_generated spatial_reference:flexsim_dynamics
+                   spatial_runs:flexsim_scene)
     string(REPLACE ":" ";" name_lib ${name_lib})
     list(GET name_lib 0 name)
     list(GET name_lib 1 lib)
@@ -223,6 +224,9 @@ if(FLEXSIM_BUILD_TESTS)
   target_compile_definitions(cli_test PRIVATE FLEXSIM_BINARY="$<TARGET_FILE:flexsim>"
                                              FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   add_dependencies(cli_test flexsim)
+  target_compile_definitions(spatial_runs_test PRIVATE FLEXSIM_BINARY="$<TARGET_FILE:flexsim>"
+                                                      FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  add_dependencies(spatial_runs_test flexsim)
   target_compile_definitions(lifecycle_test PRIVATE FLEXSIM_BINARY="$<TARGET_FILE:flexsim>"
                                                    FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   add_dependencies(lifecycle_test flexsim)
