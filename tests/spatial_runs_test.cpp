@@ -272,7 +272,7 @@ void expect_southwell_run(const Link& b, double t_end) {
     std::ofstream(sc) << edit(southwell_text(b, true, alpha),
                               {{"t_end: 15", "t_end: " + number(t_end)}, {"output_dt: 0.002", "output_dt: 0.04"}});
     const fs::path out = dir / ("out_" + number(omega));
-    const Result r = run("run " + sc.string() + " --out " + out.string() + " --full --geometry-points 0");
+    const Result r = run("run " + sc.string() + " --out " + out.string());
     ASSERT_EQ(r.code, 0) << what << ": " << r.err;
     auto c = read_csv(out / "timeseries.csv");
     const Southwell want = southwell(b, omega, true);
@@ -294,5 +294,73 @@ void expect_southwell_run(const Link& b, double t_end) {
 // (delta / L)^2 <= 1.8e-6. Allowed 1e-5 relative.
 TEST(SpatialRuns, SouthwellFrequenciesFromTheRunsTimeSeriesOfThe75mLink) { expect_southwell_run(kPaperLink, 15); }
 TEST(SpatialRuns, SouthwellFrequenciesFromTheRunsTimeSeriesOfTheKaneBeam) { expect_southwell_run(kKaneBeam, 25); }
+
+// ---- the uniform twist from flexsim modes --------------------------------------------------------
+
+// The 7.5 m link of southwell_link.yaml clamped (alpha locked) with one twist mode, GJ = 1e5 N m^2,
+// iota = 0.5 kg m: omega = (pi / 2L) sqrt(GJ / iota) = 93.66 rad/s (SPATIAL.md S7; exact for the
+// uniform shaft, its first mode sin(pi x / 2L) the exact one), to 1e-10 relative (the Jacobian's
+// differences: 1.5e-15 measured); and spinning at 3 rad/s (the
+// heavy rotor above), where the twist, moving no mass, keeps its frequency.
+TEST(SpatialRuns, UniformTwistFrequencyFromModes) {
+  const fs::path dir = scratch("twist");
+  const double L = 7.5, GJ = 1e5, iota = 0.5, want = kPi / (2 * L) * std::sqrt(GJ / iota);
+  const std::string twist = "stiffening: true, GJ: 1e5, torsional_inertia: 0.5}\n    torsion_modes: 1";
+  const std::vector<std::pair<std::string, std::string>> subs = {
+      {"stiffening: true}\n    modes: 1", twist + "\n    modes: 1"}};
+  const std::string clamped = edit(
+      edit(southwell_text(kPaperLink, true, "alpha: {initial_deg: 0, mode: locked}"), subs),
+      {{"deflection: {initial: [0.01]}", "deflection: {initial: [0]}"},
+       {"deflection_w: {initial: [0.01]}", "deflection_w: {initial: [0]}"}});
+  const std::string spinning = edit(spinning_text(kPaperLink, 3, true), subs);
+  for (const std::string& text : {clamped, spinning}) {
+    const fs::path sc = dir / "twist.yaml";
+    std::ofstream(sc) << text;
+    const Json j = modes_of(sc);
+    EXPECT_NEAR(pair_omega(j, "tau_1_1"), want, 1e-10 * want) << text;
+    std::printf("twist: %.15g (closed form %.15g)\n", pair_omega(j, "tau_1_1"), want);
+  }
+  fs::remove_all(dir);
+}
+
+// ---- a free flexible arm keeps H ----------------------------------------------------------------
+
+// scenes/spatial/free_arm_flexible.yaml (free_arm_3's arm with every unit of fixed length and
+// flexible: bending in both planes, twist, stiffening; a ramp, a constant torque, no dissipation)
+// over its 100 s: H about the mass centre constant to 1e-10 of |H| at rtol 1e-12 with the scene's
+// rk8 (1.0e-11 measured; dopri5 keeps 1.9e-11 but takes 3.0e6 right-hand sides to rk8's 1.8e6),
+// and E - E0 - W within the planar energy tests' 1e3 rtol of E_ref (1.9e-13 measured).
+TEST(SpatialRuns, FreeFlexibleArmKeepsItsAngularMomentum) {
+  const fs::path out = scratch("free_arm_flexible") / "out";
+  const Result r = run("run " + kSrc + "/scenes/spatial/free_arm_flexible.yaml --out " + out.string() + " --full");
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto c = read_csv(out / "timeseries.csv");
+  ASSERT_EQ(c["t"].size(), 201u);
+  EXPECT_EQ(c["t"].back(), 100);
+  double norm = 0;
+  for (const char* h : {"H_x", "H_y", "H_z"}) norm += c[h][0] * c[h][0];
+  norm = std::sqrt(norm);
+  ASSERT_GT(norm, 0);
+  for (const char* h : {"H_x", "H_y", "H_z"}) {
+    double drift = 0;
+    for (double v : c[h]) drift = std::max(drift, std::fabs(v - c[h][0]));
+    EXPECT_LE(drift, 1e-10 * norm) << h;
+    std::printf("%s drifts %.3g of |H| = %.6g\n", h, drift / norm, norm);
+  }
+  double e_ref = 0, residual = 0;   // E_ref = max(|E - E0|, |W|), W = E - E0 - residual
+  for (std::size_t i = 0; i < c["t"].size(); ++i) {
+    const double de = c["energy"][i] - c["energy"][0];
+    e_ref = std::max({e_ref, std::fabs(de), std::fabs(de - c["energy_residual"][i])});
+    residual = std::max(residual, std::fabs(c["energy_residual"][i]));
+  }
+  EXPECT_LE(residual, 1e3 * 1e-12 * e_ref);
+  std::printf("max |E - E0 - W| = %.3g J = %.3g of E_ref %.6g J\n", residual, residual / e_ref, e_ref);
+  for (const char* q : {"q_delta_1_1", "q_delta_w_2_1", "q_tau_1_1", "q_tau_2_1", "q_tau_3_1"}) {
+    double moved = 0;   // every kind of deflection takes part
+    for (double v : c[q]) moved = std::max(moved, std::fabs(v));
+    EXPECT_GT(moved, 1e-5) << q;
+  }
+  fs::remove_all(out.parent_path());
+}
 
 }  // namespace

@@ -21,3 +21,5 @@ units:
     deflection_w: {initial: [0.01]}
     alpha: {initial_deg: 0, mode: ramps, rate_ramps: [[0, 5, 171.88733853924697]]}
 simulation: {t_end: 15, output_dt: 0.002, integrator: dopri5, rtol: 1e-11}
+# a flexible unit's deflected points are not sampled into geometry.bin yet: none written
+output: {geometry_points: 0, full: true}
