@@ -19,8 +19,9 @@ from emit import KernelSpec, render
 from integrals import Integrand, antiderivative, evaluate
 from shapes import chop, longitudinal_mode, transverse_mode
 
-# the catalogue: nv, nw in 0..2, nt in 0..1, but the rigid unit
-CATALOGUE = [(nv, nw, nt) for nv in range(3) for nw in range(3) for nt in range(2) if nv + nw + nt]
+# the catalogue: nv, nw in 0..4 (the planar catalogue's transverse counts), nt in 0..1, but the rigid unit;
+# nv + nw + nt <= Workspace::kMaxEta = 2 kMaxModes + 1 (runtime/dynamics/flexsim/spatial/dynamics.hpp)
+CATALOGUE = [(nv, nw, nt) for nv in range(5) for nw in range(5) for nt in range(2) if nv + nw + nt]
 
 PARAMS = ('m', 'L', 'EI', 'EI_w', 'GJ', 'iota', 'm_tip')   # SpatialUnitParams' members
 XI = sp.Symbol('xi')

@@ -36,18 +36,50 @@ set(FLEXSIM_GENERATED_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v0_w1_t1.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v0_w2_t0.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v0_w2_t1.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v0_w3_t0.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v0_w3_t1.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v0_w4_t0.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v0_w4_t1.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v1_w0_t0.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v1_w0_t1.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v1_w1_t0.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v1_w1_t1.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v1_w2_t0.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v1_w2_t1.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v1_w3_t0.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v1_w3_t1.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v1_w4_t0.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v1_w4_t1.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v2_w0_t0.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v2_w0_t1.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v2_w1_t0.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v2_w1_t1.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v2_w2_t0.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v2_w2_t1.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v2_w3_t0.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v2_w3_t1.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v2_w4_t0.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v2_w4_t1.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v3_w0_t0.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v3_w0_t1.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v3_w1_t0.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v3_w1_t1.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v3_w2_t0.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v3_w2_t1.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v3_w3_t0.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v3_w3_t1.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v3_w4_t0.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v3_w4_t1.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v4_w0_t0.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v4_w0_t1.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v4_w1_t0.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v4_w1_t1.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v4_w2_t0.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v4_w2_t1.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v4_w3_t0.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v4_w3_t1.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v4_w4_t0.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v4_w4_t1.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/registry.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/spatial_registry.cpp
 )

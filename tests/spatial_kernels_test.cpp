@@ -300,30 +300,36 @@ void expect_near(const std::string& what, const double* got, const std::vector<R
 struct Shape {
   int nv, nw, nt;
 };
+/// The generated catalogue's shape sets, from its own list (spatial_unit_kernels()).
 std::vector<Shape> catalogue() {
   std::vector<Shape> out;
-  for (int nv = 0; nv <= 2; ++nv)
-    for (int nw = 0; nw <= 2; ++nw)
-      for (int nt = 0; nt <= 1; ++nt)
-        if (nv + nw + nt) out.push_back({nv, nw, nt});
+  for (const gen::SpatialUnitKernel* k : gen::spatial_unit_kernels()) out.push_back({k->nv, k->nw, k->nt});
   return out;
 }
+// Mode's table of clamped-free eigenvalues holds four modes
+static_assert(gen::kMaxSpatialModes <= 4 && gen::kMaxSpatialModesW <= 4, "Mode's guesses cover the catalogue");
 
 class SpatialKernels : public ::testing::TestWithParam<Shape> {};
 
+// Every (nv, nw, nt) up to the catalogue's largest counts but the rigid set, each once, found by
+// find_spatial_unit_kernel as listed; none past them.
 TEST(SpatialKernelCatalogue, HoldsTheShapeSetsAndNoOthers) {
-  for (const Shape& s : catalogue()) {
-    const gen::SpatialUnitKernel* k = gen::find_spatial_unit_kernel(s.nv, s.nw, s.nt);
-    ASSERT_NE(k, nullptr) << s.nv << s.nw << s.nt;
-    EXPECT_EQ(k->nv, s.nv);
-    EXPECT_EQ(k->nw, s.nw);
-    EXPECT_EQ(k->nt, s.nt);
-    EXPECT_EQ(k->n, 6 + s.nv + s.nw + s.nt);
-    EXPECT_EQ(k->stiffening_mass == nullptr, s.nv + s.nw == 0);
-  }
-  EXPECT_EQ(gen::find_spatial_unit_kernel(0, 0, 0), nullptr);
-  EXPECT_EQ(gen::find_spatial_unit_kernel(3, 0, 0), nullptr);
-  EXPECT_EQ(gen::find_spatial_unit_kernel(0, 0, 2), nullptr);
+  const int Nv = gen::kMaxSpatialModes, Nw = gen::kMaxSpatialModesW, Nt = gen::kMaxSpatialTorsionModes;
+  EXPECT_EQ(static_cast<int>(gen::spatial_unit_kernels().size), (Nv + 1) * (Nw + 1) * (Nt + 1) - 1);
+  for (int nv = 0; nv <= Nv + 1; ++nv)
+    for (int nw = 0; nw <= Nw + 1; ++nw)
+      for (int nt = 0; nt <= Nt + 1; ++nt) {
+        const gen::SpatialUnitKernel* k = gen::find_spatial_unit_kernel(nv, nw, nt);
+        const bool held = nv <= Nv && nw <= Nw && nt <= Nt && nv + nw + nt > 0;
+        ASSERT_EQ(k != nullptr, held) << nv << nw << nt;
+        if (!k) continue;
+        EXPECT_EQ(std::count(gen::spatial_unit_kernels().begin(), gen::spatial_unit_kernels().end(), k), 1);
+        EXPECT_EQ(k->nv, nv);
+        EXPECT_EQ(k->nw, nw);
+        EXPECT_EQ(k->nt, nt);
+        EXPECT_EQ(k->n, 6 + nv + nw + nt);
+        EXPECT_EQ(k->stiffening_mass == nullptr, nv + nw == 0);
+      }
 }
 
 TEST_P(SpatialKernels, AgainstQuadrature) {

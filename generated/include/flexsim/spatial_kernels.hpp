@@ -15,7 +15,15 @@
 // times the rigid motion of the frame).
 #pragma once
 
+#include "flexsim/kernels.hpp"   // Span
+
 namespace flexsim::generated {
+
+/// The catalogue's largest mode counts (codegen/spatial.py's CATALOGUE: every (nv, nw, nt) up to
+/// them but the rigid set): bending along y_k and z_k, twist.
+constexpr int kMaxSpatialModes = 4;
+constexpr int kMaxSpatialModesW = 4;
+constexpr int kMaxSpatialTorsionModes = 1;
 
 /// One fixed-length spatial unit's flexible body: a uniform line mass on [0, L] of F_k.
 struct SpatialUnitParams {
@@ -64,5 +72,7 @@ struct SpatialUnitKernel {
 
 /// The catalogue's kernel of a shape set, nullptr when it has none.
 const SpatialUnitKernel* find_spatial_unit_kernel(int nv, int nw, int nt);
+/// Every kernel of the catalogue (49), in codegen/spatial.py's order.
+Span<const SpatialUnitKernel*> spatial_unit_kernels();
 
 }   // namespace flexsim::generated
