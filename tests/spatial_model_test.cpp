@@ -148,6 +148,21 @@ TEST(SpatialModelTest, RefusesWhatItCannotRepresentNamingTheKey) {
   EXPECT_NO_THROW(Model::build(d));
 }
 
+// A shape set past the kernel catalogue is refused by its key, the message naming the counts it holds.
+TEST(SpatialModelTest, RefusesAShapeSetPastTheCatalogueNamingItsLargest) {
+  SystemDesc d = free_scene();
+  d.units[1].modes = generated::kMaxSpatialModes + 1;
+  expect_refused(d, "units[1].modes");
+  try {
+    Model::build(d);
+  } catch (const ModelError& e) {
+    const std::string held = "modes 0.." + std::to_string(generated::kMaxSpatialModes) + ", modes_w 0.." +
+                             std::to_string(generated::kMaxSpatialModesW) + ", torsion_modes 0.." +
+                             std::to_string(generated::kMaxSpatialTorsionModes);
+    EXPECT_NE(std::string(e.what()).find(held), std::string::npos) << e.what();
+  }
+}
+
 // The coordinates' machinery is the planar model's (coordinates.hpp): the same checks of a
 // coordinate's specification by the same keys, and the profiles, ranges and initial values carried.
 TEST(SpatialModelTest, CoordinatesAreCheckedAndCarriedAsThePlanarModelDoes) {

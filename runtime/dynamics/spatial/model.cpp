@@ -150,7 +150,10 @@ Vec3 add_flexible_body(Model& m, const UnitDesc& u, int k, Node& slew, double m_
   if (!f.kernel || f.size() > Workspace::kMaxEta)
     model_error("units[" + std::to_string(k) + "].modes",
                 "the spatial kernel catalogue has no unit with modes " + std::to_string(f.nv) + ", modes_w " +
-                    std::to_string(f.nw) + ", torsion_modes " + std::to_string(f.nt));
+                    std::to_string(f.nw) + ", torsion_modes " + std::to_string(f.nt) + " (it holds modes 0.." +
+                    std::to_string(generated::kMaxSpatialModes) + ", modes_w 0.." +
+                    std::to_string(generated::kMaxSpatialModesW) + ", torsion_modes 0.." +
+                    std::to_string(generated::kMaxSpatialTorsionModes) + ")");
   if (m.orbit)
     model_error("units[" + std::to_string(k) + "].modes",
                 "a flexible spatial unit runs in ground and free scenes only so far (its modes in the Earth's field)");
