@@ -28,9 +28,11 @@ namespace {
 
 constexpr int kNodes = 32;   // Gauss-Legendre points on [0, 1]: exact to long-double round-off here
 // Kernel (double) against the long-double reference: |kernel - ref| <= kTol (1 + the output's
-// largest |ref|).  An output of the kernels sums at most about a hundred rounded products, each
-// bounded by that scale: its round-off is below 100 x 1.1e-16, which kTol is; the reference's
-// own error (long double, quadrature exact to its round-off) is a thousand times smaller.
+// largest |ref|).  An output of the kernels sums at most 184 monomials ((4, 4, 1)'s foreshortening
+// bias, expanded; 58 with nv, nw <= 2), each bounded by about that scale: independent round-offs
+// add to about sqrt(184) x 1.1e-16 = 1.5e-15, the worst case (all of one sign) to 2e-14; kTol is
+// between.  The reference's own error (long double, quadrature exact to its round-off) is a
+// thousand times smaller.
 constexpr double kTol = 1e-14;
 
 /// One Gauss-Legendre rule on [0, 1] (Newton on P_n from the Chebyshev guesses).
