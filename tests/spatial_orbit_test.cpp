@@ -233,6 +233,48 @@ TEST(SpatialOrbitTest, RecursionMatchesDenseReference) {
       solved, worst_kappa, worst_qdd, worst_lambda, over_bound);
 }
 
+// Flexible fixed-length units in orbit (the gradient field; exact is refused on them): the
+// kernel's moments h(eta), S(eta) about D_k give the body's pull and Q_eta, stiffening on and off,
+// a payload's rotary inertia at the deflected tip; the bound of RecursionMatchesDenseReference.
+TEST(SpatialOrbitTest, FlexibleUnitsMatchDenseReference) {
+  std::mt19937 rng(2027);
+  worst_qdd = worst_lambda = worst_kappa = 0;
+  over_bound = 0;
+  int solved = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    SystemDesc d = random_orbit_system(rng, GravityModel::Gradient, pick(rng, 1, 4), false);
+    for (UnitDesc& u : d.units) {
+      if (pick(rng, 0, 3) == 0) continue;   // some rigid units between
+      u.deployable.reset();
+      u.length = CoordSpec{};
+      u.slewing.EI = uni(rng, 1e4, 1e6);
+      u.slewing_w = SegmentW{uni(rng, 1e4, 1e6), uni(rng, 1e3, 1e5), uni(rng, 0.01, 1)};
+      do {
+        u.modes = pick(rng, 0, 2);
+        u.modes_w = pick(rng, 0, 2);
+        u.torsion_modes = pick(rng, 0, 1);
+      } while (u.modes + u.modes_w + u.torsion_modes == 0);
+      u.slewing.stiffening = u.modes + u.modes_w > 0 ? trial % 2 : 0;
+      const std::array<double, 3> axes[] = {{0, 0, 1}, {0, 1, 0}, {1, 1, 0}, {0.3, -0.5, 1.2}};
+      u.joint.axis = axes[pick(rng, 0, 3)];   // not e_x: a line on its axis has no inertia about it
+    }
+    const Model m = Model::build(d);
+    State s = orbit_state(m, rng, trial % 4 < 2);
+    for (const Flex& f : m.flex) {   // slopes lambda_j^2 delta_j / L to 0.03 (the truncated T of a stiffened unit stays definite)
+      for (int j = 0; j < f.size(); ++j) {
+        const int mode = j < f.nv ? j + 1 : j - f.nv + 1;
+        const double lambda = (2 * mode - 1) * M_PI / 2;
+        s.q[f.eta0 + j] = uni(rng, -0.03, 0.03) * (j < f.nv + f.nw ? f.params.L / (lambda * lambda) : 1);
+      }
+    }
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    expect_matches_dense(m, s);
+    ++solved;
+  }
+  std::printf("%d flexible orbit chains (kappa up to %.1e): worst q'' %.2f, Lambda %.2f sqrt(kappa) eps; %d over 30\n",
+              solved, worst_kappa, worst_qdd, worst_lambda, over_bound);
+}
+
 // Planar reduction (SPATIAL.md S7): a planar orbit scene (every axis z, nothing out of the plane,
 // rigid platform and units) as a spatial one against the planar orbit model with the same field,
 // both in r, theta, psi_1 (the planar "pitch" is psi_1 = theta + pitch; the spatial one the same).

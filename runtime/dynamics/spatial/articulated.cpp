@@ -279,7 +279,14 @@ void pass_out(const Model& m, Workspace& ws, const double* q, const double* qd) 
       w.cw.setZero();
       w.cv = w.w.cross(Vec3::UnitX()) * vi;
     }
-    if (m.orbit) ws.field[i].d = to_child(b, w, (i ? ws.field[i - 1].d : ws.root_field.d) + w.r);
+    if (m.orbit) {   // a flexible parent's child hangs from its tip frame: d_T = E_T (d + r_T)
+      Vec3 d = i ? ws.field[i - 1].d : ws.root_field.d;
+      if (i && m.nodes[i - 1].flex >= 0) {
+        const W& t = ws.flex[m.nodes[i - 1].flex].tip;
+        d = t.E * (d + t.r);
+      }
+      ws.field[i].d = to_child(b, w, d + w.r);
+    }
     parent = &w;
     if (b.flex >= 0) {   // the children hang from the tip frame
       flex_velocity(m.flex[b.flex], ws.flex[b.flex], w, q, qd);
@@ -372,7 +379,7 @@ void forward_dynamics(const Model& m, Workspace& ws, const double* q, const doub
                       const double* qdd_spec, double* qdd, double* lambda) {
   if (m.free_root) root_velocity(m, ws, q, qd);
   pass_out(m, ws, q, qd);
-  if (m.orbit) earth_field(m, ws);
+  if (m.orbit) earth_field(m, ws, q);
   pass_in(m, ws, q, qd, Q, qdd_spec);
   Vec3 aw = Vec3::Zero(), av = -m.gravity;   // ground: the field as the root's acceleration
   if (m.free_root) {

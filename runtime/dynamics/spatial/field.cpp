@@ -101,11 +101,34 @@ void exact_pull(double mu, const Node& b, Workspace::Field& F) {
   add_inertia(mu, b, F);
 }
 
-/// Body i's expansion about its origin, with a deployable child's material moved in by r.
-void gradient_pull(const Model& m, Workspace& ws, int i, const Node& b, Workspace::Field& F) {
+/// A flexible body's line and tip mass at q: the kernel's h(eta), S(eta) about D_k (with the
+/// foreshortening's when stiffened) added to M, their derivatives along eta in dh (3 x ne), dS (9 x ne).
+void flexible_material(const Flex& f, const double* q, Moments& M, double* dh, double* dS) {
+  const double* eta = q + f.eta0;
+  M.m += f.params.m + f.params.m_tip;
+  f.kernel->moments(f.params, eta, M.h.data(), M.S.data(), dh, dS);
+  if (f.stiffening && f.kernel->stiffening_moments)
+    f.kernel->stiffening_moments(f.params, eta, M.h.data(), M.S.data(), dh, dS);
+}
+
+/// Body i's expansion about its origin, with a deployable child's material moved in by r, a
+/// flexible body's material by its kernel's moments: Q_eta = -(dV/dh . dh/deta + dV/dS : dS/deta).
+void gradient_pull(const Model& m, Workspace& ws, const double* q, int i, const Node& b, Workspace::Field& F) {
   add_inertia(m.mu, b, F);
   if (b.expanded_by_parent) return;
   Moments M = material(b);
+  if (b.flex >= 0) {
+    const Flex& f = m.flex[b.flex];
+    const int ne = f.size();
+    double dh[3 * Workspace::kMaxEta] = {}, dS[9 * Workspace::kMaxEta] = {};
+    flexible_material(f, q, M, dh, dS);
+    const Expansion e = expand(m.mu, F.d, M);
+    add_pull(F, e, Vec3::Zero());
+    Workspace::VecE& Qe = ws.flex[b.flex].field;
+    for (int j = 0; j < ne; ++j)
+      Qe[j] = -(e.dh.dot(Eigen::Map<const Vec3>(dh + 3 * j)) + e.dS.cwiseProduct(Eigen::Map<const Mat3>(dS + 9 * j)).sum());
+    return;
+  }
   const bool carries = i + 1 < static_cast<int>(m.nodes.size()) && m.nodes[i + 1].expanded_by_parent;
   Moments C;
   if (carries) {   // the child's frame: turned by nothing (prismatic), moved by r = offset + l e_x
@@ -125,7 +148,7 @@ void gradient_pull(const Model& m, Workspace& ws, int i, const Node& b, Workspac
 
 }   // namespace
 
-void earth_field(const Model& m, Workspace& ws) {
+void earth_field(const Model& m, Workspace& ws, const double* q) {
   auto reset = [](Workspace::Field& F) {
     F.n.setZero();
     F.f.setZero();
@@ -138,12 +161,12 @@ void earth_field(const Model& m, Workspace& ws) {
   if (exact)
     exact_pull(m.mu, m.root_gravity, ws.root_field);
   else
-    gradient_pull(m, ws, -1, m.root_gravity, ws.root_field);
+    gradient_pull(m, ws, q, -1, m.root_gravity, ws.root_field);
   for (std::size_t i = 0; i < m.nodes.size(); ++i) {
     if (exact)
       exact_pull(m.mu, m.nodes[i], ws.field[i]);
     else
-      gradient_pull(m, ws, static_cast<int>(i), m.nodes[i], ws.field[i]);
+      gradient_pull(m, ws, q, static_cast<int>(i), m.nodes[i], ws.field[i]);
   }
 }
 

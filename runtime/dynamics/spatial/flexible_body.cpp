@@ -26,7 +26,7 @@ using FW = Workspace::FlexWork;
 using Art = Workspace::Articulated;
 
 Workspace::FlexWork::FlexWork(int m)
-    : u(6 + m), J(3, m), dtheta(3, m), Phi(6, m), Y(6, m), Mhat(m, m), b(m), Z(m, 6), x(m) {}
+    : u(6 + m), J(3, m), dtheta(3, m), Phi(6, m), Y(6, m), Mhat(m, m), b(m), Z(m, 6), x(m), field(VecE::Zero(m)) {}
 
 namespace {
 
@@ -152,7 +152,7 @@ struct Blocks {
     Eigen::Matrix<double, NE, 1> u_eta;
     for (int j = 0; j < NE; ++j) {
       const int i = f.eta0 + j;
-      u_eta[j] = (Q ? Q[i] : 0) - K[j] * q[i] - f.damping[j] * qd[i] - b[6 + j];
+      u_eta[j] = (Q ? Q[i] : 0) + (m.orbit ? fw.field[j] : 0) - K[j] * q[i] - f.damping[j] * qd[i] - b[6 + j];
     }
     if (with_tip) {
       Y += Map<6, NE>(fw.Y.data());

@@ -19,7 +19,7 @@ void flex_velocity(const Flex& f, Workspace::FlexWork& fw, const Workspace::Node
 void flex_coupling(const Flex& f, Workspace::FlexWork& fw, Workspace::Articulated& tip);
 
 /// Pass 2, the body: `a` holds its rigid part and the children's X^T P X, X^T p; adds the kernel's
-/// M and bias, the coupling (with_tip), Q_eta = Q - K eta - c eta', and eliminates the modal
+/// M and bias, the coupling (with_tip), Q_eta = Q + Q_field - K eta - c eta', and eliminates the modal
 /// coordinates: `a` becomes the body's 6 x 6 articulated inertia and bias at its origin.
 void flex_articulated(const Model& m, const Flex& f, Workspace::FlexWork& fw, const double* q, const double* qd,
                       const double* Q, bool with_tip, Workspace::Articulated& a);

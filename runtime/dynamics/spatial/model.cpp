@@ -151,9 +151,10 @@ Vec3 add_flexible_body(Model& m, const UnitDesc& u, int k, Node& slew, double m_
     model_error("units[" + std::to_string(k) + "].modes",
                 "the spatial kernel catalogue has no unit with modes " + std::to_string(f.nv) + ", modes_w " +
                     std::to_string(f.nw) + ", torsion_modes " + std::to_string(f.nt));
-  if (m.orbit)
-    model_error("units[" + std::to_string(k) + "].modes",
-                "a flexible spatial unit runs in ground and free scenes only so far (its modes in the Earth's field)");
+  if (m.orbit && m.field == GravityModel::Exact)
+    model_error("environment.gravity",
+                "exact is not applied to a flexible spatial unit's modes yet (units[" + std::to_string(k) +
+                    "]): gradient is");
   add_modal_coordinates(m, "delta_" + num + "_", CoordKind::Delta, f.nv, k, u.deflection, u.deflection_rate);
   add_modal_coordinates(m, "delta_w_" + num + "_", CoordKind::Delta, f.nw, k, u.deflection_w, u.deflection_w_rate);
   add_modal_coordinates(m, "tau_" + num + "_", CoordKind::Twist, f.nt, k, u.twist, u.twist_rate);

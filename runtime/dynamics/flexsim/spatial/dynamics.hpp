@@ -162,14 +162,15 @@ struct Workspace {
     VecE b;   ///<   Phi^T (p + P c)
     MatE6 Z;   ///< Mhat^-1 Yhat^T
     VecE x;   ///< Mhat^-1 u_eta
+    VecE field;   ///< orbit scenes: the Earth's generalized force on eta (field.cpp)
   };
   std::vector<FlexWork> flex;
 };
 
 /// The Earth's field on the chain's bodies (orbit scenes; Workspace::field) at the positions
-/// pass 1 left in the workspace, O(N): the gradient expansion or the exact potential
-/// (Model::field).  forward_dynamics calls it.
-void earth_field(const Model& m, Workspace& ws);
+/// pass 1 left in the workspace (a flexible body's moments at q), O(N): the gradient expansion or
+/// the exact potential (Model::field).  forward_dynamics calls it.
+void earth_field(const Model& m, Workspace& ws, const double* q);
 
 /// Accelerations of all coordinates and the multipliers of the specified ones (the contract of
 /// flexsim::forward_dynamics): Q applied generalized forces (nullptr: none), qdd_spec the
