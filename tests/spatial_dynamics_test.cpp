@@ -766,11 +766,13 @@ TEST(SpatialFlexibleBodyTest, TheCatalogueGivesTheKernelOrTheKeyIsRefused) {
   d.env.gravity = GravityModel::Gradient;
   d.platform = PlatformDesc{};
   d.platform->beam = Segment{1e4, 50, 1e9, 0, 0};
+  EXPECT_NO_THROW(Model::build(d));   // the gradient field on a flexible unit (spatial_orbit_test)
+  d.env.gravity = GravityModel::Exact;
   try {
     Model::build(d);
-    ADD_FAILURE() << "orbit not refused";
+    ADD_FAILURE() << "exact on a flexible unit not refused";
   } catch (const ModelError& e) {
-    EXPECT_EQ(std::string(e.what()).rfind("units[1].modes: ", 0), 0u) << e.what();
+    EXPECT_EQ(std::string(e.what()).rfind("environment.gravity: ", 0), 0u) << e.what();
   }
 }
 

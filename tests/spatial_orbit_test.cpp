@@ -296,6 +296,12 @@ void expect_planar_reduction(const SystemDesc& d, std::mt19937& rng, bool quiet)
   const flexsim::Model pm = flexsim::Model::build(dp);
   const Model sm = Model::build(d);
   State s = orbit_state(sm, rng, quiet);
+  for (const Flex& f : sm.flex) {   // slopes lambda_j^2 delta_j / L to 0.03, as FlexibleUnitsMatchDenseReference
+    for (int j = 0; j < f.size(); ++j) {
+      const double lambda = (2 * j + 1) * M_PI / 2;
+      s.q[f.eta0 + j] = uni(rng, -0.03, 0.03) * f.params.L / (lambda * lambda);
+    }
+  }
   for (int i = 0; i < sm.n; ++i) {
     const std::string& c = sm.coords[i].name;
     const bool forced = c == "pitch" || c == "s" || c.rfind("alpha_", 0) == 0 || c.rfind("length_", 0) == 0;
@@ -311,18 +317,28 @@ void expect_planar_reduction(const SystemDesc& d, std::mt19937& rng, bool quiet)
       if (sm.coords[i].name == name) return i;
     return -1;
   };
+  // psi_k, a flexible joint's unit angle: pitch + the alphas and betas to k + the tip slopes v'(L)
+  // of the flexible units before k (the kernel's dtheta_0), as (coordinate, weight) terms
+  auto psi_terms = [&](int k) {
+    std::vector<std::pair<int, double>> terms = {{3, 1.0}};
+    for (int j = 0; j <= k; ++j) {
+      terms.emplace_back(sm.alpha(j), 1.0);
+      if (sm.beta(j) >= 0) terms.emplace_back(sm.beta(j), 1.0);
+      if (j == k || sm.unit_flex[j] < 0) continue;
+      const Flex& f = sm.flex[sm.unit_flex[j]];
+      double r[3], J[3 * Workspace::kMaxEta], rdd[3], theta[3], dtheta[3 * Workspace::kMaxEta];
+      const std::vector<double> zero(f.size(), 0.0);
+      f.kernel->tip(f.params, 0, zero.data(), zero.data(), r, J, rdd, theta, dtheta);
+      for (int e = 0; e < f.size(); ++e) terms.emplace_back(f.eta0 + e, dtheta[3 * e]);
+    }
+    return terms;
+  };
   const int n = pm.n;
   std::vector<double> q(n, 0), qd(n, 0), Q(n, 0), spec(pm.specified.size(), 0), pqdd(n);
   for (int i = 0; i < n; ++i) {
     const std::string& c = pm.coords[i].name;
-    if (c.rfind("psi_", 0) == 0) {   // a flexible joint's unit angle
-      const int k = std::stoi(c.substr(4)) - 1;
-      double a = s.q[3], ad = s.qd[3];
-      for (int j = 0; j <= k; ++j) {
-        a += s.q[sm.alpha(j)] + (sm.beta(j) >= 0 ? s.q[sm.beta(j)] : 0);
-        ad += s.qd[sm.alpha(j)] + (sm.beta(j) >= 0 ? s.qd[sm.beta(j)] : 0);
-      }
-      q[i] = a, qd[i] = ad;
+    if (c.rfind("psi_", 0) == 0) {
+      for (const auto& [j, w] : psi_terms(std::stoi(c.substr(4)) - 1)) q[i] += w * s.q[j], qd[i] += w * s.qd[j];
     }
     const int j = index(c);
     if (j >= 0) q[i] = s.q[j], qd[i] = s.qd[j], Q[i] = s.Q[j];
@@ -340,19 +356,14 @@ void expect_planar_reduction(const SystemDesc& d, std::mt19937& rng, bool quiet)
   expect_matches_dense(sm, s);   // the recursion against the dense solve, as RecursionMatchesDenseReference
   for (int i = 0; i < n; ++i) {
     const std::string& c = pm.coords[i].name;
-    std::vector<int> terms;   // the spatial coordinates whose accelerations sum to this one
+    std::vector<std::pair<int, double>> terms;   // the spatial coordinates whose accelerations sum to this one
     if (c.rfind("psi_", 0) == 0) {
-      const int k = std::stoi(c.substr(4)) - 1;
-      terms.push_back(3);
-      for (int j = 0; j <= k; ++j) {
-        terms.push_back(sm.alpha(j));
-        if (sm.beta(j) >= 0) terms.push_back(sm.beta(j));
-      }
+      terms = psi_terms(std::stoi(c.substr(4)) - 1);
     } else if (index(c) >= 0) {
-      terms.push_back(index(c));
+      terms.emplace_back(index(c), 1.0);
     }
     long double a = 0;
-    for (int j : terms) a += dense[j];
+    for (const auto& [j, w] : terms) a += w * dense[j];
     EXPECT_NEAR(static_cast<double>(a), pqdd[i], 1e-12 * scale) << c;
   }
   for (const char* c : {"z_1", "roll", "yaw"}) {
@@ -375,6 +386,28 @@ TEST(SpatialOrbitTest, PlanarOrbitScenesGiveThePlanarAccelerations) {
     }
     SCOPED_TRACE("trial " + std::to_string(trial));
     expect_planar_reduction(d, rng, trial % 2 == 0);
+  }
+}
+
+// The same with fixed-length flexible units (v modes, the planar model's), stiffening on and off:
+// the planar model's field on its flexible links against the kernel's moments about D_k.
+TEST(SpatialOrbitTest, PlanarFlexibleOrbitScenesGiveThePlanarAccelerations) {
+  std::mt19937 rng(9);
+  for (int trial = 0; trial < 30; ++trial) {
+    SystemDesc d = random_orbit_system(rng, GravityModel::Gradient, pick(rng, 1, 4), true);
+    d.platform->hub = Hub{};
+    d.platform->roll = d.platform->yaw = CoordSpec{};
+    for (UnitDesc& u : d.units) {
+      if (pick(rng, 0, 3) == 0) continue;   // some rigid units between
+      u.deployable.reset();
+      u.length = CoordSpec{};
+      u.slewing.EI = uni(rng, 1e4, 1e6);
+      u.modes = pick(rng, 1, 2);
+      u.modal_damping.assign(u.modes, uni(rng, 0, 5));
+      u.slewing.stiffening = trial % 2;
+    }
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    expect_planar_reduction(d, rng, trial % 4 < 2);
   }
 }
 
@@ -553,6 +586,14 @@ TEST(SpatialOrbitTest, CoordinatesAndRefusals) {
       {"environment.theta0", [](SystemDesc& o) { o.env.theta0 = INFINITY; }},
       {"environment.gravity", [](SystemDesc& o) { o.env.gravity = GravityModel::Uniform; }},
       {"platform", [](SystemDesc& o) { o.platform.reset(); }},
+      {"environment.gravity",   // exact on a flexible unit: not yet (gradient is)
+       [](SystemDesc& o) {
+         o.env.gravity = GravityModel::Exact;
+         o.units[0].deployable.reset();
+         o.units[0].length = CoordSpec{};
+         o.units[0].slewing.EI = 1e5;
+         o.units[0].modes = 1;
+       }},
   };
   for (const auto& [key, change] : cases) {
     SystemDesc o = d;

@@ -10,6 +10,8 @@
 // m = 0, h = 0, S = tr(J)/2 - J); rotors none.  A deployable body's material is its unit's,
 // expanded about the parent's origin: it moves there by l along x, which adds
 //   Q_l = -(M dV/dh_x + 2 (dV/dS h)_x)   (h the moved material's first moment about D_k).
+// A flexible body's line and tip mass by its kernel's moments h(eta), S(eta) about D_k (gradient
+// only: Model::build refuses exact on it), which adds Q_eta = -(dV/dh . dh/deta + dV/dS : dS/deta).
 // exact: -mu dm / |R| of every element, a line mass by 4-point Gauss-Legendre quadrature (its
 // error (L / 2R)^8 relative, below 1e-36 for any body under 1000 km of a 6000 km orbit), a rigid
 // inertia by MacCullagh's formula as above.
