@@ -438,6 +438,16 @@ TEST(SpatialReferenceTest, PlanarFlexibleUnitsGiveThePlanarAccelerations) {
   std::printf("planar flexible units: worst %.3g of max |q''_j| sqrt(M_jj)\n", worst);
 }
 
+// The model of an orbit scene with the field `field`: the recursion refuses gravity: exact with a
+// flexible unit (spatial::Model::build, its field has no modal terms for it yet) where the reference
+// has them, so an exact model is built as gradient and its field set after.
+Model orbit_model(SystemDesc d, GravityModel field) {
+  d.env.gravity = GravityModel::Gradient;
+  Model m = Model::build(d);
+  m.field = field;
+  return m;
+}
+
 // Orbit scenes with flexible units (gradient and exact fields, stiffening on and off): the
 // reference's generalized forces of the field are -dV/dq of its potential, by central differences
 // in long double as spatial_orbit_test's (steps 1 m for r and z_1, 1e-4 otherwise; within 1e-7 of
@@ -449,8 +459,7 @@ TEST(SpatialReferenceTest, OrbitFieldForcesAreThePotentialsGradient) {
     for (int trial = 0; trial < 10; ++trial) {
       SystemDesc d = random_flexible_system(rng, Scene::Free, pick(rng, 1, 3));
       d.env = Environment{};   // orbit at 400 km
-      d.env.gravity = field;
-      const Model m = Model::build(d);
+      const Model m = orbit_model(d, field);
       State s = random_state(m, rng);
       s.q[0] = m.r0 + uni(rng, -1e3, 1e3);
       s.q[2] = uni(rng, -100, 100);
@@ -493,8 +502,7 @@ TEST(SpatialReferenceTest, OrbitGradientFieldAgainstExactWithinItsRemainder) {
     Real V[2];
     State s;
     for (int f = 0; f < 2; ++f) {
-      d.env.gravity = f ? GravityModel::Exact : GravityModel::Gradient;
-      const Model m = Model::build(d);
+      const Model m = orbit_model(d, f ? GravityModel::Exact : GravityModel::Gradient);
       if (f == 0) {
         s = random_state(m, rng);
         s.q[0] = m.r0 + uni(rng, -1e3, 1e3);

@@ -155,9 +155,8 @@ Vec3 add_flexible_body(Model& m, const UnitDesc& u, int k, Node& slew, double m_
                     std::to_string(generated::kMaxSpatialModesW) + ", torsion_modes 0.." +
                     std::to_string(generated::kMaxSpatialTorsionModes) + ")");
   if (m.orbit && m.field == GravityModel::Exact)
-    model_error("environment.gravity",
-                "exact is not applied to a flexible spatial unit's modes yet (units[" + std::to_string(k) +
-                    "]): gradient is");
+    model_error("environment.gravity", "exact is not applied to a flexible spatial unit's modes yet (units[" +
+                                           std::to_string(k) + "]): gradient is");
   add_modal_coordinates(m, "delta_" + num + "_", CoordKind::Delta, f.nv, k, u.deflection, u.deflection_rate);
   add_modal_coordinates(m, "delta_w_" + num + "_", CoordKind::Delta, f.nw, k, u.deflection_w, u.deflection_w_rate);
   add_modal_coordinates(m, "tau_" + num + "_", CoordKind::Twist, f.nt, k, u.twist, u.twist_rate);
