@@ -196,6 +196,64 @@ TEST(SpatialReferenceTest, PowerBalanceAndMomentumOfFlexibleChains) {
               worst_power, worst_T, worst_H);
 }
 
+// The foreshortening of every stiffened point, c = 1/2 int_0^x (v'^2 + w'^2) dx' and its rate
+// c' = int_0^x (v' v'^. + w' w'^.) dx', by the rule on [0, x] from the shapes themselves, against
+// the pairs' P_c = C_k c e_x (|P_c| = c, P_c . P_c' = c c': the frame's turn is normal to P_c) that
+// masses() builds from its tabulated Gram matrices (axis_points()). The same long-double sums in
+// another order: 1e3 eps_ld of the sum of the terms' sizes.
+TEST(SpatialReferenceTest, TabulatedForeshorteningIsItsQuadrature) {
+  std::mt19937 rng(41);
+  const reference::Quadrature& g = reference::gauss_legendre();
+  int checked = 0;
+  for (Scene scene : {Scene::Ground, Scene::Free}) {
+    for (int trial = 0; trial < 10; ++trial) {
+      SystemDesc d = random_flexible_system(rng, scene, pick(rng, 1, 3));
+      for (UnitDesc& u : d.units) u.slewing.stiffening = u.modes + u.modes_w > 0;
+      const Model m = Model::build(d);
+      const State s = random_state(m, rng);
+      std::vector<reference::Pair> pairs;
+      reference::masses(m, s.q.data(), s.qd.data(), nullptr, false, nullptr, &pairs);
+      std::size_t next = 0;
+      for (std::size_t u = 0; u < d.units.size(); ++u) {
+        if (!d.units[u].slewing.stiffening) continue;
+        const Flex& f = m.flex[m.unit_flex[u]];
+        const Real L = d.units[u].slewing.L;
+        for (int r = 0; r <= reference::kGaussPoints; ++r, ++next) {
+          const Real x = (r < reference::kGaussPoints ? g.x[r] : 1) * L;
+          Real c = 0, cd = 0, size = 0, size_d = 0;
+          for (int p = 0; p < reference::kGaussPoints; ++p) {
+            for (int plane = 0; plane < 2; ++plane) {
+              const int first = f.eta0 + (plane ? f.nv : 0), count = plane ? f.nw : f.nv;
+              Real sl = 0, sld = 0, abs_sl = 0, abs_sld = 0;   // the slope at x' = g.x[p] x and its rate
+              for (int j = 0; j < count; ++j) {
+                const Real phi1 = reference::clamped_free(j + 1, g.x[p] * x / L, 1) / L;
+                sl += phi1 * s.q[first + j];
+                sld += phi1 * s.qd[first + j];
+                abs_sl += std::fabs(phi1 * s.q[first + j]);
+                abs_sld += std::fabs(phi1 * s.qd[first + j]);
+              }
+              c += g.w[p] * x * sl * sl / 2;
+              cd += g.w[p] * x * sl * sld;
+              size += g.w[p] * x * abs_sl * abs_sl;
+              size_d += g.w[p] * x * abs_sl * abs_sld;
+            }
+          }
+          ASSERT_LT(next, pairs.size());
+          const reference::Pair& P = pairs[next];
+          const std::string where = "trial " + std::to_string(trial) + " unit " + std::to_string(u) + " point " +
+                                    std::to_string(r);
+          EXPECT_LE(std::fabs(P.xc.norm() - c), 1e3 * kEpsLd * size) << where;
+          EXPECT_LE(std::fabs(P.xc.dot(P.vc) - c * cd), 1e3 * kEpsLd * (size * size_d + P.xc.norm() * P.vc.norm()))
+              << where;
+          ++checked;
+        }
+      }
+      EXPECT_EQ(next, pairs.size());
+    }
+  }
+  EXPECT_GT(checked, 100);
+}
+
 // The kinematics the power balance takes on trust (it holds for any kinematics consistent with
 // their Jacobians): along the path q(t) = q + t q' + t^2/2 q'' (any q'', here random), every
 // element's and pair's velocity and acceleration (masses() at (q, q', q'')) are the central

@@ -17,6 +17,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace flexsim::spatial::reference {
 
@@ -139,42 +140,76 @@ struct Axis {
   Real c = 0, cd = 0, cdd = 0;
 };
 
-Axis axis_at(const Flex& f, Real L, Real xi, const Kin& k) {
+/// The clamped-free modes at the axis points xi_r (the rule's nodes, r < kGaussPoints; the tip,
+/// r = kGaussPoints), built once (a static's initialisation is thread-safe): phi_j(xi_r) and the
+/// slopes' Gram matrix G_r[i][j] = int_0^{xi_r} phi_i' phi_j' dxi by the rule on [0, xi_r], so that
+/// a row's foreshortening costs O(modes^2) products, not kGaussPoints^2 mode evaluations.
+constexpr int kTabulatedModes = 16;
+struct AxisPoints {
+  Real phi[kGaussPoints + 1][kTabulatedModes];
+  Real gram[kGaussPoints + 1][kTabulatedModes][kTabulatedModes];
+};
+
+const AxisPoints& axis_points() {
+  static const AxisPoints* t = [] {
+    auto* r = new AxisPoints();
+    const Quadrature& g = gauss_legendre();
+    for (int n = 0; n <= kGaussPoints; ++n) {
+      const Real xi = n < kGaussPoints ? g.x[n] : 1;
+      Real slope[kGaussPoints][kTabulatedModes];
+      for (int j = 0; j < kTabulatedModes; ++j) {
+        r->phi[n][j] = clamped_free(j + 1, xi, 0);
+        for (int s = 0; s < kGaussPoints; ++s) slope[s][j] = clamped_free(j + 1, g.x[s] * xi, 1);
+      }
+      for (int i = 0; i < kTabulatedModes; ++i)
+        for (int j = 0; j < kTabulatedModes; ++j) {
+          Real G = 0;
+          for (int s = 0; s < kGaussPoints; ++s) G += g.w[s] * xi * slope[s][i] * slope[s][j];
+          r->gram[n][i][j] = G;
+        }
+    }
+    return r;
+  }();
+  return *t;
+}
+
+/// The axis at the point xi_r (axis_points()): with s_d = eta_d^T G eta_d / L per plane,
+/// c = sum_d s_d / 2, c' = sum_d eta_d^T G eta_d' / L, c'' = sum_d (eta_d'^T G eta_d' + eta_d^T G eta_d'') / L,
+/// dc/deta_d = G eta_d / L.
+Axis axis_at(const Flex& f, Real L, int r, const Kin& k) {
+  const AxisPoints& t = axis_points();
   Axis s;
-  s.p.x() = xi * L;
+  s.p.x() = (r < kGaussPoints ? gauss_legendre().x[r] : 1) * L;
   const int n_modes[2] = {f.nv, f.nw}, first[2] = {f.eta0, f.eta0 + f.nv};   // v along y_k, w along z_k
+  if (f.nv > kTabulatedModes || f.nw > kTabulatedModes)
+    throw std::out_of_range("reference: more than " + std::to_string(kTabulatedModes) + " bending modes");
   for (int d = 0; d < 2; ++d) {
     for (int j = 0; j < n_modes[d]; ++j) {
       const int i = first[d] + j;
-      const Real phi = clamped_free(j + 1, xi, 0);
+      const Real phi = t.phi[r][j];
       s.p[d + 1] += phi * k.q[i];
       s.pd[d + 1] += phi * k.qd[i];
       s.pdd[d + 1] += phi * k.acc(i);
       s.cols.emplace_back(i, V3::Unit(d + 1) * phi);
     }
   }
-  if (!f.stiffening || xi == 0) return s;
-  const Quadrature& g = gauss_legendre();
-  std::vector<Real> dc(f.nv + f.nw, 0);
-  for (std::size_t r = 0; r < g.x.size(); ++r) {
-    const Real wr = g.w[r] * xi * L;   // dx' on [0, x]
-    for (int d = 0; d < 2; ++d) {
-      Real sl = 0, sld = 0, sldd = 0;   // the slope v' (or w') at x' = g.x[r] x and its rates
-      std::vector<Real> dphi(n_modes[d]);
-      for (int j = 0; j < n_modes[d]; ++j) {
-        const int i = first[d] + j;
-        dphi[j] = clamped_free(j + 1, g.x[r] * xi, 1) / L;
-        sl += dphi[j] * k.q[i];
-        sld += dphi[j] * k.qd[i];
-        sldd += dphi[j] * k.acc(i);
+  if (!f.stiffening) return s;
+  for (int d = 0; d < 2; ++d) {
+    for (int a = 0; a < n_modes[d]; ++a) {
+      const int ia = first[d] + a;
+      Real Gq = 0, Gqd = 0, Gqdd = 0;   // (G eta)_a, (G eta')_a, (G eta'')_a
+      for (int b = 0; b < n_modes[d]; ++b) {
+        const int ib = first[d] + b;
+        Gq += t.gram[r][a][b] * k.q[ib];
+        Gqd += t.gram[r][a][b] * k.qd[ib];
+        Gqdd += t.gram[r][a][b] * k.acc(ib);
       }
-      s.c += wr * sl * sl / 2;
-      s.cd += wr * sl * sld;
-      s.cdd += wr * (sld * sld + sl * sldd);
-      for (int j = 0; j < n_modes[d]; ++j) dc[first[d] - f.eta0 + j] += wr * sl * dphi[j];
+      s.c += k.q[ia] * Gq / (2 * L);
+      s.cd += k.q[ia] * Gqd / L;
+      s.cdd += (k.qd[ia] * Gqd + k.q[ia] * Gqdd) / L;
+      s.ccols.emplace_back(ia, V3::UnitX() * (Gq / L));
     }
   }
-  for (int j = 0; j < f.nv + f.nw; ++j) s.ccols.emplace_back(f.eta0 + j, V3::UnitX() * dc[j]);
   return s;
 }
 
@@ -219,14 +254,14 @@ Frame flexible_unit(std::vector<Mass>& out, std::vector<Pair>* pairs, const Fram
   const Quadrature& g = gauss_legendre();
   const int t0 = f.eta0 + f.nv + f.nw;
   for (std::size_t r = 0; r < g.x.size(); ++r) {
-    point_mass(out, pairs, F, axis_at(f, L, g.x[r], k), U.slewing.m * g.w[r], f.stiffening, k, anchor);
+    point_mass(out, pairs, F, axis_at(f, L, static_cast<int>(r), k), U.slewing.m * g.w[r], f.stiffening, k, anchor);
     if (f.nt == 0) continue;
     Terms tau;
     for (int j = 0; j < f.nt; ++j) tau.emplace_back(t0 + j, twist_shape(j + 1, g.x[r], 0));
     add(out, turn(F, V3::UnitX(), tau, k), 0, V3::Zero(), V3(iota * L * g.w[r], 0, 0).asDiagonal(), k, -1, true);
   }
   const Moving tip =
-      point_mass(out, pairs, F, axis_at(f, L, 1, k), U.payload ? U.payload->mass : 0, f.stiffening, k, anchor);
+      point_mass(out, pairs, F, axis_at(f, L, kGaussPoints, k), U.payload ? U.payload->mass : 0, f.stiffening, k, anchor);
   Frame T = F;
   T.D = tip.x;
   T.v = tip.v;
