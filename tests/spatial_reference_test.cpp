@@ -254,6 +254,22 @@ TEST(SpatialReferenceTest, TabulatedForeshorteningIsItsQuadrature) {
   EXPECT_GT(checked, 100);
 }
 
+// An output row's {T, V} (energies: one set of elements at q, q') are kinetic_energy's and
+// potential_energy's (their own sets, V's at rest) to the bit: the elements' positions do not
+// depend on the rates.
+TEST(SpatialReferenceTest, RowEnergiesAreKineticAndPotential) {
+  std::mt19937 rng(43);
+  for (Scene scene : {Scene::Ground, Scene::GroundGravity, Scene::Free}) {
+    for (int trial = 0; trial < 10; ++trial) {
+      const Model m = Model::build(random_flexible_system(rng, scene, pick(rng, 1, 3)));
+      const State s = random_state(m, rng);
+      const std::array<double, 2> TV = energies(m, s.q.data(), s.qd.data());
+      EXPECT_EQ(TV[0], kinetic_energy(m, s.q.data(), s.qd.data())) << "trial " << trial;
+      EXPECT_EQ(TV[1], potential_energy(m, s.q.data())) << "trial " << trial;
+    }
+  }
+}
+
 // The kinematics the power balance takes on trust (it holds for any kinematics consistent with
 // their Jacobians): along the path q(t) = q + t q' + t^2/2 q'' (any q'', here random), every
 // element's and pair's velocity and acceleration (masses() at (q, q', q'')) are the central

@@ -30,8 +30,9 @@ class SpatialDynamics final : public Dynamics {
   }
   EnergyTerms energy(const double* q, const double* qd, const OrbitDeviation&) override {
     EnergyTerms e;
-    e.T = spatial::kinetic_energy(m_, q, qd);
-    e.V_g = spatial::potential_energy(m_, q);   // the field's and the joint springs' (energy.cpp)
+    const std::array<double, 2> TV = spatial::energies(m_, q, qd);   // V: the field's and the springs' (energy.cpp)
+    e.T = TV[0];
+    e.V_g = TV[1];
     e.E_rel = e.T + e.V_g;
     e.mass = m_.root_mass;
     for (const spatial::Node& b : m_.nodes) e.mass += b.mass;

@@ -13,27 +13,46 @@ using reference::Mass;
 using reference::Real;
 using reference::V3;
 
-double kinetic_energy(const Model& m, const double* q, const double* qd) {
+namespace {
+
+Real kinetic(const std::vector<Mass>& es, const std::vector<reference::Pair>& pairs) {
   Real T = 0;
-  std::vector<reference::Pair> pairs;
-  for (const Mass& e : reference::masses(m, q, qd, nullptr, false, nullptr, &pairs))
-    T += e.m * e.v.squaredNorm() / 2 + e.w.dot(e.I * e.w) / 2;
+  for (const Mass& e : es) T += e.m * e.v.squaredNorm() / 2 + e.w.dot(e.I * e.w) / 2;
   for (const reference::Pair& p : pairs) T -= p.m * p.vr.dot(p.vc);
-  return static_cast<double>(T);
+  return T;
 }
 
-double potential_energy(const Model& m, const double* q) {
-  const std::vector<double> rest(m.n, 0.0);
+/// V of the elements' positions (whatever their rates), the springs' and the Earth's.
+Real potential(const Model& m, const double* q, const std::vector<Mass>& es, const std::vector<reference::Pair>& pairs) {
   const V3 g = m.gravity.cast<Real>();
   Real V = 0;
-  std::vector<reference::Pair> pairs;
-  for (const Mass& e : reference::masses(m, q, rest.data(), nullptr, false, nullptr, &pairs)) V -= e.m * g.dot(e.x);
+  for (const Mass& e : es) V -= e.m * g.dot(e.x);
   for (const reference::Pair& p : pairs) V += p.m * g.dot(p.xc);
   Real Vg;
   Eigen::Matrix<Real, Eigen::Dynamic, 1> Qg;
   reference::earth_field(m, q, Vg, Qg);
-  V += Vg + reference::springs(m, q, nullptr);
-  return static_cast<double>(V);
+  return V + Vg + reference::springs(m, q, nullptr);
+}
+
+}   // namespace
+
+double kinetic_energy(const Model& m, const double* q, const double* qd) {
+  std::vector<reference::Pair> pairs;
+  const std::vector<Mass> es = reference::masses(m, q, qd, nullptr, false, nullptr, &pairs);
+  return static_cast<double>(kinetic(es, pairs));
+}
+
+double potential_energy(const Model& m, const double* q) {
+  const std::vector<double> rest(m.n, 0.0);
+  std::vector<reference::Pair> pairs;
+  const std::vector<Mass> es = reference::masses(m, q, rest.data(), nullptr, false, nullptr, &pairs);
+  return static_cast<double>(potential(m, q, es, pairs));
+}
+
+std::array<double, 2> energies(const Model& m, const double* q, const double* qd) {
+  std::vector<reference::Pair> pairs;
+  const std::vector<Mass> es = reference::masses(m, q, qd, nullptr, false, nullptr, &pairs);
+  return {static_cast<double>(kinetic(es, pairs)), static_cast<double>(potential(m, q, es, pairs))};
 }
 
 std::array<double, 3> angular_momentum(const Model& m, const double* q, const double* qd) {

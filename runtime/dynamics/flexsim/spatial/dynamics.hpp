@@ -201,6 +201,8 @@ void joint_points(const Model& m, const double* q, std::vector<Vec3>& joints, Ve
 double kinetic_energy(const Model& m, const double* q, const double* qd);
 /// Springs, the uniform field and the Earth's (orbit scenes: gradient or exact, as the dynamics).
 double potential_energy(const Model& m, const double* q);
+/// {T, V} as kinetic_energy and potential_energy, from one set of elements (an output row's).
+std::array<double, 2> energies(const Model& m, const double* q, const double* qd);
 /// The angular momentum about the system's mass centre, inertial components (SPATIAL.md S6).
 std::array<double, 3> angular_momentum(const Model& m, const double* q, const double* qd);
 
