@@ -165,6 +165,19 @@ Coordinate coord(std::string name, CoordKind kind) {
   return c;
 }
 
+std::vector<Coordinate> modal_coordinates(const std::string& prefix, CoordKind kind, int count, int unit,
+                                          const std::vector<double>& initial, const std::vector<double>& rate) {
+  std::vector<Coordinate> out;
+  for (int j = 0; j < count; ++j) {
+    Coordinate c = coord(prefix + std::to_string(j + 1), kind);
+    c.unit = unit;
+    c.initial = initial.empty() ? 0 : initial[j];
+    c.rate = rate.empty() ? 0 : rate[j];
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
 /// A coordinate that follows a scene CoordSpec: its mode, initial value q0 and rate, force, and
 /// (when specified) the profile q0 + v0 t + ramps.
 Coordinate from_spec(std::string name, CoordKind kind, int unit, const CoordSpec& spec, double q0, double rate,

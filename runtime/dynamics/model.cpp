@@ -113,13 +113,7 @@ void add_coordinate(Model& m, Coordinate c) {
 /// Modal coordinates prefix_1 ... prefix_count with their initial values and rates.
 void add_modal_coordinates(Model& m, const std::string& prefix, CoordKind kind, int count, int unit,
                            const std::vector<double>& initial, const std::vector<double>& rate) {
-  for (int j = 0; j < count; ++j) {
-    Coordinate c = coord(prefix + std::to_string(j + 1), kind);
-    c.unit = unit;
-    c.initial = initial.empty() ? 0 : initial[j];
-    c.rate = rate.empty() ? 0 : rate[j];
-    add_coordinate(m, c);
-  }
+  for (Coordinate& c : modal_coordinates(prefix, kind, count, unit, initial, rate)) add_coordinate(m, c);
 }
 
 /// The platform body (r, theta, psi_1, delta, eps), orbit scenes.

@@ -118,6 +118,10 @@ struct Coordinates {
 void check_coord(const CoordSpec& c, const std::string& key, double lo, double hi, bool angle = false);
 /// A coordinate of no scene specification (modal, psi): free, at rest at 0.
 Coordinate coord(std::string name, CoordKind kind);
+/// Modal coordinates prefix1 ... prefix`count` of unit `unit` (-1: the platform), free, from their
+/// initial values and rates (empty: zero).
+std::vector<Coordinate> modal_coordinates(const std::string& prefix, CoordKind kind, int count, int unit,
+                                          const std::vector<double>& initial, const std::vector<double>& rate);
 /// A coordinate that follows a scene CoordSpec: its mode, initial value q0 and rate, force, and
 /// (when specified) the profile q0 + v0 t + ramps.
 Coordinate from_spec(std::string name, CoordKind kind, int unit, const CoordSpec& spec, double q0, double rate,

@@ -112,13 +112,7 @@ void check_unit(const UnitDesc& u, const std::string& key) {
 /// Unit k's modal coordinates, `count` of them from `initial` and `rate` (empty: zero).
 void add_modal_coordinates(Model& m, const std::string& prefix, CoordKind kind, int count, int unit,
                            const std::vector<double>& initial, const std::vector<double>& rate) {
-  for (int j = 0; j < count; ++j) {
-    Coordinate c = coord(prefix + std::to_string(j + 1), kind);
-    c.unit = unit;
-    c.initial = initial.empty() ? 0 : initial[j];
-    c.rate = rate.empty() ? 0 : rate[j];
-    add_coordinate(m, std::move(c));
-  }
+  for (Coordinate& c : modal_coordinates(prefix, kind, count, unit, initial, rate)) add_coordinate(m, std::move(c));
 }
 
 /// A fixed-length unit with modes: `slew` (its joint and rigid part: m_J, a rigid joint's rotor)
