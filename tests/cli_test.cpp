@@ -675,7 +675,9 @@ TEST(Cli, WorkPrecisionOfASpatialScene) {
                        " --t-end 60 --ref-step 0.01 --points dopri5:1e-3,dopri5:1e-6,dopri5:1e-9");
   ASSERT_EQ(r.code, 0) << r.err;
   const Json j = Json::parse(read_text(dir / "wp" / "wp.json"));
-  EXPECT_EQ(j["monitored"], Json({"pitch_deg", "roll_deg", "yaw_deg"}));
+  // the attitude and every unit's tip deflections (written, zero, for a rigid unit as in planar runs)
+  EXPECT_EQ(j["monitored"], Json({"pitch_deg", "roll_deg", "yaw_deg", "tip_defl_1", "tip_defl_w_1", "tip_defl_2",
+                                  "tip_defl_w_2", "tip_defl_3", "tip_defl_w_3"}));
   EXPECT_LT(j["reference_gap_traj"].get<double>(), 1e-10);
   const std::vector<std::string> header = csv_header(dir / "wp" / "wp.csv");
   const auto col = std::find(header.begin(), header.end(), "err_traj") - header.begin();
@@ -1045,7 +1047,8 @@ Eigen::Vector3d reference_axis(const flexsim::spatial::Model& m, int u, const st
       c += g.w[r] * xi * L * (sv * sv + sw * sw) / 2;
     }
   }
-  return Eigen::Vector3d(double(xi * L - c), double(bend(f.eta0, f.nv, xi, 0)), double(bend(f.eta0 + f.nv, f.nw, xi, 0)));
+  return Eigen::Vector3d(double(xi * L - c), double(bend(f.eta0, f.nv, xi, 0)),
+                         double(bend(f.eta0 + f.nv, f.nw, xi, 0)));
 }
 
 /// Unit u's frame (D_k, C_k) from the reference's mass elements: its joint's element is D_k, its
@@ -1086,10 +1089,11 @@ TEST(Cli, SpatialFlexibleRunsTipColumnsAndGeometry) {
   const fs::path dir = fresh_dir("spatial_flexible");
   fs::create_directories(dir);
   std::ofstream(dir / "arm.yaml") << kFlexibleArm;
-  const Result r = run("run " + (dir / "arm.yaml").string() + " --out " + (dir / "out").string() +
-                       " --full --geometry-points 5");
+  const Result r =
+      run("run " + (dir / "arm.yaml").string() + " --out " + (dir / "out").string() + " --full --geometry-points 5");
   ASSERT_EQ(r.code, 0) << r.err;
-  const flexsim::spatial::Model m = flexsim::spatial::Model::build(flexsim::load_scene((dir / "arm.yaml").string()).system);
+  const flexsim::spatial::Model m =
+      flexsim::spatial::Model::build(flexsim::load_scene((dir / "arm.yaml").string()).system);
   auto c = read_csv(dir / "out" / "timeseries.csv");
   const std::size_t rows = c["t"].size();
   ASSERT_EQ(rows, 31u);
@@ -1147,7 +1151,8 @@ TEST(Cli, SpatialFlexibleRunsTipColumnsAndGeometry) {
     q0 = q;
     for (const flexsim::spatial::Flex& f : m.flex)
       for (int j = 0; j < f.size(); ++j) q0[f.eta0 + j] = 0;
-    std::size_t joint = 0;   // the reference's elements: per unit its joint, rotor, 24 Gauss points and rotary ones, tip, payload
+    std::size_t joint =
+        0;   // the reference's elements: per unit its joint, rotor, 24 Gauss points and rotary ones, tip, payload
     for (int u = 0; u < 2; ++u) {
       Eigen::Vector3d D, D0;
       Eigen::Matrix3d C, C0;
@@ -1157,9 +1162,11 @@ TEST(Cli, SpatialFlexibleRunsTipColumnsAndGeometry) {
       const auto [offset, n] = at["slewing_" + std::to_string(u + 1)];
       for (int p = 0; p < n; ++p) {
         const double xi = double(p) / (n - 1);
-        const Eigen::Vector3d want = D + C * reference_axis(m, u, q, xi), rigid = D0 + C0 * reference_axis(m, u, q0, xi);
+        const Eigen::Vector3d want = D + C * reference_axis(m, u, q, xi),
+                              rigid = D0 + C0 * reference_axis(m, u, q0, xi);
         for (int k = 0; k < 3; ++k) {
-          EXPECT_NEAR(point(i, offset + p, k), want[k], 1e-6 * size) << "unit " << u + 1 << " row " << i << " point " << p;
+          EXPECT_NEAR(point(i, offset + p, k), want[k], 1e-6 * size)
+              << "unit " << u + 1 << " row " << i << " point " << p;
           EXPECT_NEAR(g[(i * points + offset + p) * 6 + 3 + k], want[k] - rigid[k], 1e-6 * size) << "unit " << u + 1;
           compared += 2;
         }
