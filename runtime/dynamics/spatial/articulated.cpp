@@ -170,9 +170,7 @@ void root_velocity(const Model& m, Workspace& ws, const double* q, const double*
   const double pd = qd[3], rd = qd[4], yd = qd[5];
   Mat3& Eb = ws.root_Eb;   // columns R_x(y)^T R_y(r)^T e_z, R_x(y)^T e_y, e_x
   Eb << -sr, 0, 1, sy * cr, cy, 0, cy * cr, -sy, 0;
-  ws.root_C = Eigen::AngleAxisd(q[3], Vec3::UnitZ()).toRotationMatrix() *
-              Eigen::AngleAxisd(q[4], Vec3::UnitY()).toRotationMatrix() *
-              Eigen::AngleAxisd(q[5], Vec3::UnitX()).toRotationMatrix();
+  ws.root_C = platform_attitude(q);
   W& w = ws.root;
   Vec3 cD = Vec3::Zero();
   if (m.orbit) {

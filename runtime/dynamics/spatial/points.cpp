@@ -12,9 +12,9 @@
 namespace flexsim::spatial {
 
 Mat3 platform_attitude(const double* q) {
-  return (Eigen::AngleAxisd(q[3], Vec3::UnitZ()) * Eigen::AngleAxisd(q[4], Vec3::UnitY()) *
-          Eigen::AngleAxisd(q[5], Vec3::UnitX()))
-      .toRotationMatrix();
+  return Eigen::AngleAxisd(q[3], Vec3::UnitZ()).toRotationMatrix() *
+         Eigen::AngleAxisd(q[4], Vec3::UnitY()).toRotationMatrix() *
+         Eigen::AngleAxisd(q[5], Vec3::UnitX()).toRotationMatrix();
 }
 
 void node_frames(const Model& m, const double* q, std::vector<Mat3>& C, std::vector<Vec3>& D, Vec3* end) {
