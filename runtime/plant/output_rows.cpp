@@ -33,18 +33,19 @@ std::string column_unit(const std::string& column) {
   // name patterns, the first that matches the whole name
   static const std::vector<std::pair<std::regex, std::string>> units = [] {
     std::vector<std::pair<std::regex, std::string>> u;
-    for (const auto& [pattern, unit] : std::vector<std::pair<const char*, const char*>>{
-             {"t", "s"},
-             {"orbits", "orbits"},
-             {"theta", "rad"},
-             {"(err_)?\\w+_deg(_\\d+)?", "deg"},
-             {"energy_var_pct", "%"},
-             {"energy|energy_residual", "J"},
-             {"r|s|x_e|y_e|z_e|err_s|platform_defl_(plus|minus|base)|(err_)?length_\\d+|tip_defl_(w_)?\\d+|joint_[xyz]_\\d+",
-              "m"},
-             {"H_[xyz]", "kg m^2/s"},
-             {"u_(pitch|alpha_\\d+)", "N m"},
-             {"u_(s|length_\\d+)", "N"}}) {
+    for (const auto& [pattern, unit] :
+         std::vector<std::pair<const char*, const char*>>{{"t", "s"},
+                                                          {"orbits", "orbits"},
+                                                          {"theta", "rad"},
+                                                          {"(err_)?\\w+_deg(_\\d+)?", "deg"},
+                                                          {"energy_var_pct", "%"},
+                                                          {"energy|energy_residual", "J"},
+                                                          {"r|s|x_e|y_e|z_e|err_s|platform_defl_(plus|minus|base)|(err_"
+                                                           ")?length_\\d+|tip_defl_(w_)?\\d+|joint_[xyz]_\\d+",
+                                                           "m"},
+                                                          {"H_[xyz]", "kg m^2/s"},
+                                                          {"u_(pitch|alpha_\\d+)", "N m"},
+                                                          {"u_(s|length_\\d+)", "N"}}) {
       u.emplace_back(std::regex(pattern), unit);
     }
     return u;
@@ -129,15 +130,29 @@ void OutputRows::configure(const OutputSettings& settings) {
   }
 }
 
+namespace {
+/// q0 = q with every modal coordinate (bending, axial, twist) zeroed: the rigid configuration the
+/// geometry's deflections are measured from; false if there is none to zero.
+bool rigid_configuration(const Coordinates& m, const std::vector<double>& q, std::vector<double>& q0) {
+  q0 = q;
+  bool modal = false;
+  for (std::size_t i = 0; i < m.coords.size(); ++i) {
+    const CoordKind k = m.coords[i].kind;
+    if (k == CoordKind::Delta || k == CoordKind::Eps || k == CoordKind::Twist) {
+      q0[i] = 0;
+      modal = true;
+    }
+  }
+  return modal;
+}
+}   // namespace
+
 void OutputRows::sample_planar(Plant& plant) {
   // the workspace holds the kinematics of (t, y) (plant.energy); the rigid configuration is
   // the same outward pass with the modal coordinates zeroed
   Workspace& ws = plant.workspace();
   sample_geometry(*m_, ws, members_, xy_.data());
-  q0_ = plant.q();
-  for (const Coordinate& c : m_->coords) {
-    if (c.kind == CoordKind::Delta || c.kind == CoordKind::Eps) q0_[&c - m_->coords.data()] = 0;
-  }
+  rigid_configuration(*m_, plant.q(), q0_);
   kinematics(*m_, *ws0_, q0_.data(), plant.qd().data());
   sample_geometry(*m_, *ws0_, members_, xy0_.data());
 }
@@ -146,15 +161,7 @@ void OutputRows::sample_spatial(const std::vector<double>& q) {
   spatial::sample_geometry(*sm_, members_, q.data(), xy_.data());
   // the rigid configuration: the modal coordinates zeroed; a chain of rigid units has none, so
   // its deflection is exactly 0
-  q0_ = q;
-  bool modal = false;
-  for (const Coordinate& c : sm_->coords) {
-    if (c.kind == CoordKind::Delta || c.kind == CoordKind::Eps || c.kind == CoordKind::Twist) {
-      q0_[&c - sm_->coords.data()] = 0;
-      modal = true;
-    }
-  }
-  if (modal)
+  if (rigid_configuration(*sm_, q, q0_))
     spatial::sample_geometry(*sm_, members_, q0_.data(), xy0_.data());
   else
     xy0_ = xy_;
