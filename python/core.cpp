@@ -462,6 +462,7 @@ class PySimulation {
       r["magnitude_rad_s"] = m.omega_n;
       r["damping_ratio"] = number(m.zeta);
       r["unstable"] = m.unstable;
+      r["label"] = mode_label(m, coords(), scene_.system);
       r["dominant"] = dominant;
       roots.append(r);
     }

@@ -77,10 +77,12 @@ TEST(Modes, SpatialRigidPlatformLibratesAtTheClassicalFrequencies) {
   EXPECT_NEAR(p->omega, pitch, 1e-9 * pitch);
   EXPECT_EQ(p->dominant.size(), 1u);   // pitch decouples from roll and yaw
   EXPECT_STREQ(coordinate_role(m, "pitch"), "libration");
+  EXPECT_EQ(mode_label(*p, m, d), "pitch");
   std::vector<double> roll_yaw;
   for (const NaturalMode& mode : rep.modes) {
     if (&mode != p) roll_yaw.push_back(mode.omega);
     if (&mode != p) EXPECT_NE(mode.dominant.front().first, "pitch");
+    if (&mode != p) EXPECT_EQ(mode_label(mode, m, d), "roll-yaw");
   }
   std::sort(roll_yaw.begin(), roll_yaw.end());
   EXPECT_NEAR(roll_yaw[0], slow, 1e-9 * slow);

@@ -229,6 +229,36 @@ TEST(SpatialRuns, SouthwellFrequenciesFromTheModesOfTheSpinningState) {
   fs::remove_all(dir);
 }
 
+/// The label (`flexsim modes --json`) of the pair nearest omega.
+std::string label_near(const Json& j, double omega) {
+  std::string label;
+  double best = INFINITY;
+  for (const Json& m : j["modes"])
+    if (m["root"] == "pair" && std::fabs(m["omega_rad_s"].get<double>() - omega) < best) {
+      best = std::fabs(m["omega_rad_s"].get<double>() - omega);
+      label = m["label"];
+    }
+  return label;
+}
+
+// The modes' labels (mode_label) by their physics: the stiffened link spinning at 3 rad/s about z
+// and about y has its flap at Southwell's flap frequency and its lag at the lag frequency, whichever
+// bending plane each lies in (about y the flap is delta_1_1, along y_k; about z delta_w_1_1).
+TEST(SpatialRuns, FlapAndLagAreLabelledByTheSpinPlane) {
+  const fs::path dir = scratch("southwell_labels");
+  const Southwell want = southwell(kPaperLink, 3, true);
+  for (const char* axis : {"z", "y"}) {
+    const fs::path sc = dir / "spinning.yaml";
+    std::ofstream(sc) << edit(spinning_text(kPaperLink, 3, true), {{"axis: z", std::string("axis: ") + axis}});
+    const Json j = modes_of(sc);
+    EXPECT_EQ(label_near(j, std::sqrt(want.flap2)), "flap 1") << axis;
+    EXPECT_EQ(label_near(j, std::sqrt(want.lag2)), "lag 1") << axis;
+    const std::string flap = std::string(axis) == "z" ? "delta_w_1_1" : "delta_1_1";
+    EXPECT_NEAR(pair_omega(j, flap), std::sqrt(want.flap2), 1e-9 * std::sqrt(want.flap2)) << axis;
+  }
+  fs::remove_all(dir);
+}
+
 // ---- Southwell from the run's own time series ---------------------------------------------------
 
 /// The times where x crosses zero after t_from, each refined on the cubic Hermite interpolant of

@@ -47,7 +47,7 @@ class Modes(list):
     @property
     def roots(self):
         """Every root, as ``report["modes"]``: dicts with root ('pair', 'real', 'zero'), omega_rad_s,
-        frequency_hz, period_s, real_part_1_s, magnitude_rad_s, damping_ratio, unstable, dominant."""
+        frequency_hz, period_s, real_part_1_s, magnitude_rad_s, damping_ratio, unstable, label, dominant."""
         return self.report["modes"]
 
     @property

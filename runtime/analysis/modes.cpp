@@ -2,6 +2,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "flexsim/linearize.hpp"
@@ -126,6 +127,61 @@ const char* coordinate_role(const Coordinates& m, const std::string& name) {
       return "joint";
     case CoordKind::Twist:
       return "link twist";
+  }
+  return "";
+}
+
+namespace {
+
+/// A unit's bending mode along y_k (`along_z` false) or z_k: flap or lag by its joint axis (mode_label).
+std::string bending_label(const SystemDesc& system, int unit, bool along_z) {
+  const std::array<double, 3>& a = system.units[unit].joint.axis;   // planar: z
+  const double in_plane = std::fabs(along_z ? a[1] : a[2]), along_axis = std::fabs(along_z ? a[2] : a[1]);
+  const char* kind = in_plane > along_axis   ? "lag "
+                     : along_axis > in_plane ? "flap "
+                     : along_z               ? "bending z "
+                                             : "bending y ";
+  return kind + std::to_string(unit + 1);
+}
+
+}   // namespace
+
+std::string mode_label(const NaturalMode& mode, const Coordinates& m, const SystemDesc& system) {
+  if (mode.dominant.empty()) return "";
+  const int i = m.find(mode.dominant.front().first);
+  if (i < 0) return "";
+  const Coordinate& c = m.coords[i];
+  const bool w = c.name.find("_w_") != std::string::npos;   // delta_w_k_j, the platform's w_p
+  const std::string k = std::to_string(c.unit + 1);
+  switch (c.kind) {
+    case CoordKind::R:
+    case CoordKind::Theta:
+      return "orbit";
+    case CoordKind::X:
+    case CoordKind::Y:
+    case CoordKind::Z:
+      return "platform translation";
+    case CoordKind::PlatformPsi:
+      return "pitch";
+    case CoordKind::Roll:
+    case CoordKind::Yaw:
+      return "roll-yaw";
+    case CoordKind::Delta:
+      return c.unit < 0 ? (w ? "platform bending z" : "platform bending y") : bending_label(system, c.unit, w);
+    case CoordKind::Eps:
+      return c.unit < 0 ? "platform axial" : "axial " + k;
+    case CoordKind::Dx:
+    case CoordKind::Dy:
+      return c.name == "s" ? "base" : "joint offset";
+    case CoordKind::Alpha:
+      return "slew " + k;
+    case CoordKind::UnitPsi:
+    case CoordKind::Beta:
+      return "joint " + k;
+    case CoordKind::Length:
+      return "deployment " + k;
+    case CoordKind::Twist:
+      return "twist " + k;
   }
   return "";
 }

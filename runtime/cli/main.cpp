@@ -442,7 +442,7 @@ std::string equilibrium_line(const ModeReport& rep) {
 }
 
 /// flexsim modes --json: the report with every root
-Json modes_json(const std::string& name, const ModeReport& rep, const Coordinates& c) {
+Json modes_json(const SystemDesc& system, const ModeReport& rep, const Coordinates& c) {
   constexpr double kTwoPi = 6.283185307179586477;
   Json list = Json::array();
   for (const NaturalMode& mode : rep.modes) {
@@ -458,9 +458,10 @@ Json modes_json(const std::string& name, const ModeReport& rep, const Coordinate
                     {"magnitude_rad_s", mode.omega_n},
                     {"damping_ratio", mode.zeta},
                     {"unstable", mode.unstable},
+                    {"label", mode_label(mode, c, system)},
                     {"dominant", dominant}});
   }
-  return {{"scene_name", name},
+  return {{"scene_name", system.name},
           {"equilibrium", rep.equilibrium},
           {"equilibrium_residual", rep.residual},
           {"residual_coordinate", rep.residual_coordinate},
@@ -470,7 +471,7 @@ Json modes_json(const std::string& name, const ModeReport& rep, const Coordinate
 
 /// The roots of the linearization about the initial state (mode_report), by |lambda|: omega =
 /// Im lambda in rad/s, f = omega / 2 pi in Hz and the period 1/f in s (of a pair), the damping
-/// ratio, Re lambda, the kind of root, GROWING where Re lambda > 0, and each mode's dominant
+/// ratio, Re lambda, the kind of root, GROWING where Re lambda > 0, what the mode is (mode_label) and its dominant
 /// coordinates with what they are (coordinate_role) and their share; then whether the state is
 /// an equilibrium.
 int cmd_modes(const Args& a) {
@@ -479,12 +480,12 @@ int cmd_modes(const Args& a) {
   const Coordinates& c = ol.plant->coordinates();
   const ModeReport rep = mode_report(*ol.plant);
   if (a.has("--json")) {
-    std::fputs(json_text(modes_json(scene.system.name, rep, c)).c_str(), stdout);
+    std::fputs(json_text(modes_json(scene.system, rep, c)).c_str(), stdout);
     return 0;
   }
   constexpr double kTwoPi = 6.283185307179586477;
-  std::printf("%4s  %15s  %13s  %12s  %10s  %12s  %4s  %7s  %s\n", "mode", "omega (rad/s)", "f (Hz)", "period (s)",
-              "zeta", "Re (1/s)", "root", "growth", "dominant coordinates (share of the eigenvector, largest = 1)");
+  std::printf("%4s  %15s  %13s  %12s  %10s  %12s  %4s  %7s  %-18s  %s\n", "mode", "omega (rad/s)", "f (Hz)",
+              "period (s)", "zeta", "Re (1/s)", "root", "growth", "is", "dominant coordinates (share of the eigenvector, largest = 1)");
   for (std::size_t k = 0; k < rep.modes.size(); ++k) {
     const NaturalMode& mode = rep.modes[k];
     if (mode.oscillatory) {
@@ -492,8 +493,8 @@ int cmd_modes(const Args& a) {
     } else {
       std::printf("%4zu  %15.10g  %13s  %12s  ", k + 1, 0.0, "-", "-");
     }
-    std::printf("%10.3g  %12.6g  %4s  %7s  ", mode.zeta, mode.sigma, root_kind(mode, rep),
-                mode.unstable ? "GROWING" : "-");
+    std::printf("%10.3g  %12.6g  %4s  %7s  %-18s  ", mode.zeta, mode.sigma, root_kind(mode, rep),
+                mode.unstable ? "GROWING" : "-", mode_label(mode, c, scene.system).c_str());
     for (std::size_t i = 0; i < mode.dominant.size(); ++i) {
       const auto& [name, share] = mode.dominant[i];
       std::printf("%s%s %s (%.2f)", i ? ", " : "", name.c_str(), coordinate_role(c, name), share);

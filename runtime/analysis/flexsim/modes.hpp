@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "flexsim/plant.hpp"
+#include "flexsim/system.hpp"
 
 namespace flexsim {
 
@@ -62,6 +63,16 @@ std::vector<double> natural_frequencies(Plant& plant);
 /// "libration" (roll, yaw), "joint" (a flexible joint's beta_k, elastic), "link bending"
 /// (delta_w_k_j too) and "link twist" (tau_k_j); "" for a name that is not a coordinate of m.
 const char* coordinate_role(const Coordinates& m, const std::string& name);
+
+/// What a mode is, read off its largest coordinate (`dominant`'s first): "pitch", "roll-yaw",
+/// "orbit", "platform translation", "platform bending y" / "platform bending z" (v_p, w_p),
+/// "platform axial", "base", "joint offset", "slew k", "joint k" (a flexible joint), "deployment k",
+/// "twist k", "axial k", and for a unit's bending "flap k" or "lag k": bending along y_k or z_k is
+/// lag when it lies in the plane the joint axis a_k turns the link in (y_k: |a_z| > |a_y|; z_k:
+/// |a_y| > |a_z|), flap when it lies along the axis, "bending y k" / "bending z k" when neither
+/// dominates (an axis along the link, or at 45 degrees); k is the unit's number, from 1.  The
+/// planar model's joints turn about z: its unit bending is lag.  "" for a mode without coordinates.
+std::string mode_label(const NaturalMode& mode, const Coordinates& m, const SystemDesc& system);
 
 /// Whether the coordinate `name` of m is elastic: a platform's or unit's bending or axial mode,
 /// or a flexible joint's angle psi_k (false for rigid-body coordinates and unknown names).
