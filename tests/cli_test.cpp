@@ -158,8 +158,9 @@ TEST(Cli, ModesOfTheCantilever) {
   EXPECT_NE(header.find("omega (rad/s)"), std::string::npos) << r.out;
   int k = 0;
   double w = 0, f = 0, period = 0, zeta = 1, re = 1;
-  std::string name, root, growth;
-  ss >> k >> w >> f >> period >> zeta >> re >> root >> growth >> name;
+  std::string name, root, growth, is, is_unit;
+  ss >> k >> w >> f >> period >> zeta >> re >> root >> growth >> is >> is_unit >> name;
+  EXPECT_EQ(is + " " + is_unit, "lag 1");   // a planar joint turns about z: bending along y_k is lag
   EXPECT_EQ(k, 1);
   EXPECT_EQ(zeta, 0);   // no damping: an exact pair
   EXPECT_EQ(root, "pair");
@@ -708,7 +709,7 @@ TEST(Cli, ModesSaysGrowingRootsAndANonEquilibrium) {
                        "  EI: 5.5e8\n  modes: 0\n  pitch: {initial_deg: -88, mode: free}\n";
   Result r = run("modes " + sc.string());
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(r.out.find("real  GROWING  pitch libration (1.00)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("real  GROWING  pitch               pitch libration (1.00)"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("the initial state is NOT an equilibrium: acceleration residual"), std::string::npos) << r.out;
   r = run("modes " + sc.string() + " --json");
   ASSERT_EQ(r.code, 0) << r.err;
@@ -723,6 +724,7 @@ TEST(Cli, ModesSaysGrowingRootsAndANonEquilibrium) {
     EXPECT_EQ(m["omega_rad_s"], 0.0);
     EXPECT_TRUE(m["period_s"].is_null());
     EXPECT_EQ(std::fabs(m["damping_ratio"].get<double>()), 1.0);
+    EXPECT_EQ(m["label"], "pitch");
     EXPECT_EQ(m["unstable"].get<bool>(), m["real_part_1_s"].get<double>() > 0);
     growing += m["unstable"].get<bool>();
   }
