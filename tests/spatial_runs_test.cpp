@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -256,6 +257,37 @@ TEST(SpatialRuns, FlapAndLagAreLabelledByTheSpinPlane) {
     const std::string flap = std::string(axis) == "z" ? "delta_w_1_1" : "delta_1_1";
     EXPECT_NEAR(pair_omega(j, flap), std::sqrt(want.flap2), 1e-9 * std::sqrt(want.flap2)) << axis;
   }
+  fs::remove_all(dir);
+}
+
+// `flexsim modes --at T` linearizes about the state the scene's own run reaches at T: the Southwell
+// link spun up by its specified rate ramp (3 rad/s after 5 s) with modal dampers (zeta ~ 0.05),
+// whose vibration has decayed by e^-25 at T = 60 s. A damper leaves |lambda|^2 = k / m, so each
+// pair's |lambda| is Southwell's frequency at 3 rad/s (the same 1e-9 as from the free joint's
+// spinning state above), the flap and the lag labelled, the state the relative equilibrium. The
+// same scene at t = 0 (not spinning) gives w0 for both.
+TEST(SpatialRuns, ModesAtTheSpunUpStateOfTheRun) {
+  const fs::path dir = scratch("southwell_at");
+  const fs::path sc = dir / "damped.yaml";
+  std::ofstream(sc) << edit(read_text(kSouthwellScene), {{"deflection: {initial: [0.01]}",
+                                                          "deflection: {initial: [0.01]}\n    modal_damping: [45]\n"
+                                                          "    modal_damping_w: [45]"},
+                                                         {"t_end: 15, output_dt: 0.002", "t_end: 60, output_dt: 0.1"}});
+  const Southwell want = southwell(kPaperLink, 3, true);
+  const Result r = run("modes " + sc.string() + " --at 60 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Json j = Json::parse(r.out);
+  std::map<std::string, double> magnitude;
+  for (const Json& m : j["modes"])
+    if (m["root"] == "pair") magnitude[m["label"].get<std::string>()] = m["magnitude_rad_s"].get<double>();
+  EXPECT_NEAR(magnitude["flap 1"], std::sqrt(want.flap2), 1e-9 * std::sqrt(want.flap2)) << r.out;
+  EXPECT_NEAR(magnitude["lag 1"], std::sqrt(want.lag2), 1e-9 * std::sqrt(want.lag2)) << r.out;
+  EXPECT_EQ(j["equilibrium"], true) << r.out;
+  const Json at0 = modes_of(sc);
+  for (const Json& m : at0["modes"])
+    EXPECT_NEAR(m["magnitude_rad_s"].get<double>(), w0(kPaperLink), 1e-9 * w0(kPaperLink));
+  std::printf("flap %.17g, lag %.17g rad/s at t = 60 s; Southwell %.17g, %.17g\n", magnitude["flap 1"],
+              magnitude["lag 1"], std::sqrt(want.flap2), std::sqrt(want.lag2));
   fs::remove_all(dir);
 }
 

@@ -51,8 +51,10 @@ void equilibrium_residual(const LinearModel& lm, const std::vector<double>& scal
 
 }   // namespace
 
-ModeReport mode_report(Plant& plant) {
-  const LinearModel lm = linearize(plant, 0.0, plant.initial_state(), true);
+ModeReport mode_report(Plant& plant) { return mode_report(plant, 0.0, plant.initial_state()); }
+
+ModeReport mode_report(Plant& plant, double t, const std::vector<double>& y) {
+  const LinearModel lm = linearize(plant, t, y, true);
   ModeReport rep;
   if (lm.A.rows() == 0) return rep;
   const std::vector<double> scale = plant.state_scale();

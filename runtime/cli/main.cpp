@@ -89,6 +89,9 @@ std::string help_number(double v) {
 
 const std::vector<CommandSpec>& commands() {
   // every default the help states is the code's own (WorkPrecisionOptions, OutputSettings, ...)
+  static const OptionSpec kAtOption = {
+      "--at", "T",
+      "about the state the scene's own run reaches at T s (its maneuver and controller acting) instead of t = 0"};
   static const WorkPrecisionOptions wp;
   static const std::string methods = user_facing_method_names("|"),
                            wp_methods =
@@ -134,14 +137,15 @@ const std::vector<CommandSpec>& commands() {
       {"check", "SCENE", "validate a scene (and its controller at t = 0) without running it", {}, cmd_check},
       {"modes",
        "SCENE",
-       "every root of the linearization about the initial state: rad/s, Hz, period, damping ratio, real "
-       "and growing roots, the coordinates that dominate, whether the state is an equilibrium",
-       {{"--json", nullptr, "print the modes as JSON instead of a table"}},
+       "every root of the linearization about the initial state (or the state at --at T): rad/s, Hz, period, "
+       "damping ratio, real and growing roots, what each mode is, the coordinates that dominate, whether the "
+       "state is an equilibrium",
+       {{"--json", nullptr, "print the modes as JSON instead of a table"}, kAtOption},
        cmd_modes},
       {"linearize",
        "SCENE --out DIR",
-       "A, B, C, D of the open-loop plant about the initial state (linearize.hpp)",
-       {{"--out", "DIR", "output folder"}},
+       "A, B, C, D of the open-loop plant about the initial state (or the state at --at T; linearize.hpp)",
+       {{"--out", "DIR", "output folder"}, kAtOption},
        cmd_linearize},
       {"accel", "SCENE", "accelerations of the integrated coordinates at t = 0", {}, cmd_accel},
       {"wp",
@@ -429,16 +433,15 @@ const char* root_kind(const NaturalMode& mode, const ModeReport& rep) {
 }
 
 /// The line that says whether the initial state is an equilibrium (ModeReport).
-std::string equilibrium_line(const ModeReport& rep) {
+std::string equilibrium_line(const ModeReport& rep, const std::string& state) {
   char buf[96];
   std::snprintf(buf, sizeof buf, "%.3g (largest at %s)", rep.residual,
                 rep.residual_coordinate.empty() ? "-" : rep.residual_coordinate.c_str());
   if (rep.equilibrium) {
-    return std::string("the initial state is an equilibrium: acceleration residual ") + buf +
-           " <= " + help_number(kEquilibrium);
+    return "the " + state + " is an equilibrium: acceleration residual " + buf + " <= " + help_number(kEquilibrium);
   }
-  return std::string("the initial state is NOT an equilibrium: acceleration residual ") + buf + " > " +
-         help_number(kEquilibrium) + ": these are the modes of the linearization about a moving state";
+  return "the " + state + " is NOT an equilibrium: acceleration residual " + buf + " > " + help_number(kEquilibrium) +
+         ": these are the modes of the linearization about a moving state";
 }
 
 /// flexsim modes --json: the report with every root
@@ -474,18 +477,38 @@ Json modes_json(const SystemDesc& system, const ModeReport& rep, const Coordinat
 /// ratio, Re lambda, the kind of root, GROWING where Re lambda > 0, what the mode is (mode_label) and its dominant
 /// coordinates with what they are (coordinate_role) and their share; then whether the state is
 /// an equilibrium.
+/// The state `modes` and `linearize` work about, in the open-loop plant's form: t = 0 and the
+/// scene's initial state, or with --at T the state that the scene's own run (its maneuver and its
+/// controller acting, nothing written) reaches at T: a spinning or slewing state, whose specified
+/// coordinates the linear model holds on their profiles at T.
+std::pair<double, std::vector<double>> linearization_point(const Args& a, const Scene& scene, Plant& plant) {
+  if (!a.has("--at")) return {0.0, plant.initial_state()};
+  const double t = a.number("--at");
+  if (!(t >= 0) || !std::isfinite(t)) throw UsageError("--at must be a time >= 0 s");
+  SimulationSettings settings = scene.simulation;
+  settings.t_end = std::max(settings.t_end, t);
+  Simulation run(scene.system, scene.control, settings);
+  run.keep_rows(false);
+  if (run.advance(t) == RunStatus::Failed) {
+    throw std::runtime_error(a.scene + ": --at " + help_number(t) + ": the run to that time failed: " + run.failure());
+  }
+  return {t, plant.state_of(t, run.q().data(), run.qd().data())};
+}
+
 int cmd_modes(const Args& a) {
   const Scene scene = load_scene(a.scene);
   const OpenLoop ol(scene.system);
   const Coordinates& c = ol.plant->coordinates();
-  const ModeReport rep = mode_report(*ol.plant);
+  const auto [t, y] = linearization_point(a, scene, *ol.plant);
+  const ModeReport rep = mode_report(*ol.plant, t, y);
   if (a.has("--json")) {
     std::fputs(json_text(modes_json(scene.system, rep, c)).c_str(), stdout);
     return 0;
   }
   constexpr double kTwoPi = 6.283185307179586477;
   std::printf("%4s  %15s  %13s  %12s  %10s  %12s  %4s  %7s  %-18s  %s\n", "mode", "omega (rad/s)", "f (Hz)",
-              "period (s)", "zeta", "Re (1/s)", "root", "growth", "is", "dominant coordinates (share of the eigenvector, largest = 1)");
+              "period (s)", "zeta", "Re (1/s)", "root", "growth", "is",
+              "dominant coordinates (share of the eigenvector, largest = 1)");
   for (std::size_t k = 0; k < rep.modes.size(); ++k) {
     const NaturalMode& mode = rep.modes[k];
     if (mode.oscillatory) {
@@ -501,7 +524,8 @@ int cmd_modes(const Args& a) {
     }
     std::printf("\n");
   }
-  std::printf("%s\n", equilibrium_line(rep).c_str());
+  std::printf("%s\n",
+              equilibrium_line(rep, a.has("--at") ? "state at t = " + help_number(t) + " s" : "initial state").c_str());
   return 0;
 }
 
@@ -510,7 +534,8 @@ int cmd_linearize(const Args& a) {
   if (out.empty()) throw UsageError("linearize needs --out DIR");
   const Scene scene = load_scene(a.scene);
   const OpenLoop ol(scene.system);   // the open-loop plant: a scene's controller is left out
-  const LinearModel lm = linearize(*ol.plant, 0.0, ol.plant->initial_state());
+  const auto [t, y] = linearization_point(a, scene, *ol.plant);
+  const LinearModel lm = linearize(*ol.plant, t, y);
   write_linear_model(lm, out);
   std::fprintf(stderr, "%s: %zu states, %zu inputs, %zu outputs -> %s\n", scene.system.name.c_str(), lm.states.size(),
                lm.inputs.size(), lm.outputs.size(), out.c_str());

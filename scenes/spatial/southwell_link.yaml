@@ -7,8 +7,8 @@
 # 9.556 rad/s at 3 rad/s); without stiffening flap = w0 and lag^2 = w0^2 - Omega^2.  The small
 # initial deflections start both modes; the spin-up adds to the lag's.
 # tests/spatial_runs_test.cpp checks these frequencies from the run's --full columns, and from
-# `flexsim modes` of the spinning state (a free joint started at Omega under a rotor of 1e16 kg m^2:
-# flexsim modes linearizes about t = 0, where a specified coordinate is at rest).
+# `flexsim modes` of the spinning state (a free joint started at Omega under a rotor of 1e16 kg m^2,
+# and this scene with modal dampers through `flexsim modes --at 60`).
 name: southwell_link
 model: spatial
 environment: {type: ground, gravity: none}

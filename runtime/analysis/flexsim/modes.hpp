@@ -48,6 +48,8 @@ struct ModeReport {
 constexpr double kEquilibrium = 1e-6;
 
 ModeReport mode_report(Plant& plant);
+/// The same about the state y at t (Plant::state_of; specified coordinates on their profiles at t).
+ModeReport mode_report(Plant& plant, double t, const std::vector<double>& y);
 
 /// The oscillatory modes (conjugate pairs) by ascending frequency omega, stable or not; real
 /// roots, drift or divergence, are in mode_report's list only.
