@@ -117,6 +117,7 @@ flexsim_runtime_options(flexsim_io)
 add_library(flexsim_plant STATIC
   runtime/plant/plant.cpp
   runtime/plant/control.cpp
+  runtime/plant/shaping.cpp
   runtime/plant/output_rows.cpp
 )
 target_include_directories(flexsim_plant PUBLIC runtime/plant)
@@ -198,6 +199,7 @@ if(FLEXSIM_BUILD_TESTS)
   foreach(name_lib kernels:flexsim_dynamics cos_sin:flexsim_dynamics forward_dynamics:flexsim_dynamics
                    physics:flexsim_simulation modes:flexsim_simulation
                    control:flexsim_simulation integrator:flexsim_simulation run:flexsim_scene scene:flexsim_scene
+                   shaping:flexsim_scene
                    cli:flexsim_scene lifecycle:flexsim_scene validity:flexsim_scene geometry:flexsim_scene
                    stiffness:flexsim_scene stiffening:flexsim_scene run_summary:flexsim_scene
                    spatial_dynamics:flexsim_dynamics spatial_model:flexsim_dynamics
@@ -216,6 +218,7 @@ if(FLEXSIM_BUILD_TESTS)
   target_link_libraries(scene_test PRIVATE yaml-cpp)
   target_compile_definitions(scene_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_compile_definitions(run_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  target_compile_definitions(shaping_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_compile_definitions(geometry_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_compile_definitions(validity_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_compile_definitions(stiffness_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -90,6 +90,27 @@ std::vector<double> natural_frequencies(Plant& plant) {
   return w;
 }
 
+std::optional<NaturalMode> first_flexible_mode(Plant& plant) {
+  for (const NaturalMode& m : natural_modes(plant)) {
+    if (!m.dominant.empty() && elastic_coordinate(plant.coordinates(), m.dominant.front().first)) return m;
+  }
+  return std::nullopt;
+}
+
+ControlDesc resolve_shaping(Plant& plant, ControlDesc control) {
+  if (!control.shaping || control.shaping->frequency_hz) return control;
+  const std::optional<NaturalMode> mode = first_flexible_mode(plant);
+  if (!mode) {
+    throw ControlError("control.shaping.mode",
+                       "auto: the scene has no flexible mode (no oscillatory mode of `flexsim modes` is dominated by "
+                       "an elastic coordinate): give the frequency in Hz");
+  }
+  constexpr double kTwoPi = 6.283185307179586477;
+  control.shaping->frequency_hz = mode->omega_n / kTwoPi;
+  if (!control.shaping->damping) control.shaping->damping = std::isnan(mode->zeta) ? 0.0 : mode->zeta;
+  return control;
+}
+
 const char* coordinate_role(const Coordinates& m, const std::string& name) {
   const int i = m.find(name);
   if (i < 0) return "";

@@ -39,6 +39,17 @@ SystemDesc rigid_system(SystemDesc d) {
   return d;
 }
 
+/// The shaper of a ControlDesc: its frequency and damping must be given (auto resolved, modes.hpp).
+std::vector<Impulse> checked_impulses(const std::optional<ShapingDesc>& s) {
+  if (!s) return {};
+  const double f = s->frequency_hz.value_or(NAN), zeta = s->damping.value_or(0);
+  if (!s->frequency_hz) throw ControlError("control.shaping.mode", "auto: not resolved to a frequency (resolve_shaping)");
+  if (!(std::isfinite(f) && f > 0)) throw ControlError("control.shaping.mode", "a frequency must be > 0 (Hz)");
+  if (!(zeta >= 0 && zeta < 1)) throw ControlError("control.shaping.damping", "must be in [0, 1)");
+  if (!(s->vtol > 0 && s->vtol < 1)) throw ControlError("control.shaping.vtol", "must be in (0, 1)");
+  return shaper_impulses(*s);
+}
+
 std::string column_of(const std::string& coordinate, bool error) {
   if (!error) return "u_" + coordinate;
   if (coordinate == "pitch") return "err_pitch_deg";
@@ -56,7 +67,11 @@ void critically_damped_gains(double settling_time, double* kp, double* kv) {
 }
 
 Controller::Controller(const Model& plant, const ControlDesc& desc)
-    : plant_(plant), rigid_(Model::build(rigid_system(plant.desc))), ws_(rigid_) {
+    : plant_(plant),
+      rigid_(Model::build(rigid_system(plant.desc))),
+      ws_(rigid_),
+      shaping_(desc.shaping),
+      impulses_(checked_impulses(desc.shaping)) {
   for (const Coordinate& c : rigid_.coords) {
     const int i = plant.find(c.name);
     if (i < 0) throw ControlError("control", "rigid coordinate " + c.name + " has no counterpart in the plant");
@@ -95,7 +110,7 @@ Controller::Controller(const Model& plant, const ControlDesc& desc)
     const bool pitch = t.coordinate == "pitch";
     p.q0 = t.desired.initial + (pitch ? plant.desc.env.theta0 : 0.0);
     p.v0 = pitch ? plant.n0 : 0.0;
-    p.ramps = t.desired.ramps;
+    p.ramps = shaped_ramps(t.desired.ramps, impulses_);   // q_d convolved with the shaper's impulses
     desired_.push_back(p);
     plant_idx_.push_back(ip);
     rigid_idx_.push_back(ir);

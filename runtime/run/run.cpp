@@ -7,6 +7,7 @@
 #include <cstdio>
 
 #include "flexsim/json.hpp"
+#include "flexsim/modes.hpp"
 
 namespace flexsim {
 
@@ -110,7 +111,8 @@ const ValidityGuards& Simulation::validity() const {
 
 Plant& Simulation::controlled_plant(const std::optional<ControlDesc>& control) {
   if (control) {
-    controller_.emplace(*planar_, *control);   // (a spatial run's control is refused by build_spatial())
+    // (a spatial run's control is refused by build_spatial()); shaping's auto: the open-loop plant's mode
+    controller_.emplace(*planar_, resolve_shaping(plant_, *control));
     Controller* c = &*controller_;
     // a refusal inside the right-hand side reaches advance() as an integrator failure: keep its reason
     plant_.extra_forces = [c, this](double t, const double* q, const double* qd, double* Q) {
@@ -332,6 +334,23 @@ void Simulation::observe(std::unique_ptr<RowObserver> observer) {
   if (!std::isnan(resumed_at_)) observer_->resume(run_state());
 }
 
+namespace {
+/// run.json's control.shaping: the shaper as resolved, its impulses and the time it adds.
+Json shaping_json(const Controller& ctl, const std::optional<ControlDesc>& written) {
+  if (!ctl.shaping()) return nullptr;   // (written: the scene's, its frequency none for auto)
+  const ShapingDesc& s = *ctl.shaping();
+  Json impulses = Json::array();
+  for (const Impulse& p : ctl.shaper()) impulses.push_back({{"t", p.t}, {"amplitude", p.amplitude}});
+  return {{"type", shaper_name(s.type)},
+          {"mode", written->shaping->frequency_hz ? "frequency" : "auto"},
+          {"frequency_hz", *s.frequency_hz},
+          {"damping", s.damping.value_or(0)},
+          {"vtol", s.type == ShaperType::EI ? Json(s.vtol) : Json(nullptr)},
+          {"impulses", impulses},
+          {"added_time_s", ctl.shaper().back().t}};
+}
+}   // namespace
+
 Json Simulation::control_json() const {
   if (!controller_) return nullptr;
   const Controller& ctl = *controller_;
@@ -342,7 +361,7 @@ Json Simulation::control_json() const {
                        {"saturated_rows", ctl.saturated_count(j)},
                        {"first_saturation_t", ctl.first_saturation(j)}});
   }
-  return {{"targets", targets}};
+  return {{"targets", targets}, {"shaping", shaping_json(ctl, control_desc_)}};
 }
 
 Json Simulation::local_error_json(const IntegratorStats& st) const {

@@ -327,6 +327,10 @@ std::string system_digest(const Model& m, const std::optional<ControlDesc>& cont
       d.add(t.desired.initial), d.add(t.desired.rate);
       for (const Ramp& r : t.desired.ramps) d.add(r.t0), d.add(r.duration), d.add(r.delta);
     }
+    if (const std::optional<ShapingDesc>& s = control->shaping) {   // (auto: -1, resolved from the system)
+      d.add(static_cast<long>(s->type)), d.add(s->frequency_hz.value_or(-1)), d.add(s->damping.value_or(-1));
+      d.add(s->vtol);
+    }
   }
   return d.hex();
 }

@@ -2,10 +2,12 @@
 // (linearize.hpp, orbit held), and for each the coordinates that dominate its eigenvector.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "flexsim/control.hpp"
 #include "flexsim/plant.hpp"
 
 namespace flexsim {
@@ -51,6 +53,15 @@ ModeReport mode_report(Plant& plant);
 /// The oscillatory modes (conjugate pairs) by ascending frequency omega, stable or not; real
 /// roots, drift or divergence, are in mode_report's list only.
 std::vector<NaturalMode> natural_modes(Plant& plant);
+
+/// The first flexible mode: the oscillatory mode of lowest frequency whose eigenvector's largest
+/// share is an elastic coordinate (elastic_coordinate); none if no mode is.
+std::optional<NaturalMode> first_flexible_mode(Plant& plant);
+
+/// control.shaping's `auto` (no frequency): the first flexible mode of the open-loop plant at
+/// t = 0 (`flexsim modes`), f_n = |lambda| / 2 pi, and its damping ratio unless one is given.
+/// Throws ControlError (key control.shaping.mode) when the plant has no flexible mode.
+ControlDesc resolve_shaping(Plant& plant, ControlDesc control);
 
 /// Their frequencies (rad/s, ascending).
 std::vector<double> natural_frequencies(Plant& plant);

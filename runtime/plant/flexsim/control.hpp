@@ -17,6 +17,7 @@
 #pragma once
 
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -24,6 +25,7 @@
 #include <Eigen/Dense>
 
 #include "flexsim/model.hpp"
+#include "flexsim/shaping.hpp"
 #include "flexsim/workspace.hpp"
 
 namespace flexsim {
@@ -39,6 +41,7 @@ struct ControlTarget {
 struct ControlDesc {
   double settling_time = 0;   ///< 2 % settling time of every target without its own
   std::vector<ControlTarget> targets;
+  std::optional<ShapingDesc> shaping;   ///< input shaping of every target's desired profile (shaping.hpp)
 };
 
 /// A controller that cannot be built or evaluated (singular Q'_dr,c: what() names the time
@@ -84,6 +87,9 @@ class Controller {
     sat_first_[j] = first;
   }
   int plant_index(int j) const { return plant_idx_[j]; }
+  /// The shaper's impulses (empty without shaping) and its description, frequency and damping given.
+  const std::vector<Impulse>& shaper() const { return impulses_; }
+  const std::optional<ShapingDesc>& shaping() const { return shaping_; }
 
  private:
   const Model& plant_;
@@ -92,6 +98,8 @@ class Controller {
   std::vector<int> to_plant_;   // rigid coordinate i -> plant coordinate index
   std::vector<int> plant_idx_, rigid_idx_;   // controlled coordinates
   std::vector<Profile> desired_;
+  std::optional<ShapingDesc> shaping_;
+  std::vector<Impulse> impulses_;
   std::vector<double> kp_, kv_, omega_, umax_, u_;
   std::vector<long> sat_count_;
   std::vector<double> sat_first_;
