@@ -261,6 +261,72 @@ TEST(Cli, MalformedScenesAreRefusedWithTheirKeyAndNothingIsWritten) {
   EXPECT_GE(n, 30);
 }
 
+// The shaping refusals of tests/scenes/bad/shaping_*.yaml (each also in the test above): the
+// message is FILE:LINE: KEY: REASON with the line of the `shaping:` entry, whose keys are all on it.
+TEST(Cli, BadShapingIsRefusedAtItsLine) {
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(fs::path(kSrc) / "tests" / "scenes" / "bad")) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind("shaping_", 0) != 0) continue;
+    std::ifstream in(e.path());
+    std::string line, key;
+    int shaping_line = 0;
+    for (int k = 1; std::getline(in, line); ++k) {
+      if (k == 1) key = line.substr(std::string("# expect-key: ").size());
+      if (line.find("  shaping:") == 0) shaping_line = k;
+    }
+    const fs::path out = fresh_dir("bad_shaping");
+    const Result r = run("run " + e.path().string() + " --out " + out.string());
+    EXPECT_EQ(r.code, 2) << name;
+    const std::string prefix = "flexsim: " + e.path().string() + ":" + std::to_string(shaping_line) + ": " + key + ": ";
+    EXPECT_EQ(r.err.rfind(prefix, 0), 0u) << name << ": " << r.err;
+    EXPECT_FALSE(fs::exists(out)) << name;
+    ++n;
+  }
+  EXPECT_GE(n, 10);
+}
+
+// shaping's `mode: auto` takes the first flexible mode of `flexsim modes`' table: the first pair
+// whose largest share is an elastic coordinate (controlled.yaml: not its first pair, the
+// deployment's 0.0024 rad/s, but the platform's bending); run.json gives its frequency, the
+// impulses and the time the shaper adds.
+TEST(Cli, ShapingAutoIsTheFirstFlexibleModeOfFlexsimModes) {
+  for (const char* path : {"tests/scenes/shaping/slew.yaml", "tests/scenes/good/controlled.yaml"}) {
+    SCOPED_TRACE(path);
+    std::string text = read_text(fs::path(kSrc) / path);
+    text.replace(text.find("control:\n"), 9, "control:\n  shaping: {type: zvd, mode: auto}\n");
+    const fs::path dir = fresh_dir("shaping_auto");
+    fs::create_directories(dir);
+    const fs::path sc = dir / "shaped.yaml";
+    std::ofstream(sc) << text;
+    const Result modes = run("modes " + sc.string() + " --json");
+    ASSERT_EQ(modes.code, 0) << modes.err;
+    const Json table = Json::parse(modes.out);
+    Json first;
+    for (const Json& m : table["modes"]) {
+      const std::string role = m["dominant"][0]["role"];
+      const bool elastic = role.find("bending") != std::string::npos || role.find("axial") != std::string::npos ||
+                           role == "joint";
+      if (m["root"] == "pair" && elastic) {
+        first = m;
+        break;
+      }
+    }
+    ASSERT_FALSE(first.is_null()) << modes.out;
+    const Result r = run("run " + sc.string() + " --t-end 0.5 --out " + (dir / "out").string());
+    ASSERT_EQ(r.code, 0) << r.err;
+    const Json shaping = Json::parse(read_text(dir / "out" / "run.json"))["control"]["shaping"];
+    EXPECT_EQ(shaping["type"], "zvd");
+    EXPECT_EQ(shaping["mode"], "auto");
+    EXPECT_DOUBLE_EQ(shaping["frequency_hz"].get<double>(), first["magnitude_rad_s"].get<double>() / (2 * M_PI));
+    const double zeta = first["damping_ratio"], Td = 1 / (shaping["frequency_hz"].get<double>() * std::sqrt(1 - zeta * zeta));
+    ASSERT_EQ(shaping["impulses"].size(), 3u);
+    EXPECT_NEAR(shaping["impulses"][2]["t"].get<double>(), Td, 1e-12 * Td);
+    EXPECT_EQ(shaping["added_time_s"], shaping["impulses"][2]["t"]);
+    fs::remove_all(dir);
+  }
+}
+
 TEST(Cli, SolverFailureEndsWithADiagnosticAndAFailedRun) {
   // case 1 with a free length: the deployable segment is thrown to its end stop within 25 s
   std::string text = read_text(scene("case1.yaml"));

@@ -29,6 +29,7 @@
 
 #include "flexsim/control.hpp"
 #include "flexsim/model.hpp"
+#include "flexsim/modes.hpp"
 #include "flexsim/spatial/dynamics.hpp"
 
 namespace flexsim {
@@ -718,10 +719,26 @@ ControlTarget read_target(Parser& p, const YAML::Node& node, const std::string& 
   return t;
 }
 
+/// control.shaping: the shaper's type, `mode: auto` or a frequency (Hz), damping, EI's vtol.  Their
+/// ranges are the controller's checks (checked_impulses), auto's mode resolve_shaping's.
+ShapingDesc read_shaping(Parser& p, const YAML::Node& node, const std::string& key) {
+  const Map m(p, node, key, {"type", "mode", "damping", "vtol"});
+  ShapingDesc s;
+  s.type = p.choice(m.require("type"), m.key("type"), shaper_types());
+  const YAML::Node& mode = m.require("mode");
+  if (!(mode.IsScalar() && !is_string(mode) && mode.Scalar() == "auto")) {
+    s.frequency_hz = p.number(mode, m.key("mode"), "`auto` or a frequency in Hz");
+  }
+  if (m.has("damping")) s.damping = m.number("damping", 0);
+  m.only_if(s.type == ShaperType::EI, "vtol", "only with type: ei (the tolerated residual of the EI shaper)");
+  s.vtol = m.number("vtol", s.vtol);
+  return s;
+}
+
 /// control: feedback linearization (MODEL.md §5) of actuated coordinates, named as the model
 /// names them: pitch and s (orbit scenes), alpha_k, and length_k of telescopic units.
 ControlDesc read_control(Parser& p, const YAML::Node& node, const SystemDesc& d) {
-  const Map m(p, node, "control", {"settling_time", "coordinates"});
+  const Map m(p, node, "control", {"settling_time", "coordinates", "shaping"});
   ControlDesc c;
   c.settling_time = m.number("settling_time", 0);
   if (m.has("settling_time") && !(c.settling_time > 0)) p.fail(m.key("settling_time"), "must be > 0");
@@ -731,6 +748,16 @@ ControlDesc read_control(Parser& p, const YAML::Node& node, const SystemDesc& d)
   for (const auto& entry : coordinates) {
     const std::string name = entry.first.Scalar();
     c.targets.push_back(read_target(p, entry.second, targets.key(name), name));
+  }
+  if (const YAML::Node* n = m.find("shaping")) {
+    c.shaping = read_shaping(p, *n, m.key("shaping"));
+    // the shaper convolves the desired profiles' ramps (a step in q_d is the feedback's, not shaped)
+    const bool ramps = std::any_of(c.targets.begin(), c.targets.end(), [](auto& t) { return !t.desired.ramps.empty(); });
+    if (!ramps) {
+      p.fail(m.key("shaping"), c.targets.empty() ? "shapes the controlled coordinates' profiles: control.coordinates "
+                                                   "names none"
+                                                 : "no controlled coordinate has ramps to shape");
+    }
   }
   return c;
 }
@@ -857,7 +884,8 @@ void check_builds(const Parser& p, const Scene& scene) {
     const Model m = Model::build(scene.system);
     if (scene.control) {
       try {
-        const Controller controller(m, *scene.control);
+        Plant open_loop(m);   // shaping's auto: the first flexible mode of `flexsim modes`
+        const Controller controller(m, resolve_shaping(open_loop, *scene.control));
       } catch (const ControlError& e) {
         p.fail(e.key, e.what());
       }
