@@ -336,12 +336,8 @@ void ValidityGuards::control_check(Plant& plant, double t, const Controller& c) 
   }
   const Model locked = Model::build(d);
   Plant p(locked);
-  double omega_f = INFINITY;
-  for (const NaturalMode& mode : natural_modes(p)) {
-    if (!mode.dominant.empty() && elastic_coordinate(locked, mode.dominant[0].first)) {
-      omega_f = std::min(omega_f, mode.omega);
-    }
-  }
+  const std::optional<NaturalMode> flexible = first_flexible_mode(p);
+  const double omega_f = flexible ? flexible->omega : INFINITY;
   int fastest = 0;
   for (int j = 1; j < c.n_targets(); ++j) {
     if (loop_bandwidth(c.kp(j), c.kv(j)) > loop_bandwidth(c.kp(fastest), c.kv(fastest))) fastest = j;
