@@ -249,6 +249,29 @@ TEST(SceneGood, ControlSection) {
   EXPECT_FALSE(load_scene((kScenes / "good" / "case1.yaml").string()).control.has_value());
 }
 
+// control.shaping as read: the type, auto (no frequency) or a frequency in Hz, the damping when
+// given, EI's vtol and its default (docs/scenes.md's table).
+TEST(SceneGood, ControlShaping) {
+  std::string text = read_text(fs::path(FLEXSIM_SOURCE_DIR) / "tests" / "scenes" / "shaping" / "slew.yaml");
+  const auto with = [&](const std::string& shaping) {
+    std::string t = text;
+    t.replace(t.find("control:\n"), 9, "control:\n  shaping: " + shaping + "\n");
+    return *parse_scene(t).control->shaping;
+  };
+  const ShapingDesc a = with("{type: zvd, mode: auto}");
+  EXPECT_EQ(a.type, ShaperType::ZVD);
+  EXPECT_FALSE(a.frequency_hz.has_value());
+  EXPECT_FALSE(a.damping.has_value());
+  const ShapingDesc b = with("{type: ei, mode: 1.25, damping: 0.02, vtol: 0.1}");
+  EXPECT_EQ(b.type, ShaperType::EI);
+  EXPECT_EQ(*b.frequency_hz, 1.25);
+  EXPECT_EQ(*b.damping, 0.02);
+  EXPECT_EQ(b.vtol, 0.1);
+  EXPECT_EQ(with("{type: ei, mode: 2}").vtol, 0.05);
+  EXPECT_EQ(with("{type: zv, mode: 2}").type, ShaperType::ZV);
+  EXPECT_FALSE(load_scene((kScenes / "good" / "controlled.yaml").string()).control->shaping.has_value());
+}
+
 TEST(SceneGood, EveryGoodSceneBuilds) {
   const std::vector<fs::path> files = yaml_files(kScenes / "good");
   ASSERT_GE(files.size(), 4u);

@@ -15,6 +15,7 @@
 #include "flexsim/run.hpp"
 #include "flexsim/scene.hpp"
 #include "flexsim/shaping.hpp"
+#include "flexsim/state_file.hpp"
 
 namespace flexsim {
 namespace {
@@ -187,6 +188,21 @@ TEST(ShapingSlew, AutoIsTheFirstFlexibleModeOfTheOpenLoop) {
   Simulation run(scene.system, control, scene.simulation);
   ASSERT_EQ(run.controller()->shaper().size(), 3u);
   EXPECT_DOUBLE_EQ(run.controller()->shaper().back().t, 1 / *resolved.shaping->frequency_hz);
+}
+
+// A state belongs to its maneuver: a shaped run's digest is not the unshaped one's, nor another
+// shaper's, so `flexsim run --from` refuses to continue one with the other.
+TEST(ShapingSlew, TheShaperIsPartOfTheSystemDigest) {
+  const Scene scene = slew_scene();
+  const Model m = Model::build(scene.system);
+  ControlDesc zv = *scene.control, zvd = *scene.control, slower = *scene.control;
+  zv.shaping = shaper(ShaperType::ZV, 1.4, 0);
+  zvd.shaping = shaper(ShaperType::ZVD, 1.4, 0);
+  slower.shaping = shaper(ShaperType::ZV, 1.3, 0);
+  const std::string plain = system_digest(m, scene.control);
+  EXPECT_NE(system_digest(m, zv), plain);
+  EXPECT_NE(system_digest(m, zv), system_digest(m, zvd));
+  EXPECT_NE(system_digest(m, zv), system_digest(m, slower));
 }
 
 TEST(ShapingSlew, AutoWithoutAFlexibleModeIsRefused) {
