@@ -726,7 +726,7 @@ ShapingDesc read_shaping(Parser& p, const YAML::Node& node, const std::string& k
   ShapingDesc s;
   s.type = p.choice(m.require("type"), m.key("type"), shaper_types());
   const YAML::Node& mode = m.require("mode");
-  if (!(mode.IsScalar() && !is_string(mode) && mode.Scalar() == "auto")) {
+  if (!(mode.IsScalar() && mode.Scalar() == "auto")) {   // (quoted or not, as a choice's word)
     s.frequency_hz = p.number(mode, m.key("mode"), "`auto` or a frequency in Hz");
   }
   if (m.has("damping")) s.damping = m.number("damping", 0);
