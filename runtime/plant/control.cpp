@@ -7,6 +7,8 @@
 #include <sstream>
 
 #include "flexsim/forward_dynamics.hpp"
+#include "flexsim/spatial/dynamics.hpp"
+#include "flexsim/workspace.hpp"
 
 namespace flexsim {
 
@@ -14,34 +16,97 @@ namespace {
 
 constexpr double kRad2Deg = 180 / 3.14159265358979323846;
 
-/// The rigid model of a scene: every modal coordinate left out, every joint rigid.
+/// The rigid model of a scene: every modal coordinate left out (the spatial model's w and twist
+/// too), every joint rigid.
 SystemDesc rigid_system(SystemDesc d) {
   if (d.platform) {
     PlatformDesc& p = *d.platform;
-    p.modes = p.longitudinal_modes = 0;
-    p.deflection.clear();
-    p.deflection_rate.clear();
-    p.longitudinal.clear();
-    p.longitudinal_rate.clear();
-    p.modal_damping.clear();
+    p.modes = p.longitudinal_modes = p.modes_w = 0;
+    for (auto* v : {&p.deflection, &p.deflection_rate, &p.longitudinal, &p.longitudinal_rate, &p.modal_damping,
+                    &p.deflection_w, &p.deflection_w_rate, &p.modal_damping_w}) {
+      v->clear();
+    }
   }
   for (UnitDesc& u : d.units) {
-    u.modes = u.longitudinal_modes = 0;
+    u.modes = u.longitudinal_modes = u.modes_w = u.torsion_modes = 0;
     u.joint.rigid = true;
     u.joint.stiffness = u.joint.damping = 0;
     u.beta0 = u.beta_rate0 = 0;
-    u.deflection.clear();
-    u.deflection_rate.clear();
-    u.longitudinal.clear();
-    u.longitudinal_rate.clear();
-    u.modal_damping.clear();
+    for (auto* v : {&u.deflection, &u.deflection_rate, &u.longitudinal, &u.longitudinal_rate, &u.modal_damping,
+                    &u.deflection_w, &u.deflection_w_rate, &u.twist, &u.twist_rate, &u.modal_damping_w}) {
+      v->clear();
+    }
   }
   return d;
 }
 
+/// The planar rigid model: q'' by the model's solver; d q'' / d Q_i by one more solve from the
+/// factors of that evaluation (no bias: the response is linear in Q).
+class PlanarRigid final : public RigidModel {
+ public:
+  explicit PlanarRigid(const SystemDesc& d) : m_(Model::build(rigid_system(d))), ws_(m_), Q_(m_.n, 0.0) {}
+  const Coordinates& coordinates() const override { return m_; }
+  void accelerations(const double* q, const double* qd, const double* Q, const double* qdd_spec,
+                     double* qdd) override {
+    forward_dynamics(m_, ws_, q, qd, Q, qdd_spec, qdd, nullptr);
+  }
+  void input_response(int i, double* qdd) override {
+    Q_[i] = 1;
+    solve_accelerations(m_, ws_, Q_.data(), false, nullptr, qdd, nullptr);
+    Q_[i] = 0;
+  }
+
+ private:
+  const Model m_;
+  Workspace ws_;
+  std::vector<double> Q_;
+};
+
+/// The spatial rigid model: q'' by the recursion; d q'' / d Q_i by the recursion again on a copy
+/// without the field, at rest and with the specified accelerations zero, where q'' = M_ff^-1 Q_f
+/// exactly (no difference of two evaluations; the springs are a rigid model's none).
+class SpatialRigid final : public RigidModel {
+ public:
+  explicit SpatialRigid(const SystemDesc& d)
+      : m_(spatial::Model::build(rigid_system(d))),
+        inertia_(inertia_only(m_)),
+        ws_(m_),
+        ws_inertia_(inertia_),
+        q_(m_.n),
+        zero_(m_.n, 0.0),
+        Q_(m_.n, 0.0) {}
+  const Coordinates& coordinates() const override { return m_; }
+  void accelerations(const double* q, const double* qd, const double* Q, const double* qdd_spec,
+                     double* qdd) override {
+    std::copy(q, q + m_.n, q_.begin());
+    spatial::forward_dynamics(m_, ws_, q, qd, Q, qdd_spec, qdd, nullptr);
+  }
+  void input_response(int i, double* qdd) override {
+    Q_[i] = 1;
+    spatial::forward_dynamics(inertia_, ws_inertia_, q_.data(), zero_.data(), Q_.data(), nullptr, qdd, nullptr);
+    Q_[i] = 0;
+  }
+
+ private:
+  static spatial::Model inertia_only(spatial::Model m) {
+    m.gravity.setZero();
+    m.field = GravityModel::None;
+    return m;
+  }
+  const spatial::Model m_, inertia_;
+  spatial::Workspace ws_, ws_inertia_;
+  std::vector<double> q_, zero_, Q_;
+};
+
+std::string list_of(const std::vector<std::string>& names) {
+  std::string out;
+  for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
 std::string column_of(const std::string& coordinate, bool error) {
   if (!error) return "u_" + coordinate;
-  if (coordinate == "pitch") return "err_pitch_deg";
+  if (coordinate == "pitch" || coordinate == "roll" || coordinate == "yaw") return "err_" + coordinate + "_deg";
   if (coordinate.rfind("alpha_", 0) == 0) return "err_alpha_deg_" + coordinate.substr(6);
   return "err_" + coordinate;
 }
@@ -55,8 +120,20 @@ void critically_damped_gains(double settling_time, double* kp, double* kv) {
   *kv = 2 * omega;
 }
 
+std::unique_ptr<RigidModel> planar_rigid_model(const SystemDesc& plant) { return std::make_unique<PlanarRigid>(plant); }
+std::unique_ptr<RigidModel> spatial_rigid_model(const SystemDesc& plant) {
+  return std::make_unique<SpatialRigid>(plant);
+}
+
 Controller::Controller(const Model& plant, const ControlDesc& desc)
-    : plant_(plant), rigid_(Model::build(rigid_system(plant.desc))), ws_(rigid_) {
+    : Controller(plant, plant.desc, plant.n0, planar_rigid_model(plant.desc), desc) {}
+
+Controller::Controller(const spatial::Model& plant, const ControlDesc& desc)
+    : Controller(plant, plant.desc, plant.n0, spatial_rigid_model(plant.desc), desc) {}
+
+Controller::Controller(const Coordinates& plant, const SystemDesc& system, double n0,
+                       std::unique_ptr<RigidModel> rigid, const ControlDesc& desc)
+    : plant_(plant), rigid_model_(std::move(rigid)), rigid_(rigid_model_->coordinates()) {
   for (const Coordinate& c : rigid_.coords) {
     const int i = plant.find(c.name);
     if (i < 0) throw ControlError("control", "rigid coordinate " + c.name + " has no counterpart in the plant");
@@ -66,9 +143,9 @@ Controller::Controller(const Model& plant, const ControlDesc& desc)
     const ControlTarget& t = desc.targets[j];
     const std::string key = "control.coordinates." + t.coordinate;
     const int ip = plant.find(t.coordinate), ir = rigid_.find(t.coordinate);
-    const std::vector<std::string> controllable = controllable_coordinates(plant.desc);
+    const std::vector<std::string> controllable = controllable_coordinates(system);
     if (ip < 0 || ir < 0 || std::find(controllable.begin(), controllable.end(), t.coordinate) == controllable.end()) {
-      throw ControlError(key, "not a controllable coordinate of this scene (pitch, s, alpha_k or length_k)");
+      throw ControlError(key, "not a controllable coordinate of this scene (" + list_of(controllable) + ")");
     }
     if (plant.coords[ip].mode != CoordMode::Actuated) {
       throw ControlError(key, "a controlled coordinate must have mode: actuated");
@@ -93,8 +170,8 @@ Controller::Controller(const Model& plant, const ControlDesc& desc)
     // the desired pitch rides the reference orbit: psi_d = theta(0) + pitch_d + n0 t (+ ramps)
     Profile p;
     const bool pitch = t.coordinate == "pitch";
-    p.q0 = t.desired.initial + (pitch ? plant.desc.env.theta0 : 0.0);
-    p.v0 = pitch ? plant.n0 : 0.0;
+    p.q0 = t.desired.initial + (pitch ? system.env.theta0 : 0.0);
+    p.v0 = pitch ? n0 : 0.0;
     p.ramps = t.desired.ramps;
     desired_.push_back(p);
     plant_idx_.push_back(ip);
@@ -142,12 +219,9 @@ void Controller::apply(double t, const double* q, const double* qd, double* Q) {
     rigid_.coords[rigid_.specified[r]].profile.eval(t, nullptr, nullptr, &spec_[r]);
   }
   // F'_rc = -q''_c(u = 0);  Q'_dr,c column j = q''_c for a unit input on target j alone
-  forward_dynamics(rigid_, ws_, qr_.data(), qdr_.data(), Qr_.data(), spec_.data(), qdd0_.data(), nullptr);
-  std::fill(Qr_.begin(), Qr_.end(), 0.0);
+  rigid_model_->accelerations(qr_.data(), qdr_.data(), Qr_.data(), spec_.data(), qdd0_.data());
   for (int j = 0; j < nc; ++j) {
-    Qr_[rigid_idx_[j]] = 1;
-    solve_accelerations(rigid_, ws_, Qr_.data(), false, nullptr, col_.data(), nullptr);
-    Qr_[rigid_idx_[j]] = 0;
+    rigid_model_->input_response(rigid_idx_[j], col_.data());
     for (int i = 0; i < nc; ++i) Qbar_(i, j) = col_[rigid_idx_[i]];
   }
   for (int j = 0; j < nc; ++j) {

@@ -2,14 +2,14 @@
 // Eqs. 39-47; MODEL.md §5).
 //
 // The controller is designed on the rigid model — the same scene with every modal coordinate
-// left out and every joint rigid, built from the generated rigid kernels — and applied to the
-// full flexible plant.  On the rigid model, with the specified coordinates' multipliers
+// left out and every joint rigid: the planar Model from the generated rigid kernels, or the
+// spatial recursion's (RigidModel, one class each) — and applied to the full flexible plant.  On the rigid model, with the specified coordinates' multipliers
 // eliminated (Eq. 40), the controlled accelerations are affine in the inputs u (Eq. 43):
 //
 //   q''_c = -F'_rc + Q'_dr,c u,
 //   F'_rc    = -q''_c at u = 0                     (one O(N) forward dynamics)
-//   Q'_dr,c  = d q''_c / d u                       (one O(N) solve per controlled coordinate,
-//                                                   reusing that evaluation's factors)
+//   Q'_dr,c  = d q''_c / d u                       (one O(N) solve per controlled coordinate:
+//                                                   planar, reusing that evaluation's factors)
 //
 // and u = Q'_dr,c^{-1} { F'_rc + q''_d + K_v (q'_d - q'_c) + K_p (q_d - q_c) }  (Eq. 47), from
 // the plant's measured rigid coordinates (state feedback).  Critically damped gains for a 2 %
@@ -23,13 +23,18 @@
 
 #include <Eigen/Dense>
 
+#include <memory>
+
 #include "flexsim/model.hpp"
-#include "flexsim/workspace.hpp"
 
 namespace flexsim {
 
+namespace spatial {
+struct Model;
+}
+
 struct ControlTarget {
-  std::string coordinate;   ///< pitch | s | alpha_k | length_k (the plant's coordinate names)
+  std::string coordinate;   ///< controllable_coordinates(): pitch, [roll, yaw,] s, alpha_k, length_k
   CoordSpec desired;   ///< q_d(t): initial value and sine ramps (radians; pitch: the desired pitch)
   double settling_time = 0;   ///< 2 % settling time (s); 0: use the scene's
   double kp = 0, kv = 0;   ///< explicit gains (both > 0), overriding the settling time
@@ -52,16 +57,36 @@ class ControlError : public std::runtime_error {
 /// Critically damped gains for a 2 % settling time: (K_p, K_v) = (omega^2, 2 omega), omega = 5.8335/t_s.
 void critically_damped_gains(double settling_time, double* kp, double* kv);
 
+/// What the controller asks of its rigid model: its coordinates, q'' with the specified
+/// coordinates eliminated (flexsim::forward_dynamics's contract, without the multipliers), and
+/// the response of q'' to a unit generalized force on one coordinate at that state,
+/// d q'' / d Q_i (the constrained inverse mass matrix's column i).
+class RigidModel {
+ public:
+  virtual ~RigidModel() = default;
+  virtual const Coordinates& coordinates() const = 0;
+  virtual void accelerations(const double* q, const double* qd, const double* Q, const double* qdd_spec,
+                             double* qdd) = 0;
+  /// At the configuration of the last accelerations() call.
+  virtual void input_response(int i, double* qdd) = 0;
+};
+
+/// The rigid model of the plant's description (rigid_system): planar or spatial.
+std::unique_ptr<RigidModel> planar_rigid_model(const SystemDesc& plant);
+std::unique_ptr<RigidModel> spatial_rigid_model(const SystemDesc& plant);
+
 class Controller {
  public:
   /// The plant's controlled coordinates must be actuated; throws ControlError otherwise.
   Controller(const Model& plant, const ControlDesc& desc);
+  /// The same on a spatial plant: designed on the spatial rigid model.
+  Controller(const spatial::Model& plant, const ControlDesc& desc);
 
   /// Adds the inputs u of the controlled coordinates to Q (size plant.n) at (t, q, q').
   void apply(double t, const double* q, const double* qd, double* Q);
 
-  /// CSV columns: u_<name> for every target, then err_<name> = q_d - q_c (err_pitch_deg and
-  /// err_alpha_deg_k in degrees), and their values at an output state (which also counts the
+  /// CSV columns: u_<name> for every target, then err_<name> = q_d - q_c (err_pitch_deg,
+  /// err_roll_deg, err_yaw_deg and err_alpha_deg_k in degrees), and their values at an output state (which also counts the
   /// saturated outputs).
   std::vector<std::string> column_names() const;
   std::vector<double> column_values(double t, const double* q, const double* qd);
@@ -86,9 +111,13 @@ class Controller {
   int plant_index(int j) const { return plant_idx_[j]; }
 
  private:
-  const Model& plant_;
-  Model rigid_;
-  Workspace ws_;
+  /// plant: its coordinates and description; n0 its orbit's mean motion (0 without an orbit).
+  Controller(const Coordinates& plant, const SystemDesc& desc, double n0, std::unique_ptr<RigidModel> rigid,
+             const ControlDesc& control);
+
+  const Coordinates& plant_;
+  std::unique_ptr<RigidModel> rigid_model_;
+  const Coordinates& rigid_;   // its coordinates
   std::vector<int> to_plant_;   // rigid coordinate i -> plant coordinate index
   std::vector<int> plant_idx_, rigid_idx_;   // controlled coordinates
   std::vector<Profile> desired_;
