@@ -377,12 +377,16 @@ class Progress {
 /// first output row (advance(0) computes it and nothing else; nothing is written).
 /// What the spatial model runs so far (flexsim check says it).
 const char* const kSpatialRuns =
-    "the spatial model runs through `flexsim check`, `accel`, `run`, `modes`, `linearize` and `wp` so far (no "
-    "controller or validity checks yet; docs/spatial.md, \"What runs\")";
+    "the spatial model runs through `flexsim check`, `accel`, `run`, `modes`, `linearize` and `wp` so far (with "
+    "its controller; no validity checks yet; docs/spatial.md, \"What runs\")";
 
-/// check of a spatial scene: the scene loaded (every key and spatial::Model::build's checks), its
-/// coordinates, and what the spatial model runs.
+/// check of a spatial scene: the scene loaded (every key and spatial::Model::build's checks, its
+/// controller built), the controller tried at t = 0 as a run's, its coordinates, and what the
+/// spatial model runs.
 int check_spatial(const Args& a, const Scene& scene) {
+  if (scene.control) {
+    const Simulation run(scene.system, scene.control, scene.simulation);   // applies it at t = 0
+  }
   const spatial::Model m = spatial::Model::build(scene.system);
   std::printf("%s: ok (spatial, %zu units, %d coordinates: %zu integrated, %zu specified); %s\n", a.scene.c_str(),
               scene.system.units.size(), m.n, m.integrated.size(), m.specified.size(), kSpatialRuns);

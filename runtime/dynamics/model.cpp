@@ -56,7 +56,11 @@ const gen::BodyKernel* body_kernel(gen::BodyKind kind, int s, int r, bool tele, 
 
 std::vector<std::string> controllable_coordinates(const SystemDesc& d) {
   std::vector<std::string> names;
-  if (d.env.type == EnvType::Orbit) names = {"pitch", "s"};
+  if (d.model == ModelKind::Spatial && d.env.type != EnvType::Ground) {
+    names = {"pitch", "roll", "yaw", "s"};   // the spatial platform's attitude, free or in orbit
+  } else if (d.env.type == EnvType::Orbit) {
+    names = {"pitch", "s"};
+  }
   for (std::size_t k = 0; k < d.units.size(); ++k) {
     names.push_back("alpha_" + std::to_string(k + 1));
     if (d.units[k].deployable) names.push_back("length_" + std::to_string(k + 1));
@@ -64,7 +68,9 @@ std::vector<std::string> controllable_coordinates(const SystemDesc& d) {
   return names;
 }
 
-bool is_angle_coordinate(const std::string& name) { return name == "pitch" || name.rfind("alpha_", 0) == 0; }
+bool is_angle_coordinate(const std::string& name) {
+  return name == "pitch" || name == "roll" || name == "yaw" || name.rfind("alpha_", 0) == 0;
+}
 
 namespace {
 

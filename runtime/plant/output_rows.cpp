@@ -44,7 +44,7 @@ std::string column_unit(const std::string& column) {
                                                            ")?length_\\d+|tip_defl_(w_)?\\d+|joint_[xyz]_\\d+",
                                                            "m"},
                                                           {"H_[xyz]", "kg m^2/s"},
-                                                          {"u_(pitch|alpha_\\d+)", "N m"},
+                                                          {"u_(pitch|roll|yaw|alpha_\\d+)", "N m"},
                                                           {"u_(s|length_\\d+)", "N"}}) {
       u.emplace_back(std::regex(pattern), unit);
     }

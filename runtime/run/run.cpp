@@ -16,10 +16,8 @@ std::unique_ptr<const Model> build_planar(const SystemDesc& system) {
   return std::make_unique<const Model>(Model::build(system));
 }
 
-std::unique_ptr<const spatial::Model> build_spatial(const SystemDesc& system,
-                                                    const std::optional<ControlDesc>& control) {
+std::unique_ptr<const spatial::Model> build_spatial(const SystemDesc& system) {
   if (system.model != ModelKind::Spatial) return nullptr;
-  if (control) throw ModelError("control: the controller works on the planar model only so far (model: planar)");
   return std::make_unique<const spatial::Model>(spatial::Model::build(system));
 }
 
@@ -80,18 +78,18 @@ Simulation::Simulation(const SystemDesc& system, const std::optional<ControlDesc
     : settings_(settings),
       form_(form),
       planar_(build_planar(system)),
-      spatial_(build_spatial(system, control)),
+      spatial_(build_spatial(system)),
       plant_(spatial_ ? Plant(*spatial_, form) : Plant(*planar_, form)),
       rows_(spatial_ ? OutputRows(*spatial_) : OutputRows(*planar_)),
       options_(resolve_method(options, controlled_plant(control), settings.output_dt, &choice_)),
       integ_(plant_, options_),
       control_desc_(control),
       resumed_at_(NAN),
-      digest_(spatial_ ? system_digest(*spatial_) : system_digest(*planar_, control)) {
+      digest_(spatial_ ? system_digest(*spatial_, control) : system_digest(*planar_, control)) {
   if (controller_) {
     rows_.add_columns(controller_->column_names());
     // the controller must act at the initial state, or the scene is refused before any output
-    std::vector<double> q, qd, Q(planar_->n, 0.0);
+    std::vector<double> q, qd, Q(coordinates().n, 0.0);
     full_state(&q, &qd);
     controller_->apply(0.0, q.data(), qd.data(), Q.data());
   }
@@ -110,7 +108,11 @@ const ValidityGuards& Simulation::validity() const {
 
 Plant& Simulation::controlled_plant(const std::optional<ControlDesc>& control) {
   if (control) {
-    controller_.emplace(*planar_, *control);   // (a spatial run's control is refused by build_spatial())
+    if (spatial_) {
+      controller_.emplace(*spatial_, *control);
+    } else {
+      controller_.emplace(*planar_, *control);
+    }
     Controller* c = &*controller_;
     // a refusal inside the right-hand side reaches advance() as an integrator failure: keep its reason
     plant_.extra_forces = [c, this](double t, const double* q, const double* qd, double* Q) {
@@ -130,7 +132,7 @@ Simulation::~Simulation() = default;
 void Simulation::emit_row(double t, const double* y) {
   std::vector<double> extra;
   if (controller_) {
-    std::vector<double> q(planar_->n), qd(planar_->n);
+    std::vector<double> q(coordinates().n), qd(coordinates().n);
     plant_.full_state(t, y, q.data(), qd.data());
     extra = controller_->column_values(t, q.data(), qd.data());
   }
@@ -139,7 +141,7 @@ void Simulation::emit_row(double t, const double* y) {
   if (!summary_) {   // the columns are final at the first row
     std::vector<std::string> controlled, control_columns;
     for (int j = 0; controller_ && j < controller_->n_targets(); ++j) {
-      controlled.push_back(planar_->coords[controller_->plant_index(j)].name);
+      controlled.push_back(coordinates().coords[controller_->plant_index(j)].name);
     }
     if (controller_) control_columns = controller_->column_names();
     summary_.emplace(rows_.columns(), controlled, control_columns);
@@ -337,7 +339,7 @@ Json Simulation::control_json() const {
   const Controller& ctl = *controller_;
   Json targets = Json::array();
   for (int j = 0; j < ctl.n_targets(); ++j) {
-    targets.push_back({{"coordinate", planar_->coords[ctl.plant_index(j)].name},
+    targets.push_back({{"coordinate", coordinates().coords[ctl.plant_index(j)].name},
                        {"omega", ctl.omega(j)},
                        {"saturated_rows", ctl.saturated_count(j)},
                        {"first_saturation_t", ctl.first_saturation(j)}});

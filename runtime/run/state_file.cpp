@@ -294,9 +294,20 @@ void add(Digest& d, const spatial::Node& b) {
   for (const spatial::Node::LineMass& l : b.lines) d.add(l.m), d.add(l.x0), d.add(l.x1);
   for (const spatial::Node::PointMass& p : b.points) d.add(p.m), d.add(p.x);
 }
+
+/// The controller's targets (none: nothing added, so an open-loop run's digest is the system's).
+void add_control(Digest& d, const std::optional<ControlDesc>& control) {
+  if (!control) return;
+  d.add(control->settling_time);
+  for (const ControlTarget& t : control->targets) {
+    d.add(t.coordinate), d.add(t.settling_time), d.add(t.kp), d.add(t.kv), d.add(t.u_max);
+    d.add(t.desired.initial), d.add(t.desired.rate);
+    for (const Ramp& r : t.desired.ramps) d.add(r.t0), d.add(r.duration), d.add(r.delta);
+  }
+}
 }   // namespace
 
-std::string system_digest(const spatial::Model& m) {
+std::string system_digest(const spatial::Model& m, const std::optional<ControlDesc>& control) {
   Digest d;
   d.add(std::string("spatial"));
   d.add(static_cast<long>(m.desc.env.type)), d.add(static_cast<long>(m.field)), d.add(m.mu), d.add(m.r0);
@@ -306,6 +317,7 @@ std::string system_digest(const spatial::Model& m) {
   add(d, m.root_gravity);
   for (const spatial::Node& b : m.nodes) add(d, b);   // the chain as the recursion sees it
   add_coordinates(d, m);
+  add_control(d, control);
   return d.hex();
 }
 
@@ -320,14 +332,7 @@ std::string system_digest(const Model& m, const std::optional<ControlDesc>& cont
     for (double c : b.modal_damping) d.add(c);
   }
   add_coordinates(d, m);
-  if (control) {
-    d.add(control->settling_time);
-    for (const ControlTarget& t : control->targets) {
-      d.add(t.coordinate), d.add(t.settling_time), d.add(t.kp), d.add(t.kv), d.add(t.u_max);
-      d.add(t.desired.initial), d.add(t.desired.rate);
-      for (const Ramp& r : t.desired.ramps) d.add(r.t0), d.add(r.duration), d.add(r.delta);
-    }
-  }
+  add_control(d, control);
   return d.hex();
 }
 

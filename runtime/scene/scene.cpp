@@ -726,8 +726,16 @@ ControlDesc read_control(Parser& p, const YAML::Node& node, const SystemDesc& d)
   c.settling_time = m.number("settling_time", 0);
   if (m.has("settling_time") && !(c.settling_time > 0)) p.fail(m.key("settling_time"), "must be > 0");
   const std::vector<std::string> names = controllable_coordinates(d);
+  SystemDesc as_spatial = d;   // the spatial model's own (roll, yaw) named as such in a planar scene
+  as_spatial.model = ModelKind::Spatial;
+  Hints spatial_only;
+  for (const std::string& n : controllable_coordinates(as_spatial)) {
+    if (std::find(names.begin(), names.end(), n) == names.end()) {
+      spatial_only.push_back({n, "a coordinate of the spatial model only (model: spatial)"});
+    }
+  }
   const YAML::Node& coordinates = m.require("coordinates");
-  const Map targets(p, coordinates, m.key("coordinates"), names);
+  const Map targets(p, coordinates, m.key("coordinates"), names, spatial_only);
   for (const auto& entry : coordinates) {
     const std::string name = entry.first.Scalar();
     c.targets.push_back(read_target(p, entry.second, targets.key(name), name));
@@ -845,22 +853,20 @@ YAML::Node load_document(const Parser& p, const std::string& text) {
 /// controller's (controlled coordinates actuated, gains, u_max), with the scene's keys and lines.
 /// A spatial scene: spatial::Model::build's (what the spatial model does not run yet among them).
 void check_builds(const Parser& p, const Scene& scene) {
-  if (scene.system.model == ModelKind::Spatial) {
+  const auto control = [&](const auto& m) {
     try {
-      spatial::Model::build(scene.system);
-    } catch (const ModelError& e) {
-      report(p, e.what());
-    }
-    return;
-  }
-  try {
-    const Model m = Model::build(scene.system);
-    if (scene.control) {
-      try {
+      if (scene.control) {
         const Controller controller(m, *scene.control);
-      } catch (const ControlError& e) {
-        p.fail(e.key, e.what());
       }
+    } catch (const ControlError& e) {
+      p.fail(e.key, e.what());
+    }
+  };
+  try {
+    if (scene.system.model == ModelKind::Spatial) {
+      control(spatial::Model::build(scene.system));
+    } else {
+      control(Model::build(scene.system));
     }
   } catch (const ModelError& e) {
     report(p, e.what());
@@ -931,7 +937,6 @@ Scene read_sections(Parser& p, const std::string& text, const std::string& name)
   section("output", {}, [&] { scene.output = read_output(p, top.find("output")); });
   section("control", {"environment", "platform", "units"}, [&] {
     const YAML::Node* n = top.find("control");
-    if (n && spatial) p.fail("control", "the controller works on the planar model only so far (model: planar)");
     if (n) scene.control = read_control(p, *n, d);
   });
   if (!errors.empty()) {   // the earliest line first; an error without a line after those with one

@@ -25,11 +25,12 @@ namespace flexsim {
 /// "multipliers", "articulated" (or "auto"): the scene's names of Solver.
 const char* solver_name(Solver s);
 
-/// The coordinates a controller may drive, by the model's names: pitch and s (orbit scenes),
-/// alpha_k, and length_k of telescopic units.
+/// The coordinates a controller may drive, by the model's names: pitch and s (planar orbit
+/// scenes; spatial free and orbit scenes: pitch, roll, yaw and s), alpha_k, and length_k of
+/// telescopic units.
 std::vector<std::string> controllable_coordinates(const SystemDesc& d);
-/// Whether a controllable coordinate is an angle (pitch, alpha_k): degrees in scene files and
-/// in the error columns.
+/// Whether a controllable coordinate is an angle (pitch, roll, yaw, alpha_k): degrees in scene
+/// files and in the error columns.
 bool is_angle_coordinate(const std::string& name);
 
 /// Largest number of specified coordinates of one body (d_x, d_y, alpha, l).

@@ -34,7 +34,7 @@
 //   observers           a RowObserver the caller installs (the error estimate, error_estimate.hpp)
 //                       sees every row and adds its warning and its record to run.json's.
 // The run's folder (writer) is run_folder.hpp, its reader run_files.hpp.
-// Either model (SystemDesc::model): a spatial run has no controller (refused by `control`) and no
+// Either model (SystemDesc::model), the controller on either (control.hpp); a spatial run has no
 // validity checks (validity.hpp is the planar model's; run.json says they were not run).
 // Not movable: the plant and the controller refer to the model.
 #pragma once

@@ -43,9 +43,9 @@ struct RunState {
 /// continued run may change (t_end, the integrator).  A state is continued only by a run whose
 /// digest is the state's.
 std::string system_digest(const Model& model, const std::optional<ControlDesc>& control);
-/// The same of a spatial run's model (which has no controller): its chain's bodies, joints and
-/// springs, its field and its coordinates.
-std::string system_digest(const spatial::Model& model);
+/// The same of a spatial run's model: its chain's bodies, joints and springs, its field, its
+/// coordinates and the controller's targets.
+std::string system_digest(const spatial::Model& model, const std::optional<ControlDesc>& control);
 
 /// The settings of a run that continues `state`: the scene's, with the state's integrator,
 /// tolerances and maximum step (a restart continues the same run).  t_end stays the caller's
