@@ -12,6 +12,7 @@
 #include "flexsim/control.hpp"
 #include "flexsim/integrator.hpp"
 #include "flexsim/run.hpp"
+#include "flexsim/spatial/dynamics.hpp"
 
 // Counting the heap allocations of a call: malloc interposed in this test program, forwarding
 // to glibc's (Eigen allocates through malloc, not operator new).  Not under AddressSanitizer,
@@ -161,6 +162,50 @@ TEST(Control, ApplyAllocatesNothing) {
   const long n = g_mallocs;
   g_mallocs = -1;
   EXPECT_EQ(probe_count, 1);
+  EXPECT_EQ(n, 0) << "heap allocations in three calls of Controller::apply";
+#else
+  GTEST_SKIP() << "malloc is AddressSanitizer's in this build";
+#endif
+}
+
+// The same on the spatial model (its rigid model's two recursions a call): a free platform's
+// pitch, roll and yaw and a joint about y controlled.
+TEST(Control, ApplyAllocatesNothingOnTheSpatialModel) {
+#if FLEXSIM_COUNT_MALLOC
+  SystemDesc d;
+  d.model = ModelKind::Spatial;
+  d.env.type = EnvType::Free;
+  d.env.gravity = GravityModel::None;
+  PlatformDesc p;
+  p.beam = {2000, 10, 5.5e8, 0};
+  p.hub.inertia = {800, 600, 600};
+  for (CoordSpec* c : {&p.pitch, &p.roll, &p.yaw}) c->mode = CoordMode::Actuated;
+  d.platform = p;
+  UnitDesc u;
+  u.joint.axis = {0, 1, 0};
+  u.slewing = {200, 7.5, 5.5e5, 0};
+  u.modes = 1;   // the plant flexible, the controller's model rigid
+  u.alpha.mode = CoordMode::Actuated;
+  d.units.push_back(u);
+  const spatial::Model m = spatial::Model::build(d);
+  ControlDesc c;
+  c.settling_time = 10;
+  for (const char* name : {"pitch", "roll", "yaw", "alpha_1"}) {
+    ControlTarget t;
+    t.coordinate = name;
+    t.desired.initial = 0.1;
+    c.targets.push_back(t);
+  }
+  Controller ctl(m, c);
+  Plant plant(m);
+  const std::vector<double> y = plant.initial_state();
+  std::vector<double> q(m.n), qd(m.n), Q(m.n, 0.0);
+  plant.full_state(0, y.data(), q.data(), qd.data());
+  ctl.apply(0, q.data(), qd.data(), Q.data());   // warm
+  g_mallocs = 0;
+  for (int k = 0; k < 3; ++k) ctl.apply(0.1 * k, q.data(), qd.data(), Q.data());
+  const long n = g_mallocs;
+  g_mallocs = -1;
   EXPECT_EQ(n, 0) << "heap allocations in three calls of Controller::apply";
 #else
   GTEST_SKIP() << "malloc is AddressSanitizer's in this build";
