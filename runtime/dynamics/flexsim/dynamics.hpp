@@ -38,7 +38,7 @@ class Dynamics {
   /// (the planar flexible joint's psi_k = eta_k + beta_k(0)).
   virtual void initial_coordinates(double* q, double* qd) = 0;
   /// The planar model and its workspace (what still reads the planar bodies: output rows,
-  /// controller, validity, contact, linearize); nullptr for the spatial model.
+  /// validity, contact, linearize); nullptr for the spatial model.
   virtual const Model* planar() const { return nullptr; }
   virtual Workspace* planar_workspace() { return nullptr; }
   /// The spatial model; nullptr for the planar one.
