@@ -29,7 +29,8 @@ def without_wall_time(run_json):
     ("free_arm_3.yaml", 5, {}),                                              # the scene's dopri5 at 1e-12
     ("free_arm_3.yaml", 3, {"integrator": "bdf", "rtol": 1e-9, "state": "absolute"}),
     ("ground_arm_gravity.yaml", 2, {"integrator": "adams"}),
-    ("orbit_platform_arm.yaml", 5, {"integrator": "auto"})])
+    ("orbit_platform_arm.yaml", 5, {"integrator": "auto"}),
+    ("free_arm_control.yaml", 5, {})])                                        # its controller's columns
 def test_a_spatial_run_equals_the_command_line(tmp_path, name, t_end, options):
     path = scene_path("spatial/" + name)
     flags = [x for k, v in options.items() for x in ("--" + k, v)]
