@@ -128,13 +128,14 @@ TEST(SpatialControl, APlanarSceneAsSpatialRunsAsThePlanarController) {
   EXPECT_GE(compared, 20);
 }
 
-/// A free platform whose pitch, roll and yaw are actuated and controlled, carrying a rigid arm
-/// out of the plane: joint 1 about y, joint 2 about x, joint 3 about z (both controlled too).
-SystemDesc out_of_plane_arm() {
+/// A free platform (or one in orbit, in the gradient field) whose pitch, roll and yaw are
+/// actuated and controlled, carrying a rigid arm out of the plane: joint 1 about y, joint 2
+/// about x, joint 3 about z (all controlled too).
+SystemDesc out_of_plane_arm(EnvType env = EnvType::Free) {
   SystemDesc d;
   d.model = ModelKind::Spatial;
-  d.env.type = EnvType::Free;
-  d.env.gravity = GravityModel::None;
+  d.env.type = env;
+  d.env.gravity = env == EnvType::Orbit ? GravityModel::Gradient : GravityModel::None;
   PlatformDesc p;
   p.beam = {2000, 10, 5.5e8, 0};
   p.hub.mass = 500;
@@ -160,11 +161,14 @@ SystemDesc out_of_plane_arm() {
 }
 
 // Exact feedback linearization on its own model: the plant is the rigid model, so each error
-// is e0 (1 + wt) exp(-wt) (the desired values constant, the plant at rest: e'(0) = 0) up to
-// the integrator's global error.  Bound 30 rtol, as the planar rigid plant's (control_test).
-// Also the cost of an apply() (1 recursion, and one per target for d q''_c / d u).
-TEST(SpatialControl, OutOfThePlaneOnARigidPlantTheErrorsAreExactlyCriticallyDamped) {
-  const spatial::Model m = spatial::Model::build(out_of_plane_arm());
+// is e0 (1 + wt) exp(-wt) (the desired values constant, or the pitch's riding the orbit, and the
+// plant at rest relative to them: e'(0) = 0) up to the integrator's global error.  Bound 30
+// rtol, as the planar rigid plant's (control_test).  Free and in orbit; and the cost of an
+// apply() (1 recursion, and one per target for d q''_c / d u).
+class OutOfThePlane : public ::testing::TestWithParam<EnvType> {};
+
+TEST_P(OutOfThePlane, OnARigidPlantTheErrorsAreExactlyCriticallyDamped) {
+  const spatial::Model m = spatial::Model::build(out_of_plane_arm(GetParam()));
   ControlDesc c;
   c.settling_time = 10;
   c.targets = {target("pitch", 15 * kDeg), target("roll", 5 * kDeg), target("yaw", -8 * kDeg),
@@ -199,6 +203,9 @@ TEST(SpatialControl, OutOfThePlaneOnARigidPlantTheErrorsAreExactlyCriticallyDamp
   const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
   std::printf("apply(): %.2f us a call (%d targets, n = %d)\n", us / calls, nt, m.n);
 }
+
+INSTANTIATE_TEST_SUITE_P(SpatialControl, OutOfThePlane, ::testing::Values(EnvType::Free, EnvType::Orbit),
+                         [](const auto& info) { return info.param == EnvType::Free ? "Free" : "Orbit"; });
 
 // The spatial controller's design checks name the scene's key: a coordinate that is not
 // actuated, and one that is not controllable (the platform's x_1).
