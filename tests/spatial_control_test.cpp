@@ -129,13 +129,26 @@ TEST(SpatialControl, APlanarSceneAsSpatialRunsAsThePlanarController) {
 }
 
 /// A free platform (or one in orbit, in the gradient field) whose pitch, roll and yaw are
-/// actuated and controlled, carrying a rigid arm out of the plane: joint 1 about y, joint 2
-/// about x, joint 3 about z (all controlled too).
+/// actuated, carrying a rigid arm out of the plane: joint 1 about y, joint 2 about x, joint 3
+/// about z, each actuated.  On the ground: the arm alone, hanging in g.
 SystemDesc out_of_plane_arm(EnvType env = EnvType::Free) {
   SystemDesc d;
   d.model = ModelKind::Spatial;
   d.env.type = env;
-  d.env.gravity = env == EnvType::Orbit ? GravityModel::Gradient : GravityModel::None;
+  d.env.gravity = env == EnvType::Orbit    ? GravityModel::Gradient
+                  : env == EnvType::Ground ? GravityModel::Uniform
+                                           : GravityModel::None;
+  for (int k = 0; k < 3; ++k) {
+    UnitDesc u;
+    u.joint.axis = std::array<std::array<double, 3>, 3>{{{0, 1, 0}, {1, 0, 0}, {0, 0, 1}}}[k];
+    u.joint.mass = 20;
+    u.joint.rotor_inertia = 5;
+    u.slewing = {200.0 - 60 * k, 7.5 - 2 * k, 5.5e5, 0};
+    u.alpha.mode = CoordMode::Actuated;
+    u.alpha.initial = (20 - 15 * k) * kDeg;
+    d.units.push_back(u);
+  }
+  if (env == EnvType::Ground) return d;
   PlatformDesc p;
   p.beam = {2000, 10, 5.5e8, 0};
   p.hub.mass = 500;
@@ -146,33 +159,25 @@ SystemDesc out_of_plane_arm(EnvType env = EnvType::Free) {
   d.platform = p;
   d.base.s.mode = CoordMode::Locked;
   d.base.s.initial = 5;
-  const std::array<std::array<double, 3>, 3> axes = {{{0, 1, 0}, {1, 0, 0}, {0, 0, 1}}};
-  for (int k = 0; k < 3; ++k) {
-    UnitDesc u;
-    u.joint.axis = axes[k];
-    u.joint.mass = 20;
-    u.joint.rotor_inertia = 5;
-    u.slewing = {200.0 - 60 * k, 7.5 - 2 * k, 5.5e5, 0};
-    u.alpha.mode = CoordMode::Actuated;
-    u.alpha.initial = (20 - 15 * k) * kDeg;
-    d.units.push_back(u);
-  }
   return d;
 }
 
 // Exact feedback linearization on its own model: the plant is the rigid model, so each error
 // is e0 (1 + wt) exp(-wt) (the desired values constant, or the pitch's riding the orbit, and the
 // plant at rest relative to them: e'(0) = 0) up to the integrator's global error.  Bound 30
-// rtol, as the planar rigid plant's (control_test).  Free and in orbit; and the cost of an
-// apply() (1 recursion, and one per target for d q''_c / d u).
+// rtol, as the planar rigid plant's (control_test).  Free, in orbit and on the ground (the
+// platform's angles then absent); and the cost of an apply() (1 recursion, and one per target
+// for d q''_c / d u).
 class OutOfThePlane : public ::testing::TestWithParam<EnvType> {};
 
 TEST_P(OutOfThePlane, OnARigidPlantTheErrorsAreExactlyCriticallyDamped) {
   const spatial::Model m = spatial::Model::build(out_of_plane_arm(GetParam()));
   ControlDesc c;
   c.settling_time = 10;
-  c.targets = {target("pitch", 15 * kDeg), target("roll", 5 * kDeg), target("yaw", -8 * kDeg),
-               target("alpha_1", 50 * kDeg), target("alpha_2", -25 * kDeg), target("alpha_3", 30 * kDeg)};
+  c.targets = {target("alpha_1", 50 * kDeg), target("alpha_2", -25 * kDeg), target("alpha_3", 30 * kDeg)};
+  if (GetParam() != EnvType::Ground) {
+    c.targets.insert(c.targets.begin(), {target("pitch", 15 * kDeg), target("roll", 5 * kDeg), target("yaw", -8 * kDeg)});
+  }
   Controller ctl(m, c);
   Plant plant(m);
   plant.extra_forces = [&ctl](double t, const double* q, const double* qd, double* Q) { ctl.apply(t, q, qd, Q); };
@@ -204,8 +209,10 @@ TEST_P(OutOfThePlane, OnARigidPlantTheErrorsAreExactlyCriticallyDamped) {
   std::printf("apply(): %.2f us a call (%d targets, n = %d)\n", us / calls, nt, m.n);
 }
 
-INSTANTIATE_TEST_SUITE_P(SpatialControl, OutOfThePlane, ::testing::Values(EnvType::Free, EnvType::Orbit),
-                         [](const auto& info) { return info.param == EnvType::Free ? "Free" : "Orbit"; });
+INSTANTIATE_TEST_SUITE_P(SpatialControl, OutOfThePlane, ::testing::Values(EnvType::Free, EnvType::Orbit, EnvType::Ground),
+                         [](const auto& info) {
+                           return info.param == EnvType::Free ? "Free" : info.param == EnvType::Orbit ? "Orbit" : "Ground";
+                         });
 
 // The spatial controller's design checks name the scene's key: a coordinate that is not
 // actuated, and one that is not controllable (the platform's x_1).
