@@ -118,7 +118,8 @@ TEST(SpatialControl, APlanarSceneAsSpatialRunsAsThePlanarController) {
       if (!std::isnan(p[i])) worst = std::max(worst, std::fabs(q[i] - p[i]));
     }
     EXPECT_LE(worst, 1e-8 * (hi - lo)) << name;
-    if (hi > lo) std::printf("%-16s range %-12.6g worst difference %.3g of it\n", name.c_str(), hi - lo, worst / (hi - lo));
+    if (hi > lo)
+      std::printf("%-16s range %-12.6g worst difference %.3g of it\n", name.c_str(), hi - lo, worst / (hi - lo));
     ++compared;
   }
   for (const char* c : {"u_pitch", "u_alpha_1", "u_alpha_2", "u_length_2", "err_pitch_deg", "err_alpha_deg_1",
@@ -176,7 +177,8 @@ TEST_P(OutOfThePlane, OnARigidPlantTheErrorsAreExactlyCriticallyDamped) {
   c.settling_time = 10;
   c.targets = {target("alpha_1", 50 * kDeg), target("alpha_2", -25 * kDeg), target("alpha_3", 30 * kDeg)};
   if (GetParam() != EnvType::Ground) {
-    c.targets.insert(c.targets.begin(), {target("pitch", 15 * kDeg), target("roll", 5 * kDeg), target("yaw", -8 * kDeg)});
+    c.targets.insert(c.targets.begin(),
+                     {target("pitch", 15 * kDeg), target("roll", 5 * kDeg), target("yaw", -8 * kDeg)});
   }
   Controller ctl(m, c);
   Plant plant(m);
@@ -209,9 +211,11 @@ TEST_P(OutOfThePlane, OnARigidPlantTheErrorsAreExactlyCriticallyDamped) {
   std::printf("apply(): %.2f us a call (%d targets, n = %d)\n", us / calls, nt, m.n);
 }
 
-INSTANTIATE_TEST_SUITE_P(SpatialControl, OutOfThePlane, ::testing::Values(EnvType::Free, EnvType::Orbit, EnvType::Ground),
-                         [](const auto& info) {
-                           return info.param == EnvType::Free ? "Free" : info.param == EnvType::Orbit ? "Orbit" : "Ground";
+INSTANTIATE_TEST_SUITE_P(SpatialControl, OutOfThePlane,
+                         ::testing::Values(EnvType::Free, EnvType::Orbit, EnvType::Ground), [](const auto& info) {
+                           return info.param == EnvType::Free    ? "Free"
+                                  : info.param == EnvType::Orbit ? "Orbit"
+                                                                 : "Ground";
                          });
 
 // The spatial controller's design checks name the scene's key: a coordinate that is not

@@ -46,8 +46,7 @@ class PlanarRigid final : public RigidModel {
  public:
   explicit PlanarRigid(const SystemDesc& d) : m_(Model::build(rigid_system(d))), ws_(m_), Q_(m_.n, 0.0) {}
   const Coordinates& coordinates() const override { return m_; }
-  void accelerations(const double* q, const double* qd, const double* Q, const double* qdd_spec,
-                     double* qdd) override {
+  void accelerations(const double* q, const double* qd, const double* Q, const double* qdd_spec, double* qdd) override {
     forward_dynamics(m_, ws_, q, qd, Q, qdd_spec, qdd, nullptr);
   }
   void input_response(int i, double* qdd) override {
@@ -76,8 +75,7 @@ class SpatialRigid final : public RigidModel {
         zero_(m_.n, 0.0),
         Q_(m_.n, 0.0) {}
   const Coordinates& coordinates() const override { return m_; }
-  void accelerations(const double* q, const double* qd, const double* Q, const double* qdd_spec,
-                     double* qdd) override {
+  void accelerations(const double* q, const double* qd, const double* Q, const double* qdd_spec, double* qdd) override {
     std::copy(q, q + m_.n, q_.begin());
     spatial::forward_dynamics(m_, ws_, q, qd, Q, qdd_spec, qdd, nullptr);
   }
@@ -131,8 +129,8 @@ Controller::Controller(const Model& plant, const ControlDesc& desc)
 Controller::Controller(const spatial::Model& plant, const ControlDesc& desc)
     : Controller(plant, plant.desc, plant.n0, spatial_rigid_model(plant.desc), desc) {}
 
-Controller::Controller(const Coordinates& plant, const SystemDesc& system, double n0,
-                       std::unique_ptr<RigidModel> rigid, const ControlDesc& desc)
+Controller::Controller(const Coordinates& plant, const SystemDesc& system, double n0, std::unique_ptr<RigidModel> rigid,
+                       const ControlDesc& desc)
     : plant_(plant), rigid_model_(std::move(rigid)), rigid_(rigid_model_->coordinates()) {
   for (const Coordinate& c : rigid_.coords) {
     const int i = plant.find(c.name);

@@ -3,13 +3,15 @@
 //
 // The controller is designed on the rigid model — the same scene with every modal coordinate
 // left out and every joint rigid: the planar Model from the generated rigid kernels, or the
-// spatial recursion's (RigidModel, one class each) — and applied to the full flexible plant.  On the rigid model, with the specified coordinates' multipliers
-// eliminated (Eq. 40), the controlled accelerations are affine in the inputs u (Eq. 43):
+// spatial recursion's (RigidModel, one class each) — and applied to the full flexible plant.
+// On the rigid model, with the specified coordinates' multipliers eliminated (Eq. 40), the
+// controlled accelerations are affine in the inputs u (Eq. 43):
 //
 //   q''_c = -F'_rc + Q'_dr,c u,
 //   F'_rc    = -q''_c at u = 0                     (one O(N) forward dynamics)
 //   Q'_dr,c  = d q''_c / d u                       (one O(N) solve per controlled coordinate:
-//                                                   planar, reusing that evaluation's factors)
+//                                                   planar, from that evaluation's factors;
+//                                                   spatial, a recursion at rest, no field)
 //
 // and u = Q'_dr,c^{-1} { F'_rc + q''_d + K_v (q'_d - q'_c) + K_p (q_d - q_c) }  (Eq. 47), from
 // the plant's measured rigid coordinates (state feedback).  Critically damped gains for a 2 %
@@ -17,13 +19,12 @@
 #pragma once
 
 #include <limits>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <Eigen/Dense>
-
-#include <memory>
 
 #include "flexsim/model.hpp"
 
@@ -86,8 +87,8 @@ class Controller {
   void apply(double t, const double* q, const double* qd, double* Q);
 
   /// CSV columns: u_<name> for every target, then err_<name> = q_d - q_c (err_pitch_deg,
-  /// err_roll_deg, err_yaw_deg and err_alpha_deg_k in degrees), and their values at an output state (which also counts the
-  /// saturated outputs).
+  /// err_roll_deg, err_yaw_deg and err_alpha_deg_k in degrees), and their values at an output
+  /// state (which also counts the saturated outputs).
   std::vector<std::string> column_names() const;
   std::vector<double> column_values(double t, const double* q, const double* qd);
 
