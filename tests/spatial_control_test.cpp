@@ -86,8 +86,7 @@ Series run_rows(const SystemDesc& d, const ControlDesc& c, const SimulationSetti
 }
 
 // The planar reduction: the fig8-like scene as `model: spatial` gives the planar run's rows, the
-// controller's u_ and err_ columns among them, every column both have (but pitch_deg and the
-// energies, below) to 1e-8 of its range over 30 s at rtol 1e-12 (a locked or fixed one, range
+// controller's u_ and err_ columns among them, every column both have (but the energies, below) to 1e-8 of its range over 30 s at rtol 1e-12 (a locked or fixed one, range
 // 0, to the bit).  The planar rigid model
 // eliminates with the factors of the planar solver, the spatial with its recursion; the two
 // rigid models agree to round-off, the runs to the integrator's error.
@@ -99,11 +98,11 @@ TEST(SpatialControl, APlanarSceneAsSpatialRunsAsThePlanarController) {
   s.rtol = 1e-12;
   const Series planar = run_rows(fig8_like(ModelKind::Planar), fig8_like_control(), s);
   const Series spatial = run_rows(fig8_like(ModelKind::Spatial), fig8_like_control(), s);
-  // Not the same quantity in the two rows: the spatial rows' pitch_deg in orbit is psi_1 itself
-  // (q's pitch, inertial), the planar rows' psi_1 - theta; the energies are the orbit's total,
-  // -3.5e12 J, whose rounding (eps |E| = 8e-4 J) is not 1e-8 of the arm's 85 J range
-  // (spatial_runs_test holds a spatial orbit run's E - E0 - W to E_ref).
-  const std::set<std::string> not_compared = {"pitch_deg", "energy", "energy_residual", "energy_var_pct"};
+  // The energies are the orbit's total, -3.5e12 J, whose rounding (eps |E| = 8e-4 J) is not 1e-8
+  // of the arm's 85 J range (spatial_runs_test holds a spatial orbit run's E - E0 - W to E_ref).
+  // pitch_deg is compared: psi_1 - theta in both (the spatial rows wrote psi_1 itself until that
+  // was found here, 1.9 deg apart after 30 s).
+  const std::set<std::string> not_compared = {"energy", "energy_residual", "energy_var_pct"};
   int compared = 0;
   for (const auto& [name, p] : planar) {
     if (!spatial.count(name) || not_compared.count(name)) continue;
@@ -122,7 +121,7 @@ TEST(SpatialControl, APlanarSceneAsSpatialRunsAsThePlanarController) {
       std::printf("%-16s range %-12.6g worst difference %.3g of it\n", name.c_str(), hi - lo, worst / (hi - lo));
     ++compared;
   }
-  for (const char* c : {"u_pitch", "u_alpha_1", "u_alpha_2", "u_length_2", "err_pitch_deg", "err_alpha_deg_1",
+  for (const char* c : {"pitch_deg", "u_pitch", "u_alpha_1", "u_alpha_2", "u_length_2", "err_pitch_deg", "err_alpha_deg_1",
                         "err_alpha_deg_2", "err_length_2", "alpha_deg_1", "beta_deg_1", "tip_defl_1", "x_e"}) {
     EXPECT_TRUE(planar.count(c) && spatial.count(c)) << c;
   }

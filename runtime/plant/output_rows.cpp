@@ -305,8 +305,10 @@ void spatial_tip_columns(const spatial::Model& m, int k, const std::vector<doubl
 /// tip_defl_k, tip_defl_w_k, twist_deg_k and x_e, y_e, z_e (the tip relative to D_1, in F_1)
 void spatial_unit_columns(const spatial::Model& m, const std::vector<double>& q, const spatial::Vec3& tip,
                           std::vector<double>& v) {
-  if (m.free_root) {
-    for (int i = 3; i < 6; ++i) v.push_back(q[i] * kRad2Deg);   // pitch, roll, yaw
+  if (m.free_root) {   // pitch relative to the local vertical, as the planar column: q holds psi_1 = theta + pitch
+    v.push_back((q[3] - (m.orbit ? q[1] : 0.0)) * kRad2Deg);
+    v.push_back(q[4] * kRad2Deg);   // roll, yaw: relative to the local vertical already
+    v.push_back(q[5] * kRad2Deg);
   }
   const int n_units = static_cast<int>(m.desc.units.size());
   for (int k = 0; k < n_units; ++k) {
