@@ -384,7 +384,9 @@ std::vector<fs::path> planar_scene_files() {
   std::vector<fs::path> files = yaml_files(kScenes / "good");
   const fs::path top = fs::path(FLEXSIM_SOURCE_DIR) / "scenes";
   for (const fs::path& dir : {top, top / "stress"}) {
-    for (const fs::path& f : yaml_files(dir)) files.push_back(f);
+    for (const fs::path& f : yaml_files(dir)) {   // (scenes/station_arm.yaml is a spatial scene)
+      if (load_scene(f.string()).system.model == ModelKind::Planar) files.push_back(f);
+    }
   }
   return files;
 }

@@ -276,7 +276,7 @@ TEST(SpatialPlant, EveryIntegratorRunsItAndThePlanarOnlyPartsRefuseIt) {
 // A Simulation of a spatial scene runs on the spatial model (docs/spatial.md, "What runs"): its
 // plant and rows are the spatial model's, the planar-only parts say so (model(), validity()
 // throw, never read a planar model that is not there), and a controller is refused by its key.
-TEST(SpatialPlant, ASimulationOfTheSpatialModelRunsOnItAndRefusesAController) {
+TEST(SpatialPlant, ASimulationOfTheSpatialModelRunsOnIt) {
   SimulationSettings settings;
   settings.t_end = 1;
   settings.output_dt = 0.1;
@@ -290,11 +290,12 @@ TEST(SpatialPlant, ASimulationOfTheSpatialModelRunsOnItAndRefusesAController) {
   ASSERT_EQ(run.run_to_end(), RunStatus::Completed) << run.failure();
   EXPECT_EQ(run.rows().size(), 11u);
   EXPECT_TRUE(run.warnings().empty());
+  // the controller runs on the spatial model (spatial_control_test); one without targets is refused
   try {
     Simulation controlled(free_arm(), ControlDesc{}, settings, StateForm::Encke);
-    ADD_FAILURE() << "a spatial run with a controller was started";
-  } catch (const ModelError& e) {
-    EXPECT_EQ(std::string(e.what()).rfind("control: ", 0), 0u) << e.what();
+    ADD_FAILURE() << "a spatial run with an empty controller was started";
+  } catch (const ControlError& e) {
+    EXPECT_EQ(e.key, "control.coordinates") << e.what();
   }
 }
 
