@@ -179,7 +179,8 @@ flexsim_runtime_options(flexsim_scene)
 add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/view_template.cpp
                    COMMAND ${CMAKE_COMMAND} -DIN=${CMAKE_SOURCE_DIR}/viewer/view.html
                            -DOUT=${CMAKE_BINARY_DIR}/view_template.cpp -P ${CMAKE_SOURCE_DIR}/viewer/embed.cmake
-                   DEPENDS ${CMAKE_SOURCE_DIR}/viewer/view.html ${CMAKE_SOURCE_DIR}/viewer/embed.cmake)
+                   DEPENDS ${CMAKE_SOURCE_DIR}/viewer/view.html ${CMAKE_SOURCE_DIR}/viewer/view3d.js
+                           ${CMAKE_SOURCE_DIR}/viewer/embed.cmake)
 add_executable(flexsim runtime/cli/main.cpp runtime/cli/view.cpp ${CMAKE_BINARY_DIR}/view_template.cpp)
 target_link_libraries(flexsim PRIVATE flexsim_scene)
 target_compile_options(flexsim PRIVATE -Wall -Wextra)
@@ -259,6 +260,10 @@ if(FLEXSIM_BUILD_TESTS)
   add_test(NAME viewer_browser
            COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/viewer_test.py $<TARGET_FILE:flexsim> ${CMAKE_SOURCE_DIR})
   set_tests_properties(viewer_browser PROPERTIES TIMEOUT 300)
+  # a spatial run's 3D page (WebGL through SwiftShader), the same way
+  add_test(NAME viewer3d_browser
+           COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/viewer3d_test.py $<TARGET_FILE:flexsim> ${CMAKE_SOURCE_DIR})
+  set_tests_properties(viewer3d_browser PROPERTIES TIMEOUT 400)
   add_test(NAME plot_pytest COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider tests/test_plot.py
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(plot_pytest PROPERTIES ENVIRONMENT FLEXSIM_BINARY=$<TARGET_FILE:flexsim>)   # real runs

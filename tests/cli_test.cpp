@@ -480,21 +480,6 @@ TEST(Cli, ViewRefusesAFileThatIsNotJsonAndWritesNoPage) {
   fs::remove_all(out);
 }
 
-// A run folder whose geometry.json says dims: 3 (a spatial run's, three coordinates a point) is
-// refused by flexsim view by the file and key, exit 2, no page: the viewer draws planar runs only.
-TEST(Cli, ViewRefusesASpatialRunsGeometry) {
-  const fs::path out = fresh_dir("view_dims_3");
-  ASSERT_EQ(run("run " + scene("case3.yaml") + " --out " + out.string() + " --t-end 5").code, 0);
-  std::string geometry = read_text(out / "geometry.json");
-  geometry.insert(geometry.find('{') + 1, "\n  \"dims\": 3,");
-  std::ofstream(out / "geometry.json") << geometry;
-  const Result r = run("view " + out.string());
-  EXPECT_EQ(r.code, 2) << r.err;
-  EXPECT_NE(r.err.find((out / "geometry.json").string() + ": dims: 3: "), std::string::npos) << r.err;
-  EXPECT_FALSE(fs::exists(out / "view.html"));
-  fs::remove_all(out);
-}
-
 // flexsim kernels: a catalogue scene needs nothing built; one beyond the catalogue with building
 // off (FLEXSIM_KERNELS_ON_DEMAND=0) is an error of its modes key with the remedy, exit 2; list and
 // clear on a cache folder (kernels_ondemand builds and loads real entries).
@@ -1257,11 +1242,8 @@ TEST(Cli, SpatialRunsGeometryPointsAndTheViewersRefusal) {
   EXPECT_EQ(head["beam_points"], flexsim::OutputSettings{}.geometry_points);
   EXPECT_EQ(fs::file_size(out / "geometry.bin"),
             head["frames"].get<std::size_t>() * head["frame_bytes"].get<std::size_t>());
-  r = run("view " + out.string());
-  EXPECT_EQ(r.code, 2) << r.err;
-  EXPECT_NE(r.err.find((out / "geometry.json").string() + ": dims: 3: "), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("issue 26"), std::string::npos) << r.err;
-  EXPECT_FALSE(fs::exists(out / "view.html"));
-  EXPECT_FALSE(fs::exists(out.string() + ".view.html"));
+  r = run("view " + out.string());   // the 3D page (tests/viewer3d_test.py draws it in a browser)
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(read_text(out / "view.html").find("\"dims\": 3"), std::string::npos);
   fs::remove_all(out);
 }

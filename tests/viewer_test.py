@@ -60,11 +60,11 @@ CHROMIUM = "/usr/bin/chromium"
 class Browser:
     """Chromium over --remote-debugging-pipe: send() a command, wait for its result; events kept."""
 
-    def __init__(self, profile):
+    def __init__(self, profile, gpu_flags=("--disable-gpu",)):
         r_in, w_in = os.pipe()     # we write commands -> chromium reads fd 3
         r_out, w_out = os.pipe()   # chromium writes fd 4 -> we read
         self.proc = subprocess.Popen(
-            [CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--no-first-run", "--no-default-browser-check",
+            [CHROMIUM, "--headless", "--no-sandbox", *gpu_flags, "--no-first-run", "--no-default-browser-check",
              "--disable-extensions", "--disable-background-networking", "--disable-sync", "--mute-audio",
              "--remote-debugging-pipe", f"--user-data-dir={profile}", "--window-size=1280,900", "about:blank"],
             stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
@@ -164,11 +164,11 @@ class Test:
     """One run of this test: the flexsim binary, the source tree, a scratch folder, the browser's
     page (one tab, its session) and the checks' failures."""
 
-    def __init__(self, exe, src, tmp):
+    def __init__(self, exe, src, tmp, gpu_flags=("--disable-gpu",)):
         self.exe, self.src, self.tmp = exe, src, tmp
         self.case1 = str(src / "scenes/case1.yaml")
         self.failures = []
-        self.browser = Browser(tmp / "profile")
+        self.browser = Browser(tmp / "profile", gpu_flags)
 
     def check(self, ok, what):
         print(("ok   " if ok else "FAIL ") + what)

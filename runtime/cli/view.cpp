@@ -82,11 +82,6 @@ Json parsed(const std::string& dir, const char* name, const std::string& text) {
 }
 
 Page page_data(const std::string& dir, const RunFiles& f, int every) {
-  if (f.dims != 2) {   // the page draws x, y; a projection would hide z without saying so
-    throw ViewError((fs::path(dir) / "geometry.json").string() + ": dims: " + std::to_string(f.dims) +
-                    ": a spatial run's geometry; flexsim view draws planar runs (dims 2) only, the 3D viewer is "
-                    "issue 26's work (the frames are in geometry.bin, docs/outputs.md)");
-  }
   const std::string& bin = f.geometry_bin;
   const std::vector<std::string>& columns = f.columns;
   const std::vector<std::vector<double>>& rows = f.rows;

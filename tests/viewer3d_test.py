@@ -1,0 +1,225 @@
+#!/usr/bin/python3
+"""`flexsim view` of a spatial run (geometry.json dims 3) in a real browser: Debian's chromium,
+headless, over the DevTools pipe as tests/viewer_test.py drives it (its Browser and Test), with
+WebGL from SwiftShader: `--use-angle=swiftshader --enable-unsafe-swiftshader` (chromium 139+
+gives no software WebGL without the opt-in; docs/gpu/swiftshader.md of chromium).
+
+    /usr/bin/python3 tests/viewer3d_test.py FLEXSIM_BINARY SOURCE_DIR [--keep DIR] [--screenshot PNG]
+
+On 20 s of scenes/spatial/free_arm_flexible.yaml (a free platform, three flexible units; its
+geometry in the inertial axes about D_1): the page loads without console errors and draws in
+3D; at t = 0 and at the end the drawn tip is where the CSV's x_e, y_e, z_e put it (they are in
+F_1: turned by C_1 = R_z(pitch) R_y(roll) R_x(yaw) into the geometry's axes): the pixel at the
+page's own projection of that point, zoomed to 40 px/m, has the tip's colour and one 14 px away
+has not, in the default view and in a camera turned by 60 deg and 40 deg (an orthographic
+projection hides an error along the line of sight; no 1 m error hides along both); the turn
+changes the picture; a drag turns the camera, the wheel zooms, a double click resets; the
+magnifier and play change the picture and time.  A run of scenes/spatial/arm_100.yaml SIGKILLed
+after 30 rows is drawn to its last whole frame, beside its folder, saying so; a followed one
+reloads itself with more frames and lands on the finished run's page.  The frame rate of the
+100-unit arm while playing is printed as a BENCHMARK line (not asserted).
+"""
+import csv
+import json
+import math
+import pathlib
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+
+sys.path.insert(0, str(pathlib.Path(__file__).parent))
+from viewer_test import Test, console_errors, near, png_pixels, whole_rows, frame_bytes   # noqa: E402
+
+WEBGL = ("--use-angle=swiftshader", "--enable-unsafe-swiftshader")
+
+
+def rot(axis, a):
+    c, s = math.cos(a), math.sin(a)
+    return {"x": [[1, 0, 0], [0, c, -s], [0, s, c]], "y": [[c, 0, s], [0, 1, 0], [-s, 0, c]],
+            "z": [[c, -s, 0], [s, c, 0], [0, 0, 1]]}[axis]
+
+
+def mul(A, v):
+    return [sum(A[i][j] * v[j] for j in range(3)) for i in range(3)]
+
+
+def tip_in_frame(row):
+    """the CSV's tip x_e, y_e, z_e (D_1 relative, in F_1) in the geometry's axes: C_1 = R_z(pitch) R_y(roll) R_x(yaw)"""
+    e = [float(row[k]) for k in ("x_e", "y_e", "z_e")]
+    for axis, col in (("x", "yaw_deg"), ("y", "roll_deg"), ("z", "pitch_deg")):
+        e = mul(rot(axis, math.radians(float(row[col]))), e)
+    return e
+
+
+def scene_rect(t):
+    return t.js("(() => { const r = document.getElementById('scene').getBoundingClientRect();"
+                " return [r.left, r.top, r.width, r.height]; })()")
+
+
+def tip_pixel_check(t, row, label):
+    """zoomed to 40 px/m about the CSV's tip: its 10 px disc bounds the error on the screen at 0.12 m, the
+    14 px test at 0.35 m"""
+    p = tip_in_frame(row)
+    t.js(f"flexsimView.setView({p[0]}, {p[1]}, {p[2]}, 40)")
+    px, py = t.js(f"flexsimView.worldToPage({p[0]}, {p[1]}, {p[2]})")
+    _, _, pix = png_pixels(t.screenshot(round(px) - 20, round(py) - 20, 41, 41))
+    color = t.tip_color()
+    t.check(near(pix[20][20], color), f"{label}: the pixel at the CSV's tip ({p[0]:.3f}, {p[1]:.3f}, {p[2]:.3f}) m -> "
+                                      f"({px:.1f}, {py:.1f}) px has the tip's colour: {pix[20][20]}")
+    t.check(not near(pix[20][34], color) and not near(pix[6][20], color),
+            f"{label}: 14 px beside it has not: {pix[20][34]}, {pix[6][20]}")
+    drawn = t.js("flexsimView.tipWorld()")
+    t.check(len(drawn) == 3 and math.dist(drawn, p) < 1e-4, f"{label}: the drawn tip {drawn} is the CSV's within 1e-4 m")
+
+
+def free_arm_page(t):
+    """The free flexible arm's page: 3D, its tip on the CSV's at t = 0 and the end, in two camera directions."""
+    run = t.tmp / "free_arm"
+    t.flexsim("run", t.src / "scenes/spatial/free_arm_flexible.yaml", "--t-end", "20", "--geometry-points", "16",
+              "--out", run, "--force", check=True, stderr=subprocess.DEVNULL)
+    r = t.flexsim("view", run, capture_output=True, text=True)
+    t.check(r.returncode == 0 and (run / "view.html").exists(), f"flexsim view of a spatial run: exit 0, a page: {r.stderr!r}")
+    with open(run / "timeseries.csv") as f:
+        rows = list(csv.DictReader(f))
+    t.navigate(run / "view.html")
+    t.check(t.js("flexsimView.dims") == 3 and t.js("flexsimView.frames") == len(rows) and
+            t.js("!document.getElementById('scene3d').hidden"), f"the page draws 3D, the run's {len(rows)} frames")
+    rect = scene_rect(t)
+    for k, label in ((0, "t = 0"), (len(rows) - 1, "the end")):
+        t.js(f"flexsimView.fit(); flexsimView.setFrame({k})")
+        before = t.screenshot(*rect)
+        a, e, _ = t.js("flexsimView.camera")
+        tip_pixel_check(t, rows[k], label)
+        t.js(f"flexsimView.fit(); flexsimView.setFrame({k}); flexsimView.setCamera({a + 60}, {e - 40})")
+        t.check(t.screenshot(*rect) != before, f"{label}: turning the camera changes the picture")
+        tip_pixel_check(t, rows[k], f"{label}, the camera turned by 60 and -40 deg")
+    return run, rows, rect
+
+
+def mouse(t, kind, x, y, **kw):
+    t.browser.send("Input.dispatchMouseEvent", {"type": kind, "x": x, "y": y, **kw}, session=t.s)
+
+
+def controls(t, rect):
+    """a drag turns the camera, the wheel zooms, a double click resets; the magnifier and play"""
+    t.js("flexsimView.fit(); flexsimView.setFrame(0)")
+    cam0, shot0 = t.js("flexsimView.camera"), t.screenshot(*rect)
+    x, y = rect[0] + rect[2] / 2, rect[1] + rect[3] / 2
+    mouse(t, "mousePressed", x, y, button="left", clickCount=1)
+    mouse(t, "mouseMoved", x + 80, y + 30, button="left")
+    mouse(t, "mouseReleased", x + 80, y + 30, button="left", clickCount=1)
+    cam1 = t.js("flexsimView.camera")
+    t.check(abs(cam1[0] - cam0[0] + math.degrees(0.8)) < 1e-6 and abs(cam1[1] - cam0[1] - math.degrees(0.3)) < 1e-6
+            and t.screenshot(*rect) != shot0, f"a drag of (80, 30) px turns the camera by (-0.8, 0.3) rad: {cam0} -> {cam1}")
+    mouse(t, "mouseWheel", x, y, deltaX=0, deltaY=-200)
+    cam2 = t.js("flexsimView.camera")
+    t.check(abs(cam2[2] / cam1[2] - math.exp(0.3)) < 1e-9, f"the wheel zooms: {cam1[2]:.4g} -> {cam2[2]:.4g} px/m")
+    t.check("view=" in t.js("location.hash"), f"the camera is kept in the address: {t.js('location.hash')}")
+    mouse(t, "mousePressed", x, y, button="left", clickCount=2)
+    mouse(t, "mouseReleased", x, y, button="left", clickCount=2)
+    t.check(t.js("flexsimView.camera") == cam0 and t.screenshot(*rect) == shot0, "a double click resets the view")
+    t.js("flexsimView.setMagnification(100)")
+    t.check(t.screenshot(*rect) != shot0, "the deflections magnified 100 times change the picture")
+    t.js("flexsimView.setMagnification(1); flexsimView.setSpeed(10); flexsimView.play()")
+    t1 = t.poll("flexsimView.time", 10, "play advances time")   # a frame or more, on a busy machine
+    t.js("flexsimView.pause()")
+    t.check(t1 and t1 > 0, f"play advances time: t = {t1} s at 10x")
+
+
+def benchmark(t, shot):
+    """the 100-unit arm's frame rate while playing (BENCHMARK), and --screenshot's picture of the free arm"""
+    run = t.tmp / "arm_100"
+    t.flexsim("run", t.src / "scenes/spatial/arm_100.yaml", "--out", run, "--force", check=True, stderr=subprocess.DEVNULL)
+    t.flexsim("view", run, check=True, stderr=subprocess.DEVNULL)
+    t.navigate(run / "view.html")
+    t.js("flexsimView.setSpeed(0.5); flexsimView.play()")
+    time.sleep(0.5)
+    n0, w0 = t.js("flexsimView.drawn"), time.time()
+    time.sleep(2.0)
+    n1, w1 = t.js("flexsimView.drawn"), time.time()
+    t.js("flexsimView.pause()")
+    print(f"BENCHMARK viewer 3D frame rate, arm_100 ({t.js('flexsimView.points')} points, "
+          f"{t.js('flexsimView.segments')} segments a frame): {(n1 - n0) / (w1 - w0):.1f} frames/s headless (SwiftShader)")
+    if shot:
+        t.navigate(t.tmp / "free_arm" / "view.html")
+        t.js("flexsimView.setFrame(Math.round(flexsimView.frames * 0.6)); flexsimView.setMagnification(50)")
+        r = t.browser.send("Page.captureScreenshot", {"format": "png"}, session=t.s)
+        import base64
+        pathlib.Path(shot).write_bytes(base64.b64decode(r["data"]))
+
+
+def killed_run(t):
+    """arm_100 SIGKILLed after 30 rows: its page, beside the folder, draws its whole frames with rows and says so"""
+    d = t.tmp / "killed"
+    proc = subprocess.Popen([str(t.exe), "run", t.src / "scenes/spatial/arm_100.yaml", "--t-end", "100000",
+                             "--out", str(d)], stderr=subprocess.DEVNULL)
+    while proc.poll() is None and len(whole_rows(d) if (d / "run.json").exists() else []) < 30:
+        time.sleep(0.05)
+    proc.kill()   # SIGKILL: this test's own run, by its pid
+    proc.wait()
+    rows = whole_rows(d)
+    frames = min((d / "geometry.bin.partial").stat().st_size // frame_bytes(d), len(rows))
+    r = t.flexsim("view", d, capture_output=True, text=True)
+    page = d.parent / "killed.view.html"
+    t.check(r.returncode == 0 and "partial" in r.stdout and page.exists() and not (d / "view.html").exists(),
+            f"killed: flexsim view exits 0, says partial, the page beside the folder: {r.stdout.strip()!r}")
+    t.navigate(page)
+    note = t.js("document.getElementById('partial').textContent")
+    t.check(t.js("flexsimView.partial") is True and t.js("flexsimView.dims") == 3 and t.js("flexsimView.frames") == frames
+            and "Partial run" in note, f"killed: the 3D page draws the {frames} whole frames and says so: {note!r}")
+
+
+def follow_run(t):
+    """flexsim view --follow of a spatial run: the page reloads itself with more frames, keeping its camera, and lands
+    on the finished run's page"""
+    d, live = t.tmp / "follow", t.tmp / "follow.view.html"
+    proc = subprocess.Popen([str(t.exe), "run", t.src / "scenes/spatial/arm_100.yaml", "--t-end", "300", "--out", str(d)],
+                            stderr=subprocess.DEVNULL)
+    end = time.time() + 60
+    while not (d / "run.json").exists() and time.time() < end:
+        time.sleep(0.05)
+    fa = subprocess.Popen([str(t.exe), "view", "--follow", str(d)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    while not live.exists() and time.time() < end:
+        time.sleep(0.05)
+    t.navigate(live)
+    n0 = t.poll("window.flexsimView && flexsimView.frames", 60, "follow: the live page")   # it may reload meanwhile
+    t.poll("(flexsimView.setCamera(10, 50), flexsimView.saveState(), window.__notReloaded = true)", 60, "follow: a turn")
+    n1 = t.poll("window.__notReloaded === undefined && window.flexsimView && flexsimView.frames", 60, "follow: a reload")
+    if n1:
+        t.check(n1 > n0 and t.js("flexsimView.dims") == 3, f"follow: reloaded by itself with more frames ({n0} -> {n1})")
+    fa.communicate(timeout=300)
+    proc.wait()
+    here = t.poll("location.pathname.endsWith('/follow/view.html') && window.flexsimView && flexsimView.partial === false"
+                  " && flexsimView.frames", 60, "follow: the open page leads to the finished run's page")
+    t.check(fa.returncode == 0 and here and t.js("flexsimView.dims") == 3,
+            f"follow: the follower exits 0 ({fa.returncode}), the open page is the finished run's ({here} frames)")
+
+
+def main():
+    exe, src = pathlib.Path(sys.argv[1]), pathlib.Path(sys.argv[2])
+    keep = sys.argv[sys.argv.index("--keep") + 1] if "--keep" in sys.argv else None
+    shot = sys.argv[sys.argv.index("--screenshot") + 1] if "--screenshot" in sys.argv else None
+    tmp = pathlib.Path(keep or tempfile.mkdtemp(prefix="flexsim_view3d_"))
+    t = Test(exe, src, tmp, WEBGL)
+    try:
+        t.open_tab()
+        _, _, rect = free_arm_page(t)
+        controls(t, rect)
+        benchmark(t, shot)
+        killed_run(t)
+        follow_run(t)
+        console_errors(t)
+    finally:
+        t.browser.close()
+        if not keep:
+            shutil.rmtree(tmp, ignore_errors=True)
+    t.check(t.browser.proc.poll() is not None, "chromium stopped")
+    if t.failures:
+        print(f"{len(t.failures)} check(s) failed")
+        sys.exit(1)
+
+
+if __name__ == "__main__":
+    main()
