@@ -3,7 +3,10 @@
 The frames are the run's own geometry (DIR/geometry.bin and geometry.json, docs/outputs.md):
 nothing is re-derived here.  Drawn like ``flexsim view``: the local vertical up, the orbit
 direction to the left, the elastic displacements magnified ``magnify`` times, the end effector in
-red.  GIF through Pillow, MP4 through Debian's ffmpeg (/usr/bin/ffmpeg)::
+red.  A spatial run (geometry.json ``dims: 3``): one fixed 3D view (matplotlib's mplot3d,
+orthographic), the viewer's default camera (35 deg about the local vertical x, 25 deg from
+above), the ground grid under the system and the frame's axes at D_1.  GIF through Pillow, MP4
+through Debian's ffmpeg (/usr/bin/ffmpeg)::
 
     flexsim.animate("out/case3", "case3.gif", magnify=10, duration=12, fps=12)
 
@@ -26,15 +29,13 @@ TIP = "#e0102a"
 
 
 def load(run_dir):
-    """(header, frames array [F, P, 4], CSV columns, CSV data [rows, columns], run.json) of a run
+    """(header, frames array [F, P, 2 dims], CSV columns, CSV data [rows, columns], run.json) of a run
     folder, refused (RuntimeError) unless its files are of one run (the check of flexsim view)."""
     _core.check_run_files(run_dir)
     with open(os.path.join(run_dir, "geometry.json")) as f:
         head = json.load(f)
-    if head.get("dims", 2) != 2:   # as flexsim view: the 3D drawing is issue 26's
-        raise RuntimeError(f"{os.path.join(run_dir, 'geometry.json')}: dims: {head['dims']}: a spatial run's "
-                           "geometry; the animation draws planar runs (dims 2) only")
-    geo = np.fromfile(os.path.join(run_dir, "geometry.bin"), dtype="<f4").reshape(head["frames"], head["points"], 4)
+    dims = head.get("dims", 2)
+    geo = np.fromfile(os.path.join(run_dir, "geometry.bin"), dtype="<f4").reshape(head["frames"], head["points"], 2 * dims)
     with open(os.path.join(run_dir, "timeseries.csv")) as f:
         reader = csv.reader(f)
         columns = next(reader)
@@ -61,7 +62,12 @@ def animate(run_dir, out, magnify=1.0, duration=None, fps=15, width=640, title=N
     head, geo, columns, data, run = load(run_dir)
     times = np.asarray(head["times"])
     pick = _picked_frames(head["frames"], duration, fps)
-    pts = geo[:, :, :2] + magnify * geo[:, :, 2:]          # the drawn points of every frame
+    dims = head.get("dims", 2)
+    pts = geo[:, :, :dims] + magnify * geo[:, :, dims:]          # the drawn points of every frame
+    if dims == 3:
+        _save(_spatial(plt, animation, head, run, pts, pick, times, magnify, width, title), out, ext, fps)
+        plt.close("all")
+        return len(pick)
     fig, ax, xlim, ylim = _figure(plt, pts[pick], width)
     members = head["members"]
     tip_point = _tip_point(members)
@@ -92,6 +98,86 @@ def animate(run_dir, out, magnify=1.0, duration=None, fps=15, width=640, title=N
     _save(animation.FuncAnimation(fig, draw, frames=len(pick), blit=False), out, ext, fps)
     plt.close(fig)
     return len(pick)
+
+
+# the viewer's default camera (viewer/view3d.js): azimuth about the local vertical x, elevation
+VIEW_AZIMUTH_DEG, VIEW_ELEVATION_DEG = 35.0, 25.0
+
+
+def _spatial(plt, animation, head, run, pts, pick, times, magnify, width, title):
+    """A spatial run's animation: a fixed orthographic 3D view of the drawn points `pts` [frames, points, 3],
+    x (the local vertical) up as in the viewer; the ground grid (the y-z plane under the system, 1, 2 or
+    5 x 10^k m apart) and the frame's axes at D_1."""
+    members = head["members"]
+    shown = pts[pick]
+    lo, hi = shown.reshape(-1, 3).min(axis=0), shown.reshape(-1, 3).max(axis=0)
+    centre, half = (lo + hi) / 2, max(0.55 * (hi - lo).max(), 0.5)
+    dpi = 100
+    fig = plt.figure(figsize=(width / dpi, 0.85 * width / dpi), dpi=dpi)
+    ax = fig.add_axes([0, 0, 1, 0.92], projection="3d", proj_type="ortho")
+    # matplotlib's vertical axis is its Z: plot (y, z, x) so that x is up; elev/azim as the viewer's camera
+    ax.view_init(elev=VIEW_ELEVATION_DEG, azim=90 + VIEW_AZIMUTH_DEG)   # a = 0: from +z, y to the left
+    P = lambda a: (a[..., 1], a[..., 2], a[..., 0])
+    ax.set_xlim(centre[1] - half, centre[1] + half)
+    ax.set_ylim(centre[2] - half, centre[2] + half)
+    ax.set_zlim(centre[0] - half, centre[0] + half)
+    ax.set_box_aspect((1, 1, 1))
+    ax.set_axis_off()
+    step = _grid_step(2 * half / 8)
+    x0 = np.floor(lo[0] / step) * step
+    ys = np.arange(np.floor(lo[1] / step), np.ceil(hi[1] / step) + 1) * step
+    zs = np.arange(np.floor(lo[2] / step), np.ceil(hi[2] / step) + 1) * step
+    for y in ys:
+        ax.plot([y, y], [zs[0], zs[-1]], [x0, x0], color="#e3e3e3", lw=0.8)
+    for z in zs:
+        ax.plot([ys[0], ys[-1]], [z, z], [x0, x0], color="#e3e3e3", lw=0.8)
+    L = 0.3 * half
+    names = _axis_names(head)
+    for i, name in enumerate(names):
+        e = np.zeros(3)
+        e[i] = L
+        ax.plot(*[[0, v] for v in P(e)], color="#777", lw=1.5)
+        ax.text(*P(1.15 * e), name, color="#555", fontsize=7)
+    lines = []
+    for m in members:
+        if m["kind"] in COLORS:
+            (ln,) = ax.plot([], [], [], color=COLORS[m["kind"]], lw=WIDTHS[m["kind"]], solid_capstyle="round")
+            lines.append((m, ln))
+    joints = [m["offset"] for m in members if m["kind"] in ("joint", "base")]
+    (jdots,) = ax.plot([], [], [], "s", color="#444", ms=3)
+    tip_point = _tip_point(members)
+    (tdot,) = ax.plot([], [], [], "o", color=TIP, ms=6, zorder=10)
+    name = title or run.get("scene_name", "")
+    fig.text(0.03, 0.02, f"grid {step:g} {head['units']}, the y-z plane under the system; x up", fontsize=8, color="#555")
+    label = fig.text(0.03, 0.94, "", fontsize=10)
+
+    def draw(k):
+        f = pick[k]
+        for m, ln in lines:
+            o, p = m["offset"], m["points"]
+            ln.set_data_3d(*P(pts[f, o:o + p]))
+        jdots.set_data_3d(*P(pts[f, joints]))
+        if tip_point is not None:
+            tdot.set_data_3d(*[[v] for v in P(pts[f, tip_point])])
+        label.set_text(f"{name}   t = {times[f]:7.2f} s" + (f"   deflection \u00d7{magnify:g}" if magnify > 1 else ""))
+        return [ln for _, ln in lines] + [jdots, tdot, label]
+
+    return animation.FuncAnimation(fig, draw, frames=len(pick), blit=False)
+
+
+def _grid_step(at_least):
+    """1, 2 or 5 x 10^k, the first at least `at_least` (the viewer's niceStep)"""
+    e = np.floor(np.log10(at_least))
+    return next(m * 10.0 ** e for m in (1, 2, 5, 10) if m * 10.0 ** e >= at_least)
+
+
+def _axis_names(head):
+    """the frame's axes, as the viewer names them"""
+    if head["frame"] == "lvlh":
+        return ["x local vertical", "y orbit direction", "z orbit normal"]
+    if head.get("environment") == "orbit":
+        return ["x inertial", "y inertial", "z inertial (orbit normal)"]
+    return ["x", "y", "z"]
 
 
 def _picked_frames(n, duration, fps):

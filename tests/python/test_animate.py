@@ -81,10 +81,39 @@ def test_a_run_still_going_or_killed_is_refused_with_what_to_do(case3, tmp_path)
     assert "partial" in v.stdout and (tmp_path / "killed.view.html").exists() and not (killed / "view.html").exists()
 
 
-def test_a_spatial_run_is_refused_by_its_dims(tmp_path):
-    # geometry.json dims 3: the animation, as flexsim view, draws planar runs only (the 3D drawing: issue 26)
-    d = tmp_path / "spatial"
-    cli("run", scene_path("spatial/ground_arm_gravity.yaml"), "--t-end", "1", "--out", d)
-    r = cli("animate", d, "--out", tmp_path / "x.gif", check=False)
-    assert r.returncode == 2 and not (tmp_path / "x.gif").exists()
-    assert f"{d / 'geometry.json'}: dims: 3: " in r.stderr, r.stderr
+@pytest.fixture(scope="module")
+def spatial(tmp_path_factory):
+    d = tmp_path_factory.mktemp("anim3") / "free_arm_3"
+    cli("run", scene_path("spatial/free_arm_3.yaml"), "--t-end", "30", "--out", d)   # the three joints turning
+    return d
+
+
+def test_a_spatial_run_as_a_3d_gif_with_its_grid_and_axes(spatial, tmp_path):
+    # geometry.json dims 3: a fixed 3D view (the viewer's default camera), the grid under the system and the axes
+    out = tmp_path / "s.gif"
+    r = cli("animate", spatial, "--out", out, "--duration", "2", "--fps", "10", "--width", "320")
+    assert "20 frames" in r.stderr
+    im = Image.open(out)
+    assert im.n_frames == 20 and im.size[0] == 320
+    im.seek(0)
+    first = np.asarray(im.convert("RGB")).copy()
+    im.seek(19)
+    last = np.asarray(im.convert("RGB"))
+    assert (first != last).any(axis=2).sum() > 50   # the arm has turned
+    red = lambda a: ((a[..., 0] > 180) & (a[..., 1] < 90) & (a[..., 2] < 90)).sum()
+    assert red(first) > 10 and red(last) > 10
+    grid = lambda a: (np.abs(a.astype(int) - 0xe3).max(axis=2) <= 6).sum()   # the grid's #e3e3e3
+    assert grid(first) > 200
+    blue = lambda a: ((a[..., 2] > 150) & (a[..., 0] < 60)).sum()   # the slewing segments' #1565c0
+    assert blue(first) > 30
+
+
+def test_a_spatial_run_as_an_mp4(spatial, tmp_path):
+    out = tmp_path / "s.mp4"
+    assert flexsim.animate.animate(str(spatial), str(out), duration=1, fps=8) == 8
+    probe = subprocess.run(["/usr/bin/ffprobe", "-v", "error", "-count_frames", "-select_streams", "v:0", "-show_entries",
+                            "stream=codec_name,nb_read_frames", "-of", "json", str(out)], capture_output=True, text=True,
+                           check=True)
+    s = json.loads(probe.stdout)["streams"][0]
+    assert s["codec_name"] == "h264" and int(s["nb_read_frames"]) == 8
+    assert not list(tmp_path.glob("*.partial*"))
