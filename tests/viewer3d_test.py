@@ -175,7 +175,7 @@ def follow_run(t):
     """flexsim view --follow of a spatial run: the page reloads itself with more frames, keeping its camera, and lands
     on the finished run's page"""
     d, live = t.tmp / "follow", t.tmp / "follow.view.html"
-    proc = subprocess.Popen([str(t.exe), "run", t.src / "scenes/spatial/arm_100.yaml", "--t-end", "300", "--out", str(d)],
+    proc = subprocess.Popen([str(t.exe), "run", t.src / "scenes/spatial/arm_100.yaml", "--t-end", "100", "--out", str(d)],
                             stderr=subprocess.DEVNULL)
     end = time.time() + 60
     while not (d / "run.json").exists() and time.time() < end:
@@ -186,7 +186,8 @@ def follow_run(t):
     t.navigate(live)
     n0 = t.poll("window.flexsimView && flexsimView.frames", 60, "follow: the live page")   # it may reload meanwhile
     t.poll("(flexsimView.setCamera(10, 50), flexsimView.saveState(), window.__notReloaded = true)", 60, "follow: a turn")
-    n1 = t.poll("window.__notReloaded === undefined && window.flexsimView && flexsimView.frames", 60, "follow: a reload")
+    n1 = t.poll(f"window.__notReloaded === undefined && window.flexsimView && flexsimView.frames > {n0} && flexsimView.frames",
+                60, "follow: a reload with more frames")   # a reload may bring the same frames: the run writes every second
     if n1:
         t.check(n1 > n0 and t.js("flexsimView.dims") == 3, f"follow: reloaded by itself with more frames ({n0} -> {n1})")
     fa.communicate(timeout=300)
