@@ -1222,8 +1222,8 @@ TEST(Cli, PlanarFlexibleSceneAsSpatialWritesThePlanarTipAndGeometry) {
 
 // --geometry-points on a spatial run as on a planar one: 0 writes none, a count it cannot take
 // is refused by the option (exit 2, nothing written), a scene's output.geometry_points is its
-// default; flexsim view refuses the 3D run by its geometry.json and dims, exit 2, no page.
-TEST(Cli, SpatialRunsGeometryPointsAndTheViewersRefusal) {
+// default; flexsim view writes the 3D page of the run (tests/viewer3d_test.py draws it in a browser).
+TEST(Cli, SpatialRunsGeometryPointsAndTheViewersPage) {
   const std::string path = scene("spatial/ground_arm_gravity.yaml");
   const fs::path out = fresh_dir("spatial_geometry_points");
   for (const char* bad : {"1", "-2", "2.5", "1001"}) {
