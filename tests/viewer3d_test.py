@@ -15,8 +15,9 @@ has not, in the default view and in a camera turned by 60 deg and 40 deg (an ort
 projection hides an error along the line of sight; no 1 m error hides along both); the turn
 changes the picture; a drag turns the camera, the wheel zooms, a double click resets; the
 magnifier and play change the picture and time.  A run of scenes/spatial/arm_100.yaml SIGKILLed
-after 30 rows is drawn to its last whole frame, beside its folder, saying so; a followed one
-reloads itself with more frames and lands on the finished run's page.  The frame rate of the
+after 30 rows is drawn to its last whole frame, beside its folder, saying so; the free arm's
+100 s followed (flexsim view --follow) reloads itself with more frames and lands on the finished
+run's page.  The frame rate of the
 100-unit arm while playing is printed as a BENCHMARK line (not asserted).
 """
 import csv
@@ -175,8 +176,9 @@ def follow_run(t):
     """flexsim view --follow of a spatial run: the page reloads itself with more frames, keeping its camera, and lands
     on the finished run's page"""
     d, live = t.tmp / "follow", t.tmp / "follow.view.html"
-    proc = subprocess.Popen([str(t.exe), "run", t.src / "scenes/spatial/arm_100.yaml", "--t-end", "100", "--out", str(d)],
-                            stderr=subprocess.DEVNULL)
+    # the free flexible arm's 100 s: some 7 s of wall time, 201 frames (arm_100's 100 s at its 0.02 s: a 270 MB page)
+    proc = subprocess.Popen([str(t.exe), "run", t.src / "scenes/spatial/free_arm_flexible.yaml",
+                             "--geometry-points", "16", "--out", str(d)], stderr=subprocess.DEVNULL)
     end = time.time() + 60
     while not (d / "run.json").exists() and time.time() < end:
         time.sleep(0.05)
@@ -194,8 +196,9 @@ def follow_run(t):
     proc.wait()
     here = t.poll("location.pathname.endsWith('/follow/view.html') && window.flexsimView && flexsimView.partial === false"
                   " && flexsimView.frames", 60, "follow: the open page leads to the finished run's page")
-    t.check(fa.returncode == 0 and here and t.js("flexsimView.dims") == 3,
-            f"follow: the follower exits 0 ({fa.returncode}), the open page is the finished run's ({here} frames)")
+    status = json.loads((d / "run.json").read_text())["status"]
+    t.check(fa.returncode == 0 and here and t.js("flexsimView.dims") == 3 and status == "completed",
+            f"follow: the run {status}, the follower exits 0 ({fa.returncode}), the open page is the finished run's ({here} frames)")
 
 
 def main():

@@ -71,33 +71,38 @@
       M[15] = 1;
       return M;
     }
-    // draws segments [p, q, width, rgb] as quads and dots [p, width, rgb] as round points
-    function render(w, h, segments, dots, topDots) {
+    // a frame's vertices, in arrays kept and grown: a segment a-b is 6 (a+ a- b+, a- b- b+: b's own sides
+    // are reversed), a dot one
+    function Batch() { this.data = new Float32Array(N * 1536); this.n = 0; }
+    Batch.prototype.vertex = function (p, q, side, width, c) {
+      if (this.n + N > this.data.length) { const d = new Float32Array(2 * this.data.length); d.set(this.data); this.data = d; }
+      const d = this.data, k = this.n;
+      d[k] = p[0]; d[k + 1] = p[1]; d[k + 2] = p[2]; d[k + 3] = q[0]; d[k + 4] = q[1]; d[k + 5] = q[2];
+      d[k + 6] = side; d[k + 7] = width; d[k + 8] = c[0]; d[k + 9] = c[1]; d[k + 10] = c[2];
+      this.n = k + N;
+    };
+    Batch.prototype.segment = function (a, b, width, c) {
+      this.vertex(a, b, 1, width, c); this.vertex(a, b, -1, width, c); this.vertex(b, a, -1, width, c);
+      this.vertex(a, b, -1, width, c); this.vertex(b, a, 1, width, c); this.vertex(b, a, -1, width, c);
+    };
+    Batch.prototype.dot = function (p, width, c) { this.vertex(p, p, 0, width, c); };
+    // what a frame draws: segments (wide lines), dots (round points) and dots over everything (the end effector)
+    const segments = new Batch(), dots = new Batch(), topDots = new Batch();
+    function render(w, h) {
       gl.viewport(0, 0, w, h);
       gl.clearColor(1, 1, 1, 1); gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT);
       gl.uniformMatrix4fv(uM, false, matrix(w, h)); gl.uniform2f(uPx, 2 / w, 2 / h);
-      const quads = new Float32Array(segments.length * 6 * N);
-      let k = 0;
-      const put = (a, b, side, width, c) => { quads.set(a, k); quads.set(b, k + 3); quads[k + 6] = side; quads[k + 7] = width; quads.set(c, k + 8); k += N; };
-      for (const [a, b, width, c] of segments) {   // a+ a- b+ , a- b- b+ (b's own sides are reversed)
-        put(a, b, 1, width, c); put(a, b, -1, width, c); put(b, a, -1, width, c);
-        put(a, b, -1, width, c); put(b, a, 1, width, c); put(b, a, -1, width, c);
-      }
-      const draw = (data, mode, round) => {
+      const draw = (batch, mode, round) => {
         gl.uniform1i(uRound, round ? 1 : 0);
-        gl.bufferData(gl.ARRAY_BUFFER, data, gl.STREAM_DRAW);
-        gl.drawArrays(mode, 0, data.length / N);
+        gl.bufferData(gl.ARRAY_BUFFER, batch.data.subarray(0, batch.n), gl.STREAM_DRAW);
+        gl.drawArrays(mode, 0, batch.n / N);
+        batch.n = 0;
       };
-      const points = (list) => {
-        const d = new Float32Array(list.length * N);
-        list.forEach(([p, width, c], i) => { d.set(p, i * N); d.set(p, i * N + 3); d[i * N + 7] = width; d.set(c, i * N + 8); });
-        return d;
-      };
-      draw(quads, gl.TRIANGLES, false);
-      draw(points(dots), gl.POINTS, true);
-      gl.disable(gl.DEPTH_TEST);   // the end effector over everything
-      draw(points(topDots), gl.POINTS, true);
+      draw(segments, gl.TRIANGLES, false);
+      draw(dots, gl.POINTS, true);
+      gl.disable(gl.DEPTH_TEST);
+      draw(topDots, gl.POINTS, true);
       gl.enable(gl.DEPTH_TEST);
     }
-    return { cam, project, reset, render, radius, extent: box };
+    return { cam, project, reset, render, segments, dots, topDots, radius, extent: box };
   }
