@@ -13,7 +13,8 @@ F_1: turned by C_1 = R_z(pitch) R_y(roll) R_x(yaw) into the geometry's axes): th
 page's own projection of that point, zoomed to 40 px/m, has the tip's colour and one 14 px away
 has not, in the default view and in a camera turned by 60 deg and 40 deg (an orthographic
 projection hides an error along the line of sight; no 1 m error hides along both); the turn
-changes the picture; a drag turns the camera, the wheel zooms, a double click resets; the
+changes the picture; the ground grid's outermost lines are drawn at the metres
+geometry.bin's extent gives, through the page's projection; a drag turns the camera, the wheel zooms, a double click resets; the
 magnifier and play change the picture and time.  A run of scenes/spatial/arm_100.yaml SIGKILLed
 after 30 rows is drawn to its last whole frame, beside its folder, saying so; the free arm's
 100 s followed (flexsim view --follow) reloads itself with more frames and lands on the finished
@@ -25,6 +26,7 @@ import json
 import math
 import pathlib
 import shutil
+import struct
 import subprocess
 import sys
 import tempfile
@@ -97,6 +99,36 @@ def free_arm_page(t):
         t.check(t.screenshot(*rect) != before, f"{label}: turning the camera changes the picture")
         tip_pixel_check(t, rows[k], f"{label}, the camera turned by 60 and -40 deg")
     return run, rows, rect
+
+
+def grid_check(t, run):
+    """the ground grid in metres: its step 1, 2 or 5 x 10^k m, said on the picture; its outermost lines of constant y
+    and z (under the lowest point of the run, at multiples of the step beyond the run's extent, from geometry.bin here)
+    drawn where the page's projection puts them (a grid-coloured pixel within 1 px)"""
+    head = json.loads((run / "geometry.json").read_text())
+    raw = (run / "geometry.bin").read_bytes()
+    vals = struct.unpack(f"<{len(raw) // 4}f", raw)
+    lo, hi = [math.inf] * 3, [-math.inf] * 3
+    for k in range(0, len(vals), 6):   # x0 + dx, y0 + dy, z0 + dz of every point of every frame
+        for i in range(3):
+            v = vals[k + i] + vals[k + 3 + i]
+            lo[i], hi[i] = min(lo[i], v), max(hi[i], v)
+    t.js("flexsimView.fit(); flexsimView.setFrame(0)")
+    step = t.js("flexsimView.gridStep")
+    m = step / 10 ** math.floor(math.log10(step) + 1e-9)
+    said = [s for s, *_ in t.js("window.__texts") if s.startswith("grid ")]
+    t.check(any(round(m, 9) == v for v in (1, 2, 5)) and said and said[-1].startswith(f"grid {step:g} m"),
+            f"the grid's step {step} m is 1, 2 or 5 x 10^k and said: {said[-1:] if said else said}")
+    x0 = math.floor(lo[0] / step) * step
+    ylo, yhi = math.floor(lo[1] / step) * step, math.ceil(hi[1] / step) * step
+    zlo, zhi = math.floor(lo[2] / step) * step, math.ceil(hi[2] / step) * step
+    grey = (227, 227, 227)
+    for name, y, z in (("y", ylo, (zlo + zhi) / 2), ("y", yhi, (zlo + zhi) / 2), ("z", (ylo + yhi) / 2, zlo),
+                       ("z", (ylo + yhi) / 2, zhi)):
+        px, py = t.js(f"flexsimView.worldToPage({x0}, {y}, {z})")
+        _, _, pix = png_pixels(t.screenshot(round(px) - 1, round(py) - 1, 3, 3))
+        t.check(any(near(c, grey, 12) for row in pix for c in row),
+                f"the grid line {name} = {y if name == 'y' else z:g} m at x = {x0:g} m is drawn at ({px:.1f}, {py:.1f}) px: {pix[1][1]}")
 
 
 def mouse(t, kind, x, y, **kw):
@@ -209,7 +241,8 @@ def main():
     t = Test(exe, src, tmp, WEBGL)
     try:
         t.open_tab()
-        _, _, rect = free_arm_page(t)
+        run, _, rect = free_arm_page(t)
+        grid_check(t, run)
         controls(t, rect)
         benchmark(t, shot)
         killed_run(t)
