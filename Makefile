@@ -91,6 +91,7 @@ figures-motion: build
 	$(BUILD)/flexsim run scenes/case3.yaml --out out/case3 --force
 	$(BUILD)/flexsim animate out/case3 --out docs/figures/case3.gif --magnify 20 --duration 12 --fps 12 --width 480
 	$(PYTHON) tests/viewer_test.py $(BUILD)/flexsim . --screenshot docs/figures/viewer.png
+	$(PYTHON) tests/viewer3d_test.py $(BUILD)/flexsim . --screenshot docs/figures/viewer3d.png
 
 # stiff and extreme cases under every integrator (docs/stress.md); QUICK=1 shortens the long ones
 stress: build

@@ -105,7 +105,6 @@ def grid_check(t, run):
     """the ground grid in metres: its step 1, 2 or 5 x 10^k m, said on the picture; its outermost lines of constant y
     and z (under the lowest point of the run, at multiples of the step beyond the run's extent, from geometry.bin here)
     drawn where the page's projection puts them (a grid-coloured pixel within 1 px)"""
-    head = json.loads((run / "geometry.json").read_text())
     raw = (run / "geometry.bin").read_bytes()
     vals = struct.unpack(f"<{len(raw) // 4}f", raw)
     lo, hi = [math.inf] * 3, [-math.inf] * 3
