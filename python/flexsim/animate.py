@@ -121,7 +121,7 @@ def _spatial(plt, animation, head, run, pts, pick, times, magnify, width, title)
     ax.set_xlim(centre[1] - half, centre[1] + half)
     ax.set_ylim(centre[2] - half, centre[2] + half)
     ax.set_zlim(centre[0] - half, centre[0] + half)
-    ax.set_box_aspect((1, 1, 1))
+    ax.set_box_aspect((1, 1, 1), zoom=1.35)   # the limits' cube fills more of the figure
     ax.set_axis_off()
     step = _grid_step(2 * half / 8)
     x0 = np.floor(lo[0] / step) * step
