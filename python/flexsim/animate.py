@@ -100,7 +100,8 @@ def animate(run_dir, out, magnify=1.0, duration=None, fps=15, width=640, title=N
     return len(pick)
 
 
-# the viewer's default camera (viewer/view3d.js): azimuth about the local vertical x, elevation
+# the viewer's default camera (viewer/view3d.js's reset(): test_animate.py holds the two equal), in degrees:
+# the azimuth about the local vertical x, the elevation
 VIEW_AZIMUTH_DEG, VIEW_ELEVATION_DEG = 35.0, 25.0
 
 

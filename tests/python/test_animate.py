@@ -3,6 +3,8 @@ runs python3 -m flexsim animate) and from Python; a folder whose geometry is of 
 refused like flexsim view refuses it (_core.check_run_files, the one check)."""
 
 import json
+import pathlib
+import re
 import shutil
 import subprocess
 
@@ -117,3 +119,11 @@ def test_a_spatial_run_as_an_mp4(spatial, tmp_path):
     s = json.loads(probe.stdout)["streams"][0]
     assert s["codec_name"] == "h264" and int(s["nb_read_frames"]) == 8
     assert not list(tmp_path.glob("*.partial*"))
+
+
+def test_the_spatial_view_is_the_viewers_default_camera():
+    # one camera for the page and the animation: viewer/view3d.js's reset() against animate.py's constants
+    js = (pathlib.Path(__file__).parents[2] / "viewer" / "view3d.js").read_text()
+    m = re.search(r"cam\.a = ([0-9.]+) \* Math\.PI / 180; cam\.e = ([0-9.]+) \* Math\.PI / 180;", js)
+    assert m, "viewer/view3d.js: no default camera in reset()"
+    assert (float(m[1]), float(m[2])) == (flexsim.animate.VIEW_AZIMUTH_DEG, flexsim.animate.VIEW_ELEVATION_DEG)
