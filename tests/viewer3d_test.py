@@ -73,6 +73,8 @@ def tip_pixel_check(t, row, label):
                                       f"({px:.1f}, {py:.1f}) px has the tip's colour: {pix[20][20]}")
     t.check(not near(pix[20][34], color) and not near(pix[6][20], color),
             f"{label}: 14 px beside it has not: {pix[20][34]}, {pix[6][20]}")
+    cx, cy = t.js(f"flexsimView.worldToCanvas({p[0]}, {p[1]}, {p[2]})")
+    t.check(near(t.js(f"flexsimView.pixel({cx}, {cy})")[:3], color), f"{label}: and so has the page's own pixel() there")
     drawn = t.js("flexsimView.tipWorld()")
     t.check(len(drawn) == 3 and math.dist(drawn, p) < 1e-4, f"{label}: the drawn tip {drawn} is the CSV's within 1e-4 m")
 

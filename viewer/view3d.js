@@ -104,5 +104,10 @@
       draw(topDots, gl.POINTS, true);
       gl.enable(gl.DEPTH_TEST);
     }
-    return { cam, project, reset, render, segments, dots, topDots, radius, extent: box };
+    function pixel(x, y) {   // the picture's RGBA at canvas pixel (x, y), the labels above it aside
+      const d = new Uint8Array(4);
+      gl.readPixels(Math.round(x), glCanvas.height - 1 - Math.round(y), 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, d);
+      return Array.from(d);
+    }
+    return { cam, project, reset, render, pixel, segments, dots, topDots, radius, extent: box };
   }
