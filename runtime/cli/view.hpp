@@ -1,6 +1,7 @@
 // `flexsim view DIR`: DIR/view.html, one self-contained page (viewer/view.html with the run's
-// geometry.bin, geometry.json, timeseries.csv and run.json embedded), docs/outputs.md; of a run
-// still going or killed, its whole frames so far.  `flexsim view --follow DIR`: that page kept
+// geometry.bin, geometry.json, timeseries.csv and run.json embedded; a spatial run's, geometry.json
+// dims 3, drawn in 3D by viewer/view3d.js), docs/outputs.md; of a run still going or killed, its
+// whole frames so far.  `flexsim view --follow DIR`: that page kept
 // up to date while the run goes on (follow_view()).
 #pragma once
 
