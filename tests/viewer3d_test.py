@@ -18,7 +18,7 @@ geometry.bin's extent gives, through the page's projection; a drag turns the cam
 magnifier and play change the picture and time.  A run of scenes/spatial/arm_100.yaml SIGKILLed
 after 30 rows is drawn to its last whole frame, beside its folder, saying so; the free arm's
 100 s followed (flexsim view --follow) reloads itself with more frames and lands on the finished
-run's page.  The frame rate of the
+run's page.  In a browser that gives no WebGL context the page says so.  The frame rate of the
 100-unit arm while playing is printed as a BENCHMARK line (not asserted).
 """
 import csv
@@ -234,6 +234,19 @@ def follow_run(t):
             f"follow: the run {status}, the follower exits 0 ({fa.returncode}), the open page is the finished run's ({here} frames)")
 
 
+def no_webgl(t, run):
+    """a browser that gives no WebGL context: the page says so (a new tab whose canvases have none)"""
+    t.open_tab()
+    t.browser.send("Page.addScriptToEvaluateOnNewDocument", {"source": """
+        const getContext = HTMLCanvasElement.prototype.getContext;
+        HTMLCanvasElement.prototype.getContext = function (kind, ...rest) {
+          return kind === "webgl" ? null : getContext.call(this, kind, ...rest);
+        };"""}, session=t.s)
+    t.navigate(run / "view.html")
+    note = t.js("document.getElementById('partial').hidden ? '' : document.getElementById('partial').textContent")
+    t.check("gives no WebGL context" in note, f"no WebGL: the page says so: {note!r}")
+
+
 def main():
     exe, src = pathlib.Path(sys.argv[1]), pathlib.Path(sys.argv[2])
     keep = sys.argv[sys.argv.index("--keep") + 1] if "--keep" in sys.argv else None
@@ -249,6 +262,7 @@ def main():
         killed_run(t)
         follow_run(t)
         console_errors(t)
+        no_webgl(t, run)   # after the console's check: its page throws
     finally:
         t.browser.close()
         if not keep:
