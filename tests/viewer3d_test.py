@@ -206,7 +206,7 @@ def killed_run(t):
 
 
 def follow_run(t):
-    """flexsim view --follow of a spatial run: the page reloads itself with more frames, keeping its camera, and lands
+    """flexsim view --follow of a spatial run: the page reloads itself with more frames, keeping the camera a drag turned, and lands
     on the finished run's page"""
     d, live = t.tmp / "follow", t.tmp / "follow.view.html"
     # the free flexible arm's 100 s: some 7 s of wall time, 201 frames (arm_100's 100 s at its 0.02 s: a 270 MB page)
@@ -220,11 +220,23 @@ def follow_run(t):
         time.sleep(0.05)
     t.navigate(live)
     n0 = t.poll("window.flexsimView && flexsimView.frames", 60, "follow: the live page")   # it may reload meanwhile
-    t.poll("(flexsimView.setCamera(10, 50), flexsimView.saveState(), window.__notReloaded = true)", 60, "follow: a turn")
+    turned = None
+    for _ in range(20):   # a drag turns the camera (the page may reload meanwhile: then again)
+        try:
+            x, y, w, h = scene_rect(t)
+            mouse(t, "mousePressed", x + w / 2, y + h / 2, button="left", clickCount=1)
+            mouse(t, "mouseMoved", x + w / 2 - 60, y + h / 2 + 20, button="left")
+            mouse(t, "mouseReleased", x + w / 2 - 60, y + h / 2 + 20, button="left", clickCount=1)
+            turned = t.js("flexsimView.saveState(), window.__notReloaded = true, flexsimView.camera")
+            break
+        except RuntimeError:
+            time.sleep(0.25)
     n1 = t.poll(f"window.__notReloaded === undefined && window.flexsimView && flexsimView.frames > {n0} && flexsimView.frames",
                 60, "follow: a reload with more frames")   # a reload may bring the same frames: the run writes every second
     if n1:
-        t.check(n1 > n0 and t.js("flexsimView.dims") == 3, f"follow: reloaded by itself with more frames ({n0} -> {n1})")
+        kept = t.js("flexsimView.camera")
+        t.check(n1 > n0 and t.js("flexsimView.dims") == 3 and turned and kept == turned and turned[0] != 35,
+                f"follow: reloaded by itself with more frames ({n0} -> {n1}), the turned camera kept: {turned} -> {kept}")
     fa.communicate(timeout=300)
     proc.wait()
     here = t.poll("location.pathname.endsWith('/follow/view.html') && window.flexsimView && flexsimView.partial === false"
