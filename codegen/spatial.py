@@ -1,4 +1,5 @@
-"""Kernels of a fixed-length spatial unit's flexible body (SPATIAL.md S3, S4), in its frame F_k.
+"""Kernels of a fixed-length spatial unit's flexible body (SPATIAL.md S3, S4), in its frame F_k, and of
+the flexible platform's (SPATIAL.md S2) in F_1 (SpatialPlatform, at the end).
 
 A shape set (nv, nw, nt): bending v = sum_j phi_j(x/L) delta_j along y_k, w = sum_j phi_j(x/L)
 delta_w_j along z_k (the clamped-free shapes of shapes.py), twist tau = sum_j psi_j(x/L) tau_j,
@@ -16,7 +17,7 @@ from functools import lru_cache
 import sympy as sp
 
 from emit import KernelSpec, render
-from integrals import Integrand, antiderivative, evaluate
+from integrals import Basis, Integrand, antiderivative, evaluate
 from shapes import chop, longitudinal_mode, transverse_mode
 
 # the catalogue: nv, nw in 0..4 (the planar catalogue's transverse counts), nt in 0..1, but the rigid unit;
@@ -24,11 +25,18 @@ from shapes import chop, longitudinal_mode, transverse_mode
 CATALOGUE = [(nv, nw, nt) for nv in range(5) for nw in range(5) for nt in range(2) if nv + nw + nt]
 
 PARAMS = ('m', 'L', 'EI', 'EI_w', 'GJ', 'iota', 'm_tip')   # SpatialUnitParams' members
+# the platform's: nv, nw in 0..4 (the planar platform's counts) but the rigid set
+PLATFORM_CATALOGUE = [(nv, nw) for nv in range(5) for nw in range(5) if nv + nw]
+PLATFORM_PARAMS = ('m', 'L', 'EI', 'EI_w')   # SpatialPlatformParams' members
 XI = sp.Symbol('xi')
 
 
 def kernel_name(nv, nw, nt):
     return f'spatial_unit_v{nv}_w{nw}_t{nt}'
+
+
+def platform_kernel_name(nv, nw):
+    return f'spatial_platform_v{nv}_w{nw}'
 
 
 def _number(x):
@@ -45,14 +53,16 @@ def _dot(a, b):
 
 
 class Shapes:
-    """Placeholders of the bending shapes phi_j (orders 0..2), the twist shapes psi_j (0..1) and
-    G_ij at xi, and their exact integrals."""
+    """Placeholders of the bending shapes phi_j (orders 0..orders - 1), the twist shapes psi_j (0..1)
+    and G_ij at xi, and their exact integrals.  bc: the bending shapes' ends ('cf' a unit's, 'ff' the
+    platform's); G_ij(xi) = int_x0^xi phi_i' phi_j' (x0 = 0 on a unit, 1/2 the platform's centre)."""
 
-    def __init__(self, nb, nt):
-        self.bend = [transverse_mode('cf', j) for j in range(1, nb + 1)]
+    def __init__(self, nb, nt, bc='cf', x0=0, orders=3):
+        self.bend = [transverse_mode(bc, j) for j in range(1, nb + 1)]
         self.twist = [longitudinal_mode('cf', j) for j in range(1, nt + 1)]
         self.modes = {m.key: m for m in self.bend + self.twist}
-        self.phi = [[sp.Symbol(f'phi{o}_{j}') for j in range(nb)] for o in range(3)]
+        self.x0 = x0
+        self.phi = [[sp.Symbol(f'phi{o}_{j}') for j in range(nb)] for o in range(orders)]
         self.psi = [[sp.Symbol(f'psi{o}_{j}') for j in range(nt)] for o in range(2)]
         self.factor = {}
         for o, row in enumerate(self.phi):
@@ -72,9 +82,16 @@ class Shapes:
         anti = antiderivative(Integrand(power, factors), self.modes)
         return chop(evaluate(anti, self.modes, 1) - evaluate(anti, self.modes, 0))
 
+    def G_origin(self, ij):
+        """int_0^x0 phi_i' phi_j' (50 digits), which G_ij leaves out."""
+        anti = antiderivative(Integrand(0, ((self.bend[ij[0]], 1), (self.bend[ij[1]], 1))), self.modes)
+        return chop(evaluate(anti, self.modes, self.x0) - evaluate(anti, self.modes, 0))
+
     def _G_integral(self, power, ij):
-        """int_0^1 xi^p G_ij by parts: (G_ij(1) - int xi^(p+1) phi_i' phi_j') / (p + 1)."""
+        """int_0^1 xi^p G_ij by parts: (G_ij(1) - int xi^(p+1) phi_i' phi_j') / (p + 1), G_ij(1) from x0."""
         f = ((self.bend[ij[0]], 1), (self.bend[ij[1]], 1))
+        if self.x0:
+            return (self._monomial(0, f) - self.G_origin(ij) - self._monomial(power + 1, f)) / (power + 1)
         return (self._monomial(0, f) - self._monomial(power + 1, f)) / (power + 1)
 
     def line_integral(self, expr):
@@ -106,11 +123,11 @@ class Shapes:
 class SpatialUnit:
     """The derivation of one shape set: T0, T_c, K, the tip and the mass moments."""
 
-    def __init__(self, nv, nw, nt):
+    def __init__(self, nv, nw, nt, shapes=None, params=PARAMS):
         self.nv, self.nw, self.nt = nv, nw, nt
         self.n = 6 + nv + nw + nt
-        self.sh = Shapes(max(nv, nw), nt)
-        self.p = {name: sp.Symbol(name, positive=True) for name in PARAMS}
+        self.sh = shapes or Shapes(max(nv, nw), nt)
+        self.p = {name: sp.Symbol(name, positive=True) for name in params}
         self.eta = [sp.Symbol(f'eta{i}') for i in range(self.n - 6)]
         self.etad = [sp.Symbol(f'etad{i}') for i in range(self.n - 6)]
         self.u = [sp.Symbol(f'u{i}') for i in range(self.n)]
@@ -120,12 +137,16 @@ class SpatialUnit:
 
     # ----- the body -------------------------------------------------------------------------
     def rho0(self, etad=False):
-        """rho0(xi) = (L xi, v, w), or (etad) its rate (0, v', w') in the modal rates etad."""
-        sh, L = self.sh, self.p['L']
+        """rho0(xi) = (x(xi), v, w), or (etad) its rate (0, v', w') in the modal rates etad."""
+        sh = self.sh
         q = self.u[6:] if etad else self.eta
         v = sum((f * d for f, d in zip(sh.phi[0], q[:self.nv])), sp.Integer(0))
         w = sum((f * d for f, d in zip(sh.phi[0], q[self.nv:self.nv + self.nw])), sp.Integer(0))
-        return [sp.Integer(0) if etad else L * XI, v, w]
+        return [sp.Integer(0) if etad else self.x(), v, w]
+
+    def x(self):
+        """The material point's abscissa in the body's frame: L xi on [0, L]."""
+        return self.p['L'] * XI
 
     def c(self, rate=False):
         """c(xi) = 1/(2L) sum delta_i delta_j G_ij (v and w), or (rate) its time derivative."""
@@ -156,7 +177,7 @@ class SpatialUnit:
         times the frame's rigid motion only)."""
         om, vel = self.u[0:3], self.u[3:6]
         ex = [sp.Integer(1), sp.Integer(0), sp.Integer(0)]
-        rigid = [a + b for a, b in zip(vel, _cross(om, [self.p['L'] * XI, 0, 0]))]
+        rigid = [a + b for a, b in zip(vel, _cross(om, [self.x(), 0, 0]))]
         shift = [a * self.c() + b * self.c(rate=True) for a, b in zip(_cross(om, ex), ex)]
         return -self.line_and_tip(_dot(rigid, shift))
 
@@ -185,7 +206,7 @@ class SpatialUnit:
         """h = int rho dm, S = int rho rho^T dm (line and tip) to second order in eta; stiffening: the
         foreshortening's additions alone (h_x -= int c dm, S_xx -= 2 int x c dm)."""
         if stiffening:
-            c, x = self.c(), self.p['L'] * XI
+            c, x = self.c(), self.x()
             h = [-self.line_and_tip(c), sp.Integer(0), sp.Integer(0)]
             S = sp.zeros(3, 3)
             S[0, 0] = -2 * self.line_and_tip(x * c)
@@ -276,3 +297,115 @@ def spatial_group(shape):
         render(spec)
     return dict(file=f'{name}.cpp', name=name, nv=nv, nw=nw, nt=nt, n=d.n, specs=specs, stiffening=bool(nv + nw),
                 derive_seconds=derived - start, seconds=time.process_time() - start)
+
+
+# ----- the flexible platform (SPATIAL.md S2) ------------------------------------------------------
+class SpatialPlatform(SpatialUnit):
+    """The platform's flexible body in F_1: the free-free beam on [-L/2, L/2] (x = L (xi - 1/2)),
+    v = sum_j phi_j delta_p_j along y_1, w = sum_j phi_j delta_w_p_j along z_1 in the free-free shapes
+    normalised to 1 at x = +L/2, the line mass m/L, no tip mass, no twist (the hub is the runtime's
+    rigid inertia).  The foreshortening is measured from the centre outward (MODEL.md §2a):
+    sgn(x) c(x) = 1/(2L) sum delta_i delta_j (G_ij(xi) - G_ij(1/2)), G_ij here from x0 = 1/2."""
+
+    def __init__(self, nv, nw):
+        super().__init__(nv, nw, 0, Shapes(max(nv, nw), 0, bc='ff', x0=sp.Rational(1, 2), orders=4),
+                         PLATFORM_PARAMS)
+        self.s = sp.Symbol('s')
+
+    def x(self):
+        return self.p['L'] * (XI - sp.Rational(1, 2))
+
+    def line_and_tip(self, density):
+        return self.p['m'] * self.sh.line_integral(density)
+
+    def d_ds(self, e):
+        """d/ds at fixed eta of an expression in s and the placeholders at xi = s/L + 1/2:
+        d phi_o/ds = phi_(o+1)/L, d G_ij/ds = phi1_i phi1_j / L."""
+        sh, L = self.sh, self.p['L']
+        out = sp.diff(e, self.s)
+        for o in range(len(sh.phi) - 1):
+            out += sum((sp.diff(e, f) * g / L for f, g in zip(sh.phi[o], sh.phi[o + 1])), sp.Integer(0))
+        for (i, j), G in sh.G.items():
+            out += sp.diff(e, G) * sh.phi[1][i] * sh.phi[1][j] / L
+        return sp.expand(out)
+
+    def point(self):
+        """The platform's point at the runtime abscissa s: r = (s - k c(s), v(s), w(s)) and the
+        attachment frame's angles theta = (v'(s), w'(s), 0) (C_1 R_z(theta_0) R_y(-theta_1), SPATIAL.md
+        S3), in the placeholders at xi; their eta- and s-derivatives (the tip's outputs, and what a
+        mobile base needs: r_s, r_ss, J_s = dJ/ds, theta_s, theta_ss, dtheta_s = d(dtheta)/ds)."""
+        sh, L = self.sh, self.p['L']
+        rho = self.rho0()
+        r = [self.s - self.k * self.c(), rho[1], rho[2]]
+        theta = [sum((f * q for f, q in zip(sh.phi[1], qs)), sp.Integer(0)) / L for qs in (self.dv, self.dw)]
+        theta.append(sp.Integer(0))
+        m = self.n - 6
+        J = [[sp.diff(ri, e) for e in self.eta] for ri in r]
+        rdd = [sum((sp.diff(ri, a, b) * da * db for a, da in zip(self.eta, self.etad)
+                    for b, db in zip(self.eta, self.etad)), sp.Integer(0)) for ri in r]
+        dtheta = [[sp.diff(t, e) for e in self.eta] for t in theta]
+        r_s = [self.d_ds(ri) for ri in r]
+        theta_s = [self.d_ds(t) for t in theta]
+        out = {'r': r, 'J': [J[i][k] for k in range(m) for i in range(3)], 'rdd': rdd, 'theta': theta,
+               'dtheta': [dtheta[i][k] for k in range(m) for i in range(3)], 'r_s': r_s,
+               'r_ss': [self.d_ds(e) for e in r_s],
+               'J_s': [self.d_ds(J[i][k]) for k in range(m) for i in range(3)], 'theta_s': theta_s,
+               'theta_ss': [self.d_ds(e) for e in theta_s],
+               'dtheta_s': [self.d_ds(dtheta[i][k]) for k in range(m) for i in range(3)]}
+        return out
+
+    def point_locals(self, outputs):
+        """xi = s/L + 1/2 and the placeholders the outputs use, in the bounded basis values at xi
+        (integrals.Basis: exp(lam (xi - 1)), exp(-lam xi), cos, sin; G_ij from 1/2)."""
+        sh = self.sh
+        used = set().union(*(sp.sympify(e).free_symbols for e in outputs))
+        xi = sp.Symbol('xi', real=True)
+        basis = Basis('bp', xi, sh.modes)
+        defs = []
+        for o, row in enumerate(sh.phi):
+            defs += [(f, basis.mode_value(mode, o)) for f, mode in zip(row, sh.bend) if f in used]
+        for (i, j), G in sh.G.items():
+            if G in used:
+                anti = antiderivative(Integrand(0, ((sh.bend[i], 1), (sh.bend[j], 1))), sh.modes)
+                origin = evaluate(anti, sh.modes, sh.x0)
+                defs.append((G, basis.realize(anti) - sp.Float(origin, 30)))
+        return [(xi, self.s / self.p['L'] + sp.Rational(1, 2))] + sorted(basis.used.items(),
+                                                                         key=lambda kv: kv[0].name) + defs
+
+
+def _platform_bindings(d):
+    return _bindings(d) + [(d.s, 's')]
+
+
+def spatial_platform_group(shape):
+    """The kernels of one platform shape set (nv, nw) and its table entry."""
+    start = time.process_time()
+    nv, nw = shape
+    d = SpatialPlatform(nv, nw)
+    name = platform_kernel_name(nv, nw)
+    desc = f"flexible spatial platform, {nv} v and {nw} w free-free modes"
+    P = 'const SpatialPlatformParams&'
+    specs = _block_specs(d, name, desc, d.kinetic(), stiffening=False)
+    specs += _block_specs(d, f'{name}_stiffening', f"foreshortening (MODEL.md §2a) of the {desc}",
+                          d.foreshortening_kinetic(), stiffening=True)
+    specs.append(KernelSpec(f'{name}_stiffness', [(P, 'p'), ('double*', 'K')],
+                            f"{desc}: the diagonal of K, written", _bindings(d),
+                            [(f'K[{i}]', e) for i, e in enumerate(d.stiffness())]))
+    pt = d.point()
+    outputs = [(f'{key}[{i}]', e) for key in POINT_OUTPUTS for i, e in enumerate(pt[key])]
+    specs.append(KernelSpec(
+        f'{name}_point', [(P, 'p'), ('double', 'k'), ('double', 's'), ('const double*', 'eta'),
+                          ('const double*', 'etad')] + [('double*', key) for key in POINT_OUTPUTS],
+        f"{desc}: the point at x = s, its eta- and s-derivatives, written", _platform_bindings(d), outputs,
+        locals=d.point_locals([e for _, e in outputs])))
+    for spec in specs:
+        spec.params = [(P if t == 'const SpatialUnitParams&' else t, n) for t, n in spec.params]
+    derived = time.process_time()
+    for spec in specs:
+        render(spec)
+    return dict(file=f'{name}.cpp', name=name, nv=nv, nw=nw, n=d.n, specs=specs,
+                derive_seconds=derived - start, seconds=time.process_time() - start)
+
+
+# the point kernel's outputs, in its signature's order (SpatialPlatformPointFn)
+POINT_OUTPUTS = ('r', 'J', 'rdd', 'theta', 'dtheta', 'r_s', 'r_ss', 'J_s', 'theta_s', 'theta_ss', 'dtheta_s')

@@ -80,6 +80,30 @@ set(FLEXSIM_GENERATED_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v4_w3_t1.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v4_w4_t0.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v4_w4_t1.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_platform_v0_w1.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_platform_v0_w2.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_platform_v0_w3.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_platform_v0_w4.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_platform_v1_w0.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_platform_v1_w1.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_platform_v1_w2.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_platform_v1_w3.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_platform_v1_w4.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_platform_v2_w0.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_platform_v2_w1.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_platform_v2_w2.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_platform_v2_w3.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_platform_v2_w4.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_platform_v3_w0.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_platform_v3_w1.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_platform_v3_w2.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_platform_v3_w3.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_platform_v3_w4.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_platform_v4_w0.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_platform_v4_w1.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_platform_v4_w2.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_platform_v4_w3.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_platform_v4_w4.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/registry.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/spatial_registry.cpp
 )

@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <numeric>
 #include <random>
 #include <string>
 #include <vector>
@@ -64,62 +65,79 @@ const Rule& rule() {
   return r;
 }
 
-/// Clamped-free mode j (1-based) normalised to 1 at xi = 1: phi, phi', phi'' in xi.
+/// Bending mode j (1-based) normalised to 1 at xi = 1: phi and its derivatives to the third in xi;
+/// clamped-free (a unit's) or free-free (the platform's, SPATIAL.md S2), lambda refined by Newton on
+/// cos l cosh l = -1 or +1, phi written a e^{lam (xi - 1)} + b e^{-lam xi} + kc cos + ks sin so that
+/// no term exceeds O(1) (cosh 14.1 = 7e5 would cost the free-free fourth mode 1e-13 of its values).
 struct Mode {
-  Real lam, sigma, norm;
-  explicit Mode(int j) {
-    const Real guess[] = {1.875104069L, 4.694091133L, 7.854757438L, 10.995540735L};   // MODEL.md §1
-    lam = guess[j - 1];
+  Real lam, a, b, kc, ks, norm;
+  Mode(int j, bool free_free) {
+    const Real cf[] = {1.875104069L, 4.694091133L, 7.854757438L, 10.995540735L};   // MODEL.md §1
+    const Real ff[] = {4.730040745L, 7.853204624L, 10.995607838L, 14.137165491L};
+    const Real target = free_free ? 1 : -1;
+    lam = (free_free ? ff : cf)[j - 1];
     for (int it = 0; it < 50; ++it)
-      lam -= (std::cos(lam) * std::cosh(lam) + 1) / (std::cos(lam) * std::sinh(lam) - std::sin(lam) * std::cosh(lam));
-    sigma = (std::cosh(lam) + std::cos(lam)) / (std::sinh(lam) + std::sin(lam));
+      lam -=
+          (std::cos(lam) * std::cosh(lam) - target) / (std::cos(lam) * std::sinh(lam) - std::sin(lam) * std::cosh(lam));
+    const Real ch = std::cosh(lam), sh = std::sinh(lam), c = std::cos(lam), s = std::sin(lam), e = std::exp(-lam);
+    // cf: cosh - cos - sigma (sinh - sin), sigma = (ch + c) / (sh + s), 1 - sigma = (s - c - e) / (sh + s);
+    // ff: cosh + cos - sigma (sinh + sin), sigma = (ch - c) / (sh - s), 1 - sigma = (c - s - e) / (sh - s)
+    const Real sigma = free_free ? (ch - c) / (sh - s) : (ch + c) / (sh + s);
+    const Real one_minus = free_free ? (c - s - e) / (sh - s) : (s - c - e) / (sh + s);
+    a = one_minus / (2 * e);   // (1 - sigma) e^lam / 2
+    b = (1 + sigma) / 2;
+    kc = free_free ? 1 : -1;
+    ks = free_free ? -sigma : sigma;
     norm = 1;
     norm = d(1, 0);
   }
   Real d(Real xi, int order) const {
-    const Real a = lam * xi, ch = std::cosh(a), sh = std::sinh(a), c = std::cos(a), s = std::sin(a);
-    const Real v[] = {ch - c - sigma * (sh - s), lam * (sh + s - sigma * (ch - c)),
-                      lam * lam * (ch + c - sigma * (sh + s))};
-    return v[order] / norm;
+    const Real x = lam * xi, c = std::cos(x), s = std::sin(x), l = std::pow(lam, order);
+    const Real dc[] = {c, -s, -c, s}, ds[] = {s, c, -s, -c};   // cos and sin differentiated
+    return l * (a * std::exp(x - lam) + (order % 2 ? -b : b) * std::exp(-x) + kc * dc[order] + ks * ds[order]) / norm;
   }
 };
 
-/// The body's shapes tabulated at the quadrature nodes xi_0..xi_{kNodes-1} and at the tip
-/// (index kNodes, xi = 1), and the foreshortening's inner integrals there.
+/// The body's shapes tabulated at the quadrature nodes xi_0..xi_{kNodes-1} and at the point of
+/// index kNodes (a unit's tip xi = 1, the platform's runtime point xi_s), and the foreshortening's
+/// inner integrals there, G_ab(xi) = int_x0^xi phi_a' phi_b' (x0 = 0 on a unit, 1/2 on the platform).
+/// A material point's abscissa is L (xi - x0).
 struct Body {
   gen::SpatialUnitParams p;
   int nv, nw, nt, n;
-  std::vector<std::array<std::array<Real, kNodes + 1>, 3>> phi_t;   // [j][order][node]
+  Real x0, xi_point;
+  std::vector<std::array<std::array<Real, kNodes + 1>, 4>> phi_t;   // [j][order][node]
   std::vector<std::array<std::array<Real, kNodes + 1>, 2>> psi_t;
-  // G[node][i][j] = int_0^xi phi_i' phi_j' dxi' (Gauss-Legendre on [0, xi])
+  // G[node][i][j] = int_x0^xi phi_i' phi_j' dxi' (Gauss-Legendre on [x0, xi])
   std::vector<std::vector<std::vector<Real>>> G;
+  Real lam_max = 0;   // the largest lambda of the shapes
 
-  Body(const gen::SpatialUnitParams& params, int nv_, int nw_, int nt_)
-      : p(params), nv(nv_), nw(nw_), nt(nt_), n(6 + nv_ + nw_ + nt_) {
+  Body(const gen::SpatialUnitParams& params, int nv_, int nw_, int nt_, bool platform = false, Real xi_s = 1)
+      : p(params), nv(nv_), nw(nw_), nt(nt_), n(6 + nv_ + nw_ + nt_), x0(platform ? 0.5L : 0), xi_point(xi_s) {
     const int nb = std::max(nv, nw);
     std::vector<Mode> modes;
-    for (int j = 1; j <= nb; ++j) modes.emplace_back(j);
-    auto node = [](int i) { return i < kNodes ? rule().x[i] : Real(1); };
+    for (int j = 1; j <= nb; ++j) modes.emplace_back(j, platform), lam_max = modes.back().lam;
     phi_t.resize(nb);
     psi_t.resize(nt);
     for (int i = 0; i <= kNodes; ++i) {
       for (int j = 0; j < nb; ++j)
-        for (int o = 0; o < 3; ++o) phi_t[j][o][i] = modes[j].d(node(i), o);
+        for (int o = 0; o < 4; ++o) phi_t[j][o][i] = modes[j].d(xi(i), o);
       for (int j = 0; j < nt; ++j) {
         const Real a = (2 * j + 1) * std::acos(Real(-1)) / 2;
-        psi_t[j][0][i] = std::sin(a * node(i));
-        psi_t[j][1][i] = a * std::cos(a * node(i));
+        psi_t[j][0][i] = std::sin(a * xi(i));
+        psi_t[j][1][i] = a * std::cos(a * xi(i));
       }
     }
     G.assign(kNodes + 1, std::vector<std::vector<Real>>(nb, std::vector<Real>(nb, 0)));
     for (int i = 0; i <= kNodes; ++i)
       for (int q = 0; q < kNodes; ++q) {
-        const Real s = rule().x[q] * node(i), dxi = rule().w[q] * node(i);
+        const Real s = x0 + rule().x[q] * (xi(i) - x0), dxi = rule().w[q] * (xi(i) - x0);
         for (int a = 0; a < nb; ++a)
           for (int b = 0; b < nb; ++b) G[i][a][b] += dxi * modes[a].d(s, 1) * modes[b].d(s, 1);
       }
   }
-  Real xi(int i) const { return i < kNodes ? rule().x[i] : Real(1); }
+  Real xi(int i) const { return i < kNodes ? rule().x[i] : xi_point; }
+  Real x(int i) const { return p.L * (xi(i) - x0); }
   // v, w (order o in x) of the modal amplitudes q = eta or eta' at node i
   Real v(const Vec& q, int i, int o = 0) const {
     Real s = 0;
@@ -171,12 +189,12 @@ Real kinetic(const Body& b, const Vec& eta, const Vec& u, bool stiffening) {
   if (stiffening) {   // T_c = - int (v + omega x x e_x) . (omega x c e_x + c' e_x) dm
     return -over_body(b, [&](int i) {
       const auto [c, cd] = b.c(eta, etad, i);
-      const Vec3 om_x = cross(om, {L * b.xi(i), 0, 0}), om_c = cross(om, {c, 0, 0});
+      const Vec3 om_x = cross(om, {b.x(i), 0, 0}), om_c = cross(om, {c, 0, 0});
       return dot({vel[0] + om_x[0], vel[1] + om_x[1], vel[2] + om_x[2]}, {om_c[0] + cd, om_c[1], om_c[2]});
     });
   }
   Real T = over_body(b, [&](int i) {
-    const Vec3 r = cross(om, {L * b.xi(i), b.v(eta, i), b.w(eta, i)});
+    const Vec3 r = cross(om, {b.x(i), b.v(eta, i), b.w(eta, i)});
     const Vec3 V{vel[0] + r[0], vel[1] + r[1] + b.v(etad, i), vel[2] + r[2] + b.w(etad, i)};
     return dot(V, V) / 2;
   });
@@ -246,7 +264,7 @@ Vec moments_full(const Body& b, const Vec& eta, Real s) {
   const Vec zero(eta.size(), 0);
   for (int i = 0; i < 12; ++i) {
     out[i] = over_body(b, [&](int q) {
-      const Vec3 r{b.p.L * b.xi(q) - s * b.c(eta, zero, q)[0], b.v(eta, q), b.w(eta, q)};
+      const Vec3 r{b.x(q) - s * b.c(eta, zero, q)[0], b.v(eta, q), b.w(eta, q)};
       return i < 3 ? r[i] : r[(i - 3) % 3] * r[(i - 3) / 3];
     });
   }
@@ -290,8 +308,11 @@ Real scale(const std::vector<Real>& ref) {
 
 double g_worst = 0;   // the largest |kernel - ref| / (1 + scale) seen, printed at the end
 
-void expect_near(const std::string& what, const double* got, const std::vector<Real>& ref, double offset = 0) {
-  const Real s = 1 + scale(ref);
+/// terms: the size of the terms an output sums where it can exceed its value (the scale is then
+/// 1 + terms: the platform point's s-derivatives, below).
+void expect_near(const std::string& what, const double* got, const std::vector<Real>& ref, double offset = 0,
+                 Real terms = 0) {
+  const Real s = 1 + std::max(scale(ref), terms);
   for (size_t i = 0; i < ref.size(); ++i) {
     const double err = double(std::fabs(Real(got[i]) - offset - ref[i]) / s);
     g_worst = std::max(g_worst, err);
@@ -310,6 +331,37 @@ std::vector<Shape> catalogue() {
 }
 // Mode's table of clamped-free eigenvalues holds four modes
 static_assert(gen::kMaxSpatialModes <= 4 && gen::kMaxSpatialModesW <= 4, "Mode's guesses cover the catalogue");
+
+/// A body's mass, bias and moments kernels (k->mass, ...; with stiffening k->stiffening_mass, ...
+/// where the kernel has them) at (eta, u) against the reference of the body b.
+template <class Kernel, class Params>
+void check_blocks(const Kernel* k, const Params& params, const Body& b, const std::vector<double>& eta,
+                  const std::vector<double>& u, const std::string& at) {
+  const int n = k->n, m = n - 6;
+  const Vec eta_l(eta.begin(), eta.end()), u_l(u.begin(), u.end());
+  for (bool stiff : {false, true}) {
+    if (stiff && !k->stiffening_mass) continue;
+    const std::string w = at + (stiff ? "stiffening_" : "");
+    // added, not written: each output starts at 1 and the 1 is taken off
+    std::vector<double> M(n * n, 1.0), bb(n, 1.0), h(3, 1.0), S(9, 1.0), dh(3 * m, 1.0), dS(9 * m, 1.0);
+    (stiff ? k->stiffening_mass : k->mass)(params, eta.data(), M.data());
+    (stiff ? k->stiffening_bias : k->bias)(params, eta.data(), u.data(), bb.data());
+    (stiff ? k->stiffening_moments : k->moments)(params, eta.data(), h.data(), S.data(), dh.data(), dS.data());
+    expect_near(w + "mass", M.data(), mass(b, eta_l, stiff), 1.0);
+    expect_near(w + "bias", bb.data(), bias(b, eta_l, u_l, stiff), 1.0);
+    const Vec hS = moments(b, eta_l, stiff);
+    expect_near(w + "h", h.data(), Vec(hS.begin(), hS.begin() + 3), 1.0);
+    expect_near(w + "S", S.data(), Vec(hS.begin() + 3, hS.end()), 1.0);
+    std::vector<Real> dh_ref, dS_ref;
+    for (int q = 0; q < m; ++q) {
+      const Vec d = d_eta(eta_l, q, [&](const Vec& e) { return moments(b, e, stiff); });
+      dh_ref.insert(dh_ref.end(), d.begin(), d.begin() + 3);
+      dS_ref.insert(dS_ref.end(), d.begin() + 3, d.end());
+    }
+    expect_near(w + "dh", dh.data(), dh_ref, 1.0);
+    expect_near(w + "dS", dS.data(), dS_ref, 1.0);
+  }
+}
 
 class SpatialKernels : public ::testing::TestWithParam<Shape> {};
 
@@ -354,28 +406,7 @@ TEST_P(SpatialKernels, AgainstQuadrature) {
     const Vec eta_l(eta.begin(), eta.end()), etad_l(etad.begin(), etad.end()), u_l(u.begin(), u.end());
     const std::string at = "(" + std::to_string(s.nv) + "," + std::to_string(s.nw) + "," + std::to_string(s.nt) +
                            ") trial " + std::to_string(trial) + " ";
-    for (bool stiff : {false, true}) {
-      if (stiff && !k->stiffening_mass) continue;
-      const std::string w = at + (stiff ? "stiffening_" : "");
-      // added, not written: each output starts at 1 and the 1 is taken off
-      std::vector<double> M(n * n, 1.0), bb(n, 1.0), h(3, 1.0), S(9, 1.0), dh(3 * m, 1.0), dS(9 * m, 1.0);
-      (stiff ? k->stiffening_mass : k->mass)(b.p, eta.data(), M.data());
-      (stiff ? k->stiffening_bias : k->bias)(b.p, eta.data(), u.data(), bb.data());
-      (stiff ? k->stiffening_moments : k->moments)(b.p, eta.data(), h.data(), S.data(), dh.data(), dS.data());
-      expect_near(w + "mass", M.data(), mass(b, eta_l, stiff), 1.0);
-      expect_near(w + "bias", bb.data(), bias(b, eta_l, u_l, stiff), 1.0);
-      const Vec hS = moments(b, eta_l, stiff);
-      expect_near(w + "h", h.data(), Vec(hS.begin(), hS.begin() + 3), 1.0);
-      expect_near(w + "S", S.data(), Vec(hS.begin() + 3, hS.end()), 1.0);
-      std::vector<Real> dh_ref, dS_ref;
-      for (int q = 0; q < m; ++q) {
-        const Vec d = d_eta(eta_l, q, [&](const Vec& e) { return moments(b, e, stiff); });
-        dh_ref.insert(dh_ref.end(), d.begin(), d.begin() + 3);
-        dS_ref.insert(dS_ref.end(), d.begin() + 3, d.end());
-      }
-      expect_near(w + "dh", dh.data(), dh_ref, 1.0);
-      expect_near(w + "dS", dS.data(), dS_ref, 1.0);
-    }
+    check_blocks(k, b.p, b, eta, u, at);
     std::vector<double> K(m, 7.0);   // written
     k->stiffness(b.p, K.data());
     std::vector<Real> K_ref;
@@ -459,6 +490,149 @@ INSTANTIATE_TEST_SUITE_P(Catalogue, SpatialKernels, ::testing::ValuesIn(catalogu
                          [](const ::testing::TestParamInfo<Shape>& i) {
                            return "v" + std::to_string(i.param.nv) + "_w" + std::to_string(i.param.nw) + "_t" +
                                   std::to_string(i.param.nt);
+                         });
+
+// ----- the flexible platform (SPATIAL.md S2) ---------------------------------------------------
+// Its body is the same reference Body with the free-free shapes, x = L (xi - 1/2), no tip mass and no
+// twist; its runtime point of index kNodes at xi_s = s/L + 1/2.
+
+/// The platform's point at x = s (the Body's point): r = (s - k c(s), v, w), theta = (v', w', 0) and,
+/// from the beam's own derivatives in x, r_s = (1 - k (v'^2 + w'^2) / 2, v', w'),
+/// r_ss = (-k (v' v'' + w' w''), v'', w''), theta_s = (v'', w'', 0), theta_ss = (v''', w''', 0).
+Vec platform_point(const Body& b, const Vec& eta, Real k) {
+  const int t = kNodes;
+  const Vec zero(eta.size(), 0);
+  Real d[4][2];   // d[o] = (v, w) differentiated o times in x
+  for (int o = 0; o < 4; ++o) d[o][0] = b.v(eta, t, o), d[o][1] = b.w(eta, t, o);
+  return {b.x(t) - k * b.c(eta, zero, t)[0],
+          d[0][0],
+          d[0][1],
+          d[1][0],
+          d[1][1],
+          0,
+          1 - k * (d[1][0] * d[1][0] + d[1][1] * d[1][1]) / 2,
+          d[1][0],
+          d[1][1],
+          -k * (d[1][0] * d[2][0] + d[1][1] * d[2][1]),
+          d[2][0],
+          d[2][1],
+          d[2][0],
+          d[2][1],
+          0,
+          d[3][0],
+          d[3][1],
+          0};
+}
+
+struct PlatformShape {
+  int nv, nw;
+};
+std::vector<PlatformShape> platform_catalogue() {
+  std::vector<PlatformShape> out;
+  for (const gen::SpatialPlatformKernel* k : gen::spatial_platform_kernels()) out.push_back({k->nv, k->nw});
+  return out;
+}
+static_assert(gen::kMaxSpatialPlatformModes <= 4 && gen::kMaxSpatialPlatformModesW <= 4,
+              "Mode's guesses cover the platform catalogue");
+
+TEST(SpatialPlatformKernelCatalogue, HoldsTheShapeSetsAndNoOthers) {
+  const int Nv = gen::kMaxSpatialPlatformModes, Nw = gen::kMaxSpatialPlatformModesW;
+  EXPECT_EQ(static_cast<int>(gen::spatial_platform_kernels().size), (Nv + 1) * (Nw + 1) - 1);
+  for (int nv = 0; nv <= Nv + 1; ++nv)
+    for (int nw = 0; nw <= Nw + 1; ++nw) {
+      const gen::SpatialPlatformKernel* k = gen::find_spatial_platform_kernel(nv, nw);
+      ASSERT_EQ(k != nullptr, nv <= Nv && nw <= Nw && nv + nw > 0) << nv << nw;
+      if (!k) continue;
+      EXPECT_EQ(std::count(gen::spatial_platform_kernels().begin(), gen::spatial_platform_kernels().end(), k), 1);
+      EXPECT_EQ(k->nv, nv);
+      EXPECT_EQ(k->nw, nw);
+      EXPECT_EQ(k->n, 6 + nv + nw);
+    }
+}
+
+class SpatialPlatformKernels : public ::testing::TestWithParam<PlatformShape> {};
+
+TEST_P(SpatialPlatformKernels, AgainstQuadrature) {
+  const PlatformShape s = GetParam();
+  const gen::SpatialPlatformKernel* k = gen::find_spatial_platform_kernel(s.nv, s.nw);
+  ASSERT_NE(k, nullptr);
+  std::mt19937 rng(1000 * s.nv + 100 * s.nw + 7);
+  std::uniform_real_distribution<double> pos(0.5, 2.0), sym(-1.0, 1.0);
+  const int n = k->n, m = n - 6;
+  g_worst = 0;
+  for (int trial = 0; trial < 3; ++trial) {
+    gen::SpatialPlatformParams pp;
+    pp.m = pos(rng), pp.L = pos(rng), pp.EI = pos(rng), pp.EI_w = pos(rng);
+    gen::SpatialUnitParams p;
+    p.m = pp.m, p.L = pp.L, p.EI = pp.EI, p.EI_w = pp.EI_w;
+    // the point at the ends and inside
+    const double s_at = trial == 0 ? pp.L / 2 : trial == 1 ? -pp.L / 2 : 0.5 * pp.L * sym(rng);
+    const Body b(p, s.nv, s.nw, 0, true, Real(s_at) / pp.L + 0.5L);
+    std::vector<double> eta(m), etad(m), u(n);
+    for (auto& x : eta) x = 0.3 * sym(rng);
+    for (auto& x : etad) x = sym(rng);
+    for (auto& x : u) x = sym(rng);
+    const Vec eta_l(eta.begin(), eta.end()), etad_l(etad.begin(), etad.end());
+    const std::string at =
+        "(" + std::to_string(s.nv) + "," + std::to_string(s.nw) + ") trial " + std::to_string(trial) + " ";
+    check_blocks(k, pp, b, eta, u, at);
+    std::vector<double> K(m, 7.0);   // written
+    k->stiffness(pp, K.data());
+    std::vector<Real> K_ref;
+    for (int q = 0; q < m; ++q) {
+      Real integral = 0;
+      for (int i = 0; i < kNodes; ++i) integral += rule().w[i] * std::pow(b.phi_t[q < s.nv ? q : q - s.nv][2][i], 2);
+      K_ref.push_back((q < s.nv ? p.EI : p.EI_w) * integral / std::pow(Real(p.L), 3));
+    }
+    expect_near(at + "stiffness", K.data(), K_ref);
+    for (double flag : {0.0, 1.0}) {
+      // written: each starts at 7
+      std::vector<double> r(3, 7), J(3 * m, 7), rdd(3, 7), th(3, 7), dth(3 * m, 7), rs(3, 7), rss(3, 7), Js(3 * m, 7),
+          ths(3, 7), thss(3, 7), dths(3 * m, 7);
+      k->point(pp, flag, s_at, eta.data(), etad.data(), r.data(), J.data(), rdd.data(), th.data(), dth.data(),
+               rs.data(), rss.data(), Js.data(), ths.data(), thss.data(), dths.data());
+      const Vec ref = platform_point(b, eta_l, flag);
+      auto part = [](const Vec& v, int at3) { return Vec(v.begin() + 3 * at3, v.begin() + 3 * at3 + 3); };
+      // J, dtheta, J_s, dtheta_s: central differences in eta (r and r_s quadratic in eta, the angles linear)
+      std::vector<Real> J_ref, dth_ref, Js_ref, dths_ref, rdd_ref(3);
+      for (int q = 0; q < m; ++q) {
+        const Vec d = d_eta(eta_l, q, [&](const Vec& e) { return platform_point(b, e, flag); });
+        for (auto [out, at3] : {std::pair{&J_ref, 0}, {&dth_ref, 1}, {&Js_ref, 2}, {&dths_ref, 4}})
+          out->insert(out->end(), d.begin() + 3 * at3, d.begin() + 3 * at3 + 3);
+      }
+      Vec ep = eta_l, em = eta_l;   // d^2 r (eta', eta'): second difference along eta'
+      for (int q = 0; q < m; ++q) {
+        ep[q] += etad_l[q];
+        em[q] -= etad_l[q];
+      }
+      const Vec rp = platform_point(b, ep, flag), rm = platform_point(b, em, flag);
+      for (int i = 0; i < 3; ++i) rdd_ref[i] = rp[i] - 2 * ref[i] + rm[i];
+      const std::string w = at + "point k=" + std::to_string(int(flag)) + " ";
+      // an o-th derivative in x of the shapes at s sums the closed form's terms of size (lambda / L)^o
+      // (times the amplitudes, twice for c's products): at a free end, where the second and third
+      // derivatives vanish, their round-off, not the value, is the output's scale
+      const Real amp =
+          1 + std::accumulate(eta_l.begin(), eta_l.end(), Real(0), [](Real a, Real e) { return a + std::fabs(e); });
+      auto terms = [&](int o) { return amp * amp * std::pow(b.lam_max / p.L, o); };
+      expect_near(w + "r", r.data(), part(ref, 0));
+      expect_near(w + "theta", th.data(), part(ref, 1));
+      expect_near(w + "r_s", rs.data(), part(ref, 2), 0, terms(1));
+      expect_near(w + "r_ss", rss.data(), part(ref, 3), 0, terms(3));
+      expect_near(w + "theta_s", ths.data(), part(ref, 4), 0, terms(2));
+      expect_near(w + "theta_ss", thss.data(), part(ref, 5), 0, terms(3));
+      expect_near(w + "J", J.data(), J_ref);
+      expect_near(w + "dtheta", dth.data(), dth_ref);
+      expect_near(w + "J_s", Js.data(), Js_ref, 0, terms(2));
+      expect_near(w + "dtheta_s", dths.data(), dths_ref, 0, terms(2));
+      expect_near(w + "rdd", rdd.data(), rdd_ref);
+    }
+  }
+  std::printf("platform (%d, %d): largest error %.2g of the output's scale (bound %.0e)\n", s.nv, s.nw, g_worst, kTol);
+}
+
+INSTANTIATE_TEST_SUITE_P(Catalogue, SpatialPlatformKernels, ::testing::ValuesIn(platform_catalogue()),
+                         [](const ::testing::TestParamInfo<PlatformShape>& i) {
+                           return "v" + std::to_string(i.param.nv) + "_w" + std::to_string(i.param.nw);
                          });
 
 }   // namespace

@@ -75,4 +75,57 @@ const SpatialUnitKernel* find_spatial_unit_kernel(int nv, int nw, int nt);
 /// Every kernel of the catalogue (49), in codegen/spatial.py's order.
 Span<const SpatialUnitKernel*> spatial_unit_kernels();
 
+// ----- the flexible platform (SPATIAL.md S2) ------------------------------------------------------
+// The platform's body in F_1 with u = (omega, v, eta_p') (v the velocity of D_1), eta_p =
+// (delta_p_1..nv, delta_w_p_1..nw): the free-free beam on [-L/2, L/2] along x_1, bending v along y_1
+// and w along z_1 in the free-free shapes phi(x/L + 1/2) normalised to 1 at x = +L/2, line mass m/L
+// (the hub is the runtime's rigid inertia); n = 6 + nv + nw.  Its mass, bias, moments (about D_1)
+// and stiffness are the unit's contracts above with these parameters; with stiffening the
+// foreshortening is measured from the centre outward, sgn(x) c(x) (MODEL.md §2a).
+
+/// The catalogue's largest platform mode counts (codegen/spatial.py's PLATFORM_CATALOGUE).
+constexpr int kMaxSpatialPlatformModes = 4;
+constexpr int kMaxSpatialPlatformModesW = 4;
+
+struct SpatialPlatformParams {
+  double m = 0, L = 0;   ///< the beam's mass (kg) and length (m)
+  double EI = 0, EI_w = 0;   ///< bending rigidities: v along y_1, w along z_1 (N m^2)
+};
+
+using SpatialPlatformMassFn = void (*)(const SpatialPlatformParams& p, const double* eta, double* M);
+using SpatialPlatformBiasFn = void (*)(const SpatialPlatformParams& p, const double* eta, const double* u, double* b);
+using SpatialPlatformStiffnessFn = void (*)(const SpatialPlatformParams& p, double* K);
+using SpatialPlatformMomentsFn = void (*)(const SpatialPlatformParams& p, const double* eta, double* h, double* S,
+                                          double* dh, double* dS);
+/// The platform's point at the runtime abscissa x = s (|s| <= L/2), in F_1: r = (s - k c(s), v(s),
+/// w(s)) (c signed, from the centre), J = dr/deta (3 x m column-major, m = n - 6), rdd = d^2 r/deta^2
+/// (eta', eta'), the attachment frame's angles theta = (v'(s), w'(s), 0) (C_1 R_z(theta_0)
+/// R_y(-theta_1), SPATIAL.md S3) and dtheta = dtheta/deta (3 x m); the s-derivatives at fixed eta a
+/// mobile base needs: r_s = dr/ds, r_ss (3), J_s = dJ/ds (3 x m), theta_s, theta_ss (3), dtheta_s
+/// (3 x m).  The free-free shapes at s from their closed forms.  k the stiffening flag; written.
+using SpatialPlatformPointFn = void (*)(const SpatialPlatformParams& p, double k, double s, const double* eta,
+                                        const double* etad, double* r, double* J, double* rdd, double* theta,
+                                        double* dtheta, double* r_s, double* r_ss, double* J_s, double* theta_s,
+                                        double* theta_ss, double* dtheta_s);
+
+struct SpatialPlatformKernel {
+  const char* name;
+  int nv, nw;
+  int n;   ///< 6 + nv + nw
+  SpatialPlatformMassFn mass;
+  SpatialPlatformBiasFn bias;
+  SpatialPlatformMomentsFn moments;
+  /// The foreshortening's additions (MODEL.md §2a), called for a stiffened platform only.
+  SpatialPlatformMassFn stiffening_mass;
+  SpatialPlatformBiasFn stiffening_bias;
+  SpatialPlatformMomentsFn stiffening_moments;
+  SpatialPlatformStiffnessFn stiffness;
+  SpatialPlatformPointFn point;
+};
+
+/// The catalogue's platform kernel of (nv, nw), nullptr when it has none.
+const SpatialPlatformKernel* find_spatial_platform_kernel(int nv, int nw);
+/// Every platform kernel of the catalogue (24), in codegen/spatial.py's order.
+Span<const SpatialPlatformKernel*> spatial_platform_kernels();
+
 }   // namespace flexsim::generated
