@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "flexsim/kernels.hpp"
 #include "flexsim/spatial_kernels.hpp"
 
 namespace gen = flexsim::generated;
@@ -628,6 +629,125 @@ TEST_P(SpatialPlatformKernels, AgainstQuadrature) {
     }
   }
   std::printf("platform (%d, %d): largest error %.2g of the output's scale (bound %.0e)\n", s.nv, s.nw, g_worst, kTol);
+}
+
+// SPATIAL.md S2 and S7's free-free check at the kernels: the elastic modes carry no momentum (M's
+// rigid-elastic block vanishes at eta = 0: int phi = int x phi = 0) and are orthogonal (M_eta,eta
+// diagonal), so the free platform's bending frequencies are sqrt(K_jj / M_jj) = (lambda_j / L)^2
+// sqrt(EI L / m) along y_1 and the same with EI_w along z_1, lambda_j L the free-free roots
+// 4.73004074, 7.85320462, ... (MODEL.md §1, refined by Newton in Mode).
+TEST(SpatialPlatformPhysics, FreeFreeFrequenciesInBothPlanes) {
+  const int nv = gen::kMaxSpatialPlatformModes, nw = gen::kMaxSpatialPlatformModesW, n = 6 + nv + nw;
+  const gen::SpatialPlatformKernel* k = gen::find_spatial_platform_kernel(nv, nw);
+  ASSERT_NE(k, nullptr);
+  gen::SpatialPlatformParams p;
+  p.m = 1.2e4, p.L = 120.0, p.EI = 3.0e9, p.EI_w = 7.5e8;   // EI_w a quarter of EI: the planes apart
+  std::vector<double> M(n * n, 0.0), K(nv + nw), eta(nv + nw, 0.0);
+  k->mass(p, eta.data(), M.data());
+  k->stiffness(p, K.data());
+  for (int j = 6; j < n; ++j)   // in the entries' own scale sqrt(M_ii M_jj) (a line mass has M_00 = 0)
+    for (int i = 0; i < n; ++i)
+      if (i != j)
+        EXPECT_LE(std::fabs(M[i + n * j]), 1e-14 * std::sqrt(M[i * (n + 1)] * M[j * (n + 1)]))
+            << "M(" << i << ", " << j << ")";
+  for (int j = 0; j < nv + nw; ++j) {
+    const bool w = j >= nv;
+    const Real lam = Mode(w ? j - nv + 1 : j + 1, true).lam;
+    const double expected = double(lam * lam / (p.L * p.L)) * std::sqrt((w ? p.EI_w : p.EI) * p.L / p.m);
+    const double omega = std::sqrt(K[j] / M[(6 + j) * (n + 1)]);
+    EXPECT_NEAR(omega, expected, 1e-14 * expected) << (w ? "w" : "v") << " mode " << (w ? j - nv + 1 : j + 1);
+    std::printf("%s mode %d: omega %.15g rad/s, closed form %.15g\n", w ? "w" : "v", w ? j - nv + 1 : j + 1, omega,
+                expected);
+  }
+}
+
+// SPATIAL.md's planar case at the kernels: with no w modes and motion in the x_1-y_1 plane at
+// psi = 0 (F_1 the inertial frame), the spatial platform's T = u^T M u / 2 (u = (0, 0, psi', D',
+// 0, delta')) and V_e are the planar platform kernel's (codegen/bodies.py, derived apart:
+// T = m |D'|^2 / 2 + D'.p_rel + T_int), and its point at s is the planar mobile base's attachment
+// (codegen/attach.py): ploc = (r_0, r_1), theta_rel = theta_0, dploc/ddelta = J, B's d_x column
+// = (r_s, theta_s), and gamma = d^2 (g, theta) (y', y') over y = (psi, delta, s) from the point's
+// derivatives, with and without the foreshortening.
+TEST(SpatialPlatformPlanar, IsThePlanarPlatformInItsPlane) {
+  std::mt19937 rng(2025);
+  g_worst = 0;
+  std::uniform_real_distribution<double> pos(0.5, 2.0), sym(-1.0, 1.0);
+  for (int nv = 1; nv <= std::min(gen::kMaxSpatialPlatformModes, gen::kMaxModes); ++nv) {
+    const gen::SpatialPlatformKernel* k = gen::find_spatial_platform_kernel(nv, 0);
+    const gen::BodyKernel* planar = gen::find_body_kernel(gen::BodyKind::Platform, nv, 0, false, false);
+    const gen::StiffeningKernel* planar_c = gen::find_stiffening_kernel(gen::BodyKind::Platform, nv, 0, false, false);
+    const gen::AttachKernel* attach = gen::find_attach_kernel(gen::BodyKind::Platform, nv, 0, false, false);
+    ASSERT_TRUE(k && planar && planar_c && attach) << nv;
+    const int n = k->n, np = planar->n;   // 6 + nv and 3 + nv
+    for (int trial = 0; trial < 4; ++trial) {
+      const bool stiff = trial % 2;
+      gen::SpatialPlatformParams p;
+      p.m = pos(rng), p.L = pos(rng), p.EI = pos(rng), p.EI_w = pos(rng);
+      gen::BodyParams bp;
+      bp.slewing.m = p.m, bp.slewing.L = p.L, bp.slewing.EI = p.EI, bp.slewing.stiffening = stiff;
+      std::vector<double> eta(nv), etad(nv), D(2);
+      for (auto& x : eta) x = 0.3 * sym(rng);
+      for (auto& x : etad) x = sym(rng);
+      for (auto& x : D) x = sym(rng);
+      const double psid = sym(rng), s = 0.5 * p.L * sym(rng), sd = sym(rng);
+      const std::string at = "nv " + std::to_string(nv) + (stiff ? " stiffened" : "") + " ";
+      // the energies
+      std::vector<double> M(n * n, 0.0), u(n, 0.0), K(nv);
+      u[2] = psid, u[3] = D[0], u[4] = D[1];
+      std::copy(etad.begin(), etad.end(), u.begin() + 6);
+      k->mass(p, eta.data(), M.data());
+      if (stiff) k->stiffening_mass(p, eta.data(), M.data());
+      k->stiffness(p, K.data());
+      Real T = 0, Ve = 0;
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) T += Real(u[i]) * M[i + n * j] * u[j] / 2;
+      for (int j = 0; j < nv; ++j) Ve += Real(K[j]) * eta[j] * eta[j] / 2;
+      std::vector<double> z(np - 2, 0.0), zd(np - 2, 0.0);   // (psi, delta), psi = 0
+      std::copy(eta.begin(), eta.end(), z.begin() + 1);
+      zd[0] = psid;
+      std::copy(etad.begin(), etad.end(), zd.begin() + 1);
+      const double cs[2] = {1.0, 0.0};
+      gen::BodyEnergy e{};
+      planar->energy(bp, nullptr, z.data(), cs, zd.data(), &e);
+      if (stiff) planar_c->energy(bp, nullptr, z.data(), cs, zd.data(), &e);
+      const Real T_planar =
+          Real(e.m) * (D[0] * D[0] + D[1] * D[1]) / 2 + D[0] * e.p_rel[0] + D[1] * e.p_rel[1] + e.T_int;
+      expect_near(at + "T", std::vector<double>{double(T)}.data(), {T_planar});
+      expect_near(at + "V_e", std::vector<double>{double(Ve)}.data(), {Real(e.V_e)});
+      // the point at s against the mobile base's attachment
+      std::vector<double> r(3), J(3 * nv), rdd(3), th(3), dth(3 * nv), rs(3), rss(3), Js(3 * nv), ths(3), thss(3),
+          dths(3 * nv);
+      k->point(p, stiff, s, eta.data(), etad.data(), r.data(), J.data(), rdd.data(), th.data(), dth.data(), rs.data(),
+               rss.data(), Js.data(), ths.data(), thss.data(), dths.data());
+      const double jq[3] = {s, 0.0, 0.0}, jqd[3] = {sd, 0.0, 0.0};
+      gen::Attachment a{};
+      attach->attach(bp, z.data(), cs, zd.data(), jq, jqd, &a);
+      if (stiff) planar_c->attach(bp, z.data(), cs, zd.data(), jq, jqd, &a);
+      expect_near(at + "ploc", a.ploc, {Real(r[0]), Real(r[1])});
+      expect_near(at + "theta_rel", &a.theta_rel, {Real(th[0])});
+      std::vector<Real> RC, B0{Real(rs[0]), Real(rs[1]), Real(ths[0])}, RC_ref;
+      for (int j = 0; j < nv; ++j)
+        for (int i = 0; i < 3; ++i) {
+          RC.push_back(a.RC[i + 3 * (3 + j)]);
+          RC_ref.push_back(i < 2 ? J[i + 3 * j] : dth[3 * j]);
+        }
+      expect_near(at + "RC", std::vector<double>(RC.begin(), RC.end()).data(), RC_ref);
+      expect_near(at + "B's d_x column", a.B, B0);
+      // gamma at psi = 0: g = R(psi) ploc: -ploc psi'^2 + 2 psi' [-pd_y, pd_x] + pdd,
+      // pd = J delta' + r_s s', pdd = rdd + 2 J_s delta' s' + r_ss s'^2; theta: 2 dtheta_s delta' s' + theta_ss s'^2
+      Real pd[3] = {rs[0] * sd, rs[1] * sd, ths[0] * sd},
+           pdd[3] = {rdd[0] + rss[0] * sd * sd, rdd[1] + rss[1] * sd * sd, thss[0] * sd * sd};
+      for (int j = 0; j < nv; ++j)
+        for (int i = 0; i < 3; ++i) {
+          pd[i] += (i < 2 ? J[i + 3 * j] : dth[3 * j]) * etad[j];
+          pdd[i] += 2 * (i < 2 ? Js[i + 3 * j] : dths[3 * j]) * etad[j] * sd;
+        }
+      const std::vector<Real> gamma{-r[0] * psid * psid - 2 * psid * pd[1] + pdd[0],
+                                    -r[1] * psid * psid + 2 * psid * pd[0] + pdd[1], pdd[2]};
+      expect_near(at + "gamma", a.gamma, gamma);
+    }
+  }
+  std::printf("against the planar platform: largest error %.2g of the output's scale (bound %.0e)\n", g_worst, kTol);
 }
 
 INSTANTIATE_TEST_SUITE_P(Catalogue, SpatialPlatformKernels, ::testing::ValuesIn(platform_catalogue()),
