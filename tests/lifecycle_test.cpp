@@ -640,6 +640,26 @@ TEST(Lifecycle, ASplitRunOnTheCommandLineContinuesTheFirstHalfsRows) {
   fs::remove_all(b);
 }
 
+// A controlled arm without a flexible mode has no bandwidth limit: its validity check's extreme is
+// inf, which state.txt writes as %.17g does and must read back (operator>> refused it, and with it
+// every --from of such a run: "the state's validity check 1 is not control_bandwidth").
+TEST(Lifecycle, AControlledRigidArmContinuesFromItsState) {
+  const fs::path a = fresh_dir("rigid_a"), b = fresh_dir("rigid_b");
+  fs::create_directories(b);
+  const fs::path sc = b / "arm.yaml";
+  std::ofstream(sc) << "name: rigid_arm\nenvironment: {type: ground, gravity: none}\nunits:\n"
+                       "  - joint: {mass: 5}\n    slewing: {mass: 20, length: 2, EI: 1e4}\n    modes: 0\n"
+                       "    alpha: {initial_deg: 0, mode: actuated}\ncontrol:\n  settling_time: 2\n  coordinates:\n"
+                       "    alpha_1: {desired_deg: 0, ramps: [[0, 3, 30]]}\n"
+                       "simulation: {t_end: 1, output_dt: 0.1, integrator: bdf, rtol: 1e-8}\n";
+  ASSERT_EQ(run_cli({"run", sc.string(), "--out", a.string()}).code, 0);
+  EXPECT_NE(read_text(a / "state.txt").find(" inf "), std::string::npos);   // the case this is about
+  const Result r = run_cli({"run", sc.string(), "--from", a.string(), "--out", (b / "run").string(), "--t-end", "2"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
+
 // Files of two runs never stand side by side (docs/outputs.md, the folder rule): a new run
 // deletes the earlier view.html, --force the earlier geometry, and flexsim view refuses a
 // geometry that is not of the run beside it.

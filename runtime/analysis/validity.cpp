@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <sstream>
 
@@ -400,8 +401,19 @@ void ValidityGuards::restore(const std::vector<std::string>& lines, long rows) {
     Warning& w = checks_[i];
     std::istringstream in(lines[i]);
     std::string kind, subject, extreme_subject, subjects;
-    in >> kind >> w.rows >> w.first_t >> w.worst >> w.worst_t >> w.duration >> w.checked >> w.extreme >> w.extreme_t >>
-        w.last_t >> subject >> extreme_subject >> subjects;
+    // the doubles by strtod, which reads back the inf and nan that %.17g writes (operator>> does not:
+    // a check whose extreme is inf, the bandwidth of a controller without a flexible mode, failed here)
+    const auto real = [&in](double* x) {
+      std::string s;
+      char* end = nullptr;
+      if (in >> s) *x = std::strtod(s.c_str(), &end);
+      if (!in || end != s.c_str() + s.size()) in.setstate(std::ios::failbit);
+    };
+    in >> kind >> w.rows;
+    real(&w.first_t), real(&w.worst), real(&w.worst_t), real(&w.duration);
+    in >> w.checked;
+    real(&w.extreme), real(&w.extreme_t), real(&w.last_t);
+    in >> subject >> extreme_subject >> subjects;
     if (!in || kind != w.kind) {
       throw std::invalid_argument("the state's validity check " + std::to_string(i + 1) + " is not " + w.kind);
     }
