@@ -117,6 +117,7 @@ flexsim_runtime_options(flexsim_io)
 add_library(flexsim_plant STATIC
   runtime/plant/plant.cpp
   runtime/plant/control.cpp
+  runtime/plant/control_loop.cpp
   runtime/plant/output_rows.cpp
 )
 target_include_directories(flexsim_plant PUBLIC runtime/plant)
@@ -203,7 +204,7 @@ if(FLEXSIM_BUILD_TESTS)
                    spatial_dynamics:flexsim_dynamics spatial_model:flexsim_dynamics
                    spatial_orbit:flexsim_dynamics spatial_plant:flexsim_simulation
                    spatial_kernels:flexsim_generated spatial_reference:flexsim_dynamics
-                   spatial_runs:flexsim_scene)
+                   spatial_runs:flexsim_scene control_loop:flexsim_scene)
     string(REPLACE ":" ";" name_lib ${name_lib})
     list(GET name_lib 0 name)
     list(GET name_lib 1 lib)

@@ -93,7 +93,11 @@ Simulation::Simulation(const SystemDesc& system, const std::optional<ControlDesc
     // the controller must act at the initial state, or the scene is refused before any output
     std::vector<double> q, qd, Q(planar_->n, 0.0);
     full_state(&q, &qd);
-    controller_->apply(0.0, q.data(), qd.data(), Q.data());
+    if (loop_) {
+      take_sample();   // sample 0, before the first row
+    } else {
+      controller_->apply(0.0, q.data(), qd.data(), Q.data());
+    }
   }
   if (planar_) guards_ = std::make_unique<ValidityGuards>(*planar_, controller(), settings_.t_end, settings_.output_dt);
 }
@@ -109,8 +113,18 @@ const ValidityGuards& Simulation::validity() const {
 }
 
 Plant& Simulation::controlled_plant(const std::optional<ControlDesc>& control) {
+  if (control && control->loop.model) {   // the controller's own model (the scene's check: the same coordinates)
+    control_model_ = std::make_unique<const Model>(Model::build(*control->loop.model));
+  }
   if (control) {
-    controller_.emplace(*planar_, *control);   // (a spatial run's control is refused by build_spatial())
+    // (a spatial run's control is refused by build_spatial())
+    controller_.emplace(control_model_ ? *control_model_ : *planar_, *control);
+  }
+  if (control && control->loop.sampled()) {
+    loop_ = std::make_unique<ControlLoop>(*controller_, control->loop, *planar_);
+    const ControlLoop* l = loop_.get();
+    plant_.extra_forces = [l](double, const double*, const double*, double* Q) { l->add_held(Q); };
+  } else if (control) {
     Controller* c = &*controller_;
     // a refusal inside the right-hand side reaches advance() as an integrator failure: keep its reason
     plant_.extra_forces = [c, this](double t, const double* q, const double* qd, double* Q) {
@@ -127,12 +141,27 @@ Plant& Simulation::controlled_plant(const std::optional<ControlDesc>& control) {
 
 Simulation::~Simulation() = default;
 
+void Simulation::take_sample() {
+  std::vector<double> q, qd;
+  full_state(&q, &qd);
+  loop_->sample(t(), q.data(), qd.data());
+  reinit();   // u jumps here: no step across it
+}
+
 void Simulation::emit_row(double t, const double* y) {
   std::vector<double> extra;
   if (controller_) {
     std::vector<double> q(planar_->n), qd(planar_->n);
     plant_.full_state(t, y, q.data(), qd.data());
     extra = controller_->column_values(t, q.data(), qd.data());
+  }
+  for (int j = 0; loop_ && j < controller_->n_targets(); ++j) {
+    // the held input, not the continuous law's at this state (which column_values counted)
+    const long count = controller_->saturated_count(j) - (std::fabs(extra[j]) >= controller_->u_max(j) ? 1 : 0);
+    extra[j] = loop_->held(j);
+    const bool saturated = std::fabs(extra[j]) >= controller_->u_max(j);
+    const double first = count == 0 ? (saturated ? t : NAN) : controller_->first_saturation(j);
+    controller_->restore_saturation(j, count + (saturated ? 1 : 0), first);
   }
   const std::vector<double> row = rows_.row(plant_, t, y, extra);
   if (guards_) guards_->at_row(plant_, t, controller());   // on the kinematics the row has just run
@@ -175,11 +204,17 @@ RunStatus Simulation::advance(double t_target) {
     }
     while (integ_.t() < until) {
       const double tout = std::min(t_end, next_output_ * settings_.output_dt);
+      // A sampled loop's next sample ends a stretch of held inputs: the steps go to it, and one
+      // within rounding of the output time is at the output time.
+      const double ts = !loop_ ? INFINITY
+                        : std::fabs(loop_->next_sample() - tout) <= 1e-9 * settings_.output_dt ? tout
+                                                                                                : loop_->next_sample();
+      const double tstop = std::min(tout, ts);
       // A target within rounding of the output time is that output time: a caller's sums
       // t + h (0.25 + 0.05) land an ulp beside k output_dt, and after an input change the
       // integrator could not restart there (CVODE: tout too close to t0).
-      const double t = tout - until <= 1e-9 * settings_.output_dt ? tout : std::min(until, tout);
-      if (!integ_.advance_to(t, tout, stop)) {
+      const double t = tstop - until <= 1e-9 * settings_.output_dt ? tstop : std::min(until, tstop);
+      if (!integ_.advance_to(t, tstop, stop)) {
         status_ = RunStatus::Interrupted;
         const int sig = stop_signal_.load();
         interrupted_by_ = sig ? signal_name(sig) : stop_requested_ ? "request" : "stop check";
@@ -187,6 +222,7 @@ RunStatus Simulation::advance(double t_target) {
         stop_signal_ = 0;
         break;
       }
+      if (t == ts) take_sample();   // before the row of its time: the row shows u of [t_k, t_k+1)
       if (t == tout) {
         emit_row(t, integ_.y());
         ++next_output_;
@@ -303,6 +339,10 @@ void Simulation::resume(const RunState& s) {
   }
   const int n_targets = controller_ ? controller_->n_targets() : 0;
   if (static_cast<int>(s.saturated_rows.size()) != n_targets) refuse("the state's control targets do not match");
+  if (loop_ || control_model_) {
+    refuse("resume: a state file does not hold the control loop's state (held inputs, delayed measurements, "
+           "noise) nor the controller's model: a run with control.sample_period or control.model starts at t = 0");
+  }
   if (!(s.t < settings_.t_end)) {
     refuse("the state is at t = " + exact(s.t) + " s, not before t_end = " + exact(settings_.t_end) + " s (--t-end)");
   }
@@ -342,7 +382,34 @@ Json Simulation::control_json() const {
                        {"saturated_rows", ctl.saturated_count(j)},
                        {"first_saturation_t", ctl.first_saturation(j)}});
   }
-  return {{"targets", targets}};
+  return {{"targets", targets}, {"loop", loop_json()}};
+}
+
+Json Simulation::loop_json() const {
+  const ControlLoopDesc& d = control_desc_->loop;
+  Json j = {{"sampled", d.sampled()},
+            {"sample_period", d.sample_period},
+            {"delay", d.delay},
+            {"noise", nullptr},
+            {"model_changed", d.model.has_value()},
+            {"samples", loop_ ? loop_->samples() : 0}};
+  if (d.noise) {
+    j["noise"] = {{"seed", d.noise->seed},
+                  {"angle_deg", d.noise->angle * 180 / 3.14159265358979323846},
+                  {"rate_deg", d.noise->rate_angle * 180 / 3.14159265358979323846},
+                  {"length", d.noise->length},
+                  {"rate_length", d.noise->rate_length}};
+  }
+  Json targets = Json::array();
+  for (int j2 = 0; loop_ && j2 < controller_->n_targets(); ++j2) {
+    const double rate_max = j2 < static_cast<int>(d.rate_max.size()) ? d.rate_max[j2] : INFINITY;
+    targets.push_back({{"coordinate", planar_->coords[controller_->plant_index(j2)].name},
+                       {"rate_max", std::isfinite(rate_max) ? Json(rate_max) : Json(nullptr)},
+                       {"samples_at_u_max", loop_->at_u_max(j2)},
+                       {"samples_at_rate_max", loop_->at_rate_max(j2)}});
+  }
+  j["targets"] = targets;
+  return j;
 }
 
 Json Simulation::local_error_json(const IntegratorStats& st) const {

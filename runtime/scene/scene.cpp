@@ -694,10 +694,11 @@ OutputSettings read_output(Parser& p, const YAML::Node* node) {
 
 /// One controlled coordinate: its desired value (degrees for pitch and alpha_k, metres for s
 /// and length_k) with optional sine ramps, and its gains: a settling time, or kp and kv.
-ControlTarget read_target(Parser& p, const YAML::Node& node, const std::string& key, const std::string& name) {
+ControlTarget read_target(Parser& p, const YAML::Node& node, const std::string& key, const std::string& name,
+                          bool sampled, double* rate_max) {
   const bool angle = is_angle_coordinate(name);
   const std::string desired = angle ? "desired_deg" : "desired";
-  const Map m(p, node, key, {desired, "ramps", "settling_time", "kp", "kv", "u_max"},
+  const Map m(p, node, key, {desired, "ramps", "settling_time", "kp", "kv", "u_max", "rate_max"},
               angle ? Hints{{"desired", "an angle takes `desired_deg` (degrees)"}}
                     : Hints{{"desired_deg", "a length takes `desired` (m)"}});
   ControlTarget t;
@@ -715,23 +716,165 @@ ControlTarget read_target(Parser& p, const YAML::Node& node, const std::string& 
   t.kp = m.number("kp", 0);
   t.kv = m.number("kv", 0);
   t.u_max = m.number("u_max", t.u_max);   // > 0: the controller's check
+  if (m.has("rate_max")) {   // the sampled loop's: |u_k - u_k-1| <= rate_max h
+    *rate_max = m.number("rate_max", 0);
+    if (!(*rate_max > 0)) p.fail(m.key("rate_max"), "must be > 0 (N m/s or N/s)");
+    if (!sampled) p.fail(m.key("rate_max"), "needs control.sample_period (the input changes at the samples)");
+  }
   return t;
 }
 
+Scene read_sections(Parser& p, const std::string& text, const std::string& name);
+
+/// The steps of a key path, `units[0].payload.mass` -> units, [0], payload, mass (an index as
+/// its digits with `[`): the grammar of control.model's keys and of Python's Scene.replace.
+std::vector<std::string> key_path_steps(const std::string& path) {
+  std::vector<std::string> steps;
+  std::size_t i = 0;
+  const auto word = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; };
+  const auto bad = [] { throw std::invalid_argument("not a key path (write e.g. units[0].payload.mass)"); };
+  while (true) {
+    const std::size_t start = i;
+    if (i == path.size() || std::isdigit(static_cast<unsigned char>(path[i]))) bad();
+    while (i < path.size() && word(path[i])) ++i;
+    if (i == start) bad();
+    steps.push_back(path.substr(start, i - start));
+    while (i < path.size() && path[i] == '[') {
+      const std::size_t open = i++;
+      while (i < path.size() && std::isdigit(static_cast<unsigned char>(path[i]))) ++i;
+      if (i == open + 1 || i == path.size() || path[i] != ']') bad();
+      steps.push_back(path.substr(open, i - open));
+      ++i;
+    }
+    if (i == path.size()) return steps;
+    if (path[i++] != '.') bad();
+  }
+}
+
+/// Sets the value at a key path of a YAML tree, making the missing maps on the way (a key the
+/// scene does not take is the reading's error); throws std::invalid_argument with the reason.
+void set_key_path(YAML::Node root, const std::string& path, const YAML::Node& value) {
+  const std::vector<std::string> steps = key_path_steps(path);
+  YAML::Node node = root;
+  for (std::size_t s = 0; s < steps.size(); ++s) {
+    const std::string& step = steps[s];
+    const bool last = s + 1 == steps.size();
+    if (step[0] == '[') {
+      const std::size_t k = std::stoul(step.substr(1));
+      if (!node.IsSequence() || k >= node.size()) {
+        throw std::invalid_argument("no element " + step + "] (a list of " +
+                                    std::to_string(node.IsSequence() ? node.size() : 0) + ")");
+      }
+      if (last) node[k] = value;
+      node.reset(node[k]);
+    } else {
+      if (!node.IsMap() && !node.IsNull()) throw std::invalid_argument("`" + step + "` is inside a value that is not a mapping");
+      if (last) node[step] = value;
+      if (!node[step].IsDefined() || node[step].IsNull()) {
+        node[step] = steps[s + 1][0] == '[' ? YAML::Node(YAML::NodeType::Sequence) : YAML::Node(YAML::NodeType::Map);
+      }
+      node.reset(node[step]);
+    }
+  }
+}
+
+/// control.model: the scene (without its control) with each KEY_PATH: number changed, read as a
+/// scene of its own; its errors are reported at the entry, `control.model.KEY_PATH`.
+SystemDesc read_control_model(Parser& p, const YAML::Node& node, const YAML::Node& root) {
+  if (!node.IsMap()) p.fail("control.model", "expected a map of KEY_PATH: number, found " + describe(node));
+  YAML::Node changed = YAML::Clone(root);
+  changed.remove("control");
+  for (const auto& entry : node) {
+    const std::string path = entry.first.Scalar(), key = "control.model." + path;
+    const int line = line_of(entry.first);
+    try {
+      p.number(entry.second, key);   // a finite number, else its reason at this entry's line
+    } catch (const SceneError& e) {
+      p.fail_at(key, line, e.reason);
+    }
+    try {
+      set_key_path(changed, path, entry.second);
+    } catch (const std::invalid_argument& e) {
+      p.fail_at(key, line, e.what());
+    }
+    YAML::Node one = YAML::Clone(root);   // each change alone, so that an error names its own entry
+    one.remove("control");
+    set_key_path(one, path, entry.second);
+    YAML::Emitter out;
+    out << one;
+    try {
+      Parser q(p.file());
+      read_sections(q, out.c_str(), p.file());
+    } catch (const SceneError& e) {
+      p.fail_at(key, line, (e.key == path ? "" : e.key + ": ") + e.reason);
+    }
+  }
+  YAML::Emitter out;
+  out << changed;
+  try {
+    Parser q(p.file());
+    return read_sections(q, out.c_str(), p.file()).system;
+  } catch (const SceneError& e) {   // every change alone was read: their combination is not
+    p.fail("control.model", "the changes together: " + (e.key.empty() ? "" : e.key + ": ") + e.reason);
+  }
+}
+
+/// The sampled loop's keys (control_loop.hpp): sample_period, delay (a multiple of it) and noise.
+ControlLoopDesc read_loop(Parser& p, const Map& m) {
+  ControlLoopDesc l;
+  l.sample_period = m.number("sample_period", 0);
+  if (m.has("sample_period") && !(l.sample_period > 0)) p.fail(m.key("sample_period"), "must be > 0 (s)");
+  l.delay = m.number("delay", 0);
+  if (m.has("delay")) {
+    if (!(l.delay >= 0)) p.fail(m.key("delay"), "must be >= 0 (s)");
+    if (!l.sampled()) p.fail(m.key("delay"), "needs control.sample_period (the delay is a whole number of samples)");
+    const double k = l.delay / l.sample_period;
+    if (std::fabs(k - std::round(k)) > 1e-9 * std::max(1.0, k)) {
+      p.fail(m.key("delay"), "must be a multiple of sample_period = " + format_number(l.sample_period) + " s");
+    }
+  }
+  if (const YAML::Node* n = m.find("noise")) {
+    if (!l.sampled()) p.fail(m.key("noise"), "needs control.sample_period (the state is measured at the samples)");
+    const Map noise(p, *n, m.key("noise"), {"seed", "angle_deg", "rate_deg", "length", "rate_length"});
+    const double seed = noise.required_number("seed");
+    if (!(seed >= 0 && seed == std::floor(seed) && seed < 9007199254740992.0)) {
+      p.fail(noise.key("seed"), "must be a whole number >= 0 (below 2^53)");
+    }
+    MeasurementNoise w;
+    w.seed = static_cast<std::uint64_t>(seed);
+    const auto sigma = [&](const char* k, double unit) {
+      const double v = noise.number(k, 0);
+      if (!(v >= 0)) p.fail(noise.key(k), "must be >= 0 (a standard deviation)");
+      return unit * v;
+    };
+    w.angle = sigma("angle_deg", kDegree);
+    w.rate_angle = sigma("rate_deg", kDegree);
+    w.length = sigma("length", 1);
+    w.rate_length = sigma("rate_length", 1);
+    l.noise = w;
+  }
+  return l;
+}
+
 /// control: feedback linearization (MODEL.md §5) of actuated coordinates, named as the model
-/// names them: pitch and s (orbit scenes), alpha_k, and length_k of telescopic units.
-ControlDesc read_control(Parser& p, const YAML::Node& node, const SystemDesc& d) {
-  const Map m(p, node, "control", {"settling_time", "coordinates"});
+/// names them: pitch and s (orbit scenes), alpha_k, and length_k of telescopic units; and the
+/// loop around it (sampling, delay, noise, rate limits, the controller's own model).
+ControlDesc read_control(Parser& p, const YAML::Node& node, const SystemDesc& d, const YAML::Node& root) {
+  const Map m(p, node, "control", {"settling_time", "coordinates", "sample_period", "delay", "noise", "model"});
   ControlDesc c;
   c.settling_time = m.number("settling_time", 0);
   if (m.has("settling_time") && !(c.settling_time > 0)) p.fail(m.key("settling_time"), "must be > 0");
+  c.loop = read_loop(p, m);
   const std::vector<std::string> names = controllable_coordinates(d);
   const YAML::Node& coordinates = m.require("coordinates");
   const Map targets(p, coordinates, m.key("coordinates"), names);
   for (const auto& entry : coordinates) {
     const std::string name = entry.first.Scalar();
-    c.targets.push_back(read_target(p, entry.second, targets.key(name), name));
+    double rate_max = std::numeric_limits<double>::infinity();
+    c.targets.push_back(read_target(p, entry.second, targets.key(name), name, c.loop.sampled(), &rate_max));
+    c.loop.rate_max.push_back(rate_max);
   }
+  if (const YAML::Node* n = m.find("model")) c.loop.model = read_control_model(p, *n, root);
   return c;
 }
 
@@ -856,8 +999,24 @@ void check_builds(const Parser& p, const Scene& scene) {
   try {
     const Model m = Model::build(scene.system);
     if (scene.control) {
+      std::optional<Model> own;   // control.model's, the controller's
+      if (const std::optional<SystemDesc>& d = scene.control->loop.model) {
+        try {
+          own.emplace(Model::build(*d));
+        } catch (const ModelError& e) {
+          p.fail("control.model", std::string("the controller's model: ") + e.what());
+        }
+        for (int i = 0; i < std::max(m.n, own->n); ++i) {
+          if (i >= m.n || i >= own->n || m.coords[i].name != own->coords[i].name) {
+            p.fail("control.model", "changes the coordinates (the model has " +
+                                        (i < own->n ? own->coords[i].name : "none") + " where the scene has " +
+                                        (i < m.n ? m.coords[i].name : "none") +
+                                        "): the controller's model may change the scene's numbers, not its coordinates");
+          }
+        }
+      }
       try {
-        const Controller controller(m, *scene.control);
+        const Controller controller(own ? *own : m, *scene.control);
       } catch (const ControlError& e) {
         p.fail(e.key, e.what());
       }
@@ -932,7 +1091,7 @@ Scene read_sections(Parser& p, const std::string& text, const std::string& name)
   section("control", {"environment", "platform", "units"}, [&] {
     const YAML::Node* n = top.find("control");
     if (n && spatial) p.fail("control", "the controller works on the planar model only so far (model: planar)");
-    if (n) scene.control = read_control(p, *n, d);
+    if (n) scene.control = read_control(p, *n, d, root);
   });
   if (!errors.empty()) {   // the earliest line first; an error without a line after those with one
     const auto order = [](const SceneError& e) { return e.line > 0 ? e.line : std::numeric_limits<int>::max(); };

@@ -16,7 +16,9 @@
 // settling time t_s: omega = 5.8335 / t_s, K_p = omega^2, K_v = 2 omega.
 #pragma once
 
+#include <cstdint>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -36,9 +38,29 @@ struct ControlTarget {
   double u_max = std::numeric_limits<double>::infinity();   ///< actuator limit |u| <= u_max
 };
 
+/// Standard deviations of the measurement noise (radians, rad/s, m, m/s), from a seed.
+struct MeasurementNoise {
+  std::uint64_t seed = 0;
+  double angle = 0, rate_angle = 0, length = 0, rate_length = 0;
+};
+
+/// The control loop's options (control_loop.hpp, docs/control.md): the scene's
+/// control.sample_period, .delay, .noise, .model and the targets' rate_max; the defaults are
+/// the continuous loop of the Controller alone.
+struct ControlLoopDesc {
+  double sample_period = 0;   ///< h (s); 0: continuous feedback
+  double delay = 0;   ///< d (s), a multiple of h
+  std::optional<MeasurementNoise> noise;
+  std::vector<double> rate_max;   ///< per target (ControlDesc::targets order); empty: none
+  /// The controller's own model: the scene with control.model's changes (absent: the plant's).
+  std::optional<SystemDesc> model;
+  bool sampled() const { return sample_period > 0; }
+};
+
 struct ControlDesc {
   double settling_time = 0;   ///< 2 % settling time of every target without its own
   std::vector<ControlTarget> targets;
+  ControlLoopDesc loop;   ///< sampling, delay, noise, rate limits, the controller's model
 };
 
 /// A controller that cannot be built or evaluated (singular Q'_dr,c: what() names the time

@@ -51,6 +51,7 @@
 #include "flexsim/json.hpp"
 
 #include "flexsim/control.hpp"
+#include "flexsim/control_loop.hpp"
 #include "flexsim/integrator.hpp"
 #include "flexsim/output_rows.hpp"
 #include "flexsim/plant.hpp"
@@ -208,6 +209,8 @@ class Simulation {
   Json final_state_json() const;   ///< run.json's "final_state"
   void full_state(std::vector<double>* q, std::vector<double>* qd) const;
   void end(RunStatus status, const std::string& why, double t);
+  void take_sample();   // the sampled loop's sample at integ_.t(), and the integrator's restart
+  Json loop_json() const;   ///< run.json's control.loop
 
   Plant& controlled_plant(const std::optional<ControlDesc>& control);
 
@@ -217,7 +220,9 @@ class Simulation {
   std::unique_ptr<const spatial::Model> spatial_;
   Plant plant_;
   OutputRows rows_;
+  std::unique_ptr<const Model> control_model_;   // control.model's, when given (the controller's own)
   std::optional<Controller> controller_;
+  std::unique_ptr<ControlLoop> loop_;   // a sampled loop (control.sample_period); null: continuous
   std::string refusal_;   // before options_: the controller may refuse while auto measures rho
   MethodChoice choice_;   // what `auto` stood for (choice_.rho = 0: a method was named)
   IntegratorOptions options_;   // after controlled_plant(): auto sees the closed loop

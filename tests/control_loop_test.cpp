@@ -1,0 +1,192 @@
+// The sampled control loop (control_loop.hpp, docs/control.md): the zero-order hold, the delay
+// against the closed form of a delayed double integrator, the noise's seed, the controller's own
+// model, and the actuator limits.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "flexsim/json.hpp"
+#include "flexsim/run.hpp"
+#include "flexsim/scene.hpp"
+
+namespace flexsim {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+/// A one-unit ground arm without gravity, alpha_1 controlled from 10 deg to 0 (or along `desired`),
+/// with the control keys `loop` and the unit keys `unit` added.
+std::string arm(const std::string& loop, const std::string& target = "kp: 4, kv: 2",
+                const std::string& unit = "", double t_end = 6, double output_dt = 0.05) {
+  return "environment: {type: ground}\n"
+         "units:\n"
+         "  - slewing: {mass: 20, length: 2, EI: 1e4}\n"
+         "    alpha: {initial_deg: 10, mode: actuated}\n" +
+         unit +
+         "control:\n" + loop +
+         "  coordinates:\n"
+         "    alpha_1: {desired_deg: 0, " + target + "}\n"
+         "simulation: {t_end: " + std::to_string(t_end) + ", output_dt: " + std::to_string(output_dt) +
+         ", integrator: dopri5, rtol: 1e-10}\n";
+}
+
+struct LoopRun {
+  std::vector<std::vector<double>> rows;
+  std::vector<std::string> columns;
+  Json json;
+  std::vector<double> column(const std::string& name) const {
+    const int c = static_cast<int>(std::find(columns.begin(), columns.end(), name) - columns.begin());
+    std::vector<double> v;
+    for (const std::vector<double>& r : rows) v.push_back(r.at(c));
+    return v;
+  }
+};
+
+LoopRun run(const std::string& text) {
+  const Scene s = parse_scene(text, "loop.yaml");
+  Simulation sim(s.system, s.control, s.simulation);
+  EXPECT_EQ(sim.run_to_end(), RunStatus::Completed) << sim.failure();
+  return {sim.rows(), sim.columns(), Json::parse(sim.run_json(RunSource{}))};
+}
+
+/// The same rows to the bit (a NaN the same NaN: energy_var_pct at E_ref = 0).
+bool same_bits(const LoopRun& a, const LoopRun& b) {
+  if (a.rows.size() != b.rows.size()) return false;
+  for (std::size_t i = 0; i < a.rows.size(); ++i) {
+    if (a.rows[i].size() != b.rows[i].size() ||
+        std::memcmp(a.rows[i].data(), b.rows[i].data(), a.rows[i].size() * sizeof(double)) != 0) {
+      return false;
+    }
+  }
+  return true;
+}
+
+double max_abs_difference(const std::vector<double>& a, const std::vector<double>& b) {
+  double d = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) d = std::max(d, std::fabs(a[i] - b[i]));
+  return d;
+}
+
+// Zero-order hold: with rows four times a sample period, the rows of one period [t_k, t_k+1)
+// show one u; u changes from one period to the next.
+TEST(ControlLoop, InputIsHeldWithinEverySamplePeriod) {
+  const LoopRun r = run(arm("  sample_period: 0.2\n", "kp: 4, kv: 2", "", 4, 0.05));
+  const std::vector<double> u = r.column("u_alpha_1"), t = r.column("t");
+  ASSERT_EQ(u.size(), 81u);
+  int changes = 0;
+  for (std::size_t i = 1; i < u.size(); ++i) {
+    const bool new_period = std::fabs(t[i] / 0.2 - std::round(t[i] / 0.2)) < 1e-9;
+    if (!new_period) EXPECT_EQ(u[i], u[i - 1]) << "t = " << t[i];
+    if (new_period && u[i] != u[i - 1]) ++changes;
+  }
+  EXPECT_EQ(changes, 20);
+  EXPECT_EQ(r.json["control"]["loop"]["samples"], 21);   // t = 0, 0.2, ..., 4
+}
+
+// As h -> 0 the sampled run approaches the continuous one, to first order in h (the hold lags
+// the continuous input by h/2 on average): halving h halves the largest difference of alpha.
+TEST(ControlLoop, SampledRunApproachesTheContinuousOneAsThePeriodShrinks) {
+  const LoopRun continuous = run(arm("", "settling_time: 3"));
+  std::vector<double> e;
+  for (const char* h : {"0.04", "0.02", "0.01"}) {
+    const LoopRun sampled = run(arm(std::string("  sample_period: ") + h + "\n", "settling_time: 3"));
+    e.push_back(max_abs_difference(sampled.column("alpha_deg_1"), continuous.column("alpha_deg_1")));
+  }
+  EXPECT_LT(e[2], 0.01 * 10);   // 1 % of the 10 deg step at h = 0.01 s
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_GT(e[i] / e[i + 1], 1.7) << e[i] << " " << e[i + 1];
+    EXPECT_LT(e[i] / e[i + 1], 2.3) << e[i] << " " << e[i + 1];
+  }
+}
+
+/// The delay at which s^2 + (K_v s + K_p) e^{-s d} = 0 first has a root s = i omega:
+/// omega^4 = K_p^2 + K_v^2 omega^2 (the moduli) and omega d = arg(K_p + i K_v omega) (the phases).
+double critical_delay(double kp, double kv) {
+  const double omega = std::sqrt((kv * kv + std::sqrt(kv * kv * kv * kv + 4 * kp * kp)) / 2);
+  return std::atan2(kv * omega, kp) / omega;
+}
+
+/// The largest |err| in [t0, t1] of a run.
+double peak_error(const LoopRun& r, double t0, double t1) {
+  const std::vector<double> t = r.column("t"), err = r.column("err_alpha_deg_1");
+  double m = 0;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (t[i] >= t0 && t[i] <= t1) m = std::max(m, std::fabs(err[i]));
+  }
+  return m;
+}
+
+// The rigid ground arm without gravity under the feedback linearization is an exact double
+// integrator: with the measurement of t - d the loop is s^2 + (K_v s + K_p) e^{-s d} = 0, stable
+// below the critical delay and unstable above it.  At 0.9 and 1.1 of it (h = d*/200: the hold's
+// h/2 is 0.25 % more delay) the error's envelope shrinks and grows.
+TEST(ControlLoop, DelayDestabilizesWhereTheLinearAnalysisSays) {
+  const double kp = 4, kv = 2, d_star = critical_delay(kp, kv), h = d_star / 200;
+  EXPECT_NEAR(d_star, 0.3556, 1e-4);   // omega = 2.544 rad/s
+  const double period = 2 * kPi / std::sqrt((kv * kv + std::sqrt(kv * kv * kv * kv + 4 * kp * kp)) / 2);
+  for (const int m : {180, 220}) {
+    char loop[128];
+    std::snprintf(loop, sizeof loop, "  sample_period: %.17g\n  delay: %.17g\n", h, m * h);
+    const LoopRun r = run(arm(loop, "kp: 4, kv: 2", "", 40, 0.01));
+    const double early = peak_error(r, 5, 5 + period), late = peak_error(r, 40 - period, 40);
+    if (m < 200) {
+      EXPECT_LT(late, 0.5 * early) << "d = 0.9 d*: " << early << " -> " << late;
+    } else {
+      EXPECT_GT(late, 2 * early) << "d = 1.1 d*: " << early << " -> " << late;
+    }
+  }
+}
+
+// The same seed: the same run, bit for bit; another seed: another run; and the noise is there.
+TEST(ControlLoop, NoiseIsReproducibleFromItsSeed) {
+  const auto noisy = [](int seed) {
+    return run(arm("  sample_period: 0.01\n  noise: {seed: " + std::to_string(seed) + ", angle_deg: 0.1, rate_deg: 0.5}\n"));
+  };
+  const LoopRun a = noisy(7), b = noisy(7), c = noisy(8), quiet = run(arm("  sample_period: 0.01\n"));
+  EXPECT_TRUE(same_bits(a, b));
+  EXPECT_FALSE(same_bits(a, c));
+  const double d = max_abs_difference(a.column("u_alpha_1"), quiet.column("u_alpha_1"));
+  // u = I (K_p dq + K_v dq'): of the order of I (4 * 0.1 deg + 2 * 0.5 deg/s), I = m L^2 / 3
+  EXPECT_GT(d, 0.1 * (20 * 4.0 / 3) * (4 * 0.1 + 2 * 0.5) * kPi / 180);
+}
+
+// The controller's own model: a heavier link changes the run; no change, or a change to the
+// scene's own value, is the run without it, bit for bit (the continuous loop).
+TEST(ControlLoop, ModelMismatchChangesTheRunAndNoMismatchIsTheSceneRun) {
+  const LoopRun plain = run(arm("", "settling_time: 2"));
+  EXPECT_TRUE(same_bits(run(arm("  model: {}\n", "settling_time: 2")), plain));
+  EXPECT_TRUE(same_bits(run(arm("  model:\n    units[0].slewing.mass: 20\n", "settling_time: 2")), plain));
+  const LoopRun heavier = run(arm("  model:\n    units[0].slewing.mass: 30\n", "settling_time: 2"));
+  // the controller's inputs are 1.5 times the exact ones at the same state
+  EXPECT_GT(max_abs_difference(heavier.column("alpha_deg_1"), plain.column("alpha_deg_1")), 0.01);
+  EXPECT_EQ(heavier.json["control"]["loop"]["model_changed"], true);
+}
+
+// |u| <= u_max and |u_k - u_k-1| <= rate_max h at every sample (a row at every sample), both
+// reached, and run.json counts the samples at each limit.
+TEST(ControlLoop, LimitsAreNeverExceeded) {
+  const double h = 0.02, u_max = 3, rate_max = 20;
+  const LoopRun r = run(arm("  sample_period: 0.02\n", "kp: 16, kv: 8, u_max: 3, rate_max: 20", "", 6, h));
+  const std::vector<double> u = r.column("u_alpha_1");
+  double largest = 0, fastest = std::fabs(u[0]) / h;   // u_-1 = 0
+  for (std::size_t i = 0; i < u.size(); ++i) {
+    largest = std::max(largest, std::fabs(u[i]));
+    if (i > 0) fastest = std::max(fastest, std::fabs(u[i] - u[i - 1]) / h);
+  }
+  EXPECT_LE(largest, u_max);
+  EXPECT_LE(fastest, rate_max * (1 + 1e-12));   // (u_k-1 + rate_max h) - u_k-1: a rounding of u
+  EXPECT_EQ(largest, u_max);
+  EXPECT_GT(fastest, rate_max * (1 - 1e-9));
+  const Json& t = r.json["control"]["loop"]["targets"][0];
+  EXPECT_GT(t["samples_at_u_max"].get<long>(), 0);
+  EXPECT_GT(t["samples_at_rate_max"].get<long>(), 0);
+  EXPECT_GT(r.json["control"]["targets"][0]["saturated_rows"].get<long>(), 0);   // of the held u
+}
+
+}   // namespace
+}   // namespace flexsim

@@ -1,0 +1,11 @@
+# expect-key: control.sample_period
+# why: a sample period is > 0.
+environment: {type: ground}
+units:
+  - slewing: {mass: 20, length: 2, EI: 1e4}
+    alpha: {initial_deg: 10, mode: actuated}
+control:
+  settling_time: 2
+  sample_period: -0.01
+  coordinates:
+    alpha_1: {desired_deg: 0}
