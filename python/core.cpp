@@ -571,7 +571,9 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("t_end", [](const Scene& s) { return s.simulation.t_end; })
       .def_property_readonly("output_dt", [](const Scene& s) { return s.simulation.output_dt; })
       .def("tree", [](const Scene& s) { return to_python(YAML::Load(s.text)); })
-      .def("yaml", [](const Scene& s) { return block_yaml(s.text); });
+      .def("yaml", [](const Scene& s) { return block_yaml(s.text); })
+      .def("set_key_paths", [](const Scene& s, const std::vector<std::pair<std::string, std::optional<std::string>>>& c,
+                               const std::string& name) { return set_key_paths(s.text, name, c); });
 
   py::class_<Settings>(m, "Settings")
       .def(py::init<>())

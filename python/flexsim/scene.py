@@ -2,13 +2,9 @@
 
 import json
 import os
-import re
 
 from . import _core
 from .errors import SceneError
-
-_PART = re.compile(r"([A-Za-z_][A-Za-z0-9_]*)((?:\[\d+\])*)$")
-
 
 class Scene:
     """A validated scene (docs/scenes.md).  Build one with :meth:`load`, :meth:`from_yaml` or
@@ -57,10 +53,10 @@ class Scene:
     def replace(self, changes):
         """A validated copy with changed values: ``{"units[0].payload.mass": 800, ...}``.  Missing
         mappings on the way are created; a value of None removes the key."""
-        d = self.to_dict()
-        for path, value in changes.items():
-            _set(d, path, value, self.path)
-        return Scene.from_dict(d, name=self.path if self.path.startswith("<") else self.path + " (replaced)")
+        # the C++ parser's key paths (flexsim/scene.hpp's set_key_paths, control.model's grammar)
+        pairs = [(path, None if value is None else json.dumps(value, default=_plain)) for path, value in changes.items()]
+        name = self.path if self.path.startswith("<") else self.path + " (replaced)"
+        return Scene.from_yaml(self._core.set_key_paths(pairs, self.path), name=name)
 
     def __reduce__(self):
         # pickled as its text (for multiprocessing and Dask studies), parsed again on loading
@@ -79,38 +75,3 @@ def _plain(v):
     if hasattr(v, "tolist"):
         return v.tolist()
     raise TypeError(f"{type(v).__name__} is not a scene value (numbers, strings, lists, dicts)")
-
-
-def _set(d, path, value, file):
-    def fail(reason):
-        raise SceneError(f"{file}: {path}: {reason}", file, path, 0, reason)
-
-    steps = []
-    for part in path.split("."):
-        m = _PART.match(part)
-        if not m:
-            fail("not a key path (write e.g. units[0].payload.mass)")
-        steps.append(m.group(1))
-        steps.extend(int(i) for i in re.findall(r"\[(\d+)\]", m.group(2)))
-    node = d
-    for i, step in enumerate(steps):
-        last = i == len(steps) - 1
-        if isinstance(step, int):
-            if not isinstance(node, list) or step >= len(node):
-                fail(f"no element [{step}] (a list of {len(node) if isinstance(node, list) else 0})")
-            if last:
-                node[step] = value
-            else:
-                node = node[step]
-        else:
-            if not isinstance(node, dict):
-                fail(f"`{step}` is inside a value that is not a mapping")
-            if last:
-                if value is None:
-                    node.pop(step, None)
-                else:
-                    node[step] = value
-            else:
-                if node.get(step) is None:
-                    node[step] = [] if isinstance(steps[i + 1], int) else {}
-                node = node[step]

@@ -751,9 +751,10 @@ std::vector<std::string> key_path_steps(const std::string& path) {
   }
 }
 
-/// Sets the value at a key path of a YAML tree, making the missing maps on the way (a key the
-/// scene does not take is the reading's error); throws std::invalid_argument with the reason.
-void set_key_path(YAML::Node root, const std::string& path, const YAML::Node& value) {
+/// Sets the value at a key path of a YAML tree (or removes a map's key, `remove`), making the
+/// missing maps on the way (a key the scene does not take is the reading's error); throws
+/// std::invalid_argument with the reason.
+void set_key_path(YAML::Node root, const std::string& path, const YAML::Node& value, bool remove = false) {
   const std::vector<std::string> steps = key_path_steps(path);
   YAML::Node node = root;
   for (std::size_t s = 0; s < steps.size(); ++s) {
@@ -769,6 +770,10 @@ void set_key_path(YAML::Node root, const std::string& path, const YAML::Node& va
       node.reset(node[k]);
     } else {
       if (!node.IsMap() && !node.IsNull()) throw std::invalid_argument("`" + step + "` is inside a value that is not a mapping");
+      if (last && remove) {
+        node.remove(step);
+        return;
+      }
       if (last) node[step] = value;
       if (!node[step].IsDefined() || node[step].IsNull()) {
         node[step] = steps[s + 1][0] == '[' ? YAML::Node(YAML::NodeType::Sequence) : YAML::Node(YAML::NodeType::Map);
@@ -1127,6 +1132,37 @@ std::vector<std::string> spatial_scene_keys() {
   add("units[k].slewing.", kSpatialSegmentKeys);
   add("units[k].deployable.", kSpatialSegmentKeys);
   return keys;
+}
+
+namespace {
+/// A quoted scalar ("5") tagged !!str: yaml-cpp's emitter writes its text plain, a number again.
+void keep_strings(YAML::Node n) {
+  if (n.IsScalar() && n.Tag() == "!") n.SetTag("tag:yaml.org,2002:str");
+  if (n.IsMap()) {
+    for (auto kv : n) keep_strings(kv.second);
+  } else if (n.IsSequence()) {
+    for (auto e : n) keep_strings(e);
+  }
+}
+}   // namespace
+
+std::string set_key_paths(const std::string& text, const std::string& file,
+                          const std::vector<std::pair<std::string, std::optional<std::string>>>& changes) {
+  Parser p(file);
+  YAML::Node root = load_document(p, text);
+  for (const auto& [path, value] : changes) {
+    try {
+      set_key_path(root, path, value ? YAML::Load(*value) : YAML::Node(), !value);
+    } catch (const std::invalid_argument& e) {
+      throw SceneError(file, path, 0, e.what());
+    } catch (const YAML::Exception& e) {
+      throw SceneError(file, path, 0, "the value is not YAML: " + e.msg);
+    }
+  }
+  keep_strings(root);
+  YAML::Emitter out;
+  out << root;
+  return std::string(out.c_str()) + "\n";
 }
 
 Scene load_scene(const std::string& path) {

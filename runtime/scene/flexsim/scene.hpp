@@ -45,6 +45,14 @@ Scene parse_scene(const std::string& text, const std::string& name = "<string>")
 /// flexible spatial unit).  For tools that look at what a scene says, and the parser's tests.
 Scene read_scene(const std::string& text, const std::string& name = "<string>");
 
+/// The scene's text with values set at key paths: each change a KEY_PATH (`units[0].payload.mass`:
+/// keys joined by dots, list indices in brackets; the missing maps on the way are made) and its
+/// value as YAML text (JSON is YAML), or none to remove the key.  Python's Scene.replace and the
+/// scene's control.model use this one grammar.  Throws SceneError(file, KEY_PATH, 0, reason) for a
+/// path that is not one or does not fit the tree (an index beyond a list).
+std::string set_key_paths(const std::string& text, const std::string& file,
+                          const std::vector<std::pair<std::string, std::optional<std::string>>>& changes);
+
 /// The keys only spatial scenes take (`model: spatial`), as paths with `units[k]` for every unit:
 /// a planar scene refuses each by name.  docs/scenes.md's spatial table is checked against it.
 std::vector<std::string> spatial_scene_keys();
