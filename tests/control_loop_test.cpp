@@ -188,5 +188,22 @@ TEST(ControlLoop, LimitsAreNeverExceeded) {
   EXPECT_GT(r.json["control"]["targets"][0]["saturated_rows"].get<long>(), 0);   // of the held u
 }
 
+// A state file holds neither the loop's held inputs, delayed measurements and noise nor the
+// controller's model: a run with sample_period or model is not continued from it.
+TEST(ControlLoop, ARunWithTheLoopIsNotContinuedFromItsState) {
+  for (const char* loop : {"  sample_period: 0.01\n", "  model:\n    units[0].slewing.mass: 30\n"}) {
+    const Scene s = parse_scene(arm(loop, "settling_time: 2"), "loop.yaml");
+    Simulation first(s.system, s.control, s.simulation);
+    first.advance(1);
+    Simulation second(s.system, s.control, s.simulation);
+    try {
+      second.resume(first.run_state());
+      ADD_FAILURE() << "resumed with " << loop;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("control loop"), std::string::npos) << e.what();
+    }
+  }
+}
+
 }   // namespace
 }   // namespace flexsim
