@@ -91,11 +91,11 @@ Simulation::Simulation(const SystemDesc& system, const std::optional<ControlDesc
   if (controller_) {
     rows_.add_columns(controller_->column_names());
     // the controller must act at the initial state, or the scene is refused before any output
-    std::vector<double> q, qd, Q(planar_->n, 0.0);
-    full_state(&q, &qd);
     if (loop_) {
       take_sample();   // sample 0, before the first row
     } else {
+      std::vector<double> q, qd, Q(planar_->n, 0.0);
+      full_state(&q, &qd);
       controller_->apply(0.0, q.data(), qd.data(), Q.data());
     }
   }
