@@ -142,6 +142,26 @@ TEST(ControlLoop, DelayDestabilizesWhereTheLinearAnalysisSays) {
   }
 }
 
+// The same without sampling: the state of t - d from the history of the run's states every d/4
+// (cubic Hermite between them; steps of at most d/4), at 0.9 and 1.1 of the critical delay.
+TEST(ControlLoop, ContinuousDelayDestabilizesWhereTheLinearAnalysisSays) {
+  const double d_star = critical_delay(4, 2);
+  const double period = 2 * kPi / 2.5440;
+  for (const double f : {0.9, 1.1}) {
+    char loop[64];
+    std::snprintf(loop, sizeof loop, "  delay: %.17g\n", f * d_star);
+    const LoopRun r = run(arm(loop, "kp: 4, kv: 2", "", 40, 0.01));
+    const double early = peak_error(r, 5, 5 + period), late = peak_error(r, 40 - period, 40);
+    if (f < 1) {
+      EXPECT_LT(late, 0.5 * early) << "d = 0.9 d*: " << early << " -> " << late;
+    } else {
+      EXPECT_GT(late, 2 * early) << "d = 1.1 d*: " << early << " -> " << late;
+    }
+    EXPECT_EQ(r.json["max_step"], f * d_star / 4);
+    EXPECT_GT(r.json["control"]["loop"]["delay_history"]["nodes"].get<long>(), 40 / (f * d_star / 4));
+  }
+}
+
 // The same seed: the same run, bit for bit; another seed: another run; and the noise is there.
 TEST(ControlLoop, NoiseIsReproducibleFromItsSeed) {
   const auto noisy = [](int seed) {
@@ -188,10 +208,10 @@ TEST(ControlLoop, LimitsAreNeverExceeded) {
   EXPECT_GT(r.json["control"]["targets"][0]["saturated_rows"].get<long>(), 0);   // of the held u
 }
 
-// A state file holds neither the loop's held inputs, delayed measurements and noise nor the
-// controller's model: a run with sample_period or model is not continued from it.
+// A state file holds neither the loop's held inputs, delayed measurements, noise and history nor
+// the controller's model: a run with sample_period, delay or model is not continued from it.
 TEST(ControlLoop, ARunWithTheLoopIsNotContinuedFromItsState) {
-  for (const char* loop : {"  sample_period: 0.01\n", "  model:\n    units[0].slewing.mass: 30\n"}) {
+  for (const char* loop : {"  sample_period: 0.01\n", "  delay: 0.1\n", "  model:\n    units[0].slewing.mass: 30\n"}) {
     const Scene s = parse_scene(arm(loop, "settling_time: 2"), "loop.yaml");
     Simulation first(s.system, s.control, s.simulation);
     first.advance(1);

@@ -7,10 +7,51 @@
 
 namespace flexsim {
 
-ControlLoop::ControlLoop(Controller& controller, const ControlLoopDesc& desc, const Model& plant)
+// ---- StateHistory -----------------------------------------------------------------------------
+
+StateHistory::StateHistory(double span, std::vector<double> q0, std::vector<double> qd0)
+    : span_(span), q0_(std::move(q0)), qd0_(std::move(qd0)) {}
+
+void StateHistory::add(double t, const double* q, const double* qd, const double* qdd) {
+  const std::size_t n = q0_.size();
+  nodes_.push_back({t, std::vector<double>(q, q + n), std::vector<double>(qd, qd + n), std::vector<double>(qdd, qdd + n)});
+  while (nodes_.size() > 2 && nodes_[1].t < t - span_) nodes_.pop_front();
+}
+
+bool StateHistory::at(double tau, double* q, double* qd) const {
+  const std::size_t n = q0_.size();
+  if (tau <= 0 || nodes_.empty()) {
+    if (tau > 0) return false;
+    std::copy(q0_.begin(), q0_.end(), q);
+    std::copy(qd0_.begin(), qd0_.end(), qd);
+    return true;
+  }
+  if (tau > nodes_.back().t) return false;
+  // the first node after tau, and the one before it
+  const auto after = std::lower_bound(nodes_.begin(), nodes_.end(), tau, [](const Node& a, double t) { return a.t < t; });
+  if (after == nodes_.begin()) return false;   // dropped: older than span
+  const Node &a = *(after - 1), &b = *after;
+  // p(s) = h00 p0 + h10 h p0' + h01 p1 + h11 h p1',  s = (tau - t0) / h
+  const double h = b.t - a.t, s = (tau - a.t) / h;
+  const double h00 = (2 * s - 3) * s * s + 1, h10 = ((s - 2) * s + 1) * s, h01 = (3 - 2 * s) * s * s, h11 = (s - 1) * s * s;
+  for (std::size_t i = 0; i < n; ++i) {
+    q[i] = h00 * a.q[i] + h10 * h * a.qd[i] + h01 * b.q[i] + h11 * h * b.qd[i];
+    qd[i] = h00 * a.qd[i] + h10 * h * a.qdd[i] + h01 * b.qd[i] + h11 * h * b.qdd[i];
+  }
+  return true;
+}
+
+// ---- ControlLoop ------------------------------------------------------------------------------
+
+ControlLoop::ControlLoop(Controller& controller, const ControlLoopDesc& desc, const Model& plant,
+                         const std::vector<double>& q0, const std::vector<double>& qd0)
     : ctl_(controller),
       h_(desc.sample_period),
-      m_(static_cast<std::size_t>(std::llround(desc.delay / desc.sample_period))),
+      d_(desc.delay),
+      spacing_(desc.delay / 4),
+      q_delayed_(plant.n),
+      qd_delayed_(plant.n),
+      m_(desc.sampled() ? static_cast<std::size_t>(std::llround(desc.delay / desc.sample_period)) : 0),
       rate_max_(desc.rate_max),
       noise_(desc.noise),
       rng_(desc.noise ? desc.noise->seed : 0),
@@ -21,6 +62,25 @@ ControlLoop::ControlLoop(Controller& controller, const ControlLoopDesc& desc, co
   rate_max_.resize(controller.n_targets(), std::numeric_limits<double>::infinity());
   for (int j = 0; j < controller.n_targets(); ++j) {
     angle_.push_back(is_angle_coordinate(plant.coords[controller.plant_index(j)].name));
+  }
+  if (!desc.sampled() && desc.delay > 0) history_.emplace(desc.delay + 2 * spacing_, q0, qd0);
+}
+
+void ControlLoop::record(double t, const double* q, const double* qd, const double* qdd) {
+  history_->add(t, q, qd, qdd);
+  ++k_;
+}
+
+void ControlLoop::apply_delayed(double t, double* Q) {
+  if (!history_->at(t - d_, q_delayed_.data(), qd_delayed_.data())) {
+    throw ControlError("control.delay", "the state of t - d = " + std::to_string(t - d_) +
+                                            " s is beyond the recorded history (a step longer than d/4)");
+  }
+  std::fill(Q_.begin(), Q_.end(), 0.0);
+  ctl_.apply(t, q_delayed_.data(), qd_delayed_.data(), Q_.data());
+  for (int j = 0; j < ctl_.n_targets(); ++j) {
+    u_[j] = Q_[ctl_.plant_index(j)];
+    Q[ctl_.plant_index(j)] += u_[j];
   }
 }
 

@@ -33,6 +33,16 @@ Json not_run_checks() {
   return list;
 }
 
+/// A continuous delay d asks the history for the state of t - d: steps of at most d/4, with
+/// nodes every d/4, keep every evaluation's t - d before the last node (ControlLoop).
+IntegratorOptions delay_steps(IntegratorOptions o, const std::optional<ControlDesc>& control) {
+  if (control && !control->loop.sampled() && control->loop.delay > 0) {
+    const double cap = control->loop.delay / 4;
+    o.max_step = o.max_step > 0 ? std::min(o.max_step, cap) : cap;
+  }
+  return o;
+}
+
 /// A time or interval in a message, as %.17g: the double itself
 std::string exact(double v) {
   char buf[32];
@@ -83,7 +93,7 @@ Simulation::Simulation(const SystemDesc& system, const std::optional<ControlDesc
       spatial_(build_spatial(system, control)),
       plant_(spatial_ ? Plant(*spatial_, form) : Plant(*planar_, form)),
       rows_(spatial_ ? OutputRows(*spatial_) : OutputRows(*planar_)),
-      options_(resolve_method(options, controlled_plant(control), settings.output_dt, &choice_)),
+      options_(resolve_method(delay_steps(options, control), controlled_plant(control), settings.output_dt, &choice_)),
       integ_(plant_, options_),
       control_desc_(control),
       resumed_at_(NAN),
@@ -120,10 +130,24 @@ Plant& Simulation::controlled_plant(const std::optional<ControlDesc>& control) {
     // (a spatial run's control is refused by build_spatial())
     controller_.emplace(control_model_ ? *control_model_ : *planar_, *control);
   }
-  if (control && control->loop.sampled()) {
-    loop_ = std::make_unique<ControlLoop>(*controller_, control->loop, *planar_);
-    const ControlLoop* l = loop_.get();
-    plant_.extra_forces = [l](double, const double*, const double*, double* Q) { l->add_held(Q); };
+  if (control && (control->loop.sampled() || control->loop.delay > 0)) {
+    std::vector<double> q0(planar_->n), qd0(planar_->n);
+    const std::vector<double> y0 = plant_.initial_state();
+    plant_.full_state(0.0, y0.data(), q0.data(), qd0.data());
+    loop_ = std::make_unique<ControlLoop>(*controller_, control->loop, *planar_, q0, qd0);
+    ControlLoop* l = loop_.get();
+    if (l->continuous_delay()) {
+      plant_.extra_forces = [l, this](double t, const double*, const double*, double* Q) {
+        try {
+          l->apply_delayed(t, Q);
+        } catch (const ControlError& e) {
+          refusal_ = e.what();
+          throw;
+        }
+      };
+    } else {
+      plant_.extra_forces = [l](double, const double*, const double*, double* Q) { l->add_held(Q); };
+    }
   } else if (control) {
     Controller* c = &*controller_;
     // a refusal inside the right-hand side reaches advance() as an integrator failure: keep its reason
@@ -144,6 +168,12 @@ Simulation::~Simulation() = default;
 void Simulation::take_sample() {
   std::vector<double> q, qd;
   full_state(&q, &qd);
+  if (loop_->continuous_delay()) {   // a node of the delay's history: the state and its accelerations
+    std::vector<double> qdd(q.size()), lambda(coordinates().specified.size());
+    plant_.accelerations(t(), q.data(), qd.data(), qdd.data(), lambda.data());
+    loop_->record(t(), q.data(), qd.data(), qdd.data());
+    return;
+  }
   loop_->sample(t(), q.data(), qd.data());
   reinit();   // u jumps here: no step across it
 }
@@ -155,8 +185,12 @@ void Simulation::emit_row(double t, const double* y) {
     plant_.full_state(t, y, q.data(), qd.data());
     extra = controller_->column_values(t, q.data(), qd.data());
   }
+  if (loop_ && loop_->continuous_delay()) {
+    std::vector<double> Q(planar_->n, 0.0);
+    loop_->apply_delayed(t, Q.data());   // u of this row's time, from the state of t - d
+  }
   for (int j = 0; loop_ && j < controller_->n_targets(); ++j) {
-    // the held input, not the continuous law's at this state (which column_values counted)
+    // the loop's input, not the law's at this state without delay (which column_values counted)
     const long count = controller_->saturated_count(j) - (std::fabs(extra[j]) >= controller_->u_max(j) ? 1 : 0);
     extra[j] = loop_->held(j);
     const bool saturated = std::fabs(extra[j]) >= controller_->u_max(j);
@@ -341,7 +375,8 @@ void Simulation::resume(const RunState& s) {
   if (static_cast<int>(s.saturated_rows.size()) != n_targets) refuse("the state's control targets do not match");
   if (loop_ || control_model_) {
     refuse("resume: a state file does not hold the control loop's state (held inputs, delayed measurements, "
-           "noise) nor the controller's model: a run with control.sample_period or control.model starts at t = 0");
+           "noise, a delay's history) nor the controller's model: a run with control.sample_period, delay or model "
+           "starts at t = 0");
   }
   if (!(s.t < settings_.t_end)) {
     refuse("the state is at t = " + exact(s.t) + " s, not before t_end = " + exact(settings_.t_end) + " s (--t-end)");
@@ -392,7 +427,13 @@ Json Simulation::loop_json() const {
             {"delay", d.delay},
             {"noise", nullptr},
             {"model_changed", d.model.has_value()},
-            {"samples", loop_ ? loop_->samples() : 0}};
+            {"samples", loop_ && !loop_->continuous_delay() ? loop_->samples() : 0},
+            {"delay_history", nullptr}};
+  if (loop_ && loop_->continuous_delay()) {
+    j["delay_history"] = {{"node_spacing", loop_->node_spacing()},
+                          {"nodes", loop_->samples()},
+                          {"interpolation", "cubic Hermite: q from (q, q'), q' from (q', q'') at the nodes"}};
+  }
   if (d.noise) {
     j["noise"] = {{"seed", d.noise->seed},
                   {"angle_deg", d.noise->angle * 180 / 3.14159265358979323846},

@@ -832,8 +832,7 @@ ControlLoopDesc read_loop(Parser& p, const Map& m) {
   l.delay = m.number("delay", 0);
   if (m.has("delay")) {
     if (!(l.delay >= 0)) p.fail(m.key("delay"), "must be >= 0 (s)");
-    if (!l.sampled()) p.fail(m.key("delay"), "needs control.sample_period (the delay is a whole number of samples)");
-    const double k = l.delay / l.sample_period;
+    const double k = l.sampled() ? l.delay / l.sample_period : 0;   // sampled: a whole number of samples
     if (std::fabs(k - std::round(k)) > 1e-9 * std::max(1.0, k)) {
       p.fail(m.key("delay"), "must be a multiple of sample_period = " + format_number(l.sample_period) + " s");
     }

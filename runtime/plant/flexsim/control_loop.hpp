@@ -7,10 +7,15 @@
 // the start the system rests in its initial state).  Each input then moves from its held value
 // by at most rate_max h (u_{-1} = 0) and is held on [t_k, t_{k+1}); the run restarts the
 // integrator at every sample, so no step straddles a jump of u.
+//
+// Without sampling, a delay d is continuous: u(t) = u(t, state of t - d), the state of t - d from
+// a StateHistory of the run's states every d/4 s, between them cubic Hermite interpolants; the
+// run caps the integrator's step at d/4, so that no evaluation asks beyond the last node.
 #pragma once
 
 #include <cstdint>
 #include <deque>
+#include <optional>
 #include <random>
 #include <vector>
 
@@ -18,20 +23,52 @@
 
 namespace flexsim {
 
+/// The plant's past states for a continuous delay: nodes (t_i, q, q', q'') added in time order,
+/// between two nodes the cubic Hermite interpolants of q (from q, q') and of q' (from q', q''),
+/// before the first node the state at rest before the start (q0, 0 acceleration: q0 + q0' tau
+/// would leave the rest; the initial state itself, as the sampled loop's sample 0).
+class StateHistory {
+ public:
+  /// Nodes older than `span` before the last one are dropped.
+  StateHistory(double span, std::vector<double> q0, std::vector<double> qd0);
+  void add(double t, const double* q, const double* qd, const double* qdd);
+  /// q(tau) and q'(tau); false beyond the last node.
+  bool at(double tau, double* q, double* qd) const;
+
+ private:
+  struct Node {
+    double t;
+    std::vector<double> q, qd, qdd;
+  };
+  double span_;
+  std::vector<double> q0_, qd0_;
+  std::deque<Node> nodes_;
+};
+
 class ControlLoop {
  public:
   /// The Controller of the run on the plant's model (whose coordinates the Controller's indices
-  /// name: a mismatched controller model has the same coordinates).
-  ControlLoop(Controller& controller, const ControlLoopDesc& desc, const Model& plant);
+  /// name: a mismatched controller model has the same coordinates); (q0, q0') the initial state.
+  ControlLoop(Controller& controller, const ControlLoopDesc& desc, const Model& plant, const std::vector<double>& q0,
+              const std::vector<double>& qd0);
 
   /// The time of the next sample, k h.
-  double next_sample() const { return static_cast<double>(k_) * h_; }
+  double next_sample() const { return static_cast<double>(k_) * (history_ ? spacing_ : h_); }
   /// Sample k at t = k h from the plant's state (q, q'): measure, delay, compute, limit, hold.
   /// Throws ControlError as Controller::apply.
   void sample(double t, const double* q, const double* qd);
   /// Q += the held inputs (the plant's extra forces between samples).
   void add_held(double* Q) const;
   double held(int j) const { return u_[j]; }
+
+  /// A continuous delay (no sample_period): next_sample() is then the next node of the history,
+  /// every node_spacing() = d/4, which the run adds (record) with the plant's accelerations.
+  bool continuous_delay() const { return history_.has_value(); }
+  double node_spacing() const { return spacing_; }
+  void record(double t, const double* q, const double* qd, const double* qdd);
+  /// Q += u(t, state of t - d) (the plant's extra forces); held() is then this u.  Throws
+  /// ControlError as Controller::apply, and beyond the history (a step longer than d/4).
+  void apply_delayed(double t, double* Q);
 
   long samples() const { return k_; }
   /// Samples at which target j's demanded input was clipped at u_max, or its change at rate_max h.
@@ -43,7 +80,9 @@ class ControlLoop {
     std::vector<double> q, qd;
   };
   Controller& ctl_;
-  double h_;
+  double h_, d_, spacing_;
+  std::optional<StateHistory> history_;
+  std::vector<double> q_delayed_, qd_delayed_;
   std::size_t m_;   // the delay in samples
   std::vector<double> rate_max_;
   std::optional<MeasurementNoise> noise_;
