@@ -43,7 +43,7 @@ bool StateHistory::at(double tau, double* q, double* qd) const {
 
 // ---- ControlLoop ------------------------------------------------------------------------------
 
-ControlLoop::ControlLoop(Controller& controller, const ControlLoopDesc& desc, const Model& plant,
+ControlLoop::ControlLoop(Controller& controller, const ControlLoopDesc& desc, const Coordinates& plant,
                          const std::vector<double>& q0, const std::vector<double>& qd0)
     : ctl_(controller),
       h_(desc.sample_period),

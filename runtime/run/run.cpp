@@ -16,10 +16,8 @@ std::unique_ptr<const Model> build_planar(const SystemDesc& system) {
   return std::make_unique<const Model>(Model::build(system));
 }
 
-std::unique_ptr<const spatial::Model> build_spatial(const SystemDesc& system,
-                                                    const std::optional<ControlDesc>& control) {
+std::unique_ptr<const spatial::Model> build_spatial(const SystemDesc& system) {
   if (system.model != ModelKind::Spatial) return nullptr;
-  if (control) throw ModelError("control: the controller works on the planar model only so far (model: planar)");
   return std::make_unique<const spatial::Model>(spatial::Model::build(system));
 }
 
@@ -90,21 +88,21 @@ Simulation::Simulation(const SystemDesc& system, const std::optional<ControlDesc
     : settings_(settings),
       form_(form),
       planar_(build_planar(system)),
-      spatial_(build_spatial(system, control)),
+      spatial_(build_spatial(system)),
       plant_(spatial_ ? Plant(*spatial_, form) : Plant(*planar_, form)),
       rows_(spatial_ ? OutputRows(*spatial_) : OutputRows(*planar_)),
       options_(resolve_method(delay_steps(options, control), controlled_plant(control), settings.output_dt, &choice_)),
       integ_(plant_, options_),
       control_desc_(control),
       resumed_at_(NAN),
-      digest_(spatial_ ? system_digest(*spatial_) : system_digest(*planar_, control)) {
+      digest_(spatial_ ? system_digest(*spatial_, control) : system_digest(*planar_, control)) {
   if (controller_) {
     rows_.add_columns(controller_->column_names());
     // the controller must act at the initial state, or the scene is refused before any output
     if (loop_) {
       take_sample();   // sample 0, before the first row
     } else {
-      std::vector<double> q, qd, Q(planar_->n, 0.0);
+      std::vector<double> q, qd, Q(coordinates().n, 0.0);
       full_state(&q, &qd);
       controller_->apply(0.0, q.data(), qd.data(), Q.data());
     }
@@ -123,18 +121,21 @@ const ValidityGuards& Simulation::validity() const {
 }
 
 Plant& Simulation::controlled_plant(const std::optional<ControlDesc>& control) {
-  if (control && control->loop.model) {   // the controller's own model (the scene's check: the same coordinates)
+  if (control && control->loop.model && !spatial_) {   // the controller's own model (the scene's check: the same coordinates)
     control_model_ = std::make_unique<const Model>(Model::build(*control->loop.model));
   }
   if (control) {
-    // (a spatial run's control is refused by build_spatial())
-    controller_.emplace(control_model_ ? *control_model_ : *planar_, *control);
+    if (spatial_) {
+      controller_.emplace(*spatial_, *control);   // (control.model: planar scenes only, the scene's check)
+    } else {
+      controller_.emplace(control_model_ ? *control_model_ : *planar_, *control);
+    }
   }
   if (control && (control->loop.sampled() || control->loop.delay > 0)) {
-    std::vector<double> q0(planar_->n), qd0(planar_->n);
+    std::vector<double> q0(coordinates().n), qd0(coordinates().n);
     const std::vector<double> y0 = plant_.initial_state();
     plant_.full_state(0.0, y0.data(), q0.data(), qd0.data());
-    loop_ = std::make_unique<ControlLoop>(*controller_, control->loop, *planar_, q0, qd0);
+    loop_ = std::make_unique<ControlLoop>(*controller_, control->loop, coordinates(), q0, qd0);
     ControlLoop* l = loop_.get();
     if (l->continuous_delay()) {
       plant_.extra_forces = [l, this](double t, const double*, const double*, double* Q) {
@@ -181,12 +182,12 @@ void Simulation::take_sample() {
 void Simulation::emit_row(double t, const double* y) {
   std::vector<double> extra;
   if (controller_) {
-    std::vector<double> q(planar_->n), qd(planar_->n);
+    std::vector<double> q(coordinates().n), qd(coordinates().n);
     plant_.full_state(t, y, q.data(), qd.data());
     extra = controller_->column_values(t, q.data(), qd.data());
   }
   if (loop_ && loop_->continuous_delay()) {
-    std::vector<double> Q(planar_->n, 0.0);
+    std::vector<double> Q(coordinates().n, 0.0);
     loop_->apply_delayed(t, Q.data());   // u of this row's time, from the state of t - d
   }
   for (int j = 0; loop_ && j < controller_->n_targets(); ++j) {
@@ -202,7 +203,7 @@ void Simulation::emit_row(double t, const double* y) {
   if (!summary_) {   // the columns are final at the first row
     std::vector<std::string> controlled, control_columns;
     for (int j = 0; controller_ && j < controller_->n_targets(); ++j) {
-      controlled.push_back(planar_->coords[controller_->plant_index(j)].name);
+      controlled.push_back(coordinates().coords[controller_->plant_index(j)].name);
     }
     if (controller_) control_columns = controller_->column_names();
     summary_.emplace(rows_.columns(), controlled, control_columns);
@@ -412,7 +413,7 @@ Json Simulation::control_json() const {
   const Controller& ctl = *controller_;
   Json targets = Json::array();
   for (int j = 0; j < ctl.n_targets(); ++j) {
-    targets.push_back({{"coordinate", planar_->coords[ctl.plant_index(j)].name},
+    targets.push_back({{"coordinate", coordinates().coords[ctl.plant_index(j)].name},
                        {"omega", ctl.omega(j)},
                        {"saturated_rows", ctl.saturated_count(j)},
                        {"first_saturation_t", ctl.first_saturation(j)}});
@@ -444,7 +445,7 @@ Json Simulation::loop_json() const {
   Json targets = Json::array();
   for (int j2 = 0; loop_ && j2 < controller_->n_targets(); ++j2) {
     const double rate_max = j2 < static_cast<int>(d.rate_max.size()) ? d.rate_max[j2] : INFINITY;
-    targets.push_back({{"coordinate", planar_->coords[controller_->plant_index(j2)].name},
+    targets.push_back({{"coordinate", coordinates().coords[controller_->plant_index(j2)].name},
                        {"rate_max", std::isfinite(rate_max) ? Json(rate_max) : Json(nullptr)},
                        {"samples_at_u_max", loop_->at_u_max(j2)},
                        {"samples_at_rate_max", loop_->at_rate_max(j2)}});

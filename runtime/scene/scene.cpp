@@ -870,8 +870,16 @@ ControlDesc read_control(Parser& p, const YAML::Node& node, const SystemDesc& d,
   if (m.has("settling_time") && !(c.settling_time > 0)) p.fail(m.key("settling_time"), "must be > 0");
   c.loop = read_loop(p, m);
   const std::vector<std::string> names = controllable_coordinates(d);
+  SystemDesc as_spatial = d;   // the spatial model's own (roll, yaw) named as such in a planar scene
+  as_spatial.model = ModelKind::Spatial;
+  Hints spatial_only;
+  for (const std::string& n : controllable_coordinates(as_spatial)) {
+    if (std::find(names.begin(), names.end(), n) == names.end()) {
+      spatial_only.push_back({n, "a coordinate of the spatial model only (model: spatial)"});
+    }
+  }
   const YAML::Node& coordinates = m.require("coordinates");
-  const Map targets(p, coordinates, m.key("coordinates"), names);
+  const Map targets(p, coordinates, m.key("coordinates"), names, spatial_only);
   for (const auto& entry : coordinates) {
     const std::string name = entry.first.Scalar();
     double rate_max = std::numeric_limits<double>::infinity();
@@ -991,39 +999,45 @@ YAML::Node load_document(const Parser& p, const std::string& text) {
 /// Model::build's checks (masses > 0, ranges of l and s, ramps in order, ...) and the
 /// controller's (controlled coordinates actuated, gains, u_max), with the scene's keys and lines.
 /// A spatial scene: spatial::Model::build's (what the spatial model does not run yet among them).
-void check_builds(const Parser& p, const Scene& scene) {
-  if (scene.system.model == ModelKind::Spatial) {
-    try {
-      spatial::Model::build(scene.system);
-    } catch (const ModelError& e) {
-      report(p, e.what());
-    }
-    return;
-  }
+/// control.model's Model, the controller's: it builds, with the scene's coordinates.
+std::optional<Model> controller_model(const Parser& p, const Scene& scene, const Model& m) {
+  if (!scene.control || !scene.control->loop.model) return std::nullopt;
+  std::optional<Model> own;
   try {
-    const Model m = Model::build(scene.system);
-    if (scene.control) {
-      std::optional<Model> own;   // control.model's, the controller's
-      if (const std::optional<SystemDesc>& d = scene.control->loop.model) {
-        try {
-          own.emplace(Model::build(*d));
-        } catch (const ModelError& e) {
-          p.fail("control.model", std::string("the controller's model: ") + e.what());
-        }
-        for (int i = 0; i < std::max(m.n, own->n); ++i) {
-          if (i >= m.n || i >= own->n || m.coords[i].name != own->coords[i].name) {
-            p.fail("control.model", "changes the coordinates (the model has " +
-                                        (i < own->n ? own->coords[i].name : "none") + " where the scene has " +
-                                        (i < m.n ? m.coords[i].name : "none") +
-                                        "): the controller's model may change the scene's numbers, not its coordinates");
-          }
-        }
+    own.emplace(Model::build(*scene.control->loop.model));
+  } catch (const ModelError& e) {
+    p.fail("control.model", std::string("the controller's model: ") + e.what());
+  }
+  for (int i = 0; i < std::max(m.n, own->n); ++i) {
+    if (i >= m.n || i >= own->n || m.coords[i].name != own->coords[i].name) {
+      p.fail("control.model", "changes the coordinates (the model has " + (i < own->n ? own->coords[i].name : "none") +
+                                  " where the scene has " + (i < m.n ? m.coords[i].name : "none") +
+                                  "): the controller's model may change the scene's numbers, not its coordinates");
+    }
+  }
+  return own;
+}
+
+void check_builds(const Parser& p, const Scene& scene) {
+  const auto control = [&](const auto& m) {
+    try {
+      if (scene.control) {
+        const Controller controller(m, *scene.control);
       }
-      try {
-        const Controller controller(own ? *own : m, *scene.control);
-      } catch (const ControlError& e) {
-        p.fail(e.key, e.what());
+    } catch (const ControlError& e) {
+      p.fail(e.key, e.what());
+    }
+  };
+  try {
+    if (scene.system.model == ModelKind::Spatial) {
+      if (scene.control && scene.control->loop.model) {
+        p.fail("control.model", "a controller model of its own on planar scenes only so far (model: planar)");
       }
+      control(spatial::Model::build(scene.system));
+    } else {
+      const Model m = Model::build(scene.system);
+      const std::optional<Model> own = controller_model(p, scene, m);
+      control(own ? *own : m);
     }
   } catch (const ModelError& e) {
     report(p, e.what());
@@ -1094,7 +1108,6 @@ Scene read_sections(Parser& p, const std::string& text, const std::string& name)
   section("output", {}, [&] { scene.output = read_output(p, top.find("output")); });
   section("control", {"environment", "platform", "units"}, [&] {
     const YAML::Node* n = top.find("control");
-    if (n && spatial) p.fail("control", "the controller works on the planar model only so far (model: planar)");
     if (n) scene.control = read_control(p, *n, d, root);
   });
   if (!errors.empty()) {   // the earliest line first; an error without a line after those with one

@@ -49,8 +49,8 @@ class ControlLoop {
  public:
   /// The Controller of the run on the plant's model (whose coordinates the Controller's indices
   /// name: a mismatched controller model has the same coordinates); (q0, q0') the initial state.
-  ControlLoop(Controller& controller, const ControlLoopDesc& desc, const Model& plant, const std::vector<double>& q0,
-              const std::vector<double>& qd0);
+  ControlLoop(Controller& controller, const ControlLoopDesc& desc, const Coordinates& plant,
+              const std::vector<double>& q0, const std::vector<double>& qd0);
 
   /// The time of the next sample, k h.
   double next_sample() const { return static_cast<double>(k_) * (history_ ? spacing_ : h_); }
