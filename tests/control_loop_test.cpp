@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -86,6 +88,29 @@ TEST(ControlLoop, InputIsHeldWithinEverySamplePeriod) {
   }
   EXPECT_EQ(changes, 20);
   EXPECT_EQ(r.json["control"]["loop"]["samples"], 21);   // t = 0, 0.2, ..., 4
+}
+
+// The same on a spatial scene (the free arm of scenes/spatial/free_arm_control.yaml: pitch, roll,
+// yaw and three joints), h = 1 ms, a row every 0.25 ms: every u_* column is held.
+TEST(ControlLoop, InputIsHeldOnASpatialSceneToo) {
+  std::ifstream in(std::string(FLEXSIM_SOURCE_DIR) + "/scenes/spatial/free_arm_control.yaml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string at = "  settling_time: 4\n", sim = "simulation: {t_end: 40, output_dt: 0.1,";
+  ASSERT_NE(text.find(at), std::string::npos);
+  ASSERT_NE(text.find(sim), std::string::npos);
+  text.replace(text.find(at), at.size(), at + "  sample_period: 0.001\n");
+  text.replace(text.find(sim), sim.size(), "simulation: {t_end: 0.02, output_dt: 0.00025,");
+  const LoopRun r = run(text);
+  ASSERT_EQ(r.rows.size(), 81u);
+  const std::vector<double> t = r.column("t");
+  for (const char* c : {"u_pitch", "u_roll", "u_yaw", "u_alpha_1", "u_alpha_2", "u_alpha_3"}) {
+    const std::vector<double> u = r.column(c);
+    for (std::size_t i = 1; i < u.size(); ++i) {
+      const bool new_period = std::fabs(t[i] / 0.001 - std::round(t[i] / 0.001)) < 1e-9;
+      if (!new_period) EXPECT_EQ(u[i], u[i - 1]) << c << " at t = " << t[i];
+    }
+  }
+  EXPECT_EQ(r.json["control"]["loop"]["samples"], 21);
 }
 
 // As h -> 0 the sampled run approaches the continuous one, to first order in h (the hold lags
