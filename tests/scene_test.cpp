@@ -973,6 +973,32 @@ TEST(SceneCorpus, EveryBadSceneIsRefusedAtItsKey) {
   }
 }
 
+// control.model's key paths (the grammar of Python's Scene.replace): an index beyond the list,
+// one too long for any list, a path through a value that is not a map, and one that is no path,
+// each refused at its entry as a SceneError.
+TEST(SceneControlModel, BadKeyPathsAreRefusedAtTheirEntry) {
+  const std::string head =
+      "environment: {type: ground}\n"
+      "units:\n"
+      "  - slewing: {mass: 20, length: 2, EI: 1e4}\n"
+      "    alpha: {initial_deg: 10, mode: actuated}\n"
+      "control:\n"
+      "  settling_time: 2\n"
+      "  model:\n";
+  const std::string tail = "  coordinates:\n    alpha_1: {desired_deg: 0}\n";
+  for (const char* path : {"units[1].slewing.mass", "units[99999999999999999999].slewing.mass",
+                           "units[0].slewing.mass.x", "units.[0]", "3units"}) {
+    SCOPED_TRACE(path);
+    try {
+      parse_scene(head + "    " + path + ": 30\n" + tail, "m.yaml");
+      ADD_FAILURE() << "loaded";
+    } catch (const SceneError& e) {
+      EXPECT_EQ(e.key, std::string("control.model.") + path) << e.what();
+      EXPECT_EQ(e.line, 8) << e.what();
+    }
+  }
+}
+
 // ---- robustness -------------------------------------------------------------------------------
 
 namespace {

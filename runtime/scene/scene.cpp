@@ -761,7 +761,7 @@ void set_key_path(YAML::Node root, const std::string& path, const YAML::Node& va
     const std::string& step = steps[s];
     const bool last = s + 1 == steps.size();
     if (step[0] == '[') {
-      const std::size_t k = std::stoul(step.substr(1));
+      const std::size_t k = step.size() > 10 ? std::numeric_limits<std::size_t>::max() : std::stoul(step.substr(1));
       if (!node.IsSequence() || k >= node.size()) {
         throw std::invalid_argument("no element " + step + "] (a list of " +
                                     std::to_string(node.IsSequence() ? node.size() : 0) + ")");
