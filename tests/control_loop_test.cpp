@@ -233,6 +233,30 @@ TEST(ControlLoop, LimitsAreNeverExceeded) {
   EXPECT_GT(r.json["control"]["targets"][0]["saturated_rows"].get<long>(), 0);   // of the held u
 }
 
+// A description made without a scene file meets the scene's rules (check_loop) when the run is
+// built: a delay of 1.5 samples, a negative sigma, rate_max without sampling.
+TEST(ControlLoop, ADescriptionMadeInCodeMeetsTheScenesRules) {
+  const Scene s = parse_scene(arm("  sample_period: 0.01\n"), "loop.yaml");
+  const auto refused = [&](const ControlLoopDesc& loop, const std::string& key) {
+    ControlDesc c = *s.control;
+    c.loop = loop;
+    try {
+      Simulation sim(s.system, c, s.simulation);
+      ADD_FAILURE() << "built, expected a refusal at " << key;
+    } catch (const ControlError& e) {
+      EXPECT_EQ(e.key, key) << e.what();
+    }
+  };
+  ControlLoopDesc delay = s.control->loop, noise = delay, rate = delay;
+  delay.delay = 0.015;
+  noise.noise = MeasurementNoise{1, -0.1, 0, 0, 0};
+  rate.sample_period = 0;
+  rate.rate_max = {5};
+  refused(delay, "control.delay");
+  refused(noise, "control.noise.angle_deg");
+  refused(rate, "control.coordinates.alpha_1.rate_max");
+}
+
 // A state file holds neither the loop's held inputs, delayed measurements, noise and history nor
 // the controller's model: a run with sample_period, delay or model is not continued from it.
 TEST(ControlLoop, ARunWithTheLoopIsNotContinuedFromItsState) {

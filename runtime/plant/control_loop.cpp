@@ -2,10 +2,42 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
+#include <utility>
 
 #include "flexsim/control.hpp"
 
 namespace flexsim {
+
+void check_loop(const ControlLoopDesc& d, const std::vector<std::string>& targets) {
+  const auto fail = [](const std::string& key, const std::string& why) { throw ControlError("control." + key, why); };
+  if (!(d.sample_period >= 0)) fail("sample_period", "must be > 0 (s)");
+  if (!(d.delay >= 0)) fail("delay", "must be >= 0 (s)");
+  if (d.sampled()) {
+    const double k = d.delay / d.sample_period;   // a whole number of samples
+    if (std::fabs(k - std::round(k)) > 1e-9 * std::max(1.0, k)) {
+      std::ostringstream os;
+      os << "must be a multiple of sample_period = " << d.sample_period << " s";
+      fail("delay", os.str());
+    }
+  }
+  if (d.noise) {
+    if (!d.sampled()) fail("noise", "needs control.sample_period (the state is measured at the samples)");
+    const std::pair<const char*, double> sigmas[] = {{"angle_deg", d.noise->angle},
+                                                     {"rate_deg", d.noise->rate_angle},
+                                                     {"length", d.noise->length},
+                                                     {"rate_length", d.noise->rate_length}};
+    for (const auto& [key, sigma] : sigmas) {
+      if (!(sigma >= 0)) fail(std::string("noise.") + key, "must be >= 0 (a standard deviation)");
+    }
+  }
+  for (std::size_t j = 0; j < d.rate_max.size() && j < targets.size(); ++j) {
+    if (std::isinf(d.rate_max[j]) && d.rate_max[j] > 0) continue;   // none
+    const std::string key = "coordinates." + targets[j] + ".rate_max";
+    if (!(d.rate_max[j] > 0)) fail(key, "must be > 0 (N m/s or N/s)");
+    if (!d.sampled()) fail(key, "needs control.sample_period (the input changes at the samples)");
+  }
+}
 
 // ---- StateHistory -----------------------------------------------------------------------------
 

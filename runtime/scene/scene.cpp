@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "flexsim/control.hpp"
+#include "flexsim/control_loop.hpp"
 #include "flexsim/model.hpp"
 #include "flexsim/spatial/dynamics.hpp"
 
@@ -695,7 +696,7 @@ OutputSettings read_output(Parser& p, const YAML::Node* node) {
 /// One controlled coordinate: its desired value (degrees for pitch and alpha_k, metres for s
 /// and length_k) with optional sine ramps, and its gains: a settling time, or kp and kv.
 ControlTarget read_target(Parser& p, const YAML::Node& node, const std::string& key, const std::string& name,
-                          bool sampled, double* rate_max) {
+                          double* rate_max) {
   const bool angle = is_angle_coordinate(name);
   const std::string desired = angle ? "desired_deg" : "desired";
   const Map m(p, node, key, {desired, "ramps", "settling_time", "kp", "kv", "u_max", "rate_max"},
@@ -716,11 +717,7 @@ ControlTarget read_target(Parser& p, const YAML::Node& node, const std::string& 
   t.kp = m.number("kp", 0);
   t.kv = m.number("kv", 0);
   t.u_max = m.number("u_max", t.u_max);   // > 0: the controller's check
-  if (m.has("rate_max")) {   // the sampled loop's: |u_k - u_k-1| <= rate_max h
-    *rate_max = m.number("rate_max", 0);
-    if (!(*rate_max > 0)) p.fail(m.key("rate_max"), "must be > 0 (N m/s or N/s)");
-    if (!sampled) p.fail(m.key("rate_max"), "needs control.sample_period (the input changes at the samples)");
-  }
+  *rate_max = m.number("rate_max", *rate_max);   // the sampled loop's |u_k - u_k-1| <= rate_max h: check_loop
   return t;
 }
 
@@ -827,18 +824,12 @@ SystemDesc read_control_model(Parser& p, const YAML::Node& node, const YAML::Nod
 /// The sampled loop's keys (control_loop.hpp): sample_period, delay (a multiple of it) and noise.
 ControlLoopDesc read_loop(Parser& p, const Map& m) {
   ControlLoopDesc l;
+  // their rules: check_loop (control_loop.hpp), after the sections; a sample period of 0 means
+  // "continuous" to the loop, so a given one must be > 0
   l.sample_period = m.number("sample_period", 0);
   if (m.has("sample_period") && !(l.sample_period > 0)) p.fail(m.key("sample_period"), "must be > 0 (s)");
   l.delay = m.number("delay", 0);
-  if (m.has("delay")) {
-    if (!(l.delay >= 0)) p.fail(m.key("delay"), "must be >= 0 (s)");
-    const double k = l.sampled() ? l.delay / l.sample_period : 0;   // sampled: a whole number of samples
-    if (std::fabs(k - std::round(k)) > 1e-9 * std::max(1.0, k)) {
-      p.fail(m.key("delay"), "must be a multiple of sample_period = " + format_number(l.sample_period) + " s");
-    }
-  }
   if (const YAML::Node* n = m.find("noise")) {
-    if (!l.sampled()) p.fail(m.key("noise"), "needs control.sample_period (the state is measured at the samples)");
     const Map noise(p, *n, m.key("noise"), {"seed", "angle_deg", "rate_deg", "length", "rate_length"});
     const double seed = noise.required_number("seed");
     if (!(seed >= 0 && seed == std::floor(seed) && seed < 9007199254740992.0)) {
@@ -846,11 +837,7 @@ ControlLoopDesc read_loop(Parser& p, const Map& m) {
     }
     MeasurementNoise w;
     w.seed = static_cast<std::uint64_t>(seed);
-    const auto sigma = [&](const char* k, double unit) {
-      const double v = noise.number(k, 0);
-      if (!(v >= 0)) p.fail(noise.key(k), "must be >= 0 (a standard deviation)");
-      return unit * v;
-    };
+    const auto sigma = [&](const char* k, double unit) { return unit * noise.number(k, 0); };
     w.angle = sigma("angle_deg", kDegree);
     w.rate_angle = sigma("rate_deg", kDegree);
     w.length = sigma("length", 1);
@@ -883,7 +870,7 @@ ControlDesc read_control(Parser& p, const YAML::Node& node, const SystemDesc& d,
   for (const auto& entry : coordinates) {
     const std::string name = entry.first.Scalar();
     double rate_max = std::numeric_limits<double>::infinity();
-    c.targets.push_back(read_target(p, entry.second, targets.key(name), name, c.loop.sampled(), &rate_max));
+    c.targets.push_back(read_target(p, entry.second, targets.key(name), name, &rate_max));
     c.loop.rate_max.push_back(rate_max);
   }
   if (const YAML::Node* n = m.find("model")) c.loop.model = read_control_model(p, *n, root);
@@ -1022,6 +1009,9 @@ void check_builds(const Parser& p, const Scene& scene) {
   const auto control = [&](const auto& m) {
     try {
       if (scene.control) {
+        std::vector<std::string> targets;
+        for (const ControlTarget& t : scene.control->targets) targets.push_back(t.coordinate);
+        check_loop(scene.control->loop, targets);
         const Controller controller(m, *scene.control);
       }
     } catch (const ControlError& e) {

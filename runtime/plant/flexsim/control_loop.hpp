@@ -17,11 +17,18 @@
 #include <deque>
 #include <optional>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "flexsim/control.hpp"
 
 namespace flexsim {
+
+/// The rules of a loop's options (h > 0; d >= 0 and a whole number of samples when sampled;
+/// noise and rate_max only with sampling; sigma >= 0; rate_max > 0), for the scene parser and
+/// the run alike: throws ControlError with the scene key (`control.delay`,
+/// `control.coordinates.NAME.rate_max`; `targets` the coordinates' names in ControlDesc order).
+void check_loop(const ControlLoopDesc& d, const std::vector<std::string>& targets);
 
 /// The plant's past states for a continuous delay: nodes (t_i, q, q', q'') added in time order,
 /// between two nodes the cubic Hermite interpolants of q (from q, q') and of q' (from q', q''),
