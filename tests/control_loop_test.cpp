@@ -234,7 +234,8 @@ TEST(ControlLoop, LimitsAreNeverExceeded) {
 }
 
 // A description made without a scene file meets the scene's rules (check_loop) when the run is
-// built: a delay of 1.5 samples, a negative sigma, rate_max without sampling.
+// built: a delay of 1.5 samples, a negative sigma, rate_max without sampling, a controller model
+// with other coordinates.
 TEST(ControlLoop, ADescriptionMadeInCodeMeetsTheScenesRules) {
   const Scene s = parse_scene(arm("  sample_period: 0.01\n"), "loop.yaml");
   const auto refused = [&](const ControlLoopDesc& loop, const std::string& key) {
@@ -255,6 +256,10 @@ TEST(ControlLoop, ADescriptionMadeInCodeMeetsTheScenesRules) {
   refused(delay, "control.delay");
   refused(noise, "control.noise.angle_deg");
   refused(rate, "control.coordinates.alpha_1.rate_max");
+  ControlLoopDesc model = s.control->loop;   // a controller model with a modal coordinate more
+  model.model = s.system;
+  model.model->units[0].modes = 1;
+  refused(model, "control.model");
 }
 
 // A state file holds neither the loop's held inputs, delayed measurements, noise and history nor

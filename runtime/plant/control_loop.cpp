@@ -39,6 +39,17 @@ void check_loop(const ControlLoopDesc& d, const std::vector<std::string>& target
   }
 }
 
+void check_controller_model(const Coordinates& plant, const Coordinates& model) {
+  for (int i = 0; i < std::max(plant.n, model.n); ++i) {
+    if (i >= plant.n || i >= model.n || plant.coords[i].name != model.coords[i].name) {
+      throw ControlError("control.model", "changes the coordinates (the model has " +
+                                              (i < model.n ? model.coords[i].name : "none") + " where the scene has " +
+                                              (i < plant.n ? plant.coords[i].name : "none") +
+                                              "): the controller's model may change the scene's numbers, not its coordinates");
+    }
+  }
+}
+
 // ---- StateHistory -----------------------------------------------------------------------------
 
 StateHistory::StateHistory(double span, std::vector<double> q0, std::vector<double> qd0)

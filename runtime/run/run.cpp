@@ -128,6 +128,7 @@ Plant& Simulation::controlled_plant(const std::optional<ControlDesc>& control) {
   }
   if (control && control->loop.model && !spatial_) {   // the controller's own model (the scene's check: the same coordinates)
     control_model_ = std::make_unique<const Model>(Model::build(*control->loop.model));
+    check_controller_model(*planar_, *control_model_);
   }
   if (control) {
     if (spatial_) {

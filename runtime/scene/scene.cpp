@@ -995,12 +995,10 @@ std::optional<Model> controller_model(const Parser& p, const Scene& scene, const
   } catch (const ModelError& e) {
     p.fail("control.model", std::string("the controller's model: ") + e.what());
   }
-  for (int i = 0; i < std::max(m.n, own->n); ++i) {
-    if (i >= m.n || i >= own->n || m.coords[i].name != own->coords[i].name) {
-      p.fail("control.model", "changes the coordinates (the model has " + (i < own->n ? own->coords[i].name : "none") +
-                                  " where the scene has " + (i < m.n ? m.coords[i].name : "none") +
-                                  "): the controller's model may change the scene's numbers, not its coordinates");
-    }
+  try {
+    check_controller_model(m, *own);
+  } catch (const ControlError& e) {
+    p.fail(e.key, e.what());
   }
   return own;
 }

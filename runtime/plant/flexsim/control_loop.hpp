@@ -30,6 +30,11 @@ namespace flexsim {
 /// `control.coordinates.NAME.rate_max`; `targets` the coordinates' names in ControlDesc order).
 void check_loop(const ControlLoopDesc& d, const std::vector<std::string>& targets);
 
+/// control.model's rule: the controller's model has the plant's coordinates, in order (it may
+/// change numbers only; the Controller indexes the plant's q by its own model's).  Throws
+/// ControlError at `control.model`.
+void check_controller_model(const Coordinates& plant, const Coordinates& model);
+
 /// The plant's past states for a continuous delay: nodes (t_i, q, q', q'') added in time order,
 /// between two nodes the cubic Hermite interpolants of q (from q, q') and of q' (from q', q''),
 /// before the first node the state at rest before the start (q0, 0 acceleration: q0 + q0' tau
