@@ -118,6 +118,7 @@ add_library(flexsim_plant STATIC
   runtime/plant/plant.cpp
   runtime/plant/control.cpp
   runtime/plant/shaping.cpp
+  runtime/plant/control_loop.cpp
   runtime/plant/output_rows.cpp
 )
 target_include_directories(flexsim_plant PUBLIC runtime/plant)
@@ -206,7 +207,7 @@ if(FLEXSIM_BUILD_TESTS)
                    spatial_dynamics:flexsim_dynamics spatial_model:flexsim_dynamics
                    spatial_orbit:flexsim_dynamics spatial_plant:flexsim_simulation
                    spatial_kernels:flexsim_generated spatial_reference:flexsim_dynamics
-                   spatial_runs:flexsim_scene spatial_control:flexsim_scene)
+                   spatial_runs:flexsim_scene spatial_control:flexsim_scene control_loop:flexsim_scene)
     string(REPLACE ":" ";" name_lib ${name_lib})
     list(GET name_lib 0 name)
     list(GET name_lib 1 lib)
@@ -221,6 +222,7 @@ if(FLEXSIM_BUILD_TESTS)
   target_compile_definitions(run_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_compile_definitions(shaping_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_compile_definitions(spatial_control_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  target_compile_definitions(control_loop_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_compile_definitions(geometry_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_compile_definitions(validity_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_compile_definitions(stiffness_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "flexsim/control.hpp"
+#include "flexsim/control_loop.hpp"
 #include "flexsim/model.hpp"
 #include "flexsim/modes.hpp"
 #include "flexsim/spatial/dynamics.hpp"
@@ -695,10 +696,11 @@ OutputSettings read_output(Parser& p, const YAML::Node* node) {
 
 /// One controlled coordinate: its desired value (degrees for pitch and alpha_k, metres for s
 /// and length_k) with optional sine ramps, and its gains: a settling time, or kp and kv.
-ControlTarget read_target(Parser& p, const YAML::Node& node, const std::string& key, const std::string& name) {
+ControlTarget read_target(Parser& p, const YAML::Node& node, const std::string& key, const std::string& name,
+                          double* rate_max) {
   const bool angle = is_angle_coordinate(name);
   const std::string desired = angle ? "desired_deg" : "desired";
-  const Map m(p, node, key, {desired, "ramps", "settling_time", "kp", "kv", "u_max"},
+  const Map m(p, node, key, {desired, "ramps", "settling_time", "kp", "kv", "u_max", "rate_max"},
               angle ? Hints{{"desired", "an angle takes `desired_deg` (degrees)"}}
                     : Hints{{"desired_deg", "a length takes `desired` (m)"}});
   ControlTarget t;
@@ -716,6 +718,7 @@ ControlTarget read_target(Parser& p, const YAML::Node& node, const std::string& 
   t.kp = m.number("kp", 0);
   t.kv = m.number("kv", 0);
   t.u_max = m.number("u_max", t.u_max);   // > 0: the controller's check
+  *rate_max = m.number("rate_max", *rate_max);   // the sampled loop's |u_k - u_k-1| <= rate_max h: check_loop
   return t;
 }
 
@@ -735,13 +738,141 @@ ShapingDesc read_shaping(Parser& p, const YAML::Node& node, const std::string& k
   return s;
 }
 
+Scene read_sections(Parser& p, const std::string& text, const std::string& name);
+
+/// The steps of a key path, `units[0].payload.mass` -> units, [0], payload, mass (an index as
+/// its digits with `[`): the grammar of control.model's keys and of Python's Scene.replace.
+std::vector<std::string> key_path_steps(const std::string& path) {
+  std::vector<std::string> steps;
+  std::size_t i = 0;
+  const auto word = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; };
+  const auto bad = [] { throw std::invalid_argument("not a key path (write e.g. units[0].payload.mass)"); };
+  while (true) {
+    const std::size_t start = i;
+    if (i == path.size() || std::isdigit(static_cast<unsigned char>(path[i]))) bad();
+    while (i < path.size() && word(path[i])) ++i;
+    if (i == start) bad();
+    steps.push_back(path.substr(start, i - start));
+    while (i < path.size() && path[i] == '[') {
+      const std::size_t open = i++;
+      while (i < path.size() && std::isdigit(static_cast<unsigned char>(path[i]))) ++i;
+      if (i == open + 1 || i == path.size() || path[i] != ']') bad();
+      steps.push_back(path.substr(open, i - open));
+      ++i;
+    }
+    if (i == path.size()) return steps;
+    if (path[i++] != '.') bad();
+  }
+}
+
+/// Sets the value at a key path of a YAML tree (or removes a map's key, `remove`), making the
+/// missing maps on the way (a key the scene does not take is the reading's error); throws
+/// std::invalid_argument with the reason.
+void set_key_path(YAML::Node root, const std::string& path, const YAML::Node& value, bool remove = false) {
+  const std::vector<std::string> steps = key_path_steps(path);
+  YAML::Node node = root;
+  for (std::size_t s = 0; s < steps.size(); ++s) {
+    const std::string& step = steps[s];
+    const bool last = s + 1 == steps.size();
+    if (step[0] == '[') {
+      const std::size_t k = step.size() > 10 ? std::numeric_limits<std::size_t>::max() : std::stoul(step.substr(1));
+      if (!node.IsSequence() || k >= node.size()) {
+        throw std::invalid_argument("no element " + step + "] (a list of " +
+                                    std::to_string(node.IsSequence() ? node.size() : 0) + ")");
+      }
+      if (last) node[k] = value;
+      node.reset(node[k]);
+    } else {
+      if (!node.IsMap() && !node.IsNull()) throw std::invalid_argument("`" + step + "` is inside a value that is not a mapping");
+      if (last && remove) {
+        node.remove(step);
+        return;
+      }
+      if (last) node[step] = value;
+      if (!node[step].IsDefined() || node[step].IsNull()) {
+        node[step] = steps[s + 1][0] == '[' ? YAML::Node(YAML::NodeType::Sequence) : YAML::Node(YAML::NodeType::Map);
+      }
+      node.reset(node[step]);
+    }
+  }
+}
+
+/// control.model: the scene (without its control) with each KEY_PATH: number changed, read as a
+/// scene of its own; its errors are reported at the entry, `control.model.KEY_PATH`.
+SystemDesc read_control_model(Parser& p, const YAML::Node& node, const YAML::Node& root) {
+  if (!node.IsMap()) p.fail("control.model", "expected a map of KEY_PATH: number, found " + describe(node));
+  YAML::Node changed = YAML::Clone(root);
+  changed.remove("control");
+  for (const auto& entry : node) {
+    const std::string path = entry.first.Scalar(), key = "control.model." + path;
+    const int line = line_of(entry.first);
+    try {
+      p.number(entry.second, key);   // a finite number, else its reason at this entry's line
+    } catch (const SceneError& e) {
+      p.fail_at(key, line, e.reason);
+    }
+    try {
+      set_key_path(changed, path, entry.second);
+    } catch (const std::invalid_argument& e) {
+      p.fail_at(key, line, e.what());
+    }
+    YAML::Node one = YAML::Clone(root);   // each change alone, so that an error names its own entry
+    one.remove("control");
+    set_key_path(one, path, entry.second);
+    YAML::Emitter out;
+    out << one;
+    try {
+      Parser q(p.file());
+      read_sections(q, out.c_str(), p.file());
+    } catch (const SceneError& e) {
+      p.fail_at(key, line, (e.key == path ? "" : e.key + ": ") + e.reason);
+    }
+  }
+  YAML::Emitter out;
+  out << changed;
+  try {
+    Parser q(p.file());
+    return read_sections(q, out.c_str(), p.file()).system;
+  } catch (const SceneError& e) {   // every change alone was read: their combination is not
+    p.fail("control.model", "the changes together: " + (e.key.empty() ? "" : e.key + ": ") + e.reason);
+  }
+}
+
+/// The sampled loop's keys (control_loop.hpp): sample_period, delay (a multiple of it) and noise.
+ControlLoopDesc read_loop(Parser& p, const Map& m) {
+  ControlLoopDesc l;
+  // their rules: check_loop (control_loop.hpp), after the sections; a sample period of 0 means
+  // "continuous" to the loop, so a given one must be > 0
+  l.sample_period = m.number("sample_period", 0);
+  if (m.has("sample_period") && !(l.sample_period > 0)) p.fail(m.key("sample_period"), "must be > 0 (s)");
+  l.delay = m.number("delay", 0);
+  if (const YAML::Node* n = m.find("noise")) {
+    const Map noise(p, *n, m.key("noise"), {"seed", "angle_deg", "rate_deg", "length", "rate_length"});
+    const double seed = noise.required_number("seed");
+    if (!(seed >= 0 && seed == std::floor(seed) && seed < 9007199254740992.0)) {
+      p.fail(noise.key("seed"), "must be a whole number >= 0 (below 2^53)");
+    }
+    MeasurementNoise w;
+    w.seed = static_cast<std::uint64_t>(seed);
+    const auto sigma = [&](const char* k, double unit) { return unit * noise.number(k, 0); };
+    w.angle = sigma("angle_deg", kDegree);
+    w.rate_angle = sigma("rate_deg", kDegree);
+    w.length = sigma("length", 1);
+    w.rate_length = sigma("rate_length", 1);
+    l.noise = w;
+  }
+  return l;
+}
+
 /// control: feedback linearization (MODEL.md §5) of actuated coordinates, named as the model
-/// names them: pitch and s (orbit scenes), alpha_k, and length_k of telescopic units.
-ControlDesc read_control(Parser& p, const YAML::Node& node, const SystemDesc& d) {
-  const Map m(p, node, "control", {"settling_time", "coordinates", "shaping"});
+/// names them: pitch and s (orbit scenes), alpha_k, and length_k of telescopic units; and the
+/// loop around it (sampling, delay, noise, rate limits, the controller's own model).
+ControlDesc read_control(Parser& p, const YAML::Node& node, const SystemDesc& d, const YAML::Node& root) {
+  const Map m(p, node, "control", {"settling_time", "coordinates", "shaping", "sample_period", "delay", "noise", "model"});
   ControlDesc c;
   c.settling_time = m.number("settling_time", 0);
   if (m.has("settling_time") && !(c.settling_time > 0)) p.fail(m.key("settling_time"), "must be > 0");
+  c.loop = read_loop(p, m);
   const std::vector<std::string> names = controllable_coordinates(d);
   SystemDesc as_spatial = d;   // the spatial model's own (roll, yaw) named as such in a planar scene
   as_spatial.model = ModelKind::Spatial;
@@ -755,7 +886,9 @@ ControlDesc read_control(Parser& p, const YAML::Node& node, const SystemDesc& d)
   const Map targets(p, coordinates, m.key("coordinates"), names, spatial_only);
   for (const auto& entry : coordinates) {
     const std::string name = entry.first.Scalar();
-    c.targets.push_back(read_target(p, entry.second, targets.key(name), name));
+    double rate_max = std::numeric_limits<double>::infinity();
+    c.targets.push_back(read_target(p, entry.second, targets.key(name), name, &rate_max));
+    c.loop.rate_max.push_back(rate_max);
   }
   if (const YAML::Node* n = m.find("shaping")) {
     c.shaping = read_shaping(p, *n, m.key("shaping"));
@@ -767,6 +900,7 @@ ControlDesc read_control(Parser& p, const YAML::Node& node, const SystemDesc& d)
                                                  : "no controlled coordinate has ramps to shape");
     }
   }
+  if (const YAML::Node* n = m.find("model")) c.loop.model = read_control_model(p, *n, root);
   return c;
 }
 
@@ -879,10 +1013,30 @@ YAML::Node load_document(const Parser& p, const std::string& text) {
 /// Model::build's checks (masses > 0, ranges of l and s, ramps in order, ...) and the
 /// controller's (controlled coordinates actuated, gains, u_max), with the scene's keys and lines.
 /// A spatial scene: spatial::Model::build's (what the spatial model does not run yet among them).
+/// control.model's Model, the controller's: it builds, with the scene's coordinates.
+std::optional<Model> controller_model(const Parser& p, const Scene& scene, const Model& m) {
+  if (!scene.control || !scene.control->loop.model) return std::nullopt;
+  std::optional<Model> own;
+  try {
+    own.emplace(Model::build(*scene.control->loop.model));
+  } catch (const ModelError& e) {
+    p.fail("control.model", std::string("the controller's model: ") + e.what());
+  }
+  try {
+    check_controller_model(m, *own);
+  } catch (const ControlError& e) {
+    p.fail(e.key, e.what());
+  }
+  return own;
+}
+
 void check_builds(const Parser& p, const Scene& scene) {
   const auto control = [&](const auto& m) {
     try {
       if (scene.control) {
+        std::vector<std::string> targets;
+        for (const ControlTarget& t : scene.control->targets) targets.push_back(t.coordinate);
+        check_loop(scene.control->loop, targets);
         Plant open_loop(m);   // shaping's auto: the first flexible mode of `flexsim modes`
         const Controller controller(m, resolve_shaping(open_loop, *scene.control));
       }
@@ -892,9 +1046,14 @@ void check_builds(const Parser& p, const Scene& scene) {
   };
   try {
     if (scene.system.model == ModelKind::Spatial) {
+      if (scene.control && scene.control->loop.model) {
+        p.fail("control.model", "a controller model of its own on planar scenes only so far (model: planar)");
+      }
       control(spatial::Model::build(scene.system));
     } else {
-      control(Model::build(scene.system));
+      const Model m = Model::build(scene.system);
+      const std::optional<Model> own = controller_model(p, scene, m);
+      control(own ? *own : m);
     }
   } catch (const ModelError& e) {
     report(p, e.what());
@@ -965,7 +1124,7 @@ Scene read_sections(Parser& p, const std::string& text, const std::string& name)
   section("output", {}, [&] { scene.output = read_output(p, top.find("output")); });
   section("control", {"environment", "platform", "units"}, [&] {
     const YAML::Node* n = top.find("control");
-    if (n) scene.control = read_control(p, *n, d);
+    if (n) scene.control = read_control(p, *n, d, root);
   });
   if (!errors.empty()) {   // the earliest line first; an error without a line after those with one
     const auto order = [](const SceneError& e) { return e.line > 0 ? e.line : std::numeric_limits<int>::max(); };
@@ -1001,6 +1160,37 @@ std::vector<std::string> spatial_scene_keys() {
   add("units[k].slewing.", kSpatialSegmentKeys);
   add("units[k].deployable.", kSpatialSegmentKeys);
   return keys;
+}
+
+namespace {
+/// A quoted scalar ("5") tagged !!str: yaml-cpp's emitter writes its text plain, a number again.
+void keep_strings(YAML::Node n) {
+  if (n.IsScalar() && n.Tag() == "!") n.SetTag("tag:yaml.org,2002:str");
+  if (n.IsMap()) {
+    for (auto kv : n) keep_strings(kv.second);
+  } else if (n.IsSequence()) {
+    for (auto e : n) keep_strings(e);
+  }
+}
+}   // namespace
+
+std::string set_key_paths(const std::string& text, const std::string& file,
+                          const std::vector<std::pair<std::string, std::optional<std::string>>>& changes) {
+  Parser p(file);
+  YAML::Node root = load_document(p, text);
+  for (const auto& [path, value] : changes) {
+    try {
+      set_key_path(root, path, value ? YAML::Load(*value) : YAML::Node(), !value);
+    } catch (const std::invalid_argument& e) {
+      throw SceneError(file, path, 0, e.what());
+    } catch (const YAML::Exception& e) {
+      throw SceneError(file, path, 0, "the value is not YAML: " + e.msg);
+    }
+  }
+  keep_strings(root);
+  YAML::Emitter out;
+  out << root;
+  return std::string(out.c_str()) + "\n";
 }
 
 Scene load_scene(const std::string& path) {
