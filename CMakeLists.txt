@@ -202,7 +202,8 @@ if(FLEXSIM_BUILD_TESTS)
                    stiffness:flexsim_scene stiffening:flexsim_scene run_summary:flexsim_scene
                    spatial_dynamics:flexsim_dynamics spatial_model:flexsim_dynamics
                    spatial_orbit:flexsim_dynamics spatial_plant:flexsim_simulation
-                   spatial_kernels:flexsim_generated spatial_reference:flexsim_dynamics
+                   spatial_kernels:flexsim_generated spatial_tele_kernels:flexsim_generated
+                   spatial_reference:flexsim_dynamics
                    spatial_runs:flexsim_scene)
     string(REPLACE ":" ";" name_lib ${name_lib})
     list(GET name_lib 0 name)

@@ -38,6 +38,7 @@ from attach import AttachDerivation          # noqa: E402
 from bodies import Derivation, PlatformType, UnitType  # noqa: E402
 from emit import KernelSpec, render          # noqa: E402
 from spatial import CATALOGUE as SPATIAL_CATALOGUE, spatial_group  # noqa: E402
+from spatial_tele import CATALOGUE as SPATIAL_TELE_CATALOGUE, spatial_tele_group  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 
@@ -521,9 +522,11 @@ def main(argv=None):
         with multiprocessing.Pool(args.jobs) as pool:
             groups = pool.map(build_group, jobs, chunksize=1)
             spatial = pool.map(spatial_group, SPATIAL_CATALOGUE, chunksize=1)
+            spatial_tele = pool.map(spatial_tele_group, SPATIAL_TELE_CATALOGUE, chunksize=1)
     else:
         groups = [build_group(j) for j in jobs]
         spatial = [spatial_group(shape) for shape in SPATIAL_CATALOGUE]
+        spatial_tele = [spatial_tele_group(shape) for shape in SPATIAL_TELE_CATALOGUE]
     groups.sort(key=lambda g: g['set'])
 
     command = (f"/usr/bin/python3 codegen/generate.py --out generated --modes {args.modes} --long {args.long}")
@@ -531,7 +534,7 @@ def main(argv=None):
                              undefined=jinja2.StrictUndefined, trim_blocks=True, lstrip_blocks=True,
                              keep_trailing_newline=True)
     entries = [e for g in groups for e in g['entries']]
-    ctx = dict(command=command, groups=groups, spatial=spatial, modes=modes, longs=longs,
+    ctx = dict(command=command, groups=groups, spatial=spatial, spatial_tele=spatial_tele, modes=modes, longs=longs,
                make_command=f"make generate MODES={min(modes)}-{max(modes)} LONG={min(longs)}-{max(longs)}",
                min_n=min(e['n'] for e in entries), max_n=max(e['n'] for e in entries),
                max_j=max([e['n_integrals'] for e in entries] + [1]),
@@ -544,6 +547,9 @@ def main(argv=None):
     for g in spatial:
         files[os.path.join('src', g['file'])] = env.get_template('spatial_unit.cpp.jinja').render(
             template='spatial_unit.cpp.jinja', group=g, **ctx)
+    for g in spatial_tele:
+        files[os.path.join('src', g['file'])] = env.get_template('spatial_tele.cpp.jinja').render(
+            template='spatial_tele.cpp.jinja', group=g, **ctx)
     for rel, name in ((os.path.join('src', 'kernels_internal.hpp'), 'kernels_internal.hpp.jinja'),
                       (os.path.join('src', 'spatial_registry.cpp'), 'spatial_registry.cpp.jinja'),
                       (os.path.join('src', 'registry.cpp'), 'registry.cpp.jinja'),
@@ -567,14 +573,15 @@ def main(argv=None):
         path = os.path.join(out, rel)
         with open(path, 'w', encoding='utf-8') as fh:
             fh.write(text)
-    total_ops = sum(s.ops for g in groups + spatial for s in g['specs'])
+    total_ops = sum(s.ops for g in groups + spatial + spatial_tele for s in g['specs'])
     lines = sum(text.count('\n') for rel, text in files.items() if rel.startswith('src'))
     slowest = max(groups, key=lambda g: g['seconds'])
     cpu = sum(g['seconds'] for g in groups)
     print(f"flexsim codegen: {len(files)} files ({lines} lines of C++ in src/), {len(groups)} shape sets, "
           f"{len(entries)} body kernels, {total_ops} operations -> {out} in {time.time() - start:.0f} s, "
           f"{cpu:.0f} CPU s in the shape sets (slowest {slowest['set']}: {slowest['seconds']:.0f} CPU s); "
-          f"{len(spatial)} spatial unit kernels in {sum(g['seconds'] for g in spatial):.0f} CPU s")
+          f"{len(spatial)} spatial unit kernels in {sum(g['seconds'] for g in spatial):.0f} CPU s, "
+          f"{len(spatial_tele)} telescopic in {sum(g['seconds'] for g in spatial_tele):.0f} CPU s")
 
 
 if __name__ == '__main__':

@@ -80,6 +80,23 @@ set(FLEXSIM_GENERATED_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v4_w3_t1.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v4_w4_t0.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/spatial_unit_v4_w4_t1.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_tele_v0_w0_t1.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_tele_v0_w1_t0.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_tele_v0_w1_t1.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_tele_v0_w2_t0.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_tele_v0_w2_t1.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_tele_v1_w0_t0.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_tele_v1_w0_t1.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_tele_v1_w1_t0.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_tele_v1_w1_t1.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_tele_v1_w2_t0.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_tele_v1_w2_t1.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_tele_v2_w0_t0.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_tele_v2_w0_t1.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_tele_v2_w1_t0.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_tele_v2_w1_t1.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_tele_v2_w2_t0.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/spatial_tele_v2_w2_t1.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/registry.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/spatial_registry.cpp
 )

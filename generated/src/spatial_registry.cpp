@@ -55,6 +55,23 @@ extern const SpatialUnitKernel spatial_unit_v4_w3_t0_kernel;
 extern const SpatialUnitKernel spatial_unit_v4_w3_t1_kernel;
 extern const SpatialUnitKernel spatial_unit_v4_w4_t0_kernel;
 extern const SpatialUnitKernel spatial_unit_v4_w4_t1_kernel;
+extern const SpatialTelescopicKernel spatial_tele_v0_w0_t1_kernel;
+extern const SpatialTelescopicKernel spatial_tele_v0_w1_t0_kernel;
+extern const SpatialTelescopicKernel spatial_tele_v0_w1_t1_kernel;
+extern const SpatialTelescopicKernel spatial_tele_v0_w2_t0_kernel;
+extern const SpatialTelescopicKernel spatial_tele_v0_w2_t1_kernel;
+extern const SpatialTelescopicKernel spatial_tele_v1_w0_t0_kernel;
+extern const SpatialTelescopicKernel spatial_tele_v1_w0_t1_kernel;
+extern const SpatialTelescopicKernel spatial_tele_v1_w1_t0_kernel;
+extern const SpatialTelescopicKernel spatial_tele_v1_w1_t1_kernel;
+extern const SpatialTelescopicKernel spatial_tele_v1_w2_t0_kernel;
+extern const SpatialTelescopicKernel spatial_tele_v1_w2_t1_kernel;
+extern const SpatialTelescopicKernel spatial_tele_v2_w0_t0_kernel;
+extern const SpatialTelescopicKernel spatial_tele_v2_w0_t1_kernel;
+extern const SpatialTelescopicKernel spatial_tele_v2_w1_t0_kernel;
+extern const SpatialTelescopicKernel spatial_tele_v2_w1_t1_kernel;
+extern const SpatialTelescopicKernel spatial_tele_v2_w2_t0_kernel;
+extern const SpatialTelescopicKernel spatial_tele_v2_w2_t1_kernel;
 
 namespace {
 
@@ -110,6 +127,26 @@ const SpatialUnitKernel* const kSpatialUnits[] = {
     &spatial_unit_v4_w4_t1_kernel,
 };
 
+const SpatialTelescopicKernel* const kSpatialTelescopic[] = {
+    &spatial_tele_v0_w0_t1_kernel,
+    &spatial_tele_v0_w1_t0_kernel,
+    &spatial_tele_v0_w1_t1_kernel,
+    &spatial_tele_v0_w2_t0_kernel,
+    &spatial_tele_v0_w2_t1_kernel,
+    &spatial_tele_v1_w0_t0_kernel,
+    &spatial_tele_v1_w0_t1_kernel,
+    &spatial_tele_v1_w1_t0_kernel,
+    &spatial_tele_v1_w1_t1_kernel,
+    &spatial_tele_v1_w2_t0_kernel,
+    &spatial_tele_v1_w2_t1_kernel,
+    &spatial_tele_v2_w0_t0_kernel,
+    &spatial_tele_v2_w0_t1_kernel,
+    &spatial_tele_v2_w1_t0_kernel,
+    &spatial_tele_v2_w1_t1_kernel,
+    &spatial_tele_v2_w2_t0_kernel,
+    &spatial_tele_v2_w2_t1_kernel,
+};
+
 }  // namespace
 
 const SpatialUnitKernel* find_spatial_unit_kernel(int nv, int nw, int nt) {
@@ -123,6 +160,19 @@ const SpatialUnitKernel* find_spatial_unit_kernel(int nv, int nw, int nt) {
 
 Span<const SpatialUnitKernel*> spatial_unit_kernels() {
   return {kSpatialUnits, sizeof(kSpatialUnits) / sizeof(kSpatialUnits[0])};
+}
+
+const SpatialTelescopicKernel* find_spatial_telescopic_kernel(int nv, int nw, int nt) {
+  for (const SpatialTelescopicKernel* k : kSpatialTelescopic) {
+    if (k->nv == nv && k->nw == nw && k->nt == nt) {
+      return k;
+    }
+  }
+  return nullptr;
+}
+
+Span<const SpatialTelescopicKernel*> spatial_telescopic_kernels() {
+  return {kSpatialTelescopic, sizeof(kSpatialTelescopic) / sizeof(kSpatialTelescopic[0])};
 }
 
 }  // namespace flexsim::generated

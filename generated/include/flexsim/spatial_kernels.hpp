@@ -75,4 +75,67 @@ const SpatialUnitKernel* find_spatial_unit_kernel(int nv, int nw, int nt);
 /// Every kernel of the catalogue (49), in codegen/spatial.py's order.
 Span<const SpatialUnitKernel*> spatial_unit_kernels();
 
+// ----- a telescopic unit's flexible body (codegen/spatial_tele.py) -------------------------------
+//
+// The unit of length l (SPATIAL.md S3, MODEL.md §1): a slewing segment on [0, L_s] of F_k and a
+// deployable one on [l - L_d, l] sliding with l' along x_k (they overlap: densities and
+// rigidities add), the payload's point mass at x = l moving with it; the shape set's modes in
+// x/l.  l is one of the body's internal coordinates z = (l, eta) (eta as the fixed-length unit's),
+// its speeds u = (omega, v, l', eta'), n = 7 + nv + nw + nt; T = u^T M(z) u / 2 exactly.  The
+// blocks read the length-dependent shape integrals J(l) and dJ/dl of the set's integrals kernel
+// (n_integrals of them, at most kMaxSpatialTeleIntegrals), computed once per l.  No foreshortening.
+
+/// The catalogue's largest mode counts and integral count (codegen/spatial_tele.py's CATALOGUE).
+constexpr int kMaxSpatialTeleModes = 2;
+constexpr int kMaxSpatialTeleModesW = 2;
+constexpr int kMaxSpatialTeleTorsionModes = 1;
+constexpr int kMaxSpatialTeleIntegrals = 69;
+
+/// One telescopic unit's segments: uniform line masses on [0, L_s] and [l - L_d, l].
+struct SpatialTelescopicParams {
+  double m_s = 0, L_s = 0, EI_s = 0, EI_w_s = 0, GJ_s = 0, iota_s = 0;   ///< the slewing segment's
+  double m_d = 0, L_d = 0, EI_d = 0, EI_w_d = 0, GJ_d = 0, iota_d = 0;   ///< the deployable segment's
+  double m_tip = 0;   ///< payload point mass at x = l (its rotary inertia is the runtime's)
+};
+
+/// J(l) and dJ/dl (n_integrals each), written.
+using SpatialTeleIntegralsFn = void (*)(const SpatialTelescopicParams& p, double l, double* J, double* dJ);
+/// M(z), n x n column-major, added.
+using SpatialTeleMassFn = void (*)(const SpatialTelescopicParams& p, const double* z, const double* J, double* M);
+/// The Boltzmann-Hamel velocity terms, added to b (n): SpatialBiasFn's formula with z for eta,
+/// b = (sum_k dM/dz_k z'_k) u + [omega x p_w + v x p_v; omega x p_v; -u^T dM/dz u / 2] (the l row first).
+using SpatialTeleBiasFn = void (*)(const SpatialTelescopicParams& p, const double* z, const double* J,
+                                   const double* dJ, const double* u, double* b);
+/// K(l) (m x m, m = nv + nw + nt, column-major: the segments' rigidities make it full within a
+/// family) and dK/dl, written: V_e = eta^T K eta / 2, its l-force -eta^T dK eta / 2.
+using SpatialTeleStiffnessFn = void (*)(const SpatialTelescopicParams& p, const double* z, const double* J,
+                                        const double* dJ, double* K, double* dK);
+/// SpatialMomentsFn's h, S about D_k and their z-derivatives dh (3 x (m + 1)), dS (9 x (m + 1)); added.
+using SpatialTeleMomentsFn = void (*)(const SpatialTelescopicParams& p, const double* z, const double* J,
+                                      const double* dJ, double* h, double* S, double* dh, double* dS);
+/// The tip x = l in F_k: r = (l - k c(l), v(l), w(l)), Jr = dr/dz (3 x (m + 1)), rdd = d^2 r/dz^2 (z', z'),
+/// theta = (v'(l), w'(l), tau(l)) (as SpatialTipFn's), dtheta = dtheta/dz (3 x (m + 1)) and
+/// thetadd = d^2 theta/dz^2 (z', z') (theta is not linear in z: v'(l) = sum phi_j'(1) delta_j / l); written.
+using SpatialTeleTipFn = void (*)(const SpatialTelescopicParams& p, double k, const double* z, const double* zd,
+                                  double* r, double* Jr, double* rdd, double* theta, double* dtheta,
+                                  double* thetadd);
+
+struct SpatialTelescopicKernel {
+  const char* name;
+  int nv, nw, nt;
+  int n;             ///< 7 + nv + nw + nt
+  int n_integrals;   ///< J's length
+  SpatialTeleIntegralsFn integrals;
+  SpatialTeleMassFn mass;
+  SpatialTeleBiasFn bias;
+  SpatialTeleMomentsFn moments;
+  SpatialTeleStiffnessFn stiffness;
+  SpatialTeleTipFn tip;
+};
+
+/// The telescopic catalogue's kernel of a shape set, nullptr when it has none.
+const SpatialTelescopicKernel* find_spatial_telescopic_kernel(int nv, int nw, int nt);
+/// Every telescopic kernel (17), in codegen/spatial_tele.py's order.
+Span<const SpatialTelescopicKernel*> spatial_telescopic_kernels();
+
 }   // namespace flexsim::generated

@@ -1,0 +1,463 @@
+// The generated telescopic spatial unit kernels (generated/include/flexsim/spatial_kernels.hpp,
+// codegen/spatial_tele.py) against an independent long-double evaluation of the same body
+// (SPATIAL.md S3, S4; MODEL.md §1): the slewing material at fixed x on [0, L_s], the deployable at
+// x = l - L_d + sigma, each segment's Gauss-Legendre rule on its own interval of xi = x/l (kNodes
+// points, the nodes moving with l), the clamped-free shapes refined by Newton, the material rates
+// d/dt of phi(x/l) at a fixed material point.  Derivatives along z = (l, eta) are exact: every
+// quantity is computed in truncated Taylor series in one direction of z (Jet, to second order),
+// the moving limits and nodes included.  M by polarization of T(u) (a quadratic form), the bias
+// by the contract's Boltzmann-Hamel formula from M and dM/dz; K, the moments and the tip likewise.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "flexsim/spatial_kernels.hpp"
+
+namespace gen = flexsim::generated;
+using Real = long double;
+
+namespace {
+
+constexpr int kNodes = 32;   // Gauss-Legendre points a segment: exact to long-double round-off here
+// spatial_kernels_test's bound and its reason: |kernel - ref| <= kTol (1 + the output's largest |ref|)
+constexpr double kTol = 1e-14;
+
+/// x(t) = v + d t + c t^2 truncated after t^2: a quantity along z0 + t dz.
+struct Jet {
+  Real v = 0, d = 0, c = 0;
+  Jet(Real x = 0) : v(x) {}   // NOLINT: a constant
+  Jet(Real a, Real b, Real e) : v(a), d(b), c(e) {}
+};
+Jet operator+(Jet a, Jet b) { return {a.v + b.v, a.d + b.d, a.c + b.c}; }
+Jet operator-(Jet a, Jet b) { return {a.v - b.v, a.d - b.d, a.c - b.c}; }
+Jet operator-(Jet a) { return {-a.v, -a.d, -a.c}; }
+Jet operator*(Jet a, Jet b) { return {a.v * b.v, a.v * b.d + a.d * b.v, a.v * b.c + a.d * b.d + a.c * b.v}; }
+Jet operator/(Jet a, Jet b) {
+  const Real v = a.v / b.v, d = (a.d - v * b.d) / b.v;
+  return {v, d, (a.c - v * b.c - d * b.d) / b.v};
+}
+Jet& operator+=(Jet& a, Jet b) { return a = a + b; }
+/// f(x) from f(x.v), f'(x.v), f''(x.v).
+Jet apply(Jet x, Real f, Real f1, Real f2) { return {f, f1 * x.d, f1 * x.c + f2 * x.d * x.d / 2}; }
+Jet cos(Jet x) { return apply(x, std::cos(x.v), -std::sin(x.v), -std::cos(x.v)); }
+Jet sin(Jet x) { return apply(x, std::sin(x.v), std::cos(x.v), -std::sin(x.v)); }
+Jet cosh(Jet x) { return apply(x, std::cosh(x.v), std::sinh(x.v), std::cosh(x.v)); }
+Jet sinh(Jet x) { return apply(x, std::sinh(x.v), std::cosh(x.v), std::sinh(x.v)); }
+
+using Vec = std::vector<Jet>;
+using Vec3 = std::array<Jet, 3>;
+Vec3 cross(const Vec3& a, const Vec3& b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+Jet dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+/// Gauss-Legendre on [0, 1] (Newton on P_n).
+struct Rule {
+  std::array<Real, kNodes> x, w;
+  Rule() {
+    const Real pi = std::acos(Real(-1));
+    for (int i = 0; i < kNodes; ++i) {
+      Real z = std::cos(pi * (i + Real(0.75)) / (kNodes + Real(0.5))), dp = 0;
+      for (int it = 0; it < 100; ++it) {
+        Real p0 = 1, p1 = z;
+        for (int k = 2; k <= kNodes; ++k) {
+          const Real p2 = ((2 * k - 1) * z * p1 - (k - 1) * p0) / k;
+          p0 = p1;
+          p1 = p2;
+        }
+        dp = kNodes * (z * p1 - p0) / (z * z - 1);
+        const Real dz = p1 / dp;
+        z -= dz;
+        if (std::fabs(dz) < 1e-30L) break;
+      }
+      x[i] = (1 - z) / 2;
+      w[i] = 1 / ((1 - z * z) * dp * dp);
+    }
+  }
+};
+const Rule& rule() {
+  static const Rule r;
+  return r;
+}
+
+/// Clamped-free mode j (1-based), 1 at xi = 1: its xi-derivative of order 0..2 at a Jet xi.
+struct Mode {
+  Real lam, sigma, norm = 1;
+  explicit Mode(int j) {
+    const Real guess[] = {1.875104069L, 4.694091133L};   // MODEL.md §1
+    lam = guess[j - 1];
+    for (int it = 0; it < 50; ++it)
+      lam -= (std::cos(lam) * std::cosh(lam) + 1) / (std::cos(lam) * std::sinh(lam) - std::sin(lam) * std::cosh(lam));
+    sigma = (std::cosh(lam) + std::cos(lam)) / (std::sinh(lam) + std::sin(lam));
+    norm = d(Jet(1), 0).v;
+  }
+  Jet d(Jet xi, int order) const {
+    const Jet a = xi * Jet(lam), ch = cosh(a), sh = sinh(a), c = cos(a), s = sin(a);
+    const Jet v[] = {ch - c - Jet(sigma) * (sh - s), Jet(lam) * (sh + s - Jet(sigma) * (ch - c)),
+                     Jet(lam * lam) * (ch + c - Jet(sigma) * (sh + s))};
+    return v[order] / Jet(norm);
+  }
+};
+
+/// The unit at z = (l, eta) (Jets: one direction of z): its material points and their fields.
+struct Body {
+  gen::SpatialTelescopicParams p;
+  int nv, nw, nt, m;
+  std::vector<Mode> modes;
+  Body(const gen::SpatialTelescopicParams& params, int nv_, int nw_, int nt_)
+      : p(params), nv(nv_), nw(nw_), nt(nt_), m(nv_ + nw_ + nt_) {
+    for (int j = 1; j <= std::max(nv, nw); ++j) modes.emplace_back(j);
+  }
+  /// A material point: xi = x/l, the quadrature weight of dx, chi (deployable), the segment's
+  /// densities; or the payload (dm = m_tip).
+  struct Point {
+    Jet xi, dx;
+    int chi;
+    Real rho, iota;
+    bool payload = false;
+    Jet dm(Real m_tip) const { return payload ? Jet(m_tip) : dx * Jet(rho); }
+  };
+  /// The quadrature points of both segments at length l and the payload (dx = 0, last).
+  std::vector<Point> points(Jet l) const {
+    std::vector<Point> out;
+    for (int s = 0; s < 2; ++s) {
+      const Jet lo = s == 0 ? Jet(0) : l - Jet(p.L_d), hi = s == 0 ? Jet(p.L_s) : l;   // in x
+      for (int i = 0; i < kNodes; ++i) {
+        const Jet x = lo + (hi - lo) * Jet(rule().x[i]);
+        out.push_back(
+            {x / l, (hi - lo) * Jet(rule().w[i]), s, s ? p.m_d / p.L_d : p.m_s / p.L_s, s ? p.iota_d : p.iota_s});
+      }
+    }
+    out.push_back({Jet(1), Jet(0), 1, 0, 0, true});
+    return out;
+  }
+  /// Bending (family 0: v, 1: w) or twist (2) at xi: sum_j f_j^(o)(xi) q_j.
+  Jet field(int family, const Vec& q, Jet xi, int o) const {
+    const int off[] = {0, nv, nv + nw}, len[] = {nv, nw, nt};
+    Jet s = 0;
+    for (int j = 0; j < len[family]; ++j) {
+      Jet f;
+      if (family < 2) {
+        f = modes[j].d(xi, o);
+      } else {
+        const Real a = (2 * j + 1) * std::acos(Real(-1)) / 2;
+        f = o == 0 ? sin(xi * Jet(a)) : Jet(a) * cos(xi * Jet(a));
+      }
+      s += f * q[off[family] + j];
+    }
+    return s;
+  }
+};
+
+/// T at z = (l, eta) for the speeds u = (omega, v, l', eta').
+Jet kinetic(const Body& b, Jet l, const Vec& eta, const std::vector<Real>& u) {
+  const Vec3 om{u[0], u[1], u[2]}, vel{u[3], u[4], u[5]};
+  const Jet lt = u[6];
+  const Vec etad(u.begin() + 7, u.end());
+  Jet T = 0;
+  for (const auto& pt : b.points(l)) {
+    // a fixed material point's xi = x/l moves at (chi l' - xi l') / l
+    const Jet xid = (Jet(pt.chi) * lt - pt.xi * lt) / l;
+    auto rate = [&](int f) { return b.field(f, etad, pt.xi, 0) + b.field(f, eta, pt.xi, 1) * xid; };
+    const Vec3 r = cross(om, {l * pt.xi, b.field(0, eta, pt.xi, 0), b.field(1, eta, pt.xi, 0)});
+    const Vec3 V{vel[0] + r[0] + Jet(pt.chi) * lt, vel[1] + r[1] + rate(0), vel[2] + r[2] + rate(1)};
+    T += pt.dm(b.p.m_tip) * dot(V, V) / Jet(2);
+    if (b.nt && !pt.payload) {   // only twisting material has rotary inertia (SPATIAL.md S3)
+      const Jet w = om[0] + rate(2);
+      T += pt.dx * Jet(pt.iota) * w * w / Jet(2);
+    }
+  }
+  return T;
+}
+
+/// The direction of z: l, eta moving along dz (length m + 1), from z0.
+struct Along {
+  Jet l;
+  Vec eta;
+};
+Along along(const std::vector<Real>& z0, const std::vector<Real>& dz) {
+  Along a{Jet(z0[0], dz[0], 0), {}};
+  for (size_t i = 1; i < z0.size(); ++i) a.eta.push_back(Jet(z0[i], dz[i], 0));
+  return a;
+}
+std::vector<Real> unit(size_t n, size_t k) {
+  std::vector<Real> e(n, 0);
+  e[k] = 1;
+  return e;
+}
+
+/// M by polarization (Jets along dz).
+std::vector<Jet> mass(const Body& b, const Along& a) {
+  const int n = 7 + b.m;
+  std::vector<Jet> M(n * n), Ti(n);
+  auto T = [&](int i, int j) {
+    std::vector<Real> u(n, 0);
+    u[i] += 1;
+    u[j] += 1;
+    return kinetic(b, a.l, a.eta, u);
+  };
+  for (int i = 0; i < n; ++i) Ti[i] = T(i, i) / Jet(4);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) M[i + n * j] = i == j ? Jet(2) * Ti[i] : T(i, j) - Ti[i] - Ti[j];
+  return M;
+}
+
+/// The contract's b = (sum_k dM/dz_k z'_k) u + [omega x p_w + v x p_v; omega x p_v; -u^T dM/dz u / 2].
+std::vector<Real> bias(const Body& b, const std::vector<Real>& z, const std::vector<Real>& u) {
+  const int n = 7 + b.m;
+  std::vector<Real> out(n, 0), p(n, 0);
+  for (int k = 0; k <= b.m; ++k) {
+    const auto M = mass(b, along(z, unit(z.size(), k)));
+    Real quad = 0;
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) {
+        if (k == 0) p[i] += M[i + n * j].v * u[j];
+        out[i] += M[i + n * j].d * u[6 + k] * u[j];
+        quad += u[i] * M[i + n * j].d * u[j];
+      }
+    out[6 + k] -= quad / 2;
+  }
+  const Real a[] = {u[1] * p[2] - u[2] * p[1], u[2] * p[0] - u[0] * p[2], u[0] * p[1] - u[1] * p[0]};
+  const Real c[] = {u[4] * p[5] - u[5] * p[4], u[5] * p[3] - u[3] * p[5], u[3] * p[4] - u[4] * p[3]};
+  const Real d[] = {u[1] * p[5] - u[2] * p[4], u[2] * p[3] - u[0] * p[5], u[0] * p[4] - u[1] * p[3]};
+  for (int i = 0; i < 3; ++i) {
+    out[i] += a[i] + c[i];
+    out[3 + i] += d[i];
+  }
+  return out;
+}
+
+/// V_e = 1/2 int (EI v''^2 + EI_w w''^2 + GJ tau'^2) dx with the segments' rigidities.
+Jet elastic(const Body& b, const Along& a) {
+  Jet V = 0;
+  const Jet l2 = a.l * a.l;
+  for (const auto& pt : b.points(a.l)) {
+    if (pt.payload) continue;
+    const bool d = pt.chi == 1;
+    const Jet vxx = b.field(0, a.eta, pt.xi, 2) / l2, wxx = b.field(1, a.eta, pt.xi, 2) / l2,
+              tx = b.field(2, a.eta, pt.xi, 1) / a.l;
+    const Real EI = d ? b.p.EI_d : b.p.EI_s, EIw = d ? b.p.EI_w_d : b.p.EI_w_s, GJ = d ? b.p.GJ_d : b.p.GJ_s;
+    V += pt.dx * (Jet(EI) * vxx * vxx + Jet(EIw) * wxx * wxx + Jet(GJ) * tx * tx) / Jet(2);
+  }
+  return V;
+}
+
+/// h (3) and S (9, column-major) of rho = (x, v, w).
+std::vector<Jet> moments(const Body& b, const Along& a) {
+  std::vector<Jet> out(12);
+  for (const auto& pt : b.points(a.l)) {
+    const Jet dm = pt.dm(b.p.m_tip);
+    const Jet r[] = {a.l * pt.xi, b.field(0, a.eta, pt.xi, 0), b.field(1, a.eta, pt.xi, 0)};
+    for (int i = 0; i < 12; ++i) out[i] += dm * (i < 3 ? r[i] : r[(i - 3) % 3] * r[(i - 3) / 3]);
+  }
+  return out;
+}
+
+/// (r, theta) of the tip: r = (l - k c(l), v(l), w(l)), c(l) = 1/2 int_0^l (v'^2 + w'^2) dx (quadrature).
+std::vector<Jet> tip(const Body& b, const Along& a, Real k) {
+  Jet c = 0;
+  for (int i = 0; i < kNodes; ++i) {
+    const Jet xi = Jet(rule().x[i]), dx = a.l * Jet(rule().w[i]);
+    const Jet vx = b.field(0, a.eta, xi, 1) / a.l, wx = b.field(1, a.eta, xi, 1) / a.l;
+    c += dx * (vx * vx + wx * wx) / Jet(2);
+  }
+  const Jet one(1);
+  return {a.l - Jet(k) * c,
+          b.field(0, a.eta, one, 0),
+          b.field(1, a.eta, one, 0),
+          b.field(0, a.eta, one, 1) / a.l,
+          b.field(1, a.eta, one, 1) / a.l,
+          b.field(2, a.eta, one, 0)};
+}
+
+double g_worst = 0;
+
+void expect_near(const std::string& what, const double* got, const std::vector<Real>& ref, double offset = 0) {
+  Real s = 0;
+  for (Real x : ref) s = std::max(s, std::fabs(x));
+  s += 1;
+  for (size_t i = 0; i < ref.size(); ++i) {
+    const double err = double(std::fabs(Real(got[i]) - offset - ref[i]) / s);
+    g_worst = std::max(g_worst, err);
+    EXPECT_LE(err, kTol) << what << "[" << i << "]: kernel " << got[i] - offset << ", reference " << double(ref[i]);
+  }
+}
+
+template <class F>
+std::vector<Real> values(const std::vector<Jet>& x, F f) {
+  std::vector<Real> out;
+  for (const Jet& j : x) out.push_back(f(j));
+  return out;
+}
+Real value(const Jet& j) { return j.v; }
+Real slope(const Jet& j) { return j.d; }
+
+struct Shape {
+  int nv, nw, nt;
+};
+std::vector<Shape> catalogue() {
+  std::vector<Shape> out;
+  for (const gen::SpatialTelescopicKernel* k : gen::spatial_telescopic_kernels()) out.push_back({k->nv, k->nw, k->nt});
+  return out;
+}
+static_assert(gen::kMaxSpatialTeleModes <= 2 && gen::kMaxSpatialTeleModesW <= 2, "Mode's guesses cover the catalogue");
+
+// Every (nv, nw, nt) up to the catalogue's largest counts but the rigid set, each once; none past them.
+TEST(SpatialTeleKernelCatalogue, HoldsTheShapeSetsAndNoOthers) {
+  const int Nv = gen::kMaxSpatialTeleModes, Nw = gen::kMaxSpatialTeleModesW, Nt = gen::kMaxSpatialTeleTorsionModes;
+  EXPECT_EQ(static_cast<int>(gen::spatial_telescopic_kernels().size), (Nv + 1) * (Nw + 1) * (Nt + 1) - 1);
+  for (int nv = 0; nv <= Nv + 1; ++nv)
+    for (int nw = 0; nw <= Nw + 1; ++nw)
+      for (int nt = 0; nt <= Nt + 1; ++nt) {
+        const gen::SpatialTelescopicKernel* k = gen::find_spatial_telescopic_kernel(nv, nw, nt);
+        ASSERT_EQ(k != nullptr, nv <= Nv && nw <= Nw && nt <= Nt && nv + nw + nt > 0) << nv << nw << nt;
+        if (!k) continue;
+        EXPECT_EQ(k->n, 7 + nv + nw + nt);
+        EXPECT_LE(k->n_integrals, gen::kMaxSpatialTeleIntegrals);
+      }
+}
+
+class SpatialTeleKernels : public ::testing::TestWithParam<Shape> {};
+
+TEST_P(SpatialTeleKernels, AgainstQuadrature) {
+  const Shape s = GetParam();
+  const gen::SpatialTelescopicKernel* k = gen::find_spatial_telescopic_kernel(s.nv, s.nw, s.nt);
+  ASSERT_NE(k, nullptr);
+  std::mt19937 rng(1000 * s.nv + 100 * s.nw + 10 * s.nt + 7);
+  std::uniform_real_distribution<double> pos(0.5, 2.0), sym(-1.0, 1.0), frac(0.0, 1.0);
+  const int n = k->n, m = n - 7;
+  g_worst = 0;
+  for (int trial = 0; trial < 3; ++trial) {
+    gen::SpatialTelescopicParams p;
+    p.m_s = pos(rng), p.L_s = pos(rng), p.EI_s = pos(rng), p.EI_w_s = pos(rng), p.GJ_s = pos(rng), p.iota_s = pos(rng);
+    p.m_d = pos(rng), p.L_d = pos(rng), p.EI_d = pos(rng), p.EI_w_d = pos(rng), p.GJ_d = pos(rng), p.iota_d = pos(rng);
+    p.m_tip = trial == 0 ? 0.0 : pos(rng);
+    const Body b(p, s.nv, s.nw, s.nt);
+    // max(L_s, L_d) <= l <= L_s + L_d (MODEL.md §1)
+    const double lo = std::max(p.L_s, p.L_d), l = lo + frac(rng) * (p.L_s + p.L_d - lo);
+    std::vector<double> z{l}, zd(m + 1), u(n), J(k->n_integrals, 7.0), dJ(k->n_integrals, 7.0);
+    for (int i = 0; i < m; ++i) z.push_back(0.3 * sym(rng));
+    for (auto& x : u) x = sym(rng);
+    for (int i = 0; i <= m; ++i) zd[i] = u[6 + i];
+    const std::vector<Real> zl(z.begin(), z.end()), ul(u.begin(), u.end()), zdl(zd.begin(), zd.end());
+    const std::string at = "(" + std::to_string(s.nv) + "," + std::to_string(s.nw) + "," + std::to_string(s.nt) +
+                           ") trial " + std::to_string(trial) + " ";
+    k->integrals(p, l, J.data(), dJ.data());
+    std::vector<double> M(n * n, 1.0), bb(n, 1.0), h(3, 1.0), S(9, 1.0), dh(3 * (m + 1), 1.0), dS(9 * (m + 1), 1.0);
+    k->mass(p, z.data(), J.data(), M.data());
+    k->bias(p, z.data(), J.data(), dJ.data(), u.data(), bb.data());
+    k->moments(p, z.data(), J.data(), dJ.data(), h.data(), S.data(), dh.data(), dS.data());
+    expect_near(at + "mass", M.data(), values(mass(b, along(zl, unit(m + 1, 0))), value), 1.0);
+    expect_near(at + "bias", bb.data(), bias(b, zl, ul), 1.0);
+    const auto hS = values(moments(b, along(zl, unit(m + 1, 0))), value);
+    expect_near(at + "h", h.data(), {hS.begin(), hS.begin() + 3}, 1.0);
+    expect_near(at + "S", S.data(), {hS.begin() + 3, hS.end()}, 1.0);
+    std::vector<Real> dh_ref, dS_ref;
+    for (int q = 0; q <= m; ++q) {
+      const auto d = values(moments(b, along(zl, unit(m + 1, q))), slope);
+      dh_ref.insert(dh_ref.end(), d.begin(), d.begin() + 3);
+      dS_ref.insert(dS_ref.end(), d.begin() + 3, d.end());
+    }
+    expect_near(at + "dh", dh.data(), dh_ref, 1.0);
+    expect_near(at + "dS", dS.data(), dS_ref, 1.0);
+    // K_ab = d^2 V/deta_a deta_b: the Jet's second coefficient along e_a + e_b, polarized
+    std::vector<double> K(m * m, 7.0), dK(m * m, 7.0);
+    k->stiffness(p, z.data(), J.data(), dJ.data(), K.data(), dK.data());
+    std::vector<Real> K_ref(m * m), dK_ref(m * m);
+    auto second = [&](int a, int c) {   // d^2 V along e_a + e_c: 2 x Jet.c
+      std::vector<Real> dz(m + 1, 0);
+      dz[1 + a] += 1;
+      dz[1 + c] += 1;
+      return 2 * elastic(b, along(zl, dz)).c;
+    };
+    for (int a = 0; a < m; ++a)
+      for (int c = 0; c < m; ++c) {
+        // V is quadratic in eta: along e_a + e_c, d^2 V = K_aa + K_cc + 2 K_ac (a != c), 4 K_aa (a = c)
+        const Real Kac = a == c ? second(a, a) / 4 : (second(a, c) - second(a, a) / 4 - second(c, c) / 4) / 2;
+        K_ref[a + m * c] = Kac;
+        // dK/dl: V(l, eta) = eta^T K(l) eta / 2 at this eta = e_a + e_c, its l-slope by a Jet in l
+        std::vector<Real> e(m + 1, 0);
+        e[0] = zl[0];
+        auto dV = [&](int i, int j) {
+          std::vector<Real> at_eta = e;
+          at_eta[1 + i] += 1;
+          at_eta[1 + j] += 1;
+          return elastic(b, along(at_eta, unit(m + 1, 0))).d;   // (e_i + e_j)^T dK (e_i + e_j) / 2
+        };
+        dK_ref[a + m * c] = a == c ? dV(a, a) / 2 : (dV(a, c) - dV(a, a) / 4 - dV(c, c) / 4);
+      }
+    expect_near(at + "K", K.data(), K_ref);
+    expect_near(at + "dK", dK.data(), dK_ref);
+    for (double flag : {0.0, 1.0}) {
+      std::vector<double> r(3, 7.0), Jr(3 * (m + 1), 7.0), rdd(3, 7.0), th(3, 7.0), dth(3 * (m + 1), 7.0), thdd(3, 7.0);
+      k->tip(p, flag, z.data(), zd.data(), r.data(), Jr.data(), rdd.data(), th.data(), dth.data(), thdd.data());
+      const auto ref = values(tip(b, along(zl, zdl), flag), value);
+      const auto dd = values(tip(b, along(zl, zdl), flag), [](const Jet& j) { return 2 * j.c; });
+      std::vector<Real> Jr_ref, dth_ref;
+      for (int q = 0; q <= m; ++q) {
+        const auto d = values(tip(b, along(zl, unit(m + 1, q)), flag), slope);
+        Jr_ref.insert(Jr_ref.end(), d.begin(), d.begin() + 3);
+        dth_ref.insert(dth_ref.end(), d.begin() + 3, d.end());
+      }
+      const std::string w = at + "tip k=" + std::to_string(int(flag)) + " ";
+      expect_near(w + "r", r.data(), {ref.begin(), ref.begin() + 3});
+      expect_near(w + "theta", th.data(), {ref.begin() + 3, ref.end()});
+      expect_near(w + "Jr", Jr.data(), Jr_ref);
+      expect_near(w + "dtheta", dth.data(), dth_ref);
+      expect_near(w + "rdd", rdd.data(), {dd.begin(), dd.begin() + 3});
+      expect_near(w + "thetadd", thdd.data(), {dd.begin() + 3, dd.end()});
+    }
+  }
+  std::printf("(%d, %d, %d): largest error %.2g of the output's scale (bound %.0e)\n", s.nv, s.nw, s.nt, g_worst, kTol);
+}
+
+// A telescopic unit without its deployable segment's mass, stiffness and sliding (m_d = EI_d = GJ_d =
+// iota_d = 0, l' = 0) at l = L_s is the fixed-length unit of length L_s: the same M, bias, K,
+// moments and tip on (omega, v, eta) as that unit's kernel.
+TEST_P(SpatialTeleKernels, WithoutDeployableMaterialIsTheFixedLengthUnit) {
+  const Shape s = GetParam();
+  const gen::SpatialTelescopicKernel* k = gen::find_spatial_telescopic_kernel(s.nv, s.nw, s.nt);
+  const gen::SpatialUnitKernel* f = gen::find_spatial_unit_kernel(s.nv, s.nw, s.nt);
+  ASSERT_NE(f, nullptr);
+  gen::SpatialTelescopicParams p;
+  p.m_s = 1.3, p.L_s = 1.7, p.EI_s = 0.9, p.EI_w_s = 1.1, p.GJ_s = 0.8, p.iota_s = 0.6, p.m_tip = 0.4, p.L_d = 0.6;
+  gen::SpatialUnitParams q;
+  q.m = p.m_s, q.L = p.L_s, q.EI = p.EI_s, q.EI_w = p.EI_w_s, q.GJ = p.GJ_s, q.iota = p.iota_s, q.m_tip = p.m_tip;
+  const int n = k->n, m = n - 7;
+  std::vector<double> z{p.L_s}, u(n), J(k->n_integrals), dJ(k->n_integrals);
+  for (int i = 0; i < m; ++i) z.push_back(0.1 * (i + 1) - 0.25);
+  for (int i = 0; i < n; ++i) u[i] = std::sin(1.0 + i);
+  u[6] = 0;
+  std::vector<double> uf(u.begin(), u.begin() + 6);
+  uf.insert(uf.end(), u.begin() + 7, u.end());
+  k->integrals(p, p.L_s, J.data(), dJ.data());
+  std::vector<double> M(n * n, 0.0), b(n, 0.0), Mf((n - 1) * (n - 1), 0.0), bf(n - 1, 0.0), K(m * m), dK(m * m), Kf(m);
+  k->mass(p, z.data(), J.data(), M.data());
+  k->bias(p, z.data(), J.data(), dJ.data(), u.data(), b.data());
+  k->stiffness(p, z.data(), J.data(), dJ.data(), K.data(), dK.data());
+  f->mass(q, z.data() + 1, Mf.data());
+  f->bias(q, z.data() + 1, uf.data(), bf.data());
+  f->stiffness(q, Kf.data());
+  auto skip = [](int i) { return i < 6 ? i : i + 1; };   // the fixed unit's index in the telescopic's
+  for (int i = 0; i < n - 1; ++i) {
+    EXPECT_NEAR(b[skip(i)], bf[i], 1e-14 * (1 + std::fabs(bf[i]))) << i;
+    for (int j = 0; j < n - 1; ++j) EXPECT_NEAR(M[skip(i) + n * skip(j)], Mf[i + (n - 1) * j], 1e-14) << i << "," << j;
+  }
+  for (int i = 0; i < m; ++i)
+    for (int j = 0; j < m; ++j) EXPECT_NEAR(K[i + m * j], i == j ? Kf[i] : 0.0, 1e-13 * (1 + std::fabs(Kf[i])));
+}
+
+INSTANTIATE_TEST_SUITE_P(Catalogue, SpatialTeleKernels, ::testing::ValuesIn(catalogue()),
+                         [](const ::testing::TestParamInfo<Shape>& i) {
+                           return "v" + std::to_string(i.param.nv) + "_w" + std::to_string(i.param.nw) + "_t" +
+                                  std::to_string(i.param.nt);
+                         });
+
+}   // namespace
