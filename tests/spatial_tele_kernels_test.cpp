@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "flexsim/kernels.hpp"
 #include "flexsim/spatial_kernels.hpp"
 
 namespace gen = flexsim::generated;
@@ -452,6 +453,92 @@ TEST_P(SpatialTeleKernels, WithoutDeployableMaterialIsTheFixedLengthUnit) {
   }
   for (int i = 0; i < m; ++i)
     for (int j = 0; j < m; ++j) EXPECT_NEAR(K[i + m * j], i == j ? Kf[i] : 0.0, 1e-13 * (1 + std::fabs(Kf[i])));
+}
+
+// The planar reduction of the kernels: a unit with bending in y_k only (nv = s, nw = nt = 0) moving
+// in the x-y plane is the planar telescopic unit of the planar generator (codegen/bodies.py, an
+// independent derivation in inertial D and psi, q~ = (D_x, D_y, psi, delta, l)).  For the same
+// motion (random q~, its rates and accelerations) the generalized forces M q~'' + h of the planar
+// kernel are the spatial body's M u' + b through u = (0, 0, psi', T(psi)^T D', 0, l', delta'),
+// u' = (0, 0, psi'', T^T D'' - psi' e_z x v, 0, l'', delta''): the D rows are T(psi) (f_x, f_y), psi's
+// n_z, delta's and l's their own, and n_x = n_y = f_z = 0 (the body's plane is one of symmetry);
+// dV_e/dq~ is (K delta, delta^T dK/dl delta / 2).
+TEST(SpatialTeleKernelPhysics, PlanarMotionIsThePlanarTelescopicUnit) {
+  std::mt19937 rng(25);
+  std::uniform_real_distribution<double> pos(0.5, 2.0), sym(-1.0, 1.0), frac(0.0, 1.0);
+  double worst = 0;   // the largest |spatial - planar| / scale, printed
+  for (int s = 1; s <= gen::kMaxSpatialTeleModes; ++s) {
+    const gen::SpatialTelescopicKernel* k = gen::find_spatial_telescopic_kernel(s, 0, 0);
+    const gen::BodyKernel* planar = gen::find_body_kernel(gen::BodyKind::Unit, s, 0, true, false);
+    ASSERT_NE(k, nullptr);
+    ASSERT_NE(planar, nullptr);
+    for (int trial = 0; trial < 3; ++trial) {
+      gen::BodyParams bp;
+      bp.slewing.m = pos(rng), bp.slewing.L = pos(rng), bp.slewing.EI = pos(rng);
+      bp.deployable.m = pos(rng), bp.deployable.L = pos(rng), bp.deployable.EI = pos(rng);
+      bp.m_tip = trial == 0 ? 0.0 : pos(rng);
+      gen::SpatialTelescopicParams p;
+      p.m_s = bp.slewing.m, p.L_s = bp.slewing.L, p.EI_s = bp.slewing.EI;
+      p.m_d = bp.deployable.m, p.L_d = bp.deployable.L, p.EI_d = bp.deployable.EI, p.m_tip = bp.m_tip;
+      const double lo = std::max(p.L_s, p.L_d), l = lo + frac(rng) * (p.L_s + p.L_d - lo);
+      const int n = 3 + s + 1, ns = k->n;   // planar q~ = (D_x, D_y, psi, delta, l)
+      std::vector<double> q(n), qd(n), qdd(n);
+      for (int i = 0; i < n; ++i) q[i] = 0.3 * sym(rng), qd[i] = sym(rng), qdd[i] = sym(rng);
+      q[2] = 3 * sym(rng);
+      q[n - 1] = l;
+      std::vector<double> J(gen::kMaxIntegrals), dJ(gen::kMaxIntegrals), M(n * n, 0.0), h(n, 0.0), dVe(n, 0.0);
+      const double cs[] = {std::cos(q[2]), std::sin(q[2])};
+      planar->integrals(bp, l, J.data(), dJ.data());
+      planar->dynamics(bp, J.data(), dJ.data(), q.data() + 2, cs, qd.data() + 2, M.data(), h.data(), dVe.data());
+      planar->payload->dynamics(bp, q.data() + 2, cs, qd.data() + 2, M.data(), h.data());
+      std::vector<double> Fp(n, 0.0);
+      for (int i = 0; i < n; ++i) {
+        Fp[i] = h[i];
+        for (int j = 0; j < n; ++j) Fp[i] += M[i + n * j] * qdd[j];
+      }
+      // the spatial body: z = (l, delta), u, u'
+      const double c = cs[0], sn = cs[1], w = qd[2];
+      const double vx = c * qd[0] + sn * qd[1], vy = -sn * qd[0] + c * qd[1];
+      std::vector<double> z{l}, u(ns, 0.0), ud(ns, 0.0), Js(k->n_integrals), dJs(k->n_integrals);
+      z.insert(z.end(), q.begin() + 3, q.begin() + 3 + s);
+      u[2] = w, u[3] = vx, u[4] = vy, u[6] = qd[n - 1];
+      ud[2] = qdd[2], ud[3] = c * qdd[0] + sn * qdd[1] + w * vy, ud[4] = -sn * qdd[0] + c * qdd[1] - w * vx;
+      ud[6] = qdd[n - 1];
+      for (int j = 0; j < s; ++j) u[7 + j] = qd[3 + j], ud[7 + j] = qdd[3 + j];
+      std::vector<double> Ms(ns * ns, 0.0), b(ns, 0.0), K(s * s), dK(s * s);
+      k->integrals(p, l, Js.data(), dJs.data());
+      k->mass(p, z.data(), Js.data(), Ms.data());
+      k->bias(p, z.data(), Js.data(), dJs.data(), u.data(), b.data());
+      k->stiffness(p, z.data(), Js.data(), dJs.data(), K.data(), dK.data());
+      std::vector<double> Fs(ns, 0.0);
+      for (int i = 0; i < ns; ++i) {
+        Fs[i] = b[i];
+        for (int j = 0; j < ns; ++j) Fs[i] += Ms[i + ns * j] * ud[j];
+      }
+      std::vector<double> mapped(n), Ve(n, 0.0);
+      mapped[0] = c * Fs[3] - sn * Fs[4];
+      mapped[1] = sn * Fs[3] + c * Fs[4];
+      mapped[2] = Fs[2];
+      for (int j = 0; j < s; ++j) mapped[3 + j] = Fs[7 + j];
+      mapped[n - 1] = Fs[6];
+      for (int i = 0; i < s; ++i)
+        for (int j = 0; j < s; ++j) {
+          Ve[3 + i] += K[i + s * j] * z[1 + j];
+          Ve[n - 1] += z[1 + i] * dK[i + s * j] * z[1 + j] / 2;
+        }
+      double scale = 1, vscale = 1;
+      for (int i = 0; i < n; ++i)
+        scale = std::max(scale, std::fabs(Fp[i])), vscale = std::max(vscale, std::fabs(dVe[i]));
+      const std::string at = "s = " + std::to_string(s) + " trial " + std::to_string(trial) + " row ";
+      for (int i = 0; i < n; ++i) {
+        worst = std::max(worst, std::fabs(mapped[i] - Fp[i]) / scale);
+        EXPECT_NEAR(mapped[i], Fp[i], 1e-12 * scale) << at << i;
+        EXPECT_NEAR(Ve[i], dVe[i], 1e-12 * vscale) << at << i << " (elastic)";
+      }
+      for (int i : {0, 1, 5}) EXPECT_NEAR(Fs[i], 0.0, 1e-12 * scale) << at << "out of plane " << i;
+    }
+  }
+  std::printf("planar reduction: largest difference %.2g of the forces' scale (bound 1e-12)\n", worst);
 }
 
 INSTANTIATE_TEST_SUITE_P(Catalogue, SpatialTeleKernels, ::testing::ValuesIn(catalogue()),
