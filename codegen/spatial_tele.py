@@ -13,6 +13,12 @@ the deployable material, 0 on the slewing), twist's alike (SPATIAL.md S4: the sl
 Integrals over a segment have a moving limit (L_s/l, 1 - L_d/l): bodies.py's length-dependent shape
 integrals J_k(l), computed once per l by the set's integrals kernel, dJ_k/dl the integrand at the
 limit; every block is a polynomial in them, l, 1/l and z.
+
+With stiffening (MODEL.md §2a) the foreshortening c(x) = 1/2 int_0^x (v'^2 + w'^2) dx' from the root, on
+slewing and deployable material alike: c = 1/(2l) sum delta_i delta_j G_ij(xi), and at a fixed material
+point c' = sum dc/dz z' + dc/dxi (chi - xi) l'/l; the additions T_c = -int (v + omega x x e_x + chi l' e_x) .
+(omega x c e_x + c' e_x) dm, h_x -= int c dm, S_xx -= 2 int x c dm, each segment's share times its flag
+(k_s, k_d; the payload's k_d).  int xi^p G_ij over a segment by parts, G_ij at the moving limit a J(l).
 """
 import time
 
@@ -21,13 +27,13 @@ import sympy as sp
 from bodies import Segment, ShapeIntegrals
 from emit import KernelSpec, render
 from integrals import Basis, Integrand
-from spatial import XI, Shapes, _cross, _dot
+from spatial import XI, Shapes, _cross, _dot, _number
 
 # nv, nw in 0..2, nt in 0..1, every set but the rigid one (a rigid telescopic unit is the recursion's)
 CATALOGUE = [(nv, nw, nt) for nv in range(3) for nw in range(3) for nt in range(2) if nv + nw + nt]
 
-PARAMS = ('m_s', 'L_s', 'EI_s', 'EI_w_s', 'GJ_s', 'iota_s',
-          'm_d', 'L_d', 'EI_d', 'EI_w_d', 'GJ_d', 'iota_d', 'm_tip')   # SpatialTelescopicParams' members
+PARAMS = ('m_s', 'L_s', 'EI_s', 'EI_w_s', 'GJ_s', 'iota_s', 'k_s',
+          'm_d', 'L_d', 'EI_d', 'EI_w_d', 'GJ_d', 'iota_d', 'k_d', 'm_tip')   # SpatialTelescopicParams' members
 
 
 def kernel_name(nv, nw, nt):
@@ -45,21 +51,37 @@ class TeleShapes(Shapes):
                     'd': Segment('d', 1, 0, 0, 1, xd, 1, lo_basis=Basis('bd', xd, self.modes), dlim_dl=L_d / l ** 2)}
         self.J = ShapeIntegrals(l)
 
+    def _limits(self, seg):
+        return sp.sympify(self.limit_defs.get(seg.lo, seg.lo)), sp.sympify(self.limit_defs.get(seg.hi, seg.hi))
+
+    def _G_integral(self, power, ij, name):
+        """int xi^p G_ij over segment `name` by parts: [xi^(p+1) G_ij / (p+1)] - int xi^(p+1) phi_i' phi_j' / (p+1),
+        G_ij(L_s/l) = int_0^(L_s/l) phi_i' phi_j' and G_ij(1 - L_d/l) = G_ij(1) - int_(1 - L_d/l)^1 phi_i' phi_j'."""
+        seg, (lo, hi) = self.seg[name], self._limits(self.seg[name])
+        f = ((self.bend[ij[0]], 1), (self.bend[ij[1]], 1))
+        part = self.J.get(seg, Integrand(0, f), self.modes, 1)
+        G_hi, G_lo = (part, 0) if name == 's' else (_number(self._monomial(0, f)), _number(self._monomial(0, f)) - part)
+        ends = hi ** (power + 1) * G_hi - lo ** (power + 1) * G_lo
+        return (ends - self.J.get(seg, Integrand(power + 1, f), self.modes, 1)) / (power + 1)
+
     def segment_integral(self, expr, name):
-        """int expr dxi over segment `name` ('s' or 'd'): numbers, powers of the limits and J_k(l)."""
+        """int expr dxi over segment `name` ('s' or 'd'): numbers, powers of the limits and J_k(l) (at most
+        one G a term, times xi^p only)."""
         seg, total = self.seg[name], []
-        lo = self.limit_defs.get(seg.lo, seg.lo)
-        hi = self.limit_defs.get(seg.hi, seg.hi)
+        lo, hi = self._limits(seg)
         for monom, coeff in sp.Poly(sp.expand(expr), *self.gens).terms():
-            power, factors = monom[0], []
+            power, factors, gs = monom[0], [], []
             for gen, e in zip(self.gens[1:], monom[1:]):
-                if e:
-                    assert gen not in self.G_pair, "no foreshortening in the telescopic kernels"
-                    factors.extend([self.factor[gen]] * e)
+                (gs if gen in self.G_pair else factors).extend([gen] * e)
+            if gs:
+                assert len(gs) == 1 and not factors, "the foreshortening enters linearly, times xi^p only"
+                total.append(coeff * self._G_integral(power, self.G_pair[gs[0]], name))
+                continue
+            factors = [self.factor[g] for g in factors]
             if factors:
                 total.append(coeff * self.J.get(seg, Integrand(power, tuple(factors)), self.modes, 1))
             else:
-                total.append(coeff * (sp.sympify(hi) ** (power + 1) - sp.sympify(lo) ** (power + 1)) / (power + 1))
+                total.append(coeff * (hi ** (power + 1) - lo ** (power + 1)) / (power + 1))
         return sp.Add(*total)
 
 
@@ -105,12 +127,51 @@ class SpatialTele:
         vt, wt, _ = self.material_rate(chi)
         return [a + b + c for a, b, c in zip(vel, _cross(om, self.point()), [chi * self.u[6], vt, wt])]
 
-    def over_material(self, f):
-        """int f(chi) dm over both segments and the payload (f a polynomial in xi)."""
+    def over_material(self, f, flagged=False):
+        """int f(chi) dm over both segments and the payload (f a polynomial in xi); flagged: each
+        segment's share times its stiffening flag, the payload's times the deployable's."""
         P, l = self.p, self.l
-        total = P['m_s'] / P['L_s'] * l * self.sh.segment_integral(f(0), 's')
-        total += P['m_d'] / P['L_d'] * l * self.sh.segment_integral(f(1), 'd')
-        return total + P['m_tip'] * self.sh.at_tip(f(1))
+        ks, kd = (P['k_s'], P['k_d']) if flagged else (1, 1)
+        total = ks * P['m_s'] / P['L_s'] * l * self.sh.segment_integral(f(0), 's')
+        total += kd * P['m_d'] / P['L_d'] * l * self.sh.segment_integral(f(1), 'd')
+        return total + kd * P['m_tip'] * self.sh.at_tip(f(1))
+
+    def c(self):
+        """c(xi) = 1/(2l) sum delta_i delta_j G_ij(xi) (v and w), and dc/dxi."""
+        c, c_xi = sp.Integer(0), sp.Integer(0)
+        for q in (self.eta[:self.nv], self.eta[self.nv:self.nv + self.nw]):
+            for i in range(len(q)):
+                for j in range(len(q)):
+                    c += self.sh.g(i, j) * q[i] * q[j] / (2 * self.l)
+                    c_xi += self.sh.phi[1][i] * self.sh.phi[1][j] * q[i] * q[j] / (2 * self.l)
+        return c, c_xi
+
+    def c_rate(self, chi):
+        """c' at a fixed material point: sum dc/dz z' (G_ij at fixed xi) + dc/dxi (chi - xi) l'/l."""
+        c, c_xi = self.c()
+        lt = self.u[6]
+        return sum((sp.diff(c, q) * qd for q, qd in zip(self.z, self.u[6:])), sp.Integer(0)) \
+            + c_xi * (chi - XI) * lt / self.l
+
+    def foreshortening_kinetic(self):
+        """T_c = - int (v + omega x x e_x + chi l' e_x) . (omega x c e_x + c' e_x) dm (flagged)."""
+        om, vel = self.u[0:3], self.u[3:6]
+        ex = [sp.Integer(1), sp.Integer(0), sp.Integer(0)]
+        c, _ = self.c()
+
+        def density(chi):
+            rigid = [a + b + chi * self.u[6] * e for a, b, e in zip(vel, _cross(om, [self.l * XI, 0, 0]), ex)]
+            shift = [a * c + e * self.c_rate(chi) for a, e in zip(_cross(om, ex), ex)]
+            return _dot(rigid, shift)
+        return -self.over_material(density, flagged=True)
+
+    def foreshortening_moments(self):
+        """h_x -= int c dm, S_xx -= 2 int x c dm (flagged)."""
+        c, _ = self.c()
+        h = [-self.over_material(lambda chi: c, flagged=True), sp.Integer(0), sp.Integer(0)]
+        S = sp.zeros(3, 3)
+        S[0, 0] = -2 * self.over_material(lambda chi: self.l * XI * c, flagged=True)
+        return h, S
 
     def kinetic(self):
         """T = 1/2 int |v + omega x rho + rho'|^2 dm + 1/2 int iota (omega_x + tau_t)^2 dx (twisting
@@ -154,7 +215,9 @@ class SpatialTele:
         gyro += [-(u.T * dMk * u)[0] / 2 for dMk in dM]
         return [b[i] + gyro[i] for i in range(self.n)]
 
-    def moments(self):
+    def moments(self, stiffening=False):
+        if stiffening:
+            return self.foreshortening_moments()
         rho = self.point()
         h = [self.over_material(lambda chi, r=r: r) for r in rho]
         S = sp.Matrix(3, 3, lambda i, j: self.over_material(lambda chi: rho[i] * rho[j]))
@@ -206,41 +269,50 @@ def _integrals_spec(d, name):
                       [(s, f'p.{n}') for n, s in d.p.items()] + [(d.l, 'l')], outputs, locals=local_defs)
 
 
+def _block_specs(d, name, what, T, stiffening):
+    """mass, bias and moments of the kinetic energy T (T, or the foreshortening's T_c)."""
+    n, B = d.n, _bindings(d)
+    P = [('const SpatialTelescopicParams&', 'p'), ('const double*', 'z'), ('const double*', 'J')]
+    M = d.mass_matrix(T)
+    h, S = d.moments(stiffening)
+    hS = list(h) + [S[i, j] for j in range(3) for i in range(3)]
+    moments = [(f'h[{i}]', h[i]) for i in range(3)] + [(f'S[{i}]', hS[3 + i]) for i in range(9)]
+    moments += [(f'dh[{i + 3 * k}]', d.d(h[i], q)) for k, q in enumerate(d.z) for i in range(3)]
+    moments += [(f'dS[{i + 9 * k}]', d.d(hS[3 + i], q)) for k, q in enumerate(d.z) for i in range(9)]
+    return [
+        KernelSpec(f'{name}_mass', P + [('double*', 'M')], f"{what}: M(z) = d^2 T/du^2, added (column-major {n}x{n})",
+                   B, [(f'M[{i + n * j}]', M[i, j]) for j in range(n) for i in range(n)], accumulate=True),
+        KernelSpec(f'{name}_bias', P + [('const double*', 'dJ'), ('const double*', 'u'), ('double*', 'b')],
+                   f"{what}: the Boltzmann-Hamel velocity terms of M(z), added", B,
+                   [(f'b[{i}]', e) for i, e in enumerate(d.bias(M))], accumulate=True),
+        KernelSpec(f'{name}_moments', P + [('const double*', 'dJ'), ('double*', 'h'), ('double*', 'S'),
+                                           ('double*', 'dh'), ('double*', 'dS')],
+                   f"{what}: the mass moments h, S about D_k and their z-derivatives, added", B, moments,
+                   accumulate=True)]
+
+
 def spatial_tele_group(shape):
     """The kernels of one catalogue entry (nv, nw, nt) and its table entry."""
     start = time.process_time()
     nv, nw, nt = shape
     d = SpatialTele(nv, nw, nt)
-    name, n, m = kernel_name(nv, nw, nt), d.n, d.m
+    name, m = kernel_name(nv, nw, nt), d.m
     desc = f"telescopic spatial unit, {nv} v, {nw} w and {nt} twist modes"
-    P, PZ = [('const SpatialTelescopicParams&', 'p')], [('const double*', 'z'), ('const double*', 'J')]
-    M = d.mass_matrix(d.kinetic())
+    specs = _block_specs(d, name, desc, d.kinetic(), stiffening=False)
+    if nv + nw:
+        specs += _block_specs(d, f'{name}_stiffening', f"foreshortening (MODEL.md §2a) of the {desc}",
+                              d.foreshortening_kinetic(), stiffening=True)
     V = d.elastic()
     K = [[sp.expand(sp.diff(V, a, b)) for b in d.eta] for a in d.eta]
-    h, S = d.moments()
-    hS = list(h) + [S[i, j] for j in range(3) for i in range(3)]
-    moments = [(f'h[{i}]', h[i]) for i in range(3)] + [(f'S[{i}]', hS[3 + i]) for i in range(9)]
-    moments += [(f'dh[{i + 3 * k}]', d.d(h[i], q)) for k, q in enumerate(d.z) for i in range(3)]
-    moments += [(f'dS[{i + 9 * k}]', d.d(hS[3 + i], q)) for k, q in enumerate(d.z) for i in range(9)]
     r, Jr, rdd, theta, dtheta, thetadd = d.tip()
     tip = [(f'r[{i}]', r[i]) for i in range(3)] + [(f'Jr[{i + 3 * k}]', Jr[i][k]) for k in range(m + 1) for i in range(3)]
     tip += [(f'rdd[{i}]', rdd[i]) for i in range(3)] + [(f'theta[{i}]', theta[i]) for i in range(3)]
     tip += [(f'dtheta[{i + 3 * k}]', dtheta[i][k]) for k in range(m + 1) for i in range(3)]
     tip += [(f'thetadd[{i}]', thetadd[i]) for i in range(3)]
-    b = d.bias(M)
-    B = _bindings(d)
-    specs = [
-        KernelSpec(f'{name}_mass', P + PZ + [('double*', 'M')],
-                   f"{desc}: M(z) = d^2 T/du^2, added (column-major {n}x{n})", B,
-                   [(f'M[{i + n * j}]', M[i, j]) for j in range(n) for i in range(n)], accumulate=True),
-        KernelSpec(f'{name}_bias', P + PZ + [('const double*', 'dJ'), ('const double*', 'u'), ('double*', 'b')],
-                   f"{desc}: the Boltzmann-Hamel velocity terms of M(z), added", B,
-                   [(f'b[{i}]', e) for i, e in enumerate(b)], accumulate=True),
-        KernelSpec(f'{name}_moments', P + PZ + [('const double*', 'dJ'), ('double*', 'h'), ('double*', 'S'),
-                                               ('double*', 'dh'), ('double*', 'dS')],
-                   f"{desc}: the mass moments h, S about D_k and their z-derivatives, added", B, moments,
-                   accumulate=True),
-        KernelSpec(f'{name}_stiffness', P + PZ + [('const double*', 'dJ'), ('double*', 'K'), ('double*', 'dK')],
+    P, B = [('const SpatialTelescopicParams&', 'p')], _bindings(d)
+    specs += [
+        KernelSpec(f'{name}_stiffness', P + [('const double*', 'z'), ('const double*', 'J'), ('const double*', 'dJ'),
+                                             ('double*', 'K'), ('double*', 'dK')],
                    f"{desc}: K(l) ({m}x{m}) and dK/dl, written", B,
                    [(f'K[{i + m * j}]', K[i][j]) for j in range(m) for i in range(m)]
                    + [(f'dK[{i + m * j}]', d.d(K[i][j], d.l)) for j in range(m) for i in range(m)]),
@@ -254,5 +326,5 @@ def spatial_tele_group(shape):
     derived = time.process_time()
     for spec in specs:
         render(spec)
-    return dict(file=f'{name}.cpp', name=name, nv=nv, nw=nw, nt=nt, n=n, n_integrals=len(d.sh.J.items), specs=specs,
-                derive_seconds=derived - start, seconds=time.process_time() - start)
+    return dict(file=f'{name}.cpp', name=name, nv=nv, nw=nw, nt=nt, n=d.n, n_integrals=len(d.sh.J.items), specs=specs,
+                stiffening=bool(nv + nw), derive_seconds=derived - start, seconds=time.process_time() - start)

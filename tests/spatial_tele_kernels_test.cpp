@@ -7,6 +7,9 @@
 // quantity is computed in truncated Taylor series in one direction of z (Jet, to second order),
 // the moving limits and nodes included.  M by polarization of T(u) (a quadratic form), the bias
 // by the contract's Boltzmann-Hamel formula from M and dM/dz; K, the moments and the tip likewise.
+// The foreshortening in x from the root: c(x_m) = 1/2 int_0^x_m (v_x^2 + w_x^2) dx' (a rule on [0, x_m]) and
+// its rate at the material point x_m (x_m' = chi l'), 1/2 (v_x^2 + w_x^2)(x_m) x_m' + int_0^x_m (v_x v_x' + w_x w_x')
+// dx', v_x' at a fixed x' (phi_j(x'/l) moving with l).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -157,13 +160,73 @@ struct Body {
   }
 };
 
-/// T at z = (l, eta) for the speeds u = (omega, v, l', eta').
-Jet kinetic(const Body& b, Jet l, const Vec& eta, const std::vector<Real>& u) {
+/// c and c' at the material point x_m = l xi (its rate chi l') for z' = (l', eta').
+std::array<Jet, 2> foreshortening(const Body& b, Jet l, const Vec& eta, Jet lt, const Vec& etad, Jet x, int chi) {
+  // v_x, w_x at x' and their rates at fixed x': d/dt phi(x'/l) / l = -phi'' x' l' / l^3 - phi' l' / l^2
+  auto slopes = [&](Jet xp, int f) {
+    const Jet xi = xp / l;
+    const Jet value = b.field(f, eta, xi, 1) / l;
+    const Jet rate = b.field(f, etad, xi, 1) / l - b.field(f, eta, xi, 2) * xp * lt / (l * l * l) -
+                     b.field(f, eta, xi, 1) * lt / (l * l);
+    return std::array<Jet, 2>{value, rate};
+  };
+  Jet c = 0, cd = 0;
+  for (int i = 0; i < kNodes; ++i) {
+    const Jet xp = x * Jet(rule().x[i]), dx = x * Jet(rule().w[i]);
+    for (int f = 0; f < 2; ++f) {
+      const auto [g, gd] = slopes(xp, f);
+      c += dx * g * g / Jet(2);
+      cd += dx * g * gd;
+    }
+  }
+  for (int f = 0; f < 2; ++f) {
+    const Jet g = slopes(x, f)[0];
+    cd += g * g / Jet(2) * Jet(chi) * lt;
+  }
+  return {c, cd};
+}
+
+/// T (stiffening = false) or the foreshortening's T_c = - int (v + omega x x e_x + chi l' e_x) .
+/// (omega x c e_x + c' e_x) dm, each segment's share times its flag (true), at z = (l, eta) for the
+/// speeds u = (omega, v, l', eta').
+/// c at every material point of points(l) and c' for z' = e_k (c' is linear in z'): once for T_c's
+/// polarization.
+struct Shortening {
+  std::vector<Jet> c;
+  std::vector<std::vector<Jet>> rate;
+};
+Shortening shortening(const Body& b, Jet l, const Vec& eta) {
+  Shortening out;
+  for (const auto& pt : b.points(l)) {
+    out.rate.emplace_back();
+    for (int k = 0; k <= b.m; ++k) {
+      Vec etad(b.m, Jet(0));
+      if (k) etad[k - 1] = 1;
+      const auto [c, cd] = foreshortening(b, l, eta, Jet(k == 0 ? 1 : 0), etad, l * pt.xi, pt.chi);
+      if (k == 0) out.c.push_back(c);
+      out.rate.back().push_back(cd);
+    }
+  }
+  return out;
+}
+
+Jet kinetic(const Body& b, Jet l, const Vec& eta, const std::vector<Real>& u, const Shortening* stiffening) {
   const Vec3 om{u[0], u[1], u[2]}, vel{u[3], u[4], u[5]};
   const Jet lt = u[6];
   const Vec etad(u.begin() + 7, u.end());
   Jet T = 0;
+  int index = 0;
   for (const auto& pt : b.points(l)) {
+    if (stiffening) {
+      const Jet x = l * pt.xi, flag = pt.chi ? b.p.k_d : b.p.k_s, c = stiffening->c[index];
+      Jet cd = 0;
+      for (int k = 0; k <= b.m; ++k) cd += stiffening->rate[index][k] * Jet(u[6 + k]);
+      ++index;
+      const Vec3 rigid{vel[0] + Jet(pt.chi) * lt, vel[1] + om[2] * x, vel[2] - om[1] * x};
+      const Vec3 shift{cd, om[2] * c, -om[1] * c};   // omega x c e_x + c' e_x
+      T += -flag * pt.dm(b.p.m_tip) * dot(rigid, shift);
+      continue;
+    }
     // a fixed material point's xi = x/l moves at (chi l' - xi l') / l
     const Jet xid = (Jet(pt.chi) * lt - pt.xi * lt) / l;
     auto rate = [&](int f) { return b.field(f, etad, pt.xi, 0) + b.field(f, eta, pt.xi, 1) * xid; };
@@ -195,14 +258,15 @@ std::vector<Real> unit(size_t n, size_t k) {
 }
 
 /// M by polarization (Jets along dz).
-std::vector<Jet> mass(const Body& b, const Along& a) {
+std::vector<Jet> mass(const Body& b, const Along& a, bool stiffening) {
   const int n = 7 + b.m;
   std::vector<Jet> M(n * n), Ti(n);
+  const Shortening table = stiffening ? shortening(b, a.l, a.eta) : Shortening{};
   auto T = [&](int i, int j) {
     std::vector<Real> u(n, 0);
     u[i] += 1;
     u[j] += 1;
-    return kinetic(b, a.l, a.eta, u);
+    return kinetic(b, a.l, a.eta, u, stiffening ? &table : nullptr);
   };
   for (int i = 0; i < n; ++i) Ti[i] = T(i, i) / Jet(4);
   for (int i = 0; i < n; ++i)
@@ -211,11 +275,11 @@ std::vector<Jet> mass(const Body& b, const Along& a) {
 }
 
 /// The contract's b = (sum_k dM/dz_k z'_k) u + [omega x p_w + v x p_v; omega x p_v; -u^T dM/dz u / 2].
-std::vector<Real> bias(const Body& b, const std::vector<Real>& z, const std::vector<Real>& u) {
+std::vector<Real> bias(const Body& b, const std::vector<Real>& z, const std::vector<Real>& u, bool stiffening) {
   const int n = 7 + b.m;
   std::vector<Real> out(n, 0), p(n, 0);
   for (int k = 0; k <= b.m; ++k) {
-    const auto M = mass(b, along(z, unit(z.size(), k)));
+    const auto M = mass(b, along(z, unit(z.size(), k)), stiffening);
     Real quad = 0;
     for (int i = 0; i < n; ++i)
       for (int j = 0; j < n; ++j) {
@@ -250,11 +314,19 @@ Jet elastic(const Body& b, const Along& a) {
   return V;
 }
 
-/// h (3) and S (9, column-major) of rho = (x, v, w).
-std::vector<Jet> moments(const Body& b, const Along& a) {
+/// h (3) and S (9, column-major) of rho = (x, v, w); stiffening: the foreshortening's additions
+/// h_x -= int c dm, S_xx -= 2 int x c dm (second order), each segment's share times its flag.
+std::vector<Jet> moments(const Body& b, const Along& a, bool stiffening) {
   std::vector<Jet> out(12);
   for (const auto& pt : b.points(a.l)) {
     const Jet dm = pt.dm(b.p.m_tip);
+    if (stiffening) {
+      const Jet x = a.l * pt.xi, flag = pt.chi ? b.p.k_d : b.p.k_s;
+      const Jet c = foreshortening(b, a.l, a.eta, 0, Vec(a.eta.size()), x, pt.chi)[0];
+      out[0] += -flag * dm * c;
+      out[3] += -flag * dm * Jet(2) * x * c;
+      continue;
+    }
     const Jet r[] = {a.l * pt.xi, b.field(0, a.eta, pt.xi, 0), b.field(1, a.eta, pt.xi, 0)};
     for (int i = 0; i < 12; ++i) out[i] += dm * (i < 3 ? r[i] : r[(i - 3) % 3] * r[(i - 3) / 3]);
   }
@@ -321,6 +393,7 @@ TEST(SpatialTeleKernelCatalogue, HoldsTheShapeSetsAndNoOthers) {
         ASSERT_EQ(k != nullptr, nv <= Nv && nw <= Nw && nt <= Nt && nv + nw + nt > 0) << nv << nw << nt;
         if (!k) continue;
         EXPECT_EQ(k->n, 7 + nv + nw + nt);
+        EXPECT_EQ(k->stiffening_mass == nullptr, nv + nw == 0);
         EXPECT_LE(k->n_integrals, gen::kMaxSpatialTeleIntegrals);
       }
 }
@@ -340,6 +413,7 @@ TEST_P(SpatialTeleKernels, AgainstQuadrature) {
     p.m_s = pos(rng), p.L_s = pos(rng), p.EI_s = pos(rng), p.EI_w_s = pos(rng), p.GJ_s = pos(rng), p.iota_s = pos(rng);
     p.m_d = pos(rng), p.L_d = pos(rng), p.EI_d = pos(rng), p.EI_w_d = pos(rng), p.GJ_d = pos(rng), p.iota_d = pos(rng);
     p.m_tip = trial == 0 ? 0.0 : pos(rng);
+    p.k_s = 1, p.k_d = trial == 1 ? 0 : 1;   // the flags' shares apart in trial 1
     const Body b(p, s.nv, s.nw, s.nt);
     // max(L_s, L_d) <= l <= L_s + L_d (MODEL.md §1)
     const double lo = std::max(p.L_s, p.L_d), l = lo + frac(rng) * (p.L_s + p.L_d - lo);
@@ -351,23 +425,29 @@ TEST_P(SpatialTeleKernels, AgainstQuadrature) {
     const std::string at = "(" + std::to_string(s.nv) + "," + std::to_string(s.nw) + "," + std::to_string(s.nt) +
                            ") trial " + std::to_string(trial) + " ";
     k->integrals(p, l, J.data(), dJ.data());
-    std::vector<double> M(n * n, 1.0), bb(n, 1.0), h(3, 1.0), S(9, 1.0), dh(3 * (m + 1), 1.0), dS(9 * (m + 1), 1.0);
-    k->mass(p, z.data(), J.data(), M.data());
-    k->bias(p, z.data(), J.data(), dJ.data(), u.data(), bb.data());
-    k->moments(p, z.data(), J.data(), dJ.data(), h.data(), S.data(), dh.data(), dS.data());
-    expect_near(at + "mass", M.data(), values(mass(b, along(zl, unit(m + 1, 0))), value), 1.0);
-    expect_near(at + "bias", bb.data(), bias(b, zl, ul), 1.0);
-    const auto hS = values(moments(b, along(zl, unit(m + 1, 0))), value);
-    expect_near(at + "h", h.data(), {hS.begin(), hS.begin() + 3}, 1.0);
-    expect_near(at + "S", S.data(), {hS.begin() + 3, hS.end()}, 1.0);
-    std::vector<Real> dh_ref, dS_ref;
-    for (int q = 0; q <= m; ++q) {
-      const auto d = values(moments(b, along(zl, unit(m + 1, q))), slope);
-      dh_ref.insert(dh_ref.end(), d.begin(), d.begin() + 3);
-      dS_ref.insert(dS_ref.end(), d.begin() + 3, d.end());
+    for (bool stiff : {false, true}) {
+      if (stiff && !k->stiffening_mass) continue;
+      const std::string w = at + (stiff ? "stiffening_" : "");
+      // added, not written: each output starts at 1 and the 1 is taken off
+      std::vector<double> M(n * n, 1.0), bb(n, 1.0), h(3, 1.0), S(9, 1.0), dh(3 * (m + 1), 1.0), dS(9 * (m + 1), 1.0);
+      (stiff ? k->stiffening_mass : k->mass)(p, z.data(), J.data(), M.data());
+      (stiff ? k->stiffening_bias : k->bias)(p, z.data(), J.data(), dJ.data(), u.data(), bb.data());
+      (stiff ? k->stiffening_moments : k->moments)(p, z.data(), J.data(), dJ.data(), h.data(), S.data(), dh.data(),
+                                                   dS.data());
+      expect_near(w + "mass", M.data(), values(mass(b, along(zl, unit(m + 1, 0)), stiff), value), 1.0);
+      expect_near(w + "bias", bb.data(), bias(b, zl, ul, stiff), 1.0);
+      const auto hS = values(moments(b, along(zl, unit(m + 1, 0)), stiff), value);
+      expect_near(w + "h", h.data(), {hS.begin(), hS.begin() + 3}, 1.0);
+      expect_near(w + "S", S.data(), {hS.begin() + 3, hS.end()}, 1.0);
+      std::vector<Real> dh_ref, dS_ref;
+      for (int q = 0; q <= m; ++q) {
+        const auto d = values(moments(b, along(zl, unit(m + 1, q)), stiff), slope);
+        dh_ref.insert(dh_ref.end(), d.begin(), d.begin() + 3);
+        dS_ref.insert(dS_ref.end(), d.begin() + 3, d.end());
+      }
+      expect_near(w + "dh", dh.data(), dh_ref, 1.0);
+      expect_near(w + "dS", dS.data(), dS_ref, 1.0);
     }
-    expect_near(at + "dh", dh.data(), dh_ref, 1.0);
-    expect_near(at + "dS", dS.data(), dS_ref, 1.0);
     // K_ab = d^2 V/deta_a deta_b: the Jet's second coefficient along e_a + e_b, polarized
     std::vector<double> K(m * m, 7.0), dK(m * m, 7.0);
     k->stiffness(p, z.data(), J.data(), dJ.data(), K.data(), dK.data());
@@ -420,8 +500,8 @@ TEST_P(SpatialTeleKernels, AgainstQuadrature) {
 }
 
 // A telescopic unit without its deployable segment's mass, stiffness and sliding (m_d = EI_d = GJ_d =
-// iota_d = 0, l' = 0) at l = L_s is the fixed-length unit of length L_s: the same M, bias, K,
-// moments and tip on (omega, v, eta) as that unit's kernel.
+// iota_d = 0, l' = 0) at l = L_s is the fixed-length unit of length L_s: the same M, bias and K on
+// (omega, v, eta) as that unit's kernel, and stiffened (k_s = k_d = 1) the same foreshortening blocks.
 TEST_P(SpatialTeleKernels, WithoutDeployableMaterialIsTheFixedLengthUnit) {
   const Shape s = GetParam();
   const gen::SpatialTelescopicKernel* k = gen::find_spatial_telescopic_kernel(s.nv, s.nw, s.nt);
@@ -429,6 +509,7 @@ TEST_P(SpatialTeleKernels, WithoutDeployableMaterialIsTheFixedLengthUnit) {
   ASSERT_NE(f, nullptr);
   gen::SpatialTelescopicParams p;
   p.m_s = 1.3, p.L_s = 1.7, p.EI_s = 0.9, p.EI_w_s = 1.1, p.GJ_s = 0.8, p.iota_s = 0.6, p.m_tip = 0.4, p.L_d = 0.6;
+  p.k_s = p.k_d = 1;
   gen::SpatialUnitParams q;
   q.m = p.m_s, q.L = p.L_s, q.EI = p.EI_s, q.EI_w = p.EI_w_s, q.GJ = p.GJ_s, q.iota = p.iota_s, q.m_tip = p.m_tip;
   const int n = k->n, m = n - 7;
@@ -453,6 +534,18 @@ TEST_P(SpatialTeleKernels, WithoutDeployableMaterialIsTheFixedLengthUnit) {
   }
   for (int i = 0; i < m; ++i)
     for (int j = 0; j < m; ++j) EXPECT_NEAR(K[i + m * j], i == j ? Kf[i] : 0.0, 1e-13 * (1 + std::fabs(Kf[i])));
+  if (!k->stiffening_mass) return;
+  std::fill(M.begin(), M.end(), 0.0), std::fill(b.begin(), b.end(), 0.0);
+  std::fill(Mf.begin(), Mf.end(), 0.0), std::fill(bf.begin(), bf.end(), 0.0);
+  k->stiffening_mass(p, z.data(), J.data(), M.data());
+  k->stiffening_bias(p, z.data(), J.data(), dJ.data(), u.data(), b.data());
+  f->stiffening_mass(q, z.data() + 1, Mf.data());
+  f->stiffening_bias(q, z.data() + 1, uf.data(), bf.data());
+  for (int i = 0; i < n - 1; ++i) {
+    EXPECT_NEAR(b[skip(i)], bf[i], 1e-14 * (1 + std::fabs(bf[i]))) << "stiffening " << i;
+    for (int j = 0; j < n - 1; ++j)
+      EXPECT_NEAR(M[skip(i) + n * skip(j)], Mf[i + (n - 1) * j], 1e-14) << "stiffening " << i << "," << j;
+  }
 }
 
 // The planar reduction of the kernels: a unit with bending in y_k only (nv = s, nw = nt = 0) moving
@@ -462,7 +555,9 @@ TEST_P(SpatialTeleKernels, WithoutDeployableMaterialIsTheFixedLengthUnit) {
 // kernel are the spatial body's M u' + b through u = (0, 0, psi', T(psi)^T D', 0, l', delta'),
 // u' = (0, 0, psi'', T^T D'' - psi' e_z x v, 0, l'', delta''): the D rows are T(psi) (f_x, f_y), psi's
 // n_z, delta's and l's their own, and n_x = n_y = f_z = 0 (the body's plane is one of symmetry);
-// dV_e/dq~ is (K delta, delta^T dK/dl delta / 2).
+// dV_e/dq~ is (K delta, delta^T dK/dl delta / 2).  With stiffening (trials 3..5: the slewing segment
+// stiffened, the deployable in trials 3 and 5) the planar foreshortening kernel's additions against the
+// spatial one's, the same way.
 TEST(SpatialTeleKernelPhysics, PlanarMotionIsThePlanarTelescopicUnit) {
   std::mt19937 rng(25);
   std::uniform_real_distribution<double> pos(0.5, 2.0), sym(-1.0, 1.0), frac(0.0, 1.0);
@@ -472,12 +567,16 @@ TEST(SpatialTeleKernelPhysics, PlanarMotionIsThePlanarTelescopicUnit) {
     const gen::BodyKernel* planar = gen::find_body_kernel(gen::BodyKind::Unit, s, 0, true, false);
     ASSERT_NE(k, nullptr);
     ASSERT_NE(planar, nullptr);
-    for (int trial = 0; trial < 3; ++trial) {
+    for (int trial = 0; trial < 6; ++trial) {
+      const bool stiff = trial >= 3;
       gen::BodyParams bp;
       bp.slewing.m = pos(rng), bp.slewing.L = pos(rng), bp.slewing.EI = pos(rng);
       bp.deployable.m = pos(rng), bp.deployable.L = pos(rng), bp.deployable.EI = pos(rng);
-      bp.m_tip = trial == 0 ? 0.0 : pos(rng);
+      bp.m_tip = trial % 3 == 0 ? 0.0 : pos(rng);
+      bp.slewing.stiffening = stiff ? 1 : 0;
+      bp.deployable.stiffening = stiff && trial != 4 ? 1 : 0;
       gen::SpatialTelescopicParams p;
+      p.k_s = bp.slewing.stiffening, p.k_d = bp.deployable.stiffening;
       p.m_s = bp.slewing.m, p.L_s = bp.slewing.L, p.EI_s = bp.slewing.EI;
       p.m_d = bp.deployable.m, p.L_d = bp.deployable.L, p.EI_d = bp.deployable.EI, p.m_tip = bp.m_tip;
       const double lo = std::max(p.L_s, p.L_d), l = lo + frac(rng) * (p.L_s + p.L_d - lo);
@@ -491,6 +590,13 @@ TEST(SpatialTeleKernelPhysics, PlanarMotionIsThePlanarTelescopicUnit) {
       planar->integrals(bp, l, J.data(), dJ.data());
       planar->dynamics(bp, J.data(), dJ.data(), q.data() + 2, cs, qd.data() + 2, M.data(), h.data(), dVe.data());
       planar->payload->dynamics(bp, q.data() + 2, cs, qd.data() + 2, M.data(), h.data());
+      if (stiff) {
+        const gen::StiffeningKernel* sk = gen::find_stiffening_kernel(gen::BodyKind::Unit, s, 0, true, false);
+        ASSERT_NE(sk, nullptr);
+        std::vector<double> SJ(gen::kMaxStiffeningIntegrals), SdJ(gen::kMaxStiffeningIntegrals);
+        sk->integrals(bp, l, SJ.data(), SdJ.data());
+        sk->dynamics(bp, SJ.data(), SdJ.data(), q.data() + 2, cs, qd.data() + 2, M.data(), h.data());
+      }
       std::vector<double> Fp(n, 0.0);
       for (int i = 0; i < n; ++i) {
         Fp[i] = h[i];
@@ -509,6 +615,10 @@ TEST(SpatialTeleKernelPhysics, PlanarMotionIsThePlanarTelescopicUnit) {
       k->integrals(p, l, Js.data(), dJs.data());
       k->mass(p, z.data(), Js.data(), Ms.data());
       k->bias(p, z.data(), Js.data(), dJs.data(), u.data(), b.data());
+      if (stiff) {
+        k->stiffening_mass(p, z.data(), Js.data(), Ms.data());
+        k->stiffening_bias(p, z.data(), Js.data(), dJs.data(), u.data(), b.data());
+      }
       k->stiffness(p, z.data(), Js.data(), dJs.data(), K.data(), dK.data());
       std::vector<double> Fs(ns, 0.0);
       for (int i = 0; i < ns; ++i) {

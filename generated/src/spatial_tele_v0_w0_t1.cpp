@@ -336,6 +336,7 @@ extern const SpatialTelescopicKernel spatial_tele_v0_w0_t1_kernel;
 const SpatialTelescopicKernel spatial_tele_v0_w0_t1_kernel = {
     "spatial_tele_v0_w0_t1", 0, 0, 1, 8, 15,
     spatial_tele_v0_w0_t1_integrals, spatial_tele_v0_w0_t1_mass, spatial_tele_v0_w0_t1_bias, spatial_tele_v0_w0_t1_moments,
+    nullptr, nullptr, nullptr,
     spatial_tele_v0_w0_t1_stiffness, spatial_tele_v0_w0_t1_tip};
 
 }  // namespace flexsim::generated

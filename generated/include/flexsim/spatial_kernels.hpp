@@ -83,18 +83,22 @@ Span<const SpatialUnitKernel*> spatial_unit_kernels();
 // x/l.  l is one of the body's internal coordinates z = (l, eta) (eta as the fixed-length unit's),
 // its speeds u = (omega, v, l', eta'), n = 7 + nv + nw + nt; T = u^T M(z) u / 2 exactly.  The
 // blocks read the length-dependent shape integrals J(l) and dJ/dl of the set's integrals kernel
-// (n_integrals of them, at most kMaxSpatialTeleIntegrals), computed once per l.  No foreshortening.
+// (n_integrals of them, at most kMaxSpatialTeleIntegrals), computed once per l.  With stiffening,
+// MODEL.md §2a's c(x) = 1/2 int_0^x (v'^2 + w'^2) from the root on both segments' material, its rate at
+// a fixed material point with the sliding term, times the frame's rigid motion and chi l' e_x.
 
 /// The catalogue's largest mode counts and integral count (codegen/spatial_tele.py's CATALOGUE).
 constexpr int kMaxSpatialTeleModes = 2;
 constexpr int kMaxSpatialTeleModesW = 2;
 constexpr int kMaxSpatialTeleTorsionModes = 1;
-constexpr int kMaxSpatialTeleIntegrals = 69;
+constexpr int kMaxSpatialTeleIntegrals = 75;
 
 /// One telescopic unit's segments: uniform line masses on [0, L_s] and [l - L_d, l].
 struct SpatialTelescopicParams {
   double m_s = 0, L_s = 0, EI_s = 0, EI_w_s = 0, GJ_s = 0, iota_s = 0;   ///< the slewing segment's
+  double k_s = 0;   ///< its stiffening flag (0 or 1): the foreshortening kernels' share of its material
   double m_d = 0, L_d = 0, EI_d = 0, EI_w_d = 0, GJ_d = 0, iota_d = 0;   ///< the deployable segment's
+  double k_d = 0;   ///< its stiffening flag, also the payload's
   double m_tip = 0;   ///< payload point mass at x = l (its rotary inertia is the runtime's)
 };
 
@@ -129,6 +133,11 @@ struct SpatialTelescopicKernel {
   SpatialTeleMassFn mass;
   SpatialTeleBiasFn bias;
   SpatialTeleMomentsFn moments;
+  /// The foreshortening's additions, each segment's share times its flag (k_s, k_d), called for a
+  /// unit with a stiffened segment only; nullptr when nv + nw = 0.
+  SpatialTeleMassFn stiffening_mass;
+  SpatialTeleBiasFn stiffening_bias;
+  SpatialTeleMomentsFn stiffening_moments;
   SpatialTeleStiffnessFn stiffness;
   SpatialTeleTipFn tip;
 };
