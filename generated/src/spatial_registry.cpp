@@ -2,7 +2,8 @@
 // Regenerate with `make generate` (/usr/bin/python3 codegen/generate.py --out generated --modes 0-4 --long 0-1).
 //
 // The catalogue of spatial unit kernels (codegen/spatial.py): 49 shape sets (nv, nw, nt),
-// and of the flexible platform's: 24 (nv, nw).
+// of the flexible platform's: 24 (nv, nw), and of the telescopic units':
+// 17 (nv, nw, nt).
 #include "flexsim/spatial_kernels.hpp"
 
 namespace flexsim::generated {
@@ -80,6 +81,23 @@ extern const SpatialPlatformKernel spatial_platform_v4_w1_kernel;
 extern const SpatialPlatformKernel spatial_platform_v4_w2_kernel;
 extern const SpatialPlatformKernel spatial_platform_v4_w3_kernel;
 extern const SpatialPlatformKernel spatial_platform_v4_w4_kernel;
+extern const SpatialTelescopicKernel spatial_tele_v0_w0_t1_kernel;
+extern const SpatialTelescopicKernel spatial_tele_v0_w1_t0_kernel;
+extern const SpatialTelescopicKernel spatial_tele_v0_w1_t1_kernel;
+extern const SpatialTelescopicKernel spatial_tele_v0_w2_t0_kernel;
+extern const SpatialTelescopicKernel spatial_tele_v0_w2_t1_kernel;
+extern const SpatialTelescopicKernel spatial_tele_v1_w0_t0_kernel;
+extern const SpatialTelescopicKernel spatial_tele_v1_w0_t1_kernel;
+extern const SpatialTelescopicKernel spatial_tele_v1_w1_t0_kernel;
+extern const SpatialTelescopicKernel spatial_tele_v1_w1_t1_kernel;
+extern const SpatialTelescopicKernel spatial_tele_v1_w2_t0_kernel;
+extern const SpatialTelescopicKernel spatial_tele_v1_w2_t1_kernel;
+extern const SpatialTelescopicKernel spatial_tele_v2_w0_t0_kernel;
+extern const SpatialTelescopicKernel spatial_tele_v2_w0_t1_kernel;
+extern const SpatialTelescopicKernel spatial_tele_v2_w1_t0_kernel;
+extern const SpatialTelescopicKernel spatial_tele_v2_w1_t1_kernel;
+extern const SpatialTelescopicKernel spatial_tele_v2_w2_t0_kernel;
+extern const SpatialTelescopicKernel spatial_tele_v2_w2_t1_kernel;
 
 namespace {
 
@@ -162,6 +180,26 @@ const SpatialPlatformKernel* const kSpatialPlatforms[] = {
     &spatial_platform_v4_w4_kernel,
 };
 
+const SpatialTelescopicKernel* const kSpatialTelescopic[] = {
+    &spatial_tele_v0_w0_t1_kernel,
+    &spatial_tele_v0_w1_t0_kernel,
+    &spatial_tele_v0_w1_t1_kernel,
+    &spatial_tele_v0_w2_t0_kernel,
+    &spatial_tele_v0_w2_t1_kernel,
+    &spatial_tele_v1_w0_t0_kernel,
+    &spatial_tele_v1_w0_t1_kernel,
+    &spatial_tele_v1_w1_t0_kernel,
+    &spatial_tele_v1_w1_t1_kernel,
+    &spatial_tele_v1_w2_t0_kernel,
+    &spatial_tele_v1_w2_t1_kernel,
+    &spatial_tele_v2_w0_t0_kernel,
+    &spatial_tele_v2_w0_t1_kernel,
+    &spatial_tele_v2_w1_t0_kernel,
+    &spatial_tele_v2_w1_t1_kernel,
+    &spatial_tele_v2_w2_t0_kernel,
+    &spatial_tele_v2_w2_t1_kernel,
+};
+
 }  // namespace
 
 const SpatialUnitKernel* find_spatial_unit_kernel(int nv, int nw, int nt) {
@@ -188,6 +226,19 @@ const SpatialPlatformKernel* find_spatial_platform_kernel(int nv, int nw) {
 
 Span<const SpatialPlatformKernel*> spatial_platform_kernels() {
   return {kSpatialPlatforms, sizeof(kSpatialPlatforms) / sizeof(kSpatialPlatforms[0])};
+}
+
+const SpatialTelescopicKernel* find_spatial_telescopic_kernel(int nv, int nw, int nt) {
+  for (const SpatialTelescopicKernel* k : kSpatialTelescopic) {
+    if (k->nv == nv && k->nw == nw && k->nt == nt) {
+      return k;
+    }
+  }
+  return nullptr;
+}
+
+Span<const SpatialTelescopicKernel*> spatial_telescopic_kernels() {
+  return {kSpatialTelescopic, sizeof(kSpatialTelescopic) / sizeof(kSpatialTelescopic[0])};
 }
 
 }  // namespace flexsim::generated
