@@ -147,6 +147,8 @@ add_library(flexsim_analysis STATIC
   runtime/analysis/modes.cpp
   runtime/analysis/validity.cpp
   runtime/analysis/contact.cpp
+  runtime/analysis/riccati.cpp
+  runtime/analysis/vibration.cpp
 )
 target_include_directories(flexsim_analysis PUBLIC runtime/analysis)
 target_link_libraries(flexsim_analysis PUBLIC flexsim_plant flexsim_io)
@@ -203,7 +205,7 @@ if(FLEXSIM_BUILD_TESTS)
                    spatial_dynamics:flexsim_dynamics spatial_model:flexsim_dynamics
                    spatial_orbit:flexsim_dynamics spatial_plant:flexsim_simulation
                    spatial_kernels:flexsim_generated spatial_reference:flexsim_dynamics
-                   spatial_runs:flexsim_scene spatial_control:flexsim_scene)
+                   spatial_runs:flexsim_scene spatial_control:flexsim_scene vibration:flexsim_scene)
     string(REPLACE ":" ";" name_lib ${name_lib})
     list(GET name_lib 0 name)
     list(GET name_lib 1 lib)
@@ -217,6 +219,7 @@ if(FLEXSIM_BUILD_TESTS)
   target_compile_definitions(scene_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_compile_definitions(run_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_compile_definitions(spatial_control_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  target_compile_definitions(vibration_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_compile_definitions(geometry_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_compile_definitions(validity_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_compile_definitions(stiffness_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

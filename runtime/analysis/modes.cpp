@@ -51,10 +51,12 @@ void equilibrium_residual(const LinearModel& lm, const std::vector<double>& scal
 }   // namespace
 
 ModeReport mode_report(Plant& plant) {
-  const LinearModel lm = linearize(plant, 0.0, plant.initial_state(), true);
+  return mode_report(linearize(plant, 0.0, plant.initial_state(), true), plant.state_scale());
+}
+
+ModeReport mode_report(const LinearModel& lm, const std::vector<double>& scale) {
   ModeReport rep;
   if (lm.A.rows() == 0) return rep;
-  const std::vector<double> scale = plant.state_scale();
   equilibrium_residual(lm, scale, &rep);
   const Eigen::EigenSolver<Eigen::MatrixXd> es(lm.A, true);
   const Eigen::VectorXcd ev = es.eigenvalues();

@@ -69,6 +69,10 @@ struct CommandSpec {
   int (*run)(const Args&);
 };
 
+const char* const kClosedLoopHelp =
+    "with the scene's controller acting: the feedback linearization, and the LQR of control.vibration "
+    "(docs/control.md, \"The closed-loop linear model\")";
+
 int cmd_run(const Args& a);
 int cmd_check(const Args& a);
 int cmd_modes(const Args& a);
@@ -136,12 +140,13 @@ const std::vector<CommandSpec>& commands() {
        "SCENE",
        "every root of the linearization about the initial state: rad/s, Hz, period, damping ratio, real "
        "and growing roots, the coordinates that dominate, whether the state is an equilibrium",
-       {{"--json", nullptr, "print the modes as JSON instead of a table"}},
+       {{"--json", nullptr, "print the modes as JSON instead of a table"},
+        {"--closed-loop", nullptr, kClosedLoopHelp}},
        cmd_modes},
       {"linearize",
        "SCENE --out DIR",
        "A, B, C, D of the open-loop plant about the initial state (linearize.hpp)",
-       {{"--out", "DIR", "output folder"}},
+       {{"--out", "DIR", "output folder"}, {"--closed-loop", nullptr, kClosedLoopHelp}},
        cmd_linearize},
       {"accel", "SCENE", "accelerations of the integrated coordinates at t = 0", {}, cmd_accel},
       {"wp",
@@ -393,11 +398,13 @@ int check_spatial(const Args& a, const Scene& scene) {
   return 0;
 }
 
-/// The open-loop plant of a scene on its own model, planar or spatial (a scene's controller left out).
+/// The open-loop plant of a scene on its own model, planar or spatial (a scene's controller left
+/// out), or with --closed-loop the scene's controller acting on it (vibration.hpp's close_loop).
 struct OpenLoop {
   std::unique_ptr<const Model> planar;
   std::unique_ptr<const spatial::Model> spatial;
   std::unique_ptr<Plant> plant;
+  ClosedLoop loop;
   explicit OpenLoop(const SystemDesc& d) {
     if (d.model == ModelKind::Spatial) {
       spatial = std::make_unique<const spatial::Model>(spatial::Model::build(d));
@@ -406,6 +413,11 @@ struct OpenLoop {
       planar = std::make_unique<const Model>(Model::build(d));
       plant = std::make_unique<Plant>(*planar);
     }
+  }
+  OpenLoop(const Args& a, const Scene& scene) : OpenLoop(scene.system) {
+    if (!a.has("--closed-loop")) return;
+    if (!scene.control) throw UsageError("--closed-loop needs a scene with a control section");
+    loop = close_loop(*plant, *scene.control);   // the scene's check has built it once
   }
 };
 
@@ -479,7 +491,7 @@ Json modes_json(const std::string& name, const ModeReport& rep, const Coordinate
 /// an equilibrium.
 int cmd_modes(const Args& a) {
   const Scene scene = load_scene(a.scene);
-  const OpenLoop ol(scene.system);
+  const OpenLoop ol(a, scene);
   const Coordinates& c = ol.plant->coordinates();
   const ModeReport rep = mode_report(*ol.plant);
   if (a.has("--json")) {
@@ -512,7 +524,7 @@ int cmd_linearize(const Args& a) {
   const std::string out = a.get("--out");
   if (out.empty()) throw UsageError("linearize needs --out DIR");
   const Scene scene = load_scene(a.scene);
-  const OpenLoop ol(scene.system);   // the open-loop plant: a scene's controller is left out
+  const OpenLoop ol(a, scene);   // the open-loop plant unless --closed-loop
   const LinearModel lm = linearize(*ol.plant, 0.0, ol.plant->initial_state());
   write_linear_model(lm, out);
   std::fprintf(stderr, "%s: %zu states, %zu inputs, %zu outputs -> %s\n", scene.system.name.c_str(), lm.states.size(),

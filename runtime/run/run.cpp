@@ -123,6 +123,7 @@ Plant& Simulation::controlled_plant(const std::optional<ControlDesc>& control) {
         throw;
       }
     };
+    if (control->vibration) vibration_ = add_vibration(plant_, *controller_, *control->vibration);
   }
   return plant_;
 }
@@ -344,7 +345,14 @@ Json Simulation::control_json() const {
                        {"saturated_rows", ctl.saturated_count(j)},
                        {"first_saturation_t", ctl.first_saturation(j)}});
   }
-  return {{"targets", targets}};
+  Json out = {{"targets", targets}};
+  if (vibration_) {   // vibration.json has the design; here its gist
+    const Json v = vibration_->json();
+    out["vibration"] = {{"type", v["type"]},
+                        {"weights", v["weights"]},
+                        {"lightly_damped_elastic_modes", v["lightly_damped_elastic_modes"]}};
+  }
+  return out;
 }
 
 Json Simulation::local_error_json(const IntegratorStats& st) const {

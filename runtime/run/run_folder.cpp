@@ -29,7 +29,8 @@ using folder::read_text;
 // ---- the run folder ---------------------------------------------------------------------------
 
 namespace {
-const char* const kRunFiles[] = {"run.json", "timeseries.csv", "state.txt", "geometry.json", "geometry.bin"};
+const char* const kRunFiles[] = {"run.json", "timeseries.csv", "state.txt", "geometry.json", "geometry.bin",
+                                  "vibration.json"};
 const char* const kRunFigures[] = {".png", ".gif", ".mp4"};   // tools/plot.py's figures, flexsim animate's animations
 const char* const kViewPage = "view.html";
 
@@ -350,8 +351,16 @@ void RunFolder::finish(const std::string& state, const std::string& run_json) {
   checkpoint(state, run_json);
 }
 
+/// vibration.json: the LQR's design (vibration.hpp) of a run with control.vibration; a run
+/// without it continued in its own folder deletes the earlier run's.
+void write_vibration(const std::string& dir, const Simulation& run) {
+  if (!run.vibration()) return remove_output(dir, "vibration.json");
+  write_file_atomic(path_in(dir, "vibration.json"), json_text(run.vibration()->json()));
+}
+
 void write_run_folder(const std::string& dir, const Simulation& run, const RunSource& source, bool force) {
   RunFolder folder(dir, run.columns(), force);
+  write_vibration(dir, run);
   const std::string layout = geometry_layout(run);
   const std::size_t floats = run.output_rows().geometry().size();   // a frame's
   if (!layout.empty()) folder.begin_geometry(layout, floats);
@@ -365,6 +374,7 @@ void write_run_folder(const std::string& dir, const Simulation& run, const RunSo
 RunStatus run_in_folder(Simulation& run, RunFolder& folder, const RunSource& source, double checkpoint_every,
                         const Simulation::RowCallback& on_row) {
   run.keep_rows(false);
+  write_vibration(folder.dir(), run);
   const bool geometry = !run.output_rows().members().empty();
   if (geometry) {
     folder.begin_geometry(geometry_layout(run), run.output_rows().geometry().size());

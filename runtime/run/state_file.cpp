@@ -304,6 +304,10 @@ void add_control(Digest& d, const std::optional<ControlDesc>& control) {
     d.add(t.desired.initial), d.add(t.desired.rate);
     for (const Ramp& r : t.desired.ramps) d.add(r.t0), d.add(r.duration), d.add(r.delta);
   }
+  if (control->vibration) {   // none: nothing added, so a run without it keeps its digest
+    d.add(std::string("lqr")), d.add(control->vibration->q), d.add(control->vibration->q_rate);
+    d.add(control->vibration->r);
+  }
 }
 }   // namespace
 

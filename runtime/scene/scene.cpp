@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "flexsim/control.hpp"
+#include "flexsim/vibration.hpp"
 #include "flexsim/model.hpp"
 #include "flexsim/spatial/dynamics.hpp"
 
@@ -718,11 +719,24 @@ ControlTarget read_target(Parser& p, const YAML::Node& node, const std::string& 
   return t;
 }
 
+/// control.vibration: {type: lqr, q, q_rate, r} (flexsim/vibration.hpp), weights > 0.
+VibrationDesc read_vibration(Parser& p, const YAML::Node& node, const std::string& key) {
+  const Map m(p, node, key, {"type", "q", "q_rate", "r"});
+  m.choice<int>("type", 0, {{"lqr", 0}});
+  VibrationDesc v;
+  for (auto [k, w] : {std::pair{"q", &v.q}, {"q_rate", &v.q_rate}, {"r", &v.r}}) {
+    *w = m.number(k, *w);
+    if (!(*w > 0)) p.fail(m.key(k), "must be > 0");
+  }
+  return v;
+}
+
 /// control: feedback linearization (MODEL.md §5) of actuated coordinates, named as the model
 /// names them: pitch and s (orbit scenes), alpha_k, and length_k of telescopic units.
 ControlDesc read_control(Parser& p, const YAML::Node& node, const SystemDesc& d) {
-  const Map m(p, node, "control", {"settling_time", "coordinates"});
+  const Map m(p, node, "control", {"settling_time", "coordinates", "vibration"});
   ControlDesc c;
+  if (const YAML::Node* v = m.find("vibration")) c.vibration = read_vibration(p, *v, m.key("vibration"));
   c.settling_time = m.number("settling_time", 0);
   if (m.has("settling_time") && !(c.settling_time > 0)) p.fail(m.key("settling_time"), "must be > 0");
   const std::vector<std::string> names = controllable_coordinates(d);
@@ -857,6 +871,10 @@ void check_builds(const Parser& p, const Scene& scene) {
     try {
       if (scene.control) {
         const Controller controller(m, *scene.control);
+        if (scene.control->vibration) {   // the LQR designed as the run will (an elastic coordinate, the CARE)
+          Plant plant(m);
+          close_loop(plant, *scene.control);
+        }
       }
     } catch (const ControlError& e) {
       p.fail(e.key, e.what());

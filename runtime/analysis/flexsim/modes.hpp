@@ -6,6 +6,7 @@
 #include <utility>
 #include <vector>
 
+#include "flexsim/linearize.hpp"
 #include "flexsim/plant.hpp"
 
 namespace flexsim {
@@ -47,6 +48,8 @@ struct ModeReport {
 constexpr double kEquilibrium = 1e-6;
 
 ModeReport mode_report(Plant& plant);
+/// The same of a given linear model (its A), nominal sizes by the plant's state components.
+ModeReport mode_report(const LinearModel& lm, const std::vector<double>& scale);
 
 /// The oscillatory modes (conjugate pairs) by ascending frequency omega, stable or not; real
 /// roots, drift or divergence, are in mode_report's list only.

@@ -24,6 +24,7 @@
 #include <Eigen/Dense>
 
 #include <memory>
+#include <optional>
 
 #include "flexsim/model.hpp"
 
@@ -41,9 +42,19 @@ struct ControlTarget {
   double u_max = std::numeric_limits<double>::infinity();   ///< actuator limit |u| <= u_max
 };
 
+/// control.vibration: an LQR on the flexible coordinates beside the feedback linearization
+/// (flexsim/vibration.hpp; docs/control.md "Vibration suppression").  The weights are of the
+/// states and inputs normalized by their nominal sizes (vibration.hpp).
+struct VibrationDesc {
+  double q = 100;   ///< weight of a flexible coordinate's deviation
+  double q_rate = 100;   ///< weight of a flexible coordinate's rate
+  double r = 1;   ///< weight of an input
+};
+
 struct ControlDesc {
   double settling_time = 0;   ///< 2 % settling time of every target without its own
   std::vector<ControlTarget> targets;
+  std::optional<VibrationDesc> vibration;   ///< none: the feedback linearization alone
 };
 
 /// A controller that cannot be built or evaluated (singular Q'_dr,c: what() names the time

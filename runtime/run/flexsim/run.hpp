@@ -51,6 +51,7 @@
 #include "flexsim/json.hpp"
 
 #include "flexsim/control.hpp"
+#include "flexsim/vibration.hpp"
 #include "flexsim/integrator.hpp"
 #include "flexsim/output_rows.hpp"
 #include "flexsim/plant.hpp"
@@ -110,6 +111,8 @@ class Simulation {
   Plant& plant() { return plant_; }
   const Plant& plant() const { return plant_; }
   const Controller* controller() const { return controller_ ? &*controller_ : nullptr; }
+  /// control.vibration's LQR (vibration.hpp), or null.
+  const VibrationControl* vibration() const { return vibration_.get(); }
   const std::optional<ControlDesc>& control_desc() const { return control_desc_; }
   const OutputRows& output_rows() const { return rows_; }
   /// The full columns and the geometry of the rows (OutputRows::configure); before advance().
@@ -218,6 +221,7 @@ class Simulation {
   Plant plant_;
   OutputRows rows_;
   std::optional<Controller> controller_;
+  std::unique_ptr<VibrationControl> vibration_;   // control.vibration's LQR, after the controller
   std::string refusal_;   // before options_: the controller may refuse while auto measures rho
   MethodChoice choice_;   // what `auto` stood for (choice_.rho = 0: a method was named)
   IntegratorOptions options_;   // after controlled_plant(): auto sees the closed loop

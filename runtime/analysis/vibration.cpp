@@ -1,0 +1,241 @@
+#include "flexsim/vibration.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+
+#include "flexsim/kinematics.hpp"
+#include "flexsim/riccati.hpp"
+#include "flexsim/workspace.hpp"
+
+namespace flexsim {
+
+namespace {
+
+/// The design point's q*, q'* (vibration.hpp): the initial state, the controlled coordinates at
+/// their desired values and rates, the elastic ones at rest at zero, a planar flexible joint's
+/// psi_k = eta_k (beta_k = 0, in chain order as Plant::initial_state).
+void design_point(Plant& plant, const Controller& ctl, std::vector<double>* q, std::vector<double>* qd) {
+  const Coordinates& c = plant.coordinates();
+  q->assign(c.n, 0.0);
+  qd->assign(c.n, 0.0);
+  plant.full_state(0.0, plant.initial_state().data(), q->data(), qd->data());
+  for (int j = 0; j < ctl.n_targets(); ++j) {
+    ctl.desired(j, 0.0, &(*q)[ctl.plant_index(j)], &(*qd)[ctl.plant_index(j)], nullptr);
+  }
+  for (int i = 0; i < c.n; ++i) {
+    if (elastic_coordinate(c, c.coords[i].name) && c.coords[i].kind != CoordKind::UnitPsi) (*q)[i] = (*qd)[i] = 0;
+  }
+  if (plant.spatial()) return;
+  const Model& m = plant.model();
+  Workspace ws(m);
+  for (const Body& b : m.bodies) {
+    if (b.unit < 0 || b.psi_local != 3) continue;
+    kinematics(m, ws, q->data(), qd->data());
+    const BodyWork& w = ws.bodies[&b - m.bodies.data()];
+    (*q)[b.offset + 3] = w.qt[2];
+    (*qd)[b.offset + 3] = w.qtd[2];
+  }
+}
+
+/// The targets whose desired motion moves coordinate ci's reference: its own; for a planar
+/// flexible joint's absolute psi_k, the pitch's and the slew angles' alpha_j, j <= k, of the
+/// chain (psi_k = psi_1 + sum alpha_j + elastic terms).
+std::vector<int> followed_targets(const Coordinates& c, const Controller& ctl, int ci) {
+  std::vector<int> out;
+  for (int j = 0; j < ctl.n_targets(); ++j) {
+    const Coordinate& t = c.coords[ctl.plant_index(j)];
+    const bool drives_psi =
+        c.coords[ci].kind == CoordKind::UnitPsi &&
+        (t.kind == CoordKind::PlatformPsi || (t.kind == CoordKind::Alpha && t.unit <= c.coords[ci].unit));
+    if (ctl.plant_index(j) == ci || drives_psi) out.push_back(j);
+  }
+  return out;
+}
+
+Json mode_list(const ModeReport& rep) {
+  Json out = Json::array();
+  for (const NaturalMode& m : rep.modes) {
+    out.push_back({{"sigma", m.sigma},
+                   {"omega", m.omega},
+                   {"omega_n", m.omega_n},
+                   {"zeta", std::isnan(m.zeta) ? Json(nullptr) : Json(m.zeta)},
+                   {"dominant", m.dominant.empty() ? "" : m.dominant.front().first}});
+  }
+  return out;
+}
+
+Json rows(const Eigen::MatrixXd& M) {
+  Json out = Json::array();
+  for (int r = 0; r < M.rows(); ++r) {
+    Json row = Json::array();
+    for (int c = 0; c < M.cols(); ++c) row.push_back(M(r, c));
+    out.push_back(row);
+  }
+  return out;
+}
+
+}   // namespace
+
+bool has_elastic_coordinate(const Coordinates& c) {
+  for (int i : c.integrated) {
+    if (elastic_coordinate(c, c.coords[i].name)) return true;
+  }
+  return false;
+}
+
+VibrationControl::VibrationControl(Plant& plant, const Controller& ctl, const VibrationDesc& desc)
+    : ctl_(ctl), coords_(plant.coordinates()), desc_(desc) {
+  const Coordinates& c = coords_;
+  if (!has_elastic_coordinate(c)) {
+    throw ControlError("control.vibration",
+                       "the scene has no flexible coordinate to damp (give a platform or a "
+                       "unit modes, or a joint a stiffness)");
+  }
+  std::vector<double> qs, qds;
+  design_point(plant, ctl, &qs, &qds);
+  lm_ = linearize(plant, 0.0, plant.state_of(0.0, qs.data(), qds.data()), true);
+  const int nx = static_cast<int>(lm_.A.rows()), ni = plant.n_integrated();
+  const std::vector<double> scale = plant.state_scale();
+  // the states' coordinates, design values and weights
+  Qw_ = Eigen::MatrixXd::Zero(nx, nx);
+  ref_.resize(nx);
+  for (int r = 0; r < nx; ++r) {
+    const int k = lm_.state_index[r];
+    const bool rate = k >= ni;
+    const int ci = c.integrated[rate ? k - ni : k];
+    coord_.push_back(ci);
+    follow_.push_back(followed_targets(c, ctl, ci));
+    ref_[r] = rate ? qds[ci] : qs[ci];
+    const double w = elastic_coordinate(c, c.coords[ci].name) ? (rate ? desc.q_rate : desc.q) : 0.0;
+    Qw_(r, r) = w / (scale[k] * scale[k]);
+  }
+  // the inputs: the controlled coordinates' columns of B, each in its nominal size u_j
+  Eigen::MatrixXd B(nx, ctl.n_targets());
+  Eigen::VectorXd u(ctl.n_targets());
+  for (int j = 0; j < ctl.n_targets(); ++j) {
+    const int ci = ctl.plant_index(j);
+    input_.push_back(ci);
+    for (std::size_t i = 0; i < lm_.inputs.size(); ++i) {
+      if (lm_.inputs[i] == c.coords[ci].name) B.col(j) = lm_.B.col(i);
+    }
+    for (int r = 0; r < nx; ++r) {
+      if (coord_[r] == ci && lm_.state_index[r] >= ni) u[j] = scale[lm_.state_index[r]] / std::fabs(B(r, j));
+    }
+  }
+  Rw_ = (desc.r * u.array().square().inverse()).matrix().asDiagonal();
+  lm_.B = B;
+  lm_.inputs.clear();
+  for (int ci : input_) lm_.inputs.push_back(c.coords[ci].name);
+  lm_.D = Eigen::MatrixXd::Zero(lm_.C.rows(), B.cols());
+  // the CARE in the nominal sizes, x = S x~, v = U v~ (its entries near 1, however the units
+  // differ): P = S^-1 P~ S^-1, K = U K~ S^-1
+  Eigen::VectorXd sx(nx);
+  for (int r = 0; r < nx; ++r) sx[r] = scale[lm_.state_index[r]];
+  const Eigen::MatrixXd Sinv = sx.cwiseInverse().asDiagonal();
+  try {
+    const Eigen::MatrixXd Pn =
+        solve_care(Sinv * lm_.A * sx.asDiagonal(), Sinv * B * u.asDiagonal(), sx.asDiagonal() * Qw_ * sx.asDiagonal(),
+                   u.asDiagonal() * Rw_ * u.asDiagonal());
+    P_ = Sinv * Pn * Sinv;
+  } catch (const RiccatiError& e) {
+    throw ControlError("control.vibration", std::string("no LQR: ") + e.what());
+  }
+  K_ = Rw_.llt().solve(B.transpose() * P_);
+  open_ = mode_report(lm_, scale);
+  LinearModel closed = lm_;
+  closed.A -= B * K_;
+  closed_ = mode_report(closed, scale);
+  for (const NaturalMode& m : closed_.modes) {
+    if (m.unstable)
+      throw ControlError("control.vibration",
+                         "the LQR's closed loop has a growing root (the CARE's "
+                         "solution is not accurate enough: other weights)");
+  }
+  x_.resize(nx);
+  v_.resize(ctl.n_targets());
+}
+
+void VibrationControl::apply(double t, const double* q, const double* qd, double* Q) {
+  const int nx = static_cast<int>(x_.size()), ni = static_cast<int>(lm_.A.rows()) / 2;
+  for (int r = 0; r < nx; ++r) {
+    const bool rate = r >= ni;   // linearize's states: positions, then their rates
+    const int ci = coord_[r];
+    double x = (rate ? qd[ci] : q[ci]) - ref_[r];
+    for (int j : follow_[r]) {   // the error from the desired motion: q - q_d(t) - (q* - q_d(0))
+      double d0, dd0, d, dd;
+      ctl_.desired(j, 0.0, &d0, &dd0, nullptr);
+      ctl_.desired(j, t, &d, &dd, nullptr);
+      x -= rate ? dd - dd0 : d - d0;
+    }
+    x_[r] = x;
+  }
+  v_.noalias() = -K_ * x_;
+  for (std::size_t j = 0; j < input_.size(); ++j) Q[input_[j]] += v_[j];
+}
+
+Json VibrationControl::json() const {
+  const auto mode = [](const NaturalMode& m) -> Json {
+    Json dominant = Json::object();
+    for (const auto& [name, share] : m.dominant) dominant[name] = share;
+    return {{"omega", m.omega}, {"sigma", m.sigma}, {"zeta", m.zeta}, {"dominant", dominant}};
+  };
+  Json light = Json::array();
+  for (const auto& [before, after] : lightly_damped()) {
+    light.push_back({{"feedback_linearization", mode(*before)}, {"with_lqr", mode(*after)}});
+  }
+  return {{"type", "lqr"},
+          {"weights", {{"q", desc_.q}, {"q_rate", desc_.q_rate}, {"r", desc_.r}}},
+          {"design_t", lm_.t},
+          {"states", lm_.states},
+          {"inputs", lm_.inputs},
+          {"x_star", std::vector<double>(ref_.data(), ref_.data() + ref_.size())},
+          {"Q_diagonal", std::vector<double>(Qw_.diagonal().data(), Qw_.diagonal().data() + Qw_.rows())},
+          {"R_diagonal", std::vector<double>(Rw_.diagonal().data(), Rw_.diagonal().data() + Rw_.rows())},
+          {"K", rows(K_)},
+          {"lightly_damped_elastic_modes", light},
+          {"modes_feedback_linearization", mode_list(open_)},
+          {"modes_with_lqr", mode_list(closed_)}};
+}
+
+std::vector<std::pair<const NaturalMode*, const NaturalMode*>> VibrationControl::lightly_damped() const {
+  std::vector<std::pair<const NaturalMode*, const NaturalMode*>> out;
+  for (const NaturalMode& m : open_.modes) {
+    bool elastic = false;
+    for (const auto& [name, share] : m.dominant)
+      elastic = elastic || (share >= 0.5 && elastic_coordinate(coords_, name));
+    if (!m.oscillatory || !elastic || !(m.zeta < kLightDamping)) continue;
+    const NaturalMode* near = nullptr;   // its root with the LQR: the nearest in the complex plane
+    for (const NaturalMode& c : closed_.modes) {
+      if (!near ||
+          std::hypot(c.sigma - m.sigma, c.omega - m.omega) < std::hypot(near->sigma - m.sigma, near->omega - m.omega))
+        near = &c;
+    }
+    out.emplace_back(&m, near);
+  }
+  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.first->omega < b.first->omega; });
+  return out;
+}
+
+std::unique_ptr<VibrationControl> add_vibration(Plant& plant, const Controller& ctl, const VibrationDesc& desc) {
+  auto v = std::make_unique<VibrationControl>(plant, ctl, desc);
+  VibrationControl* lqr = v.get();
+  auto fl = plant.extra_forces;
+  plant.extra_forces = [fl, lqr](double t, const double* q, const double* qd, double* Q) {
+    fl(t, q, qd, Q);
+    lqr->apply(t, q, qd, Q);
+  };
+  return v;
+}
+
+ClosedLoop close_loop(Plant& plant, const ControlDesc& control) {
+  ClosedLoop loop;
+  loop.controller = plant.spatial() ? std::make_unique<Controller>(*plant.spatial(), control)
+                                    : std::make_unique<Controller>(plant.model(), control);
+  Controller* c = loop.controller.get();
+  plant.extra_forces = [c](double t, const double* q, const double* qd, double* Q) { c->apply(t, q, qd, Q); };
+  if (control.vibration) loop.vibration = add_vibration(plant, *c, *control.vibration);
+  return loop;
+}
+
+}   // namespace flexsim
