@@ -20,6 +20,7 @@
 #include "flexsim/modes.hpp"
 #include "flexsim/run_folder.hpp"
 #include "flexsim/scene.hpp"
+#include "flexsim/vibration.hpp"
 
 namespace py = pybind11;
 using namespace flexsim;
@@ -404,8 +405,20 @@ class PySimulation {
     return py::make_tuple(qdd, lambda);
   }
 
-  py::dict linearize(const py::object& t_in, const py::object& q_in, const py::object& qd_in, bool hold_orbit) {
-    Plant& p = open_loop();
+  /// closed_loop: the plant with the scene's controller acting, as `flexsim linearize --closed-loop`.
+  py::dict linearize(const py::object& t_in, const py::object& q_in, const py::object& qd_in, bool hold_orbit,
+                     bool closed_loop) {
+    std::unique_ptr<Plant> closed;
+    ClosedLoop loop;
+    if (closed_loop) {
+      if (!scene_.control) throw py::value_error("closed_loop needs a scene with a control section");
+      const spatial::Model* sm = run_->spatial_model();
+      const StateForm form = state_ == "absolute" ? StateForm::Absolute : StateForm::Encke;
+      closed = sm ? std::make_unique<Plant>(*sm, form) : std::make_unique<Plant>(run_->model(), form);
+      for (int c : actuated_) closed->set_input(c, plant().input(c));
+      loop = close_loop(*closed, *scene_.control);
+    }
+    Plant& p = closed ? *closed : open_loop();
     double t = 0;
     std::vector<double> y = p.initial_state();
     if (!t_in.is_none()) t = t_in.cast<double>();

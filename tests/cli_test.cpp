@@ -1265,3 +1265,37 @@ TEST(Cli, SpatialRunsGeometryPointsAndTheViewersRefusal) {
   EXPECT_FALSE(fs::exists(out.string() + ".view.html"));
   fs::remove_all(out);
 }
+
+// linearize --closed-loop: the plant with the scene's controller acting (docs/control.md), a
+// model other than the open loop's; modes --closed-loop its roots; refused without a control
+// section (exit 2, nothing written).  A run with control.vibration writes vibration.json, K one
+// row an input, and run.json's control.vibration.
+TEST(Cli, ClosedLoopLinearModelAndVibrationDesign) {
+  const std::string rigid = kSrc + "/tests/scenes/vibration/fig8_rigid.yaml";
+  const fs::path open = fresh_dir("lin_open"), closed = fresh_dir("lin_closed");
+  ASSERT_EQ(run("linearize " + rigid + " --out " + open.string()).code, 0);
+  Result r = run("linearize " + rigid + " --closed-loop --out " + closed.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(read_text(open / "A.csv"), read_text(closed / "A.csv"));
+  const Json on = Json::parse(read_text(open / "names.json")), cn = Json::parse(read_text(closed / "names.json"));
+  EXPECT_EQ(on["states"], cn["states"]);   // the same states about the same point, f0 the controller's
+  EXPECT_EQ(on["x0"], cn["x0"]);
+  EXPECT_NE(on["f0"], cn["f0"]);
+  r = run("modes " + rigid + " --closed-loop");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("-0.26253"), std::string::npos) << r.out;   // -omega, omega = 5.8335 / 22.22 s
+  const fs::path none = fresh_dir("lin_none");
+  r = run("linearize " + scene("case1.yaml") + " --closed-loop --out " + none.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--closed-loop needs a scene with a control section"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(none));
+  const fs::path out = fresh_dir("vibration");
+  r = run("run " + kSrc + "/tests/scenes/vibration/fig8_after.yaml --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Json v = Json::parse(read_text(out / "vibration.json"));
+  EXPECT_EQ(v["K"].size(), 3u);   // pitch, alpha_1, length_1
+  EXPECT_EQ(v["K"][0].size(), v["states"].size());
+  const Json run_json = Json::parse(read_text(out / "run.json"));
+  EXPECT_EQ(run_json["control"]["vibration"]["lightly_damped_elastic_modes"], v["lightly_damped_elastic_modes"]);
+  for (const fs::path& d : {open, closed, out}) fs::remove_all(d);
+}

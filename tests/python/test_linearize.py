@@ -127,6 +127,23 @@ def test_command_line_files_equal_python(tmp_path):
     assert np.array_equal(z["A"], lm.A) and list(z["states"]) == lm.states
 
 
+def test_closed_loop_equals_the_command_line_and_is_not_the_open_loop(tmp_path):
+    # Fig. 8 with its controller and the LQR of control.vibration acting (docs/control.md)
+    text = scene_path("fig8.yaml").read_text().replace("  settling_time: 22.22\n",
+                                                        "  settling_time: 22.22\n  vibration: {type: lqr}\n")
+    path = tmp_path / "fig8_lqr.yaml"
+    path.write_text(text)
+    cli("linearize", path, "--closed-loop", "--out", tmp_path / "cl")
+    scene = flexsim.Scene.load(path)
+    closed = flexsim.linearize(scene, closed_loop=True)
+    for m in "ABCD":
+        got = np.loadtxt(tmp_path / "cl" / f"{m}.csv", delimiter=",", ndmin=2)
+        assert np.array_equal(got, getattr(closed, m)), m   # %.17g: exact
+    assert not np.allclose(closed.A, flexsim.linearize(scene).A)
+    with pytest.raises(ValueError, match="closed_loop needs a scene with a control section"):
+        flexsim.linearize(flexsim.Scene.load(scene_path("case1.yaml")), closed_loop=True)
+
+
 def test_to_scipy_is_the_state_space_of_the_chosen_outputs_and_inputs():
     scene = flexsim.Scene.load(scene_path("case1.yaml")).replace({"units[0].alpha.mode": "actuated"})
     lm = flexsim.linearize(scene)
