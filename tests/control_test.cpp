@@ -13,6 +13,7 @@
 #include "flexsim/integrator.hpp"
 #include "flexsim/run.hpp"
 #include "flexsim/spatial/dynamics.hpp"
+#include "flexsim/vibration.hpp"
 
 // Counting the heap allocations of a call: malloc interposed in this test program, forwarding
 // to glibc's (Eigen allocates through malloc, not operator new).  Not under AddressSanitizer,
@@ -163,6 +164,32 @@ TEST(Control, ApplyAllocatesNothing) {
   g_mallocs = -1;
   EXPECT_EQ(probe_count, 1);
   EXPECT_EQ(n, 0) << "heap allocations in three calls of Controller::apply";
+#else
+  GTEST_SKIP() << "malloc is AddressSanitizer's in this build";
+#endif
+}
+
+// control.vibration's LQR (vibration.hpp) runs in every evaluation too, after the controller.
+TEST(Control, VibrationApplyAllocatesNothing) {
+#if FLEXSIM_COUNT_MALLOC
+  const Model m = Model::build(fig8(true));
+  ControlDesc desc = fig8_control(100);
+  desc.vibration = VibrationDesc{};
+  Plant plant(m);
+  const ClosedLoop loop = close_loop(plant, desc);
+  ASSERT_NE(loop.vibration, nullptr);
+  const std::vector<double> y = plant.initial_state();
+  std::vector<double> q(m.n), qd(m.n), Q(m.n, 0.0);
+  plant.full_state(0, y.data(), q.data(), qd.data());
+  loop.vibration->apply(0, q.data(), qd.data(), Q.data());   // warm
+  g_mallocs = 0;
+  for (int k = 0; k < 3; ++k) loop.vibration->apply(0.1 * k, q.data(), qd.data(), Q.data());
+  const long n = g_mallocs;
+  g_mallocs = -1;
+  EXPECT_EQ(n, 0) << "heap allocations in three calls of VibrationControl::apply";
+  double moved = 0;
+  for (double v : Q) moved += std::fabs(v);
+  EXPECT_GT(moved, 0);   // it acted (the initial state is off the design point)
 #else
   GTEST_SKIP() << "malloc is AddressSanitizer's in this build";
 #endif
