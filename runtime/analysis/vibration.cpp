@@ -87,6 +87,10 @@ bool has_elastic_coordinate(const Coordinates& c) {
 VibrationControl::VibrationControl(Plant& plant, const Controller& ctl, const VibrationDesc& desc)
     : ctl_(ctl), coords_(plant.coordinates()), desc_(desc) {
   const Coordinates& c = coords_;
+  if (plant.spatial()) {   // designed and run there, it drove free_arm_control's attitude singular
+    throw ControlError("control.vibration",
+                       "not on the spatial model yet (docs/control.md, \"Vibration suppression\")");
+  }
   if (!has_elastic_coordinate(c)) {
     throw ControlError("control.vibration",
                        "the scene has no flexible coordinate to damp (give a platform or a "
