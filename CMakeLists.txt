@@ -149,6 +149,8 @@ add_library(flexsim_analysis STATIC
   runtime/analysis/modes.cpp
   runtime/analysis/validity.cpp
   runtime/analysis/contact.cpp
+  runtime/analysis/riccati.cpp
+  runtime/analysis/vibration.cpp
 )
 target_include_directories(flexsim_analysis PUBLIC runtime/analysis)
 target_link_libraries(flexsim_analysis PUBLIC flexsim_plant flexsim_io)
@@ -208,7 +210,8 @@ if(FLEXSIM_BUILD_TESTS)
                    spatial_orbit:flexsim_dynamics spatial_plant:flexsim_simulation
                    spatial_kernels:flexsim_generated spatial_tele_kernels:flexsim_generated
                    spatial_reference:flexsim_dynamics
-                   spatial_runs:flexsim_scene spatial_control:flexsim_scene control_loop:flexsim_scene)
+                   spatial_runs:flexsim_scene spatial_control:flexsim_scene control_loop:flexsim_scene
+                   vibration:flexsim_scene)
     string(REPLACE ":" ";" name_lib ${name_lib})
     list(GET name_lib 0 name)
     list(GET name_lib 1 lib)
@@ -224,6 +227,7 @@ if(FLEXSIM_BUILD_TESTS)
   target_compile_definitions(shaping_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_compile_definitions(spatial_control_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_compile_definitions(control_loop_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  target_compile_definitions(vibration_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_compile_definitions(geometry_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_compile_definitions(validity_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_compile_definitions(stiffness_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

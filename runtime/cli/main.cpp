@@ -69,6 +69,10 @@ struct CommandSpec {
   int (*run)(const Args&);
 };
 
+const char* const kClosedLoopHelp =
+    "with the scene's controller acting: the feedback linearization, and the LQR of control.vibration "
+    "(docs/control.md, \"The closed-loop linear model\")";
+
 int cmd_run(const Args& a);
 int cmd_check(const Args& a);
 int cmd_modes(const Args& a);
@@ -140,12 +144,14 @@ const std::vector<CommandSpec>& commands() {
        "every root of the linearization about the initial state (or the state at --at T): rad/s, Hz, period, "
        "damping ratio, real and growing roots, what each mode is, the coordinates that dominate, whether the "
        "state is an equilibrium",
-       {{"--json", nullptr, "print the modes as JSON instead of a table"}, kAtOption},
+       {{"--json", nullptr, "print the modes as JSON instead of a table"},
+        {"--closed-loop", nullptr, kClosedLoopHelp},
+        kAtOption},
        cmd_modes},
       {"linearize",
        "SCENE --out DIR",
-       "A, B, C, D of the open-loop plant about the initial state (or the state at --at T; linearize.hpp)",
-       {{"--out", "DIR", "output folder"}, kAtOption},
+       "A, B, C, D of the open-loop (or --closed-loop) plant about the initial state (or the state at --at T; linearize.hpp)",
+       {{"--out", "DIR", "output folder"}, {"--closed-loop", nullptr, kClosedLoopHelp}, kAtOption},
        cmd_linearize},
       {"accel", "SCENE", "accelerations of the integrated coordinates at t = 0", {}, cmd_accel},
       {"wp",
@@ -397,11 +403,13 @@ int check_spatial(const Args& a, const Scene& scene) {
   return 0;
 }
 
-/// The open-loop plant of a scene on its own model, planar or spatial (a scene's controller left out).
+/// The open-loop plant of a scene on its own model, planar or spatial (a scene's controller left
+/// out), or with --closed-loop the scene's controller acting on it (vibration.hpp's close_loop).
 struct OpenLoop {
   std::unique_ptr<const Model> planar;
   std::unique_ptr<const spatial::Model> spatial;
   std::unique_ptr<Plant> plant;
+  ClosedLoop loop;
   explicit OpenLoop(const SystemDesc& d) {
     if (d.model == ModelKind::Spatial) {
       spatial = std::make_unique<const spatial::Model>(spatial::Model::build(d));
@@ -410,6 +418,11 @@ struct OpenLoop {
       planar = std::make_unique<const Model>(Model::build(d));
       plant = std::make_unique<Plant>(*planar);
     }
+  }
+  OpenLoop(const Args& a, const Scene& scene) : OpenLoop(scene.system) {
+    if (!a.has("--closed-loop")) return;
+    if (!scene.control) throw UsageError("--closed-loop needs a scene with a control section");
+    loop = close_loop(*plant, *scene.control);   // the scene's check has built it once
   }
 };
 
@@ -501,7 +514,7 @@ std::pair<double, std::vector<double>> linearization_point(const Args& a, const 
 
 int cmd_modes(const Args& a) {
   const Scene scene = load_scene(a.scene);
-  const OpenLoop ol(scene.system);
+  const OpenLoop ol(a, scene);
   const Coordinates& c = ol.plant->coordinates();
   const auto [t, y] = linearization_point(a, scene, *ol.plant);
   const ModeReport rep = mode_report(*ol.plant, t, y);
@@ -537,7 +550,7 @@ int cmd_linearize(const Args& a) {
   const std::string out = a.get("--out");
   if (out.empty()) throw UsageError("linearize needs --out DIR");
   const Scene scene = load_scene(a.scene);
-  const OpenLoop ol(scene.system);   // the open-loop plant: a scene's controller is left out
+  const OpenLoop ol(a, scene);   // the open-loop plant unless --closed-loop
   const auto [t, y] = linearization_point(a, scene, *ol.plant);
   const LinearModel lm = linearize(*ol.plant, t, y);
   write_linear_model(lm, out);

@@ -308,6 +308,10 @@ void add_control(Digest& d, const std::optional<ControlDesc>& control) {
     d.add(static_cast<long>(s->type)), d.add(s->frequency_hz.value_or(-1)), d.add(s->damping.value_or(-1));
     d.add(s->vtol);
   }
+  if (control->vibration) {   // none: nothing added, so a run without it keeps its digest
+    d.add(std::string("lqr")), d.add(control->vibration->q), d.add(control->vibration->q_rate);
+    d.add(control->vibration->r);
+  }
 }
 }   // namespace
 

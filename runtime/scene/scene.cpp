@@ -29,6 +29,7 @@
 
 #include "flexsim/control.hpp"
 #include "flexsim/control_loop.hpp"
+#include "flexsim/vibration.hpp"
 #include "flexsim/model.hpp"
 #include "flexsim/modes.hpp"
 #include "flexsim/spatial/dynamics.hpp"
@@ -864,12 +865,26 @@ ControlLoopDesc read_loop(Parser& p, const Map& m) {
   return l;
 }
 
+/// control.vibration: {type: lqr, q, q_rate, r} (flexsim/vibration.hpp), weights > 0.
+VibrationDesc read_vibration(Parser& p, const YAML::Node& node, const std::string& key) {
+  const Map m(p, node, key, {"type", "q", "q_rate", "r"});
+  m.choice<int>("type", 0, {{"lqr", 0}});
+  VibrationDesc v;
+  for (auto [k, w] : {std::pair{"q", &v.q}, {"q_rate", &v.q_rate}, {"r", &v.r}}) {
+    *w = m.number(k, *w);
+    if (!(*w > 0)) p.fail(m.key(k), "must be > 0");
+  }
+  return v;
+}
+
 /// control: feedback linearization (MODEL.md §5) of actuated coordinates, named as the model
 /// names them: pitch and s (orbit scenes), alpha_k, and length_k of telescopic units; and the
 /// loop around it (sampling, delay, noise, rate limits, the controller's own model).
 ControlDesc read_control(Parser& p, const YAML::Node& node, const SystemDesc& d, const YAML::Node& root) {
-  const Map m(p, node, "control", {"settling_time", "coordinates", "shaping", "sample_period", "delay", "noise", "model"});
+  const Map m(p, node, "control", {"settling_time", "coordinates", "shaping", "sample_period", "delay", "noise", "model",
+                                            "vibration"});
   ControlDesc c;
+  if (const YAML::Node* v = m.find("vibration")) c.vibration = read_vibration(p, *v, m.key("vibration"));
   c.settling_time = m.number("settling_time", 0);
   if (m.has("settling_time") && !(c.settling_time > 0)) p.fail(m.key("settling_time"), "must be > 0");
   c.loop = read_loop(p, m);
@@ -1039,6 +1054,10 @@ void check_builds(const Parser& p, const Scene& scene) {
         check_loop(scene.control->loop, targets);
         Plant open_loop(m);   // shaping's auto: the first flexible mode of `flexsim modes`
         const Controller controller(m, resolve_shaping(open_loop, *scene.control));
+        if (scene.control->vibration) {   // the LQR designed as the run will (an elastic coordinate, the CARE)
+          Plant plant(m);
+          close_loop(plant, *scene.control);
+        }
       }
     } catch (const ControlError& e) {
       p.fail(e.key, e.what());

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "flexsim/control.hpp"
+#include "flexsim/linearize.hpp"
 #include "flexsim/plant.hpp"
 #include "flexsim/system.hpp"
 
@@ -52,6 +53,8 @@ constexpr double kEquilibrium = 1e-6;
 ModeReport mode_report(Plant& plant);
 /// The same about the state y at t (Plant::state_of; specified coordinates on their profiles at t).
 ModeReport mode_report(Plant& plant, double t, const std::vector<double>& y);
+/// The same of a given linear model (its A), nominal sizes by the plant's state components.
+ModeReport mode_report(const LinearModel& lm, const std::vector<double>& scale);
 
 /// The oscillatory modes (conjugate pairs) by ascending frequency omega, stable or not; real
 /// roots, drift or divergence, are in mode_report's list only.

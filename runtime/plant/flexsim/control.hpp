@@ -64,11 +64,21 @@ struct ControlLoopDesc {
   bool sampled() const { return sample_period > 0; }
 };
 
+/// control.vibration: an LQR on the flexible coordinates beside the feedback linearization
+/// (flexsim/vibration.hpp; docs/control.md "Vibration suppression").  The weights are of the
+/// states and inputs normalized by their nominal sizes (vibration.hpp).
+struct VibrationDesc {
+  double q = 100;   ///< weight of a flexible coordinate's deviation
+  double q_rate = 100;   ///< weight of a flexible coordinate's rate
+  double r = 1;   ///< weight of an input
+};
+
 struct ControlDesc {
   double settling_time = 0;   ///< 2 % settling time of every target without its own
   std::vector<ControlTarget> targets;
   std::optional<ShapingDesc> shaping;   ///< input shaping of every target's desired profile (shaping.hpp)
   ControlLoopDesc loop;   ///< sampling, delay, noise, rate limits, the controller's model
+  std::optional<VibrationDesc> vibration;   ///< none: the feedback linearization alone
 };
 
 /// A controller that cannot be built or evaluated (singular Q'_dr,c: what() names the time
