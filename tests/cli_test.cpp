@@ -11,6 +11,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <sstream>
 #include <string>
@@ -1246,4 +1247,49 @@ TEST(Cli, SpatialRunsGeometryPointsAndTheViewersPage) {
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_NE(read_text(out / "view.html").find("\"dims\": 3"), std::string::npos);
   fs::remove_all(out);
+}
+
+// ---- a run folder whose files disagree (spfix) ---------------------------------------------------
+
+// geometry.json's layout is checked against its dims: a header saying dims 3 over a planar frame's
+// frame_bytes (16 a point), a spatial header without its dims (24 a point), a frame_bytes of
+// another point count, members whose points are not the frame's: refused with the file, the
+// key's line, the key and why, exit 2, no page (the page used to decode the frames as garbage).
+TEST(Cli, ViewRefusesAGeometryHeaderThatDisagreesWithItsFrames) {
+  const fs::path planar = fresh_dir("view_layout_planar"), spatial = fresh_dir("view_layout_spatial");
+  ASSERT_EQ(run("run " + scene("case1.yaml") + " --out " + planar.string() + " --t-end 2").code, 0);
+  ASSERT_EQ(run("run " + scene("spatial/ground_arm_gravity.yaml") + " --out " + spatial.string() + " --t-end 1").code,
+            0);
+  struct Damage {
+    fs::path dir;
+    const char* key;
+    std::function<void(Json&)> edit;
+  };
+  const std::vector<Damage> damages = {
+      {planar, "frame_bytes", [](Json& h) { h["dims"] = 3; }},
+      {spatial, "frame_bytes", [](Json& h) { h.erase("dims"); h.erase("values_per_point"); }},
+      {spatial, "frame_bytes", [](Json& h) { h["frame_bytes"] = 16 * h["points"].get<int>(); }},
+      {spatial, "frame_bytes", [](Json& h) { h["points"] = h["points"].get<int>() + 1; }},
+      {planar, "values_per_point", [](Json& h) { h["values_per_point"] = Json{"x0", "y0", "z0", "dx", "dy", "dz"}; }},
+      {planar, "members", [](Json& h) { h["members"][0]["points"] = h["members"][0]["points"].get<int>() + 1; }},
+  };
+  for (const Damage& d : damages) {
+    const std::string good = read_text(d.dir / "geometry.json");
+    Json head = Json::parse(good);
+    d.edit(head);
+    const std::string bad = head.dump(2);
+    std::ofstream(d.dir / "geometry.json") << bad;
+    const long line = 1 + std::count(bad.begin(), bad.begin() + bad.find("\"" + std::string(d.key) + "\""), '\n');
+    const Result r = run("view " + d.dir.string());
+    EXPECT_EQ(r.code, 2) << d.key << ": " << r.err;
+    const std::string want = (d.dir / "geometry.json").string() + ":" + std::to_string(line) + ": " + d.key + ": ";
+    EXPECT_NE(r.err.find(want), std::string::npos) << want << "\n" << r.err;
+    EXPECT_FALSE(fs::exists(d.dir / "view.html")) << r.err;
+    std::ofstream(d.dir / "geometry.json") << good;
+  }
+  for (const fs::path& d : {planar, spatial}) {   // the undamaged folders
+    EXPECT_EQ(run("view " + d.string()).code, 0);
+    EXPECT_TRUE(fs::exists(d / "view.html"));
+    fs::remove_all(d);
+  }
 }

@@ -13,6 +13,10 @@
 
 namespace flexsim::folder {
 
+/// Bytes of a geometry.bin frame of `points` points in `dims` coordinates: x0.., dx.. in float32
+/// (geometry.json's frame_bytes, written and checked by this one rule)
+inline std::size_t geometry_frame_bytes(int dims, std::size_t points) { return 2 * dims * sizeof(float) * points; }
+
 inline std::string path_in(const std::string& dir, const std::string& name) {
   return (std::filesystem::path(dir) / name).string();
 }

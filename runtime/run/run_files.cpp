@@ -94,14 +94,53 @@ double number_of(const Json& j, const char* key) {
   return it != j.end() && it->is_number() ? it->get<double>() : NAN;
 }
 
+/// "PATH:LINE: KEY" of the header text `text` at `key` (LINE: where the key is written, if it is)
+std::string where(const std::string& hpath, const std::string& text, const char* key) {
+  const std::size_t at = text.find("\"" + std::string(key) + "\"");
+  if (at == std::string::npos) return hpath + ": " + key;
+  return hpath + ":" + std::to_string(1 + std::count(text.begin(), text.begin() + at, '\n')) + ": " + key;
+}
+
+/// A header's frame layout against its dims: frame_bytes the frame of its points
+/// (folder::geometry_frame_bytes), values_per_point 2 dims names, its members' points its points;
+/// else the frames would be decoded as another layout's (garbage drawn)
+void check_layout(const Json& head, const std::string& text, const std::string& hpath, int dims) {
+  const double points = number_of(head, "points"), frame_bytes = number_of(head, "frame_bytes");
+  if (!(points >= 1) || points != std::floor(points)) {
+    throw FolderError(where(hpath, text, "points") + ": " + head.value("points", Json()).dump() +
+                      ": not a whole number of points >= 1");
+  }
+  const std::size_t n = static_cast<std::size_t>(points), need = folder::geometry_frame_bytes(dims, n);
+  if (frame_bytes != static_cast<double>(need)) {
+    throw FolderError(where(hpath, text, "frame_bytes") + ": " + head["frame_bytes"].dump() + ", a frame of " +
+                      std::to_string(n) + " points in " + std::to_string(dims) + " dims is " + std::to_string(need) +
+                      " bytes (2 dims float32 a point): the header and its frames disagree");
+  }
+  const auto values = head.find("values_per_point");
+  if (values != head.end() && (!values->is_array() || values->size() != static_cast<std::size_t>(2 * dims))) {
+    throw FolderError(where(hpath, text, "values_per_point") + ": " + values->dump() + ": not " +
+                      std::to_string(2 * dims) + " names, a point's values in " + std::to_string(dims) + " dims");
+  }
+  const auto members = head.find("members");
+  double sum = 0;
+  for (std::size_t m = 0; members != head.end() && members->is_array() && m < members->size(); ++m) {
+    sum += number_of((*members)[m], "points");
+  }
+  if (members == head.end() || !members->is_array() || sum != points) {
+    throw FolderError(where(hpath, text, "members") + ": their points add up to " + json_text(sum, -1) + ", not the " +
+                      std::to_string(n) + " points of a frame");
+  }
+}
+
 /// frames and frame_bytes of a geometry header, checked against the frames' file (a finished
-/// run's holds them all; a partial run's, written after the header, may hold more)
-std::pair<long, long> geometry_size(const Json& head, const std::string& hpath, const std::string& bin,
-                                    const std::string& gpath, bool partial) {
+/// run's holds them all; a partial run's, written after the header, may hold more); its layout checked
+std::pair<long, long> geometry_size(const Json& head, const std::string& text, const std::string& hpath, int dims,
+                                    const std::string& bin, const std::string& gpath, bool partial) {
   const double frames = number_of(head, "frames"), frame_bytes = number_of(head, "frame_bytes");
   if (text_of(head, "format") != "flexsim-geometry 1" || !(frame_bytes > 0) || !(frames >= 0)) {
     throw FolderError(hpath + ": not a flexsim geometry header (format \"flexsim-geometry 1\")");
   }
+  check_layout(head, text, hpath, dims);
   const long n = static_cast<long>(frames), bytes = static_cast<long>(frame_bytes);
   if (!partial && static_cast<long>(bin.size()) != n * bytes) {
     throw FolderError(gpath + ": " + std::to_string(bin.size()) + " bytes, its header " + hpath + " says " +
@@ -203,7 +242,7 @@ RunFiles read_run_files(const std::string& dir, bool partial_ok, bool retry) {
   // a planar run's header has no dims; a spatial run's says 3
   f.dims = head.contains("dims") ? (head["dims"] == 3 ? 3 : head["dims"] == 2 ? 2 : 0) : 2;
   if (f.dims == 0) throw FolderError(hpath + ": dims: " + head["dims"].dump() + ": not 2 (planar) or 3 (spatial)");
-  const auto [frames, frame_bytes] = geometry_size(head, hpath, f.geometry_bin, gpath, f.partial);
+  const auto [frames, frame_bytes] = geometry_size(head, f.geometry_json, hpath, f.dims, f.geometry_bin, gpath, f.partial);
   check_one_run(head, run, d);
   parse_csv(csv_text, cpath, f);
   // a partial run: as many whole frames as it has whole rows (either file may be ahead of the other)

@@ -202,7 +202,7 @@ std::string geometry_layout(const Simulation& run) {
   h["values_per_point"] = dims == 3 ? Json{"x0", "y0", "z0", "dx", "dy", "dz"} : Json{"x0", "y0", "dx", "dy"};
   h["beam_points"] = rows.settings().geometry_points;
   h["points"] = points;
-  h["frame_bytes"] = 2 * dims * sizeof(float) * points;
+  h["frame_bytes"] = folder::geometry_frame_bytes(dims, points);
   h["output_dt"] = run.settings().output_dt;
   h["members"] = list;
   return h.dump(2);
