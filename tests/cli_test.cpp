@@ -1,7 +1,9 @@
 // End-to-end: the flexsim command line on scene files, checking the physics in its outputs.
 #include <gtest/gtest.h>
 
+#include <sys/resource.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -19,6 +21,7 @@
 
 #include "flexsim/json.hpp"
 #include "flexsim/output_rows.hpp"
+#include "flexsim/run_files.hpp"
 #include "flexsim/scene.hpp"
 #include "flexsim/spatial/dynamics.hpp"
 #include "flexsim/spatial/reference.hpp"
@@ -1292,4 +1295,133 @@ TEST(Cli, ViewRefusesAGeometryHeaderThatDisagreesWithItsFrames) {
     EXPECT_TRUE(fs::exists(d / "view.html"));
     fs::remove_all(d);
   }
+}
+
+// ---- flexsim view --follow: a reload reads the new frames, memory of the page's size (spfix) ----
+
+namespace {
+
+// A killed run's folder of `frames` frames of `points` points (planar), written without a run:
+// run.json says running, the header counts none yet (its last checkpoint), the frames and rows
+// in the .partial files, frame k's floats and row k's values made from k.
+void synthetic_partial_run(const fs::path& d, long from, long frames, long points) {
+  fs::create_directories(d);
+  std::ofstream(d / "run.json") << R"({"status": "running", "scene_name": "synthetic", "integrator": "rk8"})";
+  const Json head = {{"format", "flexsim-geometry 1"}, {"scene_name", "synthetic"},
+                     {"values_per_point", {"x0", "y0", "dx", "dy"}}, {"points", points},
+                     {"frame_bytes", 16 * points}, {"members", {{{"name", "u"}, {"offset", 0}, {"points", points}}}},
+                     {"frames", 0}, {"times", Json::array()}};
+  std::ofstream(d / "geometry.json") << head.dump(2);
+  std::ofstream bin(d / "geometry.bin.partial", from == 0 ? std::ios::binary : std::ios::binary | std::ios::app);
+  std::ofstream csv(d / "timeseries.csv.partial", from == 0 ? std::ios::out : std::ios::app);
+  if (from == 0) csv << "t,k\n";
+  for (long k = from; k < frames; ++k) {
+    const std::vector<float> frame(static_cast<std::size_t>(4 * points), static_cast<float>(k));
+    bin.write(reinterpret_cast<const char*>(frame.data()), static_cast<std::streamsize>(frame.size() * sizeof(float)));
+    csv << 0.5 * k << "," << k << "\n";
+  }
+}
+
+}   // namespace
+
+// A reload of a partial run reads only what came after the last: read_run_files from the
+// previous read's next gives the new frames and rows alone, and next is where the files end.
+TEST(Cli, FollowersReloadReadsOnlyTheNewFrames) {
+  const fs::path d = fresh_dir("follow_reads_new");
+  synthetic_partial_run(d, 0, 10, 3);
+  const flexsim::RunFiles a = flexsim::read_run_files(d.string(), flexsim::ReadFrom{});
+  EXPECT_EQ(a.first, 0);
+  EXPECT_EQ(a.frames, 10);
+  EXPECT_EQ(a.next.frame, 10);
+  EXPECT_EQ(a.next.csv_bytes, static_cast<long>(fs::file_size(d / "timeseries.csv.partial")));
+  synthetic_partial_run(d, 10, 14, 3);
+  const flexsim::RunFiles b = flexsim::read_run_files(d.string(), a.next);
+  EXPECT_EQ(b.first, 10);
+  EXPECT_EQ(b.frames, 14);
+  ASSERT_EQ(b.rows.size(), 4u);
+  EXPECT_EQ(b.rows[0], (std::vector<double>{5, 10}));
+  EXPECT_EQ(b.geometry_bin.size(), 4u * 48);   // the 4 new frames, read alone
+  EXPECT_EQ(b.next.csv_bytes, static_cast<long>(fs::file_size(d / "timeseries.csv.partial")));
+  // files shorter than read before (the folder's run started again): read whole
+  synthetic_partial_run(d, 0, 5, 3);
+  const flexsim::RunFiles c = flexsim::read_run_files(d.string(), b.next);
+  EXPECT_EQ(c.first, 0);
+  EXPECT_EQ(c.frames, 5);
+  fs::remove_all(d);
+}
+
+namespace {
+
+/// `flexsim ARGS`'s exit code and its peak resident size (kB, wait4's)
+std::pair<int, long> run_measured(const std::vector<std::string>& args,
+                                  const std::function<void()>& meanwhile = [] {}) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    std::vector<char*> argv{const_cast<char*>(kBin.c_str())};
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    freopen("/dev/null", "w", stdout);
+    execv(kBin.c_str(), argv.data());
+    _exit(127);
+  }
+  meanwhile();
+  int status = 0;
+  rusage use{};
+  wait4(pid, &status, 0, &use);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, use.ru_maxrss};
+}
+
+/// The text of `"KEY": "..."` in a page
+std::string field_of(const std::string& page, const std::string& key) {
+  const std::size_t at = page.find("\"" + key + "\": \"") + key.size() + 5;
+  return page.substr(at, page.find('"', at) - at);
+}
+
+}   // namespace
+
+// A follower keeps the kept frames once, as the page's base64, and drops what it read: its peak
+// resident size grows by less than 2.5 pages over a follow of 2 frames (the kept frames' base64,
+// the page's text being written, half a page for the frames read), on a killed run of 24 MB of frames it follows over two reloads.
+// (It used to hold the frames read, their copy, their base64, the page data twice, its text and
+// the last page's data: over 5 pages.)  Its page's frames are those flexsim view writes.
+TEST(Cli, FollowersMemoryIsOfThePagesSize) {
+  const fs::path d = fresh_dir("follow_memory");
+  const fs::path live = d.string() + ".live.html", once = d.string() + ".once.html";
+  synthetic_partial_run(d, 0, 2, 1000);   // the process's own size: a follow of 2 frames
+  const long base_kb = run_measured({"view", "--follow", d.string(), "--out", live.string()}).second;
+  synthetic_partial_run(d, 0, 1500, 1000);   // 1500 frames of 16 kB
+  const auto [code, peak_kb] = run_measured({"view", "--follow", d.string(), "--out", live.string()});
+  EXPECT_EQ(code, 1);   // its end: the run was killed (docs/outputs.md)
+  ASSERT_EQ(run("view " + d.string() + " --out " + once.string()).code, 0);
+  const std::string followed = read_text(live), page = read_text(once);
+  EXPECT_NE(followed.find("following ended: run.json says running, but no process writes the run"), std::string::npos);
+  EXPECT_EQ(field_of(followed, "geometry_b64"), field_of(page, "geometry_b64"));
+  EXPECT_EQ(field_of(followed, "csv_b64"), field_of(page, "csv_b64"));
+  const double page_mb = static_cast<double>(page.size()) / 1e6, grew_mb = (peak_kb - base_kb) * 1024 / 1e6;
+  EXPECT_LT(grew_mb, 2.5 * page_mb) << "page " << page_mb << " MB";
+  std::printf("follow of a %.1f MB page: peak resident %.1f MB over the process's %.1f MB\n", page_mb, grew_mb,
+              base_kb * 1024 / 1e6);
+  fs::remove_all(d);
+  fs::remove(live), fs::remove(once);
+}
+
+// A followed run that grows between two reloads: the second reads the new frames alone and adds
+// them to the kept ones; the page's frames and rows are then those of flexsim view's whole read,
+// with --every 7 (kept frames 0, 7, 14, 21 and the last, 22; the first page's last was 9).
+TEST(Cli, AFollowedPagesNewFramesAreThoseOfAWholeRead) {
+  const fs::path d = fresh_dir("follow_grows");
+  const fs::path live = d.string() + ".live.html", once = d.string() + ".once.html";
+  synthetic_partial_run(d, 0, 10, 5);
+  const int code = run_measured({"view", "--follow", d.string(), "--every", "7", "--out", live.string()}, [&] {
+                     for (int i = 0; i < 100 && !fs::exists(live); ++i) usleep(20000);
+                     synthetic_partial_run(d, 10, 23, 5);   // within the first poll's interval (2 s)
+                   }).first;
+  EXPECT_EQ(code, 1);   // killed: no process writes it
+  ASSERT_EQ(run("view " + d.string() + " --every 7 --out " + once.string()).code, 0);
+  const std::string followed = read_text(live), page = read_text(once);
+  EXPECT_NE(page.find("\"rows\": 5"), std::string::npos);
+  EXPECT_EQ(field_of(followed, "geometry_b64"), field_of(page, "geometry_b64"));
+  EXPECT_EQ(field_of(followed, "csv_b64"), field_of(page, "csv_b64"));
+  fs::remove_all(d);
+  fs::remove(live), fs::remove(once);
 }

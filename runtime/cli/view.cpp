@@ -25,21 +25,33 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string base64(const char* data, std::size_t n) {
-  static const char* a = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  out.reserve((n + 2) / 3 * 4);
-  for (std::size_t i = 0; i < n; i += 3) {
-    const std::uint32_t v = (std::uint32_t(static_cast<unsigned char>(data[i])) << 16) |
-                            (i + 1 < n ? std::uint32_t(static_cast<unsigned char>(data[i + 1])) << 8 : 0) |
-                            (i + 2 < n ? std::uint32_t(static_cast<unsigned char>(data[i + 2])) : 0);
-    out += a[v >> 18 & 63];
-    out += a[v >> 12 & 63];
-    out += i + 1 < n ? a[v >> 6 & 63] : '=';
-    out += i + 2 < n ? a[v & 63] : '=';
+/// Base64 of a byte stream given in pieces: every whole 3 bytes encoded as they come, the
+/// rest (< 3) carried to the next piece or to end()
+struct Base64 {
+  std::string out, carry;
+  void put(const char* data, std::size_t n) {
+    static const char* a = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    carry.append(data, n);
+    const std::size_t whole = carry.size() / 3 * 3;
+    for (std::size_t i = 0; i < whole; i += 3) {
+      const std::uint32_t v = std::uint32_t(static_cast<unsigned char>(carry[i])) << 16 |
+                              std::uint32_t(static_cast<unsigned char>(carry[i + 1])) << 8 |
+                              std::uint32_t(static_cast<unsigned char>(carry[i + 2]));
+      for (int shift : {18, 12, 6, 0}) out += a[v >> shift & 63];
+    }
+    carry.erase(0, whole);
   }
-  return out;
-}
+  /// The whole encoding, the rest padded with '='
+  std::string end() && {
+    const std::size_t n = carry.size();
+    if (n > 0) {
+      carry.append(3 - n, '\0');
+      put("", 0);
+      out.replace(out.size() - (3 - n), 3 - n, 3 - n, '=');
+    }
+    return std::move(out);
+  }
+};
 
 // JSON text inside <script>: "</" would end the element
 std::string script_safe(std::string s) {
@@ -66,7 +78,46 @@ void write_page(const std::string& path, const std::string& text) {
   }
 }
 
-/// The page's data (the JSON in the template) but its "follow" field, and what it holds.
+/// A run's kept frames and rows, every `every`-th and the last, gathered as they are read (a
+/// follower adds each reload's new ones): the kept frames' base64 so far and each column's values
+struct Kept {
+  explicit Kept(int every_) : every(every_) {}
+  int every;
+  long frames = 0;               // the frames read, kept or not
+  long regular = 0;              // the kept frames k = 0, every, 2 every, ...
+  Base64 geometry;               // their bytes' base64 (the last < 3 bytes carried)
+  std::vector<std::vector<double>> columns;   // column j's values at them
+  std::string last_frame;        // the newest frame and row (kept too, if not regular)
+  std::vector<double> last_row;
+
+  /// f's frames f.first .. f.frames - 1, the ones after those added before (f.first 0: anew)
+  void add(const RunFiles& f) {
+    if (f.first == 0 || f.first != frames) *this = Kept(every);
+    columns.resize(f.columns.size());
+    // the base64's room for the new kept frames: exactly, or by half again (a follower's
+    // reloads), not by doubling, nor a frame at a time (a page's size copied per frame)
+    const long kept_new = (f.frames + every - 1) / every - (frames + every - 1) / every;
+    const std::size_t need = geometry.out.size() + (kept_new * f.frame_bytes + 2) / 3 * 4;
+    if (need > geometry.out.capacity())
+      geometry.out.reserve(f.first == 0 ? need : std::max(need, geometry.out.capacity() * 3 / 2));
+    for (long k = f.first; k < f.frames; ++k) {
+      const char* frame = f.geometry_bin.data() + (k - f.first) * f.frame_bytes;
+      const std::vector<double>& row = f.rows[k - f.first];
+      if (k % every == 0) {
+        geometry.put(frame, static_cast<std::size_t>(f.frame_bytes));
+        for (std::size_t j = 0; j < columns.size(); ++j) columns[j].push_back(row[j]);
+        ++regular;
+      }
+      if (k == f.frames - 1) last_frame.assign(frame, static_cast<std::size_t>(f.frame_bytes)), last_row = row;
+    }
+    frames = f.frames;
+  }
+  bool last_extra() const { return frames > 0 && (frames - 1) % every != 0; }
+  long count() const { return regular + (last_extra() ? 1 : 0); }
+};
+
+/// The page's data (the JSON in the template) but its "follow" field and its two base64 fields
+/// (page_text() adds them from the Kept), and what it holds.
 struct Page {
   Json data;
   View view;
@@ -81,57 +132,71 @@ Json parsed(const std::string& dir, const char* name, const std::string& text) {
   }
 }
 
-Page page_data(const std::string& dir, const RunFiles& f, int every) {
-  const std::string& bin = f.geometry_bin;
-  const std::vector<std::string>& columns = f.columns;
-  const std::vector<std::vector<double>>& rows = f.rows;
-  const long frames = f.frames, frame_bytes = f.frame_bytes;
-  // every `every`-th frame and row, and the last
-  std::vector<long> keep;
-  for (long k = 0; k < frames; k += every) keep.push_back(k);
-  if (frames > 0 && keep.back() != frames - 1) keep.push_back(frames - 1);
-  std::string g;
-  g.reserve(keep.size() * frame_bytes);
-  for (long k : keep) g.append(bin, static_cast<std::size_t>(k * frame_bytes), static_cast<std::size_t>(frame_bytes));
-  std::vector<double> c(columns.size() * keep.size()), times;
-  for (std::size_t j = 0; j < columns.size(); ++j) {
-    for (std::size_t r = 0; r < keep.size(); ++r) c[j * keep.size() + r] = rows[keep[r]][j];
-  }
-  for (long k : keep) times.push_back(rows[k][0]);
+Page page_data(const std::string& dir, const RunFiles& f, const Kept& kept) {
   // the header with the kept frames and their times
   Json geometry = parsed(dir, "geometry.json", f.geometry_json);
   geometry.erase("times");
-  geometry["frames"] = keep.size();
-  geometry["every"] = every;
+  geometry["frames"] = kept.count();
+  geometry["every"] = kept.every;
+  std::vector<double> times = kept.columns.empty() ? std::vector<double>{} : kept.columns[0];   // t is the CSV's first column
+  if (kept.last_extra()) times.push_back(kept.last_row[0]);
   geometry["times"] = times;
   // the columns and their units (column_unit(), the one rule), for the plots' axes
   std::vector<std::string> units;
-  for (const std::string& col : columns) units.push_back(column_unit(col));
+  for (const std::string& col : f.columns) units.push_back(column_unit(col));
   Page p;
   p.data = {{"geometry", geometry},
             {"run", parsed(dir, "run.json", f.run_json)},
             {"partial", f.partial},
             {"fixed_step", f.fixed_step},
-            {"csv", {{"columns", columns}, {"units", units}, {"rows", keep.size()}}},
-            {"geometry_b64", base64(g.data(), g.size())},
-            {"csv_b64", base64(reinterpret_cast<const char*>(c.data()), c.size() * sizeof(double))}};
+            {"csv", {{"columns", f.columns}, {"units", units}, {"rows", kept.count()}}}};
   p.view.partial = f.partial;
-  p.view.frames = static_cast<long>(keep.size());
-  p.view.t_last = rows[keep.back()][0];
+  p.view.frames = kept.count();
+  p.view.t_last = kept.last_row[0];
   p.view.t_end = f.t_end;
   p.view.status = f.status;
   return p;
 }
 
-/// The template with the data; `follow`: null (a page no one rewrites) or follow_json().
-std::string page_text(const Page& p, const Json& follow) {
+/// The template with the data and the kept frames' and rows' base64 (the rows column-major,
+/// csv[c * nrows + r]); `follow`: null (a page no one rewrites) or follow_json().  The page is
+/// the one copy of the frames made here.
+std::string page_text(const Page& p, const Kept& kept, const Json& follow) {
   Json data = p.data;
+  data["geometry_b64"] = "@G@";   // spliced in below: the frames not copied into a Json
+  data["csv_b64"] = "@C@";
   data["follow"] = follow;
-  std::string page = kViewTemplate;
-  const std::string mark = "__FLEXSIM_DATA__";
   // indent 0: a value a line, as long as one line with ", " between values, and greppable
-  page.replace(page.find(mark), mark.size(), script_safe(json_text(data, 0)));
-  return page;
+  const std::string json = script_safe(json_text(data, 0));
+  Base64 rest;   // the carried bytes and the last frame, if not regular
+  rest.carry = kept.geometry.carry;
+  if (kept.last_extra()) rest.put(kept.last_frame.data(), kept.last_frame.size());
+  Base64 csv;
+  for (const std::vector<double>& c : kept.columns) {
+    csv.put(reinterpret_cast<const char*>(c.data()), c.size() * sizeof(double));
+    if (kept.last_extra()) csv.put(reinterpret_cast<const char*>(&kept.last_row[&c - &kept.columns[0]]), sizeof(double));
+  }
+  const std::string tail = std::move(rest).end(), csv_b64 = std::move(csv).end();
+  const std::string page = kViewTemplate, mark = "__FLEXSIM_DATA__";
+  const std::size_t at = page.find(mark), g = json.find("\"@G@\""), c = json.find("\"@C@\"");
+  std::string text;
+  text.reserve(page.size() + json.size() + kept.geometry.out.size() + tail.size() + csv_b64.size());
+  text.append(page, 0, at);
+  // the two fields in the order json_text() writes them
+  const std::size_t first = std::min(g, c), second = std::max(g, c);
+  const auto field = [&](std::size_t where) {
+    text += '"';
+    if (where == g) text += kept.geometry.out, text += tail;
+    else text += csv_b64;
+    text += '"';
+  };
+  text.append(json, 0, first);
+  field(first);
+  text.append(json, first + 5, second - first - 5);
+  field(second);
+  text.append(json, second + 5, std::string::npos);
+  text.append(page, at + mark.size(), std::string::npos);
+  return text;
 }
 
 /// The page's "follow": it reloads itself every interval_s (reload()s are its own) unless
@@ -210,10 +275,12 @@ std::string lead_page(const std::string& dir, const std::string& status) {
 
 /// A finished run's page to `out` or DIR/view.html; DIR.view.html, if flexsim view wrote it, leads there.
 View write_final(const std::string& dir, const RunFiles& f, int every, const std::string& out) {
-  const Page p = page_data(dir, f, every);
+  Kept kept{every};
+  kept.add(f);
+  const Page p = page_data(dir, f, kept);
   View v = p.view;
   v.path = out.empty() ? (fs::path(dir) / "view.html").string() : out;
-  write_page(v.path, page_text(p, nullptr));
+  write_page(v.path, page_text(p, kept, nullptr));
   const std::string live = beside(dir);
   std::error_code ec;
   if (out.empty() && fs::exists(live, ec) && written_by_flexsim_view(live)) {
@@ -235,10 +302,12 @@ View write_view(const std::string& dir, int every, const std::string& out) {
   if (every < 1) throw ViewError("--every must be >= 1");
   const RunFiles f = read_run(dir);
   if (!f.partial) return write_final(dir, f, every, out);
-  const Page p = page_data(dir, f, every);
+  Kept kept{every};
+  kept.add(f);
+  const Page p = page_data(dir, f, kept);
   View v = p.view;
   v.path = out.empty() ? beside(dir) : out;   // beside the folder: DIR.view.html
-  write_page(v.path, page_text(p, nullptr));
+  write_page(v.path, page_text(p, kept, nullptr));
   return v;
 }
 
@@ -254,18 +323,20 @@ Followed follow_view(const std::string& dir, int every, const std::string& out, 
          std::chrono::steady_clock::now() - start < std::chrono::seconds(30) && sleep_unless_stopped(0.2, stop)) {
   }
   Page last;   // the last live page's data (last.view.path empty: none yet)
+  Kept kept{every};   // its frames and rows: a reload reads and encodes only the new ones
+  ReadFrom from;      // how far the files have been read
   double interval = 2;
   int unwritten = 0;   // polls in a row finding a "running" run that no process writes
   std::chrono::steady_clock::time_point failing_since{};   // reads failing since (none: the epoch)
   const auto end_live = [&](const std::string& why) {   // the live page says why following ended
-    if (!last.view.path.empty()) write_page(r.live, page_text(last, follow_json(interval, why)));
+    if (!last.view.path.empty()) write_page(r.live, page_text(last, kept, follow_json(interval, why)));
   };
   for (;;) {
     const auto t0 = std::chrono::steady_clock::now();   // reading and writing a page: the interval's measure
     RunFiles f;
     std::string failure;
     try {
-      f = read_run_files(dir, true);
+      f = read_run_files(dir, from);
     } catch (const FolderError& e) {
       failure = e.what();
     }
@@ -285,9 +356,12 @@ Followed follow_view(const std::string& dir, int every, const std::string& out, 
       throw ViewError(failure);
     }
     if (failure.empty()) {
-      Page p = page_data(dir, f, every);
+      kept.add(f);
+      from = f.next;
+      std::string().swap(f.geometry_bin), f.rows = {};   // kept holds what the page needs of them
+      Page p = page_data(dir, f, kept);
       p.view.path = r.live;
-      write_page(r.live, page_text(p, follow_json(interval, "")));
+      write_page(r.live, page_text(p, kept, follow_json(interval, "")));
       const bool first = last.view.path.empty();
       last = std::move(p);
       r.page = last.view;

@@ -31,6 +31,24 @@ inline bool read_text(const std::filesystem::path& p, std::string& text) {
   return !in.bad();
 }
 
+/// File p's text from byte `from` on (0: the whole file) after its first line and its newline
+/// (`keep_first_line`); false if it cannot be opened or read.  What a follower has read already
+/// is not read again.
+inline bool read_text_from(const std::filesystem::path& p, long from, bool keep_first_line, std::string& text) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) return false;
+  text.clear();
+  if (from > 0 && keep_first_line) {
+    std::getline(in, text);
+    text += '\n';
+  }
+  if (from > 0) in.seekg(from);
+  std::ostringstream s;
+  s << in.rdbuf();
+  text += s.str();
+  return !in.bad();
+}
+
 /// The whole file p, or a FolderError naming it, the system's reason and the remedy.
 inline std::string read_file(const std::filesystem::path& p, const std::string& remedy) {
   std::string text;

@@ -170,7 +170,8 @@ void check_one_run(const Json& head, const Json& run, const fs::path& d) {
 }
 
 /// The CSV's columns and rows; every row of as many numbers as there are columns
-void parse_csv(const std::string& text, const std::string& path, RunFiles& f) {
+/// `ends`: the text's offset after each row's line
+void parse_csv(const std::string& text, const std::string& path, RunFiles& f, std::vector<long>& ends) {
   std::istringstream cs(text);
   std::string header;
   std::getline(cs, header);
@@ -178,6 +179,7 @@ void parse_csv(const std::string& text, const std::string& path, RunFiles& f) {
   for (std::string c; std::getline(hs, c, ',');) f.columns.push_back(c);
   for (std::string line; std::getline(cs, line);) {
     if (line.empty()) continue;
+    ends.push_back(cs.eof() ? static_cast<long>(text.size()) : static_cast<long>(cs.tellg()));
     std::vector<double> r;
     std::stringstream ls(line);
     for (std::string v; std::getline(ls, v, ',');) {
@@ -198,20 +200,21 @@ void parse_csv(const std::string& text, const std::string& path, RunFiles& f) {
 void check_times(const Json& head, const RunFiles& f, long frames, const std::string& hpath, const std::string& cpath) {
   const auto it = head.find("times");
   const Json times = it != head.end() && it->is_array() ? *it : Json::array();
-  for (long k = 0; k < std::min(frames, f.frames); ++k) {
+  for (long k = f.first; k < std::min(frames, f.frames); ++k) {
     const double t = k < static_cast<long>(times.size()) && times[k].is_number() ? times[k].get<double>() : NAN;
-    if (!(std::fabs(t - f.rows[k][0]) <= 1e-9 * std::max(1.0, std::fabs(t)))) {
+    const double row_time = f.rows[k - f.first][0];
+    if (!(std::fabs(t - row_time) <= 1e-9 * std::max(1.0, std::fabs(t)))) {
       char at[128];
       std::snprintf(at, sizeof at, "frame %ld at t = %.17g s, row %ld of ", k, t, k);
       char row_t[40];
-      std::snprintf(row_t, sizeof row_t, " at %.17g s", f.rows[k][0]);
+      std::snprintf(row_t, sizeof row_t, " at %.17g s", row_time);
       throw FolderError(hpath + ": " + at + cpath + row_t + kStale);
     }
   }
 }
 
 /// read_run_files; `retry`: once more if a run ends (renames its .partial files) while being read
-RunFiles read_run_files(const std::string& dir, bool partial_ok, bool retry) {
+RunFiles read_run_files(const std::string& dir, bool partial_ok, ReadFrom from, bool retry) {
   const fs::path d(dir);
   RunFiles f;
   f.run_json = read_file(d / "run.json", "");
@@ -231,28 +234,42 @@ RunFiles read_run_files(const std::string& dir, bool partial_ok, bool retry) {
                     hpath = path_in(dir, "geometry.json");
   // the header first: the frames it counts were written before it (RunFolder::checkpoint)
   f.geometry_json = read_file(hpath, kNoGeometry);
-  std::string csv_text;
-  if (!read_text(gpath, f.geometry_bin) || !read_text(cpath, csv_text)) {
-    if (f.partial && retry)
-      return read_run_files(dir, partial_ok, false);   // a .partial renamed meanwhile: the run has just ended
-    f.geometry_bin = read_file(gpath, kNoGeometry), csv_text = read_file(cpath, "");   // the error, naming the file
-  }
-  if (f.partial) csv_text.erase(csv_text.rfind('\n') + 1);   // whole lines only (npos + 1 = 0: none)
   const Json head = parse_json(f.geometry_json, hpath);
   // a planar run's header has no dims; a spatial run's says 3
   f.dims = head.contains("dims") ? (head["dims"] == 3 ? 3 : head["dims"] == 2 ? 2 : 0) : 2;
   if (f.dims == 0) throw FolderError(hpath + ": dims: " + head["dims"].dump() + ": not 2 (planar) or 3 (spatial)");
-  const auto [frames, frame_bytes] = geometry_size(head, f.geometry_json, hpath, f.dims, f.geometry_bin, gpath, f.partial);
+  const double bytes_said = number_of(head, "frame_bytes");
+  std::error_code ec;
+  if (!f.partial || !(bytes_said > 0) || fs::file_size(gpath, ec) < from.frame * bytes_said ||
+      fs::file_size(cpath, ec) < static_cast<std::uintmax_t>(from.csv_bytes) || ec)
+    from = {};   // a finished run, or files shorter than read before: read whole
+  f.first = from.frame;
+  std::string csv_text;
+  if (!folder::read_text_from(gpath, static_cast<long>(from.frame * bytes_said), false, f.geometry_bin) ||
+      !folder::read_text_from(cpath, from.csv_bytes, true, csv_text)) {
+    if (f.partial && retry)
+      return read_run_files(dir, partial_ok, from, false);   // a .partial renamed meanwhile: the run has just ended
+    f.geometry_bin = read_file(gpath, kNoGeometry), csv_text = read_file(cpath, "");   // the error, naming the file
+  }
+  if (f.partial) csv_text.erase(csv_text.rfind('\n') + 1);   // whole lines only (npos + 1 = 0: none)
+  const auto [frames, frame_bytes] =
+      geometry_size(head, f.geometry_json, hpath, f.dims, f.geometry_bin, gpath, f.partial);
   check_one_run(head, run, d);
-  parse_csv(csv_text, cpath, f);
+  std::vector<long> ends;   // the rows' ends in csv_text
+  parse_csv(csv_text, cpath, f, ends);
   // a partial run: as many whole frames as it has whole rows (either file may be ahead of the other)
   f.frames = frames;
   f.frame_bytes = frame_bytes;
   if (f.partial) {
-    f.frames = std::min(static_cast<long>(f.geometry_bin.size()) / frame_bytes, static_cast<long>(f.rows.size()));
+    const long read = std::min(static_cast<long>(f.geometry_bin.size()) / frame_bytes, static_cast<long>(f.rows.size()));
+    f.frames = f.first + read;
     if (f.frames == 0) throw FolderError(gpath + ": no whole frame with its row yet (the run has just started?)");
-    f.geometry_bin.resize(static_cast<std::size_t>(f.frames * frame_bytes));
-    f.rows.resize(static_cast<std::size_t>(f.frames));
+    f.geometry_bin.resize(static_cast<std::size_t>(read * frame_bytes));
+    f.rows.resize(static_cast<std::size_t>(read));
+    // csv_text is the header's line, then the file from from.csv_bytes (or from after that line)
+    const long header = static_cast<long>(csv_text.find('\n') + 1);
+    const long start = from.csv_bytes > 0 ? from.csv_bytes : header;
+    f.next = {f.frames, read > 0 ? start + ends[read - 1] - header : start};
   } else if (static_cast<long>(f.rows.size()) != frames) {
     throw FolderError(hpath + ": " + std::to_string(frames) + " frames, " + cpath + " " +
                       std::to_string(f.rows.size()) + " rows" + kStale);
@@ -264,7 +281,8 @@ RunFiles read_run_files(const std::string& dir, bool partial_ok, bool retry) {
 }
 }   // namespace
 
-RunFiles read_run_files(const std::string& dir, bool partial_ok) { return read_run_files(dir, partial_ok, true); }
+RunFiles read_run_files(const std::string& dir, bool partial_ok) { return read_run_files(dir, partial_ok, {}, true); }
+RunFiles read_run_files(const std::string& dir, const ReadFrom& from) { return read_run_files(dir, true, from, true); }
 
 bool run_being_written(const std::string& dir) {
   const int fd = ::open(path_in(dir, "timeseries.csv.partial").c_str(), O_RDONLY | O_CLOEXEC);

@@ -37,8 +37,17 @@ PreviousRun read_previous_run(const std::string& dir);
 /// geometry.bin.partial up to its last whole frame, timeseries.csv.partial up to its last whole
 /// line, as many of each as both have.  The header's frames and times, written at the last
 /// checkpoint, may count fewer: its times are checked as far as they go.  Nothing is written.
+/// How far a partial run's files have been read (RunFiles::next): a follower reads only what
+/// came after (read_run_files' `from`)
+struct ReadFrom {
+  long frame = 0;       ///< the frames and rows before it
+  long csv_bytes = 0;   ///< the CSV's bytes before its row `frame` (0: none read)
+};
+
 struct RunFiles {
   std::string geometry_json, geometry_bin, run_json;
+  long first = 0;   ///< geometry_bin and rows are frames first .. frames - 1 (> 0: a partial run read `from`)
+  ReadFrom next;    ///< where the frames and rows read end (a partial run's; read on from there)
   std::vector<std::string> columns;
   std::vector<std::vector<double>> rows;
   long frames = 0, frame_bytes = 0;
@@ -50,6 +59,9 @@ struct RunFiles {
       false;   ///< run.json's integrator takes fixed steps (fixed_step_method()): max_step applies, not rtol
 };
 RunFiles read_run_files(const std::string& dir, bool partial_ok = false);
+/// A partial run's frames and rows after `from` (an earlier read's next; all of them if its files
+/// are now shorter), its headers and checks as above; a finished run's all.
+RunFiles read_run_files(const std::string& dir, const ReadFrom& from);
 
 /// Whether a process is writing the run in DIR now: RunFolder holds a shared lock (flock) on
 /// DIR/timeseries.csv.partial from its start until the file is closed, which the system does
