@@ -1425,3 +1425,24 @@ TEST(Cli, AFollowedPagesNewFramesAreThoseOfAWholeRead) {
   fs::remove_all(d);
   fs::remove(live), fs::remove(once);
 }
+
+// ---- free_arm_flexible past its end time: the stiffened model's limit, said (spfix) -----------
+
+// scenes/spatial/free_arm_flexible.yaml run on to 113 s: the constant torque on joint 2 has spun
+// the arm up and unit 3's stiffened M(eta) turns indefinite at t = 112.338 s (every integrator
+// there; with unit 3's stiffening off it completes 200 s, docs/spatial.md). The failure names the
+// stiffened units, the limit's section and what to do, rather than only "no inertia about the axis".
+TEST(Cli, AStiffenedSpatialRunPastItsModelsReachSaysWhatToDo) {
+  const fs::path out = fresh_dir("free_arm_past_end");
+  const Result r = run("run " + scene("spatial/free_arm_flexible.yaml") + " --out " + out.string() +
+                       " --t-end 113 --integrator adams");
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("integrator failed at t = 112.3"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("a stiffened unit (1, 2, 3) deflected beyond the reach of its second-order foreshortening"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("docs/spatial.md, \"A limit\"; no integrator passes it: run that unit with stiffening: false"),
+            std::string::npos)
+      << r.err;
+  fs::remove_all(out);
+}

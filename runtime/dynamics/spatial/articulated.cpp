@@ -200,10 +200,21 @@ void root_velocity(const Model& m, Workspace& ws, const double* q, const double*
 }
 
 /// A free coordinate with no inertia left to move it (D_i <= 0: a body turning about an axis it
-/// has no inertia about, as a line mass about its own), or a non-finite state.
-[[noreturn]] void not_definite(const std::string& what) {
-  throw std::runtime_error("spatial forward dynamics: the articulated inertia of " + what +
-                           " is not positive definite (no inertia about the axis, or a non-finite state)");
+/// has no inertia about, as a line mass about its own), or a non-finite state; with a stiffened
+/// unit also the truncated foreshortening's limit (docs/spatial.md, "A limit"): M(eta) indefinite
+/// at deflections beyond the small-slope range, which no integrator or step passes.
+[[noreturn]] void not_definite(const Model& m, const std::string& what) {
+  std::string stiffened;
+  for (const Flex& f : m.flex)
+    if (f.stiffening) stiffened += (stiffened.empty() ? "" : ", ") + std::to_string(f.unit + 1);
+  throw std::runtime_error(
+      "spatial forward dynamics: the articulated inertia of " + what + " is not positive definite (" +
+      (stiffened.empty() ? std::string()
+                         : "a stiffened unit (" + stiffened +
+                               ") deflected beyond the reach of its second-order foreshortening, whose mass "
+                               "matrix is then indefinite: docs/spatial.md, \"A limit\"; no integrator passes it: run "
+                               "that unit with stiffening: false, or end the run before; ") +
+      "no inertia about the axis, or a non-finite state)");
 }
 
 /// The platform's six equations S_0^T (I^A (S_0 q''_0 + c_0) + p^A) = Q_0 + Lambda_0, with
@@ -238,7 +249,7 @@ void root_acceleration(const Model& m, Workspace& ws, const double* Q, const dou
   }
   if (nf > 0) {
     const Eigen::LLT<decltype(Kff)> llt(Kff);
-    if (llt.info() != Eigen::Success) not_definite("the platform's free coordinates");
+    if (llt.info() != Eigen::Success) not_definite(m, "the platform's free coordinates");
     const Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1> xf = llt.solve(b);
     for (int r = 0; r < nf; ++r) x[free[r]] = xf[r];
   }
@@ -344,7 +355,7 @@ void pass_in(const Model& m, Workspace& ws, const double* q, const double* qd, c
       else
         xv.x() += acc;
     } else {
-      if (!(w.D > 0)) not_definite(m.coords[b.coord].name);   // also NaN
+      if (!(w.D > 0)) not_definite(m, m.coords[b.coord].name);   // also NaN
       const double iD = 1 / w.D;
       const Vec3 Yw = iD * w.Uw, Yv = iD * w.Uv;   // I^a = I^A - U U^T / D
       for (int c = 0; c < 3; ++c) {
