@@ -1270,7 +1270,11 @@ TEST(Cli, ViewRefusesAGeometryHeaderThatDisagreesWithItsFrames) {
   };
   const std::vector<Damage> damages = {
       {planar, "frame_bytes", [](Json& h) { h["dims"] = 3; }},
-      {spatial, "frame_bytes", [](Json& h) { h.erase("dims"); h.erase("values_per_point"); }},
+      {spatial, "frame_bytes",
+       [](Json& h) {
+         h.erase("dims");
+         h.erase("values_per_point");
+       }},
       {spatial, "frame_bytes", [](Json& h) { h["frame_bytes"] = 16 * h["points"].get<int>(); }},
       {spatial, "frame_bytes", [](Json& h) { h["points"] = h["points"].get<int>() + 1; }},
       {planar, "values_per_point", [](Json& h) { h["values_per_point"] = Json{"x0", "y0", "z0", "dx", "dy", "dz"}; }},
@@ -1307,10 +1311,14 @@ namespace {
 void synthetic_partial_run(const fs::path& d, long from, long frames, long points) {
   fs::create_directories(d);
   std::ofstream(d / "run.json") << R"({"status": "running", "scene_name": "synthetic", "integrator": "rk8"})";
-  const Json head = {{"format", "flexsim-geometry 1"}, {"scene_name", "synthetic"},
-                     {"values_per_point", {"x0", "y0", "dx", "dy"}}, {"points", points},
-                     {"frame_bytes", 16 * points}, {"members", {{{"name", "u"}, {"offset", 0}, {"points", points}}}},
-                     {"frames", 0}, {"times", Json::array()}};
+  const Json head = {{"format", "flexsim-geometry 1"},
+                     {"scene_name", "synthetic"},
+                     {"values_per_point", {"x0", "y0", "dx", "dy"}},
+                     {"points", points},
+                     {"frame_bytes", 16 * points},
+                     {"members", {{{"name", "u"}, {"offset", 0}, {"points", points}}}},
+                     {"frames", 0},
+                     {"times", Json::array()}};
   std::ofstream(d / "geometry.json") << head.dump(2);
   std::ofstream bin(d / "geometry.bin.partial", from == 0 ? std::ios::binary : std::ios::binary | std::ios::app);
   std::ofstream csv(d / "timeseries.csv.partial", from == 0 ? std::ios::out : std::ios::app);
@@ -1353,8 +1361,8 @@ TEST(Cli, FollowersReloadReadsOnlyTheNewFrames) {
 namespace {
 
 /// `flexsim ARGS`'s exit code and its peak resident size (kB, wait4's)
-std::pair<int, long> run_measured(const std::vector<std::string>& args,
-                                  const std::function<void()>& meanwhile = [] {}) {
+std::pair<int, long> run_measured(
+    const std::vector<std::string>& args, const std::function<void()>& meanwhile = [] {}) {
   const pid_t pid = fork();
   if (pid == 0) {
     std::vector<char*> argv{const_cast<char*>(kBin.c_str())};

@@ -83,11 +83,11 @@ void write_page(const std::string& path, const std::string& text) {
 struct Kept {
   explicit Kept(int every_) : every(every_) {}
   int every;
-  long frames = 0;               // the frames read, kept or not
-  long regular = 0;              // the kept frames k = 0, every, 2 every, ...
-  Base64 geometry;               // their bytes' base64 (the last < 3 bytes carried)
+  long frames = 0;   // the frames read, kept or not
+  long regular = 0;   // the kept frames k = 0, every, 2 every, ...
+  Base64 geometry;   // their bytes' base64 (the last < 3 bytes carried)
   std::vector<std::vector<double>> columns;   // column j's values at them
-  std::string last_frame;        // the newest frame and row (kept too, if not regular)
+  std::string last_frame;   // the newest frame and row (kept too, if not regular)
   std::vector<double> last_row;
 
   /// f's frames f.first .. f.frames - 1, the ones after those added before (f.first 0: anew)
@@ -138,7 +138,8 @@ Page page_data(const std::string& dir, const RunFiles& f, const Kept& kept) {
   geometry.erase("times");
   geometry["frames"] = kept.count();
   geometry["every"] = kept.every;
-  std::vector<double> times = kept.columns.empty() ? std::vector<double>{} : kept.columns[0];   // t is the CSV's first column
+  std::vector<double> times =
+      kept.columns.empty() ? std::vector<double>{} : kept.columns[0];   // t is the CSV's first column
   if (kept.last_extra()) times.push_back(kept.last_row[0]);
   geometry["times"] = times;
   // the columns and their units (column_unit(), the one rule), for the plots' axes
@@ -174,7 +175,8 @@ std::string page_text(const Page& p, const Kept& kept, const Json& follow) {
   Base64 csv;
   for (const std::vector<double>& c : kept.columns) {
     csv.put(reinterpret_cast<const char*>(c.data()), c.size() * sizeof(double));
-    if (kept.last_extra()) csv.put(reinterpret_cast<const char*>(&kept.last_row[&c - &kept.columns[0]]), sizeof(double));
+    if (kept.last_extra())
+      csv.put(reinterpret_cast<const char*>(&kept.last_row[&c - &kept.columns[0]]), sizeof(double));
   }
   const std::string tail = std::move(rest).end(), csv_b64 = std::move(csv).end();
   const std::string page = kViewTemplate, mark = "__FLEXSIM_DATA__";
@@ -186,8 +188,10 @@ std::string page_text(const Page& p, const Kept& kept, const Json& follow) {
   const std::size_t first = std::min(g, c), second = std::max(g, c);
   const auto field = [&](std::size_t where) {
     text += '"';
-    if (where == g) text += kept.geometry.out, text += tail;
-    else text += csv_b64;
+    if (where == g)
+      text += kept.geometry.out, text += tail;
+    else
+      text += csv_b64;
     text += '"';
   };
   text.append(json, 0, first);
@@ -324,7 +328,7 @@ Followed follow_view(const std::string& dir, int every, const std::string& out, 
   }
   Page last;   // the last live page's data (last.view.path empty: none yet)
   Kept kept{every};   // its frames and rows: a reload reads and encodes only the new ones
-  ReadFrom from;      // how far the files have been read
+  ReadFrom from;   // how far the files have been read
   double interval = 2;
   int unwritten = 0;   // polls in a row finding a "running" run that no process writes
   std::chrono::steady_clock::time_point failing_since{};   // reads failing since (none: the epoch)

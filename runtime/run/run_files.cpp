@@ -261,7 +261,8 @@ RunFiles read_run_files(const std::string& dir, bool partial_ok, ReadFrom from, 
   f.frames = frames;
   f.frame_bytes = frame_bytes;
   if (f.partial) {
-    const long read = std::min(static_cast<long>(f.geometry_bin.size()) / frame_bytes, static_cast<long>(f.rows.size()));
+    const long read =
+        std::min(static_cast<long>(f.geometry_bin.size()) / frame_bytes, static_cast<long>(f.rows.size()));
     f.frames = f.first + read;
     if (f.frames == 0) throw FolderError(gpath + ": no whole frame with its row yet (the run has just started?)");
     f.geometry_bin.resize(static_cast<std::size_t>(read * frame_bytes));

@@ -40,14 +40,14 @@ PreviousRun read_previous_run(const std::string& dir);
 /// How far a partial run's files have been read (RunFiles::next): a follower reads only what
 /// came after (read_run_files' `from`)
 struct ReadFrom {
-  long frame = 0;       ///< the frames and rows before it
+  long frame = 0;   ///< the frames and rows before it
   long csv_bytes = 0;   ///< the CSV's bytes before its row `frame` (0: none read)
 };
 
 struct RunFiles {
   std::string geometry_json, geometry_bin, run_json;
   long first = 0;   ///< geometry_bin and rows are frames first .. frames - 1 (> 0: a partial run read `from`)
-  ReadFrom next;    ///< where the frames and rows read end (a partial run's; read on from there)
+  ReadFrom next;   ///< where the frames and rows read end (a partial run's; read on from there)
   std::vector<std::string> columns;
   std::vector<std::vector<double>> rows;
   long frames = 0, frame_bytes = 0;
