@@ -13,6 +13,10 @@
 
 namespace flexsim::folder {
 
+/// Bytes of a geometry.bin frame of `points` points in `dims` coordinates: x0.., dx.. in float32
+/// (geometry.json's frame_bytes, written and checked by this one rule)
+inline std::size_t geometry_frame_bytes(int dims, std::size_t points) { return 2 * dims * sizeof(float) * points; }
+
 inline std::string path_in(const std::string& dir, const std::string& name) {
   return (std::filesystem::path(dir) / name).string();
 }
@@ -24,6 +28,24 @@ inline bool read_text(const std::filesystem::path& p, std::string& text) {
   std::ostringstream s;
   s << in.rdbuf();
   text = s.str();
+  return !in.bad();
+}
+
+/// File p's text from byte `from` on (0: the whole file) after its first line and its newline
+/// (`keep_first_line`); false if it cannot be opened or read.  What a follower has read already
+/// is not read again.
+inline bool read_text_from(const std::filesystem::path& p, long from, bool keep_first_line, std::string& text) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) return false;
+  text.clear();
+  if (from > 0 && keep_first_line) {
+    std::getline(in, text);
+    text += '\n';
+  }
+  if (from > 0) in.seekg(from);
+  std::ostringstream s;
+  s << in.rdbuf();
+  text += s.str();
   return !in.bad();
 }
 
