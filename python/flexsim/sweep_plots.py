@@ -27,7 +27,7 @@ PARAMETER_UNITS = (
     (rf"(base\.s|{_UNIT}\.length)\.force", "N"),
     (r"environment\.(altitude|earth_radius)", "m"), (r"environment\.g", "m/s²"),
     (r"environment\.true_anomaly_deg", "deg"), (r"environment\.mu", "m³/s²"),
-    (r"simulation\.(t_end|output_dt|max_step)|control\.settling_time", "s"),
+    (r"simulation\.(t_end|output_dt|max_step)|control\.(settling_time|sample_period|delay)", "s"),
 )
 
 
