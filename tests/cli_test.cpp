@@ -1495,6 +1495,11 @@ std::string field_of(const std::string& page, const std::string& key) {
 // (It used to hold the frames read, their copy, their base64, the page data twice, its text and
 // the last page's data: over 5 pages.)  Its page's frames are those flexsim view writes.
 TEST(Cli, FollowersMemoryIsOfThePagesSize) {
+#if defined(__SANITIZE_ADDRESS__)
+  // AddressSanitizer keeps freed blocks in its quarantine (256 MB by default) and adds shadow
+  // memory: a resident size there is not the program's working set (267 MB over 32 MB pages)
+  GTEST_SKIP() << "peak resident size is not the follower's own under AddressSanitizer";
+#endif
   const fs::path d = fresh_dir("follow_memory");
   const fs::path live = d.string() + ".live.html", once = d.string() + ".once.html";
   synthetic_partial_run(d, 0, 2, 1000);   // the process's own size: a follow of 2 frames
