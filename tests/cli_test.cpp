@@ -1354,6 +1354,26 @@ TEST(Cli, ClosedLoopLinearModelAndVibrationDesign) {
   for (const fs::path& d : {open, closed, out}) fs::remove_all(d);
 }
 
+// A controller with both a shaper on `auto` and the LQR: the scene's check, `linearize
+// --closed-loop` and the run build it alike (close_loop resolves auto as the run does; it used to
+// build the controller from the unresolved shaper, refused "auto: not resolved").
+TEST(Cli, AnAutoShaperBesideTheLqrIsBuiltByEveryPath) {
+  const fs::path dir = fresh_dir("shaped_lqr");
+  fs::create_directories(dir);
+  const fs::path sc = dir / "slew.yaml";
+  std::string text = read_text(kSrc + "/tests/scenes/shaping/slew.yaml");
+  text.replace(text.find("  settling_time: 0.1\n"), 20,
+               "  settling_time: 0.1\n  shaping: {type: zvd, mode: auto}\n  vibration: {type: lqr}\n");
+  std::ofstream(sc) << text;
+  Result r = run("check " + sc.string());
+  EXPECT_EQ(r.code, 0) << r.err;
+  r = run("linearize " + sc.string() + " --closed-loop --out " + (dir / "lin").string());
+  EXPECT_EQ(r.code, 0) << r.err;
+  r = run("run " + sc.string() + " --out " + (dir / "run").string() + " --t-end 0.5");
+  EXPECT_EQ(r.code, 0) << r.err;
+  fs::remove_all(dir);
+}
+
 // ---- a run folder whose files disagree (spfix) ---------------------------------------------------
 
 // geometry.json's layout is checked against its dims: a header saying dims 3 over a planar frame's

@@ -232,7 +232,8 @@ std::unique_ptr<VibrationControl> add_vibration(Plant& plant, const Controller& 
   return v;
 }
 
-ClosedLoop close_loop(Plant& plant, const ControlDesc& control) {
+ClosedLoop close_loop(Plant& plant, const ControlDesc& scene_control) {
+  const ControlDesc control = resolve_shaping(plant, scene_control);   // auto: this plant's, still open
   ClosedLoop loop;
   loop.controller = plant.spatial() ? std::make_unique<Controller>(*plant.spatial(), control)
                                     : std::make_unique<Controller>(plant.model(), control);

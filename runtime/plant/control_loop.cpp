@@ -9,7 +9,8 @@
 
 namespace flexsim {
 
-void check_loop(const ControlLoopDesc& d, const std::vector<std::string>& targets) {
+void check_loop(const ControlDesc& control) {
+  const ControlLoopDesc& d = control.loop;
   const auto fail = [](const std::string& key, const std::string& why) { throw ControlError("control." + key, why); };
   if (!(d.sample_period >= 0)) fail("sample_period", "must be > 0 (s)");
   if (!(d.delay >= 0)) fail("delay", "must be >= 0 (s)");
@@ -31,9 +32,9 @@ void check_loop(const ControlLoopDesc& d, const std::vector<std::string>& target
       if (!(sigma >= 0)) fail(std::string("noise.") + key, "must be >= 0 (a standard deviation)");
     }
   }
-  for (std::size_t j = 0; j < d.rate_max.size() && j < targets.size(); ++j) {
+  for (std::size_t j = 0; j < d.rate_max.size() && j < control.targets.size(); ++j) {
     if (std::isinf(d.rate_max[j]) && d.rate_max[j] > 0) continue;   // none
-    const std::string key = "coordinates." + targets[j] + ".rate_max";
+    const std::string key = "coordinates." + control.targets[j].coordinate + ".rate_max";
     if (!(d.rate_max[j] > 0)) fail(key, "must be > 0 (N m/s or N/s)");
     if (!d.sampled()) fail(key, "needs control.sample_period (the input changes at the samples)");
   }

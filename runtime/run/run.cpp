@@ -122,11 +122,7 @@ const ValidityGuards& Simulation::validity() const {
 }
 
 Plant& Simulation::controlled_plant(const std::optional<ControlDesc>& control) {
-  if (control) {   // (a scene's were checked as it loaded; a description made otherwise meets them here)
-    std::vector<std::string> targets;
-    for (const ControlTarget& t : control->targets) targets.push_back(t.coordinate);
-    check_loop(control->loop, targets);
-  }
+  if (control) check_loop(*control);   // (a scene's were checked as it loaded; one made otherwise meets them here)
   if (control && control->loop.model && !spatial_) {   // the controller's own model (the scene's check: the same coordinates)
     control_model_ = std::make_unique<const Model>(Model::build(*control->loop.model));
     check_controller_model(*planar_, *control_model_);

@@ -1049,15 +1049,9 @@ void check_builds(const Parser& p, const Scene& scene) {
   const auto control = [&](const auto& m) {
     try {
       if (scene.control) {
-        std::vector<std::string> targets;
-        for (const ControlTarget& t : scene.control->targets) targets.push_back(t.coordinate);
-        check_loop(scene.control->loop, targets);
-        Plant open_loop(m);   // shaping's auto: the first flexible mode of `flexsim modes`
-        const Controller controller(m, resolve_shaping(open_loop, *scene.control));
-        if (scene.control->vibration) {   // the LQR designed as the run will (an elastic coordinate, the CARE)
-          Plant plant(m);
-          close_loop(plant, *scene.control);
-        }
+        check_loop(*scene.control);
+        Plant plant(m);   // the controller, its shaper's auto and the LQR built as the run builds them
+        close_loop(plant, *scene.control);
       }
     } catch (const ControlError& e) {
       p.fail(e.key, e.what());

@@ -27,8 +27,8 @@ namespace flexsim {
 /// The rules of a loop's options (h > 0; d >= 0 and a whole number of samples when sampled;
 /// noise and rate_max only with sampling; sigma >= 0; rate_max > 0), for the scene parser and
 /// the run alike: throws ControlError with the scene key (`control.delay`,
-/// `control.coordinates.NAME.rate_max`; `targets` the coordinates' names in ControlDesc order).
-void check_loop(const ControlLoopDesc& d, const std::vector<std::string>& targets);
+/// `control.coordinates.NAME.rate_max`).
+void check_loop(const ControlDesc& control);
 
 /// control.model's rule: the controller's model has the plant's coordinates, in order (it may
 /// change numbers only; the Controller indexes the plant's q by its own model's).  Throws
