@@ -134,7 +134,7 @@ TEST(SpatialModelTest, RefusesWhatItCannotRepresentNamingTheKey) {
       {"units[1].twist.rate", [](SystemDesc& d) { d.units[1].twist_rate = {0.1}; }},
       {"units[0].modal_damping_w", [](SystemDesc& d) { d.units[0].modal_damping_w = {1}; }},
       {"platform.modes_w", [](SystemDesc& d) { d.platform->modes_w = 1; }},
-      {"platform.deflection_w", [](SystemDesc& d) { d.platform->deflection_w = {0.1}; }},
+      {"platform.deflection_w.initial", [](SystemDesc& d) { d.platform->deflection_w = {0.1}; }},
   };
   for (const auto& [key, change] : cases) {
     SystemDesc d = free_scene();

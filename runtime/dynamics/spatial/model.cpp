@@ -256,25 +256,64 @@ void set_orbit(Model& m, const SystemDesc& d) {
   m.n0 = std::sqrt(env.mu / (m.r0 * m.r0 * m.r0));
 }
 
+/// The platform's modal data (SPATIAL.md S3: bending along y_1 and z_1, no longitudinal modes).
+void check_platform_modes(const PlatformDesc& p) {
+  if (p.modes < 0) model_error("platform.modes", "must be >= 0");
+  if (p.modes_w < 0) model_error("platform.modes_w", "must be >= 0");
+  if (p.longitudinal_modes != 0)
+    model_error("platform.longitudinal_modes", "the spatial model has no longitudinal modes so far");
+  check_vector(p.deflection, p.modes, "platform.deflection.initial");
+  check_vector(p.deflection_rate, p.modes, "platform.deflection.rate");
+  check_vector(p.deflection_w, p.modes_w, "platform.deflection_w.initial");
+  check_vector(p.deflection_w_rate, p.modes_w, "platform.deflection_w.rate");
+  check_damping(p.modal_damping, p.modes, "platform.modal_damping");
+  check_damping(p.modal_damping_w, p.modes_w, "platform.modal_damping_w");
+  if (p.modes > 0) require_positive(p.beam.EI, "platform.EI");
+  if (p.modes_w > 0) require_positive(p.EI_w, "platform.EI_w");
+  if (p.beam.stiffening != 0 && p.beam.stiffening != 1) model_error("platform.stiffening", "must be true or false");
+  if (p.beam.stiffening != 0 && p.modes + p.modes_w == 0)
+    model_error("platform.stiffening",
+                "needs bending modes (modes or modes_w >= 1): a member without bending does not shorten");
+}
+
+/// A flexible platform (Model::PlatformFlex): its kernel and its modal coordinates, right after the
+/// platform's six.
+void add_flexible_platform(Model& m, const PlatformDesc& p) {
+  PlatformFlex& f = m.platform;
+  f.eta0 = m.n;
+  f.nv = p.modes;
+  f.nw = p.modes_w;
+  f.stiffening = p.beam.stiffening != 0;
+  f.params.m = p.beam.m;
+  f.params.L = p.beam.L;
+  f.params.EI = p.beam.EI;
+  f.params.EI_w = p.EI_w;
+  f.damping = p.modal_damping;
+  f.damping.resize(f.nv, 0.0);
+  for (int j = 0; j < f.nw; ++j) f.damping.push_back(p.modal_damping_w.empty() ? 0 : p.modal_damping_w[j]);
+  f.kernel = generated::find_spatial_platform_kernel(f.nv, f.nw);
+  if (!f.kernel)
+    model_error("platform.modes", "the spatial kernel catalogue has no platform with modes " + std::to_string(f.nv) +
+                                      ", modes_w " + std::to_string(f.nw) + " (it holds modes 0.." +
+                                      std::to_string(generated::kMaxSpatialPlatformModes) + ", modes_w 0.." +
+                                      std::to_string(generated::kMaxSpatialPlatformModesW) + ")");
+  if (m.orbit && m.field == GravityModel::Exact)
+    model_error("environment.gravity", "exact is not applied to a flexible spatial platform's modes yet: gradient is");
+  add_modal_coordinates(m, "platform_delta_", CoordKind::Delta, f.nv, -1, p.deflection, p.deflection_rate);
+  add_modal_coordinates(m, "platform_delta_w_", CoordKind::Delta, f.nw, -1, p.deflection_w, p.deflection_w_rate);
+}
+
 /// Free and orbit scenes: the rigid platform (line mass on [-L_p/2, L_p/2] and hub) is the root,
 /// 6 dof; the base s a prismatic body along x_1 carrying the base mass and unit 1's joint mass.
 void add_platform(Model& m, const SystemDesc& d) {
   if (!d.platform)
     model_error("platform", std::string("a") + (m.orbit ? "n orbit" : " free") + " scene needs a platform");
   const PlatformDesc& p = *d.platform;
+  // the recursion and the reference do not carry the flexible platform yet (issue 25): remove this refusal with them
   if (p.modes != 0) model_error("platform.modes", "the spatial model has a rigid platform only so far (modes: 0)");
-  if (p.longitudinal_modes != 0)
-    model_error("platform.longitudinal_modes", "the spatial model has a rigid platform only so far");
   if (p.modes_w != 0)
     model_error("platform.modes_w", "the spatial model has a rigid platform only so far (modes_w: 0)");
-  for (const auto& [list, name] :
-       {std::pair{&p.deflection, "deflection"}, std::pair{&p.deflection_rate, "deflection"},
-        std::pair{&p.deflection_w, "deflection_w"}, std::pair{&p.deflection_w_rate, "deflection_w"},
-        std::pair{&p.modal_damping, "modal_damping"}, std::pair{&p.modal_damping_w, "modal_damping_w"}}) {
-    if (!list->empty())
-      model_error(std::string("platform.") + name,
-                  "a rigid platform has no modal coordinates (one entry per mode: none)");
-  }
+  check_platform_modes(p);
   require_positive(p.beam.L, "platform.length");
   require_nonnegative(p.beam.m, "platform.mass");
   require_nonnegative(p.hub.mass, "platform.hub.mass");
@@ -307,11 +346,15 @@ void add_platform(Model& m, const SystemDesc& d) {
     model_error("platform.hub.inertia",
                 "a free yaw needs J_x > 0 (a line-mass platform has no inertia about its axis)");
   }
-  m.root_mass = p.beam.m + p.hub.mass;
-  const double across = p.beam.m * p.beam.L * p.beam.L / 12;
+  const bool flexible = p.modes + p.modes_w > 0;
+  if (flexible) add_flexible_platform(m, p);
+  // a flexible platform's beam is its kernel's (PlatformFlex): the root's rigid inertia is the hub's
+  const double beam = flexible ? 0 : p.beam.m;
+  m.root_mass = beam + p.hub.mass;
+  const double across = beam * p.beam.L * p.beam.L / 12;
   m.root_I = Vec3(p.hub.inertia[0], p.hub.inertia[1] + across, p.hub.inertia[2] + across).asDiagonal();
-  if (m.root_mass <= 0) model_error("platform.mass", "a free platform needs mass");
-  add_line_mass(m.root_gravity, p.beam.m, -p.beam.L / 2, p.beam.L / 2);
+  if (p.beam.m + p.hub.mass <= 0) model_error("platform.mass", "a free platform needs mass");
+  if (!flexible) add_line_mass(m.root_gravity, p.beam.m, -p.beam.L / 2, p.beam.L / 2);
   add_point(m.root_gravity, p.hub.mass, 0, Vec3(p.hub.inertia[0], p.hub.inertia[1], p.hub.inertia[2]));
 }
 

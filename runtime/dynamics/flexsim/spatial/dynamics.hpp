@@ -78,6 +78,22 @@ struct Flex {
   std::vector<double> damping;   ///< viscous coefficient per modal coordinate (v, w; twist 0)
 };
 
+/// A free or orbit scene's flexible platform (SPATIAL.md S3, the root body; platform.modes,
+/// platform.modes_w): the beam's line mass on [-L/2, L/2] of F_1 through the generated kernel of its
+/// shape set (flexsim/spatial_kernels.hpp), the hub's rigid inertia Model::root_mass / root_I.  Its
+/// speeds u = (omega_1, v_1, eta_p') in F_1; its modal coordinates eta_p contiguous in q from eta0,
+/// right after the platform's six: platform_delta_1..nv (v along y_1), platform_delta_w_1..nw (w
+/// along z_1).  The base s (and with it unit 1) hangs at the platform's point s of the deformed axis
+/// (the kernel's `point`).
+struct PlatformFlex {
+  int eta0 = -1, nv = 0, nw = 0;
+  int size() const { return nv + nw; }
+  bool stiffening = false;   ///< the foreshortening of MODEL.md §2a (the kernel's stiffening_*)
+  generated::SpatialPlatformParams params;
+  const generated::SpatialPlatformKernel* kernel = nullptr;   ///< nullptr: a rigid platform
+  std::vector<double> damping;   ///< viscous coefficient per modal coordinate (v, then w)
+};
+
 /// Its coordinates (Coordinates: names, modes, profiles, ranges) as the planar model's.
 struct Model : Coordinates {
   /// Checks the description and builds the chain; throws ModelError (coordinates.hpp) naming the key
@@ -100,7 +116,8 @@ struct Model : Coordinates {
   double r0 = 0, n0 = 0;   ///< the reference circular orbit: radius, rate sqrt(mu / r0^3)
   Node root_gravity;   ///< orbit scenes: the platform's line mass and hub (J_own) for the field
   double root_mass = 0;   ///< free scenes: the platform and hub (h = 0 about D_1)
-  Mat3 root_I = Mat3::Zero();   ///<   and their inertia about D_1, in F_1
+  Mat3 root_I = Mat3::Zero();   ///<   and their inertia about D_1, in F_1 (a flexible platform: the hub's only)
+  PlatformFlex platform;   ///< a flexible platform's beam (kernel nullptr: rigid, its line mass in root_*)
   Vec3 gravity = Vec3::Zero();   ///< uniform field, inertial (ground scenes: (0, -g, 0) or 0)
   std::vector<Node> nodes;   ///< the chain, root outward
   std::vector<int> unit_alpha, unit_beta, unit_length;   ///< per unit, as alpha(), beta(), length()
