@@ -12,6 +12,10 @@
 //                                        P_0'' = D_k'' + omega' x C_k p + omega x (omega x C_k p) + 2 omega x C_k p' + C_k p''
 // with, stiffened, their pairs (P_r, P_c = C_k c e_x the same way); the twist by rotary elements
 // turned by tau(x) about x_k; its tip frame by three turns by angles linear in eta (v'(L), -w'(L), tau(L)).
+// A flexible platform's beam (SPATIAL.md S2) the same way at x = L (xi - 1/2) of F_1, its
+// foreshortening signed from the centre (MODEL.md §2a); the base at its deformed point s,
+// D_1 + C_1 (s - sgn(s) c(s), v(s), w(s)) turned R_z(v'(s)) R_y(-w'(s)), whose rates carry s' too:
+// each a function f(q) of s and eta_p with its gradient g and Hessian H, f'' = g.q'' + q'^T H q'.
 #include "flexsim/spatial/reference.hpp"
 
 #include <Eigen/Geometry>
@@ -309,6 +313,185 @@ Frame platform(Frame F, const Kin& k, bool orbit) {
   return F;
 }
 
+// ---- the flexible platform (SPATIAL.md S2, S3; MODEL.md §2a)
+
+/// A scalar f(q) of the coordinates `idx` with its gradient g and Hessian H there:
+/// f' = g.q', f'' = g.q'' + q'^T H q' (the platform's axis at a point that moves with s).
+struct Quantity {
+  Real f = 0;
+  std::vector<int> idx;
+  Eigen::Matrix<Real, Eigen::Dynamic, 1> g;
+  MatX H;
+  explicit Quantity(const std::vector<int>& i)
+      : idx(i), g(Eigen::Matrix<Real, Eigen::Dynamic, 1>::Zero(i.size())), H(MatX::Zero(i.size(), i.size())) {}
+  Real rate(const Kin& k) const {
+    Real r = 0;
+    for (std::size_t a = 0; a < idx.size(); ++a) r += g[a] * k.qd[idx[a]];
+    return r;
+  }
+  Real acc(const Kin& k) const {
+    Real r = 0;
+    for (std::size_t a = 0; a < idx.size(); ++a) {
+      r += g[a] * k.acc(idx[a]);
+      for (std::size_t b = 0; b < idx.size(); ++b) r += H(a, b) * k.qd[idx[a]] * k.qd[idx[b]];
+    }
+    return r;
+  }
+  void columns(Columns& cols, const V3& e) const {   // dp/dq_i += e df/dq_i
+    for (std::size_t a = 0; a < idx.size(); ++a) cols.emplace_back(idx[a], e * g[a]);
+  }
+};
+
+/// The free-free shapes at xi: d^o phi_j / dxi^o (o < 4) and the signed Gram matrix
+/// G_ij = int_{1/2}^{xi} phi_i' phi_j' dxi' (the rule on [1/2, xi]: the foreshortening from the centre).
+constexpr int kPlatformModes = 8;
+struct BeamShapes {
+  Real phi[4][kPlatformModes] = {};
+  Real gram[kPlatformModes][kPlatformModes] = {};
+};
+
+BeamShapes beam_shapes(Real xi, int n) {
+  if (n > kPlatformModes) throw std::out_of_range("reference: more than " + std::to_string(kPlatformModes) +
+                                                  " platform modes in a plane");
+  BeamShapes b;
+  const Quadrature& g = gauss_legendre();
+  const Real h = xi - Real(0.5);
+  for (int j = 0; j < n; ++j)
+    for (int o = 0; o < 4; ++o) b.phi[o][j] = free_free(j + 1, xi, o);
+  for (std::size_t r = 0; r < g.x.size(); ++r) {
+    Real slope[kPlatformModes];
+    for (int j = 0; j < n; ++j) slope[j] = free_free(j + 1, Real(0.5) + h * g.x[r], 1);
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) b.gram[i][j] += g.w[r] * h * slope[i] * slope[j];
+  }
+  return b;
+}
+
+/// The beam's shapes at the rule's nodes, built once (a static's initialisation is thread-safe).
+const std::vector<BeamShapes>& beam_nodes() {
+  static const std::vector<BeamShapes> t = [] {
+    std::vector<BeamShapes> r;
+    for (Real xi : gauss_legendre().x) r.push_back(beam_shapes(xi, kPlatformModes));
+    return r;
+  }();
+  return t;
+}
+
+/// The platform's axis at x = L (xi - 1/2), per plane d (v along y_1, w along z_1, eta_d their
+/// modal coordinates): the deflection V_0,d = sum_j phi_j eta_dj, the slope V_1,d = sum_j phi_j' eta_dj / L,
+/// the signed foreshortening C = sgn(x) c(x) = sum_d eta_d^T G eta_d / 2L; with s (index `s` >= 0:
+/// x = s) along s too, d/ds = d/dxi / L, dC/ds = (V_1,v^2 + V_1,w^2) / 2.
+struct BeamAxis {
+  std::vector<Quantity> defl, slope;
+  Quantity C;
+};
+
+BeamAxis beam_axis(const PlatformFlex& f, Real L, const BeamShapes& b, int s, const Kin& k) {
+  std::vector<int> idx;
+  for (int i = 0; i < f.size(); ++i) idx.push_back(f.eta0 + i);
+  const int is = static_cast<int>(idx.size());   // s's place in idx
+  if (s >= 0) idx.push_back(s);
+  BeamAxis a{{Quantity(idx), Quantity(idx)}, {Quantity(idx), Quantity(idx)}, Quantity(idx)};
+  const int n[2] = {f.nv, f.nw}, first[2] = {0, f.nv};
+  auto sum = [&](int d, int o) {   // V_o,d = sum_j phi_j^(o) eta_dj / L^o
+    Real v = 0;
+    for (int j = 0; j < n[d]; ++j) v += b.phi[o][j] * k.q[f.eta0 + first[d] + j];
+    return v / std::pow(L, o);
+  };
+  for (int d = 0; d < 2; ++d) {
+    for (int o = 0; o < 2; ++o) {
+      Quantity& V = o == 0 ? a.defl[d] : a.slope[d];
+      V.f = sum(d, o);
+      for (int j = 0; j < n[d]; ++j) V.g[first[d] + j] = b.phi[o][j] / std::pow(L, o);
+      if (s < 0) continue;
+      V.g[is] = sum(d, o + 1);
+      for (int j = 0; j < n[d]; ++j) V.H(first[d] + j, is) = V.H(is, first[d] + j) = b.phi[o + 1][j] / std::pow(L, o + 1);
+      V.H(is, is) = sum(d, o + 2);
+    }
+    if (!f.stiffening) continue;
+    for (int i = 0; i < n[d]; ++i) {
+      Real Gq = 0;
+      for (int j = 0; j < n[d]; ++j) {
+        Gq += b.gram[i][j] * k.q[f.eta0 + first[d] + j];
+        a.C.H(first[d] + i, first[d] + j) = b.gram[i][j] / L;
+      }
+      a.C.f += k.q[f.eta0 + first[d] + i] * Gq / (2 * L);
+      a.C.g[first[d] + i] = Gq / L;
+      if (s < 0) continue;
+      a.C.H(first[d] + i, is) = a.C.H(is, first[d] + i) = b.phi[1][i] / L * a.slope[d].f;
+    }
+    if (s < 0) continue;
+    a.C.g[is] += a.slope[d].f * a.slope[d].f / 2;
+    a.C.H(is, is) += a.slope[d].f * a.slope[d].g[is];
+  }
+  return a;
+}
+
+/// The frame turned about a (F's axes) by the angle t(q) (turn's with a Quantity).
+Frame turn_by(const Frame& F, const V3& a_local, const Quantity& t, const Kin& k) {
+  Frame G = F;
+  const V3 a = F.C * a_local;
+  const Real td = t.rate(k), tdd = t.acc(k);
+  if (k.jac)
+    for (std::size_t i = 0; i < t.idx.size(); ++i) G.Jw.col(t.idx[i]) += t.g[i] * a;
+  G.C = F.C * rotation(a_local, t.f);
+  G.w = F.w + a * td;
+  G.dw = F.dw + a * tdd + F.w.cross(a) * td;
+  return G;
+}
+
+/// The flexible platform's beam in F_1 (SPATIAL.md S2): the line mass m / L by the rule's points at
+/// x = L (xi - 1/2), P_0 = D_1 + C_1 (x, v, w) with, stiffened, their pairs (P_c = C_1 sgn(x) c(x) e_x).
+void flexible_platform(std::vector<Mass>& out, std::vector<Pair>* pairs, const Frame& F, const PlatformDesc& p,
+                       const PlatformFlex& f, const Kin& k, int anchor) {
+  const Real L = p.beam.L;
+  const Quadrature& g = gauss_legendre();
+  for (std::size_t r = 0; r < g.x.size(); ++r) {
+    const BeamAxis b = beam_axis(f, L, beam_nodes()[r], -1, k);
+    Axis s;
+    s.p = V3(L * (g.x[r] - Real(0.5)), b.defl[0].f, b.defl[1].f);
+    for (int d = 0; d < 2; ++d) {
+      s.pd[d + 1] = b.defl[d].rate(k);
+      s.pdd[d + 1] = b.defl[d].acc(k);
+      b.defl[d].columns(s.cols, V3::Unit(d + 1));
+    }
+    s.c = b.C.f;
+    s.cd = b.C.rate(k);
+    s.cdd = b.C.acc(k);
+    b.C.columns(s.ccols, V3::UnitX());
+    point_mass(out, pairs, F, s, p.beam.m * g.w[r], f.stiffening, k, anchor);
+  }
+}
+
+/// The attachment of the base at the platform's deformed point s (SPATIAL.md S3):
+/// D = D_1 + C_1 (s - sgn(s) c(s), v(s), w(s)) (exact), C_a = C_1 R_z(v'(s)) R_y(-w'(s)).
+Frame platform_attachment(const Frame& F, const PlatformDesc& p, const PlatformFlex& f, int s, const Kin& k) {
+  const Real L = p.beam.L, x = k.q[s];
+  const BeamAxis b = beam_axis(f, L, beam_shapes(x / L + Real(0.5), std::max(f.nv, f.nw)), s, k);
+  Quantity X = b.C;   // s - C
+  X.f = x - X.f;
+  X.g = -X.g;
+  X.g[X.idx.size() - 1] += 1;
+  X.H = -X.H;
+  const V3 pos(X.f, b.defl[0].f, b.defl[1].f), vel(X.rate(k), b.defl[0].rate(k), b.defl[1].rate(k)),
+      acc(X.acc(k), b.defl[0].acc(k), b.defl[1].acc(k));
+  Columns cols;
+  X.columns(cols, V3::UnitX());
+  b.defl[0].columns(cols, V3::UnitY());
+  b.defl[1].columns(cols, V3::UnitZ());
+  const Moving D = follow(F, pos, vel, acc, cols, true, k);
+  Frame T = F;
+  T.D = D.x;
+  T.v = D.v;
+  T.a = D.a;
+  if (k.jac) T.JD = D.J;
+  Quantity w = b.slope[1];   // -w'(s)
+  w.f = -w.f;
+  w.g = -w.g;
+  w.H = -w.H;
+  return turn_by(turn_by(T, V3::UnitZ(), b.slope[0], k), V3::UnitY(), w, k);
+}
+
 }   // namespace
 
 std::vector<Mass> masses(const Model& m, const double* q, const double* qd, const long double* qdd, bool jacobians,
@@ -329,12 +512,17 @@ std::vector<Mass> masses(const Model& m, const double* q, const double* qd, cons
     F = platform(F, k, m.orbit);
     const PlatformDesc& p = *d.platform;
     const int a1 = anchor(F);
-    add(out, F, p.beam.m, V3::Zero(), across(p.beam.m, p.beam.L), k, a1, false, p.beam.L);
+    const bool flexible = m.platform.kernel != nullptr;
+    if (flexible)
+      flexible_platform(out, pairs, F, p, m.platform, k, a1);
+    else
+      add(out, F, p.beam.m, V3::Zero(), across(p.beam.m, p.beam.L), k, a1, false, p.beam.L);
     add(out, F, p.hub.mass, V3::Zero(), V3(p.hub.inertia[0], p.hub.inertia[1], p.hub.inertia[2]).asDiagonal(), k, a1,
         true);
     for (int i = 6; i < m.n; ++i)
       if (m.coords[i].name == "s") base_s = i;
-    F = move(F, V3::Zero(), base_s, k);
+    // no s (no units): the base mass at D_1, as Model::build has it
+    F = flexible && base_s >= 0 ? platform_attachment(F, p, m.platform, base_s, k) : move(F, V3::Zero(), base_s, k);
     add(out, F, d.base.mass, V3::Zero(), M3::Zero(), k, anchor(F), true);
   }
   for (std::size_t u = 0; u < d.units.size(); ++u) {
@@ -372,6 +560,32 @@ std::vector<Mass> masses(const Model& m, const double* q, const double* qd, cons
   return out;
 }
 
+namespace {
+
+/// A flexible platform's 1/2 int EI v''^2 + EI_w w''^2 dx by the rule's points, added to grad.
+Real platform_springs(const Model& m, const double* q, Eigen::Matrix<Real, Eigen::Dynamic, 1>* grad) {
+  const PlatformFlex& f = m.platform;
+  if (!f.kernel) return 0;
+  const PlatformDesc& p = *m.desc.platform;
+  const Real L = p.beam.L, EI[2] = {p.beam.EI, p.EI_w};
+  const int n[2] = {f.nv, f.nw}, first[2] = {f.eta0, f.eta0 + f.nv};
+  const Quadrature& g = gauss_legendre();
+  Real V = 0;
+  for (std::size_t r = 0; r < g.x.size(); ++r) {
+    for (int d = 0; d < 2; ++d) {   // K dx (v'')^2 / 2, v'' = sum_j phi_j'' eta_j / L^2
+      const Real K = EI[d] * L * g.w[r];
+      Real curv = 0;
+      for (int j = 0; j < n[d]; ++j) curv += beam_nodes()[r].phi[2][j] / (L * L) * q[first[d] + j];
+      V += K * curv * curv / 2;
+      if (grad)
+        for (int j = 0; j < n[d]; ++j) (*grad)[first[d] + j] += K * curv * beam_nodes()[r].phi[2][j] / (L * L);
+    }
+  }
+  return V;
+}
+
+}   // namespace
+
 Real springs(const Model& m, const double* q, Eigen::Matrix<Real, Eigen::Dynamic, 1>* grad) {
   Real V = 0;
   if (grad) grad->setZero(m.n);
@@ -401,7 +615,7 @@ Real springs(const Model& m, const double* q, Eigen::Matrix<Real, Eigen::Dynamic
       term(U.slewing_w.GJ * dx, tau);
     }
   }
-  return V;
+  return V + platform_springs(m, q, grad);
 }
 
 Eigen::Matrix<Real, Eigen::Dynamic, 1> dampers(const Model& m, const double* qd) {
@@ -410,6 +624,8 @@ Eigen::Matrix<Real, Eigen::Dynamic, 1> dampers(const Model& m, const double* qd)
     if (m.beta(u) >= 0) f[m.beta(u)] += Real(m.desc.units[u].joint.damping) * qd[m.beta(u)];
   for (const Flex& fl : m.flex)
     for (int j = 0; j < fl.size(); ++j) f[fl.eta0 + j] += Real(fl.damping[j]) * qd[fl.eta0 + j];
+  const PlatformFlex& p = m.platform;
+  for (int j = 0; j < p.size(); ++j) f[p.eta0 + j] += Real(p.damping[j]) * qd[p.eta0 + j];
   return f;
 }
 

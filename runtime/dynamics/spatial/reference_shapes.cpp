@@ -1,6 +1,10 @@
-// The dense reference's own shapes in long double (SPATIAL.md S3, MODEL.md §1), independent of
-// the generated kernels: the clamped-free modes on [0, 1],
+// The dense reference's own shapes in long double (SPATIAL.md S2, S3, MODEL.md §1), independent of
+// the generated kernels: the clamped-free modes of the units on [0, 1],
 //   phi(xi) = cosh(l xi) - cos(l xi) - sigma (sinh(l xi) - sin(l xi)),  sigma = (cosh l + cos l) / (sinh l + sin l),
+//   cos l cosh l = -1,
+// and the free-free elastic modes of the platform (xi = x / L + 1/2),
+//   phi(xi) = cosh(l xi) + cos(l xi) - sigma (sinh(l xi) + sin(l xi)),  sigma = (cosh l - cos l) / (sinh l - sin l),
+//   cos l cosh l = 1,
 // normalised to phi(1) = 1, with cosh - sigma sinh written a e^{l (xi - 1)} + b e^{-l xi},
 // a = (1 - sigma) e^l / 2, b = (1 + sigma) / 2, so that no term exceeds O(1) (cosh 11 is 3e4);
 // and Gauss-Legendre nodes on [0, 1] by Newton's method on P_n.
@@ -17,52 +21,70 @@ namespace {
 
 constexpr Real kPi = 3.141592653589793238462643383279502884L;
 
+/// phi = (a e^{l (xi - 1)} + b e^{-l xi} + kc cos(l xi) + ks sin(l xi)) / norm.
 struct Mode {
-  Real l, sigma, a, b, norm;
+  Real l, sigma, a, b, kc, ks, norm;
 };
 
-Mode make_mode(int j) {
-  // MODEL.md's roots of cos l cosh l = -1 to 10 digits, refined by Newton on cos l + 1 / cosh l
-  // (the same root, without cosh's growth)
-  static const Real start[] = {1.875104069L, 4.694091133L, 7.854757438L, 10.995540735L};
-  Real l = j <= 4 ? start[j - 1] : (2 * j - 1) * kPi / 2;
+/// Mode j of the clamped-free (free_free false) or free-free beam: MODEL.md's roots of
+/// cos l cosh l = -+1 to 10 digits, refined by Newton on cos l -+ 1 / cosh l (the same root,
+/// without cosh's growth); (2j - 1) pi / 2 or (2j + 1) pi / 2 beyond them.
+Mode make_mode(int j, bool free_free) {
+  static const Real clamped[] = {1.875104069L, 4.694091133L, 7.854757438L, 10.995540735L};
+  static const Real free_ends[] = {4.730040745L, 7.853204624L, 10.995607838L, 14.137165491L};
+  const Real sign = free_free ? -1 : 1;   // cos l + sign / cosh l = 0
+  Real l = j <= 4 ? (free_free ? free_ends : clamped)[j - 1] : (2 * j + (free_free ? 1 : -1)) * kPi / 2;
   for (int it = 0; it < 6; ++it) {
-    const Real f = std::cos(l) + 1 / std::cosh(l), df = -std::sin(l) - std::tanh(l) / std::cosh(l);
+    const Real f = std::cos(l) + sign / std::cosh(l), df = -std::sin(l) - sign * std::tanh(l) / std::cosh(l);
     l -= f / df;
   }
   Mode m;
   m.l = l;
-  const Real den = std::sinh(l) + std::sin(l);
-  m.sigma = (std::cosh(l) + std::cos(l)) / den;
-  const Real one_minus = (std::sin(l) - std::cos(l) - std::exp(-l)) / den;   // 1 - sigma without cancellation
+  // clamped-free: sigma = (cosh + cos) / (sinh + sin), kc = -1, ks = sigma;
+  // free-free:    sigma = (cosh - cos) / (sinh - sin), kc = 1,  ks = -sigma
+  const Real den = std::sinh(l) + sign * std::sin(l);
+  m.sigma = (std::cosh(l) + sign * std::cos(l)) / den;
+  const Real one_minus = (sign * (std::sin(l) - std::cos(l)) - std::exp(-l)) / den;   // 1 - sigma without cancellation
   m.a = one_minus * std::exp(l) / 2;
   m.b = (1 + m.sigma) / 2;
-  m.norm = m.a + m.b * std::exp(-l) - std::cos(l) + m.sigma * std::sin(l);   // phi(1) before normalising
+  m.kc = -sign;
+  m.ks = sign * m.sigma;
+  m.norm = m.a + m.b * std::exp(-l) + m.kc * std::cos(l) + m.ks * std::sin(l);   // phi(1) before normalising
   return m;
 }
 
-const Mode& mode(int j) {
-  // built once (a static's initialisation is thread-safe), beyond any unit's modes
-  static const std::vector<Mode> modes = [] {
-    std::vector<Mode> r;
-    for (int i = 1; i <= 16; ++i) r.push_back(make_mode(i));
-    return r;
-  }();
-  if (j < 1 || j > static_cast<int>(modes.size()))
-    throw std::out_of_range("reference: clamped-free mode " + std::to_string(j));
-  return modes[j - 1];
+const Mode& mode(int j, bool free_free) {
+  // built once (a static's initialisation is thread-safe), beyond any unit's or platform's modes
+  static const std::vector<Mode> modes[2] = {[] {
+                                               std::vector<Mode> r;
+                                               for (int i = 1; i <= 16; ++i) r.push_back(make_mode(i, false));
+                                               return r;
+                                             }(),
+                                             [] {
+                                               std::vector<Mode> r;
+                                               for (int i = 1; i <= 16; ++i) r.push_back(make_mode(i, true));
+                                               return r;
+                                             }()};
+  const std::vector<Mode>& set = modes[free_free];
+  if (j < 1 || j > static_cast<int>(set.size()))
+    throw std::out_of_range(std::string("reference: ") + (free_free ? "free-free" : "clamped-free") + " mode " +
+                            std::to_string(j));
+  return set[j - 1];
+}
+
+Real shape(const Mode& m, Real xi, int order) {
+  const Real ln = std::pow(m.l, order), shift = order * kPi / 2;   // d^n cos(l xi) = l^n cos(l xi + n pi / 2)
+  const Real sign = order % 2 ? -1 : 1;
+  const Real value = m.a * std::exp(m.l * (xi - 1)) + sign * m.b * std::exp(-m.l * xi) +
+                     m.kc * std::cos(m.l * xi + shift) + m.ks * std::sin(m.l * xi + shift);
+  return ln * value / m.norm;
 }
 
 }   // namespace
 
-Real clamped_free(int j, Real xi, int order) {
-  const Mode& m = mode(j);
-  const Real ln = std::pow(m.l, order), shift = order * kPi / 2;   // d^n cos(l xi) = l^n cos(l xi + n pi / 2)
-  const Real sign = order % 2 ? -1 : 1;
-  const Real value = m.a * std::exp(m.l * (xi - 1)) + sign * m.b * std::exp(-m.l * xi) - std::cos(m.l * xi + shift) +
-                     m.sigma * std::sin(m.l * xi + shift);
-  return ln * value / m.norm;
-}
+Real clamped_free(int j, Real xi, int order) { return shape(mode(j, false), xi, order); }
+
+Real free_free(int j, Real xi, int order) { return shape(mode(j, true), xi, order); }
 
 Real twist_shape(int j, Real xi, int order) {   // sin((2j - 1) pi xi / 2) and its derivatives in xi
   const Real k = (2 * j - 1) * kPi / 2;

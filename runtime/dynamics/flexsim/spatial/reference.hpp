@@ -2,7 +2,8 @@
 // of the system (SPATIAL.md S3) in inertial components, built from the description, not from the
 // recursion's bodies or the generated kernels, with its mass centre's and rotation's Jacobians; a
 // flexible unit's line mass by Gauss points with their foreshortening pairs (MODEL.md §2a) and
-// its twist by rotary elements (reference_shapes.cpp: its own shapes).  The dense solve, the
+// its twist by rotary elements, a flexible platform's beam the same way on [-L/2, L/2] with the
+// base hanging at its deformed point s (reference_shapes.cpp: its own shapes).  The dense solve, the
 // energies and the tests' rates (dE/dt, dH/dt from the accelerations) use it.
 #pragma once
 
@@ -58,10 +59,11 @@ std::vector<Mass> masses(const Model& m, const double* q, const double* qd, cons
                          std::vector<Anchor>* anchors = nullptr, std::vector<Pair>* pairs = nullptr);
 
 /// The springs' potential (joints' K beta^2 / 2; flexible units' 1/2 int EI v''^2 + EI_w w''^2 +
-/// GJ tau'^2 dx by the Gauss points) and, if `grad` is given, its gradient along q (size n).
+/// GJ tau'^2 dx by the Gauss points, a flexible platform's 1/2 int EI v''^2 + EI_w w''^2 dx) and, if `grad` is given, its gradient along q (size n).
 Real springs(const Model& m, const double* q, Eigen::Matrix<Real, Eigen::Dynamic, 1>* grad);
 
-/// The dampers' generalized forces c q' (joints' on beta, Flex::damping on the modal coordinates).
+/// The dampers' generalized forces c q' (joints' on beta, Flex::damping and PlatformFlex::damping
+/// on the modal coordinates).
 Eigen::Matrix<Real, Eigen::Dynamic, 1> dampers(const Model& m, const double* qd);
 
 /// The first moment sum m x of the elements and pairs (P_0 - P_c the stiffened element's point),
@@ -75,6 +77,8 @@ Moments moments(const std::vector<Mass>& es, const std::vector<Pair>& pairs);
 // ---- reference_shapes.cpp: the flexible units' shapes, on xi = x / L in [0, 1]
 /// d^order phi_j / dxi^order of the clamped-free mode j (1-based), phi_j(1) = 1.
 Real clamped_free(int j, Real xi, int order);
+/// The same of the free-free elastic mode j (the platform's, xi = x / L + 1/2), phi_j(1) = 1.
+Real free_free(int j, Real xi, int order);
 /// d^order / dxi^order of sin((2j - 1) pi xi / 2), the twist's mode j.
 Real twist_shape(int j, Real xi, int order);
 /// Gauss-Legendre points on [0, 1]: kGaussPoints of them, exact to long-double round-off on the

@@ -1,0 +1,401 @@
+// The dense reference with a flexible platform (reference.cpp, SPATIAL.md S2, S3; MODEL.md §2a;
+// issue 25): the planar model's accelerations on planar free and orbit scenes with a flexible
+// platform, the free-free frequencies of a platform alone in both planes, and the power balance and
+// momentum of flexible-platform chains with units out of the plane.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <random>
+
+#include "flexsim/dense_dynamics.hpp"
+#include "flexsim/spatial/dynamics.hpp"
+#include "flexsim/spatial/reference.hpp"
+
+namespace flexsim::spatial {
+namespace {
+
+using reference::Real;
+using VecL = Eigen::Matrix<Real, Eigen::Dynamic, 1>;
+constexpr Real kEpsLd = std::numeric_limits<long double>::epsilon();
+
+double uni(std::mt19937& rng, double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); }
+int pick(std::mt19937& rng, int a, int b) { return std::uniform_int_distribution<int>(a, b)(rng); }
+
+CoordSpec random_mode(std::mt19937& rng) {
+  CoordSpec c;
+  const CoordMode modes[] = {CoordMode::Free, CoordMode::Locked, CoordMode::Ramps, CoordMode::Actuated};
+  c.mode = modes[pick(rng, 0, 3)];
+  return c;
+}
+
+/// A flexible platform (modes nv along y_1, nw along z_1), stiffened or not, with modal dampers.
+PlatformDesc flexible_platform(std::mt19937& rng, int nv, int nw, bool stiffening) {
+  PlatformDesc p;
+  p.beam = Segment{uni(rng, 1e3, 1e5), uni(rng, 10, 120), uni(rng, 1e6, 1e9), 0, stiffening ? 1.0 : 0.0};
+  p.EI_w = uni(rng, 1e6, 1e9);
+  p.modes = nv;
+  p.modes_w = nw;
+  for (int j = 0; j < nv; ++j) p.modal_damping.push_back(uni(rng, 0, 50));
+  for (int j = 0; j < nw; ++j) p.modal_damping_w.push_back(uni(rng, 0, 50));
+  return p;
+}
+
+/// Small deflections, lambda_j^2 delta_j / L below 0.02 (the truncated foreshortening's M is positive
+/// only for small ones, MODEL.md §2a), lambda_j = (2j -+ 1) pi / 2 for the platform's and the units'.
+void small_deflections(const Model& m, std::vector<double>& q, std::mt19937& rng) {
+  for (int i = 0; i < m.n; ++i) {
+    const std::string& name = m.coords[i].name;
+    const bool platform = name.rfind("platform_delta_", 0) == 0;
+    if (!platform && name.rfind("delta_", 0) != 0) continue;
+    const int j = std::stoi(name.substr(name.rfind('_') + 1));
+    const double lambda = (2 * j + (platform ? 1 : -1)) * M_PI / 2;
+    const double L = platform ? m.desc.platform->beam.L : m.desc.units[m.coords[i].unit].slewing.L;
+    q[i] = uni(rng, -0.02, 0.02) * L / (lambda * lambda);
+  }
+}
+
+struct Solved {
+  std::vector<long double> qdd, lambda;
+  reference::MatX M;
+};
+
+struct State {
+  std::vector<double> q, qd, Q, qdd_spec;
+};
+
+Solved dense(const Model& m, const State& s) {
+  Solved r{std::vector<long double>(m.n), std::vector<long double>(m.specified.size()), reference::MatX(m.n, m.n)};
+  dense_forward_dynamics(m, s.q.data(), s.qd.data(), s.Q.data(), s.qdd_spec.data(), r.qdd.data(), r.lambda.data(),
+                         r.M.data());
+  return r;
+}
+
+int index_of(const Model& m, const std::string& name) {
+  for (int i = 0; i < m.n; ++i)
+    if (m.coords[i].name == name) return i;
+  return -1;
+}
+
+// ---------------------------------------------------------------------------------------------
+// SPATIAL.md S7's planar reduction with a flexible platform: planar free scenes (against the planar
+// orbit model with gravity: none, its r, theta from x_1, y_1) and orbit scenes under the gradient
+// (the same coordinates), the platform bending along y_1 only (modes 1..2, modes_w 0), stiffened or
+// not, the base s free or specified, one to three units along z (rigid joints), each rigid or a
+// flexible fixed-length unit (modes 1..2, stiffened with the platform), roll and yaw locked (no
+// hub). The dense spatial solve against the planar dense solve in long double
+// (DensePrecision::Eliminated), mass-normalised: |a_j - b_j| w_j / max_j |b_j| w_j (w = sqrt(M_jj),
+// in orbit the pull mu / r^2 of r's among the b_j, both models' accelerations being differences
+// of it) to 1e-12; the multipliers of the specified coordinates (pitch, s) to 1e-12 of the largest.
+// Generalized forces on pitch, s, alpha and the modal coordinates only (the same virtual motions).
+void expect_planar(std::mt19937& rng, bool orbit, bool stiffening, bool s_free, double& worst) {
+  SystemDesc d;
+  d.model = ModelKind::Spatial;
+  d.env.type = orbit ? EnvType::Orbit : EnvType::Free;
+  d.env.gravity = orbit ? GravityModel::Gradient : GravityModel::None;
+  d.env.altitude = uni(rng, 300e3, 2000e3);
+  d.platform = flexible_platform(rng, pick(rng, 1, 2), 0, stiffening);
+  d.platform->pitch = random_mode(rng);
+  d.base.s.mode = s_free ? CoordMode::Free : CoordMode::Ramps;
+  d.base.mass = uni(rng, 0, 100);
+  for (int k = pick(rng, 1, 3); k > 0; --k) {
+    UnitDesc u;
+    u.slewing = Segment{uni(rng, 20, 300), uni(rng, 2, 10), uni(rng, 1e4, 1e6), 0, 0};
+    u.joint.mass = uni(rng, 0, 50);
+    u.joint.rotor_inertia = uni(rng, 1, 20);
+    if (pick(rng, 0, 2)) {
+      u.modes = pick(rng, 1, 2);
+      u.modal_damping.assign(u.modes, uni(rng, 0, 5));
+      u.slewing.stiffening = stiffening;
+    }
+    if (pick(rng, 0, 1)) u.payload = Payload{uni(rng, 1, 300), 0};
+    u.alpha = random_mode(rng);
+    d.units.push_back(u);
+  }
+  SystemDesc dp = d;
+  dp.model = ModelKind::Planar;
+  dp.env.type = EnvType::Orbit;
+  dp.platform->EI_w = 0;   // the planar model has no w
+  const flexsim::Model pm = flexsim::Model::build(dp);
+  const Model sm = Model::build(d);
+
+  State s{std::vector<double>(sm.n), std::vector<double>(sm.n), std::vector<double>(sm.n),
+          std::vector<double>(sm.specified.size())};
+  for (int i = 0; i < sm.n; ++i) {
+    const std::string& c = sm.coords[i].name;
+    s.q[i] = uni(rng, -3, 3);
+    s.qd[i] = uni(rng, -0.5, 0.5);
+    const bool forced = c == "pitch" || c == "s" || c.rfind("alpha_", 0) == 0 || c.find("delta_") != std::string::npos;
+    s.Q[i] = forced ? uni(rng, -100, 100) : 0;
+    if (c == "s") s.q[i] = uni(rng, -0.45, 0.45) * d.platform->beam.L;
+    if (c == "x_1" || c == "y_1") s.q[i] = uni(rng, -10, 10);
+    if (c == "z_1" || c == "roll" || c == "yaw") s.q[i] = s.qd[i] = 0;
+  }
+  small_deflections(sm, s.q, rng);
+  if (orbit) {   // near the reference circular orbit
+    s.q[0] = sm.r0 + uni(rng, -1e3, 1e3);
+    s.qd[0] = uni(rng, -1, 1);
+    s.qd[1] = std::sqrt(sm.mu / (s.q[0] * s.q[0] * s.q[0])) * (1 + uni(rng, -1e-6, 1e-6));
+  }
+  for (std::size_t r = 0; r < sm.specified.size(); ++r) {
+    const std::string& c = sm.coords[sm.specified[r]].name;
+    s.qdd_spec[r] = c == "roll" || c == "yaw" ? 0 : uni(rng, -0.3, 0.3);
+  }
+  const Solved r = dense(sm, s);
+
+  // the planar state: by name, and in a free scene r, theta from x_1, y_1
+  const int n = pm.n;
+  std::vector<double> q(n, 0), qd(n, 0), Q(n, 0), spec(pm.specified.size(), 0), pqdd(n), plambda(pm.specified.size());
+  const double x = s.q[0], y = s.q[1], R = std::hypot(x, y), th = std::atan2(y, x);
+  const double Rd = (x * s.qd[0] + y * s.qd[1]) / R, thd = (x * s.qd[1] - y * s.qd[0]) / (R * R);
+  for (int i = 0; i < n; ++i) {
+    const std::string& c = pm.coords[i].name;
+    const int j = index_of(sm, c);
+    if (j >= 0) {
+      q[i] = s.q[j], qd[i] = s.qd[j], Q[i] = s.Q[j];
+    } else if (c == "r") {
+      q[i] = R, qd[i] = Rd;
+    } else if (c.rfind("d_", 0) != 0) {   // the planar joints' offsets d_x, d_y: specified to zero
+      ASSERT_EQ(c, "theta");
+      q[i] = th, qd[i] = thd;
+    }
+  }
+  for (std::size_t k = 0; k < pm.specified.size(); ++k) {
+    const int j = index_of(sm, pm.coords[pm.specified[k]].name);
+    if (j >= 0) spec[k] = s.qdd_spec[sm.slot[j]];
+  }
+  flexsim::Workspace ws(pm);
+  flexsim::dense_forward_dynamics(pm, ws, q.data(), qd.data(), Q.data(), spec.data(), pqdd.data(), plambda.data(),
+                                  DensePrecision::Eliminated);
+
+  // the spatial accelerations in the planar coordinates, with their weights sqrt(M_jj)
+  std::vector<double> a(n), w(n);
+  for (int i = 0; i < n; ++i) {
+    const std::string& c = pm.coords[i].name;
+    const int j = index_of(sm, c);
+    if (c.rfind("d_", 0) == 0) continue;
+    if (j >= 0) {
+      a[i] = static_cast<double>(r.qdd[j]);
+      w[i] = std::sqrt(static_cast<double>(r.M(j, j)));
+      continue;
+    }
+    const double xdd = static_cast<double>(r.qdd[0]), ydd = static_cast<double>(r.qdd[1]);
+    const double cs = std::cos(th), sn = std::sin(th), w0 = std::sqrt(static_cast<double>(r.M(0, 0)));
+    a[i] = c == "r" ? xdd * cs + ydd * sn + R * thd * thd : (-xdd * sn + ydd * cs - 2 * Rd * thd) / R;
+    w[i] = c == "r" ? w0 : R * w0;
+  }
+  double scale = orbit ? std::sqrt(static_cast<double>(r.M(0, 0))) * sm.mu / (s.q[0] * s.q[0]) : 0;
+  for (int i = 0; i < n; ++i) scale = std::max(scale, std::fabs(pqdd[i]) * w[i]);
+  for (int i = 0; i < n; ++i) {
+    const double err = std::fabs(a[i] - pqdd[i]) * w[i] / scale;
+    EXPECT_LT(err, 1e-12) << pm.coords[i].name << ": " << a[i] << " against " << pqdd[i];
+    worst = std::max(worst, err);
+  }
+  EXPECT_LT(std::fabs(static_cast<double>(r.qdd[2])) * std::sqrt(static_cast<double>(r.M(2, 2))), 1e-12 * scale)
+      << "z_1";
+  double lscale = 0;
+  for (double l : plambda) lscale = std::max(lscale, std::fabs(l));
+  for (std::size_t k = 0; k < pm.specified.size(); ++k) {
+    const int j = index_of(sm, pm.coords[pm.specified[k]].name);
+    if (j < 0) continue;
+    EXPECT_NEAR(static_cast<double>(r.lambda[sm.slot[j]]), plambda[k], 1e-12 * lscale) << sm.coords[j].name;
+  }
+}
+
+TEST(SpatialPlatformReferenceTest, PlanarScenesGiveThePlanarAccelerations) {
+  std::mt19937 rng(25);
+  double worst = 0;
+  for (int trial = 0; trial < 48; ++trial) {
+    const bool orbit = trial % 2, stiffening = trial % 4 >= 2, s_free = trial % 8 >= 4;
+    SCOPED_TRACE("trial " + std::to_string(trial) + (orbit ? " orbit" : " free") +
+                 (stiffening ? " stiffened" : "") + (s_free ? " s free" : " s specified"));
+    expect_planar(rng, orbit, stiffening, s_free, worst);
+  }
+  std::printf("planar flexible platform: worst %.3g of max |q''_j| sqrt(M_jj)\n", worst);
+}
+
+// ---------------------------------------------------------------------------------------------
+// A free platform alone (no units, no s), two modes in each plane, EI_w != EI, a hub for its three
+// angles: the generalized eigenvalues of K and M of the dense reference at rest are six zeros (the
+// rigid motion) and the free-free frequencies (MODEL.md §1, SPATIAL.md S2)
+//   omega_j = (lambda_j)^2 sqrt(EI / (m / L L^4)),   lambda_1,2 = 4.730040744862704, 7.853204624095838,
+// along y_1 with EI and along z_1 with EI_w, to 1e-10 (the roots to 16 digits; K from the springs'
+// gradient at the unit vectors, exact: V_s is quadratic).
+TEST(SpatialPlatformReferenceTest, FreeFreeFrequenciesInBothPlanes) {
+  SystemDesc d;
+  d.model = ModelKind::Spatial;
+  d.env.type = EnvType::Free;
+  d.env.gravity = GravityModel::None;
+  PlatformDesc p;
+  p.beam = Segment{4.2e4, 108, 5.5e8, 0, 0};
+  p.EI_w = 2.1e8;
+  p.modes = p.modes_w = 2;
+  p.hub = Hub{3e3, {1e5, 2e5, 3e5}};
+  p.pitch.mode = p.roll.mode = p.yaw.mode = CoordMode::Free;
+  d.platform = p;
+  const Model m = Model::build(d);
+  ASSERT_EQ(m.n, 10);
+  State s{std::vector<double>(m.n, 0.0), std::vector<double>(m.n, 0.0), std::vector<double>(m.n, 0.0), {}};
+  const Solved r = dense(m, s);
+  reference::MatX K(m.n, m.n);
+  for (int i = 0; i < m.n; ++i) {
+    std::vector<double> e(m.n, 0.0);
+    e[i] = 1;
+    VecL grad;
+    reference::springs(m, e.data(), &grad);
+    K.col(i) = grad;
+  }
+  const Eigen::GeneralizedSelfAdjointEigenSolver<reference::MatX> eig(K, r.M);
+  ASSERT_EQ(eig.info(), Eigen::Success);
+  const Real rho = p.beam.m / p.beam.L, L4 = std::pow(Real(p.beam.L), 4);
+  const Real lambda[2] = {4.730040744862704L, 7.853204624095838L};
+  std::vector<Real> expected = {0, 0, 0, 0, 0, 0};
+  for (double EI : {p.beam.EI, p.EI_w})
+    for (Real l : lambda) expected.push_back(l * l * std::sqrt(EI / (rho * L4)));
+  std::sort(expected.begin(), expected.end());
+  const Real top = expected.back();
+  for (int i = 0; i < m.n; ++i) {
+    const Real omega2 = eig.eigenvalues()[i], omega = std::sqrt(std::max(omega2, Real(0)));
+    if (i < 6) {
+      EXPECT_LT(std::fabs(omega2), 1e-20 * top * top) << i;   // the rigid motion's zeros
+      continue;
+    }
+    EXPECT_NEAR(static_cast<double>(omega / expected[i]), 1.0, 1e-10) << i;
+    std::printf("omega_%d = %.12Lf rad/s (%.2Le relative)\n", i - 5, omega, std::fabs(omega / expected[i] - 1));
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+/// A fixed-length flexible unit: bending in one or both planes, twist, stiffening, dampers, a
+/// payload with three inertias, a rigid or flexible joint about a random axis.
+UnitDesc random_flexible_unit(std::mt19937& rng) {
+  UnitDesc u;
+  u.slewing = Segment{uni(rng, 20, 300), uni(rng, 2, 10), uni(rng, 1e4, 1e6), 0, 0};
+  u.slewing_w = SegmentW{uni(rng, 1e4, 1e6), uni(rng, 1e3, 1e5), uni(rng, 0.01, 1)};
+  do {
+    u.modes = pick(rng, 0, 2);
+    u.modes_w = pick(rng, 0, 2);
+    u.torsion_modes = pick(rng, 0, kMaxTorsionModes);
+  } while (u.modes + u.modes_w + u.torsion_modes == 0);
+  u.slewing.stiffening = u.modes + u.modes_w > 0 ? pick(rng, 0, 1) : 0;
+  for (int j = 0; j < u.modes; ++j) u.modal_damping.push_back(uni(rng, 0, 5));
+  for (int j = 0; j < u.modes_w; ++j) u.modal_damping_w.push_back(uni(rng, 0, 5));
+  u.joint.mass = uni(rng, 0, 50);
+  u.joint.rotor_inertia = uni(rng, 1, 20);
+  if (pick(rng, 0, 1)) {
+    u.joint.rigid = false;
+    u.joint.stiffness = uni(rng, 1e2, 1e4);
+    u.joint.damping = uni(rng, 0, 50);
+  }
+  const std::array<double, 3> axes[] = {{0, 0, 1}, {0, 1, 0}, {1, 1, 0}, {0.3, -0.5, 1.2}};
+  u.joint.axis = axes[pick(rng, 0, 3)];
+  if (pick(rng, 0, 1)) u.payload = Payload{uni(rng, 1, 300), uni(rng, 0, 20), uni(rng, 0, 20), uni(rng, 0, 20)};
+  u.alpha = random_mode(rng);
+  return u;
+}
+
+// The power balance dE/dt = Q.q' + Lambda.q'_s - sum c q'^2 (the joints' and the modal dampers',
+// the platform's among them, from the description) at the dense reference's own q'' on free
+// scenes of a flexible platform (nv, nw in 0..2, not both 0, stiffened or not, the base s in every
+// mode) with one to three units out of the plane; T = 1/2 q'^T M q'; with the platform's six
+// unforced dH/dt = dP/dt = 0 (reference::momentum_rates). (In orbit, at the rates of these states,
+// the balance misses this bound on rigid platforms too: the field's sums are not among its terms.) The bounds of
+// spatial_reference_test's PowerBalanceAndMomentumOfFlexibleChains: 1e3 eps_ld of the sums' terms.
+TEST(SpatialPlatformReferenceTest, PowerBalanceAndMomentumOfFlexiblePlatformChains) {
+  std::mt19937 rng(2025);
+  double worst_power = 0, worst_T = 0, worst_H = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const bool unforced = trial % 2 == 0;
+    SystemDesc d;
+    d.model = ModelKind::Spatial;
+    d.env.type = EnvType::Free;
+    d.env.gravity = GravityModel::None;
+    int nv, nw;
+    do {
+      nv = pick(rng, 0, 2), nw = pick(rng, 0, 2);
+    } while (nv + nw == 0);
+    d.platform = flexible_platform(rng, nv, nw, pick(rng, 0, 1));
+    d.platform->hub = Hub{uni(rng, 0, 1e3), {uni(rng, 10, 1e4), uni(rng, 0, 1e4), uni(rng, 0, 1e4)}};
+    d.platform->pitch = random_mode(rng);
+    d.platform->roll = random_mode(rng);
+    d.platform->yaw = random_mode(rng);
+    if (unforced) d.platform->pitch.mode = d.platform->roll.mode = d.platform->yaw.mode = CoordMode::Free;
+    d.base.s = random_mode(rng);
+    d.base.mass = uni(rng, 0, 100);
+    for (int k = pick(rng, 1, 3); k > 0; --k) d.units.push_back(random_flexible_unit(rng));
+    const Model m = Model::build(d);
+    State s{std::vector<double>(m.n), std::vector<double>(m.n), std::vector<double>(m.n),
+            std::vector<double>(m.specified.size())};
+    for (int i = 0; i < m.n; ++i) {
+      const std::string& name = m.coords[i].name;
+      s.q[i] = uni(rng, -3, 3);
+      s.qd[i] = uni(rng, -0.5, 0.5);
+      s.Q[i] = uni(rng, -100, 100);
+      if (name == "roll") s.q[i] = uni(rng, -1.2, 1.2);
+      if (name.rfind("beta_", 0) == 0 || name.rfind("tau_", 0) == 0) s.q[i] = uni(rng, -0.3, 0.3);
+      if (name == "s") s.q[i] = uni(rng, -0.45, 0.45) * d.platform->beam.L;
+    }
+    small_deflections(m, s.q, rng);
+    if (unforced)
+      for (int j = 0; j < 6; ++j) s.Q[j] = 0;
+    for (double& a : s.qdd_spec) a = uni(rng, -0.3, 0.3);
+    const Solved r = dense(m, s);
+    const Eigen::Map<const Eigen::VectorXd> qd(s.qd.data(), m.n);
+    const VecL qdd = Eigen::Map<const VecL>(r.qdd.data(), m.n);
+    VecL force = VecL::Zero(m.n);   // Q + P Lambda
+    for (int j = 0; j < m.n; ++j) force[j] = s.Q[j];
+    for (std::size_t k = 0; k < m.specified.size(); ++k) force[m.specified[k]] += r.lambda[k];
+    const VecL h = force - r.M * qdd;
+    Real power = 0, scale = 0;
+    for (int j = 0; j < m.n; ++j) {
+      power += force[j] * qd[j];
+      scale += std::fabs(qd[j]) * ((r.M.row(j).cwiseAbs() * qdd.cwiseAbs())(0) + std::fabs(h[j]) + std::fabs(force[j]));
+    }
+    for (std::size_t k = 0; k < d.units.size(); ++k) {   // the dampers, as the description gives them
+      const UnitDesc& u = d.units[k];
+      if (m.beta(k) >= 0) power -= u.joint.damping * qd[m.beta(k)] * qd[m.beta(k)];
+      const Flex& f = m.flex[m.unit_flex[k]];
+      for (int j = 0; j < u.modes; ++j) power -= u.modal_damping[j] * qd[f.eta0 + j] * qd[f.eta0 + j];
+      for (int j = 0; j < u.modes_w; ++j)
+        power -= u.modal_damping_w[j] * qd[f.eta0 + u.modes + j] * qd[f.eta0 + u.modes + j];
+    }
+    const int p0 = m.platform.eta0;
+    for (int j = 0; j < nv; ++j) power -= d.platform->modal_damping[j] * qd[p0 + j] * qd[p0 + j];
+    for (int j = 0; j < nw; ++j) power -= d.platform->modal_damping_w[j] * qd[p0 + nv + j] * qd[p0 + nv + j];
+    const Real rate = reference::energy_rate(m, s.q.data(), s.qd.data(), r.qdd.data());
+    const std::string where = "trial " + std::to_string(trial);
+    EXPECT_LT(std::fabs(rate - power), 1e3 * kEpsLd * scale) << where;
+    worst_power = std::max(worst_power, static_cast<double>(std::fabs(rate - power) / (kEpsLd * scale)));
+    const Real T2 = qd.cast<Real>().dot(r.M * qd.cast<Real>());
+    const Real T = kinetic_energy(m, s.q.data(), s.qd.data());
+    EXPECT_LT(std::fabs(2 * T - T2), 1e3 * std::numeric_limits<double>::epsilon() * T2) << where;
+    worst_T = std::max(worst_T, static_cast<double>(std::fabs(2 * T - T2) / T2));
+    if (!unforced) continue;
+    reference::V3 dH, dP;
+    reference::momentum_rates(m, s.q.data(), s.qd.data(), r.qdd.data(), dH, dP);
+    // the momentum's rate against the same products' size: G q'' with G = dH/dq', |G| |q''|
+    std::vector<reference::Pair> pairs;
+    const std::vector<reference::Mass> es = reference::masses(m, s.q.data(), s.qd.data(), nullptr, true, nullptr, &pairs);
+    reference::MatX GH = reference::MatX::Zero(3, m.n), GP = GH;
+    for (const reference::Mass& e : es) {
+      GH += e.I * e.Jw;
+      for (int j = 0; j < m.n; ++j) GH.col(j) += e.m * e.x.cross(reference::V3(e.Jx.col(j)));
+      GP += e.m * e.Jx;
+    }
+    const reference::V3 sH = GH.cwiseAbs() * qdd.cwiseAbs(), sP = GP.cwiseAbs() * qdd.cwiseAbs();
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_LT(std::fabs(dH[i]), 1e3 * kEpsLd * sH.norm()) << where << " H_" << i;
+      EXPECT_LT(std::fabs(dP[i]), 1e3 * kEpsLd * sP.norm()) << where << " P_" << i;
+      worst_H = std::max(worst_H, static_cast<double>(std::fabs(dH[i]) / (kEpsLd * sH.norm())));
+    }
+  }
+  std::printf("flexible platform: power balance worst %.3g eps_ld of its products; 2T against q'Mq': %.3g; "
+              "dH/dt: %.3g eps_ld\n",
+              worst_power, worst_T, worst_H);
+}
+
+}   // namespace
+}   // namespace flexsim::spatial
