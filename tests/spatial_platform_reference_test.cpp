@@ -268,6 +268,44 @@ TEST(SpatialPlatformReferenceTest, FreeFreeFrequenciesInBothPlanes) {
   }
 }
 
+// SPATIAL.md S3's attachment frame C_a = C_1 R_z(v'(s)) R_y(-w'(s)): its x axis, the direction of
+// a rigid unit at alpha = 0 about z (its line mass's centre from the base, over L_s / 2), is the
+// deformed platform axis' tangent at s, the central difference (step 1 mm) of the base's point
+// D(s) (the base mass) normalised: to O(slope^3) = 1e-9 at slopes 1e-3, the difference's h^2 far below.
+TEST(SpatialPlatformReferenceTest, AttachmentFrameIsTheDeformedAxisTangent) {
+  std::mt19937 rng(3);
+  for (int trial = 0; trial < 8; ++trial) {
+    SystemDesc d;
+    d.model = ModelKind::Spatial;
+    d.env.type = EnvType::Free;
+    d.env.gravity = GravityModel::None;
+    d.platform = flexible_platform(rng, pick(rng, 1, 2), pick(rng, 1, 2), false);
+    d.base.mass = 7;
+    UnitDesc u;
+    u.slewing = Segment{33, 5, 1e6, 0, 0};
+    d.units.push_back(u);
+    const Model m = Model::build(d);
+    std::vector<double> q(m.n, 0.0), qd(m.n, 0.0);
+    for (int i = 3; i < 6; ++i) q[i] = uni(rng, -1, 1);
+    for (int j = 0; j < m.platform.size(); ++j) q[m.platform.eta0 + j] = uni(rng, -1e-3, 1e-3) * d.platform->beam.L / 20;
+    const int is = index_of(m, "s");
+    q[is] = uni(rng, -0.45, 0.45) * d.platform->beam.L;
+    auto element = [&](const std::vector<double>& at, double mass) {
+      for (const reference::Mass& e : reference::masses(m, at.data(), qd.data(), nullptr, false))
+        if (e.m == mass) return e.x;
+      throw std::logic_error("no element of mass " + std::to_string(mass));
+    };
+    const double h = 1e-3;
+    std::vector<double> plus = q, minus = q;
+    plus[is] += h;
+    minus[is] -= h;
+    const reference::V3 tangent = (element(plus, 7) - element(minus, 7)).normalized();
+    const reference::V3 axis = (element(q, 33) - element(q, 7)) / 2.5;
+    EXPECT_LT((axis - tangent).norm(), 1e-8) << "trial " << trial << ": " << axis.transpose() << " against "
+                                             << tangent.transpose();
+  }
+}
+
 // ---------------------------------------------------------------------------------------------
 /// A fixed-length flexible unit: bending in one or both planes, twist, stiffening, dampers, a
 /// payload with three inertias, a rigid or flexible joint about a random axis.
@@ -297,6 +335,94 @@ UnitDesc random_flexible_unit(std::mt19937& rng) {
   return u;
 }
 
+/// A free scene of a flexible platform (nv, nw in 0..2, not both 0, stiffened or not, a hub, the
+/// base s in every mode) with one to three flexible units out of the plane; `unforced`: its six free.
+SystemDesc random_platform_system(std::mt19937& rng, bool unforced) {
+  SystemDesc d;
+  d.model = ModelKind::Spatial;
+  d.env.type = EnvType::Free;
+  d.env.gravity = GravityModel::None;
+  int nv, nw;
+  do {
+    nv = pick(rng, 0, 2), nw = pick(rng, 0, 2);
+  } while (nv + nw == 0);
+  d.platform = flexible_platform(rng, nv, nw, pick(rng, 0, 1));
+  d.platform->hub = Hub{uni(rng, 0, 1e3), {uni(rng, 10, 1e4), uni(rng, 0, 1e4), uni(rng, 0, 1e4)}};
+  d.platform->pitch = random_mode(rng);
+  d.platform->roll = random_mode(rng);
+  d.platform->yaw = random_mode(rng);
+  if (unforced) d.platform->pitch.mode = d.platform->roll.mode = d.platform->yaw.mode = CoordMode::Free;
+  d.base.s = random_mode(rng);
+  d.base.mass = uni(rng, 0, 100);
+  for (int k = pick(rng, 1, 3); k > 0; --k) d.units.push_back(random_flexible_unit(rng));
+  return d;
+}
+
+State random_platform_state(const Model& m, std::mt19937& rng) {
+  State s{std::vector<double>(m.n), std::vector<double>(m.n), std::vector<double>(m.n),
+          std::vector<double>(m.specified.size())};
+  for (int i = 0; i < m.n; ++i) {
+    const std::string& name = m.coords[i].name;
+    s.q[i] = uni(rng, -3, 3);
+    s.qd[i] = uni(rng, -0.5, 0.5);
+    s.Q[i] = uni(rng, -100, 100);
+    if (name == "roll") s.q[i] = uni(rng, -1.2, 1.2);
+    if (name.rfind("beta_", 0) == 0 || name.rfind("tau_", 0) == 0) s.q[i] = uni(rng, -0.3, 0.3);
+    if (name == "s") s.q[i] = uni(rng, -0.45, 0.45) * m.desc.platform->beam.L;
+  }
+  small_deflections(m, s.q, rng);
+  for (double& a : s.qdd_spec) a = uni(rng, -0.3, 0.3);
+  return s;
+}
+
+// The kinematics the power balance takes on trust (it holds for any kinematics consistent with
+// their Jacobians), as spatial_reference_test's ElementRatesAreTheDerivativesOfTheirPositions: along
+// q(t) = q + t q' + t^2/2 q'' (q'' random), every element's and pair's velocity and acceleration
+// (masses() at (q, q', q'')) are the central differences (h = 1e-4 s) of its position and velocity,
+// to 1e-6 (1 + |x'| + |x''|), and x' = J q': the platform's points and the frames hanging at s.
+TEST(SpatialPlatformReferenceTest, ElementRatesAreTheDerivativesOfTheirPositions) {
+  std::mt19937 rng(31);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Model m = Model::build(random_platform_system(rng, false));
+    const State s = random_platform_state(m, rng);
+    std::vector<long double> qdd(m.n);
+    for (auto& a : qdd) a = uni(rng, -0.5, 0.5);
+    const double h = 1e-4;
+    std::vector<double> q[2], qd[2];
+    for (int side = 0; side < 2; ++side) {
+      const double t = side ? h : -h;
+      for (int j = 0; j < m.n; ++j) {
+        q[side].push_back(s.q[j] + t * s.qd[j] + t * t / 2 * static_cast<double>(qdd[j]));
+        qd[side].push_back(s.qd[j] + t * static_cast<double>(qdd[j]));
+      }
+    }
+    std::vector<reference::Pair> p0, p1, p2;
+    const auto e0 = reference::masses(m, s.q.data(), s.qd.data(), qdd.data(), true, nullptr, &p0);
+    const auto e1 = reference::masses(m, q[0].data(), qd[0].data(), nullptr, false, nullptr, &p1);
+    const auto e2 = reference::masses(m, q[1].data(), qd[1].data(), nullptr, false, nullptr, &p2);
+    const VecL qdot = Eigen::Map<const Eigen::VectorXd>(s.qd.data(), m.n).cast<Real>();
+    const std::string where = "trial " + std::to_string(trial);
+    using reference::V3;
+    auto expect_rates = [&](const V3* x, const V3& v1, const V3& v2, const V3& v, const V3& a,
+                            const reference::MatX& J, const std::string& what) {
+      const Real tol = 1e-6 * (1 + v.norm() + a.norm());
+      if (x) EXPECT_LT(((x[1] - x[0]) / (2 * h) - v).norm(), tol) << where << what << " x'";
+      EXPECT_LT(((v2 - v1) / (2 * h) - a).norm(), tol) << where << what << " x''";
+      EXPECT_LT((J * qdot - v).norm(), 1e3 * kEpsLd * (1 + v.norm())) << where << what << " J q'";
+    };
+    for (std::size_t i = 0; i < e0.size(); ++i) {
+      const V3 x[2] = {e1[i].x, e2[i].x};
+      expect_rates(x, e1[i].v, e2[i].v, e0[i].v, e0[i].a, e0[i].Jx, " element " + std::to_string(i));
+      expect_rates(nullptr, e1[i].w, e2[i].w, e0[i].w, e0[i].dw, e0[i].Jw, " rotation " + std::to_string(i));
+    }
+    for (std::size_t i = 0; i < p0.size(); ++i) {
+      const V3 r[2] = {p1[i].xr, p2[i].xr}, c[2] = {p1[i].xc, p2[i].xc};
+      expect_rates(r, p1[i].vr, p2[i].vr, p0[i].vr, p0[i].ar, p0[i].Jr, " P_r " + std::to_string(i));
+      expect_rates(c, p1[i].vc, p2[i].vc, p0[i].vc, p0[i].ac, p0[i].Jc, " P_c " + std::to_string(i));
+    }
+  }
+}
+
 // The power balance dE/dt = Q.q' + Lambda.q'_s - sum c q'^2 (the joints' and the modal dampers',
 // the platform's among them, from the description) at the dense reference's own q'' on free
 // scenes of a flexible platform (nv, nw in 0..2, not both 0, stiffened or not, the base s in every
@@ -309,39 +435,11 @@ TEST(SpatialPlatformReferenceTest, PowerBalanceAndMomentumOfFlexiblePlatformChai
   double worst_power = 0, worst_T = 0, worst_H = 0;
   for (int trial = 0; trial < 40; ++trial) {
     const bool unforced = trial % 2 == 0;
-    SystemDesc d;
-    d.model = ModelKind::Spatial;
-    d.env.type = EnvType::Free;
-    d.env.gravity = GravityModel::None;
-    int nv, nw;
-    do {
-      nv = pick(rng, 0, 2), nw = pick(rng, 0, 2);
-    } while (nv + nw == 0);
-    d.platform = flexible_platform(rng, nv, nw, pick(rng, 0, 1));
-    d.platform->hub = Hub{uni(rng, 0, 1e3), {uni(rng, 10, 1e4), uni(rng, 0, 1e4), uni(rng, 0, 1e4)}};
-    d.platform->pitch = random_mode(rng);
-    d.platform->roll = random_mode(rng);
-    d.platform->yaw = random_mode(rng);
-    if (unforced) d.platform->pitch.mode = d.platform->roll.mode = d.platform->yaw.mode = CoordMode::Free;
-    d.base.s = random_mode(rng);
-    d.base.mass = uni(rng, 0, 100);
-    for (int k = pick(rng, 1, 3); k > 0; --k) d.units.push_back(random_flexible_unit(rng));
+    const SystemDesc d = random_platform_system(rng, unforced);
     const Model m = Model::build(d);
-    State s{std::vector<double>(m.n), std::vector<double>(m.n), std::vector<double>(m.n),
-            std::vector<double>(m.specified.size())};
-    for (int i = 0; i < m.n; ++i) {
-      const std::string& name = m.coords[i].name;
-      s.q[i] = uni(rng, -3, 3);
-      s.qd[i] = uni(rng, -0.5, 0.5);
-      s.Q[i] = uni(rng, -100, 100);
-      if (name == "roll") s.q[i] = uni(rng, -1.2, 1.2);
-      if (name.rfind("beta_", 0) == 0 || name.rfind("tau_", 0) == 0) s.q[i] = uni(rng, -0.3, 0.3);
-      if (name == "s") s.q[i] = uni(rng, -0.45, 0.45) * d.platform->beam.L;
-    }
-    small_deflections(m, s.q, rng);
+    State s = random_platform_state(m, rng);
     if (unforced)
       for (int j = 0; j < 6; ++j) s.Q[j] = 0;
-    for (double& a : s.qdd_spec) a = uni(rng, -0.3, 0.3);
     const Solved r = dense(m, s);
     const Eigen::Map<const Eigen::VectorXd> qd(s.qd.data(), m.n);
     const VecL qdd = Eigen::Map<const VecL>(r.qdd.data(), m.n);
@@ -363,6 +461,7 @@ TEST(SpatialPlatformReferenceTest, PowerBalanceAndMomentumOfFlexiblePlatformChai
         power -= u.modal_damping_w[j] * qd[f.eta0 + u.modes + j] * qd[f.eta0 + u.modes + j];
     }
     const int p0 = m.platform.eta0;
+    const int nv = d.platform->modes, nw = d.platform->modes_w;
     for (int j = 0; j < nv; ++j) power -= d.platform->modal_damping[j] * qd[p0 + j] * qd[p0 + j];
     for (int j = 0; j < nw; ++j) power -= d.platform->modal_damping_w[j] * qd[p0 + nv + j] * qd[p0 + nv + j];
     const Real rate = reference::energy_rate(m, s.q.data(), s.qd.data(), r.qdd.data());
