@@ -1,7 +1,8 @@
 // The dense reference with a flexible platform (reference.cpp, SPATIAL.md S2, S3; MODEL.md §2a;
 // issue 25): the planar model's accelerations on planar free and orbit scenes with a flexible
-// platform, the free-free frequencies of a platform alone in both planes, and the power balance and
-// momentum of flexible-platform chains with units out of the plane.
+// platform, the free-free frequencies of a platform alone in both planes, the attachment frame at
+// s, the elements' rates, the power balance and momentum of flexible-platform chains with units out
+// of the plane, and in orbit the field's forces as its potential's gradient.
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -494,6 +495,43 @@ TEST(SpatialPlatformReferenceTest, PowerBalanceAndMomentumOfFlexiblePlatformChai
   std::printf("flexible platform: power balance worst %.3g eps_ld of its products; 2T against q'Mq': %.3g; "
               "dH/dt: %.3g eps_ld\n",
               worst_power, worst_T, worst_H);
+}
+
+// In orbit (400 km) the field's generalized forces of a flexible platform's chain are -dV/dq of its
+// potential, by central differences in long double as spatial_reference_test's (steps 1 m for r
+// and z_1, 1e-4 otherwise; within 1e-7 of the largest |Q| plus V's rounding 4 eps_ld |V| / h): the
+// platform's points about D_1 and their foreshortening pairs in the gradient expansion, and in the
+// exact field (Model::build refuses exact on a flexible platform's modes: the model is built as
+// gradient and its field set after, as there).
+TEST(SpatialPlatformReferenceTest, OrbitFieldForcesAreThePotentialsGradient) {
+  std::mt19937 rng(41);
+  for (GravityModel field : {GravityModel::Gradient, GravityModel::Exact}) {
+    for (int trial = 0; trial < 8; ++trial) {
+      SystemDesc d = random_platform_system(rng, false);
+      d.env = Environment{};
+      Model m = Model::build(d);
+      m.field = field;
+      State s = random_platform_state(m, rng);
+      s.q[0] = m.r0 + uni(rng, -1e3, 1e3);
+      s.q[2] = uni(rng, -100, 100);
+      Real V;
+      VecL Q, unused;
+      reference::earth_field(m, s.q.data(), V, Q);
+      const Real Qmax = Q.cwiseAbs().maxCoeff();
+      for (int j = 0; j < m.n; ++j) {
+        const double h = j == 0 || j == 2 ? 1 : 1e-4;
+        std::vector<double> a = s.q, b = s.q;
+        a[j] += h;
+        b[j] -= h;
+        Real Va, Vb;
+        reference::earth_field(m, a.data(), Va, unused);
+        reference::earth_field(m, b.data(), Vb, unused);
+        const Real fd = -(Va - Vb) / (2 * h), tol = 1e-7L * Qmax + 4 * kEpsLd * std::fabs(V) / h;
+        EXPECT_LE(std::fabs(fd - Q[j]), tol)
+            << "field " << static_cast<int>(field) << " trial " << trial << " " << m.coords[j].name;
+      }
+    }
+  }
 }
 
 }   // namespace
