@@ -275,6 +275,7 @@ TEST(SpatialPlatformReferenceTest, FreeFreeFrequenciesInBothPlanes) {
 // D(s) (the base mass) normalised: to O(slope^3) = 1e-9 at slopes 1e-3, the difference's h^2 far below.
 TEST(SpatialPlatformReferenceTest, AttachmentFrameIsTheDeformedAxisTangent) {
   std::mt19937 rng(3);
+  double worst = 0;
   for (int trial = 0; trial < 8; ++trial) {
     SystemDesc d;
     d.model = ModelKind::Spatial;
@@ -304,7 +305,9 @@ TEST(SpatialPlatformReferenceTest, AttachmentFrameIsTheDeformedAxisTangent) {
     const reference::V3 axis = (element(q, 33) - element(q, 7)) / 2.5;
     EXPECT_LT((axis - tangent).norm(), 1e-8) << "trial " << trial << ": " << axis.transpose() << " against "
                                              << tangent.transpose();
+    worst = std::max(worst, static_cast<double>((axis - tangent).norm()));
   }
+  std::printf("attachment frame: worst %.3g from the tangent\n", worst);
 }
 
 // ---------------------------------------------------------------------------------------------
