@@ -211,8 +211,8 @@ TEST(SpatialPlatformReferenceTest, PlanarScenesGiveThePlanarAccelerations) {
   double worst = 0;
   for (int trial = 0; trial < 48; ++trial) {
     const bool orbit = trial % 2, stiffening = trial % 4 >= 2, s_free = trial % 8 >= 4;
-    SCOPED_TRACE("trial " + std::to_string(trial) + (orbit ? " orbit" : " free") +
-                 (stiffening ? " stiffened" : "") + (s_free ? " s free" : " s specified"));
+    SCOPED_TRACE("trial " + std::to_string(trial) + (orbit ? " orbit" : " free") + (stiffening ? " stiffened" : "") +
+                 (s_free ? " s free" : " s specified"));
     expect_planar(rng, orbit, stiffening, s_free, worst);
   }
   std::printf("planar flexible platform: worst %.3g of max |q''_j| sqrt(M_jj)\n", worst);
@@ -289,7 +289,8 @@ TEST(SpatialPlatformReferenceTest, AttachmentFrameIsTheDeformedAxisTangent) {
     const Model m = Model::build(d);
     std::vector<double> q(m.n, 0.0), qd(m.n, 0.0);
     for (int i = 3; i < 6; ++i) q[i] = uni(rng, -1, 1);
-    for (int j = 0; j < m.platform.size(); ++j) q[m.platform.eta0 + j] = uni(rng, -1e-3, 1e-3) * d.platform->beam.L / 20;
+    for (int j = 0; j < m.platform.size(); ++j)
+      q[m.platform.eta0 + j] = uni(rng, -1e-3, 1e-3) * d.platform->beam.L / 20;
     const int is = index_of(m, "s");
     q[is] = uni(rng, -0.45, 0.45) * d.platform->beam.L;
     auto element = [&](const std::vector<double>& at, double mass) {
@@ -303,8 +304,8 @@ TEST(SpatialPlatformReferenceTest, AttachmentFrameIsTheDeformedAxisTangent) {
     minus[is] -= h;
     const reference::V3 tangent = (element(plus, 7) - element(minus, 7)).normalized();
     const reference::V3 axis = (element(q, 33) - element(q, 7)) / 2.5;
-    EXPECT_LT((axis - tangent).norm(), 1e-8) << "trial " << trial << ": " << axis.transpose() << " against "
-                                             << tangent.transpose();
+    EXPECT_LT((axis - tangent).norm(), 1e-8)
+        << "trial " << trial << ": " << axis.transpose() << " against " << tangent.transpose();
     worst = std::max(worst, static_cast<double>((axis - tangent).norm()));
   }
   std::printf("attachment frame: worst %.3g from the tangent\n", worst);
@@ -407,8 +408,8 @@ TEST(SpatialPlatformReferenceTest, ElementRatesAreTheDerivativesOfTheirPositions
     const VecL qdot = Eigen::Map<const Eigen::VectorXd>(s.qd.data(), m.n).cast<Real>();
     const std::string where = "trial " + std::to_string(trial);
     using reference::V3;
-    auto expect_rates = [&](const V3* x, const V3& v1, const V3& v2, const V3& v, const V3& a,
-                            const reference::MatX& J, const std::string& what) {
+    auto expect_rates = [&](const V3* x, const V3& v1, const V3& v2, const V3& v, const V3& a, const reference::MatX& J,
+                            const std::string& what) {
       const Real tol = 1e-6 * (1 + v.norm() + a.norm());
       if (x) EXPECT_LT(((x[1] - x[0]) / (2 * h) - v).norm(), tol) << where << what << " x'";
       EXPECT_LT(((v2 - v1) / (2 * h) - a).norm(), tol) << where << what << " x''";
@@ -481,7 +482,8 @@ TEST(SpatialPlatformReferenceTest, PowerBalanceAndMomentumOfFlexiblePlatformChai
     reference::momentum_rates(m, s.q.data(), s.qd.data(), r.qdd.data(), dH, dP);
     // the momentum's rate against the same products' size: G q'' with G = dH/dq', |G| |q''|
     std::vector<reference::Pair> pairs;
-    const std::vector<reference::Mass> es = reference::masses(m, s.q.data(), s.qd.data(), nullptr, true, nullptr, &pairs);
+    const std::vector<reference::Mass> es =
+        reference::masses(m, s.q.data(), s.qd.data(), nullptr, true, nullptr, &pairs);
     reference::MatX GH = reference::MatX::Zero(3, m.n), GP = GH;
     for (const reference::Mass& e : es) {
       GH += e.I * e.Jw;
@@ -495,9 +497,10 @@ TEST(SpatialPlatformReferenceTest, PowerBalanceAndMomentumOfFlexiblePlatformChai
       worst_H = std::max(worst_H, static_cast<double>(std::fabs(dH[i]) / (kEpsLd * sH.norm())));
     }
   }
-  std::printf("flexible platform: power balance worst %.3g eps_ld of its products; 2T against q'Mq': %.3g; "
-              "dH/dt: %.3g eps_ld\n",
-              worst_power, worst_T, worst_H);
+  std::printf(
+      "flexible platform: power balance worst %.3g eps_ld of its products; 2T against q'Mq': %.3g; "
+      "dH/dt: %.3g eps_ld\n",
+      worst_power, worst_T, worst_H);
 }
 
 // In orbit (400 km) the field's generalized forces of a flexible platform's chain are -dV/dq of its

@@ -351,8 +351,8 @@ struct BeamShapes {
 };
 
 BeamShapes beam_shapes(Real xi, int n) {
-  if (n > kPlatformModes) throw std::out_of_range("reference: more than " + std::to_string(kPlatformModes) +
-                                                  " platform modes in a plane");
+  if (n > kPlatformModes)
+    throw std::out_of_range("reference: more than " + std::to_string(kPlatformModes) + " platform modes in a plane");
   BeamShapes b;
   const Quadrature& g = gauss_legendre();
   const Real h = xi - Real(0.5);
@@ -405,7 +405,8 @@ BeamAxis beam_axis(const PlatformFlex& f, Real L, const BeamShapes& b, int s, co
       for (int j = 0; j < n[d]; ++j) V.g[first[d] + j] = b.phi[o][j] / std::pow(L, o);
       if (s < 0) continue;
       V.g[is] = sum(d, o + 1);
-      for (int j = 0; j < n[d]; ++j) V.H(first[d] + j, is) = V.H(is, first[d] + j) = b.phi[o + 1][j] / std::pow(L, o + 1);
+      for (int j = 0; j < n[d]; ++j)
+        V.H(first[d] + j, is) = V.H(is, first[d] + j) = b.phi[o + 1][j] / std::pow(L, o + 1);
       V.H(is, is) = sum(d, o + 2);
     }
     if (!f.stiffening) continue;
