@@ -10,6 +10,8 @@ A metric is written ``function(column[, number][, after: t0])``::
                                      the first output time from which on |x| stays within
                                      0.02 max|x| (nan if it is not inside for the last two
                                      rows: never settled)
+    growth(u_alpha_1, 10)            max|x| over the last 10 s / max|x| over the 10 s before them
+    stable(u_alpha_1, 10, 2)         1 if that growth is at most 2, else 0 (the loop's verdict)
 
 or, from Python, any callable ``f(result) -> float`` on a :class:`flexsim.Result`.  The same
 function computes a metric on a Dask worker and in a serial run, so the two agree bit for bit.
@@ -47,6 +49,24 @@ def _settling_time(x, t, tol):
     return t[first_inside] if first_inside < len(t) - 1 else np.nan
 
 
+def _growth(x, t, window):
+    """max|x| over the last `window` s of the run (t > t_end - window) over max|x| in the window
+    before it: below 1 a decaying response, about 1 a stationary one (noise), above 1 a growing one;
+    nan when the run is shorter than two windows."""
+    a, t_end = np.abs(x), t[-1]
+    last, before = a[t > t_end - window], a[(t > t_end - 2 * window) & (t <= t_end - window)]
+    if t_end - t[0] < 2 * window or len(before) == 0 or len(last) == 0:
+        return np.nan
+    return np.max(last) / np.max(before)
+
+
+def _stable(x, t, window, factor):
+    """1 when the response has not grown by more than `factor` over the last window (_growth),
+    0 when it has; nan as _growth.  A run that fails has no metrics: its status says unstable."""
+    g = _growth(x, t, window)
+    return np.nan if np.isnan(g) else float(g <= factor)
+
+
 # name -> (function, number of positional numbers after the column)
 FUNCTIONS = {
     "max_abs": (_max_abs, 0),
@@ -56,6 +76,8 @@ FUNCTIONS = {
     "final": (_final, 0),
     "rms": (_rms, 0),
     "settling_time": (_settling_time, 1),
+    "growth": (_growth, 1),
+    "stable": (_stable, 2),
 }
 
 
@@ -95,8 +117,9 @@ class Metric:
 
     @property
     def unit(self):
-        """The metric's unit: the column's (docs/outputs.md), seconds for a settling time."""
-        return "s" if self.function == "settling_time" else column_unit(self.column)
+        """The metric's unit: the column's (docs/outputs.md), seconds for a settling time, none for a
+        growth ratio or a verdict."""
+        return {"settling_time": "s", "growth": "", "stable": ""}.get(self.function, column_unit(self.column))
 
     def __call__(self, result):
         x, t = result[self.column], result.t
