@@ -52,19 +52,20 @@ SWEEP = ROOT / "examples" / "sweeps" / "fig8_robustness.yaml"
 PAYLOAD = "units[0].payload.mass"
 BISECTION_T_END = 40.0   # s: the arm is extended from about 25 s on, where the margin is least
 PREDICTION_DT = 5.0      # s between the frozen linear models of the prediction
-QUICK = {"samples": 1, "delays": [0, 0.002], "t_end": 20, "tol": 0.125}
+QUICK = {"samples": 1, "delays": [0, 0.002], "sample_period": 0.001, "t_end": 20, "tol": 0.125}
 FULL_TOL = 0.01          # the bisection's bracket, relative to the prediction
 
 
 def load_study(quick=False):
-    """The sweep file as a dict (the scene files' reader), its scene path absolute; --quick: fewer
-    samples and delays, a shorter run."""
+    """The sweep file as a dict (the scene files' reader), its scene path absolute; --quick: one
+    sample, no delay and one beyond the margin, a coarser sampling and a shorter run."""
     d, _ = _core.load_yaml(SWEEP.read_text(), str(SWEEP))
     d["scene"] = str((SWEEP.parent / d["scene"]).resolve())
     if quick:
         d["monte_carlo"]["samples"] = QUICK["samples"]
         d["grid"]["control.delay"] = QUICK["delays"]
         d["overrides"]["simulation.t_end"] = QUICK["t_end"]
+        d["overrides"]["control.sample_period"] = QUICK["sample_period"]
     return d
 
 
@@ -76,10 +77,12 @@ def verdict(status, stable):
 
 
 def nominal_scene(study):
-    """The plant at its nominal values with the continuous loop: the study's overrides without the
-    sampling and the noise (and without control.model, which the nominal plant matches)."""
+    """The plant at its nominal values with the continuous loop over BISECTION_T_END: the study's
+    overrides without the sampling and the noise (and without control.model, which the nominal
+    plant matches)."""
     scene = flexsim.Scene.load(study["scene"]).replace(study["overrides"])
-    return scene.replace({"control.sample_period": None, "control.noise": None, "control.model": None})
+    return scene.replace({"control.sample_period": None, "control.noise": None, "control.model": None,
+                          "simulation.t_end": BISECTION_T_END})
 
 
 def delay_margin(A, dA, w_min=1e-3, w_max=1e4, n=2000):
@@ -107,12 +110,12 @@ def delay_margin(A, dA, w_min=1e-3, w_max=1e4, n=2000):
     return best
 
 
-def predicted_margin(scene, t_end=BISECTION_T_END, dt=PREDICTION_DT):
-    """(d, w, t): the least delay margin of the linear models about the nominal run's states at
+def predicted_margin(scene, dt=PREDICTION_DT):
+    """(d, w, t): the least delay margin of the linear models about the scene's run's states at
     t = 0, dt, ..., t_end, the frequency of its crossing and the time of that model."""
     sim = flexsim.Simulation(scene, geometry=False)
     best = (math.inf, 0.0, 0.0)
-    for t in np.arange(0, t_end + dt / 2, dt):
+    for t in np.arange(0, sim.t_end + dt / 2, dt):
         sim.advance(t)
         at = dict(t=sim.t, q=sim.q, qd=sim.qd)
         A = flexsim.linearize(scene, **at).A
@@ -121,9 +124,9 @@ def predicted_margin(scene, t_end=BISECTION_T_END, dt=PREDICTION_DT):
     return best
 
 
-def run_verdict(scene, delay, stable_spec, t_end=BISECTION_T_END):
+def run_verdict(scene, delay, stable_spec):
     """The verdict of the scene's run with control.delay = delay (the sweep's task, run_case)."""
-    case = scene.replace({"control.delay": delay, "simulation.t_end": t_end})
+    case = scene.replace({"control.delay": delay})
     out = run_case(case.text, "bisection", {}, {"stable": Metric.parse(stable_spec)})
     return verdict(out["status"], out["metrics"]["stable"])
 

@@ -1,21 +1,21 @@
 # Robustness of Fig. 8's controlled maneuver (docs/control.md "Robustness studies"): the plant is
 # scenes/fig8.yaml with a 100 kg payload; the controller's own model keeps the nominal 100 kg
 # (control.model) while the plant's payload and link stiffness are dispersed, and the loop is
-# sampled (1 ms), delayed and noisy.  Run by examples/robustness.py (the CSV, plots and the delay
+# sampled (0.5 ms), delayed and noisy.  Run by examples/robustness.py (the CSV, plots and the delay
 # margin), or alone:
 #   build/flexsim sweep examples/sweeps/fig8_robustness.yaml --out out/fig8_robust --workers 2
 scene: ../../scenes/fig8.yaml
 overrides:
-  simulation.t_end: 40                  # s: the maneuver settles in 22.22 s; two 10 s windows after
+  simulation.t_end: 40                  # s: the maneuver settles in 22.22 s; growth: 30-40 s over 20-30 s
   simulation.output_dt: 0.05
   units[0].payload.mass: 100            # kg: the plant's nominal payload (the scene has none)
   control.model: {"units[0].payload.mass": 100}   # what the controller believes, whatever the plant
-  control.sample_period: 0.001          # s: zero-order hold
+  control.sample_period: 0.0005         # s: zero-order hold
   control.noise: {seed: 1}
 grid:
-  control.delay: [0, 0.001, 0.002]      # s: whole samples; the continuous loop's margin is 1.64 ms
+  control.delay: [0, 0.0005, 0.001]     # s: whole samples; the continuous loop's margin is 0.92 ms
 monte_carlo:
-  samples: 16
+  samples: 8
   seed: 27
   vary:
     units[0].payload.mass: {uniform: [50, 150]}          # kg: the plant's, the model keeps 100

@@ -77,6 +77,7 @@ def test_the_quick_study_runs_and_its_found_margin_is_the_predicted_one(tmp_path
         found / predicted, abs=2e-4)
 
 
+@pytest.mark.filterwarnings("ignore::flexsim.FlexsimWarning")   # Fig. 8's control_bandwidth, in both runs
 def test_the_nominal_case_is_the_plain_run():
     """The study's case without mismatch (the plant's payload the model's 100 kg, the links' EI the
     scene's), noise 0 and no delay gives the metrics of the plain sampled run of Fig. 8 with that
