@@ -109,3 +109,14 @@ def test_the_metric_table_of_docs_sweeps_is_the_functions():
     rows = [line for line in (SOURCE / "docs" / "sweeps.md").read_text().splitlines() if line.startswith("  | `")]
     documented = {name for line in rows for name in re.findall(r"`(\w+)\(", line.split("|")[1])}
     assert documented == set(FUNCTIONS)
+
+
+def test_the_full_study_file_builds_every_case():
+    """examples/sweeps/fig8_robustness.yaml as `flexsim sweep` reads it: every case a valid scene
+    (each delay a whole number of samples, the controller's model a scene of its own)."""
+    from flexsim.sweeps import Spec, build_cases
+
+    cases = build_cases(Spec(SOURCE / "examples" / "sweeps" / "fig8_robustness.yaml"))
+    study = robustness.load_study()
+    assert len(cases) == study["monte_carlo"]["samples"] * len(study["grid"]["control.delay"])
+    assert {c.params["control.delay"] for c in cases} == set(study["grid"]["control.delay"])
