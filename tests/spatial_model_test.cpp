@@ -112,7 +112,6 @@ TEST(SpatialModelTest, RefusesWhatItCannotRepresentNamingTheKey) {
        [](SystemDesc& d) {
          d.units[0].joint.axis = {0, NAN, 1};
        }},
-      {"units[0].modes", [](SystemDesc& d) { d.units[0].modes = 1; }},   // telescopic: rigid so far
       {"units[0].longitudinal_modes", [](SystemDesc& d) { d.units[0].longitudinal_modes = 1; }},
       {"platform.modes", [](SystemDesc& d) { d.platform->modes = 2; }},
       {"platform.longitudinal_modes", [](SystemDesc& d) { d.platform->longitudinal_modes = 1; }},

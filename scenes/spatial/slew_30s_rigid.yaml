@@ -2,8 +2,8 @@
 # in 30 s, peak rate 0.42 rad/s) written as spatial: every joint about z (the default), nothing
 # out of the plane, so a run must give the planar outputs with every out-of-plane column zero
 # (SPATIAL.md S7).  Rigid (modes: 0) where the planar scene has one mode: its unit is telescopic,
-# and a telescopic spatial unit is rigid so far (the flexible scene as spatial is refused at
-# units[0].modes: tests/scenes/bad/spatial_flexible_unit.yaml).
+# and the flexible telescopic spatial unit is in the dense reference only so far, not yet in the
+# recursion that runs a scene (issue 25, docs/spatial.md).
 name: slew_30s_rigid
 model: spatial
 environment: {type: ground, gravity: none}

@@ -55,15 +55,12 @@ constexpr Range kAll{};
 
 /// Unit k's modal data: bending in two planes and twist on a fixed-length unit (SPATIAL.md S3).
 void check_unit_modes(const UnitDesc& u, const std::string& key) {
-  const bool flexible = u.modes != 0 || u.modes_w != 0 || u.torsion_modes != 0;
   if (u.modes < 0) model_error(key + ".modes", "must be >= 0");
   if (u.modes_w < 0) model_error(key + ".modes_w", "must be >= 0");
   if (u.torsion_modes < 0 || u.torsion_modes > kMaxTorsionModes)
     model_error(key + ".torsion_modes", "must be 0.." + std::to_string(kMaxTorsionModes));
   if (u.longitudinal_modes != 0)
     model_error(key + ".longitudinal_modes", "the spatial model has no longitudinal modes so far");
-  if (flexible && u.deployable)
-    model_error(key + ".modes", "a telescopic spatial unit is rigid so far (modes, modes_w, torsion_modes: 0)");
   check_vector(u.deflection, u.modes, key + ".deflection.initial");
   check_vector(u.deflection_rate, u.modes, key + ".deflection.rate");
   check_vector(u.deflection_w, u.modes_w, key + ".deflection_w.initial");
@@ -170,6 +167,30 @@ Vec3 add_flexible_body(Model& m, const UnitDesc& u, int k, Node& slew, double m_
   return Vec3::Zero();
 }
 
+/// A telescopic unit with modes: its modal coordinates after length_k and its Flex (no kernel:
+/// the dense reference reads the unit from Model::desc; the recursion's nodes are the rigid
+/// telescopic unit's until it carries the flexible one, issue 25).
+void add_telescopic_modes(Model& m, const UnitDesc& u, int k) {
+  const std::string num = std::to_string(k + 1);
+  Flex f;
+  f.unit = k;
+  f.node = static_cast<int>(m.nodes.size()) - 2;
+  f.eta0 = m.n;
+  f.nv = u.modes;
+  f.nw = u.modes_w;
+  f.nt = u.torsion_modes;
+  f.stiffening = u.slewing.stiffening != 0 || u.deployable->stiffening != 0;
+  f.damping = u.modal_damping;
+  f.damping.resize(f.nv, 0.0);
+  for (int j = 0; j < f.nw; ++j) f.damping.push_back(u.modal_damping_w.empty() ? 0 : u.modal_damping_w[j]);
+  f.damping.resize(f.size(), 0.0);
+  add_modal_coordinates(m, "delta_" + num + "_", CoordKind::Delta, f.nv, k, u.deflection, u.deflection_rate);
+  add_modal_coordinates(m, "delta_w_" + num + "_", CoordKind::Delta, f.nw, k, u.deflection_w, u.deflection_w_rate);
+  add_modal_coordinates(m, "tau_" + num + "_", CoordKind::Twist, f.nt, k, u.twist, u.twist_rate);
+  m.unit_flex.back() = static_cast<int>(m.flex.size());
+  m.flex.push_back(std::move(f));
+}
+
 /// Unit k's bodies: [rotor (flexible joint)], the slewing body, [the deployable body], hanging
 /// from the previous node at `offset`; returns the offset of the unit's tip in its last node.
 Vec3 add_unit(Model& m, const UnitDesc& u, int k, const Vec3& offset) {
@@ -215,7 +236,8 @@ Vec3 add_unit(Model& m, const UnitDesc& u, int k, const Vec3& offset) {
     slew.c = u.joint.damping;
     m.unit_beta.push_back(slew.coord);
   }
-  if (u.modes + u.modes_w + u.torsion_modes > 0) return add_flexible_body(m, u, k, slew, m_tip, J_tip);
+  const bool flexible = u.modes + u.modes_w + u.torsion_modes > 0;
+  if (flexible && !tele) return add_flexible_body(m, u, k, slew, m_tip, J_tip);
   add_line_mass(slew, u.slewing.m, 0, u.slewing.L);
   if (!tele) {
     add_point(slew, m_tip, u.slewing.L, J_tip);
@@ -235,6 +257,7 @@ Vec3 add_unit(Model& m, const UnitDesc& u, int k, const Vec3& offset) {
   add_line_mass(dep, u.deployable->m, -u.deployable->L, 0);
   add_point(dep, m_tip, 0, J_tip);
   m.nodes.push_back(dep);
+  if (flexible) add_telescopic_modes(m, u, k);
   return Vec3::Zero();
 }
 

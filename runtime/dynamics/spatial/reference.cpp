@@ -15,6 +15,8 @@
 #include "flexsim/spatial/reference.hpp"
 
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -49,21 +51,34 @@ struct Kin {
 
 using Terms = std::vector<std::pair<int, Real>>;   // an angle sum_i w_i q_i: (i, w_i)
 
-/// The frame turned by the angle sum_i w_i q_i about a (in F's axes).
-Frame turn(const Frame& F, const V3& a_local, const Terms& terms, const Kin& k) {
+/// An angle t(q) with its rates and its gradient (i, dt/dq_i).
+struct Angle {
+  Real t = 0, td = 0, tdd = 0;
+  Terms grad;
+};
+
+/// The frame turned by the angle A about a (in F's axes).
+Frame turn(const Frame& F, const V3& a_local, const Angle& A, const Kin& k) {
   Frame G = F;
   const V3 a = F.C * a_local.normalized();
-  Real t = 0, td = 0, tdd = 0;
-  for (const auto& [i, w] : terms) {
-    t += w * k.q[i];
-    td += w * k.qd[i];
-    tdd += w * k.acc(i);
-    if (k.jac) G.Jw.col(i) += w * a;
-  }
-  G.C = F.C * rotation(a_local, t);
-  G.w = F.w + a * td;
-  G.dw = F.dw + a * tdd + F.w.cross(a) * td;
+  if (k.jac)
+    for (const auto& [i, w] : A.grad) G.Jw.col(i) += w * a;
+  G.C = F.C * rotation(a_local, A.t);
+  G.w = F.w + a * A.td;
+  G.dw = F.dw + a * A.tdd + F.w.cross(a) * A.td;
   return G;
+}
+
+/// The frame turned by the angle sum_i w_i q_i about a (in F's axes).
+Frame turn(const Frame& F, const V3& a_local, const Terms& terms, const Kin& k) {
+  Angle A;
+  for (const auto& [i, w] : terms) {
+    A.t += w * k.q[i];
+    A.td += w * k.qd[i];
+    A.tdd += w * k.acc(i);
+  }
+  A.grad = terms;
+  return turn(F, a_local, A, k);
 }
 
 /// The frame moved to the point p (+ q_slide e_x) of F's axes.
@@ -214,7 +229,8 @@ Axis axis_at(const Flex& f, Real L, int r, const Kin& k) {
 }
 
 /// The mass dm at the axis point s of the unit frame F: its element P_0 = D_k + C_k p and, stiffened,
-/// its pair (P_r = D_k + C_k x e_x, P_c = C_k c e_x); returns the exact point P_0 - P_c.
+/// its pair (P_r = D_k + C_k x e_x, P_c = C_k c e_x; x moving with l on a deployable segment);
+/// returns the exact point P_0 - P_c.
 Moving point_mass(std::vector<Mass>& out, std::vector<Pair>* pairs, const Frame& F, const Axis& s, Real dm, bool stiff,
                   const Kin& k, int anchor) {
   Moving P0 = follow(F, s.p, s.pd, s.pdd, s.cols, true, k);
@@ -234,7 +250,10 @@ Moving point_mass(std::vector<Mass>& out, std::vector<Pair>* pairs, const Frame&
   if (!stiff) return P0;
   if (!pairs) throw std::logic_error("reference::masses: a stiffened unit needs its pairs");
   const V3 ex = V3::UnitX();
-  const Moving Pr = follow(F, ex * s.p.x(), V3::Zero(), V3::Zero(), {}, true, k);
+  Columns xcols;   // a deployable point's x = x0 + l slides with l
+  for (const auto& [i, dp] : s.cols)
+    if (dp.x() != 0) xcols.emplace_back(i, ex * dp.x());
+  const Moving Pr = follow(F, ex * s.p.x(), ex * s.pd.x(), ex * s.pdd.x(), xcols, true, k);
   const Moving Pc = follow(F, ex * s.c, ex * s.cd, ex * s.cdd, s.ccols, false, k);
   pairs->push_back(Pair{dm, Pr.x, Pr.v, Pr.a, Pc.x, Pc.v, Pc.a, Pr.J, Pc.J, anchor});
   P0.x -= Pc.x;
@@ -272,6 +291,212 @@ Frame flexible_unit(std::vector<Mass>& out, std::vector<Pair>* pairs, const Fram
   for (int j = 0; j < f.nw; ++j) slope_w.emplace_back(f.eta0 + f.nv + j, -clamped_free(j + 1, 1, 1) / L);
   for (int j = 0; j < f.nt; ++j) tau.emplace_back(t0 + j, twist_shape(j + 1, 1, 0));
   return turn(turn(turn(T, V3::UnitZ(), slope_v, k), V3::UnitY(), slope_w, k), V3::UnitX(), tau, k);
+}
+
+// ---- A flexible telescopic unit (MODEL.md §1, SPATIAL.md S3): its material at x = x0 + chi l
+// (slewing chi = 0, deployable chi = 1, sliding with l), its shapes in xi = x / l, so that each
+// quantity of a material point is a function of (l, eta) at fixed material, carried as a Jet along
+// a path q(t): its rates along q + t q' + t^2/2 q'', its columns along q + t e_i, both exact.
+
+/// A quantity along a path q(t) to second order: its value, d/dt and d^2/dt^2 at t = 0.
+struct Jet {
+  Real v = 0, d = 0, dd = 0;
+};
+Jet operator+(const Jet& a, const Jet& b) { return {a.v + b.v, a.d + b.d, a.dd + b.dd}; }
+Jet operator*(const Jet& a, const Jet& b) {
+  return {a.v * b.v, a.d * b.v + a.v * b.d, a.dd * b.v + 2 * a.d * b.d + a.v * b.dd};
+}
+Jet operator*(Real s, const Jet& a) { return {s * a.v, s * a.d, s * a.dd}; }
+Jet inverse(const Jet& a) {   // (1/a)' = -a'/a^2, (1/a)'' = 2 a'^2/a^3 - a''/a^2
+  const Real i = 1 / a.v;
+  return {i, -a.d * i * i, (2 * a.d * a.d * i - a.dd) * i * i};
+}
+/// f(x(t)) from f, f', f'' at x(0).
+Jet compose(Real f0, Real f1, Real f2, const Jet& x) { return {f0, f1 * x.d, f2 * x.d * x.d + f1 * x.dd}; }
+
+/// The path q(t): the motion (seed -1) or the direction e_seed.
+struct Path {
+  const Kin& k;
+  int seed;
+  Jet operator()(int i) const { return seed < 0 ? Jet{k.q[i], k.qd[i], k.acc(i)} : Jet{k.q[i], Real(i == seed), 0}; }
+};
+
+/// The shapes at one xi: d^r phi_j / dxi^r (r <= 4), the twist's (r <= 3) and, stiffened, the
+/// slopes' Gram matrix G_ij(xi) = int_0^xi phi_i' phi_j' by the rule on [0, xi].
+struct Station {
+  Real phi[kTabulatedModes][5];
+  Real twist[kMaxTorsionModes][4];
+  Real gram[kTabulatedModes][kTabulatedModes];
+  bool stiff = false;
+};
+
+Station station(const Flex& f, Real xi, bool stiff) {
+  Station s;
+  const int modes = std::max(f.nv, f.nw);
+  if (modes > kTabulatedModes)
+    throw std::out_of_range("reference: more than " + std::to_string(kTabulatedModes) + " bending modes");
+  for (int j = 0; j < modes; ++j)
+    for (int r = 0; r < 5; ++r) s.phi[j][r] = clamped_free(j + 1, xi, r);
+  for (int j = 0; j < f.nt; ++j)
+    for (int r = 0; r < 4; ++r) s.twist[j][r] = twist_shape(j + 1, xi, r);
+  s.stiff = stiff;
+  if (!stiff) return s;
+  const Quadrature& g = gauss_legendre();
+  Real slope[kGaussPoints][kTabulatedModes];
+  for (int n = 0; n < kGaussPoints; ++n)
+    for (int j = 0; j < modes; ++j) slope[n][j] = clamped_free(j + 1, g.x[n] * xi, 1);
+  for (int i = 0; i < modes; ++i)
+    for (int j = 0; j < modes; ++j) {
+      s.gram[i][j] = 0;
+      for (int n = 0; n < kGaussPoints; ++n) s.gram[i][j] += g.w[n] * xi * slope[n][i] * slope[n][j];
+    }
+  return s;
+}
+
+/// A material point's axis point (x, v, w), foreshortening c = sum delta_i delta_j G_ij(xi) / (2l)
+/// (v and w), twist tau, slopes v_x, w_x = sum phi_j'(xi) delta_j / l, and curvatures v_xx, w_xx,
+/// tau_x along the path P (xi = x / l moving with l).
+struct PointJets {
+  Jet x, v, w, c, tau, vx, wx, vxx, wxx, taux;
+};
+
+PointJets point_jets(const Flex& f, int il, Real x0, Real chi, const Station& s, const Path& P) {
+  PointJets r;
+  const Jet inv = inverse(P(il));
+  r.x = Jet{x0, 0, 0} + chi * P(il);
+  const Jet xi = r.x * inv;
+  Jet* value[2] = {&r.v, &r.w};
+  Jet* slope[2] = {&r.vx, &r.wx};
+  Jet* curvature[2] = {&r.vxx, &r.wxx};
+  const int n_modes[2] = {f.nv, f.nw}, first[2] = {f.eta0, f.eta0 + f.nv};   // v along y_k, w along z_k
+  Jet c;
+  for (int d = 0; d < 2; ++d) {
+    Jet sl, cu;
+    for (int j = 0; j < n_modes[d]; ++j) {
+      const Jet q = P(first[d] + j);
+      const Real* p = s.phi[j];
+      *value[d] = *value[d] + compose(p[0], p[1], p[2], xi) * q;
+      sl = sl + compose(p[1], p[2], p[3], xi) * q;
+      cu = cu + compose(p[2], p[3], p[4], xi) * q;
+      for (int b = 0; s.stiff && b < n_modes[d]; ++b) {   // G_jb(xi(t)), dG_jb/dxi = phi_j' phi_b'
+        const Real* pb = s.phi[b];
+        const Jet G{s.gram[j][b], p[1] * pb[1] * xi.d,
+                    (p[2] * pb[1] + p[1] * pb[2]) * xi.d * xi.d + p[1] * pb[1] * xi.dd};
+        c = c + G * q * P(first[d] + b);
+      }
+    }
+    *slope[d] = sl * inv;
+    *curvature[d] = cu * inv * inv;
+  }
+  r.c = Real(0.5) * c * inv;
+  Jet tx;
+  for (int j = 0; j < f.nt; ++j) {
+    const Jet q = P(f.eta0 + f.nv + f.nw + j);
+    const Real* t = s.twist[j];
+    r.tau = r.tau + compose(t[0], t[1], t[2], xi) * q;
+    tx = tx + compose(t[1], t[2], t[3], xi) * q;
+  }
+  r.taux = tx * inv;
+  return r;
+}
+
+/// One material point of a telescopic unit at x = x0 + chi l: its axis (p, c with their rates
+/// and columns in l and eta), its twist and its slopes as angles.
+struct TelePoint {
+  Axis axis;
+  Angle tau, vx, wx;
+};
+
+TelePoint tele_point(const Flex& f, int il, Real x0, Real chi, bool stiff, const Kin& k) {
+  const Real l = k.q[il];
+  const Station s = station(f, (x0 + chi * l) / l, stiff);
+  const PointJets m = point_jets(f, il, x0, chi, s, Path{k, -1});
+  TelePoint t;
+  t.axis.p = V3(m.x.v, m.v.v, m.w.v);
+  t.axis.pd = V3(m.x.d, m.v.d, m.w.d);
+  t.axis.pdd = V3(m.x.dd, m.v.dd, m.w.dd);
+  t.axis.c = m.c.v;
+  t.axis.cd = m.c.d;
+  t.axis.cdd = m.c.dd;
+  t.tau = Angle{m.tau.v, m.tau.d, m.tau.dd, {}};
+  t.vx = Angle{m.vx.v, m.vx.d, m.vx.dd, {}};
+  t.wx = Angle{m.wx.v, m.wx.d, m.wx.dd, {}};
+  if (!k.jac) return t;
+  for (int i = -1; i < f.size(); ++i) {   // l, then eta
+    const int c = i < 0 ? il : f.eta0 + i;
+    const PointJets g = point_jets(f, il, x0, chi, s, Path{k, c});
+    t.axis.cols.emplace_back(c, V3(g.x.d, g.v.d, g.w.d));
+    if (stiff) t.axis.ccols.emplace_back(c, V3(g.c.d, 0, 0));
+    t.tau.grad.emplace_back(c, g.tau.d);
+    t.vx.grad.emplace_back(c, g.vx.d);
+    t.wx.grad.emplace_back(c, g.wx.d);
+  }
+  return t;
+}
+
+/// A telescopic unit's two segments: material at x = x0 + chi l + L xi, xi in [0, 1].
+struct Material {
+  Real m, L, x0, chi, iota, EI, EI_w, GJ;
+  bool stiff;
+};
+
+std::array<Material, 2> materials(const UnitDesc& U) {
+  const Segment &s = U.slewing, &d = *U.deployable;
+  const SegmentW &sw = U.slewing_w, &dw = U.deployable_w;
+  return {Material{s.m, s.L, 0, 0, sw.torsional_inertia, s.EI, sw.EI_w, sw.GJ, s.stiffening != 0},
+          Material{d.m, d.L, -d.L, 1, dw.torsional_inertia, d.EI, dw.EI_w, dw.GJ, d.stiffening != 0}};
+}
+
+/// Unit U's flexible telescopic body in its frame F: each segment's line mass and twist's rotary
+/// elements at its own Gauss points (the deployable's on [l - L_d, l], moving with l; both where
+/// they overlap), the payload's point at x = l moving with the deployable (its stiffening flag, as
+/// the planar attachment's); returns the tip frame at P_0(l) - P_c(l), turned C_k R_z(v'(l))
+/// R_y(-w'(l)) R_x(tau(l)) (v'(l) = sum phi_j'(1) delta_j / l: not linear in q).
+Frame telescopic_unit(std::vector<Mass>& out, std::vector<Pair>* pairs, const Frame& F, const UnitDesc& U,
+                      const Flex& f, int il, const Kin& k, int anchor) {
+  const Quadrature& g = gauss_legendre();
+  for (const Material& s : materials(U))
+    for (std::size_t r = 0; r < g.x.size(); ++r) {
+      const TelePoint t = tele_point(f, il, s.x0 + s.L * g.x[r], s.chi, s.stiff, k);
+      point_mass(out, pairs, F, t.axis, s.m * g.w[r], s.stiff, k, anchor);
+      if (f.nt > 0)
+        add(out, turn(F, V3::UnitX(), t.tau, k), 0, V3::Zero(), V3(s.iota * s.L * g.w[r], 0, 0).asDiagonal(), k, -1,
+            true);
+    }
+  const bool stiff = U.deployable->stiffening != 0;
+  TelePoint t = tele_point(f, il, 0, 1, stiff, k);
+  const Moving tip = point_mass(out, pairs, F, t.axis, U.payload ? U.payload->mass : 0, stiff, k, anchor);
+  Frame T = F;
+  T.D = tip.x;
+  T.v = tip.v;
+  T.a = tip.a;
+  if (k.jac) T.JD = tip.J;
+  Angle minus_wx{-t.wx.t, -t.wx.td, -t.wx.tdd, {}};
+  for (const auto& [i, w] : t.wx.grad) minus_wx.grad.emplace_back(i, -w);
+  return turn(turn(turn(T, V3::UnitZ(), t.vx, k), V3::UnitY(), minus_wx, k), V3::UnitX(), t.tau, k);
+}
+
+/// A telescopic unit's 1/2 int EI v_xx^2 + EI_w w_xx^2 + GJ tau_x^2 dx over each segment's
+/// material (its Gauss points moving with l, dx = L w_r): V and its gradient in (l, eta).
+void telescopic_springs(const Model& m, int u, const double* q, Real& V, Eigen::Matrix<Real, Eigen::Dynamic, 1>* grad) {
+  const UnitDesc& U = m.desc.units[u];
+  const Flex& f = m.flex[m.unit_flex[u]];
+  const int il = m.length(u);
+  const Kin k{q, nullptr, nullptr, true, m.n};
+  const Quadrature& g = gauss_legendre();
+  for (const Material& s : materials(U))
+    for (std::size_t r = 0; r < g.x.size(); ++r) {
+      const Real x0 = s.x0 + s.L * g.x[r], dx = s.L * g.w[r];
+      const Station st = station(f, (x0 + s.chi * q[il]) / q[il], false);
+      const PointJets e = point_jets(f, il, x0, s.chi, st, Path{k, il});
+      V += dx * (s.EI * e.vxx.v * e.vxx.v + s.EI_w * e.wxx.v * e.wxx.v + s.GJ * e.taux.v * e.taux.v) / 2;
+      if (!grad) continue;
+      for (int i = -1; i < f.size(); ++i) {
+        const int c = i < 0 ? il : f.eta0 + i;
+        const PointJets d = c == il ? e : point_jets(f, il, x0, s.chi, st, Path{k, c});
+        (*grad)[c] += dx * (s.EI * e.vxx.v * d.vxx.d + s.EI_w * e.wxx.v * d.wxx.d + s.GJ * e.taux.v * d.taux.d);
+      }
+    }
 }
 
 M3 across(Real m, Real L) { return V3(0, m * L * L / 12, m * L * L / 12).asDiagonal(); }
@@ -347,7 +572,8 @@ std::vector<Mass> masses(const Model& m, const double* q, const double* qd, cons
     add(out, rotor, 0, V3::Zero(), U.joint.rotor_inertia * a.normalized() * a.normalized().transpose(), k, -1, true);
     const Frame unit = ib >= 0 ? turn(F, a, {{ia, 1}, {ib, 1}}, k) : rotor;
     if (m.unit_flex[u] >= 0) {
-      F = flexible_unit(out, pairs, unit, U, m.flex[m.unit_flex[u]], k, ak);
+      const Flex& fl = m.flex[m.unit_flex[u]];
+      F = il >= 0 ? telescopic_unit(out, pairs, unit, U, fl, il, k, ak) : flexible_unit(out, pairs, unit, U, fl, k, ak);
       if (U.payload) {   // its mass is the tip's point; its rotary inertia turns with the tip frame
         const Payload& P = *U.payload;
         add(out, F, 0, V3::Zero(), V3(P.inertia_x, P.inertia_y, P.inertia).asDiagonal(), k, ak, true);
@@ -387,6 +613,10 @@ Real springs(const Model& m, const double* q, Eigen::Matrix<Real, Eigen::Dynamic
     const UnitDesc& U = m.desc.units[u];
     if (m.beta(u) >= 0) term(U.joint.stiffness, {{m.beta(u), 1}});
     if (m.unit_flex[u] < 0) continue;
+    if (m.length(u) >= 0) {
+      telescopic_springs(m, static_cast<int>(u), q, V, grad);
+      continue;
+    }
     const Flex& f = m.flex[m.unit_flex[u]];
     const Real L = U.slewing.L;
     const Quadrature& g = gauss_legendre();
