@@ -253,5 +253,162 @@ TEST(SpatialTeleReference, PlanarUnitsGiveThePlanarAccelerationsAndMultipliers) 
   std::printf("planar telescopic units: worst %.3g (mass-normalised), %.3g of its bound\n", worst, ratio);
 }
 
+
+enum class Where { Ground, GroundGravity, Free };
+
+/// A chain of 1-3 out-of-plane flexible telescopic units on a ground (with or without gravity) or
+/// a free platform, every coordinate pattern.
+SystemDesc random_tele_system(std::mt19937& rng, Where where) {
+  SystemDesc d;
+  d.model = ModelKind::Spatial;
+  d.env.type = where == Where::Free ? EnvType::Free : EnvType::Ground;
+  d.env.gravity = where == Where::GroundGravity ? GravityModel::Uniform : GravityModel::None;
+  if (where == Where::Free) {
+    PlatformDesc p;
+    p.beam = Segment{uni(rng, 1e3, 1e5), uni(rng, 10, 120), 1e9, 0, 0};
+    p.hub.mass = uni(rng, 0, 1e3);
+    p.hub.inertia = {uni(rng, 10, 1e4), uni(rng, 0, 1e4), uni(rng, 0, 1e4)};
+    p.pitch = random_mode(rng);
+    p.roll = random_mode(rng);
+    p.yaw = random_mode(rng);
+    d.platform = p;
+    d.base.s = random_mode(rng);
+    d.base.mass = uni(rng, 0, 100);
+  }
+  for (int k = pick(rng, 1, 3); k > 0; --k) d.units.push_back(random_tele_unit(rng, false));
+  return d;
+}
+
+// The power balance dE/dt = Q.q' + Lambda.q'_s - sum c q'^2 (joint and modal dampers; Q on a free
+// or actuated l its force) from the elements' velocities and accelerations at the reference's own
+// q'' (reference::energy_rate, the springs' K(l) by its gradient), 2T = q'^T M q', and in free
+// scenes with the platform unforced dH/dt = dP/dt = 0: spatial_reference_test's bounds (1e3
+// eps_ld of the sums of the products' sizes).  The kinematics this takes on trust is the next test's.
+TEST(SpatialTeleReference, PowerBalanceAndMomentum) {
+  std::mt19937 rng(59);
+  double worst_power = 0, worst_T = 0, worst_H = 0;
+  for (Where where : {Where::Ground, Where::GroundGravity, Where::Free}) {
+    for (int trial = 0; trial < 20; ++trial) {
+      SystemDesc d = random_tele_system(rng, where);
+      const bool unforced = where == Where::Free && trial % 2 == 0;
+      if (unforced) d.platform->pitch.mode = d.platform->roll.mode = d.platform->yaw.mode = CoordMode::Free;
+      const Model m = Model::build(d);
+      State s = random_state(m, rng);
+      if (unforced)
+        for (int j = 0; j < 6; ++j) s.Q[j] = 0;
+      const Solved r = dense(m, s);
+      const Eigen::Map<const Eigen::VectorXd> qd(s.qd.data(), m.n);
+      const VecL qdd = Eigen::Map<const VecL>(r.qdd.data(), m.n);
+      VecL force = VecL::Zero(m.n);   // Q + P Lambda
+      for (int j = 0; j < m.n; ++j) force[j] = s.Q[j];
+      for (std::size_t k = 0; k < m.specified.size(); ++k) force[m.specified[k]] += r.lambda[k];
+      const VecL h = force - r.M * qdd;
+      Real power = 0, scale = 0;
+      for (int j = 0; j < m.n; ++j) {
+        power += force[j] * qd[j];
+        scale +=
+            std::fabs(qd[j]) * ((r.M.row(j).cwiseAbs() * qdd.cwiseAbs())(0) + std::fabs(h[j]) + std::fabs(force[j]));
+      }
+      for (std::size_t k = 0; k < d.units.size(); ++k) {   // the dampers, as the description gives them
+        const UnitDesc& u = d.units[k];
+        if (m.beta(k) >= 0) power -= u.joint.damping * qd[m.beta(k)] * qd[m.beta(k)];
+        const Flex& f = m.flex[m.unit_flex[k]];
+        for (int j = 0; j < u.modes; ++j) power -= u.modal_damping[j] * qd[f.eta0 + j] * qd[f.eta0 + j];
+        for (int j = 0; j < u.modes_w; ++j)
+          power -= u.modal_damping_w[j] * qd[f.eta0 + u.modes + j] * qd[f.eta0 + u.modes + j];
+      }
+      const Real rate = reference::energy_rate(m, s.q.data(), s.qd.data(), r.qdd.data());
+      const std::string at = "scene " + std::to_string(static_cast<int>(where)) + " trial " + std::to_string(trial);
+      EXPECT_LT(std::fabs(rate - power), 1e3 * kEpsLd * scale) << at;
+      worst_power = std::max(worst_power, static_cast<double>(std::fabs(rate - power) / (kEpsLd * scale)));
+      const Real T2 = qd.cast<Real>().dot(r.M * qd.cast<Real>());
+      const Real T = kinetic_energy(m, s.q.data(), s.qd.data());
+      EXPECT_LT(std::fabs(2 * T - T2), 1e3 * std::numeric_limits<double>::epsilon() * T2) << at;
+      worst_T = std::max(worst_T, static_cast<double>(std::fabs(2 * T - T2) / T2));
+      if (!unforced) continue;
+      reference::V3 dH, dP;
+      reference::momentum_rates(m, s.q.data(), s.qd.data(), r.qdd.data(), dH, dP);
+      std::vector<reference::Pair> pairs;   // the rates' size: |G| |q''|, G = dH/dq' (and dP/dq')
+      const std::vector<reference::Mass> es =
+          reference::masses(m, s.q.data(), s.qd.data(), nullptr, true, nullptr, &pairs);
+      reference::MatX GH = reference::MatX::Zero(3, m.n), GP = GH;
+      for (const reference::Mass& e : es) {
+        GH += e.I * e.Jw;
+        for (int j = 0; j < m.n; ++j) GH.col(j) += e.m * e.x.cross(reference::V3(e.Jx.col(j)));
+        GP += e.m * e.Jx;
+      }
+      const reference::V3 sH = GH.cwiseAbs() * qdd.cwiseAbs(), sP = GP.cwiseAbs() * qdd.cwiseAbs();
+      for (int i = 0; i < 3; ++i) {
+        EXPECT_LT(std::fabs(dH[i]), 1e3 * kEpsLd * sH.norm()) << at << " H_" << i;
+        EXPECT_LT(std::fabs(dP[i]), 1e3 * kEpsLd * sP.norm()) << at << " P_" << i;
+        worst_H = std::max(worst_H, static_cast<double>(std::fabs(dH[i]) / (kEpsLd * sH.norm())));
+      }
+    }
+  }
+  std::printf("telescopic power balance: worst %.3g eps_ld of its products; 2T against q'Mq': %.3g; "
+              "dH/dt: %.3g eps_ld\n",
+              worst_power, worst_T, worst_H);
+}
+
+// What the power balance takes on trust, on the same chains: along q(t) = q + t q' + t^2/2 q''
+// (q'' random) every element's and pair's velocity and acceleration are the central differences
+// of its position and velocity at t = +-h, x' = J q' (l's column and the sliding terms), and the
+// springs' gradient is the central difference of V (its l entry: K(l)).  h = 1e-4 s, as
+// spatial_reference_test's: truncation h^2/6 |x'''| below 1e-7, round-off eps |x| / h below 1e-9,
+// within 1e-6 (1 + |x'| + |x''|); the springs' likewise within 1e-6 (1 + |grad V|).
+TEST(SpatialTeleReference, ElementRatesAndSpringForcesAreTheDerivatives) {
+  std::mt19937 rng(61);
+  for (Where where : {Where::Ground, Where::Free}) {
+    for (int trial = 0; trial < 15; ++trial) {
+      const Model m = Model::build(random_tele_system(rng, where));
+      const State s = random_state(m, rng);
+      std::vector<long double> qdd(m.n);
+      for (auto& a : qdd) a = uni(rng, -0.5, 0.5);
+      const double h = 1e-4;
+      std::vector<double> q[2], qd[2];
+      for (int side = 0; side < 2; ++side) {
+        const double t = side ? h : -h;
+        for (int j = 0; j < m.n; ++j) {
+          q[side].push_back(s.q[j] + t * s.qd[j] + t * t / 2 * static_cast<double>(qdd[j]));
+          qd[side].push_back(s.qd[j] + t * static_cast<double>(qdd[j]));
+        }
+      }
+      std::vector<reference::Pair> p0, p1, p2;
+      const auto e0 = reference::masses(m, s.q.data(), s.qd.data(), qdd.data(), true, nullptr, &p0);
+      const auto e1 = reference::masses(m, q[0].data(), qd[0].data(), nullptr, false, nullptr, &p1);
+      const auto e2 = reference::masses(m, q[1].data(), qd[1].data(), nullptr, false, nullptr, &p2);
+      const VecL qdot = Eigen::Map<const Eigen::VectorXd>(s.qd.data(), m.n).cast<Real>();
+      const std::string at = "scene " + std::to_string(static_cast<int>(where)) + " trial " + std::to_string(trial);
+      using reference::V3;
+      auto expect_rates = [&](const V3* x, const V3& v1, const V3& v2, const V3& v, const V3& a,
+                              const reference::MatX& J, const std::string& what) {
+        const Real tol = 1e-6 * (1 + v.norm() + a.norm());
+        if (x) EXPECT_LT(((x[1] - x[0]) / (2 * h) - v).norm(), tol) << at << what << " x'";
+        EXPECT_LT(((v2 - v1) / (2 * h) - a).norm(), tol) << at << what << " x''";
+        EXPECT_LT((J * qdot - v).norm(), 1e3 * kEpsLd * (1 + v.norm())) << at << what << " J q'";
+      };
+      ASSERT_EQ(e0.size(), e1.size());
+      for (std::size_t i = 0; i < e0.size(); ++i) {
+        const V3 x[2] = {e1[i].x, e2[i].x};
+        expect_rates(x, e1[i].v, e2[i].v, e0[i].v, e0[i].a, e0[i].Jx, " element " + std::to_string(i));
+        expect_rates(nullptr, e1[i].w, e2[i].w, e0[i].w, e0[i].dw, e0[i].Jw, " rotation " + std::to_string(i));
+      }
+      for (std::size_t i = 0; i < p0.size(); ++i) {
+        const V3 r[2] = {p1[i].xr, p2[i].xr}, c[2] = {p1[i].xc, p2[i].xc};
+        expect_rates(r, p1[i].vr, p2[i].vr, p0[i].vr, p0[i].ar, p0[i].Jr, " P_r " + std::to_string(i));
+        expect_rates(c, p1[i].vc, p2[i].vc, p0[i].vc, p0[i].ac, p0[i].Jc, " P_c " + std::to_string(i));
+      }
+      VecL grad;
+      reference::springs(m, s.q.data(), &grad);
+      for (int j = 0; j < m.n; ++j) {
+        std::vector<double> a = s.q, b = s.q;
+        a[j] -= h, b[j] += h;
+        const Real diff = (reference::springs(m, b.data(), nullptr) - reference::springs(m, a.data(), nullptr)) / (2 * h);
+        EXPECT_LT(std::fabs(diff - grad[j]), 1e-6 * (1 + grad.norm())) << at << " dV/d" << m.coords[j].name;
+      }
+    }
+  }
+}
+
 }   // namespace
 }   // namespace flexsim::spatial
