@@ -140,6 +140,14 @@ std::pair<double, double> planar_error(const SystemDesc& d, std::mt19937& rng, c
   State s = random_state(sm, rng);
   for (std::size_t k = 0; k < d.units.size(); ++k)
     if (sm.beta(k) >= 0) s.Q[sm.beta(k)] = 0;
+  if (sm.orbit) {   // near the reference orbit, in its plane: r0, n0 (MODEL.md §9)
+    s.q[0] = sm.r0 * (1 + uni(rng, -1e-4, 1e-4)), s.qd[0] = uni(rng, -1, 1);
+    s.qd[1] = sm.n0 * (1 + uni(rng, -1e-3, 1e-3));
+    for (int i : {2, 4, 5}) {   // z_1, roll, yaw
+      s.q[i] = s.qd[i] = s.Q[i] = 0;
+      if (sm.slot[i] >= 0) s.qdd_spec[sm.slot[i]] = 0;
+    }
+  }
   const Solved r = dense(sm, s);
   std::vector<double> q(pm.n, 0.0), qd(pm.n, 0.0), Q(pm.n, 0.0), pqdd(pm.n), spec(pm.specified.size(), 0.0);
   std::vector<double> plambda(pm.specified.size());
@@ -150,6 +158,7 @@ std::pair<double, double> planar_error(const SystemDesc& d, std::mt19937& rng, c
   std::vector<std::array<double, 3>> psi(pm.n, {0, 0, 0});
   const auto psi_of = [&](int k, const double* x, const double* xd, const long double* xdd) {
     std::array<double, 3> a{0, 0, 0};
+    if (sm.orbit) a = {x[3], xd[3], static_cast<double>(xdd[3])};   // psi_1 = theta + pitch, the spatial pitch
     for (int j = 0; j <= k; ++j) {
       a[0] += x[sm.alpha(j)] + (sm.beta(j) >= 0 ? x[sm.beta(j)] : 0);
       a[1] += xd[sm.alpha(j)] + (sm.beta(j) >= 0 ? xd[sm.beta(j)] : 0);
@@ -187,6 +196,8 @@ std::pair<double, double> planar_error(const SystemDesc& d, std::mt19937& rng, c
   const double bound = std::max(1e-12, 30 * std::sqrt(kappa) * std::numeric_limits<double>::epsilon());
   double scale = 0, lscale = 0, worst = 0;
   const auto w = [&](int i) { return std::sqrt(static_cast<double>(r.M(index[i], index[i]))); };
+  // in orbit both models' r'' are differences of the pull mu / r^2 (spatial_orbit_test's scale)
+  if (sm.orbit) scale = sm.mu / (s.q[0] * s.q[0]) * std::sqrt(static_cast<double>(r.M(0, 0)));
   for (int i = 0; i < pm.n; ++i) {
     if (index[i] < 0) continue;
     scale = std::max(scale, std::fabs(pqdd[i]) * w(i));
@@ -213,7 +224,8 @@ std::pair<double, double> planar_error(const SystemDesc& d, std::mt19937& rng, c
 }
 
 // The paper's units (their segments, one mode, payloads, joints, and the length locked, ramped,
-// actuated or free as the scenes give it) on a ground, with and without gravity, and random planar
+// actuated or free as the scenes give it) on a ground, with and without gravity, and in the
+// scene's own orbit (gravity gradient, its platform rigid: the spatial one's is so far), and random planar
 // chains of 1-3 flexible telescopic units (1-3 modes, stiffening on either segment) as `model:
 // spatial`: the planar model's dense accelerations and multipliers to 1e-12 (or the planar kernels'
 // double round-off 30 sqrt(kappa) eps where larger).
@@ -226,16 +238,21 @@ TEST(SpatialTeleReference, PlanarUnitsGiveThePlanarAccelerationsAndMultipliers) 
   };
   for (const char* name : {"case1", "case2", "case3", "case4", "fig8"}) {
     const Scene scene = load_scene(std::string(FLEXSIM_SOURCE_DIR "/scenes/") + name + ".yaml");
-    for (GravityModel g : {GravityModel::None, GravityModel::Uniform}) {
+    for (GravityModel g : {GravityModel::None, GravityModel::Uniform, GravityModel::Gradient}) {
       SystemDesc d;
+      if (g == GravityModel::Gradient) {   // the scene itself in orbit, its platform rigid
+        d = scene.system;
+        d.platform->modes = 0;
+        d.platform->deflection.clear(), d.platform->deflection_rate.clear(), d.platform->modal_damping.clear();
+      }
       d.model = ModelKind::Spatial;
-      d.env.type = EnvType::Ground;
+      d.env.type = g == GravityModel::Gradient ? EnvType::Orbit : EnvType::Ground;
       d.env.gravity = g;
       d.units = scene.system.units;
       for (UnitDesc& u : d.units) {
         u.modes_w = u.torsion_modes = 0;
         u.deflection_w.clear(), u.deflection_w_rate.clear(), u.modal_damping_w.clear();
-        u.alpha.initial = 0;   // unit 1's alpha is inertial on the ground
+        if (g != GravityModel::Gradient) u.alpha.initial = 0;   // unit 1's alpha is inertial on the ground
       }
       ASSERT_TRUE(d.units[0].deployable && d.units[0].modes == 1) << name;
       for (int trial = 0; trial < 4; ++trial)
