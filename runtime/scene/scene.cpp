@@ -1062,6 +1062,14 @@ void check_builds(const Parser& p, const Scene& scene) {
       if (scene.control && scene.control->loop.model) {
         p.fail("control.model", "a controller model of its own on planar scenes only so far (model: planar)");
       }
+      // Model::build takes it (the dense reference carries it); remove this refusal with the recursion's (issue 25)
+      for (std::size_t k = 0; k < scene.system.units.size(); ++k) {
+        const UnitDesc& u = scene.system.units[k];
+        if (u.deployable && u.modes + u.modes_w + u.torsion_modes > 0)
+          p.fail("units[" + std::to_string(k) + "].modes",
+                 "a flexible telescopic spatial unit is in the dense reference only so far, not in the recursion that "
+                 "runs a scene (modes, modes_w, torsion_modes: 0)");
+      }
       control(spatial::Model::build(scene.system));
     } else {
       const Model m = Model::build(scene.system);

@@ -3,7 +3,8 @@
 # out of the plane, so a run must give the planar outputs with every out-of-plane column zero
 # (SPATIAL.md S7).  Rigid (modes: 0) where the planar scene has one mode: its unit is telescopic,
 # and the flexible telescopic spatial unit is in the dense reference only so far, not yet in the
-# recursion that runs a scene (issue 25, docs/spatial.md).
+# recursion that runs a scene (the flexible scene as spatial is refused at units[0].modes:
+# tests/scenes/bad/spatial_flexible_unit.yaml).
 name: slew_30s_rigid
 model: spatial
 environment: {type: ground, gravity: none}
