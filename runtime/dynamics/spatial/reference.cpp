@@ -12,6 +12,9 @@
 //                                        P_0'' = D_k'' + omega' x C_k p + omega x (omega x C_k p) + 2 omega x C_k p' + C_k p''
 // with, stiffened, their pairs (P_r, P_c = C_k c e_x the same way); the twist by rotary elements
 // turned by tau(x) about x_k; its tip frame by three turns by angles linear in eta (v'(L), -w'(L), tau(L)).
+// A flexible telescopic unit's (telescopic_unit): the same at each segment's material x = x0 + chi l + L xi_r
+// (the deployable's sliding with l), p, c, tau and the tip's angles v'(l) = sum phi_j'(1) delta_j / l, ...
+// functions of (l, eta) through xi = x / l, their rates and columns exact as Jets along q(t).
 #include "flexsim/spatial/reference.hpp"
 
 #include <Eigen/Geometry>

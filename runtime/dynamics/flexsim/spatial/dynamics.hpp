@@ -97,8 +97,8 @@ struct PlatformFlex {
 /// Its coordinates (Coordinates: names, modes, profiles, ranges) as the planar model's.
 struct Model : Coordinates {
   /// Checks the description and builds the chain; throws ModelError (coordinates.hpp) naming the key
-  /// of what this slice does not support (a set of modes without a generated kernel, a flexible unit in
-  /// telescopic or in orbit under gravity: exact, longitudinal modes, a flexible platform),
+  /// of what this slice does not support (a set of modes without a generated kernel, a flexible unit
+  /// in orbit under gravity: exact, longitudinal modes, a flexible platform),
   /// of a zero axis, of a free yaw without hub J_x > 0, or of an orbit that is not one.
   static Model build(const SystemDesc& desc);
 

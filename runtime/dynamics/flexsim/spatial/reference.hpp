@@ -2,7 +2,8 @@
 // of the system (SPATIAL.md S3) in inertial components, built from the description, not from the
 // recursion's bodies or the generated kernels, with its mass centre's and rotation's Jacobians; a
 // flexible unit's line mass by Gauss points with their foreshortening pairs (MODEL.md §2a) and
-// its twist by rotary elements (reference_shapes.cpp: its own shapes).  The dense solve, the
+// its twist by rotary elements (reference_shapes.cpp: its own shapes); a flexible telescopic
+// unit's the same on each segment's material, the deployable's moving with l.  The dense solve, the
 // energies and the tests' rates (dE/dt, dH/dt from the accelerations) use it.
 #pragma once
 
