@@ -427,5 +427,92 @@ TEST(SpatialTeleReference, ElementRatesAndSpringForcesAreTheDerivatives) {
   }
 }
 
+// Model::build's layout of a flexible telescopic unit: alpha_k, [beta_k], length_k, then its modal
+// coordinates delta_k_j, delta_w_k_j, tau_k_1 (the Flex's eta0, as a fixed unit's follow its joint).
+TEST(SpatialTeleReference, ModalCoordinatesFollowTheLength) {
+  std::mt19937 rng(67);
+  UnitDesc u = random_tele_unit(rng, false);
+  u.modes = 2, u.modes_w = 1, u.torsion_modes = 1;
+  u.modal_damping = {1, 2}, u.modal_damping_w = {3};
+  u.joint.rigid = false, u.joint.stiffness = 1e3;
+  SystemDesc d;
+  d.model = ModelKind::Spatial;
+  d.env.type = EnvType::Ground;
+  d.env.gravity = GravityModel::None;
+  d.units = {u, u};
+  const Model m = Model::build(d);
+  std::vector<std::string> names;
+  for (const Coordinate& c : m.coords) names.push_back(c.name);
+  const std::vector<std::string> expected = {"alpha_1", "beta_1", "length_1", "delta_1_1", "delta_1_2", "delta_w_1_1",
+                                             "tau_1_1", "alpha_2", "beta_2", "length_2", "delta_2_1", "delta_2_2",
+                                             "delta_w_2_1", "tau_2_1"};
+  EXPECT_EQ(names, expected);
+  ASSERT_EQ(m.flex.size(), 2u);
+  EXPECT_EQ(m.flex[1].eta0, 10);
+  EXPECT_EQ(m.flex[1].damping, (std::vector<double>{1, 2, 3, 0}));
+  EXPECT_EQ(m.length(1), 9);
+}
+
+// At l = L_s with a massless deployable without rigidity, l locked, a telescopic unit is the
+// fixed-length unit of length L_s (the kernels' consistency check, spatial_tele_kernels_test, on
+// the reference): out-of-plane chains with w modes, twist, payloads and stiffening (the tip's
+// flag the slewing segment's), the accelerations of the common coordinates and the multipliers of
+// the common specified ones to 1e-12 mass-normalised, two long-double computations of one thing
+// (the fixed unit's tabulated Gram matrices, the telescopic one's per point).
+TEST(SpatialTeleReference, AtTheSlewingLengthWithoutDeployableItIsTheFixedUnit) {
+  std::mt19937 rng(71);
+  double worst = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    SystemDesc tele = random_tele_system(rng, trial % 2 ? Where::Free : Where::GroundGravity), fixed = tele;
+    for (std::size_t k = 0; k < tele.units.size(); ++k) {
+      UnitDesc& u = tele.units[k];
+      u.deployable->m = u.deployable->EI = 0;
+      u.deployable_w = SegmentW{};
+      u.deployable->stiffening = u.slewing.stiffening;
+      u.deployable->L = u.slewing.L * uni(rng, 0.3, 1);
+      u.length = CoordSpec{};
+      u.length.initial = u.slewing.L;
+      fixed.units[k] = u;
+      fixed.units[k].deployable.reset();
+      fixed.units[k].length = CoordSpec{};
+    }
+    const Model mt = Model::build(tele), mf = Model::build(fixed);
+    const State sf = random_state(mf, rng);
+    State st{std::vector<double>(mt.n), std::vector<double>(mt.n), std::vector<double>(mt.n),
+             std::vector<double>(mt.specified.size(), 0.0)};
+    std::vector<int> index(mt.n, -1);   // the fixed model's coordinate of each telescopic one
+    for (int i = 0; i < mt.n; ++i) {
+      for (int j = 0; j < mf.n; ++j)
+        if (mf.coords[j].name == mt.coords[i].name) index[i] = j;
+      if (index[i] < 0) {   // length_k, locked at L_s
+        ASSERT_EQ(mt.coords[i].name.rfind("length_", 0), 0u);
+        st.q[i] = mt.desc.units[mt.coords[i].unit].slewing.L;
+        continue;
+      }
+      st.q[i] = sf.q[index[i]], st.qd[i] = sf.qd[index[i]], st.Q[i] = sf.Q[index[i]];
+      if (mt.slot[i] >= 0) st.qdd_spec[mt.slot[i]] = sf.qdd_spec[mf.slot[index[i]]];
+    }
+    const Solved rt = dense(mt, st), rf = dense(mf, sf);
+    double scale = 0, lscale = 0;
+    const auto w = [&](int j) { return std::sqrt(static_cast<double>(rf.M(j, j))); };
+    for (int j = 0; j < mf.n; ++j) {
+      scale = std::max(scale, std::fabs(static_cast<double>(rf.qdd[j])) * w(j));
+      if (mf.slot[j] >= 0) lscale = std::max(lscale, std::fabs(static_cast<double>(rf.lambda[mf.slot[j]])) / w(j));
+    }
+    for (int i = 0; i < mt.n; ++i) {
+      const int j = index[i];
+      if (j < 0) continue;
+      const double err = std::fabs(static_cast<double>(rt.qdd[i] - rf.qdd[j])) * w(j) / scale;
+      EXPECT_LT(err, 1e-12) << "trial " << trial << " " << mt.coords[i].name;
+      worst = std::max(worst, err);
+      if (mf.slot[j] < 0) continue;
+      const double lerr = std::fabs(static_cast<double>(rt.lambda[mt.slot[i]] - rf.lambda[mf.slot[j]])) / w(j) / lscale;
+      EXPECT_LT(lerr, 1e-12) << "trial " << trial << " multiplier of " << mt.coords[i].name;
+      worst = std::max(worst, lerr);
+    }
+  }
+  std::printf("telescopic at l = L_s against the fixed unit: worst %.3g (mass-normalised)\n", worst);
+}
+
 }   // namespace
 }   // namespace flexsim::spatial
