@@ -514,5 +514,41 @@ TEST(SpatialTeleReference, AtTheSlewingLengthWithoutDeployableItIsTheFixedUnit) 
   std::printf("telescopic at l = L_s against the fixed unit: worst %.3g (mass-normalised)\n", worst);
 }
 
+// In orbit (400 km, gradient and exact fields) out-of-plane chains of telescopic units: the
+// reference's generalized forces of the Earth's field are -dV/dq of its potential (l's entry: the
+// deployable's points and the payload moving with l), by central differences as
+// spatial_reference_test's (steps 1 m for r and z_1, 1e-4 otherwise; within 1e-7 of the largest |Q|
+// plus V's rounding 4 eps_ld |V| / h).
+TEST(SpatialTeleReference, OrbitFieldForcesAreThePotentialsGradient) {
+  std::mt19937 rng(73);
+  for (GravityModel field : {GravityModel::Gradient, GravityModel::Exact}) {
+    for (int trial = 0; trial < 8; ++trial) {
+      SystemDesc d = random_tele_system(rng, Where::Free);
+      d.env = Environment{};   // orbit at 400 km
+      d.env.gravity = field;
+      const Model m = Model::build(d);
+      State s = random_state(m, rng);
+      s.q[0] = m.r0 + uni(rng, -1e3, 1e3);
+      s.q[2] = uni(rng, -100, 100);
+      Real V;
+      VecL Q, unused;
+      reference::earth_field(m, s.q.data(), V, Q);
+      const Real Qmax = Q.cwiseAbs().maxCoeff();
+      for (int j = 0; j < m.n; ++j) {
+        const double h = j == 0 || j == 2 ? 1 : 1e-4;
+        std::vector<double> a = s.q, b = s.q;
+        a[j] += h;
+        b[j] -= h;
+        Real Va, Vb;
+        reference::earth_field(m, a.data(), Va, unused);
+        reference::earth_field(m, b.data(), Vb, unused);
+        const Real fd = -(Va - Vb) / (2 * h), tol = 1e-7L * Qmax + 4 * kEpsLd * std::fabs(V) / h;
+        EXPECT_LE(std::fabs(fd - Q[j]), tol)
+            << "field " << static_cast<int>(field) << " trial " << trial << " " << m.coords[j].name;
+      }
+    }
+  }
+}
+
 }   // namespace
 }   // namespace flexsim::spatial
