@@ -112,19 +112,33 @@ void add_modal_coordinates(Model& m, const std::string& prefix, CoordKind kind, 
   for (Coordinate& c : modal_coordinates(prefix, kind, count, unit, initial, rate)) add_coordinate(m, std::move(c));
 }
 
+/// Unit k's modal coordinates delta_k_j, delta_w_k_j, tau_k_1 (from the next index on) and its
+/// Flex's share of them: the counts, eta0 and the dampers (v's, w's; twist none).
+Flex add_unit_modes(Model& m, const UnitDesc& u, int k) {
+  const std::string num = std::to_string(k + 1);
+  Flex f;
+  f.unit = k;
+  f.eta0 = m.n;
+  f.nv = u.modes;
+  f.nw = u.modes_w;
+  f.nt = u.torsion_modes;
+  f.damping = u.modal_damping;
+  f.damping.resize(f.nv, 0.0);
+  for (int j = 0; j < f.nw; ++j) f.damping.push_back(u.modal_damping_w.empty() ? 0 : u.modal_damping_w[j]);
+  f.damping.resize(f.size(), 0.0);
+  add_modal_coordinates(m, "delta_" + num + "_", CoordKind::Delta, f.nv, k, u.deflection, u.deflection_rate);
+  add_modal_coordinates(m, "delta_w_" + num + "_", CoordKind::Delta, f.nw, k, u.deflection_w, u.deflection_w_rate);
+  add_modal_coordinates(m, "tau_" + num + "_", CoordKind::Twist, f.nt, k, u.twist, u.twist_rate);
+  return f;
+}
+
 /// A fixed-length unit with modes: `slew` (its joint and rigid part: m_J, a rigid joint's rotor)
 /// becomes the flexible body of Model::Flex, its line mass and the payload's point mass the
 /// kernel's, the payload's rotary inertia a Fixed node at the tip; returns the next unit's offset
 /// in the tip frame (zero).
 Vec3 add_flexible_body(Model& m, const UnitDesc& u, int k, Node& slew, double m_tip, const Vec3& J_tip) {
-  const std::string num = std::to_string(k + 1);
-  Flex f;
-  f.unit = k;
+  Flex f = add_unit_modes(m, u, k);
   f.node = static_cast<int>(m.nodes.size());
-  f.eta0 = m.n;
-  f.nv = u.modes;
-  f.nw = u.modes_w;
-  f.nt = u.torsion_modes;
   f.stiffening = u.slewing.stiffening != 0;
   f.params.m = u.slewing.m;
   f.params.L = u.slewing.L;
@@ -133,10 +147,6 @@ Vec3 add_flexible_body(Model& m, const UnitDesc& u, int k, Node& slew, double m_
   f.params.GJ = u.slewing_w.GJ;
   f.params.iota = u.slewing_w.torsional_inertia;
   f.params.m_tip = m_tip;
-  f.damping = u.modal_damping;
-  f.damping.resize(f.nv, 0.0);
-  for (int j = 0; j < f.nw; ++j) f.damping.push_back(u.modal_damping_w.empty() ? 0 : u.modal_damping_w[j]);
-  f.damping.resize(f.size(), 0.0);
   f.kernel = generated::find_spatial_unit_kernel(f.nv, f.nw, f.nt);
   if (!f.kernel || f.size() > Workspace::kMaxEta)
     model_error("units[" + std::to_string(k) + "].modes",
@@ -148,9 +158,6 @@ Vec3 add_flexible_body(Model& m, const UnitDesc& u, int k, Node& slew, double m_
   if (m.orbit && m.field == GravityModel::Exact)
     model_error("environment.gravity", "exact is not applied to a flexible spatial unit's modes yet (units[" +
                                            std::to_string(k) + "]): gradient is");
-  add_modal_coordinates(m, "delta_" + num + "_", CoordKind::Delta, f.nv, k, u.deflection, u.deflection_rate);
-  add_modal_coordinates(m, "delta_w_" + num + "_", CoordKind::Delta, f.nw, k, u.deflection_w, u.deflection_w_rate);
-  add_modal_coordinates(m, "tau_" + num + "_", CoordKind::Twist, f.nt, k, u.twist, u.twist_rate);
   slew.flex = static_cast<int>(m.flex.size());
   m.unit_flex.back() = slew.flex;
   m.flex.push_back(std::move(f));
@@ -171,22 +178,9 @@ Vec3 add_flexible_body(Model& m, const UnitDesc& u, int k, Node& slew, double m_
 /// the dense reference reads the unit from Model::desc; the recursion's nodes are the rigid
 /// telescopic unit's until it carries the flexible one, issue 25).
 void add_telescopic_modes(Model& m, const UnitDesc& u, int k) {
-  const std::string num = std::to_string(k + 1);
-  Flex f;
-  f.unit = k;
+  Flex f = add_unit_modes(m, u, k);
   f.node = static_cast<int>(m.nodes.size()) - 2;
-  f.eta0 = m.n;
-  f.nv = u.modes;
-  f.nw = u.modes_w;
-  f.nt = u.torsion_modes;
   f.stiffening = u.slewing.stiffening != 0 || u.deployable->stiffening != 0;
-  f.damping = u.modal_damping;
-  f.damping.resize(f.nv, 0.0);
-  for (int j = 0; j < f.nw; ++j) f.damping.push_back(u.modal_damping_w.empty() ? 0 : u.modal_damping_w[j]);
-  f.damping.resize(f.size(), 0.0);
-  add_modal_coordinates(m, "delta_" + num + "_", CoordKind::Delta, f.nv, k, u.deflection, u.deflection_rate);
-  add_modal_coordinates(m, "delta_w_" + num + "_", CoordKind::Delta, f.nw, k, u.deflection_w, u.deflection_w_rate);
-  add_modal_coordinates(m, "tau_" + num + "_", CoordKind::Twist, f.nt, k, u.twist, u.twist_rate);
   m.unit_flex.back() = static_cast<int>(m.flex.size());
   m.flex.push_back(std::move(f));
 }
