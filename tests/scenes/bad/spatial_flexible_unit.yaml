@@ -1,5 +1,6 @@
 # expect-key: units[0].modes
-# why: the planar stress scene slew_30s as spatial: a telescopic spatial unit is rigid so far, refused at load.
+# why: the planar stress scene slew_30s as spatial: the recursion that runs a scene has no flexible telescopic
+# unit yet (the dense reference has), refused at load.
 model: spatial
 environment: {type: ground, gravity: none}
 units:

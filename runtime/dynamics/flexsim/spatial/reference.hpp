@@ -3,7 +3,8 @@
 // recursion's bodies or the generated kernels, with its mass centre's and rotation's Jacobians; a
 // flexible unit's line mass by Gauss points with their foreshortening pairs (MODEL.md §2a) and
 // its twist by rotary elements, a flexible platform's beam the same way on [-L/2, L/2] with the
-// base hanging at its deformed point s (reference_shapes.cpp: its own shapes).  The dense solve, the
+// base hanging at its deformed point s (reference_shapes.cpp: its own shapes); a flexible telescopic
+// unit's the same on each segment's material, the deployable's moving with l.  The dense solve, the
 // energies and the tests' rates (dE/dt, dH/dt from the accelerations) use it.
 #pragma once
 
