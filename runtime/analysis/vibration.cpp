@@ -235,8 +235,7 @@ std::unique_ptr<VibrationControl> add_vibration(Plant& plant, const Controller& 
 ClosedLoop close_loop(Plant& plant, const ControlDesc& scene_control) {
   const ControlDesc control = resolve_shaping(plant, scene_control);   // auto: this plant's, still open
   ClosedLoop loop;
-  loop.controller = plant.spatial() ? std::make_unique<Controller>(*plant.spatial(), control)
-                                    : std::make_unique<Controller>(plant.model(), control);
+  loop.controller = make_controller(plant, control);
   Controller* c = loop.controller.get();
   plant.extra_forces = [c](double t, const double* q, const double* qd, double* Q) { c->apply(t, q, qd, Q); };
   if (control.vibration) loop.vibration = add_vibration(plant, *c, *control.vibration);

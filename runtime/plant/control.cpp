@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "flexsim/forward_dynamics.hpp"
+#include "flexsim/plant.hpp"
 #include "flexsim/spatial/dynamics.hpp"
 #include "flexsim/workspace.hpp"
 
@@ -139,6 +140,11 @@ Controller::Controller(const Model& plant, const ControlDesc& desc)
 
 Controller::Controller(const spatial::Model& plant, const ControlDesc& desc)
     : Controller(plant, plant.desc, plant.n0, spatial_rigid_model(plant.desc), desc) {}
+
+std::unique_ptr<Controller> make_controller(const Plant& plant, const ControlDesc& desc, const Model* own) {
+  if (plant.spatial()) return std::make_unique<Controller>(*plant.spatial(), desc);
+  return std::make_unique<Controller>(own ? *own : plant.model(), desc);
+}
 
 Controller::Controller(const Coordinates& plant, const SystemDesc& system, double n0, std::unique_ptr<RigidModel> rigid,
                        const ControlDesc& desc)

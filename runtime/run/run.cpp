@@ -131,12 +131,8 @@ Plant& Simulation::controlled_plant(const std::optional<ControlDesc>& control) {
     // shaping's auto: the first flexible mode of the open loop the controller is designed on
     std::optional<Plant> own;
     if (control_model_) own.emplace(*control_model_);
-    const ControlDesc desc = resolve_shaping(own ? *own : plant_, *control);
-    if (spatial_) {
-      controller_.emplace(*spatial_, desc);   // (control.model: planar scenes only, the scene's check)
-    } else {
-      controller_.emplace(control_model_ ? *control_model_ : *planar_, desc);
-    }
+    // (control.model: planar scenes only, the scene's check)
+    controller_ = make_controller(plant_, resolve_shaping(own ? *own : plant_, *control), control_model_.get());
   }
   if (control && (control->loop.sampled() || control->loop.delay > 0)) {
     std::vector<double> q0(coordinates().n), qd0(coordinates().n);
@@ -157,7 +153,7 @@ Plant& Simulation::controlled_plant(const std::optional<ControlDesc>& control) {
       plant_.extra_forces = [l](double, const double*, const double*, double* Q) { l->add_held(Q); };
     }
   } else if (control) {
-    Controller* c = &*controller_;
+    Controller* c = controller_.get();
     // a refusal inside the right-hand side reaches advance() as an integrator failure: keep its reason
     plant_.extra_forces = [c, this](double t, const double* q, const double* qd, double* Q) {
       try {

@@ -36,6 +36,7 @@ namespace flexsim {
 namespace spatial {
 struct Model;
 }
+class Plant;
 
 struct ControlTarget {
   std::string coordinate;   ///< controllable_coordinates(): pitch, [roll, yaw,] s, alpha_k, length_k
@@ -172,5 +173,10 @@ class Controller {
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig_;
   Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
 };
+
+/// The scene's controller of a plant, planar or spatial (the one place that chooses the
+/// Controller's constructor by the model's kind): designed on `own` when given (control.model's
+/// model, planar only), else on the plant's own model.  Throws ControlError as the constructors.
+std::unique_ptr<Controller> make_controller(const Plant& plant, const ControlDesc& desc, const Model* own = nullptr);
 
 }   // namespace flexsim

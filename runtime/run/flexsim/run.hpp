@@ -111,7 +111,7 @@ class Simulation {
   const Coordinates& coordinates() const { return plant_.coordinates(); }
   Plant& plant() { return plant_; }
   const Plant& plant() const { return plant_; }
-  const Controller* controller() const { return controller_ ? &*controller_ : nullptr; }
+  const Controller* controller() const { return controller_.get(); }
   /// control.vibration's LQR (vibration.hpp), or null.
   const VibrationControl* vibration() const { return vibration_.get(); }
   const std::optional<ControlDesc>& control_desc() const { return control_desc_; }
@@ -224,7 +224,7 @@ class Simulation {
   Plant plant_;
   OutputRows rows_;
   std::unique_ptr<const Model> control_model_;   // control.model's, when given (the controller's own)
-  std::optional<Controller> controller_;
+  std::unique_ptr<Controller> controller_;
   std::unique_ptr<ControlLoop> loop_;   // a sampled loop (control.sample_period); null: continuous
   std::unique_ptr<VibrationControl> vibration_;   // control.vibration's LQR, after the controller
   std::string refusal_;   // before options_: the controller may refuse while auto measures rho
