@@ -8,10 +8,12 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <string>
 #include <vector>
 
+#include "flexsim/geometry.hpp"
 #include "flexsim/riccati.hpp"
 #include "flexsim/run.hpp"
 #include "flexsim/scene.hpp"
@@ -38,6 +40,39 @@ double care_residual(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const E
     for (int j = 0; j < res.cols(); ++j) worst = std::max(worst, std::fabs(res(i, j)) / size(i, j));
   }
   return worst;
+}
+
+/// The free decay of |COLUMN| in a completed run's rows from t_from on: the least-squares slope
+/// of log y through its local maxima (two a period) and the frequency they give; false with
+/// fewer than `min_peaks`.
+bool peak_decay(const Simulation& run, const std::string& column, double t_from, std::size_t min_peaks, double* sigma,
+                double* omega) {
+  const std::vector<std::string>& cols = run.columns();
+  const int c = static_cast<int>(std::find(cols.begin(), cols.end(), column) - cols.begin());
+  std::vector<double> t, y;
+  for (const auto& row : run.rows()) t.push_back(row[0]), y.push_back(std::fabs(row[c]));
+  std::vector<double> tp, ly;
+  for (std::size_t i = 1; i + 1 < y.size(); ++i) {
+    if (t[i] >= t_from && y[i] > y[i - 1] && y[i] >= y[i + 1]) tp.push_back(t[i]), ly.push_back(std::log(y[i]));
+  }
+  if (tp.size() < min_peaks) return false;
+  const int n = static_cast<int>(tp.size());
+  double st = 0, sl = 0, stt = 0, stl = 0;
+  for (int i = 0; i < n; ++i) st += tp[i], sl += ly[i], stt += tp[i] * tp[i], stl += tp[i] * ly[i];
+  *sigma = (n * stl - st * sl) / (n * stt - st * st);
+  *omega = 3.14159265358979323846 * (n - 1) / (tp.back() - tp.front());
+  return true;
+}
+
+/// tests/scenes/shaping/slew.yaml (a one-mode ground arm, tracked tightly) with
+/// control.vibration: {type: rate_feedback, gain: G}.
+Scene slew_with_rate_feedback(double gain) {
+  Scene s = scene("tests/scenes/shaping/slew.yaml");
+  VibrationDesc v;
+  v.type = VibrationDesc::Type::RateFeedback;
+  v.gain = gain;
+  s.control->vibration = v;
+  return s;
 }
 
 }   // namespace
@@ -117,21 +152,8 @@ TEST(Vibration, TipDeflectionDecaysAsTheLinearModelSays) {
   const Scene s = scene("tests/scenes/vibration/fig8_after.yaml");
   Simulation run(s.system, s.control, s.simulation);
   ASSERT_EQ(run.run_to_end(), RunStatus::Completed);
-  const std::vector<std::string>& cols = run.columns();
-  const int tip = static_cast<int>(std::find(cols.begin(), cols.end(), "tip_defl_1") - cols.begin());
-  std::vector<double> t, y;
-  for (const auto& row : run.rows()) t.push_back(row[0]), y.push_back(std::fabs(row[tip]));
-  // the local maxima of |tip_defl_1| (two a period) and the least-squares line through log y
-  std::vector<double> tp, ly;
-  for (std::size_t i = 1; i + 1 < y.size(); ++i) {
-    if (y[i] > y[i - 1] && y[i] >= y[i + 1]) tp.push_back(t[i]), ly.push_back(std::log(y[i]));
-  }
-  ASSERT_GE(tp.size(), 20u);
-  const int n = static_cast<int>(tp.size());
-  double st = 0, sl = 0, stt = 0, stl = 0;
-  for (int i = 0; i < n; ++i) st += tp[i], sl += ly[i], stt += tp[i] * tp[i], stl += tp[i] * ly[i];
-  const double slope = (n * stl - st * sl) / (n * stt - st * st);
-  const double omega = 3.14159265358979323846 * (n - 1) / (tp.back() - tp.front());
+  double slope = 0, omega = 0;
+  ASSERT_TRUE(peak_decay(run, "tip_defl_1", 0, 20, &slope, &omega));
   const NaturalMode* mode = nullptr;
   for (const auto& [before, after] : run.vibration()->lightly_damped()) {
     if (std::fabs(after->omega - omega) < 0.05 * omega) mode = after;
@@ -165,4 +187,91 @@ TEST(Vibration, ClosedLoopOfARigidSceneIsTheDesignedErrorDynamics) {
   for (const NaturalMode& mode : rep.modes) EXPECT_NEAR(mode.sigma, -w, 1e-4 * w);   // a double root splits
   Plant open(m);   // without the controller: the open-loop plant's A is nothing like it
   EXPECT_GT((linearize(open, 0.0, open.initial_state()).A - expected).cwiseAbs().maxCoeff(), 0.1 * w * w);
+}
+
+// Rate feedback of the root bending moment (docs/control.md "Rate feedback") on the slew's arm,
+// whose held-arm mode (8.96 rad/s, zeta 5e-4 under the feedback linearization alone) the
+// tracking servo (omega_c = 58 rad/s) holds: in the linear model its damping ratio rises with G,
+// and G = 4 s damps it to zeta >= 0.05 (a hundred times the feedback linearization's) with every
+// root decaying.
+TEST(RateFeedback, FirstFlexibleModeDampingRisesWithTheGainInTheLinearModel) {
+  double last = -1;
+  for (const double gain : {0.0, 1.0, 2.0, 4.0}) {
+    const Scene s = slew_with_rate_feedback(gain);
+    const Simulation run(s.system, s.control, s.simulation);
+    ASSERT_NE(run.vibration(), nullptr);
+    const auto light = run.vibration()->lightly_damped();
+    ASSERT_EQ(light.size(), 1u);
+    const NaturalMode& before = *light.front().first;
+    const NaturalMode& after = *light.front().second;
+    EXPECT_EQ(before.dominant.front().first, "delta_1_1");
+    EXPECT_LT(before.zeta, 0.001);
+    EXPECT_NEAR(after.omega, before.omega, 0.05 * before.omega) << "G " << gain;   // the same mode
+    EXPECT_GT(after.zeta, last) << "G " << gain;
+    last = after.zeta;
+    for (const NaturalMode& m : run.vibration()->closed_modes().modes) EXPECT_LT(m.sigma, 0) << "G " << gain;
+    std::printf("G = %g s: zeta %.4f at %.4f rad/s\n", gain, after.zeta, after.omega);
+  }
+  EXPECT_GE(last, 0.05);
+}
+
+// The nonlinear run's free decay after the slew (from t = 1.5 s, the maneuver over at 1 s): the
+// peaks of |tip_defl_1| fall as exp(sigma t) with the design's root at their frequency, within
+// 5 % (on the ground without gravity the arm's linear model is the same at every alpha, so the
+// design at t = 0 holds after the maneuver).
+TEST(RateFeedback, TipDeflectionDecaysAsTheLinearModelSays) {
+  const Scene s = slew_with_rate_feedback(4.0);
+  Simulation run(s.system, s.control, s.simulation);
+  ASSERT_EQ(run.run_to_end(), RunStatus::Completed);
+  double slope = 0, omega = 0;
+  ASSERT_TRUE(peak_decay(run, "tip_defl_1", 1.5, 10, &slope, &omega));
+  const NaturalMode& mode = *run.vibration()->lightly_damped().front().second;
+  EXPECT_NEAR(omega, mode.omega, 0.05 * mode.omega);
+  EXPECT_NEAR(slope, mode.sigma, 0.05 * std::fabs(mode.sigma));
+  std::printf("tip_defl_1's peaks: sigma %.5f 1/s at %.4f rad/s; the design's root %.5f + %.4f i\n", slope, omega,
+              mode.sigma, mode.omega);
+}
+
+// Gain 0 leaves the plain run bit for bit (the law adds -0 x to the controller's input).
+TEST(RateFeedback, GainZeroIsThePlainRun) {
+  Scene plain = scene("tests/scenes/shaping/slew.yaml");
+  Scene zero = slew_with_rate_feedback(0.0);
+  plain.simulation.t_end = zero.simulation.t_end = 2;
+  Simulation a(plain.system, plain.control, plain.simulation), b(zero.system, zero.control, zero.simulation);
+  ASSERT_EQ(a.run_to_end(), RunStatus::Completed);
+  ASSERT_EQ(b.run_to_end(), RunStatus::Completed);
+  ASSERT_NE(b.vibration(), nullptr);
+  ASSERT_EQ(a.rows().size(), b.rows().size());
+  for (std::size_t i = 0; i < a.rows().size(); ++i) {   // bit for bit (energy_var_pct is nan: E0 = 0)
+    ASSERT_EQ(a.rows()[i].size(), b.rows()[i].size());
+    EXPECT_EQ(std::memcmp(a.rows()[i].data(), b.rows()[i].data(), a.rows()[i].size() * sizeof(double)), 0)
+        << "row " << i;
+  }
+}
+
+// A flexible joint is refused at the design (the scene's refusals are the corpus tests':
+// tests/scenes/bad/control_vibration_rate_*.yaml): the root moment acts past its spring.
+TEST(RateFeedback, AFlexibleJointIsRefused) {
+  Scene s = slew_with_rate_feedback(1.0);
+  s.system.units[0].joint.rigid = false;
+  s.system.units[0].joint.stiffness = 1e6;
+  try {
+    const Simulation run(s.system, s.control, s.simulation);
+    ADD_FAILURE() << "designed";
+  } catch (const ControlError& e) {
+    EXPECT_EQ(e.key, "control.vibration");
+    EXPECT_NE(std::string(e.what()).find("flexible"), std::string::npos) << e.what();
+  }
+}
+
+// The root curvature the law reads, phi_j''(0) = 2 lambda_j^2 / phi_raw(1), against the shape
+// itself: phi(xi) = a xi^2 + b xi^3 + c xi^4 ... at the clamped end, so
+// (8 phi(h) - phi(2h)) / (2 h^2) = 2 a - 4 c h^2, off by O((lambda h)^2) = 1.2e-6 for mode 4 at
+// h = 1e-4 (and round-off: 1e-16 of O(1) terms over phi(h) ~ 1e-8).
+TEST(RateFeedback, RootCurvatureIsTheShapesSecondDerivative) {
+  const double h = 1e-4;
+  for (int j = 0; j < 4; ++j) {
+    const double fd = (8 * clamped_free_mode(j, h) - clamped_free_mode(j, 2 * h)) / (2 * h * h);
+    EXPECT_NEAR(clamped_free_root_curvature(j), fd, 1e-5 * std::fabs(fd)) << "mode " << j + 1;
+  }
 }

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "flexsim/geometry.hpp"
 #include "flexsim/kinematics.hpp"
 #include "flexsim/riccati.hpp"
 #include "flexsim/workspace.hpp"
@@ -127,11 +128,35 @@ VibrationControl::VibrationControl(Plant& plant, const Controller& ctl, const Vi
       if (coord_[r] == ci && lm_.state_index[r] >= ni) u[j] = scale[lm_.state_index[r]] / std::fabs(B(r, j));
     }
   }
-  Rw_ = (desc.r * u.array().square().inverse()).matrix().asDiagonal();
   lm_.B = B;
   lm_.inputs.clear();
   for (int ci : input_) lm_.inputs.push_back(c.coords[ci].name);
   lm_.D = Eigen::MatrixXd::Zero(lm_.C.rows(), B.cols());
+  if (desc.type == VibrationDesc::Type::Lqr) {
+    design_lqr(scale, u);
+  } else {
+    design_rate_feedback(plant.model(), qs);
+  }
+  open_ = mode_report(lm_, scale);
+  LinearModel closed = lm_;
+  closed.A -= B * K_;
+  closed_ = mode_report(closed, scale);
+  for (const NaturalMode& m : closed_.modes) {
+    if (m.unstable)
+      throw ControlError("control.vibration", desc.type == VibrationDesc::Type::Lqr
+                                                  ? "the LQR's closed loop has a growing root (the CARE's "
+                                                    "solution is not accurate enough: other weights)"
+                                                  : "the rate feedback's closed loop has a growing root "
+                                                    "(a smaller gain)");
+  }
+  x_.resize(nx);
+  v_.resize(ctl.n_targets());
+}
+
+void VibrationControl::design_lqr(const std::vector<double>& scale, const Eigen::VectorXd& u) {
+  const int nx = static_cast<int>(lm_.A.rows());
+  const Eigen::MatrixXd& B = lm_.B;
+  Rw_ = (desc_.r * u.array().square().inverse()).matrix().asDiagonal();
   // the CARE in the nominal sizes, x = S x~, v = U v~ (its entries near 1, however the units
   // differ): P = S^-1 P~ S^-1, K = U K~ S^-1
   Eigen::VectorXd sx(nx);
@@ -146,18 +171,44 @@ VibrationControl::VibrationControl(Plant& plant, const Controller& ctl, const Vi
     throw ControlError("control.vibration", std::string("no LQR: ") + e.what());
   }
   K_ = Rw_.llt().solve(B.transpose() * P_);
-  open_ = mode_report(lm_, scale);
-  LinearModel closed = lm_;
-  closed.A -= B * K_;
-  closed_ = mode_report(closed, scale);
-  for (const NaturalMode& m : closed_.modes) {
-    if (m.unstable)
-      throw ControlError("control.vibration",
-                         "the LQR's closed loop has a growing root (the CARE's "
-                         "solution is not accurate enough: other weights)");
+}
+
+void VibrationControl::design_rate_feedback(const Model& m, const std::vector<double>& qs) {
+  const Coordinates& c = coords_;
+  const int nx = static_cast<int>(lm_.A.rows()), ni = nx / 2;
+  Qw_.setZero();   // no weights: the law gives K
+  K_ = Eigen::MatrixXd::Zero(static_cast<int>(input_.size()), nx);
+  bool any = false;
+  for (std::size_t j = 0; j < input_.size(); ++j) {
+    const Coordinate& in = c.coords[input_[j]];
+    if (in.kind != CoordKind::Alpha) continue;   // the root moment acts on a unit's joint only
+    const int k = in.unit;
+    const UnitDesc& unit = m.desc.units[k];
+    if (unit.modes == 0) continue;
+    if (m.bodies[in.body].psi_local == 3) {
+      throw ControlError("control.vibration", "rate_feedback: unit " + std::to_string(k + 1) +
+                                                  "'s joint is flexible: not yet (docs/control.md, \"Rate feedback\")");
+    }
+    // M_k = EI(0) v_k''(0) = EI(0) / l^2 sum_j phi_j''(0) delta_kj at the design's length l
+    double l = unit.slewing.L;
+    for (int i = 0; i < c.n; ++i) {
+      if (c.coords[i].kind == CoordKind::Length && c.coords[i].unit == k) l = qs[i];
+    }
+    const double EI = unit.slewing.EI + (unit.deployable && l <= unit.deployable->L ? unit.deployable->EI : 0);
+    for (int r = ni; r < nx; ++r) {   // the rates delta_kj'
+      const Coordinate& d = c.coords[coord_[r]];
+      if (d.kind != CoordKind::Delta || d.unit != k) continue;
+      int mode = 0;   // j - 1: the unit's modal coordinates before it in q
+      for (int i = 0; i < coord_[r]; ++i) mode += c.coords[i].kind == CoordKind::Delta && c.coords[i].unit == k;
+      K_(j, r) = desc_.gain * EI / (l * l) * clamped_free_root_curvature(mode);   // v = -K x = -G M_k'
+      any = true;
+    }
   }
-  x_.resize(nx);
-  v_.resize(ctl.n_targets());
+  if (!any) {
+    throw ControlError("control.vibration",
+                       "rate_feedback: no controlled joint alpha_k of a unit with modes to feed its root "
+                       "moment back to");
+  }
 }
 
 void VibrationControl::apply(double t, const double* q, const double* qd, double* Q) {
@@ -179,6 +230,8 @@ void VibrationControl::apply(double t, const double* q, const double* qd, double
 }
 
 Json VibrationControl::json() const {
+  const bool lqr = desc_.type == VibrationDesc::Type::Lqr;
+  const std::string with = lqr ? "with_lqr" : "with_rate_feedback";
   const auto mode = [](const NaturalMode& m) -> Json {
     Json dominant = Json::object();
     for (const auto& [name, share] : m.dominant) dominant[name] = share;
@@ -186,20 +239,36 @@ Json VibrationControl::json() const {
   };
   Json light = Json::array();
   for (const auto& [before, after] : lightly_damped()) {
-    light.push_back({{"feedback_linearization", mode(*before)}, {"with_lqr", mode(*after)}});
+    light.push_back({{"feedback_linearization", mode(*before)}, {with, mode(*after)}});
   }
-  return {{"type", "lqr"},
-          {"weights", {{"q", desc_.q}, {"q_rate", desc_.q_rate}, {"r", desc_.r}}},
-          {"design_t", lm_.t},
-          {"states", lm_.states},
-          {"inputs", lm_.inputs},
-          {"x_star", std::vector<double>(ref_.data(), ref_.data() + ref_.size())},
-          {"Q_diagonal", std::vector<double>(Qw_.diagonal().data(), Qw_.diagonal().data() + Qw_.rows())},
-          {"R_diagonal", std::vector<double>(Rw_.diagonal().data(), Rw_.diagonal().data() + Rw_.rows())},
-          {"K", rows(K_)},
-          {"lightly_damped_elastic_modes", light},
-          {"modes_feedback_linearization", mode_list(open_)},
-          {"modes_with_lqr", mode_list(closed_)}};
+  Json out = {{"type", lqr ? "lqr" : "rate_feedback"}};
+  if (lqr) {
+    out["weights"] = {{"q", desc_.q}, {"q_rate", desc_.q_rate}, {"r", desc_.r}};
+  } else {
+    out["gain"] = desc_.gain;
+  }
+  out["design_t"] = lm_.t;
+  out["states"] = lm_.states;
+  out["inputs"] = lm_.inputs;
+  out["x_star"] = std::vector<double>(ref_.data(), ref_.data() + ref_.size());
+  if (lqr) {
+    out["Q_diagonal"] = std::vector<double>(Qw_.diagonal().data(), Qw_.diagonal().data() + Qw_.rows());
+    out["R_diagonal"] = std::vector<double>(Rw_.diagonal().data(), Rw_.diagonal().data() + Rw_.rows());
+  }
+  out["K"] = rows(K_);
+  out["lightly_damped_elastic_modes"] = light;
+  out["modes_feedback_linearization"] = mode_list(open_);
+  out["modes_" + with] = mode_list(closed_);
+  return out;
+}
+
+Json VibrationControl::gist() const {
+  const Json v = json();
+  Json out = {{"type", v["type"]}};
+  for (const char* k : {"weights", "gain", "lightly_damped_elastic_modes"}) {
+    if (v.contains(k)) out[k] = v[k];
+  }
+  return out;
 }
 
 std::vector<std::pair<const NaturalMode*, const NaturalMode*>> VibrationControl::lightly_damped() const {

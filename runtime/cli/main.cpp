@@ -70,7 +70,7 @@ struct CommandSpec {
 };
 
 const char* const kClosedLoopHelp =
-    "with the scene's controller acting: the feedback linearization, and the LQR of control.vibration "
+    "with the scene's controller acting: the feedback linearization, and the LQR or rate feedback of control.vibration "
     "(docs/control.md, \"The closed-loop linear model\")";
 
 int cmd_run(const Args& a);

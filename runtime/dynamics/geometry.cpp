@@ -107,6 +107,11 @@ double clamped_free_slope(int j, double xi) {
   return s.slope(xi) / s.norm;
 }
 
+double clamped_free_root_curvature(int j) {   // raw'' = lam^2 (cosh + cos - sigma (sinh + sin)): 2 lam^2 at 0
+  const Shape& s = shape(true, j);
+  return 2 * s.lam * s.lam / s.norm;
+}
+
 double free_free_mode(int j, double xi) {
   const Shape& s = shape(false, j);
   return s.raw(xi) / s.norm;

@@ -441,10 +441,7 @@ Json Simulation::control_json() const {
   }
   Json out = {{"targets", targets}, {"shaping", shaping_json(ctl, control_desc_)}, {"loop", loop_json()}};
   if (vibration_) {   // vibration.json has the design; here its gist
-    const Json v = vibration_->json();
-    out["vibration"] = {{"type", v["type"]},
-                        {"weights", v["weights"]},
-                        {"lightly_damped_elastic_modes", v["lightly_damped_elastic_modes"]}};
+    out["vibration"] = vibration_->gist();
   }
   return out;
 }

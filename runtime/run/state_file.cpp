@@ -308,9 +308,13 @@ void add_control(Digest& d, const std::optional<ControlDesc>& control) {
     d.add(static_cast<long>(s->type)), d.add(s->frequency_hz.value_or(-1)), d.add(s->damping.value_or(-1));
     d.add(s->vtol);
   }
-  if (control->vibration) {   // none: nothing added, so a run without it keeps its digest
-    d.add(std::string("lqr")), d.add(control->vibration->q), d.add(control->vibration->q_rate);
-    d.add(control->vibration->r);
+  // none: nothing added, so a run without it keeps its digest
+  if (const std::optional<VibrationDesc>& v = control->vibration) {
+    if (v->type == VibrationDesc::Type::Lqr) {
+      d.add(std::string("lqr")), d.add(v->q), d.add(v->q_rate), d.add(v->r);
+    } else {
+      d.add(std::string("rate_feedback")), d.add(v->gain);
+    }
   }
 }
 }   // namespace

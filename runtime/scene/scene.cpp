@@ -865,14 +865,23 @@ ControlLoopDesc read_loop(Parser& p, const Map& m) {
   return l;
 }
 
-/// control.vibration: {type: lqr, q, q_rate, r} (flexsim/vibration.hpp), weights > 0.
+/// control.vibration: {type: lqr, q, q_rate, r}, weights > 0, or {type: rate_feedback, gain},
+/// gain >= 0 (flexsim/vibration.hpp).
 VibrationDesc read_vibration(Parser& p, const YAML::Node& node, const std::string& key) {
-  const Map m(p, node, key, {"type", "q", "q_rate", "r"});
-  m.choice<int>("type", 0, {{"lqr", 0}});
+  using Type = VibrationDesc::Type;
+  const Map m(p, node, key, {"type", "q", "q_rate", "r", "gain"});
   VibrationDesc v;
+  v.type = m.choice<Type>("type", Type::Lqr, {{"lqr", Type::Lqr}, {"rate_feedback", Type::RateFeedback}});
+  const bool lqr = v.type == Type::Lqr;
   for (auto [k, w] : {std::pair{"q", &v.q}, {"q_rate", &v.q_rate}, {"r", &v.r}}) {
+    m.only_if(lqr, k, "a weight of type lqr (rate_feedback takes gain)");
     *w = m.number(k, *w);
     if (!(*w > 0)) p.fail(m.key(k), "must be > 0");
+  }
+  m.only_if(!lqr, "gain", "a key of type rate_feedback (lqr takes q, q_rate and r)");
+  if (!lqr) {
+    v.gain = m.required_number("gain");
+    if (!(v.gain >= 0)) p.fail(m.key("gain"), "must be >= 0 (s)");
   }
   return v;
 }

@@ -16,6 +16,15 @@
 // feedback linearization already places them, but K reads them: x of a controlled coordinate is
 // its error from the desired motion, q - q_d(t) - (q* - q_d(0)); a planar flexible joint's
 // absolute psi_k follows the desired pitch and slew angles of its chain the same way.
+//
+// type rate_feedback (docs/control.md "Rate feedback") has the same design point, model and
+// v = -K x, with K fixed by the law instead of the CARE: on the input of each controlled
+// alpha_k whose unit bends (a rigid joint),
+//
+//   v_k = G dM_k/dt,      M_k = EI_k(0) v_k''(0) = EI_k(0) / l_k^2 sum_j phi_j''(0) delta_kj,
+//
+// M_k the moment the unit's root exerts on its joint (J alpha_k'' = u_k + M_k on the hub), the
+// output collocated with u_k: the free hub's u_k -> -M_k' is positive real, so G >= 0 damps.
 #pragma once
 
 #include <Eigen/Core>
@@ -41,7 +50,8 @@ bool has_elastic_coordinate(const Coordinates& c);
 class VibrationControl {
  public:
   /// Designs on `plant`, whose extra_forces apply ctl (and nothing else); throws ControlError
-  /// (key control.vibration) without an elastic coordinate or without a stabilizing solution.
+  /// (key control.vibration) without an elastic coordinate, without a stabilizing solution
+  /// (LQR), without a controlled joint of a bending unit or on a flexible one (rate feedback).
   VibrationControl(Plant& plant, const Controller& ctl, const VibrationDesc& desc);
 
   /// Adds v = -K x to Q at (t, q, q') of all coordinates; allocates nothing.
@@ -60,10 +70,14 @@ class VibrationControl {
   /// ratio below kLightDamping, by ascending frequency, each with its root of A_cl - B K (the
   /// nearest in the complex plane).  The first is the first flexible mode.
   std::vector<std::pair<const NaturalMode*, const NaturalMode*>> lightly_damped() const;
-  /// vibration.json: weights, K, the roots before and after with their damping ratios.
+  /// vibration.json: weights (or the gain), K, the roots before and after with their damping ratios.
   Json json() const;
+  /// run.json's control.vibration: the type, its weights or gain, the lightly damped modes.
+  Json gist() const;
 
  private:
+  void design_lqr(const std::vector<double>& scale, const Eigen::VectorXd& u);   // K_, P_, Rw_
+  void design_rate_feedback(const Model& m, const std::vector<double>& qs);   // K_ at the design's lengths
   const Controller& ctl_;
   const Coordinates& coords_;
   VibrationDesc desc_;

@@ -52,6 +52,8 @@ void sample_geometry(const Model& m, const Workspace& ws, const std::vector<Memb
 double clamped_free_mode(int j, double xi);
 /// d/dxi of clamped_free_mode(j, xi).
 double clamped_free_slope(int j, double xi);
+/// d^2/dxi^2 of clamped_free_mode(j, xi) at the clamped end xi = 0: 2 lambda_j^2 / phi_raw(1).
+double clamped_free_root_curvature(int j);
 double free_free_mode(int j, double xi);
 
 }   // namespace flexsim

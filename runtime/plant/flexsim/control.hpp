@@ -65,13 +65,17 @@ struct ControlLoopDesc {
   bool sampled() const { return sample_period > 0; }
 };
 
-/// control.vibration: an LQR on the flexible coordinates beside the feedback linearization
-/// (flexsim/vibration.hpp; docs/control.md "Vibration suppression").  The weights are of the
-/// states and inputs normalized by their nominal sizes (vibration.hpp).
+/// control.vibration: an LQR on the flexible coordinates, or a rate feedback of each flexible
+/// unit's root bending moment on its joint, beside the feedback linearization
+/// (flexsim/vibration.hpp; docs/control.md "Vibration suppression", "Rate feedback").  The LQR's
+/// weights are of the states and inputs normalized by their nominal sizes (vibration.hpp).
 struct VibrationDesc {
-  double q = 100;   ///< weight of a flexible coordinate's deviation
-  double q_rate = 100;   ///< weight of a flexible coordinate's rate
-  double r = 1;   ///< weight of an input
+  enum class Type { Lqr, RateFeedback };
+  Type type = Type::Lqr;
+  double q = 100;   ///< LQR: weight of a flexible coordinate's deviation
+  double q_rate = 100;   ///< LQR: weight of a flexible coordinate's rate
+  double r = 1;   ///< LQR: weight of an input
+  double gain = 0;   ///< rate feedback: G (s), u_k += G dM_k/dt
 };
 
 struct ControlDesc {

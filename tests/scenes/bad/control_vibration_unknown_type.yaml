@@ -1,5 +1,5 @@
 # expect-key: control.vibration.type
-# why: a vibration controller's type is one the simulator has (lqr).
+# why: a vibration controller's type is one the simulator has (lqr, rate_feedback).
 platform:
   mass: 120000
   length: 120
