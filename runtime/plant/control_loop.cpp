@@ -32,6 +32,9 @@ void check_loop(const ControlDesc& control) {
       if (!(sigma >= 0)) fail(std::string("noise.") + key, "must be >= 0 (a standard deviation)");
     }
   }
+  if (control.vibration && (d.sampled() || d.delay > 0)) {   // the loop holds and delays the controller's u alone
+    fail("vibration", "not with sample_period or delay yet (docs/control.md, \"Vibration suppression\")");
+  }
   for (std::size_t j = 0; j < d.rate_max.size() && j < control.targets.size(); ++j) {
     if (std::isinf(d.rate_max[j]) && d.rate_max[j] > 0) continue;   // none
     const std::string key = "coordinates." + control.targets[j].coordinate + ".rate_max";
