@@ -275,3 +275,25 @@ TEST(RateFeedback, RootCurvatureIsTheShapesSecondDerivative) {
     EXPECT_NEAR(clamped_free_root_curvature(j), fd, 1e-5 * std::fabs(fd)) << "mode " << j + 1;
   }
 }
+
+// linearize and modes --closed-loop (close_loop) carry the rate feedback: the plant with the
+// controller and the law acting, linearized about the slew's initial state (its design point:
+// alpha at its desired 0, at rest), has the design's root of A_cl - B K, to the differences'
+// accuracy (1e-6 of it: linearize.hpp's 1e-12 of each term, ample room).
+TEST(RateFeedback, ClosedLoopLinearModelHasTheDesignsRoot) {
+  const Scene s = slew_with_rate_feedback(4.0);
+  const Model m = Model::build(s.system);
+  Plant plant(m);
+  const ClosedLoop loop = close_loop(plant, *s.control);
+  ASSERT_NE(loop.vibration, nullptr);
+  const NaturalMode& designed = *loop.vibration->lightly_damped().front().second;
+  const ModeReport rep = mode_report(linearize(plant, 0.0, plant.initial_state()), plant.state_scale());
+  const NaturalMode* near = nullptr;
+  for (const NaturalMode& r : rep.modes) {
+    if (!near || std::fabs(r.omega - designed.omega) < std::fabs(near->omega - designed.omega)) near = &r;
+  }
+  ASSERT_NE(near, nullptr);
+  EXPECT_NEAR(near->sigma, designed.sigma, 1e-6 * std::fabs(designed.omega));
+  EXPECT_NEAR(near->omega, designed.omega, 1e-6 * designed.omega);
+  EXPECT_LT(designed.sigma, -0.5);   // the law's, not the feedback linearization's -0.0047
+}

@@ -58,8 +58,8 @@ def linearize(scene_or_sim, t=None, q=None, qd=None, hold_orbit=True, closed_loo
     """The linear model about the initial state of a Scene or Simulation (planar or spatial), or about (t, q, qd),
     all coordinates, with the specified ones on their profiles at t as the model holds them;
     what ``flexsim linearize`` writes.  A Simulation's current inputs are in f0.  closed_loop: the plant with
-    the scene's controller acting (the feedback linearization, and control.vibration's LQR), what
-    ``flexsim linearize --closed-loop`` writes (docs/control.md)."""
+    the scene's controller acting (the feedback linearization, and control.vibration's LQR or rate
+    feedback), what ``flexsim linearize --closed-loop`` writes (docs/control.md)."""
     from .simulation import Simulation
 
     sim = scene_or_sim if isinstance(scene_or_sim, Simulation) else Simulation(scene_or_sim)
