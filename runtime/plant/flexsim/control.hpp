@@ -36,6 +36,7 @@ namespace flexsim {
 namespace spatial {
 struct Model;
 }
+class Plant;
 
 struct ControlTarget {
   std::string coordinate;   ///< controllable_coordinates(): pitch, [roll, yaw,] s, alpha_k, length_k
@@ -64,13 +65,17 @@ struct ControlLoopDesc {
   bool sampled() const { return sample_period > 0; }
 };
 
-/// control.vibration: an LQR on the flexible coordinates beside the feedback linearization
-/// (flexsim/vibration.hpp; docs/control.md "Vibration suppression").  The weights are of the
-/// states and inputs normalized by their nominal sizes (vibration.hpp).
+/// control.vibration: an LQR on the flexible coordinates, or a rate feedback of each flexible
+/// unit's root bending moment on its joint, beside the feedback linearization
+/// (flexsim/vibration.hpp; docs/control.md "Vibration suppression", "Rate feedback").  The LQR's
+/// weights are of the states and inputs normalized by their nominal sizes (vibration.hpp).
 struct VibrationDesc {
-  double q = 100;   ///< weight of a flexible coordinate's deviation
-  double q_rate = 100;   ///< weight of a flexible coordinate's rate
-  double r = 1;   ///< weight of an input
+  enum class Type { Lqr, RateFeedback };
+  Type type = Type::Lqr;
+  double q = 100;   ///< LQR: weight of a flexible coordinate's deviation
+  double q_rate = 100;   ///< LQR: weight of a flexible coordinate's rate
+  double r = 1;   ///< LQR: weight of an input
+  double gain = 0;   ///< rate feedback: G (s), u_k += G dM_k/dt
 };
 
 struct ControlDesc {
@@ -172,5 +177,10 @@ class Controller {
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig_;
   Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
 };
+
+/// The scene's controller of a plant, planar or spatial (the one place that chooses the
+/// Controller's constructor by the model's kind): designed on `own` when given (control.model's
+/// model, planar only), else on the plant's own model.  Throws ControlError as the constructors.
+std::unique_ptr<Controller> make_controller(const Plant& plant, const ControlDesc& desc, const Model* own = nullptr);
 
 }   // namespace flexsim
