@@ -76,6 +76,7 @@ add_library(flexsim_dynamics STATIC
   runtime/dynamics/spatial/model.cpp
   runtime/dynamics/spatial/articulated.cpp
   runtime/dynamics/spatial/flexible_body.cpp
+  runtime/dynamics/spatial/platform_body.cpp
   runtime/dynamics/spatial/reference.cpp
   runtime/dynamics/spatial/dense_dynamics.cpp
   runtime/dynamics/spatial/energy.cpp
@@ -209,7 +210,7 @@ if(FLEXSIM_BUILD_TESTS)
                    spatial_dynamics:flexsim_dynamics spatial_model:flexsim_dynamics
                    spatial_orbit:flexsim_dynamics spatial_plant:flexsim_simulation
                    spatial_kernels:flexsim_generated spatial_tele_kernels:flexsim_generated
-                   spatial_reference:flexsim_dynamics
+                   spatial_reference:flexsim_dynamics spatial_platform_dynamics:flexsim_dynamics
                    spatial_runs:flexsim_scene spatial_control:flexsim_scene control_loop:flexsim_scene
                    vibration:flexsim_scene)
     string(REPLACE ":" ";" name_lib ${name_lib})

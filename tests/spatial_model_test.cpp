@@ -114,7 +114,8 @@ TEST(SpatialModelTest, RefusesWhatItCannotRepresentNamingTheKey) {
        }},
       {"units[0].modes", [](SystemDesc& d) { d.units[0].modes = 1; }},   // telescopic: rigid so far
       {"units[0].longitudinal_modes", [](SystemDesc& d) { d.units[0].longitudinal_modes = 1; }},
-      {"platform.modes", [](SystemDesc& d) { d.platform->modes = 2; }},
+      {"platform.modes", [](SystemDesc& d) { d.platform->modes = 5, d.platform->beam.EI = 1e9; }},   // past the catalogue
+      {"platform.EI", [](SystemDesc& d) { d.platform->modes = 2, d.platform->beam.EI = 0; }},
       {"platform.longitudinal_modes", [](SystemDesc& d) { d.platform->longitudinal_modes = 1; }},
       {"platform.hub.inertia", [](SystemDesc& d) { d.platform->hub.inertia[0] = 0; }},
       {"environment.altitude", [](SystemDesc& d) { d.env.type = EnvType::Orbit, d.env.altitude = -7e6; }},
@@ -133,7 +134,7 @@ TEST(SpatialModelTest, RefusesWhatItCannotRepresentNamingTheKey) {
       {"units[1].deflection.initial", [](SystemDesc& d) { d.units[1].deflection = {0.1}; }},
       {"units[1].twist.rate", [](SystemDesc& d) { d.units[1].twist_rate = {0.1}; }},
       {"units[0].modal_damping_w", [](SystemDesc& d) { d.units[0].modal_damping_w = {1}; }},
-      {"platform.modes_w", [](SystemDesc& d) { d.platform->modes_w = 1; }},
+      {"platform.modes_w", [](SystemDesc& d) { d.platform->modes_w = -1; }},
       {"platform.deflection_w.initial", [](SystemDesc& d) { d.platform->deflection_w = {0.1}; }},
   };
   for (const auto& [key, change] : cases) {

@@ -16,6 +16,8 @@
 // A flexible body (flexible_body.cpp) works on (6 + m) blocks: its modal coordinates are
 // eliminated before its joint, and its children hang from its tip frame, which moves with eta.
 // A fixed body (a payload's rotary inertia at a flexible tip) has no coordinate: X a_p, no joint.
+// A flexible platform (platform_body.cpp) is a root of 6 + m_p speeds: the base hangs at its point
+// s, and the chain's articulated inertia at the base joins the platform's equations with s.
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 #include <cmath>
@@ -25,6 +27,7 @@
 #include "flexsim/cos_sin.hpp"
 #include "flexible_body.hpp"
 #include "flexsim/spatial/dynamics.hpp"
+#include "platform_body.hpp"
 
 namespace flexsim::spatial {
 
@@ -272,7 +275,10 @@ void pass_out(const Model& m, Workspace& ws, const double* q, const double* qd) 
     W& w = ws.nodes[i];
     const double qi = b.coord >= 0 ? q[b.coord] : 0, vi = b.coord >= 0 ? qd[b.coord] : 0;
     const Vec3 wp = parent ? parent->w : Vec3::Zero(), vp = parent ? parent->v : Vec3::Zero();
-    if (b.type == Node::Revolute) {
+    const bool on_platform = i == 0 && m.platform.kernel;   // the base at the platform's point s
+    if (on_platform) {
+      platform_base_velocity(m, ws, q, qd);
+    } else if (b.type == Node::Revolute) {
       w.cs = ws.cosine[i];
       w.sn = ws.sine[i];
       if (b.axis_index < 0) w.E = rotation_transposed(b.axis, w.cs, w.sn);
@@ -294,7 +300,7 @@ void pass_out(const Model& m, Workspace& ws, const double* q, const double* qd) 
         const W& t = ws.flex[m.nodes[i - 1].flex].tip;
         d = t.E * (d + t.r);
       }
-      ws.field[i].d = to_child(b, w, d + w.r);
+      ws.field[i].d = on_platform ? Vec3(w.E * (d + w.r)) : to_child(b, w, d + w.r);
     }
     parent = &w;
     if (b.flex >= 0) {   // the children hang from the tip frame
@@ -334,6 +340,10 @@ void pass_in(const Model& m, Workspace& ws, const double* q, const double* qd, c
     }
     child = &a;
     if (b.type == Node::Fixed) continue;
+    if (i == 0 && m.platform.kernel) {   // s is the platform's (platform_root_acceleration)
+      ws.platform.base = a;
+      return;
+    }
     double force = (Q ? Q[b.coord] : 0) - b.K * q[b.coord] - b.c * qd[b.coord] + (m.orbit ? ws.field[i].Q : 0);
     if (b.type == Node::Revolute) {
       w.Uw = a.A * b.axis;
@@ -387,11 +397,15 @@ void pass_in(const Model& m, Workspace& ws, const double* q, const double* qd, c
 void forward_dynamics(const Model& m, Workspace& ws, const double* q, const double* qd, const double* Q,
                       const double* qdd_spec, double* qdd, double* lambda) {
   if (m.free_root) root_velocity(m, ws, q, qd);
+  if (m.platform.kernel && m.nodes.empty()) platform_base_velocity(m, ws, q, qd);   // else in pass 1
   pass_out(m, ws, q, qd);
   if (m.orbit) earth_field(m, ws, q);
   pass_in(m, ws, q, qd, Q, qdd_spec);
   Vec3 aw = Vec3::Zero(), av = -m.gravity;   // ground: the field as the root's acceleration
-  if (m.free_root) {
+  if (m.platform.kernel) {
+    if (!platform_root_acceleration(m, ws, q, qd, Q, qdd_spec, qdd, lambda))
+      not_definite(m, "the platform's free coordinates");
+  } else if (m.free_root) {
     root_acceleration(m, ws, Q, qdd_spec, qdd, lambda);
     aw = ws.root.aw;
     av = ws.root.av;
@@ -399,6 +413,11 @@ void forward_dynamics(const Model& m, Workspace& ws, const double* q, const doub
   for (std::size_t i = 0; i < m.nodes.size(); ++i) {
     const Node& b = m.nodes[i];
     W& w = ws.nodes[i];
+    if (i == 0 && m.platform.kernel) {   // the base's acceleration and s'' are the root's
+      aw = w.aw;
+      av = w.av;
+      continue;
+    }
     // a' = X a_p + c
     Vec3 xw = to_child(b, w, aw), xv = to_child(b, w, av - w.r.cross(aw));
     if (b.type == Node::Fixed) {
@@ -446,7 +465,8 @@ Workspace::Workspace(const Model& m)
       angle(m.nodes.size()),
       cosine(m.nodes.size()),
       sine(m.nodes.size()),
-      field(m.orbit ? m.nodes.size() : 0) {
+      field(m.orbit ? m.nodes.size() : 0),
+      platform(m.platform.size()) {
   flex.reserve(m.flex.size());
   for (const Flex& f : m.flex) flex.emplace_back(f.size());   // Model::build found each one's kernel
 }

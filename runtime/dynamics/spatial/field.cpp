@@ -11,7 +11,8 @@
 // expanded about the parent's origin: it moves there by l along x, which adds
 //   Q_l = -(M dV/dh_x + 2 (dV/dS h)_x)   (h the moved material's first moment about D_k).
 // A flexible body's line and tip mass by its kernel's moments h(eta), S(eta) about D_k (gradient
-// only: Model::build refuses exact on it), which adds Q_eta = -(dV/dh . dh/deta + dV/dS : dS/deta).
+// only: Model::build refuses exact on it), which adds Q_eta = -(dV/dh . dh/deta + dV/dS : dS/deta);
+// a flexible platform's beam the same way by its kernel's moments about D_1, beside the hub.
 // exact: -mu dm / |R| of every element, a line mass by 4-point Gauss-Legendre quadrature (its
 // error (L / 2R)^8 relative, below 1e-36 for any body under 1000 km of a 6000 km orbit), a rigid
 // inertia by MacCullagh's formula as above.
@@ -113,20 +114,31 @@ void flexible_material(const Flex& f, const double* q, Moments& M, double* dh, d
     f.kernel->stiffening_moments(f.params, eta, M.h.data(), M.S.data(), dh, dS);
 }
 
+/// A flexible platform's beam at q: its kernel's h(eta_p), S(eta_p) about D_1, as flexible_material.
+void platform_material(const PlatformFlex& f, const double* q, Moments& M, double* dh, double* dS) {
+  const double* eta = q + f.eta0;
+  M.m += f.params.m;
+  f.kernel->moments(f.params, eta, M.h.data(), M.S.data(), dh, dS);
+  if (f.stiffening) f.kernel->stiffening_moments(f.params, eta, M.h.data(), M.S.data(), dh, dS);
+}
+
 /// Body i's expansion about its origin, with a deployable child's material moved in by r, a
 /// flexible body's material by its kernel's moments: Q_eta = -(dV/dh . dh/deta + dV/dS : dS/deta).
 void gradient_pull(const Model& m, Workspace& ws, const double* q, int i, const Node& b, Workspace::Field& F) {
   add_inertia(m.mu, b, F);
   if (b.expanded_by_parent) return;
   Moments M = material(b);
-  if (b.flex >= 0) {
-    const Flex& f = m.flex[b.flex];
-    const int ne = f.size();
+  const bool platform = i < 0 && m.platform.kernel;   // the root (i = -1): its beam with the hub
+  if (b.flex >= 0 || platform) {
+    const int ne = platform ? m.platform.size() : m.flex[b.flex].size();
     double dh[3 * Workspace::kMaxEta] = {}, dS[9 * Workspace::kMaxEta] = {};
-    flexible_material(f, q, M, dh, dS);
+    if (platform)
+      platform_material(m.platform, q, M, dh, dS);
+    else
+      flexible_material(m.flex[b.flex], q, M, dh, dS);
     const Expansion e = expand(m.mu, F.d, M);
     add_pull(F, e, Vec3::Zero());
-    Workspace::VecE& Qe = ws.flex[b.flex].field;
+    Workspace::VecE& Qe = platform ? ws.platform.field : ws.flex[b.flex].field;
     for (int j = 0; j < ne; ++j)
       Qe[j] = -(e.dh.dot(Eigen::Map<const Vec3>(dh + 3 * j)) + e.dS.cwiseProduct(Eigen::Map<const Mat3>(dS + 9 * j)).sum());
     return;

@@ -182,6 +182,18 @@ struct Workspace {
     VecE field;   ///< orbit scenes: the Earth's generalized force on eta (field.cpp)
   };
   std::vector<FlexWork> flex;
+  /// A flexible platform's (platform_body.cpp): its speeds u = (omega_1, v_1, eta_p'); the base
+  /// (nodes[0], E and r its frame at the point s) moves with z = (u, s') as v_b = Psi z + c_b
+  /// (c_b in nodes[0].cw, cv); the chain's articulated inertia at the base, s not eliminated.
+  static_assert(generated::kMaxSpatialPlatformModes + generated::kMaxSpatialPlatformModesW <= kMaxEta);
+  struct PlatformWork {
+    explicit PlatformWork(int m);
+    VecN u;
+    Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 7 + kMaxEta> Psi;
+    Articulated base;
+    VecE field;   ///< orbit scenes: the Earth's generalized force on eta_p (field.cpp)
+  };
+  PlatformWork platform;
 };
 
 /// The Earth's field on the chain's bodies (orbit scenes; Workspace::field) at the positions

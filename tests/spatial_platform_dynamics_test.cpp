@@ -1,0 +1,248 @@
+// The flexible spatial platform in the O(N) recursion (platform_body.cpp; docs/spatial.md, "The
+// recursion"): planar scenes on a flexible platform written as spatial ones against the planar
+// model's accelerations and multipliers, free and in orbit, the base locked, ramped or free.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "flexsim/forward_dynamics.hpp"
+#include "flexsim/spatial/dynamics.hpp"
+
+namespace flexsim::spatial {
+namespace {
+
+double uni(std::mt19937& rng, double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); }
+int pick(std::mt19937& rng, int a, int b) { return std::uniform_int_distribution<int>(a, b)(rng); }
+
+CoordSpec random_mode(std::mt19937& rng) {
+  CoordSpec c;
+  const CoordMode modes[] = {CoordMode::Free, CoordMode::Locked, CoordMode::Ramps, CoordMode::Actuated};
+  c.mode = modes[pick(rng, 0, 3)];
+  return c;
+}
+
+/// A planar unit (joint about z, rigid: the planar model's coordinates are then the alphas):
+/// rigid, rigid telescopic, or flexible of fixed length with 1..2 modes, stiffened or not.
+UnitDesc planar_unit(std::mt19937& rng, int stiffening) {
+  UnitDesc u;
+  u.slewing = Segment{uni(rng, 20, 300), uni(rng, 2, 10), uni(rng, 1e4, 1e6), 0, 0};
+  u.joint.mass = uni(rng, 0, 50);
+  u.joint.rotor_inertia = uni(rng, 1, 20);
+  switch (pick(rng, 0, 2)) {
+    case 0:
+      break;
+    case 1:
+      u.deployable = Segment{uni(rng, 10, 200), uni(rng, 0.5, 1) * u.slewing.L, 1e6, 0, 0};
+      u.length = random_mode(rng);
+      u.length.initial = u.slewing.L + u.deployable->L / 2;
+      break;
+    default:
+      u.modes = pick(rng, 1, 2);
+      u.modal_damping.assign(u.modes, uni(rng, 0, 5));
+      u.slewing.stiffening = stiffening;
+  }
+  if (pick(rng, 0, 1)) u.payload = Payload{uni(rng, 1, 300), 0};
+  u.alpha = random_mode(rng);
+  return u;
+}
+
+/// A free or orbit (gradient) scene on a flexible platform of 1..2 modes along y_1 (and up to
+/// one along z_1, which the plane leaves at rest), roll and yaw free with a hub diag(J, J, 0).
+SystemDesc planar_system(std::mt19937& rng, bool orbit, int units, int stiffening, CoordMode s_mode) {
+  SystemDesc d;
+  d.model = ModelKind::Spatial;
+  d.env.type = orbit ? EnvType::Orbit : EnvType::Free;
+  d.env.gravity = orbit ? GravityModel::Gradient : GravityModel::None;
+  d.env.altitude = uni(rng, 300e3, 2000e3);
+  PlatformDesc p;
+  p.beam = Segment{uni(rng, 1e3, 1e5), uni(rng, 10, 120), uni(rng, 1e6, 1e9), 0, static_cast<double>(stiffening)};
+  p.EI_w = uni(rng, 1e6, 1e9);
+  p.modes = pick(rng, 1, 2);
+  p.modes_w = pick(rng, 0, 1);
+  p.modal_damping.assign(p.modes, uni(rng, 0, 5));
+  const double J = uni(rng, 10, 1e4);
+  p.hub = Hub{0, {J, J, 0}};   // the planar model has no hub
+  p.pitch = random_mode(rng);
+  p.roll.mode = p.yaw.mode = CoordMode::Free;
+  d.platform = p;
+  d.base.s.mode = s_mode;
+  d.base.mass = uni(rng, 0, 100);
+  for (int k = 0; k < units; ++k) d.units.push_back(planar_unit(rng, stiffening));
+  return d;
+}
+
+struct State {
+  std::vector<double> q, qd, Q, qdd_spec;
+};
+
+/// Rates of 0.5, forces of 100, specified accelerations of 0.3 (free); in orbit near the
+/// reference circular orbit with rates and forces of the field's order.  Modal coordinates with
+/// slopes lambda_j^2 delta_j / L up to 0.03; nothing out of the plane.
+State planar_state(const Model& m, std::mt19937& rng) {
+  State s{std::vector<double>(m.n), std::vector<double>(m.n), std::vector<double>(m.n),
+          std::vector<double>(m.specified.size())};
+  const bool quiet = m.orbit && pick(rng, 0, 1);
+  const double rate = quiet ? 1e-3 : 0.5, force = quiet ? 1e-3 : 100, acc = quiet ? 1e-6 : 0.3;
+  for (int i = 0; i < m.n; ++i) {
+    s.q[i] = uni(rng, -3, 3);
+    s.qd[i] = uni(rng, -rate, rate);
+    s.Q[i] = uni(rng, -force, force);
+  }
+  auto modal = [&](int i0, int n, double L, double lambda0) {
+    for (int j = 0; j < n; ++j) {
+      const double lambda = lambda0 + j * M_PI;
+      s.q[i0 + j] = uni(rng, -0.03, 0.03) * L / (lambda * lambda);
+      s.qd[i0 + j] = uni(rng, -rate, rate) * L / (lambda * lambda);
+    }
+  };
+  modal(m.platform.eta0, m.platform.size(), m.platform.params.L, 4.73);
+  for (const Flex& f : m.flex) modal(f.eta0, f.size(), f.params.L, 1.875);
+  for (std::size_t k = 0; k < m.desc.units.size(); ++k) {
+    const UnitDesc& u = m.desc.units[k];
+    if (m.length(k) < 0) continue;
+    s.q[m.length(k)] = uni(rng, std::max(u.slewing.L, u.deployable->L), u.slewing.L + u.deployable->L);
+    s.qd[m.length(k)] = uni(rng, -0.1, 0.1);
+  }
+  for (double& a : s.qdd_spec) a = uni(rng, -acc, acc);
+  if (m.orbit) {
+    s.q[0] = m.r0 + uni(rng, -1e3, 1e3);
+    s.qd[0] = uni(rng, -1, 1);
+    s.qd[1] = std::sqrt(m.mu / (s.q[0] * s.q[0] * s.q[0])) * (1 + uni(rng, -1e-6, 1e-6));
+  } else {
+    for (int i = 0; i < 3; ++i) s.q[i] = uni(rng, -10, 10);
+  }
+  for (int i = 0; i < m.n; ++i) {
+    const std::string& c = m.coords[i].name;
+    if (c == "s") s.q[i] = uni(rng, -0.45, 0.45) * m.platform.params.L;
+    const bool forced = c == "pitch" || c == "s" || c.rfind("alpha_", 0) == 0 || c.rfind("length_", 0) == 0;
+    if (!forced) s.Q[i] = 0;
+    if (c == "z_1" || c == "roll" || c == "yaw" || c.rfind("platform_delta_w_", 0) == 0) {
+      s.q[i] = s.qd[i] = 0;
+      if (m.slot[i] >= 0) s.qdd_spec[m.slot[i]] = 0;
+    }
+  }
+  return s;
+}
+
+/// cond(E W E) of the free coordinates' inverse mass matrix W = d q''_f / d Q_f (the recursion is
+/// linear in Q: its columns by unit forces), E = diag(W_jj)^-1/2: the conditioning of the solve.
+double free_condition(const Model& m, const State& s) {
+  Workspace ws(m);
+  std::vector<int> free;
+  for (int i = 0; i < m.n; ++i)
+    if (m.slot[i] < 0) free.push_back(i);
+  const int nf = static_cast<int>(free.size());
+  std::vector<double> a0(m.n), a1(m.n), Q(s.Q);
+  forward_dynamics(m, ws, s.q.data(), s.qd.data(), Q.data(), s.qdd_spec.data(), a0.data(), nullptr);
+  Eigen::MatrixXd W(nf, nf);
+  for (int c = 0; c < nf; ++c) {
+    Q[free[c]] += 1;
+    forward_dynamics(m, ws, s.q.data(), s.qd.data(), Q.data(), s.qdd_spec.data(), a1.data(), nullptr);
+    Q[free[c]] -= 1;
+    for (int r = 0; r < nf; ++r) W(r, c) = a1[free[r]] - a0[free[r]];
+  }
+  const Eigen::VectorXd e = W.diagonal().cwiseSqrt().cwiseInverse();
+  const Eigen::MatrixXd Ws = e.asDiagonal() * (W + W.transpose()) / 2 * e.asDiagonal();
+  const Eigen::VectorXd ev = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Ws, Eigen::EigenvaluesOnly).eigenvalues();
+  return ev.maxCoeff() / ev.minCoeff();
+}
+
+double polar(double x, double y, double& th) {
+  th = std::atan2(y, x);
+  return std::hypot(x, y);
+}
+
+/// The spatial recursion against the planar model (free scenes: the planar orbit model with
+/// gravity none, polar r, theta of D_1 as tests/spatial_dynamics_test.cpp's): every planar
+/// coordinate's acceleration to tol of the largest (in orbit also of mu / r^2, the pull both are
+/// differences of), the specified ones' multipliers to tol of the largest, the out-of-plane
+/// accelerations to tol of the same scale (the plane is a symmetry of both).
+void expect_planar_reduction(const SystemDesc& d, std::mt19937& rng) {
+  SystemDesc dp = d;
+  dp.model = ModelKind::Planar;
+  dp.platform->hub = Hub{};
+  dp.platform->roll = dp.platform->yaw = CoordSpec{};
+  dp.platform->modes_w = 0;
+  dp.platform->EI_w = 0;
+  if (d.env.type == EnvType::Free) dp.env.type = EnvType::Orbit;
+  const flexsim::Model pm = flexsim::Model::build(dp);
+  const Model sm = Model::build(d);
+  const State s = planar_state(sm, rng);
+  Workspace ws(sm);
+  std::vector<double> qdd(sm.n), lambda(sm.specified.size());
+  forward_dynamics(sm, ws, s.q.data(), s.qd.data(), s.Q.data(), s.qdd_spec.data(), qdd.data(), lambda.data());
+  auto index = [&](const std::string& name) {
+    for (int i = 0; i < sm.n; ++i)
+      if (sm.coords[i].name == name) return i;
+    return -1;
+  };
+  const int n = pm.n;
+  std::vector<double> q(n, 0), qd(n, 0), Q(n, 0), spec(pm.specified.size(), 0), pqdd(n), plambda(pm.specified.size());
+  double th = 0, r = 0, thd = 0, rd = 0;
+  if (!sm.orbit) {
+    r = polar(s.q[0], s.q[1], th);
+    rd = (s.q[0] * s.qd[0] + s.q[1] * s.qd[1]) / r;
+    thd = (s.q[0] * s.qd[1] - s.q[1] * s.qd[0]) / (r * r);
+  }
+  for (int i = 0; i < n; ++i) {
+    const std::string& c = pm.coords[i].name;
+    const int j = index(c);
+    if (j >= 0) q[i] = s.q[j], qd[i] = s.qd[j], Q[i] = s.Q[j];
+    if (c == "psi_1" || c == "pitch") q[i] = s.q[3], qd[i] = s.qd[3], Q[i] = s.Q[3];
+    if (!sm.orbit && c == "r") q[i] = r, qd[i] = rd, Q[i] = 0;
+    if (!sm.orbit && c == "theta") q[i] = th, qd[i] = thd, Q[i] = 0;
+  }
+  for (std::size_t k = 0; k < pm.specified.size(); ++k) {
+    const int j = index(pm.coords[pm.specified[k]].name);
+    if (j >= 0) spec[k] = s.qdd_spec[sm.slot[j]];
+  }
+  flexsim::Workspace pws(pm);
+  flexsim::forward_dynamics(pm, pws, q.data(), qd.data(), Q.data(), spec.data(), pqdd.data(), plambda.data());
+  // 1e-12, or the articulated solve's 30 sqrt(kappa) eps where the scene's conditioning exceeds it
+  // (tests/spatial_dynamics_test.cpp's bound: a stiff unit's mode on a light body, kappa 5.6e4 here)
+  const double tol = std::max(1e-12, 30 * std::sqrt(free_condition(sm, s)) * std::numeric_limits<double>::epsilon());
+  double scale = sm.orbit ? sm.mu / (s.q[0] * s.q[0]) : 0;
+  for (double a : pqdd) scale = std::max(scale, std::fabs(a));
+  for (int i = 0; i < n; ++i) {
+    const std::string& c = pm.coords[i].name;
+    double a = index(c) >= 0 ? qdd[index(c)] : 0;
+    if (!sm.orbit && (c == "r" || c == "theta")) {
+      const double xdd = qdd[0], ydd = qdd[1], cs = std::cos(th), sn = std::sin(th);
+      a = c == "r" ? xdd * cs + ydd * sn + r * thd * thd : (-xdd * sn + ydd * cs - 2 * rd * thd) / r;
+    }
+    if (c == "psi_1" || c == "pitch") a = qdd[3];
+    EXPECT_NEAR(a, pqdd[i], tol * scale) << c;
+  }
+  for (int i = 0; i < sm.n; ++i) {
+    const std::string& c = sm.coords[i].name;
+    if (c == "z_1" || c == "roll" || c == "yaw" || c.rfind("platform_delta_w_", 0) == 0)
+      EXPECT_NEAR(qdd[i], 0, tol * scale) << c;
+  }
+  double lscale = 0;
+  for (double l : plambda) lscale = std::max(lscale, std::fabs(l));
+  for (std::size_t k = 0; k < pm.specified.size(); ++k) {
+    const std::string& c = pm.coords[pm.specified[k]].name;
+    const int j = c == "psi_1" ? 3 : index(c);
+    if (j >= 0) EXPECT_NEAR(lambda[sm.slot[j]], plambda[k], tol * lscale) << c;
+  }
+}
+
+TEST(SpatialPlatformDynamicsTest, PlanarScenesOnAFlexiblePlatformGiveThePlanarAccelerations) {
+  std::mt19937 rng(25);
+  const CoordMode s_modes[] = {CoordMode::Locked, CoordMode::Ramps, CoordMode::Free, CoordMode::Actuated};
+  for (int trial = 0; trial < 64; ++trial) {
+    const bool orbit = trial % 2;
+    const int stiffening = (trial / 2) % 2;
+    const CoordMode s_mode = s_modes[(trial / 4) % 4];
+    const SystemDesc d = planar_system(rng, orbit, pick(rng, 1, 4), stiffening, s_mode);
+    SCOPED_TRACE("trial " + std::to_string(trial) + (orbit ? " orbit" : " free") +
+                 (stiffening ? " stiffened" : "") + " s mode " + std::to_string(static_cast<int>(s_mode)));
+    expect_planar_reduction(d, rng);
+  }
+}
+
+}   // namespace
+}   // namespace flexsim::spatial
