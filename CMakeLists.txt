@@ -211,7 +211,7 @@ if(FLEXSIM_BUILD_TESTS)
                    spatial_orbit:flexsim_dynamics spatial_plant:flexsim_simulation
                    spatial_kernels:flexsim_generated spatial_tele_kernels:flexsim_generated
                    spatial_reference:flexsim_dynamics spatial_platform_reference:flexsim_dynamics
-                   spatial_platform_dynamics:flexsim_dynamics
+                   spatial_platform_dynamics:flexsim_simulation
                    spatial_runs:flexsim_scene spatial_control:flexsim_scene control_loop:flexsim_scene
                    vibration:flexsim_scene)
     string(REPLACE ":" ";" name_lib ${name_lib})

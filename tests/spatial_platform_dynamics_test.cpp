@@ -1,15 +1,22 @@
 // The flexible spatial platform in the O(N) recursion (platform_body.cpp; docs/spatial.md, "The
 // recursion"): planar scenes on a flexible platform written as spatial ones against the planar
-// model's accelerations and multipliers, free and in orbit, the base locked, ramped or free.
+// model's accelerations and multipliers, free and in orbit, the base locked, ramped or free;
+// random spatial chains on flexible platforms against the dense long-double reference; a free
+// platform's free-free frequencies through the plant's linearization.
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <random>
 
 #include "flexsim/forward_dynamics.hpp"
+#include "flexsim/modes.hpp"
+#include "flexsim/plant.hpp"
 #include "flexsim/spatial/dynamics.hpp"
+#include "flexsim/spatial/reference.hpp"
 
 namespace flexsim::spatial {
 namespace {
@@ -241,6 +248,190 @@ TEST(SpatialPlatformDynamicsTest, PlanarScenesOnAFlexiblePlatformGiveThePlanarAc
     SCOPED_TRACE("trial " + std::to_string(trial) + (orbit ? " orbit" : " free") +
                  (stiffening ? " stiffened" : "") + " s mode " + std::to_string(static_cast<int>(s_mode)));
     expect_planar_reduction(d, rng);
+  }
+}
+
+
+// ---------------------------------------------------------------------------------------------
+// Random spatial chains on flexible platforms against the dense long-double reference
+// (dense_forward_dynamics, platref's): nv, nw in 0..2 (not both 0), stiffened or not, a hub, the
+// platform's six and s in every mode, one to three units out of the plane (rigid joints or
+// flexible, any axis, rigid or flexible fixed-length bodies, payloads); free scenes and orbit
+// scenes in the gradient field.  The bound is tests/spatial_dynamics_test.cpp's and
+// spatial_orbit_test.cpp's: q'' and Lambda mass-normalised (in orbit relative to the Earth's pull
+// where it is larger) to 30 sqrt(kappa) eps + kappa eps_ld, kappa = cond(E M E).
+UnitDesc random_unit(std::mt19937& rng) {
+  UnitDesc u;
+  u.slewing = Segment{uni(rng, 20, 300), uni(rng, 2, 10), uni(rng, 1e4, 1e6), 0, 0};
+  if (pick(rng, 0, 1)) {
+    u.slewing_w = SegmentW{uni(rng, 1e4, 1e6), uni(rng, 1e3, 1e5), uni(rng, 0.01, 1)};
+    do {
+      u.modes = pick(rng, 0, 2), u.modes_w = pick(rng, 0, 2), u.torsion_modes = pick(rng, 0, kMaxTorsionModes);
+    } while (u.modes + u.modes_w + u.torsion_modes == 0);
+    u.slewing.stiffening = u.modes + u.modes_w > 0 ? pick(rng, 0, 1) : 0;
+    for (int j = 0; j < u.modes; ++j) u.modal_damping.push_back(uni(rng, 0, 5));
+    for (int j = 0; j < u.modes_w; ++j) u.modal_damping_w.push_back(uni(rng, 0, 5));
+  }
+  u.joint.mass = uni(rng, 0, 50);
+  u.joint.rotor_inertia = uni(rng, 1, 20);   // alpha's inertia about any axis
+  if (pick(rng, 0, 1)) {
+    u.joint.rigid = false;
+    u.joint.stiffness = uni(rng, 1e2, 1e4);
+    u.joint.damping = uni(rng, 0, 50);
+  }
+  const std::array<double, 3> axes[] = {{0, 0, 1}, {0, 1, 0}, {1, 1, 0}, {0.3, -0.5, 1.2}};
+  u.joint.axis = axes[pick(rng, 0, 3)];
+  if (pick(rng, 0, 1)) u.payload = Payload{uni(rng, 1, 300), uni(rng, 0, 20), uni(rng, 0, 20), uni(rng, 0, 20)};
+  u.alpha = random_mode(rng);
+  return u;
+}
+
+SystemDesc random_platform_system(std::mt19937& rng, bool orbit) {
+  SystemDesc d;
+  d.model = ModelKind::Spatial;
+  d.env.type = orbit ? EnvType::Orbit : EnvType::Free;
+  d.env.gravity = orbit ? GravityModel::Gradient : GravityModel::None;
+  d.env.altitude = uni(rng, 300e3, 2000e3);
+  PlatformDesc p;
+  p.beam = Segment{uni(rng, 1e3, 1e5), uni(rng, 10, 120), uni(rng, 1e6, 1e9), 0, static_cast<double>(pick(rng, 0, 1))};
+  p.EI_w = uni(rng, 1e6, 1e9);
+  do {
+    p.modes = pick(rng, 0, 2), p.modes_w = pick(rng, 0, 2);
+  } while (p.modes + p.modes_w == 0);
+  for (int j = 0; j < p.modes; ++j) p.modal_damping.push_back(uni(rng, 0, 50));
+  for (int j = 0; j < p.modes_w; ++j) p.modal_damping_w.push_back(uni(rng, 0, 50));
+  p.hub = Hub{uni(rng, 0, 1e3), {uni(rng, 10, 1e4), uni(rng, 0, 1e4), uni(rng, 0, 1e4)}};
+  p.pitch = random_mode(rng);
+  p.roll = random_mode(rng);
+  p.yaw = random_mode(rng);
+  d.platform = p;
+  d.base.s = random_mode(rng);
+  d.base.mass = uni(rng, 0, 100);
+  for (int k = pick(rng, 1, 3); k > 0; --k) d.units.push_back(random_unit(rng));
+  return d;
+}
+
+/// Angles, rates 0.5, forces 100, specified accelerations 0.3; slopes lambda_j^2 delta_j / L to
+/// 0.02 (a stiffened member's truncated M stays definite); in orbit near the reference circle.
+State random_platform_state(const Model& m, std::mt19937& rng) {
+  State s{std::vector<double>(m.n), std::vector<double>(m.n), std::vector<double>(m.n),
+          std::vector<double>(m.specified.size())};
+  for (int i = 0; i < m.n; ++i) {
+    const std::string& c = m.coords[i].name;
+    s.q[i] = uni(rng, -3, 3);
+    s.qd[i] = uni(rng, -0.5, 0.5);
+    s.Q[i] = uni(rng, -100, 100);
+    if (c == "roll") s.q[i] = uni(rng, -1.2, 1.2);
+    if (c.rfind("beta_", 0) == 0 || c.rfind("tau_", 0) == 0) s.q[i] = uni(rng, -0.3, 0.3);
+    if (c == "s") s.q[i] = uni(rng, -0.45, 0.45) * m.platform.params.L;
+  }
+  auto modal = [&](int i0, int nv, int nw, double L, double lambda0) {
+    for (int j = 0; j < nv + nw; ++j) {
+      const double lambda = lambda0 + (j < nv ? j : j - nv) * M_PI;
+      s.q[i0 + j] = uni(rng, -0.02, 0.02) * L / (lambda * lambda);
+    }
+  };
+  modal(m.platform.eta0, m.platform.nv, m.platform.nw, m.platform.params.L, 4.73);
+  for (const Flex& f : m.flex) modal(f.eta0, f.nv, f.nw, f.params.L, 1.875);
+  for (double& a : s.qdd_spec) a = uni(rng, -0.3, 0.3);
+  if (m.orbit) {
+    s.q[0] = m.r0 + uni(rng, -1e3, 1e3);
+    s.qd[0] = uni(rng, -1, 1);
+    s.q[2] = uni(rng, -100, 100);
+    s.qd[1] = std::sqrt(m.mu / (s.q[0] * s.q[0] * s.q[0])) * (1 + uni(rng, -1e-6, 1e-6));
+  }
+  return s;
+}
+
+TEST(SpatialPlatformDynamicsTest, RecursionMatchesDenseReference) {
+  std::mt19937 rng(2525);
+  const double eps = std::numeric_limits<double>::epsilon(), eps_ld = std::numeric_limits<long double>::epsilon();
+  double worst_qdd = 0, worst_lambda = 0, worst_kappa = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const Model m = Model::build(random_platform_system(rng, trial % 2));
+    const State s = random_platform_state(m, rng);
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    Workspace ws(m);
+    Eigen::VectorXd qdd(m.n), lambda(m.specified.size());
+    forward_dynamics(m, ws, s.q.data(), s.qd.data(), s.Q.data(), s.qdd_spec.data(), qdd.data(), lambda.data());
+    std::vector<long double> qdd_l(m.n), lambda_l(m.specified.size()), M_l(m.n * m.n);
+    dense_forward_dynamics(m, s.q.data(), s.qd.data(), s.Q.data(), s.qdd_spec.data(), qdd_l.data(), lambda_l.data(),
+                           M_l.data());
+    Eigen::MatrixXd M(m.n, m.n);
+    for (int i = 0; i < m.n * m.n; ++i) M.data()[i] = static_cast<double>(M_l[i]);
+    const Eigen::VectorXd w = M.diagonal().cwiseSqrt();
+    const Eigen::MatrixXd Ms = w.cwiseInverse().asDiagonal() * M * w.cwiseInverse().asDiagonal();
+    const Eigen::VectorXd ev = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Ms, Eigen::EigenvaluesOnly).eigenvalues();
+    ASSERT_GT(ev.minCoeff(), 0);
+    const double kappa = ev.maxCoeff() / ev.minCoeff(), unit = std::sqrt(kappa) * eps;
+    const double tol = 30 * unit + kappa * eps_ld;
+    // max_j |a_j - b_j| w_j / max(max_j |b_j| w_j, floor), the multipliers with w^-1; in orbit the
+    // floor is the Earth's pull in the same units, max_j |Q_j| / w_j (spatial_orbit_test.cpp's
+    // field_scale: the accelerations are what is left of some 9 m/s^2, rounded to eps of that)
+    double pull = 0;
+    if (m.orbit) {
+      reference::Real V;
+      Eigen::Matrix<reference::Real, Eigen::Dynamic, 1> Qf;
+      reference::earth_field(m, s.q.data(), V, Qf);
+      for (int j = 0; j < m.n; ++j) pull = std::max(pull, std::fabs(static_cast<double>(Qf[j])) / w[j]);
+    }
+    auto error = [](const Eigen::VectorXd& a, const Eigen::VectorXd& b, const Eigen::VectorXd& wt, double floor) {
+      const double norm = std::max(b.cwiseAbs().cwiseProduct(wt).maxCoeff(), floor);
+      return (a - b).cwiseAbs().cwiseProduct(wt).maxCoeff() / (norm > 0 ? norm : 1);
+    };
+    Eigen::VectorXd ref(m.n), ref_l(m.specified.size()), wl(m.specified.size());
+    for (int i = 0; i < m.n; ++i) ref[i] = static_cast<double>(qdd_l[i]);
+    for (std::size_t r = 0; r < m.specified.size(); ++r) {
+      ref_l[r] = static_cast<double>(lambda_l[r]);
+      wl[r] = 1 / w[m.specified[r]];
+    }
+    const double e_qdd = error(qdd, ref, w, pull);
+    const double e_lambda =
+        m.specified.empty() ? 0 : error(lambda, ref_l, wl, std::max(pull, ref.cwiseAbs().cwiseProduct(w).maxCoeff()));
+    EXPECT_LT(e_qdd, tol) << "cond " << kappa;
+    EXPECT_LT(e_lambda, tol) << "cond " << kappa;
+    worst_qdd = std::max(worst_qdd, e_qdd / unit);
+    worst_lambda = std::max(worst_lambda, e_lambda / unit);
+    worst_kappa = std::max(worst_kappa, kappa);
+  }
+  std::printf("60 flexible-platform chains (kappa up to %.1e): worst q'' %.2f, Lambda %.2f sqrt(kappa) eps\n",
+              worst_kappa, worst_qdd, worst_lambda);
+}
+
+// A free platform alone (nv = nw = 2, EI != EI_w, a hub, its six free) through the plant's
+// linearization (mode_report, as `flexsim modes`): the free-free beam's frequencies in both planes,
+//   omega_j = (lambda_j L)^2 sqrt(EI / (rho L^4)),  cos(lambda L) cosh(lambda L) = 1,
+// the hub on F_1 unmoved by them (the free-free shapes keep the beam's mass centre and axis: its
+// modes are orthogonal to the rigid motion).  Differences of step O(1e-4) of the coordinates' sizes,
+// truncation O(h^4), rounding eps / h: 1e-9 of omega.
+TEST(SpatialPlatformDynamicsTest, FreeFreeFrequenciesThroughTheLinearization) {
+  SystemDesc d;
+  d.model = ModelKind::Spatial;
+  d.env.type = EnvType::Free;
+  d.env.gravity = GravityModel::None;
+  PlatformDesc p;
+  p.beam = Segment{4.2e4, 108, 5.5e8, 0, 0};
+  p.EI_w = 2.1e8;
+  p.modes = p.modes_w = 2;
+  p.hub = Hub{3e3, {1e5, 2e5, 3e5}};
+  p.pitch.mode = p.roll.mode = p.yaw.mode = CoordMode::Free;
+  d.platform = p;
+  const Model m = Model::build(d);
+  Plant plant(m);
+  const ModeReport rep = mode_report(plant);
+  const double rho = p.beam.m / p.beam.L, L4 = std::pow(p.beam.L, 4);
+  const double lambda[2] = {4.730040744862704, 7.853204624095838};
+  std::vector<double> expected, omega;
+  for (double EI : {p.beam.EI, p.EI_w})
+    for (double l : lambda) expected.push_back(l * l * std::sqrt(EI / (rho * L4)));
+  std::sort(expected.begin(), expected.end());
+  for (const NaturalMode& mode : rep.modes)
+    if (mode.oscillatory) omega.push_back(mode.omega);
+  std::sort(omega.begin(), omega.end());
+  ASSERT_EQ(omega.size(), expected.size());
+  for (std::size_t i = 0; i < omega.size(); ++i) {
+    EXPECT_NEAR(omega[i] / expected[i], 1.0, 1e-9) << i;
+    std::printf("omega_%zu = %.12f rad/s (%.2e relative)\n", i + 1, omega[i], std::fabs(omega[i] / expected[i] - 1));
   }
 }
 
