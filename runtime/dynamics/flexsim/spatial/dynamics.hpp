@@ -2,7 +2,8 @@
 // units (Flex, flexible_body.cpp), its
 // O(N) forward dynamics (the articulated-body recursion with the specified coordinates
 // eliminated, articulated.cpp), a dense long-double reference with its own kinematics
-// (dense_dynamics.cpp) and the energies and angular momentum (energy.cpp).  docs/spatial.md.
+// (dense_dynamics.cpp) and the energies and angular momentum (energy.cpp); a flexible platform as the
+// root (PlatformFlex, platform_body.cpp).  docs/spatial.md.
 //
 // Coordinates q (Model::names): free scenes x_1, y_1, z_1 (the platform origin D_1, inertial),
 // pitch, roll, yaw (R_z(p) R_y(r) R_x(y) = C_1), s (the base on the platform axis); orbit scenes
@@ -98,7 +99,7 @@ struct PlatformFlex {
 struct Model : Coordinates {
   /// Checks the description and builds the chain; throws ModelError (coordinates.hpp) naming the key
   /// of what this slice does not support (a set of modes without a generated kernel, a flexible unit in
-  /// telescopic or in orbit under gravity: exact, longitudinal modes, a flexible platform),
+  /// telescopic or in orbit under gravity: exact, longitudinal modes, a flexible platform under gravity: exact),
   /// of a zero axis, of a free yaw without hub J_x > 0, or of an orbit that is not one.
   static Model build(const SystemDesc& desc);
 
