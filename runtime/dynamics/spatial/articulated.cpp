@@ -233,35 +233,13 @@ void root_acceleration(const Model& m, Workspace& ws, const double* Q, const dou
   K.bottomLeftCorner<3, 3>() = K.topRightCorner<3, 3>().transpose();
   K.bottomRightCorner<3, 3>() = Eb.transpose() * ra.A * Eb;
   const Vec3 fw = ra.A * w.cw + ra.B * w.cv + ra.pw, fv = ra.B.transpose() * w.cw + ra.M * w.cv + ra.pv;
-  Eigen::Matrix<double, 6, 1> rhs, x;
+  RootVector rhs(6), x;
   rhs << G.transpose() * fv, Eb.transpose() * fw;
-  for (int j = 0; j < 6; ++j) {
-    rhs[j] = (Q ? Q[j] : 0) - rhs[j];
-    x[j] = m.slot[j] >= 0 && qdd_spec ? qdd_spec[m.slot[j]] : 0;
-  }
-  int free[6], nf = 0;
-  for (int j = 0; j < 6; ++j)
-    if (m.slot[j] < 0) free[nf++] = j;
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6> Kff(nf, nf);
-  Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1> b(nf);
-  for (int r = 0; r < nf; ++r) {
-    b[r] = rhs[free[r]];
-    for (int j = 0; j < 6; ++j)
-      if (m.slot[j] >= 0) b[r] -= K(free[r], j) * x[j];
-    for (int c = 0; c < nf; ++c) Kff(r, c) = K(free[r], free[c]);
-  }
-  if (nf > 0) {
-    const Eigen::LLT<decltype(Kff)> llt(Kff);
-    if (llt.info() != Eigen::Success) not_definite(m, "the platform's free coordinates");
-    const Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1> xf = llt.solve(b);
-    for (int r = 0; r < nf; ++r) x[free[r]] = xf[r];
-  }
-  const Eigen::Matrix<double, 6, 1> res = K * x - rhs;
-  for (int j = 0; j < 6; ++j) {
-    qdd[j] = x[j];
-    if (m.slot[j] >= 0 && lambda) lambda[m.slot[j]] = res[j];
-  }
-  ws.root.aw = Eb * x.tail<3>() + w.cw;
+  for (int j = 0; j < 6; ++j) rhs[j] = (Q ? Q[j] : 0) - rhs[j];
+  static constexpr int idx[6] = {0, 1, 2, 3, 4, 5};
+  if (!root_solve(m, RootMatrix(K), rhs, idx, qdd_spec, qdd, lambda, x))
+    not_definite(m, "the platform's free coordinates");
+  ws.root.aw = Eb * x.segment<3>(3) + w.cw;
   ws.root.av = G * x.head<3>() + w.cv;
 }
 

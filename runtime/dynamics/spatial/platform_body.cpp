@@ -14,7 +14,8 @@
 //   T^T (M_z (T q'' + c_z) + b_z) = Q_r + Lambda,   M_z = M_k + M_hub + Psi^T P Psi,
 //   b_z = b_k + p_hub - (n, f)_field + Psi^T (p + P c_b),   z' = T q'' + c_z,
 // T = [[0, E_b], [G_1, 0]] on the platform's six (articulated.cpp's root_velocity), 1 on eta_p and s,
-// Q_r = Q + Q_field - K eta - c eta' on eta_p: the specified ones eliminated, the rest by Cholesky.
+// Q_r = Q + Q_field - K eta - c eta' on eta_p: the specified ones eliminated, the rest by Cholesky
+// (root_solve, the rigid root's too).
 #include "platform_body.hpp"
 
 #include <Eigen/Cholesky>
@@ -27,9 +28,9 @@ Workspace::PlatformWork::PlatformWork(int m) : u(6 + m), Psi(6, 7 + m), field(Ve
 
 namespace {
 
-constexpr int kMaxZ = 7 + Workspace::kMaxEta;
-using MatZ = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxZ, kMaxZ>;
-using VecZ = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxZ, 1>;
+constexpr int kMaxZ = kMaxRoot;
+using MatZ = RootMatrix;
+using VecZ = RootVector;
 using Mat6 = Eigen::Matrix<double, 6, 6>;
 using Vec6 = Eigen::Matrix<double, 6, 1>;
 
@@ -171,35 +172,8 @@ bool platform_root_acceleration(const Model& m, Workspace& ws, const double* q, 
       rhs[r] += (m.orbit ? pw.field[r - 6] : 0) - K_e[r - 6] * q[i] - f.damping[r - 6] * qd[i];
     if (r == nk) rhs[r] += -m.nodes[0].K * q[i] - m.nodes[0].c * qd[i] + (m.orbit ? ws.field[0].Q : 0);
   }
-  // the specified ones given, the free ones solved
-  VecZ x = VecZ::Zero(nz);
-  int free[kMaxZ], nf = 0;
-  for (int r = 0; r < nz; ++r) {
-    const int s = m.slot[idx[r]];
-    if (s >= 0)
-      x[r] = qdd_spec ? qdd_spec[s] : 0;
-    else
-      free[nf++] = r;
-  }
-  if (nf > 0) {
-    MatZ Kff(nf, nf);
-    VecZ bf(nf);
-    const VecZ Kx = K * x;
-    for (int a = 0; a < nf; ++a) {
-      bf[a] = rhs[free[a]] - Kx[free[a]];
-      for (int c = 0; c < nf; ++c) Kff(a, c) = K(free[a], free[c]);
-    }
-    const Eigen::LLT<MatZ> llt(Kff);
-    if (llt.info() != Eigen::Success) return false;
-    const VecZ xf = llt.solve(bf);
-    for (int a = 0; a < nf; ++a) x[free[a]] = xf[a];
-  }
-  const VecZ res = K * x - rhs;
-  for (int r = 0; r < nz; ++r) {
-    qdd[idx[r]] = x[r];
-    const int s = m.slot[idx[r]];
-    if (s >= 0 && lambda) lambda[s] = res[r];
-  }
+  VecZ x;
+  if (!root_solve(m, K, rhs, idx, qdd_spec, qdd, lambda, x)) return false;
   const VecZ zd = T * x + cz;
   ws.root.aw = zd.head<3>();
   ws.root.av = zd.segment<3>(3);
@@ -208,7 +182,41 @@ bool platform_root_acceleration(const Model& m, Workspace& ws, const double* q, 
     ws.nodes[0].aw = ab.head<3>() + ws.nodes[0].cw;
     ws.nodes[0].av = ab.tail<3>() + ws.nodes[0].cv;
   }
-  return std::isfinite(x.sum());
+  return true;
+}
+
+bool root_solve(const Model& m, const RootMatrix& K, const RootVector& rhs, const int* idx, const double* qdd_spec,
+                double* qdd, double* lambda, RootVector& x) {
+  const int n = static_cast<int>(rhs.size());
+  x = RootVector::Zero(n);
+  int free[kMaxRoot], nf = 0;
+  for (int r = 0; r < n; ++r) {
+    const int s = m.slot[idx[r]];
+    if (s >= 0)
+      x[r] = qdd_spec ? qdd_spec[s] : 0;
+    else
+      free[nf++] = r;
+  }
+  if (nf > 0) {
+    RootMatrix Kff(nf, nf);
+    RootVector bf(nf);
+    const RootVector Kx = K * x;   // the specified ones' share
+    for (int a = 0; a < nf; ++a) {
+      bf[a] = rhs[free[a]] - Kx[free[a]];
+      for (int c = 0; c < nf; ++c) Kff(a, c) = K(free[a], free[c]);
+    }
+    const Eigen::LLT<RootMatrix> llt(Kff);
+    if (llt.info() != Eigen::Success) return false;
+    const RootVector xf = llt.solve(bf);
+    for (int a = 0; a < nf; ++a) x[free[a]] = xf[a];
+  }
+  const RootVector res = K * x - rhs;
+  for (int r = 0; r < n; ++r) {
+    qdd[idx[r]] = x[r];
+    const int s = m.slot[idx[r]];
+    if (s >= 0 && lambda) lambda[s] = res[r];
+  }
+  return true;
 }
 
 }   // namespace flexsim::spatial
