@@ -153,16 +153,19 @@ bool platform_root_acceleration(const Model& m, Workspace& ws, const double* q, 
     Mz += Psi.transpose() * P * Psi;
     bz += Psi.transpose() * (p + P * c);
   }
-  // q'' -> z' = T q'' + c_z
-  MatZ T = MatZ::Identity(nz, nz);
-  T.block<3, 3>(0, 0).setZero();
-  T.block<3, 3>(0, 3) = ws.root_Eb;
-  T.block<3, 3>(3, 0) = ws.root_G;
-  T.block<3, 3>(3, 3).setZero();
-  VecZ cz = VecZ::Zero(nz);
-  cz << root.cw, root.cv, VecZ::Zero(nz - 6);
-  const MatZ K = T.transpose() * Mz * T;
-  VecZ rhs = -(T.transpose() * (Mz * cz + bz));
+  // q'' -> z' = T q'' + c_z: T is S_0 on the six, 1 on the rest, so only the first six rows and
+  // columns turn
+  Mat6 S0 = Mat6::Zero();
+  S0.block<3, 3>(0, 3) = ws.root_Eb;
+  S0.block<3, 3>(3, 0) = ws.root_G;
+  Vec6 c0;
+  c0 << root.cw, root.cv;
+  MatZ K = Mz;
+  K.leftCols<6>() = Mz.leftCols<6>() * S0;
+  K.topRows<6>() = (S0.transpose() * K.topRows<6>()).eval();
+  const VecZ g = Mz.leftCols<6>() * c0 + bz;   // M_z c_z + b_z
+  VecZ rhs = -g;
+  rhs.head<6>() = -(S0.transpose() * g.head<6>());
   double K_e[Workspace::kMaxEta];
   f.kernel->stiffness(f.params, K_e);
   for (int r = 0; r < nz; ++r) {
@@ -174,7 +177,8 @@ bool platform_root_acceleration(const Model& m, Workspace& ws, const double* q, 
   }
   VecZ x;
   if (!root_solve(m, K, rhs, idx, qdd_spec, qdd, lambda, x)) return false;
-  const VecZ zd = T * x + cz;
+  VecZ zd = x;
+  zd.head<6>() = S0 * x.head<6>() + c0;
   ws.root.aw = zd.head<3>();
   ws.root.av = zd.segment<3>(3);
   if (nz > nk) {
