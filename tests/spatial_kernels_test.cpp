@@ -21,50 +21,13 @@
 
 #include "flexsim/kernels.hpp"
 #include "flexsim/spatial_kernels.hpp"
+#include "spatial_quadrature.hpp"
 
 namespace gen = flexsim::generated;
-using Real = long double;
+using namespace flexsim::spatial_quadrature;
 using Vec = std::vector<Real>;
 
 namespace {
-
-constexpr int kNodes = 32;   // Gauss-Legendre points on [0, 1]: exact to long-double round-off here
-// Kernel (double) against the long-double reference: |kernel - ref| <= kTol (1 + the output's
-// largest |ref|).  An output of the kernels sums at most 184 monomials ((4, 4, 1)'s foreshortening
-// bias, expanded; 58 with nv, nw <= 2), each bounded by about that scale: independent round-offs
-// add to about sqrt(184) x 1.1e-16 = 1.5e-15, the worst case (all of one sign) to 2e-14; kTol is
-// between.  The reference's own error (long double, quadrature exact to its round-off) is a
-// thousand times smaller.
-constexpr double kTol = 1e-14;
-
-/// One Gauss-Legendre rule on [0, 1] (Newton on P_n from the Chebyshev guesses).
-struct Rule {
-  std::array<Real, kNodes> x, w;
-  Rule() {
-    const Real pi = std::acos(Real(-1));
-    for (int i = 0; i < kNodes; ++i) {
-      Real z = std::cos(pi * (i + Real(0.75)) / (kNodes + Real(0.5))), dp = 0;
-      for (int it = 0; it < 100; ++it) {
-        Real p0 = 1, p1 = z;
-        for (int k = 2; k <= kNodes; ++k) {
-          const Real p2 = ((2 * k - 1) * z * p1 - (k - 1) * p0) / k;
-          p0 = p1;
-          p1 = p2;
-        }
-        dp = kNodes * (z * p1 - p0) / (z * z - 1);
-        const Real dz = p1 / dp;
-        z -= dz;
-        if (std::fabs(dz) < 1e-30L) break;
-      }
-      x[i] = (1 - z) / 2;
-      w[i] = 1 / ((1 - z * z) * dp * dp);   // 2 / ((1 - z^2) P_n'^2), halved for [0, 1]
-    }
-  }
-};
-const Rule& rule() {
-  static const Rule r;
-  return r;
-}
 
 /// Bending mode j (1-based) normalised to 1 at xi = 1: phi and its derivatives to the third in xi;
 /// clamped-free (a unit's) or free-free (the platform's, SPATIAL.md S2), lambda refined by Newton on
@@ -73,13 +36,7 @@ const Rule& rule() {
 struct Mode {
   Real lam, a, b, kc, ks, norm;
   Mode(int j, bool free_free) {
-    const Real cf[] = {1.875104069L, 4.694091133L, 7.854757438L, 10.995540735L};   // MODEL.md §1
-    const Real ff[] = {4.730040745L, 7.853204624L, 10.995607838L, 14.137165491L};
-    const Real target = free_free ? 1 : -1;
-    lam = (free_free ? ff : cf)[j - 1];
-    for (int it = 0; it < 50; ++it)
-      lam -=
-          (std::cos(lam) * std::cosh(lam) - target) / (std::cos(lam) * std::sinh(lam) - std::sin(lam) * std::cosh(lam));
+    lam = beam_lambda(j, free_free);
     const Real ch = std::cosh(lam), sh = std::sinh(lam), c = std::cos(lam), s = std::sin(lam), e = std::exp(-lam);
     // cf: cosh - cos - sigma (sinh - sin), sigma = (ch + c) / (sh + s), 1 - sigma = (s - c - e) / (sh + s);
     // ff: cosh + cos - sigma (sinh + sin), sigma = (ch - c) / (sh - s), 1 - sigma = (c - s - e) / (sh - s)
@@ -170,10 +127,6 @@ struct Body {
 };
 
 using Vec3 = std::array<Real, 3>;
-Vec3 cross(const Vec3& a, const Vec3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-Real dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
 /// int f dm over the line mass (m d xi) plus the tip's point mass, f of the node (kNodes: the tip).
 Real over_body(const Body& b, const std::function<Real(int)>& f) {
@@ -191,7 +144,7 @@ Real kinetic(const Body& b, const Vec& eta, const Vec& u, bool stiffening) {
     return -over_body(b, [&](int i) {
       const auto [c, cd] = b.c(eta, etad, i);
       const Vec3 om_x = cross(om, {b.x(i), 0, 0}), om_c = cross(om, {c, 0, 0});
-      return dot({vel[0] + om_x[0], vel[1] + om_x[1], vel[2] + om_x[2]}, {om_c[0] + cd, om_c[1], om_c[2]});
+      return dot(Vec3{vel[0] + om_x[0], vel[1] + om_x[1], vel[2] + om_x[2]}, {om_c[0] + cd, om_c[1], om_c[2]});
     });
   }
   Real T = over_body(b, [&](int i) {
@@ -301,37 +254,8 @@ Vec tip(const Body& b, const Vec& eta, Real k) {
   return {b.p.L - k * b.c(eta, zero, t)[0], b.v(eta, t), b.w(eta, t), b.v(eta, t, 1), b.w(eta, t, 1), b.tau(eta, t)};
 }
 
-Real scale(const std::vector<Real>& ref) {
-  Real s = 0;
-  for (Real x : ref) s = std::max(s, std::fabs(x));
-  return s;
-}
-
-double g_worst = 0;   // the largest |kernel - ref| / (1 + scale) seen, printed at the end
-
-/// terms: the size of the terms an output sums where it can exceed its value (the scale is then
-/// 1 + terms: the platform point's s-derivatives, below).
-void expect_near(const std::string& what, const double* got, const std::vector<Real>& ref, double offset = 0,
-                 Real terms = 0) {
-  const Real s = 1 + std::max(scale(ref), terms);
-  for (size_t i = 0; i < ref.size(); ++i) {
-    const double err = double(std::fabs(Real(got[i]) - offset - ref[i]) / s);
-    g_worst = std::max(g_worst, err);
-    EXPECT_LE(err, kTol) << what << "[" << i << "]: kernel " << got[i] - offset << ", reference " << double(ref[i]);
-  }
-}
-
-struct Shape {
-  int nv, nw, nt;
-};
-/// The generated catalogue's shape sets, from its own list (spatial_unit_kernels()).
-std::vector<Shape> catalogue() {
-  std::vector<Shape> out;
-  for (const gen::SpatialUnitKernel* k : gen::spatial_unit_kernels()) out.push_back({k->nv, k->nw, k->nt});
-  return out;
-}
-// Mode's table of clamped-free eigenvalues holds four modes
-static_assert(gen::kMaxSpatialModes <= 4 && gen::kMaxSpatialModesW <= 4, "Mode's guesses cover the catalogue");
+static_assert(gen::kMaxSpatialModes <= kBeamModes && gen::kMaxSpatialModesW <= kBeamModes,
+              "beam_lambda's guesses cover the catalogue");
 
 /// A body's mass, bias and moments kernels (k->mass, ...; with stiffening k->stiffening_mass, ...
 /// where the kernel has them) at (eta, u) against the reference of the body b.
@@ -487,7 +411,7 @@ TEST(SpatialUnitPhysics, TwistFrequency) {
   EXPECT_NEAR(K[0] / M[6 + 7 * 6], expected, 1e-14 * expected);
 }
 
-INSTANTIATE_TEST_SUITE_P(Catalogue, SpatialKernels, ::testing::ValuesIn(catalogue()),
+INSTANTIATE_TEST_SUITE_P(Catalogue, SpatialKernels, ::testing::ValuesIn(shapes(gen::spatial_unit_kernels())),
                          [](const ::testing::TestParamInfo<Shape>& i) {
                            return "v" + std::to_string(i.param.nv) + "_w" + std::to_string(i.param.nw) + "_t" +
                                   std::to_string(i.param.nt);
@@ -533,8 +457,8 @@ std::vector<PlatformShape> platform_catalogue() {
   for (const gen::SpatialPlatformKernel* k : gen::spatial_platform_kernels()) out.push_back({k->nv, k->nw});
   return out;
 }
-static_assert(gen::kMaxSpatialPlatformModes <= 4 && gen::kMaxSpatialPlatformModesW <= 4,
-              "Mode's guesses cover the platform catalogue");
+static_assert(gen::kMaxSpatialPlatformModes <= kBeamModes && gen::kMaxSpatialPlatformModesW <= kBeamModes,
+              "beam_lambda's guesses cover the platform catalogue");
 
 TEST(SpatialPlatformKernelCatalogue, HoldsTheShapeSetsAndNoOthers) {
   const int Nv = gen::kMaxSpatialPlatformModes, Nw = gen::kMaxSpatialPlatformModesW;

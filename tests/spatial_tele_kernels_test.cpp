@@ -23,15 +23,12 @@
 
 #include "flexsim/kernels.hpp"
 #include "flexsim/spatial_kernels.hpp"
+#include "spatial_quadrature.hpp"
 
 namespace gen = flexsim::generated;
-using Real = long double;
+using namespace flexsim::spatial_quadrature;
 
 namespace {
-
-constexpr int kNodes = 32;   // Gauss-Legendre points a segment: exact to long-double round-off here
-// spatial_kernels_test's bound and its reason: |kernel - ref| <= kTol (1 + the output's largest |ref|)
-constexpr double kTol = 1e-14;
 
 /// x(t) = v + d t + c t^2 truncated after t^2: a quantity along z0 + t dz.
 struct Jet {
@@ -57,48 +54,12 @@ Jet sinh(Jet x) { return apply(x, std::sinh(x.v), std::cosh(x.v), std::sinh(x.v)
 
 using Vec = std::vector<Jet>;
 using Vec3 = std::array<Jet, 3>;
-Vec3 cross(const Vec3& a, const Vec3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-Jet dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-
-/// Gauss-Legendre on [0, 1] (Newton on P_n).
-struct Rule {
-  std::array<Real, kNodes> x, w;
-  Rule() {
-    const Real pi = std::acos(Real(-1));
-    for (int i = 0; i < kNodes; ++i) {
-      Real z = std::cos(pi * (i + Real(0.75)) / (kNodes + Real(0.5))), dp = 0;
-      for (int it = 0; it < 100; ++it) {
-        Real p0 = 1, p1 = z;
-        for (int k = 2; k <= kNodes; ++k) {
-          const Real p2 = ((2 * k - 1) * z * p1 - (k - 1) * p0) / k;
-          p0 = p1;
-          p1 = p2;
-        }
-        dp = kNodes * (z * p1 - p0) / (z * z - 1);
-        const Real dz = p1 / dp;
-        z -= dz;
-        if (std::fabs(dz) < 1e-30L) break;
-      }
-      x[i] = (1 - z) / 2;
-      w[i] = 1 / ((1 - z * z) * dp * dp);
-    }
-  }
-};
-const Rule& rule() {
-  static const Rule r;
-  return r;
-}
 
 /// Clamped-free mode j (1-based), 1 at xi = 1: its xi-derivative of order 0..2 at a Jet xi.
 struct Mode {
   Real lam, sigma, norm = 1;
   explicit Mode(int j) {
-    const Real guess[] = {1.875104069L, 4.694091133L};   // MODEL.md §1
-    lam = guess[j - 1];
-    for (int it = 0; it < 50; ++it)
-      lam -= (std::cos(lam) * std::cosh(lam) + 1) / (std::cos(lam) * std::sinh(lam) - std::sin(lam) * std::cosh(lam));
+    lam = beam_lambda(j, false);
     sigma = (std::cosh(lam) + std::cos(lam)) / (std::sinh(lam) + std::sin(lam));
     norm = d(Jet(1), 0).v;
   }
@@ -350,19 +311,6 @@ std::vector<Jet> tip(const Body& b, const Along& a, Real k) {
           b.field(2, a.eta, one, 0)};
 }
 
-double g_worst = 0;
-
-void expect_near(const std::string& what, const double* got, const std::vector<Real>& ref, double offset = 0) {
-  Real s = 0;
-  for (Real x : ref) s = std::max(s, std::fabs(x));
-  s += 1;
-  for (size_t i = 0; i < ref.size(); ++i) {
-    const double err = double(std::fabs(Real(got[i]) - offset - ref[i]) / s);
-    g_worst = std::max(g_worst, err);
-    EXPECT_LE(err, kTol) << what << "[" << i << "]: kernel " << got[i] - offset << ", reference " << double(ref[i]);
-  }
-}
-
 template <class F>
 std::vector<Real> values(const std::vector<Jet>& x, F f) {
   std::vector<Real> out;
@@ -372,15 +320,8 @@ std::vector<Real> values(const std::vector<Jet>& x, F f) {
 Real value(const Jet& j) { return j.v; }
 Real slope(const Jet& j) { return j.d; }
 
-struct Shape {
-  int nv, nw, nt;
-};
-std::vector<Shape> catalogue() {
-  std::vector<Shape> out;
-  for (const gen::SpatialTelescopicKernel* k : gen::spatial_telescopic_kernels()) out.push_back({k->nv, k->nw, k->nt});
-  return out;
-}
-static_assert(gen::kMaxSpatialTeleModes <= 2 && gen::kMaxSpatialTeleModesW <= 2, "Mode's guesses cover the catalogue");
+static_assert(gen::kMaxSpatialTeleModes <= kBeamModes && gen::kMaxSpatialTeleModesW <= kBeamModes,
+              "beam_lambda's guesses cover the catalogue");
 
 // Every (nv, nw, nt) up to the catalogue's largest counts but the rigid set, each once; none past them.
 TEST(SpatialTeleKernelCatalogue, HoldsTheShapeSetsAndNoOthers) {
@@ -651,7 +592,7 @@ TEST(SpatialTeleKernelPhysics, PlanarMotionIsThePlanarTelescopicUnit) {
   std::printf("planar reduction: largest difference %.2g of the forces' scale (bound 1e-12)\n", worst);
 }
 
-INSTANTIATE_TEST_SUITE_P(Catalogue, SpatialTeleKernels, ::testing::ValuesIn(catalogue()),
+INSTANTIATE_TEST_SUITE_P(Catalogue, SpatialTeleKernels, ::testing::ValuesIn(shapes(gen::spatial_telescopic_kernels())),
                          [](const ::testing::TestParamInfo<Shape>& i) {
                            return "v" + std::to_string(i.param.nv) + "_w" + std::to_string(i.param.nw) + "_t" +
                                   std::to_string(i.param.nt);
