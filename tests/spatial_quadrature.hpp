@@ -1,7 +1,7 @@
 // What the spatial kernel tests' long-double references share (spatial_kernels_test.cpp: the
 // fixed-length unit and the platform; spatial_tele_kernels_test.cpp: the telescopic unit): the
-// Gauss-Legendre rule on [0, 1], the beam eigenvalues of MODEL.md §1 refined by Newton, the cross
-// and dot products, and the bound a kernel's output is held to.
+// Gauss-Legendre rule on [0, 1] (reference_model.hpp's), the beam eigenvalues of MODEL.md §1
+// refined by Newton, the cross and dot products, and the bound a kernel's output is held to.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -12,9 +12,11 @@
 #include <string>
 #include <vector>
 
+#include "reference_model.hpp"
+
 namespace flexsim::spatial_quadrature {
 
-using Real = long double;
+using reference::Real;
 
 constexpr int kNodes = 32;   // Gauss-Legendre points on [0, 1] (a segment): exact to long-double round-off here
 // Kernel (double) against the long-double reference: |kernel - ref| <= kTol (1 + the output's
@@ -25,32 +27,9 @@ constexpr int kNodes = 32;   // Gauss-Legendre points on [0, 1] (a segment): exa
 // thousand times smaller.
 constexpr double kTol = 1e-14;
 
-/// One Gauss-Legendre rule on [0, 1] (Newton on P_n from the Chebyshev guesses).
-struct Rule {
-  std::array<Real, kNodes> x, w;
-  Rule() {
-    const Real pi = std::acos(Real(-1));
-    for (int i = 0; i < kNodes; ++i) {
-      Real z = std::cos(pi * (i + Real(0.75)) / (kNodes + Real(0.5))), dp = 0;
-      for (int it = 0; it < 100; ++it) {
-        Real p0 = 1, p1 = z;
-        for (int k = 2; k <= kNodes; ++k) {
-          const Real p2 = ((2 * k - 1) * z * p1 - (k - 1) * p0) / k;
-          p0 = p1;
-          p1 = p2;
-        }
-        dp = kNodes * (z * p1 - p0) / (z * z - 1);
-        const Real dz = p1 / dp;
-        z -= dz;
-        if (std::fabs(dz) < 1e-30L) break;
-      }
-      x[i] = (1 - z) / 2;
-      w[i] = 1 / ((1 - z * z) * dp * dp);   // 2 / ((1 - z^2) P_n'^2), halved for [0, 1]
-    }
-  }
-};
-inline const Rule& rule() {
-  static const Rule r;
+/// The Gauss-Legendre rule on [0, 1] of kNodes points (the planar reference's).
+inline const reference::Gauss& rule() {
+  static const reference::Gauss r(kNodes);
   return r;
 }
 
