@@ -2,7 +2,7 @@
 """How smoothly `flexsim view` plays large runs: for each run folder, the page's size, its load
 time, the drawing time of one frame (every frame drawn in turn by setFrame, synchronously: the
 cost of a frame without the display's cap) and the frame rate while playing, in headless
-chromium (the DevTools pipe of tests/viewer_test.py).
+chromium (the DevTools pipe of tests/devtools.py).
 
     /usr/bin/python3 bench/viewer_bench.py build/flexsim DIR...     (each DIR a run folder with geometry)
 
@@ -16,7 +16,7 @@ import tempfile
 import time
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "tests"))
-from viewer_test import Browser  # noqa: E402
+from devtools import Browser  # noqa: E402
 
 
 def main():

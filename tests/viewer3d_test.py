@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """`flexsim view` of a spatial run (geometry.json dims 3) in a real browser: Debian's chromium,
-headless, over the DevTools pipe as tests/viewer_test.py drives it (its Browser and Test), with
+headless, over the DevTools pipe as tests/viewer_test.py drives it (tests/devtools.py), with
 WebGL from SwiftShader: `--use-angle=swiftshader --enable-unsafe-swiftshader` (chromium 139+
 gives no software WebGL without the opt-in; docs/gpu/swiftshader.md of chromium).
 
@@ -25,15 +25,14 @@ import csv
 import json
 import math
 import pathlib
-import shutil
 import struct
 import subprocess
 import sys
-import tempfile
 import time
 
 sys.path.insert(0, str(pathlib.Path(__file__).parent))
-from viewer_test import Test, console_errors, near, png_pixels, whole_rows, frame_bytes   # noqa: E402
+from devtools import (console_errors, frame_rate, killed_run_folder, main, near, png_pixels,  # noqa: E402
+                      scene_rect, tip_disc_check)
 
 WEBGL = ("--use-angle=swiftshader", "--enable-unsafe-swiftshader")
 
@@ -56,23 +55,12 @@ def tip_in_frame(row):
     return e
 
 
-def scene_rect(t):
-    return t.js("(() => { const r = document.getElementById('scene').getBoundingClientRect();"
-                " return [r.left, r.top, r.width, r.height]; })()")
-
-
 def tip_pixel_check(t, row, label):
     """zoomed to 40 px/m about the CSV's tip: its 10 px disc bounds the error on the screen at 0.12 m, the
     14 px test at 0.35 m"""
     p = tip_in_frame(row)
-    t.js(f"flexsimView.setView({p[0]}, {p[1]}, {p[2]}, 40)")
-    px, py = t.js(f"flexsimView.worldToPage({p[0]}, {p[1]}, {p[2]})")
-    _, _, pix = png_pixels(t.screenshot(round(px) - 20, round(py) - 20, 41, 41))
+    tip_disc_check(t, p, label)
     color = t.tip_color()
-    t.check(near(pix[20][20], color), f"{label}: the pixel at the CSV's tip ({p[0]:.3f}, {p[1]:.3f}, {p[2]:.3f}) m -> "
-                                      f"({px:.1f}, {py:.1f}) px has the tip's colour: {pix[20][20]}")
-    t.check(not near(pix[20][34], color) and not near(pix[6][20], color),
-            f"{label}: 14 px beside it has not: {pix[20][34]}, {pix[6][20]}")
     cx, cy = t.js(f"flexsimView.worldToCanvas({p[0]}, {p[1]}, {p[2]})")
     t.check(near(t.js(f"flexsimView.pixel({cx}, {cy})")[:3], color), f"{label}: and so has the page's own pixel() there")
     drawn = t.js("flexsimView.tipWorld()")
@@ -132,27 +120,23 @@ def grid_check(t, run):
                 f"the grid line {name} = {y if name == 'y' else z:g} m at x = {x0:g} m is drawn at ({px:.1f}, {py:.1f}) px: {pix[1][1]}")
 
 
-def mouse(t, kind, x, y, **kw):
-    t.browser.send("Input.dispatchMouseEvent", {"type": kind, "x": x, "y": y, **kw}, session=t.s)
-
-
 def controls(t, rect):
     """a drag turns the camera, the wheel zooms, a double click resets; the magnifier and play"""
     t.js("flexsimView.fit(); flexsimView.setFrame(0)")
     cam0, shot0 = t.js("flexsimView.camera"), t.screenshot(*rect)
     x, y = rect[0] + rect[2] / 2, rect[1] + rect[3] / 2
-    mouse(t, "mousePressed", x, y, button="left", clickCount=1)
-    mouse(t, "mouseMoved", x + 80, y + 30, button="left")
-    mouse(t, "mouseReleased", x + 80, y + 30, button="left", clickCount=1)
+    t.mouse("mousePressed", x, y, button="left", clickCount=1)
+    t.mouse("mouseMoved", x + 80, y + 30, button="left")
+    t.mouse("mouseReleased", x + 80, y + 30, button="left", clickCount=1)
     cam1 = t.js("flexsimView.camera")
     t.check(abs(cam1[0] - cam0[0] + math.degrees(0.8)) < 1e-6 and abs(cam1[1] - cam0[1] - math.degrees(0.3)) < 1e-6
             and t.screenshot(*rect) != shot0, f"a drag of (80, 30) px turns the camera by (-0.8, 0.3) rad: {cam0} -> {cam1}")
-    mouse(t, "mouseWheel", x, y, deltaX=0, deltaY=-200)
+    t.mouse("mouseWheel", x, y, deltaX=0, deltaY=-200)
     cam2 = t.js("flexsimView.camera")
     t.check(abs(cam2[2] / cam1[2] - math.exp(0.3)) < 1e-9, f"the wheel zooms: {cam1[2]:.4g} -> {cam2[2]:.4g} px/m")
     t.check("view=" in t.js("location.hash"), f"the camera is kept in the address: {t.js('location.hash')}")
-    mouse(t, "mousePressed", x, y, button="left", clickCount=2)
-    mouse(t, "mouseReleased", x, y, button="left", clickCount=2)
+    t.mouse("mousePressed", x, y, button="left", clickCount=2)
+    t.mouse("mouseReleased", x, y, button="left", clickCount=2)
     t.check(t.js("flexsimView.camera") == cam0 and t.screenshot(*rect) == shot0, "a double click resets the view")
     t.js("flexsimView.setMagnification(100)")
     t.check(t.screenshot(*rect) != shot0, "the deflections magnified 100 times change the picture")
@@ -170,31 +154,19 @@ def benchmark(t, shot):
     t.navigate(run / "view.html")
     t.js("flexsimView.setSpeed(0.5); flexsimView.play()")
     time.sleep(0.5)
-    n0, w0 = t.js("flexsimView.drawn"), time.time()
-    time.sleep(2.0)
-    n1, w1 = t.js("flexsimView.drawn"), time.time()
-    t.js("flexsimView.pause()")
+    rate = frame_rate(t)
     print(f"BENCHMARK viewer 3D frame rate, arm_100 ({t.js('flexsimView.points')} points, "
-          f"{t.js('flexsimView.segments')} segments a frame): {(n1 - n0) / (w1 - w0):.1f} frames/s headless (SwiftShader)")
+          f"{t.js('flexsimView.segments')} segments a frame): {rate:.1f} frames/s headless (SwiftShader)")
     if shot:
         t.navigate(t.tmp / "free_arm" / "view.html")
         t.js("flexsimView.setFrame(Math.round(flexsimView.frames * 0.6)); flexsimView.setMagnification(50)")
-        r = t.browser.send("Page.captureScreenshot", {"format": "png"}, session=t.s)
-        import base64
-        pathlib.Path(shot).write_bytes(base64.b64decode(r["data"]))
+        t.save_screenshot(shot)
 
 
 def killed_run(t):
     """arm_100 SIGKILLed after 30 rows: its page, beside the folder, draws its whole frames with rows and says so"""
     d = t.tmp / "killed"
-    proc = subprocess.Popen([str(t.exe), "run", t.src / "scenes/spatial/arm_100.yaml", "--t-end", "100000",
-                             "--out", str(d)], stderr=subprocess.DEVNULL)
-    while proc.poll() is None and len(whole_rows(d) if (d / "run.json").exists() else []) < 30:
-        time.sleep(0.05)
-    proc.kill()   # SIGKILL: this test's own run, by its pid
-    proc.wait()
-    rows = whole_rows(d)
-    frames = min((d / "geometry.bin.partial").stat().st_size // frame_bytes(d), len(rows))
+    _, frames = killed_run_folder(t, t.src / "scenes/spatial/arm_100.yaml", d, 30)
     r = t.flexsim("view", d, capture_output=True, text=True)
     page = d.parent / "killed.view.html"
     t.check(r.returncode == 0 and "partial" in r.stdout and page.exists() and not (d / "view.html").exists(),
@@ -224,9 +196,9 @@ def follow_run(t):
     for _ in range(20):   # a drag turns the camera (the page may reload meanwhile: then again)
         try:
             x, y, w, h = scene_rect(t)
-            mouse(t, "mousePressed", x + w / 2, y + h / 2, button="left", clickCount=1)
-            mouse(t, "mouseMoved", x + w / 2 - 60, y + h / 2 + 20, button="left")
-            mouse(t, "mouseReleased", x + w / 2 - 60, y + h / 2 + 20, button="left", clickCount=1)
+            t.mouse("mousePressed", x + w / 2, y + h / 2, button="left", clickCount=1)
+            t.mouse("mouseMoved", x + w / 2 - 60, y + h / 2 + 20, button="left")
+            t.mouse("mouseReleased", x + w / 2 - 60, y + h / 2 + 20, button="left", clickCount=1)
             turned = t.js("flexsimView.saveState(), window.__notReloaded = true, flexsimView.camera")
             break
         except RuntimeError:
@@ -259,31 +231,16 @@ def no_webgl(t, run):
     t.check("gives no WebGL context" in note, f"no WebGL: the page says so: {note!r}")
 
 
-def main():
-    exe, src = pathlib.Path(sys.argv[1]), pathlib.Path(sys.argv[2])
-    keep = sys.argv[sys.argv.index("--keep") + 1] if "--keep" in sys.argv else None
-    shot = sys.argv[sys.argv.index("--screenshot") + 1] if "--screenshot" in sys.argv else None
-    tmp = pathlib.Path(keep or tempfile.mkdtemp(prefix="flexsim_view3d_"))
-    t = Test(exe, src, tmp, WEBGL)
-    try:
-        t.open_tab()
-        run, _, rect = free_arm_page(t)
-        grid_check(t, run)
-        controls(t, rect)
-        benchmark(t, shot)
-        killed_run(t)
-        follow_run(t)
-        console_errors(t)
-        no_webgl(t, run)   # after the console's check: its page throws
-    finally:
-        t.browser.close()
-        if not keep:
-            shutil.rmtree(tmp, ignore_errors=True)
-    t.check(t.browser.proc.poll() is not None, "chromium stopped")
-    if t.failures:
-        print(f"{len(t.failures)} check(s) failed")
-        sys.exit(1)
+def scenarios(t, shot):
+    run, _, rect = free_arm_page(t)
+    grid_check(t, run)
+    controls(t, rect)
+    benchmark(t, shot)
+    killed_run(t)
+    follow_run(t)
+    console_errors(t)
+    no_webgl(t, run)   # after the console's check: its page throws
 
 
 if __name__ == "__main__":
-    main()
+    main("flexsim_view3d_", scenarios, WEBGL)
