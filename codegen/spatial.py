@@ -52,6 +52,33 @@ def _dot(a, b):
     return sum((x * y for x, y in zip(a, b)), sp.Integer(0))
 
 
+def _sum(shapes, q):
+    """sum_j f_j q_j: a field from its shapes and modal amplitudes."""
+    return sum((f * c for f, c in zip(shapes, q)), sp.Integer(0))
+
+
+def second_rate(e, q, qd):
+    """d^2 e/dq^2 (q', q'): e's second-order rate along q' (the tip's rdd)."""
+    return sum((sp.diff(e, a, b) * da * db for a, da in zip(q, qd) for b, db in zip(q, qd)), sp.Integer(0))
+
+
+def mass_matrix(T, u):
+    """M = d^2 T/du^2 of the kinetic energy T, a quadratic form in the speeds u."""
+    return sp.Matrix(len(u), len(u), lambda i, j: sp.expand(sp.diff(T, u[i], u[j])))
+
+
+def boltzmann_hamel(M, u, dM):
+    """b = (sum_k dM/dq_k q'_k) u + [omega x p_w + v x p_v; omega x p_v; -u^T dM/dq u / 2], p = M u, for
+    the speeds u = (omega, v, q') and dM = dM/dq_k of the body's internal coordinates q."""
+    n, U = len(u), sp.Matrix(u)
+    p = M * U
+    b = sum((dMk * qd for dMk, qd in zip(dM, u[6:])), sp.zeros(n, n)) * U
+    gyro = [a + c for a, c in zip(_cross(u[0:3], p[0:3]), _cross(u[3:6], p[3:6]))]
+    gyro += _cross(u[0:3], p[3:6])
+    gyro += [-(U.T * dMk * U)[0] / 2 for dMk in dM]
+    return [b[i] + gyro[i] for i in range(n)]
+
+
 class Shapes:
     """Placeholders of the bending shapes phi_j (orders 0..orders - 1), the twist shapes psi_j (0..1)
     and G_ij at xi, and their exact integrals.  bc: the bending shapes' ends ('cf' a unit's, 'ff' the
@@ -94,18 +121,33 @@ class Shapes:
             return (self._monomial(0, f) - self.G_origin(ij) - self._monomial(power + 1, f)) / (power + 1)
         return (self._monomial(0, f) - self._monomial(power + 1, f)) / (power + 1)
 
-    def line_integral(self, expr):
-        """int_0^1 expr dxi of a polynomial in the placeholders (at most one G a term)."""
-        total = []
+    def terms(self, expr):
+        """The monomials of a polynomial in the placeholders: (coefficient, the power of xi, the shape
+        factors (mode, order), the G_ij's pair ij or None)."""
         for monom, coeff in sp.Poly(sp.expand(expr), *self.gens).terms():
             power, factors, gs = monom[0], [], []
             for gen, e in zip(self.gens[1:], monom[1:]):
                 (gs if gen in self.G_pair else factors).extend([gen] * e)
             if gs:
                 assert len(gs) == 1 and not factors, "the foreshortening enters linearly, times xi^p only"
-                value = self._G_integral(power, self.G_pair[gs[0]])
+                yield coeff, power, (), self.G_pair[gs[0]]
             else:
-                value = self._monomial(power, tuple(self.factor[s] for s in factors))
+                yield coeff, power, tuple(self.factor[s] for s in factors), None
+
+    def g_form(self, pairs, scale):
+        """sum over the pairs (q, q2) of amplitudes (v's, w's) of sum_ij G_ij q_i q2_j scale."""
+        total = sp.Integer(0)
+        for q, q2 in pairs:
+            for i in range(len(q)):
+                for j in range(len(q)):
+                    total += self.g(i, j) * q[i] * (q2[j] * scale)
+        return total
+
+    def line_integral(self, expr):
+        """int_0^1 expr dxi of a polynomial in the placeholders (at most one G a term)."""
+        total = []
+        for coeff, power, factors, ij in self.terms(expr):
+            value = self._G_integral(power, ij) if ij is not None else self._monomial(power, factors)
             if value != 0:
                 total.append(coeff * _number(value))
         return sp.Add(*total)
@@ -140,8 +182,7 @@ class SpatialUnit:
         """rho0(xi) = (x(xi), v, w), or (etad) its rate (0, v', w') in the modal rates etad."""
         sh = self.sh
         q = self.u[6:] if etad else self.eta
-        v = sum((f * d for f, d in zip(sh.phi[0], q[:self.nv])), sp.Integer(0))
-        w = sum((f * d for f, d in zip(sh.phi[0], q[self.nv:self.nv + self.nw])), sp.Integer(0))
+        v, w = _sum(sh.phi[0], q[:self.nv]), _sum(sh.phi[0], q[self.nv:self.nv + self.nw])
         return [sp.Integer(0) if etad else self.x(), v, w]
 
     def x(self):
@@ -150,12 +191,10 @@ class SpatialUnit:
 
     def c(self, rate=False):
         """c(xi) = 1/(2L) sum delta_i delta_j G_ij (v and w), or (rate) its time derivative."""
-        L, total = self.p['L'], sp.Integer(0)
-        for q, qd in ((self.dv, self.u[6:6 + self.nv]), (self.dw, self.u[6 + self.nv:6 + self.nv + self.nw])):
-            for i in range(len(q)):
-                for j in range(len(q)):
-                    total += self.sh.g(i, j) * q[i] * (qd[j] / L if rate else q[j] / (2 * L))
-        return total
+        L, nv, nw = self.p['L'], self.nv, self.nw
+        if rate:
+            return self.sh.g_form(((self.dv, self.u[6:6 + nv]), (self.dw, self.u[6 + nv:6 + nv + nw])), 1 / L)
+        return self.sh.g_form(((self.dv, self.dv), (self.dw, self.dw)), 1 / (2 * L))
 
     def line_and_tip(self, density):
         """int density dm over the line mass plus the tip's point mass (density a polynomial in xi)."""
@@ -169,7 +208,7 @@ class SpatialUnit:
         T = self.line_and_tip(_dot(V, V) / 2)
         if not self.nt:
             return T
-        twist = om[0] + sum((f * q for f, q in zip(self.sh.psi[0], self.u[6 + self.nv + self.nw:])), sp.Integer(0))
+        twist = om[0] + _sum(self.sh.psi[0], self.u[6 + self.nv + self.nw:])
         return T + self.p['iota'] * self.p['L'] * self.sh.line_integral(twist ** 2 / 2)
 
     def foreshortening_kinetic(self):
@@ -182,18 +221,11 @@ class SpatialUnit:
         return -self.line_and_tip(_dot(rigid, shift))
 
     def mass_matrix(self, T):
-        return sp.Matrix(self.n, self.n, lambda i, j: sp.expand(sp.diff(T, self.u[i], self.u[j])))
+        return mass_matrix(T, self.u)
 
     def bias(self, M):
-        """b = (sum_k dM/deta_k eta'_k) u + [omega x p_w + v x p_v; omega x p_v; -u^T dM/deta u / 2]."""
-        u = sp.Matrix(self.u)
-        dM = [M.diff(e) for e in self.eta]
-        p = M * u
-        b = sum((dMk * qd for dMk, qd in zip(dM, self.u[6:])), sp.zeros(self.n, self.n)) * u
-        gyro = [a + c for a, c in zip(_cross(self.u[0:3], p[0:3]), _cross(self.u[3:6], p[3:6]))]
-        gyro += _cross(self.u[0:3], p[3:6])
-        gyro += [-(u.T * dMk * u)[0] / 2 for dMk in dM]
-        return [b[i] + gyro[i] for i in range(self.n)]
+        """The Boltzmann-Hamel terms with eta the internal coordinates."""
+        return boltzmann_hamel(M, self.u, [M.diff(e) for e in self.eta])
 
     def stiffness(self):
         """K = diag(EI int phi''^2 / L^3, EI_w int phi''^2 / L^3, GJ int psi'^2 / L)."""
@@ -223,12 +255,10 @@ class SpatialUnit:
         rho = self.rho0()
         c = sh.at_tip(self.c())
         r = [sh.at_tip(rho[0]) - self.k * c, sh.at_tip(rho[1]), sh.at_tip(rho[2])]
-        slope = [sh.at_tip(sum((f * q for f, q in zip(sh.phi[1], qs)), sp.Integer(0)) / L)
-                 for qs in (self.dv, self.dw)]
-        theta = slope + [sh.at_tip(sum((f * q for f, q in zip(sh.psi[0], self.tau)), sp.Integer(0)))]
+        slope = [sh.at_tip(_sum(sh.phi[1], qs) / L) for qs in (self.dv, self.dw)]
+        theta = slope + [sh.at_tip(_sum(sh.psi[0], self.tau))]
         J = [[sp.diff(ri, e) for e in self.eta] for ri in r]
-        rdd = [sum((sp.diff(ri, a, b) * da * db for a, da in zip(self.eta, self.etad)
-                    for b, db in zip(self.eta, self.etad)), sp.Integer(0)) for ri in r]
+        rdd = [second_rate(ri, self.eta, self.etad) for ri in r]
         dtheta = [[sp.diff(t, e) for e in self.eta] for t in theta]
         return r, J, rdd, theta, dtheta
 
@@ -246,6 +276,24 @@ def _moment_outputs(d, h, S):
     out += [(f'dh[{i + 3 * k}]', sp.diff(h[i], d.eta[k])) for k in range(m) for i in range(3)]
     return out + [(f'dS[{i + 3 * j + 9 * k}]', sp.diff(S[i, j], d.eta[k])) for k in range(m)
                   for j in range(3) for i in range(3)]
+
+
+def tip_outputs(r, J, rdd, theta, dtheta, J_name='J'):
+    """The tip kernel's outputs: r, its Jacobian J (column-major, 3 x the coordinates), rdd, theta, dtheta."""
+    cols = range(len(J[0]))
+    out = [(f'r[{i}]', r[i]) for i in range(3)] + [(f'{J_name}[{i + 3 * k}]', J[i][k]) for k in cols for i in range(3)]
+    out += [(f'rdd[{i}]', rdd[i]) for i in range(3)] + [(f'theta[{i}]', theta[i]) for i in range(3)]
+    return out + [(f'dtheta[{i + 3 * k}]', dtheta[i][k]) for k in cols for i in range(3)]
+
+
+def energy_blocks(block_specs, d, name, desc):
+    """block_specs (mass, bias, moments) of the body d's kinetic energy and, with bending modes, of its
+    foreshortening's, in this order (a telescopic unit registers its J_k as they are met)."""
+    specs = block_specs(d, name, desc, d.kinetic(), stiffening=False)
+    if d.nv + d.nw:
+        specs += block_specs(d, f'{name}_stiffening', f"foreshortening (MODEL.md §2a) of the {desc}",
+                             d.foreshortening_kinetic(), stiffening=True)
+    return specs
 
 
 def _block_specs(d, name, what, T, stiffening):
@@ -273,19 +321,12 @@ def spatial_group(shape):
     d = SpatialUnit(nv, nw, nt)
     name = kernel_name(nv, nw, nt)
     desc = f"fixed-length spatial unit, {nv} v, {nw} w and {nt} twist modes"
-    specs = _block_specs(d, name, desc, d.kinetic(), stiffening=False)
-    if nv + nw:
-        specs += _block_specs(d, f'{name}_stiffening', f"foreshortening (MODEL.md §2a) of the {desc}",
-                              d.foreshortening_kinetic(), stiffening=True)
+    specs = energy_blocks(_block_specs, d, name, desc)
     K = d.stiffness()
     specs.append(KernelSpec(f'{name}_stiffness', [('const SpatialUnitParams&', 'p'), ('double*', 'K')],
                             f"{desc}: the diagonal of K, written", _bindings(d),
                             [(f'K[{i}]', e) for i, e in enumerate(K)]))
-    r, J, rdd, theta, dtheta = d.tip()
-    m = d.n - 6
-    outputs = [(f'r[{i}]', r[i]) for i in range(3)] + [(f'J[{i + 3 * k}]', J[i][k]) for k in range(m) for i in range(3)]
-    outputs += [(f'rdd[{i}]', rdd[i]) for i in range(3)] + [(f'theta[{i}]', theta[i]) for i in range(3)]
-    outputs += [(f'dtheta[{i + 3 * k}]', dtheta[i][k]) for k in range(m) for i in range(3)]
+    outputs = tip_outputs(*d.tip())
     specs.append(KernelSpec(
         f'{name}_tip', [('const SpatialUnitParams&', 'p'), ('double', 'k'), ('const double*', 'eta'),
                         ('const double*', 'etad'), ('double*', 'r'), ('double*', 'J'), ('double*', 'rdd'),
@@ -337,12 +378,11 @@ class SpatialPlatform(SpatialUnit):
         sh, L = self.sh, self.p['L']
         rho = self.rho0()
         r = [self.s - self.k * self.c(), rho[1], rho[2]]
-        theta = [sum((f * q for f, q in zip(sh.phi[1], qs)), sp.Integer(0)) / L for qs in (self.dv, self.dw)]
+        theta = [_sum(sh.phi[1], qs) / L for qs in (self.dv, self.dw)]
         theta.append(sp.Integer(0))
         m = self.n - 6
         J = [[sp.diff(ri, e) for e in self.eta] for ri in r]
-        rdd = [sum((sp.diff(ri, a, b) * da * db for a, da in zip(self.eta, self.etad)
-                    for b, db in zip(self.eta, self.etad)), sp.Integer(0)) for ri in r]
+        rdd = [second_rate(ri, self.eta, self.etad) for ri in r]
         dtheta = [[sp.diff(t, e) for e in self.eta] for t in theta]
         r_s = [self.d_ds(ri) for ri in r]
         theta_s = [self.d_ds(t) for t in theta]
@@ -385,9 +425,7 @@ def spatial_platform_group(shape):
     name = platform_kernel_name(nv, nw)
     desc = f"flexible spatial platform, {nv} v and {nw} w free-free modes"
     P = 'const SpatialPlatformParams&'
-    specs = _block_specs(d, name, desc, d.kinetic(), stiffening=False)
-    specs += _block_specs(d, f'{name}_stiffening', f"foreshortening (MODEL.md §2a) of the {desc}",
-                          d.foreshortening_kinetic(), stiffening=True)
+    specs = energy_blocks(_block_specs, d, name, desc)   # nv + nw > 0: with the foreshortening's
     specs.append(KernelSpec(f'{name}_stiffness', [(P, 'p'), ('double*', 'K')],
                             f"{desc}: the diagonal of K, written", _bindings(d),
                             [(f'K[{i}]', e) for i, e in enumerate(d.stiffness())]))

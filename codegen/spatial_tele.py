@@ -27,7 +27,8 @@ import sympy as sp
 from bodies import Segment, ShapeIntegrals
 from emit import KernelSpec, render
 from integrals import Basis, Integrand
-from spatial import XI, Shapes, _cross, _dot, _number
+from spatial import (XI, Shapes, _cross, _dot, _number, _sum, boltzmann_hamel, energy_blocks, mass_matrix,
+                     second_rate, tip_outputs)
 
 # nv, nw in 0..2, nt in 0..1, every set but the rigid one (a rigid telescopic unit is the recursion's)
 CATALOGUE = [(nv, nw, nt) for nv in range(3) for nw in range(3) for nt in range(2) if nv + nw + nt]
@@ -69,17 +70,11 @@ class TeleShapes(Shapes):
         one G a term, times xi^p only)."""
         seg, total = self.seg[name], []
         lo, hi = self._limits(seg)
-        for monom, coeff in sp.Poly(sp.expand(expr), *self.gens).terms():
-            power, factors, gs = monom[0], [], []
-            for gen, e in zip(self.gens[1:], monom[1:]):
-                (gs if gen in self.G_pair else factors).extend([gen] * e)
-            if gs:
-                assert len(gs) == 1 and not factors, "the foreshortening enters linearly, times xi^p only"
-                total.append(coeff * self._G_integral(power, self.G_pair[gs[0]], name))
-                continue
-            factors = [self.factor[g] for g in factors]
-            if factors:
-                total.append(coeff * self.J.get(seg, Integrand(power, tuple(factors)), self.modes, 1))
+        for coeff, power, factors, ij in self.terms(expr):
+            if ij is not None:
+                total.append(coeff * self._G_integral(power, ij, name))
+            elif factors:
+                total.append(coeff * self.J.get(seg, Integrand(power, factors), self.modes, 1))
             else:
                 total.append(coeff * (hi ** (power + 1) - lo ** (power + 1)) / (power + 1))
         return sp.Add(*total)
@@ -101,15 +96,12 @@ class SpatialTele:
         self.u = [sp.Symbol(f'u{i}') for i in range(self.n)]
         self.k = sp.Symbol('k')
 
-    def _sum(self, shapes, q):
-        return sum((f * c for f, c in zip(shapes, q)), sp.Integer(0))
-
     def fields(self, q):
         """(v, w, tau) and their xi-slopes at xi of the modal amplitudes q."""
         sh, nv, nw = self.sh, self.nv, self.nw
         qv, qw, qt = q[:nv], q[nv:nv + nw], q[nv + nw:]
-        return ([self._sum(sh.phi[0], qv), self._sum(sh.phi[0], qw), self._sum(sh.psi[0], qt)],
-                [self._sum(sh.phi[1], qv), self._sum(sh.phi[1], qw), self._sum(sh.psi[1], qt)])
+        return ([_sum(sh.phi[0], qv), _sum(sh.phi[0], qw), _sum(sh.psi[0], qt)],
+                [_sum(sh.phi[1], qv), _sum(sh.phi[1], qw), _sum(sh.psi[1], qt)])
 
     def material_rate(self, chi):
         """(v_t, w_t, tau_t) at a fixed material point: the modal rates plus the sliding term."""
@@ -138,11 +130,11 @@ class SpatialTele:
 
     def c(self):
         """c(xi) = 1/(2l) sum delta_i delta_j G_ij(xi) (v and w), and dc/dxi."""
-        c, c_xi = sp.Integer(0), sp.Integer(0)
-        for q in (self.eta[:self.nv], self.eta[self.nv:self.nv + self.nw]):
+        qv, qw = self.eta[:self.nv], self.eta[self.nv:self.nv + self.nw]
+        c, c_xi = self.sh.g_form(((qv, qv), (qw, qw)), 1 / (2 * self.l)), sp.Integer(0)
+        for q in (qv, qw):
             for i in range(len(q)):
                 for j in range(len(q)):
-                    c += self.sh.g(i, j) * q[i] * q[j] / (2 * self.l)
                     c_xi += self.sh.phi[1][i] * self.sh.phi[1][j] * q[i] * q[j] / (2 * self.l)
         return c, c_xi
 
@@ -188,8 +180,8 @@ class SpatialTele:
     def elastic(self):
         """V_e = 1/2 int (EI v''^2 + EI_w w''^2 + GJ tau'^2) dx over the segments (rigidities add)."""
         sh, P, l, nv, nw = self.sh, self.p, self.l, self.nv, self.nw
-        curv = [self._sum(sh.phi[2], self.eta[:nv]), self._sum(sh.phi[2], self.eta[nv:nv + nw])]
-        twist = self._sum(sh.psi[1], self.eta[nv + nw:])
+        curv = [_sum(sh.phi[2], self.eta[:nv]), _sum(sh.phi[2], self.eta[nv:nv + nw])]
+        twist = _sum(sh.psi[1], self.eta[nv + nw:])
         V = sp.Integer(0)
         for name in ('s', 'd'):
             density = (P['EI_' + name] * curv[0] ** 2 + P['EI_w_' + name] * curv[1] ** 2) / l ** 4 \
@@ -202,18 +194,11 @@ class SpatialTele:
         return self.sh.J.diff(expr, q)
 
     def mass_matrix(self, T):
-        return sp.Matrix(self.n, self.n, lambda i, j: sp.expand(sp.diff(T, self.u[i], self.u[j])))
+        return mass_matrix(T, self.u)
 
     def bias(self, M):
-        """spatial.py's Boltzmann-Hamel terms with z = (l, eta) the internal coordinates."""
-        u = sp.Matrix(self.u)
-        dM = [M.applyfunc(lambda e, q=q: sp.expand(self.d(e, q))) for q in self.z]
-        p = M * u
-        b = sum((dMk * qd for dMk, qd in zip(dM, self.u[6:])), sp.zeros(self.n, self.n)) * u
-        gyro = [a + c for a, c in zip(_cross(self.u[0:3], p[0:3]), _cross(self.u[3:6], p[3:6]))]
-        gyro += _cross(self.u[0:3], p[3:6])
-        gyro += [-(u.T * dMk * u)[0] / 2 for dMk in dM]
-        return [b[i] + gyro[i] for i in range(self.n)]
+        """The Boltzmann-Hamel terms with z = (l, eta) the internal coordinates (J_k(l) moving with l)."""
+        return boltzmann_hamel(M, self.u, [M.applyfunc(lambda e, q=q: sp.expand(self.d(e, q))) for q in self.z])
 
     def moments(self, stiffening=False):
         if stiffening:
@@ -228,17 +213,12 @@ class SpatialTele:
         second-order rates rdd = d^2 r/dz^2 (z', z'), thetadd likewise."""
         sh, l = self.sh, self.l
         value, slope = self.fields(self.eta)
-        c = sp.Integer(0)
-        for q in (self.eta[:self.nv], self.eta[self.nv:self.nv + self.nw]):
-            for i in range(len(q)):
-                for j in range(len(q)):
-                    c += sh.g(i, j) * q[i] * q[j] / (2 * l)
+        c, _ = self.c()
         r = [sh.at_tip(e) for e in (l - self.k * c, value[0], value[1])]
         theta = [sh.at_tip(e) for e in (slope[0] / l, slope[1] / l, value[2])]
 
         def second(e):
-            return sp.expand(sum((sp.diff(e, a, b) * da * db for a, da in zip(self.z, self.zd)
-                                  for b, db in zip(self.z, self.zd)), sp.Integer(0)))
+            return sp.expand(second_rate(e, self.z, self.zd))
         Jr = [[sp.diff(e, q) for q in self.z] for e in r]
         dtheta = [[sp.diff(e, q) for q in self.z] for e in theta]
         return r, Jr, [second(e) for e in r], theta, dtheta, [second(e) for e in theta]
@@ -298,17 +278,11 @@ def spatial_tele_group(shape):
     d = SpatialTele(nv, nw, nt)
     name, m = kernel_name(nv, nw, nt), d.m
     desc = f"telescopic spatial unit, {nv} v, {nw} w and {nt} twist modes"
-    specs = _block_specs(d, name, desc, d.kinetic(), stiffening=False)
-    if nv + nw:
-        specs += _block_specs(d, f'{name}_stiffening', f"foreshortening (MODEL.md §2a) of the {desc}",
-                              d.foreshortening_kinetic(), stiffening=True)
+    specs = energy_blocks(_block_specs, d, name, desc)
     V = d.elastic()
     K = [[sp.expand(sp.diff(V, a, b)) for b in d.eta] for a in d.eta]
     r, Jr, rdd, theta, dtheta, thetadd = d.tip()
-    tip = [(f'r[{i}]', r[i]) for i in range(3)] + [(f'Jr[{i + 3 * k}]', Jr[i][k]) for k in range(m + 1) for i in range(3)]
-    tip += [(f'rdd[{i}]', rdd[i]) for i in range(3)] + [(f'theta[{i}]', theta[i]) for i in range(3)]
-    tip += [(f'dtheta[{i + 3 * k}]', dtheta[i][k]) for k in range(m + 1) for i in range(3)]
-    tip += [(f'thetadd[{i}]', thetadd[i]) for i in range(3)]
+    tip = tip_outputs(r, Jr, rdd, theta, dtheta, 'Jr') + [(f'thetadd[{i}]', thetadd[i]) for i in range(3)]
     P, B = [('const SpatialTelescopicParams&', 'p')], _bindings(d)
     specs += [
         KernelSpec(f'{name}_stiffness', P + [('const double*', 'z'), ('const double*', 'J'), ('const double*', 'dJ'),
