@@ -209,6 +209,7 @@ if(FLEXSIM_BUILD_TESTS)
                    spatial_dynamics:flexsim_dynamics spatial_model:flexsim_dynamics
                    spatial_orbit:flexsim_dynamics spatial_plant:flexsim_simulation
                    spatial_kernels:flexsim_generated spatial_tele_kernels:flexsim_generated
+                   spatial_tele_dynamics:flexsim_dynamics
                    spatial_reference:flexsim_dynamics
                    spatial_runs:flexsim_scene spatial_control:flexsim_scene control_loop:flexsim_scene
                    vibration:flexsim_scene)

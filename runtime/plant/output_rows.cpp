@@ -295,9 +295,9 @@ void spatial_tip_columns(const spatial::Model& m, int k, const std::vector<doubl
   double defl = 0, defl_w = 0;
   for (int j = 0; j < f.nv; ++j) defl += eta[j];
   for (int j = 0; j < f.nw; ++j) defl_w += eta[f.nv + j];
-  constexpr int kMax = spatial::Workspace::kMaxEta;
-  double r[3], J[3 * kMax], rdd[3], theta[3], dtheta[3 * kMax], rate[kMax] = {};
-  f.kernel->tip(f.params, f.stiffening ? 1 : 0, eta, rate, r, J, rdd, theta, dtheta);
+  spatial::Vec3 r;
+  spatial::Mat3 E;
+  const spatial::Vec3 theta = spatial::flex_tip_frame(f, q.data(), r, E);
   v.insert(v.end(), {defl, defl_w, theta[2] * kRad2Deg});
 }
 

@@ -328,7 +328,7 @@ void pass_in(const Model& m, Workspace& ws, const double* q, const double* qd, c
         flex_coupling(f, fw, tip);
         add_to_parent(kTipJoint, fw.tip, tip, a);
       }
-      flex_articulated(m, f, fw, q, qd, Q, child != nullptr, a);
+      flex_articulated(m, f, fw, q, qd, Q, qdd_spec, child != nullptr, a);
     } else if (child) {
       add_to_parent(m.nodes[i + 1], ws.nodes[i + 1], *child, a);
     }
@@ -430,7 +430,7 @@ void forward_dynamics(const Model& m, Workspace& ws, const double* q, const doub
     w.av = av = xv;
     if (b.flex >= 0) {   // eta'', and the tip's acceleration for the children
       Workspace::FlexWork& fw = ws.flex[b.flex];
-      flex_acceleration(m.flex[b.flex], fw, aw, av, qdd);
+      flex_acceleration(m, m.flex[b.flex], fw, aw, av, qdd, lambda);
       aw = fw.tip.aw;
       av = fw.tip.av;
     }
@@ -448,7 +448,7 @@ Workspace::Workspace(const Model& m)
       sine(m.nodes.size()),
       field(m.orbit ? m.nodes.size() : 0) {
   flex.reserve(m.flex.size());
-  for (const Flex& f : m.flex) flex.emplace_back(f.size());   // Model::build found each one's kernel
+  for (const Flex& f : m.flex) flex.emplace_back(f.nz());   // Model::build found each one's kernel
 }
 
 }   // namespace flexsim::spatial

@@ -103,32 +103,43 @@ void exact_pull(double mu, const Node& b, Workspace::Field& F) {
   add_inertia(mu, b, F);
 }
 
-/// A flexible body's line and tip mass at q: the kernel's h(eta), S(eta) about D_k (with the
-/// foreshortening's when stiffened) added to M, their derivatives along eta in dh (3 x ne), dS (9 x ne).
-void flexible_material(const Flex& f, const double* q, Moments& M, double* dh, double* dS) {
-  const double* eta = q + f.eta0;
+/// A flexible body's line and tip mass at q: the kernel's h(z), S(z) about D_k (with the
+/// foreshortening's when stiffened) added to M, their derivatives along z in dh (3 x nz), dS (9 x nz):
+/// a telescopic body's l column first, from J(l), dJ/dl of pass 1 (fw).
+void flexible_material(const Flex& f, const Workspace::FlexWork& fw, const double* q, Moments& M, double* dh,
+                       double* dS) {
+  const double* z = q + f.z0;
+  if (f.tele) {
+    const generated::SpatialTelescopicParams& p = f.tele_params;
+    M.m += p.m_s + p.m_d + p.m_tip;
+    f.tele->moments(p, z, fw.Jl.data(), fw.dJl.data(), M.h.data(), M.S.data(), dh, dS);
+    if (f.stiffening && f.tele->stiffening_moments)
+      f.tele->stiffening_moments(p, z, fw.Jl.data(), fw.dJl.data(), M.h.data(), M.S.data(), dh, dS);
+    return;
+  }
   M.m += f.params.m + f.params.m_tip;
-  f.kernel->moments(f.params, eta, M.h.data(), M.S.data(), dh, dS);
+  f.kernel->moments(f.params, z, M.h.data(), M.S.data(), dh, dS);
   if (f.stiffening && f.kernel->stiffening_moments)
-    f.kernel->stiffening_moments(f.params, eta, M.h.data(), M.S.data(), dh, dS);
+    f.kernel->stiffening_moments(f.params, z, M.h.data(), M.S.data(), dh, dS);
 }
 
 /// Body i's expansion about its origin, with a deployable child's material moved in by r, a
-/// flexible body's material by its kernel's moments: Q_eta = -(dV/dh . dh/deta + dV/dS : dS/deta).
+/// flexible body's material by its kernel's moments: Q_z = -(dV/dh . dh/dz + dV/dS : dS/dz).
 void gradient_pull(const Model& m, Workspace& ws, const double* q, int i, const Node& b, Workspace::Field& F) {
   add_inertia(m.mu, b, F);
   if (b.expanded_by_parent) return;
   Moments M = material(b);
   if (b.flex >= 0) {
     const Flex& f = m.flex[b.flex];
-    const int ne = f.size();
+    const int ne = f.nz();
     double dh[3 * Workspace::kMaxEta] = {}, dS[9 * Workspace::kMaxEta] = {};
-    flexible_material(f, q, M, dh, dS);
+    flexible_material(f, ws.flex[b.flex], q, M, dh, dS);
     const Expansion e = expand(m.mu, F.d, M);
     add_pull(F, e, Vec3::Zero());
     Workspace::VecE& Qe = ws.flex[b.flex].field;
     for (int j = 0; j < ne; ++j)
-      Qe[j] = -(e.dh.dot(Eigen::Map<const Vec3>(dh + 3 * j)) + e.dS.cwiseProduct(Eigen::Map<const Mat3>(dS + 9 * j)).sum());
+      Qe[j] =
+          -(e.dh.dot(Eigen::Map<const Vec3>(dh + 3 * j)) + e.dS.cwiseProduct(Eigen::Map<const Mat3>(dS + 9 * j)).sum());
     return;
   }
   const bool carries = i + 1 < static_cast<int>(m.nodes.size()) && m.nodes[i + 1].expanded_by_parent;

@@ -26,7 +26,17 @@ using FW = Workspace::FlexWork;
 using Art = Workspace::Articulated;
 
 Workspace::FlexWork::FlexWork(int m)
-    : u(6 + m), J(3, m), dtheta(3, m), Phi(6, m), Y(6, m), Mhat(m, m), b(m), Z(m, 6), x(m), field(VecE::Zero(m)) {}
+    : u(6 + m),
+      J(3, m),
+      dtheta(3, m),
+      Phi(6, m),
+      Y(6, m),
+      Mhat(m, m),
+      b(m),
+      Z(m, 6),
+      x(m),
+      field(VecE::Zero(m)),
+      lrow(6 + m) {}
 
 namespace {
 
@@ -79,12 +89,26 @@ template <int NE>
 struct Blocks {
   static constexpr int N = 6 + NE;
 
+  /// The tip's r, J = dr/dz, r'' (z', z'), theta, dtheta (and a telescopic body's theta'' (z', z'),
+  /// its J(l) for pass 2: theta is not linear in l).
+  static void tip(const Flex& f, FW& fw, const double* z, const double* zd, Vec3& r, Vec3& thetadd) {
+    if (!f.tele) {
+      f.kernel->tip(f.params, f.stiffening ? 1 : 0, z, zd, r.data(), fw.J.data(), fw.rdd.data(), fw.theta.data(),
+                    fw.dtheta.data());
+      thetadd.setZero();
+      return;
+    }
+    const generated::SpatialTelescopicParams& p = f.tele_params;
+    f.tele->integrals(p, z[0], fw.Jl.data(), fw.dJl.data());
+    f.tele->tip(p, p.k_d, z, zd, r.data(), fw.J.data(), fw.rdd.data(), fw.theta.data(), fw.dtheta.data(),
+                thetadd.data());   // x = l is the deployable's material (the payload's flag)
+  }
+
   static void velocity(const Flex& f, FW& fw, const Workspace::NodeWork& body, const double* q, const double* qd) {
-    const double* etad = qd + f.eta0;
-    Vec3 r;
-    f.kernel->tip(f.params, f.stiffening ? 1 : 0, q + f.eta0, etad, r.data(), fw.J.data(), fw.rdd.data(),
-                  fw.theta.data(), fw.dtheta.data());
-    const Eigen::Map<const Eigen::Matrix<double, NE, 1>> rate(etad);
+    const double* zd = qd + f.z0;
+    Vec3 r, thetadd;
+    tip(f, fw, q + f.z0, zd, r, thetadd);
+    const Eigen::Map<const Eigen::Matrix<double, NE, 1>> rate(zd);
     fw.u.head<3>() = body.w;
     fw.u.segment<3>(3) = body.v;
     Map<NE, 1>(fw.u.data() + 6) = rate;
@@ -103,8 +127,9 @@ struct Blocks {
     const Vec3 wt = Et * body.w;
     fw.tip.w = wt + rel;
     fw.tip.v = Et * (body.v + body.w.cross(r) + rd);
-    fw.tip.cw =
-        Et * (Vec3(-g1.y(), g1.x(), 0) * th[0] + (Vec3::UnitZ() * th[0] + g1).cross(G.col(2) * th[2])) - rel.cross(wt);
+    // (G theta')' at z'' = 0: G' theta' + G theta''(z', z')
+    const Vec3 Gd = Vec3(-g1.y(), g1.x(), 0) * th[0] + (Vec3::UnitZ() * th[0] + g1).cross(G.col(2) * th[2]);
+    fw.tip.cw = Et * (f.tele ? Vec3(Gd + G * thetadd) : Gd) - rel.cross(wt);
     fw.tip.cv = Et * (body.w.cross(rd) + fw.rdd) - rel.cross(fw.tip.v);
   }
 
@@ -129,17 +154,45 @@ struct Blocks {
     Map<NE, 1>(fw.b.data()) = Phi.transpose() * p;
   }
 
+  /// The kernel's M(z), bias b (with the foreshortening's when stiffened) and the elastic forces
+  /// -dV_e/dz: -K eta, and on a telescopic body's l -eta^T dK eta / 2 (K(l) full within a family).
+  static void body_terms(const Flex& f, const FW& fw, const double* z, Eigen::Matrix<double, N, N>& M,
+                         Eigen::Matrix<double, N, 1>& b, Eigen::Matrix<double, NE, 1>& elastic) {
+    if (!f.tele) {
+      f.kernel->mass(f.params, z, M.data());
+      f.kernel->bias(f.params, z, fw.u.data(), b.data());
+      if (f.stiffening) {
+        f.kernel->stiffening_mass(f.params, z, M.data());
+        f.kernel->stiffening_bias(f.params, z, fw.u.data(), b.data());
+      }
+      double K[NE];
+      f.kernel->stiffness(f.params, K);
+      for (int j = 0; j < NE; ++j) elastic[j] = -K[j] * z[j];
+      return;
+    }
+    constexpr int ME = NE - 1;   // eta's
+    const generated::SpatialTelescopicParams& p = f.tele_params;
+    const double *J = fw.Jl.data(), *dJ = fw.dJl.data();
+    f.tele->mass(p, z, J, M.data());
+    f.tele->bias(p, z, J, dJ, fw.u.data(), b.data());
+    if (f.stiffening) {
+      f.tele->stiffening_mass(p, z, J, M.data());
+      f.tele->stiffening_bias(p, z, J, dJ, fw.u.data(), b.data());
+    }
+    Eigen::Matrix<double, ME, ME> K, dK;
+    f.tele->stiffness(p, z, J, dJ, K.data(), dK.data());
+    const Eigen::Map<const Eigen::Matrix<double, ME, 1>> eta(z + 1);
+    elastic[0] = -0.5 * eta.dot(dK * eta);
+    elastic.template tail<ME>() = -K * eta;
+  }
+
   static void articulated(const Model& m, const Flex& f, FW& fw, const double* q, const double* qd, const double* Q,
-                          bool with_tip, Art& a) {
-    const double* eta = q + f.eta0;
+                          const double* qdd_spec, bool with_tip, Art& a) {
+    const double* z = q + f.z0;
     Eigen::Matrix<double, N, N> M = Eigen::Matrix<double, N, N>::Zero();
     Eigen::Matrix<double, N, 1> b = Eigen::Matrix<double, N, 1>::Zero();
-    f.kernel->mass(f.params, eta, M.data());
-    f.kernel->bias(f.params, eta, fw.u.data(), b.data());
-    if (f.stiffening) {
-      f.kernel->stiffening_mass(f.params, eta, M.data());
-      f.kernel->stiffening_bias(f.params, eta, fw.u.data(), b.data());
-    }
+    Eigen::Matrix<double, NE, 1> u_eta;   // u_z: Q_z - dV_e/dz - c z' - b_z (- Phi^T p below)
+    body_terms(f, fw, z, M, b, u_eta);
     a.A += M.template topLeftCorner<3, 3>();
     a.B += M.template block<3, 3>(0, 3);
     a.M += M.template block<3, 3>(3, 3);
@@ -147,12 +200,11 @@ struct Blocks {
     a.pv += b.template segment<3>(3);
     Eigen::Matrix<double, 6, NE> Y = M.template topRightCorner<6, NE>();
     Eigen::Matrix<double, NE, NE> Mhat = M.template bottomRightCorner<NE, NE>();
-    double K[NE];
-    f.kernel->stiffness(f.params, K);
-    Eigen::Matrix<double, NE, 1> u_eta;
+    const int first = f.tele ? 1 : 0;   // l has no damper
     for (int j = 0; j < NE; ++j) {
-      const int i = f.eta0 + j;
-      u_eta[j] = (Q ? Q[i] : 0) + (m.orbit ? fw.field[j] : 0) - K[j] * q[i] - f.damping[j] * qd[i] - b[6 + j];
+      const int i = f.z0 + j;
+      u_eta[j] += (Q ? Q[i] : 0) + (m.orbit ? fw.field[j] : 0) - b[6 + j];
+      if (j >= first) u_eta[j] -= f.damping[j - first] * qd[i];
     }
     if (with_tip) {
       Y += Map<6, NE>(fw.Y.data());
@@ -161,6 +213,18 @@ struct Blocks {
     }
     Eigen::Matrix<double, NE, 7> ZX;   // Mhat^-1 [Yhat^T, u_eta]
     ZX << Y.transpose(), u_eta;
+    const int spec = f.tele ? m.slot[f.z0] : -1;
+    if (spec >= 0) {   // l specified: its column l'' to the right-hand side, its row kept for Lambda_l
+      const double ldd = qdd_spec ? qdd_spec[spec] : 0;
+      fw.lrow << Y.col(0), Mhat.col(0);
+      fw.ul = u_eta[0];
+      ZX.col(6) -= Mhat.col(0) * ldd;
+      ZX.row(0).setZero();
+      ZX(0, 6) = ldd;   // the row l'' = given: Mhat's l row and column e_0
+      Mhat.row(0).setZero();
+      Mhat.col(0).setZero();
+      Mhat(0, 0) = 1;
+    }
     if (!cholesky_solve(Mhat, ZX))
       throw std::runtime_error("spatial forward dynamics: the modal mass of " + m.coords[f.eta0].name +
                                " and its unit's is not positive definite (a non-finite state)");
@@ -169,7 +233,7 @@ struct Blocks {
     Z = ZX.template leftCols<6>();
     x = ZX.col(6);
     const Eigen::Matrix<double, 6, 6> YZ = Y * Z;
-    const Eigen::Matrix<double, 6, 1> Yx = Y * x;
+    const Eigen::Matrix<double, 6, 1> Yx = Y * x;   // with l specified: Y_l l'' + Y_eta x_eta
     a.A -= YZ.template topLeftCorner<3, 3>();
     a.B -= YZ.template topRightCorner<3, 3>();
     a.M -= YZ.template bottomRightCorner<3, 3>();
@@ -177,11 +241,17 @@ struct Blocks {
     a.pv += Yx.template tail<3>();
   }
 
-  static void acceleration(const Flex& f, FW& fw, const Vec3& aw, const Vec3& av, double* qdd) {
+  static void acceleration(const Model& m, const Flex& f, FW& fw, const Vec3& aw, const Vec3& av, double* qdd,
+                           double* lambda) {
     Eigen::Matrix<double, 6, 1> a;
     a << aw, av;
     const Eigen::Matrix<double, NE, 1> etadd = Map<NE, 1>(fw.x.data()) - Map<NE, 6>(fw.Z.data()) * a;
-    Map<NE, 1>(qdd + f.eta0) = etadd;
+    Map<NE, 1>(qdd + f.z0) = etadd;
+    const int spec = f.tele ? m.slot[f.z0] : -1;
+    if (spec >= 0 && lambda) {   // Lambda_l: the l row's residual Yhat_l^T a + Mhat_l z'' - u_l
+      const Map<6 + NE, 1> row(fw.lrow.data());
+      lambda[spec] = row.template head<6>().dot(a) + row.template tail<NE>().dot(etadd) - fw.ul;
+    }
     const Map<6, NE> Phi(fw.Phi.data());
     const Eigen::Matrix<double, 6, 1> pe = Phi * etadd;
     fw.tip.aw = fw.tip.E * aw + pe.template head<3>() + fw.tip.cw;
@@ -246,27 +316,33 @@ struct Acceleration {
 
 }   // namespace
 
-void flex_tip_frame(const Flex& f, const double* q, Vec3& r, Mat3& E) {
+Vec3 flex_tip_frame(const Flex& f, const double* q, Vec3& r, Mat3& E) {
   double J[3 * Workspace::kMaxEta], dtheta[3 * Workspace::kMaxEta], rate[Workspace::kMaxEta] = {};
-  Vec3 rdd, theta;
-  f.kernel->tip(f.params, f.stiffening ? 1 : 0, q + f.eta0, rate, r.data(), J, rdd.data(), theta.data(), dtheta);
+  Vec3 rdd, theta, thetadd;
+  if (f.tele)
+    f.tele->tip(f.tele_params, f.tele_params.k_d, q + f.z0, rate, r.data(), J, rdd.data(), theta.data(), dtheta,
+                thetadd.data());
+  else
+    f.kernel->tip(f.params, f.stiffening ? 1 : 0, q + f.eta0, rate, r.data(), J, rdd.data(), theta.data(), dtheta);
   Mat3 G;
   tip_axes(theta, G, E);
+  return theta;
 }
 
 void flex_velocity(const Flex& f, FW& fw, const Workspace::NodeWork& body, const double* q, const double* qd) {
-  dispatch<Velocity>(f.size(), f, fw, body, q, qd);
+  dispatch<Velocity>(f.nz(), f, fw, body, q, qd);
 }
 
-void flex_coupling(const Flex& f, FW& fw, Art& tip) { dispatch<Coupling>(f.size(), fw, tip); }
+void flex_coupling(const Flex& f, FW& fw, Art& tip) { dispatch<Coupling>(f.nz(), fw, tip); }
 
 void flex_articulated(const Model& m, const Flex& f, FW& fw, const double* q, const double* qd, const double* Q,
-                      bool with_tip, Art& a) {
-  dispatch<Articulated>(f.size(), m, f, fw, q, qd, Q, with_tip, a);
+                      const double* qdd_spec, bool with_tip, Art& a) {
+  dispatch<Articulated>(f.nz(), m, f, fw, q, qd, Q, qdd_spec, with_tip, a);
 }
 
-void flex_acceleration(const Flex& f, FW& fw, const Vec3& aw, const Vec3& av, double* qdd) {
-  dispatch<Acceleration>(f.size(), f, fw, aw, av, qdd);
+void flex_acceleration(const Model& m, const Flex& f, FW& fw, const Vec3& aw, const Vec3& av, double* qdd,
+                       double* lambda) {
+  dispatch<Acceleration>(f.nz(), m, f, fw, aw, av, qdd, lambda);
 }
 
 }   // namespace flexsim::spatial

@@ -5,10 +5,8 @@
 
 namespace flexsim::spatial {
 
-/// The tip frame at q: its origin r(eta) and axes E in the body's (the kernel's tip kinematics).
-void flex_tip_frame(const Flex& f, const double* q, Vec3& r, Mat3& E);
-
-/// Pass 1: the body's speeds u = (omega, v, eta') and its tip frame (SPATIAL.md S3): r(eta),
+/// Pass 1: the body's speeds u = (omega, v, z') (z = eta, or (l, eta) on a telescopic body) and its
+/// tip frame (SPATIAL.md S3): r(z),
 /// E^T = (R_z(theta_0) R_y(-theta_1) R_x(theta_2))^T, Phi and the tip's velocity and its velocity-product term.
 void flex_velocity(const Flex& f, Workspace::FlexWork& fw, const Workspace::NodeWork& body, const double* q,
                    const double* qd);
@@ -19,13 +17,15 @@ void flex_velocity(const Flex& f, Workspace::FlexWork& fw, const Workspace::Node
 void flex_coupling(const Flex& f, Workspace::FlexWork& fw, Workspace::Articulated& tip);
 
 /// Pass 2, the body: `a` holds its rigid part and the children's X^T P X, X^T p; adds the kernel's
-/// M and bias, the coupling (with_tip), Q_eta = Q + Q_field - K eta - c eta', and eliminates the modal
-/// coordinates: `a` becomes the body's 6 x 6 articulated inertia and bias at its origin.
+/// M and bias, the coupling (with_tip), Q_z = Q + Q_field - dV_e/dz - c z', and eliminates the
+/// internal coordinates (a specified l's acceleration, from qdd_spec, moved to the right-hand side):
+/// `a` becomes the body's 6 x 6 articulated inertia and bias at its origin.
 void flex_articulated(const Model& m, const Flex& f, Workspace::FlexWork& fw, const double* q, const double* qd,
-                      const double* Q, bool with_tip, Workspace::Articulated& a);
+                      const double* Q, const double* qdd_spec, bool with_tip, Workspace::Articulated& a);
 
-/// Pass 3: eta'' = Mhat^-1 (u_eta - Yhat^T a) from the body's acceleration a, and the tip's
-/// acceleration X a + Phi eta'' + c.
-void flex_acceleration(const Flex& f, Workspace::FlexWork& fw, const Vec3& aw, const Vec3& av, double* qdd);
+/// Pass 3: z'' = Mhat^-1 (u_z - Yhat^T a) from the body's acceleration a, a specified l's multiplier
+/// (the l row's residual, into lambda when not nullptr), and the tip's acceleration X a + Phi z'' + c.
+void flex_acceleration(const Model& m, const Flex& f, Workspace::FlexWork& fw, const Vec3& aw, const Vec3& av,
+                       double* qdd, double* lambda);
 
 }   // namespace flexsim::spatial

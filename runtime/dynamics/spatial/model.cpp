@@ -1,4 +1,4 @@
-// The spatial model's chain (SPATIAL.md S2, S3; flexible units of fixed length): the description checked and
+// The spatial model's chain (SPATIAL.md S2, S3, S4; flexible units): the description checked and
 // turned into the recursion's bodies.  docs/spatial.md, "The tree".
 #include <cmath>
 #include <stdexcept>
@@ -62,8 +62,6 @@ void check_unit_modes(const UnitDesc& u, const std::string& key) {
     model_error(key + ".torsion_modes", "must be 0.." + std::to_string(kMaxTorsionModes));
   if (u.longitudinal_modes != 0)
     model_error(key + ".longitudinal_modes", "the spatial model has no longitudinal modes so far");
-  if (flexible && u.deployable)
-    model_error(key + ".modes", "a telescopic spatial unit is rigid so far (modes, modes_w, torsion_modes: 0)");
   check_vector(u.deflection, u.modes, key + ".deflection.initial");
   check_vector(u.deflection_rate, u.modes, key + ".deflection.rate");
   check_vector(u.deflection_w, u.modes_w, key + ".deflection_w.initial");
@@ -83,6 +81,19 @@ void check_unit_modes(const UnitDesc& u, const std::string& key) {
   if (u.slewing.stiffening != 0 && u.modes + u.modes_w == 0)
     model_error(key + ".slewing.stiffening",
                 "needs bending modes (modes or modes_w >= 1): a member without bending does not shorten");
+  if (!u.deployable) return;
+  if (u.deployable->stiffening != 0 && u.deployable->stiffening != 1)
+    model_error(key + ".deployable.stiffening", "must be true or false");
+  if (u.deployable->stiffening != 0 && u.modes + u.modes_w == 0)
+    model_error(key + ".deployable.stiffening",
+                "needs bending modes (modes or modes_w >= 1): a member without bending does not shorten");
+  if (flexible && !generated::find_spatial_telescopic_kernel(u.modes, u.modes_w, u.torsion_modes))
+    model_error(key + ".modes", "the spatial kernel catalogue has no telescopic unit with modes " +
+                                    std::to_string(u.modes) + ", modes_w " + std::to_string(u.modes_w) +
+                                    ", torsion_modes " + std::to_string(u.torsion_modes) + " (it holds modes 0.." +
+                                    std::to_string(generated::kMaxSpatialTeleModes) + ", modes_w 0.." +
+                                    std::to_string(generated::kMaxSpatialTeleModesW) + ", torsion_modes 0.." +
+                                    std::to_string(generated::kMaxSpatialTeleTorsionModes) + ")");
 }
 
 void check_unit(const UnitDesc& u, const std::string& key) {
@@ -115,15 +126,43 @@ void add_modal_coordinates(Model& m, const std::string& prefix, CoordKind kind, 
   for (Coordinate& c : modal_coordinates(prefix, kind, count, unit, initial, rate)) add_coordinate(m, std::move(c));
 }
 
-/// A fixed-length unit with modes: `slew` (its joint and rigid part: m_J, a rigid joint's rotor)
-/// becomes the flexible body of Model::Flex, its line mass and the payload's point mass the
-/// kernel's, the payload's rotary inertia a Fixed node at the tip; returns the next unit's offset
-/// in the tip frame (zero).
+/// A telescopic unit's segments and payload point mass for its kernel (SpatialTelescopicParams).
+generated::SpatialTelescopicParams telescopic_params(const UnitDesc& u, double m_tip) {
+  generated::SpatialTelescopicParams p;
+  p.m_s = u.slewing.m;
+  p.L_s = u.slewing.L;
+  p.EI_s = u.slewing.EI;
+  p.EI_w_s = u.slewing_w.EI_w;
+  p.GJ_s = u.slewing_w.GJ;
+  p.iota_s = u.slewing_w.torsional_inertia;
+  p.k_s = u.slewing.stiffening;
+  p.m_d = u.deployable->m;
+  p.L_d = u.deployable->L;
+  p.EI_d = u.deployable->EI;
+  p.EI_w_d = u.deployable_w.EI_w;
+  p.GJ_d = u.deployable_w.GJ;
+  p.iota_d = u.deployable_w.torsional_inertia;
+  p.k_d = u.deployable->stiffening;
+  p.m_tip = m_tip;
+  return p;
+}
+
+/// A unit with modes: `slew` (its joint and rigid part: m_J, a rigid joint's rotor) becomes the
+/// flexible body of Model::Flex, its line masses and the payload's point mass the kernel's, the
+/// payload's rotary inertia a Fixed node at the tip; a telescopic unit's l (length_k) is the body's
+/// internal coordinate before its modal ones.  Returns the next unit's offset in the tip frame (zero).
 Vec3 add_flexible_body(Model& m, const UnitDesc& u, int k, Node& slew, double m_tip, const Vec3& J_tip) {
   const std::string num = std::to_string(k + 1);
+  const std::string key = "units[" + std::to_string(k) + "]";
   Flex f;
   f.unit = k;
   f.node = static_cast<int>(m.nodes.size());
+  f.z0 = m.n;
+  if (u.deployable) {   // the kernel found by check_unit_modes
+    f.tele = generated::find_spatial_telescopic_kernel(u.modes, u.modes_w, u.torsion_modes);
+    f.tele_params = telescopic_params(u, m_tip);
+    add_coordinate(m, "length_" + num, CoordKind::Length, k, u.length, key + ".length", length_range(u), false);
+  }
   f.eta0 = m.n;
   f.nv = u.modes;
   f.nw = u.modes_w;
@@ -140,8 +179,9 @@ Vec3 add_flexible_body(Model& m, const UnitDesc& u, int k, Node& slew, double m_
   f.damping.resize(f.nv, 0.0);
   for (int j = 0; j < f.nw; ++j) f.damping.push_back(u.modal_damping_w.empty() ? 0 : u.modal_damping_w[j]);
   f.damping.resize(f.size(), 0.0);
-  f.kernel = generated::find_spatial_unit_kernel(f.nv, f.nw, f.nt);
-  if (!f.kernel || f.size() > Workspace::kMaxEta)
+  f.stiffening = f.stiffening || (u.deployable && u.deployable->stiffening != 0);
+  if (!f.tele) f.kernel = generated::find_spatial_unit_kernel(f.nv, f.nw, f.nt);
+  if ((!f.kernel && !f.tele) || f.nz() > Workspace::kMaxEta)
     model_error("units[" + std::to_string(k) + "].modes",
                 "the spatial kernel catalogue has no unit with modes " + std::to_string(f.nv) + ", modes_w " +
                     std::to_string(f.nw) + ", torsion_modes " + std::to_string(f.nt) + " (it holds modes 0.." +
@@ -156,9 +196,9 @@ Vec3 add_flexible_body(Model& m, const UnitDesc& u, int k, Node& slew, double m_
   add_modal_coordinates(m, "tau_" + num + "_", CoordKind::Twist, f.nt, k, u.twist, u.twist_rate);
   slew.flex = static_cast<int>(m.flex.size());
   m.unit_flex.back() = slew.flex;
+  m.unit_length.push_back(f.tele ? f.z0 : -1);
   m.flex.push_back(std::move(f));
   m.nodes.push_back(slew);
-  m.unit_length.push_back(-1);
   if (J_tip != Vec3::Zero()) {   // turning with the tip frame C_k R_z(v'(L)) R_y(-w'(L)) R_x(tau(L))
     Node payload;
     payload.type = Node::Fixed;

@@ -58,10 +58,10 @@ void joint_points(const Model& m, const double* q, std::vector<Vec3>& joints, Ve
     tip = Vec3::Zero();
     return;
   }
-  if (m.length(last) >= 0) {
-    tip = D.back();
-  } else if (m.unit_flex[last] >= 0) {
+  if (m.unit_flex[last] >= 0) {
     tip = end;
+  } else if (m.length(last) >= 0) {
+    tip = D.back();
   } else {
     tip = D.back() + C.back() * Vec3(m.desc.units[last].slewing.L, 0, 0);
   }

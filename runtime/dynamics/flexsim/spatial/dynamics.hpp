@@ -62,19 +62,25 @@ struct Node {
   bool expanded_by_parent = false;
 };
 
-/// A fixed-length unit's flexible slewing body (SPATIAL.md S3): its line mass, twist and the tip's
+/// A unit's flexible slewing body (SPATIAL.md S3): its line mass, twist and the tip's
 /// point mass through the generated kernel of its shape set (flexsim/spatial_kernels.hpp); the
 /// joint mass and a rigid joint's rotor stay the Node's rigid inertia, the payload's rotary
 /// inertia a Fixed node at the tip.  Its modal coordinates eta are contiguous in q from eta0:
-/// delta_k_1..nv (v along y_k), delta_w_k_1..nw (w along z_k), tau_k_1..nt (twist).
+/// delta_k_1..nv (v along y_k), delta_w_k_1..nw (w along z_k), tau_k_1..nt (twist).  A telescopic
+/// unit's body (`tele`, SPATIAL.md S4) carries both segments and the payload at x = l, l its
+/// internal coordinate before eta: z = (l, eta) contiguous in q from z0 = eta0 - 1 (length_k).
 struct Flex {
   int unit = 0;   ///< k
   int node = 0;   ///< its body in Model::nodes
   int eta0 = 0, nv = 0, nw = 0, nt = 0;
-  int size() const { return nv + nw + nt; }
+  int z0 = 0;   ///< the first internal coordinate: eta0, or a telescopic body's l
+  int size() const { return nv + nw + nt; }   ///< the modal coordinates
+  int nz() const { return size() + (tele ? 1 : 0); }   ///< the internal coordinates z
   bool stiffening = false;   ///< the foreshortening of MODEL.md §2a (the kernel's stiffening_*)
   generated::SpatialUnitParams params;
   const generated::SpatialUnitKernel* kernel = nullptr;   ///< the catalogue's (find_spatial_unit_kernel)
+  generated::SpatialTelescopicParams tele_params;
+  const generated::SpatialTelescopicKernel* tele = nullptr;   ///< a telescopic body's (kernel then nullptr)
   std::vector<double> damping;   ///< viscous coefficient per modal coordinate (v, w; twist 0)
 };
 
@@ -97,8 +103,8 @@ struct PlatformFlex {
 /// Its coordinates (Coordinates: names, modes, profiles, ranges) as the planar model's.
 struct Model : Coordinates {
   /// Checks the description and builds the chain; throws ModelError (coordinates.hpp) naming the key
-  /// of what this slice does not support (a set of modes without a generated kernel, a flexible unit in
-  /// telescopic or in orbit under gravity: exact, longitudinal modes, a flexible platform),
+  /// of what this slice does not support (a set of modes without a generated kernel, a flexible unit
+  /// in orbit under gravity: exact, longitudinal modes, a flexible platform),
   /// of a zero axis, of a free yaw without hub J_x > 0, or of an orbit that is not one.
   static Model build(const SystemDesc& desc);
 
@@ -180,6 +186,11 @@ struct Workspace {
     MatE6 Z;   ///< Mhat^-1 Yhat^T
     VecE x;   ///< Mhat^-1 u_eta
     VecE field;   ///< orbit scenes: the Earth's generalized force on eta (field.cpp)
+    // a telescopic body's: the shape integrals J(l), dJ/dl (once per call, pass 1), and with l
+    // specified its row of the body's equations before the elimination (its multiplier's)
+    std::array<double, generated::kMaxSpatialTeleIntegrals> Jl{}, dJl{};
+    VecN lrow;
+    double ul = 0;
   };
   std::vector<FlexWork> flex;
 };
@@ -203,6 +214,10 @@ void forward_dynamics(const Model& m, Workspace& ws, const double* q, const doub
 /// O(n^3): the tests' reference.  `M_out` (may be nullptr) receives M(q), n x n, column-major.
 void dense_forward_dynamics(const Model& m, const double* q, const double* qd, const double* Q, const double* qdd_spec,
                             long double* qdd, long double* lambda, long double* M_out = nullptr);
+
+/// A flexible body's tip frame at q: its origin r(z) and axes E in the body's (the kernel's tip
+/// kinematics, flexible_body.cpp); returns its angles theta = (v'(l), w'(l), tau(l)).
+Vec3 flex_tip_frame(const Flex& f, const double* q, Vec3& r, Mat3& E);
 
 /// C_1 = R_z(pitch) R_y(roll) R_x(yaw) of a free or orbit scene's platform, q[3..5] (points.cpp).
 Mat3 platform_attitude(const double* q);

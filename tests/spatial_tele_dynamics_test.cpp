@@ -1,0 +1,307 @@
+// The flexible telescopic spatial unit in the O(N) recursion (flexible_body.cpp, issue 25): the
+// planar reduction, a planar chain written as a spatial one (every axis z, nothing out of the
+// plane: modes_w and twist 0) against the planar model's accelerations and multipliers, with
+// flexible telescopic units whose length is free, locked, ramped or actuated, stiffened or not,
+// beside rigid and fixed-length flexible units.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <limits>
+#include <cstdio>
+#include <random>
+#include <string>
+
+#include "flexsim/forward_dynamics.hpp"
+#include "flexsim/spatial/dynamics.hpp"
+
+namespace flexsim::spatial {
+namespace {
+
+double uni(std::mt19937& rng, double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); }
+int pick(std::mt19937& rng, int a, int b) { return std::uniform_int_distribution<int>(a, b)(rng); }
+
+CoordSpec random_mode(std::mt19937& rng) {
+  CoordSpec c;
+  const CoordMode modes[] = {CoordMode::Free, CoordMode::Locked, CoordMode::Ramps, CoordMode::Actuated};
+  c.mode = modes[pick(rng, 0, 3)];
+  return c;
+}
+
+/// A planar unit: rigid, flexible of fixed length or flexible telescopic (nv = 1, 2 bending modes along y).
+UnitDesc planar_unit(std::mt19937& rng, bool tele, int modes) {
+  UnitDesc u;
+  u.slewing = Segment{uni(rng, 20, 300), uni(rng, 2, 10), uni(rng, 1e4, 1e6), 0, 0};
+  if (tele) {
+    u.deployable = Segment{uni(rng, 10, 200), uni(rng, 0.5, 1) * u.slewing.L, uni(rng, 1e4, 1e6), 0, 0};
+    u.length = random_mode(rng);
+    u.length.initial = u.slewing.L + u.deployable->L / 2;
+  }
+  u.modes = modes;
+  if (modes > 0) {
+    u.slewing.stiffening = pick(rng, 0, 1);
+    if (tele) u.deployable->stiffening = pick(rng, 0, 1);
+    for (int j = 0; j < modes; ++j) u.modal_damping.push_back(uni(rng, 0, 5));
+  }
+  u.joint.mass = uni(rng, 0, 50);
+  u.joint.rotor_inertia = uni(rng, 1, 20);
+  if (pick(rng, 0, 1)) {
+    u.joint.rigid = false;
+    u.joint.stiffness = uni(rng, 1e2, 1e4);
+    u.joint.damping = uni(rng, 0, 50);
+  }
+  if (pick(rng, 0, 1)) u.payload = Payload{uni(rng, 1, 300), uni(rng, 0, 20)};
+  u.alpha = random_mode(rng);
+  return u;
+}
+
+/// Ground (with or without uniform g) or free (the planar orbit model without gravity) chains
+/// in which every unit after the first few is one of the three kinds, a telescopic flexible unit
+/// at least once.
+SystemDesc planar_chain(std::mt19937& rng, int scene, int units) {
+  SystemDesc d;
+  d.model = ModelKind::Spatial;
+  d.env.type = scene == 2 ? EnvType::Free : EnvType::Ground;
+  d.env.gravity = scene == 1 ? GravityModel::Uniform : GravityModel::None;
+  if (scene == 2) {
+    PlatformDesc p;
+    p.beam = Segment{uni(rng, 1e3, 1e5), uni(rng, 10, 120), 1e9, 0, 0};
+    const double J = uni(rng, 10, 1e4);   // a massless hub diag(J, J, 0): roll and yaw free, the planar
+    p.hub.inertia = {J, J, 0};   // motion unchanged (SPATIAL.md S7); the planar model has none
+    p.pitch = random_mode(rng);
+    p.roll.mode = p.yaw.mode = CoordMode::Free;
+    d.platform = p;
+    d.base.s = random_mode(rng);
+    d.base.mass = uni(rng, 0, 100);
+  }
+  const int tele_at = pick(rng, 0, units - 1);
+  for (int k = 0; k < units; ++k) {
+    const int kind = k == tele_at ? 2 : pick(rng, 0, 2);   // rigid, fixed-length flexible, telescopic flexible
+    const bool tele = kind == 2 || (kind == 0 && pick(rng, 0, 1));
+    d.units.push_back(planar_unit(rng, tele, kind == 0 ? 0 : pick(rng, 1, 2)));
+  }
+  return d;
+}
+
+struct State {
+  std::vector<double> q, qd, Q, qdd_spec;
+};
+
+/// A state within the small-deflection range: deflections 2 % of the unit's length over lambda_j^2.
+State planar_state(const Model& m, std::mt19937& rng) {
+  State s{std::vector<double>(m.n), std::vector<double>(m.n), std::vector<double>(m.n),
+          std::vector<double>(m.specified.size())};
+  for (int i = 0; i < m.n; ++i) {
+    const Coordinate& c = m.coords[i];
+    s.q[i] = uni(rng, -3, 3);
+    s.qd[i] = uni(rng, -0.5, 0.5);
+    s.Q[i] = uni(rng, -100, 100);
+    if (c.name.rfind("beta_", 0) == 0) s.q[i] = uni(rng, -0.3, 0.3);
+    if (c.name == "s") s.q[i] = uni(rng, -0.45, 0.45) * m.desc.platform->beam.L;
+    if (c.name == "x_1" || c.name == "y_1") s.q[i] = uni(rng, -10, 10);
+    if (c.name == "z_1" || c.name == "roll" || c.name == "yaw") s.q[i] = s.qd[i] = 0;
+    const bool forced =
+        c.name == "pitch" || c.name == "s" || c.name.rfind("alpha_", 0) == 0 || c.name.rfind("length_", 0) == 0;
+    if (!forced) s.Q[i] = 0;   // no force on beta (psi) nor the modes: the same virtual work in both
+    if (c.kind == CoordKind::Delta) {
+      const int j = std::stoi(c.name.substr(c.name.rfind('_') + 1));
+      const double lambda = (2 * j - 1) * M_PI / 2;
+      s.q[i] = uni(rng, -0.02, 0.02) * m.desc.units[c.unit].slewing.L / (lambda * lambda);
+      s.qd[i] = uni(rng, -0.05, 0.05);
+    }
+  }
+  for (std::size_t k = 0; k < m.desc.units.size(); ++k) {
+    const UnitDesc& u = m.desc.units[k];
+    if (m.length(k) < 0) continue;
+    s.q[m.length(k)] = uni(rng, std::max(u.slewing.L, u.deployable->L), u.slewing.L + u.deployable->L);
+    s.qd[m.length(k)] = uni(rng, -0.1, 0.1);
+  }
+  for (double& a : s.qdd_spec) a = uni(rng, -0.3, 0.3);
+  return s;
+}
+
+/// Unit k's tip slope angle theta_0 = v'(l) (the planar attachment's theta_rel), its rate and its
+/// acceleration at z'': the kernel's tip (linear in eta on a fixed-length unit; d^2 theta/dz^2 on a
+/// telescopic one).
+void tip_slope(const Model& m, int k, const double* q, const double* qd, const double* qdd, double& th, double& thd,
+               double& thdd) {
+  th = thd = thdd = 0;
+  if (m.unit_flex[k] < 0) return;
+  const Flex& f = m.flex[m.unit_flex[k]];
+  const int n = f.nz();
+  double r[3], J[3 * Workspace::kMaxEta], rdd[3], theta[3], dtheta[3 * Workspace::kMaxEta], tdd[3] = {};
+  if (f.tele)
+    f.tele->tip(f.tele_params, f.tele_params.k_d, q + f.z0, qd + f.z0, r, J, rdd, theta, dtheta, tdd);
+  else
+    f.kernel->tip(f.params, f.stiffening, q + f.z0, qd + f.z0, r, J, rdd, theta, dtheta);
+  th = theta[0];
+  thdd = tdd[0];
+  for (int j = 0; j < n; ++j) {
+    thd += dtheta[3 * j] * qd[f.z0 + j];
+    thdd += dtheta[3 * j] * qdd[f.z0 + j];
+  }
+}
+
+double worst_qdd = 0, worst_lambda = 0, worst_kappa = 0;   // errors in sqrt(kappa) eps
+
+/// The mass matrix's diagonal w_i = sqrt(M_ii) and kappa = cond(E M E), E = diag(w)^-1: M^-1 by the
+/// recursion at rest on the scene with every coordinate free (q'' = M^-1 (e_j - h), one call a
+/// column, the first without e_j).
+double mass_weights(const SystemDesc& d, const State& s, Eigen::VectorXd& w) {
+  SystemDesc all = d;
+  for (UnitDesc& u : all.units) u.alpha.mode = u.length.mode = CoordMode::Free;
+  if (all.platform) all.platform->pitch.mode = CoordMode::Free, all.base.s.mode = CoordMode::Free;
+  const Model m = Model::build(all);
+  Workspace ws(m);
+  const int n = m.n;
+  std::vector<double> qd(n, 0), Q(n, 0), base(n), qdd(n);
+  forward_dynamics(m, ws, s.q.data(), qd.data(), Q.data(), nullptr, base.data(), nullptr);
+  Eigen::MatrixXd Minv(n, n);
+  for (int c = 0; c < n; ++c) {
+    Q[c] = 1;
+    forward_dynamics(m, ws, s.q.data(), qd.data(), Q.data(), nullptr, qdd.data(), nullptr);
+    Q[c] = 0;
+    for (int r = 0; r < n; ++r) Minv(r, c) = qdd[r] - base[r];
+  }
+  const Eigen::MatrixXd M = Minv.inverse();
+  w = M.diagonal().cwiseSqrt();
+  const Eigen::MatrixXd Ms = w.cwiseInverse().asDiagonal() * ((M + M.transpose()) / 2) * w.cwiseInverse().asDiagonal();
+  const Eigen::VectorXd ev = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Ms, Eigen::EigenvaluesOnly).eigenvalues();
+  return ev.maxCoeff() / ev.minCoeff();
+}
+
+/// The spatial accelerations and multipliers against the planar model's, in planar coordinates:
+/// psi_k = psi_1 + sum_j<=k (alpha_j + beta_j) + sum_j<k theta_0(tip of j) (a flexible joint's
+/// inertial unit angle), x = r cos theta, y = r sin theta; the errors weighted by sqrt(M_ii) (the
+/// multipliers' by its inverse; psi_k by beta_k's, r and theta by x_1's and r x_1's): each side within
+/// spatial_dynamics_test's bound of a double solve against the exact one, 30 sqrt(kappa) eps of the
+/// largest, so their difference within twice that.
+void expect_planar_reduction(const SystemDesc& d, std::mt19937& rng) {
+  SystemDesc dp = d;
+  dp.model = ModelKind::Planar;
+  if (d.env.type == EnvType::Free) {   // no hub, roll or yaw in the planar model
+    dp.env.type = EnvType::Orbit;
+    dp.env.gravity = GravityModel::None;
+    dp.platform->hub = Hub{};
+    dp.platform->roll = dp.platform->yaw = CoordSpec{};
+  }
+  const flexsim::Model pm = flexsim::Model::build(dp);
+  const Model sm = Model::build(d);
+  State s = planar_state(sm, rng);
+  Eigen::VectorXd w;
+  const double kap = mass_weights(d, s, w), unit = std::sqrt(kap) * std::numeric_limits<double>::epsilon(),
+               tol = 2 * 30 * unit;
+  ASSERT_TRUE(kap >= 1 && std::isfinite(kap));
+  worst_kappa = std::max(worst_kappa, kap);
+  Workspace ws(sm);
+  std::vector<double> qdd(sm.n), lambda(sm.specified.size());
+  forward_dynamics(sm, ws, s.q.data(), s.qd.data(), s.Q.data(), s.qdd_spec.data(), qdd.data(), lambda.data());
+  const int n = pm.n;
+  std::vector<double> q(n, 0), qd(n, 0), Q(n, 0), spec(pm.specified.size(), 0), pqdd(n), plambda(pm.specified.size());
+  double th = 0, r = 0, thd = 0, rd = 0;
+  if (sm.free_root) {
+    th = std::atan2(s.q[1], s.q[0]);
+    r = std::hypot(s.q[0], s.q[1]);
+    rd = (s.q[0] * s.qd[0] + s.q[1] * s.qd[1]) / r;
+    thd = (s.q[0] * s.qd[1] - s.q[1] * s.qd[0]) / (r * r);
+  }
+  const int units = static_cast<int>(sm.desc.units.size());
+  std::vector<double> psi(units), psid(units), psidd(units);   // each unit's inertial angle
+  double a = sm.free_root ? s.q[3] : 0, ad = sm.free_root ? s.qd[3] : 0, add = sm.free_root ? qdd[3] : 0;
+  for (int k = 0; k < units; ++k) {
+    for (const int c : {sm.alpha(k), sm.beta(k)}) {
+      if (c < 0) continue;
+      a += s.q[c], ad += s.qd[c], add += qdd[c];
+    }
+    psi[k] = a, psid[k] = ad, psidd[k] = add;
+    double t, td, tdd;
+    tip_slope(sm, k, s.q.data(), s.qd.data(), qdd.data(), t, td, tdd);
+    a += t, ad += td, add += tdd;
+  }
+  for (int i = 0; i < n; ++i) {
+    const std::string& c = pm.coords[i].name;
+    if (c == "r") q[i] = r, qd[i] = rd;
+    if (c == "theta") q[i] = th, qd[i] = thd;
+    if (c.rfind("psi_", 0) == 0) {
+      const int k = std::stoi(c.substr(4)) - 1;
+      q[i] = psi[k], qd[i] = psid[k];
+    }
+    const int j = sm.find(c);
+    if (j >= 0) q[i] = s.q[j], qd[i] = s.qd[j], Q[i] = s.Q[j];
+  }
+  for (std::size_t k = 0; k < pm.specified.size(); ++k) {
+    const int j = sm.find(pm.coords[pm.specified[k]].name);
+    if (j >= 0) spec[k] = s.qdd_spec[sm.slot[j]];
+  }
+  flexsim::Workspace pws(pm);
+  flexsim::forward_dynamics(pm, pws, q.data(), qd.data(), Q.data(), spec.data(), pqdd.data(), plambda.data());
+  std::vector<double> mapped(n, 0), wp(n, 0);
+  double scale = 0;
+  for (int i = 0; i < n; ++i) {
+    const std::string& c = pm.coords[i].name;
+    double x = 0;
+    if (sm.free_root && (c == "r" || c == "theta")) {
+      const double xdd = qdd[0], ydd = qdd[1], cs = std::cos(th), sn = std::sin(th);
+      x = c == "r" ? xdd * cs + ydd * sn + r * thd * thd : (-xdd * sn + ydd * cs - 2 * rd * thd) / r;
+      wp[i] = w[0] * (c == "r" ? 1 : r);
+    } else if (c.rfind("psi_", 0) == 0) {
+      const int k = std::stoi(c.substr(4)) - 1;
+      x = psidd[k];
+      wp[i] = w[sm.beta(k)];
+    } else if (sm.find(c) >= 0) {
+      x = qdd[sm.find(c)];
+      wp[i] = w[sm.find(c)];
+    }
+    mapped[i] = x;
+    scale = std::max(scale, std::fabs(pqdd[i]) * wp[i]);
+  }
+  double err = 0;
+  for (int i = 0; i < n; ++i) {
+    EXPECT_LT(std::fabs(mapped[i] - pqdd[i]) * wp[i], tol * scale) << pm.coords[i].name << ", kappa " << kap;
+    err = std::max(err, std::fabs(mapped[i] - pqdd[i]) * wp[i] / scale);
+  }
+  for (const char* c : {"z_1", "roll", "yaw"}) {
+    if (sm.find(c) >= 0) EXPECT_EQ(qdd[sm.find(c)], 0) << c;
+  }
+  for (int i = 0; i < sm.n; ++i) {
+    if (sm.coords[i].name.rfind("delta_w_", 0) == 0) EXPECT_EQ(qdd[i], 0) << sm.coords[i].name;
+  }
+  double lscale = 0, lerr = 0;
+  for (std::size_t r = 0; r < pm.specified.size(); ++r) {
+    const int j = sm.find(pm.coords[pm.specified[r]].name);
+    if (j >= 0) lscale = std::max(lscale, std::fabs(plambda[r]) / w[j]);
+  }
+  for (std::size_t r = 0; r < pm.specified.size(); ++r) {
+    const int j = sm.find(pm.coords[pm.specified[r]].name);
+    if (j < 0) continue;
+    const double e = std::fabs(lambda[sm.slot[j]] - plambda[r]) / w[j];
+    EXPECT_LT(e, tol * lscale) << pm.coords[pm.specified[r]].name << ", kappa " << kap;
+    lerr = std::max(lerr, e / lscale);
+  }
+  worst_qdd = std::max(worst_qdd, err / unit);
+  worst_lambda = std::max(worst_lambda, lerr / unit);
+}
+
+TEST(SpatialTelescopicPlanarReductionTest, RandomPlanarChainsGiveThePlanarAccelerationsAndMultipliers) {
+  std::mt19937 rng(25);
+  int tele = 0, specified = 0;
+  for (int scene = 0; scene < 3; ++scene) {
+    for (int trial = 0; trial < 40; ++trial) {
+      const SystemDesc d = planar_chain(rng, scene, pick(rng, 1, 5));
+      for (const UnitDesc& u : d.units) {
+        if (!u.deployable || u.modes == 0) continue;
+        ++tele;
+        if (u.length.mode == CoordMode::Locked || u.length.mode == CoordMode::Ramps) ++specified;
+      }
+      SCOPED_TRACE("scene " + std::to_string(scene) + " trial " + std::to_string(trial));
+      expect_planar_reduction(d, rng);
+    }
+  }
+  std::printf(
+      "%d flexible telescopic units (%d with l specified), kappa up to %.1e: worst q'' %.2f, Lambda %.2f sqrt(kappa) "
+      "eps of the largest\n",
+      tele, specified, worst_kappa, worst_qdd, worst_lambda);
+}
+
+}   // namespace
+}   // namespace flexsim::spatial
