@@ -2,7 +2,8 @@
 // planar reduction, a planar chain written as a spatial one (every axis z, nothing out of the
 // plane: modes_w and twist 0) against the planar model's accelerations and multipliers, with
 // flexible telescopic units whose length is free, locked, ramped or actuated, stiffened or not,
-// beside rigid and fixed-length flexible units.
+// beside rigid and fixed-length flexible units; and random out-of-plane chains against the dense
+// long-double reference (reference.cpp, its own kinematics of the unit).
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -14,6 +15,7 @@
 
 #include "flexsim/forward_dynamics.hpp"
 #include "flexsim/spatial/dynamics.hpp"
+#include "flexsim/spatial_kernels.hpp"
 
 namespace flexsim::spatial {
 namespace {
@@ -301,6 +303,97 @@ TEST(SpatialTelescopicPlanarReductionTest, RandomPlanarChainsGiveThePlanarAccele
       "%d flexible telescopic units (%d with l specified), kappa up to %.1e: worst q'' %.2f, Lambda %.2f sqrt(kappa) "
       "eps of the largest\n",
       tele, specified, worst_kappa, worst_qdd, worst_lambda);
+}
+
+/// An out-of-plane flexible telescopic unit: any axis, bending in both planes and twist from the
+/// catalogue, either segment stiffened, dampers, a payload with three inertias.
+UnitDesc spatial_tele_unit(std::mt19937& rng) {
+  UnitDesc u = planar_unit(rng, true, 0);
+  do {
+    u.modes = pick(rng, 0, generated::kMaxSpatialTeleModes);
+    u.modes_w = pick(rng, 0, generated::kMaxSpatialTeleModesW);
+    u.torsion_modes = pick(rng, 0, generated::kMaxSpatialTeleTorsionModes);
+  } while (u.modes + u.modes_w + u.torsion_modes == 0);
+  u.slewing_w = SegmentW{uni(rng, 1e4, 1e6), uni(rng, 1e3, 1e5), uni(rng, 0.01, 1)};
+  u.deployable_w = SegmentW{uni(rng, 1e4, 1e6), uni(rng, 1e3, 1e5), uni(rng, 0.01, 1)};
+  const bool bends = u.modes + u.modes_w > 0;
+  u.slewing.stiffening = bends ? pick(rng, 0, 1) : 0;
+  u.deployable->stiffening = bends ? pick(rng, 0, 1) : 0;
+  for (int j = 0; j < u.modes; ++j) u.modal_damping.push_back(uni(rng, 0, 5));
+  for (int j = 0; j < u.modes_w; ++j) u.modal_damping_w.push_back(uni(rng, 0, 5));
+  const std::array<double, 3> axes[] = {{0, 0, 1}, {0, 1, 0}, {1, 1, 0}, {0.3, -0.5, 1.2}};
+  u.joint.axis = axes[pick(rng, 0, 3)];
+  if (u.payload) u.payload->inertia_x = uni(rng, 0, 20), u.payload->inertia_y = uni(rng, 0, 20);
+  return u;
+}
+
+// The recursion against the dense long-double reference (spatial_dynamics_test's check of flexible
+// bodies: errors weighted by sqrt(M_ii), bound max(30 sqrt(kappa) eps, kappa eps) + kappa eps_ld) on random out-of-plane chains
+// of flexible telescopic units and others, on the ground (g or none), free and in orbit (the
+// gradient field on the unit's moments).
+TEST(SpatialTelescopicDynamicsTest, RecursionMatchesDenseReference) {
+  std::mt19937 rng(2025);
+  const double eps = std::numeric_limits<double>::epsilon(), eps_ld = std::numeric_limits<long double>::epsilon();
+  double worst = 0, worst_k = 0;
+  int chains = 0, over = 0;
+  for (int scene = 0; scene < 4; ++scene) {
+    for (int trial = 0; trial < 25; ++trial) {
+      SystemDesc d = planar_chain(rng, std::min(scene, 2), pick(rng, 1, 4));
+      for (UnitDesc& u : d.units)
+        if (u.deployable && u.modes > 0) u = spatial_tele_unit(rng);
+      if (scene == 3) {   // orbit: the platform's attitude free in three angles
+        d.env.type = EnvType::Orbit;
+        d.env.gravity = GravityModel::Gradient;
+        d.platform->hub.mass = uni(rng, 0, 1e3);
+        d.platform->hub.inertia[2] = uni(rng, 10, 1e4);
+      }
+      const Model m = Model::build(d);
+      State s = planar_state(m, rng);
+      for (int i = 0; i < m.n; ++i) {
+        const std::string& c = m.coords[i].name;
+        if (c == "roll" || c == "yaw" || c == "z_1") s.q[i] = uni(rng, -0.5, 0.5), s.qd[i] = uni(rng, -0.1, 0.1);
+        if (c.rfind("tau_", 0) == 0) s.q[i] = uni(rng, -0.1, 0.1);
+        if (c.rfind("delta_w_", 0) == 0) s.q[i] /= 2;
+        if (c == "r") s.q[i] = m.r0 + uni(rng, -1e3, 1e3), s.qd[i] = uni(rng, -1, 1);
+        if (c == "theta") s.q[i] = uni(rng, -3, 3), s.qd[i] = m.n0 * uni(rng, 0.9, 1.1);
+        if (m.orbit && c == "s") s.Q[i] = uni(rng, -100, 100);
+      }
+      Workspace ws(m);
+      Eigen::VectorXd qdd(m.n), lambda(m.specified.size());
+      forward_dynamics(m, ws, s.q.data(), s.qd.data(), s.Q.data(), s.qdd_spec.data(), qdd.data(), lambda.data());
+      std::vector<long double> qdd_l(m.n), lambda_l(m.specified.size()), M_l(m.n * m.n);
+      dense_forward_dynamics(m, s.q.data(), s.qd.data(), s.Q.data(), s.qdd_spec.data(), qdd_l.data(), lambda_l.data(),
+                             M_l.data());
+      Eigen::MatrixXd M(m.n, m.n);
+      for (int i = 0; i < m.n * m.n; ++i) M.data()[i] = static_cast<double>(M_l[i]);
+      const Eigen::VectorXd w = M.diagonal().cwiseSqrt();
+      const Eigen::MatrixXd Ms = w.cwiseInverse().asDiagonal() * M * w.cwiseInverse().asDiagonal();
+      const Eigen::VectorXd ev =
+          Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Ms, Eigen::EigenvaluesOnly).eigenvalues();
+      const double kap = ev.maxCoeff() / ev.minCoeff();
+      ASSERT_TRUE(ev.minCoeff() > 0 && std::isfinite(kap));
+      double e = 0, norm = 0;
+      for (int i = 0; i < m.n; ++i) {
+        e = std::max(e, std::fabs(qdd[i] - static_cast<double>(qdd_l[i])) * w[i]);
+        norm = std::max(norm, std::fabs(static_cast<double>(qdd_l[i])) * w[i]);
+      }
+      double el = 0, norml = 0;
+      for (std::size_t r = 0; r < m.specified.size(); ++r) {
+        const double wl = 1 / w[m.specified[r]];
+        el = std::max(el, std::fabs(lambda[r] - static_cast<double>(lambda_l[r])) * wl);
+        norml = std::max(norml, std::fabs(static_cast<double>(lambda_l[r])) * wl);
+      }
+      const double unit = std::sqrt(kap) * eps, tol = std::max(30 * unit, kap * eps) + kap * eps_ld;
+      const double err = std::max(e / (norm > 0 ? norm : 1), el / (norml > 0 ? norml : 1));
+      EXPECT_LT(err, tol) << "scene " << scene << " trial " << trial << ", kappa " << kap;
+      if (err > 30 * unit + kap * eps_ld) ++over;
+      worst = std::max(worst, err / unit);
+      worst_k = std::max(worst_k, kap);
+      ++chains;
+    }
+  }
+  std::printf("%d out-of-plane chains, kappa up to %.1e: worst %.2f sqrt(kappa) eps; %d beyond 30 sqrt(kappa) eps\n",
+              chains, worst_k, worst, over);
 }
 
 }   // namespace
