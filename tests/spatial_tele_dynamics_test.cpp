@@ -15,6 +15,7 @@
 
 #include "flexsim/forward_dynamics.hpp"
 #include "flexsim/spatial/dynamics.hpp"
+#include "flexsim/spatial/geometry.hpp"
 #include "flexsim/spatial_kernels.hpp"
 
 namespace flexsim::spatial {
@@ -394,6 +395,37 @@ TEST(SpatialTelescopicDynamicsTest, RecursionMatchesDenseReference) {
   }
   std::printf("%d out-of-plane chains, kappa up to %.1e: worst %.2f sqrt(kappa) eps; %d beyond 30 sqrt(kappa) eps\n",
               chains, worst_k, worst, over);
+}
+
+// geometry.bin's points of a flexible telescopic unit (one body, l internal): its slewing member from
+// the joint, its deployable member ending at the deflected tip the kinematics give (joint_points:
+// the kernel's r(z), its foreshortening c(l) in closed form, against the members' quadrature of c),
+// the next unit's joint there, on random out-of-plane chains with a stiffened unit.
+TEST(SpatialTelescopicDynamicsTest, GeometryFollowsTheDeflectedUnit) {
+  std::mt19937 rng(26);
+  for (int trial = 0; trial < 20; ++trial) {
+    SystemDesc d = planar_chain(rng, 0, 2);
+    d.units[0] = spatial_tele_unit(rng);
+    d.units[0].slewing.stiffening = d.units[0].deployable->stiffening = d.units[0].modes + d.units[0].modes_w > 0;
+    const Model m = Model::build(d);
+    const State s = planar_state(m, rng);
+    const std::vector<Member> members = geometry_members(m, 9);
+    int points = 0;
+    for (const Member& mb : members) points += mb.points;
+    std::vector<double> xyz(3 * points);
+    sample_geometry(m, members, s.q.data(), xyz.data());
+    std::vector<Vec3> joints;
+    Vec3 tip;
+    joint_points(m, s.q.data(), joints, tip);
+    int at = 0;
+    for (const Member& mb : members) {
+      const Vec3 first(&xyz[3 * at]), last(&xyz[3 * (at + mb.points - 1)]);
+      if (mb.name == "slewing_1") EXPECT_LT((first - joints[0]).norm(), 1e-14) << trial;
+      if (mb.name == "deployable_1") EXPECT_LT((last - joints[1]).norm(), 1e-12 * s.q[m.length(0)]) << trial;
+      at += mb.points;
+    }
+    (void)tip;
+  }
 }
 
 }   // namespace

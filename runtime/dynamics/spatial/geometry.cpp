@@ -26,30 +26,35 @@ double half_slope_squared(const Flex& f, double L, const double* q, double xi) {
   return (sv * sv + sw * sw) / (2 * L * L);
 }
 
-/// A flexible unit's axis at `points` even x = 0 .. L of its frame (SPATIAL.md S3):
+/// A flexible unit's axis at `points` even xi = xi0 .. xi1 (x = xi L, L the unit's length: L_s, or a
+/// telescopic unit's l) of its frame (SPATIAL.md S3):
 ///   r(x) = (x - c(x), v(x), w(x)),  v = sum_j phi_j(x / L) delta_j, w = sum_j phi_j(x / L) delta_w_j,
-/// with stiffening c(x) = 1/2 int_0^x (v'^2 + w'^2) dx', summed interval by interval by 5-point
+/// with stiffening (`shorten`: the flag of the member's material) c(x) = 1/2 int_0^x (v'^2 + w'^2) dx',
+/// summed interval by interval by 5-point
 /// Gauss-Legendre on parts of at most L / 32: the slopes' squares of modes up to j vary as
 /// sin(2 lambda_j xi), 0.3 rad a part for the catalogue's 2 modes (the rule's error (h w)^10 4e-13
 /// of the part, round-off), 1.5 rad for 8 (2e-11); twist turns the section about the axis and
 /// moves no axis point.
-void flexible_axis(const Flex& f, double L, const double* q, int points, Vec3* r) {
-  static const double gx[5] = {-0.9061798459386640, -0.5384693101056831, 0.0, 0.5384693101056831,
-                               0.9061798459386640};
+void flexible_axis(const Flex& f, double L, double xi0, double xi1, bool shorten, const double* q, int points,
+                   Vec3* r) {
+  static const double gx[5] = {-0.9061798459386640, -0.5384693101056831, 0.0, 0.5384693101056831, 0.9061798459386640};
   static const double gw[5] = {0.2369268850561891, 0.4786286704993665, 0.5688888888888889, 0.4786286704993665,
                                0.2369268850561891};
-  const double step = 1.0 / (points - 1);
-  const int parts = static_cast<int>(std::ceil(32 * step));
-  double c = 0;
-  for (int i = 0; i < points; ++i) {
-    const double xi = i * step;
-    if (f.stiffening && i > 0) {
-      const double h = step / parts;
-      for (int p = 0; p < parts; ++p) {
-        const double mid = xi - step + (p + 0.5) * h;
-        for (int g = 0; g < 5; ++g) c += gw[g] * h / 2 * L * half_slope_squared(f, L, q, mid + gx[g] * h / 2);
-      }
+  auto c_over = [&](double a, double width) {   // the integral over [a, a + width] of xi
+    const int parts = static_cast<int>(std::ceil(32 * width));
+    const double h = width / parts;
+    double c = 0;
+    for (int p = 0; p < parts; ++p) {
+      const double mid = a + (p + 0.5) * h;
+      for (int g = 0; g < 5; ++g) c += gw[g] * h / 2 * L * half_slope_squared(f, L, q, mid + gx[g] * h / 2);
     }
+    return c;
+  };
+  const double step = (xi1 - xi0) / (points - 1);
+  double c = shorten && xi0 > 0 ? c_over(0, xi0) : 0;   // a deployable member starts at l - L_d
+  for (int i = 0; i < points; ++i) {
+    const double xi = xi0 + i * step;
+    if (shorten && i > 0) c += c_over(xi - step, step);
     double v = 0, w = 0;
     for (int j = 0; j < f.nv; ++j) v += clamped_free_mode(j, xi) * q[f.eta0 + j];
     for (int j = 0; j < f.nw; ++j) w += clamped_free_mode(j, xi) * q[f.eta0 + f.nv + j];
@@ -72,7 +77,8 @@ std::vector<Member> geometry_members(const Model& m, int k) {
     const int slewing = node_of(m, m.beta(u) >= 0 ? m.beta(u) : m.alpha(u));
     out.push_back({"joint_" + num, MemberKind::Joint, node_of(m, m.alpha(u)), u, 1});
     out.push_back({"slewing_" + num, MemberKind::Slewing, slewing, u, k});
-    const int tip = m.length(u) >= 0 ? node_of(m, m.length(u)) : slewing;
+    // a flexible telescopic unit is one body (its l internal): both members and the payload on it
+    const int tip = m.length(u) >= 0 && m.unit_flex[u] < 0 ? node_of(m, m.length(u)) : slewing;
     if (m.length(u) >= 0) out.push_back({"deployable_" + num, MemberKind::Deployable, tip, u, k});
     const Payload* p = d.payload ? &*d.payload : nullptr;
     if (p && (p->mass > 0 || p->inertia_x > 0 || p->inertia_y > 0 || p->inertia > 0))
@@ -83,8 +89,18 @@ std::vector<Member> geometry_members(const Model& m, int k) {
 
 void body_points(const Model& m, const Member& mb, const double* q, Vec3* r) {
   const int flex = mb.unit >= 0 ? m.unit_flex[mb.unit] : -1;
-  if (flex >= 0 && mb.kind == MemberKind::Slewing) {
-    flexible_axis(m.flex[flex], m.desc.units[mb.unit].slewing.L, q, mb.points, r);
+  if (flex >= 0 && (mb.kind == MemberKind::Slewing || mb.kind == MemberKind::Deployable)) {
+    const Flex& f = m.flex[flex];
+    const UnitDesc& u = m.desc.units[mb.unit];
+    if (!f.tele) {
+      flexible_axis(f, u.slewing.L, 0, 1, f.stiffening, q, mb.points, r);
+    } else if (mb.kind == MemberKind::Slewing) {   // [0, L_s] and [l - L_d, l] in the shapes of x / l
+      const double l = q[f.z0];
+      flexible_axis(f, l, 0, u.slewing.L / l, f.tele_params.k_s != 0, q, mb.points, r);
+    } else {
+      const double l = q[f.z0];
+      flexible_axis(f, l, 1 - u.deployable->L / l, 1, f.tele_params.k_d != 0, q, mb.points, r);
+    }
     return;
   }
   if (flex >= 0 && mb.kind == MemberKind::Payload) {   // at the deflected tip: the kernel's r(eta)
