@@ -556,10 +556,11 @@ TEST(SceneSpatial, EveryKeyGoesToItsField) {
   EXPECT_DOUBLE_EQ(d.platform->beam.EI, 1e6);
   EXPECT_EQ(d.platform->modes, 2);
   EXPECT_DOUBLE_EQ(d.base.s.initial, 1);
-  // and the model's checks refuse what it cannot build yet, at its key and line
+  // and the model's checks refuse what it cannot build yet, at its key and line (its flexible
+  // telescopic unit runs: the flexible platform)
   const SceneError e = error_of(kEverySpatialKey, "all.yaml");
-  EXPECT_EQ(e.key, "units[0].modes");
-  EXPECT_EQ(e.line, 21);
+  EXPECT_EQ(e.key, "platform.modes");
+  EXPECT_EQ(e.line, 8);
 }
 
 TEST(SceneSpatial, DefaultsOfASpatialScene) {
