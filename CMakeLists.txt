@@ -209,7 +209,7 @@ if(FLEXSIM_BUILD_TESTS)
                    spatial_dynamics:flexsim_dynamics spatial_model:flexsim_dynamics
                    spatial_orbit:flexsim_dynamics spatial_plant:flexsim_simulation
                    spatial_kernels:flexsim_generated spatial_tele_kernels:flexsim_generated
-                   spatial_tele_dynamics:flexsim_dynamics
+                   spatial_tele_dynamics:flexsim_scene
                    spatial_reference:flexsim_dynamics spatial_tele_reference:flexsim_scene
                    spatial_runs:flexsim_scene spatial_control:flexsim_scene control_loop:flexsim_scene
                    vibration:flexsim_scene)
@@ -227,6 +227,7 @@ if(FLEXSIM_BUILD_TESTS)
   target_compile_definitions(run_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_compile_definitions(shaping_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_compile_definitions(spatial_control_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  target_compile_definitions(spatial_tele_dynamics_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_compile_definitions(spatial_tele_reference_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_compile_definitions(control_loop_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_compile_definitions(vibration_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -14,6 +14,7 @@
 #include <string>
 
 #include "flexsim/forward_dynamics.hpp"
+#include "flexsim/scene.hpp"
 #include "flexsim/spatial/dynamics.hpp"
 #include "flexsim/spatial/geometry.hpp"
 #include "flexsim/spatial_kernels.hpp"
@@ -152,8 +153,13 @@ double worst_qdd = 0, worst_lambda = 0, worst_kappa = 0;   // errors in sqrt(kap
 /// column, the first without e_j).
 double mass_weights(const SystemDesc& d, const State& s, Eigen::VectorXd& w) {
   SystemDesc all = d;
-  for (UnitDesc& u : all.units) u.alpha.mode = u.length.mode = CoordMode::Free;
-  if (all.platform) all.platform->pitch.mode = CoordMode::Free, all.base.s.mode = CoordMode::Free;
+  const auto free = [](CoordSpec& c) {
+    c.mode = CoordMode::Free;
+    c.ramps.clear(), c.rate_ramps.clear();
+    c.lo = -INFINITY, c.hi = INFINITY;
+  };
+  for (UnitDesc& u : all.units) free(u.alpha), free(u.length);
+  if (all.platform) free(all.platform->pitch), free(all.base.s);
   const Model m = Model::build(all);
   Workspace ws(m);
   const int n = m.n;
@@ -306,7 +312,38 @@ TEST(SpatialTelescopicPlanarReductionTest, RandomPlanarChainsGiveThePlanarAccele
       tele, specified, worst_kappa, worst_qdd, worst_lambda);
 }
 
-/// An out-of-plane flexible telescopic unit: any axis, bending in both planes and twist from the
+/// The paper's units (scenes/case1..4.yaml, fig8.yaml: their segments, one mode, payloads, joints and
+// the length locked, ramped, actuated or free as the scenes give it) as `model: spatial` on a
+// ground, with and without gravity (their orbit is spatial_tele_reference_test's, through the dense
+// reference; this recursion's orbit field is the check below).
+TEST(SpatialTelescopicPlanarReductionTest, ThePapersUnitsGiveThePlanarAccelerationsAndMultipliers) {
+  std::mt19937 rng(8);
+  worst_qdd = worst_lambda = worst_kappa = 0;
+  for (const char* name : {"case1", "case2", "case3", "case4", "fig8"}) {
+    const Scene scene = load_scene(std::string(FLEXSIM_SOURCE_DIR "/scenes/") + name + ".yaml");
+    for (GravityModel g : {GravityModel::None, GravityModel::Uniform}) {
+      SystemDesc d;
+      d.model = ModelKind::Spatial;
+      d.env.type = EnvType::Ground;
+      d.env.gravity = g;
+      d.units = scene.system.units;
+      for (UnitDesc& u : d.units) {
+        u.modes_w = u.torsion_modes = 0;
+        u.deflection_w.clear(), u.deflection_w_rate.clear(), u.modal_damping_w.clear();
+        u.alpha.initial = 0;   // unit 1's alpha is inertial on the ground
+      }
+      ASSERT_TRUE(d.units[0].deployable && d.units[0].modes == 1) << name;
+      for (int trial = 0; trial < 4; ++trial) {
+        SCOPED_TRACE(std::string(name) + " trial " + std::to_string(trial));
+        expect_planar_reduction(d, rng);
+      }
+    }
+  }
+  std::printf("the paper's units, kappa up to %.1e: worst q'' %.2f, Lambda %.2f sqrt(kappa) eps of the largest\n",
+              worst_kappa, worst_qdd, worst_lambda);
+}
+
+// An out-of-plane flexible telescopic unit: any axis, bending in both planes and twist from the
 /// catalogue, either segment stiffened, dampers, a payload with three inertias.
 UnitDesc spatial_tele_unit(std::mt19937& rng) {
   UnitDesc u = planar_unit(rng, true, 0);
