@@ -147,26 +147,43 @@ generated::SpatialTelescopicParams telescopic_params(const UnitDesc& u, double m
   return p;
 }
 
+/// Unit k's modal coordinates delta_k_j, delta_w_k_j, tau_k_1 (from the next index on) and its
+/// Flex's share of them: the counts, eta0 and the dampers (v's, w's; twist none).
+Flex add_unit_modes(Model& m, const UnitDesc& u, int k) {
+  const std::string num = std::to_string(k + 1);
+  Flex f;
+  f.unit = k;
+  f.eta0 = m.n;
+  f.nv = u.modes;
+  f.nw = u.modes_w;
+  f.nt = u.torsion_modes;
+  f.damping = u.modal_damping;
+  f.damping.resize(f.nv, 0.0);
+  for (int j = 0; j < f.nw; ++j) f.damping.push_back(u.modal_damping_w.empty() ? 0 : u.modal_damping_w[j]);
+  f.damping.resize(f.size(), 0.0);
+  add_modal_coordinates(m, "delta_" + num + "_", CoordKind::Delta, f.nv, k, u.deflection, u.deflection_rate);
+  add_modal_coordinates(m, "delta_w_" + num + "_", CoordKind::Delta, f.nw, k, u.deflection_w, u.deflection_w_rate);
+  add_modal_coordinates(m, "tau_" + num + "_", CoordKind::Twist, f.nt, k, u.twist, u.twist_rate);
+  return f;
+}
+
 /// A unit with modes: `slew` (its joint and rigid part: m_J, a rigid joint's rotor) becomes the
 /// flexible body of Model::Flex, its line masses and the payload's point mass the kernel's, the
 /// payload's rotary inertia a Fixed node at the tip; a telescopic unit's l (length_k) is the body's
 /// internal coordinate before its modal ones.  Returns the next unit's offset in the tip frame (zero).
 Vec3 add_flexible_body(Model& m, const UnitDesc& u, int k, Node& slew, double m_tip, const Vec3& J_tip) {
-  const std::string num = std::to_string(k + 1);
   const std::string key = "units[" + std::to_string(k) + "]";
-  Flex f;
-  f.unit = k;
+  const int z0 = m.n;
+  if (u.deployable)
+    add_coordinate(m, "length_" + std::to_string(k + 1), CoordKind::Length, k, u.length, key + ".length",
+                   length_range(u), false);
+  Flex f = add_unit_modes(m, u, k);
   f.node = static_cast<int>(m.nodes.size());
-  f.z0 = m.n;
+  f.z0 = z0;
   if (u.deployable) {   // the kernel found by check_unit_modes
     f.tele = generated::find_spatial_telescopic_kernel(u.modes, u.modes_w, u.torsion_modes);
     f.tele_params = telescopic_params(u, m_tip);
-    add_coordinate(m, "length_" + num, CoordKind::Length, k, u.length, key + ".length", length_range(u), false);
   }
-  f.eta0 = m.n;
-  f.nv = u.modes;
-  f.nw = u.modes_w;
-  f.nt = u.torsion_modes;
   f.stiffening = u.slewing.stiffening != 0;
   f.params.m = u.slewing.m;
   f.params.L = u.slewing.L;
@@ -175,10 +192,6 @@ Vec3 add_flexible_body(Model& m, const UnitDesc& u, int k, Node& slew, double m_
   f.params.GJ = u.slewing_w.GJ;
   f.params.iota = u.slewing_w.torsional_inertia;
   f.params.m_tip = m_tip;
-  f.damping = u.modal_damping;
-  f.damping.resize(f.nv, 0.0);
-  for (int j = 0; j < f.nw; ++j) f.damping.push_back(u.modal_damping_w.empty() ? 0 : u.modal_damping_w[j]);
-  f.damping.resize(f.size(), 0.0);
   f.stiffening = f.stiffening || (u.deployable && u.deployable->stiffening != 0);
   if (!f.tele) f.kernel = generated::find_spatial_unit_kernel(f.nv, f.nw, f.nt);
   if ((!f.kernel && !f.tele) || f.nz() > Workspace::kMaxEta)
@@ -191,9 +204,6 @@ Vec3 add_flexible_body(Model& m, const UnitDesc& u, int k, Node& slew, double m_
   if (m.orbit && m.field == GravityModel::Exact)
     model_error("environment.gravity", "exact is not applied to a flexible spatial unit's modes yet (units[" +
                                            std::to_string(k) + "]): gradient is");
-  add_modal_coordinates(m, "delta_" + num + "_", CoordKind::Delta, f.nv, k, u.deflection, u.deflection_rate);
-  add_modal_coordinates(m, "delta_w_" + num + "_", CoordKind::Delta, f.nw, k, u.deflection_w, u.deflection_w_rate);
-  add_modal_coordinates(m, "tau_" + num + "_", CoordKind::Twist, f.nt, k, u.twist, u.twist_rate);
   slew.flex = static_cast<int>(m.flex.size());
   m.unit_flex.back() = slew.flex;
   m.unit_length.push_back(f.tele ? f.z0 : -1);
