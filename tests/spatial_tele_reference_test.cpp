@@ -40,11 +40,12 @@ UnitDesc random_tele_unit(std::mt19937& rng, bool planar) {
   const bool stiff = pick(rng, 0, 1), stiff_d = pick(rng, 0, 1);
   u.slewing = Segment{uni(rng, 20, 300), uni(rng, 2, 10), uni(rng, 1e4, 1e6), 0, stiff ? 1.0 : 0.0};
   u.deployable = Segment{uni(rng, 20, 300), uni(rng, 2, 10), uni(rng, 1e4, 1e6), 0, stiff_d ? 1.0 : 0.0};
-  u.modes = pick(rng, planar ? 1 : 0, 3);
+  // the sets Model::build takes: the telescopic kernel catalogue's, which the recursion runs on
+  u.modes = pick(rng, planar ? 1 : 0, generated::kMaxSpatialTeleModes);
   if (!planar) {
     u.slewing_w = SegmentW{uni(rng, 1e4, 1e6), uni(rng, 1e3, 1e5), uni(rng, 0.01, 1)};
     u.deployable_w = SegmentW{uni(rng, 1e4, 1e6), uni(rng, 1e3, 1e5), uni(rng, 0.01, 1)};
-    u.modes_w = pick(rng, 0, 3);
+    u.modes_w = pick(rng, 0, generated::kMaxSpatialTeleModesW);
     u.torsion_modes = pick(rng, 0, kMaxTorsionModes);
     if (u.modes + u.modes_w + u.torsion_modes == 0) u.modes = 1;
     const std::array<double, 3> axes[] = {{0, 0, 1}, {0, 1, 0}, {1, 1, 0}, {0.3, -0.5, 1.2}};
@@ -524,9 +525,9 @@ TEST(SpatialTeleReference, OrbitFieldForcesAreThePotentialsGradient) {
   for (GravityModel field : {GravityModel::Gradient, GravityModel::Exact}) {
     for (int trial = 0; trial < 8; ++trial) {
       SystemDesc d = random_tele_system(rng, Where::Free);
-      d.env = Environment{};   // orbit at 400 km
-      d.env.gravity = field;
-      const Model m = Model::build(d);
+      d.env = Environment{};   // orbit at 400 km; built with the gradient field, which the recursion
+      Model m = Model::build(d);   // runs on a flexible unit (exact refused there), the reference's field set after
+      m.field = field;
       State s = random_state(m, rng);
       s.q[0] = m.r0 + uni(rng, -1e3, 1e3);
       s.q[2] = uni(rng, -100, 100);

@@ -1,10 +1,9 @@
 # The planar stress scene slew_30s (scenes/stress/: a full 360 deg slew of a fully deployed unit
 # in 30 s, peak rate 0.42 rad/s) written as spatial: every joint about z (the default), nothing
 # out of the plane, so a run must give the planar outputs with every out-of-plane column zero
-# (SPATIAL.md S7).  Rigid (modes: 0) where the planar scene has one mode: its unit is telescopic,
-# and the flexible telescopic spatial unit is in the dense reference only so far, not yet in the
-# recursion that runs a scene (the flexible scene as spatial is refused at units[0].modes:
-# tests/scenes/bad/spatial_flexible_unit.yaml).
+# (SPATIAL.md S7).  Rigid (modes: 0) where the planar scene has one mode: the rigid telescopic
+# unit's run (the flexible one with 3 modes, past the telescopic kernel catalogue, is refused at
+# units[0].modes: tests/scenes/bad/spatial_flexible_unit.yaml).
 name: slew_30s_rigid
 model: spatial
 environment: {type: ground, gravity: none}

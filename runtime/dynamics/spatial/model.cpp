@@ -1,4 +1,4 @@
-// The spatial model's chain (SPATIAL.md S2, S3; flexible units of fixed length): the description checked and
+// The spatial model's chain (SPATIAL.md S2, S3, S4; flexible units): the description checked and
 // turned into the recursion's bodies.  docs/spatial.md, "The tree".
 #include <cmath>
 #include <stdexcept>
@@ -55,6 +55,7 @@ constexpr Range kAll{};
 
 /// Unit k's modal data: bending in two planes and twist on a fixed-length unit (SPATIAL.md S3).
 void check_unit_modes(const UnitDesc& u, const std::string& key) {
+  const bool flexible = u.modes != 0 || u.modes_w != 0 || u.torsion_modes != 0;
   if (u.modes < 0) model_error(key + ".modes", "must be >= 0");
   if (u.modes_w < 0) model_error(key + ".modes_w", "must be >= 0");
   if (u.torsion_modes < 0 || u.torsion_modes > kMaxTorsionModes)
@@ -80,6 +81,19 @@ void check_unit_modes(const UnitDesc& u, const std::string& key) {
   if (u.slewing.stiffening != 0 && u.modes + u.modes_w == 0)
     model_error(key + ".slewing.stiffening",
                 "needs bending modes (modes or modes_w >= 1): a member without bending does not shorten");
+  if (!u.deployable) return;
+  if (u.deployable->stiffening != 0 && u.deployable->stiffening != 1)
+    model_error(key + ".deployable.stiffening", "must be true or false");
+  if (u.deployable->stiffening != 0 && u.modes + u.modes_w == 0)
+    model_error(key + ".deployable.stiffening",
+                "needs bending modes (modes or modes_w >= 1): a member without bending does not shorten");
+  if (flexible && !generated::find_spatial_telescopic_kernel(u.modes, u.modes_w, u.torsion_modes))
+    model_error(key + ".modes", "the spatial kernel catalogue has no telescopic unit with modes " +
+                                    std::to_string(u.modes) + ", modes_w " + std::to_string(u.modes_w) +
+                                    ", torsion_modes " + std::to_string(u.torsion_modes) + " (it holds modes 0.." +
+                                    std::to_string(generated::kMaxSpatialTeleModes) + ", modes_w 0.." +
+                                    std::to_string(generated::kMaxSpatialTeleModesW) + ", torsion_modes 0.." +
+                                    std::to_string(generated::kMaxSpatialTeleTorsionModes) + ")");
 }
 
 void check_unit(const UnitDesc& u, const std::string& key) {
@@ -112,6 +126,27 @@ void add_modal_coordinates(Model& m, const std::string& prefix, CoordKind kind, 
   for (Coordinate& c : modal_coordinates(prefix, kind, count, unit, initial, rate)) add_coordinate(m, std::move(c));
 }
 
+/// A telescopic unit's segments and payload point mass for its kernel (SpatialTelescopicParams).
+generated::SpatialTelescopicParams telescopic_params(const UnitDesc& u, double m_tip) {
+  generated::SpatialTelescopicParams p;
+  p.m_s = u.slewing.m;
+  p.L_s = u.slewing.L;
+  p.EI_s = u.slewing.EI;
+  p.EI_w_s = u.slewing_w.EI_w;
+  p.GJ_s = u.slewing_w.GJ;
+  p.iota_s = u.slewing_w.torsional_inertia;
+  p.k_s = u.slewing.stiffening;
+  p.m_d = u.deployable->m;
+  p.L_d = u.deployable->L;
+  p.EI_d = u.deployable->EI;
+  p.EI_w_d = u.deployable_w.EI_w;
+  p.GJ_d = u.deployable_w.GJ;
+  p.iota_d = u.deployable_w.torsional_inertia;
+  p.k_d = u.deployable->stiffening;
+  p.m_tip = m_tip;
+  return p;
+}
+
 /// Unit k's modal coordinates delta_k_j, delta_w_k_j, tau_k_1 (from the next index on) and its
 /// Flex's share of them: the counts, eta0 and the dampers (v's, w's; twist none).
 Flex add_unit_modes(Model& m, const UnitDesc& u, int k) {
@@ -132,13 +167,23 @@ Flex add_unit_modes(Model& m, const UnitDesc& u, int k) {
   return f;
 }
 
-/// A fixed-length unit with modes: `slew` (its joint and rigid part: m_J, a rigid joint's rotor)
-/// becomes the flexible body of Model::Flex, its line mass and the payload's point mass the
-/// kernel's, the payload's rotary inertia a Fixed node at the tip; returns the next unit's offset
-/// in the tip frame (zero).
+/// A unit with modes: `slew` (its joint and rigid part: m_J, a rigid joint's rotor) becomes the
+/// flexible body of Model::Flex, its line masses and the payload's point mass the kernel's, the
+/// payload's rotary inertia a Fixed node at the tip; a telescopic unit's l (length_k) is the body's
+/// internal coordinate before its modal ones.  Returns the next unit's offset in the tip frame (zero).
 Vec3 add_flexible_body(Model& m, const UnitDesc& u, int k, Node& slew, double m_tip, const Vec3& J_tip) {
+  const std::string key = "units[" + std::to_string(k) + "]";
+  const int z0 = m.n;
+  if (u.deployable)
+    add_coordinate(m, "length_" + std::to_string(k + 1), CoordKind::Length, k, u.length, key + ".length",
+                   length_range(u), false);
   Flex f = add_unit_modes(m, u, k);
   f.node = static_cast<int>(m.nodes.size());
+  f.z0 = z0;
+  if (u.deployable) {   // the kernel found by check_unit_modes
+    f.tele = generated::find_spatial_telescopic_kernel(u.modes, u.modes_w, u.torsion_modes);
+    f.tele_params = telescopic_params(u, m_tip);
+  }
   f.stiffening = u.slewing.stiffening != 0;
   f.params.m = u.slewing.m;
   f.params.L = u.slewing.L;
@@ -147,8 +192,9 @@ Vec3 add_flexible_body(Model& m, const UnitDesc& u, int k, Node& slew, double m_
   f.params.GJ = u.slewing_w.GJ;
   f.params.iota = u.slewing_w.torsional_inertia;
   f.params.m_tip = m_tip;
-  f.kernel = generated::find_spatial_unit_kernel(f.nv, f.nw, f.nt);
-  if (!f.kernel || f.size() > Workspace::kMaxEta)
+  f.stiffening = f.stiffening || (u.deployable && u.deployable->stiffening != 0);
+  if (!f.tele) f.kernel = generated::find_spatial_unit_kernel(f.nv, f.nw, f.nt);
+  if ((!f.kernel && !f.tele) || f.nz() > Workspace::kMaxEta)
     model_error("units[" + std::to_string(k) + "].modes",
                 "the spatial kernel catalogue has no unit with modes " + std::to_string(f.nv) + ", modes_w " +
                     std::to_string(f.nw) + ", torsion_modes " + std::to_string(f.nt) + " (it holds modes 0.." +
@@ -160,9 +206,9 @@ Vec3 add_flexible_body(Model& m, const UnitDesc& u, int k, Node& slew, double m_
                                            std::to_string(k) + "]): gradient is");
   slew.flex = static_cast<int>(m.flex.size());
   m.unit_flex.back() = slew.flex;
+  m.unit_length.push_back(f.tele ? f.z0 : -1);
   m.flex.push_back(std::move(f));
   m.nodes.push_back(slew);
-  m.unit_length.push_back(-1);
   if (J_tip != Vec3::Zero()) {   // turning with the tip frame C_k R_z(v'(L)) R_y(-w'(L)) R_x(tau(L))
     Node payload;
     payload.type = Node::Fixed;
@@ -172,17 +218,6 @@ Vec3 add_flexible_body(Model& m, const UnitDesc& u, int k, Node& slew, double m_
     m.nodes.push_back(payload);
   }
   return Vec3::Zero();
-}
-
-/// A telescopic unit with modes: its modal coordinates after length_k and its Flex (no kernel:
-/// the dense reference reads the unit from Model::desc; the recursion's nodes are the rigid
-/// telescopic unit's until it carries the flexible one, issue 25).
-void add_telescopic_modes(Model& m, const UnitDesc& u, int k) {
-  Flex f = add_unit_modes(m, u, k);
-  f.node = static_cast<int>(m.nodes.size()) - 2;
-  f.stiffening = u.slewing.stiffening != 0 || u.deployable->stiffening != 0;
-  m.unit_flex.back() = static_cast<int>(m.flex.size());
-  m.flex.push_back(std::move(f));
 }
 
 /// Unit k's bodies: [rotor (flexible joint)], the slewing body, [the deployable body], hanging
@@ -230,8 +265,7 @@ Vec3 add_unit(Model& m, const UnitDesc& u, int k, const Vec3& offset) {
     slew.c = u.joint.damping;
     m.unit_beta.push_back(slew.coord);
   }
-  const bool flexible = u.modes + u.modes_w + u.torsion_modes > 0;
-  if (flexible && !tele) return add_flexible_body(m, u, k, slew, m_tip, J_tip);
+  if (u.modes + u.modes_w + u.torsion_modes > 0) return add_flexible_body(m, u, k, slew, m_tip, J_tip);
   add_line_mass(slew, u.slewing.m, 0, u.slewing.L);
   if (!tele) {
     add_point(slew, m_tip, u.slewing.L, J_tip);
@@ -251,7 +285,6 @@ Vec3 add_unit(Model& m, const UnitDesc& u, int k, const Vec3& offset) {
   add_line_mass(dep, u.deployable->m, -u.deployable->L, 0);
   add_point(dep, m_tip, 0, J_tip);
   m.nodes.push_back(dep);
-  if (flexible) add_telescopic_modes(m, u, k);
   return Vec3::Zero();
 }
 
