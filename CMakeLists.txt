@@ -211,7 +211,7 @@ if(FLEXSIM_BUILD_TESTS)
                    spatial_kernels:flexsim_generated spatial_tele_kernels:flexsim_generated
                    spatial_reference:flexsim_dynamics
                    spatial_runs:flexsim_scene spatial_control:flexsim_scene control_loop:flexsim_scene
-                   vibration:flexsim_scene)
+                   vibration:flexsim_scene spatial_platform_output:flexsim_scene)
     string(REPLACE ":" ";" name_lib ${name_lib})
     list(GET name_lib 0 name)
     list(GET name_lib 1 lib)

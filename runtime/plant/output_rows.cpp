@@ -40,7 +40,7 @@ std::string column_unit(const std::string& column) {
                                                           {"(err_)?\\w+_deg(_\\d+)?", "deg"},
                                                           {"energy_var_pct", "%"},
                                                           {"energy|energy_residual", "J"},
-                                                          {"r|s|x_e|y_e|z_e|err_s|platform_defl_(plus|minus|base)|(err_"
+                                                          {"r|s|x_e|y_e|z_e|err_s|platform_defl_(w_)?(plus|minus|base)|(err_"
                                                            ")?length_\\d+|tip_defl_(w_)?\\d+|joint_[xyz]_\\d+",
                                                            "m"},
                                                           {"H_[xyz]", "kg m^2/s"},
@@ -91,6 +91,13 @@ OutputRows::OutputRows(const spatial::Model& m) : sm_(&m), c_(m) {
   const int n_units = static_cast<int>(m.desc.units.size());
   names_ = {"t"};
   if (m.free_root) names_.insert(names_.end(), {"pitch_deg", "roll_deg", "yaw_deg"});
+  if (m.platform.kernel) {   // a flexible platform: v, then w, at +L/2, -L/2 and (with units) the base's s
+    for (const char* family : {"platform_defl_", "platform_defl_w_"}) {
+      for (const char* at : {"plus", "minus", "base"}) {
+        if (n_units > 0 || at[0] != 'b') names_.push_back(std::string(family) + at);
+      }
+    }
+  }
   for (int k = 0; k < n_units; ++k) {
     const std::string num = std::to_string(k + 1);
     names_.push_back("alpha_deg_" + num);
@@ -301,7 +308,25 @@ void spatial_tip_columns(const spatial::Model& m, int k, const std::vector<doubl
   v.insert(v.end(), {defl, defl_w, theta[2] * kRad2Deg});
 }
 
-/// The spatial model's [pitch_deg, roll_deg, yaw_deg], alpha_deg_k, [beta_deg_k], length_k,
+/// A flexible platform's platform_defl_plus, _minus, [_base] (v at x = +L/2, -L/2, s: the planar
+/// columns) and platform_defl_w_plus, _w_minus, [_w_base] (w): the y_1 and z_1 components of its
+/// axis point r(x, eta_p) in F_1 (SPATIAL.md S6)
+void spatial_platform_columns(const spatial::Model& m, const std::vector<double>& q, std::vector<double>& v) {
+  const double L = m.desc.platform->beam.L;
+  std::vector<double> at = {L / 2, -L / 2};
+  if (!m.desc.units.empty()) at.push_back(q[m.find("s")]);
+  std::vector<double> w;
+  spatial::Vec3 r;
+  spatial::Mat3 E;
+  for (double x : at) {
+    spatial::platform_frame(m, q.data(), x, r, E);
+    v.push_back(r[1]);
+    w.push_back(r[2]);
+  }
+  v.insert(v.end(), w.begin(), w.end());
+}
+
+/// The spatial model's [pitch_deg, roll_deg, yaw_deg], [the flexible platform's], alpha_deg_k, [beta_deg_k], length_k,
 /// tip_defl_k, tip_defl_w_k, twist_deg_k and x_e, y_e, z_e (the tip relative to D_1, in F_1)
 void spatial_unit_columns(const spatial::Model& m, const std::vector<double>& q, const spatial::Vec3& tip,
                           std::vector<double>& v) {
@@ -310,6 +335,7 @@ void spatial_unit_columns(const spatial::Model& m, const std::vector<double>& q,
     v.push_back(q[4] * kRad2Deg);   // roll, yaw: relative to the local vertical already
     v.push_back(q[5] * kRad2Deg);
   }
+  if (m.platform.kernel) spatial_platform_columns(m, q, v);
   const int n_units = static_cast<int>(m.desc.units.size());
   for (int k = 0; k < n_units; ++k) {
     v.push_back(q[m.alpha(k)] * kRad2Deg);

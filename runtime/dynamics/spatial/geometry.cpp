@@ -93,6 +93,12 @@ void body_points(const Model& m, const Member& mb, const double* q, Vec3* r) {
     return;
   }
   const double last = mb.points > 1 ? mb.points - 1 : 1;
+  if (mb.kind == MemberKind::Platform && m.platform.kernel) {   // the deflected axis r(x, eta_p), the kernel's point
+    const double L = m.desc.platform->beam.L;
+    Mat3 E;
+    for (int j = 0; j < mb.points; ++j) platform_frame(m, q, -L / 2 + L * j / last, r[j], E);
+    return;
+  }
   double x0 = 0, length = 0;   // the material x0 .. x0 + length on the body's x axis
   switch (mb.kind) {
     case MemberKind::Platform:

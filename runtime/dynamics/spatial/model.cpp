@@ -309,10 +309,6 @@ void add_platform(Model& m, const SystemDesc& d) {
   if (!d.platform)
     model_error("platform", std::string("a") + (m.orbit ? "n orbit" : " free") + " scene needs a platform");
   const PlatformDesc& p = *d.platform;
-  // the recursion and the reference do not carry the flexible platform yet (issue 25): remove this refusal with them
-  if (p.modes != 0) model_error("platform.modes", "the spatial model has a rigid platform only so far (modes: 0)");
-  if (p.modes_w != 0)
-    model_error("platform.modes_w", "the spatial model has a rigid platform only so far (modes_w: 0)");
   check_platform_modes(p);
   require_positive(p.beam.L, "platform.length");
   require_nonnegative(p.beam.m, "platform.mass");

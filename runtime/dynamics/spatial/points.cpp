@@ -3,7 +3,9 @@
 // C = C_p Rot(a, q) and D = D_p + C_p o for a revolute joint, D = D_p + C_p (o + q e_x) for a
 // prismatic one, C = C_p and D = D_p + C_p o for a fixed one; after a flexible body its deflected
 // tip (SPATIAL.md S3, the kernel's tip kinematics), D + C r(eta) with the attachment frame
-// C R_z(theta_0) R_y(-theta_1) R_x(theta_2), is the next body's parent frame.
+// C R_z(theta_0) R_y(-theta_1) R_x(theta_2), is the next body's parent frame.  On a flexible
+// platform the base body sliding by s hangs at the deflected axis instead of at s e_x:
+// D = r(s, eta_p) = (s - c(s), v(s), w(s)), C = R_z(v'(s)) R_y(-w'(s)) (the platform kernel's point).
 #include <Eigen/Geometry>
 
 #include "flexible_body.hpp"
@@ -17,6 +19,17 @@ Mat3 platform_attitude(const double* q) {
          Eigen::AngleAxisd(q[5], Vec3::UnitX()).toRotationMatrix();
 }
 
+void platform_frame(const Model& m, const double* q, double s, Vec3& r, Mat3& E) {
+  const PlatformFlex& f = m.platform;
+  constexpr int kMax = generated::kMaxSpatialPlatformModes + generated::kMaxSpatialPlatformModesW;
+  double J[3 * kMax], dtheta[3 * kMax], J_s[3 * kMax], dtheta_s[3 * kMax], rate[kMax] = {};
+  Vec3 rdd, theta, r_s, r_ss, theta_s, theta_ss;
+  f.kernel->point(f.params, f.stiffening ? 1 : 0, s, q + f.eta0, rate, r.data(), J, rdd.data(), theta.data(), dtheta,
+                  r_s.data(), r_ss.data(), J_s, theta_s.data(), theta_ss.data(), dtheta_s);
+  E = Eigen::AngleAxisd(theta[0], Vec3::UnitZ()).toRotationMatrix() *
+      Eigen::AngleAxisd(-theta[1], Vec3::UnitY()).toRotationMatrix();
+}
+
 void node_frames(const Model& m, const double* q, std::vector<Mat3>& C, std::vector<Vec3>& D, Vec3* end) {
   C.resize(m.nodes.size());
   D.resize(m.nodes.size());
@@ -25,7 +38,11 @@ void node_frames(const Model& m, const double* q, std::vector<Mat3>& C, std::vec
   for (std::size_t i = 0; i < m.nodes.size(); ++i) {
     const Node& b = m.nodes[i];
     const Vec3 o = b.type == Node::Prismatic ? Vec3(b.offset + q[b.coord] * Vec3::UnitX()) : b.offset;
-    Dp += Cp * o;
+    if (i == 0 && m.free_root && m.platform.kernel) {   // the base on the deflected platform, at s
+      platform_frame(m, q, q[b.coord], Dp, Cp);
+    } else {
+      Dp += Cp * o;
+    }
     if (b.type == Node::Revolute) Cp = Cp * Eigen::AngleAxisd(q[b.coord], b.axis).toRotationMatrix();
     C[i] = Cp;
     D[i] = Dp;

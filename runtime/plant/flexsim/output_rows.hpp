@@ -50,7 +50,8 @@ struct OutputSettings {
 class OutputRows {
  public:
   explicit OutputRows(const Model& m);
-  /// The spatial model's rows (SPATIAL.md S6): t, [pitch_deg, roll_deg, yaw_deg], alpha_deg_k,
+  /// The spatial model's rows (SPATIAL.md S6): t, [pitch_deg, roll_deg, yaw_deg], {platform_defl_plus,
+  /// _minus, [_base], platform_defl_w_plus, _w_minus, [_w_base]} ({...}: a flexible platform), alpha_deg_k,
   /// beta_deg_k (flexible joints), length_k, x_e, y_e, z_e, energy, energy_var_pct,
   /// energy_residual, [s], joint_x_k, joint_y_k, joint_z_k, H_x, H_y, H_z ([...]: free scenes;
   /// positions relative to D_1 in F_1, H about the mass centre, inertial), then the extra and full

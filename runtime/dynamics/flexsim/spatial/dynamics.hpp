@@ -206,6 +206,9 @@ void dense_forward_dynamics(const Model& m, const double* q, const double* qd, c
 
 /// C_1 = R_z(pitch) R_y(roll) R_x(yaw) of a free or orbit scene's platform, q[3..5] (points.cpp).
 Mat3 platform_attitude(const double* q);
+/// A flexible platform's attachment frame at x = s (SPATIAL.md S3), in F_1: its origin r(s, eta_p)
+/// and axes E = R_z(v'(s)) R_y(-w'(s)), from the platform kernel's point (points.cpp).
+void platform_frame(const Model& m, const double* q, double s, Vec3& r, Mat3& E);
 /// Every node's frame relative to F_1 (ground scenes: F_I): its axes C[i] in F_1's and its
 /// origin D[i] - D_1, composed outward as the Node's comment says (points.cpp); `end` (may be
 /// nullptr) the origin of the frame the last body hands on (after a flexible body: its deflected tip).
