@@ -18,6 +18,7 @@
 #include "flexsim/scene.hpp"
 #include "flexsim/spatial/dynamics.hpp"
 #include "flexsim/spatial/geometry.hpp"
+#include "flexsim/spatial/reference.hpp"
 
 namespace flexsim {
 namespace {
@@ -133,6 +134,38 @@ TEST_F(PlatformOutput, TheChainHangsAtTheDeflectedPlatform) {
     EXPECT_LT((joints[1] - (r + E * (joints0[1] - s * Vec3::UnitX()))).norm(), 1e-12);
     EXPECT_LT((tip - (r + E * (tip0 - s * Vec3::UnitX()))).norm(), 1e-12);
     EXPECT_GT((tip - tip0).norm(), 1e-3);   // the platform's deflection moves the tip
+  }
+}
+
+// The same against the dense reference's own kinematics (reference.cpp, its shapes and
+// foreshortening of its own): its expansion points D_1, the base at s and each unit's D_k, and
+// the payload's element at the tip, in F_I; with the platform's foreshortening and without.
+TEST_F(PlatformOutput, TheJointPointsAreTheReferencesElements) {
+  for (const bool stiffening : {false, true}) {
+    Scene st = parse_scene(kScene);
+    st.system.platform->beam.stiffening = stiffening;
+    const spatial::Model ms = spatial::Model::build(st.system);
+    for (int trial = 0; trial < 10; ++trial) {
+      const std::vector<double> q = random_q(ms, rng), qd(ms.n, 0.0);
+      std::vector<spatial::reference::Anchor> anchors;
+      std::vector<spatial::reference::Pair> pairs;
+      const std::vector<spatial::reference::Mass> es =
+          spatial::reference::masses(ms, q.data(), qd.data(), nullptr, false, &anchors, &pairs);
+      ASSERT_EQ(anchors.size(), 4u);
+      const Vec3 D1(q[0], q[1], q[2]);
+      const Mat3 C1 = spatial::platform_attitude(q.data());
+      auto inertial = [&](const Vec3& x) { return Vec3(D1 + C1 * x); };
+      std::vector<Mat3> C;
+      std::vector<Vec3> D;
+      spatial::node_frames(ms, q.data(), C, D);
+      std::vector<Vec3> joints;
+      Vec3 tip;
+      spatial::joint_points(ms, q.data(), joints, tip);
+      EXPECT_LT((inertial(D[0]) - anchors[1].x.cast<double>()).norm(), 1e-12) << "base, stiffening " << stiffening;
+      for (int k = 0; k < 2; ++k)
+        EXPECT_LT((inertial(joints[k]) - anchors[2 + k].x.cast<double>()).norm(), 1e-12) << "joint " << k + 1;
+      EXPECT_LT((inertial(tip) - es.back().x.cast<double>()).norm(), 1e-12) << "tip, stiffening " << stiffening;
+    }
   }
 }
 
