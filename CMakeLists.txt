@@ -241,6 +241,8 @@ if(FLEXSIM_BUILD_TESTS)
   target_compile_definitions(spatial_runs_test PRIVATE FLEXSIM_BINARY="$<TARGET_FILE:flexsim>"
                                                       FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   add_dependencies(spatial_runs_test flexsim)
+  target_compile_definitions(spatial_platform_output_test PRIVATE FLEXSIM_BINARY="$<TARGET_FILE:flexsim>")
+  add_dependencies(spatial_platform_output_test flexsim)
   target_compile_definitions(lifecycle_test PRIVATE FLEXSIM_BINARY="$<TARGET_FILE:flexsim>"
                                                    FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   add_dependencies(lifecycle_test flexsim)

@@ -5,9 +5,15 @@
 // (S6), and geometry.bin's platform lies on the deformed axis.  The shapes here are the free-free
 // beam's closed form (MODEL.md §1), evaluated in the test, not the generated kernel's.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
 #include <random>
 #include <string>
 #include <vector>
@@ -83,7 +89,7 @@ units:
     slewing: {mass: 100, length: 5, EI: 5e4}
     payload: {mass: 30}
     alpha: {mode: free}
-simulation: {t_end: 1, output_dt: 0.5}
+simulation: {t_end: 2, output_dt: 0.5}
 )";
 
 /// A random state: angles and modal coordinates of a few tenths, s within the platform.
@@ -240,6 +246,65 @@ TEST_F(PlatformOutput, TheGeometryDrawsTheDeformedAxis) {
     axis_point(m, q, q[m.find("s")], r, E);
     EXPECT_LT((Vec3(xyz[3 * K], xyz[3 * K + 1], xyz[3 * K + 2]) - C1 * r).norm(), 1e-12);
   }
+}
+
+// A short run through `flexsim run --full`: it completes, and every row's six columns are the
+// closed form at the row's own q (the CSV's q_platform_delta_*, q_s: "%.15g"), the platform ringing
+// from its initial deflection.
+TEST_F(PlatformOutput, AFlexsimRunWritesThePlatformColumns) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("flexsim_platout_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::string text = kScene;
+  const std::string from = "  modes_w: 1\n  pitch:";
+  text.replace(text.find(from), from.size(),
+               "  modes_w: 1\n  deflection: {initial: [0.01, 0.005]}\n  deflection_w: {initial: [0.008]}\n  pitch:");
+  const std::string times = "output_dt: 0.5";
+  text.replace(text.find(times), times.size(), "output_dt: 0.05");
+  std::ofstream(dir / "scene.yaml") << text;
+  const std::string cmd = std::string(FLEXSIM_BINARY) + " run " + (dir / "scene.yaml").string() + " --out " +
+                          (dir / "out").string() + " --full > " + (dir / "log").string() + " 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << std::ifstream(dir / "log").rdbuf();
+  std::ifstream in(dir / "out" / "timeseries.csv");
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> names;
+  std::stringstream hs(line);
+  for (std::string c; std::getline(hs, c, ',');) names.push_back(c);
+  std::vector<std::string> want = OutputRows(m).columns();
+  for (const char* prefix : {"q_", "qd_"}) {
+    for (const Coordinate& c : m.coords) want.push_back(prefix + c.name);
+  }
+  EXPECT_EQ(names, want);
+  auto col = [&](const std::string& n) { return std::find(names.begin(), names.end(), n) - names.begin(); };
+  const double L = m.platform.params.L;
+  int rows = 0;
+  double lo = 1, hi = -1;
+  while (std::getline(in, line)) {
+    std::vector<double> v;
+    std::stringstream ls(line);
+    for (std::string c; std::getline(ls, c, ',');) v.push_back(std::stod(c));
+    std::vector<double> q(m.n);
+    for (int i = 0; i < m.n; ++i) q[i] = v[col("q_" + m.coords[i].name)];
+    int c = 0;
+    for (const char* family : {"platform_defl_", "platform_defl_w_"}) {
+      for (const char* at : {"plus", "minus", "base"}) {
+        const double x = at[0] == 'p' ? L / 2 : at[0] == 'm' ? -L / 2 : q[m.find("s")];
+        Vec3 r;
+        Mat3 E;
+        axis_point(m, q, x, r, E);
+        EXPECT_NEAR(v[col(std::string(family) + at)], r[c < 3 ? 1 : 2], 1e-12) << family << at << " row " << rows;
+        ++c;
+      }
+    }
+    lo = std::min(lo, v[col("platform_defl_plus")]);
+    hi = std::max(hi, v[col("platform_defl_plus")]);
+    ++rows;
+  }
+  EXPECT_EQ(rows, 41);
+  EXPECT_GT(hi - lo, 1e-2);   // it rings: from +15 mm (phi_j(1) = 1) through the other side
+  fs::remove_all(dir);
 }
 
 }   // namespace
