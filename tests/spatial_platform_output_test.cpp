@@ -276,7 +276,7 @@ TEST_F(PlatformOutput, AFlexsimRunWritesThePlatformColumns) {
   for (const char* prefix : {"q_", "qd_"}) {
     for (const Coordinate& c : m.coords) want.push_back(prefix + c.name);
   }
-  EXPECT_EQ(names, want);
+  ASSERT_EQ(names, want);
   auto col = [&](const std::string& n) { return std::find(names.begin(), names.end(), n) - names.begin(); };
   const double L = m.platform.params.L;
   int rows = 0;
