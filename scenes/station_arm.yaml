@@ -1,9 +1,9 @@
 # A seven-joint arm on a large flexible platform in the manner of the space station's arm (issue 26):
 # shoulder roll-yaw-pitch, elbow pitch, wrist pitch-yaw-roll; two 7.1 m carbon-fibre booms bending
 # in both planes and twisting, short rigid offsets between the joints, a 4 t payload. The platform
-# is a 108 m truss of 420 t in a 400 km orbit under the gravity gradient, its axis along the local
-# vertical (x_1 radial, y_1 along track, z_1 the orbit normal), pitch, roll and yaw free; a hub
-# gives it the inertia about its own axis that a free yaw needs (SPATIAL.md S2).
+# is a 108 m truss of 420 t bending in both planes, in a 400 km orbit under the gravity gradient,
+# its axis along the local vertical (x_1 radial, y_1 along track, z_1 the orbit normal), pitch, roll
+# and yaw free; a hub gives it the inertia about its own axis that a free yaw needs (SPATIAL.md S2).
 #
 # The arm hangs at s = 20 m. The shoulder yaw (about z) turns it to along track at 90 deg; the
 # shoulder pitch then turns about the radial axis: its slew of 30 deg, with the elbow's 40 deg and
@@ -15,9 +15,15 @@ environment: {type: orbit, altitude: 400e3, gravity: gradient}
 platform:
   mass: 4.2e5                                     # kg
   length: 108                                     # m
+  # the truss's rigidities, chosen for its lowest bending frequencies: a free-free beam of line
+  # mass 420 t / 108 m = 3890 kg/m has omega_1 = 4.730^2 sqrt(EI / (rho L^4)), 0.97 rad/s (0.15 Hz)
+  # at EI = 1e9 and 1.19 rad/s (0.19 Hz) at 1.5e9: the order commonly given for the space
+  # station's first structural modes (about 0.1-0.2 Hz; an estimate, not a measured value of its
+  # truss); one mode in each plane, undamped as the booms
   EI: 1.0e9                                       # N m^2, bending along y_1 (in the orbit plane)
   EI_w: 1.5e9                                     # along z_1 (out of it)
-  modes: 0                                        # rigid so far: see docs/spatial.md
+  modes: 1
+  modes_w: 1
   hub: {mass: 0, inertia: [1.0e8, 0, 0]}          # kg m^2 about the truss's own axis
 base:
   s: {initial: 20, mode: locked}
