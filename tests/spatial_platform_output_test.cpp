@@ -59,7 +59,8 @@ void axis_point(const spatial::Model& m, const std::vector<double>& q, double x,
     (j < f.nv ? dv : dw) += dphi / L * eta;
   }
   r = Vec3(x, v, w);
-  E = Eigen::AngleAxisd(dv, Vec3::UnitZ()).toRotationMatrix() * Eigen::AngleAxisd(-dw, Vec3::UnitY()).toRotationMatrix();
+  E = Eigen::AngleAxisd(dv, Vec3::UnitZ()).toRotationMatrix() *
+      Eigen::AngleAxisd(-dw, Vec3::UnitY()).toRotationMatrix();
 }
 
 /// A free platform of 2 + 1 modes (v, w), with two units behind it: a flexible one about z and a

@@ -40,8 +40,8 @@ std::string column_unit(const std::string& column) {
                                                           {"(err_)?\\w+_deg(_\\d+)?", "deg"},
                                                           {"energy_var_pct", "%"},
                                                           {"energy|energy_residual", "J"},
-                                                          {"r|s|x_e|y_e|z_e|err_s|platform_defl_(w_)?(plus|minus|base)|(err_"
-                                                           ")?length_\\d+|tip_defl_(w_)?\\d+|joint_[xyz]_\\d+",
+                                                          {"r|s|x_e|y_e|z_e|err_s|platform_defl_(w_)?(plus|minus|base)|"
+                                                           "(err_)?length_\\d+|tip_defl_(w_)?\\d+|joint_[xyz]_\\d+",
                                                            "m"},
                                                           {"H_[xyz]", "kg m^2/s"},
                                                           {"u_(pitch|roll|yaw|alpha_\\d+)", "N m"},
