@@ -214,7 +214,7 @@ if(FLEXSIM_BUILD_TESTS)
                    spatial_tele_reference:flexsim_scene spatial_platform_dynamics:flexsim_simulation
                    spatial_tele_dynamics:flexsim_scene
                    spatial_runs:flexsim_scene spatial_control:flexsim_scene control_loop:flexsim_scene
-                   vibration:flexsim_scene)
+                   vibration:flexsim_scene spatial_platform_output:flexsim_scene)
     string(REPLACE ":" ";" name_lib ${name_lib})
     list(GET name_lib 0 name)
     list(GET name_lib 1 lib)
@@ -244,6 +244,8 @@ if(FLEXSIM_BUILD_TESTS)
   target_compile_definitions(spatial_runs_test PRIVATE FLEXSIM_BINARY="$<TARGET_FILE:flexsim>"
                                                       FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   add_dependencies(spatial_runs_test flexsim)
+  target_compile_definitions(spatial_platform_output_test PRIVATE FLEXSIM_BINARY="$<TARGET_FILE:flexsim>")
+  add_dependencies(spatial_platform_output_test flexsim)
   target_compile_definitions(lifecycle_test PRIVATE FLEXSIM_BINARY="$<TARGET_FILE:flexsim>"
                                                    FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   add_dependencies(lifecycle_test flexsim)
