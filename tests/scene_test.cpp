@@ -556,11 +556,8 @@ TEST(SceneSpatial, EveryKeyGoesToItsField) {
   EXPECT_DOUBLE_EQ(d.platform->beam.EI, 1e6);
   EXPECT_EQ(d.platform->modes, 2);
   EXPECT_DOUBLE_EQ(d.base.s.initial, 1);
-  // and the model's checks refuse what it cannot build yet, at its key and line (its flexible
-  // telescopic unit runs: the flexible platform)
-  const SceneError e = error_of(kEverySpatialKey, "all.yaml");
-  EXPECT_EQ(e.key, "platform.modes");
-  EXPECT_EQ(e.line, 8);
+  // and the model's checks build all of it (a flexible platform, a flexible telescopic unit)
+  EXPECT_NO_THROW(parse_scene(kEverySpatialKey, "all.yaml"));
 }
 
 TEST(SceneSpatial, DefaultsOfASpatialScene) {
