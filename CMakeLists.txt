@@ -212,7 +212,7 @@ if(FLEXSIM_BUILD_TESTS)
                    spatial_kernels:flexsim_generated spatial_tele_kernels:flexsim_generated
                    spatial_reference:flexsim_dynamics spatial_platform_reference:flexsim_dynamics
                    spatial_tele_reference:flexsim_scene spatial_platform_dynamics:flexsim_simulation
-                   spatial_tele_dynamics:flexsim_scene
+                   spatial_tele_dynamics:flexsim_scene spatial_paper_runs:flexsim_scene
                    spatial_runs:flexsim_scene spatial_control:flexsim_scene control_loop:flexsim_scene
                    vibration:flexsim_scene spatial_platform_output:flexsim_scene)
     string(REPLACE ":" ";" name_lib ${name_lib})
@@ -230,6 +230,7 @@ if(FLEXSIM_BUILD_TESTS)
   target_compile_definitions(shaping_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_compile_definitions(spatial_control_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_compile_definitions(spatial_tele_dynamics_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  target_compile_definitions(spatial_paper_runs_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_compile_definitions(spatial_tele_reference_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_compile_definitions(control_loop_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_compile_definitions(vibration_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

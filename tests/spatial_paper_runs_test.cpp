@@ -1,0 +1,143 @@
+// Issue 25's planar reduction at run level (SPATIAL.md S7): the paper's scenes (scenes/case1..4.yaml,
+// fig8.yaml with its controller) and the stress scenes the spatial model represents, loaded as
+// written and run as `model: spatial` beside the planar run: every column both have within 1e-8 of
+// its range at rtol 1e-12, every out-of-plane column exactly zero.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "flexsim/run.hpp"
+#include "flexsim/scene.hpp"
+
+namespace flexsim {
+namespace {
+
+using Series = std::map<std::string, std::vector<double>>;
+
+/// The scene as `model: spatial`: nothing else changes (a planar scene has no w modes, no twist,
+/// every axis z). On a platform roll and yaw are free with a massless hub diag(J, J, 0), J = 1 kg m^2
+/// (SPATIAL.md S7): inertia about the platform's axis only, no pitch torque (3 n^2 (J_y - J_x) = 0),
+/// but MacCullagh's term mu J / (2 r^3) pushes the platform out by 1.5 J / (m r^2) of its pull,
+/// which the planar line platform has not: 3.9e-11 of it with J = m L^2 / 12 = 1.44e8 kg m^2, a
+/// constant 3.4e-10 m/s^2 between platform and arm that the tip deflections follow (case4's
+/// tip_defl_2 then 2.5e-7 of its range off the planar run's, 1e-8 allowed; 6e-11 with J = 1 or
+/// roll and yaw locked). With J = 1 it is 2.7e-19 of the pull.
+SystemDesc as_spatial(SystemDesc d) {
+  d.model = ModelKind::Spatial;
+  if (d.platform) {
+    d.platform->hub = Hub{0, {1, 1, 0}};
+    d.platform->roll = d.platform->yaw = CoordSpec{};
+    d.platform->roll.mode = d.platform->yaw.mode = CoordMode::Free;
+  }
+  return d;
+}
+
+Series run_rows(const SystemDesc& d, const std::optional<ControlDesc>& c, const SimulationSettings& s) {
+  Simulation run(d, c, s);
+  run.keep_rows(true);
+  EXPECT_EQ(run.run_to_end(), RunStatus::Completed) << run.failure();
+  Series out;
+  for (const std::vector<double>& row : run.rows()) {
+    for (std::size_t i = 0; i < row.size(); ++i) out[run.columns()[i]].push_back(row[i]);
+  }
+  return out;
+}
+
+/// A column of the spatial rows that is out of the plane: zero in a planar scene's spatial run.
+bool out_of_plane(const std::string& name) {
+  for (const char* prefix : {"z_e", "joint_z_", "tip_defl_w_", "twist_deg_", "roll_deg", "yaw_deg", "H_x", "H_y",
+                             "platform_defl_w", "q_delta_w_", "qd_delta_w_", "q_tau_", "qd_tau_", "q_roll", "qd_roll",
+                             "q_yaw", "qd_yaw", "q_z_1", "qd_z_1"})
+    if (name.rfind(prefix, 0) == 0) return true;
+  return false;
+}
+
+struct Compared {
+  int columns = 0, zero = 0;
+  double worst = 0;   // the largest difference in its column's range
+  std::string worst_column;
+};
+
+/// The scene at `path` over [0, window] at rtol 1e-12 by `integrator`, planar and spatial, its rows
+/// compared. The integrator is rk8 where the scene is not stiff: the scenes' bdf at rtol 1e-12 is
+/// itself 5.3e-8 of case4's tip_defl_2 range off its run at 1e-13 (rk8 3.8e-11), and the two models'
+/// runs take different steps.
+Compared expect_planar_run(const std::string& path, double window, const char* integrator = "rk8") {
+  const Scene scene = load_scene(std::string(FLEXSIM_SOURCE_DIR "/scenes/") + path);
+  SimulationSettings s = scene.simulation;
+  s.t_end = std::min(s.t_end, window);
+  s.rtol = 1e-12;
+  s.integrator = integrator;
+  const auto start = std::chrono::steady_clock::now();
+  const Series planar = run_rows(scene.system, scene.control, s);
+  const Series spatial = run_rows(as_spatial(scene.system), scene.control, s);
+  // An orbit scene's energies are the orbit's total, some -3.5e12 J: its rounding (eps |E|, 8e-4 J)
+  // is not 1e-8 of the arm's range (spatial_control_test); on the ground they are compared.
+  const bool orbit = scene.system.env.type == EnvType::Orbit;
+  Compared c;
+  for (const auto& [name, q] : spatial) {
+    if (out_of_plane(name)) {
+      const auto moved = std::find_if(q.begin(), q.end(), [](double x) { return x != 0; });
+      EXPECT_TRUE(moved == q.end()) << path << ": " << name << " is " << *moved << " at row " << moved - q.begin();
+      ++c.zero;
+      continue;
+    }
+    // H_z, about the orbit normal, is the only in-plane column the planar rows have not
+    if (!planar.count(name)) EXPECT_EQ(name, "H_z") << path << ": a spatial column neither compared nor zero";
+    if (!planar.count(name) || (orbit && name.rfind("energy", 0) == 0)) continue;
+    const std::vector<double>& p = planar.at(name);
+    // E - E0 - W is each run's integration error, of the energy's scale: held to 1e-8 of its range
+    const std::vector<double>& of = name == "energy_residual" ? planar.at("energy") : p;
+    EXPECT_EQ(p.size(), q.size()) << path << ": " << name;
+    double lo = INFINITY, hi = -INFINITY, worst = 0;
+    for (double x : of)
+      if (std::isfinite(x)) lo = std::min(lo, x), hi = std::max(hi, x);
+    for (std::size_t i = 0; i < std::min(p.size(), q.size()); ++i) {
+      if (std::isnan(p[i]) != std::isnan(q[i])) ADD_FAILURE() << path << ": " << name << " NaN in one model, row " << i;
+      if (!std::isnan(p[i])) worst = std::max(worst, std::fabs(q[i] - p[i]));
+    }
+    EXPECT_LE(worst, 1e-8 * (hi - lo)) << path << ": " << name << ", range " << hi - lo;
+    if (hi > lo && worst / (hi - lo) > c.worst) c.worst = worst / (hi - lo), c.worst_column = name;
+    ++c.columns;
+  }
+  EXPECT_GT(planar.at("t").size(), 10u) << path;
+  std::printf("%-28s %-6s %5.1f s: %2d columns, worst %.2g of its range (%s); %d out of the plane, zero (%.1f s)\n",
+              path.c_str(), integrator, s.t_end, c.columns, c.worst, c.worst_column.c_str(), c.zero,
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  return c;
+}
+
+TEST(SpatialPaperRuns, CasesOneToFourRunAsThePlanarScenes) {
+  for (const char* path : {"case1.yaml", "case2.yaml", "case3.yaml", "case4.yaml"}) expect_planar_run(path, 20);
+}
+
+// With its controller (pitch, alpha_1, length_1 to their steps): by the scene's bdf, rk8 failing at
+// t = 1.02 s in both models (h = 2.4e-6 s, the closed loop's stiffness).
+TEST(SpatialPaperRuns, Fig8WithItsControllerRunsAsThePlanarScene) { expect_planar_run("fig8.yaml", 20, "bdf"); }
+
+// The stress scenes over 20 s (ten_orbits 200 s: it writes every 10 s). Left out:
+// unstable_attitude.yaml (its tip_defl_1 moves 2.8e-7 m in 1000 s, y_e 1.5e-7 m: the planar run
+// alone at rtol 1e-12 is 6e-7 and 2.4e-8 of those ranges off its run at 1e-13); four_modes.yaml (units[0].modes: 4, the spatial telescopic catalogue holds
+// 0..2); joint_1e12.yaml (at rtol 1e-12 the spatial bdf run fails at t = 5.88 s after 1e6 steps,
+// h = 4.5e-9 s, where the planar one completes; at the scene's 1e-10 both complete); arm_100.yaml
+// and arm_1000.yaml (16 s for 1 s of arm_100, in which its tip deflections move 2e-7 m and differ
+// by 2e-15 m, the modal coordinates' absolute tolerance, 4.7e-8 of the range).
+TEST(SpatialPaperRuns, StressScenesRunAsThePlanarScenes) {
+  for (const char* path : {"stress/fast_slew_3s.yaml", "stress/fast_slew_3s_stiffened.yaml", "stress/slew_30s.yaml",
+                           "stress/spin_up_15m.yaml", "stress/folded_arm.yaml", "stress/heavy_payload.yaml",
+                           "stress/joint_1e8.yaml", "stress/length_max.yaml", "stress/length_min.yaml"})
+    expect_planar_run(path, 20);
+  expect_planar_run("stress/ten_orbits.yaml", 200);
+}
+
+}  // namespace
+}  // namespace flexsim
+
+
