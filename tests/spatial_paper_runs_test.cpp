@@ -114,6 +114,56 @@ Compared expect_planar_run(const std::string& path, double window, const char* i
   return c;
 }
 
+/// The accelerations of both at the scene's initial state (each model's own from the scene: the
+/// same state, the planar psi_k built from beta(0) and the slopes): every coordinate both have (all
+/// but the planar psi_k and the spatial beta_k, z_1, roll, yaw) to 1e-12 of the largest
+/// acceleration or of the orbit's mu / r^2 (spatial_orbit_test's rule: both are differences of that
+/// pull), and the out-of-plane ones exactly zero. Returns the largest difference in that scale.
+/// Orbit scenes only: the ground ones start at rest without a force (every acceleration 0). Not
+/// heavy_payload.yaml: its 4e5 kg payload on a 200 kg link gives delta_1_1'' 4.1e-11 apart relative
+/// (3.2e-12 of the scale), an ill-conditioned mass matrix whose bound is the suite's kappa-based
+/// one in mass-normalised units, not computed here (its run agrees to 6.2e-10 of each range).
+double expect_planar_accelerations(const std::string& path) {
+  const Scene scene = load_scene(std::string(FLEXSIM_SOURCE_DIR "/scenes/") + path);
+  Simulation planar(scene.system, scene.control, scene.simulation),
+      spatial(as_spatial(scene.system), scene.control, scene.simulation);
+  const Coordinates &pc = planar.plant().coordinates(), &sc = spatial.plant().coordinates();
+  std::vector<double> pq(pc.n), pqd(pc.n), pqdd(pc.n), plam(pc.specified.size());
+  std::vector<double> sq(sc.n), sqd(sc.n), sqdd(sc.n), slam(sc.specified.size());
+  planar.plant().full_state(0, planar.plant().initial_state().data(), pq.data(), pqd.data());
+  spatial.plant().full_state(0, spatial.plant().initial_state().data(), sq.data(), sqd.data());
+  planar.plant().accelerations(0, pq.data(), pqd.data(), pqdd.data(), plam.data());
+  spatial.plant().accelerations(0, sq.data(), sqd.data(), sqdd.data(), slam.data());
+  double scale = spatial.spatial_model()->mu / (spatial.spatial_model()->r0 * spatial.spatial_model()->r0), worst = 0;
+  for (double a : pqdd) scale = std::max(scale, std::fabs(a));
+  int compared = 0;
+  for (int i = 0; i < pc.n; ++i) {
+    const std::string& name = pc.coords[i].name;
+    const int j = sc.find(name);
+    // psi_k is beta_k's planar twin; d_x_k, d_y_k are the planar units' offsets (locked at 0)
+    if (name.rfind("psi_", 0) == 0 || name.rfind("d_x_", 0) == 0 || name.rfind("d_y_", 0) == 0) continue;
+    EXPECT_GE(j, 0) << path << ": " << name;
+    if (j < 0) continue;
+    EXPECT_EQ(sq[j], pq[i]) << path << ": " << name;   // the same state
+    EXPECT_NEAR(sqdd[j], pqdd[i], 1e-12 * scale) << path << ": " << name;
+    worst = std::max(worst, std::fabs(sqdd[j] - pqdd[i]) / scale);
+    ++compared;
+  }
+  for (int j = 0; j < sc.n; ++j)
+    if (out_of_plane("q_" + sc.coords[j].name)) EXPECT_EQ(sqdd[j], 0) << path << ": " << sc.coords[j].name;
+  EXPECT_GT(compared, 4) << path;
+  std::printf("%-28s at t = 0: %d accelerations, worst %.2g of the scale %.3g\n", path.c_str(), compared, worst, scale);
+  return worst;
+}
+
+TEST(SpatialPaperRuns, ThePapersScenesGiveThePlanarAccelerationsAtTheirInitialStates) {
+  for (const char* path : {"case1.yaml", "case2.yaml", "case3.yaml", "case4.yaml", "fig8.yaml", "stress/folded_arm.yaml",
+                           "stress/joint_1e8.yaml", "stress/joint_1e12.yaml",
+                           "stress/length_max.yaml", "stress/length_min.yaml", "stress/unstable_attitude.yaml",
+                           "stress/ten_orbits.yaml"})
+    expect_planar_accelerations(path);
+}
+
 TEST(SpatialPaperRuns, CasesOneToFourRunAsThePlanarScenes) {
   for (const char* path : {"case1.yaml", "case2.yaml", "case3.yaml", "case4.yaml"}) expect_planar_run(path, 20);
 }
