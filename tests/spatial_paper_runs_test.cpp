@@ -1,7 +1,8 @@
 // Issue 25's planar reduction at run level (SPATIAL.md S7): the paper's scenes (scenes/case1..4.yaml,
 // fig8.yaml with its controller) and the stress scenes the spatial model represents, loaded as
 // written and run as `model: spatial` beside the planar run: every column both have within 1e-8 of
-// its range at rtol 1e-12, every out-of-plane column exactly zero.
+// its range at rtol 1e-12, every out-of-plane column exactly zero; and the orbit scenes'
+// accelerations at their initial states to 1e-12.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -52,9 +53,9 @@ Series run_rows(const SystemDesc& d, const std::optional<ControlDesc>& c, const 
 
 /// A column of the spatial rows that is out of the plane: zero in a planar scene's spatial run.
 bool out_of_plane(const std::string& name) {
-  for (const char* prefix : {"z_e", "joint_z_", "tip_defl_w_", "twist_deg_", "roll_deg", "yaw_deg", "H_x", "H_y",
-                             "platform_defl_w", "q_delta_w_", "qd_delta_w_", "q_tau_", "qd_tau_", "q_roll", "qd_roll",
-                             "q_yaw", "qd_yaw", "q_z_1", "qd_z_1"})
+  for (const char* prefix :
+       {"z_e", "joint_z_", "tip_defl_w_", "twist_deg_", "roll_deg", "yaw_deg", "H_x", "H_y", "platform_defl_w",
+        "q_delta_w_", "qd_delta_w_", "q_tau_", "qd_tau_", "q_roll", "qd_roll", "q_yaw", "qd_yaw", "q_z_1", "qd_z_1"})
     if (name.rfind(prefix, 0) == 0) return true;
   return false;
 }
@@ -157,10 +158,10 @@ double expect_planar_accelerations(const std::string& path) {
 }
 
 TEST(SpatialPaperRuns, ThePapersScenesGiveThePlanarAccelerationsAtTheirInitialStates) {
-  for (const char* path : {"case1.yaml", "case2.yaml", "case3.yaml", "case4.yaml", "fig8.yaml", "stress/folded_arm.yaml",
-                           "stress/joint_1e8.yaml", "stress/joint_1e12.yaml",
-                           "stress/length_max.yaml", "stress/length_min.yaml", "stress/unstable_attitude.yaml",
-                           "stress/ten_orbits.yaml"})
+  for (const char* path :
+       {"case1.yaml", "case2.yaml", "case3.yaml", "case4.yaml", "fig8.yaml", "stress/folded_arm.yaml",
+        "stress/joint_1e8.yaml", "stress/joint_1e12.yaml", "stress/length_max.yaml", "stress/length_min.yaml",
+        "stress/unstable_attitude.yaml", "stress/ten_orbits.yaml"})
     expect_planar_accelerations(path);
 }
 
@@ -187,7 +188,5 @@ TEST(SpatialPaperRuns, StressScenesRunAsThePlanarScenes) {
   expect_planar_run("stress/ten_orbits.yaml", 200);
 }
 
-}  // namespace
-}  // namespace flexsim
-
-
+}   // namespace
+}   // namespace flexsim
