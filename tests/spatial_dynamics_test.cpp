@@ -13,19 +13,14 @@
 #include "flexsim/forward_dynamics.hpp"
 #include "flexsim/spatial/dynamics.hpp"
 #include "flexsim/spatial/reference.hpp"
+#include "spatial_chains.hpp"
+#include "spatial_dense_errors.hpp"
+#include "spatial_planar.hpp"
 
 namespace flexsim::spatial {
 namespace {
 
-double uni(std::mt19937& rng, double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); }
-int pick(std::mt19937& rng, int a, int b) { return std::uniform_int_distribution<int>(a, b)(rng); }
-
-CoordSpec random_mode(std::mt19937& rng) {
-  CoordSpec c;
-  const CoordMode modes[] = {CoordMode::Free, CoordMode::Locked, CoordMode::Ramps, CoordMode::Actuated};
-  c.mode = modes[pick(rng, 0, 3)];
-  return c;
-}
+using namespace chains;
 
 std::array<double, 3> random_axis(std::mt19937& rng) {
   switch (pick(rng, 0, 3)) {
@@ -48,16 +43,10 @@ UnitDesc random_unit(std::mt19937& rng, bool planar) {
     u.length = random_mode(rng);
     u.length.initial = u.slewing.L + u.deployable->L / 2;   // within [max(L_s, L_d), L_s + L_d]
   }
-  u.joint.mass = uni(rng, 0, 50);
   // line masses have no inertia about their axes: the rotor's keeps alpha's row of M nonzero
   // where the joint turns about x, and a flexible joint's beta turns the unit about an axis
   // that is not its own (below)
-  u.joint.rotor_inertia = uni(rng, 1, 20);
-  if (pick(rng, 0, 1)) {
-    u.joint.rigid = false;
-    u.joint.stiffness = uni(rng, 1e2, 1e4);
-    u.joint.damping = uni(rng, 0, 50);
-  }
+  random_joint(rng, u.joint);
   if (!planar) u.joint.axis = random_axis(rng);
   if (!u.joint.rigid && u.joint.axis[0] == 1) u.joint.axis = {1, 1, 0};
   if (pick(rng, 0, 1)) {
@@ -69,36 +58,14 @@ UnitDesc random_unit(std::mt19937& rng, bool planar) {
   return u;
 }
 
-enum class Scene { Ground, GroundGravity, Free };
-
 SystemDesc random_system(std::mt19937& rng, Scene scene, int units) {
-  SystemDesc d;
-  d.model = ModelKind::Spatial;
-  d.env.type = scene == Scene::Free ? EnvType::Free : EnvType::Ground;
-  d.env.gravity = scene == Scene::GroundGravity ? GravityModel::Uniform : GravityModel::None;
-  if (scene == Scene::Free) {
-    PlatformDesc p;
-    p.beam = Segment{uni(rng, 1e3, 1e5), uni(rng, 10, 120), 1e9, 0, 0};
-    p.hub.mass = uni(rng, 0, 1e3);
-    p.hub.inertia = {uni(rng, 10, 1e4), uni(rng, 0, 1e4), uni(rng, 0, 1e4)};
-    p.pitch = random_mode(rng);
-    p.roll = random_mode(rng);
-    p.yaw = random_mode(rng);
-    d.platform = p;
-    d.base.s = random_mode(rng);
-    d.base.mass = uni(rng, 0, 100);
-  }
+  SystemDesc d = scene_system(rng, scene);
   for (int k = 0; k < units; ++k) d.units.push_back(random_unit(rng, false));
   return d;
 }
 
-struct State {
-  std::vector<double> q, qd, Q, qdd_spec;
-};
-
 State random_state(const Model& m, std::mt19937& rng) {
-  State s{std::vector<double>(m.n), std::vector<double>(m.n), std::vector<double>(m.n),
-          std::vector<double>(m.specified.size())};
+  State s = zero_state(m);
   for (int i = 0; i < m.n; ++i) {
     const std::string& name = m.coords[i].name;
     s.q[i] = uni(rng, -3, 3);
@@ -123,45 +90,7 @@ State random_state(const Model& m, std::mt19937& rng) {
 
 using VecX = Eigen::VectorXd;
 
-// max_j |a_j - b_j| w_j / max_j |b_j| w_j (w = sqrt(M_jj)), as forward_dynamics_test.cpp
-double weighted_error(const VecX& a, const VecX& b, const VecX& w) {
-  const double norm = (b.cwiseAbs().cwiseProduct(w)).maxCoeff();
-  return ((a - b).cwiseAbs().cwiseProduct(w)).maxCoeff() / (norm > 0 ? norm : 1);
-}
-
 double worst_qdd = 0, worst_lambda = 0, worst_kappa = 0;   // errors in sqrt(kappa) eps
-
-struct DenseErrors {
-  double qdd = 0, lambda = 0, kappa = 0;   ///< mass-normalised errors, cond(E M E)
-};
-
-// The recursion's q'' and Lambda against the dense reference's: max_j |dq''_j| w_j / max_j |q''_j| w_j
-// (w = sqrt(M_jj)), the multipliers' with w^-1; kappa = cond(E M E), E = diag(M_jj^-1/2).
-DenseErrors dense_errors(const Model& m, const State& s) {
-  Workspace ws(m);
-  VecX qdd(m.n), lambda(m.specified.size());
-  forward_dynamics(m, ws, s.q.data(), s.qd.data(), s.Q.data(), s.qdd_spec.data(), qdd.data(), lambda.data());
-  std::vector<long double> qdd_l(m.n), lambda_l(m.specified.size()), M_l(m.n * m.n);
-  dense_forward_dynamics(m, s.q.data(), s.qd.data(), s.Q.data(), s.qdd_spec.data(), qdd_l.data(), lambda_l.data(),
-                         M_l.data());
-  Eigen::MatrixXd M(m.n, m.n);
-  for (int i = 0; i < m.n * m.n; ++i) M.data()[i] = static_cast<double>(M_l[i]);
-  const VecX w = M.diagonal().cwiseSqrt();
-  const Eigen::MatrixXd Ms = w.cwiseInverse().asDiagonal() * M * w.cwiseInverse().asDiagonal();
-  const VecX ev = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Ms, Eigen::EigenvaluesOnly).eigenvalues();
-  DenseErrors e;
-  e.kappa = ev.minCoeff() > 0 ? ev.maxCoeff() / ev.minCoeff() : INFINITY;
-  VecX ref(m.n), ref_l(m.specified.size());
-  for (int i = 0; i < m.n; ++i) ref[i] = static_cast<double>(qdd_l[i]);
-  for (std::size_t r = 0; r < m.specified.size(); ++r) ref_l[r] = static_cast<double>(lambda_l[r]);
-  e.qdd = weighted_error(qdd, ref, w);
-  if (!m.specified.empty()) {
-    VecX wl(m.specified.size());
-    for (std::size_t r = 0; r < m.specified.size(); ++r) wl[r] = 1 / w[m.specified[r]];
-    e.lambda = weighted_error(lambda, ref_l, wl);
-  }
-  return e;
-}
 
 // The recursion against the dense reference with the bound of forward_dynamics_test.cpp's
 // articulated solve: 30 sqrt(kappa) eps + kappa eps_ld.
@@ -169,8 +98,7 @@ void expect_matches_dense(const Model& m, const State& s) {
   const DenseErrors e = dense_errors(m, s);
   ASSERT_TRUE(std::isfinite(e.kappa));
   worst_kappa = std::max(worst_kappa, e.kappa);
-  const double eps = std::numeric_limits<double>::epsilon(), eps_ld = std::numeric_limits<long double>::epsilon();
-  const double unit = std::sqrt(e.kappa) * eps, tol = 30 * unit + e.kappa * eps_ld;
+  const double unit = kappa_unit(e.kappa), tol = dense_bound(e.kappa);
   EXPECT_LT(e.qdd, tol) << "cond " << e.kappa;
   EXPECT_LT(e.lambda, tol) << "cond " << e.kappa;
   worst_qdd = std::max(worst_qdd, e.qdd / unit);
@@ -370,26 +298,8 @@ TEST(SpatialEnergyTest, ClosedForms) {
 // coordinates from the spatial ones: psi_k = sum_j<=k (alpha_j + beta_j) (+ psi_1), x = r cos theta,
 // y = r sin theta; generalized forces on alpha, l, s and pitch only (the same virtual motions in
 // both), so the multipliers of the specified alpha, l, s and pitch are the same.
-struct PlanarPair {
-  flexsim::Model planar;
-  Model spatial;
-};
-
-double polar(double x, double y, double& th) {
-  th = std::atan2(y, x);
-  return std::hypot(x, y);
-}
-
 void expect_planar_reduction(const SystemDesc& d, std::mt19937& rng) {
-  SystemDesc dp = d;
-  dp.model = ModelKind::Planar;
-  if (d.env.type == EnvType::Free) {   // no hub, roll or yaw in the planar model
-    dp.env.type = EnvType::Orbit;
-    dp.env.gravity = GravityModel::None;
-    dp.platform->hub = Hub{};
-    dp.platform->roll = dp.platform->yaw = CoordSpec{};
-  }
-  const flexsim::Model pm = flexsim::Model::build(dp);
+  const flexsim::Model pm = flexsim::Model::build(planar_description(d));
   const Model sm = Model::build(d);
   State s = random_state(sm, rng);
   for (int i = 0; i < sm.n; ++i) {
@@ -401,26 +311,20 @@ void expect_planar_reduction(const SystemDesc& d, std::mt19937& rng) {
   Workspace ws(sm);
   std::vector<double> qdd(sm.n), lambda(sm.specified.size());
   forward_dynamics(sm, ws, s.q.data(), s.qd.data(), s.Q.data(), s.qdd_spec.data(), qdd.data(), lambda.data());
-  auto index = [&](const std::string& name) {
-    for (int i = 0; i < sm.n; ++i)
-      if (sm.coords[i].name == name) return i;
-    return -1;
-  };
   // the planar state
   const int n = pm.n;
   std::vector<double> q(n, 0), qd(n, 0), Q(n, 0), spec(pm.specified.size(), 0), pqdd(n), plambda(pm.specified.size());
-  double psi = 0, psid = 0, th = 0, r = 0, thd = 0, rd = 0;
+  double psi = 0, psid = 0;
+  Polar p;
   if (sm.free_root) {
-    r = polar(s.q[0], s.q[1], th);
-    rd = (s.q[0] * s.qd[0] + s.q[1] * s.qd[1]) / r;
-    thd = (s.q[0] * s.qd[1] - s.q[1] * s.qd[0]) / (r * r);
+    p = Polar(s.q.data(), s.qd.data());
     psi = s.q[3];
     psid = s.qd[3];
   }
   for (int i = 0; i < n; ++i) {
     const std::string& c = pm.coords[i].name;
-    if (c == "r") q[i] = r, qd[i] = rd;
-    if (c == "theta") q[i] = th, qd[i] = thd;
+    if (c == "r") q[i] = p.r, qd[i] = p.rd;
+    if (c == "theta") q[i] = p.th, qd[i] = p.thd;
     if (c.rfind("psi_", 0) == 0) {   // a flexible joint's unit angle: after the previous units'
       const int k = std::stoi(c.substr(4)) - 1;
       double a = psi, ad = psid;
@@ -430,11 +334,11 @@ void expect_planar_reduction(const SystemDesc& d, std::mt19937& rng) {
       }
       q[i] = a, qd[i] = ad;
     }
-    const int j = index(c);
+    const int j = sm.find(c);
     if (j >= 0) q[i] = s.q[j], qd[i] = s.qd[j], Q[i] = s.Q[j];
   }
   for (std::size_t r = 0; r < pm.specified.size(); ++r) {
-    const int j = index(pm.coords[pm.specified[r]].name);
+    const int j = sm.find(pm.coords[pm.specified[r]].name);
     if (j >= 0) spec[r] = s.qdd_spec[sm.slot[j]];
   }
   flexsim::Workspace pws(pm);
@@ -446,26 +350,25 @@ void expect_planar_reduction(const SystemDesc& d, std::mt19937& rng) {
     const std::string& c = pm.coords[i].name;
     double a = 0;
     if (sm.free_root && (c == "r" || c == "theta")) {
-      const double xdd = qdd[0], ydd = qdd[1], cs = std::cos(th), sn = std::sin(th);
-      a = c == "r" ? xdd * cs + ydd * sn + r * thd * thd : (-xdd * sn + ydd * cs - 2 * rd * thd) / r;
+      a = p.acceleration(c, qdd[0], qdd[1]);
     } else if (c.rfind("psi_", 0) == 0) {
       const int k = std::stoi(c.substr(4)) - 1;
       a = sm.free_root ? qdd[3] : 0;
       for (int j = 0; j <= k; ++j) a += qdd[sm.alpha(j)] + (sm.beta(j) >= 0 ? qdd[sm.beta(j)] : 0);
-    } else if (index(c) >= 0) {
-      a = qdd[index(c)];
+    } else if (sm.find(c) >= 0) {
+      a = qdd[sm.find(c)];
     }
     mapped[i] = a;
     scale = std::max(scale, std::fabs(pqdd[i]));
   }
   for (int i = 0; i < n; ++i) EXPECT_NEAR(mapped[i], pqdd[i], 1e-12 * scale) << pm.coords[i].name;
   for (const char* c : {"z_1", "roll", "yaw"}) {
-    if (index(c) >= 0) EXPECT_EQ(qdd[index(c)], 0) << c;
+    if (sm.find(c) >= 0) EXPECT_EQ(qdd[sm.find(c)], 0) << c;
   }
   double lscale = 0;
   for (double l : plambda) lscale = std::max(lscale, std::fabs(l));
   for (std::size_t r = 0; r < pm.specified.size(); ++r) {
-    const int j = index(pm.coords[pm.specified[r]].name);
+    const int j = sm.find(pm.coords[pm.specified[r]].name);
     if (j >= 0) EXPECT_NEAR(lambda[sm.slot[j]], plambda[r], 1e-12 * lscale) << pm.coords[pm.specified[r]].name;
   }
 }
@@ -785,7 +688,6 @@ TEST(SpatialFlexibleBodyTest, TheCatalogueGivesTheKernelOrTheKeyIsRefused) {
 TEST(SpatialFlexibleBodyTest, RecursionMatchesDenseReference) {
   std::mt19937 rng(31);
   worst_qdd = worst_lambda = worst_kappa = 0;
-  const double eps = std::numeric_limits<double>::epsilon(), eps_ld = std::numeric_limits<long double>::epsilon();
   int flexible = 0, chains = 0, over = 0;
   for (Scene scene : {Scene::Ground, Scene::GroundGravity, Scene::Free}) {
     for (int trial = 0; trial < 30; ++trial) {
@@ -817,10 +719,10 @@ TEST(SpatialFlexibleBodyTest, RecursionMatchesDenseReference) {
       }
       const DenseErrors e = dense_errors(m, s);
       ASSERT_TRUE(std::isfinite(e.kappa));
-      const double unit = std::sqrt(e.kappa) * eps, worst = std::max(e.qdd, e.lambda);
-      EXPECT_LT(worst, std::max(30 * unit, e.kappa * eps) + e.kappa * eps_ld)
+      const double unit = kappa_unit(e.kappa), worst = std::max(e.qdd, e.lambda);
+      EXPECT_LT(worst, dense_bound(e.kappa, true))
           << "scene " << static_cast<int>(scene) << " trial " << trial;
-      if (worst > 30 * unit + e.kappa * eps_ld) ++over;
+      if (worst > dense_bound(e.kappa)) ++over;
       worst_kappa = std::max(worst_kappa, e.kappa);
       worst_qdd = std::max(worst_qdd, e.qdd / unit);
       worst_lambda = std::max(worst_lambda, e.lambda / unit);

@@ -17,19 +17,14 @@
 #include "flexsim/plant.hpp"
 #include "flexsim/spatial/dynamics.hpp"
 #include "flexsim/spatial/reference.hpp"
+#include "spatial_chains.hpp"
+#include "spatial_dense_errors.hpp"
+#include "spatial_planar.hpp"
 
 namespace flexsim::spatial {
 namespace {
 
-double uni(std::mt19937& rng, double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); }
-int pick(std::mt19937& rng, int a, int b) { return std::uniform_int_distribution<int>(a, b)(rng); }
-
-CoordSpec random_mode(std::mt19937& rng) {
-  CoordSpec c;
-  const CoordMode modes[] = {CoordMode::Free, CoordMode::Locked, CoordMode::Ramps, CoordMode::Actuated};
-  c.mode = modes[pick(rng, 0, 3)];
-  return c;
-}
+using namespace chains;
 
 /// A planar unit (joint about z, rigid: the planar model's coordinates are then the alphas):
 /// rigid, rigid telescopic, or flexible of fixed length with 1..2 modes, stiffened or not.
@@ -81,16 +76,11 @@ SystemDesc planar_system(std::mt19937& rng, bool orbit, int units, int stiffenin
   return d;
 }
 
-struct State {
-  std::vector<double> q, qd, Q, qdd_spec;
-};
-
 /// Rates of 0.5, forces of 100, specified accelerations of 0.3 (free); in orbit near the
 /// reference circular orbit with rates and forces of the field's order.  Modal coordinates with
 /// slopes lambda_j^2 delta_j / L up to 0.03; nothing out of the plane.
 State planar_state(const Model& m, std::mt19937& rng) {
-  State s{std::vector<double>(m.n), std::vector<double>(m.n), std::vector<double>(m.n),
-          std::vector<double>(m.specified.size())};
+  State s = zero_state(m);
   const bool quiet = m.orbit && pick(rng, 0, 1);
   const double rate = quiet ? 1e-3 : 0.5, force = quiet ? 1e-3 : 100, acc = quiet ? 1e-6 : 0.3;
   for (int i = 0; i < m.n; ++i) {
@@ -157,11 +147,6 @@ double free_condition(const Model& m, const State& s) {
   return ev.maxCoeff() / ev.minCoeff();
 }
 
-double polar(double x, double y, double& th) {
-  th = std::atan2(y, x);
-  return std::hypot(x, y);
-}
-
 /// The spatial recursion against the planar model (free scenes: the planar orbit model with
 /// gravity none, polar r, theta of D_1 as tests/spatial_dynamics_test.cpp's): every planar
 /// coordinate's acceleration to tol of the largest (in orbit also of mu / r^2, the pull both are
@@ -181,29 +166,19 @@ void expect_planar_reduction(const SystemDesc& d, std::mt19937& rng) {
   Workspace ws(sm);
   std::vector<double> qdd(sm.n), lambda(sm.specified.size());
   forward_dynamics(sm, ws, s.q.data(), s.qd.data(), s.Q.data(), s.qdd_spec.data(), qdd.data(), lambda.data());
-  auto index = [&](const std::string& name) {
-    for (int i = 0; i < sm.n; ++i)
-      if (sm.coords[i].name == name) return i;
-    return -1;
-  };
   const int n = pm.n;
   std::vector<double> q(n, 0), qd(n, 0), Q(n, 0), spec(pm.specified.size(), 0), pqdd(n), plambda(pm.specified.size());
-  double th = 0, r = 0, thd = 0, rd = 0;
-  if (!sm.orbit) {
-    r = polar(s.q[0], s.q[1], th);
-    rd = (s.q[0] * s.qd[0] + s.q[1] * s.qd[1]) / r;
-    thd = (s.q[0] * s.qd[1] - s.q[1] * s.qd[0]) / (r * r);
-  }
+  const Polar p = sm.orbit ? Polar() : Polar(s.q.data(), s.qd.data());
   for (int i = 0; i < n; ++i) {
     const std::string& c = pm.coords[i].name;
-    const int j = index(c);
+    const int j = sm.find(c);
     if (j >= 0) q[i] = s.q[j], qd[i] = s.qd[j], Q[i] = s.Q[j];
     if (c == "psi_1" || c == "pitch") q[i] = s.q[3], qd[i] = s.qd[3], Q[i] = s.Q[3];
-    if (!sm.orbit && c == "r") q[i] = r, qd[i] = rd, Q[i] = 0;
-    if (!sm.orbit && c == "theta") q[i] = th, qd[i] = thd, Q[i] = 0;
+    if (!sm.orbit && c == "r") q[i] = p.r, qd[i] = p.rd, Q[i] = 0;
+    if (!sm.orbit && c == "theta") q[i] = p.th, qd[i] = p.thd, Q[i] = 0;
   }
   for (std::size_t k = 0; k < pm.specified.size(); ++k) {
-    const int j = index(pm.coords[pm.specified[k]].name);
+    const int j = sm.find(pm.coords[pm.specified[k]].name);
     if (j >= 0) spec[k] = s.qdd_spec[sm.slot[j]];
   }
   flexsim::Workspace pws(pm);
@@ -215,10 +190,9 @@ void expect_planar_reduction(const SystemDesc& d, std::mt19937& rng) {
   for (double a : pqdd) scale = std::max(scale, std::fabs(a));
   for (int i = 0; i < n; ++i) {
     const std::string& c = pm.coords[i].name;
-    double a = index(c) >= 0 ? qdd[index(c)] : 0;
+    double a = sm.find(c) >= 0 ? qdd[sm.find(c)] : 0;
     if (!sm.orbit && (c == "r" || c == "theta")) {
-      const double xdd = qdd[0], ydd = qdd[1], cs = std::cos(th), sn = std::sin(th);
-      a = c == "r" ? xdd * cs + ydd * sn + r * thd * thd : (-xdd * sn + ydd * cs - 2 * rd * thd) / r;
+      a = p.acceleration(c, qdd[0], qdd[1]);
     }
     if (c == "psi_1" || c == "pitch") a = qdd[3];
     EXPECT_NEAR(a, pqdd[i], tol * scale) << c;
@@ -232,7 +206,7 @@ void expect_planar_reduction(const SystemDesc& d, std::mt19937& rng) {
   for (double l : plambda) lscale = std::max(lscale, std::fabs(l));
   for (std::size_t k = 0; k < pm.specified.size(); ++k) {
     const std::string& c = pm.coords[pm.specified[k]].name;
-    const int j = c == "psi_1" ? 3 : index(c);
+    const int j = c == "psi_1" ? 3 : sm.find(c);
     if (j >= 0) EXPECT_NEAR(lambda[sm.slot[j]], plambda[k], tol * lscale) << c;
   }
 }
@@ -272,15 +246,8 @@ UnitDesc random_unit(std::mt19937& rng) {
     for (int j = 0; j < u.modes; ++j) u.modal_damping.push_back(uni(rng, 0, 5));
     for (int j = 0; j < u.modes_w; ++j) u.modal_damping_w.push_back(uni(rng, 0, 5));
   }
-  u.joint.mass = uni(rng, 0, 50);
-  u.joint.rotor_inertia = uni(rng, 1, 20);   // alpha's inertia about any axis
-  if (pick(rng, 0, 1)) {
-    u.joint.rigid = false;
-    u.joint.stiffness = uni(rng, 1e2, 1e4);
-    u.joint.damping = uni(rng, 0, 50);
-  }
-  const std::array<double, 3> axes[] = {{0, 0, 1}, {0, 1, 0}, {1, 1, 0}, {0.3, -0.5, 1.2}};
-  u.joint.axis = axes[pick(rng, 0, 3)];
+  random_joint(rng, u.joint);
+  u.joint.axis = random_joint_axis(rng);
   if (pick(rng, 0, 1)) u.payload = Payload{uni(rng, 1, 300), uni(rng, 0, 20), uni(rng, 0, 20), uni(rng, 0, 20)};
   u.alpha = random_mode(rng);
   return u;
@@ -314,8 +281,7 @@ SystemDesc random_platform_system(std::mt19937& rng, bool orbit) {
 /// Angles, rates 0.5, forces 100, specified accelerations 0.3; slopes lambda_j^2 delta_j / L to
 /// 0.02 (a stiffened member's truncated M stays definite); in orbit near the reference circle.
 State random_platform_state(const Model& m, std::mt19937& rng) {
-  State s{std::vector<double>(m.n), std::vector<double>(m.n), std::vector<double>(m.n),
-          std::vector<double>(m.specified.size())};
+  State s = zero_state(m);
   for (int i = 0; i < m.n; ++i) {
     const std::string& c = m.coords[i].name;
     s.q[i] = uni(rng, -3, 3);
@@ -345,49 +311,27 @@ State random_platform_state(const Model& m, std::mt19937& rng) {
 
 TEST(SpatialPlatformDynamicsTest, RecursionMatchesDenseReference) {
   std::mt19937 rng(2525);
-  const double eps = std::numeric_limits<double>::epsilon(), eps_ld = std::numeric_limits<long double>::epsilon();
   double worst_qdd = 0, worst_lambda = 0, worst_kappa = 0;
   for (int trial = 0; trial < 60; ++trial) {
     const Model m = Model::build(random_platform_system(rng, trial % 2));
     const State s = random_platform_state(m, rng);
     SCOPED_TRACE("trial " + std::to_string(trial));
-    Workspace ws(m);
-    Eigen::VectorXd qdd(m.n), lambda(m.specified.size());
-    forward_dynamics(m, ws, s.q.data(), s.qd.data(), s.Q.data(), s.qdd_spec.data(), qdd.data(), lambda.data());
-    std::vector<long double> qdd_l(m.n), lambda_l(m.specified.size()), M_l(m.n * m.n);
-    dense_forward_dynamics(m, s.q.data(), s.qd.data(), s.Q.data(), s.qdd_spec.data(), qdd_l.data(), lambda_l.data(),
-                           M_l.data());
-    Eigen::MatrixXd M(m.n, m.n);
-    for (int i = 0; i < m.n * m.n; ++i) M.data()[i] = static_cast<double>(M_l[i]);
-    const Eigen::VectorXd w = M.diagonal().cwiseSqrt();
-    const Eigen::MatrixXd Ms = w.cwiseInverse().asDiagonal() * M * w.cwiseInverse().asDiagonal();
-    const Eigen::VectorXd ev = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Ms, Eigen::EigenvaluesOnly).eigenvalues();
-    ASSERT_GT(ev.minCoeff(), 0);
-    const double kappa = ev.maxCoeff() / ev.minCoeff(), unit = std::sqrt(kappa) * eps;
-    const double tol = 30 * unit + kappa * eps_ld;
-    // max_j |a_j - b_j| w_j / max(max_j |b_j| w_j, floor), the multipliers with w^-1; in orbit the
-    // floor is the Earth's pull in the same units, max_j |Q_j| / w_j (spatial_orbit_test.cpp's
-    // field_scale: the accelerations are what is left of some 9 m/s^2, rounded to eps of that)
+    const AgainstDense a = against_dense(m, s);
+    ASSERT_TRUE(std::isfinite(a.kappa));
+    const double kappa = a.kappa, unit = kappa_unit(kappa), tol = dense_bound(kappa);
+    // the norms' floor: in orbit the Earth's pull in the same units, max_j |Q_j| / w_j
+    // (spatial_orbit_test.cpp's field_scale: the accelerations are what is left of some 9 m/s^2,
+    // rounded to eps of that); the multipliers' also the accelerations' norm
     double pull = 0;
     if (m.orbit) {
       reference::Real V;
       Eigen::Matrix<reference::Real, Eigen::Dynamic, 1> Qf;
       reference::earth_field(m, s.q.data(), V, Qf);
-      for (int j = 0; j < m.n; ++j) pull = std::max(pull, std::fabs(static_cast<double>(Qf[j])) / w[j]);
+      for (int j = 0; j < m.n; ++j) pull = std::max(pull, std::fabs(static_cast<double>(Qf[j])) / a.w[j]);
     }
-    auto error = [](const Eigen::VectorXd& a, const Eigen::VectorXd& b, const Eigen::VectorXd& wt, double floor) {
-      const double norm = std::max(b.cwiseAbs().cwiseProduct(wt).maxCoeff(), floor);
-      return (a - b).cwiseAbs().cwiseProduct(wt).maxCoeff() / (norm > 0 ? norm : 1);
-    };
-    Eigen::VectorXd ref(m.n), ref_l(m.specified.size()), wl(m.specified.size());
-    for (int i = 0; i < m.n; ++i) ref[i] = static_cast<double>(qdd_l[i]);
-    for (std::size_t r = 0; r < m.specified.size(); ++r) {
-      ref_l[r] = static_cast<double>(lambda_l[r]);
-      wl[r] = 1 / w[m.specified[r]];
-    }
-    const double e_qdd = error(qdd, ref, w, pull);
-    const double e_lambda =
-        m.specified.empty() ? 0 : error(lambda, ref_l, wl, std::max(pull, ref.cwiseAbs().cwiseProduct(w).maxCoeff()));
+    const double e_qdd = weighted_error(a.qdd, a.ref, a.w, pull);
+    const double e_lambda = weighted_error(a.lambda, a.ref_lambda, a.w_lambda,
+                                           std::max(pull, a.ref.cwiseAbs().cwiseProduct(a.w).maxCoeff()));
     EXPECT_LT(e_qdd, tol) << "cond " << kappa;
     EXPECT_LT(e_lambda, tol) << "cond " << kappa;
     worst_qdd = std::max(worst_qdd, e_qdd / unit);

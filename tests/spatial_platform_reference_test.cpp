@@ -15,23 +15,14 @@
 #include "flexsim/dense_dynamics.hpp"
 #include "flexsim/spatial/dynamics.hpp"
 #include "flexsim/spatial/reference.hpp"
+#include "spatial_chains.hpp"
+#include "spatial_invariants.hpp"
+#include "spatial_planar.hpp"
 
 namespace flexsim::spatial {
 namespace {
 
-using reference::Real;
-using VecL = Eigen::Matrix<Real, Eigen::Dynamic, 1>;
-constexpr Real kEpsLd = std::numeric_limits<long double>::epsilon();
-
-double uni(std::mt19937& rng, double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); }
-int pick(std::mt19937& rng, int a, int b) { return std::uniform_int_distribution<int>(a, b)(rng); }
-
-CoordSpec random_mode(std::mt19937& rng) {
-  CoordSpec c;
-  const CoordMode modes[] = {CoordMode::Free, CoordMode::Locked, CoordMode::Ramps, CoordMode::Actuated};
-  c.mode = modes[pick(rng, 0, 3)];
-  return c;
-}
+using namespace chains;
 
 /// A flexible platform (modes nv along y_1, nw along z_1), stiffened or not, with modal dampers.
 PlatformDesc flexible_platform(std::mt19937& rng, int nv, int nw, bool stiffening) {
@@ -57,28 +48,6 @@ void small_deflections(const Model& m, std::vector<double>& q, std::mt19937& rng
     const double L = platform ? m.desc.platform->beam.L : m.desc.units[m.coords[i].unit].slewing.L;
     q[i] = uni(rng, -0.02, 0.02) * L / (lambda * lambda);
   }
-}
-
-struct Solved {
-  std::vector<long double> qdd, lambda;
-  reference::MatX M;
-};
-
-struct State {
-  std::vector<double> q, qd, Q, qdd_spec;
-};
-
-Solved dense(const Model& m, const State& s) {
-  Solved r{std::vector<long double>(m.n), std::vector<long double>(m.specified.size()), reference::MatX(m.n, m.n)};
-  dense_forward_dynamics(m, s.q.data(), s.qd.data(), s.Q.data(), s.qdd_spec.data(), r.qdd.data(), r.lambda.data(),
-                         r.M.data());
-  return r;
-}
-
-int index_of(const Model& m, const std::string& name) {
-  for (int i = 0; i < m.n; ++i)
-    if (m.coords[i].name == name) return i;
-  return -1;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -150,22 +119,21 @@ void expect_planar(std::mt19937& rng, bool orbit, bool stiffening, bool s_free, 
   // the planar state: by name, and in a free scene r, theta from x_1, y_1
   const int n = pm.n;
   std::vector<double> q(n, 0), qd(n, 0), Q(n, 0), spec(pm.specified.size(), 0), pqdd(n), plambda(pm.specified.size());
-  const double x = s.q[0], y = s.q[1], R = std::hypot(x, y), th = std::atan2(y, x);
-  const double Rd = (x * s.qd[0] + y * s.qd[1]) / R, thd = (x * s.qd[1] - y * s.qd[0]) / (R * R);
+  const Polar p(s.q.data(), s.qd.data());
   for (int i = 0; i < n; ++i) {
     const std::string& c = pm.coords[i].name;
-    const int j = index_of(sm, c);
+    const int j = sm.find(c);
     if (j >= 0) {
       q[i] = s.q[j], qd[i] = s.qd[j], Q[i] = s.Q[j];
     } else if (c == "r") {
-      q[i] = R, qd[i] = Rd;
+      q[i] = p.r, qd[i] = p.rd;
     } else if (c.rfind("d_", 0) != 0) {   // the planar joints' offsets d_x, d_y: specified to zero
       ASSERT_EQ(c, "theta");
-      q[i] = th, qd[i] = thd;
+      q[i] = p.th, qd[i] = p.thd;
     }
   }
   for (std::size_t k = 0; k < pm.specified.size(); ++k) {
-    const int j = index_of(sm, pm.coords[pm.specified[k]].name);
+    const int j = sm.find(pm.coords[pm.specified[k]].name);
     if (j >= 0) spec[k] = s.qdd_spec[sm.slot[j]];
   }
   flexsim::Workspace ws(pm);
@@ -176,17 +144,16 @@ void expect_planar(std::mt19937& rng, bool orbit, bool stiffening, bool s_free, 
   std::vector<double> a(n), w(n);
   for (int i = 0; i < n; ++i) {
     const std::string& c = pm.coords[i].name;
-    const int j = index_of(sm, c);
+    const int j = sm.find(c);
     if (c.rfind("d_", 0) == 0) continue;
     if (j >= 0) {
       a[i] = static_cast<double>(r.qdd[j]);
       w[i] = std::sqrt(static_cast<double>(r.M(j, j)));
       continue;
     }
-    const double xdd = static_cast<double>(r.qdd[0]), ydd = static_cast<double>(r.qdd[1]);
-    const double cs = std::cos(th), sn = std::sin(th), w0 = std::sqrt(static_cast<double>(r.M(0, 0)));
-    a[i] = c == "r" ? xdd * cs + ydd * sn + R * thd * thd : (-xdd * sn + ydd * cs - 2 * Rd * thd) / R;
-    w[i] = c == "r" ? w0 : R * w0;
+    const double w0 = std::sqrt(static_cast<double>(r.M(0, 0)));
+    a[i] = p.acceleration(c, static_cast<double>(r.qdd[0]), static_cast<double>(r.qdd[1]));
+    w[i] = c == "r" ? w0 : p.r * w0;
   }
   double scale = orbit ? std::sqrt(static_cast<double>(r.M(0, 0))) * sm.mu / (s.q[0] * s.q[0]) : 0;
   for (int i = 0; i < n; ++i) scale = std::max(scale, std::fabs(pqdd[i]) * w[i]);
@@ -200,7 +167,7 @@ void expect_planar(std::mt19937& rng, bool orbit, bool stiffening, bool s_free, 
   double lscale = 0;
   for (double l : plambda) lscale = std::max(lscale, std::fabs(l));
   for (std::size_t k = 0; k < pm.specified.size(); ++k) {
-    const int j = index_of(sm, pm.coords[pm.specified[k]].name);
+    const int j = sm.find(pm.coords[pm.specified[k]].name);
     if (j < 0) continue;
     EXPECT_NEAR(static_cast<double>(r.lambda[sm.slot[j]]), plambda[k], 1e-12 * lscale) << sm.coords[j].name;
   }
@@ -291,7 +258,7 @@ TEST(SpatialPlatformReferenceTest, AttachmentFrameIsTheDeformedAxisTangent) {
     for (int i = 3; i < 6; ++i) q[i] = uni(rng, -1, 1);
     for (int j = 0; j < m.platform.size(); ++j)
       q[m.platform.eta0 + j] = uni(rng, -1e-3, 1e-3) * d.platform->beam.L / 20;
-    const int is = index_of(m, "s");
+    const int is = m.find("s");
     q[is] = uni(rng, -0.45, 0.45) * d.platform->beam.L;
     auto element = [&](const std::vector<double>& at, double mass) {
       for (const reference::Mass& e : reference::masses(m, at.data(), qd.data(), nullptr, false))
@@ -326,15 +293,8 @@ UnitDesc random_flexible_unit(std::mt19937& rng) {
   u.slewing.stiffening = u.modes + u.modes_w > 0 ? pick(rng, 0, 1) : 0;
   for (int j = 0; j < u.modes; ++j) u.modal_damping.push_back(uni(rng, 0, 5));
   for (int j = 0; j < u.modes_w; ++j) u.modal_damping_w.push_back(uni(rng, 0, 5));
-  u.joint.mass = uni(rng, 0, 50);
-  u.joint.rotor_inertia = uni(rng, 1, 20);
-  if (pick(rng, 0, 1)) {
-    u.joint.rigid = false;
-    u.joint.stiffness = uni(rng, 1e2, 1e4);
-    u.joint.damping = uni(rng, 0, 50);
-  }
-  const std::array<double, 3> axes[] = {{0, 0, 1}, {0, 1, 0}, {1, 1, 0}, {0.3, -0.5, 1.2}};
-  u.joint.axis = axes[pick(rng, 0, 3)];
+  random_joint(rng, u.joint);
+  u.joint.axis = random_joint_axis(rng);
   if (pick(rng, 0, 1)) u.payload = Payload{uni(rng, 1, 300), uni(rng, 0, 20), uni(rng, 0, 20), uni(rng, 0, 20)};
   u.alpha = random_mode(rng);
   return u;
@@ -364,8 +324,7 @@ SystemDesc random_platform_system(std::mt19937& rng, bool unforced) {
 }
 
 State random_platform_state(const Model& m, std::mt19937& rng) {
-  State s{std::vector<double>(m.n), std::vector<double>(m.n), std::vector<double>(m.n),
-          std::vector<double>(m.specified.size())};
+  State s = zero_state(m);
   for (int i = 0; i < m.n; ++i) {
     const std::string& name = m.coords[i].name;
     s.q[i] = uni(rng, -3, 3);
@@ -437,7 +396,7 @@ TEST(SpatialPlatformReferenceTest, ElementRatesAreTheDerivativesOfTheirPositions
 // spatial_reference_test's PowerBalanceAndMomentumOfFlexibleChains: 1e3 eps_ld of the sums' terms.
 TEST(SpatialPlatformReferenceTest, PowerBalanceAndMomentumOfFlexiblePlatformChains) {
   std::mt19937 rng(2025);
-  double worst_power = 0, worst_T = 0, worst_H = 0;
+  BalanceWorst worst;
   for (int trial = 0; trial < 40; ++trial) {
     const bool unforced = trial % 2 == 0;
     const SystemDesc d = random_platform_system(rng, unforced);
@@ -445,62 +404,12 @@ TEST(SpatialPlatformReferenceTest, PowerBalanceAndMomentumOfFlexiblePlatformChai
     State s = random_platform_state(m, rng);
     if (unforced)
       for (int j = 0; j < 6; ++j) s.Q[j] = 0;
-    const Solved r = dense(m, s);
-    const Eigen::Map<const Eigen::VectorXd> qd(s.qd.data(), m.n);
-    const VecL qdd = Eigen::Map<const VecL>(r.qdd.data(), m.n);
-    VecL force = VecL::Zero(m.n);   // Q + P Lambda
-    for (int j = 0; j < m.n; ++j) force[j] = s.Q[j];
-    for (std::size_t k = 0; k < m.specified.size(); ++k) force[m.specified[k]] += r.lambda[k];
-    const VecL h = force - r.M * qdd;
-    Real power = 0, scale = 0;
-    for (int j = 0; j < m.n; ++j) {
-      power += force[j] * qd[j];
-      scale += std::fabs(qd[j]) * ((r.M.row(j).cwiseAbs() * qdd.cwiseAbs())(0) + std::fabs(h[j]) + std::fabs(force[j]));
-    }
-    for (std::size_t k = 0; k < d.units.size(); ++k) {   // the dampers, as the description gives them
-      const UnitDesc& u = d.units[k];
-      if (m.beta(k) >= 0) power -= u.joint.damping * qd[m.beta(k)] * qd[m.beta(k)];
-      const Flex& f = m.flex[m.unit_flex[k]];
-      for (int j = 0; j < u.modes; ++j) power -= u.modal_damping[j] * qd[f.eta0 + j] * qd[f.eta0 + j];
-      for (int j = 0; j < u.modes_w; ++j)
-        power -= u.modal_damping_w[j] * qd[f.eta0 + u.modes + j] * qd[f.eta0 + u.modes + j];
-    }
-    const int p0 = m.platform.eta0;
-    const int nv = d.platform->modes, nw = d.platform->modes_w;
-    for (int j = 0; j < nv; ++j) power -= d.platform->modal_damping[j] * qd[p0 + j] * qd[p0 + j];
-    for (int j = 0; j < nw; ++j) power -= d.platform->modal_damping_w[j] * qd[p0 + nv + j] * qd[p0 + nv + j];
-    const Real rate = reference::energy_rate(m, s.q.data(), s.qd.data(), r.qdd.data());
-    const std::string where = "trial " + std::to_string(trial);
-    EXPECT_LT(std::fabs(rate - power), 1e3 * kEpsLd * scale) << where;
-    worst_power = std::max(worst_power, static_cast<double>(std::fabs(rate - power) / (kEpsLd * scale)));
-    const Real T2 = qd.cast<Real>().dot(r.M * qd.cast<Real>());
-    const Real T = kinetic_energy(m, s.q.data(), s.qd.data());
-    EXPECT_LT(std::fabs(2 * T - T2), 1e3 * std::numeric_limits<double>::epsilon() * T2) << where;
-    worst_T = std::max(worst_T, static_cast<double>(std::fabs(2 * T - T2) / T2));
-    if (!unforced) continue;
-    reference::V3 dH, dP;
-    reference::momentum_rates(m, s.q.data(), s.qd.data(), r.qdd.data(), dH, dP);
-    // the momentum's rate against the same products' size: G q'' with G = dH/dq', |G| |q''|
-    std::vector<reference::Pair> pairs;
-    const std::vector<reference::Mass> es =
-        reference::masses(m, s.q.data(), s.qd.data(), nullptr, true, nullptr, &pairs);
-    reference::MatX GH = reference::MatX::Zero(3, m.n), GP = GH;
-    for (const reference::Mass& e : es) {
-      GH += e.I * e.Jw;
-      for (int j = 0; j < m.n; ++j) GH.col(j) += e.m * e.x.cross(reference::V3(e.Jx.col(j)));
-      GP += e.m * e.Jx;
-    }
-    const reference::V3 sH = GH.cwiseAbs() * qdd.cwiseAbs(), sP = GP.cwiseAbs() * qdd.cwiseAbs();
-    for (int i = 0; i < 3; ++i) {
-      EXPECT_LT(std::fabs(dH[i]), 1e3 * kEpsLd * sH.norm()) << where << " H_" << i;
-      EXPECT_LT(std::fabs(dP[i]), 1e3 * kEpsLd * sP.norm()) << where << " P_" << i;
-      worst_H = std::max(worst_H, static_cast<double>(std::fabs(dH[i]) / (kEpsLd * sH.norm())));
-    }
+    expect_balance(d, m, s, unforced, "trial " + std::to_string(trial), worst);
   }
   std::printf(
       "flexible platform: power balance worst %.3g eps_ld of its products; 2T against q'Mq': %.3g; "
       "dH/dt: %.3g eps_ld\n",
-      worst_power, worst_T, worst_H);
+      worst.power, worst.T, worst.H);
 }
 
 // In orbit (400 km) the field's generalized forces of a flexible platform's chain are -dV/dq of its
@@ -520,22 +429,8 @@ TEST(SpatialPlatformReferenceTest, OrbitFieldForcesAreThePotentialsGradient) {
       State s = random_platform_state(m, rng);
       s.q[0] = m.r0 + uni(rng, -1e3, 1e3);
       s.q[2] = uni(rng, -100, 100);
-      Real V;
-      VecL Q, unused;
-      reference::earth_field(m, s.q.data(), V, Q);
-      const Real Qmax = Q.cwiseAbs().maxCoeff();
-      for (int j = 0; j < m.n; ++j) {
-        const double h = j == 0 || j == 2 ? 1 : 1e-4;
-        std::vector<double> a = s.q, b = s.q;
-        a[j] += h;
-        b[j] -= h;
-        Real Va, Vb;
-        reference::earth_field(m, a.data(), Va, unused);
-        reference::earth_field(m, b.data(), Vb, unused);
-        const Real fd = -(Va - Vb) / (2 * h), tol = 1e-7L * Qmax + 4 * kEpsLd * std::fabs(V) / h;
-        EXPECT_LE(std::fabs(fd - Q[j]), tol)
-            << "field " << static_cast<int>(field) << " trial " << trial << " " << m.coords[j].name;
-      }
+      expect_field_is_gradient(m, s.q,
+                               "field " + std::to_string(static_cast<int>(field)) + " trial " + std::to_string(trial));
     }
   }
 }

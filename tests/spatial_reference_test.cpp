@@ -14,23 +14,13 @@
 #include "flexsim/dense_dynamics.hpp"
 #include "flexsim/spatial/dynamics.hpp"
 #include "flexsim/spatial/reference.hpp"
+#include "spatial_chains.hpp"
+#include "spatial_invariants.hpp"
 
 namespace flexsim::spatial {
 namespace {
 
-using reference::Real;
-using VecL = Eigen::Matrix<Real, Eigen::Dynamic, 1>;
-constexpr Real kEpsLd = std::numeric_limits<long double>::epsilon();
-
-double uni(std::mt19937& rng, double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); }
-int pick(std::mt19937& rng, int a, int b) { return std::uniform_int_distribution<int>(a, b)(rng); }
-
-CoordSpec random_mode(std::mt19937& rng) {
-  CoordSpec c;
-  const CoordMode modes[] = {CoordMode::Free, CoordMode::Locked, CoordMode::Ramps, CoordMode::Actuated};
-  c.mode = modes[pick(rng, 0, 3)];
-  return c;
-}
+using namespace chains;
 
 /// A fixed-length flexible unit: bending in one or both planes, twist, stiffening, dampers, a
 /// payload with three inertias, a rigid or flexible joint about a random axis.
@@ -46,50 +36,21 @@ UnitDesc random_flexible_unit(std::mt19937& rng) {
   u.slewing.stiffening = u.modes + u.modes_w > 0 ? pick(rng, 0, 1) : 0;
   for (int j = 0; j < u.modes; ++j) u.modal_damping.push_back(uni(rng, 0, 5));
   for (int j = 0; j < u.modes_w; ++j) u.modal_damping_w.push_back(uni(rng, 0, 5));
-  u.joint.mass = uni(rng, 0, 50);
-  u.joint.rotor_inertia = uni(rng, 1, 20);
-  if (pick(rng, 0, 1)) {
-    u.joint.rigid = false;
-    u.joint.stiffness = uni(rng, 1e2, 1e4);
-    u.joint.damping = uni(rng, 0, 50);
-  }
-  const std::array<double, 3> axes[] = {{0, 0, 1}, {0, 1, 0}, {1, 1, 0}, {0.3, -0.5, 1.2}};
-  u.joint.axis = axes[pick(rng, 0, 3)];
+  random_joint(rng, u.joint);
+  u.joint.axis = random_joint_axis(rng);
   if (pick(rng, 0, 1)) u.payload = Payload{uni(rng, 1, 300), uni(rng, 0, 20), uni(rng, 0, 20), uni(rng, 0, 20)};
   u.alpha = random_mode(rng);
   return u;
 }
 
-enum class Scene { Ground, GroundGravity, Free };
-
 SystemDesc random_flexible_system(std::mt19937& rng, Scene scene, int units) {
-  SystemDesc d;
-  d.model = ModelKind::Spatial;
-  d.env.type = scene == Scene::Free ? EnvType::Free : EnvType::Ground;
-  d.env.gravity = scene == Scene::GroundGravity ? GravityModel::Uniform : GravityModel::None;
-  if (scene == Scene::Free) {
-    PlatformDesc p;
-    p.beam = Segment{uni(rng, 1e3, 1e5), uni(rng, 10, 120), 1e9, 0, 0};
-    p.hub.mass = uni(rng, 0, 1e3);
-    p.hub.inertia = {uni(rng, 10, 1e4), uni(rng, 0, 1e4), uni(rng, 0, 1e4)};
-    p.pitch = random_mode(rng);
-    p.roll = random_mode(rng);
-    p.yaw = random_mode(rng);
-    d.platform = p;
-    d.base.s = random_mode(rng);
-    d.base.mass = uni(rng, 0, 100);
-  }
+  SystemDesc d = scene_system(rng, scene);
   for (int k = 0; k < units; ++k) d.units.push_back(random_flexible_unit(rng));
   return d;
 }
 
-struct State {
-  std::vector<double> q, qd, Q, qdd_spec;
-};
-
 State random_state(const Model& m, std::mt19937& rng) {
-  State s{std::vector<double>(m.n), std::vector<double>(m.n), std::vector<double>(m.n),
-          std::vector<double>(m.specified.size())};
+  State s = zero_state(m);
   for (int i = 0; i < m.n; ++i) {
     const std::string& name = m.coords[i].name;
     s.q[i] = uni(rng, -3, 3);
@@ -111,18 +72,6 @@ State random_state(const Model& m, std::mt19937& rng) {
   return s;
 }
 
-struct Solved {
-  std::vector<long double> qdd, lambda;
-  reference::MatX M;
-};
-
-Solved dense(const Model& m, const State& s) {
-  Solved r{std::vector<long double>(m.n), std::vector<long double>(m.specified.size()), reference::MatX(m.n, m.n)};
-  dense_forward_dynamics(m, s.q.data(), s.qd.data(), s.Q.data(), s.qdd_spec.data(), r.qdd.data(), r.lambda.data(),
-                         r.M.data());
-  return r;
-}
-
 // The power balance dE/dt = Q.q' + Lambda.q'_s - sum c q'^2 (joint and modal dampers, from the
 // description), dE/dt from the elements' velocities and accelerations at the reference's own q''
 // (reference::energy_rate); T = 1/2 q'^T M q' (kinetic_energy against the assembled M); in free
@@ -132,7 +81,7 @@ Solved dense(const Model& m, const State& s) {
 // products' sizes: 1e3 eps_ld of it (a margin for the sums' length, some hundred elements).
 TEST(SpatialReferenceTest, PowerBalanceAndMomentumOfFlexibleChains) {
   std::mt19937 rng(29);
-  double worst_power = 0, worst_T = 0, worst_H = 0;
+  BalanceWorst worst;
   for (Scene scene : {Scene::Ground, Scene::GroundGravity, Scene::Free}) {
     for (int trial = 0; trial < 30; ++trial) {
       SystemDesc d = random_flexible_system(rng, scene, pick(rng, 1, 4));
@@ -142,58 +91,12 @@ TEST(SpatialReferenceTest, PowerBalanceAndMomentumOfFlexibleChains) {
       State s = random_state(m, rng);
       if (unforced)
         for (int j = 0; j < 6; ++j) s.Q[j] = 0;
-      const Solved r = dense(m, s);
-      const Eigen::Map<const Eigen::VectorXd> qd(s.qd.data(), m.n);
-      const VecL qdd = Eigen::Map<const VecL>(r.qdd.data(), m.n);
-      VecL force = VecL::Zero(m.n);   // Q + P Lambda
-      for (int j = 0; j < m.n; ++j) force[j] = s.Q[j];
-      for (std::size_t k = 0; k < m.specified.size(); ++k) force[m.specified[k]] += r.lambda[k];
-      const VecL Mqdd = r.M * qdd, h = force - Mqdd;
-      Real power = 0, scale = 0;
-      for (int j = 0; j < m.n; ++j) {
-        power += force[j] * qd[j];
-        scale +=
-            std::fabs(qd[j]) * ((r.M.row(j).cwiseAbs() * qdd.cwiseAbs())(0) + std::fabs(h[j]) + std::fabs(force[j]));
-      }
-      for (std::size_t k = 0; k < d.units.size(); ++k) {   // the dampers, as the description gives them
-        const UnitDesc& u = d.units[k];
-        if (m.beta(k) >= 0) power -= u.joint.damping * qd[m.beta(k)] * qd[m.beta(k)];
-        const Flex& f = m.flex[m.unit_flex[k]];
-        for (int j = 0; j < u.modes; ++j) power -= u.modal_damping[j] * qd[f.eta0 + j] * qd[f.eta0 + j];
-        for (int j = 0; j < u.modes_w; ++j)
-          power -= u.modal_damping_w[j] * qd[f.eta0 + u.modes + j] * qd[f.eta0 + u.modes + j];
-      }
-      const Real rate = reference::energy_rate(m, s.q.data(), s.qd.data(), r.qdd.data());
       const std::string where = "scene " + std::to_string(static_cast<int>(scene)) + " trial " + std::to_string(trial);
-      EXPECT_LT(std::fabs(rate - power), 1e3 * kEpsLd * scale) << where;
-      worst_power = std::max(worst_power, static_cast<double>(std::fabs(rate - power) / (kEpsLd * scale)));
-      const Real T2 = qd.cast<Real>().dot(r.M * qd.cast<Real>());
-      const Real T = kinetic_energy(m, s.q.data(), s.qd.data());
-      EXPECT_LT(std::fabs(2 * T - T2), 1e3 * std::numeric_limits<double>::epsilon() * T2) << where;
-      worst_T = std::max(worst_T, static_cast<double>(std::fabs(2 * T - T2) / T2));
-      if (!unforced) continue;
-      reference::V3 dH, dP;
-      reference::momentum_rates(m, s.q.data(), s.qd.data(), r.qdd.data(), dH, dP);
-      // the momentum's rate against the same products' size: G q'' with G = dH/dq', |G| |q''|
-      std::vector<reference::Pair> pairs;
-      const std::vector<reference::Mass> es =
-          reference::masses(m, s.q.data(), s.qd.data(), nullptr, true, nullptr, &pairs);
-      reference::MatX GH = reference::MatX::Zero(3, m.n), GP = GH;
-      for (const reference::Mass& e : es) {
-        GH += e.I * e.Jw;
-        for (int j = 0; j < m.n; ++j) GH.col(j) += e.m * e.x.cross(reference::V3(e.Jx.col(j)));
-        GP += e.m * e.Jx;
-      }
-      const reference::V3 sH = GH.cwiseAbs() * qdd.cwiseAbs(), sP = GP.cwiseAbs() * qdd.cwiseAbs();
-      for (int i = 0; i < 3; ++i) {
-        EXPECT_LT(std::fabs(dH[i]), 1e3 * kEpsLd * sH.norm()) << where << " H_" << i;
-        EXPECT_LT(std::fabs(dP[i]), 1e3 * kEpsLd * sP.norm()) << where << " P_" << i;
-        worst_H = std::max(worst_H, static_cast<double>(std::fabs(dH[i]) / (kEpsLd * sH.norm())));
-      }
+      expect_balance(d, m, s, unforced, where, worst);
     }
   }
   std::printf("power balance: worst %.3g eps_ld of its products; 2T against q'Mq': %.3g; dH/dt: %.3g eps_ld\n",
-              worst_power, worst_T, worst_H);
+              worst.power, worst.T, worst.H);
 }
 
 // The foreshortening of every stiffened point, c = 1/2 int_0^x (v'^2 + w'^2) dx' and its rate
@@ -538,23 +441,12 @@ TEST(SpatialReferenceTest, OrbitFieldForcesAreThePotentialsGradient) {
       s.q[0] = m.r0 + uni(rng, -1e3, 1e3);
       s.q[2] = uni(rng, -100, 100);
       Real V;
-      VecL Q, unused;
+      VecL Q;
       reference::earth_field(m, s.q.data(), V, Q);
       EXPECT_NEAR(potential_energy(m, s.q.data()), static_cast<double>(V + reference::springs(m, s.q.data(), nullptr)),
                   4e-16 * std::fabs(static_cast<double>(V)));
-      const Real Qmax = Q.cwiseAbs().maxCoeff();
-      for (int j = 0; j < m.n; ++j) {
-        const double h = j == 0 || j == 2 ? 1 : 1e-4;
-        std::vector<double> a = s.q, b = s.q;
-        a[j] += h;
-        b[j] -= h;
-        Real Va, Vb;
-        reference::earth_field(m, a.data(), Va, unused);
-        reference::earth_field(m, b.data(), Vb, unused);
-        const Real fd = -(Va - Vb) / (2 * h), tol = 1e-7L * Qmax + 4 * kEpsLd * std::fabs(V) / h;
-        EXPECT_LE(std::fabs(fd - Q[j]), tol)
-            << "field " << static_cast<int>(field) << " trial " << trial << " " << m.coords[j].name;
-      }
+      expect_field_is_gradient(m, s.q,
+                               "field " + std::to_string(static_cast<int>(field)) + " trial " + std::to_string(trial));
     }
   }
 }

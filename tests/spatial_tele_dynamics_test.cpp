@@ -18,19 +18,14 @@
 #include "flexsim/spatial/dynamics.hpp"
 #include "flexsim/spatial/geometry.hpp"
 #include "flexsim/spatial_kernels.hpp"
+#include "spatial_chains.hpp"
+#include "spatial_dense_errors.hpp"
+#include "spatial_planar.hpp"
 
 namespace flexsim::spatial {
 namespace {
 
-double uni(std::mt19937& rng, double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); }
-int pick(std::mt19937& rng, int a, int b) { return std::uniform_int_distribution<int>(a, b)(rng); }
-
-CoordSpec random_mode(std::mt19937& rng) {
-  CoordSpec c;
-  const CoordMode modes[] = {CoordMode::Free, CoordMode::Locked, CoordMode::Ramps, CoordMode::Actuated};
-  c.mode = modes[pick(rng, 0, 3)];
-  return c;
-}
+using namespace chains;
 
 /// A planar unit: rigid, flexible of fixed length or flexible telescopic (nv = 1, 2 bending modes along y).
 UnitDesc planar_unit(std::mt19937& rng, bool tele, int modes) {
@@ -47,13 +42,7 @@ UnitDesc planar_unit(std::mt19937& rng, bool tele, int modes) {
     if (tele) u.deployable->stiffening = pick(rng, 0, 1);
     for (int j = 0; j < modes; ++j) u.modal_damping.push_back(uni(rng, 0, 5));
   }
-  u.joint.mass = uni(rng, 0, 50);
-  u.joint.rotor_inertia = uni(rng, 1, 20);
-  if (pick(rng, 0, 1)) {
-    u.joint.rigid = false;
-    u.joint.stiffness = uni(rng, 1e2, 1e4);
-    u.joint.damping = uni(rng, 0, 50);
-  }
+  random_joint(rng, u.joint);
   if (pick(rng, 0, 1)) u.payload = Payload{uni(rng, 1, 300), uni(rng, 0, 20)};
   u.alpha = random_mode(rng);
   return u;
@@ -87,14 +76,9 @@ SystemDesc planar_chain(std::mt19937& rng, int scene, int units) {
   return d;
 }
 
-struct State {
-  std::vector<double> q, qd, Q, qdd_spec;
-};
-
 /// A state within the small-deflection range: deflections 2 % of the unit's length over lambda_j^2.
 State planar_state(const Model& m, std::mt19937& rng) {
-  State s{std::vector<double>(m.n), std::vector<double>(m.n), std::vector<double>(m.n),
-          std::vector<double>(m.specified.size())};
+  State s = zero_state(m);
   for (int i = 0; i < m.n; ++i) {
     const Coordinate& c = m.coords[i];
     s.q[i] = uni(rng, -3, 3);
@@ -186,20 +170,11 @@ double mass_weights(const SystemDesc& d, const State& s, Eigen::VectorXd& w) {
 /// spatial_dynamics_test's bound of a double solve against the exact one, 30 sqrt(kappa) eps of the
 /// largest, so their difference within twice that.
 void expect_planar_reduction(const SystemDesc& d, std::mt19937& rng) {
-  SystemDesc dp = d;
-  dp.model = ModelKind::Planar;
-  if (d.env.type == EnvType::Free) {   // no hub, roll or yaw in the planar model
-    dp.env.type = EnvType::Orbit;
-    dp.env.gravity = GravityModel::None;
-    dp.platform->hub = Hub{};
-    dp.platform->roll = dp.platform->yaw = CoordSpec{};
-  }
-  const flexsim::Model pm = flexsim::Model::build(dp);
+  const flexsim::Model pm = flexsim::Model::build(planar_description(d));
   const Model sm = Model::build(d);
   State s = planar_state(sm, rng);
   Eigen::VectorXd w;
-  const double kap = mass_weights(d, s, w), unit = std::sqrt(kap) * std::numeric_limits<double>::epsilon(),
-               tol = 2 * 30 * unit;
+  const double kap = mass_weights(d, s, w), unit = kappa_unit(kap), tol = 2 * 30 * unit;
   ASSERT_TRUE(kap >= 1 && std::isfinite(kap));
   worst_kappa = std::max(worst_kappa, kap);
   Workspace ws(sm);
@@ -207,13 +182,7 @@ void expect_planar_reduction(const SystemDesc& d, std::mt19937& rng) {
   forward_dynamics(sm, ws, s.q.data(), s.qd.data(), s.Q.data(), s.qdd_spec.data(), qdd.data(), lambda.data());
   const int n = pm.n;
   std::vector<double> q(n, 0), qd(n, 0), Q(n, 0), spec(pm.specified.size(), 0), pqdd(n), plambda(pm.specified.size());
-  double th = 0, r = 0, thd = 0, rd = 0;
-  if (sm.free_root) {
-    th = std::atan2(s.q[1], s.q[0]);
-    r = std::hypot(s.q[0], s.q[1]);
-    rd = (s.q[0] * s.qd[0] + s.q[1] * s.qd[1]) / r;
-    thd = (s.q[0] * s.qd[1] - s.q[1] * s.qd[0]) / (r * r);
-  }
+  const Polar p = sm.free_root ? Polar(s.q.data(), s.qd.data()) : Polar();
   const int units = static_cast<int>(sm.desc.units.size());
   std::vector<double> psi(units), psid(units), psidd(units);   // each unit's inertial angle
   double a = sm.free_root ? s.q[3] : 0, ad = sm.free_root ? s.qd[3] : 0, add = sm.free_root ? qdd[3] : 0;
@@ -229,8 +198,8 @@ void expect_planar_reduction(const SystemDesc& d, std::mt19937& rng) {
   }
   for (int i = 0; i < n; ++i) {
     const std::string& c = pm.coords[i].name;
-    if (c == "r") q[i] = r, qd[i] = rd;
-    if (c == "theta") q[i] = th, qd[i] = thd;
+    if (c == "r") q[i] = p.r, qd[i] = p.rd;
+    if (c == "theta") q[i] = p.th, qd[i] = p.thd;
     if (c.rfind("psi_", 0) == 0) {
       const int k = std::stoi(c.substr(4)) - 1;
       q[i] = psi[k], qd[i] = psid[k];
@@ -250,9 +219,8 @@ void expect_planar_reduction(const SystemDesc& d, std::mt19937& rng) {
     const std::string& c = pm.coords[i].name;
     double x = 0;
     if (sm.free_root && (c == "r" || c == "theta")) {
-      const double xdd = qdd[0], ydd = qdd[1], cs = std::cos(th), sn = std::sin(th);
-      x = c == "r" ? xdd * cs + ydd * sn + r * thd * thd : (-xdd * sn + ydd * cs - 2 * rd * thd) / r;
-      wp[i] = w[0] * (c == "r" ? 1 : r);
+      x = p.acceleration(c, qdd[0], qdd[1]);
+      wp[i] = w[0] * (c == "r" ? 1 : p.r);
     } else if (c.rfind("psi_", 0) == 0) {
       const int k = std::stoi(c.substr(4)) - 1;
       x = psidd[k];
@@ -320,7 +288,7 @@ TEST(SpatialTelescopicPlanarReductionTest, ThePapersUnitsGiveThePlanarAccelerati
   std::mt19937 rng(8);
   worst_qdd = worst_lambda = worst_kappa = 0;
   for (const char* name : {"case1", "case2", "case3", "case4", "fig8"}) {
-    const Scene scene = load_scene(std::string(FLEXSIM_SOURCE_DIR "/scenes/") + name + ".yaml");
+    const flexsim::Scene scene = load_scene(std::string(FLEXSIM_SOURCE_DIR "/scenes/") + name + ".yaml");
     for (GravityModel g : {GravityModel::None, GravityModel::Uniform}) {
       SystemDesc d;
       d.model = ModelKind::Spatial;
@@ -359,8 +327,7 @@ UnitDesc spatial_tele_unit(std::mt19937& rng) {
   u.deployable->stiffening = bends ? pick(rng, 0, 1) : 0;
   for (int j = 0; j < u.modes; ++j) u.modal_damping.push_back(uni(rng, 0, 5));
   for (int j = 0; j < u.modes_w; ++j) u.modal_damping_w.push_back(uni(rng, 0, 5));
-  const std::array<double, 3> axes[] = {{0, 0, 1}, {0, 1, 0}, {1, 1, 0}, {0.3, -0.5, 1.2}};
-  u.joint.axis = axes[pick(rng, 0, 3)];
+  u.joint.axis = random_joint_axis(rng);
   if (u.payload) u.payload->inertia_x = uni(rng, 0, 20), u.payload->inertia_y = uni(rng, 0, 20);
   return u;
 }
@@ -371,7 +338,6 @@ UnitDesc spatial_tele_unit(std::mt19937& rng) {
 // gradient field on the unit's moments).
 TEST(SpatialTelescopicDynamicsTest, RecursionMatchesDenseReference) {
   std::mt19937 rng(2025);
-  const double eps = std::numeric_limits<double>::epsilon(), eps_ld = std::numeric_limits<long double>::epsilon();
   double worst = 0, worst_k = 0;
   int chains = 0, over = 0;
   for (int scene = 0; scene < 4; ++scene) {
@@ -396,35 +362,12 @@ TEST(SpatialTelescopicDynamicsTest, RecursionMatchesDenseReference) {
         if (c == "theta") s.q[i] = uni(rng, -3, 3), s.qd[i] = m.n0 * uni(rng, 0.9, 1.1);
         if (m.orbit && c == "s") s.Q[i] = uni(rng, -100, 100);
       }
-      Workspace ws(m);
-      Eigen::VectorXd qdd(m.n), lambda(m.specified.size());
-      forward_dynamics(m, ws, s.q.data(), s.qd.data(), s.Q.data(), s.qdd_spec.data(), qdd.data(), lambda.data());
-      std::vector<long double> qdd_l(m.n), lambda_l(m.specified.size()), M_l(m.n * m.n);
-      dense_forward_dynamics(m, s.q.data(), s.qd.data(), s.Q.data(), s.qdd_spec.data(), qdd_l.data(), lambda_l.data(),
-                             M_l.data());
-      Eigen::MatrixXd M(m.n, m.n);
-      for (int i = 0; i < m.n * m.n; ++i) M.data()[i] = static_cast<double>(M_l[i]);
-      const Eigen::VectorXd w = M.diagonal().cwiseSqrt();
-      const Eigen::MatrixXd Ms = w.cwiseInverse().asDiagonal() * M * w.cwiseInverse().asDiagonal();
-      const Eigen::VectorXd ev =
-          Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Ms, Eigen::EigenvaluesOnly).eigenvalues();
-      const double kap = ev.maxCoeff() / ev.minCoeff();
-      ASSERT_TRUE(ev.minCoeff() > 0 && std::isfinite(kap));
-      double e = 0, norm = 0;
-      for (int i = 0; i < m.n; ++i) {
-        e = std::max(e, std::fabs(qdd[i] - static_cast<double>(qdd_l[i])) * w[i]);
-        norm = std::max(norm, std::fabs(static_cast<double>(qdd_l[i])) * w[i]);
-      }
-      double el = 0, norml = 0;
-      for (std::size_t r = 0; r < m.specified.size(); ++r) {
-        const double wl = 1 / w[m.specified[r]];
-        el = std::max(el, std::fabs(lambda[r] - static_cast<double>(lambda_l[r])) * wl);
-        norml = std::max(norml, std::fabs(static_cast<double>(lambda_l[r])) * wl);
-      }
-      const double unit = std::sqrt(kap) * eps, tol = std::max(30 * unit, kap * eps) + kap * eps_ld;
-      const double err = std::max(e / (norm > 0 ? norm : 1), el / (norml > 0 ? norml : 1));
+      const DenseErrors e = dense_errors(m, s);
+      const double kap = e.kappa;
+      ASSERT_TRUE(std::isfinite(kap));
+      const double unit = kappa_unit(kap), tol = dense_bound(kap, true), err = std::max(e.qdd, e.lambda);
       EXPECT_LT(err, tol) << "scene " << scene << " trial " << trial << ", kappa " << kap;
-      if (err > 30 * unit + kap * eps_ld) ++over;
+      if (err > dense_bound(kap)) ++over;
       worst = std::max(worst, err / unit);
       worst_k = std::max(worst_k, kap);
       ++chains;

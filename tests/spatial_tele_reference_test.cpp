@@ -15,23 +15,13 @@
 #include "flexsim/scene.hpp"
 #include "flexsim/spatial/dynamics.hpp"
 #include "flexsim/spatial/reference.hpp"
+#include "spatial_chains.hpp"
+#include "spatial_invariants.hpp"
 
 namespace flexsim::spatial {
 namespace {
 
-using reference::Real;
-using VecL = Eigen::Matrix<Real, Eigen::Dynamic, 1>;
-constexpr Real kEpsLd = std::numeric_limits<long double>::epsilon();
-
-double uni(std::mt19937& rng, double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); }
-int pick(std::mt19937& rng, int a, int b) { return std::uniform_int_distribution<int>(a, b)(rng); }
-
-CoordSpec random_mode(std::mt19937& rng) {
-  CoordSpec c;
-  const CoordMode modes[] = {CoordMode::Free, CoordMode::Locked, CoordMode::Ramps, CoordMode::Actuated};
-  c.mode = modes[pick(rng, 0, 3)];
-  return c;
-}
+using namespace chains;
 
 /// A flexible telescopic unit; planar: bending along y only about a z joint (the planar model's
 /// unit), otherwise w modes, twist and a random joint axis too.
@@ -48,19 +38,12 @@ UnitDesc random_tele_unit(std::mt19937& rng, bool planar) {
     u.modes_w = pick(rng, 0, generated::kMaxSpatialTeleModesW);
     u.torsion_modes = pick(rng, 0, kMaxTorsionModes);
     if (u.modes + u.modes_w + u.torsion_modes == 0) u.modes = 1;
-    const std::array<double, 3> axes[] = {{0, 0, 1}, {0, 1, 0}, {1, 1, 0}, {0.3, -0.5, 1.2}};
-    u.joint.axis = axes[pick(rng, 0, 3)];
+    u.joint.axis = random_joint_axis(rng);
   }
   if (u.modes + u.modes_w == 0) u.slewing.stiffening = u.deployable->stiffening = 0;
   for (int j = 0; j < u.modes; ++j) u.modal_damping.push_back(uni(rng, 0, 5));
   for (int j = 0; j < u.modes_w; ++j) u.modal_damping_w.push_back(uni(rng, 0, 5));
-  u.joint.mass = uni(rng, 0, 50);
-  u.joint.rotor_inertia = uni(rng, 1, 20);
-  if (pick(rng, 0, 1)) {
-    u.joint.rigid = false;
-    u.joint.stiffness = uni(rng, 1e2, 1e4);
-    u.joint.damping = uni(rng, 0, 50);
-  }
+  random_joint(rng, u.joint);
   if (pick(rng, 0, 2)) {
     u.payload = Payload{uni(rng, 1, 300), uni(rng, 0, 20)};
     if (!planar) u.payload->inertia_x = uni(rng, 0, 20), u.payload->inertia_y = uni(rng, 0, 20);
@@ -71,15 +54,10 @@ UnitDesc random_tele_unit(std::mt19937& rng, bool planar) {
   return u;
 }
 
-struct State {
-  std::vector<double> q, qd, Q, qdd_spec;
-};
-
 /// A random state: l inside [max(L_s, L_d), L_s + L_d], small deflections (lambda_j^2 delta_j / l
 /// < 0.02: the truncated foreshortening's M stays positive, docs/spatial.md).
 State random_state(const Model& m, std::mt19937& rng) {
-  State s{std::vector<double>(m.n), std::vector<double>(m.n), std::vector<double>(m.n),
-          std::vector<double>(m.specified.size())};
+  State s = zero_state(m);
   for (int i = 0; i < m.n; ++i) {
     const std::string& name = m.coords[i].name;
     s.q[i] = uni(rng, -3, 3);
@@ -101,18 +79,6 @@ State random_state(const Model& m, std::mt19937& rng) {
   }
   for (double& a : s.qdd_spec) a = uni(rng, -0.3, 0.3);
   return s;
-}
-
-struct Solved {
-  std::vector<long double> qdd, lambda;
-  reference::MatX M;
-};
-
-Solved dense(const Model& m, const State& s) {
-  Solved r{std::vector<long double>(m.n), std::vector<long double>(m.specified.size()), reference::MatX(m.n, m.n)};
-  dense_forward_dynamics(m, s.q.data(), s.qd.data(), s.Q.data(), s.qdd_spec.data(), r.qdd.data(), r.lambda.data(),
-                         r.M.data());
-  return r;
 }
 
 /// Unit k's tip slope v'(l) = S / l, S = sum_j phi_j'(1) delta_j, and its first two rates from q,
@@ -238,7 +204,7 @@ TEST(SpatialTeleReference, PlanarUnitsGiveThePlanarAccelerationsAndMultipliers) 
     ratio = std::max(ratio, e.first / e.second);
   };
   for (const char* name : {"case1", "case2", "case3", "case4", "fig8"}) {
-    const Scene scene = load_scene(std::string(FLEXSIM_SOURCE_DIR "/scenes/") + name + ".yaml");
+    const flexsim::Scene scene = load_scene(std::string(FLEXSIM_SOURCE_DIR "/scenes/") + name + ".yaml");
     for (GravityModel g : {GravityModel::None, GravityModel::Uniform, GravityModel::Gradient}) {
       SystemDesc d;
       if (g == GravityModel::Gradient) {   // the scene itself in orbit, its platform rigid
@@ -272,27 +238,10 @@ TEST(SpatialTeleReference, PlanarUnitsGiveThePlanarAccelerationsAndMultipliers) 
 }
 
 
-enum class Where { Ground, GroundGravity, Free };
-
 /// A chain of 1-3 out-of-plane flexible telescopic units on a ground (with or without gravity) or
 /// a free platform, every coordinate pattern.
-SystemDesc random_tele_system(std::mt19937& rng, Where where) {
-  SystemDesc d;
-  d.model = ModelKind::Spatial;
-  d.env.type = where == Where::Free ? EnvType::Free : EnvType::Ground;
-  d.env.gravity = where == Where::GroundGravity ? GravityModel::Uniform : GravityModel::None;
-  if (where == Where::Free) {
-    PlatformDesc p;
-    p.beam = Segment{uni(rng, 1e3, 1e5), uni(rng, 10, 120), 1e9, 0, 0};
-    p.hub.mass = uni(rng, 0, 1e3);
-    p.hub.inertia = {uni(rng, 10, 1e4), uni(rng, 0, 1e4), uni(rng, 0, 1e4)};
-    p.pitch = random_mode(rng);
-    p.roll = random_mode(rng);
-    p.yaw = random_mode(rng);
-    d.platform = p;
-    d.base.s = random_mode(rng);
-    d.base.mass = uni(rng, 0, 100);
-  }
+SystemDesc random_tele_system(std::mt19937& rng, Scene where) {
+  SystemDesc d = scene_system(rng, where);
   for (int k = pick(rng, 1, 3); k > 0; --k) d.units.push_back(random_tele_unit(rng, false));
   return d;
 }
@@ -304,68 +253,23 @@ SystemDesc random_tele_system(std::mt19937& rng, Where where) {
 // eps_ld of the sums of the products' sizes).  The kinematics this takes on trust is the next test's.
 TEST(SpatialTeleReference, PowerBalanceAndMomentum) {
   std::mt19937 rng(59);
-  double worst_power = 0, worst_T = 0, worst_H = 0;
-  for (Where where : {Where::Ground, Where::GroundGravity, Where::Free}) {
+  BalanceWorst worst;
+  for (Scene where : {Scene::Ground, Scene::GroundGravity, Scene::Free}) {
     for (int trial = 0; trial < 20; ++trial) {
       SystemDesc d = random_tele_system(rng, where);
-      const bool unforced = where == Where::Free && trial % 2 == 0;
+      const bool unforced = where == Scene::Free && trial % 2 == 0;
       if (unforced) d.platform->pitch.mode = d.platform->roll.mode = d.platform->yaw.mode = CoordMode::Free;
       const Model m = Model::build(d);
       State s = random_state(m, rng);
       if (unforced)
         for (int j = 0; j < 6; ++j) s.Q[j] = 0;
-      const Solved r = dense(m, s);
-      const Eigen::Map<const Eigen::VectorXd> qd(s.qd.data(), m.n);
-      const VecL qdd = Eigen::Map<const VecL>(r.qdd.data(), m.n);
-      VecL force = VecL::Zero(m.n);   // Q + P Lambda
-      for (int j = 0; j < m.n; ++j) force[j] = s.Q[j];
-      for (std::size_t k = 0; k < m.specified.size(); ++k) force[m.specified[k]] += r.lambda[k];
-      const VecL h = force - r.M * qdd;
-      Real power = 0, scale = 0;
-      for (int j = 0; j < m.n; ++j) {
-        power += force[j] * qd[j];
-        scale +=
-            std::fabs(qd[j]) * ((r.M.row(j).cwiseAbs() * qdd.cwiseAbs())(0) + std::fabs(h[j]) + std::fabs(force[j]));
-      }
-      for (std::size_t k = 0; k < d.units.size(); ++k) {   // the dampers, as the description gives them
-        const UnitDesc& u = d.units[k];
-        if (m.beta(k) >= 0) power -= u.joint.damping * qd[m.beta(k)] * qd[m.beta(k)];
-        const Flex& f = m.flex[m.unit_flex[k]];
-        for (int j = 0; j < u.modes; ++j) power -= u.modal_damping[j] * qd[f.eta0 + j] * qd[f.eta0 + j];
-        for (int j = 0; j < u.modes_w; ++j)
-          power -= u.modal_damping_w[j] * qd[f.eta0 + u.modes + j] * qd[f.eta0 + u.modes + j];
-      }
-      const Real rate = reference::energy_rate(m, s.q.data(), s.qd.data(), r.qdd.data());
       const std::string at = "scene " + std::to_string(static_cast<int>(where)) + " trial " + std::to_string(trial);
-      EXPECT_LT(std::fabs(rate - power), 1e3 * kEpsLd * scale) << at;
-      worst_power = std::max(worst_power, static_cast<double>(std::fabs(rate - power) / (kEpsLd * scale)));
-      const Real T2 = qd.cast<Real>().dot(r.M * qd.cast<Real>());
-      const Real T = kinetic_energy(m, s.q.data(), s.qd.data());
-      EXPECT_LT(std::fabs(2 * T - T2), 1e3 * std::numeric_limits<double>::epsilon() * T2) << at;
-      worst_T = std::max(worst_T, static_cast<double>(std::fabs(2 * T - T2) / T2));
-      if (!unforced) continue;
-      reference::V3 dH, dP;
-      reference::momentum_rates(m, s.q.data(), s.qd.data(), r.qdd.data(), dH, dP);
-      std::vector<reference::Pair> pairs;   // the rates' size: |G| |q''|, G = dH/dq' (and dP/dq')
-      const std::vector<reference::Mass> es =
-          reference::masses(m, s.q.data(), s.qd.data(), nullptr, true, nullptr, &pairs);
-      reference::MatX GH = reference::MatX::Zero(3, m.n), GP = GH;
-      for (const reference::Mass& e : es) {
-        GH += e.I * e.Jw;
-        for (int j = 0; j < m.n; ++j) GH.col(j) += e.m * e.x.cross(reference::V3(e.Jx.col(j)));
-        GP += e.m * e.Jx;
-      }
-      const reference::V3 sH = GH.cwiseAbs() * qdd.cwiseAbs(), sP = GP.cwiseAbs() * qdd.cwiseAbs();
-      for (int i = 0; i < 3; ++i) {
-        EXPECT_LT(std::fabs(dH[i]), 1e3 * kEpsLd * sH.norm()) << at << " H_" << i;
-        EXPECT_LT(std::fabs(dP[i]), 1e3 * kEpsLd * sP.norm()) << at << " P_" << i;
-        worst_H = std::max(worst_H, static_cast<double>(std::fabs(dH[i]) / (kEpsLd * sH.norm())));
-      }
+      expect_balance(d, m, s, unforced, at, worst);
     }
   }
   std::printf("telescopic power balance: worst %.3g eps_ld of its products; 2T against q'Mq': %.3g; "
               "dH/dt: %.3g eps_ld\n",
-              worst_power, worst_T, worst_H);
+              worst.power, worst.T, worst.H);
 }
 
 // What the power balance takes on trust, on the same chains: along q(t) = q + t q' + t^2/2 q''
@@ -376,7 +280,7 @@ TEST(SpatialTeleReference, PowerBalanceAndMomentum) {
 // within 1e-6 (1 + |x'| + |x''|); the springs' likewise within 1e-6 (1 + |grad V|).
 TEST(SpatialTeleReference, ElementRatesAndSpringForcesAreTheDerivatives) {
   std::mt19937 rng(61);
-  for (Where where : {Where::Ground, Where::Free}) {
+  for (Scene where : {Scene::Ground, Scene::Free}) {
     for (int trial = 0; trial < 15; ++trial) {
       const Model m = Model::build(random_tele_system(rng, where));
       const State s = random_state(m, rng);
@@ -464,7 +368,7 @@ TEST(SpatialTeleReference, AtTheSlewingLengthWithoutDeployableItIsTheFixedUnit) 
   std::mt19937 rng(71);
   double worst = 0;
   for (int trial = 0; trial < 20; ++trial) {
-    SystemDesc tele = random_tele_system(rng, trial % 2 ? Where::Free : Where::GroundGravity), fixed = tele;
+    SystemDesc tele = random_tele_system(rng, trial % 2 ? Scene::Free : Scene::GroundGravity), fixed = tele;
     for (std::size_t k = 0; k < tele.units.size(); ++k) {
       UnitDesc& u = tele.units[k];
       u.deployable->m = u.deployable->EI = 0;
@@ -524,29 +428,15 @@ TEST(SpatialTeleReference, OrbitFieldForcesAreThePotentialsGradient) {
   std::mt19937 rng(73);
   for (GravityModel field : {GravityModel::Gradient, GravityModel::Exact}) {
     for (int trial = 0; trial < 8; ++trial) {
-      SystemDesc d = random_tele_system(rng, Where::Free);
+      SystemDesc d = random_tele_system(rng, Scene::Free);
       d.env = Environment{};   // orbit at 400 km; built with the gradient field, which the recursion
       Model m = Model::build(d);   // runs on a flexible unit (exact refused there), the reference's field set after
       m.field = field;
       State s = random_state(m, rng);
       s.q[0] = m.r0 + uni(rng, -1e3, 1e3);
       s.q[2] = uni(rng, -100, 100);
-      Real V;
-      VecL Q, unused;
-      reference::earth_field(m, s.q.data(), V, Q);
-      const Real Qmax = Q.cwiseAbs().maxCoeff();
-      for (int j = 0; j < m.n; ++j) {
-        const double h = j == 0 || j == 2 ? 1 : 1e-4;
-        std::vector<double> a = s.q, b = s.q;
-        a[j] += h;
-        b[j] -= h;
-        Real Va, Vb;
-        reference::earth_field(m, a.data(), Va, unused);
-        reference::earth_field(m, b.data(), Vb, unused);
-        const Real fd = -(Va - Vb) / (2 * h), tol = 1e-7L * Qmax + 4 * kEpsLd * std::fabs(V) / h;
-        EXPECT_LE(std::fabs(fd - Q[j]), tol)
-            << "field " << static_cast<int>(field) << " trial " << trial << " " << m.coords[j].name;
-      }
+      expect_field_is_gradient(m, s.q,
+                               "field " + std::to_string(static_cast<int>(field)) + " trial " + std::to_string(trial));
     }
   }
 }

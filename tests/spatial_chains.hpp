@@ -1,0 +1,98 @@
+// What the spatial dynamics and reference tests' random chains share (spatial_reference_test,
+// spatial_dynamics_test, spatial_platform_reference_test, spatial_platform_dynamics_test,
+// spatial_tele_reference_test, spatial_tele_dynamics_test): a coordinate's random mode, a joint's
+// random point mass, rotor and spring, the four joint axes, the ground or free scene a chain stands
+// on, a state's four vectors and the dense long-double reference's solve of it.  The draws are
+// random_systems.hpp's; each helper draws in the order its callers did, so their seeds give the
+// same chains.
+#pragma once
+
+#include <array>
+#include <random>
+#include <vector>
+
+#include "flexsim/dense_dynamics.hpp"
+#include "flexsim/spatial/dynamics.hpp"
+#include "flexsim/spatial/reference.hpp"
+#include "random_systems.hpp"
+
+namespace flexsim::spatial::chains {
+
+using flexsim::testing::pick;
+using flexsim::testing::uni;
+
+/// Free, locked, ramped or actuated, one in four.
+inline CoordSpec random_mode(std::mt19937& rng) {
+  CoordSpec c;
+  const CoordMode modes[] = {CoordMode::Free, CoordMode::Locked, CoordMode::Ramps, CoordMode::Actuated};
+  c.mode = modes[pick(rng, 0, 3)];
+  return c;
+}
+
+/// A joint's point mass m_J and rotor J_R (alpha's inertia about any axis: line masses have none
+/// about their own), rigid or, one in two, flexible with a random K and c.
+inline void random_joint(std::mt19937& rng, JointDesc& joint) {
+  joint.mass = uni(rng, 0, 50);
+  joint.rotor_inertia = uni(rng, 1, 20);
+  if (pick(rng, 0, 1)) {
+    joint.rigid = false;
+    joint.stiffness = uni(rng, 1e2, 1e4);
+    joint.damping = uni(rng, 0, 50);
+  }
+}
+
+/// One of four joint axes a_k: z, y, the x-y diagonal, a skew one (not normalised: build does it).
+inline std::array<double, 3> random_joint_axis(std::mt19937& rng) {
+  const std::array<double, 3> axes[] = {{0, 0, 1}, {0, 1, 0}, {1, 1, 0}, {0.3, -0.5, 1.2}};
+  return axes[pick(rng, 0, 3)];
+}
+
+enum class Scene { Ground, GroundGravity, Free };
+
+/// A spatial system without units on a ground (uniform g or none) or, free, on a rigid platform
+/// with a hub, its pitch, roll, yaw and the base s in random modes.
+inline SystemDesc scene_system(std::mt19937& rng, Scene scene) {
+  SystemDesc d;
+  d.model = ModelKind::Spatial;
+  d.env.type = scene == Scene::Free ? EnvType::Free : EnvType::Ground;
+  d.env.gravity = scene == Scene::GroundGravity ? GravityModel::Uniform : GravityModel::None;
+  if (scene == Scene::Free) {
+    PlatformDesc p;
+    p.beam = Segment{uni(rng, 1e3, 1e5), uni(rng, 10, 120), 1e9, 0, 0};
+    p.hub.mass = uni(rng, 0, 1e3);
+    p.hub.inertia = {uni(rng, 10, 1e4), uni(rng, 0, 1e4), uni(rng, 0, 1e4)};
+    p.pitch = random_mode(rng);
+    p.roll = random_mode(rng);
+    p.yaw = random_mode(rng);
+    d.platform = p;
+    d.base.s = random_mode(rng);
+    d.base.mass = uni(rng, 0, 100);
+  }
+  return d;
+}
+
+/// q, q', the generalized forces Q and the specified coordinates' q''.
+struct State {
+  std::vector<double> q, qd, Q, qdd_spec;
+};
+
+/// The state's vectors sized for m, zero.
+inline State zero_state(const Model& m) {
+  return State{std::vector<double>(m.n), std::vector<double>(m.n), std::vector<double>(m.n),
+               std::vector<double>(m.specified.size())};
+}
+
+/// The dense reference's q'', multipliers Lambda and mass matrix M, in long double.
+struct Solved {
+  std::vector<long double> qdd, lambda;
+  reference::MatX M;
+};
+
+inline Solved dense(const Model& m, const State& s) {
+  Solved r{std::vector<long double>(m.n), std::vector<long double>(m.specified.size()), reference::MatX(m.n, m.n)};
+  dense_forward_dynamics(m, s.q.data(), s.qd.data(), s.Q.data(), s.qdd_spec.data(), r.qdd.data(), r.lambda.data(),
+                         r.M.data());
+  return r;
+}
+
+}   // namespace flexsim::spatial::chains
