@@ -7,7 +7,9 @@
 // long-double sum of the products q'_j (M q'')_j, q'_j h_j and q'_j Q_j (h = Q + P Lambda - M q''),
 // so they agree to some eps_ld times the sum of those products' sizes: 1e3 eps_ld of it (a margin
 // for the sums' length, some hundred elements); the momentum's rates against |G| |q''| likewise.
-// In orbit, the field's generalized forces are -dV/dq of its potential by central differences.
+// The kinematics the balance takes on trust: every element's and pair's rates against central
+// differences of its position.  In orbit, the field's generalized forces are -dV/dq of its
+// potential by central differences.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -16,6 +18,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -96,6 +99,52 @@ inline void expect_balance(const SystemDesc& d, const Model& m, const State& s, 
   EXPECT_LT(std::fabs(2 * T - T2), 1e3 * std::numeric_limits<double>::epsilon() * T2) << where;
   worst.T = std::max(worst.T, static_cast<double>(std::fabs(2 * T - T2) / T2));
   if (unforced) expect_momentum_kept(m, s, r, where, worst);
+}
+
+/// The step of the rates' central differences, h = 1e-4 s: with rates of one and lengths below
+/// some 300 m the truncation h^2/6 |x'''| stays below 1e-7 m/s and the round-off eps |x| / h below
+/// 1e-9 m/s.
+constexpr double kRateStep = 1e-4;
+
+/// Along q(t) = q + t q' + t^2/2 q'' (q'' drawn in [-0.5, 0.5]) every element's and pair's velocity
+/// and acceleration (masses() at (q, q', q'')) are the central differences of its position and
+/// velocity at t = +-h, to 1e-6 (1 + |x'| + |x''|), and x' = J q' to 1e3 eps_ld (1 + |x'|).
+inline void expect_element_rates(const Model& m, const State& s, std::mt19937& rng, const std::string& where) {
+  std::vector<long double> qdd(m.n);
+  for (auto& a : qdd) a = uni(rng, -0.5, 0.5);
+  const double h = kRateStep;
+  std::vector<double> q[2], qd[2];
+  for (int side = 0; side < 2; ++side) {
+    const double t = side ? h : -h;
+    for (int j = 0; j < m.n; ++j) {
+      q[side].push_back(s.q[j] + t * s.qd[j] + t * t / 2 * static_cast<double>(qdd[j]));
+      qd[side].push_back(s.qd[j] + t * static_cast<double>(qdd[j]));
+    }
+  }
+  std::vector<reference::Pair> p0, p1, p2;
+  const auto e0 = reference::masses(m, s.q.data(), s.qd.data(), qdd.data(), true, nullptr, &p0);
+  const auto e1 = reference::masses(m, q[0].data(), qd[0].data(), nullptr, false, nullptr, &p1);
+  const auto e2 = reference::masses(m, q[1].data(), qd[1].data(), nullptr, false, nullptr, &p2);
+  const VecL qdot = Eigen::Map<const Eigen::VectorXd>(s.qd.data(), m.n).cast<Real>();
+  using reference::V3;
+  auto expect_rates = [&](const V3* x, const V3& v1, const V3& v2, const V3& v, const V3& a, const reference::MatX& J,
+                          const std::string& what) {
+    const Real tol = 1e-6 * (1 + v.norm() + a.norm());
+    if (x) EXPECT_LT(((x[1] - x[0]) / (2 * h) - v).norm(), tol) << where << what << " x'";
+    EXPECT_LT(((v2 - v1) / (2 * h) - a).norm(), tol) << where << what << " x''";
+    EXPECT_LT((J * qdot - v).norm(), 1e3 * kEpsLd * (1 + v.norm())) << where << what << " J q'";
+  };
+  ASSERT_EQ(e0.size(), e1.size());
+  for (std::size_t i = 0; i < e0.size(); ++i) {
+    const V3 x[2] = {e1[i].x, e2[i].x};
+    expect_rates(x, e1[i].v, e2[i].v, e0[i].v, e0[i].a, e0[i].Jx, " element " + std::to_string(i));
+    expect_rates(nullptr, e1[i].w, e2[i].w, e0[i].w, e0[i].dw, e0[i].Jw, " rotation " + std::to_string(i));
+  }
+  for (std::size_t i = 0; i < p0.size(); ++i) {
+    const V3 r[2] = {p1[i].xr, p2[i].xr}, c[2] = {p1[i].xc, p2[i].xc};
+    expect_rates(r, p1[i].vr, p2[i].vr, p0[i].vr, p0[i].ar, p0[i].Jr, " P_r " + std::to_string(i));
+    expect_rates(c, p1[i].vc, p2[i].vc, p0[i].vc, p0[i].ac, p0[i].Jc, " P_c " + std::to_string(i));
+  }
 }
 
 /// The Earth field's generalized forces at q against -dV/dq by central differences in long double

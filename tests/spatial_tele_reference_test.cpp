@@ -284,42 +284,9 @@ TEST(SpatialTeleReference, ElementRatesAndSpringForcesAreTheDerivatives) {
     for (int trial = 0; trial < 15; ++trial) {
       const Model m = Model::build(random_tele_system(rng, where));
       const State s = random_state(m, rng);
-      std::vector<long double> qdd(m.n);
-      for (auto& a : qdd) a = uni(rng, -0.5, 0.5);
-      const double h = 1e-4;
-      std::vector<double> q[2], qd[2];
-      for (int side = 0; side < 2; ++side) {
-        const double t = side ? h : -h;
-        for (int j = 0; j < m.n; ++j) {
-          q[side].push_back(s.q[j] + t * s.qd[j] + t * t / 2 * static_cast<double>(qdd[j]));
-          qd[side].push_back(s.qd[j] + t * static_cast<double>(qdd[j]));
-        }
-      }
-      std::vector<reference::Pair> p0, p1, p2;
-      const auto e0 = reference::masses(m, s.q.data(), s.qd.data(), qdd.data(), true, nullptr, &p0);
-      const auto e1 = reference::masses(m, q[0].data(), qd[0].data(), nullptr, false, nullptr, &p1);
-      const auto e2 = reference::masses(m, q[1].data(), qd[1].data(), nullptr, false, nullptr, &p2);
-      const VecL qdot = Eigen::Map<const Eigen::VectorXd>(s.qd.data(), m.n).cast<Real>();
       const std::string at = "scene " + std::to_string(static_cast<int>(where)) + " trial " + std::to_string(trial);
-      using reference::V3;
-      auto expect_rates = [&](const V3* x, const V3& v1, const V3& v2, const V3& v, const V3& a,
-                              const reference::MatX& J, const std::string& what) {
-        const Real tol = 1e-6 * (1 + v.norm() + a.norm());
-        if (x) EXPECT_LT(((x[1] - x[0]) / (2 * h) - v).norm(), tol) << at << what << " x'";
-        EXPECT_LT(((v2 - v1) / (2 * h) - a).norm(), tol) << at << what << " x''";
-        EXPECT_LT((J * qdot - v).norm(), 1e3 * kEpsLd * (1 + v.norm())) << at << what << " J q'";
-      };
-      ASSERT_EQ(e0.size(), e1.size());
-      for (std::size_t i = 0; i < e0.size(); ++i) {
-        const V3 x[2] = {e1[i].x, e2[i].x};
-        expect_rates(x, e1[i].v, e2[i].v, e0[i].v, e0[i].a, e0[i].Jx, " element " + std::to_string(i));
-        expect_rates(nullptr, e1[i].w, e2[i].w, e0[i].w, e0[i].dw, e0[i].Jw, " rotation " + std::to_string(i));
-      }
-      for (std::size_t i = 0; i < p0.size(); ++i) {
-        const V3 r[2] = {p1[i].xr, p2[i].xr}, c[2] = {p1[i].xc, p2[i].xc};
-        expect_rates(r, p1[i].vr, p2[i].vr, p0[i].vr, p0[i].ar, p0[i].Jr, " P_r " + std::to_string(i));
-        expect_rates(c, p1[i].vc, p2[i].vc, p0[i].vc, p0[i].ac, p0[i].Jc, " P_c " + std::to_string(i));
-      }
+      expect_element_rates(m, s, rng, at);
+      const double h = kRateStep;
       VecL grad;
       reference::springs(m, s.q.data(), &grad);
       for (int j = 0; j < m.n; ++j) {
