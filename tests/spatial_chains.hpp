@@ -9,6 +9,7 @@
 
 #include <array>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "flexsim/dense_dynamics.hpp"
@@ -102,6 +103,27 @@ struct State {
 inline State zero_state(const Model& m) {
   return State{std::vector<double>(m.n), std::vector<double>(m.n), std::vector<double>(m.n),
                std::vector<double>(m.specified.size())};
+}
+
+/// A random state's draws coordinate by coordinate: q in [-3, 3], q' in [-0.5, 0.5], Q in [-100,
+/// 100]; then roll within 1.2 (short of the z-y-x angles' pole), a flexible joint's beta (with
+/// `twist` also a unit's tau) within 0.3, the base s within 0.45 of the platform's length, and
+/// more(i, s) what the caller's other coordinates take (at most one of these matches a name, so
+/// their order leaves the draws alike).  The specified accelerations are the caller's.
+template <class More>
+State random_coordinates(const Model& m, std::mt19937& rng, bool twist, More more) {
+  State s = zero_state(m);
+  for (int i = 0; i < m.n; ++i) {
+    const std::string& name = m.coords[i].name;
+    s.q[i] = uni(rng, -3, 3);
+    s.qd[i] = uni(rng, -0.5, 0.5);
+    s.Q[i] = uni(rng, -100, 100);
+    if (name == "roll") s.q[i] = uni(rng, -1.2, 1.2);
+    if (name.rfind("beta_", 0) == 0 || (twist && name.rfind("tau_", 0) == 0)) s.q[i] = uni(rng, -0.3, 0.3);
+    if (name == "s") s.q[i] = uni(rng, -0.45, 0.45) * m.desc.platform->beam.L;
+    more(i, s);
+  }
+  return s;
 }
 
 /// The dense reference's q'', multipliers Lambda and mass matrix M, in long double.

@@ -65,17 +65,10 @@ SystemDesc random_system(std::mt19937& rng, Scene scene, int units) {
 }
 
 State random_state(const Model& m, std::mt19937& rng) {
-  State s = zero_state(m);
-  for (int i = 0; i < m.n; ++i) {
+  State s = random_coordinates(m, rng, false, [&](int i, State& s) {
     const std::string& name = m.coords[i].name;
-    s.q[i] = uni(rng, -3, 3);
-    s.qd[i] = uni(rng, -0.5, 0.5);
-    s.Q[i] = uni(rng, -100, 100);
-    if (name == "roll") s.q[i] = uni(rng, -1.2, 1.2);
-    if (name.rfind("beta_", 0) == 0) s.q[i] = uni(rng, -0.3, 0.3);
-    if (name == "s") s.q[i] = uni(rng, -0.45, 0.45) * m.desc.platform->beam.L;
     if (name.rfind("x_1", 0) == 0 || name == "y_1" || name == "z_1") s.q[i] = uni(rng, -10, 10);
-  }
+  });
   for (std::size_t k = 0; k < m.desc.units.size(); ++k) {
     const UnitDesc& u = m.desc.units[k];
     if (m.length(k) >= 0) {

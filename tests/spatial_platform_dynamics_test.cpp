@@ -281,16 +281,7 @@ SystemDesc random_platform_system(std::mt19937& rng, bool orbit) {
 /// Angles, rates 0.5, forces 100, specified accelerations 0.3; slopes lambda_j^2 delta_j / L to
 /// 0.02 (a stiffened member's truncated M stays definite); in orbit near the reference circle.
 State random_platform_state(const Model& m, std::mt19937& rng) {
-  State s = zero_state(m);
-  for (int i = 0; i < m.n; ++i) {
-    const std::string& c = m.coords[i].name;
-    s.q[i] = uni(rng, -3, 3);
-    s.qd[i] = uni(rng, -0.5, 0.5);
-    s.Q[i] = uni(rng, -100, 100);
-    if (c == "roll") s.q[i] = uni(rng, -1.2, 1.2);
-    if (c.rfind("beta_", 0) == 0 || c.rfind("tau_", 0) == 0) s.q[i] = uni(rng, -0.3, 0.3);
-    if (c == "s") s.q[i] = uni(rng, -0.45, 0.45) * m.platform.params.L;
-  }
+  State s = random_coordinates(m, rng, true, [](int, State&) {});
   auto modal = [&](int i0, int nv, int nw, double L, double lambda0) {
     for (int j = 0; j < nv + nw; ++j) {
       const double lambda = lambda0 + (j < nv ? j : j - nv) * M_PI;

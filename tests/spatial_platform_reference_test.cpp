@@ -303,16 +303,7 @@ SystemDesc random_platform_system(std::mt19937& rng, bool unforced) {
 }
 
 State random_platform_state(const Model& m, std::mt19937& rng) {
-  State s = zero_state(m);
-  for (int i = 0; i < m.n; ++i) {
-    const std::string& name = m.coords[i].name;
-    s.q[i] = uni(rng, -3, 3);
-    s.qd[i] = uni(rng, -0.5, 0.5);
-    s.Q[i] = uni(rng, -100, 100);
-    if (name == "roll") s.q[i] = uni(rng, -1.2, 1.2);
-    if (name.rfind("beta_", 0) == 0 || name.rfind("tau_", 0) == 0) s.q[i] = uni(rng, -0.3, 0.3);
-    if (name == "s") s.q[i] = uni(rng, -0.45, 0.45) * m.desc.platform->beam.L;
-  }
+  State s = random_coordinates(m, rng, true, [](int, State&) {});
   small_deflections(m, s.q, rng);
   for (double& a : s.qdd_spec) a = uni(rng, -0.3, 0.3);
   return s;

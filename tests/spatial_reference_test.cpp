@@ -29,14 +29,8 @@ SystemDesc random_flexible_system(std::mt19937& rng, Scene scene, int units) {
 }
 
 State random_state(const Model& m, std::mt19937& rng) {
-  State s = zero_state(m);
-  for (int i = 0; i < m.n; ++i) {
+  State s = random_coordinates(m, rng, true, [&](int i, State& s) {
     const std::string& name = m.coords[i].name;
-    s.q[i] = uni(rng, -3, 3);
-    s.qd[i] = uni(rng, -0.5, 0.5);
-    s.Q[i] = uni(rng, -100, 100);
-    if (name == "roll") s.q[i] = uni(rng, -1.2, 1.2);
-    if (name.rfind("beta_", 0) == 0 || name.rfind("tau_", 0) == 0) s.q[i] = uni(rng, -0.3, 0.3);
     // small deflections, lambda_j^2 delta_j / L < 0.02: the truncated foreshortening's M (MODEL.md
     // §2a) is positive only while its O(eta^2) change stays below the modes' own inertia, which a
     // free joint with a light rotor leaves small (the first mode then nearly the unit's rotation)
@@ -45,8 +39,7 @@ State random_state(const Model& m, std::mt19937& rng) {
       const double lambda = (2 * j - 1) * M_PI / 2;
       s.q[i] = uni(rng, -0.02, 0.02) * m.desc.units[m.coords[i].unit].slewing.L / (lambda * lambda);
     }
-    if (name == "s") s.q[i] = uni(rng, -0.45, 0.45) * m.desc.platform->beam.L;
-  }
+  });
   for (double& a : s.qdd_spec) a = uni(rng, -0.3, 0.3);
   return s;
 }

@@ -57,15 +57,9 @@ UnitDesc random_tele_unit(std::mt19937& rng, bool planar) {
 /// A random state: l inside [max(L_s, L_d), L_s + L_d], small deflections (lambda_j^2 delta_j / l
 /// < 0.02: the truncated foreshortening's M stays positive, docs/spatial.md).
 State random_state(const Model& m, std::mt19937& rng) {
-  State s = zero_state(m);
-  for (int i = 0; i < m.n; ++i) {
+  State s = random_coordinates(m, rng, true, [&](int i, State& s) {
     const std::string& name = m.coords[i].name;
-    s.q[i] = uni(rng, -3, 3);
-    s.qd[i] = uni(rng, -0.5, 0.5);
-    s.Q[i] = uni(rng, -100, 100);
     const UnitDesc* u = m.coords[i].unit >= 0 ? &m.desc.units[m.coords[i].unit] : nullptr;
-    if (name == "roll") s.q[i] = uni(rng, -1.2, 1.2);
-    if (name.rfind("beta_", 0) == 0 || name.rfind("tau_", 0) == 0) s.q[i] = uni(rng, -0.3, 0.3);
     if (name.rfind("length_", 0) == 0) {
       const double lo = std::max(u->slewing.L, u->deployable->L), hi = u->slewing.L + u->deployable->L;
       s.q[i] = uni(rng, lo, hi);
@@ -75,8 +69,7 @@ State random_state(const Model& m, std::mt19937& rng) {
       const double lambda = (2 * j - 1) * M_PI / 2, L = u->slewing.L + (u->deployable ? u->deployable->L : 0);
       s.q[i] = uni(rng, -0.02, 0.02) * L / (2 * lambda * lambda);
     }
-    if (name == "s") s.q[i] = uni(rng, -0.45, 0.45) * m.desc.platform->beam.L;
-  }
+  });
   for (double& a : s.qdd_spec) a = uni(rng, -0.3, 0.3);
   return s;
 }
