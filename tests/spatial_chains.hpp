@@ -50,19 +50,22 @@ inline std::array<double, 3> random_joint_axis(std::mt19937& rng) {
 
 /// A fixed-length flexible unit: bending in one or both planes (up to max_modes in each: the dense
 /// reference takes any number; the beam tables hold four), twist, stiffening, dampers, a payload
-/// with three inertias, a rigid or flexible joint about a random axis.
-inline UnitDesc random_flexible_unit(std::mt19937& rng, int max_modes) {
+/// with three inertias, a rigid or flexible joint about a random axis; with `rigid_too` the body
+/// is, one in two, rigid instead.
+inline UnitDesc random_flexible_unit(std::mt19937& rng, int max_modes, bool rigid_too = false) {
   UnitDesc u;
   u.slewing = Segment{uni(rng, 20, 300), uni(rng, 2, 10), uni(rng, 1e4, 1e6), 0, 0};
-  u.slewing_w = SegmentW{uni(rng, 1e4, 1e6), uni(rng, 1e3, 1e5), uni(rng, 0.01, 1)};
-  do {
-    u.modes = pick(rng, 0, max_modes);
-    u.modes_w = pick(rng, 0, max_modes);
-    u.torsion_modes = pick(rng, 0, kMaxTorsionModes);
-  } while (u.modes + u.modes_w + u.torsion_modes == 0);
-  u.slewing.stiffening = u.modes + u.modes_w > 0 ? pick(rng, 0, 1) : 0;
-  for (int j = 0; j < u.modes; ++j) u.modal_damping.push_back(uni(rng, 0, 5));
-  for (int j = 0; j < u.modes_w; ++j) u.modal_damping_w.push_back(uni(rng, 0, 5));
+  if (!rigid_too || pick(rng, 0, 1)) {
+    u.slewing_w = SegmentW{uni(rng, 1e4, 1e6), uni(rng, 1e3, 1e5), uni(rng, 0.01, 1)};
+    do {
+      u.modes = pick(rng, 0, max_modes);
+      u.modes_w = pick(rng, 0, max_modes);
+      u.torsion_modes = pick(rng, 0, kMaxTorsionModes);
+    } while (u.modes + u.modes_w + u.torsion_modes == 0);
+    u.slewing.stiffening = u.modes + u.modes_w > 0 ? pick(rng, 0, 1) : 0;
+    for (int j = 0; j < u.modes; ++j) u.modal_damping.push_back(uni(rng, 0, 5));
+    for (int j = 0; j < u.modes_w; ++j) u.modal_damping_w.push_back(uni(rng, 0, 5));
+  }
   random_joint(rng, u.joint);
   u.joint.axis = random_joint_axis(rng);
   if (pick(rng, 0, 1)) u.payload = Payload{uni(rng, 1, 300), uni(rng, 0, 20), uni(rng, 0, 20), uni(rng, 0, 20)};

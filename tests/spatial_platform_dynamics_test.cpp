@@ -234,25 +234,6 @@ TEST(SpatialPlatformDynamicsTest, PlanarScenesOnAFlexiblePlatformGiveThePlanarAc
 // scenes in the gradient field.  The bound is tests/spatial_dynamics_test.cpp's and
 // spatial_orbit_test.cpp's: q'' and Lambda mass-normalised (in orbit relative to the Earth's pull
 // where it is larger) to 30 sqrt(kappa) eps + kappa eps_ld, kappa = cond(E M E).
-UnitDesc random_unit(std::mt19937& rng) {
-  UnitDesc u;
-  u.slewing = Segment{uni(rng, 20, 300), uni(rng, 2, 10), uni(rng, 1e4, 1e6), 0, 0};
-  if (pick(rng, 0, 1)) {
-    u.slewing_w = SegmentW{uni(rng, 1e4, 1e6), uni(rng, 1e3, 1e5), uni(rng, 0.01, 1)};
-    do {
-      u.modes = pick(rng, 0, 2), u.modes_w = pick(rng, 0, 2), u.torsion_modes = pick(rng, 0, kMaxTorsionModes);
-    } while (u.modes + u.modes_w + u.torsion_modes == 0);
-    u.slewing.stiffening = u.modes + u.modes_w > 0 ? pick(rng, 0, 1) : 0;
-    for (int j = 0; j < u.modes; ++j) u.modal_damping.push_back(uni(rng, 0, 5));
-    for (int j = 0; j < u.modes_w; ++j) u.modal_damping_w.push_back(uni(rng, 0, 5));
-  }
-  random_joint(rng, u.joint);
-  u.joint.axis = random_joint_axis(rng);
-  if (pick(rng, 0, 1)) u.payload = Payload{uni(rng, 1, 300), uni(rng, 0, 20), uni(rng, 0, 20), uni(rng, 0, 20)};
-  u.alpha = random_mode(rng);
-  return u;
-}
-
 SystemDesc random_platform_system(std::mt19937& rng, bool orbit) {
   SystemDesc d;
   d.model = ModelKind::Spatial;
@@ -274,7 +255,7 @@ SystemDesc random_platform_system(std::mt19937& rng, bool orbit) {
   d.platform = p;
   d.base.s = random_mode(rng);
   d.base.mass = uni(rng, 0, 100);
-  for (int k = pick(rng, 1, 3); k > 0; --k) d.units.push_back(random_unit(rng));
+  for (int k = pick(rng, 1, 3); k > 0; --k) d.units.push_back(random_flexible_unit(rng, 2, true));
   return d;
 }
 
