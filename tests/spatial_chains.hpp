@@ -97,6 +97,22 @@ inline SystemDesc scene_system(std::mt19937& rng, Scene scene) {
   return d;
 }
 
+/// A free platform alone, flexible in both planes (nv = nw = 2, EI != EI_w), a hub, its six free.
+inline SystemDesc free_free_platform() {
+  SystemDesc d;
+  d.model = ModelKind::Spatial;
+  d.env.type = EnvType::Free;
+  d.env.gravity = GravityModel::None;
+  PlatformDesc p;
+  p.beam = Segment{4.2e4, 108, 5.5e8, 0, 0};
+  p.EI_w = 2.1e8;
+  p.modes = p.modes_w = 2;
+  p.hub = Hub{3e3, {1e5, 2e5, 3e5}};
+  p.pitch.mode = p.roll.mode = p.yaw.mode = CoordMode::Free;
+  d.platform = p;
+  return d;
+}
+
 /// q, q', the generalized forces Q and the specified coordinates' q''.
 struct State {
   std::vector<double> q, qd, Q, qdd_spec;

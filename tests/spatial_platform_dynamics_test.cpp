@@ -321,17 +321,8 @@ TEST(SpatialPlatformDynamicsTest, RecursionMatchesDenseReference) {
 // modes are orthogonal to the rigid motion).  Differences of step O(1e-4) of the coordinates' sizes,
 // truncation O(h^4), rounding eps / h: 1e-9 of omega.
 TEST(SpatialPlatformDynamicsTest, FreeFreeFrequenciesThroughTheLinearization) {
-  SystemDesc d;
-  d.model = ModelKind::Spatial;
-  d.env.type = EnvType::Free;
-  d.env.gravity = GravityModel::None;
-  PlatformDesc p;
-  p.beam = Segment{4.2e4, 108, 5.5e8, 0, 0};
-  p.EI_w = 2.1e8;
-  p.modes = p.modes_w = 2;
-  p.hub = Hub{3e3, {1e5, 2e5, 3e5}};
-  p.pitch.mode = p.roll.mode = p.yaw.mode = CoordMode::Free;
-  d.platform = p;
+  const SystemDesc d = free_free_platform();
+  const PlatformDesc& p = *d.platform;
   const Model m = Model::build(d);
   Plant plant(m);
   const ModeReport rep = mode_report(plant);

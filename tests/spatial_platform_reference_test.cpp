@@ -193,17 +193,8 @@ TEST(SpatialPlatformReferenceTest, PlanarScenesGiveThePlanarAccelerations) {
 // along y_1 with EI and along z_1 with EI_w, to 1e-10 (the roots to 16 digits; K from the springs'
 // gradient at the unit vectors, exact: V_s is quadratic).
 TEST(SpatialPlatformReferenceTest, FreeFreeFrequenciesInBothPlanes) {
-  SystemDesc d;
-  d.model = ModelKind::Spatial;
-  d.env.type = EnvType::Free;
-  d.env.gravity = GravityModel::None;
-  PlatformDesc p;
-  p.beam = Segment{4.2e4, 108, 5.5e8, 0, 0};
-  p.EI_w = 2.1e8;
-  p.modes = p.modes_w = 2;
-  p.hub = Hub{3e3, {1e5, 2e5, 3e5}};
-  p.pitch.mode = p.roll.mode = p.yaw.mode = CoordMode::Free;
-  d.platform = p;
+  const SystemDesc d = free_free_platform();
+  const PlatformDesc& p = *d.platform;
   const Model m = Model::build(d);
   ASSERT_EQ(m.n, 10);
   State s{std::vector<double>(m.n, 0.0), std::vector<double>(m.n, 0.0), std::vector<double>(m.n, 0.0), {}};
