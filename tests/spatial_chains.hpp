@@ -73,6 +73,18 @@ inline UnitDesc random_flexible_unit(std::mt19937& rng, int max_modes, bool rigi
   return u;
 }
 
+/// d's platform (already there) a random hub and its pitch, roll, yaw in random modes; the base s
+/// a random mode and mass.
+inline void random_hub_and_modes(std::mt19937& rng, SystemDesc& d) {
+  PlatformDesc& p = *d.platform;
+  p.hub = Hub{uni(rng, 0, 1e3), {uni(rng, 10, 1e4), uni(rng, 0, 1e4), uni(rng, 0, 1e4)}};
+  p.pitch = random_mode(rng);
+  p.roll = random_mode(rng);
+  p.yaw = random_mode(rng);
+  d.base.s = random_mode(rng);
+  d.base.mass = uni(rng, 0, 100);
+}
+
 enum class Scene { Ground, GroundGravity, Free };
 
 /// A spatial system without units on a ground (uniform g or none) or, free, on a rigid platform
@@ -85,14 +97,8 @@ inline SystemDesc scene_system(std::mt19937& rng, Scene scene) {
   if (scene == Scene::Free) {
     PlatformDesc p;
     p.beam = Segment{uni(rng, 1e3, 1e5), uni(rng, 10, 120), 1e9, 0, 0};
-    p.hub.mass = uni(rng, 0, 1e3);
-    p.hub.inertia = {uni(rng, 10, 1e4), uni(rng, 0, 1e4), uni(rng, 0, 1e4)};
-    p.pitch = random_mode(rng);
-    p.roll = random_mode(rng);
-    p.yaw = random_mode(rng);
     d.platform = p;
-    d.base.s = random_mode(rng);
-    d.base.mass = uni(rng, 0, 100);
+    random_hub_and_modes(rng, d);
   }
   return d;
 }

@@ -248,13 +248,8 @@ SystemDesc random_platform_system(std::mt19937& rng, bool orbit) {
   } while (p.modes + p.modes_w == 0);
   for (int j = 0; j < p.modes; ++j) p.modal_damping.push_back(uni(rng, 0, 50));
   for (int j = 0; j < p.modes_w; ++j) p.modal_damping_w.push_back(uni(rng, 0, 50));
-  p.hub = Hub{uni(rng, 0, 1e3), {uni(rng, 10, 1e4), uni(rng, 0, 1e4), uni(rng, 0, 1e4)}};
-  p.pitch = random_mode(rng);
-  p.roll = random_mode(rng);
-  p.yaw = random_mode(rng);
   d.platform = p;
-  d.base.s = random_mode(rng);
-  d.base.mass = uni(rng, 0, 100);
+  random_hub_and_modes(rng, d);
   for (int k = pick(rng, 1, 3); k > 0; --k) d.units.push_back(random_flexible_unit(rng, 2, true));
   return d;
 }

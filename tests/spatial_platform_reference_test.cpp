@@ -282,13 +282,8 @@ SystemDesc random_platform_system(std::mt19937& rng, bool unforced) {
     nv = pick(rng, 0, 2), nw = pick(rng, 0, 2);
   } while (nv + nw == 0);
   d.platform = flexible_platform(rng, nv, nw, pick(rng, 0, 1));
-  d.platform->hub = Hub{uni(rng, 0, 1e3), {uni(rng, 10, 1e4), uni(rng, 0, 1e4), uni(rng, 0, 1e4)}};
-  d.platform->pitch = random_mode(rng);
-  d.platform->roll = random_mode(rng);
-  d.platform->yaw = random_mode(rng);
+  random_hub_and_modes(rng, d);
   if (unforced) d.platform->pitch.mode = d.platform->roll.mode = d.platform->yaw.mode = CoordMode::Free;
-  d.base.s = random_mode(rng);
-  d.base.mass = uni(rng, 0, 100);
   for (int k = pick(rng, 1, 3); k > 0; --k) d.units.push_back(random_flexible_unit(rng, 2));
   return d;
 }
