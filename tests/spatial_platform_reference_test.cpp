@@ -15,23 +15,14 @@
 #include "flexsim/dense_dynamics.hpp"
 #include "flexsim/spatial/dynamics.hpp"
 #include "flexsim/spatial/reference.hpp"
+#include "spatial_chains.hpp"
+#include "spatial_invariants.hpp"
+#include "spatial_planar.hpp"
 
 namespace flexsim::spatial {
 namespace {
 
-using reference::Real;
-using VecL = Eigen::Matrix<Real, Eigen::Dynamic, 1>;
-constexpr Real kEpsLd = std::numeric_limits<long double>::epsilon();
-
-double uni(std::mt19937& rng, double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); }
-int pick(std::mt19937& rng, int a, int b) { return std::uniform_int_distribution<int>(a, b)(rng); }
-
-CoordSpec random_mode(std::mt19937& rng) {
-  CoordSpec c;
-  const CoordMode modes[] = {CoordMode::Free, CoordMode::Locked, CoordMode::Ramps, CoordMode::Actuated};
-  c.mode = modes[pick(rng, 0, 3)];
-  return c;
-}
+using namespace chains;
 
 /// A flexible platform (modes nv along y_1, nw along z_1), stiffened or not, with modal dampers.
 PlatformDesc flexible_platform(std::mt19937& rng, int nv, int nw, bool stiffening) {
@@ -57,28 +48,6 @@ void small_deflections(const Model& m, std::vector<double>& q, std::mt19937& rng
     const double L = platform ? m.desc.platform->beam.L : m.desc.units[m.coords[i].unit].slewing.L;
     q[i] = uni(rng, -0.02, 0.02) * L / (lambda * lambda);
   }
-}
-
-struct Solved {
-  std::vector<long double> qdd, lambda;
-  reference::MatX M;
-};
-
-struct State {
-  std::vector<double> q, qd, Q, qdd_spec;
-};
-
-Solved dense(const Model& m, const State& s) {
-  Solved r{std::vector<long double>(m.n), std::vector<long double>(m.specified.size()), reference::MatX(m.n, m.n)};
-  dense_forward_dynamics(m, s.q.data(), s.qd.data(), s.Q.data(), s.qdd_spec.data(), r.qdd.data(), r.lambda.data(),
-                         r.M.data());
-  return r;
-}
-
-int index_of(const Model& m, const std::string& name) {
-  for (int i = 0; i < m.n; ++i)
-    if (m.coords[i].name == name) return i;
-  return -1;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -150,22 +119,21 @@ void expect_planar(std::mt19937& rng, bool orbit, bool stiffening, bool s_free, 
   // the planar state: by name, and in a free scene r, theta from x_1, y_1
   const int n = pm.n;
   std::vector<double> q(n, 0), qd(n, 0), Q(n, 0), spec(pm.specified.size(), 0), pqdd(n), plambda(pm.specified.size());
-  const double x = s.q[0], y = s.q[1], R = std::hypot(x, y), th = std::atan2(y, x);
-  const double Rd = (x * s.qd[0] + y * s.qd[1]) / R, thd = (x * s.qd[1] - y * s.qd[0]) / (R * R);
+  const Polar p(s.q.data(), s.qd.data());
   for (int i = 0; i < n; ++i) {
     const std::string& c = pm.coords[i].name;
-    const int j = index_of(sm, c);
+    const int j = sm.find(c);
     if (j >= 0) {
       q[i] = s.q[j], qd[i] = s.qd[j], Q[i] = s.Q[j];
     } else if (c == "r") {
-      q[i] = R, qd[i] = Rd;
+      q[i] = p.r, qd[i] = p.rd;
     } else if (c.rfind("d_", 0) != 0) {   // the planar joints' offsets d_x, d_y: specified to zero
       ASSERT_EQ(c, "theta");
-      q[i] = th, qd[i] = thd;
+      q[i] = p.th, qd[i] = p.thd;
     }
   }
   for (std::size_t k = 0; k < pm.specified.size(); ++k) {
-    const int j = index_of(sm, pm.coords[pm.specified[k]].name);
+    const int j = sm.find(pm.coords[pm.specified[k]].name);
     if (j >= 0) spec[k] = s.qdd_spec[sm.slot[j]];
   }
   flexsim::Workspace ws(pm);
@@ -176,17 +144,16 @@ void expect_planar(std::mt19937& rng, bool orbit, bool stiffening, bool s_free, 
   std::vector<double> a(n), w(n);
   for (int i = 0; i < n; ++i) {
     const std::string& c = pm.coords[i].name;
-    const int j = index_of(sm, c);
+    const int j = sm.find(c);
     if (c.rfind("d_", 0) == 0) continue;
     if (j >= 0) {
       a[i] = static_cast<double>(r.qdd[j]);
       w[i] = std::sqrt(static_cast<double>(r.M(j, j)));
       continue;
     }
-    const double xdd = static_cast<double>(r.qdd[0]), ydd = static_cast<double>(r.qdd[1]);
-    const double cs = std::cos(th), sn = std::sin(th), w0 = std::sqrt(static_cast<double>(r.M(0, 0)));
-    a[i] = c == "r" ? xdd * cs + ydd * sn + R * thd * thd : (-xdd * sn + ydd * cs - 2 * Rd * thd) / R;
-    w[i] = c == "r" ? w0 : R * w0;
+    const double w0 = std::sqrt(static_cast<double>(r.M(0, 0)));
+    a[i] = p.acceleration(c, static_cast<double>(r.qdd[0]), static_cast<double>(r.qdd[1]));
+    w[i] = c == "r" ? w0 : p.r * w0;
   }
   double scale = orbit ? std::sqrt(static_cast<double>(r.M(0, 0))) * sm.mu / (s.q[0] * s.q[0]) : 0;
   for (int i = 0; i < n; ++i) scale = std::max(scale, std::fabs(pqdd[i]) * w[i]);
@@ -200,7 +167,7 @@ void expect_planar(std::mt19937& rng, bool orbit, bool stiffening, bool s_free, 
   double lscale = 0;
   for (double l : plambda) lscale = std::max(lscale, std::fabs(l));
   for (std::size_t k = 0; k < pm.specified.size(); ++k) {
-    const int j = index_of(sm, pm.coords[pm.specified[k]].name);
+    const int j = sm.find(pm.coords[pm.specified[k]].name);
     if (j < 0) continue;
     EXPECT_NEAR(static_cast<double>(r.lambda[sm.slot[j]]), plambda[k], 1e-12 * lscale) << sm.coords[j].name;
   }
@@ -226,17 +193,8 @@ TEST(SpatialPlatformReferenceTest, PlanarScenesGiveThePlanarAccelerations) {
 // along y_1 with EI and along z_1 with EI_w, to 1e-10 (the roots to 16 digits; K from the springs'
 // gradient at the unit vectors, exact: V_s is quadratic).
 TEST(SpatialPlatformReferenceTest, FreeFreeFrequenciesInBothPlanes) {
-  SystemDesc d;
-  d.model = ModelKind::Spatial;
-  d.env.type = EnvType::Free;
-  d.env.gravity = GravityModel::None;
-  PlatformDesc p;
-  p.beam = Segment{4.2e4, 108, 5.5e8, 0, 0};
-  p.EI_w = 2.1e8;
-  p.modes = p.modes_w = 2;
-  p.hub = Hub{3e3, {1e5, 2e5, 3e5}};
-  p.pitch.mode = p.roll.mode = p.yaw.mode = CoordMode::Free;
-  d.platform = p;
+  const SystemDesc d = free_free_platform();
+  const PlatformDesc& p = *d.platform;
   const Model m = Model::build(d);
   ASSERT_EQ(m.n, 10);
   State s{std::vector<double>(m.n, 0.0), std::vector<double>(m.n, 0.0), std::vector<double>(m.n, 0.0), {}};
@@ -291,7 +249,7 @@ TEST(SpatialPlatformReferenceTest, AttachmentFrameIsTheDeformedAxisTangent) {
     for (int i = 3; i < 6; ++i) q[i] = uni(rng, -1, 1);
     for (int j = 0; j < m.platform.size(); ++j)
       q[m.platform.eta0 + j] = uni(rng, -1e-3, 1e-3) * d.platform->beam.L / 20;
-    const int is = index_of(m, "s");
+    const int is = m.find("s");
     q[is] = uni(rng, -0.45, 0.45) * d.platform->beam.L;
     auto element = [&](const std::vector<double>& at, double mass) {
       for (const reference::Mass& e : reference::masses(m, at.data(), qd.data(), nullptr, false))
@@ -312,34 +270,6 @@ TEST(SpatialPlatformReferenceTest, AttachmentFrameIsTheDeformedAxisTangent) {
 }
 
 // ---------------------------------------------------------------------------------------------
-/// A fixed-length flexible unit: bending in one or both planes, twist, stiffening, dampers, a
-/// payload with three inertias, a rigid or flexible joint about a random axis.
-UnitDesc random_flexible_unit(std::mt19937& rng) {
-  UnitDesc u;
-  u.slewing = Segment{uni(rng, 20, 300), uni(rng, 2, 10), uni(rng, 1e4, 1e6), 0, 0};
-  u.slewing_w = SegmentW{uni(rng, 1e4, 1e6), uni(rng, 1e3, 1e5), uni(rng, 0.01, 1)};
-  do {
-    u.modes = pick(rng, 0, 2);
-    u.modes_w = pick(rng, 0, 2);
-    u.torsion_modes = pick(rng, 0, kMaxTorsionModes);
-  } while (u.modes + u.modes_w + u.torsion_modes == 0);
-  u.slewing.stiffening = u.modes + u.modes_w > 0 ? pick(rng, 0, 1) : 0;
-  for (int j = 0; j < u.modes; ++j) u.modal_damping.push_back(uni(rng, 0, 5));
-  for (int j = 0; j < u.modes_w; ++j) u.modal_damping_w.push_back(uni(rng, 0, 5));
-  u.joint.mass = uni(rng, 0, 50);
-  u.joint.rotor_inertia = uni(rng, 1, 20);
-  if (pick(rng, 0, 1)) {
-    u.joint.rigid = false;
-    u.joint.stiffness = uni(rng, 1e2, 1e4);
-    u.joint.damping = uni(rng, 0, 50);
-  }
-  const std::array<double, 3> axes[] = {{0, 0, 1}, {0, 1, 0}, {1, 1, 0}, {0.3, -0.5, 1.2}};
-  u.joint.axis = axes[pick(rng, 0, 3)];
-  if (pick(rng, 0, 1)) u.payload = Payload{uni(rng, 1, 300), uni(rng, 0, 20), uni(rng, 0, 20), uni(rng, 0, 20)};
-  u.alpha = random_mode(rng);
-  return u;
-}
-
 /// A free scene of a flexible platform (nv, nw in 0..2, not both 0, stiffened or not, a hub, the
 /// base s in every mode) with one to three flexible units out of the plane; `unforced`: its six free.
 SystemDesc random_platform_system(std::mt19937& rng, bool unforced) {
@@ -352,29 +282,14 @@ SystemDesc random_platform_system(std::mt19937& rng, bool unforced) {
     nv = pick(rng, 0, 2), nw = pick(rng, 0, 2);
   } while (nv + nw == 0);
   d.platform = flexible_platform(rng, nv, nw, pick(rng, 0, 1));
-  d.platform->hub = Hub{uni(rng, 0, 1e3), {uni(rng, 10, 1e4), uni(rng, 0, 1e4), uni(rng, 0, 1e4)}};
-  d.platform->pitch = random_mode(rng);
-  d.platform->roll = random_mode(rng);
-  d.platform->yaw = random_mode(rng);
+  random_hub_and_modes(rng, d);
   if (unforced) d.platform->pitch.mode = d.platform->roll.mode = d.platform->yaw.mode = CoordMode::Free;
-  d.base.s = random_mode(rng);
-  d.base.mass = uni(rng, 0, 100);
-  for (int k = pick(rng, 1, 3); k > 0; --k) d.units.push_back(random_flexible_unit(rng));
+  for (int k = pick(rng, 1, 3); k > 0; --k) d.units.push_back(random_flexible_unit(rng, 2));
   return d;
 }
 
 State random_platform_state(const Model& m, std::mt19937& rng) {
-  State s{std::vector<double>(m.n), std::vector<double>(m.n), std::vector<double>(m.n),
-          std::vector<double>(m.specified.size())};
-  for (int i = 0; i < m.n; ++i) {
-    const std::string& name = m.coords[i].name;
-    s.q[i] = uni(rng, -3, 3);
-    s.qd[i] = uni(rng, -0.5, 0.5);
-    s.Q[i] = uni(rng, -100, 100);
-    if (name == "roll") s.q[i] = uni(rng, -1.2, 1.2);
-    if (name.rfind("beta_", 0) == 0 || name.rfind("tau_", 0) == 0) s.q[i] = uni(rng, -0.3, 0.3);
-    if (name == "s") s.q[i] = uni(rng, -0.45, 0.45) * m.desc.platform->beam.L;
-  }
+  State s = random_coordinates(m, rng, true, [](int, State&) {});
   small_deflections(m, s.q, rng);
   for (double& a : s.qdd_spec) a = uni(rng, -0.3, 0.3);
   return s;
@@ -390,41 +305,7 @@ TEST(SpatialPlatformReferenceTest, ElementRatesAreTheDerivativesOfTheirPositions
   for (int trial = 0; trial < 20; ++trial) {
     const Model m = Model::build(random_platform_system(rng, false));
     const State s = random_platform_state(m, rng);
-    std::vector<long double> qdd(m.n);
-    for (auto& a : qdd) a = uni(rng, -0.5, 0.5);
-    const double h = 1e-4;
-    std::vector<double> q[2], qd[2];
-    for (int side = 0; side < 2; ++side) {
-      const double t = side ? h : -h;
-      for (int j = 0; j < m.n; ++j) {
-        q[side].push_back(s.q[j] + t * s.qd[j] + t * t / 2 * static_cast<double>(qdd[j]));
-        qd[side].push_back(s.qd[j] + t * static_cast<double>(qdd[j]));
-      }
-    }
-    std::vector<reference::Pair> p0, p1, p2;
-    const auto e0 = reference::masses(m, s.q.data(), s.qd.data(), qdd.data(), true, nullptr, &p0);
-    const auto e1 = reference::masses(m, q[0].data(), qd[0].data(), nullptr, false, nullptr, &p1);
-    const auto e2 = reference::masses(m, q[1].data(), qd[1].data(), nullptr, false, nullptr, &p2);
-    const VecL qdot = Eigen::Map<const Eigen::VectorXd>(s.qd.data(), m.n).cast<Real>();
-    const std::string where = "trial " + std::to_string(trial);
-    using reference::V3;
-    auto expect_rates = [&](const V3* x, const V3& v1, const V3& v2, const V3& v, const V3& a, const reference::MatX& J,
-                            const std::string& what) {
-      const Real tol = 1e-6 * (1 + v.norm() + a.norm());
-      if (x) EXPECT_LT(((x[1] - x[0]) / (2 * h) - v).norm(), tol) << where << what << " x'";
-      EXPECT_LT(((v2 - v1) / (2 * h) - a).norm(), tol) << where << what << " x''";
-      EXPECT_LT((J * qdot - v).norm(), 1e3 * kEpsLd * (1 + v.norm())) << where << what << " J q'";
-    };
-    for (std::size_t i = 0; i < e0.size(); ++i) {
-      const V3 x[2] = {e1[i].x, e2[i].x};
-      expect_rates(x, e1[i].v, e2[i].v, e0[i].v, e0[i].a, e0[i].Jx, " element " + std::to_string(i));
-      expect_rates(nullptr, e1[i].w, e2[i].w, e0[i].w, e0[i].dw, e0[i].Jw, " rotation " + std::to_string(i));
-    }
-    for (std::size_t i = 0; i < p0.size(); ++i) {
-      const V3 r[2] = {p1[i].xr, p2[i].xr}, c[2] = {p1[i].xc, p2[i].xc};
-      expect_rates(r, p1[i].vr, p2[i].vr, p0[i].vr, p0[i].ar, p0[i].Jr, " P_r " + std::to_string(i));
-      expect_rates(c, p1[i].vc, p2[i].vc, p0[i].vc, p0[i].ac, p0[i].Jc, " P_c " + std::to_string(i));
-    }
+    expect_element_rates(m, s, rng, "trial " + std::to_string(trial));
   }
 }
 
@@ -437,7 +318,7 @@ TEST(SpatialPlatformReferenceTest, ElementRatesAreTheDerivativesOfTheirPositions
 // spatial_reference_test's PowerBalanceAndMomentumOfFlexibleChains: 1e3 eps_ld of the sums' terms.
 TEST(SpatialPlatformReferenceTest, PowerBalanceAndMomentumOfFlexiblePlatformChains) {
   std::mt19937 rng(2025);
-  double worst_power = 0, worst_T = 0, worst_H = 0;
+  BalanceWorst worst;
   for (int trial = 0; trial < 40; ++trial) {
     const bool unforced = trial % 2 == 0;
     const SystemDesc d = random_platform_system(rng, unforced);
@@ -445,62 +326,12 @@ TEST(SpatialPlatformReferenceTest, PowerBalanceAndMomentumOfFlexiblePlatformChai
     State s = random_platform_state(m, rng);
     if (unforced)
       for (int j = 0; j < 6; ++j) s.Q[j] = 0;
-    const Solved r = dense(m, s);
-    const Eigen::Map<const Eigen::VectorXd> qd(s.qd.data(), m.n);
-    const VecL qdd = Eigen::Map<const VecL>(r.qdd.data(), m.n);
-    VecL force = VecL::Zero(m.n);   // Q + P Lambda
-    for (int j = 0; j < m.n; ++j) force[j] = s.Q[j];
-    for (std::size_t k = 0; k < m.specified.size(); ++k) force[m.specified[k]] += r.lambda[k];
-    const VecL h = force - r.M * qdd;
-    Real power = 0, scale = 0;
-    for (int j = 0; j < m.n; ++j) {
-      power += force[j] * qd[j];
-      scale += std::fabs(qd[j]) * ((r.M.row(j).cwiseAbs() * qdd.cwiseAbs())(0) + std::fabs(h[j]) + std::fabs(force[j]));
-    }
-    for (std::size_t k = 0; k < d.units.size(); ++k) {   // the dampers, as the description gives them
-      const UnitDesc& u = d.units[k];
-      if (m.beta(k) >= 0) power -= u.joint.damping * qd[m.beta(k)] * qd[m.beta(k)];
-      const Flex& f = m.flex[m.unit_flex[k]];
-      for (int j = 0; j < u.modes; ++j) power -= u.modal_damping[j] * qd[f.eta0 + j] * qd[f.eta0 + j];
-      for (int j = 0; j < u.modes_w; ++j)
-        power -= u.modal_damping_w[j] * qd[f.eta0 + u.modes + j] * qd[f.eta0 + u.modes + j];
-    }
-    const int p0 = m.platform.eta0;
-    const int nv = d.platform->modes, nw = d.platform->modes_w;
-    for (int j = 0; j < nv; ++j) power -= d.platform->modal_damping[j] * qd[p0 + j] * qd[p0 + j];
-    for (int j = 0; j < nw; ++j) power -= d.platform->modal_damping_w[j] * qd[p0 + nv + j] * qd[p0 + nv + j];
-    const Real rate = reference::energy_rate(m, s.q.data(), s.qd.data(), r.qdd.data());
-    const std::string where = "trial " + std::to_string(trial);
-    EXPECT_LT(std::fabs(rate - power), 1e3 * kEpsLd * scale) << where;
-    worst_power = std::max(worst_power, static_cast<double>(std::fabs(rate - power) / (kEpsLd * scale)));
-    const Real T2 = qd.cast<Real>().dot(r.M * qd.cast<Real>());
-    const Real T = kinetic_energy(m, s.q.data(), s.qd.data());
-    EXPECT_LT(std::fabs(2 * T - T2), 1e3 * std::numeric_limits<double>::epsilon() * T2) << where;
-    worst_T = std::max(worst_T, static_cast<double>(std::fabs(2 * T - T2) / T2));
-    if (!unforced) continue;
-    reference::V3 dH, dP;
-    reference::momentum_rates(m, s.q.data(), s.qd.data(), r.qdd.data(), dH, dP);
-    // the momentum's rate against the same products' size: G q'' with G = dH/dq', |G| |q''|
-    std::vector<reference::Pair> pairs;
-    const std::vector<reference::Mass> es =
-        reference::masses(m, s.q.data(), s.qd.data(), nullptr, true, nullptr, &pairs);
-    reference::MatX GH = reference::MatX::Zero(3, m.n), GP = GH;
-    for (const reference::Mass& e : es) {
-      GH += e.I * e.Jw;
-      for (int j = 0; j < m.n; ++j) GH.col(j) += e.m * e.x.cross(reference::V3(e.Jx.col(j)));
-      GP += e.m * e.Jx;
-    }
-    const reference::V3 sH = GH.cwiseAbs() * qdd.cwiseAbs(), sP = GP.cwiseAbs() * qdd.cwiseAbs();
-    for (int i = 0; i < 3; ++i) {
-      EXPECT_LT(std::fabs(dH[i]), 1e3 * kEpsLd * sH.norm()) << where << " H_" << i;
-      EXPECT_LT(std::fabs(dP[i]), 1e3 * kEpsLd * sP.norm()) << where << " P_" << i;
-      worst_H = std::max(worst_H, static_cast<double>(std::fabs(dH[i]) / (kEpsLd * sH.norm())));
-    }
+    expect_balance(d, m, s, unforced, "trial " + std::to_string(trial), worst);
   }
   std::printf(
       "flexible platform: power balance worst %.3g eps_ld of its products; 2T against q'Mq': %.3g; "
       "dH/dt: %.3g eps_ld\n",
-      worst_power, worst_T, worst_H);
+      worst.power, worst.T, worst.H);
 }
 
 // In orbit (400 km) the field's generalized forces of a flexible platform's chain are -dV/dq of its
@@ -520,22 +351,8 @@ TEST(SpatialPlatformReferenceTest, OrbitFieldForcesAreThePotentialsGradient) {
       State s = random_platform_state(m, rng);
       s.q[0] = m.r0 + uni(rng, -1e3, 1e3);
       s.q[2] = uni(rng, -100, 100);
-      Real V;
-      VecL Q, unused;
-      reference::earth_field(m, s.q.data(), V, Q);
-      const Real Qmax = Q.cwiseAbs().maxCoeff();
-      for (int j = 0; j < m.n; ++j) {
-        const double h = j == 0 || j == 2 ? 1 : 1e-4;
-        std::vector<double> a = s.q, b = s.q;
-        a[j] += h;
-        b[j] -= h;
-        Real Va, Vb;
-        reference::earth_field(m, a.data(), Va, unused);
-        reference::earth_field(m, b.data(), Vb, unused);
-        const Real fd = -(Va - Vb) / (2 * h), tol = 1e-7L * Qmax + 4 * kEpsLd * std::fabs(V) / h;
-        EXPECT_LE(std::fabs(fd - Q[j]), tol)
-            << "field " << static_cast<int>(field) << " trial " << trial << " " << m.coords[j].name;
-      }
+      expect_field_is_gradient(m, s.q,
+                               "field " + std::to_string(static_cast<int>(field)) + " trial " + std::to_string(trial));
     }
   }
 }
