@@ -17,6 +17,7 @@
 #include "flexsim/integrator.hpp"
 #include "flexsim/run.hpp"
 #include "flexsim/scene.hpp"
+#include "run_rows.hpp"
 #include "flexsim/spatial/dynamics.hpp"
 #include "flexsim/state_file.hpp"
 
@@ -72,18 +73,7 @@ ControlDesc fig8_like_control() {
   return c;
 }
 
-using Series = std::map<std::string, std::vector<double>>;
 
-Series run_rows(const SystemDesc& d, const ControlDesc& c, const SimulationSettings& s) {
-  Simulation run(d, c, s);
-  run.keep_rows(true);
-  EXPECT_EQ(run.run_to_end(), RunStatus::Completed) << run.failure();
-  Series out;
-  for (const std::vector<double>& row : run.rows()) {
-    for (std::size_t i = 0; i < row.size(); ++i) out[run.columns()[i]].push_back(row[i]);
-  }
-  return out;
-}
 
 // The planar reduction: the fig8-like scene as `model: spatial` gives the planar run's rows, the
 // controller's u_ and err_ columns among them, every column both have (but the energies, below) to 1e-8 of its range over 30 s at rtol 1e-12 (a locked or fixed one, range

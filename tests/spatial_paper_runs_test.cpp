@@ -16,11 +16,11 @@
 
 #include "flexsim/run.hpp"
 #include "flexsim/scene.hpp"
+#include "run_rows.hpp"
 
 namespace flexsim {
 namespace {
 
-using Series = std::map<std::string, std::vector<double>>;
 
 /// The scene as `model: spatial`: nothing else changes (a planar scene has no w modes, no twist,
 /// every axis z). On a platform roll and yaw are free with a massless hub diag(J, J, 0), J = 1 kg m^2
@@ -40,16 +40,6 @@ SystemDesc as_spatial(SystemDesc d) {
   return d;
 }
 
-Series run_rows(const SystemDesc& d, const std::optional<ControlDesc>& c, const SimulationSettings& s) {
-  Simulation run(d, c, s);
-  run.keep_rows(true);
-  EXPECT_EQ(run.run_to_end(), RunStatus::Completed) << run.failure();
-  Series out;
-  for (const std::vector<double>& row : run.rows()) {
-    for (std::size_t i = 0; i < row.size(); ++i) out[run.columns()[i]].push_back(row[i]);
-  }
-  return out;
-}
 
 /// A column of the spatial rows that is out of the plane: zero in a planar scene's spatial run.
 bool out_of_plane(const std::string& name) {
