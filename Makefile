@@ -59,9 +59,12 @@ test: build
 
 # The Python module is left out: a shared object built with ASan loads into /usr/bin/python3 only
 # with the ASan runtime preloaded, and its C++ core is the same libraries the C++ suites check here.
+# Debug information is line tables only (-g1): enough for file:line in ASan's and UBSan's stack
+# traces, while full -g made every test executable about 500 MB (16 GB for the build directory,
+# which filled CI's disk).
 sanitize: deps
-	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFLEXSIM_SANITIZE=ON -DFLEXSIM_BUILD_BENCH=OFF \
-	  -DFLEXSIM_BUILD_PYTHON=OFF
+	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" \
+	  -DFLEXSIM_SANITIZE=ON -DFLEXSIM_BUILD_BENCH=OFF -DFLEXSIM_BUILD_PYTHON=OFF
 	cmake --build build-asan -j $(JOBS)
 	cd build-asan && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --output-on-failure -j $(JOBS) -E codegen
 
