@@ -275,14 +275,22 @@ if(FLEXSIM_BUILD_TESTS)
     set_tests_properties(sweep_pytest PROPERTIES TIMEOUT 400 ENVIRONMENT
       "PYTHONPATH=${CMAKE_BINARY_DIR}/python;FLEXSIM_BINARY=$<TARGET_FILE:flexsim>;FLEXSIM_SOURCE_DIR=${CMAKE_SOURCE_DIR};MPLBACKEND=Agg")
   endif()
-  # flexsim view in a real browser: Debian's chromium, headless, over the DevTools protocol on a pipe
+  # flexsim view in a real browser: Debian's chromium, headless, over the DevTools protocol on a pipe.
+  # Their timeouts are three times longer under the sanitizers, whose flexsim runs (arm_100's among
+  # them) are 4-6 times slower: viewer3d_browser took 332 s of its 400 there on a loaded machine.
+  set(_flexsim_slow 1)
+  if(FLEXSIM_SANITIZE)
+    set(_flexsim_slow 3)
+  endif()
   add_test(NAME viewer_browser
            COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/viewer_test.py $<TARGET_FILE:flexsim> ${CMAKE_SOURCE_DIR})
-  set_tests_properties(viewer_browser PROPERTIES TIMEOUT 300)
+  math(EXPR _flexsim_timeout "300 * ${_flexsim_slow}")
+  set_tests_properties(viewer_browser PROPERTIES TIMEOUT ${_flexsim_timeout})
   # a spatial run's 3D page (WebGL through SwiftShader), the same way
   add_test(NAME viewer3d_browser
            COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/viewer3d_test.py $<TARGET_FILE:flexsim> ${CMAKE_SOURCE_DIR})
-  set_tests_properties(viewer3d_browser PROPERTIES TIMEOUT 400)
+  math(EXPR _flexsim_timeout "400 * ${_flexsim_slow}")
+  set_tests_properties(viewer3d_browser PROPERTIES TIMEOUT ${_flexsim_timeout})
   add_test(NAME plot_pytest COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider tests/test_plot.py
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(plot_pytest PROPERTIES ENVIRONMENT FLEXSIM_BINARY=$<TARGET_FILE:flexsim>)   # real runs
