@@ -141,9 +141,10 @@ Controller::Controller(const Model& plant, const ControlDesc& desc)
 Controller::Controller(const spatial::Model& plant, const ControlDesc& desc)
     : Controller(plant, plant.desc, plant.n0, spatial_rigid_model(plant.desc), desc) {}
 
-std::unique_ptr<Controller> make_controller(const Plant& plant, const ControlDesc& desc, const Model* own) {
-  if (plant.spatial()) return std::make_unique<Controller>(*plant.spatial(), desc);
-  return std::make_unique<Controller>(own ? *own : plant.model(), desc);
+std::unique_ptr<Controller> make_controller(const Plant& plant, const ControlDesc& desc, const Plant* own) {
+  const Plant& design = own ? *own : plant;   // its model's kind is the plant's (check_controller_model)
+  if (design.spatial()) return std::make_unique<Controller>(*design.spatial(), desc);
+  return std::make_unique<Controller>(design.model(), desc);
 }
 
 Controller::Controller(const Coordinates& plant, const SystemDesc& system, double n0, std::unique_ptr<RigidModel> rigid,

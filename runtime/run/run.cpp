@@ -123,16 +123,17 @@ const ValidityGuards& Simulation::validity() const {
 
 Plant& Simulation::controlled_plant(const std::optional<ControlDesc>& control) {
   if (control) check_loop(*control);   // (a scene's were checked as it loaded; one made otherwise meets them here)
-  if (control && control->loop.model && !spatial_) {   // the controller's own model (the scene's check: the same coordinates)
-    control_model_ = std::make_unique<const Model>(Model::build(*control->loop.model));
-    check_controller_model(*planar_, *control_model_);
+  if (control && control->loop.model) {   // the controller's own model (the scene's check: the same coordinates)
+    control_planar_ = build_planar(*control->loop.model);
+    control_spatial_ = build_spatial(*control->loop.model);
+    control_plant_ = control_spatial_ ? std::make_unique<Plant>(*control_spatial_, form_)
+                                      : std::make_unique<Plant>(*control_planar_, form_);
+    check_controller_model(plant_.coordinates(), control_plant_->coordinates());
   }
   if (control) {
     // shaping's auto: the first flexible mode of the open loop the controller is designed on
-    std::optional<Plant> own;
-    if (control_model_) own.emplace(*control_model_);
-    // (control.model: planar scenes only, the scene's check)
-    controller_ = make_controller(plant_, resolve_shaping(own ? *own : plant_, *control), control_model_.get());
+    Plant& own = control_plant_ ? *control_plant_ : plant_;
+    controller_ = make_controller(plant_, resolve_shaping(own, *control), control_plant_.get());
   }
   if (control && (control->loop.sampled() || control->loop.delay > 0)) {
     std::vector<double> q0(coordinates().n), qd0(coordinates().n);
@@ -378,7 +379,7 @@ void Simulation::resume(const RunState& s) {
   }
   const int n_targets = controller_ ? controller_->n_targets() : 0;
   if (static_cast<int>(s.saturated_rows.size()) != n_targets) refuse("the state's control targets do not match");
-  if (loop_ || control_model_) {
+  if (loop_ || control_plant_) {
     refuse("resume: a state file does not hold the control loop's state (held inputs, delayed measurements, "
            "noise, a delay's history) nor the controller's model: a run with control.sample_period, delay or model "
            "starts at t = 0");

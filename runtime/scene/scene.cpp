@@ -1037,12 +1037,14 @@ YAML::Node load_document(const Parser& p, const std::string& text) {
 /// Model::build's checks (masses > 0, ranges of l and s, ramps in order, ...) and the
 /// controller's (controlled coordinates actuated, gains, u_max), with the scene's keys and lines.
 /// A spatial scene: spatial::Model::build's (what the spatial model does not run yet among them).
-/// control.model's Model, the controller's: it builds, with the scene's coordinates.
-std::optional<Model> controller_model(const Parser& p, const Scene& scene, const Model& m) {
+/// control.model's model, the controller's (M: the planar or the spatial Model, the scene's):
+/// it builds, with the scene's coordinates.
+template <class M>
+std::optional<M> controller_model(const Parser& p, const Scene& scene, const M& m) {
   if (!scene.control || !scene.control->loop.model) return std::nullopt;
-  std::optional<Model> own;
+  std::optional<M> own;
   try {
-    own.emplace(Model::build(*scene.control->loop.model));
+    own.emplace(M::build(*scene.control->loop.model));
   } catch (const ModelError& e) {
     p.fail("control.model", std::string("the controller's model: ") + e.what());
   }
@@ -1068,10 +1070,9 @@ void check_builds(const Parser& p, const Scene& scene) {
   };
   try {
     if (scene.system.model == ModelKind::Spatial) {
-      if (scene.control && scene.control->loop.model) {
-        p.fail("control.model", "a controller model of its own on planar scenes only so far (model: planar)");
-      }
-      control(spatial::Model::build(scene.system));
+      const spatial::Model m = spatial::Model::build(scene.system);
+      const std::optional<spatial::Model> own = controller_model(p, scene, m);
+      control(own ? *own : m);
     } else {
       const Model m = Model::build(scene.system);
       const std::optional<Model> own = controller_model(p, scene, m);

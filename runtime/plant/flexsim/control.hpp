@@ -179,8 +179,9 @@ class Controller {
 };
 
 /// The scene's controller of a plant, planar or spatial (the one place that chooses the
-/// Controller's constructor by the model's kind): designed on `own` when given (control.model's
-/// model, planar only), else on the plant's own model.  Throws ControlError as the constructors.
-std::unique_ptr<Controller> make_controller(const Plant& plant, const ControlDesc& desc, const Model* own = nullptr);
+/// Controller's constructor by the model's kind): designed on `own`'s model when given (the plant
+/// of control.model's model, planar or spatial as the scene), else on the plant's own model.
+/// Throws ControlError as the constructors.
+std::unique_ptr<Controller> make_controller(const Plant& plant, const ControlDesc& desc, const Plant* own = nullptr);
 
 }   // namespace flexsim

@@ -223,7 +223,9 @@ class Simulation {
   std::unique_ptr<const spatial::Model> spatial_;
   Plant plant_;
   OutputRows rows_;
-  std::unique_ptr<const Model> control_model_;   // control.model's, when given (the controller's own)
+  std::unique_ptr<const Model> control_planar_;   // control.model's, when given (the controller's own), one of the two
+  std::unique_ptr<const spatial::Model> control_spatial_;
+  std::unique_ptr<Plant> control_plant_;   // its plant: the controller's, shaping auto's and the vibration design's
   std::unique_ptr<Controller> controller_;
   std::unique_ptr<ControlLoop> loop_;   // a sampled loop (control.sample_period); null: continuous
   std::unique_ptr<VibrationControl> vibration_;   // control.vibration's LQR, after the controller

@@ -1,5 +1,5 @@
-# expect-key: control.model
-# why: the controller's own model (control.model) is built as a planar model: planar scenes only so far.
+# expect-key: control.model.platform.hub.masss
+# why: a KEY_PATH of control.model on a spatial scene must name a key the scene takes (here a misspelt hub mass).
 model: spatial
 environment: {type: free}
 platform:
@@ -8,6 +8,7 @@ platform:
   EI: 5.5e8
   modes: 0
   pitch: {initial_deg: 3, mode: actuated}
+  hub: {mass: 500, inertia: [800, 600, 600]}
 units:
   - joint: {axis: y, mass: 20}
     slewing: {mass: 200, length: 7.5, EI: 5.5e5}
@@ -15,6 +16,6 @@ units:
 control:
   settling_time: 4
   model:
-    units[0].slewing.mass: 250
+    platform.hub.masss: 600
   coordinates:
     alpha_1: {desired_deg: 0}
