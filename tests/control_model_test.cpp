@@ -1,5 +1,6 @@
-// The controller's own model (control.model, docs/control.md "The control loop") on spatial
-// scenes: the spatial rigid model of the changed description.
+// The controller's own model (control.model, docs/control.md "The control loop"): on spatial
+// scenes (the spatial rigid model of the changed description), and as the model the vibration
+// design (control.vibration) linearizes.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -15,6 +16,7 @@
 #include "flexsim/json.hpp"
 #include "flexsim/run.hpp"
 #include "flexsim/scene.hpp"
+#include "flexsim/vibration.hpp"
 
 namespace flexsim {
 namespace {
@@ -144,6 +146,46 @@ TEST(SpatialControlModel, AMisModelledPayloadGivesTheErrorOfItsInertiaRatio) {
     } else {
       EXPECT_LE(most, 0) << "a heavier model does not";
     }
+  }
+}
+
+/// tests/scenes/shaping/slew.yaml with control.vibration `vibration` and control.model `model`
+/// (empty: none), over 1 s.
+Simulation* vibration_run(const std::string& vibration, const std::string& model, Scene* keep) {
+  std::string text = with(file_text("tests/scenes/shaping/slew.yaml"), "  settling_time: 0.1\n",
+                          "  vibration: " + vibration + "\n" + model);
+  text = text.replace(text.find("t_end: 8"), 8, "t_end: 1");
+  *keep = parse_scene(text, "slew.yaml");
+  return new Simulation(keep->system, keep->control, keep->simulation);
+}
+
+bool same_bits(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  return a.rows() == b.rows() && a.cols() == b.cols() &&
+         std::memcmp(a.data(), b.data(), sizeof(double) * a.size()) == 0;
+}
+
+// The vibration design (LQR, rate feedback) on the controller's model: with no mismatch the
+// gains and the run are the plant's bit for bit; with a stiffer link in the model (which the
+// feedback linearization, designed on the rigid model, does not see) the gains differ, and
+// vibration.json says which model the design was on.
+TEST(VibrationOnControlModel, TheDesignIsTheControllersModel) {
+  for (const std::string v : {"{type: lqr}", "{type: rate_feedback, gain: 4}"}) {
+    Scene a, b, c;
+    std::unique_ptr<Simulation> plant(vibration_run(v, "", &a));
+    std::unique_ptr<Simulation> same(vibration_run(v, "  model:\n    units[0].slewing.EI: 5.5e5\n", &b));
+    std::unique_ptr<Simulation> stiffer(vibration_run(v, "  model:\n    units[0].slewing.EI: 8e5\n", &c));
+    ASSERT_TRUE(plant->vibration() && same->vibration() && stiffer->vibration()) << v;
+    EXPECT_EQ(plant->vibration()->json()["design_model"], "plant");
+    EXPECT_EQ(same->vibration()->json()["design_model"], "control.model");
+    EXPECT_EQ(stiffer->vibration()->json()["design_model"], "control.model");
+    EXPECT_TRUE(same_bits(plant->vibration()->gain(), same->vibration()->gain())) << v;
+    EXPECT_FALSE(same_bits(plant->vibration()->gain(), stiffer->vibration()->gain())) << v;
+    // the model's first elastic root is the stiffer link's: its frequency higher than the plant's
+    const double w_plant = plant->vibration()->lightly_damped().at(0).first->omega;
+    const double w_model = stiffer->vibration()->lightly_damped().at(0).first->omega;
+    EXPECT_GT(w_model, w_plant * 1.1) << v;
+    for (Simulation* s : {plant.get(), same.get()}) EXPECT_EQ(s->run_to_end(), RunStatus::Completed) << s->failure();
+    EXPECT_TRUE(same_bits(Rows{plant->rows(), plant->columns()}, Rows{same->rows(), same->columns()})) << v;
   }
 }
 

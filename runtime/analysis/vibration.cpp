@@ -85,8 +85,8 @@ bool has_elastic_coordinate(const Coordinates& c) {
   return false;
 }
 
-VibrationControl::VibrationControl(Plant& plant, const Controller& ctl, const VibrationDesc& desc)
-    : ctl_(ctl), coords_(plant.coordinates()), desc_(desc) {
+VibrationControl::VibrationControl(Plant& plant, const Controller& ctl, const VibrationDesc& desc, bool own_model)
+    : ctl_(ctl), coords_(plant.coordinates()), desc_(desc), own_model_(own_model) {
   const Coordinates& c = coords_;
   if (plant.spatial()) {   // designed and run there, it drove free_arm_control's attitude singular
     throw ControlError("control.vibration",
@@ -247,6 +247,7 @@ Json VibrationControl::json() const {
   } else {
     out["gain"] = desc_.gain;
   }
+  out["design_model"] = own_model_ ? "control.model" : "plant";   // the linear model's: the controller's or the scene's
   out["design_t"] = lm_.t;
   out["states"] = lm_.states;
   out["inputs"] = lm_.inputs;
@@ -290,8 +291,11 @@ std::vector<std::pair<const NaturalMode*, const NaturalMode*>> VibrationControl:
   return out;
 }
 
-std::unique_ptr<VibrationControl> add_vibration(Plant& plant, const Controller& ctl, const VibrationDesc& desc) {
-  auto v = std::make_unique<VibrationControl>(plant, ctl, desc);
+std::unique_ptr<VibrationControl> add_vibration(Plant& plant, const Controller& ctl, const VibrationDesc& desc,
+                                                Plant* own) {
+  // control.model: designed on the controller's own model with the same law acting, run on the plant
+  if (own) own->extra_forces = plant.extra_forces;
+  auto v = std::make_unique<VibrationControl>(own ? *own : plant, ctl, desc, own != nullptr);
   VibrationControl* lqr = v.get();
   auto fl = plant.extra_forces;
   plant.extra_forces = [fl, lqr](double t, const double* q, const double* qd, double* Q) {

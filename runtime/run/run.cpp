@@ -164,7 +164,7 @@ Plant& Simulation::controlled_plant(const std::optional<ControlDesc>& control) {
         throw;
       }
     };
-    if (control->vibration) vibration_ = add_vibration(plant_, *controller_, *control->vibration);
+    if (control->vibration) vibration_ = add_vibration(plant_, *controller_, *control->vibration, control_plant_.get());
   }
   return plant_;
 }

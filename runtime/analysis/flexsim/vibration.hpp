@@ -52,7 +52,8 @@ class VibrationControl {
   /// Designs on `plant`, whose extra_forces apply ctl (and nothing else); throws ControlError
   /// (key control.vibration) without an elastic coordinate, without a stabilizing solution
   /// (LQR), without a controlled joint of a bending unit or on a flexible one (rate feedback).
-  VibrationControl(Plant& plant, const Controller& ctl, const VibrationDesc& desc);
+  /// own_model: `plant` is the controller's own model (control.model), vibration.json's design_model.
+  VibrationControl(Plant& plant, const Controller& ctl, const VibrationDesc& desc, bool own_model = false);
 
   /// Adds v = -K x to Q at (t, q, q') of all coordinates; allocates nothing.
   void apply(double t, const double* q, const double* qd, double* Q);
@@ -81,6 +82,7 @@ class VibrationControl {
   const Controller& ctl_;
   const Coordinates& coords_;
   VibrationDesc desc_;
+  bool own_model_;
   LinearModel lm_;
   Eigen::MatrixXd K_, P_, Qw_, Rw_;
   ModeReport open_, closed_;
@@ -91,8 +93,10 @@ class VibrationControl {
 };
 
 /// Chains the LQR after the plant's extra_forces (the controller's): designs on the plant as it
-/// is first.  The returned object must outlive the plant's use.
-std::unique_ptr<VibrationControl> add_vibration(Plant& plant, const Controller& ctl, const VibrationDesc& desc);
+/// is first, or on `own` (control.model's plant, the same coordinates) with those extra_forces
+/// given to it.  The returned object must outlive the plant's use.
+std::unique_ptr<VibrationControl> add_vibration(Plant& plant, const Controller& ctl, const VibrationDesc& desc,
+                                                Plant* own = nullptr);
 
 /// A plant's closed loop (`flexsim linearize --closed-loop`, `modes --closed-loop`): the scene's
 /// controller on its extra_forces, and the LQR after it when control has a vibration section.
