@@ -108,11 +108,15 @@ std::string rigid_arm(double payload, double model) {
          "units:\n"
          "  - joint: {axis: z}\n"
          "    slewing: {mass: 20, length: 2, EI: 1e4}\n"
-         "    payload: {mass: " + std::to_string(payload) + "}\n"
+         "    payload: {mass: " +
+         std::to_string(payload) +
+         "}\n"
          "    alpha: {initial_deg: 10, mode: actuated}\n"
          "control:\n"
          "  model:\n"
-         "    units[0].payload.mass: " + std::to_string(model) + "\n"
+         "    units[0].payload.mass: " +
+         std::to_string(model) +
+         "\n"
          "  coordinates:\n"
          "    alpha_1: {desired_deg: 0, kp: 4, kv: 4}\n"
          "simulation: {t_end: 6, output_dt: 0.05, integrator: dopri5, rtol: 1e-10}\n";
@@ -138,8 +142,8 @@ TEST(SpatialControlModel, AMisModelledPayloadGivesTheErrorOfItsInertiaRatio) {
       worst = std::max(worst, std::fabs(err[i] - e));
       most = std::max(most, err[i]);
     }
-    std::printf("model %g kg: r = %.3f, largest |err - closed form| %.3g deg, largest err %.4g deg\n", model, r,
-                worst, most);
+    std::printf("model %g kg: r = %.3f, largest |err - closed form| %.3g deg, largest err %.4g deg\n", model, r, worst,
+                most);
     EXPECT_LT(worst, 1e3 * 1e-10 * std::fabs(e0)) << "model " << model << " kg, r = " << r;   // 1e3 rtol of e0
     if (r < 1) {
       EXPECT_GT(most, 0) << "a lighter model overshoots";   // (by 0.82 % of e0 at r = 0.7: zeta 0.84)
