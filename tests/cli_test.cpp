@@ -1573,10 +1573,11 @@ TEST(Cli, AStiffenedSpatialRunPastItsModelsReachSaysWhatToDo) {
                        " --t-end 113 --integrator adams");
   EXPECT_EQ(r.code, 1) << r.err;
   EXPECT_NE(r.err.find("integrator failed at t = 112.3"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("a stiffened unit (1, 2, 3) deflected beyond the reach of its second-order foreshortening"),
+  EXPECT_NE(r.err.find("a stiffened member (unit 1, unit 2, unit 3) deflected beyond the reach of its second-order "
+                       "foreshortening"),
             std::string::npos)
       << r.err;
-  EXPECT_NE(r.err.find("docs/spatial.md, \"A limit\"; no integrator passes it: run that unit with stiffening: false"),
+  EXPECT_NE(r.err.find("docs/spatial.md, \"A limit\"; no integrator passes it: run that member with stiffening: false"),
             std::string::npos)
       << r.err;
   fs::remove_all(out);

@@ -337,5 +337,40 @@ TEST(SpatialPlatformDynamicsTest, FreeFreeFrequenciesThroughTheLinearization) {
   }
 }
 
+// The free-free platform stiffened (platform.stiffening) and bent far outside the small-slope
+// range, 30 in each of its four modal coordinates: its truncated M(eta) is indefinite there, and
+// the error names the platform's stiffening as the cause (docs/spatial.md, "A limit"), as the
+// planar model names a stiffened body; the same state unstiffened is definite and runs.
+TEST(SpatialPlatformDynamicsTest, AStiffenedPlatformPastItsReachIsNamed) {
+  for (int stiffening : {1, 0}) {
+    SystemDesc d = free_free_platform();
+    d.platform->beam.stiffening = stiffening;
+    const Model m = Model::build(d);
+    State s = zero_state(m);
+    for (int i = 0; i < m.platform.size(); ++i) s.q[m.platform.eta0 + i] = 30;
+    Workspace ws(m);
+    std::vector<double> qdd(m.n);
+    const auto call = [&] {
+      forward_dynamics(m, ws, s.q.data(), s.qd.data(), s.Q.data(), nullptr, qdd.data(), nullptr);
+    };
+    if (!stiffening) {
+      EXPECT_NO_THROW(call());
+      continue;
+    }
+    try {
+      call();
+      ADD_FAILURE() << "the stiffened platform's M(eta) at eta = 30 was taken as definite";
+    } catch (const std::runtime_error& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("the articulated inertia of the platform's free coordinates is not positive definite (a "
+                          "stiffened member (the platform) deflected beyond the reach of its second-order "
+                          "foreshortening"),
+                std::string::npos)
+          << what;
+      EXPECT_NE(what.find("run that member with stiffening: false"), std::string::npos) << what;
+    }
+  }
+}
+
 }   // namespace
 }   // namespace flexsim::spatial

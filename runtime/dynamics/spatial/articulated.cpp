@@ -202,23 +202,31 @@ void root_velocity(const Model& m, Workspace& ws, const double* q, const double*
   }
 }
 
+}   // namespace
+
 /// A free coordinate with no inertia left to move it (D_i <= 0: a body turning about an axis it
 /// has no inertia about, as a line mass about its own), or a non-finite state; with a stiffened
-/// unit also the truncated foreshortening's limit (docs/spatial.md, "A limit"): M(eta) indefinite
-/// at deflections beyond the small-slope range, which no integrator or step passes.
-[[noreturn]] void not_definite(const Model& m, const std::string& what) {
+/// member at or outboard of `from_node` (-1: the root, the platform too) also the truncated
+/// foreshortening's limit (docs/spatial.md, "A limit"): M(eta) indefinite at deflections beyond
+/// the small-slope range, which no integrator or step passes.  Those members are named, as the
+/// planar model names its stiffened bodies (throw_mass_block_error).
+[[noreturn]] void not_definite(const Model& m, const std::string& what, int from_node) {
   std::string stiffened;
+  if (from_node < 0 && m.platform.kernel && m.platform.stiffening) stiffened = "the platform";
   for (const Flex& f : m.flex)
-    if (f.stiffening) stiffened += (stiffened.empty() ? "" : ", ") + std::to_string(f.unit + 1);
+    if (f.stiffening && f.node >= from_node)
+      stiffened += (stiffened.empty() ? "" : ", ") + std::string("unit ") + std::to_string(f.unit + 1);
   throw std::runtime_error(
-      "spatial forward dynamics: the articulated inertia of " + what + " is not positive definite (" +
+      "spatial forward dynamics: " + what + " is not positive definite (" +
       (stiffened.empty() ? std::string()
-                         : "a stiffened unit (" + stiffened +
+                         : "a stiffened member (" + stiffened +
                                ") deflected beyond the reach of its second-order foreshortening, whose mass "
                                "matrix is then indefinite: docs/spatial.md, \"A limit\"; no integrator passes it: run "
-                               "that unit with stiffening: false, or end the run before; ") +
+                               "that member with stiffening: false, or end the run before; ") +
       "no inertia about the axis, or a non-finite state)");
 }
+
+namespace {
 
 /// The platform's six equations S_0^T (I^A (S_0 q''_0 + c_0) + p^A) = Q_0 + Lambda_0, with
 /// S_0 = [[0, E_b], [G, 0]] (rows omega, v; columns D_1's coordinates, angles), the specified ones given.
@@ -238,7 +246,7 @@ void root_acceleration(const Model& m, Workspace& ws, const double* Q, const dou
   for (int j = 0; j < 6; ++j) rhs[j] = (Q ? Q[j] : 0) - rhs[j];
   static constexpr int idx[6] = {0, 1, 2, 3, 4, 5};
   if (!root_solve(m, RootMatrix(K), rhs, idx, qdd_spec, qdd, lambda, x))
-    not_definite(m, "the platform's free coordinates");
+    not_definite(m, "the articulated inertia of the platform's free coordinates", -1);
   ws.root.aw = Eb * x.segment<3>(3) + w.cw;
   ws.root.av = G * x.head<3>() + w.cv;
 }
@@ -343,7 +351,7 @@ void pass_in(const Model& m, Workspace& ws, const double* q, const double* qd, c
       else
         xv.x() += acc;
     } else {
-      if (!(w.D > 0)) not_definite(m, m.coords[b.coord].name);   // also NaN
+      if (!(w.D > 0)) not_definite(m, "the articulated inertia of " + m.coords[b.coord].name, i);   // also NaN
       const double iD = 1 / w.D;
       const Vec3 Yw = iD * w.Uw, Yv = iD * w.Uv;   // I^a = I^A - U U^T / D
       for (int c = 0; c < 3; ++c) {
@@ -382,7 +390,7 @@ void forward_dynamics(const Model& m, Workspace& ws, const double* q, const doub
   Vec3 aw = Vec3::Zero(), av = -m.gravity;   // ground: the field as the root's acceleration
   if (m.platform.kernel) {
     if (!platform_root_acceleration(m, ws, q, qd, Q, qdd_spec, qdd, lambda))
-      not_definite(m, "the platform's free coordinates");
+      not_definite(m, "the articulated inertia of the platform's free coordinates", -1);
   } else if (m.free_root) {
     root_acceleration(m, ws, Q, qdd_spec, qdd, lambda);
     aw = ws.root.aw;

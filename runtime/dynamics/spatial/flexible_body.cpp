@@ -226,8 +226,7 @@ struct Blocks {
       Mhat(0, 0) = 1;
     }
     if (!cholesky_solve(Mhat, ZX))
-      throw std::runtime_error("spatial forward dynamics: the modal mass of " + m.coords[f.eta0].name +
-                               " and its unit's is not positive definite (a non-finite state)");
+      not_definite(m, "the modal mass of " + m.coords[f.eta0].name + " and its unit's", f.node);
     Map<NE, 6> Z(fw.Z.data());
     Map<NE, 1> x(fw.x.data());
     Z = ZX.template leftCols<6>();

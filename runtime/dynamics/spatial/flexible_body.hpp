@@ -5,6 +5,11 @@
 
 namespace flexsim::spatial {
 
+/// Throws the recursion's error for `what` (a subject: "the articulated inertia of alpha_2") not
+/// positive definite, naming the stiffened members at or outboard of node `from_node` (-1: the
+/// root, the platform too), whose foreshortening's limit may be the cause (articulated.cpp).
+[[noreturn]] void not_definite(const Model& m, const std::string& what, int from_node);
+
 /// Pass 1: the body's speeds u = (omega, v, z') (z = eta, or (l, eta) on a telescopic body) and its
 /// tip frame (SPATIAL.md S3): r(z),
 /// E^T = (R_z(theta_0) R_y(-theta_1) R_x(theta_2))^T, Phi and the tip's velocity and its velocity-product term.
