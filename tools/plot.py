@@ -195,24 +195,40 @@ def unit_cols(runs, prefix):
     return [f"{prefix}_{k}" for k in ks] or [f"{prefix}_k"]
 
 
+# Every column flexsim writes (docs/outputs.md, "Columns and units"; the spatial model's too) has a
+# label here; its unit is column_unit()'s, the simulation library's one rule, which
+# tests/python/test_plot_labels.py checks these against on every column of every scene.
 FIXED = {  # column -> (legend label, physical unit)
     "t": ("t", "s"),
     "orbits": ("t / orbital period", "orbits"),
     "r": ("orbit radius r", "m"),
     "theta": (r"true anomaly $\theta$", "rad"),
     "pitch_deg": (r"pitch $\psi$", "deg"),
+    "roll_deg": ("roll", "deg"),
+    "yaw_deg": ("yaw", "deg"),
     "platform_defl_plus": ("platform deflection at +L/2", "m"),
     "platform_defl_minus": ("platform deflection at -L/2", "m"),
     "platform_defl_base": ("platform deflection at base", "m"),
+    "platform_defl_w_plus": ("platform deflection w at +L/2", "m"),
+    "platform_defl_w_minus": ("platform deflection w at -L/2", "m"),
+    "platform_defl_w_base": ("platform deflection w at base", "m"),
     "x_e": (r"$x_e$", "m"),
     "y_e": (r"$y_e$", "m"),
+    "z_e": (r"$z_e$", "m"),
+    "H_x": (r"angular momentum $H_x$", "kg m^2/s"),
+    "H_y": (r"angular momentum $H_y$", "kg m^2/s"),
+    "H_z": (r"angular momentum $H_z$", "kg m^2/s"),
     "energy": ("total energy E", "J"),
     "energy_var_pct": (r"energy variation $\Delta E/E_0$", "%"),
     "energy_residual": (r"energy residual $E-E_0-W$", "J"),
     "s": ("base position s", "m"),
     "u_pitch": (r"$u_\psi$", "N m"),
+    "u_roll": (r"$u_{roll}$", "N m"),
+    "u_yaw": (r"$u_{yaw}$", "N m"),
     "u_s": (r"$u_s$", "N"),
     "err_pitch_deg": (r"$e_\psi$", "deg"),
+    "err_roll_deg": (r"$e_{roll}$", "deg"),
+    "err_yaw_deg": (r"$e_{yaw}$", "deg"),
     "err_s": (r"$e_s$", "m"),
 }
 PER_UNIT = {  # prefix -> (label template, physical unit)
@@ -220,6 +236,11 @@ PER_UNIT = {  # prefix -> (label template, physical unit)
     "beta_deg": (r"$\beta_{%s}$", "deg"),
     "length": (r"$l_{%s}$", "m"),
     "tip_defl": (r"$e_{%s}$", "m"),
+    "tip_defl_w": (r"$e_{w,%s}$", "m"),
+    "twist_deg": (r"tip twist $\tau_{%s}(L)$", "deg"),
+    "joint_x": (r"joint $x_{%s}$", "m"),
+    "joint_y": (r"joint $y_{%s}$", "m"),
+    "joint_z": (r"joint $z_{%s}$", "m"),
     "u_alpha": (r"$u_{\alpha,%s}$", "N m"),
     "u_length": (r"$u_{l,%s}$", "N"),
     "err_alpha_deg": (r"$e_{\alpha,%s}$", "deg"),
@@ -228,13 +249,16 @@ PER_UNIT = {  # prefix -> (label template, physical unit)
 
 
 def describe(col):
-    """(legend label, physical unit) of a column; unknown columns get their raw name."""
+    """(legend label, physical unit) of a column; unknown columns get their raw name and no unit."""
     if col in FIXED:
         return FIXED[col]
     m = UNIT_RE.match(col)
     if m and m.group(1) in PER_UNIT:
         tmpl, u = PER_UNIT[m.group(1)]
         return tmpl % m.group(2), u
+    if col.startswith(("q_", "qd_")):  # --full's coordinates and rates, in their coordinate's SI unit
+        name = col.split("_", 1)[1]
+        return (f"{name} rate" if col.startswith("qd_") else name), ""
     return col, ""
 
 
