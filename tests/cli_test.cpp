@@ -15,6 +15,7 @@
 #include <fstream>
 #include <functional>
 #include <map>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -1352,6 +1353,32 @@ TEST(Cli, ClosedLoopLinearModelAndVibrationDesign) {
   const Json run_json = Json::parse(read_text(out / "run.json"));
   EXPECT_EQ(run_json["control"]["vibration"]["lightly_damped_elastic_modes"], v["lightly_damped_elastic_modes"]);
   for (const fs::path& d : {open, closed, out}) fs::remove_all(d);
+}
+
+// The summary's "-> DIR (files)" lists what the folder holds, no more and no less (run_folder_files,
+// the folder rule's list): vibration.json with control.vibration (the line left it out), no
+// geometry files with --geometry-points 0.
+TEST(Cli, TheSummaryListsTheFilesTheRunWrote) {
+  const std::vector<std::pair<std::string, std::string>> runs = {
+      {"vibration", "/tests/scenes/vibration/fig8_after.yaml --t-end 0.2"},
+      {"no_geometry", "/scenes/cantilever.yaml --t-end 0.2 --geometry-points 0"}};
+  for (const auto& [name, args] : runs) {
+    const fs::path out = fresh_dir("summary_" + name);
+    const Result r = run("run " + kSrc + args + " --out " + out.string());
+    ASSERT_EQ(r.code, 0) << r.err;
+    const std::string head = "-> " + out.string() + " (";
+    const std::size_t at = r.err.find(head);
+    ASSERT_NE(at, std::string::npos) << r.err;
+    const std::size_t from = at + head.size();
+    std::set<std::string> listed, held;
+    std::stringstream items(r.err.substr(from, r.err.find(')', from) - from));
+    for (std::string f; std::getline(items, f, ',');) listed.insert(f.substr(f.find_first_not_of(' ')));
+    for (const auto& e : fs::directory_iterator(out)) held.insert(e.path().filename().string());
+    EXPECT_EQ(listed, held) << r.err;
+    EXPECT_EQ(held.count("vibration.json"), name == "vibration" ? 1u : 0u);
+    EXPECT_EQ(held.count("geometry.bin"), name == "vibration" ? 1u : 0u);
+    fs::remove_all(out);
+  }
 }
 
 // A controller with both a shaper on `auto` and the LQR: the scene's check, `linearize

@@ -113,7 +113,8 @@ const std::vector<CommandSpec>& commands() {
   static const std::vector<CommandSpec> table = {
       {"run",
        "SCENE --out DIR | --from DIR",
-       "integrate a scene into DIR: timeseries.csv, run.json, state.txt, geometry.bin, geometry.json",
+       "integrate a scene into DIR: timeseries.csv, run.json, state.txt, geometry.bin, geometry.json, vibration.json "
+       "(with control.vibration); the summary lists those written",
        {{"--out", "DIR",
          "output folder; refused if it holds another run (see --force); default with --from: that folder"},
         {"--force", nullptr, "replace the run in --out: delete its " + force_deletes()},
@@ -772,8 +773,9 @@ void print_summary(const Simulation& run, const std::string& out) {
   }
   std::fputc('\n', stderr);
   if (const RunSummary* f = run.summary(); f && !f->line().empty()) std::fprintf(stderr, "  %s\n", f->line().c_str());
-  std::fprintf(stderr, "  -> %s (timeseries.csv, run.json, state.txt%s)\n", out.c_str(),
-               run.output_rows().members().empty() ? "" : ", geometry.bin, geometry.json");
+  std::string files;
+  for (const std::string& f : run_folder_files(run)) files += (files.empty() ? "" : ", ") + f;
+  std::fprintf(stderr, "  -> %s (%s)\n", out.c_str(), files.c_str());
 }
 
 /// What `flexsim run` is asked to do: the scene, the state to continue and the settings with the

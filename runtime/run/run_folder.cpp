@@ -94,6 +94,9 @@ std::string append_whole(std::FILE* f, const std::string& path, const char* data
   return why;
 }
 
+/// A run writes geometry.bin and geometry.json when its rows sample members (output.geometry_points).
+bool writes_geometry(const Simulation& run) { return !run.output_rows().members().empty(); }
+
 bool same_folder(const std::string& a, const std::string& b) {
   std::error_code ec;
   return fs::exists(a, ec) && fs::exists(b, ec) && fs::equivalent(a, b, ec);
@@ -106,6 +109,16 @@ std::string force_deletes() {
   std::string figures;
   for (const char* ext : kRunFigures) figures += (figures.empty() ? "*" : ", *") + std::string(ext);
   return s + " (and their .partial files), " + kViewPage + " and " + figures;
+}
+
+std::vector<std::string> run_folder_files(const Simulation& run) {
+  std::vector<std::string> files;
+  for (const std::string name : kRunFiles) {
+    if (name.rfind("geometry.", 0) == 0 && !writes_geometry(run)) continue;
+    if (name == "vibration.json" && !run.vibration()) continue;
+    files.push_back(name);
+  }
+  return files;
 }
 
 RunFolder::RunFolder(const std::string& dir, const std::vector<std::string>& columns, bool force,
@@ -375,7 +388,7 @@ RunStatus run_in_folder(Simulation& run, RunFolder& folder, const RunSource& sou
                         const Simulation::RowCallback& on_row) {
   run.keep_rows(false);
   write_vibration(folder.dir(), run);
-  const bool geometry = !run.output_rows().members().empty();
+  const bool geometry = writes_geometry(run);
   if (geometry) {
     folder.begin_geometry(geometry_layout(run), run.output_rows().geometry().size());
   } else {   // a run continued in its own folder without geometry: the earlier run's would be stale

@@ -85,6 +85,11 @@ class RunFolder {
 /// say it: "run.json, timeseries.csv, ... (and their .partial files), view.html and *.png, ...".
 std::string force_deletes();
 
+/// The files `run` leaves in its folder, in the folder rule's order (the list --force deletes):
+/// run.json, timeseries.csv, state.txt, geometry.json and geometry.bin with geometry, vibration.json
+/// with control.vibration; what `flexsim run`'s summary lists.
+std::vector<std::string> run_folder_files(const Simulation& run);
+
 /// geometry.json without its frames and times (members, frame, points, the scene and its
 /// digest), a JSON object's text: what two runs' geometries share to continue one another; ""
 /// when `run` has no geometry.
