@@ -40,6 +40,7 @@ FINAL = ("ok", "failed")   # a rerun keeps these rows; timeout and error cases r
 SECTIONS = ("scene", "overrides", "grid", "monte_carlo", "metrics", "settings")
 SETTINGS = ("state", "case_timeout", "save_runs")
 DISTRIBUTIONS = ("normal", "uniform", "lognormal")
+SAMPLE_INDEX = "index"   # monte_carlo.vary's {index: first}: sample i gets first + i (a noise seed)
 
 
 class WorkerError(FlexsimError, RuntimeError):
@@ -174,10 +175,15 @@ class Spec:
             self._fail("monte_carlo.vary", "a mapping of key paths to distributions")
         for key, dist in vary.items():
             where = f"monte_carlo.vary.{key}"
-            if not isinstance(dist, dict) or len(dist) != 1 or next(iter(dist)) not in DISTRIBUTIONS:
-                self._fail(where, f"one distribution: {{normal: [mean, sd]}}, {{uniform: [a, b]}} or "
-                                  "{lognormal: [mu, sigma]} (of the logarithm)")
+            if not isinstance(dist, dict) or len(dist) != 1 or next(iter(dist)) not in (*DISTRIBUTIONS, SAMPLE_INDEX):
+                self._fail(where, f"one distribution: {{normal: [mean, sd]}}, {{uniform: [a, b]}}, "
+                                  "{lognormal: [mu, sigma]} (of the logarithm) or {index: first} (first + the "
+                                  "sample's index)")
             (name, p), = dist.items()
+            if name == SAMPLE_INDEX:
+                if not isinstance(p, int) or isinstance(p, bool) or p < 0:
+                    self._fail(where, "index: first, an integer >= 0 (sample i gets first + i)")
+                continue
             if (not isinstance(p, list) or len(p) != 2
                     or not all(isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
                                for x in p)):
@@ -204,15 +210,19 @@ class Spec:
 
     def draws(self):
         """The Monte Carlo samples: a list of {key: value}, one draw per key in the file's order
-        from numpy's default_rng(seed); [{}] without Monte Carlo."""
+        from numpy's default_rng(seed), an {index: first} key first + the sample's index (sample i
+        of every grid point alike); [{}] without Monte Carlo."""
         if not self.samples:
             return [{}]
         rng = np.random.default_rng(self.seed)
         columns = {}
         for key, dist in self.vary.items():
-            (name, (a, b)), = dist.items()
-            columns[key] = getattr(rng, name)(a, b, self.samples)
-        return [{k: float(v[i]) for k, v in columns.items()} for i in range(self.samples)]
+            (name, p), = dist.items()
+            if name == SAMPLE_INDEX:   # whole numbers, no draw: the others' draws are as without it
+                columns[key] = [p + i for i in range(self.samples)]
+            else:
+                columns[key] = [float(x) for x in getattr(rng, name)(p[0], p[1], self.samples)]
+        return [{k: v[i] for k, v in columns.items()} for i in range(self.samples)]
 
 
 def build_inputs():

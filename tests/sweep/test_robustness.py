@@ -87,7 +87,7 @@ def test_the_nominal_case_is_the_plain_run():
     study["overrides"]["simulation.t_end"] = 20
     study["grid"] = {"control.delay": [0], "units[0].slewing.EI": [5.5e5], "units[0].deployable.EI": [5.5e5],
                      "control.noise.angle_deg": [0],
-                     "control.noise.rate_deg": [0]}
+                     "control.noise.rate_deg": [0], "control.noise.seed": [1]}
     row = flexsim.sweep(study, workers=0).iloc[0]
     assert row["status"] == "ok"
 
@@ -100,6 +100,27 @@ def test_the_nominal_case_is_the_plain_run():
     for name in ("settling_alpha", "settling_length", "growth", "stable"):
         value = Metric.parse(study["metrics"][name])(res)
         assert row[name] == value or (math.isnan(row[name]) and math.isnan(value)), name
+
+
+@pytest.mark.filterwarnings("ignore::flexsim.FlexsimWarning")   # Fig. 8's control_bandwidth
+def test_each_sample_has_its_own_noise_seed_and_a_seed_gives_its_row():
+    """The study's noise seed is monte_carlo's {index: 1}: sample i runs with seed 1 + i.  Two
+    samples (seeds 1, 2) at the same noise levels and plant differ; a study whose first sample is
+    seed 2 gives that seed's row bit for bit."""
+    def rows(first, samples):
+        study = robustness.load_study(quick=True)
+        study["grid"] = {"control.delay": [0]}
+        study["overrides"].update({"simulation.t_end": 2, "control.noise.angle_deg": 0.01,
+                                   "control.noise.rate_deg": 0.05})
+        study["monte_carlo"].update(samples=samples, vary={"control.noise.seed": {"index": first}})
+        return flexsim.sweep(study, workers=0)
+
+    two, again = rows(1, 2), rows(2, 1)
+    metrics = ["peak_tip", "peak_u_alpha", "peak_u_length"]
+    assert list(two["control.noise.seed"]) == [1, 2] and list(again["control.noise.seed"]) == [2]
+    assert (two["status"] == "ok").all() and again["status"][0] == "ok"
+    assert all(two[m][0] != two[m][1] for m in metrics), two[metrics]
+    assert list(two.iloc[1][metrics]) == list(again.iloc[0][metrics])
 
 
 def test_the_metric_table_of_docs_sweeps_is_the_functions():
@@ -120,3 +141,7 @@ def test_the_full_study_file_builds_every_case():
     study = robustness.load_study()
     assert len(cases) == study["monte_carlo"]["samples"] * len(study["grid"]["control.delay"])
     assert {c.params["control.delay"] for c in cases} == set(study["grid"]["control.delay"])
+    # sample i's noise seed 1 + i, the same at every delay (common random numbers across the grid)
+    samples = study["monte_carlo"]["samples"]
+    assert [c.params["control.noise.seed"] for c in cases] == list(range(1, samples + 1)) * len(
+        study["grid"]["control.delay"])
