@@ -256,7 +256,7 @@ def describe(col):
     if m and m.group(1) in PER_UNIT:
         tmpl, u = PER_UNIT[m.group(1)]
         return tmpl % m.group(2), u
-    if col.startswith(("q_", "qd_")):  # --full's coordinates and rates, in their coordinate's SI unit
+    if col.startswith(("q_", "qd_")):  # --full's coordinates and rates (their coordinate's SI unit)
         name = col.split("_", 1)[1]
         return (f"{name} rate" if col.startswith("qd_") else name), ""
     return col, ""

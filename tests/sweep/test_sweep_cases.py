@@ -80,8 +80,10 @@ def test_bad_metrics_are_refused_before_running(metric, reason):
      "monte_carlo.vary.units[0].slewing.mass"),
     ({"monte_carlo": {"samples": 3, "vary": {"units[0].slewing.mass": {"gamma": [1, 2]}}}},
      "monte_carlo.vary.units[0].slewing.mass"),
-    ({"monte_carlo": {"samples": 3, "vary": {"control.noise.seed": {"index": -1}}}}, "monte_carlo.vary.control.noise.seed"),
-    ({"monte_carlo": {"samples": 3, "vary": {"control.noise.seed": {"index": 1.5}}}}, "monte_carlo.vary.control.noise.seed"),
+    ({"monte_carlo": {"samples": 3, "vary": {"control.noise.seed": {"index": -1}}}},
+     "monte_carlo.vary.control.noise.seed"),
+    ({"monte_carlo": {"samples": 3, "vary": {"control.noise.seed": {"index": 1.5}}}},
+     "monte_carlo.vary.control.noise.seed"),
     ({"gird": {}}, "gird"),
     ({"scene": "no_such.yaml"}, "scene"),
 ])
