@@ -372,5 +372,37 @@ TEST(SpatialPlatformDynamicsTest, AStiffenedPlatformPastItsReachIsNamed) {
   }
 }
 
+// A joint with no inertia about its axis (unit 2, a rigid line mass turning about its own x) is
+// not the stiffening's doing: the stiffened unit 1 inboard of it is not named (only the members
+// at or outboard of the failing coordinate are), and the message says what it is.
+TEST(SpatialPlatformDynamicsTest, AStiffenedUnitInboardOfTheFailingJointIsNotNamed) {
+  SystemDesc d;
+  d.model = ModelKind::Spatial;
+  d.env.type = EnvType::Ground;
+  d.env.gravity = GravityModel::None;
+  UnitDesc u1, u2;
+  u1.joint = JointDesc{5, 2};
+  u1.slewing = Segment{20, 2, 1e4, 0, 0};
+  u1.slewing.stiffening = 1;
+  u1.modes = 1;
+  u2.slewing = Segment{10, 1.5, 5e3, 0, 0};
+  u2.joint.axis = {1, 0, 0};
+  u1.alpha.mode = u2.alpha.mode = CoordMode::Free;
+  d.units = {u1, u2};
+  const Model m = Model::build(d);
+  ASSERT_TRUE(m.flex.size() == 1 && m.flex[0].stiffening);
+  State s = zero_state(m);
+  Workspace ws(m);
+  std::vector<double> qdd(m.n);
+  try {
+    forward_dynamics(m, ws, s.q.data(), s.qd.data(), s.Q.data(), nullptr, qdd.data(), nullptr);
+    ADD_FAILURE() << "alpha_2 has no inertia about its axis";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "spatial forward dynamics: the articulated inertia of alpha_2 is not positive definite (no inertia "
+              "about the axis, or a non-finite state)");
+  }
+}
+
 }   // namespace
 }   // namespace flexsim::spatial
