@@ -4,10 +4,11 @@
         [--scheduler tcp://HOST:8786] [--quick]
 
 1. The sweep examples/sweeps/fig8_robustness.yaml (the plant's payload and link stiffness
-   dispersed about the controller's model, a sampled, delayed and noisy loop) on a LocalCluster of
-   --workers processes, or on the Dask cluster at --scheduler: DIR/sweep/ (the sweep's own outputs,
-   docs/sweeps.md), DIR/robustness.csv (its rows with the payload mismatch and the verdict) and the
-   plots DIR/verdict.png, DIR/peak_tip.png, DIR/settling.png.
+   dispersed about the controller's model, a sampled, delayed and noisy loop, sample i's noise
+   seed 1 + i) on a LocalCluster of --workers processes, or on the Dask cluster at --scheduler:
+   DIR/sweep/ (the sweep's own outputs, docs/sweeps.md), DIR/robustness.csv (its rows with the
+   payload mismatch and the verdict) and the plots DIR/verdict.png, DIR/peak_tip.png,
+   DIR/settling.png.
 2. The delay margin of the continuous loop (control.delay without sampling, no noise, the nominal
    plant): predicted from the linear models along the nominal run, found by bisection on runs;
    printed with their ratio.
