@@ -15,6 +15,7 @@
 #include <fstream>
 #include <functional>
 #include <map>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -1354,6 +1355,32 @@ TEST(Cli, ClosedLoopLinearModelAndVibrationDesign) {
   for (const fs::path& d : {open, closed, out}) fs::remove_all(d);
 }
 
+// The summary's "-> DIR (files)" lists what the folder holds, no more and no less (run_folder_files,
+// the folder rule's list): vibration.json with control.vibration (the line left it out), no
+// geometry files with --geometry-points 0.
+TEST(Cli, TheSummaryListsTheFilesTheRunWrote) {
+  const std::vector<std::pair<std::string, std::string>> runs = {
+      {"vibration", "/tests/scenes/vibration/fig8_after.yaml --t-end 0.2"},
+      {"no_geometry", "/scenes/cantilever.yaml --t-end 0.2 --geometry-points 0"}};
+  for (const auto& [name, args] : runs) {
+    const fs::path out = fresh_dir("summary_" + name);
+    const Result r = run("run " + kSrc + args + " --out " + out.string());
+    ASSERT_EQ(r.code, 0) << r.err;
+    const std::string head = "-> " + out.string() + " (";
+    const std::size_t at = r.err.find(head);
+    ASSERT_NE(at, std::string::npos) << r.err;
+    const std::size_t from = at + head.size();
+    std::set<std::string> listed, held;
+    std::stringstream items(r.err.substr(from, r.err.find(')', from) - from));
+    for (std::string f; std::getline(items, f, ',');) listed.insert(f.substr(f.find_first_not_of(' ')));
+    for (const auto& e : fs::directory_iterator(out)) held.insert(e.path().filename().string());
+    EXPECT_EQ(listed, held) << r.err;
+    EXPECT_EQ(held.count("vibration.json"), name == "vibration" ? 1u : 0u);
+    EXPECT_EQ(held.count("geometry.bin"), name == "vibration" ? 1u : 0u);
+    fs::remove_all(out);
+  }
+}
+
 // A controller with both a shaper on `auto` and the LQR: the scene's check, `linearize
 // --closed-loop` and the run build it alike (close_loop resolves auto as the run does; it used to
 // build the controller from the unresolved shaper, refused "auto: not resolved").
@@ -1573,10 +1600,11 @@ TEST(Cli, AStiffenedSpatialRunPastItsModelsReachSaysWhatToDo) {
                        " --t-end 113 --integrator adams");
   EXPECT_EQ(r.code, 1) << r.err;
   EXPECT_NE(r.err.find("integrator failed at t = 112.3"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("a stiffened unit (1, 2, 3) deflected beyond the reach of its second-order foreshortening"),
+  EXPECT_NE(r.err.find("a stiffened member (unit 1, unit 2, unit 3) deflected beyond the reach of its second-order "
+                       "foreshortening"),
             std::string::npos)
       << r.err;
-  EXPECT_NE(r.err.find("docs/spatial.md, \"A limit\"; no integrator passes it: run that unit with stiffening: false"),
+  EXPECT_NE(r.err.find("docs/spatial.md, \"A limit\"; no integrator passes it: run that member with stiffening: false"),
             std::string::npos)
       << r.err;
   fs::remove_all(out);

@@ -337,5 +337,72 @@ TEST(SpatialPlatformDynamicsTest, FreeFreeFrequenciesThroughTheLinearization) {
   }
 }
 
+// The free-free platform stiffened (platform.stiffening) and bent far outside the small-slope
+// range, 30 in each of its four modal coordinates: its truncated M(eta) is indefinite there, and
+// the error names the platform's stiffening as the cause (docs/spatial.md, "A limit"), as the
+// planar model names a stiffened body; the same state unstiffened is definite and runs.
+TEST(SpatialPlatformDynamicsTest, AStiffenedPlatformPastItsReachIsNamed) {
+  for (int stiffening : {1, 0}) {
+    SystemDesc d = free_free_platform();
+    d.platform->beam.stiffening = stiffening;
+    const Model m = Model::build(d);
+    State s = zero_state(m);
+    for (int i = 0; i < m.platform.size(); ++i) s.q[m.platform.eta0 + i] = 30;
+    Workspace ws(m);
+    std::vector<double> qdd(m.n);
+    const auto call = [&] {
+      forward_dynamics(m, ws, s.q.data(), s.qd.data(), s.Q.data(), nullptr, qdd.data(), nullptr);
+    };
+    if (!stiffening) {
+      EXPECT_NO_THROW(call());
+      continue;
+    }
+    try {
+      call();
+      ADD_FAILURE() << "the stiffened platform's M(eta) at eta = 30 was taken as definite";
+    } catch (const std::runtime_error& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("the articulated inertia of the platform's free coordinates is not positive definite (a "
+                          "stiffened member (the platform) deflected beyond the reach of its second-order "
+                          "foreshortening"),
+                std::string::npos)
+          << what;
+      EXPECT_NE(what.find("run that member with stiffening: false"), std::string::npos) << what;
+    }
+  }
+}
+
+// A joint with no inertia about its axis (unit 2, a rigid line mass turning about its own x) is
+// not the stiffening's doing: the stiffened unit 1 inboard of it is not named (only the members
+// at or outboard of the failing coordinate are), and the message says what it is.
+TEST(SpatialPlatformDynamicsTest, AStiffenedUnitInboardOfTheFailingJointIsNotNamed) {
+  SystemDesc d;
+  d.model = ModelKind::Spatial;
+  d.env.type = EnvType::Ground;
+  d.env.gravity = GravityModel::None;
+  UnitDesc u1, u2;
+  u1.joint = JointDesc{5, 2};
+  u1.slewing = Segment{20, 2, 1e4, 0, 0};
+  u1.slewing.stiffening = 1;
+  u1.modes = 1;
+  u2.slewing = Segment{10, 1.5, 5e3, 0, 0};
+  u2.joint.axis = {1, 0, 0};
+  u1.alpha.mode = u2.alpha.mode = CoordMode::Free;
+  d.units = {u1, u2};
+  const Model m = Model::build(d);
+  ASSERT_TRUE(m.flex.size() == 1 && m.flex[0].stiffening);
+  State s = zero_state(m);
+  Workspace ws(m);
+  std::vector<double> qdd(m.n);
+  try {
+    forward_dynamics(m, ws, s.q.data(), s.qd.data(), s.Q.data(), nullptr, qdd.data(), nullptr);
+    ADD_FAILURE() << "alpha_2 has no inertia about its axis";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "spatial forward dynamics: the articulated inertia of alpha_2 is not positive definite (no inertia "
+              "about the axis, or a non-finite state)");
+  }
+}
+
 }   // namespace
 }   // namespace flexsim::spatial
