@@ -57,10 +57,11 @@ struct Compared {
 };
 
 /// The scene at `path` over [0, window] at rtol 1e-12 by `integrator`, planar and spatial, its rows
-/// compared. The integrator is rk8 where the scene is not stiff: the scenes' bdf at rtol 1e-12 is
-/// itself 5.3e-8 of case4's tip_defl_2 range off its run at 1e-13 (rk8 3.8e-11), and the two models'
-/// runs take different steps.
-Compared expect_planar_run(const std::string& path, double window, const char* integrator = "rk8") {
+/// compared but for the `unresolved` columns (each must be one). The integrator is rk8 where the
+/// scene is not stiff: the scenes' bdf at rtol 1e-12 is itself 5.3e-8 of case4's tip_defl_2 range
+/// off its run at 1e-13 (rk8 3.8e-11), and the two models' runs take different steps.
+Compared expect_planar_run(const std::string& path, double window, const char* integrator = "rk8",
+                           const std::set<std::string>& unresolved = {}) {
   const Scene scene = load_scene(std::string(FLEXSIM_SOURCE_DIR "/scenes/") + path);
   SimulationSettings s = scene.simulation;
   s.t_end = std::min(s.t_end, window);
@@ -73,7 +74,9 @@ Compared expect_planar_run(const std::string& path, double window, const char* i
   // is not 1e-8 of the arm's range (spatial_control_test); on the ground they are compared.
   const bool orbit = scene.system.env.type == EnvType::Orbit;
   Compared c;
+  for (const std::string& name : unresolved) EXPECT_TRUE(planar.count(name)) << path << ": no column " << name;
   for (const auto& [name, q] : spatial) {
+    if (unresolved.count(name)) continue;
     if (out_of_plane(name)) {
       const auto moved = std::find_if(q.begin(), q.end(), [](double x) { return x != 0; });
       EXPECT_TRUE(moved == q.end()) << path << ": " << name << " is " << *moved << " at row " << moved - q.begin();
@@ -99,9 +102,11 @@ Compared expect_planar_run(const std::string& path, double window, const char* i
     ++c.columns;
   }
   EXPECT_GT(planar.at("t").size(), 10u) << path;
-  std::printf("%-28s %-6s %5.1f s: %2d columns, worst %.2g of its range (%s); %d out of the plane, zero (%.1f s)\n",
-              path.c_str(), integrator, s.t_end, c.columns, c.worst, c.worst_column.c_str(), c.zero,
-              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  std::printf(
+      "%-28s %-6s %5.1f s: %2d columns, worst %.2g of its range (%s); %d out of the plane, zero; %zu not "
+      "compared (%.1f s)\n",
+      path.c_str(), integrator, s.t_end, c.columns, c.worst, c.worst_column.c_str(), c.zero, unresolved.size(),
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   return c;
 }
 
@@ -166,8 +171,7 @@ TEST(SpatialPaperRuns, Fig8WithItsControllerRunsAsThePlanarScene) { expect_plana
 // The stress scenes over 20 s (ten_orbits 200 s: it writes every 10 s). Left out:
 // unstable_attitude.yaml (its tip_defl_1 moves 2.8e-7 m in 1000 s, y_e 1.5e-7 m: the planar run
 // alone at rtol 1e-12 is 6e-7 and 2.4e-8 of those ranges off its run at 1e-13); four_modes.yaml (units[0].modes: 4, the spatial telescopic catalogue holds
-// 0..2); joint_1e12.yaml (at rtol 1e-12 the spatial bdf run fails at t = 5.88 s after 1e6 steps,
-// h = 4.5e-9 s, where the planar one completes; at the scene's 1e-10 both complete); arm_100.yaml
+// 0..2); joint_1e12.yaml (below); arm_100.yaml
 // and arm_1000.yaml (16 s for 1 s of arm_100, in which its tip deflections move 2e-7 m and differ
 // by 2e-15 m, the modal coordinates' absolute tolerance, 4.7e-8 of the range).
 TEST(SpatialPaperRuns, StressScenesRunAsThePlanarScenes) {
@@ -176,6 +180,16 @@ TEST(SpatialPaperRuns, StressScenesRunAsThePlanarScenes) {
                            "stress/joint_1e8.yaml", "stress/length_max.yaml", "stress/length_min.yaml"})
     expect_planar_run(path, 20);
   expect_planar_run("stress/ten_orbits.yaml", 200);
+}
+
+// joint_1e12.yaml (its undamped rotor at 3.98e4 rad/s) by the scene's bdf over 1 s (its planar
+// run at rtol 1e-12 takes 2.0e6 steps there, the spatial 7.1e5), every column but beta_deg_1:
+// the rotor's phase, 4e4 rad in that second, is not resolved at rtol 1e-12. beta_deg_1 moves
+// 5.2e-7 deg (9.1e-9 rad); the spatial run at 1e-12 is 1.2e-4 of that off its own run at 1e-13,
+// and the planar run cannot hold it to 1e-8: it integrates psi_1 = 1.43 rad, whose tolerance
+// (rtol |psi_1| = 1.4e-12 rad) is 1.6e-4 of beta's range and whose rounding (2.2e-16 rad) 2.4e-8.
+TEST(SpatialPaperRuns, Joint1e12RunsAsThePlanarSceneButTheRotorsPhase) {
+  expect_planar_run("stress/joint_1e12.yaml", 1, "bdf", {"beta_deg_1"});
 }
 
 }   // namespace
