@@ -1,8 +1,9 @@
 // Issue 25's planar reduction at run level (SPATIAL.md S7): the paper's scenes (scenes/case1..4.yaml,
 // fig8.yaml with its controller) and the stress scenes the spatial model represents, loaded as
 // written and run as `model: spatial` beside the planar run: every column both have within 1e-8 of
-// its range at rtol 1e-12, every out-of-plane column exactly zero; and the orbit scenes'
-// accelerations at their initial states to 1e-12.
+// its range at rtol 1e-12, every out-of-plane column exactly zero; the orbit scenes'
+// accelerations at their initial states to 1e-12; and joint_1e12's along its run against the
+// dense solve.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -17,6 +18,7 @@
 #include "flexsim/run.hpp"
 #include "flexsim/scene.hpp"
 #include "run_rows.hpp"
+#include "spatial_dense_errors.hpp"
 
 namespace flexsim {
 namespace {
@@ -190,6 +192,44 @@ TEST(SpatialPaperRuns, StressScenesRunAsThePlanarScenes) {
 // (rtol |psi_1| = 1.4e-12 rad) is 1.6e-4 of beta's range and whose rounding (2.2e-16 rad) 2.4e-8.
 TEST(SpatialPaperRuns, Joint1e12RunsAsThePlanarSceneButTheRotorsPhase) {
   expect_planar_run("stress/joint_1e12.yaml", 1, "bdf", {"beta_deg_1"});
+}
+
+// joint_1e12's spatial q'' at the rows of its own run (0.5 s by its bdf at rtol 1e-12: the rotor
+// ringing, beta to 9e-9 rad) against the dense long-double solve, within the suite's kappa-based
+// bound 30 sqrt(kappa) eps + kappa eps_ld (spatial_dense_errors.hpp): the 1e12 N m/rad spring's
+// beta and the telescopic link's modes solved through the 6 x 6 blocks lose no more digits than
+// the conditioning allows. Nothing acts but the spring: Q = 0, every specified coordinate locked
+// (q''_s = 0). Fails with the spring's torque as K (beta + 1.4) - 1.4 K (the planar model's
+// K (psi_1 - psi_parent - alpha_1), angles near 1.4 rad: 6e-9 to 3.4e-7 of the largest) and with
+// K rounded to float (1.7e-9 and more).
+TEST(SpatialPaperRuns, Joint1e12sAccelerationsAlongItsRunMatchTheDenseSolve) {
+  const flexsim::Scene scene = load_scene(FLEXSIM_SOURCE_DIR "/scenes/stress/joint_1e12.yaml");
+  SimulationSettings settings = scene.simulation;
+  settings.t_end = 0.5;
+  settings.rtol = 1e-12;
+  Simulation run(as_spatial(scene.system), scene.control, settings);
+  OutputSettings full;
+  full.full = true;
+  run.configure_outputs(full);
+  run.keep_rows(true);
+  ASSERT_EQ(run.run_to_end(), RunStatus::Completed) << run.failure();
+  const spatial::Model& m = *run.spatial_model();
+  for (int i : m.specified) ASSERT_EQ(m.coords[i].mode, CoordMode::Locked) << m.coords[i].name;
+  double worst = 0, worst_kappa = 0;
+  for (const std::vector<double>& row : run.rows()) {
+    spatial::chains::State st = spatial::chains::zero_state(m);
+    for (std::size_t c = 0; c < row.size(); ++c) {
+      const std::string& name = run.columns()[c];
+      const int i = m.find(name.substr(name.find('_') + 1));
+      if (name.rfind("q_", 0) == 0) st.q.at(i) = row[c];
+      if (name.rfind("qd_", 0) == 0) st.qd.at(i) = row[c];
+    }
+    const spatial::chains::DenseErrors e = spatial::chains::dense_errors(m, st);
+    EXPECT_LT(e.qdd, spatial::chains::dense_bound(e.kappa)) << "t = " << row[0] << ", kappa " << e.kappa;
+    worst = std::max(worst, e.qdd / spatial::chains::kappa_unit(e.kappa)), worst_kappa = std::max(worst_kappa, e.kappa);
+  }
+  std::printf("joint_1e12's %zu rows: q'' within %.2f sqrt(kappa) eps of the dense solve, kappa up to %.2g\n",
+              run.rows().size(), worst, worst_kappa);
 }
 
 }   // namespace
