@@ -214,7 +214,7 @@ if(FLEXSIM_BUILD_TESTS)
                    spatial_tele_reference:flexsim_scene spatial_platform_dynamics:flexsim_simulation
                    spatial_tele_dynamics:flexsim_scene spatial_paper_runs:flexsim_scene
                    spatial_runs:flexsim_scene spatial_control:flexsim_scene control_loop:flexsim_scene
-                   vibration:flexsim_scene spatial_platform_output:flexsim_scene)
+                   vibration:flexsim_scene spatial_platform_output:flexsim_scene spatial_vibration:flexsim_scene)
     string(REPLACE ":" ";" name_lib ${name_lib})
     list(GET name_lib 0 name)
     list(GET name_lib 1 lib)
@@ -234,6 +234,7 @@ if(FLEXSIM_BUILD_TESTS)
   target_compile_definitions(spatial_tele_reference_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_compile_definitions(control_loop_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_compile_definitions(vibration_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  target_compile_definitions(spatial_vibration_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_compile_definitions(geometry_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_compile_definitions(validity_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_compile_definitions(stiffness_test PRIVATE FLEXSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

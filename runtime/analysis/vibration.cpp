@@ -3,10 +3,12 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <complex>
 
 #include "flexsim/geometry.hpp"
 #include "flexsim/kinematics.hpp"
 #include "flexsim/riccati.hpp"
+#include "flexsim/spatial/dynamics.hpp"
 #include "flexsim/workspace.hpp"
 
 namespace flexsim {
@@ -54,6 +56,114 @@ std::vector<int> followed_targets(const Coordinates& c, const Controller& ctl, i
   return out;
 }
 
+/// A spatial free scene's platform translation (x_1, y_1, z_1 and their rates) out of the design:
+/// without a field the dynamics are invariant under translation and Galilean boosts, so A's
+/// columns of these states are zero and the rest is a subsystem of its own; their zero roots are
+/// neither reachable by the internal torques (the momentum is conserved) nor weighted, and the
+/// CARE would have no stabilizing solution.
+void drop_free_translation(const Plant& plant, LinearModel* lm) {
+  const spatial::Model* sm = plant.spatial();
+  if (!sm || sm->desc.env.type != EnvType::Free) return;
+  const Coordinates& c = plant.coordinates();
+  const int ni = plant.n_integrated(), nx = static_cast<int>(lm->state_index.size());
+  std::vector<int> keep;
+  for (int r = 0; r < nx; ++r) {
+    const int k = lm->state_index[r];
+    const Coordinate& q = c.coords[c.integrated[k >= ni ? k - ni : k]];
+    const bool translation = q.unit < 0 && (q.kind == CoordKind::X || q.kind == CoordKind::Y || q.kind == CoordKind::Z);
+    if (!translation) keep.push_back(r);
+  }
+  const Eigen::Map<const Eigen::VectorXi> idx(keep.data(), static_cast<int>(keep.size()));
+  lm->A = Eigen::MatrixXd(lm->A(idx, idx));
+  lm->B = Eigen::MatrixXd(lm->B(idx, Eigen::all));
+  lm->C = Eigen::MatrixXd(lm->C(Eigen::all, idx));
+  lm->x0 = Eigen::VectorXd(lm->x0(idx));
+  lm->f0 = Eigen::VectorXd(lm->f0(idx));
+  std::vector<std::string> states;
+  std::vector<int> state_index;
+  for (int r : keep) states.push_back(lm->states[r]), state_index.push_back(lm->state_index[r]);
+  lm->states = states;
+  lm->state_index = state_index;
+}
+
+/// The spatial model's rate feedback (docs/control.md, "Rate feedback"): the joint's torque about
+/// its axis a (unit, in the link's frame at the root: the attachment frame turned about a) is
+/// collocated with the root's bending moment about a, M_a = a_z EI v''(0) - a_y EI_w w''(0)
+/// (v along y_k bends about z_k; w along z_k about -y_k, as E = R_z(v') R_y(-w') turns the frame),
+/// so each plane enters by its axis component: an axis z feeds back the v plane alone (the planar
+/// law), an axis y the w plane, an axis x (a twist of the arm) neither.  u_k += -G M_a'.
+Eigen::MatrixXd spatial_rate_feedback(const Coordinates& c, const SystemDesc& d, const std::vector<int>& input,
+                                      const std::vector<int>& coord, const std::vector<double>& qs, double gain,
+                                      bool* any) {
+  const int nx = static_cast<int>(coord.size()), ni = nx / 2;
+  Eigen::MatrixXd K = Eigen::MatrixXd::Zero(static_cast<int>(input.size()), nx);
+  for (std::size_t j = 0; j < input.size(); ++j) {
+    const Coordinate& in = c.coords[input[j]];
+    if (in.kind != CoordKind::Alpha) continue;   // the root moment acts on a unit's joint only
+    const int k = in.unit;
+    const UnitDesc& unit = d.units[k];
+    if (unit.modes + unit.modes_w == 0) continue;
+    if (!unit.joint.rigid) {
+      throw ControlError("control.vibration", "rate_feedback: unit " + std::to_string(k + 1) +
+                                                  "'s joint is flexible: not yet (docs/control.md, \"Rate feedback\")");
+    }
+    const Eigen::Vector3d a = Eigen::Vector3d(unit.joint.axis[0], unit.joint.axis[1], unit.joint.axis[2]).normalized();
+    double l = unit.slewing.L;
+    for (int i = 0; i < c.n; ++i) {
+      if (c.coords[i].kind == CoordKind::Length && c.coords[i].unit == k) l = qs[i];
+    }
+    const bool overlap = unit.deployable && l <= unit.deployable->L;
+    const double EI = unit.slewing.EI + (overlap ? unit.deployable->EI : 0);
+    const double EI_w = unit.slewing_w.EI_w + (overlap ? unit.deployable_w.EI_w : 0);
+    for (int r = ni; r < nx; ++r) {   // the rates delta_kj', delta_w_kj'
+      const Coordinate& q = c.coords[coord[r]];
+      if (q.kind != CoordKind::Delta || q.unit != k) continue;
+      const bool w = q.name.rfind("delta_w_", 0) == 0;
+      int mode = 0;   // j - 1: the plane's modal coordinates of the unit before it in q
+      for (int i = 0; i < coord[r]; ++i) {
+        const Coordinate& p = c.coords[i];
+        mode += p.kind == CoordKind::Delta && p.unit == k && (p.name.rfind("delta_w_", 0) == 0) == w;
+      }
+      const double weight = w ? -a[1] * EI_w : a[2] * EI;
+      K(j, r) = gain * weight / (l * l) * clamped_free_root_curvature(mode);
+      *any = *any || weight != 0;
+    }
+  }
+  return K;
+}
+
+/// The spatial LQR's weights see every elastic coordinate; a bending plane that no controlled joint
+/// turns (a joint about y and the v plane) leaves an undamped mode the inputs cannot reach, and the
+/// CARE no stabilizing solution.  By Popov-Belevitch-Hautus: a root lambda of A not decaying whose
+/// left eigenvector w has w^H B = 0 (in the nominal sizes, to 1e-9 of |w| |B|).  Refused, naming
+/// the mode's largest coordinate.
+void check_reachable(const LinearModel& lm, const Coordinates& c, const std::vector<int>& coord,
+                     const std::vector<double>& scale, const Eigen::VectorXd& u) {
+  const int nx = static_cast<int>(lm.A.rows());
+  Eigen::VectorXd sx(nx);
+  for (int r = 0; r < nx; ++r) sx[r] = scale[lm.state_index[r]];
+  const Eigen::MatrixXd An = sx.cwiseInverse().asDiagonal() * lm.A * sx.asDiagonal();
+  const Eigen::MatrixXd Bn = sx.cwiseInverse().asDiagonal() * lm.B * u.asDiagonal();
+  const Eigen::EigenSolver<Eigen::MatrixXd> left(An.transpose()), right(An);
+  const double size = An.cwiseAbs().maxCoeff();
+  for (int i = 0; i < nx; ++i) {
+    const std::complex<double> lambda = left.eigenvalues()[i];
+    const Eigen::VectorXcd w = left.eigenvectors().col(i);
+    if (lambda.real() < -1e-9 * size || (w.transpose() * Bn).norm() > 1e-9 * w.norm() * Bn.norm()) continue;
+    int j = 0;   // the right eigenvector of the same root: its largest coordinate
+    for (int k = 1; k < nx; ++k) {
+      if (std::abs(right.eigenvalues()[k] - lambda) < std::abs(right.eigenvalues()[j] - lambda)) j = k;
+    }
+    Eigen::Index big = 0;
+    right.eigenvectors().col(j).cwiseAbs().maxCoeff(&big);
+    if (!elastic_coordinate(c, c.coords[coord[big]].name)) continue;   // not weighted: the CARE's own refusal
+    throw ControlError("control.vibration",
+                       "no LQR: " + c.coords[coord[big]].name + "'s mode (" + std::to_string(std::abs(lambda)) +
+                           " rad/s) is out of the controlled joints' reach and not damped (a bending plane no "
+                           "controlled joint turns: give it no modes, modes or modes_w 0)");
+  }
+}
+
 Json mode_list(const ModeReport& rep) {
   Json out = Json::array();
   for (const NaturalMode& m : rep.modes) {
@@ -88,10 +198,6 @@ bool has_elastic_coordinate(const Coordinates& c) {
 VibrationControl::VibrationControl(Plant& plant, const Controller& ctl, const VibrationDesc& desc)
     : ctl_(ctl), coords_(plant.coordinates()), desc_(desc) {
   const Coordinates& c = coords_;
-  if (plant.spatial()) {   // designed and run there, it drove free_arm_control's attitude singular
-    throw ControlError("control.vibration",
-                       "not on the spatial model yet (docs/control.md, \"Vibration suppression\")");
-  }
   if (!has_elastic_coordinate(c)) {
     throw ControlError("control.vibration",
                        "the scene has no flexible coordinate to damp (give a platform or a "
@@ -100,6 +206,7 @@ VibrationControl::VibrationControl(Plant& plant, const Controller& ctl, const Vi
   std::vector<double> qs, qds;
   design_point(plant, ctl, &qs, &qds);
   lm_ = linearize(plant, 0.0, plant.state_of(0.0, qs.data(), qds.data()), true);
+  drop_free_translation(plant, &lm_);
   const int nx = static_cast<int>(lm_.A.rows()), ni = plant.n_integrated();
   const std::vector<double> scale = plant.state_scale();
   // the states' coordinates, design values and weights
@@ -133,7 +240,17 @@ VibrationControl::VibrationControl(Plant& plant, const Controller& ctl, const Vi
   for (int ci : input_) lm_.inputs.push_back(c.coords[ci].name);
   lm_.D = Eigen::MatrixXd::Zero(lm_.C.rows(), B.cols());
   if (desc.type == VibrationDesc::Type::Lqr) {
+    if (plant.spatial()) check_reachable(lm_, c, coord_, scale, u);
     design_lqr(scale, u);
+  } else if (plant.spatial()) {
+    Qw_.setZero();   // no weights: the law gives K
+    bool any = false;
+    K_ = spatial_rate_feedback(c, plant.spatial()->desc, input_, coord_, qs, desc.gain, &any);
+    if (!any) {
+      throw ControlError("control.vibration",
+                         "rate_feedback: no controlled joint alpha_k of a unit with modes whose axis makes a bending "
+                         "plane's root moment collocated (an axis with a y or z component)");
+    }
   } else {
     design_rate_feedback(plant.model(), qs);
   }
