@@ -68,6 +68,10 @@ TEST(SpatialVibration, OutOfPlaneModeIsDampedInTheLinearModel) {
     for (const NaturalMode& m : run.vibration()->closed_modes().modes) {
       EXPECT_LT(m.sigma, 1e-12 * std::fabs(m.omega)) << "lqr " << lqr;   // the v plane's: 0 up to round-off
     }
+    // vibration.json's pairing (lightly_damped) takes the root of the same dominant coordinate
+    for (const auto& [b, a] : run.vibration()->lightly_damped()) {
+      if (b->dominant.front().first == "delta_w_1_1") EXPECT_EQ(a, after) << "lqr " << lqr;
+    }
     std::printf("%s: delta_w_1_1's mode zeta %.4f -> %.4f at %.4f rad/s\n", lqr ? "lqr" : "rate feedback", before->zeta,
                 after->zeta, after->omega);
   }

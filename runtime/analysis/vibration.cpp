@@ -395,11 +395,19 @@ std::vector<std::pair<const NaturalMode*, const NaturalMode*>> VibrationControl:
     for (const auto& [name, share] : m.dominant)
       elastic = elastic || (share >= 0.5 && elastic_coordinate(coords_, name));
     if (!m.oscillatory || !elastic || !(m.zeta < kLightDamping)) continue;
-    const NaturalMode* near = nullptr;   // its root with the LQR: the nearest in the complex plane
+    // its root with the LQR: the nearest in the complex plane of those with its dominant coordinate
+    // (the spatial model's two bending planes have modes close in frequency), or of all
+    const auto first = [](const NaturalMode& x) {
+      return x.dominant.empty() ? std::string() : x.dominant.front().first;
+    };
+    const NaturalMode* near = nullptr;
+    bool same = false;
     for (const NaturalMode& c : closed_.modes) {
-      if (!near ||
-          std::hypot(c.sigma - m.sigma, c.omega - m.omega) < std::hypot(near->sigma - m.sigma, near->omega - m.omega))
-        near = &c;
+      const bool s = first(c) == first(m);
+      if (!near || (s && !same) ||
+          (s == same &&
+           std::hypot(c.sigma - m.sigma, c.omega - m.omega) < std::hypot(near->sigma - m.sigma, near->omega - m.omega)))
+        near = &c, same = s;
     }
     out.emplace_back(&m, near);
   }
