@@ -64,15 +64,32 @@ bool peak_decay(const Simulation& run, const std::string& column, double t_from,
   return true;
 }
 
-/// tests/scenes/shaping/slew.yaml (a one-mode ground arm, tracked tightly) with
-/// control.vibration: {type: rate_feedback, gain: G}.
-Scene slew_with_rate_feedback(double gain) {
-  Scene s = scene("tests/scenes/shaping/slew.yaml");
+/// The scene at `relative` with control.vibration: {type: rate_feedback, gain: G}.
+Scene with_rate_feedback(const std::string& relative, double gain) {
+  Scene s = scene(relative);
   VibrationDesc v;
   v.type = VibrationDesc::Type::RateFeedback;
   v.gain = gain;
   s.control->vibration = v;
   return s;
+}
+
+/// tests/scenes/shaping/slew.yaml (a one-mode ground arm, tracked tightly) with rate feedback.
+Scene slew_with_rate_feedback(double gain) { return with_rate_feedback("tests/scenes/shaping/slew.yaml", gain); }
+
+/// Both scenes' runs complete with the same rows bit for bit (energy_var_pct may be nan: E0 = 0).
+void expect_same_rows(const Scene& a_scene, const Scene& b_scene) {
+  Simulation a(a_scene.system, a_scene.control, a_scene.simulation);
+  Simulation b(b_scene.system, b_scene.control, b_scene.simulation);
+  ASSERT_EQ(a.run_to_end(), RunStatus::Completed);
+  ASSERT_EQ(b.run_to_end(), RunStatus::Completed);
+  ASSERT_NE(b.vibration(), nullptr);
+  ASSERT_EQ(a.rows().size(), b.rows().size());
+  for (std::size_t i = 0; i < a.rows().size(); ++i) {
+    ASSERT_EQ(a.rows()[i].size(), b.rows()[i].size());
+    EXPECT_EQ(std::memcmp(a.rows()[i].data(), b.rows()[i].data(), a.rows()[i].size() * sizeof(double)), 0)
+        << "row " << i;
+  }
 }
 
 }   // namespace
@@ -237,31 +254,59 @@ TEST(RateFeedback, GainZeroIsThePlainRun) {
   Scene plain = scene("tests/scenes/shaping/slew.yaml");
   Scene zero = slew_with_rate_feedback(0.0);
   plain.simulation.t_end = zero.simulation.t_end = 2;
-  Simulation a(plain.system, plain.control, plain.simulation), b(zero.system, zero.control, zero.simulation);
-  ASSERT_EQ(a.run_to_end(), RunStatus::Completed);
-  ASSERT_EQ(b.run_to_end(), RunStatus::Completed);
-  ASSERT_NE(b.vibration(), nullptr);
-  ASSERT_EQ(a.rows().size(), b.rows().size());
-  for (std::size_t i = 0; i < a.rows().size(); ++i) {   // bit for bit (energy_var_pct is nan: E0 = 0)
-    ASSERT_EQ(a.rows()[i].size(), b.rows()[i].size());
-    EXPECT_EQ(std::memcmp(a.rows()[i].data(), b.rows()[i].data(), a.rows()[i].size() * sizeof(double)), 0)
-        << "row " << i;
-  }
+  expect_same_rows(plain, zero);
 }
 
-// A flexible joint is refused at the design (the scene's refusals are the corpus tests':
-// tests/scenes/bad/control_vibration_rate_*.yaml): the root moment acts past its spring.
-TEST(RateFeedback, AFlexibleJointIsRefused) {
-  Scene s = slew_with_rate_feedback(1.0);
-  s.system.units[0].joint.rigid = false;
-  s.system.units[0].joint.stiffness = 1e6;
-  try {
+// Fig. 8 (its joint flexible, K = 1e4 N m/rad) with rate feedback of the spring's moment rate
+// K_1 beta_1' (docs/control.md "Rate feedback"): in the linear model the design's closed loop
+// damps the link's mode (20.07 rad/s, zeta 0.0011 under the feedback linearization alone) more
+// as G rises, and G = 0.8 s gives zeta >= 0.015 (0.0206 designed) with every root decaying; the
+// gain is bounded by the rotor's loop (b = M K_v about the rotor: G K_1 < b, near 0.96 s).
+TEST(RateFeedback, Fig8FlexibleJointLinkModeDampingRisesWithTheGain) {
+  double last = -1;
+  for (const double gain : {0.0, 0.4, 0.8}) {
+    const Scene s = with_rate_feedback("scenes/fig8.yaml", gain);
     const Simulation run(s.system, s.control, s.simulation);
-    ADD_FAILURE() << "designed";
-  } catch (const ControlError& e) {
-    EXPECT_EQ(e.key, "control.vibration");
-    EXPECT_NE(std::string(e.what()).find("flexible"), std::string::npos) << e.what();
+    ASSERT_NE(run.vibration(), nullptr);
+    const NaturalMode* link = nullptr;   // the link's mode after: the lightly damped one of delta_1_1
+    for (const auto& [before, after] : run.vibration()->lightly_damped()) {
+      if (before->dominant.front().first == "delta_1_1") link = after;
+    }
+    ASSERT_NE(link, nullptr) << "G " << gain;
+    EXPECT_GT(link->zeta, last) << "G " << gain;
+    last = link->zeta;
+    for (const NaturalMode& m : run.vibration()->closed_modes().modes) EXPECT_LT(m.sigma, 0) << "G " << gain;
+    std::printf("fig8, G = %g s: the link's zeta %.4f at %.4f rad/s\n", gain, link->zeta, link->omega);
   }
+  EXPECT_GE(last, 0.015);
+}
+
+// Fig. 8's free decay after its maneuver (tests/scenes/vibration/fig8_after.yaml, its design
+// point: the end state, the link deflected by 1 mm) with rate feedback at G = 0.8 s: the peaks of
+// |tip_defl_1| fall as the design's root at their frequency says, within 5 % (the LQR's check).
+TEST(RateFeedback, Fig8FlexibleJointTipDeflectionDecaysAsTheLinearModelSays) {
+  const Scene s = with_rate_feedback("tests/scenes/vibration/fig8_after.yaml", 0.8);
+  Simulation run(s.system, s.control, s.simulation);
+  ASSERT_EQ(run.run_to_end(), RunStatus::Completed);
+  double slope = 0, omega = 0;
+  ASSERT_TRUE(peak_decay(run, "tip_defl_1", 0, 20, &slope, &omega));
+  const NaturalMode* mode = nullptr;
+  for (const auto& [before, after] : run.vibration()->lightly_damped()) {
+    if (std::fabs(after->omega - omega) < 0.05 * omega) mode = after;
+  }
+  ASSERT_NE(mode, nullptr) << "no root of the design at the measured " << omega << " rad/s";
+  EXPECT_NEAR(slope, mode->sigma, 0.05 * std::fabs(mode->sigma)) << "omega " << omega;
+  EXPECT_LT(mode->sigma, -0.2);   // the law's, not the feedback linearization's -0.0215
+  std::printf("fig8_after's tip_defl_1 peaks: sigma %.5f 1/s at %.4f rad/s; the design's root %.5f + %.4f i\n", slope,
+              omega, mode->sigma, mode->omega);
+}
+
+// Gain 0 on the flexible joint leaves Fig. 8's plain run bit for bit.
+TEST(RateFeedback, Fig8GainZeroIsThePlainRun) {
+  Scene plain = scene("scenes/fig8.yaml");
+  Scene zero = with_rate_feedback("scenes/fig8.yaml", 0.0);
+  plain.simulation.t_end = zero.simulation.t_end = 2;
+  expect_same_rows(plain, zero);
 }
 
 // The root curvature the law reads, phi_j''(0) = 2 lambda_j^2 / phi_raw(1), against the shape
@@ -296,4 +341,33 @@ TEST(RateFeedback, ClosedLoopLinearModelHasTheDesignsRoot) {
   EXPECT_NEAR(near->sigma, designed.sigma, 1e-6 * std::fabs(designed.omega));
   EXPECT_NEAR(near->omega, designed.omega, 1e-6 * designed.omega);
   EXPECT_LT(designed.sigma, -0.5);   // the law's, not the feedback linearization's -0.0047
+}
+
+// close_loop (linearize and modes --closed-loop) carries the spring's rate feedback: Fig. 8 at
+// its design point (fig8_after.yaml undeflected: the end state at rest), the plant with the
+// controller and the law acting, linearized, has the design's root of the link's mode to the
+// differences' accuracy (1e-6 of it, as the rigid joint's check).
+TEST(RateFeedback, Fig8FlexibleJointClosedLoopLinearModelHasTheDesignsRoot) {
+  Scene s = with_rate_feedback("tests/scenes/vibration/fig8_after.yaml", 0.8);
+  s.system.units[0].deflection.assign(s.system.units[0].deflection.size(), 0.0);
+  const Model m = Model::build(s.system);
+  Plant plant(m);
+  const ClosedLoop loop = close_loop(plant, *s.control);
+  ASSERT_NE(loop.vibration, nullptr);
+  const NaturalMode* designed = nullptr;
+  for (const auto& [before, after] : loop.vibration->lightly_damped()) {
+    if (before->dominant.front().first == "delta_1_1") designed = after;
+  }
+  ASSERT_NE(designed, nullptr);
+  const ModeReport rep = mode_report(linearize(plant, 0.0, plant.initial_state()), plant.state_scale());
+  const NaturalMode* near = nullptr;
+  for (const NaturalMode& r : rep.modes) {
+    if (!near || std::hypot(r.sigma - designed->sigma, r.omega - designed->omega) <
+                     std::hypot(near->sigma - designed->sigma, near->omega - designed->omega))
+      near = &r;
+  }
+  ASSERT_NE(near, nullptr);
+  EXPECT_NEAR(near->sigma, designed->sigma, 1e-6 * std::fabs(designed->omega));
+  EXPECT_NEAR(near->omega, designed->omega, 1e-6 * designed->omega);
+  EXPECT_LT(designed->sigma, -0.2);
 }

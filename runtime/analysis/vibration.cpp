@@ -181,14 +181,15 @@ void VibrationControl::design_rate_feedback(const Model& m, const std::vector<do
   bool any = false;
   for (std::size_t j = 0; j < input_.size(); ++j) {
     const Coordinate& in = c.coords[input_[j]];
-    if (in.kind != CoordKind::Alpha) continue;   // the root moment acts on a unit's joint only
+    if (in.kind != CoordKind::Alpha) continue;   // the moment is fed back to a unit's joint only
     const int k = in.unit;
     const UnitDesc& unit = m.desc.units[k];
-    if (unit.modes == 0) continue;
-    if (m.bodies[in.body].psi_local == 3) {
-      throw ControlError("control.vibration", "rate_feedback: unit " + std::to_string(k + 1) +
-                                                  "'s joint is flexible: not yet (docs/control.md, \"Rate feedback\")");
+    if (m.bodies[in.body].psi_local == 3) {   // the rotor's moment: the spring's K_k beta_k
+      K_.row(j) = desc_.gain * unit.joint.stiffness * joint_deflection_rate_row(m, in.body, qs);
+      any = true;
+      continue;   // the link's root moment acts past the spring, on the unit: not collocated
     }
+    if (unit.modes == 0) continue;
     // M_k = EI(0) v_k''(0) = EI(0) / l^2 sum_j phi_j''(0) delta_kj at the design's length l
     double l = unit.slewing.L;
     for (int i = 0; i < c.n; ++i) {
@@ -206,9 +207,26 @@ void VibrationControl::design_rate_feedback(const Model& m, const std::vector<do
   }
   if (!any) {
     throw ControlError("control.vibration",
-                       "rate_feedback: no controlled joint alpha_k of a unit with modes to feed its root "
-                       "moment back to");
+                       "rate_feedback: no controlled joint alpha_k of a unit with modes or a flexible joint to "
+                       "feed its moment back to");
   }
+}
+
+Eigen::RowVectorXd VibrationControl::joint_deflection_rate_row(const Model& m, int body,
+                                                               const std::vector<double>& qs) const {
+  // beta_k' = psi_k' - eta_k' is linear in q' (q~' = R^V q'): its row over the rate states is
+  // the kinematics' beta_k' at q' = e_i, one rate state at a time
+  const int nx = static_cast<int>(lm_.A.rows()), ni = nx / 2;
+  Workspace ws(m);
+  std::vector<double> qd(qs.size(), 0.0);
+  Eigen::RowVectorXd row = Eigen::RowVectorXd::Zero(nx);
+  for (int r = ni; r < nx; ++r) {
+    qd[coord_[r]] = 1;
+    kinematics(m, ws, qs.data(), qd.data());
+    row[r] = ws.bodies[body].qtd[3] - ws.bodies[body].qtd[2];
+    qd[coord_[r]] = 0;
+  }
+  return row;
 }
 
 void VibrationControl::apply(double t, const double* q, const double* qd, double* Q) {

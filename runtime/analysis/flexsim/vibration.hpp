@@ -78,6 +78,8 @@ class VibrationControl {
  private:
   void design_lqr(const std::vector<double>& scale, const Eigen::VectorXd& u);   // K_, P_, Rw_
   void design_rate_feedback(const Model& m, const std::vector<double>& qs);   // K_ at the design's lengths
+  /// beta_k' of the flexible joint of `body` as a row over the states (zero on the positions)
+  Eigen::RowVectorXd joint_deflection_rate_row(const Model& m, int body, const std::vector<double>& qs) const;
   const Controller& ctl_;
   const Coordinates& coords_;
   VibrationDesc desc_;
