@@ -113,6 +113,67 @@ TEST(ControlLoop, InputIsHeldOnASpatialSceneToo) {
   EXPECT_EQ(r.json["control"]["loop"]["samples"], 21);
 }
 
+/// tests/scenes/shaping/slew.yaml (a one-mode ground arm, tracked at omega_c = 58 rad/s) with the
+/// control keys `keys` added, run for t_end with rows every output_dt.
+std::string slew(const std::string& keys, double t_end, double output_dt) {
+  std::ifstream in(std::string(FLEXSIM_SOURCE_DIR) + "/tests/scenes/shaping/slew.yaml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string at = "  settling_time: 0.1\n", sim = "simulation: {t_end: 8, output_dt: 0.01,";
+  EXPECT_NE(text.find(at), std::string::npos);
+  EXPECT_NE(text.find(sim), std::string::npos);
+  text.replace(text.find(at), at.size(), at + keys);
+  text.replace(text.find(sim), sim.size(),
+               "simulation: {t_end: " + std::to_string(t_end) + ", output_dt: " + std::to_string(output_dt) + ",");
+  return text;
+}
+
+// control.vibration in the sampled loop: the rate feedback is sampled and held with the
+// controller's input (the loop holds their sum), h = 2 ms with rows every h/4: u_alpha_1 is the
+// same in every row of a period, changes at each sample, and is not the sampled run's without
+// the law (which it differs from by up to 4100 N m of 14600); run.json's loop holds both.
+TEST(ControlLoop, VibrationPartIsHeldWithTheControllersInput) {
+  const std::string law = "  vibration: {type: rate_feedback, gain: 4}\n", hold = "  sample_period: 0.002\n";
+  const LoopRun r = run(slew(law + hold, 0.5, 0.0005)), plain = run(slew(hold, 0.5, 0.0005));
+  const std::vector<double> u = r.column("u_alpha_1"), t = r.column("t");
+  ASSERT_EQ(u.size(), 1001u);
+  int changes = 0;
+  for (std::size_t i = 1; i < u.size(); ++i) {
+    const bool new_period = std::fabs(t[i] / 0.002 - std::round(t[i] / 0.002)) < 1e-9;
+    if (!new_period) EXPECT_EQ(u[i], u[i - 1]) << "t = " << t[i];
+    if (new_period && u[i] != u[i - 1]) ++changes;
+  }
+  EXPECT_EQ(changes, 250);
+  const std::vector<double> u_plain = plain.column("u_alpha_1");
+  double largest = 0;
+  for (double x : u_plain) largest = std::max(largest, std::fabs(x));
+  EXPECT_GT(max_abs_difference(u, u_plain), 0.1 * largest);   // the law's part is in the held u
+  EXPECT_EQ(r.json["control"]["loop"]["holds"], Json::array({"feedback_linearization", "rate_feedback"}));
+  EXPECT_EQ(plain.json["control"]["loop"]["holds"], Json::array({"feedback_linearization"}));
+  EXPECT_EQ(r.json["control"]["loop"]["samples"], 251);
+}
+
+// As h -> 0 the sampled loop with the rate feedback approaches the continuous one with it, to
+// first order in h: the largest difference of tip_defl_1 over the slew's 3 s halves with h
+// (4.24e-5, 2.16e-5, 1.09e-5 m at h = 4, 2, 1 ms), while the continuous run without the law is
+// 0.117 m away (the residual vibration the law damps).
+TEST(ControlLoop, SampledVibrationApproachesTheContinuousOneAsThePeriodShrinks) {
+  const std::string law = "  vibration: {type: rate_feedback, gain: 4}\n";
+  const std::vector<double> continuous = run(slew(law, 3, 0.01)).column("tip_defl_1");
+  const double without = max_abs_difference(run(slew("", 3, 0.01)).column("tip_defl_1"), continuous);
+  std::vector<double> e;
+  for (const char* h : {"0.004", "0.002", "0.001"}) {
+    e.push_back(max_abs_difference(run(slew(law + "  sample_period: " + h + "\n", 3, 0.01)).column("tip_defl_1"),
+                                   continuous));
+  }
+  EXPECT_LT(e[2], 1e-3 * without);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_GT(e[i] / e[i + 1], 1.7) << e[i] << " " << e[i + 1];
+    EXPECT_LT(e[i] / e[i + 1], 2.3) << e[i] << " " << e[i + 1];
+  }
+  std::printf("tip_defl_1 from the continuous loop: %.3g %.3g %.3g m at h = 4, 2, 1 ms; without the law %.3g m\n", e[0],
+              e[1], e[2], without);
+}
+
 // As h -> 0 the sampled run approaches the continuous one, to first order in h (the hold lags
 // the continuous input by h/2 on average): halving h halves the largest difference of alpha.
 TEST(ControlLoop, SampledRunApproachesTheContinuousOneAsThePeriodShrinks) {

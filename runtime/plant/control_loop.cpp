@@ -32,9 +32,6 @@ void check_loop(const ControlDesc& control) {
       if (!(sigma >= 0)) fail(std::string("noise.") + key, "must be >= 0 (a standard deviation)");
     }
   }
-  if (control.vibration && (d.sampled() || d.delay > 0)) {   // the loop holds and delays the controller's u alone
-    fail("vibration", "not with sample_period or delay yet (docs/control.md, \"Vibration suppression\")");
-  }
   for (std::size_t j = 0; j < d.rate_max.size() && j < control.targets.size(); ++j) {
     if (std::isinf(d.rate_max[j]) && d.rate_max[j] > 0) continue;   // none
     const std::string key = "coordinates." + control.targets[j].coordinate + ".rate_max";
@@ -123,12 +120,17 @@ void ControlLoop::apply_delayed(double t, double* Q) {
     throw ControlError("control.delay", "the state of t - d = " + std::to_string(t - d_) +
                                             " s is beyond the recorded history (a step longer than d/4)");
   }
-  std::fill(Q_.begin(), Q_.end(), 0.0);
-  ctl_.apply(t, q_delayed_.data(), qd_delayed_.data(), Q_.data());
+  demand(t, q_delayed_.data(), qd_delayed_.data());
   for (int j = 0; j < ctl_.n_targets(); ++j) {
     u_[j] = Q_[ctl_.plant_index(j)];
     Q[ctl_.plant_index(j)] += u_[j];
   }
+}
+
+void ControlLoop::demand(double t, const double* q, const double* qd) {
+  std::fill(Q_.begin(), Q_.end(), 0.0);
+  ctl_.apply(t, q, qd, Q_.data());
+  if (beside_) beside_(t, q, qd, Q_.data());
 }
 
 void ControlLoop::add_noise(Measurement* m) {
@@ -148,10 +150,9 @@ void ControlLoop::sample(double t, const double* q, const double* qd) {
   past_.push_back(std::move(now));
   if (past_.size() > m_ + 1) past_.pop_front();
   const Measurement& seen = past_.front();   // of t - d, or of t = 0 while t < d
-  std::fill(Q_.begin(), Q_.end(), 0.0);
-  ctl_.apply(t, seen.q.data(), seen.qd.data(), Q_.data());
+  demand(t, seen.q.data(), seen.qd.data());
   for (int j = 0; j < ctl_.n_targets(); ++j) {
-    const double u = Q_[ctl_.plant_index(j)];   // clipped at u_max by the controller
+    const double u = Q_[ctl_.plant_index(j)];   // the controller's, clipped at u_max, + beside_'s
     if (std::fabs(ctl_.demanded(j)) >= ctl_.u_max(j)) ++at_u_max_[j];
     // |u_k - u_{k-1}| <= rate_max h
     const double du = rate_max_[j] * h_, step = u - u_[j];

@@ -140,6 +140,13 @@ Plant& Simulation::controlled_plant(const std::optional<ControlDesc>& control) {
     plant_.full_state(0.0, y0.data(), q0.data(), qd0.data());
     loop_ = std::make_unique<ControlLoop>(*controller_, control->loop, coordinates(), q0, qd0);
     ControlLoop* l = loop_.get();
+    if (control->vibration) {   // designed on the continuous loop's model, held and delayed with u
+      Controller* c = controller_.get();
+      plant_.extra_forces = [c](double t, const double* q, const double* qd, double* Q) { c->apply(t, q, qd, Q); };
+      vibration_ = std::make_unique<VibrationControl>(plant_, *controller_, *control->vibration);
+      VibrationControl* v = vibration_.get();
+      l->set_beside([v](double t, const double* q, const double* qd, double* Q) { v->apply(t, q, qd, Q); });
+    }
     if (l->continuous_delay()) {
       plant_.extra_forces = [l, this](double t, const double*, const double*, double* Q) {
         try {
@@ -454,7 +461,12 @@ Json Simulation::loop_json() const {
             {"noise", nullptr},
             {"model_changed", d.model.has_value()},
             {"samples", loop_ && !loop_->continuous_delay() ? loop_->samples() : 0},
-            {"delay_history", nullptr}};
+            {"delay_history", nullptr},
+            {"holds", Json::array()}};
+  if (loop_) {   // what the loop samples, holds and delays: the controller's input and the vibration part
+    j["holds"].push_back("feedback_linearization");
+    if (vibration_) j["holds"].push_back(vibration_->gist()["type"]);
+  }
   if (loop_ && loop_->continuous_delay()) {
     j["delay_history"] = {{"node_spacing", loop_->node_spacing()},
                           {"nodes", loop_->samples()},

@@ -15,6 +15,7 @@
 
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <optional>
 #include <random>
 #include <string>
@@ -82,6 +83,11 @@ class ControlLoop {
   /// ControlError as Controller::apply, and beyond the history (a step longer than d/4).
   void apply_delayed(double t, double* Q);
 
+  /// What acts beside the controller on its input (control.vibration's law, Q += v from the
+  /// same measured state and time): the loop holds and delays the sum.
+  using Beside = std::function<void(double t, const double* q, const double* qd, double* Q)>;
+  void set_beside(Beside beside) { beside_ = std::move(beside); }
+
   long samples() const { return k_; }
   /// Samples at which target j's demanded input was clipped at u_max, or its change at rate_max h.
   long at_u_max(int j) const { return at_u_max_[j]; }
@@ -105,7 +111,9 @@ class ControlLoop {
   std::vector<double> u_, Q_;
   std::vector<long> at_u_max_, at_rate_max_;
   long k_ = 0;
+  Beside beside_;
   void add_noise(Measurement* m);
+  void demand(double t, const double* q, const double* qd);   // Q_ = the controller's and beside_'s
 };
 
 }   // namespace flexsim
