@@ -25,6 +25,8 @@
 //
 // M_k the moment the unit's root exerts on its joint (J alpha_k'' = u_k + M_k on the hub), the
 // output collocated with u_k: the free hub's u_k -> -M_k' is positive real, so G >= 0 damps.
+// On a flexible joint u_k drives the rotor, whose only other moment is the spring's: there
+// M_k = K_k beta_k (beta_k' = psi_k' - eta_k', linear in q'), the link's root moment left out.
 #pragma once
 
 #include <Eigen/Core>
@@ -51,7 +53,7 @@ class VibrationControl {
  public:
   /// Designs on `plant`, whose extra_forces apply ctl (and nothing else); throws ControlError
   /// (key control.vibration) without an elastic coordinate, without a stabilizing solution
-  /// (LQR), without a controlled joint of a bending unit or on a flexible one (rate feedback).
+  /// (LQR), without a controlled joint of a bending unit or on a flexible joint (rate feedback).
   VibrationControl(Plant& plant, const Controller& ctl, const VibrationDesc& desc);
 
   /// Adds v = -K x to Q at (t, q, q') of all coordinates; allocates nothing.

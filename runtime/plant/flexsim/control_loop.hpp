@@ -6,7 +6,8 @@
 // measurement of t_k - d (d = m h: the one of sample k - m, or of sample 0 while k < m: before
 // the start the system rests in its initial state).  Each input then moves from its held value
 // by at most rate_max h (u_{-1} = 0) and is held on [t_k, t_{k+1}); the run restarts the
-// integrator at every sample, so no step straddles a jump of u.
+// integrator at every sample, so no step straddles a jump of u.  What acts beside the Controller
+// (control.vibration, set_beside) is computed from the same measurement and held in the same u.
 //
 // Without sampling, a delay d is continuous: u(t) = u(t, state of t - d), the state of t - d from
 // a StateHistory of the run's states every d/4 s, between them cubic Hermite interpolants; the
