@@ -174,6 +174,21 @@ TEST(ControlLoop, SampledVibrationApproachesTheContinuousOneAsThePeriodShrinks) 
               e[1], e[2], without);
 }
 
+// The law is delayed with the controller's input: a continuous delay d = 2 ms (the state of
+// t - d from the history) and the sampled loop's (h = d/16, 16 samples; its hold adds h/2, 3 %
+// of d) give the same run within a tenth of what the delay itself moves tip_defl_1 from the
+// undelayed law's run.
+TEST(ControlLoop, VibrationPartIsDelayedWithTheControllersInput) {
+  const std::string law = "  vibration: {type: rate_feedback, gain: 4}\n", delay = "  delay: 0.002\n";
+  const std::vector<double> now = run(slew(law, 3, 0.01)).column("tip_defl_1");
+  const std::vector<double> continuous = run(slew(law + delay, 3, 0.01)).column("tip_defl_1");
+  const std::vector<double> sampled = run(slew(law + delay + "  sample_period: 0.000125\n", 3, 0.01)).column("tip_defl_1");
+  const double by_delay = max_abs_difference(continuous, now), apart = max_abs_difference(sampled, continuous);
+  EXPECT_LT(apart, 0.1 * by_delay);
+  std::printf("tip_defl_1: the delay moves it %.3g m, the sampled delay from the continuous one %.3g m\n", by_delay,
+              apart);
+}
+
 // As h -> 0 the sampled run approaches the continuous one, to first order in h (the hold lags
 // the continuous input by h/2 on average): halving h halves the largest difference of alpha.
 TEST(ControlLoop, SampledRunApproachesTheContinuousOneAsThePeriodShrinks) {
