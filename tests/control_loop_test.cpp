@@ -162,8 +162,8 @@ TEST(ControlLoop, SampledVibrationApproachesTheContinuousOneAsThePeriodShrinks) 
   const double without = max_abs_difference(run(slew("", 3, 0.01)).column("tip_defl_1"), continuous);
   std::vector<double> e;
   for (const char* h : {"0.004", "0.002", "0.001"}) {
-    e.push_back(max_abs_difference(run(slew(law + "  sample_period: " + h + "\n", 3, 0.01)).column("tip_defl_1"),
-                                   continuous));
+    e.push_back(
+        max_abs_difference(run(slew(law + "  sample_period: " + h + "\n", 3, 0.01)).column("tip_defl_1"), continuous));
   }
   EXPECT_LT(e[2], 1e-3 * without);
   for (int i = 0; i < 2; ++i) {
@@ -182,7 +182,8 @@ TEST(ControlLoop, VibrationPartIsDelayedWithTheControllersInput) {
   const std::string law = "  vibration: {type: rate_feedback, gain: 4}\n", delay = "  delay: 0.002\n";
   const std::vector<double> now = run(slew(law, 3, 0.01)).column("tip_defl_1");
   const std::vector<double> continuous = run(slew(law + delay, 3, 0.01)).column("tip_defl_1");
-  const std::vector<double> sampled = run(slew(law + delay + "  sample_period: 0.000125\n", 3, 0.01)).column("tip_defl_1");
+  const std::vector<double> sampled =
+      run(slew(law + delay + "  sample_period: 0.000125\n", 3, 0.01)).column("tip_defl_1");
   const double by_delay = max_abs_difference(continuous, now), apart = max_abs_difference(sampled, continuous);
   EXPECT_LT(apart, 0.1 * by_delay);
   std::printf("tip_defl_1: the delay moves it %.3g m, the sampled delay from the continuous one %.3g m\n", by_delay,
