@@ -149,6 +149,7 @@ add_library(flexsim_analysis STATIC
   runtime/analysis/linearize.cpp
   runtime/analysis/modes.cpp
   runtime/analysis/validity.cpp
+  runtime/analysis/spatial_validity.cpp
   runtime/analysis/contact.cpp
   runtime/analysis/riccati.cpp
   runtime/analysis/vibration.cpp
@@ -214,7 +215,7 @@ if(FLEXSIM_BUILD_TESTS)
                    spatial_tele_reference:flexsim_scene spatial_platform_dynamics:flexsim_simulation
                    spatial_tele_dynamics:flexsim_scene spatial_paper_runs:flexsim_scene
                    spatial_runs:flexsim_scene spatial_control:flexsim_scene control_loop:flexsim_scene
-                   vibration:flexsim_scene spatial_platform_output:flexsim_scene)
+                   vibration:flexsim_scene spatial_platform_output:flexsim_scene spatial_validity:flexsim_scene)
     string(REPLACE ":" ";" name_lib ${name_lib})
     list(GET name_lib 0 name)
     list(GET name_lib 1 lib)

@@ -792,7 +792,7 @@ TEST(Cli, ModesSaysGrowingRootsAndANonEquilibrium) {
 // SPATIAL.md S6's columns (those of OutputRows(spatial::Model)), H about the mass centre constant
 // to 1e-10 of |H| over the whole 100 s (issue 25's bound) with the scene's dopri5 at rtol 1e-12
 // (3.4e-12; bdf keeps it to 1.9e-9 only, adams to 1.3e-9: the multistep methods' global error at
-// that rtol, docs/spatial.md), run.json saying the planar validity checks were not run, state.txt, and
+// that rtol, docs/spatial.md), run.json's validity checks (none: its units and platform rigid, no limits), state.txt, and
 // its geometry with three coordinates a point (SpatialRunsGeometryIsTheReferencesKinematics).
 TEST(Cli, SpatialRunKeepsTheAngularMomentumOfTheFreeArm) {
   const std::string path = scene("spatial/free_arm_3.yaml");
@@ -817,9 +817,7 @@ TEST(Cli, SpatialRunKeepsTheAngularMomentumOfTheFreeArm) {
   const Json j = Json::parse(read_text(out / "run.json"));
   EXPECT_EQ(j["status"], "completed");
   EXPECT_EQ(j["coordinates"], m.n);
-  ASSERT_EQ(j["validity_checks"].size(), 1u);
-  EXPECT_EQ(j["validity_checks"][0]["kind"], "none");
-  EXPECT_NE(j["validity_checks"][0]["why"].get<std::string>().find("not run"), std::string::npos);
+  EXPECT_EQ(j["validity_checks"], Json::array());
   EXPECT_TRUE(fs::exists(out / "state.txt"));
   EXPECT_EQ(Json::parse(read_text(out / "geometry.json"))["dims"], 3);
   fs::remove_all(out);

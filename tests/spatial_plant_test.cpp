@@ -274,8 +274,9 @@ TEST(SpatialPlant, EveryIntegratorRunsItAndThePlanarOnlyPartsRefuseIt) {
 }
 
 // A Simulation of a spatial scene runs on the spatial model (docs/spatial.md, "What runs"): its
-// plant and rows are the spatial model's, the planar-only parts say so (model(), validity()
-// throw, never read a planar model that is not there), and a controller is refused by its key.
+// plant and rows are the spatial model's, the planar-only part says so (model() throws, never
+// reads a planar model that is not there), its validity checks are the spatial model's (none on
+// this rigid arm), and a controller is refused by its key.
 TEST(SpatialPlant, ASimulationOfTheSpatialModelRunsOnIt) {
   SimulationSettings settings;
   settings.t_end = 1;
@@ -286,7 +287,7 @@ TEST(SpatialPlant, ASimulationOfTheSpatialModelRunsOnIt) {
   EXPECT_EQ(run.plant().spatial(), run.spatial_model());
   EXPECT_EQ(run.columns(), OutputRows(*run.spatial_model()).columns());
   EXPECT_THROW(run.model(), std::logic_error);
-  EXPECT_THROW(run.validity(), std::logic_error);
+  EXPECT_TRUE(run.validity().checks().empty());
   ASSERT_EQ(run.run_to_end(), RunStatus::Completed) << run.failure();
   EXPECT_EQ(run.rows().size(), 11u);
   EXPECT_TRUE(run.warnings().empty());

@@ -16,6 +16,7 @@ namespace {
 constexpr double kSpinFraction = 0.3;   // |psi'| / omega_1 (validity.hpp: why)
 constexpr double kSlopeBound = 0.1;   // rad
 constexpr double kDeflectionBound = 0.1;   // of the length
+constexpr double kTwistBound = 0.1;   // rad, as the slope's
 constexpr double kBandwidthFactor = 5;   // omega_f / omega_c
 constexpr int kControlChecks = 20;   // evaluations of the controlled configuration's modes over t_end
 constexpr double kPi = 3.14159265358979323846;
@@ -72,6 +73,95 @@ bool member_stiffened(const Model& m, int body) {
   return m.bodies[body].stiffening != nullptr;   // a member of the body has `stiffening: true`
 }
 
+namespace {
+
+/// The planar model's members: its flexible bodies, their inertial angle psi and the attachment
+/// blocks at a unit's tip or the platform's ends.
+class PlanarMembers final : public ValidityModel {
+ public:
+  explicit PlanarMembers(const Model& m)
+      : ValidityModel(m, m.desc), m_(m), watch_(m), freq_l_(m.bodies.size(), NAN), freq_(m.bodies.size(), 0) {
+    for (int i = 0; i < static_cast<int>(m.bodies.size()); ++i) {
+      if (m.bodies[i].kernel->s == 0) continue;
+      flex_body_.push_back(i);
+      flexible.push_back(member_name(m, i));
+      if (member_stiffened(m, i)) continue;
+      spin_body_.push_back(i);
+      spinning.push_back(member_name(m, i));
+    }
+  }
+  void spin(Plant& plant, std::vector<double>* fraction) override;
+  void shape(Plant& plant, std::vector<double>* slope, std::vector<double>* deflection,
+             std::vector<double>* twist) override;
+  ContactWatch* contact() override { return &watch_; }
+
+ private:
+  const Model& m_;
+  ContactWatch watch_;
+  std::vector<int> spin_body_, flex_body_;   // the bodies the spin and the slope/deflection checks watch
+  std::vector<double> freq_l_, freq_;   // per body: the length of the cached omega_1
+};
+
+void PlanarMembers::spin(Plant& plant, std::vector<double>* fraction) {
+  Workspace& ws = plant.workspace();
+  for (int i : spin_body_) {
+    const Body& b = m_.bodies[i];
+    const BodyWork& w = ws.bodies[i];
+    const double l = b.kernel->telescopic ? w.qt[b.n - 1] : b.params.slewing.L;
+    if (!(l == freq_l_[i])) {   // omega_1 at the current length, once per length
+      freq_[i] = first_bending_frequency(m_, ws, i);
+      freq_l_[i] = l;
+    }
+    fraction->push_back(std::fabs(w.qtd[b.psi_local]) / freq_[i]);
+  }
+}
+
+void PlanarMembers::shape(Plant& plant, std::vector<double>* slopes, std::vector<double>* deflections,
+                          std::vector<double>*) {
+  const Workspace& ws = plant.workspace();
+  for (int i : flex_body_) {
+    const Body& b = m_.bodies[i];
+    const BodyWork& w = ws.bodies[i];
+    double slope = 0, defl = 0;
+    generated::Attachment a{};
+    const double zero3[3] = {0, 0, 0};
+    if (b.platform) {   // the ends: the attachment blocks there (theta_rel = v'(x), ploc[1] = v(x))
+      const double L = b.params.slewing.L;
+      for (double x : {0.5 * L, -0.5 * L}) {
+        const double jq[3] = {x, 0, 0};
+        b.attach->attach(b.params, w.qt.data() + 2, w.cs, w.qtd.data() + 2, jq, zero3, &a);
+        slope = std::max(slope, std::fabs(a.theta_rel));
+        defl = std::max(defl, std::fabs(a.ploc[1]) / (0.5 * L));
+      }
+    } else {   // the tip: theta_rel = v'(l), and the delta_j sum to v(l)
+      b.attach->attach(b.params, w.qt.data() + 2, w.cs, w.qtd.data() + 2, zero3, zero3, &a);
+      const double l = b.kernel->telescopic ? w.qt[b.n - 1] : b.params.slewing.L;
+      double tip = 0;
+      for (int j = 0; j < b.kernel->s; ++j) tip += w.qt[b.psi_local + 1 + j];
+      slope = std::fabs(a.theta_rel);
+      defl = std::fabs(tip) / l;
+    }
+    slopes->push_back(slope);
+    deflections->push_back(defl);
+  }
+}
+
+/// The lowest flexible mode of the system d describes, in either model.
+double lowest_flexible_frequency(const SystemDesc& d) {
+  const auto omega = [](Plant&& p) {
+    const std::optional<NaturalMode> flexible = first_flexible_mode(p);
+    return flexible ? flexible->omega : INFINITY;
+  };
+  if (d.model == ModelKind::Spatial) {
+    const spatial::Model m = spatial::Model::build(d);
+    return omega(Plant(m));
+  }
+  const Model m = Model::build(d);
+  return omega(Plant(m));
+}
+
+}   // namespace
+
 std::string Warning::message(double t_span) const {
   std::ostringstream o;
   o << kind << ": " << quantity << (below ? " < " : " > ") << num(bound) << " from t = " << num(first_t) << " s, worst "
@@ -112,7 +202,16 @@ Json Warning::json(double t_span) const {
 }
 
 ValidityGuards::ValidityGuards(const Model& m, const Controller* controller, double t_end, double output_dt)
-    : m_(m), contact_watch_(m), freq_l_(m.bodies.size(), NAN), freq_(m.bodies.size(), 0), t_end_(t_end) {
+    : ValidityGuards(std::make_unique<PlanarMembers>(m), controller, t_end, output_dt) {}
+
+ValidityGuards::ValidityGuards(const spatial::Model& m, const Controller* controller, double t_end, double output_dt)
+    : ValidityGuards(validity_model(m), controller, t_end, output_dt) {}
+
+ValidityGuards::~ValidityGuards() = default;
+
+ValidityGuards::ValidityGuards(std::unique_ptr<ValidityModel> model, const Controller* controller, double t_end,
+                               double output_dt)
+    : model_(std::move(model)), c_(model_->coordinates), desc_(model_->desc), t_end_(t_end) {
   const auto add = [this](const char* kind, const std::string& quantity, double bound, bool below,
                           const std::string& why) {
     Warning w;
@@ -124,39 +223,45 @@ ValidityGuards::ValidityGuards(const Model& m, const Controller* controller, dou
     checks_.push_back(w);
     return static_cast<int>(checks_.size()) - 1;
   };
-  for (int i = 0; i < static_cast<int>(m.bodies.size()); ++i) {
-    if (m.bodies[i].kernel->s == 0) continue;
-    flex_body_.push_back(i);
-    if (!member_stiffened(m, i)) spin_body_.push_back(i);
-  }
-  if (!spin_body_.empty()) {
-    spin_ = add("spin", "|psi'| / omega_1", kSpinFraction, false,
+  if (!model_->spinning.empty()) {
+    spin_ = add("spin", model_->spin_quantity, kSpinFraction, false,
                 "a member spins near its first bending frequency without geometric stiffening: the centrifugal "
                 "stiffness the model leaves out, 1.19 psi'^2 on a cantilever's first mode, exceeds 11 % of omega_1^2");
   }
-  if (!flex_body_.empty()) {
-    slope_ = add("slope", "|v'| (rad) at a unit's tip or the platform's ends", kSlopeBound, false,
+  if (!model_->flexible.empty()) {
+    slope_ = add("slope", model_->slope_quantity, kSlopeBound, false,
                  "beyond the small-slope range: at 0.1 rad the curvature is off by 1.5 % and the dropped "
                  "foreshortening is 4 % of the tip deflection");
-    deflection_ =
-        add("deflection", "|tip deflection| / length (platform: end deflection / half length)", kDeflectionBound, false,
-            "beyond the small-deflection range of the linear kinematics: at 0.1 the dropped foreshortening is "
-            "6 % of the tip deflection");
+    deflection_ = add("deflection", model_->deflection_quantity, kDeflectionBound, false,
+                      "beyond the small-deflection range of the linear kinematics: at 0.1 the dropped foreshortening "
+                      "is 6 % of the tip deflection");
   }
-  if (!contact_watch_.empty()) {
-    contact_ = add("contact", "clearance (m) of members not attached to each other (< 0: through)",
-                   -contact_watch_.touch(), true,
+  if (!model_->twisting.empty()) {
+    twist_ = add("twist", "|tau| (rad) at a unit's tip", kTwistBound, false,
+                 "beyond the small-twist range: the twisted section's bending and rotary inertia are the untwisted "
+                 "beam's, off by 1 - cos tau = 0.5 % at 0.1 rad and growing as tau^2");
+  }
+  if (const ContactWatch* watch = model_->contact(); watch && !watch->empty()) {
+    contact_ = add("contact", "clearance (m) of members not attached to each other (< 0: through)", -watch->touch(),
+                   true,
                    "members pass through one another (the model's beams do not collide): a maneuver drove a "
                    "link through the platform or another link");
   }
-  for (int i = 0; i < m.n; ++i) {   // the angles with limits that the run, not a profile, moves
-    const Coordinate& c = m.coords[i];
-    const bool angle = c.kind == CoordKind::Alpha || c.kind == CoordKind::PlatformPsi;
-    if (angle && !c.specified() && (std::isfinite(c.range.lo) || std::isfinite(c.range.hi))) limit_coord_.push_back(i);
+  for (int i = 0; i < c_.n; ++i) {   // the angles with limits and the bounded positions the run, not a profile, moves
+    const Coordinate& c = c_.coords[i];
+    if (c.specified() || !(std::isfinite(c.range.lo) || std::isfinite(c.range.hi))) continue;
+    if (c.kind == CoordKind::Alpha || c.kind == CoordKind::PlatformPsi) limit_coord_.push_back(i);
+    if (c.kind == CoordKind::Length || c.name == "s") range_coord_.push_back(i);
   }
   if (!limit_coord_.empty()) {
     limits_ = add("limits", "degrees beyond limits_deg", 0, false,
                   "a free or actuated angle left the limits its scene gives it (limits_deg)");
+  }
+  if (!range_coord_.empty()) {
+    range_ = add("range", "metres outside the coordinate's range (s: the platform, length_k: [l_min, l_max])", 0,
+                 false,
+                 "a free or actuated base left the platform or a length its unit's range: the mode shapes are "
+                 "evaluated off their beams");
   }
   if (controller) {
     bandwidth_ = add("control_bandwidth", "omega_f / omega_c", kBandwidthFactor, true,
@@ -209,16 +314,20 @@ void ValidityGuards::record(int check, double t, const std::vector<double>& valu
 }
 
 void ValidityGuards::at_row(Plant& plant, double t, const Controller* controller) {
-  Workspace& ws = plant.workspace();
-  if (spin_ >= 0) spin_check(ws, t);
-  if (slope_ >= 0) slope_check(ws, t);
+  if (spin_ >= 0) {
+    std::vector<double> v;
+    model_->spin(plant, &v);
+    record(spin_, t, v, model_->spinning);
+  }
+  if (slope_ >= 0) shape_check(plant, t);
   if (contact_ >= 0) {
     std::vector<double> v;
     std::vector<std::string> who;
-    contact_watch_.clearances(ws, &v, &who);
+    model_->contact()->clearances(plant.workspace(), &v, &who);
     record(contact_, t, v, who);
   }
   if (limits_ >= 0) limits_check(plant.q(), t);
+  if (range_ >= 0) range_check(plant.q(), t);
   if (controller) {
     if (rows_seen_ % control_stride_ == 0 || t >= t_end_) control_check(plant, t, *controller);
     if (saturation_ >= 0) saturation_check(*controller, t);
@@ -226,66 +335,36 @@ void ValidityGuards::at_row(Plant& plant, double t, const Controller* controller
   ++rows_seen_;
 }
 
-void ValidityGuards::spin_check(Workspace& ws, double t) {
-  std::vector<double> v;
-  std::vector<std::string> who;
-  for (int i : spin_body_) {
-    const Body& b = m_.bodies[i];
-    const BodyWork& w = ws.bodies[i];
-    const double l = b.kernel->telescopic ? w.qt[b.n - 1] : b.params.slewing.L;
-    if (!(l == freq_l_[i])) {   // omega_1 at the current length, once per length
-      freq_[i] = first_bending_frequency(m_, ws, i);
-      freq_l_[i] = l;
-    }
-    v.push_back(std::fabs(w.qtd[b.psi_local]) / freq_[i]);
-    who.push_back(member_name(m_, i));
-  }
-  record(spin_, t, v, who);
-}
-
-void ValidityGuards::slope_check(const Workspace& ws, double t) {
-  std::vector<double> slopes, deflections;
-  std::vector<std::string> who;
-  for (int i : flex_body_) {
-    const Body& b = m_.bodies[i];
-    const BodyWork& w = ws.bodies[i];
-    double slope = 0, defl = 0;
-    generated::Attachment a{};
-    const double zero3[3] = {0, 0, 0};
-    if (b.platform) {   // the ends: the attachment blocks there (theta_rel = v'(x), ploc[1] = v(x))
-      const double L = b.params.slewing.L;
-      for (double x : {0.5 * L, -0.5 * L}) {
-        const double jq[3] = {x, 0, 0};
-        b.attach->attach(b.params, w.qt.data() + 2, w.cs, w.qtd.data() + 2, jq, zero3, &a);
-        slope = std::max(slope, std::fabs(a.theta_rel));
-        defl = std::max(defl, std::fabs(a.ploc[1]) / (0.5 * L));
-      }
-    } else {   // the tip: theta_rel = v'(l), and the delta_j sum to v(l)
-      b.attach->attach(b.params, w.qt.data() + 2, w.cs, w.qtd.data() + 2, zero3, zero3, &a);
-      const double l = b.kernel->telescopic ? w.qt[b.n - 1] : b.params.slewing.L;
-      double tip = 0;
-      for (int j = 0; j < b.kernel->s; ++j) tip += w.qt[b.psi_local + 1 + j];
-      slope = std::fabs(a.theta_rel);
-      defl = std::fabs(tip) / l;
-    }
-    slopes.push_back(slope);
-    deflections.push_back(defl);
-    who.push_back(member_name(m_, i));
-  }
-  record(slope_, t, slopes, who);
-  record(deflection_, t, deflections, who);
+void ValidityGuards::shape_check(Plant& plant, double t) {
+  std::vector<double> slopes, deflections, twists;
+  model_->shape(plant, &slopes, &deflections, &twists);
+  record(slope_, t, slopes, model_->flexible);
+  record(deflection_, t, deflections, model_->flexible);
+  if (twist_ >= 0) record(twist_, t, twists, model_->twisting);
 }
 
 void ValidityGuards::limits_check(const std::vector<double>& q, double t) {
   std::vector<double> v;
   std::vector<std::string> who;
+  const int theta = c_.find("theta");   // (free scenes: none, the pitch inertial)
   for (int i : limit_coord_) {
-    const Coordinate& c = m_.coords[i];
-    const double x = c.kind == CoordKind::PlatformPsi ? q[i] - q[1] : q[i];   // pitch = psi_1 - theta
+    const Coordinate& c = c_.coords[i];
+    const double x = c.kind == CoordKind::PlatformPsi && theta >= 0 ? q[i] - q[theta] : q[i];   // pitch = psi_1 - theta
     v.push_back(std::max(c.range.lo - x, x - c.range.hi) * (180 / kPi));
     who.push_back(c.name);
   }
   record(limits_, t, v, who);
+}
+
+void ValidityGuards::range_check(const std::vector<double>& q, double t) {
+  std::vector<double> v;
+  std::vector<std::string> who;
+  for (int i : range_coord_) {
+    const Coordinate& c = c_.coords[i];
+    v.push_back(std::max(c.range.lo - q[i], q[i] - c.range.hi));
+    who.push_back(c.name);
+  }
+  record(range_, t, v, who);
 }
 
 void ValidityGuards::saturation_check(const Controller& controller, double t) {
@@ -293,7 +372,7 @@ void ValidityGuards::saturation_check(const Controller& controller, double t) {
   std::vector<std::string> who;
   for (int j : saturation_target_) {
     v.push_back(std::fabs(controller.demanded(j)) / controller.u_max(j));
-    who.push_back(m_.coords[controller.plant_index(j)].name);
+    who.push_back(c_.coords[controller.plant_index(j)].name);
   }
   record(saturation_, t, v, who);
 }
@@ -301,11 +380,11 @@ void ValidityGuards::saturation_check(const Controller& controller, double t) {
 void ValidityGuards::control_check(Plant& plant, double t, const Controller& c) {
   // the controlled configuration: every controlled and specified coordinate locked where it is now,
   // the free ones there too, at rest and undeformed
-  SystemDesc d = m_.desc;
+  SystemDesc d = desc_;
   const std::vector<double>& q = plant.q();
-  const auto value = [&](const std::string& name) { return q[m_.find(name)]; };
+  const auto value = [&](const std::string& name) { return q[c_.find(name)]; };
   std::vector<std::string> controlled;
-  for (int j = 0; j < c.n_targets(); ++j) controlled.push_back(m_.coords[c.plant_index(j)].name);
+  for (int j = 0; j < c.n_targets(); ++j) controlled.push_back(c_.coords[c.plant_index(j)].name);
   const auto place = [&](CoordSpec& spec, const std::string& name, double v) {
     const bool lock = spec.mode == CoordMode::Ramps || spec.mode == CoordMode::Locked ||
                       std::find(controlled.begin(), controlled.end(), name) != controlled.end();
@@ -317,34 +396,36 @@ void ValidityGuards::control_check(Plant& plant, double t, const Controller& c) 
     spec = at;
   };
   if (d.platform) {
-    place(d.platform->pitch, "pitch", value("pitch") - q[1]);   // pitch = psi_1 - theta
-    d.platform->deflection.clear();
-    d.platform->deflection_rate.clear();
-    d.platform->longitudinal.clear();
-    d.platform->longitudinal_rate.clear();
-    if (m_.find("s") >= 0) place(d.base.s, "s", value("s"));
+    const int theta = c_.find("theta");
+    place(d.platform->pitch, "pitch", value("pitch") - (theta >= 0 ? q[theta] : 0));   // pitch = psi_1 - theta
+    for (const char* angle : {"roll", "yaw"}) {   // the spatial model's
+      if (c_.find(angle) >= 0) place(angle[0] == 'r' ? d.platform->roll : d.platform->yaw, angle, value(angle));
+    }
+    for (std::vector<double>* v : {&d.platform->deflection, &d.platform->deflection_rate, &d.platform->longitudinal,
+                                   &d.platform->longitudinal_rate, &d.platform->deflection_w,
+                                   &d.platform->deflection_w_rate}) {
+      v->clear();
+    }
+    if (c_.find("s") >= 0) place(d.base.s, "s", value("s"));
   }
-  for (int k = 0; k < m_.n_units(); ++k) {
+  for (std::size_t k = 0; k < d.units.size(); ++k) {
     UnitDesc& u = d.units[k];
     const std::string num = std::to_string(k + 1);
     place(u.alpha, "alpha_" + num, value("alpha_" + num));
     if (u.deployable) place(u.length, "length_" + num, value("length_" + num));
-    u.deflection.clear();
-    u.deflection_rate.clear();
-    u.longitudinal.clear();
-    u.longitudinal_rate.clear();
+    for (std::vector<double>* v : {&u.deflection, &u.deflection_rate, &u.longitudinal, &u.longitudinal_rate,
+                                   &u.deflection_w, &u.deflection_w_rate, &u.twist, &u.twist_rate}) {
+      v->clear();
+    }
     u.beta0 = u.beta_rate0 = 0;
   }
-  const Model locked = Model::build(d);
-  Plant p(locked);
-  const std::optional<NaturalMode> flexible = first_flexible_mode(p);
-  const double omega_f = flexible ? flexible->omega : INFINITY;
+  const double omega_f = lowest_flexible_frequency(d);
   int fastest = 0;
   for (int j = 1; j < c.n_targets(); ++j) {
     if (loop_bandwidth(c.kp(j), c.kv(j)) > loop_bandwidth(c.kp(fastest), c.kv(fastest))) fastest = j;
   }
   record(bandwidth_, t, {omega_f / loop_bandwidth(c.kp(fastest), c.kv(fastest))},
-         {m_.coords[c.plant_index(fastest)].name});
+         {c_.coords[c.plant_index(fastest)].name});
 }
 
 std::vector<Warning> ValidityGuards::warnings() const {

@@ -22,16 +22,6 @@ std::unique_ptr<const spatial::Model> build_spatial(const SystemDesc& system) {
   return std::make_unique<const spatial::Model>(spatial::Model::build(system));
 }
 
-/// run.json's "validity_checks" of a spatial run: validity.hpp's checks are the planar model's.
-Json not_run_checks() {
-  Json list = Json::array();
-  list.push_back({{"kind", "none"},
-                  {"why",
-                   "not run: the validity checks (flexsim/validity.hpp) are the planar model's; a spatial run "
-                   "has none yet (docs/spatial.md, \"What runs\")"}});
-  return list;
-}
-
 /// A continuous delay d asks the history for the state of t - d: steps of at most d/4, with
 /// nodes every d/4, keep every evaluation's t - d before the last node (ControlLoop).
 IntegratorOptions delay_steps(IntegratorOptions o, const std::optional<ControlDesc>& control) {
@@ -108,7 +98,8 @@ Simulation::Simulation(const SystemDesc& system, const std::optional<ControlDesc
       controller_->apply(0.0, q.data(), qd.data(), Q.data());
     }
   }
-  if (planar_) guards_ = std::make_unique<ValidityGuards>(*planar_, controller(), settings_.t_end, settings_.output_dt);
+  guards_ = spatial_ ? std::make_unique<ValidityGuards>(*spatial_, controller(), settings_.t_end, settings_.output_dt)
+                     : std::make_unique<ValidityGuards>(*planar_, controller(), settings_.t_end, settings_.output_dt);
 }
 
 const Model& Simulation::model() const {
@@ -116,10 +107,7 @@ const Model& Simulation::model() const {
   return *planar_;
 }
 
-const ValidityGuards& Simulation::validity() const {
-  if (!guards_) throw std::logic_error("Simulation::validity(): a spatial run has no validity checks");
-  return *guards_;
-}
+const ValidityGuards& Simulation::validity() const { return *guards_; }
 
 Plant& Simulation::controlled_plant(const std::optional<ControlDesc>& control) {
   if (control) check_loop(*control);   // (a scene's were checked as it loaded; one made otherwise meets them here)
@@ -203,7 +191,7 @@ void Simulation::emit_row(double t, const double* y) {
     controller_->restore_saturation(j, count + (saturated ? 1 : 0), first);
   }
   const std::vector<double> row = rows_.row(plant_, t, y, extra);
-  if (guards_) guards_->at_row(plant_, t, controller());   // on the kinematics the row has just run
+  guards_->at_row(plant_, t, controller());   // on the kinematics the row has just run
   if (!summary_) {   // the columns are final at the first row
     std::vector<std::string> controlled, control_columns;
     for (int j = 0; controller_ && j < controller_->n_targets(); ++j) {
@@ -352,7 +340,7 @@ RunState Simulation::run_state() const {
   }
   s.stats = stats();
   s.wall_time_s = wall_s_;
-  if (guards_) s.validity = guards_->state_lines();
+  s.validity = guards_->state_lines();
   return s;
 }
 
@@ -392,14 +380,14 @@ void Simulation::resume(const RunState& s) {
   t_reached_ = s.t_reached;
   rows_.restore(s.energy);
   for (int j = 0; j < n_targets; ++j) controller_->restore_saturation(j, s.saturated_rows[j], s.first_saturation_t[j]);
-  if (guards_ && !s.validity.empty()) guards_->restore(s.validity, s.rows);   // (none in older states)
+  if (!s.validity.empty()) guards_->restore(s.validity, s.rows);   // (none in older states)
   prior_ = s.stats;   // the integrator has taken no step yet
   wall_s_ = s.wall_time_s;
   resumed_at_ = s.t;
 }
 
 std::vector<Warning> Simulation::warnings() const {
-  std::vector<Warning> w = guards_ ? guards_->warnings() : std::vector<Warning>{};
+  std::vector<Warning> w = guards_->warnings();
   if (observer_) {
     if (const std::optional<Warning> e = observer_->warning()) w.push_back(*e);
   }
@@ -545,7 +533,7 @@ std::string Simulation::run_json(const RunSource& source) const {
   j["control"] = control_json();
   j["warnings"] = Json::array();
   for (const Warning& w : warnings()) j["warnings"].push_back(w.json(t_reached_));
-  j["validity_checks"] = guards_ ? guards_->checks_json(t_reached_) : not_run_checks();
+  j["validity_checks"] = guards_->checks_json(t_reached_);
   j["summary"] = summary_ ? summary_->json() : Json(nullptr);
   j["error_estimate"] = observer_ ? observer_->json() : Json(nullptr);
   j["final_state"] = final_state_json();

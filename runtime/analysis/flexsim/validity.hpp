@@ -39,12 +39,24 @@
 //   limits             a free or actuated angle (pitch, alpha_k) beyond the limits_deg its scene
 //                      gives it: the degrees by which it is outside [lo, hi] > 0 (a specified
 //                      or desired profile that leaves them is refused when the scene loads).
+//   range              a free or actuated s or length_k outside its coordinate's range (Coordinate::
+//                      range: s on the platform, [-L/2, L/2]; l in [max(L_s, L_d), L_s + L_d]): the
+//                      metres by which it is outside > 0.  Beyond them the mode shapes are
+//                      evaluated off their beams.
 //   error_estimate     added by the error estimate (error_estimate.hpp) when the largest relative
 //                      difference exceeds 1 %.
 // The checks run at output rows only, on the kinematics the output row has just computed: no cost
-// per integrator step.
+// per integrator step.  The spatial model's (docs/outputs.md, "Warnings"): spin |omega_perp| / omega_1
+// (omega_perp the member's inertial rate across its axis, which loads it centrifugally; omega_1
+// the lower of its two planes' first bending frequencies), slope and deflection combined over the
+// two planes (sqrt(v'^2 + w'^2), sqrt(v^2 + w^2)), `twist` |tau(l)| > 0.1 rad at a twisting unit's
+// tip (the attachment and payload frames' R_x(tau) is exact, but the section's rotary inertia and
+// the bending shapes are those of the untwisted beam), limits, range, saturation and
+// control_bandwidth as the planar ones; no contact (contact.hpp's clearances are planar).
 #pragma once
 
+#include <array>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -52,6 +64,7 @@
 #include "flexsim/control.hpp"
 #include "flexsim/json.hpp"
 #include "flexsim/plant.hpp"
+#include "flexsim/spatial/dynamics.hpp"
 
 namespace flexsim {
 
@@ -68,7 +81,7 @@ bool member_stiffened(const Model& m, int body);
 
 struct Warning {
   std::string
-      kind;   ///< spin | slope | deflection | control_bandwidth | saturation | contact | limits | error_estimate
+      kind;   ///< spin | slope | deflection | twist | control_bandwidth | saturation | contact | limits | range | error_estimate
   std::string subject;   ///< where the worst value was: platform, unit_k, a controlled coordinate, a CSV column
   std::vector<std::string> subjects;   ///< every member or coordinate at which the check held
   std::string quantity;   ///< what `worst` and `bound` measure
@@ -88,9 +101,44 @@ struct Warning {
   Json json(double t_span) const;   ///< run.json's entry (docs/outputs.md)
 };
 
+/// What the checks ask of one model: its flexible members and their measures at an output row
+/// (the planar model's bodies and the spatial model's units and platform, validity.cpp).
+class ValidityModel {
+ public:
+  ValidityModel(const Coordinates& c, const SystemDesc& d) : coordinates(c), desc(d) {}
+  virtual ~ValidityModel() = default;
+  const Coordinates& coordinates;
+  const SystemDesc& desc;   ///< the model's description (the control check locks it)
+  /// The flexible members (platform, unit_k: the slope and deflection checks'), those without
+  /// geometric stiffening (the spin check's) and those with twist modes (the twist check's).
+  std::vector<std::string> flexible, spinning, twisting;
+  /// What the spin, slope and deflection checks measure on this model (run.json's `quantity`).
+  std::string spin_quantity = "|psi'| / omega_1", slope_quantity = "|v'| (rad) at a unit's tip or the platform's ends",
+              deflection_quantity = "|tip deflection| / length (platform: end deflection / half length)";
+  /// Per member of `spinning`: its spin rate over its first bending frequency (validity.hpp's top).
+  virtual void spin(Plant& plant, std::vector<double>* fraction) = 0;
+  /// Per member of `flexible` its slope and deflection, per member of `twisting` its |tau| (rad).
+  virtual void shape(Plant& plant, std::vector<double>* slope, std::vector<double>* deflection,
+                     std::vector<double>* twist) = 0;
+  /// The members that pass through each other (nullptr: the model has no such check).
+  virtual ContactWatch* contact() { return nullptr; }
+};
+
+/// The spatial model's members (spatial_validity.cpp).
+std::unique_ptr<ValidityModel> validity_model(const spatial::Model& m);
+
+/// First bending frequencies (rad/s) of a spatial flexible body in its two planes (v along y,
+/// w along z; 0 for a plane without modes), the frame held: unit m.flex[flex] clamped at its
+/// root at the length of q (its payload's mass and rotary inertia with it), flex -1 the platform
+/// free-free.  The smallest omega with K v = omega^2 M v on the plane's modes, from the kernel's M
+/// at eta = 0 and its K.
+std::array<double, 2> first_bending_frequencies(const spatial::Model& m, int flex, const double* q);
+
 class ValidityGuards {
  public:
   ValidityGuards(const Model& m, const Controller* controller, double t_end, double output_dt);
+  ValidityGuards(const spatial::Model& m, const Controller* controller, double t_end, double output_dt);
+  ~ValidityGuards();
   ValidityGuards(const ValidityGuards&) = delete;
   ValidityGuards& operator=(const ValidityGuards&) = delete;
 
@@ -110,25 +158,25 @@ class ValidityGuards {
   void restore(const std::vector<std::string>& lines, long rows);
 
  private:
+  ValidityGuards(std::unique_ptr<ValidityModel> model, const Controller* controller, double t_end,
+                 double output_dt);
   /// One evaluation of check w at t: value[k] for subject[k]; the extreme one is recorded.
   void record(int check, double t, const std::vector<double>& value, const std::vector<std::string>& subject);
   // the checks of one row (at_row), each recorded at t
-  void spin_check(Workspace& ws, double t);
-  void slope_check(const Workspace& ws, double t);   // slope and deflection
+  void shape_check(Plant& plant, double t);   // slope, deflection and twist
   void limits_check(const std::vector<double>& q, double t);
+  void range_check(const std::vector<double>& q, double t);
   void saturation_check(const Controller& c, double t);
   void control_check(Plant& plant, double t, const Controller& c);
 
-  const Model& m_;
-  ContactWatch contact_watch_;
-  int contact_ = -1;
+  std::unique_ptr<ValidityModel> model_;
+  const Coordinates& c_;
+  const SystemDesc& desc_;
   std::vector<Warning> checks_;
-  int spin_ = -1, slope_ = -1, deflection_ = -1, bandwidth_ = -1, saturation_ = -1,
-      limits_ = -1;   // in checks_, -1: none
-  std::vector<int> limit_coord_;   // the coordinates the limits check watches
-  std::vector<int> spin_body_, flex_body_;   // the bodies the spin and the slope/deflection checks watch
+  int spin_ = -1, slope_ = -1, deflection_ = -1, twist_ = -1, bandwidth_ = -1, saturation_ = -1, contact_ = -1,
+      limits_ = -1, range_ = -1;   // in checks_, -1: none
+  std::vector<int> limit_coord_, range_coord_;   // the coordinates the limits and range checks watch
   std::vector<int> saturation_target_;
-  std::vector<double> freq_l_, freq_;   // per body: the length of the cached omega_1
   double t_end_;
   long rows_seen_ = 0, control_stride_ = 1;
 };

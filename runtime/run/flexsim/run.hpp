@@ -189,8 +189,7 @@ class Simulation {
   void resume(const RunState& state);
 
   /// The validity checks (validity.hpp) at every output row, and the warnings so far: theirs and
-  /// the error estimate's.  The checks are the planar model's: validity() throws std::logic_error
-  /// on a spatial run, which has none.
+  /// the error estimate's; either model's (a spatial run's: validity.hpp's top).
   const ValidityGuards& validity() const;
   std::vector<Warning> warnings() const;
   /// The run's key figures (run_summary.hpp) over the rows so far; nullptr before the first row.
