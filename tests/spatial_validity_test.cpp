@@ -102,7 +102,10 @@ TEST(SpatialSlopeAndSpin, OutOfThePlaneAsThePlanarTwinInThePlane) {
       const Warning* a = find(planar, kind);
       const Warning* b = find(spat, kind);
       ASSERT_NE(a, nullptr) << kind;
-      ASSERT_NE(b, nullptr) << kind << " about " << axis;
+      if (!b) {
+        ADD_FAILURE() << "no " << kind << " warning about " << axis;
+        continue;
+      }
       EXPECT_EQ(b->subject, "unit_1");
       EXPECT_EQ(a->first_t, b->first_t) << kind << " about " << axis;
       EXPECT_EQ(a->rows, b->rows) << kind << " about " << axis;
