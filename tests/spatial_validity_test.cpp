@@ -190,6 +190,37 @@ TEST(SpatialTwistCheck, ATwistedUnitWarns) {
   }
 }
 
+// Fig. 8 over 8 s with length_1's input limited to 20 N, planar and written as spatial (roll and
+// yaw locked: the planar configuration): control_bandwidth (the controlled configuration locked in
+// each model) and saturation warn alike, every check's record the planar one's (range: length_1 actuated).
+TEST(SpatialControlChecks, Fig8WarnsAsThePlanarRun) {
+  Scene s = load_scene(std::string(FLEXSIM_SOURCE_DIR) + "/scenes/fig8.yaml");
+  s.simulation.t_end = 8;
+  for (ControlTarget& t : s.control->targets) {
+    if (t.coordinate == "length_1") t.u_max = 20;
+  }
+  Simulation planar(s.system, s.control, s.simulation);
+  ASSERT_EQ(planar.run_to_end(), RunStatus::Completed);
+  SystemDesc d = s.system;
+  d.model = ModelKind::Spatial;
+  d.platform->roll.mode = d.platform->yaw.mode = CoordMode::Locked;
+  Simulation spat(d, s.control, s.simulation);
+  ASSERT_EQ(spat.run_to_end(), RunStatus::Completed) << spat.failure();
+  std::vector<std::string> kinds;
+  for (const Warning& b : spat.validity().checks()) {
+    kinds.push_back(b.kind);
+    const Warning* a = find(planar.validity().checks(), b.kind);
+    ASSERT_NE(a, nullptr) << b.kind;
+    EXPECT_EQ(a->rows, b.rows) << b.kind;
+    EXPECT_EQ(a->first_t, b.first_t) << b.kind;
+    EXPECT_EQ(a->subject, b.subject) << b.kind;
+    EXPECT_NEAR(b.extreme, a->extreme, 1e-6 * std::fabs(a->extreme)) << b.kind;
+  }
+  // the planar run's, but for contact (not a spatial check yet)
+  EXPECT_EQ(kinds, (std::vector<std::string>{"spin", "slope", "deflection", "range", "control_bandwidth", "saturation"}));
+  for (const char* kind : {"control_bandwidth", "saturation"}) EXPECT_NE(find(spat.warnings(), kind), nullptr) << kind;
+}
+
 // A restart (state.txt) carries the records: a spatial run continued from 1.5 s warns as one run.
 TEST(SpatialValidity, RecordsContinueAcrossAResume) {
   const Scene s = slewed_unit("spatial", "y", 2.5);
