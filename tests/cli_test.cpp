@@ -215,7 +215,7 @@ TEST(Cli, CheckAcceptsThePapersScenes) {
   }
 }
 
-// Issue 23: `check` said "1 bodies", and did not say what `run` warns of at t = 0.  Its preview is
+// Issue 23: `check` said "1 bodies", and did not say what `run` warns of at t = 0 (planar or spatial).  Its preview is
 // the run's own first row: the warnings it names are those of a run whose first_t is 0.
 TEST(Cli, CheckCountsInTheSingularAndPreviewsTheWarningsOfTheFirstRow) {
   const Result one = run("check " + scene("cantilever.yaml"));
@@ -240,6 +240,11 @@ TEST(Cli, CheckCountsInTheSingularAndPreviewsTheWarningsOfTheFirstRow) {
   }
   EXPECT_EQ(previewed, at_zero) << r.out << warnings.dump();
   fs::remove_all(out);
+  // a spatial scene's the same way (its checks: validity.hpp); free_arm_control's pitch loop is
+  // within 5 of its flexible arm's lowest mode
+  const Result sp = run("check " + scene("spatial/free_arm_control.yaml"));
+  ASSERT_EQ(sp.code, 0) << sp.err;
+  EXPECT_NE(sp.out.find("\nwarning at t = 0: control_bandwidth: "), std::string::npos) << sp.out;
 }
 
 TEST(Cli, MalformedScenesAreRefusedWithTheirKeyAndNothingIsWritten) {

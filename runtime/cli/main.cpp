@@ -383,23 +383,28 @@ class Progress {
 
 // ---- commands ---------------------------------------------------------------------------------
 
-/// Validates the scene and previews the validity warnings `run` gives at t = 0: the run's own
-/// first output row (advance(0) computes it and nothing else; nothing is written).
 /// What the spatial model runs so far (flexsim check says it).
 const char* const kSpatialRuns =
     "the spatial model runs through `flexsim check`, `accel`, `run`, `modes`, `linearize` and `wp` so far (with "
-    "its controller; no validity checks yet; docs/spatial.md, \"What runs\")";
+    "its controller and the validity checks but contact; docs/spatial.md, \"What runs\")";
+
+/// The validity warnings `run` gives at t = 0: the run's own first output row (advance(0)
+/// computes it and nothing else; nothing is written).
+void preview_warnings(Simulation& run) {
+  run.keep_rows(false);
+  run.advance(0.0);
+  for (const Warning& w : run.warnings()) std::printf("warning at t = 0: %s\n", w.message(0).c_str());
+}
 
 /// check of a spatial scene: the scene loaded (every key and spatial::Model::build's checks, its
 /// controller built), the controller tried at t = 0 as a run's, its coordinates, and what the
 /// spatial model runs.
 int check_spatial(const Args& a, const Scene& scene) {
-  if (scene.control) {
-    const Simulation run(scene.system, scene.control, scene.simulation);   // applies it at t = 0
-  }
-  const spatial::Model m = spatial::Model::build(scene.system);
+  Simulation run(scene.system, scene.control, scene.simulation);   // applies a controller at t = 0
+  const spatial::Model& m = *run.spatial_model();
   std::printf("%s: ok (spatial, %zu units, %d coordinates: %zu integrated, %zu specified); %s\n", a.scene.c_str(),
               scene.system.units.size(), m.n, m.integrated.size(), m.specified.size(), kSpatialRuns);
+  preview_warnings(run);
   return 0;
 }
 
@@ -438,9 +443,7 @@ int cmd_check(const Args& a) {
               count(m.bodies.size(), "body", "bodies").c_str(),
               count(static_cast<std::size_t>(m.n), "coordinate", "coordinates").c_str(), m.integrated.size(),
               m.specified.size());
-  run.keep_rows(false);
-  run.advance(0.0);
-  for (const Warning& w : run.warnings()) std::printf("warning at t = 0: %s\n", w.message(0).c_str());
+  preview_warnings(run);
   return 0;
 }
 
