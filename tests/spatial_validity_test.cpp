@@ -69,10 +69,11 @@ TEST(SpatialFirstBendingFrequencies, ClosedFormsInEachPlaneAndThePlanarUnits) {
   EXPECT_NEAR(w[1] / (kLambda1 * kLambda1 * std::sqrt(2e5 / (rho * std::pow(7.5, 4)))), 1, 1e-13);
 
   for (const std::string deployable : {"", "    deployable: {mass: 200, length: 7.5, EI: 5.5e5}\n"}) {
-    const std::string unit = "  - joint: {mass: 20, rotor_inertia: 10, stiffness: rigid}\n"
-                             "    slewing: {mass: 200, length: 7.5, EI: 5.5e5}\n" +
-                             deployable + "    modes: 2\n    payload: {mass: 400, inertia: 50}\n" +
-                             (deployable.empty() ? "" : "    length: {initial: 11, mode: locked}\n");
+    const std::string unit =
+        "  - joint: {mass: 20, rotor_inertia: 10, stiffness: rigid}\n"
+        "    slewing: {mass: 200, length: 7.5, EI: 5.5e5}\n" +
+        deployable + "    modes: 2\n    payload: {mass: 400, inertia: 50}\n" +
+        (deployable.empty() ? "" : "    length: {initial: 11, mode: locked}\n");
     const std::string rest = "    alpha: {initial_deg: 0, mode: locked}\nsimulation: {t_end: 1, output_dt: 0.1}\n";
     const Scene planar = parse_scene("environment: {type: ground, gravity: none}\nunits:\n" + unit + rest);
     const Scene spat =
@@ -217,7 +218,8 @@ TEST(SpatialControlChecks, Fig8WarnsAsThePlanarRun) {
     EXPECT_NEAR(b.extreme, a->extreme, 1e-6 * std::fabs(a->extreme)) << b.kind;
   }
   // the planar run's, but for contact (not a spatial check yet)
-  EXPECT_EQ(kinds, (std::vector<std::string>{"spin", "slope", "deflection", "range", "control_bandwidth", "saturation"}));
+  EXPECT_EQ(kinds,
+            (std::vector<std::string>{"spin", "slope", "deflection", "range", "control_bandwidth", "saturation"}));
   for (const char* kind : {"control_bandwidth", "saturation"}) EXPECT_NE(find(spat.warnings(), kind), nullptr) << kind;
 }
 
