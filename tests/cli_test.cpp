@@ -216,7 +216,7 @@ TEST(Cli, CheckAcceptsThePapersScenes) {
   }
 }
 
-// Issue 23: `check` said "1 bodies", and did not say what `run` warns of at t = 0.  Its preview is
+// Issue 23: `check` said "1 bodies", and did not say what `run` warns of at t = 0 (planar or spatial).  Its preview is
 // the run's own first row: the warnings it names are those of a run whose first_t is 0.
 TEST(Cli, CheckCountsInTheSingularAndPreviewsTheWarningsOfTheFirstRow) {
   const Result one = run("check " + scene("cantilever.yaml"));
@@ -241,6 +241,11 @@ TEST(Cli, CheckCountsInTheSingularAndPreviewsTheWarningsOfTheFirstRow) {
   }
   EXPECT_EQ(previewed, at_zero) << r.out << warnings.dump();
   fs::remove_all(out);
+  // a spatial scene's the same way (its checks: validity.hpp); free_arm_control's pitch loop is
+  // within 5 of its flexible arm's lowest mode
+  const Result sp = run("check " + scene("spatial/free_arm_control.yaml"));
+  ASSERT_EQ(sp.code, 0) << sp.err;
+  EXPECT_NE(sp.out.find("\nwarning at t = 0: control_bandwidth: "), std::string::npos) << sp.out;
 }
 
 TEST(Cli, MalformedScenesAreRefusedWithTheirKeyAndNothingIsWritten) {
@@ -793,7 +798,7 @@ TEST(Cli, ModesSaysGrowingRootsAndANonEquilibrium) {
 // SPATIAL.md S6's columns (those of OutputRows(spatial::Model)), H about the mass centre constant
 // to 1e-10 of |H| over the whole 100 s (issue 25's bound) with the scene's dopri5 at rtol 1e-12
 // (3.4e-12; bdf keeps it to 1.9e-9 only, adams to 1.3e-9: the multistep methods' global error at
-// that rtol, docs/spatial.md), run.json saying the planar validity checks were not run, state.txt, and
+// that rtol, docs/spatial.md), run.json's validity checks (none: its units and platform rigid, no limits), state.txt, and
 // its geometry with three coordinates a point (SpatialRunsGeometryIsTheReferencesKinematics).
 TEST(Cli, SpatialRunKeepsTheAngularMomentumOfTheFreeArm) {
   const std::string path = scene("spatial/free_arm_3.yaml");
@@ -818,9 +823,7 @@ TEST(Cli, SpatialRunKeepsTheAngularMomentumOfTheFreeArm) {
   const Json j = Json::parse(read_text(out / "run.json"));
   EXPECT_EQ(j["status"], "completed");
   EXPECT_EQ(j["coordinates"], m.n);
-  ASSERT_EQ(j["validity_checks"].size(), 1u);
-  EXPECT_EQ(j["validity_checks"][0]["kind"], "none");
-  EXPECT_NE(j["validity_checks"][0]["why"].get<std::string>().find("not run"), std::string::npos);
+  EXPECT_EQ(j["validity_checks"], Json::array());
   EXPECT_TRUE(fs::exists(out / "state.txt"));
   EXPECT_EQ(Json::parse(read_text(out / "geometry.json"))["dims"], 3);
   fs::remove_all(out);
