@@ -317,6 +317,10 @@ if(FLEXSIM_BUILD_BENCH)
   add_executable(flexsim_bench_accel bench/accel_bench.cpp)
   target_link_libraries(flexsim_bench_accel PRIVATE flexsim_scene)
   target_compile_options(flexsim_bench_accel PRIVATE -Wall -Wextra)
+  # the spatial flexible units against the planar ones, one run (issue 25's 2.5 times)
+  add_executable(flexsim_bench_spatial_flexible bench/spatial_flexible_bench.cpp)
+  target_link_libraries(flexsim_bench_spatial_flexible PRIVATE flexsim_dynamics)
+  target_compile_options(flexsim_bench_spatial_flexible PRIVATE -Wall -Wextra)
 endif()
 
 # ---- peers: flexsim against MuJoCo 2.2, Simbody 3.7 and DART 6.12 (bench/peers_bench.cpp, the
