@@ -408,5 +408,33 @@ TEST(SpatialTelescopicDynamicsTest, GeometryFollowsTheDeflectedUnit) {
   }
 }
 
+// A workspace keeps a telescopic body's integrals J(l) by l (the planar unit's rule): a second call
+// at another length gives a fresh workspace's accelerations and multipliers, bit for bit.  Failed
+// with the integrals kept whatever l.
+TEST(SpatialTelescopicDynamicsTest, AReusedWorkspaceFollowsTheLength) {
+  std::mt19937 rng(27);
+  int flexible = 0;
+  for (int trial = 0; trial < 10; ++trial) {
+    SystemDesc d = planar_chain(rng, 0, 2);
+    d.units[0] = spatial_tele_unit(rng);
+    const Model m = Model::build(d);
+    if (m.unit_flex[0] < 0) continue;
+    ++flexible;
+    State s = planar_state(m, rng);
+    const std::size_t ns = m.specified.size();
+    std::vector<double> qdd(m.n), lambda(ns), fresh_qdd(m.n), fresh_lambda(ns);
+    Workspace ws(m);
+    forward_dynamics(m, ws, s.q.data(), s.qd.data(), s.Q.data(), s.qdd_spec.data(), qdd.data(), lambda.data());
+    s.q[m.length(0)] *= 1.1;
+    forward_dynamics(m, ws, s.q.data(), s.qd.data(), s.Q.data(), s.qdd_spec.data(), qdd.data(), lambda.data());
+    Workspace fresh(m);
+    forward_dynamics(m, fresh, s.q.data(), s.qd.data(), s.Q.data(), s.qdd_spec.data(), fresh_qdd.data(),
+                     fresh_lambda.data());
+    EXPECT_EQ(qdd, fresh_qdd) << trial;
+    EXPECT_EQ(lambda, fresh_lambda) << trial;
+  }
+  EXPECT_GT(flexible, 0);
+}
+
 }   // namespace
 }   // namespace flexsim::spatial

@@ -99,7 +99,10 @@ struct Blocks {
       return;
     }
     const generated::SpatialTelescopicParams& p = f.tele_params;
-    f.tele->integrals(p, z[0], fw.Jl.data(), fw.dJl.data());
+    if (!(z[0] == fw.Jl_at)) {   // J(l) a function of l alone: kept while l is
+      f.tele->integrals(p, z[0], fw.Jl.data(), fw.dJl.data());
+      fw.Jl_at = z[0];
+    }
     f.tele->tip(p, p.k_d, z, zd, r.data(), fw.J.data(), fw.rdd.data(), fw.theta.data(), fw.dtheta.data(),
                 thetadd.data());   // x = l is the deployable's material (the payload's flag)
   }

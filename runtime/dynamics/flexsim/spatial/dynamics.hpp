@@ -17,6 +17,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -187,9 +188,10 @@ struct Workspace {
     MatE6 Z;   ///< Mhat^-1 Yhat^T
     VecE x;   ///< Mhat^-1 u_eta
     VecE field;   ///< orbit scenes: the Earth's generalized force on eta (field.cpp)
-    // a telescopic body's: the shape integrals J(l), dJ/dl (once per call, pass 1), and with l
+    // a telescopic body's: the shape integrals J(l), dJ/dl (pass 1, when l changed), and with l
     // specified its row of the body's equations before the elimination (its multiplier's)
     std::array<double, generated::kMaxSpatialTeleIntegrals> Jl{}, dJl{};
+    double Jl_at = std::numeric_limits<double>::quiet_NaN();   ///< their l (NaN: none yet), as the planar unit's J_l
     VecN lrow;
     double ul = 0;
   };
