@@ -158,20 +158,28 @@ TEST(ControlLoop, VibrationPartIsHeldWithTheControllersInput) {
 // 0.117 m away (the residual vibration the law damps).
 TEST(ControlLoop, SampledVibrationApproachesTheContinuousOneAsThePeriodShrinks) {
   const std::string law = "  vibration: {type: rate_feedback, gain: 4}\n";
-  const std::vector<double> continuous = run(slew(law, 3, 0.01)).column("tip_defl_1");
+  const LoopRun with = run(slew(law, 3, 0.01));
+  const std::vector<double> continuous = with.column("tip_defl_1"), u = with.column("u_alpha_1");
   const double without = max_abs_difference(run(slew("", 3, 0.01)).column("tip_defl_1"), continuous);
-  std::vector<double> e;
+  double u_peak = 0;
+  for (double x : u) u_peak = std::max(u_peak, std::fabs(x));
+  std::vector<double> e, eu;
   for (const char* h : {"0.004", "0.002", "0.001"}) {
-    e.push_back(
-        max_abs_difference(run(slew(law + "  sample_period: " + h + "\n", 3, 0.01)).column("tip_defl_1"), continuous));
+    const LoopRun sampled = run(slew(law + "  sample_period: " + h + "\n", 3, 0.01));
+    e.push_back(max_abs_difference(sampled.column("tip_defl_1"), continuous));
+    eu.push_back(max_abs_difference(sampled.column("u_alpha_1"), u));   // both the whole input u_fl + v
   }
   EXPECT_LT(e[2], 1e-3 * without);
+  EXPECT_LT(eu[2], 0.02 * u_peak);
   for (int i = 0; i < 2; ++i) {
     EXPECT_GT(e[i] / e[i + 1], 1.7) << e[i] << " " << e[i + 1];
     EXPECT_LT(e[i] / e[i + 1], 2.3) << e[i] << " " << e[i + 1];
+    EXPECT_GT(eu[i] / eu[i + 1], 1.7) << eu[i] << " " << eu[i + 1];
+    EXPECT_LT(eu[i] / eu[i + 1], 2.3) << eu[i] << " " << eu[i + 1];
   }
   std::printf("tip_defl_1 from the continuous loop: %.3g %.3g %.3g m at h = 4, 2, 1 ms; without the law %.3g m\n", e[0],
               e[1], e[2], without);
+  std::printf("u_alpha_1 from the continuous loop's: %.4g %.4g %.4g N m (of %.4g)\n", eu[0], eu[1], eu[2], u_peak);
 }
 
 // The law is delayed with the controller's input: a continuous delay d = 2 ms (the state of
@@ -188,6 +196,54 @@ TEST(ControlLoop, VibrationPartIsDelayedWithTheControllersInput) {
   EXPECT_LT(apart, 0.1 * by_delay);
   std::printf("tip_defl_1: the delay moves it %.3g m, the sampled delay from the continuous one %.3g m\n", by_delay,
               apart);
+}
+
+/// slew() with alpha_1's actuator limited at u_max (N m).
+std::string limited(std::string text, const std::string& u_max) {
+  const std::string at = "ramps: [[0, 1.0, 5]]}";
+  EXPECT_NE(text.find(at), std::string::npos);
+  return text.replace(text.find(at), at.size(), "ramps: [[0, 1.0, 5]], u_max: " + u_max + "}");
+}
+
+bool warns_of(const Json& run_json, const std::string& kind) {
+  for (const Json& w : run_json["warnings"]) {
+    if (w["kind"] == kind) return true;
+  }
+  return false;
+}
+
+// u_max limits the actuator's whole input, u = clip(u_fl + v): with the rate feedback (G = 4 s),
+// whose v and the feedback linearization's u_fl oppose each other (|u_fl| up to 1.5e5 N m, their
+// sum up to 1.46e4), a limit of 1e4 N m holds |u_alpha_1| <= 1e4 in every row, continuous and
+// sampled, and the rows at the limit are the saturated ones run.json counts.  (Clipped before v
+// was added, the sampled loop held up to 2.7e9 N m.)
+TEST(ControlLoop, TheLimitClipsTheWholeInput) {
+  const std::string law = "  vibration: {type: rate_feedback, gain: 4}\n";
+  for (const std::string hold : {"", "  sample_period: 0.002\n"}) {
+    const LoopRun r = run(limited(slew(law + hold, 3, 0.01), "1e4"));
+    long at_limit = 0;
+    for (double u : r.column("u_alpha_1")) {
+      EXPECT_LE(std::fabs(u), 1e4) << hold;
+      if (std::fabs(u) >= 1e4) ++at_limit;
+    }
+    EXPECT_GT(at_limit, 0) << hold;
+    EXPECT_EQ(r.json["control"]["targets"][0]["saturated_rows"], at_limit) << hold;
+    EXPECT_TRUE(warns_of(r.json, "saturation")) << hold;
+    if (!hold.empty()) EXPECT_GT(r.json["control"]["loop"]["targets"][0]["samples_at_u_max"].get<long>(), 0);
+  }
+}
+
+// A limit of 2e4 N m, above the sum's 1.46e4 and below the feedback linearization's own 1.5e5,
+// never acts: the runs are those without a limit bit for bit, continuous and sampled, with no
+// saturated row and no saturation warning.
+TEST(ControlLoop, ALimitTheWholeInputNeverReachesChangesNothing) {
+  const std::string law = "  vibration: {type: rate_feedback, gain: 4}\n";
+  for (const std::string hold : {"", "  sample_period: 0.002\n"}) {
+    const LoopRun free = run(slew(law + hold, 3, 0.01)), r = run(limited(slew(law + hold, 3, 0.01), "2e4"));
+    EXPECT_TRUE(same_bits(r, free)) << hold;
+    EXPECT_EQ(r.json["control"]["targets"][0]["saturated_rows"], 0) << hold;
+    EXPECT_FALSE(warns_of(r.json, "saturation")) << hold;
+  }
 }
 
 // As h -> 0 the sampled run approaches the continuous one, to first order in h (the hold lags

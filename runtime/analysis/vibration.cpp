@@ -434,17 +434,13 @@ std::vector<std::pair<const NaturalMode*, const NaturalMode*>> VibrationControl:
   return out;
 }
 
-std::unique_ptr<VibrationControl> add_vibration(Plant& plant, const Controller& ctl, const VibrationDesc& desc,
-                                                Plant* own) {
+std::unique_ptr<VibrationControl> add_vibration(Plant& plant, Controller& ctl, const VibrationDesc& desc, Plant* own) {
   // control.model: designed on the controller's own model with the same law acting, run on the plant
   if (own) own->extra_forces = plant.extra_forces;
   auto v = std::make_unique<VibrationControl>(own ? *own : plant, ctl, desc, own != nullptr);
   VibrationControl* lqr = v.get();
-  auto fl = plant.extra_forces;
-  plant.extra_forces = [fl, lqr](double t, const double* q, const double* qd, double* Q) {
-    fl(t, q, qd, Q);
-    lqr->apply(t, q, qd, Q);
-  };
+  // v acts on the controller's actuators: the controller limits u_fl + v at u_max (one place)
+  ctl.set_beside([lqr](double t, const double* q, const double* qd, double* Q) { lqr->apply(t, q, qd, Q); });
   return v;
 }
 

@@ -212,6 +212,7 @@ Controller::Controller(const Coordinates& plant, const SystemDesc& system, doubl
   spec_.resize(rigid_.specified.size());
   qdd0_.resize(rigid_.n);
   col_.resize(rigid_.n);
+  v_.resize(plant.n);
   const int nc = n_targets();
   Qbar_.resize(nc, nc);
   Qs_.resize(nc, nc);
@@ -272,6 +273,11 @@ void Controller::apply(double t, const double* q, const double* qd, double* Q) {
     throw ControlError("control", os.str());
   }
   u_lin_ = lu_.compute(Qbar_).solve(rhs_);
+  if (beside_) {   // the actuator's input is the whole one: u_fl + v, limited as one
+    std::fill(v_.begin(), v_.end(), 0.0);
+    beside_(t, q, qd, v_.data());
+    for (int j = 0; j < nc; ++j) u_lin_[j] += v_[plant_idx_[j]];
+  }
   for (int j = 0; j < nc; ++j) {
     u_[j] = std::max(-umax_[j], std::min(umax_[j], u_lin_[j]));
     Q[plant_idx_[j]] += u_[j];

@@ -130,7 +130,6 @@ void ControlLoop::apply_delayed(double t, double* Q) {
 void ControlLoop::demand(double t, const double* q, const double* qd) {
   std::fill(Q_.begin(), Q_.end(), 0.0);
   ctl_.apply(t, q, qd, Q_.data());
-  if (beside_) beside_(t, q, qd, Q_.data());
 }
 
 void ControlLoop::add_noise(Measurement* m) {
@@ -152,7 +151,7 @@ void ControlLoop::sample(double t, const double* q, const double* qd) {
   const Measurement& seen = past_.front();   // of t - d, or of t = 0 while t < d
   demand(t, seen.q.data(), seen.qd.data());
   for (int j = 0; j < ctl_.n_targets(); ++j) {
-    const double u = Q_[ctl_.plant_index(j)];   // the controller's, clipped at u_max, + beside_'s
+    const double u = Q_[ctl_.plant_index(j)];   // clip_{u_max}(u_fl + v), the controller's
     if (std::fabs(ctl_.demanded(j)) >= ctl_.u_max(j)) ++at_u_max_[j];
     // |u_k - u_{k-1}| <= rate_max h
     const double du = rate_max_[j] * h_, step = u - u_[j];

@@ -132,9 +132,7 @@ Plant& Simulation::controlled_plant(const std::optional<ControlDesc>& control) {
     if (control->vibration) {   // designed on the continuous loop's model, held and delayed with u
       Controller* c = controller_.get();
       plant_.extra_forces = [c](double t, const double* q, const double* qd, double* Q) { c->apply(t, q, qd, Q); };
-      vibration_ = std::make_unique<VibrationControl>(plant_, *controller_, *control->vibration);
-      VibrationControl* v = vibration_.get();
-      l->set_beside([v](double t, const double* q, const double* qd, double* Q) { v->apply(t, q, qd, Q); });
+      vibration_ = add_vibration(plant_, *controller_, *control->vibration);   // in the controller's u
     }
     if (l->continuous_delay()) {
       plant_.extra_forces = [l, this](double t, const double*, const double*, double* Q) {

@@ -96,10 +96,11 @@ class VibrationControl {
   Eigen::VectorXd ref_, x_, v_;   // q* / q'* of each state, and apply()'s
 };
 
-/// Chains the LQR after the plant's extra_forces (the controller's): designs on the plant as it
-/// is first, or on `own` (control.model's plant, the same coordinates) with those extra_forces
-/// given to it.  The returned object must outlive the plant's use.
-std::unique_ptr<VibrationControl> add_vibration(Plant& plant, const Controller& ctl, const VibrationDesc& desc,
+/// Designs the law on the plant as it is first (its extra_forces: the controller's), or on `own`
+/// (control.model's plant, the same coordinates) with those extra_forces given to it, and sets it
+/// beside the controller (Controller::set_beside: the controller's input is then u_fl + v, limited
+/// at u_max).  The returned object must outlive the controller's use.
+std::unique_ptr<VibrationControl> add_vibration(Plant& plant, Controller& ctl, const VibrationDesc& desc,
                                                 Plant* own = nullptr);
 
 /// A plant's closed loop (`flexsim linearize --closed-loop`, `modes --closed-loop`): the scene's

@@ -19,6 +19,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -122,8 +123,15 @@ class Controller {
   /// The same on a spatial plant: designed on the spatial rigid model.
   Controller(const spatial::Model& plant, const ControlDesc& desc);
 
-  /// Adds the inputs u of the controlled coordinates to Q (size plant.n) at (t, q, q').
+  /// Adds the inputs of the controlled coordinates to Q (size plant.n) at (t, q, q'): each the
+  /// actuator's whole input u = clip_{u_max}(u_fl + v), the feedback linearization's u_fl and
+  /// what acts beside it on the same actuator (set_beside), from the same state and time.
   void apply(double t, const double* q, const double* qd, double* Q);
+
+  /// What acts beside the feedback linearization on its actuators (control.vibration's v): adds
+  /// v to Q at the controlled coordinates (plant_index), from (t, q, q').  apply() limits the sum.
+  using Beside = std::function<void(double t, const double* q, const double* qd, double* Q)>;
+  void set_beside(Beside beside) { beside_ = std::move(beside); }
 
   /// CSV columns: u_<name> for every target, then err_<name> = q_d - q_c (err_pitch_deg,
   /// err_roll_deg, err_yaw_deg and err_alpha_deg_k in degrees), and their values at an output
@@ -138,7 +146,7 @@ class Controller {
   double kp(int j) const { return kp_[j]; }
   double kv(int j) const { return kv_[j]; }
   double u_max(int j) const { return umax_[j]; }
-  /// The input of target j that the last apply() asked for, before the limit u_max clipped it.
+  /// The input of target j that the last apply() asked for, u_fl + v, before u_max clipped it.
   double demanded(int j) const { return u_lin_[j]; }
   /// Number of output rows at which target j was saturated, and the first such time.
   long saturated_count(int j) const { return sat_count_[j]; }
@@ -170,7 +178,8 @@ class Controller {
   std::vector<long> sat_count_;
   std::vector<double> sat_first_;
   std::vector<std::string> names_;
-  std::vector<double> qr_, qdr_, Qr_, spec_, qdd0_, col_;
+  std::vector<double> qr_, qdr_, Qr_, spec_, qdd0_, col_, v_;
+  Beside beside_;
   // apply()'s matrices, sized once: an evaluation of the right-hand side allocates nothing
   Eigen::MatrixXd Qbar_, Qs_;
   Eigen::VectorXd rhs_, scale_, u_lin_;

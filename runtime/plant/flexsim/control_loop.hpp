@@ -6,8 +6,9 @@
 // measurement of t_k - d (d = m h: the one of sample k - m, or of sample 0 while k < m: before
 // the start the system rests in its initial state).  Each input then moves from its held value
 // by at most rate_max h (u_{-1} = 0) and is held on [t_k, t_{k+1}); the run restarts the
-// integrator at every sample, so no step straddles a jump of u.  What acts beside the Controller
-// (control.vibration, set_beside) is computed from the same measurement and held in the same u.
+// integrator at every sample, so no step straddles a jump of u.  What acts beside the feedback
+// linearization (control.vibration, Controller::set_beside) is in the Controller's u, computed
+// from the same measurement, clipped at u_max with it and held in the same u.
 //
 // Without sampling, a delay d is continuous: u(t) = u(t, state of t - d), the state of t - d from
 // a StateHistory of the run's states every d/4 s, between them cubic Hermite interpolants; the
@@ -16,7 +17,6 @@
 
 #include <cstdint>
 #include <deque>
-#include <functional>
 #include <optional>
 #include <random>
 #include <string>
@@ -84,11 +84,6 @@ class ControlLoop {
   /// ControlError as Controller::apply, and beyond the history (a step longer than d/4).
   void apply_delayed(double t, double* Q);
 
-  /// What acts beside the controller on its input (control.vibration's law, Q += v from the
-  /// same measured state and time): the loop holds and delays the sum.
-  using Beside = std::function<void(double t, const double* q, const double* qd, double* Q)>;
-  void set_beside(Beside beside) { beside_ = std::move(beside); }
-
   long samples() const { return k_; }
   /// Samples at which target j's demanded input was clipped at u_max, or its change at rate_max h.
   long at_u_max(int j) const { return at_u_max_[j]; }
@@ -112,9 +107,8 @@ class ControlLoop {
   std::vector<double> u_, Q_;
   std::vector<long> at_u_max_, at_rate_max_;
   long k_ = 0;
-  Beside beside_;
   void add_noise(Measurement* m);
-  void demand(double t, const double* q, const double* qd);   // Q_ = the controller's and beside_'s
+  void demand(double t, const double* q, const double* qd);   // Q_ = the controller's u
 };
 
 }   // namespace flexsim
