@@ -185,6 +185,48 @@ TEST(Vibration, ClosedLoopOfARigidSceneIsTheDesignedErrorDynamics) {
   EXPECT_GT((linearize(open, 0.0, open.initial_state()).A - expected).cwiseAbs().maxCoeff(), 0.1 * w * w);
 }
 
+// A continuous run's u_alpha_1 is the actuator's whole input (docs/control.md "The actuator's
+// input is the whole input"): at every row's state (its q_NAME and qd_NAME columns) the feedback
+// linearization's u_fl (a controller of its own, nothing beside it) plus the law's v (the same
+// design, on the same plant) is the row's u, to rounding; and v matters, u_fl and v nearly
+// cancel on the slew (|u_fl| reaches 1.5e5 N m, |u_fl + v| 1.46e4).
+TEST(RateFeedback, ContinuousInputColumnIsTheFeedbackLinearizationsPlusTheLaws) {
+  Scene s = slew_with_rate_feedback(4.0);
+  s.simulation.t_end = 3;
+  Simulation run(s.system, s.control, s.simulation);
+  OutputSettings full;
+  full.full = true;
+  run.configure_outputs(full);
+  ASSERT_EQ(run.run_to_end(), RunStatus::Completed) << run.failure();
+  ASSERT_EQ(run.rows().size(), 301u);
+  const Model m = Model::build(s.system);
+  Plant plant(m);
+  const ClosedLoop loop = close_loop(plant, *s.control);   // the law, designed as the run's
+  const std::unique_ptr<Controller> fl = make_controller(plant, *s.control);
+  const std::vector<std::string>& columns = run.columns();
+  const auto at = [&](const std::string& name) {
+    const auto it = std::find(columns.begin(), columns.end(), name);
+    EXPECT_NE(it, columns.end()) << name;
+    return static_cast<std::size_t>(it - columns.begin());
+  };
+  const std::size_t u_col = at("u_alpha_1"), t_col = at("t");
+  const int alpha = m.find("alpha_1");
+  double v_peak = 0;
+  for (const std::vector<double>& row : run.rows()) {
+    std::vector<double> q(m.n), qd(m.n), u_fl(m.n, 0.0), v(m.n, 0.0);
+    for (int i = 0; i < m.n; ++i) {
+      q[i] = row[at("q_" + m.coords[i].name)];
+      qd[i] = row[at("qd_" + m.coords[i].name)];
+    }
+    fl->apply(row[t_col], q.data(), qd.data(), u_fl.data());
+    loop.vibration->apply(row[t_col], q.data(), qd.data(), v.data());
+    const double sum = u_fl[alpha] + v[alpha];
+    EXPECT_NEAR(row[u_col], sum, 1e-12 * (std::fabs(u_fl[alpha]) + std::fabs(v[alpha]))) << "t = " << row[t_col];
+    v_peak = std::max(v_peak, std::fabs(v[alpha]));
+  }
+  EXPECT_GT(v_peak, 1e4);
+}
+
 // Rate feedback of the root bending moment (docs/control.md "Rate feedback") on the slew's arm,
 // whose held-arm mode (8.96 rad/s, zeta 5e-4 under the feedback linearization alone) the
 // tracking servo (omega_c = 58 rad/s) holds: in the linear model its damping ratio rises with G,
