@@ -15,6 +15,7 @@
 #include "flexsim/json.hpp"
 #include "flexsim/run.hpp"
 #include "flexsim/scene.hpp"
+#include "flexsim/vibration.hpp"
 
 namespace flexsim {
 namespace {
@@ -196,6 +197,21 @@ TEST(ControlLoop, VibrationPartIsDelayedWithTheControllersInput) {
   EXPECT_LT(apart, 0.1 * by_delay);
   std::printf("tip_defl_1: the delay moves it %.3g m, the sampled delay from the continuous one %.3g m\n", by_delay,
               apart);
+}
+
+// The sampled loop's law is designed on the controller's own model (control.model), as the
+// continuous loop's: the same gains as the continuous run with that model, and vibration.json's
+// design_model says so.
+TEST(ControlLoop, SampledVibrationIsDesignedOnTheControllersModel) {
+  const std::string law = "  vibration: {type: rate_feedback, gain: 4}\n  model:\n    units[0].slewing.EI: 8e5\n";
+  const Scene sampled = parse_scene(slew(law + "  sample_period: 0.002\n", 1, 0.01), "loop.yaml");
+  const Scene continuous = parse_scene(slew(law, 1, 0.01), "loop.yaml");
+  const Simulation a(sampled.system, sampled.control, sampled.simulation);
+  const Simulation b(continuous.system, continuous.control, continuous.simulation);
+  ASSERT_NE(a.vibration(), nullptr);
+  ASSERT_NE(b.vibration(), nullptr);
+  EXPECT_EQ(a.vibration()->json()["design_model"], "control.model");
+  EXPECT_EQ((a.vibration()->gain() - b.vibration()->gain()).cwiseAbs().maxCoeff(), 0.0);
 }
 
 /// slew() with alpha_1's actuator limited at u_max (N m).

@@ -129,10 +129,10 @@ Plant& Simulation::controlled_plant(const std::optional<ControlDesc>& control) {
     plant_.full_state(0.0, y0.data(), q0.data(), qd0.data());
     loop_ = std::make_unique<ControlLoop>(*controller_, control->loop, coordinates(), q0, qd0);
     ControlLoop* l = loop_.get();
-    if (control->vibration) {   // designed on the continuous loop's model, held and delayed with u
+    if (control->vibration) {   // designed on the continuous loop's model (control.model's if given), in u
       Controller* c = controller_.get();
       plant_.extra_forces = [c](double t, const double* q, const double* qd, double* Q) { c->apply(t, q, qd, Q); };
-      vibration_ = add_vibration(plant_, *controller_, *control->vibration);   // in the controller's u
+      vibration_ = add_vibration(plant_, *controller_, *control->vibration, control_plant_.get());
     }
     if (l->continuous_delay()) {
       plant_.extra_forces = [l, this](double t, const double*, const double*, double* Q) {
