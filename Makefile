@@ -59,11 +59,11 @@ test: build
 
 # The Python module is left out: a shared object built with ASan loads into /usr/bin/python3 only
 # with the ASan runtime preloaded, and its C++ core is the same libraries the C++ suites check here.
-# Debug information is line tables only (-g1): enough for file:line in ASan's and UBSan's stack
-# traces, while full -g made every test executable about 500 MB (16 GB for the build directory,
-# which filled CI's disk).
+# Debug information is line tables only (-g1), compressed (-gz): enough for file:line in ASan's
+# and UBSan's stack traces, while full -g made every test executable about 500 MB (16 GB for the
+# build directory, which filled CI's disk; -g1 alone gives some 175 MB, most of it ASan's own).
 sanitize: deps
-	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" \
+	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -gz -DNDEBUG" \
 	  -DFLEXSIM_SANITIZE=ON -DFLEXSIM_BUILD_BENCH=OFF -DFLEXSIM_BUILD_PYTHON=OFF
 	cmake --build build-asan -j $(JOBS)
 	cd build-asan && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --output-on-failure -j $(JOBS) -E codegen
