@@ -16,6 +16,7 @@
 #include "flexsim/run.hpp"
 #include "flexsim/scene.hpp"
 #include "flexsim/vibration.hpp"
+#include "text_run.hpp"
 
 namespace flexsim {
 namespace {
@@ -38,36 +39,9 @@ std::string arm(const std::string& loop, const std::string& target = "kp: 4, kv:
          ", integrator: dopri5, rtol: 1e-10}\n";
 }
 
-struct LoopRun {
-  std::vector<std::vector<double>> rows;
-  std::vector<std::string> columns;
-  Json json;
-  std::vector<double> column(const std::string& name) const {
-    const int c = static_cast<int>(std::find(columns.begin(), columns.end(), name) - columns.begin());
-    std::vector<double> v;
-    for (const std::vector<double>& r : rows) v.push_back(r.at(c));
-    return v;
-  }
-};
+using LoopRun = TextRun;
 
-LoopRun run(const std::string& text) {
-  const Scene s = parse_scene(text, "loop.yaml");
-  Simulation sim(s.system, s.control, s.simulation);
-  EXPECT_EQ(sim.run_to_end(), RunStatus::Completed) << sim.failure();
-  return {sim.rows(), sim.columns(), Json::parse(sim.run_json(RunSource{}))};
-}
-
-/// The same rows to the bit (a NaN the same NaN: energy_var_pct at E_ref = 0).
-bool same_bits(const LoopRun& a, const LoopRun& b) {
-  if (a.rows.size() != b.rows.size()) return false;
-  for (std::size_t i = 0; i < a.rows.size(); ++i) {
-    if (a.rows[i].size() != b.rows[i].size() ||
-        std::memcmp(a.rows[i].data(), b.rows[i].data(), a.rows[i].size() * sizeof(double)) != 0) {
-      return false;
-    }
-  }
-  return true;
-}
+LoopRun run(const std::string& text) { return run_text(text, "loop.yaml"); }
 
 double max_abs_difference(const std::vector<double>& a, const std::vector<double>& b) {
   double d = 0;

@@ -17,6 +17,7 @@
 #include "flexsim/run.hpp"
 #include "flexsim/scene.hpp"
 #include "flexsim/vibration.hpp"
+#include "text_run.hpp"
 
 namespace flexsim {
 namespace {
@@ -33,35 +34,9 @@ std::string with(std::string text, const std::string& at, const std::string& ext
   return i == std::string::npos ? text : text.insert(i + at.size(), extra);
 }
 
-struct Rows {
-  std::vector<std::vector<double>> rows;
-  std::vector<std::string> columns;
-  std::vector<double> column(const std::string& name) const {
-    const auto c = std::find(columns.begin(), columns.end(), name) - columns.begin();
-    std::vector<double> v;
-    for (const std::vector<double>& r : rows) v.push_back(r.at(c));
-    return v;
-  }
-};
+using Rows = TextRun;
 
-Rows run(const std::string& text) {
-  const Scene s = parse_scene(text, "model.yaml");
-  Simulation sim(s.system, s.control, s.simulation);
-  EXPECT_EQ(sim.run_to_end(), RunStatus::Completed) << sim.failure();
-  return {sim.rows(), sim.columns()};
-}
-
-/// The same rows to the bit.
-bool same_bits(const Rows& a, const Rows& b) {
-  if (a.rows.size() != b.rows.size()) return false;
-  for (std::size_t i = 0; i < a.rows.size(); ++i) {
-    if (a.rows[i].size() != b.rows[i].size() ||
-        std::memcmp(a.rows[i].data(), b.rows[i].data(), a.rows[i].size() * sizeof(double)) != 0) {
-      return false;
-    }
-  }
-  return true;
-}
+Rows run(const std::string& text) { return run_text(text, "model.yaml"); }
 
 // Spatial: scenes/spatial/free_arm_control.yaml with `model: {}` or with changes to the scene's
 // own values (a payload mass, a hub inertia given by index) is the scene's run bit for bit; a

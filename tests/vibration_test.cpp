@@ -144,20 +144,33 @@ TEST(Vibration, Fig8FirstFlexibleModeIsDampedInTheLinearModel) {
 // exp(sigma t), sigma = -zeta omega of the design's root at their frequency.  The linear model
 // leaves out terms of the deflection's size relative to the link (1e-4): 5 % is far above them
 // and far below the LQR's change of sigma (0.02 -> 0.64 1/s).
-TEST(Vibration, TipDeflectionDecaysAsTheLinearModelSays) {
-  const Scene s = scene("tests/scenes/vibration/fig8_after.yaml");
+/// Runs `s` to its end and checks that the peaks of |tip_defl_1| fall as exp(sigma t) with the
+/// sigma of the design's lightly damped root at their frequency, within 5 %; returns that root's
+/// sigma (NaN, with a failure, when the run has none at the measured frequency).
+double expect_decay_as_designed(const Scene& s) {
   Simulation run(s.system, s.control, s.simulation);
-  ASSERT_EQ(run.run_to_end(), RunStatus::Completed);
+  EXPECT_EQ(run.run_to_end(), RunStatus::Completed);
   double slope = 0, omega = 0;
-  ASSERT_TRUE(peak_decay(run, "tip_defl_1", 0, 20, &slope, &omega));
+  if (!peak_decay(run, "tip_defl_1", 0, 20, &slope, &omega)) {
+    ADD_FAILURE() << "fewer than 20 peaks of tip_defl_1";
+    return std::nan("");
+  }
   const NaturalMode* mode = nullptr;
   for (const auto& [before, after] : run.vibration()->lightly_damped()) {
     if (std::fabs(after->omega - omega) < 0.05 * omega) mode = after;
   }
-  ASSERT_NE(mode, nullptr) << "no root of the design at the measured " << omega << " rad/s";
+  if (mode == nullptr) {
+    ADD_FAILURE() << "no root of the design at the measured " << omega << " rad/s";
+    return std::nan("");
+  }
   EXPECT_NEAR(slope, mode->sigma, 0.05 * std::fabs(mode->sigma)) << "omega " << omega;
   std::printf("tip_defl_1's peaks: sigma %.5f 1/s at %.4f rad/s; the design's root %.5f + %.4f i\n", slope, omega,
               mode->sigma, mode->omega);
+  return mode->sigma;
+}
+
+TEST(Vibration, TipDeflectionDecaysAsTheLinearModelSays) {
+  expect_decay_as_designed(scene("tests/scenes/vibration/fig8_after.yaml"));
 }
 
 // The closed loop's linear model of a rigid scene: the feedback linearization is exact on the
@@ -306,20 +319,8 @@ TEST(RateFeedback, Fig8FlexibleJointLinkModeDampingRisesWithTheGain) {
 // point: the end state, the link deflected by 1 mm) with rate feedback at G = 0.8 s: the peaks of
 // |tip_defl_1| fall as the design's root at their frequency says, within 5 % (the LQR's check).
 TEST(RateFeedback, Fig8FlexibleJointTipDeflectionDecaysAsTheLinearModelSays) {
-  const Scene s = with_rate_feedback("tests/scenes/vibration/fig8_after.yaml", 0.8);
-  Simulation run(s.system, s.control, s.simulation);
-  ASSERT_EQ(run.run_to_end(), RunStatus::Completed);
-  double slope = 0, omega = 0;
-  ASSERT_TRUE(peak_decay(run, "tip_defl_1", 0, 20, &slope, &omega));
-  const NaturalMode* mode = nullptr;
-  for (const auto& [before, after] : run.vibration()->lightly_damped()) {
-    if (std::fabs(after->omega - omega) < 0.05 * omega) mode = after;
-  }
-  ASSERT_NE(mode, nullptr) << "no root of the design at the measured " << omega << " rad/s";
-  EXPECT_NEAR(slope, mode->sigma, 0.05 * std::fabs(mode->sigma)) << "omega " << omega;
-  EXPECT_LT(mode->sigma, -0.2);   // the law's, not the feedback linearization's -0.0215
-  std::printf("fig8_after's tip_defl_1 peaks: sigma %.5f 1/s at %.4f rad/s; the design's root %.5f + %.4f i\n", slope,
-              omega, mode->sigma, mode->omega);
+  const double sigma = expect_decay_as_designed(with_rate_feedback("tests/scenes/vibration/fig8_after.yaml", 0.8));
+  EXPECT_LT(sigma, -0.2);   // the law's, not the feedback linearization's -0.0215
 }
 
 // Gain 0 on the flexible joint leaves Fig. 8's plain run bit for bit.
