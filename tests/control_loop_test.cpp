@@ -43,6 +43,19 @@ using LoopRun = TextRun;
 
 LoopRun run(const std::string& text) { return run_text(text, "loop.yaml"); }
 
+/// Column `name` of a run sampled at period h: expects it constant within every period
+/// [t_k, t_k+1) and returns how often it changes at a period's start.
+int held_changes(const LoopRun& r, const std::string& name, double h) {
+  const std::vector<double> u = r.column(name), t = r.column("t");
+  int changes = 0;
+  for (std::size_t i = 1; i < u.size(); ++i) {
+    const bool new_period = std::fabs(t[i] / h - std::round(t[i] / h)) < 1e-9;
+    if (!new_period) EXPECT_EQ(u[i], u[i - 1]) << name << " at t = " << t[i];
+    if (new_period && u[i] != u[i - 1]) ++changes;
+  }
+  return changes;
+}
+
 double max_abs_difference(const std::vector<double>& a, const std::vector<double>& b) {
   double d = 0;
   for (std::size_t i = 0; i < a.size(); ++i) d = std::max(d, std::fabs(a[i] - b[i]));
@@ -53,15 +66,8 @@ double max_abs_difference(const std::vector<double>& a, const std::vector<double
 // show one u; u changes from one period to the next.
 TEST(ControlLoop, InputIsHeldWithinEverySamplePeriod) {
   const LoopRun r = run(arm("  sample_period: 0.2\n", "kp: 4, kv: 2", "", 4, 0.05));
-  const std::vector<double> u = r.column("u_alpha_1"), t = r.column("t");
-  ASSERT_EQ(u.size(), 81u);
-  int changes = 0;
-  for (std::size_t i = 1; i < u.size(); ++i) {
-    const bool new_period = std::fabs(t[i] / 0.2 - std::round(t[i] / 0.2)) < 1e-9;
-    if (!new_period) EXPECT_EQ(u[i], u[i - 1]) << "t = " << t[i];
-    if (new_period && u[i] != u[i - 1]) ++changes;
-  }
-  EXPECT_EQ(changes, 20);
+  ASSERT_EQ(r.rows.size(), 81u);
+  EXPECT_EQ(held_changes(r, "u_alpha_1", 0.2), 20);
   EXPECT_EQ(r.json["control"]["loop"]["samples"], 21);   // t = 0, 0.2, ..., 4
 }
 
@@ -77,14 +83,7 @@ TEST(ControlLoop, InputIsHeldOnASpatialSceneToo) {
   text.replace(text.find(sim), sim.size(), "simulation: {t_end: 0.02, output_dt: 0.00025,");
   const LoopRun r = run(text);
   ASSERT_EQ(r.rows.size(), 81u);
-  const std::vector<double> t = r.column("t");
-  for (const char* c : {"u_pitch", "u_roll", "u_yaw", "u_alpha_1", "u_alpha_2", "u_alpha_3"}) {
-    const std::vector<double> u = r.column(c);
-    for (std::size_t i = 1; i < u.size(); ++i) {
-      const bool new_period = std::fabs(t[i] / 0.001 - std::round(t[i] / 0.001)) < 1e-9;
-      if (!new_period) EXPECT_EQ(u[i], u[i - 1]) << c << " at t = " << t[i];
-    }
-  }
+  for (const char* c : {"u_pitch", "u_roll", "u_yaw", "u_alpha_1", "u_alpha_2", "u_alpha_3"}) held_changes(r, c, 0.001);
   EXPECT_EQ(r.json["control"]["loop"]["samples"], 21);
 }
 
@@ -109,15 +108,9 @@ std::string slew(const std::string& keys, double t_end, double output_dt) {
 TEST(ControlLoop, VibrationPartIsHeldWithTheControllersInput) {
   const std::string law = "  vibration: {type: rate_feedback, gain: 4}\n", hold = "  sample_period: 0.002\n";
   const LoopRun r = run(slew(law + hold, 0.5, 0.0005)), plain = run(slew(hold, 0.5, 0.0005));
-  const std::vector<double> u = r.column("u_alpha_1"), t = r.column("t");
-  ASSERT_EQ(u.size(), 1001u);
-  int changes = 0;
-  for (std::size_t i = 1; i < u.size(); ++i) {
-    const bool new_period = std::fabs(t[i] / 0.002 - std::round(t[i] / 0.002)) < 1e-9;
-    if (!new_period) EXPECT_EQ(u[i], u[i - 1]) << "t = " << t[i];
-    if (new_period && u[i] != u[i - 1]) ++changes;
-  }
-  EXPECT_EQ(changes, 250);
+  ASSERT_EQ(r.rows.size(), 1001u);
+  EXPECT_EQ(held_changes(r, "u_alpha_1", 0.002), 250);
+  const std::vector<double> u = r.column("u_alpha_1");
   const std::vector<double> u_plain = plain.column("u_alpha_1");
   double largest = 0;
   for (double x : u_plain) largest = std::max(largest, std::fabs(x));
